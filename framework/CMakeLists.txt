@@ -1,0 +1,22 @@
+# One library for the whole framework. Sources are listed per module folder so that a new file
+# in a module is picked up without touching this list (CONFIGURE_DEPENDS re-globs on build).
+set(LIGHTPLAN_MODULES core image shape pattern render objective optimize track animate post cli)
+set(_sources "")
+foreach(_m IN LISTS LIGHTPLAN_MODULES)
+  file(GLOB _m_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/*.cpp)
+  list(APPEND _sources ${_m_sources})
+endforeach()
+list(FILTER _sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
+
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
+                OUTPUT_VARIABLE LIGHTPLAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT LIGHTPLAN_GIT_COMMIT)
+  set(LIGHTPLAN_GIT_COMMIT "unknown")
+endif()
+configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lightplan/build_info.h @ONLY)
+
+add_library(lightplan_framework STATIC ${_sources})
+target_include_directories(lightplan_framework PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(lightplan_framework PUBLIC
+  Eigen3::Eigen TBB::tbb OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF Ceres::ceres
+  nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5 PkgConfig::FFTW3 Threads::Threads)

@@ -1,0 +1,13 @@
+#include "framework/cli/commands.h"
+
+namespace lp::cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"render", "render a pattern file to an image", cmd_render},
+      {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
+  };
+  return list;
+}
+
+}  // namespace lp::cli

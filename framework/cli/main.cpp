@@ -1,0 +1,48 @@
+// lightplan: fills an artist's grey lighting plan with instances of elemental shapes, animates
+// them, and writes frames and video. See `lightplan --help`.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "framework/cli/commands.h"
+#include "framework/core/error.h"
+#include "lightplan/build_info.h"
+
+namespace {
+
+void print_help() {
+  std::printf(
+      "usage: lightplan COMMAND [options]\n\n"
+      "Fills an artist's grey lighting plan with many instances of a few elemental shapes, placed by\n"
+      "stochastic optimization (Ji, Gooch, Gammon, Wyvill: Rendering Artistic Light Patterns), then\n"
+      "animates, colours and writes them as frames, video or light masks.\n\ncommands:\n");
+  for (const auto& c : lp::cli::commands()) std::printf("  %-10s %s\n", c.name, c.summary);
+  std::printf("\n'lightplan COMMAND --help' describes a command's options.\n"
+              "Exit codes: 0 success, 1 internal failure, 2 bad input.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    print_help();
+    return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("lightplan %s (%s, %s)\n", lp::build::version, lp::build::git_commit, lp::build::build_type);
+    return 0;
+  }
+  try {
+    for (const auto& c : lp::cli::commands()) {
+      if (std::string(argv[1]) == c.name) return c.run(argc, argv, 2);
+    }
+    throw lp::InputError(std::string("unknown command '") + argv[1] + "' (see 'lightplan --help')");
+  } catch (const lp::InputError& e) {
+    std::fprintf(stderr, "lightplan: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lightplan: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,180 @@
+#include "framework/core/json_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "framework/core/error.h"
+
+namespace lp {
+
+namespace {
+
+// nlohmann reports a byte offset; people want line and column.
+std::string line_column(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+std::string type_name(const Json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  return "null";
+}
+
+}  // namespace
+
+Json parse_json_text(const std::string& text, const std::string& source) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    std::string msg = e.what();
+    // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " prefix.
+    auto pos = msg.find(": ");
+    if (pos != std::string::npos) {
+      auto second = msg.find(": ", pos + 2);
+      if (second != std::string::npos) msg = msg.substr(second + 2);
+    }
+    fail_input(source, "malformed JSON at " + line_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + msg);
+  }
+}
+
+Json parse_json_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail_input(path.string(), "no such file");
+  if (std::filesystem::is_directory(path, ec)) fail_input(path.string(), "is a directory, expected a JSON file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_input(path.string(), "cannot be opened for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_json_text(ss.str(), path.string());
+}
+
+std::string json_excerpt(const Json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string pointer_join(const std::string& base, const std::string& key) {
+  std::string esc;
+  for (char c : key) {
+    if (c == '~') esc += "~0";
+    else if (c == '/') esc += "~1";
+    else esc += c;
+  }
+  return base + "/" + esc;
+}
+
+std::string pointer_join(const std::string& base, std::size_t index) {
+  return base + "/" + std::to_string(index);
+}
+
+double read_finite(const Json& v, const std::string& source, const std::string& pointer) {
+  if (!v.is_number()) fail_input(source, pointer + " = " + json_excerpt(v) + ": must be a number, not " + type_name(v));
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail_input(source, pointer + " = " + quote_number(d) + ": must be a finite number");
+  return d;
+}
+
+ObjectReader::ObjectReader(const Json& obj, std::string source, std::string pointer)
+    : obj_(obj), source_(std::move(source)), pointer_(std::move(pointer)) {
+  if (!obj_.is_object()) {
+    fail_input(source_, (pointer_.empty() ? std::string("the document") : pointer_) + " = " + json_excerpt(obj_) +
+                            ": must be an object, not " + type_name(obj_));
+  }
+}
+
+bool ObjectReader::has(const std::string& key) const { return obj_.contains(key); }
+
+const Json* ObjectReader::find(const std::string& key) {
+  known_.insert(key);
+  auto it = obj_.find(key);
+  return it == obj_.end() ? nullptr : &*it;
+}
+
+std::string ObjectReader::pointer(const std::string& key) const { return pointer_join(pointer_, key); }
+
+void ObjectReader::fail(const std::string& key, const std::string& what) const {
+  auto it = obj_.find(key);
+  std::string where = pointer(key);
+  if (it != obj_.end()) where += " = " + json_excerpt(*it);
+  fail_input(source_, where + ": " + what);
+}
+
+double ObjectReader::number(const std::string& key, double fallback) {
+  const Json* v = find(key);
+  return v ? read_finite(*v, source_, pointer(key)) : fallback;
+}
+
+double ObjectReader::number(const std::string& key) {
+  if (!has(key)) fail_input(source_, pointer(key) + ": required number is missing");
+  return number(key, 0.0);
+}
+
+long long ObjectReader::integer(const std::string& key, long long fallback) {
+  const Json* v = find(key);
+  if (!v) return fallback;
+  if (v->is_number_integer()) return v->get<long long>();
+  if (v->is_number_float()) {
+    const double d = v->get<double>();
+    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9e15) return static_cast<long long>(d);
+  }
+  fail(key, "must be an integer, not " + type_name(*v));
+}
+
+long long ObjectReader::integer(const std::string& key) {
+  if (!has(key)) fail_input(source_, pointer(key) + ": required integer is missing");
+  return integer(key, 0);
+}
+
+bool ObjectReader::boolean(const std::string& key, bool fallback) {
+  const Json* v = find(key);
+  if (!v) return fallback;
+  if (!v->is_boolean()) fail(key, "must be true or false, not " + type_name(*v));
+  return v->get<bool>();
+}
+
+std::string ObjectReader::string(const std::string& key, const std::string& fallback) {
+  const Json* v = find(key);
+  if (!v) return fallback;
+  if (!v->is_string()) fail(key, "must be a string, not " + type_name(*v));
+  return v->get<std::string>();
+}
+
+std::string ObjectReader::string(const std::string& key) {
+  if (!has(key)) fail_input(source_, pointer(key) + ": required string is missing");
+  return string(key, "");
+}
+
+ObjectReader ObjectReader::object(const std::string& key) {
+  const Json* v = find(key);
+  if (!v) fail_input(source_, pointer(key) + ": required object is missing");
+  return ObjectReader(*v, source_, pointer(key));
+}
+
+void ObjectReader::allow(std::initializer_list<const char*> keys) {
+  for (const char* k : keys) known_.insert(k);
+}
+
+void ObjectReader::finish() const {
+  for (auto it = obj_.begin(); it != obj_.end(); ++it) {
+    if (known_.count(it.key())) continue;
+    std::string list;
+    for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+    fail_input(source_, pointer(it.key()) + ": unknown key (expected one of: " + list + ")");
+  }
+}
+
+}  // namespace lp

@@ -1,0 +1,15 @@
+#pragma once
+// Writing images. The format follows the extension (.png, .jpg, .tif, .exr, ...): 8-bit for PNG
+// and JPEG, 16-bit for TIFF, half float for EXR. Written to a temporary name and renamed, so a
+// failed write never replaces a good file.
+#include <filesystem>
+
+#include "framework/image/image.h"
+
+namespace lp {
+
+// `image` has 1, 3 or 4 channels with values in [0, 1] (clamped on write). Throws InputError if
+// the extension names no format OpenImageIO can write, std::runtime_error if writing fails.
+void write_image(const std::filesystem::path& path, const Image& image);
+
+}  // namespace lp

@@ -1,0 +1,131 @@
+#include "framework/pattern/pattern_io.h"
+
+#include <cmath>
+
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/shape/builtin_shapes.h"
+
+namespace lp {
+
+namespace fs = std::filesystem;
+
+std::string resolve_shape_spec(const std::string& spec, const fs::path& base_dir, const std::string& source) {
+  if (spec.empty()) fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf/.glb path)");
+  if (spec.rfind("builtin:", 0) == 0) {
+    if (!is_builtin_shape(spec.substr(8)))
+      fail_input(source, "unknown built-in shape '" + spec + "' (expected one of: " + builtin_shape_list() + ")");
+    return spec;
+  }
+  fs::path p(spec);
+  if (p.is_relative()) p = base_dir / p;
+  return p.lexically_normal().string();
+}
+
+Pattern pattern_from_json(const Json& doc, const std::string& source, const fs::path& base_dir,
+                          const PatternLimits& limits) {
+  ObjectReader root(doc, source, "");
+  Pattern p;
+  const std::string format = root.string("format", "lightplan-pattern");
+  if (format != "lightplan-pattern") root.fail("format", "must be \"lightplan-pattern\"");
+  const long long version = root.integer("version", kPatternFormatVersion);
+  if (version != kPatternFormatVersion)
+    root.fail("version", "unsupported pattern format version (this lightplan reads version " +
+                             std::to_string(kPatternFormatVersion) + ")");
+  const long long w = root.integer("width"), h = root.integer("height");
+  if (w < 1 || w > limits.max_side) root.fail("width", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
+  if (h < 1 || h > limits.max_side) root.fail("height", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
+  p.width = static_cast<int>(w);
+  p.height = static_cast<int>(h);
+
+  const Json* shapes = root.find("shapes");
+  if (!shapes) fail_input(source, "/shapes: required list of shape specs is missing");
+  if (!shapes->is_array() || shapes->empty()) root.fail("shapes", "must be a non-empty list of shape specs");
+  for (std::size_t i = 0; i < shapes->size(); ++i) {
+    const Json& s = (*shapes)[i];
+    const std::string ptr = pointer_join("/shapes", i);
+    if (!s.is_string()) fail_input(source, ptr + " = " + json_excerpt(s) + ": must be a string shape spec");
+    p.shapes.push_back(resolve_shape_spec(s.get<std::string>(), base_dir, source + ": " + ptr));
+  }
+
+  const Json* instances = root.find("instances");
+  if (!instances) fail_input(source, "/instances: required list is missing");
+  if (!instances->is_array()) root.fail("instances", "must be a list of instances");
+  if (instances->size() > limits.max_instances)
+    root.fail("instances", "has " + std::to_string(instances->size()) + " instances, more than the limit of " +
+                               std::to_string(limits.max_instances));
+  p.instances.reserve(instances->size());
+  for (std::size_t i = 0; i < instances->size(); ++i) {
+    const std::string ptr = pointer_join("/instances", i);
+    ObjectReader in((*instances)[i], source, ptr);
+    Instance inst;
+    inst.x = in.number("x");
+    inst.y = in.number("y");
+    inst.scale = in.number("scale");
+    if (!(inst.scale > 0.0)) in.fail("scale", "must be > 0 (pixels)");
+    if (const Json* r = in.find("rotation")) {
+      if (!r->is_array() || r->size() != 3) in.fail("rotation", "must be [rx, ry, rz] in degrees");
+      for (int k = 0; k < 3; ++k) inst.rotation[k] = read_finite((*r)[k], source, pointer_join(in.pointer("rotation"), k));
+    }
+    const long long shape = in.integer("shape", 0);
+    if (shape < 0 || shape >= static_cast<long long>(p.shapes.size()))
+      in.fail("shape", "must index /shapes (0.." + std::to_string(p.shapes.size() - 1) + ")");
+    inst.shape = static_cast<int>(shape);
+    if (const Json* c = in.find("color")) {
+      if (!c->is_array() || c->size() != 3) in.fail("color", "must be [r, g, b] with values in [0, 1]");
+      for (int k = 0; k < 3; ++k) {
+        const double v = read_finite((*c)[k], source, pointer_join(in.pointer("color"), k));
+        if (v < 0.0 || v > 1.0) fail_input(source, pointer_join(in.pointer("color"), k) + " = " + quote_number(v) + ": must be in [0, 1]");
+        inst.color[k] = static_cast<float>(v);
+      }
+    }
+    in.finish();
+    p.instances.push_back(inst);
+  }
+  root.allow({"metadata"});  // free-form, for tools that annotate patterns
+  root.finish();
+  return p;
+}
+
+Pattern load_pattern(const fs::path& path, const PatternLimits& limits) {
+  const Json doc = parse_json_file(path);
+  const fs::path base = fs::absolute(path).parent_path();
+  return pattern_from_json(doc, path.string(), base, limits);
+}
+
+Json pattern_to_json(const Pattern& p, const fs::path& base_dir) {
+  Json doc;
+  doc["format"] = "lightplan-pattern";
+  doc["version"] = kPatternFormatVersion;
+  doc["width"] = p.width;
+  doc["height"] = p.height;
+  Json shapes = Json::array();
+  const fs::path base = fs::absolute(base_dir).lexically_normal();
+  for (const auto& s : p.shapes) {
+    if (s.rfind("builtin:", 0) == 0) {
+      shapes.push_back(s);
+    } else {
+      const fs::path rel = fs::path(s).lexically_relative(base);
+      shapes.push_back(rel.empty() ? s : rel.string());
+    }
+  }
+  doc["shapes"] = shapes;
+  Json list = Json::array();
+  for (const auto& i : p.instances) {
+    list.push_back({{"x", i.x},
+                    {"y", i.y},
+                    {"scale", i.scale},
+                    {"rotation", {i.rotation[0], i.rotation[1], i.rotation[2]}},
+                    {"shape", i.shape},
+                    {"color", {i.color[0], i.color[1], i.color[2]}}});
+  }
+  doc["instances"] = list;
+  return doc;
+}
+
+void save_pattern(const fs::path& path, const Pattern& pattern) {
+  const fs::path folder = fs::absolute(path).parent_path();
+  write_file_atomic(path, pattern_to_json(pattern, folder).dump(1) + "\n");
+}
+
+}  // namespace lp

@@ -1,0 +1,46 @@
+#include "framework/render/raster.h"
+
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+namespace lp {
+
+InstanceTransform instance_transform(const Instance& inst) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(inst.rotation[2] * deg, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(inst.rotation[1] * deg, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(inst.rotation[0] * deg, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  InstanceTransform t;
+  t.linear.row(0) = inst.scale * r.row(0);
+  t.linear.row(1) = -inst.scale * r.row(1);
+  t.offset = {inst.x, inst.y};
+  return t;
+}
+
+PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s) {
+  const InstanceTransform t = instance_transform(inst);
+  const auto& pos = shape.mesh.positions;
+  s.screen.resize(pos.size());
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const Eigen::Vector2d p = t.linear * pos[i] + t.offset;
+    s.screen[i] = p;
+    xmin = std::min(xmin, p.x());
+    xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y());
+    ymax = std::max(ymax, p.y());
+  }
+  PixelBounds b{0, 0, 0, 0};
+  if (!(xmax >= xmin) || !(ymax >= ymin)) return b;  // no vertices, or NaN
+  // Rows/columns whose centres can lie inside [min, max]; clamped before the int conversion.
+  auto clampd = [](double v, int hi) { return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0)); };
+  b.x0 = std::max(0, clampd(std::ceil(xmin - 0.5), width));
+  b.x1 = std::min(width, clampd(std::ceil(xmax - 0.5), width) + 1);
+  b.y0 = std::max(0, clampd(std::ceil(ymin - 0.5), height));
+  b.y1 = std::min(height, clampd(std::ceil(ymax - 0.5), height) + 1);
+  return b;
+}
+
+}  // namespace lp

@@ -1,0 +1,163 @@
+#pragma once
+// The exact binary rasterizer. A pixel (x, y) is covered when its centre (x + 0.5, y + 0.5) is
+// inside; on an edge, left and top are inside, right and bottom are not. Every edge's crossing of
+// a scanline is computed by edge_x() from the edge's endpoints ordered by y, so two triangles that
+// share an edge compute the same crossing bit for bit: no cracks, no double coverage.
+//
+// Instances are drawn as spans: span(y, x0, x1) for x in [x0, x1) of row y, already clipped to
+// the image. Spans of one instance may overlap when its triangles do (a 3D model seen from the
+// front covers the same pixel with front and back faces), so consumers take the union.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp {
+
+struct RasterScratch {
+  std::vector<Eigen::Vector2d> screen;  // projected vertices of the current instance
+  std::vector<double> crossings;        // rows x capacity
+  std::vector<std::uint16_t> counts;    // crossings per row
+  int capacity = 8;
+};
+
+// The 2x3 map from unit-model space to the screen: rotate (x, then y, then z axis), scale,
+// project orthographically along the model's z axis, flip y (model +y is screen up).
+struct InstanceTransform {
+  Eigen::Matrix<double, 2, 3> linear;
+  Eigen::Vector2d offset;
+};
+InstanceTransform instance_transform(const Instance& inst);
+
+// Screen-space bounding box of a projected shape, in pixel rows/columns it may touch.
+struct PixelBounds {
+  int x0, y0, x1, y1;  // half-open
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+
+namespace raster_detail {
+
+// The crossing of edge (a, b), a.y < b.y, with the scanline y = yc.
+inline double edge_x(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double yc) {
+  return a.x() + (yc - a.y()) * ((b.x() - a.x()) / (b.y() - a.y()));
+}
+// First row whose centre is at or below y (rows r with r + 0.5 >= y).
+// Clamped before the conversion so far-off vertices cannot overflow an int.
+inline int first_row(double y) { return static_cast<int>(std::ceil(std::clamp(y - 0.5, -1e9, 1e9))); }
+inline int first_col(double x) { return static_cast<int>(std::ceil(std::clamp(x - 0.5, -1e9, 1e9))); }
+
+template <class SpanFn>
+inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
+  int x0 = first_col(xa), x1 = first_col(xb);
+  x0 = std::max(x0, 0);
+  x1 = std::min(x1, width);
+  if (x1 > x0) span(y, x0, x1);
+}
+
+// Fills one triangle.
+template <class SpanFn>
+inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2d v2, int width, int height,
+                          SpanFn& span) {
+  if (v1.y() < v0.y()) std::swap(v0, v1);
+  if (v2.y() < v1.y()) std::swap(v1, v2);
+  if (v1.y() < v0.y()) std::swap(v0, v1);
+  if (!(v2.y() > v0.y())) return;  // flat or NaN
+  const int r_begin = std::max(first_row(v0.y()), 0);
+  const int r_mid = std::clamp(first_row(v1.y()), r_begin, height);
+  const int r_end = std::min(first_row(v2.y()), height);
+  for (int r = r_begin; r < std::min(r_mid, r_end); ++r) {
+    const double yc = r + 0.5;
+    const double xl = edge_x(v0, v2, yc), xs = edge_x(v0, v1, yc);
+    emit(r, std::min(xl, xs), std::max(xl, xs), width, span);
+  }
+  for (int r = std::max(r_mid, r_begin); r < r_end; ++r) {
+    const double yc = r + 0.5;
+    const double xl = edge_x(v0, v2, yc), xs = edge_x(v1, v2, yc);
+    emit(r, std::min(xl, xs), std::max(xl, xs), width, span);
+  }
+}
+
+// Even-odd fill of a closed set of edges within rows [y0, y1). Returns false (and emits nothing)
+// if a row has more crossings than the scratch holds; the caller grows it and retries.
+template <class SpanFn>
+inline bool fill_outline(const std::vector<Eigen::Vector2d>& pts, const std::vector<std::array<std::uint32_t, 2>>& edges,
+                         int y0, int y1, int width, RasterScratch& s, SpanFn& span) {
+  const int rows = y1 - y0;
+  const int cap = s.capacity;
+  if (s.counts.size() < static_cast<std::size_t>(rows)) s.counts.resize(rows);
+  if (s.crossings.size() < static_cast<std::size_t>(rows) * cap) s.crossings.resize(static_cast<std::size_t>(rows) * cap);
+  std::fill(s.counts.begin(), s.counts.begin() + rows, 0);
+  int most = 0;
+  for (const auto& e : edges) {
+    Eigen::Vector2d a = pts[e[0]], b = pts[e[1]];
+    if (a.y() == b.y()) continue;
+    if (a.y() > b.y()) std::swap(a, b);
+    const int rb = std::max(first_row(a.y()), y0), re = std::min(first_row(b.y()), y1);
+    for (int r = rb; r < re; ++r) {
+      const int slot = s.counts[r - y0]++;
+      if (slot < cap) s.crossings[static_cast<std::size_t>(r - y0) * cap + slot] = edge_x(a, b, r + 0.5);
+      most = std::max(most, slot + 1);
+    }
+  }
+  if (most > cap) {
+    s.capacity = most;
+    return false;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const int n = s.counts[r];
+    double* xs = s.crossings.data() + static_cast<std::size_t>(r) * cap;
+    if (n == 2) {
+      emit(r + y0, std::min(xs[0], xs[1]), std::max(xs[0], xs[1]), width, span);
+      continue;
+    }
+    for (int i = 1; i < n; ++i) {  // insertion sort: rows hold a handful of crossings
+      const double v = xs[i];
+      int j = i - 1;
+      while (j >= 0 && xs[j] > v) {
+        xs[j + 1] = xs[j];
+        --j;
+      }
+      xs[j + 1] = v;
+    }
+    for (int i = 0; i + 1 < n; i += 2) emit(r + y0, xs[i], xs[i + 1], width, span);
+  }
+  return true;
+}
+
+}  // namespace raster_detail
+
+// Projects `shape` placed by `inst`; fills s.screen and returns the pixel bounds (clipped to the
+// image of width x height).
+PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s);
+
+// Rasterizes one instance: span(y, x0, x1) for every covered run of pixels.
+template <class SpanFn>
+void rasterize_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s,
+                        SpanFn&& span) {
+  const PixelBounds b = project_instance(shape, inst, width, height, s);
+  if (b.empty()) return;
+  if (!shape.outline.empty()) {
+    while (!raster_detail::fill_outline(s.screen, shape.outline, b.y0, b.y1, width, s, span)) {
+    }
+    return;
+  }
+  for (const auto& t : shape.mesh.triangles)
+    raster_detail::fill_triangle(s.screen[t[0]], s.screen[t[1]], s.screen[t[2]], width, height, span);
+}
+
+// Rasterizes every triangle of the instance separately (no outline shortcut); tests compare the two.
+template <class SpanFn>
+void rasterize_triangles(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s,
+                         SpanFn&& span) {
+  const PixelBounds b = project_instance(shape, inst, width, height, s);
+  if (b.empty()) return;
+  for (const auto& t : shape.mesh.triangles)
+    raster_detail::fill_triangle(s.screen[t[0]], s.screen[t[1]], s.screen[t[2]], width, height, span);
+}
+
+}  // namespace lp

@@ -1,0 +1,130 @@
+#include "framework/shape/shape.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "framework/core/error.h"
+#include "framework/render/raster.h"
+#include "framework/shape/builtin_shapes.h"
+#include "framework/shape/gltf_loader.h"
+
+namespace lp {
+
+namespace {
+
+// Triangles whose projection onto the image plane has no area contribute no pixels; triangles
+// with no 3D area at all are dropped.
+Mesh drop_degenerate(Mesh m) {
+  Mesh out;
+  out.positions = std::move(m.positions);
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d e1 = out.positions[t[1]] - out.positions[t[0]];
+    const Eigen::Vector3d e2 = out.positions[t[2]] - out.positions[t[0]];
+    if (e1.cross(e2).squaredNorm() > 0.0) out.triangles.push_back(t);
+  }
+  return out;
+}
+
+// Edges used by exactly one triangle; empty if any edge is shared by more than two (not a
+// simple surface, so the outline does not describe it).
+std::vector<std::array<std::uint32_t, 2>> boundary_edges(const Mesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a > b) std::swap(a, b);
+      ++uses[{a, b}];
+    }
+  }
+  std::vector<std::array<std::uint32_t, 2>> edges;
+  for (const auto& [e, n] : uses) {
+    if (n > 2) return {};
+    if (n == 1) edges.push_back({e.first, e.second});
+  }
+  return edges;
+}
+
+// The outline shortcut is only taken where it provably gives the triangles' pixels: the mesh
+// is flat, and on a set of test placements the even-odd outline fill and the union of the
+// triangles agree on every pixel (overlapping flat triangles, which even-odd would punch holes
+// into, fail this test).
+bool outline_matches_triangles(const Shape& shape) {
+  const int size = 160;
+  const Instance placements[] = {
+      {80.0, 80.0, 150.0, {0.0, 0.0, 0.0}, 0, {1, 1, 1}},
+      {80.3, 79.6, 131.7, {0.0, 0.0, 37.0}, 0, {1, 1, 1}},
+      {81.1, 80.9, 143.9, {41.0, 23.0, 113.0}, 0, {1, 1, 1}},
+      {79.5, 80.2, 97.3, {-63.0, 71.0, -12.5}, 0, {1, 1, 1}},
+  };
+  RasterScratch s;
+  std::vector<std::uint8_t> a(size * size), b(size * size);
+  for (const auto& inst : placements) {
+    std::fill(a.begin(), a.end(), 0);
+    std::fill(b.begin(), b.end(), 0);
+    rasterize_instance(shape, inst, size, size, s, [&](int y, int x0, int x1) {
+      for (int x = x0; x < x1; ++x) a[y * size + x] ^= 1;  // xor: overlapping outline spans would show
+    });
+    rasterize_triangles(shape, inst, size, size, s, [&](int y, int x0, int x1) {
+      for (int x = x0; x < x1; ++x) b[y * size + x] = 1;
+    });
+    if (a != b) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ShapePtr make_shape(const std::string& spec, Mesh raw) {
+  Mesh m = drop_degenerate(std::move(raw));
+  if (m.triangles.empty()) fail_input(spec, "has no triangle of non-zero size");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  for (const auto& t : m.triangles)
+    for (auto i : t) {
+      lo = lo.cwiseMin(m.positions[i]);
+      hi = hi.cwiseMax(m.positions[i]);
+    }
+  if (!lo.allFinite() || !hi.allFinite()) fail_input(spec, "has vertex positions that are not finite");
+  const double side = (hi - lo).maxCoeff();
+  if (!(side > 0.0)) fail_input(spec, "has no extent");
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  for (auto& p : m.positions) p = (p - centre) / side;
+
+  auto shape = std::make_shared<Shape>();
+  shape->spec = spec;
+  shape->mesh = std::move(m);
+  const bool flat = (hi.z() - lo.z()) <= 1e-9 * side;
+  if (flat) {
+    shape->outline = boundary_edges(shape->mesh);
+    if (!shape->outline.empty() && !outline_matches_triangles(*shape)) shape->outline.clear();
+  }
+  return shape;
+}
+
+ShapePtr load_shape(const std::string& spec) {
+  if (spec.rfind("builtin:", 0) == 0) {
+    const std::string name = spec.substr(8);
+    if (!is_builtin_shape(name)) fail_input(spec, "unknown built-in shape (expected one of: " + builtin_shape_list() + ")");
+    return make_shape(spec, builtin_shape_mesh(name));
+  }
+  GltfMesh g = load_gltf(spec);
+  auto shape = make_shape(spec, std::move(g.mesh));
+  auto copy = std::make_shared<Shape>(*shape);
+  copy->warnings = std::move(g.warnings);
+  return copy;
+}
+
+ShapeSet load_shapes(const std::vector<std::string>& specs) {
+  ShapeSet set;
+  std::unordered_map<std::string, ShapePtr> seen;
+  for (const auto& s : specs) {
+    auto it = seen.find(s);
+    if (it == seen.end()) it = seen.emplace(s, load_shape(s)).first;
+    set.push_back(it->second);
+  }
+  return set;
+}
+
+}  // namespace lp

@@ -1,0 +1,9 @@
+# Each strategy lives in its own folder; registry.cpp is the one explicit list of them.
+file(GLOB_RECURSE _strategy_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(_strategy_sources)
+  add_library(lightplan_strategies STATIC ${_strategy_sources})
+  target_link_libraries(lightplan_strategies PUBLIC lightplan_framework)
+else()
+  add_library(lightplan_strategies INTERFACE)
+  target_link_libraries(lightplan_strategies INTERFACE lightplan_framework)
+endif()

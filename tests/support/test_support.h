@@ -1,0 +1,42 @@
+#pragma once
+// Shared helpers for the test suites: a scratch folder per test, and running the lightplan
+// binary as a user would, capturing its output and exit code.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace lp::test {
+
+// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the built `lightplan` with these arguments (no shell involved), in `cwd` if given.
+CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+std::string read_text(const std::filesystem::path& path);
+
+// The repository's own folder (for bundled assets).
+std::filesystem::path source_dir();
+
+// Number of regular files directly in `dir` (tests that check nothing half-written is left).
+int count_files(const std::filesystem::path& dir);
+
+}  // namespace lp::test
