@@ -19,14 +19,17 @@ InstanceTransform instance_transform(const Instance& inst) {
   return t;
 }
 
-PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s) {
-  const InstanceTransform t = instance_transform(inst);
+PixelBounds project_points(const Shape& shape, const Instance& inst, int width, int height, Eigen::Vector2d* out,
+                           int y_subsamples) {
+  InstanceTransform t = instance_transform(inst);
+  t.linear.row(1) *= y_subsamples;
+  t.offset.y() *= y_subsamples;
+  height *= y_subsamples;
   const auto& pos = shape.mesh.positions;
-  s.screen.resize(pos.size());
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (std::size_t i = 0; i < pos.size(); ++i) {
     const Eigen::Vector2d p = t.linear * pos[i] + t.offset;
-    s.screen[i] = p;
+    out[i] = p;
     xmin = std::min(xmin, p.x());
     xmax = std::max(xmax, p.x());
     ymin = std::min(ymin, p.y());
@@ -34,12 +37,12 @@ PixelBounds project_instance(const Shape& shape, const Instance& inst, int width
   }
   PixelBounds b{0, 0, 0, 0};
   if (!(xmax >= xmin) || !(ymax >= ymin)) return b;  // no vertices, or NaN
-  // Rows/columns whose centres can lie inside [min, max]; clamped before the int conversion.
-  auto clampd = [](double v, int hi) { return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0)); };
-  b.x0 = std::max(0, clampd(std::ceil(xmin - 0.5), width));
-  b.x1 = std::min(width, clampd(std::ceil(xmax - 0.5), width) + 1);
-  b.y0 = std::max(0, clampd(std::ceil(ymin - 0.5), height));
-  b.y1 = std::min(height, clampd(std::ceil(ymax - 0.5), height) + 1);
+  // Clamped before the int conversion so far-off instances cannot overflow.
+  auto cell = [](double v, int hi) { return static_cast<int>(std::clamp(std::floor(v), -1.0, static_cast<double>(hi) + 1.0)); };
+  b.x0 = std::max(0, cell(xmin, width));
+  b.x1 = std::min(width, cell(xmax, width) + 1);
+  b.y0 = std::max(0, cell(ymin, height));
+  b.y1 = std::min(height, cell(ymax, height) + 1);
   return b;
 }
 

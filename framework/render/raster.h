@@ -47,9 +47,15 @@ inline double edge_x(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double 
   return a.x() + (yc - a.y()) * ((b.x() - a.x()) / (b.y() - a.y()));
 }
 // First row whose centre is at or below y (rows r with r + 0.5 >= y).
-// Clamped before the conversion so far-off vertices cannot overflow an int.
-inline int first_row(double y) { return static_cast<int>(std::ceil(std::clamp(y - 0.5, -1e9, 1e9))); }
-inline int first_col(double x) { return static_cast<int>(std::ceil(std::clamp(x - 0.5, -1e9, 1e9))); }
+// ceil for |v| < 2^31, exact, without a libm call (baseline x86-64 has no rounding instruction).
+// Clamped first so far-off vertices cannot overflow an int; NaN clamps to the low end.
+inline int ceil_to_int(double v) {
+  v = v > -1e9 ? (v < 1e9 ? v : 1e9) : -1e9;
+  const int t = static_cast<int>(v);  // truncates toward zero
+  return t + (static_cast<double>(t) < v);
+}
+inline int first_row(double y) { return ceil_to_int(y - 0.5); }
+inline int first_col(double x) { return ceil_to_int(x - 0.5); }
 
 template <class SpanFn>
 inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
@@ -59,34 +65,35 @@ inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
   if (x1 > x0) span(y, x0, x1);
 }
 
-// Fills one triangle.
-template <class SpanFn>
-inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2d v2, int width, int height,
-                          SpanFn& span) {
+// Fills one triangle: interval(row, xa, xb) with xa <= xb for every scanline (row + 0.5) it
+// crosses, rows clipped to [0, height).
+template <class IntervalFn>
+inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2d v2, int height, IntervalFn& interval) {
   if (v1.y() < v0.y()) std::swap(v0, v1);
   if (v2.y() < v1.y()) std::swap(v1, v2);
   if (v1.y() < v0.y()) std::swap(v0, v1);
   if (!(v2.y() > v0.y())) return;  // flat or NaN
   const int r_begin = std::max(first_row(v0.y()), 0);
-  const int r_mid = std::clamp(first_row(v1.y()), r_begin, height);
+  const int r_mid = std::clamp(first_row(v1.y()), r_begin, std::max(height, r_begin));
   const int r_end = std::min(first_row(v2.y()), height);
   for (int r = r_begin; r < std::min(r_mid, r_end); ++r) {
     const double yc = r + 0.5;
     const double xl = edge_x(v0, v2, yc), xs = edge_x(v0, v1, yc);
-    emit(r, std::min(xl, xs), std::max(xl, xs), width, span);
+    interval(r, std::min(xl, xs), std::max(xl, xs));
   }
   for (int r = std::max(r_mid, r_begin); r < r_end; ++r) {
     const double yc = r + 0.5;
     const double xl = edge_x(v0, v2, yc), xs = edge_x(v1, v2, yc);
-    emit(r, std::min(xl, xs), std::max(xl, xs), width, span);
+    interval(r, std::min(xl, xs), std::max(xl, xs));
   }
 }
 
-// Even-odd fill of a closed set of edges within rows [y0, y1). Returns false (and emits nothing)
-// if a row has more crossings than the scratch holds; the caller grows it and retries.
-template <class SpanFn>
-inline bool fill_outline(const std::vector<Eigen::Vector2d>& pts, const std::vector<std::array<std::uint32_t, 2>>& edges,
-                         int y0, int y1, int width, RasterScratch& s, SpanFn& span) {
+// Even-odd fill of a closed set of edges within rows [y0, y1): interval(row, xa, xb) for each
+// inside run, in increasing x. Returns false (and emits nothing) if a row has more crossings than
+// the scratch holds; the caller retries, the scratch having grown.
+template <class IntervalFn>
+inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::array<std::uint32_t, 2>>& edges,
+                         int y0, int y1, RasterScratch& s, IntervalFn& interval) {
   const int rows = y1 - y0;
   const int cap = s.capacity;
   if (s.counts.size() < static_cast<std::size_t>(rows)) s.counts.resize(rows);
@@ -112,7 +119,7 @@ inline bool fill_outline(const std::vector<Eigen::Vector2d>& pts, const std::vec
     const int n = s.counts[r];
     double* xs = s.crossings.data() + static_cast<std::size_t>(r) * cap;
     if (n == 2) {
-      emit(r + y0, std::min(xs[0], xs[1]), std::max(xs[0], xs[1]), width, span);
+      interval(r + y0, std::min(xs[0], xs[1]), std::max(xs[0], xs[1]));
       continue;
     }
     for (int i = 1; i < n; ++i) {  // insertion sort: rows hold a handful of crossings
@@ -124,16 +131,36 @@ inline bool fill_outline(const std::vector<Eigen::Vector2d>& pts, const std::vec
       }
       xs[j + 1] = v;
     }
-    for (int i = 0; i + 1 < n; i += 2) emit(r + y0, xs[i], xs[i + 1], width, span);
+    for (int i = 0; i + 1 < n; i += 2) interval(r + y0, xs[i], xs[i + 1]);
   }
   return true;
 }
 
+// Scanline intervals of the projected instance `pts`, rows [y0, y1) of a target `height`
+// rows tall: the outline when the shape has one, else every triangle.
+template <class IntervalFn>
+inline void fill_instance(const Shape& shape, const Eigen::Vector2d* pts, int y0, int y1, int height, RasterScratch& s,
+                          IntervalFn& interval) {
+  if (!shape.outline.empty()) {
+    while (!fill_outline(pts, shape.outline, y0, y1, s, interval)) {
+    }
+    return;
+  }
+  for (const auto& t : shape.mesh.triangles) fill_triangle(pts[t[0]], pts[t[1]], pts[t[2]], height, interval);
+}
+
 }  // namespace raster_detail
 
-// Projects `shape` placed by `inst`; fills s.screen and returns the pixel bounds (clipped to the
-// image of width x height).
-PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s);
+// Projects `shape` placed by `inst` into `out` (one point per mesh vertex) and returns the pixel
+// bounds clipped to the image of width x height. With y_subsamples = S the y coordinates are
+// multiplied by S, so scanline r + 0.5 of the result is sub-scanline (r + 0.5) / S of the image
+// and the bounds' rows are sub-rows in [0, S * height).
+PixelBounds project_points(const Shape& shape, const Instance& inst, int width, int height, Eigen::Vector2d* out,
+                           int y_subsamples = 1);
+inline PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s) {
+  s.screen.resize(shape.mesh.positions.size());
+  return project_points(shape, inst, width, height, s.screen.data());
+}
 
 // Rasterizes one instance: span(y, x0, x1) for every covered run of pixels.
 template <class SpanFn>
@@ -141,13 +168,8 @@ void rasterize_instance(const Shape& shape, const Instance& inst, int width, int
                         SpanFn&& span) {
   const PixelBounds b = project_instance(shape, inst, width, height, s);
   if (b.empty()) return;
-  if (!shape.outline.empty()) {
-    while (!raster_detail::fill_outline(s.screen, shape.outline, b.y0, b.y1, width, s, span)) {
-    }
-    return;
-  }
-  for (const auto& t : shape.mesh.triangles)
-    raster_detail::fill_triangle(s.screen[t[0]], s.screen[t[1]], s.screen[t[2]], width, height, span);
+  auto to_pixels = [&](int y, double xa, double xb) { raster_detail::emit(y, xa, xb, width, span); };
+  raster_detail::fill_instance(shape, s.screen.data(), b.y0, b.y1, height, s, to_pixels);
 }
 
 // Rasterizes every triangle of the instance separately (no outline shortcut); tests compare the two.
@@ -156,8 +178,9 @@ void rasterize_triangles(const Shape& shape, const Instance& inst, int width, in
                          SpanFn&& span) {
   const PixelBounds b = project_instance(shape, inst, width, height, s);
   if (b.empty()) return;
+  auto to_pixels = [&](int y, double xa, double xb) { raster_detail::emit(y, xa, xb, width, span); };
   for (const auto& t : shape.mesh.triangles)
-    raster_detail::fill_triangle(s.screen[t[0]], s.screen[t[1]], s.screen[t[2]], width, height, span);
+    raster_detail::fill_triangle(s.screen[t[0]], s.screen[t[1]], s.screen[t[2]], height, to_pixels);
 }
 
 }  // namespace lp

@@ -6,6 +6,8 @@
 #include <mutex>
 #include <unordered_map>
 
+#include <Eigen/Geometry>
+
 #include "framework/core/error.h"
 #include "framework/render/raster.h"
 #include "framework/shape/builtin_shapes.h"

@@ -1,0 +1,59 @@
+#include <cstdio>
+
+#include "framework/cli/commands.h"
+#include "framework/cli/common_options.h"
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/image/image_io.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/render/frame_renderer.h"
+
+namespace lp::cli {
+
+int cmd_render(int argc, char** argv, int first) {
+  Args args("render", "lightplan render PATTERN.json -o OUT.png [options]",
+            "Renders a pattern file: antialiased and coloured (each instance's colour over the background), or\n"
+            "the exact binary white-on-black coverage the optimizer scores with --binary.");
+  args.positional("PATTERN.json", "the pattern file");
+  args.option("output", "OUT", "the image to write (.png, .jpg, .tif, .exr)");
+  args.flag("binary", "write the binary coverage mask the objective sees (white on black)");
+  args.option("background", "R,G,B", "background colour", "0,0,0");
+  args.option("foreground", "R,G,B", "draw every instance in this colour instead of its own");
+  args.option("subsamples", "N", "antialiasing sub-scanlines per pixel row", "4");
+  args.flag("force", "overwrite OUT if it exists");
+  if (!args.parse(argc, argv, first)) return 0;
+  if (!args.has("output")) fail_input("render", "missing -o OUT (see 'lightplan render --help')");
+  const std::string out = args.get("output");
+  check_output_path(out, args.flag_set("force"));
+
+  const Pattern pattern = load_pattern(args.pos("PATTERN.json"));
+  const ShapeSet shapes = load_shapes(pattern.shapes);
+  for (const auto& s : shapes)
+    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+
+  Image image;
+  if (args.flag_set("binary")) {
+    RasterScratch scratch;
+    const auto mask = render_mask(pattern, shapes, scratch);
+    image = Image(pattern.width, pattern.height, 1);
+    for (std::size_t i = 0; i < mask.size(); ++i) image.data[i] = mask[i];
+  } else {
+    FrameStyle style;
+    style.background = parse_color(args.get("background", "0,0,0"), "--background");
+    if (args.has("foreground")) {
+      style.use_instance_colors = false;
+      style.foreground = parse_color(args.get("foreground"), "--foreground");
+    }
+    const long long sub = args.get_int("subsamples", 4);
+    if (sub < 1 || sub > 64) fail_input("--subsamples", std::to_string(sub) + ": must be in [1, 64]");
+    style.subsamples = static_cast<int>(sub);
+    FrameRenderer renderer;
+    renderer.render(pattern, shapes, style, image);
+  }
+  write_image(out, image);
+  std::printf("wrote %s (%dx%d, %zu instances)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
+  return 0;
+}
+
+}  // namespace lp::cli

@@ -1,0 +1,17 @@
+#pragma once
+// Options several commands share, declared and read in one place.
+#include <array>
+#include <string>
+
+#include "framework/cli/args.h"
+#include "framework/image/guide.h"
+
+namespace lp::cli {
+
+void add_guide_options(Args& args);
+GuideOptions read_guide_options(const Args& args);
+
+// "r,g,b" with components in [0, 1], or "#rrggbb".
+std::array<float, 3> parse_color(const std::string& text, const std::string& flag);
+
+}  // namespace lp::cli

@@ -1,0 +1,26 @@
+#pragma once
+// The top-level sections of a lightplan config file. Each command reads the sections it uses with
+// its own strict reader and lets the others through, so one config can drive optimize, animate
+// and export; a key that is in no section is an error everywhere.
+#include <initializer_list>
+
+namespace lp {
+
+// "guide":     {"path", "channel", "invert", "aspect", "max_side"}      (framework/optimize)
+// "size":      [width, height] or omitted (the guide fitted within 512)   (framework/optimize)
+// "shapes":    ["builtin:circle", "leaf.glb", ...]                        (framework/optimize)
+// "seed", "threads"                                                       (framework/optimize)
+// "strategy":  {"type": "cell_heuristic", ...} or a list of stages       (strategies/)
+// "stop":      {"z0", "max_seconds", "max_iterations", "max_evaluations"} (framework/optimize)
+// "track":     {"pattern_every", "preview", "preview_every_s"}           (framework/track)
+// "animation": motion, excitation and groups                              (framework/animate)
+// "frames":    colours, background, output format, fps                    (framework/animate)
+// "blur":      soft-shadow kernel                                         (framework/post)
+// "layers":    several patterns composited in order                       (framework/post)
+// "export":    DCC export settings                                        (framework/export)
+// "metadata":  free-form, never read
+inline constexpr std::initializer_list<const char*> kConfigSections = {
+    "guide", "size", "shapes", "seed", "threads", "strategy", "stop", "track",
+    "animation", "frames", "blur", "layers", "export", "metadata"};
+
+}  // namespace lp

@@ -1,0 +1,29 @@
+#pragma once
+// What a search minimises. Objectives are const and hold no per-call state, so one instance
+// serves every thread; per-thread buffers live in Scratch.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "framework/pattern/pattern.h"
+#include "framework/render/raster.h"
+
+namespace lp {
+
+// Per-thread working memory for evaluations: allocated once, reused for every candidate.
+struct Scratch {
+  RasterScratch raster;
+  std::vector<std::uint32_t> stamp;  // "covered in evaluation number epoch" per pixel
+  std::uint32_t epoch = 0;
+};
+
+class Objective {
+ public:
+  virtual ~Objective() = default;
+  // Lower is better, in [0, 1].
+  virtual double evaluate(const Pattern& pattern, Scratch& scratch) const = 0;
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+};
+
+}  // namespace lp

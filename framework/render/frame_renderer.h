@@ -1,0 +1,51 @@
+#pragma once
+// Antialiased, coloured frames. Each instance's coverage is computed on S sub-scanlines per pixel
+// row with exact horizontal coverage (the box filter over each pixel's width), so edges get
+// S * (sub-pixel x) levels; instances are then composited in pattern order with "over" (or added
+// and clamped, for light that sums). Work is split into bands of rows across TBB threads; every
+// pixel sees the same operations in the same order whatever the thread count, so frames are
+// bit-identical for any number of threads.
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framework/image/image.h"
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp {
+
+enum class Blend { Over, Add };
+
+struct FrameStyle {
+  std::array<float, 3> background{0.0f, 0.0f, 0.0f};
+  bool use_instance_colors = true;                    // else every instance gets `foreground`
+  std::array<float, 3> foreground{1.0f, 1.0f, 1.0f};
+  float opacity = 1.0f;
+  Blend blend = Blend::Over;
+  int subsamples = 4;  // sub-scanlines per pixel row
+};
+
+// Reusable buffers for one frame size; keep one per animation rather than per frame.
+class FrameRenderer {
+ public:
+  // Renders into `out` (resized to the pattern's size, 3 channels).
+  void render(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style, Image& out);
+  // Antialiased coverage only (1 channel, union of instances, in [0, 1]).
+  void coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out);
+
+ private:
+  struct Projected {
+    int first_point;
+    int x0, y0, x1, y1;  // pixel bounds (rows in pixels)
+  };
+  void project_all(const Pattern& pattern, const ShapeSet& shapes, int subsamples);
+  template <class Composite>
+  void run_bands(const Pattern& pattern, const ShapeSet& shapes, int subsamples, int height, Composite&& composite);
+
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<Projected> projected_;
+};
+
+}  // namespace lp

@@ -1,0 +1,93 @@
+// z and the cell indices g_i against brute-force sums.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "framework/core/rng.h"
+#include "framework/objective/difference_map.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "tests/support/random_pattern.h"
+
+namespace lp {
+namespace {
+
+Image random_guide(int w, int h, std::uint64_t seed) {
+  Image g(w, h, 1);
+  Stream rng(seed, 0, 0, Purpose::Test);
+  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
+  return g;
+}
+
+TEST(Objective, FusedZEqualsBruteForce) {
+  const ShapeSet shapes = test::builtin_shapes();
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Image guide = random_guide(97, 61, seed);
+    const Pattern p = test::random_pattern(97, 61, 40 * static_cast<int>(seed), 2, 30, seed);
+    MeanAbsDifference obj(guide, shapes);
+    Scratch s;
+    const double z = obj.evaluate(p, s);
+    RasterScratch rs;
+    const double brute = mean_abs_difference(guide, render_mask(p, shapes, rs));
+    EXPECT_NEAR(z, brute, 1e-6) << "seed " << seed;
+    // Reusing the scratch (epoch stamps) gives the same value, and so does a second pattern after it.
+    EXPECT_EQ(obj.evaluate(p, s), z);
+  }
+}
+
+TEST(Objective, EmptyPatternScoresTheGuideMeanAndFullCoverScoresItsComplement) {
+  const Image guide = random_guide(50, 40, 3);
+  double mean = 0;
+  for (float v : guide.data) mean += v;
+  mean /= guide.data.size();
+  Pattern p;
+  p.width = 50;
+  p.height = 40;
+  p.shapes = {"builtin:square"};
+  MeanAbsDifference obj(guide, load_shapes(p.shapes));
+  Scratch s;
+  EXPECT_NEAR(obj.evaluate(p, s), mean, 1e-9);
+  Instance big;
+  big.x = 25;
+  big.y = 20;
+  big.scale = 200;
+  p.instances = {big, big};  // overlapping: still white, not more than white
+  EXPECT_NEAR(obj.evaluate(p, s), 1.0 - mean, 1e-6);
+}
+
+TEST(Objective, CellIndicesEqualBruteForceMeans) {
+  const ShapeSet shapes = test::builtin_shapes();
+  const int w = 83, h = 57;
+  const Image guide = random_guide(w, h, 5);
+  const Pattern p = test::random_pattern(w, h, 60, 3, 25, 5);
+  RasterScratch rs;
+  const auto mask = render_mask(p, shapes, rs);
+  DifferenceMap map;
+  map.compute(guide, mask);
+  EXPECT_NEAR(map.z(), mean_abs_difference(guide, mask), 1e-12);
+  auto brute = [&](int x0, int y0, int x1, int y1) {
+    double s = 0;
+    int n = 0;
+    for (int y = std::max(0, y0); y < std::min(h, y1); ++y)
+      for (int x = std::max(0, x0); x < std::min(w, x1); ++x) {
+        s += static_cast<double>(guide.at(x, y)) - mask[y * w + x];
+        ++n;
+      }
+    return n ? s / n : 0.0;
+  };
+  for (int cell : {1, 7, 16, 100}) {
+    const CellIndices c = compute_cell_indices(map, p, cell, 1.5);
+    ASSERT_EQ(c.columns, (w + cell - 1) / cell);
+    ASSERT_EQ(c.rows, (h + cell - 1) / cell);
+    for (int r = 0; r < c.rows; ++r)
+      for (int q = 0; q < c.columns; ++q)
+        ASSERT_NEAR(c.lattice[r * c.columns + q], brute(q * cell, r * cell, (q + 1) * cell, (r + 1) * cell), 1e-9);
+    for (std::size_t i = 0; i < p.instances.size(); ++i) {
+      int x0, y0, x1, y1;
+      instance_cell(p.instances[i], 1.5, w, h, x0, y0, x1, y1);
+      ASSERT_NEAR(c.instance[i], brute(x0, y0, x1, y1), 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lp

@@ -1,0 +1,16 @@
+#pragma once
+// Random patterns of the built-in shapes, for tests and benchmarks.
+#include <cstdint>
+
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp::test {
+
+// `count` instances of the triangle, square and circle on a width x height image, scales in
+// [scale_lo, scale_hi], random rotations about all three axes unless `flat`.
+Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed,
+                       bool flat = false);
+ShapeSet builtin_shapes();  // triangle, square, circle, leaf: the shapes random_pattern indexes
+
+}  // namespace lp::test
