@@ -128,7 +128,10 @@ TEST(Raster, InPlaneRotationKeepsAreaAndTiltShrinksItByCosine) {
 TEST(Raster, OutlineFillEqualsTriangleUnion) {
   // The outline shortcut must give exactly the pixels of the triangles, for every built-in shape.
   const ShapeSet shapes = test::builtin_shapes();
-  for (const auto& shape : shapes) ASSERT_FALSE(shape->outline.empty()) << shape->spec;
+  for (const auto& shape : shapes) {
+    ASSERT_FALSE(shape->outline.empty()) << shape->spec;
+    ASSERT_FALSE(shape->convex_loop.empty()) << shape->spec;
+  }
   const Pattern p = test::random_pattern(128, 128, 300, 3, 60, 11);
   RasterScratch s;
   for (const auto& inst : p.instances) {
@@ -140,6 +143,32 @@ TEST(Raster, OutlineFillEqualsTriangleUnion) {
       for (int x = x0; x < x1; ++x) b[y * 128 + x] += 1;
     });
     ASSERT_EQ(a, b) << shapes[inst.shape]->spec;
+  }
+}
+
+TEST(Raster, ConcaveOutlineFillEqualsTriangleUnion) {
+  // A five-pointed star: flat, simple, not convex, so the general even-odd outline fill is used.
+  Mesh m;
+  m.positions.push_back({0, 0, 0});
+  for (int k = 0; k < 10; ++k) {
+    const double a = k * std::numbers::pi / 5, r = k % 2 ? 0.4 : 1.0;
+    m.positions.push_back({r * std::cos(a), r * std::sin(a), 0});
+  }
+  for (std::uint32_t k = 0; k < 10; ++k) m.triangles.push_back({0, 1 + k, 1 + (k + 1) % 10});
+  auto star = make_shape("star", m);
+  ASSERT_FALSE(star->outline.empty());
+  ASSERT_TRUE(star->convex_loop.empty());
+  const Pattern p = test::random_pattern(96, 96, 200, 3, 70, 12);
+  RasterScratch s;
+  for (const auto& inst : p.instances) {
+    std::vector<std::uint8_t> a(96 * 96, 0), b(96 * 96, 0);
+    rasterize_instance(*star, inst, 96, 96, s, [&](int y, int x0, int x1) {
+      for (int x = x0; x < x1; ++x) a[y * 96 + x] ^= 1;
+    });
+    rasterize_triangles(*star, inst, 96, 96, s, [&](int y, int x0, int x1) {
+      for (int x = x0; x < x1; ++x) b[y * 96 + x] += 1;
+    });
+    ASSERT_EQ(a, b);
   }
 }
 

@@ -12,6 +12,8 @@ namespace lp {
 
 namespace {
 
+constexpr std::size_t kPad = 8;  // slack after the stamp and weight buffers for the masked tail
+
 // Sums wt[x] over x in [x0, x1) where st[x] != epoch, and stamps those pixels. Four fixed SIMD
 // lanes (SSE2 is baseline x86-64): a plain loop stays scalar because of the conditional store,
 // and the lane order depends only on the span, so results do not depend on the thread.
@@ -20,15 +22,30 @@ inline float accumulate_uncovered(std::uint32_t* st, const float* wt, int x0, in
   float sum = 0.0f;
 #if defined(__SSE2__)
   const __m128i e = _mm_set1_epi32(static_cast<int>(epoch));
-  __m128 acc = _mm_setzero_ps();
-  for (; x + 4 <= x1; x += 4) {
-    __m128i stamps = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x));
-    __m128 seen = _mm_castsi128_ps(_mm_cmpeq_epi32(stamps, e));
-    acc = _mm_add_ps(acc, _mm_andnot_ps(seen, _mm_loadu_ps(wt + x)));
+  // Two accumulators: one add's latency would otherwise bound the loop.
+  __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
+  for (; x + 8 <= x1; x += 8) {
+    const __m128i s0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x));
+    const __m128i s1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x + 4));
+    acc0 = _mm_add_ps(acc0, _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s0, e)), _mm_loadu_ps(wt + x)));
+    acc1 = _mm_add_ps(acc1, _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s1, e)), _mm_loadu_ps(wt + x + 4)));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x), e);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x + 4), e);
+  }
+  // The last 1..7 pixels as up to two 4-lane steps masked to the span: lanes past x1 keep their
+  // stamp and add nothing. Both buffers are padded by kPad so these reads stay inside them.
+  while (x < x1) {
+    const __m128i lane = _mm_add_epi32(_mm_set1_epi32(x), _mm_setr_epi32(0, 1, 2, 3));
+    const __m128i in_span = _mm_cmpgt_epi32(_mm_set1_epi32(x1), lane);
+    const __m128i s0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x));
+    const __m128 take = _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s0, e)), _mm_castsi128_ps(in_span));
+    acc1 = _mm_add_ps(acc1, _mm_and_ps(take, _mm_loadu_ps(wt + x)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x),
+                     _mm_or_si128(_mm_and_si128(in_span, e), _mm_andnot_si128(in_span, s0)));
+    x += 4;
   }
   alignas(16) float lanes[4];
-  _mm_store_ps(lanes, acc);
+  _mm_store_ps(lanes, _mm_add_ps(acc0, acc1));
   sum = (lanes[0] + lanes[2]) + (lanes[1] + lanes[3]);
 #endif
   for (; x < x1; ++x) {
@@ -43,8 +60,8 @@ inline float accumulate_uncovered(std::uint32_t* st, const float* wt, int x0, in
 MeanAbsDifference::MeanAbsDifference(const Image& guide, ShapeSet shapes)
     : guide_(guide), shapes_(std::move(shapes)), width_(guide.width), height_(guide.height) {
   if (guide.channels != 1) throw std::invalid_argument("MeanAbsDifference: the guide must have one channel");
-  weight_.resize(guide.pixel_count());
-  for (std::size_t i = 0; i < weight_.size(); ++i) {
+  weight_.assign(guide.pixel_count() + kPad, 0.0f);
+  for (std::size_t i = 0; i < guide.pixel_count(); ++i) {
     weight_[i] = 1.0f - 2.0f * guide.data[i];
     sum_guide_ += guide.data[i];
   }
@@ -52,8 +69,8 @@ MeanAbsDifference::MeanAbsDifference(const Image& guide, ShapeSet shapes)
 
 double MeanAbsDifference::evaluate(const Pattern& pattern, Scratch& s) const {
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
-  if (s.stamp.size() != n) {
-    s.stamp.assign(n, 0);
+  if (s.stamp.size() != n + kPad) {
+    s.stamp.assign(n + kPad, 0);
     s.epoch = 0;
   }
   if (++s.epoch == 0) {  // wrapped after 2^32 evaluations: old stamps would alias

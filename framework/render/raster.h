@@ -105,9 +105,10 @@ inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::arra
     if (a.y() == b.y()) continue;
     if (a.y() > b.y()) std::swap(a, b);
     const int rb = std::max(first_row(a.y()), y0), re = std::min(first_row(b.y()), y1);
+    const double slope = (b.x() - a.x()) / (b.y() - a.y());  // the same operations as edge_x
     for (int r = rb; r < re; ++r) {
       const int slot = s.counts[r - y0]++;
-      if (slot < cap) s.crossings[static_cast<std::size_t>(r - y0) * cap + slot] = edge_x(a, b, r + 0.5);
+      if (slot < cap) s.crossings[static_cast<std::size_t>(r - y0) * cap + slot] = a.x() + ((r + 0.5) - a.y()) * slope;
       most = std::max(most, slot + 1);
     }
   }
@@ -136,11 +137,63 @@ inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::arra
   return true;
 }
 
+// Fills a convex polygon given as a loop of vertex indices: each scanline between the top and the
+// bottom vertex crosses one edge of each chain. Crossings use the same operations as edge_x, so the
+// pixels equal those of fill_outline and of the triangles.
+template <class IntervalFn>
+inline void fill_convex(const Eigen::Vector2d* pts, const std::vector<std::uint32_t>& loop, int y0, int y1,
+                        IntervalFn& interval) {
+  const int n = static_cast<int>(loop.size());
+  int top = 0, bottom = 0;
+  for (int i = 1; i < n; ++i) {
+    const double y = pts[loop[i]].y();
+    if (y < pts[loop[top]].y()) top = i;
+    if (y > pts[loop[bottom]].y()) bottom = i;
+  }
+  const double ytop = pts[loop[top]].y(), ybottom = pts[loop[bottom]].y();
+  if (!(ybottom > ytop)) return;
+  const int rb = std::max(first_row(ytop), y0), re = std::min(first_row(ybottom), y1);
+  if (rb >= re) return;
+  // Chain f walks forward from the top vertex, chain g backward; each holds its current edge (a, b)
+  // with a above b, and advances while the scanline is at or below b.
+  int fa = top, fb = (top + 1) % n, ga = top, gb = (top + n - 1) % n;
+  double fslope = 0.0, gslope = 0.0;
+  bool fnew = true, gnew = true;
+  for (int r = rb; r < re; ++r) {
+    const double yc = r + 0.5;
+    while (pts[loop[fb]].y() <= yc) {
+      fa = fb;
+      fb = (fb + 1) % n;
+      fnew = true;
+    }
+    while (pts[loop[gb]].y() <= yc) {
+      ga = gb;
+      gb = (gb + n - 1) % n;
+      gnew = true;
+    }
+    const Eigen::Vector2d &a1 = pts[loop[fa]], &b1 = pts[loop[fb]], &a2 = pts[loop[ga]], &b2 = pts[loop[gb]];
+    if (fnew) {
+      fslope = (b1.x() - a1.x()) / (b1.y() - a1.y());
+      fnew = false;
+    }
+    if (gnew) {
+      gslope = (b2.x() - a2.x()) / (b2.y() - a2.y());
+      gnew = false;
+    }
+    const double x1 = a1.x() + (yc - a1.y()) * fslope, x2 = a2.x() + (yc - a2.y()) * gslope;
+    interval(r, std::min(x1, x2), std::max(x1, x2));
+  }
+}
+
 // Scanline intervals of the projected instance `pts`, rows [y0, y1) of a target `height`
 // rows tall: the outline when the shape has one, else every triangle.
 template <class IntervalFn>
 inline void fill_instance(const Shape& shape, const Eigen::Vector2d* pts, int y0, int y1, int height, RasterScratch& s,
                           IntervalFn& interval) {
+  if (!shape.convex_loop.empty()) {
+    fill_convex(pts, shape.convex_loop, y0, y1, interval);
+    return;
+  }
   if (!shape.outline.empty()) {
     while (!fill_outline(pts, shape.outline, y0, y1, s, interval)) {
     }

@@ -49,6 +49,40 @@ std::vector<std::array<std::uint32_t, 2>> boundary_edges(const Mesh& m) {
   return edges;
 }
 
+// The boundary as one closed loop of vertex indices if it is a single convex loop, else empty.
+std::vector<std::uint32_t> convex_loop(const Mesh& m, const std::vector<std::array<std::uint32_t, 2>>& edges) {
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> next;
+  for (const auto& e : edges) {
+    next[e[0]].push_back(e[1]);
+    next[e[1]].push_back(e[0]);
+  }
+  for (const auto& [v, ns] : next)
+    if (ns.size() != 2) return {};
+  std::vector<std::uint32_t> loop = {edges[0][0]};
+  std::uint32_t prev = edges[0][0], cur = edges[0][1];
+  while (cur != loop[0]) {
+    if (loop.size() > edges.size()) return {};
+    loop.push_back(cur);
+    const auto& ns = next[cur];
+    const std::uint32_t nxt = ns[0] == prev ? ns[1] : ns[0];
+    prev = cur;
+    cur = nxt;
+  }
+  if (loop.size() != edges.size()) return {};  // several loops: holes or islands
+  double sign = 0.0;
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& a = m.positions[loop[i]];
+    const Eigen::Vector3d& b = m.positions[loop[(i + 1) % n]];
+    const Eigen::Vector3d& c = m.positions[loop[(i + 2) % n]];
+    const double cross = (b.x() - a.x()) * (c.y() - b.y()) - (b.y() - a.y()) * (c.x() - b.x());
+    if (std::fabs(cross) < 1e-15) continue;
+    if (sign == 0.0) sign = cross;
+    if (cross * sign < 0.0) return {};
+  }
+  return loop;
+}
+
 // The outline shortcut is only taken where it provably gives the triangles' pixels: the mesh
 // is flat, and on a set of test placements the even-odd outline fill and the union of the
 // triangles agree on every pixel (overlapping flat triangles, which even-odd would punch holes
@@ -100,7 +134,11 @@ ShapePtr make_shape(const std::string& spec, Mesh raw) {
   const bool flat = (hi.z() - lo.z()) <= 1e-9 * side;
   if (flat) {
     shape->outline = boundary_edges(shape->mesh);
-    if (!shape->outline.empty() && !outline_matches_triangles(*shape)) shape->outline.clear();
+    if (!shape->outline.empty()) shape->convex_loop = convex_loop(shape->mesh, shape->outline);
+    if (!shape->outline.empty() && !outline_matches_triangles(*shape)) {
+      shape->outline.clear();
+      shape->convex_loop.clear();
+    }
   }
   return shape;
 }

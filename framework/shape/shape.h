@@ -19,6 +19,10 @@ struct Shape {
   // without overlap: then even-odd filling of the outline covers exactly the pixels the
   // triangles cover, with far fewer edge-row steps. Empty otherwise (triangles are filled).
   std::vector<std::array<std::uint32_t, 2>> outline;
+  // The outline as one loop of vertex indices, when it is convex (every built-in shape): then a
+  // scanline crosses exactly two of its edges, found by walking the two chains from the top
+  // vertex down, without collecting and sorting crossings.
+  std::vector<std::uint32_t> convex_loop;
   std::vector<std::string> warnings;
 };
 
