@@ -1,0 +1,121 @@
+#include "framework/image/image_input.h"
+
+#include <cstdio>
+#include <system_error>
+
+#include "framework/core/error.h"
+
+namespace lp::detail {
+
+namespace fs = std::filesystem;
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  const auto last = text.find_last_not_of(" \t");
+  text.erase(last == std::string::npos ? 0 : last + 1);
+  const auto first = text.find_first_not_of(" \t");
+  return first == std::string::npos ? std::string() : text.substr(first);
+}
+
+namespace {
+
+// Reads stored values as they are: PNG and TIFF readers otherwise premultiply by alpha, which
+// would change the grey levels the artist painted on a transparent layer.
+OIIO::ImageSpec reader_config() {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  return config;
+}
+
+std::string oiio_reason(const std::string& fallback, OIIO::ImageInput* in = nullptr) {
+  std::string msg = in ? in->geterror() : std::string();
+  const std::string global = OIIO::geterror();  // always drained, so it never leaks into a later error
+  if (msg.empty()) msg = global;
+  msg = one_line(msg);
+  // Some readers repeat themselves once per strip or scanline.
+  constexpr std::size_t kMaxReason = 240;
+  if (msg.size() > kMaxReason) msg = msg.substr(0, kMaxReason) + "...";
+  return msg.empty() ? fallback : msg;
+}
+
+}  // namespace
+
+OpenedImage::~OpenedImage() {
+  // OpenImageIO complains on stderr about readers destroyed with unread errors.
+  if (input_) (void)input_->geterror();
+}
+
+OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
+  OpenedImage img;
+  img.name_ = path.string();
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (!fs::exists(st)) fail_input(img.name_, "no such file");
+  if (fs::is_directory(st)) fail_input(img.name_, "is a folder, expected an image file");
+  // A FIFO or device would block the reader forever.
+  if (!fs::is_regular_file(st)) fail_input(img.name_, "is not a regular file");
+  if (fs::file_size(path, ec) == 0 && !ec) fail_input(img.name_, "is empty (0 bytes), expected an image");
+
+  const OIIO::ImageSpec config = reader_config();
+  img.input_ = OIIO::ImageInput::open(img.name_, &config);
+  if (!img.input_) fail_input(img.name_, "cannot read as an image: " + oiio_reason("unknown or unsupported format"));
+  img.check_header(max_side);
+  return img;
+}
+
+OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string& name, int max_side) {
+  OpenedImage img;
+  img.name_ = name;
+  if (bytes.empty()) fail_input(name, "is empty (0 bytes), expected an image");
+  img.proxy_ = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
+
+  OIIO::ImageSpec config = reader_config();
+  void* proxy_ptr = img.proxy_.get();
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
+  // The extension of `name` picks the reader, as it would for a file.
+  img.input_ = OIIO::ImageInput::create(name, false, &config, img.proxy_.get());
+  if (!img.input_) {
+    (void)OIIO::geterror();  // it talks of a missing file, which would mislead here
+    fail_input(name, "cannot read as an image: unknown or unsupported format");
+  }
+  OIIO::ImageSpec spec;
+  if (!img.input_->open(name, spec, config)) {
+    const std::string why = oiio_reason("unknown or unsupported format", img.input_.get());
+    fail_input(name, "cannot read as an image: " + why);
+  }
+  img.check_header(max_side);
+  return img;
+}
+
+void OpenedImage::check_header(int max_side) const {
+  const OIIO::ImageSpec& s = spec();
+  if (s.width <= 0 || s.height <= 0 || s.nchannels <= 0) {
+    fail_input(name_, "is a zero-sized image (" + std::to_string(s.width) + "x" + std::to_string(s.height) + ")");
+  }
+  const std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
+  if (s.width > max_side || s.height > max_side) {
+    fail_input(name_, "is " + size + " pixels, larger than the limit of " + std::to_string(max_side) + " pixels per side");
+  }
+  if (s.depth > 1) fail_input(name_, "is a volume image (depth " + std::to_string(s.depth) + "), expected a 2D image");
+  if (s.deep) fail_input(name_, "is a deep image, expected a flat 2D image");
+  const std::uint64_t bytes = std::uint64_t(s.width) * std::uint64_t(s.height) * std::uint64_t(s.nchannels) * sizeof(float);
+  if (bytes > kMaxPixelBytes) {
+    fail_input(name_, "is " + size + " with " + std::to_string(s.nchannels) + " channels, more than 4 GiB of pixel data");
+  }
+}
+
+std::vector<float> OpenedImage::read_channels(int chbegin, int chend) {
+  const OIIO::ImageSpec& s = spec();
+  std::vector<float> data(std::size_t(s.width) * std::size_t(s.height) * std::size_t(chend - chbegin));
+  // Later subimages (multi-page TIFF, EXR parts) are ignored on purpose: subimage 0 is the guide.
+  const bool ok = input_->read_image(0, 0, chbegin, chend, OIIO::TypeFloat, data.data());
+  // Some readers report a truncated stream only through the error state, so check both.
+  if (!ok || input_->has_error()) {
+    fail_input(name_, "cannot decode the pixels (truncated or corrupt?): " + oiio_reason("read failed", input_.get()));
+  }
+  return data;
+}
+
+}  // namespace lp::detail

@@ -1,0 +1,48 @@
+#pragma once
+// Internal to framework/image: opens an image with OpenImageIO from a file or from memory, checks
+// its header against the caps before any pixel is decoded, and reads the pixels as float. The file
+// and memory paths share everything after opening, so fuzzing the memory path tests the file path.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "framework/image/guide.h"
+
+namespace lp::detail {
+
+// Pixel data beyond this (as float, all channels) is refused before decoding.
+inline constexpr std::uint64_t kMaxPixelBytes = std::uint64_t{4} << 30;
+
+// An opened image positioned at subimage 0, its header already checked. Keeps the memory proxy
+// alive as long as the reader that uses it.
+class OpenedImage {
+ public:
+  static OpenedImage open_file(const std::filesystem::path& path, int max_side);
+  static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side);
+
+  const OIIO::ImageSpec& spec() const { return input_->spec(); }
+  const std::string& name() const { return name_; }
+  // Reads channels [chbegin, chend) of subimage 0 as float, interleaved. InputError on any
+  // decoding problem (truncated or corrupt data is an error, never a partial image).
+  std::vector<float> read_channels(int chbegin, int chend);
+
+  OpenedImage(OpenedImage&&) noexcept = default;
+  ~OpenedImage();
+
+ private:
+  OpenedImage() = default;
+  void check_header(int max_side) const;
+
+  std::string name_;
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy_;
+  std::unique_ptr<OIIO::ImageInput> input_;
+};
+
+// OpenImageIO's messages can span lines; an error line must not.
+std::string one_line(std::string text);
+
+}  // namespace lp::detail
