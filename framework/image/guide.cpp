@@ -1,0 +1,114 @@
+#include "framework/image/guide.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "framework/core/error.h"
+#include "framework/image/guide_resample.h"
+#include "framework/image/image_input.h"
+
+namespace lp {
+
+namespace fs = std::filesystem;
+using detail::OpenedImage;
+
+GuideChannel parse_guide_channel(const std::string& name, const std::string& source) {
+  if (name == "luminance") return GuideChannel::Luminance;
+  if (name == "red") return GuideChannel::Red;
+  if (name == "green") return GuideChannel::Green;
+  if (name == "blue") return GuideChannel::Blue;
+  if (name == "alpha") return GuideChannel::Alpha;
+  fail_input(source, "\"" + name + "\" is not a guide channel; expected \"luminance\", \"red\", \"green\", \"blue\" or \"alpha\"");
+}
+
+AspectPolicy parse_aspect_policy(const std::string& name, const std::string& source) {
+  if (name == "refuse") return AspectPolicy::Refuse;
+  if (name == "stretch") return AspectPolicy::Stretch;
+  if (name == "crop") return AspectPolicy::Crop;
+  if (name == "pad") return AspectPolicy::Pad;
+  fail_input(source, "\"" + name + "\" is not an aspect policy; expected \"refuse\", \"stretch\", \"crop\" or \"pad\"");
+}
+
+namespace {
+
+float unit(float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); }
+
+std::string channel_list(const OIIO::ImageSpec& s) {
+  std::string out;
+  for (int c = 0; c < s.nchannels; ++c) {
+    if (c) out += ",";
+    out += std::string(s.channel_name(c));
+  }
+  return out;
+}
+
+Image read_guide(OpenedImage& img, const GuideOptions& options) {
+  const OIIO::ImageSpec& s = img.spec();
+  // Grey and grey+alpha images have one colour channel: every colour choice reads it.
+  const bool colour = s.nchannels >= 3;
+  const bool luminance = options.channel == GuideChannel::Luminance && colour;
+  int channel = 0;
+  switch (options.channel) {
+    case GuideChannel::Luminance: channel = 0; break;
+    case GuideChannel::Red: channel = 0; break;
+    case GuideChannel::Green: channel = colour ? 1 : 0; break;
+    case GuideChannel::Blue: channel = colour ? 2 : 0; break;
+    case GuideChannel::Alpha:
+      if (s.alpha_channel < 0 || s.alpha_channel >= s.nchannels) {
+        fail_input(img.name(), "has no alpha channel (channels " + channel_list(s) + "), but the guide asks for channel \"alpha\"");
+      }
+      channel = s.alpha_channel;
+      break;
+  }
+  const int chbegin = luminance ? 0 : channel;
+  const int chend = luminance ? 3 : channel + 1;
+  const std::vector<float> raw = img.read_channels(chbegin, chend);
+
+  Image out(s.width, s.height, 1);
+  if (luminance) {
+    for (std::size_t i = 0, n = out.data.size(); i < n; ++i) {
+      const float* p = &raw[3 * i];
+      // Clamp first: an EXR's out-of-range red must not be cancelled by a negative blue.
+      // Double keeps r = g = b = v giving exactly v.
+      const double y = 0.2126 * unit(p[0]) + 0.7152 * unit(p[1]) + 0.0722 * unit(p[2]);
+      out.data[i] = unit(float(y));
+    }
+  } else {
+    for (std::size_t i = 0, n = out.data.size(); i < n; ++i) out.data[i] = unit(raw[i]);
+  }
+  if (options.invert) {
+    for (float& v : out.data) v = 1.0f - v;
+  }
+  return out;
+}
+
+void check_render_size(int width, int height) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("load_guide: the render size must be positive");
+}
+
+}  // namespace
+
+ImageSize probe_image_size(const fs::path& path, int max_side) {
+  OpenedImage img = OpenedImage::open_file(path, max_side);
+  return {img.spec().width, img.spec().height};
+}
+
+Image load_guide_native(const fs::path& path, const GuideOptions& options) {
+  OpenedImage img = OpenedImage::open_file(path, options.max_side);
+  return read_guide(img, options);
+}
+
+Image load_guide(const fs::path& path, int width, int height, const GuideOptions& options) {
+  check_render_size(width, height);
+  OpenedImage img = OpenedImage::open_file(path, options.max_side);
+  detail::check_aspect(img.spec().width, img.spec().height, width, height, options.aspect, img.name());
+  return detail::fit_guide(read_guide(img, options), width, height, options.aspect, img.name());
+}
+
+Image decode_guide(const std::string& bytes, const std::string& name, const GuideOptions& options) {
+  OpenedImage img = OpenedImage::open_memory(bytes, name, options.max_side);
+  return read_guide(img, options);
+}
+
+}  // namespace lp
