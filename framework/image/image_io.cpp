@@ -1,0 +1,92 @@
+#include "framework/image/image_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
+
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/image/image_input.h"
+
+namespace lp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+OIIO::TypeDesc storage_type(const std::string& format) {
+  if (format == "tiff") return OIIO::TypeUInt16;
+  if (format == "openexr") return OIIO::TypeHalf;
+  return OIIO::TypeUInt8;  // PNG, JPEG and the rest of the 8-bit formats
+}
+
+OIIO::ImageSpec output_spec(const Image& image, const std::string& format) {
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, storage_type(format));
+  if (image.channels == 1) {
+    spec.channelnames = {"Y"};
+  } else {
+    spec.channelnames = {"R", "G", "B"};
+    if (image.channels == 4) spec.channelnames.push_back("A");
+  }
+  spec.alpha_channel = image.channels == 4 ? 3 : -1;
+  // Colour is written as given: without this, the PNG writer would divide it by alpha.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
+  return spec;
+}
+
+std::vector<float> clamped(const Image& image) {
+  std::vector<float> out(image.data.size());
+  std::transform(image.data.begin(), image.data.end(), out.begin(),
+                 [](float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); });
+  return out;
+}
+
+}  // namespace
+
+void write_image(const fs::path& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
+      image.data.size() != image.pixel_count() * std::size_t(image.channels)) {
+    throw std::invalid_argument("write_image: " + path.string() + ": expected a non-empty image with 1, 3 or 4 channels");
+  }
+  const std::string name = path.string();
+  // The writer is chosen from the real name: the temporary's ".tmp-<pid>" says nothing.
+  auto writer = OIIO::ImageOutput::create(name);
+  if (!writer) {
+    (void)OIIO::geterror();
+    fail_input(name, "unknown image format \"" + path.extension().string() +
+                         "\" for writing; use .png, .jpg, .tif or .exr");
+  }
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) fail_input(name, "output folder " + folder.string() + " does not exist");
+  if (fs::is_directory(path, ec)) fail_input(name, "is a folder, expected a file name");
+
+  const std::string format = writer->format_name();
+  const OIIO::ImageSpec spec = output_spec(image, format);
+  if (image.channels == 4 && !writer->supports("alpha")) {
+    fail_input(name, "format " + format + " cannot store an alpha channel; use .png, .tif or .exr");
+  }
+  const std::vector<float> pixels = clamped(image);
+
+  OutputFile out(path);
+  auto failed = [&](const std::string& what) {
+    std::string why = detail::one_line(writer->geterror());
+    if (why.empty()) why = detail::one_line(OIIO::geterror());
+    (void)writer->close();
+    return std::runtime_error(name + ": " + what + (why.empty() ? "" : ": " + why));
+  };
+  if (!writer->open(out.temp_path().string(), spec)) throw failed("cannot create the image file");
+  if (!writer->write_image(OIIO::TypeFloat, pixels.data())) throw failed("writing the image failed");
+  if (!writer->close()) throw failed("finishing the image file failed");
+  writer.reset();
+  out.commit();
+}
+
+}  // namespace lp
