@@ -1,10 +1,12 @@
 find_package(GTest REQUIRED)
+# zlib builds hand-made PNGs in image_test (OpenImageIO cannot write palette PNGs).
+find_package(ZLIB REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest binary for the C++ suites: every tests/*_test.cpp.
 file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(lightplan_tests ${_test_sources})
-target_link_libraries(lightplan_tests PRIVATE lightplan_strategies lightplan_framework GTest::gtest GTest::gtest_main)
+target_link_libraries(lightplan_tests PRIVATE lightplan_strategies lightplan_framework GTest::gmock GTest::gtest GTest::gtest_main ZLIB::ZLIB)
 target_compile_definitions(lightplan_tests PRIVATE
   LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIGHTPLAN_BINARY="$<TARGET_FILE:lightplan>")
