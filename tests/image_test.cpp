@@ -229,6 +229,24 @@ TEST(ImageGuide, MultiImageTiffUsesTheFirst) {
   EXPECT_FLOAT_EQ(g.at(1, 0), 0.4f);
 }
 
+TEST(ImageGuide, OrientationMetadataIsApplied) {
+  TempDir dir;
+  // Stored 3x2 [a b c / d e f]; orientation 6 displays it turned a quarter clockwise:
+  // 2x3 [d a / e b / f c].
+  const float a = 0.1f, b = 0.2f, c = 0.3f, d = 0.4f, e = 0.5f, f = 0.6f;
+  test::write_pixels(dir / "o.tif", 3, 2, 1, {a, b, c, d, e, f}, OIIO::TypeFloat, 6);
+  const ImageSize s = probe_image_size(dir / "o.tif");
+  EXPECT_EQ(s.width, 2);
+  EXPECT_EQ(s.height, 3);
+  const Image g = load_guide_native(dir / "o.tif");
+  ASSERT_EQ(g.width, 2);
+  ASSERT_EQ(g.height, 3);
+  EXPECT_EQ(g.data, (std::vector<float>{d, a, e, b, f, c}));
+  // The aspect check sees the displayed size.
+  EXPECT_EQ(load_guide(dir / "o.tif", 2, 3).data, g.data);
+  EXPECT_THROW(load_guide(dir / "o.tif", 3, 2), InputError);
+}
+
 TEST(ImageGuide, ProbeReadsTheHeader) {
   TempDir dir;
   write_pixels(dir / "g.png", 30, 20, 1, std::vector<float>(600, 0.5f));

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
 #include "framework/core/error.h"
 #include "framework/image/guide_resample.h"
 #include "framework/image/image_input.h"
@@ -39,6 +42,21 @@ std::string channel_list(const OIIO::ImageSpec& s) {
   for (int c = 0; c < s.nchannels; ++c) {
     if (c) out += ",";
     out += std::string(s.channel_name(c));
+  }
+  return out;
+}
+
+// Applies EXIF/TIFF orientation, so a guide exported from a phone or camera is upright.
+Image reorient(Image im, int orientation, const std::string& name) {
+  if (orientation == 1) return im;
+  OIIO::ImageSpec spec(im.width, im.height, 1, OIIO::TypeFloat);
+  spec.attribute("Orientation", orientation);
+  const OIIO::ImageBuf src(spec, im.data.data());
+  const OIIO::ImageBuf dst = OIIO::ImageBufAlgo::reorient(src);
+  const OIIO::ROI roi = dst.roi();
+  Image out(roi.width(), roi.height(), 1);
+  if (dst.has_error() || !dst.get_pixels(roi, OIIO::TypeFloat, out.data.data())) {
+    throw std::runtime_error(name + ": applying the image's orientation failed: " + detail::one_line(dst.geterror()));
   }
   return out;
 }
@@ -80,7 +98,7 @@ Image read_guide(OpenedImage& img, const GuideOptions& options) {
   if (options.invert) {
     for (float& v : out.data) v = 1.0f - v;
   }
-  return out;
+  return reorient(std::move(out), img.orientation(), img.name());
 }
 
 void check_render_size(int width, int height) {
@@ -91,7 +109,7 @@ void check_render_size(int width, int height) {
 
 ImageSize probe_image_size(const fs::path& path, int max_side) {
   OpenedImage img = OpenedImage::open_file(path, max_side);
-  return {img.spec().width, img.spec().height};
+  return img.display_size();
 }
 
 Image load_guide_native(const fs::path& path, const GuideOptions& options) {
@@ -102,7 +120,8 @@ Image load_guide_native(const fs::path& path, const GuideOptions& options) {
 Image load_guide(const fs::path& path, int width, int height, const GuideOptions& options) {
   check_render_size(width, height);
   OpenedImage img = OpenedImage::open_file(path, options.max_side);
-  detail::check_aspect(img.spec().width, img.spec().height, width, height, options.aspect, img.name());
+  const ImageSize shown = img.display_size();
+  detail::check_aspect(shown.width, shown.height, width, height, options.aspect, img.name());
   return detail::fit_guide(read_guide(img, options), width, height, options.aspect, img.name());
 }
 

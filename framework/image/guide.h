@@ -1,7 +1,7 @@
 #pragma once
 // Guide images: the artist's grey lighting plan, read with OpenImageIO from any format it knows
 // (PNG, JPEG, TIFF, EXR, ...; 8/16-bit, half, float; grey, RGB, RGBA, palette), reduced to one
-// grey value V in [0, 1] per pixel and resampled to the render size with a filtered resize.
+// grey value V in [0, 1] per pixel, turned upright by its Orientation metadata, and resampled to the render size with a filtered resize.
 #include <filesystem>
 #include <string>
 
@@ -39,7 +39,8 @@ struct ImageSize {
   int height = 0;
 };
 
-// Reads only the header: the stored size, after the same checks as load_guide.
+// Reads only the header: the size as displayed (after the file's Orientation metadata, which
+// load_guide also applies), after the same checks as load_guide.
 ImageSize probe_image_size(const std::filesystem::path& path, int max_side = 16384);
 
 // Loads a guide at the given render size: a 1-channel Image of width x height, V in [0, 1].

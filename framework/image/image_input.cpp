@@ -89,6 +89,17 @@ OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string
   return img;
 }
 
+int OpenedImage::orientation() const {
+  const int o = spec().get_int_attribute("Orientation", 1);
+  return o >= 1 && o <= 8 ? o : 1;
+}
+
+ImageSize OpenedImage::display_size() const {
+  // Orientations 5 to 8 turn the image by a quarter.
+  const bool swapped = orientation() >= 5;
+  return swapped ? ImageSize{spec().height, spec().width} : ImageSize{spec().width, spec().height};
+}
+
 void OpenedImage::check_header(int max_side) const {
   const OIIO::ImageSpec& s = spec();
   if (s.width <= 0 || s.height <= 0 || s.nchannels <= 0) {

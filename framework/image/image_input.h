@@ -25,6 +25,10 @@ class OpenedImage {
   static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side);
 
   const OIIO::ImageSpec& spec() const { return input_->spec(); }
+  // The stored "Orientation" metadata (1..8, EXIF numbering; 1 when absent or out of range).
+  int orientation() const;
+  // The size as displayed, after orientation: what the artist sees and what load_guide returns.
+  ImageSize display_size() const;
   const std::string& name() const { return name_; }
   // Reads channels [chbegin, chend) of subimage 0 as float, interleaved. InputError on any
   // decoding problem (truncated or corrupt data is an error, never a partial image).

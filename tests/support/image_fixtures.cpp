@@ -13,12 +13,13 @@ namespace lp::test {
 namespace fs = std::filesystem;
 
 void write_pixels(const fs::path& path, int w, int h, int channels, const std::vector<float>& values,
-                  OIIO::TypeDesc stored) {
+                  OIIO::TypeDesc stored, int orientation) {
   if (values.size() != std::size_t(w) * h * channels) throw std::invalid_argument("write_pixels: wrong value count");
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) throw std::runtime_error("write_pixels: no writer for " + path.string() + ": " + OIIO::geterror());
   OIIO::ImageSpec spec(w, h, channels, stored);
   spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (orientation != 1) spec.attribute("Orientation", orientation);
   if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeFloat, values.data()) || !out->close()) {
     throw std::runtime_error("write_pixels: " + path.string() + ": " + out->geterror());
   }

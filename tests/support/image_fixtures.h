@@ -14,7 +14,7 @@ namespace lp::test {
 // Writes w x h x channels float values (interleaved) to `path`, stored as `stored` in the format
 // the extension names. Colour is stored as given even with alpha (unassociated).
 void write_pixels(const std::filesystem::path& path, int w, int h, int channels, const std::vector<float>& values,
-                  OIIO::TypeDesc stored = OIIO::TypeUInt8);
+                  OIIO::TypeDesc stored = OIIO::TypeUInt8, int orientation = 1);
 
 struct PngHeader {
   std::uint32_t width = 0;
