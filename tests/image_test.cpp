@@ -493,6 +493,18 @@ TEST(ImageGuideErrors, OversizedImagesAreRefusedBeforeDecoding) {
   EXPECT_EQ(load_guide(dir / "mid.png", 16, 16, small).width, 16);
 }
 
+TEST(ImageGuideErrors, MoreThan4GiBOfPixelsIsRefusedFromTheHeader) {
+  TempDir dir;
+  // 16384 x 16384 x 5 channels as float is 5 GiB; the file itself is a few hundred bytes.
+  test::write_bytes(dir / "deep.tif", test::make_tiff_header(16384, 16384, 5));
+  expect_refused(dir / "deep.tif", "is 16384x16384 with 5 channels, more than 4 GiB of pixel data");
+  // Three channels are 3 GiB: allowed, and probing reads only the header.
+  test::write_bytes(dir / "rgb.tif", test::make_tiff_header(16384, 16384, 3));
+  const ImageSize s = probe_image_size(dir / "rgb.tif");
+  EXPECT_EQ(s.width, 16384);
+  EXPECT_EQ(s.height, 16384);
+}
+
 TEST(ImageGuideErrors, ZeroSizedHeader) {
   TempDir dir;
   test::write_bytes(dir / "zero.png", test::make_png({0, 4, 8, 0}, {}));

@@ -70,6 +70,39 @@ std::string make_png(const PngHeader& header, const std::vector<std::string>& ro
   return png;
 }
 
+std::string make_tiff_header(std::uint32_t width, std::uint32_t height, std::uint16_t channels) {
+  auto u16 = [](std::string& s, std::uint32_t v) { s.push_back(char(v & 0xff)); s.push_back(char((v >> 8) & 0xff)); };
+  auto u32 = [&](std::string& s, std::uint32_t v) { u16(s, v & 0xffff); u16(s, v >> 16); };
+  constexpr std::uint16_t kShort = 3, kLong = 4;
+  constexpr std::uint32_t kEntries = 11;
+  const std::uint32_t bits_at = 8 + 2 + kEntries * 12 + 4;  // BitsPerSample array after the IFD
+  const std::uint32_t data_at = bits_at + 2 * channels;
+  std::string t("II*\0", 4);
+  u32(t, 8);
+  u16(t, kEntries);
+  auto entry = [&](std::uint16_t tag, std::uint16_t type, std::uint32_t count, std::uint32_t value) {
+    u16(t, tag);
+    u16(t, type);
+    u32(t, count);
+    u32(t, value);  // little-endian: an inline SHORT sits in the low bytes
+  };
+  entry(256, kLong, 1, width);
+  entry(257, kLong, 1, height);
+  entry(258, kShort, channels, channels > 2 ? bits_at : 8 | (8u << 16));
+  entry(259, kShort, 1, 1);                            // no compression
+  entry(262, kShort, 1, channels >= 3 ? 2 : 1);        // RGB or min-is-black
+  entry(273, kLong, 1, data_at);                       // the strip (absent)
+  entry(277, kShort, 1, channels);
+  entry(278, kLong, 1, height);
+  entry(279, kLong, 1, std::uint32_t(std::uint64_t(width) * height * channels));
+  entry(284, kShort, 1, 1);                            // interleaved
+  const std::uint16_t extra = channels > 3 ? channels - 3 : (channels == 2 ? 1 : 0);
+  entry(338, kShort, extra, 0);                        // unspecified extra samples (<= 2 inline)
+  u32(t, 0);
+  for (std::uint16_t c = 0; c < channels; ++c) u16(t, 8);
+  return t;
+}
+
 std::string read_bytes(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("read_bytes: cannot open " + path.string());

@@ -28,6 +28,10 @@ struct PngHeader {
 std::string make_png(const PngHeader& header, const std::vector<std::string>& rows, const std::string& palette = {},
                      const std::string& transparency = {});
 
+// An uncompressed 8-bit TIFF header (one strip) for a width x height x channels image, with no
+// pixel data after it: tests of caps that must act on the header alone.
+std::string make_tiff_header(std::uint32_t width, std::uint32_t height, std::uint16_t channels);
+
 std::string read_bytes(const std::filesystem::path& path);
 void write_bytes(const std::filesystem::path& path, const std::string& bytes);
 
