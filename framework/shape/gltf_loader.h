@@ -20,7 +20,7 @@ struct GltfLimits {
 
 struct GltfMesh {
   Mesh mesh;                          // world-space positions, as stored (no centring)
-  std::vector<std::string> warnings;  // e.g. "mesh 2 primitive 0: POINTS skipped"
+  std::vector<std::string> warnings;  // e.g. "leaf.gltf: mesh 2 primitive 0: POINTS skipped"
 };
 
 // Fails with InputError "<path>: <what>" on any problem, including a file with no triangles.
