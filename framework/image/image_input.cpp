@@ -1,5 +1,8 @@
 #include "framework/image/image_input.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <system_error>
 
@@ -40,6 +43,32 @@ std::string oiio_reason(const std::string& fallback, OIIO::ImageInput* in = null
   return msg.empty() ? fallback : msg;
 }
 
+// libpng prints "libpng error: ..." to stderr on its own before OpenImageIO reports the same
+// problem through geterror(); the user should see one line, ours. Image reading happens before
+// any worker threads print, so silencing fd 2 for the duration of a read is safe here.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace
 
 OpenedImage::~OpenedImage() {
@@ -59,7 +88,10 @@ OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
   if (fs::file_size(path, ec) == 0 && !ec) fail_input(img.name_, "is empty (0 bytes), expected an image");
 
   const OIIO::ImageSpec config = reader_config();
-  img.input_ = OIIO::ImageInput::open(img.name_, &config);
+  {
+    QuietStderr quiet;
+    img.input_ = OIIO::ImageInput::open(img.name_, &config);
+  }
   if (!img.input_) fail_input(img.name_, "cannot read as an image: " + oiio_reason("unknown or unsupported format"));
   img.check_header(max_side);
   return img;
@@ -81,7 +113,12 @@ OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string
     fail_input(name, "cannot read as an image: unknown or unsupported format");
   }
   OIIO::ImageSpec spec;
-  if (!img.input_->open(name, spec, config)) {
+  bool opened;
+  {
+    QuietStderr quiet;
+    opened = img.input_->open(name, spec, config);
+  }
+  if (!opened) {
     const std::string why = oiio_reason("unknown or unsupported format", img.input_.get());
     fail_input(name, "cannot read as an image: " + why);
   }
@@ -121,7 +158,11 @@ std::vector<float> OpenedImage::read_channels(int chbegin, int chend) {
   const OIIO::ImageSpec& s = spec();
   std::vector<float> data(std::size_t(s.width) * std::size_t(s.height) * std::size_t(chend - chbegin));
   // Later subimages (multi-page TIFF, EXR parts) are ignored on purpose: subimage 0 is the guide.
-  const bool ok = input_->read_image(0, 0, chbegin, chend, OIIO::TypeFloat, data.data());
+  bool ok;
+  {
+    QuietStderr quiet;
+    ok = input_->read_image(0, 0, chbegin, chend, OIIO::TypeFloat, data.data());
+  }
   // Some readers report a truncated stream only through the error state, so check both.
   if (!ok || input_->has_error()) {
     fail_input(name_, "cannot decode the pixels (truncated or corrupt?): " + oiio_reason("read failed", input_.get()));

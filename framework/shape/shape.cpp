@@ -113,7 +113,9 @@ bool outline_matches_triangles(const Shape& shape) {
 
 }  // namespace
 
-ShapePtr make_shape(const std::string& spec, Mesh raw) {
+namespace {
+
+std::shared_ptr<Shape> build_shape(const std::string& spec, Mesh raw) {
   Mesh m = drop_degenerate(std::move(raw));
   if (m.triangles.empty()) fail_input(spec, "has no triangle of non-zero size");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
@@ -143,6 +145,10 @@ ShapePtr make_shape(const std::string& spec, Mesh raw) {
   return shape;
 }
 
+}  // namespace
+
+ShapePtr make_shape(const std::string& spec, Mesh raw) { return build_shape(spec, std::move(raw)); }
+
 ShapePtr load_shape(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) {
     const std::string name = spec.substr(8);
@@ -150,10 +156,9 @@ ShapePtr load_shape(const std::string& spec) {
     return make_shape(spec, builtin_shape_mesh(name));
   }
   GltfMesh g = load_gltf(spec);
-  auto shape = make_shape(spec, std::move(g.mesh));
-  auto copy = std::make_shared<Shape>(*shape);
-  copy->warnings = std::move(g.warnings);
-  return copy;
+  auto shape = build_shape(spec, std::move(g.mesh));
+  shape->warnings = std::move(g.warnings);
+  return shape;
 }
 
 ShapeSet load_shapes(const std::vector<std::string>& specs) {

@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""Regenerates the bundled guide images (Debian's python3 with numpy and matplotlib).
+
+strokes.png  a lighting plan of a few bold, soft brush strokes, like the paper's Figure 3(b)
+foliage.png  a foliage-shadow plan like the paper's Figure 7(c): light falls through a canopy
+             onto the ground, with a bright clearing in the middle (grey = how much light)
+"""
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.image as mpimg
+
+
+def blur(img, sigma):
+    r = int(3 * sigma)
+    x = np.arange(-r, r + 1)
+    k = np.exp(-x * x / (2 * sigma * sigma))
+    k /= k.sum()
+    img = np.pad(img, r, mode="edge")  # no dark rim at the borders
+    img = np.apply_along_axis(lambda v: np.convolve(v, k, mode="same"), 0, img)
+    img = np.apply_along_axis(lambda v: np.convolve(v, k, mode="same"), 1, img)
+    return img[r:-r, r:-r]
+
+
+def stroke(img, pts, width, value):
+    h, w = img.shape
+    yy, xx = np.mgrid[0:h, 0:w]
+    t = np.linspace(0, 1, 200)
+    p = np.array(pts, dtype=float)
+    # quadratic Bezier through the control points
+    curve = ((1 - t) ** 2)[:, None] * p[0] + (2 * (1 - t) * t)[:, None] * p[1] + (t**2)[:, None] * p[2]
+    for (cx, cy), tt in zip(curve, t):
+        wd = width * (0.6 + 0.4 * np.sin(np.pi * tt))
+        m = (xx - cx) ** 2 + (yy - cy) ** 2 <= wd * wd
+        img[m] = np.maximum(img[m], value)
+
+
+def strokes():
+    img = np.zeros((384, 512))
+    stroke(img, [(60, 300), (200, 120), (450, 90)], 34, 1.0)
+    stroke(img, [(90, 80), (260, 200), (300, 340)], 22, 0.75)
+    stroke(img, [(330, 260), (420, 230), (480, 330)], 18, 0.55)
+    return np.clip(blur(img, 5.0), 0, 1)
+
+
+def foliage():
+    h, w = 384, 512
+    yy, xx = np.mgrid[0:h, 0:w]
+    img = np.full((h, w), 0.35)  # dappled shade everywhere
+    img[((xx - 250) / 120.0) ** 2 + ((yy - 200) / 95.0) ** 2 <= 1.0] = 1.0  # the sunlit clearing
+    img[xx < 60] = 0.1  # deep shade at the trunk side
+    return np.clip(blur(img, 9.0), 0, 1)
+
+
+if __name__ == "__main__":
+    mpimg.imsave("strokes.png", strokes(), cmap="gray", vmin=0, vmax=1)
+    mpimg.imsave("foliage.png", foliage(), cmap="gray", vmin=0, vmax=1)

@@ -1,0 +1,120 @@
+// `lightplan render` and `lightplan score` as a user runs them: outputs, and bad input getting
+// one line, exit code 2 and no output file.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/image/guide.h"
+#include "framework/image/image_io.h"
+#include "tests/support/test_support.h"
+
+namespace lp {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const char* kPattern = R"({"width": 64, "height": 48, "shapes": ["builtin:square", "builtin:circle"],
+  "instances": [{"x": 16, "y": 16, "scale": 16, "color": [1, 0, 0]},
+                {"x": 44, "y": 30, "scale": 20, "shape": 1, "color": [0, 0, 1]}]})";
+
+void expect_input_error(const test::CliResult& r, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, StartsWith("lightplan: error: "));
+  EXPECT_THAT(r.err, HasSubstr(what));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(CliRender, WritesAntialiasedAndBinaryImages) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  auto r = test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "out.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image img = load_guide_native(dir / "out.png", {GuideChannel::Red, false});
+  EXPECT_EQ(img.width, 64);
+  EXPECT_FLOAT_EQ(img.at(16, 16), 1.0f);  // inside the red square
+  EXPECT_FLOAT_EQ(img.at(44, 30), 0.0f);  // inside the blue circle
+  r = test::run_cli({"render", (dir / "p.json").string(), "--binary", "-o", (dir / "mask.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image mask = load_guide_native(dir / "mask.png");
+  double covered = 0;
+  for (float v : mask.data) covered += v;
+  EXPECT_NEAR(covered, 16 * 16 + 3.14159 * 100, 12);
+}
+
+TEST(CliRender, RefusesToOverwriteWithoutForce) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  test::write_text(dir / "out.png", "keep me");
+  auto r = test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "out.png").string()});
+  expect_input_error(r, "already exists");
+  EXPECT_EQ(test::read_text(dir / "out.png"), "keep me");
+  r = test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "out.png").string(), "--force"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(CliRender, BadInputsFailCleanly) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  test::write_text(dir / "bad.json", R"({"width": 64, "height": 48, "shapes": ["builtin:square"],
+    "instances": [{"x": 1, "y": 2, "scale": -3}]})");
+  const std::string out = (dir / "o.png").string();
+  expect_input_error(test::run_cli({"render", (dir / "missing.json").string(), "-o", out}), "missing.json: no such file");
+  expect_input_error(test::run_cli({"render", (dir / "bad.json").string(), "-o", out}), "/instances/0/scale = -3");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "nope" / "o.png").string()}),
+                     "does not exist");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "o.xyz").string()}), "o.xyz");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string()}), "missing -o");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--bogus"}), "unknown option --bogus");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--background", "2,0,0"}), "--background");
+  expect_input_error(test::run_cli({"frobnicate"}), "unknown command");
+  EXPECT_EQ(test::count_files(dir.path()), 2);  // nothing half-written
+}
+
+TEST(CliScore, PrintsZAndJsonMatchingAHandComputedValue) {
+  test::TempDir dir;
+  // One white 16x16 square on a black 64x48 guide that is white in exactly that square: z = 0.
+  test::write_text(dir / "p.json", R"({"width": 64, "height": 48, "shapes": ["builtin:square"],
+    "instances": [{"x": 16, "y": 16, "scale": 16}]})");
+  Image guide(64, 48, 1, 0.0f);
+  for (int y = 8; y < 24; ++y)
+    for (int x = 8; x < 24; ++x) guide.at(x, y) = 1.0f;
+  guide.at(40, 40) = 1.0f;  // one lit pixel the pattern misses: z = 1 / (64 * 48)
+  write_image(dir / "g.png", guide);
+  auto r = test::run_cli({"score", (dir / "p.json").string(), "--guide", (dir / "g.png").string(), "--json", "--diff",
+                          (dir / "d.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"pixels\":3072"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["z"].get<double>(), 1.0 / 3072, 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.png"));
+  r = test::run_cli({"score", (dir / "p.json").string(), "--guide", (dir / "g.png").string()});
+  EXPECT_THAT(r.out, HasSubstr("z = 0.000326"));
+}
+
+TEST(CliScore, BadGuideAndOptionsFailCleanly) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  test::write_text(dir / "broken.png", "\x89PNG\r\n\x1a\n not really");
+  const std::string p = (dir / "p.json").string();
+  expect_input_error(test::run_cli({"score", p}), "missing --guide");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "none.png").string()}), "none.png");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string()}), "broken.png");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--channel", "purple"}), "purple");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--cell-size", "0"}), "--cell-size");
+}
+
+TEST(Cli, HelpDescribesEveryCommand) {
+  auto r = test::run_cli({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* cmd : {"render", "score"}) {
+    EXPECT_THAT(r.out, HasSubstr(cmd));
+    auto h = test::run_cli({cmd, "--help"});
+    EXPECT_EQ(h.exit_code, 0);
+    EXPECT_THAT(h.out, HasSubstr("usage: lightplan " + std::string(cmd)));
+  }
+}
+
+}  // namespace
+}  // namespace lp
