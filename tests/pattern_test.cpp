@@ -57,6 +57,8 @@ struct BadCase {
   const char* expected;
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class PatternBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(PatternBadInput, FailsWithOneLineNamingFileAndField) {
