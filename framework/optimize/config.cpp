@@ -1,0 +1,160 @@
+#include "framework/optimize/config.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "framework/core/config_sections.h"
+#include "framework/core/error.h"
+#include "framework/pattern/pattern_io.h"
+
+namespace lp {
+
+namespace fs = std::filesystem;
+
+void apply_override(Json& doc, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    fail_input("--set", "'" + assignment + "' is not key.path=value");
+  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  Json value;
+  try {
+    value = Json::parse(text);
+  } catch (const Json::parse_error&) {
+    value = text;
+  }
+  if (!doc.is_object()) fail_input("--set", "the config is not a JSON object");
+  Json* at = &doc;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) fail_input("--set", "'" + path + "' has an empty key");
+    if (dot == std::string::npos) {
+      (*at)[key] = value;
+      return;
+    }
+    Json& next = (*at)[key];
+    if (next.is_null()) next = Json::object();
+    if (!next.is_object()) fail_input("--set", "'" + path + "': " + path.substr(0, dot) + " is not an object");
+    at = &next;
+    start = dot + 1;
+  }
+}
+
+void default_render_size(int gw, int gh, int long_side, int& width, int& height) {
+  const int longest = std::max(gw, gh);
+  if (longest <= long_side) {
+    width = gw;
+    height = gh;
+    return;
+  }
+  const double f = static_cast<double>(long_side) / longest;
+  width = std::max(1, static_cast<int>(std::lround(gw * f)));
+  height = std::max(1, static_cast<int>(std::lround(gh * f)));
+}
+
+namespace {
+
+void read_guide(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
+  const Json* g = root.find("guide");
+  if (!g) return;
+  std::string path;
+  if (g->is_string()) {
+    path = g->get<std::string>();
+  } else {
+    ObjectReader r(*g, c.source, "/guide");
+    path = r.string("path", "");
+    c.guide.channel = parse_guide_channel(r.string("channel", "luminance"), c.source + ": /guide/channel");
+    c.guide.invert = r.boolean("invert", false);
+    c.guide.aspect = parse_aspect_policy(r.string("aspect", "refuse"), c.source + ": /guide/aspect");
+    const long long cap = r.integer("max_side", 16384);
+    if (cap < 1 || cap > (1 << 20)) r.fail("max_side", "must be an integer in [1, 1048576]");
+    c.guide.max_side = static_cast<int>(cap);
+    r.finish();
+  }
+  if (!path.empty()) c.guide_path = fs::path(path).is_relative() ? (base_dir / path).lexically_normal() : fs::path(path);
+}
+
+void read_size(ObjectReader& root, RunConfig& c) {
+  const Json* s = root.find("size");
+  if (!s) return;
+  if (!s->is_array() || s->size() != 2 || !(*s)[0].is_number_integer() || !(*s)[1].is_number_integer())
+    root.fail("size", "must be [width, height], two integers");
+  const long long w = (*s)[0].get<long long>(), h = (*s)[1].get<long long>();
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) root.fail("size", "width and height must be in [1, 16384]");
+  c.width = static_cast<int>(w);
+  c.height = static_cast<int>(h);
+}
+
+void read_shapes(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
+  const Json* s = root.find("shapes");
+  if (!s) {
+    c.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
+    return;
+  }
+  if (!s->is_array() || s->empty()) root.fail("shapes", "must be a non-empty list of shape specs");
+  for (std::size_t i = 0; i < s->size(); ++i) {
+    const std::string ptr = pointer_join("/shapes", i);
+    if (!(*s)[i].is_string()) fail_input(c.source, ptr + " = " + json_excerpt((*s)[i]) + ": must be a string shape spec");
+    c.shapes.push_back(resolve_shape_spec((*s)[i].get<std::string>(), base_dir, c.source + ": " + ptr));
+  }
+}
+
+void read_stop(ObjectReader& root, RunConfig& c) {
+  if (!root.has("stop")) return;
+  ObjectReader r = root.object("stop");
+  StopOptions& s = c.stop;
+  s.z0 = r.number("z0", s.z0);
+  if (s.z0 < 0.0 || s.z0 > 1.0) r.fail("z0", "must be in [0, 1]");
+  s.max_seconds = r.number("max_seconds", s.max_seconds);
+  if (s.max_seconds < 0.0) r.fail("max_seconds", "must be >= 0 (0: no limit)");
+  s.max_iterations = r.integer("max_iterations", s.max_iterations);
+  if (s.max_iterations < 0) r.fail("max_iterations", "must be >= 0 (0: no limit)");
+  s.max_evaluations = r.integer("max_evaluations", s.max_evaluations);
+  if (s.max_evaluations < 0) r.fail("max_evaluations", "must be >= 0 (0: no limit)");
+  r.finish();
+}
+
+void read_track(ObjectReader& root, RunConfig& c) {
+  if (!root.has("track")) return;
+  ObjectReader r = root.object("track");
+  TrackOptions& t = c.track;
+  const long long every = r.integer("pattern_every", t.pattern_every);
+  if (every < 0 || every > (1LL << 30)) r.fail("pattern_every", "must be an integer >= 0 (0: never)");
+  t.pattern_every = static_cast<int>(every);
+  t.preview = r.boolean("preview", t.preview);
+  t.preview_every_s = r.number("preview_every_s", t.preview_every_s);
+  if (t.preview_every_s < 0.0) r.fail("preview_every_s", "must be >= 0");
+  t.flush_every_s = r.number("flush_every_s", t.flush_every_s);
+  if (!(t.flush_every_s > 0.0 && t.flush_every_s <= 1.0)) r.fail("flush_every_s", "must be in (0, 1]");
+  r.finish();
+}
+
+}  // namespace
+
+RunConfig read_run_config(const Json& doc, const std::string& source, const fs::path& base_dir) {
+  RunConfig c;
+  c.source = source;
+  c.document = doc;
+  ObjectReader root(doc, source, "");
+  root.allow(kConfigSections);
+  read_guide(root, c, base_dir);
+  read_size(root, c);
+  read_shapes(root, c, base_dir);
+  const long long seed = root.integer("seed", 1);
+  if (seed < 0) root.fail("seed", "must be an integer >= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+  const long long threads = root.integer("threads", 0);
+  if (threads < 0 || threads > 1024) root.fail("threads", "must be an integer in [0, 1024] (0: every core)");
+  c.threads = static_cast<int>(threads);
+  if (const Json* s = root.find("strategy")) {
+    if (!s->is_object()) root.fail("strategy", "must be an object {\"type\": ..., ...}");
+    c.strategy = *s;
+  }
+  read_stop(root, c);
+  read_track(root, c);
+  root.finish();
+  return c;
+}
+
+}  // namespace lp

@@ -1,0 +1,67 @@
+#pragma once
+// The root of an optimize config (every key documented in docs/run-file-format.md's companion,
+// `lightplan optimize --help`, and here):
+//
+//   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false, "aspect": "refuse",
+//               "max_side": 16384}                       paths relative to the config's folder
+//   "size":     [width, height]        default: the guide's size fitted within 512 on its long side
+//   "shapes":   ["builtin:triangle", "builtin:square", "builtin:circle"] (the default; or glTF paths)
+//   "seed":     1                      every random number derives from it
+//   "threads":  0                      0: every core
+//   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
+//   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
+//               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
+//   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1}
+//
+// Sections other commands read (kConfigSections) are let through untouched; any other key is an
+// error naming it.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "framework/core/json_reader.h"
+#include "framework/image/guide.h"
+
+namespace lp {
+
+struct StopOptions {
+  double z0 = 0.0;
+  double max_seconds = 60.0;
+  std::int64_t max_iterations = 0;
+  std::int64_t max_evaluations = 0;
+};
+
+struct TrackOptions {
+  int pattern_every = 10;        // record the reference at an accepted iteration at most every N iterations (0: never)
+  bool preview = true;           // write <output>.preview.png while running
+  double preview_every_s = 1.0;  // at most this often
+  double flush_every_s = 1.0;    // run file flushed at least this often, in (0, 1]
+};
+
+struct RunConfig {
+  std::string source;  // the config file's name, for messages
+  std::filesystem::path guide_path;
+  GuideOptions guide;
+  int width = 0, height = 0;  // 0: from the guide
+  std::vector<std::string> shapes;  // resolved specs
+  std::uint64_t seed = 1;
+  int threads = 0;
+  Json strategy = Json::object();  // the strategy block, read by strategies/registry
+  StopOptions stop;
+  TrackOptions track;
+  Json document;  // the whole config after overrides, recorded in the run file
+};
+
+// Applies "a.b.c=value" to `doc`: value is taken as JSON if it parses, else as a string.
+// Intermediate objects are created; a non-object on the way is an InputError naming the flag.
+void apply_override(Json& doc, const std::string& assignment);
+
+// Reads and validates the root config. Relative paths resolve against `base_dir`.
+RunConfig read_run_config(const Json& doc, const std::string& source, const std::filesystem::path& base_dir);
+
+// The render size for a guide of `guide` size when the config gives none: fitted within
+// `long_side` on its long side (never enlarged), aspect kept, at least 1 pixel.
+void default_render_size(int guide_width, int guide_height, int long_side, int& width, int& height);
+
+}  // namespace lp

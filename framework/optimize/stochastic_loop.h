@@ -1,0 +1,45 @@
+#pragma once
+// The loop every stochastic strategy shares (the paper's Section 4.1, Figure 5): from the
+// reference solution propose K candidates, evaluate them in parallel into slots indexed by
+// candidate, pick the best serially (ties go to the lower index), accept or keep the reference.
+// A strategy supplies only what differs: heuristics for a new reference, how candidate k of
+// iteration i is made, and the accept rule.
+//
+// Determinism: propose() must depend only on (reference, prepared state, seed, iteration, k),
+// never on the thread or the order candidates run in; then z curves and the final pattern are
+// bit-identical for any thread count.
+#include <cstdint>
+#include <string>
+
+#include "framework/objective/objective.h"
+#include "framework/optimize/strategy.h"
+
+namespace lp {
+
+class Proposer {
+ public:
+  virtual ~Proposer() = default;
+  // Called for the starting reference and after every accepted candidate, never on rejection:
+  // heuristics computed here are reused until the reference changes.
+  virtual void prepare(const Pattern& reference, double z_reference) = 0;
+  // Writes candidate k of `iteration` into `out`, which already has the reference's size and
+  // shapes and holds a stale candidate (reuse its capacity). Runs concurrently for distinct k,
+  // so it may only read shared state.
+  virtual void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const = 0;
+  // Whether the best candidate becomes the reference. The paper's rule: strictly better.
+  virtual bool accept(double z_best, double z_reference, std::int64_t /*iteration*/) const { return z_best < z_reference; }
+};
+
+struct LoopSettings {
+  std::string strategy;  // reported to observers
+  int candidates = 12;
+  std::uint64_t seed = 1;
+};
+
+// Runs until a Budget rule or an observer stops it; `inout` starts as the reference and ends as
+// the best pattern seen. Evaluates with TBB in the calling arena (limit threads with
+// tbb::global_control or a task_arena around the call).
+RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
+                               Pattern& inout, const Budget& budget, const Observers& observers);
+
+}  // namespace lp

@@ -1,0 +1,46 @@
+#pragma once
+// A search method: made by name from its JSON block ({"type": "cell_heuristic", ...}, see
+// strategies/registry.h), it improves a pattern within a budget and reports what happened.
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "framework/image/image.h"
+#include "framework/objective/objective.h"
+#include "framework/optimize/observer.h"
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp {
+
+// What a strategy works on. The guide and shapes are there for strategies that look at the
+// picture itself (the cell heuristics need R = I - I'), not only at z.
+struct Problem {
+  const Objective& objective;
+  const Image& guide;      // 1 channel at the render size
+  const ShapeSet& shapes;  // indexed by Instance::shape
+  std::uint64_t seed = 1;
+};
+
+// When to stop (the paper's rules 1-3 plus counts). Zero limits mean "no limit".
+struct Budget {
+  double z0 = 0.0;                        // stop once the reference has z <= z0
+  double max_seconds = 0.0;
+  std::int64_t max_iterations = 0;
+  std::int64_t max_evaluations = 0;
+  const std::atomic<bool>* interrupt = nullptr;  // the artist's stop (SIGINT/SIGTERM), checked per iteration
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  virtual std::string name() const = 0;
+  // Candidates generated per iteration (the width of the HDF5 z_candidates table).
+  virtual int candidates() const = 0;
+  // `inout` holds the starting pattern (width, height and shapes set; no instances means "start
+  // from a random pattern") and receives the best pattern found.
+  virtual RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) = 0;
+};
+
+}  // namespace lp
