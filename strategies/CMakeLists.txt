@@ -7,3 +7,10 @@ else()
   add_library(lightplan_strategies INTERFACE)
   target_link_libraries(lightplan_strategies INTERFACE lightplan_framework)
 endif()
+
+# The CLI (in lightplan_framework) makes strategies by name, and strategies build on the
+# framework: a cycle between two static libraries, which CMake resolves by repeating them on the
+# link line of whatever links either.
+if(_strategy_sources)
+  target_link_libraries(lightplan_framework PUBLIC lightplan_strategies)
+endif()

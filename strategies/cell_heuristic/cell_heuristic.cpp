@@ -1,0 +1,188 @@
+// cell_heuristic: the paper's optimizer (Ji et al., Section 4.1).
+//
+// {"type": "cell_heuristic", ...} in the config's "strategy" block. Every option, its default
+// and its meaning (sizes in render pixels, angles in degrees):
+//
+//   candidates            12     K, candidates per iteration (the paper's Figure 5 uses 12)
+//   cell_size             32     side of the evaluation lattice's square cells
+//   instance_cell_factor  1.0    an instance cell's side = scale x this
+//   lambda_cre            0.3    create where a lattice cell has g > lambda_cre, with
+//                                p_cre = (g - lambda_cre) / (1 - lambda_cre)
+//   lambda_inc            0.05   grow an instance whose cell has g > lambda_inc
+//   lambda_rec           -0.05   shrink an instance whose cell has g < lambda_rec
+//   lambda_del           -0.3    delete where an instance cell has g < lambda_del, with
+//                                p_del = (g - lambda_del) / (-1 - lambda_del)
+//                                (-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1)
+//   initial_count         20     instances of the random starting pattern
+//   max_instances         5000   no creation beyond this many instances
+//   scale_min, scale_max  8, 40  range of a new instance's scale, and the clamp for all scales
+//   scale_step            0.1    grow/shrink multiplies the scale by 1 +/- scale_step x U[0, 1)
+//   offset_sigma          1.0    per-candidate perturbation of every centre (normal, pixels)
+//   rotation_sigma        3.0    ... of every rotation about z (normal, degrees)
+//   tilt_sigma            1.0    ... of every rotation about x and y (normal, degrees)
+//   tilt_max              30     rotations about x and y stay within [-tilt_max, tilt_max];
+//                                new instances draw them uniformly there (0: flat shapes)
+//   perturb_probability   1.0    chance that an instance is perturbed in a candidate (the
+//                                paper perturbs every instance: 1)
+//
+// Heuristics (R, the cells' g and the probabilities) are computed once per reference and reused
+// until a candidate is accepted. Candidate k of iteration i draws every number from
+// Stream(seed, i, k, Purpose::Propose), so results never depend on the thread count.
+#include "strategies/cell_heuristic/cell_heuristic.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "framework/core/error.h"
+#include "framework/objective/mean_abs_difference.h"
+
+namespace lp {
+
+double create_probability(double g, double lambda_cre) {
+  return g > lambda_cre ? std::min(1.0, (g - lambda_cre) / (1.0 - lambda_cre)) : 0.0;
+}
+
+double delete_probability(double g, double lambda_del) {
+  return g < lambda_del ? std::min(1.0, (g - lambda_del) / (-1.0 - lambda_del)) : 0.0;
+}
+
+CellHeuristic::Options CellHeuristic::Options::from_json(const Json& block, const std::string& source,
+                                                         const std::string& pointer) {
+  ObjectReader r(block, source, pointer);
+  r.allow({"type"});
+  Options o;
+  auto int_in = [&](const char* key, int fallback, long long lo, long long hi) {
+    const long long v = r.integer(key, fallback);
+    if (v < lo || v > hi) r.fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(v);
+  };
+  o.candidates = int_in("candidates", o.candidates, 1, 4096);
+  o.cell_size = int_in("cell_size", o.cell_size, 1, 1 << 16);
+  o.initial_count = int_in("initial_count", o.initial_count, 0, 1'000'000);
+  o.max_instances = int_in("max_instances", o.max_instances, 1, 1'000'000);
+  for (auto [key, field] : {std::pair{"instance_cell_factor", &o.instance_cell_factor}, {"lambda_cre", &o.lambda_cre},
+                            {"lambda_inc", &o.lambda_inc}, {"lambda_rec", &o.lambda_rec}, {"lambda_del", &o.lambda_del},
+                            {"scale_min", &o.scale_min}, {"scale_max", &o.scale_max}, {"scale_step", &o.scale_step},
+                            {"offset_sigma", &o.offset_sigma}, {"rotation_sigma", &o.rotation_sigma},
+                            {"tilt_sigma", &o.tilt_sigma}, {"tilt_max", &o.tilt_max},
+                            {"perturb_probability", &o.perturb_probability}})
+    *field = r.number(key, *field);
+  r.finish();
+  o.validate(source, pointer);
+  return o;
+}
+
+void CellHeuristic::Options::validate(const std::string& source, const std::string& pointer) const {
+  auto bad = [&](const char* key, double v, const std::string& what) {
+    fail_input(source, pointer_join(pointer, key) + " = " + quote_number(v) + ": " + what);
+  };
+  const std::string chain = "-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1";
+  if (!(lambda_del > -1.0 && lambda_del <= lambda_rec))
+    bad("lambda_del", lambda_del, "must satisfy -1 < lambda_del <= lambda_rec (" + quote_number(lambda_rec) + ") <= 0");
+  if (!(lambda_rec <= 0.0)) bad("lambda_rec", lambda_rec, "must satisfy lambda_del <= lambda_rec <= 0 (" + chain + ")");
+  if (!(lambda_inc >= 0.0 && lambda_inc <= lambda_cre))
+    bad("lambda_inc", lambda_inc, "must satisfy 0 <= lambda_inc <= lambda_cre (" + quote_number(lambda_cre) + ") < 1");
+  if (!(lambda_cre < 1.0)) bad("lambda_cre", lambda_cre, "must satisfy lambda_inc <= lambda_cre < 1 (" + chain + ")");
+  if (candidates < 1) bad("candidates", candidates, "must be >= 1");
+  if (cell_size < 1) bad("cell_size", cell_size, "must be >= 1");
+  if (!(instance_cell_factor > 0.0)) bad("instance_cell_factor", instance_cell_factor, "must be > 0");
+  if (initial_count > max_instances)
+    bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
+  if (!(scale_min > 0.0)) bad("scale_min", scale_min, "must be > 0");
+  if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
+  if (!(scale_step >= 0.0 && scale_step < 1.0)) bad("scale_step", scale_step, "must be in [0, 1)");
+  if (!(offset_sigma >= 0.0)) bad("offset_sigma", offset_sigma, "must be >= 0");
+  if (!(rotation_sigma >= 0.0)) bad("rotation_sigma", rotation_sigma, "must be >= 0");
+  if (!(tilt_sigma >= 0.0)) bad("tilt_sigma", tilt_sigma, "must be >= 0");
+  if (!(tilt_max >= 0.0 && tilt_max < 90.0)) bad("tilt_max", tilt_max, "must be in [0, 90)");
+  if (!(perturb_probability >= 0.0 && perturb_probability <= 1.0))
+    bad("perturb_probability", perturb_probability, "must be in [0, 1]");
+}
+
+CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& options, const Image& guide,
+                                             const ShapeSet& shapes, std::uint64_t seed)
+    : o_(options), guide_(guide), shapes_(shapes), seed_(seed) {}
+
+void CellHeuristicProposer::prepare(const Pattern& reference, double) {
+  map_.compute(guide_, render_mask(reference, shapes_, raster_));
+  cells_ = compute_cell_indices(map_, reference, o_.cell_size, o_.instance_cell_factor);
+  p_delete_.resize(cells_.instance.size());
+  for (std::size_t i = 0; i < cells_.instance.size(); ++i) p_delete_[i] = delete_probability(cells_.instance[i], o_.lambda_del);
+  creatable_.clear();
+  for (int r = 0; r < cells_.rows; ++r)
+    for (int q = 0; q < cells_.columns; ++q) {
+      const double p = create_probability(cells_.lattice[static_cast<std::size_t>(r) * cells_.columns + q], o_.lambda_cre);
+      if (p <= 0.0) continue;
+      int x0, y0, x1, y1;
+      cells_.lattice_cell(q, r, reference.width, reference.height, x0, y0, x1, y1);
+      creatable_.push_back({double(x0), double(y0), double(x1), double(y1), p});
+    }
+}
+
+Instance CellHeuristicProposer::random_instance(Stream& rng, double x0, double y0, double x1, double y1) const {
+  Instance in;
+  in.x = rng.uniform(x0, x1);
+  in.y = rng.uniform(y0, y1);
+  in.scale = rng.uniform(o_.scale_min, o_.scale_max);
+  in.rotation = {rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-180.0, 180.0)};
+  in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(std::max<std::size_t>(1, shapes_.size()))));
+  return in;
+}
+
+namespace {
+double wrap_degrees(double a) {
+  if (a >= 180.0) a -= 360.0;
+  if (a < -180.0) a += 360.0;
+  return a;
+}
+}  // namespace
+
+void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const {
+  Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
+  out.instances.clear();
+  const double w = reference.width, h = reference.height;
+  const std::size_t n = reference.instances.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double g = cells_.instance[i];
+    if (p_delete_[i] > 0.0 && rng.uniform() < p_delete_[i]) continue;
+    Instance in = reference.instances[i];
+    if (g < o_.lambda_rec) in.scale *= 1.0 - o_.scale_step * rng.uniform();
+    else if (g > o_.lambda_inc) in.scale *= 1.0 + o_.scale_step * rng.uniform();
+    in.scale = std::clamp(in.scale, o_.scale_min, o_.scale_max);
+    if (o_.perturb_probability >= 1.0 || rng.uniform() < o_.perturb_probability) {
+      in.x = std::clamp(in.x + o_.offset_sigma * rng.normal(), 0.0, w);
+      in.y = std::clamp(in.y + o_.offset_sigma * rng.normal(), 0.0, h);
+      in.rotation[2] = wrap_degrees(in.rotation[2] + o_.rotation_sigma * rng.normal());
+      if (o_.tilt_max > 0.0) {
+        in.rotation[0] = std::clamp(in.rotation[0] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
+        in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
+      }
+    }
+    out.instances.push_back(in);
+  }
+  for (const auto& c : creatable_) {
+    if (out.instances.size() >= static_cast<std::size_t>(o_.max_instances)) break;
+    if (rng.uniform() < c.p) out.instances.push_back(random_instance(rng, c.x0, c.y0, c.x1, c.y1));
+  }
+}
+
+Pattern CellHeuristic::random_start(const Pattern& frame, int shape_count, std::uint64_t seed) const {
+  Pattern p = frame;
+  p.instances.clear();
+  Image none;
+  ShapeSet shapes(static_cast<std::size_t>(std::max(1, shape_count)));
+  CellHeuristicProposer maker(options_, none, shapes, seed);
+  Stream rng(seed, 0, 0, Purpose::InitialPattern);
+  for (int i = 0; i < options_.initial_count; ++i)
+    p.instances.push_back(maker.random_instance(rng, 0.0, 0.0, frame.width, frame.height));
+  return p;
+}
+
+RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+  if (inout.instances.empty()) inout = random_start(inout, static_cast<int>(problem.shapes.size()), problem.seed);
+  CellHeuristicProposer proposer(options_, problem.guide, problem.shapes, problem.seed);
+  LoopSettings settings{name(), options_.candidates, problem.seed};
+  return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);
+}
+
+}  // namespace lp

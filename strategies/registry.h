@@ -1,0 +1,21 @@
+#pragma once
+// The one explicit list of strategies (no self-registering statics: the linker drops them from
+// static libraries). A strategy is made from its JSON block, {"type": NAME, ...options}; an
+// unknown type or an unknown option is an InputError naming the JSON pointer.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/core/json_reader.h"
+#include "framework/optimize/strategy.h"
+
+namespace lp {
+
+// `block` is the config's "strategy" object found at `pointer` ("/strategy") in `source`.
+// A missing "type" means the default, "cell_heuristic".
+std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& source, const std::string& pointer);
+
+std::vector<std::string> strategy_names();
+inline constexpr const char* kDefaultStrategy = "cell_heuristic";
+
+}  // namespace lp
