@@ -13,6 +13,16 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
 if(NOT LIGHTPLAN_GIT_COMMIT)
   set(LIGHTPLAN_GIT_COMMIT "unknown")
 endif()
+# Whether tracked files differed from the commit when CMake last configured (1), or unknown (-1).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} status --porcelain --untracked-files=no
+                OUTPUT_VARIABLE _git_status RESULT_VARIABLE _git_status_rc ERROR_QUIET)
+if(NOT _git_status_rc EQUAL 0)
+  set(LIGHTPLAN_GIT_DIRTY -1)
+elseif(_git_status STREQUAL "")
+  set(LIGHTPLAN_GIT_DIRTY 0)
+else()
+  set(LIGHTPLAN_GIT_DIRTY 1)
+endif()
 configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lightplan/build_info.h @ONLY)
 
 add_library(lightplan_framework STATIC ${_sources})

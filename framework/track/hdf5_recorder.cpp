@@ -1,0 +1,264 @@
+#include "framework/track/hdf5_recorder.h"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "framework/core/json_reader.h"
+#include "framework/track/hdf5_util.h"
+#include "framework/track/run_metadata.h"
+#include "lightplan/build_info.h"
+
+namespace lp {
+
+namespace {
+
+using h5::check;
+using h5::check_status;
+using h5::Handle;
+using Clock = std::chrono::steady_clock;
+
+// SWMR needs the 1.10 file format at least.
+Handle swmr_access_props() {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
+  check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "request the SWMR file format");
+  return fapl;
+}
+
+Handle group(hid_t file, const char* name) {
+  return Handle(check(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Gclose);
+}
+
+h5::InstanceRow to_row(const Instance& in) {
+  h5::InstanceRow r{};
+  r.x = in.x;
+  r.y = in.y;
+  r.scale = in.scale;
+  for (int k = 0; k < 3; ++k) r.rotation[k] = in.rotation[k], r.color[k] = in.color[k];
+  r.shape = in.shape;
+  return r;
+}
+
+}  // namespace
+
+Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track)
+    : path_(path), track_(track), candidates_(meta.candidates) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle fapl = swmr_access_props();
+  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
+  const hid_t f = file;
+  h5::set_string_attribute(f, "schema", kRunSchema);
+  h5::set_int_attribute(f, "schema_version", kRunSchemaVersion);
+  h5::set_string_attribute(f, "run_id", meta.run_id);
+  h5::set_string_attribute(f, "strategy", meta.strategy);
+  h5::set_uint_attribute(f, "seed", meta.seed);
+  h5::set_string_attribute(f, "config", meta.config_json);
+  h5::set_string_attribute(f, "git_commit", build::git_commit);
+  h5::set_int_attribute(f, "git_dirty", build::git_dirty);
+  h5::set_string_attribute(f, "lightplan_version", build::version);
+  h5::set_string_attribute(f, "library_versions", library_versions());
+  h5::set_string_attribute(f, "host", meta.host);
+  h5::set_int_attribute(f, "threads", meta.threads);
+  h5::set_int_attribute(f, "candidates", meta.candidates);
+  h5::set_string_attribute(f, "guide_path", meta.guide_path);
+  h5::set_string_attribute(f, "guide_sha1", meta.guide_sha1);
+  h5::set_string_attribute(f, "start_time", meta.start_time);
+  h5::set_string_attribute(f, "end_time", "");
+  h5::set_string_attribute(f, "status", "running");
+  h5::set_string_attribute(f, "stop_reason", "");
+
+  const int K = std::max(1, meta.candidates);
+  {
+    Handle it = group(f, "iterations");
+    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K));
+    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 1024);
+    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
+    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
+    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
+  }
+  Handle rows = h5::instance_row_type();
+  Handle packed(check(H5Tcopy(rows), "copy the instance type"), H5Tclose);
+  check_status(H5Tpack(packed), "pack the instance type");
+  {
+    Handle pg = group(f, "pattern");
+    h5::set_int_attribute(pg, "width", meta.width);
+    h5::set_int_attribute(pg, "height", meta.height);
+    h5::set_string_attribute(pg, "shapes", Json(meta.shapes).dump());
+    h5::create_table(pg, "final", packed, 0, 1024);
+  }
+  {
+    Handle rg = group(f, "references");
+    h5::create_table(rg, "instances", packed, 0, 4096);
+    for (const char* name : {"iteration", "first", "count"}) h5::create_table(rg, name, H5T_STD_I64LE, 0, 256);
+  }
+  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the new run file");
+  check_status(H5Fstart_swmr_write(f), "switch the run file to SWMR writing");
+  // The writer thread owns the file from here on; it closes it when the run ends.
+  file_ = file.release();
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+Hdf5Recorder::~Hdf5Recorder() {
+  if (!finished_) {
+    try {
+      fail("the run ended without a summary");
+    } catch (...) {
+    }
+  }
+}
+
+void Hdf5Recorder::push(Message m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  queue_.push_back(std::move(m));
+  if (queue_.size() >= 4096) wake_.notify_one();
+}
+
+Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& reference) {
+  Message m;
+  m.kind = Message::Row;
+  m.record = record;
+  m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
+  m.record.z_candidates = {};
+  push(std::move(m));
+  if (record.accepted && track_.pattern_every > 0 &&
+      (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every)) {
+    last_snapshot_ = record.iteration;
+    Message s;
+    s.kind = Message::Snapshot;
+    s.iteration = record.iteration;
+    s.instances = reference.instances;
+    push(std::move(s));
+  }
+  return Action::Continue;
+}
+
+void Hdf5Recorder::writer_loop() {
+  try {
+    Handle file(file_, H5Fclose);
+    const auto flush_every = std::chrono::duration<double>(0.5 * track_.flush_every_s);
+    auto last_flush = Clock::now();
+    bool dirty = false;
+    while (true) {
+      std::deque<Message> batch;
+      bool closing;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait_for(lock, std::chrono::milliseconds(200), [&] { return closing_ || queue_.size() >= 4096; });
+        batch.swap(queue_);
+        closing = closing_;
+      }
+      if (!batch.empty()) {
+        write_batch(batch);
+        dirty = true;
+      }
+      if (dirty && (closing || Clock::now() - last_flush >= flush_every)) {
+        check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
+        last_flush = Clock::now();
+        dirty = false;
+      }
+      if (closing) break;
+    }
+  } catch (...) {
+    writer_error_ = std::current_exception();
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.clear();
+  }
+}
+
+void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
+  const hid_t f = static_cast<hid_t>(file_);
+  auto open = [&](const char* name) { return Handle(check(H5Dopen2(f, name, H5P_DEFAULT), name), H5Dclose); };
+  std::vector<double> zc, zmin, zmax, zref, wall;
+  std::vector<std::uint8_t> accepted;
+  std::vector<std::int32_t> instances;
+  std::vector<std::int64_t> evaluations;
+  for (const auto& m : batch) {
+    if (m.kind != Message::Row) continue;
+    zc.insert(zc.end(), m.z.begin(), m.z.end());
+    zc.resize(zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
+    zmin.push_back(m.record.z_min);
+    zmax.push_back(m.record.z_max);
+    zref.push_back(m.record.z_reference);
+    wall.push_back(m.record.wall_s);
+    accepted.push_back(m.record.accepted ? 1 : 0);
+    instances.push_back(m.record.instances);
+    evaluations.push_back(m.record.evaluations);
+  }
+  const auto n = static_cast<std::int64_t>(zmin.size());
+  if (n > 0) {
+    h5::append_rows(open("/iterations/z_candidates"), H5T_NATIVE_DOUBLE, zc.data(), n, candidates_);
+    h5::append_rows(open("/iterations/z_min"), H5T_NATIVE_DOUBLE, zmin.data(), n, 0);
+    h5::append_rows(open("/iterations/z_max"), H5T_NATIVE_DOUBLE, zmax.data(), n, 0);
+    h5::append_rows(open("/iterations/z_reference"), H5T_NATIVE_DOUBLE, zref.data(), n, 0);
+    h5::append_rows(open("/iterations/accepted"), H5T_NATIVE_UINT8, accepted.data(), n, 0);
+    h5::append_rows(open("/iterations/instances"), H5T_NATIVE_INT32, instances.data(), n, 0);
+    h5::append_rows(open("/iterations/evaluations"), H5T_NATIVE_INT64, evaluations.data(), n, 0);
+    h5::append_rows(open("/iterations/wall_s"), H5T_NATIVE_DOUBLE, wall.data(), n, 0);
+  }
+  Handle row_type = h5::instance_row_type();
+  for (const auto& m : batch) {
+    if (m.kind == Message::Row) continue;
+    std::vector<h5::InstanceRow> rows;
+    rows.reserve(m.instances.size());
+    for (const auto& in : m.instances) rows.push_back(to_row(in));
+    const auto count = static_cast<std::int64_t>(rows.size());
+    if (m.kind == Message::Final) {
+      h5::append_rows(open("/pattern/final"), row_type, rows.data(), count, 0);
+      continue;
+    }
+    h5::append_rows(open("/references/instances"), row_type, rows.data(), count, 0);
+    h5::append_rows(open("/references/iteration"), H5T_NATIVE_INT64, &m.iteration, 1, 0);
+    h5::append_rows(open("/references/first"), H5T_NATIVE_INT64, &snapshot_rows_, 1, 0);
+    h5::append_rows(open("/references/count"), H5T_NATIVE_INT64, &count, 1, 0);
+    snapshot_rows_ += count;
+  }
+}
+
+void Hdf5Recorder::end(const RunSummary& summary, const Pattern& best) {
+  Message m;
+  m.kind = Message::Final;
+  m.instances = best.instances;
+  push(std::move(m));
+  finish(stop_reason_is_done(summary.reason) ? "done" : "stopped", stop_reason_name(summary.reason), &summary);
+}
+
+void Hdf5Recorder::fail(const std::string& why) { finish("failed", why, nullptr); }
+
+void Hdf5Recorder::finish(const std::string& status, const std::string& reason, const RunSummary* summary) {
+  if (finished_) return;
+  finished_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
+  std::string final_status = status, final_reason = reason;
+  std::string error;
+  if (writer_error_) {
+    try {
+      std::rethrow_exception(writer_error_);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    final_status = "failed";
+    final_reason = "run file: " + error;
+  }
+  Handle fapl = swmr_access_props();
+  Handle file(check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl), "reopen the run file to close it"), H5Fclose);
+  h5::set_string_attribute(file, "status", final_status);
+  h5::set_string_attribute(file, "stop_reason", final_reason);
+  h5::set_string_attribute(file, "end_time", utc_now_iso8601());
+  if (summary) {
+    h5::set_int_attribute(file, "iterations", summary->iterations);
+    h5::set_int_attribute(file, "evaluations", summary->evaluations);
+    h5::set_int_attribute(file, "accepted", summary->accepted);
+    h5::set_double_attribute(file, "z_initial", summary->z_initial);
+    h5::set_double_attribute(file, "z_final", summary->z_final);
+    h5::set_double_attribute(file, "wall_s", summary->wall_s);
+  }
+  check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
+  if (!error.empty()) throw std::runtime_error(path_.string() + ": " + error);
+}
+
+}  // namespace lp

@@ -1,0 +1,79 @@
+#pragma once
+// The run file (layout: docs/run-file-format.md). One HDF5 file per run, written by one thread:
+// the optimizer only queues rows, so it never waits on the disk. The constructor creates every
+// group, dataset and attribute, then switches the file to SWMR, so a reader can follow the run
+// live and a killed run leaves a file that opens and holds every row older than the last flush
+// (flushed at least once a second).
+//
+// Status: the root attribute "status" is "running" while the SWMR writer has the file (SWMR
+// forbids touching attributes). After the last row, the writer closes the file and reopens it
+// without SWMR to set "status" to done, stopped or failed, "end_time" and the summary. A file
+// whose status is still "running" and that no process is writing was killed.
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "framework/optimize/config.h"
+#include "framework/optimize/observer.h"
+
+namespace lp {
+
+inline constexpr const char* kRunSchema = "lightplan-run";
+inline constexpr int kRunSchemaVersion = 1;
+
+struct RunMetadata {
+  std::string run_id, strategy, config_json, guide_path, guide_sha1, host, start_time;
+  std::uint64_t seed = 0;
+  int threads = 0, candidates = 0, width = 0, height = 0;
+  std::vector<std::string> shapes;
+};
+
+class Hdf5Recorder final : public Observer {
+ public:
+  // Creates `path` (failing if it exists: the caller checked --force and removed it).
+  Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track);
+  ~Hdf5Recorder() override;  // a recorder never closed marks the run "failed"
+  Hdf5Recorder(const Hdf5Recorder&) = delete;
+  Hdf5Recorder& operator=(const Hdf5Recorder&) = delete;
+
+  Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
+  void end(const RunSummary& summary, const Pattern& best) override;
+  // Closes a run that ended without end() (an exception): status "failed".
+  void fail(const std::string& why);
+
+ private:
+  struct Message {
+    enum Kind { Row, Snapshot, Final } kind = Row;
+    IterationRecord record;            // Row (z_candidates points into z)
+    std::vector<double> z;
+    std::int64_t iteration = 0;        // Snapshot
+    std::vector<Instance> instances;   // Snapshot, Final
+  };
+  void push(Message m);
+  void writer_loop();
+  void write_batch(std::deque<Message>& batch);
+  void finish(const std::string& status, const std::string& reason, const RunSummary* summary);
+
+  std::filesystem::path path_;
+  TrackOptions track_;
+  int candidates_ = 0;
+  std::int64_t last_snapshot_ = -1;
+  std::int64_t snapshot_rows_ = 0;
+  bool finished_ = false;
+
+  std::int64_t file_ = -1;  // hid_t, owned by the writer thread while it runs
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Message> queue_;
+  bool closing_ = false;
+  std::exception_ptr writer_error_;
+  std::thread writer_;
+};
+
+}  // namespace lp

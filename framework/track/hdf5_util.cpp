@@ -1,0 +1,106 @@
+#include "framework/track/hdf5_util.h"
+
+#include <cstddef>
+#include <stdexcept>
+
+namespace lp::h5 {
+
+hid_t check(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  return id;
+}
+
+void check_status(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+}
+
+Handle vl_string_type() {
+  Handle t(check(H5Tcopy(H5T_C_S1), "copy the string type"), H5Tclose);
+  check_status(H5Tset_size(t, H5T_VARIABLE), "make a string type");
+  check_status(H5Tset_cset(t, H5T_CSET_UTF8), "make a UTF-8 string type");
+  return t;
+}
+
+Handle instance_row_type() {
+  Handle t(check(H5Tcreate(H5T_COMPOUND, sizeof(InstanceRow)), "create the instance type"), H5Tclose);
+  const hsize_t three = 3;
+  Handle d3(check(H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &three), "create a double[3] type"), H5Tclose);
+  Handle f3(check(H5Tarray_create2(H5T_NATIVE_FLOAT, 1, &three), "create a float[3] type"), H5Tclose);
+  check_status(H5Tinsert(t, "x", offsetof(InstanceRow, x), H5T_NATIVE_DOUBLE), "build the instance type");
+  check_status(H5Tinsert(t, "y", offsetof(InstanceRow, y), H5T_NATIVE_DOUBLE), "build the instance type");
+  check_status(H5Tinsert(t, "scale", offsetof(InstanceRow, scale), H5T_NATIVE_DOUBLE), "build the instance type");
+  check_status(H5Tinsert(t, "rotation", offsetof(InstanceRow, rotation), d3), "build the instance type");
+  check_status(H5Tinsert(t, "shape", offsetof(InstanceRow, shape), H5T_NATIVE_INT32), "build the instance type");
+  check_status(H5Tinsert(t, "color", offsetof(InstanceRow, color), f3), "build the instance type");
+  return t;
+}
+
+namespace {
+Handle open_or_create_attribute(hid_t object, const char* name, hid_t type) {
+  if (H5Aexists(object, name) > 0) check_status(H5Adelete(object, name), "replace an attribute");
+  Handle space(check(H5Screate(H5S_SCALAR), "create a scalar space"), H5Sclose);
+  return Handle(check(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+}
+}  // namespace
+
+void set_string_attribute(hid_t object, const char* name, const std::string& value) {
+  Handle t = vl_string_type();
+  Handle a = open_or_create_attribute(object, name, t);
+  const char* p = value.c_str();
+  check_status(H5Awrite(a, t, &p), name);
+}
+
+void set_int_attribute(hid_t object, const char* name, std::int64_t value) {
+  Handle a = open_or_create_attribute(object, name, H5T_STD_I64LE);
+  check_status(H5Awrite(a, H5T_NATIVE_INT64, &value), name);
+}
+
+void set_uint_attribute(hid_t object, const char* name, std::uint64_t value) {
+  Handle a = open_or_create_attribute(object, name, H5T_STD_U64LE);
+  check_status(H5Awrite(a, H5T_NATIVE_UINT64, &value), name);
+}
+
+void set_double_attribute(hid_t object, const char* name, double value) {
+  Handle a = open_or_create_attribute(object, name, H5T_IEEE_F64LE);
+  check_status(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), name);
+}
+
+std::string get_string_attribute(hid_t object, const char* name) {
+  Handle a(check(H5Aopen(object, name, H5P_DEFAULT), name), H5Aclose);
+  Handle t = vl_string_type();
+  char* p = nullptr;
+  check_status(H5Aread(a, t, &p), name);
+  std::string s = p ? p : "";
+  H5free_memory(p);
+  return s;
+}
+
+void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows) {
+  const int rank = columns > 0 ? 2 : 1;
+  hsize_t dims[2] = {0, static_cast<hsize_t>(columns)};
+  hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(columns)};
+  hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(columns)};
+  Handle space(check(H5Screate_simple(rank, dims, maxdims), name), H5Sclose);
+  Handle props(check(H5Pcreate(H5P_DATASET_CREATE), name), H5Pclose);
+  check_status(H5Pset_chunk(props, rank, chunk), name);
+  Handle ds(check(H5Dcreate2(parent, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT), name), H5Dclose);
+}
+
+void append_rows(hid_t dataset, hid_t type, const void* data, std::int64_t rows, std::int64_t columns) {
+  if (rows <= 0) return;
+  const int rank = columns > 0 ? 2 : 1;
+  Handle old_space(check(H5Dget_space(dataset), "read a table's size"), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(old_space, dims, nullptr);
+  const hsize_t start_row = dims[0];
+  hsize_t new_dims[2] = {start_row + static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
+  check_status(H5Dset_extent(dataset, new_dims), "extend a table");
+  Handle file_space(check(H5Dget_space(dataset), "read a table's size"), H5Sclose);
+  hsize_t start[2] = {start_row, 0};
+  hsize_t count[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
+  check_status(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr), "select rows");
+  Handle mem_space(check(H5Screate_simple(rank, count, nullptr), "make a row space"), H5Sclose);
+  check_status(H5Dwrite(dataset, type, mem_space, file_space, H5P_DEFAULT, data), "append rows");
+}
+
+}  // namespace lp::h5

@@ -1,0 +1,29 @@
+#pragma once
+// The progress line: on a terminal one line rewritten in place a few times a second; otherwise
+// (a log, a pipe) a plain line every few seconds.
+#include <chrono>
+#include <cstdio>
+
+#include "framework/optimize/observer.h"
+#include "framework/optimize/strategy.h"
+
+namespace lp {
+
+class ProgressObserver final : public Observer {
+ public:
+  ProgressObserver(std::FILE* out, bool terminal, const Budget& budget, double plain_every_s = 5.0);
+  void begin(const RunInfo& info, const Pattern& initial) override;
+  Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
+  void end(const RunSummary& summary, const Pattern& best) override;
+
+ private:
+  std::FILE* out_;
+  bool terminal_;
+  Budget budget_;
+  double every_s_;
+  double last_print_s_ = 0.0;
+  std::int64_t last_iteration_ = 0, last_evaluations_ = 0, window_accepted_ = 0;
+  bool printed_ = false;
+};
+
+}  // namespace lp
