@@ -4,6 +4,7 @@ namespace lp::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
+      {"optimize", "fill a guide image with shape instances (the paper's stochastic optimization)", cmd_optimize},
       {"render", "render a pattern file to an image", cmd_render},
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
   };

@@ -17,6 +17,7 @@ struct Command {
 // The one explicit list, in the order --help shows them (commands.cpp).
 const std::vector<Command>& commands();
 
+int cmd_optimize(int argc, char** argv, int first);
 int cmd_render(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 
