@@ -76,13 +76,17 @@ void CellHeuristic::Options::validate(const std::string& source, const std::stri
   auto bad = [&](const char* key, double v, const std::string& what) {
     fail_input(source, pointer_join(pointer, key) + " = " + quote_number(v) + ": " + what);
   };
-  const std::string chain = "-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1";
+  auto both = [](const char* a, double va, const char* b, double vb) {
+    return std::string(" (") + a + " = " + quote_number(va) + ", " + b + " = " + quote_number(vb) + ")";
+  };
   if (!(lambda_del > -1.0 && lambda_del <= lambda_rec))
-    bad("lambda_del", lambda_del, "must satisfy -1 < lambda_del <= lambda_rec (" + quote_number(lambda_rec) + ") <= 0");
-  if (!(lambda_rec <= 0.0)) bad("lambda_rec", lambda_rec, "must satisfy lambda_del <= lambda_rec <= 0 (" + chain + ")");
+    bad("lambda_del", lambda_del, "must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = " + quote_number(lambda_rec) + ")");
+  if (!(lambda_rec <= 0.0))
+    bad("lambda_rec", lambda_rec, "must satisfy lambda_del <= lambda_rec <= 0 <= lambda_inc" + both("lambda_del", lambda_del, "lambda_inc", lambda_inc));
   if (!(lambda_inc >= 0.0 && lambda_inc <= lambda_cre))
-    bad("lambda_inc", lambda_inc, "must satisfy 0 <= lambda_inc <= lambda_cre (" + quote_number(lambda_cre) + ") < 1");
-  if (!(lambda_cre < 1.0)) bad("lambda_cre", lambda_cre, "must satisfy lambda_inc <= lambda_cre < 1 (" + chain + ")");
+    bad("lambda_inc", lambda_inc, "must satisfy 0 <= lambda_inc <= lambda_cre < 1 (lambda_cre = " + quote_number(lambda_cre) + ")");
+  if (!(lambda_cre < 1.0))
+    bad("lambda_cre", lambda_cre, "must satisfy lambda_inc <= lambda_cre < 1 (lambda_inc = " + quote_number(lambda_inc) + ")");
   if (candidates < 1) bad("candidates", candidates, "must be >= 1");
   if (cell_size < 1) bad("cell_size", cell_size, "must be >= 1");
   if (!(instance_cell_factor > 0.0)) bad("instance_cell_factor", instance_cell_factor, "must be > 0");

@@ -1,0 +1,333 @@
+// The optimization framework and the paper's cell-heuristic strategy, in process (no files).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "framework/core/error.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/optimize/config.h"
+#include "strategies/cell_heuristic/cell_heuristic.h"
+#include "strategies/registry.h"
+#include "tests/support/random_pattern.h"
+
+namespace lp {
+namespace {
+
+Image soft_guide(int w, int h) {
+  Image g(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double dx = x - 0.4 * w, dy = y - 0.5 * h;
+      g.at(x, y) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 0.18 * w * 0.18 * w)));
+    }
+  return g;
+}
+
+Pattern frame(int w, int h) {
+  Pattern p;
+  p.width = w;
+  p.height = h;
+  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
+  return p;
+}
+
+struct Recording : Observer {
+  std::vector<double> z_reference, z_all;
+  std::vector<int> accepted;
+  Action on_iteration(const IterationRecord& r, const Pattern&) override {
+    z_reference.push_back(r.z_reference);
+    z_all.insert(z_all.end(), r.z_candidates.begin(), r.z_candidates.end());
+    accepted.push_back(r.accepted);
+    return Action::Continue;
+  }
+};
+
+struct Outcome {
+  Recording rec;
+  Pattern pattern;
+  RunSummary summary;
+};
+
+Outcome run_with_threads(int threads, std::int64_t iterations, std::uint64_t seed = 7) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const Image guide = soft_guide(128, 128);
+  const ShapeSet shapes = test::builtin_shapes();
+  MeanAbsDifference objective(guide, shapes);
+  CellHeuristic::Options o;
+  o.cell_size = 16;
+  o.scale_min = 4;
+  o.scale_max = 16;
+  CellHeuristic strategy(o);
+  Outcome out;
+  out.pattern = frame(128, 128);
+  Budget b;
+  b.max_iterations = iterations;
+  out.summary = strategy.run(Problem{objective, guide, shapes, seed}, out.pattern, b, {&out.rec});
+  return out;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+bool same_pattern(const Pattern& a, const Pattern& b) {
+  if (a.instances.size() != b.instances.size()) return false;
+  for (std::size_t i = 0; i < a.instances.size(); ++i) {
+    const Instance &p = a.instances[i], &q = b.instances[i];
+    if (std::memcmp(&p.x, &q.x, sizeof p.x) || std::memcmp(&p.y, &q.y, sizeof p.y) ||
+        std::memcmp(&p.scale, &q.scale, sizeof p.scale) || p.rotation != q.rotation || p.shape != q.shape)
+      return false;
+  }
+  return true;
+}
+
+TEST(StochasticLoop, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
+  const Outcome one = run_with_threads(1, 80), two = run_with_threads(2, 80), eight = run_with_threads(8, 80);
+  ASSERT_EQ(one.rec.z_all.size(), 80u * 12u);
+  EXPECT_TRUE(same_bits(one.rec.z_all, two.rec.z_all));
+  EXPECT_TRUE(same_bits(one.rec.z_all, eight.rec.z_all));
+  EXPECT_TRUE(same_bits(one.rec.z_reference, eight.rec.z_reference));
+  EXPECT_TRUE(same_pattern(one.pattern, two.pattern));
+  EXPECT_TRUE(same_pattern(one.pattern, eight.pattern));
+  EXPECT_GT(one.summary.accepted, 0);
+  const Outcome other = run_with_threads(2, 80, 8);
+  EXPECT_FALSE(same_bits(one.rec.z_all, other.rec.z_all));  // the seed matters
+}
+
+TEST(StochasticLoop, ReferenceZNeverRisesAndImproves) {
+  const Outcome o = run_with_threads(2, 150);
+  for (std::size_t i = 1; i < o.rec.z_reference.size(); ++i) EXPECT_LE(o.rec.z_reference[i], o.rec.z_reference[i - 1]);
+  EXPECT_LT(o.summary.z_final, o.summary.z_initial);
+  EXPECT_EQ(o.summary.z_final, o.rec.z_reference.back());
+  // The pattern handed back is the one whose z was reported.
+  const Image guide = soft_guide(128, 128);
+  MeanAbsDifference objective(guide, test::builtin_shapes());
+  Scratch s;
+  EXPECT_EQ(objective.evaluate(o.pattern, s), o.summary.z_final);
+}
+
+TEST(StochasticLoop, StopsAtZ0AndOnInterrupt) {
+  const Image guide = soft_guide(64, 64);
+  const ShapeSet shapes = test::builtin_shapes();
+  MeanAbsDifference objective(guide, shapes);
+  CellHeuristic strategy({});
+  Pattern p = frame(64, 64);
+  Budget b;
+  b.z0 = 1.0;  // any pattern is good enough
+  EXPECT_EQ(strategy.run(Problem{objective, guide, shapes, 1}, p, b, {}).reason, StopReason::Converged);
+  std::atomic<bool> stop{true};
+  Budget c;
+  c.interrupt = &stop;
+  Pattern q = frame(64, 64);
+  const RunSummary s = strategy.run(Problem{objective, guide, shapes, 1}, q, c, {});
+  EXPECT_EQ(s.reason, StopReason::Interrupted);
+  EXPECT_EQ(s.iterations, 0);
+}
+
+TEST(CellHeuristic, ProbabilityFormulasMatchThePaper) {
+  EXPECT_DOUBLE_EQ(create_probability(0.65, 0.3), 0.5);  // (0.65 - 0.3) / (1 - 0.3)
+  EXPECT_DOUBLE_EQ(create_probability(1.0, 0.3), 1.0);
+  EXPECT_EQ(create_probability(0.3, 0.3), 0.0);  // only g > lambda_cre creates
+  EXPECT_EQ(create_probability(-0.5, 0.3), 0.0);
+  EXPECT_DOUBLE_EQ(delete_probability(-0.65, -0.3), 0.5);  // (-0.65 + 0.3) / (-1 + 0.3)
+  EXPECT_DOUBLE_EQ(delete_probability(-1.0, -0.3), 1.0);
+  EXPECT_EQ(delete_probability(-0.3, -0.3), 0.0);
+  EXPECT_EQ(delete_probability(0.5, -0.3), 0.0);
+  EXPECT_NEAR(delete_probability(-0.55, -0.5), 0.1, 1e-12);
+}
+
+TEST(CellHeuristic, CreatesOnlyInTheCellThatNeedsLight) {
+  Image guide(128, 128, 1, 0.0f);
+  for (int y = 64; y < 96; ++y)
+    for (int x = 32; x < 64; ++x) guide.at(x, y) = 1.0f;  // lattice cell (column 1, row 2) all white
+  const ShapeSet shapes = test::builtin_shapes();
+  CellHeuristic::Options o;  // cell_size 32
+  o.offset_sigma = 0;
+  CellHeuristicProposer proposer(o, guide, shapes, 3);
+  Pattern ref = frame(128, 128);
+  proposer.prepare(ref, 0.0);
+  EXPECT_DOUBLE_EQ(proposer.cells().lattice[2 * 4 + 1], 1.0);
+  Pattern out = ref;
+  for (int k = 0; k < 50; ++k) {
+    proposer.propose(ref, 0, k, out);
+    ASSERT_EQ(out.instances.size(), 1u);  // p_cre = 1 there, 0 everywhere else
+    const Instance& in = out.instances[0];
+    EXPECT_GE(in.x, 32);
+    EXPECT_LT(in.x, 64);
+    EXPECT_GE(in.y, 64);
+    EXPECT_LT(in.y, 96);
+    EXPECT_GE(in.scale, o.scale_min);
+    EXPECT_LE(in.scale, o.scale_max);
+  }
+}
+
+TEST(CellHeuristic, CreationRateFollowsPCre) {
+  Image guide(64, 64, 1, 0.65f);  // one 64-pixel cell with g = 0.65: p_cre = 0.5
+  CellHeuristic::Options o;
+  o.cell_size = 64;
+  const ShapeSet shapes = test::builtin_shapes();
+  CellHeuristicProposer proposer(o, guide, shapes, 5);
+  Pattern ref = frame(64, 64), out = ref;
+  proposer.prepare(ref, 0.0);
+  int created = 0;
+  const int n = 2000;
+  for (int k = 0; k < n; ++k) {
+    proposer.propose(ref, 1, k, out);
+    created += static_cast<int>(out.instances.size());
+  }
+  EXPECT_NEAR(created / double(n), 0.5, 0.05);
+}
+
+TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
+  Image guide(128, 128, 1, 0.0f);  // black: every covered pixel is too much light
+  const ShapeSet shapes = test::builtin_shapes();
+  CellHeuristic::Options o;
+  o.offset_sigma = o.rotation_sigma = o.tilt_sigma = 0;
+  Pattern ref = frame(128, 128);
+  Instance sq;  // a square fills its own instance cell: g = -1, p_del = 1
+  sq.shape = 1;
+  sq.x = 40;
+  sq.y = 40;
+  sq.scale = 20;
+  ref.instances.push_back(sq);
+  CellHeuristicProposer black(o, guide, shapes, 1);
+  black.prepare(ref, 0.0);
+  EXPECT_DOUBLE_EQ(black.cells().instance[0], -1.0);
+  Pattern out = ref;
+  for (int k = 0; k < 20; ++k) {
+    black.propose(ref, 0, k, out);
+    EXPECT_TRUE(out.instances.empty());
+  }
+  // Grey guide: the covered cell has g = 0.5 - 1 = -0.5, above lambda_del = -0.6 (kept) and below lambda_rec
+  // (shrunk). lambda_cre = 0.99 keeps the empty lattice cells (g = 0.5) from creating.
+  Image grey(128, 128, 1, 0.5f);
+  o.lambda_del = -0.6;
+  o.lambda_cre = 0.99;
+  CellHeuristicProposer half(o, grey, shapes, 1);
+  half.prepare(ref, 0.0);
+  for (int k = 0; k < 20; ++k) {
+    half.propose(ref, 0, k, out);
+    ASSERT_EQ(out.instances.size(), 1u);
+    EXPECT_LE(out.instances[0].scale, sq.scale);
+  }
+  // White guide: a circle leaves its cell's corners dark, so g > lambda_inc and it grows.
+  Image white(128, 128, 1, 1.0f);
+  Pattern ref2 = frame(128, 128);
+  Instance c = sq;
+  c.shape = 2;
+  ref2.instances.push_back(c);
+  o.max_instances = 1;  // the white lattice cells would create: the cap stops them
+  CellHeuristicProposer grow(o, white, shapes, 1);
+  grow.prepare(ref2, 0.0);
+  EXPECT_GT(grow.cells().instance[0], o.lambda_inc);
+  for (int k = 0; k < 20; ++k) {
+    grow.propose(ref2, 0, k, out);
+    ASSERT_EQ(out.instances.size(), 1u);
+    EXPECT_GE(out.instances[0].scale, c.scale);
+  }
+}
+
+TEST(CellHeuristic, HeuristicsAreComputedOncePerReference) {
+  // Proposals for one reference depend only on (seed, iteration, candidate): re-proposing gives the same candidate.
+  const Image guide = soft_guide(96, 96);
+  const ShapeSet shapes = test::builtin_shapes();
+  CellHeuristic strategy({});
+  const Pattern ref = strategy.random_start(frame(96, 96), 3, 9);
+  CellHeuristicProposer p(strategy.options(), guide, shapes, 9);
+  p.prepare(ref, 0.0);
+  Pattern a = ref, b = ref;
+  p.propose(ref, 4, 2, a);
+  p.propose(ref, 4, 2, b);
+  EXPECT_TRUE(same_pattern(a, b));
+  p.propose(ref, 5, 2, b);
+  EXPECT_FALSE(same_pattern(a, b));
+}
+
+std::string option_error(const std::string& json) {
+  try {
+    CellHeuristic::Options::from_json(Json::parse(json), "config.json", "/strategy");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CellHeuristic, OptionsAreValidatedWithTheFieldNamed) {
+  EXPECT_EQ(option_error(R"({"lambda_del": 0.3})"),
+            "config.json: /strategy/lambda_del = 0.3: must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = -0.05)");
+  EXPECT_NE(option_error(R"({"lambda_del": -1})").find("/strategy/lambda_del = -1"), std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_rec": 0.1})").find("/strategy/lambda_rec = 0.1"), std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_inc": -0.1})").find("/strategy/lambda_inc = -0.1"), std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_inc": 0.5})").find("/strategy/lambda_inc = 0.5"), std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_cre": 1})").find("/strategy/lambda_cre = 1"), std::string::npos);
+  EXPECT_NE(option_error(R"({"candidates": 0})").find("/strategy/candidates = 0"), std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_cre": "nan"})").find("/strategy/lambda_cre = \"nan\": must be a number"),
+            std::string::npos);
+  EXPECT_NE(option_error(R"({"lambda_creat": 0.3})").find("/strategy/lambda_creat: unknown key"), std::string::npos);
+  EXPECT_NE(option_error(R"({"scale_min": 10, "scale_max": 5})").find("/strategy/scale_max"), std::string::npos);
+  EXPECT_EQ(option_error(R"({"type": "cell_heuristic", "lambda_del": -1e-9, "lambda_rec": 0, "lambda_inc": 0,
+                             "lambda_cre": 0.999})"), "");
+}
+
+TEST(Registry, MakesStrategiesByNameAndRejectsUnknownTypes) {
+  auto s = make_strategy(Json::parse(R"({"type": "cell_heuristic", "candidates": 5})"), "c.json", "/strategy");
+  EXPECT_EQ(s->name(), "cell_heuristic");
+  EXPECT_EQ(s->candidates(), 5);
+  EXPECT_EQ(make_strategy(Json::object(), "c.json", "/strategy")->candidates(), 12);  // the paper's K
+  try {
+    make_strategy(Json::parse(R"({"type": "genetic"})"), "c.json", "/strategy");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic)"),
+              std::string::npos);
+  }
+}
+
+TEST(RunConfig, OverridesAndDefaults) {
+  Json doc = Json::object();
+  apply_override(doc, "strategy.lambda_cre=0.4");
+  apply_override(doc, "stop.max_seconds=2");
+  apply_override(doc, "guide.path=plan.png");
+  apply_override(doc, "metadata.note=hello world");
+  EXPECT_EQ(doc["strategy"]["lambda_cre"], 0.4);
+  EXPECT_EQ(doc["guide"]["path"], "plan.png");
+  EXPECT_EQ(doc["metadata"]["note"], "hello world");  // not JSON: taken as a string
+  const RunConfig c = read_run_config(doc, "c.json", "/base");
+  EXPECT_EQ(c.guide_path, "/base/plan.png");
+  EXPECT_EQ(c.stop.max_seconds, 2.0);
+  EXPECT_EQ(c.shapes.size(), 3u);
+  EXPECT_THROW(apply_override(doc, "novalue"), InputError);
+  EXPECT_THROW(apply_override(doc, "guide.path.x=1"), InputError);
+  int w = 0, h = 0;
+  default_render_size(1024, 768, 512, w, h);
+  EXPECT_EQ(w, 512);
+  EXPECT_EQ(h, 384);
+  default_render_size(300, 200, 512, w, h);
+  EXPECT_EQ(w, 300);
+}
+
+std::string config_error(const std::string& json) {
+  try {
+    read_run_config(Json::parse(json), "c.json", "/");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunConfig, BadValuesNameTheirField) {
+  EXPECT_NE(config_error(R"({"sede": 1})").find("c.json: /sede: unknown key"), std::string::npos);
+  EXPECT_NE(config_error(R"({"seed": "one"})").find("/seed"), std::string::npos);
+  EXPECT_NE(config_error(R"({"stop": {"max_seconds": -1}})").find("/stop/max_seconds = -1"), std::string::npos);
+  EXPECT_NE(config_error(R"({"stop": {"max_iterations": -5}})").find("/stop/max_iterations"), std::string::npos);
+  EXPECT_NE(config_error(R"({"size": [0, 10]})").find("/size"), std::string::npos);
+  EXPECT_NE(config_error(R"({"track": {"flush_every_s": 5}})").find("/track/flush_every_s"), std::string::npos);
+  EXPECT_EQ(config_error(R"({"animation": {}, "metadata": {"anything": 1}})"), "");  // other commands' sections
+}
+
+}  // namespace
+}  // namespace lp
