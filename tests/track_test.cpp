@@ -1,0 +1,135 @@
+// The run file's public layout (docs/run-file-format.md), written by a real optimization in process.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/track/hdf5_recorder.h"
+#include "framework/track/hdf5_util.h"
+#include "strategies/cell_heuristic/cell_heuristic.h"
+#include "tests/support/random_pattern.h"
+#include "tests/support/test_support.h"
+
+namespace lp {
+namespace {
+
+using h5::Handle;
+
+std::vector<hsize_t> dims_of(hid_t file, const char* name) {
+  Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) return {};
+  Handle space(H5Dget_space(ds), H5Sclose);
+  std::vector<hsize_t> d(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  return d;
+}
+
+template <class T>
+std::vector<T> read_all(hid_t file, const char* name, hid_t mem_type) {
+  Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(ds), H5Sclose);
+  std::vector<T> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  if (!v.empty()) H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  return v;
+}
+
+TEST(RunFile, EveryDocumentedDatasetAndAttributeIsThere) {
+  test::TempDir dir;
+  const auto path = dir / "run.h5";
+  Image guide(96, 64, 1, 0.0f);
+  for (int y = 16; y < 48; ++y)
+    for (int x = 20; x < 70; ++x) guide.at(x, y) = 0.8f;
+  const ShapeSet shapes = test::builtin_shapes();
+  MeanAbsDifference objective(guide, shapes);
+  CellHeuristic::Options o;
+  o.candidates = 5;
+  o.cell_size = 16;
+  o.scale_min = 4;
+  o.scale_max = 12;
+  CellHeuristic strategy(o);
+  Pattern p;
+  p.width = 96;
+  p.height = 64;
+  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
+  RunMetadata meta;
+  meta.run_id = "test";
+  meta.strategy = strategy.name();
+  meta.config_json = "{}";
+  meta.seed = 3;
+  meta.candidates = 5;
+  meta.width = 96;
+  meta.height = 64;
+  meta.shapes = p.shapes;
+  TrackOptions track;
+  track.pattern_every = 1;
+  RunSummary summary;
+  {
+    Hdf5Recorder rec(path, meta, track);
+    Budget b;
+    b.max_iterations = 40;
+    summary = strategy.run(Problem{objective, guide, shapes, 3}, p, b, {&rec});
+  }
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_GE(file.get(), 0);
+  EXPECT_EQ(h5::get_string_attribute(file, "schema"), kRunSchema);
+  EXPECT_EQ(h5::get_string_attribute(file, "status"), "done");
+  EXPECT_EQ(h5::get_string_attribute(file, "strategy"), "cell_heuristic");
+  for (const char* a : {"schema_version", "run_id", "seed", "config", "git_commit", "git_dirty", "lightplan_version",
+                        "library_versions", "host", "threads", "candidates", "guide_path", "guide_sha1", "start_time",
+                        "end_time", "stop_reason", "iterations", "evaluations", "z_final"})
+    EXPECT_GT(H5Aexists(file, a), 0) << a;
+  EXPECT_NE(h5::get_string_attribute(file, "end_time"), "");
+
+  EXPECT_EQ(dims_of(file, "/iterations/z_candidates"), (std::vector<hsize_t>{40, 5}));
+  for (const char* d : {"/iterations/z_min", "/iterations/z_max", "/iterations/z_reference", "/iterations/accepted",
+                        "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s"})
+    EXPECT_EQ(dims_of(file, d), (std::vector<hsize_t>{40})) << d;
+  EXPECT_EQ(dims_of(file, "/pattern/final"), (std::vector<hsize_t>{p.instances.size()}));
+
+  const auto zc = read_all<double>(file, "/iterations/z_candidates", H5T_NATIVE_DOUBLE);
+  const auto zmin = read_all<double>(file, "/iterations/z_min", H5T_NATIVE_DOUBLE);
+  const auto zref = read_all<double>(file, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
+  const auto evals = read_all<std::int64_t>(file, "/iterations/evaluations", H5T_NATIVE_INT64);
+  for (int i = 0; i < 40; ++i) {
+    double lo = zc[i * 5];
+    for (int k = 1; k < 5; ++k) lo = std::min(lo, zc[i * 5 + k]);
+    EXPECT_EQ(lo, zmin[i]);
+    EXPECT_EQ(evals[i], 1 + 5 * (i + 1));
+  }
+  EXPECT_EQ(zref.back(), summary.z_final);
+
+  Handle rows = h5::instance_row_type();
+  const auto fin = read_all<h5::InstanceRow>(file, "/pattern/final", rows);
+  ASSERT_EQ(fin.size(), p.instances.size());
+  for (std::size_t i = 0; i < fin.size(); ++i) {
+    EXPECT_EQ(fin[i].x, p.instances[i].x);
+    EXPECT_EQ(fin[i].scale, p.instances[i].scale);
+    EXPECT_EQ(fin[i].rotation[2], p.instances[i].rotation[2]);
+    EXPECT_EQ(fin[i].shape, p.instances[i].shape);
+  }
+  // Reference snapshots: one per accepted iteration here (pattern_every = 1), rows indexed by first/count.
+  const auto acc = read_all<std::uint8_t>(file, "/iterations/accepted", H5T_NATIVE_UINT8);
+  std::size_t accepted = 0;
+  for (auto a : acc) accepted += a;
+  EXPECT_EQ(dims_of(file, "/references/iteration"), (std::vector<hsize_t>{accepted}));
+  const auto first = read_all<std::int64_t>(file, "/references/first", H5T_NATIVE_INT64);
+  const auto count = read_all<std::int64_t>(file, "/references/count", H5T_NATIVE_INT64);
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(static_cast<hsize_t>(first.back() + count.back()), dims_of(file, "/references/instances")[0]);
+}
+
+TEST(RunFile, ARecorderThatNeverSawTheEndMarksTheRunFailed) {
+  test::TempDir dir;
+  const auto path = dir / "run.h5";
+  RunMetadata meta;
+  meta.candidates = 3;
+  { Hdf5Recorder rec(path, meta, TrackOptions{}); }
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_GE(file.get(), 0);
+  EXPECT_EQ(h5::get_string_attribute(file, "status"), "failed");
+  EXPECT_EQ(dims_of(file, "/iterations/z_candidates"), (std::vector<hsize_t>{0, 3}));
+}
+
+}  // namespace
+}  // namespace lp
