@@ -108,6 +108,7 @@ Hdf5Recorder::~Hdf5Recorder() {
 }
 
 void Hdf5Recorder::push(Message m) {
+  if (writer_failed_.load(std::memory_order_relaxed)) return;
   std::lock_guard<std::mutex> lock(mutex_);
   queue_.push_back(std::move(m));
   if (queue_.size() >= 4096) wake_.notify_one();
@@ -160,6 +161,7 @@ void Hdf5Recorder::writer_loop() {
     }
   } catch (...) {
     writer_error_ = std::current_exception();
+    writer_failed_ = true;
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.clear();
   }

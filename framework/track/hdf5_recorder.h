@@ -9,6 +9,7 @@
 // forbids touching attributes). After the last row, the writer closes the file and reopens it
 // without SWMR to set "status" to done, stopped or failed, "end_time" and the summary. A file
 // whose status is still "running" and that no process is writing was killed.
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -73,6 +74,7 @@ class Hdf5Recorder final : public Observer {
   std::deque<Message> queue_;
   bool closing_ = false;
   std::exception_ptr writer_error_;
+  std::atomic<bool> writer_failed_{false};  // then rows are dropped instead of queued forever
   std::thread writer_;
 };
 
