@@ -4,6 +4,8 @@
 // pick, and recompute the heuristics when one is accepted.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <tbb/global_control.h>
 
 #include "benchmarks/workloads.h"
@@ -24,6 +26,8 @@ static void BM_W1_CellHeuristicLoop(benchmark::State& state) {
   Pattern pattern = w.pattern;
   std::int64_t iterations = 0, accepted = 0;
   double z = 0;
+  timespec cpu0{}, cpu1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
   // Runs the real loop in chunks of 50 iterations so Google Benchmark's timer sees each chunk.
   for (auto _ : state) {
     Budget b;
@@ -34,6 +38,11 @@ static void BM_W1_CellHeuristicLoop(benchmark::State& state) {
     accepted += s.accepted;
     z = s.z_final;
   }
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
+  const double cpu_s = (cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * (cpu1.tv_nsec - cpu0.tv_nsec);
+  // On a machine shared with other jobs, wall-clock rates understate what 2 idle cores give;
+  // evaluations per CPU-second of this process, times the threads, bounds that from above.
+  state.counters["evaluations_per_cpu_s"] = static_cast<double>(iterations) * o.candidates / cpu_s;
   state.counters["evaluations_per_s"] =
       benchmark::Counter(static_cast<double>(iterations) * o.candidates, benchmark::Counter::kIsRate);
   state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
