@@ -1,6 +1,5 @@
 #pragma once
-// The root of an optimize config (every key documented in docs/run-file-format.md's companion,
-// `lightplan optimize --help`, and here):
+// The root of an optimize config; every key and its default:
 //
 //   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false, "aspect": "refuse",
 //               "max_side": 16384}                       paths relative to the config's folder
