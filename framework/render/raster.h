@@ -33,6 +33,8 @@ struct InstanceTransform {
   Eigen::Vector2d offset;
 };
 InstanceTransform instance_transform(const Instance& inst);
+// The instance's 3D rotation Rz(rz) Ry(ry) Rx(rx), angles in degrees.
+Eigen::Matrix3d instance_rotation(const Instance& inst);
 
 // Screen-space bounding box of a projected shape, in pixel rows/columns it may touch.
 struct PixelBounds {
@@ -163,12 +165,12 @@ inline void fill_convex(const Eigen::Vector2d* pts, const std::vector<std::uint3
     const double yc = r + 0.5;
     while (pts[loop[fb]].y() <= yc) {
       fa = fb;
-      fb = (fb + 1) % n;
+      fb = fb + 1 == n ? 0 : fb + 1;
       fnew = true;
     }
     while (pts[loop[gb]].y() <= yc) {
       ga = gb;
-      gb = (gb + n - 1) % n;
+      gb = gb == 0 ? n - 1 : gb - 1;
       gnew = true;
     }
     const Eigen::Vector2d &a1 = pts[loop[fa]], &b1 = pts[loop[fb]], &a2 = pts[loop[ga]], &b2 = pts[loop[gb]];
