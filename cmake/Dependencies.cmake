@@ -8,6 +8,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# Single precision for the frame blur (framework/post/blur.cpp): half the memory traffic of double.
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 find_package(Threads REQUIRED)
 
 # Debian's OpenImageIO target names /usr/include/opencv4 even when OpenCV is not installed;
