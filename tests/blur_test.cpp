@@ -168,9 +168,32 @@ TEST(Blur, SameResultForAnyThreadCount) {
   EXPECT_EQ(one.data, two.data);
 }
 
+TEST(Blur, EqualChannelsAreBlurredOnceWithTheSameBits) {
+  // Channels 0 and 2 equal, channel 1 different: each output channel must equal the 1-channel blur.
+  const Image a = random_image(90, 70, 1, 31), b = random_image(90, 70, 1, 32);
+  Image frame(90, 70, 3);
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    frame.data[3 * i] = a.data[i];
+    frame.data[3 * i + 1] = b.data[i];
+    frame.data[3 * i + 2] = a.data[i];
+  }
+  const Image kernel = disk_kernel(6.5);
+  SoftShadowBlur blur3(90, 70, 3, kernel), blur1(90, 70, 1, kernel);
+  blur3.apply(frame);
+  Image a1 = a, b1 = b;
+  blur1.apply(a1);
+  blur1.apply(b1);
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    ASSERT_EQ(frame.data[3 * i], a1.data[i]) << i;
+    ASSERT_EQ(frame.data[3 * i + 1], b1.data[i]) << i;
+    ASSERT_EQ(frame.data[3 * i + 2], a1.data[i]) << i;
+  }
+}
+
 TEST(Blur, FftFriendlySizes) {
-  EXPECT_EQ(fft_friendly_size(1970, true), 2000);
-  EXPECT_EQ(fft_friendly_size(1130), 1134);
+  EXPECT_EQ(fft_friendly_size(1970, true), 2048);  // 2^a 3^b within 10% of 2000
+  EXPECT_EQ(fft_friendly_size(1130), 1152);
+  EXPECT_EQ(fft_friendly_size(1300), 1323);        // 3^3 7^2: 1536 would cost 16% more
   EXPECT_EQ(fft_friendly_size(11), 12);
   EXPECT_EQ(fft_friendly_size(1), 1);
 }

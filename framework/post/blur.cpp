@@ -8,9 +8,13 @@
 // The kernel's spectrum goes through passes 1 and 2 (forward only) with the same plans, once.
 #include <fftw3.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -48,8 +52,13 @@ struct SoftShadowBlur::Impl {
   BorderRule border;
   bool identity = false;
 
-  FftwBuffer<fftwf_complex> spectrum;  // kernel spectrum, scaled by 1/(nx ny)
+  FftwBuffer<fftwf_complex> spectrum;  // kernel spectrum, scaled by 1/(nx ny), blocked column-major
   FftwBuffer<fftwf_complex> work;
+  FftwBuffer<fftwf_complex> constant_row;  // the spectrum of a padded row of border.value
+  // Per-thread scratch, allocated once: a fresh buffer per task would page-fault every frame.
+  tbb::enumerable_thread_specific<FftwBuffer<float>> line_scratch{[this] { return fftw_alloc<float>(static_cast<std::size_t>(nx)); }};
+  tbb::enumerable_thread_specific<FftwBuffer<fftwf_complex>> block_scratch{
+      [this] { return fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * kBlock); }};
   fftwf_plan row_forward = nullptr, row_inverse = nullptr, col_forward = nullptr, col_inverse = nullptr;
 
   ~Impl() {
@@ -70,52 +79,50 @@ struct SoftShadowBlur::Impl {
     row_forward = fftwf_plan_dft_r2c_1d(nx, line.get(), work.get(), FFTW_ESTIMATE);
     row_inverse = fftwf_plan_dft_c2r_1d(nx, work.get(), line.get(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     const int n[1] = {ny};
-    col_forward = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, kBlock, 1, block.get(), nullptr, kBlock, 1,
+    col_forward = fftwf_plan_many_dft(1, n, kBlock, work.get(), nullptr, pitch, 1, block.get(), nullptr, 1, ny,
                                       FFTW_FORWARD, FFTW_ESTIMATE);
-    col_inverse = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, kBlock, 1, block.get(), nullptr, kBlock, 1,
-                                      FFTW_BACKWARD, FFTW_ESTIMATE);
+    col_inverse = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, 1, ny, work.get(), nullptr, pitch, 1,
+                                      FFTW_BACKWARD, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     if (!row_forward || !row_inverse || !col_forward || !col_inverse)
       throw std::runtime_error("FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
   }
 
-  // Pass 1 for any real padded array: fill(yp, line) writes padded row yp into `line` (nx floats).
+  // Pass 1 for rows [y0, y1) of a real padded array: fill(yp, line) writes padded row yp into
+  // `line` (nx floats).
   template <class Fill>
-  void forward_rows(fftwf_complex* dst, Fill&& fill) const {
-    tbb::parallel_for(tbb::blocked_range<int>(0, ny, 8), [&](const tbb::blocked_range<int>& range) {
-      auto line = fftw_alloc<float>(static_cast<std::size_t>(nx));
+  void forward_rows(fftwf_complex* dst, int y0, int y1, Fill&& fill) {
+    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 8), [&](const tbb::blocked_range<int>& range) {
+      float* line = line_scratch.local().get();
       for (int yp = range.begin(); yp != range.end(); ++yp) {
-        fill(yp, line.get());
-        fftwf_execute_dft_r2c(row_forward, line.get(), spectrum_row(dst, yp));
+        fill(yp, line);
+        fftwf_execute_dft_r2c(row_forward, line, spectrum_row(dst, yp));
       }
     });
   }
 
-  // Pass 2: forward column transforms of `dst`, then (if `multiply`) the product with the kernel
-  // spectrum and the inverse transforms.
-  void columns(fftwf_complex* dst, bool multiply) const {
+  // Pass 2 over blocks of kBlock adjacent frequency columns. The forward plan gathers a block's
+  // strided columns into a column-major scratch (each column contiguous), where the kernel's
+  // spectrum, kept in that same blocked layout, multiplies it in one contiguous sweep; the
+  // inverse plan scatters the result back. The block stays in cache through all three steps.
+  void columns(fftwf_complex* dst, bool store_spectrum) {
     const int blocks = pitch / kBlock;
+    const std::size_t block_size = static_cast<std::size_t>(ny) * kBlock;
     tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
-      auto block = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * kBlock);
+      fftwf_complex* scratch = block_scratch.local().get();
       for (int b = range.begin(); b != range.end(); ++b) {
-        const std::size_t col = static_cast<std::size_t>(b) * kBlock;
-        for (int y = 0; y < ny; ++y)
-          std::memcpy(block[static_cast<std::size_t>(y) * kBlock], spectrum_row(dst, y) + col, sizeof(fftwf_complex) * kBlock);
-        fftwf_execute_dft(col_forward, block.get(), block.get());
-        if (multiply) {
-          for (int y = 0; y < ny; ++y) {
-            const fftwf_complex* k = spectrum_row(spectrum.get(), y) + col;
-            fftwf_complex* v = block.get() + static_cast<std::size_t>(y) * kBlock;
-            for (int i = 0; i < kBlock; ++i) {
-              const float re = v[i][0] * k[i][0] - v[i][1] * k[i][1];
-              const float im = v[i][0] * k[i][1] + v[i][1] * k[i][0];
-              v[i][0] = re;
-              v[i][1] = im;
-            }
-          }
-          fftwf_execute_dft(col_inverse, block.get(), block.get());
+        fftwf_complex* col = dst + static_cast<std::size_t>(b) * kBlock;
+        fftwf_complex* out = store_spectrum ? spectrum.get() + b * block_size : scratch;
+        fftwf_execute_dft(col_forward, col, out);
+        if (store_spectrum) continue;
+        float* __restrict t = &scratch[0][0];
+        const float* __restrict k = &spectrum[b * block_size][0];
+        for (std::size_t j = 0; j < block_size; ++j) {
+          const float re = t[2 * j] * k[2 * j] - t[2 * j + 1] * k[2 * j + 1];
+          const float im = t[2 * j] * k[2 * j + 1] + t[2 * j + 1] * k[2 * j];
+          t[2 * j] = re;
+          t[2 * j + 1] = im;
         }
-        for (int y = 0; y < ny; ++y)
-          std::memcpy(spectrum_row(dst, y) + col, block[static_cast<std::size_t>(y) * kBlock], sizeof(fftwf_complex) * kBlock);
+        fftwf_execute_dft(col_inverse, scratch, col);
       }
     });
   }
@@ -125,48 +132,107 @@ struct SoftShadowBlur::Impl {
     // The kernel's centre goes to (0, 0), wrapping around, so the product is a convolution
     // centred on each pixel; the 1/(nx ny) that FFTW leaves out of the inverse is folded in here.
     const float scale = 1.0f / (static_cast<float>(nx) * static_cast<float>(ny));
-    forward_rows(spectrum.get(), [&](int yp, float* line) {
+    forward_rows(work.get(), 0, ny, [&](int yp, float* line) {
       std::fill(line, line + nx, 0.0f);
       const int ky = (yp + cy) % ny;  // yp = (ky - cy) mod ny
       if (ky >= kh) return;
       for (int kx = 0; kx < kw; ++kx) line[(kx - cx + nx) % nx] = kernel.at(kx, ky) * scale;
     });
-    columns(spectrum.get(), false);
+    columns(work.get(), true);
   }
 
-  void pad_row(const Image& frame, int c, int yp, float* line) const {
-    const int sy = yp - pad_y;
-    const bool constant = border.mode == BlurBorder::Constant;
-    if (constant && (sy < 0 || sy >= height)) {
-      std::fill(line, line + nx, border.value);
-      return;
-    }
-    const float* src = frame.row(std::clamp(sy, 0, height - 1)) + c;
+  // Padded row sy + pad_y for a frame row sy in [0, height).
+  void pad_row(const Image& frame, int c, int sy, float* line) const {
+    const float* src = frame.row(sy) + c;
     const std::size_t stride = static_cast<std::size_t>(channels);
+    const bool constant = border.mode == BlurBorder::Constant;
     const float left = constant ? border.value : src[0];
     const float right = constant ? border.value : src[(width - 1) * stride];
     std::fill(line, line + pad_x, left);
     float* mid = line + pad_x;
-    for (int x = 0; x < width; ++x) mid[x] = src[x * stride];
+    if (channels == 1) {
+      std::copy(src, src + width, mid);
+    } else {
+      for (int x = 0; x < width; ++x) mid[x] = src[x * stride];
+    }
     // Beyond the right pad up to nx: never reaches a kept pixel (the size makes sure), so any
     // value does; continuing the border keeps the spectrum free of a needless step.
     std::fill(mid + width, line + nx, right);
   }
 
-  void apply(Image& frame) {
-    for (int c = 0; c < channels; ++c) {
-      forward_rows(work.get(), [&](int yp, float* line) { pad_row(frame, c, yp, line); });
-      columns(work.get(), true);
-      tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
-        auto line = fftw_alloc<float>(static_cast<std::size_t>(nx));
-        for (int y = range.begin(); y != range.end(); ++y) {
-          fftwf_execute_dft_c2r(row_inverse, spectrum_row(work.get(), y + pad_y), line.get());
-          float* dst = frame.row(y) + c;
-          const float* src = line.get() + pad_x;
+  void copy_row(const fftwf_complex* from, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) std::memcpy(spectrum_row(work.get(), y), from, sizeof(fftwf_complex) * pitch);
+  }
+
+  // Rows above and below the frame are all alike (copies of the edge rows, or the constant), so
+  // each is transformed once; rows past the last one a kept pixel reads are simply zero.
+  void forward_frame(const Image& frame, int c) {
+    const int core0 = pad_y, core1 = pad_y + height, used = height + kh - 1;
+    forward_rows(work.get(), core0, core1, [&](int yp, float* line) { pad_row(frame, c, yp - pad_y, line); });
+    if (border.mode == BlurBorder::Clamp) {
+      copy_row(spectrum_row(work.get(), core0), 0, core0);
+      copy_row(spectrum_row(work.get(), core1 - 1), core1, used);
+    } else {
+      copy_row(constant_row.get(), 0, core0);
+      copy_row(constant_row.get(), core1, used);
+    }
+    for (int y = used; y < ny; ++y) std::memset(static_cast<void*>(spectrum_row(work.get(), y)), 0, sizeof(fftwf_complex) * pitch);
+  }
+
+  void inverse_rows(Image& frame, int c) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
+      float* line = line_scratch.local().get();
+      for (int y = range.begin(); y != range.end(); ++y) {
+        fftwf_execute_dft_c2r(row_inverse, spectrum_row(work.get(), y + pad_y), line);
+        float* dst = frame.row(y) + c;
+        const float* src = line + pad_x;
+        if (channels == 1) {
+          std::copy(src, src + width, dst);
+        } else {
           for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
         }
-      });
+      }
+    });
+  }
+
+  static bool same_channel(const Image& frame, int a, int b) {
+    const std::size_t n = frame.pixel_count(), ch = static_cast<std::size_t>(frame.channels);
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::bit_cast<std::uint32_t>(frame.data[i * ch + a]) != std::bit_cast<std::uint32_t>(frame.data[i * ch + b]))
+        return false;
+    return true;
+  }
+
+  void apply(Image& frame) {
+    // Grey frames (the paper's light masks are black shapes on white) have equal channels: blur
+    // one and copy it. The copies are bit-identical to blurring each, as every channel goes
+    // through the same plans, so this changes the cost and nothing else.
+    std::array<int, 4> source{0, 1, 2, 3};
+    bool copies = false;
+    for (int c = 1; c < channels; ++c) {
+      for (int d = 0; d < c; ++d) {
+        if (source[static_cast<std::size_t>(d)] == d && same_channel(frame, d, c)) {
+          source[static_cast<std::size_t>(c)] = d;
+          copies = true;
+          break;
+        }
+      }
     }
+    for (int c = 0; c < channels; ++c) {
+      if (source[static_cast<std::size_t>(c)] != c) continue;
+      forward_frame(frame, c);
+      columns(work.get(), false);
+      inverse_rows(frame, c);
+    }
+    if (!copies) return;
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& range) {
+      for (int y = range.begin(); y != range.end(); ++y) {
+        float* row = frame.row(y);
+        for (int x = 0; x < width; ++x)
+          for (int c = 0; c < channels; ++c)
+            row[x * channels + c] = row[x * channels + source[static_cast<std::size_t>(c)]];
+      }
+    });
   }
 };
 
@@ -201,6 +267,12 @@ SoftShadowBlur::SoftShadowBlur(int width, int height, int channels, const Image&
   m.work = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.ny) * m.pitch);
   m.make_plans();
   m.kernel_spectrum(kernel);
+  m.constant_row = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.pitch));
+  if (border.mode == BlurBorder::Constant) {
+    auto line = fftw_alloc<float>(static_cast<std::size_t>(m.nx));
+    std::fill(line.get(), line.get() + m.nx, border.value);
+    fftwf_execute_dft_r2c(m.row_forward, line.get(), m.constant_row.get());
+  }
 }
 
 SoftShadowBlur::SoftShadowBlur(const BlurOptions& options, int width, int height, int channels)

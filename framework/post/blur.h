@@ -40,6 +40,11 @@
 // SIMD codelets depend on the CPU, so two machines with different vector units may differ in the
 // last bits (well below 1e-5).
 //
+// Cost. Two real 2-D FFTs of the padded size per distinct channel (about 17 ms of one core at
+// 1920x1080, radius 25, padded to 2048x1152); channels equal to an earlier one (grey frames) are
+// blurred once and copied, which is bit-identical to blurring each. FFTW's own threads are not
+// used: their plans may differ with the thread count.
+//
 // Precision. Single precision (fftwf): on values in [0, 1] the result matches a direct spatial
 // convolution within about 1e-5 at 1920x1080 (tested to 1e-4).
 #include <filesystem>
@@ -87,7 +92,8 @@ Image make_blur_kernel(const BlurOptions& options, int frame_width, int frame_he
 // Scales a kernel to unit sum in double precision; false if it sums to zero (or less).
 bool normalize_kernel(Image& kernel);
 
-// The smallest n >= min_size whose only prime factors are 2, 3, 5 and 7 (FFTW is fastest there).
+// An FFT size >= min_size with prime factors 2, 3, 5, 7 only (FFTW is fast there), preferring
+// 2^a 3^b when it is at most 10% larger.
 int fft_friendly_size(int min_size, bool even = false);
 
 // Frequency-domain convolution for one frame size. Construct once per animation (plans and the

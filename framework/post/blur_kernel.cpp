@@ -1,6 +1,7 @@
 // The "blur" block and the kernels it describes (see blur.h for the rules).
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <vector>
 
@@ -222,14 +223,28 @@ Image make_blur_kernel(const BlurOptions& options, int frame_width, int frame_he
   return k;
 }
 
+namespace {
+
+bool smooth(int n, std::initializer_list<int> primes) {
+  for (int p : primes)
+    while (n % p == 0) n /= p;
+  return n == 1;
+}
+
+int smallest_smooth(int min_size, bool even, std::initializer_list<int> primes) {
+  for (int n = std::max(1, min_size);; ++n)
+    if ((!even || n % 2 == 0) && smooth(n, primes)) return n;
+}
+
+}  // namespace
+
 int fft_friendly_size(int min_size, bool even) {
-  for (int n = std::max(1, min_size);; ++n) {
-    if (even && n % 2 != 0) continue;
-    int m = n;
-    for (int p : {2, 3, 5, 7})
-      while (m % p == 0) m /= p;
-    if (m == 1) return n;
-  }
+  // FFTW runs 2^a 3^b sizes measurably faster per point than ones with factors 5 and 7 (2048x1152
+  // took 17 ms against 21 ms for 2000x1134 on the benchmark machine), so they win when they cost
+  // at most 10% more points. A pure rule of the size: the plan, hence the result, never varies.
+  const int any = smallest_smooth(min_size, even, {2, 3, 5, 7});
+  const int fast = smallest_smooth(min_size, even, {2, 3});
+  return static_cast<double>(fast) <= 1.1 * any ? fast : any;
 }
 
 }  // namespace lp
