@@ -15,7 +15,8 @@ namespace lp {
 // "track":     {"pattern_every", "preview", "preview_every_s"}           (framework/track)
 // "animation": motion, excitation and groups                              (framework/animate)
 // "frames":    colours, background, output format, fps                    (framework/animate)
-// "blur":      soft-shadow kernel                                         (framework/post)
+// "blur":      soft-shadow kernel: {"distance_px" | "distance" + "pixel_size", "theta_deg"}
+//              or {"filter_image", "radius_px"}; "border", "border_value"   (framework/post/blur.h)
 // "layers":    several patterns composited in order                       (framework/post)
 // "export":    DCC export settings                                        (framework/export)
 // "metadata":  free-form, never read

@@ -1,9 +1,8 @@
 // Frequency-domain convolution, hand-split into 1-D passes so that TBB can run them and the
 // result does not depend on the thread count (see blur.h):
 //   1. rows: pad each row by the border rule into a scratch line, r2c into the spectrum array;
-//   2. columns, in blocks of kBlock adjacent frequencies: copy the block out (contiguous, so the
-//      strided column walk happens once), c2c forward, multiply by the kernel's spectrum, c2c
-//      inverse, copy back; the block stays in cache through all three steps;
+//   2. columns, in blocks of kBlock adjacent frequencies: c2c forward into a contiguous scratch,
+//      multiply by the kernel's spectrum, c2c inverse back; the block stays in cache throughout;
 //   3. rows again, only those that survive the crop: c2r, crop into the frame.
 // The kernel's spectrum goes through passes 1 and 2 (forward only) with the same plans, once.
 #include <fftw3.h>
