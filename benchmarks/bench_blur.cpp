@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "benchmarks/workloads.h"
 #include "framework/core/rng.h"
@@ -26,6 +27,10 @@ Image noise_frame(int w, int h, int c, bool grey = false) {
     img.data[i] = grey && i % static_cast<std::size_t>(c) != 0 ? img.data[i - 1] : static_cast<float>(rng.uniform());
   return img;
 }
+
+// The cores are shared: with --benchmark_repetitions, the fastest repetition is the best guess
+// at the unloaded figure.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 tbb::global_control threads(const benchmark::State& state, int arg) {
   return tbb::global_control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(arg)));
@@ -49,7 +54,7 @@ static void BM_BlurDisk1080p(benchmark::State& state) {
 }
 // Args: channels, threads, grey (equal channels).
 BENCHMARK(BM_BlurDisk1080p)->Args({1, 1, 0})->Args({1, 2, 0})->Args({3, 1, 0})->Args({3, 2, 0})->Args({3, 2, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Slow: a few iterations only. Also reports the FFT blur's largest deviation from it.
 static void BM_DirectConvolution1080p(benchmark::State& state) {
@@ -69,7 +74,7 @@ static void BM_DirectConvolution1080p(benchmark::State& state) {
   for (std::size_t i = 0; i < fft.data.size(); ++i) m = std::max(m, static_cast<double>(std::fabs(fft.data[i] - direct.data[i])));
   state.counters["max_abs_diff_vs_fft"] = m;
 }
-BENCHMARK(BM_DirectConvolution1080p)->Args({1, 2})->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DirectConvolution1080p)->Args({1, 2})->Iterations(2)->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // An animation frame with blur on: render 500 instances, then blur the 3-channel frame. Args:
 // threads, grey (1: one foreground colour on a grey background, the paper's light mask, whose
@@ -94,6 +99,6 @@ static void BM_FrameWithBlur1080p500(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FrameWithBlur1080p500)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace lp

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "framework/post/blur.h"
 #include "framework/post/fftw_planner.h"
@@ -52,7 +53,7 @@ struct SoftShadowBlur::Impl {
   bool identity = false;
 
   FftwBuffer<fftwf_complex> spectrum;  // kernel spectrum, scaled by 1/(nx ny), blocked column-major
-  FftwBuffer<fftwf_complex> work;
+  std::vector<FftwBuffer<fftwf_complex>> work;  // one spectrum array per channel
   FftwBuffer<fftwf_complex> constant_row;  // the spectrum of a padded row of border.value
   // Per-thread scratch, allocated once: a fresh buffer per task would page-fault every frame.
   tbb::enumerable_thread_specific<FftwBuffer<float>> line_scratch{[this] { return fftw_alloc<float>(static_cast<std::size_t>(nx)); }};
@@ -75,12 +76,12 @@ struct SoftShadowBlur::Impl {
     auto block = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * kBlock);
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     // FFTW_ESTIMATE never touches the arrays and picks the same plan every time (blur.h).
-    row_forward = fftwf_plan_dft_r2c_1d(nx, line.get(), work.get(), FFTW_ESTIMATE);
-    row_inverse = fftwf_plan_dft_c2r_1d(nx, work.get(), line.get(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+    row_forward = fftwf_plan_dft_r2c_1d(nx, line.get(), work[0].get(), FFTW_ESTIMATE);
+    row_inverse = fftwf_plan_dft_c2r_1d(nx, work[0].get(), line.get(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     const int n[1] = {ny};
-    col_forward = fftwf_plan_many_dft(1, n, kBlock, work.get(), nullptr, pitch, 1, block.get(), nullptr, 1, ny,
+    col_forward = fftwf_plan_many_dft(1, n, kBlock, work[0].get(), nullptr, pitch, 1, block.get(), nullptr, 1, ny,
                                       FFTW_FORWARD, FFTW_ESTIMATE);
-    col_inverse = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, 1, ny, work.get(), nullptr, pitch, 1,
+    col_inverse = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, 1, ny, work[0].get(), nullptr, pitch, 1,
                                       FFTW_BACKWARD, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     if (!row_forward || !row_inverse || !col_forward || !col_inverse)
       throw std::runtime_error("FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
@@ -103,13 +104,15 @@ struct SoftShadowBlur::Impl {
   // strided columns into a column-major scratch (each column contiguous), where the kernel's
   // spectrum, kept in that same blocked layout, multiplies it in one contiguous sweep; the
   // inverse plan scatters the result back. The block stays in cache through all three steps.
-  void columns(fftwf_complex* dst, bool store_spectrum) {
+  void columns(const std::vector<fftwf_complex*>& dsts, bool store_spectrum) {
     const int blocks = pitch / kBlock;
+    const int tasks = blocks * static_cast<int>(dsts.size());
     const std::size_t block_size = static_cast<std::size_t>(ny) * kBlock;
-    tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tasks, 1), [&](const tbb::blocked_range<int>& range) {
       fftwf_complex* scratch = block_scratch.local().get();
-      for (int b = range.begin(); b != range.end(); ++b) {
-        fftwf_complex* col = dst + static_cast<std::size_t>(b) * kBlock;
+      for (int task = range.begin(); task != range.end(); ++task) {
+        const int b = task % blocks;
+        fftwf_complex* col = dsts[static_cast<std::size_t>(task / blocks)] + static_cast<std::size_t>(b) * kBlock;
         fftwf_complex* out = store_spectrum ? spectrum.get() + b * block_size : scratch;
         fftwf_execute_dft(col_forward, col, out);
         if (store_spectrum) continue;
@@ -131,13 +134,13 @@ struct SoftShadowBlur::Impl {
     // The kernel's centre goes to (0, 0), wrapping around, so the product is a convolution
     // centred on each pixel; the 1/(nx ny) that FFTW leaves out of the inverse is folded in here.
     const float scale = 1.0f / (static_cast<float>(nx) * static_cast<float>(ny));
-    forward_rows(work.get(), 0, ny, [&](int yp, float* line) {
+    forward_rows(work[0].get(), 0, ny, [&](int yp, float* line) {
       std::fill(line, line + nx, 0.0f);
       const int ky = (yp + cy) % ny;  // yp = (ky - cy) mod ny
       if (ky >= kh) return;
       for (int kx = 0; kx < kw; ++kx) line[(kx - cx + nx) % nx] = kernel.at(kx, ky) * scale;
     });
-    columns(work.get(), true);
+    columns({work[0].get()}, true);
   }
 
   // Padded row sy + pad_y for a frame row sy in [0, height).
@@ -159,36 +162,46 @@ struct SoftShadowBlur::Impl {
     std::fill(mid + width, line + nx, right);
   }
 
-  void copy_row(const fftwf_complex* from, int y0, int y1) {
-    for (int y = y0; y < y1; ++y) std::memcpy(spectrum_row(work.get(), y), from, sizeof(fftwf_complex) * pitch);
+  void copy_row(fftwf_complex* dst, const fftwf_complex* from, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) std::memcpy(spectrum_row(dst, y), from, sizeof(fftwf_complex) * pitch);
   }
 
+  // All channels in one sweep over the frame's rows, each row read once while it is in cache.
   // Rows above and below the frame are all alike (copies of the edge rows, or the constant), so
   // each is transformed once; rows past the last one a kept pixel reads are simply zero.
-  void forward_frame(const Image& frame, int c) {
+  void forward_frame(const Image& frame, const std::vector<int>& chans) {
     const int core0 = pad_y, core1 = pad_y + height, used = height + kh - 1;
-    forward_rows(work.get(), core0, core1, [&](int yp, float* line) { pad_row(frame, c, yp - pad_y, line); });
-    if (border.mode == BlurBorder::Clamp) {
-      copy_row(spectrum_row(work.get(), core0), 0, core0);
-      copy_row(spectrum_row(work.get(), core1 - 1), core1, used);
-    } else {
-      copy_row(constant_row.get(), 0, core0);
-      copy_row(constant_row.get(), core1, used);
+    tbb::parallel_for(tbb::blocked_range<int>(core0, core1, 8), [&](const tbb::blocked_range<int>& range) {
+      float* line = line_scratch.local().get();
+      for (int yp = range.begin(); yp != range.end(); ++yp) {
+        for (std::size_t k = 0; k < chans.size(); ++k) {
+          pad_row(frame, chans[k], yp - pad_y, line);
+          fftwf_execute_dft_r2c(row_forward, line, spectrum_row(work[k].get(), yp));
+        }
+      }
+    });
+    for (std::size_t k = 0; k < chans.size(); ++k) {
+      fftwf_complex* w = work[k].get();
+      const bool clamp = border.mode == BlurBorder::Clamp;
+      copy_row(w, clamp ? spectrum_row(w, core0) : constant_row.get(), 0, core0);
+      copy_row(w, clamp ? spectrum_row(w, core1 - 1) : constant_row.get(), core1, used);
+      for (int y = used; y < ny; ++y) std::memset(static_cast<void*>(spectrum_row(w, y)), 0, sizeof(fftwf_complex) * pitch);
     }
-    for (int y = used; y < ny; ++y) std::memset(static_cast<void*>(spectrum_row(work.get(), y)), 0, sizeof(fftwf_complex) * pitch);
   }
 
-  void inverse_rows(Image& frame, int c) {
+  void inverse_rows(Image& frame, const std::vector<int>& chans) {
     tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
       float* line = line_scratch.local().get();
       for (int y = range.begin(); y != range.end(); ++y) {
-        fftwf_execute_dft_c2r(row_inverse, spectrum_row(work.get(), y + pad_y), line);
-        float* dst = frame.row(y) + c;
-        const float* src = line + pad_x;
-        if (channels == 1) {
-          std::copy(src, src + width, dst);
-        } else {
-          for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
+        for (std::size_t k = 0; k < chans.size(); ++k) {
+          fftwf_execute_dft_c2r(row_inverse, spectrum_row(work[k].get(), y + pad_y), line);
+          float* dst = frame.row(y) + chans[k];
+          const float* src = line + pad_x;
+          if (channels == 1) {
+            std::copy(src, src + width, dst);
+          } else {
+            for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
+          }
         }
       }
     });
@@ -217,12 +230,16 @@ struct SoftShadowBlur::Impl {
         }
       }
     }
+    std::vector<int> chans;
+    std::vector<fftwf_complex*> buffers;
     for (int c = 0; c < channels; ++c) {
       if (source[static_cast<std::size_t>(c)] != c) continue;
-      forward_frame(frame, c);
-      columns(work.get(), false);
-      inverse_rows(frame, c);
+      buffers.push_back(work[chans.size()].get());
+      chans.push_back(c);
     }
+    forward_frame(frame, chans);
+    columns(buffers, false);
+    inverse_rows(frame, chans);
     if (!copies) return;
     tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& range) {
       for (int y = range.begin(); y != range.end(); ++y) {
@@ -263,7 +280,7 @@ SoftShadowBlur::SoftShadowBlur(int width, int height, int channels, const Image&
   m.ny = fft_friendly_size(height + m.kh - 1);
   m.pitch = (m.nx / 2 + 1 + kBlock - 1) / kBlock * kBlock;
   // Columns beyond nx/2 + 1 are never written by the row transforms: zero, they stay zero.
-  m.work = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.ny) * m.pitch);
+  for (int c = 0; c < channels; ++c) m.work.push_back(fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.ny) * m.pitch));
   m.make_plans();
   m.kernel_spectrum(kernel);
   m.constant_row = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.pitch));

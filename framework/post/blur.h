@@ -40,8 +40,9 @@
 // SIMD codelets depend on the CPU, so two machines with different vector units may differ in the
 // last bits (well below 1e-5).
 //
-// Cost. Two real 2-D FFTs of the padded size per distinct channel (about 17 ms of one core at
-// 1920x1080, radius 25, padded to 2048x1152); channels equal to an earlier one (grey frames) are
+// Cost. Two real 2-D FFTs of the padded size per distinct channel (about 17-20 ms of one core
+// at 1920x1080, radius 25, padded to 2048x1152), all channels in the same row sweeps; memory,
+// one padded complex spectrum per channel plus the kernel's (10 MB each at 1080p). Channels equal to an earlier one (grey frames) are
 // blurred once and copied, which is bit-identical to blurring each. FFTW's own threads are not
 // used: their plans may differ with the thread count.
 //
