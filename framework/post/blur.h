@@ -41,10 +41,10 @@
 // last bits (well below 1e-5).
 //
 // Cost. Two real 2-D FFTs of the padded size per distinct channel (about 17-20 ms of one core
-// at 1920x1080, radius 25, padded to 2048x1152), all channels in the same row sweeps; memory,
-// one padded complex spectrum per channel plus the kernel's (10 MB each at 1080p). Channels equal to an earlier one (grey frames) are
-// blurred once and copied, which is bit-identical to blurring each. FFTW's own threads are not
-// used: their plans may differ with the thread count.
+// at 1920x1080, radius 25, padded to 2048x1152), all channels in the same row sweeps. Memory:
+// one padded complex spectrum per channel plus the kernel's (10 MB each at 1080p). Channels equal
+// to an earlier one (grey frames) are blurred once and copied, which is bit-identical to
+// blurring each. FFTW's own threads are not used: their plans may differ with the thread count.
 //
 // Precision. Single precision (fftwf): on values in [0, 1] the result matches a direct spatial
 // convolution within about 1e-5 at 1920x1080 (tested to 1e-4).
