@@ -38,7 +38,7 @@
 // independent rows and column blocks; every row and block goes through the same plan whatever
 // the thread count or partition, so frames are bit-identical for any number of threads. FFTW's
 // SIMD codelets depend on the CPU, so two machines with different vector units may differ in the
-// last bits (well below 1e-5).
+// last bits (far below the 1e-4 tolerance).
 //
 // Cost. Two real 2-D FFTs of the padded size per distinct channel (about 17-20 ms of one core
 // at 1920x1080, radius 25, padded to 2048x1152), all channels in the same row sweeps. Memory:
@@ -47,7 +47,7 @@
 // blurring each. FFTW's own threads are not used: their plans may differ with the thread count.
 //
 // Precision. Single precision (fftwf): on values in [0, 1] the result matches a direct spatial
-// convolution within about 1e-5 at 1920x1080 (tested to 1e-4).
+// convolution within 3e-7 at 1920x1080, radius 25 (bench_blur reports it; tests ask 1e-4).
 #include <filesystem>
 #include <memory>
 #include <string>
