@@ -188,6 +188,10 @@ TEST(Blur, EqualChannelsAreBlurredOnceWithTheSameBits) {
     ASSERT_EQ(frame.data[3 * i + 1], b1.data[i]) << i;
     ASSERT_EQ(frame.data[3 * i + 2], a1.data[i]) << i;
   }
+  Image grey(90, 70, 3);
+  for (std::size_t i = 0; i < grey.data.size(); ++i) grey.data[i] = a.data[i / 3];
+  blur3.apply(grey);
+  for (std::size_t i = 0; i < grey.data.size(); ++i) ASSERT_EQ(grey.data[i], a1.data[i / 3]) << i;
 }
 
 TEST(Blur, FftFriendlySizes) {

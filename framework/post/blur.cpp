@@ -9,9 +9,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -189,66 +189,71 @@ struct SoftShadowBlur::Impl {
     }
   }
 
-  void inverse_rows(Image& frame, const std::vector<int>& chans) {
+  // targets[k]: the frame channels that receive the blur of spectrum k.
+  void inverse_rows(Image& frame, const std::vector<std::vector<int>>& targets) {
     tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
       float* line = line_scratch.local().get();
       for (int y = range.begin(); y != range.end(); ++y) {
-        for (std::size_t k = 0; k < chans.size(); ++k) {
+        for (std::size_t k = 0; k < targets.size(); ++k) {
           fftwf_execute_dft_c2r(row_inverse, spectrum_row(work[k].get(), y + pad_y), line);
-          float* dst = frame.row(y) + chans[k];
           const float* src = line + pad_x;
-          if (channels == 1) {
-            std::copy(src, src + width, dst);
-          } else {
-            for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
+          for (int c : targets[k]) {
+            float* dst = frame.row(y) + c;
+            if (channels == 1) {
+              std::copy(src, src + width, dst);
+            } else {
+              for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
+            }
           }
         }
       }
     });
   }
 
-  static bool same_channel(const Image& frame, int a, int b) {
-    const std::size_t n = frame.pixel_count(), ch = static_cast<std::size_t>(frame.channels);
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::bit_cast<std::uint32_t>(frame.data[i * ch + a]) != std::bit_cast<std::uint32_t>(frame.data[i * ch + b]))
-        return false;
-    return true;
+  // Bit d * 4 + c is set when channels c and d differ somewhere; one parallel sweep for all pairs.
+  unsigned differing_channel_pairs(const Image& frame) const {
+    const std::size_t ch = static_cast<std::size_t>(channels);
+    unsigned all = 0;
+    for (int d = 0; d < channels; ++d)
+      for (int c = d + 1; c < channels; ++c) all |= 1u << (d * 4 + c);
+    return tbb::parallel_reduce(
+        tbb::blocked_range<int>(0, height, 16), 0u,
+        [&](const tbb::blocked_range<int>& range, unsigned found) {
+          for (int y = range.begin(); y != range.end() && found != all; ++y) {
+            const float* row = frame.row(y);
+            for (int x = 0; x < width; ++x) {
+              const float* p = row + static_cast<std::size_t>(x) * ch;
+              for (int d = 0; d < channels; ++d)
+                for (int c = d + 1; c < channels; ++c)
+                  if (std::bit_cast<std::uint32_t>(p[d]) != std::bit_cast<std::uint32_t>(p[c])) found |= 1u << (d * 4 + c);
+            }
+          }
+          return found;
+        },
+        [](unsigned a, unsigned b) { return a | b; });
   }
 
   void apply(Image& frame) {
     // Grey frames (the paper's light masks are black shapes on white) have equal channels: blur
-    // one and copy it. The copies are bit-identical to blurring each, as every channel goes
-    // through the same plans, so this changes the cost and nothing else.
-    std::array<int, 4> source{0, 1, 2, 3};
-    bool copies = false;
-    for (int c = 1; c < channels; ++c) {
-      for (int d = 0; d < c; ++d) {
-        if (source[static_cast<std::size_t>(d)] == d && same_channel(frame, d, c)) {
-          source[static_cast<std::size_t>(c)] = d;
-          copies = true;
-          break;
-        }
-      }
-    }
+    // one and write it to all of them. That is bit-identical to blurring each, as every channel
+    // goes through the same plans, so it changes the cost and nothing else.
+    const unsigned differ = channels > 1 ? differing_channel_pairs(frame) : 0u;
     std::vector<int> chans;
     std::vector<fftwf_complex*> buffers;
+    std::vector<std::vector<int>> targets;
     for (int c = 0; c < channels; ++c) {
-      if (source[static_cast<std::size_t>(c)] != c) continue;
-      buffers.push_back(work[chans.size()].get());
-      chans.push_back(c);
+      std::size_t k = 0;
+      while (k < chans.size() && (differ >> (chans[k] * 4 + c) & 1u)) ++k;
+      if (k == chans.size()) {
+        buffers.push_back(work[chans.size()].get());
+        chans.push_back(c);
+        targets.emplace_back();
+      }
+      targets[k].push_back(c);
     }
     forward_frame(frame, chans);
     columns(buffers, false);
-    inverse_rows(frame, chans);
-    if (!copies) return;
-    tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& range) {
-      for (int y = range.begin(); y != range.end(); ++y) {
-        float* row = frame.row(y);
-        for (int x = 0; x < width; ++x)
-          for (int c = 0; c < channels; ++c)
-            row[x * channels + c] = row[x * channels + source[static_cast<std::size_t>(c)]];
-      }
-    });
+    inverse_rows(frame, targets);
   }
 };
 
