@@ -47,9 +47,9 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   return Action::Continue;
 }
 
-void ProgressObserver::end(const RunSummary& summary, const Pattern&) {
+// The summary line itself is the command's to print (on stdout, with the output paths).
+void ProgressObserver::end(const RunSummary&, const Pattern&) {
   if (terminal_ && printed_) std::fputc('\n', out_);
-  std::fprintf(out_, "%s\n", summary.brief().c_str());
   std::fflush(out_);
 }
 
