@@ -1,0 +1,50 @@
+#include "framework/export/scene_frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace lp {
+
+Eigen::Quaterniond instance_rotation(const Instance& inst) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  return Eigen::AngleAxisd(inst.rotation[2] * deg, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(inst.rotation[1] * deg, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(inst.rotation[0] * deg, Eigen::Vector3d::UnitX());
+}
+
+NodeTrs node_trs(const Instance& inst, const SceneFrame& frame, const NodeTrs* previous) {
+  const double m = frame.metres_per_pixel;
+  NodeTrs n;
+  n.translation = {(inst.x - 0.5 * frame.width) * m, (0.5 * frame.height - inst.y) * m, 0.0};
+  Eigen::Quaterniond q = instance_rotation(inst);
+  q.normalize();
+  const bool flip = previous ? (q.x() * previous->rotation[0] + q.y() * previous->rotation[1] +
+                                q.z() * previous->rotation[2] + q.w() * previous->rotation[3]) < 0.0
+                             : q.w() < 0.0;
+  const double s = flip ? -1.0 : 1.0;
+  n.rotation = {s * q.x(), s * q.y(), s * q.z(), s * q.w()};
+  const double k = inst.scale * m;
+  n.scale = {k, k, k};
+  return n;
+}
+
+float srgb_to_linear(float c) {
+  const double v = std::clamp(static_cast<double>(c), 0.0, 1.0);
+  return static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+}
+
+OrthoCamera ortho_camera(const SceneFrame& frame, double max_scale_px) {
+  const double m = frame.metres_per_pixel;
+  // Depth range [-reach, reach] around the plane, with one pixel of margin on each side.
+  const double reach = std::max(max_scale_px, 1.0) * m + m;
+  OrthoCamera c;
+  c.xmag = 0.5 * frame.width * m;
+  c.ymag = 0.5 * frame.height * m;
+  c.z = 2.0 * reach;
+  c.znear = reach * 0.5;
+  c.zfar = 3.0 * reach + m;
+  return c;
+}
+
+}  // namespace lp
