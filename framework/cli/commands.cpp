@@ -6,6 +6,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"render", "render a pattern file to an image", cmd_render},
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
+      {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
   };
   return list;
 }

@@ -19,5 +19,6 @@ const std::vector<Command>& commands();
 
 int cmd_render(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
+int cmd_export(int argc, char** argv, int first);
 
 }  // namespace lp::cli

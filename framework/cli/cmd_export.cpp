@@ -1,0 +1,135 @@
+// lightplan export: a pattern (optionally animated) as a glTF 2.0 scene for DCC tools, and as a
+// point-cloud sequence for Houdini and particle tools (docs/export-format.md). Every input and
+// output path is checked before anything is written.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "framework/cli/args.h"
+#include "framework/cli/commands.h"
+#include "framework/core/config_sections.h"
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/export/export_options.h"
+#include "framework/export/gltf_export.h"
+#include "framework/export/point_cloud.h"
+#include "framework/pattern/pattern_io.h"
+
+namespace lp::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Keys of glTF animation data above this make files most tools choke on (and GLB's 32-bit
+// lengths end at 4 GiB).
+constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
+
+ExportOptions read_export_config(const fs::path& path) {
+  const Json doc = parse_json_file(path);
+  const std::string source = path.string();
+  if (!doc.is_object()) fail_input(source, "must hold one JSON object");
+  ObjectReader root(doc, source, "");
+  ExportOptions o = parse_export_options(root.find("export"), source);
+  root.allow(kConfigSections);  // the other commands' sections pass; a key in none is an error
+  root.finish();
+  return o;
+}
+
+Pattern load_input(const fs::path& input) {
+  if (input.extension() == ".h5")
+    fail_input(input.string(), "reading optimizer run files (RUN.h5) arrives with the optimizer's run-file format; "
+                               "export the PATTERN.json the optimizer wrote");
+  return load_pattern(input);
+}
+
+double read_positive(const Args& args, const std::string& flag, std::string (*problem)(double)) {
+  const double v = args.get_double(flag, 0.0);
+  if (const std::string p = problem(v); !p.empty()) fail_input("--" + flag, quote_number(v) + ": " + p);
+  return v;
+}
+
+std::unique_ptr<PoseSequence> make_poses(const Pattern& pattern, const ExportOptions& o, long long frames) {
+  switch (o.motion) {
+    case ExportMotion::TestSine: return std::make_unique<SineMotion>(pattern, frames, o.fps);
+    case ExportMotion::Animation: break;
+  }
+  // framework/animate (Motion, read from the config's "animation" block) plugs in here.
+  fail_input("--frames", "the \"animation\" motion arrives with framework/animate; until then set \"export\": "
+                         "{\"motion\": \"test_sine\"} in the config for the closed-form test motion");
+}
+
+}  // namespace
+
+int cmd_export(int argc, char** argv, int first) {
+  Args args("export", "lightplan export (RUN.h5 | PATTERN.json) [CONFIG.json] [--frames N] -o SCENE.glb|SCENE.gltf",
+            "Writes the pattern as a glTF 2.0 scene: one mesh per elemental shape, one node per instance (translation,\n"
+            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render. With\n"
+            "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
+            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd). The 3D frame and the\n"
+            "files are described in docs/export-format.md.");
+  args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
+  args.positional("CONFIG.json", "a config with an \"export\" block (and \"animation\" for --frames)", false);
+  args.option("output", "SCENE", "the scene to write: .glb, or .gltf (buffer embedded, or external: see the config)");
+  args.option("frames", "N", "export an animation of N frames");
+  args.option("fps", "F", "frames per second of the animation's keys (test_sine motion)", "30");
+  args.option("metres-per-pixel", "M", "size of one pixel in the scene, metres", "0.01");
+  args.option("points", "PREFIX", "also write the point-cloud sequence PREFIX.%04d.csv (PREFIX = DIR/name)");
+  args.flag("force", "overwrite existing outputs");
+  if (!args.parse(argc, argv, first)) return 0;
+  const auto t0 = std::chrono::steady_clock::now();
+
+  if (!args.has("output")) fail_input("export", "missing -o SCENE.glb (see 'lightplan export --help')");
+  const bool force = args.flag_set("force");
+  ExportOptions o;
+  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"));
+  if (args.has("metres-per-pixel")) o.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
+  if (args.has("fps")) {
+    o.fps = read_positive(args, "fps", fps_problem);
+    o.fps_given = true;
+  }
+  long long frames = 0;
+  if (args.has("frames")) {
+    frames = args.get_int("frames", 0);
+    if (frames < 1 || frames > 1'000'000) fail_input("--frames", std::to_string(frames) + ": must be a frame count in [1, 1000000]");
+  }
+
+  const fs::path out = args.get("output");
+  const GltfContainer container = container_for(out, o.external_bin);
+  check_output_path(out, force);
+  if (container == GltfContainer::GltfExternal) check_output_path(external_bin_path(out), force);
+  PointCloudOptions points;
+  const bool want_points = args.has("points");
+  if (want_points) {
+    points.prefix = args.get("points");
+    points.start_number = o.points_start_number;
+    if (points.prefix.filename().empty()) fail_input("--points", "'" + points.prefix.string() + "': expected DIR/name");
+    for (long long k = 0; k < std::max(frames, 1LL); ++k) check_output_path(point_cloud_path(points, k), force);
+  }
+
+  const Pattern pattern = load_input(args.pos("INPUT"));
+  const ShapeSet shapes = load_shapes(pattern.shapes);
+  for (const auto& s : shapes)
+    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  std::unique_ptr<PoseSequence> poses;
+  if (frames > 0) poses = make_poses(pattern, o, frames);
+
+  const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
+  const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
+  GltfSceneInfo info;
+  tinygltf::Model model = build_gltf_scene(pattern, shapes, track, frame, &info);
+  const std::uintmax_t bytes = write_gltf_scene(model, out, container);
+  std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", out.c_str(),
+              pattern.instances.size(), info.meshes, info.materials, track.frames, track.frames == 1 ? "" : "s",
+              poses ? (" at " + quote_number(track.fps) + " fps").c_str() : "", static_cast<double>(bytes) / 1e6);
+  if (want_points) {
+    const std::uintmax_t pb = write_point_clouds(pattern, track, points);
+    std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", point_cloud_path(points, 0).c_str(),
+                point_cloud_path(points, track.frames - 1).c_str(), track.frames, static_cast<double>(pb) / 1e6);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("export took %.2f s\n", s);
+  return 0;
+}
+
+}  // namespace lp::cli
