@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -44,6 +45,22 @@ std::string slurp_fd(int fd) {
 }  // namespace
 
 CliResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
+  return run_program(LIGHTPLAN_BINARY, args, cwd);
+}
+
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "");
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate.string();
+  }
+  return "";
+}
+
+CliResult run_program(const std::string& program, const std::vector<std::string>& args, const fs::path& cwd) {
   TempDir capture;
   const auto out_path = capture / "stdout";
   const auto err_path = capture / "stderr";
@@ -58,7 +75,7 @@ CliResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
     ::dup2(in, 0);
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(127);
     std::vector<char*> argv;
-    std::string binary = LIGHTPLAN_BINARY;
+    std::string binary = program;
     argv.push_back(binary.data());
     std::vector<std::string> copy = args;
     for (auto& a : copy) argv.push_back(a.data());

@@ -29,6 +29,11 @@ struct CliResult {
 
 // Runs the built `lightplan` with these arguments (no shell involved), in `cwd` if given.
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
+// Runs any program (an absolute path) the same way.
+CliResult run_program(const std::string& binary, const std::vector<std::string>& args,
+                      const std::filesystem::path& cwd = {});
+// The absolute path of `name` on PATH, or "" if it is not there.
+std::string find_on_path(const std::string& name);
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);
