@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
   python3-h5py python3-matplotlib python3-numpy python3-pytest
+  # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
   blender
 )
 missing=()
