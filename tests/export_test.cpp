@@ -147,6 +147,16 @@ TEST(ExportGltf, AnimationHasOneKeyPerFrameMatchingThePoseSource) {
   }
 }
 
+TEST(ExportGltf, OneFrameIsStillAnAnimationWithOneKey) {
+  const Pattern base = test::random_pattern(100, 100, 3, 10, 20, 2);
+  const SceneFrame frame{base.width, base.height, 0.01};
+  SineMotion motion(base, 1, 30.0);
+  const tinygltf::Model m = build_gltf_scene(base, test::builtin_shapes(), sample_poses(base, &motion, frame, 1 << 20), frame);
+  ASSERT_EQ(m.animations.size(), 1u);
+  EXPECT_EQ(m.accessors[m.animations[0].samplers[0].input].count, 1u);
+  EXPECT_TRUE(build_gltf_scene(base, test::builtin_shapes(), sample_poses(base, nullptr, frame, 1 << 20), frame).animations.empty());
+}
+
 // A guide with structure everywhere, so any misplaced pixel changes z.
 Image stripes_guide(int w, int h) {
   Image g(w, h, 1);
@@ -160,17 +170,22 @@ TEST(ExportGltf, TheSceneThroughItsCameraReproducesTheRendersZ) {
   const ShapeSet shapes = test::builtin_shapes();
   RasterScratch scratch;
   const Image guide = stripes_guide(p.width, p.height);
-  const double z = mean_abs_difference(guide, render_mask(p, shapes, scratch));
+  const auto original = render_mask(p, shapes, scratch);
+  const double z = mean_abs_difference(guide, original);
   test::TempDir dir;
   for (const auto& [name, container] : std::vector<std::pair<std::string, GltfContainer>>{
-           {"s.glb", GltfContainer::Glb}, {"s.gltf", GltfContainer::GltfEmbedded}, {"e.gltf", GltfContainer::GltfExternal}}) {
+           {"s.glb", GltfContainer::Glb}, {"s.gltf", GltfContainer::GltfEmbedded}, {"my scene.gltf", GltfContainer::GltfExternal}}) {
     const SceneFrame frame{p.width, p.height, 0.003};
     tinygltf::Model m = build_gltf_scene(p, shapes, sample_poses(p, nullptr, frame, 1 << 30), frame);
     write_gltf_scene(m, dir / name, container);
     const auto mask = test::reproject_gltf(dir / name, p.width, p.height);
     EXPECT_NEAR(mean_abs_difference(guide, mask), z, 1e-3) << name;
+    // Stronger than z: float32 vertices may move a pixel centre across an edge, rarely.
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < mask.size(); ++i) differ += mask[i] != original[i];
+    EXPECT_LE(differ, mask.size() / 2000) << name;
   }
-  EXPECT_TRUE(fs::exists(dir / "e.bin"));
+  EXPECT_TRUE(fs::exists(dir / "my scene.bin"));  // named by the URI "my%20scene.bin"
   EXPECT_EQ(test::count_files(dir.path()), 4);  // no temporaries left
   for (const auto& e : fs::directory_iterator(dir.path())) EXPECT_FALSE(e.is_directory()) << e.path();
 }

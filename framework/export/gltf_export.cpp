@@ -173,7 +173,7 @@ tinygltf::Model build_gltf_scene(const Pattern& base, const ShapeSet& shapes, co
   std::size_t bytes = 0;
   for (std::size_t s = 0; s < shapes.size(); ++s)
     if (used[s]) bytes += aligned(shapes[s]->mesh.positions.size() * 12) + aligned(shapes[s]->mesh.triangles.size() * 12);
-  const bool animated = tr.frames > 1 && tr.instances > 0;
+  const bool animated = tr.fps > 0.0 && tr.instances > 0;  // sampled from poses, even a single frame
   if (animated) bytes += aligned(tr.frames * 4) + (tr.translation.size() + tr.rotation.size() + tr.scale.size()) * 4;
   BufferBuilder b(m, bytes);
 

@@ -7,7 +7,7 @@
 //     colour without copying geometry);
 //   - per instance, node "instance_NNNNN" with translation, rotation and scale (frame 0's pose);
 //   - node "camera": the orthographic camera that reproduces the render;
-//   - with several frames, animation "lightplan": translation, rotation and scale channels per
+//   - with poses (--frames N, even N = 1), animation "lightplan": translation, rotation and scale channels per
 //     instance, LINEAR, one key per frame at time frame / fps, one shared time accessor.
 #include <cstdint>
 #include <filesystem>

@@ -3,6 +3,7 @@
 // .gltf go through our own stream into an OutputFile and are checked before the rename.
 #include <unistd.h>
 
+#include <cctype>
 #include <fstream>
 #include <stdexcept>
 
@@ -14,6 +15,21 @@ namespace lp {
 namespace fs = std::filesystem;
 
 namespace {
+
+std::string percent_encode(const std::string& name) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
 
 std::uintmax_t write_stream(tinygltf::Model& model, const fs::path& out, bool binary) {
   if (binary && !model.buffers.empty()) model.buffers[0].uri.clear();  // buffer 0 -> the BIN chunk
@@ -51,17 +67,20 @@ std::uintmax_t write_external(tinygltf::Model& model, const fs::path& out) {
     }
   } cleanup{stage};
   fs::create_directory(stage);
-  if (!model.buffers.empty()) model.buffers[0].uri = bin.filename().string();
+  // The URI is percent-encoded (a name with spaces is not a valid URI reference); tinygltf writes
+  // the file under that same string, so the staged name is the encoded one.
+  const std::string uri = percent_encode(bin.filename().string());
+  if (!model.buffers.empty()) model.buffers[0].uri = uri;
   tinygltf::TinyGLTF gltf;
   if (!gltf.WriteGltfSceneToFile(&model, (stage / out.filename()).string(), false, false, true, false))
     throw std::runtime_error("tinygltf could not write " + out.string());
   std::uintmax_t size = fs::file_size(stage / out.filename());
   if (!model.buffers.empty()) {
-    const std::uintmax_t bin_size = fs::file_size(stage / bin.filename());
+    const std::uintmax_t bin_size = fs::file_size(stage / uri);
     if (bin_size != model.buffers[0].data.size())
       throw std::runtime_error("writing " + bin.string() + " failed: " + std::to_string(bin_size) + " of " +
                                std::to_string(model.buffers[0].data.size()) + " bytes (disk full?)");
-    fs::rename(stage / bin.filename(), bin);
+    fs::rename(stage / uri, bin);
     size += bin_size;
   }
   fs::rename(stage / out.filename(), out);
