@@ -2,22 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "framework/render/raster.h"
 
 namespace lp {
-
-Eigen::Quaterniond instance_rotation(const Instance& inst) {
-  constexpr double deg = std::numbers::pi / 180.0;
-  return Eigen::AngleAxisd(inst.rotation[2] * deg, Eigen::Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(inst.rotation[1] * deg, Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(inst.rotation[0] * deg, Eigen::Vector3d::UnitX());
-}
 
 NodeTrs node_trs(const Instance& inst, const SceneFrame& frame, const NodeTrs* previous) {
   const double m = frame.metres_per_pixel;
   NodeTrs n;
   n.translation = {(inst.x - 0.5 * frame.width) * m, (0.5 * frame.height - inst.y) * m, 0.0};
-  Eigen::Quaterniond q = instance_rotation(inst);
+  // The rasterizer's own matrix, so the scene and the render cannot drift apart.
+  Eigen::Quaterniond q(instance_rotation(inst));
   q.normalize();
   const bool flip = previous ? (q.x() * previous->rotation[0] + q.y() * previous->rotation[1] +
                                 q.z() * previous->rotation[2] + q.w() * previous->rotation[3]) < 0.0

@@ -26,9 +26,6 @@ struct NodeTrs {
   std::array<double, 3> scale{1.0, 1.0, 1.0};
 };
 
-// Rz(rz) Ry(ry) Rx(rx), the rotation instance_transform() projects.
-Eigen::Quaterniond instance_rotation(const Instance& inst);
-
 // The node of one instance. The quaternion is the one of the two (q, -q) with w >= 0, unless
 // `previous` is given: then the one nearer to it, so slerp between keys never takes the long way.
 NodeTrs node_trs(const Instance& inst, const SceneFrame& frame, const NodeTrs* previous = nullptr);
