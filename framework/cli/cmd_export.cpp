@@ -14,6 +14,7 @@
 #include "framework/export/gltf_export.h"
 #include "framework/export/point_cloud.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/track/run_pattern.h"
 
 namespace lp::cli {
 
@@ -37,9 +38,7 @@ ExportOptions read_export_config(const fs::path& path) {
 }
 
 Pattern load_input(const fs::path& input) {
-  if (input.extension() == ".h5")
-    fail_input(input.string(), "reading optimizer run files (RUN.h5) arrives with the optimizer's run-file format; "
-                               "export the PATTERN.json the optimizer wrote");
+  if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_pattern(input);
   return load_pattern(input);
 }
 
