@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""Writes the committed seed corpora, fuzz/corpus/<target>/, for the fuzz targets.
+
+Usage: /usr/bin/python3 fuzz/make_corpus.py [--seeds BUILD/fuzz/lightplan_fuzz_seeds]
+
+JSON seeds (pattern, json) are written here. Guide images and glTF/GLB seeds need OpenImageIO
+and the tests' glTF builder, so the C++ program fuzz/make_seeds.cpp (built in the fuzz tree as
+lightplan_fuzz_seeds) writes them; without --seeds it is looked for in build/fuzz/fuzz/.
+Every seed is small (under a few KB) and deterministic. Each target's folder is replaced whole,
+so a seed removed here disappears from the corpus too.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CORPUS = os.path.join(ROOT, "fuzz", "corpus")
+
+
+def pattern_seeds():
+    def pattern(width, height, shapes, instances, **extra):
+        doc = {"format": "lightplan-pattern", "version": 1, "width": width, "height": height,
+               "shapes": shapes, "instances": instances}
+        doc.update(extra)
+        return doc
+
+    def inst(x, y, scale, rotation=None, shape=0, color=None):
+        d = {"x": x, "y": y, "scale": scale}
+        if rotation is not None:
+            d["rotation"] = rotation
+        if shape:
+            d["shape"] = shape
+        if color is not None:
+            d["color"] = color
+        return d
+
+    builtins = ["builtin:triangle", "builtin:square", "builtin:circle", "builtin:leaf"]
+    return {
+        "minimal.json": pattern(32, 32, ["builtin:circle"], [inst(16, 16, 10)]),
+        "all_builtins.json": pattern(
+            48, 40, builtins,
+            [inst(10 + 9 * k, 12 + 5 * k, 8 + k, [0, 0, 30 * k], k, [k / 4, 0.5, 1 - k / 4]) for k in range(4)],
+            metadata={"tool": "make_corpus.py"}),
+        "tilted.json": pattern(64, 64, ["builtin:square", "builtin:leaf"],
+                               [inst(32, 32, 40, [60, 45, 10]), inst(20, 40, 25, [89.9, 0, 0], 1),
+                                inst(50, 10, 30, [0, 90, 0], 1)]),
+        "offscreen.json": pattern(16, 16, ["builtin:triangle"],
+                                  [inst(-1e6, 8, 5), inst(8, 1e9, 3), inst(8, 8, 1e7), inst(8, 8, 1e-9)]),
+        "mesh_name.json": pattern(24, 24, ["shape.gltf", "builtin:circle"],
+                                  [inst(12, 12, 20, None, 0), inst(6, 6, 4, [0, 0, 45], 1)]),
+        "no_instances.json": pattern(8, 4, ["builtin:square"], []),
+        "bad_scale.json": pattern(8, 8, ["builtin:square"], [inst(1, 1, -2)]),
+    }
+
+
+def json_seeds():
+    return {
+        "object.json": '{"guide": {"path": "g.png", "invert": false}, "seed": 7, "size": [64, 48]}',
+        "types.json": '{"n": 1.5, "i": 3, "f": 3.0, "b": true, "s": "x", "z": null, "a": [1, [2, {}]], "o": {"k": {}}}',
+        "escapes.json": '{"a/b": 1, "c~d": {"~1": "\\u00e9\\ud83d\\ude00\\n"}, "": 0}',
+        "numbers.json": '[0, -0, 1e308, -1e-308, 9007199254740993, 18446744073709551615, 1e400]',
+        "nested.json": "[" * 20 + "]" * 20,
+        "malformed.json": '{"a": [1, 2,\n  "b": }',
+    }
+
+
+def write_target(name, files):
+    folder = os.path.join(CORPUS, name)
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    for fname, content in sorted(files.items()):
+        mode = "wb" if isinstance(content, bytes) else "w"
+        with open(os.path.join(folder, fname), mode) as f:
+            f.write(content)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seeds", default=os.path.join(ROOT, "build", "fuzz", "fuzz", "lightplan_fuzz_seeds"),
+                    help="the built seed generator (fuzz/make_seeds.cpp)")
+    args = ap.parse_args()
+
+    write_target("pattern", {k: json.dumps(v, indent=1) + "\n" for k, v in pattern_seeds().items()})
+    write_target("json", json_seeds())
+
+    if not os.access(args.seeds, os.X_OK):
+        sys.exit(f"make_corpus.py: {args.seeds} not found: build the fuzz tree first (bash scripts/fuzz.sh --build-only)")
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([args.seeds, tmp], check=True)
+        for name in sorted(os.listdir(tmp)):
+            src = os.path.join(tmp, name)
+            write_target(name, {f: open(os.path.join(src, f), "rb").read() for f in os.listdir(src)})
+
+    for name in sorted(os.listdir(CORPUS)):
+        files = os.listdir(os.path.join(CORPUS, name))
+        total = sum(os.path.getsize(os.path.join(CORPUS, name, f)) for f in files)
+        print(f"{name}: {len(files)} seeds, {total} bytes")
+
+
+if __name__ == "__main__":
+    main()
