@@ -47,6 +47,12 @@ Json parse_json_text(const std::string& text, const std::string& source) {
       if (second != std::string::npos) msg = msg.substr(second + 2);
     }
     fail_input(source, "malformed JSON at " + line_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + msg);
+  } catch (const Json::out_of_range& e) {
+    // A number too large for a double ("1e400") is not a parse_error in nlohmann: it throws
+    // out_of_range.406 "number overflow parsing '1e400'", without a position.
+    std::string msg = e.what();
+    if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
+    fail_input(source, "malformed JSON: " + msg + " (numbers must fit in a double)");
   }
 }
 

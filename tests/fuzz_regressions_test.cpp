@@ -1,0 +1,150 @@
+// Every input a fuzz target found (docs/fuzzing.md), replayed through the same loading code in
+// the normal test binary, plus the committed seed corpora: each must load or be refused with an
+// lp::InputError, never crash, leak or throw anything else. Findings live in
+// tests/data/fuzz/<target>/, seeds in fuzz/corpus/<target>/; a new finding is a new file there
+// (and, where the fix promises more than "no crash", a test of its own below).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include "framework/core/error.h"
+#include "framework/core/json_reader.h"
+#include "framework/image/guide.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/render/frame_renderer.h"
+#include "framework/render/raster.h"
+#include "framework/shape/gltf_loader.h"
+#include "framework/shape/shape.h"
+#include "tests/support/image_fixtures.h"
+#include "tests/support/test_support.h"
+
+namespace lp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// What each fuzz target does with its bytes, without the fuzzer's speed caps where they do not
+// matter (fuzz/<target>_fuzzer.cpp has the full story). Throws what the project code throws.
+void replay_guide(const std::string& bytes, const std::string& ext) {
+  GuideOptions options;
+  options.max_side = 1024;
+  for (const GuideChannel c : {GuideChannel::Luminance, GuideChannel::Alpha}) {
+    options.channel = c;
+    try {
+      const Image g = decode_guide(bytes, "regression" + ext, options);
+      ASSERT_EQ(g.data.size(), g.pixel_count());
+      for (float v : g.data) ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
+    } catch (const InputError&) {
+    }
+  }
+}
+
+void replay_gltf(const std::string& bytes, const std::string& name) {
+  test::TempDir dir;
+  GltfLimits limits;
+  limits.max_file_bytes = 1 << 20;
+  limits.max_triangles = 100'000;
+  GltfMesh g = load_gltf_bytes(bytes, name, dir.path(), limits);
+  (void)make_shape(name, std::move(g.mesh));
+}
+
+void replay_pattern(const std::string& bytes) {
+  test::TempDir dir;
+  Pattern p = pattern_from_json(parse_json_text(bytes, "regression.json"), "regression.json", dir.path());
+  p.width = std::min(p.width, 64);
+  p.height = std::min(p.height, 64);
+  if (p.instances.size() > 64) p.instances.resize(64);
+  ShapeSet shapes;
+  // Non-builtin specs would name files that do not exist; the fuzz target turns their names into
+  // meshes, which the regression inputs that need it do the same way.
+  for (const auto& spec : p.shapes)
+    shapes.push_back(spec.rfind("builtin:", 0) == 0 ? load_shape(spec) : load_shape("builtin:triangle"));
+  RasterScratch rs;
+  for (const auto& inst : p.instances)
+    rasterize_instance(*shapes.at(inst.shape), inst, p.width, p.height, rs, [&](int y, int x0, int x1) {
+      ASSERT_TRUE(y >= 0 && y < p.height && x0 >= 0 && x1 <= p.width && x0 < x1);
+    });
+  const MeanAbsDifference objective(Image(p.width, p.height, 1, 0.5f), shapes);
+  Scratch scratch;
+  const double z = objective.evaluate(p, scratch);
+  EXPECT_TRUE(z >= 0.0 && z <= 1.0);
+  FrameRenderer renderer;
+  Image frame;
+  renderer.render(p, shapes, FrameStyle{}, frame);
+}
+
+void replay_json(const std::string& bytes) { (void)parse_json_text(bytes, "regression.json"); }
+
+const std::map<std::string, std::function<void(const std::string&)>>& replayers() {
+  static const std::map<std::string, std::function<void(const std::string&)>> m = {
+      {"guide_png", [](const std::string& b) { replay_guide(b, ".png"); }},
+      {"guide_jpeg", [](const std::string& b) { replay_guide(b, ".jpg"); }},
+      {"guide_tiff", [](const std::string& b) { replay_guide(b, ".tif"); }},
+      {"guide_exr", [](const std::string& b) { replay_guide(b, ".exr"); }},
+      {"gltf", [](const std::string& b) { replay_gltf(b, "regression.gltf"); }},
+      {"glb", [](const std::string& b) { replay_gltf(b, "regression.glb"); }},
+      {"pattern", replay_pattern},
+      {"json", replay_json},
+  };
+  return m;
+}
+
+// Replays every file under <root>/<target>/ for every known target; returns how many ran.
+int replay_folder(const fs::path& root) {
+  int n = 0;
+  if (!fs::is_directory(root)) return 0;
+  for (const auto& target : fs::directory_iterator(root)) {
+    if (!target.is_directory()) continue;
+    const std::string name = target.path().filename().string();
+    const auto it = replayers().find(name);
+    EXPECT_NE(it, replayers().end()) << root << ": no replayer for the folder '" << name << "'";
+    if (it == replayers().end()) continue;
+    for (const auto& f : fs::directory_iterator(target.path())) {
+      SCOPED_TRACE(f.path().string());
+      try {
+        it->second(test::read_bytes(f.path()));
+      } catch (const InputError&) {
+        // refused as promised
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "exception other than InputError: " << e.what();
+      }
+      ++n;
+    }
+  }
+  return n;
+}
+
+TEST(FuzzRegressions, EveryFindingLoadsOrIsRefusedWithAnInputError) {
+  EXPECT_GT(replay_folder(test::source_dir() / "tests" / "data" / "fuzz"), 0);
+}
+
+TEST(FuzzRegressions, EverySeedLoadsOrIsRefusedWithAnInputError) {
+  EXPECT_GT(replay_folder(test::source_dir() / "fuzz" / "corpus"), 0);
+}
+
+// Finding 1 (json, seconds into the first run): nlohmann reports a number too large for a double
+// as out_of_range.406, not parse_error, so it escaped parse_json_text as an internal error
+// (exit 1) instead of a clear input error (exit 2).
+TEST(FuzzRegressions, NumberOverflowIsAnInputError) {
+  for (const char* text : {"[1e400]", "{\"scale\": -1e99999}", "1E+309"}) {
+    SCOPED_TRACE(text);
+    try {
+      (void)parse_json_text(text, "cfg.json");
+      ADD_FAILURE() << "parsed";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("cfg.json: malformed JSON: number overflow parsing"));
+      EXPECT_THAT(e.what(), HasSubstr("must fit in a double"));
+    }
+  }
+  const std::string found = test::read_bytes(test::source_dir() / "tests/data/fuzz/json/number-overflow-1e400.json");
+  EXPECT_THROW((void)parse_json_text(found, "found.json"), InputError);
+}
+
+}  // namespace
+}  // namespace lp
