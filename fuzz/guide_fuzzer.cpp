@@ -26,8 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.channel = channels[size % 5];
     options.invert = size / 5 % 2;
     options.aspect = policies[size / 10 % 3];
-    // Larger caps only make single inputs slower (the cap checks themselves are covered).
-    options.max_side = 1024;
+    // A larger cap only makes inputs slower: a mutated header declaring 1024 x 1024 pixels costs
+    // its float buffers (zeroed, and OIIO's own) before the truncated data fails; 256 keeps
+    // those to 1 MiB. The cap checks themselves are covered by tests/image_test.cpp.
+    options.max_side = 256;
     lp::Image guide = lp::decode_guide(lp::fuzz::bytes(data, size), name, options);
     if (guide.width < 1 || guide.height < 1 || guide.data.size() != guide.pixel_count())
       lp::fuzz::unexpected_exception("bad guide", "decode_guide returned an image of the wrong shape");

@@ -146,5 +146,47 @@ TEST(FuzzRegressions, NumberOverflowIsAnInputError) {
   EXPECT_THROW((void)parse_json_text(found, "found.json"), InputError);
 }
 
+// Finding 2 (guide_exr, seconds into the first run): a 28-byte EXR whose "capDate" attribute
+// declares 0x76000013 bytes made OpenEXR 3.1 allocate ~2 GB before failing to read them (libFuzzer:
+// out-of-memory). framework/image now walks EXR header attributes first and refuses any that is
+// larger than the rest of the file, from memory and from files alike.
+TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocates) {
+  const std::string found = test::read_bytes(test::source_dir() / "tests/data/fuzz/guide_exr/attribute-size-2gb.exr");
+  try {
+    (void)decode_guide(found, "found.exr");
+    ADD_FAILURE() << "decoded";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("found.exr: cannot read as an image: EXR header attribute \"capDate\" declares 1979711507 bytes"));
+  }
+  test::TempDir dir;
+  test::write_bytes(dir / "found.exr", found);
+  try {
+    (void)load_guide_native(dir / "found.exr");
+    ADD_FAILURE() << "decoded";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("EXR header attribute \"capDate\" declares 1979711507 bytes"));
+  }
+}
+
+// The same walk holds the EXR dataWindow to the guide's max_side before OpenEXR sizes its chunk
+// table from it; a good EXR still loads.
+TEST(FuzzRegressions, ExrDataWindowIsCappedBeforeOpening) {
+  test::TempDir dir;
+  test::write_pixels(dir / "g.exr", 6, 4, 1, std::vector<float>(24, 0.25f), OIIO::TypeHalf);
+  const std::string good = test::read_bytes(dir / "g.exr");
+  EXPECT_EQ(decode_guide(good, "g.exr").width, 6);
+  GuideOptions small;
+  small.max_side = 5;
+  try {
+    (void)decode_guide(good, "g.exr", small);
+    ADD_FAILURE() << "decoded";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("g.exr: is 6x4 pixels (EXR dataWindow), larger than the limit of 5 pixels per side"));
+  }
+  // A truncated good file: its attributes run past the end and are refused by the size check or
+  // left to OpenEXR, never a crash.
+  for (std::size_t n = 1; n < good.size(); n += 7) EXPECT_THROW((void)decode_guide(good.substr(0, n), "t.exr"), InputError) << n;
+}
+
 }  // namespace
 }  // namespace lp

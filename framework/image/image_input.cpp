@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <system_error>
 
 #include "framework/core/error.h"
@@ -69,6 +71,87 @@ class QuietStderr {
   int saved_ = -1;
 };
 
+// OpenEXR 3.1 allocates each header attribute at the size the file declares before reading it,
+// so a 28-byte file declaring a 2 GB "capDate" string costs 2 GB (found by fuzz_guide_exr,
+// docs/fuzzing.md). Before the library sees an EXR, walk its header attributes (name, type, int32
+// size, value; headers end with an empty name, multi-part files with an empty header) and refuse
+// any attribute larger than the bytes left in the file. Only definite lies are refused: whatever
+// else looks wrong is left to OpenEXR's own error messages. The dataWindow (the stored pixels) is
+// held to `max_side` here too: OpenEXR sizes its chunk offset table from it while opening, before
+// check_header() could refuse it.
+template <class ReadAt>
+void check_exr_header(std::uint64_t file_size, ReadAt&& read_at, int max_side, const std::string& name) {
+  unsigned char head[8];
+  if (file_size < 8 || !read_at(0, head, 8) || std::memcmp(head, "\x76\x2f\x31\x01", 4) != 0) return;
+  const bool multipart = head[5] & 0x10;  // version flags: bit 12
+  std::uint64_t at = 8;
+  // A null-terminated string of at most 255 characters at `at`; false if it runs off the file.
+  auto read_string = [&](std::string& out) {
+    out.clear();
+    char c;
+    while (out.size() <= 255) {
+      if (at >= file_size || !read_at(at, &c, 1)) return false;
+      ++at;
+      if (c == '\0') return true;
+      out += c;
+    }
+    return false;
+  };
+  std::string attr, type;
+  for (int part = 0; part < 1 << 16; ++part) {
+    for (;;) {
+      if (!read_string(attr)) return;
+      if (attr.empty()) break;  // end of this header
+      if (!read_string(type)) return;
+      unsigned char sz[4];
+      if (file_size - at < 4 || !read_at(at, sz, 4)) return;
+      at += 4;
+      const std::int64_t size = std::int32_t(std::uint32_t(sz[0]) | std::uint32_t(sz[1]) << 8 | std::uint32_t(sz[2]) << 16 |
+                                             std::uint32_t(sz[3]) << 24);
+      if (size < 0 || std::uint64_t(size) > file_size - at) {
+        fail_input(name, "cannot read as an image: EXR header attribute \"" + one_line(attr) + "\" declares " +
+                             std::to_string(size) + " bytes, but only " + std::to_string(file_size - at) +
+                             " bytes of the file are left (truncated or corrupt)");
+      }
+      if (attr == "dataWindow" && type == "box2i" && size == 16) {
+        unsigned char b[16];
+        if (!read_at(at, b, 16)) return;
+        std::int64_t v[4];
+        for (int k = 0; k < 4; ++k)
+          v[k] = std::int32_t(std::uint32_t(b[4 * k]) | std::uint32_t(b[4 * k + 1]) << 8 | std::uint32_t(b[4 * k + 2]) << 16 |
+                              std::uint32_t(b[4 * k + 3]) << 24);
+        const std::int64_t w = v[2] - v[0] + 1, h = v[3] - v[1] + 1;
+        if (w > max_side || h > max_side) {
+          fail_input(name, "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels (EXR dataWindow), larger than the limit of " +
+                               std::to_string(max_side) + " pixels per side");
+        }
+      }
+      at += std::uint64_t(size);
+    }
+    if (!multipart) return;
+    char c;  // an empty header (a lone null byte) ends the list of parts
+    if (at >= file_size || !read_at(at, &c, 1) || c == '\0') return;
+  }
+}
+
+void check_exr_memory(const std::string& bytes, int max_side, const std::string& name) {
+  check_exr_header(bytes.size(), [&](std::uint64_t at, void* out, std::size_t n) {
+    if (at > bytes.size() || n > bytes.size() - at) return false;
+    std::memcpy(out, bytes.data() + at, n);
+    return true;
+  }, max_side, name);
+}
+
+void check_exr_file(const fs::path& path, std::uint64_t size, int max_side, const std::string& name) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // OIIO reports it
+  check_exr_header(size, [&](std::uint64_t at, void* out, std::size_t n) {
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+    return static_cast<std::size_t>(in.gcount()) == n;
+  }, max_side, name);
+}
+
 }  // namespace
 
 OpenedImage::~OpenedImage() {
@@ -85,7 +168,9 @@ OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
   if (fs::is_directory(st)) fail_input(img.name_, "is a folder, expected an image file");
   // A FIFO or device would block the reader forever.
   if (!fs::is_regular_file(st)) fail_input(img.name_, "is not a regular file");
-  if (fs::file_size(path, ec) == 0 && !ec) fail_input(img.name_, "is empty (0 bytes), expected an image");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (size == 0 && !ec) fail_input(img.name_, "is empty (0 bytes), expected an image");
+  if (!ec) check_exr_file(path, size, max_side, img.name_);
 
   const OIIO::ImageSpec config = reader_config();
   {
@@ -101,6 +186,7 @@ OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string
   OpenedImage img;
   img.name_ = name;
   if (bytes.empty()) fail_input(name, "is empty (0 bytes), expected an image");
+  check_exr_memory(bytes, max_side, name);
   img.proxy_ = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
 
   OIIO::ImageSpec config = reader_config();
