@@ -192,8 +192,12 @@ OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string
   OIIO::ImageSpec config = reader_config();
   void* proxy_ptr = img.proxy_.get();
   config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
-  // The extension of `name` picks the reader, as it would for a file.
-  img.input_ = OIIO::ImageInput::create(name, false, &config, img.proxy_.get());
+  // The extension of `name` picks the reader, as it would for a file. With a proxy, create()
+  // already reads the bytes (libpng prints its errors from there too), so it is quiet as well.
+  {
+    QuietStderr quiet;
+    img.input_ = OIIO::ImageInput::create(name, false, &config, img.proxy_.get());
+  }
   if (!img.input_) {
     (void)OIIO::geterror();  // it talks of a missing file, which would mislead here
     fail_input(name, "cannot read as an image: unknown or unsupported format");
