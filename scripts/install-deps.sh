@@ -3,7 +3,9 @@
 # Idempotent: does nothing (and needs no network) when everything is already installed.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git ccache clang
+  build-essential cmake pkg-config git ccache
+  # the libFuzzer tree (scripts/fuzz.sh)
+  clang libclang-rt-14-dev
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
   python3-h5py python3-matplotlib python3-numpy python3-pytest

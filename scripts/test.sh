@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command (and CI's): installs the dependencies, builds the release and the
-# sanitizer trees, and runs every test in both, then the analysis scripts' tests.
+# sanitizer trees, runs every test in both, then the analysis scripts' tests, and finally every
+# fuzz target for a bounded time (FUZZ_SECONDS each, default 60; 0 skips them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -15,4 +16,8 @@ ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -LE slow
 if ls tests/python/test_*.py >/dev/null 2>&1; then
   echo "== analysis tests"
   LIGHTPLAN=build/release/lightplan /usr/bin/python3 -m pytest -q tests/python
+fi
+if [ "${FUZZ_SECONDS:-60}" -gt 0 ]; then
+  echo "== fuzzing (${FUZZ_SECONDS:-60} s per target)"
+  bash scripts/fuzz.sh --seconds "${FUZZ_SECONDS:-60}" --parallel 2
 fi
