@@ -1,0 +1,84 @@
+#pragma once
+// The config's "animation" block: how the pattern sways (paper section 4.2). Every key is
+// optional; unknown keys are errors. Defaults give a gentle breeze on a 1080p pattern.
+//
+//   "animation": {
+//     "fps": 30,              k: frames per second, of the motion and of the video
+//     "samples": 2000,        N: excitation length in frames; longer animations loop it
+//     "deviation": 0.1,       m: sigma of each spectral amplitude as a fraction of its mean
+//     "seed": <top-level seed>,
+//     "groups": "auto",       or a count; auto = round(sqrt(instances / 4)), at least 1
+//     "fuzzifier": 2,         fuzzy C-means m, > 1
+//     "wind_angle": 0,        degrees: direction of the major group motion, from +x towards +y
+//                             (image y points down, so positive angles turn clockwise on screen)
+//     "signal_pool": 1024,    instances beyond this share excitations, each at its own time shift
+//     "group": {              two oscillators per group, beta = 2 excitations
+//       "beta": 2, "frequency": 0.25, "damping": 0.3,
+//       "major": 24, "minor": 6,    magnitudes, pixels (along / across the wind)
+//       "range": 40                 the group offset's length is clamped to this, pixels
+//     },
+//     "instance": {           five oscillators per instance, beta = 1 excitations
+//       "beta": 1, "frequency": 0.8, "damping": 0.2,
+//       "offset": 2,                magnitude of the two planar offsets, pixels
+//       "rotation": [6, 6, 8],      magnitudes about x, y, z, degrees (or one number for all)
+//       "offset_range": 5,          the instance offset's length is clamped to this, pixels
+//       "rotation_range": [15, 15, 20]  each rotation offset is clamped to +-this, degrees
+//     }
+//   }
+//
+// Magnitudes are in output units: an excitation sample e in [-1, 1] drives its oscillator with
+// the force w^2 * magnitude * e (unit mass, w = 2 pi frequency), so a slow excitation would
+// hold the oscillator at magnitude * e pixels or degrees; faster content is filtered or, near
+// the natural frequency, amplified by up to 1 / (2 damping); the ranges bound the result.
+// frequency is the natural frequency in Hz and must be below the Nyquist rate fps / 2; damping
+// is the damping ratio, in (0, 1) (underdamped, as the swaying look needs).
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "framework/core/json_reader.h"
+
+namespace lp {
+
+struct OscillatorOptions {
+  double beta = 1.0;
+  double frequency = 0.8;  // Hz
+  double damping = 0.2;    // ratio
+};
+
+struct GroupMotionOptions {
+  OscillatorOptions oscillator{2.0, 0.25, 0.3};
+  double major = 24.0;  // pixels
+  double minor = 6.0;   // pixels
+  double range = 40.0;  // pixels
+};
+
+struct InstanceMotionOptions {
+  OscillatorOptions oscillator{1.0, 0.8, 0.2};
+  double offset = 2.0;                            // pixels
+  std::array<double, 3> rotation{6.0, 6.0, 8.0};  // degrees
+  double offset_range = 5.0;                       // pixels
+  std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
+};
+
+struct AnimationOptions {
+  double fps = 30.0;
+  int samples = 2000;
+  double deviation = 0.1;
+  std::uint64_t seed = 1;
+  int groups = 0;  // 0: from the instance count
+  double fuzzifier = 2.0;
+  double wind_angle = 0.0;  // degrees
+  int signal_pool = 1024;
+  GroupMotionOptions group;
+  InstanceMotionOptions instance;
+
+  int group_count(std::size_t instances) const;
+};
+
+// Reads the "animation" block (`block` may be null: all defaults). `seed` is the config's
+// top-level seed, used unless the block names its own. Every bad value is an InputError naming
+// `source` and the JSON pointer.
+AnimationOptions parse_animation_options(const Json* block, const std::string& source, std::uint64_t seed);
+
+}  // namespace lp
