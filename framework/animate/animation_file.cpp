@@ -1,0 +1,57 @@
+#include "framework/animate/animation_file.h"
+
+#include <H5Cpp.h>
+
+#include <stdexcept>
+
+#include "framework/core/output_file.h"
+#include "lightplan/build_info.h"
+
+namespace lp {
+
+namespace {
+
+template <class T>
+void scalar_attribute(H5::Group& g, const char* name, const H5::PredType& type, T value) {
+  H5::Attribute a = g.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, &value);
+}
+
+void string_attribute(H5::Group& g, const char* name, const std::string& value) {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  H5::Attribute a = g.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  const char* p = value.c_str();
+  a.write(type, &p);
+}
+
+}  // namespace
+
+void write_animation_file(const std::filesystem::path& path, const AnimationRecord& r) {
+  OutputFile out(path);
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(out.temp_path().string(), H5F_ACC_TRUNC);
+    H5::Group g = file.createGroup("/animation");
+    const hsize_t n = r.z_frame.size();
+    H5::DataSpace space(1, &n);
+    H5::DataSet z = g.createDataSet("z_frame", H5::PredType::IEEE_F64LE, space);
+    if (n > 0) z.write(r.z_frame.data(), H5::PredType::NATIVE_DOUBLE);
+    scalar_attribute(g, "z_static", H5::PredType::NATIVE_DOUBLE, r.z_static);
+    scalar_attribute(g, "fps", H5::PredType::NATIVE_DOUBLE, r.fps);
+    scalar_attribute(g, "frames", H5::PredType::NATIVE_INT64, static_cast<std::int64_t>(n));
+    scalar_attribute(g, "seed", H5::PredType::NATIVE_UINT64, r.seed);
+    scalar_attribute(g, "stopped", H5::PredType::NATIVE_INT32, static_cast<std::int32_t>(r.stopped));
+    scalar_attribute(g, "schema_version", H5::PredType::NATIVE_INT32, static_cast<std::int32_t>(kAnimationFileSchema));
+    string_attribute(g, "config", r.config_json);
+    string_attribute(g, "source", r.source);
+    string_attribute(g, "git_commit", build::git_commit);
+    string_attribute(g, "lightplan_version", build::version);
+    file.close();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(path.string() + ": HDF5: " + e.getDetailMsg());
+  }
+  out.commit();
+}
+
+}  // namespace lp

@@ -1,0 +1,49 @@
+#pragma once
+// Poses, renders, scores and writes an animation's frames as a small pipeline, so that frame
+// n + 1 renders while frame n is written and encoded:
+//   pose (serial, in order: the oscillators integrate through time)
+//   -> render (serial, in order; the renderer itself splits the frame into bands over threads)
+//   -> score against the guide, write the sequence file, convert to 8-bit (parallel)
+//   -> feed the video, record z, report progress (serial, in order)
+// At most `tokens` frames are in flight, each in its own preallocated slot, so memory depends on
+// the frame size and not on the frame count. Every stage is deterministic: the same seed gives
+// the same frames and z values whatever the thread count.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "framework/animate/animation_options.h"
+#include "framework/animate/frame_options.h"
+#include "framework/image/image.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern.h"
+#include "framework/post/frame_writer.h"
+#include "framework/post/video_writer.h"
+#include "framework/shape/shape.h"
+
+namespace lp {
+
+struct AnimationJob {
+  const Pattern* pattern = nullptr;  // coloured already (apply_colors)
+  const ShapeSet* shapes = nullptr;
+  AnimationOptions motion;
+  FrameStyle style;
+  long long frames = 0;
+  const FrameWriter* sequence = nullptr;          // optional
+  VideoWriter* video = nullptr;                   // optional
+  const MeanAbsDifference* fidelity = nullptr;    // optional: z of every frame
+  std::function<bool()> stop_requested;           // polled before each new frame
+  std::function<void(long long done)> progress;   // after each finished frame, in order
+  std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
+  int tokens = 3;
+};
+
+struct AnimationResult {
+  long long frames = 0;       // finished frames
+  bool stopped = false;       // stop_requested said yes before `frames` were done
+  std::vector<double> z;      // per finished frame, when a fidelity objective was given
+};
+
+AnimationResult run_animation(const AnimationJob& job);
+
+}  // namespace lp

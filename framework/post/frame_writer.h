@@ -1,0 +1,38 @@
+#pragma once
+// Image sequences DIR/name.%04d.ext (more digits once the numbers need them). Each frame goes
+// through lp::write_image, which writes a temporary and renames it, so a stopped or failed run
+// leaves only whole frames. write() is safe to call from several threads for different frames.
+#include <filesystem>
+#include <string>
+
+#include "framework/image/image.h"
+
+namespace lp {
+
+struct SequenceSettings {
+  std::filesystem::path folder;
+  std::string name = "frame";
+  std::string extension = ".png";
+  int start_number = 1;
+};
+
+// Creates the folder if needed and proves it writable by creating and removing a probe file
+// (access() alone says yes to root on read-only mounts). InputError naming the folder otherwise.
+void prepare_output_folder(const std::filesystem::path& folder);
+
+class FrameWriter {
+ public:
+  explicit FrameWriter(SequenceSettings settings) : s_(std::move(settings)) {}
+
+  // The file frame `index` (0-based) goes to.
+  std::filesystem::path path_for(long long index) const;
+  // The printf-style pattern ffmpeg reads the sequence with: DIR/name.%04d.ext
+  std::string printf_pattern() const;
+  void write(long long index, const Image& frame) const;
+  const SequenceSettings& settings() const { return s_; }
+
+ private:
+  SequenceSettings s_;
+};
+
+}  // namespace lp

@@ -1,0 +1,61 @@
+#pragma once
+// MP4 (H.264, yuv420p) by piping raw RGB frames into the ffmpeg program. ffmpeg is found on PATH
+// by us and started with posix_spawn (no shell: paths are never interpreted), in its own process
+// group so the artist's Ctrl-C reaches only lightplan, which then ends the stream cleanly.
+// The video is written to a temporary name and renamed over the target only when ffmpeg exits 0.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+#include "framework/core/output_file.h"
+#include "framework/image/image.h"
+
+namespace lp {
+
+// The first executable `name` in PATH, or empty. `name` containing '/' is checked as given.
+std::filesystem::path find_program(const std::string& name);
+
+struct VideoSettings {
+  int width = 0, height = 0;  // even sizes are required by yuv420p; odd ones are padded by one
+  double fps = 30.0;
+  std::string preset = "veryfast";
+  int crf = 18;
+  std::string ffmpeg = "ffmpeg";  // program name looked up on PATH, or a path
+};
+
+// The ffmpeg arguments (without the program) that encode raw rgb24 from stdin into `output`.
+std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::string& output);
+
+// 8-bit RGB from a 3-channel float image in [0, 1], rounded, rows in parallel.
+void to_rgb8(const Image& image, std::vector<std::uint8_t>& out);
+
+class VideoWriter {
+ public:
+  // Throws InputError if ffmpeg is not on PATH, std::runtime_error if it cannot be started.
+  VideoWriter(const std::filesystem::path& target, const VideoSettings& settings);
+  ~VideoWriter();  // abandons the video (kills ffmpeg, removes the temporary) unless finished
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  // One frame of width * height * 3 bytes. Throws std::runtime_error if ffmpeg went away.
+  void write(const std::uint8_t* rgb);
+  // Closes ffmpeg's input, waits for it, and renames the video into place on exit status 0;
+  // throws std::runtime_error (naming the status) otherwise.
+  void finish();
+  long long frames() const { return frames_; }
+
+ private:
+  void abandon();
+  VideoSettings s_;
+  OutputFile file_;
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  long long frames_ = 0;
+  std::vector<std::uint8_t> padded_;
+  int out_w_ = 0, out_h_ = 0;
+};
+
+}  // namespace lp
