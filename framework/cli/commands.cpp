@@ -6,6 +6,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"optimize", "fill a guide image with shape instances (the paper's stochastic optimization)", cmd_optimize},
       {"render", "render a pattern file to an image", cmd_render},
+      {"animate", "sway a pattern with harmonic motion; write frames, MP4 video and per-frame z", cmd_animate},
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
   };

@@ -19,6 +19,7 @@ const std::vector<Command>& commands();
 
 int cmd_optimize(int argc, char** argv, int first);
 int cmd_render(int argc, char** argv, int first);
+int cmd_animate(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
 
