@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+extern char** environ;
+
 namespace lp::test {
 
 namespace fs = std::filesystem;
@@ -48,6 +50,10 @@ CliResult run_cli(const std::vector<std::string>& args, const fs::path& cwd) {
   return run_program(LIGHTPLAN_BINARY, args, cwd);
 }
 
+CliResult run_cli_env(const std::vector<std::string>& args, const std::vector<std::string>& env, const fs::path& cwd) {
+  return run_program_env(LIGHTPLAN_BINARY, args, env, cwd);
+}
+
 std::string find_on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
   std::stringstream ss(path ? path : "");
@@ -61,6 +67,31 @@ std::string find_on_path(const std::string& name) {
 }
 
 CliResult run_program(const std::string& program, const std::vector<std::string>& args, const fs::path& cwd) {
+  return run_program_env(program, args, {}, cwd);
+}
+
+CliResult run_program_env(const std::string& program, const std::vector<std::string>& args,
+                          const std::vector<std::string>& env, const fs::path& cwd) {
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry = *e;
+    const std::string name = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const auto& o : env) replaced |= o.substr(0, o.find('=')) == name;
+    if (!replaced) env_strings.push_back(entry);
+  }
+  for (const auto& o : env) env_strings.push_back(o);
+  std::vector<char*> envp;
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  // Built before fork: allocating in the child can deadlock when another thread (a TBB worker)
+  // held the heap lock at the fork.
+  std::string binary = program;
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  argv.push_back(binary.data());
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
   TempDir capture;
   const auto out_path = capture / "stdout";
   const auto err_path = capture / "stderr";
@@ -74,13 +105,7 @@ CliResult run_program(const std::string& program, const std::vector<std::string>
     ::dup2(err, 2);
     ::dup2(in, 0);
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(127);
-    std::vector<char*> argv;
-    std::string binary = program;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
+    ::execve(binary.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   int status = 0;

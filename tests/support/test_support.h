@@ -34,6 +34,11 @@ CliResult run_program(const std::string& binary, const std::vector<std::string>&
                       const std::filesystem::path& cwd = {});
 // The absolute path of `name` on PATH, or "" if it is not there.
 std::string find_on_path(const std::string& name);
+// The same with environment changes: each "NAME=value" replaces NAME (or adds it).
+CliResult run_cli_env(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                      const std::filesystem::path& cwd = {});
+CliResult run_program_env(const std::string& binary, const std::vector<std::string>& args,
+                          const std::vector<std::string>& env, const std::filesystem::path& cwd = {});
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);
