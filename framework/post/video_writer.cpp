@@ -24,6 +24,12 @@ namespace lp {
 
 namespace fs = std::filesystem;
 
+namespace {
+std::string describe_status(int status) {
+  return WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "signal " + std::to_string(WTERMSIG(status));
+}
+}  // namespace
+
 fs::path find_program(const std::string& name) {
   auto runnable = [](const fs::path& p) {
     struct stat st {};
@@ -144,9 +150,18 @@ void VideoWriter::write(const std::uint8_t* rgb) {
     if (n < 0) {
       if (errno == EINTR) continue;
       const int err = errno;
+      if (err == EPIPE) {
+        // ffmpeg has gone: collect its status for the message instead of killing it.
+        ::close(fd_);
+        fd_ = -1;
+        int status = 0;
+        while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
+        pid_ = -1;
+        throw std::runtime_error("ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
+                                 describe_status(status) + "; see its message above); the video was not written");
+      }
       abandon();
-      throw std::runtime_error(err == EPIPE ? "ffmpeg stopped reading frames (see its message above)"
-                                            : std::string("writing to ffmpeg: ") + std::strerror(err));
+      throw std::runtime_error(std::string("writing to ffmpeg: ") + std::strerror(err));
     }
     data += n;
     left -= static_cast<std::size_t>(n);
@@ -163,11 +178,8 @@ void VideoWriter::finish() {
     if (errno != EINTR) throw std::runtime_error(std::string("waiting for ffmpeg: ") + std::strerror(errno));
   }
   pid_ = -1;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                              : "signal " + std::to_string(WTERMSIG(status));
-    throw std::runtime_error("ffmpeg failed (" + how + "); the video was not written");
-  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("ffmpeg failed (" + describe_status(status) + "); the video was not written");
   file_.commit();
 }
 
