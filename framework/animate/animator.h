@@ -35,7 +35,7 @@ struct AnimationJob {
   std::function<bool()> stop_requested;           // polled before each new frame
   std::function<void(long long done)> progress;   // after each finished frame, in order
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
-  int tokens = 3;
+  int tokens = 2;  // frames in flight: 2 already overlaps rendering with writing; each costs a frame of memory
 };
 
 struct AnimationResult {

@@ -1,0 +1,77 @@
+// Speed of animation (issue #5): 1920x1080, 500 instances, antialiased and coloured.
+//   BM_AnimatePoseRender/T    motion step + frame render at T threads (target >= 60 fps at 2)
+//   BM_AnimateMP4/T/preset    the whole pipeline into an H.264 MP4 via ffmpeg (target >= 25 fps
+//                             at 2); preset 0 = ultrafast, 1 = superfast, 2 = veryfast
+// Environment: LIGHTPLAN_BENCH_SAVE_PATTERN=path.json saves the workload as a pattern file, for
+// the end-to-end and memory measurements through the CLI (see benchmarks/RESULTS.md).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <tbb/global_control.h>
+
+#include "benchmarks/workloads.h"
+#include "framework/animate/animator.h"
+#include "framework/animate/motion.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/render/frame_renderer.h"
+
+namespace lp {
+
+namespace {
+const bench::Workload& workload() {
+  static const bench::Workload w = [] {
+    auto w = bench::frames(1920, 1080, 500, 60.0);
+    if (const char* save = std::getenv("LIGHTPLAN_BENCH_SAVE_PATTERN")) save_pattern(save, w.pattern);
+    return w;
+  }();
+  return w;
+}
+const char* kPresets[] = {"ultrafast", "superfast", "veryfast"};
+}  // namespace
+
+static void BM_AnimatePoseRender(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  const auto& w = workload();
+  Motion motion(w.pattern, AnimationOptions{});
+  FrameRenderer renderer;
+  FrameStyle style;
+  Pattern pose;
+  Image out;
+  for (auto _ : state) {
+    motion.next(pose);
+    renderer.render(pose, w.shapes, style, out);
+    benchmark::DoNotOptimize(out.data.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AnimatePoseRender)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_AnimateMP4(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  const auto& w = workload();
+  const long long frames = 150;
+  const auto target = std::filesystem::temp_directory_path() / "lightplan-bench-animate.mp4";
+  for (auto _ : state) {
+    VideoSettings vs;
+    vs.width = w.pattern.width;
+    vs.height = w.pattern.height;
+    vs.preset = kPresets[state.range(1)];
+    VideoWriter video(target, vs);
+    AnimationJob job;
+    job.pattern = &w.pattern;
+    job.shapes = &w.shapes;
+    job.frames = frames;
+    job.video = &video;
+    run_animation(job);
+    video.finish();
+  }
+  std::filesystem::remove(target);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * frames), benchmark::Counter::kIsRate);
+  state.SetLabel(kPresets[state.range(1)]);
+}
+BENCHMARK(BM_AnimateMP4)->Args({2, 0})->Args({2, 1})->Args({2, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace lp
