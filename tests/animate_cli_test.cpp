@@ -107,11 +107,75 @@ TEST_F(AnimCli, NoFfmpegOnPathWhenVideoIsAsked) {
   EXPECT_FALSE(fs::exists(dir / "v.mp4"));
 }
 
-TEST_F(AnimCli, RunFilesAreReportedAsNotYetSupported) {
+// A run file laid out as docs/run-file-format.md describes (what `lightplan optimize` writes).
+void write_run_file(const fs::path& path, const Pattern& p, const std::string& guide, bool with_rows) {
+  struct Row {
+    double x, y, scale, rotation[3];
+    std::int32_t shape;
+    float color[3];
+  };
+  const hsize_t three = 3;
+  H5::CompType t(sizeof(Row));
+  t.insertMember("x", HOFFSET(Row, x), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("y", HOFFSET(Row, y), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("scale", HOFFSET(Row, scale), H5::PredType::NATIVE_DOUBLE);
+  t.insertMember("rotation", HOFFSET(Row, rotation), H5::ArrayType(H5::PredType::NATIVE_DOUBLE, 1, &three));
+  t.insertMember("shape", HOFFSET(Row, shape), H5::PredType::NATIVE_INT32);
+  t.insertMember("color", HOFFSET(Row, color), H5::ArrayType(H5::PredType::NATIVE_FLOAT, 1, &three));
+  std::vector<Row> rows;
+  for (const auto& i : p.instances)
+    rows.push_back({i.x, i.y, i.scale, {i.rotation[0], i.rotation[1], i.rotation[2]}, i.shape, {i.color[0], i.color[1], i.color[2]}});
+  if (!with_rows) rows.clear();
+  H5::H5File f(path.string(), H5F_ACC_TRUNC);
+  auto str = [](H5::H5Object& o, const char* name, const std::string& v) {
+    H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+    const char* c = v.c_str();
+    o.createAttribute(name, st, H5::DataSpace(H5S_SCALAR)).write(st, &c);
+  };
+  auto i64 = [](H5::H5Object& o, const char* name, std::int64_t v) {
+    o.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_INT64, &v);
+  };
+  str(f, "schema", "lightplan-run");
+  i64(f, "schema_version", 1);
+  str(f, "status", with_rows ? "done" : "running");
+  str(f, "guide_path", guide);
+  H5::Group g = f.createGroup("/pattern");
+  i64(g, "width", p.width);
+  i64(g, "height", p.height);
+  str(g, "shapes", Json(p.shapes).dump());
+  const hsize_t n = rows.size();
+  H5::DataSet d = g.createDataSet("final", t, H5::DataSpace(1, &n));
+  if (n) d.write(rows.data(), t);
+}
+
+TEST_F(AnimCli, AnimatesARunFileAndRecordsFidelityInIt) {
+  const Pattern p = load_pattern(dir / "p.json");
+  write_run_file(dir / "run.h5", p, (dir / "guide.pgm").string(), true);
+  test::write_text(dir / "c.json", R"({"seed": 2})");  // the guide comes from the run
+  const auto r = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
+                                (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "frame.0003.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "animation.h5"));
+  H5::H5File h5((dir / "run.h5").string(), H5F_ACC_RDONLY);
+  hsize_t n = 0;
+  h5.openDataSet("/animation/z_frame").getSpace().getSimpleExtentDims(&n);
+  EXPECT_EQ(n, 3u);
+  h5.close();
+  // A second run must not silently replace the recorded animation.
+  const auto again = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
+                                    (dir / "out2").string()});
+  expect_bad(again, "already holds an /animation group", dir / "out2");
+}
+
+TEST_F(AnimCli, RunFileWithoutAFinalPatternOrNotHdf5) {
   const auto c = config("{}", "{}");
-  test::write_text(dir / "run.h5", "");
-  expect_bad(test::run_cli({"animate", (dir / "run.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
-             "not yet supported", dir / "out");
+  write_run_file(dir / "running.h5", load_pattern(dir / "p.json"), "", false);
+  expect_bad(test::run_cli({"animate", (dir / "running.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+             "/pattern/final is empty", dir / "out");
+  test::write_text(dir / "fake.h5", "not hdf5");
+  expect_bad(test::run_cli({"animate", (dir / "fake.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+             "is not an HDF5 run file", dir / "out");
 }
 
 TEST_F(AnimCli, WritesFramesVideoAndFidelity) {

@@ -1,5 +1,6 @@
 #pragma once
-// DIR/animation.h5: the fidelity of every animated frame, for the analysis scripts.
+// DIR/animation.h5 (and, when animating a run file, the run itself): the fidelity of every
+// animated frame, for the analysis scripts.
 //   /animation/z_frame        float64[frames]: z of each frame against the guide
 //   /animation  attributes:   z_static (z of the unmoved pattern), fps, frames, seed,
 //                             stopped (1 if the artist stopped early), schema_version,
@@ -28,5 +29,10 @@ struct AnimationRecord {
 inline constexpr int kAnimationFileSchema = 1;
 
 void write_animation_file(const std::filesystem::path& path, const AnimationRecord& record);
+
+// The same /animation group added to (or replacing the one in) the optimizer's run file, so the
+// run holds its animation's fidelity next to its optimization curve.
+void add_animation_to_run(const std::filesystem::path& run, const AnimationRecord& record);
+bool run_has_animation(const std::filesystem::path& run);
 
 }  // namespace lp

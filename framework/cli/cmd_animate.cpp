@@ -14,6 +14,7 @@
 
 #include "framework/animate/animation_file.h"
 #include "framework/animate/animator.h"
+#include "framework/animate/run_input.h"
 #include "framework/cli/animate_config.h"
 #include "framework/cli/args.h"
 #include "framework/cli/commands.h"
@@ -44,14 +45,23 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-Pattern load_input(const fs::path& input) {
-  if (input.extension() == ".h5") {
-    // The optimizer's run file (/pattern/final) is being defined on feat/optimize; until its
-    // format is fixed, refuse clearly instead of guessing a layout.
-    fail_input(input.string(), "reading optimizer run files is not yet supported; give the pattern JSON the "
-                               "optimizer wrote (or 'lightplan render'-able PATTERN.json)");
+struct Input {
+  Pattern pattern;
+  bool is_run = false;
+  std::string run_guide;  // the guide the run was optimized against
+};
+
+Input load_input(const fs::path& path) {
+  Input in;
+  if (path.extension() == ".h5" || is_hdf5_file(path)) {
+    RunInput run = load_run_input(path);
+    in.pattern = std::move(run.pattern);
+    in.run_guide = run.guide_path;
+    in.is_run = true;
+  } else {
+    in.pattern = load_pattern(path);
   }
-  return load_pattern(input);
+  return in;
 }
 
 }  // namespace
@@ -85,8 +95,10 @@ int cmd_animate(int argc, char** argv, int first) {
   if (!sequence && !args.has("video")) fail_input("--no-sequence", "needs --video, or nothing would be written");
 
   const fs::path input = args.pos("INPUT");
-  Pattern pattern = load_input(input);
+  Input in = load_input(input);
+  Pattern& pattern = in.pattern;
   AnimateConfig config = read_animate_config(args.pos("CONFIG.json"));
+  if (!config.guide && !in.run_guide.empty()) config.guide = fs::path(in.run_guide);
   if (args.has("threads")) {
     const long long t = args.get_int("threads", 0);
     if (t < 0 || t > 4096) fail_input("--threads", std::to_string(t) + ": must be in [0, 4096]");
@@ -120,6 +132,8 @@ int cmd_animate(int argc, char** argv, int first) {
     if (sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
     if (config.guide && fs::exists(record_path, ec)) fail_input(record_path.string(), "already exists (use --force to overwrite)");
+    if (config.guide && in.is_run && run_has_animation(input))
+      fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
   }
 
   const ShapeSet shapes = load_shapes(pattern.shapes);
@@ -167,6 +181,7 @@ int cmd_animate(int argc, char** argv, int first) {
     AnimationRecord record{result.z, z_static, config.animation.fps, config.animation.seed, result.stopped, config.text,
                            fs::absolute(input).string()};
     write_animation_file(record_path, record);
+    if (in.is_run) add_animation_to_run(input, record);
   }
 
   if (result.stopped) std::printf("stopped after %lld frames\n", result.frames);
@@ -177,7 +192,8 @@ int cmd_animate(int argc, char** argv, int first) {
   if (fidelity) {
     double lo = 1.0, hi = 0.0;
     for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z);
-    std::printf("fidelity: z static %.6f, frames %.6f..%.6f -> %s\n", z_static, lo, hi, record_path.c_str());
+    std::printf("fidelity: z static %.6f, frames %.6f..%.6f -> %s%s%s\n", z_static, lo, hi, record_path.c_str(),
+                in.is_run ? " and /animation in " : "", in.is_run ? input.c_str() : "");
   }
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
