@@ -22,6 +22,7 @@
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/image/guide.h"
+#include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
 
 namespace lp::cli {
@@ -29,13 +30,6 @@ namespace lp::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int sig) {
-  g_stop.store(true);
-  std::signal(sig, SIG_DFL);  // the second one ends the program the usual way
-}
 
 std::string shell_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
@@ -156,9 +150,8 @@ int cmd_animate(int argc, char** argv, int first) {
   std::unique_ptr<VideoWriter> video;
   if (video_path) video = std::make_unique<VideoWriter>(*video_path, video_settings);
 
-  g_stop.store(false);
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  stop_flag().store(false);
+  install_stop_signals();  // shared with optimize: one flag, the second signal kills
   ProgressLine progress("frame", frames);
   AnimationJob job;
   job.pattern = &pattern;
@@ -169,7 +162,7 @@ int cmd_animate(int argc, char** argv, int first) {
   job.sequence = sequence ? &writer : nullptr;
   job.video = video.get();
   job.fidelity = fidelity ? &*fidelity : nullptr;
-  job.stop_requested = [] { return g_stop.load(); };
+  job.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
   job.progress = [&](long long done) { progress.update(done); };
   const AnimationResult result = run_animation(job);
   progress.finish();
