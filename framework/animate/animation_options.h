@@ -1,6 +1,7 @@
 #pragma once
 // The config's "animation" block: how the pattern sways (paper section 4.2). Every key is
-// optional; unknown keys are errors. Defaults give a gentle breeze on a 1080p pattern.
+// optional; unknown keys are errors. Defaults give a gentle breeze; magnitudes and ranges are
+// pixels, so scale them with the render size (the defaults suit 512 to 1080 pixels).
 //
 //   "animation": {
 //     "fps": 30,              k: frames per second, of the motion and of the video
@@ -14,14 +15,14 @@
 //     "signal_pool": 1024,    instances beyond this share excitations, each at its own time shift
 //     "group": {              two oscillators per group, beta = 2 excitations
 //       "beta": 2, "frequency": 0.25, "damping": 0.3,
-//       "major": 24, "minor": 6,    magnitudes, pixels (along / across the wind)
-//       "range": 40                 the group offset's length is clamped to this, pixels
+//       "major": 12, "minor": 4,    magnitudes, pixels (along / across the wind)
+//       "range": 16                 the group offset's length is clamped to this, pixels
 //     },
 //     "instance": {           five oscillators per instance, beta = 1 excitations
 //       "beta": 1, "frequency": 0.8, "damping": 0.2,
 //       "offset": 2,                magnitude of the two planar offsets, pixels
 //       "rotation": [6, 6, 8],      magnitudes about x, y, z, degrees (or one number for all)
-//       "offset_range": 5,          the instance offset's length is clamped to this, pixels
+//       "offset_range": 4,          the instance offset's length is clamped to this, pixels
 //       "rotation_range": [15, 15, 20]  each rotation offset is clamped to +-this, degrees
 //     }
 //   }
@@ -48,16 +49,16 @@ struct OscillatorOptions {
 
 struct GroupMotionOptions {
   OscillatorOptions oscillator{2.0, 0.25, 0.3};
-  double major = 24.0;  // pixels
-  double minor = 6.0;   // pixels
-  double range = 40.0;  // pixels
+  double major = 12.0;  // pixels
+  double minor = 4.0;   // pixels
+  double range = 16.0;  // pixels
 };
 
 struct InstanceMotionOptions {
   OscillatorOptions oscillator{1.0, 0.8, 0.2};
   double offset = 2.0;                            // pixels
   std::array<double, 3> rotation{6.0, 6.0, 8.0};  // degrees
-  double offset_range = 5.0;                       // pixels
+  double offset_range = 4.0;                       // pixels
   std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
 };
 

@@ -61,6 +61,8 @@ bool is_hdf5_file(const fs::path& path) {
 
 RunInput load_run_input(const fs::path& path) {
   const std::string src = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) fail_input(src, "does not exist or is not a file");
   if (!is_hdf5_file(path)) fail_input(src, "is not an HDF5 run file (expected the file 'lightplan optimize' wrote)");
   RunInput in;
   try {
