@@ -6,6 +6,8 @@
 // the end-to-end and memory measurements through the CLI (see benchmarks/RESULTS.md).
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -29,6 +31,15 @@ const bench::Workload& workload() {
   return w;
 }
 const char* kPresets[] = {"ultrafast", "superfast", "veryfast"};
+
+// CPU seconds of this process and of its reaped children (ffmpeg). On a shared machine the wall
+// clock measures the neighbours too; frames per CPU-second, divided over the 2 cores the target
+// names, estimates the unloaded rate (an upper bound: it assumes perfect overlap).
+double cpu_seconds(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 }  // namespace
 
 static void BM_AnimatePoseRender(benchmark::State& state) {
@@ -39,12 +50,17 @@ static void BM_AnimatePoseRender(benchmark::State& state) {
   FrameStyle style;
   Pattern pose;
   Image out;
+  const double cpu0 = cpu_seconds(RUSAGE_SELF);
   for (auto _ : state) {
     motion.next(pose);
     renderer.render(pose, w.shapes, style, out);
     benchmark::DoNotOptimize(out.data.data());
   }
+  const double cpu = cpu_seconds(RUSAGE_SELF) - cpu0;
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu / static_cast<double>(state.iterations());
+  state.counters["fps_est_unloaded"] =
+      static_cast<double>(std::min<std::int64_t>(state.range(0), 2)) * static_cast<double>(state.iterations()) / cpu;
 }
 BENCHMARK(BM_AnimatePoseRender)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -53,6 +69,7 @@ static void BM_AnimateMP4(benchmark::State& state) {
   const auto& w = workload();
   const long long frames = 150;
   const auto target = std::filesystem::temp_directory_path() / "lightplan-bench-animate.mp4";
+  const double cpu0 = cpu_seconds(RUSAGE_SELF) + cpu_seconds(RUSAGE_CHILDREN);
   for (auto _ : state) {
     VideoSettings vs;
     vs.width = w.pattern.width;
@@ -68,8 +85,11 @@ static void BM_AnimateMP4(benchmark::State& state) {
     video.finish();
   }
   std::filesystem::remove(target);
-  state.counters["fps"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * frames), benchmark::Counter::kIsRate);
+  const double cpu = cpu_seconds(RUSAGE_SELF) + cpu_seconds(RUSAGE_CHILDREN) - cpu0;
+  const double n = static_cast<double>(state.iterations() * frames);
+  state.counters["fps"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu / n;  // lightplan and ffmpeg together
+  state.counters["fps_est_unloaded"] = 2.0 * n / cpu;
   state.SetLabel(kPresets[state.range(1)]);
 }
 BENCHMARK(BM_AnimateMP4)->Args({2, 0})->Args({2, 1})->Args({2, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();

@@ -13,8 +13,8 @@ namespace lp {
 // "strategy":  {"type": "cell_heuristic", ...} or a list of stages       (strategies/)
 // "stop":      {"z0", "max_seconds", "max_iterations", "max_evaluations"} (framework/optimize)
 // "track":     {"pattern_every", "preview", "preview_every_s"}           (framework/track)
-// "animation": motion, excitation and groups                              (framework/animate)
-// "frames":    colours, background, output format, fps                    (framework/animate)
+// "animation": fps, excitation, groups and motion                         (framework/animate)
+// "frames":    colours, background, mask, output format, video settings   (framework/animate)
 // "blur":      soft-shadow kernel: {"distance_px" | "distance" + "pixel_size", "theta_deg"}
 //              or {"filter_image", "radius_px"}; "border", "border_value"   (framework/post/blur.h)
 // "layers":    several patterns composited in order                       (framework/post)
