@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <complex>
+#include <mutex>
 #include <vector>
 
 #include <fftw3.h>
 
 #include "framework/animate/excitation.h"
+#include "framework/post/fftw_planner.h"
 
 namespace lp {
 namespace {
@@ -18,6 +20,7 @@ std::vector<double> amplitude_spectrum(const std::vector<double>& x) {
   const int n = static_cast<int>(x.size());
   std::vector<double> in(x);
   std::vector<std::complex<double>> out(n / 2 + 1);
+  std::lock_guard lock(fftw_planner_mutex());  // the whole transform: it is tiny
   fftw_plan plan = fftw_plan_dft_r2c_1d(n, in.data(), reinterpret_cast<fftw_complex*>(out.data()), FFTW_ESTIMATE);
   fftw_execute(plan);
   fftw_destroy_plan(plan);
@@ -76,6 +79,7 @@ TEST(Excitation, MeanZeroPeakOneFiniteAndReal) {
     // put nothing at DC, which is what keeps the shapes centred on their optimized places.
     std::vector<double> in(x);
     std::vector<std::complex<double>> out(n / 2 + 1);
+    std::lock_guard lock(fftw_planner_mutex());
     fftw_plan plan = fftw_plan_dft_r2c_1d(n, in.data(), reinterpret_cast<fftw_complex*>(out.data()), FFTW_ESTIMATE);
     fftw_execute(plan);
     fftw_destroy_plan(plan);

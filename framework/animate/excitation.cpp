@@ -7,28 +7,23 @@
 
 #include <fftw3.h>
 
-namespace lp {
+#include "framework/post/fftw_planner.h"
 
-namespace {
-std::mutex& planner_mutex() {
-  static std::mutex m;
-  return m;
-}
-}  // namespace
+namespace lp {
 
 ExcitationGenerator::ExcitationGenerator(int samples) : n_(samples) {
   if (samples < 4) throw std::invalid_argument("excitation needs at least 4 samples");
   spectrum_ = fftw_malloc(sizeof(fftw_complex) * static_cast<std::size_t>(n_ / 2 + 1));
   signal_ = static_cast<double*>(fftw_malloc(sizeof(double) * static_cast<std::size_t>(n_)));
   if (!spectrum_ || !signal_) throw std::bad_alloc();
-  std::lock_guard lock(planner_mutex());
+  std::lock_guard lock(fftw_planner_mutex());
   plan_ = fftw_plan_dft_c2r_1d(n_, static_cast<fftw_complex*>(spectrum_), signal_, FFTW_ESTIMATE);
   if (!plan_) throw std::runtime_error("FFTW could not plan an inverse transform");
 }
 
 ExcitationGenerator::~ExcitationGenerator() {
   {
-    std::lock_guard lock(planner_mutex());
+    std::lock_guard lock(fftw_planner_mutex());
     fftw_destroy_plan(static_cast<fftw_plan>(plan_));
   }
   fftw_free(spectrum_);

@@ -23,8 +23,9 @@ struct ExcitationSpec {
   double deviation = 0.1;  // m: sigma of each bin's amplitude as a fraction of its mean
 };
 
-// Holds an FFTW plan for one length; plans are created and destroyed under a global mutex
-// (FFTW's planner is not thread-safe), and executing one is. FFTW_ESTIMATE planning never times
+// Holds an FFTW plan for one length; plans are created and destroyed under the project's one
+// FFTW planner mutex (framework/post/fftw_planner.h: the planner is not thread-safe), and
+// executing one is. FFTW_ESTIMATE planning never times
 // anything, so the same length always gets the same algorithm and bit-identical samples.
 class ExcitationGenerator {
  public:
