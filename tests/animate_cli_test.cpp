@@ -129,6 +129,7 @@ void write_run_file(const fs::path& path, const Pattern& p, const std::string& g
   H5::H5File f(path.string(), H5F_ACC_TRUNC);
   auto str = [](H5::H5Object& o, const char* name, const std::string& v) {
     H5::StrType st(H5::PredType::C_S1, H5T_VARIABLE);
+    st.setCset(H5T_CSET_UTF8);  // as the optimizer (and h5py) write them
     const char* c = v.c_str();
     o.createAttribute(name, st, H5::DataSpace(H5S_SCALAR)).write(st, &c);
   };
@@ -172,10 +173,10 @@ TEST_F(AnimCli, RunFileWithoutAFinalPatternOrNotHdf5) {
   const auto c = config("{}", "{}");
   write_run_file(dir / "running.h5", load_pattern(dir / "p.json"), "", false);
   expect_bad(test::run_cli({"animate", (dir / "running.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
-             "/pattern/final is empty", dir / "out");
+             "/pattern/final: is empty", dir / "out");
   test::write_text(dir / "fake.h5", "not hdf5");
   expect_bad(test::run_cli({"animate", (dir / "fake.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
-             "is not an HDF5 run file", dir / "out");
+             "is not an HDF5 file", dir / "out");
 }
 
 TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
@@ -254,6 +255,23 @@ TEST_F(AnimCli, InterruptFinishesTheCurrentFrameAndClosesTheVideo) {
   ASSERT_TRUE(fs::exists(dir / "v.mp4"));
   EXPECT_GT(fs::file_size(dir / "v.mp4"), 0u);
   EXPECT_TRUE(fs::exists(dir / "out" / "animation.h5"));
+}
+
+}  // namespace
+}  // namespace lp
+
+namespace lp {
+namespace {
+
+TEST_F(AnimCli, ExportKeysTheSameMotion) {
+  const auto c = config(R"({"fps": 24})", "{}");
+  const auto r = test::run_cli({"export", (dir / "p.json").string(), c.string(), "--frames", "4", "-o", (dir / "s.glb").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("4 frames at 24 fps"));
+  const auto bad = test::run_cli({"export", (dir / "p.json").string(), c.string(), "--frames", "4", "--fps", "30", "-o",
+                                  (dir / "t.glb").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("/animation/fps"));
 }
 
 }  // namespace

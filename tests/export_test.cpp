@@ -281,7 +281,6 @@ TEST(ExportCli, BadInputsFailWithOneLineAndWriteNothing) {
   expect_input_error(run({"export", p, (dir / "bad.json").string(), "-o", out}), "/export/metres_per_pixel = -1");
   expect_input_error(run({"export", p, (dir / "typo.json").string(), "-o", out}), "metres_per_pxel");
   expect_input_error(run({"export", (dir / "run.h5").string(), "-o", out}), "run.h5: no such file");
-  expect_input_error(run({"export", p, "--frames", "3", "-o", out}), "arrives with framework/animate");
   expect_input_error(run({"export", p, "-o", out, "--points", (dir / "no" / "pts").string()}), "does not exist");
   expect_input_error(run({"export", p}), "missing -o");
   EXPECT_EQ(test::count_files(dir.path()), 5);  // the inputs only: nothing half-written

@@ -1,25 +1,16 @@
 #pragma once
-// Reading the optimizer's run file (docs/run-file-format.md): the final pattern from
-// /pattern/final with the /pattern group's width, height and shapes attributes, and the guide
-// it was optimized against. Only what animate needs; the writer is framework/track.
+// What animate reads from the optimizer's run file (docs/run-file-format.md) besides the final
+// pattern (framework/track/run_pattern.h): the guide the run was optimized against, so the
+// animation's per-frame fidelity needs no config.
 #include <filesystem>
 #include <string>
 
-#include "framework/pattern/pattern.h"
-
 namespace lp {
 
-struct RunInput {
-  Pattern pattern;
-  std::string guide_path;  // root attribute guide_path ("" if absent)
-  std::string status;      // root attribute status
-};
+// The root attribute guide_path ("" if absent or unreadable: the caller then has no guide).
+std::string run_guide_path(const std::filesystem::path& run);
 
-// InputError naming the file for anything missing or malformed, or a run with no final pattern
-// yet (still running, or failed).
-RunInput load_run_input(const std::filesystem::path& path);
-
-// True if the file starts with the HDF5 signature (so a RUN.h5 is recognised by content).
+// True if the file starts with the HDF5 signature (so a run file is recognised by content).
 bool is_hdf5_file(const std::filesystem::path& path);
 
 }  // namespace lp

@@ -24,6 +24,7 @@
 #include "framework/image/guide.h"
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/track/run_pattern.h"
 
 namespace lp::cli {
 
@@ -47,10 +48,9 @@ struct Input {
 
 Input load_input(const fs::path& path) {
   Input in;
-  if (path.extension() == ".h5" || is_hdf5_file(path)) {
-    RunInput run = load_run_input(path);
-    in.pattern = std::move(run.pattern);
-    in.run_guide = run.guide_path;
+  if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
+    in.pattern = load_run_pattern(path);
+    in.run_guide = run_guide_path(path);
     in.is_run = true;
   } else {
     in.pattern = load_pattern(path);

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <memory>
 
+#include "framework/animate/animation_options.h"
+#include "framework/animate/motion.h"
 #include "framework/cli/args.h"
 #include "framework/cli/commands.h"
 #include "framework/core/config_sections.h"
@@ -26,16 +28,33 @@ namespace {
 // lengths end at 4 GiB).
 constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
 
-ExportOptions read_export_config(const fs::path& path) {
+ExportOptions read_export_config(const fs::path& path, AnimationOptions& animation) {
   const Json doc = parse_json_file(path);
   const std::string source = path.string();
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   ObjectReader root(doc, source, "");
   ExportOptions o = parse_export_options(root.find("export"), source);
+  const long long seed = root.integer("seed", 1);
+  if (seed < 0) root.fail("seed", "must be >= 0");
+  animation = parse_animation_options(root.find("animation"), source, static_cast<std::uint64_t>(seed));
   root.allow(kConfigSections);  // the other commands' sections pass; a key in none is an error
   root.finish();
   return o;
 }
+
+// The same motion `lightplan animate` renders, frame by frame.
+class MotionPoses final : public PoseSequence {
+ public:
+  MotionPoses(const Pattern& base, const AnimationOptions& o, long long frames) : motion_(base, o), frames_(frames), fps_(o.fps) {}
+  long long frames() const override { return frames_; }
+  double fps() const override { return fps_; }
+  void pose(long long, Pattern& out) override { motion_.next(out); }
+
+ private:
+  Motion motion_;
+  long long frames_;
+  double fps_;
+};
 
 Pattern load_input(const fs::path& input) {
   if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_pattern(input);
@@ -48,14 +67,14 @@ double read_positive(const Args& args, const std::string& flag, std::string (*pr
   return v;
 }
 
-std::unique_ptr<PoseSequence> make_poses(const Pattern& pattern, const ExportOptions& o, long long frames) {
-  switch (o.motion) {
-    case ExportMotion::TestSine: return std::make_unique<SineMotion>(pattern, frames, o.fps);
-    case ExportMotion::Animation: break;
-  }
-  // framework/animate (Motion, read from the config's "animation" block) plugs in here.
-  fail_input("--frames", "the \"animation\" motion arrives with framework/animate; until then set \"export\": "
-                         "{\"motion\": \"test_sine\"} in the config for the closed-form test motion");
+std::unique_ptr<PoseSequence> make_poses(const Pattern& pattern, const ExportOptions& o, const AnimationOptions& animation,
+                                         long long frames) {
+  if (o.motion == ExportMotion::TestSine) return std::make_unique<SineMotion>(pattern, frames, o.fps);
+  // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
+  if (o.fps_given && o.fps != animation.fps)
+    fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
+                            quote_number(animation.fps) + "); set that instead");
+  return std::make_unique<MotionPoses>(pattern, animation, frames);
 }
 
 }  // namespace
@@ -81,7 +100,8 @@ int cmd_export(int argc, char** argv, int first) {
   if (!args.has("output")) fail_input("export", "missing -o SCENE.glb (see 'lightplan export --help')");
   const bool force = args.flag_set("force");
   ExportOptions o;
-  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"));
+  AnimationOptions animation;
+  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"), animation);
   if (args.has("metres-per-pixel")) o.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
   if (args.has("fps")) {
     o.fps = read_positive(args, "fps", fps_problem);
@@ -111,7 +131,7 @@ int cmd_export(int argc, char** argv, int first) {
   for (const auto& s : shapes)
     for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
   std::unique_ptr<PoseSequence> poses;
-  if (frames > 0) poses = make_poses(pattern, o, frames);
+  if (frames > 0) poses = make_poses(pattern, o, animation, frames);
 
   const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
   const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
