@@ -1,5 +1,6 @@
 #include "framework/cli/args.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -64,7 +65,12 @@ bool Args::parse(int argc, char** argv, int first) {
       }
       if (s.kind == Kind::Multi && !inline_value) {
         int taken = 0;
-        while (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) {
+        // Up to the next option: "--x" or a short one like "-o" (a lone "-" or a negative
+        // number is a value).
+        auto is_option = [](const std::string& t) {
+          return t.size() > 1 && t[0] == '-' && !(std::isdigit(static_cast<unsigned char>(t[1])) || t[1] == '.');
+        };
+        while (i + 1 < argc && !is_option(argv[i + 1])) {
           values_[name].push_back(argv[++i]);
           ++taken;
         }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/cli/args.h"
 #include "framework/cli/commands.h"
 #include "framework/core/error.h"
 #include "lightplan/build_info.h"

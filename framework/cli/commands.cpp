@@ -9,6 +9,7 @@ const std::vector<Command>& commands() {
       {"animate", "sway a pattern with harmonic motion; write frames, MP4 video and per-frame z", cmd_animate},
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
+      {"demo", "optimize and animate the bundled guide, with its convergence plot (the README's main job)", cmd_demo},
   };
   return list;
 }

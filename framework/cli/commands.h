@@ -22,5 +22,6 @@ int cmd_render(int argc, char** argv, int first);
 int cmd_animate(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
+int cmd_demo(int argc, char** argv, int first);
 
 }  // namespace lp::cli
