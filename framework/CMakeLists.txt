@@ -1,6 +1,6 @@
 # One library for the whole framework. Sources are listed per module folder so that a new file
 # in a module is picked up without touching this list (CONFIGURE_DEPENDS re-globs on build).
-set(LIGHTPLAN_MODULES core image shape pattern render objective optimize track animate post export cli)
+set(LIGHTPLAN_MODULES core image shape pattern render objective optimize track animate post export sweep cli)
 set(_sources "")
 foreach(_m IN LISTS LIGHTPLAN_MODULES)
   file(GLOB _m_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/*.cpp)

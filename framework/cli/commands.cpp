@@ -8,6 +8,7 @@ const std::vector<Command>& commands() {
       {"render", "render a pattern file to an image", cmd_render},
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
+      {"sweep", "run an experiment's grid of runs in parallel, resumably, with an HDF5 index (docs/sweeps.md)", cmd_sweep},
   };
   return list;
 }

@@ -21,5 +21,6 @@ int cmd_optimize(int argc, char** argv, int first);
 int cmd_render(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
+int cmd_sweep(int argc, char** argv, int first);
 
 }  // namespace lp::cli

@@ -1,0 +1,268 @@
+#include "framework/sweep/runner.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "framework/core/output_file.h"
+#include "framework/sweep/sweep_index.h"
+
+extern char** environ;
+
+namespace lp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<int> g_signal{0};
+
+extern "C" void on_sweep_signal(int sig) { g_signal.store(sig); }
+
+// No SA_RESTART: a blocking waitpid returns EINTR so the loop sees the signal at once.
+void install_signals() {
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = on_sweep_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM}) sigaction(sig, &sa, nullptr);
+}
+
+void restore_signals() {
+  for (int sig : {SIGINT, SIGTERM}) std::signal(sig, SIG_DFL);
+}
+
+// The fd number a child sees its run's lock at; it only has to outlive exec.
+constexpr int kChildLockFd = 100;
+
+struct Lock {
+  int fd = -1;
+  bool try_take(const fs::path& path) {
+    fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error(path.string() + ": cannot open the lock file: " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return true;
+    release();
+    return false;
+  }
+  void take(const fs::path& path) {
+    fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error(path.string() + ": cannot open the lock file: " + std::strerror(errno));
+    while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+      if (g_signal.load()) break;
+    }
+  }
+  void release() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+struct Job {
+  const PlannedRun* run = nullptr;  // nullptr: the animate source
+  std::string id;
+  pid_t pid = -1;
+  Lock lock;
+  std::chrono::steady_clock::time_point start;
+};
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log, int lock_fd) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  // The lock fd is close-on-exec in the sweep; a dup2 to another number gives the child a copy
+  // without that flag, so the lock lives as long as the child does.
+  if (lock_fd >= 0) posix_spawn_file_actions_adddup2(&fa, lock_fd, lock_fd == kChildLockFd ? kChildLockFd + 1 : kChildLockFd);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start ") + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+fs::path source_run(const fs::path& dir) { return dir / "source.h5"; }
+fs::path source_pattern(const fs::path& dir) { return dir / "source.pattern.json"; }
+
+std::vector<std::string> source_command(const fs::path& dir) {
+  return {self_executable().string(), "optimize", (dir / "source.config.json").string(), "-o",
+          source_run(dir).string(), "--quiet", "--force"};
+}
+
+bool is_finished(const Experiment& e, const PlannedRun* run, const fs::path& dir) {
+  if (!run) return read_run_file(source_run(dir), 0).finished() && fs::exists(source_pattern(dir));
+  const fs::path out = dir / run_output(e, *run);
+  return (e.kind == ExperimentKind::Optimize ? read_run_file(out, 0) : read_animation_file(out)).finished();
+}
+
+// Removes what a killed or failed attempt left, then writes the run's config.
+void prepare(const Experiment& e, const PlannedRun* run, const fs::path& dir) {
+  std::error_code ec;
+  if (!run) {
+    for (const char* name : {"source.h5", "source.pattern.json", "source.png", "source.preview.png"})
+      fs::remove(dir / name, ec);
+    Json cfg = e.source_config;
+    if (!cfg.contains("threads")) cfg["threads"] = 0;
+    write_file_atomic(dir / "source.config.json", cfg.dump(2) + "\n");
+    return;
+  }
+  const fs::path runs = dir / "runs";
+  if (e.kind == ExperimentKind::Optimize) {
+    for (const char* ext : {".h5", ".pattern.json", ".png", ".preview.png"}) fs::remove(runs / (run->id + ext), ec);
+  } else {
+    fs::remove(runs / run->id / "animation.h5", ec);
+  }
+  write_file_atomic(runs / (run->id + ".config.json"), run->config.dump(2) + "\n");
+}
+
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by ") + strsignal(WTERMSIG(status));
+  return "ended";
+}
+
+}  // namespace
+
+fs::path self_executable() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the lightplan binary (/proc/self/exe)");
+  return p;
+}
+
+std::vector<std::string> run_command(const Experiment& e, const PlannedRun& run, const fs::path& dir) {
+  const fs::path runs = dir / "runs";
+  const std::string exe = self_executable().string();
+  if (e.kind == ExperimentKind::Optimize)
+    return {exe, "optimize", (runs / (run.id + ".config.json")).string(), "-o", (runs / (run.id + ".h5")).string(),
+            "--quiet", "--force"};
+  return {exe, "animate", source_pattern(dir).string(), (runs / (run.id + ".config.json")).string(), "--frames",
+          std::to_string(e.frames), "-o", (runs / run.id).string(), "--guide", e.guide.string(), "--force"};
+}
+
+int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) {
+  const fs::path runs_dir = o.dir / "runs";
+  fs::create_directories(runs_dir);
+  install_signals();
+  std::deque<Job> queue;
+  std::size_t selected = 0, skipped_done = 0;
+  for (const auto& run : plan.runs) {
+    if (!o.only.empty() ? run.id != o.only : static_cast<int>(run.position % o.shards) != o.shard - 1) continue;
+    ++selected;
+    if (is_finished(e, &run, o.dir)) {
+      ++skipped_done;
+      continue;
+    }
+    queue.push_back(Job{&run, run.id, -1, {}, {}});
+  }
+  if (!o.quiet)
+    std::printf("sweep %s: %zu runs selected, %zu already done, %zu to run, %d at a time -> %s\n", e.name.c_str(),
+                selected, skipped_done, queue.size(), o.jobs, o.dir.c_str());
+  const std::size_t total = queue.size();
+  // Every animation reads the source's pattern: optimize it first, alone and on every core.
+  if (e.kind == ExperimentKind::Animate && !queue.empty() && !is_finished(e, nullptr, o.dir))
+    queue.push_front(Job{nullptr, "source", -1, {}, {}});
+  std::fflush(stdout);
+
+  std::map<pid_t, Job> active;
+  int failed = 0, done = 0;
+  bool source_pending = !queue.empty() && queue.front().run == nullptr;
+  while ((!queue.empty() || !active.empty())) {
+    if (g_signal.load()) {
+      for (auto& [pid, job] : active) ::kill(pid, SIGTERM);
+      queue.clear();
+    }
+    bool started = false;
+    std::size_t tries = queue.size();
+    while (!g_signal.load() && static_cast<int>(active.size()) < o.jobs && tries-- > 0 && !queue.empty()) {
+      if (source_pending && queue.front().run != nullptr) break;  // animations wait for their source
+      Job job = std::move(queue.front());
+      queue.pop_front();
+      const fs::path lock_path = job.run ? runs_dir / (job.id + ".lock") : o.dir / "source.lock";
+      if (!job.lock.try_take(lock_path)) {  // someone else is running it: look again later
+        queue.push_back(std::move(job));
+        continue;
+      }
+      if (is_finished(e, job.run, o.dir)) {  // it finished while we waited for its lock
+        job.lock.release();
+        if (!job.run) source_pending = false;
+        else ++done;
+        continue;
+      }
+      prepare(e, job.run, o.dir);
+      const auto argv = job.run ? run_command(e, *job.run, o.dir) : source_command(o.dir);
+      const fs::path log = job.run ? runs_dir / (job.id + ".log") : o.dir / "source.log";
+      job.start = std::chrono::steady_clock::now();
+      job.pid = spawn(argv, log, job.lock.fd);
+      started = true;
+      active.emplace(job.pid, std::move(job));
+    }
+    if (active.empty()) {
+      if (!queue.empty() && !started) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) continue;  // EINTR: a signal; the loop top handles it
+    auto it = active.find(pid);
+    if (it == active.end()) continue;
+    Job job = std::move(it->second);
+    active.erase(it);
+    job.lock.release();
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
+    const bool ok = is_finished(e, job.run, o.dir);
+    if (!job.run) {
+      source_pending = false;
+      if (!ok) {  // nothing can be animated without it
+        std::fprintf(stderr, "lightplan: sweep: the source optimize run failed (%s); see %s\n", describe(status).c_str(),
+                     (o.dir / "source.log").c_str());
+        queue.clear();
+        ++failed;
+      }
+      continue;
+    }
+    ok ? ++done : ++failed;
+    const auto rows = rebuild_index(o.dir, e, plan);
+    if (!o.quiet) {
+      const RunFileInfo& info = rows[job.run->position].info;
+      if (ok)
+        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done + failed, total, job.id.c_str(), secs, info.z_final);
+      else
+        std::printf("[%d/%zu] %s %s (%s); log: %s\n", done + failed, total, job.id.c_str(), info.status.c_str(),
+                    describe(status).c_str(), (runs_dir / (job.id + ".log")).c_str());
+      std::fflush(stdout);
+    }
+  }
+  rebuild_index(o.dir, e, plan);
+  const int sig = g_signal.load();
+  restore_signals();
+  if (!o.quiet) std::printf("index: %s\n", (o.dir / "index.h5").c_str());
+  if (sig) {
+    std::fprintf(stderr, "lightplan: sweep stopped by %s; rerun the same command to finish it\n", strsignal(sig));
+    return 130;
+  }
+  if (failed > 0) {
+    std::fprintf(stderr, "lightplan: error: %d of %zu runs failed (their logs are beside them in %s)\n", failed,
+                 total, runs_dir.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace lp
