@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""The λ ablation's results from a sweep's index.h5: a table per grid point (mean over seeds of
+the final z and of the evaluations needed to reach the experiment's target_z), heatmaps of both
+over pairs of parameters, and the best settings named.
+
+  /usr/bin/python3 analysis/lambda_table.py INDEX.h5 [-o OUTDIR]
+
+Writes OUTDIR/lambda_table.csv, lambda_table.md, lambda_heatmaps.png (default OUTDIR: the
+index's folder). A run that never reached target_z counts as not reaching it (shown as n/a and
+ranked last); the skipped invalid points are listed in the Markdown.
+"""
+import argparse
+import csv
+import io
+import math
+import os
+from collections import OrderedDict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import runfiles  # noqa: E402
+
+
+def table(rows):
+    """One entry per grid point, in plan order: values, seeds, mean/std z, mean evaluations to target."""
+    points = OrderedDict()
+    for r in runfiles.done(rows):
+        key = tuple(sorted(r["point"].items()))
+        points.setdefault(key, []).append(r)
+    out = []
+    for key, runs in points.items():
+        z = np.array([r["z_final"] for r in runs])
+        reached = [r["evaluations_to_target"] for r in runs if r["evaluations_to_target"] >= 0]
+        out.append({
+            "point": dict(key), "seeds": len(runs), "z_mean": float(z.mean()), "z_std": float(z.std()),
+            "reached": len(reached), "evals_mean": float(np.mean(reached)) if reached else math.nan,
+            "evaluations": float(np.mean([r["evaluations"] for r in runs])),
+        })
+    return out
+
+
+def best(entries):
+    by_z = min(entries, key=lambda e: e["z_mean"])
+    # Fastest to target among the points where every seed got there; else where most did.
+    by_evals = min(entries, key=lambda e: (-(e["reached"] / e["seeds"]), e["evals_mean"] if e["reached"] else math.inf))
+    return by_z, by_evals
+
+
+def heatmap(ax, entries, kx, ky, value, title, fmt):
+    xs = sorted({e["point"][kx] for e in entries})
+    ys = sorted({e["point"][ky] for e in entries})
+    grid = np.full((len(ys), len(xs)), np.nan)
+    for j, y in enumerate(ys):
+        for i, x in enumerate(xs):
+            v = [e[value] for e in entries if e["point"][kx] == x and e["point"][ky] == y and not math.isnan(e[value])]
+            if v:
+                grid[j, i] = min(v)  # the best over the other parameters
+    im = ax.imshow(grid, origin="lower", cmap="viridis_r", aspect="auto")
+    ax.set_xticks(range(len(xs)), [str(x) for x in xs])
+    ax.set_yticks(range(len(ys)), [str(y) for y in ys])
+    ax.set_xlabel(kx.split(".")[-1])
+    ax.set_ylabel(ky.split(".")[-1])
+    ax.set_title(title, fontsize=9)
+    for j in range(len(ys)):
+        for i in range(len(xs)):
+            ax.text(i, j, "skipped" if math.isnan(grid[j, i]) else fmt.format(grid[j, i]), ha="center", va="center",
+                    fontsize=7, color="white" if not math.isnan(grid[j, i]) else "grey")
+    plt.colorbar(im, ax=ax, fraction=0.046)
+
+
+def pairs(info, keys):
+    wanted = info["experiment"].get("analysis", {}).get("heatmaps")
+    if wanted:
+        return [tuple(p) for p in wanted if all(k in keys for k in p)]
+    return [(keys[i], keys[i + 1]) for i in range(0, len(keys) - 1, 2)] or [(keys[0], keys[0])]
+
+
+def write(index, outdir):
+    info, rows = runfiles.open_index(index)
+    entries = table(rows)
+    if not entries:
+        raise runfiles.BadInput(f"{index}: no finished run in this sweep yet")
+    keys = list(entries[0]["point"].keys())
+    target = float(info.get("target_z", 0.0))
+    os.makedirs(outdir, exist_ok=True)
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(keys + ["seeds", "z_final_mean", "z_final_std", "reached_target", "evaluations_to_target_mean"])
+    for e in entries:
+        w.writerow([e["point"][k] for k in keys] + [e["seeds"], f"{e['z_mean']:.6f}", f"{e['z_std']:.6f}",
+                                                    e["reached"], "" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f}"])
+    runfiles.write_text_atomic(os.path.join(outdir, "lambda_table.csv"), buf.getvalue())
+
+    by_z, by_evals = best(entries)
+    short = [k.split(".")[-1] for k in keys]
+    md = [f"# λ ablation: {info['name']}", "",
+          f"{len(runfiles.done(rows))} of {len(rows)} runs done; target z = {target:g}.", "",
+          f"**Best final z:** {runfiles.short(by_z['point'])} (z = {by_z['z_mean']:.4f} ± {by_z['z_std']:.4f})", "",
+          f"**Fewest evaluations to z ≤ {target:g}:** {runfiles.short(by_evals['point'])} "
+          f"({by_evals['evals_mean']:.0f} evaluations, {by_evals['reached']}/{by_evals['seeds']} seeds reached it)", "",
+          "| " + " | ".join(short) + " | seeds | final z | evaluations to target |",
+          "|" + "---|" * (len(short) + 3)]
+    for e in entries:
+        ev = "n/a" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})"
+        md.append("| " + " | ".join(str(e["point"][k]) for k in keys) +
+                  f" | {e['seeds']} | {e['z_mean']:.4f} ± {e['z_std']:.4f} | {ev} |")
+    if info["skipped"]:
+        md += ["", f"Skipped {len(info['skipped'])} invalid points (the strategy's own validation):", ""]
+        md += [f"- {runfiles.short(s['point'])}: {s['reason'].split(': ', 2)[-1]}" for s in info["skipped"]]
+    runfiles.write_text_atomic(os.path.join(outdir, "lambda_table.md"), "\n".join(md) + "\n")
+
+    ps = pairs(info, keys)
+    fig, axes = plt.subplots(len(ps), 2, figsize=(10, 4 * len(ps)), squeeze=False)
+    for row, (kx, ky) in zip(axes, ps):
+        heatmap(row[0], entries, kx, ky, "z_mean", "final z (best over the other λ)", "{:.3f}")
+        heatmap(row[1], entries, kx, ky, "evals_mean", f"evaluations to z ≤ {target:g}", "{:.0f}")
+    fig.tight_layout()
+    runfiles.save_figure(fig, os.path.join(outdir, "lambda_heatmaps.png"))
+    plt.close(fig)
+    return by_z, by_evals
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("index")
+    ap.add_argument("-o", "--outdir")
+    a = ap.parse_args()
+    outdir = a.outdir or os.path.dirname(os.path.abspath(a.index))
+    by_z, by_evals = write(a.index, outdir)
+    print(f"best final z: {runfiles.short(by_z['point'])}; fewest evaluations: {runfiles.short(by_evals['point'])}")
+    print(f"table: {os.path.join(outdir, 'lambda_table.md')} (.csv); heatmaps: {os.path.join(outdir, 'lambda_heatmaps.png')}")
+
+
+if __name__ == "__main__":
+    runfiles.run_main(main)

@@ -1,0 +1,107 @@
+"""Small HDF5 files in the layouts of docs/run-file-format.md and docs/experiments.md, made
+directly with h5py so the analysis tests need no lightplan binary (test_real_sweep.py checks the
+same scripts on files the binary wrote)."""
+import json
+import os
+
+import h5py
+import numpy as np
+
+INSTANCE = np.dtype([("x", "<f8"), ("y", "<f8"), ("scale", "<f8"), ("rotation", "<f8", (3,)), ("shape", "<i4"),
+                     ("color", "<f4", (3,))])
+
+
+def make_run(path, n=60, k=12, status="done", schema_version=1, snapshots=4, images=False, seed=1, target=None):
+    rng = np.random.default_rng(seed)
+    z_ref = 0.5 * np.exp(-np.arange(n) / 20.0) + 0.05
+    zc = z_ref[:, None] + rng.uniform(-0.02, 0.05, size=(n, k))
+    with h5py.File(path, "w", libver="latest") as f:
+        f.attrs.update({"schema": "lightplan-run", "schema_version": schema_version, "status": status,
+                        "candidates": k, "seed": seed, "stop_reason": "time limit"})
+        it = f.create_group("iterations")
+        it["z_candidates"] = zc
+        it["z_min"] = zc.min(axis=1)
+        it["z_max"] = zc.max(axis=1)
+        it["z_reference"] = z_ref
+        it["accepted"] = (rng.uniform(size=n) < 0.6).astype(np.uint8)
+        it["instances"] = np.arange(n, dtype=np.int32) + 20
+        it["evaluations"] = 1 + k * (np.arange(n, dtype=np.int64) + 1)
+        it["wall_s"] = np.linspace(0.01, 1.0, n)
+        p = f.create_group("pattern")
+        p.attrs.update({"width": 64, "height": 48, "shapes": json.dumps(["builtin:circle"])})
+        inst = np.zeros(10, INSTANCE)
+        inst["x"], inst["y"], inst["scale"] = rng.uniform(0, 64, 10), rng.uniform(0, 48, 10), 6
+        p["final"] = inst
+        r = f.create_group("references")
+        r["instances"] = np.concatenate([inst] * snapshots)
+        r["iteration"] = np.linspace(0, n - 1, snapshots).astype(np.int64)
+        r["first"] = np.arange(snapshots, dtype=np.int64) * 10
+        r["count"] = np.full(snapshots, 10, np.int64)
+        if images:
+            r["images"] = rng.integers(0, 255, size=(snapshots, 24, 32), dtype=np.uint8)
+        if status == "done":
+            f.attrs.update({"z_final": float(z_ref[-1]), "evaluations": int(it["evaluations"][-1]), "wall_s": 1.0,
+                            "iterations": n})
+
+
+def make_animation(path, frames=30, z_static=0.1, spread=0.02, seed=1):
+    rng = np.random.default_rng(seed)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with h5py.File(path, "w") as f:
+        g = f.create_group("animation")
+        g["z_frame"] = z_static + spread * np.abs(np.sin(np.arange(frames) / 5.0)) + rng.uniform(0, 0.002, frames)
+        g.attrs.update({"z_static": z_static, "schema_version": 1, "stopped": 0, "frames": frames})
+
+
+def make_index(dir, rows, kind="optimize", name="lambda_ablation", target_z=0.1, experiment=None, skipped=()):
+    """rows: dicts with id, point, seed, status, file, and the summary numbers."""
+    str_t = h5py.string_dtype()
+    with h5py.File(os.path.join(dir, "index.h5"), "w") as f:
+        f.attrs.update({"schema": "lightplan-sweep", "schema_version": 1, "name": name, "kind": kind,
+                        "experiment": json.dumps(experiment or {"name": name}), "experiment_path": "x.json",
+                        "target_z": target_z, "planned": len(rows), "finished": len(rows),
+                        "skipped": json.dumps(list(skipped)), "updated": "now"})
+        s = f.create_group("summary")
+        for key in ("id", "status", "file"):
+            s.create_dataset(key, data=[r[key] for r in rows], dtype=str_t)
+        s.create_dataset("point", data=[json.dumps(r["point"]) for r in rows], dtype=str_t)
+        s["seed"] = np.array([r["seed"] for r in rows], np.uint64)
+        for key in ("z_final", "wall_s", "z_static", "z_mean", "z_worst"):
+            s[key] = np.array([r.get(key, np.nan) for r in rows], np.float64)
+        for key in ("evaluations", "iterations", "evaluations_to_target", "frames"):
+            s[key] = np.array([r.get(key, -1) for r in rows], np.int64)
+        g = f.create_group("runs")
+        for r in rows:
+            g[r["id"]] = h5py.ExternalLink(r["file"], "/")
+
+
+def lambda_sweep(dir, missing=None):
+    rows, i = [], 0
+    os.makedirs(os.path.join(dir, "runs"), exist_ok=True)
+    for cre in (0.1, 0.3):
+        for dele in (-0.1, -0.3):
+            for seed in (1, 2):
+                rid = f"run-{i:04d}-abcdef{i:02d}"
+                file = f"runs/{rid}.h5"
+                if rid != missing:
+                    make_run(os.path.join(dir, file), seed=seed + i)
+                z = 0.1 + 0.2 * cre + 0.05 * dele + 0.001 * seed
+                rows.append({"id": rid, "point": {"strategy.lambda_cre": cre, "strategy.lambda_del": dele}, "seed": seed,
+                             "status": "done", "file": file, "z_final": z, "evaluations": 1000,
+                             "evaluations_to_target": -1 if cre > 0.2 and seed == 2 else 100 + int(1000 * z)})
+                i += 1
+    make_index(dir, rows, skipped=[{"point": {"strategy.lambda_cre": 0.0, "strategy.lambda_del": -0.1},
+                                    "reason": "x.json: point {}: /strategy/lambda_inc = 0.05: must be <= lambda_cre"}])
+    return rows
+
+
+def fidelity_sweep(dir):
+    rows = []
+    for i, (rng_, beta) in enumerate([(5, 1), (20, 1), (20, 2)]):
+        rid = f"run-{i:04d}-0000000{i}"
+        file = f"runs/{rid}/animation.h5"
+        make_animation(os.path.join(dir, file), spread=0.005 * (i + 1), seed=i)
+        rows.append({"id": rid, "point": {"animation.group.range": rng_, "animation.group.beta": beta}, "seed": 1,
+                     "status": "done", "file": file})
+    make_index(dir, rows, kind="animate", name="animation_fidelity")
+    return rows
