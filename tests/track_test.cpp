@@ -119,6 +119,58 @@ TEST(RunFile, EveryDocumentedDatasetAndAttributeIsThere) {
   EXPECT_EQ(static_cast<hsize_t>(first.back() + count.back()), dims_of(file, "/references/instances")[0]);
 }
 
+TEST(RunFile, ReferenceSnapshotsCarrySmallCoverageImages) {
+  test::TempDir dir;
+  const auto path = dir / "run.h5";
+  Image guide(120, 60, 1, 0.0f);
+  for (int y = 10; y < 50; ++y)
+    for (int x = 10; x < 110; ++x) guide.at(x, y) = 1.0f;
+  const ShapeSet shapes = test::builtin_shapes();
+  MeanAbsDifference objective(guide, shapes);
+  CellHeuristic::Options o;
+  o.candidates = 4;
+  o.cell_size = 16;
+  CellHeuristic strategy(o);
+  Pattern p;
+  p.width = 120;
+  p.height = 60;
+  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
+  RunMetadata meta;
+  meta.candidates = 4;
+  meta.width = 120;
+  meta.height = 60;
+  meta.shapes = p.shapes;
+  TrackOptions track;
+  track.pattern_every = 1;
+  track.reference_images = 40;  // long side: 120x60 -> 40x20
+  {
+    Hdf5Recorder rec(path, meta, track, &shapes);
+    Budget b;
+    b.max_iterations = 20;
+    strategy.run(Problem{objective, guide, shapes, 5}, p, b, {&rec});
+  }
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  const auto snapshots = dims_of(file, "/references/iteration");
+  ASSERT_EQ(snapshots.size(), 1u);
+  ASSERT_GT(snapshots[0], 0u);
+  EXPECT_EQ(dims_of(file, "/references/images"), (std::vector<hsize_t>{snapshots[0], 20, 40}));
+  const auto px = read_all<std::uint8_t>(file, "/references/images", H5T_NATIVE_UINT8);
+  std::size_t lit = 0;
+  for (auto v : px) lit += v > 0 ? 1 : 0;
+  EXPECT_GT(lit, 0u);            // the instances show
+  EXPECT_LT(lit, px.size());     // on a black background
+  {  // without shapes (or with reference_images 0) there is no such dataset
+    Hdf5Recorder rec(dir / "plain.h5", meta, track);
+    Budget b;
+    b.max_iterations = 2;
+    Pattern q = p;
+    q.instances.clear();
+    strategy.run(Problem{objective, guide, shapes, 5}, q, b, {&rec});
+  }
+  Handle plain(H5Fopen((dir / "plain.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  EXPECT_LE(H5Lexists(plain, "/references/images", H5P_DEFAULT), 0);
+}
+
 TEST(RunFile, ARecorderThatNeverSawTheEndMarksTheRunFailed) {
   test::TempDir dir;
   const auto path = dir / "run.h5";

@@ -188,7 +188,7 @@ int cmd_optimize(int argc, char** argv, int first) {
     fs::remove(out, ec);
   }
   install_stop_signals();
-  Hdf5Recorder recorder(out, meta, cfg.track);
+  Hdf5Recorder recorder(out, meta, cfg.track, &shapes);
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   ProgressObserver progress(stderr, terminal, budget);
   std::optional<PreviewObserver> preview;

@@ -122,6 +122,9 @@ void read_track(ObjectReader& root, RunConfig& c) {
   const long long every = r.integer("pattern_every", t.pattern_every);
   if (every < 0 || every > (1LL << 30)) r.fail("pattern_every", "must be an integer >= 0 (0: never)");
   t.pattern_every = static_cast<int>(every);
+  const long long side = r.integer("reference_images", t.reference_images);
+  if (side < 0 || side > 1024) r.fail("reference_images", "must be an integer in [0, 1024] (0: none)");
+  t.reference_images = static_cast<int>(side);
   t.preview = r.boolean("preview", t.preview);
   t.preview_every_s = r.number("preview_every_s", t.preview_every_s);
   if (t.preview_every_s < 0.0) r.fail("preview_every_s", "must be >= 0");

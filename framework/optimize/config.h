@@ -10,7 +10,8 @@
 //   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
-//   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1}
+//   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
+//               "reference_images": 96}  (long side of each snapshot's preview in the run file; 0: none)
 //
 // Sections other commands read (kConfigSections) are let through untouched; any other key is an
 // error naming it.
@@ -36,6 +37,7 @@ struct TrackOptions {
   bool preview = true;           // write <output>.preview.png while running
   double preview_every_s = 1.0;  // at most this often
   double flush_every_s = 1.0;    // run file flushed at least this often, in (0, 1]
+  int reference_images = 96;     // long side of /references/images (the analysis' Figure 5 row); 0: none
 };
 
 struct RunConfig {

@@ -1,6 +1,8 @@
 #include "framework/track/hdf5_recorder.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -41,8 +43,14 @@ h5::InstanceRow to_row(const Instance& in) {
 
 }  // namespace
 
-Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track)
-    : path_(path), track_(track), candidates_(meta.candidates) {
+Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
+                           const ShapeSet* shapes)
+    : path_(path), track_(track), candidates_(meta.candidates), shapes_(shapes) {
+  if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
+    image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
+    image_width_ = std::max(1, static_cast<int>(std::lround(meta.width * image_factor_)));
+    image_height_ = std::max(1, static_cast<int>(std::lround(meta.height * image_factor_)));
+  }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = swmr_access_props();
   Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
@@ -90,6 +98,14 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     Handle rg = group(f, "references");
     h5::create_table(rg, "instances", packed, 0, 4096);
     for (const char* name : {"iteration", "first", "count"}) h5::create_table(rg, name, H5T_STD_I64LE, 0, 256);
+    if (image_width_ > 0) {
+      const hsize_t dims[3] = {0, hsize_t(image_height_), hsize_t(image_width_)};
+      const hsize_t max[3] = {H5S_UNLIMITED, dims[1], dims[2]}, chunk[3] = {1, dims[1], dims[2]};
+      Handle space(check(H5Screate_simple(3, dims, max), "images space"), H5Sclose);
+      Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "images properties"), H5Pclose);
+      check_status(H5Pset_chunk(dcpl, 3, chunk), "chunk the images");
+      Handle d(check(H5Dcreate2(rg, "images", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "images"), H5Dclose);
+    }
   }
   check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the new run file");
   check_status(H5Fstart_swmr_write(f), "switch the run file to SWMR writing");
@@ -213,7 +229,34 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
     h5::append_rows(open("/references/first"), H5T_NATIVE_INT64, &snapshot_rows_, 1, 0);
     h5::append_rows(open("/references/count"), H5T_NATIVE_INT64, &count, 1, 0);
     snapshot_rows_ += count;
+    if (image_width_ > 0) append_image(f, m.instances);
   }
+}
+
+void Hdf5Recorder::append_image(std::int64_t file, const std::vector<Instance>& instances) {
+  Pattern small;
+  small.width = image_width_;
+  small.height = image_height_;
+  small.instances = instances;
+  for (auto& in : small.instances) in.x *= image_factor_, in.y *= image_factor_, in.scale *= image_factor_;
+  Image coverage;
+  renderer_.coverage(small, *shapes_, 2, coverage);
+  std::vector<std::uint8_t> px(coverage.data.size());
+  for (std::size_t i = 0; i < px.size(); ++i)
+    px[i] = static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(coverage.data[i], 0.0f, 1.0f)));
+  Handle d(check(H5Dopen2(file, "/references/images", H5P_DEFAULT), "images"), H5Dclose);
+  hsize_t dims[3] = {0, 0, 0};
+  {
+    Handle old_space(check(H5Dget_space(d), "images size"), H5Sclose);
+    H5Sget_simple_extent_dims(old_space, dims, nullptr);
+  }
+  const hsize_t start[3] = {dims[0], 0, 0}, count[3] = {1, dims[1], dims[2]};
+  const hsize_t grown[3] = {dims[0] + 1, dims[1], dims[2]};
+  check_status(H5Dset_extent(d, grown), "extend the images");
+  Handle space(check(H5Dget_space(d), "images size"), H5Sclose);
+  check_status(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), "select an image");
+  Handle mem(check(H5Screate_simple(3, count, nullptr), "image space"), H5Sclose);
+  check_status(H5Dwrite(d, H5T_NATIVE_UINT8, mem, space, H5P_DEFAULT, px.data()), "append an image");
 }
 
 void Hdf5Recorder::end(const RunSummary& summary, const Pattern& best) {

@@ -22,6 +22,8 @@
 
 #include "framework/optimize/config.h"
 #include "framework/optimize/observer.h"
+#include "framework/render/frame_renderer.h"
+#include "framework/shape/shape.h"
 
 namespace lp {
 
@@ -37,8 +39,11 @@ struct RunMetadata {
 
 class Hdf5Recorder final : public Observer {
  public:
-  // Creates `path` (failing if it exists: the caller checked --force and removed it).
-  Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track);
+  // Creates `path` (failing if it exists: the caller checked --force and removed it). With
+  // `shapes`, each reference snapshot also gets a small coverage image in /references/images
+  // (rendered on the writer thread), so analysis can show it without a rasterizer of its own.
+  Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
+               const ShapeSet* shapes = nullptr);
   ~Hdf5Recorder() override;  // a recorder never closed marks the run "failed"
   Hdf5Recorder(const Hdf5Recorder&) = delete;
   Hdf5Recorder& operator=(const Hdf5Recorder&) = delete;
@@ -59,6 +64,7 @@ class Hdf5Recorder final : public Observer {
   void push(Message m);
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
+  void append_image(std::int64_t file, const std::vector<Instance>& instances);  // hid_t
   void finish(const std::string& status, const std::string& reason, const RunSummary* summary);
 
   std::filesystem::path path_;
@@ -66,6 +72,10 @@ class Hdf5Recorder final : public Observer {
   int candidates_ = 0;
   std::int64_t last_snapshot_ = -1;
   std::int64_t snapshot_rows_ = 0;
+  const ShapeSet* shapes_ = nullptr;
+  FrameRenderer renderer_;  // writer thread only
+  int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none
+  double image_factor_ = 1.0;
   bool finished_ = false;
 
   std::int64_t file_ = -1;  // hid_t, owned by the writer thread while it runs
