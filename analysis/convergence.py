@@ -50,9 +50,10 @@ def figure(f, references=6):
     fig = plt.figure(figsize=(max(8, 1.6 * cols), 6.2))
     grid = fig.add_gridspec(2, cols, height_ratios=[2.2, 1])
     ax = fig.add_subplot(grid[0, :])
-    ax.plot(x, it["z_max"], color="tab:orange", lw=0.9, label="z_max (highest of the candidates)")
-    ax.plot(x, it["z_min"], color="tab:blue", lw=0.9, label="z_min (lowest of the candidates)")
-    ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=6, zorder=3, label="Reject (no candidate improved)")
+    ax.plot(x, it["z_max"], color="tab:orange", lw=0.8, label="z_max (highest of the candidates)")
+    ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=3 if n > 500 else 8, zorder=4, lw=0,
+               label="Reject: z_min of an iteration that kept its reference")
+    ax.plot(x, it["z_min"], color="tab:blue", lw=0.8, zorder=3, label="z_min (lowest of the candidates)")
     ax.set_xlabel("iteration")
     ax.set_ylabel("z")
     k = int(f.attrs.get("candidates", 0))

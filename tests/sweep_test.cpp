@@ -100,7 +100,7 @@ TEST_F(Sweep, ListExpandsTheGridDeterministically) {
   ASSERT_EQ(l.size(), 8u);  // 2 x 2 points x 2 seeds
   std::set<std::string> ids;
   for (std::size_t i = 0; i < l.size(); ++i) {
-    char prefix[16];
+    char prefix[32];
     std::snprintf(prefix, sizeof prefix, "run-%04zu-", i);
     EXPECT_EQ(l[i].rfind(prefix, 0), 0u) << l[i];
     const std::string id = l[i].substr(0, l[i].find('\t'));

@@ -57,7 +57,7 @@ Experiment read_experiment(const std::filesystem::path& path);
 // are skipped and listed when skip_invalid; otherwise, or when none is left, an InputError.
 Plan expand(const Experiment& e);
 
-// FNV-1a 64 of `text`, as 16 hex digits (stable across platforms, unlike std::hash).
+// FNV-1a 64 of `text`, mixed,, as 16 hex digits (stable across platforms, unlike std::hash).
 std::string stable_hash(const std::string& text);
 
 }  // namespace lp
