@@ -11,6 +11,9 @@ packages=(
   python3-h5py python3-matplotlib python3-numpy python3-pytest
   # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
   blender
+  # notebooks (scripts/notebooks.sh) and the Slurm job-array test (tests/python/test_slurm.py)
+  jupyter-nbconvert python3-nbconvert python3-nbformat python3-ipykernel jupyter-notebook
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

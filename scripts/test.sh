@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's second command (and CI's): installs the dependencies, builds the release and the
-# sanitizer trees, runs every test in both, then the analysis scripts' tests, and finally every
-# fuzz target for a bounded time (FUZZ_SECONDS each, default 60; 0 skips them).
+# sanitizer trees, runs every test in both, then the analysis scripts' tests (with the Slurm
+# job-array test), every notebook, and finally every fuzz target for a bounded time
+# (FUZZ_SECONDS each, default 60; 0 skips them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -15,8 +16,10 @@ echo "== sanitizer tests"
 ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -LE slow
 if ls tests/python/test_*.py >/dev/null 2>&1; then
   echo "== analysis tests"
-  LIGHTPLAN=build/release/lightplan /usr/bin/python3 -m pytest -q tests/python
+  LIGHTPLAN=build/release/lightplan /usr/bin/python3 -m pytest -q -rs tests/python
 fi
+echo "== notebooks"
+bash scripts/notebooks.sh build/release/lightplan
 if [ "${FUZZ_SECONDS:-60}" -gt 0 ]; then
   echo "== fuzzing (${FUZZ_SECONDS:-60} s per target)"
   bash scripts/fuzz.sh --seconds "${FUZZ_SECONDS:-60}" --parallel 2
