@@ -191,9 +191,12 @@ int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) {
     bool started = false;
     std::size_t tries = queue.size();
     while (!g_signal.load() && static_cast<int>(active.size()) < o.jobs && tries-- > 0 && !queue.empty()) {
-      if (source_pending && queue.front().run != nullptr) break;  // animations wait for their source
       Job job = std::move(queue.front());
       queue.pop_front();
+      if (source_pending && job.run != nullptr) {  // animations wait for their source
+        queue.push_back(std::move(job));
+        continue;
+      }
       const fs::path lock_path = job.run ? runs_dir / (job.id + ".lock") : o.dir / "source.lock";
       if (!job.lock.try_take(lock_path)) {  // someone else is running it: look again later
         queue.push_back(std::move(job));

@@ -169,8 +169,14 @@ void check_index(const fs::path& index) {
     if (n > 0) H5Dvlen_reclaim(type, space, H5P_DEFAULT, p.data());
     return out;
   };
-  const auto ids = read_strings("/summary/id"), status = read_strings("/summary/status"),
-             files = read_strings("/summary/file");
+  std::vector<std::string> ids, status, files;
+  try {
+    ids = read_strings("/summary/id");
+    status = read_strings("/summary/status");
+    files = read_strings("/summary/file");
+  } catch (const std::exception& e) {
+    fail_input(index.string(), std::string("is not a whole sweep index (") + e.what() + ")");
+  }
   for (std::size_t i = 0; i < ids.size() && i < files.size() && i < status.size(); ++i)
     if (status[i] == "done" && !fs::exists(index.parent_path() / files[i], ec))
       fail_input(index.string(), ids[i] + " names " + files[i] + ", which is missing (rerun the sweep to redo it)");
