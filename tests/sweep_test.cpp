@@ -202,6 +202,35 @@ TEST_F(Sweep, ResumesAfterTheSweepIsKilledWithoutRunningAnythingTwice) {
   EXPECT_GE(ran_now, static_cast<int>(6 - before.size()) - 1);
 }
 
+TEST_F(Sweep, SigtermStopsTheRunsAndLeavesThemToRedo) {
+  write_experiment(R"({"strategy.lambda_cre": [0.3]})", R"("seeds": [1, 2], "budget": {"max_seconds": 30})");
+  std::string binary = LIGHTPLAN_BINARY;
+  std::vector<std::string> argv = {binary, "sweep", exp.string(), "-o", out.string(), "--jobs", "2", "--quiet"};
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), nullptr, nullptr, cargv.data(), environ), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  auto both_running = [&] {
+    int n = 0;
+    if (!fs::exists(out / "runs")) return false;
+    for (const auto& f : fs::directory_iterator(out / "runs"))
+      n += f.path().extension() == ".h5" && attr(f.path(), "status") == "running" ? 1 : 0;
+    return n == 2;
+  };
+  while (!both_running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));  // not the 30 s budget
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  for (const auto& s : index_strings(out / "index.h5", "/summary/status")) EXPECT_EQ(s, "stopped");
+}
+
 TEST_F(Sweep, ShardsPartitionTheRuns) {
   write_experiment(R"({"strategy.lambda_cre": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]})", R"("seeds": [1])");
   std::vector<std::string> all;
