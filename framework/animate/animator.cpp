@@ -49,6 +49,7 @@ AnimationResult run_animation(const AnimationJob& job) {
   });
   auto render = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::serial_in_order, [&](Slot* s) {
     renderer.render(s->pose, *job.shapes, job.style, s->frame);
+    if (job.blur) job.blur->apply(s->frame);
     return s;
   });
   auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) {

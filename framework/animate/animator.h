@@ -2,7 +2,9 @@
 // Poses, renders, scores and writes an animation's frames as a small pipeline, so that frame
 // n + 1 renders while frame n is written and encoded:
 //   pose (serial, in order: the oscillators integrate through time)
-//   -> render (serial, in order; the renderer itself splits the frame into bands over threads)
+//   -> render (serial, in order; the renderer itself splits the frame into bands over threads),
+//      then the optional soft-shadow blur (here because SoftShadowBlur::apply must not run on two
+//      frames at once; it is parallel inside)
 //   -> score against the guide, write the sequence file, convert to 8-bit (parallel)
 //   -> feed the video, record z, report progress (serial, in order)
 // At most `tokens` frames are in flight, each in its own preallocated slot, so memory depends on
@@ -17,6 +19,7 @@
 #include "framework/image/image.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/pattern/pattern.h"
+#include "framework/post/blur.h"
 #include "framework/post/frame_writer.h"
 #include "framework/post/video_writer.h"
 #include "framework/shape/shape.h"
@@ -31,7 +34,8 @@ struct AnimationJob {
   long long frames = 0;
   const FrameWriter* sequence = nullptr;          // optional
   VideoWriter* video = nullptr;                   // optional
-  const MeanAbsDifference* fidelity = nullptr;    // optional: z of every frame
+  const MeanAbsDifference* fidelity = nullptr;    // optional: z of every frame (of the sharp pose)
+  SoftShadowBlur* blur = nullptr;                 // optional: blurs every frame before it is written
   std::function<bool()> stop_requested;           // polled before each new frame
   std::function<void(long long done)> progress;   // after each finished frame, in order
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)

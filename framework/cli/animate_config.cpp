@@ -32,6 +32,7 @@ AnimateConfig read_animate_config(const fs::path& path) {
   c.threads = static_cast<int>(threads);
   c.animation = parse_animation_options(root.find("animation"), source, c.seed);
   c.frames = parse_frame_options(root.find("frames"), source);
+  if (const Json* b = root.find("blur")) c.blur = parse_blur_options(*b, source, "/blur", fs::absolute(path).parent_path());
 
   // The guide block belongs to the optimizer (framework/optimize); animate needs only where the
   // guide is and how to read it, and ignores keys it does not know rather than duplicating

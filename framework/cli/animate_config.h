@@ -1,6 +1,6 @@
 #pragma once
 // What `lightplan animate` reads from its config file: the "animation" and "frames" blocks, the
-// top-level seed and threads, and where the guide is (for per-frame fidelity). Other sections
+// top-level seed and threads, the "blur" block, and where the guide is (for per-frame fidelity). Other sections
 // belong to other commands and pass through; a key that is in no section is an error.
 #include <filesystem>
 #include <optional>
@@ -9,6 +9,7 @@
 #include "framework/animate/animation_options.h"
 #include "framework/animate/frame_options.h"
 #include "framework/image/guide.h"
+#include "framework/post/blur.h"
 
 namespace lp::cli {
 
@@ -19,6 +20,7 @@ struct AnimateConfig {
   int threads = 0;                               // 0: all cores
   std::optional<std::filesystem::path> guide;    // resolved against the config's folder
   GuideOptions guide_options;
+  std::optional<BlurOptions> blur;               // the "blur" block: soft shadows on every frame
   std::string text;                              // the config as read, for the run file
 };
 

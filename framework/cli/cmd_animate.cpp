@@ -68,7 +68,7 @@ int cmd_animate(int argc, char** argv, int first) {
             "DIR/animation.h5 with every frame's z against the guide. Ctrl-C stops after the current frame and\n"
             "still closes the video properly.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
-  args.positional("CONFIG.json", "the config: its \"animation\" and \"frames\" blocks, \"seed\", \"threads\", \"guide\"");
+  args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\"");
   args.option("frames", "N", "number of frames to write");
   args.option("output", "DIR", "output folder (created if missing)");
   args.option("video", "OUT.mp4", "also encode an H.264 MP4 (yuv420p) with ffmpeg");
@@ -135,6 +135,10 @@ int cmd_animate(int argc, char** argv, int first) {
     for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
   std::optional<MeanAbsDifference> fidelity;
   if (config.guide) fidelity.emplace(load_guide(*config.guide, pattern.width, pattern.height, config.guide_options), shapes);
+  // Built before anything is written: an oversized or unreadable filter image is an input error.
+  // The kernel's spectrum is computed here once, for every frame.
+  std::optional<SoftShadowBlur> blur;
+  if (config.blur) blur.emplace(*config.blur, pattern.width, pattern.height, 3);
   prepare_output_folder(dir);  // the last check, and the first thing written
 
   std::optional<tbb::global_control> threads;
@@ -162,6 +166,7 @@ int cmd_animate(int argc, char** argv, int first) {
   job.sequence = sequence ? &writer : nullptr;
   job.video = video.get();
   job.fidelity = fidelity ? &*fidelity : nullptr;
+  job.blur = blur && !blur->is_identity() ? &*blur : nullptr;
   job.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
   job.progress = [&](long long done) { progress.update(done); };
   const AnimationResult result = run_animation(job);
