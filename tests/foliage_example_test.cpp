@@ -25,8 +25,8 @@ TEST(FoliageExample, MapleLeafIsAFlatFanWithFiveLobes) {
   // Every fan triangle turns the same way: the centre sees the whole outline, so the fan
   // covers the leaf exactly once.
   for (const auto& t : m.triangles) {
-    const Eigen::Vector3d a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-    EXPECT_GT((b - a).cross(c - a).z(), 0.0);
+    const Eigen::Vector3d u = m.positions[t[1]] - m.positions[t[0]], v = m.positions[t[2]] - m.positions[t[0]];
+    EXPECT_GT(u.x() * v.y() - u.y() * v.x(), 0.0);
   }
   // Lobes: runs of the outline away from the centre, the stem (thin, straight down) excluded.
   // The threshold sits low on the lobes, where the teeth cannot split a run in two.
