@@ -18,7 +18,7 @@ AnimateConfig read_animate_config(const fs::path& path) {
     if (std::find_if(kConfigSections.begin(), kConfigSections.end(), [&](const char* s) { return it.key() == s; }) ==
         kConfigSections.end())
       fail_input(source, pointer_join("", it.key()) + ": unknown section (expected one of: guide, size, shapes, seed, "
-                                                      "threads, strategy, stop, track, animation, frames, blur, layers, "
+                                                      "threads, strategy, stop, track, animation, frames, blur, "
                                                       "export, metadata)");
   }
   AnimateConfig c;
