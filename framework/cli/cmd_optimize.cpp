@@ -56,6 +56,8 @@ void apply_flags(const Args& args, Json& doc) {
     doc["shapes"] = list;
   }
   if (args.has("strategy")) {
+    if (doc.contains("strategy") && doc["strategy"].is_array())
+      fail_input("--strategy", "the config's \"strategy\" is a list of stages: name each stage's type there");
     if (!doc.contains("strategy") || !doc["strategy"].is_object()) doc["strategy"] = Json::object();
     doc["strategy"]["type"] = args.get("strategy");
   }
@@ -133,7 +135,7 @@ int cmd_optimize(int argc, char** argv, int first) {
   RunConfig cfg = read_run_config(doc, config_path.string(), fs::absolute(config_path).parent_path());
   if (cfg.guide_path.empty())
     fail_input(cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
-  std::unique_ptr<Strategy> strategy = make_strategy(cfg.strategy, cfg.source, "/strategy");
+  std::unique_ptr<Pipeline> strategy = make_pipeline(cfg.strategy, cfg.source, "/strategy");
 
   const bool force = args.flag_set("force");
   const fs::path out = args.get("output");
@@ -175,6 +177,7 @@ int cmd_optimize(int argc, char** argv, int first) {
   meta.width = cfg.width;
   meta.height = cfg.height;
   meta.shapes = cfg.shapes;
+  meta.layout = strategy->layout();
 
   Budget budget;
   budget.z0 = cfg.stop.z0;

@@ -148,7 +148,8 @@ RunConfig read_run_config(const Json& doc, const std::string& source, const fs::
   if (threads < 0 || threads > 1024) root.fail("threads", "must be an integer in [0, 1024] (0: every core)");
   c.threads = static_cast<int>(threads);
   if (const Json* s = root.find("strategy")) {
-    if (!s->is_object()) root.fail("strategy", "must be an object {\"type\": ..., ...}");
+    if (!s->is_object() && !s->is_array())
+      root.fail("strategy", "must be an object {\"type\": ..., ...} or a list of them (a pipeline)");
     c.strategy = *s;
   }
   read_stop(root, c);

@@ -8,6 +8,7 @@
 //   "seed":     1                      every random number derives from it
 //   "threads":  0                      0: every core
 //   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
+//               or a list of such blocks run one after another (strategies/pipeline/pipeline.cpp)
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1}
@@ -46,7 +47,7 @@ struct RunConfig {
   std::vector<std::string> shapes;  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
-  Json strategy = Json::object();  // the strategy block, read by strategies/registry
+  Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
   StopOptions stop;
   TrackOptions track;
   Json document;  // the whole config after overrides, recorded in the run file

@@ -12,6 +12,7 @@ const char* stop_reason_name(StopReason r) {
     case StopReason::EvaluationLimit: return "evaluation limit";
     case StopReason::Interrupted: return "interrupted";
     case StopReason::ObserverStop: return "stopped by an observer";
+    case StopReason::Finished: return "finished";
   }
   return "?";
 }

@@ -12,11 +12,29 @@ namespace lp {
 
 enum class Action { Continue, Stop };
 
-// Why a run ended. Converged/TimeLimit/IterationLimit/EvaluationLimit are a finished run
-// ("done" in the run file); Interrupted (signal) and ObserverStop are "stopped".
-enum class StopReason { Converged, TimeLimit, IterationLimit, EvaluationLimit, Interrupted, ObserverStop };
+// Why a run ended. Converged/TimeLimit/IterationLimit/EvaluationLimit/Finished are a finished run
+// ("done" in the run file); Interrupted (signal) and ObserverStop are "stopped". Finished is a
+// strategy that ends by itself (a local refinement that has converged or used its iterations).
+enum class StopReason { Converged, TimeLimit, IterationLimit, EvaluationLimit, Interrupted, ObserverStop, Finished };
 const char* stop_reason_name(StopReason r);
 bool stop_reason_is_done(StopReason r);
+
+// What a run reports beyond the common /iterations columns, declared before it starts: the run
+// file creates every dataset before it switches to SWMR, so nothing can be added later.
+// A log is a table a stage appends rows of float64 columns to (Ceres' iteration summaries).
+struct LogSpec {
+  std::string name;
+  std::vector<std::string> columns;
+};
+struct StageSpec {
+  std::string type;          // the strategy's name
+  std::string options_json;  // its config block as given
+  std::vector<LogSpec> logs;
+};
+struct RunLayout {
+  std::vector<std::string> columns;  // extra float64 per-iteration columns, /iterations/<name>
+  std::vector<StageSpec> stages;     // at least one
+};
 
 struct RunInfo {
   std::string strategy;
@@ -36,6 +54,10 @@ struct IterationRecord {
   bool accepted = false;
   std::int32_t instances = 0;     // in the reference, after accept/reject
   std::span<const double> z_candidates;  // one per candidate, in candidate order
+  std::int32_t stage = 0;                // pipeline stage, 0-based
+  // One value per column the strategy declared (Strategy::columns(), or RunLayout::columns once
+  // a pipeline has merged them), in that order; NaN where this stage has no value.
+  std::span<const double> columns;
 };
 
 struct RunSummary {
@@ -52,6 +74,11 @@ class Observer {
   virtual void begin(const RunInfo&, const Pattern& /*initial*/) {}
   virtual Action on_iteration(const IterationRecord&, const Pattern& /*reference*/) { return Action::Continue; }
   virtual void end(const RunSummary&, const Pattern& /*best*/) {}
+  // A pipeline stage begins; its first /iterations row will be `first_iteration`.
+  virtual void on_stage(std::int32_t /*stage*/, std::int64_t /*first_iteration*/) {}
+  // Rows for log `log` (an index into StageSpec::logs) of `stage`: `values` holds whole rows of
+  // that log's columns, row-major.
+  virtual void on_log(std::int32_t /*stage*/, int /*log*/, std::span<const double> /*values*/) {}
 };
 
 using Observers = std::vector<Observer*>;

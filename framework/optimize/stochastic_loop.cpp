@@ -1,5 +1,6 @@
 #include "framework/optimize/stochastic_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <vector>
@@ -40,6 +41,7 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
   // Slots: one preallocated candidate per index, so the hot path copies into existing capacity.
   std::vector<Pattern> slots(K, reference);
   std::vector<double> z(K, 0.0);
+  std::vector<double> columns(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0);
   Pattern best = reference;
   double z_best = z_ref;
 
@@ -87,6 +89,10 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
     rec.accepted = accepted;
     rec.instances = static_cast<std::int32_t>(reference.instances.size());
     rec.z_candidates = z;
+    if (!columns.empty()) {
+      proposer.fill_columns(iteration, columns);
+      rec.columns = columns;
+    }
     ++iteration;
     for (auto* o : observers)
       if (o->on_iteration(rec, reference) == Action::Stop) why = StopReason::ObserverStop, stopped = true;

@@ -9,6 +9,7 @@
 // never on the thread or the order candidates run in; then z curves and the final pattern are
 // bit-identical for any thread count.
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "framework/objective/objective.h"
@@ -27,13 +28,17 @@ class Proposer {
   // so it may only read shared state.
   virtual void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const = 0;
   // Whether the best candidate becomes the reference. The paper's rule: strictly better.
-  virtual bool accept(double z_best, double z_reference, std::int64_t /*iteration*/) const { return z_best < z_reference; }
+  // Called serially once per iteration, in order, so it may keep state (an annealing schedule).
+  virtual bool accept(double z_best, double z_reference, std::int64_t /*iteration*/) { return z_best < z_reference; }
+  // Values of LoopSettings::columns for `iteration`, after its accept().
+  virtual void fill_columns(std::int64_t /*iteration*/, std::span<double> /*out*/) const {}
 };
 
 struct LoopSettings {
   std::string strategy;  // reported to observers
   int candidates = 12;
   std::uint64_t seed = 1;
+  int columns = 0;  // extra per-iteration values the proposer fills (Strategy::columns())
 };
 
 // Runs until a Budget rule or an observer stops it; `inout` starts as the reference and ends as

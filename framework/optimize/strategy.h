@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "framework/image/image.h"
 #include "framework/objective/objective.h"
@@ -38,6 +39,13 @@ class Strategy {
   virtual std::string name() const = 0;
   // Candidates generated per iteration (the width of the HDF5 z_candidates table).
   virtual int candidates() const = 0;
+  // True for a strategy that ends by itself (a local refinement): a pipeline stage running it
+  // needs no budget of its own.
+  virtual bool finishes_by_itself() const { return false; }
+  // Extra per-iteration columns it fills in IterationRecord::columns (e.g. "temperature").
+  virtual std::vector<std::string> columns() const { return {}; }
+  // Tables beyond /iterations it reports through Observer::on_log, as stage 0.
+  virtual std::vector<LogSpec> logs() const { return {}; }
   // `inout` holds the starting pattern (width, height and shapes set; no instances means "start
   // from a random pattern") and receives the best pattern found.
   virtual RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) = 0;

@@ -1,5 +1,6 @@
 #include "framework/track/hdf5_recorder.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -39,10 +40,28 @@ h5::InstanceRow to_row(const Instance& in) {
   return r;
 }
 
+// Names a strategy may give its extra columns and logs: they become dataset names.
+void check_name(const std::string& name, const char* what) {
+  static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "wall_s", "accepted",
+                                      "instances", "evaluations", "stage"};
+  bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
+  for (const char* t : taken) ok = ok && name != t;
+  if (!ok) throw std::logic_error(std::string("run file: bad ") + what + " name '" + name + "'");
+}
+
+std::string stage_group(std::size_t k) { return "/stages/" + std::to_string(k); }
+
 }  // namespace
 
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track)
-    : path_(path), track_(track), candidates_(meta.candidates) {
+    : path_(path), track_(track), candidates_(meta.candidates), layout_(meta.layout) {
+  if (layout_.stages.empty()) layout_.stages.push_back({meta.strategy, "", {}});
+  for (const auto& c : layout_.columns) check_name(c, "column");
+  for (const auto& st : layout_.stages)
+    for (const auto& lg : st.logs) {
+      check_name(lg.name, "log");
+      for (const auto& c : lg.columns) check_name(c, "log column");
+    }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = swmr_access_props();
   Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
@@ -75,6 +94,23 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
     h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
     h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
+    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 1024);
+    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 1024);
+  }
+  {
+    Handle sg = group(f, "stages");
+    h5::set_int_attribute(sg, "count", static_cast<std::int64_t>(layout_.stages.size()));
+    h5::create_table(sg, "first_iteration", H5T_STD_I64LE, 0, 64);
+    for (std::size_t k = 0; k < layout_.stages.size(); ++k) {
+      const StageSpec& st = layout_.stages[k];
+      Handle one = group(f, stage_group(k).c_str());
+      h5::set_string_attribute(one, "type", st.type);
+      h5::set_string_attribute(one, "options", st.options_json);
+      for (const auto& lg : st.logs) {
+        Handle lgroup = group(one, lg.name.c_str());
+        for (const auto& c : lg.columns) h5::create_table(lgroup, c.c_str(), H5T_IEEE_F64LE, 0, 256);
+      }
+    }
   }
   Handle rows = h5::instance_row_type();
   Handle packed(check(H5Tcopy(rows), "copy the instance type"), H5Tclose);
@@ -120,6 +156,8 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   m.record = record;
   m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
   m.record.z_candidates = {};
+  m.columns.assign(record.columns.begin(), record.columns.end());
+  m.record.columns = {};
   push(std::move(m));
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every)) {
@@ -174,8 +212,13 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   std::vector<std::uint8_t> accepted;
   std::vector<std::int32_t> instances;
   std::vector<std::int64_t> evaluations;
+  std::vector<std::int32_t> stages;
+  const std::size_t ncol = layout_.columns.size();
+  std::vector<std::vector<double>> extra(ncol);
   for (const auto& m : batch) {
     if (m.kind != Message::Row) continue;
+    stages.push_back(m.record.stage);
+    for (std::size_t c = 0; c < ncol; ++c) extra[c].push_back(c < m.columns.size() ? m.columns[c] : h5::kNaN);
     zc.insert(zc.end(), m.z.begin(), m.z.end());
     zc.resize(zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
     zmin.push_back(m.record.z_min);
@@ -196,10 +239,28 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
     h5::append_rows(open("/iterations/instances"), H5T_NATIVE_INT32, instances.data(), n, 0);
     h5::append_rows(open("/iterations/evaluations"), H5T_NATIVE_INT64, evaluations.data(), n, 0);
     h5::append_rows(open("/iterations/wall_s"), H5T_NATIVE_DOUBLE, wall.data(), n, 0);
+    h5::append_rows(open("/iterations/stage"), H5T_NATIVE_INT32, stages.data(), n, 0);
+    for (std::size_t c = 0; c < ncol; ++c)
+      h5::append_rows(open(("/iterations/" + layout_.columns[c]).c_str()), H5T_NATIVE_DOUBLE, extra[c].data(), n, 0);
   }
   Handle row_type = h5::instance_row_type();
   for (const auto& m : batch) {
     if (m.kind == Message::Row) continue;
+    if (m.kind == Message::Stage) {
+      h5::append_rows(open("/stages/first_iteration"), H5T_NATIVE_INT64, &m.iteration, 1, 0);
+      continue;
+    }
+    if (m.kind == Message::Log) {
+      const LogSpec& lg = layout_.stages[m.stage].logs[m.log];
+      const std::size_t cols = lg.columns.size(), rows = m.columns.size() / cols;
+      std::vector<double> column(rows);
+      for (std::size_t c = 0; c < cols; ++c) {
+        for (std::size_t r = 0; r < rows; ++r) column[r] = m.columns[r * cols + c];
+        const std::string name = stage_group(m.stage) + "/" + lg.name + "/" + lg.columns[c];
+        h5::append_rows(open(name.c_str()), H5T_NATIVE_DOUBLE, column.data(), static_cast<std::int64_t>(rows), 0);
+      }
+      continue;
+    }
     std::vector<h5::InstanceRow> rows;
     rows.reserve(m.instances.size());
     for (const auto& in : m.instances) rows.push_back(to_row(in));
@@ -222,6 +283,31 @@ void Hdf5Recorder::end(const RunSummary& summary, const Pattern& best) {
   m.instances = best.instances;
   push(std::move(m));
   finish(stop_reason_is_done(summary.reason) ? "done" : "stopped", stop_reason_name(summary.reason), &summary);
+}
+
+void Hdf5Recorder::on_stage(std::int32_t stage, std::int64_t first_iteration) {
+  if (stage < 0 || static_cast<std::size_t>(stage) >= layout_.stages.size())
+    throw std::logic_error("run file: stage " + std::to_string(stage) + " was not declared");
+  Message m;
+  m.kind = Message::Stage;
+  m.stage = stage;
+  m.iteration = first_iteration;
+  push(std::move(m));
+}
+
+void Hdf5Recorder::on_log(std::int32_t stage, int log, std::span<const double> values) {
+  if (stage < 0 || static_cast<std::size_t>(stage) >= layout_.stages.size() || log < 0 ||
+      static_cast<std::size_t>(log) >= layout_.stages[stage].logs.size() ||
+      values.size() % std::max<std::size_t>(1, layout_.stages[stage].logs[log].columns.size()) != 0)
+    throw std::logic_error("run file: log " + std::to_string(log) + " of stage " + std::to_string(stage) +
+                           " was not declared or has a partial row");
+  if (values.empty() || layout_.stages[stage].logs[log].columns.empty()) return;
+  Message m;
+  m.kind = Message::Log;
+  m.stage = stage;
+  m.log = log;
+  m.columns.assign(values.begin(), values.end());
+  push(std::move(m));
 }
 
 void Hdf5Recorder::fail(const std::string& why) { finish("failed", why, nullptr); }

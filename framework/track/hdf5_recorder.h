@@ -26,13 +26,14 @@
 namespace lp {
 
 inline constexpr const char* kRunSchema = "lightplan-run";
-inline constexpr int kRunSchemaVersion = 1;
+inline constexpr int kRunSchemaVersion = 2;  // 2: /iterations/stage, extra columns, /stages
 
 struct RunMetadata {
   std::string run_id, strategy, config_json, guide_path, guide_sha1, host, start_time;
   std::uint64_t seed = 0;
   int threads = 0, candidates = 0, width = 0, height = 0;
   std::vector<std::string> shapes;
+  RunLayout layout;  // extra columns and stages; no stages means one, named `strategy`
 };
 
 class Hdf5Recorder final : public Observer {
@@ -45,15 +46,20 @@ class Hdf5Recorder final : public Observer {
 
   Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
   void end(const RunSummary& summary, const Pattern& best) override;
+  void on_stage(std::int32_t stage, std::int64_t first_iteration) override;
+  void on_log(std::int32_t stage, int log, std::span<const double> values) override;
   // Closes a run that ended without end() (an exception): status "failed".
   void fail(const std::string& why);
 
  private:
   struct Message {
-    enum Kind { Row, Snapshot, Final } kind = Row;
-    IterationRecord record;            // Row (z_candidates points into z)
+    enum Kind { Row, Snapshot, Final, Stage, Log } kind = Row;
+    IterationRecord record;            // Row (z_candidates and columns point nowhere: see z, columns)
     std::vector<double> z;
-    std::int64_t iteration = 0;        // Snapshot
+    std::vector<double> columns;       // Row: extra columns; Log: the rows
+    std::int64_t iteration = 0;        // Snapshot; Stage: first iteration
+    std::int32_t stage = 0;            // Stage, Log
+    int log = 0;                       // Log
     std::vector<Instance> instances;   // Snapshot, Final
   };
   void push(Message m);
@@ -64,6 +70,7 @@ class Hdf5Recorder final : public Observer {
   std::filesystem::path path_;
   TrackOptions track_;
   int candidates_ = 0;
+  RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
   std::int64_t snapshot_rows_ = 0;
   bool finished_ = false;

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -38,6 +39,8 @@ class Handle {
   hid_t id_ = -1;
   Closer close_ = nullptr;
 };
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 hid_t check(hid_t id, const char* what);
 void check_status(herr_t status, const char* what);

@@ -105,7 +105,7 @@ void CellHeuristic::Options::validate(const std::string& source, const std::stri
 
 CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& options, const Image& guide,
                                              const ShapeSet& shapes, std::uint64_t seed)
-    : o_(options), guide_(guide), shapes_(shapes), seed_(seed) {}
+    : o_(options), perturbation_(options.perturbation()), guide_(guide), shapes_(shapes), seed_(seed) {}
 
 void CellHeuristicProposer::prepare(const Pattern& reference, double) {
   map_.compute(guide_, render_mask(reference, shapes_, raster_));
@@ -124,22 +124,8 @@ void CellHeuristicProposer::prepare(const Pattern& reference, double) {
 }
 
 Instance CellHeuristicProposer::random_instance(Stream& rng, double x0, double y0, double x1, double y1) const {
-  Instance in;
-  in.x = rng.uniform(x0, x1);
-  in.y = rng.uniform(y0, y1);
-  in.scale = rng.uniform(o_.scale_min, o_.scale_max);
-  in.rotation = {rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-180.0, 180.0)};
-  in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(std::max<std::size_t>(1, shapes_.size()))));
-  return in;
+  return lp::random_instance(rng, o_.range(), static_cast<int>(shapes_.size()), x0, y0, x1, y1);
 }
-
-namespace {
-double wrap_degrees(double a) {
-  if (a >= 180.0) a -= 360.0;
-  if (a < -180.0) a += 360.0;
-  return a;
-}
-}  // namespace
 
 void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
@@ -153,15 +139,7 @@ void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t itera
     if (g < o_.lambda_rec) in.scale *= 1.0 - o_.scale_step * rng.uniform();
     else if (g > o_.lambda_inc) in.scale *= 1.0 + o_.scale_step * rng.uniform();
     in.scale = std::clamp(in.scale, o_.scale_min, o_.scale_max);
-    if (o_.perturb_probability >= 1.0 || rng.uniform() < o_.perturb_probability) {
-      in.x = std::clamp(in.x + o_.offset_sigma * rng.normal(), 0.0, w);
-      in.y = std::clamp(in.y + o_.offset_sigma * rng.normal(), 0.0, h);
-      in.rotation[2] = wrap_degrees(in.rotation[2] + o_.rotation_sigma * rng.normal());
-      if (o_.tilt_max > 0.0) {
-        in.rotation[0] = std::clamp(in.rotation[0] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
-        in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
-      }
-    }
+    perturb_instance(in, rng, perturbation_, w, h);
     out.instances.push_back(in);
   }
   for (const auto& c : creatable_) {
@@ -171,15 +149,7 @@ void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t itera
 }
 
 Pattern CellHeuristic::random_start(const Pattern& frame, int shape_count, std::uint64_t seed) const {
-  Pattern p = frame;
-  p.instances.clear();
-  Image none;
-  ShapeSet shapes(static_cast<std::size_t>(std::max(1, shape_count)));
-  CellHeuristicProposer maker(options_, none, shapes, seed);
-  Stream rng(seed, 0, 0, Purpose::InitialPattern);
-  for (int i = 0; i < options_.initial_count; ++i)
-    p.instances.push_back(maker.random_instance(rng, 0.0, 0.0, frame.width, frame.height));
-  return p;
+  return lp::random_start(frame, options_.initial_count, options_.range(), shape_count, seed);
 }
 
 RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {

@@ -12,6 +12,7 @@
 #include "framework/objective/difference_map.h"
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
+#include "strategies/common/moves.h"
 
 namespace lp {
 
@@ -37,6 +38,9 @@ class CellHeuristic final : public Strategy {
     double tilt_sigma = 1.0;
     double tilt_max = 30.0;
     double perturb_probability = 1.0;
+
+    NewInstanceRange range() const { return {scale_min, scale_max, tilt_max}; }
+    Perturbation perturbation() const { return {offset_sigma, rotation_sigma, tilt_sigma, tilt_max, perturb_probability}; }
 
     // Reads `block` (found at `pointer` in `source`), rejects unknown keys, then validate()s.
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
@@ -74,6 +78,7 @@ class CellHeuristicProposer final : public Proposer {
     double x0, y0, x1, y1, p;
   };
   const CellHeuristic::Options& o_;
+  Perturbation perturbation_;
   const Image& guide_;
   const ShapeSet& shapes_;
   std::uint64_t seed_;
