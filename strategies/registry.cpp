@@ -1,7 +1,10 @@
 #include "strategies/registry.h"
 
 #include "framework/core/error.h"
+#include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/cell_heuristic/cell_heuristic.h"
+#include "strategies/random_search/random_search.h"
+#include "strategies/simulated_annealing/simulated_annealing.h"
 
 namespace lp {
 
@@ -19,6 +22,18 @@ const std::vector<Entry>& entries() {
       {"cell_heuristic",
        [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
          return std::make_unique<CellHeuristic>(CellHeuristic::Options::from_json(j, src, ptr));
+       }},
+      {"random_search",
+       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
+         return std::make_unique<RandomSearch>(RandomSearch::Options::from_json(j, src, ptr));
+       }},
+      {"simulated_annealing",
+       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
+         return std::make_unique<SimulatedAnnealing>(SimulatedAnnealing::Options::from_json(j, src, ptr));
+       }},
+      {"ceres_refine",
+       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
+         return std::make_unique<CeresRefine>(CeresRefine::Options::from_json(j, src, ptr));
        }},
   };
   return list;
@@ -40,6 +55,29 @@ std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& so
   std::string known;
   for (const auto& n : strategy_names()) known += (known.empty() ? "" : ", ") + n;
   r.fail("type", "unknown strategy (expected one of: " + known + ")");
+}
+
+std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& source, const std::string& pointer) {
+  std::vector<Pipeline::Stage> stages;
+  auto add = [&](const Json& block, const std::string& ptr, bool needs_budget) {
+    if (!block.is_object()) fail_input(source, ptr + " = " + json_excerpt(block) + ": must be a strategy object {\"type\": ...}");
+    Json rest = block;
+    Pipeline::Stage st;
+    st.budget = read_stage_budget(rest, source, ptr);
+    st.strategy = make_strategy(rest, source, ptr);
+    if (needs_budget && !st.budget.given() && !st.strategy->finishes_by_itself())
+      fail_input(source, ptr + ": stage \"" + st.strategy->name() +
+                             "\" has no budget (give it max_seconds, max_iterations or max_evaluations)");
+    st.options_json = block.dump();
+    stages.push_back(std::move(st));
+  };
+  if (value.is_array()) {
+    if (value.empty()) fail_input(source, pointer + ": must list at least one strategy");
+    for (std::size_t k = 0; k < value.size(); ++k) add(value[k], pointer_join(pointer, k), true);
+  } else {
+    add(value, pointer, false);
+  }
+  return std::make_unique<Pipeline>(std::move(stages));
 }
 
 }  // namespace lp

@@ -8,12 +8,17 @@
 
 #include "framework/core/json_reader.h"
 #include "framework/optimize/strategy.h"
+#include "strategies/pipeline/pipeline.h"
 
 namespace lp {
 
 // `block` is the config's "strategy" object found at `pointer` ("/strategy") in `source`.
 // A missing "type" means the default, "cell_heuristic".
 std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& source, const std::string& pointer);
+
+// The config's "strategy" value: one block, or a list of stage blocks (strategies/pipeline).
+// In a list every stage needs a budget unless its strategy finishes by itself.
+std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& source, const std::string& pointer);
 
 std::vector<std::string> strategy_names();
 inline constexpr const char* kDefaultStrategy = "cell_heuristic";

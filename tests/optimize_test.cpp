@@ -282,7 +282,7 @@ TEST(Registry, MakesStrategiesByNameAndRejectsUnknownTypes) {
     make_strategy(Json::parse(R"({"type": "genetic"})"), "c.json", "/strategy");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic)"),
+    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic, random_search, simulated_annealing, ceres_refine)"),
               std::string::npos);
   }
 }

@@ -1,0 +1,257 @@
+// ceres_refine: Ceres Solver refines the scales (and optionally centres) of a given pattern.
+//
+// {"type": "ceres_refine", ...}. Every option, its default and its meaning (pixels of the render):
+//
+//   refine_offsets     false   also move centres, each within max_offset of where it started
+//   downsample         2       f: the surrogate works on f x f blocks (the guide's block means)
+//   blur               1.0     Gaussian sigma added to the block filter, so the coverage of an
+//                              instance changes smoothly with its scale even at f = 1
+//   max_scale_change   0.5     every scale stays within s0 (1 +/- this), s0 its starting value
+//   max_offset         4.0     with refine_offsets, |x - x0| and |y - y0| stay within this
+//   epsilon            1e-3    residual = sqrt(e + epsilon): keeps the square root differentiable
+//   tile               8       residual blocks are tile x tile reduced pixels
+//   solver             {}      ceres::Solver::Options by their Ceres names, with these defaults:
+//     max_num_iterations 50, function_tolerance 1e-6, gradient_tolerance 1e-10,
+//     parameter_tolerance 1e-8, initial_trust_region_radius 1e4, max_trust_region_radius 1e16,
+//     min_trust_region_radius 1e-32, linear_solver_type "SPARSE_NORMAL_CHOLESKY",
+//     trust_region_strategy_type "LEVENBERG_MARQUARDT", num_threads 1.
+//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message.
+//     num_threads > 1 evaluates in parallel but Ceres then sums costs in thread order, so runs
+//     are no longer bit-identical; the default keeps them so (masks are built in parallel anyway).
+//
+// The surrogate is described in soft_coverage.h. The stage finishes by itself (Ceres' iteration
+// limit and tolerances); a budget's max_seconds becomes Ceres' max_solver_time_in_seconds and the
+// artist's stop ends the solve after the current iteration. It evaluates the true z twice (input
+// and result), reports one /iterations row and one row per Ceres iteration in
+// /stages/<k>/ceres (docs/run-file-format.md). Deterministic: no random numbers.
+#include "strategies/ceres_refine/ceres_refine.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <ceres/ceres.h>
+
+#include "framework/core/error.h"
+#include "strategies/common/options.h"
+
+namespace lp {
+
+namespace {
+
+const std::vector<std::string> kLogColumns = {"iteration",      "cost",           "cost_change",
+                                              "gradient_max_norm", "step_norm",   "trust_region_radius",
+                                              "iteration_time", "step_is_successful"};
+
+// One tile's residuals; parameter blocks per instance: scale [, centre (x, y)].
+class TileCost final : public ceres::DynamicCostFunction {
+ public:
+  TileCost(const SoftModel& model, const SoftModel::Tile& tile, bool offsets, const std::vector<double>& x0,
+           const std::vector<double>& y0)
+      : model_(model), tile_(tile), offsets_(offsets), x0_(x0), y0_(y0) {
+    for (std::size_t j = 0; j < tile.instances.size(); ++j) {
+      AddParameterBlock(1);
+      if (offsets) AddParameterBlock(2);
+    }
+    SetNumResiduals((tile.x1 - tile.x0) * (tile.y1 - tile.y0));
+  }
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const std::size_t n = tile_.instances.size(), per = offsets_ ? 2 : 1;
+    std::vector<double> s(n), x(n), y(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      s[j] = p[j * per][0];
+      x[j] = offsets_ ? p[j * per + 1][0] : x0_[tile_.instances[j]];
+      y[j] = offsets_ ? p[j * per + 1][1] : y0_[tile_.instances[j]];
+    }
+    const int rows = num_residuals();
+    if (!jacobians) {
+      tile_residuals(model_, tile_, s.data(), x.data(), y.data(), residuals, nullptr);
+      return true;
+    }
+    jac_.resize(static_cast<std::size_t>(rows) * 3 * n);
+    tile_residuals(model_, tile_, s.data(), x.data(), y.data(), residuals, jac_.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      for (int r = 0; r < rows; ++r) {
+        const double* d = jac_.data() + (static_cast<std::size_t>(r) * n + j) * 3;
+        if (double* js = jacobians[j * per]) js[r] = d[0];
+        if (offsets_)
+          if (double* jc = jacobians[j * per + 1]) jc[2 * r] = d[1], jc[2 * r + 1] = d[2];
+      }
+    }
+    return true;
+  }
+
+ private:
+  const SoftModel& model_;
+  const SoftModel::Tile& tile_;
+  bool offsets_;
+  const std::vector<double>&x0_, &y0_;
+  mutable std::vector<double> jac_;  // Ceres evaluates one block per thread at a time
+};
+
+class StopCallback final : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const std::atomic<bool>* flag) : flag_(flag) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return flag_ && flag_->load(std::memory_order_relaxed) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::atomic<bool>* flag_;
+};
+
+}  // namespace
+
+ceres::Solver::Options CeresRefine::Options::solver_options(double max_seconds) const {
+  ceres::Solver::Options o;
+  o.max_num_iterations = max_num_iterations;
+  o.function_tolerance = function_tolerance;
+  o.gradient_tolerance = gradient_tolerance;
+  o.parameter_tolerance = parameter_tolerance;
+  o.initial_trust_region_radius = initial_trust_region_radius;
+  o.max_trust_region_radius = max_trust_region_radius;
+  o.min_trust_region_radius = min_trust_region_radius;
+  ceres::StringToLinearSolverType(linear_solver_type, &o.linear_solver_type);
+  ceres::StringToTrustRegionStrategyType(trust_region_strategy_type, &o.trust_region_strategy_type);
+  o.num_threads = num_threads;
+  if (max_seconds > 0) o.max_solver_time_in_seconds = max_seconds;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  return o;
+}
+
+CeresRefine::Options CeresRefine::Options::from_json(const Json& block, const std::string& source,
+                                                     const std::string& pointer) {
+  ObjectReader r(block, source, pointer);
+  r.allow({"type"});
+  Options o;
+  o.refine_offsets = r.boolean("refine_offsets", o.refine_offsets);
+  o.soft.downsample = read_int_in(r, "downsample", o.soft.downsample, 1, 64);
+  o.soft.tile = read_int_in(r, "tile", o.soft.tile, 1, 256);
+  o.soft.max_offset = 4.0;
+  for (auto [key, field] : {std::pair{"blur", &o.soft.blur}, {"max_scale_change", &o.soft.max_scale_change},
+                            {"max_offset", &o.soft.max_offset}, {"epsilon", &o.soft.epsilon}})
+    *field = r.number(key, *field);
+  if (!(o.soft.blur >= 0.0 && o.soft.blur <= 64.0)) fail_option(source, pointer, "blur", o.soft.blur, "must be in [0, 64]");
+  if (!(o.soft.max_scale_change > 0.0 && o.soft.max_scale_change < 1.0))
+    fail_option(source, pointer, "max_scale_change", o.soft.max_scale_change, "must be in (0, 1)");
+  if (!(o.soft.max_offset >= 0.0 && o.soft.max_offset <= 1024.0))
+    fail_option(source, pointer, "max_offset", o.soft.max_offset, "must be in [0, 1024]");
+  if (!(o.soft.epsilon > 0.0 && o.soft.epsilon <= 1.0)) fail_option(source, pointer, "epsilon", o.soft.epsilon, "must be in (0, 1]");
+  if (!o.refine_offsets) o.soft.max_offset = 0.0;
+  if (const Json* sj = r.find("solver")) {
+    const std::string sp = pointer_join(pointer, "solver");
+    ObjectReader s(*sj, source, sp);
+    o.max_num_iterations = read_int_in(s, "max_num_iterations", o.max_num_iterations, -(1LL << 30), 1LL << 30);
+    o.num_threads = read_int_in(s, "num_threads", o.num_threads, -(1LL << 30), 1LL << 30);
+    for (auto [key, field] : {std::pair{"function_tolerance", &o.function_tolerance},
+                              {"gradient_tolerance", &o.gradient_tolerance}, {"parameter_tolerance", &o.parameter_tolerance},
+                              {"initial_trust_region_radius", &o.initial_trust_region_radius},
+                              {"max_trust_region_radius", &o.max_trust_region_radius},
+                              {"min_trust_region_radius", &o.min_trust_region_radius}})
+      *field = s.number(key, *field);
+    o.linear_solver_type = s.string("linear_solver_type", o.linear_solver_type);
+    ceres::LinearSolverType lst;
+    if (!ceres::StringToLinearSolverType(o.linear_solver_type, &lst))
+      s.fail("linear_solver_type", "not a Ceres linear solver type (e.g. SPARSE_NORMAL_CHOLESKY, DENSE_QR, CGNR)");
+    o.trust_region_strategy_type = s.string("trust_region_strategy_type", o.trust_region_strategy_type);
+    ceres::TrustRegionStrategyType trs;
+    if (!ceres::StringToTrustRegionStrategyType(o.trust_region_strategy_type, &trs))
+      s.fail("trust_region_strategy_type", "must be LEVENBERG_MARQUARDT or DOGLEG");
+    s.finish();
+    std::string why;
+    if (!o.solver_options(0.0).IsValid(&why)) fail_input(source, sp + ": Ceres rejects these options: " + why);
+  }
+  r.finish();
+  return o;
+}
+
+std::vector<LogSpec> CeresRefine::logs() const { return {{"ceres", kLogColumns}}; }
+
+RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Scratch scratch;
+  const double z_in = problem.objective.evaluate(inout, scratch);
+  const std::size_t n = inout.instances.size();
+  RunSummary summary;
+  summary.z_initial = z_in;
+  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n)}, inout);
+
+  SoftModel model = build_soft_model(inout, problem.shapes, problem.guide, options_.soft);
+  std::vector<double> scale(n), x0(n), y0(n), xy(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Instance& in = inout.instances[i];
+    scale[i] = in.scale, x0[i] = in.x, y0[i] = in.y, xy[2 * i] = in.x, xy[2 * i + 1] = in.y;
+  }
+  ceres::Problem cp;
+  std::vector<char> used(n, 0);
+  for (const auto& tile : model.tiles) {
+    std::vector<double*> blocks;
+    for (int i : tile.instances) {
+      blocks.push_back(&scale[i]);
+      if (options_.refine_offsets) blocks.push_back(&xy[2 * i]);
+      used[i] = 1;
+    }
+    cp.AddResidualBlock(new TileCost(model, tile, options_.refine_offsets, x0, y0), nullptr, blocks);
+  }
+  const double r = options_.soft.max_scale_change, m = options_.soft.max_offset;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!used[i]) continue;
+    cp.SetParameterLowerBound(&scale[i], 0, scale[i] * (1.0 - r));
+    cp.SetParameterUpperBound(&scale[i], 0, scale[i] * (1.0 + r));
+    if (!options_.refine_offsets) continue;
+    for (int a = 0; a < 2; ++a) {
+      cp.SetParameterLowerBound(&xy[2 * i], a, xy[2 * i + a] - m);
+      cp.SetParameterUpperBound(&xy[2 * i], a, xy[2 * i + a] + m);
+    }
+  }
+  ceres::Solver::Options so = options_.solver_options(budget.max_seconds);
+  StopCallback stop(budget.interrupt);
+  so.callbacks.push_back(&stop);
+  std::string why;
+  if (!so.IsValid(&why)) throw InputError("ceres_refine: Ceres rejects its options: " + why);
+  ceres::Solver::Summary cs;
+  if (cp.NumResidualBlocks() > 0) ceres::Solve(so, &cp, &cs);
+
+  std::vector<double> rows;
+  for (const auto& it : cs.iterations)
+    rows.insert(rows.end(), {double(it.iteration), it.cost, it.cost_change, it.gradient_max_norm, it.step_norm,
+                             it.trust_region_radius, it.iteration_time_in_seconds, it.step_is_successful ? 1.0 : 0.0});
+  for (auto* o : observers) o->on_log(0, 0, rows);
+
+  Pattern refined = inout;
+  for (std::size_t i = 0; i < n; ++i) {
+    refined.instances[i].scale = scale[i];
+    if (options_.refine_offsets) refined.instances[i].x = xy[2 * i], refined.instances[i].y = xy[2 * i + 1];
+  }
+  const double z_out = problem.objective.evaluate(refined, scratch);
+  const bool keep = z_out <= z_in;
+  if (keep) inout.instances = std::move(refined.instances);
+  IterationRecord rec;
+  rec.iteration = 0;
+  rec.evaluations = 2;
+  rec.z_min = rec.z_max = z_out;
+  rec.z_reference = keep ? z_out : z_in;
+  rec.accepted = keep;
+  rec.instances = static_cast<std::int32_t>(n);
+  rec.z_candidates = std::span<const double>(&z_out, 1);
+  rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bool observer_stop = false;
+  for (auto* o : observers) observer_stop |= o->on_iteration(rec, inout) == Action::Stop;
+
+  summary.iterations = 1;
+  summary.evaluations = 2;
+  summary.accepted = keep ? 1 : 0;
+  summary.z_final = rec.z_reference;
+  summary.instances = static_cast<std::int64_t>(n);
+  summary.reason = StopReason::Finished;
+  if (budget.interrupt && budget.interrupt->load()) summary.reason = StopReason::Interrupted;
+  else if (observer_stop) summary.reason = StopReason::ObserverStop;
+  else if (budget.z0 > 0 && summary.z_final <= budget.z0) summary.reason = StopReason::Converged;
+  else if (budget.max_seconds > 0 && cs.termination_type == ceres::NO_CONVERGENCE && cs.total_time_in_seconds >= budget.max_seconds)
+    summary.reason = StopReason::TimeLimit;
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (auto* o : observers) o->end(summary, inout);
+  return summary;
+}
+
+}  // namespace lp

@@ -1,0 +1,102 @@
+// random_search: the paper's "straightforward stochastic optimization" baseline (Ji et al.,
+// Section 4.1: "randomly adjusting the transformations of every instance and randomly adding or
+// deleting instances"), with none of the cell heuristics.
+//
+// {"type": "random_search", ...} in the config's "strategy" block. Every option, its default and
+// its meaning (sizes in render pixels, angles in degrees):
+//
+//   candidates            12     K, candidates per iteration (as the cell heuristic)
+//   initial_count         20     instances of the random starting pattern
+//   max_instances         5000   no creation beyond this many instances
+//   scale_min, scale_max  8, 40  range of a new instance's scale, and the clamp for all scales
+//   scale_step            0.1    every instance's scale is multiplied by 1 + scale_step x U[-1, 1)
+//                                (the cell heuristic picks the sign from the cell; this cannot)
+//   offset_sigma          1.0    per-candidate perturbation of every centre (normal, pixels)
+//   rotation_sigma        3.0    ... of every rotation about z (normal, degrees)
+//   tilt_sigma            1.0    ... of every rotation about x and y (normal, degrees)
+//   tilt_max              30     rotations about x and y stay within [-tilt_max, tilt_max]
+//   perturb_probability   1.0    chance that an instance is perturbed in a candidate
+//   delete_probability    0.01   chance that a candidate drops each instance
+//   create_rate           1.0    expected new instances per candidate, placed uniformly over
+//                                the frame: floor(rate) of them, plus one with probability
+//                                rate - floor(rate)
+//
+// Acceptance is the paper's: the best candidate replaces the reference if strictly better.
+// Candidate k of iteration i draws every number from Stream(seed, i, k, Purpose::Propose).
+#include "strategies/random_search/random_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "strategies/common/options.h"
+
+namespace lp {
+
+RandomSearch::Options RandomSearch::Options::from_json(const Json& block, const std::string& source,
+                                                       const std::string& pointer) {
+  ObjectReader r(block, source, pointer);
+  r.allow({"type"});
+  Options o;
+  o.candidates = read_int_in(r, "candidates", o.candidates, 1, 4096);
+  o.initial_count = read_int_in(r, "initial_count", o.initial_count, 0, 1'000'000);
+  o.max_instances = read_int_in(r, "max_instances", o.max_instances, 1, 1'000'000);
+  for (auto [key, field] : {std::pair{"scale_min", &o.scale_min}, {"scale_max", &o.scale_max}, {"scale_step", &o.scale_step},
+                            {"offset_sigma", &o.offset_sigma}, {"rotation_sigma", &o.rotation_sigma},
+                            {"tilt_sigma", &o.tilt_sigma}, {"tilt_max", &o.tilt_max},
+                            {"perturb_probability", &o.perturb_probability},
+                            {"delete_probability", &o.delete_probability}, {"create_rate", &o.create_rate}})
+    *field = r.number(key, *field);
+  r.finish();
+  o.validate(source, pointer);
+  return o;
+}
+
+void RandomSearch::Options::validate(const std::string& source, const std::string& pointer) const {
+  auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
+  if (candidates < 1) bad("candidates", candidates, "must be >= 1");
+  if (initial_count > max_instances)
+    bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
+  if (!(scale_min > 0.0)) bad("scale_min", scale_min, "must be > 0");
+  if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
+  if (!(scale_step >= 0.0 && scale_step < 1.0)) bad("scale_step", scale_step, "must be in [0, 1)");
+  if (!(offset_sigma >= 0.0)) bad("offset_sigma", offset_sigma, "must be >= 0");
+  if (!(rotation_sigma >= 0.0)) bad("rotation_sigma", rotation_sigma, "must be >= 0");
+  if (!(tilt_sigma >= 0.0)) bad("tilt_sigma", tilt_sigma, "must be >= 0");
+  if (!(tilt_max >= 0.0 && tilt_max < 90.0)) bad("tilt_max", tilt_max, "must be in [0, 90)");
+  if (!(perturb_probability >= 0.0 && perturb_probability <= 1.0))
+    bad("perturb_probability", perturb_probability, "must be in [0, 1]");
+  if (!(delete_probability >= 0.0 && delete_probability <= 1.0))
+    bad("delete_probability", delete_probability, "must be in [0, 1]");
+  if (!(create_rate >= 0.0 && create_rate <= 1000.0)) bad("create_rate", create_rate, "must be in [0, 1000]");
+}
+
+RandomProposer::RandomProposer(const RandomSearch::Options& options, int shape_count, std::uint64_t seed)
+    : o_(options), range_(options.range()), perturbation_(options.perturbation()), shape_count_(shape_count), seed_(seed) {}
+
+void RandomProposer::propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const {
+  Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
+  out.instances.clear();
+  const double w = reference.width, h = reference.height;
+  for (const Instance& ref : reference.instances) {
+    if (o_.delete_probability > 0.0 && rng.uniform() < o_.delete_probability) continue;
+    Instance in = ref;
+    in.scale = std::clamp(in.scale * (1.0 + o_.scale_step * (2.0 * rng.uniform() - 1.0)), o_.scale_min, o_.scale_max);
+    perturb_instance(in, rng, perturbation_, w, h);
+    out.instances.push_back(in);
+  }
+  const double whole = std::floor(o_.create_rate);
+  int creations = static_cast<int>(whole);
+  if (o_.create_rate > whole && rng.uniform() < o_.create_rate - whole) ++creations;
+  for (int c = 0; c < creations && out.instances.size() < static_cast<std::size_t>(o_.max_instances); ++c)
+    out.instances.push_back(random_instance(rng, range_, shape_count_, 0.0, 0.0, w, h));
+}
+
+RunSummary RandomSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+  const int shape_count = static_cast<int>(problem.shapes.size());
+  if (inout.instances.empty()) inout = random_start(inout, options_.initial_count, options_.range(), shape_count, problem.seed);
+  RandomProposer proposer(options_, shape_count, problem.seed);
+  LoopSettings settings{name(), options_.candidates, problem.seed};
+  return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);
+}
+
+}  // namespace lp

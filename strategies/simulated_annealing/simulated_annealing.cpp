@@ -1,0 +1,137 @@
+// simulated_annealing: Metropolis acceptance over the shared K-candidate loop.
+//
+// {"type": "simulated_annealing", "moves": "random", "schedule": {...}, ...move options}.
+//
+//   moves        "random"   how candidates are made: "random" (random_search's blind moves) or
+//                           "cell_heuristic" (the paper's heuristics). Every other key of the
+//                           block is an option of that strategy, with its defaults (see
+//                           strategies/random_search/random_search.cpp and
+//                           strategies/cell_heuristic/cell_heuristic.cpp), candidates (K) included.
+//   schedule     object     the temperature, per iteration i counted from the end of the warm-up:
+//     type       "exponential"  T_i = t0 x cooling^i; or "linear": T_i = t0 x max(0, 1 - i / length)
+//     t0         (estimated) starting temperature, > 0, in units of z. When absent, the first
+//                           `warmup` iterations accept greedily (as at T = 0) and record every
+//                           uphill delta = z_best - z_reference > 0 of the best candidate;
+//                           t0 = mean uphill delta / -ln(initial_acceptance). The warm-up runs
+//                           on until at least one uphill move was seen.
+//     cooling    0.995      exponential factor per iteration, in (0, 1)
+//     length     10000      linear: iterations until T reaches 0, >= 1
+//     warmup     20         iterations observed to estimate t0, >= 1
+//     initial_acceptance 0.5  probability that t0 accepts the mean uphill move, in (0, 1)
+//
+// Acceptance of the best candidate: delta <= 0 always, else with probability exp(-delta / T),
+// from a uniform of Stream(seed, iteration, 0, Purpose::Accept). The reference may get worse;
+// the loop keeps the best pattern seen and hands that back. /iterations/temperature records T
+// (NaN during the warm-up).
+#include "strategies/simulated_annealing/simulated_annealing.h"
+
+#include <cmath>
+#include <limits>
+
+#include "strategies/common/options.h"
+
+namespace lp {
+
+double metropolis_probability(double delta, double temperature) {
+  if (delta <= 0.0) return 1.0;
+  if (!(temperature > 0.0)) return 0.0;
+  return std::exp(-delta / temperature);
+}
+
+bool metropolis_accept(double delta, double temperature, std::uint64_t seed, std::int64_t iteration) {
+  if (delta <= 0.0) return true;
+  if (!(temperature > 0.0)) return false;
+  Stream rng(seed, static_cast<std::uint64_t>(iteration), 0, Purpose::Accept);
+  return rng.uniform() < metropolis_probability(delta, temperature);
+}
+
+double AnnealingSchedule::temperature(std::int64_t i) const {
+  if (kind == Kind::Linear) return t0 * std::max(0.0, 1.0 - static_cast<double>(i) / static_cast<double>(length));
+  return t0 * std::pow(cooling, static_cast<double>(i));
+}
+
+bool AnnealingProposer::accept(double z_best, double z_reference, std::int64_t iteration) {
+  const double delta = z_best - z_reference;
+  if (t0_ <= 0.0) {
+    if (delta > 0.0) uphill_sum_ += delta, ++uphill_count_;
+    if (iteration + 1 >= schedule_.warmup && uphill_count_ > 0) {
+      t0_ = (uphill_sum_ / static_cast<double>(uphill_count_)) / -std::log(schedule_.initial_acceptance);
+      start_ = iteration + 1;
+    }
+    temperature_ = std::numeric_limits<double>::quiet_NaN();
+    return delta <= 0.0;
+  }
+  AnnealingSchedule s = schedule_;
+  s.t0 = t0_;
+  temperature_ = s.temperature(iteration - start_);
+  return metropolis_accept(delta, temperature_, seed_, iteration);
+}
+
+int SimulatedAnnealing::Options::candidates() const {
+  return std::visit([](const auto& o) { return o.candidates; }, move_options);
+}
+
+namespace {
+
+AnnealingSchedule read_schedule(const Json* block, const std::string& source, const std::string& pointer) {
+  AnnealingSchedule s;
+  if (!block) return s;
+  ObjectReader r(*block, source, pointer);
+  const std::string type = r.string("type", "exponential");
+  if (type == "linear") s.kind = AnnealingSchedule::Kind::Linear;
+  else if (type != "exponential") r.fail("type", "must be \"exponential\" or \"linear\"");
+  if (r.has("t0")) {
+    s.t0 = r.number("t0");
+    if (!(s.t0 > 0.0)) fail_option(source, pointer, "t0", s.t0, "must be > 0 (leave it out to estimate it)");
+  }
+  s.cooling = r.number("cooling", s.cooling);
+  if (!(s.cooling > 0.0 && s.cooling < 1.0)) fail_option(source, pointer, "cooling", s.cooling, "must be in (0, 1)");
+  const long long length = r.integer("length", s.length);
+  if (length < 1) fail_option(source, pointer, "length", static_cast<double>(length), "must be >= 1");
+  s.length = length;
+  s.warmup = read_int_in(r, "warmup", s.warmup, 1, 1'000'000);
+  s.initial_acceptance = r.number("initial_acceptance", s.initial_acceptance);
+  if (!(s.initial_acceptance > 0.0 && s.initial_acceptance < 1.0))
+    fail_option(source, pointer, "initial_acceptance", s.initial_acceptance, "must be in (0, 1)");
+  r.finish();
+  return s;
+}
+
+}  // namespace
+
+SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& block, const std::string& source,
+                                                                   const std::string& pointer) {
+  ObjectReader r(block, source, pointer);
+  Options o;
+  const std::string moves = r.string("moves", "random");
+  o.schedule = read_schedule(r.find("schedule"), source, pointer_join(pointer, "schedule"));
+  const Json rest = without_keys(block, {"moves", "schedule"});
+  if (moves == "random") {
+    o.moves = Moves::Random;
+    o.move_options = RandomSearch::Options::from_json(rest, source, pointer);
+  } else if (moves == "cell_heuristic") {
+    o.moves = Moves::CellHeuristic;
+    o.move_options = CellHeuristic::Options::from_json(rest, source, pointer);
+  } else {
+    r.fail("moves", "must be \"random\" or \"cell_heuristic\"");
+  }
+  return o;
+}
+
+RunSummary SimulatedAnnealing::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+  const int shape_count = static_cast<int>(problem.shapes.size());
+  std::unique_ptr<Proposer> moves;
+  if (const auto* c = std::get_if<CellHeuristic::Options>(&options_.move_options)) {
+    if (inout.instances.empty()) inout = random_start(inout, c->initial_count, c->range(), shape_count, problem.seed);
+    moves = std::make_unique<CellHeuristicProposer>(*c, problem.guide, problem.shapes, problem.seed);
+  } else {
+    const auto& rs = std::get<RandomSearch::Options>(options_.move_options);
+    if (inout.instances.empty()) inout = random_start(inout, rs.initial_count, rs.range(), shape_count, problem.seed);
+    moves = std::make_unique<RandomProposer>(rs, shape_count, problem.seed);
+  }
+  AnnealingProposer proposer(*moves, options_.schedule, problem.seed);
+  LoopSettings settings{name(), options_.candidates(), problem.seed, 1};
+  return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);
+}
+
+}  // namespace lp
