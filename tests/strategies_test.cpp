@@ -1,0 +1,289 @@
+// The swappable strategies (issue #4): random search, simulated annealing, Ceres refinement and
+// pipelines, in process. Determinism at 1 and 2 threads, monotone references for the greedy ones,
+// the Metropolis rule on its own, and Ceres recovering deliberately shrunk scales.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <tbb/global_control.h>
+
+#include "framework/core/error.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "strategies/ceres_refine/ceres_refine.h"
+#include "strategies/random_search/random_search.h"
+#include "strategies/registry.h"
+#include "strategies/simulated_annealing/simulated_annealing.h"
+#include "tests/support/random_pattern.h"
+
+namespace lp {
+namespace {
+
+Image blob(int w, int h) {
+  Image g(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double dx = x - 0.45 * w, dy = y - 0.5 * h;
+      g.at(x, y) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 0.2 * w * 0.2 * w)));
+    }
+  return g;
+}
+
+struct Log : Observer {
+  std::vector<double> z_reference, z_all, columns;
+  std::vector<int> stages;
+  std::vector<std::int64_t> iterations;
+  std::vector<std::int32_t> stage_starts;
+  std::vector<double> log_rows;
+  Action on_iteration(const IterationRecord& r, const Pattern&) override {
+    z_reference.push_back(r.z_reference);
+    z_all.insert(z_all.end(), r.z_candidates.begin(), r.z_candidates.end());
+    columns.insert(columns.end(), r.columns.begin(), r.columns.end());
+    stages.push_back(r.stage);
+    iterations.push_back(r.iteration);
+    return Action::Continue;
+  }
+  void on_stage(std::int32_t stage, std::int64_t) override { stage_starts.push_back(stage); }
+  void on_log(std::int32_t, int, std::span<const double> v) override { log_rows.insert(log_rows.end(), v.begin(), v.end()); }
+};
+
+struct Outcome {
+  Log log;
+  Pattern pattern;
+  RunSummary summary;
+};
+
+Pattern frame(int w, int h) {
+  Pattern p;
+  p.width = w;
+  p.height = h;
+  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
+  return p;
+}
+
+Outcome run(const std::string& block, int threads, std::int64_t iterations, std::uint64_t seed = 5) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const Image guide = blob(96, 96);
+  const ShapeSet shapes = test::builtin_shapes();
+  MeanAbsDifference objective(guide, shapes);
+  auto strategy = make_pipeline(Json::parse(block), "t.json", "/strategy");
+  Outcome o;
+  o.pattern = frame(96, 96);
+  Budget b;
+  b.max_iterations = iterations;
+  o.summary = strategy->run(Problem{objective, guide, shapes, seed}, o.pattern, b, {&o.log});
+  return o;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+bool same_pattern(const Pattern& a, const Pattern& b) {
+  if (a.instances.size() != b.instances.size()) return false;
+  for (std::size_t i = 0; i < a.instances.size(); ++i) {
+    const Instance &p = a.instances[i], &q = b.instances[i];
+    if (std::memcmp(&p.x, &q.x, sizeof p.x) || std::memcmp(&p.y, &q.y, sizeof p.y) ||
+        std::memcmp(&p.scale, &q.scale, sizeof p.scale) || p.rotation != q.rotation || p.shape != q.shape)
+      return false;
+  }
+  return true;
+}
+
+const char* const kSmall = R"("scale_min": 4, "scale_max": 14)";
+
+class EveryStrategy : public ::testing::TestWithParam<std::string> {};
+
+std::string strategy_case_name(const ::testing::TestParamInfo<std::string>& info) {
+  static const char* const names[] = {"random_search", "annealing_random", "annealing_cells", "cells_then_ceres"};
+  return names[info.index];
+}
+
+TEST_P(EveryStrategy, SameSeedIsBitIdenticalAtOneAndTwoThreads) {
+  const std::string block = GetParam();
+  const Outcome one = run(block, 1, 60), two = run(block, 2, 60);
+  ASSERT_FALSE(one.log.z_all.empty());
+  EXPECT_TRUE(same_bits(one.log.z_all, two.log.z_all));
+  EXPECT_TRUE(same_bits(one.log.z_reference, two.log.z_reference));
+  EXPECT_TRUE(same_bits(one.log.columns, two.log.columns));
+  EXPECT_TRUE(same_bits(one.log.log_rows.empty() ? std::vector<double>{} : std::vector<double>{one.log.log_rows[1]},
+                        two.log.log_rows.empty() ? std::vector<double>{} : std::vector<double>{two.log.log_rows[1]}));
+  EXPECT_TRUE(same_pattern(one.pattern, two.pattern));
+  EXPECT_LT(one.summary.z_final, one.summary.z_initial);
+  // The pattern handed back is the one whose z was reported.
+  MeanAbsDifference objective(blob(96, 96), test::builtin_shapes());
+  Scratch s;
+  EXPECT_EQ(objective.evaluate(one.pattern, s), one.summary.z_final);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, EveryStrategy,
+    ::testing::Values(std::string(R"({"type": "random_search", )") + kSmall + "}",
+                      std::string(R"({"type": "simulated_annealing", )") + kSmall + "}",
+                      std::string(R"({"type": "simulated_annealing", "moves": "cell_heuristic", "cell_size": 16, )") + kSmall + "}",
+                      std::string(R"([{"type": "cell_heuristic", "cell_size": 16, "max_iterations": 40, )") + kSmall +
+                          R"(}, {"type": "ceres_refine", "refine_offsets": true}])"),
+    strategy_case_name);
+
+TEST(RandomSearch, ReferenceZNeverRises) {
+  const Outcome o = run(std::string(R"({"type": "random_search", )") + kSmall + "}", 2, 150);
+  for (std::size_t i = 1; i < o.log.z_reference.size(); ++i) EXPECT_LE(o.log.z_reference[i], o.log.z_reference[i - 1]);
+  EXPECT_EQ(o.summary.z_final, o.log.z_reference.back());
+}
+
+TEST(Metropolis, AcceptsWorseMovesAtHighTemperatureAndNoneAtZero) {
+  EXPECT_EQ(metropolis_probability(-0.1, 0.0), 1.0);
+  EXPECT_EQ(metropolis_probability(0.0, 0.0), 1.0);
+  EXPECT_EQ(metropolis_probability(0.01, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(metropolis_probability(0.01, 0.01), std::exp(-1.0));
+  int hot = 0, warm = 0, cold = 0, better = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    hot += metropolis_accept(1e-3, 1.0, 11, i);      // p = exp(-0.001) ~ 1
+    warm += metropolis_accept(1e-3, 1e-3, 11, i);    // p = exp(-1)
+    cold += metropolis_accept(1e-12, 0.0, 11, i);    // T = 0: never a worse move
+    better += metropolis_accept(-1e-3, 0.0, 11, i);  // better or equal: always
+  }
+  EXPECT_GT(hot, n * 99 / 100);
+  EXPECT_NEAR(warm / double(n), std::exp(-1.0), 0.03);
+  EXPECT_EQ(cold, 0);
+  EXPECT_EQ(better, n);
+  // The uniform is the Stream for (seed, iteration, 0, Accept): a pure function of its inputs.
+  EXPECT_EQ(metropolis_accept(1e-3, 1e-3, 11, 7), metropolis_accept(1e-3, 1e-3, 11, 7));
+}
+
+TEST(SimulatedAnnealing, ReferenceMayRiseButTheBestIsReturnedAndTemperatureRecorded) {
+  const Outcome o = run(std::string(R"({"type": "simulated_annealing", "schedule": {"t0": 0.002, "cooling": 0.98}, )") +
+                            kSmall + "}",
+                        2, 200);
+  bool rose = false;
+  for (std::size_t i = 1; i < o.log.z_reference.size(); ++i) rose |= o.log.z_reference[i] > o.log.z_reference[i - 1];
+  EXPECT_TRUE(rose);  // worse moves were accepted while hot
+  double best = o.summary.z_initial;
+  for (double z : o.log.z_reference) best = std::min(best, z);
+  EXPECT_EQ(o.summary.z_final, best);
+  ASSERT_EQ(o.log.columns.size(), o.log.z_reference.size());
+  EXPECT_DOUBLE_EQ(o.log.columns[0], 0.002);
+  EXPECT_DOUBLE_EQ(o.log.columns[10], 0.002 * std::pow(0.98, 10));
+}
+
+TEST(SimulatedAnnealing, EstimatesTheStartingTemperatureAfterTheWarmup) {
+  const Outcome o = run(std::string(R"({"type": "simulated_annealing", "schedule": {"warmup": 10}, )") + kSmall + "}", 1, 60);
+  ASSERT_EQ(o.log.columns.size(), 60u);
+  EXPECT_TRUE(std::isnan(o.log.columns[0]));
+  EXPECT_TRUE(std::isnan(o.log.columns[9]));
+  const double t = o.log.columns.back();
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 0.1);
+}
+
+// A pattern and a guide that is exactly its render: z = 0 at the true scales.
+struct Truth {
+  Pattern pattern = test::random_pattern(160, 160, 14, 14, 26, 21, true);
+  ShapeSet shapes = test::builtin_shapes();
+  Image guide;
+  Truth() {
+    RasterScratch rs;
+    const auto mask = render_mask(pattern, shapes, rs);
+    guide = Image(160, 160, 1);
+    for (std::size_t i = 0; i < mask.size(); ++i) guide.data[i] = mask[i];
+  }
+};
+
+TEST(CeresRefine, RecoversScalesShrunkByTwentyPercent) {
+  Truth t;
+  MeanAbsDifference objective(t.guide, t.shapes);
+  Pattern shrunk = t.pattern;
+  for (auto& in : shrunk.instances) in.scale *= 0.8;
+  Scratch s;
+  const double z_shrunk = objective.evaluate(shrunk, s);
+  CeresRefine refine(CeresRefine::Options::from_json(Json::object(), "t", "/strategy"));
+  Log log;
+  Pattern p = shrunk;
+  const RunSummary r = refine.run(Problem{objective, t.guide, t.shapes, 1}, p, Budget{}, {&log});
+  EXPECT_EQ(r.z_initial, z_shrunk);
+  EXPECT_LT(r.z_final, 0.5 * z_shrunk) << "z " << z_shrunk << " -> " << r.z_final;
+  EXPECT_EQ(objective.evaluate(p, s), r.z_final);
+  double err = 0;
+  for (std::size_t i = 0; i < p.instances.size(); ++i) err += std::abs(p.instances[i].scale / t.pattern.instances[i].scale - 1);
+  // From 20% off to within 10% on average: overlapped instances' scales are barely observable.
+  EXPECT_LT(err / p.instances.size(), 0.1) << "z " << z_shrunk << " -> " << r.z_final;
+  ASSERT_GE(log.log_rows.size(), 8u * 2);  // Ceres' iteration summaries, 8 columns a row
+  EXPECT_EQ(log.log_rows.size() % 8, 0u);
+}
+
+TEST(CeresRefine, NeverReturnsAHigherZThanItsInput) {
+  const ShapeSet shapes = test::builtin_shapes();
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Image guide = blob(128, 128);
+    MeanAbsDifference objective(guide, shapes);
+    Pattern p = test::random_pattern(128, 128, 30, 6, 30, seed);
+    Scratch s;
+    const double z_in = objective.evaluate(p, s);
+    CeresRefine refine(CeresRefine::Options::from_json(Json::parse(R"({"refine_offsets": true, "solver": {"max_num_iterations": 5}})"),
+                                                       "t", "/strategy"));
+    const RunSummary r = refine.run(Problem{objective, guide, shapes, 1}, p, Budget{}, {});
+    EXPECT_LE(r.z_final, z_in);
+    EXPECT_EQ(objective.evaluate(p, s), r.z_final);
+  }
+}
+
+TEST(Pipeline, StagesContinueOneRunAndMergeColumns) {
+  const Outcome o = run(std::string(R"([{"type": "cell_heuristic", "cell_size": 16, "max_iterations": 15, )") + kSmall +
+                            R"(}, {"type": "simulated_annealing", "max_iterations": 10, "schedule": {"t0": 1e-4}, )" + kSmall +
+                            R"(}, {"type": "ceres_refine"}])",
+                        1, 0);
+  ASSERT_EQ(o.log.stages.size(), 26u);
+  EXPECT_EQ(o.log.stage_starts, (std::vector<std::int32_t>{0, 1, 2}));
+  for (std::size_t i = 0; i < o.log.iterations.size(); ++i) EXPECT_EQ(o.log.iterations[i], static_cast<std::int64_t>(i));
+  EXPECT_EQ(o.log.stages[14], 0);
+  EXPECT_EQ(o.log.stages[15], 1);
+  EXPECT_EQ(o.log.stages[25], 2);
+  EXPECT_TRUE(std::isnan(o.log.columns[0]));   // the cell heuristic has no temperature
+  EXPECT_DOUBLE_EQ(o.log.columns[15], 1e-4);  // the annealing stage's first
+  EXPECT_EQ(o.summary.iterations, 26);
+}
+
+std::string pipeline_error(const std::string& json) {
+  try {
+    make_pipeline(Json::parse(json), "c.json", "/strategy");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Pipeline, BadInputNamesTheField) {
+  EXPECT_NE(pipeline_error(R"({"type": "tabu"})").find("c.json: /strategy/type = \"tabu\": unknown strategy"), std::string::npos);
+  EXPECT_NE(pipeline_error(R"([{"type": "cell_heuristic", "max_seconds": 2}, {"type": "random_search"}])")
+                .find("c.json: /strategy/1: stage \"random_search\" has no budget"),
+            std::string::npos);
+  EXPECT_EQ(pipeline_error(R"([{"type": "cell_heuristic", "max_seconds": 2}, {"type": "ceres_refine"}])"), "");
+  EXPECT_NE(pipeline_error(R"([])").find("/strategy: must list at least one"), std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"t0": 0}})")
+                .find("/strategy/schedule/t0 = 0: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"t0": -1}})").find("/strategy/schedule/t0 = -1"),
+            std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"cooling": 1}})")
+                .find("/strategy/schedule/cooling = 1: must be in (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"cooling": 0}})").find("/strategy/schedule/cooling"),
+            std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "moves": "cells"})").find("/strategy/moves"), std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "lambda_cre": 0.2})").find("/strategy/lambda_cre: unknown key"),
+            std::string::npos);  // a cell-heuristic option with blind moves
+  EXPECT_NE(pipeline_error(R"({"type": "random_search", "delete_probability": 2})").find("/strategy/delete_probability = 2"),
+            std::string::npos);
+  const std::string ceres = pipeline_error(R"({"type": "ceres_refine", "solver": {"max_num_iterations": -1}})");
+  EXPECT_NE(ceres.find("c.json: /strategy/solver: Ceres rejects these options: "), std::string::npos) << ceres;
+  EXPECT_NE(ceres.find("max_num_iterations"), std::string::npos) << ceres;
+  EXPECT_NE(pipeline_error(R"({"type": "ceres_refine", "solver": {"linear_solver_type": "MAGIC"}})")
+                .find("/strategy/solver/linear_solver_type"),
+            std::string::npos);
+  EXPECT_NE(pipeline_error(R"([{"type": "random_search", "max_seconds": -1}])").find("/strategy/0/max_seconds = -1"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace lp
