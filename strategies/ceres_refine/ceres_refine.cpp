@@ -26,6 +26,8 @@
 // /stages/<k>/ceres (docs/run-file-format.md). Deterministic: no random numbers.
 #include "strategies/ceres_refine/ceres_refine.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -46,8 +48,8 @@ const std::vector<std::string> kLogColumns = {"iteration",      "cost",         
 class TileCost final : public ceres::DynamicCostFunction {
  public:
   TileCost(const SoftModel& model, const SoftModel::Tile& tile, bool offsets, const std::vector<double>& x0,
-           const std::vector<double>& y0)
-      : model_(model), tile_(tile), offsets_(offsets), x0_(x0), y0_(y0) {
+           const std::vector<double>& y0, const std::vector<double>& s0)
+      : model_(model), tile_(tile), offsets_(offsets), x0_(x0), y0_(y0), s0_(s0) {
     for (std::size_t j = 0; j < tile.instances.size(); ++j) {
       AddParameterBlock(1);
       if (offsets) AddParameterBlock(2);
@@ -57,10 +59,12 @@ class TileCost final : public ceres::DynamicCostFunction {
   bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
     const std::size_t n = tile_.instances.size(), per = offsets_ ? 2 : 1;
     std::vector<double> s(n), x(n), y(n);
+    std::vector<std::array<bool, 3>> inside(n);
     for (std::size_t j = 0; j < n; ++j) {
-      s[j] = p[j * per][0];
-      x[j] = offsets_ ? p[j * per + 1][0] : x0_[tile_.instances[j]];
-      y[j] = offsets_ ? p[j * per + 1][1] : y0_[tile_.instances[j]];
+      const int i = tile_.instances[j];
+      inside[j] = {clamp_scale(p[j * per][0], s0_[i], s[j]), !offsets_ || clamp_offset(p[j * per + 1][0], x0_[i], x[j]),
+                   !offsets_ || clamp_offset(p[j * per + 1][1], y0_[i], y[j])};
+      if (!offsets_) x[j] = x0_[i], y[j] = y0_[i];
     }
     const int rows = num_residuals();
     if (!jacobians) {
@@ -72,9 +76,9 @@ class TileCost final : public ceres::DynamicCostFunction {
     for (std::size_t j = 0; j < n; ++j) {
       for (int r = 0; r < rows; ++r) {
         const double* d = jac_.data() + (static_cast<std::size_t>(r) * n + j) * 3;
-        if (double* js = jacobians[j * per]) js[r] = d[0];
+        if (double* js = jacobians[j * per]) js[r] = inside[j][0] ? d[0] : 0.0;
         if (offsets_)
-          if (double* jc = jacobians[j * per + 1]) jc[2 * r] = d[1], jc[2 * r + 1] = d[2];
+          if (double* jc = jacobians[j * per + 1]) jc[2 * r] = inside[j][1] ? d[1] : 0.0, jc[2 * r + 1] = inside[j][2] ? d[2] : 0.0;
       }
     }
     return true;
@@ -84,7 +88,20 @@ class TileCost final : public ceres::DynamicCostFunction {
   const SoftModel& model_;
   const SoftModel::Tile& tile_;
   bool offsets_;
-  const std::vector<double>&x0_, &y0_;
+  // The limits that keep footprints valid are applied inside the cost (flat beyond them) rather
+  // than as Ceres bounds: bounds make every step a projected line search, doubling the Jacobian
+  // evaluations. The caller clamps the solution the same way.
+  bool clamp_scale(double v, double s0, double& out) const {
+    const double r = model_.settings.max_scale_change;
+    out = std::clamp(v, s0 * (1.0 - r), s0 * (1.0 + r));
+    return out == v;
+  }
+  bool clamp_offset(double v, double v0, double& out) const {
+    const double m = model_.settings.max_offset;
+    out = std::clamp(v, v0 - m, v0 + m);
+    return out == v;
+  }
+  const std::vector<double>&x0_, &y0_, &s0_;
   mutable std::vector<double> jac_;  // Ceres evaluates one block per thread at a time
 };
 
@@ -177,32 +194,19 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n)}, inout);
 
   SoftModel model = build_soft_model(inout, problem.shapes, problem.guide, options_.soft);
-  std::vector<double> scale(n), x0(n), y0(n), xy(2 * n);
+  std::vector<double> scale(n), s0(n), x0(n), y0(n), xy(2 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const Instance& in = inout.instances[i];
-    scale[i] = in.scale, x0[i] = in.x, y0[i] = in.y, xy[2 * i] = in.x, xy[2 * i + 1] = in.y;
+    scale[i] = s0[i] = in.scale, x0[i] = in.x, y0[i] = in.y, xy[2 * i] = in.x, xy[2 * i + 1] = in.y;
   }
   ceres::Problem cp;
-  std::vector<char> used(n, 0);
   for (const auto& tile : model.tiles) {
     std::vector<double*> blocks;
     for (int i : tile.instances) {
       blocks.push_back(&scale[i]);
       if (options_.refine_offsets) blocks.push_back(&xy[2 * i]);
-      used[i] = 1;
     }
-    cp.AddResidualBlock(new TileCost(model, tile, options_.refine_offsets, x0, y0), nullptr, blocks);
-  }
-  const double r = options_.soft.max_scale_change, m = options_.soft.max_offset;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!used[i]) continue;
-    cp.SetParameterLowerBound(&scale[i], 0, scale[i] * (1.0 - r));
-    cp.SetParameterUpperBound(&scale[i], 0, scale[i] * (1.0 + r));
-    if (!options_.refine_offsets) continue;
-    for (int a = 0; a < 2; ++a) {
-      cp.SetParameterLowerBound(&xy[2 * i], a, xy[2 * i + a] - m);
-      cp.SetParameterUpperBound(&xy[2 * i], a, xy[2 * i + a] + m);
-    }
+    cp.AddResidualBlock(new TileCost(model, tile, options_.refine_offsets, x0, y0, s0), nullptr, blocks);
   }
   ceres::Solver::Options so = options_.solver_options(budget.max_seconds);
   StopCallback stop(budget.interrupt);
@@ -219,9 +223,13 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   for (auto* o : observers) o->on_log(0, 0, rows);
 
   Pattern refined = inout;
+  const double r = options_.soft.max_scale_change, m = options_.soft.max_offset;
   for (std::size_t i = 0; i < n; ++i) {
-    refined.instances[i].scale = scale[i];
-    if (options_.refine_offsets) refined.instances[i].x = xy[2 * i], refined.instances[i].y = xy[2 * i + 1];
+    Instance& in = refined.instances[i];
+    in.scale = std::clamp(scale[i], s0[i] * (1.0 - r), s0[i] * (1.0 + r));
+    if (!options_.refine_offsets) continue;
+    in.x = std::clamp(xy[2 * i], x0[i] - m, x0[i] + m);
+    in.y = std::clamp(xy[2 * i + 1], y0[i] - m, y0[i] + m);
   }
   const double z_out = problem.objective.evaluate(refined, scratch);
   const bool keep = z_out <= z_in;

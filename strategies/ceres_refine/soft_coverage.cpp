@@ -62,6 +62,10 @@ InstanceMask make_mask(const Instance& in, const ShapeSet& shapes, const SoftSet
   }
   m.origin_x = bx0 + (f % 2 ? 0.5 : 0.0);
   m.origin_y = by0 + (f % 2 ? 0.5 : 0.0);
+  for (int y = 0; y < m.h; ++y)
+    for (int x = 0; x < m.w; ++x)
+      if (m.v[static_cast<std::size_t>(y) * m.w + x] > 0.0f)
+        m.reach = std::max({m.reach, std::abs(m.origin_x + x - m.x0) + 1.0, std::abs(m.origin_y + y - m.y0) + 1.0});
   return m;
 }
 
@@ -110,7 +114,7 @@ SoftModel build_soft_model(const Pattern& pattern, const ShapeSet& shapes, const
   for (std::size_t i = 0; i < in.size(); ++i) {
     // Footprint: the mask's reach once scaled up by the most allowed and moved by the most allowed.
     const InstanceMask& k = m.masks[i];
-    const double reach = 0.5 * k.w * (1.0 + st.max_scale_change) + st.max_offset + 1.0;
+    const double reach = k.reach * (1.0 + st.max_scale_change) + st.max_offset + 1.0;
     const int X0 = static_cast<int>(std::floor((k.x0 - reach) / f)), X1 = static_cast<int>(std::floor((k.x0 + reach) / f)) + 1;
     const int Y0 = static_cast<int>(std::floor((k.y0 - reach) / f)), Y1 = static_cast<int>(std::floor((k.y0 + reach) / f)) + 1;
     for (int b = std::max(0, Y0 / T); b <= std::min(ty - 1, Y1 / T); ++b)

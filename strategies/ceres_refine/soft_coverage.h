@@ -30,6 +30,7 @@ struct InstanceMask {
   double origin_x = 0, origin_y = 0;  // frame position of sample (0, 0); samples 1 pixel apart
   int w = 0, h = 0;
   std::vector<float> v;
+  double reach = 0;  // largest distance from (x0, y0) of a non-zero sample
   // Bilinear value at frame point (px, py) and its gradient; 0 outside.
   double sample(double px, double py, double& gx, double& gy) const;
 };
