@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Issue #4's comparison: every strategy x guide x condition x seed of
+# experiments/strategy_comparison.json, once with an equal evaluation budget and once with an equal
+# wall time, two runs at a time (both cores), into out/compare/; then the table from the run files.
+#   LIGHTPLAN=build/release/lightplan bash scripts/compare_strategies.sh [OUT_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+LIGHTPLAN=${LIGHTPLAN:-build/release/lightplan}
+OUT=${1:-out/compare}
+PY=/usr/bin/python3
+[ -x "$LIGHTPLAN" ] || { echo "compare_strategies: no $LIGHTPLAN (build it: bash scripts/build.sh release)" >&2; exit 2; }
+mkdir -p "$OUT/configs"
+rm -f "$OUT"/*.h5 "$OUT"/*.pattern.json "$OUT"/*.png "$OUT/jobs.txt"
+
+# One config per run; a job line is: config output (no spaces in either).
+"$PY" - "$OUT" <<'PYEOF'
+import json, os, sys, copy
+out = sys.argv[1]
+exp = json.load(open("experiments/strategy_comparison.json"))
+base = os.path.abspath("experiments")
+cell_keys = {"cell_size", "instance_cell_factor", "lambda_cre", "lambda_inc", "lambda_rec", "lambda_del"}
+jobs = []
+def stage_block(block, cond):
+    b = dict(block)
+    b.pop("reserve", None)
+    if b["type"] not in ("cell_heuristic", "ceres_refine") and not (b["type"] == "simulated_annealing" and b.get("moves") == "cell_heuristic"):
+        cond = {k: v for k, v in cond.items() if k not in cell_keys}
+    if b["type"] != "ceres_refine":
+        b.update(cond)
+    return b
+for guide in exp["guides"]:
+    gname = os.path.splitext(os.path.basename(guide))[0]
+    for cname, cond in exp["conditions"].items():
+        for bname, budget in exp["budgets"].items():
+            for sname, strat in exp["strategies"].items():
+                for seed in exp["seeds"]:
+                    if isinstance(strat, list):
+                        first = strat[0]
+                        keep = 1.0 - first.get("reserve", 0.1)
+                        stages = [stage_block(s, cond) for s in strat]
+                        for k, v in budget.items():
+                            stages[0][k] = int(v * keep) if isinstance(v, int) else v * keep
+                        strategy = stages
+                    else:
+                        strategy = stage_block(strat, cond)
+                    stop = {"max_seconds": 0, **budget}
+                    cfg = {"guide": {"path": os.path.join(base, guide), "aspect": "stretch"}, "size": exp["size"],
+                           "seed": seed, "threads": exp["threads"], "strategy": strategy, "stop": stop,
+                           "track": {"preview": False, "pattern_every": 0},
+                           "metadata": {"experiment": exp["name"], "guide": gname, "condition": cname,
+                                        "budget": bname, "label": sname}}
+                    name = f"{gname}-{cname}-{bname}-{sname.replace('+', '_')}-s{seed}"
+                    path = os.path.join(out, "configs", name + ".json")
+                    json.dump(cfg, open(path, "w"), indent=1)
+                    jobs.append(f"{path} {os.path.join(out, name + '.h5')}")
+open(os.path.join(out, "jobs.txt"), "w").write("\n".join(jobs) + "\n")
+print(f"compare_strategies: {len(jobs)} runs", file=sys.stderr)
+PYEOF
+
+export LIGHTPLAN
+xargs -P 2 -L 1 sh -c '"$LIGHTPLAN" optimize "$0" --quiet --force -o "$1" > /dev/null' < "$OUT/jobs.txt"
+"$PY" analysis/strategy_table.py "$OUT"/*.h5 -o "$OUT/table.md"
