@@ -40,17 +40,22 @@ static void BM_W1_Loop(benchmark::State& state) {
   const auto w = bench::w1();
   MeanAbsDifference objective(w.guide, w.shapes);
   auto strategy = make_strategy(Json::parse(block_for(static_cast<int>(state.range(0)))), "bench", "/strategy");
-  state.SetLabel(strategy->name() + (state.range(0) == 3 ? " (cell moves)" : ""));
+  state.SetLabel(strategy->name() + (state.range(0) == 3 ? " (cell moves)" : "") +
+                 (state.range(1) ? ", from W1 each chunk" : ", running on"));
+  // Range 1 = 1: every chunk restarts from W1's 300 instances, so the strategies are timed on the
+  // same instance count (left to run on, random moves thin the pattern and evaluate faster).
+  const bool restart = state.range(1) == 1;
   Pattern pattern = w.pattern;
   std::int64_t evaluations = 0, iterations = 0, accepted = 0;
   const double cpu0 = cpu_seconds();
   for (auto _ : state) {
+    if (restart) pattern = w.pattern;
     Budget b;
-    b.max_iterations = 50;
-    // A fresh seed per chunk, as bench_optimize does; the pattern carries over.
+    b.max_iterations = restart ? 20 : 50;
+    // A fresh seed per chunk, as bench_optimize does.
     const RunSummary s = strategy->run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)},
                                        pattern, b, {});
-    evaluations += s.iterations * strategy->candidates();
+    evaluations += s.evaluations;
     iterations += s.iterations;
     accepted += s.accepted;
   }
@@ -60,7 +65,7 @@ static void BM_W1_Loop(benchmark::State& state) {
   state.counters["accept_rate"] = static_cast<double>(accepted) / std::max<std::int64_t>(1, iterations);
   state.counters["instances"] = static_cast<double>(pattern.instances.size());
 }
-BENCHMARK(BM_W1_Loop)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_W1_Loop)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 // W1's pattern after 300 cell-heuristic iterations stands in for "the final pattern of W1".
 static void BM_W1_CeresRefine(benchmark::State& state) {
