@@ -107,7 +107,10 @@ Pipeline::Pipeline(std::vector<Stage> stages) : stages_(std::move(stages)) {
 
 std::string Pipeline::name() const {
   std::string n;
-  for (const auto& s : stages_) n += (n.empty() ? "" : "+") + s.strategy->name();
+  for (const auto& s : stages_) {
+    if (!n.empty()) n += '+';
+    n += s.strategy->name();
+  }
   return n;
 }
 
