@@ -76,7 +76,7 @@ Outcome run(const std::string& block, int threads, std::int64_t iterations, std:
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 bool same_pattern(const Pattern& a, const Pattern& b) {
