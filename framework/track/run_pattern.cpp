@@ -59,8 +59,9 @@ Pattern load_run_pattern(const fs::path& path, const PatternLimits& limits) {
 
   if (!has_attribute(file, "schema") || string_attribute(file, "schema", src) != kRunSchema)
     fail_input(src, std::string("is not a lightplan run file (root attribute schema is not \"") + kRunSchema + "\")");
-  if (const auto v = int_attribute(file, "schema_version", src); v != kRunSchemaVersion)
-    fail_input(src, "run-file schema_version " + std::to_string(v) + ", this lightplan reads " +
+  // Version 2 only added datasets (docs/run-file-format.md), so every version up to ours reads.
+  if (const auto v = int_attribute(file, "schema_version", src); v < 1 || v > kRunSchemaVersion)
+    fail_input(src, "run-file schema_version " + std::to_string(v) + ", this lightplan reads 1 to " +
                         std::to_string(kRunSchemaVersion));
   const std::string status = has_attribute(file, "status") ? string_attribute(file, "status", src) : "";
 
