@@ -8,9 +8,9 @@
 #             video. By default the video goes to a stand-in ffmpeg that reads and discards the
 #             frames (lightplan still does all its work and the pipe stays full), so the machine's
 #             encoder speed does not dominate; SOAK_REAL_FFMPEG=1 encodes for real into a temp file.
-#             VmRSS of the lightplan process is read from /proc every second and reported each
-#             time the progress line passes a multiple of 1000 frames (the non-terminal progress
-#             line comes every 5 s, so "frame" is the last count reported before the sample).
+#             VmRSS of the lightplan process is read from /proc every 0.2 s and reported each time
+#             the frame count passes a multiple of 1000; the count is the bytes the encoder has read
+#             from its pipe (/proc/PID/io rchar) over the 640x360x3 bytes of a frame.
 #   optimize  `lightplan optimize` for SOAK_SECONDS (600) on the same guide, VmRSS every 30 s.
 #
 # For each it prints the samples and PASS/FAIL: max/min of VmRSS over the samples taken after the
@@ -24,7 +24,7 @@ frames=${SOAK_FRAMES:-20000}
 seconds=${SOAK_SECONDS:-600}
 [[ -x $bin ]] || { echo "soak: no binary at $bin (build first, or pass its path)" >&2; exit 2; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/lightplan-soak.XXXXXX")
-trap 'rm -rf "$work"' EXIT
+trap '[[ -n ${SOAK_KEEP:-} ]] || rm -rf "$work"' EXIT
 
 rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
 
@@ -66,6 +66,16 @@ make_pattern() {
   "$bin" optimize "$work/config.json" --guide "$work/guide.pgm" --shapes builtin:circle builtin:square \
     --max-seconds 20 --quiet -o "$work/pattern.h5" > "$work/pattern.log" 2>&1 ||
     { cat "$work/pattern.log"; return 1; }
+  # The optimizer renders at most 512 px wide; scale the pattern up to exactly 640x360.
+  python3 - "$work/pattern.pattern.json" <<'EOF'
+import json, sys
+p = json.load(open(sys.argv[1]))
+k = 640.0 / p["width"]
+p["width"], p["height"] = 640, 360
+for i in p["instances"]:
+    i["x"] *= k; i["y"] *= k; i["scale"] *= k
+json.dump(p, open(sys.argv[1], "w"))
+EOF
 }
 
 soak_animate() {
@@ -74,20 +84,25 @@ soak_animate() {
   if [[ ${SOAK_REAL_FFMPEG:-0} != 1 ]]; then
     ffmpeg="$work/null-ffmpeg"
     # Reads every frame, then leaves an empty file at the output name (its last argument).
-    printf '#!/bin/sh\ncat > /dev/null\nfor a; do last=$a; done\n: > "$last"\n' > "$ffmpeg"
+    printf '#!/bin/sh\nfor a; do last=$a; done\n: > "$last"\nexec cat > /dev/null\n' > "$ffmpeg"
     chmod +x "$ffmpeg"
   fi
   echo '{"seed": 7, "frames": {"preset": "ultrafast"}}' > "$work/anim.json"
   echo "== animate: ${frames} frames at 640x360, VmRSS each 1000 frames (ffmpeg: $ffmpeg)"
   "$bin" animate "$work/pattern.pattern.json" "$work/anim.json" --frames "$frames" -o "$work/anim" \
     --no-sequence --video "$video" --ffmpeg "$ffmpeg" > "$work/animate.log" 2>&1 &
-  local pid=$! next=1000 done_frames=0 start=$SECONDS
+  local pid=$! next=1000 done_frames=0 start=$SECONDS child="" frame_bytes=$((640 * 360 * 3))
   : > "$work/animate.samples"
   while kill -0 "$pid" 2>/dev/null; do
-    sleep 1
+    sleep 0.2
     local r; r=$(rss_kb "$pid"); [[ -n $r ]] || break
-    done_frames=$(grep -o 'frame [0-9]*' "$work/animate.log" | tail -1 | awk '{print $2}')
-    done_frames=${done_frames:-0}
+    # Frames sent so far = bytes the encoder has read from its pipe (exact with the stand-in).
+    [[ -n $child ]] || child=$(pgrep -P "$pid" | head -1 || true)
+    [[ -n $child ]] || continue
+    local rchar; rchar=$(awk '/^rchar:/ {print $2}' "/proc/$child/io" 2>/dev/null || true)
+    [[ -n $rchar ]] || continue
+    done_frames=$((rchar / frame_bytes))
+    [[ -z ${SOAK_DEBUG:-} ]] || echo "debug t=$((SECONDS - start)) rchar=$rchar frames=$done_frames rss=$r" >&2
     if ((done_frames >= 100)) && [[ ! -s $work/animate.samples ]]; then
       echo "frame=$done_frames $r (first sample after frame 100)" | tee -a "$work/animate.samples"
     fi
