@@ -8,6 +8,13 @@
 #include <system_error>
 #include <vector>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "framework/core/error.h"
@@ -50,6 +57,31 @@ std::vector<float> clamped(const Image& image) {
 
 }  // namespace
 
+namespace {
+
+// Writes `bytes` to `file` and checks every write and the close: a full disk must be an error here,
+// not a truncated image committed over a good one.
+void write_all(const fs::path& file, const std::vector<unsigned char>& bytes, const std::string& name) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(name + ": cannot create the image file: " + std::strerror(errno));
+  const unsigned char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw std::runtime_error(name + ": writing the image failed: " + std::strerror(err));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error(name + ": finishing the image file failed: " + std::strerror(errno));
+}
+
+}  // namespace
+
 void write_image(const fs::path& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
       image.data.size() != image.pixel_count() * std::size_t(image.channels)) {
@@ -82,6 +114,22 @@ void write_image(const fs::path& path, const Image& image) {
     (void)writer->close();
     return std::runtime_error(name + ": " + what + (why.empty() ? "" : ": " + why));
   };
+  // OIIO's PNG writer ignores errors of its buffered stdio (a full disk gives an empty file and
+  // "success"), so encode in memory where the writer can, and write the bytes ourselves.
+  if (writer->supports("ioproxy")) {
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    OIIO::ImageSpec mem_spec = spec;
+    void* proxy = &memory;
+    mem_spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    if (!writer->open(name, mem_spec)) throw failed("cannot encode the image");
+    if (!writer->write_image(OIIO::TypeFloat, pixels.data())) throw failed("encoding the image failed");
+    if (!writer->close()) throw failed("finishing the image failed");
+    writer.reset();
+    write_all(out.temp_path(), bytes, name);
+    out.commit();
+    return;
+  }
   if (!writer->open(out.temp_path().string(), spec)) throw failed("cannot create the image file");
   if (!writer->write_image(OIIO::TypeFloat, pixels.data())) throw failed("writing the image failed");
   if (!writer->close()) throw failed("finishing the image file failed");
