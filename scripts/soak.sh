@@ -10,7 +10,8 @@
 #             encoder speed does not dominate; SOAK_REAL_FFMPEG=1 encodes for real into a temp file.
 #             VmRSS of the lightplan process is read from /proc every 0.2 s and reported each time
 #             the frame count passes a multiple of 1000; the count is the bytes the encoder has read
-#             from its pipe (/proc/PID/io rchar) over the 640x360x3 bytes of a frame.
+#             from its pipe (/proc/PID/io rchar) over the 640x360x3 bytes of a frame (real ffmpeg
+#             also reads its own files, so its count runs a little ahead).
 #   optimize  `lightplan optimize` for SOAK_SECONDS (600) on the same guide, VmRSS every 30 s.
 #
 # For each it prints the samples and PASS/FAIL: max/min of VmRSS over the samples taken after the
@@ -106,7 +107,8 @@ soak_animate() {
     if ((done_frames >= 100)) && [[ ! -s $work/animate.samples ]]; then
       echo "frame=$done_frames $r (first sample after frame 100)" | tee -a "$work/animate.samples"
     fi
-    while ((done_frames >= next)); do
+    # The last frames are sent as the process tears down; a sample there is not steady state.
+    while ((done_frames >= next && next < frames)); do
       echo "frame=$done_frames $r t=$((SECONDS - start))s" | tee -a "$work/animate.samples"
       next=$((next + 1000))
     done
