@@ -332,7 +332,7 @@ TEST_F(FaultOutput, FrameFolderTurningReadOnlyMidRunKeepsThePreviousFrames) {
       ++fresh;
     }
   }
-  EXPECT_GE(fresh, 4);
+  EXPECT_GE(fresh, 3);  // frames 1..3 (numbering starts at 1) were written before the remount
   EXPECT_GE(kept, 1);
   EXPECT_EQ(test::count_files(out), frames);
   expect_no_temporaries(out);
