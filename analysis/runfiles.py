@@ -11,8 +11,9 @@ import sys
 import h5py
 import numpy as np
 
-RUN_SCHEMA, RUN_VERSION = "lightplan-run", 1
-SWEEP_SCHEMA, SWEEP_VERSION = "lightplan-sweep", 1
+# Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
+RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2)
+SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
 ANIMATION_VERSION = 1
 
 
@@ -37,19 +38,20 @@ def _open(path):
             raise BadInput(f"{path}: not a readable HDF5 file ({e})") from None
 
 
-def _check_schema(f, path, schema, version):
+def _check_schema(f, path, schema, versions):
     got = text(f.attrs.get("schema", ""))
     if got != schema:
         raise BadInput(f"{path}: not a {schema} file (schema '{got}')")
     v = int(f.attrs.get("schema_version", -1))
-    if v != version:
-        raise BadInput(f"{path}: schema_version {v}: these scripts read version {version}")
+    if v not in versions:
+        readable = ", ".join(str(x) for x in versions)
+        raise BadInput(f"{path}: schema_version {v}: these scripts read version {readable}")
 
 
 def open_run(path, live=False):
     """An optimize run file. One still being written is refused unless live=True."""
     f = _open(path)
-    _check_schema(f, path, RUN_SCHEMA, RUN_VERSION)
+    _check_schema(f, path, RUN_SCHEMA, RUN_VERSIONS)
     status = text(f.attrs.get("status", ""))
     if status == "running" and not live:
         f.close()
@@ -79,7 +81,7 @@ def references(f):
 def open_index(path):
     """A sweep's index.h5 and its rows. Refuses an index naming finished runs whose files are gone."""
     f = _open(path)
-    _check_schema(f, path, SWEEP_SCHEMA, SWEEP_VERSION)
+    _check_schema(f, path, SWEEP_SCHEMA, SWEEP_VERSIONS)
     s = f["summary"]
     rows = []
     for i in range(len(s["id"])):
