@@ -77,8 +77,7 @@ static void BM_AnimateMP4(benchmark::State& state) {
     vs.preset = kPresets[state.range(1)];
     VideoWriter video(target, vs);
     AnimationJob job;
-    job.pattern = &w.pattern;
-    job.shapes = &w.shapes;
+    job.layers.push_back({&w.pattern, &w.shapes});
     job.frames = frames;
     job.video = &video;
     run_animation(job);

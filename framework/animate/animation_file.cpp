@@ -45,6 +45,18 @@ void write_group(H5::H5File& file, const AnimationRecord& r) {
   string_attribute(g, "source", r.source);
   string_attribute(g, "git_commit", build::git_commit);
   string_attribute(g, "lightplan_version", build::version);
+  if (r.layers.empty()) return;
+  H5::Group all = g.createGroup("layers");
+  for (std::size_t k = 0; k < r.layers.size(); ++k) {
+    const LayerFidelity& lf = r.layers[k];
+    H5::Group one = all.createGroup(std::to_string(k));
+    const hsize_t m = lf.z_frame.size();
+    H5::DataSpace lspace(1, &m);
+    H5::DataSet lz = one.createDataSet("z_frame", H5::PredType::IEEE_F64LE, lspace);
+    if (m > 0) lz.write(lf.z_frame.data(), H5::PredType::NATIVE_DOUBLE);
+    string_attribute(one, "name", lf.name);
+    scalar_attribute(one, "z_static", H5::PredType::NATIVE_DOUBLE, lf.z_static);
+  }
 }
 
 }  // namespace

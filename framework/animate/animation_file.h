@@ -6,6 +6,9 @@
 //                             stopped (1 if the artist stopped early), schema_version,
 //                             config (JSON text), source (the pattern or run file),
 //                             git_commit, lightplan_version
+//   /animation/layers/<k>/z_frame  float64[frames], for a layered scene: each layer's pose against
+//                             that layer's guide; attributes name, z_static. /animation/z_frame
+//                             and z_static are then the means over these layers.
 // Written once at the end through a temporary name, so it is whole or absent. (The optimizer's
 // run.h5 is appended to while it runs; an animation's z values are a few kB, so one write is
 // simpler and just as safe.)
@@ -16,8 +19,15 @@
 
 namespace lp {
 
+struct LayerFidelity {
+  std::string name;
+  std::vector<double> z_frame;
+  double z_static = 0.0;
+};
+
 struct AnimationRecord {
   std::vector<double> z_frame;
+  std::vector<LayerFidelity> layers;  // layered scenes only
   double z_static = 0.0;
   double fps = 30.0;
   std::uint64_t seed = 0;

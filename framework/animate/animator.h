@@ -4,7 +4,8 @@
 //   pose (serial, in order: the oscillators integrate through time)
 //   -> render (serial, in order; the renderer itself splits the frame into bands over threads),
 //      then the optional soft-shadow blur (here because SoftShadowBlur::apply must not run on two
-//      frames at once; it is parallel inside)
+//      frames at once; it is parallel inside); for a layered scene, each later layer is rendered
+//      on its own, blurred with its own kernel and composited over the frame in order
 //   -> score against the guide, write the sequence file, convert to 8-bit (parallel)
 //   -> feed the video, record z, report progress (serial, in order)
 // At most `tokens` frames are in flight, each in its own preallocated slot, so memory depends on
@@ -26,16 +27,30 @@
 
 namespace lp {
 
-struct AnimationJob {
+// One layer of the scene; a scene without layers is one of them.
+struct AnimationLayer {
   const Pattern* pattern = nullptr;  // coloured already (apply_colors)
   const ShapeSet* shapes = nullptr;
   AnimationOptions motion;
-  FrameStyle style;
+  FrameStyle style;  // the first layer's background is the frame's; later layers' are not used
+  const MeanAbsDifference* fidelity = nullptr;  // optional: z of every frame (of the sharp pose)
+  SoftShadowBlur* blur = nullptr;               // optional, made for layer_blur_channels() channels
+};
+
+// Later layers are composited by their style's blend ("over": frame * (1 - alpha) + colour;
+// "add": min(1, frame + colour)) after their own blur, which is what a light or shadow made by
+// that layer alone would look like: blurring a shadow mask's layers separately and multiplying
+// them is how two leaf canopies at different heights shade the ground.
+//   first layer:                     rendered onto the background, 3 channels blurred;
+//   later layer of one colour, over: its alpha alone (colour * alpha is exact), 1 channel;
+//   any other later layer:           premultiplied colour and alpha, 4 channels.
+int layer_blur_channels(const AnimationLayer& layer, std::size_t index);
+
+struct AnimationJob {
+  std::vector<AnimationLayer> layers;  // composited in order, the first at the bottom
   long long frames = 0;
   const FrameWriter* sequence = nullptr;          // optional
   VideoWriter* video = nullptr;                   // optional
-  const MeanAbsDifference* fidelity = nullptr;    // optional: z of every frame (of the sharp pose)
-  SoftShadowBlur* blur = nullptr;                 // optional: blurs every frame before it is written
   std::function<bool()> stop_requested;           // polled before each new frame
   std::function<void(long long done)> progress;   // after each finished frame, in order
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
@@ -45,7 +60,8 @@ struct AnimationJob {
 struct AnimationResult {
   long long frames = 0;       // finished frames
   bool stopped = false;       // stop_requested said yes before `frames` were done
-  std::vector<double> z;      // per finished frame, when a fidelity objective was given
+  std::vector<double> z;      // per finished frame: the mean over the layers with a fidelity objective
+  std::vector<std::vector<double>> layer_z;  // per layer (empty for a layer without one), per frame
 };
 
 AnimationResult run_animation(const AnimationJob& job);

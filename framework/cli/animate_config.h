@@ -1,10 +1,13 @@
 #pragma once
 // What `lightplan animate` reads from its config file: the "animation" and "frames" blocks, the
-// top-level seed and threads, the "blur" block, and where the guide is (for per-frame fidelity). Other sections
-// belong to other commands and pass through; a key that is in no section is an error.
+// top-level seed and threads, the "blur" block, and where the guide is (for per-frame fidelity),
+// for each layer of a scene with "layers" (framework/core/scene_layers.h) or for the one layer
+// of a plain config. Other sections belong to other commands and pass through; a key that is in
+// no section is an error.
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "framework/animate/animation_options.h"
 #include "framework/animate/frame_options.h"
@@ -13,14 +16,22 @@
 
 namespace lp::cli {
 
-struct AnimateConfig {
+struct AnimateLayerConfig {
+  std::string name;                              // "" for a plain config
+  std::string source;                            // for messages
   AnimationOptions animation;
-  FrameOptions frames;
+  FrameOptions frames;                           // this layer's colouring and style
   std::uint64_t seed = 1;
-  int threads = 0;                               // 0: all cores
   std::optional<std::filesystem::path> guide;    // resolved against the config's folder
   GuideOptions guide_options;
-  std::optional<BlurOptions> blur;               // the "blur" block: soft shadows on every frame
+  std::optional<BlurOptions> blur;               // the "blur" block: soft shadows on this layer
+};
+
+struct AnimateConfig {
+  FrameOptions frames;                           // scene-wide: background, mask, files, video
+  int threads = 0;                               // 0: all cores
+  bool layered = false;                          // the config has "layers"
+  std::vector<AnimateLayerConfig> layers;        // at least one
   std::string text;                              // the config as read, for the run file
 };
 

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -41,21 +42,47 @@ std::string shell_quote(const std::string& s) {
 }
 
 struct Input {
-  Pattern pattern;
+  std::vector<RunLayer> layers;  // one for a pattern file or a flat run
   bool is_run = false;
-  std::string run_guide;  // the guide the run was optimized against
+  bool layered = false;
 };
 
 Input load_input(const fs::path& path) {
   Input in;
   if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
-    in.pattern = load_run_pattern(path);
-    in.run_guide = run_guide_path(path);
+    in.layers = load_run_layers(path);
+    in.layered = !in.layers.front().name.empty();
     in.is_run = true;
   } else {
-    in.pattern = load_pattern(path);
+    in.layers.push_back(RunLayer{"", load_pattern(path), ""});
   }
   return in;
+}
+
+std::string names_of(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+// The run's layers must be the config's, in order: the config says how each one moves and looks.
+void match_layers(const Input& in, const AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
+  std::vector<std::string> run_names, config_names;
+  for (const auto& l : in.layers) run_names.push_back(l.name);
+  for (const auto& l : config.layers) config_names.push_back(l.name);
+  if (in.layered && !config.layered)
+    fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
+                                   " has no \"layers\": animate it with the layered config it was optimized from");
+  if (!in.layered && config.layered)
+    fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) + " layers, but " +
+                                         input.string() + " holds one pattern: animate the run file that 'lightplan "
+                                         "optimize' wrote for this config");
+  if (run_names != config_names)
+    fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
+                                         names_of(run_names) + ")");
+  for (const auto& l : in.layers)
+    if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
+      fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
 }
 
 }  // namespace
@@ -68,7 +95,8 @@ int cmd_animate(int argc, char** argv, int first) {
             "DIR/animation.h5 with every frame's z against the guide. Ctrl-C stops after the current frame and\n"
             "still closes the video properly.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
-  args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\"");
+  args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
+                                 "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks)");
   args.option("frames", "N", "number of frames to write");
   args.option("output", "DIR", "output folder (created if missing)");
   args.option("video", "OUT.mp4", "also encode an H.264 MP4 (yuv420p) with ffmpeg");
@@ -89,16 +117,28 @@ int cmd_animate(int argc, char** argv, int first) {
   if (!sequence && !args.has("video")) fail_input("--no-sequence", "needs --video, or nothing would be written");
 
   const fs::path input = args.pos("INPUT");
+  const fs::path config_path = args.pos("CONFIG.json");
   Input in = load_input(input);
-  Pattern& pattern = in.pattern;
-  AnimateConfig config = read_animate_config(args.pos("CONFIG.json"));
-  if (!config.guide && !in.run_guide.empty()) config.guide = fs::path(in.run_guide);
+  AnimateConfig config = read_animate_config(config_path);
+  match_layers(in, config, input, config_path);
+  const std::size_t nl = in.layers.size();
+  const int width = in.layers.front().pattern.width, height = in.layers.front().pattern.height;
+  for (std::size_t k = 0; k < nl; ++k)
+    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
   if (args.has("threads")) {
     const long long t = args.get_int("threads", 0);
-    if (t < 0 || t > 4096) fail_input("--threads", std::to_string(t) + ": must be in [0, 4096]");
+    if (t < 0 || t > 1024) fail_input("--threads", std::to_string(t) + ": must be in [0, 1024] (0: every core)");
     config.threads = static_cast<int>(t);
   }
-  if (args.has("guide")) config.guide = fs::path(args.get("guide"));
+  if (args.has("guide")) {
+    if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
+    config.layers.front().guide = fs::path(args.get("guide"));
+  }
+  const double fps = config.layers.front().animation.fps;
+  for (const auto& l : config.layers)
+    if (l.animation.fps != fps)
+      fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
+                               quote_number(fps) + " fps");
 
   VideoSettings video_settings;
   std::optional<fs::path> video_path;
@@ -110,9 +150,9 @@ int cmd_animate(int argc, char** argv, int first) {
                                 fs::absolute(dir).lexically_normal() &&
                             !fs::exists(dir, vec);
     if (!in_new_dir) check_output_path(*video_path, force);
-    video_settings.width = pattern.width;
-    video_settings.height = pattern.height;
-    video_settings.fps = config.animation.fps;
+    video_settings.width = width;
+    video_settings.height = height;
+    video_settings.fps = fps;
     video_settings.preset = config.frames.preset;
     video_settings.crf = config.frames.crf;
     video_settings.ffmpeg = args.get("ffmpeg", "ffmpeg");
@@ -121,35 +161,58 @@ int cmd_animate(int argc, char** argv, int first) {
   }
   FrameWriter writer({dir, config.frames.name, config.frames.extension(), config.frames.start_number});
   const fs::path record_path = dir / "animation.h5";
+  const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
   std::error_code ec;
   if (!force) {
     if (sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
-    if (config.guide && fs::exists(record_path, ec)) fail_input(record_path.string(), "already exists (use --force to overwrite)");
-    if (config.guide && in.is_run && run_has_animation(input))
+    if (any_guide && fs::exists(record_path, ec)) fail_input(record_path.string(), "already exists (use --force to overwrite)");
+    if (any_guide && in.is_run && run_has_animation(input))
       fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
   }
 
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
-  std::optional<MeanAbsDifference> fidelity;
-  if (config.guide) fidelity.emplace(load_guide(*config.guide, pattern.width, pattern.height, config.guide_options), shapes);
-  // Built before anything is written: an oversized or unreadable filter image is an input error.
-  // The kernel's spectrum is computed here once, for every frame.
-  std::optional<SoftShadowBlur> blur;
-  if (config.blur) blur.emplace(*config.blur, pattern.width, pattern.height, 3);
+  // Everything a layer needs is loaded and checked before anything is written: an oversized or
+  // unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
+  std::vector<ShapeSet> shapes(nl);
+  std::vector<std::optional<MeanAbsDifference>> fidelity(nl);
+  std::vector<std::optional<SoftShadowBlur>> blur(nl);
+  AnimationJob job;
+  for (std::size_t k = 0; k < nl; ++k) {
+    AnimateLayerConfig& lc = config.layers[k];
+    Pattern& pattern = in.layers[k].pattern;
+    shapes[k] = load_shapes(pattern.shapes);
+    for (const auto& s : shapes[k])
+      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    if (lc.guide) fidelity[k].emplace(load_guide(*lc.guide, width, height, lc.guide_options), shapes[k]);
+    AnimationLayer layer;
+    layer.pattern = &pattern;
+    layer.shapes = &shapes[k];
+    layer.motion = lc.animation;
+    layer.style = lc.frames.style;
+    layer.fidelity = fidelity[k] ? &*fidelity[k] : nullptr;
+    apply_colors(pattern, lc.frames, lc.seed);
+    if (lc.blur) {
+      blur[k].emplace(*lc.blur, width, height, layer_blur_channels(layer, k));
+      if (!blur[k]->is_identity()) layer.blur = &*blur[k];
+    }
+    job.layers.push_back(layer);
+  }
   prepare_output_folder(dir);  // the last check, and the first thing written
 
   std::optional<tbb::global_control> threads;
   if (config.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(config.threads));
 
-  apply_colors(pattern, config.frames, config.seed);
-  double z_static = 0.0;
-  if (fidelity) {
+  std::vector<double> z_static(nl, 0.0);
+  double z_static_mean = 0.0;
+  int with_guide = 0;
+  for (std::size_t k = 0; k < nl; ++k) {
+    if (!fidelity[k]) continue;
     Scratch scratch;
-    z_static = fidelity->evaluate(pattern, scratch);
+    z_static[k] = fidelity[k]->evaluate(in.layers[k].pattern, scratch);
+    z_static_mean += z_static[k];
+    ++with_guide;
   }
+  if (with_guide > 0) z_static_mean /= with_guide;
 
   std::unique_ptr<VideoWriter> video;
   if (video_path) video = std::make_unique<VideoWriter>(*video_path, video_settings);
@@ -157,16 +220,9 @@ int cmd_animate(int argc, char** argv, int first) {
   stop_flag().store(false);
   install_stop_signals();  // shared with optimize: one flag, the second signal kills
   ProgressLine progress("frame", frames);
-  AnimationJob job;
-  job.pattern = &pattern;
-  job.shapes = &shapes;
-  job.motion = config.animation;
-  job.style = config.frames.style;
   job.frames = frames;
   job.sequence = sequence ? &writer : nullptr;
   job.video = video.get();
-  job.fidelity = fidelity ? &*fidelity : nullptr;
-  job.blur = blur && !blur->is_identity() ? &*blur : nullptr;
   job.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
   job.progress = [&](long long done) { progress.update(done); };
   const AnimationResult result = run_animation(job);
@@ -175,28 +231,37 @@ int cmd_animate(int argc, char** argv, int first) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
-  if (fidelity) {
-    AnimationRecord record{result.z, z_static, config.animation.fps, config.animation.seed, result.stopped, config.text,
-                           fs::absolute(input).string()};
+  if (with_guide > 0) {
+    const AnimationRecord record = [&] {
+      AnimationRecord r{result.z, {}, z_static_mean, fps, config.layers.front().animation.seed, result.stopped,
+                        config.text, fs::absolute(input).string()};
+      if (config.layered)
+        for (std::size_t k = 0; k < nl; ++k)
+          if (fidelity[k]) r.layers.push_back(LayerFidelity{in.layers[k].name, result.layer_z[k], z_static[k]});
+      return r;
+    }();
     write_animation_file(record_path, record);
     if (in.is_run) add_animation_to_run(input, record);
   }
 
   if (result.stopped) std::printf("stopped after %lld frames\n", result.frames);
-  std::printf("animated %lld frames (%dx%d, %zu instances, %.6g fps)\n", result.frames, pattern.width, pattern.height,
-              pattern.instances.size(), config.animation.fps);
+  std::size_t instances = 0;
+  for (const auto& l : in.layers) instances += l.pattern.instances.size();
+  std::printf("animated %lld frames (%dx%d, %zu instances%s, %.6g fps)\n", result.frames, width, height, instances,
+              config.layered ? (" in " + std::to_string(nl) + " layers").c_str() : "", fps);
   if (sequence) std::printf("frames: %s (from %d)\n", writer.printf_pattern().c_str(), config.frames.start_number);
   if (video_path) std::printf("video: %s\n", video_path->c_str());
-  if (fidelity) {
+  if (with_guide > 0) {
     double lo = 1.0, hi = 0.0;
     for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z);
-    std::printf("fidelity: z static %.6f, frames %.6f..%.6f -> %s%s%s\n", z_static, lo, hi, record_path.c_str(),
+    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s%s%s\n", z_static_mean, lo, hi,
+                config.layered ? " (means over the layers)" : "", record_path.c_str(),
                 in.is_run ? " and /animation in " : "", in.is_run ? input.c_str() : "");
   }
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
                 "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                config.animation.fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
+                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
                 config.frames.preset.c_str(), config.frames.crf,
                 shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }

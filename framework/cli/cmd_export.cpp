@@ -1,6 +1,7 @@
 // lightplan export: a pattern (optionally animated) as a glTF 2.0 scene for DCC tools, and as a
 // point-cloud sequence for Houdini and particle tools (docs/export-format.md). Every input and
 // output path is checked before anything is written.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "framework/core/config_sections.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
+#include "framework/core/scene_layers.h"
 #include "framework/export/export_options.h"
 #include "framework/export/gltf_export.h"
 #include "framework/export/point_cloud.h"
@@ -28,17 +30,30 @@ namespace {
 // lengths end at 4 GiB).
 constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
 
-ExportOptions read_export_config(const fs::path& path, AnimationOptions& animation) {
+// `layer` (a name or index, for a layered scene) picks whose "animation" block moves the export.
+ExportOptions read_export_config(const fs::path& path, const std::string& layer, AnimationOptions& animation) {
   const Json doc = parse_json_file(path);
   const std::string source = path.string();
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   ObjectReader root(doc, source, "");
   ExportOptions o = parse_export_options(root.find("export"), source);
-  const long long seed = root.integer("seed", 1);
-  if (seed < 0) root.fail("seed", "must be >= 0");
-  animation = parse_animation_options(root.find("animation"), source, static_cast<std::uint64_t>(seed));
   root.allow(kConfigSections);  // the other commands' sections pass; a key in none is an error
   root.finish();
+  const std::vector<LayerConfig> layers = expand_layers(doc, source);
+  if (has_layers(doc) && layer.empty())
+    fail_input(source, "/layers: a layered scene is exported one layer at a time: give --layer NAME");
+  if (!has_layers(doc) && !layer.empty()) fail_input("--layer", layer + ": " + source + " has no \"layers\"");
+  const LayerConfig* chosen = &layers.front();
+  if (!layer.empty()) {
+    const auto it = std::find_if(layers.begin(), layers.end(),
+                                 [&](const LayerConfig& l) { return l.name == layer || std::to_string(l.index) == layer; });
+    if (it == layers.end()) fail_input("--layer", layer + ": " + source + " has no such layer");
+    chosen = &*it;
+  }
+  ObjectReader lr(chosen->doc, chosen->source, "");
+  const long long seed = lr.integer("seed", 1);
+  if (seed < 0) lr.fail("seed", "must be >= 0");
+  animation = parse_animation_options(lr.find("animation"), chosen->source, static_cast<std::uint64_t>(seed));
   return o;
 }
 
@@ -56,8 +71,9 @@ class MotionPoses final : public PoseSequence {
   double fps_;
 };
 
-Pattern load_input(const fs::path& input) {
-  if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_pattern(input);
+Pattern load_input(const fs::path& input, const std::string& layer) {
+  if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_layer(input, layer).pattern;
+  if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
   return load_pattern(input);
 }
 
@@ -93,6 +109,7 @@ int cmd_export(int argc, char** argv, int first) {
   args.option("fps", "F", "frames per second of the animation's keys (test_sine motion)", "30");
   args.option("metres-per-pixel", "M", "size of one pixel in the scene, metres", "0.01");
   args.option("points", "PREFIX", "also write the point-cloud sequence PREFIX.%04d.csv (PREFIX = DIR/name)");
+  args.option("layer", "NAME", "the layer of a layered run to export (its name or index)");
   args.flag("force", "overwrite existing outputs");
   if (!args.parse(argc, argv, first)) return 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -101,7 +118,7 @@ int cmd_export(int argc, char** argv, int first) {
   const bool force = args.flag_set("force");
   ExportOptions o;
   AnimationOptions animation;
-  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"), animation);
+  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"), args.get("layer", ""), animation);
   if (args.has("metres-per-pixel")) o.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
   if (args.has("fps")) {
     o.fps = read_positive(args, "fps", fps_problem);
@@ -126,7 +143,7 @@ int cmd_export(int argc, char** argv, int first) {
     for (long long k = 0; k < std::max(frames, 1LL); ++k) check_output_path(point_cloud_path(points, k), force);
   }
 
-  const Pattern pattern = load_input(args.pos("INPUT"));
+  const Pattern pattern = load_input(args.pos("INPUT"), args.get("layer", ""));
   const ShapeSet shapes = load_shapes(pattern.shapes);
   for (const auto& s : shapes)
     for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());

@@ -8,6 +8,7 @@
 // input is checked before it is created. The JSON and PNG outputs are atomic as usual.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "framework/cli/commands.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
+#include "framework/core/scene_layers.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/optimize/config.h"
@@ -27,6 +29,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/track/hdf5_recorder.h"
+#include "framework/track/layered_run.h"
 #include "framework/track/preview_observer.h"
 #include "framework/track/progress_observer.h"
 #include "framework/track/run_metadata.h"
@@ -95,6 +98,59 @@ void apply_flags(const Args& args, Json& doc) {
   }
 }
 
+struct Layer {
+  std::string name;
+  RunConfig cfg;
+  std::unique_ptr<Pipeline> strategy;
+  Image guide;
+  ShapeSet shapes;
+  Pattern pattern;
+  fs::path pattern_out;
+};
+
+// Optimizes one layer (the whole run, for a config without layers) into `group` of the run file
+// and writes its pattern file; an exception marks the layer's record failed and passes on.
+RunSummary optimize_layer(Layer& l, const RunMetadata& meta, const fs::path& out, const std::string& group, bool quiet,
+                          bool terminal, const fs::path& preview_out) {
+  Budget budget;
+  budget.z0 = l.cfg.stop.z0;
+  budget.max_seconds = l.cfg.stop.max_seconds;
+  budget.max_iterations = l.cfg.stop.max_iterations;
+  budget.max_evaluations = l.cfg.stop.max_evaluations;
+  budget.interrupt = &stop_flag();
+  MeanAbsDifference objective(l.guide, l.shapes);
+  Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
+  ProgressObserver progress(stderr, terminal, budget);
+  std::optional<PreviewObserver> preview;
+  Observers observers{&recorder};
+  if (!quiet) observers.push_back(&progress);
+  if (l.cfg.track.preview) {
+    preview.emplace(preview_out, l.shapes, l.cfg.track.preview_every_s);
+    observers.push_back(&*preview);
+  }
+  try {
+    RunSummary summary = l.strategy->run(Problem{objective, l.guide, l.shapes, l.cfg.seed}, l.pattern, budget, observers);
+    save_pattern(l.pattern_out, l.pattern);
+    return summary;
+  } catch (const std::exception& e) {
+    recorder.fail(e.what());
+    throw;
+  }
+}
+
+// The layers white on black, each over the ones before it: what the run found, at a glance.
+Image render_layers(const std::vector<const Pattern*>& patterns, const std::vector<const ShapeSet*>& shapes, int width,
+                    int height) {
+  FrameRenderer renderer;
+  Image image(width, height, 3), layer;
+  for (std::size_t k = 0; k < patterns.size(); ++k) {
+    renderer.coverage(*patterns[k], *shapes[k], FrameStyle{}.subsamples, layer);
+    for (std::size_t i = 0; i < layer.pixel_count(); ++i)
+      for (int c = 0; c < 3; ++c) image.data[3 * i + c] += layer.data[i] * (1.0f - image.data[3 * i + c]);
+  }
+  return image;
+}
+
 fs::path sibling(const fs::path& out, const std::string& suffix) {
   fs::path p = out;
   p.replace_extension();
@@ -111,7 +167,9 @@ int cmd_optimize(int argc, char** argv, int first) {
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
             "An empty config {} runs on the documented defaults (framework/optimize/config.h,\n"
-            "strategies/cell_heuristic/cell_heuristic.cpp).");
+            "strategies/cell_heuristic/cell_heuristic.cpp). A config with \"layers\" (framework/core/scene_layers.h)\n"
+            "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
+            "the flags set the root config, which a layer's own keys override.");
   args.positional("CONFIG.json", "the run's config ({} for the defaults)");
   args.option("output", "RUN.h5", "the run file to write");
   args.option("guide", "G", "the guide image (overrides the config's guide path)");
@@ -132,89 +190,111 @@ int cmd_optimize(int argc, char** argv, int first) {
   Json doc = parse_json_file(config_path);
   if (!doc.is_object()) fail_input(config_path.string(), "the document must be a JSON object");
   apply_flags(args, doc);
-  RunConfig cfg = read_run_config(doc, config_path.string(), fs::absolute(config_path).parent_path());
-  if (cfg.guide_path.empty())
-    fail_input(cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
-  std::unique_ptr<Pipeline> strategy = make_pipeline(cfg.strategy, cfg.source, "/strategy");
+  const bool layered = has_layers(doc);
+  const std::vector<LayerConfig> layer_configs = expand_layers(doc, config_path.string());
+  const fs::path base_dir = fs::absolute(config_path).parent_path();
+
+  // Every layer's config, strategy, guide and shapes are read and checked before anything is written.
+  std::vector<Layer> layers;
+  for (const LayerConfig& lc : layer_configs) {
+    Layer l;
+    l.name = lc.name;
+    l.cfg = read_run_config(lc.doc, lc.source, base_dir);
+    if (l.cfg.guide_path.empty())
+      fail_input(l.cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
+    l.strategy = make_pipeline(l.cfg.strategy, l.cfg.source, "/strategy");
+    layers.push_back(std::move(l));
+  }
+  const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
 
   const bool force = args.flag_set("force");
   const fs::path out = args.get("output");
-  const fs::path pattern_out = sibling(out, ".pattern.json"), render_out = sibling(out, ".png"),
-                 preview_out = sibling(out, ".preview.png");
+  const fs::path render_out = sibling(out, ".png"), preview_out = sibling(out, ".preview.png");
   check_output_path(out, force);
-  check_output_path(pattern_out, force);
   check_output_path(render_out, force);
-  if (cfg.track.preview) check_output_path(preview_out, true);
-
-  if (cfg.width == 0) {
-    const ImageSize native = probe_image_size(cfg.guide_path, cfg.guide.max_side);
-    default_render_size(native.width, native.height, 512, cfg.width, cfg.height);
+  for (Layer& l : layers) {
+    l.pattern_out = sibling(out, layered ? "." + l.name + ".pattern.json" : ".pattern.json");
+    check_output_path(l.pattern_out, force);
   }
-  const Image guide = load_guide(cfg.guide_path, cfg.width, cfg.height, cfg.guide);
-  const ShapeSet shapes = load_shapes(cfg.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  if (std::any_of(layers.begin(), layers.end(), [](const Layer& l) { return l.cfg.track.preview; }))
+    check_output_path(preview_out, true);
 
-  const int threads = cfg.threads > 0 ? cfg.threads : tbb::info::default_concurrency();
+  int width = scene.width, height = scene.height;
+  if (width == 0) {
+    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side);
+    default_render_size(native.width, native.height, 512, width, height);
+  }
+  for (Layer& l : layers) {
+    l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
+    l.shapes = load_shapes(l.cfg.shapes);
+    for (const auto& s : l.shapes)
+      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  }
+
+  const int threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  MeanAbsDifference objective(guide, shapes);
-  Pattern pattern;
-  pattern.width = cfg.width;
-  pattern.height = cfg.height;
-  pattern.shapes = cfg.shapes;
 
-  RunMetadata meta;
-  meta.run_id = make_run_id();
-  meta.strategy = strategy->name();
-  meta.config_json = cfg.document.dump();
-  meta.guide_path = cfg.guide_path.string();
-  meta.guide_sha1 = file_sha1(cfg.guide_path);
-  meta.host = host_name();
-  meta.start_time = utc_now_iso8601();
-  meta.seed = cfg.seed;
-  meta.threads = threads;
-  meta.candidates = strategy->candidates();
-  meta.width = cfg.width;
-  meta.height = cfg.height;
-  meta.shapes = cfg.shapes;
-  meta.layout = strategy->layout();
-
-  Budget budget;
-  budget.z0 = cfg.stop.z0;
-  budget.max_seconds = cfg.stop.max_seconds;
-  budget.max_iterations = cfg.stop.max_iterations;
-  budget.max_evaluations = cfg.stop.max_evaluations;
-  budget.interrupt = &stop_flag();
+  RunMetadata scene_meta;
+  scene_meta.run_id = make_run_id();
+  scene_meta.config_json = doc.dump();
+  scene_meta.host = host_name();
+  scene_meta.start_time = utc_now_iso8601();
+  scene_meta.seed = scene.seed;
+  scene_meta.threads = threads;
+  scene_meta.width = width;
+  scene_meta.height = height;
 
   if (force) {
     std::error_code ec;
     fs::remove(out, ec);
   }
   install_stop_signals();
-  Hdf5Recorder recorder(out, meta, cfg.track, &shapes);
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  ProgressObserver progress(stderr, terminal, budget);
-  std::optional<PreviewObserver> preview;
-  Observers observers{&recorder};
-  if (!args.flag_set("quiet")) observers.push_back(&progress);
-  if (cfg.track.preview) {
-    preview.emplace(preview_out, shapes, cfg.track.preview_every_s);
-    observers.push_back(&*preview);
+  if (layered) {
+    std::vector<std::string> names;
+    for (const Layer& l : layers) names.push_back(l.name);
+    create_layered_run(out, scene_meta, names);
   }
-
-  RunSummary summary;
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  std::vector<RunSummary> summaries;
+  bool interrupted = false;
   try {
-    summary = strategy->run(Problem{objective, guide, shapes, cfg.seed}, pattern, budget, observers);
-    save_pattern(pattern_out, pattern);
-    FrameRenderer renderer;
-    Image image;
-    renderer.render(pattern, shapes, FrameStyle{}, image);
-    write_image(render_out, image);
+    for (std::size_t k = 0; k < layers.size() && !interrupted; ++k) {
+      Layer& l = layers[k];
+      if (layered && !args.flag_set("quiet"))
+        std::fprintf(stderr, "layer %zu/%zu '%s': %s\n", k + 1, layers.size(), l.name.c_str(), l.cfg.guide_path.c_str());
+      RunMetadata meta = scene_meta;
+      meta.strategy = l.strategy->name();
+      meta.config_json = l.cfg.document.dump();
+      meta.guide_path = l.cfg.guide_path.string();
+      meta.guide_sha1 = file_sha1(l.cfg.guide_path);
+      meta.seed = l.cfg.seed;
+      meta.candidates = l.strategy->candidates();
+      meta.shapes = l.cfg.shapes;
+      meta.layout = l.strategy->layout();
+      if (layered) meta.layer_name = l.name;
+      l.pattern.width = width;
+      l.pattern.height = height;
+      l.pattern.shapes = l.cfg.shapes;
+      summaries.push_back(optimize_layer(l, meta, out, layered ? "/layers/" + std::to_string(k) : "",
+                                         args.flag_set("quiet"), terminal, preview_out));
+      interrupted = !stop_reason_is_done(summaries.back().reason);
+      std::printf("%s%s%s\n", layered ? ("layer " + l.name + ": ").c_str() : "", summaries.back().brief().c_str(),
+                  interrupted && k + 1 < layers.size() ? " (later layers not run)" : "");
+    }
+    std::vector<const Pattern*> patterns;
+    std::vector<const ShapeSet*> shape_sets;
+    for (const Layer& l : layers) patterns.push_back(&l.pattern), shape_sets.push_back(&l.shapes);
+    write_image(render_out, render_layers(patterns, shape_sets, width, height));
   } catch (const std::exception& e) {
-    recorder.fail(e.what());
+    if (layered) finish_layered_run(out, "failed", e.what(), summaries);
     throw;
   }
-  std::printf("%s\nwrote %s, %s, %s\n", summary.brief().c_str(), out.c_str(), pattern_out.c_str(), render_out.c_str());
+  if (layered)
+    finish_layered_run(out, interrupted ? "stopped" : "done",
+                       interrupted ? stop_reason_name(summaries.back().reason) : "every layer finished", summaries);
+  std::string written = out.string();
+  for (const Layer& l : layers) written += ", " + l.pattern_out.string();
+  std::printf("wrote %s, %s\n", written.c_str(), render_out.c_str());
   return 0;
 }
 

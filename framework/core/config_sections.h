@@ -17,12 +17,12 @@ namespace lp {
 // "frames":    colours, background, mask, output format, video settings   (framework/animate)
 // "blur":      soft-shadow kernel: {"distance_px" | "distance" + "pixel_size", "theta_deg"}
 //              or {"filter_image", "radius_px"}; "border", "border_value"   (framework/post/blur.h)
-// ("layers", several patterns composited in order, is not implemented: a config naming it is
-//  refused as an unknown section rather than silently rendered as one layer.)
+// "layers":    [{"name", and the sections above that differ}, ...]: several patterns, each
+//              optimized on its own and composited in order   (framework/core/scene_layers.h)
 // "export":    DCC export settings                                        (framework/export)
 // "metadata":  free-form, never read
 inline constexpr std::initializer_list<const char*> kConfigSections = {
     "guide", "size", "shapes", "seed", "threads", "strategy", "stop", "track",
-    "animation", "frames", "blur", "export", "metadata"};
+    "animation", "frames", "blur", "layers", "export", "metadata"};
 
 }  // namespace lp

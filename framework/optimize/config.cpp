@@ -53,26 +53,31 @@ void default_render_size(int gw, int gh, int long_side, int& width, int& height)
   height = std::max(1, static_cast<int>(std::lround(gh * f)));
 }
 
+void read_guide_block(const Json& g, const std::string& source, const fs::path& base_dir, fs::path& guide_path,
+                      GuideOptions& options) {
+  std::string path;
+  if (g.is_string()) {
+    path = g.get<std::string>();
+  } else if (g.is_object()) {
+    ObjectReader r(g, source, "/guide");
+    path = r.string("path", "");
+    options.channel = parse_guide_channel(r.string("channel", "luminance"), source + ": /guide/channel");
+    options.invert = r.boolean("invert", false);
+    options.aspect = parse_aspect_policy(r.string("aspect", "refuse"), source + ": /guide/aspect");
+    const long long cap = r.integer("max_side", 16384);
+    if (cap < 1 || cap > (1 << 20)) r.fail("max_side", "must be an integer in [1, 1048576]");
+    options.max_side = static_cast<int>(cap);
+    r.finish();
+  } else {
+    fail_input(source, "/guide = " + json_excerpt(g) + ": must be a path or an object {\"path\": ...}");
+  }
+  if (!path.empty()) guide_path = fs::path(path).is_relative() ? (base_dir / path).lexically_normal() : fs::path(path);
+}
+
 namespace {
 
 void read_guide(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
-  const Json* g = root.find("guide");
-  if (!g) return;
-  std::string path;
-  if (g->is_string()) {
-    path = g->get<std::string>();
-  } else {
-    ObjectReader r(*g, c.source, "/guide");
-    path = r.string("path", "");
-    c.guide.channel = parse_guide_channel(r.string("channel", "luminance"), c.source + ": /guide/channel");
-    c.guide.invert = r.boolean("invert", false);
-    c.guide.aspect = parse_aspect_policy(r.string("aspect", "refuse"), c.source + ": /guide/aspect");
-    const long long cap = r.integer("max_side", 16384);
-    if (cap < 1 || cap > (1 << 20)) r.fail("max_side", "must be an integer in [1, 1048576]");
-    c.guide.max_side = static_cast<int>(cap);
-    r.finish();
-  }
-  if (!path.empty()) c.guide_path = fs::path(path).is_relative() ? (base_dir / path).lexically_normal() : fs::path(path);
+  if (const Json* g = root.find("guide")) read_guide_block(*g, c.source, base_dir, c.guide_path, c.guide);
 }
 
 void read_size(ObjectReader& root, RunConfig& c) {

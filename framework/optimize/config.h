@@ -59,6 +59,11 @@ struct RunConfig {
 // Intermediate objects are created; a non-object on the way is an InputError naming the flag.
 void apply_override(Json& doc, const std::string& assignment);
 
+// Reads a "guide" member (a path, or {"path", "channel", "invert", "aspect", "max_side"}) into
+// `path` (resolved against base_dir; unchanged if the block names none) and `options`.
+void read_guide_block(const Json& guide, const std::string& source, const std::filesystem::path& base_dir,
+                      std::filesystem::path& path, GuideOptions& options);
+
 // Reads and validates the root config. Relative paths resolve against `base_dir`.
 RunConfig read_run_config(const Json& doc, const std::string& source, const std::filesystem::path& base_dir);
 

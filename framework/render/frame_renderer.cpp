@@ -142,7 +142,38 @@ void FrameRenderer::render(const Pattern& pattern, const ShapeSet& shapes, const
   });
 }
 
-void FrameRenderer::coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out) {
+void FrameRenderer::render_premultiplied(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style,
+                                         Image& out) {
+  if (out.width != pattern.width || out.height != pattern.height || out.channels != 4)
+    out = Image(pattern.width, pattern.height, 4);
+  std::fill(out.data.begin(), out.data.end(), 0.0f);
+  const int subsamples = std::max(1, style.subsamples);
+  run_bands(pattern, shapes, subsamples, pattern.height, [&](std::size_t i, int x0, int x1, int y0, int y1, const float* cov) {
+    const auto& col = style.use_instance_colors ? pattern.instances[i].color : style.foreground;
+    const int cw = x1 - x0;
+    for (int y = y0; y < y1; ++y) {
+      float* px = out.row(y) + static_cast<std::size_t>(x0) * 4;
+      const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
+      for (int x = 0; x < cw; ++x) {
+        const float a = std::min(cv[x], 1.0f) * style.opacity;
+        float* p = px + 4 * x;
+        if (style.blend == Blend::Over) {
+          p[0] += a * (col[0] - p[0]);
+          p[1] += a * (col[1] - p[1]);
+          p[2] += a * (col[2] - p[2]);
+          p[3] += a * (1.0f - p[3]);
+        } else {
+          p[0] = std::min(1.0f, p[0] + a * col[0]);
+          p[1] = std::min(1.0f, p[1] + a * col[1]);
+          p[2] = std::min(1.0f, p[2] + a * col[2]);
+          p[3] = std::min(1.0f, p[3] + a);
+        }
+      }
+    }
+  });
+}
+
+void FrameRenderer::coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out, float opacity) {
   if (out.width != pattern.width || out.height != pattern.height || out.channels != 1)
     out = Image(pattern.width, pattern.height, 1);
   std::fill(out.data.begin(), out.data.end(), 0.0f);
@@ -153,7 +184,7 @@ void FrameRenderer::coverage(const Pattern& pattern, const ShapeSet& shapes, int
                 float* px = out.row(y) + x0;
                 const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
                 // Union of independent coverages: 1 - (1 - a)(1 - b).
-                for (int x = 0; x < cw; ++x) px[x] += std::min(cv[x], 1.0f) * (1.0f - px[x]);
+                for (int x = 0; x < cw; ++x) px[x] += std::min(cv[x], 1.0f) * opacity * (1.0f - px[x]);
               }
             });
 }

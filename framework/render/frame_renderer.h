@@ -32,8 +32,14 @@ class FrameRenderer {
  public:
   // Renders into `out` (resized to the pattern's size, 3 channels).
   void render(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style, Image& out);
-  // Antialiased coverage only (1 channel, union of instances, in [0, 1]).
-  void coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out);
+  // Antialiased coverage only (1 channel, union of instances, in [0, 1]). With an opacity below 1
+  // it is the alpha that "over" compositing of the instances gives, so a layer of one colour c
+  // is exactly (c * alpha, alpha) premultiplied.
+  void coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out, float opacity = 1.0f);
+  // The instances composited onto transparent black: 4 channels, colour premultiplied by alpha,
+  // so the frame of a later layer is frame * (1 - alpha) + colour ("over") or
+  // min(1, frame + colour) ("add"). Bit-identical to render() on a black background in RGB.
+  void render_premultiplied(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style, Image& out);
 
  private:
   struct Projected {

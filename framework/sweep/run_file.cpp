@@ -74,8 +74,8 @@ RunFileInfo read_run_file(const fs::path& path, double target_z) {
   if (schema != kRunSchema)
     fail_input(path.string(), "is not a lightplan run file (schema '" + schema + "', expected '" + kRunSchema + "')");
   const auto version = number_attribute<std::int64_t>(file, "schema_version", H5T_NATIVE_INT64, -1);
-  if (version != kRunSchemaVersion)
-    fail_input(path.string(), "schema_version " + std::to_string(version) + ": this lightplan reads version " +
+  if (version < 1 || version > kRunSchemaVersion)
+    fail_input(path.string(), "schema_version " + std::to_string(version) + ": this lightplan reads versions 1 to " +
                                   std::to_string(kRunSchemaVersion));
   try {
     info.status = h5::get_string_attribute(file, "status");
@@ -84,7 +84,8 @@ RunFileInfo read_run_file(const fs::path& path, double target_z) {
     info.evaluations = number_attribute<std::int64_t>(file, "evaluations", H5T_NATIVE_INT64, -1);
     info.z_final = number_attribute<double>(file, "z_final", H5T_NATIVE_DOUBLE, NAN);
     info.wall_s = number_attribute<double>(file, "wall_s", H5T_NATIVE_DOUBLE, NAN);
-    if (target_z > 0) {
+    // A layered run's root holds the layers' aggregates but no curve of its own.
+    if (target_z > 0 && H5Lexists(file, "iterations", H5P_DEFAULT) > 0) {
       const auto z = read_vector<double>(file, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
       const auto evals = read_vector<std::int64_t>(file, "/iterations/evaluations", H5T_NATIVE_INT64);
       for (std::size_t i = 0; i < std::min(z.size(), evals.size()); ++i)

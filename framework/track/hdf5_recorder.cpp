@@ -55,8 +55,8 @@ std::string stage_group(std::size_t k) { return "/stages/" + std::to_string(k); 
 }  // namespace
 
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
-                           const ShapeSet* shapes)
-    : path_(path), track_(track), candidates_(meta.candidates), layout_(meta.layout), shapes_(shapes) {
+                           const ShapeSet* shapes, const std::string& group_path)
+    : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout), shapes_(shapes) {
   if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
     image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
     image_width_ = std::max(1, static_cast<int>(std::lround(meta.width * image_factor_)));
@@ -71,10 +71,21 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = swmr_access_props();
-  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
-  const hid_t f = file;
+  Handle file = prefix_.empty()
+                    ? Handle(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose)
+                    : Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "open the layered run file"), H5Fclose);
+  // SWMR forbids creating objects once it is on, so a layer's whole tree is made here, after the
+  // previous layer's writer closed the file and before this one switches it to SWMR again.
+  Handle base;
+  if (!prefix_.empty()) {
+    const std::string parent = prefix_.substr(0, prefix_.rfind('/'));
+    if (!parent.empty() && H5Lexists(file, parent.c_str(), H5P_DEFAULT) <= 0) base = group(file, parent.c_str());
+    base = group(file, prefix_.c_str());
+  }
+  const hid_t f = prefix_.empty() ? static_cast<hid_t>(file) : static_cast<hid_t>(base);
   h5::set_string_attribute(f, "schema", kRunSchema);
-  h5::set_int_attribute(f, "schema_version", kRunSchemaVersion);
+  h5::set_int_attribute(f, "schema_version", kFlatRunSchemaVersion);
+  if (!meta.layer_name.empty()) h5::set_string_attribute(f, "name", meta.layer_name);
   h5::set_string_attribute(f, "run_id", meta.run_id);
   h5::set_string_attribute(f, "strategy", meta.strategy);
   h5::set_uint_attribute(f, "seed", meta.seed);
@@ -110,7 +121,7 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     h5::create_table(sg, "first_iteration", H5T_STD_I64LE, 0, 64);
     for (std::size_t k = 0; k < layout_.stages.size(); ++k) {
       const StageSpec& st = layout_.stages[k];
-      Handle one = group(f, stage_group(k).c_str());
+      Handle one = group(f, stage_group(k).c_str() + 1);  // relative to the run group
       h5::set_string_attribute(one, "type", st.type);
       h5::set_string_attribute(one, "options", st.options_json);
       for (const auto& lg : st.logs) {
@@ -142,8 +153,9 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
       Handle d(check(H5Dcreate2(rg, "images", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "images"), H5Dclose);
     }
   }
-  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the new run file");
-  check_status(H5Fstart_swmr_write(f), "switch the run file to SWMR writing");
+  base = Handle();
+  check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");
+  check_status(H5Fstart_swmr_write(file), "switch the run file to SWMR writing");
   // The writer thread owns the file from here on; it closes it when the run ends.
   file_ = file.release();
   writer_ = std::thread([this] { writer_loop(); });
@@ -222,7 +234,10 @@ void Hdf5Recorder::writer_loop() {
 
 void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   const hid_t f = static_cast<hid_t>(file_);
-  auto open = [&](const char* name) { return Handle(check(H5Dopen2(f, name, H5P_DEFAULT), name), H5Dclose); };
+  auto open = [&](const char* name) {
+    const std::string full = prefix_ + name;
+    return Handle(check(H5Dopen2(f, full.c_str(), H5P_DEFAULT), name), H5Dclose);
+  };
   std::vector<double> zc, zmin, zmax, zref, wall;
   std::vector<std::uint8_t> accepted;
   std::vector<std::int32_t> instances;
@@ -304,7 +319,7 @@ void Hdf5Recorder::append_image(std::int64_t file, const std::vector<Instance>& 
   std::vector<std::uint8_t> px(coverage.data.size());
   for (std::size_t i = 0; i < px.size(); ++i)
     px[i] = static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(coverage.data[i], 0.0f, 1.0f)));
-  Handle d(check(H5Dopen2(file, "/references/images", H5P_DEFAULT), "images"), H5Dclose);
+  Handle d(check(H5Dopen2(file, (prefix_ + "/references/images").c_str(), H5P_DEFAULT), "images"), H5Dclose);
   hsize_t dims[3] = {0, 0, 0};
   {
     Handle old_space(check(H5Dget_space(d), "images size"), H5Sclose);
@@ -376,16 +391,19 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   }
   Handle fapl = swmr_access_props();
   Handle file(check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl), "reopen the run file to close it"), H5Fclose);
-  h5::set_string_attribute(file, "status", final_status);
-  h5::set_string_attribute(file, "stop_reason", final_reason);
-  h5::set_string_attribute(file, "end_time", utc_now_iso8601());
-  if (summary) {
-    h5::set_int_attribute(file, "iterations", summary->iterations);
-    h5::set_int_attribute(file, "evaluations", summary->evaluations);
-    h5::set_int_attribute(file, "accepted", summary->accepted);
-    h5::set_double_attribute(file, "z_initial", summary->z_initial);
-    h5::set_double_attribute(file, "z_final", summary->z_final);
-    h5::set_double_attribute(file, "wall_s", summary->wall_s);
+  {
+    Handle base(check(H5Gopen2(file, prefix_.empty() ? "/" : prefix_.c_str(), H5P_DEFAULT), "open the run group"), H5Gclose);
+    h5::set_string_attribute(base, "status", final_status);
+    h5::set_string_attribute(base, "stop_reason", final_reason);
+    h5::set_string_attribute(base, "end_time", utc_now_iso8601());
+    if (summary) {
+      h5::set_int_attribute(base, "iterations", summary->iterations);
+      h5::set_int_attribute(base, "evaluations", summary->evaluations);
+      h5::set_int_attribute(base, "accepted", summary->accepted);
+      h5::set_double_attribute(base, "z_initial", summary->z_initial);
+      h5::set_double_attribute(base, "z_final", summary->z_final);
+      h5::set_double_attribute(base, "wall_s", summary->wall_s);
+    }
   }
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
   if (!error.empty()) throw std::runtime_error(path_.string() + ": " + error);

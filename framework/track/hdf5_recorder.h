@@ -28,10 +28,14 @@
 namespace lp {
 
 inline constexpr const char* kRunSchema = "lightplan-run";
-inline constexpr int kRunSchemaVersion = 2;  // 2: /iterations/stage, extra columns, /stages
+// 2: /iterations/stage, extra columns, /stages. 3: layered runs (/layers/<k>, each laid out like
+// a version-2 file's root). Flat runs are still written as version 2; readers take 1 to 3.
+inline constexpr int kRunSchemaVersion = 3;
+inline constexpr int kFlatRunSchemaVersion = 2;
 
 struct RunMetadata {
   std::string run_id, strategy, config_json, guide_path, guide_sha1, host, start_time;
+  std::string layer_name;  // a layer of a layered run: its "name" attribute
   std::uint64_t seed = 0;
   int threads = 0, candidates = 0, width = 0, height = 0;
   std::vector<std::string> shapes;
@@ -43,8 +47,11 @@ class Hdf5Recorder final : public Observer {
   // Creates `path` (failing if it exists: the caller checked --force and removed it). With
   // `shapes`, each reference snapshot also gets a small coverage image in /references/images
   // (rendered on the writer thread), so analysis can show it without a rasterizer of its own.
+  // With a `group` ("/layers/1"), the run is recorded in that new group of the existing layered
+  // run file `path` (framework/track/layered_run.h) instead, with the same layout and attributes
+  // a flat run has at its root.
   Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
-               const ShapeSet* shapes = nullptr);
+               const ShapeSet* shapes = nullptr, const std::string& group = {});
   ~Hdf5Recorder() override;  // a recorder never closed marks the run "failed"
   Hdf5Recorder(const Hdf5Recorder&) = delete;
   Hdf5Recorder& operator=(const Hdf5Recorder&) = delete;
@@ -74,6 +81,7 @@ class Hdf5Recorder final : public Observer {
   void finish(const std::string& status, const std::string& reason, const RunSummary* summary);
 
   std::filesystem::path path_;
+  std::string prefix_;  // "" (the root) or "/layers/<k>"
   TrackOptions track_;
   int candidates_ = 0;
   RunLayout layout_;

@@ -6,6 +6,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
+#include "framework/core/scene_layers.h"
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/hdf5_util.h"
 
@@ -45,8 +46,18 @@ std::string string_attribute(hid_t obj, const char* name, const std::string& whe
 
 }  // namespace
 
-Pattern load_run_pattern(const fs::path& path, const PatternLimits& limits) {
-  const std::string src = path.string();
+namespace {
+
+struct OpenRun {
+  Handle file;
+  std::string src;
+  std::vector<std::string> names;  // layer names; empty for a flat run
+};
+
+OpenRun open_run(const fs::path& path) {
+  OpenRun run;
+  run.src = path.string();
+  const std::string& src = run.src;
   std::error_code ec;
   if (!fs::exists(path, ec)) fail_input(src, "no such file");
   if (!fs::is_regular_file(path, ec)) fail_input(src, "is not a regular file");
@@ -59,20 +70,44 @@ Pattern load_run_pattern(const fs::path& path, const PatternLimits& limits) {
 
   if (!has_attribute(file, "schema") || string_attribute(file, "schema", src) != kRunSchema)
     fail_input(src, std::string("is not a lightplan run file (root attribute schema is not \"") + kRunSchema + "\")");
-  // Version 2 only added datasets (docs/run-file-format.md), so every version up to ours reads.
+  // Versions 2 and 3 only added datasets and groups (docs/run-file-format.md), so every version
+  // up to ours reads.
   if (const auto v = int_attribute(file, "schema_version", src); v < 1 || v > kRunSchemaVersion)
     fail_input(src, "run-file schema_version " + std::to_string(v) + ", this lightplan reads 1 to " +
                         std::to_string(kRunSchemaVersion));
-  const std::string status = has_attribute(file, "status") ? string_attribute(file, "status", src) : "";
+  if (has_attribute(file, "layers")) {
+    const std::int64_t n = int_attribute(file, "layers", src);
+    if (n < 1 || n > kMaxLayers) fail_input(src, "root attribute layers = " + std::to_string(n) + ": must be in [1, " +
+                                                     std::to_string(kMaxLayers) + "]");
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::string g = "layers/" + std::to_string(k);
+      if (H5Lexists(file, "layers", H5P_DEFAULT) <= 0 || H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0)
+        fail_input(src, "/" + g + " is missing (the run was stopped or killed before this layer began)");
+      Handle lg(H5Gopen2(file, g.c_str(), H5P_DEFAULT), H5Gclose);
+      if (lg < 0) fail_input(src + ": /" + g, "is not a group");
+      run.names.push_back(string_attribute(lg, "name", src + ": /" + g));
+    }
+  }
+  run.file = std::move(file);
+  return run;
+}
 
-  const std::string pg_where = src + ": /pattern";
-  if (H5Lexists(file, "pattern", H5P_DEFAULT) <= 0) fail_input(src, "has no /pattern group");
+// The final pattern of one run group: the file's root for a flat run, /layers/<k> for a layer.
+RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefix, const fs::path& path,
+                    const PatternLimits& limits) {
+  RunLayer layer;
+  const std::string status = has_attribute(base, "status") ? string_attribute(base, "status", src + prefix) : "";
+  if (has_attribute(base, "guide_path")) layer.guide_path = string_attribute(base, "guide_path", src + prefix);
+  if (has_attribute(base, "name")) layer.name = string_attribute(base, "name", src + prefix);
+  const hid_t file = base;
+  const std::string pg_where = src + ": " + prefix + "/pattern";
+  if (H5Lexists(file, "pattern", H5P_DEFAULT) <= 0) fail_input(src, "has no " + prefix + "/pattern group");
   Handle pg(H5Gopen2(file, "pattern", H5P_DEFAULT), H5Gclose);
   if (pg < 0) fail_input(pg_where, "is not a group");
   const std::int64_t width = int_attribute(pg, "width", pg_where), height = int_attribute(pg, "height", pg_where);
   const Json shapes = parse_json_text(string_attribute(pg, "shapes", pg_where), pg_where + " attribute shapes");
 
-  const std::string where = src + ": /pattern/final";
+  const std::string where = src + ": " + prefix + "/pattern/final";
   if (H5Lexists(pg, "final", H5P_DEFAULT) <= 0) fail_input(where, "is missing");
   Handle ds(H5Dopen2(pg, "final", H5P_DEFAULT), H5Dclose);
   if (ds < 0) fail_input(where, "is not a dataset");
@@ -101,7 +136,54 @@ Pattern load_run_pattern(const fs::path& path, const PatternLimits& limits) {
     list.push_back({{"x", r.x}, {"y", r.y}, {"scale", r.scale},
                     {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}}, {"shape", r.shape},
                     {"color", {r.color[0], r.color[1], r.color[2]}}});
-  return pattern_from_json(doc, where, fs::absolute(path).parent_path(), limits);
+  layer.pattern = pattern_from_json(doc, where, fs::absolute(path).parent_path(), limits);
+  return layer;
+}
+
+std::string name_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits) {
+  OpenRun run = open_run(path);
+  std::vector<RunLayer> out;
+  if (run.names.empty()) {
+    out.push_back(read_layer(run.file, run.src, "", path, limits));
+    return out;
+  }
+  for (std::size_t k = 0; k < run.names.size(); ++k) {
+    const std::string g = "/layers/" + std::to_string(k);
+    Handle lg(H5Gopen2(run.file, g.c_str(), H5P_DEFAULT), H5Gclose);
+    out.push_back(read_layer(lg, run.src, g, path, limits));
+  }
+  return out;
+}
+
+Pattern load_run_pattern(const fs::path& path, const PatternLimits& limits) {
+  OpenRun run = open_run(path);
+  if (!run.names.empty())
+    fail_input(run.src, "is a layered run (layers: " + name_list(run.names) + "); choose one with --layer");
+  return read_layer(run.file, run.src, "", path, limits).pattern;
+}
+
+RunLayer load_run_layer(const fs::path& path, const std::string& layer, const PatternLimits& limits) {
+  OpenRun run = open_run(path);
+  if (run.names.empty()) {
+    if (layer.empty()) return read_layer(run.file, run.src, "", path, limits);
+    fail_input(run.src, "--layer " + layer + ": this run has no layers");
+  }
+  for (std::size_t k = 0; k < run.names.size(); ++k) {
+    if (run.names[k] != layer && std::to_string(k) != layer) continue;
+    const std::string g = "/layers/" + std::to_string(k);
+    Handle lg(H5Gopen2(run.file, g.c_str(), H5P_DEFAULT), H5Gclose);
+    return read_layer(lg, run.src, g, path, limits);
+  }
+  fail_input(run.src, (layer.empty() ? std::string("is a layered run") : "has no layer '" + layer + "'") +
+                          " (layers: " + name_list(run.names) + "); choose one with --layer NAME or its index");
 }
 
 }  // namespace lp

@@ -5,15 +5,30 @@
 // last by the pattern file's own reader, so errors read like the pattern file's:
 //   "run.h5: /pattern/final: /instances/3/scale = -2: must be > 0".
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "framework/pattern/pattern.h"
 #include "framework/pattern/pattern_io.h"
 
 namespace lp {
 
-// Fails (InputError) on a file that is not a lightplan run file of schema version 1, on a run
-// that has not finished (/pattern/final is written at its end), and on any bad value. Relative
-// shape paths resolve against the run file's folder.
+// Fails (InputError) on a file that is not a lightplan run file of schema version 1 to 3, on a
+// run that has not finished (/pattern/final is written at its end), on a layered run (use
+// load_run_layer or load_run_layers), and on any bad value. Relative shape paths resolve
+// against the run file's folder.
 Pattern load_run_pattern(const std::filesystem::path& path, const PatternLimits& limits = {});
+
+struct RunLayer {
+  std::string name;        // "" for a flat run
+  Pattern pattern;
+  std::string guide_path;  // the guide the layer was optimized against ("" if not recorded)
+};
+
+// Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run.
+std::vector<RunLayer> load_run_layers(const std::filesystem::path& path, const PatternLimits& limits = {});
+
+// One layer by name or index ("" for a flat run; InputError listing the layers otherwise).
+RunLayer load_run_layer(const std::filesystem::path& path, const std::string& layer, const PatternLimits& limits = {});
 
 }  // namespace lp

@@ -1,0 +1,51 @@
+#include "framework/post/composite.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace lp {
+
+namespace {
+void check(const Image& frame, const Image& layer, int channels) {
+  if (frame.channels != 3 || layer.channels != channels || frame.width != layer.width || frame.height != layer.height)
+    throw std::invalid_argument("composite: the layer does not match the frame's size or has the wrong channels");
+}
+}  // namespace
+
+void composite_alpha_over(Image& frame, const Image& alpha, const std::array<float, 3>& colour) {
+  check(frame, alpha, 1);
+  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      float* f = frame.row(y);
+      const float* a = alpha.row(y);
+      for (int x = 0; x < frame.width; ++x) {
+        // A blurred alpha can stray past [0, 1] by FFT rounding.
+        const float ax = std::clamp(a[x], 0.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) f[3 * x + c] += ax * (colour[c] - f[3 * x + c]);
+      }
+    }
+  });
+}
+
+void composite_premultiplied(Image& frame, const Image& layer, Blend blend) {
+  check(frame, layer, 4);
+  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      float* f = frame.row(y);
+      const float* p = layer.row(y);
+      for (int x = 0; x < frame.width; ++x) {
+        const float* q = p + 4 * x;
+        const float keep = 1.0f - std::clamp(q[3], 0.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) {
+          float& v = f[3 * x + c];
+          v = blend == Blend::Over ? v * keep + q[c] : std::min(1.0f, v + q[c]);
+        }
+      }
+    }
+  });
+}
+
+}  // namespace lp

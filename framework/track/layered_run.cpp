@@ -1,0 +1,78 @@
+#include "framework/track/layered_run.h"
+
+#include <hdf5.h>
+
+#include "framework/core/json_reader.h"
+#include "framework/track/hdf5_util.h"
+#include "framework/track/run_metadata.h"
+#include "lightplan/build_info.h"
+
+namespace lp {
+
+using h5::check;
+using h5::check_status;
+using h5::Handle;
+
+namespace {
+Handle latest_format() {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
+  check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "request the SWMR file format");
+  return fapl;
+}
+}  // namespace
+
+void create_layered_run(const std::filesystem::path& path, const RunMetadata& meta,
+                        const std::vector<std::string>& layer_names) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle fapl = latest_format();
+  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
+  h5::set_string_attribute(file, "schema", kRunSchema);
+  h5::set_int_attribute(file, "schema_version", kRunSchemaVersion);
+  h5::set_string_attribute(file, "run_id", meta.run_id);
+  h5::set_uint_attribute(file, "seed", meta.seed);
+  h5::set_string_attribute(file, "config", meta.config_json);
+  h5::set_string_attribute(file, "git_commit", build::git_commit);
+  h5::set_int_attribute(file, "git_dirty", build::git_dirty);
+  h5::set_string_attribute(file, "lightplan_version", build::version);
+  h5::set_string_attribute(file, "library_versions", library_versions());
+  h5::set_string_attribute(file, "host", meta.host);
+  h5::set_int_attribute(file, "threads", meta.threads);
+  h5::set_string_attribute(file, "start_time", meta.start_time);
+  h5::set_string_attribute(file, "end_time", "");
+  h5::set_string_attribute(file, "status", "running");
+  h5::set_string_attribute(file, "stop_reason", "");
+  h5::set_int_attribute(file, "layers", static_cast<std::int64_t>(layer_names.size()));
+  h5::set_string_attribute(file, "layer_names", Json(layer_names).dump());
+  check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");
+}
+
+void finish_layered_run(const std::filesystem::path& path, const std::string& status, const std::string& reason,
+                        const std::vector<RunSummary>& summaries) {
+  Handle fapl = latest_format();
+  Handle file(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "reopen the run file to close it"), H5Fclose);
+  h5::set_string_attribute(file, "status", status);
+  h5::set_string_attribute(file, "stop_reason", reason);
+  h5::set_string_attribute(file, "end_time", utc_now_iso8601());
+  if (!summaries.empty()) {
+    std::int64_t iterations = 0, evaluations = 0, accepted = 0;
+    double z_initial = 0.0, z_final = 0.0, wall = 0.0;
+    for (const auto& s : summaries) {
+      iterations += s.iterations;
+      evaluations += s.evaluations;
+      accepted += s.accepted;
+      z_initial += s.z_initial;
+      z_final += s.z_final;
+      wall += s.wall_s;
+    }
+    const double n = static_cast<double>(summaries.size());
+    h5::set_int_attribute(file, "iterations", iterations);
+    h5::set_int_attribute(file, "evaluations", evaluations);
+    h5::set_int_attribute(file, "accepted", accepted);
+    h5::set_double_attribute(file, "z_initial", z_initial / n);
+    h5::set_double_attribute(file, "z_final", z_final / n);
+    h5::set_double_attribute(file, "wall_s", wall);
+  }
+  check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
+}
+
+}  // namespace lp
