@@ -9,6 +9,7 @@ The references are the recorder's preview images (/references/images) when the r
 them, else the snapshots' instances drawn as discs of their scale.
 """
 import argparse
+import os
 
 import matplotlib
 
@@ -91,11 +92,30 @@ def main():
     ap.add_argument("-o", "--output", default="convergence.png")
     ap.add_argument("--references", type=int, default=6, help="reference solutions shown below the plot")
     ap.add_argument("--live", action="store_true", help="read a run that is still being written")
+    ap.add_argument("--layer", help="of a layered run, only this layer (default: one plot per layer, "
+                                    "OUTPUT's name + .LAYER)")
     a = ap.parse_args()
     with runfiles.open_run(resolve(a.run, a.live), live=a.live) as f:
-        fig = figure(f, a.references)
-    runfiles.save_figure(fig, a.output)
-    print(f"convergence plot: {a.output}")
+        groups = runfiles.layers(f)
+        layered = groups[0][0] != ""
+        if a.layer is not None:
+            if not layered:
+                raise runfiles.BadInput(f"{a.run}: --layer {a.layer}: this run has no layers")
+            groups = [(n, g) for k, (n, g) in enumerate(groups) if a.layer in (n, str(k))]
+            if not groups:
+                names = ", ".join(n for n, _ in runfiles.layers(f))
+                raise runfiles.BadInput(f"{a.run}: no layer '{a.layer}' (layers: {names})")
+        for name, g in groups:
+            out = a.output
+            if layered and a.layer is None:
+                stem, ext = os.path.splitext(a.output)
+                out = f"{stem}.{name}{ext or '.png'}"
+            fig = figure(g, a.references)
+            if layered:
+                fig.suptitle(f"layer {name}", fontsize=9)
+            runfiles.save_figure(fig, out)
+            plt.close(fig)
+            print(f"convergence plot: {out}")
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ import h5py
 import numpy as np
 
 # Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
-RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2)
+# Schema 3 is a layered run: /layers/<k> groups, each laid out like a version-2 file's root.
+RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3)
 SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
 ANIMATION_VERSION = 1
 
@@ -59,9 +60,23 @@ def open_run(path, live=False):
     return f
 
 
+def layers(f):
+    """[(name, group)] of a run: one ("", the file) for a flat run, else each /layers/<k> in order.
+    Every group reads like a flat run file (attrs, iterations, references, pattern)."""
+    if "layers" not in f.attrs:
+        return [("", f)]
+    out = []
+    for k in range(int(f.attrs["layers"])):
+        key = f"layers/{k}"
+        if key not in f:
+            break  # stopped or killed before this layer began
+        out.append((text(f[key].attrs.get("name", str(k))), f[key]))
+    return out
+
+
 def iterations(f):
     g = f["iterations"]
-    if f.swmr_mode:  # a live file: see the rows flushed since it was opened
+    if f.file.swmr_mode:  # a live file: see the rows flushed since it was opened
         for d in g.values():
             d.refresh()
     n = min(len(g[k]) for k in ("z_min", "z_max", "accepted", "evaluations"))

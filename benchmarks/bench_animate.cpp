@@ -2,6 +2,9 @@
 //   BM_AnimatePoseRender/T    motion step + frame render at T threads (target >= 60 fps at 2)
 //   BM_AnimateMP4/T/preset    the whole pipeline into an H.264 MP4 via ffmpeg (target >= 25 fps
 //                             at 2); preset 0 = ultrafast, 1 = superfast, 2 = veryfast
+//   BM_LayeredMasks/T         issue #6's scene: two mask layers of 250 instances each (the 500
+//                             split in two), each blurred by its own disk (radius 25 and 10 px),
+//                             composited: pose + render + blur + composite, no files
 // Environment: LIGHTPLAN_BENCH_SAVE_PATTERN=path.json saves the workload as a pattern file, for
 // the end-to-end and memory measurements through the CLI (see benchmarks/RESULTS.md).
 #include <benchmark/benchmark.h>
@@ -17,6 +20,7 @@
 #include "framework/animate/animator.h"
 #include "framework/animate/motion.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/post/blur.h"
 #include "framework/render/frame_renderer.h"
 
 namespace lp {
@@ -63,6 +67,35 @@ static void BM_AnimatePoseRender(benchmark::State& state) {
       static_cast<double>(std::min<std::int64_t>(state.range(0), 2)) * static_cast<double>(state.iterations()) / cpu;
 }
 BENCHMARK(BM_AnimatePoseRender)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_LayeredMasks(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  const auto& w = workload();
+  Pattern far = w.pattern, near = w.pattern;
+  far.instances.resize(w.pattern.instances.size() / 2);
+  near.instances.erase(near.instances.begin(), near.instances.begin() + static_cast<long>(far.instances.size()));
+  FrameStyle mask;
+  mask.background = {1.0f, 1.0f, 1.0f};
+  mask.use_instance_colors = false;
+  mask.foreground = {0.0f, 0.0f, 0.0f};
+  AnimationOptions near_motion;
+  near_motion.seed = 2;
+  AnimationJob job;
+  job.layers = {{&far, &w.shapes, AnimationOptions{}, mask}, {&near, &w.shapes, near_motion, mask}};
+  SoftShadowBlur far_blur(far.width, far.height, layer_blur_channels(job.layers[0], 0), disk_kernel(25.0));
+  SoftShadowBlur near_blur(far.width, far.height, layer_blur_channels(job.layers[1], 1), disk_kernel(10.0));
+  job.layers[0].blur = &far_blur;
+  job.layers[1].blur = &near_blur;
+  job.frames = 60;
+  const double cpu0 = cpu_seconds(RUSAGE_SELF);
+  for (auto _ : state) run_animation(job);
+  const double cpu = cpu_seconds(RUSAGE_SELF) - cpu0;
+  const double n = static_cast<double>(state.iterations() * job.frames);
+  state.counters["fps"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu / n;
+  state.counters["fps_est_unloaded"] = static_cast<double>(std::min<std::int64_t>(state.range(0), 2)) * n / cpu;
+}
+BENCHMARK(BM_LayeredMasks)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime();
 
 static void BM_AnimateMP4(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));

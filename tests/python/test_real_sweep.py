@@ -41,3 +41,36 @@ def test_scripts_read_a_real_sweep(tmp_path):
         snaps, images = runfiles.references(f)
         assert images is not None and images.shape[0] == len(snaps) > 0
         assert len(runfiles.iterations(f)["z_min"]) == 60
+
+
+def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
+    binary = os.path.abspath(os.environ.get("LIGHTPLAN", os.path.join(ROOT, "build", "release", "lightplan")))
+    if not os.access(binary, os.X_OK):
+        pytest.skip(f"no lightplan binary at {binary} (set LIGHTPLAN)")
+    shutil.copy(os.path.join(ROOT, "experiments/assets/foliage.png"), tmp_path / "guide.png")
+    cfg = tmp_path / "scene.json"
+    cfg.write_text(json.dumps({
+        "guide": {"path": "guide.png", "invert": True}, "size": [64, 48], "shapes": ["builtin:leaf"],
+        "strategy": {"cell_size": 8}, "stop": {"max_iterations": 30, "max_seconds": 0},
+        "track": {"pattern_every": 5, "preview": False},
+        "layers": [{"name": "far"}, {"name": "near", "shapes": ["builtin:circle"]}]}))
+    r = subprocess.run([binary, "optimize", str(cfg), "--quiet", "-o", str(tmp_path / "run.h5")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    script = os.path.join(ROOT, "analysis/convergence.py")
+    c = subprocess.run([sys.executable, script, str(tmp_path / "run.h5"), "-o", str(tmp_path / "c.png")],
+                       capture_output=True, text=True)
+    assert c.returncode == 0, c.stderr
+    assert (tmp_path / "c.far.png").is_file() and (tmp_path / "c.near.png").is_file()
+    one = subprocess.run([sys.executable, script, str(tmp_path / "run.h5"), "--layer", "near", "-o",
+                          str(tmp_path / "n.png")], capture_output=True, text=True)
+    assert one.returncode == 0 and (tmp_path / "n.png").is_file(), one.stderr
+    bad = subprocess.run([sys.executable, script, str(tmp_path / "run.h5"), "--layer", "mid"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "no layer 'mid' (layers: far, near)" in bad.stderr, bad.stderr
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import runfiles
+    with runfiles.open_run(str(tmp_path / "run.h5")) as f:
+        groups = runfiles.layers(f)
+        assert [n for n, _ in groups] == ["far", "near"]
+        assert all(len(runfiles.iterations(g)["z_min"]) == 30 for _, g in groups)
