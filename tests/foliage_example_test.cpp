@@ -67,5 +67,22 @@ TEST(FoliageExample, ConfigAnimatesIntoSoftLightMasks) {
   EXPECT_TRUE(fs::exists(dir / "out" / "animation.h5"));  // z against the example's guide
 }
 
+TEST(FoliageExample, LayeredSceneOptimizesAndAnimatesBothLayers) {
+  test::TempDir dir;
+  const std::string config = (test::source_dir() / "experiments/foliage_layers.json").string();
+  const auto o = test::run_cli({"optimize", config, "--quiet", "--size", "128x96", "--max-iterations", "15",
+                                "--max-seconds", "0", "-o", (dir / "run.h5").string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir / "run.canopy.pattern.json"));
+  EXPECT_TRUE(fs::exists(dir / "run.branch.pattern.json"));
+  const auto a = test::run_cli({"animate", (dir / "run.h5").string(), config, "--frames", "2", "-o", (dir / "out").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("in 2 layers"), std::string::npos) << a.out;
+  const Image f = load_guide_native(dir / "out" / "frame.0002.png");
+  int grey = 0;
+  for (float v : f.data) grey += v > 0.05f && v < 0.95f;
+  EXPECT_GT(grey, 100);  // penumbrae of both layers' blur
+}
+
 }  // namespace
 }  // namespace lp
