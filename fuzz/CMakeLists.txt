@@ -37,6 +37,7 @@ lightplan_fuzz_target(gltf       DICT gltf.dict)
 lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fuzz.glb" DICT gltf.dict)
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
+lightplan_fuzz_target(config     DICT config.dict)
 
 # Seed generator for fuzz/make_corpus.py (images through OpenImageIO, glTF through the tests'
 # builder). A normal program: no libFuzzer main.

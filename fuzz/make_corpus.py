@@ -68,6 +68,24 @@ def json_seeds():
     }
 
 
+def config_seeds():
+    """The bundled configs, and layered scenes that reach the merge-patch special cases."""
+    out = {}
+    for name in ("demo.json", "foliage.json", "foliage_layers.json"):
+        with open(os.path.join(ROOT, "experiments", name)) as f:
+            out[name] = f.read()
+    out["layers_merge.json"] = json.dumps({
+        "seed": 3, "shapes": ["builtin:leaf"], "animation": {"seed": 5},
+        "frames": {"palette": ["#ff0000", [0, 1, 0]], "opacity": 0.5},
+        "blur": {"distance_px": 100, "theta_deg": 0.5, "border": "constant", "border_value": 1},
+        "strategy": [{"type": "cell_heuristic", "max_seconds": 1}, {"type": "ceres_refine"}],
+        "layers": [{"name": "a", "blur": None, "frames": {"foreground": "#000000"}},
+                   {"name": "b", "blur": {"filter_image": "sun.png", "radius_px": 4}, "seed": 9,
+                    "strategy": {"type": "simulated_annealing", "schedule": "linear"}}]})
+    out["layers_bad.json"] = json.dumps({"layers": [{"size": [1, 1]}, {"name": "a"}, {"name": "a"}]})
+    return out
+
+
 def write_target(name, files):
     folder = os.path.join(CORPUS, name)
     shutil.rmtree(folder, ignore_errors=True)
@@ -86,6 +104,7 @@ def main():
 
     write_target("pattern", {k: json.dumps(v, indent=1) + "\n" for k, v in pattern_seeds().items()})
     write_target("json", json_seeds())
+    write_target("config", config_seeds())
 
     if not os.access(args.seeds, os.X_OK):
         sys.exit(f"make_corpus.py: {args.seeds} not found: build the fuzz tree first (bash scripts/fuzz.sh --build-only)")

@@ -54,6 +54,25 @@ std::string stage_group(std::size_t k) { return "/stages/" + std::to_string(k); 
 
 }  // namespace
 
+void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, int schema_version) {
+  const hid_t f = static_cast<hid_t>(object);
+  h5::set_string_attribute(f, "schema", kRunSchema);
+  h5::set_int_attribute(f, "schema_version", schema_version);
+  h5::set_string_attribute(f, "run_id", meta.run_id);
+  h5::set_uint_attribute(f, "seed", meta.seed);
+  h5::set_string_attribute(f, "config", meta.config_json);
+  h5::set_string_attribute(f, "git_commit", build::git_commit);
+  h5::set_int_attribute(f, "git_dirty", build::git_dirty);
+  h5::set_string_attribute(f, "lightplan_version", build::version);
+  h5::set_string_attribute(f, "library_versions", library_versions());
+  h5::set_string_attribute(f, "host", meta.host);
+  h5::set_int_attribute(f, "threads", meta.threads);
+  h5::set_string_attribute(f, "start_time", meta.start_time);
+  h5::set_string_attribute(f, "end_time", "");
+  h5::set_string_attribute(f, "status", "running");
+  h5::set_string_attribute(f, "stop_reason", "");
+}
+
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
                            const ShapeSet* shapes, const std::string& group_path)
     : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout), shapes_(shapes) {
@@ -83,26 +102,12 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     base = group(file, prefix_.c_str());
   }
   const hid_t f = prefix_.empty() ? static_cast<hid_t>(file) : static_cast<hid_t>(base);
-  h5::set_string_attribute(f, "schema", kRunSchema);
-  h5::set_int_attribute(f, "schema_version", kFlatRunSchemaVersion);
+  write_run_start_attributes(f, meta, kFlatRunSchemaVersion);
   if (!meta.layer_name.empty()) h5::set_string_attribute(f, "name", meta.layer_name);
-  h5::set_string_attribute(f, "run_id", meta.run_id);
   h5::set_string_attribute(f, "strategy", meta.strategy);
-  h5::set_uint_attribute(f, "seed", meta.seed);
-  h5::set_string_attribute(f, "config", meta.config_json);
-  h5::set_string_attribute(f, "git_commit", build::git_commit);
-  h5::set_int_attribute(f, "git_dirty", build::git_dirty);
-  h5::set_string_attribute(f, "lightplan_version", build::version);
-  h5::set_string_attribute(f, "library_versions", library_versions());
-  h5::set_string_attribute(f, "host", meta.host);
-  h5::set_int_attribute(f, "threads", meta.threads);
   h5::set_int_attribute(f, "candidates", meta.candidates);
   h5::set_string_attribute(f, "guide_path", meta.guide_path);
   h5::set_string_attribute(f, "guide_sha1", meta.guide_sha1);
-  h5::set_string_attribute(f, "start_time", meta.start_time);
-  h5::set_string_attribute(f, "end_time", "");
-  h5::set_string_attribute(f, "status", "running");
-  h5::set_string_attribute(f, "stop_reason", "");
 
   const int K = std::max(1, meta.candidates);
   {

@@ -42,6 +42,10 @@ struct RunMetadata {
   RunLayout layout;  // extra columns and stages; no stages means one, named `strategy`
 };
 
+// The attributes every run group starts with (schema, provenance, status "running"), on an open
+// HDF5 file or group (a hid_t); the recorder adds a run's own, create_layered_run a scene's.
+void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, int schema_version);
+
 class Hdf5Recorder final : public Observer {
  public:
   // Creates `path` (failing if it exists: the caller checked --force and removed it). With

@@ -5,7 +5,6 @@
 #include "framework/core/json_reader.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_metadata.h"
-#include "lightplan/build_info.h"
 
 namespace lp {
 
@@ -26,21 +25,7 @@ void create_layered_run(const std::filesystem::path& path, const RunMetadata& me
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = latest_format();
   Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
-  h5::set_string_attribute(file, "schema", kRunSchema);
-  h5::set_int_attribute(file, "schema_version", kRunSchemaVersion);
-  h5::set_string_attribute(file, "run_id", meta.run_id);
-  h5::set_uint_attribute(file, "seed", meta.seed);
-  h5::set_string_attribute(file, "config", meta.config_json);
-  h5::set_string_attribute(file, "git_commit", build::git_commit);
-  h5::set_int_attribute(file, "git_dirty", build::git_dirty);
-  h5::set_string_attribute(file, "lightplan_version", build::version);
-  h5::set_string_attribute(file, "library_versions", library_versions());
-  h5::set_string_attribute(file, "host", meta.host);
-  h5::set_int_attribute(file, "threads", meta.threads);
-  h5::set_string_attribute(file, "start_time", meta.start_time);
-  h5::set_string_attribute(file, "end_time", "");
-  h5::set_string_attribute(file, "status", "running");
-  h5::set_string_attribute(file, "stop_reason", "");
+  write_run_start_attributes(file, meta, kRunSchemaVersion);
   h5::set_int_attribute(file, "layers", static_cast<std::int64_t>(layer_names.size()));
   h5::set_string_attribute(file, "layer_names", Json(layer_names).dump());
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");

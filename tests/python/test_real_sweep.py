@@ -12,10 +12,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 
 
-def test_scripts_read_a_real_sweep(tmp_path):
+def lightplan_binary():
     binary = os.path.abspath(os.environ.get("LIGHTPLAN", os.path.join(ROOT, "build", "release", "lightplan")))
     if not os.access(binary, os.X_OK):
         pytest.skip(f"no lightplan binary at {binary} (set LIGHTPLAN)")
+    return binary
+
+
+def test_scripts_read_a_real_sweep(tmp_path):
+    binary = lightplan_binary()
     shutil.copy(os.path.join(ROOT, "experiments/assets/strokes.png"), tmp_path / "guide.png")
     exp = tmp_path / "tiny.json"
     exp.write_text(json.dumps({
@@ -44,9 +49,7 @@ def test_scripts_read_a_real_sweep(tmp_path):
 
 
 def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
-    binary = os.path.abspath(os.environ.get("LIGHTPLAN", os.path.join(ROOT, "build", "release", "lightplan")))
-    if not os.access(binary, os.X_OK):
-        pytest.skip(f"no lightplan binary at {binary} (set LIGHTPLAN)")
+    binary = lightplan_binary()
     shutil.copy(os.path.join(ROOT, "experiments/assets/foliage.png"), tmp_path / "guide.png")
     cfg = tmp_path / "scene.json"
     cfg.write_text(json.dumps({
