@@ -5,11 +5,15 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <tbb/global_control.h>
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "strategies/cell_heuristic/cell_heuristic.h"
 #include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/random_search/random_search.h"
 #include "strategies/registry.h"
@@ -283,6 +287,46 @@ TEST(Pipeline, BadInputNamesTheField) {
             std::string::npos);
   EXPECT_NE(pipeline_error(R"([{"type": "random_search", "max_seconds": -1}])").find("/strategy/0/max_seconds = -1"),
             std::string::npos);
+}
+
+// The move options are read and checked by one MoveOptions: every stochastic strategy, and
+// annealing with either kind of move, rejects a bad one with the very same line.
+TEST(MoveOptions, EveryStrategyRejectsABadSharedFieldAlike) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"("initial_count": 30, "max_instances": 20)", "c.json: /strategy/initial_count = 30: must be <= max_instances (20)"},
+      {R"("initial_count": -1)", "c.json: /strategy/initial_count = -1: must be an integer in [0, 1000000]"},
+      {R"("max_instances": 0)", "c.json: /strategy/max_instances = 0: must be an integer in [1, 1000000]"},
+      {R"("scale_min": 0)", "c.json: /strategy/scale_min = 0: must be > 0"},
+      {R"("scale_max": 5)", "c.json: /strategy/scale_max = 5: must be >= scale_min (8)"},
+      {R"("scale_step": 1)", "c.json: /strategy/scale_step = 1: must be in [0, 1)"},
+      {R"("offset_sigma": -1)", "c.json: /strategy/offset_sigma = -1: must be >= 0"},
+      {R"("rotation_sigma": -0.5)", "c.json: /strategy/rotation_sigma = -0.5: must be >= 0"},
+      {R"("tilt_sigma": -2)", "c.json: /strategy/tilt_sigma = -2: must be >= 0"},
+      {R"("tilt_max": 90)", "c.json: /strategy/tilt_max = 90: must be in [0, 90)"},
+      {R"("perturb_probability": 1.5)", "c.json: /strategy/perturb_probability = 1.5: must be in [0, 1]"},
+  };
+  const std::vector<std::string> strategies = {R"("type": "cell_heuristic")", R"("type": "random_search")",
+                                               R"("type": "simulated_annealing")",
+                                               R"("type": "simulated_annealing", "moves": "cell_heuristic")"};
+  for (const auto& [fields, message] : bad)
+    for (const auto& type : strategies)
+      EXPECT_EQ(pipeline_error("{" + type + ", " + fields + "}"), message) << type << ", " << fields;
+}
+
+TEST(MoveOptions, DefaultsAreTheSameInEveryStrategy) {
+  for (const MoveOptions& o : {MoveOptions(CellHeuristic::Options::from_json(Json::object(), "c.json", "/strategy")),
+                               MoveOptions(RandomSearch::Options::from_json(Json::object(), "c.json", "/strategy"))}) {
+    EXPECT_EQ(o.initial_count, 20);
+    EXPECT_EQ(o.max_instances, 5000);
+    EXPECT_EQ(o.scale_min, 8.0);
+    EXPECT_EQ(o.scale_max, 40.0);
+    EXPECT_EQ(o.scale_step, 0.1);
+    EXPECT_EQ(o.offset_sigma, 1.0);
+    EXPECT_EQ(o.rotation_sigma, 3.0);
+    EXPECT_EQ(o.tilt_sigma, 1.0);
+    EXPECT_EQ(o.tilt_max, 30.0);
+    EXPECT_EQ(o.perturb_probability, 1.0);
+  }
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "strategies/common/options.h"
 
 namespace lp {
 
@@ -51,21 +52,11 @@ CellHeuristic::Options CellHeuristic::Options::from_json(const Json& block, cons
   ObjectReader r(block, source, pointer);
   r.allow({"type"});
   Options o;
-  auto int_in = [&](const char* key, int fallback, long long lo, long long hi) {
-    const long long v = r.integer(key, fallback);
-    if (v < lo || v > hi) r.fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return static_cast<int>(v);
-  };
-  o.candidates = int_in("candidates", o.candidates, 1, 4096);
-  o.cell_size = int_in("cell_size", o.cell_size, 1, 1 << 16);
-  o.initial_count = int_in("initial_count", o.initial_count, 0, 1'000'000);
-  o.max_instances = int_in("max_instances", o.max_instances, 1, 1'000'000);
+  o.candidates = read_int_in(r, "candidates", o.candidates, 1, 4096);
+  o.cell_size = read_int_in(r, "cell_size", o.cell_size, 1, 1 << 16);
+  o.MoveOptions::read(r);
   for (auto [key, field] : {std::pair{"instance_cell_factor", &o.instance_cell_factor}, {"lambda_cre", &o.lambda_cre},
-                            {"lambda_inc", &o.lambda_inc}, {"lambda_rec", &o.lambda_rec}, {"lambda_del", &o.lambda_del},
-                            {"scale_min", &o.scale_min}, {"scale_max", &o.scale_max}, {"scale_step", &o.scale_step},
-                            {"offset_sigma", &o.offset_sigma}, {"rotation_sigma", &o.rotation_sigma},
-                            {"tilt_sigma", &o.tilt_sigma}, {"tilt_max", &o.tilt_max},
-                            {"perturb_probability", &o.perturb_probability}})
+                            {"lambda_inc", &o.lambda_inc}, {"lambda_rec", &o.lambda_rec}, {"lambda_del", &o.lambda_del}})
     *field = r.number(key, *field);
   r.finish();
   o.validate(source, pointer);
@@ -73,9 +64,7 @@ CellHeuristic::Options CellHeuristic::Options::from_json(const Json& block, cons
 }
 
 void CellHeuristic::Options::validate(const std::string& source, const std::string& pointer) const {
-  auto bad = [&](const char* key, double v, const std::string& what) {
-    fail_input(source, pointer_join(pointer, key) + " = " + quote_number(v) + ": " + what);
-  };
+  auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
   auto both = [](const char* a, double va, const char* b, double vb) {
     return std::string(" (") + a + " = " + quote_number(va) + ", " + b + " = " + quote_number(vb) + ")";
   };
@@ -90,17 +79,7 @@ void CellHeuristic::Options::validate(const std::string& source, const std::stri
   if (candidates < 1) bad("candidates", candidates, "must be >= 1");
   if (cell_size < 1) bad("cell_size", cell_size, "must be >= 1");
   if (!(instance_cell_factor > 0.0)) bad("instance_cell_factor", instance_cell_factor, "must be > 0");
-  if (initial_count > max_instances)
-    bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
-  if (!(scale_min > 0.0)) bad("scale_min", scale_min, "must be > 0");
-  if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
-  if (!(scale_step >= 0.0 && scale_step < 1.0)) bad("scale_step", scale_step, "must be in [0, 1)");
-  if (!(offset_sigma >= 0.0)) bad("offset_sigma", offset_sigma, "must be >= 0");
-  if (!(rotation_sigma >= 0.0)) bad("rotation_sigma", rotation_sigma, "must be >= 0");
-  if (!(tilt_sigma >= 0.0)) bad("tilt_sigma", tilt_sigma, "must be >= 0");
-  if (!(tilt_max >= 0.0 && tilt_max < 90.0)) bad("tilt_max", tilt_max, "must be in [0, 90)");
-  if (!(perturb_probability >= 0.0 && perturb_probability <= 1.0))
-    bad("perturb_probability", perturb_probability, "must be in [0, 1]");
+  MoveOptions::validate(source, pointer);
 }
 
 CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& options, const Image& guide,

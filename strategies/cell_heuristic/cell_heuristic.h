@@ -12,6 +12,7 @@
 #include "framework/objective/difference_map.h"
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
+#include "strategies/common/move_options.h"
 #include "strategies/common/moves.h"
 
 namespace lp {
@@ -24,23 +25,12 @@ double delete_probability(double g, double lambda_del);
 
 class CellHeuristic final : public Strategy {
  public:
-  struct Options {
+  // The shared move options (initial_count, max_instances, scales, perturbation) plus these.
+  struct Options : MoveOptions {
     int candidates = 12;
     int cell_size = 32;
     double instance_cell_factor = 1.0;
     double lambda_cre = 0.3, lambda_inc = 0.05, lambda_rec = -0.05, lambda_del = -0.3;
-    int initial_count = 20;
-    int max_instances = 5000;
-    double scale_min = 8.0, scale_max = 40.0;
-    double scale_step = 0.1;
-    double offset_sigma = 1.0;
-    double rotation_sigma = 3.0;
-    double tilt_sigma = 1.0;
-    double tilt_max = 30.0;
-    double perturb_probability = 1.0;
-
-    NewInstanceRange range() const { return {scale_min, scale_max, tilt_max}; }
-    Perturbation perturbation() const { return {offset_sigma, rotation_sigma, tilt_sigma, tilt_max, perturb_probability}; }
 
     // Reads `block` (found at `pointer` in `source`), rejects unknown keys, then validate()s.
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);

@@ -38,14 +38,9 @@ RandomSearch::Options RandomSearch::Options::from_json(const Json& block, const 
   r.allow({"type"});
   Options o;
   o.candidates = read_int_in(r, "candidates", o.candidates, 1, 4096);
-  o.initial_count = read_int_in(r, "initial_count", o.initial_count, 0, 1'000'000);
-  o.max_instances = read_int_in(r, "max_instances", o.max_instances, 1, 1'000'000);
-  for (auto [key, field] : {std::pair{"scale_min", &o.scale_min}, {"scale_max", &o.scale_max}, {"scale_step", &o.scale_step},
-                            {"offset_sigma", &o.offset_sigma}, {"rotation_sigma", &o.rotation_sigma},
-                            {"tilt_sigma", &o.tilt_sigma}, {"tilt_max", &o.tilt_max},
-                            {"perturb_probability", &o.perturb_probability},
-                            {"delete_probability", &o.delete_probability}, {"create_rate", &o.create_rate}})
-    *field = r.number(key, *field);
+  o.MoveOptions::read(r);
+  o.delete_probability = r.number("delete_probability", o.delete_probability);
+  o.create_rate = r.number("create_rate", o.create_rate);
   r.finish();
   o.validate(source, pointer);
   return o;
@@ -54,17 +49,7 @@ RandomSearch::Options RandomSearch::Options::from_json(const Json& block, const 
 void RandomSearch::Options::validate(const std::string& source, const std::string& pointer) const {
   auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
   if (candidates < 1) bad("candidates", candidates, "must be >= 1");
-  if (initial_count > max_instances)
-    bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
-  if (!(scale_min > 0.0)) bad("scale_min", scale_min, "must be > 0");
-  if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
-  if (!(scale_step >= 0.0 && scale_step < 1.0)) bad("scale_step", scale_step, "must be in [0, 1)");
-  if (!(offset_sigma >= 0.0)) bad("offset_sigma", offset_sigma, "must be >= 0");
-  if (!(rotation_sigma >= 0.0)) bad("rotation_sigma", rotation_sigma, "must be >= 0");
-  if (!(tilt_sigma >= 0.0)) bad("tilt_sigma", tilt_sigma, "must be >= 0");
-  if (!(tilt_max >= 0.0 && tilt_max < 90.0)) bad("tilt_max", tilt_max, "must be in [0, 90)");
-  if (!(perturb_probability >= 0.0 && perturb_probability <= 1.0))
-    bad("perturb_probability", perturb_probability, "must be in [0, 1]");
+  MoveOptions::validate(source, pointer);
   if (!(delete_probability >= 0.0 && delete_probability <= 1.0))
     bad("delete_probability", delete_probability, "must be in [0, 1]");
   if (!(create_rate >= 0.0 && create_rate <= 1000.0)) bad("create_rate", create_rate, "must be in [0, 1000]");

@@ -9,25 +9,19 @@
 #include "framework/core/json_reader.h"
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
+#include "strategies/common/move_options.h"
 #include "strategies/common/moves.h"
 
 namespace lp {
 
 class RandomSearch final : public Strategy {
  public:
-  struct Options {
+  // The shared move options (initial_count, max_instances, scales, perturbation) plus these.
+  struct Options : MoveOptions {
     int candidates = 12;
-    int initial_count = 20;
-    int max_instances = 5000;
-    double scale_min = 8.0, scale_max = 40.0;
-    double scale_step = 0.1;
-    double offset_sigma = 1.0, rotation_sigma = 3.0, tilt_sigma = 1.0, tilt_max = 30.0;
-    double perturb_probability = 1.0;
     double delete_probability = 0.01;
     double create_rate = 1.0;
 
-    NewInstanceRange range() const { return {scale_min, scale_max, tilt_max}; }
-    Perturbation perturbation() const { return {offset_sigma, rotation_sigma, tilt_sigma, tilt_max, perturb_probability}; }
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
     void validate(const std::string& source, const std::string& pointer) const;
   };
