@@ -232,16 +232,21 @@ class FaultOutput : public ::testing::Test {
     a.insert(a.end(), extra.begin(), extra.end());
     return test::run_cli(a);
   }
-  // Exit code other than 0 and exactly one lightplan error line (ffmpeg may add its own lines
-  // above it: it shares our stderr, at -loglevel error). Output failures currently surface as
-  // "lightplan: internal error: ..." (exit 1), so both spellings count as the one line.
-  static void expect_clear_error(const test::CliResult& r) {
-    EXPECT_NE(r.exit_code, 0) << r.err;
+  // Exit code 1 (an output error is not bad input) and exactly one lightplan error line (ffmpeg
+  // may add its own lines above it: it shares our stderr, at -loglevel error), which names a file
+  // starting with `file` and says why it cannot be written, never "internal error".
+  static void expect_output_error(const test::CliResult& r, const std::string& file, const std::string& reason) {
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
     std::size_t ours = 0, start = 0;
     while (start < r.err.size()) {
       const std::size_t end = std::min(r.err.find('\n', start), r.err.size());
       const std::string line = r.err.substr(start, end - start);
-      if (line.rfind("lightplan: error: ", 0) == 0 || line.rfind("lightplan: internal error: ", 0) == 0) ++ours;
+      if (line.rfind("lightplan: error: ", 0) == 0) {
+        ++ours;
+        EXPECT_EQ(line.rfind("lightplan: error: " + file, 0), 0u) << line;
+        EXPECT_NE(line.find(": cannot write: " + reason), std::string::npos) << line;
+      }
       start = end + 1;
     }
     EXPECT_EQ(ours, 1u) << r.err;
@@ -254,17 +259,30 @@ class FaultOutput : public ::testing::Test {
   const std::string good = "previous good output\n";
 };
 
+TEST_F(FaultOutput, RenderOverTheFileSizeLimitIsAnOutputErrorAndKeepsThePreviousPng) {
+  // Needs no root: under a 1 KiB file-size limit (SIGXFSZ ignored) write() fails with EFBIG.
+  save_pattern(dir / "big.json", test::random_pattern(256, 256, 300, 6, 30, 3));
+  const fs::path png = dir / "out.png";
+  test::write_text(png, good);
+  const auto r = test::run_program("/bin/sh", {"-c", "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY,
+                                               "render", (dir / "big.json").string(), "-o", png.string(), "--force"});
+  expect_output_error(r, png.string() + ": ", "File too large");
+  EXPECT_EQ(test::read_text(png), good);
+  expect_no_temporaries(dir.path());
+}
+
 TEST_F(FaultOutput, FailingFfmpegKeepsThePreviousVideo) {
   // One fake ffmpeg fails, the other "succeeds" without writing its output file.
   test::write_text(dir / "ffmpeg_fails", "#!/bin/sh\ncat > /dev/null\nexit 1\n");
   test::write_text(dir / "ffmpeg_writes_nothing", "#!/bin/sh\ncat > /dev/null\nexit 0\n");
-  for (const char* fake : {"ffmpeg_fails", "ffmpeg_writes_nothing"}) {
+  for (auto [fake, reason] : {std::pair{"ffmpeg_fails", "ffmpeg failed (exit status 1"},
+                              {"ffmpeg_writes_nothing", "ffmpeg wrote no file"}}) {
     SCOPED_TRACE(fake);
     fs::permissions(dir / fake, fs::perms::owner_all);
     test::write_text(dir / "v.mp4", good);
     const auto r = animate({"--frames", "20", "-o", (dir / "out").string(), "--video", (dir / "v.mp4").string(),
                             "--no-sequence", "--ffmpeg", (dir / fake).string()});
-    expect_clear_error(r);
+    expect_output_error(r, (dir / "v.mp4").string() + ":", reason);
     EXPECT_EQ(test::read_text(dir / "v.mp4"), good);
     expect_no_temporaries(dir.path());
   }
@@ -279,7 +297,7 @@ TEST_F(FaultOutput, VideoOnAFullDiskKeepsThePreviousVideo) {
   disk.fill();
   const auto r = animate({"--frames", "48", "-o", (dir / "out").string(), "--video", (dir / "disk" / "v.mp4").string(),
                           "--no-sequence"});
-  expect_clear_error(r);
+  expect_output_error(r, (dir / "disk" / "v.mp4").string() + ":", "ffmpeg");  // its own line above says why
   EXPECT_EQ(test::read_text(dir / "disk" / "v.mp4"), good);
   expect_no_temporaries(dir / "disk");
 }
@@ -291,7 +309,7 @@ TEST_F(FaultOutput, FramesOnAFullDiskKeepThePreviousFrame) {
   test::write_text(dir / "disk" / "out" / "frame.0000.png", good);
   disk.fill();
   const auto r = animate({"--frames", "5", "-o", (dir / "disk" / "out").string()});
-  expect_clear_error(r);
+  expect_output_error(r, (dir / "disk" / "out" / "frame.").string(), "No space left on device");
   EXPECT_EQ(test::read_text(dir / "disk" / "out" / "frame.0000.png"), good);
   expect_no_temporaries(dir / "disk" / "out");
 }
@@ -321,7 +339,7 @@ TEST_F(FaultOutput, FrameFolderTurningReadOnlyMidRunKeepsThePreviousFrames) {
   done = true;
   flipper.join();
   if (!remounted) GTEST_SKIP() << "the run finished before the folder could be remounted read-only";
-  expect_clear_error(r);
+  expect_output_error(r, (out / "frame.").string(), "Read-only file system");
   int fresh = 0, kept = 0;
   for (int i = 0; i < frames; ++i) {
     const std::string bytes = test::read_text(name(i));

@@ -27,16 +27,7 @@ using ::testing::HasSubstr;
 // The message of the InputError `f` throws, or a failure if it throws nothing or something else.
 template <class F>
 std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected InputError, nothing thrown";
-  return {};
+  return test::message_of<InputError>(f);
 }
 
 std::vector<float> ramp8(int n) {
@@ -597,7 +588,8 @@ TEST(ImageWrite, FailedWriteLeavesOldFileAndNoTemporary) {
   const std::string before = test::read_bytes(dir / "out.png");
   // A folder where the temporary would go makes the writer's open fail.
   fs::create_directory(dir / ("out.png.tmp-" + std::to_string(::getpid())));
-  EXPECT_THROW(write_image(dir / "out.png", test_pattern(3)), std::runtime_error);
+  EXPECT_EQ(test::message_of<OutputError>([&] { write_image(dir / "out.png", test_pattern(3)); }),
+            (dir / "out.png").string() + ": cannot write: Is a directory");
   EXPECT_EQ(test::read_bytes(dir / "out.png"), before);
   EXPECT_EQ(test::count_files(dir.path()), 1);
 

@@ -19,7 +19,7 @@ void print_help() {
       "animates, colours and writes them as frames, video or light masks.\n\ncommands:\n");
   for (const auto& c : lp::cli::commands()) std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf("\n'lightplan COMMAND --help' describes a command's options.\n"
-              "Exit codes: 0 success, 1 internal failure, 2 bad input.\n");
+              "Exit codes: 0 success, 1 an output could not be written or internal failure, 2 bad input.\n");
 }
 
 }  // namespace
@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   } catch (const lp::InputError& e) {
     std::fprintf(stderr, "lightplan: error: %s\n", e.what());
     return 2;
+  } catch (const lp::OutputError& e) {
+    std::fprintf(stderr, "lightplan: error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lightplan: internal error: %s\n", e.what());
     return 1;

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <stdexcept>
 
 #include "framework/core/error.h"
 
@@ -37,7 +36,7 @@ OutputFile::~OutputFile() {
 
 void OutputFile::commit() {
   if (::rename(temp_.c_str(), target_.c_str()) != 0) {
-    throw std::runtime_error(target_.string() + ": cannot move the finished file into place: " + std::strerror(errno));
+    fail_output(target_.string(), std::strerror(errno));
   }
   committed_ = true;
 }
@@ -45,11 +44,12 @@ void OutputFile::commit() {
 void write_file_atomic(const fs::path& path, const std::string& bytes) {
   OutputFile out(path);
   {
+    errno = 0;
     std::ofstream f(out.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path.string() + ": cannot create file: " + std::strerror(errno));
+    if (!f) fail_output(path.string(), errno_reason());
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) throw std::runtime_error(path.string() + ": write failed: " + std::strerror(errno));
+    f.close();  // flushes: a full disk shows here
+    if (!f) fail_output(path.string(), errno_reason());
   }
   out.commit();
 }

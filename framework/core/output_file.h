@@ -20,7 +20,7 @@ class OutputFile {
 
   const std::filesystem::path& temp_path() const { return temp_; }
   const std::filesystem::path& target() const { return target_; }
-  // Renames the temporary over the target; throws std::runtime_error on failure.
+  // Renames the temporary over the target; throws OutputError naming the target on failure.
   void commit();
 
  private:
@@ -29,7 +29,8 @@ class OutputFile {
   bool committed_ = false;
 };
 
-// Writes `bytes` to `path` through an OutputFile (used for JSON and other text outputs).
+// Writes `bytes` to `path` through an OutputFile (used for JSON and other text outputs); a file
+// that cannot be written is an OutputError naming `path` and the system's reason.
 void write_file_atomic(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace lp

@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <fstream>
 #include <stdexcept>
 
+#include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/export/gltf_export.h"
 
@@ -35,14 +37,15 @@ std::uintmax_t write_stream(tinygltf::Model& model, const fs::path& out, bool bi
   if (binary && !model.buffers.empty()) model.buffers[0].uri.clear();  // buffer 0 -> the BIN chunk
   OutputFile file(out);
   {
+    errno = 0;
     std::ofstream s(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!s) throw std::runtime_error("cannot create " + file.temp_path().string());
+    if (!s) fail_output(out.string(), errno_reason());
     tinygltf::TinyGLTF gltf;
     // Pretty-printed .gltf stays readable; the .glb JSON chunk is compact.
     if (!gltf.WriteGltfSceneToStream(&model, s, !binary, binary))
       throw std::runtime_error("tinygltf could not serialize " + out.string());
-    s.flush();
-    if (!s) throw std::runtime_error("writing " + file.temp_path().string() + " failed (disk full?)");
+    s.close();  // flushes: a full disk shows here
+    if (!s) fail_output(out.string(), errno_reason());
   }
   const std::uintmax_t size = fs::file_size(file.temp_path());
   file.commit();

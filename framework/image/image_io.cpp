@@ -63,7 +63,7 @@ namespace {
 // not a truncated image committed over a good one.
 void write_all(const fs::path& file, const std::vector<unsigned char>& bytes, const std::string& name) {
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(name + ": cannot create the image file: " + std::strerror(errno));
+  if (fd < 0) fail_output(name, std::strerror(errno));
   const unsigned char* data = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
@@ -72,12 +72,12 @@ void write_all(const fs::path& file, const std::vector<unsigned char>& bytes, co
     if (n <= 0) {
       const int err = n < 0 ? errno : ENOSPC;
       ::close(fd);
-      throw std::runtime_error(name + ": writing the image failed: " + std::strerror(err));
+      fail_output(name, std::strerror(err));
     }
     data += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::close(fd) != 0) throw std::runtime_error(name + ": finishing the image file failed: " + std::strerror(errno));
+  if (::close(fd) != 0) fail_output(name, std::strerror(errno));
 }
 
 }  // namespace
@@ -108,11 +108,21 @@ void write_image(const fs::path& path, const Image& image) {
   const std::vector<float> pixels = clamped(image);
 
   OutputFile out(path);
-  auto failed = [&](const std::string& what) {
+  auto writer_error = [&] {
     std::string why = detail::one_line(writer->geterror());
     if (why.empty()) why = detail::one_line(OIIO::geterror());
     (void)writer->close();
+    return why;
+  };
+  // Encoding in memory cannot meet a full disk: its failures are internal.
+  auto failed = [&](const std::string& what) {
+    const std::string why = writer_error();
     return std::runtime_error(name + ": " + what + (why.empty() ? "" : ": " + why));
+  };
+  // Writing the file itself: the disk or the folder, an OutputError.
+  auto failed_writing = [&](const std::string& what) {
+    const std::string why = writer_error();
+    fail_output(name, why.empty() ? what : why);
   };
   // OIIO's PNG writer ignores errors of its buffered stdio (a full disk gives an empty file and
   // "success"), so encode in memory where the writer can, and write the bytes ourselves.
@@ -130,9 +140,9 @@ void write_image(const fs::path& path, const Image& image) {
     out.commit();
     return;
   }
-  if (!writer->open(out.temp_path().string(), spec)) throw failed("cannot create the image file");
-  if (!writer->write_image(OIIO::TypeFloat, pixels.data())) throw failed("writing the image failed");
-  if (!writer->close()) throw failed("finishing the image file failed");
+  if (!writer->open(out.temp_path().string(), spec)) failed_writing("cannot create the image file");
+  if (!writer->write_image(OIIO::TypeFloat, pixels.data())) failed_writing("writing the image failed");
+  if (!writer->close()) failed_writing("finishing the image file failed");
   writer.reset();
   out.commit();
 }

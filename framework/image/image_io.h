@@ -9,7 +9,8 @@
 namespace lp {
 
 // `image` has 1, 3 or 4 channels with values in [0, 1] (clamped on write). Throws InputError if
-// the extension names no format OpenImageIO can write, std::runtime_error if writing fails.
+// the extension names no format OpenImageIO can write, OutputError (naming `path` and the
+// reason) if the file cannot be written, std::runtime_error if encoding fails.
 void write_image(const std::filesystem::path& path, const Image& image);
 
 }  // namespace lp

@@ -157,8 +157,8 @@ void VideoWriter::write(const std::uint8_t* rgb) {
         int status = 0;
         while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
         pid_ = -1;
-        throw std::runtime_error("ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
-                                 describe_status(status) + "; see its message above); the video was not written");
+        fail_output(file_.target().string(), "ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
+                                                 describe_status(status) + "; see its message above)");
       }
       abandon();
       throw std::runtime_error(std::string("writing to ffmpeg: ") + std::strerror(err));
@@ -179,7 +179,9 @@ void VideoWriter::finish() {
   }
   pid_ = -1;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("ffmpeg failed (" + describe_status(status) + "); the video was not written");
+    fail_output(file_.target().string(), "ffmpeg failed (" + describe_status(status) + "; see its message above)");
+  std::error_code ec;
+  if (!fs::is_regular_file(file_.temp_path(), ec)) fail_output(file_.target().string(), "ffmpeg wrote no file");
   file_.commit();
 }
 

@@ -40,10 +40,10 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // One frame of width * height * 3 bytes. Throws std::runtime_error if ffmpeg went away.
+  // One frame of width * height * 3 bytes. Throws OutputError (naming the video) if ffmpeg went away.
   void write(const std::uint8_t* rgb);
   // Closes ffmpeg's input, waits for it, and renames the video into place on exit status 0;
-  // throws std::runtime_error (naming the status) otherwise.
+  // throws OutputError (naming the video and ffmpeg's status) otherwise.
   void finish();
   long long frames() const { return frames_; }
 

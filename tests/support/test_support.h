@@ -1,6 +1,9 @@
 #pragma once
 // Shared helpers for the test suites: a scratch folder per test, and running the lightplan
 // binary as a user would, capturing its output and exit code.
+#include <gtest/gtest.h>
+
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -48,5 +51,20 @@ std::filesystem::path source_dir();
 
 // Number of regular files directly in `dir` (tests that check nothing half-written is left).
 int count_files(const std::filesystem::path& dir);
+
+// The message of the E that f() throws; a test failure and "" if it throws nothing or another type.
+template <class E, class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected another exception, got: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected an exception, nothing thrown";
+  return {};
+}
 
 }  // namespace lp::test
