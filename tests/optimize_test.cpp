@@ -2,10 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <vector>
 
-#include <tbb/global_control.h>
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -13,96 +11,45 @@
 #include "strategies/cell_heuristic/cell_heuristic.h"
 #include "strategies/registry.h"
 #include "tests/support/random_pattern.h"
+#include "tests/support/strategy_run.h"
 
 namespace lp {
 namespace {
 
-Image soft_guide(int w, int h) {
-  Image g(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double dx = x - 0.4 * w, dy = y - 0.5 * h;
-      g.at(x, y) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 0.18 * w * 0.18 * w)));
-    }
-  return g;
-}
+using test::empty_frame;
+using test::same_bits;
+using test::same_pattern;
+using Outcome = test::StrategyRun;
 
-Pattern frame(int w, int h) {
-  Pattern p;
-  p.width = w;
-  p.height = h;
-  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
-  return p;
-}
-
-struct Recording : Observer {
-  std::vector<double> z_reference, z_all;
-  std::vector<int> accepted;
-  Action on_iteration(const IterationRecord& r, const Pattern&) override {
-    z_reference.push_back(r.z_reference);
-    z_all.insert(z_all.end(), r.z_candidates.begin(), r.z_candidates.end());
-    accepted.push_back(r.accepted);
-    return Action::Continue;
-  }
-};
-
-struct Outcome {
-  Recording rec;
-  Pattern pattern;
-  RunSummary summary;
-};
+Image soft_guide(int w, int h) { return test::soft_guide(w, h, 0.4, 0.18); }
 
 Outcome run_with_threads(int threads, std::int64_t iterations, std::uint64_t seed = 7) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const Image guide = soft_guide(128, 128);
-  const ShapeSet shapes = test::builtin_shapes();
-  MeanAbsDifference objective(guide, shapes);
   CellHeuristic::Options o;
   o.cell_size = 16;
   o.scale_min = 4;
   o.scale_max = 16;
   CellHeuristic strategy(o);
-  Outcome out;
-  out.pattern = frame(128, 128);
-  Budget b;
-  b.max_iterations = iterations;
-  out.summary = strategy.run(Problem{objective, guide, shapes, seed}, out.pattern, b, {&out.rec});
-  return out;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-bool same_pattern(const Pattern& a, const Pattern& b) {
-  if (a.instances.size() != b.instances.size()) return false;
-  for (std::size_t i = 0; i < a.instances.size(); ++i) {
-    const Instance &p = a.instances[i], &q = b.instances[i];
-    if (std::memcmp(&p.x, &q.x, sizeof p.x) || std::memcmp(&p.y, &q.y, sizeof p.y) ||
-        std::memcmp(&p.scale, &q.scale, sizeof p.scale) || p.rotation != q.rotation || p.shape != q.shape)
-      return false;
-  }
-  return true;
+  return test::run_strategy(strategy, soft_guide(128, 128), threads, iterations, seed);
 }
 
 TEST(StochasticLoop, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
   const Outcome one = run_with_threads(1, 80), two = run_with_threads(2, 80), eight = run_with_threads(8, 80);
-  ASSERT_EQ(one.rec.z_all.size(), 80u * 12u);
-  EXPECT_TRUE(same_bits(one.rec.z_all, two.rec.z_all));
-  EXPECT_TRUE(same_bits(one.rec.z_all, eight.rec.z_all));
-  EXPECT_TRUE(same_bits(one.rec.z_reference, eight.rec.z_reference));
+  ASSERT_EQ(one.log.z_all.size(), 80u * 12u);
+  EXPECT_TRUE(same_bits(one.log.z_all, two.log.z_all));
+  EXPECT_TRUE(same_bits(one.log.z_all, eight.log.z_all));
+  EXPECT_TRUE(same_bits(one.log.z_reference, eight.log.z_reference));
   EXPECT_TRUE(same_pattern(one.pattern, two.pattern));
   EXPECT_TRUE(same_pattern(one.pattern, eight.pattern));
   EXPECT_GT(one.summary.accepted, 0);
   const Outcome other = run_with_threads(2, 80, 8);
-  EXPECT_FALSE(same_bits(one.rec.z_all, other.rec.z_all));  // the seed matters
+  EXPECT_FALSE(same_bits(one.log.z_all, other.log.z_all));  // the seed matters
 }
 
 TEST(StochasticLoop, ReferenceZNeverRisesAndImproves) {
   const Outcome o = run_with_threads(2, 150);
-  for (std::size_t i = 1; i < o.rec.z_reference.size(); ++i) EXPECT_LE(o.rec.z_reference[i], o.rec.z_reference[i - 1]);
+  for (std::size_t i = 1; i < o.log.z_reference.size(); ++i) EXPECT_LE(o.log.z_reference[i], o.log.z_reference[i - 1]);
   EXPECT_LT(o.summary.z_final, o.summary.z_initial);
-  EXPECT_EQ(o.summary.z_final, o.rec.z_reference.back());
+  EXPECT_EQ(o.summary.z_final, o.log.z_reference.back());
   // The pattern handed back is the one whose z was reported.
   const Image guide = soft_guide(128, 128);
   MeanAbsDifference objective(guide, test::builtin_shapes());
@@ -115,14 +62,14 @@ TEST(StochasticLoop, StopsAtZ0AndOnInterrupt) {
   const ShapeSet shapes = test::builtin_shapes();
   MeanAbsDifference objective(guide, shapes);
   CellHeuristic strategy({});
-  Pattern p = frame(64, 64);
+  Pattern p = empty_frame(64, 64);
   Budget b;
   b.z0 = 1.0;  // any pattern is good enough
   EXPECT_EQ(strategy.run(Problem{objective, guide, shapes, 1}, p, b, {}).reason, StopReason::Converged);
   std::atomic<bool> stop{true};
   Budget c;
   c.interrupt = &stop;
-  Pattern q = frame(64, 64);
+  Pattern q = empty_frame(64, 64);
   const RunSummary s = strategy.run(Problem{objective, guide, shapes, 1}, q, c, {});
   EXPECT_EQ(s.reason, StopReason::Interrupted);
   EXPECT_EQ(s.iterations, 0);
@@ -148,7 +95,7 @@ TEST(CellHeuristic, CreatesOnlyInTheCellThatNeedsLight) {
   CellHeuristic::Options o;  // cell_size 32
   o.offset_sigma = 0;
   CellHeuristicProposer proposer(o, guide, shapes, 3);
-  Pattern ref = frame(128, 128);
+  Pattern ref = empty_frame(128, 128);
   proposer.prepare(ref, 0.0);
   EXPECT_DOUBLE_EQ(proposer.cells().lattice[2 * 4 + 1], 1.0);
   Pattern out = ref;
@@ -171,7 +118,7 @@ TEST(CellHeuristic, CreationRateFollowsPCre) {
   o.cell_size = 64;
   const ShapeSet shapes = test::builtin_shapes();
   CellHeuristicProposer proposer(o, guide, shapes, 5);
-  Pattern ref = frame(64, 64), out = ref;
+  Pattern ref = empty_frame(64, 64), out = ref;
   proposer.prepare(ref, 0.0);
   int created = 0;
   const int n = 2000;
@@ -187,7 +134,7 @@ TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
   const ShapeSet shapes = test::builtin_shapes();
   CellHeuristic::Options o;
   o.offset_sigma = o.rotation_sigma = o.tilt_sigma = 0;
-  Pattern ref = frame(128, 128);
+  Pattern ref = empty_frame(128, 128);
   Instance sq;  // a square fills its own instance cell: g = -1, p_del = 1
   sq.shape = 1;
   sq.x = 40;
@@ -216,7 +163,7 @@ TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
   }
   // White guide: a circle leaves its cell's corners dark, so g > lambda_inc and it grows.
   Image white(128, 128, 1, 1.0f);
-  Pattern ref2 = frame(128, 128);
+  Pattern ref2 = empty_frame(128, 128);
   Instance c = sq;
   c.shape = 2;
   ref2.instances.push_back(c);
@@ -236,7 +183,7 @@ TEST(CellHeuristic, HeuristicsAreComputedOncePerReference) {
   const Image guide = soft_guide(96, 96);
   const ShapeSet shapes = test::builtin_shapes();
   CellHeuristic strategy({});
-  const Pattern ref = strategy.random_start(frame(96, 96), 3, 9);
+  const Pattern ref = strategy.random_start(empty_frame(96, 96), 3, 9);
   CellHeuristicProposer p(strategy.options(), guide, shapes, 9);
   p.prepare(ref, 0.0);
   Pattern a = ref, b = ref;

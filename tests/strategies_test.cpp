@@ -4,12 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <tbb/global_control.h>
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -19,79 +16,21 @@
 #include "strategies/registry.h"
 #include "strategies/simulated_annealing/simulated_annealing.h"
 #include "tests/support/random_pattern.h"
+#include "tests/support/strategy_run.h"
 
 namespace lp {
 namespace {
 
-Image blob(int w, int h) {
-  Image g(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double dx = x - 0.45 * w, dy = y - 0.5 * h;
-      g.at(x, y) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 0.2 * w * 0.2 * w)));
-    }
-  return g;
-}
+using test::same_bits;
+using test::same_pattern;
+using Log = test::RunLog;
+using Outcome = test::StrategyRun;
 
-struct Log : Observer {
-  std::vector<double> z_reference, z_all, columns;
-  std::vector<int> stages;
-  std::vector<std::int64_t> iterations;
-  std::vector<std::int32_t> stage_starts;
-  std::vector<double> log_rows;
-  Action on_iteration(const IterationRecord& r, const Pattern&) override {
-    z_reference.push_back(r.z_reference);
-    z_all.insert(z_all.end(), r.z_candidates.begin(), r.z_candidates.end());
-    columns.insert(columns.end(), r.columns.begin(), r.columns.end());
-    stages.push_back(r.stage);
-    iterations.push_back(r.iteration);
-    return Action::Continue;
-  }
-  void on_stage(std::int32_t stage, std::int64_t) override { stage_starts.push_back(stage); }
-  void on_log(std::int32_t, int, std::span<const double> v) override { log_rows.insert(log_rows.end(), v.begin(), v.end()); }
-};
-
-struct Outcome {
-  Log log;
-  Pattern pattern;
-  RunSummary summary;
-};
-
-Pattern frame(int w, int h) {
-  Pattern p;
-  p.width = w;
-  p.height = h;
-  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
-  return p;
-}
+Image blob(int w, int h) { return test::soft_guide(w, h, 0.45, 0.2); }
 
 Outcome run(const std::string& block, int threads, std::int64_t iterations, std::uint64_t seed = 5) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const Image guide = blob(96, 96);
-  const ShapeSet shapes = test::builtin_shapes();
-  MeanAbsDifference objective(guide, shapes);
   auto strategy = make_pipeline(Json::parse(block), "t.json", "/strategy");
-  Outcome o;
-  o.pattern = frame(96, 96);
-  Budget b;
-  b.max_iterations = iterations;
-  o.summary = strategy->run(Problem{objective, guide, shapes, seed}, o.pattern, b, {&o.log});
-  return o;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-
-bool same_pattern(const Pattern& a, const Pattern& b) {
-  if (a.instances.size() != b.instances.size()) return false;
-  for (std::size_t i = 0; i < a.instances.size(); ++i) {
-    const Instance &p = a.instances[i], &q = b.instances[i];
-    if (std::memcmp(&p.x, &q.x, sizeof p.x) || std::memcmp(&p.y, &q.y, sizeof p.y) ||
-        std::memcmp(&p.scale, &q.scale, sizeof p.scale) || p.rotation != q.rotation || p.shape != q.shape)
-      return false;
-  }
-  return true;
+  return test::run_strategy(*strategy, blob(96, 96), threads, iterations, seed);
 }
 
 const char* const kSmall = R"("scale_min": 4, "scale_max": 14)";
