@@ -3,7 +3,6 @@
 // The tmpfs cases need root and a kernel that lets the test mount; elsewhere they skip, visibly.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <signal.h>
 #include <sys/mount.h>
@@ -37,23 +36,6 @@ using Clock = std::chrono::steady_clock;
 using h5::Handle;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    std::vector<std::string> copy = args;
-    std::string binary = LIGHTPLAN_BINARY;
-    std::vector<char*> argv{binary.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
 
 template <class T>
 std::vector<T> read_column(hid_t file, const char* name, hid_t type) {
@@ -145,7 +127,7 @@ TEST(FaultKill, SigkillAtTwentyMomentsLeavesReadableFilesWithEveryFlushedRow) {
       r.out = dir / ("run" + std::to_string(i) + ".h5");
       r.log = dir / ("log" + std::to_string(i) + ".txt");
       r.delay = moments[i];
-      r.pid = spawn({"optimize", (dir / "config.json").string(), "--guide", (dir / "guide.png").string(), "--shapes",
+      r.pid = test::spawn_cli({"optimize", (dir / "config.json").string(), "--guide", (dir / "guide.png").string(), "--shapes",
                      "builtin:circle", "builtin:square", "--quiet", "--threads", "1", "--max-seconds", "30", "-o",
                      r.out.string()},
                     r.log);

@@ -3,7 +3,6 @@
 // These need a real guide loader (framework/image/guide.cpp).
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -121,34 +120,10 @@ TEST_F(OptimizeCli, AnExistingOutputIsKeptUnlessForced) {
   EXPECT_NE(test::read_text(dir / "run.h5"), "precious");
 }
 
-// Starts lightplan without waiting for it.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    std::vector<std::string> copy = args;
-    std::string binary = LIGHTPLAN_BINARY;
-    std::vector<char*> argv{binary.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-void wait_for_file(const fs::path& p, double seconds) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!fs::exists(p) && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-}
-
 TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
   const fs::path out = dir / "run.h5";
-  const pid_t pid = spawn(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
-  wait_for_file(out, 20);
+  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
+  test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ::kill(pid, SIGINT);
   int status = 0;
@@ -168,8 +143,8 @@ TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
 
 TEST_F(OptimizeCli, SigkillLeavesAReadableFileWithEveryFlushedIteration) {
   const fs::path out = dir / "run.h5";
-  const pid_t pid = spawn(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
-  wait_for_file(out, 20);
+  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
+  test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ::kill(pid, SIGKILL);
   int status = 0;

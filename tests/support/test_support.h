@@ -2,6 +2,7 @@
 // Shared helpers for the test suites: a scratch folder per test, and running the lightplan
 // binary as a user would, capturing its output and exit code.
 #include <gtest/gtest.h>
+#include <sys/types.h>
 
 #include <exception>
 #include <filesystem>
@@ -32,6 +33,11 @@ struct CliResult {
 
 // Runs the built `lightplan` with these arguments (no shell involved), in `cwd` if given.
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
+// Starts the built `lightplan` with these arguments without waiting for it (for tests that
+// interrupt or kill a run), stdout and stderr to `log`. The caller reaps it with waitpid.
+pid_t spawn_cli(const std::vector<std::string>& args, const std::filesystem::path& log);
+// Waits up to `seconds` for `path` to appear (a spawned run's file); true if it did.
+bool wait_for_file(const std::filesystem::path& path, double seconds);
 // Runs any program (an absolute path) the same way.
 CliResult run_program(const std::string& binary, const std::vector<std::string>& args,
                       const std::filesystem::path& cwd = {});
