@@ -6,7 +6,6 @@ static pattern's z, one curve per setting, and a table of the mean and worst fra
 
 Writes OUTDIR/fidelity.png, fidelity.csv and fidelity.md (default OUTDIR: the index's folder).
 """
-import argparse
 import io
 import os
 
@@ -62,12 +61,8 @@ def write(index, outdir):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("index")
-    ap.add_argument("-o", "--outdir")
-    a = ap.parse_args()
-    outdir = a.outdir or os.path.dirname(os.path.abspath(a.index))
-    s = write(a.index, outdir)
+    index, outdir = runfiles.index_command_line(__doc__)
+    s = write(index, outdir)
     worst = max(s, key=lambda e: e["worst"])
     print(f"{len(s)} settings; worst frame: {runfiles.short(worst['point'])} frame {worst['worst_frame']} z {worst['worst']:.4f}")
     print(f"plot: {os.path.join(outdir, 'fidelity.png')}; table: {os.path.join(outdir, 'fidelity.md')} (.csv)")

@@ -9,7 +9,6 @@ Writes OUTDIR/lambda_table.csv, lambda_table.md, lambda_heatmaps.png (default OU
 index's folder). A run that never reached target_z counts as not reaching it (shown as n/a and
 ranked last); the skipped invalid points are listed in the Markdown.
 """
-import argparse
 import csv
 import io
 import math
@@ -125,12 +124,8 @@ def write(index, outdir):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("index")
-    ap.add_argument("-o", "--outdir")
-    a = ap.parse_args()
-    outdir = a.outdir or os.path.dirname(os.path.abspath(a.index))
-    by_z, by_evals = write(a.index, outdir)
+    index, outdir = runfiles.index_command_line(__doc__)
+    by_z, by_evals = write(index, outdir)
     print(f"best final z: {runfiles.short(by_z['point'])}; fewest evaluations: {runfiles.short(by_evals['point'])}")
     print(f"table: {os.path.join(outdir, 'lambda_table.md')} (.csv); heatmaps: {os.path.join(outdir, 'lambda_heatmaps.png')}")
 

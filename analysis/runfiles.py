@@ -4,6 +4,7 @@ Layouts: docs/run-file-format.md (one optimize run), docs/experiments.md (a swee
 an animation's animation.h5). Everything here reads HDF5 only. Bad input raises BadInput, which
 the scripts turn into one line on stderr and exit code 2.
 """
+import argparse
 import json
 import os
 import sys
@@ -138,6 +139,17 @@ def z_frames(path):
 def short(point):
     """'lambda_cre=0.3 lambda_del=-0.3' from {"strategy.lambda_cre": 0.3, ...}."""
     return " ".join(f"{k.split('.')[-1]}={v}" for k, v in point.items())
+
+
+def index_command_line(doc):
+    """The command line of the scripts that read a sweep's index: INDEX.h5 [-o OUTDIR], with
+    `doc` (the script's docstring) as its help. Returns (index, outdir); OUTDIR defaults to the
+    index's folder."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("index")
+    ap.add_argument("-o", "--outdir")
+    a = ap.parse_args()
+    return a.index, a.outdir or os.path.dirname(os.path.abspath(a.index))
 
 
 def run_main(fn):
