@@ -127,10 +127,10 @@ TEST(FaultKill, SigkillAtTwentyMomentsLeavesReadableFilesWithEveryFlushedRow) {
       r.out = dir / ("run" + std::to_string(i) + ".h5");
       r.log = dir / ("log" + std::to_string(i) + ".txt");
       r.delay = moments[i];
-      r.pid = test::spawn_cli({"optimize", (dir / "config.json").string(), "--guide", (dir / "guide.png").string(), "--shapes",
-                     "builtin:circle", "builtin:square", "--quiet", "--threads", "1", "--max-seconds", "30", "-o",
-                     r.out.string()},
-                    r.log);
+      r.pid = test::spawn_cli({"optimize", (dir / "config.json").string(), "--guide", (dir / "guide.png").string(),
+                               "--shapes", "builtin:circle", "builtin:square", "--quiet", "--threads", "1",
+                               "--max-seconds", "30", "-o", r.out.string()},
+                              r.log);
       ASSERT_GT(r.pid, 0);
     }
     const auto t0 = Clock::now();
@@ -246,8 +246,9 @@ TEST_F(FaultOutput, RenderOverTheFileSizeLimitIsAnOutputErrorAndKeepsThePrevious
   save_pattern(dir / "big.json", test::random_pattern(256, 256, 300, 6, 30, 3));
   const fs::path png = dir / "out.png";
   test::write_text(png, good);
-  const auto r = test::run_program("/bin/sh", {"-c", "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY,
-                                               "render", (dir / "big.json").string(), "-o", png.string(), "--force"});
+  const std::string script = "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"";
+  const auto r = test::run_program(
+      "/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "render", (dir / "big.json").string(), "-o", png.string(), "--force"});
   expect_output_error(r, png.string() + ": ", "File too large");
   EXPECT_EQ(test::read_text(png), good);
   expect_no_temporaries(dir.path());

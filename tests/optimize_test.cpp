@@ -1,9 +1,9 @@
 // The optimization framework and the paper's cell-heuristic strategy, in process (no files).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <vector>
-
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"

@@ -38,7 +38,8 @@ Action RunLog::on_iteration(const IterationRecord& r, const Pattern&) {
   return Action::Continue;
 }
 
-StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations, std::uint64_t seed) {
+StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations,
+                         std::uint64_t seed) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const ShapeSet shapes = builtin_shapes();
   MeanAbsDifference objective(guide, shapes);

@@ -27,7 +27,9 @@ struct RunLog : Observer {
   std::vector<std::int32_t> stage_starts;
   Action on_iteration(const IterationRecord& r, const Pattern&) override;
   void on_stage(std::int32_t stage, std::int64_t) override { stage_starts.push_back(stage); }
-  void on_log(std::int32_t, int, std::span<const double> v) override { log_rows.insert(log_rows.end(), v.begin(), v.end()); }
+  void on_log(std::int32_t, int, std::span<const double> v) override {
+    log_rows.insert(log_rows.end(), v.begin(), v.end());
+  }
 };
 
 struct StrategyRun {
@@ -38,7 +40,8 @@ struct StrategyRun {
 
 // Runs `strategy` from empty_frame() on `guide` with builtin_shapes() and the mean absolute
 // difference, on at most `threads` threads, for `iterations` iterations.
-StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations, std::uint64_t seed);
+StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations,
+                         std::uint64_t seed);
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b);
 // Same instances: centres and scales to the bit, rotations and shapes equal.

@@ -1,6 +1,7 @@
 #pragma once
-// Shared helpers for the test suites: a scratch folder per test, and running the lightplan
-// binary as a user would, capturing its output and exit code.
+// Shared helpers for the test suites: a scratch folder per test, running the lightplan binary as
+// a user would (capturing its output and exit code, or in the background for tests that stop
+// it), and the message of an expected exception.
 #include <gtest/gtest.h>
 #include <sys/types.h>
 
