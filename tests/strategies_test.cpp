@@ -4,90 +4,33 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
-
-#include <tbb/global_control.h>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "framework/core/error.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "strategies/cell_heuristic/cell_heuristic.h"
 #include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/random_search/random_search.h"
 #include "strategies/registry.h"
 #include "strategies/simulated_annealing/simulated_annealing.h"
 #include "tests/support/random_pattern.h"
+#include "tests/support/strategy_run.h"
 
 namespace lp {
 namespace {
 
-Image blob(int w, int h) {
-  Image g(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double dx = x - 0.45 * w, dy = y - 0.5 * h;
-      g.at(x, y) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 0.2 * w * 0.2 * w)));
-    }
-  return g;
-}
+using test::same_bits;
+using test::same_pattern;
+using Log = test::RunLog;
+using Outcome = test::StrategyRun;
 
-struct Log : Observer {
-  std::vector<double> z_reference, z_all, columns;
-  std::vector<int> stages;
-  std::vector<std::int64_t> iterations;
-  std::vector<std::int32_t> stage_starts;
-  std::vector<double> log_rows;
-  Action on_iteration(const IterationRecord& r, const Pattern&) override {
-    z_reference.push_back(r.z_reference);
-    z_all.insert(z_all.end(), r.z_candidates.begin(), r.z_candidates.end());
-    columns.insert(columns.end(), r.columns.begin(), r.columns.end());
-    stages.push_back(r.stage);
-    iterations.push_back(r.iteration);
-    return Action::Continue;
-  }
-  void on_stage(std::int32_t stage, std::int64_t) override { stage_starts.push_back(stage); }
-  void on_log(std::int32_t, int, std::span<const double> v) override { log_rows.insert(log_rows.end(), v.begin(), v.end()); }
-};
-
-struct Outcome {
-  Log log;
-  Pattern pattern;
-  RunSummary summary;
-};
-
-Pattern frame(int w, int h) {
-  Pattern p;
-  p.width = w;
-  p.height = h;
-  p.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
-  return p;
-}
+Image blob(int w, int h) { return test::soft_guide(w, h, 0.45, 0.2); }
 
 Outcome run(const std::string& block, int threads, std::int64_t iterations, std::uint64_t seed = 5) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const Image guide = blob(96, 96);
-  const ShapeSet shapes = test::builtin_shapes();
-  MeanAbsDifference objective(guide, shapes);
   auto strategy = make_pipeline(Json::parse(block), "t.json", "/strategy");
-  Outcome o;
-  o.pattern = frame(96, 96);
-  Budget b;
-  b.max_iterations = iterations;
-  o.summary = strategy->run(Problem{objective, guide, shapes, seed}, o.pattern, b, {&o.log});
-  return o;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-
-bool same_pattern(const Pattern& a, const Pattern& b) {
-  if (a.instances.size() != b.instances.size()) return false;
-  for (std::size_t i = 0; i < a.instances.size(); ++i) {
-    const Instance &p = a.instances[i], &q = b.instances[i];
-    if (std::memcmp(&p.x, &q.x, sizeof p.x) || std::memcmp(&p.y, &q.y, sizeof p.y) ||
-        std::memcmp(&p.scale, &q.scale, sizeof p.scale) || p.rotation != q.rotation || p.shape != q.shape)
-      return false;
-  }
-  return true;
+  return test::run_strategy(*strategy, blob(96, 96), threads, iterations, seed);
 }
 
 const char* const kSmall = R"("scale_min": 4, "scale_max": 14)";
@@ -283,6 +226,46 @@ TEST(Pipeline, BadInputNamesTheField) {
             std::string::npos);
   EXPECT_NE(pipeline_error(R"([{"type": "random_search", "max_seconds": -1}])").find("/strategy/0/max_seconds = -1"),
             std::string::npos);
+}
+
+// The move options are read and checked by one MoveOptions: every stochastic strategy, and
+// annealing with either kind of move, rejects a bad one with the very same line.
+TEST(MoveOptions, EveryStrategyRejectsABadSharedFieldAlike) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"("initial_count": 30, "max_instances": 20)", "c.json: /strategy/initial_count = 30: must be <= max_instances (20)"},
+      {R"("initial_count": -1)", "c.json: /strategy/initial_count = -1: must be an integer in [0, 1000000]"},
+      {R"("max_instances": 0)", "c.json: /strategy/max_instances = 0: must be an integer in [1, 1000000]"},
+      {R"("scale_min": 0)", "c.json: /strategy/scale_min = 0: must be > 0"},
+      {R"("scale_max": 5)", "c.json: /strategy/scale_max = 5: must be >= scale_min (8)"},
+      {R"("scale_step": 1)", "c.json: /strategy/scale_step = 1: must be in [0, 1)"},
+      {R"("offset_sigma": -1)", "c.json: /strategy/offset_sigma = -1: must be >= 0"},
+      {R"("rotation_sigma": -0.5)", "c.json: /strategy/rotation_sigma = -0.5: must be >= 0"},
+      {R"("tilt_sigma": -2)", "c.json: /strategy/tilt_sigma = -2: must be >= 0"},
+      {R"("tilt_max": 90)", "c.json: /strategy/tilt_max = 90: must be in [0, 90)"},
+      {R"("perturb_probability": 1.5)", "c.json: /strategy/perturb_probability = 1.5: must be in [0, 1]"},
+  };
+  const std::vector<std::string> strategies = {R"("type": "cell_heuristic")", R"("type": "random_search")",
+                                               R"("type": "simulated_annealing")",
+                                               R"("type": "simulated_annealing", "moves": "cell_heuristic")"};
+  for (const auto& [fields, message] : bad)
+    for (const auto& type : strategies)
+      EXPECT_EQ(pipeline_error("{" + type + ", " + fields + "}"), message) << type << ", " << fields;
+}
+
+TEST(MoveOptions, DefaultsAreTheSameInEveryStrategy) {
+  for (const MoveOptions& o : {MoveOptions(CellHeuristic::Options::from_json(Json::object(), "c.json", "/strategy")),
+                               MoveOptions(RandomSearch::Options::from_json(Json::object(), "c.json", "/strategy"))}) {
+    EXPECT_EQ(o.initial_count, 20);
+    EXPECT_EQ(o.max_instances, 5000);
+    EXPECT_EQ(o.scale_min, 8.0);
+    EXPECT_EQ(o.scale_max, 40.0);
+    EXPECT_EQ(o.scale_step, 0.1);
+    EXPECT_EQ(o.offset_sigma, 1.0);
+    EXPECT_EQ(o.rotation_sigma, 3.0);
+    EXPECT_EQ(o.tilt_sigma, 1.0);
+    EXPECT_EQ(o.tilt_max, 30.0);
+    EXPECT_EQ(o.perturb_probability, 1.0);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,11 @@
 #pragma once
-// Shared helpers for the test suites: a scratch folder per test, and running the lightplan
-// binary as a user would, capturing its output and exit code.
+// Shared helpers for the test suites: a scratch folder per test, running the lightplan binary as
+// a user would (capturing its output and exit code, or in the background for tests that stop
+// it), and the message of an expected exception.
+#include <gtest/gtest.h>
+#include <sys/types.h>
+
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,6 +34,11 @@ struct CliResult {
 
 // Runs the built `lightplan` with these arguments (no shell involved), in `cwd` if given.
 CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {});
+// Starts the built `lightplan` with these arguments without waiting for it (for tests that
+// interrupt or kill a run), stdout and stderr to `log`. The caller reaps it with waitpid.
+pid_t spawn_cli(const std::vector<std::string>& args, const std::filesystem::path& log);
+// Waits up to `seconds` for `path` to appear (a spawned run's file); true if it did.
+bool wait_for_file(const std::filesystem::path& path, double seconds);
 // Runs any program (an absolute path) the same way.
 CliResult run_program(const std::string& binary, const std::vector<std::string>& args,
                       const std::filesystem::path& cwd = {});
@@ -48,5 +58,20 @@ std::filesystem::path source_dir();
 
 // Number of regular files directly in `dir` (tests that check nothing half-written is left).
 int count_files(const std::filesystem::path& dir);
+
+// The message of the E that f() throws; a test failure and "" if it throws nothing or another type.
+template <class E, class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected another exception, got: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected an exception, nothing thrown";
+  return {};
+}
 
 }  // namespace lp::test
