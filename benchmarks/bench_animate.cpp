@@ -81,8 +81,7 @@ static void BM_LayeredMasks(benchmark::State& state) {
   AnimationOptions near_motion;
   near_motion.seed = 2;
   AnimationJob job;
-  job.layers = {{.pattern = &far, .shapes = &w.shapes, .style = mask},
-                {.pattern = &near, .shapes = &w.shapes, .motion = near_motion, .style = mask}};
+  job.layers = {{&far, &w.shapes, AnimationOptions{}, mask}, {&near, &w.shapes, near_motion, mask}};
   SoftShadowBlur far_blur(far.width, far.height, layer_blur_channels(job.layers[0], 0), disk_kernel(25.0));
   SoftShadowBlur near_blur(far.width, far.height, layer_blur_channels(job.layers[1], 1), disk_kernel(10.0));
   job.layers[0].blur = &far_blur;
@@ -111,7 +110,7 @@ static void BM_AnimateMP4(benchmark::State& state) {
     vs.preset = kPresets[state.range(1)];
     VideoWriter video(target, vs);
     AnimationJob job;
-    job.layers.push_back({.pattern = &w.pattern, .shapes = &w.shapes});
+    job.layers.emplace_back(&w.pattern, &w.shapes);
     job.frames = frames;
     job.video = &video;
     run_animation(job);

@@ -120,7 +120,7 @@ std::vector<std::uint64_t> frame_hashes(int threads) {
   fo.palette = {{1.0f, 0.8f, 0.5f}, {0.3f, 0.6f, 1.0f}};
   apply_colors(base, fo, 9);
   AnimationJob job;
-  job.layers.push_back({.pattern = &base, .shapes = &shapes, .motion = lively()});
+  job.layers.emplace_back(&base, &shapes, lively());
   job.frames = 12;
   std::vector<std::uint64_t> hashes;
   job.on_frame = [&](long long index, const Image& im) {
@@ -143,7 +143,7 @@ TEST(AnimPipeline, StopFinishesTheFramesInFlightAndReportsIt) {
   const Pattern base = test::random_pattern(64, 48, 10, 4, 8, 7);
   const ShapeSet shapes = test::builtin_shapes();
   AnimationJob job;
-  job.layers.push_back({.pattern = &base, .shapes = &shapes});
+  job.layers.emplace_back(&base, &shapes);
   job.frames = 100;
   long long delivered = 0;
   job.stop_requested = [&] { return delivered >= 5; };

@@ -254,6 +254,24 @@ TEST_F(FaultOutput, RenderOverTheFileSizeLimitIsAnOutputErrorAndKeepsThePrevious
   expect_no_temporaries(dir.path());
 }
 
+TEST_F(FaultOutput, ARunFileOverTheFileSizeLimitIsAnOutputErrorNotACrash) {
+  // HDF5 cannot even flush the new file's header under a 2 KiB limit. This once ended in a
+  // segfault in HDF5's exit handler (exit 139), after an "internal error".
+  Image guide(64, 48, 1, 0.5f);
+  write_image(dir / "guide.png", guide);
+  test::write_text(dir / "o.json", R"({"stop": {"max_iterations": 5, "max_seconds": 0}, "track": {"preview": false}})");
+  const std::string script = "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"";
+  for (const char* layers : {"", "layered"}) {
+    SCOPED_TRACE(layers);
+    if (*layers) test::write_text(dir / "o.json", R"({"stop": {"max_iterations": 5, "max_seconds": 0}, "layers": [{}, {}]})");
+    const auto r = test::run_program("/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "optimize", (dir / "o.json").string(),
+                                                 "--guide", (dir / "guide.png").string(), "--quiet", "-o",
+                                                 (dir / "run.h5").string(), "--force"});
+    expect_output_error(r, (dir / "run.h5").string() + ": ", "HDF5: cannot");
+    EXPECT_FALSE(fs::exists(dir / "run.h5"));  // a run that never began leaves no file
+  }
+}
+
 TEST_F(FaultOutput, FailingFfmpegKeepsThePreviousVideo) {
   // One fake ffmpeg fails, the other "succeeds" without writing its output file.
   test::write_text(dir / "ffmpeg_fails", "#!/bin/sh\ncat > /dev/null\nexit 1\n");

@@ -164,8 +164,7 @@ TEST(LayeredAnimation, TwoLayersOverEqualOnePatternOfBoth) {
     still.instance.offset = 0.0;
     still.instance.rotation = {0.0, 0.0, 0.0};
     AnimationJob job;
-    job.layers = {{.pattern = &a, .shapes = &shapes, .motion = still, .style = style},
-                  {.pattern = &b, .shapes = &shapes, .motion = still, .style = style}};
+    job.layers = {{&a, &shapes, still, style}, {&b, &shapes, still, style}};
     EXPECT_EQ(layer_blur_channels(job.layers[1], 1), uniform_b ? 1 : 4);
     job.frames = 1;
     Image layered;

@@ -29,6 +29,10 @@ namespace lp {
 
 // One layer of the scene; a scene without layers is one of them.
 struct AnimationLayer {
+  AnimationLayer() = default;
+  AnimationLayer(const Pattern* p, const ShapeSet* s, AnimationOptions m = {}, FrameStyle st = {},
+                 const MeanAbsDifference* f = nullptr, SoftShadowBlur* b = nullptr)
+      : pattern(p), shapes(s), motion(m), style(st), fidelity(f), blur(b) {}
   const Pattern* pattern = nullptr;  // coloured already (apply_colors)
   const ShapeSet* shapes = nullptr;
   AnimationOptions motion;

@@ -1,6 +1,7 @@
 // lightplan: fills an artist's grey lighting plan with instances of elemental shapes, animates
 // them, and writes frames and video. See `lightplan --help`.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -20,6 +21,14 @@ void print_help() {
   for (const auto& c : lp::cli::commands()) std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf("\n'lightplan COMMAND --help' describes a command's options.\n"
               "Exit codes: 0 success, 1 an output could not be written or internal failure, 2 bad input.\n");
+}
+
+// Exit code 1 without running the exit handlers. HDF5 1.10.8 keeps a file whose last flush failed
+// (a full disk, a size limit) open inside the library, and its own exit handler then crashes
+// closing it; on a failing path there is nothing left for the handlers to save.
+int failed_exit() {
+  std::fflush(nullptr);
+  std::_Exit(1);
 }
 
 }  // namespace
@@ -43,9 +52,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const lp::OutputError& e) {
     std::fprintf(stderr, "lightplan: error: %s\n", e.what());
-    return 1;
+    return failed_exit();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lightplan: internal error: %s\n", e.what());
-    return 1;
+    return failed_exit();
   }
 }

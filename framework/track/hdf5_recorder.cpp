@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "framework/core/error.h"
 #include "framework/core/json_reader.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_metadata.h"
@@ -88,11 +89,25 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
       check_name(lg.name, "log");
       for (const auto& c : lg.columns) check_name(c, "log column");
     }
+  // A file that cannot be created or grown (a full disk, a read-only folder, a size limit) is
+  // an output error naming the run file, not an internal one.
+  try {
+    file_ = create_file(meta);
+  } catch (const std::runtime_error& e) {
+    std::error_code ec;
+    if (prefix_.empty()) std::filesystem::remove(path, ec);  // a run file that never began holds nothing
+    fail_output(path.string(), e.what());
+  }
+  // The writer thread owns the file from here on; it closes it when the run ends.
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = swmr_access_props();
   Handle file = prefix_.empty()
-                    ? Handle(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose)
-                    : Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "open the layered run file"), H5Fclose);
+                    ? Handle(check(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose)
+                    : Handle(check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl), "open the layered run file"), H5Fclose);
   // SWMR forbids creating objects once it is on, so a layer's whole tree is made here, after the
   // previous layer's writer closed the file and before this one switches it to SWMR again.
   Handle base;
@@ -161,9 +176,7 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
   base = Handle();
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");
   check_status(H5Fstart_swmr_write(file), "switch the run file to SWMR writing");
-  // The writer thread owns the file from here on; it closes it when the run ends.
-  file_ = file.release();
-  writer_ = std::thread([this] { writer_loop(); });
+  return file.release();
 }
 
 Hdf5Recorder::~Hdf5Recorder() {
@@ -411,7 +424,7 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
     }
   }
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
-  if (!error.empty()) throw std::runtime_error(path_.string() + ": " + error);
+  if (!error.empty()) fail_output(path_.string(), error);
 }
 
 }  // namespace lp

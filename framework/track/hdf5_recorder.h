@@ -78,6 +78,7 @@ class Hdf5Recorder final : public Observer {
     int log = 0;                       // Log
     std::vector<Instance> instances;   // Snapshot, Final
   };
+  std::int64_t create_file(const RunMetadata& meta);  // every object, then SWMR; returns the hid_t
   void push(Message m);
   void writer_loop();
   void write_batch(std::deque<Message>& batch);

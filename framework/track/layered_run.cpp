@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include "framework/core/error.h"
 #include "framework/core/json_reader.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_metadata.h"
@@ -18,10 +19,34 @@ Handle latest_format() {
   check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "request the SWMR file format");
   return fapl;
 }
+void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names);
+void finish_root(const std::filesystem::path& path, const std::string& status, const std::string& reason,
+                 const std::vector<RunSummary>& summaries);
 }  // namespace
 
 void create_layered_run(const std::filesystem::path& path, const RunMetadata& meta,
                         const std::vector<std::string>& layer_names) {
+  try {
+    create_root(path, meta, layer_names);
+  } catch (const std::runtime_error& e) {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);  // a scene that never began holds nothing
+    fail_output(path.string(), e.what());
+  }
+}
+
+void finish_layered_run(const std::filesystem::path& path, const std::string& status, const std::string& reason,
+                        const std::vector<RunSummary>& summaries) {
+  try {
+    finish_root(path, status, reason, summaries);
+  } catch (const std::runtime_error& e) {
+    fail_output(path.string(), e.what());
+  }
+}
+
+namespace {
+
+void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = latest_format();
   Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
@@ -31,8 +56,8 @@ void create_layered_run(const std::filesystem::path& path, const RunMetadata& me
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");
 }
 
-void finish_layered_run(const std::filesystem::path& path, const std::string& status, const std::string& reason,
-                        const std::vector<RunSummary>& summaries) {
+void finish_root(const std::filesystem::path& path, const std::string& status, const std::string& reason,
+                 const std::vector<RunSummary>& summaries) {
   Handle fapl = latest_format();
   Handle file(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "reopen the run file to close it"), H5Fclose);
   h5::set_string_attribute(file, "status", status);
@@ -59,5 +84,7 @@ void finish_layered_run(const std::filesystem::path& path, const std::string& st
   }
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
 }
+
+}  // namespace
 
 }  // namespace lp
