@@ -1,19 +1,28 @@
 // Frequency-domain convolution, hand-split into 1-D passes so that TBB can run them and the
 // result does not depend on the thread count (see blur.h):
-//   1. rows: pad each row by the border rule into a scratch line, r2c into the spectrum array;
-//   2. columns, in blocks of kBlock adjacent frequencies: c2c forward into a contiguous scratch,
-//      multiply by the kernel's spectrum, c2c inverse back; the block stays in cache throughout;
-//   3. rows again, only those that survive the crop: c2r, crop into the frame.
-// The kernel's spectrum goes through passes 1 and 2 (forward only) with the same plans, once.
+//   1. rows: de-interleave every channel of a frame row into padded lines in one read of the row,
+//      r2c each line into that channel's spectrum array, which holds the frame's rows only. A
+//      line equal to an earlier channel's line is not transformed (its spectrum row would be the
+//      same bits); the row remembers which channel to read instead, and a channel equal to an
+//      earlier one in every row is not blurred at all but written from that one (grey frames).
+//   2. columns, in blocks of kBlock adjacent frequencies: gather the block's rows into a
+//      contiguous scratch in cache (the padding rows above and below the frame are made there,
+//      from the edge rows or the constant border's spectrum row, or zero), c2c forward, multiply
+//      by the kernel's spectrum, c2c inverse, and scatter back only the rows that survive the crop;
+//   3. rows again, those of the frame: c2r each distinct channel and interleave the kept pixels
+//      of every channel into the frame in one write of the row.
+// The kernel's spectrum goes through the same row and column plans, once. A kernel that is
+// point-symmetric about its centre (the disk) has a real spectrum, kept as real numbers only.
 #include <fftw3.h>
+#include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <bit>
+#include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -25,13 +34,38 @@ namespace lp {
 
 namespace {
 
-constexpr int kBlock = 16;  // complex columns per block: 128 bytes, keeps every block start aligned
+// Complex columns per block: the scratch (padded height x kBlock complex, 590 KB at 1152) stays in
+// a core's L2 through gather, both transforms, the product and the scatter, and each gathered row
+// is 512 contiguous bytes.
+constexpr int kBlock = 16;
+constexpr int kMaxChannels = 4;
 
 struct FftwFree {
   void operator()(void* p) const { fftwf_free(p); }
 };
 template <class T>
 using FftwBuffer = std::unique_ptr<T[], FftwFree>;
+
+// Large arrays read down their columns (the spectra) on 2 MB pages where the kernel allows: the
+// column pass touches every row of a block, and on 4 KB pages each row is a TLB miss.
+struct HugeFree {
+  void operator()(void* p) const { std::free(p); }
+};
+template <class T>
+using HugeBuffer = std::unique_ptr<T[], HugeFree>;
+
+template <class T>
+HugeBuffer<T> huge_alloc(std::size_t n) {
+  constexpr std::size_t kHuge = std::size_t{1} << 21;
+  const std::size_t bytes = (sizeof(T) * std::max<std::size_t>(n, 1) + kHuge - 1) / kHuge * kHuge;
+  void* p = std::aligned_alloc(kHuge, bytes);
+  if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(p, bytes, MADV_HUGEPAGE);  // a hint: without it (or refused) only slower
+#endif
+  std::memset(p, 0, bytes);
+  return HugeBuffer<T>(static_cast<T*>(p));
+}
 
 template <class T>
 FftwBuffer<T> fftw_alloc(std::size_t n) {
@@ -41,6 +75,79 @@ FftwBuffer<T> fftw_alloc(std::size_t n) {
   return FftwBuffer<T>(p);
 }
 
+std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+// One read of an interleaved row: channel c goes to lines[c][0, width). Spelled out per channel
+// count with restrict pointers so that the compiler keeps them in registers and vectorises.
+template <int CH>
+void deinterleave(const float* __restrict src, float* const* lines, int width) {
+  if constexpr (CH == 1) {
+    std::memcpy(lines[0], src, sizeof(float) * static_cast<std::size_t>(width));
+  } else if constexpr (CH == 2) {
+    float* __restrict a = lines[0];
+    float* __restrict b = lines[1];
+    for (int x = 0; x < width; ++x) {
+      a[x] = src[2 * x];
+      b[x] = src[2 * x + 1];
+    }
+  } else if constexpr (CH == 3) {
+    float* __restrict a = lines[0];
+    float* __restrict b = lines[1];
+    float* __restrict c = lines[2];
+    for (int x = 0; x < width; ++x) {
+      a[x] = src[3 * x];
+      b[x] = src[3 * x + 1];
+      c[x] = src[3 * x + 2];
+    }
+  } else {
+    float* __restrict a = lines[0];
+    float* __restrict b = lines[1];
+    float* __restrict c = lines[2];
+    float* __restrict d = lines[3];
+    for (int x = 0; x < width; ++x) {
+      a[x] = src[4 * x];
+      b[x] = src[4 * x + 1];
+      c[x] = src[4 * x + 2];
+      d[x] = src[4 * x + 3];
+    }
+  }
+}
+
+// One write of an interleaved row: dst channel c from lines[c][0, width).
+template <int CH>
+void interleave(const float* const* lines, float* __restrict dst, int width) {
+  if constexpr (CH == 1) {
+    std::memcpy(dst, lines[0], sizeof(float) * static_cast<std::size_t>(width));
+  } else if constexpr (CH == 2) {
+    const float* __restrict a = lines[0];
+    const float* __restrict b = lines[1];
+    for (int x = 0; x < width; ++x) {
+      dst[2 * x] = a[x];
+      dst[2 * x + 1] = b[x];
+    }
+  } else if constexpr (CH == 3) {
+    const float* __restrict a = lines[0];
+    const float* __restrict b = lines[1];
+    const float* __restrict c = lines[2];
+    for (int x = 0; x < width; ++x) {
+      dst[3 * x] = a[x];
+      dst[3 * x + 1] = b[x];
+      dst[3 * x + 2] = c[x];
+    }
+  } else {
+    const float* __restrict a = lines[0];
+    const float* __restrict b = lines[1];
+    const float* __restrict c = lines[2];
+    const float* __restrict d = lines[3];
+    for (int x = 0; x < width; ++x) {
+      dst[4 * x] = a[x];
+      dst[4 * x + 1] = b[x];
+      dst[4 * x + 2] = c[x];
+      dst[4 * x + 3] = d[x];
+    }
+  }
+}
+
 }  // namespace
 
 struct SoftShadowBlur::Impl {
@@ -48,161 +155,239 @@ struct SoftShadowBlur::Impl {
   int kw = 0, kh = 0, cx = 0, cy = 0;  // kernel size and centre
   int pad_x = 0, pad_y = 0;            // frame offset inside the padded array
   int nx = 0, ny = 0;                  // padded (FFT) size
-  int pitch = 0;                       // complex values per spectrum row: nx/2+1 rounded up to kBlock
+  int half = 0;                        // complex values per spectrum row: nx/2 + 1
+  int pitch = 0;                       // half rounded up to 8 (64-byte aligned rows)
+  int blocks = 0, last_width = 0;      // column blocks; the last holds last_width columns
+  std::size_t line_stride = 0;         // floats per padded line in the line scratch
   BorderRule border;
   bool identity = false;
+  bool real_kernel = false;  // the kernel's spectrum is real (point-symmetric kernel)
 
-  FftwBuffer<fftwf_complex> spectrum;  // kernel spectrum, scaled by 1/(nx ny), blocked column-major
-  std::vector<FftwBuffer<fftwf_complex>> work;  // one spectrum array per channel
-  FftwBuffer<fftwf_complex> constant_row;  // the spectrum of a padded row of border.value
+  // The kernel's spectrum scaled by 1/(nx ny), per block [row][column of block], kBlock wide.
+  FftwBuffer<float> spectrum_real;
+  FftwBuffer<fftwf_complex> spectrum_complex;
+  std::vector<HugeBuffer<fftwf_complex>> work;  // per channel: the frame's height x pitch
+  FftwBuffer<fftwf_complex> constant_row;       // the spectrum of a padded row of border.value
+  // Per frame row, for each channel, the channel whose spectrum row holds its row (itself unless
+  // its line equals an earlier channel's).
+  std::vector<std::uint8_t> row_source;
   // Per-thread scratch, allocated once: a fresh buffer per task would page-fault every frame.
-  tbb::enumerable_thread_specific<FftwBuffer<float>> line_scratch{[this] { return fftw_alloc<float>(static_cast<std::size_t>(nx)); }};
+  tbb::enumerable_thread_specific<FftwBuffer<float>> line_scratch{
+      [this] { return fftw_alloc<float>(line_stride * kMaxChannels); }};
   tbb::enumerable_thread_specific<FftwBuffer<fftwf_complex>> block_scratch{
-      [this] { return fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * kBlock); }};
-  fftwf_plan row_forward = nullptr, row_inverse = nullptr, col_forward = nullptr, col_inverse = nullptr;
+      [this] { return fftw_alloc<fftwf_complex>(2 * static_cast<std::size_t>(ny) * kBlock); }};
+  fftwf_plan row_forward = nullptr, row_inverse = nullptr;
+  fftwf_plan col_forward[2] = {nullptr, nullptr}, col_inverse[2] = {nullptr, nullptr};  // full, last block
 
   ~Impl() {
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    for (fftwf_plan p : {row_forward, row_inverse, col_forward, col_inverse})
+    for (fftwf_plan p : {row_forward, row_inverse, col_forward[0], col_forward[1], col_inverse[0], col_inverse[1]})
       if (p) fftwf_destroy_plan(p);
   }
 
-  fftwf_complex* spectrum_row(fftwf_complex* base, int y) const {
+  static fftwf_complex* row_of(fftwf_complex* base, int y, int pitch) {
     return base + static_cast<std::size_t>(y) * static_cast<std::size_t>(pitch);
   }
+  fftwf_complex* work_row(int c, int y) const { return row_of(work[static_cast<std::size_t>(c)].get(), y, pitch); }
+  int block_width(int b) const { return b == blocks - 1 ? last_width : kBlock; }
 
   void make_plans() {
-    auto line = fftw_alloc<float>(static_cast<std::size_t>(nx));
-    auto block = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * kBlock);
+    auto line = fftw_alloc<float>(line_stride);
+    auto row = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(pitch));
+    auto block = fftw_alloc<fftwf_complex>(2 * static_cast<std::size_t>(ny) * kBlock);
+    fftwf_complex* in = block.get();
+    fftwf_complex* out = block.get() + static_cast<std::size_t>(ny) * kBlock;
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
     // FFTW_ESTIMATE never touches the arrays and picks the same plan every time (blur.h).
-    row_forward = fftwf_plan_dft_r2c_1d(nx, line.get(), work[0].get(), FFTW_ESTIMATE);
-    row_inverse = fftwf_plan_dft_c2r_1d(nx, work[0].get(), line.get(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+    row_forward = fftwf_plan_dft_r2c_1d(nx, line.get(), row.get(), FFTW_ESTIMATE);
+    row_inverse = fftwf_plan_dft_c2r_1d(nx, row.get(), line.get(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     const int n[1] = {ny};
-    col_forward = fftwf_plan_many_dft(1, n, kBlock, work[0].get(), nullptr, pitch, 1, block.get(), nullptr, 1, ny,
-                                      FFTW_FORWARD, FFTW_ESTIMATE);
-    col_inverse = fftwf_plan_many_dft(1, n, kBlock, block.get(), nullptr, 1, ny, work[0].get(), nullptr, pitch, 1,
-                                      FFTW_BACKWARD, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
-    if (!row_forward || !row_inverse || !col_forward || !col_inverse)
+    for (int i = 0; i < 2; ++i) {
+      const int howmany = i == 0 ? kBlock : last_width;
+      // Each column contiguous, from the first half of the block scratch into the second and back:
+      // out of place, FFTW transforms straight from the input (in place, it copies each column
+      // into a buffer first, which cost a quarter of the column pass).
+      col_forward[i] = fftwf_plan_many_dft(1, n, howmany, in, nullptr, 1, ny, out, nullptr, 1, ny, FFTW_FORWARD,
+                                           FFTW_ESTIMATE);
+      col_inverse[i] = fftwf_plan_many_dft(1, n, howmany, out, nullptr, 1, ny, in, nullptr, 1, ny, FFTW_BACKWARD,
+                                           FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+    }
+    if (!row_forward || !row_inverse || !col_forward[0] || !col_forward[1] || !col_inverse[0] || !col_inverse[1])
       throw std::runtime_error("FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
   }
 
-  // Pass 1 for rows [y0, y1) of a real padded array: fill(yp, line) writes padded row yp into
-  // `line` (nx floats).
-  template <class Fill>
-  void forward_rows(fftwf_complex* dst, int y0, int y1, Fill&& fill) {
-    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 8), [&](const tbb::blocked_range<int>& range) {
-      float* line = line_scratch.local().get();
-      for (int yp = range.begin(); yp != range.end(); ++yp) {
-        fill(yp, line);
-        fftwf_execute_dft_r2c(row_forward, line, spectrum_row(dst, yp));
+  // Copies columns [b kBlock, b kBlock + w) of padded row yp, source(yp) (nullptr: zero), into
+  // the block scratch, transposed: column j of the block is scratch[j ny, (j + 1) ny).
+  template <class Source>
+  void gather(fftwf_complex* __restrict scratch, int b, int w, Source&& source) const {
+    const std::size_t col = static_cast<std::size_t>(b) * kBlock, n = static_cast<std::size_t>(ny);
+    // The rows are far apart in memory, too far for the hardware prefetcher: ask for the row
+    // kPrefetch ahead while copying this one.
+    constexpr int kPrefetch = 12;
+    const std::size_t bytes = sizeof(fftwf_complex) * static_cast<std::size_t>(w);
+    auto prefetch = [&](int yp) {
+      if (yp >= ny) return;
+      if (const fftwf_complex* p = source(yp)) {
+        const char* c = reinterpret_cast<const char*>(p + col);
+        for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(c + off);
       }
-    });
-  }
-
-  // Pass 2 over blocks of kBlock adjacent frequency columns. The forward plan gathers a block's
-  // strided columns into a column-major scratch (each column contiguous), where the kernel's
-  // spectrum, kept in that same blocked layout, multiplies it in one contiguous sweep; the
-  // inverse plan scatters the result back. The block stays in cache through all three steps.
-  void columns(const std::vector<fftwf_complex*>& dsts, bool store_spectrum) {
-    const int blocks = pitch / kBlock;
-    const int tasks = blocks * static_cast<int>(dsts.size());
-    const std::size_t block_size = static_cast<std::size_t>(ny) * kBlock;
-    tbb::parallel_for(tbb::blocked_range<int>(0, tasks, 1), [&](const tbb::blocked_range<int>& range) {
-      fftwf_complex* scratch = block_scratch.local().get();
-      for (int task = range.begin(); task != range.end(); ++task) {
-        const int b = task % blocks;
-        fftwf_complex* col = dsts[static_cast<std::size_t>(task / blocks)] + static_cast<std::size_t>(b) * kBlock;
-        fftwf_complex* out = store_spectrum ? spectrum.get() + b * block_size : scratch;
-        fftwf_execute_dft(col_forward, col, out);
-        if (store_spectrum) continue;
-        float* __restrict t = &scratch[0][0];
-        const float* __restrict k = &spectrum[b * block_size][0];
-        for (std::size_t j = 0; j < block_size; ++j) {
-          const float re = t[2 * j] * k[2 * j] - t[2 * j + 1] * k[2 * j + 1];
-          const float im = t[2 * j] * k[2 * j + 1] + t[2 * j + 1] * k[2 * j];
-          t[2 * j] = re;
-          t[2 * j + 1] = im;
+    };
+    for (int yp = 0; yp < kPrefetch; ++yp) prefetch(yp);
+    for (int yp = 0; yp < ny; ++yp) {
+      prefetch(yp + kPrefetch);
+      const fftwf_complex* src = source(yp);
+      fftwf_complex* dst = scratch + yp;
+      if (src) {
+        src += col;
+        for (int j = 0; j < w; ++j) {
+          dst[j * n][0] = src[j][0];
+          dst[j * n][1] = src[j][1];
         }
-        fftwf_execute_dft(col_inverse, scratch, col);
+      } else {
+        for (int j = 0; j < w; ++j) dst[j * n][0] = dst[j * n][1] = 0.0f;
       }
-    });
+    }
   }
 
   void kernel_spectrum(const Image& kernel) {
-    spectrum = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * pitch);
+    // Point symmetry about the centre (odd sizes only: an even side has no centre pixel) makes
+    // the spectrum real; its imaginary parts are then rounding noise, and dropped.
+    real_kernel = kw % 2 == 1 && kh % 2 == 1;
+    for (int ky = 0; ky < kh && real_kernel; ++ky)
+      for (int kx = 0; kx < kw && real_kernel; ++kx) real_kernel = kernel.at(kx, ky) == kernel.at(kw - 1 - kx, kh - 1 - ky);
     // The kernel's centre goes to (0, 0), wrapping around, so the product is a convolution
     // centred on each pixel; the 1/(nx ny) that FFTW leaves out of the inverse is folded in here.
     const float scale = 1.0f / (static_cast<float>(nx) * static_cast<float>(ny));
-    forward_rows(work[0].get(), 0, ny, [&](int yp, float* line) {
-      std::fill(line, line + nx, 0.0f);
-      const int ky = (yp + cy) % ny;  // yp = (ky - cy) mod ny
-      if (ky >= kh) return;
-      for (int kx = 0; kx < kw; ++kx) line[(kx - cx + nx) % nx] = kernel.at(kx, ky) * scale;
-    });
-    columns({work[0].get()}, true);
-  }
-
-  // Padded row sy + pad_y for a frame row sy in [0, height).
-  void pad_row(const Image& frame, int c, int sy, float* line) const {
-    const float* src = frame.row(sy) + c;
-    const std::size_t stride = static_cast<std::size_t>(channels);
-    const bool constant = border.mode == BlurBorder::Constant;
-    const float left = constant ? border.value : src[0];
-    const float right = constant ? border.value : src[(width - 1) * stride];
-    std::fill(line, line + pad_x, left);
-    float* mid = line + pad_x;
-    if (channels == 1) {
-      std::copy(src, src + width, mid);
-    } else {
-      for (int x = 0; x < width; ++x) mid[x] = src[x * stride];
-    }
-    // Beyond the right pad up to nx: never reaches a kept pixel (the size makes sure), so any
-    // value does; continuing the border keeps the spectrum free of a needless step.
-    std::fill(mid + width, line + nx, right);
-  }
-
-  void copy_row(fftwf_complex* dst, const fftwf_complex* from, int y0, int y1) {
-    for (int y = y0; y < y1; ++y) std::memcpy(spectrum_row(dst, y), from, sizeof(fftwf_complex) * pitch);
-  }
-
-  // All channels in one sweep over the frame's rows, each row read once while it is in cache.
-  // Rows above and below the frame are all alike (copies of the edge rows, or the constant), so
-  // each is transformed once; rows past the last one a kept pixel reads are simply zero.
-  void forward_frame(const Image& frame, const std::vector<int>& chans) {
-    const int core0 = pad_y, core1 = pad_y + height, used = height + kh - 1;
-    tbb::parallel_for(tbb::blocked_range<int>(core0, core1, 8), [&](const tbb::blocked_range<int>& range) {
+    auto rows = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(ny) * pitch);
+    tbb::parallel_for(tbb::blocked_range<int>(0, ny, 8), [&](const tbb::blocked_range<int>& range) {
       float* line = line_scratch.local().get();
       for (int yp = range.begin(); yp != range.end(); ++yp) {
-        for (std::size_t k = 0; k < chans.size(); ++k) {
-          pad_row(frame, chans[k], yp - pad_y, line);
-          fftwf_execute_dft_r2c(row_forward, line, spectrum_row(work[k].get(), yp));
-        }
+        std::fill(line, line + nx, 0.0f);
+        const int ky = (yp + cy) % ny;  // yp = (ky - cy) mod ny
+        if (ky < kh)
+          for (int kx = 0; kx < kw; ++kx) line[(kx - cx + nx) % nx] = kernel.at(kx, ky) * scale;
+        fftwf_execute_dft_r2c(row_forward, line, row_of(rows.get(), yp, pitch));
       }
     });
-    for (std::size_t k = 0; k < chans.size(); ++k) {
-      fftwf_complex* w = work[k].get();
-      const bool clamp = border.mode == BlurBorder::Clamp;
-      copy_row(w, clamp ? spectrum_row(w, core0) : constant_row.get(), 0, core0);
-      copy_row(w, clamp ? spectrum_row(w, core1 - 1) : constant_row.get(), core1, used);
-      for (int y = used; y < ny; ++y) std::memset(static_cast<void*>(spectrum_row(w, y)), 0, sizeof(fftwf_complex) * pitch);
+    const std::size_t block_size = static_cast<std::size_t>(ny) * kBlock;
+    if (real_kernel) {
+      spectrum_real = fftw_alloc<float>(block_size * blocks);
+    } else {
+      spectrum_complex = fftw_alloc<fftwf_complex>(block_size * blocks);
     }
+    tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
+      fftwf_complex* scratch = block_scratch.local().get();
+      for (int b = range.begin(); b != range.end(); ++b) {
+        const int w = block_width(b);
+        fftwf_complex* product = scratch + block_size;
+        gather(scratch, b, w, [&](int yp) { return row_of(rows.get(), yp, pitch); });
+        fftwf_execute_dft(col_forward[w == kBlock ? 0 : 1], scratch, product);
+        if (real_kernel) {
+          float* k = spectrum_real.get() + b * block_size;
+          for (std::size_t j = 0; j < static_cast<std::size_t>(ny) * w; ++j) k[j] = product[j][0];
+        } else {
+          std::memcpy(spectrum_complex.get() + b * block_size, product, sizeof(fftwf_complex) * static_cast<std::size_t>(ny) * w);
+        }
+      }
+    });
   }
 
-  // targets[k]: the frame channels that receive the blur of spectrum k.
-  void inverse_rows(Image& frame, const std::vector<std::vector<int>>& targets) {
+  // Pass 1. Returns bit d * 4 + c set when channels d < c differ in some row.
+  template <int CH>
+  unsigned forward_rows(const Image& frame) {
+    std::atomic<unsigned> differ{0};
+    const bool constant = border.mode == BlurBorder::Constant;
     tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
-      float* line = line_scratch.local().get();
+      float* base = line_scratch.local().get();
+      float* lines[CH];
+      float* mids[CH];
+      for (int c = 0; c < CH; ++c) {
+        lines[c] = base + static_cast<std::size_t>(c) * line_stride;
+        mids[c] = lines[c] + pad_x;
+      }
+      unsigned found = 0;
       for (int y = range.begin(); y != range.end(); ++y) {
-        for (std::size_t k = 0; k < targets.size(); ++k) {
-          fftwf_execute_dft_c2r(row_inverse, spectrum_row(work[k].get(), y + pad_y), line);
-          const float* src = line + pad_x;
-          for (int c : targets[k]) {
-            float* dst = frame.row(y) + c;
-            if (channels == 1) {
-              std::copy(src, src + width, dst);
-            } else {
-              for (int x = 0; x < width; ++x) dst[static_cast<std::size_t>(x) * channels] = src[x];
+        deinterleave<CH>(frame.row(y), mids, width);
+        std::uint8_t* source = row_source.data() + static_cast<std::size_t>(y) * CH;
+        for (int c = 0; c < CH; ++c) {
+          float* line = lines[c];
+          const float left = constant ? border.value : mids[c][0];
+          const float right = constant ? border.value : mids[c][width - 1];
+          std::fill(line, line + pad_x, left);
+          // Beyond the right pad up to nx: never reaches a kept pixel (the size makes sure), so
+          // any value does; continuing the border keeps the spectrum free of a needless step.
+          std::fill(mids[c] + width, line + nx, right);
+          // The first earlier channel (itself transformed) whose line has the same bits.
+          int from = c;
+          for (int d = 0; d < c; ++d)
+            if (source[d] == d && std::memcmp(lines[d], line, sizeof(float) * static_cast<std::size_t>(nx)) == 0) {
+              from = d;
+              break;
+            }
+          source[c] = static_cast<std::uint8_t>(from);
+          if (from == c) fftwf_execute_dft_r2c(row_forward, line, work_row(c, y));
+        }
+        for (int c = 1; c < CH; ++c)
+          for (int d = 0; d < c; ++d)
+            if (source[d] != source[c]) found |= 1u << (d * 4 + c);
+      }
+      differ.fetch_or(found, std::memory_order_relaxed);
+    });
+    return differ.load();
+  }
+
+  // Pass 2 for the distinct channels `chans` (ascending). Channel c's block may read rows of an
+  // earlier channel d (row_source); running the channels of a block in descending order inside
+  // one task, d's rows are read before its own result overwrites them.
+  void columns(const std::vector<int>& chans) {
+    const std::size_t block_size = static_cast<std::size_t>(ny) * kBlock;
+    const int clamp = border.mode == BlurBorder::Clamp;
+    const int core_end = pad_y + height, used = height + kh - 1;
+    tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
+      fftwf_complex* scratch = block_scratch.local().get();
+      for (int b = range.begin(); b != range.end(); ++b) {
+        const int w = block_width(b);
+        const int plan = w == kBlock ? 0 : 1;
+        const std::size_t col = static_cast<std::size_t>(b) * kBlock;
+        for (auto it = chans.rbegin(); it != chans.rend(); ++it) {
+          const int c = *it;
+          auto frame_row = [&](int y) -> const fftwf_complex* {
+            return work_row(row_source[static_cast<std::size_t>(y) * channels + c], y);
+          };
+          gather(scratch, b, w, [&](int yp) -> const fftwf_complex* {
+            if (yp >= pad_y && yp < core_end) return frame_row(yp - pad_y);
+            if (yp >= used) return nullptr;
+            if (!clamp) return constant_row.get();
+            return frame_row(yp < pad_y ? 0 : height - 1);
+          });
+          fftwf_complex* product = scratch + block_size;
+          fftwf_execute_dft(col_forward[plan], scratch, product);
+          const std::size_t count = static_cast<std::size_t>(ny) * static_cast<std::size_t>(w);
+          float* __restrict t = &product[0][0];
+          if (real_kernel) {
+            const float* __restrict k = spectrum_real.get() + b * block_size;
+            for (std::size_t i = 0; i < count; ++i) {
+              t[2 * i] *= k[i];
+              t[2 * i + 1] *= k[i];
+            }
+          } else {
+            const float* __restrict k = &spectrum_complex[b * block_size][0];
+            for (std::size_t i = 0; i < 2 * count; i += 2) {
+              const float re = t[i] * k[i] - t[i + 1] * k[i + 1];
+              const float im = t[i] * k[i + 1] + t[i + 1] * k[i];
+              t[i] = re;
+              t[i + 1] = im;
+            }
+          }
+          fftwf_execute_dft(col_inverse[plan], product, scratch);
+          // Only the frame's rows are kept; the padding rows' results are dropped here.
+          const std::size_t n = static_cast<std::size_t>(ny);
+          for (int y = 0; y < height; ++y) {
+            fftwf_complex* __restrict dst = work_row(c, y) + col;
+            const fftwf_complex* src = scratch + y + pad_y;
+            for (int j = 0; j < w; ++j) {
+              dst[j][0] = src[j * n][0];
+              dst[j][1] = src[j * n][1];
             }
           }
         }
@@ -210,56 +395,55 @@ struct SoftShadowBlur::Impl {
     });
   }
 
-  // Bit d * 4 + c is set when channels c and d differ somewhere; one parallel sweep for all pairs.
-  unsigned differing_channel_pairs(const Image& frame) const {
-    const std::size_t ch = static_cast<std::size_t>(channels);
-    unsigned all = 0;
-    for (int d = 0; d < channels; ++d)
-      for (int c = d + 1; c < channels; ++c) all |= 1u << (d * 4 + c);
-    return tbb::parallel_reduce(
-        tbb::blocked_range<int>(0, height, 16), 0u,
-        [&](const tbb::blocked_range<int>& range, unsigned found) {
-          for (int y = range.begin(); y != range.end() && found != all; ++y) {
-            const float* row = frame.row(y);
-            for (int x = 0; x < width; ++x) {
-              const float* p = row + static_cast<std::size_t>(x) * ch;
-              for (int d = 0; d < channels; ++d)
-                for (int c = d + 1; c < channels; ++c)
-                  if (std::bit_cast<std::uint32_t>(p[d]) != std::bit_cast<std::uint32_t>(p[c])) found |= 1u << (d * 4 + c);
-            }
-          }
-          return found;
-        },
-        [](unsigned a, unsigned b) { return a | b; });
+  // Pass 3. group[c]: the distinct channel whose blur channel c receives.
+  template <int CH>
+  void inverse_rows(Image& frame, const std::vector<int>& chans, const int* group) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& range) {
+      float* base = line_scratch.local().get();
+      const float* kept[CH];
+      for (int c = 0; c < CH; ++c) kept[c] = base + static_cast<std::size_t>(group[c]) * line_stride + pad_x;
+      for (int y = range.begin(); y != range.end(); ++y) {
+        for (int c : chans) fftwf_execute_dft_c2r(row_inverse, work_row(c, y), base + static_cast<std::size_t>(c) * line_stride);
+        interleave<CH>(kept, frame.row(y), width);
+      }
+    });
   }
 
-  void apply(Image& frame) {
+  template <int CH>
+  void apply_n(Image& frame) {
     // Grey frames (the paper's light masks are black shapes on white) have equal channels: blur
     // one and write it to all of them. That is bit-identical to blurring each, as every channel
     // goes through the same plans, so it changes the cost and nothing else.
-    const unsigned differ = channels > 1 ? differing_channel_pairs(frame) : 0u;
+    const unsigned differ = forward_rows<CH>(frame);
     std::vector<int> chans;
-    std::vector<fftwf_complex*> buffers;
-    std::vector<std::vector<int>> targets;
-    for (int c = 0; c < channels; ++c) {
-      std::size_t k = 0;
-      while (k < chans.size() && (differ >> (chans[k] * 4 + c) & 1u)) ++k;
-      if (k == chans.size()) {
-        buffers.push_back(work[chans.size()].get());
-        chans.push_back(c);
-        targets.emplace_back();
-      }
-      targets[k].push_back(c);
+    int group[CH];
+    for (int c = 0; c < CH; ++c) {
+      int g = c;
+      for (int d : chans)
+        if (!(differ >> (d * 4 + c) & 1u)) {
+          g = d;
+          break;
+        }
+      if (g == c) chans.push_back(c);
+      group[c] = g;
     }
-    forward_frame(frame, chans);
-    columns(buffers, false);
-    inverse_rows(frame, targets);
+    columns(chans);
+    inverse_rows<CH>(frame, chans, group);
+  }
+
+  void apply(Image& frame) {
+    switch (channels) {
+      case 1: apply_n<1>(frame); break;
+      case 2: apply_n<2>(frame); break;
+      case 3: apply_n<3>(frame); break;
+      default: apply_n<4>(frame); break;
+    }
   }
 };
 
 SoftShadowBlur::SoftShadowBlur(int width, int height, int channels, const Image& kernel, BorderRule border)
     : impl_(std::make_unique<Impl>()) {
-  if (width <= 0 || height <= 0 || channels < 1 || channels > 4)
+  if (width <= 0 || height <= 0 || channels < 1 || channels > kMaxChannels)
     throw std::invalid_argument("SoftShadowBlur: bad frame size or channel count");
   if (kernel.channels != 1 || kernel.width < 1 || kernel.height < 1 || kernel.width > width || kernel.height > height ||
       kernel.data.size() != kernel.pixel_count())
@@ -283,14 +467,18 @@ SoftShadowBlur::SoftShadowBlur(int width, int height, int channels, const Image&
   m.pad_y = m.kh - 1 - m.cy;
   m.nx = fft_friendly_size(width + m.kw - 1, true);
   m.ny = fft_friendly_size(height + m.kh - 1);
-  m.pitch = (m.nx / 2 + 1 + kBlock - 1) / kBlock * kBlock;
-  // Columns beyond nx/2 + 1 are never written by the row transforms: zero, they stay zero.
-  for (int c = 0; c < channels; ++c) m.work.push_back(fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.ny) * m.pitch));
+  m.half = m.nx / 2 + 1;
+  m.pitch = static_cast<int>(round_up(static_cast<std::size_t>(m.half), 8));
+  m.blocks = (m.half + kBlock - 1) / kBlock;
+  m.last_width = m.half - (m.blocks - 1) * kBlock;
+  m.line_stride = round_up(static_cast<std::size_t>(m.nx), 16);
+  for (int c = 0; c < channels; ++c) m.work.push_back(huge_alloc<fftwf_complex>(static_cast<std::size_t>(height) * m.pitch));
+  m.row_source.assign(static_cast<std::size_t>(height) * channels, 0);
   m.make_plans();
   m.kernel_spectrum(kernel);
   m.constant_row = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(m.pitch));
   if (border.mode == BlurBorder::Constant) {
-    auto line = fftw_alloc<float>(static_cast<std::size_t>(m.nx));
+    auto line = fftw_alloc<float>(m.line_stride);
     std::fill(line.get(), line.get() + m.nx, border.value);
     fftwf_execute_dft_r2c(m.row_forward, line.get(), m.constant_row.get());
   }
