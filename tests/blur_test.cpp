@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,7 +65,8 @@ void write_grey_png(const std::filesystem::path& path, const Image& img) {
 TEST(Blur, DiskMatchesDirectConvolution) {
   struct Case { int w, h, c; double radius; };
   for (const Case& k : {Case{64, 48, 1, 5.0}, Case{97, 61, 3, 7.3}, Case{33, 129, 1, 12.6}, Case{51, 51, 3, 2.2},
-                        Case{200, 13, 1, 4.0}, Case{17, 17, 3, 8.0}}) {
+                        Case{200, 13, 1, 4.0}, Case{17, 17, 3, 8.0}, Case{75, 44, 4, 6.1}, Case{40, 66, 2, 3.5},
+                        Case{23, 90, 4, 9.0}}) {
     const Image src = random_image(k.w, k.h, k.c, static_cast<std::uint64_t>(k.w * 1000 + k.h));
     const Image kernel = disk_kernel(k.radius);
     EXPECT_LE(fft_vs_direct(src, kernel), 1e-4) << k.w << "x" << k.h << "x" << k.c << " r=" << k.radius;
@@ -75,7 +77,8 @@ TEST(Blur, DiskMatchesDirectConvolution) {
 TEST(Blur, ArbitraryKernelMatchesDirectConvolution) {
   // Asymmetric, odd and even sizes: catches a flipped or off-centre kernel.
   struct Case { int w, h, c, kw, kh; };
-  for (const Case& k : {Case{80, 60, 1, 9, 5}, Case{61, 97, 3, 8, 13}, Case{45, 31, 3, 31, 31}, Case{128, 72, 1, 2, 1}}) {
+  for (const Case& k : {Case{80, 60, 1, 9, 5}, Case{61, 97, 3, 8, 13}, Case{45, 31, 3, 31, 31}, Case{128, 72, 1, 2, 1},
+                        Case{70, 52, 4, 7, 10}, Case{33, 41, 2, 5, 5}}) {
     Image kernel = random_image(k.kw, k.kh, 1, static_cast<std::uint64_t>(k.kw * 31 + k.kh));
     ASSERT_TRUE(normalize_kernel(kernel));
     const Image src = random_image(k.w, k.h, k.c, static_cast<std::uint64_t>(k.w + k.h));
@@ -148,50 +151,103 @@ TEST(Blur, DiskKernelIsUnitSumSymmetricAndRound) {
   EXPECT_EQ(k.at(3, 10), k.at(10, 3));        // diagonal symmetry
 }
 
-TEST(Blur, SameResultForAnyThreadCount) {
-  const Image src = random_image(300, 200, 3, 9);
-  const Image kernel = disk_kernel(9.5);
-  Image one = src, two = src;
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-    SoftShadowBlur blur(300, 200, 3, kernel);
-    blur.apply(one);
-  }
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    SoftShadowBlur blur(300, 200, 3, kernel);
-    blur.apply(two);
+// Blurs `src` with a fresh SoftShadowBlur inside an arena of `threads` threads.
+Image blur_with_threads(const Image& src, const Image& kernel, int threads, BorderRule border = {}) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::task_arena arena(threads);
+  Image out = src;
+  arena.execute([&] {
+    EXPECT_EQ(tbb::this_task_arena::max_concurrency(), threads);
+    SoftShadowBlur blur(src.width, src.height, src.channels, kernel, border);
+    blur.apply(out);
     Image again = src;
     blur.apply(again);  // a second frame through the same plans gives the same bits
-    EXPECT_EQ(again.data, two.data);
-  }
-  EXPECT_EQ(one.data, two.data);
+    EXPECT_EQ(again.data, out.data) << threads << " threads, " << src.channels << " channels";
+  });
+  return out;
 }
 
-TEST(Blur, EqualChannelsAreBlurredOnceWithTheSameBits) {
-  // Channels 0 and 2 equal, channel 1 different: each output channel must equal the 1-channel blur.
-  const Image a = random_image(90, 70, 1, 31), b = random_image(90, 70, 1, 32);
-  Image frame(90, 70, 3);
-  for (std::size_t i = 0; i < a.data.size(); ++i) {
-    frame.data[3 * i] = a.data[i];
-    frame.data[3 * i + 1] = b.data[i];
-    frame.data[3 * i + 2] = a.data[i];
+TEST(Blur, SameResultForAnyThreadCount) {
+  // The disk (real spectrum) and an asymmetric kernel (complex spectrum), 1, 3 and 4 channels
+  // (real units, a pair and a real unit, two pairs), 1 to 8 threads.
+  Image asym = random_image(7, 4, 1, 77);
+  ASSERT_TRUE(normalize_kernel(asym));
+  for (const Image& kernel : {disk_kernel(9.5), asym}) {
+    for (int channels : {1, 3, 4}) {
+      const Image src = random_image(300, 200, channels, 9 + static_cast<std::uint64_t>(channels));
+      const Image one = blur_with_threads(src, kernel, 1);
+      for (int threads : {2, 4, 8}) EXPECT_EQ(blur_with_threads(src, kernel, threads).data, one.data) << channels << " channels, " << threads << " threads";
+      EXPECT_LE(max_abs_diff(one, convolve_direct(src, kernel)), 1e-4);
+    }
   }
+  const Image src = random_image(130, 70, 4, 5);
+  const BorderRule constant{BlurBorder::Constant, 0.5f};
+  EXPECT_EQ(blur_with_threads(src, disk_kernel(4.0), 1, constant).data, blur_with_threads(src, disk_kernel(4.0), 4, constant).data);
+}
+
+// A frame whose channel c is a copy of planes[pick[c]].
+Image from_planes(const std::vector<Image>& planes, std::initializer_list<int> pick) {
+  Image frame(planes[0].width, planes[0].height, static_cast<int>(pick.size()));
+  for (std::size_t i = 0; i < planes[0].data.size(); ++i) {
+    int c = 0;
+    for (int p : pick) frame.data[i * pick.size() + static_cast<std::size_t>(c++)] = planes[static_cast<std::size_t>(p)].data[i];
+  }
+  return frame;
+}
+
+TEST(Blur, EqualChannelsAreBlurredOnce) {
+  // Equal channels get the same bits; each channel matches the 1-channel blur of its plane (bit
+  // for bit when the frame is grey, so it goes through the same real transform; within rounding
+  // when two distinct channels share a complex transform).
+  const std::vector<Image> planes = {random_image(90, 70, 1, 31), random_image(90, 70, 1, 32), random_image(90, 70, 1, 33)};
   const Image kernel = disk_kernel(6.5);
-  SoftShadowBlur blur3(90, 70, 3, kernel), blur1(90, 70, 1, kernel);
-  blur3.apply(frame);
-  Image a1 = a, b1 = b;
-  blur1.apply(a1);
-  blur1.apply(b1);
-  for (std::size_t i = 0; i < a.data.size(); ++i) {
-    ASSERT_EQ(frame.data[3 * i], a1.data[i]) << i;
-    ASSERT_EQ(frame.data[3 * i + 1], b1.data[i]) << i;
-    ASSERT_EQ(frame.data[3 * i + 2], a1.data[i]) << i;
+  SoftShadowBlur blur1(90, 70, 1, kernel);
+  std::vector<Image> single = planes;
+  for (Image& p : single) blur1.apply(p);
+  auto check = [&](Image frame, std::initializer_list<int> pick, bool bitwise) {
+    SoftShadowBlur blur(90, 70, frame.channels, kernel);
+    blur.apply(frame);
+    const std::vector<int> picks(pick);
+    for (std::size_t i = 0; i < planes[0].data.size(); ++i)
+      for (std::size_t c = 0; c < picks.size(); ++c) {
+        const float got = frame.data[i * picks.size() + c];
+        const float want = single[static_cast<std::size_t>(picks[c])].data[i];
+        if (bitwise) {
+          ASSERT_EQ(got, want) << i << " channel " << c;
+        } else {
+          ASSERT_NEAR(got, want, 1e-6) << i << " channel " << c;
+        }
+        for (std::size_t d = 0; d < c; ++d) {
+          if (picks[d] == picks[c]) {
+            ASSERT_EQ(got, frame.data[i * picks.size() + d]) << i << " channels " << d << ", " << c;
+          }
+        }
+      }
+  };
+  check(from_planes(planes, {0, 0, 0}), {0, 0, 0}, true);
+  check(from_planes(planes, {1, 1, 1, 1}), {1, 1, 1, 1}, true);
+  check(from_planes(planes, {0, 1, 0}), {0, 1, 0}, false);
+  check(from_planes(planes, {2, 0, 2, 1}), {2, 0, 2, 1}, false);
+  check(from_planes(planes, {0, 1, 1, 1}), {0, 1, 1, 1}, false);
+}
+
+TEST(Blur, ResultDoesNotDependOnEarlierFrames) {
+  // apply() first tries the last frame's grouping of equal channels; a frame must come out the
+  // same whatever came before it.
+  const std::vector<Image> planes = {random_image(64, 40, 1, 41), random_image(64, 40, 1, 42), random_image(64, 40, 1, 43)};
+  const Image kernel = disk_kernel(3.2);
+  const std::vector<Image> frames = {from_planes(planes, {0, 1, 2, 0}), from_planes(planes, {1, 1, 1, 1}),
+                                     from_planes(planes, {0, 1, 2, 0}), from_planes(planes, {2, 0, 1, 2}),
+                                     from_planes(planes, {0, 0, 1, 1})};
+  SoftShadowBlur reused(64, 40, 4, kernel);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    Image a = frames[f], b = frames[f];
+    reused.apply(a);
+    SoftShadowBlur fresh(64, 40, 4, kernel);
+    fresh.apply(b);
+    EXPECT_EQ(a.data, b.data) << "frame " << f;
+    EXPECT_LE(max_abs_diff(a, convolve_direct(frames[f], kernel)), 1e-4) << "frame " << f;
   }
-  Image grey(90, 70, 3);
-  for (std::size_t i = 0; i < grey.data.size(); ++i) grey.data[i] = a.data[i / 3];
-  blur3.apply(grey);
-  for (std::size_t i = 0; i < grey.data.size(); ++i) ASSERT_EQ(grey.data[i], a1.data[i / 3]) << i;
 }
 
 TEST(Blur, FftFriendlySizes) {
