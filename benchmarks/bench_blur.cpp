@@ -52,8 +52,9 @@ static void BM_BlurDisk1080p(benchmark::State& state) {
   state.counters["padded_w"] = blur.padded_width();
   state.counters["padded_h"] = blur.padded_height();
 }
-// Args: channels, threads, grey (equal channels).
+// Args: channels, threads, grey (equal channels). 4 channels: layer compositing (RGBA).
 BENCHMARK(BM_BlurDisk1080p)->Args({1, 1, 0})->Args({1, 2, 0})->Args({3, 1, 0})->Args({3, 2, 0})->Args({3, 2, 1})
+    ->Args({4, 2, 0})
     ->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Slow: a few iterations only. Also reports the FFT blur's largest deviation from it.

@@ -88,8 +88,10 @@ TEST(Blur, ArbitraryKernelMatchesDirectConvolution) {
 }
 
 TEST(Blur, LargeFrameStaysWithinTolerance) {
-  const Image src = random_image(640, 360, 1, 11);
-  EXPECT_LE(fft_vs_direct(src, disk_kernel(12.0)), 1e-4);
+  for (int channels : {1, 3, 4}) {
+    const Image src = random_image(640, 360, channels, 11);
+    EXPECT_LE(fft_vs_direct(src, disk_kernel(12.0)), 1e-5) << channels << " channels";
+  }
 }
 
 TEST(Blur, UnitSumKeepsAConstantImageConstantUpToTheBorders) {

@@ -1,18 +1,20 @@
 // Frequency-domain convolution, hand-split into 1-D passes so that TBB can run them and the
-// result does not depend on the thread count (see blur.h):
-//   1. rows: de-interleave every channel of a frame row into padded lines in one read of the row,
-//      r2c each line into that channel's spectrum array, which holds the frame's rows only. A
-//      line equal to an earlier channel's line is not transformed (its spectrum row would be the
-//      same bits); the row remembers which channel to read instead, and a channel equal to an
-//      earlier one in every row is not blurred at all but written from that one (grey frames).
-//   2. columns, in blocks of kBlock adjacent frequencies: gather the block's rows into a
-//      contiguous scratch in cache (the padding rows above and below the frame are made there,
-//      from the edge rows or the constant border's spectrum row, or zero), c2c forward, multiply
-//      by the kernel's spectrum, c2c inverse, and scatter back only the rows that survive the crop;
-//   3. rows again, those of the frame: c2r each distinct channel and interleave the kept pixels
-//      of every channel into the frame in one write of the row.
-// The kernel's spectrum goes through the same row and column plans, once. A kernel that is
-// point-symmetric about its centre (the disk) has a real spectrum, kept as real numbers only.
+// result does not depend on the thread count (see blur.h). The frame's distinct channels are
+// grouped into units: two channels a, b share one complex transform of a + i b (the kernel is
+// real, so its blur is blur(a) + i blur(b)); a channel left over is a real unit, whose rows go
+// through the same complex plan two at a time and are taken apart into half spectra.
+//   1. rows, two at a time: de-interleave and pad every channel of the frame row in one read,
+//      (while channels may still be equal, compare them bit for bit as padded lines), and
+//      transform each unit's rows into its spectrum array, which holds the frame's rows only;
+//   2. columns, in blocks of kBlock adjacent frequencies of one unit: gather the block's rows,
+//      transposed, into a scratch that stays in L2 (the padding rows above and below the frame are
+//      made there, from the edge rows, the constant border's spectrum row, or zero), c2c forward
+//      out of place, multiply by the kernel's spectrum, c2c back, and scatter only the rows that
+//      survive the crop;
+//   3. rows again: back-transform each unit's rows and write the kept pixels of its channels
+//      into the frame; channels equal to an earlier one are copied from it.
+// The kernel's spectrum goes through the complex row plan and the column plans, once. A kernel
+// that is point-symmetric about its centre (the disk) has a real spectrum, kept as floats only.
 #include <fftw3.h>
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
@@ -34,9 +36,10 @@ namespace lp {
 
 namespace {
 
-// Complex columns per block: the scratch (padded height x kBlock complex, 590 KB at 1152) stays in
-// a core's L2 through gather, both transforms, the product and the scatter, and each gathered row
-// is 512 contiguous bytes.
+// Complex columns per block: the scratch (two halves of padded height x kBlock complex, 295 KB at
+// 1152) stays in a core's L2 through gather, both transforms, the product and the scatter; each
+// gathered row is 128 contiguous bytes (16 was at least as fast as 8, 32 and 64 in a
+// micro-benchmark of this pass).
 constexpr int kBlock = 16;
 constexpr int kMaxChannels = 4;
 
