@@ -86,7 +86,7 @@ static void BM_LayeredMasks(benchmark::State& state) {
   SoftShadowBlur near_blur(far.width, far.height, layer_blur_channels(job.layers[1], 1), disk_kernel(10.0));
   job.layers[0].blur = &far_blur;
   job.layers[1].blur = &near_blur;
-  job.frames = 60;
+  job.frames = 150;  // as a 5 s clip: the motion's set-up (excitations) is paid once per clip
   const double cpu0 = cpu_seconds(RUSAGE_SELF);
   for (auto _ : state) run_animation(job);
   const double cpu = cpu_seconds(RUSAGE_SELF) - cpu0;
