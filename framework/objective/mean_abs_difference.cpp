@@ -92,9 +92,7 @@ double MeanAbsDifference::evaluate(const Pattern& pattern, Scratch& s) const {
 std::vector<std::uint8_t> render_mask(const Pattern& pattern, const ShapeSet& shapes, RasterScratch& scratch) {
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(pattern.width) * pattern.height, 0);
   const int w = pattern.width;
-  auto span = [&](int y, int x0, int x1) {
-    std::fill(mask.begin() + static_cast<std::ptrdiff_t>(y) * w + x0, mask.begin() + static_cast<std::ptrdiff_t>(y) * w + x1, 1);
-  };
+  auto span = [&](int y, int x0, int x1) { fill_span_bytes(mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
   for (const auto& inst : pattern.instances)
     rasterize_instance(*shapes[inst.shape], inst, pattern.width, pattern.height, scratch, span);
   return mask;

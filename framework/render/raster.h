@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Core>
@@ -215,6 +216,32 @@ PixelBounds project_points(const Shape& shape, const Instance& inst, int width, 
 inline PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s) {
   s.screen.resize(shape.mesh.positions.size());
   return project_points(shape, inst, width, height, s.screen.data());
+}
+
+// Sets bytes [0, n) of p to v, n >= 1, inline: a memset call per span would make the rasterizer
+// spill its registers around every call. Overlapping stores cover the ends.
+inline void fill_span_bytes(std::uint8_t* p, int n, std::uint8_t v) {
+  const std::uint64_t v8 = 0x0101010101010101ull * v;
+  const std::uint32_t v4 = static_cast<std::uint32_t>(v8);
+  if (n >= 8) {
+    int i = 0;
+    for (; i + 16 <= n; i += 16) {
+      std::memcpy(p + i, &v8, 8);
+      std::memcpy(p + i + 8, &v8, 8);
+    }
+    if (i + 8 <= n) {
+      std::memcpy(p + i, &v8, 8);
+      i += 8;
+    }
+    if (i < n) std::memcpy(p + n - 8, &v8, 8);
+  } else if (n >= 4) {
+    std::memcpy(p, &v4, 4);
+    std::memcpy(p + n - 4, &v4, 4);
+  } else {
+    p[0] = v;
+    p[n - 1] = v;
+    p[n >> 1] = v;
+  }
 }
 
 // Rasterizes one instance: span(y, x0, x1) for every covered run of pixels.
