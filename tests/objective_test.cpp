@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "framework/core/rng.h"
 #include "framework/objective/difference_map.h"
@@ -87,6 +88,70 @@ TEST(Objective, CellIndicesEqualBruteForceMeans) {
       ASSERT_NEAR(c.instance[i], brute(x0, y0, x1, y1), 1e-9);
     }
   }
+}
+
+// The fused path (mask into the scratch, four-row SSE2 sweep, corners only) against the full
+// table of DifferenceMap: equal bit for bit, for sizes that leave column and row remainders
+// (w, h mod 4), cells larger than the image, instance cells clipped at or beyond the borders,
+// and a scratch reused across sizes and patterns.
+// Values spread over 40 binary orders of magnitude, so partial sums in double round and any
+// change in the order of the additions shows in the last bits (random_guide's values, multiples
+// of about 2^-32, sum exactly at these sizes).
+Image rounding_guide(int w, int h, std::uint64_t seed) {
+  Image g(w, h, 1);
+  Stream rng(seed, 0, 1, Purpose::Test);
+  for (auto& v : g.data) v = static_cast<float>(std::ldexp(rng.uniform(), -static_cast<int>(rng.below(40))));
+  return g;
+}
+
+TEST(Objective, FusedCellIndicesEqualTheTablePathExactly) {
+  const ShapeSet shapes = test::builtin_shapes();
+  CellScratch scratch;
+  struct Case {
+    int w, h, count;
+    double lo, hi, factor;
+    int cell;
+  };
+  const Case cases[] = {{83, 57, 60, 3, 25, 1.5, 7},  {97, 61, 120, 2, 30, 1.0, 16}, {64, 64, 40, 5, 20, 0.7, 32},
+                        {5, 3, 4, 1, 6, 1.0, 1},        {3, 7, 3, 1, 4, 2.0, 2},        {130, 9, 50, 2, 15, 1.0, 100},
+                        {83, 57, 0, 3, 25, 1.0, 7},     {40, 41, 30, 20, 60, 3.0, 9},   {83, 57, 200, 3, 25, 1.5, 7},
+                        {97, 61, 120, 2, 30, 1.0, 3},   {200, 150, 300, 4, 40, 1.0, 5},
+                        {150, 100, 12, 60, 140, 1.0, 16}};  // spans over 64 pixels, several mask words
+  std::uint64_t seed = 11;
+  for (const Case& k : cases) {
+    ++seed;
+    const Image guide = seed % 2 ? random_guide(k.w, k.h, seed) : rounding_guide(k.w, k.h, seed);
+    Pattern p = test::random_pattern(k.w, k.h, k.count, k.lo, k.hi, seed);
+    if (!p.instances.empty()) p.instances[0].x = -3.0;  // a cell that clips to nothing
+    RasterScratch rs;
+    DifferenceMap map;
+    map.compute(guide, render_mask(p, shapes, rs));
+    const CellIndices want = compute_cell_indices(map, p, k.cell, k.factor);
+    CellIndices got;
+    compute_cell_indices(guide, p, shapes, k.cell, k.factor, scratch, got);
+    ASSERT_EQ(got.cell_size, want.cell_size);
+    ASSERT_EQ(got.columns, want.columns);
+    ASSERT_EQ(got.rows, want.rows);
+    ASSERT_EQ(got.lattice.size(), want.lattice.size());
+    ASSERT_EQ(got.instance.size(), want.instance.size());
+    for (std::size_t i = 0; i < want.lattice.size(); ++i)
+      ASSERT_EQ(got.lattice[i], want.lattice[i]) << k.w << "x" << k.h << " lattice cell " << i;
+    for (std::size_t i = 0; i < want.instance.size(); ++i)
+      ASSERT_EQ(got.instance[i], want.instance[i]) << k.w << "x" << k.h << " instance " << i;
+    // The scratch's mask is left clear: a second call on the same pattern gives the same bits.
+    CellIndices again;
+    compute_cell_indices(guide, p, shapes, k.cell, k.factor, scratch, again);
+    ASSERT_EQ(again.lattice, got.lattice);
+    ASSERT_EQ(again.instance, got.instance);
+  }
+}
+
+TEST(Objective, FusedCellIndicesRefuseAGuideOfAnotherSize) {
+  const ShapeSet shapes = test::builtin_shapes();
+  CellScratch scratch;
+  CellIndices c;
+  const Pattern p = test::random_pattern(20, 10, 3, 2, 5, 1);
+  EXPECT_THROW(compute_cell_indices(random_guide(20, 11, 1), p, shapes, 4, 1.0, scratch, c), std::invalid_argument);
 }
 
 }  // namespace

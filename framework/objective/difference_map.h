@@ -7,6 +7,7 @@
 
 #include "framework/image/image.h"
 #include "framework/pattern/pattern.h"
+#include "framework/render/raster.h"
 #include "framework/shape/shape.h"
 
 namespace lp {
@@ -45,6 +46,34 @@ struct CellIndices {
 
 CellIndices compute_cell_indices(const DifferenceMap& map, const Pattern& pattern, int cell_size,
                                  double instance_cell_factor = 1.0);
+
+// Working memory of the fused compute_cell_indices below: sized on first use, then reused, so
+// a call allocates nothing once the image size and instance count have been seen.
+struct CellScratch {
+  RasterScratch raster;
+  std::vector<std::uint64_t> mask;  // binary render, one bit per pixel, rows of (w + 63) / 64 + 1
+                                    // words; all zero between calls (rows are cleared as swept)
+  bool mask_clean = false;          // false until a call has swept (and so cleared) every row
+  std::vector<double> rows;        // 4 rolling rows of the summed-area table, (w + 1) each
+  std::vector<double> corners;     // the lattice's corner values, (rows + 1) x (columns + 1)
+  struct Cell {
+    int x0, y0, x1, y1;
+    double t00, t10, t01, t11;  // table at (x0, y0), (x1, y0), (x0, y1), (x1, y1)
+  };
+  std::vector<Cell> cells;            // one per instance
+  std::vector<int> lattice_row;       // per table row: its index among the lattice's corner rows, or -1
+  std::vector<int> bucket_start;      // per table row: first of its entries in `bucket`
+  std::vector<std::uint32_t> bucket;  // instance cell corner rows: 2 i (top) or 2 i + 1 (bottom)
+};
+
+// The same indices, bit for bit, as compute_cell_indices(map, pattern, ...) with map computed
+// from render_mask(pattern, shapes), in one pass and without the full table: the mask is
+// rendered into the scratch as bits, then R's summed-area table is swept four rows at a time
+// (the rows' running sums in SSE2 lanes, every addition in the order DifferenceMap::compute makes
+// it) and only the table values at the cells' corners are kept. `guide` is 1-channel at the pattern's
+// size. Does not compute z (the objective's evaluate() does that).
+void compute_cell_indices(const Image& guide, const Pattern& pattern, const ShapeSet& shapes, int cell_size,
+                          double instance_cell_factor, CellScratch& scratch, CellIndices& out);
 
 // The instance cell of one instance, clipped: [x0, x1) x [y0, y1).
 void instance_cell(const Instance& inst, double instance_cell_factor, int width, int height, int& x0, int& y0, int& x1,

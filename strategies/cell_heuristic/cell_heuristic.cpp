@@ -108,8 +108,7 @@ CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& optio
     : o_(options), perturbation_(options.perturbation()), guide_(guide), shapes_(shapes), seed_(seed) {}
 
 void CellHeuristicProposer::prepare(const Pattern& reference, double) {
-  map_.compute(guide_, render_mask(reference, shapes_, raster_));
-  cells_ = compute_cell_indices(map_, reference, o_.cell_size, o_.instance_cell_factor);
+  compute_cell_indices(guide_, reference, shapes_, o_.cell_size, o_.instance_cell_factor, cell_scratch_, cells_);
   p_delete_.resize(cells_.instance.size());
   for (std::size_t i = 0; i < cells_.instance.size(); ++i) p_delete_[i] = delete_probability(cells_.instance[i], o_.lambda_del);
   creatable_.clear();

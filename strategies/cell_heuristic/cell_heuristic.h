@@ -82,8 +82,7 @@ class CellHeuristicProposer final : public Proposer {
   const Image& guide_;
   const ShapeSet& shapes_;
   std::uint64_t seed_;
-  RasterScratch raster_;
-  DifferenceMap map_;
+  CellScratch cell_scratch_;
   CellIndices cells_;
   std::vector<double> p_delete_;     // per reference instance
   std::vector<Creatable> creatable_;  // lattice cells with g > lambda_cre
