@@ -1,5 +1,5 @@
-// Speed of the core (issue: foundation): render + score one candidate of W1, and the cell
-// heuristics (difference table and every g_i) of W1. Reports ns per covered pixel.
+// Speed of the core (issue #2): render + score one candidate of W1, and the cell heuristics
+// (binary mask, R, its summed-area table and every g_i) of W1. Reports ns per covered pixel.
 #include <benchmark/benchmark.h>
 
 #include "benchmarks/workloads.h"
@@ -35,7 +35,22 @@ static void BM_W1_RenderAndScore(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_RenderAndScore)->Unit(benchmark::kMicrosecond);
 
+// What the cell heuristic runs once per reference: the fused path (binary mask into the scratch,
+// R and its summed-area table swept four rows at a time, every lattice and instance g_i).
 static void BM_W1_CellIndices(benchmark::State& state) {
+  const auto w = bench::w1();
+  CellScratch scratch;
+  CellIndices cells;
+  for (auto _ : state) {
+    compute_cell_indices(w.guide, w.pattern, w.shapes, 32, 1.0, scratch, cells);
+    benchmark::DoNotOptimize(cells.lattice.data());
+  }
+}
+BENCHMARK(BM_W1_CellIndices)->Unit(benchmark::kMicrosecond);
+
+// The same indices the old way (and the way `lightplan score` still goes): render_mask, the
+// full DifferenceMap table with z, then compute_cell_indices from the table.
+static void BM_W1_CellIndicesViaTable(benchmark::State& state) {
   const auto w = bench::w1();
   RasterScratch rs;
   DifferenceMap map;
@@ -46,7 +61,7 @@ static void BM_W1_CellIndices(benchmark::State& state) {
     benchmark::DoNotOptimize(cells.lattice.data());
   }
 }
-BENCHMARK(BM_W1_CellIndices)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_W1_CellIndicesViaTable)->Unit(benchmark::kMicrosecond);
 
 static void BM_W1_CellIndicesTableOnly(benchmark::State& state) {
   const auto w = bench::w1();
@@ -61,4 +76,20 @@ static void BM_W1_CellIndicesTableOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_CellIndicesTableOnly)->Unit(benchmark::kMicrosecond);
 
+}  // namespace lp
+
+namespace lp {
+// The rasterizer alone: every instance's spans of W1, consumed by a counter.
+static void BM_W1_RasterOnly(benchmark::State& state) {
+  const auto w = bench::w1();
+  RasterScratch rs;
+  for (auto _ : state) {
+    long n = 0;
+    for (const auto& inst : w.pattern.instances)
+      rasterize_instance(*w.shapes[inst.shape], inst, w.pattern.width, w.pattern.height, rs,
+                         [&](int, int x0, int x1) { n += x1 - x0; });
+    benchmark::DoNotOptimize(n);
+  }
+}
+BENCHMARK(BM_W1_RasterOnly)->Unit(benchmark::kMicrosecond);
 }  // namespace lp
