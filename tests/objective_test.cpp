@@ -35,6 +35,24 @@ TEST(Objective, FusedZEqualsBruteForce) {
   }
 }
 
+// The 16-bit epoch wraps every 65,535 evaluations: the stamps are cleared then, and scores across
+// the wrap equal those of a fresh scratch.
+TEST(Objective, EpochWrapKeepsScores) {
+  const ShapeSet shapes = test::builtin_shapes();
+  const Image guide = random_guide(61, 47, 9);
+  MeanAbsDifference obj(guide, shapes);
+  const Pattern a = test::random_pattern(61, 47, 30, 3, 20, 1), b = test::random_pattern(61, 47, 30, 3, 20, 2);
+  Scratch fresh;
+  const double za = obj.evaluate(a, fresh), zb = obj.evaluate(b, fresh);
+  Scratch s;
+  obj.evaluate(a, s);
+  s.epoch = 65533;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(obj.evaluate(i % 2 ? b : a, s), i % 2 ? zb : za) << "evaluation " << i << " after epoch 65533";
+  }
+  EXPECT_LT(s.epoch, 10);
+}
+
 TEST(Objective, EmptyPatternScoresTheGuideMeanAndFullCoverScoresItsComplement) {
   const Image guide = random_guide(50, 40, 3);
   double mean = 0;

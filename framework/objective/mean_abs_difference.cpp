@@ -17,31 +17,32 @@ constexpr std::size_t kPad = 8;  // slack after the stamp and weight buffers for
 // Sums wt[x] over x in [x0, x1) where st[x] != epoch, and stamps those pixels. Four fixed SIMD
 // lanes (SSE2 is baseline x86-64): a plain loop stays scalar because of the conditional store,
 // and the lane order depends only on the span, so results do not depend on the thread.
-inline float accumulate_uncovered(std::uint32_t* st, const float* wt, int x0, int x1, std::uint32_t epoch) {
+inline float accumulate_uncovered(std::uint16_t* st, const float* wt, int x0, int x1, std::uint16_t epoch) {
   int x = x0;
   float sum = 0.0f;
 #if defined(__SSE2__)
-  const __m128i e = _mm_set1_epi32(static_cast<int>(epoch));
+  const __m128i e = _mm_set1_epi16(static_cast<short>(epoch));
   // Two accumulators: one add's latency would otherwise bound the loop.
   __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
   for (; x + 8 <= x1; x += 8) {
-    const __m128i s0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x));
-    const __m128i s1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x + 4));
-    acc0 = _mm_add_ps(acc0, _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s0, e)), _mm_loadu_ps(wt + x)));
-    acc1 = _mm_add_ps(acc1, _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s1, e)), _mm_loadu_ps(wt + x + 4)));
+    // Eight 16-bit stamps compared at once, widened to two 4-lane float masks.
+    const __m128i covered = _mm_cmpeq_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x)), e);
+    acc0 = _mm_add_ps(acc0, _mm_andnot_ps(_mm_castsi128_ps(_mm_unpacklo_epi16(covered, covered)), _mm_loadu_ps(wt + x)));
+    acc1 = _mm_add_ps(acc1, _mm_andnot_ps(_mm_castsi128_ps(_mm_unpackhi_epi16(covered, covered)), _mm_loadu_ps(wt + x + 4)));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x), e);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x + 4), e);
   }
   // The last 1..7 pixels as up to two 4-lane steps masked to the span: lanes past x1 keep their
   // stamp and add nothing. Both buffers are padded by kPad so these reads stay inside them.
   while (x < x1) {
     const __m128i lane = _mm_add_epi32(_mm_set1_epi32(x), _mm_setr_epi32(0, 1, 2, 3));
     const __m128i in_span = _mm_cmpgt_epi32(_mm_set1_epi32(x1), lane);
-    const __m128i s0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(st + x));
-    const __m128 take = _mm_andnot_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(s0, e)), _mm_castsi128_ps(in_span));
+    const __m128i in_span16 = _mm_packs_epi32(in_span, in_span);  // -1 / 0 per 16-bit lane
+    const __m128i s0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(st + x));
+    const __m128i covered = _mm_cmpeq_epi16(s0, e);
+    const __m128 take = _mm_andnot_ps(_mm_castsi128_ps(_mm_unpacklo_epi16(covered, covered)), _mm_castsi128_ps(in_span));
     acc1 = _mm_add_ps(acc1, _mm_and_ps(take, _mm_loadu_ps(wt + x)));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(st + x),
-                     _mm_or_si128(_mm_and_si128(in_span, e), _mm_andnot_si128(in_span, s0)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(st + x),
+                     _mm_or_si128(_mm_and_si128(in_span16, e), _mm_andnot_si128(in_span16, s0)));
     x += 4;
   }
   alignas(16) float lanes[4];
@@ -73,11 +74,11 @@ double MeanAbsDifference::evaluate(const Pattern& pattern, Scratch& s) const {
     s.stamp.assign(n + kPad, 0);
     s.epoch = 0;
   }
-  if (++s.epoch == 0) {  // wrapped after 2^32 evaluations: old stamps would alias
+  if (++s.epoch == 0) {  // wrapped after 2^16 evaluations: old stamps would alias
     std::fill(s.stamp.begin(), s.stamp.end(), 0);
     s.epoch = 1;
   }
-  const std::uint32_t epoch = s.epoch;
+  const std::uint16_t epoch = s.epoch;
   double covered = 0.0;
   const int w = width_;
   auto span = [&](int y, int x0, int x1) {

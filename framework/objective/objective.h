@@ -13,8 +13,10 @@ namespace lp {
 // Per-thread working memory for evaluations: allocated once, reused for every candidate.
 struct Scratch {
   RasterScratch raster;
-  std::vector<std::uint32_t> stamp;  // "covered in evaluation number epoch" per pixel
-  std::uint32_t epoch = 0;
+  // "Covered in evaluation number epoch" per pixel. 16 bits: half the memory traffic of 32, for
+  // one clear of the buffer every 65,535 evaluations.
+  std::vector<std::uint16_t> stamp;
+  std::uint16_t epoch = 0;
 };
 
 class Objective {
