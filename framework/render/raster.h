@@ -15,6 +15,10 @@
 
 #include <Eigen/Core>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
 
@@ -62,7 +66,18 @@ inline int first_col(double x) { return ceil_to_int(x - 0.5); }
 
 template <class SpanFn>
 inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
+#if defined(__SSE2__)
+  // first_col of both ends at once, the same operations lane by lane: clamp (NaN to the low
+  // end, as ceil_to_int), truncate, add 1 where the truncation is below the value.
+  __m128d v = _mm_sub_pd(_mm_set_pd(xb, xa), _mm_set1_pd(0.5));
+  v = _mm_min_pd(_mm_max_pd(v, _mm_set1_pd(-1e9)), _mm_set1_pd(1e9));
+  const __m128i t = _mm_cvttpd_epi32(v);
+  const __m128i below = _mm_shuffle_epi32(_mm_castpd_si128(_mm_cmplt_pd(_mm_cvtepi32_pd(t), v)), 0x08);
+  const __m128i c = _mm_sub_epi32(t, below);
+  int x0 = _mm_cvtsi128_si32(c), x1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1));
+#else
   int x0 = first_col(xa), x1 = first_col(xb);
+#endif
   x0 = std::max(x0, 0);
   x1 = std::min(x1, width);
   if (x1 > x0) span(y, x0, x1);
