@@ -81,12 +81,21 @@ double MeanAbsDifference::evaluate(const Pattern& pattern, Scratch& s) const {
   const std::uint16_t epoch = s.epoch;
   double covered = 0.0;
   const int w = width_;
-  auto span = [&](int y, int x0, int x1) {
-    covered += accumulate_uncovered(s.stamp.data() + static_cast<std::size_t>(y) * w,
-                                    weight_.data() + static_cast<std::size_t>(y) * w, x0, x1, epoch);
-  };
-  for (const auto& inst : pattern.instances)
-    rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
+  std::uint16_t* const stamp = s.stamp.data();
+  const float* const weight = weight_.data();
+  // Spans are collected first, an instance at a time, and summed after: interleaved with the
+  // rasterizer's per-row work, the span loop ran at about half its speed alone. Same spans, same
+  // order, same sums.
+  auto& spans = s.spans;
+  auto collect = [&](int y, int x0, int x1) { spans.push_back({y, x0, x1}); };
+  for (const auto& inst : pattern.instances) {
+    spans.clear();
+    rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, collect);
+    for (const auto& sp : spans) {
+      const std::size_t row = static_cast<std::size_t>(sp.y) * w;
+      covered += accumulate_uncovered(stamp + row, weight + row, sp.x0, sp.x1, epoch);
+    }
+  }
   return std::clamp((sum_guide_ + covered) / static_cast<double>(n), 0.0, 1.0);
 }
 

@@ -17,6 +17,10 @@ struct Scratch {
   // one clear of the buffer every 65,535 evaluations.
   std::vector<std::uint16_t> stamp;
   std::uint16_t epoch = 0;
+  struct Span {
+    int y, x0, x1;
+  };
+  std::vector<Span> spans;  // one instance's spans, between rasterizing and summing them
 };
 
 class Objective {
