@@ -227,12 +227,20 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
   if (s.mask.size() != words * h || !s.mask_clean) s.mask.assign(words * h, 0);
   s.mask_clean = false;
   std::uint64_t* mask = s.mask.data();
-  for (const auto& inst : pattern.instances)
-    rasterize_instance(*shapes[inst.shape], inst, w, h, s.raster, [&](int y, int x0, int x1) {
-      std::uint64_t* row = mask + static_cast<std::size_t>(y) * words;
-      for (; x1 - x0 > 64; x0 += 64) set_bits(row, x0, 64);
-      set_bits(row, x0, x1 - x0);
-    });
+  // An instance's spans are collected, then set (as in MeanAbsDifference::evaluate: the two loops
+  // run faster apart than fused).
+  auto& spans = s.spans;
+  auto collect = [&](int y, int x0, int x1) { spans.push_back({y, x0, x1}); };
+  for (const auto& inst : pattern.instances) {
+    spans.clear();
+    rasterize_instance(*shapes[inst.shape], inst, w, h, s.raster, collect);
+    for (const auto& sp : spans) {
+      std::uint64_t* row = mask + static_cast<std::size_t>(sp.y) * words;
+      int x0 = sp.x0;
+      for (; sp.x1 - x0 > 64; x0 += 64) set_bits(row, x0, 64);
+      set_bits(row, x0, sp.x1 - x0);
+    }
+  }
 
   // Which table values the cells need: the lattice's corner rows, and each instance cell's top
   // and bottom row (bucketed by row, a counting sort).

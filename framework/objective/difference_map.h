@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framework/image/image.h"
+#include "framework/objective/objective.h"
 #include "framework/pattern/pattern.h"
 #include "framework/render/raster.h"
 #include "framework/shape/shape.h"
@@ -51,6 +52,7 @@ CellIndices compute_cell_indices(const DifferenceMap& map, const Pattern& patter
 // a call allocates nothing once the image size and instance count have been seen.
 struct CellScratch {
   RasterScratch raster;
+  std::vector<Scratch::Span> spans;  // one instance's spans
   std::vector<std::uint64_t> mask;  // binary render, one bit per pixel, rows of (w + 63) / 64 + 1
                                     // words; all zero between calls (rows are cleared as swept)
   bool mask_clean = false;          // false until a call has swept (and so cleared) every row
