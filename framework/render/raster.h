@@ -10,9 +10,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Core>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
@@ -61,7 +66,18 @@ inline int first_col(double x) { return ceil_to_int(x - 0.5); }
 
 template <class SpanFn>
 inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
+#if defined(__SSE2__)
+  // first_col of both ends at once, the same operations lane by lane: clamp (NaN to the low
+  // end, as ceil_to_int), truncate, add 1 where the truncation is below the value.
+  __m128d v = _mm_sub_pd(_mm_set_pd(xb, xa), _mm_set1_pd(0.5));
+  v = _mm_min_pd(_mm_max_pd(v, _mm_set1_pd(-1e9)), _mm_set1_pd(1e9));
+  const __m128i t = _mm_cvttpd_epi32(v);
+  const __m128i below = _mm_shuffle_epi32(_mm_castpd_si128(_mm_cmplt_pd(_mm_cvtepi32_pd(t), v)), 0x08);
+  const __m128i c = _mm_sub_epi32(t, below);
+  int x0 = _mm_cvtsi128_si32(c), x1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1));
+#else
   int x0 = first_col(xa), x1 = first_col(xb);
+#endif
   x0 = std::max(x0, 0);
   x1 = std::min(x1, width);
   if (x1 > x0) span(y, x0, x1);
@@ -215,6 +231,32 @@ PixelBounds project_points(const Shape& shape, const Instance& inst, int width, 
 inline PixelBounds project_instance(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s) {
   s.screen.resize(shape.mesh.positions.size());
   return project_points(shape, inst, width, height, s.screen.data());
+}
+
+// Sets bytes [0, n) of p to v, n >= 1, inline: a memset call per span would make the rasterizer
+// spill its registers around every call. Overlapping stores cover the ends.
+inline void fill_span_bytes(std::uint8_t* p, int n, std::uint8_t v) {
+  const std::uint64_t v8 = 0x0101010101010101ull * v;
+  const std::uint32_t v4 = static_cast<std::uint32_t>(v8);
+  if (n >= 8) {
+    int i = 0;
+    for (; i + 16 <= n; i += 16) {
+      std::memcpy(p + i, &v8, 8);
+      std::memcpy(p + i + 8, &v8, 8);
+    }
+    if (i + 8 <= n) {
+      std::memcpy(p + i, &v8, 8);
+      i += 8;
+    }
+    if (i < n) std::memcpy(p + n - 8, &v8, 8);
+  } else if (n >= 4) {
+    std::memcpy(p, &v4, 4);
+    std::memcpy(p + n - 4, &v4, 4);
+  } else {
+    p[0] = v;
+    p[n - 1] = v;
+    p[n >> 1] = v;
+  }
 }
 
 // Rasterizes one instance: span(y, x0, x1) for every covered run of pixels.
