@@ -11,7 +11,12 @@
 #include <functional>
 #include <map>
 
+#include "framework/animate/animation_options.h"
+#include "framework/animate/frame_options.h"
 #include "framework/core/error.h"
+#include "framework/core/scene_layers.h"
+#include "framework/optimize/config.h"
+#include "framework/post/blur.h"
 #include "framework/core/json_reader.h"
 #include "framework/image/guide.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -21,6 +26,7 @@
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/shape.h"
 #include "tests/support/image_fixtures.h"
+#include "strategies/registry.h"
 #include "tests/support/test_support.h"
 
 namespace lp {
@@ -81,6 +87,21 @@ void replay_pattern(const std::string& bytes) {
 
 void replay_json(const std::string& bytes) { (void)parse_json_text(bytes, "regression.json"); }
 
+// fuzz/config_fuzzer.cpp: every reader a config's layers go through.
+void replay_config(const std::string& bytes) {
+  const Json doc = parse_json_text(bytes, "regression.json");
+  if (!doc.is_object()) return;
+  const fs::path base = "/nonexistent-lightplan-regression";
+  for (const LayerConfig& layer : expand_layers(doc, "regression.json")) {
+    const RunConfig cfg = read_run_config(layer.doc, layer.source, base);
+    (void)make_pipeline(cfg.strategy, layer.source, "/strategy");
+    ObjectReader root(layer.doc, layer.source, "");
+    (void)parse_animation_options(root.find("animation"), layer.source, cfg.seed);
+    (void)parse_frame_options(root.find("frames"), layer.source);
+    if (const Json* b = root.find("blur"); b && !b->is_null()) (void)parse_blur_options(*b, layer.source, "/blur", base);
+  }
+}
+
 const std::map<std::string, std::function<void(const std::string&)>>& replayers() {
   static const std::map<std::string, std::function<void(const std::string&)>> m = {
       {"guide_png", [](const std::string& b) { replay_guide(b, ".png"); }},
@@ -91,6 +112,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& replayers(
       {"glb", [](const std::string& b) { replay_gltf(b, "regression.glb"); }},
       {"pattern", replay_pattern},
       {"json", replay_json},
+      {"config", replay_config},
   };
   return m;
 }
