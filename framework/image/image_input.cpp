@@ -182,12 +182,36 @@ OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
   return img;
 }
 
+namespace {
+// OIIO 2.4's IOMemReader trusts every offset a decoder asks for. OpenEXR seeks to what a file's
+// chunk offset table says, and a crafted negative offset made it copy from before the buffer (a
+// heap over-read found by fuzz_guide_exr, docs/fuzzing.md finding 3); an offset past the end
+// would underflow its remaining-bytes count. Here both read nothing, so the decoder fails cleanly.
+class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
+ public:
+  using IOMemReader::IOMemReader;
+  bool seek(int64_t offset) override {
+    if (offset < 0 || offset > static_cast<int64_t>(size())) return false;
+    m_pos = offset;
+    return true;
+  }
+  size_t read(void* buf, size_t n) override {
+    if (m_pos < 0 || m_pos > static_cast<int64_t>(size())) return 0;
+    return IOMemReader::read(buf, n);
+  }
+  size_t pread(void* buf, size_t n, int64_t offset) override {
+    if (offset < 0 || offset > static_cast<int64_t>(size())) return 0;
+    return IOMemReader::pread(buf, n, offset);
+  }
+};
+}  // namespace
+
 OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string& name, int max_side) {
   OpenedImage img;
   img.name_ = name;
   if (bytes.empty()) fail_input(name, "is empty (0 bytes), expected an image");
   check_exr_memory(bytes, max_side, name);
-  img.proxy_ = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
+  img.proxy_ = std::make_unique<BoundedMemReader>(bytes.data(), bytes.size());
 
   OIIO::ImageSpec config = reader_config();
   void* proxy_ptr = img.proxy_.get();
