@@ -268,6 +268,7 @@ TEST_F(FaultOutput, ARunFileOverTheFileSizeLimitIsAnOutputErrorNotACrash) {
                                                  "--guide", (dir / "guide.png").string(), "--quiet", "-o",
                                                  (dir / "run.h5").string(), "--force"});
     expect_output_error(r, (dir / "run.h5").string() + ": ", "HDF5: cannot");
+    EXPECT_NE(r.err.find("(File too large)"), std::string::npos) << r.err;  // HDF5's reason, on the one line
     EXPECT_FALSE(fs::exists(dir / "run.h5"));  // a run that never began leaves no file
   }
 }

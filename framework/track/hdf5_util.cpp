@@ -2,16 +2,43 @@
 
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 
 namespace lp::h5 {
 
+namespace {
+// The innermost entry of HDF5's error stack ("unable to lock file, errno = 11, ..."): the reason,
+// where the outer entries only name the API call.
+std::string innermost_error() {
+  std::string desc;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e && e->desc && *e->desc) *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &desc);
+  // The OS's words when HDF5 quotes them ("..., error message = 'File too large', ..."), else
+  // the description on one line, shortened.
+  const std::string quoted = "error message = '";
+  if (const auto at = desc.find(quoted); at != std::string::npos) {
+    const auto from = at + quoted.size(), to = desc.find('\'', from);
+    if (to != std::string::npos) desc = desc.substr(from, to - from);
+  }
+  for (char& c : desc)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  if (desc.size() > 160) desc = desc.substr(0, 157) + "...";
+  return desc.empty() ? "" : " (" + desc + ")";
+}
+}  // namespace
+
 hid_t check(hid_t id, const char* what) {
-  if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what + innermost_error());
   return id;
 }
 
 void check_status(herr_t status, const char* what) {
-  if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what + innermost_error());
 }
 
 Handle vl_string_type() {
