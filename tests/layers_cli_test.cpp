@@ -180,6 +180,12 @@ TEST_F(LayersCli, ExportTakesOneLayer) {
   expect_refused({"export", (dir / "run.h5").string(), "--layer", "mid", "-o", (dir / "x.glb").string()}, "has no layer 'mid'");
   expect_refused({"export", (dir / "run.h5").string(), config.string(), "-o", (dir / "x.glb").string()},
                  "give --layer NAME");
+  test::write_text(dir / "plain.json", "{}");
+  expect_refused({"export", (dir / "run.h5").string(), (dir / "plain.json").string(), "--layer", "near", "-o",
+                  (dir / "x.glb").string()},
+                 "--layer: near: " + (dir / "plain.json").string() + " has no \"layers\"");
+  expect_refused({"export", (dir / "run.far.pattern.json").string(), "--layer", "far", "-o", (dir / "x.glb").string()},
+                 "is a pattern file, not a layered run");
 }
 
 TEST_F(LayersCli, BadLayersAreRefusedBeforeAnythingIsWritten) {
@@ -206,6 +212,8 @@ TEST_F(LayersCli, AnimateRefusesMismatchedLayersAndBadLayerBlur) {
   expect_refused({"animate", run, plain.string(), "--frames", "2", "-o", out}, "is a layered run (layers: far, near)");
   expect_refused({"animate", (dir / "run.far.pattern.json").string(), config.string(), "--frames", "2", "-o", out},
                  "/layers: the config has 2 layers");
+  expect_refused({"animate", run, config.string(), "--frames", "2", "-o", out, "--guide", (dir / "g1.pgm").string()},
+                 "--guide: a layered scene takes each layer's guide");
   Json renamed = scene;
   renamed["layers"][1]["name"] = "close";
   test::write_text(dir / "renamed.json", renamed.dump());
