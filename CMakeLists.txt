@@ -42,9 +42,10 @@ include(cmake/Dependencies.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(strategies)
+add_subdirectory(app)
 
-add_executable(lightplan framework/cli/main.cpp)
-target_link_libraries(lightplan PRIVATE lightplan_strategies lightplan_framework)
+add_executable(lightplan app/main.cpp)
+target_link_libraries(lightplan PRIVATE lightplan_app)
 
 if(LIGHTPLAN_TESTS)
   enable_testing()

@@ -1,12 +1,12 @@
-# One library for the whole framework. Sources are listed per module folder so that a new file
+# The framework: every module below the strategies (no file here includes strategies/ or app/,
+# which tests/check_layers.cmake checks). Sources are listed per module folder so that a new file
 # in a module is picked up without touching this list (CONFIGURE_DEPENDS re-globs on build).
-set(LIGHTPLAN_MODULES core image shape pattern render objective optimize track animate post export sweep cli)
+set(LIGHTPLAN_MODULES core image shape pattern render objective optimize track animate post export)
 set(_sources "")
 foreach(_m IN LISTS LIGHTPLAN_MODULES)
   file(GLOB _m_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/*.cpp)
   list(APPEND _sources ${_m_sources})
 endforeach()
-list(FILTER _sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
 
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
                 OUTPUT_VARIABLE LIGHTPLAN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

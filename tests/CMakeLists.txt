@@ -6,9 +6,13 @@ include(GoogleTest)
 # One GoogleTest binary for the C++ suites: every tests/*_test.cpp.
 file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(lightplan_tests ${_test_sources})
-target_link_libraries(lightplan_tests PRIVATE lightplan_strategies lightplan_framework GTest::gmock GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(lightplan_tests PRIVATE lightplan_app GTest::gmock GTest::gtest GTest::gtest_main ZLIB::ZLIB)
 target_compile_definitions(lightplan_tests PRIVATE
   LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIGHTPLAN_BINARY="$<TARGET_FILE:lightplan>")
 add_dependencies(lightplan_tests lightplan)
 gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The layering rule (framework ← strategies ← app), checked on the sources themselves.
+add_test(NAME layers.no_upward_includes
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/sweep/experiment.h"
-#include "framework/sweep/run_file.h"
+#include "app/sweep/experiment.h"
+#include "app/sweep/run_file.h"
 
 namespace lp {
 

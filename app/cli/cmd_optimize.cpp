@@ -17,8 +17,8 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include "framework/cli/args.h"
-#include "framework/cli/commands.h"
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"

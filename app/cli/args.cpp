@@ -1,4 +1,4 @@
-#include "framework/cli/args.h"
+#include "app/cli/args.h"
 
 #include <cctype>
 #include <cmath>

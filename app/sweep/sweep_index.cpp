@@ -1,4 +1,4 @@
-#include "framework/sweep/sweep_index.h"
+#include "app/sweep/sweep_index.h"
 
 #include <fcntl.h>
 #include <hdf5.h>

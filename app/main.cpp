@@ -6,7 +6,7 @@
 #include <exception>
 #include <string>
 
-#include "framework/cli/commands.h"
+#include "app/cli/commands.h"
 #include "framework/core/error.h"
 #include "lightplan/build_info.h"
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/cli/args.h"
-#include "framework/cli/commands.h"
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
 #include "framework/core/error.h"
 #include "lightplan/build_info.h"
 

@@ -1,4 +1,4 @@
-#include "framework/sweep/run_file.h"
+#include "app/sweep/run_file.h"
 
 #include <hdf5.h>
 

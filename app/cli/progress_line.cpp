@@ -1,4 +1,4 @@
-#include "framework/cli/progress_line.h"
+#include "app/cli/progress_line.h"
 
 #include <unistd.h>
 

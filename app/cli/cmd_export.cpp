@@ -8,8 +8,8 @@
 
 #include "framework/animate/animation_options.h"
 #include "framework/animate/motion.h"
-#include "framework/cli/args.h"
-#include "framework/cli/commands.h"
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
 #include "framework/core/config_sections.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"

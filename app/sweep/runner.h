@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "framework/sweep/experiment.h"
+#include "app/sweep/experiment.h"
 
 namespace lp {
 

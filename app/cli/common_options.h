@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "framework/cli/args.h"
+#include "app/cli/args.h"
 #include "framework/image/guide.h"
 
 namespace lp::cli {

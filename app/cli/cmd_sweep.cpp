@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <thread>
 
-#include "framework/cli/args.h"
-#include "framework/cli/commands.h"
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
 #include "framework/core/error.h"
-#include "framework/sweep/experiment.h"
-#include "framework/sweep/runner.h"
-#include "framework/sweep/sweep_index.h"
+#include "app/sweep/experiment.h"
+#include "app/sweep/runner.h"
+#include "app/sweep/sweep_index.h"
 
 namespace lp::cli {
 

@@ -1,4 +1,4 @@
-#include "framework/cli/common_options.h"
+#include "app/cli/common_options.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "framework/cli/animate_config.h"
+#include "app/cli/animate_config.h"
 
 #include <algorithm>
 

@@ -1,7 +1,7 @@
 #include <cstdio>
 
-#include "framework/cli/commands.h"
-#include "framework/cli/common_options.h"
+#include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/image/image_io.h"

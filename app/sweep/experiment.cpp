@@ -1,4 +1,4 @@
-#include "framework/sweep/experiment.h"
+#include "app/sweep/experiment.h"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "framework/sweep/runner.h"
+#include "app/sweep/runner.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "framework/core/output_file.h"
-#include "framework/sweep/sweep_index.h"
+#include "app/sweep/sweep_index.h"
 
 extern char** environ;
 
