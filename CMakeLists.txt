@@ -12,7 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(LIGHTPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIGHTPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(LIGHTPLAN_TESTS "Build the GoogleTest suites" ON)
-option(LIGHTPLAN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see docs/fuzzing.md)" OFF)
+option(LIGHTPLAN_FUZZ "Also build the libFuzzer targets in fuzz/ (clang and LIGHTPLAN_SANITIZE; docs/fuzzing.md)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,21 +28,34 @@ if(LIGHTPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# One sanitizer tree serves the tests and the fuzz targets (scripts/build.sh asan): the libraries
+# carry libFuzzer's coverage instrumentation (lightplan_instrument_for_fuzzing below), only the
+# fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt); the test binary and `lightplan` link
+# normally (the sanitizer runtime defines the coverage hooks as no-ops there).
 if(LIGHTPLAN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LIGHTPLAN_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
-  # Everything (framework, strategies, the CLI) gets coverage instrumentation and both sanitizers;
-  # only the fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt adds -fsanitize=fuzzer).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  if(NOT LIGHTPLAN_SANITIZE)
+    message(FATAL_ERROR "LIGHTPLAN_FUZZ needs LIGHTPLAN_SANITIZE=ON: a fuzz target without ASan and UBSan finds only crashes")
+  endif()
 endif()
+function(lightplan_instrument_for_fuzzing target)
+  if(LIGHTPLAN_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 
+include(cmake/BuildSpeed.cmake)
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(strategies)
 add_subdirectory(app)
+foreach(_lib IN ITEMS lightplan_framework lightplan_strategies lightplan_app)
+  lightplan_instrument_for_fuzzing(${_lib})
+  lightplan_speed_up_library(${_lib})
+endforeach()
 
 add_executable(lightplan app/main.cpp)
 target_link_libraries(lightplan PRIVATE lightplan_app)

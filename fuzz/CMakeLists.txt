@@ -1,5 +1,7 @@
-# libFuzzer targets (docs/fuzzing.md), built only with clang and -DLIGHTPLAN_FUZZ=ON; the top
-# CMakeLists.txt instruments everything with -fsanitize=fuzzer-no-link,address,undefined.
+# libFuzzer targets (docs/fuzzing.md), built in the sanitizer tree (scripts/build.sh asan: clang,
+# -DLIGHTPLAN_SANITIZE=ON -DLIGHTPLAN_FUZZ=ON). The top CMakeLists.txt compiles the libraries with
+# -fsanitize=fuzzer-no-link (coverage) besides ASan and UBSan; the targets here are compiled and
+# linked with -fsanitize=fuzzer, which adds libFuzzer's main.
 #
 # Adding a target: write fuzz/<name>_fuzzer.cpp (LLVMFuzzerTestOneInput calling lp::fuzz::run
 # around the loader, see fuzz_common.h), add one line below, and seeds in fuzz/corpus/<name>/
@@ -8,15 +10,18 @@
 #   lightplan_fuzz_target(NAME [SOURCE file.cpp] [DEFINES D=V ...] [DICT file.dict])
 #
 # SOURCE defaults to NAME_fuzzer.cpp; DICT is a libFuzzer dictionary in fuzz/dict/.
-set(_fuzz_list "")
+# Every fuzz target, for `scripts/build.sh asan lightplan_fuzz_targets` (scripts/fuzz.sh).
+add_custom_target(lightplan_fuzz_targets)
 function(lightplan_fuzz_target name)
   cmake_parse_arguments(F "" "SOURCE;DICT" "DEFINES" ${ARGN})
   if(NOT F_SOURCE)
     set(F_SOURCE ${name}_fuzzer.cpp)
   endif()
   add_executable(fuzz_${name} ${F_SOURCE})
+  add_dependencies(lightplan_fuzz_targets fuzz_${name})
   target_link_libraries(fuzz_${name} PRIVATE lightplan_fuzz_common lightplan_app)
   target_compile_definitions(fuzz_${name} PRIVATE ${F_DEFINES})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   set(_dict "-")
   if(F_DICT)
@@ -28,6 +33,7 @@ endfunction()
 
 add_library(lightplan_fuzz_common STATIC fuzz_common.cpp)
 target_link_libraries(lightplan_fuzz_common PUBLIC lightplan_framework)
+lightplan_instrument_for_fuzzing(lightplan_fuzz_common)
 
 lightplan_fuzz_target(guide_png  SOURCE guide_fuzzer.cpp DEFINES LP_GUIDE_EXT=".png")
 lightplan_fuzz_target(guide_jpeg SOURCE guide_fuzzer.cpp DEFINES LP_GUIDE_EXT=".jpg")

@@ -4,8 +4,8 @@
 Usage: /usr/bin/python3 fuzz/make_corpus.py [--seeds BUILD/fuzz/lightplan_fuzz_seeds]
 
 JSON seeds (pattern, json) are written here. Guide images and glTF/GLB seeds need OpenImageIO
-and the tests' glTF builder, so the C++ program fuzz/make_seeds.cpp (built in the fuzz tree as
-lightplan_fuzz_seeds) writes them; without --seeds it is looked for in build/fuzz/fuzz/.
+and the tests' glTF builder, so the C++ program fuzz/make_seeds.cpp (built in the sanitizer tree as
+lightplan_fuzz_seeds) writes them; without --seeds it is looked for in build/asan/fuzz/ (the sanitizer tree).
 Every seed is small (under a few KB) and deterministic. Each target's folder is replaced whole,
 so a seed removed here disappears from the corpus too.
 """
@@ -98,7 +98,7 @@ def write_target(name, files):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--seeds", default=os.path.join(ROOT, "build", "fuzz", "fuzz", "lightplan_fuzz_seeds"),
+    ap.add_argument("--seeds", default=os.path.join(ROOT, "build", "asan", "fuzz", "lightplan_fuzz_seeds"),
                     help="the built seed generator (fuzz/make_seeds.cpp)")
     args = ap.parse_args()
 
@@ -107,7 +107,7 @@ def main():
     write_target("config", config_seeds())
 
     if not os.access(args.seeds, os.X_OK):
-        sys.exit(f"make_corpus.py: {args.seeds} not found: build the fuzz tree first (bash scripts/fuzz.sh --build-only)")
+        sys.exit(f"make_corpus.py: {args.seeds} not found: build the sanitizer tree first (bash scripts/build.sh asan lightplan_fuzz_seeds)")
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([args.seeds, tmp], check=True)
         for name in sorted(os.listdir(tmp)):

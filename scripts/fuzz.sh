@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer tree (build/fuzz, clang, ASan + UBSan) and runs every fuzz target for a
-# bounded time, one after another (or --parallel N at once). New corpus entries go to a scratch
+# Builds the fuzz targets in the sanitizer tree (build/asan: clang, ASan + UBSan, the same tree
+# as the sanitizer tests; scripts/build.sh asan) and runs every fuzz target for a bounded time,
+# one after another (or --parallel N at once). New corpus entries go to a scratch
 # folder (build/fuzz-run/<target>/corpus, kept between runs so long runs resume), never into the
 # committed seeds (fuzz/corpus/<target>, read as a second corpus). Prints one summary line per
 # target and exits 1 if any target found anything (crash, sanitizer report, leak, timeout,
@@ -10,7 +11,10 @@
 #   bash scripts/fuzz.sh [--seconds S] [--targets "a b"] [--parallel N] [--fork N] [--out DIR]
 #                        [--no-build] [--build-only] [--list]
 #
-#   --seconds S    time per target (default 60)
+#   --no-build     run what build/asan holds
+#   --build-only   build the fuzz targets (build/asan) and stop
+#
+#   --seconds S    time per target (default 60; scripts/test.sh runs FUZZ_SECONDS, default 25)
 #   --targets L    only these targets (names as in fuzz/CMakeLists.txt; default all)
 #   --parallel N   targets run at the same time (default 1; each is one process unless --fork)
 #   --fork N       libFuzzer -fork=N: N child processes per target, which keep going after a
@@ -38,20 +42,14 @@ while [ $# -gt 0 ]; do
 done
 case "$seconds$parallel$fork" in *[!0-9]*) echo "fuzz.sh: --seconds, --parallel and --fork take whole numbers" >&2; exit 2 ;; esac
 
-tree=build/fuzz
+tree=build/asan
 if [ "$build" = 1 ]; then
-  if [ ! -f "$tree/CMakeCache.txt" ]; then
-    cmake -S . -B "$tree" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DLIGHTPLAN_FUZZ=ON \
-      -DLIGHTPLAN_TESTS=OFF -DLIGHTPLAN_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$tree.configure.log" 2>&1 \
-      || { cat "$tree.configure.log"; exit 1; }
-    rm -f "$tree.configure.log"
-  fi
-  cmake --build "$tree" -j "${JOBS:-2}"
+  JOBS=${JOBS:-2} bash scripts/build.sh asan lightplan_fuzz_targets
 fi
 [ "$build_only" = 1 ] && exit 0
 
 list_file=$tree/fuzz/targets.txt
-[ -f "$list_file" ] || { echo "fuzz.sh: $list_file missing: build the fuzz tree first" >&2; exit 1; }
+[ -f "$list_file" ] || { echo "fuzz.sh: $list_file missing: build the sanitizer tree first (bash scripts/build.sh asan)" >&2; exit 1; }
 mapfile -t entries < "$list_file"
 if [ "$list" = 1 ]; then for e in "${entries[@]}"; do echo "${e%% *}"; done; exit 0; fi
 

@@ -11,6 +11,7 @@ target_compile_definitions(lightplan_tests PRIVATE
   LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIGHTPLAN_BINARY="$<TARGET_FILE:lightplan>")
 add_dependencies(lightplan_tests lightplan)
+lightplan_speed_up_tests(lightplan_tests)
 gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
