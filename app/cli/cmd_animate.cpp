@@ -33,7 +33,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shell_quote(const std::string& s) {
+std::string ffmpeg_hint_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
     return s;
   std::string q = "'";
@@ -261,9 +261,9 @@ int cmd_animate(int argc, char** argv, int first) {
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
                 "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
+                fps, config.frames.start_number, ffmpeg_hint_quote(writer.printf_pattern()).c_str(),
                 config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
+                ffmpeg_hint_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }
   return 0;
 }

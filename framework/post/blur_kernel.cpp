@@ -19,7 +19,7 @@ constexpr double kMaxRadiusPx = 16384.0;
 // Filter images larger than this are refused before decoding (DESIGN: cap untrusted image sizes).
 constexpr int kMaxFilterSide = 8192;
 
-std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+std::string wxh_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 // Weights of a separable triangle filter mapping n source samples onto m: linear interpolation when
 // enlarging, an area average (triangle as wide as the source footprint) when shrinking, so a
@@ -208,17 +208,17 @@ Image make_blur_kernel(const BlurOptions& options, int frame_width, int frame_he
   if (options.kernel == BlurOptions::Kernel::FilterImage) {
     Image k = load_filter_kernel(options.filter_image, options.filter_radius_px);
     if (k.width > frame_width || k.height > frame_height) {
-      fail_input(options.filter_image.string(), "filter image of " + size_text(k.width, k.height) +
+      fail_input(options.filter_image.string(), "filter image of " + wxh_text(k.width, k.height) +
                                                     " pixels (as used) is larger than the frame " +
-                                                    size_text(frame_width, frame_height));
+                                                    wxh_text(frame_width, frame_height));
     }
     return k;
   }
   Image k = disk_kernel(options.disk_radius_px);
   if (k.width > frame_width || k.height > frame_height) {
     fail_input(options.source, options.pointer + ": blur disk of radius " + quote_number(options.disk_radius_px) +
-                                   " px (" + size_text(k.width, k.height) + " pixels) is larger than the frame " +
-                                   size_text(frame_width, frame_height));
+                                   " px (" + wxh_text(k.width, k.height) + " pixels) is larger than the frame " +
+                                   wxh_text(frame_width, frame_height));
   }
   return k;
 }
