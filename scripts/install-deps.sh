@@ -3,8 +3,8 @@
 # Idempotent: does nothing (and needs no network) when everything is already installed.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git ccache
-  # the libFuzzer tree (scripts/fuzz.sh)
+  build-essential cmake ninja-build pkg-config git ccache
+  # the sanitizer tree (scripts/build.sh asan): its tests and the libFuzzer targets
   clang libclang-rt-14-dev
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
@@ -27,4 +27,6 @@ echo "install-deps: installing ${missing[*]}"
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# A fresh machine installs ~660 packages (~555 MB of downloads, ~2.4 GB unpacked); without an fsync
+# per file dpkg is much faster, and an interrupted install is simply run again.
+$SUDO apt-get install -y -qq --no-install-recommends -o Dpkg::Options::=--force-unsafe-io "${missing[@]}"
