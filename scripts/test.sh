@@ -1,26 +1,73 @@
 #!/usr/bin/env bash
-# The README's second command (and CI's): installs the dependencies, builds the release and the
-# sanitizer trees, runs every test in both, then the analysis scripts' tests (with the Slurm
-# job-array test), every notebook, and finally every fuzz target for a bounded time
-# (FUZZ_SECONDS each, default 60; 0 skips them).
+# The README's second command (and CI's, through .ci/run): installs the dependencies, builds the
+# release tree and runs its tests, the analysis scripts' tests (with the Slurm job-array test) and
+# every notebook; then builds the sanitizer tree (clang, ASan + UBSan: the tests and the libFuzzer
+# targets from one set of objects), runs its tests and every fuzz target for FUZZ_SECONDS each
+# (default 25, 2 at a time; 0 skips them; longer runs: scripts/fuzz.sh --seconds).
+#
+# Order: what fails most often and cheapest comes first (release tests ~13 min in), the
+# sanitizer tree after. Phases run one after another: each one keeps both cores busy.
+#
+# A phase is a block that starts with `phase "name"`, which prints `== name` and the time the
+# previous phase took; a summary of every phase's wall time closes the run. Append new phases
+# (their packages go into scripts/install-deps.sh) before the fuzzing, which is the longest
+# optional phase.
+#
+# Wall time per phase on a fresh 2-core machine (benchmarks/RESULTS.md, "CI time", has the
+# measurements with their load; builds from an empty cache):
+#   install (fresh machine) ~6 min  | release build ~?   | release tests ~?  | analysis tests ~?
+#   notebooks ~?                    | sanitizer build ~? | sanitizer tests ~? | fuzzing 9 x 25 s / 2 ~2 min
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# Whole trees from nothing: unity batches and precompiled headers pay off (cmake/BuildSpeed.cmake).
+export LIGHTPLAN_UNITY=${LIGHTPLAN_UNITY:-1} LIGHTPLAN_PCH=${LIGHTPLAN_PCH:-1}
+fuzz_seconds=${FUZZ_SECONDS:-25}
+
+phase_names=() phase_times=() phase_start=$SECONDS
+phase() {
+  if [ ${#phase_names[@]} -gt 0 ]; then
+    phase_times+=($((SECONDS - phase_start)))
+    echo "-- ${phase_names[-1]}: $((SECONDS - phase_start)) s"
+  fi
+  phase_names+=("$1") phase_start=$SECONDS
+  echo "== $1"
+}
+summary() {
+  local status=$?
+  [ ${#phase_names[@]} -gt ${#phase_times[@]} ] && phase_times+=($((SECONDS - phase_start)))
+  echo "== wall time per phase$([ "$status" = 0 ] || echo " (stopped by a failure, exit $status)")"
+  for i in "${!phase_names[@]}"; do printf '   %-24s %5d s\n' "${phase_names[$i]}" "${phase_times[$i]}"; done
+  printf '   %-24s %5d s\n' total "$SECONDS"
+}
+trap summary EXIT
+
+phase "install dependencies"
 bash scripts/install-deps.sh
+
+phase "release build"
 bash scripts/build.sh release
-bash scripts/build.sh asan
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
-export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-echo "== release tests"
+
+phase "release tests"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)"
-echo "== sanitizer tests"
-ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -LE slow
+
 if ls tests/python/test_*.py >/dev/null 2>&1; then
-  echo "== analysis tests"
+  phase "analysis tests"
   LIGHTPLAN=build/release/lightplan /usr/bin/python3 -m pytest -q -rs tests/python
 fi
-echo "== notebooks"
+
+phase "notebooks"
 bash scripts/notebooks.sh build/release/lightplan
-if [ "${FUZZ_SECONDS:-60}" -gt 0 ]; then
-  echo "== fuzzing (${FUZZ_SECONDS:-60} s per target)"
-  bash scripts/fuzz.sh --seconds "${FUZZ_SECONDS:-60}" --parallel 2
+
+phase "sanitizer build"
+bash scripts/build.sh asan
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+phase "sanitizer tests"
+ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -LE slow
+
+if [ "$fuzz_seconds" -gt 0 ]; then
+  phase "fuzzing (${fuzz_seconds} s per target)"
+  bash scripts/fuzz.sh --no-build --seconds "$fuzz_seconds" --parallel 2
 fi
