@@ -24,21 +24,33 @@ cd "$(dirname "$0")/.."
 export LIGHTPLAN_UNITY=${LIGHTPLAN_UNITY:-1} LIGHTPLAN_PCH=${LIGHTPLAN_PCH:-1}
 fuzz_seconds=${FUZZ_SECONDS:-25}
 
-phase_names=() phase_times=() phase_start=$SECONDS
+# Wall and CPU seconds (user + sys of every finished child) per phase, with the load average at
+# its end: on a shared machine the CPU seconds are the figure that does not depend on the others.
+times_file=$(mktemp)
+cpu_now() {  # sets cpu: CPU seconds of every child so far (`times` in this shell, not a subshell)
+  times > "$times_file"
+  cpu=$(awk 'NR == 2 { for (i = 1; i <= 2; i++) { split($i, a, "m"); s += a[1] * 60 + a[2] } printf "%d", s }' "$times_file")
+}
+phase_names=() phase_lines=() phase_start=$SECONDS phase_cpu=0 cpu=0
+phase_end() {
+  cpu_now
+  phase_lines+=("$(printf '%-30s %5d s wall %6d s CPU  load %s' "${phase_names[-1]}" $((SECONDS - phase_start)) \
+    $((cpu - phase_cpu)) "$(cut -d' ' -f1 /proc/loadavg)")")
+}
 phase() {
-  if [ ${#phase_names[@]} -gt 0 ]; then
-    phase_times+=($((SECONDS - phase_start)))
-    echo "-- ${phase_names[-1]}: $((SECONDS - phase_start)) s"
-  fi
-  phase_names+=("$1") phase_start=$SECONDS
+  if [ ${#phase_names[@]} -gt ${#phase_lines[@]} ]; then phase_end; echo "-- ${phase_lines[-1]}"; fi
+  cpu_now
+  phase_names+=("$1") phase_start=$SECONDS phase_cpu=$cpu
   echo "== $1"
 }
 summary() {
   local status=$?
-  [ ${#phase_names[@]} -gt ${#phase_times[@]} ] && phase_times+=($((SECONDS - phase_start)))
+  if [ ${#phase_names[@]} -gt ${#phase_lines[@]} ]; then phase_end; fi
+  cpu_now
+  rm -f "$times_file"
   echo "== wall time per phase$([ "$status" = 0 ] || echo " (stopped by a failure, exit $status)")"
-  for i in "${!phase_names[@]}"; do printf '   %-24s %5d s\n' "${phase_names[$i]}" "${phase_times[$i]}"; done
-  printf '   %-24s %5d s\n' total "$SECONDS"
+  printf '   %s\n' "${phase_lines[@]}"
+  printf '   %-30s %5d s wall %6d s CPU\n' total "$SECONDS" "$cpu"
 }
 trap summary EXIT
 
