@@ -5,18 +5,22 @@
 # targets from one set of objects), runs its tests and every fuzz target for FUZZ_SECONDS each
 # (default 25, 2 at a time; 0 skips them; longer runs: scripts/fuzz.sh --seconds).
 #
-# Order: what fails most often and cheapest comes first (release tests ~13 min in), the
-# sanitizer tree after. Phases run one after another: each one keeps both cores busy.
+# Order: what fails most often and cheapest comes first (release tests ~9 min in on an idle
+# machine), the sanitizer tree after. Phases run one after another: builds, ctest -j2 and fuzzing
+# two at a time each fill both cores (whether the Python phases do was not measured idle).
 #
 # A phase is a block that starts with `phase "name"`, which prints `== name` and the time the
 # previous phase took; a summary of every phase's wall time closes the run. Append new phases
 # (their packages go into scripts/install-deps.sh) before the fuzzing, which is the longest
 # optional phase.
 #
-# Wall time per phase on a fresh 2-core machine (benchmarks/RESULTS.md, "CI time", has the
-# measurements with their load; builds from an empty cache):
-#   install (fresh machine) ~6 min  | release build ~?   | release tests ~?  | analysis tests ~?
-#   notebooks ~?                    | sanitizer build ~? | sanitizer tests ~? | fuzzing 9 x 25 s / 2 ~2 min
+# Measured (benchmarks/RESULTS.md, "CI time"; CPU seconds, from nothing, on a machine shared
+# with 6-8 other builds, so wall times there are 5-10x these idle estimates):
+#   install      fresh machine ~4-7 min (659 packages, 555 MB); provisioned: seconds
+#   release build  before 1436 CPU s (~12 min idle), now 926 CPU s (~8 min idle: unity, Ninja)
+#   sanitizer build  before two trees (GCC ASan, clang fuzz), ~4000 CPU s estimated; now one
+#                    clang tree at -O1 -gline-tables-only with unity batches
+#   fuzzing      before 9 x 60 s / 2 = 300 s, now 9 x 25 s / 2 = ~125 s
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
