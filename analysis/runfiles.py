@@ -1,11 +1,16 @@
-"""Reading lightplan's HDF5 files for the analysis scripts and notebooks.
+"""The one reader of lightplan's HDF5 files for the analysis scripts, notebooks and tests.
 
-Layouts: docs/run-file-format.md (one optimize run), docs/experiments.md (a sweep's index.h5,
-an animation's animation.h5). Everything here reads HDF5 only. Bad input raises BadInput, which
-the scripts turn into one line on stderr and exit code 2.
+Layouts: docs/run-file-format.md (one optimize run, schemas 1-3), docs/experiments.md (a sweep's
+index.h5, an animation's animation.h5). Everything here reads HDF5 only and checks what it reads:
+a file of another schema or version, or one missing a dataset the layout promises, raises
+BadInput, which run_main turns into one line on stderr and exit code 2. An output that cannot be
+written raises OutputError: one line, exit code 1.
 """
 import argparse
+import csv
+import io
 import json
+import math
 import os
 import sys
 
@@ -17,14 +22,41 @@ import numpy as np
 RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3)
 SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
 ANIMATION_VERSION = 1
+# The /summary columns of an index, version 1 (docs/experiments.md); z_lower_bound is optional.
+INDEX_COLUMNS = ("id", "point", "status", "file", "seed", "z_final", "wall_s", "evaluations", "iterations",
+                 "evaluations_to_target", "frames", "z_static", "z_mean", "z_worst")
+ITERATION_COLUMNS = ("z_min", "z_max", "z_reference", "accepted", "instances", "evaluations", "wall_s")
 
 
 class BadInput(Exception):
     pass
 
 
+class OutputError(Exception):
+    pass
+
+
 def text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def _where(g, name=""):
+    """'run.h5: /layers/1/iterations/z_min' for messages."""
+    base = g.name.rstrip("/")
+    return f"{g.file.filename}: {base}/{name}" if name else f"{g.file.filename}: {g.name}"
+
+
+def need(g, name):
+    """g[name], or BadInput naming the file and the missing path."""
+    if name not in g:
+        raise BadInput(f"{_where(g, name)}: missing")
+    return g[name]
+
+
+def need_attr(g, name):
+    if name not in g.attrs:
+        raise BadInput(f"{_where(g)} attribute {name}: missing")
+    return g.attrs[name]
 
 
 def _open(path):
@@ -40,6 +72,12 @@ def _open(path):
             raise BadInput(f"{path}: not a readable HDF5 file ({e})") from None
 
 
+def schema_of(path):
+    """The file's `schema` attribute ('lightplan-run', 'lightplan-sweep', or '')."""
+    with _open(path) as f:
+        return text(f.attrs.get("schema", ""))
+
+
 def _check_schema(f, path, schema, versions):
     got = text(f.attrs.get("schema", ""))
     if got != schema:
@@ -53,18 +91,24 @@ def _check_schema(f, path, schema, versions):
 def open_run(path, live=False):
     """An optimize run file. One still being written is refused unless live=True."""
     f = _open(path)
-    _check_schema(f, path, RUN_SCHEMA, RUN_VERSIONS)
-    status = text(f.attrs.get("status", ""))
-    if status == "running" and not live:
+    try:
+        _check_schema(f, path, RUN_SCHEMA, RUN_VERSIONS)
+        if text(f.attrs.get("status", "")) == "running" and not live:
+            raise BadInput(f"{path}: still being written (status 'running'); pass --live to read it as it is")
+    except BadInput:
         f.close()
-        raise BadInput(f"{path}: still being written (status 'running'); pass --live to read it as it is")
+        raise
     return f
+
+
+def is_layered(f):
+    return "layers" in f.attrs
 
 
 def layers(f):
     """[(name, group)] of a run: one ("", the file) for a flat run, else each /layers/<k> in order.
     Every group reads like a flat run file (attrs, iterations, references, pattern)."""
-    if "layers" not in f.attrs:
+    if not is_layered(f):
         return [("", f)]
     out = []
     for k in range(int(f.attrs["layers"])):
@@ -75,44 +119,145 @@ def layers(f):
     return out
 
 
-def iterations(f):
-    g = f["iterations"]
-    if f.file.swmr_mode:  # a live file: see the rows flushed since it was opened
-        for d in g.values():
+def z_lower_bound(g):
+    """The run's (or layer's) z_LB = mean over pixels of min(G, 1 - G), the best z any binary render
+    reaches; a layered root's is the mean over its layers. None for files written before it existed."""
+    if "z_lower_bound" not in g.attrs:
+        return None
+    try:
+        v = float(g.attrs["z_lower_bound"])
+    except (TypeError, ValueError):
+        v = math.nan
+    if not 0.0 <= v <= 0.5:  # also refuses NaN
+        raise BadInput(f"{_where(g)} attribute z_lower_bound = {g.attrs['z_lower_bound']}: must be a number in [0, 0.5]")
+    return v
+
+
+def ratio(z, z_lb):
+    """z / z_LB, or None when z_LB is unknown or 0 (a binary guide: every z > 0 is then infinitely far)."""
+    if z_lb is None or z_lb == 0.0 or z is None or math.isnan(z):
+        return None
+    return z / z_lb
+
+
+def iterations(g):
+    """Every /iterations column of a run (or layer) group, cut to the rows the documented ones all
+    hold (a live file's columns may differ by the batch being appended)."""
+    it = need(g, "iterations")
+    if g.file.swmr_mode:  # a live file: see the rows flushed since it was opened
+        for d in it.values():
             d.refresh()
-    n = min(len(g[k]) for k in ("z_min", "z_max", "accepted", "evaluations"))
-    return {k: g[k][:n] for k in g.keys()}
+    n = min(len(need(it, k)) for k in ITERATION_COLUMNS)
+    return {k: it[k][:n] for k in it.keys()}
 
 
-def references(f):
+def references(g):
     """[(iteration, instances structured array)] of the reference snapshots, and images if any."""
-    r = f["references"]
-    it, first, count = (r[k][:] for k in ("iteration", "first", "count"))
-    inst = r["instances"][:]
+    r = need(g, "references")
+    it, first, count = (need(r, k)[:] for k in ("iteration", "first", "count"))
+    inst = need(r, "instances")[:]
     snaps = [(int(i), inst[a:a + c]) for i, a, c in zip(it, first, count)]
     images = r["images"][:] if "images" in r else None
     return snaps, images
 
 
-def open_index(path):
-    """A sweep's index.h5 and its rows. Refuses an index naming finished runs whose files are gone."""
-    f = _open(path)
-    _check_schema(f, path, SWEEP_SCHEMA, SWEEP_VERSIONS)
-    s = f["summary"]
-    rows = []
-    for i in range(len(s["id"])):
-        row = {k: (text(s[k][i]) if s[k].dtype.kind in "OS" else s[k][i].item()) for k in s.keys()}
-        row["point"] = json.loads(row["point"])
-        rows.append(row)
+def render_size(g):
+    p = need(g, "pattern")
+    return int(need_attr(p, "width")), int(need_attr(p, "height"))
+
+
+def summary(g):
+    """One flat run (or layer) group's numbers: its attributes, with what a killed run lacks taken
+    from /iterations, and the per-iteration z_reference, evaluations and wall_s."""
+    a = g.attrs
+    it = iterations(g)
+    zref = it["z_reference"]
+    try:
+        config = json.loads(text(a.get("config", "{}")) or "{}")
+    except ValueError as e:
+        raise BadInput(f"{_where(g)} attribute config: not JSON ({e})") from None
+    return {
+        "status": text(a.get("status", "")),
+        "strategy": text(a.get("strategy", "")),
+        "config": config if isinstance(config, dict) else {},
+        "guide_path": text(a.get("guide_path", "")),
+        "z_initial": float(a.get("z_initial", zref[0] if len(zref) else np.nan)),
+        "z_final": float(a.get("z_final", zref.min() if len(zref) else np.nan)),
+        "iterations": int(a.get("iterations", len(zref))),
+        "accepted": int(a.get("accepted", int(it["accepted"].sum()))),
+        "instances": int(need(g, "pattern/final").shape[0]),
+        "z_lower_bound": z_lower_bound(g),
+        "z_reference": zref,
+        "evaluations": it["evaluations"],
+        "wall_s": it["wall_s"],
+    }
+
+
+def _column(d):
+    if d.ndim != 1:
+        raise BadInput(f"{_where(d.parent, d.name.rsplit('/', 1)[-1])}: must be 1-D, has shape {d.shape}")
+    values = d[:]  # one read per column: cell-by-cell reads cost ~3 ms per 1,000 cells
+    if d.dtype.kind in "OS":
+        return [text(v) for v in values]
+    return values.tolist()
+
+
+def summary_rows(f):
+    """The index's /summary as one dict per row, every column read whole."""
+    s = need(f, "summary")
+    columns = {}
+    for k in INDEX_COLUMNS:
+        columns[k] = _column(need(s, k))
+    for k in s.keys():
+        if k not in columns:
+            columns[k] = _column(s[k])
+    n = len(columns["id"])
+    for k, v in columns.items():
+        if len(v) != n:
+            raise BadInput(f"{_where(s, k)}: {len(v)} rows, /summary/id has {n}")
+    rows = [dict(zip(columns, cells)) for cells in zip(*columns.values())]
+    for i, row in enumerate(rows):
+        try:
+            row["point"] = json.loads(row["point"])
+        except ValueError:
+            row["point"] = None
+        if not isinstance(row["point"], dict):
+            raise BadInput(f"{_where(s, 'point')}: row {i}: not a JSON object")
+    return rows
+
+
+def _json_attr(f, path, name):
+    try:
+        return json.loads(text(need_attr(f, name)))
+    except ValueError as e:
+        raise BadInput(f"{path}: attribute {name}: not JSON ({e})") from None
+
+
+def open_index(path, lower_bounds=True):
+    """A sweep's index.h5: (info, rows). Refuses an index naming finished runs whose files are gone.
+    With lower_bounds, each row of an optimize sweep gets `z_lower_bound` (None when unknown): from
+    the index's column when it has one, else from each finished run file's attribute."""
+    with _open(path) as f:
+        _check_schema(f, path, SWEEP_SCHEMA, SWEEP_VERSIONS)
+        rows = summary_rows(f)
+        info = {k: (text(v) if isinstance(v, (bytes, str)) else v) for k, v in f.attrs.items()}
+        info["experiment"] = _json_attr(f, path, "experiment")
+        info["skipped"] = _json_attr(f, path, "skipped")
     base = os.path.dirname(os.path.abspath(path))
     for row in rows:
         row["path"] = os.path.join(base, row["file"])
         if row["status"] == "done" and not os.path.isfile(row["path"]):
             raise BadInput(f"{path}: {row['id']} names {row['file']}, which is missing")
-    info = {k: (text(v) if isinstance(v, (bytes, str)) else v) for k, v in f.attrs.items()}
-    info["experiment"] = json.loads(info["experiment"])
-    info["skipped"] = json.loads(info["skipped"])
-    f.close()
+    if lower_bounds:
+        for row in rows:
+            if "z_lower_bound" in row:
+                v = row["z_lower_bound"]
+                row["z_lower_bound"] = None if v is None or math.isnan(v) else float(v)
+            elif row["status"] == "done" and info.get("kind", "optimize") == "optimize":
+                with open_run(row["path"]) as run:
+                    row["z_lower_bound"] = z_lower_bound(run)
+            else:
+                row["z_lower_bound"] = None
     return info, rows
 
 
@@ -123,9 +268,11 @@ def done(rows):
 def open_animation(path):
     f = _open(path)
     if "animation" not in f:
+        f.close()
         raise BadInput(f"{path}: no /animation group (not a lightplan animation file)")
     v = int(f["animation"].attrs.get("schema_version", -1))
     if v != ANIMATION_VERSION:
+        f.close()
         raise BadInput(f"{path}: /animation schema_version {v}: these scripts read version {ANIMATION_VERSION}")
     return f
 
@@ -133,7 +280,15 @@ def open_animation(path):
 def z_frames(path):
     with open_animation(path) as f:
         g = f["animation"]
-        return np.asarray(g["z_frame"][:]), float(g.attrs["z_static"])
+        return np.asarray(need(g, "z_frame")[:]), float(need_attr(g, "z_static"))
+
+
+def spread(values):
+    """(mean, min, max, std) of a group's values, or None if any is None (a run without it)."""
+    if not values or any(v is None for v in values):
+        return None
+    v = np.asarray(values, dtype=float)
+    return float(v.mean()), float(v.min()), float(v.max()), float(v.std())
 
 
 def short(point):
@@ -158,18 +313,43 @@ def run_main(fn):
     except BadInput as e:
         print(f"{os.path.basename(sys.argv[0])}: error: {e}", file=sys.stderr)
         sys.exit(2)
+    except OutputError as e:
+        print(f"{os.path.basename(sys.argv[0])}: error: {e}", file=sys.stderr)
+        sys.exit(1)
+
+
+def _write_atomic(path, write):
+    """write(tmp) then rename onto path; any failure is an OutputError naming path, and no
+    temporary is left behind."""
+    tmp = path + ".tmp" + os.path.splitext(path)[1]
+    try:
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError as e:
+        if os.path.isfile(tmp):
+            os.remove(tmp)
+        raise OutputError(f"{path}: cannot write ({e.strerror or e})") from None
 
 
 def save_figure(fig, path):
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, path)
+    ext = os.path.splitext(path)[1][1:].lower()
+    if ext and ext not in fig.canvas.get_supported_filetypes():
+        raise BadInput(f"{path}: unknown image format '.{ext}' (png, pdf, svg, ...)")
+    _write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format=ext or "png"))
 
 
 def write_text_atomic(path, body):
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
-    with open(tmp, "w") as out:
-        out.write(body)
-    os.replace(tmp, path)
+    def write(tmp):
+        with open(tmp, "w") as out:
+            out.write(body)
+    _write_atomic(path, write)
+
+
+def write_csv_atomic(path, header, rows):
+    """A CSV file by the csv module: the header, then one line per row (None as an empty cell)."""
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows([["" if v is None else v for v in row] for row in rows])
+    write_text_atomic(path, buf.getvalue())
