@@ -5,7 +5,9 @@
 
 Runs are grouped by the config's metadata (guide, condition, budget; scripts/compare_strategies.sh
 writes it), falling back to the guide file's name, "-" and "-". Within a group, one row per strategy
-label (metadata.label, else the run's "strategy" attribute): final z (mean, min, max), final
+label (metadata.label, else the run's "strategy" attribute): final z (mean, min, max), the
+guide's z_LB (the run file's z_lower_bound: the best z any binary render reaches) and z / z_LB per
+run (mean, min, max; blank when a run of the row lacks z_lower_bound or it is 0), final
 instances, the accepted-move rate (accepted iterations / iterations), and how many runs reached the
 group's target z with the median evaluations and seconds they needed. The target is a quantile
 (--target-quantile, default 0.75) of every final z in the group: a level most runs reach, so the
@@ -13,42 +15,33 @@ columns compare speed, not only the end point. "Reached" uses the best z seen so
 reference may rise). Writes Markdown to -o and CSV beside it (same name, .csv).
 """
 import argparse
-import csv
-import json
 import os
 import statistics
 import sys
 
-import h5py
 import numpy as np
+
+import runfiles
 
 
 def read_run(path):
-    with h5py.File(path, "r") as f:
-        attrs = dict(f.attrs)
-        def text(name, default=""):
-            v = attrs.get(name, default)
-            return v.decode() if isinstance(v, bytes) else str(v)
-        config = json.loads(text("config", "{}") or "{}")
-        meta = config.get("metadata", {}) if isinstance(config, dict) else {}
-        it = f["iterations"]
-        zref = it["z_reference"][:]
-        return {
-            "path": path,
-            "status": text("status"),
-            "guide": meta.get("guide") or os.path.splitext(os.path.basename(text("guide_path")))[0],
-            "condition": meta.get("condition", "-"),
-            "budget": meta.get("budget", "-"),
-            "label": meta.get("label") or text("strategy"),
-            "z_initial": float(attrs.get("z_initial", zref[0] if len(zref) else np.nan)),
-            "z_final": float(attrs.get("z_final", zref.min() if len(zref) else np.nan)),
-            "iterations": int(attrs.get("iterations", len(zref))),
-            "accepted": int(attrs.get("accepted", int(it["accepted"][:].sum()))),
-            "instances": int(f["pattern/final"].shape[0]),
-            "z_reference": zref,
-            "evaluations": it["evaluations"][:],
-            "wall_s": it["wall_s"][:],
-        }
+    """A flat run's numbers for the table (runfiles.summary) and its group; a layered run is
+    refused (its layers have different guides and budgets, so they are not one table row)."""
+    with runfiles.open_run(path, live=True) as f:
+        if runfiles.is_layered(f):
+            raise runfiles.BadInput(f"{path}: a layered run ({int(f.attrs['layers'])} layers): "
+                                    "the strategy table compares flat runs")
+        run = runfiles.summary(f)
+    meta = run["config"].get("metadata", {})
+    meta = meta if isinstance(meta, dict) else {}
+    run.update({
+        "path": path,
+        "guide": meta.get("guide") or os.path.splitext(os.path.basename(run["guide_path"]))[0],
+        "condition": meta.get("condition", "-"),
+        "budget": meta.get("budget", "-"),
+        "label": meta.get("label") or run["strategy"],
+    })
+    return run
 
 
 def time_to_target(run, target):
@@ -77,10 +70,15 @@ def table(runs, quantile):
         for label in sorted(by_label):
             rs = by_label[label]
             z = [r["z_final"] for r in rs]
+            # z / z_LB per run; blank for the row when one of its runs lacks z_LB (or it is 0).
+            q = runfiles.spread([runfiles.ratio(r["z_final"], r["z_lower_bound"]) for r in rs])
+            z_lb = runfiles.spread([r["z_lower_bound"] for r in rs])
             hits = [h for h in (time_to_target(r, target) for r in rs) if h is not None]
             rows.append({
                 "guide": key[0], "condition": key[1], "budget": key[2], "strategy": label, "runs": len(rs),
                 "z_mean": statistics.fmean(z), "z_min": min(z), "z_max": max(z),
+                "z_lower_bound": z_lb[0] if z_lb else None, "z_over_lb_mean": q[0] if q else None,
+                "z_over_lb_min": q[1] if q else None, "z_over_lb_max": q[2] if q else None,
                 "instances": statistics.fmean(r["instances"] for r in rs),
                 "evaluations": statistics.fmean(int(r["evaluations"][-1]) if len(r["evaluations"]) else 0 for r in rs),
                 "seconds": statistics.fmean(float(r["wall_s"][-1]) if len(r["wall_s"]) else 0.0 for r in rs),
@@ -94,7 +92,9 @@ def table(runs, quantile):
 
 COLUMNS = [("guide", "guide", "{}"), ("condition", "condition", "{}"), ("budget", "budget", "{}"),
            ("strategy", "strategy", "{}"), ("runs", "runs", "{}"), ("z_mean", "z mean", "{:.4f}"),
-           ("z_min", "z min", "{:.4f}"), ("z_max", "z max", "{:.4f}"), ("instances", "instances", "{:.0f}"),
+           ("z_min", "z min", "{:.4f}"), ("z_max", "z max", "{:.4f}"), ("z_lower_bound", "z_LB", "{:.4f}"),
+           ("z_over_lb_mean", "z/z_LB mean", "{:.3f}"), ("z_over_lb_min", "z/z_LB min", "{:.3f}"),
+           ("z_over_lb_max", "z/z_LB max", "{:.3f}"), ("instances", "instances", "{:.0f}"),
            ("evaluations", "evaluations", "{:.0f}"), ("seconds", "seconds", "{:.2f}"),
            ("accept_rate", "accepted", "{:.3f}"), ("target_z", "target z", "{:.4f}"), ("reached", "reached", "{}"),
            ("evals_to_target", "evals to target", "{:.0f}"), ("s_to_target", "s to target", "{:.2f}")]
@@ -117,32 +117,27 @@ def main(argv=None):
     ap.add_argument("-o", "--output", required=True, help="Markdown table to write (CSV beside it)")
     ap.add_argument("--target-quantile", type=float, default=0.75)
     a = ap.parse_args(argv)
-    if not 0.0 <= a.target_quantile <= 1.0:
-        print("strategy_table: error: --target-quantile must be in [0, 1]", file=sys.stderr)
-        return 2
-    runs = []
-    for p in a.runs:
-        try:
+    try:
+        if not 0.0 <= a.target_quantile <= 1.0:
+            raise runfiles.BadInput(f"--target-quantile {a.target_quantile}: must be in [0, 1]")
+        runs = []
+        for p in a.runs:
             run = read_run(p)
-        except (OSError, KeyError) as e:
-            print(f"strategy_table: error: {p}: not a readable lightplan run file ({e})", file=sys.stderr)
-            return 2
-        if run["status"] != "done":
-            print(f"strategy_table: warning: {p}: status {run['status']!r}, left out", file=sys.stderr)
-            continue
-        runs.append(run)
-    rows = table(runs, a.target_quantile)
-    md = markdown(rows)
-    csv_path = os.path.splitext(a.output)[0] + ".csv"
-    for path, write in ((a.output, lambda f: f.write(md)),
-                        (csv_path, lambda f: csv.DictWriter(f, fieldnames=[k for k, _, _ in COLUMNS]).writerows(
-                            [{k: ("" if r[k] is None else r[k]) for k, _, _ in COLUMNS} for r in rows]))):
-        tmp = path + ".tmp"
-        with open(tmp, "w", newline="") as f:
-            if path == csv_path:
-                csv.writer(f).writerow([k for k, _, _ in COLUMNS])
-            write(f)
-        os.replace(tmp, path)
+            if run["status"] != "done":
+                print(f"strategy_table: warning: {p}: status {run['status']!r}, left out", file=sys.stderr)
+                continue
+            runs.append(run)
+        rows = table(runs, a.target_quantile)
+        md = markdown(rows)
+        runfiles.write_text_atomic(a.output, md)
+        runfiles.write_csv_atomic(os.path.splitext(a.output)[0] + ".csv", [k for k, _, _ in COLUMNS],
+                                  [[r[k] for k, _, _ in COLUMNS] for r in rows])
+    except runfiles.BadInput as e:
+        print(f"strategy_table: error: {e}", file=sys.stderr)
+        return 2
+    except runfiles.OutputError as e:
+        print(f"strategy_table: error: {e}", file=sys.stderr)
+        return 1
     sys.stdout.write(md)
     return 0
 
