@@ -6,7 +6,9 @@ z_min in red ('Reject'), and below it a row of reference solutions from chosen i
   /usr/bin/python3 analysis/convergence.py RUN.h5|INDEX.h5 [-o convergence.png] [--references 6] [--live]
 
 The references are the recorder's preview images (/references/images) when the run file has
-them, else the snapshots' instances drawn as discs of their scale.
+them, else the snapshots' instances drawn as discs of their scale. When the run file records
+z_lower_bound (z_LB, the best z any binary render reaches), it is drawn as a dashed black line,
+labelled, and the right axis reads z / z_LB.
 """
 import argparse
 import os
@@ -40,6 +42,18 @@ def draw_reference(ax, image, instances, width, height):
     ax.set_yticks([])
 
 
+def draw_lower_bound(ax, z_lb):
+    """z_LB as a labelled horizontal line, and z / z_LB on the right axis (when z_LB > 0)."""
+    if z_lb is None:
+        return
+    ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2,
+               label=f"z_LB = {z_lb:.4f} (the best any binary render reaches)")
+    ax.annotate("z_LB", (0, z_lb), xytext=(4, 3), textcoords="offset points", fontsize=8, va="bottom")
+    if z_lb > 0:
+        right = ax.secondary_yaxis("right", functions=(lambda z: z / z_lb, lambda r: r * z_lb))
+        right.set_ylabel("z / z_LB")
+
+
 def figure(f, references=6):
     it = runfiles.iterations(f)
     n = len(it["z_min"])
@@ -55,13 +69,20 @@ def figure(f, references=6):
     ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=3 if n > 500 else 8, zorder=4, lw=0,
                label="Reject: z_min of an iteration that kept its reference")
     ax.plot(x, it["z_min"], color="tab:blue", lw=0.8, zorder=3, label="z_min (lowest of the candidates)")
+    z_lb = runfiles.z_lower_bound(f)
+    draw_lower_bound(ax, z_lb)
     ax.set_xlabel("iteration")
     ax.set_ylabel("z")
     k = int(f.attrs.get("candidates", 0))
-    ax.set_title(f"{n} iterations, {k} candidates each, {int(rejected.sum())} rejected")
+    title = f"{n} iterations, {k} candidates each, {int(rejected.sum())} rejected"
+    z_final = float(f.attrs.get("z_final", it["z_reference"].min() if n else np.nan))
+    q = runfiles.ratio(z_final, z_lb)
+    if q is not None:
+        title += f"; final z = {q:.3f} z_LB"
+    ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
     ax.set_xlim(0, max(1, n - 1))
-    width, height = int(f["pattern"].attrs["width"]), int(f["pattern"].attrs["height"])
+    width, height = runfiles.render_size(f)
     for c, s in enumerate(chosen):
         iteration, instances = snaps[s]
         sub = fig.add_subplot(grid[1, c])
@@ -73,17 +94,38 @@ def figure(f, references=6):
     return fig
 
 
-def resolve(path, live):
+def resolve(path):
     """A run file, or the first finished run of a sweep index."""
-    with runfiles._open(path) as f:
-        schema = runfiles.text(f.attrs.get("schema", ""))
-    if schema == runfiles.SWEEP_SCHEMA:
-        _, rows = runfiles.open_index(path)
+    if runfiles.schema_of(path) == runfiles.SWEEP_SCHEMA:
+        _, rows = runfiles.open_index(path, lower_bounds=False)
         ok = runfiles.done(rows)
         if not ok:
             raise runfiles.BadInput(f"{path}: no finished run in this sweep yet")
         return ok[0]["path"]
     return path
+
+
+def figures(f, references=6, layer=None, name=None):
+    """[(layer name, figure)]: one for a flat run, one per layer of a layered run (or only `layer`,
+    by name or index). `name` is the run as the user gave it, for messages."""
+    groups = runfiles.layers(f)
+    layered = runfiles.is_layered(f)
+    if layer is not None:
+        if not layered:
+            raise runfiles.BadInput(f"{name or f.filename}: --layer {layer}: this run has no layers")
+        groups = [(n, g) for k, (n, g) in enumerate(groups) if layer in (n, str(k))]
+        if not groups:
+            names = ", ".join(n for n, _ in runfiles.layers(f))
+            raise runfiles.BadInput(f"{name or f.filename}: no layer '{layer}' (layers: {names})")
+    if not groups:
+        raise runfiles.BadInput(f"{name or f.filename}: a layered run none of whose layers began")
+    out = []
+    for n, g in groups:
+        fig = figure(g, references)
+        if layered:
+            fig.suptitle(f"layer {n}", fontsize=9)
+        out.append((n, fig))
+    return out
 
 
 def main():
@@ -95,24 +137,13 @@ def main():
     ap.add_argument("--layer", help="of a layered run, only this layer (default: one plot per layer, "
                                     "OUTPUT's name + .LAYER)")
     a = ap.parse_args()
-    with runfiles.open_run(resolve(a.run, a.live), live=a.live) as f:
-        groups = runfiles.layers(f)
-        layered = groups[0][0] != ""
-        if a.layer is not None:
-            if not layered:
-                raise runfiles.BadInput(f"{a.run}: --layer {a.layer}: this run has no layers")
-            groups = [(n, g) for k, (n, g) in enumerate(groups) if a.layer in (n, str(k))]
-            if not groups:
-                names = ", ".join(n for n, _ in runfiles.layers(f))
-                raise runfiles.BadInput(f"{a.run}: no layer '{a.layer}' (layers: {names})")
-        for name, g in groups:
+    with runfiles.open_run(resolve(a.run), live=a.live) as f:
+        per_layer = runfiles.is_layered(f) and a.layer is None
+        for name, fig in figures(f, a.references, a.layer, a.run):
             out = a.output
-            if layered and a.layer is None:
+            if per_layer:
                 stem, ext = os.path.splitext(a.output)
                 out = f"{stem}.{name}{ext or '.png'}"
-            fig = figure(g, a.references)
-            if layered:
-                fig.suptitle(f"layer {name}", fontsize=9)
             runfiles.save_figure(fig, out)
             plt.close(fig)
             print(f"convergence plot: {out}")

@@ -6,7 +6,6 @@ static pattern's z, one curve per setting, and a table of the mean and worst fra
 
 Writes OUTDIR/fidelity.png, fidelity.csv and fidelity.md (default OUTDIR: the index's folder).
 """
-import io
 import os
 
 import matplotlib
@@ -28,7 +27,7 @@ def settings(rows):
 
 
 def write(index, outdir):
-    info, rows = runfiles.open_index(index)
+    info, rows = runfiles.open_index(index, lower_bounds=False)
     s = settings(rows)
     if not s:
         raise runfiles.BadInput(f"{index}: no finished animation in this sweep yet")
@@ -46,16 +45,15 @@ def write(index, outdir):
     plt.close(fig)
 
     keys = list(s[0]["point"].keys())
-    csv = io.StringIO()
-    csv.write(",".join(keys + ["seed", "z_static", "z_mean", "z_worst", "worst_frame"]) + "\n")
+    runfiles.write_csv_atomic(os.path.join(outdir, "fidelity.csv"),
+                              keys + ["seed", "z_static", "z_mean", "z_worst", "worst_frame"],
+                              [[e["point"][k] for k in keys] + [e["seed"], f"{e['z_static']:.6f}", f"{e['mean']:.6f}",
+                                                                f"{e['worst']:.6f}", e["worst_frame"]] for e in s])
     md = [f"# Animation fidelity: {info['name']}", "", "| " + " | ".join(k.split(".", 1)[-1] for k in keys) +
           " | z static | mean z | worst z (frame) |", "|" + "---|" * (len(keys) + 3)]
     for e in s:
-        csv.write(",".join([str(e["point"][k]) for k in keys] +
-                           [str(e["seed"]), f"{e['z_static']:.6f}", f"{e['mean']:.6f}", f"{e['worst']:.6f}", str(e["worst_frame"])]) + "\n")
         md.append("| " + " | ".join(str(e["point"][k]) for k in keys) +
                   f" | {e['z_static']:.4f} | {e['mean']:.4f} | {e['worst']:.4f} ({e['worst_frame']}) |")
-    runfiles.write_text_atomic(os.path.join(outdir, "fidelity.csv"), csv.getvalue())
     runfiles.write_text_atomic(os.path.join(outdir, "fidelity.md"), "\n".join(md) + "\n")
     return s
 

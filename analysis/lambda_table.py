@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """The λ ablation's results from a sweep's index.h5: a table per grid point (mean over seeds of
-the final z and of the evaluations needed to reach the experiment's target_z), heatmaps of both
-over pairs of parameters, and the best settings named.
+the final z, of z / z_LB and of the evaluations needed to reach the experiment's target_z),
+heatmaps of quality and speed over pairs of parameters, and the best settings named. z_LB is a
+run's z_lower_bound (the best z any binary render reaches: the index's column, else the run
+file's attribute); the z / z_LB columns are blank for a point with a run that lacks it, and the
+quality heatmap then shows z.
 
   /usr/bin/python3 analysis/lambda_table.py INDEX.h5 [-o OUTDIR]
 
@@ -9,8 +12,6 @@ Writes OUTDIR/lambda_table.csv, lambda_table.md, lambda_heatmaps.png (default OU
 index's folder). A run that never reached target_z counts as not reaching it (shown as n/a and
 ranked last); the skipped invalid points are listed in the Markdown.
 """
-import csv
-import io
 import math
 import os
 from collections import OrderedDict
@@ -33,9 +34,11 @@ def table(rows):
     out = []
     for key, runs in points.items():
         z = np.array([r["z_final"] for r in runs])
+        q = runfiles.spread([runfiles.ratio(r["z_final"], r["z_lower_bound"]) for r in runs])
         reached = [r["evaluations_to_target"] for r in runs if r["evaluations_to_target"] >= 0]
         out.append({
             "point": dict(key), "seeds": len(runs), "z_mean": float(z.mean()), "z_std": float(z.std()),
+            "z_over_lb_mean": q[0] if q else math.nan, "z_over_lb_std": q[3] if q else math.nan,
             "reached": len(reached), "evals_mean": float(np.mean(reached)) if reached else math.nan,
             "evaluations": float(np.mean([r["evaluations"] for r in runs])),
         })
@@ -47,6 +50,17 @@ def best(entries):
     # Fastest to target among the points where every seed got there; else where most did.
     by_evals = min(entries, key=lambda e: (-(e["reached"] / e["seeds"]), e["evals_mean"] if e["reached"] else math.inf))
     return by_z, by_evals
+
+
+def quality(entries):
+    """(entry key, title) of the quality heatmap: z / z_LB when every point has it, else z."""
+    if all(not math.isnan(e["z_over_lb_mean"]) for e in entries):
+        return "z_over_lb_mean", "final z / z_LB (best over the other λ)"
+    return "z_mean", "final z (best over the other λ)"
+
+
+def num(v, fmt):
+    return "" if math.isnan(v) else fmt.format(v)
 
 
 def heatmap(ax, entries, kx, ky, value, title, fmt):
@@ -85,28 +99,31 @@ def write(index, outdir):
         raise runfiles.BadInput(f"{index}: no finished run in this sweep yet")
     keys = list(entries[0]["point"].keys())
     target = float(info.get("target_z", 0.0))
-    os.makedirs(outdir, exist_ok=True)
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(keys + ["seeds", "z_final_mean", "z_final_std", "reached_target", "evaluations_to_target_mean"])
-    for e in entries:
-        w.writerow([e["point"][k] for k in keys] + [e["seeds"], f"{e['z_mean']:.6f}", f"{e['z_std']:.6f}",
-                                                    e["reached"], "" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f}"])
-    runfiles.write_text_atomic(os.path.join(outdir, "lambda_table.csv"), buf.getvalue())
+    header = keys + ["seeds", "z_final_mean", "z_final_std", "z_over_lb_mean", "z_over_lb_std", "reached_target",
+                     "evaluations_to_target_mean"]
+    runfiles.write_csv_atomic(os.path.join(outdir, "lambda_table.csv"), header, [
+        [e["point"][k] for k in keys] + [e["seeds"], f"{e['z_mean']:.6f}", f"{e['z_std']:.6f}",
+                                         num(e["z_over_lb_mean"], "{:.6f}"), num(e["z_over_lb_std"], "{:.6f}"),
+                                         e["reached"], num(e["evals_mean"], "{:.0f}")] for e in entries])
 
     by_z, by_evals = best(entries)
     short = [k.split(".")[-1] for k in keys]
+    bounds = {r["z_lower_bound"] for r in runfiles.done(rows)}
+    one = len(bounds) == 1 and None not in bounds
+    z_lb = f" z_LB = {bounds.pop():.4f} (the best z any binary render reaches)." if one else ""
     md = [f"# λ ablation: {info['name']}", "",
-          f"{len(runfiles.done(rows))} of {len(rows)} runs done; target z = {target:g}.", "",
-          f"**Best final z:** {runfiles.short(by_z['point'])} (z = {by_z['z_mean']:.4f} ± {by_z['z_std']:.4f})", "",
+          f"{len(runfiles.done(rows))} of {len(rows)} runs done; target z = {target:g}.{z_lb}", "",
+          f"**Best final z:** {runfiles.short(by_z['point'])} (z = {by_z['z_mean']:.4f} ± {by_z['z_std']:.4f}"
+          + ("" if math.isnan(by_z["z_over_lb_mean"]) else f", {by_z['z_over_lb_mean']:.3f} z_LB") + ")", "",
           f"**Fewest evaluations to z ≤ {target:g}:** {runfiles.short(by_evals['point'])} "
           f"({by_evals['evals_mean']:.0f} evaluations, {by_evals['reached']}/{by_evals['seeds']} seeds reached it)", "",
-          "| " + " | ".join(short) + " | seeds | final z | evaluations to target |",
-          "|" + "---|" * (len(short) + 3)]
+          "| " + " | ".join(short) + " | seeds | final z | z / z_LB | evaluations to target |",
+          "|" + "---|" * (len(short) + 4)]
     for e in entries:
         ev = "n/a" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})"
+        q = "" if math.isnan(e["z_over_lb_mean"]) else f"{e['z_over_lb_mean']:.3f} ± {e['z_over_lb_std']:.3f}"
         md.append("| " + " | ".join(str(e["point"][k]) for k in keys) +
-                  f" | {e['seeds']} | {e['z_mean']:.4f} ± {e['z_std']:.4f} | {ev} |")
+                  f" | {e['seeds']} | {e['z_mean']:.4f} ± {e['z_std']:.4f} | {q} | {ev} |")
     if info["skipped"]:
         md += ["", f"Skipped {len(info['skipped'])} invalid points (the strategy's own validation):", ""]
         md += [f"- {runfiles.short(s['point'])}: {s['reason'].split(': ', 2)[-1]}" for s in info["skipped"]]
@@ -115,7 +132,7 @@ def write(index, outdir):
     ps = pairs(info, keys)
     fig, axes = plt.subplots(len(ps), 2, figsize=(10, 4 * len(ps)), squeeze=False)
     for row, (kx, ky) in zip(axes, ps):
-        heatmap(row[0], entries, kx, ky, "z_mean", "final z (best over the other λ)", "{:.3f}")
+        heatmap(row[0], entries, kx, ky, *quality(entries), "{:.3f}")
         heatmap(row[1], entries, kx, ky, "evals_mean", f"evaluations to z ≤ {target:g}", "{:.0f}")
     fig.tight_layout()
     runfiles.save_figure(fig, os.path.join(outdir, "lambda_heatmaps.png"))

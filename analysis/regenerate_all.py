@@ -26,7 +26,7 @@ def regenerate(sweeps, figures):
         index = os.path.join(sweeps, name, "index.h5")
         if not os.path.isfile(index):
             continue
-        info, rows = runfiles.open_index(index)
+        info, rows = runfiles.open_index(index, lower_bounds=False)
         out = os.path.join(figures, name)
         if info["kind"] == "animate":
             fidelity.write(index, out)
@@ -36,13 +36,13 @@ def regenerate(sweeps, figures):
             if not ok:
                 print(f"{name}: no finished run, skipped", file=sys.stderr)
                 continue
+            refs = int(info["experiment"].get("analysis", {}).get("references", 6))
             with runfiles.open_run(ok[0]["path"]) as f:
-                refs = int(info["experiment"].get("analysis", {}).get("references", 6))
-                fig = convergence.figure(f, refs)
-            path = os.path.join(out, "convergence.png")
-            runfiles.save_figure(fig, path)
-            convergence.plt.close(fig)
-            written.append(path)
+                for layer, fig in convergence.figures(f, refs):
+                    path = os.path.join(out, f"convergence.{layer}.png" if layer else "convergence.png")
+                    runfiles.save_figure(fig, path)
+                    convergence.plt.close(fig)
+                    written.append(path)
         else:
             lambda_table.write(index, out)
             written += [os.path.join(out, "lambda_table.md"), os.path.join(out, "lambda_heatmaps.png")]

@@ -1,6 +1,10 @@
 """The analysis scripts on small HDF5 files made by fake_runs: outputs exist and say the right
 things; bad input (a run still being written, another schema_version, an index naming missing
 run files) is one line and exit code 2."""
+import csv
+import io
+import json
+import math
 import os
 import subprocess
 import sys
@@ -14,6 +18,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, ANALYSIS)
 
 import fake_runs  # noqa: E402
+import runfiles  # noqa: E402
 
 
 def script(name, *args, cwd=None):
@@ -101,3 +106,128 @@ def test_regenerate_all_redoes_every_figure_quickly(tmp_path):
         assert (tmp_path / "figures" / out).is_file(), out
     seconds = float(r.stdout.strip().splitlines()[-1].split(" in ")[1].split(" s")[0])
     assert seconds < 30
+
+
+def lower_bound_lines(ax):
+    return [l for l in ax.lines if str(l.get_label()).startswith("z_LB")]
+
+
+def test_convergence_draws_z_lb_as_a_labelled_line(tmp_path):
+    import convergence
+    fake_runs.make_run(tmp_path / "run.h5", z_lower_bound=0.0625)
+    with runfiles.open_run(str(tmp_path / "run.h5")) as f:
+        fig = convergence.figure(f, references=2)
+    ax = fig.axes[0]
+    (line,) = lower_bound_lines(ax)
+    assert list(line.get_ydata()) == [0.0625, 0.0625] and line.get_label().startswith("z_LB = 0.0625")
+    assert "z_LB" in [t.get_text() for t in ax.texts]
+    assert ax.get_ylim()[0] <= 0.0625
+    assert any(l.get_text().startswith("z_LB = 0.0625") for l in ax.get_legend().get_texts())
+    # Final z of the fake run: 0.5 exp(-59/20) + 0.06, over 0.0625.
+    assert f"final z = {(0.5 * math.exp(-59 / 20) + 0.06) / 0.0625:.3f} z_LB" in ax.get_title()
+    assert any(a.get_ylabel() == "z / z_LB" for a in ax.child_axes)
+    convergence.plt.close(fig)
+
+
+def test_convergence_of_a_file_without_z_lb_has_no_line(tmp_path):
+    import convergence
+    fake_runs.make_run(tmp_path / "old.h5", z_lower_bound=None)
+    with runfiles.open_run(str(tmp_path / "old.h5")) as f:
+        fig = convergence.figure(f, references=2)
+    assert lower_bound_lines(fig.axes[0]) == [] and fig.axes[0].child_axes == []
+    assert "z_LB" not in fig.axes[0].get_title()
+    convergence.plt.close(fig)
+    r = script("convergence.py", tmp_path / "old.h5", "-o", tmp_path / "old.png")
+    assert r.returncode == 0 and (tmp_path / "old.png").stat().st_size > 10000, r.stderr
+
+
+def test_convergence_draws_each_layers_own_z_lb(tmp_path):
+    import convergence
+    fake_runs.make_layered_run(tmp_path / "run.h5", bounds=(0.03, 0.09, None))
+    with runfiles.open_run(str(tmp_path / "run.h5")) as f:
+        figs = convergence.figures(f, references=2)
+        assert [n for n, _ in figs] == ["layer0", "layer1", "layer2"]
+        assert [[l.get_ydata()[0] for l in lower_bound_lines(fig.axes[0])] for _, fig in figs] == [[0.03], [0.09], []]
+        for _, fig in figs:
+            convergence.plt.close(fig)
+    r = script("convergence.py", tmp_path / "run.h5", "-o", tmp_path / "c.png")
+    assert r.returncode == 0, r.stderr
+    assert all((tmp_path / f"c.layer{k}.png").is_file() for k in range(3))
+
+
+def test_convergence_refuses_a_run_missing_a_dataset_and_an_unknown_image_format(tmp_path):
+    fake_runs.make_run(tmp_path / "run.h5")
+    refused(script("convergence.py", tmp_path / "run.h5", "-o", tmp_path / "c.xyz"), "unknown image format '.xyz'")
+    with h5py.File(tmp_path / "run.h5", "r+") as f:
+        del f["iterations/z_max"]
+    refused(script("convergence.py", tmp_path / "run.h5", "-o", tmp_path / "c.png"), "/iterations/z_max: missing")
+    assert not (tmp_path / "c.png").exists()
+
+
+def lambda_rows(out):
+    md = (out / "lambda_table.md").read_text().splitlines()
+    rows = list(csv.DictReader(io.StringIO((out / "lambda_table.csv").read_text())))
+    return md, {(r["strategy.lambda_cre"], r["strategy.lambda_del"]): r for r in rows}
+
+
+def test_lambda_table_z_over_z_lb_hand_checked(tmp_path):
+    import lambda_table
+    fake_runs.lambda_sweep(tmp_path, z_lower_bound=0.05)
+    r = script("lambda_table.py", tmp_path / "index.h5", "-o", tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    md, rows = lambda_rows(tmp_path / "out")
+    # cre 0.1, del -0.3: z = 0.1 + 0.02 - 0.015 + 0.001 seed = 0.106, 0.107; / 0.05 = 2.12, 2.14.
+    assert "| 0.1 | -0.3 | 2 | 0.1065 ± 0.0005 | 2.130 ± 0.010 |" in "\n".join(md)
+    assert float(rows[("0.1", "-0.3")]["z_over_lb_mean"]) == pytest.approx(2.13, abs=1e-6)
+    assert float(rows[("0.1", "-0.3")]["z_over_lb_std"]) == pytest.approx(0.01, abs=1e-6)
+    # cre 0.3, del -0.1: z = 0.1 + 0.06 - 0.005 + 0.001 seed = 0.156, 0.157 -> 3.12, 3.14.
+    assert float(rows[("0.3", "-0.1")]["z_over_lb_mean"]) == pytest.approx(3.13, abs=1e-6)
+    assert "z_LB = 0.0500" in md[2] and "(z = 0.1065 ± 0.0005, 2.130 z_LB)" in md[4]
+    _, index_rows = runfiles.open_index(str(tmp_path / "index.h5"))
+    assert lambda_table.quality(lambda_table.table(index_rows))[0] == "z_over_lb_mean"
+
+
+def test_lambda_table_prefers_the_index_column_and_blanks_runs_without_z_lb(tmp_path):
+    import lambda_table
+    (tmp_path / "a").mkdir()
+    fake_runs.lambda_sweep(tmp_path / "a", z_lower_bound=0.05, column=0.1)
+    assert script("lambda_table.py", tmp_path / "a" / "index.h5").returncode == 0
+    _, rows = lambda_rows(tmp_path / "a")
+    assert float(rows[("0.1", "-0.3")]["z_over_lb_mean"]) == pytest.approx(1.065, abs=1e-6)  # 0.1065 / 0.1
+    (tmp_path / "b").mkdir()
+    fake_runs.lambda_sweep(tmp_path / "b", z_lower_bound=0.05, without=("run-0001-abcdef01",))
+    assert script("lambda_table.py", tmp_path / "b" / "index.h5").returncode == 0
+    md, rows = lambda_rows(tmp_path / "b")
+    assert rows[("0.1", "-0.1")]["z_over_lb_mean"] == "" and rows[("0.1", "-0.1")]["z_over_lb_std"] == ""
+    assert float(rows[("0.1", "-0.3")]["z_over_lb_mean"]) == pytest.approx(2.13, abs=1e-6)
+    assert "| 0.1 | -0.1 | 2 | 0.1165 ± 0.0005 |  |" in "\n".join(md) and "z_LB =" not in md[2]
+    _, index_rows = runfiles.open_index(str(tmp_path / "b" / "index.h5"))
+    assert lambda_table.quality(lambda_table.table(index_rows))[0] == "z_mean"  # not every point has it
+    (tmp_path / "c").mkdir()
+    fake_runs.lambda_sweep(tmp_path / "c", z_lower_bound=None)  # files from before the attribute
+    assert script("lambda_table.py", tmp_path / "c" / "index.h5").returncode == 0
+    _, rows = lambda_rows(tmp_path / "c")
+    assert all(r["z_over_lb_mean"] == "" for r in rows.values())
+
+
+def test_fidelity_csv_is_real_csv(tmp_path):
+    rows = fake_runs.fidelity_sweep(tmp_path)
+    with h5py.File(tmp_path / "index.h5", "r+") as f:  # a grid value with a comma and a quote
+        points = [json.dumps({"animation.group.range": [5, 6], "animation.group.beta": 'a,"b"'})] * len(rows)
+        del f["summary/point"]
+        f["summary"].create_dataset("point", data=points, dtype=h5py.string_dtype())
+    assert script("fidelity.py", tmp_path / "index.h5", "-o", tmp_path / "out").returncode == 0
+    table = list(csv.reader(io.StringIO((tmp_path / "out" / "fidelity.csv").read_text())))
+    assert table[0] == ["animation.group.range", "animation.group.beta", "seed", "z_static", "z_mean", "z_worst",
+                        "worst_frame"]
+    assert len(table) == 4 and all(len(r) == 7 for r in table)
+    assert table[1][:3] == ["[5, 6]", 'a,"b"', "1"] and table[1][3] == "0.100000"
+
+
+def test_an_output_that_cannot_be_written_is_one_line_and_exit_1(tmp_path):
+    fake_runs.lambda_sweep(tmp_path)
+    (tmp_path / "file").write_text("x")
+    r = script("lambda_table.py", tmp_path / "index.h5", "-o", tmp_path / "file" / "out")
+    assert r.returncode == 1, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "file/out/lambda_table.csv: cannot write" in lines[0], r.stderr
