@@ -21,16 +21,22 @@ NOTEBOOKS = {
     "convergence.ipynb": [
         new_markdown_cell("# Convergence (the paper's Figure 5)\n\nRun `lightplan sweep experiments/convergence.json` "
                           "first. Per iteration: the lowest (blue) and highest (orange) z of the 12 candidates; red: "
-                          "iterations whose best candidate was rejected. Below: reference solutions."),
+                          "iterations whose best candidate was rejected; dashed: z_LB, the best z any binary render "
+                          "reaches (run files that record `z_lower_bound`), with z / z_LB on the right axis. Below: "
+                          "reference solutions."),
         new_code_cell(SETUP),
         new_code_cell(""
                       "info, rows = runfiles.open_index(os.path.join(SWEEPS, 'convergence', 'index.h5'))\n"
                       "run = runfiles.done(rows)[0]\n"
                       "f = runfiles.open_run(run['path'])\n"
                       "it = runfiles.iterations(f)\n"
+                      "z_lb = runfiles.z_lower_bound(f)  # None for a file written before it was recorded\n"
+                      "q = runfiles.ratio(float(f.attrs['z_final']), z_lb)\n"
                       "print(run['id'], 'iterations', len(it['z_min']), 'rejected', int((it['accepted'] == 0).sum()),\n"
-                      "      'final z', f.attrs['z_final'])"),
-        new_code_cell("from IPython.display import display\nfig = convergence.figure(f, references=6)\ndisplay(fig)"),
+                      "      'final z', f.attrs['z_final'], 'z_LB', z_lb, 'z/z_LB', 'n/a' if q is None else round(q, 3))"),
+        new_code_cell("from IPython.display import display\n"
+                      "for layer, fig in convergence.figures(f, references=6):\n"
+                      "    display(fig)"),
         new_code_cell("# How quickly is the reference improving? Accepted steps per 100 iterations.\n"
                       "acc = it['accepted'].astype(float)\n"
                       "window = min(100, len(acc))\n"
@@ -41,7 +47,8 @@ NOTEBOOKS = {
     ],
     "lambda_ablation.ipynb": [
         new_markdown_cell("# λ ablation\n\nRun `lightplan sweep experiments/lambda_ablation.json` first. Final z and "
-                          "evaluations to the experiment's target z per grid point (mean over seeds); invalid "
+                          "evaluations to the experiment's target z per grid point (mean over seeds), and z / z_LB "
+                          "(z_LB: the best z any binary render reaches; n/a for runs that do not record it); invalid "
                           "combinations were skipped by the strategy's own validation."),
         new_code_cell(SETUP),
         new_code_cell(""
@@ -51,6 +58,7 @@ NOTEBOOKS = {
                       "print(len(runfiles.done(rows)), 'of', len(rows), 'runs done;', len(info['skipped']), 'points skipped')\n"
                       "for e in sorted(entries, key=lambda e: e['z_mean'])[:10]:\n"
                       "    print(f\"{runfiles.short(e['point']):60s} z {e['z_mean']:.4f} ± {e['z_std']:.4f}  \"\n"
+                      "          f\"z/z_LB {e['z_over_lb_mean']:.3f} ± {e['z_over_lb_std']:.3f}  \"\n"
                       "          f\"to target {e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})\")"),
         new_code_cell("by_z, by_evals = lambda_table.best(entries)\n"
                       "print('best final z:', runfiles.short(by_z['point']))\n"
@@ -60,7 +68,7 @@ NOTEBOOKS = {
                       "pairs = lambda_table.pairs(info, keys)\n"
                       "fig, axes = plt.subplots(len(pairs), 2, figsize=(10, 4 * len(pairs)), squeeze=False)\n"
                       "for row, (kx, ky) in zip(axes, pairs):\n"
-                      "    lambda_table.heatmap(row[0], entries, kx, ky, 'z_mean', 'final z', '{:.3f}')\n"
+                      "    lambda_table.heatmap(row[0], entries, kx, ky, *lambda_table.quality(entries), '{:.3f}')\n"
                       "    lambda_table.heatmap(row[1], entries, kx, ky, 'evals_mean', 'evaluations to target', '{:.0f}')\n"
                       "fig.tight_layout()"),
     ],
@@ -87,6 +95,8 @@ NOTEBOOKS = {
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     for name, cells in NOTEBOOKS.items():
+        for i, cell in enumerate(cells):
+            cell["id"] = f"cell-{i}"  # nbformat draws random ids: fixed ones keep the diffs to what changed
         nb = new_notebook(cells=cells, metadata={"kernelspec": {"name": "python3", "display_name": "Python 3",
                                                                 "language": "python"}})
         nbformat.write(nb, os.path.join(here, name))
