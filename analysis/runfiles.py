@@ -124,12 +124,16 @@ def z_lower_bound(g):
     reaches; a layered root's is the mean over its layers. None for files written before it existed."""
     if "z_lower_bound" not in g.attrs:
         return None
+    return _lower_bound(g.attrs["z_lower_bound"], f"{_where(g)} attribute z_lower_bound")
+
+
+def _lower_bound(value, where):
     try:
-        v = float(g.attrs["z_lower_bound"])
+        v = float(value)
     except (TypeError, ValueError):
         v = math.nan
     if not 0.0 <= v <= 0.5:  # also refuses NaN
-        raise BadInput(f"{_where(g)} attribute z_lower_bound = {g.attrs['z_lower_bound']}: must be a number in [0, 0.5]")
+        raise BadInput(f"{where} = {value}: must be a number in [0, 0.5]")
     return v
 
 
@@ -196,7 +200,7 @@ def summary(g):
 def _column(d):
     if d.ndim != 1:
         raise BadInput(f"{_where(d.parent, d.name.rsplit('/', 1)[-1])}: must be 1-D, has shape {d.shape}")
-    values = d[:]  # one read per column: cell-by-cell reads cost ~3 ms per 1,000 cells
+    values = d[:]  # one read per column: each read costs 0.1 ms or more, so cell by cell took seconds
     if d.dtype.kind in "OS":
         return [text(v) for v in values]
     return values.tolist()
@@ -250,9 +254,10 @@ def open_index(path, lower_bounds=True):
             raise BadInput(f"{path}: {row['id']} names {row['file']}, which is missing")
     if lower_bounds:
         for row in rows:
-            if "z_lower_bound" in row:
+            if "z_lower_bound" in row:  # the index's column: NaN where the run did not record it
                 v = row["z_lower_bound"]
-                row["z_lower_bound"] = None if v is None or math.isnan(v) else float(v)
+                nan = isinstance(v, float) and math.isnan(v)
+                row["z_lower_bound"] = None if nan else _lower_bound(v, f"{path}: /summary/z_lower_bound of {row['id']}")
             elif row["status"] == "done" and info.get("kind", "optimize") == "optimize":
                 with open_run(row["path"]) as run:
                     row["z_lower_bound"] = z_lower_bound(run)

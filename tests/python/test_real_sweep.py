@@ -19,6 +19,15 @@ def lightplan_binary():
     return binary
 
 
+def check_lower_bound(runfiles, g):
+    """z_lower_bound, where the binary records it (issue 14), is a bound: no iteration's best
+    candidate, a binary render, scores below it."""
+    z_lb = runfiles.z_lower_bound(g)
+    if z_lb is not None:
+        assert z_lb <= runfiles.iterations(g)["z_min"].min() + 1e-12
+    return z_lb
+
+
 def test_scripts_read_a_real_sweep(tmp_path):
     binary = lightplan_binary()
     shutil.copy(os.path.join(ROOT, "experiments/assets/strokes.png"), tmp_path / "guide.png")
@@ -46,6 +55,11 @@ def test_scripts_read_a_real_sweep(tmp_path):
         snaps, images = runfiles.references(f)
         assert images is not None and images.shape[0] == len(snaps) > 0
         assert len(runfiles.iterations(f)["z_min"]) == 60
+        check_lower_bound(runfiles, f)
+    t = subprocess.run(py + [os.path.join(ROOT, "analysis/strategy_table.py"), *[r["path"] for r in rows], "-o",
+                             str(tmp_path / "table.md")], capture_output=True, text=True)
+    assert t.returncode == 0, t.stderr
+    assert len((tmp_path / "table.csv").read_text().splitlines()) == 2  # one guide, one strategy
 
 
 def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
@@ -77,3 +91,6 @@ def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
         groups = runfiles.layers(f)
         assert [n for n, _ in groups] == ["far", "near"]
         assert all(len(runfiles.iterations(g)["z_min"]) == 30 for _, g in groups)
+        bounds = [check_lower_bound(runfiles, g) for _, g in groups]
+        if None not in bounds:  # the layered root holds the mean over its layers
+            assert abs(runfiles.z_lower_bound(f) - sum(bounds) / len(bounds)) < 1e-12

@@ -143,3 +143,11 @@ def test_a_run_missing_a_documented_dataset_is_refused_naming_it(tmp_path):
     with runfiles.open_run(str(tmp_path / "run.h5")) as f:
         with pytest.raises(runfiles.BadInput, match=r"run\.h5: /iterations/z_reference: missing"):
             runfiles.iterations(f)
+
+
+def test_a_bad_lower_bound_column_is_refused_naming_the_run(tmp_path):
+    fake_runs.lambda_sweep(tmp_path, column=0.05)
+    edit_index(tmp_path / "index.h5", lambda s: s["z_lower_bound"].__setitem__(3, 0.75))
+    with pytest.raises(runfiles.BadInput, match=r"index\.h5: /summary/z_lower_bound of run-0003-abcdef03 = 0\.75: "
+                                                r"must be a number in \[0, 0\.5\]"):
+        runfiles.open_index(str(tmp_path / "index.h5"))
