@@ -58,7 +58,7 @@ NOTEBOOKS = {
                       "print(len(runfiles.done(rows)), 'of', len(rows), 'runs done;', len(info['skipped']), 'points skipped')\n"
                       "for e in sorted(entries, key=lambda e: e['z_mean'])[:10]:\n"
                       "    print(f\"{runfiles.short(e['point']):60s} z {e['z_mean']:.4f} ± {e['z_std']:.4f}  \"\n"
-                      "          f\"z/z_LB {e['z_over_lb_mean']:.3f} ± {e['z_over_lb_std']:.3f}  \"\n"
+                      "          f\"z/z_LB {lambda_table.num(e['z_over_lb_mean'], '{:.3f}') or 'n/a'}  \"\n"
                       "          f\"to target {e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})\")"),
         new_code_cell("by_z, by_evals = lambda_table.best(entries)\n"
                       "print('best final z:', runfiles.short(by_z['point']))\n"
