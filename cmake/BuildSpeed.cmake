@@ -15,9 +15,9 @@ set(LIGHTPLAN_PCH_HEADERS "<nlohmann/json.hpp>;<Eigen/Core>;<Eigen/Geometry>"
 set(LIGHTPLAN_TEST_PCH_HEADERS "<gtest/gtest.h>;<gmock/gmock.h>;<nlohmann/json.hpp>;<Eigen/Core>"
     CACHE STRING "Headers precompiled for the test binary (with LIGHTPLAN_PCH)")
 
-# The sources of a library share nothing in an anonymous namespace across files, so a unity batch
-# compiles (two files with a helper of the same name rename one of them); the STL and the heavy
-# headers come first in every source.
+# A unity batch puts several sources of one library into one translation unit, so two helpers in
+# anonymous namespaces of the same name and signature collide: rename one (see blur_kernel.cpp's
+# wxh_text). The code compiles with and without these switches; CI builds with them.
 function(lightplan_speed_up_library target)
   if(LIGHTPLAN_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${LIGHTPLAN_UNITY_BATCH_SIZE})

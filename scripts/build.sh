@@ -22,7 +22,7 @@ flags=(-DLIGHTPLAN_UNITY_BUILD="$(onoff "${LIGHTPLAN_UNITY:-0}")" -DLIGHTPLAN_PC
 case "$kind" in
   release) flags+=(-DCMAKE_BUILD_TYPE=Release) ;;
   asan)
-    # -O1 and line tables only: sanitizer reports keep file:line, the compile is far cheaper
+    # -O1 and line tables only: sanitizer reports keep file:line, the compile is 15% cheaper
     # than -O2 -g (benchmarks/RESULTS.md, "CI time").
     flags+=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
             "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
