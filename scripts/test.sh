@@ -19,7 +19,7 @@
 #   install      fresh machine ~4-7 min (659 packages, 555 MB); provisioned: seconds
 #   release build  before 1436 CPU s (~12 min idle), now 926 CPU s (~8 min idle: unity, Ninja)
 #   sanitizer build  before two trees (GCC ASan, clang fuzz), ~4000 CPU s estimated; now one
-#                    clang tree at -O1 -gline-tables-only with unity batches
+#                    clang tree at -O1 -gline-tables-only with unity batches: 1017 CPU s (~8.5 min idle)
 #   fuzzing      before 9 x 60 s / 2 = 300 s, now 9 x 25 s / 2 = ~125 s
 set -euo pipefail
 cd "$(dirname "$0")/.."
