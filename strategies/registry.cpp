@@ -65,7 +65,7 @@ std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& so
     Pipeline::Stage st;
     st.budget = read_stage_budget(rest, source, ptr);
     st.strategy = make_strategy(rest, source, ptr);
-    if (needs_budget && !st.budget.given() && !st.strategy->finishes_by_itself())
+    if (needs_budget && !st.budget.limits_given() && !st.strategy->finishes_by_itself())
       fail_input(source, ptr + ": stage \"" + st.strategy->name() +
                              "\" has no budget (give it max_seconds, max_iterations or max_evaluations)");
     st.options_json = block.dump();

@@ -112,11 +112,7 @@ struct Layer {
 // and writes its pattern file; an exception marks the layer's record failed and passes on.
 RunSummary optimize_layer(Layer& l, const RunMetadata& meta, const fs::path& out, const std::string& group, bool quiet,
                           bool terminal, const fs::path& preview_out) {
-  Budget budget;
-  budget.z0 = l.cfg.stop.z0;
-  budget.max_seconds = l.cfg.stop.max_seconds;
-  budget.max_iterations = l.cfg.stop.max_iterations;
-  budget.max_evaluations = l.cfg.stop.max_evaluations;
+  Budget budget = l.cfg.stop;
   budget.interrupt = &stop_flag();
   MeanAbsDifference objective(l.guide, l.shapes);
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);

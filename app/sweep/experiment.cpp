@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "framework/core/error.h"
+#include "framework/optimize/budget.h"
 #include "framework/optimize/config.h"
 #include "strategies/registry.h"
 
@@ -85,11 +86,12 @@ Json read_base(ObjectReader& r, const fs::path& dir) {
   return base;
 }
 
+// The keys of the config's "stop" block, merged into it; read_run_config checks them fully.
 void read_budget(ObjectReader& r, Json& config) {
   const Json* b = r.find("budget");
   if (!b) return;
   ObjectReader br(*b, r.source(), r.pointer("budget"));
-  for (const char* key : {"max_seconds", "max_iterations", "max_evaluations", "z0"})
+  for (const char* key : kStopKeys)
     if (const Json* v = br.find(key)) {
       const double x = read_finite(*v, r.source(), br.pointer(key));
       if (x < 0) br.fail(key, "must be >= 0");

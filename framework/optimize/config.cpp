@@ -108,15 +108,9 @@ void read_shapes(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
 void read_stop(ObjectReader& root, RunConfig& c) {
   if (!root.has("stop")) return;
   ObjectReader r = root.object("stop");
-  StopOptions& s = c.stop;
-  s.z0 = r.number("z0", s.z0);
-  if (s.z0 < 0.0 || s.z0 > 1.0) r.fail("z0", "must be in [0, 1]");
-  s.max_seconds = r.number("max_seconds", s.max_seconds);
-  if (s.max_seconds < 0.0) r.fail("max_seconds", "must be >= 0 (0: no limit)");
-  s.max_iterations = r.integer("max_iterations", s.max_iterations);
-  if (s.max_iterations < 0) r.fail("max_iterations", "must be >= 0 (0: no limit)");
-  s.max_evaluations = r.integer("max_evaluations", s.max_evaluations);
-  if (s.max_evaluations < 0) r.fail("max_evaluations", "must be >= 0 (0: no limit)");
+  c.stop.z0 = r.number("z0", c.stop.z0);
+  if (c.stop.z0 < 0.0 || c.stop.z0 > 1.0) r.fail("z0", "must be in [0, 1]");
+  read_budget_limits(r, c.stop);
   r.finish();
 }
 

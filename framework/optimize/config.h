@@ -23,15 +23,9 @@
 
 #include "framework/core/json_reader.h"
 #include "framework/image/guide.h"
+#include "framework/optimize/budget.h"
 
 namespace lp {
-
-struct StopOptions {
-  double z0 = 0.0;
-  double max_seconds = 60.0;
-  std::int64_t max_iterations = 0;
-  std::int64_t max_evaluations = 0;
-};
 
 struct TrackOptions {
   int pattern_every = 10;        // record the reference at an accepted iteration at most every N iterations (0: never)
@@ -50,7 +44,7 @@ struct RunConfig {
   std::uint64_t seed = 1;
   int threads = 0;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
-  StopOptions stop;
+  Budget stop{.max_seconds = 60.0};  // the "stop" block; the caller sets interrupt and clock
   TrackOptions track;
   Json document;  // the whole config after overrides, recorded in the run file
 };

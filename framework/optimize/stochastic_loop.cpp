@@ -1,37 +1,25 @@
 #include "framework/optimize/stochastic_loop.h"
 
 #include <algorithm>
-#include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "framework/optimize/run_clock.h"
+#include "framework/optimize/stop_rules.h"
+
 namespace lp {
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Budget rules checked before an iteration starts; false if none fires.
-bool out_of_budget(const Budget& b, std::int64_t iterations, std::int64_t evaluations, double wall, StopReason& why) {
-  if (b.interrupt && b.interrupt->load(std::memory_order_relaxed)) return why = StopReason::Interrupted, true;
-  if (b.max_iterations > 0 && iterations >= b.max_iterations) return why = StopReason::IterationLimit, true;
-  if (b.max_evaluations > 0 && evaluations >= b.max_evaluations) return why = StopReason::EvaluationLimit, true;
-  if (b.max_seconds > 0 && wall >= b.max_seconds) return why = StopReason::TimeLimit, true;
-  return false;
-}
-
-}  // namespace
 
 RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
                                Pattern& inout, const Budget& budget, const Observers& observers) {
   if (settings.candidates < 1) throw std::invalid_argument("run_stochastic_loop: candidates must be >= 1");
   const int K = settings.candidates;
-  const auto t0 = Clock::now();
+  const RunClock& clock = budget.run_clock();
+  const double t0 = clock.seconds();
+  StopRules rules = make_stop_rules(budget);
 
   tbb::enumerable_thread_specific<Scratch> scratch;
   Pattern reference = inout;
@@ -52,10 +40,11 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
 
   proposer.prepare(reference, z_ref);
   std::int64_t iteration = 0;
-  StopReason why = StopReason::IterationLimit;
-  bool stopped = false;
-  if (z_ref <= budget.z0) why = StopReason::Converged, stopped = true;
-  while (!stopped && !out_of_budget(budget, iteration, evaluations, seconds_since(t0), why)) {
+  auto state = [&](StopPoint point) {
+    return LoopState{point, iteration, evaluations, clock.seconds() - t0, z_ref, z_best};
+  };
+  std::optional<StopReason> why = rules.check(state(StopPoint::BeforeIteration));
+  while (!why) {
     tbb::parallel_for(0, K, [&](int k) {
       proposer.propose(reference, iteration, k, slots[k]);
       z[k] = objective.evaluate(slots[k], scratch.local());
@@ -85,7 +74,7 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
     rec.z_min = z[pick];
     rec.z_max = z_max;
     rec.z_reference = z_ref;
-    rec.wall_s = seconds_since(t0);
+    rec.wall_s = clock.seconds() - t0;
     rec.accepted = accepted;
     rec.instances = static_cast<std::int32_t>(reference.instances.size());
     rec.z_candidates = z;
@@ -95,15 +84,16 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
     }
     ++iteration;
     for (auto* o : observers)
-      if (o->on_iteration(rec, reference) == Action::Stop) why = StopReason::ObserverStop, stopped = true;
-    if (z_ref <= budget.z0) why = StopReason::Converged, stopped = true;
+      if (o->on_iteration(rec, reference) == Action::Stop) why = StopReason::ObserverStop;
+    if (auto rule = rules.check(state(StopPoint::AfterIteration))) why = rule;
+    if (!why) why = rules.check(state(StopPoint::BeforeIteration));
   }
 
-  summary.reason = why;
+  summary.reason = *why;
   summary.iterations = iteration;
   summary.evaluations = evaluations;
   summary.z_final = z_best;
-  summary.wall_s = seconds_since(t0);
+  summary.wall_s = clock.seconds() - t0;
   summary.instances = static_cast<std::int64_t>(best.instances.size());
   inout.instances = std::move(best.instances);
   for (auto* o : observers) o->end(summary, inout);

@@ -41,8 +41,9 @@ struct LoopSettings {
   int columns = 0;  // extra per-iteration values the proposer fills (Strategy::columns())
 };
 
-// Runs until a Budget rule or an observer stops it; `inout` starts as the reference and ends as
-// the best pattern seen. Evaluates with TBB in the calling arena (limit threads with
+// Runs until a stop rule made from `budget` (stop_rules.h: asked before every iteration and after
+// its observers) or an observer stops it; `inout` starts as the reference and ends as the best
+// pattern seen; times are on the budget's clock. Evaluates with TBB in the calling arena (limit threads with
 // tbb::global_control or a task_arena around the call).
 RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
                                Pattern& inout, const Budget& budget, const Observers& observers);

@@ -1,14 +1,13 @@
 #pragma once
 // A search method: made by name from its JSON block ({"type": "cell_heuristic", ...}, see
 // strategies/registry.h), it improves a pattern within a budget and reports what happened.
-#include <atomic>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include "framework/image/image.h"
 #include "framework/objective/objective.h"
+#include "framework/optimize/budget.h"
 #include "framework/optimize/observer.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
@@ -22,15 +21,6 @@ struct Problem {
   const Image& guide;      // 1 channel at the render size
   const ShapeSet& shapes;  // indexed by Instance::shape
   std::uint64_t seed = 1;
-};
-
-// When to stop (the paper's rules 1-3 plus counts). Zero limits mean "no limit".
-struct Budget {
-  double z0 = 0.0;                        // stop once the reference has z <= z0
-  double max_seconds = 0.0;
-  std::int64_t max_iterations = 0;
-  std::int64_t max_evaluations = 0;
-  const std::atomic<bool>* interrupt = nullptr;  // the artist's stop (SIGINT/SIGTERM), checked per iteration
 };
 
 class Strategy {

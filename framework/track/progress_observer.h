@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "framework/optimize/budget.h"
 #include "framework/optimize/observer.h"
-#include "framework/optimize/strategy.h"
 
 namespace lp {
 

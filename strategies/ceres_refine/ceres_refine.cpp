@@ -28,12 +28,14 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <ceres/ceres.h>
 
 #include "framework/core/error.h"
+#include "framework/optimize/rule_interrupt.h"
+#include "framework/optimize/run_clock.h"
 #include "strategies/common/options.h"
 
 namespace lp {
@@ -105,15 +107,19 @@ class TileCost final : public ceres::DynamicCostFunction {
   mutable std::vector<double> jac_;  // Ceres evaluates one block per thread at a time
 };
 
-class StopCallback final : public ceres::IterationCallback {
+// The artist's stop inside Ceres' own loop: the budget's interrupt rule, asked after every Ceres
+// iteration as before one of ours. (Its time limit is Ceres' own max_solver_time_in_seconds.)
+class InterruptCallback final : public ceres::IterationCallback {
  public:
-  explicit StopCallback(const std::atomic<bool>* flag) : flag_(flag) {}
+  explicit InterruptCallback(const std::atomic<bool>* flag) {
+    if (flag) rule_.emplace(*flag);
+  }
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return flag_ && flag_->load(std::memory_order_relaxed) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    return rule_ && rule_->check(LoopState{}) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
-  const std::atomic<bool>* flag_;
+  std::optional<InterruptRule> rule_;
 };
 
 }  // namespace
@@ -185,7 +191,8 @@ CeresRefine::Options CeresRefine::Options::from_json(const Json& block, const st
 std::vector<LogSpec> CeresRefine::logs() const { return {{"ceres", kLogColumns}}; }
 
 RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const RunClock& clock = budget.run_clock();
+  const double t0 = clock.seconds();
   Scratch scratch;
   const double z_in = problem.objective.evaluate(inout, scratch);
   const std::size_t n = inout.instances.size();
@@ -209,7 +216,7 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
     cp.AddResidualBlock(new TileCost(model, tile, options_.refine_offsets, x0, y0, s0), nullptr, blocks);
   }
   ceres::Solver::Options so = options_.solver_options(budget.max_seconds);
-  StopCallback stop(budget.interrupt);
+  InterruptCallback stop(budget.interrupt);
   so.callbacks.push_back(&stop);
   std::string why;
   if (!so.IsValid(&why)) throw InputError("ceres_refine: Ceres rejects its options: " + why);
@@ -242,7 +249,7 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   rec.accepted = keep;
   rec.instances = static_cast<std::int32_t>(n);
   rec.z_candidates = std::span<const double>(&z_out, 1);
-  rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.wall_s = clock.seconds() - t0;
   bool observer_stop = false;
   for (auto* o : observers) observer_stop |= o->on_iteration(rec, inout) == Action::Stop;
 
@@ -257,7 +264,7 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   else if (budget.z0 > 0 && summary.z_final <= budget.z0) summary.reason = StopReason::Converged;
   else if (budget.max_seconds > 0 && cs.termination_type == ceres::NO_CONVERGENCE && cs.total_time_in_seconds >= budget.max_seconds)
     summary.reason = StopReason::TimeLimit;
-  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.wall_s = clock.seconds() - t0;
   for (auto* o : observers) o->end(summary, inout);
   return summary;
 }

@@ -1,22 +1,23 @@
 // pipeline: a list of strategy blocks run in order. Budget keys allowed in any stage's block (and
 // in a single strategy block): max_seconds, max_iterations, max_evaluations (0 = none). In a list,
 // every stage needs one of them unless its strategy finishes by itself (ceres_refine); the root
-// "stop" block's limits apply to the whole run and cap each stage with what is left.
+// "stop" block's limits apply to the whole run and cap each stage with what is left
+// (budget_for_part, framework/optimize/budget.h): once one is used up, later stages do not run,
+// whatever their own limits.
 // A stage that converges (z <= z0), is interrupted or is stopped by an observer ends the run.
 #include "strategies/pipeline/pipeline.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "framework/core/error.h"
+#include "framework/optimize/run_clock.h"
 
 namespace lp {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Presents one stage's run to the pipeline's observers as part of the whole: iteration,
 // evaluation and time counters continue, the stage is named, columns land in the union's places.
@@ -68,34 +69,14 @@ class StageObserver final : public Observer {
   double z_initial_ = 0.0;
 };
 
-// What is left of a limit (0 = none) after `used`; <= 0 means it is spent.
-template <class T>
-T left(T limit, T used) {
-  return limit > 0 ? limit - used : 0;
-}
-template <class T>
-T tighter(T stage, T rest) {
-  if (stage <= 0) return rest;
-  if (rest <= 0) return stage;
-  return std::min(stage, rest);
-}
-
 }  // namespace
 
-StageBudget read_stage_budget(Json& block, const std::string& source, const std::string& pointer) {
-  StageBudget b;
+Budget read_stage_budget(Json& block, const std::string& source, const std::string& pointer) {
+  Budget b;
   if (!block.is_object()) return b;
   ObjectReader r(block, source, pointer);
-  if (r.has("max_seconds")) {
-    b.max_seconds = r.number("max_seconds");
-    if (!(b.max_seconds >= 0.0)) r.fail("max_seconds", "must be >= 0 (0: no limit)");
-  }
-  for (auto [key, field] : {std::pair{"max_iterations", &b.max_iterations}, {"max_evaluations", &b.max_evaluations}}) {
-    if (!r.has(key)) continue;
-    *field = r.integer(key);
-    if (*field < 0) r.fail(key, "must be >= 0 (0: no limit)");
-  }
-  for (const char* k : {"max_seconds", "max_iterations", "max_evaluations"}) block.erase(k);
+  read_budget_limits(r, b);
+  for (const char* k : kLimitKeys) block.erase(k);
   return b;
 }
 
@@ -128,28 +109,24 @@ RunLayout Pipeline::layout() const {
 }
 
 RunSummary Pipeline::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
-  const auto t0 = Clock::now();
+  const RunClock& clock = budget.run_clock();
+  const double t0 = clock.seconds();
   RunSummary total;
   total.reason = StopReason::Finished;
   const RunInfo info{name(), candidates(), problem.seed, 0.0, 0};
   bool begun = false;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    Budget b = budget;
-    const StageBudget& own = stages_[k].budget;
-    b.max_seconds = tighter(own.max_seconds, left(budget.max_seconds, wall));
-    b.max_iterations = tighter(own.max_iterations, left(budget.max_iterations, total.iterations));
-    b.max_evaluations = tighter(own.max_evaluations, left(budget.max_evaluations, total.evaluations));
-    if (k > 0 && ((budget.max_seconds > 0 && b.max_seconds <= 0) || (budget.max_iterations > 0 && b.max_iterations <= 0) ||
-                  (budget.max_evaluations > 0 && b.max_evaluations <= 0)))
-      break;  // the whole run's budget is spent: later stages do not run
+    // The first stage starts with the whole budget; a later one gets what is left, or does not run.
+    const BudgetUse used = k == 0 ? BudgetUse{} : BudgetUse{clock.seconds() - t0, total.iterations, total.evaluations};
+    const std::optional<Budget> b = budget_for_part(budget, stages_[k].budget, used);
+    if (!b) break;
     std::vector<int> map;
     for (const auto& c : stages_[k].strategy->columns())
       map.push_back(static_cast<int>(std::find(columns_.begin(), columns_.end(), c) - columns_.begin()));
     StageObserver adapter(observers, static_cast<std::int32_t>(k), map, static_cast<int>(columns_.size()),
-                          total.iterations, total.evaluations, wall, begun ? nullptr : &info);
+                          used.iterations, used.evaluations, used.seconds, begun ? nullptr : &info);
     begun = true;
-    const RunSummary s = stages_[k].strategy->run(problem, inout, b, {&adapter});
+    const RunSummary s = stages_[k].strategy->run(problem, inout, *b, {&adapter});
     if (k == 0) total.z_initial = s.z_initial;
     total.iterations += s.iterations;
     total.evaluations += s.evaluations;
@@ -160,7 +137,7 @@ RunSummary Pipeline::run(const Problem& problem, Pattern& inout, const Budget& b
     if (s.reason == StopReason::Converged || s.reason == StopReason::Interrupted || s.reason == StopReason::ObserverStop)
       break;
   }
-  total.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  total.wall_s = clock.seconds() - t0;
   for (auto* o : observers) o->end(total, inout);
   return total;
 }

@@ -13,18 +13,11 @@
 
 namespace lp {
 
-// A stage's own limits (0 = none); the root budget's remainder caps them.
-struct StageBudget {
-  double max_seconds = 0.0;
-  std::int64_t max_iterations = 0, max_evaluations = 0;
-  bool given() const { return max_seconds > 0.0 || max_iterations > 0 || max_evaluations > 0; }
-};
-
 class Pipeline final : public Strategy {
  public:
   struct Stage {
     std::unique_ptr<Strategy> strategy;
-    StageBudget budget;
+    Budget budget;  // its own limits (kLimitKeys; 0 = none), capped by what the root budget has left
     std::string options_json;  // the stage's block as given
   };
   explicit Pipeline(std::vector<Stage> stages);
@@ -42,7 +35,7 @@ class Pipeline final : public Strategy {
   std::vector<std::string> columns_;  // union of the stages' columns, in order of first appearance
 };
 
-// The stage budget keys of a strategy block, read and removed; InputErrors name the field.
-StageBudget read_stage_budget(Json& block, const std::string& source, const std::string& pointer);
+// The stage budget keys (kLimitKeys) of a strategy block, read and removed; InputErrors name the field.
+Budget read_stage_budget(Json& block, const std::string& source, const std::string& pointer);
 
 }  // namespace lp

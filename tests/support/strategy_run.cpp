@@ -41,13 +41,20 @@ Action RunLog::on_iteration(const IterationRecord& r, const Pattern&) {
 StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations,
                          std::uint64_t seed) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  Budget b;
+  b.max_iterations = iterations;
+  return run_strategy(strategy, guide, b, seed);
+}
+
+StrategyRun run_strategy(Strategy& strategy, const Image& guide, const Budget& budget, std::uint64_t seed,
+                         const Observers& extra) {
   const ShapeSet shapes = builtin_shapes();
   MeanAbsDifference objective(guide, shapes);
   StrategyRun out;
   out.pattern = empty_frame(guide.width, guide.height);
-  Budget b;
-  b.max_iterations = iterations;
-  out.summary = strategy.run(Problem{objective, guide, shapes, seed}, out.pattern, b, {&out.log});
+  Observers observers{&out.log};
+  observers.insert(observers.end(), extra.begin(), extra.end());
+  out.summary = strategy.run(Problem{objective, guide, shapes, seed}, out.pattern, budget, observers);
   return out;
 }
 

@@ -42,6 +42,9 @@ struct StrategyRun {
 // difference, on at most `threads` threads, for `iterations` iterations.
 StrategyRun run_strategy(Strategy& strategy, const Image& guide, int threads, std::int64_t iterations,
                          std::uint64_t seed);
+// The same within `budget`, on every core, with `extra` observers after the log.
+StrategyRun run_strategy(Strategy& strategy, const Image& guide, const Budget& budget, std::uint64_t seed,
+                         const Observers& extra = {});
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b);
 // Same instances: centres and scales to the bit, rotations and shapes equal.
