@@ -1,5 +1,5 @@
 #pragma once
-// The blur's memory (framework/post/blur.cpp): FFTW-aligned and huge-page buffers owned by
+// The blur's memory (framework/post/blur_plan.h): FFTW-aligned and huge-page buffers owned by
 // unique_ptr, and the one-read de-interleave of a frame row into per-channel lines. Internal to
 // framework/post; not part of the public blur.h.
 #include <fftw3.h>
