@@ -78,7 +78,10 @@ class Hdf5Recorder final : public Observer {
     int log = 0;                       // Log
     std::vector<Instance> instances;   // Snapshot, Final
   };
-  std::int64_t create_file(const RunMetadata& meta);  // every object, then SWMR; returns the hid_t
+  // hdf5_recorder_create.cpp: every object, then SWMR; returns the hid_t.
+  std::int64_t create_file(const RunMetadata& meta);
+  static std::string stage_group(std::size_t k);  // "/stages/<k>", relative to the run group
+  // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);
   void writer_loop();
   void write_batch(std::deque<Message>& batch);

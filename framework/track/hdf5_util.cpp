@@ -41,6 +41,12 @@ void check_status(herr_t status, const char* what) {
   if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what + innermost_error());
 }
 
+Handle latest_format_access() {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
+  check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "request the SWMR file format");
+  return fapl;
+}
+
 Handle vl_string_type() {
   Handle t(check(H5Tcopy(H5T_C_S1), "copy the string type"), H5Tclose);
   check_status(H5Tset_size(t, H5T_VARIABLE), "make a string type");

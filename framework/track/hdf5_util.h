@@ -45,6 +45,9 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 hid_t check(hid_t id, const char* what);
 void check_status(herr_t status, const char* what);
 
+// File access properties asking for the latest file format, which SWMR needs (1.10 at least).
+Handle latest_format_access();
+
 Handle vl_string_type();
 // The in-memory (and in-file) compound type of one pattern instance: x, y, scale,
 // rotation[3], shape, color[3] (the pattern file's fields).

@@ -14,11 +14,6 @@ using h5::check_status;
 using h5::Handle;
 
 namespace {
-Handle latest_format() {
-  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
-  check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "request the SWMR file format");
-  return fapl;
-}
 void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names);
 void finish_root(const std::filesystem::path& path, const std::string& status, const std::string& reason,
                  const std::vector<RunSummary>& summaries);
@@ -48,7 +43,7 @@ namespace {
 
 void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  Handle fapl = latest_format();
+  Handle fapl = h5::latest_format_access();
   Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
   write_run_start_attributes(file, meta, kRunSchemaVersion);
   h5::set_int_attribute(file, "layers", static_cast<std::int64_t>(layer_names.size()));
@@ -58,7 +53,7 @@ void create_root(const std::filesystem::path& path, const RunMetadata& meta, con
 
 void finish_root(const std::filesystem::path& path, const std::string& status, const std::string& reason,
                  const std::vector<RunSummary>& summaries) {
-  Handle fapl = latest_format();
+  Handle fapl = h5::latest_format_access();
   Handle file(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "reopen the run file to close it"), H5Fclose);
   h5::set_string_attribute(file, "status", status);
   h5::set_string_attribute(file, "stop_reason", reason);

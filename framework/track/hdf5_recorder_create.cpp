@@ -1,0 +1,164 @@
+// The run file's creation: every group, dataset and attribute a run will write, made before the
+// switch to SWMR (which forbids creating any later), then the switch itself.
+#include "framework/track/hdf5_recorder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "framework/core/error.h"
+#include "framework/core/json_reader.h"
+#include "framework/track/hdf5_util.h"
+#include "framework/track/run_metadata.h"
+#include "lightplan/build_info.h"
+
+namespace lp {
+
+namespace {
+
+using h5::check;
+using h5::check_status;
+using h5::Handle;
+
+Handle group(hid_t file, const char* name) {
+  return Handle(check(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Gclose);
+}
+
+// Names a strategy may give its extra columns and logs: they become dataset names.
+void check_name(const std::string& name, const char* what) {
+  static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "wall_s", "accepted",
+                                      "instances", "evaluations", "stage"};
+  bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
+  for (const char* t : taken) ok = ok && name != t;
+  if (!ok) throw std::logic_error(std::string("run file: bad ") + what + " name '" + name + "'");
+}
+
+}  // namespace
+
+std::string Hdf5Recorder::stage_group(std::size_t k) { return "/stages/" + std::to_string(k); }
+
+void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, int schema_version) {
+  const hid_t f = static_cast<hid_t>(object);
+  h5::set_string_attribute(f, "schema", kRunSchema);
+  h5::set_int_attribute(f, "schema_version", schema_version);
+  h5::set_string_attribute(f, "run_id", meta.run_id);
+  h5::set_uint_attribute(f, "seed", meta.seed);
+  h5::set_string_attribute(f, "config", meta.config_json);
+  h5::set_string_attribute(f, "git_commit", build::git_commit);
+  h5::set_int_attribute(f, "git_dirty", build::git_dirty);
+  h5::set_string_attribute(f, "lightplan_version", build::version);
+  h5::set_string_attribute(f, "library_versions", library_versions());
+  h5::set_string_attribute(f, "host", meta.host);
+  h5::set_int_attribute(f, "threads", meta.threads);
+  h5::set_string_attribute(f, "start_time", meta.start_time);
+  h5::set_string_attribute(f, "end_time", "");
+  h5::set_string_attribute(f, "status", "running");
+  h5::set_string_attribute(f, "stop_reason", "");
+}
+
+Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
+                           const ShapeSet* shapes, const std::string& group_path)
+    : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout), shapes_(shapes) {
+  if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
+    image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
+    image_width_ = std::max(1, static_cast<int>(std::lround(meta.width * image_factor_)));
+    image_height_ = std::max(1, static_cast<int>(std::lround(meta.height * image_factor_)));
+  }
+  if (layout_.stages.empty()) layout_.stages.push_back({meta.strategy, "", {}});
+  for (const auto& c : layout_.columns) check_name(c, "column");
+  for (const auto& st : layout_.stages)
+    for (const auto& lg : st.logs) {
+      check_name(lg.name, "log");
+      for (const auto& c : lg.columns) check_name(c, "log column");
+    }
+  // A file that cannot be created or grown (a full disk, a read-only folder, a size limit) is
+  // an output error naming the run file, not an internal one.
+  try {
+    file_ = create_file(meta);
+  } catch (const std::runtime_error& e) {
+    std::error_code ec;
+    if (prefix_.empty()) std::filesystem::remove(path, ec);  // a run file that never began holds nothing
+    fail_output(path.string(), e.what());
+  }
+  // The writer thread owns the file from here on; it closes it when the run ends.
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle fapl = h5::latest_format_access();
+  Handle file = prefix_.empty()
+                    ? Handle(check(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose)
+                    : Handle(check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl), "open the layered run file"), H5Fclose);
+  // SWMR forbids creating objects once it is on, so a layer's whole tree is made here, after the
+  // previous layer's writer closed the file and before this one switches it to SWMR again.
+  Handle base;
+  if (!prefix_.empty()) {
+    const std::string parent = prefix_.substr(0, prefix_.rfind('/'));
+    if (!parent.empty() && H5Lexists(file, parent.c_str(), H5P_DEFAULT) <= 0) base = group(file, parent.c_str());
+    base = group(file, prefix_.c_str());
+  }
+  const hid_t f = prefix_.empty() ? static_cast<hid_t>(file) : static_cast<hid_t>(base);
+  write_run_start_attributes(f, meta, kFlatRunSchemaVersion);
+  if (!meta.layer_name.empty()) h5::set_string_attribute(f, "name", meta.layer_name);
+  h5::set_string_attribute(f, "strategy", meta.strategy);
+  h5::set_int_attribute(f, "candidates", meta.candidates);
+  h5::set_string_attribute(f, "guide_path", meta.guide_path);
+  h5::set_string_attribute(f, "guide_sha1", meta.guide_sha1);
+
+  const int K = std::max(1, meta.candidates);
+  {
+    Handle it = group(f, "iterations");
+    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K));
+    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 1024);
+    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
+    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
+    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
+    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 1024);
+    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 1024);
+  }
+  {
+    Handle sg = group(f, "stages");
+    h5::set_int_attribute(sg, "count", static_cast<std::int64_t>(layout_.stages.size()));
+    h5::create_table(sg, "first_iteration", H5T_STD_I64LE, 0, 64);
+    for (std::size_t k = 0; k < layout_.stages.size(); ++k) {
+      const StageSpec& st = layout_.stages[k];
+      Handle one = group(f, stage_group(k).c_str() + 1);  // relative to the run group
+      h5::set_string_attribute(one, "type", st.type);
+      h5::set_string_attribute(one, "options", st.options_json);
+      for (const auto& lg : st.logs) {
+        Handle lgroup = group(one, lg.name.c_str());
+        for (const auto& c : lg.columns) h5::create_table(lgroup, c.c_str(), H5T_IEEE_F64LE, 0, 256);
+      }
+    }
+  }
+  Handle rows = h5::instance_row_type();
+  Handle packed(check(H5Tcopy(rows), "copy the instance type"), H5Tclose);
+  check_status(H5Tpack(packed), "pack the instance type");
+  {
+    Handle pg = group(f, "pattern");
+    h5::set_int_attribute(pg, "width", meta.width);
+    h5::set_int_attribute(pg, "height", meta.height);
+    h5::set_string_attribute(pg, "shapes", Json(meta.shapes).dump());
+    h5::create_table(pg, "final", packed, 0, 1024);
+  }
+  {
+    Handle rg = group(f, "references");
+    h5::create_table(rg, "instances", packed, 0, 4096);
+    for (const char* name : {"iteration", "first", "count"}) h5::create_table(rg, name, H5T_STD_I64LE, 0, 256);
+    if (image_width_ > 0) {
+      const hsize_t dims[3] = {0, hsize_t(image_height_), hsize_t(image_width_)};
+      const hsize_t max[3] = {H5S_UNLIMITED, dims[1], dims[2]}, chunk[3] = {1, dims[1], dims[2]};
+      Handle space(check(H5Screate_simple(3, dims, max), "images space"), H5Sclose);
+      Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "images properties"), H5Pclose);
+      check_status(H5Pset_chunk(dcpl, 3, chunk), "chunk the images");
+      Handle d(check(H5Dcreate2(rg, "images", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "images"), H5Dclose);
+    }
+  }
+  base = Handle();
+  check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the new run file");
+  check_status(H5Fstart_swmr_write(file), "switch the run file to SWMR writing");
+  return file.release();
+}
+
+}  // namespace lp
