@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "framework/core/rng.h"
+#include "framework/render/shape_loader.h"
 
 namespace lp::bench {
 

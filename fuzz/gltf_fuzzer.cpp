@@ -6,8 +6,8 @@
 // URI must be refused or not found.
 #include <fstream>
 
+#include "framework/render/shape_loader.h"
 #include "framework/shape/gltf_loader.h"
-#include "framework/shape/shape.h"
 #include "fuzz/fuzz_common.h"
 
 #ifndef LP_GLTF_NAME

@@ -18,7 +18,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/raster.h"
-#include "framework/shape/shape.h"
+#include "framework/render/shape_loader.h"
 #include "fuzz/fuzz_common.h"
 
 namespace {

@@ -23,6 +23,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/raster.h"
+#include "framework/render/shape_loader.h"
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/shape.h"
 #include "tests/support/image_fixtures.h"

@@ -7,6 +7,7 @@
 #include "framework/core/rng.h"
 #include "framework/objective/difference_map.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "framework/render/shape_loader.h"
 #include "tests/support/random_pattern.h"
 
 namespace lp {

@@ -8,6 +8,7 @@
 #include "framework/core/rng.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/raster.h"
+#include "framework/render/shape_loader.h"
 #include "framework/shape/builtin_shapes.h"
 #include "tests/support/random_pattern.h"
 

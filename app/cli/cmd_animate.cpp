@@ -25,6 +25,7 @@
 #include "framework/image/guide.h"
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/run_pattern.h"
 
 namespace lp::cli {

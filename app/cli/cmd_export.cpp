@@ -18,6 +18,7 @@
 #include "framework/export/gltf_export.h"
 #include "framework/export/point_cloud.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/run_pattern.h"
 
 namespace lp::cli {

@@ -28,6 +28,7 @@
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/layered_run.h"
 #include "framework/track/preview_observer.h"

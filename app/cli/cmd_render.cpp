@@ -8,6 +8,7 @@
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/shape_loader.h"
 
 namespace lp::cli {
 

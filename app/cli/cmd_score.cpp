@@ -10,6 +10,7 @@
 #include "framework/objective/difference_map.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 
 namespace lp::cli {
 

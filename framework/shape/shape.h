@@ -1,7 +1,9 @@
 #pragma once
 // An elemental shape ready to rasterize: its mesh centred at the bounding-box centre and scaled
 // so the largest bounding-box side is 1 (so instance scale means on-screen pixels for every
-// shape), plus its outline when the outline alone fills it exactly.
+// shape), plus its outline when the outline alone fills it exactly. Made by make_shape and
+// load_shapes (render/shape_loader.h): whether the outline fills it exactly is checked with the
+// rasterizer, a layer above this one.
 #include <array>
 #include <filesystem>
 #include <memory>
@@ -29,13 +31,13 @@ struct Shape {
 using ShapePtr = std::shared_ptr<const Shape>;
 using ShapeSet = std::vector<ShapePtr>;
 
-// Centres, unit-sizes and analyses a raw mesh. Fails with InputError naming `spec` if it has no
-// triangle of non-zero size.
-ShapePtr make_shape(const std::string& spec, Mesh raw);
-
-// Loads one resolved spec (builtin or .gltf/.glb path).
-ShapePtr load_shape(const std::string& resolved_spec);
-// Loads all of a pattern's shapes, each once.
-ShapeSet load_shapes(const std::vector<std::string>& resolved_specs);
+// A raw mesh with its triangles of no 3D area dropped, centred and unit-sized; flat: no extent in
+// z (relative to its size), so its outline may stand for it. InputError naming `spec` if no
+// triangle has non-zero size, a position is not finite or it has no extent.
+struct UnitMesh {
+  Mesh mesh;
+  bool flat = false;
+};
+UnitMesh unit_mesh(const std::string& spec, Mesh raw);
 
 }  // namespace lp

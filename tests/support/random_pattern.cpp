@@ -1,6 +1,7 @@
 #include "tests/support/random_pattern.h"
 
 #include "framework/core/rng.h"
+#include "framework/render/shape_loader.h"
 
 namespace lp::test {
 
