@@ -16,3 +16,6 @@ gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
 add_test(NAME layers.no_upward_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+# No source file of those layers over 400 lines.
+add_test(NAME layers.no_file_over_400_lines
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
