@@ -133,13 +133,16 @@ struct SoftShadowBlur::Impl {
   void reserve_work(const std::vector<Unit>& units);
 
   // blur_rows.cpp, for CH = 1 to kMaxChannels: pass 1 (returns which channels differ, see there)
-  // and pass 3, and the split and join of a real unit's paired rows.
+  // and pass 3, and the split and join of a real unit's paired rows (inline, used there alone:
+  // out of line, join_rows was a call per row pair).
   template <int CH>
   unsigned forward_rows(const Image& frame, const std::vector<Unit>& units, bool check);
   template <int CH>
   void inverse_rows(Image& frame, const std::vector<Unit>& units, const int* first);
-  void split_rows(const fftwf_complex* __restrict z, fftwf_complex* __restrict x, fftwf_complex* __restrict y) const;
-  void join_rows(const fftwf_complex* __restrict x, const fftwf_complex* __restrict y, fftwf_complex* __restrict z) const;
+  inline void split_rows(const fftwf_complex* __restrict z, fftwf_complex* __restrict x,
+                         fftwf_complex* __restrict y) const;
+  inline void join_rows(const fftwf_complex* __restrict x, const fftwf_complex* __restrict y,
+                        fftwf_complex* __restrict z) const;
   // blur_columns.cpp: pass 2.
   void columns_pass(const std::vector<Unit>& units);
 

@@ -15,8 +15,8 @@ using namespace blur_detail;
 // A real unit's rows go through the complex plan two at a time, x + i y (FFTW's r2c runs a
 // slower half-complex pass), and their half spectra are taken apart here:
 // X[k] = (Z[k] + conj Z[N-k]) / 2, Y[k] = (Z[k] - conj Z[N-k]) / 2i.
-void SoftShadowBlur::Impl::split_rows(const fftwf_complex* __restrict z, fftwf_complex* __restrict x,
-                                      fftwf_complex* __restrict y) const {
+inline void SoftShadowBlur::Impl::split_rows(const fftwf_complex* __restrict z, fftwf_complex* __restrict x,
+                                             fftwf_complex* __restrict y) const {
   for (int k = 0; k < columns[0]; ++k) {
     const int m = k == 0 ? 0 : nx - k;
     const float ar = z[k][0], ai = z[k][1], cr = z[m][0], ci = z[m][1];
@@ -31,8 +31,8 @@ void SoftShadowBlur::Impl::split_rows(const fftwf_complex* __restrict z, fftwf_c
 
 // The inverse of split_rows: Z = X + i Y over the full row from the two half spectra (y may be
 // null: zero), the imaginary parts at 0 and N/2 taken as zero as c2r does.
-void SoftShadowBlur::Impl::join_rows(const fftwf_complex* __restrict x, const fftwf_complex* __restrict y,
-                                     fftwf_complex* __restrict z) const {
+inline void SoftShadowBlur::Impl::join_rows(const fftwf_complex* __restrict x, const fftwf_complex* __restrict y,
+                                            fftwf_complex* __restrict z) const {
   const int last = nx / 2;
   for (int k = 0; k <= last; ++k) {
     const bool edge = k == 0 || k == last;
