@@ -108,10 +108,10 @@ SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& b
   const Json rest = without_keys(block, {"moves", "schedule"});
   if (moves == "random") {
     o.moves = Moves::Random;
-    o.move_options = RandomSearch::Options::from_json(rest, source, pointer);
+    o.move_options = RandomSearchOptions::from_json(rest, source, pointer);
   } else if (moves == "cell_heuristic") {
     o.moves = Moves::CellHeuristic;
-    o.move_options = CellHeuristic::Options::from_json(rest, source, pointer);
+    o.move_options = CellHeuristicOptions::from_json(rest, source, pointer);
   } else {
     r.fail("moves", "must be \"random\" or \"cell_heuristic\"");
   }
@@ -121,11 +121,11 @@ SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& b
 RunSummary SimulatedAnnealing::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const int shape_count = static_cast<int>(problem.shapes.size());
   std::unique_ptr<Proposer> moves;
-  if (const auto* c = std::get_if<CellHeuristic::Options>(&options_.move_options)) {
+  if (const auto* c = std::get_if<CellHeuristicOptions>(&options_.move_options)) {
     if (inout.instances.empty()) inout = random_start(inout, c->initial_count, c->range(), shape_count, problem.seed);
     moves = std::make_unique<CellHeuristicProposer>(*c, problem.guide, problem.shapes, problem.seed);
   } else {
-    const auto& rs = std::get<RandomSearch::Options>(options_.move_options);
+    const auto& rs = std::get<RandomSearchOptions>(options_.move_options);
     if (inout.instances.empty()) inout = random_start(inout, rs.initial_count, rs.range(), shape_count, problem.seed);
     moves = std::make_unique<RandomProposer>(rs, shape_count, problem.seed);
   }

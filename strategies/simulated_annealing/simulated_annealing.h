@@ -11,8 +11,8 @@
 #include "framework/core/json_reader.h"
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
-#include "strategies/cell_heuristic/cell_heuristic.h"
-#include "strategies/random_search/random_search.h"
+#include "strategies/common/cell_proposer.h"
+#include "strategies/common/random_proposer.h"
 
 namespace lp {
 
@@ -38,7 +38,7 @@ class SimulatedAnnealing final : public Strategy {
   struct Options {
     enum class Moves { Random, CellHeuristic } moves = Moves::Random;
     AnnealingSchedule schedule;
-    std::variant<RandomSearch::Options, CellHeuristic::Options> move_options = RandomSearch::Options{};
+    std::variant<RandomSearchOptions, CellHeuristicOptions> move_options = RandomSearchOptions{};
 
     int candidates() const;
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);

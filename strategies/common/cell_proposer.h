@@ -1,0 +1,66 @@
+#pragma once
+// The paper's candidate generator (Section 4.1) and its options, shared by the cell_heuristic
+// strategy and simulated_annealing's "cell_heuristic" moves: create instances in evaluation-
+// lattice cells that need more light, delete, shrink or grow instances whose instance cells have
+// too much or too little, and perturb every instance a little. The options and their defaults
+// are documented at the top of strategies/cell_heuristic/cell_heuristic.cpp.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "framework/core/json_reader.h"
+#include "framework/core/rng.h"
+#include "framework/objective/difference_map.h"
+#include "framework/optimize/stochastic_loop.h"
+#include "strategies/common/move_options.h"
+#include "strategies/common/moves.h"
+
+namespace lp {
+
+// The paper's probabilities; 0 outside the range where the rule applies.
+// p_cre = (g - lambda_cre) / (1 - lambda_cre) for g > lambda_cre.
+double create_probability(double g, double lambda_cre);
+// p_del = (g - lambda_del) / (-1 - lambda_del) for g < lambda_del.
+double delete_probability(double g, double lambda_del);
+
+// The shared move options (initial_count, max_instances, scales, perturbation) plus these.
+struct CellHeuristicOptions : MoveOptions {
+  int candidates = 12;
+  int cell_size = 32;
+  double instance_cell_factor = 1.0;
+  double lambda_cre = 0.3, lambda_inc = 0.05, lambda_rec = -0.05, lambda_del = -0.3;
+
+  // Reads `block` (found at `pointer` in `source`), rejects unknown keys, then validate()s.
+  static CellHeuristicOptions from_json(const Json& block, const std::string& source, const std::string& pointer);
+  // InputError naming the field: "<source>: /strategy/lambda_del = 0.3: must satisfy ...".
+  void validate(const std::string& source, const std::string& pointer) const;
+};
+
+// The candidate generator, public so tests can check the rules on hand-made guides.
+class CellHeuristicProposer final : public Proposer {
+ public:
+  CellHeuristicProposer(const CellHeuristicOptions& options, const Image& guide, const ShapeSet& shapes,
+                        std::uint64_t seed);
+  void prepare(const Pattern& reference, double z_reference) override;
+  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+
+  const CellIndices& cells() const { return cells_; }
+  // A new instance inside [x0, x1) x [y0, y1), random rotation, scale and shape.
+  Instance random_instance(Stream& rng, double x0, double y0, double x1, double y1) const;
+
+ private:
+  struct Creatable {
+    double x0, y0, x1, y1, p;
+  };
+  const CellHeuristicOptions& o_;
+  Perturbation perturbation_;
+  const Image& guide_;
+  const ShapeSet& shapes_;
+  std::uint64_t seed_;
+  CellScratch cell_scratch_;
+  CellIndices cells_;
+  std::vector<double> p_delete_;     // per reference instance
+  std::vector<Creatable> creatable_;  // lattice cells with g > lambda_cre
+};
+
+}  // namespace lp

@@ -1,0 +1,41 @@
+#pragma once
+// The blind candidate generator and its options, shared by the random_search strategy and
+// simulated_annealing's "random" moves: every candidate randomly adjusts every instance and
+// randomly adds or deletes instances, without looking at the picture. The options and their
+// defaults are documented at the top of strategies/random_search/random_search.cpp.
+#include <cstdint>
+#include <string>
+
+#include "framework/core/json_reader.h"
+#include "framework/optimize/stochastic_loop.h"
+#include "strategies/common/move_options.h"
+#include "strategies/common/moves.h"
+
+namespace lp {
+
+// The shared move options (initial_count, max_instances, scales, perturbation) plus these.
+struct RandomSearchOptions : MoveOptions {
+  int candidates = 12;
+  double delete_probability = 0.01;
+  double create_rate = 1.0;
+
+  static RandomSearchOptions from_json(const Json& block, const std::string& source, const std::string& pointer);
+  void validate(const std::string& source, const std::string& pointer) const;
+};
+
+// Blind moves, public for the annealing strategy and for tests.
+class RandomProposer final : public Proposer {
+ public:
+  RandomProposer(const RandomSearchOptions& options, int shape_count, std::uint64_t seed);
+  void prepare(const Pattern&, double) override {}
+  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+
+ private:
+  const RandomSearchOptions& o_;
+  NewInstanceRange range_;
+  Perturbation perturbation_;
+  int shape_count_;
+  std::uint64_t seed_;
+};
+
+}  // namespace lp
