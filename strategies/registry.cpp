@@ -1,6 +1,7 @@
 #include "strategies/registry.h"
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
 #include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/cell_heuristic/cell_heuristic.h"
 #include "strategies/random_search/random_search.h"
@@ -14,32 +15,50 @@ using Factory = std::unique_ptr<Strategy> (*)(const Json&, const std::string&, c
 
 struct Entry {
   const char* name;
+  const char* title;
+  const char* help;
   Factory make;
+  std::vector<SectionSpec> (*sections)(SectionSpec head);
 };
+
+template <class S>
+Entry entry(const char* name, const char* title, const char* help) {
+  return {name, title, help,
+          [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
+            return std::make_unique<S>(S::Options::from_json(j, src, ptr));
+          },
+          [](SectionSpec head) { return collect_sections<typename S::Options>(std::move(head)); }};
+}
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list = {
-      {"cell_heuristic",
-       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
-         return std::make_unique<CellHeuristic>(CellHeuristic::Options::from_json(j, src, ptr));
-       }},
-      {"random_search",
-       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
-         return std::make_unique<RandomSearch>(RandomSearch::Options::from_json(j, src, ptr));
-       }},
-      {"simulated_annealing",
-       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
-         return std::make_unique<SimulatedAnnealing>(SimulatedAnnealing::Options::from_json(j, src, ptr));
-       }},
-      {"ceres_refine",
-       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
-         return std::make_unique<CeresRefine>(CeresRefine::Options::from_json(j, src, ptr));
-       }},
+      entry<CellHeuristic>("cell_heuristic", "The paper's cell heuristics (Section 4.1)",
+                           "Create where a lattice cell needs light, delete, grow or shrink by the instance cells' g, perturb "
+                           "every instance; the best of K candidates replaces the reference if strictly better. The default."),
+      entry<RandomSearch>("random_search", "Blind random search",
+                          "The paper's straightforward baseline: every candidate randomly adjusts every instance and randomly "
+                          "adds or deletes instances, without looking at the picture."),
+      entry<SimulatedAnnealing>("simulated_annealing", "Simulated annealing",
+                                "Metropolis acceptance of the best of K candidates at a scheduled temperature; every other key "
+                                "is an option of the moves' strategy (random_search or cell_heuristic)."),
+      entry<CeresRefine>("ceres_refine", "Ceres refinement",
+                         "Ceres Solver refines the scales (and optionally centres) of a given pattern on a smooth surrogate "
+                         "of z; kept only if z did not rise. Finishes by itself."),
   };
   return list;
 }
 
 }  // namespace
+
+std::vector<SectionSpec> strategy_option_sections() {
+  std::vector<SectionSpec> out = stage_budget_sections();
+  for (const auto& e : entries()) {
+    const std::string id = std::string("strategy/") + e.name;
+    for (auto& s : e.sections({.id = id, .pointer = "/strategy", .title = e.title, .help = e.help, .select = {{"type", e.name}}}))
+      out.push_back(std::move(s));
+  }
+  return out;
+}
 
 std::vector<std::string> strategy_names() {
   std::vector<std::string> names;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/optimize/strategy.h"
 #include "strategies/pipeline/pipeline.h"
 
@@ -21,6 +22,10 @@ std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& so
 std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& source, const std::string& pointer);
 
 std::vector<std::string> strategy_names();
+
+// Every strategy's options, "strategy/<name>" at "/strategy" selected by {"type": name} (and the
+// sections of their nested objects), after "strategy/budget", the keys any strategy block takes.
+std::vector<SectionSpec> strategy_option_sections();
 inline constexpr const char* kDefaultStrategy = "cell_heuristic";
 
 }  // namespace lp

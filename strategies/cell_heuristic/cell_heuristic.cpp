@@ -1,7 +1,9 @@
 // cell_heuristic: the paper's optimizer (Ji et al., Section 4.1).
 //
 // {"type": "cell_heuristic", ...} in the config's "strategy" block. Every option, its default
-// and its meaning (sizes in render pixels, angles in degrees):
+// and its meaning (sizes in render pixels, angles in degrees). The options are declared in
+// strategies/common/cell_proposer.h; `lightplan options strategy/cell_heuristic` lists them from
+// there, and tests/option_docs_test.cpp holds this table to that list:
 //
 //   candidates            12     K, candidates per iteration (the paper's Figure 5 uses 12)
 //   cell_size             32     side of the evaluation lattice's square cells
@@ -15,7 +17,8 @@
 //                                (-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1)
 //   initial_count         20     instances of the random starting pattern
 //   max_instances         5000   no creation beyond this many instances
-//   scale_min, scale_max  8, 40  range of a new instance's scale, and the clamp for all scales
+//   scale_min             8      range of a new instance's scale, and the clamp for all scales
+//   scale_max             40
 //   scale_step            0.1    grow/shrink multiplies the scale by 1 +/- scale_step x U[0, 1)
 //   offset_sigma          1.0    per-candidate perturbation of every centre (normal, pixels)
 //   rotation_sigma        3.0    ... of every rotation about z (normal, degrees)

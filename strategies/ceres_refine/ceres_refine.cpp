@@ -1,6 +1,8 @@
 // ceres_refine: Ceres Solver refines the scales (and optionally centres) of a given pattern.
 //
-// {"type": "ceres_refine", ...}. Every option, its default and its meaning (pixels of the render):
+// {"type": "ceres_refine", ...}. Every option, its default and its meaning (pixels of the render);
+// `lightplan options strategy/ceres_refine` lists them from the Options' describe() in
+// ceres_refine.h, and tests/option_docs_test.cpp holds this table to that list:
 //
 //   refine_offsets     false   also move centres, each within max_offset of where it started
 //   downsample         2       f: the surrogate works on f x f blocks (the guide's block means)
@@ -10,13 +12,19 @@
 //   max_offset         4.0     with refine_offsets, |x - x0| and |y - y0| stay within this
 //   epsilon            1e-3    residual = sqrt(e + epsilon): keeps the square root differentiable
 //   tile               8       residual blocks are tile x tile reduced pixels
-//   solver             {}      ceres::Solver::Options by their Ceres names, with these defaults:
-//     max_num_iterations 50, function_tolerance 1e-6, gradient_tolerance 1e-10,
-//     parameter_tolerance 1e-8, initial_trust_region_radius 1e4, max_trust_region_radius 1e16,
-//     min_trust_region_radius 1e-32, linear_solver_type "SPARSE_NORMAL_CHOLESKY",
-//     trust_region_strategy_type "LEVENBERG_MARQUARDT", num_threads 1.
-//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message.
-//     num_threads > 1 evaluates in parallel but Ceres then sums costs in thread order, so runs
+//   solver             {}      ceres::Solver::Options by their Ceres names:
+//     max_num_iterations           50
+//     function_tolerance           1e-6
+//     gradient_tolerance           1e-10
+//     parameter_tolerance          1e-8
+//     initial_trust_region_radius  1e4
+//     max_trust_region_radius      1e16
+//     min_trust_region_radius      1e-32
+//     linear_solver_type           "SPARSE_NORMAL_CHOLESKY"
+//     trust_region_strategy_type   "LEVENBERG_MARQUARDT"
+//     num_threads                  1
+//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message. Ceres
+//     evaluates in parallel with num_threads > 1 but then sums costs in thread order, so runs
 //     are no longer bit-identical; the default keeps them so (masks are built in parallel anyway).
 //
 // The surrogate is described in soft_coverage.h. The stage finishes by itself (Ceres' iteration
@@ -34,7 +42,6 @@
 #include <ceres/ceres.h>
 
 #include "framework/core/error.h"
-#include "strategies/common/options.h"
 
 namespace lp {
 
@@ -120,65 +127,43 @@ class StopCallback final : public ceres::IterationCallback {
 
 ceres::Solver::Options CeresRefine::Options::solver_options(double max_seconds) const {
   ceres::Solver::Options o;
-  o.max_num_iterations = max_num_iterations;
-  o.function_tolerance = function_tolerance;
-  o.gradient_tolerance = gradient_tolerance;
-  o.parameter_tolerance = parameter_tolerance;
-  o.initial_trust_region_radius = initial_trust_region_radius;
-  o.max_trust_region_radius = max_trust_region_radius;
-  o.min_trust_region_radius = min_trust_region_radius;
-  ceres::StringToLinearSolverType(linear_solver_type, &o.linear_solver_type);
-  ceres::StringToTrustRegionStrategyType(trust_region_strategy_type, &o.trust_region_strategy_type);
-  o.num_threads = num_threads;
+  o.max_num_iterations = solver.max_num_iterations;
+  o.function_tolerance = solver.function_tolerance;
+  o.gradient_tolerance = solver.gradient_tolerance;
+  o.parameter_tolerance = solver.parameter_tolerance;
+  o.initial_trust_region_radius = solver.initial_trust_region_radius;
+  o.max_trust_region_radius = solver.max_trust_region_radius;
+  o.min_trust_region_radius = solver.min_trust_region_radius;
+  ceres::StringToLinearSolverType(solver.linear_solver_type, &o.linear_solver_type);
+  ceres::StringToTrustRegionStrategyType(solver.trust_region_strategy_type, &o.trust_region_strategy_type);
+  o.num_threads = solver.num_threads;
   if (max_seconds > 0) o.max_solver_time_in_seconds = max_seconds;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   return o;
 }
 
+std::string read_linear_solver_type(const OptionAt& at) {
+  const std::string name = at.reader.string(at.key, "");
+  ceres::LinearSolverType t;
+  if (!ceres::StringToLinearSolverType(name, &t)) at.fail("not a Ceres linear solver type (e.g. SPARSE_NORMAL_CHOLESKY, DENSE_QR, CGNR)");
+  return name;
+}
+
+std::string read_trust_region_strategy_type(const OptionAt& at) {
+  const std::string name = at.reader.string(at.key, "");
+  ceres::TrustRegionStrategyType t;
+  if (!ceres::StringToTrustRegionStrategyType(name, &t)) at.fail("must be LEVENBERG_MARQUARDT or DOGLEG");
+  return name;
+}
+
 CeresRefine::Options CeresRefine::Options::from_json(const Json& block, const std::string& source,
                                                      const std::string& pointer) {
-  ObjectReader r(block, source, pointer);
-  r.allow({"type"});
-  Options o;
-  o.refine_offsets = r.boolean("refine_offsets", o.refine_offsets);
-  o.soft.downsample = read_int_in(r, "downsample", o.soft.downsample, 1, 64);
-  o.soft.tile = read_int_in(r, "tile", o.soft.tile, 1, 256);
-  o.soft.max_offset = 4.0;
-  for (auto [key, field] : {std::pair{"blur", &o.soft.blur}, {"max_scale_change", &o.soft.max_scale_change},
-                            {"max_offset", &o.soft.max_offset}, {"epsilon", &o.soft.epsilon}})
-    *field = r.number(key, *field);
-  if (!(o.soft.blur >= 0.0 && o.soft.blur <= 64.0)) fail_option(source, pointer, "blur", o.soft.blur, "must be in [0, 64]");
-  if (!(o.soft.max_scale_change > 0.0 && o.soft.max_scale_change < 1.0))
-    fail_option(source, pointer, "max_scale_change", o.soft.max_scale_change, "must be in (0, 1)");
-  if (!(o.soft.max_offset >= 0.0 && o.soft.max_offset <= 1024.0))
-    fail_option(source, pointer, "max_offset", o.soft.max_offset, "must be in [0, 1024]");
-  if (!(o.soft.epsilon > 0.0 && o.soft.epsilon <= 1.0)) fail_option(source, pointer, "epsilon", o.soft.epsilon, "must be in (0, 1]");
-  if (!o.refine_offsets) o.soft.max_offset = 0.0;
-  if (const Json* sj = r.find("solver")) {
-    const std::string sp = pointer_join(pointer, "solver");
-    ObjectReader s(*sj, source, sp);
-    o.max_num_iterations = read_int_in(s, "max_num_iterations", o.max_num_iterations, -(1LL << 30), 1LL << 30);
-    o.num_threads = read_int_in(s, "num_threads", o.num_threads, -(1LL << 30), 1LL << 30);
-    for (auto [key, field] : {std::pair{"function_tolerance", &o.function_tolerance},
-                              {"gradient_tolerance", &o.gradient_tolerance}, {"parameter_tolerance", &o.parameter_tolerance},
-                              {"initial_trust_region_radius", &o.initial_trust_region_radius},
-                              {"max_trust_region_radius", &o.max_trust_region_radius},
-                              {"min_trust_region_radius", &o.min_trust_region_radius}})
-      *field = s.number(key, *field);
-    o.linear_solver_type = s.string("linear_solver_type", o.linear_solver_type);
-    ceres::LinearSolverType lst;
-    if (!ceres::StringToLinearSolverType(o.linear_solver_type, &lst))
-      s.fail("linear_solver_type", "not a Ceres linear solver type (e.g. SPARSE_NORMAL_CHOLESKY, DENSE_QR, CGNR)");
-    o.trust_region_strategy_type = s.string("trust_region_strategy_type", o.trust_region_strategy_type);
-    ceres::TrustRegionStrategyType trs;
-    if (!ceres::StringToTrustRegionStrategyType(o.trust_region_strategy_type, &trs))
-      s.fail("trust_region_strategy_type", "must be LEVENBERG_MARQUARDT or DOGLEG");
-    s.finish();
-    std::string why;
-    if (!o.solver_options(0.0).IsValid(&why)) fail_input(source, sp + ": Ceres rejects these options: " + why);
-  }
-  r.finish();
+  Options o = read_options<Options>(block, source, pointer, {"type"});
+  o.soft.max_offset = o.refine_offsets ? o.max_offset : 0.0;
+  std::string why;
+  if (block.contains("solver") && !o.solver_options(0.0).IsValid(&why))
+    fail_input(source, pointer_join(pointer, "solver") + ": Ceres rejects these options: " + why);
   return o;
 }
 

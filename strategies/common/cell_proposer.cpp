@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "framework/core/error.h"
+#include "framework/core/option_reader.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "strategies/common/options.h"
 
@@ -19,16 +20,7 @@ double delete_probability(double g, double lambda_del) {
 
 CellHeuristicOptions CellHeuristicOptions::from_json(const Json& block, const std::string& source,
                                                      const std::string& pointer) {
-  ObjectReader r(block, source, pointer);
-  r.allow({"type"});
-  CellHeuristicOptions o;
-  o.candidates = read_int_in(r, "candidates", o.candidates, 1, 4096);
-  o.cell_size = read_int_in(r, "cell_size", o.cell_size, 1, 1 << 16);
-  o.MoveOptions::read(r);
-  for (auto [key, field] : {std::pair{"instance_cell_factor", &o.instance_cell_factor}, {"lambda_cre", &o.lambda_cre},
-                            {"lambda_inc", &o.lambda_inc}, {"lambda_rec", &o.lambda_rec}, {"lambda_del", &o.lambda_del}})
-    *field = r.number(key, *field);
-  r.finish();
+  auto o = read_options<CellHeuristicOptions>(block, source, pointer, {"type"});
   o.validate(source, pointer);
   return o;
 }
@@ -46,9 +38,6 @@ void CellHeuristicOptions::validate(const std::string& source, const std::string
     bad("lambda_inc", lambda_inc, "must satisfy 0 <= lambda_inc <= lambda_cre < 1 (lambda_cre = " + quote_number(lambda_cre) + ")");
   if (!(lambda_cre < 1.0))
     bad("lambda_cre", lambda_cre, "must satisfy lambda_inc <= lambda_cre < 1 (lambda_inc = " + quote_number(lambda_inc) + ")");
-  if (candidates < 1) bad("candidates", candidates, "must be >= 1");
-  if (cell_size < 1) bad("cell_size", cell_size, "must be >= 1");
-  if (!(instance_cell_factor > 0.0)) bad("instance_cell_factor", instance_cell_factor, "must be > 0");
   MoveOptions::validate(source, pointer);
 }
 

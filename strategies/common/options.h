@@ -1,18 +1,13 @@
 #pragma once
-// Reading and checking strategy options the same way in every strategy: integers within a range,
-// and validation failures as "<source>: <pointer>/<key> = <value>: <what>".
+// Helpers for the rules between a strategy's options (validate()): failures as
+// "<source>: <pointer>/<key> = <value>: <what>". Single options are declared, read and checked by
+// each Options struct's describe() (framework/core/option_reader.h).
 #include <string>
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
 
 namespace lp {
-
-inline int read_int_in(ObjectReader& r, const char* key, int fallback, long long lo, long long hi) {
-  const long long v = r.integer(key, fallback);
-  if (v < lo || v > hi) r.fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<int>(v);
-}
 
 [[noreturn]] inline void fail_option(const std::string& source, const std::string& pointer, const char* key, double value,
                                      const std::string& what) {

@@ -3,31 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
-#include "strategies/common/options.h"
+#include "framework/core/option_reader.h"
 
 namespace lp {
 
 RandomSearchOptions RandomSearchOptions::from_json(const Json& block, const std::string& source,
                                                    const std::string& pointer) {
-  ObjectReader r(block, source, pointer);
-  r.allow({"type"});
-  RandomSearchOptions o;
-  o.candidates = read_int_in(r, "candidates", o.candidates, 1, 4096);
-  o.MoveOptions::read(r);
-  o.delete_probability = r.number("delete_probability", o.delete_probability);
-  o.create_rate = r.number("create_rate", o.create_rate);
-  r.finish();
+  auto o = read_options<RandomSearchOptions>(block, source, pointer, {"type"});
   o.validate(source, pointer);
   return o;
-}
-
-void RandomSearchOptions::validate(const std::string& source, const std::string& pointer) const {
-  auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
-  if (candidates < 1) bad("candidates", candidates, "must be >= 1");
-  MoveOptions::validate(source, pointer);
-  if (!(delete_probability >= 0.0 && delete_probability <= 1.0))
-    bad("delete_probability", delete_probability, "must be in [0, 1]");
-  if (!(create_rate >= 0.0 && create_rate <= 1000.0)) bad("create_rate", create_rate, "must be in [0, 1000]");
 }
 
 RandomProposer::RandomProposer(const RandomSearchOptions& options, int shape_count, std::uint64_t seed)

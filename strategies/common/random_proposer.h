@@ -19,8 +19,17 @@ struct RandomSearchOptions : MoveOptions {
   double delete_probability = 0.01;
   double create_rate = 1.0;
 
+  template <class V>
+  void describe(V& v) {
+    v.integer("candidates", candidates, Range{1, 4096}, "K, candidates per iteration (as the cell heuristic)");
+    MoveOptions::describe(v);
+    v.number("delete_probability", delete_probability, Range{0, 1}, "chance that a candidate drops each instance");
+    v.number("create_rate", create_rate, Range{0, 1000},
+             "expected new instances per candidate, placed uniformly: floor(rate), plus one with probability rate - floor(rate)");
+  }
+
+  // Reads `block`, rejects unknown keys, then validate()s (MoveOptions' rules between keys).
   static RandomSearchOptions from_json(const Json& block, const std::string& source, const std::string& pointer);
-  void validate(const std::string& source, const std::string& pointer) const;
 };
 
 // Blind moves, public for the annealing strategy and for tests.

@@ -11,6 +11,8 @@
 #include <limits>
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
+#include "framework/core/option_reader.h"
 
 namespace lp {
 
@@ -85,18 +87,19 @@ T tighter(T stage, T rest) {
 StageBudget read_stage_budget(Json& block, const std::string& source, const std::string& pointer) {
   StageBudget b;
   if (!block.is_object()) return b;
-  ObjectReader r(block, source, pointer);
-  if (r.has("max_seconds")) {
-    b.max_seconds = r.number("max_seconds");
-    if (!(b.max_seconds >= 0.0)) r.fail("max_seconds", "must be >= 0 (0: no limit)");
-  }
-  for (auto [key, field] : {std::pair{"max_iterations", &b.max_iterations}, {"max_evaluations", &b.max_evaluations}}) {
-    if (!r.has(key)) continue;
-    *field = r.integer(key);
-    if (*field < 0) r.fail(key, "must be >= 0 (0: no limit)");
-  }
+  OptionReader r(block, source, pointer);  // the strategy's own reader refuses the keys left
+  b.describe(r);
   for (const char* k : {"max_seconds", "max_iterations", "max_evaluations"}) block.erase(k);
   return b;
+}
+
+std::vector<SectionSpec> stage_budget_sections() {
+  return collect_sections<StageBudget>(
+      {.id = "strategy/budget",
+       .pointer = "/strategy",
+       .title = "A stage's budget",
+       .help = "Keys any strategy block takes (each stage of a list too); the root \"stop\" caps them with what is left. "
+               "In a list every stage needs one unless its strategy finishes by itself."});
 }
 
 Pipeline::Pipeline(std::vector<Stage> stages) : stages_(std::move(stages)) {

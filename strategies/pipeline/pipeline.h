@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/optimize/strategy.h"
 
 namespace lp {
@@ -18,6 +19,15 @@ struct StageBudget {
   double max_seconds = 0.0;
   std::int64_t max_iterations = 0, max_evaluations = 0;
   bool given() const { return max_seconds > 0.0 || max_iterations > 0 || max_evaluations > 0; }
+
+  template <class V>
+  void describe(V& v) {
+    v.number("max_seconds", max_seconds, at_least(0), "this stage's wall-clock limit", {.unit = "s", .note = "0: no limit"});
+    v.integer("max_iterations", max_iterations, at_least(0), "this stage's iteration limit",
+              {.note = "0: no limit", .says_integer = false});
+    v.integer("max_evaluations", max_evaluations, at_least(0), "this stage's candidate evaluation limit",
+              {.note = "0: no limit", .says_integer = false});
+  }
 };
 
 class Pipeline final : public Strategy {
@@ -44,5 +54,7 @@ class Pipeline final : public Strategy {
 
 // The stage budget keys of a strategy block, read and removed; InputErrors name the field.
 StageBudget read_stage_budget(Json& block, const std::string& source, const std::string& pointer);
+// Their listing, "strategy/budget": keys every strategy block takes.
+std::vector<SectionSpec> stage_budget_sections();
 
 }  // namespace lp

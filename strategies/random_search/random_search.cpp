@@ -3,12 +3,15 @@
 // deleting instances"), with none of the cell heuristics.
 //
 // {"type": "random_search", ...} in the config's "strategy" block. Every option, its default and
-// its meaning (sizes in render pixels, angles in degrees):
+// its meaning (sizes in render pixels, angles in degrees). The options are declared in
+// strategies/common/random_proposer.h; `lightplan options strategy/random_search` lists them from
+// there, and tests/option_docs_test.cpp holds this table to that list:
 //
 //   candidates            12     K, candidates per iteration (as the cell heuristic)
 //   initial_count         20     instances of the random starting pattern
 //   max_instances         5000   no creation beyond this many instances
-//   scale_min, scale_max  8, 40  range of a new instance's scale, and the clamp for all scales
+//   scale_min             8      range of a new instance's scale, and the clamp for all scales
+//   scale_max             40
 //   scale_step            0.1    every instance's scale is multiplied by 1 + scale_step x U[-1, 1)
 //                                (the cell heuristic picks the sign from the cell; this cannot)
 //   offset_sigma          1.0    per-candidate perturbation of every centre (normal, pixels)

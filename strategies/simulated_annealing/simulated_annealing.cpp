@@ -1,13 +1,16 @@
 // simulated_annealing: Metropolis acceptance over the shared K-candidate loop.
 //
-// {"type": "simulated_annealing", "moves": "random", "schedule": {...}, ...move options}.
+// {"type": "simulated_annealing", "moves": "random", "schedule": {...}, ...move options}. Every
+// option and its default; `lightplan options strategy/simulated_annealing` lists them from the
+// Options' describe() in simulated_annealing.h, and tests/option_docs_test.cpp holds this table
+// to that list:
 //
 //   moves        "random"   how candidates are made: "random" (random_search's blind moves) or
 //                           "cell_heuristic" (the paper's heuristics). Every other key of the
 //                           block is an option of that strategy, with its defaults (see
 //                           strategies/random_search/random_search.cpp and
 //                           strategies/cell_heuristic/cell_heuristic.cpp), candidates (K) included.
-//   schedule     object     the temperature, per iteration i counted from the end of the warm-up:
+//   schedule     {}         the temperature, per iteration i counted from the end of the warm-up:
 //     type       "exponential"  T_i = t0 x cooling^i; or "linear": T_i = t0 x max(0, 1 - i / length)
 //     t0         (estimated) starting temperature, > 0, in units of z. When absent, the first
 //                           `warmup` iterations accept greedily (as at T = 0) and record every
@@ -28,6 +31,7 @@
 #include <cmath>
 #include <limits>
 
+#include "framework/core/option_reader.h"
 #include "strategies/common/options.h"
 
 namespace lp {
@@ -71,50 +75,14 @@ int SimulatedAnnealing::Options::candidates() const {
   return std::visit([](const auto& o) { return o.candidates; }, move_options);
 }
 
-namespace {
-
-AnnealingSchedule read_schedule(const Json* block, const std::string& source, const std::string& pointer) {
-  AnnealingSchedule s;
-  if (!block) return s;
-  ObjectReader r(*block, source, pointer);
-  const std::string type = r.string("type", "exponential");
-  if (type == "linear") s.kind = AnnealingSchedule::Kind::Linear;
-  else if (type != "exponential") r.fail("type", "must be \"exponential\" or \"linear\"");
-  if (r.has("t0")) {
-    s.t0 = r.number("t0");
-    if (!(s.t0 > 0.0)) fail_option(source, pointer, "t0", s.t0, "must be > 0 (leave it out to estimate it)");
-  }
-  s.cooling = r.number("cooling", s.cooling);
-  if (!(s.cooling > 0.0 && s.cooling < 1.0)) fail_option(source, pointer, "cooling", s.cooling, "must be in (0, 1)");
-  const long long length = r.integer("length", s.length);
-  if (length < 1) fail_option(source, pointer, "length", static_cast<double>(length), "must be >= 1");
-  s.length = length;
-  s.warmup = read_int_in(r, "warmup", s.warmup, 1, 1'000'000);
-  s.initial_acceptance = r.number("initial_acceptance", s.initial_acceptance);
-  if (!(s.initial_acceptance > 0.0 && s.initial_acceptance < 1.0))
-    fail_option(source, pointer, "initial_acceptance", s.initial_acceptance, "must be in (0, 1)");
-  r.finish();
-  return s;
-}
-
-}  // namespace
-
 SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& block, const std::string& source,
                                                                    const std::string& pointer) {
-  ObjectReader r(block, source, pointer);
   Options o;
-  const std::string moves = r.string("moves", "random");
-  o.schedule = read_schedule(r.find("schedule"), source, pointer_join(pointer, "schedule"));
+  OptionReader r(block, source, pointer);
+  o.describe(r);
   const Json rest = without_keys(block, {"moves", "schedule"});
-  if (moves == "random") {
-    o.moves = Moves::Random;
-    o.move_options = RandomSearchOptions::from_json(rest, source, pointer);
-  } else if (moves == "cell_heuristic") {
-    o.moves = Moves::CellHeuristic;
-    o.move_options = CellHeuristicOptions::from_json(rest, source, pointer);
-  } else {
-    r.fail("moves", "must be \"random\" or \"cell_heuristic\"");
-  }
+  if (o.moves == Moves::Random) o.move_options = RandomSearchOptions::from_json(rest, source, pointer);
+  else o.move_options = CellHeuristicOptions::from_json(rest, source, pointer);
   return o;
 }
 

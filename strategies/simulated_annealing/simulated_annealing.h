@@ -31,6 +31,20 @@ struct AnnealingSchedule {
   double initial_acceptance = 0.5;  // estimated t0 accepts the mean uphill move with this probability
   // T at iteration `i` counted from the end of the warm-up.
   double temperature(std::int64_t i) const;
+
+  template <class V>
+  void describe(V& v) {
+    v.choice("type", kind, {{"exponential", Kind::Exponential}, {"linear", Kind::Linear}},
+             "T_i = t0 x cooling^i, or T_i = t0 x max(0, 1 - i / length)");
+    v.number("t0", t0, above(0), "starting temperature, in units of z",
+             {.note = "leave it out to estimate it", .absent = "estimated over the warm-up: mean uphill delta / -ln(initial_acceptance)"});
+    v.number("cooling", cooling, open_range(0, 1), "exponential: factor per iteration");
+    v.integer("length", length, at_least(1), "linear: iterations until T reaches 0", {.unit = "iterations", .says_integer = false});
+    v.integer("warmup", warmup, Range{1, 1'000'000}, "iterations observed to estimate t0 (accepting greedily meanwhile)",
+              {.unit = "iterations"});
+    v.number("initial_acceptance", initial_acceptance, open_range(0, 1),
+             "probability that the estimated t0 accepts the mean uphill move");
+  }
 };
 
 class SimulatedAnnealing final : public Strategy {
@@ -41,6 +55,14 @@ class SimulatedAnnealing final : public Strategy {
     std::variant<RandomSearchOptions, CellHeuristicOptions> move_options = RandomSearchOptions{};
 
     int candidates() const;
+    // Its own keys; every other key of the block is an option of the moves' strategy.
+    template <class V>
+    void describe(V& v) {
+      v.choice("moves", moves, {{"random", Moves::Random}, {"cell_heuristic", Moves::CellHeuristic}},
+               "how candidates are made: random_search's blind moves or the paper's cell heuristics");
+      v.object("schedule", schedule, "the temperature, per iteration i counted from the end of the warm-up");
+      v.rest("moves", {{"random", "strategy/random_search"}, {"cell_heuristic", "strategy/cell_heuristic"}});
+    }
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
   };
 
