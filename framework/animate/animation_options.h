@@ -36,8 +36,10 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_reader.h"
 
 namespace lp {
 
@@ -45,13 +47,35 @@ struct OscillatorOptions {
   double beta = 1.0;
   double frequency = 0.8;  // Hz
   double damping = 0.2;    // ratio
+
+  // The frequency's bound depends on the block's fps: parse_animation_options checks it.
+  template <class V>
+  void describe(V& v) {
+    v.number("beta", beta, Range{0, 4}, "spectral exponent of the 1/f^beta excitation");
+    v.custom({.key = "frequency", .type = OptionType::Number, .default_value = frequency, .range = above(0), .unit = "Hz",
+              .note = "below fps / 2", .help = "natural frequency"},
+             [&](const Json&, const OptionAt& at) { frequency = at.reader.number(at.key, frequency); });
+    v.number("damping", damping, open_range(0, 1), "damping ratio of an underdamped oscillator",
+             {.note = "damping ratio of an underdamped oscillator"});
+  }
 };
+
+// One number for all three axes or [x, y, z], each >= 0 (degrees).
+std::array<double, 3> read_axis_triple(const Json& v, const OptionAt& at);
 
 struct GroupMotionOptions {
   OscillatorOptions oscillator{2.0, 0.25, 0.3};
   double major = 12.0;  // pixels
   double minor = 4.0;   // pixels
   double range = 16.0;  // pixels
+
+  template <class V>
+  void describe(V& v) {
+    oscillator.describe(v);
+    v.number("major", major, at_least(0), "magnitude along the wind", {.unit = "pixels", .note = "pixels"});
+    v.number("minor", minor, at_least(0), "magnitude across the wind", {.unit = "pixels", .note = "pixels"});
+    v.number("range", range, at_least(0), "the group offset's length is clamped to this", {.unit = "pixels", .note = "pixels"});
+  }
 };
 
 struct InstanceMotionOptions {
@@ -60,6 +84,20 @@ struct InstanceMotionOptions {
   std::array<double, 3> rotation{6.0, 6.0, 8.0};  // degrees
   double offset_range = 4.0;                       // pixels
   std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
+
+  template <class V>
+  void describe(V& v) {
+    oscillator.describe(v);
+    v.number("offset", offset, at_least(0), "magnitude of the two planar offsets", {.unit = "pixels", .note = "pixels"});
+    v.custom({.key = "rotation", .type = OptionType::Array, .default_value = Json(rotation), .unit = "degrees",
+              .help = "magnitudes about x, y, z, each >= 0 (or one number for all)"},
+             [&](const Json& j, const OptionAt& at) { rotation = read_axis_triple(j, at); });
+    v.number("offset_range", offset_range, at_least(0), "the instance offset's length is clamped to this",
+             {.unit = "pixels", .note = "pixels"});
+    v.custom({.key = "rotation_range", .type = OptionType::Array, .default_value = Json(rotation_range), .unit = "degrees",
+              .help = "each rotation offset is clamped to +-this, each >= 0 (or one number for all)"},
+             [&](const Json& j, const OptionAt& at) { rotation_range = read_axis_triple(j, at); });
+  }
 };
 
 struct AnimationOptions {
@@ -75,11 +113,38 @@ struct AnimationOptions {
   InstanceMotionOptions instance;
 
   int group_count(std::size_t instances) const;
+
+  template <class V>
+  void describe(V& v) {
+    v.number("fps", fps, open_closed(0, 1000), "k: frames per second, of the motion and of the video",
+             {.unit = "frames/s", .refusal = "must be > 0 and <= 1000 (frames per second)"});
+    v.integer("samples", samples, Range{4, 1'000'000}, "N: excitation length, frames; longer animations loop it",
+              {.unit = "frames", .note = "excitation length, frames", .says_integer = false});
+    v.number("deviation", deviation, Range{0, 1}, "m: sigma of each spectral amplitude as a fraction of its mean");
+    v.integer("seed", seed, at_least(0), "the motion's random streams", {.says_integer = false, .absent = "the config's seed"});
+    v.custom({.key = "groups", .type = OptionType::Integer, .default_value = Json(), .range = Range{1, 10000},
+              .help = "fuzzy C-means groups, or \"auto\"", .absent = "auto: round(sqrt(instances / 4)), at least 1"},
+             [&](const Json& g, const OptionAt& at) {
+               if (g.is_string() && g.get<std::string>() == "auto") groups = 0;
+               else if (g.is_number_integer() && g.get<long long>() >= 1 && g.get<long long>() <= 10000) groups = g.get<int>();
+               else at.fail("must be \"auto\" or an integer in [1, 10000]");
+             });
+    v.number("fuzzifier", fuzzifier, open_closed(1, 10), "fuzzy C-means m");
+    v.number("wind_angle", wind_angle, any_value(), "direction of the major group motion, from +x towards +y (clockwise on screen)",
+             {.unit = "degrees"});
+    v.integer("signal_pool", signal_pool, Range{1, 1'000'000}, "instances beyond this share excitations, each at its own time shift",
+              {.says_integer = false});
+    v.object("group", group, "two oscillators per group, beta = 2 excitations", {.refusal = "must be an object"});
+    v.object("instance", instance, "five oscillators per instance, beta = 1 excitations", {.refusal = "must be an object"});
+  }
 };
 
 // Reads the "animation" block (`block` may be null: all defaults). `seed` is the config's
 // top-level seed, used unless the block names its own. Every bad value is an InputError naming
 // `source` and the JSON pointer.
 AnimationOptions parse_animation_options(const Json* block, const std::string& source, std::uint64_t seed);
+
+// The listing of the "animation" block and its "group" and "instance" objects.
+std::vector<SectionSpec> animation_sections();
 
 }  // namespace lp

@@ -1,8 +1,11 @@
 #include "framework/animate/frame_options.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
 #include "framework/core/rng.h"
 
 namespace lp {
@@ -33,70 +36,55 @@ Color parse_color_json(const Json& v, const std::string& source, const std::stri
   return c;
 }
 
-namespace {
-
-std::vector<Color> color_list(ObjectReader& r, const std::string& key, std::size_t exact) {
-  std::vector<Color> out;
-  const Json* v = r.find(key);
-  if (!v) return out;
-  if (!v->is_array() || v->empty() || (exact && v->size() != exact))
-    r.fail(key, exact ? "must be a list of " + std::to_string(exact) + " colours" : "must be a non-empty list of colours");
-  for (std::size_t i = 0; i < v->size(); ++i) out.push_back(parse_color_json((*v)[i], r.source(), pointer_join(r.pointer(key), i)));
-  return out;
+Json color_json(const Color& c) {
+  char hex[8];
+  bool exact = true;
+  for (float v : c) exact = exact && v * 255.0f == std::round(v * 255.0f);
+  if (!exact) return Json::array({c[0], c[1], c[2]});
+  std::snprintf(hex, sizeof hex, "#%02x%02x%02x", static_cast<int>(std::lround(c[0] * 255.0f)),
+                static_cast<int>(std::lround(c[1] * 255.0f)), static_cast<int>(std::lround(c[2] * 255.0f)));
+  return hex;
 }
 
-}  // namespace
+std::vector<Color> read_color_list(const Json& v, const OptionAt& at, std::size_t exact) {
+  if (!v.is_array() || v.empty() || (exact && v.size() != exact))
+    at.fail(exact ? "must be a list of " + std::to_string(exact) + " colours" : "must be a non-empty list of colours");
+  std::vector<Color> out;
+  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(parse_color_json(v[i], at.source(), pointer_join(at.pointer(), i)));
+  return out;
+}
 
 FrameOptions parse_frame_options(const Json* block, const std::string& source) {
   FrameOptions o;
   if (!block) return o;
   if (!block->is_object()) fail_input(source, "/frames = " + json_excerpt(*block) + ": must be an object");
-  ObjectReader r(*block, source, "/frames");
-  o.palette = color_list(r, "palette", 0);
-  o.color_range = color_list(r, "color_range", 2);
-  if (!o.palette.empty() && !o.color_range.empty()) r.fail("color_range", "cannot be combined with /frames/palette");
-  const bool mask = r.boolean("mask", false);
-  if (mask) {
+  OptionReader reader(*block, source, "/frames");
+  ObjectReader& r = reader.reader();
+  // Keys that exclude each other are refused before any is read.
+  if (r.has("palette") && r.has("color_range")) r.fail("color_range", "cannot be combined with /frames/palette");
+  if (r.has("mask") && (*block)["mask"] == true)
     for (const char* k : {"palette", "color_range", "foreground", "background"})
       if (r.has(k)) r.fail(k, "cannot be combined with /frames/mask (a mask is black shapes on white)");
+  o.describe(reader);
+  if (o.mask) {
     o.style.background = {1.0f, 1.0f, 1.0f};
     o.style.foreground = {0.0f, 0.0f, 0.0f};
     o.style.use_instance_colors = false;
   }
-  if (const Json* b = r.find("background")) o.style.background = parse_color_json(*b, source, r.pointer("background"));
-  if (const Json* f = r.find("foreground")) {
-    if (!o.palette.empty() || !o.color_range.empty()) r.fail("foreground", "cannot be combined with a palette or color_range");
-    o.style.foreground = parse_color_json(*f, source, r.pointer("foreground"));
-    o.style.use_instance_colors = false;
-  }
-  o.style.opacity = static_cast<float>(r.number("opacity", 1.0));
-  if (!(o.style.opacity > 0.0f && o.style.opacity <= 1.0f)) r.fail("opacity", "must be in (0, 1]");
-  const std::string blend = r.string("blend", "over");
-  if (blend == "over") o.style.blend = Blend::Over;
-  else if (blend == "add") o.style.blend = Blend::Add;
-  else r.fail("blend", "must be \"over\" or \"add\"");
-  const long long sub = r.integer("subsamples", 4);
-  if (sub < 1 || sub > 64) r.fail("subsamples", "must be in [1, 64]");
-  o.style.subsamples = static_cast<int>(sub);
-  o.format = r.string("format", "png");
   if (o.format == "tiff") o.format = "tif";
-  if (o.format != "png" && o.format != "exr" && o.format != "tif") r.fail("format", "must be \"png\", \"exr\", \"tif\" or \"tiff\"");
-  o.name = r.string("name", "frame");
   if (o.name.empty() || o.name.find_first_of("/\\%") != std::string::npos || o.name == "." || o.name == "..")
     r.fail("name", "must be a plain file name prefix (no '/', '\\' or '%')");
-  const long long start = r.integer("start_number", 1);
-  if (start < 0 || start > 100'000'000) r.fail("start_number", "must be in [0, 100000000]");
-  o.start_number = static_cast<int>(start);
-  o.preset = r.string("preset", o.preset);
-  static const char* presets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"};
-  bool known = false;
-  for (const char* p : presets) known |= o.preset == p;
-  if (!known) r.fail("preset", "must be a libx264 preset: ultrafast, superfast, veryfast, faster, fast, medium, slow, slower, veryslow");
-  const long long crf = r.integer("crf", o.crf);
-  if (crf < 0 || crf > 51) r.fail("crf", "must be in [0, 51]");
-  o.crf = static_cast<int>(crf);
-  r.finish();
+  reader.finish();
   return o;
+}
+
+std::vector<SectionSpec> frames_sections() {
+  return collect_sections<FrameOptions>(
+      {.id = "frames",
+       .pointer = "/frames",
+       .title = "Frames",
+       .help = "How posed patterns become pictures and files (animate). Instance colour draws come from "
+               "Stream(seed, instance, 0, Purpose::Colour)."});
 }
 
 void apply_colors(Pattern& pattern, const FrameOptions& o, std::uint64_t seed) {

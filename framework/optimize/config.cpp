@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "framework/core/config_sections.h"
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
+#include "framework/core/option_reader.h"
 #include "framework/pattern/pattern_io.h"
 
 namespace lp {
@@ -53,21 +54,45 @@ void default_render_size(int gw, int gh, int long_side, int& width, int& height)
   height = std::max(1, static_cast<int>(std::lround(gh * f)));
 }
 
+namespace {
+
+// The guide block's keys; read_guide_block resolves the path and checks the names.
+struct GuideBlock {
+  std::string path;
+  GuideOptions options;
+  template <class V>
+  void describe(V& v) {
+    v.string("path", path, "the guide image, relative to the config's folder (any format OpenImageIO reads)",
+             {.absent = "the --guide flag names it"});
+    v.custom({.key = "channel", .type = OptionType::Choice, .default_value = "luminance",
+              .choices = {"luminance", "red", "green", "blue", "alpha"},
+              .help = "where the grey value comes from (alpha: a plan drawn on a transparent layer)"},
+             [&](const Json&, const OptionAt& at) {
+               options.channel = parse_guide_channel(at.reader.string(at.key, ""), at.source() + ": " + at.pointer());
+             });
+    v.boolean("invert", options.invert, "use 1 - V as the grey value");
+    v.custom({.key = "aspect", .type = OptionType::Choice, .default_value = "refuse",
+              .choices = {"refuse", "stretch", "crop", "pad"},
+              .help = "a guide of another aspect ratio than the render: refuse, stretch, crop or pad with black"},
+             [&](const Json&, const OptionAt& at) {
+               options.aspect = parse_aspect_policy(at.reader.string(at.key, ""), at.source() + ": " + at.pointer());
+             });
+    v.integer("max_side", options.max_side, Range{1, 1 << 20}, "refuse images larger than this on a side, before decoding",
+              {.unit = "pixels"});
+  }
+};
+
+}  // namespace
+
 void read_guide_block(const Json& g, const std::string& source, const fs::path& base_dir, fs::path& guide_path,
                       GuideOptions& options) {
   std::string path;
   if (g.is_string()) {
     path = g.get<std::string>();
   } else if (g.is_object()) {
-    ObjectReader r(g, source, "/guide");
-    path = r.string("path", "");
-    options.channel = parse_guide_channel(r.string("channel", "luminance"), source + ": /guide/channel");
-    options.invert = r.boolean("invert", false);
-    options.aspect = parse_aspect_policy(r.string("aspect", "refuse"), source + ": /guide/aspect");
-    const long long cap = r.integer("max_side", 16384);
-    if (cap < 1 || cap > (1 << 20)) r.fail("max_side", "must be an integer in [1, 1048576]");
-    options.max_side = static_cast<int>(cap);
-    r.finish();
+    const GuideBlock b = read_options<GuideBlock>(g, source, "/guide");  // absent keys: GuideOptions' defaults
+    path = b.path;
+    options = b.options;
   } else {
     fail_input(source, "/guide = " + json_excerpt(g) + ": must be a path or an object {\"path\": ...}");
   }
@@ -76,94 +101,88 @@ void read_guide_block(const Json& g, const std::string& source, const fs::path& 
 
 namespace {
 
-void read_guide(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
-  if (const Json* g = root.find("guide")) read_guide_block(*g, c.source, base_dir, c.guide_path, c.guide);
-}
-
-void read_size(ObjectReader& root, RunConfig& c) {
-  const Json* s = root.find("size");
-  if (!s) return;
-  if (!s->is_array() || s->size() != 2 || !(*s)[0].is_number_integer() || !(*s)[1].is_number_integer())
-    root.fail("size", "must be [width, height], two integers");
-  const long long w = (*s)[0].get<long long>(), h = (*s)[1].get<long long>();
-  if (w < 1 || h < 1 || w > 16384 || h > 16384) root.fail("size", "width and height must be in [1, 16384]");
+void read_size(const Json& s, const OptionAt& at, RunConfig& c) {
+  if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer())
+    at.fail("must be [width, height], two integers");
+  const long long w = s[0].get<long long>(), h = s[1].get<long long>();
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) at.fail("width and height must be in [1, 16384]");
   c.width = static_cast<int>(w);
   c.height = static_cast<int>(h);
 }
 
-void read_shapes(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
-  const Json* s = root.find("shapes");
-  if (!s) {
-    c.shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};
-    return;
-  }
-  if (!s->is_array() || s->empty()) root.fail("shapes", "must be a non-empty list of shape specs");
-  for (std::size_t i = 0; i < s->size(); ++i) {
+void read_shapes(const Json& s, const OptionAt& at, RunConfig& c, const fs::path& base_dir) {
+  if (!s.is_array() || s.empty()) at.fail("must be a non-empty list of shape specs");
+  c.shapes.clear();
+  for (std::size_t i = 0; i < s.size(); ++i) {
     const std::string ptr = pointer_join("/shapes", i);
-    if (!(*s)[i].is_string()) fail_input(c.source, ptr + " = " + json_excerpt((*s)[i]) + ": must be a string shape spec");
-    c.shapes.push_back(resolve_shape_spec((*s)[i].get<std::string>(), base_dir, c.source + ": " + ptr));
+    if (!s[i].is_string()) fail_input(c.source, ptr + " = " + json_excerpt(s[i]) + ": must be a string shape spec");
+    c.shapes.push_back(resolve_shape_spec(s[i].get<std::string>(), base_dir, c.source + ": " + ptr));
   }
 }
 
-void read_stop(ObjectReader& root, RunConfig& c) {
-  if (!root.has("stop")) return;
-  ObjectReader r = root.object("stop");
-  StopOptions& s = c.stop;
-  s.z0 = r.number("z0", s.z0);
-  if (s.z0 < 0.0 || s.z0 > 1.0) r.fail("z0", "must be in [0, 1]");
-  s.max_seconds = r.number("max_seconds", s.max_seconds);
-  if (s.max_seconds < 0.0) r.fail("max_seconds", "must be >= 0 (0: no limit)");
-  s.max_iterations = r.integer("max_iterations", s.max_iterations);
-  if (s.max_iterations < 0) r.fail("max_iterations", "must be >= 0 (0: no limit)");
-  s.max_evaluations = r.integer("max_evaluations", s.max_evaluations);
-  if (s.max_evaluations < 0) r.fail("max_evaluations", "must be >= 0 (0: no limit)");
-  r.finish();
+// A root key another command reads: listed here, let through by the optimizer.
+OptionSpec elsewhere(const char* key, OptionType type, Json def, const char* absent, const char* help) {
+  return {.key = key, .type = type, .default_value = std::move(def), .help = help, .absent = absent,
+          .section = key == std::string("metadata") || key == std::string("layers") ? "" : key};
 }
 
-void read_track(ObjectReader& root, RunConfig& c) {
-  if (!root.has("track")) return;
-  ObjectReader r = root.object("track");
-  TrackOptions& t = c.track;
-  const long long every = r.integer("pattern_every", t.pattern_every);
-  if (every < 0 || every > (1LL << 30)) r.fail("pattern_every", "must be an integer >= 0 (0: never)");
-  t.pattern_every = static_cast<int>(every);
-  const long long side = r.integer("reference_images", t.reference_images);
-  if (side < 0 || side > 1024) r.fail("reference_images", "must be an integer in [0, 1024] (0: none)");
-  t.reference_images = static_cast<int>(side);
-  t.preview = r.boolean("preview", t.preview);
-  t.preview_every_s = r.number("preview_every_s", t.preview_every_s);
-  if (t.preview_every_s < 0.0) r.fail("preview_every_s", "must be >= 0");
-  t.flush_every_s = r.number("flush_every_s", t.flush_every_s);
-  if (!(t.flush_every_s > 0.0 && t.flush_every_s <= 1.0)) r.fail("flush_every_s", "must be in (0, 1]");
-  r.finish();
-}
+// The root's keys, for read_run_config and the listing.
+struct RootBlock {
+  RunConfig c;
+  fs::path base_dir;
+  template <class V>
+  void describe(V& v) {
+    v.custom({.key = "guide", .type = OptionType::Object, .default_value = Json(), .help = "the guide image: a path, or an object",
+              .absent = "the --guide flag names it", .section = "guide", .shorthand = "path"},
+             [&](const Json& g, const OptionAt&) { read_guide_block(g, c.source, base_dir, c.guide_path, c.guide); });
+    v.custom({.key = "size", .type = OptionType::Array, .default_value = Json(), .unit = "pixels",
+              .help = "[width, height] of the render, each in [1, 16384]",
+              .absent = "the guide's size fitted within 512 on its long side"},
+             [&](const Json& s, const OptionAt& at) { read_size(s, at, c); });
+    v.custom({.key = "shapes", .type = OptionType::Array, .default_value = Json(c.shapes),
+              .help = "elemental shapes: \"builtin:triangle|square|circle|leaf\" or glTF files (relative to the config)"},
+             [&](const Json& s, const OptionAt& at) { read_shapes(s, at, c, base_dir); });
+    v.integer("seed", c.seed, at_least(0), "every random number derives from it");
+    v.integer("threads", c.threads, Range{0, 1024}, "worker threads", {.note = "0: every core"});
+    v.custom({.key = "strategy", .type = OptionType::Object, .default_value = Json(c.strategy),
+              .help = "{\"type\": NAME, ...options} (the strategy/* sections), or a list of them run one after another",
+              .section = "strategy"},
+             [&](const Json& s, const OptionAt& at) {
+               if (!s.is_object() && !s.is_array()) at.fail("must be an object {\"type\": ..., ...} or a list of them (a pipeline)");
+               c.strategy = s;
+             });
+    v.object("stop", c.stop, "when the run ends: the whole run's budget (a list's stages have their own too)");
+    v.object("track", c.track, "what the run file and the preview record");
+    v.custom(elsewhere("animation", OptionType::Object, Json::object(), "", "the motion `lightplan animate` renders"), ignore);
+    v.custom(elsewhere("frames", OptionType::Object, Json::object(), "", "how animate turns poses into pictures and files"), ignore);
+    v.custom(elsewhere("blur", OptionType::Object, Json(), "no blur", "soft shadows of the frames"), ignore);
+    v.custom(elsewhere("layers", OptionType::Array, Json(), "one layer: the root itself",
+                       "[{\"name\", and the sections that differ}, ...], composited in order (docs/layers.md)"),
+             ignore);
+    v.custom(elsewhere("export", OptionType::Object, Json::object(), "", "`lightplan export`'s glTF and point-cloud settings"), ignore);
+    v.custom(elsewhere("metadata", OptionType::Object, Json(), "none", "free-form, recorded and never read"), ignore);
+  }
+  static void ignore(const Json&, const OptionAt&) {}
+};
 
 }  // namespace
 
 RunConfig read_run_config(const Json& doc, const std::string& source, const fs::path& base_dir) {
-  RunConfig c;
-  c.source = source;
-  c.document = doc;
-  ObjectReader root(doc, source, "");
-  root.allow(kConfigSections);
-  read_guide(root, c, base_dir);
-  read_size(root, c);
-  read_shapes(root, c, base_dir);
-  const long long seed = root.integer("seed", 1);
-  if (seed < 0) root.fail("seed", "must be an integer >= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
-  const long long threads = root.integer("threads", 0);
-  if (threads < 0 || threads > 1024) root.fail("threads", "must be an integer in [0, 1024] (0: every core)");
-  c.threads = static_cast<int>(threads);
-  if (const Json* s = root.find("strategy")) {
-    if (!s->is_object() && !s->is_array())
-      root.fail("strategy", "must be an object {\"type\": ..., ...} or a list of them (a pipeline)");
-    c.strategy = *s;
-  }
-  read_stop(root, c);
-  read_track(root, c);
-  root.finish();
-  return c;
+  RootBlock root{.c = {}, .base_dir = base_dir};
+  root.c.source = source;
+  root.c.document = doc;
+  OptionReader r(doc, source, "");
+  root.describe(r);
+  r.finish();
+  return std::move(root.c);
+}
+
+std::vector<SectionSpec> run_config_sections() {
+  std::vector<SectionSpec> out = collect_sections<RootBlock>(
+      {.id = "config", .pointer = "", .title = "The config's root", .help = "Every key of a config file; each command reads the sections it uses and lets the others through."});
+  for (auto& s : collect_sections<GuideBlock>({.id = "guide", .pointer = "/guide", .title = "The guide image", .help = "A path, or this object; --guide and the guide flags override it."}))
+    out.push_back(std::move(s));
+  return out;
 }
 
 }  // namespace lp

@@ -1,5 +1,6 @@
 #pragma once
-// The root of an optimize config; every key and its default:
+// The root of an optimize config. `lightplan options config guide stop track` lists every key
+// with its default, range and meaning from the describe()s below and in config.cpp; in short:
 //
 //   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false, "aspect": "refuse",
 //               "max_side": 16384}                       paths relative to the config's folder
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/image/guide.h"
 
 namespace lp {
@@ -31,14 +33,36 @@ struct StopOptions {
   double max_seconds = 60.0;
   std::int64_t max_iterations = 0;
   std::int64_t max_evaluations = 0;
+
+  template <class V>
+  void describe(V& v) {
+    v.number("z0", z0, Range{0, 1}, "stop when the reference's z is at most this (0: only at a perfect match)");
+    v.number("max_seconds", max_seconds, at_least(0), "wall-clock limit of the whole run", {.unit = "s", .note = "0: no limit"});
+    v.integer("max_iterations", max_iterations, at_least(0), "iteration limit", {.note = "0: no limit", .says_integer = false});
+    v.integer("max_evaluations", max_evaluations, at_least(0), "candidate evaluation limit",
+              {.note = "0: no limit", .says_integer = false});
+  }
 };
 
 struct TrackOptions {
-  int pattern_every = 10;        // record the reference at an accepted iteration at most every N iterations (0: never)
-  bool preview = true;           // write <output>.preview.png while running
-  double preview_every_s = 1.0;  // at most this often
-  double flush_every_s = 1.0;    // run file flushed at least this often, in (0, 1]
-  int reference_images = 96;     // long side of /references/images (the analysis' Figure 5 row); 0: none
+  int pattern_every = 10;
+  bool preview = true;
+  double preview_every_s = 1.0;
+  double flush_every_s = 1.0;
+  int reference_images = 96;
+
+  template <class V>
+  void describe(V& v) {
+    v.integer("pattern_every", pattern_every, Range{0, 1 << 30},
+              "record the reference at an accepted iteration at most every N iterations",
+              {.unit = "iterations", .note = "0: never", .refusal = "must be an integer >= 0 (0: never)"});
+    v.boolean("preview", preview, "write <output>.preview.png while running");
+    v.number("preview_every_s", preview_every_s, at_least(0), "rewrite the preview at most this often", {.unit = "s"});
+    v.number("flush_every_s", flush_every_s, open_closed(0, 1), "flush the run file at least this often", {.unit = "s"});
+    v.integer("reference_images", reference_images, Range{0, 1024},
+              "long side of each snapshot's preview in /references/images (the analysis' Figure 5 row)",
+              {.unit = "pixels", .note = "0: none"});
+  }
 };
 
 struct RunConfig {
@@ -46,7 +70,7 @@ struct RunConfig {
   std::filesystem::path guide_path;
   GuideOptions guide;
   int width = 0, height = 0;  // 0: from the guide
-  std::vector<std::string> shapes;  // resolved specs
+  std::vector<std::string> shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
@@ -66,6 +90,9 @@ void read_guide_block(const Json& guide, const std::string& source, const std::f
 
 // Reads and validates the root config. Relative paths resolve against `base_dir`.
 RunConfig read_run_config(const Json& doc, const std::string& source, const std::filesystem::path& base_dir);
+
+// The listing of the root's keys ("config") and of the guide, stop and track blocks.
+std::vector<SectionSpec> run_config_sections();
 
 // The render size for a guide of `guide` size when the config gives none: fitted within
 // `long_side` on its long side (never enlarged), aspect kept, at least 1 pixel.

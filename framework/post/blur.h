@@ -65,8 +65,10 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/image/image.h"
 
 namespace lp {
@@ -94,6 +96,8 @@ struct BlurOptions {
 // Every problem is an InputError naming the field.
 BlurOptions parse_blur_options(const Json& block, const std::string& source, const std::string& pointer,
                                const std::filesystem::path& base_dir);
+// The listing of the "blur" block's keys.
+std::vector<SectionSpec> blur_sections();
 
 // An antialiased disk of this radius, unit sum; 1x1 (the identity) for radius < 0.5.
 Image disk_kernel(double radius_px);

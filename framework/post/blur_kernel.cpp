@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
+#include "framework/core/option_reader.h"
 #include "framework/image/guide.h"
 #include "framework/post/blur.h"
 
@@ -87,27 +89,52 @@ int odd_at_least_one(double v) {
 
 }  // namespace
 
+namespace {
+
+// The block's keys as given; parse_blur_options checks which may go together and derives the kernel.
+struct BlurBlock {
+  double distance_px = 0.0, distance = 0.0, pixel_size = 0.0, theta_deg = 0.5;  // 0: not given
+  std::string filter_image;
+  int radius_px = -1;
+  BorderRule border;
+
+  template <class V>
+  void describe(V& v) {
+    v.number("distance_px", distance_px, above(0), "d: pixels from the leaves to the receiving plane",
+             {.unit = "pixels", .note = "pixels from the leaves to the receiving plane", .absent = "distance / pixel_size"});
+    v.number("distance", distance, above(0), "d: scene units from the leaves to the receiving plane (with pixel_size)",
+             {.note = "scene units from the leaves to the receiving plane", .absent = "distance_px"});
+    v.number("pixel_size", pixel_size, above(0), "scene units per pixel (with distance)",
+             {.note = "scene units per pixel", .absent = "distance_px"});
+    v.number("theta_deg", theta_deg, open_range(0, 90), "theta: the light's angular radius (the sun's is 0.5); disk radius d tan(theta)",
+             {.unit = "degrees", .refusal = "must satisfy 0 < theta_deg < 90"});
+    v.string("filter_image", filter_image, "an image whose luminance is the kernel, relative to the config's folder",
+             {.absent = "a disk of radius d tan(theta)"});
+    static_assert(kMaxRadiusPx == 16384.0, "the refusal below states the bound");
+    v.integer("radius_px", radius_px, Range{0, kMaxRadiusPx}, "filter_image: resampled to 2 radius_px + 1 on its long side",
+              {.unit = "pixels", .refusal = "must satisfy 0 <= radius_px <= 16384", .absent = "the filter image at its stored size"});
+    v.choice("border", border.mode, {{"clamp", BlurBorder::Clamp}, {"constant", BlurBorder::Constant}},
+             "beyond the frame: the edge pixels repeat, or border_value");
+    v.number("border_value", border.value, any_value(), "the padding value of \"border\": \"constant\"",
+             {.absent = "0, and only with \"border\": \"constant\""});
+  }
+};
+
+}  // namespace
+
 BlurOptions parse_blur_options(const Json& block, const std::string& source, const std::string& pointer,
                                const std::filesystem::path& base_dir) {
-  ObjectReader r(block, source, pointer);
+  OptionReader reader(block, source, pointer);
+  ObjectReader& r = reader.reader();
   BlurOptions o;
   o.source = source;
   o.pointer = pointer;
 
+  // Which keys may go together, before any value is read.
   const bool has_filter = r.has("filter_image");
   if (has_filter) {
     for (const char* k : {"distance_px", "distance", "pixel_size", "theta_deg"})
       if (r.has(k)) r.fail(k, "cannot be combined with filter_image (the filter image is the kernel)");
-    o.kernel = BlurOptions::Kernel::FilterImage;
-    const std::string path = r.string("filter_image");
-    if (path.empty()) r.fail("filter_image", "must name an image file");
-    o.filter_image = std::filesystem::path(path).is_absolute() ? std::filesystem::path(path) : base_dir / path;
-    if (r.has("radius_px")) {
-      const long long rad = r.integer("radius_px");
-      if (rad < 0 || rad > static_cast<long long>(kMaxRadiusPx))
-        r.fail("radius_px", "must satisfy 0 <= radius_px <= " + quote_number(kMaxRadiusPx));
-      o.filter_radius_px = static_cast<int>(rad);
-    }
   } else {
     if (r.has("radius_px")) r.fail("radius_px", "is only used with filter_image");
     const bool px = r.has("distance_px");
@@ -116,38 +143,40 @@ BlurOptions parse_blur_options(const Json& block, const std::string& source, con
     if (!px && !scene)
       fail_input(source, (pointer.empty() ? std::string("the document") : pointer) +
                              ": needs distance_px, distance and pixel_size, or filter_image");
-    double d_px = 0.0;
-    if (px) {
-      d_px = r.number("distance_px");
-      if (!(d_px > 0.0)) r.fail("distance_px", "must be > 0 (pixels from the leaves to the receiving plane)");
-    } else {
-      const double d = r.number("distance");
-      if (!(d > 0.0)) r.fail("distance", "must be > 0 (scene units from the leaves to the receiving plane)");
-      const double pixel = r.number("pixel_size");
-      if (!(pixel > 0.0)) r.fail("pixel_size", "must be > 0 (scene units per pixel)");
-      d_px = d / pixel;
-    }
-    const double theta = r.number("theta_deg", 0.5);
-    if (!(theta > 0.0 && theta < 90.0)) r.fail("theta_deg", "must satisfy 0 < theta_deg < 90");
-    o.disk_radius_px = d_px * std::tan(theta * std::numbers::pi / 180.0);
+    for (const char* k : {"distance", "pixel_size"})
+      if (scene && !r.has(k)) fail_input(source, r.pointer(k) + ": required number is missing");
+  }
+  BlurBlock b;
+  b.describe(reader);
+
+  if (has_filter) {
+    o.kernel = BlurOptions::Kernel::FilterImage;
+    if (b.filter_image.empty()) r.fail("filter_image", "must name an image file");
+    o.filter_image = std::filesystem::path(b.filter_image).is_absolute() ? std::filesystem::path(b.filter_image)
+                                                                          : base_dir / b.filter_image;
+    o.filter_radius_px = b.radius_px;
+  } else {
+    const double d_px = r.has("distance_px") ? b.distance_px : b.distance / b.pixel_size;
+    o.disk_radius_px = d_px * std::tan(b.theta_deg * std::numbers::pi / 180.0);
     if (!(o.disk_radius_px <= kMaxRadiusPx)) {
       fail_input(source, pointer + ": disk radius d·tan(theta) = " + quote_number(o.disk_radius_px) +
                              " px: must be at most " + quote_number(kMaxRadiusPx));
     }
   }
-
-  const std::string border = r.string("border", "clamp");
-  if (border == "clamp") {
-    o.border.mode = BlurBorder::Clamp;
-    if (r.has("border_value")) r.fail("border_value", "is only used with \"border\": \"constant\"");
-  } else if (border == "constant") {
-    o.border.mode = BlurBorder::Constant;
-    o.border.value = static_cast<float>(r.number("border_value", 0.0));
-  } else {
-    r.fail("border", "must be \"clamp\" or \"constant\"");
-  }
-  r.finish();
+  if (b.border.mode == BlurBorder::Clamp && r.has("border_value"))
+    r.fail("border_value", "is only used with \"border\": \"constant\"");
+  o.border = b.border;
+  reader.finish();
   return o;
+}
+
+std::vector<SectionSpec> blur_sections() {
+  return collect_sections<BlurBlock>(
+      {.id = "blur",
+       .pointer = "/blur",
+       .title = "Soft shadows",
+       .help = "The frames' blur (framework/post/blur.h): a disk of radius d tan(theta), from distance_px or from distance "
+               "and pixel_size, or the kernel of a filter image; a layer's blur replaces or removes the root's."});
 }
 
 Image disk_kernel(double radius_px) {
