@@ -93,7 +93,7 @@ int cmd_animate(int argc, char** argv, int first) {
             "sway along the wind, each instance turns and shifts on its own. Writes DIR/name.%04d.png (or .exr,\n"
             ".tif; see the config's \"frames\" block), optionally an H.264 MP4 through the ffmpeg program, and\n"
             "DIR/animation.h5 with every frame's z against the guide. Ctrl-C stops after the current frame and\n"
-            "still closes the video properly.");
+            "still closes the video properly. 'lightplan options animation frames blur' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
                                  "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks)");

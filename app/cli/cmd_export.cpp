@@ -101,7 +101,7 @@ int cmd_export(int argc, char** argv, int first) {
             "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render. With\n"
             "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
             "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd). The 3D frame and the\n"
-            "files are described in docs/export-format.md.");
+            "files are described in docs/export-format.md; 'lightplan options export' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "a config with an \"export\" block (and \"animation\" for --frames)", false);
   args.option("output", "SCENE", "the scene to write: .glb, or .gltf (buffer embedded, or external: see the config)");

@@ -166,8 +166,8 @@ int cmd_optimize(int argc, char** argv, int first) {
             "(cell heuristics, K candidates per iteration evaluated in parallel). Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
-            "An empty config {} runs on the documented defaults (framework/optimize/config.h,\n"
-            "strategies/cell_heuristic/cell_heuristic.cpp). A config with \"layers\" (framework/core/scene_layers.h)\n"
+            "An empty config {} runs on the defaults; 'lightplan options' lists every key with its default,\n"
+            "range and meaning ('lightplan options strategy' the strategies'). A config with \"layers\" (framework/core/scene_layers.h)\n"
             "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
             "the flags set the root config, which a layer's own keys override.");
   args.positional("CONFIG.json", "the run's config ({} for the defaults)");

@@ -11,6 +11,7 @@ const std::vector<Command>& commands() {
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
       {"sweep", "run an experiment's grid of runs in parallel, resumably, with an HDF5 index (docs/sweeps.md)", cmd_sweep},
       {"demo", "optimize and animate the bundled guide, with its convergence plot (the README's main job)", cmd_demo},
+      {"options", "every config option with its default, range and meaning (--json for programs)", cmd_options},
   };
   return list;
 }
