@@ -25,7 +25,8 @@ struct Row {
 // Rows "//   key   default   text" of the comment that opens `text` (3 spaces: the section's
 // keys; 5: the keys of the object named on the row above).
 std::vector<Row> table_rows(const std::string& text) {
-  static const std::regex row(R"(^//( {3}| {5})([a-z_0-9]+) +(\S+)(?: .*)?$)");
+  // A value: a number, a string, true or false, {}, or a parenthesised note for "absent".
+  static const std::regex row(R"re(^//( {3}| {5})([a-z_0-9]+) +(-?[0-9][^ ]*|"[^"]*"|true|false|\{\}|\([^)]*\))(?: .*)?$)re");
   std::vector<Row> rows;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line) && line.rfind("//", 0) == 0;) {
@@ -105,7 +106,7 @@ TEST(OptionDocs, EachStrategysHeaderListsItsKeysWithTheirDefaults) {
 TEST(OptionDocs, TheTableReaderSeesRowsAndSkipsProse) {
   const auto rows = table_rows("// intro\n//\n//   alpha   12   help text\n//                continued\n"
                                "//     inner  \"x\"  nested\n//   beta    (estimated)\n// prose again\n"
-                               "#include \"x.h\"\n//   gamma 1 after the comment\n");
+                               "//     evaluates in parallel\n#include \"x.h\"\n//   gamma 1 after the comment\n");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].key, "alpha");
   EXPECT_EQ(rows[0].value, "12");

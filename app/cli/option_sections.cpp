@@ -110,7 +110,7 @@ std::string options_table(const std::vector<SectionSpec>& sections) {
     for (const auto& r : rows) {
       std::string line = " ";
       for (std::size_t c = 0; c < width.size(); ++c) {
-        line += ' ';  // appended, not "literal" + string: GCC 12 warns (-Wrestrict) on the insert
+        line += "  ";  // appended, not "literal" + string: GCC 12 warns (-Wrestrict) on the insert
         line += pad(r[c], width[c]);
       }
       out += line + "  " + r[5] + "\n";
@@ -131,7 +131,7 @@ std::string options_markdown(const std::vector<SectionSpec>& sections) {
     out += "\n## `" + s.id + "`: " + s.title + "\n\n";
     out += "At " + (s.pointer.empty() ? std::string("the config's root") : "`" + s.pointer + "`");
     for (auto it = s.select.begin(); it != s.select.end(); ++it) out += ", with `\"" + it.key() + "\": " + it.value().dump() + "`";
-    out += ". " + s.help + "\n\n";
+    out += s.help.empty() ? ".\n\n" : ". " + s.help + "\n\n";
     out += "| key | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
     for (const OptionSpec& o : s.options)
       out += "| `" + o.key + "` | " + option_type_name(o.type) + " | `" + cell(default_text(o)) + "` | " + cell(range_column(o)) +

@@ -56,7 +56,7 @@ class SpecCollector {
     const SectionSpec& self = out_[index_];
     // The root's objects are sections of their own name ("track"), deeper ones keep the path.
     SectionSpec child{.id = self.pointer.empty() ? key : self.id + "/" + key, .pointer = self.pointer + "/" + key,
-                      .title = key, .help = std::string(help)};
+                      .title = std::string(help)};
     out_.push_back(std::move(child));
     const std::size_t at = out_.size() - 1;
     SpecCollector inner(out_, at);

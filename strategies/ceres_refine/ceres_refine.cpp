@@ -23,8 +23,8 @@
 //     linear_solver_type           "SPARSE_NORMAL_CHOLESKY"
 //     trust_region_strategy_type   "LEVENBERG_MARQUARDT"
 //     num_threads                  1
-//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message. Ceres
-//     evaluates in parallel with num_threads > 1 but then sums costs in thread order, so runs
+//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message. With
+//     more than one thread Ceres evaluates in parallel but sums costs in thread order, so runs
 //     are no longer bit-identical; the default keeps them so (masks are built in parallel anyway).
 //
 // The surrogate is described in soft_coverage.h. The stage finishes by itself (Ceres' iteration
