@@ -49,7 +49,7 @@ double cpu_seconds(int who) {
 static void BM_AnimatePoseRender(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
   const auto& w = workload();
-  Motion motion(w.pattern, AnimationOptions{});
+  Motion motion(w.pattern, AnimationOptions{}, 300);  // a 10 s loop; iterations past it go round again
   FrameRenderer renderer;
   FrameStyle style;
   Pattern pose;

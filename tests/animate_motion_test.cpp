@@ -33,7 +33,9 @@ AnimationOptions lively() {
 
 TEST(AnimMotion, FrameZeroIsTheBasePatternAndLaterFramesMove) {
   const Pattern base = test::random_pattern(320, 240, 50, 8, 20, 1);
-  Motion m(base, AnimationOptions{});
+  AnimationOptions o;
+  o.loop = false;  // the paper's start at rest
+  Motion m(base, o);
   Pattern pose;
   m.next(pose);
   for (std::size_t i = 0; i < base.instances.size(); ++i) {
@@ -48,7 +50,8 @@ TEST(AnimMotion, FrameZeroIsTheBasePatternAndLaterFramesMove) {
 
 TEST(AnimMotion, EveryFramesOffsetsStayInsideTheConfiguredRanges) {
   const Pattern base = test::random_pattern(400, 300, 120, 8, 20, 2);
-  const AnimationOptions o = lively();
+  AnimationOptions o = lively();
+  o.loop = false;
   Motion m(base, o);
   Pattern pose;
   int clamped_frames = 0;
@@ -79,7 +82,7 @@ TEST(AnimMotion, GroupsComeFromTheInstanceCountAndPooledSignalsStayBounded) {
   const Pattern base = test::random_pattern(400, 300, 100, 8, 20, 3);
   AnimationOptions o = lively();
   o.signal_pool = 7;  // most instances share a time-shifted excitation
-  Motion m(base, o);
+  Motion m(base, o, 200);
   EXPECT_EQ(m.groups(), o.group_count(100));
   EXPECT_EQ(o.group_count(100), 5);
   Pattern pose;
@@ -96,7 +99,7 @@ TEST(AnimMotion, WindAngleTurnsTheMajorMotion) {
   o.instance.offset = 0;
   o.instance.rotation = {0, 0, 0};
   o.wind_angle = 90;  // +y
-  Motion m(base, o);
+  Motion m(base, o, 100);
   Pattern pose;
   for (int f = 0; f < 100; ++f) m.next(pose);
   for (int g = 0; g < m.groups(); ++g) EXPECT_NEAR(m.group_offset(g)[0], 0.0, 1e-9 * (1 + std::abs(m.group_offset(g)[1])));
@@ -155,7 +158,7 @@ TEST(AnimPipeline, StopFinishesTheFramesInFlightAndReportsIt) {
 }
 
 TEST(AnimOptions, ReadsEveryKeyAndRejectsBadValuesNamingTheField) {
-  const Json good = Json::parse(R"({"fps": 24, "samples": 500, "groups": 3, "wind_angle": 30,
+  const Json good = Json::parse(R"({"fps": 24, "loop": false, "samples": 500, "groups": 3, "wind_angle": 30,
       "group": {"major": 10, "range": 20, "frequency": 0.3, "damping": 0.5},
       "instance": {"rotation": 4, "rotation_range": [1, 2, 3]}})");
   const AnimationOptions o = parse_animation_options(&good, "c.json", 5);
@@ -184,6 +187,10 @@ TEST(AnimOptions, ReadsEveryKeyAndRejectsBadValuesNamingTheField) {
   EXPECT_THAT(error(R"({"instance": {"rotation_range": [1, -2, 3]}})"), HasSubstr("/animation/instance/rotation_range"));
   EXPECT_THAT(error(R"({"groups": 0})"), HasSubstr("/animation/groups"));
   EXPECT_THAT(error(R"({"wobble": 1})"), HasSubstr("wobble"));
+  EXPECT_TRUE(parse_animation_options(nullptr, "c.json", 1).loop);
+  EXPECT_THAT(error(R"({"loop": "yes"})"), HasSubstr("c.json: /animation/loop = \"yes\": must be true or false"));
+  EXPECT_THAT(error(R"({"loop": 1})"), HasSubstr("/animation/loop = 1: must be true or false"));
+  EXPECT_THAT(error(R"({"samples": 500})"), HasSubstr("/animation/samples = 500: is the excitation length of a motion that does not loop"));
 }
 
 TEST(AnimOptions, FramesBlockColoursAndMask) {

@@ -57,8 +57,12 @@ AnimationOptions parse_animation_options(const Json* block, const std::string& s
   ObjectReader r(*block, source, "/animation");
   o.fps = r.number("fps", o.fps);
   if (!(o.fps > 0.0 && o.fps <= 1000.0)) r.fail("fps", "must be > 0 and <= 1000 (frames per second)");
+  o.loop = r.boolean("loop", o.loop);
   const long long n = r.integer("samples", o.samples);
   if (n < 4 || n > 1'000'000) r.fail("samples", "must be in [4, 1000000] (excitation length, frames)");
+  if (o.loop && r.has("samples"))
+    r.fail("samples", "is the excitation length of a motion that does not loop; a looping one (/animation/loop, "
+                      "true by default) is as long as the sequence: add \"loop\": false");
   o.samples = static_cast<int>(n);
   o.deviation = r.number("deviation", o.deviation);
   if (!(o.deviation >= 0.0 && o.deviation <= 1.0)) r.fail("deviation", "must be in [0, 1]");

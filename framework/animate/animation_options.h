@@ -5,7 +5,11 @@
 //
 //   "animation": {
 //     "fps": 30,              k: frames per second, of the motion and of the video
-//     "samples": 2000,        N: excitation length in frames; longer animations loop it
+//     "loop": true,           the motion is periodic over the sequence: its last frame leads into
+//                             its first as smoothly as any frame into the next (docs/animation.md)
+//     "samples": 2000,        N: excitation length in frames when "loop" is false (longer
+//                             animations repeat it; oscillators start at rest). A looping motion's
+//                             excitation is as long as the sequence, so "samples" needs "loop": false
 //     "deviation": 0.1,       m: sigma of each spectral amplitude as a fraction of its mean
 //     "seed": <top-level seed>,
 //     "groups": "auto",       or a count; auto = round(sqrt(instances / 4)), at least 1
@@ -62,8 +66,12 @@ struct InstanceMotionOptions {
   std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
 };
 
+// The longest sequence a looping motion can be periodic over (its excitations are that long).
+inline constexpr long long kMaxLoopFrames = 1'000'000;
+
 struct AnimationOptions {
   double fps = 30.0;
+  bool loop = true;
   int samples = 2000;
   double deviation = 0.1;
   std::uint64_t seed = 1;

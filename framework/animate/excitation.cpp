@@ -12,7 +12,7 @@
 namespace lp {
 
 ExcitationGenerator::ExcitationGenerator(int samples) : n_(samples) {
-  if (samples < 4) throw std::invalid_argument("excitation needs at least 4 samples");
+  if (samples < 1) throw std::invalid_argument("excitation needs at least 1 sample");
   spectrum_ = fftw_malloc(sizeof(fftw_complex) * static_cast<std::size_t>(n_ / 2 + 1));
   signal_ = static_cast<double*>(fftw_malloc(sizeof(double) * static_cast<std::size_t>(n_)));
   if (!spectrum_ || !signal_) throw std::bad_alloc();

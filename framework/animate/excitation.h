@@ -9,6 +9,8 @@
 //  - The paper says the samples lie in [0, 1]. A signal whose bin 0 is zero has mean zero, so it
 //    cannot; we keep the mean at zero (the shapes sway around their optimized places, which is
 //    why the paper zeroes bin 0) and scale so the largest |sample| is 1: samples lie in [-1, 1].
+//  - The paper writes N(mu, sigma^2) "with ... variance sigma = m mu". sigma is used as the
+//    standard deviation, as N(mu, sigma^2) has it: sigma = m mu, variance (m mu)^2.
 #include <cstddef>
 #include <vector>
 
@@ -36,7 +38,8 @@ class ExcitationGenerator {
 
   int samples() const { return n_; }
   // N real samples with mean zero and max |sample| = 1 (all zero only if every amplitude drew
-  // negative, which needs deviation >> 1). Draws amplitudes, then phases, from `stream`.
+  // negative, which needs deviation >> 1, or for N = 1: a one-frame loop stands still). Draws
+  // amplitudes, then phases, from `stream`. Periodic in N, as an inverse DFT is.
   std::vector<double> generate(const ExcitationSpec& spec, Stream& stream);
 
  private:

@@ -21,6 +21,7 @@ class Oscillator {
  public:
   Oscillator() = default;
   Oscillator(const OscillatorCoefficients& k, double p0) : k_(k), p_(p0) {}
+  Oscillator(const OscillatorCoefficients& k, double p0, double u0, double v0) : k_(k), u_(u0), v_(v0), p_(p0) {}
 
   // Moves from the current sample to the next, where the force is `p_next`; returns u.
   double step(double p_next) {
@@ -36,7 +37,7 @@ class Oscillator {
 
  private:
   OscillatorCoefficients k_{};  // by value: a few hundred kB for thousands of oscillators, no dangling
-  double u_ = 0.0, v_ = 0.0, p_ = 0.0;         // starts at rest
+  double u_ = 0.0, v_ = 0.0, p_ = 0.0;         // at rest unless a start is given
 };
 
 }  // namespace lp
