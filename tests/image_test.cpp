@@ -530,7 +530,10 @@ TEST(ImageWrite, RoundTrips) {
                         {"g.exr", 1, 1e-3, "half"}};
   for (const Case& c : cases) {
     const Image im = test_pattern(c.channels);
-    write_image(dir / c.name, im);
+    // Each format's own values round trip: display values for PNG and TIFF, linear for EXR
+    // (display values are decoded on their way into an EXR: tests/colour_test.cpp).
+    const bool exr = std::string(c.type) == "half";
+    write_image(dir / c.name, im, exr ? ColourSpace::Linear : ColourSpace::Srgb);
     auto in = OIIO::ImageInput::open((dir / c.name).string());
     ASSERT_TRUE(in) << c.name;
     EXPECT_EQ(std::string(in->spec().format.c_str()), c.type) << c.name;

@@ -10,6 +10,7 @@
 #include "framework/core/scene_layers.h"
 #include "framework/post/composite.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/linear_light.h"
 #include "tests/support/random_pattern.h"
 
 namespace lp {
@@ -119,8 +120,8 @@ TEST(Composite, AlphaOverAndPremultipliedMatchHandValues) {
   Image over = f2;
   composite_premultiplied(over, layer, Blend::Over);
   EXPECT_THAT(over.data, ::testing::Pointwise(::testing::FloatEq(), std::vector<float>{0.225f, 0.325f, 0.725f}));
-  composite_premultiplied(f2, layer, Blend::Add);
-  EXPECT_THAT(f2.data, ::testing::Pointwise(::testing::FloatEq(), std::vector<float>{0.6f, 0.7f, 1.0f}));
+  composite_premultiplied(f2, layer, Blend::Add);  // linear light adds past 1: only 8/16-bit outputs clamp
+  EXPECT_THAT(f2.data, ::testing::Pointwise(::testing::FloatEq(), std::vector<float>{0.6f, 0.7f, 1.1f}));
   Image wrong(1, 1, 1);
   EXPECT_THROW(composite_premultiplied(over, wrong, Blend::Over), std::invalid_argument);
 }
@@ -172,7 +173,9 @@ TEST(LayeredAnimation, TwoLayersOverEqualOnePatternOfBoth) {
     run_animation(job);
     FrameRenderer r;
     Image reference;
-    r.render(both, shapes, style, reference);
+    Pattern linear = both;  // run_animation renders in linear light
+    to_linear_light(linear);
+    r.render(linear, shapes, to_linear_light(style), reference);
     ASSERT_EQ(layered.data.size(), reference.data.size());
     for (std::size_t i = 0; i < reference.data.size(); ++i) ASSERT_NEAR(layered.data[i], reference.data[i], 2e-6) << i;
   }

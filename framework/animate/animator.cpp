@@ -9,8 +9,10 @@
 #include <tbb/parallel_pipeline.h>
 
 #include "framework/animate/motion.h"
+#include "framework/image/colour.h"
 #include "framework/post/composite.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/linear_light.h"
 
 namespace lp {
 
@@ -51,10 +53,14 @@ AnimationResult run_animation(const AnimationJob& job) {
   if (job.frames <= 0) return result;
   std::vector<std::unique_ptr<Motion>> motions;
   std::vector<std::optional<Color>> uniform(nl);
+  std::vector<FrameStyle> styles(nl);  // linear light
   for (std::size_t k = 0; k < nl; ++k) {
     const AnimationLayer& l = job.layers[k];
-    motions.push_back(std::make_unique<Motion>(*l.pattern, l.motion));
-    if (k > 0 && alpha_only(l)) uniform[k] = single_colour(l);
+    Pattern linear = *l.pattern;
+    to_linear_light(linear);
+    motions.push_back(std::make_unique<Motion>(linear, l.motion, job.frames));
+    styles[k] = to_linear_light(l.style);
+    if (k > 0 && alpha_only(l)) uniform[k] = srgb_to_linear(*single_colour(l));
   }
   bool any_fidelity = false;
   for (const auto& l : job.layers) any_fidelity = any_fidelity || l.fidelity;
@@ -86,7 +92,7 @@ AnimationResult run_animation(const AnimationJob& job) {
   });
   auto render = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::serial_in_order, [&](Slot* s) {
     const AnimationLayer& first = job.layers.front();
-    renderer.render(s->poses[0], *first.shapes, first.style, s->frame);
+    renderer.render(s->poses[0], *first.shapes, styles[0], s->frame);
     if (first.blur) first.blur->apply(s->frame);
     for (std::size_t k = 1; k < nl; ++k) {
       const AnimationLayer& l = job.layers[k];
@@ -95,7 +101,7 @@ AnimationResult run_animation(const AnimationJob& job) {
         if (l.blur) l.blur->apply(layer_image);
         composite_alpha_over(s->frame, layer_image, *uniform[k]);
       } else {
-        renderer.render_premultiplied(s->poses[k], *l.shapes, l.style, layer_image);
+        renderer.render_premultiplied(s->poses[k], *l.shapes, styles[k], layer_image);
         if (l.blur) l.blur->apply(layer_image);
         composite_premultiplied(s->frame, layer_image, l.style.blend);
       }

@@ -8,6 +8,9 @@
 //      on its own, blurred with its own kernel and composited over the frame in order
 //   -> score against the guide, write the sequence file, convert to 8-bit (parallel)
 //   -> feed the video, record z, report progress (serial, in order)
+// Frames are linear light (framework/render/linear_light.h): the layers' colours, display values
+// like every colour in a config or pattern, are decoded once before the first frame, and on_frame,
+// the sequence and the video get linear frames (the writers encode them for their formats).
 // At most `tokens` frames are in flight, each in its own preallocated slot, so memory depends on
 // the frame size and not on the frame count. Every stage is deterministic: the same seed gives
 // the same frames and z values whatever the thread count.
@@ -33,7 +36,7 @@ struct AnimationLayer {
   AnimationLayer(const Pattern* p, const ShapeSet* s, AnimationOptions m = {}, FrameStyle st = {},
                  const MeanAbsDifference* f = nullptr, SoftShadowBlur* b = nullptr)
       : pattern(p), shapes(s), motion(m), style(st), fidelity(f), blur(b) {}
-  const Pattern* pattern = nullptr;  // coloured already (apply_colors)
+  const Pattern* pattern = nullptr;  // coloured already (apply_colors), display values
   const ShapeSet* shapes = nullptr;
   AnimationOptions motion;
   FrameStyle style;  // the first layer's background is the frame's; later layers' are not used
@@ -42,7 +45,7 @@ struct AnimationLayer {
 };
 
 // Later layers are composited by their style's blend ("over": frame * (1 - alpha) + colour;
-// "add": min(1, frame + colour)) after their own blur, which is what a light or shadow made by
+// "add": frame + colour) after their own blur, which is what a light or shadow made by
 // that layer alone would look like: blurring a shadow mask's layers separately and multiplying
 // them is how two leaf canopies at different heights shade the ground.
 //   first layer:                     rendered onto the background, 3 channels blurred;

@@ -9,7 +9,8 @@
 //     "background": "#000000",
 //     "mask": false,                          true: black shapes on white (shadow masks);
 //                                             excludes palette, color_range, fore/background
-//     "opacity": 1, "blend": "over" | "add",  "add" sums overlapping light, clamped
+//     "opacity": 1, "blend": "over" | "add",  "add" sums overlapping light (in linear light,
+//                                             unclamped: EXR keeps it, 8/16-bit files clip it)
 //     "subsamples": 4,                        antialiasing sub-scanlines per pixel row
 //     "format": "png" | "exr" | "tif" | "tiff",
 //     "name": "frame",                        files are DIR/name.%04d.format
@@ -17,7 +18,8 @@
 //     "preset": "veryfast", "crf": 18         libx264 settings for --video
 //   }
 //
-// Colours are "#rrggbb" or [r, g, b] with components in [0, 1]. Instance colour draws come from
+// Colours are "#rrggbb" or [r, g, b] with components in [0, 1], sRGB display values (frames are
+// rendered in linear light from them: docs/animation.md, "Colour"). Instance colour draws come from
 // Stream(seed, instance, 0, Purpose::Colour), so they do not depend on the thread count or on
 // the other instances.
 #include <array>

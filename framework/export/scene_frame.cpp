@@ -24,11 +24,6 @@ NodeTrs node_trs(const Instance& inst, const SceneFrame& frame, const NodeTrs* p
   return n;
 }
 
-float srgb_to_linear(float c) {
-  const double v = std::clamp(static_cast<double>(c), 0.0, 1.0);
-  return static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-}
-
 OrthoCamera ortho_camera(const SceneFrame& frame, double max_scale_px) {
   const double m = frame.metres_per_pixel;
   // Depth range [-reach, reach] around the plane, with one pixel of margin on each side.

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "framework/image/colour.h"  // glTF colour factors are linear, lightplan colours display values
 #include "framework/pattern/pattern.h"
 
 namespace lp {
@@ -29,9 +30,6 @@ struct NodeTrs {
 // The node of one instance. The quaternion is the one of the two (q, -q) with w >= 0, unless
 // `previous` is given: then the one nearer to it, so slerp between keys never takes the long way.
 NodeTrs node_trs(const Instance& inst, const SceneFrame& frame, const NodeTrs* previous = nullptr);
-
-// glTF colour factors are linear; lightplan colours are display (sRGB-encoded) values.
-float srgb_to_linear(float c);
 
 struct OrthoCamera {
   double xmag = 1.0, ymag = 1.0;  // half the view's width and height, metres

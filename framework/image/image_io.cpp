@@ -45,13 +45,31 @@ OIIO::ImageSpec output_spec(const Image& image, const std::string& format) {
   // Colour is written as given: without this, the PNG writer would divide it by alpha.
   spec.attribute("oiio:UnassociatedAlpha", 1);
   if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
+  if (format == "openexr") {
+    spec.attribute("oiio:ColorSpace", "Linear");
+    // x, y of the red, green and blue primaries and of the white point: BT.709 (= sRGB), D65.
+    static const float bt709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), bt709);
+  } else {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  }
   return spec;
 }
 
-std::vector<float> clamped(const Image& image) {
+// The numbers the format stores: linear light for EXR (unclamped), display values otherwise.
+std::vector<float> stored_values(const Image& image, const std::string& format, ColourSpace values) {
+  const bool linear_file = format == "openexr";
+  // 8-bit formats take the table's exact codes (what the video gets too), cheaper than pow.
+  const bool eight_bit = storage_type(format) == OIIO::TypeUInt8;
   std::vector<float> out(image.data.size());
-  std::transform(image.data.begin(), image.data.end(), out.begin(),
-                 [](float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); });
+  const int nc = image.channels;
+  for (std::size_t i = 0; i < image.data.size(); ++i) {
+    const float v = std::isnan(image.data[i]) ? 0.0f : image.data[i];
+    const bool alpha = nc == 4 && i % 4 == 3;
+    if (alpha) out[i] = std::clamp(v, 0.0f, 1.0f);
+    else if (values == ColourSpace::Linear) out[i] = linear_file ? v : eight_bit ? linear_to_srgb8(v) / 255.0f : linear_to_srgb(v);
+    else out[i] = linear_file ? srgb_to_linear(v) : std::clamp(v, 0.0f, 1.0f);
+  }
   return out;
 }
 
@@ -82,7 +100,7 @@ void write_all(const fs::path& file, const std::vector<unsigned char>& bytes, co
 
 }  // namespace
 
-void write_image(const fs::path& path, const Image& image) {
+void write_image(const fs::path& path, const Image& image, ColourSpace values) {
   if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
       image.data.size() != image.pixel_count() * std::size_t(image.channels)) {
     throw std::invalid_argument("write_image: " + path.string() + ": expected a non-empty image with 1, 3 or 4 channels");
@@ -105,7 +123,7 @@ void write_image(const fs::path& path, const Image& image) {
   if (image.channels == 4 && !writer->supports("alpha")) {
     fail_input(name, "format " + format + " cannot store an alpha channel; use .png, .tif or .exr");
   }
-  const std::vector<float> pixels = clamped(image);
+  const std::vector<float> pixels = stored_values(image, format, values);
 
   OutputFile out(path);
   auto writer_error = [&] {
@@ -125,8 +143,10 @@ void write_image(const fs::path& path, const Image& image) {
     fail_output(name, why.empty() ? what : why);
   };
   // OIIO's PNG writer ignores errors of its buffered stdio (a full disk gives an empty file and
-  // "success"), so encode in memory where the writer can, and write the bytes ourselves.
-  if (writer->supports("ioproxy")) {
+  // "success"), so encode in memory where the writer can, and write the bytes ourselves. Not
+  // TIFF: OpenImageIO 2.4.7's TIFF writer, given a memory proxy, writes a file whose main
+  // directory is lost once an Exif directory (the sRGB ColorSpace tag) is in it.
+  if (writer->supports("ioproxy") && format != "tiff") {
     std::vector<unsigned char> bytes;
     OIIO::Filesystem::IOVecOutput memory(bytes);
     OIIO::ImageSpec mem_spec = spec;
@@ -144,6 +164,16 @@ void write_image(const fs::path& path, const Image& image) {
   if (!writer->write_image(OIIO::TypeFloat, pixels.data())) failed_writing("writing the image failed");
   if (!writer->close()) failed_writing("finishing the image file failed");
   writer.reset();
+  // Written by the library's own stdio, whose errors it may not see: read it back whole first.
+  auto check = OIIO::ImageInput::create(format);
+  std::vector<float> back(pixels.size());
+  OIIO::ImageSpec read_spec;
+  if (!check || !check->open(out.temp_path().string(), read_spec) ||
+      !check->read_image(0, 0, 0, image.channels, OIIO::TypeFloat, back.data())) {
+    (void)OIIO::geterror();
+    fail_output(name, "the file was not written whole (is the disk full?)");
+  }
+  check.reset();
   out.commit();
 }
 

@@ -49,7 +49,7 @@ void composite_premultiplied(Image& frame, const Image& layer, Blend blend) {
         const float keep = 1.0f - std::clamp(q[3], 0.0f, 1.0f);
         for (int c = 0; c < 3; ++c) {
           float& v = f[3 * x + c];
-          v = blend == Blend::Over ? v * keep + q[c] : std::min(1.0f, v + q[c]);
+          v = blend == Blend::Over ? v * keep + q[c] : v + q[c];
         }
       }
     }

@@ -13,7 +13,8 @@ namespace lp {
 void composite_alpha_over(Image& frame, const Image& alpha, const std::array<float, 3>& colour);
 
 // A layer given premultiplied (4 channels: colour * alpha, alpha):
-//   Over: frame = frame * (1 - alpha) + colour;   Add: frame = min(1, frame + colour).
+//   Over: frame = frame * (1 - alpha) + colour;   Add: frame = frame + colour (linear light
+//   sums; only the 8- and 16-bit outputs clamp it, EXR keeps it).
 void composite_premultiplied(Image& frame, const Image& layer, Blend blend);
 
 }  // namespace lp

@@ -36,6 +36,8 @@ fs::path FrameWriter::path_for(long long index) const {
 
 std::string FrameWriter::printf_pattern() const { return (s_.folder / (s_.name + ".%04d" + s_.extension)).string(); }
 
-void FrameWriter::write(long long index, const Image& frame) const { write_image(path_for(index), frame); }
+void FrameWriter::write(long long index, const Image& frame) const {
+  write_image(path_for(index), frame, ColourSpace::Linear);
+}
 
 }  // namespace lp

@@ -2,6 +2,7 @@
 // Image sequences DIR/name.%04d.ext (more digits once the numbers need them). Each frame goes
 // through lp::write_image, which writes a temporary and renames it, so a stopped or failed run
 // leaves only whole frames. write() is safe to call from several threads for different frames.
+// Frames are linear light: EXR keeps them so, PNG and TIFF get sRGB display values (image_io.h).
 #include <filesystem>
 #include <string>
 

@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 
 #include "framework/core/error.h"
+#include "framework/image/colour.h"
 
 extern char** environ;
 
@@ -52,11 +53,19 @@ std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::s
   std::ostringstream fps;
   fps.precision(17);
   fps << s.fps;
-  return {"-hide_banner", "-loglevel", "error", "-nostdin", "-y",
-          "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", std::to_string(w) + "x" + std::to_string(h), "-r", fps.str(),
-          "-i", "pipe:0",
-          "-c:v", "libx264", "-preset", s.preset, "-crf", std::to_string(s.crf), "-pix_fmt", "yuv420p",
-          "-movflags", "+faststart", "-f", "mp4", output};
+  std::vector<std::string> a = {"-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24",
+                                "-s", std::to_string(w) + "x" + std::to_string(h), "-r", fps.str(), "-i", "pipe:0"};
+  if (s.format == VideoFormat::Gif) {
+    a.insert(a.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse", "-f", "gif", output});
+    return a;
+  }
+  // swscale's default RGB -> YUV matrix is BT.601, and its fast path rounds coarsely (a colour
+  // came back 4 levels off): the BT.709 matrix, exact rounding, and tags that say so.
+  a.insert(a.end(), {"-vf", "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p",
+                     "-c:v", "libx264", "-preset", s.preset, "-crf", std::to_string(s.crf), "-pix_fmt", "yuv420p",
+                     "-color_primaries", "bt709", "-color_trc", "bt709", "-colorspace", "bt709", "-color_range", "tv",
+                     "-movflags", "+faststart", "-f", "mp4", output});
+  return a;
 }
 
 void to_rgb8(const Image& image, std::vector<std::uint8_t>& out) {
@@ -66,8 +75,7 @@ void to_rgb8(const Image& image, std::vector<std::uint8_t>& out) {
     std::uint8_t* dst = out.data() + static_cast<std::size_t>(y) * image.width * 3;
     for (int x = 0; x < image.width; ++x)
       for (int k = 0; k < 3; ++k) {
-        const float v = src[static_cast<std::size_t>(x) * image.channels + k];
-        dst[x * 3 + k] = static_cast<std::uint8_t>(v <= 0.0f ? 0.0f : v >= 1.0f ? 255.0f : v * 255.0f + 0.5f);
+        dst[x * 3 + k] = linear_to_srgb8(src[static_cast<std::size_t>(x) * image.channels + k]);
       }
   });
 }

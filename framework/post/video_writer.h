@@ -1,5 +1,9 @@
 #pragma once
-// MP4 (H.264, yuv420p) by piping raw RGB frames into the ffmpeg program. ffmpeg is found on PATH
+// MP4 (H.264, yuv420p) by piping raw RGB frames into the ffmpeg program. Colour: the frames are
+// sRGB display values (to_rgb8 encodes the linear frames), converted to Y'CbCr by ffmpeg with the
+// BT.709 matrix into limited ("tv") range, and the stream is tagged so: BT.709 primaries, transfer
+// and matrix, tv range (the H.264 VUI and the MP4's colr atom, which ffprobe shows as
+// color_primaries, color_transfer, color_space and color_range). ffmpeg is found on PATH
 // by us and started with posix_spawn (no shell: paths are never interpreted), in its own process
 // group so the artist's Ctrl-C reaches only lightplan, which then ends the stream cleanly.
 // The video is written to a temporary name and renamed over the target only when ffmpeg exits 0.
@@ -18,7 +22,13 @@ namespace lp {
 // The first executable `name` in PATH, or empty. `name` containing '/' is checked as given.
 std::filesystem::path find_program(const std::string& name);
 
+enum class VideoFormat {
+  Mp4,  // H.264, yuv420p, BT.709 (above)
+  Gif,  // a 256-colour palette made from the whole clip (ffmpeg's palettegen and paletteuse)
+};
+
 struct VideoSettings {
+  VideoFormat format = VideoFormat::Mp4;
   int width = 0, height = 0;  // even sizes are required by yuv420p; odd ones are padded by one
   double fps = 30.0;
   std::string preset = "veryfast";
@@ -29,7 +39,7 @@ struct VideoSettings {
 // The ffmpeg arguments (without the program) that encode raw rgb24 from stdin into `output`.
 std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::string& output);
 
-// 8-bit RGB from a 3-channel float image in [0, 1], rounded, rows in parallel.
+// 8-bit sRGB from a 3-channel linear-light image (clamped to [0, 1], rounded), rows in parallel.
 void to_rgb8(const Image& image, std::vector<std::uint8_t>& out);
 
 class VideoWriter {

@@ -133,9 +133,9 @@ void FrameRenderer::render(const Pattern& pattern, const ShapeSet& shapes, const
       } else {
         for (int x = 0; x < cw; ++x) {
           const float a = std::min(cv[x], 1.0f) * style.opacity;
-          px[3 * x + 0] = std::min(1.0f, px[3 * x + 0] + a * col[0]);
-          px[3 * x + 1] = std::min(1.0f, px[3 * x + 1] + a * col[1]);
-          px[3 * x + 2] = std::min(1.0f, px[3 * x + 2] + a * col[2]);
+          px[3 * x + 0] += a * col[0];
+          px[3 * x + 1] += a * col[1];
+          px[3 * x + 2] += a * col[2];
         }
       }
     }
@@ -163,10 +163,10 @@ void FrameRenderer::render_premultiplied(const Pattern& pattern, const ShapeSet&
           p[2] += a * (col[2] - p[2]);
           p[3] += a * (1.0f - p[3]);
         } else {
-          p[0] = std::min(1.0f, p[0] + a * col[0]);
-          p[1] = std::min(1.0f, p[1] + a * col[1]);
-          p[2] = std::min(1.0f, p[2] + a * col[2]);
-          p[3] = std::min(1.0f, p[3] + a);
+          p[0] += a * col[0];
+          p[1] += a * col[1];
+          p[2] += a * col[2];
+          p[3] = std::min(1.0f, p[3] + a);  // alpha is coverage: it saturates where light does not
         }
       }
     }

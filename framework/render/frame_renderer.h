@@ -1,8 +1,10 @@
 #pragma once
 // Antialiased, coloured frames. Each instance's coverage is computed on S sub-scanlines per pixel
 // row with exact horizontal coverage (the box filter over each pixel's width), so edges get
-// S * (sub-pixel x) levels; instances are then composited in pattern order with "over" (or added
-// and clamped, for light that sums). Work is split into bands of rows across TBB threads; every
+// S * (sub-pixel x) levels; instances are then composited in pattern order with "over" (or added,
+// for light that sums: not clamped, so overlapping light can pass 1). Colours are used as given:
+// frames are rendered from linear-light colours (linear_light.h), previews from display values.
+// Work is split into bands of rows across TBB threads; every
 // pixel sees the same operations in the same order whatever the thread count, so frames are
 // bit-identical for any number of threads.
 #include <array>
@@ -37,8 +39,8 @@ class FrameRenderer {
   // is exactly (c * alpha, alpha) premultiplied.
   void coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out, float opacity = 1.0f);
   // The instances composited onto transparent black: 4 channels, colour premultiplied by alpha,
-  // so the frame of a later layer is frame * (1 - alpha) + colour ("over") or
-  // min(1, frame + colour) ("add"). Bit-identical to render() on a black background in RGB.
+  // so the frame of a later layer is frame * (1 - alpha) + colour ("over") or frame + colour
+  // ("add"). Bit-identical to render() on a black background in RGB.
   void render_premultiplied(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style, Image& out);
 
  private:
