@@ -17,6 +17,7 @@
 
 #include "framework/pattern/pattern_io.h"
 #include "framework/post/video_writer.h"
+#include "framework/track/run_metadata.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -27,6 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 class AnimCli : public ::testing::Test {
@@ -149,24 +151,33 @@ void write_run_file(const fs::path& path, const Pattern& p, const std::string& g
   if (n) d.write(rows.data(), t);
 }
 
-TEST_F(AnimCli, AnimatesARunFileAndRecordsFidelityInIt) {
+TEST_F(AnimCli, AnimatesARunFileIntoTwoFoldersAndLeavesTheRunUntouched) {
   const Pattern p = load_pattern(dir / "p.json");
   write_run_file(dir / "run.h5", p, (dir / "guide.pgm").string(), true);
   test::write_text(dir / "c.json", R"({"seed": 2})");  // the guide comes from the run
-  const auto r = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
-                                (dir / "out").string()});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(dir / "out" / "frame.0003.png"));
-  EXPECT_TRUE(fs::exists(dir / "out" / "animation.h5"));
-  H5::H5File h5((dir / "run.h5").string(), H5F_ACC_RDONLY);
-  hsize_t n = 0;
-  h5.openDataSet("/animation/z_frame").getSpace().getSimpleExtentDims(&n);
-  EXPECT_EQ(n, 3u);
-  h5.close();
-  // A second run must not silently replace the recorded animation.
-  const auto again = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
-                                    (dir / "out2").string()});
-  expect_bad(again, "already holds an /animation group", dir / "out2");
+  const std::string sha_before = file_sha1(dir / "run.h5");
+  const auto mtime_before = fs::last_write_time(dir / "run.h5");
+  ASSERT_FALSE(sha_before.empty());
+  // Two animations of one run (the usual way to try another look) need no --force: each record
+  // is in its own folder.
+  for (const char* out : {"out", "out2"}) {
+    const auto r = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
+                                  (dir / out).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / out / "frame.0003.png"));
+    H5::H5File h5((dir / out / "animation.h5").string(), H5F_ACC_RDONLY);
+    hsize_t n = 0;
+    h5.openDataSet("/animation/z_frame").getSpace().getSimpleExtentDims(&n);
+    EXPECT_EQ(n, 3u);
+    EXPECT_THAT(r.out, Not(HasSubstr("run.h5 ")));
+  }
+  const auto exported = test::run_cli({"export", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
+                                       (dir / "s.glb").string()});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_EQ(file_sha1(dir / "run.h5"), sha_before);
+  EXPECT_EQ(fs::last_write_time(dir / "run.h5"), mtime_before);
+  H5::H5File run((dir / "run.h5").string(), H5F_ACC_RDONLY);
+  EXPECT_FALSE(run.nameExists("/animation"));
 }
 
 TEST_F(AnimCli, RunFileWithoutAFinalPatternOrNotHdf5) {
@@ -181,7 +192,9 @@ TEST_F(AnimCli, RunFileWithoutAFinalPatternOrNotHdf5) {
 
 TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
   if (find_program("ffmpeg").empty()) GTEST_SKIP() << "no ffmpeg on PATH";
-  const auto c = config(R"({"fps": 24})", R"({"color_range": ["#ff8800", "#ffee99"], "start_number": 10, "preset": "ultrafast"})");
+  // Not looping, so frame 0 is the unmoved pattern.
+  const auto c = config(R"({"fps": 24, "loop": false})",
+                        R"({"color_range": ["#ff8800", "#ffee99"], "start_number": 10, "preset": "ultrafast"})");
   const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "5", "-o", (dir / "out").string(),
                                 "--video", (dir / "out" / "v.mp4").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -228,7 +241,7 @@ TEST_F(AnimCli, FailingFfmpegIsAnErrorAndLeavesNoVideo) {
 
 TEST_F(AnimCli, InterruptFinishesTheCurrentFrameAndClosesTheVideo) {
   if (find_program("ffmpeg").empty()) GTEST_SKIP() << "no ffmpeg on PATH";
-  const auto c = config("{}", R"({"preset": "ultrafast"})");
+  const auto c = config(R"({"loop": false})", R"({"preset": "ultrafast"})");  // 1e8 frames: too long to loop
   const std::string binary = LIGHTPLAN_BINARY;
   std::vector<std::string> args = {binary, "animate", (dir / "p.json").string(), c.string(), "--frames", "100000000",
                                    "-o", (dir / "out").string(), "--video", (dir / "v.mp4").string()};

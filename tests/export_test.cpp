@@ -28,6 +28,13 @@ Eigen::Affine3d node_matrix(const NodeTrs& n) {
          Eigen::Scaling(n.scale[0], n.scale[1], n.scale[2]);
 }
 
+// One pattern through the one export path (what the command runs); returns the bytes written.
+std::uintmax_t export_one(const Pattern& base, const ShapeSet& shapes, PoseSequence* poses, const SceneFrame& frame,
+                          const fs::path& out, GltfContainer container, GltfSceneInfo* info = nullptr,
+                          const std::function<void(const FrameKeys&)>& on_frame = {}) {
+  return export_gltf_scene({ExportLayer{"", &base, &shapes, poses}}, frame, out, container, on_frame, std::size_t{1} << 30, info);
+}
+
 TEST(ExportFrame, NodeThroughOrthographicCameraIsTheRasterizersScreenMap) {
   const Pattern p = test::random_pattern(320, 200, 50, 5, 60, 11);
   const SceneFrame frame{p.width, p.height, 0.0125};
@@ -111,39 +118,40 @@ TEST(ExportGltf, AnimationHasOneKeyPerFrameMatchingThePoseSource) {
   const ShapeSet shapes = test::builtin_shapes();
   const SceneFrame frame{base.width, base.height, 0.02};
   const int frames = 12;
-  SineMotion motion(base, frames, 24.0);
-  const PoseTrack track = sample_poses(base, &motion, frame, 1 << 30);
   test::TempDir dir;
-  tinygltf::Model built = build_gltf_scene(base, shapes, track, frame);
-  write_gltf_scene(built, dir / "a.glb", GltfContainer::Glb);
-  const tinygltf::Model m = test::read_gltf_model(dir / "a.glb");
-  ASSERT_EQ(m.animations.size(), 1u);
-  const auto& anim = m.animations[0];
-  ASSERT_EQ(anim.channels.size(), 3 * base.instances.size());
-  const int time = anim.samplers[0].input;
-  const auto times = test::accessor_floats(m, time);
-  ASSERT_EQ(times.size(), static_cast<std::size_t>(frames));
-  for (int k = 0; k < frames; ++k) EXPECT_FLOAT_EQ(times[k], static_cast<float>(k / 24.0));
+  for (const auto& [name, container] : std::vector<std::pair<std::string, GltfContainer>>{
+           {"a.glb", GltfContainer::Glb}, {"a.gltf", GltfContainer::GltfEmbedded}, {"b.gltf", GltfContainer::GltfExternal}}) {
+    SineMotion motion(base, frames, 24.0);
+    export_one(base, shapes, &motion, frame, dir / name, container);
+    const tinygltf::Model m = test::read_gltf_model(dir / name);
+    ASSERT_EQ(m.animations.size(), 1u);
+    const auto& anim = m.animations[0];
+    ASSERT_EQ(anim.channels.size(), 3 * base.instances.size());
+    const int time = anim.samplers[0].input;
+    const auto times = test::accessor_floats(m, time);
+    ASSERT_EQ(times.size(), static_cast<std::size_t>(frames));
+    for (int k = 0; k < frames; ++k) EXPECT_FLOAT_EQ(times[k], static_cast<float>(k / 24.0));
 
-  SineMotion again(base, frames, 24.0);
-  std::vector<NodeTrs> prev(base.instances.size());
-  Pattern pose;
-  for (int k = 0; k < frames; ++k) {
-    again.pose(k, pose);
-    for (const auto& c : anim.channels) {
-      const auto& s = anim.samplers[c.sampler];
-      EXPECT_EQ(s.input, time);
-      EXPECT_EQ(s.interpolation, "LINEAR");
-      const auto keys = test::accessor_floats(m, s.output);
-      const std::size_t i = static_cast<std::size_t>(c.target_node);
-      const NodeTrs n = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
-      const double* want = c.target_path == "translation" ? n.translation.data()
-                           : c.target_path == "rotation"  ? n.rotation.data()
-                                                           : n.scale.data();
-      const int w = c.target_path == "rotation" ? 4 : 3;
-      for (int j = 0; j < w; ++j) EXPECT_NEAR(keys[k * w + j], want[j], 1e-6) << c.target_path << " node " << i;
+    SineMotion again(base, frames, 24.0);
+    std::vector<NodeTrs> prev(base.instances.size());
+    Pattern pose;
+    for (int k = 0; k < frames; ++k) {
+      again.pose(k, pose);
+      for (const auto& c : anim.channels) {
+        const auto& s = anim.samplers[c.sampler];
+        EXPECT_EQ(s.input, time);
+        EXPECT_EQ(s.interpolation, "LINEAR");
+        const auto keys = test::accessor_floats(m, s.output);
+        const std::size_t i = static_cast<std::size_t>(c.target_node);
+        const NodeTrs n = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
+        const double* want = c.target_path == "translation" ? n.translation.data()
+                             : c.target_path == "rotation"  ? n.rotation.data()
+                                                             : n.scale.data();
+        const int w = c.target_path == "rotation" ? 4 : 3;
+        for (int j = 0; j < w; ++j) EXPECT_NEAR(keys[k * w + j], want[j], 1e-6) << c.target_path << " node " << i;
+      }
+      for (std::size_t i = 0; i < pose.instances.size(); ++i) prev[i] = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
     }
-    for (std::size_t i = 0; i < pose.instances.size(); ++i) prev[i] = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
   }
 }
 
@@ -151,10 +159,14 @@ TEST(ExportGltf, OneFrameIsStillAnAnimationWithOneKey) {
   const Pattern base = test::random_pattern(100, 100, 3, 10, 20, 2);
   const SceneFrame frame{base.width, base.height, 0.01};
   SineMotion motion(base, 1, 30.0);
-  const tinygltf::Model m = build_gltf_scene(base, test::builtin_shapes(), sample_poses(base, &motion, frame, 1 << 20), frame);
+  test::TempDir dir;
+  const ShapeSet shapes = test::builtin_shapes();
+  export_one(base, shapes, &motion, frame, dir / "one.glb", GltfContainer::Glb);
+  const tinygltf::Model m = test::read_gltf_model(dir / "one.glb");
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.accessors[m.animations[0].samplers[0].input].count, 1u);
-  EXPECT_TRUE(build_gltf_scene(base, test::builtin_shapes(), sample_poses(base, nullptr, frame, 1 << 20), frame).animations.empty());
+  export_one(base, shapes, nullptr, frame, dir / "still.glb", GltfContainer::Glb);
+  EXPECT_TRUE(test::read_gltf_model(dir / "still.glb").animations.empty());
 }
 
 // A guide with structure everywhere, so any misplaced pixel changes z.
@@ -176,8 +188,7 @@ TEST(ExportGltf, TheSceneThroughItsCameraReproducesTheRendersZ) {
   for (const auto& [name, container] : std::vector<std::pair<std::string, GltfContainer>>{
            {"s.glb", GltfContainer::Glb}, {"s.gltf", GltfContainer::GltfEmbedded}, {"my scene.gltf", GltfContainer::GltfExternal}}) {
     const SceneFrame frame{p.width, p.height, 0.003};
-    tinygltf::Model m = build_gltf_scene(p, shapes, sample_poses(p, nullptr, frame, 1 << 30), frame);
-    write_gltf_scene(m, dir / name, container);
+    export_one(p, shapes, nullptr, frame, dir / name, container);
     const auto mask = test::reproject_gltf(dir / name, p.width, p.height);
     EXPECT_NEAR(mean_abs_difference(guide, mask), z, 1e-3) << name;
     // Stronger than z: float32 vertices may move a pixel centre across an edge, rarely.
@@ -198,9 +209,11 @@ TEST(ExportGltf, SizeGrowsLinearlyWithInstancesAndFrames) {
     const SceneFrame frame{p.width, p.height, 0.01};
     SineMotion motion(p, frames, 30.0);
     GltfSceneInfo info;
-    tinygltf::Model m = build_gltf_scene(p, shapes, sample_poses(p, &motion, frame, 1 << 30), frame, &info);
+    fs::remove(dir / "s.glb");
+    const auto bytes = export_one(p, shapes, &motion, frame, dir / "s.glb", GltfContainer::Glb, &info);
     EXPECT_EQ(info.nodes, static_cast<std::size_t>(n) + 1);
-    return static_cast<double>(write_gltf_scene(m, dir / "s.glb", GltfContainer::Glb));
+    EXPECT_EQ(bytes, fs::file_size(dir / "s.glb"));
+    return static_cast<double>(bytes);
   };
   // Equal steps in instances (or frames) add equal bytes: the geometry is a constant on top.
   const double a = size_of(100, 20), b = size_of(200, 20), c = size_of(300, 20);
@@ -213,8 +226,22 @@ TEST(ExportPoints, CsvRowsHoldTheGltfKeysUnderHoudiniNames) {
   const Pattern base = test::random_pattern(200, 150, 5, 10, 40, 8);
   const SceneFrame frame{base.width, base.height, 0.01};
   SineMotion motion(base, 3, 30.0);
-  const PoseTrack track = sample_poses(base, &motion, frame, 1 << 30);
-  const std::string csv = point_cloud_csv(base, track, 2);
+  const ShapeSet shapes = test::builtin_shapes();
+  const std::vector<ExportLayer> layers = {{"", &base, &shapes, &motion}};
+  std::string csv;
+  std::vector<float> t, r, sc;  // frame 2's keys as the .glb gets them
+  test::TempDir dir;
+  export_gltf_scene(layers, frame, dir / "s.glb", GltfContainer::Glb, [&](const FrameKeys& k) {
+    if (k.frame != 2) return;
+    csv = point_cloud_csv(point_cloud_rows(layers), k);
+    t.assign(k.translation, k.translation + 3 * k.instances);
+    r.assign(k.rotation, k.rotation + 4 * k.instances);
+    sc.assign(k.scale, k.scale + 3 * k.instances);
+  }, 1 << 30);
+  const tinygltf::Model m = test::read_gltf_model(dir / "s.glb");
+  const auto& anim = m.animations.at(0);
+  EXPECT_EQ(test::accessor_floats(m, anim.samplers[0].output)[2 * 3], t[0]);  // instance 0's translation key 2
+  EXPECT_EQ(test::accessor_floats(m, anim.samplers[1].output)[2 * 4 + 3], r[3]);
   std::stringstream ss(csv);
   std::string line;
   std::getline(ss, line);
@@ -228,9 +255,9 @@ TEST(ExportPoints, CsvRowsHoldTheGltfKeysUnderHoudiniNames) {
     ASSERT_EQ(v.size(), 13u);
     EXPECT_EQ(v[0], static_cast<double>(i));
     EXPECT_EQ(v[1], base.instances[i].shape);
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(static_cast<float>(v[2 + c]), track.t(i, 2)[c]);
-    for (int c = 0; c < 4; ++c) EXPECT_EQ(static_cast<float>(v[5 + c]), track.r(i, 2)[c]);
-    EXPECT_EQ(static_cast<float>(v[9]), track.s(i, 2)[0]);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(static_cast<float>(v[2 + c]), t[i * 3 + c]);
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(static_cast<float>(v[5 + c]), r[i * 4 + c]);
+    EXPECT_EQ(static_cast<float>(v[9]), sc[i * 3]);
     EXPECT_EQ(static_cast<float>(v[10]), srgb_to_linear(base.instances[i].color[0]));
   }
   EXPECT_FALSE(std::getline(ss, line));

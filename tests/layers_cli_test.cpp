@@ -1,5 +1,6 @@
 // A layered scene end to end, as an artist runs it: `optimize` records every layer in one run
-// file, `animate` composites them with their own motion and blur, `export` takes one layer; bad
+// file, `animate` composites them with their own motion and blur, `export` writes them into one
+// scene (or the one named); a run stopped before a layer goes on with the finished ones; bad
 // layers are one line, exit code 2, nothing written.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include "framework/core/json_reader.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_pattern.h"
+#include "tests/support/gltf_reproject.h"
 #include "tests/support/test_support.h"
 
 namespace lp {
@@ -167,25 +169,73 @@ TEST_F(LayersCli, AnimateCompositesTheLayersAndRecordsEachOnesFidelity) {
   Handle l1(H5Gopen2(anim, "/animation/layers/1", H5P_DEFAULT), H5Gclose);
   EXPECT_EQ(h5::get_string_attribute(l1, "name"), "near");
   Handle run(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  EXPECT_EQ(read_doubles(run, "/animation/layers/1/z_frame"), z1);
+  EXPECT_LE(H5Lexists(run, "/animation", H5P_DEFAULT), 0);  // the run is input: its record is out/animation.h5
 }
 
-TEST_F(LayersCli, ExportTakesOneLayer) {
+TEST_F(LayersCli, ExportWritesEveryLayerIntoOneSceneOrTheOneNamed) {
   ASSERT_EQ(optimize("run.h5").exit_code, 0);
-  const auto r = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--layer", "near", "--frames", "3",
-                                "-o", (dir / "near.glb").string()});
+  const auto all = load_run_layers(dir / "run.h5");
+  const auto r = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--frames", "3", "-o",
+                                (dir / "scene.glb").string(), "--points", (dir / "pts").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(dir / "near.glb"));
-  expect_refused({"export", (dir / "run.h5").string(), "-o", (dir / "x.glb").string()}, "is a layered run (layers: far, near)");
+  EXPECT_THAT(r.out, HasSubstr("in 2 layers"));
+  const tinygltf::Model m = test::read_gltf_model(dir / "scene.glb");
+  const std::size_t n0 = all[0].pattern.instances.size(), n1 = all[1].pattern.instances.size();
+  ASSERT_EQ(m.nodes.size(), n0 + n1 + 3);  // the instances, a node per layer, the camera
+  const tinygltf::Node& far = m.nodes[n0 + n1];
+  const tinygltf::Node& near = m.nodes[n0 + n1 + 1];
+  EXPECT_EQ(far.name, "far");
+  EXPECT_EQ(near.name, "near");
+  ASSERT_EQ(far.children.size(), n0);
+  ASSERT_EQ(near.children.size(), n1);
+  EXPECT_EQ(m.nodes[near.children[0]].name, "near/instance_00000");
+  EXPECT_EQ(m.scenes[0].nodes, (std::vector<int>{static_cast<int>(n0 + n1), static_cast<int>(n0 + n1 + 1), static_cast<int>(n0 + n1 + 2)}));
+  ASSERT_EQ(m.animations.size(), 1u);
+  EXPECT_EQ(m.animations[0].channels.size(), 3 * (n0 + n1));
+  // near's shapes follow far's one in the scene's shape numbering.
+  const std::string csv = test::read_text(dir / "pts.0001.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(n0 + n1 + 1));
+  EXPECT_THAT(m.meshes[m.nodes[near.children[0]].mesh].name, StartsWith("shape" + std::to_string(1 + all[1].pattern.instances[0].shape) + "_"));
+
+  const auto one = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--layer", "near", "--frames", "3",
+                                  "-o", (dir / "near.glb").string()});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(test::read_gltf_model(dir / "near.glb").nodes.size(), n1 + 2);
+  // A still scene needs no config.
+  ASSERT_EQ(test::run_cli({"export", (dir / "run.h5").string(), "-o", (dir / "still.glb").string()}).exit_code, 0);
+  expect_refused({"export", (dir / "run.h5").string(), "--frames", "2", "-o", (dir / "x.glb").string()},
+                 "is a layered run: its motion comes from the layered config");
   expect_refused({"export", (dir / "run.h5").string(), "--layer", "mid", "-o", (dir / "x.glb").string()}, "has no layer 'mid'");
-  expect_refused({"export", (dir / "run.h5").string(), config.string(), "-o", (dir / "x.glb").string()},
-                 "give --layer NAME");
   test::write_text(dir / "plain.json", "{}");
   expect_refused({"export", (dir / "run.h5").string(), (dir / "plain.json").string(), "--layer", "near", "-o",
                   (dir / "x.glb").string()},
                  "--layer: near: " + (dir / "plain.json").string() + " has no \"layers\"");
+  expect_refused({"export", (dir / "run.h5").string(), (dir / "plain.json").string(), "-o", (dir / "x.glb").string()},
+                 "plain.json: has no \"layers\", but " + (dir / "run.h5").string() + " is a layered run");
   expect_refused({"export", (dir / "run.far.pattern.json").string(), "--layer", "far", "-o", (dir / "x.glb").string()},
                  "is a pattern file, not a layered run");
+}
+
+// A run stopped before its last layer: animate and export go on with the finished layers and
+// say which are missing, in one warning line.
+TEST_F(LayersCli, UnfinishedLayersAreLeftOutWithAWarning) {
+  ASSERT_EQ(optimize("run.h5").exit_code, 0);
+  {
+    // Make it look like a run that never began its second layer (as a killed run's file is).
+    Handle f(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_GE(H5Ldelete(f, "/layers/1", H5P_DEFAULT), 0);
+  }
+  const auto a = test::run_cli({"animate", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o",
+                                (dir / "out").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_THAT(a.err, HasSubstr("warning: " + (dir / "run.h5").string() + ": layer near not finished (the run stopped first); animating far only"));
+  EXPECT_EQ(a.err.find("lightplan: "), a.err.rfind("lightplan: ")) << a.err;  // one line (the progress line aside)
+  EXPECT_THAT(a.out, HasSubstr("in 1 layer,"));
+  const auto e = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o",
+                                (dir / "s.glb").string()});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_THAT(e.err, HasSubstr("layer near not finished (the run stopped first); exporting far only"));
+  EXPECT_EQ(test::read_gltf_model(dir / "s.glb").nodes.back().name, "camera");
 }
 
 TEST_F(LayersCli, BadLayersAreRefusedBeforeAnythingIsWritten) {

@@ -19,6 +19,7 @@
 #include "app/cli/animate_config.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/layer_names.h"
 #include "app/cli/progress_line.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
@@ -43,32 +44,27 @@ std::string shell_quote(const std::string& s) {
 
 struct Input {
   std::vector<RunLayer> layers;  // one for a pattern file or a flat run
-  bool is_run = false;
   bool layered = false;
+  std::vector<std::string> unfinished;  // layers of a run that stopped before them
 };
 
 Input load_input(const fs::path& path) {
   Input in;
   if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
-    in.layers = load_run_layers(path);
+    in.layers = load_run_layers(path, {}, &in.unfinished);
     in.layered = !in.layers.front().name.empty();
-    in.is_run = true;
   } else {
     in.layers.push_back(RunLayer{"", load_pattern(path), ""});
   }
   return in;
 }
 
-std::string names_of(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 // The run's layers must be the config's, in order: the config says how each one moves and looks.
-void match_layers(const Input& in, const AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
+// Layers the run never finished are left out of the animation (the caller warns).
+void match_layers(const Input& in, AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
   std::vector<std::string> run_names, config_names;
   for (const auto& l : in.layers) run_names.push_back(l.name);
+  run_names.insert(run_names.end(), in.unfinished.begin(), in.unfinished.end());
   for (const auto& l : config.layers) config_names.push_back(l.name);
   if (in.layered && !config.layered)
     fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
@@ -80,6 +76,7 @@ void match_layers(const Input& in, const AnimateConfig& config, const fs::path& 
   if (run_names != config_names)
     fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
                                          names_of(run_names) + ")");
+  config.layers.resize(in.layers.size());
   for (const auto& l : in.layers)
     if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
@@ -135,10 +132,16 @@ int cmd_animate(int argc, char** argv, int first) {
     config.layers.front().guide = fs::path(args.get("guide"));
   }
   const double fps = config.layers.front().animation.fps;
-  for (const auto& l : config.layers)
+  bool loop = true;
+  for (const auto& l : config.layers) {
     if (l.animation.fps != fps)
       fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
                                quote_number(fps) + " fps");
+    if (l.animation.loop && frames > kMaxLoopFrames)
+      fail_input("--frames", std::to_string(frames) + ": a looping motion (" + l.source + ": /animation/loop, true by default) "
+                 "repeats after the sequence, at most " + std::to_string(kMaxLoopFrames) + " frames; add \"loop\": false for a longer one");
+    loop = loop && l.animation.loop;
+  }
 
   VideoSettings video_settings;
   std::optional<fs::path> video_path;
@@ -167,8 +170,6 @@ int cmd_animate(int argc, char** argv, int first) {
     if (sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
     if (any_guide && fs::exists(record_path, ec)) fail_input(record_path.string(), "already exists (use --force to overwrite)");
-    if (any_guide && in.is_run && run_has_animation(input))
-      fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
   }
 
   // Everything a layer needs is loaded and checked before anything is written: an oversized or
@@ -198,6 +199,7 @@ int cmd_animate(int argc, char** argv, int first) {
     job.layers.push_back(layer);
   }
   prepare_output_folder(dir);  // the last check, and the first thing written
+  warn_unfinished(input, in.layers, in.unfinished, "animating");
 
   std::optional<tbb::global_control> threads;
   if (config.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(config.threads));
@@ -234,35 +236,36 @@ int cmd_animate(int argc, char** argv, int first) {
   if (with_guide > 0) {
     const AnimationRecord record = [&] {
       AnimationRecord r{result.z, {}, z_static_mean, fps, config.layers.front().animation.seed, result.stopped,
-                        config.text, fs::absolute(input).string()};
+                        config.text, fs::absolute(input).string(), loop};
       if (config.layered)
         for (std::size_t k = 0; k < nl; ++k)
           if (fidelity[k]) r.layers.push_back(LayerFidelity{in.layers[k].name, result.layer_z[k], z_static[k]});
       return r;
     }();
-    write_animation_file(record_path, record);
-    if (in.is_run) add_animation_to_run(input, record);
+    write_animation_file(record_path, record);  // the input, run file or pattern, is only read
   }
 
   if (result.stopped) std::printf("stopped after %lld frames\n", result.frames);
   std::size_t instances = 0;
   for (const auto& l : in.layers) instances += l.pattern.instances.size();
   std::printf("animated %lld frames (%dx%d, %zu instances%s, %.6g fps)\n", result.frames, width, height, instances,
-              config.layered ? (" in " + std::to_string(nl) + " layers").c_str() : "", fps);
+              config.layered ? (" in " + std::to_string(nl) + (nl == 1 ? " layer" : " layers")).c_str() : "", fps);
   if (sequence) std::printf("frames: %s (from %d)\n", writer.printf_pattern().c_str(), config.frames.start_number);
   if (video_path) std::printf("video: %s\n", video_path->c_str());
   if (with_guide > 0) {
     double lo = 1.0, hi = 0.0;
     for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z);
-    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s%s%s\n", z_static_mean, lo, hi,
-                config.layered ? " (means over the layers)" : "", record_path.c_str(),
-                in.is_run ? " and /animation in " : "", in.is_run ? input.c_str() : "");
+    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s\n", z_static_mean, lo, hi,
+                config.layered ? " (means over the layers)" : "", record_path.c_str());
   }
   if (sequence) {
-    std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
-                "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
-                config.frames.preset.c_str(), config.frames.crf,
+    // The same conversion and tags as --video; EXR frames are linear, so they are encoded to sRGB first.
+    std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d %s-i %s "
+                "-vf scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p "
+                "-c:v libx264 -preset %s -crf %d -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709 "
+                "-colorspace bt709 -color_range tv %s\n",
+                fps, config.frames.start_number, config.frames.format == "exr" ? "-apply_trc iec61966_2_1 " : "",
+                shell_quote(writer.printf_pattern()).c_str(), config.frames.preset.c_str(), config.frames.crf,
                 shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }
   return 0;

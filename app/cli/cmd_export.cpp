@@ -1,15 +1,18 @@
-// lightplan export: a pattern (optionally animated) as a glTF 2.0 scene for DCC tools, and as a
-// point-cloud sequence for Houdini and particle tools (docs/export-format.md). Every input and
-// output path is checked before anything is written.
+// lightplan export: a pattern, or every layer of a layered run (optionally animated), as a glTF
+// 2.0 scene for DCC tools, and as a point-cloud sequence for Houdini, Blender's Geometry Nodes
+// and particle tools (docs/export-format.md). Every input and output path is checked before
+// anything is written; the run file is only read.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "framework/animate/animation_options.h"
 #include "framework/animate/motion.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/layer_names.h"
 #include "framework/core/config_sections.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
@@ -30,37 +33,41 @@ namespace {
 // lengths end at 4 GiB).
 constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
 
-// `layer` (a name or index, for a layered scene) picks whose "animation" block moves the export.
-ExportOptions read_export_config(const fs::path& path, const std::string& layer, AnimationOptions& animation) {
+struct LayerMotion {
+  std::string name;  // "" for a plain config
+  AnimationOptions animation;
+};
+
+struct ExportConfig {
+  ExportOptions options;
+  bool layered = false;
+  std::vector<LayerMotion> layers;  // every layer's "animation" block (one for a plain config)
+};
+
+ExportConfig read_export_config(const fs::path& path) {
   const Json doc = parse_json_file(path);
   const std::string source = path.string();
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   ObjectReader root(doc, source, "");
-  ExportOptions o = parse_export_options(root.find("export"), source);
+  ExportConfig c;
+  c.options = parse_export_options(root.find("export"), source);
   root.allow(kConfigSections);  // the other commands' sections pass; a key in none is an error
   root.finish();
-  const std::vector<LayerConfig> layers = expand_layers(doc, source);
-  if (has_layers(doc) && layer.empty())
-    fail_input(source, "/layers: a layered scene is exported one layer at a time: give --layer NAME");
-  if (!has_layers(doc) && !layer.empty()) fail_input("--layer", layer + ": " + source + " has no \"layers\"");
-  const LayerConfig* chosen = &layers.front();
-  if (!layer.empty()) {
-    const auto it = std::find_if(layers.begin(), layers.end(),
-                                 [&](const LayerConfig& l) { return l.name == layer || std::to_string(l.index) == layer; });
-    if (it == layers.end()) fail_input("--layer", layer + ": " + source + " has no such layer");
-    chosen = &*it;
+  c.layered = has_layers(doc);
+  for (const LayerConfig& l : expand_layers(doc, source)) {
+    ObjectReader lr(l.doc, l.source, "");
+    const long long seed = lr.integer("seed", 1);
+    if (seed < 0) lr.fail("seed", "must be >= 0");
+    c.layers.push_back({l.name, parse_animation_options(lr.find("animation"), l.source, static_cast<std::uint64_t>(seed))});
   }
-  ObjectReader lr(chosen->doc, chosen->source, "");
-  const long long seed = lr.integer("seed", 1);
-  if (seed < 0) lr.fail("seed", "must be >= 0");
-  animation = parse_animation_options(lr.find("animation"), chosen->source, static_cast<std::uint64_t>(seed));
-  return o;
+  return c;
 }
 
 // The same motion `lightplan animate` renders, frame by frame.
 class MotionPoses final : public PoseSequence {
  public:
-  MotionPoses(const Pattern& base, const AnimationOptions& o, long long frames) : motion_(base, o), frames_(frames), fps_(o.fps) {}
+  MotionPoses(const Pattern& base, const AnimationOptions& o, long long frames)
+      : motion_(base, o, frames), frames_(frames), fps_(o.fps) {}
   long long frames() const override { return frames_; }
   double fps() const override { return fps_; }
   void pose(long long, Pattern& out) override { motion_.next(out); }
@@ -71,10 +78,52 @@ class MotionPoses final : public PoseSequence {
   double fps_;
 };
 
-Pattern load_input(const fs::path& input, const std::string& layer) {
-  if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_layer(input, layer).pattern;
-  if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
-  return load_pattern(input);
+// Every layer of a layered run (or the one `--layer` names), the run's finished layers when it
+// stopped early; a pattern file or flat run is one layer without a name.
+std::vector<RunLayer> load_input(const fs::path& input, const std::string& layer, std::vector<std::string>& unfinished) {
+  if (input.extension() != ".h5" && input.extension() != ".hdf5") {
+    if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
+    return {RunLayer{"", load_pattern(input), ""}};
+  }
+  if (!layer.empty()) {
+    RunLayer one = load_run_layer(input, layer);
+    if (one.name.empty()) fail_input("--layer", layer + ": " + input.string() + " has no layers");
+    return {std::move(one)};
+  }
+  return load_run_layers(input, {}, &unfinished);
+}
+
+// A layered run goes with the layered config it was optimized from, a flat input with a plain one.
+void match_config(const std::vector<RunLayer>& layers, const ExportConfig& config, const fs::path& config_path,
+                  const fs::path& input, const std::string& layer_flag) {
+  const bool layered = !layers.front().name.empty();
+  if (layered && !config.layered) {
+    if (!layer_flag.empty()) fail_input("--layer", layer_flag + ": " + config_path.string() + " has no \"layers\"");
+    fail_input(config_path.string(), "has no \"layers\", but " + input.string() +
+                                         " is a layered run: export it with the layered config it was optimized from");
+  }
+  if (!layered && config.layered)
+    fail_input(config_path.string(), "/layers: the config is layered, but " + input.string() + " holds one pattern");
+}
+
+// The config's "animation" block of each input layer: a layered run's from its layered config
+// (matched by name), a flat one's from a plain config (defaults without one).
+std::vector<AnimationOptions> motions_for(const std::vector<RunLayer>& layers, const ExportConfig* config,
+                                          const fs::path& config_path, const fs::path& input) {
+  std::vector<AnimationOptions> out;
+  if (!config) {
+    if (!layers.front().name.empty())
+      fail_input(input.string(), "is a layered run: its motion comes from the layered config it was optimized from "
+                                 "(give CONFIG.json)");
+    return {AnimationOptions{}};
+  }
+  for (const RunLayer& l : layers) {
+    const auto it = std::find_if(config->layers.begin(), config->layers.end(), [&](const LayerMotion& m) { return m.name == l.name; });
+    if (it == config->layers.end())
+      fail_input(config_path.string(), "/layers: no layer '" + l.name + "' (the run's layers are its layers)");
+    out.push_back(it->animation);
+  }
+  return out;
 }
 
 double read_positive(const Args& args, const std::string& flag, std::string (*problem)(double)) {
@@ -83,25 +132,17 @@ double read_positive(const Args& args, const std::string& flag, std::string (*pr
   return v;
 }
 
-std::unique_ptr<PoseSequence> make_poses(const Pattern& pattern, const ExportOptions& o, const AnimationOptions& animation,
-                                         long long frames) {
-  if (o.motion == ExportMotion::TestSine) return std::make_unique<SineMotion>(pattern, frames, o.fps);
-  // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
-  if (o.fps_given && o.fps != animation.fps)
-    fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
-                            quote_number(animation.fps) + "); set that instead");
-  return std::make_unique<MotionPoses>(pattern, animation, frames);
-}
-
 }  // namespace
 
 int cmd_export(int argc, char** argv, int first) {
   Args args("export", "lightplan export (RUN.h5 | PATTERN.json) [CONFIG.json] [--frames N] -o SCENE.glb|SCENE.gltf",
             "Writes the pattern as a glTF 2.0 scene: one mesh per elemental shape, one node per instance (translation,\n"
-            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render. With\n"
+            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render; a\n"
+            "layered run gives every layer, each a node named after it over its instances (--layer picks one). With\n"
             "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
-            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd). The 3D frame and the\n"
-            "files are described in docs/export-format.md.");
+            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd), which\n"
+            "scripts/blender_points.py instances in Blender. The 3D frame and the files are described in\n"
+            "docs/export-format.md.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "a config with an \"export\" block (and \"animation\" for --frames)", false);
   args.option("output", "SCENE", "the scene to write: .glb, or .gltf (buffer embedded, or external: see the config)");
@@ -109,16 +150,17 @@ int cmd_export(int argc, char** argv, int first) {
   args.option("fps", "F", "frames per second of the animation's keys (test_sine motion)", "30");
   args.option("metres-per-pixel", "M", "size of one pixel in the scene, metres", "0.01");
   args.option("points", "PREFIX", "also write the point-cloud sequence PREFIX.%04d.csv (PREFIX = DIR/name)");
-  args.option("layer", "NAME", "the layer of a layered run to export (its name or index)");
+  args.option("layer", "NAME", "export only this layer of a layered run (its name or index)");
   args.flag("force", "overwrite existing outputs");
   if (!args.parse(argc, argv, first)) return 0;
   const auto t0 = std::chrono::steady_clock::now();
 
   if (!args.has("output")) fail_input("export", "missing -o SCENE.glb (see 'lightplan export --help')");
   const bool force = args.flag_set("force");
-  ExportOptions o;
-  AnimationOptions animation;
-  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"), args.get("layer", ""), animation);
+  const fs::path config_path = args.pos("CONFIG.json");
+  std::optional<ExportConfig> config;
+  if (!config_path.empty()) config = read_export_config(config_path);
+  ExportOptions o = config ? config->options : ExportOptions{};
   if (args.has("metres-per-pixel")) o.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
   if (args.has("fps")) {
     o.fps = read_positive(args, "fps", fps_problem);
@@ -143,26 +185,55 @@ int cmd_export(int argc, char** argv, int first) {
     for (long long k = 0; k < std::max(frames, 1LL); ++k) check_output_path(point_cloud_path(points, k), force);
   }
 
-  const Pattern pattern = load_input(args.pos("INPUT"), args.get("layer", ""));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
-  std::unique_ptr<PoseSequence> poses;
-  if (frames > 0) poses = make_poses(pattern, o, animation, frames);
-
-  const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
-  const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
-  GltfSceneInfo info;
-  tinygltf::Model model = build_gltf_scene(pattern, shapes, track, frame, &info);
-  const std::uintmax_t bytes = write_gltf_scene(model, out, container);
-  std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", out.c_str(),
-              pattern.instances.size(), info.meshes, info.materials, track.frames, track.frames == 1 ? "" : "s",
-              poses ? (" at " + quote_number(track.fps) + " fps").c_str() : "", static_cast<double>(bytes) / 1e6);
-  if (want_points) {
-    const std::uintmax_t pb = write_point_clouds(pattern, track, points);
-    std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", point_cloud_path(points, 0).c_str(),
-                point_cloud_path(points, track.frames - 1).c_str(), track.frames, static_cast<double>(pb) / 1e6);
+  const fs::path input = args.pos("INPUT");
+  std::vector<std::string> unfinished;
+  std::vector<RunLayer> inputs = load_input(input, args.get("layer", ""), unfinished);
+  if (config) match_config(inputs, *config, config_path, input, args.get("layer", ""));
+  std::vector<ShapeSet> shapes;
+  for (const RunLayer& l : inputs) {
+    shapes.push_back(load_shapes(l.pattern.shapes));
+    for (const auto& s : shapes.back())
+      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
+      fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }
+  std::vector<std::unique_ptr<PoseSequence>> poses;
+  if (frames > 0) {
+    if (o.motion == ExportMotion::TestSine) {
+      for (const RunLayer& l : inputs) poses.push_back(std::make_unique<SineMotion>(l.pattern, frames, o.fps));
+    } else {
+      const std::vector<AnimationOptions> motions = motions_for(inputs, config ? &*config : nullptr, config_path, input);
+      for (std::size_t k = 0; k < inputs.size(); ++k) {
+        // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
+        if (o.fps_given && o.fps != motions[k].fps)
+          fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
+                                  quote_number(motions[k].fps) + "); set that instead");
+        if (motions[k].fps != motions.front().fps)
+          fail_input(config_path.string(), "/animation/fps: every layer must run at the first's " + quote_number(motions.front().fps) + " fps");
+        poses.push_back(std::make_unique<MotionPoses>(inputs[k].pattern, motions[k], frames));
+      }
+    }
+  }
+  warn_unfinished(input, inputs, unfinished, "exporting");  // only once nothing more can fail
+  std::vector<ExportLayer> layers;
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    layers.push_back({inputs[k].name, &inputs[k].pattern, &shapes[k], poses.empty() ? nullptr : poses[k].get()});
+
+  const Pattern& first_pattern = inputs.front().pattern;
+  const SceneFrame frame{first_pattern.width, first_pattern.height, o.metres_per_pixel};
+  std::optional<PointCloudWriter> cloud;
+  if (want_points) cloud.emplace(layers, points);
+  GltfSceneInfo info;
+  const std::uintmax_t bytes = export_gltf_scene(
+      layers, frame, out, container, [&](const FrameKeys& keys) { if (cloud) cloud->write(keys); }, kMaxKeyBytes, &info);
+  const std::size_t instances = scene_instances(layers);
+  std::printf("wrote %s (%zu instances%s, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", out.c_str(), instances,
+              layers.size() > 1 ? (" in " + std::to_string(layers.size()) + " layers").c_str() : "", info.meshes,
+              info.materials, info.frames, info.frames == 1 ? "" : "s",
+              frames > 0 ? (" at " + quote_number(info.fps) + " fps").c_str() : "", static_cast<double>(bytes) / 1e6);
+  if (cloud)
+    std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", point_cloud_path(points, 0).c_str(),
+                point_cloud_path(points, info.frames - 1).c_str(), info.frames, static_cast<double>(cloud->bytes()) / 1e6);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("export took %.2f s\n", s);
   return 0;

@@ -40,6 +40,7 @@ void write_group(H5::H5File& file, const AnimationRecord& r) {
   scalar_attribute(g, "frames", H5::PredType::NATIVE_INT64, static_cast<std::int64_t>(n));
   scalar_attribute(g, "seed", H5::PredType::NATIVE_UINT64, r.seed);
   scalar_attribute(g, "stopped", H5::PredType::NATIVE_INT32, static_cast<std::int32_t>(r.stopped));
+  scalar_attribute(g, "loop", H5::PredType::NATIVE_INT32, static_cast<std::int32_t>(r.loop));
   scalar_attribute(g, "schema_version", H5::PredType::NATIVE_INT32, static_cast<std::int32_t>(kAnimationFileSchema));
   string_attribute(g, "config", r.config_json);
   string_attribute(g, "source", r.source);
@@ -72,32 +73,6 @@ void write_animation_file(const std::filesystem::path& path, const AnimationReco
     throw std::runtime_error(path.string() + ": HDF5: " + e.getDetailMsg());
   }
   out.commit();
-}
-
-void add_animation_to_run(const std::filesystem::path& run, const AnimationRecord& r) {
-  // On a copy, renamed over the run only when whole: a failure never damages the run file.
-  OutputFile out(run);
-  std::filesystem::copy_file(run, out.temp_path(), std::filesystem::copy_options::overwrite_existing);
-  try {
-    H5::Exception::dontPrint();
-    H5::H5File file(out.temp_path().string(), H5F_ACC_RDWR);
-    if (file.nameExists("/animation")) file.unlink("/animation");
-    write_group(file, r);
-    file.close();
-  } catch (const H5::Exception& e) {
-    throw std::runtime_error(run.string() + ": HDF5: " + e.getDetailMsg());
-  }
-  out.commit();
-}
-
-bool run_has_animation(const std::filesystem::path& run) {
-  try {
-    H5::Exception::dontPrint();
-    H5::H5File file(run.string(), H5F_ACC_RDONLY);
-    return file.nameExists("/animation");
-  } catch (const H5::Exception&) {
-    return false;
-  }
 }
 
 }  // namespace lp

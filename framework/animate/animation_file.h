@@ -1,9 +1,11 @@
 #pragma once
-// DIR/animation.h5 (and, when animating a run file, the run itself): the fidelity of every
-// animated frame, for the analysis scripts.
+// DIR/animation.h5: the record of one animation (the fidelity of every frame and the settings that
+// made it), for the analysis scripts. The run file or pattern animated is input and is never
+// written to: animating one run into two folders gives two records, each in its own folder.
 //   /animation/z_frame        float64[frames]: z of each frame against the guide
 //   /animation  attributes:   z_static (z of the unmoved pattern), fps, frames, seed,
-//                             stopped (1 if the artist stopped early), schema_version,
+//                             stopped (1 if the artist stopped early), loop (1 if the motion is
+//                             periodic over the frames: a seamless loop), schema_version,
 //                             config (JSON text), source (the pattern or run file),
 //                             git_commit, lightplan_version
 //   /animation/layers/<k>/z_frame  float64[frames], for a layered scene: each layer's pose against
@@ -34,15 +36,11 @@ struct AnimationRecord {
   bool stopped = false;
   std::string config_json;
   std::string source;
+  bool loop = false;  // every layer's motion is periodic over the frames
 };
 
 inline constexpr int kAnimationFileSchema = 1;
 
 void write_animation_file(const std::filesystem::path& path, const AnimationRecord& record);
-
-// The same /animation group added to (or replacing the one in) the optimizer's run file, so the
-// run holds its animation's fidelity next to its optimization curve.
-void add_animation_to_run(const std::filesystem::path& run, const AnimationRecord& record);
-bool run_has_animation(const std::filesystem::path& run);
 
 }  // namespace lp

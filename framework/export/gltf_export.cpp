@@ -2,16 +2,20 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <map>
 #include <stdexcept>
 
+#include <tiny_gltf.h>
+
 #include "framework/core/error.h"
+#include "framework/export/gltf_buffer.h"
+#include "framework/export/gltf_model.h"
 #include "lightplan/build_info.h"
 
 namespace lp {
 
 namespace fs = std::filesystem;
+using gltf_detail::BufferLayout;
 
 GltfContainer container_for(const fs::path& out, bool external_bin) {
   const std::string ext = out.extension().string();
@@ -28,28 +32,22 @@ fs::path external_bin_path(const fs::path& out) {
   return p.replace_extension(".bin");
 }
 
+namespace gltf_detail {
+
 namespace {
 
-// Appends typed data to buffer 0, views and accessors over it; the buffer is sized once up front.
-class BufferBuilder {
+// Views and accessors over the one buffer, whose bytes are written elsewhere (BufferFile).
+class Views {
  public:
-  BufferBuilder(tinygltf::Model& m, std::size_t bytes) : m_(m) {
-    m_.buffers.resize(1);
-    m_.buffers[0].data.resize(bytes);
-  }
-  // A view of `bytes` bytes at the next 4-aligned offset; returns (view, pointer to fill).
-  std::pair<int, unsigned char*> view(std::size_t bytes, int target) {
-    at_ = (at_ + 3) & ~std::size_t{3};
-    if (at_ + bytes > m_.buffers[0].data.size()) throw std::logic_error("glTF buffer size miscomputed");
+  explicit Views(tinygltf::Model& m) : m_(m) {}
+  int view(std::size_t offset, std::size_t bytes, int target) {
     tinygltf::BufferView v;
     v.buffer = 0;
-    v.byteOffset = at_;
+    v.byteOffset = offset;
     v.byteLength = bytes;
     v.target = target;
     m_.bufferViews.push_back(v);
-    unsigned char* p = m_.buffers[0].data.data() + at_;
-    at_ += bytes;
-    return {static_cast<int>(m_.bufferViews.size()) - 1, p};
+    return static_cast<int>(m_.bufferViews.size()) - 1;
   }
   int accessor(int view, std::size_t offset, int component, std::size_t count, int type) {
     tinygltf::Accessor a;
@@ -61,36 +59,31 @@ class BufferBuilder {
     m_.accessors.push_back(std::move(a));
     return static_cast<int>(m_.accessors.size()) - 1;
   }
-  std::size_t used() const { return at_; }
 
  private:
   tinygltf::Model& m_;
-  std::size_t at_ = 0;
 };
-
-std::size_t aligned(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
 struct ShapeAccessors {
   int positions = -1, indices = -1;
 };
 
-ShapeAccessors add_shape_geometry(BufferBuilder& b, tinygltf::Model& m, const Shape& shape) {
-  const auto& pos = shape.mesh.positions;
-  const auto& tri = shape.mesh.triangles;
-  auto [pv, pp] = b.view(pos.size() * 12, TINYGLTF_TARGET_ARRAY_BUFFER);
+ShapeAccessors add_shape_geometry(Views& b, tinygltf::Model& m, const BufferLayout::Shape& sh) {
+  const auto& pos = sh.shape->mesh.positions;
+  const auto& tri = sh.shape->mesh.triangles;
   std::vector<double> lo(3, 1e300), hi(3, -1e300);
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    const float f[3] = {static_cast<float>(pos[i].x()), static_cast<float>(pos[i].y()), static_cast<float>(pos[i].z())};
-    std::memcpy(pp + i * 12, f, 12);
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], static_cast<double>(f[c])), hi[c] = std::max(hi[c], static_cast<double>(f[c]));
-  }
-  auto [iv, ip] = b.view(tri.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  std::memcpy(ip, tri.data(), tri.size() * 12);
+  for (const auto& p : pos)
+    for (int c = 0; c < 3; ++c) {
+      const double f = static_cast<float>(p[c]);  // the stored value's bounds
+      lo[c] = std::min(lo[c], f), hi[c] = std::max(hi[c], f);
+    }
   ShapeAccessors s;
-  s.positions = b.accessor(pv, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, pos.size(), TINYGLTF_TYPE_VEC3);
+  s.positions = b.accessor(b.view(sh.positions, pos.size() * 12, TINYGLTF_TARGET_ARRAY_BUFFER), 0,
+                           TINYGLTF_COMPONENT_TYPE_FLOAT, pos.size(), TINYGLTF_TYPE_VEC3);
   m.accessors[s.positions].minValues = lo;
   m.accessors[s.positions].maxValues = hi;
-  s.indices = b.accessor(iv, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, tri.size() * 3, TINYGLTF_TYPE_SCALAR);
+  s.indices = b.accessor(b.view(sh.indices, tri.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER), 0,
+                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, tri.size() * 3, TINYGLTF_TYPE_SCALAR);
   return s;
 }
 
@@ -111,26 +104,13 @@ int add_material(tinygltf::Model& m, const std::array<float, 3>& c) {
   return static_cast<int>(m.materials.size()) - 1;
 }
 
-void add_animation(BufferBuilder& b, tinygltf::Model& m, const PoseTrack& tr) {
-  const std::size_t n = tr.instances, f = static_cast<std::size_t>(tr.frames);
-  auto [tv, tp] = b.view(f * 4, 0);
-  for (std::size_t k = 0; k < f; ++k) {
-    const float t = static_cast<float>(static_cast<double>(k) / tr.fps);
-    std::memcpy(tp + 4 * k, &t, 4);
-  }
-  const int time = b.accessor(tv, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, f, TINYGLTF_TYPE_SCALAR);
-  float last = 0.0f;
-  std::memcpy(&last, tp + 4 * (f - 1), 4);
+void add_animation(Views& b, tinygltf::Model& m, const BufferLayout& lay, double last_time) {
+  const std::size_t n = lay.instances, f = static_cast<std::size_t>(lay.frames);
+  const int time = b.accessor(b.view(lay.times, f * 4, 0), 0, TINYGLTF_COMPONENT_TYPE_FLOAT, f, TINYGLTF_TYPE_SCALAR);
   m.accessors[time].minValues = {0.0};
-  m.accessors[time].maxValues = {static_cast<double>(last)};
-
-  auto [trv, trp] = b.view(tr.translation.size() * 4, 0);
-  std::memcpy(trp, tr.translation.data(), tr.translation.size() * 4);
-  auto [rov, rop] = b.view(tr.rotation.size() * 4, 0);
-  std::memcpy(rop, tr.rotation.data(), tr.rotation.size() * 4);
-  auto [scv, scp] = b.view(tr.scale.size() * 4, 0);
-  std::memcpy(scp, tr.scale.data(), tr.scale.size() * 4);
-
+  m.accessors[time].maxValues = {last_time};
+  const int trv = b.view(lay.translation, n * f * 12, 0), rov = b.view(lay.rotation, n * f * 16, 0),
+            scv = b.view(lay.scale, n * f * 12, 0);
   tinygltf::Animation anim;
   anim.name = "lightplan";
   anim.samplers.reserve(3 * n);
@@ -157,60 +137,67 @@ void add_animation(BufferBuilder& b, tinygltf::Model& m, const PoseTrack& tr) {
 
 }  // namespace
 
-tinygltf::Model build_gltf_scene(const Pattern& base, const ShapeSet& shapes, const PoseTrack& tr, const SceneFrame& frame,
-                                 GltfSceneInfo* info) {
-  if (tr.instances != base.instances.size()) throw std::logic_error("build_gltf_scene: track and pattern differ");
+tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const BufferLayout& lay, const TrackSummary& tr,
+                            const SceneFrame& frame) {
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = std::string("lightplan ") + build::version;
+  Views b(m);
+  std::vector<ShapeAccessors> geometry(lay.shapes.size());
+  for (std::size_t s = 0; s < lay.shapes.size(); ++s)
+    if (lay.shapes[s].positions != kUnused) geometry[s] = add_shape_geometry(b, m, lay.shapes[s]);
 
-  std::vector<bool> used(shapes.size(), false);
-  for (const auto& in : base.instances) {
-    if (in.shape < 0 || static_cast<std::size_t>(in.shape) >= shapes.size())
-      throw std::logic_error("build_gltf_scene: instance shape index out of range");
-    used[in.shape] = true;
-  }
-  std::size_t bytes = 0;
-  for (std::size_t s = 0; s < shapes.size(); ++s)
-    if (used[s]) bytes += aligned(shapes[s]->mesh.positions.size() * 12) + aligned(shapes[s]->mesh.triangles.size() * 12);
-  const bool animated = tr.fps > 0.0 && tr.instances > 0;  // sampled from poses, even a single frame
-  if (animated) bytes += aligned(tr.frames * 4) + (tr.translation.size() + tr.rotation.size() + tr.scale.size()) * 4;
-  BufferBuilder b(m, bytes);
-
-  std::vector<ShapeAccessors> geometry(shapes.size());
-  for (std::size_t s = 0; s < shapes.size(); ++s)
-    if (used[s]) geometry[s] = add_shape_geometry(b, m, *shapes[s]);
-
+  const bool layered = layers.size() > 1 || !layers.front().name.empty();
   std::map<std::array<float, 3>, int> material_of;
-  std::map<std::pair<int, int>, int> mesh_of;  // (shape, material) -> mesh
-  m.nodes.reserve(tr.instances + 1);
-  for (std::size_t i = 0; i < tr.instances; ++i) {
-    const Instance& in = base.instances[i];
-    auto [mat_it, new_mat] = material_of.try_emplace(in.color, 0);
-    if (new_mat) mat_it->second = add_material(m, in.color);
-    auto [mesh_it, new_mesh] = mesh_of.try_emplace({in.shape, mat_it->second}, 0);
-    if (new_mesh) {
-      tinygltf::Mesh mesh;
-      mesh.name = "shape" + std::to_string(in.shape) + "_colour" + std::to_string(mat_it->second);
-      tinygltf::Primitive prim;
-      prim.attributes["POSITION"] = geometry[in.shape].positions;
-      prim.indices = geometry[in.shape].indices;
-      prim.material = mat_it->second;
-      prim.mode = TINYGLTF_MODE_TRIANGLES;
-      mesh.primitives.push_back(std::move(prim));
-      m.meshes.push_back(std::move(mesh));
-      mesh_it->second = static_cast<int>(m.meshes.size()) - 1;
+  std::map<std::pair<int, int>, int> mesh_of;  // (scene shape, material) -> mesh
+  m.nodes.reserve(tr.instances + layers.size() + 1);
+  int first_shape = 0;
+  std::size_t i = 0;
+  for (const ExportLayer& l : layers) {
+    for (std::size_t k = 0; k < l.base->instances.size(); ++k, ++i) {
+      const Instance& in = l.base->instances[k];
+      const int shape = first_shape + in.shape;
+      auto [mat_it, new_mat] = material_of.try_emplace(in.color, 0);
+      if (new_mat) mat_it->second = add_material(m, in.color);
+      auto [mesh_it, new_mesh] = mesh_of.try_emplace({shape, mat_it->second}, 0);
+      if (new_mesh) {
+        tinygltf::Mesh mesh;
+        mesh.name = "shape" + std::to_string(shape) + "_colour" + std::to_string(mat_it->second);
+        tinygltf::Primitive prim;
+        prim.attributes["POSITION"] = geometry[shape].positions;
+        prim.indices = geometry[shape].indices;
+        prim.material = mat_it->second;
+        prim.mode = TINYGLTF_MODE_TRIANGLES;
+        mesh.primitives.push_back(std::move(prim));
+        m.meshes.push_back(std::move(mesh));
+        mesh_it->second = static_cast<int>(m.meshes.size()) - 1;
+      }
+      tinygltf::Node node;
+      char name[32];
+      std::snprintf(name, sizeof name, "instance_%05zu", k);
+      node.name = layered ? l.name + "/" + name : std::string(name);
+      node.mesh = mesh_it->second;
+      const NodeTrs& t = tr.first[i];
+      node.translation.assign(t.translation.begin(), t.translation.end());
+      node.rotation.assign(t.rotation.begin(), t.rotation.end());
+      node.scale.assign(t.scale.begin(), t.scale.end());
+      m.nodes.push_back(std::move(node));
     }
-    tinygltf::Node node;
-    char name[32];
-    std::snprintf(name, sizeof name, "instance_%05zu", i);
-    node.name = name;
-    node.mesh = mesh_it->second;
-    const NodeTrs& t = tr.first[i];
-    node.translation.assign(t.translation.begin(), t.translation.end());
-    node.rotation.assign(t.rotation.begin(), t.rotation.end());
-    node.scale.assign(t.scale.begin(), t.scale.end());
-    m.nodes.push_back(std::move(node));
+    first_shape += static_cast<int>(l.shapes->size());
+  }
+  std::vector<int> roots;
+  if (layered) {
+    std::size_t first = 0;
+    for (const ExportLayer& l : layers) {
+      tinygltf::Node group;
+      group.name = l.name;
+      for (std::size_t k = 0; k < l.base->instances.size(); ++k) group.children.push_back(static_cast<int>(first + k));
+      first += l.base->instances.size();
+      m.nodes.push_back(std::move(group));
+      roots.push_back(static_cast<int>(m.nodes.size()) - 1);
+    }
+  } else {
+    for (std::size_t k = 0; k < tr.instances; ++k) roots.push_back(static_cast<int>(k));
   }
 
   const OrthoCamera oc = ortho_camera(frame, tr.max_scale_px);
@@ -227,32 +214,27 @@ tinygltf::Model build_gltf_scene(const Pattern& base, const ShapeSet& shapes, co
   cam_node.camera = 0;
   cam_node.translation = {0.0, 0.0, oc.z};  // looking down -Z, +Y up: glTF's camera rest pose
   m.nodes.push_back(std::move(cam_node));
+  roots.push_back(static_cast<int>(m.nodes.size()) - 1);
 
-  if (animated) add_animation(b, m, tr);
-  if (b.used() != bytes) throw std::logic_error("glTF buffer size miscomputed");
+  if (lay.animated) add_animation(b, m, lay, static_cast<double>(static_cast<float>(static_cast<double>(lay.frames - 1) / tr.fps)));
 
   tinygltf::Scene scene;
   scene.name = "lightplan";
-  scene.nodes.resize(m.nodes.size());
-  for (std::size_t i = 0; i < m.nodes.size(); ++i) scene.nodes[i] = static_cast<int>(i);
-  scene.extras = tinygltf::Value(tinygltf::Value::Object{
-      {"lightplan_width", tinygltf::Value(frame.width)},
-      {"lightplan_height", tinygltf::Value(frame.height)},
-      {"lightplan_metres_per_pixel", tinygltf::Value(frame.metres_per_pixel)},
-      {"lightplan_frames", tinygltf::Value(static_cast<int>(tr.frames))},
-      {"lightplan_fps", tinygltf::Value(tr.fps)}});
+  scene.nodes = roots;
+  tinygltf::Value::Array names;
+  for (const ExportLayer& l : layers) names.emplace_back(l.name);
+  tinygltf::Value::Object extras{{"lightplan_width", tinygltf::Value(frame.width)},
+                                 {"lightplan_height", tinygltf::Value(frame.height)},
+                                 {"lightplan_metres_per_pixel", tinygltf::Value(frame.metres_per_pixel)},
+                                 {"lightplan_frames", tinygltf::Value(static_cast<int>(tr.frames))},
+                                 {"lightplan_fps", tinygltf::Value(tr.fps)}};
+  if (layered) extras["lightplan_layers"] = tinygltf::Value(names);
+  scene.extras = tinygltf::Value(extras);
   m.scenes.push_back(std::move(scene));
   m.defaultScene = 0;
-  if (bytes == 0) m.buffers.clear();  // a buffer must have byteLength >= 1
-
-  if (info) {
-    info->nodes = m.nodes.size();
-    info->meshes = m.meshes.size();
-    info->materials = m.materials.size();
-    info->accessors = m.accessors.size();
-    info->buffer_bytes = bytes;
-  }
   return m;
 }
+
+}  // namespace gltf_detail
 
 }  // namespace lp

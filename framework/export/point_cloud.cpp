@@ -33,33 +33,40 @@ void put(std::string& s, long long v) {
 
 }  // namespace
 
-std::string point_cloud_csv(const Pattern& base, const PoseTrack& tr, long long k) {
+PointCloudRows point_cloud_rows(const std::vector<ExportLayer>& layers) {
+  PointCloudRows rows;
+  int first_shape = 0;
+  for (const auto& l : layers) {
+    for (const Instance& in : l.base->instances) {
+      rows.shape.push_back(first_shape + in.shape);
+      rows.colour.push_back(srgb_to_linear(in.color));
+    }
+    first_shape += static_cast<int>(l.shapes->size());
+  }
+  return rows;
+}
+
+std::string point_cloud_csv(const PointCloudRows& rows, const FrameKeys& keys) {
   std::string s = "id,shape,P[x],P[y],P[z],orient[x],orient[y],orient[z],orient[w],pscale,Cd[r],Cd[g],Cd[b]\n";
-  s.reserve(s.size() + tr.instances * 110);
-  for (std::size_t i = 0; i < tr.instances; ++i) {
+  s.reserve(s.size() + keys.instances * 110);
+  for (std::size_t i = 0; i < keys.instances; ++i) {
     put(s, static_cast<long long>(i));
     s += ',';
-    put(s, static_cast<long long>(base.instances[i].shape));
-    const float* t = tr.t(i, k);
-    const float* r = tr.r(i, k);
-    for (int c = 0; c < 3; ++c) s += ',', put(s, t[c]);
-    for (int c = 0; c < 4; ++c) s += ',', put(s, r[c]);
+    put(s, static_cast<long long>(rows.shape[i]));
+    for (int c = 0; c < 3; ++c) s += ',', put(s, keys.translation[i * 3 + c]);
+    for (int c = 0; c < 4; ++c) s += ',', put(s, keys.rotation[i * 4 + c]);
     s += ',';
-    put(s, tr.s(i, k)[0]);
-    for (int c = 0; c < 3; ++c) s += ',', put(s, srgb_to_linear(base.instances[i].color[c]));
+    put(s, keys.scale[i * 3]);
+    for (int c = 0; c < 3; ++c) s += ',', put(s, rows.colour[i][c]);
     s += '\n';
   }
   return s;
 }
 
-std::uintmax_t write_point_clouds(const Pattern& base, const PoseTrack& tr, const PointCloudOptions& o) {
-  std::uintmax_t bytes = 0;
-  for (long long k = 0; k < tr.frames; ++k) {
-    const std::string csv = point_cloud_csv(base, tr, k);
-    write_file_atomic(point_cloud_path(o, k), csv);
-    bytes += csv.size();
-  }
-  return bytes;
+void PointCloudWriter::write(const FrameKeys& keys) {
+  const std::string csv = point_cloud_csv(rows_, keys);
+  write_file_atomic(point_cloud_path(o_, keys.frame), csv);
+  bytes_ += csv.size();
 }
 
 }  // namespace lp

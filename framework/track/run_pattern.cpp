@@ -48,13 +48,31 @@ std::string string_attribute(hid_t obj, const char* name, const std::string& whe
 
 namespace {
 
+// Every layer's name as the scene planned them (root attribute layer_names), "layer<k>" where
+// the file does not say.
+std::vector<std::string> planned_layer_names(hid_t file, const std::string& src, std::size_t n) {
+  std::vector<std::string> names;
+  if (has_attribute(file, "layer_names")) {
+    const Json j = parse_json_text(string_attribute(file, "layer_names", src), src + ": attribute layer_names");
+    if (j.is_array())
+      for (const Json& v : j) names.push_back(v.is_string() ? v.get<std::string>() : "");
+  }
+  names.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (names[k].empty()) names[k] = "layer" + std::to_string(k);
+  return names;
+}
+
 struct OpenRun {
   Handle file;
   std::string src;
-  std::vector<std::string> names;  // layer names; empty for a flat run
+  std::vector<std::string> names;    // layer names; empty for a flat run
+  std::vector<std::string> missing;  // layers that never began (only when `tolerant`)
 };
 
-OpenRun open_run(const fs::path& path) {
+// `tolerant`: layers the run never began (it was stopped or killed first) are listed in
+// `missing` instead of failing.
+OpenRun open_run(const fs::path& path, bool tolerant = false) {
   OpenRun run;
   run.src = path.string();
   const std::string& src = run.src;
@@ -81,8 +99,12 @@ OpenRun open_run(const fs::path& path) {
                                                      std::to_string(kMaxLayers) + "]");
     for (std::int64_t k = 0; k < n; ++k) {
       const std::string g = "layers/" + std::to_string(k);
-      if (H5Lexists(file, "layers", H5P_DEFAULT) <= 0 || H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0)
-        fail_input(src, "/" + g + " is missing (the run was stopped or killed before this layer began)");
+      if (H5Lexists(file, "layers", H5P_DEFAULT) <= 0 || H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) {
+        if (!tolerant) fail_input(src, "/" + g + " is missing (the run was stopped or killed before this layer began)");
+        run.missing = planned_layer_names(file, src, static_cast<std::size_t>(n));
+        run.missing.erase(run.missing.begin(), run.missing.begin() + k);
+        break;
+      }
       Handle lg(H5Gopen2(file, g.c_str(), H5P_DEFAULT), H5Gclose);
       if (lg < 0) fail_input(src + ": /" + g, "is not a group");
       run.names.push_back(string_attribute(lg, "name", src + ": /" + g));
@@ -130,13 +152,7 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (rows > 0 && H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     fail_input(where, "rows cannot be read as x, y, scale (float64), rotation (float64[3]), shape (int32), color (float32[3])");
 
-  Json doc = {{"width", width}, {"height", height}, {"shapes", shapes}, {"instances", Json::array()}};
-  auto& list = doc["instances"];
-  for (const auto& r : data)
-    list.push_back({{"x", r.x}, {"y", r.y}, {"scale", r.scale},
-                    {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}}, {"shape", r.shape},
-                    {"color", {r.color[0], r.color[1], r.color[2]}}});
-  layer.pattern = pattern_from_json(doc, where, fs::absolute(path).parent_path(), limits);
+  layer.pattern = pattern_from_rows(data, width, height, shapes, where, fs::absolute(path).parent_path(), limits);
   return layer;
 }
 
@@ -146,10 +162,27 @@ std::string name_list(const std::vector<std::string>& names) {
   return s;
 }
 
+// A layer group whose final pattern was written: the layer ran to its end (done or stopped).
+bool layer_finished(hid_t group) {
+  const std::string status = has_attribute(group, "status") ? h5::get_string_attribute(group, "status") : "";
+  return status == "done" || status == "stopped";
+}
+
 }  // namespace
 
-std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits) {
-  OpenRun run = open_run(path);
+Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
+                          const std::string& where, const fs::path& base_dir, const PatternLimits& limits) {
+  Json doc = {{"width", width}, {"height", height}, {"shapes", shapes}, {"instances", Json::array()}};
+  auto& list = doc["instances"];
+  for (const auto& r : rows)
+    list.push_back({{"x", r.x}, {"y", r.y}, {"scale", r.scale},
+                    {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}}, {"shape", r.shape},
+                    {"color", {r.color[0], r.color[1], r.color[2]}}});
+  return pattern_from_json(doc, where, base_dir, limits);
+}
+
+std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits, std::vector<std::string>* unfinished) {
+  OpenRun run = open_run(path, unfinished != nullptr);
   std::vector<RunLayer> out;
   if (run.names.empty()) {
     out.push_back(read_layer(run.file, run.src, "", path, limits));
@@ -158,8 +191,14 @@ std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits&
   for (std::size_t k = 0; k < run.names.size(); ++k) {
     const std::string g = "/layers/" + std::to_string(k);
     Handle lg(H5Gopen2(run.file, g.c_str(), H5P_DEFAULT), H5Gclose);
+    // A layer killed while it ran has no final pattern; it and every later one are unfinished.
+    if (unfinished && k > 0 && !layer_finished(lg)) {
+      unfinished->assign(run.names.begin() + static_cast<std::ptrdiff_t>(k), run.names.end());
+      break;
+    }
     out.push_back(read_layer(lg, run.src, g, path, limits));
   }
+  if (unfinished) unfinished->insert(unfinished->end(), run.missing.begin(), run.missing.end());
   return out;
 }
 

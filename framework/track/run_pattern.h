@@ -10,6 +10,7 @@
 
 #include "framework/pattern/pattern.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/track/hdf5_util.h"
 
 namespace lp {
 
@@ -25,8 +26,15 @@ struct RunLayer {
   std::string guide_path;  // the guide the layer was optimized against ("" if not recorded)
 };
 
-// Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run.
-std::vector<RunLayer> load_run_layers(const std::filesystem::path& path, const PatternLimits& limits = {});
+// Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run. With
+// `unfinished`, a layered run stopped or killed before its last layer gives its finished layers
+// (at least the first, whose errors are reported as without it) and the names of the others.
+std::vector<RunLayer> load_run_layers(const std::filesystem::path& path, const PatternLimits& limits = {},
+                                      std::vector<std::string>* unfinished = nullptr);
+
+// Rows of a run's instance table as a pattern, checked as a pattern file is (errors name `where`).
+Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
+                          const std::string& where, const std::filesystem::path& base_dir, const PatternLimits& limits = {});
 
 // One layer by name or index ("" for a flat run; InputError listing the layers otherwise).
 RunLayer load_run_layer(const std::filesystem::path& path, const std::string& layer, const PatternLimits& limits = {});
