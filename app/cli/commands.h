@@ -22,6 +22,7 @@ int cmd_render(int argc, char** argv, int first);
 int cmd_animate(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
+int cmd_replay(int argc, char** argv, int first);
 int cmd_sweep(int argc, char** argv, int first);
 int cmd_demo(int argc, char** argv, int first);
 
