@@ -35,7 +35,7 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
   // refuse the same guides.
   if (const Json* g = root.find("guide")) {
     fs::path path;
-    read_guide_block(*g, lc.source, base_dir, path, c.guide_options);
+    read_guide_block(*g, lc.source, base_dir, path, c.guide_options, frames_mask(lc.doc));
     if (!path.empty()) c.guide = path;
   }
   root.allow(kConfigSections);

@@ -53,16 +53,27 @@ void default_render_size(int gw, int gh, int long_side, int& width, int& height)
   height = std::max(1, static_cast<int>(std::lround(gh * f)));
 }
 
+bool frames_mask(const Json& root) {
+  const auto f = root.find("frames");
+  if (f == root.end() || !f->is_object()) return false;
+  const auto m = f->find("mask");
+  return m != f->end() && m->is_boolean() && m->get<bool>();
+}
+
 void read_guide_block(const Json& g, const std::string& source, const fs::path& base_dir, fs::path& guide_path,
-                      GuideOptions& options) {
+                      GuideOptions& options, bool mask) {
   std::string path;
+  options.invert = mask;
   if (g.is_string()) {
     path = g.get<std::string>();
   } else if (g.is_object()) {
     ObjectReader r(g, source, "/guide");
     path = r.string("path", "");
     options.channel = parse_guide_channel(r.string("channel", "luminance"), source + ": /guide/channel");
-    options.invert = r.boolean("invert", false);
+    options.invert = r.boolean("invert", mask);
+    if (mask && !options.invert)
+      r.fail("invert", "contradicts /frames/mask = true: shapes go where the guide is bright, and a mask draws them "
+                       "black, so the leaves would fill the lit areas (leave \"invert\" out: with a mask it is true)");
     options.aspect = parse_aspect_policy(r.string("aspect", "refuse"), source + ": /guide/aspect");
     const long long cap = r.integer("max_side", 16384);
     if (cap < 1 || cap > (1 << 20)) r.fail("max_side", "must be an integer in [1, 1048576]");
@@ -77,7 +88,7 @@ void read_guide_block(const Json& g, const std::string& source, const fs::path& 
 namespace {
 
 void read_guide(ObjectReader& root, RunConfig& c, const fs::path& base_dir) {
-  if (const Json* g = root.find("guide")) read_guide_block(*g, c.source, base_dir, c.guide_path, c.guide);
+  if (const Json* g = root.find("guide")) read_guide_block(*g, c.source, base_dir, c.guide_path, c.guide, frames_mask(root.json()));
 }
 
 void read_size(ObjectReader& root, RunConfig& c) {

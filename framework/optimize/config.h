@@ -1,7 +1,8 @@
 #pragma once
 // The root of an optimize config; every key and its default:
 //
-//   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false, "aspect": "refuse",
+//   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false (true with a frames
+//               mask: the shapes are then the shadows), "aspect": "refuse",
 //               "max_side": 16384}                       paths relative to the config's folder
 //   "size":     [width, height]        default: the guide's size fitted within 512 on its long side
 //   "shapes":   ["builtin:triangle", "builtin:square", "builtin:circle"] (the default; or glTF paths)
@@ -60,9 +61,14 @@ struct RunConfig {
 void apply_override(Json& doc, const std::string& assignment);
 
 // Reads a "guide" member (a path, or {"path", "channel", "invert", "aspect", "max_side"}) into
-// `path` (resolved against base_dir; unchanged if the block names none) and `options`.
+// `path` (resolved against base_dir; unchanged if the block names none) and `options`. With
+// `mask` (the config's frames.mask: black shapes on white), invert defaults to true, so the
+// shapes, which a mask draws as shadow, go where the guide is dark; an explicit "invert": false
+// with a mask is refused.
 void read_guide_block(const Json& guide, const std::string& source, const std::filesystem::path& base_dir,
-                      std::filesystem::path& path, GuideOptions& options);
+                      std::filesystem::path& path, GuideOptions& options, bool mask = false);
+// True if the config's "frames" block says "mask": true.
+bool frames_mask(const Json& root);
 
 // Reads and validates the root config. Relative paths resolve against `base_dir`.
 RunConfig read_run_config(const Json& doc, const std::string& source, const std::filesystem::path& base_dir);

@@ -1,6 +1,9 @@
-// random_search: the paper's "straightforward stochastic optimization" baseline (Ji et al.,
-// Section 4.1: "randomly adjusting the transformations of every instance and randomly adding or
-// deleting instances"), with none of the cell heuristics.
+// random_search: a baseline after the paper's one sentence on it (Ji et al., Section 4.1): "A
+// straightforward stochastic optimization might randomly adjust the transforms of each shape
+// instance." The paper says no more about it. This baseline also creates and deletes instances
+// (create_rate, delete_probability below), since a pattern of a fixed count could not follow the
+// guide at all; it uses none of the cell heuristics and accepts a candidate as the paper's loop
+// does.
 //
 // {"type": "random_search", ...} in the config's "strategy" block. Every option, its default and
 // its meaning (sizes in render pixels, angles in degrees):

@@ -1,7 +1,9 @@
 #pragma once
-// The paper's "straightforward stochastic optimization", the baseline the cell heuristics beat:
-// every candidate randomly adjusts every instance and randomly adds or deletes instances, without
-// looking at the picture. Same K candidates and greedy acceptance as the paper's loop.
+// The baseline the cell heuristics beat, after the paper's "straightforward stochastic
+// optimization [that] might randomly adjust the transforms of each shape instance" (Section 4.1):
+// every candidate randomly adjusts every instance and, beyond the paper's sentence, randomly adds
+// or deletes instances, without looking at the picture. Same K candidates and greedy acceptance
+// as the paper's loop.
 // Options and their defaults are documented at the top of random_search.cpp.
 #include <cstdint>
 #include <string>
