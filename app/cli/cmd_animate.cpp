@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shell_quote(const std::string& s) {
+std::string ffmpeg_hint_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
     return s;
   std::string q = "'";
@@ -265,8 +265,8 @@ int cmd_animate(int argc, char** argv, int first) {
                 "-c:v libx264 -preset %s -crf %d -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709 "
                 "-colorspace bt709 -color_range tv %s\n",
                 fps, config.frames.start_number, config.frames.format == "exr" ? "-apply_trc iec61966_2_1 " : "",
-                shell_quote(writer.printf_pattern()).c_str(), config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
+                ffmpeg_hint_quote(writer.printf_pattern()).c_str(), config.frames.preset.c_str(), config.frames.crf,
+                ffmpeg_hint_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }
   return 0;
 }
