@@ -88,7 +88,7 @@ void read_blocks(int fd, std::size_t bytes, const std::string& name, Use&& use) 
   }
 }
 
-std::string base64(const unsigned char* p, std::size_t n) {
+std::string base64_encode(const unsigned char* p, std::size_t n) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((n + 2) / 3 * 4);
@@ -123,7 +123,7 @@ SplitJson split_json(const tinygltf::Model& model, bool pretty, std::size_t byte
   return {text.substr(0, close) + ",\"buffers\":[{\"byteLength\":" + std::to_string(bytes) + entry_open, text.substr(close)};
 }
 
-void put_u32(std::string& s, std::uint32_t v) {
+void put_le32(std::string& s, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) s += static_cast<char>((v >> (8 * k)) & 0xff);
 }
 
@@ -136,9 +136,9 @@ std::uintmax_t write_glb(const tinygltf::Model& model, int buffer_fd, std::size_
   const std::uint64_t total = 12 + 8 + json.size() + (bytes > 0 ? 8 + bin : 0);
   if (total > 0xffffffffu) fail_input(name, "the scene needs " + std::to_string(total >> 20) + " MiB, over GLB's 4 GiB");
   std::string header = "glTF";
-  put_u32(header, 2);
-  put_u32(header, static_cast<std::uint32_t>(total));
-  put_u32(header, static_cast<std::uint32_t>(json.size()));
+  put_le32(header, 2);
+  put_le32(header, static_cast<std::uint32_t>(total));
+  put_le32(header, static_cast<std::uint32_t>(json.size()));
   header += "JSON";
   OutputFile file(out);
   Sink sink(file.temp_path(), name);
@@ -146,7 +146,7 @@ std::uintmax_t write_glb(const tinygltf::Model& model, int buffer_fd, std::size_
   sink.write(json);
   if (bytes > 0) {
     std::string chunk;
-    put_u32(chunk, static_cast<std::uint32_t>(bin));
+    put_le32(chunk, static_cast<std::uint32_t>(bin));
     chunk += std::string("BIN\0", 4);
     sink.write(chunk);
     read_blocks(buffer_fd, bytes, name, [&](const unsigned char* p, std::size_t n) { sink.write(p, n); });
@@ -164,7 +164,7 @@ std::uintmax_t write_embedded(const tinygltf::Model& model, int buffer_fd, std::
   const SplitJson j = split_json(model, true, bytes, ",\"uri\":\"data:application/octet-stream;base64,");
   sink.write(j.head);
   if (bytes > 0) {
-    read_blocks(buffer_fd, bytes, name, [&](const unsigned char* p, std::size_t n) { sink.write(base64(p, n)); });
+    read_blocks(buffer_fd, bytes, name, [&](const unsigned char* p, std::size_t n) { sink.write(base64_encode(p, n)); });
     sink.write("\"}]");
   }
   sink.write(j.tail);

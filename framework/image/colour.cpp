@@ -31,7 +31,7 @@ struct Srgb8Table {
   }
 };
 
-const Srgb8Table& table() {
+const Srgb8Table& srgb8_table() {
   static const Srgb8Table t;
   return t;
 }
@@ -52,7 +52,7 @@ float linear_to_srgb(float v) {
 std::uint8_t linear_to_srgb8(float v) {
   if (!(v > 0.0f)) return 0;  // NaN too
   if (v >= 1.0f) return 255;
-  const Srgb8Table& t = table();
+  const Srgb8Table& t = srgb8_table();
   int code = t.bucket[static_cast<int>(v * kBuckets)];
   while (v >= t.threshold[code]) ++code;
   return static_cast<std::uint8_t>(code);

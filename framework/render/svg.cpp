@@ -50,7 +50,7 @@ std::vector<std::vector<std::uint32_t>> outline_loops(const Shape& shape) {
   return loops;
 }
 
-void put(std::string& s, double v) {
+void put_coord(std::string& s, double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3f", v);
   s += b;
@@ -83,9 +83,9 @@ std::string pattern_svg(const Pattern& p, const ShapeSet& shapes, const SvgStyle
       for (std::size_t k = 0; k < loop.size(); ++k) {
         const Eigen::Vector2d q = t.linear * positions[loop[k]] + t.offset;
         s += k == 0 ? "M" : " L";
-        put(s, q.x());
+        put_coord(s, q.x());
         s += ' ';
-        put(s, q.y());
+        put_coord(s, q.y());
       }
       s += " Z";
     }
