@@ -10,6 +10,7 @@
 #include "framework/export/pose_sequence.h"
 #include "framework/export/scene_frame.h"
 #include "framework/pattern/pattern_io.h"
+#include "tests/support/blender_probe.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -30,13 +31,6 @@ for f in [int(x) for x in os.environ["LIGHTPLAN_PROBE_FRAMES"].split(",")]:
                              for i in dg.object_instances if i.is_instance and i.parent and i.parent.original == obj]
 print("LIGHTPLAN_JSON " + json.dumps(out))
 )PY";
-
-Eigen::Matrix4d gltf_node_matrix(const NodeTrs& n) {
-  const Eigen::Quaterniond q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
-  Eigen::Affine3d a = Eigen::Translation3d(n.translation[0], n.translation[1], n.translation[2]) * q *
-                      Eigen::Scaling(n.scale[0], n.scale[1], n.scale[2]);
-  return a.matrix();
-}
 
 TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
   const std::string blender = test::find_on_path("blender");
@@ -63,13 +57,10 @@ TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
       {"LIGHTPLAN_PROBE_FRAMES=0,4,9"});
   ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "leaves.blend"));
-  const auto at = b.out.find("LIGHTPLAN_JSON ");
-  ASSERT_NE(at, std::string::npos) << b.out << b.err;
-  const nlohmann::json j = nlohmann::json::parse(b.out.substr(at + 15, b.out.find('\n', at) - at - 15));
+  const nlohmann::json j = test::probe_json(b);
+  ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["frame_range"][1].get<int>() - j["frame_range"][0].get<int>() + 1, frames);
 
-  Eigen::Matrix4d c = Eigen::Matrix4d::Zero();  // glTF Y-up to Blender Z-up: (x, y, z) -> (x, -z, y)
-  c(0, 0) = 1, c(1, 2) = -1, c(2, 1) = 1, c(3, 3) = 1;
   const SceneFrame frame{base.width, base.height, m};
   SineMotion motion(base, frames, fps);
   Pattern pose;
@@ -80,7 +71,7 @@ TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
     const auto& got = j["frames"][std::to_string(k)];
     ASSERT_EQ(got.size(), base.instances.size()) << "frame " << k;
     for (std::size_t i = 0; i < base.instances.size(); ++i) {
-      const Eigen::Matrix4d want = c * gltf_node_matrix(node_trs(pose.instances[i], frame)) * c.transpose();
+      const Eigen::Matrix4d want = test::blender_world_matrix(node_trs(pose.instances[i], frame));
       // The instance at this place (instances are found by where they are, not by order).
       double best = 1e300;
       const nlohmann::json* match = nullptr;

@@ -9,6 +9,7 @@
 #include "framework/export/pose_sequence.h"
 #include "framework/export/scene_frame.h"
 #include "framework/pattern/pattern_io.h"
+#include "tests/support/blender_probe.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -44,13 +45,6 @@ for f in frames:
 print("LIGHTPLAN_JSON " + json.dumps(out))
 )PY";
 
-Eigen::Matrix4d gltf_node_matrix(const NodeTrs& n) {
-  const Eigen::Quaterniond q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
-  Eigen::Affine3d a = Eigen::Translation3d(n.translation[0], n.translation[1], n.translation[2]) * q *
-                      Eigen::Scaling(n.scale[0], n.scale[1], n.scale[2]);
-  return a.matrix();
-}
-
 TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
   const std::string blender = test::find_on_path("blender");
   if (blender.empty()) GTEST_SKIP() << "blender is not on PATH (scripts/install-deps.sh installs it): Blender import not tested";
@@ -83,9 +77,8 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
                                              (dir / "probe.py").string(), "--", (dir / "scene.glb").string(),
                                              std::to_string(fps), names, frame_list});
   ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
-  const auto at = b.out.find("LIGHTPLAN_JSON ");
-  ASSERT_NE(at, std::string::npos) << b.out << b.err;
-  const nlohmann::json j = nlohmann::json::parse(b.out.substr(at + 15, b.out.find('\n', at) - at - 15));
+  const nlohmann::json j = test::probe_json(b);
+  ASSERT_FALSE(j.is_null());
 
   EXPECT_EQ(j["mesh_objects"].get<int>(), 12);
   ASSERT_EQ(j["cameras"].size(), 1u);
@@ -95,9 +88,6 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
   EXPECT_EQ(j["action_range"][1].get<double>() - j["action_range"][0].get<double>() + 1, frames);
   EXPECT_EQ(j["scene_range"][1].get<int>() - j["scene_range"][0].get<int>() + 1, frames);
 
-  // Blender converts glTF's Y-up to its Z-up on import: (x, y, z) -> (x, -z, y).
-  Eigen::Matrix4d c = Eigen::Matrix4d::Zero();
-  c(0, 0) = 1, c(1, 2) = -1, c(2, 1) = 1, c(3, 3) = 1;
   const SceneFrame frame{base.width, base.height, m};
   SineMotion motion(base, frames, fps);
   Pattern pose;
@@ -109,7 +99,7 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
       char n[32];
       std::snprintf(n, sizeof n, "instance_%05d", i);
       const auto& got = j["matrices"][n][std::to_string(k)];
-      const Eigen::Matrix4d want = c * gltf_node_matrix(node_trs(pose.instances[i], frame)) * c.transpose();
+      const Eigen::Matrix4d want = test::blender_world_matrix(node_trs(pose.instances[i], frame));
       for (int row = 0; row < 4; ++row)
         for (int col = 0; col < 4; ++col)
           EXPECT_NEAR(got[row][col].get<double>(), want(row, col), 1e-4) << n << " frame " << k << " (" << row << "," << col << ")";
