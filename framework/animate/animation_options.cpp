@@ -47,6 +47,9 @@ AnimationOptions parse_animation_options(const Json* block, const std::string& s
   o.describe(r);
   check_frequency(r.reader(), "group", o.group.oscillator, o.fps);
   check_frequency(r.reader(), "instance", o.instance.oscillator, o.fps);
+  if (o.loop && r.has("samples"))
+    r.reader().fail("samples", "is the excitation length of a motion that does not loop; a looping one (/animation/loop, "
+                               "true by default) is as long as the sequence: add \"loop\": false");
   r.finish();
   return o;
 }

@@ -5,7 +5,11 @@
 //
 //   "animation": {
 //     "fps": 30,              k: frames per second, of the motion and of the video
-//     "samples": 2000,        N: excitation length in frames; longer animations loop it
+//     "loop": true,           the motion is periodic over the sequence: its last frame leads into
+//                             its first as smoothly as any frame into the next (docs/animation.md)
+//     "samples": 2000,        N: excitation length in frames when "loop" is false (longer
+//                             animations repeat it; oscillators start at rest). A looping motion's
+//                             excitation is as long as the sequence, so "samples" needs "loop": false
 //     "deviation": 0.1,       m: sigma of each spectral amplitude as a fraction of its mean
 //     "seed": <top-level seed>,
 //     "groups": "auto",       or a count; auto = round(sqrt(instances / 4)), at least 1
@@ -100,8 +104,12 @@ struct InstanceMotionOptions {
   }
 };
 
+// The longest sequence a looping motion can be periodic over (its excitations are that long).
+inline constexpr long long kMaxLoopFrames = 1'000'000;
+
 struct AnimationOptions {
   double fps = 30.0;
+  bool loop = true;
   int samples = 2000;
   double deviation = 0.1;
   std::uint64_t seed = 1;
@@ -118,7 +126,8 @@ struct AnimationOptions {
   void describe(V& v) {
     v.number("fps", fps, open_closed(0, 1000), "k: frames per second, of the motion and of the video",
              {.unit = "frames/s", .refusal = "must be > 0 and <= 1000 (frames per second)"});
-    v.integer("samples", samples, Range{4, 1'000'000}, "N: excitation length, frames; longer animations loop it",
+    v.boolean("loop", loop, "the motion is periodic over the sequence: its last frame leads into its first (docs/animation.md)");
+    v.integer("samples", samples, Range{4, 1'000'000}, "N: excitation length when loop is false, frames; longer animations repeat it",
               {.unit = "frames", .note = "excitation length, frames", .says_integer = false});
     v.number("deviation", deviation, Range{0, 1}, "m: sigma of each spectral amplitude as a fraction of its mean");
     v.integer("seed", seed, at_least(0), "the motion's random streams", {.says_integer = false, .absent = "the config's seed"});

@@ -84,13 +84,28 @@ struct GuideBlock {
 
 }  // namespace
 
+bool frames_mask(const Json& root) {
+  const auto f = root.find("frames");
+  if (f == root.end() || !f->is_object()) return false;
+  const auto m = f->find("mask");
+  return m != f->end() && m->is_boolean() && m->get<bool>();
+}
+
 void read_guide_block(const Json& g, const std::string& source, const fs::path& base_dir, fs::path& guide_path,
-                      GuideOptions& options) {
+                      GuideOptions& options, bool mask) {
   std::string path;
+  options.invert = mask;
   if (g.is_string()) {
     path = g.get<std::string>();
   } else if (g.is_object()) {
-    const GuideBlock b = read_options<GuideBlock>(g, source, "/guide");  // absent keys: GuideOptions' defaults
+    GuideBlock b;
+    b.options.invert = mask;  // absent keys: GuideOptions' defaults, and a mask's inverted guide
+    OptionReader r(g, source, "/guide");
+    b.describe(r);
+    r.finish();
+    if (mask && !b.options.invert)
+      r.reader().fail("invert", "contradicts /frames/mask = true: shapes go where the guide is bright, and a mask draws them "
+                                "black, so the leaves would fill the lit areas (leave \"invert\" out: with a mask it is true)");
     path = b.path;
     options = b.options;
   } else {
@@ -134,7 +149,7 @@ struct RootBlock {
   void describe(V& v) {
     v.custom({.key = "guide", .type = OptionType::Object, .default_value = Json(), .help = "the guide image: a path, or an object",
               .absent = "the --guide flag names it", .section = "guide", .shorthand = "path"},
-             [&](const Json& g, const OptionAt&) { read_guide_block(g, c.source, base_dir, c.guide_path, c.guide); });
+             [&](const Json& g, const OptionAt&) { read_guide_block(g, c.source, base_dir, c.guide_path, c.guide, frames_mask(c.document)); });
     v.custom({.key = "size", .type = OptionType::Array, .default_value = Json(), .unit = "pixels",
               .help = "[width, height] of the render, each in [1, 16384]",
               .absent = "the guide's size fitted within 512 on its long side"},
