@@ -13,6 +13,7 @@
 #include "framework/post/video_writer.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/linear_light.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/run_snapshots.h"
 
 namespace lp::cli {
