@@ -127,8 +127,16 @@ struct AnimationOptions {
     v.number("fps", fps, open_closed(0, 1000), "k: frames per second, of the motion and of the video",
              {.unit = "frames/s", .refusal = "must be > 0 and <= 1000 (frames per second)"});
     v.boolean("loop", loop, "the motion is periodic over the sequence: its last frame leads into its first (docs/animation.md)");
-    v.integer("samples", samples, Range{4, 1'000'000}, "N: excitation length when loop is false, frames; longer animations repeat it",
-              {.unit = "frames", .note = "excitation length, frames", .says_integer = false});
+    // Listed without a default: it only exists for a motion that does not loop (a looping one's
+    // excitation is the sequence's length), so the listed defaults together are accepted.
+    v.custom({.key = "samples", .type = OptionType::Integer, .default_value = Json(), .range = Range{4, 1'000'000},
+              .unit = "frames", .help = "N: excitation length of a motion that does not loop; longer animations repeat it",
+              .absent = "2000 with \"loop\": false; a looping motion's is the sequence's length"},
+             [&](const Json&, const OptionAt& at) {
+               const long long n = at.reader.integer(at.key, samples);
+               if (n < 4 || n > 1'000'000) at.fail("must be in [4, 1000000] (excitation length, frames)");
+               samples = static_cast<int>(n);
+             });
     v.number("deviation", deviation, Range{0, 1}, "m: sigma of each spectral amplitude as a fraction of its mean");
     v.integer("seed", seed, at_least(0), "the motion's random streams", {.says_integer = false, .absent = "the config's seed"});
     v.custom({.key = "groups", .type = OptionType::Integer, .default_value = Json(), .range = Range{1, 10000},
