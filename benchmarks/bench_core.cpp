@@ -21,10 +21,10 @@ static double covered_pixels(const bench::Workload& w) {
 static void BM_W1_RenderAndScore(benchmark::State& state) {
   const auto w = bench::w1();
   MeanAbsDifference objective(w.guide, w.shapes);
-  Scratch scratch;
+  const auto scratch = objective.make_scratch();
   double z = 0;
   for (auto _ : state) {
-    z = objective.evaluate(w.pattern, scratch);
+    z = objective.evaluate(w.pattern, *scratch);
     benchmark::DoNotOptimize(z);
   }
   const double px = covered_pixels(w);

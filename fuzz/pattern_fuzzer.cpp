@@ -81,8 +81,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     lp::Image guide(p.width, p.height, 1);
     for (std::size_t i = 0; i < guide.data.size(); ++i) guide.data[i] = static_cast<float>(i % 7) / 6.0f;
     const lp::MeanAbsDifference objective(guide, shapes);
-    lp::Scratch scratch;
-    const double z = objective.evaluate(p, scratch);
+    const double z = objective.evaluate(p);
     if (!(z >= 0.0 && z <= 1.0)) lp::fuzz::unexpected_exception("bad z", "the objective left [0, 1]");
 
     lp::FrameRenderer renderer;

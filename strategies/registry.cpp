@@ -3,6 +3,7 @@
 #include "framework/core/error.h"
 #include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/cell_heuristic/cell_heuristic.h"
+#include "strategies/local_search/local_search.h"
 #include "strategies/random_search/random_search.h"
 #include "strategies/simulated_annealing/simulated_annealing.h"
 
@@ -30,6 +31,10 @@ const std::vector<Entry>& entries() {
       {"simulated_annealing",
        [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
          return std::make_unique<SimulatedAnnealing>(SimulatedAnnealing::Options::from_json(j, src, ptr));
+       }},
+      {"local_search",
+       [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {
+         return std::make_unique<LocalSearch>(LocalSearch::Options::from_json(j, src, ptr));
        }},
       {"ceres_refine",
        [](const Json& j, const std::string& src, const std::string& ptr) -> std::unique_ptr<Strategy> {

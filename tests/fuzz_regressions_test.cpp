@@ -77,8 +77,7 @@ void replay_pattern(const std::string& bytes) {
       ASSERT_TRUE(y >= 0 && y < p.height && x0 >= 0 && x1 <= p.width && x0 < x1);
     });
   const MeanAbsDifference objective(Image(p.width, p.height, 1, 0.5f), shapes);
-  Scratch scratch;
-  const double z = objective.evaluate(p, scratch);
+  const double z = objective.evaluate(p);
   EXPECT_TRUE(z >= 0.0 && z <= 1.0);
   FrameRenderer renderer;
   Image frame;

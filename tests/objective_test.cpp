@@ -7,6 +7,7 @@
 #include "framework/core/rng.h"
 #include "framework/objective/difference_map.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/mean_abs_state.h"
 #include "tests/support/random_pattern.h"
 
 namespace lp {
@@ -25,13 +26,13 @@ TEST(Objective, FusedZEqualsBruteForce) {
     const Image guide = random_guide(97, 61, seed);
     const Pattern p = test::random_pattern(97, 61, 40 * static_cast<int>(seed), 2, 30, seed);
     MeanAbsDifference obj(guide, shapes);
-    Scratch s;
-    const double z = obj.evaluate(p, s);
+    const auto s = obj.make_scratch();
+    const double z = obj.evaluate(p, *s);
     RasterScratch rs;
     const double brute = mean_abs_difference(guide, render_mask(p, shapes, rs));
     EXPECT_NEAR(z, brute, 1e-6) << "seed " << seed;
     // Reusing the scratch (epoch stamps) gives the same value, and so does a second pattern after it.
-    EXPECT_EQ(obj.evaluate(p, s), z);
+    EXPECT_EQ(obj.evaluate(p, *s), z);
   }
 }
 
@@ -42,9 +43,9 @@ TEST(Objective, EpochWrapKeepsScores) {
   const Image guide = random_guide(61, 47, 9);
   MeanAbsDifference obj(guide, shapes);
   const Pattern a = test::random_pattern(61, 47, 30, 3, 20, 1), b = test::random_pattern(61, 47, 30, 3, 20, 2);
-  Scratch fresh;
+  MeanAbsScratch fresh;
   const double za = obj.evaluate(a, fresh), zb = obj.evaluate(b, fresh);
-  Scratch s;
+  MeanAbsScratch s;
   obj.evaluate(a, s);
   s.epoch = 65533;
   for (int i = 0; i < 6; ++i) {
@@ -63,14 +64,13 @@ TEST(Objective, EmptyPatternScoresTheGuideMeanAndFullCoverScoresItsComplement) {
   p.height = 40;
   p.shapes = {"builtin:square"};
   MeanAbsDifference obj(guide, load_shapes(p.shapes));
-  Scratch s;
-  EXPECT_NEAR(obj.evaluate(p, s), mean, 1e-9);
+  EXPECT_NEAR(obj.evaluate(p), mean, 1e-5);  // the guide in units of 1/65535: half a unit per pixel at most
   Instance big;
   big.x = 25;
   big.y = 20;
   big.scale = 200;
   p.instances = {big, big};  // overlapping: still white, not more than white
-  EXPECT_NEAR(obj.evaluate(p, s), 1.0 - mean, 1e-6);
+  EXPECT_NEAR(obj.evaluate(p), 1.0 - mean, 1e-5);
 }
 
 TEST(Objective, CellIndicesEqualBruteForceMeans) {

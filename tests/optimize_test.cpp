@@ -16,6 +16,15 @@
 namespace lp {
 namespace {
 
+// Candidate k of `iteration` as a whole pattern (proposers write changes of the reference).
+Pattern proposed(const Proposer& p, const Pattern& reference, std::int64_t iteration, int k) {
+  ChangeSet c;
+  p.propose(reference, iteration, k, c);
+  Pattern out;
+  apply_change(reference, c, out);
+  return out;
+}
+
 using test::empty_frame;
 using test::same_bits;
 using test::same_pattern;
@@ -53,8 +62,7 @@ TEST(StochasticLoop, ReferenceZNeverRisesAndImproves) {
   // The pattern handed back is the one whose z was reported.
   const Image guide = soft_guide(128, 128);
   MeanAbsDifference objective(guide, test::builtin_shapes());
-  Scratch s;
-  EXPECT_EQ(objective.evaluate(o.pattern, s), o.summary.z_final);
+  EXPECT_EQ(objective.evaluate(o.pattern), o.summary.z_final);
 }
 
 TEST(StochasticLoop, StopsAtZ0AndOnInterrupt) {
@@ -94,13 +102,14 @@ TEST(CellHeuristic, CreatesOnlyInTheCellThatNeedsLight) {
   const ShapeSet shapes = test::builtin_shapes();
   CellHeuristic::Options o;  // cell_size 32
   o.offset_sigma = 0;
-  CellHeuristicProposer proposer(o, guide, shapes, 3);
+  const MeanAbsDifference proposer_objective(guide, shapes);
+  CellHeuristicProposer proposer(o, proposer_objective, static_cast<int>(shapes.size()), 3);
   Pattern ref = empty_frame(128, 128);
-  proposer.prepare(ref, 0.0);
+  proposer.prepare(ref, 0.0, nullptr);
   EXPECT_DOUBLE_EQ(proposer.cells().lattice[2 * 4 + 1], 1.0);
   Pattern out = ref;
   for (int k = 0; k < 50; ++k) {
-    proposer.propose(ref, 0, k, out);
+    out = proposed(proposer, ref, 0, k);
     ASSERT_EQ(out.instances.size(), 1u);  // p_cre = 1 there, 0 everywhere else
     const Instance& in = out.instances[0];
     EXPECT_GE(in.x, 32);
@@ -117,13 +126,14 @@ TEST(CellHeuristic, CreationRateFollowsPCre) {
   CellHeuristic::Options o;
   o.cell_size = 64;
   const ShapeSet shapes = test::builtin_shapes();
-  CellHeuristicProposer proposer(o, guide, shapes, 5);
+  const MeanAbsDifference proposer_objective(guide, shapes);
+  CellHeuristicProposer proposer(o, proposer_objective, static_cast<int>(shapes.size()), 5);
   Pattern ref = empty_frame(64, 64), out = ref;
-  proposer.prepare(ref, 0.0);
+  proposer.prepare(ref, 0.0, nullptr);
   int created = 0;
   const int n = 2000;
   for (int k = 0; k < n; ++k) {
-    proposer.propose(ref, 1, k, out);
+    out = proposed(proposer, ref, 1, k);
     created += static_cast<int>(out.instances.size());
   }
   EXPECT_NEAR(created / double(n), 0.5, 0.05);
@@ -141,12 +151,13 @@ TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
   sq.y = 40;
   sq.scale = 20;
   ref.instances.push_back(sq);
-  CellHeuristicProposer black(o, guide, shapes, 1);
-  black.prepare(ref, 0.0);
+  const MeanAbsDifference black_objective(guide, shapes);
+  CellHeuristicProposer black(o, black_objective, static_cast<int>(shapes.size()), 1);
+  black.prepare(ref, 0.0, nullptr);
   EXPECT_DOUBLE_EQ(black.cells().instance[0], -1.0);
   Pattern out = ref;
   for (int k = 0; k < 20; ++k) {
-    black.propose(ref, 0, k, out);
+    out = proposed(black, ref, 0, k);
     EXPECT_TRUE(out.instances.empty());
   }
   // Grey guide: the covered cell has g = 0.5 - 1 = -0.5, above lambda_del = -0.6 (kept) and below lambda_rec
@@ -154,10 +165,11 @@ TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
   Image grey(128, 128, 1, 0.5f);
   o.lambda_del = -0.6;
   o.lambda_cre = 0.99;
-  CellHeuristicProposer half(o, grey, shapes, 1);
-  half.prepare(ref, 0.0);
+  const MeanAbsDifference half_objective(grey, shapes);
+  CellHeuristicProposer half(o, half_objective, static_cast<int>(shapes.size()), 1);
+  half.prepare(ref, 0.0, nullptr);
   for (int k = 0; k < 20; ++k) {
-    half.propose(ref, 0, k, out);
+    out = proposed(half, ref, 0, k);
     ASSERT_EQ(out.instances.size(), 1u);
     EXPECT_LE(out.instances[0].scale, sq.scale);
   }
@@ -168,11 +180,12 @@ TEST(CellHeuristic, DeletesShrinksAndGrowsByInstanceCell) {
   c.shape = 2;
   ref2.instances.push_back(c);
   o.max_instances = 1;  // the white lattice cells would create: the cap stops them
-  CellHeuristicProposer grow(o, white, shapes, 1);
-  grow.prepare(ref2, 0.0);
+  const MeanAbsDifference grow_objective(white, shapes);
+  CellHeuristicProposer grow(o, grow_objective, static_cast<int>(shapes.size()), 1);
+  grow.prepare(ref2, 0.0, nullptr);
   EXPECT_GT(grow.cells().instance[0], o.lambda_inc);
   for (int k = 0; k < 20; ++k) {
-    grow.propose(ref2, 0, k, out);
+    out = proposed(grow, ref2, 0, k);
     ASSERT_EQ(out.instances.size(), 1u);
     EXPECT_GE(out.instances[0].scale, c.scale);
   }
@@ -184,13 +197,14 @@ TEST(CellHeuristic, HeuristicsAreComputedOncePerReference) {
   const ShapeSet shapes = test::builtin_shapes();
   CellHeuristic strategy({});
   const Pattern ref = strategy.random_start(empty_frame(96, 96), 3, 9);
-  CellHeuristicProposer p(strategy.options(), guide, shapes, 9);
-  p.prepare(ref, 0.0);
+  const MeanAbsDifference p_objective(guide, shapes);
+  CellHeuristicProposer p(strategy.options(), p_objective, static_cast<int>(shapes.size()), 9);
+  p.prepare(ref, 0.0, nullptr);
   Pattern a = ref, b = ref;
-  p.propose(ref, 4, 2, a);
-  p.propose(ref, 4, 2, b);
+  a = proposed(p, ref, 4, 2);
+  b = proposed(p, ref, 4, 2);
   EXPECT_TRUE(same_pattern(a, b));
-  p.propose(ref, 5, 2, b);
+  b = proposed(p, ref, 5, 2);
   EXPECT_FALSE(same_pattern(a, b));
 }
 

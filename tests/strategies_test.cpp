@@ -55,8 +55,7 @@ TEST_P(EveryStrategy, SameSeedIsBitIdenticalAtOneAndTwoThreads) {
   EXPECT_LT(one.summary.z_final, one.summary.z_initial);
   // The pattern handed back is the one whose z was reported.
   MeanAbsDifference objective(blob(96, 96), test::builtin_shapes());
-  Scratch s;
-  EXPECT_EQ(objective.evaluate(one.pattern, s), one.summary.z_final);
+  EXPECT_EQ(objective.evaluate(one.pattern), one.summary.z_final);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -138,15 +137,14 @@ TEST(CeresRefine, RecoversScalesShrunkByTwentyPercent) {
   MeanAbsDifference objective(t.guide, t.shapes);
   Pattern shrunk = t.pattern;
   for (auto& in : shrunk.instances) in.scale *= 0.8;
-  Scratch s;
-  const double z_shrunk = objective.evaluate(shrunk, s);
+  const double z_shrunk = objective.evaluate(shrunk);
   CeresRefine refine(CeresRefine::Options::from_json(Json::object(), "t", "/strategy"));
   Log log;
   Pattern p = shrunk;
   const RunSummary r = refine.run(Problem{objective, t.guide, t.shapes, 1}, p, Budget{}, {&log});
   EXPECT_EQ(r.z_initial, z_shrunk);
   EXPECT_LT(r.z_final, 0.5 * z_shrunk) << "z " << z_shrunk << " -> " << r.z_final;
-  EXPECT_EQ(objective.evaluate(p, s), r.z_final);
+  EXPECT_EQ(objective.evaluate(p), r.z_final);
   double err = 0;
   for (std::size_t i = 0; i < p.instances.size(); ++i) err += std::abs(p.instances[i].scale / t.pattern.instances[i].scale - 1);
   // From 20% off to within 10% on average: overlapped instances' scales are barely observable.
@@ -161,13 +159,12 @@ TEST(CeresRefine, NeverReturnsAHigherZThanItsInput) {
     const Image guide = blob(128, 128);
     MeanAbsDifference objective(guide, shapes);
     Pattern p = test::random_pattern(128, 128, 30, 6, 30, seed);
-    Scratch s;
-    const double z_in = objective.evaluate(p, s);
+    const double z_in = objective.evaluate(p);
     CeresRefine refine(CeresRefine::Options::from_json(Json::parse(R"({"refine_offsets": true, "solver": {"max_num_iterations": 5}})"),
                                                        "t", "/strategy"));
     const RunSummary r = refine.run(Problem{objective, guide, shapes, 1}, p, Budget{}, {});
     EXPECT_LE(r.z_final, z_in);
-    EXPECT_EQ(objective.evaluate(p, s), r.z_final);
+    EXPECT_EQ(objective.evaluate(p), r.z_final);
   }
 }
 

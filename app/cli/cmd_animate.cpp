@@ -207,8 +207,7 @@ int cmd_animate(int argc, char** argv, int first) {
   int with_guide = 0;
   for (std::size_t k = 0; k < nl; ++k) {
     if (!fidelity[k]) continue;
-    Scratch scratch;
-    z_static[k] = fidelity[k]->evaluate(in.layers[k].pattern, scratch);
+    z_static[k] = fidelity[k]->evaluate(in.layers[k].pattern);
     z_static_mean += z_static[k];
     ++with_guide;
   }

@@ -23,7 +23,7 @@
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/optimize/config.h"
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
@@ -104,6 +104,7 @@ struct Layer {
   std::unique_ptr<Pipeline> strategy;
   Image guide;
   ShapeSet shapes;
+  std::unique_ptr<Objective> objective;
   Pattern pattern;
   fs::path pattern_out;
 };
@@ -118,7 +119,7 @@ RunSummary optimize_layer(Layer& l, const RunMetadata& meta, const fs::path& out
   budget.max_iterations = l.cfg.stop.max_iterations;
   budget.max_evaluations = l.cfg.stop.max_evaluations;
   budget.interrupt = &stop_flag();
-  MeanAbsDifference objective(l.guide, l.shapes);
+  const Objective& objective = *l.objective;
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
   ProgressObserver progress(stderr, terminal, budget);
   std::optional<PreviewObserver> preview;
@@ -229,6 +230,8 @@ int cmd_optimize(int argc, char** argv, int first) {
     l.shapes = load_shapes(l.cfg.shapes);
     for (const auto& s : l.shapes)
       for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
+    check_objective(*l.strategy, *l.objective, l.cfg.source);
   }
 
   const int threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
@@ -243,6 +246,9 @@ int cmd_optimize(int argc, char** argv, int first) {
   scene_meta.threads = threads;
   scene_meta.width = width;
   scene_meta.height = height;
+  scene_meta.objective = layers.front().objective->name();
+  scene_meta.z_lower_bound = 0.0;
+  for (const Layer& l : layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(layers.size());
 
   if (force) {
     std::error_code ec;
@@ -271,6 +277,8 @@ int cmd_optimize(int argc, char** argv, int first) {
       meta.candidates = l.strategy->candidates();
       meta.shapes = l.cfg.shapes;
       meta.layout = l.strategy->layout();
+      meta.objective = l.objective->name();
+      meta.z_lower_bound = l.objective->lower_bound();
       if (layered) meta.layer_name = l.name;
       l.pattern.width = width;
       l.pattern.height = height;

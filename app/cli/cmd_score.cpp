@@ -36,9 +36,9 @@ int cmd_score(int argc, char** argv, int first) {
   const Image guide = load_guide(args.get("guide"), pattern.width, pattern.height, read_guide_options(args));
 
   MeanAbsDifference objective(guide, shapes);
-  Scratch scratch;
-  const double z = objective.evaluate(pattern, scratch);
-  const auto mask = render_mask(pattern, shapes, scratch.raster);
+  const double z = objective.evaluate(pattern);
+  RasterScratch raster;
+  const auto mask = render_mask(pattern, shapes, raster);
   DifferenceMap map;
   map.compute(guide, mask);
   const CellIndices cells = compute_cell_indices(map, pattern, static_cast<int>(cell));

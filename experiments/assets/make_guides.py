@@ -4,6 +4,9 @@
 strokes.png  a lighting plan of a few bold, soft brush strokes, like the paper's Figure 3(b)
 foliage.png  a foliage-shadow plan like the paper's Figure 7(c): light falls through a canopy
              onto the ground, with a bright clearing in the middle (grey = how much light)
+shapes.png   another kind of drawing: hard-edged white shapes (a disc, a ring, a bar, a star)
+             and thin lines from 1 to 6 pixels wide on black, antialiased; thin and light strokes
+             are where defaults tuned to soft plans leave gaps
 """
 import numpy as np
 import matplotlib
@@ -53,6 +56,27 @@ def foliage():
     return np.clip(blur(img, 9.0), 0, 1)
 
 
+def shapes():
+    h, w = 384, 512
+    ss = 4  # supersampled, then box-filtered: antialiased edges
+    yy, xx = np.mgrid[0 : h * ss, 0 : w * ss] / ss
+    img = np.zeros((h * ss, w * ss))
+    img[(xx - 110) ** 2 + (yy - 110) ** 2 <= 70**2] = 1.0  # disc
+    r = np.hypot(xx - 400, yy - 120)
+    img[(r >= 45) & (r <= 75)] = 1.0  # ring
+    img[(xx >= 60) & (xx <= 260) & (yy >= 250) & (yy <= 300)] = 1.0  # bar
+    a = np.arctan2(yy - 300, xx - 400)
+    star_r = 70 * (0.55 + 0.45 * np.cos(5 * a))
+    img[np.hypot(xx - 400, yy - 300) <= star_r] = 1.0  # star
+    for k, width in enumerate([1, 2, 3, 4, 6]):  # thin lines, slanted
+        x0 = 185 + 25 * k
+        d = np.abs((xx - x0) - 0.2 * (yy - 30)) / np.hypot(1, 0.2)
+        img[(d <= width / 2) & (yy >= 30) & (yy <= 220)] = 1.0
+    img[(np.abs(yy - 350) <= 1) & (xx >= 40) & (xx <= 300)] = 0.8  # a light thin line
+    return img.reshape(h, ss, w, ss).mean(axis=(1, 3))
+
+
 if __name__ == "__main__":
+    mpimg.imsave("shapes.png", shapes(), cmap="gray", vmin=0, vmax=1)
     mpimg.imsave("strokes.png", strokes(), cmap="gray", vmin=0, vmax=1)
     mpimg.imsave("foliage.png", foliage(), cmap="gray", vmin=0, vmax=1)

@@ -67,7 +67,13 @@ AnimationResult run_animation(const AnimationJob& job) {
     slots.back()->poses.resize(nl);
     slots.back()->z.assign(nl, 0.0);
   }
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  // Each frame's z is scored by whichever thread runs it: per-thread scratches of the first
+  // layer's objective (every layer's is a MeanAbsDifference, whose scratch fits any of them).
+  const Objective* any_objective = nullptr;
+  for (const auto& l : job.layers)
+    if (l.fidelity) any_objective = l.fidelity;
+  tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch(
+      [&] { return any_objective ? any_objective->make_scratch() : nullptr; });
   if (any_fidelity) result.z.reserve(static_cast<std::size_t>(std::min<long long>(job.frames, 1 << 20)));
   long long next = 0;
 
@@ -104,7 +110,7 @@ AnimationResult run_animation(const AnimationJob& job) {
   });
   auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) {
     for (std::size_t k = 0; k < nl; ++k)
-      if (job.layers[k].fidelity) s->z[k] = job.layers[k].fidelity->evaluate(s->poses[k], scratch.local());
+      if (job.layers[k].fidelity) s->z[k] = job.layers[k].fidelity->evaluate(s->poses[k], *scratch.local());
     if (job.sequence) job.sequence->write(s->index, s->frame);
     if (job.video) to_rgb8(s->frame, s->rgb);
     return s;

@@ -10,6 +10,8 @@ namespace lp {
 // "size":      [width, height] or omitted (the guide fitted within 512)   (framework/optimize)
 // "shapes":    ["builtin:circle", "leaf.glb", ...]                        (framework/optimize)
 // "seed", "threads"                                                       (framework/optimize)
+// "objective": {"type": "mean_abs"} (the default) or {"type": "density", "sigma"}
+//                                                       (framework/objective/objective_registry.h)
 // "strategy":  {"type": "cell_heuristic", ...} or a list of stages       (strategies/)
 // "stop":      {"z0", "max_seconds", "max_iterations", "max_evaluations"} (framework/optimize)
 // "track":     {"pattern_every", "preview", "preview_every_s"}           (framework/track)
@@ -22,7 +24,7 @@ namespace lp {
 // "export":    DCC export settings                                        (framework/export)
 // "metadata":  free-form, never read
 inline constexpr std::initializer_list<const char*> kConfigSections = {
-    "guide", "size", "shapes", "seed", "threads", "strategy", "stop", "track",
+    "guide", "size", "shapes", "seed", "threads", "objective", "strategy", "stop", "track",
     "animation", "frames", "blur", "layers", "export", "metadata"};
 
 }  // namespace lp

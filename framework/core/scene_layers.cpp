@@ -10,7 +10,7 @@ namespace lp {
 
 namespace {
 
-constexpr const char* kLayerKeys[] = {"name", "guide", "shapes", "seed", "strategy", "stop",
+constexpr const char* kLayerKeys[] = {"name", "guide", "shapes", "seed", "objective", "strategy", "stop",
                                       "track", "animation", "frames", "blur"};
 constexpr const char* kLayerFrameKeys[] = {"palette", "color_range", "foreground", "opacity", "blend"};
 constexpr const char* kColouring[] = {"palette", "color_range", "foreground"};

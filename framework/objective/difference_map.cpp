@@ -152,6 +152,26 @@ void DifferenceMap::compute(const Image& guide, const std::vector<std::uint8_t>&
   z_ = abs_sum / (static_cast<double>(width_) * height_);
 }
 
+void DifferenceMap::compute(int width, int height, const std::vector<double>& residual, double z) {
+  if (residual.size() != static_cast<std::size_t>(width) * height)
+    throw std::invalid_argument("DifferenceMap: residual size differs from width x height");
+  width_ = width;
+  height_ = height;
+  const std::size_t stride = static_cast<std::size_t>(width_) + 1;
+  table_.assign(stride * (height_ + 1), 0.0);
+  for (int y = 0; y < height_; ++y) {
+    const double* r = residual.data() + static_cast<std::size_t>(y) * width_;
+    const double* above = table_.data() + static_cast<std::size_t>(y) * stride;
+    double* here = table_.data() + static_cast<std::size_t>(y + 1) * stride;
+    double run = 0.0;
+    for (int x = 0; x < width_; ++x) {
+      run += r[x];
+      here[x + 1] = above[x + 1] + run;
+    }
+  }
+  z_ = z;
+}
+
 double DifferenceMap::sum(int x0, int y0, int x1, int y1) const {
   x0 = std::clamp(x0, 0, width_);
   x1 = std::clamp(x1, 0, width_);

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "framework/image/image.h"
-#include "framework/objective/objective.h"
+#include "framework/objective/instance_spans.h"
 #include "framework/pattern/pattern.h"
 #include "framework/render/raster.h"
 #include "framework/shape/shape.h"
@@ -17,6 +17,9 @@ class DifferenceMap {
  public:
   // R from a guide and a binary mask of the same size.
   void compute(const Image& guide, const std::vector<std::uint8_t>& mask);
+  // R given per pixel (row-major, width x height), for objectives whose target and render are not
+  // the guide and the binary mask (density: both blurred). z is the objective's value.
+  void compute(int width, int height, const std::vector<double>& residual, double z);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -52,7 +55,7 @@ CellIndices compute_cell_indices(const DifferenceMap& map, const Pattern& patter
 // a call allocates nothing once the image size and instance count have been seen.
 struct CellScratch {
   RasterScratch raster;
-  std::vector<Scratch::Span> spans;  // one instance's spans
+  std::vector<PixelSpan> spans;  // one instance's spans
   std::vector<std::uint64_t> mask;  // binary render, one bit per pixel, rows of (w + 63) / 64 + 1
                                     // words; all zero between calls (rows are cleared as swept)
   bool mask_clean = false;          // false until a call has swept (and so cleared) every row

@@ -1,35 +1,97 @@
 #pragma once
-// What a search minimises. Objectives are const and hold no per-call state, so one instance
-// serves every thread; per-thread buffers live in Scratch.
+// What a search minimises (the interface alone; implementations: mean_abs_difference.h,
+// density.h; made by name in objective_registry.h).
+//
+// An objective is const once made, so one instance serves every thread; per-thread working
+// memory is an ObjectiveScratch the objective makes for itself. Three capabilities beyond
+// evaluate(), each optional:
+// - Incremental evaluation: a ReferenceState records the current reference solution (for
+//   mean_abs, a per-pixel coverage count), and evaluate_change() scores the reference with a
+//   ChangeSet applied in time proportional to the changed instances' pixels. It must equal
+//   evaluate() of the changed pattern exactly (bit for bit), so a strategy may pick either path
+//   per candidate without changing its results.
+// - A difference image R = target - render (the paper's Section 4.1), read by the heuristics as
+//   cell indices g = mean R over cells, and as residual tiles kept up to date in the state.
+// - A lower bound: the best value any binary render can reach (z_LB), for reporting z / z_LB.
 #include <cstdint>
 #include <memory>
-#include <vector>
+#include <string>
 
+#include "framework/objective/change_set.h"
 #include "framework/pattern/pattern.h"
-#include "framework/render/raster.h"
 
 namespace lp {
 
-// Per-thread working memory for evaluations: allocated once, reused for every candidate.
-struct Scratch {
-  RasterScratch raster;
-  // "Covered in evaluation number epoch" per pixel. 16 bits: half the memory traffic of 32, for
-  // one clear of the buffer every 65,535 evaluations.
-  std::vector<std::uint16_t> stamp;
-  std::uint16_t epoch = 0;
-  struct Span {
-    int y, x0, x1;
-  };
-  std::vector<Span> spans;  // one instance's spans, between rasterizing and summing them
+struct CellIndices;
+struct ResidualTiles;
+
+class ObjectiveScratch {
+ public:
+  virtual ~ObjectiveScratch() = default;
+};
+
+// The objective's record of one reference pattern. `z` is that pattern's value.
+class ReferenceState {
+ public:
+  virtual ~ReferenceState() = default;
+  double z = 0.0;
+};
+
+// The pixels a change may touch: the union of its instances' pixel bounds, [x0, x1) x [y0, y1).
+struct Footprint {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+  bool intersects(const Footprint& o) const {
+    return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+  }
+  void unite(const Footprint& o) {
+    if (o.empty()) return;
+    if (empty()) {
+      *this = o;
+      return;
+    }
+    x0 = x0 < o.x0 ? x0 : o.x0, y0 = y0 < o.y0 ? y0 : o.y0;
+    x1 = x1 > o.x1 ? x1 : o.x1, y1 = y1 > o.y1 ? y1 : o.y1;
+  }
 };
 
 class Objective {
  public:
   virtual ~Objective() = default;
-  // Lower is better, in [0, 1].
-  virtual double evaluate(const Pattern& pattern, Scratch& scratch) const = 0;
+  virtual std::string name() const = 0;  // its registry type, e.g. "mean_abs"
   virtual int width() const = 0;
   virtual int height() const = 0;
+
+  virtual std::unique_ptr<ObjectiveScratch> make_scratch() const = 0;
+  // Lower is better, in [0, 1]. `scratch` is this objective's, used by one thread at a time.
+  virtual double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const = 0;
+  // evaluate() with a scratch of its own: for one-off scores, not for loops.
+  double evaluate(const Pattern& pattern) const { return evaluate(pattern, *make_scratch()); }
+
+  // The lowest value any binary render can reach; NaN when the objective cannot say.
+  virtual double lower_bound() const = 0;
+
+  // -- Incremental evaluation (optional: supports_changes() false means none of these is called).
+  virtual bool supports_changes() const { return false; }
+  virtual std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const;
+  // z of apply_change(reference, change), reading `state` (which records `reference`) without
+  // changing it: many threads call this at once on one state. `touched`, if given, receives the
+  // change's footprint.
+  virtual double evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                 ObjectiveScratch& scratch, Footprint* touched = nullptr) const;
+  // Moves `state` from `reference` to apply_change(reference, change); state.z becomes its value.
+  virtual void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                            ObjectiveScratch& scratch) const;
+
+  // -- The difference image R (optional).
+  virtual bool has_residual() const { return false; }
+  // The paper's cell indices of `pattern`: g = mean of R over each cell of a lattice of
+  // cell_size squares and over each instance's cell (a square of side scale x
+  // instance_cell_factor); see difference_map.h.
+  virtual void cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
+                            ObjectiveScratch& scratch, CellIndices& out) const;
+  // Sums of R over fixed tiles of the image, kept up to date by apply_change(); nullptr if none.
+  virtual const ResidualTiles* residual_tiles(const ReferenceState& /*state*/) const { return nullptr; }
 };
 
 }  // namespace lp

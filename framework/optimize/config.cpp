@@ -155,6 +155,7 @@ RunConfig read_run_config(const Json& doc, const std::string& source, const fs::
   const long long threads = root.integer("threads", 0);
   if (threads < 0 || threads > 1024) root.fail("threads", "must be an integer in [0, 1024] (0: every core)");
   c.threads = static_cast<int>(threads);
+  if (const Json* o = root.find("objective")) c.objective = read_objective(*o, source, "/objective");
   if (const Json* s = root.find("strategy")) {
     if (!s->is_object() && !s->is_array())
       root.fail("strategy", "must be an object {\"type\": ..., ...} or a list of them (a pipeline)");

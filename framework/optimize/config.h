@@ -7,6 +7,7 @@
 //   "shapes":   ["builtin:triangle", "builtin:square", "builtin:circle"] (the default; or glTF paths)
 //   "seed":     1                      every random number derives from it
 //   "threads":  0                      0: every core
+//   "objective": {"type": "mean_abs"}  what is minimised (framework/objective/objective_registry.h)
 //   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
 //               or a list of such blocks run one after another (strategies/pipeline/pipeline.cpp)
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
@@ -23,6 +24,7 @@
 
 #include "framework/core/json_reader.h"
 #include "framework/image/guide.h"
+#include "framework/objective/objective_registry.h"
 
 namespace lp {
 
@@ -49,6 +51,7 @@ struct RunConfig {
   std::vector<std::string> shapes;  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
+  ObjectiveConfig objective;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
   StopOptions stop;
   TrackOptions track;

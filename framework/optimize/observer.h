@@ -2,6 +2,7 @@
 // Watchers of a run (like ensmallen callbacks, Ceres IterationCallback): told when it begins,
 // after every iteration, and when it ends; any of them may ask it to stop.
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,6 +43,7 @@ struct RunInfo {
   std::uint64_t seed = 0;
   double z_initial = 0.0;
   std::int64_t instances_initial = 0;
+  double z_lower_bound = std::numeric_limits<double>::quiet_NaN();  // the objective's (NaN: unknown)
 };
 
 // One iteration, as one row of the run file's /iterations tables.

@@ -5,6 +5,12 @@
 // A strategy supplies only what differs: heuristics for a new reference, how candidate k of
 // iteration i is made, and the accept rule.
 //
+// A candidate is a ChangeSet of the reference (objective/change_set.h). When the objective
+// scores changes incrementally and a candidate changes few instances, the loop scores it from
+// the changed instances alone; otherwise it builds the whole candidate pattern and evaluates
+// that. Both give the same value bit for bit (objective.h), so the choice, made per candidate,
+// never changes a result.
+//
 // Determinism: propose() must depend only on (reference, prepared state, seed, iteration, k),
 // never on the thread or the order candidates run in; then z curves and the final pattern are
 // bit-identical for any thread count.
@@ -21,12 +27,13 @@ class Proposer {
  public:
   virtual ~Proposer() = default;
   // Called for the starting reference and after every accepted candidate, never on rejection:
-  // heuristics computed here are reused until the reference changes.
-  virtual void prepare(const Pattern& reference, double z_reference) = 0;
-  // Writes candidate k of `iteration` into `out`, which already has the reference's size and
-  // shapes and holds a stale candidate (reuse its capacity). Runs concurrently for distinct k,
-  // so it may only read shared state.
-  virtual void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const = 0;
+  // heuristics computed here are reused until the reference changes. `state` is the objective's
+  // record of the reference (residual tiles etc.), or nullptr when it keeps none.
+  virtual void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) = 0;
+  // Writes candidate k of `iteration` into `out` as a change of `reference` (`out` arrives
+  // cleared, its capacity kept). Runs concurrently for distinct k, so it may only read shared
+  // state.
+  virtual void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const = 0;
   // Whether the best candidate becomes the reference. The paper's rule: strictly better.
   // Called serially once per iteration, in order, so it may keep state (an annealing schedule).
   virtual bool accept(double z_best, double z_reference, std::int64_t /*iteration*/) { return z_best < z_reference; }
@@ -39,12 +46,25 @@ struct LoopSettings {
   int candidates = 12;
   std::uint64_t seed = 1;
   int columns = 0;  // extra per-iteration values the proposer fills (Strategy::columns())
+  // After an accepted best candidate, also accept every other strictly improving candidate whose
+  // footprint meets no accepted one's and that changes no instance an accepted one changes,
+  // taken in order of (z, k). Needs an objective that scores changes; ignored otherwise.
+  bool accept_disjoint = false;
+  std::int64_t max_instances = 0;  // several accepted changes together never exceed this (0: none)
+};
+
+// What the loop reports besides the observers' records.
+struct LoopTotals {
+  std::int64_t incremental = 0;  // candidates scored from their changes
+  std::int64_t full = 0;         // candidates evaluated whole
+  std::int64_t moves = 0;        // accepted candidates (more than one per iteration with accept_disjoint)
 };
 
 // Runs until a Budget rule or an observer stops it; `inout` starts as the reference and ends as
 // the best pattern seen. Evaluates with TBB in the calling arena (limit threads with
 // tbb::global_control or a task_arena around the call).
 RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
-                               Pattern& inout, const Budget& budget, const Observers& observers);
+                               Pattern& inout, const Budget& budget, const Observers& observers,
+                               LoopTotals* totals = nullptr);
 
 }  // namespace lp

@@ -15,6 +15,8 @@ struct Instance {
   std::array<double, 3> rotation{0.0, 0.0, 0.0};  // degrees about the model's x, y, z axes; rz turns in the image plane
   int shape = 0;                                   // index into Pattern::shapes
   std::array<float, 3> color{1.0f, 1.0f, 1.0f};   // linear-free display values in [0, 1]
+
+  bool operator==(const Instance&) const = default;
 };
 
 struct Pattern {

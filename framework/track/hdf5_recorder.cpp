@@ -68,6 +68,8 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
   h5::set_string_attribute(f, "library_versions", library_versions());
   h5::set_string_attribute(f, "host", meta.host);
   h5::set_int_attribute(f, "threads", meta.threads);
+  h5::set_string_attribute(f, "objective", meta.objective);
+  h5::set_double_attribute(f, "z_lower_bound", meta.z_lower_bound);
   h5::set_string_attribute(f, "start_time", meta.start_time);
   h5::set_string_attribute(f, "end_time", "");
   h5::set_string_attribute(f, "status", "running");

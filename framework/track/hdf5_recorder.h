@@ -15,6 +15,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -38,6 +39,9 @@ struct RunMetadata {
   std::string layer_name;  // a layer of a layered run: its "name" attribute
   std::uint64_t seed = 0;
   int threads = 0, candidates = 0, width = 0, height = 0;
+  // The objective and its z_LB (NaN when it has none); a layered root: the mean over its layers.
+  std::string objective = "mean_abs";
+  double z_lower_bound = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> shapes;
   RunLayout layout;  // extra columns and stages; no stages means one, named `strategy`
 };

@@ -14,10 +14,11 @@ void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   last_iteration_ = 0;
   last_evaluations_ = 1;
   window_accepted_ = 0;
+  z_lower_bound_ = info.z_lower_bound;
   if (!terminal_)
-    std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f with %lld instances\n", info.strategy.c_str(),
-                 info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
-                 static_cast<long long>(info.instances_initial));
+    std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f with %lld instances, z_LB = %.6f\n",
+                 info.strategy.c_str(), info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
+                 static_cast<long long>(info.instances_initial), info.z_lower_bound);
 }
 
 Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) {
@@ -35,9 +36,11 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   char when[32];
   if (left == std::numeric_limits<double>::infinity()) std::snprintf(when, sizeof when, "no limit");
   else std::snprintf(when, sizeof when, "%.0f s left", std::max(0.0, left));
-  std::fprintf(out_, "%siteration %lld  z %.6f  instances %d  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
-               terminal_ ? "\r" : "", static_cast<long long>(iterations), r.z_reference, r.instances, accept, eval_rate,
-               r.wall_s, when, terminal_ ? "\x1b[K" : "\n");
+  char ratio[32] = "";
+  if (z_lower_bound_ > 0.0) std::snprintf(ratio, sizeof ratio, " (%.3f z_LB)", r.z_reference / z_lower_bound_);
+  std::fprintf(out_, "%siteration %lld  z %.6f%s  instances %d  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
+               terminal_ ? "\r" : "", static_cast<long long>(iterations), r.z_reference, ratio, r.instances, accept,
+               eval_rate, r.wall_s, when, terminal_ ? "\x1b[K" : "\n");
   std::fflush(out_);
   printed_ = true;
   last_print_s_ = r.wall_s;

@@ -24,6 +24,7 @@ class ProgressObserver final : public Observer {
   double last_print_s_ = 0.0;
   std::int64_t last_iteration_ = 0, last_evaluations_ = 0, window_accepted_ = 0;
   bool printed_ = false;
+  double z_lower_bound_ = 0.0;  // NaN or <= 0: not shown
 };
 
 }  // namespace lp

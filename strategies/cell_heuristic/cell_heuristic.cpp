@@ -34,7 +34,8 @@
 #include <cmath>
 
 #include "framework/core/error.h"
-#include "framework/objective/mean_abs_difference.h"
+#include <stdexcept>
+
 #include "strategies/common/options.h"
 
 namespace lp {
@@ -82,12 +83,16 @@ void CellHeuristic::Options::validate(const std::string& source, const std::stri
   MoveOptions::validate(source, pointer);
 }
 
-CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& options, const Image& guide,
-                                             const ShapeSet& shapes, std::uint64_t seed)
-    : o_(options), perturbation_(options.perturbation()), guide_(guide), shapes_(shapes), seed_(seed) {}
+CellHeuristicProposer::CellHeuristicProposer(const CellHeuristic::Options& options, const Objective& objective,
+                                             int shape_count, std::uint64_t seed)
+    : o_(options), perturbation_(options.perturbation()), objective_(objective), scratch_(objective.make_scratch()),
+      shape_count_(shape_count), seed_(seed) {
+  if (!objective.has_residual())
+    throw std::invalid_argument("the cell heuristics need an objective with a difference image R");
+}
 
-void CellHeuristicProposer::prepare(const Pattern& reference, double) {
-  compute_cell_indices(guide_, reference, shapes_, o_.cell_size, o_.instance_cell_factor, cell_scratch_, cells_);
+void CellHeuristicProposer::prepare(const Pattern& reference, double, const ReferenceState*) {
+  objective_.cell_indices(reference, o_.cell_size, o_.instance_cell_factor, *scratch_, cells_);
   p_delete_.resize(cells_.instance.size());
   for (std::size_t i = 0; i < cells_.instance.size(); ++i) p_delete_[i] = delete_probability(cells_.instance[i], o_.lambda_del);
   creatable_.clear();
@@ -102,27 +107,34 @@ void CellHeuristicProposer::prepare(const Pattern& reference, double) {
 }
 
 Instance CellHeuristicProposer::random_instance(Stream& rng, double x0, double y0, double x1, double y1) const {
-  return lp::random_instance(rng, o_.range(), static_cast<int>(shapes_.size()), x0, y0, x1, y1);
+  return lp::random_instance(rng, o_.range(), shape_count_, x0, y0, x1, y1);
 }
 
-void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const {
+void CellHeuristicProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  out.instances.clear();
   const double w = reference.width, h = reference.height;
   const std::size_t n = reference.instances.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double g = cells_.instance[i];
-    if (p_delete_[i] > 0.0 && rng.uniform() < p_delete_[i]) continue;
-    Instance in = reference.instances[i];
+    if (p_delete_[i] > 0.0 && rng.uniform() < p_delete_[i]) {
+      out.removed.push_back(static_cast<std::int32_t>(i));
+      continue;
+    }
+    const Instance& ref = reference.instances[i];
+    Instance in = ref;
     if (g < o_.lambda_rec) in.scale *= 1.0 - o_.scale_step * rng.uniform();
     else if (g > o_.lambda_inc) in.scale *= 1.0 + o_.scale_step * rng.uniform();
     in.scale = std::clamp(in.scale, o_.scale_min, o_.scale_max);
     perturb_instance(in, rng, perturbation_, w, h);
-    out.instances.push_back(in);
+    if (in != ref) out.replaced.emplace_back(static_cast<std::int32_t>(i), in);
   }
+  std::size_t count = n - out.removed.size();
   for (const auto& c : creatable_) {
-    if (out.instances.size() >= static_cast<std::size_t>(o_.max_instances)) break;
-    if (rng.uniform() < c.p) out.instances.push_back(random_instance(rng, c.x0, c.y0, c.x1, c.y1));
+    if (count >= static_cast<std::size_t>(o_.max_instances)) break;
+    if (rng.uniform() < c.p) {
+      out.added.push_back(random_instance(rng, c.x0, c.y0, c.x1, c.y1));
+      ++count;
+    }
   }
 }
 
@@ -132,7 +144,7 @@ Pattern CellHeuristic::random_start(const Pattern& frame, int shape_count, std::
 
 RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   if (inout.instances.empty()) inout = random_start(inout, static_cast<int>(problem.shapes.size()), problem.seed);
-  CellHeuristicProposer proposer(options_, problem.guide, problem.shapes, problem.seed);
+  CellHeuristicProposer proposer(options_, problem.objective, static_cast<int>(problem.shapes.size()), problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);
 }

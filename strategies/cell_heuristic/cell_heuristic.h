@@ -4,6 +4,7 @@
 // whose instance cells have too much or too little, and perturbing every instance a little.
 // Options and their defaults are documented at the top of cell_heuristic.cpp.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,7 @@ class CellHeuristic final : public Strategy {
   explicit CellHeuristic(Options options) : options_(options) {}
   std::string name() const override { return "cell_heuristic"; }
   int candidates() const override { return options_.candidates; }
+  bool needs_residual() const override { return true; }
   const Options& options() const { return options_; }
   RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) override;
 
@@ -54,10 +56,11 @@ class CellHeuristic final : public Strategy {
 // The candidate generator, public so tests can check the rules on hand-made guides.
 class CellHeuristicProposer final : public Proposer {
  public:
-  CellHeuristicProposer(const CellHeuristic::Options& options, const Image& guide, const ShapeSet& shapes,
+  // `objective` must have a difference image (has_residual()): the heuristics read R from it.
+  CellHeuristicProposer(const CellHeuristic::Options& options, const Objective& objective, int shape_count,
                         std::uint64_t seed);
-  void prepare(const Pattern& reference, double z_reference) override;
-  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+  void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
   const CellIndices& cells() const { return cells_; }
   // A new instance inside [x0, x1) x [y0, y1), random rotation, scale and shape.
@@ -69,10 +72,10 @@ class CellHeuristicProposer final : public Proposer {
   };
   const CellHeuristic::Options& o_;
   Perturbation perturbation_;
-  const Image& guide_;
-  const ShapeSet& shapes_;
+  const Objective& objective_;
+  std::unique_ptr<ObjectiveScratch> scratch_;  // for the cell indices, computed serially in prepare()
+  int shape_count_;
   std::uint64_t seed_;
-  CellScratch cell_scratch_;
   CellIndices cells_;
   std::vector<double> p_delete_;     // per reference instance
   std::vector<Creatable> creatable_;  // lattice cells with g > lambda_cre

@@ -186,12 +186,13 @@ std::vector<LogSpec> CeresRefine::logs() const { return {{"ceres", kLogColumns}}
 
 RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const auto t0 = std::chrono::steady_clock::now();
-  Scratch scratch;
+  const auto scratch_owner = problem.objective.make_scratch();
+  ObjectiveScratch& scratch = *scratch_owner;
   const double z_in = problem.objective.evaluate(inout, scratch);
   const std::size_t n = inout.instances.size();
   RunSummary summary;
   summary.z_initial = z_in;
-  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n)}, inout);
+  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n), problem.objective.lower_bound()}, inout);
 
   SoftModel model = build_soft_model(inout, problem.shapes, problem.guide, options_.soft);
   std::vector<double> scale(n), s0(n), x0(n), y0(n), xy(2 * n);

@@ -105,6 +105,10 @@ Pipeline::Pipeline(std::vector<Stage> stages) : stages_(std::move(stages)) {
       if (std::find(columns_.begin(), columns_.end(), c) == columns_.end()) columns_.push_back(c);
 }
 
+bool Pipeline::needs_residual() const {
+  return std::any_of(stages_.begin(), stages_.end(), [](const Stage& s) { return s.strategy->needs_residual(); });
+}
+
 std::string Pipeline::name() const {
   std::string n;
   for (const auto& s : stages_) {

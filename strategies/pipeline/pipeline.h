@@ -32,6 +32,7 @@ class Pipeline final : public Strategy {
   std::string name() const override;  // the stages' names joined by "+"
   int candidates() const override;    // the widest stage's K
   std::vector<std::string> columns() const override { return columns_; }
+  bool needs_residual() const override;
   RunLayout layout() const;
   std::size_t size() const { return stages_.size(); }
   Strategy& stage(std::size_t k) { return *stages_[k].strategy; }

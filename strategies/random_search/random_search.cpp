@@ -58,22 +58,27 @@ void RandomSearch::Options::validate(const std::string& source, const std::strin
 RandomProposer::RandomProposer(const RandomSearch::Options& options, int shape_count, std::uint64_t seed)
     : o_(options), range_(options.range()), perturbation_(options.perturbation()), shape_count_(shape_count), seed_(seed) {}
 
-void RandomProposer::propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const {
+void RandomProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  out.instances.clear();
   const double w = reference.width, h = reference.height;
-  for (const Instance& ref : reference.instances) {
-    if (o_.delete_probability > 0.0 && rng.uniform() < o_.delete_probability) continue;
+  const std::size_t n = reference.instances.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (o_.delete_probability > 0.0 && rng.uniform() < o_.delete_probability) {
+      out.removed.push_back(static_cast<std::int32_t>(i));
+      continue;
+    }
+    const Instance& ref = reference.instances[i];
     Instance in = ref;
     in.scale = std::clamp(in.scale * (1.0 + o_.scale_step * (2.0 * rng.uniform() - 1.0)), o_.scale_min, o_.scale_max);
     perturb_instance(in, rng, perturbation_, w, h);
-    out.instances.push_back(in);
+    if (in != ref) out.replaced.emplace_back(static_cast<std::int32_t>(i), in);
   }
   const double whole = std::floor(o_.create_rate);
   int creations = static_cast<int>(whole);
   if (o_.create_rate > whole && rng.uniform() < o_.create_rate - whole) ++creations;
-  for (int c = 0; c < creations && out.instances.size() < static_cast<std::size_t>(o_.max_instances); ++c)
-    out.instances.push_back(random_instance(rng, range_, shape_count_, 0.0, 0.0, w, h));
+  std::size_t count = n - out.removed.size();
+  for (int c = 0; c < creations && count < static_cast<std::size_t>(o_.max_instances); ++c, ++count)
+    out.added.push_back(random_instance(rng, range_, shape_count_, 0.0, 0.0, w, h));
 }
 
 RunSummary RandomSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {

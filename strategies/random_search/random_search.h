@@ -40,8 +40,8 @@ class RandomSearch final : public Strategy {
 class RandomProposer final : public Proposer {
  public:
   RandomProposer(const RandomSearch::Options& options, int shape_count, std::uint64_t seed);
-  void prepare(const Pattern&, double) override {}
-  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+  void prepare(const Pattern&, double, const ReferenceState*) override {}
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
  private:
   const RandomSearch::Options& o_;

@@ -71,9 +71,7 @@ int SimulatedAnnealing::Options::candidates() const {
   return std::visit([](const auto& o) { return o.candidates; }, move_options);
 }
 
-namespace {
-
-AnnealingSchedule read_schedule(const Json* block, const std::string& source, const std::string& pointer) {
+AnnealingSchedule read_annealing_schedule(const Json* block, const std::string& source, const std::string& pointer) {
   AnnealingSchedule s;
   if (!block) return s;
   ObjectReader r(*block, source, pointer);
@@ -97,14 +95,12 @@ AnnealingSchedule read_schedule(const Json* block, const std::string& source, co
   return s;
 }
 
-}  // namespace
-
 SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& block, const std::string& source,
                                                                    const std::string& pointer) {
   ObjectReader r(block, source, pointer);
   Options o;
   const std::string moves = r.string("moves", "random");
-  o.schedule = read_schedule(r.find("schedule"), source, pointer_join(pointer, "schedule"));
+  o.schedule = read_annealing_schedule(r.find("schedule"), source, pointer_join(pointer, "schedule"));
   const Json rest = without_keys(block, {"moves", "schedule"});
   if (moves == "random") {
     o.moves = Moves::Random;
@@ -123,7 +119,7 @@ RunSummary SimulatedAnnealing::run(const Problem& problem, Pattern& inout, const
   std::unique_ptr<Proposer> moves;
   if (const auto* c = std::get_if<CellHeuristic::Options>(&options_.move_options)) {
     if (inout.instances.empty()) inout = random_start(inout, c->initial_count, c->range(), shape_count, problem.seed);
-    moves = std::make_unique<CellHeuristicProposer>(*c, problem.guide, problem.shapes, problem.seed);
+    moves = std::make_unique<CellHeuristicProposer>(*c, problem.objective, shape_count, problem.seed);
   } else {
     const auto& rs = std::get<RandomSearch::Options>(options_.move_options);
     if (inout.instances.empty()) inout = random_start(inout, rs.initial_count, rs.range(), shape_count, problem.seed);

@@ -33,6 +33,9 @@ struct AnnealingSchedule {
   double temperature(std::int64_t i) const;
 };
 
+// Reads a "schedule" block (nullptr: the defaults); InputErrors name `pointer`'s fields.
+AnnealingSchedule read_annealing_schedule(const Json* block, const std::string& source, const std::string& pointer);
+
 class SimulatedAnnealing final : public Strategy {
  public:
   struct Options {
@@ -48,6 +51,7 @@ class SimulatedAnnealing final : public Strategy {
   std::string name() const override { return "simulated_annealing"; }
   int candidates() const override { return options_.candidates(); }
   std::vector<std::string> columns() const override { return {"temperature"}; }
+  bool needs_residual() const override { return options_.moves == Options::Moves::CellHeuristic; }
   const Options& options() const { return options_; }
   RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) override;
 
@@ -60,8 +64,10 @@ class AnnealingProposer final : public Proposer {
  public:
   AnnealingProposer(Proposer& moves, const AnnealingSchedule& schedule, std::uint64_t seed)
       : moves_(moves), schedule_(schedule), seed_(seed), t0_(schedule.t0) {}
-  void prepare(const Pattern& reference, double z) override { moves_.prepare(reference, z); }
-  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override {
+  void prepare(const Pattern& reference, double z, const ReferenceState* state) override {
+    moves_.prepare(reference, z, state);
+  }
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override {
     moves_.propose(reference, iteration, k, out);
   }
   bool accept(double z_best, double z_reference, std::int64_t iteration) override;

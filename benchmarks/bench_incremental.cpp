@@ -1,0 +1,121 @@
+// Incremental evaluation and the local-move loop (issue 14): on W1 (512x512, 300 instances of
+// about 32 px), the score of a one-instance move from its pixels alone (target: at most 2 us
+// median on one core; a full evaluation, BM_W1_RenderAndScore, is ~244 us), with ns per touched
+// pixel; and local_search's candidate evaluations per second on 2 threads (target >= 1,000,000).
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <tbb/global_control.h>
+
+#include "benchmarks/workloads.h"
+#include "framework/core/rng.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/render/raster.h"
+#include "strategies/local_search/local_search.h"
+
+namespace lp {
+
+namespace {
+
+// 1024 one-instance moves of W1: an instance's centre moved by normal(0, 2) px and its rotation
+// by normal(0, 10) degrees; and the pixels each touches (old and new placement).
+std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels) {
+  std::vector<ChangeSet> moves(1024);
+  Stream rng(11, 0, 0, Purpose::Test);
+  RasterScratch rs;
+  double px = 0;
+  auto pixels = [&](const Instance& in) {
+    rasterize_instance(*w.shapes[in.shape], in, w.pattern.width, w.pattern.height, rs, [&](int, int x0, int x1) { px += x1 - x0; });
+  };
+  for (auto& m : moves) {
+    const auto i = static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(w.pattern.instances.size())));
+    Instance in = w.pattern.instances[static_cast<std::size_t>(i)];
+    pixels(in);
+    in.x += rng.normal(0, 2);
+    in.y += rng.normal(0, 2);
+    in.rotation[2] += rng.normal(0, 10);
+    pixels(in);
+    m.replaced.emplace_back(i, in);
+  }
+  touched_pixels = px / static_cast<double>(moves.size());
+  return moves;
+}
+
+}  // namespace
+
+static void BM_W1_IncrementalMove(benchmark::State& state) {
+  const auto w = bench::w1();
+  MeanAbsDifference objective(w.guide, w.shapes);
+  const auto scratch = objective.make_scratch();
+  const auto ref = objective.make_reference(w.pattern, *scratch);
+  double px = 0;
+  const std::vector<ChangeSet> moves = w1_moves(w, px);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const double z = objective.evaluate_change(*ref, w.pattern, moves[i++ & 1023], *scratch);
+    benchmark::DoNotOptimize(z);
+  }
+  state.counters["touched_px"] = px;
+  state.counters["ns_per_touched_px"] =
+      benchmark::Counter(px * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_W1_IncrementalMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same moves applied to the state (what an accepted move costs).
+static void BM_W1_ApplyMove(benchmark::State& state) {
+  const auto w = bench::w1();
+  MeanAbsDifference objective(w.guide, w.shapes);
+  const auto scratch = objective.make_scratch();
+  auto ref = objective.make_reference(w.pattern, *scratch);
+  Pattern p = w.pattern;
+  double px = 0;
+  std::vector<ChangeSet> moves = w1_moves(w, px);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    ChangeSet& m = moves[i++ & 1023];
+    // Move there and back, so the pattern stays W1 and the move list stays valid.
+    ChangeSet back;
+    back.replaced.emplace_back(m.replaced[0].first, p.instances[static_cast<std::size_t>(m.replaced[0].first)]);
+    objective.apply_change(*ref, p, m, *scratch);
+    apply_change(p, m);
+    objective.apply_change(*ref, p, back, *scratch);
+    apply_change(p, back);
+  }
+  state.SetItemsProcessed(2 * state.iterations());
+}
+BENCHMARK(BM_W1_ApplyMove)->Unit(benchmark::kMicrosecond);
+
+static void BM_W1_LocalSearchLoop(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const auto w = bench::w1();
+  MeanAbsDifference objective(w.guide, w.shapes);
+  LocalSearch::Options o;  // K = 128, greedy, disjoint moves accepted together
+  LocalSearch strategy(o);
+  Pattern pattern = w.pattern;
+  std::int64_t iterations = 0, evaluations = 0;
+  double z = 0;
+  timespec cpu0{}, cpu1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
+  for (auto _ : state) {
+    Budget b;
+    b.max_iterations = 200;
+    const RunSummary s = strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)},
+                                      pattern, b, {});
+    iterations += s.iterations;
+    evaluations += s.evaluations - 1;
+    z = s.z_final;
+  }
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
+  const double cpu_s = (cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * (cpu1.tv_nsec - cpu0.tv_nsec);
+  state.counters["evaluations_per_s"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["evaluations_per_cpu_s"] = static_cast<double>(evaluations) / cpu_s;
+  state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+  state.counters["instances"] = static_cast<double>(pattern.instances.size());
+  state.counters["z"] = z;
+  state.counters["z_over_zlb"] = z / objective.lower_bound();
+}
+BENCHMARK(BM_W1_LocalSearchLoop)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+}  // namespace lp

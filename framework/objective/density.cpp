@@ -1,0 +1,132 @@
+#include "framework/objective/density.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "framework/objective/difference_map.h"
+#include "framework/objective/guide_units.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/render/raster.h"
+
+namespace lp {
+
+namespace {
+
+struct DensityScratch final : ObjectiveScratch {
+  RasterScratch raster;
+  std::vector<std::uint8_t> mask;
+  std::vector<std::int32_t> rows;     // after the pass along rows
+  std::vector<std::int32_t> blurred;  // after both passes
+};
+
+// out = taps along each row of `in` (zero outside), for rows [y0, y1). T is the input type.
+template <class T, class U>
+void blur_rows(const T* in, U* out, int w, int y0, int y1, const std::vector<std::int32_t>& taps) {
+  const int r = static_cast<int>(taps.size() / 2);
+  for (int y = y0; y < y1; ++y) {
+    const T* src = in + static_cast<std::size_t>(y) * w;
+    U* dst = out + static_cast<std::size_t>(y) * w;
+    std::fill(dst, dst + w, U{0});
+    for (int i = -r; i <= r; ++i) {
+      const U k = taps[static_cast<std::size_t>(i + r)];
+      const int x0 = std::max(0, -i), x1 = std::min(w, w - i);
+      for (int x = x0; x < x1; ++x) dst[x] += k * static_cast<U>(src[x + i]);
+    }
+  }
+}
+
+// out = taps along each column of `in` (zero outside).
+template <class T, class U>
+void blur_columns(const T* in, U* out, int w, int h, const std::vector<std::int32_t>& taps) {
+  const int r = static_cast<int>(taps.size() / 2);
+  for (int y = 0; y < h; ++y) {
+    U* dst = out + static_cast<std::size_t>(y) * w;
+    std::fill(dst, dst + w, U{0});
+    for (int j = std::max(-r, -y); j <= std::min(r, h - 1 - y); ++j) {
+      const U k = taps[static_cast<std::size_t>(j + r)];
+      const T* src = in + static_cast<std::size_t>(y + j) * w;
+      for (int x = 0; x < w; ++x) dst[x] += k * static_cast<U>(src[x]);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::int32_t> density_taps(double sigma) {
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) throw std::invalid_argument("density_taps: sigma must be > 0");
+  const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> g(static_cast<std::size_t>(2 * r + 1));
+  double sum = 0.0;
+  for (int i = -r; i <= r; ++i) sum += g[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * (i * i) / (sigma * sigma));
+  // Largest remainders, kept symmetric: floor every tap, then hand the missing units to the
+  // centre and to mirrored pairs in order of their fractional parts, so no tap is off by more
+  // than one unit.
+  std::vector<std::int32_t> taps(g.size());
+  std::int32_t total = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) total += taps[i] = static_cast<std::int32_t>(std::floor(g[i] / sum * kDensityTapSum));
+  std::int32_t missing = kDensityTapSum - total;
+  const auto frac = [&](int i) { return g[static_cast<std::size_t>(i + r)] / sum * kDensityTapSum - taps[static_cast<std::size_t>(i + r)]; };
+  std::vector<int> pairs;
+  for (int i = 1; i <= r; ++i) pairs.push_back(i);
+  std::stable_sort(pairs.begin(), pairs.end(), [&](int a, int b) { return frac(a) > frac(b); });
+  if (missing % 2 == 1) ++taps[static_cast<std::size_t>(r)], --missing;
+  for (std::size_t k = 0; missing >= 2; k = (k + 1) % pairs.size(), missing -= 2) {
+    ++taps[static_cast<std::size_t>(r + pairs[k])];
+    ++taps[static_cast<std::size_t>(r - pairs[k])];
+  }
+  return taps;
+}
+
+DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma)
+    : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
+  if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
+  const std::size_t n = guide.pixel_count();
+  std::vector<std::int32_t> g(n);
+  for (std::size_t i = 0; i < n; ++i) g[i] = to_guide_units(guide.data[i]);
+  std::vector<std::int64_t> rows(n);
+  blur_rows(g.data(), rows.data(), width_, 0, height_, taps_);
+  std::vector<std::int64_t> both(n);
+  blur_columns(rows.data(), both.data(), width_, height_, taps_);
+  target_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) target_[i] = (both[i] + kGuideUnit / 2) / kGuideUnit;  // to 2^-24, rounded
+}
+
+std::unique_ptr<ObjectiveScratch> DensityObjective::make_scratch() const { return std::make_unique<DensityScratch>(); }
+
+void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scratch) const {
+  auto& s = static_cast<DensityScratch&>(scratch);
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
+  s.mask.assign(n, 0);
+  const int w = width_;
+  auto span = [&](int y, int x0, int x1) { fill_span_bytes(s.mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
+  for (const auto& inst : pattern.instances) rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
+  s.rows.resize(n);
+  s.blurred.resize(n);
+  blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
+  blur_columns(s.rows.data(), s.blurred.data(), width_, height_, taps_);
+}
+
+double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
+  blur_render(pattern, scratch);
+  const auto& b = static_cast<DensityScratch&>(scratch).blurred;
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(target_[i] - b[i]);
+  return std::clamp(static_cast<double>(sum) / (static_cast<double>(kDensityUnit) * static_cast<double>(b.size())), 0.0, 1.0);
+}
+
+double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+void DensityObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
+                                    ObjectiveScratch& scratch, CellIndices& out) const {
+  const double z = evaluate(pattern, scratch);
+  const auto& b = static_cast<DensityScratch&>(scratch).blurred;
+  std::vector<double> r(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) r[i] = static_cast<double>(target_[i] - b[i]) / static_cast<double>(kDensityUnit);
+  DifferenceMap map;
+  map.compute(width_, height_, r, z);
+  out = compute_cell_indices(map, pattern, cell_size, instance_cell_factor);
+}
+
+}  // namespace lp

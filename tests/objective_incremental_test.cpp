@@ -1,0 +1,244 @@
+// Incremental scoring against full evaluation: every change set scored from its instances must
+// equal evaluate() of the changed pattern bit for bit, and a state moved by apply_change() must
+// equal one built from scratch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "framework/core/rng.h"
+#include "framework/objective/guide_units.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/mean_abs_state.h"
+#include "tests/support/test_shapes.h"
+
+namespace lp {
+namespace {
+
+Image random_guide(int w, int h, std::uint64_t seed) {
+  Image g(w, h, 1);
+  Stream rng(seed, 0, 0, Purpose::Test);
+  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
+  return g;
+}
+
+// Instances anywhere from well inside to well outside the frame, large and tiny, tilted or flat.
+Instance random_instance(Stream& rng, int w, int h, int shapes) {
+  Instance in;
+  in.x = rng.uniform(-0.2 * w, 1.2 * w);
+  in.y = rng.uniform(-0.2 * h, 1.2 * h);
+  in.scale = rng.uniform() < 0.1 ? rng.uniform(40, 160) : rng.uniform(0.5, 30);
+  const bool flat = rng.uniform() < 0.3;
+  in.rotation = {flat ? 0.0 : rng.uniform(-80, 80), flat ? 0.0 : rng.uniform(-80, 80), rng.uniform(-180, 180)};
+  in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(shapes)));
+  return in;
+}
+
+// A random change of `p`: replacements, removals (sometimes all, sometimes the last one) and
+// additions, with the lists ascending and disjoint as ChangeSet asks.
+ChangeSet random_change(Stream& rng, const Pattern& p, int shapes) {
+  ChangeSet c;
+  const auto n = static_cast<std::int32_t>(p.instances.size());
+  std::set<std::int32_t> touched;
+  const int mode = static_cast<int>(rng.below(10));
+  if (mode == 0 && n > 0) {  // remove everything
+    for (std::int32_t i = 0; i < n; ++i) c.removed.push_back(i);
+    return c;
+  }
+  if (mode == 1 && n > 0) {  // remove the last one
+    c.removed.push_back(n - 1);
+    return c;
+  }
+  const int replace = n > 0 ? static_cast<int>(rng.below(4)) : 0, remove = n > 0 ? static_cast<int>(rng.below(3)) : 0;
+  std::set<std::int32_t> rep, rem;
+  for (int k = 0; k < replace; ++k) rep.insert(static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(n))));
+  for (int k = 0; k < remove; ++k) {
+    const auto i = static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(n)));
+    if (!rep.count(i)) rem.insert(i);
+  }
+  for (std::int32_t i : rep) {
+    Instance in = p.instances[static_cast<std::size_t>(i)];
+    if (rng.uniform() < 0.5) {  // a small move, overlapping its old place
+      in.x += rng.normal(0, 3);
+      in.y += rng.normal(0, 3);
+      in.rotation[2] += rng.normal(0, 10);
+    } else {
+      in = random_instance(rng, p.width, p.height, shapes);
+    }
+    c.replaced.emplace_back(i, in);
+  }
+  c.removed.assign(rem.begin(), rem.end());
+  const int add = static_cast<int>(rng.below(4));
+  for (int k = 0; k < add; ++k) c.added.push_back(random_instance(rng, p.width, p.height, shapes));
+  return c;
+}
+
+TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
+  const ShapeSet shapes = test::every_fill_path_shapes();
+  const int ns = static_cast<int>(shapes.size());
+  int changes = 0;
+  for (std::uint64_t seq = 0; seq < 200; ++seq) {
+    const int w = 37 + static_cast<int>(seq % 5) * 13, h = 29 + static_cast<int>(seq % 7) * 9;
+    const MeanAbsDifference obj(random_guide(w, h, seq), shapes);
+    Stream rng(seq, 1, 0, Purpose::Test);
+    Pattern ref;
+    ref.width = w;
+    ref.height = h;
+    for (int i = 0, n = static_cast<int>(rng.below(12)); i < n; ++i) ref.instances.push_back(random_instance(rng, w, h, ns));
+    const auto scratch = obj.make_scratch();
+    auto state = obj.make_reference(ref, *scratch);
+    ASSERT_EQ(state->z, obj.evaluate(ref, *scratch));
+    for (int step = 0; step < 50; ++step, ++changes) {
+      const ChangeSet c = random_change(rng, ref, ns);
+      Pattern changed;
+      apply_change(ref, c, changed);
+      const double full = obj.evaluate(changed, *scratch);
+      Footprint f;
+      ASSERT_EQ(obj.evaluate_change(*state, ref, c, *scratch, &f), full) << "sequence " << seq << " step " << step;
+      // Every pixel that differs between the two renders lies inside the footprint.
+      RasterScratch rs;
+      const auto before = render_mask(ref, shapes, rs), after = render_mask(changed, shapes, rs);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (before[y * w + x] != after[y * w + x])
+            ASSERT_TRUE(x >= f.x0 && x < f.x1 && y >= f.y0 && y < f.y1) << "pixel " << x << "," << y << " outside";
+      if (rng.uniform() < 0.6) {  // accept it
+        obj.apply_change(*state, ref, c, *scratch);
+        ref = changed;
+        ASSERT_EQ(state->z, full);
+      }
+    }
+    // The moved state equals one built from scratch: counts, numerator and residual tiles.
+    const auto fresh = obj.make_reference(ref, *scratch);
+    const auto& a = static_cast<const MeanAbsState&>(*state);
+    const auto& b = static_cast<const MeanAbsState&>(*fresh);
+    EXPECT_EQ(a.count, b.count) << "sequence " << seq;
+    EXPECT_EQ(a.numerator, b.numerator);
+    EXPECT_EQ(a.tiles.sum, b.tiles.sum);
+  }
+  EXPECT_EQ(changes, 10000);
+}
+
+TEST(IncrementalObjective, ResidualTilesHoldGuideMinusRender) {
+  const ShapeSet shapes = test::every_fill_path_shapes();
+  const int w = 50, h = 35;
+  const Image guide = random_guide(w, h, 3);
+  const MeanAbsDifference obj(guide, shapes);
+  Pattern p;
+  p.width = w;
+  p.height = h;
+  Stream rng(4, 0, 0, Purpose::Test);
+  for (int i = 0; i < 15; ++i) p.instances.push_back(random_instance(rng, w, h, static_cast<int>(shapes.size())));
+  const auto scratch = obj.make_scratch();
+  const auto state = obj.make_reference(p, *scratch);
+  const ResidualTiles* tiles = obj.residual_tiles(*state);
+  ASSERT_NE(tiles, nullptr);
+  RasterScratch rs;
+  const auto mask = render_mask(p, shapes, rs);
+  std::vector<std::int64_t> want(tiles->sum.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      want[static_cast<std::size_t>((y / 16) * 4 + x / 16)] += to_guide_units(guide.at(x, y)) - (mask[y * w + x] ? kGuideUnit : 0);
+  EXPECT_EQ(tiles->columns, 4);
+  EXPECT_EQ(tiles->rows, 3);
+  EXPECT_EQ(tiles->sum, want);
+  // The last tile is clipped to 2 x 3 pixels: its mean divides by that area.
+  int x0, y0, x1, y1;
+  tiles->bounds(11, x0, y0, x1, y1);
+  EXPECT_EQ((x1 - x0) * (y1 - y0), 2 * 3);
+  EXPECT_DOUBLE_EQ(tiles->mean(11), static_cast<double>(want[11]) / (kGuideUnit * 6.0));
+}
+
+TEST(IncrementalObjective, ZIsExactInGuideUnitsAndTheLowerBoundIsTheBestBinaryRender) {
+  // An 8-bit guide is exact in 1/65535 units; the brute-force sum over |G - M| in those units
+  // equals evaluate() exactly, and no mask scores below z_LB.
+  const int w = 23, h = 17;
+  Image guide(w, h, 1);
+  Stream rng(8, 0, 0, Purpose::Test);
+  for (auto& v : guide.data) v = static_cast<float>(rng.below(256)) / 255.0f;
+  const ShapeSet shapes = test::every_fill_path_shapes();
+  const MeanAbsDifference obj(guide, shapes);
+  Pattern p;
+  p.width = w;
+  p.height = h;
+  for (int i = 0; i < 6; ++i) p.instances.push_back(random_instance(rng, w, h, static_cast<int>(shapes.size())));
+  RasterScratch rs;
+  const auto mask = render_mask(p, shapes, rs);
+  std::int64_t sum = 0, best = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    const std::int32_t g = obj.guide_units()[i];
+    EXPECT_EQ(g % 257, 0);  // v / 255 -> 257 v
+    sum += mask[i] ? kGuideUnit - g : g;
+    best += std::min(g, kGuideUnit - g);
+  }
+  EXPECT_EQ(obj.evaluate(p), static_cast<double>(sum) / (static_cast<double>(kGuideUnit) * w * h));
+  EXPECT_EQ(obj.lower_bound(), static_cast<double>(best) / (static_cast<double>(kGuideUnit) * w * h));
+  EXPECT_NEAR(obj.lower_bound(), binary_lower_bound(guide), 1e-6);
+  EXPECT_LE(obj.lower_bound(), obj.evaluate(p));
+}
+
+TEST(ChangeSet, AppliesReplacementsThenRemovalsThenAdditions) {
+  Pattern p;
+  p.width = p.height = 10;
+  for (int i = 0; i < 5; ++i) {
+    Instance in;
+    in.x = i;
+    p.instances.push_back(in);
+  }
+  ChangeSet c;
+  Instance r;
+  r.x = 42;
+  c.replaced = {{1, r}};
+  c.removed = {0, 3};
+  Instance a;
+  a.x = 7;
+  c.added = {a};
+  apply_change(p, c);
+  ASSERT_EQ(p.instances.size(), 4u);
+  EXPECT_EQ(p.instances[0].x, 42);
+  EXPECT_EQ(p.instances[1].x, 2);
+  EXPECT_EQ(p.instances[2].x, 4);
+  EXPECT_EQ(p.instances[3].x, 7);
+  ChangeSet bad;
+  bad.replaced = {{2, r}};
+  bad.removed = {2};
+  EXPECT_THROW(apply_change(p, bad), std::invalid_argument);
+  bad.replaced.clear();
+  bad.removed = {3, 1};
+  EXPECT_THROW(apply_change(p, bad), std::invalid_argument);
+  bad.removed = {4};
+  EXPECT_THROW(apply_change(p, bad), std::invalid_argument);
+}
+
+TEST(ChangeSet, MergedChangesEqualBothApplied) {
+  Pattern p;
+  p.width = p.height = 10;
+  for (int i = 0; i < 6; ++i) {
+    Instance in;
+    in.x = i;
+    p.instances.push_back(in);
+  }
+  ChangeSet a, b;
+  Instance r;
+  r.x = 40;
+  a.replaced = {{4, r}};
+  a.removed = {1};
+  b.replaced = {{0, r}};
+  b.removed = {5};
+  b.added = {r};
+  EXPECT_FALSE(share_instances(a, b));
+  ChangeSet c = b;
+  c.removed = {4};
+  EXPECT_TRUE(share_instances(a, c));
+  merge_changes(a, b);
+  Pattern q;
+  apply_change(p, a, q);
+  ASSERT_EQ(q.instances.size(), 5u);
+  EXPECT_EQ(q.instances[0].x, 40);  // replaced by b
+  EXPECT_EQ(q.instances[1].x, 2);
+  EXPECT_EQ(q.instances[3].x, 40);  // replaced by a
+  EXPECT_EQ(q.instances[4].x, 40);  // b's addition
+}
+
+}  // namespace
+}  // namespace lp
