@@ -38,6 +38,10 @@ lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fu
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)
+# Differential: incremental scoring must equal full evaluation (shapes of every fill path).
+lightplan_fuzz_target(incremental)
+target_sources(fuzz_incremental PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_shapes.cpp
+                                        ${PROJECT_SOURCE_DIR}/tests/support/incremental_program.cpp)
 
 # Seed generator for fuzz/make_corpus.py (images through OpenImageIO, glTF through the tests'
 # builder). A normal program: no libFuzzer main.

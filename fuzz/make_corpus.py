@@ -86,6 +86,24 @@ def config_seeds():
     return out
 
 
+def incremental_seeds():
+    """Programs for the differential target (tests/support/incremental_program.cpp): size, guide,
+    a starting pattern, change sets. Bytes from a fixed LCG, so the seeds never change."""
+    def lcg(seed, n):
+        out, x = bytearray(), seed
+        for _ in range(n):
+            x = (x * 1103515245 + 12345) & 0x7FFFFFFF
+            out.append(x >> 16 & 0xFF)
+        return bytes(out)
+    seeds = {}
+    for k, n in enumerate([16, 64, 200, 600, 1500]):
+        seeds[f"program{k}.bin"] = lcg(k + 1, n)
+    # an empty start, then additions only; everything removed; the last one removed
+    seeds["add_only.bin"] = bytes([40, 30, 3, 9, 0]) + b"".join(bytes([12]) + lcg(7 + i, 40) for i in range(6))
+    seeds["remove_all.bin"] = bytes([32, 32, 5, 1, 8]) + lcg(3, 80) + bytes([1 | 16, 0xAA, 0xAA]) + bytes([2 | 16])
+    return seeds
+
+
 def write_target(name, files):
     folder = os.path.join(CORPUS, name)
     shutil.rmtree(folder, ignore_errors=True)
@@ -105,6 +123,7 @@ def main():
     write_target("pattern", {k: json.dumps(v, indent=1) + "\n" for k, v in pattern_seeds().items()})
     write_target("json", json_seeds())
     write_target("config", config_seeds())
+    write_target("incremental", incremental_seeds())
 
     if not os.access(args.seeds, os.X_OK):
         sys.exit(f"make_corpus.py: {args.seeds} not found: build the fuzz tree first (bash scripts/fuzz.sh --build-only)")

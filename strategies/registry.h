@@ -13,7 +13,9 @@
 namespace lp {
 
 // `block` is the config's "strategy" object found at `pointer` ("/strategy") in `source`.
-// A missing "type" means the default, "cell_heuristic".
+// A missing "type" means the default, "local_search": the best of the strategies at 10 s on the
+// bundled guides (benchmarks/RESULTS.md, "Strategies at equal wall time"). "cell_heuristic" is the
+// paper's, by name.
 std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& source, const std::string& pointer);
 
 // The config's "strategy" value: one block, or a list of stage blocks (strategies/pipeline).
@@ -21,6 +23,6 @@ std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& so
 std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& source, const std::string& pointer);
 
 std::vector<std::string> strategy_names();
-inline constexpr const char* kDefaultStrategy = "cell_heuristic";
+inline constexpr const char* kDefaultStrategy = "local_search";
 
 }  // namespace lp

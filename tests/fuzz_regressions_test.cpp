@@ -25,6 +25,7 @@
 #include "framework/render/raster.h"
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/shape.h"
+#include "tests/support/incremental_program.h"
 #include "tests/support/image_fixtures.h"
 #include "strategies/registry.h"
 #include "tests/support/test_support.h"
@@ -112,6 +113,10 @@ const std::map<std::string, std::function<void(const std::string&)>>& replayers(
       {"pattern", replay_pattern},
       {"json", replay_json},
       {"config", replay_config},
+      {"incremental",
+       [](const std::string& b) {
+         EXPECT_EQ(test::run_incremental_program(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), "");
+       }},
   };
   return m;
 }

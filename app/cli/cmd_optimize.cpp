@@ -163,12 +163,13 @@ fs::path sibling(const fs::path& out, const std::string& suffix) {
 
 int cmd_optimize(int argc, char** argv, int first) {
   Args args("optimize", "lightplan optimize CONFIG.json [--guide G] [--shapes S...] [options] -o RUN.h5",
-            "Fills a guide image with instances of elemental shapes by the paper's stochastic optimization\n"
-            "(cell heuristics, K candidates per iteration evaluated in parallel). Writes the run file RUN.h5\n"
+            "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
+            "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
+            "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
             "An empty config {} runs on the documented defaults (framework/optimize/config.h,\n"
-            "strategies/cell_heuristic/cell_heuristic.cpp). A config with \"layers\" (framework/core/scene_layers.h)\n"
+            "strategies/local_search/local_search.cpp). A config with \"layers\" (framework/core/scene_layers.h)\n"
             "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
             "the flags set the root config, which a layer's own keys override.");
   args.positional("CONFIG.json", "the run's config ({} for the defaults)");

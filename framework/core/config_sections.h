@@ -12,7 +12,7 @@ namespace lp {
 // "seed", "threads"                                                       (framework/optimize)
 // "objective": {"type": "mean_abs"} (the default) or {"type": "density", "sigma"}
 //                                                       (framework/objective/objective_registry.h)
-// "strategy":  {"type": "cell_heuristic", ...} or a list of stages       (strategies/)
+// "strategy":  {"type": "local_search", ...} or a list of stages       (strategies/)
 // "stop":      {"z0", "max_seconds", "max_iterations", "max_evaluations"} (framework/optimize)
 // "track":     {"pattern_every", "preview", "preview_every_s"}           (framework/track)
 // "animation": fps, excitation, groups and motion                         (framework/animate)

@@ -8,7 +8,7 @@
 //   "seed":     1                      every random number derives from it
 //   "threads":  0                      0: every core
 //   "objective": {"type": "mean_abs"}  what is minimised (framework/objective/objective_registry.h)
-//   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
+//   "strategy": {"type": "local_search", ...}  (strategies/<type>/<type>.cpp documents its options)
 //               or a list of such blocks run one after another (strategies/pipeline/pipeline.cpp)
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
