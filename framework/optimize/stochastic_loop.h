@@ -60,8 +60,9 @@ struct LoopTotals {
   std::int64_t moves = 0;        // accepted candidates (more than one per iteration with accept_disjoint)
 };
 
-// Runs until a Budget rule or an observer stops it; `inout` starts as the reference and ends as
-// the best pattern seen. Evaluates with TBB in the calling arena (limit threads with
+// Runs until a stop rule made from `budget` (stop_rules.h: asked before every iteration and after
+// its observers) or an observer stops it; `inout` starts as the reference and ends as the best
+// pattern seen; times are on the budget's clock. Evaluates with TBB in the calling arena (limit threads with
 // tbb::global_control or a task_arena around the call).
 RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
                                Pattern& inout, const Budget& budget, const Observers& observers,
