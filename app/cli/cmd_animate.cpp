@@ -34,7 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shell_quote(const std::string& s) {
+std::string ffmpeg_hint_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
     return s;
   std::string q = "'";
@@ -94,7 +94,7 @@ int cmd_animate(int argc, char** argv, int first) {
             "sway along the wind, each instance turns and shifts on its own. Writes DIR/name.%04d.png (or .exr,\n"
             ".tif; see the config's \"frames\" block), optionally an H.264 MP4 through the ffmpeg program, and\n"
             "DIR/animation.h5 with every frame's z against the guide. Ctrl-C stops after the current frame and\n"
-            "still closes the video properly.");
+            "still closes the video properly. 'lightplan options animation frames blur' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
                                  "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks)");
@@ -261,9 +261,9 @@ int cmd_animate(int argc, char** argv, int first) {
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
                 "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
+                fps, config.frames.start_number, ffmpeg_hint_quote(writer.printf_pattern()).c_str(),
                 config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
+                ffmpeg_hint_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }
   return 0;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "framework/core/json_reader.h"
 #include "framework/optimize/run_clock.h"
 
 namespace lp {
@@ -19,18 +18,6 @@ T tighter(T own, bool whole_limited, T rest) {
 }  // namespace
 
 const RunClock& Budget::run_clock() const { return clock ? *clock : steady_run_clock(); }
-
-void read_budget_limits(ObjectReader& r, Budget& b) {
-  if (r.has("max_seconds")) {
-    b.max_seconds = r.number("max_seconds");
-    if (!(b.max_seconds >= 0.0)) r.fail("max_seconds", "must be >= 0 (0: no limit)");
-  }
-  for (auto [key, field] : {std::pair{"max_iterations", &b.max_iterations}, {"max_evaluations", &b.max_evaluations}}) {
-    if (!r.has(key)) continue;
-    *field = r.integer(key);
-    if (*field < 0) r.fail(key, "must be >= 0 (0: no limit)");
-  }
-}
 
 std::optional<Budget> budget_for_part(const Budget& whole, const Budget& own, const BudgetUse& used) {
   const double seconds_left = whole.max_seconds - used.seconds;

@@ -9,9 +9,10 @@
 #include <optional>
 #include <string>
 
+#include "framework/core/option_spec.h"
+
 namespace lp {
 
-class ObjectReader;
 class RunClock;
 
 struct Budget {
@@ -26,14 +27,34 @@ struct Budget {
 
   bool limits_given() const { return max_seconds > 0.0 || max_iterations > 0 || max_evaluations > 0; }
   const RunClock& run_clock() const;  // `clock`, or the steady clock
+
+  // The "stop" block's keys, read and listed through the option specs: z0 and the run's limits.
+  template <class V>
+  void describe(V& v) {
+    v.number("z0", z0, Range{0, 1}, "stop when the reference's z is at most this (0: only at a perfect match)");
+    v.number("max_seconds", max_seconds, at_least(0), "wall-clock limit of the whole run", {.unit = "s", .note = "0: no limit"});
+    v.integer("max_iterations", max_iterations, at_least(0), "iteration limit", {.note = "0: no limit", .says_integer = false});
+    v.integer("max_evaluations", max_evaluations, at_least(0), "candidate evaluation limit",
+              {.note = "0: no limit", .says_integer = false});
+  }
+};
+
+// A pipeline stage's own limits (kLimitKeys), as its strategy block gives them.
+struct StageLimits {
+  Budget budget;
+  template <class V>
+  void describe(V& v) {
+    v.number("max_seconds", budget.max_seconds, at_least(0), "this stage's wall-clock limit", {.unit = "s", .note = "0: no limit"});
+    v.integer("max_iterations", budget.max_iterations, at_least(0), "this stage's iteration limit",
+              {.note = "0: no limit", .says_integer = false});
+    v.integer("max_evaluations", budget.max_evaluations, at_least(0), "this stage's candidate evaluation limit",
+              {.note = "0: no limit", .says_integer = false});
+  }
 };
 
 // The keys of the limits (a pipeline stage may give these), and with z0 those of "stop".
 inline constexpr std::array<const char*, 3> kLimitKeys = {"max_seconds", "max_iterations", "max_evaluations"};
 inline constexpr std::array<const char*, 4> kStopKeys = {"max_seconds", "max_iterations", "max_evaluations", "z0"};
-
-// Reads the kLimitKeys present in `r` into `b`; a negative value is an InputError naming it.
-void read_budget_limits(ObjectReader& r, Budget& b);
 
 // What part of a run has used of its budget so far.
 struct BudgetUse {

@@ -1,36 +1,40 @@
 // local_search: one-instance moves scored incrementally, many per iteration.
 //
 // {"type": "local_search", ...} in the config's "strategy" block. Every option, its default and
-// its meaning (sizes in render pixels, angles in degrees):
+// its meaning (sizes in render pixels, angles in degrees); `lightplan options
+// strategy/local_search` lists them from the Options' describe() in local_search.h, and
+// tests/option_docs_test.cpp holds this table to that list:
 //
 //   candidates        128      K, moves proposed per iteration, each scored from the pixels of
 //                              the one or two instances it touches (objective.h)
 //   acceptance        "greedy" "greedy": the best move is taken if it lowers z; "annealed": by the
-//                              Metropolis rule on a schedule (the "schedule" block, as in
-//                              simulated_annealing: type, t0, cooling, length, warmup,
-//                              initial_acceptance); the run returns the best pattern seen
+//                              Metropolis rule on `schedule`; the run returns the best pattern seen
+//   schedule          {}       "annealed" only: simulated_annealing's schedule block (type, t0,
+//                              cooling, length, warmup, initial_acceptance; see there)
+//     type            "exponential"
+//     t0              (estimated)
+//     cooling         0.995
+//     length          10000
+//     warmup          20
+//     initial_acceptance 0.5
 //   accept_disjoint   true     after the best, also take every other move that lowers z whose
 //                              pixels meet no taken move's and that changes no instance a taken
 //                              move changes, in order of z then candidate index (so results do not
 //                              depend on the thread count)
-//   moves             {"add": 3, "delete": 1, "move": 2, "rotate": 1, "tilt": 0.5, "scale": 2,
-//                     "shape": 0.5}
-//                              relative weights of the move kinds (each >= 0, not all 0; keys left
-//                              out keep their default):
-//                              add     a new instance, placed in a residual tile of the objective
-//                                      drawn with the paper's p_cre = (g - lambda_cre) /
-//                                      (1 - lambda_cre) for tiles with mean R = g > lambda_cre
-//                                      (uniform over the frame if none is, or the objective keeps
-//                                      no tiles); scale log-uniform in [scale_min, scale_max],
-//                                      rotation and tilts uniform, shape uniform
-//                              delete  an instance, uniform
-//                              move    its centre by normal(0, move_sigma x scale) per axis
-//                              rotate  its rotation about z by normal(0, rotation_sigma)
-//                              tilt    its rotations about x and y by normal(0, tilt_sigma),
-//                                      clamped to [-tilt_max, tilt_max]
-//                              scale   its scale times exp(normal(0, scale_sigma)), clamped to
-//                                      [scale_min, scale_max]
-//                              shape   another of the shapes, uniform
+//   moves             {}       relative weights of the move kinds (each in [0, 1e6], not all 0):
+//     add             3        a new instance, placed in a residual tile of the objective drawn
+//                              with the paper's p_cre = (g - lambda_cre) / (1 - lambda_cre) for
+//                              tiles with mean R = g > lambda_cre (uniform over the frame if none
+//                              is, or the objective keeps no tiles); scale log-uniform in
+//                              [scale_min, scale_max], rotation and tilts uniform, shape uniform
+//     delete          1        an instance, uniform
+//     move            2        its centre by normal(0, move_sigma x scale) per axis
+//     rotate          1        its rotation about z by normal(0, rotation_sigma)
+//     tilt            0.5      its rotations about x and y by normal(0, tilt_sigma), clamped to
+//                              [-tilt_max, tilt_max]
+//     scale           2        its scale times exp(normal(0, scale_sigma)), clamped to
+//                              [scale_min, scale_max]
+//     shape           0.5      another of the shapes, uniform
 //                              (moves other than add pick their instance uniformly; with no
 //                              instance every move is an add)
 //   initial_count     0        instances of the random starting pattern (when starting empty)
@@ -52,66 +56,33 @@
 
 #include "framework/objective/residual_tiles.h"
 #include "strategies/common/moves.h"
+#include "framework/core/option_reader.h"
 #include "strategies/common/options.h"
 
 namespace lp {
 
 LocalSearch::Options LocalSearch::Options::from_json(const Json& block, const std::string& source,
                                                      const std::string& pointer) {
-  ObjectReader r(block, source, pointer);
-  r.allow({"type"});
-  Options o;
-  o.candidates = read_int_in(r, "candidates", o.candidates, 1, 65536);
-  const std::string acceptance = r.string("acceptance", "greedy");
-  if (acceptance == "annealed") o.annealed = true;
-  else if (acceptance != "greedy") r.fail("acceptance", "must be \"greedy\" or \"annealed\"");
-  if (const Json* s = r.find("schedule")) {
-    if (!o.annealed) r.fail("schedule", "applies only with \"acceptance\": \"annealed\"");
-    o.schedule = read_annealing_schedule(s, source, pointer_join(pointer, "schedule"));
-  }
-  o.accept_disjoint = r.boolean("accept_disjoint", o.accept_disjoint);
-  if (const Json* m = r.find("moves")) {
-    const std::string mp = pointer_join(pointer, "moves");
-    if (!m->is_object()) fail_input(source, mp + " = " + json_excerpt(*m) + ": must be an object of move weights");
-    ObjectReader mr(*m, source, mp);
-    for (int i = 0; i < kMoveKinds; ++i) {
-      double& w = o.weights[static_cast<std::size_t>(i)];
-      w = mr.number(kMoveNames[static_cast<std::size_t>(i)], w);
-      if (!(w >= 0.0 && w <= 1e6)) mr.fail(kMoveNames[static_cast<std::size_t>(i)], "must be a weight in [0, 1e6]");
-    }
-    mr.finish();
-    double total = 0.0;
-    for (double w : o.weights) total += w;
-    if (!(total > 0.0)) fail_input(source, mp + ": the move weights are all 0 (give at least one a positive weight)");
-  }
-  o.initial_count = read_int_in(r, "initial_count", o.initial_count, 0, 1'000'000);
-  o.max_instances = read_int_in(r, "max_instances", o.max_instances, 1, 1'000'000);
-  for (auto [key, field] : {std::pair{"scale_min", &o.scale_min}, {"scale_max", &o.scale_max},
-                            {"move_sigma", &o.move_sigma}, {"rotation_sigma", &o.rotation_sigma},
-                            {"tilt_sigma", &o.tilt_sigma}, {"tilt_max", &o.tilt_max}, {"scale_sigma", &o.scale_sigma},
-                            {"lambda_cre", &o.lambda_cre}})
-    *field = r.number(key, *field);
-  r.finish();
-  o.validate(source, pointer);
+  auto o = read_options<Options>(block, source, pointer, {"type"});
+  o.validate(block, source, pointer);
   return o;
 }
 
-void LocalSearch::Options::validate(const std::string& source, const std::string& pointer) const {
+void LocalSearch::Options::validate(const Json& block, const std::string& source, const std::string& pointer) const {
   auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
+  if (!annealed() && block.is_object() && block.contains("schedule"))
+    fail_input(source, pointer_join(pointer, "schedule") + ": applies only with \"acceptance\": \"annealed\"");
+  double total = 0.0;
+  for (double w : moves.w) total += w;
+  if (!(total > 0.0))
+    fail_input(source, pointer_join(pointer, "moves") + ": the move weights are all 0 (give at least one a positive weight)");
   if (initial_count > max_instances)
     bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
-  if (!(scale_min > 0.0)) bad("scale_min", scale_min, "must be > 0");
   if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
-  if (!(move_sigma >= 0.0)) bad("move_sigma", move_sigma, "must be >= 0");
-  if (!(rotation_sigma >= 0.0)) bad("rotation_sigma", rotation_sigma, "must be >= 0");
-  if (!(tilt_sigma >= 0.0)) bad("tilt_sigma", tilt_sigma, "must be >= 0");
-  if (!(tilt_max >= 0.0 && tilt_max < 90.0)) bad("tilt_max", tilt_max, "must be in [0, 90)");
-  if (!(scale_sigma >= 0.0)) bad("scale_sigma", scale_sigma, "must be >= 0");
-  if (!(lambda_cre >= 0.0 && lambda_cre < 1.0)) bad("lambda_cre", lambda_cre, "must be in [0, 1)");
 }
 
 std::vector<std::string> LocalSearch::columns() const {
-  if (options_.annealed) return {"temperature"};
+  if (options_.annealed()) return {"temperature"};
   return {};
 }
 
@@ -119,7 +90,7 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
                                      std::uint64_t seed)
     : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)), seed_(seed) {
   double run = 0.0;
-  for (int i = 0; i < kMoveKinds; ++i) kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights[static_cast<std::size_t>(i)];
+  for (int i = 0; i < kMoveKinds; ++i) kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
 }
 
 void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* state) {
@@ -215,7 +186,7 @@ RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
   settings.max_instances = options_.max_instances;
-  if (!options_.annealed) return run_stochastic_loop(problem.objective, moves, settings, inout, budget, observers);
+  if (!options_.annealed()) return run_stochastic_loop(problem.objective, moves, settings, inout, budget, observers);
   AnnealingProposer annealing(moves, options_.schedule, problem.seed);
   settings.columns = 1;
   return run_stochastic_loop(problem.objective, annealing, settings, inout, budget, observers);

@@ -12,7 +12,7 @@
 #include "framework/core/rng.h"
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
-#include "strategies/simulated_annealing/simulated_annealing.h"
+#include "strategies/common/annealing.h"
 
 namespace lp {
 
@@ -22,12 +22,24 @@ inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add", "delet
 
 class LocalSearch final : public Strategy {
  public:
+  // Relative weights of the move kinds, in MoveKind order.
+  struct MoveWeights {
+    std::array<double, kMoveKinds> w = {3.0, 1.0, 2.0, 1.0, 0.5, 2.0, 0.5};
+    template <class V>
+    void describe(V& v) {
+      static constexpr std::array<const char*, kMoveKinds> help = {
+          "a new instance in a residual tile drawn by p_cre", "an instance, uniform", "its centre by normal(0, move_sigma x scale)",
+          "its rotation about z by normal(0, rotation_sigma)", "its rotations about x and y by normal(0, tilt_sigma)",
+          "its scale times exp(normal(0, scale_sigma))", "another of the shapes, uniform"};
+      for (std::size_t i = 0; i < w.size(); ++i) v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i]);
+    }
+  };
   struct Options {
+    enum class Acceptance { Greedy, Annealed } acceptance = Acceptance::Greedy;
     int candidates = 128;
-    bool annealed = false;              // "acceptance": "greedy" | "annealed"
-    AnnealingSchedule schedule;         // for "annealed"
+    AnnealingSchedule schedule;  // for "annealed"
     bool accept_disjoint = true;
-    std::array<double, kMoveKinds> weights = {3.0, 1.0, 2.0, 1.0, 0.5, 2.0, 0.5};
+    MoveWeights moves;
     int initial_count = 0;
     int max_instances = 5000;
     double scale_min = 3.0, scale_max = 40.0;
@@ -36,8 +48,33 @@ class LocalSearch final : public Strategy {
     double scale_sigma = 0.2;   // scale: multiplied by exp(scale_sigma N(0, 1))
     double lambda_cre = 0.3;    // add: tiles with mean R above it draw new instances
 
+    bool annealed() const { return acceptance == Acceptance::Annealed; }
+    const std::array<double, kMoveKinds>& weights() const { return moves.w; }
+
+    template <class V>
+    void describe(V& v) {
+      v.integer("candidates", candidates, Range{1, 65536}, "K, one-instance moves proposed per iteration, each scored incrementally");
+      v.choice("acceptance", acceptance, {{"greedy", Acceptance::Greedy}, {"annealed", Acceptance::Annealed}},
+               "greedy: the best move if it lowers z; annealed: the Metropolis rule on `schedule` (the run returns the best seen)");
+      v.object("schedule", schedule, "annealed only: the temperature, as simulated_annealing's schedule");
+      v.boolean("accept_disjoint", accept_disjoint,
+                "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
+      v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
+      v.integer("initial_count", initial_count, Range{0, 1'000'000}, "instances of the random starting pattern (when starting empty)");
+      v.integer("max_instances", max_instances, Range{1, 1'000'000}, "no add beyond this many instances");
+      v.number("scale_min", scale_min, above(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
+               {.unit = "pixels"});
+      v.number("scale_max", scale_max, above(0), "largest scale of a new instance, and the clamp; >= scale_min", {.unit = "pixels"});
+      v.number("move_sigma", move_sigma, at_least(0), "move: centre jitter per axis, in units of the instance's scale");
+      v.number("rotation_sigma", rotation_sigma, at_least(0), "rotate: normal jitter of the rotation about z", {.unit = "degrees"});
+      v.number("tilt_sigma", tilt_sigma, at_least(0), "tilt: normal jitter of the rotations about x and y", {.unit = "degrees"});
+      v.number("tilt_max", tilt_max, closed_open(0, 90), "tilts stay within [-tilt_max, tilt_max] (0: flat)", {.unit = "degrees"});
+      v.number("scale_sigma", scale_sigma, at_least(0), "scale: multiplied by exp(scale_sigma N(0, 1))");
+      v.number("lambda_cre", lambda_cre, closed_open(0, 1), "add: residual tiles with mean R = g > lambda_cre draw new instances");
+    }
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
-    void validate(const std::string& source, const std::string& pointer) const;
+    // The rules between keys (schedule only when annealed, a positive weight, initial_count, scales).
+    void validate(const Json& block, const std::string& source, const std::string& pointer) const;
   };
 
   explicit LocalSearch(Options options) : options_(std::move(options)) {}

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/optimize/strategy.h"
 
 namespace lp {
@@ -38,5 +39,7 @@ class Pipeline final : public Strategy {
 
 // The stage budget keys (kLimitKeys) of a strategy block, read and removed; InputErrors name the field.
 Budget read_stage_budget(Json& block, const std::string& source, const std::string& pointer);
+// Their listing, "strategy/budget": keys every strategy block takes.
+std::vector<SectionSpec> stage_budget_sections();
 
 }  // namespace lp
