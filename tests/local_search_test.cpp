@@ -165,7 +165,7 @@ TEST(LocalSearch, BadOptionsNameTheField) {
             std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "local_search", "acceptance": "always"})"),
             "c.json: /strategy/acceptance = \"always\": must be \"greedy\" or \"annealed\"");
-  EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": 1}})").find("/strategy/schedule"), std::string::npos);
+  EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": -1}})").find("/strategy/schedule/t0"), std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": 0})"), "c.json: /strategy/scale_min = 0: must be > 0");
   EXPECT_EQ(option_error(R"({"type": "local_search", "lambda_cre": 1})"), "c.json: /strategy/lambda_cre = 1: must be in [0, 1)");
 }

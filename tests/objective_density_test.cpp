@@ -6,6 +6,7 @@
 #include "framework/core/error.h"
 #include "framework/core/rng.h"
 #include "framework/objective/density.h"
+#include "framework/render/shape_loader.h"
 #include "framework/objective/difference_map.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/objective_registry.h"

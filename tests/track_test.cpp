@@ -171,6 +171,68 @@ TEST(RunFile, ReferenceSnapshotsCarrySmallCoverageImages) {
   EXPECT_LE(H5Lexists(plain, "/references/images", H5P_DEFAULT), 0);
 }
 
+// Feeds `iterations` synthetic rows of K candidates, wall_s = i seconds, to a recorder with
+// `track`; returns /iterations/candidate_iteration, after checking the other columns kept every row.
+std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, int iterations) {
+  test::TempDir dir;
+  const auto path = dir / "run.h5";
+  RunMetadata meta;
+  meta.candidates = K;
+  std::vector<double> z(static_cast<std::size_t>(K));
+  {
+    Hdf5Recorder rec(path, meta, track);
+    Pattern p;
+    rec.begin(RunInfo{}, p);
+    for (int i = 0; i < iterations; ++i) {
+      for (int k = 0; k < K; ++k) z[static_cast<std::size_t>(k)] = 0.5 - 1e-6 * i + 1e-7 * k;
+      IterationRecord r;
+      r.iteration = i;
+      r.evaluations = 1 + static_cast<std::int64_t>(K) * (i + 1);
+      r.z_min = z[0];
+      r.z_max = z.back();
+      r.z_reference = z[0];
+      r.wall_s = i;
+      r.z_candidates = z;
+      rec.on_iteration(r, p);
+    }
+    rec.end(RunSummary{}, p);
+  }
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  EXPECT_EQ(dims_of(file, "/iterations/z_min"), (std::vector<hsize_t>{static_cast<hsize_t>(iterations)}));
+  const auto kept = read_all<std::int64_t>(file, "/iterations/candidate_iteration", H5T_NATIVE_INT64);
+  const auto zc = read_all<double>(file, "/iterations/z_candidates", H5T_NATIVE_DOUBLE);
+  EXPECT_EQ(zc.size(), kept.size() * static_cast<std::size_t>(K));
+  for (std::size_t j = 0; j < kept.size() && j * K < zc.size(); ++j)  // row j holds kept[j]'s candidates
+    EXPECT_EQ(zc[j * K + 1], 0.5 - 1e-6 * static_cast<double>(kept[j]) + 1e-7) << j;
+  return kept;
+}
+
+TEST(RunFile, CandidatesEveryKeepsEveryNthIterationsRowAndNamesIt) {
+  TrackOptions t;
+  t.candidates_every = 3;
+  t.candidates_mb_per_min = 0;
+  const auto kept = kept_candidate_rows(t, 4, 1000);
+  ASSERT_EQ(kept.size(), 334u);  // 0, 3, ..., 999
+  for (std::size_t j = 0; j < kept.size(); ++j) EXPECT_EQ(kept[j], static_cast<std::int64_t>(3 * j));
+}
+
+TEST(RunFile, TheCandidateTableGrowsNoFasterThanItsCap) {
+  // Rows of 1000 candidates (8,000 bytes), one iteration per second, a cap of 0.06 MB/min
+  // (1,000 bytes/s) plus 1 MB of slack: every row while 8,000 (i + 1) <= 1e6 + 1,000 i, i <= 141;
+  // then row c + 1 waits for 8,000 (c + 1) <= 1e6 + 1,000 i (row 143 at i = 144); by iteration 999
+  // the allowance is 1,999,000 bytes, 249 rows (checked by hand).
+  TrackOptions t;
+  t.candidates_mb_per_min = 0.06;
+  const auto kept = kept_candidate_rows(t, 1000, 1000);
+  ASSERT_EQ(kept.size(), 249u);
+  for (std::int64_t j = 0; j < 142; ++j) EXPECT_EQ(kept[static_cast<std::size_t>(j)], j);
+  EXPECT_EQ(kept[142], 144);
+}
+
+TEST(RunFile, ByDefaultEveryIterationsCandidatesAreKeptAtThePapersRates) {
+  EXPECT_EQ(kept_candidate_rows(TrackOptions{}, 12, 2000).size(), 2000u);
+}
+
 TEST(RunFile, ARecorderThatNeverSawTheEndMarksTheRunFailed) {
   test::TempDir dir;
   const auto path = dir / "run.h5";

@@ -14,7 +14,8 @@
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
-//               "reference_images": 96}  (long side of each snapshot's preview in the run file; 0: none)
+//               "reference_images": 96,  (long side of each snapshot's preview in the run file; 0: none)
+//               "candidates_every": 1, "candidates_mb_per_min": 20}  (which z_candidates rows are kept)
 //
 // Sections other commands read (kConfigSections) are let through untouched; any other key is an
 // error naming it.
@@ -37,6 +38,8 @@ struct TrackOptions {
   double preview_every_s = 1.0;
   double flush_every_s = 1.0;
   int reference_images = 96;
+  int candidates_every = 1;
+  double candidates_mb_per_min = 20.0;
 
   template <class V>
   void describe(V& v) {
@@ -49,6 +52,12 @@ struct TrackOptions {
     v.integer("reference_images", reference_images, Range{0, 1024},
               "long side of each snapshot's preview in /references/images (the analysis' Figure 5 row)",
               {.unit = "pixels", .note = "0: none"});
+    v.integer("candidates_every", candidates_every, Range{1, 1 << 30},
+              "keep every N-th iteration's row of /iterations/z_candidates (candidate_iteration names them)",
+              {.unit = "iterations"});
+    v.number("candidates_mb_per_min", candidates_mb_per_min, at_least(0),
+             "cap on z_candidates' growth over the run's wall time; rows beyond it are skipped",
+             {.unit = "MB/min", .note = "0: no cap"});
   }
 };
 

@@ -25,6 +25,18 @@ Hdf5Recorder::~Hdf5Recorder() {
   }
 }
 
+// Every candidates_every-th iteration's row, while the table has grown by less than
+// candidates_mb_per_min (plus 1 MB of slack for a run's first seconds) over the run's wall time.
+bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
+  if (record.z_candidates.empty() || record.iteration % track_.candidates_every != 0) return false;
+  const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
+  if (track_.candidates_mb_per_min > 0.0 &&
+      candidate_bytes_ + row > 1e6 * (1.0 + track_.candidates_mb_per_min * std::max(0.0, record.wall_s) / 60.0))
+    return false;
+  candidate_bytes_ += row;
+  return true;
+}
+
 void Hdf5Recorder::push(Message m) {
   if (writer_failed_.load(std::memory_order_relaxed)) return;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -36,7 +48,8 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   Message m;
   m.kind = Message::Row;
   m.record = record;
-  m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
+  if (keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
+  m.keep_z = !m.z.empty();
   m.record.z_candidates = {};
   m.columns.assign(record.columns.begin(), record.columns.end());
   m.record.columns = {};

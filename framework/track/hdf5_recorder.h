@@ -75,7 +75,8 @@ class Hdf5Recorder final : public Observer {
   struct Message {
     enum Kind { Row, Snapshot, Final, Stage, Log } kind = Row;
     IterationRecord record;            // Row (z_candidates and columns point nowhere: see z, columns)
-    std::vector<double> z;
+    std::vector<double> z;             // Row: the candidates' z, if kept (keep_candidates)
+    bool keep_z = false;
     std::vector<double> columns;       // Row: extra columns; Log: the rows
     std::int64_t iteration = 0;        // Snapshot; Stage: first iteration
     std::int32_t stage = 0;            // Stage, Log
@@ -87,6 +88,7 @@ class Hdf5Recorder final : public Observer {
   static std::string stage_group(std::size_t k);  // "/stages/<k>", relative to the run group
   // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);
+  bool keep_candidates(const IterationRecord& record);
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
   void append_image(std::int64_t file, const std::vector<Instance>& instances);  // hid_t
@@ -98,6 +100,7 @@ class Hdf5Recorder final : public Observer {
   int candidates_ = 0;
   RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
+  double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
   std::int64_t snapshot_rows_ = 0;
   const ShapeSet* shapes_ = nullptr;
   FrameRenderer renderer_;  // writer thread only

@@ -27,7 +27,7 @@ Handle group(hid_t file, const char* name) {
 // Names a strategy may give its extra columns and logs: they become dataset names.
 void check_name(const std::string& name, const char* what) {
   static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "wall_s", "accepted",
-                                      "instances", "evaluations", "stage"};
+                                      "instances", "evaluations", "stage", "candidate_iteration"};
   bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
   for (const char* t : taken) ok = ok && name != t;
   if (!ok) throw std::logic_error(std::string("run file: bad ") + what + " name '" + name + "'");
@@ -111,13 +111,17 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   const int K = std::max(1, meta.candidates);
   {
     Handle it = group(f, "iterations");
-    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K));
-    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 1024);
-    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
-    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
-    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
-    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 1024);
-    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 1024);
+    // Compressed: at local search's thousands of iterations per second the columns would
+    // otherwise grow a file by hundreds of MB a minute (docs/run-file-format.md, "Size").
+    const bool z = true;
+    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K), z);
+    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, 4096, z);
+    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 4096, z);
+    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 4096, z);
+    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 4096, z);
+    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 4096, z);
+    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 4096, z);
+    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 4096, z);
   }
   {
     Handle sg = group(f, "stages");

@@ -75,14 +75,18 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   std::vector<std::int32_t> instances;
   std::vector<std::int64_t> evaluations;
   std::vector<std::int32_t> stages;
+  std::vector<std::int64_t> kept;  // iterations whose candidates are kept
   const std::size_t ncol = layout_.columns.size();
   std::vector<std::vector<double>> extra(ncol);
   for (const auto& m : batch) {
     if (m.kind != Message::Row) continue;
     stages.push_back(m.record.stage);
     for (std::size_t c = 0; c < ncol; ++c) extra[c].push_back(c < m.columns.size() ? m.columns[c] : h5::kNaN);
-    zc.insert(zc.end(), m.z.begin(), m.z.end());
-    zc.resize(zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
+    if (m.keep_z) {
+      zc.insert(zc.end(), m.z.begin(), m.z.end());
+      zc.resize(zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
+      kept.push_back(m.record.iteration);
+    }
     zmin.push_back(m.record.z_min);
     zmax.push_back(m.record.z_max);
     zref.push_back(m.record.z_reference);
@@ -93,7 +97,11 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   }
   const auto n = static_cast<std::int64_t>(zmin.size());
   if (n > 0) {
-    h5::append_rows(open("/iterations/z_candidates"), H5T_NATIVE_DOUBLE, zc.data(), n, candidates_);
+    if (!kept.empty()) {
+      const auto rows = static_cast<std::int64_t>(kept.size());
+      h5::append_rows(open("/iterations/z_candidates"), H5T_NATIVE_DOUBLE, zc.data(), rows, candidates_);
+      h5::append_rows(open("/iterations/candidate_iteration"), H5T_NATIVE_INT64, kept.data(), rows, 0);
+    }
     h5::append_rows(open("/iterations/z_min"), H5T_NATIVE_DOUBLE, zmin.data(), n, 0);
     h5::append_rows(open("/iterations/z_max"), H5T_NATIVE_DOUBLE, zmax.data(), n, 0);
     h5::append_rows(open("/iterations/z_reference"), H5T_NATIVE_DOUBLE, zref.data(), n, 0);

@@ -9,8 +9,9 @@
 //                              the one or two instances it touches (objective.h)
 //   acceptance        "greedy" "greedy": the best move is taken if it lowers z; "annealed": by the
 //                              Metropolis rule on `schedule`; the run returns the best pattern seen
-//   schedule          {}       "annealed" only: simulated_annealing's schedule block (type, t0,
-//                              cooling, length, warmup, initial_acceptance; see there)
+//   schedule          {}       the temperature of "annealed" (unused when greedy): simulated_annealing's
+//                              schedule block (type, t0, cooling, length, warmup,
+//                              initial_acceptance; see there)
 //     type            "exponential"
 //     t0              (estimated)
 //     cooling         0.995
@@ -64,14 +65,12 @@ namespace lp {
 LocalSearch::Options LocalSearch::Options::from_json(const Json& block, const std::string& source,
                                                      const std::string& pointer) {
   auto o = read_options<Options>(block, source, pointer, {"type"});
-  o.validate(block, source, pointer);
+  o.validate(source, pointer);
   return o;
 }
 
-void LocalSearch::Options::validate(const Json& block, const std::string& source, const std::string& pointer) const {
+void LocalSearch::Options::validate(const std::string& source, const std::string& pointer) const {
   auto bad = [&](const char* key, double v, const std::string& what) { fail_option(source, pointer, key, v, what); };
-  if (!annealed() && block.is_object() && block.contains("schedule"))
-    fail_input(source, pointer_join(pointer, "schedule") + ": applies only with \"acceptance\": \"annealed\"");
   double total = 0.0;
   for (double w : moves.w) total += w;
   if (!(total > 0.0))

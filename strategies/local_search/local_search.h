@@ -31,7 +31,7 @@ class LocalSearch final : public Strategy {
           "a new instance in a residual tile drawn by p_cre", "an instance, uniform", "its centre by normal(0, move_sigma x scale)",
           "its rotation about z by normal(0, rotation_sigma)", "its rotations about x and y by normal(0, tilt_sigma)",
           "its scale times exp(normal(0, scale_sigma))", "another of the shapes, uniform"};
-      for (std::size_t i = 0; i < w.size(); ++i) v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i]);
+      for (std::size_t i = 0; i < w.size(); ++i) v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i], {.refusal = "must be a weight in [0, 1e6]"});
     }
   };
   struct Options {
@@ -56,7 +56,7 @@ class LocalSearch final : public Strategy {
       v.integer("candidates", candidates, Range{1, 65536}, "K, one-instance moves proposed per iteration, each scored incrementally");
       v.choice("acceptance", acceptance, {{"greedy", Acceptance::Greedy}, {"annealed", Acceptance::Annealed}},
                "greedy: the best move if it lowers z; annealed: the Metropolis rule on `schedule` (the run returns the best seen)");
-      v.object("schedule", schedule, "annealed only: the temperature, as simulated_annealing's schedule");
+      v.object("schedule", schedule, "the temperature of annealed acceptance, as simulated_annealing's schedule (unused when greedy)");
       v.boolean("accept_disjoint", accept_disjoint,
                 "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
@@ -73,8 +73,8 @@ class LocalSearch final : public Strategy {
       v.number("lambda_cre", lambda_cre, closed_open(0, 1), "add: residual tiles with mean R = g > lambda_cre draw new instances");
     }
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
-    // The rules between keys (schedule only when annealed, a positive weight, initial_count, scales).
-    void validate(const Json& block, const std::string& source, const std::string& pointer) const;
+    // The rules between keys (a positive weight, initial_count, scales).
+    void validate(const std::string& source, const std::string& pointer) const;
   };
 
   explicit LocalSearch(Options options) : options_(std::move(options)) {}

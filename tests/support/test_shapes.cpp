@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "framework/render/shape_loader.h"
+
 namespace lp::test {
 
 namespace {
