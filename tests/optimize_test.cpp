@@ -238,12 +238,13 @@ TEST(Registry, MakesStrategiesByNameAndRejectsUnknownTypes) {
   auto s = make_strategy(Json::parse(R"({"type": "cell_heuristic", "candidates": 5})"), "c.json", "/strategy");
   EXPECT_EQ(s->name(), "cell_heuristic");
   EXPECT_EQ(s->candidates(), 5);
-  EXPECT_EQ(make_strategy(Json::object(), "c.json", "/strategy")->candidates(), 12);  // the paper's K
+  EXPECT_EQ(make_strategy(Json::object(), "c.json", "/strategy")->name(), "local_search");  // the default
+  EXPECT_EQ(make_strategy(Json::object(), "c.json", "/strategy")->candidates(), 128);
   try {
     make_strategy(Json::parse(R"({"type": "genetic"})"), "c.json", "/strategy");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic, random_search, simulated_annealing, ceres_refine)"),
+    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic, random_search, simulated_annealing, local_search, ceres_refine)"),
               std::string::npos);
   }
 }
@@ -288,6 +289,41 @@ TEST(RunConfig, BadValuesNameTheirField) {
   EXPECT_NE(config_error(R"({"size": [0, 10]})").find("/size"), std::string::npos);
   EXPECT_NE(config_error(R"({"track": {"flush_every_s": 5}})").find("/track/flush_every_s"), std::string::npos);
   EXPECT_EQ(config_error(R"({"animation": {}, "metadata": {"anything": 1}})"), "");  // other commands' sections
+}
+
+}  // namespace
+}  // namespace lp
+
+namespace lp {
+namespace {
+
+// An objective with no difference image: counts lit pixels' absence, nothing else.
+class NoResidualObjective final : public Objective {
+ public:
+  std::string name() const override { return "blind"; }
+  int width() const override { return 8; }
+  int height() const override { return 8; }
+  std::unique_ptr<ObjectiveScratch> make_scratch() const override { return std::make_unique<ObjectiveScratch>(); }
+  double evaluate(const Pattern& p, ObjectiveScratch&) const override { return 1.0 / (1.0 + p.instances.size()); }
+  double lower_bound() const override { return 0.0; }
+};
+
+TEST(CheckObjective, AStrategyThatReadsRRefusesAnObjectiveWithoutOne) {
+  const NoResidualObjective blind;
+  const auto cells = make_strategy(Json::parse(R"({"type": "cell_heuristic"})"), "c.json", "/strategy");
+  try {
+    check_objective(*cells, blind, "c.json");
+    FAIL() << "cell_heuristic accepted an objective without R";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "c.json: /objective/type = \"blind\": strategy cell_heuristic reads the difference image R, "
+                           "which this objective does not have");
+  }
+  const auto annealing_cells = make_strategy(Json::parse(R"({"type": "simulated_annealing", "moves": "cell_heuristic"})"),
+                                             "c.json", "/strategy");
+  EXPECT_THROW(check_objective(*annealing_cells, blind, "c.json"), InputError);
+  // Strategies that do not read R take it.
+  for (const char* ok : {R"({"type": "random_search"})", R"({"type": "local_search"})", R"({"type": "simulated_annealing"})"})
+    EXPECT_NO_THROW(check_objective(*make_strategy(Json::parse(ok), "c.json", "/strategy"), blind, "c.json")) << ok;
 }
 
 }  // namespace

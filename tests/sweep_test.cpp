@@ -74,7 +74,7 @@ struct Sweep : ::testing::Test {
   void SetUp() override { write_guide(dir / "guide.png"); }
   void write_experiment(const std::string& grid, const std::string& extra = "\"seeds\": [1, 2]") {
     test::write_text(exp, R"({"guide": "guide.png", "base": {"size": [32, 32], "shapes": ["builtin:circle"],
-      "strategy": {"candidates": 2, "cell_size": 8, "scale_min": 2, "scale_max": 6, "initial_count": 4},
+      "strategy": {"type": "cell_heuristic", "candidates": 2, "cell_size": 8, "scale_min": 2, "scale_max": 6, "initial_count": 4},
       "track": {"pattern_every": 0}}, "budget": {"max_seconds": 0.3}, "threads": 1, "target_z": 0.2,
       "grid": )" + grid + ", " + extra + "}");
   }
