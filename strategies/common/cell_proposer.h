@@ -5,6 +5,7 @@
 // too much or too little, and perturb every instance a little. The options and their defaults
 // are documented at the top of strategies/cell_heuristic/cell_heuristic.cpp.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,10 +51,11 @@ struct CellHeuristicOptions : MoveOptions {
 // The candidate generator, public so tests can check the rules on hand-made guides.
 class CellHeuristicProposer final : public Proposer {
  public:
-  CellHeuristicProposer(const CellHeuristicOptions& options, const Image& guide, const ShapeSet& shapes,
+  // `objective` must have a difference image (has_residual()): the heuristics read R from it.
+  CellHeuristicProposer(const CellHeuristicOptions& options, const Objective& objective, int shape_count,
                         std::uint64_t seed);
-  void prepare(const Pattern& reference, double z_reference) override;
-  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+  void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
   const CellIndices& cells() const { return cells_; }
   // A new instance inside [x0, x1) x [y0, y1), random rotation, scale and shape.
@@ -65,10 +67,10 @@ class CellHeuristicProposer final : public Proposer {
   };
   const CellHeuristicOptions& o_;
   Perturbation perturbation_;
-  const Image& guide_;
-  const ShapeSet& shapes_;
+  const Objective& objective_;
+  std::unique_ptr<ObjectiveScratch> scratch_;  // for the cell indices, computed serially in prepare()
+  int shape_count_;
   std::uint64_t seed_;
-  CellScratch cell_scratch_;
   CellIndices cells_;
   std::vector<double> p_delete_;     // per reference instance
   std::vector<Creatable> creatable_;  // lattice cells with g > lambda_cre

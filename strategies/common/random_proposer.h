@@ -36,8 +36,8 @@ struct RandomSearchOptions : MoveOptions {
 class RandomProposer final : public Proposer {
  public:
   RandomProposer(const RandomSearchOptions& options, int shape_count, std::uint64_t seed);
-  void prepare(const Pattern&, double) override {}
-  void propose(const Pattern& reference, std::int64_t iteration, int k, Pattern& out) const override;
+  void prepare(const Pattern&, double, const ReferenceState*) override {}
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
  private:
   const RandomSearchOptions& o_;

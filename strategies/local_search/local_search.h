@@ -1,0 +1,115 @@
+#pragma once
+// Local search: every candidate changes one instance (or adds one), many candidates per
+// iteration, scored incrementally; greedy or annealed acceptance, several non-overlapping
+// improving moves accepted per iteration. Options and defaults are documented at the top of
+// local_search.cpp.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "framework/core/json_reader.h"
+#include "framework/core/rng.h"
+#include "framework/optimize/stochastic_loop.h"
+#include "framework/optimize/strategy.h"
+#include "strategies/common/annealing.h"
+
+namespace lp {
+
+enum class MoveKind { Add, Delete, Move, Rotate, Tilt, Scale, Shape };
+inline constexpr int kMoveKinds = 7;
+inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add", "delete", "move", "rotate", "tilt", "scale", "shape"};
+
+class LocalSearch final : public Strategy {
+ public:
+  // Relative weights of the move kinds, in MoveKind order.
+  struct MoveWeights {
+    std::array<double, kMoveKinds> w = {3.0, 1.0, 2.0, 1.0, 0.5, 2.0, 0.5};
+    template <class V>
+    void describe(V& v) {
+      static constexpr std::array<const char*, kMoveKinds> help = {
+          "a new instance in a residual tile drawn by p_cre", "an instance, uniform", "its centre by normal(0, move_sigma x scale)",
+          "its rotation about z by normal(0, rotation_sigma)", "its rotations about x and y by normal(0, tilt_sigma)",
+          "its scale times exp(normal(0, scale_sigma))", "another of the shapes, uniform"};
+      for (std::size_t i = 0; i < w.size(); ++i) v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i], {.refusal = "must be a weight in [0, 1e6]"});
+    }
+  };
+  struct Options {
+    enum class Acceptance { Greedy, Annealed } acceptance = Acceptance::Greedy;
+    int candidates = 128;
+    AnnealingSchedule schedule;  // for "annealed"
+    bool accept_disjoint = true;
+    MoveWeights moves;
+    int initial_count = 0;
+    int max_instances = 5000;
+    double scale_min = 3.0, scale_max = 40.0;
+    double move_sigma = 0.15;   // move: centre jitter, in units of the instance's scale
+    double rotation_sigma = 20.0, tilt_sigma = 5.0, tilt_max = 30.0;
+    double scale_sigma = 0.2;   // scale: multiplied by exp(scale_sigma N(0, 1))
+    double lambda_cre = 0.3;    // add: tiles with mean R above it draw new instances
+
+    bool annealed() const { return acceptance == Acceptance::Annealed; }
+    const std::array<double, kMoveKinds>& weights() const { return moves.w; }
+
+    template <class V>
+    void describe(V& v) {
+      v.integer("candidates", candidates, Range{1, 65536}, "K, one-instance moves proposed per iteration, each scored incrementally");
+      v.choice("acceptance", acceptance, {{"greedy", Acceptance::Greedy}, {"annealed", Acceptance::Annealed}},
+               "greedy: the best move if it lowers z; annealed: the Metropolis rule on `schedule` (the run returns the best seen)");
+      v.object("schedule", schedule, "the temperature of annealed acceptance, as simulated_annealing's schedule (unused when greedy)");
+      v.boolean("accept_disjoint", accept_disjoint,
+                "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
+      v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
+      v.integer("initial_count", initial_count, Range{0, 1'000'000}, "instances of the random starting pattern (when starting empty)");
+      v.integer("max_instances", max_instances, Range{1, 1'000'000}, "no add beyond this many instances");
+      v.number("scale_min", scale_min, above(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
+               {.unit = "pixels"});
+      v.number("scale_max", scale_max, above(0), "largest scale of a new instance, and the clamp; >= scale_min", {.unit = "pixels"});
+      v.number("move_sigma", move_sigma, at_least(0), "move: centre jitter per axis, in units of the instance's scale");
+      v.number("rotation_sigma", rotation_sigma, at_least(0), "rotate: normal jitter of the rotation about z", {.unit = "degrees"});
+      v.number("tilt_sigma", tilt_sigma, at_least(0), "tilt: normal jitter of the rotations about x and y", {.unit = "degrees"});
+      v.number("tilt_max", tilt_max, closed_open(0, 90), "tilts stay within [-tilt_max, tilt_max] (0: flat)", {.unit = "degrees"});
+      v.number("scale_sigma", scale_sigma, at_least(0), "scale: multiplied by exp(scale_sigma N(0, 1))");
+      v.number("lambda_cre", lambda_cre, closed_open(0, 1), "add: residual tiles with mean R = g > lambda_cre draw new instances");
+    }
+    static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
+    // The rules between keys (a positive weight, initial_count, scales).
+    void validate(const std::string& source, const std::string& pointer) const;
+  };
+
+  explicit LocalSearch(Options options) : options_(std::move(options)) {}
+  std::string name() const override { return "local_search"; }
+  int candidates() const override { return options_.candidates; }
+  std::vector<std::string> columns() const override;  // "temperature" when annealed
+  const Options& options() const { return options_; }
+  RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) override;
+
+ private:
+  Options options_;
+};
+
+// The move generator (public for tests).
+class LocalMoveProposer final : public Proposer {
+ public:
+  LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count, std::uint64_t seed);
+  void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
+  void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
+
+  // The kind candidate k of `iteration` draws (its first random number).
+  MoveKind kind_of(std::int64_t iteration, int k) const;
+  // Cumulative add weights over the objective's residual tiles (empty: uniform over the frame).
+  const std::vector<double>& add_weights() const { return add_cdf_; }
+
+ private:
+  Instance new_instance(Stream& rng, double x0, double y0, double x1, double y1) const;
+
+  const LocalSearch::Options& o_;
+  const Objective& objective_;
+  int shape_count_;
+  std::uint64_t seed_;
+  std::array<double, kMoveKinds> kind_cdf_{};
+  std::vector<double> add_cdf_;  // per residual tile
+  const ResidualTiles* tiles_ = nullptr;
+};
+
+}  // namespace lp
