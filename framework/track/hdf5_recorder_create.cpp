@@ -111,17 +111,14 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   const int K = std::max(1, meta.candidates);
   {
     Handle it = group(f, "iterations");
-    // Compressed: at local search's thousands of iterations per second the columns would
-    // otherwise grow a file by hundreds of MB a minute (docs/run-file-format.md, "Size").
-    const bool z = true;
-    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K), z);
-    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, 4096, z);
-    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 4096, z);
-    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 4096, z);
-    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 4096, z);
-    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 4096, z);
-    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 4096, z);
-    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 4096, z);
+    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K));
+    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, 1024);
+    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 1024);
+    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
+    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
+    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
+    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 1024);
+    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 1024);
   }
   {
     Handle sg = group(f, "stages");

@@ -108,8 +108,7 @@ std::string get_string_attribute(hid_t object, const char* name) {
   return s;
 }
 
-void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows,
-                  bool compress) {
+void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows) {
   const int rank = columns > 0 ? 2 : 1;
   hsize_t dims[2] = {0, static_cast<hsize_t>(columns)};
   hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(columns)};
@@ -117,10 +116,6 @@ void create_table(hid_t parent, const char* name, hid_t type, std::int64_t colum
   Handle space(check(H5Screate_simple(rank, dims, maxdims), name), H5Sclose);
   Handle props(check(H5Pcreate(H5P_DATASET_CREATE), name), H5Pclose);
   check_status(H5Pset_chunk(props, rank, chunk), name);
-  if (compress) {
-    check_status(H5Pset_shuffle(props), name);
-    check_status(H5Pset_deflate(props, 1), name);
-  }
   Handle ds(check(H5Dcreate2(parent, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT), name), H5Dclose);
 }
 

@@ -66,10 +66,9 @@ void set_double_attribute(hid_t object, const char* name, double value);
 std::string get_string_attribute(hid_t object, const char* name);
 
 // Creates an extendible dataset of `type` with 0 rows and `columns` columns (0: 1-D), chunked by
-// `chunk_rows`; `compress`: byte-shuffled and deflated (level 1: fast enough for the writer thread
-// at 100,000 rows/s, and the per-iteration columns shrink several times).
-void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows,
-                  bool compress = false);
+// `chunk_rows`. Not compressed: with deflated chunks HDF5 wrote some tables' new extents to disk
+// before the batch's flush, so a SIGKILL could leave the columns at different lengths.
+void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows);
 // Appends `rows` rows from `data` (row-major, memory type `type`) to an open table.
 void append_rows(hid_t dataset, hid_t type, const void* data, std::int64_t rows, std::int64_t columns);
 
