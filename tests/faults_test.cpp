@@ -57,8 +57,7 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
   ASSERT_GE(file.get(), 0) << "the killed run's file does not open";
   std::size_t rows = SIZE_MAX;
   for (const char* name : {"/iterations/z_min", "/iterations/z_max", "/iterations/z_reference", "/iterations/accepted",
-                           "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s",
-                           "/iterations/z_candidates"}) {
+                           "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s"}) {
     Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
     ASSERT_GE(ds.get(), 0) << name;
     Handle space(H5Dget_space(ds), H5Sclose);
@@ -66,6 +65,21 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
     H5Sget_simple_extent_dims(space, d, nullptr);
     if (rows == SIZE_MAX) rows = d[0];
     EXPECT_EQ(d[0], rows) << name;  // every table gets its rows in one batch before a flush
+  }
+  // The candidate table keeps the rows /iterations/candidate_iteration names (a capped subset).
+  {
+    Handle zc(H5Dopen2(file, "/iterations/z_candidates", H5P_DEFAULT), H5Dclose);
+    ASSERT_GE(zc.get(), 0);
+    Handle space(H5Dget_space(zc), H5Sclose);
+    hsize_t d[2] = {0, 0};
+    H5Sget_simple_extent_dims(space, d, nullptr);
+    const auto kept = read_column<std::int64_t>(file, "/iterations/candidate_iteration", H5T_NATIVE_INT64);
+    EXPECT_EQ(d[0], kept.size());
+    EXPECT_LE(kept.size(), rows);
+    for (std::size_t j = 0; j < kept.size(); ++j) {
+      EXPECT_LT(kept[j], static_cast<std::int64_t>(rows)) << "candidate row " << j;
+      if (j > 0) EXPECT_GT(kept[j], kept[j - 1]) << "candidate row " << j;
+    }
   }
   const auto zmin = read_column<double>(file, "/iterations/z_min", H5T_NATIVE_DOUBLE);
   const auto zmax = read_column<double>(file, "/iterations/z_max", H5T_NATIVE_DOUBLE);
