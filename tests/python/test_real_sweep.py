@@ -33,7 +33,7 @@ def test_scripts_read_a_real_sweep(tmp_path):
     shutil.copy(os.path.join(ROOT, "experiments/assets/strokes.png"), tmp_path / "guide.png")
     exp = tmp_path / "tiny.json"
     exp.write_text(json.dumps({
-        "guide": "guide.png", "base": {"size": [48, 36], "strategy": {"candidates": 6, "cell_size": 8, "scale_min": 2,
+        "guide": "guide.png", "base": {"size": [48, 36], "strategy": {"type": "cell_heuristic", "candidates": 6, "cell_size": 8, "scale_min": 2,
                                                                       "scale_max": 8}, "track": {"pattern_every": 2}},
         "grid": {"strategy.lambda_cre": [0.2, 0.4]}, "budget": {"max_iterations": 60}, "target_z": 0.3}))
     out = tmp_path / "sweep"
@@ -68,7 +68,7 @@ def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
     cfg = tmp_path / "scene.json"
     cfg.write_text(json.dumps({
         "guide": {"path": "guide.png", "invert": True}, "size": [64, 48], "shapes": ["builtin:leaf"],
-        "strategy": {"cell_size": 8}, "stop": {"max_iterations": 30, "max_seconds": 0},
+        "strategy": {"type": "cell_heuristic", "cell_size": 8}, "stop": {"max_iterations": 30, "max_seconds": 0},
         "track": {"pattern_every": 5, "preview": False},
         "layers": [{"name": "far"}, {"name": "near", "shapes": ["builtin:circle"]}]}))
     r = subprocess.run([binary, "optimize", str(cfg), "--quiet", "-o", str(tmp_path / "run.h5")],

@@ -49,7 +49,7 @@ def test_a_four_run_sweep_as_a_job_array(tmp_path, cluster):
     exp = tmp_path / "array.json"
     exp.write_text(json.dumps({
         "guide": "guide.png", "base": {"size": [48, 36], "shapes": ["builtin:circle"],
-                                       "strategy": {"candidates": 4, "cell_size": 8, "scale_min": 2, "scale_max": 8}},
+                                       "strategy": {"type": "cell_heuristic", "candidates": 4, "cell_size": 8, "scale_min": 2, "scale_max": 8}},
         "grid": {"strategy.lambda_cre": [0.2, 0.4]}, "seeds": [1, 2], "budget": {"max_seconds": 0.5}}))
     out = tmp_path / "sweep"
     listing = subprocess.run([binary, "sweep", str(exp), "-o", str(out), "--list"], capture_output=True, text=True,
