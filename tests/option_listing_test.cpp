@@ -192,7 +192,8 @@ TEST(OptionsCommand, PrintsATableOfTheSectionsAsked) {
   EXPECT_EQ(r.out.find("random_search"), std::string::npos);
   const auto all = test::run_cli({"options", "strategy", "--json"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
-  for (const Json& s : Json::parse(all.out)["sections"]) EXPECT_EQ(s["id"].get<std::string>().rfind("strategy/", 0), 0u);
+  const Json listing = Json::parse(all.out);  // kept: a range-for over a temporary's member dangles (ASan)
+  for (const Json& s : listing["sections"]) EXPECT_EQ(s["id"].get<std::string>().rfind("strategy/", 0), 0u);
 }
 
 TEST(OptionsCommand, RefusesAnUnknownSection) {
