@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(LIGHTPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIGHTPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(LIGHTPLAN_TESTS "Build the GoogleTest suites" ON)
+option(LIGHTPLAN_PYTHON "Build the `lightplan` Python module (python/, pybind11; docs/python.md)" ON)
 option(LIGHTPLAN_FUZZ "Also build the libFuzzer targets in fuzz/ (clang and LIGHTPLAN_SANITIZE; docs/fuzzing.md)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -53,12 +54,20 @@ add_subdirectory(framework)
 add_subdirectory(strategies)
 add_subdirectory(app)
 foreach(_lib IN ITEMS lightplan_framework lightplan_strategies lightplan_app)
+  # Position-independent: the Python module (python/) links these static libraries into a shared
+  # object. On x86-64 the linker relaxes the GOT loads of symbols the executables define
+  # themselves, so the executables' code is unchanged in speed.
+  set_target_properties(${_lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   lightplan_instrument_for_fuzzing(${_lib})
   lightplan_speed_up_library(${_lib})
 endforeach()
 
 add_executable(lightplan app/main.cpp)
 target_link_libraries(lightplan PRIVATE lightplan_app)
+
+if(LIGHTPLAN_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(LIGHTPLAN_TESTS)
   enable_testing()

@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
   python3-h5py python3-matplotlib python3-numpy python3-pytest
+  # the `lightplan` Python module (python/, docs/python.md): pybind11 and the interpreter's headers
+  pybind11-dev python3-dev
   # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
   blender
   # notebooks (scripts/notebooks.sh) and the Slurm job-array test (tests/python/test_slurm.py)

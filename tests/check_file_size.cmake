@@ -1,9 +1,9 @@
-# Fails if a source file of the project's layers (framework/, strategies/, app/) is longer than
+# Fails if a source file of the project's layers (framework/, strategies/, app/, python/) is longer than
 # 400 lines, naming each: a file that long holds more than one thing (TEAM.md, "small files").
 # Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_file_size.cmake`.
 set(_limit 400)
 set(_bad "")
-foreach(_layer framework strategies app)
+foreach(_layer framework strategies app python)
   file(GLOB_RECURSE _files "${SOURCE_DIR}/${_layer}/*.h" "${SOURCE_DIR}/${_layer}/*.cpp")
   foreach(_f IN LISTS _files)
     file(READ "${_f}" _text)  # file(STRINGS) would skip empty lines: count newlines, as wc -l

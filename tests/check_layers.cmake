@@ -1,6 +1,6 @@
 # Fails if a file includes a layer above its own: framework/ ← strategies/ ← app/ ← the
-# executable. Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_layers.cmake`.
-set(_rules "framework:strategies|app" "strategies:app")
+# executable and the Python module (python/). Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_layers.cmake`.
+set(_rules "framework:strategies|app|python" "strategies:app|python" "app:python")
 set(_bad "")
 foreach(_rule IN LISTS _rules)
   string(REPLACE ":" ";" _parts "${_rule}")

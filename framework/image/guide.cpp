@@ -61,43 +61,59 @@ Image reorient(Image im, int orientation, const std::string& name) {
   return out;
 }
 
-Image read_guide(OpenedImage& img, const GuideOptions& options) {
-  const OIIO::ImageSpec& s = img.spec();
+// Which stored channels make V: [begin, end) and whether they are weighed into luminance.
+struct ChannelPick {
+  int begin = 0, end = 1;
+  bool luminance = false;
+};
+
+ChannelPick pick_channels(int nchannels, int alpha_channel, GuideChannel choice, const std::string& name,
+                          const std::string& channels) {
   // Grey and grey+alpha images have one colour channel: every colour choice reads it.
-  const bool colour = s.nchannels >= 3;
-  const bool luminance = options.channel == GuideChannel::Luminance && colour;
+  const bool colour = nchannels >= 3;
+  const bool luminance = choice == GuideChannel::Luminance && colour;
   int channel = 0;
-  switch (options.channel) {
+  switch (choice) {
     case GuideChannel::Luminance: channel = 0; break;
     case GuideChannel::Red: channel = 0; break;
     case GuideChannel::Green: channel = colour ? 1 : 0; break;
     case GuideChannel::Blue: channel = colour ? 2 : 0; break;
     case GuideChannel::Alpha:
-      if (s.alpha_channel < 0 || s.alpha_channel >= s.nchannels) {
-        fail_input(img.name(), "has no alpha channel (channels " + channel_list(s) + "), but the guide asks for channel \"alpha\"");
+      if (alpha_channel < 0 || alpha_channel >= nchannels) {
+        fail_input(name, "has no alpha channel (channels " + channels + "), but the guide asks for channel \"alpha\"");
       }
-      channel = s.alpha_channel;
+      channel = alpha_channel;
       break;
   }
-  const int chbegin = luminance ? 0 : channel;
-  const int chend = luminance ? 3 : channel + 1;
-  const std::vector<float> raw = img.read_channels(chbegin, chend);
+  return luminance ? ChannelPick{0, 3, true} : ChannelPick{channel, channel + 1, false};
+}
 
-  Image out(s.width, s.height, 1);
+// V from the picked channels, `stride` values apart per pixel (`raw` points at the first picked).
+Image grey_from(const float* raw, std::size_t stride, int width, int height, bool luminance, bool invert) {
+  Image out(width, height, 1);
   if (luminance) {
     for (std::size_t i = 0, n = out.data.size(); i < n; ++i) {
-      const float* p = &raw[3 * i];
+      const float* p = raw + stride * i;
       // Clamp first: an EXR's out-of-range red must not be cancelled by a negative blue.
       // Double keeps r = g = b = v giving exactly v.
       const double y = 0.2126 * unit(p[0]) + 0.7152 * unit(p[1]) + 0.0722 * unit(p[2]);
       out.data[i] = unit(float(y));
     }
   } else {
-    for (std::size_t i = 0, n = out.data.size(); i < n; ++i) out.data[i] = unit(raw[i]);
+    for (std::size_t i = 0, n = out.data.size(); i < n; ++i) out.data[i] = unit(raw[stride * i]);
   }
-  if (options.invert) {
+  if (invert) {
     for (float& v : out.data) v = 1.0f - v;
   }
+  return out;
+}
+
+Image read_guide(OpenedImage& img, const GuideOptions& options) {
+  const OIIO::ImageSpec& s = img.spec();
+  const ChannelPick pick = pick_channels(s.nchannels, s.alpha_channel, options.channel, img.name(), channel_list(s));
+  const std::vector<float> raw = img.read_channels(pick.begin, pick.end);
+  Image out = grey_from(raw.data(), static_cast<std::size_t>(pick.end - pick.begin), s.width, s.height, pick.luminance,
+                        options.invert);
   return reorient(std::move(out), img.orientation(), img.name());
 }
 
@@ -123,6 +139,22 @@ Image load_guide(const fs::path& path, int width, int height, const GuideOptions
   const ImageSize shown = img.display_size();
   detail::check_aspect(shown.width, shown.height, width, height, options.aspect, img.name());
   return detail::fit_guide(read_guide(img, options), width, height, options.aspect, img.name());
+}
+
+Image guide_from_pixels(const float* pixels, int width, int height, int channels, int alpha_channel, int out_width,
+                        int out_height, const GuideOptions& options, const std::string& name) {
+  if (width < 1 || height < 1 || channels < 1 || std::max(width, height) > options.max_side)
+    fail_input(name, std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(channels) +
+                         ": expected a size of 1 to " + std::to_string(options.max_side) + " pixels per side and 1 or more channels");
+  check_render_size(out_width, out_height);
+  // Named as a file's would be: Y (grey), Y,A or R,G,B(,A).
+  std::string list;
+  for (int c = 0; c < channels; ++c)
+    list += std::string(c ? "," : "") + (c == alpha_channel ? "A" : channels < 3 ? "Y" : c < 3 ? "RGB"[c] + std::string() : "?");
+  const ChannelPick pick = pick_channels(channels, alpha_channel, options.channel, name, list);
+  detail::check_aspect(width, height, out_width, out_height, options.aspect, name);
+  Image grey = grey_from(pixels + pick.begin, static_cast<std::size_t>(channels), width, height, pick.luminance, options.invert);
+  return detail::fit_guide(std::move(grey), out_width, out_height, options.aspect, name);
 }
 
 Image decode_guide(const std::string& bytes, const std::string& name, const GuideOptions& options) {

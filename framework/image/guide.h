@@ -50,6 +50,12 @@ Image load_guide(const std::filesystem::path& path, int width, int height, const
 // Loads a guide at its stored size (no resampling).
 Image load_guide_native(const std::filesystem::path& path, const GuideOptions& options = {});
 
+// A guide from pixels in memory (the Python module's arrays): `channels` interleaved float values
+// per pixel, row-major, `alpha_channel` the alpha's index or -1; reduced as a file's pixels are,
+// then fitted to out_width x out_height. `name` stands for the file in messages.
+Image guide_from_pixels(const float* pixels, int width, int height, int channels, int alpha_channel, int out_width,
+                        int out_height, const GuideOptions& options, const std::string& name);
+
 // The same from bytes in memory (fuzzing, tests); `name` stands for the file in messages.
 Image decode_guide(const std::string& bytes, const std::string& name, const GuideOptions& options = {});
 

@@ -88,6 +88,7 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
   std::optional<StopReason> why = rules.check(state(StopPoint::BeforeIteration));
   while (!why) {
     const std::size_t n = ref.pattern.instances.size();
+    proposer.begin_iteration(ref.pattern, iteration, K);
     tbb::parallel_for(0, K, [&](int k) {
       ObjectiveScratch& s = *scratch.local();
       ChangeSet& c = changes[k];

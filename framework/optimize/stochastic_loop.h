@@ -30,6 +30,10 @@ class Proposer {
   // heuristics computed here are reused until the reference changes. `state` is the objective's
   // record of the reference (residual tiles etc.), or nullptr when it keeps none.
   virtual void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) = 0;
+  // Called serially before `iteration`'s candidates are proposed: a proposer that makes all K at
+  // once (one written in Python, which cannot run on TBB's threads) makes them here, and
+  // propose() hands out candidate k. It may throw; the loop then ends as if propose() threw.
+  virtual void begin_iteration(const Pattern& /*reference*/, std::int64_t /*iteration*/, int /*candidates*/) {}
   // Writes candidate k of `iteration` into `out` as a change of `reference` (`out` arrives
   // cleared, its capacity kept). Runs concurrently for distinct k, so it may only read shared
   // state.

@@ -1,0 +1,60 @@
+#pragma once
+// Shared by the Python module's sources (python/*.cpp, docs/python.md): the pieces each binds,
+// and the checks every array and pattern from Python passes before C++ reads it, so that a bad
+// value is a ValueError or TypeError, never undefined behaviour.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "framework/objective/change_set.h"
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp::python {
+
+namespace py = pybind11;
+
+void bind_errors(py::module_& m);
+void bind_pattern(py::module_& m);
+void bind_inputs(py::module_& m);
+void bind_render(py::module_& m);
+void bind_objective(py::module_& m);
+void bind_optimize(py::module_& m);
+
+// The numpy dtype of one Instance, laid over its C++ layout (so a pattern's instances are viewed,
+// not copied): x, y, scale (f8), rotation (3 f8, degrees), shape (i4), color (3 f4).
+py::dtype instance_dtype();
+// Instances from an array of instance_dtype, or of 10 numbers per row (x, y, scale, rx, ry, rz,
+// shape, r, g, b; one row alone is one instance). TypeError/ValueError naming `what` otherwise.
+std::vector<Instance> instances_from(const py::handle& array, const std::string& what);
+
+// Throws ValueError naming `what` ("pattern.instances[3].scale = -2: must be > 0") unless every
+// value can be rasterized: finite, scale > 0, shape an index of `shape_count` shapes, colour in [0, 1].
+void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what);
+void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what);
+// A change of `reference`: indices in range and ascending, new instances valid.
+void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what);
+
+// Shapes loaded for Python: the ShapeSet and the specs it was loaded from.
+struct Shapes {
+  std::vector<std::string> specs;
+  ShapeSet set;
+};
+// A Shapes, or a list of specs loaded now.
+Shapes shapes_from(const py::handle& obj);
+
+// A candidate list from Python: a ChangeBatch, or a list of Change or Pattern objects.
+struct Candidates {
+  std::vector<ChangeSet> changes;    // when given as changes
+  std::vector<Pattern> patterns;     // when given as whole patterns
+  bool whole = false;
+  std::size_t size() const { return whole ? patterns.size() : changes.size(); }
+};
+Candidates candidates_from(const py::handle& obj, const std::string& what);
+
+}  // namespace lp::python

@@ -1,0 +1,75 @@
+// What every instance, pattern and change from Python must satisfy before C++ reads it: the
+// pattern file's own rules (framework/pattern/pattern_io.cpp), checked here because arrays do
+// not pass through that reader.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "framework/core/error.h"
+#include "python/bindings.h"
+
+namespace lp::python {
+
+namespace {
+
+// Beyond this a coordinate means nothing on a 16384-pixel canvas, and the rasterizer's integer
+// rows could overflow.
+constexpr double kMaxMagnitude = 1e7;
+
+[[noreturn]] void fail(const std::string& what, const std::string& field, double v, const std::string& expected) {
+  throw py::value_error(what + "." + field + " = " + quote_number(v) + ": " + expected);
+}
+
+void check_number(const std::string& what, const std::string& field, double v) {
+  if (!std::isfinite(v) || std::fabs(v) > kMaxMagnitude) fail(what, field, v, "must be finite, within +-1e7");
+}
+
+}  // namespace
+
+void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what) {
+  check_number(what, "x", inst.x);
+  check_number(what, "y", inst.y);
+  check_number(what, "scale", inst.scale);
+  if (!(inst.scale > 0.0)) fail(what, "scale", inst.scale, "must be > 0 (pixels)");
+  for (int k = 0; k < 3; ++k) check_number(what, "rotation[" + std::to_string(k) + "]", inst.rotation[k]);
+  if (inst.shape < 0 || static_cast<std::size_t>(inst.shape) >= shape_count)
+    fail(what, "shape", inst.shape, "must index the shapes (0.." + std::to_string(shape_count - 1) + ")");
+  for (int k = 0; k < 3; ++k)
+    if (!(inst.color[k] >= 0.0f && inst.color[k] <= 1.0f))
+      fail(what, "color[" + std::to_string(k) + "]", inst.color[k], "must be in [0, 1]");
+}
+
+void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what) {
+  if (width > 0 && (pattern.width != width || pattern.height != height))
+    throw py::value_error(what + " is " + std::to_string(pattern.width) + "x" + std::to_string(pattern.height) +
+                          ", the objective " + std::to_string(width) + "x" + std::to_string(height));
+  for (std::size_t i = 0; i < pattern.instances.size(); ++i)
+    check_instance(pattern.instances[i], shape_count, what + ".instances[" + std::to_string(i) + "]");
+}
+
+void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what) {
+  auto index = [&](std::int64_t i, std::int64_t previous, const std::string& list) {
+    if (i < 0 || static_cast<std::size_t>(i) >= reference_size)
+      throw py::value_error(what + "." + list + ": index " + std::to_string(i) + " is outside the reference's " +
+                            std::to_string(reference_size) + " instances");
+    if (i <= previous) throw py::value_error(what + "." + list + ": indices must ascend without repeats");
+  };
+  std::int64_t previous = -1;
+  for (const auto& [i, inst] : change.replaced) {
+    index(i, previous, "replaced");
+    previous = i;
+    check_instance(inst, shape_count, what + ".replaced[" + std::to_string(i) + "]");
+  }
+  previous = -1;
+  for (std::int32_t i : change.removed) {
+    index(i, previous, "removed");
+    previous = i;
+  }
+  for (const auto& [i, inst] : change.replaced)
+    if (std::binary_search(change.removed.begin(), change.removed.end(), i))
+      throw py::value_error(what + ": instance " + std::to_string(i) + " is both replaced and removed");
+  for (std::size_t k = 0; k < change.added.size(); ++k)
+    check_instance(change.added[k], shape_count, what + ".added[" + std::to_string(k) + "]");
+}
+
+}  // namespace lp::python

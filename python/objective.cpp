@@ -1,0 +1,176 @@
+// lightplan.objective(NAME, guide, shapes, **options): every registered objective
+// (framework/objective/objective_registry.h), its full evaluation, and its reference state with
+// change-set evaluation. Batches run in parallel in C++ with the GIL released; an objective that
+// keeps no reference state scores changes by applying them and evaluating the whole pattern
+// (equal values, objective.h).
+#include <memory>
+#include <optional>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "framework/core/json_reader.h"
+#include "framework/objective/objective_registry.h"
+#include "python/bindings.h"
+#include "python/objective_handle.h"
+
+namespace lp::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+Image guide_image(const py::handle& obj) {
+  if (!py::isinstance<py::array>(obj)) throw py::type_error("guide: expected a numpy array (lightplan.load_guide)");
+  const py::array arr = py::reinterpret_borrow<py::array>(obj);
+  if (arr.ndim() != 2) throw py::value_error("guide: expected shape (height, width), got " + std::to_string(arr.ndim()) + " dimensions");
+  if (arr.dtype().kind() != 'f') throw py::type_error("guide: expected a float array of V in [0, 1], got dtype " + py::str(arr.dtype()).cast<std::string>());
+  if (arr.shape(0) < 1 || arr.shape(1) < 1 || arr.shape(0) > 16384 || arr.shape(1) > 16384)
+    throw py::value_error("guide: each side must be in [1, 16384]");
+  auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(arr);
+  Image g(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), 1);
+  std::copy(v.data(), v.data() + g.data.size(), g.data.begin());
+  for (float x : g.data)
+    if (!(x >= 0.0f && x <= 1.0f)) throw py::value_error("guide: values must be in [0, 1] (lightplan.load_guide gives such)");
+  return g;
+}
+
+std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const py::object& guide, const py::object& shapes,
+                                                   const py::kwargs& options) {
+  py::dict block;
+  if (py::isinstance<py::dict>(type)) block = py::dict(type);
+  else block["type"] = type;
+  for (auto item : options) block[item.first] = item.second;
+  const std::string text = py::module_::import("json").attr("dumps")(block).cast<std::string>();
+  auto h = std::make_shared<ObjectiveHandle>();
+  h->config = read_objective(parse_json_text(text, "objective"), "objective", "");
+  h->guide = guide_image(guide);
+  h->shapes = shapes_from(shapes);
+  h->objective = make_objective(h->config, h->guide, h->shapes.set);
+  h->scratch = h->objective->make_scratch();
+  return h;
+}
+
+// The values of `c`'s candidates against `reference` (and `state`, when the objective keeps one),
+// in parallel, into `out`. Called without the GIL.
+void evaluate_all(const Objective& objective, const Pattern* reference, const ReferenceState* state, const Candidates& c,
+                  double* out, int threads) {
+  tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch([&] { return objective.make_scratch(); });
+  tbb::enumerable_thread_specific<Pattern> built;
+  auto body = [&] {
+    tbb::parallel_for(std::size_t{0}, c.size(), [&](std::size_t k) {
+      ObjectiveScratch& s = *scratch.local();
+      if (c.whole) out[k] = objective.evaluate(c.patterns[k], s);
+      else if (state) out[k] = objective.evaluate_change(*state, *reference, c.changes[k], s);
+      else {
+        Pattern& p = built.local();
+        apply_change(*reference, c.changes[k], p);
+        out[k] = objective.evaluate(p, s);
+      }
+    });
+  };
+  if (threads > 0) tbb::task_arena(threads).execute(body);
+  else body();
+}
+
+void check_threads(int threads) {
+  if (threads < 0 || threads > 1024) throw py::value_error("threads = " + std::to_string(threads) + ": must be in [0, 1024] (0: every core)");
+}
+
+void check_candidates(const Candidates& c, const ObjectiveHandle& h, const Pattern* reference) {
+  const Objective& o = *h.objective;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::string what = "candidates[" + std::to_string(k) + "]";
+    if (c.whole) check_pattern(c.patterns[k], h.shapes.set.size(), o.width(), o.height(), what);
+    else if (!reference) throw py::type_error("Objective.evaluate_many takes patterns; score changes with Objective.reference(pattern)");
+    else check_change(c.changes[k], reference->instances.size(), h.shapes.set.size(), what);
+  }
+}
+
+py::array_t<double> evaluate_many_py(const ObjectiveHandle& h, const Pattern* reference, const ReferenceState* state,
+                                     const py::object& candidates, int threads) {
+  check_threads(threads);
+  const Candidates c = candidates_from(candidates, "candidates");
+  check_candidates(c, h, reference);
+  py::array_t<double> out(static_cast<py::ssize_t>(c.size()));
+  double* dst = out.mutable_data();
+  py::gil_scoped_release nogil;
+  evaluate_all(*h.objective, reference, state, c, dst, threads);
+  return out;
+}
+
+}  // namespace
+
+ReferenceHandle::ReferenceHandle(std::shared_ptr<ObjectiveHandle> h, Pattern p) : objective(std::move(h)), pattern(std::move(p)) {
+  check_pattern(pattern, objective->shapes.set.size(), objective->objective->width(), objective->objective->height(), "pattern");
+  const Objective& o = *objective->objective;
+  if (o.supports_changes()) {
+    state = o.make_reference(pattern, *objective->scratch);
+    z = state->z;
+  } else {
+    z = o.evaluate(pattern, *objective->scratch);
+  }
+}
+
+double ReferenceHandle::evaluate(const ChangeSet& change) {
+  const Objective& o = *objective->objective;
+  check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
+  if (state) return o.evaluate_change(*state, pattern, change, *objective->scratch);
+  Pattern p;
+  apply_change(pattern, change, p);
+  return o.evaluate(p, *objective->scratch);
+}
+
+double ReferenceHandle::apply(const ChangeSet& change) {
+  const Objective& o = *objective->objective;
+  check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
+  if (state) {
+    o.apply_change(*state, pattern, change, *objective->scratch);
+    apply_change(pattern, change);
+    z = state->z;
+  } else {
+    apply_change(pattern, change);
+    z = o.evaluate(pattern, *objective->scratch);
+  }
+  return z;
+}
+
+void bind_objective(py::module_& m) {
+  py::class_<ObjectiveHandle, std::shared_ptr<ObjectiveHandle>>(m, "Objective", "A registered objective for one guide and shape set.")
+      .def_property_readonly("name", [](const ObjectiveHandle& h) { return h.objective->name(); })
+      .def_property_readonly("width", [](const ObjectiveHandle& h) { return h.objective->width(); })
+      .def_property_readonly("height", [](const ObjectiveHandle& h) { return h.objective->height(); })
+      .def_property_readonly("shapes", [](const ObjectiveHandle& h) { return h.shapes; })
+      .def_property_readonly("lower_bound", [](const ObjectiveHandle& h) { return h.objective->lower_bound(); },
+                             "z_LB: the lowest value any binary render can reach (NaN: unknown)")
+      .def_property_readonly("supports_changes", [](const ObjectiveHandle& h) { return h.objective->supports_changes(); },
+                             "whether it scores change sets from the changed instances alone")
+      .def("evaluate", [](ObjectiveHandle& h, const Pattern& p) {
+        check_pattern(p, h.shapes.set.size(), h.objective->width(), h.objective->height(), "pattern");
+        return h.objective->evaluate(p, *h.scratch);
+      }, "pattern"_a, "z of the pattern (lower is better, in [0, 1]); no copy of the pattern is made")
+      .def("evaluate_many", [](const ObjectiveHandle& h, const py::object& patterns, int threads) {
+        return evaluate_many_py(h, nullptr, nullptr, patterns, threads);
+      }, "patterns"_a, "threads"_a = 0, "z of each pattern of a list, in parallel in C++ without the GIL (threads 0: every core)")
+      .def("reference", [](std::shared_ptr<ObjectiveHandle> h, const Pattern& p) { return ReferenceHandle(std::move(h), p); },
+           "pattern"_a, "the objective's record of a reference pattern (a copy of it), to score changes of it");
+
+  py::class_<ReferenceHandle>(m, "Reference", "A reference pattern and the objective's state of it.")
+      .def_readonly("z", &ReferenceHandle::z)
+      .def_property_readonly("pattern", [](const ReferenceHandle& r) { return r.pattern; }, "a copy of the reference pattern")
+      .def("__len__", [](const ReferenceHandle& r) { return r.pattern.instances.size(); })
+      .def("evaluate", &ReferenceHandle::evaluate, "change"_a, "z of the reference with `change` applied (the state is unchanged)")
+      .def("evaluate_many", [](const ReferenceHandle& r, const py::object& changes, int threads) {
+        return evaluate_many_py(*r.objective, &r.pattern, r.state.get(), changes, threads);
+      }, "changes"_a, "threads"_a = 0,
+         "z of each change (a lightplan.ChangeBatch or a list of Change or Pattern), in parallel in C++ without the GIL")
+      .def("apply", &ReferenceHandle::apply, "change"_a, "moves the reference to the changed pattern; returns its z");
+
+  m.def("objective", &make_objective_py, "type"_a, "guide"_a, "shapes"_a,
+        "An objective by its registered type (lightplan.objective_names()) or its whole config block as a dict, with its "
+        "options as keywords: objective(\"density\", guide, shapes, sigma=1.5). guide: a float array (height, width) of V "
+        "in [0, 1]; shapes: a lightplan.Shapes or a list of specs.");
+}
+
+}  // namespace lp::python

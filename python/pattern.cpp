@@ -1,0 +1,215 @@
+// lightplan.Pattern (the public pattern format, docs/pattern-format.md, with a numpy view of its
+// instances), lightplan.Change (a change set of a reference, framework/objective/change_set.h) and
+// lightplan.ChangeBatch (many one-instance changes made from arrays in one call).
+#include <filesystem>
+
+
+#include "framework/core/error.h"
+#include "framework/core/json_reader.h"
+#include "framework/pattern/pattern_io.h"
+#include "python/bindings.h"
+
+namespace lp::python {
+
+namespace fs = std::filesystem;
+using namespace pybind11::literals;
+
+namespace {
+
+struct ChangeBatch {
+  std::vector<ChangeSet> changes;
+};
+
+fs::path base_or_cwd(const std::optional<fs::path>& base) { return base ? fs::absolute(*base) : fs::current_path(); }
+
+py::array instances_view(Pattern& p, py::handle owner) {
+  return py::array(instance_dtype(), {static_cast<py::ssize_t>(p.instances.size())}, {static_cast<py::ssize_t>(sizeof(Instance))},
+                   p.instances.empty() ? nullptr : static_cast<void*>(p.instances.data()), owner);
+}
+
+py::array instances_copy(const std::vector<Instance>& v) {
+  py::array out(instance_dtype(), {static_cast<py::ssize_t>(v.size())});
+  if (!v.empty()) std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(Instance));
+  return out;
+}
+
+// Views handed out earlier keep pointing at the old buffer: it lives on, in the pattern's
+// __dict__, until the pattern goes, so no view ever reads freed memory.
+void replace_instances(Pattern& p, py::object self, std::vector<Instance> fresh) {
+  if (fresh.size() == p.instances.size()) {
+    std::copy(fresh.begin(), fresh.end(), p.instances.begin());
+    return;
+  }
+  auto* old = new std::vector<Instance>(std::move(p.instances));
+  py::capsule keep(old, [](void* v) { delete static_cast<std::vector<Instance>*>(v); });
+  py::dict d = self.attr("__dict__");
+  if (!d.contains("_retired")) d["_retired"] = py::list();
+  d["_retired"].cast<py::list>().append(keep);
+  p.instances = std::move(fresh);
+}
+
+Json json_from_python(const py::handle& obj, const std::string& source) {
+  if (py::isinstance<py::str>(obj)) return parse_json_text(obj.cast<std::string>(), source);
+  const std::string text = py::module_::import("json").attr("dumps")(obj).cast<std::string>();
+  return parse_json_text(text, source);
+}
+
+Pattern make_pattern(int width, int height, const std::vector<std::string>& shapes, const py::object& instances) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+    throw py::value_error("Pattern: size " + std::to_string(width) + "x" + std::to_string(height) + ": must be in [1, 16384]");
+  if (shapes.empty()) throw py::value_error("Pattern: shapes must name at least one shape");
+  Pattern p;
+  p.width = width, p.height = height;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    p.shapes.push_back(resolve_shape_spec(shapes[i], fs::current_path(), "shapes[" + std::to_string(i) + "]"));
+  p.instances = instances_from(instances, "instances");
+  check_pattern(p, p.shapes.size(), 0, 0, "instances");
+  return p;
+}
+
+ChangeSet make_change(const py::object& replace_index, const py::object& replace, const py::object& removed,
+                      const py::object& added) {
+  ChangeSet c;
+  const auto index = replace_index.is_none() ? std::vector<std::int64_t>{} : replace_index.cast<std::vector<std::int64_t>>();
+  const auto values = instances_from(replace, "Change.replace");
+  if (index.size() != values.size())
+    throw py::value_error("Change: replace_index has " + std::to_string(index.size()) + " entries, replace " +
+                          std::to_string(values.size()) + " instances");
+  for (std::size_t k = 0; k < index.size(); ++k) {
+    if (index[k] < 0 || index[k] > INT32_MAX) throw py::value_error("Change.replace_index: " + std::to_string(index[k]) + " is not an index");
+    c.replaced.emplace_back(static_cast<std::int32_t>(index[k]), values[k]);
+  }
+  for (std::int64_t i : removed.is_none() ? std::vector<std::int64_t>{} : removed.cast<std::vector<std::int64_t>>()) {
+    if (i < 0 || i > INT32_MAX) throw py::value_error("Change.removed: " + std::to_string(i) + " is not an index");
+    c.removed.push_back(static_cast<std::int32_t>(i));
+  }
+  c.added = instances_from(added, "Change.added");
+  return c;
+}
+
+// op 0: replace instance index[k] with instances[k]; 1: remove instance index[k]; 2: add instances[k].
+ChangeBatch make_batch(const py::object& index_obj, const py::object& instances, const py::object& op_obj) {
+  auto index = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(index_obj);
+  if (!index || index.ndim() != 1) throw py::value_error("ChangeBatch: index must be a 1-D array of integers");
+  const std::vector<Instance> values = instances_from(instances, "ChangeBatch.instances");
+  const std::size_t n = static_cast<std::size_t>(index.shape(0));
+  if (values.size() != n)
+    throw py::value_error("ChangeBatch: " + std::to_string(n) + " indices but " + std::to_string(values.size()) + " instances");
+  py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> op;
+  if (!op_obj.is_none()) {
+    op = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(op_obj);
+    if (!op || op.ndim() != 1 || static_cast<std::size_t>(op.shape(0)) != n)
+      throw py::value_error("ChangeBatch: op must be a 1-D array of integers as long as index");
+  }
+  ChangeBatch b;
+  b.changes.resize(n);
+  auto ix = index.unchecked<1>();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int64_t o = op_obj.is_none() ? 0 : op.at(static_cast<py::ssize_t>(k));
+    const std::int64_t i = ix(static_cast<py::ssize_t>(k));
+    if (o != 2 && (i < 0 || i > INT32_MAX))
+      throw py::value_error("ChangeBatch: index[" + std::to_string(k) + "] = " + std::to_string(i) + " is not an index");
+    if (o == 0) b.changes[k].replaced.emplace_back(static_cast<std::int32_t>(i), values[k]);
+    else if (o == 1) b.changes[k].removed.push_back(static_cast<std::int32_t>(i));
+    else if (o == 2) b.changes[k].added.push_back(values[k]);
+    else throw py::value_error("ChangeBatch: op[" + std::to_string(k) + "] = " + std::to_string(o) + ": must be 0 (replace), 1 (remove) or 2 (add)");
+  }
+  return b;
+}
+
+}  // namespace
+
+Candidates candidates_from(const py::handle& obj, const std::string& what) {
+  Candidates c;
+  if (py::isinstance<ChangeBatch>(obj)) {
+    c.changes = obj.cast<const ChangeBatch&>().changes;
+    return c;
+  }
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj))
+    throw py::type_error(what + ": expected a lightplan.ChangeBatch or a list of lightplan.Change or lightplan.Pattern");
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  const std::size_t n = seq.size();
+  if (n > 0) c.whole = py::isinstance<Pattern>(seq[0]);
+  for (std::size_t k = 0; k < n; ++k) {
+    const py::object item = seq[k];
+    if (c.whole && py::isinstance<Pattern>(item)) c.patterns.push_back(item.cast<const Pattern&>());
+    else if (!c.whole && py::isinstance<ChangeSet>(item)) c.changes.push_back(item.cast<const ChangeSet&>());
+    else
+      throw py::type_error(what + "[" + std::to_string(k) + "]: expected a lightplan." + (c.whole ? "Pattern" : "Change") +
+                           " like the first item, got " + py::str(py::type::of(item)).cast<std::string>());
+  }
+  return c;
+}
+
+void bind_pattern(py::module_& m) {
+  m.attr("instance_dtype") = instance_dtype();
+
+  py::class_<Pattern>(m, "Pattern", py::dynamic_attr(),
+                      "A shape pattern: width x height pixels, the shape specs, and the instances (a numpy view).")
+      .def(py::init(&make_pattern), "width"_a, "height"_a,
+           "shapes"_a = std::vector<std::string>{"builtin:triangle", "builtin:square", "builtin:circle"},
+           "instances"_a = py::none())
+      .def_readonly("width", &Pattern::width)
+      .def_readonly("height", &Pattern::height)
+      .def_readonly("shapes", &Pattern::shapes, "shape specs as resolved: builtin:NAME or absolute paths")
+      .def_property(
+          "instances", [](py::object self) { return instances_view(self.cast<Pattern&>(), self); },
+          [](py::object self, const py::object& v) {
+            Pattern& p = self.cast<Pattern&>();
+            std::vector<Instance> fresh = instances_from(v, "instances");
+            Pattern probe{p.width, p.height, {}, fresh};
+            check_pattern(probe, p.shapes.size(), 0, 0, "instances");
+            replace_instances(p, self, std::move(fresh));
+          },
+          "the instances as a numpy array of lightplan.instance_dtype that views the pattern's memory (writes go into the "
+          "pattern, unchecked until it is next evaluated or rendered); assign an array to replace them")
+      .def("__len__", [](const Pattern& p) { return p.instances.size(); })
+      .def("copy", [](const Pattern& p) { return Pattern(p); })
+      .def("__eq__", [](const Pattern& a, const Pattern& b) {
+        return a.width == b.width && a.height == b.height && a.shapes == b.shapes && a.instances == b.instances;
+      })
+      .def("with_change", [](const Pattern& p, const ChangeSet& c) {
+        check_change(c, p.instances.size(), p.shapes.size(), "change");
+        Pattern out;
+        apply_change(p, c, out);
+        return out;
+      }, "change"_a, "this pattern with `change` applied (a new pattern)")
+      .def_static("from_json", [](const py::object& doc, const std::optional<fs::path>& base_dir, const std::string& source) {
+        return pattern_from_json(json_from_python(doc, source), source, base_or_cwd(base_dir));
+      }, "doc"_a, "base_dir"_a = py::none(), "source"_a = "pattern",
+         "a pattern from the public format (a JSON string or the parsed dict); relative shape paths resolve against base_dir")
+      .def("to_json", [](const Pattern& p, const std::optional<fs::path>& base_dir) {
+        return pattern_to_json(p, base_or_cwd(base_dir)).dump(2);
+      }, "base_dir"_a = py::none(), "the public format as a JSON string; shape paths relative to base_dir")
+      .def_static("load", [](const fs::path& path) { return load_pattern(path); }, "path"_a)
+      .def("save", [](const Pattern& p, const fs::path& path) { save_pattern(path, p); }, "path"_a,
+           "writes the pattern file atomically (shape paths relative to its folder)")
+      .def("__repr__", [](const Pattern& p) {
+        return "<lightplan.Pattern " + std::to_string(p.width) + "x" + std::to_string(p.height) + ", " +
+               std::to_string(p.instances.size()) + " instances>";
+      });
+
+  py::class_<ChangeSet>(m, "Change", "A candidate as a change of a reference pattern: replace, remove, add.")
+      .def(py::init(&make_change), "replace_index"_a = py::none(), "replace"_a = py::none(), "removed"_a = py::none(),
+           "added"_a = py::none())
+      .def_property_readonly("replace_index", [](const ChangeSet& c) {
+        std::vector<std::int32_t> v;
+        for (const auto& r : c.replaced) v.push_back(r.first);
+        return v;
+      })
+      .def_property_readonly("replace", [](const ChangeSet& c) {
+        std::vector<Instance> v;
+        for (const auto& r : c.replaced) v.push_back(r.second);
+        return instances_copy(v);
+      })
+      .def_readonly("removed", &ChangeSet::removed)
+      .def_property_readonly("added", [](const ChangeSet& c) { return instances_copy(c.added); });
+
+  py::class_<ChangeBatch>(m, "ChangeBatch",
+                          "Many one-instance changes from arrays: op[k] 0 replaces instance index[k] with instances[k], "
+                          "1 removes instance index[k], 2 adds instances[k] (op absent: all replacements).")
+      .def(py::init(&make_batch), "index"_a, "instances"_a, "op"_a = py::none())
+      .def("__len__", [](const ChangeBatch& b) { return b.changes.size(); });
+}
+
+}  // namespace lp::python
