@@ -9,3 +9,6 @@ foreach(_src IN LISTS _bench_sources)
   add_executable(${_name} ${_src})
   target_link_libraries(${_name} PRIVATE lightplan_bench_workloads benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# W1 as files, for the Python module's benchmark (benchmarks/bench_python.py).
+add_executable(lightplan_w1_export w1_export.cpp)
+target_link_libraries(lightplan_w1_export PRIVATE lightplan_bench_workloads)

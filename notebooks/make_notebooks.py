@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""Writes the three notebooks (one per experiment) from the cells below, so their JSON is never
-edited by hand. Each reads only HDF5: the sweep folders under $LIGHTPLAN_SWEEPS (default
+"""Writes the notebooks from the cells below, so their JSON is never edited by hand. The three
+experiment notebooks read only HDF5: the sweep folders under $LIGHTPLAN_SWEEPS (default
 ../sweeps, as `lightplan sweep experiments/NAME.json` run from the repository writes them).
+python_strategy.ipynb drives the `lightplan` Python module (docs/python.md) from
+$LIGHTPLAN_PYTHON (default ../build/release/python).
 
   /usr/bin/python3 notebooks/make_notebooks.py
 """
@@ -17,7 +19,94 @@ import runfiles, convergence, lambda_table, fidelity  # these pick Agg for scrip
 %matplotlib inline
 SWEEPS = os.environ.get("LIGHTPLAN_SWEEPS", os.path.join("..", "sweeps"))"""
 
+PY_SETUP = """import os, sys, tempfile
+sys.path.insert(0, os.path.abspath(os.environ.get("LIGHTPLAN_PYTHON", os.path.join("..", "build", "release", "python"))))
+sys.path.insert(0, os.path.abspath(os.path.join(os.getcwd(), "..", "analysis")))
+import numpy as np
+import lightplan as lp
+import runfiles
+import matplotlib.pyplot as plt
+%matplotlib inline
+GUIDE = os.path.abspath(os.path.join("..", "experiments", "assets", "strokes.png"))
+SHAPES = ["builtin:triangle", "builtin:square", "builtin:circle"]
+OUT = tempfile.mkdtemp()
+# A small, quick problem: 128x96 pixels, every strategy gets the same number of evaluations.
+BASE = {"size": [128, 96], "seed": 3, "threads": 2, "track": {"preview": False},
+        "stop": {"max_evaluations": 30000, "max_seconds": 0}}"""
+
+PY_STRATEGY = """class Jitter:
+    \"\"\"One-instance moves: move, resize or turn one instance, add one or drop one. Each iteration's
+    candidates come from (seed, iteration) alone, so the run is the same at any thread count.\"\"\"
+    name = "py_jitter"
+    candidates = 64
+    options = {"sigma": 3.0, "scale": [4.0, 16.0]}
+
+    def begin(self, info):
+        self.seed, self.w, self.h = info["seed"], info["width"], info["height"]
+        self.shapes = len(info["shapes"])
+
+    def prepare(self, reference, z):
+        self.instances = reference.instances      # a view of this reference (read only below)
+
+    def propose(self, reference, iteration, count):
+        rng = np.random.default_rng([self.seed, iteration])
+        n = len(self.instances)
+        op = rng.choice(3, count, p=[0.7, 0.1, 0.2]) if n else np.full(count, 2)   # replace, remove, add
+        index = rng.integers(0, max(n, 1), count)
+        rows = np.zeros(count, lp.instance_dtype)
+        if n:
+            rows[:] = self.instances[index]
+        sigma = self.options["sigma"]
+        rows["x"] += rng.normal(0, sigma, count); rows["y"] += rng.normal(0, sigma, count)
+        rows["rotation"][:, 2] += rng.normal(0, 10, count)
+        rows["scale"] = np.clip(rows["scale"] * np.exp(rng.normal(0, 0.1, count)), *self.options["scale"])
+        new = op == 2                               # additions: anywhere, any shape
+        rows["x"][new] = rng.uniform(0, self.w, new.sum()); rows["y"][new] = rng.uniform(0, self.h, new.sum())
+        rows["scale"][new] = rng.uniform(*self.options["scale"], new.sum())
+        rows["shape"][new] = rng.integers(0, self.shapes, new.sum())
+        rows["color"] = 1
+        return lp.ChangeBatch(index, rows, op)"""
+
 NOTEBOOKS = {
+    "python_strategy.ipynb": [
+        new_markdown_cell("# A strategy in Python\n\nThe `lightplan` module (docs/python.md) runs a search method "
+                          "written here in the same C++ loop the built-in strategies use: Python proposes each "
+                          "iteration's candidates as one batch of change sets, C++ scores them in parallel and "
+                          "accepts the best. Below, a one-instance random search in 40 lines, against the C++ "
+                          "strategies on the bundled strokes guide at an equal number of evaluations; every run "
+                          "writes the CLI's HDF5 run file, read back with analysis/runfiles.py."),
+        new_code_cell(PY_SETUP),
+        new_code_cell(PY_STRATEGY),
+        new_code_cell("runs = {}\n"
+                      "for name in ['py_jitter', 'local_search', 'random_search', 'cell_heuristic']:\n"
+                      "    path = os.path.join(OUT, name + '.h5')\n"
+                      "    if name == 'py_jitter':\n"
+                      "        r = lp.optimize(BASE, guide=GUIDE, shapes=SHAPES, strategy=Jitter(), run_file=path)\n"
+                      "    else:\n"
+                      "        r = lp.optimize(dict(BASE, strategy={'type': name}), guide=GUIDE, shapes=SHAPES, run_file=path)\n"
+                      "    runs[name] = (r, path)\n"
+                      "z_lb = lp.objective('mean_abs', lp.load_guide(GUIDE, size=(128, 96)), SHAPES).lower_bound\n"
+                      "for name, (r, path) in runs.items():\n"
+                      "    print(f'{name:15s} z {r.z_final:.4f}  z/z_LB {r.z_final / z_lb:.3f}  {r.evaluations} evaluations  '\n"
+                      "          f'{r.instances} instances  {r.wall_s:.1f} s')"),
+        new_code_cell("fig, ax = plt.subplots(figsize=(8, 3.5))\n"
+                      "for name, (r, path) in runs.items():\n"
+                      "    with runfiles.open_run(path) as f:\n"
+                      "        s = runfiles.summary(f)\n"
+                      "    ax.plot(s['evaluations'], s['z_reference'] / z_lb, label=f\"{name} ({s['strategy']})\")\n"
+                      "ax.set_xlabel('evaluations'); ax.set_ylabel('z / z_LB'); ax.set_yscale('log'); ax.legend()"),
+        new_code_cell("fig, axes = plt.subplots(1, len(runs) + 1, figsize=(3 * (len(runs) + 1), 2.4))\n"
+                      "axes[0].imshow(lp.load_guide(GUIDE, size=(128, 96)), cmap='gray'); axes[0].set_title('guide')\n"
+                      "for ax, (name, (r, path)) in zip(axes[1:], runs.items()):\n"
+                      "    ax.imshow(lp.render(r.pattern), cmap='gray'); ax.set_title(name)\n"
+                      "for ax in axes:\n"
+                      "    ax.axis('off')"),
+        new_code_cell("# Same seed, same run, whatever the thread count: the Python strategy is as deterministic as the C++ ones.\n"
+                      "a = lp.optimize(dict(BASE, threads=1), guide=GUIDE, shapes=SHAPES, strategy=Jitter())\n"
+                      "b = lp.optimize(dict(BASE, threads=2), guide=GUIDE, shapes=SHAPES, strategy=Jitter())\n"
+                      "assert a.pattern == b.pattern and a.z_final == b.z_final\n"
+                      "print('1 and 2 threads: identical patterns, z', a.z_final)"),
+    ],
     "convergence.ipynb": [
         new_markdown_cell("# Convergence (the paper's Figure 5)\n\nRun `lightplan sweep experiments/convergence.json` "
                           "first. Per iteration: the lowest (blue) and highest (orange) z of the 12 candidates; red: "

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Executes every notebook (notebooks/*.ipynb) on small sweeps made here, so the notebooks cannot
 # rot: the bundled experiments shrunk to second-long budgets, run by `lightplan sweep`, then
-# `jupyter nbconvert --execute` on each notebook with LIGHTPLAN_SWEEPS pointing at them.
+# `jupyter nbconvert --execute` on each notebook with LIGHTPLAN_SWEEPS pointing at them; then
+# python_strategy.ipynb with the Python module built beside the binary (BUILD/python).
 #   scripts/notebooks.sh [LIGHTPLAN_BINARY]      (default build/release/lightplan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,3 +39,12 @@ for nb in "${notebooks[@]}"; do
   [ -s "$work/out/$nb.ipynb" ] || { echo "notebooks: $nb.ipynb did not execute" >&2; exit 1; }
   echo "notebooks: $nb.ipynb executed"
 done
+module_dir=$(dirname "$lightplan")/python
+if ! ls "$module_dir"/lightplan.*.so >/dev/null 2>&1; then
+  echo "notebooks: no Python module in $module_dir (the lightplan_python target)" >&2
+  exit 1
+fi
+LIGHTPLAN_PYTHON="$module_dir" jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=120 \
+  --output-dir "$work/out" notebooks/python_strategy.ipynb 2>&1 | grep -v -e "frozen modules" -e "PYDEVD" -e "^0.00s" || true
+[ -s "$work/out/python_strategy.ipynb" ] || { echo "notebooks: python_strategy.ipynb did not execute" >&2; exit 1; }
+echo "notebooks: python_strategy.ipynb executed"

@@ -1,0 +1,110 @@
+"""Speed of the lightplan Python module on W1 (issue 17's targets; figures in benchmarks/RESULTS.md):
+  1. Objective.evaluate(pattern) from Python against the C++ benchmark BM_W1_RenderAndScore
+     (bench_core) on the same data: target within 10%.
+  2. A Python strategy proposing one-instance change sets in batches of 256, driven by the shared
+     C++ loop on 2 threads: target >= 200,000 evaluations/s.
+Usage: /usr/bin/python3 benchmarks/bench_python.py [BUILD_DIR] [--seconds S]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+
+
+def cpp_render_and_score(build):
+    out = subprocess.run([os.path.join(build, "benchmarks", "bench_core"), "--benchmark_filter=BM_W1_RenderAndScore$",
+                          "--benchmark_format=json", "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
+                         capture_output=True, text=True, check=True)
+    runs = {b["aggregate_name"]: b for b in json.loads(out.stdout)["benchmarks"] if b.get("run_type") == "aggregate"}
+    return runs["median"]["cpu_time"], runs["median"]["real_time"], runs["median"]["z"]
+
+
+def python_evaluate(lp, obj, pattern, seconds=2.0):
+    """Median over 5 rounds of the per-call CPU and wall time, microseconds."""
+    z = obj.evaluate(pattern)
+    n = max(10, int(seconds / 5 / max(1e-6, timed(obj, pattern, 20)[1]) ))
+    rounds = [timed(obj, pattern, n) for _ in range(5)]
+    return float(np.median([r[0] for r in rounds])) * 1e6, float(np.median([r[1] for r in rounds])) * 1e6, z
+
+
+def timed(obj, pattern, n):
+    c0, w0 = time.process_time(), time.perf_counter()
+    for _ in range(n):
+        obj.evaluate(pattern)
+    return (time.process_time() - c0) / n, (time.perf_counter() - w0) / n
+
+
+class OneInstanceMoves:
+    """Random one-instance moves of W1, 256 a batch, every number from (seed, iteration)."""
+    name = "py_one_instance"
+    candidates = 256
+
+    def __init__(self, lp, start):
+        self.lp, self.start, self.python_s = lp, start, 0.0
+
+    def begin(self, info):
+        self.seed = info["seed"]
+        return self.start
+
+    def prepare(self, reference, z):
+        self.reference = reference.instances  # a view of the reference's copy: read only below
+
+    def propose(self, reference, iteration, count):
+        t0 = time.perf_counter()
+        rng = np.random.default_rng([self.seed, iteration])
+        index = rng.integers(0, len(self.reference), count)
+        moved = self.reference[index]
+        moved["x"] += rng.normal(0, 2.0, count)
+        moved["y"] += rng.normal(0, 2.0, count)
+        moved["rotation"][:, 2] += rng.normal(0, 5.0, count)
+        batch = self.lp.ChangeBatch(index, moved)
+        self.python_s += time.perf_counter() - t0
+        return batch
+
+
+def strategy_rate(lp, guide_exr, pattern, seconds, run_file):
+    s = OneInstanceMoves(lp, pattern)
+    c0 = time.process_time()
+    r = lp.optimize({"size": [pattern.width, pattern.height], "stop": {"max_seconds": seconds}, "track": {"preview": False}},
+                    guide=guide_exr, shapes=list(pattern.shapes), strategy=s, threads=2, seed=1, run_file=run_file)
+    cpu = time.process_time() - c0
+    return r.evaluations / r.wall_s, r.evaluations / cpu, s.python_s / r.wall_s, r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build", nargs="?", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--seconds", type=float, default=10.0)
+    a = ap.parse_args()
+    sys.path.insert(0, os.path.join(a.build, "python"))
+    import lightplan as lp
+
+    work = tempfile.mkdtemp()
+    subprocess.run([os.path.join(a.build, "benchmarks", "lightplan_w1_export"), work], check=True)
+    pattern = lp.Pattern.load(os.path.join(work, "w1.pattern.json"))
+    guide = np.load(os.path.join(work, "w1.guide.npy"))
+    obj = lp.objective("mean_abs", guide, lp.load_shapes(list(pattern.shapes)))
+
+    print("load:", open("/proc/loadavg").read().split()[:3])
+    cpu_c, wall_c, z_c = cpp_render_and_score(a.build)
+    cpu_p, wall_p, z_p = python_evaluate(lp, obj, pattern)
+    print(f"evaluate(W1): C++ BM_W1_RenderAndScore {cpu_c:.1f} us CPU ({wall_c:.1f} wall), z = {z_c:.12f}")
+    print(f"              Python Objective.evaluate {cpu_p:.1f} us CPU ({wall_p:.1f} wall), z = {z_p:.12f}; "
+          f"ratio {cpu_p / cpu_c:.3f} (CPU), {wall_p / wall_c:.3f} (wall)")
+    for run_file in (None, os.path.join(work, "run.h5")):
+        wall_rate, cpu_rate, python_share, r = strategy_rate(lp, os.path.join(work, "w1.guide.exr"), pattern, a.seconds, run_file)
+        print(f"Python strategy, 256 one-instance changes per batch, 2 threads, {'with' if run_file else 'without'} a run file: "
+              f"{wall_rate:,.0f} evaluations/s wall ({cpu_rate:,.0f} per CPU-second), {r.iterations} iterations, "
+              f"propose() {100 * python_share:.1f}% of the wall time, z {r.z_initial:.4f} -> {r.z_final:.4f}")
+    print("load:", open("/proc/loadavg").read().split()[:3])
+
+
+if __name__ == "__main__":
+    main()
