@@ -116,6 +116,8 @@ ReferenceHandle::ReferenceHandle(std::shared_ptr<ObjectiveHandle> h, Pattern p) 
 double ReferenceHandle::evaluate(const ChangeSet& change) {
   const Objective& o = *objective->objective;
   check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
+  std::shared_lock lock(mutex, std::defer_lock);
+  lock_without_gil(lock);
   if (state) return o.evaluate_change(*state, pattern, change, *objective->scratch);
   Pattern p;
   apply_change(pattern, change, p);
@@ -125,6 +127,8 @@ double ReferenceHandle::evaluate(const ChangeSet& change) {
 double ReferenceHandle::apply(const ChangeSet& change) {
   const Objective& o = *objective->objective;
   check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
+  std::unique_lock lock(mutex, std::defer_lock);
+  lock_without_gil(lock);
   if (state) {
     o.apply_change(*state, pattern, change, *objective->scratch);
     apply_change(pattern, change);
@@ -153,15 +157,21 @@ void bind_objective(py::module_& m) {
       .def("evaluate_many", [](const ObjectiveHandle& h, const py::object& patterns, int threads) {
         return evaluate_many_py(h, nullptr, nullptr, patterns, threads);
       }, "patterns"_a, "threads"_a = 0, "z of each pattern of a list, in parallel in C++ without the GIL (threads 0: every core)")
-      .def("reference", [](std::shared_ptr<ObjectiveHandle> h, const Pattern& p) { return ReferenceHandle(std::move(h), p); },
+      .def("reference", [](std::shared_ptr<ObjectiveHandle> h, const Pattern& p) { return std::make_unique<ReferenceHandle>(std::move(h), p); },
            "pattern"_a, "the objective's record of a reference pattern (a copy of it), to score changes of it");
 
   py::class_<ReferenceHandle>(m, "Reference", "A reference pattern and the objective's state of it.")
       .def_readonly("z", &ReferenceHandle::z)
-      .def_property_readonly("pattern", [](const ReferenceHandle& r) { return r.pattern; }, "a copy of the reference pattern")
+      .def_property_readonly("pattern", [](const ReferenceHandle& r) {
+        std::shared_lock lock(r.mutex, std::defer_lock);
+        lock_without_gil(lock);
+        return r.pattern;
+      }, "a copy of the reference pattern")
       .def("__len__", [](const ReferenceHandle& r) { return r.pattern.instances.size(); })
       .def("evaluate", &ReferenceHandle::evaluate, "change"_a, "z of the reference with `change` applied (the state is unchanged)")
       .def("evaluate_many", [](const ReferenceHandle& r, const py::object& changes, int threads) {
+        std::shared_lock lock(r.mutex, std::defer_lock);
+        lock_without_gil(lock);
         return evaluate_many_py(*r.objective, &r.pattern, r.state.get(), changes, threads);
       }, "changes"_a, "threads"_a = 0,
          "z of each change (a lightplan.ChangeBatch or a list of Change or Pattern), in parallel in C++ without the GIL")
