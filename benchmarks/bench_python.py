@@ -3,7 +3,7 @@
      (bench_core) on the same data: target within 10%.
   2. A Python strategy proposing one-instance change sets in batches of 256, driven by the shared
      C++ loop on 2 threads: target >= 200,000 evaluations/s.
-Usage: /usr/bin/python3 benchmarks/bench_python.py [BUILD_DIR] [--seconds S]
+Usage: /usr/bin/python3 benchmarks/bench_python.py [BUILD_DIR] [--seconds S] [--rounds N]
 """
 import argparse
 import json
@@ -42,7 +42,8 @@ def timed(obj, pattern, n):
 
 
 class OneInstanceMoves:
-    """Random one-instance moves of W1, 256 a batch, every number from (seed, iteration)."""
+    """Random one-instance moves of W1, 256 a batch. One generator seeded once: the loop asks
+    propose() once per iteration, in order, so the run is deterministic for a seed all the same."""
     name = "py_one_instance"
     candidates = 256
 
@@ -50,20 +51,23 @@ class OneInstanceMoves:
         self.lp, self.start, self.python_s = lp, start, 0.0
 
     def begin(self, info):
-        self.seed = info["seed"]
+        self.rng = np.random.default_rng(info["seed"])
         return self.start
 
     def prepare(self, reference, z):
-        self.reference = reference.instances  # a view of the reference's copy: read only below
+        t0 = time.perf_counter()
+        i = reference.instances  # rows of (x, y, scale, rx, ry, rz, shape, r, g, b): cheap to index
+        self.rows = np.column_stack([i["x"], i["y"], i["scale"], i["rotation"], i["shape"], i["color"]])
+        self.python_s += time.perf_counter() - t0
 
     def propose(self, reference, iteration, count):
         t0 = time.perf_counter()
-        rng = np.random.default_rng([self.seed, iteration])
-        index = rng.integers(0, len(self.reference), count)
-        moved = self.reference[index]
-        moved["x"] += rng.normal(0, 2.0, count)
-        moved["y"] += rng.normal(0, 2.0, count)
-        moved["rotation"][:, 2] += rng.normal(0, 5.0, count)
+        index = self.rng.integers(0, len(self.rows), count)
+        moved = self.rows[index]
+        step = self.rng.normal(0, 1, (3, count))
+        moved[:, 0] += 2.0 * step[0]
+        moved[:, 1] += 2.0 * step[1]
+        moved[:, 5] += 5.0 * step[2]
         batch = self.lp.ChangeBatch(index, moved)
         self.python_s += time.perf_counter() - t0
         return batch
@@ -81,7 +85,8 @@ def strategy_rate(lp, guide_exr, pattern, seconds, run_file):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", nargs="?", default=os.path.join(ROOT, "build", "release"))
-    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--seconds", type=float, default=10.0, help="length of each strategy run")
+    ap.add_argument("--rounds", type=int, default=3)
     a = ap.parse_args()
     sys.path.insert(0, os.path.join(a.build, "python"))
     import lightplan as lp
@@ -93,16 +98,30 @@ def main():
     obj = lp.objective("mean_abs", guide, lp.load_shapes(list(pattern.shapes)))
 
     print("load:", open("/proc/loadavg").read().split()[:3])
-    cpu_c, wall_c, z_c = cpp_render_and_score(a.build)
-    cpu_p, wall_p, z_p = python_evaluate(lp, obj, pattern)
-    print(f"evaluate(W1): C++ BM_W1_RenderAndScore {cpu_c:.1f} us CPU ({wall_c:.1f} wall), z = {z_c:.12f}")
-    print(f"              Python Objective.evaluate {cpu_p:.1f} us CPU ({wall_p:.1f} wall), z = {z_p:.12f}; "
-          f"ratio {cpu_p / cpu_c:.3f} (CPU), {wall_p / wall_c:.3f} (wall)")
+    # Alternated rounds, the best of each side: the machine is shared, and a round that another
+    # process slowed down says nothing about either side.
+    cpp, py = [], []
+    for _ in range(a.rounds):
+        cpp.append(cpp_render_and_score(a.build))
+        py.append(python_evaluate(lp, obj, pattern))
+    cpu_c, wall_c, z_c = min(cpp)
+    cpu_p, wall_p, z_p = min(py)
+    assert z_p == z_c or abs(z_p - z_c) < 1e-12, (z_p, z_c)
+    print(f"evaluate(W1), best of {a.rounds} alternated rounds (each a median):")
+    print(f"  C++ BM_W1_RenderAndScore  {cpu_c:.1f} us CPU ({wall_c:.1f} wall), z = {z_c:.12f}; rounds {[round(c[0]) for c in cpp]}")
+    print(f"  Python Objective.evaluate {cpu_p:.1f} us CPU ({wall_p:.1f} wall), z = {z_p:.12f}; rounds {[round(p[0]) for p in py]}")
+    print(f"  Python / C++: {cpu_p / cpu_c:.3f} (CPU), {wall_p / wall_c:.3f} (wall)")
     for run_file in (None, os.path.join(work, "run.h5")):
-        wall_rate, cpu_rate, python_share, r = strategy_rate(lp, os.path.join(work, "w1.guide.exr"), pattern, a.seconds, run_file)
-        print(f"Python strategy, 256 one-instance changes per batch, 2 threads, {'with' if run_file else 'without'} a run file: "
-              f"{wall_rate:,.0f} evaluations/s wall ({cpu_rate:,.0f} per CPU-second), {r.iterations} iterations, "
-              f"propose() {100 * python_share:.1f}% of the wall time, z {r.z_initial:.4f} -> {r.z_final:.4f}")
+        best = None
+        for k in range(a.rounds):
+            if run_file and os.path.exists(run_file):
+                os.remove(run_file)
+            got = strategy_rate(lp, os.path.join(work, "w1.guide.exr"), pattern, a.seconds, run_file)
+            best = got if best is None or got[0] > best[0] else best
+        wall_rate, cpu_rate, python_share, r = best
+        print(f"Python strategy, 256 one-instance changes per batch, 2 threads, {'with' if run_file else 'without'} a run file, "
+              f"best of {a.rounds}: {wall_rate:,.0f} evaluations/s wall ({cpu_rate:,.0f} per CPU-second), {r.iterations} iterations, "
+              f"prepare() + propose() {100 * python_share:.1f}% of the wall time, z {r.z_initial:.4f} -> {r.z_final:.4f}")
     print("load:", open("/proc/loadavg").read().split()[:3])
 
 

@@ -17,6 +17,9 @@ set_target_properties(lightplan_python PROPERTIES OUTPUT_NAME lightplan
                       # Every library it needs is a system one: no RPATH to rewrite at install.
                       BUILD_WITH_INSTALL_RPATH ON)
 target_link_libraries(lightplan_python PRIVATE lightplan_app)
+# Calls between the libraries' functions bind inside the module (no PLT stub per call, as in the
+# executable), and their symbols stay private to it.
+target_link_options(lightplan_python PRIVATE -Wl,-Bsymbolic -Wl,--exclude-libs,ALL)
 
 # `cmake --install` puts the module where that interpreter imports from: its site directory for
 # the install prefix (Debian's /usr/bin/python3 with prefix /usr/local: /usr/local/lib/python3.11/

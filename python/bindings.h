@@ -3,6 +3,7 @@
 // and the checks every array and pattern from Python passes before C++ reads it, so that a bad
 // value is a ValueError or TypeError, never undefined behaviour.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,10 @@ py::dtype instance_dtype();
 // shape, r, g, b; one row alone is one instance). TypeError/ValueError naming `what` otherwise.
 std::vector<Instance> instances_from(const py::handle& array, const std::string& what);
 
-// Throws ValueError naming `what` ("pattern.instances[3].scale = -2: must be > 0") unless every
-// value can be rasterized: finite, scale > 0, shape an index of `shape_count` shapes, colour in [0, 1].
-void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what);
+// Throws ValueError naming `what`[`index`] ("pattern.instances[3].scale = -2: must be > 0"; no
+// index when < 0) unless every value can be rasterized: finite, scale > 0, shape an index of
+// `shape_count` shapes, colour in [0, 1].
+void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what, std::int64_t index = -1);
 void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what);
 // A change of `reference`: indices in range and ascending, new instances valid.
 void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what);
@@ -48,13 +50,34 @@ struct Shapes {
 // A Shapes, or a list of specs loaded now.
 Shapes shapes_from(const py::handle& obj);
 
-// A candidate list from Python: a ChangeBatch, or a list of Change or Pattern objects.
+// Many one-instance changes kept as arrays (lightplan.ChangeBatch): candidate k is op[k] 0,
+// replace instance index[k] by instances[k]; 1, remove instance index[k]; 2, add instances[k].
+// Made from numpy arrays with one copy and no allocation per change.
+struct ChangeBatch {
+  std::vector<std::uint8_t> op;
+  std::vector<std::int32_t> index;
+  std::vector<Instance> instances;
+  std::size_t size() const { return op.size(); }
+  void get(std::size_t k, ChangeSet& out) const;  // `out` is cleared first (its capacity kept)
+};
+
+// A candidate list from Python: a ChangeBatch (read where it lives: `keep` holds it), or a list
+// of Change or of Pattern objects (copied). Released with the GIL held.
 struct Candidates {
+  const ChangeBatch* batch = nullptr;
+  py::object keep;
   std::vector<ChangeSet> changes;    // when given as changes
   std::vector<Pattern> patterns;     // when given as whole patterns
   bool whole = false;
-  std::size_t size() const { return whole ? patterns.size() : changes.size(); }
+  std::size_t size() const { return batch ? batch->size() : whole ? patterns.size() : changes.size(); }
+  // Candidate k as a change (not for whole patterns).
+  void get(std::size_t k, ChangeSet& out) const {
+    if (batch) batch->get(k, out);
+    else out = changes[k];
+  }
 };
+// Checks every change against a reference of `reference_size` instances (check_change).
+void check_candidates(const Candidates& c, std::size_t reference_size, std::size_t shape_count, const std::string& what);
 Candidates candidates_from(const py::handle& obj, const std::string& what);
 
 }  // namespace lp::python

@@ -26,25 +26,38 @@ void check_number(const std::string& what, const std::string& field, double v) {
 
 }  // namespace
 
-void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what) {
-  check_number(what, "x", inst.x);
-  check_number(what, "y", inst.y);
-  check_number(what, "scale", inst.scale);
-  if (!(inst.scale > 0.0)) fail(what, "scale", inst.scale, "must be > 0 (pixels)");
-  for (int k = 0; k < 3; ++k) check_number(what, "rotation[" + std::to_string(k) + "]", inst.rotation[k]);
+bool instance_ok(const Instance& inst, std::size_t shape_count) {
+  auto fine = [](double v) { return std::isfinite(v) && std::fabs(v) <= kMaxMagnitude; };
+  return fine(inst.x) && fine(inst.y) && fine(inst.scale) && inst.scale > 0.0 && fine(inst.rotation[0]) &&
+         fine(inst.rotation[1]) && fine(inst.rotation[2]) && inst.shape >= 0 &&
+         static_cast<std::size_t>(inst.shape) < shape_count && inst.color[0] >= 0.0f && inst.color[0] <= 1.0f &&
+         inst.color[1] >= 0.0f && inst.color[1] <= 1.0f && inst.color[2] >= 0.0f && inst.color[2] <= 1.0f;
+}
+
+void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what, std::int64_t index) {
+  // The fast test first: every evaluation from Python passes here, and the message's name is
+  // built only for a failure.
+  if (instance_ok(inst, shape_count)) return;
+  const std::string name = index < 0 ? what : what + "[" + std::to_string(index) + "]";
+  check_number(name, "x", inst.x);
+  check_number(name, "y", inst.y);
+  check_number(name, "scale", inst.scale);
+  if (!(inst.scale > 0.0)) fail(name, "scale", inst.scale, "must be > 0 (pixels)");
+  for (int k = 0; k < 3; ++k) check_number(name, "rotation[" + std::to_string(k) + "]", inst.rotation[k]);
   if (inst.shape < 0 || static_cast<std::size_t>(inst.shape) >= shape_count)
-    fail(what, "shape", inst.shape, "must index the shapes (0.." + std::to_string(shape_count - 1) + ")");
+    fail(name, "shape", inst.shape, "must index the shapes (0.." + std::to_string(shape_count - 1) + ")");
   for (int k = 0; k < 3; ++k)
     if (!(inst.color[k] >= 0.0f && inst.color[k] <= 1.0f))
-      fail(what, "color[" + std::to_string(k) + "]", inst.color[k], "must be in [0, 1]");
+      fail(name, "color[" + std::to_string(k) + "]", inst.color[k], "must be in [0, 1]");
 }
 
 void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what) {
   if (width > 0 && (pattern.width != width || pattern.height != height))
     throw py::value_error(what + " is " + std::to_string(pattern.width) + "x" + std::to_string(pattern.height) +
                           ", the objective " + std::to_string(width) + "x" + std::to_string(height));
+  const std::string instances = what + ".instances";
   for (std::size_t i = 0; i < pattern.instances.size(); ++i)
-    check_instance(pattern.instances[i], shape_count, what + ".instances[" + std::to_string(i) + "]");
+    check_instance(pattern.instances[i], shape_count, instances, static_cast<std::int64_t>(i));
 }
 
 void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what) {
@@ -58,7 +71,7 @@ void check_change(const ChangeSet& change, std::size_t reference_size, std::size
   for (const auto& [i, inst] : change.replaced) {
     index(i, previous, "replaced");
     previous = i;
-    check_instance(inst, shape_count, what + ".replaced[" + std::to_string(i) + "]");
+    check_instance(inst, shape_count, what + ".replaced", i);
   }
   previous = -1;
   for (std::int32_t i : change.removed) {
@@ -69,7 +82,7 @@ void check_change(const ChangeSet& change, std::size_t reference_size, std::size
     if (std::binary_search(change.removed.begin(), change.removed.end(), i))
       throw py::value_error(what + ": instance " + std::to_string(i) + " is both replaced and removed");
   for (std::size_t k = 0; k < change.added.size(); ++k)
-    check_instance(change.added[k], shape_count, what + ".added[" + std::to_string(k) + "]");
+    check_instance(change.added[k], shape_count, what + ".added", static_cast<std::int64_t>(k));
 }
 
 }  // namespace lp::python

@@ -58,14 +58,21 @@ void evaluate_all(const Objective& objective, const Pattern* reference, const Re
                   double* out, int threads) {
   tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch([&] { return objective.make_scratch(); });
   tbb::enumerable_thread_specific<Pattern> built;
+  tbb::enumerable_thread_specific<ChangeSet> change;
   auto body = [&] {
     tbb::parallel_for(std::size_t{0}, c.size(), [&](std::size_t k) {
       ObjectiveScratch& s = *scratch.local();
-      if (c.whole) out[k] = objective.evaluate(c.patterns[k], s);
-      else if (state) out[k] = objective.evaluate_change(*state, *reference, c.changes[k], s);
+      if (c.whole) {
+        out[k] = objective.evaluate(c.patterns[k], s);
+        return;
+      }
+      const ChangeSet* ch = &change.local();
+      if (c.batch) c.batch->get(k, change.local());
+      else ch = &c.changes[k];
+      if (state) out[k] = objective.evaluate_change(*state, *reference, *ch, s);
       else {
         Pattern& p = built.local();
-        apply_change(*reference, c.changes[k], p);
+        apply_change(*reference, *ch, p);
         out[k] = objective.evaluate(p, s);
       }
     });
@@ -78,21 +85,23 @@ void check_threads(int threads) {
   if (threads < 0 || threads > 1024) throw py::value_error("threads = " + std::to_string(threads) + ": must be in [0, 1024] (0: every core)");
 }
 
-void check_candidates(const Candidates& c, const ObjectiveHandle& h, const Pattern* reference) {
+void check_all(const Candidates& c, const ObjectiveHandle& h, const Pattern* reference) {
   const Objective& o = *h.objective;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const std::string what = "candidates[" + std::to_string(k) + "]";
-    if (c.whole) check_pattern(c.patterns[k], h.shapes.set.size(), o.width(), o.height(), what);
-    else if (!reference) throw py::type_error("Objective.evaluate_many takes patterns; score changes with Objective.reference(pattern)");
-    else check_change(c.changes[k], reference->instances.size(), h.shapes.set.size(), what);
+  if (c.whole) {
+    for (std::size_t k = 0; k < c.size(); ++k)
+      check_pattern(c.patterns[k], h.shapes.set.size(), o.width(), o.height(), "candidates[" + std::to_string(k) + "]");
+    return;
   }
+  if (!reference && c.size() > 0)
+    throw py::type_error("Objective.evaluate_many takes patterns; score changes with Objective.reference(pattern)");
+  if (reference) check_candidates(c, reference->instances.size(), h.shapes.set.size(), "candidates");
 }
 
 py::array_t<double> evaluate_many_py(const ObjectiveHandle& h, const Pattern* reference, const ReferenceState* state,
                                      const py::object& candidates, int threads) {
   check_threads(threads);
   const Candidates c = candidates_from(candidates, "candidates");
-  check_candidates(c, h, reference);
+  check_all(c, h, reference);
   py::array_t<double> out(static_cast<py::ssize_t>(c.size()));
   double* dst = out.mutable_data();
   py::gil_scoped_release nogil;

@@ -16,10 +16,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-struct ChangeBatch {
-  std::vector<ChangeSet> changes;
-};
-
 fs::path base_or_cwd(const std::optional<fs::path>& base) { return base ? fs::absolute(*base) : fs::current_path(); }
 
 py::array instances_view(Pattern& p, py::handle owner) {
@@ -91,7 +87,7 @@ ChangeSet make_change(const py::object& replace_index, const py::object& replace
 ChangeBatch make_batch(const py::object& index_obj, const py::object& instances, const py::object& op_obj) {
   auto index = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(index_obj);
   if (!index || index.ndim() != 1) throw py::value_error("ChangeBatch: index must be a 1-D array of integers");
-  const std::vector<Instance> values = instances_from(instances, "ChangeBatch.instances");
+  std::vector<Instance> values = instances_from(instances, "ChangeBatch.instances");
   const std::size_t n = static_cast<std::size_t>(index.shape(0));
   if (values.size() != n)
     throw py::value_error("ChangeBatch: " + std::to_string(n) + " indices but " + std::to_string(values.size()) + " instances");
@@ -102,27 +98,51 @@ ChangeBatch make_batch(const py::object& index_obj, const py::object& instances,
       throw py::value_error("ChangeBatch: op must be a 1-D array of integers as long as index");
   }
   ChangeBatch b;
-  b.changes.resize(n);
+  b.op.resize(n);
+  b.index.resize(n);
+  b.instances = std::move(values);
   auto ix = index.unchecked<1>();
   for (std::size_t k = 0; k < n; ++k) {
     const std::int64_t o = op_obj.is_none() ? 0 : op.at(static_cast<py::ssize_t>(k));
     const std::int64_t i = ix(static_cast<py::ssize_t>(k));
+    if (o < 0 || o > 2)
+      throw py::value_error("ChangeBatch: op[" + std::to_string(k) + "] = " + std::to_string(o) + ": must be 0 (replace), 1 (remove) or 2 (add)");
     if (o != 2 && (i < 0 || i > INT32_MAX))
       throw py::value_error("ChangeBatch: index[" + std::to_string(k) + "] = " + std::to_string(i) + " is not an index");
-    if (o == 0) b.changes[k].replaced.emplace_back(static_cast<std::int32_t>(i), values[k]);
-    else if (o == 1) b.changes[k].removed.push_back(static_cast<std::int32_t>(i));
-    else if (o == 2) b.changes[k].added.push_back(values[k]);
-    else throw py::value_error("ChangeBatch: op[" + std::to_string(k) + "] = " + std::to_string(o) + ": must be 0 (replace), 1 (remove) or 2 (add)");
+    b.op[k] = static_cast<std::uint8_t>(o);
+    b.index[k] = o == 2 ? 0 : static_cast<std::int32_t>(i);
   }
   return b;
 }
 
 }  // namespace
 
+void ChangeBatch::get(std::size_t k, ChangeSet& out) const {
+  out.clear();
+  if (op[k] == 0) out.replaced.emplace_back(index[k], instances[k]);
+  else if (op[k] == 1) out.removed.push_back(index[k]);
+  else out.added.push_back(instances[k]);
+}
+
+void check_candidates(const Candidates& c, std::size_t reference_size, std::size_t shape_count, const std::string& what) {
+  if (c.batch) {
+    const ChangeBatch& b = *c.batch;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      if (b.op[k] != 2 && static_cast<std::size_t>(b.index[k]) >= reference_size)
+        throw py::value_error(what + "[" + std::to_string(k) + "]: index " + std::to_string(b.index[k]) +
+                              " is outside the reference's " + std::to_string(reference_size) + " instances");
+      if (b.op[k] != 1) check_instance(b.instances[k], shape_count, what, static_cast<std::int64_t>(k));
+    }
+    return;
+  }
+  for (std::size_t k = 0; k < c.changes.size(); ++k) check_change(c.changes[k], reference_size, shape_count, what + "[" + std::to_string(k) + "]");
+}
+
 Candidates candidates_from(const py::handle& obj, const std::string& what) {
   Candidates c;
   if (py::isinstance<ChangeBatch>(obj)) {
-    c.changes = obj.cast<const ChangeBatch&>().changes;
+    c.keep = py::reinterpret_borrow<py::object>(obj);
+    c.batch = &c.keep.cast<const ChangeBatch&>();
     return c;
   }
   if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj))
@@ -209,7 +229,7 @@ void bind_pattern(py::module_& m) {
                           "Many one-instance changes from arrays: op[k] 0 replaces instance index[k] with instances[k], "
                           "1 removes instance index[k], 2 adds instances[k] (op absent: all replacements).")
       .def(py::init(&make_batch), "index"_a, "instances"_a, "op"_a = py::none())
-      .def("__len__", [](const ChangeBatch& b) { return b.changes.size(); });
+      .def("__len__", &ChangeBatch::size);
 }
 
 }  // namespace lp::python

@@ -32,6 +32,7 @@ class PyProposer final : public Proposer {
   ~PyProposer() override {
     py::gil_scoped_acquire gil;
     reference_ = py::object();
+    candidates_ = Candidates{};
   }
 
   void prepare(const Pattern& reference, double z, const ReferenceState*) override {
@@ -44,26 +45,28 @@ class PyProposer final : public Proposer {
     py::gil_scoped_acquire gil;
     const py::object result = target_.attr("propose")(reference_, iteration, K);
     Candidates c = candidates_from(result, "propose()");
+    candidates_ = Candidates{};
     if (c.size() != static_cast<std::size_t>(K))
       throw py::value_error("propose() returned " + std::to_string(c.size()) + " candidates at iteration " +
                             std::to_string(iteration) + "; expected candidates = " + std::to_string(K));
     const std::size_t n = reference.instances.size();
     if (c.whole) {
       // A whole pattern is the change that replaces every instance: the loop evaluates it whole.
-      changes_.resize(c.patterns.size());
+      c.changes.resize(c.patterns.size());
       for (std::size_t k = 0; k < c.patterns.size(); ++k) {
         check_pattern(c.patterns[k], shape_count_, reference.width, reference.height, "propose()[" + std::to_string(k) + "]");
-        changes_[k].clear();
-        for (std::size_t i = 0; i < n; ++i) changes_[k].removed.push_back(static_cast<std::int32_t>(i));
-        changes_[k].added = std::move(c.patterns[k].instances);
+        for (std::size_t i = 0; i < n; ++i) c.changes[k].removed.push_back(static_cast<std::int32_t>(i));
+        c.changes[k].added = std::move(c.patterns[k].instances);
       }
-    } else {
-      for (std::size_t k = 0; k < c.changes.size(); ++k) check_change(c.changes[k], n, shape_count_, "propose()[" + std::to_string(k) + "]");
-      changes_ = std::move(c.changes);
+      c.patterns.clear();
+      c.whole = false;
     }
+    check_candidates(c, n, shape_count_, "propose()");
+    candidates_ = std::move(c);
   }
 
-  void propose(const Pattern&, std::int64_t, int k, ChangeSet& out) const override { out = changes_[static_cast<std::size_t>(k)]; }
+  // Reads the batch (or list) where it lives: concurrent calls only read it.
+  void propose(const Pattern&, std::int64_t, int k, ChangeSet& out) const override { candidates_.get(static_cast<std::size_t>(k), out); }
 
   bool accept(double z_best, double z_reference, std::int64_t iteration) override {
     if (!has_accept_) return z_best < z_reference;
@@ -76,7 +79,7 @@ class PyProposer final : public Proposer {
   std::size_t shape_count_;
   bool has_prepare_ = false, has_accept_ = false;
   py::object reference_;
-  std::vector<ChangeSet> changes_;
+  Candidates candidates_;
 };
 
 class PyStrategy final : public Strategy {
