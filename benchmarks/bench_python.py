@@ -77,7 +77,7 @@ def strategy_rate(lp, guide_exr, pattern, seconds, run_file):
     s = OneInstanceMoves(lp, pattern)
     c0 = time.process_time()
     r = lp.optimize({"size": [pattern.width, pattern.height], "stop": {"max_seconds": seconds}, "track": {"preview": False}},
-                    guide=guide_exr, shapes=list(pattern.shapes), strategy=s, threads=2, seed=1, run_file=run_file)
+                    guide=guide_exr, shapes=list(pattern.shapes), strategy=s, threads=2, seed=1, run_file=run_file, force=True)
     cpu = time.process_time() - c0
     return r.evaluations / r.wall_s, r.evaluations / cpu, s.python_s / r.wall_s, r
 
@@ -114,8 +114,6 @@ def main():
     for run_file in (None, os.path.join(work, "run.h5")):
         best = None
         for k in range(a.rounds):
-            if run_file and os.path.exists(run_file):
-                os.remove(run_file)
             got = strategy_rate(lp, os.path.join(work, "w1.guide.exr"), pattern, a.seconds, run_file)
             best = got if best is None or got[0] > best[0] else best
         wall_rate, cpu_rate, python_share, r = best
