@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Configures and builds one build tree (all of it, or the targets named after the kind):
 #   bash scripts/build.sh release|asan [TARGET ...]
-#   release  build/release: GCC, Release (-O3, no -march), tests, benchmarks, the `lightplan` binary.
+#   release  build/release: GCC, Release (-O3, no -march), tests, benchmarks, the `lightplan` binary
+#            and the Python module (build/release/python, docs/python.md).
 #   asan     build/asan: clang, AddressSanitizer + UndefinedBehaviorSanitizer everywhere; the tests,
 #            `lightplan` and the libFuzzer targets (fuzz/, docs/fuzzing.md) from one set of
 #            objects (the libraries also carry libFuzzer's coverage instrumentation).
@@ -27,7 +28,10 @@ case "$kind" in
     flags+=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
             "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
             "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
-            -DLIGHTPLAN_SANITIZE=ON -DLIGHTPLAN_FUZZ=ON -DLIGHTPLAN_BENCHMARKS=OFF)
+            -DLIGHTPLAN_SANITIZE=ON -DLIGHTPLAN_FUZZ=ON -DLIGHTPLAN_BENCHMARKS=OFF
+            # A sanitized module could only be imported by an interpreter started with the ASan
+            # runtime preloaded; the release tree's module is the one the tests import.
+            -DLIGHTPLAN_PYTHON=OFF)
     # A tree configured before the sanitizer tree moved to clang (GCC) cannot switch compilers.
     if [ -f "$tree/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$tree/CMakeCache.txt"; then
       echo "build.sh: $tree was configured with another compiler; starting it afresh with clang"
