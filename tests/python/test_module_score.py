@@ -2,12 +2,13 @@
 evaluate equals `lightplan score --json`, render equals `lightplan render`, change sets equal the
 whole evaluation of the changed pattern, batches equal one-by-one calls at any thread count."""
 import json
+import os
 
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from lightplan_support import SHAPES3, STROKES, cli, module, random_pattern, random_rows
+from lightplan_support import ASSETS, SHAPES3, STROKES, cli, module, random_pattern, random_rows
 
 
 @pytest.fixture
@@ -25,6 +26,14 @@ def test_evaluate_equals_cli_score(lp, tmp_path):
     assert objective.evaluate(p) == cli_z
     # The pattern read back from the file scores the same (the file format loses nothing).
     assert objective.evaluate(lp.Pattern.load(tmp_path / "p.json")) == cli_z
+    # A glTF shape beside a built-in one.
+    leaf = os.path.join(ASSETS, "maple_leaf.gltf")
+    q = random_pattern(lp, n=30, width=128, height=96, seed=12, shapes=["builtin:circle", leaf])
+    q.save(tmp_path / "q.json")
+    cli_z = json.loads(cli("score", tmp_path / "q.json", "--guide", STROKES, "--json").stdout)["z"]
+    shapes = lp.load_shapes(["builtin:circle", os.path.relpath(leaf)])
+    assert shapes.specs == ["builtin:circle", leaf] and len(shapes) == 2
+    assert lp.objective("mean_abs", guide, shapes).evaluate(q) == cli_z
 
 
 def test_render_binary_equals_cli_render(lp, tmp_path):
