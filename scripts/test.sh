@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command (and CI's, through .ci/run): installs the dependencies, builds the
-# release tree and runs its tests, the analysis scripts' tests (with the Slurm job-array test) and
-# every notebook; then builds the sanitizer tree (clang, ASan + UBSan: the tests and the libFuzzer
+# release tree and runs its tests, the analysis scripts' and the Python module's tests (with the
+# Slurm job-array test) and every notebook; then builds the sanitizer tree (clang, ASan + UBSan: the tests and the libFuzzer
 # targets from one set of objects), runs its tests and every fuzz target for FUZZ_SECONDS each
 # (default 25, 2 at a time; 0 skips them; longer runs: scripts/fuzz.sh --seconds).
 #
@@ -68,7 +68,9 @@ phase "release tests"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)"
 
 if ls tests/python/test_*.py >/dev/null 2>&1; then
-  phase "analysis tests"
+  # The analysis scripts' tests and the Python module's (tests/python/conftest.py finds the module
+  # beside the binary, build/release/python).
+  phase "analysis and Python module tests"
   LIGHTPLAN=build/release/lightplan /usr/bin/python3 -m pytest -q -rs tests/python
 fi
 
