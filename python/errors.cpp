@@ -1,5 +1,6 @@
 // The project's errors as Python exceptions: bad input (InputError, the CLI's exit code 2) is a
-// ValueError with the same one-line message; an output that cannot be written is an OSError.
+// ValueError with the same one-line message; an output that cannot be written is an OSError; a
+// value that cannot be converted is a TypeError.
 #include <stdexcept>
 
 #include "framework/core/error.h"
@@ -16,6 +17,9 @@ void bind_errors(py::module_& m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const OutputError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const py::cast_error& e) {
+      // A value of the wrong Python type deep in an argument (pybind11 says RuntimeError).
+      PyErr_SetString(PyExc_TypeError, e.what());
     }
   });
 }

@@ -59,7 +59,7 @@ Pattern make_pattern(int width, int height, const std::vector<std::string>& shap
   for (std::size_t i = 0; i < shapes.size(); ++i)
     p.shapes.push_back(resolve_shape_spec(shapes[i], fs::current_path(), "shapes[" + std::to_string(i) + "]"));
   p.instances = instances_from(instances, "instances");
-  check_pattern(p, p.shapes.size(), 0, 0, "instances");
+  check_pattern(p, p.shapes.size(), 0, 0, "pattern");
   return p;
 }
 
@@ -85,7 +85,11 @@ ChangeSet make_change(const py::object& replace_index, const py::object& replace
 
 // op 0: replace instance index[k] with instances[k]; 1: remove instance index[k]; 2: add instances[k].
 ChangeBatch make_batch(const py::object& index_obj, const py::object& instances, const py::object& op_obj) {
-  auto index = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(index_obj);
+  const py::array given = py::module_::import("numpy").attr("asarray")(index_obj);
+  const char kind = given.dtype().kind();
+  if ((kind != 'i' && kind != 'u') && given.size() > 0)
+    throw py::type_error("ChangeBatch: index must hold integers, got dtype " + py::str(given.dtype()).cast<std::string>());
+  auto index = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(given);
   if (!index || index.ndim() != 1) throw py::value_error("ChangeBatch: index must be a 1-D array of integers");
   std::vector<Instance> values = instances_from(instances, "ChangeBatch.instances");
   const std::size_t n = static_cast<std::size_t>(index.shape(0));
@@ -93,6 +97,9 @@ ChangeBatch make_batch(const py::object& index_obj, const py::object& instances,
     throw py::value_error("ChangeBatch: " + std::to_string(n) + " indices but " + std::to_string(values.size()) + " instances");
   py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> op;
   if (!op_obj.is_none()) {
+    const py::array op_given = py::module_::import("numpy").attr("asarray")(op_obj);
+    if (op_given.dtype().kind() != 'i' && op_given.dtype().kind() != 'u' && op_given.size() > 0)
+      throw py::type_error("ChangeBatch: op must hold integers, got dtype " + py::str(op_given.dtype()).cast<std::string>());
     op = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(op_obj);
     if (!op || op.ndim() != 1 || static_cast<std::size_t>(op.shape(0)) != n)
       throw py::value_error("ChangeBatch: op must be a 1-D array of integers as long as index");
@@ -178,7 +185,7 @@ void bind_pattern(py::module_& m) {
             Pattern& p = self.cast<Pattern&>();
             std::vector<Instance> fresh = instances_from(v, "instances");
             Pattern probe{p.width, p.height, {}, fresh};
-            check_pattern(probe, p.shapes.size(), 0, 0, "instances");
+            check_pattern(probe, p.shapes.size(), 0, 0, "pattern");
             replace_instances(p, self, std::move(fresh));
           },
           "the instances as a numpy array of lightplan.instance_dtype that views the pattern's memory (writes go into the "

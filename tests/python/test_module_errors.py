@@ -136,6 +136,16 @@ def test_array_errors(lp):
     with pytest.raises(ValueError, match="shape"):
         p.instances = [[1, 1, 5, 0, 0, 0, 3, 1, 1, 1]]
     assert len(p) == 1 and p.instances["shape"][0] == 1  # a refused assignment changes nothing
+    with pytest.raises(ValueError, match=r"pattern\.instances\[1\]\.scale = 0: must be > 0"):
+        p.instances = np.array([(1, 1, 5, (0, 0, 0), 0, (1, 1, 1)), (1, 1, 0, (0, 0, 0), 0, (1, 1, 1))], lp.instance_dtype)
+    with pytest.raises(TypeError, match="integers"):
+        lp.ChangeBatch([0.5], random_rows(1, 16, 16))
+    with pytest.raises(TypeError, match="integers"):
+        lp.ChangeBatch([0], random_rows(1, 16, 16), op=[0.5])
+    with pytest.raises(TypeError):
+        lp.Change(removed="ab")
+    with pytest.raises(TypeError):
+        lp.objective("mean_abs", np.zeros((4, 4), np.float32), 5)
     with pytest.raises(ValueError, match="indices but"):
         lp.ChangeBatch([0, 1], random_rows(3, 16, 16))
     with pytest.raises(ValueError, match="op"):
