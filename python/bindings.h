@@ -12,6 +12,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "framework/image/image.h"
 #include "framework/objective/change_set.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
@@ -41,6 +42,9 @@ void check_instance(const Instance& inst, std::size_t shape_count, const std::st
 void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what);
 // A change of `reference`: indices in range and ascending, new instances valid.
 void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what);
+
+// A guide array as lightplan.load_guide returns it (float, (height, width), V in [0, 1]).
+Image guide_from_array(const py::handle& obj);
 
 // Shapes loaded for Python: the ShapeSet and the specs it was loaded from.
 struct Shapes {

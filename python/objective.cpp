@@ -21,21 +21,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-Image guide_image(const py::handle& obj) {
-  if (!py::isinstance<py::array>(obj)) throw py::type_error("guide: expected a numpy array (lightplan.load_guide)");
-  const py::array arr = py::reinterpret_borrow<py::array>(obj);
-  if (arr.ndim() != 2) throw py::value_error("guide: expected shape (height, width), got " + std::to_string(arr.ndim()) + " dimensions");
-  if (arr.dtype().kind() != 'f') throw py::type_error("guide: expected a float array of V in [0, 1], got dtype " + py::str(arr.dtype()).cast<std::string>());
-  if (arr.shape(0) < 1 || arr.shape(1) < 1 || arr.shape(0) > 16384 || arr.shape(1) > 16384)
-    throw py::value_error("guide: each side must be in [1, 16384]");
-  auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(arr);
-  Image g(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), 1);
-  std::copy(v.data(), v.data() + g.data.size(), g.data.begin());
-  for (float x : g.data)
-    if (!(x >= 0.0f && x <= 1.0f)) throw py::value_error("guide: values must be in [0, 1] (lightplan.load_guide gives such)");
-  return g;
-}
-
 std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const py::object& guide, const py::object& shapes,
                                                    const py::kwargs& options) {
   py::dict block;
@@ -45,7 +30,7 @@ std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const
   const std::string text = py::module_::import("json").attr("dumps")(block).cast<std::string>();
   auto h = std::make_shared<ObjectiveHandle>();
   h->config = read_objective(parse_json_text(text, "objective"), "objective", "");
-  h->guide = guide_image(guide);
+  h->guide = guide_from_array(guide);
   h->shapes = shapes_from(shapes);
   h->objective = make_objective(h->config, h->guide, h->shapes.set);
   h->scratch = h->objective->make_scratch();
@@ -110,6 +95,21 @@ py::array_t<double> evaluate_many_py(const ObjectiveHandle& h, const Pattern* re
 }
 
 }  // namespace
+
+Image guide_from_array(const py::handle& obj) {
+  if (!py::isinstance<py::array>(obj)) throw py::type_error("guide: expected a numpy array (lightplan.load_guide)");
+  const py::array arr = py::reinterpret_borrow<py::array>(obj);
+  if (arr.ndim() != 2) throw py::value_error("guide: expected shape (height, width), got " + std::to_string(arr.ndim()) + " dimensions");
+  if (arr.dtype().kind() != 'f') throw py::type_error("guide: expected a float array of V in [0, 1], got dtype " + py::str(arr.dtype()).cast<std::string>());
+  if (arr.shape(0) < 1 || arr.shape(1) < 1 || arr.shape(0) > 16384 || arr.shape(1) > 16384)
+    throw py::value_error("guide: each side must be in [1, 16384]");
+  auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(arr);
+  Image g(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), 1);
+  std::copy(v.data(), v.data() + g.data.size(), g.data.begin());
+  for (float x : g.data)
+    if (!(x >= 0.0f && x <= 1.0f)) throw py::value_error("guide: values must be in [0, 1] (lightplan.load_guide gives such)");
+  return g;
+}
 
 ReferenceHandle::ReferenceHandle(std::shared_ptr<ObjectiveHandle> h, Pattern p) : objective(std::move(h)), pattern(std::move(p)) {
   check_pattern(pattern, objective->shapes.set.size(), objective->objective->width(), objective->objective->height(), "pattern");

@@ -35,7 +35,7 @@ Json config_from(const py::object& config, std::string& source, fs::path& base_d
   throw py::type_error("optimize: config must be a dict, a path to a JSON file, or None");
 }
 
-py::object optimize_py(const py::object& config, const std::optional<std::string>& guide,
+py::object optimize_py(const py::object& config, const py::object& guide,
                        const std::optional<std::vector<std::string>>& shapes, const std::optional<fs::path>& run_file,
                        const py::object& strategy, const py::object& observers, const std::optional<long long>& seed,
                        const std::optional<long long>& threads, bool force, bool quiet) {
@@ -43,7 +43,13 @@ py::object optimize_py(const py::object& config, const std::optional<std::string
   rq.base_dir = fs::current_path();
   rq.doc = config_from(config, rq.source, rq.base_dir);
   if (!rq.doc.is_object()) fail_input(rq.source, "the document must be a JSON object");
-  if (guide) set_config_guide(rq.doc, *guide);
+  Image guide_pixels;
+  if (py::isinstance<py::array>(guide)) {
+    guide_pixels = guide_from_array(guide);
+    rq.guide_image = &guide_pixels;
+  } else if (!guide.is_none()) {
+    set_config_guide(rq.doc, guide.cast<fs::path>().string());
+  }
   if (shapes) set_config_shapes(rq.doc, *shapes);
   if (seed) rq.doc["seed"] = *seed;
   if (threads) rq.doc["threads"] = *threads;
@@ -100,8 +106,9 @@ void bind_optimize(py::module_& m) {
   m.def("optimize", &optimize_py, "config"_a = py::none(), "guide"_a = py::none(), "shapes"_a = py::none(),
         "run_file"_a = py::none(), "strategy"_a = py::none(), "observers"_a = py::none(), "seed"_a = py::none(),
         "threads"_a = py::none(), "force"_a = false, "quiet"_a = true,
-        "Runs `lightplan optimize`: config is a dict or a JSON file (the CLI's format; None: the defaults); guide and "
-        "shapes override its guide path and shape specs, seed and threads its keys. run_file: the HDF5 run file to "
+        "Runs `lightplan optimize`: config is a dict or a JSON file (the CLI's format; None: the defaults); guide (a "
+        "path, or an array as load_guide returns, fitted to the render size) and shapes override its guide and shape "
+        "specs, seed and threads its keys. run_file: the HDF5 run file to "
         "write (with RUN.pattern.json and RUN.png beside it, as the CLI), or None for none. strategy: a Python "
         "strategy object (docs/python.md) instead of the config's strategy. observers: callables taking each "
         "iteration's record (a dict; return True to stop) or objects with begin/on_iteration/end. Returns a namespace: "

@@ -12,6 +12,7 @@
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
+#include "framework/image/guide.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/objective_registry.h"
 #include "framework/optimize/stop.h"
@@ -121,12 +122,13 @@ OptimizeResult run_optimize(const OptimizeRequest& rq) {
     Layer l;
     l.name = lc.name;
     l.cfg = read_run_config(lc.doc, lc.source, rq.base_dir);
-    if (l.cfg.guide_path.empty())
+    if (l.cfg.guide_path.empty() && !rq.guide_image)
       fail_input(l.cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
     l.strategy = rq.strategy ? rq.strategy(l.cfg) : make_pipeline(l.cfg.strategy, l.cfg.source, "/strategy");
     layers.push_back(std::move(l));
   }
   const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
+  if (rq.guide_image && layered) fail_input(rq.source, "/layers: a guide given as an array is for a config without layers");
 
   const fs::path& out = rq.out;
   const fs::path render_out = sibling(out, ".png"), preview_out = sibling(out, ".preview.png");
@@ -143,11 +145,14 @@ OptimizeResult run_optimize(const OptimizeRequest& rq) {
 
   int width = scene.width, height = scene.height;
   if (width == 0) {
-    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side);
+    const ImageSize native = rq.guide_image ? ImageSize{rq.guide_image->width, rq.guide_image->height}
+                                            : probe_image_size(scene.guide_path, scene.guide.max_side);
     default_render_size(native.width, native.height, 512, width, height);
   }
   for (Layer& l : layers) {
-    l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
+    const Image* g = rq.guide_image;
+    l.guide = g ? guide_from_pixels(g->data.data(), g->width, g->height, 1, -1, width, height, l.cfg.guide, "guide array")
+                : load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
     l.shapes = load_shapes(l.cfg.shapes);
     for (const auto& s : l.shapes)
       for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
@@ -193,8 +198,8 @@ OptimizeResult run_optimize(const OptimizeRequest& rq) {
       RunMetadata meta = scene_meta;
       meta.strategy = l.strategy->name();
       meta.config_json = l.cfg.document.dump();
-      meta.guide_path = l.cfg.guide_path.string();
-      meta.guide_sha1 = file_sha1(l.cfg.guide_path);
+      meta.guide_path = rq.guide_image ? "(array)" : l.cfg.guide_path.string();
+      meta.guide_sha1 = rq.guide_image ? "" : file_sha1(l.cfg.guide_path);
       meta.seed = l.cfg.seed;
       meta.candidates = l.strategy->candidates();
       meta.shapes = l.cfg.shapes;

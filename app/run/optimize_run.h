@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/image/image.h"
 #include "framework/optimize/config.h"
 #include "framework/optimize/observer.h"
 #include "strategies/pipeline/pipeline.h"
@@ -30,6 +31,10 @@ struct OptimizeRequest {
   // Makes each layer's strategy instead of its config's "strategy" (Python strategies); its
   // errors, like the config's, come before anything is written.
   std::function<std::unique_ptr<Pipeline>(const RunConfig&)> strategy;
+  // A guide already in memory (1 channel, V in [0, 1], any size; a Python array) instead of the
+  // config's guide path: fitted to the render size by the config's guide options like a file's
+  // pixels. Not for a config with layers. The run file records guide_path "(array)", no SHA-1.
+  const Image* guide_image = nullptr;
   const std::atomic<bool>* interrupt = nullptr;  // stop_flag() when null
   bool signals = false;  // install the stop signals (SIGINT, SIGTERM) once every input is checked
 };

@@ -267,3 +267,20 @@ def test_ctrl_c_stops_the_run_cleanly_and_is_raised(lp, tmp_path):
     with runfiles.open_run(tmp_path / "run.h5") as f:
         assert runfiles.text(f.attrs["status"]) == "stopped"
     assert (tmp_path / "run.pattern.json").exists()
+
+
+def test_guide_as_an_array_runs_as_the_file_does(lp, tmp_path):
+    config = dict(SMALL, strategy={"type": "random_search", "candidates": 6})
+    a = lp.optimize(config, guide=STROKES, run_file=tmp_path / "file.h5", seed=4)
+    b = lp.optimize(config, guide=lp.load_guide(STROKES, size=(64, 48)), run_file=tmp_path / "array.h5", seed=4)
+    assert a.pattern == b.pattern and a.z_final == b.z_final
+    with runfiles.open_run(tmp_path / "file.h5") as f, runfiles.open_run(tmp_path / "array.h5") as g:
+        np.testing.assert_array_equal(runfiles.iterations(f)["z_reference"], runfiles.iterations(g)["z_reference"])
+        assert runfiles.text(g.attrs["guide_path"]) == "(array)"
+    # Any size: fitted to the render size as a file's pixels are.
+    c = lp.optimize(dict(SMALL, stop={"max_iterations": 3, "max_seconds": 0}), guide=lp.load_guide(STROKES))
+    assert (c.pattern.width, c.pattern.height) == (64, 48)
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        lp.optimize(SMALL, guide=np.full((48, 64), 2.0, np.float32))
+    with pytest.raises(ValueError, match="array is for a config without layers"):
+        lp.optimize({"layers": [{"name": "a"}, {"name": "b"}], "size": [64, 48]}, guide=lp.load_guide(STROKES, size=(64, 48)))
