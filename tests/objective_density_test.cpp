@@ -10,17 +10,11 @@
 #include "framework/objective/difference_map.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/objective_registry.h"
+#include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
 
 namespace lp {
 namespace {
-
-Image random_guide(int w, int h, std::uint64_t seed) {
-  Image g(w, h, 1);
-  Stream rng(seed, 0, 0, Purpose::Test);
-  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
-  return g;
-}
 
 Pattern random_flat_pattern(int w, int h, int n, std::uint64_t seed, int shapes) {
   Pattern p;
@@ -88,7 +82,7 @@ TEST(DensityObjective, EqualsBlurringBothImagesDirectly) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const int w = 41 + static_cast<int>(seed) * 3, h = 33;
     const double sigma = 0.7 * static_cast<double>(seed);
-    const Image guide = random_guide(w, h, seed);
+    const Image guide = test::random_guide(w, h, seed);
     const Pattern p = random_flat_pattern(w, h, 25, seed, static_cast<int>(shapes.size()));
     const DensityObjective obj(guide, shapes, sigma);
     RasterScratch rs;
@@ -137,7 +131,7 @@ TEST(DensityObjective, PrefersGreyFilledAtItsDensityWhereMeanAbsLeavesItEmpty) {
 TEST(DensityObjective, CellIndicesAreTheBlurredResidualsMeans) {
   const ShapeSet shapes = test::every_fill_path_shapes();
   const int w = 48, h = 40;
-  const Image guide = random_guide(w, h, 6);
+  const Image guide = test::random_guide(w, h, 6);
   const Pattern p = random_flat_pattern(w, h, 20, 6, static_cast<int>(shapes.size()));
   const DensityObjective obj(guide, shapes, 1.5);
   const auto s = obj.make_scratch();

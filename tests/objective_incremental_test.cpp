@@ -10,17 +10,11 @@
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/mean_abs_state.h"
+#include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
 
 namespace lp {
 namespace {
-
-Image random_guide(int w, int h, std::uint64_t seed) {
-  Image g(w, h, 1);
-  Stream rng(seed, 0, 0, Purpose::Test);
-  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
-  return g;
-}
 
 // Instances anywhere from well inside to well outside the frame, large and tiny, tilted or flat.
 Instance random_instance(Stream& rng, int w, int h, int shapes) {
@@ -79,7 +73,7 @@ TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
   int changes = 0;
   for (std::uint64_t seq = 0; seq < 200; ++seq) {
     const int w = 37 + static_cast<int>(seq % 5) * 13, h = 29 + static_cast<int>(seq % 7) * 9;
-    const MeanAbsDifference obj(random_guide(w, h, seq), shapes);
+    const MeanAbsDifference obj(test::random_guide(w, h, seq), shapes);
     Stream rng(seq, 1, 0, Purpose::Test);
     Pattern ref;
     ref.width = w;
@@ -122,7 +116,7 @@ TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
 TEST(IncrementalObjective, ResidualTilesHoldGuideMinusRender) {
   const ShapeSet shapes = test::every_fill_path_shapes();
   const int w = 50, h = 35;
-  const Image guide = random_guide(w, h, 3);
+  const Image guide = test::random_guide(w, h, 3);
   const MeanAbsDifference obj(guide, shapes);
   Pattern p;
   p.width = w;
@@ -177,14 +171,20 @@ TEST(IncrementalObjective, ZIsExactInGuideUnitsAndTheLowerBoundIsTheBestBinaryRe
   EXPECT_LE(obj.lower_bound(), obj.evaluate(p));
 }
 
-TEST(ChangeSet, AppliesReplacementsThenRemovalsThenAdditions) {
+// n instances at x = 0, 1, ..., n - 1, so a test reads which ones a change kept by their x.
+Pattern numbered_pattern(int n) {
   Pattern p;
   p.width = p.height = 10;
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < n; ++i) {
     Instance in;
     in.x = i;
     p.instances.push_back(in);
   }
+  return p;
+}
+
+TEST(ChangeSet, AppliesReplacementsThenRemovalsThenAdditions) {
+  Pattern p = numbered_pattern(5);
   ChangeSet c;
   Instance r;
   r.x = 42;
@@ -211,13 +211,7 @@ TEST(ChangeSet, AppliesReplacementsThenRemovalsThenAdditions) {
 }
 
 TEST(ChangeSet, MergedChangesEqualBothApplied) {
-  Pattern p;
-  p.width = p.height = 10;
-  for (int i = 0; i < 6; ++i) {
-    Instance in;
-    in.x = i;
-    p.instances.push_back(in);
-  }
+  Pattern p = numbered_pattern(6);
   ChangeSet a, b;
   Instance r;
   r.x = 40;

@@ -14,17 +14,10 @@
 namespace lp {
 namespace {
 
-Image random_guide(int w, int h, std::uint64_t seed) {
-  Image g(w, h, 1);
-  Stream rng(seed, 0, 0, Purpose::Test);
-  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
-  return g;
-}
-
 TEST(Objective, FusedZEqualsBruteForce) {
   const ShapeSet shapes = test::builtin_shapes();
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const Image guide = random_guide(97, 61, seed);
+    const Image guide = test::random_guide(97, 61, seed);
     const Pattern p = test::random_pattern(97, 61, 40 * static_cast<int>(seed), 2, 30, seed);
     MeanAbsDifference obj(guide, shapes);
     const auto s = obj.make_scratch();
@@ -41,7 +34,7 @@ TEST(Objective, FusedZEqualsBruteForce) {
 // the wrap equal those of a fresh scratch.
 TEST(Objective, EpochWrapKeepsScores) {
   const ShapeSet shapes = test::builtin_shapes();
-  const Image guide = random_guide(61, 47, 9);
+  const Image guide = test::random_guide(61, 47, 9);
   MeanAbsDifference obj(guide, shapes);
   const Pattern a = test::random_pattern(61, 47, 30, 3, 20, 1), b = test::random_pattern(61, 47, 30, 3, 20, 2);
   MeanAbsScratch fresh;
@@ -56,7 +49,7 @@ TEST(Objective, EpochWrapKeepsScores) {
 }
 
 TEST(Objective, EmptyPatternScoresTheGuideMeanAndFullCoverScoresItsComplement) {
-  const Image guide = random_guide(50, 40, 3);
+  const Image guide = test::random_guide(50, 40, 3);
   double mean = 0;
   for (float v : guide.data) mean += v;
   mean /= guide.data.size();
@@ -77,7 +70,7 @@ TEST(Objective, EmptyPatternScoresTheGuideMeanAndFullCoverScoresItsComplement) {
 TEST(Objective, CellIndicesEqualBruteForceMeans) {
   const ShapeSet shapes = test::builtin_shapes();
   const int w = 83, h = 57;
-  const Image guide = random_guide(w, h, 5);
+  const Image guide = test::random_guide(w, h, 5);
   const Pattern p = test::random_pattern(w, h, 60, 3, 25, 5);
   RasterScratch rs;
   const auto mask = render_mask(p, shapes, rs);
@@ -139,7 +132,7 @@ TEST(Objective, FusedCellIndicesEqualTheTablePathExactly) {
   std::uint64_t seed = 11;
   for (const Case& k : cases) {
     ++seed;
-    const Image guide = seed % 2 ? random_guide(k.w, k.h, seed) : rounding_guide(k.w, k.h, seed);
+    const Image guide = seed % 2 ? test::random_guide(k.w, k.h, seed) : rounding_guide(k.w, k.h, seed);
     Pattern p = test::random_pattern(k.w, k.h, k.count, k.lo, k.hi, seed);
     if (!p.instances.empty()) p.instances[0].x = -3.0;  // a cell that clips to nothing
     RasterScratch rs;
@@ -170,7 +163,7 @@ TEST(Objective, FusedCellIndicesRefuseAGuideOfAnotherSize) {
   CellScratch scratch;
   CellIndices c;
   const Pattern p = test::random_pattern(20, 10, 3, 2, 5, 1);
-  EXPECT_THROW(compute_cell_indices(random_guide(20, 11, 1), p, shapes, 4, 1.0, scratch, c), std::invalid_argument);
+  EXPECT_THROW(compute_cell_indices(test::random_guide(20, 11, 1), p, shapes, 4, 1.0, scratch, c), std::invalid_argument);
 }
 
 }  // namespace

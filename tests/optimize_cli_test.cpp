@@ -107,6 +107,9 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   expect_refused(base({"-o", out}), "/stop/max_seconds = -1");
   test::write_text(config, "{}");
   expect_refused(base({"--set", "strategy.lambda_cre=nan", "-o", out}), "/strategy/lambda_cre = \"nan\": must be a number");
+  expect_refused(base({"--set", "track.candidates_every=0", "-o", out}), "/track/candidates_every = 0: must be an integer in [1, ");
+  expect_refused(base({"--set", "track.candidates_every=1.5", "-o", out}), "/track/candidates_every = 1.5: must be an integer");
+  expect_refused(base({"--set", "track.candidates_mb_per_min=-1", "-o", out}), "/track/candidates_mb_per_min = -1: must be >= 0");
   expect_refused(base({"--max-seconds", "-2", "-o", out}), "--max-seconds");
   expect_refused(base({"--strategy", "genetic", "-o", out}), "/strategy/type = \"genetic\"");
 }

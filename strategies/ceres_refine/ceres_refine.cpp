@@ -42,9 +42,9 @@
 #include <ceres/ceres.h>
 
 #include "framework/core/error.h"
+#include "framework/core/json_reader.h"
 #include "framework/optimize/rule_interrupt.h"
 #include "framework/optimize/run_clock.h"
-#include "strategies/common/options.h"
 
 namespace lp {
 

@@ -5,6 +5,13 @@
 
 namespace lp::test {
 
+Image random_guide(int w, int h, std::uint64_t seed) {
+  Image g(w, h, 1);
+  Stream rng(seed, 0, 0, Purpose::Test);
+  for (auto& v : g.data) v = static_cast<float>(rng.uniform());
+  return g;
+}
+
 Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed, bool flat) {
   Pattern p;
   p.width = width;

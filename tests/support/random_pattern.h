@@ -2,6 +2,7 @@
 // Random patterns of the built-in shapes, for tests and benchmarks.
 #include <cstdint>
 
+#include "framework/image/image.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
 
@@ -11,6 +12,9 @@ namespace lp::test {
 // [scale_lo, scale_hi], random rotations about all three axes unless `flat`.
 Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed,
                        bool flat = false);
-ShapeSet builtin_shapes();  // triangle, square, circle, leaf: the shapes random_pattern indexes
+ShapeSet builtin_shapes();
+// A one-channel guide of independent uniform values in [0, 1): every pixel's grey differs, so a
+// test of z sees every pixel the pattern touches.
+Image random_guide(int width, int height, std::uint64_t seed);  // triangle, square, circle, leaf: the shapes random_pattern indexes
 
 }  // namespace lp::test
