@@ -65,6 +65,15 @@ def json_seeds():
         "numbers.json": '[0, -0, 1e308, -1e-308, 9007199254740993, 18446744073709551615, 1e400]',
         "nested.json": "[" * 20 + "]" * 20,
         "malformed.json": '{"a": [1, 2,\n  "b": }',
+        # Issue #18: one level past the depth cap (64), in arrays and in objects; a key given
+        # twice, at the root and deeper; bytes after the document, a NUL among them.
+        "deep_arrays.json": "[" * 65 + "]" * 65,
+        "deep_objects.json": '{"a":' * 65 + "1" + "}" * 65,
+        "deep_at_cap.json": '{"m": ' + "[" * 63 + "]" * 63 + "}",
+        "duplicate_root.json": '{"seed": 1, "seed": 2}',
+        "duplicate_nested.json": '{"a": [{"k": 1}, {"k": 1, "j": 2, "k": 3}]}',
+        "trailing.json": '{"a": 1} {"b": 2}',
+        "trailing_nul.json": '{"a": 1}\0{"b": 2}',
     }
 
 
@@ -83,6 +92,11 @@ def config_seeds():
                    {"name": "b", "blur": {"filter_image": "sun.png", "radius_px": 4}, "seed": 9,
                     "strategy": {"type": "simulated_annealing", "schedule": "linear"}}]})
     out["layers_bad.json"] = json.dumps({"layers": [{"size": [1, 1]}, {"name": "a"}, {"name": "a"}]})
+    # Issue #18: metadata nested past the cap (it once crashed the dump of the kept config), a
+    # config with a key twice (written by hand: json.dumps cannot), and one in a layer.
+    out["deep_metadata.json"] = '{"seed": 3, "metadata": ' + "[" * 100 + "]" * 100 + "}"
+    out["duplicate_seed.json"] = '{"seed": 3, "stop": {"max_seconds": 1}, "seed": 4}'
+    out["duplicate_in_layer.json"] = '{"layers": [{"name": "a", "seed": 1, "name": "b"}]}'
     return out
 
 

@@ -1,5 +1,7 @@
 #include "app/sweep/experiment.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "framework/core/error.h"
@@ -182,6 +184,9 @@ Experiment read_experiment(const fs::path& path) {
     if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
       fail_input(src, ptr + ": '" + key + "' is not a config key path like \"strategy.lambda_cre\"");
     if (key == "seed" || key == "threads") fail_input(src, ptr + ": set it with \"" + key + "s\" at the top level");
+    if (std::count(key.begin(), key.end(), '.') + json_depth(values) > default_json_limits().max_depth)
+      fail_input(src, ptr + ": nested deeper than " + std::to_string(default_json_limits().max_depth) +
+                          " levels (the limit, docs/limits.md)");
     if (!values.is_array() || values.empty()) fail_input(src, ptr + ": must be a non-empty list of values");
     total *= values.size();
     if (total > kMaxRuns) fail_input(src, "/grid: more than " + std::to_string(kMaxRuns) + " runs");

@@ -1,28 +1,14 @@
 #include "framework/core/json_reader.h"
 
+#include <climits>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 
 #include "framework/core/error.h"
 
 namespace lp {
 
 namespace {
-
-// nlohmann reports a byte offset; people want line and column.
-std::string line_column(const std::string& text, std::size_t byte) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(col);
-}
 
 std::string type_name(const Json& v) {
   if (v.is_number()) return "a number";
@@ -33,42 +19,44 @@ std::string type_name(const Json& v) {
   return "null";
 }
 
-}  // namespace
-
-Json parse_json_text(const std::string& text, const std::string& source) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    std::string msg = e.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " prefix.
-    auto pos = msg.find(": ");
-    if (pos != std::string::npos) {
-      auto second = msg.find(": ", pos + 2);
-      if (second != std::string::npos) msg = msg.substr(second + 2);
+// Writes `v` compactly into `out`, stopping once `out` is longer than `limit`: a value of a
+// hundred million elements must not be serialized to quote its first sixty characters.
+void excerpt_into(const Json& v, std::string& out, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (v.is_string()) {
+    const std::string& s = v.get_ref<const std::string&>();
+    out += Json(s.size() > limit ? s.substr(0, limit) : s).dump();
+  } else if (v.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const auto& e : v) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      excerpt_into(e, out, limit);
     }
-    fail_input(source, "malformed JSON at " + line_column(text, e.byte == 0 ? 0 : e.byte - 1) + ": " + msg);
-  } catch (const Json::out_of_range& e) {
-    // A number too large for a double ("1e400") is not a parse_error in nlohmann: it throws
-    // out_of_range.406 "number overflow parsing '1e400'", without a position.
-    std::string msg = e.what();
-    if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
-    fail_input(source, "malformed JSON: " + msg + " (numbers must fit in a double)");
+    out += ']';
+  } else if (v.is_object()) {
+    out += '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      out += Json(it.key()).dump() + ':';
+      excerpt_into(it.value(), out, limit);
+    }
+    out += '}';
+  } else {
+    out += v.dump();
   }
 }
 
-Json parse_json_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail_input(path.string(), "no such file");
-  if (std::filesystem::is_directory(path, ec)) fail_input(path.string(), "is a directory, expected a JSON file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail_input(path.string(), "cannot be opened for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_json_text(ss.str(), path.string());
-}
+}  // namespace
 
 std::string json_excerpt(const Json& v) {
-  std::string s = v.dump();
+  std::string s;
+  excerpt_into(v, s, 60);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

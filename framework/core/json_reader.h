@@ -2,24 +2,19 @@
 // Strict reading of JSON inputs (configs, pattern files, experiment definitions). Every error
 // names the file and the JSON pointer of the field: "cfg.json: /strategy/k = 0: must be >= 1".
 // Unknown keys are errors too (finish()), so a misspelt option never silently falls back to its
-// default.
+// default. Documents are parsed by framework/core/json_document.h (limits, duplicate keys).
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <set>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "framework/core/json_document.h"
 
 namespace lp {
 
-using Json = nlohmann::json;
-
-// Parses a file; malformed JSON is an InputError with line and column.
-Json parse_json_file(const std::filesystem::path& path);
-// Parses text that came from `source` (a file name or a flag) with the same error format.
-Json parse_json_text(const std::string& text, const std::string& source);
-
-// Compact text of a JSON value for error messages, shortened if long.
+// Compact text of a JSON value for error messages, at most about 60 characters: only that much
+// of the value is ever written out, however large it is.
 std::string json_excerpt(const Json& v);
 
 class ObjectReader {

@@ -16,12 +16,13 @@ void apply_override(Json& doc, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     fail_input("--set", "'" + assignment + "' is not key.path=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  Json value;
-  try {
-    value = Json::parse(text);
-  } catch (const Json::parse_error&) {
-    value = text;
-  }
+  const std::optional<Json> parsed = parse_json_if_json(text, "--set " + path);
+  const Json value = parsed ? *parsed : Json(text);
+  // The key path nests too: "a.a.a...=1" must not build what the parser would have refused.
+  const int depth = static_cast<int>(std::count(path.begin(), path.end(), '.')) + 1 + json_depth(value);
+  if (depth > default_json_limits().max_depth)
+    fail_input("--set", "'" + path + "': nested deeper than " + std::to_string(default_json_limits().max_depth) +
+                            " levels (the limit, docs/limits.md)");
   if (!doc.is_object()) fail_input("--set", "the config is not a JSON object");
   Json* at = &doc;
   std::size_t start = 0;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/error.h"
+#include "framework/core/json_document.h"
 #include "framework/shape/gltf_internal.h"
 
 namespace lp::gltf_detail {
@@ -27,7 +28,6 @@ using nlohmann::json;
 
 static_assert(std::endian::native == std::endian::little, "GLB and glTF buffers are little-endian");
 
-constexpr int kMaxJsonDepth = 64;
 constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;
 constexpr std::uint32_t kChunkBin = 0x004E4942;
@@ -97,26 +97,6 @@ Container split_container(const std::string& bytes, const std::string& name) {
   }
   if (index == 0) fail_input(name, "GLB has no JSON chunk");
   return c;
-}
-
-// nlohmann parses iteratively, but tinygltf converts `extras` recursively and we re-serialize:
-// refuse deep nesting before either can exhaust the stack.
-void check_depth(const std::string& text, const std::string& name) {
-  int depth = 0;
-  bool in_string = false, escape = false;
-  for (char ch : text) {
-    if (in_string) {
-      if (escape) escape = false;
-      else if (ch == '\\') escape = true;
-      else if (ch == '"') in_string = false;
-    } else if (ch == '"') {
-      in_string = true;
-    } else if (ch == '[' || ch == '{') {
-      if (++depth > kMaxJsonDepth) fail_input(name, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (ch == ']' || ch == '}') {
-      --depth;
-    }
-  }
 }
 
 std::size_t base64_decoded_size(const std::string& payload, const std::string& where) {
@@ -282,13 +262,7 @@ tinygltf::Model parse_model(const std::string& bytes, const std::string& name, c
   if (bytes.size() > limits.max_file_bytes || bytes.size() > std::numeric_limits<std::uint32_t>::max() / 2)
     fail_input(name, std::to_string(bytes.size()) + " bytes exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
   const Container c = split_container(bytes, name);
-  check_depth(c.json_text, name);
-  json doc;
-  try {
-    doc = json::parse(c.json_text);
-  } catch (const json::exception& e) {
-    fail_input(name, "malformed JSON: " + one_line(e.what()));
-  }
+  json doc = parse_json_text(c.json_text, name);
   FsContext ctx;
   ctx.cap = limits.max_file_bytes;
   std::vector<std::size_t> declared;
