@@ -1,5 +1,6 @@
 #include "framework/core/output_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,13 +14,56 @@ namespace lp {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+std::string kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The same file: one device and inode, or (for names not there yet) one real path.
+bool same_file(const fs::path& a, const fs::path& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  std::error_code ea, eb;
+  const fs::path ra = fs::weakly_canonical(fs::absolute(a), ea), rb = fs::weakly_canonical(fs::absolute(b), eb);
+  return !ea && !eb && ra == rb;
+}
+
+}  // namespace
+
+std::string replace_problem(const fs::path& path) {
+  struct stat link {};
+  if (::lstat(path.c_str(), &link) != 0) return "";  // nothing there (or its folder is the problem)
+  struct stat st = link;
+  if (S_ISLNK(link.st_mode) && ::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return "is a symbolic link to a missing file; it is left alone (remove it, or name another output)";
+    return std::string("is a symbolic link that cannot be followed (") + std::strerror(errno) + "); it is left alone";
+  }
+  if (S_ISREG(st.st_mode)) return "";
+  if (S_ISDIR(st.st_mode)) return "is a folder, expected a file name";
+  return "is " + kind_of(st.st_mode) + "; outputs only replace regular files";
+}
+
 void check_output_path(const fs::path& path, bool force) {
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) fail_input(path.string(), "output folder " + folder.string() + " does not exist");
-  if (::access(folder.c_str(), W_OK) != 0) fail_input(path.string(), "output folder " + folder.string() + " is not writable");
-  if (fs::is_directory(path, ec)) fail_input(path.string(), "is a folder, expected a file name");
+  if (::access(folder.c_str(), W_OK) != 0)
+    fail_output(path.string(), "output folder " + folder.string() + " is not writable (" + std::strerror(errno) + ")");
+  if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
   if (!force && fs::exists(path, ec)) fail_input(path.string(), "already exists (use --force to overwrite)");
+}
+
+void refuse_outputs_over_inputs(const std::vector<fs::path>& outputs, const std::vector<fs::path>& inputs) {
+  for (const fs::path& out : outputs)
+    for (const fs::path& in : inputs)
+      if (!in.empty() && !out.empty() && same_file(out, in))
+        fail_input(out.string(), "is the input " + in.string() + "; a command never writes over its inputs (name another output)");
 }
 
 OutputFile::OutputFile(fs::path target) : target_(std::move(target)) {
@@ -35,6 +79,8 @@ OutputFile::~OutputFile() {
 }
 
 void OutputFile::commit() {
+  if (const std::string problem = replace_problem(target_); !problem.empty() && problem.rfind("is a folder", 0) != 0)
+    fail_output(target_.string(), problem);  // a folder: rename() says so itself
   if (::rename(temp_.c_str(), target_.c_str()) != 0) {
     fail_output(target_.string(), std::strerror(errno));
   }

@@ -4,12 +4,27 @@
 // half-written file in place of a good one.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace lp {
 
-// Checks that `path` can be written: its folder exists and is writable, and it is not a folder.
-// An existing file is an error unless `force`. Fails with InputError naming the path.
+// Checks that `path` can be written, before any work. Outputs only ever replace regular files:
+// a folder, device, FIFO or socket at `path` (or at the end of a symbolic link there) is refused,
+// `force` or not, and so is a symbolic link to a missing file, which is left alone (writing
+// through it would create a file elsewhere; removing it would lose the user's link). These, and a
+// folder that cannot be written, are OutputErrors (exit code 1): "<path>: cannot write: <why>".
+// An existing regular file is an InputError unless `force`; so is a missing folder.
 void check_output_path(const std::filesystem::path& path, bool force);
+
+// Why an output must not replace what is at `path` ("is a FIFO (named pipe)", ...), or "" when
+// nothing or a regular file is there (through a symbolic link too).
+std::string replace_problem(const std::filesystem::path& path);
+
+// Refuses, with an InputError (exit code 2) before any work, an output that is one of the
+// command's inputs: the same device and inode, or the same real path. A command never writes
+// over what it was given to read (`-o guide.png`, `--diff` naming the guide, ...).
+void refuse_outputs_over_inputs(const std::vector<std::filesystem::path>& outputs,
+                                const std::vector<std::filesystem::path>& inputs);
 
 class OutputFile {
  public:
@@ -20,7 +35,8 @@ class OutputFile {
 
   const std::filesystem::path& temp_path() const { return temp_; }
   const std::filesystem::path& target() const { return target_; }
-  // Renames the temporary over the target; throws OutputError naming the target on failure.
+  // Renames the temporary over the target; throws OutputError naming the target on failure, or
+  // when something other than a regular file appeared at the target meanwhile (replace_problem).
   void commit();
 
  private:

@@ -93,6 +93,13 @@ Pattern load_pattern(const fs::path& path, const PatternLimits& limits) {
   return pattern_from_json(doc, path.string(), base, limits);
 }
 
+std::vector<fs::path> pattern_inputs(const fs::path& path, const Pattern& pattern) {
+  std::vector<fs::path> files = {path};
+  for (const auto& s : pattern.shapes)
+    if (s.rfind("builtin:", 0) != 0) files.push_back(s);
+  return files;
+}
+
 Json pattern_to_json(const Pattern& p, const fs::path& base_dir) {
   Json doc;
   doc["format"] = "lightplan-pattern";

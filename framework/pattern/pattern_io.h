@@ -24,6 +24,10 @@ Json pattern_to_json(const Pattern& pattern, const std::filesystem::path& base_d
 // Writes atomically (temporary name, then rename).
 void save_pattern(const std::filesystem::path& path, const Pattern& pattern);
 
+// The files a pattern was read from: `path` and its shape files (not the built-in shapes), for
+// refuse_outputs_over_inputs.
+std::vector<std::filesystem::path> pattern_inputs(const std::filesystem::path& path, const Pattern& pattern);
+
 // Resolves a shape spec named in `source` against `base_dir`: builtins stay as they are, paths
 // become absolute and normalised. Fails on an empty spec or an unknown builtin.
 std::string resolve_shape_spec(const std::string& spec, const std::filesystem::path& base_dir, const std::string& source);

@@ -26,6 +26,9 @@ class FrameWriter {
 
   // The file frame `index` (0-based) goes to.
   std::filesystem::path path_for(long long index) const;
+  // The 0-based index of the frame that would be written over `file` (by its name: DIR/name.N.ext
+  // with N from start_number on), or -1 if none would.
+  long long index_of(const std::filesystem::path& file) const;
   // The printf-style pattern ffmpeg reads the sequence with: DIR/name.%04d.ext
   std::string printf_pattern() const;
   void write(long long index, const Image& frame) const;

@@ -90,12 +90,14 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
       for (const auto& c : lg.columns) check_name(c, "log column");
     }
   // A file that cannot be created or grown (a full disk, a read-only folder, a size limit) is
-  // an output error naming the run file, not an internal one.
+  // an output error naming the run file, not an internal one. Whatever was at `path` before
+  // (a dangling symbolic link the exclusive create refused) is not ours to remove.
+  std::error_code ec;
+  const bool was_there = std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found;
   try {
     file_ = create_file(meta);
   } catch (const std::runtime_error& e) {
-    std::error_code ec;
-    if (prefix_.empty()) std::filesystem::remove(path, ec);  // a run file that never began holds nothing
+    if (prefix_.empty() && !was_there) std::filesystem::remove(path, ec);  // a run file that never began holds nothing
     fail_output(path.string(), e.what());
   }
   // The writer thread owns the file from here on; it closes it when the run ends.
