@@ -484,14 +484,16 @@ TEST(ImageGuideErrors, OversizedImagesAreRefusedBeforeDecoding) {
   EXPECT_EQ(load_guide(dir / "mid.png", 16, 16, small).width, 16);
 }
 
-TEST(ImageGuideErrors, MoreThan4GiBOfPixelsIsRefusedFromTheHeader) {
+TEST(ImageGuideErrors, PixelsBeyondTheMemoryBudgetAreRefusedFromTheHeader) {
   TempDir dir;
-  // 16384 x 16384 x 5 channels as float is 5 GiB; the file itself is a few hundred bytes.
+  // 16384 x 16384 x 5 channels stored, plus what reading takes (20 bytes a pixel), is 6.25 GiB;
+  // the file itself is a few hundred bytes.
   test::write_bytes(dir / "deep.tif", test::make_tiff_header(16384, 16384, 5));
-  expect_refused(dir / "deep.tif", "is 16384x16384 with 5 channels, more than 4 GiB of pixel data");
-  // Three channels are 3 GiB: allowed, and probing reads only the header.
+  expect_refused(dir / "deep.tif", "is 16384x16384 pixels with 5 channels, which need about 6.2 GiB to read as a guide, "
+                                   "more than the memory budget of 1.5 GiB (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+  // Under a budget that holds it, allowed, and probing reads only the header.
   test::write_bytes(dir / "rgb.tif", test::make_tiff_header(16384, 16384, 3));
-  const ImageSize s = probe_image_size(dir / "rgb.tif");
+  const ImageSize s = probe_image_size(dir / "rgb.tif", 16384, std::uint64_t{8} << 30);
   EXPECT_EQ(s.width, 16384);
   EXPECT_EQ(s.height, 16384);
 }

@@ -8,6 +8,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/image/guide_resample.h"
 #include "framework/image/image_input.h"
 
@@ -107,26 +108,28 @@ void check_render_size(int width, int height) {
 
 }  // namespace
 
-ImageSize probe_image_size(const fs::path& path, int max_side) {
-  OpenedImage img = OpenedImage::open_file(path, max_side);
+ImageSize probe_image_size(const fs::path& path, int max_side, std::uint64_t max_bytes) {
+  OpenedImage img = OpenedImage::open_file(path, max_side, max_bytes);
   return img.display_size();
 }
 
 Image load_guide_native(const fs::path& path, const GuideOptions& options) {
-  OpenedImage img = OpenedImage::open_file(path, options.max_side);
+  const Activity reading("reading the image " + path.string());
+  OpenedImage img = OpenedImage::open_file(path, options.max_side, options.max_bytes);
   return read_guide(img, options);
 }
 
 Image load_guide(const fs::path& path, int width, int height, const GuideOptions& options) {
+  const Activity reading("reading the guide " + path.string());
   check_render_size(width, height);
-  OpenedImage img = OpenedImage::open_file(path, options.max_side);
+  OpenedImage img = OpenedImage::open_file(path, options.max_side, options.max_bytes);
   const ImageSize shown = img.display_size();
   detail::check_aspect(shown.width, shown.height, width, height, options.aspect, img.name());
   return detail::fit_guide(read_guide(img, options), width, height, options.aspect, img.name());
 }
 
 Image decode_guide(const std::string& bytes, const std::string& name, const GuideOptions& options) {
-  OpenedImage img = OpenedImage::open_memory(bytes, name, options.max_side);
+  OpenedImage img = OpenedImage::open_memory(bytes, name, options.max_side, options.max_bytes);
   return read_guide(img, options);
 }
 

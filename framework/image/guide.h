@@ -2,6 +2,7 @@
 // Guide images: the artist's grey lighting plan, read with OpenImageIO from any format it knows
 // (PNG, JPEG, TIFF, EXR, ...; 8/16-bit, half, float; grey, RGB, RGBA, palette), reduced to one
 // grey value V in [0, 1] per pixel, turned upright by its Orientation metadata, and resampled to the render size with a filtered resize.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -27,6 +28,7 @@ struct GuideOptions {
   bool invert = false;                       // V -> 1 - V, after channel selection
   AspectPolicy aspect = AspectPolicy::Refuse;
   int max_side = 16384;                      // larger images are refused before decoding
+  std::uint64_t max_bytes = 0;               // so are images that would take more to read (0: the memory budget)
 };
 
 // Parses "luminance", "red", "green", "blue", "alpha" (InputError naming `source` otherwise).
@@ -41,7 +43,7 @@ struct ImageSize {
 
 // Reads only the header: the size as displayed (after the file's Orientation metadata, which
 // load_guide also applies), after the same checks as load_guide.
-ImageSize probe_image_size(const std::filesystem::path& path, int max_side = 16384);
+ImageSize probe_image_size(const std::filesystem::path& path, int max_side = 16384, std::uint64_t max_bytes = 0);
 
 // Loads a guide at the given render size: a 1-channel Image of width x height, V in [0, 1].
 // Any problem with the file is an InputError "<path>: <what>".

@@ -9,6 +9,8 @@
 #include <system_error>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
+#include "framework/core/memory_budget.h"
 
 namespace lp::detail {
 
@@ -159,13 +161,12 @@ OpenedImage::~OpenedImage() {
   if (input_) (void)input_->geterror();
 }
 
-OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
+OpenedImage OpenedImage::open_file(const fs::path& path, int max_side, std::uint64_t max_bytes) {
   OpenedImage img;
   img.name_ = path.string();
+  check_input_file(path, "an image file");
   std::error_code ec;
   const auto st = fs::status(path, ec);
-  if (!fs::exists(st)) fail_input(img.name_, "no such file");
-  if (fs::is_directory(st)) fail_input(img.name_, "is a folder, expected an image file");
   // A FIFO or device would block the reader forever.
   if (!fs::is_regular_file(st)) fail_input(img.name_, "is not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
@@ -178,7 +179,7 @@ OpenedImage OpenedImage::open_file(const fs::path& path, int max_side) {
     img.input_ = OIIO::ImageInput::open(img.name_, &config);
   }
   if (!img.input_) fail_input(img.name_, "cannot read as an image: " + oiio_reason("unknown or unsupported format"));
-  img.check_header(max_side);
+  img.check_header(max_side, max_bytes);
   return img;
 }
 
@@ -206,7 +207,8 @@ class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
 };
 }  // namespace
 
-OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string& name, int max_side) {
+OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string& name, int max_side,
+                                     std::uint64_t max_bytes) {
   OpenedImage img;
   img.name_ = name;
   if (bytes.empty()) fail_input(name, "is empty (0 bytes), expected an image");
@@ -236,7 +238,7 @@ OpenedImage OpenedImage::open_memory(const std::string& bytes, const std::string
     const std::string why = oiio_reason("unknown or unsupported format", img.input_.get());
     fail_input(name, "cannot read as an image: " + why);
   }
-  img.check_header(max_side);
+  img.check_header(max_side, max_bytes);
   return img;
 }
 
@@ -251,7 +253,7 @@ ImageSize OpenedImage::display_size() const {
   return swapped ? ImageSize{spec().height, spec().width} : ImageSize{spec().width, spec().height};
 }
 
-void OpenedImage::check_header(int max_side) const {
+void OpenedImage::check_header(int max_side, std::uint64_t max_bytes) const {
   const OIIO::ImageSpec& s = spec();
   if (s.width <= 0 || s.height <= 0 || s.nchannels <= 0) {
     fail_input(name_, "is a zero-sized image (" + std::to_string(s.width) + "x" + std::to_string(s.height) + ")");
@@ -262,10 +264,10 @@ void OpenedImage::check_header(int max_side) const {
   }
   if (s.depth > 1) fail_input(name_, "is a volume image (depth " + std::to_string(s.depth) + "), expected a 2D image");
   if (s.deep) fail_input(name_, "is a deep image, expected a flat 2D image");
-  const std::uint64_t bytes = std::uint64_t(s.width) * std::uint64_t(s.height) * std::uint64_t(s.nchannels) * sizeof(float);
-  if (bytes > kMaxPixelBytes) {
-    fail_input(name_, "is " + size + " with " + std::to_string(s.nchannels) + " channels, more than 4 GiB of pixel data");
-  }
+  const std::uint64_t per_pixel = std::uint64_t(s.nchannels) * s.format.size() + kGuideBytesPerPixel;
+  check_memory(std::uint64_t(s.width) * std::uint64_t(s.height) * per_pixel, name_,
+               "is " + size + " pixels with " + std::to_string(s.nchannels) + " channels, which need", "to read as a guide",
+               max_bytes);
 }
 
 std::vector<float> OpenedImage::read_channels(int chbegin, int chend) {

@@ -14,15 +14,18 @@
 
 namespace lp::detail {
 
-// Pixel data beyond this (as float, all channels) is refused before decoding.
-inline constexpr std::uint64_t kMaxPixelBytes = std::uint64_t{4} << 30;
+// What reading a guide costs per pixel beyond its stored bytes: up to three channels as float,
+// the grey image and its upright copy. An image whose stored pixels (some readers, PNG among them,
+// decode the whole image at once) plus these exceed the memory budget is refused from its header.
+inline constexpr std::uint64_t kGuideBytesPerPixel = 3 * sizeof(float) + 2 * sizeof(float);
 
 // An opened image positioned at subimage 0, its header already checked. Keeps the memory proxy
 // alive as long as the reader that uses it.
 class OpenedImage {
  public:
-  static OpenedImage open_file(const std::filesystem::path& path, int max_side);
-  static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side);
+  // `max_bytes`: what decoding may take (0: the memory budget).
+  static OpenedImage open_file(const std::filesystem::path& path, int max_side, std::uint64_t max_bytes);
+  static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side, std::uint64_t max_bytes);
 
   const OIIO::ImageSpec& spec() const { return input_->spec(); }
   // The stored "Orientation" metadata (1..8, EXIF numbering; 1 when absent or out of range).
@@ -39,7 +42,7 @@ class OpenedImage {
 
  private:
   OpenedImage() = default;
-  void check_header(int max_side) const;
+  void check_header(int max_side, std::uint64_t max_bytes) const;
 
   std::string name_;
   std::unique_ptr<OIIO::Filesystem::IOMemReader> proxy_;

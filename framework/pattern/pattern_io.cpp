@@ -3,12 +3,15 @@
 #include <cmath>
 
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/shape/builtin_shapes.h"
 
 namespace lp {
 
 namespace fs = std::filesystem;
+
+std::size_t default_max_instances() { return static_cast<std::size_t>(memory_budget() / kBytesPerInstance); }
 
 std::string resolve_shape_spec(const std::string& spec, const fs::path& base_dir, const std::string& source) {
   if (spec.empty()) fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf/.glb path)");
@@ -53,7 +56,7 @@ Pattern pattern_from_json(const Json& doc, const std::string& source, const fs::
   if (!instances->is_array()) root.fail("instances", "must be a list of instances");
   if (instances->size() > limits.max_instances)
     root.fail("instances", "has " + std::to_string(instances->size()) + " instances, more than the limit of " +
-                               std::to_string(limits.max_instances));
+                               std::to_string(limits.max_instances) + " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   p.instances.reserve(instances->size());
   for (std::size_t i = 0; i < instances->size(); ++i) {
     const std::string ptr = pointer_join("/instances", i);

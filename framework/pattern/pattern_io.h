@@ -3,15 +3,22 @@
 // line naming the file and the JSON pointer: "p.json: /instances/3/scale = -2: must be > 0".
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "framework/core/json_reader.h"
 #include "framework/pattern/pattern.h"
 
 namespace lp {
 
+// What one instance may cost once read (its parsed JSON, about 1 KiB) and used (the pattern, the
+// renderer's and the motion's state): the instance limit is the memory budget over this, 786,432
+// instances at the default budget (docs/limits.md).
+inline constexpr std::size_t kBytesPerInstance = 2048;
+std::size_t default_max_instances();
+
 struct PatternLimits {
   int max_side = 16384;
-  std::size_t max_instances = 1'000'000;
+  std::size_t max_instances = default_max_instances();
 };
 
 // Relative shape paths resolve against the pattern file's folder.

@@ -241,7 +241,7 @@ void Flattener::add_mesh(int mesh_index, const Eigen::Affine3d& world) {
     const std::size_t n = m_.accessors[counted].count;
     const std::size_t tris = mode == TINYGLTF_MODE_TRIANGLES ? n / 3 : (n >= 3 ? n - 2 : 0);
     if (tris > limits_.max_triangles - out_.mesh.triangles.size())
-      fail("more than " + std::to_string(limits_.max_triangles) + " triangles (the limit)");
+      fail("more than " + std::to_string(limits_.max_triangles) + " triangles (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
     if (mode == TINYGLTF_MODE_TRIANGLES && n % 3 != 0)
       out_.warnings.push_back(name_ + ": " + who + ": " + std::to_string(n) + " vertices is not a multiple of 3, the last " +
                               std::to_string(n % 3) + " ignored");

@@ -1,20 +1,25 @@
 #include "framework/shape/gltf_loader.h"
 
+#include <algorithm>
 #include <fstream>
 #include <system_error>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
+#include "framework/core/memory_budget.h"
 #include "framework/shape/gltf_internal.h"
 
 namespace lp {
 
+std::size_t default_max_triangles() { return static_cast<std::size_t>(memory_budget() / kBytesPerTriangle); }
+std::size_t default_max_gltf_bytes() { return static_cast<std::size_t>(std::min<std::uint64_t>(memory_budget() / 4, 512u << 20)); }
+
 namespace gltf_detail {
 
 std::string read_file_capped(const std::filesystem::path& path, std::size_t cap, const std::string& where) {
+  if (const std::string problem = input_problem(path, "a .gltf or .glb file"); !problem.empty()) fail_input(where, problem);
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) fail_input(where, "file not found");
-  if (std::filesystem::is_directory(status)) fail_input(where, "is a directory, expected a file");
   if (!std::filesystem::is_regular_file(status)) fail_input(where, "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) fail_input(where, "cannot read the file size: " + ec.message());
@@ -38,6 +43,7 @@ GltfMesh load_gltf_bytes(const std::string& bytes, const std::string& name, cons
 }
 
 GltfMesh load_gltf(const std::filesystem::path& path, const GltfLimits& limits) {
+  const Activity reading("reading the shape " + path.string());
   const std::string name = path.string();
   const std::string bytes = gltf_detail::read_file_capped(path, limits.max_file_bytes, name);
   std::filesystem::path base = path.parent_path();

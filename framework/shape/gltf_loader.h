@@ -13,9 +13,16 @@
 
 namespace lp {
 
+// What one triangle of a shape costs at the peak of its use: measured 114 bytes to render and
+// 240 bytes to optimize with (the file, tinygltf's copy, the flattened mesh, the rasterizer's
+// tables). The triangle limit is the memory budget over this: 6,291,456 at the default budget.
+inline constexpr std::size_t kBytesPerTriangle = 256;
+std::size_t default_max_triangles();
+std::size_t default_max_gltf_bytes();  // a quarter of the memory budget, at most 512 MiB
+
 struct GltfLimits {
-  std::size_t max_file_bytes = 512u << 20;    // the .gltf/.glb and each external buffer
-  std::size_t max_triangles = 10'000'000;
+  std::size_t max_file_bytes = default_max_gltf_bytes();  // the .gltf/.glb and each external buffer
+  std::size_t max_triangles = default_max_triangles();
 };
 
 struct GltfMesh {

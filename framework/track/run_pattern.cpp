@@ -118,7 +118,8 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (rows == 0 && status != "done" && status != "stopped")
     fail_input(where, "is empty: the run's status is '" + status + "' (the final pattern is written when a run ends)");
   if (rows > limits.max_instances)
-    fail_input(where, std::to_string(rows) + " instances exceed the limit of " + std::to_string(limits.max_instances));
+    fail_input(where, std::to_string(rows) + " instances exceed the limit of " + std::to_string(limits.max_instances) +
+                          " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   // HDF5 converts compounds member by member, by name, and leaves members the file lacks
   // untouched: check every one is there before reading.
   Handle ftype(H5Dget_type(ds), H5Tclose);

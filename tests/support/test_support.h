@@ -30,6 +30,7 @@ struct CliResult {
   int exit_code = -1;
   std::string out;
   std::string err;
+  long max_rss_kb = 0;  // the program's peak resident memory
 };
 
 // Runs the built `lightplan` with these arguments (no shell involved), in `cwd` if given.
