@@ -5,7 +5,6 @@
 
 #include <hdf5.h>
 #include <signal.h>
-#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +24,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/post/video_writer.h"
 #include "framework/track/hdf5_util.h"
+#include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -169,39 +169,7 @@ TEST(FaultKill, SigkillAtTwentyMomentsLeavesReadableFilesWithEveryFlushedRow) {
 
 // ---- outputs that fail while being written ----
 
-// A small tmpfs mounted for one test (needs root and CAP_SYS_ADMIN); unmounted when done.
-class TmpfsMount {
- public:
-  TmpfsMount(const fs::path& dir, const std::string& size) : dir_(dir) {
-    fs::create_directories(dir);
-    ok_ = ::mount("tmpfs", dir.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
-    if (!ok_) why_ = std::strerror(errno);
-  }
-  ~TmpfsMount() {
-    if (ok_) ::umount2(dir_.c_str(), MNT_DETACH);
-  }
-  bool ok() const { return ok_; }
-  const std::string& why() const { return why_; }
-  // Fills the file system to the last byte, so the next write anywhere on it fails with ENOSPC.
-  void fill() const {
-    std::ofstream f(dir_ / "filler", std::ios::binary);
-    const std::string block(4096, 'x');
-    while (f.write(block.data(), static_cast<std::streamsize>(block.size()))) {
-    }
-    f.close();
-    std::ofstream g(dir_ / "filler2", std::ios::binary);
-    while (g.put('x')) {
-    }
-  }
-  bool remount_read_only() const {
-    return ::mount("tmpfs", dir_.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0;
-  }
-
- private:
-  fs::path dir_;
-  bool ok_ = false;
-  std::string why_;
-};
+using test::TmpfsMount;
 
 class FaultOutput : public ::testing::Test {
  protected:

@@ -198,6 +198,9 @@ void Hdf5Recorder::push(Message m) {
 }
 
 Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& reference) {
+  // A run whose file can no longer be written stops here, at the next iteration after the
+  // writer met the failure (it writes at least every 0.2 s): finish() reports it.
+  if (writer_failed_.load(std::memory_order_relaxed)) finish("failed", "", nullptr);
   Message m;
   m.kind = Message::Row;
   m.record = record;
@@ -219,11 +222,13 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
 }
 
 void Hdf5Recorder::writer_loop() {
+  h5::silence_errors();
   try {
     Handle file(file_, H5Fclose);
     const auto flush_every = std::chrono::duration<double>(0.5 * track_.flush_every_s);
     auto last_flush = Clock::now();
     bool dirty = false;
+    std::uint64_t end = 0, growth = 0;  // the file's allocated end, and its growth over the last batch
     while (true) {
       std::deque<Message> batch;
       bool closing;
@@ -234,6 +239,10 @@ void Hdf5Recorder::writer_loop() {
         closing = closing_;
       }
       if (!batch.empty()) {
+        // Room for this batch and its flush first, with a margin for a batch four times the last.
+        const std::uint64_t now = h5::reserve_room(file, path_.string(), std::max<std::uint64_t>(std::uint64_t{1} << 20, 4 * growth));
+        growth = end ? now - end : 0;
+        end = now;
         write_batch(batch);
         dirty = true;
       }
@@ -398,16 +407,17 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   }
   wake_.notify_one();
   writer_.join();
-  std::string final_status = status, final_reason = reason;
-  std::string error;
   if (writer_error_) {
+    std::string error;
     try {
       std::rethrow_exception(writer_error_);
     } catch (const std::exception& e) {
       error = e.what();
     }
-    final_status = "failed";
-    final_reason = "run file: " + error;
+    // At once, without reopening: on a full disk or past a size limit nothing more can be
+    // written, so the status stays "running", like a killed run's, over every row up to the
+    // last good flush.
+    fail_output(path_.string(), error);
   }
   Handle fapl = swmr_access_props();
   // Reopened a few times before giving up: a run once failed here, rarely and not reproducibly
@@ -420,8 +430,8 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   Handle file(check(reopened, "reopen the run file to close it"), H5Fclose);
   {
     Handle base(check(H5Gopen2(file, prefix_.empty() ? "/" : prefix_.c_str(), H5P_DEFAULT), "open the run group"), H5Gclose);
-    h5::set_string_attribute(base, "status", final_status);
-    h5::set_string_attribute(base, "stop_reason", final_reason);
+    h5::set_string_attribute(base, "status", status);
+    h5::set_string_attribute(base, "stop_reason", reason);
     h5::set_string_attribute(base, "end_time", utc_now_iso8601());
     if (summary) {
       h5::set_int_attribute(base, "iterations", summary->iterations);
@@ -433,7 +443,6 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
     }
   }
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
-  if (!error.empty()) fail_output(path_.string(), error);
 }
 
 }  // namespace lp

@@ -1,6 +1,11 @@
 #include "framework/track/hdf5_util.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstddef>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +36,19 @@ std::string innermost_error() {
   return desc.empty() ? "" : " (" + desc + ")";
 }
 }  // namespace
+
+std::uint64_t reserve_room(hid_t file, const std::string& path, std::uint64_t reserve) {
+  haddr_t eoa = 0;
+  check_status(H5Fget_eoa(file, &eoa), "read the run file's size");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(errno) + ")");
+  const int rc = ::posix_fallocate(fd, 0, static_cast<off_t>(eoa + reserve));
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(rc) + ")");
+  return eoa;
+}
+
+void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 hid_t check(hid_t id, const char* what) {
   if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what + innermost_error());

@@ -42,6 +42,20 @@ class Handle {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Turns off HDF5's own printing of its error stack for the calling thread. The library is built
+// thread-safe, so each thread has its own stack with printing on: a full disk once printed
+// thousands of lines from the run file's writer thread. main() calls this, and so does every
+// thread that calls HDF5; errors reach the user as our one line (check(), check_status()).
+void silence_errors();
+
+// Reserves disk space (posix_fallocate) for `reserve` bytes past what HDF5 has allocated in the
+// open `file` at `path` (its end of address space), and returns that end. A write that fails in
+// the middle of a flush leaves a superblock claiming bytes that never reached the disk, and the
+// file no longer opens ("truncated file"); reserved first, a full disk or a file-size limit fails
+// here, between two flushes, and the file keeps everything up to the last one. Throws
+// std::runtime_error "HDF5: cannot reserve space for the run file (<the system's reason>)".
+std::uint64_t reserve_room(hid_t file, const std::string& path, std::uint64_t reserve);
+
 hid_t check(hid_t id, const char* what);
 void check_status(herr_t status, const char* what);
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
 #include "framework/core/json_reader.h"
 #include "framework/core/scene_layers.h"
 #include "framework/track/hdf5_recorder.h"
@@ -58,10 +59,10 @@ OpenRun open_run(const fs::path& path) {
   OpenRun run;
   run.src = path.string();
   const std::string& src = run.src;
+  check_input_file(path, "a run file");
   std::error_code ec;
-  if (!fs::exists(path, ec)) fail_input(src, "no such file");
   if (!fs::is_regular_file(path, ec)) fail_input(src, "is not a regular file");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are ours to report, on one line
+  h5::silence_errors();  // errors are ours to report, on one line
   if (H5Fis_hdf5(path.c_str()) <= 0) fail_input(src, "is not an HDF5 file (expected an optimizer run file)");
   // SWMR read: a run still being written (or killed while it was) opens too, and says so below.
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
