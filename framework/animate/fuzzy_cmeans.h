@@ -2,8 +2,11 @@
 // Fuzzy C-means (Bezdek 1981) on 2-D points, as the paper groups instance centres: the groups
 // overlap a little, which a hard clustering would not give.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <vector>
+
+#include "framework/optimize/stop.h"
 
 namespace lp {
 
@@ -13,6 +16,13 @@ struct FuzzyCMeansOptions {
   double tolerance = 1e-6;   // stop when no membership changes by more than this
   int max_iterations = 300;
   std::uint64_t seed = 0;    // deterministic initial centres (k-means++ draws)
+  // At most this many points (drawn from the seed's stream) move the centres; every point gets
+  // its memberships from the centres found. 100,000 instances in 158 groups took over 60 s on
+  // all of them; a sample of 8192 finds the same groups of a dense pattern (tests/animate_fcm_test).
+  std::size_t sample = 8192;
+  // Checked before every iteration and every seeding step: once set, the centres found so far
+  // are kept (converged false, stopped true). The default is the program's SIGINT/SIGTERM flag.
+  const std::atomic<bool>* stop = &stop_flag();
 };
 
 struct FuzzyCMeansResult {
@@ -20,6 +30,7 @@ struct FuzzyCMeansResult {
   std::vector<double> membership;              // points x clusters, row-major; rows sum to 1
   int iterations = 0;
   bool converged = false;
+  bool stopped = false;
   int clusters = 0;
   double at(std::size_t point, int cluster) const { return membership[point * clusters + cluster]; }
 };
