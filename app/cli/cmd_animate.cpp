@@ -41,6 +41,9 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+// A path for the printed ffmpeg command that ffmpeg cannot take for an option ("-x.mp4").
+std::string not_an_option(const std::string& path) { return path.rfind('-', 0) == 0 ? "./" + path : path; }
+
 struct Input {
   std::vector<RunLayer> layers;  // one for a pattern file or a flat run
   bool is_run = false;
@@ -261,9 +264,9 @@ int cmd_animate(int argc, char** argv, int first) {
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
                 "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
+                fps, config.frames.start_number, shell_quote(not_an_option(writer.printf_pattern())).c_str(),
                 config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
+                shell_quote(not_an_option(video_path ? video_path->string() : (dir / "animation.mp4").string())).c_str());
   }
   return 0;
 }

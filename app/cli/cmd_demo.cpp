@@ -63,13 +63,14 @@ int cmd_demo(int argc, char** argv, int first) {
   args.option("frames", "N", "animation frames at 30 fps", "150");
   args.option("threads", "N", "worker threads (0: all cores)", "0");
   if (!args.parse(argc, argv, first)) return 0;
-  const fs::path out = args.get("output", "out/demo");
+  // Absolute, so that no path handed to another program (python) can read as one of its options.
+  const fs::path out = fs::absolute(args.get("output", "out/demo"));
   const double seconds = args.get_double("seconds", 20);
   const long long frames = args.get_int("frames", 150);
   if (!(seconds > 0)) fail_input("--seconds", quote_number(seconds) + ": must be > 0");
   if (frames < 1) fail_input("--frames", std::to_string(frames) + ": must be >= 1");
   const std::string threads = std::to_string(args.get_int("threads", 0));
-  const fs::path config = home() / "experiments" / "demo.json";
+  const fs::path config = fs::absolute(home() / "experiments" / "demo.json");
   if (!fs::exists(config)) fail_input(config.string(), "no such file (set LIGHTPLAN_HOME to the lightplan repository)");
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -93,8 +94,8 @@ int cmd_demo(int argc, char** argv, int first) {
   std::printf("== 3/3 convergence plot\n");
   std::fflush(stdout);
   const fs::path plot = out / "convergence.png";
-  const int py = spawn({"/usr/bin/python3", (home() / "analysis" / "convergence.py").string(), run.string(), "-o",
-                        plot.string()});
+  const int py = spawn({"/usr/bin/python3", fs::absolute(home() / "analysis" / "convergence.py").string(), run.string(),
+                        "-o", plot.string()});
   if (py != 0)
     std::fprintf(stderr, "lightplan: warning: the convergence plot failed (exit %d); it needs Debian's python3-h5py and "
                          "python3-matplotlib\n", py);

@@ -99,7 +99,9 @@ VideoWriter::VideoWriter(const fs::path& target, const VideoSettings& s) : s_(s)
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
 
-  std::vector<std::string> args = ffmpeg_encode_args(s, file_.temp_path().string());
+  // As "file:/absolute/path": ffmpeg reads a name starting with '-' as an option and one like
+  // "pipe:1" or "http://..." as a protocol; the file protocol with an absolute path is neither.
+  std::vector<std::string> args = ffmpeg_encode_args(s, "file:" + fs::absolute(file_.temp_path()).string());
   args.insert(args.begin(), program.string());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
