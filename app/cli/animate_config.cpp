@@ -25,9 +25,7 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
   c.name = lc.name;
   c.source = lc.source;
   ObjectReader root(lc.doc, lc.source, "");
-  const long long seed = root.integer("seed", 1);
-  if (seed < 0) root.fail("seed", "must be >= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
+  c.seed = root.unsigned_integer("seed", 1);
   c.animation = parse_animation_options(root.find("animation"), lc.source, c.seed);
   c.frames = parse_frame_options(root.find("frames"), lc.source);
   if (const Json* b = root.find("blur"); b && !b->is_null()) c.blur = parse_blur_options(*b, lc.source, "/blur", base_dir);

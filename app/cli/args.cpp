@@ -1,9 +1,12 @@
 #include "app/cli/args.h"
 
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "framework/core/error.h"
 
@@ -133,6 +136,8 @@ long long Args::get_int(const std::string& name, long long fallback) const {
   long long r = 0;
   try {
     r = std::stoll(v, &used);
+  } catch (const std::out_of_range&) {
+    fail_input("--" + name, "'" + v + "' is out of range (integers here are at most " + std::to_string(LLONG_MAX) + ")");
   } catch (...) {
     used = 0;
   }
@@ -143,14 +148,13 @@ long long Args::get_int(const std::string& name, long long fallback) const {
 double Args::get_double(const std::string& name, double fallback) const {
   if (!has(name)) return fallback;
   const std::string v = get(name);
-  std::size_t used = 0;
-  double r = 0;
-  try {
-    r = std::stod(v, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty() || !std::isfinite(r)) fail_input("--" + name, "'" + v + "' is not a finite number");
+  // strtod, not stod: stod throws on a result too small for a normal double ("1e-320"), which is
+  // a fine number (subnormal, or 0).
+  char* end = nullptr;
+  const double r = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || std::isspace(static_cast<unsigned char>(v[0])))
+    fail_input("--" + name, "'" + v + "' is not a number");
+  if (!std::isfinite(r)) fail_input("--" + name, "'" + v + "' is not a finite number");
   return r;
 }
 

@@ -51,9 +51,7 @@ ExportOptions read_export_config(const fs::path& path, const std::string& layer,
     chosen = &*it;
   }
   ObjectReader lr(chosen->doc, chosen->source, "");
-  const long long seed = lr.integer("seed", 1);
-  if (seed < 0) lr.fail("seed", "must be >= 0");
-  animation = parse_animation_options(lr.find("animation"), chosen->source, static_cast<std::uint64_t>(seed));
+  animation = parse_animation_options(lr.find("animation"), chosen->source, lr.unsigned_integer("seed", 1));
   return o;
 }
 

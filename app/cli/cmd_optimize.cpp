@@ -68,11 +68,7 @@ void apply_flags(const Args& args, Json& doc) {
     if (!doc.contains("stop") || !doc["stop"].is_object()) doc["stop"] = Json::object();
     return doc["stop"];
   };
-  if (args.has("seed")) {
-    const long long v = args.get_int("seed", 1);
-    if (v < 0) fail_input("--seed", std::to_string(v) + ": must be >= 0");
-    doc["seed"] = v;
-  }
+  if (args.has("seed")) doc["seed"] = parse_seed(args.get("seed"), "--seed");
   if (args.has("threads")) {
     const long long v = args.get_int("threads", 0);
     if (v < 0 || v > 1024) fail_input("--threads", std::to_string(v) + ": must be in [0, 1024] (0: every core)");

@@ -98,7 +98,9 @@ int cmd_sweep(int argc, char** argv, int first) {
     }
     return 0;
   }
-  fs::create_directories(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) fail_output(dir.string(), "cannot create the sweep folder: " + ec.message());
   if (args.flag_set("index-only")) {
     const auto rows = rebuild_index(dir, e, plan);
     int finished = 0;

@@ -1,10 +1,15 @@
 #include "app/cli/common_options.h"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <cstdlib>
 #include <sstream>
 
 #include "framework/core/error.h"
+#include "framework/core/json_reader.h"
 
 namespace lp::cli {
 
@@ -24,6 +29,35 @@ GuideOptions read_guide_options(const Args& args) {
   if (cap < 1 || cap > 1 << 20) fail_input("--max-image-side", std::to_string(cap) + ": must be in [1, 1048576]");
   o.max_side = static_cast<int>(cap);
   return o;
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0])) || *end != '\0' || errno == ERANGE)
+    fail_input(flag, "'" + text + "': must be an integer in [0, " + std::to_string(UINT64_MAX) + "]");
+  return v;
+}
+
+ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source) {
+  ShapeSet set;
+  std::map<std::string, ShapePtr> seen;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    auto it = seen.find(specs[k]);
+    if (it == seen.end()) {
+      ShapeSet one;
+      try {
+        one = load_shapes({specs[k]});
+      } catch (const InputError& e) {
+        throw InputError(source + ": " + pointer_join("/shapes", k) + ": " + e.what());
+      }
+      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+      it = seen.emplace(specs[k], one.front()).first;
+    }
+    set.push_back(it->second);
+  }
+  return set;
 }
 
 std::array<float, 3> parse_color(const std::string& text, const std::string& flag) {

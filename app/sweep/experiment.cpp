@@ -175,8 +175,9 @@ Experiment read_experiment(const fs::path& path) {
     if (!seeds->is_array() || seeds->empty()) r.fail("seeds", "must be a non-empty list of integers >= 0");
     for (std::size_t i = 0; i < seeds->size(); ++i) {
       const Json& s = (*seeds)[i];
-      if (!s.is_number_integer() || s.get<long long>() < 0)
-        fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer >= 0");
+      if (!s.is_number_unsigned())  // nlohmann reads every integer >= 0 as unsigned
+        fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer in [0, " +
+                            std::to_string(UINT64_MAX) + "]");
       e.seeds.push_back(s.get<std::uint64_t>());
     }
   }

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "app/sweep/sweep_index.h"
 
@@ -158,7 +159,9 @@ std::vector<std::string> run_command(const Experiment& e, const PlannedRun& run,
 
 int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) {
   const fs::path runs_dir = o.dir / "runs";
-  fs::create_directories(runs_dir);
+  std::error_code ec;
+  fs::create_directories(runs_dir, ec);
+  if (ec) fail_output(runs_dir.string(), "cannot create the folder: " + ec.message());
   install_signals();
   std::deque<Job> queue;
   std::size_t selected = 0, skipped_done = 0;

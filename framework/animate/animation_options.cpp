@@ -62,9 +62,7 @@ AnimationOptions parse_animation_options(const Json* block, const std::string& s
   o.samples = static_cast<int>(n);
   o.deviation = r.number("deviation", o.deviation);
   if (!(o.deviation >= 0.0 && o.deviation <= 1.0)) r.fail("deviation", "must be in [0, 1]");
-  const long long s = r.integer("seed", static_cast<long long>(seed));
-  if (s < 0) r.fail("seed", "must be >= 0");
-  o.seed = static_cast<std::uint64_t>(s);
+  o.seed = r.unsigned_integer("seed", seed);
   if (const Json* g = r.find("groups")) {
     if (g->is_string() && g->get<std::string>() == "auto") {
       o.groups = 0;

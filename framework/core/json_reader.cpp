@@ -120,6 +120,9 @@ double ObjectReader::number(const std::string& key) {
 long long ObjectReader::integer(const std::string& key, long long fallback) {
   const Json* v = find(key);
   if (!v) return fallback;
+  // nlohmann keeps 2^63 and above as unsigned; as a long long it would turn negative.
+  if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX))
+    fail(key, "is too large (at most " + std::to_string(LLONG_MAX) + ")");
   if (v->is_number_integer()) return v->get<long long>();
   if (v->is_number_float()) {
     const double d = v->get<double>();
@@ -131,6 +134,17 @@ long long ObjectReader::integer(const std::string& key, long long fallback) {
 long long ObjectReader::integer(const std::string& key) {
   if (!has(key)) fail_input(source_, pointer(key) + ": required integer is missing");
   return integer(key, 0);
+}
+
+std::uint64_t ObjectReader::unsigned_integer(const std::string& key, std::uint64_t fallback) {
+  const Json* v = find(key);
+  if (!v) return fallback;
+  if (v->is_number_unsigned()) return v->get<std::uint64_t>();
+  if (v->is_number_float()) {
+    const double d = v->get<double>();
+    if (d >= 0 && d == std::floor(d) && d < 9e15) return static_cast<std::uint64_t>(d);
+  }
+  fail(key, "must be an integer in [0, " + std::to_string(UINT64_MAX) + "]");
 }
 
 bool ObjectReader::boolean(const std::string& key, bool fallback) {

@@ -29,6 +29,8 @@ class ObjectReader {
   double number(const std::string& key);  // required
   long long integer(const std::string& key, long long fallback);
   long long integer(const std::string& key);
+  // An integer in [0, 2^64 - 1] (seeds): "must be an integer in [0, 18446744073709551615]".
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   std::string string(const std::string& key);

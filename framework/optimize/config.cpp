@@ -150,9 +150,7 @@ RunConfig read_run_config(const Json& doc, const std::string& source, const fs::
   read_guide(root, c, base_dir);
   read_size(root, c);
   read_shapes(root, c, base_dir);
-  const long long seed = root.integer("seed", 1);
-  if (seed < 0) root.fail("seed", "must be an integer >= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
+  c.seed = root.unsigned_integer("seed", 1);
   const long long threads = root.integer("threads", 0);
   if (threads < 0 || threads > 1024) root.fail("threads", "must be an integer in [0, 1024] (0: every core)");
   c.threads = static_cast<int>(threads);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
 #include "framework/image/guide.h"
 #include "framework/post/blur.h"
 
@@ -184,8 +185,8 @@ bool normalize_kernel(Image& kernel) {
 }
 
 Image load_filter_kernel(const std::filesystem::path& path, int radius_px) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail_input(path.string(), "no such file (the blur filter image)");
+  if (const std::string problem = input_problem(path, "an image file"); !problem.empty())
+    fail_input(path.string(), problem + " (the blur filter image)");
   GuideOptions go;
   go.channel = GuideChannel::Luminance;
   go.max_side = kMaxFilterSide;

@@ -63,6 +63,10 @@ Container split_container(const std::string& bytes, const std::string& name) {
   const bool glb_magic = bytes.size() >= 4 && read_u32(bytes, 0) == kGlbMagic;
   if (!glb_magic) {
     if (glb_name) fail_input(name, "not a GLB file (the first 4 bytes are not \"glTF\")");
+    // Said here, before the JSON parser quotes the file's first bytes back (an image, a binary).
+    const auto first = bytes.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos || bytes[first] != '{')
+      fail_input(name, "not a glTF file (a .gltf holds JSON text starting with '{', a .glb starts with \"glTF\")");
     c.json_text = bytes;
     return c;
   }
