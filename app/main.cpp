@@ -4,10 +4,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <string>
 
 #include "app/cli/commands.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
+#include "framework/track/hdf5_util.h"
 #include "lightplan/build_info.h"
 
 namespace {
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     std::printf("lightplan %s (%s, %s)\n", lp::build::version, lp::build::git_commit, lp::build::build_type);
     return 0;
   }
+  lp::h5::silence_errors();  // this thread's; the run file's writer thread silences its own
   try {
     for (const auto& c : lp::cli::commands()) {
       if (std::string(argv[1]) == c.name) return c.run(argc, argv, 2);
@@ -52,6 +57,16 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const lp::OutputError& e) {
     std::fprintf(stderr, "lightplan: error: %s\n", e.what());
+    return failed_exit();
+  } catch (const std::bad_alloc&) {
+    // Unwinding freed what the failed allocation's owners held, so this line can be written.
+    std::fprintf(stderr, "lightplan: error: out of memory while %s (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)\n",
+                 lp::Activity::failed().c_str());
+    return failed_exit();
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The library's own words ("filesystem error: cannot create directories: Permission denied
+    // [out]") for a file operation nothing above caught: a path and the system's reason.
+    std::fprintf(stderr, "lightplan: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
     return failed_exit();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lightplan: internal error: %s\n", e.what());

@@ -19,8 +19,10 @@
 #include "app/cli/animate_config.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "app/cli/progress_line.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/image/guide.h"
 #include "framework/optimize/stop.h"
@@ -126,6 +128,7 @@ int cmd_animate(int argc, char** argv, int first) {
   match_layers(in, config, input, config_path);
   const std::size_t nl = in.layers.size();
   const int width = in.layers.front().pattern.width, height = in.layers.front().pattern.height;
+  check_render_memory(width, height, kAnimateBytesPerPixel * nl, input.string() + ": the pattern's size");
   for (std::size_t k = 0; k < nl; ++k)
     if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
   if (args.has("threads")) {
@@ -174,6 +177,21 @@ int cmd_animate(int argc, char** argv, int first) {
       fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
   }
 
+  std::vector<fs::path> inputs = {input, config_path};
+  for (std::size_t k = 0; k < nl; ++k) {
+    const auto spec_inputs = pattern_inputs(input, in.layers[k].pattern);
+    inputs.insert(inputs.end(), spec_inputs.begin() + 1, spec_inputs.end());
+    if (config.layers[k].guide) inputs.push_back(*config.layers[k].guide);
+    if (config.layers[k].blur) inputs.push_back(config.layers[k].blur->filter_image);
+  }
+  std::vector<fs::path> outputs = {record_path};
+  if (video_path) outputs.push_back(*video_path);
+  for (const fs::path& f : inputs)
+    if (const long long k = writer.index_of(f); sequence && k >= 0 && k < frames) outputs.push_back(writer.path_for(k));
+  refuse_outputs_over_inputs(outputs, inputs);
+  for (const fs::path& p : {record_path, writer.path_for(0)})  // the others go through check_output_path
+    if (const std::string problem = replace_problem(p); !problem.empty()) fail_output(p.string(), problem);
+
   // Everything a layer needs is loaded and checked before anything is written: an oversized or
   // unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
   std::vector<ShapeSet> shapes(nl);
@@ -183,9 +201,7 @@ int cmd_animate(int argc, char** argv, int first) {
   for (std::size_t k = 0; k < nl; ++k) {
     AnimateLayerConfig& lc = config.layers[k];
     Pattern& pattern = in.layers[k].pattern;
-    shapes[k] = load_shapes(pattern.shapes);
-    for (const auto& s : shapes[k])
-      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    shapes[k] = load_shapes_of(pattern.shapes, in.is_run ? input.string() + " /pattern" : input.string());
     if (lc.guide) fidelity[k].emplace(load_guide(*lc.guide, width, height, lc.guide_options), shapes[k]);
     AnimationLayer layer;
     layer.pattern = &pattern;
@@ -228,6 +244,7 @@ int cmd_animate(int argc, char** argv, int first) {
   job.video = video.get();
   job.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
   job.progress = [&](long long done) { progress.update(done); };
+  const Activity animating("animating " + input.string());
   const AnimationResult result = run_animation(job);
   progress.finish();
   if (video) video->finish();

@@ -10,8 +10,10 @@
 #include "framework/animate/motion.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "framework/core/config_sections.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
 #include "framework/export/export_options.h"
@@ -142,12 +144,16 @@ int cmd_export(int argc, char** argv, int first) {
   }
 
   const Pattern pattern = load_input(args.pos("INPUT"), args.get("layer", ""));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  std::vector<fs::path> outputs = {out}, inputs = pattern_inputs(args.pos("INPUT"), pattern);
+  if (container == GltfContainer::GltfExternal) outputs.push_back(external_bin_path(out));
+  for (long long k = 0; want_points && k < std::max(frames, 1LL); ++k) outputs.push_back(point_cloud_path(points, k));
+  if (!args.pos("CONFIG.json").empty()) inputs.push_back(args.pos("CONFIG.json"));
+  refuse_outputs_over_inputs(outputs, inputs);
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("INPUT"));
   std::unique_ptr<PoseSequence> poses;
   if (frames > 0) poses = make_poses(pattern, o, animation, frames);
 
+  const Activity exporting("exporting " + out.string());
   const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
   const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
   GltfSceneInfo info;

@@ -19,7 +19,9 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
 #include "framework/image/image_io.h"
@@ -214,17 +216,24 @@ int cmd_optimize(int argc, char** argv, int first) {
   }
   if (std::any_of(layers.begin(), layers.end(), [](const Layer& l) { return l.cfg.track.preview; }))
     check_output_path(preview_out, true);
+  std::vector<fs::path> outputs = {out, render_out, preview_out}, inputs = {config_path};
+  for (const Layer& l : layers) {
+    outputs.push_back(l.pattern_out);
+    inputs.push_back(l.cfg.guide_path);
+    for (const auto& s : l.cfg.shapes)
+      if (s.rfind("builtin:", 0) != 0) inputs.push_back(s);
+  }
+  refuse_outputs_over_inputs(outputs, inputs);
 
   int width = scene.width, height = scene.height;
   if (width == 0) {
-    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side);
+    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side, scene.guide.max_bytes);
     default_render_size(native.width, native.height, 512, width, height);
   }
+  check_render_memory(width, height, kRenderBytesPerPixel, args.has("size") ? "--size" : scene.source + ": /size");
   for (Layer& l : layers) {
     l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
-    l.shapes = load_shapes(l.cfg.shapes);
-    for (const auto& s : l.shapes)
-      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    l.shapes = load_shapes_of(l.cfg.shapes, l.cfg.source);
   }
 
   const int threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
@@ -245,6 +254,7 @@ int cmd_optimize(int argc, char** argv, int first) {
     fs::remove(out, ec);
   }
   install_stop_signals();
+  const Activity optimizing("optimizing into " + out.string());
   if (layered) {
     std::vector<std::string> names;
     for (const Layer& l : layers) names.push_back(l.name);

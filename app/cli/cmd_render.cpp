@@ -3,6 +3,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -28,10 +29,11 @@ int cmd_render(int argc, char** argv, int first) {
   check_output_path(out, args.flag_set("force"));
 
   const Pattern pattern = load_pattern(args.pos("PATTERN.json"));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  refuse_outputs_over_inputs({out}, pattern_inputs(args.pos("PATTERN.json"), pattern));
+  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel, args.pos("PATTERN.json") + ": the pattern's size");
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
 
+  const Activity rendering("rendering " + out);
   Image image;
   if (args.flag_set("binary")) {
     RasterScratch scratch;

@@ -3,6 +3,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/json_reader.h"
 #include "framework/core/output_file.h"
 #include "framework/image/guide.h"
@@ -32,9 +33,16 @@ int cmd_score(int argc, char** argv, int first) {
   if (cell < 1) fail_input("--cell-size", std::to_string(cell) + ": must be >= 1");
 
   const Pattern pattern = load_pattern(args.pos("PATTERN.json"));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
+  if (args.has("diff")) {
+    std::vector<std::filesystem::path> inputs = pattern_inputs(args.pos("PATTERN.json"), pattern);
+    inputs.push_back(args.get("guide"));
+    refuse_outputs_over_inputs({args.get("diff")}, inputs);
+  }
+  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel, args.pos("PATTERN.json") + ": the pattern's size");
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
   const Image guide = load_guide(args.get("guide"), pattern.width, pattern.height, read_guide_options(args));
 
+  const Activity scoring("scoring " + args.pos("PATTERN.json"));
   MeanAbsDifference objective(guide, shapes);
   Scratch scratch;
   const double z = objective.evaluate(pattern, scratch);
