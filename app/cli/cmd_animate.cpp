@@ -27,6 +27,7 @@
 #include "framework/image/guide.h"
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/run_pattern.h"
 
 namespace lp::cli {
@@ -35,7 +36,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shell_quote(const std::string& s) {
+std::string ffmpeg_hint_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
     return s;
   std::string q = "'";
@@ -281,9 +282,9 @@ int cmd_animate(int argc, char** argv, int first) {
   if (sequence) {
     std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
                 "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(not_an_option(writer.printf_pattern())).c_str(),
+                fps, config.frames.start_number, ffmpeg_hint_quote(not_an_option(writer.printf_pattern())).c_str(),
                 config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(not_an_option(video_path ? video_path->string() : (dir / "animation.mp4").string())).c_str());
+                ffmpeg_hint_quote(not_an_option(video_path ? video_path->string() : (dir / "animation.mp4").string())).c_str());
   }
   return 0;
 }

@@ -4,12 +4,13 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
+#include "framework/render/shape_loader.h"
 
 namespace lp::cli {
 
