@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
+#include <tbb/global_control.h>
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -186,6 +187,26 @@ TEST(HostileFuzzyCMeans, FittingOnASampleCostsAtMostAFewPercent) {
   // The same seed, the same sample: bit for bit.
   const FuzzyCMeansResult again = fuzzy_cmeans(pts, o);
   EXPECT_EQ(again.membership, part.membership);
+}
+
+TEST(HostileFuzzyCMeans, SameSeedSameBitsAtOneAndTwoThreads) {
+  // 20,000 points: 40 blocks of the parallel updates, on all points and on a sample.
+  const auto pts = scattered(20000, 11);
+  for (const std::size_t sample : {std::size_t{0}, std::size_t{4096}}) {
+    FuzzyCMeansOptions o;
+    o.clusters = 71;
+    o.max_iterations = 40;
+    o.stop = nullptr;
+    o.sample = sample;
+    auto run = [&](std::size_t threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      return fuzzy_cmeans(pts, o);
+    };
+    const FuzzyCMeansResult one = run(1), two = run(2);
+    EXPECT_EQ(one.iterations, two.iterations);
+    EXPECT_EQ(one.centres, two.centres) << "sample " << sample;
+    EXPECT_EQ(one.membership, two.membership) << "sample " << sample;
+  }
 }
 
 TEST(HostileAnimate, SigtermDuringTheSetUpOfAHundredThousandInstancesEndsItAtOnce) {
