@@ -33,6 +33,9 @@ namespace {
 // lengths end at 4 GiB).
 constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
 
+// Frames of keys sampled at once before they go to the key file: about 64 MiB of them.
+constexpr std::size_t kChunkKeyBytes = std::size_t{64} << 20;
+
 // `layer` (a name or index, for a layered scene) picks whose "animation" block moves the export.
 ExportOptions read_export_config(const fs::path& path, const std::string& layer, AnimationOptions& animation) {
   const Json doc = parse_json_file(path);
@@ -156,15 +159,27 @@ int cmd_export(int argc, char** argv, int first) {
 
   const Activity exporting("exporting " + out.string());
   const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
-  const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
+  // The keys go to a file beside the output a chunk of frames at a time, and from there into the
+  // scene as it is written, so memory never holds them all (20,000 instances x 1,000 frames took
+  // 2.7 GB when the track, the glTF buffer and tinygltf's GLB copy each held them).
+  const long long chunk_frames = static_cast<long long>(
+      std::max<std::size_t>(1, kChunkKeyBytes / std::max<std::size_t>(1, pattern.instances.size() * kKeyBytes)));
+  std::unique_ptr<KeyFile> keys;
+  if (poses && !pattern.instances.empty()) keys = std::make_unique<KeyFile>(out, pattern.instances.size(), poses->frames());
+  std::uintmax_t point_bytes = 0;
+  const PoseTrack track = sample_poses_in_chunks(pattern, poses.get(), frame, kMaxKeyBytes, chunk_frames,
+                                                 [&](long long first, PoseTrack& chunk) {
+                                                   if (keys) keys->write(first, chunk);
+                                                   if (want_points) point_bytes += write_point_clouds(pattern, chunk, points, first);
+                                                 });
   GltfSceneInfo info;
   tinygltf::Model model = build_gltf_scene(pattern, shapes, track, frame, &info);
-  const std::uintmax_t bytes = write_gltf_scene(model, out, container);
+  const std::uintmax_t bytes = write_gltf_scene_streamed(model, out, container, info, keys.get());
   std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", out.c_str(),
               pattern.instances.size(), info.meshes, info.materials, track.frames, track.frames == 1 ? "" : "s",
               poses ? (" at " + quote_number(track.fps) + " fps").c_str() : "", static_cast<double>(bytes) / 1e6);
   if (want_points) {
-    const std::uintmax_t pb = write_point_clouds(pattern, track, points);
+    const std::uintmax_t pb = point_bytes;
     std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", point_cloud_path(points, 0).c_str(),
                 point_cloud_path(points, track.frames - 1).c_str(), track.frames, static_cast<double>(pb) / 1e6);
   }

@@ -31,23 +31,26 @@ fs::path external_bin_path(const fs::path& out) {
 namespace {
 
 // Appends typed data to buffer 0, views and accessors over it; the buffer is sized once up front.
+// Only its first `in_memory` bytes are held (all of it unless the keys are streamed): views past
+// them are laid out but have no bytes to fill.
 class BufferBuilder {
  public:
-  BufferBuilder(tinygltf::Model& m, std::size_t bytes) : m_(m) {
+  BufferBuilder(tinygltf::Model& m, std::size_t bytes, std::size_t in_memory) : m_(m), bytes_(bytes) {
     m_.buffers.resize(1);
-    m_.buffers[0].data.resize(bytes);
+    m_.buffers[0].data.resize(in_memory);
   }
-  // A view of `bytes` bytes at the next 4-aligned offset; returns (view, pointer to fill).
+  // A view of `bytes` bytes at the next 4-aligned offset; returns (view, pointer to fill, or null
+  // past the bytes held).
   std::pair<int, unsigned char*> view(std::size_t bytes, int target) {
     at_ = (at_ + 3) & ~std::size_t{3};
-    if (at_ + bytes > m_.buffers[0].data.size()) throw std::logic_error("glTF buffer size miscomputed");
+    if (at_ + bytes > bytes_) throw std::logic_error("glTF buffer size miscomputed");
     tinygltf::BufferView v;
     v.buffer = 0;
     v.byteOffset = at_;
     v.byteLength = bytes;
     v.target = target;
     m_.bufferViews.push_back(v);
-    unsigned char* p = m_.buffers[0].data.data() + at_;
+    unsigned char* p = at_ + bytes <= m_.buffers[0].data.size() ? m_.buffers[0].data.data() + at_ : nullptr;
     at_ += bytes;
     return {static_cast<int>(m_.bufferViews.size()) - 1, p};
   }
@@ -65,6 +68,7 @@ class BufferBuilder {
 
  private:
   tinygltf::Model& m_;
+  std::size_t bytes_;
   std::size_t at_ = 0;
 };
 
@@ -124,12 +128,16 @@ void add_animation(BufferBuilder& b, tinygltf::Model& m, const PoseTrack& tr) {
   m.accessors[time].minValues = {0.0};
   m.accessors[time].maxValues = {static_cast<double>(last)};
 
-  auto [trv, trp] = b.view(tr.translation.size() * 4, 0);
-  std::memcpy(trp, tr.translation.data(), tr.translation.size() * 4);
-  auto [rov, rop] = b.view(tr.rotation.size() * 4, 0);
-  std::memcpy(rop, tr.rotation.data(), tr.rotation.size() * 4);
-  auto [scv, scp] = b.view(tr.scale.size() * 4, 0);
-  std::memcpy(scp, tr.scale.data(), tr.scale.size() * 4);
+  // Streamed keys (none in the track) are written by the caller where these views say.
+  const std::size_t keys = n * f;
+  auto [trv, trp] = b.view(keys * 12, 0);
+  auto [rov, rop] = b.view(keys * 16, 0);
+  auto [scv, scp] = b.view(keys * 12, 0);
+  if (!tr.translation.empty()) {
+    std::memcpy(trp, tr.translation.data(), keys * 12);
+    std::memcpy(rop, tr.rotation.data(), keys * 16);
+    std::memcpy(scp, tr.scale.data(), keys * 12);
+  }
 
   tinygltf::Animation anim;
   anim.name = "lightplan";
@@ -174,8 +182,13 @@ tinygltf::Model build_gltf_scene(const Pattern& base, const ShapeSet& shapes, co
   for (std::size_t s = 0; s < shapes.size(); ++s)
     if (used[s]) bytes += aligned(shapes[s]->mesh.positions.size() * 12) + aligned(shapes[s]->mesh.triangles.size() * 12);
   const bool animated = tr.fps > 0.0 && tr.instances > 0;  // sampled from poses, even a single frame
-  if (animated) bytes += aligned(tr.frames * 4) + (tr.translation.size() + tr.rotation.size() + tr.scale.size()) * 4;
-  BufferBuilder b(m, bytes);
+  if (animated) bytes += aligned(tr.frames * 4);
+  const std::size_t held = bytes;
+  const std::size_t keys = animated ? tr.instances * static_cast<std::size_t>(tr.frames) * kKeyBytes : 0;
+  if (animated && !tr.translation.empty() && tr.translation.size() * 4 + tr.rotation.size() * 4 + tr.scale.size() * 4 != keys)
+    throw std::logic_error("build_gltf_scene: the track's keys do not match its size");
+  bytes += keys;
+  BufferBuilder b(m, bytes, tr.translation.empty() ? held : bytes);
 
   std::vector<ShapeAccessors> geometry(shapes.size());
   for (std::size_t s = 0; s < shapes.size(); ++s)
@@ -251,6 +264,7 @@ tinygltf::Model build_gltf_scene(const Pattern& base, const ShapeSet& shapes, co
     info->materials = m.materials.size();
     info->accessors = m.accessors.size();
     info->buffer_bytes = bytes;
+    info->keys_offset = held;
   }
   return m;
 }

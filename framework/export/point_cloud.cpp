@@ -52,11 +52,11 @@ std::string point_cloud_csv(const Pattern& base, const PoseTrack& tr, long long 
   return s;
 }
 
-std::uintmax_t write_point_clouds(const Pattern& base, const PoseTrack& tr, const PointCloudOptions& o) {
+std::uintmax_t write_point_clouds(const Pattern& base, const PoseTrack& tr, const PointCloudOptions& o, long long first) {
   std::uintmax_t bytes = 0;
   for (long long k = 0; k < tr.frames; ++k) {
     const std::string csv = point_cloud_csv(base, tr, k);
-    write_file_atomic(point_cloud_path(o, k), csv);
+    write_file_atomic(point_cloud_path(o, first + k), csv);
     bytes += csv.size();
   }
   return bytes;

@@ -25,7 +25,9 @@ std::filesystem::path point_cloud_path(const PointCloudOptions& o, long long fra
 // The CSV text of frame `frame`.
 std::string point_cloud_csv(const Pattern& base, const PoseTrack& track, long long frame);
 
-// Writes every frame of `track`, each file atomically. Returns the total bytes.
-std::uintmax_t write_point_clouds(const Pattern& base, const PoseTrack& track, const PointCloudOptions& o);
+// Writes every frame of `track`, each file atomically, numbered from frame `first` on (a chunk of
+// a longer track). Returns the total bytes.
+std::uintmax_t write_point_clouds(const Pattern& base, const PoseTrack& track, const PointCloudOptions& o,
+                                  long long first = 0);
 
 }  // namespace lp

@@ -4,6 +4,7 @@
 // instance-major: instance i's keys for frames 0..F-1 are contiguous, which is what a glTF
 // sampler's output accessor is. 40 bytes per instance per frame.
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "framework/export/pose_sequence.h"
@@ -31,5 +32,14 @@ inline constexpr std::size_t kKeyBytes = (3 + 4 + 3) * sizeof(float);
 // The track of `poses` (null: the base pattern, one frame). Rotations keep hemisphere continuity
 // from key to key. Fails (InputError) when the keys alone would exceed `max_bytes`.
 PoseTrack sample_poses(const Pattern& base, PoseSequence* poses, const SceneFrame& frame, std::size_t max_bytes);
+
+// The same keys, handed to `sink` a few frames at a time so that they need not all be in memory
+// at once (export streams them to disk): each chunk is a PoseTrack of every instance over frames
+// [first, first + chunk.frames), at most `chunk_frames` of them. Returns the track without keys:
+// frames, fps, instances, the rest transforms and max_scale_px, which need every frame.
+// The sink may take the chunk's keys (move them out).
+using PoseChunkSink = std::function<void(long long first, PoseTrack& chunk)>;
+PoseTrack sample_poses_in_chunks(const Pattern& base, PoseSequence* poses, const SceneFrame& frame, std::size_t max_bytes,
+                                 long long chunk_frames, const PoseChunkSink& sink);
 
 }  // namespace lp
