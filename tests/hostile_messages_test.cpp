@@ -40,8 +40,7 @@ TEST_F(HostileMessages, EverySeedFromZeroToTwoToTheSixtyFourMinusOneIsASeed) {
                      "'18446744073709551616': must be an integer in [0, 18446744073709551615]");
   test::expect_error(test::run_cli(optimize({"--seed", "-1"})), 2, "--seed", "must be an integer in [0, 18446744073709551615]");
   test::write_text(dir / "neg.json", R"({"seed": -1})");
-  test::expect_error(test::run_cli(optimize({}, "neg.json")), 2, d("neg.json") + ": /seed = -1",
-                     "must be an integer in [0, 18446744073709551615]");
+  test::expect_error(test::run_cli(optimize({}, "neg.json")), 2, d("neg.json") + ": /seed = -1", "must be an integer >= 0");
   // Other integers: too large says so, instead of wrapping to a negative number.
   test::write_text(dir / "big.json", R"({"threads": 9223372036854775808})");
   test::expect_error(test::run_cli(optimize({}, "big.json")), 2, d("big.json") + ": /threads = 9223372036854775808",

@@ -1,7 +1,9 @@
 #pragma once
-// The root of an optimize config; every key and its default:
+// The root of an optimize config. `lightplan options config guide stop track` lists every key
+// with its default, range and meaning from the describe()s below and in config.cpp; in short:
 //
-//   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false, "aspect": "refuse",
+//   "guide":    "plan.png" or {"path", "channel": "luminance", "invert": false (true with a frames
+//               mask: the shapes are then the shadows), "aspect": "refuse",
 //               "max_side": 16384}                       paths relative to the config's folder
 //   "size":     [width, height]        default: the guide's size fitted within 512 on its long side
 //   "shapes":   ["builtin:triangle", "builtin:square", "builtin:circle"] (the default; or glTF paths)
@@ -22,17 +24,31 @@
 #include <vector>
 
 #include "framework/core/json_reader.h"
+#include "framework/core/option_spec.h"
 #include "framework/image/guide.h"
 #include "framework/optimize/budget.h"
 
 namespace lp {
 
 struct TrackOptions {
-  int pattern_every = 10;        // record the reference at an accepted iteration at most every N iterations (0: never)
-  bool preview = true;           // write <output>.preview.png while running
-  double preview_every_s = 1.0;  // at most this often
-  double flush_every_s = 1.0;    // run file flushed at least this often, in (0, 1]
-  int reference_images = 96;     // long side of /references/images (the analysis' Figure 5 row); 0: none
+  int pattern_every = 10;
+  bool preview = true;
+  double preview_every_s = 1.0;
+  double flush_every_s = 1.0;
+  int reference_images = 96;
+
+  template <class V>
+  void describe(V& v) {
+    v.integer("pattern_every", pattern_every, Range{0, 1 << 30},
+              "record the reference at an accepted iteration at most every N iterations",
+              {.unit = "iterations", .note = "0: never", .refusal = "must be an integer >= 0 (0: never)"});
+    v.boolean("preview", preview, "write <output>.preview.png while running");
+    v.number("preview_every_s", preview_every_s, at_least(0), "rewrite the preview at most this often", {.unit = "s"});
+    v.number("flush_every_s", flush_every_s, open_closed(0, 1), "flush the run file at least this often", {.unit = "s"});
+    v.integer("reference_images", reference_images, Range{0, 1024},
+              "long side of each snapshot's preview in /references/images (the analysis' Figure 5 row)",
+              {.unit = "pixels", .note = "0: none"});
+  }
 };
 
 struct RunConfig {
@@ -40,7 +56,7 @@ struct RunConfig {
   std::filesystem::path guide_path;
   GuideOptions guide;
   int width = 0, height = 0;  // 0: from the guide
-  std::vector<std::string> shapes;  // resolved specs
+  std::vector<std::string> shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
@@ -54,12 +70,20 @@ struct RunConfig {
 void apply_override(Json& doc, const std::string& assignment);
 
 // Reads a "guide" member (a path, or {"path", "channel", "invert", "aspect", "max_side"}) into
-// `path` (resolved against base_dir; unchanged if the block names none) and `options`.
+// `path` (resolved against base_dir; unchanged if the block names none) and `options`. With
+// `mask` (the config's frames.mask: black shapes on white), invert defaults to true, so the
+// shapes, which a mask draws as shadow, go where the guide is dark; an explicit "invert": false
+// with a mask is refused.
 void read_guide_block(const Json& guide, const std::string& source, const std::filesystem::path& base_dir,
-                      std::filesystem::path& path, GuideOptions& options);
+                      std::filesystem::path& path, GuideOptions& options, bool mask = false);
+// True if the config's "frames" block says "mask": true.
+bool frames_mask(const Json& root);
 
 // Reads and validates the root config. Relative paths resolve against `base_dir`.
 RunConfig read_run_config(const Json& doc, const std::string& source, const std::filesystem::path& base_dir);
+
+// The listing of the root's keys ("config") and of the guide, stop and track blocks.
+std::vector<SectionSpec> run_config_sections();
 
 // The render size for a guide of `guide` size when the config gives none: fitted within
 // `long_side` on its long side (never enlarged), aspect kept, at least 1 pixel.

@@ -47,6 +47,8 @@ long long FrameWriter::index_of(const fs::path& file) const {
 
 std::string FrameWriter::printf_pattern() const { return (s_.folder / (s_.name + ".%04d" + s_.extension)).string(); }
 
-void FrameWriter::write(long long index, const Image& frame) const { write_image(path_for(index), frame); }
+void FrameWriter::write(long long index, const Image& frame) const {
+  write_image(path_for(index), frame, ColourSpace::Linear);
+}
 
 }  // namespace lp

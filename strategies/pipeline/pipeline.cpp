@@ -13,6 +13,8 @@
 #include <optional>
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
+#include "framework/core/option_reader.h"
 #include "framework/optimize/run_clock.h"
 
 namespace lp {
@@ -74,10 +76,20 @@ class StageObserver final : public Observer {
 Budget read_stage_budget(Json& block, const std::string& source, const std::string& pointer) {
   Budget b;
   if (!block.is_object()) return b;
-  ObjectReader r(block, source, pointer);
-  read_budget_limits(r, b);
+  OptionReader r(block, source, pointer);  // the strategy's own reader refuses the keys left
+  StageLimits limits;
+  limits.describe(r);
   for (const char* k : kLimitKeys) block.erase(k);
-  return b;
+  return limits.budget;
+}
+
+std::vector<SectionSpec> stage_budget_sections() {
+  return collect_sections<StageLimits>(
+      {.id = "strategy/budget",
+       .pointer = "/strategy",
+       .title = "A stage's budget",
+       .help = "Keys any strategy block takes (each stage of a list too); the root \"stop\" caps them with what is left. "
+               "In a list every stage needs one unless its strategy finishes by itself."});
 }
 
 Pipeline::Pipeline(std::vector<Stage> stages) : stages_(std::move(stages)) {
