@@ -122,6 +122,15 @@ TEST_F(HostileOutputs, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
                  2, d("a.json"), "is the input", false);
 }
 
+TEST_F(HostileOutputs, ReplayNeverWritesOverItsRunFile) {
+  const test::CliResult run = test::run_cli({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("run.h5")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  fs::create_hard_link(d("run.h5"), d("run.mp4"));  // a video name, the run file's inode
+  expect_refused({"replay", d("run.h5"), "-o", d("run.mp4"), "--ffmpeg", ffmpeg}, 2, d("run.mp4"), "is the input " + d("run.h5"),
+                 false);
+  EXPECT_FALSE(fs::exists(ffmpeg + ".ran"));
+}
+
 TEST_F(HostileOutputs, AnUnwritableOutputFolderIsAnOutputError) {
   test::TmpfsMount ro(dir / "ro", "1m");
   if (!ro.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << ro.why() << ")";

@@ -7,8 +7,10 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
+#include "framework/pattern/pattern_io.h"
 #include "framework/post/composite.h"
 #include "framework/post/video_writer.h"
 #include "framework/render/frame_renderer.h"
@@ -88,9 +90,16 @@ int cmd_replay(int argc, char** argv, int first) {
     fail_input("--ffmpeg", "no '" + settings.ffmpeg + "' program on PATH (install ffmpeg)");
 
   const RunSnapshots run(args.pos("RUN.h5"), args.get("layer", ""));
+  std::vector<std::filesystem::path> inputs = {args.pos("RUN.h5")};
+  for (const auto& l : run.layers()) {
+    const auto files = pattern_inputs(args.pos("RUN.h5"), l.final.pattern);
+    inputs.insert(inputs.end(), files.begin() + 1, files.end());
+  }
+  refuse_outputs_over_inputs({out}, inputs);
+  const std::string where = args.pos("RUN.h5") + " /pattern";
   std::vector<ShapeSet> below_shapes, shapes;
-  for (const RunLayer& l : run.below()) below_shapes.push_back(load_shapes(l.pattern.shapes));
-  for (const auto& l : run.layers()) shapes.push_back(load_shapes(l.final.pattern.shapes));
+  for (const RunLayer& l : run.below()) below_shapes.push_back(load_shapes_of(l.pattern.shapes, where));
+  for (const auto& l : run.layers()) shapes.push_back(load_shapes_of(l.final.pattern.shapes, where));
   const Pattern& first_final = run.layers().front().final.pattern;
   settings.width = first_final.width;
   settings.height = first_final.height;
