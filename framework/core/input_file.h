@@ -16,9 +16,9 @@ std::string input_problem(const std::filesystem::path& path, const std::string& 
 // InputError "<path>: <problem>" unless input_problem() is "".
 void check_input_file(const std::filesystem::path& path, const std::string& expected);
 
-// Reads all of `path`, refusing more than `max_bytes` (from its size before reading, and while
-// reading, for pipes: "is more than the limit of ...") with "<path>: is N bytes, more than the limit of <max_bytes> <limit_name>
-// (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)".
+// Reads all of `path`, refusing more than `max_bytes`: from its size before reading, "<path>: is
+// N bytes, more than the limit of <max_bytes> <limit_name> (LIGHTPLAN_MEMORY_BUDGET,
+// docs/limits.md)"; a pipe while it is read, "<path>: is more than the limit of ...".
 std::string read_input_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& limit_name,
                             const std::string& expected);
 
