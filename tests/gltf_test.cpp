@@ -268,8 +268,9 @@ TEST(GltfBad, EmptyFileAndDirectoryAndMissing) {
   test::write_text(dir / "empty.gltf", "");
   expect_input_error([&] { load_gltf(dir / "empty.gltf"); }, {"empty.gltf", "empty"});
   fs::create_directory(dir / "folder.gltf");
-  expect_input_error([&] { load_gltf(dir / "folder.gltf"); }, {"folder.gltf", "directory"});
-  expect_input_error([&] { load_gltf(dir / "nope.gltf"); }, {"nope.gltf", "not found"});
+  // Worded as every input's (framework/core/input_file.h, issue #18).
+  expect_input_error([&] { load_gltf(dir / "folder.gltf"); }, {"folder.gltf", "is a folder, expected a .gltf or .glb file"});
+  expect_input_error([&] { load_gltf(dir / "nope.gltf"); }, {"nope.gltf", "no such file"});
 }
 
 TEST(GltfBad, FileOverTheSizeLimit) {

@@ -105,7 +105,12 @@ TEST_F(OptimizeCli, BadOutputPathsAreRefused) {
   expect_refused(base({"-o", (dir / "missing" / "run.h5").string()}), "does not exist");
   expect_refused(base({"-o", (guide / "run.h5").string()}), "does not exist");  // a file used as a folder
   if (::access("/proc/sys", W_OK) != 0) {
-    expect_refused(base({"-o", "/proc/sys/run.h5"}), "not writable");
+    // An output that cannot be written is an output error (issue #18): exit 1, one line.
+    const test::CliResult r = test::run_cli(base({"-o", "/proc/sys/run.h5"}));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.err.rfind("lightplan: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("not writable"), std::string::npos) << r.err;
   } else {
     GTEST_SKIP() << "no read-only folder to test with (running as root)";
   }

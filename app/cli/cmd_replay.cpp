@@ -86,11 +86,12 @@ int cmd_replay(int argc, char** argv, int first) {
   if (!(hold >= 0.0 && hold <= 60.0)) fail_input("--hold", quote_number(hold) + ": must be in [0, 60] seconds");
   settings.ffmpeg = args.get("ffmpeg", "ffmpeg");
   check_output_path(out, args.flag_set("force"));
+  refuse_outputs_over_inputs({out}, {args.pos("RUN.h5")});  // before the run is read; its shape files below
   if (find_program(settings.ffmpeg).empty())
     fail_input("--ffmpeg", "no '" + settings.ffmpeg + "' program on PATH (install ffmpeg)");
 
   const RunSnapshots run(args.pos("RUN.h5"), args.get("layer", ""));
-  std::vector<std::filesystem::path> inputs = {args.pos("RUN.h5")};
+  std::vector<std::filesystem::path> inputs;
   for (const auto& l : run.layers()) {
     const auto files = pattern_inputs(args.pos("RUN.h5"), l.final.pattern);
     inputs.insert(inputs.end(), files.begin() + 1, files.end());
