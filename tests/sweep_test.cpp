@@ -72,10 +72,12 @@ struct Sweep : ::testing::Test {
   fs::path exp = dir / "exp.json";
   fs::path out = dir / "out";
   void SetUp() override { write_guide(dir / "guide.png"); }
+  // `extra` may give its own "budget" (a key appears once in a JSON object).
   void write_experiment(const std::string& grid, const std::string& extra = "\"seeds\": [1, 2]") {
+    const std::string budget = extra.find("\"budget\"") == std::string::npos ? R"("budget": {"max_seconds": 0.3}, )" : "";
     test::write_text(exp, R"({"guide": "guide.png", "base": {"size": [32, 32], "shapes": ["builtin:circle"],
       "strategy": {"candidates": 2, "cell_size": 8, "scale_min": 2, "scale_max": 6, "initial_count": 4},
-      "track": {"pattern_every": 0}}, "budget": {"max_seconds": 0.3}, "threads": 1, "target_z": 0.2,
+      "track": {"pattern_every": 0}}, )" + budget + R"("threads": 1, "target_z": 0.2,
       "grid": )" + grid + ", " + extra + "}");
   }
   test::CliResult sweep(std::vector<std::string> extra) {
