@@ -4,6 +4,7 @@
 #include "framework/core/option_collector.h"
 #include "strategies/ceres_refine/ceres_refine.h"
 #include "strategies/cell_heuristic/cell_heuristic.h"
+#include "strategies/local_search/local_search.h"
 #include "strategies/random_search/random_search.h"
 #include "strategies/simulated_annealing/simulated_annealing.h"
 
@@ -34,13 +35,17 @@ const std::vector<Entry>& entries() {
   static const std::vector<Entry> list = {
       entry<CellHeuristic>("cell_heuristic", "The paper's cell heuristics (Section 4.1)",
                            "Create where a lattice cell needs light, delete, grow or shrink by the instance cells' g, perturb "
-                           "every instance; the best of K candidates replaces the reference if strictly better. The default."),
+                           "every instance; the best of K candidates replaces the reference if strictly better."),
       entry<RandomSearch>("random_search", "Blind random search",
                           "The paper's straightforward baseline: every candidate randomly adjusts every instance and randomly "
                           "adds or deletes instances, without looking at the picture."),
       entry<SimulatedAnnealing>("simulated_annealing", "Simulated annealing",
                                 "Metropolis acceptance of the best of K candidates at a scheduled temperature; every other key "
                                 "is an option of the moves' strategy (random_search or cell_heuristic)."),
+      entry<LocalSearch>("local_search", "Local search (the default)",
+                         "One-instance moves (add, delete, move, rotate, tilt, scale, shape), many per iteration, each "
+                         "scored incrementally from the pixels it touches; greedy or annealed acceptance, non-overlapping "
+                         "improving moves accepted together."),
       entry<CeresRefine>("ceres_refine", "Ceres refinement",
                          "Ceres Solver refines the scales (and optionally centres) of a given pattern on a smooth surrogate "
                          "of z; kept only if z did not rise. Finishes by itself."),

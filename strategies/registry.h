@@ -14,7 +14,9 @@
 namespace lp {
 
 // `block` is the config's "strategy" object found at `pointer` ("/strategy") in `source`.
-// A missing "type" means the default, "cell_heuristic".
+// A missing "type" means the default, "local_search": the best of the strategies at 10 s on the
+// bundled guides (benchmarks/RESULTS.md, "Strategies at equal wall time"). "cell_heuristic" is the
+// paper's, by name.
 std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& source, const std::string& pointer);
 
 // The config's "strategy" value: one block, or a list of stage blocks (strategies/pipeline).
@@ -26,6 +28,6 @@ std::vector<std::string> strategy_names();
 // Every strategy's options, "strategy/<name>" at "/strategy" selected by {"type": name} (and the
 // sections of their nested objects), after "strategy/budget", the keys any strategy block takes.
 std::vector<SectionSpec> strategy_option_sections();
-inline constexpr const char* kDefaultStrategy = "cell_heuristic";
+inline constexpr const char* kDefaultStrategy = "local_search";
 
 }  // namespace lp

@@ -26,6 +26,7 @@
 #include "framework/render/shape_loader.h"
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/shape.h"
+#include "tests/support/incremental_program.h"
 #include "tests/support/image_fixtures.h"
 #include "strategies/registry.h"
 #include "tests/support/test_support.h"
@@ -78,8 +79,7 @@ void replay_pattern(const std::string& bytes) {
       ASSERT_TRUE(y >= 0 && y < p.height && x0 >= 0 && x1 <= p.width && x0 < x1);
     });
   const MeanAbsDifference objective(Image(p.width, p.height, 1, 0.5f), shapes);
-  Scratch scratch;
-  const double z = objective.evaluate(p, scratch);
+  const double z = objective.evaluate(p);
   EXPECT_TRUE(z >= 0.0 && z <= 1.0);
   FrameRenderer renderer;
   Image frame;
@@ -114,6 +114,10 @@ const std::map<std::string, std::function<void(const std::string&)>>& replayers(
       {"pattern", replay_pattern},
       {"json", replay_json},
       {"config", replay_config},
+      {"incremental",
+       [](const std::string& b) {
+         EXPECT_EQ(test::run_incremental_program(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), "");
+       }},
   };
   return m;
 }

@@ -25,7 +25,7 @@
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/optimize/config.h"
 #include "framework/optimize/stop.h"
 #include "framework/pattern/pattern_io.h"
@@ -103,6 +103,7 @@ struct Layer {
   std::unique_ptr<Pipeline> strategy;
   Image guide;
   ShapeSet shapes;
+  std::unique_ptr<Objective> objective;
   Pattern pattern;
   fs::path pattern_out;
 };
@@ -113,7 +114,7 @@ RunSummary optimize_layer(Layer& l, const RunMetadata& meta, const fs::path& out
                           bool terminal, const fs::path& preview_out) {
   Budget budget = l.cfg.stop;
   budget.interrupt = &stop_flag();
-  MeanAbsDifference objective(l.guide, l.shapes);
+  const Objective& objective = *l.objective;
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
   ProgressObserver progress(stderr, terminal, budget);
   std::optional<PreviewObserver> preview;
@@ -157,8 +158,9 @@ fs::path sibling(const fs::path& out, const std::string& suffix) {
 
 int cmd_optimize(int argc, char** argv, int first) {
   Args args("optimize", "lightplan optimize CONFIG.json [--guide G] [--shapes S...] [options] -o RUN.h5",
-            "Fills a guide image with instances of elemental shapes by the paper's stochastic optimization\n"
-            "(cell heuristics, K candidates per iteration evaluated in parallel). Writes the run file RUN.h5\n"
+            "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
+            "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
+            "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
             "An empty config {} runs on the defaults; 'lightplan options' lists every key with its default,\n"
@@ -231,6 +233,8 @@ int cmd_optimize(int argc, char** argv, int first) {
   for (Layer& l : layers) {
     l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
     l.shapes = load_shapes_of(l.cfg.shapes, l.cfg.source);
+    l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
+    check_objective(*l.strategy, *l.objective, l.cfg.source);
   }
 
   const int threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
@@ -245,6 +249,9 @@ int cmd_optimize(int argc, char** argv, int first) {
   scene_meta.threads = threads;
   scene_meta.width = width;
   scene_meta.height = height;
+  scene_meta.objective = layers.front().objective->name();
+  scene_meta.z_lower_bound = 0.0;
+  for (const Layer& l : layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(layers.size());
 
   if (force) {
     std::error_code ec;
@@ -274,6 +281,8 @@ int cmd_optimize(int argc, char** argv, int first) {
       meta.candidates = l.strategy->candidates();
       meta.shapes = l.cfg.shapes;
       meta.layout = l.strategy->layout();
+      meta.objective = l.objective->name();
+      meta.z_lower_bound = l.objective->lower_bound();
       if (layered) meta.layer_name = l.name;
       l.pattern.width = width;
       l.pattern.height = height;

@@ -45,9 +45,9 @@ int cmd_score(int argc, char** argv, int first) {
 
   const Activity scoring("scoring " + args.pos("PATTERN.json"));
   MeanAbsDifference objective(guide, shapes);
-  Scratch scratch;
-  const double z = objective.evaluate(pattern, scratch);
-  const auto mask = render_mask(pattern, shapes, scratch.raster);
+  const double z = objective.evaluate(pattern);
+  RasterScratch raster;
+  const auto mask = render_mask(pattern, shapes, raster);
   DifferenceMap map;
   map.compute(guide, mask);
   const CellIndices cells = compute_cell_indices(map, pattern, static_cast<int>(cell));
