@@ -56,6 +56,10 @@ void Hdf5Recorder::writer_loop() {
         dirty = true;
       }
       if (dirty && (closing || Clock::now() - last_flush >= flush_every)) {
+        // And room for the flush itself, past what the batches allocated: compressed tables
+        // (deflate) place each rewritten chunk anew, so the file can grow by far more than a
+        // batch's rows, and a flush that fails midway leaves a file HDF5 calls truncated.
+        h5::reserve_room(file, path_.string(), std::uint64_t{1} << 20);
         check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
         last_flush = Clock::now();
         dirty = false;
