@@ -12,9 +12,11 @@
 #include "framework/animate/motion.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/common_options.h"
 #include "app/cli/layer_names.h"
 #include "framework/core/config_sections.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/core/scene_layers.h"
 #include "framework/export/export_options.h"
@@ -57,9 +59,7 @@ ExportConfig read_export_config(const fs::path& path) {
   c.layered = has_layers(doc);
   for (const LayerConfig& l : expand_layers(doc, source)) {
     ObjectReader lr(l.doc, l.source, "");
-    const long long seed = lr.integer("seed", 1);
-    if (seed < 0) lr.fail("seed", "must be >= 0");
-    c.layers.push_back({l.name, parse_animation_options(lr.find("animation"), l.source, static_cast<std::uint64_t>(seed))});
+    c.layers.push_back({l.name, parse_animation_options(lr.find("animation"), l.source, lr.unsigned_integer("seed", 1))});
   }
   return c;
 }
@@ -191,10 +191,17 @@ int cmd_export(int argc, char** argv, int first) {
   std::vector<RunLayer> inputs = load_input(input, args.get("layer", ""), unfinished);
   if (config) match_config(inputs, *config, config_path, input, args.get("layer", ""));
   std::vector<ShapeSet> shapes;
+  std::vector<fs::path> outputs = {out}, input_files = {input};
+  if (container == GltfContainer::GltfExternal) outputs.push_back(external_bin_path(out));
+  for (long long k = 0; want_points && k < std::max(frames, 1LL); ++k) outputs.push_back(point_cloud_path(points, k));
+  if (!config_path.empty()) input_files.push_back(config_path);
   for (const RunLayer& l : inputs) {
-    shapes.push_back(load_shapes(l.pattern.shapes));
-    for (const auto& s : shapes.back())
-      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    const auto files = pattern_inputs(input, l.pattern);
+    input_files.insert(input_files.end(), files.begin() + 1, files.end());
+  }
+  refuse_outputs_over_inputs(outputs, input_files);
+  for (const RunLayer& l : inputs) {
+    shapes.push_back(load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'"));
     if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }
@@ -224,6 +231,7 @@ int cmd_export(int argc, char** argv, int first) {
   const SceneFrame frame{first_pattern.width, first_pattern.height, o.metres_per_pixel};
   std::optional<PointCloudWriter> cloud;
   if (want_points) cloud.emplace(layers, points);
+  const Activity exporting("exporting " + out.string());
   GltfSceneInfo info;
   const std::uintmax_t bytes = export_gltf_scene(
       layers, frame, out, container, [&](const FrameKeys& keys) { if (cloud) cloud->write(keys); }, kMaxKeyBytes, &info);

@@ -1,5 +1,7 @@
 #include "app/sweep/experiment.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "framework/core/error.h"
@@ -125,6 +127,12 @@ Experiment read_experiment(const fs::path& path) {
   ObjectReader r(e.document, src, "");
   r.allow({"description", "analysis"});
   e.name = r.string("name", e.path.stem().string());
+  // The name is the default folder sweeps/NAME: it must stay one folder inside sweeps/.
+  if (e.name.empty() || e.name.size() > 128 || e.name.front() == '.' || e.name.front() == '-' ||
+      e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos)
+    fail_input(src, std::string(r.has("name") ? "/name" : "the file's stem (the default name)") + " = " + json_excerpt(Json(e.name)) +
+                        ": must be a plain folder name of letters, digits, '.', '-' and '_', not starting with '.' or '-' "
+                        "(it names the sweep's folder, sweeps/NAME)");
   const std::string kind = r.string("kind", "optimize");
   if (kind == "optimize") e.kind = ExperimentKind::Optimize;
   else if (kind == "animate") e.kind = ExperimentKind::Animate;
@@ -169,8 +177,9 @@ Experiment read_experiment(const fs::path& path) {
     if (!seeds->is_array() || seeds->empty()) r.fail("seeds", "must be a non-empty list of integers >= 0");
     for (std::size_t i = 0; i < seeds->size(); ++i) {
       const Json& s = (*seeds)[i];
-      if (!s.is_number_integer() || s.get<long long>() < 0)
-        fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer >= 0");
+      if (!s.is_number_unsigned())  // nlohmann reads every integer >= 0 as unsigned
+        fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer in [0, " +
+                            std::to_string(UINT64_MAX) + "]");
       e.seeds.push_back(s.get<std::uint64_t>());
     }
   }
@@ -184,6 +193,9 @@ Experiment read_experiment(const fs::path& path) {
     if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
       fail_input(src, ptr + ": '" + key + "' is not a config key path like \"strategy.lambda_cre\"");
     if (key == "seed" || key == "threads") fail_input(src, ptr + ": set it with \"" + key + "s\" at the top level");
+    if (std::count(key.begin(), key.end(), '.') + json_depth(values) > default_json_limits().max_depth)
+      fail_input(src, ptr + ": nested deeper than " + std::to_string(default_json_limits().max_depth) +
+                          " levels (the limit, docs/limits.md)");
     if (!values.is_array() || values.empty()) fail_input(src, ptr + ": must be a non-empty list of values");
     total *= values.size();
     if (total > kMaxRuns) fail_input(src, "/grid: more than " + std::to_string(kMaxRuns) + " runs");

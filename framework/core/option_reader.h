@@ -44,9 +44,20 @@ class OptionReader {
   template <std::integral T>
   void integer(const std::string& key, T& field, Range range, std::string_view, Details d = {}) {
     if (!r_.find(key)) return;
-    const long long v = r_.integer(key, 0);
-    if (!range.contains(static_cast<double>(v)) || !fits<T>(v)) r_.fail(key, range_refusal(OptionType::Integer, range, d));
-    field = static_cast<T>(v);
+    if constexpr (std::is_same_v<T, std::uint64_t>) {
+      // Seeds: all of [0, 2^64 - 1], past what a long long holds (nlohmann keeps them unsigned).
+      const Json& j = *r_.find(key);
+      if (!j.is_number_unsigned() && !(j.is_number_float() && j.get<double>() >= 0 && j.get<double>() < 9e15 &&
+                                       j.get<double>() == static_cast<double>(static_cast<std::uint64_t>(j.get<double>()))))
+        r_.fail(key, range_refusal(OptionType::Integer, range, d));
+      const std::uint64_t v = r_.unsigned_integer(key, 0);
+      if (!range.contains(static_cast<double>(v))) r_.fail(key, range_refusal(OptionType::Integer, range, d));
+      field = v;
+    } else {
+      const long long v = r_.integer(key, 0);
+      if (!range.contains(static_cast<double>(v)) || !fits<T>(v)) r_.fail(key, range_refusal(OptionType::Integer, range, d));
+      field = static_cast<T>(v);
+    }
   }
   template <std::floating_point T>
   void number(const std::string& key, T& field, Range range, std::string_view, Details d = {}) {

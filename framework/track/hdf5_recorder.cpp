@@ -45,6 +45,9 @@ void Hdf5Recorder::push(Message m) {
 }
 
 Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& reference) {
+  // A run whose file can no longer be written stops here, at the next iteration after the
+  // writer met the failure (it writes at least every 0.2 s): finish() reports it.
+  if (writer_failed_.load(std::memory_order_relaxed)) finish("failed", "", nullptr);
   Message m;
   m.kind = Message::Row;
   m.record = record;
@@ -110,16 +113,17 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   }
   wake_.notify_one();
   writer_.join();
-  std::string final_status = status, final_reason = reason;
-  std::string error;
   if (writer_error_) {
+    std::string error;
     try {
       std::rethrow_exception(writer_error_);
     } catch (const std::exception& e) {
       error = e.what();
     }
-    final_status = "failed";
-    final_reason = "run file: " + error;
+    // At once, without reopening: on a full disk or past a size limit nothing more can be
+    // written, so the status stays "running", like a killed run's, over every row up to the
+    // last good flush.
+    fail_output(path_.string(), error);
   }
   Handle fapl = h5::latest_format_access();
   // Reopened a few times before giving up: a run once failed here, rarely and not reproducibly
@@ -132,8 +136,8 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   Handle file(check(reopened, "reopen the run file to close it"), H5Fclose);
   {
     Handle base(check(H5Gopen2(file, prefix_.empty() ? "/" : prefix_.c_str(), H5P_DEFAULT), "open the run group"), H5Gclose);
-    h5::set_string_attribute(base, "status", final_status);
-    h5::set_string_attribute(base, "stop_reason", final_reason);
+    h5::set_string_attribute(base, "status", status);
+    h5::set_string_attribute(base, "stop_reason", reason);
     h5::set_string_attribute(base, "end_time", utc_now_iso8601());
     if (summary) {
       h5::set_int_attribute(base, "iterations", summary->iterations);
@@ -145,7 +149,6 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
     }
   }
   check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
-  if (!error.empty()) fail_output(path_.string(), error);
 }
 
 }  // namespace lp

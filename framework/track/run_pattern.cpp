@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
 #include "framework/core/json_reader.h"
 #include "framework/core/scene_layers.h"
 #include "framework/track/hdf5_recorder.h"
@@ -76,10 +77,10 @@ OpenRun open_run(const fs::path& path, bool tolerant = false) {
   OpenRun run;
   run.src = path.string();
   const std::string& src = run.src;
+  check_input_file(path, "a run file");
   std::error_code ec;
-  if (!fs::exists(path, ec)) fail_input(src, "no such file");
   if (!fs::is_regular_file(path, ec)) fail_input(src, "is not a regular file");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are ours to report, on one line
+  h5::silence_errors();  // errors are ours to report, on one line
   if (H5Fis_hdf5(path.c_str()) <= 0) fail_input(src, "is not an HDF5 file (expected an optimizer run file)");
   // SWMR read: a run still being written (or killed while it was) opens too, and says so below.
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
@@ -140,7 +141,8 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (rows == 0 && status != "done" && status != "stopped")
     fail_input(where, "is empty: the run's status is '" + status + "' (the final pattern is written when a run ends)");
   if (rows > limits.max_instances)
-    fail_input(where, std::to_string(rows) + " instances exceed the limit of " + std::to_string(limits.max_instances));
+    fail_input(where, std::to_string(rows) + " instances exceed the limit of " + std::to_string(limits.max_instances) +
+                          " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   // HDF5 converts compounds member by member, by name, and leaves members the file lacks
   // untouched: check every one is there before reading.
   Handle ftype(H5Dget_type(ds), H5Tclose);
