@@ -1,7 +1,8 @@
-# The application: the command line (cli/) and the sweep runner (sweep/), above the strategies,
+# The application: the command line (cli/), the jobs it shares with the studio (jobs/) and the
+# sweep runner (sweep/), above the strategies,
 # which it makes by name. The `lightplan` executable (app/main.cpp) is the only thing above it.
 set(_app_sources "")
-foreach(_m IN ITEMS cli sweep)
+foreach(_m IN ITEMS cli jobs sweep)
   file(GLOB _m_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/*.cpp)
   list(APPEND _app_sources ${_m_sources})
 endforeach()

@@ -45,8 +45,9 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
 
 }  // namespace
 
-AnimateConfig read_animate_config(const fs::path& path) {
-  const Json doc = parse_json_file(path);
+AnimateConfig read_animate_config(const fs::path& path) { return read_animate_config(parse_json_file(path), path); }
+
+AnimateConfig read_animate_config(const Json& doc, const fs::path& path) {
   const std::string source = path.string();
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   for (auto it = doc.begin(); it != doc.end(); ++it) {

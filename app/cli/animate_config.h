@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "framework/animate/animation_options.h"
+#include "framework/core/json_reader.h"
 #include "framework/animate/frame_options.h"
 #include "framework/image/guide.h"
 #include "framework/post/blur.h"
@@ -36,5 +37,7 @@ struct AnimateConfig {
 };
 
 AnimateConfig read_animate_config(const std::filesystem::path& path);
+// The same for a config given as a document; `path` names it and anchors its relative paths.
+AnimateConfig read_animate_config(const Json& doc, const std::filesystem::path& path);
 
 }  // namespace lp::cli

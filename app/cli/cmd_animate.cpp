@@ -1,5 +1,6 @@
 // lightplan animate: sways an optimized pattern (paper section 4.2) and writes frames, video
-// and the per-frame fidelity. Every input is checked before anything is written; Ctrl-C (or
+// and the per-frame fidelity (app/jobs/animate_job.h, which the studio shares). Every input is
+// checked before anything is written; Ctrl-C (or
 // SIGTERM) finishes the frames in flight, closes the video properly and exits 0 with
 // "stopped after N frames" (the outputs are whole and usable, so it is not a failure); a second
 // Ctrl-C kills at once.
@@ -7,25 +8,18 @@
 #include <cstdio>
 
 #include <algorithm>
-#include <atomic>
 #include <memory>
 #include <optional>
 
 #include <tbb/global_control.h>
 
-#include "framework/animate/animation_file.h"
-#include "framework/animate/animator.h"
-#include "framework/animate/run_input.h"
 #include "app/cli/animate_config.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/progress_line.h"
+#include "app/jobs/animate_job.h"
 #include "framework/core/error.h"
-#include "framework/core/output_file.h"
-#include "framework/image/guide.h"
 #include "framework/optimize/stop.h"
-#include "framework/pattern/pattern_io.h"
-#include "framework/track/run_pattern.h"
 
 namespace lp::cli {
 
@@ -39,50 +33,6 @@ std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
-}
-
-struct Input {
-  std::vector<RunLayer> layers;  // one for a pattern file or a flat run
-  bool is_run = false;
-  bool layered = false;
-};
-
-Input load_input(const fs::path& path) {
-  Input in;
-  if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
-    in.layers = load_run_layers(path);
-    in.layered = !in.layers.front().name.empty();
-    in.is_run = true;
-  } else {
-    in.layers.push_back(RunLayer{"", load_pattern(path), ""});
-  }
-  return in;
-}
-
-std::string names_of(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
-// The run's layers must be the config's, in order: the config says how each one moves and looks.
-void match_layers(const Input& in, const AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
-  std::vector<std::string> run_names, config_names;
-  for (const auto& l : in.layers) run_names.push_back(l.name);
-  for (const auto& l : config.layers) config_names.push_back(l.name);
-  if (in.layered && !config.layered)
-    fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
-                                   " has no \"layers\": animate it with the layered config it was optimized from");
-  if (!in.layered && config.layered)
-    fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) + " layers, but " +
-                                         input.string() + " holds one pattern: animate the run file that 'lightplan "
-                                         "optimize' wrote for this config");
-  if (run_names != config_names)
-    fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
-                                         names_of(run_names) + ")");
-  for (const auto& l : in.layers)
-    if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
-      fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
 }
 
 }  // namespace
@@ -116,133 +66,48 @@ int cmd_animate(int argc, char** argv, int first) {
   const bool sequence = !args.flag_set("no-sequence");
   if (!sequence && !args.has("video")) fail_input("--no-sequence", "needs --video, or nothing would be written");
 
-  const fs::path input = args.pos("INPUT");
-  const fs::path config_path = args.pos("CONFIG.json");
-  Input in = load_input(input);
-  AnimateConfig config = read_animate_config(config_path);
-  match_layers(in, config, input, config_path);
-  const std::size_t nl = in.layers.size();
-  const int width = in.layers.front().pattern.width, height = in.layers.front().pattern.height;
-  for (std::size_t k = 0; k < nl; ++k)
-    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
+  jobs::AnimateRequest request;
+  request.input = args.pos("INPUT");
+  request.config = args.pos("CONFIG.json");
+  request.frames = frames;
+  request.dir = dir;
+  if (args.has("video")) request.video = fs::path(args.get("video"));
+  request.sequence = sequence;
+  if (args.has("guide")) request.guide = fs::path(args.get("guide"));
   if (args.has("threads")) {
     const long long t = args.get_int("threads", 0);
     if (t < 0 || t > 1024) fail_input("--threads", std::to_string(t) + ": must be in [0, 1024] (0: every core)");
-    config.threads = static_cast<int>(t);
+    request.threads = static_cast<int>(t);
   }
-  if (args.has("guide")) {
-    if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
-    config.layers.front().guide = fs::path(args.get("guide"));
-  }
-  const double fps = config.layers.front().animation.fps;
-  for (const auto& l : config.layers)
-    if (l.animation.fps != fps)
-      fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
-                               quote_number(fps) + " fps");
-
-  VideoSettings video_settings;
-  std::optional<fs::path> video_path;
-  if (args.has("video")) {
-    video_path = args.get("video");
-    // A video inside DIR is fine before DIR exists: DIR is created (and proved writable) below.
-    std::error_code vec;
-    const bool in_new_dir = fs::absolute(*video_path).parent_path().lexically_normal() ==
-                                fs::absolute(dir).lexically_normal() &&
-                            !fs::exists(dir, vec);
-    if (!in_new_dir) check_output_path(*video_path, force);
-    video_settings.width = width;
-    video_settings.height = height;
-    video_settings.fps = fps;
-    video_settings.preset = config.frames.preset;
-    video_settings.crf = config.frames.crf;
-    video_settings.ffmpeg = args.get("ffmpeg", "ffmpeg");
-    if (find_program(video_settings.ffmpeg).empty())
-      fail_input("--video", "no '" + video_settings.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
-  }
-  FrameWriter writer({dir, config.frames.name, config.frames.extension(), config.frames.start_number});
-  const fs::path record_path = dir / "animation.h5";
-  const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
-  std::error_code ec;
-  if (!force) {
-    if (sequence && fs::exists(writer.path_for(0), ec))
-      fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
-    if (any_guide && fs::exists(record_path, ec)) fail_input(record_path.string(), "already exists (use --force to overwrite)");
-    if (any_guide && in.is_run && run_has_animation(input))
-      fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
-  }
-
-  // Everything a layer needs is loaded and checked before anything is written: an oversized or
-  // unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
-  std::vector<ShapeSet> shapes(nl);
-  std::vector<std::optional<MeanAbsDifference>> fidelity(nl);
-  std::vector<std::optional<SoftShadowBlur>> blur(nl);
-  AnimationJob job;
-  for (std::size_t k = 0; k < nl; ++k) {
-    AnimateLayerConfig& lc = config.layers[k];
-    Pattern& pattern = in.layers[k].pattern;
-    shapes[k] = load_shapes(pattern.shapes);
-    for (const auto& s : shapes[k])
-      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
-    if (lc.guide) fidelity[k].emplace(load_guide(*lc.guide, width, height, lc.guide_options), shapes[k]);
-    AnimationLayer layer;
-    layer.pattern = &pattern;
-    layer.shapes = &shapes[k];
-    layer.motion = lc.animation;
-    layer.style = lc.frames.style;
-    layer.fidelity = fidelity[k] ? &*fidelity[k] : nullptr;
-    apply_colors(pattern, lc.frames, lc.seed);
-    if (lc.blur) {
-      blur[k].emplace(*lc.blur, width, height, layer_blur_channels(layer, k));
-      if (!blur[k]->is_identity()) layer.blur = &*blur[k];
-    }
-    job.layers.push_back(layer);
-  }
-  prepare_output_folder(dir);  // the last check, and the first thing written
+  request.ffmpeg = args.get("ffmpeg", "ffmpeg");
+  request.force = force;
+  const std::unique_ptr<jobs::PreparedAnimation> prepared = jobs::prepare_animation(std::move(request));
+  const jobs::PreparedAnimation& p = *prepared;
+  const jobs::AnimateInput& in = p.in;
+  const AnimateConfig& config = p.config;
+  const fs::path& input = p.request.input;
+  const std::optional<fs::path>& video_path = p.request.video;
+  const FrameWriter& writer = *p.writer;
+  const int width = p.width, height = p.height;
+  const double fps = p.fps;
+  const std::size_t nl = in.layers.size();
 
   std::optional<tbb::global_control> threads;
   if (config.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(config.threads));
 
-  std::vector<double> z_static(nl, 0.0);
-  double z_static_mean = 0.0;
-  int with_guide = 0;
-  for (std::size_t k = 0; k < nl; ++k) {
-    if (!fidelity[k]) continue;
-    Scratch scratch;
-    z_static[k] = fidelity[k]->evaluate(in.layers[k].pattern, scratch);
-    z_static_mean += z_static[k];
-    ++with_guide;
-  }
-  if (with_guide > 0) z_static_mean /= with_guide;
-
-  std::unique_ptr<VideoWriter> video;
-  if (video_path) video = std::make_unique<VideoWriter>(*video_path, video_settings);
-
   stop_flag().store(false);
   install_stop_signals();  // shared with optimize: one flag, the second signal kills
   ProgressLine progress("frame", frames);
-  job.frames = frames;
-  job.sequence = sequence ? &writer : nullptr;
-  job.video = video.get();
-  job.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
-  job.progress = [&](long long done) { progress.update(done); };
-  const AnimationResult result = run_animation(job);
+  jobs::AnimateHooks hooks;
+  hooks.stop_requested = [] { return stop_flag().load(std::memory_order_relaxed); };
+  hooks.progress = [&](long long done) { progress.update(done); };
+  const AnimationResult result = jobs::run_animation_job(*prepared, hooks);
   progress.finish();
-  if (video) video->finish();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-
-  if (with_guide > 0) {
-    const AnimationRecord record = [&] {
-      AnimationRecord r{result.z, {}, z_static_mean, fps, config.layers.front().animation.seed, result.stopped,
-                        config.text, fs::absolute(input).string()};
-      if (config.layered)
-        for (std::size_t k = 0; k < nl; ++k)
-          if (fidelity[k]) r.layers.push_back(LayerFidelity{in.layers[k].name, result.layer_z[k], z_static[k]});
-      return r;
-    }();
-    write_animation_file(record_path, record);
-    if (in.is_run) add_animation_to_run(input, record);
-  }
+  const int with_guide = p.with_guide;
+  const double z_static_mean = p.z_static_mean;
+  const fs::path& record_path = p.record_path;
 
   if (result.stopped) std::printf("stopped after %lld frames\n", result.frames);
   std::size_t instances = 0;

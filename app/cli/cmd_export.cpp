@@ -1,24 +1,14 @@
 // lightplan export: a pattern (optionally animated) as a glTF 2.0 scene for DCC tools, and as a
-// point-cloud sequence for Houdini and particle tools (docs/export-format.md). Every input and
-// output path is checked before anything is written.
-#include <algorithm>
+// point-cloud sequence for Houdini and particle tools (docs/export-format.md); the work is
+// app/jobs/export_job.h, which the studio shares.
 #include <chrono>
 #include <cstdio>
-#include <memory>
 
-#include "framework/animate/animation_options.h"
-#include "framework/animate/motion.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "framework/core/config_sections.h"
+#include "app/jobs/export_job.h"
 #include "framework/core/error.h"
-#include "framework/core/output_file.h"
-#include "framework/core/scene_layers.h"
 #include "framework/export/export_options.h"
-#include "framework/export/gltf_export.h"
-#include "framework/export/point_cloud.h"
-#include "framework/pattern/pattern_io.h"
-#include "framework/track/run_pattern.h"
 
 namespace lp::cli {
 
@@ -26,71 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Keys of glTF animation data above this make files most tools choke on (and GLB's 32-bit
-// lengths end at 4 GiB).
-constexpr std::size_t kMaxKeyBytes = std::size_t{2} << 30;
-
-// `layer` (a name or index, for a layered scene) picks whose "animation" block moves the export.
-ExportOptions read_export_config(const fs::path& path, const std::string& layer, AnimationOptions& animation) {
-  const Json doc = parse_json_file(path);
-  const std::string source = path.string();
-  if (!doc.is_object()) fail_input(source, "must hold one JSON object");
-  ObjectReader root(doc, source, "");
-  ExportOptions o = parse_export_options(root.find("export"), source);
-  root.allow(kConfigSections);  // the other commands' sections pass; a key in none is an error
-  root.finish();
-  const std::vector<LayerConfig> layers = expand_layers(doc, source);
-  if (has_layers(doc) && layer.empty())
-    fail_input(source, "/layers: a layered scene is exported one layer at a time: give --layer NAME");
-  if (!has_layers(doc) && !layer.empty()) fail_input("--layer", layer + ": " + source + " has no \"layers\"");
-  const LayerConfig* chosen = &layers.front();
-  if (!layer.empty()) {
-    const auto it = std::find_if(layers.begin(), layers.end(),
-                                 [&](const LayerConfig& l) { return l.name == layer || std::to_string(l.index) == layer; });
-    if (it == layers.end()) fail_input("--layer", layer + ": " + source + " has no such layer");
-    chosen = &*it;
-  }
-  ObjectReader lr(chosen->doc, chosen->source, "");
-  const long long seed = lr.integer("seed", 1);
-  if (seed < 0) lr.fail("seed", "must be >= 0");
-  animation = parse_animation_options(lr.find("animation"), chosen->source, static_cast<std::uint64_t>(seed));
-  return o;
-}
-
-// The same motion `lightplan animate` renders, frame by frame.
-class MotionPoses final : public PoseSequence {
- public:
-  MotionPoses(const Pattern& base, const AnimationOptions& o, long long frames) : motion_(base, o), frames_(frames), fps_(o.fps) {}
-  long long frames() const override { return frames_; }
-  double fps() const override { return fps_; }
-  void pose(long long, Pattern& out) override { motion_.next(out); }
-
- private:
-  Motion motion_;
-  long long frames_;
-  double fps_;
-};
-
-Pattern load_input(const fs::path& input, const std::string& layer) {
-  if (input.extension() == ".h5" || input.extension() == ".hdf5") return load_run_layer(input, layer).pattern;
-  if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
-  return load_pattern(input);
-}
-
 double read_positive(const Args& args, const std::string& flag, std::string (*problem)(double)) {
   const double v = args.get_double(flag, 0.0);
   if (const std::string p = problem(v); !p.empty()) fail_input("--" + flag, quote_number(v) + ": " + p);
   return v;
-}
-
-std::unique_ptr<PoseSequence> make_poses(const Pattern& pattern, const ExportOptions& o, const AnimationOptions& animation,
-                                         long long frames) {
-  if (o.motion == ExportMotion::TestSine) return std::make_unique<SineMotion>(pattern, frames, o.fps);
-  // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
-  if (o.fps_given && o.fps != animation.fps)
-    fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
-                            quote_number(animation.fps) + "); set that instead");
-  return std::make_unique<MotionPoses>(pattern, animation, frames);
 }
 
 }  // namespace
@@ -116,53 +45,27 @@ int cmd_export(int argc, char** argv, int first) {
 
   if (!args.has("output")) fail_input("export", "missing -o SCENE.glb (see 'lightplan export --help')");
   const bool force = args.flag_set("force");
-  ExportOptions o;
-  AnimationOptions animation;
-  if (!args.pos("CONFIG.json").empty()) o = read_export_config(args.pos("CONFIG.json"), args.get("layer", ""), animation);
-  if (args.has("metres-per-pixel")) o.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
-  if (args.has("fps")) {
-    o.fps = read_positive(args, "fps", fps_problem);
-    o.fps_given = true;
-  }
-  long long frames = 0;
+  jobs::ExportRequest request;
+  request.input = args.pos("INPUT");
+  if (!args.pos("CONFIG.json").empty()) request.config = fs::path(args.pos("CONFIG.json"));
+  request.layer = args.get("layer", "");
+  request.out = args.get("output");
+  request.force = force;
+  if (args.has("metres-per-pixel")) request.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
+  if (args.has("fps")) request.fps = read_positive(args, "fps", fps_problem);
   if (args.has("frames")) {
-    frames = args.get_int("frames", 0);
-    if (frames < 1 || frames > 1'000'000) fail_input("--frames", std::to_string(frames) + ": must be a frame count in [1, 1000000]");
+    request.frames = args.get_int("frames", 0);
+    if (request.frames < 1 || request.frames > 1'000'000)
+      fail_input("--frames", std::to_string(request.frames) + ": must be a frame count in [1, 1000000]");
   }
-
-  const fs::path out = args.get("output");
-  const GltfContainer container = container_for(out, o.external_bin);
-  check_output_path(out, force);
-  if (container == GltfContainer::GltfExternal) check_output_path(external_bin_path(out), force);
-  PointCloudOptions points;
-  const bool want_points = args.has("points");
-  if (want_points) {
-    points.prefix = args.get("points");
-    points.start_number = o.points_start_number;
-    if (points.prefix.filename().empty()) fail_input("--points", "'" + points.prefix.string() + "': expected DIR/name");
-    for (long long k = 0; k < std::max(frames, 1LL); ++k) check_output_path(point_cloud_path(points, k), force);
-  }
-
-  const Pattern pattern = load_input(args.pos("INPUT"), args.get("layer", ""));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
-  std::unique_ptr<PoseSequence> poses;
-  if (frames > 0) poses = make_poses(pattern, o, animation, frames);
-
-  const SceneFrame frame{pattern.width, pattern.height, o.metres_per_pixel};
-  const PoseTrack track = sample_poses(pattern, poses.get(), frame, kMaxKeyBytes);
-  GltfSceneInfo info;
-  tinygltf::Model model = build_gltf_scene(pattern, shapes, track, frame, &info);
-  const std::uintmax_t bytes = write_gltf_scene(model, out, container);
-  std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", out.c_str(),
-              pattern.instances.size(), info.meshes, info.materials, track.frames, track.frames == 1 ? "" : "s",
-              poses ? (" at " + quote_number(track.fps) + " fps").c_str() : "", static_cast<double>(bytes) / 1e6);
-  if (want_points) {
-    const std::uintmax_t pb = write_point_clouds(pattern, track, points);
-    std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", point_cloud_path(points, 0).c_str(),
-                point_cloud_path(points, track.frames - 1).c_str(), track.frames, static_cast<double>(pb) / 1e6);
-  }
+  if (args.has("points")) request.points = fs::path(args.get("points"));
+  const jobs::ExportResult r = jobs::run_export(request);
+  std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", request.out.c_str(),
+              r.instances, r.meshes, r.materials, r.frames, r.frames == 1 ? "" : "s",
+              r.animated ? (" at " + quote_number(r.fps) + " fps").c_str() : "", static_cast<double>(r.bytes) / 1e6);
+  if (request.points)
+    std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", r.first_points.c_str(), r.last_points.c_str(), r.frames,
+                static_cast<double>(r.point_bytes) / 1e6);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("export took %.2f s\n", s);
   return 0;

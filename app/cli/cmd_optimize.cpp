@@ -2,37 +2,21 @@
 //
 // Outputs, for -o run.h5: run.h5 (the run file, docs/run-file-format.md), run.pattern.json (the
 // best pattern), run.png (its render) and run.preview.png (the reference while it runs).
-// run.h5 is written in place rather than under a temporary name: a reader can follow it live
-// (SWMR) at the name it was given, and a killed run leaves a readable file where the user looks
-// for it (its status stays "running"). So it is never overwritten without --force, and every
-// input is checked before it is created. The JSON and PNG outputs are atomic as usual.
+// The flags are written into the config; the rest is app/jobs/optimize_job.h, which the studio
+// shares.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
-#include <optional>
 
 #include <tbb/global_control.h>
-#include <tbb/info.h>
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
-#include "framework/core/output_file.h"
-#include "framework/core/scene_layers.h"
-#include "framework/image/image_io.h"
-#include "framework/objective/mean_abs_difference.h"
 #include "framework/optimize/config.h"
 #include "framework/optimize/stop.h"
-#include "framework/pattern/pattern_io.h"
-#include "framework/render/frame_renderer.h"
-#include "framework/track/hdf5_recorder.h"
-#include "framework/track/layered_run.h"
-#include "framework/track/preview_observer.h"
-#include "framework/track/progress_observer.h"
-#include "framework/track/run_metadata.h"
 #include "strategies/registry.h"
 
 namespace lp::cli {
@@ -41,21 +25,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string absolute_spec(const std::string& spec) {
-  if (spec.rfind("builtin:", 0) == 0 || spec.empty()) return spec;
-  return fs::absolute(spec).lexically_normal().string();
-}
-
 // The dedicated flags, written into the config so they are validated like the file's own keys.
 void apply_flags(const Args& args, Json& doc) {
   for (const auto& s : args.all("set")) apply_override(doc, s);
   if (args.has("guide")) {
-    if (doc.contains("guide") && doc["guide"].is_object()) doc["guide"]["path"] = absolute_spec(args.get("guide"));
-    else doc["guide"] = absolute_spec(args.get("guide"));
+    if (doc.contains("guide") && doc["guide"].is_object()) doc["guide"]["path"] = jobs::absolute_spec(args.get("guide"));
+    else doc["guide"] = jobs::absolute_spec(args.get("guide"));
   }
   if (args.has("shapes")) {
     Json list = Json::array();
-    for (const auto& s : args.all("shapes")) list.push_back(absolute_spec(s));
+    for (const auto& s : args.all("shapes")) list.push_back(jobs::absolute_spec(s));
     doc["shapes"] = list;
   }
   if (args.has("strategy")) {
@@ -98,66 +77,6 @@ void apply_flags(const Args& args, Json& doc) {
   }
 }
 
-struct Layer {
-  std::string name;
-  RunConfig cfg;
-  std::unique_ptr<Pipeline> strategy;
-  Image guide;
-  ShapeSet shapes;
-  Pattern pattern;
-  fs::path pattern_out;
-};
-
-// Optimizes one layer (the whole run, for a config without layers) into `group` of the run file
-// and writes its pattern file; an exception marks the layer's record failed and passes on.
-RunSummary optimize_layer(Layer& l, const RunMetadata& meta, const fs::path& out, const std::string& group, bool quiet,
-                          bool terminal, const fs::path& preview_out) {
-  Budget budget;
-  budget.z0 = l.cfg.stop.z0;
-  budget.max_seconds = l.cfg.stop.max_seconds;
-  budget.max_iterations = l.cfg.stop.max_iterations;
-  budget.max_evaluations = l.cfg.stop.max_evaluations;
-  budget.interrupt = &stop_flag();
-  MeanAbsDifference objective(l.guide, l.shapes);
-  Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
-  ProgressObserver progress(stderr, terminal, budget);
-  std::optional<PreviewObserver> preview;
-  Observers observers{&recorder};
-  if (!quiet) observers.push_back(&progress);
-  if (l.cfg.track.preview) {
-    preview.emplace(preview_out, l.shapes, l.cfg.track.preview_every_s);
-    observers.push_back(&*preview);
-  }
-  try {
-    RunSummary summary = l.strategy->run(Problem{objective, l.guide, l.shapes, l.cfg.seed}, l.pattern, budget, observers);
-    save_pattern(l.pattern_out, l.pattern);
-    return summary;
-  } catch (const std::exception& e) {
-    recorder.fail(e.what());
-    throw;
-  }
-}
-
-// The layers white on black, each over the ones before it: what the run found, at a glance.
-Image render_layers(const std::vector<const Pattern*>& patterns, const std::vector<const ShapeSet*>& shapes, int width,
-                    int height) {
-  FrameRenderer renderer;
-  Image image(width, height, 3), layer;
-  for (std::size_t k = 0; k < patterns.size(); ++k) {
-    renderer.coverage(*patterns[k], *shapes[k], FrameStyle{}.subsamples, layer);
-    for (std::size_t i = 0; i < layer.pixel_count(); ++i)
-      for (int c = 0; c < 3; ++c) image.data[3 * i + c] += layer.data[i] * (1.0f - image.data[3 * i + c]);
-  }
-  return image;
-}
-
-fs::path sibling(const fs::path& out, const std::string& suffix) {
-  fs::path p = out;
-  p.replace_extension();
-  p += suffix;
-  return p;
-}
-
 }  // namespace
 
 int cmd_optimize(int argc, char** argv, int first) {
@@ -190,110 +109,32 @@ int cmd_optimize(int argc, char** argv, int first) {
   Json doc = parse_json_file(config_path);
   if (!doc.is_object()) fail_input(config_path.string(), "the document must be a JSON object");
   apply_flags(args, doc);
-  const bool layered = has_layers(doc);
-  const std::vector<LayerConfig> layer_configs = expand_layers(doc, config_path.string());
-  const fs::path base_dir = fs::absolute(config_path).parent_path();
-
-  // Every layer's config, strategy, guide and shapes are read and checked before anything is written.
-  std::vector<Layer> layers;
-  for (const LayerConfig& lc : layer_configs) {
-    Layer l;
-    l.name = lc.name;
-    l.cfg = read_run_config(lc.doc, lc.source, base_dir);
-    if (l.cfg.guide_path.empty())
-      fail_input(l.cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
-    l.strategy = make_pipeline(l.cfg.strategy, l.cfg.source, "/strategy");
-    layers.push_back(std::move(l));
-  }
-  const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
-
   const bool force = args.flag_set("force");
-  const fs::path out = args.get("output");
-  const fs::path render_out = sibling(out, ".png"), preview_out = sibling(out, ".preview.png");
-  check_output_path(out, force);
-  check_output_path(render_out, force);
-  for (Layer& l : layers) {
-    l.pattern_out = sibling(out, layered ? "." + l.name + ".pattern.json" : ".pattern.json");
-    check_output_path(l.pattern_out, force);
-  }
-  if (std::any_of(layers.begin(), layers.end(), [](const Layer& l) { return l.cfg.track.preview; }))
-    check_output_path(preview_out, true);
+  jobs::PreparedOptimize job = jobs::prepare_optimize({std::move(doc), config_path, args.get("output"), force});
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(job.threads));
 
-  int width = scene.width, height = scene.height;
-  if (width == 0) {
-    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side);
-    default_render_size(native.width, native.height, 512, width, height);
-  }
-  for (Layer& l : layers) {
-    l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
-    l.shapes = load_shapes(l.cfg.shapes);
-    for (const auto& s : l.shapes)
-      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
-  }
-
-  const int threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-
-  RunMetadata scene_meta;
-  scene_meta.run_id = make_run_id();
-  scene_meta.config_json = doc.dump();
-  scene_meta.host = host_name();
-  scene_meta.start_time = utc_now_iso8601();
-  scene_meta.seed = scene.seed;
-  scene_meta.threads = threads;
-  scene_meta.width = width;
-  scene_meta.height = height;
-
-  if (force) {
-    std::error_code ec;
-    fs::remove(out, ec);
-  }
   install_stop_signals();
-  if (layered) {
-    std::vector<std::string> names;
-    for (const Layer& l : layers) names.push_back(l.name);
-    create_layered_run(out, scene_meta, names);
-  }
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  std::vector<RunSummary> summaries;
-  bool interrupted = false;
-  try {
-    for (std::size_t k = 0; k < layers.size() && !interrupted; ++k) {
-      Layer& l = layers[k];
-      if (layered && !args.flag_set("quiet"))
-        std::fprintf(stderr, "layer %zu/%zu '%s': %s\n", k + 1, layers.size(), l.name.c_str(), l.cfg.guide_path.c_str());
-      RunMetadata meta = scene_meta;
-      meta.strategy = l.strategy->name();
-      meta.config_json = l.cfg.document.dump();
-      meta.guide_path = l.cfg.guide_path.string();
-      meta.guide_sha1 = file_sha1(l.cfg.guide_path);
-      meta.seed = l.cfg.seed;
-      meta.candidates = l.strategy->candidates();
-      meta.shapes = l.cfg.shapes;
-      meta.layout = l.strategy->layout();
-      if (layered) meta.layer_name = l.name;
-      l.pattern.width = width;
-      l.pattern.height = height;
-      l.pattern.shapes = l.cfg.shapes;
-      summaries.push_back(optimize_layer(l, meta, out, layered ? "/layers/" + std::to_string(k) : "",
-                                         args.flag_set("quiet"), terminal, preview_out));
-      interrupted = !stop_reason_is_done(summaries.back().reason);
-      std::printf("%s%s%s\n", layered ? ("layer " + l.name + ": ").c_str() : "", summaries.back().brief().c_str(),
-                  interrupted && k + 1 < layers.size() ? " (later layers not run)" : "");
-    }
-    std::vector<const Pattern*> patterns;
-    std::vector<const ShapeSet*> shape_sets;
-    for (const Layer& l : layers) patterns.push_back(&l.pattern), shape_sets.push_back(&l.shapes);
-    write_image(render_out, render_layers(patterns, shape_sets, width, height));
-  } catch (const std::exception& e) {
-    if (layered) finish_layered_run(out, "failed", e.what(), summaries);
-    throw;
-  }
-  if (layered)
-    finish_layered_run(out, interrupted ? "stopped" : "done",
-                       interrupted ? stop_reason_name(summaries.back().reason) : "every layer finished", summaries);
+  const bool quiet = args.flag_set("quiet");
+  jobs::OptimizeHooks hooks;
+  hooks.interrupt = &stop_flag();
+  hooks.quiet = quiet;
+  hooks.terminal = ::isatty(STDERR_FILENO) == 1;
+  const bool layered = job.layered;
+  const std::size_t count = job.layers.size();
+  hooks.on_layer_begin = [&](std::size_t k, const jobs::OptimizeLayer& l) {
+    if (layered && !quiet)
+      std::fprintf(stderr, "layer %zu/%zu '%s': %s\n", k + 1, count, l.name.c_str(), l.cfg.guide_path.c_str());
+  };
+  hooks.on_layer_end = [&](std::size_t, const jobs::OptimizeLayer& l, const RunSummary& summary, bool later_skipped) {
+    std::printf("%s%s%s\n", layered ? ("layer " + l.name + ": ").c_str() : "", summary.brief().c_str(),
+                later_skipped ? " (later layers not run)" : "");
+  };
+  jobs::run_optimize(job, hooks);
+  const fs::path& out = job.out;
+  const std::vector<jobs::OptimizeLayer>& layers = job.layers;
+  const fs::path& render_out = job.render_out;
   std::string written = out.string();
-  for (const Layer& l : layers) written += ", " + l.pattern_out.string();
+  for (const jobs::OptimizeLayer& l : layers) written += ", " + l.pattern_out.string();
   std::printf("wrote %s, %s\n", written.c_str(), render_out.c_str());
   return 0;
 }

@@ -1,0 +1,192 @@
+// The body of `lightplan animate`, moved here from app/cli/cmd_animate.cpp so the studio runs the
+// same code. Every input is checked before anything is written.
+#include "app/jobs/animate_job.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "framework/animate/animation_file.h"
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/image/guide.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/track/run_pattern.h"
+
+namespace lp::jobs {
+
+namespace fs = std::filesystem;
+using cli::AnimateConfig;
+using cli::AnimateLayerConfig;
+
+namespace {
+
+AnimateInput load_input(const fs::path& path) {
+  AnimateInput in;
+  if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
+    in.layers = load_run_layers(path);
+    in.layered = !in.layers.front().name.empty();
+    in.is_run = true;
+  } else {
+    in.layers.push_back(RunLayer{"", load_pattern(path), ""});
+  }
+  return in;
+}
+
+std::string names_of(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+// The run's layers must be the config's, in order: the config says how each one moves and looks.
+void match_layers(const AnimateInput& in, const AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
+  std::vector<std::string> run_names, config_names;
+  for (const auto& l : in.layers) run_names.push_back(l.name);
+  for (const auto& l : config.layers) config_names.push_back(l.name);
+  if (in.layered && !config.layered)
+    fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
+                                   " has no \"layers\": animate it with the layered config it was optimized from");
+  if (!in.layered && config.layered)
+    fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) + " layers, but " +
+                                         input.string() + " holds one pattern: animate the run file that 'lightplan "
+                                         "optimize' wrote for this config");
+  if (run_names != config_names)
+    fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
+                                         names_of(run_names) + ")");
+  for (const auto& l : in.layers)
+    if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
+      fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
+}
+
+}  // namespace
+
+std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
+  auto prepared = std::make_unique<PreparedAnimation>();
+  PreparedAnimation& p = *prepared;
+  p.request = std::move(request);
+  const AnimateRequest& r = p.request;
+  const fs::path& dir = r.dir;
+  const bool force = r.force;
+  const fs::path& input = r.input;
+  const fs::path& config_path = r.config;
+  AnimateInput& in = p.in = load_input(input);
+  AnimateConfig& config = p.config =
+      r.config_doc ? cli::read_animate_config(*r.config_doc, config_path) : cli::read_animate_config(config_path);
+  match_layers(in, config, input, config_path);
+  const std::size_t nl = in.layers.size();
+  const int width = p.width = in.layers.front().pattern.width, height = p.height = in.layers.front().pattern.height;
+  for (std::size_t k = 0; k < nl; ++k)
+    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
+  if (r.threads) config.threads = *r.threads;
+  if (r.guide) {
+    if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
+    config.layers.front().guide = *r.guide;
+  }
+  const double fps = p.fps = config.layers.front().animation.fps;
+  for (const auto& l : config.layers)
+    if (l.animation.fps != fps)
+      fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
+                               quote_number(fps) + " fps");
+
+  VideoSettings& video_settings = p.video_settings;
+  if (r.video) {
+    // A video inside DIR is fine before DIR exists: DIR is created (and proved writable) below.
+    std::error_code vec;
+    const bool in_new_dir = fs::absolute(*r.video).parent_path().lexically_normal() ==
+                                fs::absolute(dir).lexically_normal() &&
+                            !fs::exists(dir, vec);
+    if (!in_new_dir) check_output_path(*r.video, force);
+    video_settings.width = width;
+    video_settings.height = height;
+    video_settings.fps = fps;
+    video_settings.preset = config.frames.preset;
+    video_settings.crf = config.frames.crf;
+    video_settings.ffmpeg = r.ffmpeg;
+    if (find_program(video_settings.ffmpeg).empty())
+      fail_input("--video", "no '" + video_settings.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
+  }
+  const FrameWriter& writer =
+      p.writer.emplace(SequenceSettings{dir, config.frames.name, config.frames.extension(), config.frames.start_number});
+  p.record_path = dir / "animation.h5";
+  const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
+  std::error_code ec;
+  if (!force && !r.preview) {
+    if (r.sequence && fs::exists(writer.path_for(0), ec))
+      fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
+    if (any_guide && fs::exists(p.record_path, ec)) fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
+    if (any_guide && in.is_run && run_has_animation(input))
+      fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
+  }
+
+  // Everything a layer needs is loaded and checked before anything is written: an oversized or
+  // unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
+  p.shapes.resize(nl);
+  p.fidelity.resize(nl);
+  p.blur.resize(nl);
+  AnimationJob& job = p.job;
+  for (std::size_t k = 0; k < nl; ++k) {
+    AnimateLayerConfig& lc = config.layers[k];
+    Pattern& pattern = in.layers[k].pattern;
+    p.shapes[k] = load_shapes(pattern.shapes);
+    for (const auto& s : p.shapes[k])
+      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    if (lc.guide) p.fidelity[k].emplace(load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
+    AnimationLayer layer;
+    layer.pattern = &pattern;
+    layer.shapes = &p.shapes[k];
+    layer.motion = lc.animation;
+    layer.style = lc.frames.style;
+    layer.fidelity = p.fidelity[k] ? &*p.fidelity[k] : nullptr;
+    apply_colors(pattern, lc.frames, lc.seed);
+    if (lc.blur) {
+      p.blur[k].emplace(*lc.blur, width, height, layer_blur_channels(layer, k));
+      if (!p.blur[k]->is_identity()) layer.blur = &*p.blur[k];
+    }
+    job.layers.push_back(layer);
+  }
+  if (!r.preview) prepare_output_folder(dir);  // the last check, and the first thing written
+
+  p.z_static.assign(nl, 0.0);
+  for (std::size_t k = 0; k < nl; ++k) {
+    if (!p.fidelity[k]) continue;
+    Scratch scratch;
+    p.z_static[k] = p.fidelity[k]->evaluate(in.layers[k].pattern, scratch);
+    p.z_static_mean += p.z_static[k];
+    ++p.with_guide;
+  }
+  if (p.with_guide > 0) p.z_static_mean /= p.with_guide;
+  if (r.preview) p.with_guide = 0;  // no record either
+  return prepared;
+}
+
+AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hooks) {
+  const AnimateRequest& r = p.request;
+  std::unique_ptr<VideoWriter> video;
+  if (r.video && !r.preview) video = std::make_unique<VideoWriter>(*r.video, p.video_settings);
+  AnimationJob& job = p.job;
+  job.frames = r.frames;
+  job.sequence = r.sequence && !r.preview ? &*p.writer : nullptr;
+  job.video = video.get();
+  job.stop_requested = hooks.stop_requested;
+  job.progress = hooks.progress;
+  job.on_frame = hooks.on_frame;
+  const AnimationResult result = run_animation(job);
+  if (video) video->finish();
+
+  if (p.with_guide > 0) {
+    const std::size_t nl = p.in.layers.size();
+    const AnimationRecord record = [&] {
+      AnimationRecord rec{result.z, {}, p.z_static_mean, p.fps, p.config.layers.front().animation.seed, result.stopped,
+                          p.config.text, fs::absolute(r.input).string()};
+      if (p.config.layered)
+        for (std::size_t k = 0; k < nl; ++k)
+          if (p.fidelity[k]) rec.layers.push_back(LayerFidelity{p.in.layers[k].name, result.layer_z[k], p.z_static[k]});
+      return rec;
+    }();
+    write_animation_file(p.record_path, record);
+    if (p.in.is_run) add_animation_to_run(r.input, record);
+  }
+  return result;
+}
+
+}  // namespace lp::jobs

@@ -1,0 +1,75 @@
+#pragma once
+// What `lightplan animate` does after reading its flags, shared with the studio: prepare_animation
+// reads the run (or pattern) and the config, checks every output and loads every layer's shapes,
+// guide and blur before anything is written; run_animation_job renders the frames, feeds the
+// video and writes animation.h5 (and the run's /animation). With `preview`, nothing is written:
+// the frames go only to the on_frame hook (the studio's in-page preview).
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli/animate_config.h"
+#include "framework/animate/animator.h"
+#include "framework/animate/run_input.h"
+#include "framework/track/run_pattern.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/post/blur.h"
+#include "framework/post/frame_writer.h"
+#include "framework/post/video_writer.h"
+#include "framework/shape/shape.h"
+
+namespace lp::jobs {
+
+struct AnimateRequest {
+  std::filesystem::path input;   // RUN.h5 or PATTERN.json
+  std::filesystem::path config;  // CONFIG.json (its name, for messages and relative paths)
+  std::optional<Json> config_doc;  // the config itself when it is not read from `config`
+  long long frames = 0;
+  std::filesystem::path dir;     // output folder
+  std::optional<std::filesystem::path> video;
+  bool sequence = true;
+  std::optional<std::filesystem::path> guide;  // overrides the config's (flat scenes only)
+  std::optional<int> threads;
+  std::string ffmpeg = "ffmpeg";
+  bool force = false;
+  bool preview = false;  // write nothing
+};
+
+struct AnimateInput {
+  std::vector<RunLayer> layers;  // one for a pattern file or a flat run
+  bool is_run = false;
+  bool layered = false;
+};
+
+struct PreparedAnimation {
+  AnimateRequest request;
+  AnimateInput in;
+  cli::AnimateConfig config;
+  int width = 0, height = 0;
+  double fps = 30.0;
+  std::vector<ShapeSet> shapes;
+  std::vector<std::optional<MeanAbsDifference>> fidelity;
+  std::vector<std::optional<SoftShadowBlur>> blur;
+  AnimationJob job;  // points into the members above: a PreparedAnimation never moves
+  std::optional<FrameWriter> writer;
+  std::filesystem::path record_path;
+  VideoSettings video_settings;
+  std::vector<double> z_static;
+  double z_static_mean = 0.0;
+  int with_guide = 0;
+};
+
+struct AnimateHooks {
+  std::function<bool()> stop_requested;
+  std::function<void(long long done)> progress;
+  std::function<void(long long index, const Image& frame)> on_frame;
+};
+
+// Throws InputError (naming the file and field, or the flag) for bad input, before writing.
+std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request);
+AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hooks);
+
+}  // namespace lp::jobs

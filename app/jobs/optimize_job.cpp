@@ -1,0 +1,206 @@
+// The body of `lightplan optimize`, moved here from app/cli/cmd_optimize.cpp so the studio runs
+// the same code. run.h5 is written in place rather than under a temporary name: a reader can
+// follow it live (SWMR) at the name it was given, and a killed run leaves a readable file where
+// the user looks for it (its status stays "running"). So it is never overwritten without force,
+// and every input is checked before it is created. The JSON and PNG outputs are atomic as usual.
+#include "app/jobs/optimize_job.h"
+
+#include <algorithm>
+#include <optional>
+
+#include <tbb/info.h>
+
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/core/scene_layers.h"
+#include "framework/image/guide.h"
+#include "framework/image/image_io.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/render/frame_renderer.h"
+#include "framework/track/layered_run.h"
+#include "framework/track/preview_observer.h"
+#include "framework/track/progress_observer.h"
+#include "framework/track/run_metadata.h"
+#include "strategies/registry.h"
+
+namespace lp::jobs {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Optimizes one layer (the whole run, for a config without layers) into `group` of the run file
+// and writes its pattern file; an exception marks the layer's record failed and passes on.
+RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& meta, const fs::path& out,
+                          const std::string& group, const OptimizeHooks& hooks, const fs::path& preview_out) {
+  Budget budget;
+  budget.z0 = l.cfg.stop.z0;
+  budget.max_seconds = l.cfg.stop.max_seconds;
+  budget.max_iterations = l.cfg.stop.max_iterations;
+  budget.max_evaluations = l.cfg.stop.max_evaluations;
+  budget.interrupt = hooks.interrupt;
+  MeanAbsDifference objective(l.guide, l.shapes);
+  Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
+  ProgressObserver progress(hooks.progress, hooks.terminal, budget);
+  std::optional<PreviewObserver> preview;
+  Observers observers{&recorder};
+  if (!hooks.quiet) observers.push_back(&progress);
+  if (l.cfg.track.preview) {
+    preview.emplace(preview_out, l.shapes, l.cfg.track.preview_every_s);
+    observers.push_back(&*preview);
+  }
+  if (hooks.add_observers) hooks.add_observers(k, observers);
+  try {
+    RunSummary summary = l.strategy->run(Problem{objective, l.guide, l.shapes, l.cfg.seed}, l.pattern, budget, observers);
+    save_pattern(l.pattern_out, l.pattern);
+    return summary;
+  } catch (const std::exception& e) {
+    recorder.fail(e.what());
+    throw;
+  }
+}
+
+// The layers white on black, each over the ones before it: what the run found, at a glance.
+Image render_layers(const std::vector<const Pattern*>& patterns, const std::vector<const ShapeSet*>& shapes, int width,
+                    int height) {
+  FrameRenderer renderer;
+  Image image(width, height, 3), layer;
+  for (std::size_t k = 0; k < patterns.size(); ++k) {
+    renderer.coverage(*patterns[k], *shapes[k], FrameStyle{}.subsamples, layer);
+    for (std::size_t i = 0; i < layer.pixel_count(); ++i)
+      for (int c = 0; c < 3; ++c) image.data[3 * i + c] += layer.data[i] * (1.0f - image.data[3 * i + c]);
+  }
+  return image;
+}
+
+fs::path sibling(const fs::path& out, const std::string& suffix) {
+  fs::path p = out;
+  p.replace_extension();
+  p += suffix;
+  return p;
+}
+
+}  // namespace
+
+std::string absolute_spec(const std::string& spec) {
+  if (spec.rfind("builtin:", 0) == 0 || spec.empty()) return spec;
+  return fs::absolute(spec).lexically_normal().string();
+}
+
+PreparedOptimize prepare_optimize(OptimizeRequest request) {
+  PreparedOptimize job;
+  job.doc = std::move(request.doc);
+  const Json& doc = job.doc;
+  const fs::path& config_path = request.config;
+  job.layered = has_layers(doc);
+  const std::vector<LayerConfig> layer_configs = expand_layers(doc, config_path.string());
+  const fs::path base_dir = fs::absolute(config_path).parent_path();
+
+  // Every layer's config, strategy, guide and shapes are read and checked before anything is written.
+  std::vector<OptimizeLayer>& layers = job.layers;
+  for (const LayerConfig& lc : layer_configs) {
+    OptimizeLayer l;
+    l.name = lc.name;
+    l.cfg = read_run_config(lc.doc, lc.source, base_dir);
+    if (l.cfg.guide_path.empty())
+      fail_input(l.cfg.source, "/guide: no guide image (give --guide G or \"guide\": \"plan.png\" in the config)");
+    l.strategy = make_pipeline(l.cfg.strategy, l.cfg.source, "/strategy");
+    layers.push_back(std::move(l));
+  }
+  const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
+
+  const bool force = job.force = request.force;
+  const fs::path out = job.out = request.out;
+  job.render_out = sibling(out, ".png");
+  job.preview_out = sibling(out, ".preview.png");
+  check_output_path(out, force);
+  check_output_path(job.render_out, force);
+  for (OptimizeLayer& l : layers) {
+    l.pattern_out = sibling(out, job.layered ? "." + l.name + ".pattern.json" : ".pattern.json");
+    check_output_path(l.pattern_out, force);
+  }
+  if (std::any_of(layers.begin(), layers.end(), [](const OptimizeLayer& l) { return l.cfg.track.preview; }))
+    check_output_path(job.preview_out, true);
+
+  int width = scene.width, height = scene.height;
+  if (width == 0) {
+    const ImageSize native = probe_image_size(scene.guide_path, scene.guide.max_side);
+    default_render_size(native.width, native.height, 512, width, height);
+  }
+  job.width = width;
+  job.height = height;
+  for (OptimizeLayer& l : layers) {
+    l.guide = load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
+    l.shapes = load_shapes(l.cfg.shapes);
+    for (const auto& s : l.shapes)
+      for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  }
+
+  job.threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
+
+  RunMetadata& scene_meta = job.scene_meta;
+  scene_meta.run_id = make_run_id();
+  scene_meta.config_json = doc.dump();
+  scene_meta.host = host_name();
+  scene_meta.start_time = utc_now_iso8601();
+  scene_meta.seed = scene.seed;
+  scene_meta.threads = job.threads;
+  scene_meta.width = width;
+  scene_meta.height = height;
+  return job;
+}
+
+OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
+  const fs::path& out = job.out;
+  const bool layered = job.layered;
+  std::vector<OptimizeLayer>& layers = job.layers;
+  if (job.force) {
+    std::error_code ec;
+    fs::remove(out, ec);
+  }
+  if (layered) {
+    std::vector<std::string> names;
+    for (const OptimizeLayer& l : layers) names.push_back(l.name);
+    create_layered_run(out, job.scene_meta, names);
+  }
+  OptimizeResult result;
+  std::vector<RunSummary>& summaries = result.summaries;
+  bool& interrupted = result.interrupted;
+  try {
+    for (std::size_t k = 0; k < layers.size() && !interrupted; ++k) {
+      OptimizeLayer& l = layers[k];
+      if (hooks.on_layer_begin) hooks.on_layer_begin(k, l);
+      RunMetadata meta = job.scene_meta;
+      meta.strategy = l.strategy->name();
+      meta.config_json = l.cfg.document.dump();
+      meta.guide_path = l.cfg.guide_path.string();
+      meta.guide_sha1 = file_sha1(l.cfg.guide_path);
+      meta.seed = l.cfg.seed;
+      meta.candidates = l.strategy->candidates();
+      meta.shapes = l.cfg.shapes;
+      meta.layout = l.strategy->layout();
+      if (layered) meta.layer_name = l.name;
+      l.pattern.width = job.width;
+      l.pattern.height = job.height;
+      l.pattern.shapes = l.cfg.shapes;
+      summaries.push_back(
+          optimize_layer(l, k, meta, out, layered ? "/layers/" + std::to_string(k) : "", hooks, job.preview_out));
+      interrupted = !stop_reason_is_done(summaries.back().reason);
+      if (hooks.on_layer_end) hooks.on_layer_end(k, l, summaries.back(), interrupted && k + 1 < layers.size());
+    }
+    std::vector<const Pattern*> patterns;
+    std::vector<const ShapeSet*> shape_sets;
+    for (const OptimizeLayer& l : layers) patterns.push_back(&l.pattern), shape_sets.push_back(&l.shapes);
+    write_image(job.render_out, render_layers(patterns, shape_sets, job.width, job.height));
+  } catch (const std::exception& e) {
+    if (layered) finish_layered_run(out, "failed", e.what(), summaries);
+    throw;
+  }
+  if (layered)
+    finish_layered_run(out, interrupted ? "stopped" : "done",
+                       interrupted ? stop_reason_name(summaries.back().reason) : "every layer finished", summaries);
+  return result;
+}
+
+}  // namespace lp::jobs

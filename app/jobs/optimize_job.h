@@ -1,0 +1,78 @@
+#pragma once
+// What `lightplan optimize` does after reading its flags, as two calls the CLI and the studio
+// share, so both write the same run files: prepare_optimize reads and checks every layer's
+// config, strategy, guide and shapes and every output path before anything is written;
+// run_optimize optimizes the layers in turn into the run file and writes the pattern files and
+// the render. The caller limits threads (tbb::global_control or a task_arena around the call).
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/core/json_reader.h"
+#include "framework/image/image.h"
+#include "framework/optimize/config.h"
+#include "framework/optimize/observer.h"
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+#include "framework/track/hdf5_recorder.h"
+#include "strategies/pipeline/pipeline.h"
+
+namespace lp::jobs {
+
+struct OptimizeRequest {
+  Json doc;                       // the whole config, flags applied
+  std::filesystem::path config;   // its file: messages and relative paths
+  std::filesystem::path out;      // RUN.h5
+  bool force = false;
+};
+
+struct OptimizeLayer {
+  std::string name;
+  RunConfig cfg;
+  std::unique_ptr<Pipeline> strategy;
+  Image guide;
+  ShapeSet shapes;
+  Pattern pattern;
+  std::filesystem::path pattern_out;
+};
+
+struct PreparedOptimize {
+  Json doc;
+  bool layered = false;
+  bool force = false;
+  std::vector<OptimizeLayer> layers;
+  std::filesystem::path out, render_out, preview_out;
+  int width = 0, height = 0;
+  int threads = 0;  // the config's, 0 resolved to every core
+  RunMetadata scene_meta;
+};
+
+// What run_optimize calls besides the run file's recorder.
+struct OptimizeHooks {
+  const std::atomic<bool>* interrupt = nullptr;  // the artist's stop, checked once per iteration
+  bool quiet = false;                            // no progress line
+  bool terminal = false;                         // the progress line may redraw itself
+  FILE* progress = stderr;
+  // Observers added to every layer's (the studio's live view and pause).
+  std::function<void(std::size_t layer, Observers&)> add_observers;
+  std::function<void(std::size_t layer, const OptimizeLayer&)> on_layer_begin;
+  std::function<void(std::size_t layer, const OptimizeLayer&, const RunSummary&, bool later_skipped)> on_layer_end;
+};
+
+struct OptimizeResult {
+  std::vector<RunSummary> summaries;  // one per layer that ran
+  bool interrupted = false;
+};
+
+// Throws InputError for bad input (naming the file and the field) before anything is written.
+PreparedOptimize prepare_optimize(OptimizeRequest request);
+OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks);
+
+// "builtin:..." as given; a path made absolute, so the run file records where it was.
+std::string absolute_spec(const std::string& spec);
+
+}  // namespace lp::jobs
