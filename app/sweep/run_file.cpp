@@ -9,6 +9,7 @@
 
 #include "framework/core/error.h"
 #include "framework/track/hdf5_recorder.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 
 namespace lp {
@@ -16,44 +17,9 @@ namespace lp {
 namespace fs = std::filesystem;
 using h5::check;
 using h5::Handle;
-
-namespace {
-
-Handle open_reader(const fs::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
-  h5::check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "set format bounds");
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
-  // A file written without the latest format (another program's, or an old one) refuses SWMR.
-  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  return Handle(check(f, "open the file"), H5Fclose);
-}
-
-bool has_attribute(hid_t object, const char* name) { return H5Aexists(object, name) > 0; }
-
-template <class T>
-T number_attribute(hid_t object, const char* name, hid_t mem_type, T fallback) {
-  if (!has_attribute(object, name)) return fallback;
-  Handle a(check(H5Aopen(object, name, H5P_DEFAULT), name), H5Aclose);
-  T v{};
-  h5::check_status(H5Aread(a, mem_type, &v), name);
-  return v;
-}
-
-template <class T>
-std::vector<T> read_vector(hid_t file, const char* name, hid_t mem_type) {
-  Handle d(check(H5Dopen2(file, name, H5P_DEFAULT), name), H5Dclose);
-  H5Drefresh(d);
-  Handle space(check(H5Dget_space(d), name), H5Sclose);
-  hsize_t dims[2] = {0, 0};
-  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
-  if (rank != 1) throw std::runtime_error(std::string(name) + " is not 1-D");
-  std::vector<T> v(dims[0]);
-  if (!v.empty()) h5::check_status(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
-  return v;
-}
-
-}  // namespace
+using h5::open_reader;
+using h5::number_attribute;
+using h5::read_vector;
 
 RunFileInfo read_run_file(const fs::path& path, double target_z) {
   RunFileInfo info;

@@ -1,0 +1,39 @@
+#pragma once
+// Reading run files that may still be written: an SWMR reader (falling back to a plain one for
+// files without the latest format) and whole 1-D datasets, refreshed first so a live file shows
+// its newest flushed rows. Failures throw std::runtime_error naming what was read.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "framework/track/hdf5_util.h"
+
+namespace lp::h5 {
+
+Handle open_reader(const std::filesystem::path& path);
+
+// An attribute's number, or `fallback` when the object has no such attribute.
+template <class T>
+T number_attribute(hid_t object, const char* name, hid_t mem_type, T fallback) {
+  if (H5Aexists(object, name) <= 0) return fallback;
+  Handle a(check(H5Aopen(object, name, H5P_DEFAULT), name), H5Aclose);
+  T v{};
+  check_status(H5Aread(a, mem_type, &v), name);
+  return v;
+}
+
+template <class T>
+std::vector<T> read_vector(hid_t file, const char* name, hid_t mem_type) {
+  Handle d(check(H5Dopen2(file, name, H5P_DEFAULT), name), H5Dclose);
+  H5Drefresh(d);
+  Handle space(check(H5Dget_space(d), name), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (rank != 1) throw std::runtime_error(std::string(name) + " is not 1-D");
+  std::vector<T> v(dims[0]);
+  if (!v.empty()) check_status(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
+  return v;
+}
+
+}  // namespace lp::h5
