@@ -147,4 +147,21 @@ void write_image(const fs::path& path, const Image& image) {
   out.commit();
 }
 
+std::string encode_png(const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
+      image.data.size() != image.pixel_count() * std::size_t(image.channels))
+    throw std::invalid_argument("encode_png: expected a non-empty image with 1, 3 or 4 channels");
+  auto writer = OIIO::ImageOutput::create("image.png");
+  if (!writer) throw std::runtime_error("encode_png: no PNG writer: " + detail::one_line(OIIO::geterror()));
+  const std::vector<float> pixels = clamped(image);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  OIIO::ImageSpec spec = output_spec(image, "png");
+  void* proxy = &memory;
+  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  if (!writer->open("image.png", spec) || !writer->write_image(OIIO::TypeFloat, pixels.data()) || !writer->close())
+    throw std::runtime_error("encode_png: " + detail::one_line(writer->geterror()));
+  return std::string(bytes.begin(), bytes.end());
+}
+
 }  // namespace lp
