@@ -10,6 +10,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # Single precision for the frame blur (framework/post/blur.cpp): half the memory traffic of double.
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+# The studio's HTTP server (app/studio): Debian builds cpp-httplib as a library; its pkg-config
+# flags say how (TLS, zlib, brotli), and the header must be compiled with the same.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)
 
 # Debian's OpenImageIO target names /usr/include/opencv4 even when OpenCV is not installed;

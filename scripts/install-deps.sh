@@ -7,10 +7,14 @@ packages=(
   # the libFuzzer tree (scripts/fuzz.sh)
   clang libclang-rt-14-dev
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
+  # the studio's HTTP server (app/studio)
+  libcpp-httplib-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
   python3-h5py python3-matplotlib python3-numpy python3-pytest
   # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
   blender
+  # the studio's browser test (tests/studio/): headless Chromium driven by Selenium
+  chromium chromium-driver python3-selenium
   # notebooks (scripts/notebooks.sh) and the Slurm job-array test (tests/python/test_slurm.py)
   jupyter-nbconvert python3-nbconvert python3-nbformat python3-ipykernel jupyter-notebook
   slurm-wlm munge

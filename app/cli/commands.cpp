@@ -10,6 +10,7 @@ const std::vector<Command>& commands() {
       {"score", "score a pattern against a guide image (z = mean absolute difference)", cmd_score},
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
       {"sweep", "run an experiment's grid of runs in parallel, resumably, with an HDF5 index (docs/sweeps.md)", cmd_sweep},
+      {"studio", "serve the studio page: set up, watch, pause and stop runs, preview animations, compare runs (docs/studio.md)", cmd_studio},
       {"demo", "optimize and animate the bundled guide, with its convergence plot (the README's main job)", cmd_demo},
   };
   return list;

@@ -24,5 +24,6 @@ int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
 int cmd_sweep(int argc, char** argv, int first);
 int cmd_demo(int argc, char** argv, int first);
+int cmd_studio(int argc, char** argv, int first);
 
 }  // namespace lp::cli

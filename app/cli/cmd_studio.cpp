@@ -1,0 +1,96 @@
+// lightplan studio: serves the studio page (app/studio) on this machine and prints its URL.
+// Ctrl-C stops every job the way it stops `lightplan optimize` (run files closed as "stopped"),
+// then the server.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/studio/server.h"
+#include "app/studio/studio.h"
+#include "framework/core/error.h"
+#include "framework/optimize/stop.h"
+
+extern char** environ;
+
+namespace lp::cli {
+
+namespace {
+
+// The desktop's browser, without a shell: the URL is passed as one argument.
+void open_browser(const std::string& url) {
+  pid_t pid = 0;
+  const char* argv[] = {"xdg-open", url.c_str(), nullptr};
+  if (posix_spawnp(&pid, "xdg-open", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) {
+    std::fprintf(stderr, "lightplan: warning: --open: no xdg-open program; open %s yourself\n", url.c_str());
+    return;
+  }
+  std::thread([pid] {
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }).detach();
+}
+
+}  // namespace
+
+int cmd_studio(int argc, char** argv, int first) {
+  Args args("studio", "lightplan studio [--workspace DIR] [--port N] [--host ADDR] [--open]",
+            "Serves the studio on this machine: a page to set up, run, pause and stop optimizations, preview and\n"
+            "render animations, and compare the workspace's runs. Every path it reads or writes is inside the\n"
+            "workspace. Everything the page does is a JSON HTTP API (docs/studio.md). Ctrl-C stops the jobs\n"
+            "(their run files closed as \"stopped\") and the server.");
+  args.option("workspace", "DIR", "the folder the studio reads and writes (and nothing outside it)", ".");
+  args.option("port", "N", "the port to listen on (0: any free one)", "8765");
+  args.option("host", "ADDR", "the address to listen on; anything but loopback is reachable from other machines",
+              "127.0.0.1");
+  args.option("max-running", "N", "jobs running at once", "2");
+  args.flag("open", "open the page in the desktop's browser");
+  if (!args.parse(argc, argv, first)) return 0;
+
+  const long long port = args.get_int("port", 8765);
+  if (port < 0 || port > 65535) fail_input("--port", std::to_string(port) + ": must be in [0, 65535]");
+  const long long running = args.get_int("max-running", 2);
+  if (running < 1 || running > 16) fail_input("--max-running", std::to_string(running) + ": must be in [1, 16]");
+  studio::StudioOptions so;
+  so.workspace = args.get("workspace", ".");
+  so.max_running = static_cast<int>(running);
+  studio::Studio studio(so);
+  studio::ServerOptions options;
+  options.host = args.get("host", "127.0.0.1");
+  options.port = static_cast<int>(port);
+  if (options.host != "127.0.0.1" && options.host != "::1" && options.host != "localhost")
+    std::fprintf(stderr,
+                 "lightplan: warning: --host %s: the studio is reachable from other machines, and it has no login\n",
+                 options.host.c_str());
+  studio::Server server(studio, options);
+  server.bind();
+
+  std::signal(SIGPIPE, SIG_IGN);  // a client that left is a failed write, not the end of the studio
+  stop_flag().store(false);
+  install_stop_signals();
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    while (!done.load() && !stop_flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (stop_flag().load()) {
+      std::fprintf(stderr, "lightplan: studio: stopping\n");
+      studio.stop_all();
+      server.stop();
+    }
+  });
+  std::printf("lightplan studio: %s (workspace %s)\n", server.url().c_str(), studio.workspace().root().c_str());
+  std::fflush(stdout);
+  if (args.flag_set("open")) open_browser(server.url());
+  server.run();
+  done.store(true);
+  watcher.join();
+  studio.stop_all();
+  return 0;
+}
+
+}  // namespace lp::cli

@@ -1,0 +1,209 @@
+// The workspace's files: listing, reading, uploads (checked by the CLI's loaders before they
+// appear), saved configs, and the guide as the optimizer sees it, with its z_LB.
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "app/studio/api_error.h"
+#include "app/studio/studio.h"
+#include "framework/core/error.h"
+#include "framework/core/output_file.h"
+#include "framework/image/guide.h"
+#include "framework/image/image_io.h"
+#include "framework/objective/lower_bound.h"
+#include "framework/optimize/config.h"
+#include "framework/shape/shape.h"
+#include "lightplan/build_info.h"
+#include "strategies/registry.h"
+
+namespace lp::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// What the page offers a file as, from its name.
+std::string kind_of(const fs::path& p) {
+  const std::string e = lower_extension(p);
+  if (e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".exr") return "image";
+  if (e == ".glb" || e == ".gltf") return "shape";
+  if (e == ".json") return p.string().ends_with(".pattern.json") ? "pattern" : "config";
+  if (e == ".h5") return p.filename() == "index.h5" ? "sweep" : p.filename() == "animation.h5" ? "animation" : "run";
+  if (e == ".mp4") return "video";
+  return "other";
+}
+
+std::string content_type_of(const fs::path& p) {
+  const std::string e = lower_extension(p);
+  if (e == ".png") return "image/png";
+  if (e == ".jpg" || e == ".jpeg") return "image/jpeg";
+  if (e == ".json" || e == ".gltf") return "application/json";
+  if (e == ".mp4") return "video/mp4";
+  return "application/octet-stream";
+}
+
+std::string read_bytes(const fs::path& p, std::size_t limit) {
+  std::error_code ec;
+  const auto size = fs::file_size(p, ec);
+  if (ec) refuse(404, "cannot read the file");
+  if (size > limit) refuse(413, "the file has " + std::to_string(size) + " bytes: the limit is " + std::to_string(limit));
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::atomic<int> g_upload_serial{0};
+
+}  // namespace
+
+ApiResponse Studio::info(const ApiRequest&) {
+  return json_response({{"version", build::version},
+                        {"commit", build::git_commit},
+                        {"workspace", workspace_.root().string()},
+                        {"max_body", options_.max_body},
+                        {"max_upload", options_.max_upload},
+                        {"max_running", options_.max_running},
+                        {"strategies", strategy_names()}});
+}
+
+ApiResponse Studio::files(const ApiRequest& r) {
+  const std::string want = param(r, "kind", "");
+  Json list = Json::array();
+  std::error_code ec;
+  // Symlinks are listed as what they are but never followed out: the walk does not enter them.
+  auto it = fs::recursive_directory_iterator(workspace_.root(), fs::directory_options::skip_permission_denied, ec);
+  std::size_t seen = 0;
+  for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (++seen > 20000) break;
+    const fs::path rel = it->path().lexically_relative(workspace_.root());
+    if (rel.begin()->string().starts_with(".")) {  // .studio scratch, dot folders
+      if (it->is_directory(ec)) it.disable_recursion_pending();
+      continue;
+    }
+    if (it.depth() >= 5) it.disable_recursion_pending();
+    if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
+    const std::string kind = kind_of(rel);
+    if (!want.empty() && kind != want) continue;
+    list.push_back({{"path", rel.generic_string()}, {"kind", kind}, {"bytes", it->file_size(ec)}});
+    if (list.size() >= 5000) break;
+  }
+  std::sort(list.begin(), list.end(), [](const Json& a, const Json& b) { return a["path"] < b["path"]; });
+  return json_response({{"files", list}});
+}
+
+ApiResponse Studio::file(const ApiRequest& r) {
+  const fs::path p = workspace_.existing(required(r, "path"));
+  ApiResponse out;
+  out.body = read_bytes(p, std::size_t{256} << 20);
+  out.content_type = content_type_of(p);
+  return out;
+}
+
+ApiResponse Studio::upload(const ApiRequest& r) {
+  const std::string rel = required(r, "path");
+  if (r.body.size() > options_.max_upload)
+    refuse(413, "upload of " + std::to_string(r.body.size()) + " bytes: the limit is " + std::to_string(options_.max_upload));
+  const fs::path target = workspace_.output(rel, true);
+  const bool overwrite = param(r, "overwrite", "0") == "1";
+  std::error_code ec;
+  if (fs::exists(target, ec) && !overwrite) refuse(409, rel + ": already exists (upload with overwrite=1 to replace it)");
+  const std::string kind = kind_of(target);
+  Json result = {{"path", rel}, {"kind", kind}, {"bytes", r.body.size()}};
+  if (kind == "image") {
+    const Image g = decode_guide(r.body, rel);
+    result["width"] = g.width;
+    result["height"] = g.height;
+    result["z_lb"] = z_lower_bound(g);
+    write_file_atomic(target, r.body);
+  } else if (kind == "config" || kind == "pattern") {
+    if (!parse_json_text(r.body, rel).is_object()) refuse(400, rel + ": expected a JSON object");
+    write_file_atomic(target, r.body);
+  } else if (kind == "shape") {
+    // The loader reads a file: the upload waits in a scratch folder of its own until it loads.
+    const fs::path scratch = workspace_.root() / ".studio" /
+                             ("upload-" + std::to_string(::getpid()) + "-" + std::to_string(g_upload_serial++));
+    fs::create_directories(scratch, ec);
+    if (ec) fail_output(".studio", ec.message());
+    const fs::path staged = scratch / target.filename();
+    struct Cleanup {
+      fs::path dir;
+      ~Cleanup() {
+        std::error_code e;
+        fs::remove_all(dir, e);
+      }
+    } cleanup{scratch};
+    write_file_atomic(staged, r.body);
+    try {
+      const ShapePtr shape = load_shape(staged.string());
+      result["warnings"] = shape->warnings;
+    } catch (const InputError& e) {
+      std::string m = e.what();
+      for (std::size_t at; (at = m.find(staged.string())) != std::string::npos;) m.replace(at, staged.string().size(), rel);
+      refuse(400, m);
+    }
+    fs::rename(staged, target, ec);
+    if (ec) fail_output(rel, ec.message());
+  } else {
+    refuse(415, rel + ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf) or configs (.json)");
+  }
+  return json_response(result, 201);
+}
+
+ApiResponse Studio::save_config(const ApiRequest& r) {
+  const Json body = body_json(r);
+  if (!body.contains("path") || !body["path"].is_string()) refuse(400, "/path: expected the config's file name");
+  if (!body.contains("config") || !body["config"].is_object()) refuse(400, "/config: expected the config object");
+  const std::string rel = body["path"];
+  if (lower_extension(rel) != ".json") refuse(400, rel + ": a config's name ends in .json");
+  const fs::path target = workspace_.output(rel, true);
+  write_file_atomic(target, body["config"].dump(2) + "\n");
+  return json_response({{"path", rel}}, 201);
+}
+
+ApiResponse Studio::guide(const ApiRequest& r, bool png) {
+  // The query is the config's guide block, read by the optimizer's own reader.
+  Json block = {{"path", required(r, "path")}};
+  for (const char* key : {"channel", "aspect"})
+    if (r.params.count(key)) block[key] = param(r, key);
+  if (r.params.count("invert")) block["invert"] = param(r, "invert") == "true" || param(r, "invert") == "1";
+  const fs::path real = workspace_.existing(block["path"]);
+  fs::path path;
+  GuideOptions options;
+  read_guide_block(block, "guide", workspace_.root(), path, options);
+  const ImageSize native = probe_image_size(real, options.max_side);
+  int width = 0, height = 0;
+  const std::string size = param(r, "size", "");
+  if (size.empty()) {
+    default_render_size(native.width, native.height, 512, width, height);
+  } else {
+    char tail = 0;
+    if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width < 1 || height < 1 || width > 4096 ||
+        height > 4096)
+      refuse(400, "size '" + size + "': expected WxH with both in [1, 4096]");
+  }
+  const Image g = load_guide(real, width, height, options);
+  if (png) {
+    ApiResponse out;
+    out.body = encode_png(g);
+    out.content_type = "image/png";
+    return out;
+  }
+  return json_response({{"path", block["path"]},
+                        {"width", width},
+                        {"height", height},
+                        {"native_width", native.width},
+                        {"native_height", native.height},
+                        {"z_lb", z_lower_bound(g)}});
+}
+
+}  // namespace lp::studio

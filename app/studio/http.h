@@ -1,0 +1,5 @@
+#pragma once
+// The one include of cpp-httplib. Debian builds it as a library (libcpp-httplib.so) with TLS,
+// zlib and brotli: the pkg-config flags (CMake target PkgConfig::HTTPLIB) must match it, and
+// its sends are made without MSG_NOSIGNAL, so the studio ignores SIGPIPE (app/cli/cmd_studio.cpp).
+#include <httplib.h>

@@ -1,0 +1,187 @@
+#include "app/studio/server.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <set>
+
+#include "app/studio/assets.h"
+#include "app/studio/http.h"
+#include "framework/core/error.h"
+
+namespace lp::studio {
+
+struct Server::Impl {
+  httplib::Server http;
+  std::set<std::string> hosts;  // accepted Host values; origins are "http://" + one of them
+  std::mutex mutex;
+  std::condition_variable wake;  // stop() wakes every event stream
+  bool stopping = false;
+};
+
+namespace {
+
+void send_json(httplib::Response& res, int status, const std::string& body) {
+  res.status = status;
+  res.set_content(body, "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, status, Json{{"error", message}}.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+// The state an event stream last sent, to send only what changed.
+struct StreamState {
+  std::int64_t iteration = -2;
+  std::int32_t layer = 0;
+  std::string key;
+  std::chrono::steady_clock::time_point last_send = std::chrono::steady_clock::now();
+  bool ended = false;
+};
+
+}  // namespace
+
+Server::Server(Studio& studio, ServerOptions options)
+    : studio_(studio), options_(std::move(options)), impl_(std::make_unique<Impl>()) {}
+
+Server::~Server() { stop(); }
+
+std::string Server::url() const {
+  const std::string host = options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host;
+  return "http://" + host + ":" + std::to_string(port_) + "/";
+}
+
+int Server::bind() {
+  httplib::Server& http = impl_->http;
+  const int threads = options_.threads;
+  http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  http.set_payload_max_length(std::max(studio_.options().max_body, studio_.options().max_upload));
+  http.set_read_timeout(5, 0);
+  http.set_write_timeout(5, 0);
+  http.set_keep_alive_max_count(100);
+  http.set_tcp_nodelay(true);
+
+  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // DNS rebinding: a page from elsewhere that resolved its name to 127.0.0.1 sends its own Host.
+    const std::string host = req.get_header_value("Host");
+    if (!impl_->hosts.count(host)) {
+      send_error(res, host.empty() ? 400 : 403,
+                 host.empty() ? "missing Host header" : "Host '" + host + "' is not this studio's (open " + url() + ")");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.has_header("Origin")) {
+      const std::string origin = req.get_header_value("Origin");
+      if (origin.rfind("http://", 0) != 0 || !impl_->hosts.count(origin.substr(7))) {
+        send_error(res, 403, "cross-site request from '" + origin + "' refused");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.body.empty())
+      send_error(res, res.status, res.status == 413 ? "request body too large" : "bad request (HTTP " + std::to_string(res.status) + ")");
+  });
+  http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    send_error(res, 500, "internal error");
+  });
+
+  auto serve_asset = [](const std::string& name, httplib::Response& res) {
+    const Asset* a = find_asset(name);
+    if (!a) return send_error(res, 404, name + ": no such file");
+    res.set_content(std::string(a->bytes), std::string(a->content_type).c_str());
+    res.set_header("Cache-Control", "no-cache");
+  };
+  http.Get("/", [serve_asset](const httplib::Request&, httplib::Response& res) { serve_asset("index.html", res); });
+  http.Get(R"(/static/([A-Za-z0-9_.-]+))",
+           [serve_asset](const httplib::Request& req, httplib::Response& res) { serve_asset(req.matches[1], res); });
+
+  http.Get(R"(/api/jobs/([0-9]{1,9})/events)", [this](const httplib::Request& req, httplib::Response& res) {
+    std::shared_ptr<Job> job = studio_.job(req.matches[1]);
+    if (!job) return send_error(res, 404, "no job '" + std::string(req.matches[1]) + "'");
+    if (streams_.fetch_add(1) >= options_.max_streams) {
+      streams_.fetch_sub(1);
+      return send_error(res, 429, std::to_string(options_.max_streams) + " event streams are open: close one");
+    }
+    res.set_header("Cache-Control", "no-store");
+    auto state = std::make_shared<StreamState>();
+    const auto interval = std::chrono::duration<double>(options_.event_interval_s);
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [this, job, state, interval](std::size_t, httplib::DataSink& sink) {
+          if (state->ended) {
+            sink.done();
+            return true;
+          }
+          {
+            std::unique_lock lock(impl_->mutex);
+            impl_->wake.wait_for(lock, interval, [&] { return impl_->stopping; });
+            if (impl_->stopping) return false;
+          }
+          Json s = studio_.job_state(*job, state->iteration, state->layer);
+          const std::string key = s["state"].get<std::string>() + (s["paused"].get<bool>() ? "p" : "") + "/" +
+                                  s["layer"].dump() + "/" + s["iteration"].dump() + "/" + s["reference_version"].dump() +
+                                  "/" + s["frames_done"].dump();
+          const auto now = std::chrono::steady_clock::now();
+          if (key == state->key) {
+            if (now - state->last_send < std::chrono::seconds(2)) return true;
+            state->last_send = now;
+            return sink.write(": ping\n\n", 9);  // finds a client that left
+          }
+          state->key = key;
+          state->last_send = now;
+          state->iteration = s["iteration"].get<std::int64_t>();
+          state->layer = s["layer"].get<std::int32_t>();
+          const std::string event = "event: state\ndata: " + s.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
+          if (!sink.write(event.data(), event.size())) return false;
+          state->ended = s["state"] != "running";
+          return true;
+        },
+        [this](bool) { streams_.fetch_sub(1); });
+  });
+
+  // The server's own state, for the load test: open event streams.
+  http.Get("/api/server", [this](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, Json{{"streams", streams_.load()}, {"max_streams", options_.max_streams}}.dump());
+  });
+
+  auto api = [this](const httplib::Request& req, httplib::Response& res) {
+    ApiRequest a;
+    a.method = req.method;
+    a.path = req.path;
+    a.params.insert(req.params.begin(), req.params.end());
+    a.body = req.body;
+    const ApiResponse out = studio_.handle(a);
+    res.status = out.status;
+    res.set_content(out.body, out.content_type.c_str());
+    res.set_header("Cache-Control", "no-store");
+  };
+  http.Get(R"(/api/.*)", api);
+  http.Post(R"(/api/.*)", api);
+
+  if (options_.port == 0) {
+    port_ = http.bind_to_any_port(options_.host);
+    if (port_ <= 0) fail_input("--host", options_.host + ": cannot listen there");
+  } else {
+    if (!http.bind_to_port(options_.host, options_.port))
+      fail_input("--port", std::to_string(options_.port) + ": cannot listen on " + options_.host + " (in use?)");
+    port_ = options_.port;
+  }
+  const std::string p = ":" + std::to_string(port_);
+  const std::string h = options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host;
+  impl_->hosts = {h + p, "localhost" + p, "127.0.0.1" + p, "[::1]" + p};
+  return port_;
+}
+
+void Server::run() { impl_->http.listen_after_bind(); }
+
+void Server::stop() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  impl_->wake.notify_all();
+  impl_->http.stop();
+}
+
+}  // namespace lp::studio

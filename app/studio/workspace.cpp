@@ -1,0 +1,96 @@
+#include "app/studio/workspace.h"
+
+#include "app/studio/api_error.h"
+#include "framework/core/error.h"
+
+namespace lp::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool inside(const fs::path& root, const fs::path& p) {
+  auto r = root.begin(), q = p.begin();
+  for (; r != root.end(); ++r, ++q)
+    if (q == p.end() || *r != *q) return false;
+  return true;
+}
+
+}  // namespace
+
+Workspace::Workspace(const fs::path& root) {
+  std::error_code ec;
+  root_ = fs::canonical(root, ec);
+  if (ec || !fs::is_directory(root_)) fail_input(root.string(), "the workspace must be an existing folder");
+}
+
+fs::path Workspace::checked(const std::string& relative) const {
+  if (relative.empty()) refuse(400, "empty path");
+  if (relative.size() > 1024) refuse(400, "path longer than 1024 characters");
+  if (relative.find('\0') != std::string::npos) refuse(400, "path with a NUL character");
+  if (relative.front() == '/' || relative.front() == '\\') refuse(403, relative + ": absolute paths are refused");
+  const fs::path p(relative);
+  for (const auto& part : p)
+    if (part == "..") refuse(403, relative + ": '..' is refused (paths stay in the workspace)");
+  return root_ / p.lexically_normal();
+}
+
+fs::path Workspace::existing(const std::string& relative, bool folder) const {
+  const fs::path p = checked(relative);
+  std::error_code ec;
+  const fs::path real = fs::canonical(p, ec);
+  if (ec) refuse(404, relative + ": no such file in the workspace");
+  if (!inside(root_, real)) refuse(403, relative + ": leads out of the workspace");
+  if (folder ? !fs::is_directory(real, ec) : !fs::is_regular_file(real, ec))
+    refuse(400, relative + (folder ? ": not a folder" : ": not a file"));
+  return real;
+}
+
+fs::path Workspace::output(const std::string& relative, bool make_folders) const {
+  fs::path p = checked(relative);
+  if (p.filename().empty() || p == root_) refuse(400, relative + ": expected a file name");
+  std::error_code ec;
+  fs::path parent = p.parent_path();
+  // Folders are made one at a time, each checked, so a symlinked folder cannot lead the rest out.
+  if (make_folders) {
+    fs::path at = root_;
+    for (const auto& part : parent.lexically_relative(root_)) {
+      if (part == ".") continue;
+      at /= part;
+      if (!fs::exists(fs::symlink_status(at, ec))) fs::create_directory(at, ec);
+      const fs::path real = fs::canonical(at, ec);
+      if (ec || !inside(root_, real) || !fs::is_directory(real)) refuse(403, relative + ": leads out of the workspace");
+    }
+  }
+  const fs::path real_parent = fs::canonical(parent, ec);
+  if (ec) refuse(404, relative + ": its folder does not exist in the workspace");
+  if (!inside(root_, real_parent)) refuse(403, relative + ": leads out of the workspace");
+  const fs::path out = real_parent / p.filename();
+  if (fs::is_symlink(fs::symlink_status(out, ec))) refuse(403, relative + ": is a symlink (refused as an output)");
+  if (fs::is_directory(out, ec)) refuse(400, relative + ": is a folder, expected a file name");
+  return out;
+}
+
+fs::path Workspace::output_folder(const std::string& relative) const {
+  // The checks of a file inside it, which make and check every level of the folder.
+  return output(relative + "/.folder", true).parent_path();
+}
+
+bool Workspace::contains(const fs::path& absolute) const {
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(absolute, ec);
+  return !ec && inside(root_, real);
+}
+
+std::string Workspace::relative(const fs::path& absolute) const {
+  return absolute.lexically_relative(root_).generic_string();
+}
+
+std::string Workspace::strip(const std::string& message) const {
+  std::string s = message;
+  const std::string prefix = root_.string() + "/";
+  for (std::size_t at; (at = s.find(prefix)) != std::string::npos;) s.erase(at, prefix.size());
+  return s;
+}
+
+}  // namespace lp::studio

@@ -1,0 +1,35 @@
+#pragma once
+// The studio's folder: every path the API takes is relative to it and must stay inside it.
+// A path is refused (ApiError 400/403/404) when it is empty, absolute, has a ".." component or a
+// NUL, or when its real path (symlinks resolved) leaves the workspace's real path; an output
+// path's folder must exist inside the workspace and the name itself must not be a symlink.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace lp::studio {
+
+class Workspace {
+ public:
+  explicit Workspace(const std::filesystem::path& root);  // must be an existing folder
+
+  const std::filesystem::path& root() const { return root_; }
+  // An existing file (or folder, with `folder`) inside the workspace.
+  std::filesystem::path existing(const std::string& relative, bool folder = false) const;
+  // A file to write: its folder must exist (created if `make_folders`) inside the workspace.
+  std::filesystem::path output(const std::string& relative, bool make_folders = false) const;
+  // An output folder, made (each level checked) if missing.
+  std::filesystem::path output_folder(const std::string& relative) const;
+  // Whether an absolute path (a config's resolved guide or shape) lies inside the workspace.
+  bool contains(const std::filesystem::path& absolute) const;
+  // `absolute` as the page names it, relative to the root.
+  std::string relative(const std::filesystem::path& absolute) const;
+  // The message with the root's prefix taken out of the paths it names.
+  std::string strip(const std::string& message) const;
+
+ private:
+  std::filesystem::path checked(const std::string& relative) const;  // lexical checks only
+  std::filesystem::path root_;  // canonical
+};
+
+}  // namespace lp::studio
