@@ -38,6 +38,7 @@ lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fu
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)
+lightplan_fuzz_target(studio     DICT studio.dict DEFINES LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Seed generator for fuzz/make_corpus.py (images through OpenImageIO, glTF through the tests'
 # builder). A normal program: no libFuzzer main.

@@ -16,3 +16,12 @@ gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
 add_test(NAME layers.no_upward_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+
+# The studio in a real browser (Debian's headless Chromium and Selenium) and under load on
+# loopback (tests/studio/). Each runs alone: the load test times the API, and both start servers.
+foreach(_t IN ITEMS browser load)
+  add_test(NAME studio.${_t}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/studio/${_t}_test.py
+                   ${CMAKE_BINARY_DIR}/studio-${_t} $<TARGET_FILE:lightplan>)
+  set_tests_properties(studio.${_t} PROPERTIES RUN_SERIAL TRUE LABELS "studio;slow" TIMEOUT 300)
+endforeach()

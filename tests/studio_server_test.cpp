@@ -1,0 +1,164 @@
+// The studio's HTTP server on loopback (app/studio/server.h): foreign Host and Origin refused,
+// oversized and truncated requests answered with a JSON 4xx, URL-encoded escapes decoded before
+// the workspace refuses them, event streams sent and released when the client leaves.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "app/studio/http.h"
+#include "app/studio/server.h"
+#include "app/studio/studio.h"
+#include "support/test_support.h"
+
+namespace lp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Running {
+  test::TempDir dir;
+  std::unique_ptr<studio::Studio> studio;
+  std::unique_ptr<studio::Server> server;
+  std::thread thread;
+  int port = 0;
+
+  Running() {
+    std::signal(SIGPIPE, SIG_IGN);  // as cmd_studio does
+    fs::create_directories(dir / "ws/guides");
+    fs::create_directories(dir / "outside");
+    test::write_text(dir / "outside/secret.txt", "secret");
+    fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "ws/guides/strokes.png");
+    studio::StudioOptions o;
+    o.workspace = dir / "ws";
+    o.max_body = 4096;
+    o.max_upload = 1 << 20;
+    studio = std::make_unique<studio::Studio>(o);
+    studio::ServerOptions so;
+    so.port = 0;
+    so.threads = 8;
+    server = std::make_unique<studio::Server>(*studio, so);
+    port = server->bind();
+    thread = std::thread([this] { server->run(); });
+  }
+  ~Running() {
+    server->stop();
+    thread.join();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10, 0);
+    return c;
+  }
+  // A raw request, for what a client library would not send; returns the whole answer.
+  std::string raw(const std::string& request, bool half_close = true) const {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    EXPECT_EQ(::send(s, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
+    if (half_close) ::shutdown(s, SHUT_WR);
+    std::string out;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+    ::close(s);
+    return out;
+  }
+  std::string host() const { return "127.0.0.1:" + std::to_string(port); }
+};
+
+int status_of(const std::string& answer) { return answer.size() > 12 ? std::atoi(answer.c_str() + 9) : -1; }
+
+TEST(StudioServer, ForeignHostAndOriginAreRefused) {
+  Running r;
+  auto c = r.client();
+  auto ok = c.Get("/api/info");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  EXPECT_EQ(c.Get("/api/info", {{"Origin", "http://" + r.host()}})->status, 200);
+  // DNS rebinding: the attacker's name resolved to 127.0.0.1, so Host is theirs.
+  auto rebound = c.Get("/api/info", {{"Host", "evil.example:" + std::to_string(r.port)}});
+  EXPECT_EQ(rebound->status, 403);
+  EXPECT_NE(rebound->body.find("\"error\""), std::string::npos);
+  auto cross = c.Post("/api/config/save", {{"Origin", "http://evil.example"}}, "{\"path\":\"a.json\",\"config\":{}}",
+                      "application/json");
+  EXPECT_EQ(cross->status, 403);
+  EXPECT_FALSE(fs::exists(r.dir / "ws/a.json"));
+  EXPECT_EQ(status_of(r.raw("GET /api/info HTTP/1.0\r\n\r\n")), 400);  // no Host at all
+}
+
+TEST(StudioServer, MalformedRequestsGetJson4xx) {
+  Running r;
+  auto c = r.client();
+  auto escape = c.Get("/api/file?path=%2e%2e/outside/secret.txt");
+  EXPECT_EQ(escape->status, 403);
+  EXPECT_EQ(escape->body.find("secret\""), std::string::npos);
+  EXPECT_EQ(c.Get("/api/file?path=%2e%2e%2foutside%2fsecret.txt")->status, 403);
+  auto big = c.Post("/api/config/check", std::string(5000, ' '), "application/json");
+  EXPECT_EQ(big->status, 413);
+  EXPECT_NE(big->body.find("\"error\""), std::string::npos);
+  auto huge = c.Post("/api/upload?path=a.png", std::string((1 << 20) + 10, 'x'), "application/octet-stream");
+  EXPECT_EQ(huge->status, 413);
+  EXPECT_EQ(c.Get("/nothing")->status, 404);
+  EXPECT_EQ(c.Delete("/api/info")->status / 100, 4);
+  // A body shorter than its Content-Length: the read times out and nothing is written.
+  const std::string cut = r.raw("POST /api/upload?path=cut.png HTTP/1.1\r\nHost: " + r.host() +
+                                "\r\nContent-Length: 100000\r\n\r\n\x89PNG\r\n", true);
+  EXPECT_EQ(status_of(cut) / 100, 4) << cut;
+  EXPECT_FALSE(fs::exists(r.dir / "ws/cut.png"));
+  const std::string garbage = r.raw("\x01\x02 nonsense\r\n\r\n");
+  EXPECT_EQ(status_of(garbage) / 100, 4) << garbage;
+  EXPECT_EQ(c.Get("/")->status, 200);
+  EXPECT_EQ(c.Get("/static/studio.js")->status, 200);
+  EXPECT_EQ(c.Get("/static/../CMakeLists.txt")->status / 100, 4);
+}
+
+TEST(StudioServer, EventStreamsAreSentAndReleased) {
+  Running r;
+  const Json config = {{"guide", "guides/strokes.png"}, {"size", {96, 72}}, {"threads", 1},
+                       {"stop", {{"max_seconds", 0}, {"max_iterations", 0}}}, {"track", {{"preview", false}}}};
+  auto c = r.client();
+  auto started = c.Post("/api/optimize", Json{{"config", config}, {"output", "runs/a.h5"}}.dump(), "application/json");
+  ASSERT_EQ(started->status, 201) << started->body;
+  const std::string id = Json::parse(started->body)["id"];
+  // Clients that leave mid-stream, abruptly.
+  for (int k = 0; k < 5; ++k) {
+    std::thread([&] {
+      const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_port = htons(static_cast<std::uint16_t>(r.port));
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      ASSERT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+      const std::string req = "GET /api/jobs/" + id + "/events HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n";
+      ::send(s, req.data(), req.size(), MSG_NOSIGNAL);
+      char buf[512];
+      EXPECT_GT(::recv(s, buf, sizeof buf, 0), 0);
+      ::close(s);
+    }).join();
+  }
+  int events = 0;
+  auto stream = r.client();
+  stream.Get(("/api/jobs/" + id + "/events").c_str(), [&](const char* data, std::size_t n) {
+    const std::string chunk(data, n);
+    for (std::size_t at = 0; (at = chunk.find("event: state", at)) != std::string::npos; ++at) ++events;
+    return events < 5;
+  });
+  EXPECT_GE(events, 5);
+  c.Post(("/api/jobs/" + id + "/stop").c_str(), "", "application/json");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (r.server->open_streams() > 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(r.server->open_streams(), 0);
+  EXPECT_EQ(c.Get("/api/jobs/999/events")->status, 404);
+}
+
+}  // namespace
+}  // namespace lp
