@@ -1,9 +1,10 @@
 find_package(benchmark REQUIRED)
-# One Google Benchmark program per benchmarks/bench_*.cpp.
+# One Google Benchmark program per benchmarks/bench_*.cpp (lightplan_app: bench_studio runs the studio).
 file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(_src IN LISTS _bench_sources)
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/workloads.cpp)
-  target_link_libraries(${_name} PRIVATE lightplan_strategies lightplan_framework benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(${_name} PRIVATE lightplan_app benchmark::benchmark benchmark::benchmark_main)
   target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${_name} PRIVATE LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
