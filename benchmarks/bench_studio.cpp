@@ -10,10 +10,11 @@
 #include <filesystem>
 #include <thread>
 
-#include "app/studio/http.h"
 #include "app/studio/server.h"
 #include "app/studio/studio.h"
 #include "framework/core/json_reader.h"
+// last: see http.h
+#include "app/studio/http.h"
 
 namespace {
 

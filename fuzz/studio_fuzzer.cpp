@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <httplib.h>
-
 #include "app/jobs/optimize_job.h"
 #include "app/studio/studio.h"
 #include "fuzz/fuzz_common.h"
+// last: see app/studio/http.h
+#include "app/studio/http.h"
 
 namespace {
 
@@ -26,7 +26,9 @@ lp::studio::Studio& studio() {
     const lp::Json config = {{"guide", "guides/strokes.png"}, {"size", {32, 24}}, {"threads", 1},
                              {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}}, {"track", {{"preview", false}}}};
     lp::jobs::PreparedOptimize job = lp::jobs::prepare_optimize({config, ws / "config", ws / "run.h5", true});
-    lp::jobs::run_optimize(job, lp::jobs::OptimizeHooks{});
+    lp::jobs::OptimizeHooks quiet;
+    quiet.quiet = true;
+    lp::jobs::run_optimize(job, quiet);
     lp::studio::StudioOptions o;
     o.workspace = ws;
     o.max_running = 0;

@@ -11,10 +11,11 @@
 #include <csignal>
 #include <thread>
 
-#include "app/studio/http.h"
 #include "app/studio/server.h"
 #include "app/studio/studio.h"
 #include "support/test_support.h"
+// last: see http.h
+#include "app/studio/http.h"
 
 namespace lp {
 namespace {
@@ -108,9 +109,10 @@ TEST(StudioServer, MalformedRequestsGetJson4xx) {
   EXPECT_EQ(huge->status, 413);
   EXPECT_EQ(c.Get("/nothing")->status, 404);
   EXPECT_EQ(c.Delete("/api/info")->status / 100, 4);
-  // A body shorter than its Content-Length: the read times out and nothing is written.
+  // A body shorter than its Content-Length from a client that stays: the read times out (5 s)
+  // with a 400, and nothing is written.
   const std::string cut = r.raw("POST /api/upload?path=cut.png HTTP/1.1\r\nHost: " + r.host() +
-                                "\r\nContent-Length: 100000\r\n\r\n\x89PNG\r\n", true);
+                                "\r\nConnection: close\r\nContent-Length: 100000\r\n\r\n\x89PNG\r\n", false);
   EXPECT_EQ(status_of(cut) / 100, 4) << cut;
   EXPECT_FALSE(fs::exists(r.dir / "ws/cut.png"));
   const std::string garbage = r.raw("\x01\x02 nonsense\r\n\r\n");

@@ -53,7 +53,7 @@ TEST(Studio, PathsThatLeaveTheWorkspaceAreRefused) {
   Fixture f;
   fs::create_symlink(f.outside / "secret.json", f.ws / "link.json");
   fs::create_symlink(f.outside, f.ws / "linkdir");
-  for (const std::string p : {"../outside/secret.json", "guides/../../outside/secret.json", (f.outside / "secret.json").string(),
+  for (const std::string& p : std::vector<std::string>{"../outside/secret.json", "guides/../../outside/secret.json", (f.outside / "secret.json").string(),
                               "link.json", "linkdir/secret.json"}) {
     const ApiResponse r = f.get("/api/file", {{"path", p}});
     EXPECT_EQ(r.status, 403) << p << ": " << r.body;
@@ -62,7 +62,7 @@ TEST(Studio, PathsThatLeaveTheWorkspaceAreRefused) {
   EXPECT_EQ(f.get("/api/file", {{"path", "nothing.json"}}).status, 404);
   EXPECT_EQ(f.get("/api/file", {{"path", std::string("a\0b", 3)}}).status, 400);
   // Uploads and saved configs through the same escapes write nothing outside.
-  for (const std::string p : {"../outside/evil.json", (f.outside / "evil.json").string(), "linkdir/evil.json", "link.json"}) {
+  for (const std::string& p : std::vector<std::string>{"../outside/evil.json", (f.outside / "evil.json").string(), "linkdir/evil.json", "link.json"}) {
     EXPECT_EQ(f.post("/api/upload", "{}", {{"path", p}, {"overwrite", "1"}}).status, 403) << p;
     EXPECT_EQ(f.post("/api/config/save", Json{{"path", p}, {"config", Json::object()}}.dump()).status, 403) << p;
   }
@@ -140,6 +140,12 @@ TEST(Studio, ConfigErrorsAreTheReadersLineWithTheirPointer) {
   EXPECT_LT(lb, 0.5);
 }
 
+jobs::OptimizeHooks quiet_hooks() {
+  jobs::OptimizeHooks h;
+  h.quiet = true;
+  return h;
+}
+
 std::vector<double> z_curve(const fs::path& run) {
   h5::Handle file = h5::open_reader(run);
   return h5::read_vector<double>(file, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
@@ -164,7 +170,7 @@ TEST(Studio, PauseHoldsTheSearchExactly) {
   // The unwatched run: the CLI's own job, no studio observer.
   {
     jobs::PreparedOptimize job = jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "plain.h5", false});
-    jobs::run_optimize(job, jobs::OptimizeHooks{});
+    jobs::run_optimize(job, quiet_hooks());
   }
   const ApiResponse started = f.post("/api/optimize", Json{{"config", kRunConfig}, {"output", "runs/paused.h5"}}.dump());
   ASSERT_EQ(started.status, 201) << started.body;
@@ -223,7 +229,7 @@ TEST(Studio, PreviewRendersFramesInMemoryAndWritesNothing) {
   Fixture f;
   {
     jobs::PreparedOptimize job = jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "run.h5", false});
-    jobs::run_optimize(job, jobs::OptimizeHooks{});
+    jobs::run_optimize(job, quiet_hooks());
   }
   const auto before = test::count_files(f.ws);
   const ApiResponse started = f.post("/api/preview", Json{{"run", "run.h5"}, {"config", kRunConfig}, {"frames", 12}}.dump());

@@ -91,9 +91,15 @@ Json Studio::job_state(const Job& j, std::int64_t since, std::int32_t since_laye
             {"frames_total", j.frames_total},
             {"fps", j.fps}};
   if (since != kNoRows) {
+    // At most kMaxRowsSent rows, evenly thinned: a page that joins a long run gets its shape, not
+    // megabytes (the run file has every row).
+    auto after = [&](const CurvePoint& p) { return p.layer > since_layer || (p.layer == since_layer && p.iteration > since); };
+    const auto first = std::find_if(j.curve.begin(), j.curve.end(), after);
+    const std::size_t count = static_cast<std::size_t>(j.curve.end() - first);
+    const std::size_t step = (count + kMaxRowsSent - 1) / kMaxRowsSent;
     Json points = Json::array();
-    for (const CurvePoint& p : j.curve)
-      if (p.layer > since_layer || (p.layer == since_layer && p.iteration > since)) points.push_back(point_json(p));
+    for (std::size_t i = 0; i < count; i += std::max<std::size_t>(step, 1)) points.push_back(point_json(first[i]));
+    if (step > 1 && (count - 1) % step != 0) points.push_back(point_json(j.curve.back()));
     // The newest row, when thinning left it out.
     if (!j.curve.empty() && j.last.iteration != j.curve.back().iteration &&
         (j.last.layer > since_layer || (j.last.layer == since_layer && j.last.iteration > since)))

@@ -72,8 +72,11 @@ int layer_param(const std::string& text) {
 }  // namespace
 
 double Studio::run_z_lb(const fs::path& path, hid_t group) const {
-  // z_LB of the guide the run was optimized against, at its size, as the config reads it.
+  // z_LB of the guide the run was optimized against, at its size, as the config reads it; the
+  // run's own z_lower_bound attribute where it has one (docs/run-file-format.md).
   try {
+    const double recorded = h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
+    if (std::isfinite(recorded)) return recorded;
     // The guide's own path (absolute, as the run recorded it) read with its config's options.
     const Json doc = Json::parse(attribute_or(group, "config", "{}"));
     fs::path guide = attribute_or(group, "guide_path");

@@ -24,7 +24,7 @@ void LiveObserver::begin(const RunInfo& info, const Pattern& initial) {
   p.z_reference = p.z_min = p.z_max = info.z_initial;
   p.instances = static_cast<std::int32_t>(info.instances_initial);
   p.layer = layer_;
-  job_.last = p;
+  add(p);
   job_.reference = initial;
   ++job_.reference_version;
 }

@@ -167,7 +167,8 @@ int Server::bind() {
       fail_input("--port", std::to_string(options_.port) + ": cannot listen on " + options_.host + " (in use?)");
     port_ = options_.port;
   }
-  const std::string p = ":" + std::to_string(port_);
+  std::string p = ":";  // appended, not ":" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  p += std::to_string(port_);
   const std::string h = options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host;
   impl_->hosts = {h + p, "localhost" + p, "127.0.0.1" + p, "[::1]" + p};
   return port_;

@@ -53,7 +53,8 @@ class Studio {
   const Workspace& workspace() const { return workspace_; }
   std::shared_ptr<Job> job(const std::string& id) const;  // nullptr if unknown
   // The job's state; with `since`, the curve rows after iteration `since` of layer `since_layer`
-  // (-2: every row, the starting pattern's -1 included).
+  // (-2: every row, the starting pattern's -1 included), thinned evenly to at most kMaxRowsSent.
+  static constexpr std::size_t kMaxRowsSent = 2000;
   static constexpr std::int64_t kNoRows = std::numeric_limits<std::int64_t>::min();
   Json job_state(const Job& job, std::int64_t since = kNoRows, std::int32_t since_layer = 0) const;
   void stop_all();

@@ -158,6 +158,7 @@ def main():
               "api_p50_ms": round(p50, 2), "api_p99_ms": round(p99, 2), "api_max_ms": round(latencies[-1], 2),
               "events_per_s_per_client": round(events, 1), "open_streams_during_load": open_streams,
               "rss_mib_start": round(warm[0], 1), "rss_mib_end": round(warm[-1], 1), "rss_growth_mib": round(growth, 1),
+              "rss_mib_by_second": [round(m, 1) for _, m in memory],
               "iterations": iterations, "evals_per_s": round(state["evals_per_s"], 0),
               "curve_identical": bool(identical), "streams_released": bool(released), "studio_exit": code}
     print(json.dumps(result, indent=1))

@@ -207,8 +207,12 @@ async function showGuide() {
   const path = $("guide-select").value;
   const err = document.querySelector('.error[data-for="/guide"]');
   err.textContent = "";
-  if (!path) { $("guide-image").removeAttribute("src"); $("guide-info").textContent = "no guide"; return; }
+  if (!path) { $("guide-image").removeAttribute("src"); $("guide-info").textContent = "no guide"; scheduleCheck(); return; }
   const q = new URLSearchParams({ path, channel: $("guide-channel").value, invert: $("guide-invert").checked, aspect: $("guide-aspect").value });
+  try {  // at the config's render size, when it gives one: z_LB depends on it
+    const size = JSON.parse($("extra-config").value || "{}").size;
+    if (Array.isArray(size) && size.length === 2) q.set("size", size[0] + "x" + size[1]);
+  } catch (e) { /* the check reports it */ }
   try {
     const g = await api("/api/guide?" + q);
     $("guide-image").src = "/api/guide.png?" + q;
@@ -235,7 +239,8 @@ async function upload(input, folder, errorFor) {
 $("guide-upload").addEventListener("change", async () => { const p = await upload($("guide-upload"), "uploads", "/guide"); if (p) { $("guide-select").value = p; showGuide(); } });
 $("shape-upload").addEventListener("change", async () => { const p = await upload($("shape-upload"), "uploads", "/shapes"); if (p) { const i = document.querySelector(`#shape-list input[value="${CSS.escape(p)}"]`); if (i) i.checked = true; scheduleCheck(); } });
 for (const id of ["guide-select", "guide-channel", "guide-invert", "guide-aspect"]) $(id).addEventListener("change", showGuide);
-$("extra-config").addEventListener("input", scheduleCheck);
+let guideTimer = null;
+$("extra-config").addEventListener("input", () => { clearTimeout(guideTimer); guideTimer = setTimeout(showGuide, 400); });
 $("config-check").addEventListener("click", checkConfig);
 $("config-download").addEventListener("click", () => {
   try {
