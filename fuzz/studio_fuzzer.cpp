@@ -1,6 +1,6 @@
 // The studio's request router and JSON API (app/studio/studio.h) as the server hands them a
-// request: the input is "METHOD TARGET\nBODY", TARGET decoded and its query split by
-// cpp-httplib's own functions, as its server does. Every answer must be a 4xx or a 2xx with a
+// request: the input is "METHOD TARGET\nBODY" (app/studio/raw_request.h: TARGET decoded and its
+// query split by cpp-httplib's own functions, as its server does). Every answer must be a 4xx or a 2xx with a
 // JSON error line for the 4xx; a 5xx is a finding. The workspace is a scratch folder with a
 // guide, a config and a finished run file; the studio starts no jobs (max_running 0), so the
 // fuzzer reaches every check before a start without spawning optimizer threads.
@@ -8,10 +8,9 @@
 #include <filesystem>
 
 #include "app/jobs/optimize_job.h"
+#include "app/studio/raw_request.h"
 #include "app/studio/studio.h"
 #include "fuzz/fuzz_common.h"
-// last: see app/studio/http.h
-#include "app/studio/http.h"
 
 namespace {
 
@@ -42,22 +41,7 @@ lp::studio::Studio& studio() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string input = lp::fuzz::bytes(data, size);
-  const std::size_t eol = input.find('\n');
-  const std::string line = input.substr(0, eol);
-  lp::studio::ApiRequest r;
-  const std::size_t space = line.find(' ');
-  r.method = line.substr(0, space);
-  const std::string target = space == std::string::npos ? "/" : line.substr(space + 1);
-  const std::size_t q = target.find('?');
-  r.path = httplib::detail::decode_url(target.substr(0, q), false);
-  if (q != std::string::npos) {
-    httplib::Params params;
-    httplib::detail::parse_query_text(target.substr(q + 1), params);
-    r.params.insert(params.begin(), params.end());
-  }
-  if (eol != std::string::npos) r.body = input.substr(eol + 1);
-  const lp::studio::ApiResponse out = studio().handle(r);
+  const lp::studio::ApiResponse out = studio().handle(lp::studio::parse_raw_request(lp::fuzz::bytes(data, size)));
   if (out.status >= 500 || out.status < 200) {
     std::fprintf(stderr, "studio answered %d: %s\n", out.status, out.body.c_str());
     std::abort();

@@ -11,6 +11,9 @@
 #include <functional>
 #include <map>
 
+#include "app/jobs/optimize_job.h"
+#include "app/studio/raw_request.h"
+#include "app/studio/studio.h"
 #include "framework/animate/animation_options.h"
 #include "framework/animate/frame_options.h"
 #include "framework/core/error.h"
@@ -102,6 +105,30 @@ void replay_config(const std::string& bytes) {
   }
 }
 
+// fuzz/studio_fuzzer.cpp: the studio's router and API over a workspace with a guide and a run
+// file, starting no jobs; any answer but a 2xx or a 4xx with a JSON error is a failure.
+void replay_studio(const std::string& bytes) {
+  static test::TempDir dir;
+  static studio::Studio* s = [] {
+    fs::create_directories(dir / "guides");
+    fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "guides/strokes.png");
+    const Json config = {{"guide", "guides/strokes.png"}, {"size", {32, 24}}, {"threads", 1},
+                         {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}}, {"track", {{"preview", false}}}};
+    jobs::PreparedOptimize job = jobs::prepare_optimize({config, dir / "config", dir / "run.h5", true});
+    jobs::OptimizeHooks quiet;
+    quiet.quiet = true;
+    jobs::run_optimize(job, quiet);
+    studio::StudioOptions o;
+    o.workspace = dir.path();
+    o.max_running = 0;
+    return new studio::Studio(o);
+  }();
+  const studio::ApiResponse out = s->handle(studio::parse_raw_request(bytes));
+  EXPECT_GE(out.status, 200);
+  EXPECT_LT(out.status, 500) << out.body;
+  if (out.status >= 400) EXPECT_TRUE(Json::parse(out.body).contains("error")) << out.body;
+}
+
 const std::map<std::string, std::function<void(const std::string&)>>& replayers() {
   static const std::map<std::string, std::function<void(const std::string&)>> m = {
       {"guide_png", [](const std::string& b) { replay_guide(b, ".png"); }},
@@ -113,6 +140,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& replayers(
       {"pattern", replay_pattern},
       {"json", replay_json},
       {"config", replay_config},
+      {"studio", replay_studio},
   };
   return m;
 }
