@@ -3,6 +3,7 @@
 // the workspace refuses them, event streams sent and released when the client leaves.
 #include <gtest/gtest.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <netinet/in.h>
 #include <arpa/inet.h>
 #include <unistd.h>
@@ -57,8 +58,10 @@ struct Running {
     return c;
   }
   // A raw request, for what a client library would not send; returns the whole answer.
-  std::string raw(const std::string& request, bool half_close = true) const {
+  std::string raw(const std::string& request, bool half_close = false) const {
     const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    const timeval limit{20, 0};
+    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -112,7 +115,7 @@ TEST(StudioServer, MalformedRequestsGetJson4xx) {
   // A body shorter than its Content-Length from a client that stays: the read times out (5 s)
   // with a 400, and nothing is written.
   const std::string cut = r.raw("POST /api/upload?path=cut.png HTTP/1.1\r\nHost: " + r.host() +
-                                "\r\nConnection: close\r\nContent-Length: 100000\r\n\r\n\x89PNG\r\n", false);
+                                "\r\nConnection: close\r\nContent-Length: 100000\r\n\r\n\x89PNG\r\n");
   EXPECT_EQ(status_of(cut) / 100, 4) << cut;
   EXPECT_FALSE(fs::exists(r.dir / "ws/cut.png"));
   const std::string garbage = r.raw("\x01\x02 nonsense\r\n\r\n");

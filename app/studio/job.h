@@ -52,7 +52,7 @@ struct Job {
   // optimize
   std::vector<CurvePoint> curve;
   std::int64_t stride = 1;        // the curve keeps every stride-th iteration (and the last)
-  CurvePoint last;
+  CurvePoint last{-2};            // iteration -2: nothing yet (-1: the starting pattern)
   double evals_per_s = 0.0;
   std::vector<double> z_lb;       // per layer
   std::int32_t layer = 0, layers = 1;

@@ -78,7 +78,7 @@ def main():
 
         tab("optimize")
         d.find_element(By.ID, "start").click()
-        wait_until(lambda: text("z-value") not in ("", "-"), 30, "the first z")
+        wait_until(lambda: text("iteration") not in ("", "-") and text("z-value") not in ("", "-"), 30, "the first z")
         z0 = float(text("z-value"))
         wait_until(lambda: float(text("z-value")) < z0, 60, "z falling")
         wait_until(lambda: d.execute_script("return document.getElementById('reference').naturalWidth") > 0, 20,

@@ -1,8 +1,8 @@
 """The studio under load on loopback (issue 15): 50 clients hold event streams for 30 s while a run
 optimizes, a poller times the API, and 10 more clients connect and drop mid-stream over and over.
 
-Passes when: API p99 < 100 ms; the server's resident memory is flat (growth from 5 s to the end
-under 16 MiB); every dropped stream is released (open streams back to 0 after the clients go);
+Passes when: API p99 < 100 ms; the server's resident memory is flat (from 5 s to the end it grows
+less than 8 MiB beyond what the same run grows by in `lightplan optimize`); every dropped stream is released (open streams back to 0 after the clients go);
 and the watched run's z curve is bit-identical to an unwatched `lightplan optimize` run of the
 same config, seed and iteration count.
 
@@ -119,10 +119,12 @@ def main():
         while time.time() - t0 < a.seconds:
             for path in (f"/api/jobs/{job}", "/api/info", "/api/jobs"):
                 s = time.perf_counter()
-                api.call("GET", path)
+                answer = api.call("GET", path)
                 latencies.append((time.perf_counter() - s) * 1000.0)
+                if path == f"/api/jobs/{job}":
+                    iteration = answer["iteration"]
             if time.time() >= next_sample:
-                memory.append((time.time() - t0, rss_mib(pid)))
+                memory.append((time.time() - t0, rss_mib(pid), iteration))
                 next_sample += 1.0
             time.sleep(0.02)
         state = api.call("GET", f"/api/jobs/{job}")
@@ -139,8 +141,9 @@ def main():
         latencies.sort()
         p50 = statistics.median(latencies)
         p99 = latencies[int(0.99 * (len(latencies) - 1))]
-        warm = [m for t, m in memory if t >= 5]
-        growth = max(warm) - warm[0] if warm else float("nan")
+        warm = [(m, i) for t, m, i in memory if t >= 5]
+        growth = max(m for m, _ in warm) - warm[0][0]
+        warm_iteration = warm[0][1]
         events = sum(counts) / a.clients / a.seconds
     finally:
         code = studio.stop()
@@ -150,15 +153,29 @@ def main():
     cfg = dict(CONFIG, guide=os.path.join(ws, "guides/strokes.png"), stop={"max_seconds": 0, "max_iterations": iterations})
     with open(os.path.join(out, "plain.json"), "w") as f:
         json.dump(cfg, f)
-    subprocess.run([os.path.abspath(a.binary), "optimize", os.path.join(out, "plain.json"), "-o",
-                    os.path.join(out, "plain.h5"), "--force", "--quiet"], check=True, stdout=subprocess.DEVNULL)
+    # Its memory, sampled from the point where it has done as many iterations as the studio had at
+    # 5 s (at its steady rate): what the run itself grows by (the run file's chunk caches, the
+    # live state), so that what is left of the studio's growth is the serving's.
+    cli = subprocess.Popen([os.path.abspath(a.binary), "optimize", os.path.join(out, "plain.json"), "-o",
+                            os.path.join(out, "plain.h5"), "--force", "--quiet"], stdout=subprocess.DEVNULL)
+    cli_memory, c0 = [], time.time()
+    while cli.poll() is None:
+        cli_memory.append((time.time() - c0, rss_mib(cli.pid)))
+        time.sleep(0.05)
+    assert cli.returncode == 0, f"lightplan optimize exited {cli.returncode}"
+    cli_seconds = time.time() - c0
+    start = cli_seconds * warm_iteration / iterations
+    cli_warm = [m for t, m in cli_memory if t >= start and m == m]
+    cli_growth = max(cli_warm) - cli_warm[0] if len(cli_warm) > 1 else 0.0
+    serving_growth = growth - cli_growth
     watched, plain = curve(os.path.join(ws, "runs/watched.h5")), curve(os.path.join(out, "plain.h5"))
     identical = watched.shape == plain.shape and np.array_equal(watched, plain)
     result = {"seconds": a.seconds, "clients": a.clients, "dropped_clients": drops[0], "api_requests": len(latencies),
               "api_p50_ms": round(p50, 2), "api_p99_ms": round(p99, 2), "api_max_ms": round(latencies[-1], 2),
               "events_per_s_per_client": round(events, 1), "open_streams_during_load": open_streams,
-              "rss_mib_start": round(warm[0], 1), "rss_mib_end": round(warm[-1], 1), "rss_growth_mib": round(growth, 1),
-              "rss_mib_by_second": [round(m, 1) for _, m in memory],
+              "rss_mib_start": round(warm[0][0], 1), "rss_mib_end": round(warm[-1][0], 1), "rss_growth_mib": round(growth, 1),
+              "cli_rss_growth_mib": round(cli_growth, 1), "serving_rss_growth_mib": round(serving_growth, 1),
+              "rss_mib_by_second": [round(m, 1) for _, m, _ in memory],
               "iterations": iterations, "evals_per_s": round(state["evals_per_s"], 0),
               "curve_identical": bool(identical), "streams_released": bool(released), "studio_exit": code}
     print(json.dumps(result, indent=1))
@@ -167,8 +184,8 @@ def main():
     failures = []
     if p99 >= 100:
         failures.append(f"API p99 {p99:.1f} ms >= 100 ms")
-    if not growth < 16:
-        failures.append(f"server memory grew {growth:.1f} MiB")
+    if not serving_growth < 8:
+        failures.append(f"server memory grew {growth:.1f} MiB, {serving_growth:.1f} MiB more than the unwatched run's")
     if not identical:
         failures.append(f"watched curve ({watched.shape}) differs from the unwatched one ({plain.shape})")
     if open_streams < a.clients:

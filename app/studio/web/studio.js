@@ -327,7 +327,7 @@ function onRunState(s) {
   $("iteration").textContent = s.iteration < 0 ? "-" : s.iteration;
   $("evals-rate").textContent = fmt(s.evals_per_s, 0);
   $("instances").textContent = s.instances;
-  $("z-value").textContent = fmt(s.z_reference, 6);
+  $("z-value").textContent = s.iteration < -1 ? "-" : fmt(s.z_reference, 6);
   const lb = s.z_lb[s.layer];
   $("z-ratio").textContent = lb > 0 ? fmt(s.z_reference / lb, 3) : "-";
   drawChart($("curve"), [{ ...c, color: "#1d5fa8", band: "rgba(29,95,168,0.18)" }], lb);
