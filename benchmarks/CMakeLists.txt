@@ -1,10 +1,15 @@
 find_package(benchmark REQUIRED)
-# One Google Benchmark program per benchmarks/bench_*.cpp (lightplan_app: bench_studio runs the studio).
+# One Google Benchmark program per benchmarks/bench_*.cpp.
+# The shared workloads are compiled once, not once per program.
+add_library(lightplan_bench_workloads STATIC workloads.cpp)
+target_link_libraries(lightplan_bench_workloads PUBLIC lightplan_strategies lightplan_framework)
 file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(_src IN LISTS _bench_sources)
   get_filename_component(_name ${_src} NAME_WE)
-  add_executable(${_name} ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/workloads.cpp)
-  target_link_libraries(${_name} PRIVATE lightplan_app benchmark::benchmark benchmark::benchmark_main)
-  target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${_name} PRIVATE LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(${_name} ${_src})
+  target_link_libraries(${_name} PRIVATE lightplan_bench_workloads benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# bench_studio runs the studio itself (app/studio), with the bundled guide.
+target_link_libraries(bench_studio PRIVATE lightplan_app)
+target_include_directories(bench_studio PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_studio PRIVATE LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -26,6 +26,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/raster.h"
+#include "framework/render/shape_loader.h"
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/shape.h"
 #include "tests/support/image_fixtures.h"
@@ -126,7 +127,9 @@ void replay_studio(const std::string& bytes) {
   const studio::ApiResponse out = s->handle(studio::parse_raw_request(bytes));
   EXPECT_GE(out.status, 200);
   EXPECT_LT(out.status, 500) << out.body;
-  if (out.status >= 400) EXPECT_TRUE(Json::parse(out.body).contains("error")) << out.body;
+  if (out.status >= 400) {
+    EXPECT_TRUE(Json::parse(out.body).contains("error")) << out.body;
+  }
 }
 
 const std::map<std::string, std::function<void(const std::string&)>>& replayers() {

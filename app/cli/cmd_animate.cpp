@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shell_quote(const std::string& s) {
+std::string ffmpeg_hint_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
     return s;
   std::string q = "'";
@@ -43,7 +43,7 @@ int cmd_animate(int argc, char** argv, int first) {
             "sway along the wind, each instance turns and shifts on its own. Writes DIR/name.%04d.png (or .exr,\n"
             ".tif; see the config's \"frames\" block), optionally an H.264 MP4 through the ffmpeg program, and\n"
             "DIR/animation.h5 with every frame's z against the guide. Ctrl-C stops after the current frame and\n"
-            "still closes the video properly.");
+            "still closes the video properly. 'lightplan options animation frames blur' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
                                  "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks)");
@@ -113,22 +113,24 @@ int cmd_animate(int argc, char** argv, int first) {
   std::size_t instances = 0;
   for (const auto& l : in.layers) instances += l.pattern.instances.size();
   std::printf("animated %lld frames (%dx%d, %zu instances%s, %.6g fps)\n", result.frames, width, height, instances,
-              config.layered ? (" in " + std::to_string(nl) + " layers").c_str() : "", fps);
+              config.layered ? (" in " + std::to_string(nl) + (nl == 1 ? " layer" : " layers")).c_str() : "", fps);
   if (sequence) std::printf("frames: %s (from %d)\n", writer.printf_pattern().c_str(), config.frames.start_number);
   if (video_path) std::printf("video: %s\n", video_path->c_str());
   if (with_guide > 0) {
     double lo = 1.0, hi = 0.0;
     for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z);
-    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s%s%s\n", z_static_mean, lo, hi,
-                config.layered ? " (means over the layers)" : "", record_path.c_str(),
-                in.is_run ? " and /animation in " : "", in.is_run ? input.c_str() : "");
+    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s\n", z_static_mean, lo, hi,
+                config.layered ? " (means over the layers)" : "", record_path.c_str());
   }
   if (sequence) {
-    std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d -i %s -c:v libx264 "
-                "-preset %s -crf %d -pix_fmt yuv420p %s\n",
-                fps, config.frames.start_number, shell_quote(writer.printf_pattern()).c_str(),
-                config.frames.preset.c_str(), config.frames.crf,
-                shell_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
+    // The same conversion and tags as --video; EXR frames are linear, so they are encoded to sRGB first.
+    std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d %s-i %s "
+                "-vf scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p "
+                "-c:v libx264 -preset %s -crf %d -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709 "
+                "-colorspace bt709 -color_range tv %s\n",
+                fps, config.frames.start_number, config.frames.format == "exr" ? "-apply_trc iec61966_2_1 " : "",
+                ffmpeg_hint_quote(writer.printf_pattern()).c_str(), config.frames.preset.c_str(), config.frames.crf,
+                ffmpeg_hint_quote(video_path ? video_path->string() : (dir / "animation.mp4").string()).c_str());
   }
   return 0;
 }

@@ -1,6 +1,7 @@
-// lightplan export: a pattern (optionally animated) as a glTF 2.0 scene for DCC tools, and as a
-// point-cloud sequence for Houdini and particle tools (docs/export-format.md); the work is
-// app/jobs/export_job.h, which the studio shares.
+// lightplan export: a pattern, or every layer of a layered run (optionally animated), as a glTF
+// 2.0 scene for DCC tools, and as a point-cloud sequence for Houdini, Blender's Geometry Nodes
+// and particle tools (docs/export-format.md); the work is app/jobs/export_job.h, which the
+// studio shares.
 #include <chrono>
 #include <cstdio>
 
@@ -27,10 +28,12 @@ double read_positive(const Args& args, const std::string& flag, std::string (*pr
 int cmd_export(int argc, char** argv, int first) {
   Args args("export", "lightplan export (RUN.h5 | PATTERN.json) [CONFIG.json] [--frames N] -o SCENE.glb|SCENE.gltf",
             "Writes the pattern as a glTF 2.0 scene: one mesh per elemental shape, one node per instance (translation,\n"
-            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render. With\n"
+            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render; a\n"
+            "layered run gives every layer, each a node named after it over its instances (--layer picks one). With\n"
             "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
-            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd). The 3D frame and the\n"
-            "files are described in docs/export-format.md.");
+            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd), which\n"
+            "scripts/blender_points.py instances in Blender. The 3D frame and the files are described in\n"
+            "docs/export-format.md; 'lightplan options export' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "a config with an \"export\" block (and \"animation\" for --frames)", false);
   args.option("output", "SCENE", "the scene to write: .glb, or .gltf (buffer embedded, or external: see the config)");
@@ -38,7 +41,7 @@ int cmd_export(int argc, char** argv, int first) {
   args.option("fps", "F", "frames per second of the animation's keys (test_sine motion)", "30");
   args.option("metres-per-pixel", "M", "size of one pixel in the scene, metres", "0.01");
   args.option("points", "PREFIX", "also write the point-cloud sequence PREFIX.%04d.csv (PREFIX = DIR/name)");
-  args.option("layer", "NAME", "the layer of a layered run to export (its name or index)");
+  args.option("layer", "NAME", "export only this layer of a layered run (its name or index)");
   args.flag("force", "overwrite existing outputs");
   if (!args.parse(argc, argv, first)) return 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -60,8 +63,9 @@ int cmd_export(int argc, char** argv, int first) {
   }
   if (args.has("points")) request.points = fs::path(args.get("points"));
   const jobs::ExportResult r = jobs::run_export(request);
-  std::printf("wrote %s (%zu instances, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", request.out.c_str(),
-              r.instances, r.meshes, r.materials, r.frames, r.frames == 1 ? "" : "s",
+  std::printf("wrote %s (%zu instances%s, %zu meshes, %zu materials, %lld frame%s%s, %.1f MB)\n", request.out.c_str(),
+              r.instances, r.layers > 1 ? (" in " + std::to_string(r.layers) + " layers").c_str() : "", r.meshes,
+              r.materials, r.frames, r.frames == 1 ? "" : "s",
               r.animated ? (" at " + quote_number(r.fps) + " fps").c_str() : "", static_cast<double>(r.bytes) / 1e6);
   if (request.points)
     std::printf("wrote %s .. %s (%lld files, %.1f MB)\n", r.first_points.c_str(), r.last_points.c_str(), r.frames,

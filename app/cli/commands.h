@@ -22,8 +22,10 @@ int cmd_render(int argc, char** argv, int first);
 int cmd_animate(int argc, char** argv, int first);
 int cmd_score(int argc, char** argv, int first);
 int cmd_export(int argc, char** argv, int first);
+int cmd_replay(int argc, char** argv, int first);
 int cmd_sweep(int argc, char** argv, int first);
 int cmd_demo(int argc, char** argv, int first);
+int cmd_options(int argc, char** argv, int first);
 int cmd_studio(int argc, char** argv, int first);
 
 }  // namespace lp::cli

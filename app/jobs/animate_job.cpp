@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "app/cli/layer_names.h"
 #include "framework/animate/animation_file.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/image/guide.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/run_pattern.h"
 
 namespace lp::jobs {
@@ -17,31 +19,27 @@ namespace lp::jobs {
 namespace fs = std::filesystem;
 using cli::AnimateConfig;
 using cli::AnimateLayerConfig;
+using cli::names_of;
 
 namespace {
 
 AnimateInput load_input(const fs::path& path) {
   AnimateInput in;
   if (path.extension() == ".h5" || path.extension() == ".hdf5" || is_hdf5_file(path)) {
-    in.layers = load_run_layers(path);
+    in.layers = load_run_layers(path, {}, &in.unfinished);
     in.layered = !in.layers.front().name.empty();
-    in.is_run = true;
   } else {
     in.layers.push_back(RunLayer{"", load_pattern(path), ""});
   }
   return in;
 }
 
-std::string names_of(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 // The run's layers must be the config's, in order: the config says how each one moves and looks.
-void match_layers(const AnimateInput& in, const AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
+// Layers the run never finished are left out of the animation (prepare_animation warns).
+void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path& input, const fs::path& config_path) {
   std::vector<std::string> run_names, config_names;
   for (const auto& l : in.layers) run_names.push_back(l.name);
+  run_names.insert(run_names.end(), in.unfinished.begin(), in.unfinished.end());
   for (const auto& l : config.layers) config_names.push_back(l.name);
   if (in.layered && !config.layered)
     fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
@@ -53,6 +51,7 @@ void match_layers(const AnimateInput& in, const AnimateConfig& config, const fs:
   if (run_names != config_names)
     fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
                                          names_of(run_names) + ")");
+  config.layers.resize(in.layers.size());
   for (const auto& l : in.layers)
     if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
@@ -83,10 +82,16 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     config.layers.front().guide = *r.guide;
   }
   const double fps = p.fps = config.layers.front().animation.fps;
-  for (const auto& l : config.layers)
+  p.loop = true;
+  for (const auto& l : config.layers) {
     if (l.animation.fps != fps)
       fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
                                quote_number(fps) + " fps");
+    if (l.animation.loop && r.frames > kMaxLoopFrames)
+      fail_input("--frames", std::to_string(r.frames) + ": a looping motion (" + l.source + ": /animation/loop, true by default) "
+                 "repeats after the sequence, at most " + std::to_string(kMaxLoopFrames) + " frames; add \"loop\": false for a longer one");
+    p.loop = p.loop && l.animation.loop;
+  }
 
   VideoSettings& video_settings = p.video_settings;
   if (r.video) {
@@ -114,8 +119,6 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     if (r.sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
     if (any_guide && fs::exists(p.record_path, ec)) fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
-    if (any_guide && in.is_run && run_has_animation(input))
-      fail_input(input.string(), "already holds an /animation group (use --force to replace it)");
   }
 
   // Everything a layer needs is loaded and checked before anything is written: an oversized or
@@ -145,6 +148,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     job.layers.push_back(layer);
   }
   if (!r.preview) prepare_output_folder(dir);  // the last check, and the first thing written
+  cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
 
   p.z_static.assign(nl, 0.0);
   for (std::size_t k = 0; k < nl; ++k) {
@@ -177,14 +181,13 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
     const std::size_t nl = p.in.layers.size();
     const AnimationRecord record = [&] {
       AnimationRecord rec{result.z, {}, p.z_static_mean, p.fps, p.config.layers.front().animation.seed, result.stopped,
-                          p.config.text, fs::absolute(r.input).string()};
+                          p.config.text, fs::absolute(r.input).string(), p.loop};
       if (p.config.layered)
         for (std::size_t k = 0; k < nl; ++k)
           if (p.fidelity[k]) rec.layers.push_back(LayerFidelity{p.in.layers[k].name, result.layer_z[k], p.z_static[k]});
       return rec;
     }();
-    write_animation_file(p.record_path, record);
-    if (p.in.is_run) add_animation_to_run(r.input, record);
+    write_animation_file(p.record_path, record);  // the input, run file or pattern, is only read
   }
   return result;
 }

@@ -2,7 +2,7 @@
 // What `lightplan animate` does after reading its flags, shared with the studio: prepare_animation
 // reads the run (or pattern) and the config, checks every output and loads every layer's shapes,
 // guide and blur before anything is written; run_animation_job renders the frames, feeds the
-// video and writes animation.h5 (and the run's /animation). With `preview`, nothing is written:
+// video and writes animation.h5 (the input is only read). With `preview`, nothing is written:
 // the frames go only to the on_frame hook (the studio's in-page preview).
 #include <filesystem>
 #include <functional>
@@ -40,8 +40,8 @@ struct AnimateRequest {
 
 struct AnimateInput {
   std::vector<RunLayer> layers;  // one for a pattern file or a flat run
-  bool is_run = false;
   bool layered = false;
+  std::vector<std::string> unfinished;  // layers of a run that stopped before them
 };
 
 struct PreparedAnimation {
@@ -50,6 +50,7 @@ struct PreparedAnimation {
   cli::AnimateConfig config;
   int width = 0, height = 0;
   double fps = 30.0;
+  bool loop = true;  // every layer's motion periodic over the sequence
   std::vector<ShapeSet> shapes;
   std::vector<std::optional<MeanAbsDifference>> fidelity;
   std::vector<std::optional<SoftShadowBlur>> blur;

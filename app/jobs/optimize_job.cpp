@@ -18,6 +18,7 @@
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/layered_run.h"
 #include "framework/track/preview_observer.h"
 #include "framework/track/progress_observer.h"
@@ -34,11 +35,7 @@ namespace {
 // and writes its pattern file; an exception marks the layer's record failed and passes on.
 RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& meta, const fs::path& out,
                           const std::string& group, const OptimizeHooks& hooks, const fs::path& preview_out) {
-  Budget budget;
-  budget.z0 = l.cfg.stop.z0;
-  budget.max_seconds = l.cfg.stop.max_seconds;
-  budget.max_iterations = l.cfg.stop.max_iterations;
-  budget.max_evaluations = l.cfg.stop.max_evaluations;
+  Budget budget = l.cfg.stop;
   budget.interrupt = hooks.interrupt;
   MeanAbsDifference objective(l.guide, l.shapes);
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);

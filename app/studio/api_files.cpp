@@ -15,7 +15,7 @@
 #include "framework/image/image_io.h"
 #include "framework/objective/lower_bound.h"
 #include "framework/optimize/config.h"
-#include "framework/shape/shape.h"
+#include "framework/render/shape_loader.h"
 #include "lightplan/build_info.h"
 #include "strategies/registry.h"
 

@@ -208,7 +208,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
       };
       if (prepared->request.preview)
         hooks.on_frame = [&](long long, const Image& frame) {
-          std::string png = encode_png(frame);
+          std::string png = encode_png(frame, ColourSpace::Linear);  // frames are rendered in linear light
           std::lock_guard lock(job->mutex);
           job->frames_png.push_back(std::move(png));
         };

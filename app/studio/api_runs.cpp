@@ -15,6 +15,7 @@
 #include "framework/objective/lower_bound.h"
 #include "framework/optimize/config.h"
 #include "framework/render/frame_renderer.h"
+#include "framework/render/shape_loader.h"
 #include "framework/track/hdf5_read.h"
 #include "framework/track/run_pattern.h"
 
