@@ -1,6 +1,7 @@
 // The studio's API without a socket (app/studio/studio.h): paths confined to the workspace,
 // bad requests refused with their 4xx and one line, uploads checked by the CLI's loaders, and
-// pause/stop of a run: a paused and resumed run writes the bits an unwatched run writes.
+// pause/stop of a run: a paused and resumed run writes the bits an unwatched run writes, and does
+// not spend its max_seconds while paused; the page's controls are `lightplan options --json`.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -249,6 +250,45 @@ TEST(Studio, PreviewRendersFramesInMemoryAndWritesNothing) {
   ASSERT_EQ(rendered["state"], "done") << rendered.dump();
   EXPECT_TRUE(fs::exists(f.ws / "renders/a/frame.0003.png"));
   EXPECT_TRUE(fs::exists(f.ws / "renders/a/animation.h5"));
+}
+
+TEST(Studio, APausedRunDoesNotSpendItsMaxSeconds) {
+  Fixture f;
+  Json config = kRunConfig;
+  config["stop"] = {{"max_seconds", 1.0}, {"max_iterations", 0}};
+  const auto t0 = std::chrono::steady_clock::now();
+  const ApiResponse started = f.post("/api/optimize", Json{{"config", config}, {"output", "runs/timed.h5"}}.dump());
+  ASSERT_EQ(started.status, 201) << started.body;
+  const std::string id = body_of(started)["id"];
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(f.post("/api/jobs/" + id + "/pause", "").status, 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const Json held = f.studio->job_state(*f.studio->job(id));
+  ASSERT_EQ(held["state"], "running") << held.dump();
+  ASSERT_EQ(f.post("/api/jobs/" + id + "/resume", "").status, 200);
+  const Json done = wait_done(*f.studio, id, 60);
+  const double real = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const RunFileInfo info = read_run_file(f.ws / "runs/timed.h5", 0);
+  EXPECT_EQ(info.stop_reason, "time limit");
+  // The 1.5 s held are not on the run's clock: it ran its whole second after the resume, and its
+  // records' wall_s never counted the pause (on the steady clock they would pass 1.5 s).
+  EXPECT_GE(real, 2.3);
+  h5::Handle file = h5::open_reader(f.ws / "runs/timed.h5");
+  const std::vector<double> wall = h5::read_vector<double>(file, "/iterations/wall_s", H5T_NATIVE_DOUBLE);
+  ASSERT_FALSE(wall.empty());
+  EXPECT_GE(wall.back(), 0.9);
+  EXPECT_LT(wall.back(), 1.45);
+}
+
+TEST(Studio, TheControlsAreTheListingOfLightplanOptions) {
+  Fixture f;
+  const ApiResponse r = f.get("/api/options");
+  ASSERT_EQ(r.status, 200);
+  const auto cli = test::run_cli({"options", "--json"});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_EQ(body_of(r), Json::parse(cli.out));
+  EXPECT_EQ(body_of(r)["version"], 1);
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& me
                           const std::string& group, const OptimizeHooks& hooks, const fs::path& preview_out) {
   Budget budget = l.cfg.stop;
   budget.interrupt = hooks.interrupt;
+  budget.clock = hooks.clock;
   MeanAbsDifference objective(l.guide, l.shapes);
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
   ProgressObserver progress(hooks.progress, hooks.terminal, budget);

@@ -15,6 +15,7 @@
 #include "framework/core/json_reader.h"
 #include "framework/image/image.h"
 #include "framework/optimize/config.h"
+#include "framework/optimize/run_clock.h"
 #include "framework/optimize/observer.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
@@ -54,6 +55,7 @@ struct PreparedOptimize {
 // What run_optimize calls besides the run file's recorder.
 struct OptimizeHooks {
   const std::atomic<bool>* interrupt = nullptr;  // the artist's stop, checked once per iteration
+  const RunClock* clock = nullptr;               // max_seconds and wall_s on it (the studio's pausable one); null: steady
   bool quiet = false;                            // no progress line
   bool terminal = false;                         // the progress line may redraw itself
   FILE* progress = stderr;

@@ -1,8 +1,8 @@
 // Option specs for the page's controls, and config checks by the CLI's readers.
 #include "app/cli/animate_config.h"
+#include "app/cli/option_sections.h"
 #include "app/studio/api_error.h"
 #include "app/studio/config_check.h"
-#include "app/studio/option_specs.h"
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
 #include "framework/core/scene_layers.h"
@@ -60,7 +60,8 @@ void check_animate_config(const Json& doc, const Workspace& ws) {
   }
 }
 
-ApiResponse Studio::options_json(const ApiRequest&) { return json_response(option_specs()); }
+// The listing `lightplan options --json` prints: the describe()s the readers use.
+ApiResponse Studio::options_json(const ApiRequest&) { return json_response(sections_json(cli::option_sections())); }
 
 ApiResponse Studio::check_config(const ApiRequest& r) {
   const Json body = body_json(r);

@@ -73,7 +73,8 @@ ApiResponse Studio::info(const ApiRequest&) {
                         {"max_body", options_.max_body},
                         {"max_upload", options_.max_upload},
                         {"max_running", options_.max_running},
-                        {"strategies", strategy_names()}});
+                        {"strategies", strategy_names()},
+                        {"default_strategy", kDefaultStrategy}});
 }
 
 ApiResponse Studio::files(const ApiRequest& r) {

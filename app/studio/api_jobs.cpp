@@ -129,6 +129,7 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
       std::vector<std::unique_ptr<LiveObserver>> live;
       jobs::OptimizeHooks hooks;
       hooks.interrupt = &job->stop;
+      hooks.clock = &job->gate.clock();  // paused time is not spent
       hooks.quiet = true;
       hooks.add_observers = [&](std::size_t k, Observers& observers) {
         live.push_back(std::make_unique<LiveObserver>(*job, static_cast<std::int32_t>(k)));

@@ -31,7 +31,11 @@ bool PauseGate::paused() const {
 
 void PauseGate::wait() {
   std::unique_lock lock(mutex_);
+  if (!paused_) return;
+  // From when the work stands still, not from the request: the step under way still counts.
+  clock_.pause();
   cv_.wait(lock, [&] { return !paused_; });
+  clock_.resume();
 }
 
 void Job::finish(const std::string& s, const std::string& m) {

@@ -11,13 +11,16 @@
 #include <thread>
 #include <vector>
 
+#include "framework/optimize/pausable_clock.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
 
 namespace lp::studio {
 
 // Holds the work's thread between two steps (iterations, frames) while paused. The step is
-// not touched: a paused and resumed run computes exactly what an unpaused one does.
+// not touched: a paused and resumed run computes exactly what an unpaused one does. clock()
+// stands still while the thread is held, so a paused run does not spend its max_seconds
+// (it is the run's Budget::clock).
 class PauseGate {
  public:
   void pause();
@@ -25,11 +28,13 @@ class PauseGate {
   void release();  // for good: stop or shutdown
   bool paused() const;
   void wait();     // returns at once unless paused
+  const RunClock& clock() const { return clock_; }
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   bool paused_ = false, released_ = false;
+  PausableClock clock_;
 };
 
 // One row of the live z curve (the run file has every row; this one is thinned when long).

@@ -24,60 +24,7 @@ for (const b of document.querySelectorAll(".tab"))
     if (b.dataset.tab === "animate") loadAnimInputs();
   });
 
-// ---- option controls, from the specs ----
-let specs = { sections: [] };
-
-function optionId(pointer, key) { return "opt" + (pointer + "/" + key).replace(/[^A-Za-z0-9_]/g, "-"); }
-
-function buildOptions() {
-  const root = $("options");
-  root.textContent = "";
-  for (const section of specs.sections) {
-    const fs = document.createElement("fieldset");
-    const legend = document.createElement("legend");
-    legend.textContent = section.name;
-    fs.appendChild(legend);
-    for (const o of section.options) {
-      const row = document.createElement("div");
-      row.className = "option";
-      const label = document.createElement("label");
-      const id = optionId(section.pointer, o.key);
-      label.htmlFor = id;
-      label.textContent = o.key + (o.unit ? " (" + o.unit + ")" : "");
-      let input;
-      if (o.choices) {
-        input = document.createElement("select");
-        for (const c of o.choices) { const opt = document.createElement("option"); opt.textContent = c; input.appendChild(opt); }
-        input.value = o.default;
-      } else if (o.type === "boolean") {
-        input = document.createElement("input");
-        input.type = "checkbox";
-        input.checked = !!o.default;
-      } else {
-        input = document.createElement("input");
-        input.type = "text";
-        input.value = o.default === null || o.default === undefined ? "" : String(o.default);
-        input.size = 10;
-      }
-      input.id = id;
-      input.dataset.pointer = section.pointer + "/" + o.key;
-      input.dataset.type = o.type;
-      input.addEventListener("change", scheduleCheck);
-      const help = document.createElement("span");
-      help.className = "help";
-      const range = [];
-      if (o.min !== undefined) range.push((o.min_exclusive ? ">" : ">=") + " " + o.min);
-      if (o.max !== undefined) range.push((o.max_exclusive ? "<" : "<=") + " " + o.max);
-      help.textContent = (o.help || "") + (range.length ? " [" + range.join(", ") + "]" : "");
-      const err = document.createElement("div");
-      err.className = "error";
-      err.dataset.for = input.dataset.pointer;
-      row.append(label, input, help, err);
-      fs.appendChild(row);
-    }
-    root.appendChild(fs);
-  }
-}
+// ---- the option controls: options.js ----
 
 function setPointer(doc, pointer, value) {
   const keys = pointer.split("/").slice(1);
@@ -97,13 +44,10 @@ function buildConfig() {
   let doc;
   try { doc = JSON.parse($("extra-config").value || "{}"); } catch (e) { throw { pointer: "extra", message: "not JSON: " + e.message }; }
   if (typeof doc !== "object" || doc === null || Array.isArray(doc)) throw { pointer: "extra", message: "must be a JSON object" };
-  for (const input of document.querySelectorAll("#options [data-pointer]")) {
-    let v;
-    if (input.type === "checkbox") v = input.checked;
-    else if (input.dataset.type === "integer" || input.dataset.type === "number") {
-      const t = input.value.trim();
-      v = t === "" ? undefined : (isFinite(Number(t)) ? Number(t) : t);  // the server says what is wrong
-    } else v = input.value;
+  const pipeline = Array.isArray(doc.strategy);  // a list of stages: only the JSON says it
+  for (const input of activeControls()) {
+    if (pipeline && input.dataset.pointer.startsWith("/strategy/")) continue;
+    const v = controlValue(input);
     if (v !== undefined) setPointer(doc, input.dataset.pointer, v);
   }
   const guide = $("guide-select").value;
@@ -113,18 +57,38 @@ function buildConfig() {
   return doc;
 }
 
+function deletePointer(doc, pointer) {
+  const keys = pointer.split("/").slice(1);
+  let at = doc;
+  for (const k of keys.slice(0, -1)) { if (at === null || typeof at !== "object" || !(k in at)) return; at = at[k]; }
+  if (at && typeof at === "object") delete at[keys[keys.length - 1]];
+}
+
+// Objects left empty once the controls took their keys.
+function prune(doc) {
+  for (const k of Object.keys(doc))
+    if (doc[k] && typeof doc[k] === "object" && !Array.isArray(doc[k])) { prune(doc[k]); if (!Object.keys(doc[k]).length) delete doc[k]; }
+}
+
 function applyConfig(doc) {
   const rest = JSON.parse(JSON.stringify(doc));
-  for (const input of document.querySelectorAll("#options [data-pointer]")) {
-    const v = getPointer(doc, input.dataset.pointer);
-    if (v === undefined) continue;
-    if (input.type === "checkbox") input.checked = !!v; else input.value = String(v);
-    const keys = input.dataset.pointer.split("/").slice(1);
-    let at = rest;
-    for (const k of keys.slice(0, -1)) at = at[k];
-    delete at[keys[keys.length - 1]];
+  const pipeline = Array.isArray(doc.strategy);
+  const type = doc.strategy && !pipeline && typeof doc.strategy.type === "string" ? doc.strategy.type : defaultStrategy;
+  for (const input of document.querySelectorAll("#options [data-pointer]"))
+    if (input.id !== "strategy-type") setControl(input, JSON.parse(input.dataset.default));
+  $("strategy-type").value = type;
+  if (rest.strategy && !pipeline) delete rest.strategy.type;
+  // Twice: a key that picks a section (simulated annealing's moves), set in the first pass, shows it.
+  for (let pass = 0; pass < 2; ++pass) {
+    showSections();
+    for (const input of activeControls()) {
+      const v = getPointer(doc, input.dataset.pointer);
+      if (input.id === "strategy-type" || v === undefined || (pipeline && input.dataset.pointer.startsWith("/strategy/"))) continue;
+      setControl(input, v);
+      deletePointer(rest, input.dataset.pointer);
+    }
   }
-  for (const k of Object.keys(rest)) if (rest[k] && typeof rest[k] === "object" && !Array.isArray(rest[k]) && !Object.keys(rest[k]).length) delete rest[k];
+  prune(rest);
   const g = doc.guide;
   if (g) {
     const path = typeof g === "string" ? g : g.path;
@@ -148,6 +112,7 @@ function clearErrors() { for (const e of document.querySelectorAll(".error[data-
 function showError(pointer, message) {
   let best = null;
   for (const e of document.querySelectorAll(".error[data-for]")) {
+    if (e.closest("fieldset") && e.closest("fieldset").hidden) continue;
     const p = e.dataset.for;
     if ((pointer === p || pointer.startsWith(p + "/")) && (!best || p.length > best.dataset.for.length)) best = e;
   }
@@ -527,6 +492,7 @@ $("overlay").addEventListener("click", async () => {
 (async () => {
   const info = await api("/api/info");
   $("workspace").textContent = info.workspace;
+  defaultStrategy = info.default_strategy;
   specs = await api("/api/options");
   buildOptions();
   await loadFiles();
