@@ -85,7 +85,6 @@ int cmd_animate(int argc, char** argv, int first) {
   const jobs::PreparedAnimation& p = *prepared;
   const jobs::AnimateInput& in = p.in;
   const AnimateConfig& config = p.config;
-  const fs::path& input = p.request.input;
   const std::optional<fs::path>& video_path = p.request.video;
   const FrameWriter& writer = *p.writer;
   const int width = p.width, height = p.height;

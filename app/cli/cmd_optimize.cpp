@@ -81,8 +81,9 @@ void apply_flags(const Args& args, Json& doc) {
 
 int cmd_optimize(int argc, char** argv, int first) {
   Args args("optimize", "lightplan optimize CONFIG.json [--guide G] [--shapes S...] [options] -o RUN.h5",
-            "Fills a guide image with instances of elemental shapes by the paper's stochastic optimization\n"
-            "(cell heuristics, K candidates per iteration evaluated in parallel). Writes the run file RUN.h5\n"
+            "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
+            "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
+            "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
             "An empty config {} runs on the defaults; 'lightplan options' lists every key with its default,\n"

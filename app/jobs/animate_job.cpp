@@ -153,8 +153,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
   p.z_static.assign(nl, 0.0);
   for (std::size_t k = 0; k < nl; ++k) {
     if (!p.fidelity[k]) continue;
-    Scratch scratch;
-    p.z_static[k] = p.fidelity[k]->evaluate(in.layers[k].pattern, scratch);
+    p.z_static[k] = p.fidelity[k]->evaluate(in.layers[k].pattern);
     p.z_static_mean += p.z_static[k];
     ++p.with_guide;
   }

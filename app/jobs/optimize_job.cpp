@@ -15,7 +15,7 @@
 #include "framework/core/scene_layers.h"
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/shape_loader.h"
@@ -38,7 +38,7 @@ RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& me
   Budget budget = l.cfg.stop;
   budget.interrupt = hooks.interrupt;
   budget.clock = hooks.clock;
-  MeanAbsDifference objective(l.guide, l.shapes);
+  const Objective& objective = *l.objective;
   Hdf5Recorder recorder(out, meta, l.cfg.track, &l.shapes, group);
   ProgressObserver progress(hooks.progress, hooks.terminal, budget);
   std::optional<PreviewObserver> preview;
@@ -133,6 +133,8 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
     l.shapes = load_shapes(l.cfg.shapes);
     for (const auto& s : l.shapes)
       for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+    l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
+    check_objective(*l.strategy, *l.objective, l.cfg.source);
   }
 
   job.threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
@@ -146,6 +148,9 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   scene_meta.threads = job.threads;
   scene_meta.width = width;
   scene_meta.height = height;
+  scene_meta.objective = layers.front().objective->name();
+  scene_meta.z_lower_bound = 0.0;
+  for (const OptimizeLayer& l : layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(layers.size());
   return job;
 }
 
@@ -178,6 +183,8 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
       meta.candidates = l.strategy->candidates();
       meta.shapes = l.cfg.shapes;
       meta.layout = l.strategy->layout();
+      meta.objective = l.objective->name();
+      meta.z_lower_bound = l.objective->lower_bound();
       if (layered) meta.layer_name = l.name;
       l.pattern.width = job.width;
       l.pattern.height = job.height;

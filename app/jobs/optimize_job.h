@@ -14,6 +14,7 @@
 
 #include "framework/core/json_reader.h"
 #include "framework/image/image.h"
+#include "framework/objective/objective.h"
 #include "framework/optimize/config.h"
 #include "framework/optimize/run_clock.h"
 #include "framework/optimize/observer.h"
@@ -37,6 +38,7 @@ struct OptimizeLayer {
   std::unique_ptr<Pipeline> strategy;
   Image guide;
   ShapeSet shapes;
+  std::unique_ptr<Objective> objective;  // the config's "objective", for this layer's guide
   Pattern pattern;
   std::filesystem::path pattern_out;
 };

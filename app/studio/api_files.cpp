@@ -13,7 +13,7 @@
 #include "framework/core/output_file.h"
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/lower_bound.h"
+#include "framework/objective/mean_abs_difference.h"
 #include "framework/optimize/config.h"
 #include "framework/render/shape_loader.h"
 #include "lightplan/build_info.h"
@@ -124,7 +124,7 @@ ApiResponse Studio::upload(const ApiRequest& r) {
     const Image g = decode_guide(r.body, rel);
     result["width"] = g.width;
     result["height"] = g.height;
-    result["z_lb"] = z_lower_bound(g);
+    result["z_lb"] = binary_lower_bound(g);
     write_file_atomic(target, r.body);
   } else if (kind == "config" || kind == "pattern") {
     if (!parse_json_text(r.body, rel).is_object()) refuse(400, rel + ": expected a JSON object");
@@ -204,7 +204,7 @@ ApiResponse Studio::guide(const ApiRequest& r, bool png) {
                         {"height", height},
                         {"native_width", native.width},
                         {"native_height", native.height},
-                        {"z_lb", z_lower_bound(g)}});
+                        {"z_lb", binary_lower_bound(g)}});
 }
 
 }  // namespace lp::studio

@@ -15,7 +15,7 @@
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/lower_bound.h"
+#include "framework/objective/mean_abs_difference.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/track/run_pattern.h"
 
@@ -122,7 +122,7 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   auto job = add_job("optimize", output);
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
-  for (const auto& l : prepared->layers) job->z_lb.push_back(z_lower_bound(l.guide));
+  for (const auto& l : prepared->layers) job->z_lb.push_back(binary_lower_bound(l.guide));
   const Workspace* ws = &workspace_;
   job->thread = std::thread([job, prepared, ws] {
     try {

@@ -12,7 +12,7 @@
 #include "framework/core/error.h"
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
-#include "framework/objective/lower_bound.h"
+#include "framework/objective/mean_abs_difference.h"
 #include "framework/optimize/config.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/shape_loader.h"
@@ -89,7 +89,7 @@ double Studio::run_z_lb(const fs::path& path, hid_t group) const {
     const auto w = h5::number_attribute<std::int64_t>(pg, "width", H5T_NATIVE_INT64, 0);
     const auto h = h5::number_attribute<std::int64_t>(pg, "height", H5T_NATIVE_INT64, 0);
     if (w < 1 || h < 1 || w > 16384 || h > 16384) return NAN;
-    return z_lower_bound(load_guide(guide, static_cast<int>(w), static_cast<int>(h), options));
+    return binary_lower_bound(load_guide(guide, static_cast<int>(w), static_cast<int>(h), options));
   } catch (const std::exception&) {
     return NAN;
   }

@@ -9,12 +9,14 @@
 //   "shapes":   ["builtin:triangle", "builtin:square", "builtin:circle"] (the default; or glTF paths)
 //   "seed":     1                      every random number derives from it
 //   "threads":  0                      0: every core
-//   "strategy": {"type": "cell_heuristic", ...}  (strategies/<type>/<type>.cpp documents its options)
+//   "objective": {"type": "mean_abs"}  what is minimised (framework/objective/objective_registry.h)
+//   "strategy": {"type": "local_search", ...}  (strategies/<type>/<type>.cpp documents its options)
 //               or a list of such blocks run one after another (strategies/pipeline/pipeline.cpp)
 //   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
-//               "reference_images": 96}  (long side of each snapshot's preview in the run file; 0: none)
+//               "reference_images": 96,  (long side of each snapshot's preview in the run file; 0: none)
+//               "candidates_every": 1, "candidates_mb_per_min": 20}  (which z_candidates rows are kept)
 //
 // Sections other commands read (kConfigSections) are let through untouched; any other key is an
 // error naming it.
@@ -26,6 +28,7 @@
 #include "framework/core/json_reader.h"
 #include "framework/core/option_spec.h"
 #include "framework/image/guide.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/optimize/budget.h"
 
 namespace lp {
@@ -36,6 +39,8 @@ struct TrackOptions {
   double preview_every_s = 1.0;
   double flush_every_s = 1.0;
   int reference_images = 96;
+  int candidates_every = 1;
+  double candidates_mb_per_min = 20.0;
 
   template <class V>
   void describe(V& v) {
@@ -48,6 +53,12 @@ struct TrackOptions {
     v.integer("reference_images", reference_images, Range{0, 1024},
               "long side of each snapshot's preview in /references/images (the analysis' Figure 5 row)",
               {.unit = "pixels", .note = "0: none"});
+    v.integer("candidates_every", candidates_every, Range{1, 1 << 30},
+              "keep every N-th iteration's row of /iterations/z_candidates (candidate_iteration names them)",
+              {.unit = "iterations"});
+    v.number("candidates_mb_per_min", candidates_mb_per_min, at_least(0),
+             "cap on z_candidates' growth over the run's wall time; rows beyond it are skipped",
+             {.unit = "MB/min", .note = "0: no cap"});
   }
 };
 
@@ -59,6 +70,7 @@ struct RunConfig {
   std::vector<std::string> shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
+  ObjectiveConfig objective;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
   Budget stop{.max_seconds = 60.0};  // the "stop" block; the caller sets interrupt and clock
   TrackOptions track;

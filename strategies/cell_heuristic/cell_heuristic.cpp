@@ -41,7 +41,7 @@ Pattern CellHeuristic::random_start(const Pattern& frame, int shape_count, std::
 
 RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   if (inout.instances.empty()) inout = random_start(inout, static_cast<int>(problem.shapes.size()), problem.seed);
-  CellHeuristicProposer proposer(options_, problem.guide, problem.shapes, problem.seed);
+  CellHeuristicProposer proposer(options_, problem.objective, static_cast<int>(problem.shapes.size()), problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);
 }

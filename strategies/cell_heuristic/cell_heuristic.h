@@ -19,6 +19,7 @@ class CellHeuristic final : public Strategy {
   explicit CellHeuristic(Options options) : options_(options) {}
   std::string name() const override { return "cell_heuristic"; }
   int candidates() const override { return options_.candidates; }
+  bool needs_residual() const override { return true; }
   const Options& options() const { return options_; }
   RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) override;
 
