@@ -1,6 +1,7 @@
 // lightplan studio: serves the studio page (app/studio) on this machine and prints its URL.
 // Ctrl-C stops every job the way it stops `lightplan optimize` (run files closed as "stopped"),
 // then the server.
+#include <malloc.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -57,6 +58,13 @@ int cmd_studio(int argc, char** argv, int first) {
   if (port < 0 || port > 65535) fail_input("--port", std::to_string(port) + ": must be in [0, 65535]");
   const long long running = args.get_int("max-running", 2);
   if (running < 1 || running > 16) fail_input("--max-running", std::to_string(running) + ": must be in [1, 16]");
+  // Two malloc arenas, set before any thread starts: with glibc's default (8 per core) every
+  // HTTP worker thread gets an arena of its own, each keeping its high-water mark, and the
+  // server's memory rose 14.5 MiB over a 30 s load test beyond what the run itself grows by;
+  // with two, by nothing (benchmarks/RESULTS.md, "Studio").
+#ifdef M_ARENA_MAX
+  mallopt(M_ARENA_MAX, 2);
+#endif
   studio::StudioOptions so;
   so.workspace = args.get("workspace", ".");
   so.max_running = static_cast<int>(running);
