@@ -1,7 +1,8 @@
 // What watching costs the optimizer (issue 15: under 5% of its evaluation rate). One job through
-// the studio's server on loopback: the bundled guide at 192x144, one thread, 400 iterations,
-// with 0 or 10 clients each holding the job's event stream and fetching the reference image
-// whenever its version changes, as the page does. The counter evals_per_s is the run's
+// the studio's server on loopback: the bundled guide at 192x144, one thread, 4,000 iterations (a
+// few seconds with local_search, so the clients' set-up is not most of it), with 0 or 10 clients
+// each holding the job's event stream and fetching the reference image whenever its version
+// changes, as the page does. The counter evals_per_s is the run's
 // evaluations over its wall time.
 #include <benchmark/benchmark.h>
 
@@ -36,7 +37,7 @@ void BM_StudioRun(benchmark::State& state) {
   const int port = server.bind();
   std::thread serving([&] { server.run(); });
   const Json config = {{"guide", "guides/strokes.png"}, {"size", {192, 144}}, {"seed", 3}, {"threads", 1},
-                       {"stop", {{"max_seconds", 0}, {"max_iterations", 400}}}, {"track", {{"preview", false}}}};
+                       {"stop", {{"max_seconds", 0}, {"max_iterations", 4000}}}, {"track", {{"preview", false}}}};
   double evals = 0, seconds = 0;
   int run = 0;
   for (auto _ : state) {
