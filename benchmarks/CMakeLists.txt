@@ -9,3 +9,7 @@ foreach(_src IN LISTS _bench_sources)
   add_executable(${_name} ${_src})
   target_link_libraries(${_name} PRIVATE lightplan_bench_workloads benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# bench_studio runs the studio itself (app/studio), with the bundled guide.
+target_link_libraries(bench_studio PRIVATE lightplan_app)
+target_include_directories(bench_studio PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_studio PRIVATE LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

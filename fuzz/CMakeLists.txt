@@ -44,6 +44,7 @@ lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fu
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)
+lightplan_fuzz_target(studio     DICT studio.dict DEFINES LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Differential: incremental scoring must equal full evaluation (shapes of every fill path).
 lightplan_fuzz_target(incremental)
 target_sources(fuzz_incremental PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_shapes.cpp

@@ -9,6 +9,7 @@
 // and the EXR chromaticities of BT.709 / sRGB with a D65 white). `values` says what the image's
 // numbers are; they are encoded or decoded to what the format holds. Alpha is never encoded.
 #include <filesystem>
+#include <string>
 
 #include "framework/image/colour.h"
 #include "framework/image/image.h"
@@ -20,5 +21,8 @@ namespace lp {
 // InputError if the extension names no format OpenImageIO can write, OutputError (naming `path`
 // and the reason) if the file cannot be written, std::runtime_error if encoding fails.
 void write_image(const std::filesystem::path& path, const Image& image, ColourSpace values = ColourSpace::Srgb);
+
+// The image as 8-bit PNG bytes in memory (the studio serves them); same checks as write_image.
+std::string encode_png(const Image& image, ColourSpace values = ColourSpace::Srgb);
 
 }  // namespace lp
