@@ -60,6 +60,25 @@ endforeach()
 add_executable(lightplan app/main.cpp)
 target_link_libraries(lightplan PRIVATE lightplan_app)
 
+# Man pages and the bash completion script, made from the built program (cmake/man_pages.cmake),
+# and what `cmake --install` puts where: the program, its docs, man pages and completion.
+include(GNUInstallDirs)
+find_program(HELP2MAN_PROGRAM help2man)
+set(_generated_docs ${CMAKE_BINARY_DIR}/generated_docs)
+add_custom_command(
+  OUTPUT ${_generated_docs}/completion/lightplan
+  COMMAND ${CMAKE_COMMAND} -DLIGHTPLAN=$<TARGET_FILE:lightplan> -DHELP2MAN=${HELP2MAN_PROGRAM}
+          -DOUTDIR=${_generated_docs} -P ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+  DEPENDS lightplan ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+  COMMENT "Making the man pages and the bash completion from lightplan --help"
+  VERBATIM)
+add_custom_target(lightplan_docs ALL DEPENDS ${_generated_docs}/completion/lightplan)
+install(TARGETS lightplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${_generated_docs}/man1/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")
+install(FILES ${_generated_docs}/completion/lightplan DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+
 if(LIGHTPLAN_TESTS)
   enable_testing()
   add_subdirectory(tests)

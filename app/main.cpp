@@ -38,6 +38,16 @@ int failed_exit() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 3 && !std::strcmp(argv[1], "help")) {  // "lightplan help CMD" is "lightplan CMD --help"
+    for (const auto& c : lp::cli::commands())
+      if (!std::strcmp(argv[2], c.name)) {
+        char help_flag[] = "--help";
+        char* help_argv[] = {argv[0], argv[2], help_flag, nullptr};
+        return c.run(3, help_argv, 2);
+      }
+    std::fprintf(stderr, "lightplan: error: help: unknown command '%s' (see 'lightplan --help')\n", argv[2]);
+    return 2;
+  }
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     print_help();
     return argc < 2 ? 2 : 0;

@@ -10,6 +10,8 @@ packages=(
   # the studio's HTTP server (app/studio)
   libcpp-httplib-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg
+  # the man pages, made from each command's --help at build time (cmake/man_pages.cmake)
+  help2man
   python3-h5py python3-matplotlib python3-numpy python3-pytest
   # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
   blender

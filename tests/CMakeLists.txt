@@ -10,13 +10,17 @@ target_link_libraries(lightplan_tests PRIVATE lightplan_app GTest::gmock GTest::
 target_compile_definitions(lightplan_tests PRIVATE
   LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIGHTPLAN_BINARY="$<TARGET_FILE:lightplan>")
-add_dependencies(lightplan_tests lightplan)
+add_dependencies(lightplan_tests lightplan lightplan_docs)
 lightplan_speed_up_tests(lightplan_tests)
 gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
 add_test(NAME layers.no_upward_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+# What `cmake --install` installs (the README's install step).
+add_test(NAME install.program_docs_man_pages_completion
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 # No source file of those layers over 400 lines.
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)

@@ -62,8 +62,8 @@ TEST(CliRender, BadInputsFailCleanly) {
   const std::string out = (dir / "o.png").string();
   expect_input_error(test::run_cli({"render", (dir / "missing.json").string(), "-o", out}), "missing.json: no such file");
   expect_input_error(test::run_cli({"render", (dir / "bad.json").string(), "-o", out}), "/instances/0/scale = -3");
-  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "nope" / "o.png").string()}),
-                     "does not exist");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "p.json" / "o.png").string()}),
+                     "p.json is not a folder");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "o.xyz").string()}), "o.xyz");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string()}), "missing -o");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--bogus"}), "unknown option --bogus");

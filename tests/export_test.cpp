@@ -297,7 +297,10 @@ TEST(ExportCli, BadInputsFailWithOneLineAndWriteNothing) {
   test::write_text(dir / "gone.json", R"({"width": 64, "height": 48, "shapes": ["leaf.glb"], "instances": [{"x": 1, "y": 2, "scale": 3}]})");
   const std::string p = (dir / "p.json").string(), out = (dir / "s.glb").string();
   auto run = [&](std::vector<std::string> a) { return test::run_cli(a); };
-  expect_input_error(run({"export", p, "-o", (dir / "nope" / "s.glb").string()}), "does not exist");
+  expect_input_error(run({"export", p, "-o", (dir / "p.json" / "s.glb").string()}), "p.json is not a folder");
+  // A missing output folder is made only once the inputs are good: a bad one leaves none behind.
+  expect_input_error(run({"export", p, "--frames", "x", "-o", (dir / "nope" / "s.glb").string()}), "--frames");
+  EXPECT_FALSE(fs::exists(dir / "nope"));
   expect_input_error(run({"export", p, (dir / "sine.json").string(), "--frames", "0", "-o", out}), "--frames: 0: must be");
   expect_input_error(run({"export", p, (dir / "sine.json").string(), "--frames", "-4", "-o", out}), "--frames");
   expect_input_error(run({"export", p, "--frames", "x", "-o", out}), "--frames");
@@ -308,7 +311,7 @@ TEST(ExportCli, BadInputsFailWithOneLineAndWriteNothing) {
   expect_input_error(run({"export", p, (dir / "bad.json").string(), "-o", out}), "/export/metres_per_pixel = -1");
   expect_input_error(run({"export", p, (dir / "typo.json").string(), "-o", out}), "metres_per_pxel");
   expect_input_error(run({"export", (dir / "run.h5").string(), "-o", out}), "run.h5: no such file");
-  expect_input_error(run({"export", p, "-o", out, "--points", (dir / "no" / "pts").string()}), "does not exist");
+  expect_input_error(run({"export", p, "-o", out, "--points", (dir / "p.json" / "pts").string()}), "is not a folder");
   expect_input_error(run({"export", p}), "missing -o");
   EXPECT_EQ(test::count_files(dir.path()), 5);  // the inputs only: nothing half-written
 }

@@ -73,7 +73,8 @@ TEST_F(HostileMessages, ShapeErrorsNameTheFieldThatNamedTheShape) {
   test::expect_error(test::run_cli({"render", d("p.json"), "-o", d("o.png")}), 2, d("p.json") + ": /shapes/1: " + d("bad.glb"), glb);
   test::expect_error(test::run_cli({"score", d("p.json"), "--guide", d("guide.png"), "--aspect", "stretch"}), 2,
                      d("p.json") + ": /shapes/1: " + d("bad.glb"), glb);
-  test::expect_error(test::run_cli(optimize({"--shapes", d("bad.glb")})), 2, d("c.json") + ": /shapes/0: " + d("bad.glb"), glb);
+  // A shape the flag named: the flag is blamed, with the field it set.
+  test::expect_error(test::run_cli(optimize({"--shapes", d("bad.glb")})), 2, "--shapes: /shapes/0: " + d("bad.glb"), glb);
   test::write_text(dir / "s.json", R"({"shapes": ["builtin:square", "bad.glb"]})");
   test::expect_error(test::run_cli(optimize({}, "s.json")), 2, d("s.json") + ": /shapes/1: " + d("bad.glb"), glb);
 }

@@ -115,8 +115,8 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
 }
 
 TEST_F(OptimizeCli, BadOutputPathsAreRefused) {
-  expect_refused(base({"-o", (dir / "missing" / "run.h5").string()}), "does not exist");
-  expect_refused(base({"-o", (guide / "run.h5").string()}), "does not exist");  // a file used as a folder
+  expect_refused(base({"-o", (guide / "run.h5").string()}), "guide.png is not a folder");  // a file used as a folder
+  expect_refused(base({"-o", (guide / "sub" / "run.h5").string()}), "guide.png is not a folder");
   if (::access("/proc/sys", W_OK) != 0) {
     // An output that cannot be written is an output error (issue #18): exit 1, one line.
     const test::CliResult r = test::run_cli(base({"-o", "/proc/sys/run.h5"}));

@@ -281,6 +281,21 @@ std::string config_error(const std::string& json) {
   return "";
 }
 
+TEST(RunConfig, ASeedBuiltInCodeIsReadLikeAParsedOne) {
+  // Parsed text keeps 7 unsigned; a document built in code (the studio's) keeps it signed.
+  const Json built = {{"seed", 7}}, parsed = Json::parse(R"({"seed": 7})");
+  ASSERT_TRUE(built["seed"].is_number_integer() && !built["seed"].is_number_unsigned());
+  EXPECT_EQ(read_run_config(built, "c.json", "/").seed, 7u);
+  EXPECT_EQ(read_run_config(parsed, "c.json", "/").seed, 7u);
+  EXPECT_NE(config_error(R"({"seed": -1})").find("/seed = -1"), std::string::npos);
+  try {
+    read_run_config(Json{{"seed", -1}}, "c.json", "/");
+    ADD_FAILURE() << "a negative seed built in code was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/seed = -1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RunConfig, BadValuesNameTheirField) {
   EXPECT_NE(config_error(R"({"sede": 1})").find("c.json: /sede: unknown key"), std::string::npos);
   EXPECT_NE(config_error(R"({"seed": "one"})").find("/seed"), std::string::npos);

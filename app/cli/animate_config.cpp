@@ -46,7 +46,7 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
 AnimateConfig read_animate_config(const fs::path& path) { return read_animate_config(parse_json_file(path), path); }
 
 AnimateConfig read_animate_config(const Json& doc, const fs::path& path) {
-  const std::string source = path.string();
+  const std::string source = path.empty() ? "animate" : path.string();  // no config: the defaults
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     if (std::find_if(kConfigSections.begin(), kConfigSections.end(), [&](const char* s) { return it.key() == s; }) ==
@@ -61,7 +61,7 @@ AnimateConfig read_animate_config(const Json& doc, const fs::path& path) {
   c.threads = static_cast<int>(threads);
   c.frames = parse_frame_options(root.find("frames"), source);
   c.layered = has_layers(doc);
-  const fs::path base_dir = fs::absolute(path).parent_path();
+  const fs::path base_dir = path.empty() ? fs::current_path() : fs::absolute(path).parent_path();
   for (const LayerConfig& lc : expand_layers(doc, source)) c.layers.push_back(read_layer(lc, base_dir));
   return c;
 }

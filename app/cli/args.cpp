@@ -37,7 +37,21 @@ void Args::positional(const std::string& name, const std::string& help, bool req
   positional_required_.push_back(required);
 }
 
+namespace {
+Args::Listing* g_listing = nullptr;  // set only by `lightplan completion`, on the main thread
+}  // namespace
+
+void Args::set_listing(Listing* listing) { g_listing = listing; }
+
 bool Args::parse(int argc, char** argv, int first) {
+  if (g_listing) {
+    for (const std::string& name : order_) {
+      const bool valued = specs_.at(name).kind != Kind::Flag;
+      (valued ? g_listing->valued : g_listing->flags).push_back("--" + name);
+      if (name == "output") g_listing->valued.push_back("-o");
+    }
+    return false;
+  }
   std::size_t next_positional = 0;
   bool only_positionals = false;
   for (int i = first; i < argc; ++i) {

@@ -40,6 +40,15 @@ class Args {
 
   std::string help() const;
 
+  // What `lightplan completion` needs of a command: its options, and which of them take a value.
+  // While a listing is set (set_listing), parse() fills it and returns false as for --help,
+  // printing nothing; so the completion comes from the same declarations as --help.
+  struct Listing {
+    std::vector<std::string> flags;   // "--force"
+    std::vector<std::string> valued;  // "--guide", "-o"
+  };
+  static void set_listing(Listing* listing);
+
  private:
   enum class Kind { Value, Repeated, Multi, Flag };
   struct Spec {

@@ -42,7 +42,7 @@ std::string not_an_option(const std::string& path) { return path.rfind('-', 0) =
 }  // namespace
 
 int cmd_animate(int argc, char** argv, int first) {
-  Args args("animate", "lightplan animate (RUN.h5 | PATTERN.json) CONFIG.json --frames N -o DIR [--video OUT.mp4]",
+  Args args("animate", "lightplan animate (RUN.h5 | PATTERN.json) [CONFIG.json] --frames N -o DIR [--video OUT.mp4]",
             "Animates a pattern with harmonic motion driven by 1/f^beta excitations: groups found by fuzzy C-means\n"
             "sway along the wind, each instance turns and shifts on its own. Writes DIR/name.%04d.png (or .exr,\n"
             ".tif; see the config's \"frames\" block), optionally an H.264 MP4 through the ffmpeg program, and\n"
@@ -50,7 +50,8 @@ int cmd_animate(int argc, char** argv, int first) {
             "still closes the video properly. 'lightplan options animation frames blur' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
-                                 "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks)");
+                                 "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks);\n"
+                                 "leave it out for the defaults", false);
   args.option("frames", "N", "number of frames to write");
   args.option("output", "DIR", "output folder (created if missing)");
   args.option("video", "OUT.mp4", "also encode an H.264 MP4 (yuv420p) with ffmpeg");
@@ -73,6 +74,7 @@ int cmd_animate(int argc, char** argv, int first) {
   jobs::AnimateRequest request;
   request.input = args.pos("INPUT");
   request.config = args.pos("CONFIG.json");
+  if (request.config.empty()) request.config_doc = Json::object();  // the defaults
   request.frames = frames;
   request.dir = dir;
   if (args.has("video")) request.video = fs::path(args.get("video"));

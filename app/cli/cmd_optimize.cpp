@@ -14,6 +14,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/cli/flag_fields.h"
 #include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -27,9 +28,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The dedicated flags, written into the config so they are validated like the file's own keys.
-void apply_flags(const Args& args, Json& doc) {
-  for (const auto& s : args.all("set")) apply_override(doc, s);
+// The dedicated flags, written into the config so they are validated like the file's own keys;
+// `fields` learns which flag set which field, for the errors.
+void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
+  for (const auto& s : args.all("set")) {
+    apply_override(doc, s);
+    fields.add(set_pointer(s), "--set " + s + ": " + set_pointer(s));
+  }
+  const std::pair<const char*, const char*> dedicated[] = {
+      {"guide", "/guide"}, {"strategy", "/strategy/type"}, {"seed", "/seed"}, {"threads", "/threads"},
+      {"max-seconds", "/stop/max_seconds"}, {"max-iterations", "/stop/max_iterations"}, {"size", "/size"}};
+  for (const auto& [flag, pointer] : dedicated)
+    if (args.has(flag)) fields.add(pointer, std::string("--") + flag + ": " + pointer);
+  const std::vector<std::string> shapes = args.all("shapes");
+  for (std::size_t k = 0; k < shapes.size(); ++k) fields.add("/shapes/" + std::to_string(k), "--shapes: /shapes/" + std::to_string(k));
   if (args.has("guide")) {
     if (doc.contains("guide") && doc["guide"].is_object()) doc["guide"]["path"] = jobs::absolute_spec(args.get("guide"));
     else doc["guide"] = jobs::absolute_spec(args.get("guide"));
@@ -78,17 +90,17 @@ void apply_flags(const Args& args, Json& doc) {
 }  // namespace
 
 int cmd_optimize(int argc, char** argv, int first) {
-  Args args("optimize", "lightplan optimize CONFIG.json [--guide G] [--shapes S...] [options] -o RUN.h5",
+  Args args("optimize", "lightplan optimize [CONFIG.json] [--guide G] [--shapes S...] [options] -o RUN.h5",
             "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
             "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
             "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
-            "An empty config {} runs on the defaults; 'lightplan options' lists every key with its default,\n"
+            "Without a config (or with {}) it runs on the defaults; 'lightplan options' lists every key with its default,\n"
             "range and meaning ('lightplan options strategy' the strategies'). A config with \"layers\" (framework/core/scene_layers.h)\n"
             "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
             "the flags set the root config, which a layer's own keys override.");
-  args.positional("CONFIG.json", "the run's config ({} for the defaults)");
+  args.positional("CONFIG.json", "the run's config (leave it out, or {}, for the defaults)", false);
   args.option("output", "RUN.h5", "the run file to write");
   args.option("guide", "G", "the guide image (overrides the config's guide path)");
   args.multi("shapes", "S", "elemental shapes: builtin:triangle|square|circle|leaf or .gltf/.glb files");
@@ -104,13 +116,20 @@ int cmd_optimize(int argc, char** argv, int first) {
   if (!args.parse(argc, argv, first)) return 0;
   if (!args.has("output")) fail_input("optimize", "missing -o RUN.h5 (see 'lightplan optimize --help')");
 
+  // Without a config the defaults run, and an error about them names the command.
   const fs::path config_path = args.pos("CONFIG.json");
-  Json doc = parse_json_file(config_path);
+  Json doc = config_path.empty() ? Json::object() : parse_json_file(config_path);
   if (!doc.is_object()) fail_input(config_path.string(), "the document must be a JSON object");
-  apply_flags(args, doc);
+  FlagFields fields;
+  apply_flags(args, doc, fields);
   const bool force = args.flag_set("force");
-  jobs::PreparedOptimize job = jobs::prepare_optimize(
-      {std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
+  jobs::PreparedOptimize job = [&] {
+    try {
+      return jobs::prepare_optimize({std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
+    } catch (const InputError& e) {
+      throw fields.blame(e, jobs::config_source(config_path));
+    }
+  }();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(job.threads));
 
   install_stop_signals();

@@ -53,6 +53,7 @@ int cmd_render(int argc, char** argv, int first) {
       style.use_instance_colors = false;
       style.foreground = parse_color(args.get("foreground"), "--foreground");
     }
+    make_output_folders({out});
     write_file_atomic(out, pattern_svg(pattern, shapes, style, args.pos("PATTERN.json")));
     std::printf("wrote %s (%dx%d, %zu instances as paths)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
     return 0;
@@ -81,6 +82,7 @@ int cmd_render(int argc, char** argv, int first) {
     renderer.render(linear, shapes, to_linear_light(style), image);
     values = ColourSpace::Linear;
   }
+  make_output_folders({out});
   write_image(out, image, values);
   std::printf("wrote %s (%dx%d, %zu instances)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
   return 0;

@@ -108,6 +108,7 @@ int cmd_replay(int argc, char** argv, int first) {
 
   ReplayRenderer renderer(run.below(), below_shapes);
   std::vector<std::uint8_t> rgb;
+  make_output_folders({out});
   VideoWriter video(out, settings);
   std::vector<Pattern> finished;
   std::vector<const ShapeSet*> finished_shapes;

@@ -58,7 +58,10 @@ int cmd_score(int argc, char** argv, int first) {
   }
   std::size_t covered = 0;
   for (auto m : mask) covered += m;
-  if (args.has("diff")) write_image(args.get("diff"), difference_picture(guide, mask));
+  if (args.has("diff")) {
+    make_output_folders({args.get("diff")});
+    write_image(args.get("diff"), difference_picture(guide, mask));
+  }
 
   if (args.flag_set("json")) {
     Json j = {{"z", z},

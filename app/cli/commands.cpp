@@ -14,6 +14,7 @@ const std::vector<Command>& commands() {
       {"studio", "serve the studio page: set up, watch, pause and stop runs, preview animations, compare runs (docs/studio.md)", cmd_studio},
       {"demo", "optimize and animate the bundled guide, with its convergence plot (the README's main job)", cmd_demo},
       {"options", "every config option with its default, range and meaning (--json for programs)", cmd_options},
+      {"completion", "print a bash completion script made from these commands' options", cmd_completion},
   };
   return list;
 }

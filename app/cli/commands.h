@@ -27,5 +27,6 @@ int cmd_sweep(int argc, char** argv, int first);
 int cmd_demo(int argc, char** argv, int first);
 int cmd_options(int argc, char** argv, int first);
 int cmd_studio(int argc, char** argv, int first);
+int cmd_completion(int argc, char** argv, int first);
 
 }  // namespace lp::cli

@@ -45,8 +45,9 @@ void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path&
   run_names.insert(run_names.end(), in.unfinished.begin(), in.unfinished.end());
   for (const auto& l : config.layers) config_names.push_back(l.name);
   if (in.layered && !config.layered)
-    fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " + config_path.string() +
-                                   " has no \"layers\": animate it with the layered config it was optimized from");
+    fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " +
+                                   (config_path.empty() ? std::string("no config was given, and the defaults have") : config_path.string() + " has") +
+                                   " no \"layers\": animate it with the layered config it was optimized from");
   if (!in.layered && config.layered)
     fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) + " layers, but " +
                                          input.string() + " holds one pattern: animate the run file that 'lightplan "
@@ -125,7 +126,8 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     if (any_guide && fs::exists(p.record_path, ec)) fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
   }
 
-  std::vector<fs::path> inputs = {input, config_path};
+  std::vector<fs::path> inputs = {input};
+  if (!config_path.empty()) inputs.push_back(config_path);
   for (std::size_t k = 0; k < nl; ++k) {
     const auto spec_inputs = pattern_inputs(input, in.layers[k].pattern);
     inputs.insert(inputs.end(), spec_inputs.begin() + 1, spec_inputs.end());
@@ -166,7 +168,10 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     }
     job.layers.push_back(layer);
   }
-  if (!r.preview) prepare_output_folder(dir);  // the last check, and the first thing written
+  if (!r.preview) {
+    prepare_output_folder(dir);  // the last check, and the first thing written
+    if (r.video) make_output_folders({*r.video});
+  }
   cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
 
   p.z_static.assign(nl, 0.0);

@@ -198,6 +198,7 @@ ExportResult run_export(const ExportRequest& r) {
   const SceneFrame frame{first_pattern.width, first_pattern.height, o.metres_per_pixel};
   std::optional<PointCloudWriter> cloud;
   if (want_points) cloud.emplace(layers, points);
+  make_output_folders(outputs);
   const Activity exporting("exporting " + out.string());
   GltfSceneInfo info;
   const std::uintmax_t bytes = export_gltf_scene(

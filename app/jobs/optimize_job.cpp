@@ -88,14 +88,16 @@ std::string absolute_spec(const std::string& spec) {
   return fs::absolute(spec).lexically_normal().string();
 }
 
+std::string config_source(const fs::path& config) { return config.empty() ? "optimize" : config.string(); }
+
 PreparedOptimize prepare_optimize(OptimizeRequest request) {
   PreparedOptimize job;
   job.doc = std::move(request.doc);
   const Json& doc = job.doc;
   const fs::path& config_path = request.config;
   job.layered = has_layers(doc);
-  const std::vector<LayerConfig> layer_configs = expand_layers(doc, config_path.string());
-  const fs::path base_dir = fs::absolute(config_path).parent_path();
+  const std::vector<LayerConfig> layer_configs = expand_layers(doc, config_source(config_path));
+  const fs::path base_dir = config_path.empty() ? fs::current_path() : fs::absolute(config_path).parent_path();
 
   // Every layer's config, strategy, guide and shapes are read and checked before anything is written.
   std::vector<OptimizeLayer>& layers = job.layers;
@@ -122,7 +124,8 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   }
   if (std::any_of(layers.begin(), layers.end(), [](const OptimizeLayer& l) { return l.cfg.track.preview; }))
     check_output_path(job.preview_out, true);
-  std::vector<fs::path> outputs = {out, job.render_out, job.preview_out}, inputs = {request.config};
+  std::vector<fs::path> outputs = {out, job.render_out, job.preview_out}, inputs;
+  if (!request.config.empty()) inputs.push_back(request.config);
   for (const OptimizeLayer& l : layers) {
     outputs.push_back(l.pattern_out);
     inputs.push_back(l.cfg.guide_path);
@@ -168,6 +171,7 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
   const fs::path& out = job.out;
   const bool layered = job.layered;
   std::vector<OptimizeLayer>& layers = job.layers;
+  make_output_folders({out});  // the pattern, render and preview go beside it
   if (job.force) {
     std::error_code ec;
     fs::remove(out, ec);

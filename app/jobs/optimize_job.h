@@ -27,7 +27,7 @@ namespace lp::jobs {
 
 struct OptimizeRequest {
   Json doc;                       // the whole config, flags applied
-  std::filesystem::path config;   // its file: messages and relative paths
+  std::filesystem::path config;   // its file: messages and relative paths (empty: none, the defaults)
   std::filesystem::path out;      // RUN.h5
   bool force = false;
   std::string size_flag;          // "--size" when a flag set the render size: a size error names it
@@ -76,6 +76,9 @@ struct OptimizeResult {
 // Throws InputError for bad input (naming the file and the field) before anything is written.
 PreparedOptimize prepare_optimize(OptimizeRequest request);
 OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks);
+
+// How errors name the config: its file, or "optimize" when the command runs without one.
+std::string config_source(const std::filesystem::path& config);
 
 // "builtin:..." as given; a path made absolute, so the run file records where it was.
 std::string absolute_spec(const std::string& spec);

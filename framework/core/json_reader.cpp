@@ -140,6 +140,9 @@ std::uint64_t ObjectReader::unsigned_integer(const std::string& key, std::uint64
   const Json* v = find(key);
   if (!v) return fallback;
   if (v->is_number_unsigned()) return v->get<std::uint64_t>();
+  // Parsed text holds non-negative integers as unsigned; a document built in code (the studio's,
+  // a binding's) may hold them signed.
+  if (v->is_number_integer() && v->get<long long>() >= 0) return static_cast<std::uint64_t>(v->get<long long>());
   if (v->is_number_float()) {
     const double d = v->get<double>();
     if (d >= 0 && d == std::floor(d) && d < 9e15) return static_cast<std::uint64_t>(d);

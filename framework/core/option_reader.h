@@ -47,7 +47,8 @@ class OptionReader {
     if constexpr (std::is_same_v<T, std::uint64_t>) {
       // Seeds: all of [0, 2^64 - 1], past what a long long holds (nlohmann keeps them unsigned).
       const Json& j = *r_.find(key);
-      if (!j.is_number_unsigned() && !(j.is_number_float() && j.get<double>() >= 0 && j.get<double>() < 9e15 &&
+      const bool whole = j.is_number_unsigned() || (j.is_number_integer() && j.get<long long>() >= 0);
+      if (!whole && !(j.is_number_float() && j.get<double>() >= 0 && j.get<double>() < 9e15 &&
                                        j.get<double>() == static_cast<double>(static_cast<std::uint64_t>(j.get<double>()))))
         r_.fail(key, range_refusal(OptionType::Integer, range, d));
       const std::uint64_t v = r_.unsigned_integer(key, 0);

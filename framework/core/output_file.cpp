@@ -52,11 +52,27 @@ std::string replace_problem(const fs::path& path) {
 void check_output_path(const fs::path& path, bool force) {
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) fail_input(path.string(), "output folder " + folder.string() + " does not exist");
-  if (::access(folder.c_str(), W_OK) != 0)
-    fail_output(path.string(), "output folder " + folder.string() + " is not writable (" + std::strerror(errno) + ")");
+  // A missing folder is made by make_output_folders once every input has been checked; here its
+  // nearest existing ancestor must be a folder that can be written.
+  fs::path existing = folder;
+  while (!fs::exists(fs::symlink_status(existing, ec)) && existing.has_parent_path() && existing.parent_path() != existing)
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    fail_input(path.string(), "output folder " + folder.string() + ": " + existing.string() + " is not a folder");
+  if (::access(existing.c_str(), W_OK) != 0)
+    fail_output(path.string(), "output folder " + existing.string() + " is not writable (" + std::strerror(errno) + ")");
   if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
   if (!force && fs::exists(path, ec)) fail_input(path.string(), "already exists (use --force to overwrite)");
+}
+
+void make_output_folders(const std::vector<fs::path>& outputs) {
+  for (const fs::path& out : outputs) {
+    const fs::path folder = out.parent_path();
+    std::error_code ec;
+    if (folder.empty() || fs::is_directory(folder, ec)) continue;
+    fs::create_directories(folder, ec);
+    if (ec) fail_output(out.string(), "cannot create the output folder " + folder.string() + ": " + ec.message());
+  }
 }
 
 void refuse_outputs_over_inputs(const std::vector<fs::path>& outputs, const std::vector<fs::path>& inputs) {

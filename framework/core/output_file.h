@@ -13,8 +13,14 @@ namespace lp {
 // `force` or not, and so is a symbolic link to a missing file, which is left alone (writing
 // through it would create a file elsewhere; removing it would lose the user's link). These, and a
 // folder that cannot be written, are OutputErrors (exit code 1): "<path>: cannot write: <why>".
-// An existing regular file is an InputError unless `force`; so is a missing folder.
+// An existing regular file is an InputError unless `force`. A missing folder is fine when its
+// nearest existing ancestor is a writable folder: the command makes it (make_output_folders) once
+// every input has been checked, so bad input leaves no folder behind.
 void check_output_path(const std::filesystem::path& path, bool force);
+
+// Makes the missing folders of these output files (as mkdir -p does), the last step before a
+// command writes; a folder that cannot be made is an OutputError naming the output.
+void make_output_folders(const std::vector<std::filesystem::path>& outputs);
 
 // Why an output must not replace what is at `path` ("is a FIFO (named pipe)", ...), or "" when
 // nothing or a regular file is there (through a symbolic link too).

@@ -73,7 +73,10 @@ def main():
         extra = d.find_element(By.ID, "extra-config")
         extra.clear()
         extra.send_keys('{"size": [192, 144], "track": {"preview": false}}')
-        wait_until(lambda: "config ok" in text("config-status"), 20, "the config checked")
+        try:
+            wait_until(lambda: "config ok" in text("config-status"), 20, "the config checked")
+        except AssertionError as e:  # the page's own words say why
+            raise AssertionError(f"{e}; the page says: {text('config-status')!r}") from None
         shot("setup")
 
         tab("optimize")
@@ -99,7 +102,10 @@ def main():
         wait_until(lambda: text("iteration") != frozen[0], 20, "iterations after resume")
         shot("resumed")
         d.find_element(By.ID, "stop").click()
-        wait_until(lambda: text("state").startswith("stopped"), 30, "stopped")
+        try:
+            wait_until(lambda: text("state").startswith("stopped"), 30, "stopped")
+        except AssertionError as e:
+            raise AssertionError(f"{e}; the page's state: {text('state')!r}") from None
         shot("stopped")
         run = os.path.join(ws, "runs/studio.h5")
         subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "analysis/convergence.py"), run, "-o",

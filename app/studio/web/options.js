@@ -36,7 +36,7 @@ function controlFor(section, o) {
     input = document.createElement("input");
     input.type = "text";
     input.value = showValue(o.default);
-    input.size = o.type === "array" ? 16 : 10;
+    input.size = o.type === "array" ? 16 : o.type === "object" ? 28 : 10;
   }
   input.id = optionId(section.id, o.key);
   input.dataset.pointer = section.pointer + "/" + o.key;
@@ -45,7 +45,7 @@ function controlFor(section, o) {
   return input;
 }
 
-function showValue(v) { return v === null || v === undefined ? "" : Array.isArray(v) ? JSON.stringify(v) : String(v); }
+function showValue(v) { return v === null || v === undefined ? "" : typeof v === "object" ? JSON.stringify(v) : String(v); }
 
 // The section's strategy name ("cell_heuristic" for strategy/cell_heuristic/...), or null.
 function strategyOf(section) { const p = section.id.split("/"); return p[0] === "strategy" && p[1] !== "budget" ? p[1] : null; }
@@ -141,7 +141,8 @@ function controlValue(input) {
   if (t === "") return undefined;
   let v = t;
   if (input.dataset.type === "integer" || input.dataset.type === "number") v = isFinite(Number(t)) ? Number(t) : t;  // the server says what is wrong
-  else if (input.dataset.type === "array") { try { v = JSON.parse(t); } catch (e) { v = t; } }
+  // Arrays and objects with no section of their own ("objective") are edited as JSON.
+  else if (input.dataset.type === "array" || input.dataset.type === "object") { try { v = JSON.parse(t); } catch (e) { v = t; } }
   if (input.id === "strategy-type") return v;
   return JSON.stringify(v) === JSON.stringify(def) ? undefined : v;
 }

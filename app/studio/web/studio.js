@@ -282,6 +282,10 @@ function setButtons(prefix, state, paused) {
 function fmt(v, d) { return v === null || v === undefined || !isFinite(v) ? "-" : Number(v).toFixed(d); }
 
 function onRunState(s) {
+  // A button's answer ("running", as the job was when it was asked) can arrive after the stream's
+  // final state: once a run has ended, nothing older is shown over it.
+  if (run.ended) return;
+  if (s.state !== "running") run.ended = true;
   const c = run.curve;
   for (const p of s.points || []) {
     if (p[7] !== run.layer) { run.layer = p[7]; c.x = []; c.y = []; c.lo = []; c.hi = []; }

@@ -1,0 +1,25 @@
+# `cmake --install` into a scratch prefix puts the program, its man pages, the bash completion and
+# the docs where a Debian system looks for them. Run by CTest as
+# cmake -DBUILD_DIR=... -DPREFIX=... -P check_install.cmake
+file(REMOVE_RECURSE "${PREFIX}")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}" RESULT_VARIABLE _rc OUTPUT_QUIET)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed (${_rc})")
+endif()
+set(_expected bin/lightplan share/bash-completion/completions/lightplan share/doc/lightplan/README.md
+              share/doc/lightplan/options.md)
+find_program(_help2man help2man)
+if(_help2man)
+  list(APPEND _expected share/man/man1/lightplan.1 share/man/man1/lightplan-optimize.1 share/man/man1/lightplan-studio.1)
+endif()
+foreach(_f IN LISTS _expected)
+  if(NOT EXISTS "${PREFIX}/${_f}")
+    message(FATAL_ERROR "cmake --install did not install ${_f}")
+  endif()
+endforeach()
+execute_process(COMMAND "${PREFIX}/bin/lightplan" --version RESULT_VARIABLE _rc OUTPUT_VARIABLE _out)
+if(NOT _rc EQUAL 0 OR NOT _out MATCHES "^lightplan ")
+  message(FATAL_ERROR "the installed lightplan does not run: ${_out}")
+endif()
+file(REMOVE_RECURSE "${PREFIX}")
+message(STATUS "install: ${_expected}")
