@@ -1,11 +1,14 @@
-// lightplan.optimize: one run of `lightplan optimize` (app/run/optimize_run.h, the CLI's own code
-// path, so the run files are the same) with any registered strategy or one written in Python
+// lightplan.optimize: one run of `lightplan optimize` (app/jobs/optimize_job.h, the CLI's and the
+// studio's own code path, so the run files are the same) with any registered strategy or one written in Python
 // (python_strategy.cpp), and Python observers. The run holds no GIL; Python is called back with it.
 #include <filesystem>
 #include <optional>
 
-#include "app/run/optimize_run.h"
+#include <tbb/global_control.h>
+
+#include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
+#include "framework/optimize/stop.h"
 #include "framework/core/json_reader.h"
 #include "python/run_bridge.h"
 
@@ -39,7 +42,7 @@ py::object optimize_py(const py::object& config, const py::object& guide,
                        const std::optional<std::vector<std::string>>& shapes, const std::optional<fs::path>& run_file,
                        const py::object& strategy, const py::object& observers, const std::optional<long long>& seed,
                        const std::optional<long long>& threads, bool force, bool quiet) {
-  OptimizeRequest rq;
+  jobs::OptimizeRequest rq;
   rq.base_dir = fs::current_path();
   rq.doc = config_from(config, rq.source, rq.base_dir);
   if (!rq.doc.is_object()) fail_input(rq.source, "the document must be a JSON object");
@@ -48,14 +51,13 @@ py::object optimize_py(const py::object& config, const py::object& guide,
     guide_pixels = guide_from_array(guide);
     rq.guide_image = &guide_pixels;
   } else if (!guide.is_none()) {
-    set_config_guide(rq.doc, guide.cast<fs::path>().string());
+    jobs::set_config_guide(rq.doc, guide.cast<fs::path>().string());
   }
-  if (shapes) set_config_shapes(rq.doc, *shapes);
+  if (shapes) jobs::set_config_shapes(rq.doc, *shapes);
   if (seed) rq.doc["seed"] = *seed;
   if (threads) rq.doc["threads"] = *threads;
   if (run_file) rq.out = fs::absolute(*run_file);
   rq.force = force;
-  rq.quiet = quiet;
   if (!strategy.is_none()) {
     if (rq.doc.contains("strategy"))
       fail_input(rq.source, "/strategy: the config names a strategy and optimize() was given strategy=; give one of them");
@@ -71,12 +73,20 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   else given.append(observers);
   for (py::handle o : given) watchers.push_back(std::make_unique<PyObserver>(o));
   SignalWatch signals;
-  for (auto& w : watchers) rq.observers.push_back(w.get());
-  rq.observers.push_back(&signals);
-  std::optional<OptimizeResult> result;
+  jobs::OptimizeHooks hooks;
+  hooks.interrupt = &stop_flag();
+  hooks.quiet = quiet;
+  hooks.add_observers = [&](std::size_t, Observers& observers) {
+    for (auto& w : watchers) observers.push_back(w.get());
+    observers.push_back(&signals);
+  };
+  std::optional<jobs::PreparedOptimize> job;
+  std::optional<jobs::OptimizeResult> result;
   {
     py::gil_scoped_release nogil;
-    result.emplace(run_optimize(rq));
+    job.emplace(jobs::prepare_optimize(std::move(rq)));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(job->threads));
+    result.emplace(jobs::run_optimize(*job, hooks));
     // The observers' Python references go with the GIL, which the destructors take.
     watchers.clear();
   }
@@ -84,16 +94,21 @@ py::object optimize_py(const py::object& config, const py::object& guide,
 
   py::dict r;
   py::list files, summaries;
-  for (const auto& f : result->written) files.append(f.string());
+  if (!job->out.empty()) {
+    files.append(job->out.string());
+    for (const auto& l : job->layers) files.append(l.pattern_out.string());
+    files.append(job->render_out.string());
+  }
   for (const auto& s : result->summaries) summaries.append(summary_dict(s));
   r["files"] = files;
   r["summaries"] = summaries;
-  if (result->layers.size() == 1 && result->layers[0].empty()) {
-    r["pattern"] = result->patterns[0];
+  const std::size_t ran = result->summaries.size();  // later layers are skipped after a stop
+  if (!job->layered) {
+    r["pattern"] = job->layers[0].pattern;
     for (auto item : summary_dict(result->summaries[0])) r[item.first] = item.second;
   } else {
     py::dict patterns;
-    for (std::size_t k = 0; k < result->patterns.size(); ++k) patterns[py::str(result->layers[k])] = result->patterns[k];
+    for (std::size_t k = 0; k < ran; ++k) patterns[py::str(job->layers[k].name)] = job->layers[k].pattern;
     r["patterns"] = patterns;
   }
   r["interrupted"] = result->interrupted;

@@ -107,15 +107,23 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   expect_refused(base({"-o", out}), "/stop/max_seconds = -1");
   test::write_text(config, "{}");
   expect_refused(base({"--set", "strategy.lambda_cre=nan", "-o", out}), "/strategy/lambda_cre = \"nan\": must be a number");
+  expect_refused(base({"--set", "track.candidates_every=0", "-o", out}), "/track/candidates_every = 0: must be an integer in [1, ");
+  expect_refused(base({"--set", "track.candidates_every=1.5", "-o", out}), "/track/candidates_every = 1.5: must be an integer");
+  expect_refused(base({"--set", "track.candidates_mb_per_min=-1", "-o", out}), "/track/candidates_mb_per_min = -1: must be >= 0");
   expect_refused(base({"--max-seconds", "-2", "-o", out}), "--max-seconds");
   expect_refused(base({"--strategy", "genetic", "-o", out}), "/strategy/type = \"genetic\"");
 }
 
 TEST_F(OptimizeCli, BadOutputPathsAreRefused) {
-  expect_refused(base({"-o", (dir / "missing" / "run.h5").string()}), "does not exist");
-  expect_refused(base({"-o", (guide / "run.h5").string()}), "does not exist");  // a file used as a folder
+  expect_refused(base({"-o", (guide / "run.h5").string()}), "guide.png is not a folder");  // a file used as a folder
+  expect_refused(base({"-o", (guide / "sub" / "run.h5").string()}), "guide.png is not a folder");
   if (::access("/proc/sys", W_OK) != 0) {
-    expect_refused(base({"-o", "/proc/sys/run.h5"}), "not writable");
+    // An output that cannot be written is an output error (issue #18): exit 1, one line.
+    const test::CliResult r = test::run_cli(base({"-o", "/proc/sys/run.h5"}));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.err.rfind("lightplan: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("not writable"), std::string::npos) << r.err;
   } else {
     GTEST_SKIP() << "no read-only folder to test with (running as root)";
   }

@@ -25,9 +25,7 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
   c.name = lc.name;
   c.source = lc.source;
   ObjectReader root(lc.doc, lc.source, "");
-  const long long seed = root.integer("seed", 1);
-  if (seed < 0) root.fail("seed", "must be >= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
+  c.seed = root.unsigned_integer("seed", 1);
   c.animation = parse_animation_options(root.find("animation"), lc.source, c.seed);
   c.frames = parse_frame_options(root.find("frames"), lc.source);
   if (const Json* b = root.find("blur"); b && !b->is_null()) c.blur = parse_blur_options(*b, lc.source, "/blur", base_dir);
@@ -45,9 +43,10 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
 
 }  // namespace
 
-AnimateConfig read_animate_config(const fs::path& path) {
-  const Json doc = parse_json_file(path);
-  const std::string source = path.string();
+AnimateConfig read_animate_config(const fs::path& path) { return read_animate_config(parse_json_file(path), path); }
+
+AnimateConfig read_animate_config(const Json& doc, const fs::path& path) {
+  const std::string source = path.empty() ? "animate" : path.string();  // no config: the defaults
   if (!doc.is_object()) fail_input(source, "must hold one JSON object");
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     if (std::find_if(kConfigSections.begin(), kConfigSections.end(), [&](const char* s) { return it.key() == s; }) ==
@@ -62,7 +61,7 @@ AnimateConfig read_animate_config(const fs::path& path) {
   c.threads = static_cast<int>(threads);
   c.frames = parse_frame_options(root.find("frames"), source);
   c.layered = has_layers(doc);
-  const fs::path base_dir = fs::absolute(path).parent_path();
+  const fs::path base_dir = path.empty() ? fs::current_path() : fs::absolute(path).parent_path();
   for (const LayerConfig& lc : expand_layers(doc, source)) c.layers.push_back(read_layer(lc, base_dir));
   return c;
 }

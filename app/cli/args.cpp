@@ -1,9 +1,12 @@
 #include "app/cli/args.h"
 
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "framework/core/error.h"
 
@@ -34,7 +37,21 @@ void Args::positional(const std::string& name, const std::string& help, bool req
   positional_required_.push_back(required);
 }
 
+namespace {
+Args::Listing* g_listing = nullptr;  // set only by `lightplan completion`, on the main thread
+}  // namespace
+
+void Args::set_listing(Listing* listing) { g_listing = listing; }
+
 bool Args::parse(int argc, char** argv, int first) {
+  if (g_listing) {
+    for (const std::string& name : order_) {
+      const bool valued = specs_.at(name).kind != Kind::Flag;
+      (valued ? g_listing->valued : g_listing->flags).push_back("--" + name);
+      if (name == "output") g_listing->valued.push_back("-o");
+    }
+    return false;
+  }
   std::size_t next_positional = 0;
   bool only_positionals = false;
   for (int i = first; i < argc; ++i) {
@@ -133,6 +150,8 @@ long long Args::get_int(const std::string& name, long long fallback) const {
   long long r = 0;
   try {
     r = std::stoll(v, &used);
+  } catch (const std::out_of_range&) {
+    fail_input("--" + name, "'" + v + "' is out of range (integers here are at most " + std::to_string(LLONG_MAX) + ")");
   } catch (...) {
     used = 0;
   }
@@ -143,14 +162,13 @@ long long Args::get_int(const std::string& name, long long fallback) const {
 double Args::get_double(const std::string& name, double fallback) const {
   if (!has(name)) return fallback;
   const std::string v = get(name);
-  std::size_t used = 0;
-  double r = 0;
-  try {
-    r = std::stod(v, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty() || !std::isfinite(r)) fail_input("--" + name, "'" + v + "' is not a finite number");
+  // strtod, not stod: stod throws on a result too small for a normal double ("1e-320"), which is
+  // a fine number (subnormal, or 0).
+  char* end = nullptr;
+  const double r = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || std::isspace(static_cast<unsigned char>(v[0])))
+    fail_input("--" + name, "'" + v + "' is not a number");
+  if (!std::isfinite(r)) fail_input("--" + name, "'" + v + "' is not a finite number");
   return r;
 }
 

@@ -2,18 +2,24 @@
 //
 // Outputs, for -o run.h5: run.h5 (the run file, docs/run-file-format.md), run.pattern.json (the
 // best pattern), run.png (its render) and run.preview.png (the reference while it runs).
-// run.h5 is written in place rather than under a temporary name: a reader can follow it live
-// (SWMR) at the name it was given, and a killed run leaves a readable file where the user looks
-// for it (its status stays "running"). So it is never overwritten without --force, and every
-// input is checked before it is created. The JSON and PNG outputs are atomic as usual.
+// The flags are written into the config; the rest is app/jobs/optimize_job.h, which the studio
+// shares.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 
+#include <tbb/global_control.h>
+
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/run/optimize_run.h"
+#include "app/cli/common_options.h"
+#include "app/cli/flag_fields.h"
+#include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/optimize/config.h"
+#include "framework/optimize/stop.h"
 #include "strategies/registry.h"
 
 namespace lp::cli {
@@ -22,11 +28,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The dedicated flags, written into the config so they are validated like the file's own keys.
-void apply_flags(const Args& args, Json& doc) {
-  for (const auto& s : args.all("set")) apply_override(doc, s);
-  if (args.has("guide")) set_config_guide(doc, args.get("guide"));
-  if (args.has("shapes")) set_config_shapes(doc, args.all("shapes"));
+// The dedicated flags, written into the config so they are validated like the file's own keys;
+// `fields` learns which flag set which field, for the errors.
+void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
+  for (const auto& s : args.all("set")) {
+    apply_override(doc, s);
+    fields.add(set_pointer(s), "--set " + s + ": " + set_pointer(s));
+  }
+  const std::pair<const char*, const char*> dedicated[] = {
+      {"guide", "/guide"}, {"strategy", "/strategy/type"}, {"seed", "/seed"}, {"threads", "/threads"},
+      {"max-seconds", "/stop/max_seconds"}, {"max-iterations", "/stop/max_iterations"}, {"size", "/size"}};
+  for (const auto& [flag, pointer] : dedicated)
+    if (args.has(flag)) fields.add(pointer, std::string("--") + flag + ": " + pointer);
+  const std::vector<std::string> shapes = args.all("shapes");
+  for (std::size_t k = 0; k < shapes.size(); ++k) fields.add("/shapes/" + std::to_string(k), "--shapes: /shapes/" + std::to_string(k));
+  if (args.has("guide")) jobs::set_config_guide(doc, args.get("guide"));
+  if (args.has("shapes")) jobs::set_config_shapes(doc, args.all("shapes"));
   if (args.has("strategy")) {
     if (doc.contains("strategy") && doc["strategy"].is_array())
       fail_input("--strategy", "the config's \"strategy\" is a list of stages: name each stage's type there");
@@ -37,11 +54,7 @@ void apply_flags(const Args& args, Json& doc) {
     if (!doc.contains("stop") || !doc["stop"].is_object()) doc["stop"] = Json::object();
     return doc["stop"];
   };
-  if (args.has("seed")) {
-    const long long v = args.get_int("seed", 1);
-    if (v < 0) fail_input("--seed", std::to_string(v) + ": must be >= 0");
-    doc["seed"] = v;
-  }
+  if (args.has("seed")) doc["seed"] = parse_seed(args.get("seed"), "--seed");
   if (args.has("threads")) {
     const long long v = args.get_int("threads", 0);
     if (v < 0 || v > 1024) fail_input("--threads", std::to_string(v) + ": must be in [0, 1024] (0: every core)");
@@ -70,17 +83,17 @@ void apply_flags(const Args& args, Json& doc) {
 }  // namespace
 
 int cmd_optimize(int argc, char** argv, int first) {
-  Args args("optimize", "lightplan optimize CONFIG.json [--guide G] [--shapes S...] [options] -o RUN.h5",
+  Args args("optimize", "lightplan optimize [CONFIG.json] [--guide G] [--shapes S...] [options] -o RUN.h5",
             "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
             "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
             "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
             "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
             "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
-            "An empty config {} runs on the defaults; 'lightplan options' lists every key with its default,\n"
+            "Without a config (or with {}) it runs on the defaults; 'lightplan options' lists every key with its default,\n"
             "range and meaning ('lightplan options strategy' the strategies'). A config with \"layers\" (framework/core/scene_layers.h)\n"
             "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
             "the flags set the root config, which a layer's own keys override.");
-  args.positional("CONFIG.json", "the run's config ({} for the defaults)");
+  args.positional("CONFIG.json", "the run's config (leave it out, or {}, for the defaults)", false);
   args.option("output", "RUN.h5", "the run file to write");
   args.option("guide", "G", "the guide image (overrides the config's guide path)");
   args.multi("shapes", "S", "elemental shapes: builtin:triangle|square|circle|leaf or .gltf/.glb files");
@@ -96,23 +109,46 @@ int cmd_optimize(int argc, char** argv, int first) {
   if (!args.parse(argc, argv, first)) return 0;
   if (!args.has("output")) fail_input("optimize", "missing -o RUN.h5 (see 'lightplan optimize --help')");
 
+  // Without a config the defaults run, and an error about them names the command.
   const fs::path config_path = args.pos("CONFIG.json");
-  Json doc = parse_json_file(config_path);
+  Json doc = config_path.empty() ? Json::object() : parse_json_file(config_path);
   if (!doc.is_object()) fail_input(config_path.string(), "the document must be a JSON object");
-  apply_flags(args, doc);
-  OptimizeRequest request;
-  request.doc = std::move(doc);
-  request.source = config_path.string();
-  request.base_dir = fs::absolute(config_path).parent_path();
-  request.out = args.get("output");
-  request.force = args.flag_set("force");
-  request.quiet = args.flag_set("quiet");
-  request.report = true;
-  request.signals = true;
-  const OptimizeResult result = run_optimize(request);
-  std::string written;
-  for (std::size_t k = 0; k + 1 < result.written.size(); ++k) written += (k ? ", " : "") + result.written[k].string();
-  std::printf("wrote %s, %s\n", written.c_str(), result.written.back().c_str());
+  FlagFields fields;
+  apply_flags(args, doc, fields);
+  const bool force = args.flag_set("force");
+  jobs::PreparedOptimize job = [&] {
+    try {
+      return jobs::prepare_optimize({std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
+    } catch (const InputError& e) {
+      throw fields.blame(e, jobs::config_source(config_path));
+    }
+  }();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(job.threads));
+
+  install_stop_signals();
+  const bool quiet = args.flag_set("quiet");
+  jobs::OptimizeHooks hooks;
+  hooks.interrupt = &stop_flag();
+  hooks.quiet = quiet;
+  hooks.terminal = ::isatty(STDERR_FILENO) == 1;
+  const bool layered = job.layered;
+  const std::size_t count = job.layers.size();
+  hooks.on_layer_begin = [&](std::size_t k, const jobs::OptimizeLayer& l) {
+    if (layered && !quiet)
+      std::fprintf(stderr, "layer %zu/%zu '%s': %s\n", k + 1, count, l.name.c_str(), l.cfg.guide_path.c_str());
+  };
+  hooks.on_layer_end = [&](std::size_t, const jobs::OptimizeLayer& l, const RunSummary& summary, bool later_skipped) {
+    std::printf("%s%s%s\n", layered ? ("layer " + l.name + ": ").c_str() : "", summary.brief().c_str(),
+                later_skipped ? " (later layers not run)" : "");
+  };
+  const Activity optimizing("optimizing into " + job.out.string());
+  jobs::run_optimize(job, hooks);
+  const fs::path& out = job.out;
+  const std::vector<jobs::OptimizeLayer>& layers = job.layers;
+  const fs::path& render_out = job.render_out;
+  std::string written = out.string();
+  for (const jobs::OptimizeLayer& l : layers) written += ", " + l.pattern_out.string();
+  std::printf("wrote %s, %s\n", written.c_str(), render_out.c_str());
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -36,10 +37,11 @@ int cmd_render(int argc, char** argv, int first) {
   check_output_path(out, args.flag_set("force"));
 
   const Pattern pattern = load_pattern(args.pos("PATTERN.json"));
-  const ShapeSet shapes = load_shapes(pattern.shapes);
-  for (const auto& s : shapes)
-    for (const auto& w : s->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+  refuse_outputs_over_inputs({out}, pattern_inputs(args.pos("PATTERN.json"), pattern));
+  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel, args.pos("PATTERN.json") + ": the pattern's size");
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
 
+  const Activity rendering("rendering " + out);
   if (fs::path(out).extension() == ".svg") {
     SvgStyle style;
     if (args.flag_set("binary")) {
@@ -51,6 +53,7 @@ int cmd_render(int argc, char** argv, int first) {
       style.use_instance_colors = false;
       style.foreground = parse_color(args.get("foreground"), "--foreground");
     }
+    make_output_folders({out});
     write_file_atomic(out, pattern_svg(pattern, shapes, style, args.pos("PATTERN.json")));
     std::printf("wrote %s (%dx%d, %zu instances as paths)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
     return 0;
@@ -79,6 +82,7 @@ int cmd_render(int argc, char** argv, int first) {
     renderer.render(linear, shapes, to_linear_light(style), image);
     values = ColourSpace::Linear;
   }
+  make_output_folders({out});
   write_image(out, image, values);
   std::printf("wrote %s (%dx%d, %zu instances)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
   return 0;

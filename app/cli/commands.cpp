@@ -11,8 +11,10 @@ const std::vector<Command>& commands() {
       {"export", "export a pattern (and its animation) as a glTF scene and a point-cloud sequence", cmd_export},
       {"replay", "turn a run's reference snapshots into a short video of the convergence (.mp4, .gif)", cmd_replay},
       {"sweep", "run an experiment's grid of runs in parallel, resumably, with an HDF5 index (docs/sweeps.md)", cmd_sweep},
+      {"studio", "serve the studio page: set up, watch, pause and stop runs, preview animations, compare runs (docs/studio.md)", cmd_studio},
       {"demo", "optimize and animate the bundled guide, with its convergence plot (the README's main job)", cmd_demo},
       {"options", "every config option with its default, range and meaning (--json for programs)", cmd_options},
+      {"completion", "print a bash completion script made from these commands' options", cmd_completion},
   };
   return list;
 }

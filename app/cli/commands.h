@@ -26,5 +26,7 @@ int cmd_replay(int argc, char** argv, int first);
 int cmd_sweep(int argc, char** argv, int first);
 int cmd_demo(int argc, char** argv, int first);
 int cmd_options(int argc, char** argv, int first);
+int cmd_studio(int argc, char** argv, int first);
+int cmd_completion(int argc, char** argv, int first);
 
 }  // namespace lp::cli

@@ -2,24 +2,19 @@
 // Strict reading of JSON inputs (configs, pattern files, experiment definitions). Every error
 // names the file and the JSON pointer of the field: "cfg.json: /strategy/k = 0: must be >= 1".
 // Unknown keys are errors too (finish()), so a misspelt option never silently falls back to its
-// default.
+// default. Documents are parsed by framework/core/json_document.h (limits, duplicate keys).
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <set>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "framework/core/json_document.h"
 
 namespace lp {
 
-using Json = nlohmann::json;
-
-// Parses a file; malformed JSON is an InputError with line and column.
-Json parse_json_file(const std::filesystem::path& path);
-// Parses text that came from `source` (a file name or a flag) with the same error format.
-Json parse_json_text(const std::string& text, const std::string& source);
-
-// Compact text of a JSON value for error messages, shortened if long.
+// Compact text of a JSON value for error messages, at most about 60 characters: only that much
+// of the value is ever written out, however large it is.
 std::string json_excerpt(const Json& v);
 
 class ObjectReader {
@@ -34,6 +29,8 @@ class ObjectReader {
   double number(const std::string& key);  // required
   long long integer(const std::string& key, long long fallback);
   long long integer(const std::string& key);
+  // An integer in [0, 2^64 - 1] (seeds): "must be an integer in [0, 18446744073709551615]".
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
   std::string string(const std::string& key);

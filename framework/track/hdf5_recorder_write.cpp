@@ -31,11 +31,13 @@ h5::InstanceRow to_row(const Instance& in) {
 }  // namespace
 
 void Hdf5Recorder::writer_loop() {
+  h5::silence_errors();
   try {
     Handle file(file_, H5Fclose);
     const auto flush_every = std::chrono::duration<double>(0.5 * track_.flush_every_s);
     auto last_flush = Clock::now();
     bool dirty = false;
+    std::uint64_t end = 0, growth = 0;  // the file's allocated end, and its growth over the last batch
     while (true) {
       std::deque<Message> batch;
       bool closing;
@@ -46,10 +48,18 @@ void Hdf5Recorder::writer_loop() {
         closing = closing_;
       }
       if (!batch.empty()) {
+        // Room for this batch and its flush first, with a margin for a batch four times the last.
+        const std::uint64_t now = h5::reserve_room(file, path_.string(), std::max<std::uint64_t>(std::uint64_t{1} << 20, 4 * growth));
+        growth = end ? now - end : 0;
+        end = now;
         write_batch(batch);
         dirty = true;
       }
       if (dirty && (closing || Clock::now() - last_flush >= flush_every)) {
+        // And room for the flush itself, past what the batches allocated: compressed tables
+        // (deflate) place each rewritten chunk anew, so the file can grow by far more than a
+        // batch's rows, and a flush that fails midway leaves a file HDF5 calls truncated.
+        h5::reserve_room(file, path_.string(), std::uint64_t{1} << 20);
         check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
         last_flush = Clock::now();
         dirty = false;
