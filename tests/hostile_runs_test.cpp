@@ -62,11 +62,13 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
   const test::CliResult r = test::run_program(
       "/bin/sh", {"-c", "ulimit -f 8192 && trap '' XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "optimize",
                   (dir / "c.json").string(), "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
-                  "--threads", "1", "--quiet", "--max-seconds", "60", "-o", run.string()});
+                  "--threads", "1", "--quiet", "--max-seconds", "240", "-o", run.string()});
   const double took = since(t0);
   test::expect_error(r, 1, run.string() + ": cannot write: HDF5: cannot reserve space for the run file (File too large)", "");
   ASSERT_TRUE(fs::exists(run));
-  EXPECT_LT(took, 30.0) << "the run went on after its file failed";
+  // Filling the 4 MiB takes ~5 s in Release and ~40 s under AddressSanitizer on a loaded machine; a
+  // run that went on after its file failed would take its whole 240 s.
+  EXPECT_LT(took, 180.0) << "the run went on after its file failed";
   // The file opens and holds every row up to its last good flush, each table as long as the others.
   h5::silence_errors();
   h5::Handle file(H5Fopen(run.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
