@@ -1,8 +1,9 @@
 """The studio under load on loopback (issue 15): 50 clients hold event streams for 30 s while a run
 optimizes, a poller times the API, and 10 more clients connect and drop mid-stream over and over.
 
-Passes when: API p99 < 100 ms; the server's resident memory is flat (from 5 s to the end it grows
-less than 8 MiB beyond what the same run grows by in `lightplan optimize`); every dropped stream is released (open streams back to 0 after the clients go);
+Passes when: API p99 < 100 ms; the server's resident memory is flat (over the second half of the
+load it grows less than 6 MiB beyond what the same run grows by over the same iterations in
+`lightplan optimize`); every dropped stream is released (open streams back to 0 after the clients go);
 and the watched run's z curve is bit-identical to an unwatched `lightplan optimize` run of the
 same config, seed and iteration count.
 
@@ -141,7 +142,10 @@ def main():
         latencies.sort()
         p50 = statistics.median(latencies)
         p99 = latencies[int(0.99 * (len(latencies) - 1))]
-        warm = [(m, i) for t, m, i in memory if t >= 5]
+        # The second half: the allocator's arenas and the run file's caches fill in the first
+        # seconds (steps of a few MiB, at a moment that varies with the load); a leak per request
+        # or per dropped stream keeps growing to the end (130 drops and 3,000 requests in 30 s).
+        warm = [(m, i) for t, m, i in memory if t >= a.seconds / 2]
         growth = max(m for m, _ in warm) - warm[0][0]
         warm_iteration = warm[0][1]
         events = sum(counts) / a.clients / a.seconds
@@ -154,7 +158,7 @@ def main():
     with open(os.path.join(out, "plain.json"), "w") as f:
         json.dump(cfg, f)
     # Its memory, sampled from the point where it has done as many iterations as the studio had at
-    # 5 s (at its steady rate): what the run itself grows by (the run file's chunk caches, the
+    # half time (at its steady rate): what the run itself grows by (the run file's chunk caches, the
     # live state), so that what is left of the studio's growth is the serving's.
     cli = subprocess.Popen([os.path.abspath(a.binary), "optimize", os.path.join(out, "plain.json"), "-o",
                             os.path.join(out, "plain.h5"), "--force", "--quiet"], stdout=subprocess.DEVNULL)
@@ -184,7 +188,7 @@ def main():
     failures = []
     if p99 >= 100:
         failures.append(f"API p99 {p99:.1f} ms >= 100 ms")
-    if not serving_growth < 8:
+    if not serving_growth < 6:
         failures.append(f"server memory grew {growth:.1f} MiB, {serving_growth:.1f} MiB more than the unwatched run's")
     if not identical:
         failures.append(f"watched curve ({watched.shape}) differs from the unwatched one ({plain.shape})")
