@@ -13,6 +13,7 @@
 #include "framework/post/blur.h"
 #include "framework/post/blur_reference.h"
 #include "tests/support/test_support.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -88,6 +89,7 @@ TEST(Blur, ArbitraryKernelMatchesDirectConvolution) {
 }
 
 TEST(Blur, LargeFrameStaysWithinTolerance) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("a direct convolution of a 640x360 frame as reference");
   for (int channels : {1, 3, 4}) {
     const Image src = random_image(640, 360, channels, 11);
     EXPECT_LE(fft_vs_direct(src, disk_kernel(12.0)), 1e-5) << channels << " channels";

@@ -16,6 +16,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -23,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ExportMemory, TwentyThousandInstancesTimesAThousandFramesStayUnderOneGigabyte) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("peak RSS of 20,000 instances x 1,000 frames");
   test::TempDir dir;
   save_pattern(dir / "p.json", test::random_pattern(1920, 1080, 20000, 4, 12, 90, true));
   test::write_text(dir / "c.json", R"({"export": {"motion": "test_sine"}})");

@@ -27,6 +27,7 @@
 #include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -106,6 +107,7 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
 }
 
 TEST(FaultKill, SigkillAtTwentyMomentsLeavesReadableFilesWithEveryFlushedRow) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("twenty killed runs");
   test::TempDir dir;
   Image guide(96, 96, 1);
   for (int y = 0; y < 96; ++y)

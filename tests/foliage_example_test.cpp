@@ -10,6 +10,7 @@
 #include "framework/pattern/pattern_io.h"
 #include "framework/shape/gltf_loader.h"
 #include "tests/support/test_support.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -68,6 +69,7 @@ TEST(FoliageExample, ConfigAnimatesIntoSoftLightMasks) {
 }
 
 TEST(FoliageExample, LayeredSceneOptimizesAndAnimatesBothLayers) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("the whole layered example; LayersCli covers its paths");
   test::TempDir dir;
   const std::string config = (test::source_dir() / "experiments/foliage_layers.json").string();
   const auto o = test::run_cli({"optimize", config, "--quiet", "--size", "128x96", "--max-iterations", "15",

@@ -20,6 +20,7 @@
 #include "tests/support/gltf_builder.h"
 #include "tests/support/hostile.h"
 #include "tests/support/image_fixtures.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -151,11 +152,10 @@ TEST_F(HostileLimits, ATenMillionTriangleGlbIsRefusedBeforeItsMeshIsBuilt) {
 }
 
 TEST_F(HostileLimits, RunningOutOfMemoryAnywayIsOneLineAndExitCodeOne) {
-#if defined(__SANITIZE_ADDRESS__) || (defined(__has_feature) && __has_feature(address_sanitizer))
   // AddressSanitizer reserves terabytes of shadow address space at start-up, which ulimit -v
   // forbids, and its allocator aborts instead of throwing bad_alloc: the Release tree tests this.
-  GTEST_SKIP() << "not under AddressSanitizer (ulimit -v and its shadow memory exclude each other)";
-#endif
+  if (test::kUnderAddressSanitizer)
+    GTEST_SKIP() << "not under AddressSanitizer (ulimit -v and its shadow memory exclude each other)";
   // A budget far above what the process may take (a 3 GB address space): the 16384x16384 frame
   // passes the limit and its allocation fails.
   test::write_text(dir / "wide.json", R"({"width":16384,"height":16384,"shapes":["builtin:circle"],"instances":[]})");

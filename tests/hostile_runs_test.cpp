@@ -25,6 +25,7 @@
 #include "framework/track/hdf5_util.h"
 #include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -172,6 +173,7 @@ TEST(HostileFuzzyCMeans, TheInterruptStopsItWithinASecond) {
 }
 
 TEST(HostileFuzzyCMeans, FittingOnASampleCostsAtMostAFewPercent) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("fitting quality of 20,000 points");
   // 20,000 points in 71 groups: the centres fitted on 4,096 of them, judged on all of them by
   // the objective fuzzy C-means minimizes, against the centres fitted on all of them.
   const auto pts = scattered(20000, 5);
@@ -192,6 +194,7 @@ TEST(HostileFuzzyCMeans, FittingOnASampleCostsAtMostAFewPercent) {
 }
 
 TEST(HostileFuzzyCMeans, SameSeedSameBitsAtOneAndTwoThreads) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("bit identity of 20,000 points at 1 and 2 threads");
   // 20,000 points: 40 blocks of the parallel updates, on all points and on a sample.
   const auto pts = scattered(20000, 11);
   for (const std::size_t sample : {std::size_t{0}, std::size_t{4096}}) {
@@ -212,6 +215,7 @@ TEST(HostileFuzzyCMeans, SameSeedSameBitsAtOneAndTwoThreads) {
 }
 
 TEST(HostileAnimate, SigtermDuringTheSetUpOfAHundredThousandInstancesEndsItAtOnce) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("reaction time with 100,000 instances");
   test::TempDir dir;
   save_pattern(dir / "p.json", test::random_pattern(1920, 1080, 100000, 3, 10, 7));
   test::write_text(dir / "a.json", "{}");
