@@ -25,6 +25,7 @@
 #include "framework/track/hdf5_util.h"
 #include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
+#include "tests/support/sanitizers.h"
 
 namespace lp {
 namespace {
@@ -62,11 +63,13 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
   const test::CliResult r = test::run_program(
       "/bin/sh", {"-c", "ulimit -f 8192 && trap '' XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "optimize",
                   (dir / "c.json").string(), "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
-                  "--threads", "1", "--quiet", "--max-seconds", "60", "-o", run.string()});
+                  "--threads", "1", "--quiet", "--max-seconds", "240", "-o", run.string()});
   const double took = since(t0);
   test::expect_error(r, 1, run.string() + ": cannot write: HDF5: cannot reserve space for the run file (File too large)", "");
   ASSERT_TRUE(fs::exists(run));
-  EXPECT_LT(took, 30.0) << "the run went on after its file failed";
+  // Filling the 4 MiB takes ~5 s in Release and ~40 s under AddressSanitizer on a loaded machine; a
+  // run that went on after its file failed would take its whole 240 s.
+  EXPECT_LT(took, 180.0) << "the run went on after its file failed";
   // The file opens and holds every row up to its last good flush, each table as long as the others.
   h5::silence_errors();
   h5::Handle file(H5Fopen(run.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
@@ -170,6 +173,7 @@ TEST(HostileFuzzyCMeans, TheInterruptStopsItWithinASecond) {
 }
 
 TEST(HostileFuzzyCMeans, FittingOnASampleCostsAtMostAFewPercent) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("fitting quality of 20,000 points");
   // 20,000 points in 71 groups: the centres fitted on 4,096 of them, judged on all of them by
   // the objective fuzzy C-means minimizes, against the centres fitted on all of them.
   const auto pts = scattered(20000, 5);
@@ -190,6 +194,7 @@ TEST(HostileFuzzyCMeans, FittingOnASampleCostsAtMostAFewPercent) {
 }
 
 TEST(HostileFuzzyCMeans, SameSeedSameBitsAtOneAndTwoThreads) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("bit identity of 20,000 points at 1 and 2 threads");
   // 20,000 points: 40 blocks of the parallel updates, on all points and on a sample.
   const auto pts = scattered(20000, 11);
   for (const std::size_t sample : {std::size_t{0}, std::size_t{4096}}) {
@@ -210,6 +215,7 @@ TEST(HostileFuzzyCMeans, SameSeedSameBitsAtOneAndTwoThreads) {
 }
 
 TEST(HostileAnimate, SigtermDuringTheSetUpOfAHundredThousandInstancesEndsItAtOnce) {
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("reaction time with 100,000 instances");
   test::TempDir dir;
   save_pattern(dir / "p.json", test::random_pattern(1920, 1080, 100000, 3, 10, 7));
   test::write_text(dir / "a.json", "{}");
