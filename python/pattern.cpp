@@ -24,7 +24,7 @@ py::array instances_view(Pattern& p, py::handle owner) {
 }
 
 py::array instances_copy(const std::vector<Instance>& v) {
-  py::array out(instance_dtype(), {static_cast<py::ssize_t>(v.size())});
+  py::array out(instance_dtype(), py::array::ShapeContainer{static_cast<py::ssize_t>(v.size())});
   if (!v.empty()) std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(Instance));
   return out;
 }
