@@ -2,6 +2,7 @@
 // about 32 px), the score of a one-instance move from its pixels alone (target: at most 2 us
 // median on one core; a full evaluation, BM_W1_RenderAndScore, is ~244 us), with ns per touched
 // pixel; and local_search's candidate evaluations per second on 2 threads (target >= 1,000,000).
+// The same move under density (sigma 2) beside density's full evaluation, which it replaces.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -10,6 +11,7 @@
 
 #include "benchmarks/workloads.h"
 #include "framework/core/rng.h"
+#include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/raster.h"
 #include "strategies/local_search/local_search.h"
@@ -85,6 +87,31 @@ static void BM_W1_ApplyMove(benchmark::State& state) {
   state.SetItemsProcessed(2 * state.iterations());
 }
 BENCHMARK(BM_W1_ApplyMove)->Unit(benchmark::kMicrosecond);
+
+// density, sigma 2 (13 taps): a one-instance move of W1 scored from its flips, and a full
+// evaluation (render and blur the whole frame), which is what the loop paid before.
+static void BM_W1_DensityMove(benchmark::State& state) {
+  const auto w = bench::w1();
+  DensityObjective objective(w.guide, w.shapes, 2.0);
+  const auto scratch = objective.make_scratch();
+  const auto ref = objective.make_reference(w.pattern, *scratch);
+  double px = 0;
+  const std::vector<ChangeSet> moves = w1_moves(w, px);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const double z = objective.evaluate_change(*ref, w.pattern, moves[i++ & 1023], *scratch);
+    benchmark::DoNotOptimize(z);
+  }
+}
+BENCHMARK(BM_W1_DensityMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+static void BM_W1_DensityFull(benchmark::State& state) {
+  const auto w = bench::w1();
+  DensityObjective objective(w.guide, w.shapes, 2.0);
+  const auto scratch = objective.make_scratch();
+  for (auto _ : state) benchmark::DoNotOptimize(objective.evaluate(w.pattern, *scratch));
+}
+BENCHMARK(BM_W1_DensityFull)->Unit(benchmark::kMicrosecond);
 
 static void BM_W1_LocalSearchLoop(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));

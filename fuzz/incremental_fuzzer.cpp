@@ -5,7 +5,7 @@
 // built from scratch. Instances come from the bytes as they are (any centre, scale, rotation,
 // shape of every fill path: convex loops, outlines with holes, self-overlapping flat meshes, a
 // 3D mesh), so overlaps, instances leaving the frame and removing the last instance are all
-// reachable.
+// reachable. Both incremental objectives: the guide's bytes pick mean_abs or density and its sigma.
 #include "fuzz/fuzz_common.h"
 #include "tests/support/incremental_program.h"
 

@@ -4,9 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "framework/core/rng.h"
+#include "framework/objective/density.h"
+#include "framework/objective/density_state.h"
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/mean_abs_state.h"
@@ -67,50 +72,97 @@ ChangeSet random_change(Stream& rng, const Pattern& p, int shapes) {
   return c;
 }
 
-TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
+// `sequences` sequences of 50 random changes on a small random guide, each change scored by
+// evaluate_change() against evaluate() of the changed pattern, 60% of them applied; at the end the
+// moved state must equal one made afresh (same_state). changed_pixels(ref, changed) lists the
+// pixels the objective's footprint must hold. Returns the number of changes scored.
+template <class Make, class Changed, class SameState>
+int check_random_changes(std::uint64_t sequences, Make make, Changed changed_pixels, SameState same_state) {
   const ShapeSet shapes = test::every_fill_path_shapes();
   const int ns = static_cast<int>(shapes.size());
   int changes = 0;
-  for (std::uint64_t seq = 0; seq < 200; ++seq) {
+  for (std::uint64_t seq = 0; seq < sequences; ++seq) {
     const int w = 37 + static_cast<int>(seq % 5) * 13, h = 29 + static_cast<int>(seq % 7) * 9;
-    const MeanAbsDifference obj(test::random_guide(w, h, seq), shapes);
+    const auto obj = make(test::random_guide(w, h, seq), shapes, seq);
     Stream rng(seq, 1, 0, Purpose::Test);
     Pattern ref;
     ref.width = w;
     ref.height = h;
     for (int i = 0, n = static_cast<int>(rng.below(12)); i < n; ++i) ref.instances.push_back(random_instance(rng, w, h, ns));
-    const auto scratch = obj.make_scratch();
-    auto state = obj.make_reference(ref, *scratch);
-    ASSERT_EQ(state->z, obj.evaluate(ref, *scratch));
+    const auto scratch = obj->make_scratch();
+    auto state = obj->make_reference(ref, *scratch);
+    EXPECT_EQ(state->z, obj->evaluate(ref, *scratch));
     for (int step = 0; step < 50; ++step, ++changes) {
       const ChangeSet c = random_change(rng, ref, ns);
       Pattern changed;
       apply_change(ref, c, changed);
-      const double full = obj.evaluate(changed, *scratch);
+      const double full = obj->evaluate(changed, *scratch);
       Footprint f;
-      ASSERT_EQ(obj.evaluate_change(*state, ref, c, *scratch, &f), full) << "sequence " << seq << " step " << step;
-      // Every pixel that differs between the two renders lies inside the footprint.
-      RasterScratch rs;
-      const auto before = render_mask(ref, shapes, rs), after = render_mask(changed, shapes, rs);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          if (before[y * w + x] != after[y * w + x])
-            ASSERT_TRUE(x >= f.x0 && x < f.x1 && y >= f.y0 && y < f.y1) << "pixel " << x << "," << y << " outside";
+      EXPECT_EQ(obj->evaluate_change(*state, ref, c, *scratch, &f), full) << "sequence " << seq << " step " << step;
+      for (const auto& [x, y] : changed_pixels(*obj, ref, changed))
+        EXPECT_TRUE(x >= f.x0 && x < f.x1 && y >= f.y0 && y < f.y1) << "pixel " << x << "," << y << " outside";
       if (rng.uniform() < 0.6) {  // accept it
-        obj.apply_change(*state, ref, c, *scratch);
+        obj->apply_change(*state, ref, c, *scratch);
         ref = changed;
-        ASSERT_EQ(state->z, full);
+        EXPECT_EQ(state->z, full);
       }
+      if (testing::Test::HasFailure()) return changes;
     }
-    // The moved state equals one built from scratch: counts, numerator and residual tiles.
-    const auto fresh = obj.make_reference(ref, *scratch);
-    const auto& a = static_cast<const MeanAbsState&>(*state);
-    const auto& b = static_cast<const MeanAbsState&>(*fresh);
+    same_state(*state, *obj->make_reference(ref, *scratch), seq);
+  }
+  return changes;
+}
+
+TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
+  const auto make = [](const Image& guide, const ShapeSet& shapes, std::uint64_t) {
+    return std::make_unique<MeanAbsDifference>(guide, shapes);
+  };
+  // Every pixel that differs between the two renders.
+  const auto differing = [](const MeanAbsDifference& obj, const Pattern& ref, const Pattern& changed) {
+    RasterScratch rs;
+    const auto before = render_mask(ref, obj.shapes(), rs), after = render_mask(changed, obj.shapes(), rs);
+    std::vector<std::pair<int, int>> px;
+    for (int y = 0; y < ref.height; ++y)
+      for (int x = 0; x < ref.width; ++x)
+        if (before[static_cast<std::size_t>(y * ref.width + x)] != after[static_cast<std::size_t>(y * ref.width + x)]) px.emplace_back(x, y);
+    return px;
+  };
+  const auto same = [](const ReferenceState& moved, const ReferenceState& fresh, std::uint64_t seq) {
+    const auto& a = static_cast<const MeanAbsState&>(moved);
+    const auto& b = static_cast<const MeanAbsState&>(fresh);
     EXPECT_EQ(a.count, b.count) << "sequence " << seq;
     EXPECT_EQ(a.numerator, b.numerator);
     EXPECT_EQ(a.tiles.sum, b.tiles.sum);
-  }
-  EXPECT_EQ(changes, 10000);
+  };
+  EXPECT_EQ(check_random_changes(200, make, differing, same), 10000);
+}
+
+TEST(IncrementalObjective, DensityChangesEqualFullEvaluationAtSeveralSigmas) {
+  // sigma from under a pixel (radius 2) to wider than the smallest frame's half (radius 29).
+  const double sigmas[] = {0.6, 1.5, 4.0, 9.5};
+  const auto make = [&](const Image& guide, const ShapeSet& shapes, std::uint64_t seq) {
+    return std::make_unique<DensityObjective>(guide, shapes, sigmas[seq % 4]);
+  };
+  // Every pixel whose blurred render differs: the footprint is the change's grown by the radius.
+  const auto differing = [](const DensityObjective& obj, const Pattern& ref, const Pattern& changed) {
+    const auto s = obj.make_scratch();
+    const auto a = obj.make_reference(ref, *s), b = obj.make_reference(changed, *s);
+    const auto& ba = static_cast<const DensityState&>(*a).blurred;
+    const auto& bb = static_cast<const DensityState&>(*b).blurred;
+    std::vector<std::pair<int, int>> px;
+    for (std::size_t i = 0; i < ba.size(); ++i)
+      if (ba[i] != bb[i]) px.emplace_back(static_cast<int>(i) % ref.width, static_cast<int>(i) / ref.width);
+    return px;
+  };
+  const auto same = [](const ReferenceState& moved, const ReferenceState& fresh, std::uint64_t seq) {
+    const auto& a = static_cast<const DensityState&>(moved);
+    const auto& b = static_cast<const DensityState&>(fresh);
+    EXPECT_EQ(a.count, b.count) << "sequence " << seq;
+    EXPECT_EQ(a.blurred, b.blurred);
+    EXPECT_EQ(a.sum, b.sum);
+    EXPECT_EQ(a.tiles.sum, b.tiles.sum);
+  };
+  EXPECT_EQ(check_random_changes(80, make, differing, same), 4000);
 }
 
 TEST(IncrementalObjective, ResidualTilesHoldGuideMinusRender) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "framework/objective/density_state.h"
 #include "framework/objective/difference_map.h"
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -13,13 +14,6 @@
 namespace lp {
 
 namespace {
-
-struct DensityScratch final : ObjectiveScratch {
-  RasterScratch raster;
-  std::vector<std::uint8_t> mask;
-  std::vector<std::int32_t> rows;     // after the pass along rows
-  std::vector<std::int32_t> blurred;  // after both passes
-};
 
 // out = taps along each row of `in` (zero outside), for rows [y0, y1). T is the input type.
 template <class T, class U>
@@ -113,7 +107,42 @@ double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scra
   const auto& b = static_cast<DensityScratch&>(scratch).blurred;
   std::int64_t sum = 0;
   for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(target_[i] - b[i]);
-  return std::clamp(static_cast<double>(sum) / (static_cast<double>(kDensityUnit) * static_cast<double>(b.size())), 0.0, 1.0);
+  return z_of(sum);
+}
+
+std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
+  auto& s = static_cast<DensityScratch&>(scratch);
+  auto state = std::make_unique<DensityState>();
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
+  state->cache.build(reference, shapes_, width_, height_, s.raster);
+  state->count.assign(n, 0);
+  for (const auto& spans : state->cache.spans)
+    for (const auto& sp : spans)
+      for (int x = sp.x0; x < sp.x1; ++x) ++state->count[static_cast<std::size_t>(sp.y) * width_ + x];
+  s.mask.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.mask[i] = state->count[i] > 0;
+  s.rows.resize(n);
+  state->blurred.resize(n);
+  blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
+  blur_columns(s.rows.data(), state->blurred.data(), width_, height_, taps_);
+  state->tiles.reset(width_, height_, kDensityTile, static_cast<double>(kDensityUnit));
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
+      const std::int64_t r = target_[p] - state->blurred[p];
+      state->sum += std::abs(r);
+      state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += r;
+    }
+  state->z = z_of(state->sum);
+  return state;
+}
+
+const ResidualTiles* DensityObjective::residual_tiles(const ReferenceState& state) const {
+  return &static_cast<const DensityState&>(state).tiles;
+}
+
+double DensityObjective::z_of(std::int64_t sum) const {
+  return std::clamp(static_cast<double>(sum) / (static_cast<double>(kDensityUnit) * static_cast<double>(width_) * height_), 0.0, 1.0);
 }
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#include <memory>
+
+#include "framework/objective/density.h"
+#include "framework/objective/density_state.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/mean_abs_state.h"
 #include "tests/support/test_shapes.h"
@@ -41,7 +45,12 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
   const std::uint8_t g0 = r.byte(), g1 = r.byte();
   for (std::size_t i = 0; i < guide.data.size(); ++i)
     guide.data[i] = static_cast<float>(((i * (g0 | 1) + g1 * 7) % 257) / 256.0);
-  const lp::MeanAbsDifference obj(guide, shapes);
+  // The guide's second byte's high bit picks density, its first byte the sigma (0.5 to 8.25).
+  const bool density = g1 & 0x80;
+  std::unique_ptr<lp::Objective> made;
+  if (density) made = std::make_unique<lp::DensityObjective>(guide, shapes, 0.5 + (g0 % 32) * 0.25);
+  else made = std::make_unique<lp::MeanAbsDifference>(guide, shapes);
+  const lp::Objective& obj = *made;
   lp::Pattern ref;
   ref.width = w;
   ref.height = h;
@@ -80,6 +89,13 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     }
   }
   const auto fresh = obj.make_reference(ref, *scratch);
+  if (density) {
+    const auto& a = static_cast<const lp::DensityState&>(*state);
+    const auto& b = static_cast<const lp::DensityState&>(*fresh);
+    if (a.count != b.count || a.blurred != b.blurred || a.sum != b.sum || a.tiles.sum != b.tiles.sum)
+      return "the moved state differs";
+    return "";
+  }
   const auto& a = static_cast<const lp::MeanAbsState&>(*state);
   const auto& b = static_cast<const lp::MeanAbsState&>(*fresh);
   if (a.count != b.count || a.numerator != b.numerator || a.tiles.sum != b.tiles.sum)
