@@ -131,6 +131,20 @@ TEST_F(Sweep, InvalidPointsAreAnErrorWithoutSkipInvalid) {
   expect_refused(sweep({"--list"}), "lambda_crx");
 }
 
+TEST_F(Sweep, AGridOverGuidesRunsEachOnItsGuideRelativeToTheExperiment) {
+  // The cell heuristic's defaults are settled over every bundled guide this way
+  // (experiments/lambda_ablation.json); the sweep runs from another folder than the experiment's.
+  fs::create_directories(dir / "assets");
+  write_guide(dir / "assets" / "second.png");
+  write_experiment(R"({"guide": ["guide.png", "assets/second.png"]})", R"("seeds": [1], "budget": {"max_iterations": 3})");
+  const auto r = sweep({"--jobs", "2", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto files = index_strings(out / "index.h5", "/summary/file");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(attr(out / files[0], "guide_path"), (dir / "guide.png").lexically_normal().string());
+  EXPECT_EQ(attr(out / files[1], "guide_path"), (dir / "assets" / "second.png").lexically_normal().string());
+}
+
 TEST_F(Sweep, RunsInParallelWritesTheIndexAndSkipsFinishedRuns) {
   write_experiment(R"({"strategy.lambda_cre": [0.2, 0.3]})");
   const auto r = sweep({"--jobs", "2"});

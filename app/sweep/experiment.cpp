@@ -230,6 +230,8 @@ Plan expand(const Experiment& e) {
       point[axes[a].first] = axes[a].second[at[a]];
       set_path(config, axes[a].first, axes[a].second[at[a]]);
     }
+    // A grid over "guide" or "shapes" names assets relative to the experiment, as "base" does.
+    absolutize(config, e.path.parent_path());
     std::string invalid;
     if (e.kind == ExperimentKind::Optimize) {
       // The code that reads the config decides what is valid: the root config reader and the
