@@ -121,19 +121,24 @@ def layers(f):
 
 def z_lower_bound(g):
     """The run's (or layer's) z_LB = mean over pixels of min(G, 1 - G), the best z any binary render
-    reaches; a layered root's is the mean over its layers. None for files written before it existed."""
+    reaches; a layered root's is the mean over its layers. None for files written before it existed
+    and for an objective without one (NaN in the file)."""
     if "z_lower_bound" not in g.attrs:
         return None
     return _lower_bound(g.attrs["z_lower_bound"], f"{_where(g)} attribute z_lower_bound")
 
 
 def _lower_bound(value, where):
+    """A stored z_LB, or None for NaN: the recorder's word for an objective without a lower bound
+    (density; docs/run-file-format.md)."""
+    if isinstance(value, (float, np.floating)) and math.isnan(value):
+        return None
     try:
         v = float(value)
     except (TypeError, ValueError):
         v = math.nan
-    if not 0.0 <= v <= 0.5:  # also refuses NaN
-        raise BadInput(f"{where} = {value}: must be a number in [0, 0.5]")
+    if not 0.0 <= v <= 0.5:
+        raise BadInput(f"{where} = {value}: must be a number in [0, 0.5], or NaN (no lower bound)")
     return v
 
 

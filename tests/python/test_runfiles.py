@@ -4,6 +4,7 @@ layers and the index; bad files refused with the file and the field named."""
 import json
 import math
 import os
+import subprocess
 import sys
 import time
 
@@ -105,7 +106,20 @@ def test_ratio():
     assert runfiles.spread([2.0, None]) is None and runfiles.spread([]) is None
 
 
-@pytest.mark.parametrize("value", [math.nan, -0.01, 0.51, "x"])
+def test_a_nan_z_lower_bound_is_an_objective_without_one(tmp_path):
+    # The recorder writes NaN under density (framework/objective/density.h); every reader takes
+    # it as "no bound", so the analysis of a density run draws it without z / z_LB.
+    fake_runs.make_run(tmp_path / "density.h5", z_lower_bound=math.nan)
+    with runfiles.open_run(str(tmp_path / "density.h5")) as f:
+        assert runfiles.z_lower_bound(f) is None
+        assert runfiles.summary(f)["z_lower_bound"] is None
+    r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "analysis", "convergence.py"), str(tmp_path / "density.h5"),
+                        "-o", str(tmp_path / "c.png")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "c.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("value", [-0.01, 0.51, "x"])
 def test_a_bad_z_lower_bound_is_refused_naming_the_file_and_attribute(tmp_path, value):
     fake_runs.make_layered_run(tmp_path / "run.h5")
     with h5py.File(tmp_path / "run.h5", "r+") as f:
