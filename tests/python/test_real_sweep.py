@@ -94,3 +94,34 @@ def test_convergence_plots_each_layer_of_a_real_layered_run(tmp_path):
         bounds = [check_lower_bound(runfiles, g) for _, g in groups]
         if None not in bounds:  # the layered root holds the mean over its layers
             assert abs(runfiles.z_lower_bound(f) - sum(bounds) / len(bounds)) < 1e-12
+
+
+def test_objectives_figure_from_real_runs_of_both_objectives(tmp_path):
+    """analysis/objectives_figure.py on a mean_abs and a density run the binary wrote; the density
+    run file's z_lower_bound is NaN (no bound), which the readers take as none."""
+    binary = lightplan_binary()
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import runfiles
+    runs = []
+    for objective in ({"type": "mean_abs"}, {"type": "density", "sigma": 1.5}):
+        cfg = tmp_path / f"{objective['type']}.json"
+        cfg.write_text(json.dumps({"size": [64, 48], "objective": objective, "seed": 3,
+                                   "stop": {"max_iterations": 300, "max_seconds": 0}, "track": {"preview": False}}))
+        run = tmp_path / f"{objective['type']}.h5"
+        r = subprocess.run([binary, "optimize", str(cfg), "--guide", os.path.join(ROOT, "experiments/assets/strokes.png"),
+                            "-o", str(run), "--quiet"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        runs.append(str(run))
+    with runfiles.open_run(runs[1]) as f:
+        assert runfiles.z_lower_bound(f) is None and runfiles.text(f.attrs["objective"]) == "density"
+    out = tmp_path / "objectives.png"
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "objectives_figure.py"), *runs, "-o", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert out.stat().st_size > 20000
+    # A run without its render beside it is refused in one line, exit 2, nothing written.
+    os.remove(tmp_path / "density.png")
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "objectives_figure.py"), *runs, "-o",
+                        str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert r.returncode == 2 and "density.h5: no render beside it" in r.stderr and len(r.stderr.splitlines()) == 1
+    assert not (tmp_path / "x.png").exists()
