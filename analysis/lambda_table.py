@@ -11,6 +11,11 @@ quality heatmap then shows z.
 Writes OUTDIR/lambda_table.csv, lambda_table.md, lambda_heatmaps.png (default OUTDIR: the
 index's folder). A run that never reached target_z counts as not reaching it (shown as n/a and
 ranked last); the skipped invalid points are listed in the Markdown.
+
+With "guide" on the grid (one experiment over several drawings), the Markdown adds a table over
+every guide: each λ point's z / z_LB per guide (mean over seeds), their mean and the worst, ranked
+by the mean, and names the settings best over every guide (what a default must be); the heatmaps
+then show that mean, since the best over guides of z / z_LB would mix drawings.
 """
 import math
 import os
@@ -43,6 +48,25 @@ def table(rows):
             "evaluations": float(np.mean([r["evaluations"] for r in runs])),
         })
     return out
+
+
+def across_guides(entries):
+    """One entry per point of the grid without its guide axis, for the points run on every guide:
+    z / z_LB per guide (mean over seeds), their mean ("z_over_lb_mean", so heatmap() reads it) and
+    the worst guide's."""
+    guides = sorted({e["point"]["guide"] for e in entries})
+    groups = OrderedDict()
+    for e in entries:
+        rest = tuple((k, v) for k, v in e["point"].items() if k != "guide")
+        groups.setdefault(rest, {})[e["point"]["guide"]] = e["z_over_lb_mean"]
+    out = []
+    for rest, per in groups.items():
+        if len(per) < len(guides) or any(math.isnan(v) for v in per.values()):
+            continue
+        q = [per[g] for g in guides]
+        out.append({"point": dict(rest), "per_guide": q, "z_over_lb_mean": float(np.mean(q)), "worst": float(max(q)),
+                    "evals_mean": math.nan})
+    return guides, sorted(out, key=lambda e: e["z_over_lb_mean"])
 
 
 def best(entries):
@@ -124,26 +148,49 @@ def write(index, outdir):
         q = "" if math.isnan(e["z_over_lb_mean"]) else f"{e['z_over_lb_mean']:.3f} ± {e['z_over_lb_std']:.3f}"
         md.append("| " + " | ".join(str(e["point"][k]) for k in keys) +
                   f" | {e['seeds']} | {e['z_mean']:.4f} ± {e['z_std']:.4f} | {q} | {ev} |")
+    over = None
+    if "guide" in keys:
+        guides, over = across_guides(entries)
+        names = [os.path.splitext(os.path.basename(str(g)))[0] for g in guides]
+        rest = [k for k in keys if k != "guide"]
+        md += ["", "## Over every guide", ""]
+        if over:
+            top = over[0]
+            md += [f"**Best over every guide (lowest mean z / z_LB):** {runfiles.short(top['point'])} "
+                   f"(mean {top['z_over_lb_mean']:.3f}, worst {top['worst']:.3f})", "",
+                   "| " + " | ".join(k.split(".")[-1] for k in rest) + " | " + " | ".join(names) + " | mean | worst |",
+                   "|" + "---|" * (len(rest) + len(names) + 2)]
+            for e in over:
+                md.append("| " + " | ".join(str(e["point"][k]) for k in rest) + " | " +
+                          " | ".join(f"{v:.3f}" for v in e["per_guide"]) + f" | {e['z_over_lb_mean']:.3f} | {e['worst']:.3f} |")
+        else:
+            md.append("No point has z / z_LB on every guide yet.")
     if info["skipped"]:
         md += ["", f"Skipped {len(info['skipped'])} invalid points (the strategy's own validation):", ""]
         md += [f"- {runfiles.short(s['point'])}: {s['reason'].split(': ', 2)[-1]}" for s in info["skipped"]]
     runfiles.write_text_atomic(os.path.join(outdir, "lambda_table.md"), "\n".join(md) + "\n")
 
-    ps = pairs(info, keys)
+    shown, value = (over, ("z_over_lb_mean", "mean z / z_LB over the guides (best over the other λ)")) if over else \
+        (entries, quality(entries))
+    ps = [p for p in pairs(info, keys) if "guide" not in p] if over else pairs(info, keys)
+    if not ps:
+        rest = [k for k in keys if k != "guide"]
+        ps = [(rest[i], rest[i + 1]) for i in range(0, len(rest) - 1, 2)] or [(rest[0], rest[0])]
     fig, axes = plt.subplots(len(ps), 2, figsize=(10, 4 * len(ps)), squeeze=False)
     for row, (kx, ky) in zip(axes, ps):
-        heatmap(row[0], entries, kx, ky, *quality(entries), "{:.3f}")
-        heatmap(row[1], entries, kx, ky, "evals_mean", f"evaluations to z ≤ {target:g}", "{:.0f}")
+        heatmap(row[0], shown, kx, ky, *value, "{:.3f}")
+        heatmap(row[1], entries if not over else shown, kx, ky, "evals_mean", f"evaluations to z ≤ {target:g}", "{:.0f}")
     fig.tight_layout()
     runfiles.save_figure(fig, os.path.join(outdir, "lambda_heatmaps.png"))
     plt.close(fig)
-    return by_z, by_evals
+    return (over[0] if over else by_z), by_evals
 
 
 def main():
     index, outdir = runfiles.index_command_line(__doc__)
     by_z, by_evals = write(index, outdir)
-    print(f"best final z: {runfiles.short(by_z['point'])}; fewest evaluations: {runfiles.short(by_evals['point'])}")
+    print(f"best final z (over every guide, if the grid has guides): {runfiles.short(by_z['point'])}; "
+          f"fewest evaluations: {runfiles.short(by_evals['point'])}")
     print(f"table: {os.path.join(outdir, 'lambda_table.md')} (.csv); heatmaps: {os.path.join(outdir, 'lambda_heatmaps.png')}")
 
 

@@ -105,26 +105,32 @@ def make_index(dir, rows, kind="optimize", name="lambda_ablation", target_z=0.1,
             g[r["id"]] = h5py.ExternalLink(r["file"], "/")
 
 
-def lambda_sweep(dir, missing=None, z_lower_bound=Z_LB, without=(), column=None):
+def lambda_sweep(dir, missing=None, z_lower_bound=Z_LB, without=(), column=None, guides=None):
     """2 x 2 points x 2 seeds; index z_final = 0.1 + 0.2 cre + 0.05 del + 0.001 seed. The run files
     carry z_lower_bound (None: none of them; `without`: the ids that lack it); column: the index
-    gets a z_lower_bound column of that value for every row."""
+    gets a z_lower_bound column of that value for every row. guides: {guide: (z_lower_bound,
+    z(cre, dele, seed))}, a "guide" axis first on the grid, each guide's runs with its own bound
+    and z."""
     rows, i = [], 0
     os.makedirs(os.path.join(dir, "runs"), exist_ok=True)
-    for cre in (0.1, 0.3):
-        for dele in (-0.1, -0.3):
-            for seed in (1, 2):
-                rid = f"run-{i:04d}-abcdef{i:02d}"
-                file = f"runs/{rid}.h5"
-                if rid != missing:
-                    make_run(os.path.join(dir, file), seed=seed + i,
-                             z_lower_bound=None if rid in without else z_lower_bound)
-                z = 0.1 + 0.2 * cre + 0.05 * dele + 0.001 * seed
-                rows.append({"id": rid, "point": {"strategy.lambda_cre": cre, "strategy.lambda_del": dele}, "seed": seed,
-                             "status": "done", "file": file, "z_final": z, "evaluations": 1000,
-                             "evaluations_to_target": -1 if cre > 0.2 and seed == 2 else 100 + int(1000 * z),
-                             "z_lower_bound": column})
-                i += 1
+    plain = {None: (z_lower_bound, lambda cre, dele, seed: 0.1 + 0.2 * cre + 0.05 * dele + 0.001 * seed)}
+    for guide, (bound, zf) in (guides or plain).items():
+        for cre in (0.1, 0.3):
+            for dele in (-0.1, -0.3):
+                for seed in (1, 2):
+                    rid = f"run-{i:04d}-abcdef{i:02d}"
+                    file = f"runs/{rid}.h5"
+                    if rid != missing:
+                        make_run(os.path.join(dir, file), seed=seed + i, z_lower_bound=None if rid in without else bound)
+                    z = zf(cre, dele, seed)
+                    point = {"strategy.lambda_cre": cre, "strategy.lambda_del": dele}
+                    if guide is not None:
+                        point = {"guide": guide, **point}
+                    rows.append({"id": rid, "point": point, "seed": seed,
+                                 "status": "done", "file": file, "z_final": z, "evaluations": 1000,
+                                 "evaluations_to_target": -1 if cre > 0.2 and seed == 2 else 100 + int(1000 * z),
+                                 "z_lower_bound": column})
+                    i += 1
     make_index(dir, rows, lower_bound_column=column is not None, skipped=[{"point": {"strategy.lambda_cre": 0.0, "strategy.lambda_del": -0.1},
                                     "reason": "x.json: point {}: /strategy/lambda_inc = 0.05: must be <= lambda_cre"}])
     return rows
