@@ -96,6 +96,30 @@ TEST(Studio, MalformedRequestsGetA4xxWithOneLine) {
   EXPECT_EQ(f.get("/api/guide", {{"path", "guides/strokes.png"}, {"channel", "purple"}}).status, 400);
 }
 
+TEST(Studio, AFileThatIsNoRunFileIsA400OnEveryRunEndpoint) {
+  // Found by the studio fuzz target: an uploaded file of any name, read as a run, was a 500
+  // ("internal error: HDF5: cannot open the file (file signature not found)").
+  Fixture f;
+  test::write_text(f.ws / "notarun.h5", "not HDF5 at all");
+  test::write_text(f.ws / "run.h0$snapshot=0ide", "neither");
+  for (const std::string& p : {std::string("notarun.h5"), std::string("run.h0$snapshot=0ide")}) {
+    for (const auto& [path, extra] : std::vector<std::pair<std::string, std::string>>{
+             {"/api/runs/pattern.png", ""}, {"/api/runs/pattern.png", "0"}, {"/api/runs/curve", ""}, {"/api/runs/detail", ""}}) {
+      std::multimap<std::string, std::string> params = {{"path", p}};
+      if (!extra.empty()) params.emplace("snapshot", extra);
+      const ApiResponse r = f.get(path, params);
+      SCOPED_TRACE(path + " " + p + (extra.empty() ? "" : " snapshot " + extra));
+      EXPECT_LT(r.status, 500) << r.body;
+      if (r.status >= 400) {
+        EXPECT_FALSE(error_of(r).empty()) << r.body;
+      }
+      if (path != "/api/runs/detail") {  // detail answers 200 with "status": "unreadable"
+        EXPECT_EQ(r.status, 400) << r.body;
+      }
+    }
+  }
+}
+
 TEST(Studio, UploadsAreCheckedByTheLoadersBeforeTheyAppear) {
   Fixture f;
   const std::string png = test::read_text(f.ws / "guides/strokes.png");

@@ -71,6 +71,16 @@ int layer_param(const std::string& text) {
   return k;
 }
 
+// A file the client named as a run: one HDF5 cannot open (any upload can have a run's name)
+// is the client's 400, not the server's 500.
+Handle open_run_file(const std::string& rel, const fs::path& path) {
+  try {
+    return h5::open_reader(path);
+  } catch (const std::exception&) {
+    refuse(400, rel + ": not a readable HDF5 file");
+  }
+}
+
 }  // namespace
 
 double Studio::run_z_lb(const fs::path& path, hid_t group) const {
@@ -193,12 +203,7 @@ ApiResponse Studio::run_curve(const ApiRequest& r) {
   const fs::path path = workspace_.existing(required(r, "path"));
   const int layer = layer_param(param(r, "layer"));
   const long long max_points = std::clamp<long long>(std::atoll(param(r, "max_points", "4000").c_str()), 2, 100000);
-  Handle file;
-  try {
-    file = h5::open_reader(path);
-  } catch (const std::exception&) {
-    refuse(400, required(r, "path") + ": not a readable HDF5 file");
-  }
+  Handle file = open_run_file(required(r, "path"), path);
   const std::string g = group_of(file, layer);
   auto column = [&](const char* name) {
     const std::string full = g + "/iterations/" + name;
@@ -234,7 +239,7 @@ ApiResponse Studio::run_detail(const ApiRequest& r) {
   const fs::path path = workspace_.existing(required(r, "path"));
   Json d = run_summary(path);
   if (d.value("kind", "") != "run" || d.value("status", "") == "unreadable") return json_response(d);
-  Handle file = h5::open_reader(path);
+  Handle file = open_run_file(required(r, "path"), path);
   const std::string g = group_of(file, layer_param(param(r, "layer")));
   try {
     d["snapshots"] = h5::read_vector<std::int64_t>(file, (g + "/references/iteration").c_str(), H5T_NATIVE_INT64);
@@ -261,17 +266,24 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
   const std::string snapshot = param(r, "snapshot", "");
   Image image;
   if (snapshot.empty()) {
-    Handle file = h5::open_reader(path);
+    Handle file = open_run_file(rel, path);
     const bool layered = H5Lexists(file, "layers", H5P_DEFAULT) > 0;
     file.reset();
-    const RunLayer l = load_run_layer(path, layered ? std::to_string(layer) : "");
+    RunLayer l;
+    try {
+      l = load_run_layer(path, layered ? std::to_string(layer) : "");
+    } catch (const InputError&) {
+      throw;  // the router's 400
+    } catch (const std::runtime_error& e) {  // an HDF5 file that is no run file
+      refuse(400, rel + ": not a run file (" + e.what() + ")");
+    }
     for (const auto& s : l.pattern.shapes)
       if (s.rfind("builtin:", 0) != 0 && !workspace_.contains(s)) refuse(403, rel + ": a shape is outside the workspace");
     FrameRenderer renderer;
     renderer.coverage(l.pattern, load_shapes(l.pattern.shapes), 4, image);
   } else {
     const int k = layer_param(snapshot);
-    Handle file = h5::open_reader(path);
+    Handle file = open_run_file(rel, path);
     const std::string name = group_of(file, layer) + "/references/images";
     if (H5Lexists(file, (group_of(file, layer) + "/references").c_str() + 1, H5P_DEFAULT) <= 0 ||
         H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0)
