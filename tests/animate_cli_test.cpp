@@ -90,10 +90,11 @@ TEST_F(AnimCli, PaletteEntryThatIsNotAColour) {
 TEST_F(AnimCli, OutputFolderThatIsNotWritable) {
   const auto c = config("{}", "{}");
   test::write_text(dir / "file", "x");
-  // Under a regular file, and on a file system no one can create files in (root included).
-  for (const fs::path& out : {dir / "file" / "out", fs::path("/proc/lightplan-test-out")}) {
+  // Under a regular file (bad input, exit 2), and on a file system no one can create files in,
+  // root included (an output error, exit 1, as for every command's output folder).
+  for (const auto& [out, code] : {std::pair{dir / "file" / "out", 2}, std::pair{fs::path("/proc/lightplan-test-out"), 1}}) {
     const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", out.string()});
-    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_THAT(r.err, HasSubstr(out.string()));
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }

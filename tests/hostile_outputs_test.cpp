@@ -135,11 +135,12 @@ TEST_F(HostileOutputs, AnUnwritableOutputFolderIsAnOutputError) {
   test::TmpfsMount ro(dir / "ro", "1m");
   if (!ro.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << ro.why() << ")";
   ASSERT_TRUE(ro.remount_read_only());
-  for (const auto& args : commands(d("ro/out.glb"))) {
-    if (args.front() == "animate") continue;  // its frame folder is issue #16's
+  for (const auto& args : commands(d("ro/out.glb")))  // animate's --video there (its frames elsewhere)
     expect_refused(args, 1, d("ro/out.glb") + ": cannot write: ",
                    "output folder " + d("ro") + " is not writable (Read-only file system)");
-  }
+  // animate's frame folder there, missing: refused before any work, as a file's folder is.
+  expect_refused({"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("ro/frames")}, 1, d("ro/frames") + ": cannot write: ",
+                 "output folder " + d("ro") + " is not writable (Read-only file system)");
   test::write_text(dir / "exp.json", R"({"guide": "guide.png", "grid": {"strategy.lambda_cre": [0.2]}})");
   const test::CliResult r = test::run_cli({"sweep", d("exp.json"), "-o", d("ro/sweep")});
   test::expect_error(r, 1, d("ro/sweep") + ": cannot write: ", "Read-only file system");

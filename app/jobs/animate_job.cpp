@@ -100,12 +100,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
 
   VideoSettings& video_settings = p.video_settings;
   if (r.video) {
-    // A video inside DIR is fine before DIR exists: DIR is created (and proved writable) below.
-    std::error_code vec;
-    const bool in_new_dir = fs::absolute(*r.video).parent_path().lexically_normal() ==
-                                fs::absolute(dir).lexically_normal() &&
-                            !fs::exists(dir, vec);
-    if (!in_new_dir) check_output_path(*r.video, force);
+    check_output_path(*r.video, force);
     video_settings.width = width;
     video_settings.height = height;
     video_settings.fps = fps;
@@ -120,6 +115,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
   p.record_path = dir / "animation.h5";
   const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
   std::error_code ec;
+  if (!r.preview) check_output_folder(dir);
   if (!force && !r.preview) {
     if (r.sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
@@ -169,7 +165,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     job.layers.push_back(layer);
   }
   if (!r.preview) {
-    prepare_output_folder(dir);  // the last check, and the first thing written
+    make_output_folder(dir);  // the last check, and the first thing written
     if (r.video) make_output_folders({*r.video});
   }
   cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");

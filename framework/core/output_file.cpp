@@ -1,5 +1,6 @@
 #include "framework/core/output_file.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -49,30 +50,60 @@ std::string replace_problem(const fs::path& path) {
   return "is " + kind_of(st.st_mode) + "; outputs only replace regular files";
 }
 
-void check_output_path(const fs::path& path, bool force) {
-  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+namespace {
+
+// A missing folder is made once every input has been checked (make_output_folder[s]); before
+// that its nearest existing ancestor must be a folder that can be written. `subject` names the
+// output in the message.
+void check_folder_for(const fs::path& subject, const fs::path& folder) {
   std::error_code ec;
-  // A missing folder is made by make_output_folders once every input has been checked; here its
-  // nearest existing ancestor must be a folder that can be written.
   fs::path existing = folder;
   while (!fs::exists(fs::symlink_status(existing, ec)) && existing.has_parent_path() && existing.parent_path() != existing)
     existing = existing.parent_path();
   if (!fs::is_directory(existing, ec))
-    fail_input(path.string(), "output folder " + folder.string() + ": " + existing.string() + " is not a folder");
+    fail_input(subject.string(), "output folder " + folder.string() + ": " + existing.string() + " is not a folder");
   if (::access(existing.c_str(), W_OK) != 0)
-    fail_output(path.string(), "output folder " + existing.string() + " is not writable (" + std::strerror(errno) + ")");
+    fail_output(subject.string(), "output folder " + existing.string() + " is not writable (" + std::strerror(errno) + ")");
+}
+
+// mkdir -p, an OutputError naming `subject` when it cannot be done.
+void create_folder(const fs::path& subject, const fs::path& folder) {
+  std::error_code ec;
+  if (fs::is_directory(folder, ec)) return;
+  fs::create_directories(folder, ec);
+  if (ec) fail_output(subject.string(), "cannot create the output folder " + folder.string() + ": " + ec.message());
+}
+
+}  // namespace
+
+void check_output_path(const fs::path& path, bool force) {
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  check_folder_for(path, folder);
   if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
   if (!force && fs::exists(path, ec)) fail_input(path.string(), "already exists (use --force to overwrite)");
 }
 
+void check_output_folder(const fs::path& folder) {
+  std::error_code ec;
+  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec)) fail_input(folder.string(), "is not a folder");
+  check_folder_for(folder, folder);
+}
+
 void make_output_folders(const std::vector<fs::path>& outputs) {
-  for (const fs::path& out : outputs) {
-    const fs::path folder = out.parent_path();
-    std::error_code ec;
-    if (folder.empty() || fs::is_directory(folder, ec)) continue;
-    fs::create_directories(folder, ec);
-    if (ec) fail_output(out.string(), "cannot create the output folder " + folder.string() + ": " + ec.message());
-  }
+  for (const fs::path& out : outputs)
+    if (!out.parent_path().empty()) create_folder(out, out.parent_path());
+}
+
+void make_output_folder(const fs::path& folder) {
+  check_output_folder(folder);
+  create_folder(folder, folder);
+  // access() says yes to root on some read-only setups: a probe file proves the folder writable.
+  const fs::path probe = folder / (".lightplan-probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) fail_output(folder.string(), "output folder " + folder.string() + " is not writable (" + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void refuse_outputs_over_inputs(const std::vector<fs::path>& outputs, const std::vector<fs::path>& inputs) {

@@ -22,6 +22,13 @@ void check_output_path(const std::filesystem::path& path, bool force);
 // command writes; a folder that cannot be made is an OutputError naming the output.
 void make_output_folders(const std::vector<std::filesystem::path>& outputs);
 
+// The same two steps for a folder that is itself the output (animate's frames): before any work,
+// check_output_folder() refuses a file in its place (InputError) and, as check_output_path() does
+// for a file's folder, a missing folder whose nearest existing ancestor cannot be written
+// (OutputError); make_output_folder() makes it and proves it writable with a probe file.
+void check_output_folder(const std::filesystem::path& folder);
+void make_output_folder(const std::filesystem::path& folder);
+
 // Why an output must not replace what is at `path` ("is a FIFO (named pipe)", ...), or "" when
 // nothing or a regular file is there (through a symbolic link too).
 std::string replace_problem(const std::filesystem::path& path);

@@ -14,20 +14,6 @@ namespace lp {
 
 namespace fs = std::filesystem;
 
-void prepare_output_folder(const fs::path& folder) {
-  std::error_code ec;
-  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec)) fail_input(folder.string(), "is not a folder");
-  if (!fs::exists(folder, ec)) {
-    fs::create_directories(folder, ec);
-    if (ec) fail_input(folder.string(), "cannot create the output folder: " + ec.message());
-  }
-  const fs::path probe = folder / (".lightplan-probe-" + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0) fail_input(folder.string(), std::string("output folder is not writable: ") + std::strerror(errno));
-  ::close(fd);
-  ::unlink(probe.c_str());
-}
-
 fs::path FrameWriter::path_for(long long index) const {
   char number[32];
   std::snprintf(number, sizeof number, "%04lld", s_.start_number + index);

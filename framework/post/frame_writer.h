@@ -17,10 +17,6 @@ struct SequenceSettings {
   int start_number = 1;
 };
 
-// Creates the folder if needed and proves it writable by creating and removing a probe file
-// (access() alone says yes to root on read-only mounts). InputError naming the folder otherwise.
-void prepare_output_folder(const std::filesystem::path& folder);
-
 class FrameWriter {
  public:
   explicit FrameWriter(SequenceSettings settings) : s_(std::move(settings)) {}
