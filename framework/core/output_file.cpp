@@ -58,8 +58,14 @@ namespace {
 void check_folder_for(const fs::path& subject, const fs::path& folder) {
   std::error_code ec;
   fs::path existing = folder;
-  while (!fs::exists(fs::symlink_status(existing, ec)) && existing.has_parent_path() && existing.parent_path() != existing)
+  while (!fs::exists(fs::symlink_status(existing, ec))) {
+    if (!existing.has_parent_path()) {  // "frames": relative to the working folder
+      existing = ".";
+      break;
+    }
+    if (existing.parent_path() == existing) break;
     existing = existing.parent_path();
+  }
   if (!fs::is_directory(existing, ec))
     fail_input(subject.string(), "output folder " + folder.string() + ": " + existing.string() + " is not a folder");
   if (::access(existing.c_str(), W_OK) != 0)
