@@ -13,9 +13,11 @@ index's folder). A run that never reached target_z counts as not reaching it (sh
 ranked last); the skipped invalid points are listed in the Markdown.
 
 With "guide" on the grid (one experiment over several drawings), the Markdown adds a table over
-every guide: each λ point's z / z_LB per guide (mean over seeds), their mean and the worst, ranked
-by the mean, and names the settings best over every guide (what a default must be); the heatmaps
-then show that mean, since the best over guides of z / z_LB would mix drawings.
+every guide: each λ point's z / z_LB per guide (mean over seeds), their geometric mean and the
+worst, ranked by the geometric mean (a ratio's scale differs between drawings: a binary guide's
+z_LB is small, so its ratios are large and an arithmetic mean would be that guide's alone), and
+names the settings best over every guide (what a default must be); the heatmaps then show that
+geometric mean, since the best over guides of z / z_LB would mix drawings.
 """
 import math
 import os
@@ -52,8 +54,8 @@ def table(rows):
 
 def across_guides(entries):
     """One entry per point of the grid without its guide axis, for the points run on every guide:
-    z / z_LB per guide (mean over seeds), their mean ("z_over_lb_mean", so heatmap() reads it) and
-    the worst guide's."""
+    z / z_LB per guide (mean over seeds), their geometric mean ("z_over_lb_mean", so heatmap()
+    reads it) and the worst guide's."""
     guides = sorted({e["point"]["guide"] for e in entries})
     groups = OrderedDict()
     for e in entries:
@@ -64,7 +66,7 @@ def across_guides(entries):
         if len(per) < len(guides) or any(math.isnan(v) for v in per.values()):
             continue
         q = [per[g] for g in guides]
-        out.append({"point": dict(rest), "per_guide": q, "z_over_lb_mean": float(np.mean(q)), "worst": float(max(q)),
+        out.append({"point": dict(rest), "per_guide": q, "z_over_lb_mean": float(np.exp(np.mean(np.log(q)))), "worst": float(max(q)),
                     "evals_mean": math.nan})
     return guides, sorted(out, key=lambda e: e["z_over_lb_mean"])
 
@@ -138,10 +140,13 @@ def write(index, outdir):
     md = [f"# λ ablation: {info['name']}", "",
           f"{len(runfiles.done(rows))} of {len(rows)} runs done; target z = {target:g}.{z_lb}", "",
           f"**Best final z:** {runfiles.short(by_z['point'])} (z = {by_z['z_mean']:.4f} ± {by_z['z_std']:.4f}"
-          + ("" if math.isnan(by_z["z_over_lb_mean"]) else f", {by_z['z_over_lb_mean']:.3f} z_LB") + ")", "",
-          f"**Fewest evaluations to z ≤ {target:g}:** {runfiles.short(by_evals['point'])} "
-          f"({by_evals['evals_mean']:.0f} evaluations, {by_evals['reached']}/{by_evals['seeds']} seeds reached it)", "",
-          "| " + " | ".join(short) + " | seeds | final z | z / z_LB | evaluations to target |",
+          + ("" if math.isnan(by_z["z_over_lb_mean"]) else f", {by_z['z_over_lb_mean']:.3f} z_LB") + ")", ""]
+    if target > 0:
+        md += [f"**Fewest evaluations to z ≤ {target:g}:** {runfiles.short(by_evals['point'])} "
+               f"({by_evals['evals_mean']:.0f} evaluations, {by_evals['reached']}/{by_evals['seeds']} seeds reached it)", ""]
+    else:
+        by_evals = None  # no target_z in the experiment
+    md += ["| " + " | ".join(short) + " | seeds | final z | z / z_LB | evaluations to target |",
           "|" + "---|" * (len(short) + 4)]
     for e in entries:
         ev = "n/a" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})"
@@ -156,9 +161,9 @@ def write(index, outdir):
         md += ["", "## Over every guide", ""]
         if over:
             top = over[0]
-            md += [f"**Best over every guide (lowest mean z / z_LB):** {runfiles.short(top['point'])} "
-                   f"(mean {top['z_over_lb_mean']:.3f}, worst {top['worst']:.3f})", "",
-                   "| " + " | ".join(k.split(".")[-1] for k in rest) + " | " + " | ".join(names) + " | mean | worst |",
+            md += [f"**Best over every guide (lowest geometric mean of z / z_LB):** {runfiles.short(top['point'])} "
+                   f"(geometric mean {top['z_over_lb_mean']:.3f}, worst {top['worst']:.3f})", "",
+                   "| " + " | ".join(k.split(".")[-1] for k in rest) + " | " + " | ".join(names) + " | geometric mean | worst |",
                    "|" + "---|" * (len(rest) + len(names) + 2)]
             for e in over:
                 md.append("| " + " | ".join(str(e["point"][k]) for k in rest) + " | " +
@@ -170,7 +175,7 @@ def write(index, outdir):
         md += [f"- {runfiles.short(s['point'])}: {s['reason'].split(': ', 2)[-1]}" for s in info["skipped"]]
     runfiles.write_text_atomic(os.path.join(outdir, "lambda_table.md"), "\n".join(md) + "\n")
 
-    shown, value = (over, ("z_over_lb_mean", "mean z / z_LB over the guides (best over the other λ)")) if over else \
+    shown, value = (over, ("z_over_lb_mean", "geometric mean of z / z_LB over the guides (best over the other λ)")) if over else \
         (entries, quality(entries))
     ps = [p for p in pairs(info, keys) if "guide" not in p] if over else pairs(info, keys)
     if not ps:
@@ -189,8 +194,8 @@ def write(index, outdir):
 def main():
     index, outdir = runfiles.index_command_line(__doc__)
     by_z, by_evals = write(index, outdir)
-    print(f"best final z (over every guide, if the grid has guides): {runfiles.short(by_z['point'])}; "
-          f"fewest evaluations: {runfiles.short(by_evals['point'])}")
+    print(f"best final z (over every guide, if the grid has guides): {runfiles.short(by_z['point'])}"
+          + (f"; fewest evaluations: {runfiles.short(by_evals['point'])}" if by_evals else ""))
     print(f"table: {os.path.join(outdir, 'lambda_table.md')} (.csv); heatmaps: {os.path.join(outdir, 'lambda_heatmaps.png')}")
 
 

@@ -187,7 +187,7 @@ def test_lambda_table_z_over_z_lb_hand_checked(tmp_path):
     assert lambda_table.quality(lambda_table.table(index_rows))[0] == "z_over_lb_mean"
 
 
-def test_lambda_table_over_guides_ranks_by_the_mean_ratio_hand_checked(tmp_path):
+def test_lambda_table_over_guides_ranks_by_the_geometric_mean_ratio_hand_checked(tmp_path):
     # a.png (z_LB 0.05) prefers cre 0.1, b.png (z_LB 0.1) cre 0.3; seeds 1, 2 average to 1.5.
     guides = {"a.png": (0.05, lambda cre, dele, seed: 0.1 + 0.2 * cre + 0.05 * dele + 0.001 * seed),
               "b.png": (0.1, lambda cre, dele, seed: 0.3 - 0.5 * cre + 0.05 * dele + 0.001 * seed)}
@@ -195,12 +195,15 @@ def test_lambda_table_over_guides_ranks_by_the_mean_ratio_hand_checked(tmp_path)
     r = script("lambda_table.py", tmp_path / "index.h5", "-o", tmp_path / "out")
     assert r.returncode == 0, r.stderr
     md = (tmp_path / "out" / "lambda_table.md").read_text()
-    # cre 0.3, del -0.3: a 0.1465 / 0.05 = 2.930, b 0.1365 / 0.1 = 1.365; mean 2.1475 (2.148 in binary floating point), worst 2.930.
-    # cre 0.1, del -0.3: a 2.130, b 2.365, mean 2.2475 (2.247): best on a alone, second over both.
-    assert "**Best over every guide (lowest mean z / z_LB):** lambda_cre=0.3 lambda_del=-0.3 (mean 2.148, worst 2.930)" in md
+    # cre 0.3, del -0.3: a 0.1465 / 0.05 = 2.930, b 0.1365 / 0.1 = 1.365; geometric mean
+    # sqrt(2.930 x 1.365) = 1.99986, worst 2.930. Second cre 0.3, del -0.1: sqrt(3.130 x 1.465) =
+    # 2.1414. Third cre 0.1, del -0.3, the best on a alone: sqrt(2.130 x 2.365) = 2.2444.
+    assert ("**Best over every guide (lowest geometric mean of z / z_LB):** lambda_cre=0.3 lambda_del=-0.3 "
+            "(geometric mean 2.000, worst 2.930)") in md
     over = md.split("## Over every guide")[1].splitlines()
-    assert over[6] == "| 0.3 | -0.3 | 2.930 | 1.365 | 2.148 | 2.930 |"
-    assert over[7] == "| 0.1 | -0.3 | 2.130 | 2.365 | 2.247 | 2.365 |"
+    assert over[6] == "| 0.3 | -0.3 | 2.930 | 1.365 | 2.000 | 2.930 |"
+    assert over[7] == "| 0.3 | -0.1 | 3.130 | 1.465 | 2.141 | 3.130 |"
+    assert over[8] == "| 0.1 | -0.3 | 2.130 | 2.365 | 2.244 | 2.365 |"
     assert "lambda_cre=0.3 lambda_del=-0.3" in r.stdout
     assert (tmp_path / "out" / "lambda_heatmaps.png").stat().st_size > 10000
 
