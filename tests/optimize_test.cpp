@@ -122,8 +122,9 @@ TEST(CellHeuristic, CreatesOnlyInTheCellThatNeedsLight) {
 }
 
 TEST(CellHeuristic, CreationRateFollowsPCre) {
-  Image guide(64, 64, 1, 0.65f);  // one 64-pixel cell with g = 0.65: p_cre = 0.5
+  Image guide(64, 64, 1, 0.65f);  // one 64-pixel cell with g = 0.65
   CellHeuristic::Options o;
+  o.lambda_cre = 0.3;  // p_cre = (0.65 - 0.3) / (1 - 0.3) = 0.5
   o.cell_size = 64;
   const ShapeSet shapes = test::builtin_shapes();
   const MeanAbsDifference proposer_objective(guide, shapes);

@@ -8,13 +8,15 @@
 //   candidates            12     K, candidates per iteration (the paper's Figure 5 uses 12)
 //   cell_size             32     side of the evaluation lattice's square cells
 //   instance_cell_factor  1.0    an instance cell's side = scale x this
-//   lambda_cre            0.3    create where a lattice cell has g > lambda_cre, with
+//   lambda_cre            0.1    create where a lattice cell has g > lambda_cre, with
 //                                p_cre = (g - lambda_cre) / (1 - lambda_cre)
-//   lambda_inc            0.05   grow an instance whose cell has g > lambda_inc
+//   lambda_inc            0.01   grow an instance whose cell has g > lambda_inc
 //   lambda_rec           -0.05   shrink an instance whose cell has g < lambda_rec
-//   lambda_del           -0.3    delete where an instance cell has g < lambda_del, with
+//   lambda_del           -0.1    delete where an instance cell has g < lambda_del, with
 //                                p_del = (g - lambda_del) / (-1 - lambda_del)
-//                                (-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1)
+//                                (-1 < lambda_del <= lambda_rec <= 0 <= lambda_inc <= lambda_cre < 1;
+//                                the four defaults are the λ ablation's best over the bundled
+//                                guides, benchmarks/RESULTS.md; the paper gives no values)
 //   initial_count         20     instances of the random starting pattern
 //   max_instances         5000   no creation beyond this many instances
 //   scale_min             8      range of a new instance's scale, and the clamp for all scales

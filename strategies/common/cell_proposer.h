@@ -29,7 +29,10 @@ struct CellHeuristicOptions : MoveOptions {
   int candidates = 12;
   int cell_size = 32;
   double instance_cell_factor = 1.0;
-  double lambda_cre = 0.3, lambda_inc = 0.05, lambda_rec = -0.05, lambda_del = -0.3;
+  // Settled by the λ ablation over the bundled guides (experiments/lambda_ablation.json,
+  // benchmarks/RESULTS.md): the former 0.3 / 0.05 / -0.05 / -0.3 left thin and light strokes
+  // empty (a 32 px cell a thin stroke crosses has g far below 0.3).
+  double lambda_cre = 0.1, lambda_inc = 0.01, lambda_rec = -0.05, lambda_del = -0.1;
 
   template <class V>
   void describe(V& v) {
