@@ -46,18 +46,22 @@ std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels
 
 }  // namespace
 
-static void BM_W1_IncrementalMove(benchmark::State& state) {
-  const auto w = bench::w1();
-  MeanAbsDifference objective(w.guide, w.shapes);
+// Scores W1's 1024 moves in turn against `objective`'s reference state of W1.
+static void score_moves(benchmark::State& state, const Objective& objective, const bench::Workload& w, double& px) {
   const auto scratch = objective.make_scratch();
   const auto ref = objective.make_reference(w.pattern, *scratch);
-  double px = 0;
   const std::vector<ChangeSet> moves = w1_moves(w, px);
   std::size_t i = 0;
   for (auto _ : state) {
     const double z = objective.evaluate_change(*ref, w.pattern, moves[i++ & 1023], *scratch);
     benchmark::DoNotOptimize(z);
   }
+}
+
+static void BM_W1_IncrementalMove(benchmark::State& state) {
+  const auto w = bench::w1();
+  double px = 0;
+  score_moves(state, MeanAbsDifference(w.guide, w.shapes), w, px);
   state.counters["touched_px"] = px;
   state.counters["ns_per_touched_px"] =
       benchmark::Counter(px * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -92,16 +96,8 @@ BENCHMARK(BM_W1_ApplyMove)->Unit(benchmark::kMicrosecond);
 // evaluation (render and blur the whole frame), which is what the loop paid before.
 static void BM_W1_DensityMove(benchmark::State& state) {
   const auto w = bench::w1();
-  DensityObjective objective(w.guide, w.shapes, 2.0);
-  const auto scratch = objective.make_scratch();
-  const auto ref = objective.make_reference(w.pattern, *scratch);
   double px = 0;
-  const std::vector<ChangeSet> moves = w1_moves(w, px);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const double z = objective.evaluate_change(*ref, w.pattern, moves[i++ & 1023], *scratch);
-    benchmark::DoNotOptimize(z);
-  }
+  score_moves(state, DensityObjective(w.guide, w.shapes, 2.0), w, px);
 }
 BENCHMARK(BM_W1_DensityMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
