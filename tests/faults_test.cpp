@@ -79,7 +79,9 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
     EXPECT_LE(kept.size(), rows);
     for (std::size_t j = 0; j < kept.size(); ++j) {
       EXPECT_LT(kept[j], static_cast<std::int64_t>(rows)) << "candidate row " << j;
-      if (j > 0) EXPECT_GT(kept[j], kept[j - 1]) << "candidate row " << j;
+      if (j > 0) {
+        EXPECT_GT(kept[j], kept[j - 1]) << "candidate row " << j;
+      }
     }
   }
   const auto zmin = read_column<double>(file, "/iterations/z_min", H5T_NATIVE_DOUBLE);

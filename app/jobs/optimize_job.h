@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/core/json_reader.h"
@@ -26,6 +27,12 @@
 namespace lp::jobs {
 
 struct OptimizeRequest {
+  OptimizeRequest() = default;
+  // The common request: a config (and its file) run into `out`; the fields below keep their defaults.
+  OptimizeRequest(Json doc_, std::filesystem::path config_, std::filesystem::path out_, bool force_ = false,
+                  std::string size_flag_ = {})
+      : doc(std::move(doc_)), config(std::move(config_)), out(std::move(out_)), force(force_), size_flag(std::move(size_flag_)) {}
+
   Json doc;                       // the whole config, flags applied
   std::filesystem::path config;   // its file: messages and relative paths (empty: none, the defaults)
   std::filesystem::path out;      // RUN.h5
