@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "framework/objective/coverage_kernels.h"
 #include "framework/objective/density_state.h"
 #include "framework/objective/difference_map.h"
 #include "framework/objective/guide_units.h"
@@ -115,10 +116,9 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   auto state = std::make_unique<DensityState>();
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   state->cache.build(reference, shapes_, width_, height_, s.raster);
-  state->count.assign(n, 0);
+  state->count.assign(n + coverage::kSpanPad, 0);
   for (const auto& spans : state->cache.spans)
-    for (const auto& sp : spans)
-      for (int x = sp.x0; x < sp.x1; ++x) ++state->count[static_cast<std::size_t>(sp.y) * width_ + x];
+    for (const auto& sp : spans) coverage::add_to_span(state->count.data() + static_cast<std::size_t>(sp.y) * width_, sp.x0, sp.x1, 1);
   s.mask.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.mask[i] = state->count[i] > 0;
   s.rows.resize(n);

@@ -23,7 +23,7 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
 };
 
 struct DensityState final : ReferenceState {
-  std::vector<std::int32_t> count;    // instances covering each pixel
+  std::vector<std::int32_t> count;    // instances covering each pixel, padded (coverage_kernels.h)
   SpanCache cache;                    // each instance's spans, so a leaving one is not rasterized
   std::vector<std::int32_t> blurred;  // the blurred render, kDensityUnit units
   std::int64_t sum = 0;               // sum |target - blurred|
