@@ -17,7 +17,6 @@ import os
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from PIL import Image  # noqa: E402
@@ -34,15 +33,15 @@ def gaussian_blur(img, sigma):
     return np.apply_along_axis(lambda v: np.convolve(v, k, mode="same"), 0, rows)
 
 
-def grey(path):
+def grey(path, size=None):
+    """An image file as grey values in [0, 1], resampled to size (width, height) if given."""
     try:
-        a = mpimg.imread(path)
-    except (OSError, ValueError, SyntaxError) as e:
+        img = Image.open(path).convert("L")
+    except OSError as e:
         raise runfiles.BadInput(f"{path}: cannot read the image ({e})") from None
-    a = a.astype(np.float64)
-    if a.max() > 1.0:
-        a /= 255.0
-    return a[..., :3].mean(axis=2) if a.ndim == 3 else a
+    if size is not None:
+        img = img.resize(size, Image.BILINEAR)
+    return np.asarray(img, dtype=np.float64) / 255.0
 
 
 def read_run(path):
@@ -67,11 +66,7 @@ def main():
     a = ap.parse_args()
     runs = [read_run(p) for p in a.runs]
     first = runs[0]
-    try:
-        guide = Image.open(first["guide"]).convert("L").resize(first["size"], Image.BILINEAR)
-    except OSError as e:
-        raise runfiles.BadInput(f"{first['path']}: guide_path {first['guide']}: cannot read ({e})") from None
-    guide = np.asarray(guide, dtype=np.float64) / 255.0
+    guide = grey(first["guide"], first["size"])
     sigma = next((r["sigma"] for r in runs if r["sigma"]), 2.0)
     columns = [("guide", guide)] + [(title(r), r["render"]) for r in runs]
     fig, axes = plt.subplots(2, len(columns), figsize=(3.2 * len(columns), 5.2), squeeze=False)
