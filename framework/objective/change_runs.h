@@ -116,6 +116,22 @@ void for_each_changed_run_of_one(const ChangeRunScratch& s, std::size_t split, F
       for (const PixelSpan* p = l_row; p != l; ++p) fn(y, p->x0, p->x1, -1);
       continue;
     }
+    if (l - l_row == 1 && a - a_row == 1) {  // a convex shape's row: one span left, one arrived
+      const int o0 = l_row->x0, o1 = l_row->x1, n0 = a_row->x0, n1 = a_row->x1;
+      if (o1 <= n0 || n1 <= o0) {  // apart: all of each, in x order
+        if (o0 < n0) {
+          fn(y, o0, o1, -1);
+          fn(y, n0, n1, 1);
+        } else {
+          fn(y, n0, n1, 1);
+          fn(y, o0, o1, -1);
+        }
+        continue;
+      }
+      if (o0 != n0) fn(y, o0 < n0 ? o0 : n0, o0 < n0 ? n0 : o0, o0 < n0 ? -1 : 1);
+      if (o1 != n1) fn(y, o1 < n1 ? o1 : n1, o1 < n1 ? n1 : o1, o1 < n1 ? 1 : -1);
+      continue;
+    }
     // Merge the two rows' ends (each list's ends ascend: x0 < x1 <= next x0) and sweep.
     int d = 0, from = 0;
     const PixelSpan *pl = l_row, *pa = a_row;

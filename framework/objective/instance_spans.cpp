@@ -8,11 +8,19 @@ Footprint append_instance_spans(const Shape& shape, const Instance& inst, int wi
                                 std::vector<PixelSpan>& out) {
   const std::size_t first = out.size();
   // The projected bounds, not the spans' own: a conservative footprint without a min/max per span.
-  const PixelBounds b = project_instance(shape, inst, width, height, raster);
-  if (b.empty()) return {};
   auto push = [&](int y, int x0, int x1) { out.push_back({y, x0, x1}); };
   auto to_pixels = [&](int y, double xa, double xb) { raster_detail::emit(y, xa, xb, width, push); };
-  raster_detail::fill_instance(shape, raster.screen.data(), b.y0, b.y1, height, raster, to_pixels);
+  PixelBounds b;
+  if (!shape.convex_loop.empty()) {
+    raster_detail::LoopPoints loop;
+    b = project_loop(shape, inst, width, height, raster, loop);
+    if (b.empty()) return {};
+    raster_detail::fill_convex(loop, b.y0, b.y1, to_pixels);
+  } else {
+    b = project_instance(shape, inst, width, height, raster);
+    if (b.empty()) return {};
+    raster_detail::fill_instance(shape, raster.screen.data(), b.y0, b.y1, height, raster, to_pixels);
+  }
   if (out.size() == first) return {};
   if (shape.outline.empty() && shape.convex_loop.empty()) {
     auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);

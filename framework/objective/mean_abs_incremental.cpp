@@ -1,5 +1,5 @@
 // mean_abs's reference state and change scoring (mean_abs_difference.h explains the sums; the
-// runs a change alters come from change_runs.h).
+// runs a change alters come from one_instance_runs.h or change_runs.h).
 #include <algorithm>
 #include <cstdint>
 
@@ -7,6 +7,7 @@
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/mean_abs_state.h"
+#include "framework/objective/one_instance_runs.h"
 
 namespace lp {
 
@@ -36,16 +37,18 @@ double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pat
                                           const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
-  Footprint f;
-  const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
-  if (touched) *touched = f;
-  std::int64_t delta = 0;
-  for_each_run(s, change, split, f, [&](int y, int x0, int x1, int d) {
+  coverage::FlipSum flips(width_);
+  auto run = [&](int y, int x0, int x1, int d) {
     const std::size_t row = static_cast<std::size_t>(y) * width_;
-    const std::int64_t flips = coverage::sum_where_count_is(st.count.data() + row, weight_.data() + row, x0, x1, d > 0 ? 0 : -d);
-    delta += d > 0 ? flips : -flips;
-  });
-  return z_of(st.numerator + delta);
+    flips.add(st.count.data() + row, weight_.data() + row, x0, x1, d);
+  };
+  Footprint f;
+  if (!for_each_run_of_one_instance(st.cache, change, shapes_, width_, height_, s.raster, f, run)) {
+    const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
+    for_each_run(s, change, split, f, run);
+  }
+  if (touched) *touched = f;
+  return z_of(st.numerator + flips.value());
 }
 
 void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,

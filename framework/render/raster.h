@@ -26,6 +26,7 @@ namespace lp {
 
 struct RasterScratch {
   std::vector<Eigen::Vector2d> screen;  // projected vertices of the current instance
+  std::vector<Eigen::Vector2d> loop;    // the convex loop's points among them, in loop order
   std::vector<double> crossings;        // rows x capacity
   std::vector<std::uint16_t> counts;    // crossings per row
   int capacity = 8;
@@ -155,20 +156,21 @@ inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::arra
   return true;
 }
 
-// Fills a convex polygon given as a loop of vertex indices: each scanline between the top and the
-// bottom vertex crosses one edge of each chain. Crossings use the same operations as edge_x, so the
-// pixels equal those of fill_outline and of the triangles.
+// A convex loop's projected points in loop order (contiguous: the chains below walk them without
+// an index), with its first topmost and first bottommost point.
+struct LoopPoints {
+  const Eigen::Vector2d* p;
+  int n, top, bottom;
+};
+
+// Fills a convex polygon: each scanline between the top and the bottom vertex crosses one edge of
+// each chain. Crossings use the same operations as edge_x, so the pixels equal those of
+// fill_outline and of the triangles.
 template <class IntervalFn>
-inline void fill_convex(const Eigen::Vector2d* pts, const std::vector<std::uint32_t>& loop, int y0, int y1,
-                        IntervalFn& interval) {
-  const int n = static_cast<int>(loop.size());
-  int top = 0, bottom = 0;
-  for (int i = 1; i < n; ++i) {
-    const double y = pts[loop[i]].y();
-    if (y < pts[loop[top]].y()) top = i;
-    if (y > pts[loop[bottom]].y()) bottom = i;
-  }
-  const double ytop = pts[loop[top]].y(), ybottom = pts[loop[bottom]].y();
+inline void fill_convex(const LoopPoints& loop, int y0, int y1, IntervalFn& interval) {
+  const Eigen::Vector2d* const p = loop.p;
+  const int n = loop.n, top = loop.top;
+  const double ytop = p[top].y(), ybottom = p[loop.bottom].y();
   if (!(ybottom > ytop)) return;
   const int rb = std::max(first_row(ytop), y0), re = std::min(first_row(ybottom), y1);
   if (rb >= re) return;
@@ -179,17 +181,17 @@ inline void fill_convex(const Eigen::Vector2d* pts, const std::vector<std::uint3
   bool fnew = true, gnew = true;
   for (int r = rb; r < re; ++r) {
     const double yc = r + 0.5;
-    while (pts[loop[fb]].y() <= yc) {
+    while (p[fb].y() <= yc) {
       fa = fb;
       fb = fb + 1 == n ? 0 : fb + 1;
       fnew = true;
     }
-    while (pts[loop[gb]].y() <= yc) {
+    while (p[gb].y() <= yc) {
       ga = gb;
       gb = gb == 0 ? n - 1 : gb - 1;
       gnew = true;
     }
-    const Eigen::Vector2d &a1 = pts[loop[fa]], &b1 = pts[loop[fb]], &a2 = pts[loop[ga]], &b2 = pts[loop[gb]];
+    const Eigen::Vector2d &a1 = p[fa], &b1 = p[fb], &a2 = p[ga], &b2 = p[gb];
     if (fnew) {
       fslope = (b1.x() - a1.x()) / (b1.y() - a1.y());
       fnew = false;
@@ -203,13 +205,34 @@ inline void fill_convex(const Eigen::Vector2d* pts, const std::vector<std::uint3
   }
 }
 
+// A loop of n contiguous points with its first topmost and first bottommost point found.
+inline LoopPoints loop_points(const Eigen::Vector2d* p, int n) {
+  int top = 0, bottom = 0;
+  double ytop = n > 0 ? p[0].y() : 0.0, ybottom = ytop;
+  for (int i = 1; i < n; ++i) {
+    const double y = p[i].y();
+    if (y < ytop) ytop = y, top = i;
+    if (y > ybottom) ybottom = y, bottom = i;
+  }
+  return {p, n, top, bottom};
+}
+
+// The projected points of the shape's convex loop, in loop order, into s.loop.
+inline LoopPoints gather_loop(const Shape& shape, const Eigen::Vector2d* pts, RasterScratch& s) {
+  const std::uint32_t* const index = shape.convex_loop.data();
+  const int n = static_cast<int>(shape.convex_loop.size());
+  s.loop.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) s.loop[static_cast<std::size_t>(i)] = pts[index[i]];
+  return loop_points(s.loop.data(), n);
+}
+
 // Scanline intervals of the projected instance `pts`, rows [y0, y1) of a target `height`
 // rows tall: the outline when the shape has one, else every triangle.
 template <class IntervalFn>
 inline void fill_instance(const Shape& shape, const Eigen::Vector2d* pts, int y0, int y1, int height, RasterScratch& s,
                           IntervalFn& interval) {
   if (!shape.convex_loop.empty()) {
-    fill_convex(pts, shape.convex_loop, y0, y1, interval);
+    fill_convex(gather_loop(shape, pts, s), y0, y1, interval);
     return;
   }
   if (!shape.outline.empty()) {
@@ -232,6 +255,11 @@ inline PixelBounds project_instance(const Shape& shape, const Instance& inst, in
   s.screen.resize(shape.mesh.positions.size());
   return project_points(shape, inst, width, height, s.screen.data());
 }
+// For a shape with a convex loop: its loop's points projected straight into s.loop, in loop
+// order, and the other vertices for the bounds; the points and bounds of project_instance() and
+// gather_loop(), without projecting into s.screen and gathering.
+PixelBounds project_loop(const Shape& shape, const Instance& inst, int width, int height, RasterScratch& s,
+                         raster_detail::LoopPoints& loop);
 
 // Sets bytes [0, n) of p to v, n >= 1, inline: a memset call per span would make the rasterizer
 // spill its registers around every call. Overlapping stores cover the ends.

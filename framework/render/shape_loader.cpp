@@ -53,6 +53,11 @@ std::shared_ptr<Shape> build_shape(const std::string& spec, Mesh raw) {
       shape->outline.clear();
       shape->convex_loop.clear();
     }
+    std::vector<char> on_loop(shape->mesh.positions.size(), 0);
+    for (std::uint32_t v : shape->convex_loop) on_loop[v] = 1;
+    if (!shape->convex_loop.empty())
+      for (std::uint32_t v = 0; v < on_loop.size(); ++v)
+        if (!on_loop[v]) shape->off_loop.push_back(v);
   }
   return shape;
 }

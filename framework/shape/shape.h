@@ -25,6 +25,8 @@ struct Shape {
   // scanline crosses exactly two of its edges, found by walking the two chains from the top
   // vertex down, without collecting and sorting crossings.
   std::vector<std::uint32_t> convex_loop;
+  // With a convex loop, the mesh's other vertices (a fan's centre): the shape's bounds count them.
+  std::vector<std::uint32_t> off_loop;
   std::vector<std::string> warnings;
 };
 
