@@ -10,6 +10,7 @@
 #include <climits>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "framework/objective/change_set.h"
@@ -118,18 +119,19 @@ void for_each_changed_run_of_one(const ChangeRunScratch& s, std::size_t split, F
     }
     if (l - l_row == 1 && a - a_row == 1) {  // a convex shape's row: one span left, one arrived
       const int o0 = l_row->x0, o1 = l_row->x1, n0 = a_row->x0, n1 = a_row->x1;
+      struct {
+        int x0, x1, d;
+      } run[2];
+      int runs = 0;
       if (o1 <= n0 || n1 <= o0) {  // apart: all of each, in x order
-        if (o0 < n0) {
-          fn(y, o0, o1, -1);
-          fn(y, n0, n1, 1);
-        } else {
-          fn(y, n0, n1, 1);
-          fn(y, o0, o1, -1);
-        }
-        continue;
+        run[0] = {o0, o1, -1}, run[1] = {n0, n1, 1};
+        if (n0 < o0) std::swap(run[0], run[1]);
+        runs = 2;
+      } else {  // overlapping: the slivers at either end
+        if (o0 != n0) run[runs++] = {o0 < n0 ? o0 : n0, o0 < n0 ? n0 : o0, o0 < n0 ? -1 : 1};
+        if (o1 != n1) run[runs++] = {o1 < n1 ? o1 : n1, o1 < n1 ? n1 : o1, o1 < n1 ? 1 : -1};
       }
-      if (o0 != n0) fn(y, o0 < n0 ? o0 : n0, o0 < n0 ? n0 : o0, o0 < n0 ? -1 : 1);
-      if (o1 != n1) fn(y, o1 < n1 ? o1 : n1, o1 < n1 ? n1 : o1, o1 < n1 ? 1 : -1);
+      for (int k = 0; k < runs; ++k) fn(y, run[k].x0, run[k].x1, run[k].d);  // one call site: fn is inlined once here, not in every case above
       continue;
     }
     // Merge the two rows' ends (each list's ends ascend: x0 < x1 <= next x0) and sweep.
