@@ -66,6 +66,11 @@ Pattern pattern_from_json(const Json& doc, const std::string& source, const fs::
     inst.y = in.number("y");
     inst.scale = in.number("scale");
     if (!(inst.scale > 0.0)) in.fail("scale", "must be > 0 (pixels)");
+    // A placement a million pixels out is a typo or a hostile file, not a design: bounded, the
+    // transforms and the exported scene stay far from overflow.
+    if (!(std::abs(inst.x) <= kMaxPlacement)) in.fail("x", "must be within +-1000000 (pixels)");
+    if (!(std::abs(inst.y) <= kMaxPlacement)) in.fail("y", "must be within +-1000000 (pixels)");
+    if (!(inst.scale <= kMaxPlacement)) in.fail("scale", "must be <= 1000000 (pixels)");
     if (const Json* r = in.find("rotation")) {
       if (!r->is_array() || r->size() != 3) in.fail("rotation", "must be [rx, ry, rz] in degrees");
       for (int k = 0; k < 3; ++k) inst.rotation[k] = read_finite((*r)[k], source, pointer_join(in.pointer("rotation"), k));

@@ -16,6 +16,9 @@ namespace lp {
 inline constexpr std::size_t kBytesPerInstance = 2048;
 std::size_t default_max_instances();
 
+// The largest |x|, |y| and scale a pattern file may give an instance, in pixels.
+inline constexpr double kMaxPlacement = 1e6;
+
 struct PatternLimits {
   int max_side = 16384;
   std::size_t max_instances = default_max_instances();
