@@ -9,6 +9,7 @@
 #include "app/cli/commands.h"
 #include "app/jobs/export_job.h"
 #include "framework/core/error.h"
+#include "framework/core/temporaries.h"
 #include "framework/export/export_options.h"
 
 namespace lp::cli {
@@ -44,6 +45,7 @@ int cmd_export(int argc, char** argv, int first) {
   args.option("layer", "NAME", "export only this layer of a layered run (its name or index)");
   args.flag("force", "overwrite existing outputs");
   if (!args.parse(argc, argv, first)) return 0;
+  clean_temporaries_on_signals();  // no graceful stop: a signal ends it, leaving no temporary
   const auto t0 = std::chrono::steady_clock::now();
 
   if (!args.has("output")) fail_input("export", "missing -o SCENE.glb (see 'lightplan export --help')");

@@ -5,6 +5,7 @@
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
+#include "framework/core/temporaries.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/pattern/pattern_io.h"
@@ -32,6 +33,7 @@ int cmd_render(int argc, char** argv, int first) {
   args.option("subsamples", "N", "antialiasing sub-scanlines per pixel row", "4");
   args.flag("force", "overwrite OUT if it exists");
   if (!args.parse(argc, argv, first)) return 0;
+  clean_temporaries_on_signals();  // no graceful stop: a signal ends it, leaving no temporary
   if (!args.has("output")) fail_input("render", "missing -o OUT (see 'lightplan render --help')");
   const std::string out = args.get("output");
   check_output_path(out, args.flag_set("force"));

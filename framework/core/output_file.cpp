@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "framework/core/error.h"
+#include "framework/core/temporaries.h"
 
 namespace lp {
 
@@ -122,9 +123,11 @@ void refuse_outputs_over_inputs(const std::vector<fs::path>& outputs, const std:
 OutputFile::OutputFile(fs::path target) : target_(std::move(target)) {
   temp_ = target_;
   temp_ += ".tmp-" + std::to_string(::getpid());
+  slot_ = remember_temporary(temp_.c_str());
 }
 
 OutputFile::~OutputFile() {
+  forget_temporary(slot_);
   if (!committed_) {
     std::error_code ec;
     fs::remove(temp_, ec);
@@ -137,6 +140,8 @@ void OutputFile::commit() {
   if (::rename(temp_.c_str(), target_.c_str()) != 0) {
     fail_output(target_.string(), std::strerror(errno));
   }
+  forget_temporary(slot_);
+  slot_ = -1;
   committed_ = true;
 }
 

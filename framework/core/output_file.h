@@ -55,6 +55,7 @@ class OutputFile {
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;
+  int slot_ = -1;  // where temporaries.h remembers temp_ for a terminating signal
   bool committed_ = false;
 };
 
