@@ -126,7 +126,7 @@ TEST_F(HostileLimits, RenderSizesAreCheckedBeforeAnythingIsAllocated) {
                  "268435456 pixels need about 16 GiB to render");
   expect_refused({"score", d("wide.json"), "--guide", d("guide.png"), "--aspect", "stretch"}, d("wide.json"), "to render");
   expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--size", "16384x12288", "-o", d("r.h5")},
-                 "--size = 16384x12288: 201326592 pixels need about 6.0 GiB to render", "");
+                 "--size = 16384x12288: 201326592 pixels need about 15 GiB to render", "");
   test::write_text(dir / "sized.json", R"({"size": [16384, 12288]})");
   expect_refused({"optimize", d("sized.json"), "--guide", d("guide.png"), "-o", d("r.h5")}, d("sized.json") + ": /size = ",
                  "16384x12288");

@@ -133,6 +133,9 @@ TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
     EXPECT_EQ(a.count, b.count) << "sequence " << seq;
     EXPECT_EQ(a.numerator, b.numerator);
     EXPECT_EQ(a.tiles.sum, b.tiles.sum);
+    EXPECT_EQ(a.gain, b.gain) << "sequence " << seq;
+    EXPECT_EQ(a.loss, b.loss) << "sequence " << seq;
+    EXPECT_FALSE(a.gain.empty());
   };
   EXPECT_EQ(check_random_changes(200, make, differing, same), 10000);
 }

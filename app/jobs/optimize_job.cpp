@@ -161,7 +161,7 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
                                          : probe_image_size(scene.guide_path, scene.guide.max_side, scene.guide.max_bytes);
     default_render_size(native.width, native.height, 512, width, height);
   }
-  check_render_memory(width, height, kRenderBytesPerPixel,
+  check_render_memory(width, height, kOptimizeBytesPerPixel,
                       request.size_flag.empty() ? scene.source + ": /size" : request.size_flag);
   job.width = width;
   job.height = height;

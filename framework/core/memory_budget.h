@@ -34,8 +34,10 @@ void check_memory(std::uint64_t bytes, const std::string& where, const std::stri
                   std::uint64_t limit = 0);
 
 // What a render size costs per pixel at its peak, measured per command (docs/limits.md gives the
-// measurements): optimize 27, render and score 24, animate 48, animate with soft shadows 54.
-inline constexpr std::uint64_t kRenderBytesPerPixel = 32;   // optimize, render, score
+// measurements): optimize 64 (local_search's reference state), render and score 24, animate 48,
+// animate with soft shadows 54.
+inline constexpr std::uint64_t kOptimizeBytesPerPixel = 80;
+inline constexpr std::uint64_t kRenderBytesPerPixel = 32;   // render, score
 inline constexpr std::uint64_t kAnimateBytesPerPixel = 64;  // animate, with or without blur
 
 // Refuses a render size whose pixels at `bytes_per_pixel` exceed the budget: "<where> = WxH:

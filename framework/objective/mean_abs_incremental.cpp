@@ -11,6 +11,30 @@
 
 namespace lp {
 
+namespace {
+
+// gain and loss of rows [y0, y1) from the count (mean_abs_state.h).
+void rebuild_prefix_rows(MeanAbsState& st, const std::int32_t* weight, int width, int y0, int y1) {
+  if (st.gain.empty()) return;
+  const std::size_t stride = static_cast<std::size_t>(width) + 1;
+  for (int y = y0; y < y1; ++y) {
+    const std::int32_t* c = st.count.data() + static_cast<std::size_t>(y) * width;
+    const std::int32_t* w = weight + static_cast<std::size_t>(y) * width;
+    std::int32_t* g = st.gain.data() + static_cast<std::size_t>(y) * stride;
+    std::int32_t* l = st.loss.data() + static_cast<std::size_t>(y) * stride;
+    std::int32_t sg = 0, sl = 0;
+    g[0] = l[0] = 0;
+    for (int x = 0; x < width; ++x) {
+      sg += c[x] == 0 ? w[x] : 0;
+      sl += c[x] == 1 ? w[x] : 0;
+      g[x + 1] = sg;
+      l[x + 1] = sl;
+    }
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   auto state = std::make_unique<MeanAbsState>();
@@ -29,6 +53,12 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += guide_units_[p] - (on ? kGuideUnit : 0);
     }
   state->numerator = sum_guide_ + covered;
+  if (width_ <= kPrefixMaxWidth) {
+    const std::size_t rows = static_cast<std::size_t>(width_ + 1) * height_;
+    state->gain.assign(rows, 0);
+    state->loss.assign(rows, 0);
+    rebuild_prefix_rows(*state, weight_.data(), width_, 0, height_);
+  }
   state->z = z_of(state->numerator);
   return state;
 }
@@ -37,12 +67,24 @@ double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pat
                                           const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
+  Footprint f;
+  if (!st.gain.empty()) {
+    std::int64_t delta = 0;
+    const std::size_t stride = static_cast<std::size_t>(width_) + 1;
+    auto by_prefix = [&](int y, int x0, int x1, int d) {  // d = +-1 here
+      const std::int32_t* p = (d > 0 ? st.gain.data() : st.loss.data()) + static_cast<std::size_t>(y) * stride;
+      delta += d * static_cast<std::int64_t>(p[x1] - p[x0]);
+    };
+    if (for_each_run_of_one_instance(st.cache, change, shapes_, width_, height_, s.raster, f, by_prefix)) {
+      if (touched) *touched = f;
+      return z_of(st.numerator + delta);
+    }
+  }
   coverage::FlipSum flips(width_);
   auto run = [&](int y, int x0, int x1, int d) {
     const std::size_t row = static_cast<std::size_t>(y) * width_;
     flips.add(st.count.data() + row, weight_.data() + row, x0, x1, d);
   };
-  Footprint f;
   if (!for_each_run_of_one_instance(st.cache, change, shapes_, width_, height_, s.raster, f, run)) {
     const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
     for_each_run(s, change, split, f, run);
@@ -70,6 +112,7 @@ void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*ref
     }
   });
   st.z = z_of(st.numerator);
+  rebuild_prefix_rows(st, weight_.data(), width_, f.y0, f.y1);
   update_span_cache(st.cache, change, s);
 }
 

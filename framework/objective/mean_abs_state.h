@@ -25,9 +25,15 @@ struct MeanAbsState final : ReferenceState {
   // A change's leaving instances are read from here instead of being rasterized again.
   SpanCache cache;
   std::int64_t numerator = 0;       // sum G + sum of covered w, in guide units
+  // Row prefix sums, width + 1 per row: gain[x] sums w over the row's uncovered pixels left of x,
+  // loss[x] over those covered exactly once. A one-instance change moves a run's count by +-1,
+  // so exactly those pixels flip, and the run scores by two reads whatever its length.
+  // Kept while a row's sum cannot leave int32 (width <= kPrefixMaxWidth).
+  std::vector<std::int32_t> gain, loss;
   ResidualTiles tiles;              // sums of R = G - U [covered]
 };
 
 inline constexpr int kResidualTile = 16;
+inline constexpr int kPrefixMaxWidth = 32767;  // 32767 x 65535 < 2^31
 
 }  // namespace lp
