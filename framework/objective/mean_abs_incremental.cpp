@@ -33,6 +33,35 @@ void rebuild_prefix_rows(MeanAbsState& st, const std::int32_t* weight, int width
   }
 }
 
+// v added to p[0, n), four lanes at a time.
+void add_to_range(std::int32_t* p, std::ptrdiff_t n, std::int32_t v) {
+  if (v != 0 && n > 0) coverage::add_to_span(p, 0, static_cast<int>(n), v);
+}
+
+// The prefix sums after pixels' gain and loss values changed: an edit at x changes every sum
+// right of it, so each row's edits (ascending x, as the change walk reports runs) add running
+// totals to the segments between them, up to the row's end.
+void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsScratch::PrefixEdit>& edits) {
+  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width) + 1;
+  for (std::size_t i = 0; i < edits.size();) {
+    const int y = edits[i].y;
+    std::int32_t* const g = st.gain.data() + y * stride;
+    std::int32_t* const l = st.loss.data() + y * stride;
+    std::int32_t rg = 0, rl = 0;
+    std::ptrdiff_t from = edits[i].x + 1;
+    for (; i < edits.size() && edits[i].y == y; ++i) {
+      const std::ptrdiff_t to = edits[i].x + 1;
+      add_to_range(g + from, to - from, rg);
+      add_to_range(l + from, to - from, rl);
+      rg += edits[i].gain;
+      rl += edits[i].loss;
+      from = to;
+    }
+    add_to_range(g + from, stride - from, rg);
+    add_to_range(l + from, stride - from, rl);
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
@@ -99,20 +128,26 @@ void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*ref
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   Footprint f;
   const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
+  const bool prefix = !st.gain.empty();
+  s.prefix_edits.clear();
   for_each_run(s, change, split, f, [&](int y, int x0, int x1, int d) {
     const std::size_t row = static_cast<std::size_t>(y) * width_;
     for (int x = x0; x < x1; ++x) {
       const std::size_t p = row + x;
-      const bool before = st.count[p] > 0;
-      st.count[p] += d;
-      const bool after = st.count[p] > 0;
-      if (before == after) continue;
-      st.numerator += after ? weight_[p] : -weight_[p];
-      st.tiles.sum[static_cast<std::size_t>(st.tiles.index(x, y))] += after ? -kGuideUnit : kGuideUnit;
+      const std::int32_t before = st.count[p];
+      const std::int32_t after = st.count[p] += d;
+      if (prefix) {
+        const std::int32_t w = weight_[p];
+        const std::int32_t dg = ((after == 0) - (before == 0)) * w, dl = ((after == 1) - (before == 1)) * w;
+        if (dg != 0 || dl != 0) s.prefix_edits.push_back({y, x, dg, dl});
+      }
+      if ((before > 0) == (after > 0)) continue;
+      st.numerator += after > 0 ? weight_[p] : -weight_[p];
+      st.tiles.sum[static_cast<std::size_t>(st.tiles.index(x, y))] += after > 0 ? -kGuideUnit : kGuideUnit;
     }
   });
   st.z = z_of(st.numerator);
-  rebuild_prefix_rows(st, weight_.data(), width_, f.y0, f.y1);
+  apply_prefix_edits(st, width_, s.prefix_edits);
   update_span_cache(st.cache, change, s);
 }
 

@@ -18,6 +18,12 @@ struct MeanAbsScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<std::uint16_t> stamp;
   std::uint16_t epoch = 0;
   CellScratch cells;
+  // apply_change: the pixels whose gain or loss value changed, in the change walk's order.
+  struct PrefixEdit {
+    int y, x;
+    std::int32_t gain, loss;
+  };
+  std::vector<PrefixEdit> prefix_edits;
 };
 
 struct MeanAbsState final : ReferenceState {
