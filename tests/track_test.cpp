@@ -171,9 +171,9 @@ TEST(RunFile, ReferenceSnapshotsCarrySmallCoverageImages) {
   EXPECT_LE(H5Lexists(plain, "/references/images", H5P_DEFAULT), 0);
 }
 
-// Feeds `iterations` synthetic rows of K candidates, wall_s = i seconds, to a recorder with
+// Feeds `iterations` synthetic rows of K candidates, wall_s = i x seconds_each, to a recorder with
 // `track`; returns /iterations/candidate_iteration, after checking the other columns kept every row.
-std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, int iterations) {
+std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, int iterations, double seconds_each = 1.0) {
   test::TempDir dir;
   const auto path = dir / "run.h5";
   RunMetadata meta;
@@ -191,7 +191,7 @@ std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, 
       r.z_min = z[0];
       r.z_max = z.back();
       r.z_reference = z[0];
-      r.wall_s = i;
+      r.wall_s = i * seconds_each;
       r.z_candidates = z;
       rec.on_iteration(r, p);
     }
@@ -227,6 +227,21 @@ TEST(RunFile, TheCandidateTableGrowsNoFasterThanItsCap) {
   ASSERT_EQ(kept.size(), 249u);
   for (std::int64_t j = 0; j < 142; ++j) EXPECT_EQ(kept[static_cast<std::size_t>(j)], j);
   EXPECT_EQ(kept[142], 144);
+}
+
+TEST(RunFile, TheWholeFileGrowsNoFasterThanItsCapByDroppingCandidateRowsOnly) {
+  // Rows of 125 candidates (1,000 bytes, 8 more for candidate_iteration) at 1,000 iterations/s,
+  // every iteration's other rows 49 bytes, a file cap of 6 MB/min (100 bytes an iteration) plus
+  // 1 MB of slack, no cap of the table's own: row i is kept while 49 (i + 1) + 1,008 (c + 1) <=
+  // 1e6 + 100 i for the c rows kept before it: every row to i = 1043, then row 1044 at i = 1048
+  // (51 i >= 53,409), and 2,003 by iteration 19,999 (1,008 c <= 2,019,900; checked by hand).
+  TrackOptions t;
+  t.candidates_mb_per_min = 0;
+  t.mb_per_min = 6;
+  const auto kept = kept_candidate_rows(t, 125, 20000, 1e-3);
+  ASSERT_EQ(kept.size(), 2003u);
+  for (std::int64_t j = 0; j < 1044; ++j) EXPECT_EQ(kept[static_cast<std::size_t>(j)], j);
+  EXPECT_EQ(kept[1044], 1048);
 }
 
 TEST(RunFile, ByDefaultEveryIterationsCandidatesAreKeptAtThePapersRates) {

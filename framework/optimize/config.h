@@ -16,7 +16,7 @@
 //               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
 //               "reference_images": 96,  (long side of each snapshot's preview in the run file; 0: none)
-//               "candidates_every": 1, "candidates_mb_per_min": 20}  (which z_candidates rows are kept)
+//               "candidates_every": 1, "candidates_mb_per_min": 20, "mb_per_min": 50}  (which z_candidates rows are kept)
 //
 // Sections other commands read (kConfigSections) are let through untouched; any other key is an
 // error naming it.
@@ -41,6 +41,7 @@ struct TrackOptions {
   int reference_images = 96;
   int candidates_every = 1;
   double candidates_mb_per_min = 20.0;
+  double mb_per_min = 50.0;
 
   template <class V>
   void describe(V& v) {
@@ -58,6 +59,10 @@ struct TrackOptions {
               {.unit = "iterations"});
     v.number("candidates_mb_per_min", candidates_mb_per_min, at_least(0),
              "cap on z_candidates' growth over the run's wall time; rows beyond it are skipped",
+             {.unit = "MB/min", .note = "0: no cap"});
+    v.number("mb_per_min", mb_per_min, at_least(0),
+             "cap on the whole run file's growth over the run's wall time: z_candidates rows are skipped while "
+             "the other tables (every iteration's row, the snapshots) leave no room under it",
              {.unit = "MB/min", .note = "0: no cap"});
   }
 };

@@ -25,15 +25,27 @@ Hdf5Recorder::~Hdf5Recorder() {
   }
 }
 
+namespace {
+
+// What a cap of mb_per_min allows after wall_s seconds: 1 MB of slack for a run's first seconds.
+bool within(double bytes, double mb_per_min, double wall_s) {
+  return !(mb_per_min > 0.0) || bytes <= 1e6 * (1.0 + mb_per_min * std::max(0.0, wall_s) / 60.0);
+}
+
+}  // namespace
+
 // Every candidates_every-th iteration's row, while the table has grown by less than
-// candidates_mb_per_min (plus 1 MB of slack for a run's first seconds) over the run's wall time.
+// candidates_mb_per_min and the whole file by less than mb_per_min over the run's wall time. The
+// other tables are never thinned, so only this one yields: the file's other bytes (counted from
+// the tables' types in on_iteration) come first.
 bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
   if (record.z_candidates.empty() || record.iteration % track_.candidates_every != 0) return false;
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
-  if (track_.candidates_mb_per_min > 0.0 &&
-      candidate_bytes_ + row > 1e6 * (1.0 + track_.candidates_mb_per_min * std::max(0.0, record.wall_s) / 60.0))
-    return false;
+  const double in_file = row + 8.0;  // and its candidate_iteration
+  if (!within(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
+  if (!within(file_bytes_ + in_file, track_.mb_per_min, record.wall_s)) return false;
   candidate_bytes_ += row;
+  file_bytes_ += in_file;
   return true;
 }
 
@@ -48,6 +60,9 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   // A run whose file can no longer be written stops here, at the next iteration after the
   // writer met the failure (it writes at least every 0.2 s): finish() reports it.
   if (writer_failed_.load(std::memory_order_relaxed)) finish("failed", "", nullptr);
+  // This iteration's row of every other /iterations table: z_min, z_max, z_reference, wall_s,
+  // evaluations (8 bytes each), accepted (1), instances and stage (4 each), each column (8).
+  file_bytes_ += 49.0 + 8.0 * static_cast<double>(record.columns.size());
   Message m;
   m.kind = Message::Row;
   m.record = record;
@@ -60,6 +75,9 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every)) {
     last_snapshot_ = record.iteration;
+    // Its rows of /references: the instances (64 bytes each), its image, three indices.
+    file_bytes_ += 64.0 * static_cast<double>(reference.instances.size()) +
+                   static_cast<double>(image_width_) * image_height_ + 24.0;
     Message s;
     s.kind = Message::Snapshot;
     s.iteration = record.iteration;

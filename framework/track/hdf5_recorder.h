@@ -101,6 +101,7 @@ class Hdf5Recorder final : public Observer {
   RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
   double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
+  double file_bytes_ = 0.0;       // of every table's rows so far (keep_candidates)
   std::int64_t snapshot_rows_ = 0;
   const ShapeSet* shapes_ = nullptr;
   FrameRenderer renderer_;  // writer thread only
