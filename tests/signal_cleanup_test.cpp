@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "framework/core/temporaries.h"
 #include "framework/pattern/pattern_io.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
@@ -60,6 +61,26 @@ TEST(SignalCleanup, SigtermDuringAnExportLeavesNoTemporary) {
 
 TEST(SignalCleanup, CtrlCDuringAnExportLeavesNoTemporary) {
   expect_signal_leaves_no_temporary(SIGINT);
+}
+
+// nohup starts a command with SIGHUP ignored, a shell's background job with SIGINT ignored: the
+// cleanup must not make those signals end it.
+TEST(SignalCleanup, ASignalTheProcessIgnoresStaysIgnored) {
+  struct sigaction saved[3] {}, ignore {}, now {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGHUP, &ignore, &saved[0]);
+  sigaction(SIGTERM, nullptr, &saved[1]);
+  sigaction(SIGINT, nullptr, &saved[2]);
+  clean_temporaries_on_signals();
+  sigaction(SIGHUP, nullptr, &now);
+  EXPECT_EQ(now.sa_handler, SIG_IGN);
+  sigaction(SIGTERM, nullptr, &now);
+  EXPECT_NE(now.sa_handler, SIG_IGN);
+  EXPECT_NE(now.sa_handler, SIG_DFL);
+  sigaction(SIGHUP, &saved[0], nullptr);
+  sigaction(SIGTERM, &saved[1], nullptr);
+  sigaction(SIGINT, &saved[2], nullptr);
 }
 
 }  // namespace

@@ -52,7 +52,12 @@ void clean_temporaries_on_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_terminating_signal;
   sigemptyset(&sa.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    // An ignored signal stays ignored: nohup ignores SIGHUP, a shell's background job SIGINT.
+    struct sigaction old {};
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(sig, &sa, nullptr);
+  }
 }
 
 }  // namespace lp

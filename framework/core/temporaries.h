@@ -10,8 +10,9 @@ int remember_temporary(const char* path);
 void forget_temporary(int slot);
 
 // SIGINT, SIGTERM and SIGHUP remove every remembered temporary, then end the process as their
-// default action does (the exit status still names the signal). For commands that have no
-// graceful stop; those that do (install_stop_signals) call die_of_signal() on a second signal.
+// default action does (the exit status still names the signal); one the process was started
+// ignoring stays ignored. For commands that have no graceful stop; those that do
+// (install_stop_signals) call die_of_signal() on a second signal.
 void clean_temporaries_on_signals();
 
 // From a signal handler: removes the temporaries and ends the process by `sig`'s default action.
