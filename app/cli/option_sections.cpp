@@ -7,6 +7,7 @@
 #include "framework/animate/frame_options.h"
 #include "framework/core/error.h"
 #include "framework/export/export_options.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/optimize/config.h"
 #include "framework/post/blur.h"
 #include "strategies/registry.h"
@@ -16,7 +17,7 @@ namespace lp::cli {
 const std::vector<SectionSpec>& option_sections() {
   static const std::vector<SectionSpec> all = [] {
     std::vector<SectionSpec> out;
-    for (auto list : {run_config_sections(), strategy_option_sections(), animation_sections(), frames_sections(),
+    for (auto list : {run_config_sections(), objective_option_sections(), strategy_option_sections(), animation_sections(), frames_sections(),
                       blur_sections(), export_sections()})
       for (auto& s : list) out.push_back(std::move(s));
     return out;
@@ -132,7 +133,8 @@ std::string options_markdown(const std::vector<SectionSpec>& sections) {
     out += "At " + (s.pointer.empty() ? std::string("the config's root") : "`" + s.pointer + "`");
     for (auto it = s.select.begin(); it != s.select.end(); ++it) out += ", with `\"" + it.key() + "\": " + it.value().dump() + "`";
     out += s.help.empty() ? ".\n\n" : ". " + s.help + "\n\n";
-    out += "| key | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
+    if (s.options.empty()) out += "No options.\n";
+    else out += "| key | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
     for (const OptionSpec& o : s.options)
       out += "| `" + o.key + "` | " + option_type_name(o.type) + " | `" + cell(default_text(o)) + "` | " + cell(range_column(o)) +
              " | " + o.unit + " | " + cell(help_column(o)) + " |\n";

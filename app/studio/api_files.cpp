@@ -74,7 +74,9 @@ ApiResponse Studio::info(const ApiRequest&) {
                         {"max_upload", options_.max_upload},
                         {"max_running", options_.max_running},
                         {"strategies", strategy_names()},
-                        {"default_strategy", kDefaultStrategy}});
+                        {"default_strategy", kDefaultStrategy},
+                        {"objectives", objective_names()},
+                        {"default_objective", kDefaultObjective}});
 }
 
 ApiResponse Studio::files(const ApiRequest& r) {

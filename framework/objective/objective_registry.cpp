@@ -1,6 +1,8 @@
 #include "framework/objective/objective_registry.h"
 
 #include "framework/core/error.h"
+#include "framework/core/option_collector.h"
+#include "framework/core/option_reader.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 
@@ -10,33 +12,50 @@ namespace {
 
 struct Entry {
   const char* name;
-  void (*read)(ObjectReader& r, ObjectiveConfig& c);
+  const char* title;
+  const char* help;
+  void (*check)(const Json& block, const std::string& source, const std::string& pointer);
   std::unique_ptr<Objective> (*make)(const ObjectiveConfig& c, const Image& guide, ShapeSet shapes);
+  std::vector<SectionSpec> (*sections)(SectionSpec head);
 };
+
+// An objective O has `struct Options` with describe(), and a constructor (guide, shapes,
+// options) or a static make(guide, shapes, options) that may choose another implementation.
+// Options that depend on the render say so in an optional `check_render(width, height, source,
+// pointer)`.
+template <class O>
+Entry entry(const char* name, const char* title, const char* help) {
+  using Options = typename O::Options;
+  return {name, title, help,
+          [](const Json& block, const std::string& source, const std::string& pointer) {
+            (void)read_options<Options>(block, source, pointer, {"type"});
+          },
+          [](const ObjectiveConfig& c, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
+            const Options o = read_options<Options>(c.block, c.source, c.pointer, {"type"});
+            if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
+              o.check_render(guide.width, guide.height, c.source, c.pointer);
+            if constexpr (requires { O::make(guide, std::move(shapes), o); }) return O::make(guide, std::move(shapes), o);
+            else return std::make_unique<O>(guide, std::move(shapes), o);
+          },
+          [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
+}
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list = {
-      {"mean_abs", [](ObjectReader&, ObjectiveConfig&) {},
-       [](const ObjectiveConfig&, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
-         return std::make_unique<MeanAbsDifference>(guide, std::move(shapes));
-       }},
-      {"density",
-       [](ObjectReader& r, ObjectiveConfig& c) {
-         c.sigma = r.number("sigma", DensityObjective::kDefaultSigma);
-         if (!(c.sigma > 0.0 && c.sigma <= DensityObjective::kMaxSigma))
-           r.fail("sigma", "must be in (0, " + quote_number(DensityObjective::kMaxSigma) + "] (pixels)");
-       },
-       [](const ObjectiveConfig& c, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
-         return std::make_unique<DensityObjective>(guide, std::move(shapes), c.sigma);
-       }},
+      entry<MeanAbsDifference>("mean_abs", "The paper's z",
+                               "Mean absolute difference between the guide and the binary white-on-black render "
+                               "(Section 4); a grey below 0.5 is best left dark, one above filled. Its lower bound is z_LB."),
+      entry<DensityObjective>("density", "Blurred density",
+                              "Mean absolute difference between the guide and the render, both blurred by a Gaussian: a "
+                              "grey is best matched by a density of shapes (docs/objectives.md)."),
   };
   return list;
 }
 
-const Entry& find(const std::string& type) {
+const Entry* find(const std::string& type) {
   for (const auto& e : entries())
-    if (type == e.name) return e;
-  throw std::logic_error("no objective " + type);
+    if (type == e.name) return &e;
+  return nullptr;
 }
 
 }  // namespace
@@ -47,27 +66,34 @@ std::vector<std::string> objective_names() {
   return names;
 }
 
+std::vector<SectionSpec> objective_option_sections() {
+  std::vector<SectionSpec> out;
+  for (const auto& e : entries())
+    for (auto& s : e.sections({.id = std::string("objective/") + e.name, .pointer = "/objective", .title = e.title,
+                               .help = e.help, .select = {{"type", e.name}}}))
+      out.push_back(std::move(s));
+  return out;
+}
+
 ObjectiveConfig read_objective(const Json& block, const std::string& source, const std::string& pointer) {
   if (!block.is_object())
-    fail_input(source, pointer + " = " + json_excerpt(block) + ": must be an object {\"type\": \"mean_abs\", ...}");
+    fail_input(source, pointer + " = " + json_excerpt(block) + ": must be an object {\"type\": \"" + kDefaultObjective + "\", ...}");
   ObjectReader r(block, source, pointer);
-  ObjectiveConfig c;
-  c.block = block;
-  c.type = r.string("type", kDefaultObjective);
-  bool known = false;
-  for (const auto& e : entries()) known = known || c.type == e.name;
-  if (!known) {
+  ObjectiveConfig c{.type = r.string("type", kDefaultObjective), .block = block, .source = source, .pointer = pointer};
+  const Entry* e = find(c.type);
+  if (!e) {
     std::string names;
     for (const auto& n : objective_names()) names += (names.empty() ? "" : ", ") + n;
     r.fail("type", "unknown objective (expected one of: " + names + ")");
   }
-  find(c.type).read(r, c);
-  r.finish();
+  e->check(block, source, pointer);
   return c;
 }
 
 std::unique_ptr<Objective> make_objective(const ObjectiveConfig& config, const Image& guide, ShapeSet shapes) {
-  return find(config.type).make(config, guide, std::move(shapes));
+  const Entry* e = find(config.type);
+  if (!e) throw std::logic_error("make_objective: no objective " + config.type);
+  return e->make(config, guide, std::move(shapes));
 }
 
 }  // namespace lp

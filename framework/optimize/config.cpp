@@ -161,8 +161,8 @@ struct RootBlock {
     v.integer("seed", c.seed, at_least(0), "every random number derives from it");
     v.integer("threads", c.threads, Range{0, 1024}, "worker threads", {.note = "0: every core"});
     v.custom({.key = "objective", .type = OptionType::Object, .default_value = Json::object({{"type", kDefaultObjective}}),
-              .help = "what z measures: {\"type\": \"mean_abs\"}, the paper's mean absolute difference, or "
-                      "{\"type\": \"density\", \"sigma\": 1.5}, the difference of blurred densities (docs/objectives.md)"},
+              .help = "what z measures: {\"type\": NAME, ...options} (the objective/* sections, docs/objectives.md)",
+              .section = "objective"},
              [&](const Json& o, const OptionAt& at) { c.objective = read_objective(o, at.source(), at.pointer()); });
     v.custom({.key = "strategy", .type = OptionType::Object, .default_value = Json(c.strategy),
               .help = "{\"type\": NAME, ...options} (the strategy/* sections), or a list of them run one after another",

@@ -3,7 +3,7 @@
 // in evaluation-lattice cells that need more light, deleting, shrinking or growing instances
 // whose instance cells have too much or too little, and perturbing every instance a little
 // (strategies/common/cell_proposer.h, shared with simulated annealing).
-// Options and their defaults are documented at the top of cell_heuristic.cpp.
+// Options: `lightplan options strategy/cell_heuristic`.
 #include <cstdint>
 #include <string>
 

@@ -1,31 +1,7 @@
 // ceres_refine: Ceres Solver refines the scales (and optionally centres) of a given pattern.
 //
-// {"type": "ceres_refine", ...}. Every option, its default and its meaning (pixels of the render);
-// `lightplan options strategy/ceres_refine` lists them from the Options' describe() in
-// ceres_refine.h, and tests/option_docs_test.cpp holds this table to that list:
-//
-//   refine_offsets     false   also move centres, each within max_offset of where it started
-//   downsample         2       f: the surrogate works on f x f blocks (the guide's block means)
-//   blur               1.0     Gaussian sigma added to the block filter, so the coverage of an
-//                              instance changes smoothly with its scale even at f = 1
-//   max_scale_change   0.5     every scale stays within s0 (1 +/- this), s0 its starting value
-//   max_offset         4.0     with refine_offsets, |x - x0| and |y - y0| stay within this
-//   epsilon            1e-3    residual = sqrt(e + epsilon): keeps the square root differentiable
-//   tile               8       residual blocks are tile x tile reduced pixels
-//   solver             {}      ceres::Solver::Options by their Ceres names:
-//     max_num_iterations           50
-//     function_tolerance           1e-6
-//     gradient_tolerance           1e-10
-//     parameter_tolerance          1e-8
-//     initial_trust_region_radius  1e4
-//     max_trust_region_radius      1e16
-//     min_trust_region_radius      1e-32
-//     linear_solver_type           "SPARSE_NORMAL_CHOLESKY"
-//     trust_region_strategy_type   "LEVENBERG_MARQUARDT"
-//     num_threads                  1
-//     Values Ceres rejects (Solver::Options::IsValid) are errors with Ceres' message. With
-//     more than one thread Ceres evaluates in parallel but sums costs in thread order, so runs
-//     are no longer bit-identical; the default keeps them so (masks are built in parallel anyway).
+// {"type": "ceres_refine", ...} in the config's "strategy" block. Its options, their defaults, ranges and
+// meanings: `lightplan options strategy/ceres_refine` (docs/options.md), from the describe() in ceres_refine.h.
 //
 // The surrogate is described in soft_coverage.h. The stage finishes by itself (Ceres' iteration
 // limit and tolerances); a budget's max_seconds becomes Ceres' max_solver_time_in_seconds and the

@@ -2,7 +2,7 @@
 // Local refinement of a given pattern's continuous parameters by Ceres Solver: every instance's
 // scale (and optionally its centre) by nonlinear least squares on a smooth surrogate of z
 // (soft_coverage.h). The true z of the result is measured and the refinement kept only if z did
-// not rise. Options and their defaults are documented at the top of ceres_refine.cpp.
+// not rise. Options: `lightplan options strategy/ceres_refine`.
 #include <string>
 
 #include <ceres/solver.h>

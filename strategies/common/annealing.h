@@ -1,7 +1,7 @@
 #pragma once
 // The Metropolis rule, the temperature schedule and the proposer wrapper that applies them, shared
-// by simulated_annealing and local_search's "annealed" acceptance. The schedule's keys are
-// documented at the top of strategies/simulated_annealing/simulated_annealing.cpp.
+// by simulated_annealing and local_search's "annealed" acceptance. The schedule's keys: `lightplan
+// options strategy/simulated_annealing/schedule`.
 #include <cstdint>
 #include <span>
 

@@ -2,8 +2,8 @@
 // The paper's candidate generator (Section 4.1) and its options, shared by the cell_heuristic
 // strategy and simulated_annealing's "cell_heuristic" moves: create instances in evaluation-
 // lattice cells that need more light, delete, shrink or grow instances whose instance cells have
-// too much or too little, and perturb every instance a little. The options and their defaults
-// are documented at the top of strategies/cell_heuristic/cell_heuristic.cpp.
+// too much or too little, and perturb every instance a little. The options, declared below,
+// are listed by `lightplan options strategy/cell_heuristic`.
 #include <cstdint>
 #include <memory>
 #include <string>

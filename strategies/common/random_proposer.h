@@ -1,8 +1,8 @@
 #pragma once
 // The blind candidate generator and its options, shared by the random_search strategy and
 // simulated_annealing's "random" moves: every candidate randomly adjusts every instance and
-// randomly adds or deletes instances, without looking at the picture. The options and their
-// defaults are documented at the top of strategies/random_search/random_search.cpp.
+// randomly adds or deletes instances, without looking at the picture. The options, declared below,
+// are listed by `lightplan options strategy/random_search`.
 #include <cstdint>
 #include <string>
 

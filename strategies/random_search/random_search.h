@@ -4,7 +4,7 @@
 // every candidate randomly adjusts every instance and, beyond the paper's sentence, randomly adds
 // or deletes instances, without looking at the picture. Same K candidates and greedy acceptance
 // as the paper's loop (strategies/common/random_proposer.h, shared with simulated annealing).
-// Options and their defaults are documented at the top of random_search.cpp.
+// Options: `lightplan options strategy/random_search`.
 #include <string>
 
 #include "framework/optimize/strategy.h"

@@ -1,26 +1,7 @@
 // simulated_annealing: Metropolis acceptance over the shared K-candidate loop.
 //
-// {"type": "simulated_annealing", "moves": "random", "schedule": {...}, ...move options}. Every
-// option and its default; `lightplan options strategy/simulated_annealing` lists them from the
-// Options' describe() in simulated_annealing.h, and tests/option_docs_test.cpp holds this table
-// to that list:
-//
-//   moves        "random"   how candidates are made: "random" (random_search's blind moves) or
-//                           "cell_heuristic" (the paper's heuristics). Every other key of the
-//                           block is an option of that strategy, with its defaults (see
-//                           strategies/random_search/random_search.cpp and
-//                           strategies/cell_heuristic/cell_heuristic.cpp), candidates (K) included.
-//   schedule     {}         the temperature, per iteration i counted from the end of the warm-up:
-//     type       "exponential"  T_i = t0 x cooling^i; or "linear": T_i = t0 x max(0, 1 - i / length)
-//     t0         (estimated) starting temperature, > 0, in units of z. When absent, the first
-//                           `warmup` iterations accept greedily (as at T = 0) and record every
-//                           uphill delta = z_best - z_reference > 0 of the best candidate;
-//                           t0 = mean uphill delta / -ln(initial_acceptance). The warm-up runs
-//                           on until at least one uphill move was seen.
-//     cooling    0.995      exponential factor per iteration, in (0, 1)
-//     length     10000      linear: iterations until T reaches 0, >= 1
-//     warmup     20         iterations observed to estimate t0, >= 1
-//     initial_acceptance 0.5  probability that t0 accepts the mean uphill move, in (0, 1)
+// {"type": "simulated_annealing", ...} in the config's "strategy" block. Its options, their defaults, ranges and
+// meanings: `lightplan options strategy/simulated_annealing` (docs/options.md), from the describe() in simulated_annealing.h.
 //
 // Acceptance of the best candidate: delta <= 0 always, else with probability exp(-delta / T),
 // from a uniform of Stream(seed, iteration, 0, Purpose::Accept). The reference may get worse;

@@ -2,7 +2,7 @@
 // Simulated annealing over the shared loop: the best of K candidates is accepted by the Metropolis
 // rule at a temperature that follows a schedule, so the reference may get worse; the run hands
 // back the best pattern it saw. Moves are blind (random_search's) or the cell heuristics'.
-// Options and their defaults are documented at the top of simulated_annealing.cpp.
+// Options: `lightplan options strategy/simulated_annealing`.
 #include <cstdint>
 #include <memory>
 #include <string>

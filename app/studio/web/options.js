@@ -1,12 +1,14 @@
 // The option controls, made from GET /api/options: the listing `lightplan options --json` prints
 // (docs/options.md), which comes from the describe()s the readers use. One fieldset per section;
-// the strategy sections, which share /strategy, show only for the chosen type (and the section a
-// "moves"-like key picks). A control writes its key into the config only when it differs from
+// the sections of a typed block (/strategy, /objective), which share its pointer, show only for the
+// type its picker chose (and the section a "moves"-like key picks). A control writes its key into the config only when it differs from
 // the default, so the config says what the artist changed and nothing else.
 "use strict";
 
 let specs = { sections: [] };
-let defaultStrategy = "";  // GET /api/info's default_strategy
+// The blocks whose sections a "type" chooses, with each picker's help; defaults from GET /api/info.
+const TYPED = { strategy: "the search method; its options below", objective: "what z measures; its options below" };
+const defaultType = { strategy: "", objective: "" };
 // Keys the page sets with its own controls (the guide picker and the shape list), and objects
 // that are sections of their own or only JSON can say.
 const OWN_CONTROLS = new Set(["/guide", "/guide/path", "/guide/channel", "/guide/invert", "/guide/aspect", "/shapes",
@@ -47,15 +49,23 @@ function controlFor(section, o) {
 
 function showValue(v) { return v === null || v === undefined ? "" : typeof v === "object" ? JSON.stringify(v) : String(v); }
 
-// The section's strategy name ("cell_heuristic" for strategy/cell_heuristic/...), or null.
-function strategyOf(section) { const p = section.id.split("/"); return p[0] === "strategy" && p[1] !== "budget" ? p[1] : null; }
-function strategySections() { return specs.sections.filter((s) => s.select && s.select.type); }
+// The typed block and type a section belongs to ({block: "strategy", type: "cell_heuristic"} for
+// strategy/cell_heuristic/...), or null for a section every config shows (strategy/budget).
+function typedOf(section) {
+  const p = section.id.split("/");
+  return p[0] in TYPED && p.length > 1 && p[1] !== "budget" ? { block: p[0], type: p[1] } : null;
+}
+function typeSections(block) { return specs.sections.filter((s) => s.select && s.select.type && s.id.startsWith(block + "/")); }
+function typePickerId(block) { return block + "-type"; }
+function isTypePicker(input) { return input.dataset.picker === "type"; }
 
 function buildOptions() {
   const root = $("options");
   root.textContent = "";
+  const picked = new Set();
   for (const section of specs.sections) {
-    if (section.id === "strategy/budget") root.appendChild(strategyPicker());
+    const block = section.id.split("/")[0];
+    if (block in TYPED && section.id !== block && !picked.has(block)) { picked.add(block); root.appendChild(typePicker(block)); }
     const fs = document.createElement("fieldset");
     fs.dataset.section = section.id;
     const legend = document.createElement("legend");
@@ -79,21 +89,22 @@ function buildOptions() {
   showSections();
 }
 
-// The type picker, before the strategy sections: it chooses which of them show.
-function strategyPicker() {
+// A typed block's picker, before its sections: it chooses which of them show.
+function typePicker(block) {
   const fs = document.createElement("fieldset");
   const legend = document.createElement("legend");
-  legend.textContent = "strategy";
+  legend.textContent = block;
   const pick = document.createElement("select");
-  pick.id = "strategy-type";
-  pick.dataset.pointer = "/strategy/type";
+  pick.id = typePickerId(block);
+  pick.dataset.pointer = "/" + block + "/type";
   pick.dataset.type = "choice";
+  pick.dataset.picker = "type";
   pick.dataset.default = JSON.stringify(null);  // always written: the config says which it runs
-  for (const s of strategySections()) { const opt = document.createElement("option"); opt.textContent = s.select.type; pick.appendChild(opt); }
-  pick.value = defaultStrategy;
+  for (const s of typeSections(block)) { const opt = document.createElement("option"); opt.textContent = s.select.type; pick.appendChild(opt); }
+  pick.value = defaultType[block];
   pick.addEventListener("change", () => { showSections(); scheduleCheck(); });
   const row = optionRow("type", pick);
-  row.querySelector(".help").textContent = "the search method; its options below";
+  row.querySelector(".help").textContent = TYPED[block];
   fs.append(legend, row);
   return fs;
 }
@@ -112,20 +123,24 @@ function optionRow(text, input) {
   return row;
 }
 
-// Which strategy sections apply: the chosen type's, its sub-sections, and the section its rest key picks.
+// Which sections of each typed block apply: the chosen type's, its sub-sections, and the section
+// its rest key picks.
 function showSections() {
-  const type = $("strategy-type") ? $("strategy-type").value : null;
-  const wanted = new Set();
-  const chosen = specs.sections.find((s) => s.select && s.select.type === type);
-  if (chosen && chosen.rest) {
-    const picker = document.querySelector(`#options [data-pointer="${chosen.pointer}/${chosen.rest.key}"]`);
-    const picked = chosen.rest.sections[picker ? picker.value : ""];
-    if (picked) wanted.add(picked.split("/")[1]);
+  const type = {}, wanted = {};
+  for (const block of Object.keys(TYPED)) {
+    type[block] = $(typePickerId(block)) ? $(typePickerId(block)).value : null;
+    wanted[block] = new Set();
+    const chosen = typeSections(block).find((s) => s.select.type === type[block]);
+    if (chosen && chosen.rest) {
+      const picker = document.querySelector(`#options [data-pointer="${chosen.pointer}/${chosen.rest.key}"]`);
+      const picked = chosen.rest.sections[picker ? picker.value : ""];
+      if (picked) wanted[block].add(picked.split("/")[1]);
+    }
   }
   for (const fs of document.querySelectorAll("#options fieldset[data-section]")) {
     const section = specs.sections.find((s) => s.id === fs.dataset.section);
-    const name = strategyOf(section);
-    const on = name === null || name === type || (wanted.has(name) && section.id === "strategy/" + name);
+    const t = typedOf(section);
+    const on = t === null || t.type === type[t.block] || (wanted[t.block].has(t.type) && section.id === t.block + "/" + t.type);
     fs.hidden = !on;
     for (const input of fs.querySelectorAll("[data-pointer]")) input.disabled = !on;
   }
@@ -143,7 +158,7 @@ function controlValue(input) {
   if (input.dataset.type === "integer" || input.dataset.type === "number") v = isFinite(Number(t)) ? Number(t) : t;  // the server says what is wrong
   // Arrays and objects with no section of their own ("objective") are edited as JSON.
   else if (input.dataset.type === "array" || input.dataset.type === "object") { try { v = JSON.parse(t); } catch (e) { v = t; } }
-  if (input.id === "strategy-type") return v;
+  if (isTypePicker(input)) return v;
   return JSON.stringify(v) === JSON.stringify(def) ? undefined : v;
 }
 

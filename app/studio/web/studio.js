@@ -73,17 +73,20 @@ function prune(doc) {
 function applyConfig(doc) {
   const rest = JSON.parse(JSON.stringify(doc));
   const pipeline = Array.isArray(doc.strategy);
-  const type = doc.strategy && !pipeline && typeof doc.strategy.type === "string" ? doc.strategy.type : defaultStrategy;
   for (const input of document.querySelectorAll("#options [data-pointer]"))
-    if (input.id !== "strategy-type") setControl(input, JSON.parse(input.dataset.default));
-  $("strategy-type").value = type;
-  if (rest.strategy && !pipeline) delete rest.strategy.type;
+    if (!isTypePicker(input)) setControl(input, JSON.parse(input.dataset.default));
+  for (const block of Object.keys(TYPED)) {
+    const b = doc[block];
+    const typed = b && !Array.isArray(b) && typeof b.type === "string";
+    if ($(typePickerId(block))) $(typePickerId(block)).value = typed ? b.type : defaultType[block];
+    if (typed) delete rest[block].type;
+  }
   // Twice: a key that picks a section (simulated annealing's moves), set in the first pass, shows it.
   for (let pass = 0; pass < 2; ++pass) {
     showSections();
     for (const input of activeControls()) {
       const v = getPointer(doc, input.dataset.pointer);
-      if (input.id === "strategy-type" || v === undefined || (pipeline && input.dataset.pointer.startsWith("/strategy/"))) continue;
+      if (isTypePicker(input) || v === undefined || (pipeline && input.dataset.pointer.startsWith("/strategy/"))) continue;
       setControl(input, v);
       deletePointer(rest, input.dataset.pointer);
     }
@@ -496,7 +499,8 @@ $("overlay").addEventListener("click", async () => {
 (async () => {
   const info = await api("/api/info");
   $("workspace").textContent = info.workspace;
-  defaultStrategy = info.default_strategy;
+  defaultType.strategy = info.default_strategy;
+  defaultType.objective = info.default_objective;
   specs = await api("/api/options");
   buildOptions();
   await loadFiles();
