@@ -54,7 +54,9 @@ def read_run(path):
     render = os.path.splitext(path)[0] + ".png"
     if not os.path.isfile(render):
         raise runfiles.BadInput(f"{path}: no render beside it ({render})")
-    sigma = (s["config"].get("objective") or {}).get("sigma", 2.0) if objective == "density" else None
+    # The config as given: without a sigma, the default of the version that wrote it (3 since
+    # density became the default objective; 2 before).
+    sigma = (s["config"].get("objective") or {}).get("sigma", 3.0) if objective == "density" else None
     return {"path": path, "objective": objective, "sigma": sigma, "z": s["z_final"], "z_lb": s["z_lower_bound"],
             "instances": s["instances"], "guide": s["guide_path"], "size": (width, height), "render": grey(render)}
 
@@ -67,7 +69,7 @@ def main():
     runs = [read_run(p) for p in a.runs]
     first = runs[0]
     guide = grey(first["guide"], first["size"])
-    sigma = next((r["sigma"] for r in runs if r["sigma"]), 2.0)
+    sigma = next((r["sigma"] for r in runs if r["sigma"]), 3.0)
     columns = [("guide", guide)] + [(title(r), r["render"]) for r in runs]
     fig, axes = plt.subplots(2, len(columns), figsize=(3.2 * len(columns), 5.2), squeeze=False)
     for k, (name, img) in enumerate(columns):

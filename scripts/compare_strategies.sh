@@ -49,6 +49,7 @@ for guide in exp["guides"]:
                     stop = {"max_seconds": 0, **budget}
                     cfg = {"guide": {"path": os.path.join(base, guide), "aspect": "stretch"},
                            "seed": seed, "threads": exp["threads"], "strategy": strategy, "stop": stop,
+                           "objective": exp.get("objective", {"type": "mean_abs"}),
                            "track": {"preview": False, "pattern_every": 0},
                            "metadata": {"experiment": exp["name"], "guide": gname, "condition": cname,
                                         "budget": bname, "label": sname}}

@@ -168,6 +168,19 @@ TEST(LocalSearch, BadOptionsNameTheField) {
   EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": -1}})").find("/strategy/schedule/t0"), std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": 0})"), "c.json: /strategy/scale_min = 0: must be > 0");
   EXPECT_EQ(option_error(R"({"type": "local_search", "lambda_cre": 1})"), "c.json: /strategy/lambda_cre = 1: must be in [0, 1)");
+  EXPECT_EQ(option_error(R"({"type": "local_search", "max_instances": 10, "initial_count": 11})"),
+            "c.json: /strategy/initial_count = 11: must be <= max_instances (10)");
+  EXPECT_EQ(option_error(R"({"type": "local_search", "max_instances": 0, "initial_count": 6000})"), "");
+}
+
+TEST(LocalSearch, TheDefaultInstanceCapFollowsTheRenderArea) {
+  LocalSearch::Options o;
+  EXPECT_EQ(o.max_instances, 0);
+  EXPECT_EQ(o.instance_cap(512, 384), 12288);  // one per 16 pixels
+  EXPECT_EQ(o.instance_cap(256, 192), 5000);   // at least 5000
+  EXPECT_EQ(o.instance_cap(16384, 16384), 1'000'000);
+  o.max_instances = 7;
+  EXPECT_EQ(o.instance_cap(512, 384), 7);
 }
 
 }  // namespace

@@ -158,12 +158,22 @@ TEST(DensityObjective, CellIndicesAreTheBlurredResidualsMeans) {
 }
 
 TEST(ObjectiveRegistry, MakesByNameAndRefusesBadBlocks) {
-  EXPECT_EQ(read_objective(Json::object(), "c.json", "/objective").type, "mean_abs");
+  EXPECT_EQ(read_objective(Json::object(), "c.json", "/objective").type, "density");
   const ObjectiveConfig d = read_objective(Json::parse(R"({"type": "density", "sigma": 1.5})"), "c.json", "/objective");
   EXPECT_EQ(d.type, "density");
-  EXPECT_EQ(d.sigma, 1.5);
   const auto obj = make_objective(d, Image(8, 8, 1, 0.5f), load_shapes({"builtin:circle"}));
   EXPECT_EQ(obj->name(), "density");
+  EXPECT_EQ(static_cast<const DensityObjective&>(*obj).sigma(), 1.5);
+  // A blur whose radius passes the frame is refused when the render is known, naming the field.
+  const ObjectiveConfig wide = read_objective(Json::parse(R"({"type": "density", "sigma": 3})"), "c.json", "/objective");
+  try {
+    make_objective(wide, Image(8, 6, 1, 0.5f), load_shapes({"builtin:circle"}));
+    ADD_FAILURE() << "sigma 3 accepted for an 8x6 render";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "c.json: /objective/sigma = 3: must be at most 2.6666666666666665 for a 8x6 render (its radius, 3 sigma, "
+                           "within the frame)");
+  }
+  EXPECT_NO_THROW(make_objective(wide, Image(9, 6, 1, 0.5f), load_shapes({"builtin:circle"})));
   auto message = [](const char* json) {
     try {
       read_objective(Json::parse(json), "c.json", "/objective");
@@ -174,10 +184,14 @@ TEST(ObjectiveRegistry, MakesByNameAndRefusesBadBlocks) {
   };
   EXPECT_EQ(message(R"({"type": "meanabs"})"),
             "c.json: /objective/type = \"meanabs\": unknown objective (expected one of: mean_abs, density)");
-  EXPECT_EQ(message(R"({"type": "density", "sigma": 0})"), "c.json: /objective/sigma = 0: must be in (0, 64] (pixels)");
-  EXPECT_EQ(message(R"({"type": "density", "sigma": -1})"), "c.json: /objective/sigma = -1: must be in (0, 64] (pixels)");
+  EXPECT_EQ(message(R"({"type": "density", "sigma": 0})"), "c.json: /objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  EXPECT_EQ(message(R"({"type": "density", "sigma": -1})"), "c.json: /objective/sigma = -1: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  // Below 0.25 the taps round to the identity (1e-200 ran with z stuck at 1: issue 29).
+  EXPECT_EQ(message(R"({"type": "density", "sigma": 1e-200})"),
+            "c.json: /objective/sigma = 1e-200: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  EXPECT_EQ(density_taps(0.25), (std::vector<std::int32_t>{1, 4094, 1}));
   EXPECT_NE(message(R"({"type": "mean_abs", "sigma": 2})").find("/objective/sigma"), std::string::npos);
-  EXPECT_EQ(message(R"("mean_abs")"), "c.json: /objective = \"mean_abs\": must be an object {\"type\": \"mean_abs\", ...}");
+  EXPECT_EQ(message(R"("mean_abs")"), "c.json: /objective = \"mean_abs\": must be an object {\"type\": \"density\", ...}");
 }
 
 }  // namespace

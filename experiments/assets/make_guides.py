@@ -7,6 +7,10 @@ foliage.png  a foliage-shadow plan like the paper's Figure 7(c): light falls thr
 shapes.png   another kind of drawing: hard-edged white shapes (a disc, a ring, a bar, a star)
              and thin lines from 1 to 6 pixels wide on black, antialiased; thin and light strokes
              are where defaults tuned to soft plans leave gaps
+ramp.png     a horizontal grey ramp, 0 at the left to 1 at the right (512x192): every grey
+             between black and white, where a binary reading of grey shows as a hard step
+rooftop.png  a grey plan of the paper's rooftop kind (its Figure 1): a dark-grey ground, a
+             light-grey bar across it and a bright figure standing on the bar
 """
 import numpy as np
 import matplotlib
@@ -76,7 +80,25 @@ def shapes():
     return img.reshape(h, ss, w, ss).mean(axis=(1, 3))
 
 
+def ramp():
+    return np.tile(np.linspace(0.0, 1.0, 512), (192, 1))
+
+
+def rooftop():
+    h, w = 384, 512
+    yy, xx = np.mgrid[0:h, 0:w]
+    img = np.full((h, w), 0.2)  # the dark-grey ground: some light everywhere
+    img[(yy >= 250) & (yy <= 300)] = 0.6  # a light-grey bar, a lit ledge
+    body = ((xx - 256) / 38.0) ** 2 + ((yy - 190) / 62.0) ** 2 <= 1.0
+    head = (xx - 256) ** 2 + (yy - 105) ** 2 <= 26**2
+    legs = (np.abs(xx - 256) <= 30) & (yy >= 230) & (yy <= 275)
+    img[body | head | legs] = 1.0  # the bright figure
+    return np.clip(blur(img, 1.5), 0, 1)
+
+
 if __name__ == "__main__":
+    mpimg.imsave("ramp.png", ramp(), cmap="gray", vmin=0, vmax=1)
+    mpimg.imsave("rooftop.png", rooftop(), cmap="gray", vmin=0, vmax=1)
     mpimg.imsave("shapes.png", shapes(), cmap="gray", vmin=0, vmax=1)
     mpimg.imsave("strokes.png", strokes(), cmap="gray", vmin=0, vmax=1)
     mpimg.imsave("foliage.png", foliage(), cmap="gray", vmin=0, vmax=1)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "framework/core/error.h"
 #include "framework/objective/coverage_kernels.h"
 #include "framework/objective/density_state.h"
 #include "framework/objective/difference_map.h"
@@ -74,7 +75,21 @@ std::vector<std::int32_t> density_taps(double sigma) {
   return taps;
 }
 
+void DensityObjective::Options::check_render(int width, int height, const std::string& source,
+                                             const std::string& pointer) const {
+  const double limit = std::max(width, height) / 3.0;
+  if (sigma > limit)
+    fail_input(source, pointer + "/sigma = " + quote_number(sigma) + ": must be at most " + quote_number(limit) + " for a " +
+                           std::to_string(width) + "x" + std::to_string(height) + " render (its radius, 3 sigma, within the frame)");
+}
+
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma)
+    : DensityObjective(guide, std::move(shapes), sigma, Edges::Blurred) {}
+
+DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, const Options& o)
+    : DensityObjective(guide, std::move(shapes), o.sigma, o.edges) {}
+
+DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges)
     : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
   if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
   const std::size_t n = guide.pixel_count();
@@ -84,8 +99,80 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double s
   blur_rows(g.data(), rows.data(), width_, 0, height_, taps_);
   std::vector<std::int64_t> both(n);
   blur_columns(rows.data(), both.data(), width_, height_, taps_);
+  if (edges == Edges::Crisp) crisp_ = crisp_pixels(g, width_, height_, static_cast<int>(taps_.size() / 2));
+  if (!crisp_.empty()) {
+    const std::size_t w1 = static_cast<std::size_t>(width_) + 1;
+    crisp_sat_.assign(w1 * (static_cast<std::size_t>(height_) + 1), 0);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x)
+        crisp_sat_[(y + 1) * w1 + x + 1] = crisp_[static_cast<std::size_t>(y) * width_ + x] + crisp_sat_[y * w1 + x + 1] +
+                                           crisp_sat_[(y + 1) * w1 + x] - crisp_sat_[y * w1 + x];
+  }
   target_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) target_[i] = (both[i] + kGuideUnit / 2) / kGuideUnit;  // to 2^-24, rounded
+  for (std::size_t i = 0; i < n; ++i) {
+    // g x 2^24 is what both passes of taps summing to 2^12 make of an unblurred pixel.
+    const std::int64_t v = !crisp_.empty() && crisp_[i] ? std::int64_t{g[i]} * kDensityUnit : both[i];
+    target_[i] = (v + kGuideUnit / 2) / kGuideUnit;  // to 2^-24, rounded
+  }
+}
+
+std::vector<std::uint8_t> crisp_pixels(const std::vector<std::int32_t>& g, int width, int height, int radius) {
+  // Grey in (0.1, 0.9): anti-aliased edges and scanner noise stay below half of a window, a grey
+  // area fills it.
+  constexpr std::int32_t lo = kGuideUnit / 10, hi = kGuideUnit - kGuideUnit / 10;
+  const std::size_t w1 = static_cast<std::size_t>(width) + 1;
+  std::vector<std::int32_t> grey((static_cast<std::size_t>(height) + 1) * w1, 0);  // summed-area table
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::int32_t v = g[static_cast<std::size_t>(y) * width + x];
+      grey[(y + 1) * w1 + x + 1] = (v > lo && v < hi) + grey[y * w1 + x + 1] + grey[(y + 1) * w1 + x] - grey[y * w1 + x];
+    }
+  std::vector<std::uint8_t> crisp(static_cast<std::size_t>(width) * height);
+  bool any = false;
+  for (int y = 0; y < height; ++y) {
+    const int y0 = std::max(0, y - radius), y1 = std::min(height, y + radius + 1);
+    for (int x = 0; x < width; ++x) {
+      const int x0 = std::max(0, x - radius), x1 = std::min(width, x + radius + 1);
+      const std::int64_t window = std::int64_t{x1 - x0} * (y1 - y0);
+      const std::int64_t count = grey[y1 * w1 + x1] - grey[y0 * w1 + x1] - grey[y1 * w1 + x0] + grey[y0 * w1 + x0];
+      const bool c = 2 * count < window;
+      crisp[static_cast<std::size_t>(y) * width + x] = c;
+      any = any || c;
+    }
+  }
+  if (!any) crisp.clear();
+  return crisp;
+}
+
+namespace {
+
+class DensityOnBinaryGuide final : public MeanAbsDifference {
+ public:
+  using MeanAbsDifference::MeanAbsDifference;
+  std::string name() const override { return "density"; }
+};
+
+}  // namespace
+
+std::unique_ptr<Objective> DensityObjective::make(const Image& guide, ShapeSet shapes, const Options& o) {
+  auto d = std::make_unique<DensityObjective>(guide, shapes, o);
+  if (!d->all_crisp({0, 0, d->width_, d->height_})) return d;
+  return std::make_unique<DensityOnBinaryGuide>(guide, std::move(shapes));
+}
+
+bool DensityObjective::all_crisp(const Footprint& f) const {
+  if (crisp_.empty()) return false;
+  const std::size_t w1 = static_cast<std::size_t>(width_) + 1;
+  const std::int64_t n = crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] +
+                         crisp_sat_[f.y0 * w1 + f.x0];
+  return n == std::int64_t{f.x1 - f.x0} * (f.y1 - f.y0);
+}
+
+template <class Covered>
+void DensityObjective::unblur_crisp(std::int32_t* blurred, Covered covered) const {
+  if (crisp_.empty()) return;
+  for (std::size_t i = 0; i < crisp_.size(); ++i)
+    if (crisp_[i]) blurred[i] = covered(i) ? static_cast<std::int32_t>(kDensityUnit) : 0;
 }
 
 std::unique_ptr<ObjectiveScratch> DensityObjective::make_scratch() const { return std::make_unique<DensityScratch>(); }
@@ -101,6 +188,7 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   s.blurred.resize(n);
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
   blur_columns(s.rows.data(), s.blurred.data(), width_, height_, taps_);
+  unblur_crisp(s.blurred.data(), [&](std::size_t i) { return s.mask[i] != 0; });
 }
 
 double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
@@ -125,6 +213,7 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   state->blurred.resize(n);
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
   blur_columns(s.rows.data(), state->blurred.data(), width_, height_, taps_);
+  unblur_crisp(state->blurred.data(), [&](std::size_t i) { return state->count[i] > 0; });
   state->tiles.reset(width_, height_, kDensityTile, static_cast<double>(kDensityUnit));
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {

@@ -1,8 +1,6 @@
 #pragma once
-// density: z on blurred render and guide, {"objective": {"type": "density", "sigma": 2}}.
-//
-//   sigma   2.0   standard deviation of the Gaussian both images are blurred with, pixels,
-//                 in (0, 64]
+// density: z on blurred render and guide, {"objective": {"type": "density", "sigma": 2}}; its
+// options: `lightplan options objective/density`.
 //
 // z = mean over pixels of |B * G - B * I'|, B the Gaussian, I' the binary render, pixels outside
 // the frame black. Under mean_abs a grey below 0.5 is best left empty and one above 0.5 filled;
@@ -20,8 +18,10 @@
 // the taps' radius r, which is also the footprint reported: two changes whose grown footprints do
 // not meet change disjoint pixels of the blurred render.
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "framework/core/option_spec.h"
 #include "framework/image/image.h"
 #include "framework/objective/objective.h"
 #include "framework/shape/shape.h"
@@ -34,15 +34,45 @@ struct DensityState;
 inline constexpr std::int32_t kDensityTapSum = 4096;           // one pass's taps sum to this
 inline constexpr std::int64_t kDensityUnit = std::int64_t{1} << 24;  // blurred values: 2^-24 of full light
 
+// 1 for each pixel of the guide `g` (guide units, width x height) fewer than half of whose
+// window of `radius` holds grey (in (0.1, 0.9)); empty when no pixel is.
+std::vector<std::uint8_t> crisp_pixels(const std::vector<std::int32_t>& g, int width, int height, int radius);
+
 // The integer taps for `sigma`, 2r + 1 of them, symmetric, summing to kDensityTapSum.
 std::vector<std::int32_t> density_taps(double sigma);
 
 class DensityObjective final : public Objective {
  public:
-  static constexpr double kDefaultSigma = 2.0;
-  static constexpr double kMaxSigma = 64.0;
+  // Below kMinSigma the taps' outer pair rounds to 0 and the blur is the identity.
+  static constexpr double kMinSigma = 0.25, kMaxSigma = 64.0;
 
+  // Where pixels are scored unblurred (density.cpp, crisp_pixels): nowhere, or where the guide
+  // is locally black and white.
+  enum class Edges { Blurred, Crisp };
+
+  struct Options {
+    // 3 pixels, the measured best tone at the default 512-pixel render (docs/objectives.md).
+    double sigma = 3.0;
+    Edges edges = Edges::Crisp;
+    template <class V>
+    void describe(V& v) {
+      v.number("sigma", sigma, Range{kMinSigma, kMaxSigma}, "standard deviation of the Gaussian both images are blurred with",
+               {.unit = "pixels", .note = "pixels; at most a third of the render's longer side"});
+      v.choice("edges", edges, {{"crisp", Edges::Crisp}, {"blurred", Edges::Blurred}},
+               "\"crisp\": where fewer than half the guide's pixels within 3 sigma are grey (in (0.1, 0.9)), "
+               "render and guide are compared unblurred, as mean_abs does, so black-and-white drawings keep their "
+               "edges; \"blurred\": both blurred everywhere");
+    }
+    // A blur wider than the frame is all edge: refused, naming the field.
+    void check_render(int width, int height, const std::string& source, const std::string& pointer) const;
+  };
+
+  // Blurred everywhere (edges "blurred").
   DensityObjective(const Image& guide, ShapeSet shapes, double sigma);
+  DensityObjective(const Image& guide, ShapeSet shapes, const Options& o);
+  // The registry's maker: on a guide crisp everywhere (a black-and-white drawing) the objective
+  // is mean_abs's sum, scored by mean_abs's faster code under the name "density".
+  static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o);
 
   std::string name() const override { return "density"; }
   int width() const override { return width_; }
@@ -66,8 +96,10 @@ class DensityObjective final : public Objective {
 
   double sigma() const { return sigma_; }
   const std::vector<std::int32_t>& taps() const { return taps_; }
-  // The blurred guide, in kDensityUnit units, row-major.
+  // The blurred guide (unblurred at crisp pixels), in kDensityUnit units, row-major.
   const std::vector<std::int64_t>& target() const { return target_; }
+  // 1 where the pixel is scored unblurred; empty when none is.
+  const std::vector<std::uint8_t>& crisp() const { return crisp_; }
 
  private:
   static constexpr int kDensityTile = 16;  // residual tiles' side
@@ -79,11 +111,19 @@ class DensityObjective final : public Objective {
   // s.flip (over the footprint f) blurred into s.flip_blurred, over `grown`: f grown by the
   // taps' radius and clipped to the frame (density_incremental.cpp).
   void blur_flips(DensityScratch& s, const Footprint& f, Footprint& grown) const;
+  // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).
+  template <class Covered>
+  void unblur_crisp(std::int32_t* blurred, Covered covered) const;
+  bool all_crisp(const Footprint& f) const;
+
+  DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges);
 
   ShapeSet shapes_;
   double sigma_;
   std::vector<std::int32_t> taps_;
   std::vector<std::int64_t> target_;
+  std::vector<std::uint8_t> crisp_;
+  std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)
   int width_ = 0, height_ = 0;
 };
 

@@ -38,7 +38,15 @@ bool mark_flips(Count* count, int width, const ChangeSet& change, std::size_t sp
 void DensityObjective::blur_flips(DensityScratch& s, const Footprint& f, Footprint& grown) const {
   const int r = static_cast<int>(taps_.size() / 2);
   grown = {std::max(0, f.x0 - r), std::max(0, f.y0 - r), std::min(width_, f.x1 + r), std::min(height_, f.y1 + r)};
-  const int fw = f.x1 - f.x0, fh = f.y1 - f.y0, gw = grown.x1 - grown.x0, gh = grown.y1 - grown.y0;
+  const int fw = f.x1 - f.x0, fh = f.y1 - f.y0;
+  if (all_crisp(grown)) {
+    // Nothing within the blur's reach is blurred: the flips are the change, over f alone.
+    grown = f;
+    s.flip_blurred.resize(s.flip.size());
+    for (std::size_t i = 0; i < s.flip.size(); ++i) s.flip_blurred[i] = s.flip[i] * static_cast<std::int32_t>(kDensityUnit);
+    return;
+  }
+  const int gw = grown.x1 - grown.x0, gh = grown.y1 - grown.y0;
   const std::int32_t* const k = taps_.data() + r;  // k[i], i in [-r, r]
   // Along rows, scattered from each flip: a flip at x lands on [x - r, x + r] within the frame,
   // which is what blur_rows() gathers for every pixel of the frame.
@@ -65,6 +73,18 @@ void DensityObjective::blur_flips(DensityScratch& s, const Footprint& f, Footpri
       const std::int32_t kt = k[t - at];
       std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * gw;
       for (int x = 0; x < gw; ++x) out[x] += kt * in[x];
+    }
+  }
+  if (crisp_.empty()) return;
+  // Crisp pixels see the flip itself, in full units, and nothing of their neighbours' flips.
+  for (int y = grown.y0; y < grown.y1; ++y) {
+    const std::uint8_t* c = crisp_.data() + static_cast<std::size_t>(y) * width_;
+    std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
+    const bool in_f = y >= f.y0 && y < f.y1;
+    const std::int8_t* fl = in_f ? s.flip.data() + static_cast<std::size_t>(y - f.y0) * fw - f.x0 : nullptr;
+    for (int x = grown.x0; x < grown.x1; ++x) {
+      if (!c[x]) continue;
+      out[x] = in_f && x >= f.x0 && x < f.x1 ? fl[x] * static_cast<std::int32_t>(kDensityUnit) : 0;
     }
   }
 }

@@ -20,10 +20,17 @@
 
 namespace lp {
 
-class MeanAbsDifference final : public Objective {
+// Not final: density on a guide crisp everywhere is this objective under its own name (density.cpp).
+class MeanAbsDifference : public Objective {
  public:
+  struct Options {  // none: the paper's z has no parameter
+    template <class V>
+    void describe(V&) {}
+  };
+
   // `guide` is 1-channel at the render size; `shapes` are indexed by Instance::shape.
   MeanAbsDifference(const Image& guide, ShapeSet shapes);
+  MeanAbsDifference(const Image& guide, ShapeSet shapes, const Options&) : MeanAbsDifference(guide, std::move(shapes)) {}
 
   std::string name() const override { return "mean_abs"; }
   int width() const override { return width_; }

@@ -1,53 +1,7 @@
 // local_search: one-instance moves scored incrementally, many per iteration.
 //
-// {"type": "local_search", ...} in the config's "strategy" block. Every option, its default and
-// its meaning (sizes in render pixels, angles in degrees); `lightplan options
-// strategy/local_search` lists them from the Options' describe() in local_search.h, and
-// tests/option_docs_test.cpp holds this table to that list:
-//
-//   candidates        128      K, moves proposed per iteration, each scored from the pixels of
-//                              the one or two instances it touches (objective.h)
-//   acceptance        "greedy" "greedy": the best move is taken if it lowers z; "annealed": by the
-//                              Metropolis rule on `schedule`; the run returns the best pattern seen
-//   schedule          {}       the temperature of "annealed" (unused when greedy): simulated_annealing's
-//                              schedule block (type, t0, cooling, length, warmup,
-//                              initial_acceptance; see there)
-//     type            "exponential"
-//     t0              (estimated)
-//     cooling         0.995
-//     length          10000
-//     warmup          20
-//     initial_acceptance 0.5
-//   accept_disjoint   true     after the best, also take every other move that lowers z whose
-//                              pixels meet no taken move's and that changes no instance a taken
-//                              move changes, in order of z then candidate index (so results do not
-//                              depend on the thread count)
-//   moves             {}       relative weights of the move kinds (each in [0, 1e6], not all 0):
-//     add             3        a new instance, placed in a residual tile of the objective drawn
-//                              with the paper's p_cre = (g - lambda_cre) / (1 - lambda_cre) for
-//                              tiles with mean R = g > lambda_cre (uniform over the frame if none
-//                              is, or the objective keeps no tiles); scale log-uniform in
-//                              [scale_min, scale_max], rotation and tilts uniform, shape uniform
-//     delete          1        an instance, uniform
-//     move            2        its centre by normal(0, move_sigma x scale) per axis
-//     rotate          1        its rotation about z by normal(0, rotation_sigma)
-//     tilt            0.5      its rotations about x and y by normal(0, tilt_sigma), clamped to
-//                              [-tilt_max, tilt_max]
-//     scale           2        its scale times exp(normal(0, scale_sigma)), clamped to
-//                              [scale_min, scale_max]
-//     shape           0.5      another of the shapes, uniform
-//                              (moves other than add pick their instance uniformly; with no
-//                              instance every move is an add)
-//   initial_count     0        instances of the random starting pattern (when starting empty)
-//   max_instances     5000     no add beyond this many instances
-//   scale_min         3        new instances' scale range, and the clamp of the scale move
-//   scale_max         40
-//   move_sigma        0.15
-//   rotation_sigma    20
-//   tilt_sigma        5
-//   tilt_max          30       [0, 90); 0 keeps shapes flat (the tilt move then does nothing)
-//   scale_sigma       0.2
-//   lambda_cre        0.3      in [0, 1)
+// {"type": "local_search", ...} in the config's "strategy" block. Its options, their defaults, ranges and
+// meanings: `lightplan options strategy/local_search` (docs/options.md), from the describe() in local_search.h.
 //
 // Candidate k of iteration i draws every number from Stream(seed, i, k, Purpose::Propose).
 #include "strategies/local_search/local_search.h"
@@ -75,9 +29,15 @@ void LocalSearch::Options::validate(const std::string& source, const std::string
   for (double w : moves.w) total += w;
   if (!(total > 0.0))
     fail_input(source, pointer_join(pointer, "moves") + ": the move weights are all 0 (give at least one a positive weight)");
-  if (initial_count > max_instances)
+  if (max_instances > 0 && initial_count > max_instances)
     bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
   if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
+}
+
+int LocalSearch::Options::instance_cap(int width, int height) const {
+  if (max_instances > 0) return max_instances;
+  const std::int64_t by_area = std::int64_t{width} * height / 16;
+  return static_cast<int>(std::clamp<std::int64_t>(by_area, 5000, 1'000'000));
 }
 
 std::vector<std::string> LocalSearch::columns() const {
@@ -87,7 +47,11 @@ std::vector<std::string> LocalSearch::columns() const {
 
 LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count,
                                      std::uint64_t seed)
-    : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)), seed_(seed) {
+    : o_(options),
+      objective_(objective),
+      shape_count_(std::max(1, shape_count)),
+      cap_(options.instance_cap(objective.width(), objective.height())),
+      seed_(seed) {
   double run = 0.0;
   for (int i = 0; i < kMoveKinds; ++i) kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
 }
@@ -134,7 +98,7 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
   MoveKind m = static_cast<MoveKind>(kind);
   if (n == 0) m = MoveKind::Add;
   if (m == MoveKind::Add) {
-    if (n >= static_cast<std::size_t>(o_.max_instances)) return;  // an empty change: scores as the reference
+    if (n >= static_cast<std::size_t>(cap_)) return;  // an empty change: scores as the reference
     if (add_cdf_.empty()) {
       out.added.push_back(new_instance(rng, 0.0, 0.0, w, h));
       return;
@@ -184,7 +148,7 @@ RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget
   LocalMoveProposer moves(options_, problem.objective, shape_count, problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
-  settings.max_instances = options_.max_instances;
+  settings.max_instances = moves.instance_cap();
   if (!options_.annealed()) return run_stochastic_loop(problem.objective, moves, settings, inout, budget, observers);
   AnnealingProposer annealing(moves, options_.schedule, problem.seed);
   settings.columns = 1;

@@ -1,8 +1,8 @@
 #pragma once
 // Local search: every candidate changes one instance (or adds one), many candidates per
 // iteration, scored incrementally; greedy or annealed acceptance, several non-overlapping
-// improving moves accepted per iteration. Options and defaults are documented at the top of
-// local_search.cpp.
+// improving moves accepted per iteration. Options: the describe()s below (`lightplan options
+// strategy/local_search`).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -41,7 +41,7 @@ class LocalSearch final : public Strategy {
     bool accept_disjoint = true;
     MoveWeights moves;
     int initial_count = 0;
-    int max_instances = 5000;
+    int max_instances = 0;  // 0: instance_cap()
     double scale_min = 3.0, scale_max = 40.0;
     double move_sigma = 0.15;   // move: centre jitter, in units of the instance's scale
     double rotation_sigma = 20.0, tilt_sigma = 5.0, tilt_max = 30.0;
@@ -49,6 +49,9 @@ class LocalSearch final : public Strategy {
     double lambda_cre = 0.3;    // add: tiles with mean R above it draw new instances
 
     bool annealed() const { return acceptance == Acceptance::Annealed; }
+    // max_instances, or for 0 one per 16 render pixels (at least 5000): a grey dithered with the
+    // smallest instances (scale 3, about 5 pixels) takes one per ~10 pixels at half grey.
+    int instance_cap(int width, int height) const;
     const std::array<double, kMoveKinds>& weights() const { return moves.w; }
 
     template <class V>
@@ -61,7 +64,8 @@ class LocalSearch final : public Strategy {
                 "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000}, "instances of the random starting pattern (when starting empty)");
-      v.integer("max_instances", max_instances, Range{1, 1'000'000}, "no add beyond this many instances");
+      v.integer("max_instances", max_instances, Range{0, 1'000'000}, "no add beyond this many instances",
+                {.note = "0: one per 16 pixels of the render, at least 5000"});
       v.number("scale_min", scale_min, above(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
                {.unit = "pixels"});
       v.number("scale_max", scale_max, above(0), "largest scale of a new instance, and the clamp; >= scale_min", {.unit = "pixels"});
@@ -99,6 +103,8 @@ class LocalMoveProposer final : public Proposer {
   MoveKind kind_of(std::int64_t iteration, int k) const;
   // Cumulative add weights over the objective's residual tiles (empty: uniform over the frame).
   const std::vector<double>& add_weights() const { return add_cdf_; }
+  // No add beyond this many instances (Options::instance_cap at the objective's render size).
+  int instance_cap() const { return cap_; }
 
  private:
   Instance new_instance(Stream& rng, double x0, double y0, double x1, double y1) const;
@@ -106,6 +112,7 @@ class LocalMoveProposer final : public Proposer {
   const LocalSearch::Options& o_;
   const Objective& objective_;
   int shape_count_;
+  int cap_;
   std::uint64_t seed_;
   std::array<double, kMoveKinds> kind_cdf_{};
   std::vector<double> add_cdf_;  // per residual tile
