@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Animation fidelity from a sweep's index.h5 (kind "animate"): z of every frame against the
-static pattern's z, one curve per setting, and a table of the mean and worst frame per setting.
+static pattern's z, one curve per setting, and a table of the mean and worst frame per setting
+with its visible motion (the mean fraction of pixels that change between consecutive frames;
+"-" for records written before lightplan measured it). Fidelity bought by stillness shows there.
 
   /usr/bin/python3 analysis/fidelity.py INDEX.h5 [-o OUTDIR]
 
@@ -21,9 +23,15 @@ def settings(rows):
     out = []
     for r in runfiles.done(rows):
         z, z_static = runfiles.z_frames(r["path"])
+        m = runfiles.motion_frames(r["path"])
+        motion = float(np.nanmean(m)) if m is not None and np.isfinite(m).any() else None
         out.append({"id": r["id"], "point": r["point"], "seed": r["seed"], "z": z, "z_static": z_static,
-                    "mean": float(z.mean()), "worst": float(z.max()), "worst_frame": int(z.argmax())})
+                    "mean": float(z.mean()), "worst": float(z.max()), "worst_frame": int(z.argmax()), "motion": motion})
     return out
+
+
+def motion_text(e, digits):
+    return "-" if e["motion"] is None else f"{e['motion']:.{digits}f}"
 
 
 def write(index, outdir):
@@ -46,14 +54,14 @@ def write(index, outdir):
 
     keys = list(s[0]["point"].keys())
     runfiles.write_csv_atomic(os.path.join(outdir, "fidelity.csv"),
-                              keys + ["seed", "z_static", "z_mean", "z_worst", "worst_frame"],
+                              keys + ["seed", "z_static", "z_mean", "z_worst", "worst_frame", "motion"],
                               [[e["point"][k] for k in keys] + [e["seed"], f"{e['z_static']:.6f}", f"{e['mean']:.6f}",
-                                                                f"{e['worst']:.6f}", e["worst_frame"]] for e in s])
+                                                                f"{e['worst']:.6f}", e["worst_frame"], motion_text(e, 6)] for e in s])
     md = [f"# Animation fidelity: {info['name']}", "", "| " + " | ".join(k.split(".", 1)[-1] for k in keys) +
-          " | z static | mean z | worst z (frame) |", "|" + "---|" * (len(keys) + 3)]
+          " | z static | mean z | worst z (frame) | visible motion |", "|" + "---|" * (len(keys) + 4)]
     for e in s:
         md.append("| " + " | ".join(str(e["point"][k]) for k in keys) +
-                  f" | {e['z_static']:.4f} | {e['mean']:.4f} | {e['worst']:.4f} ({e['worst_frame']}) |")
+                  f" | {e['z_static']:.4f} | {e['mean']:.4f} | {e['worst']:.4f} ({e['worst_frame']}) | {motion_text(e, 4)} |")
     runfiles.write_text_atomic(os.path.join(outdir, "fidelity.md"), "\n".join(md) + "\n")
     return s
 

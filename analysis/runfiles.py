@@ -21,7 +21,7 @@ import numpy as np
 # Schema 3 is a layered run: /layers/<k> groups, each laid out like a version-2 file's root.
 RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3)
 SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
-ANIMATION_VERSION = 1
+ANIMATION_VERSIONS = (1, 2)  # 2 adds /animation/motion_frame
 # The /summary columns of an index, version 1 (docs/experiments.md); z_lower_bound is optional.
 INDEX_COLUMNS = ("id", "point", "status", "file", "seed", "z_final", "wall_s", "evaluations", "iterations",
                  "evaluations_to_target", "frames", "z_static", "z_mean", "z_worst")
@@ -281,9 +281,10 @@ def open_animation(path):
         f.close()
         raise BadInput(f"{path}: no /animation group (not a lightplan animation file)")
     v = int(f["animation"].attrs.get("schema_version", -1))
-    if v != ANIMATION_VERSION:
+    if v not in ANIMATION_VERSIONS:
         f.close()
-        raise BadInput(f"{path}: /animation schema_version {v}: these scripts read version {ANIMATION_VERSION}")
+        raise BadInput(f"{path}: /animation schema_version {v}: these scripts read versions "
+                       f"{', '.join(map(str, ANIMATION_VERSIONS))}")
     return f
 
 
@@ -291,6 +292,13 @@ def z_frames(path):
     with open_animation(path) as f:
         g = f["animation"]
         return np.asarray(need(g, "z_frame")[:]), float(need_attr(g, "z_static"))
+
+
+def motion_frames(path):
+    """The visible motion per frame (NaN where no frame precedes), or None for a schema 1 file."""
+    with open_animation(path) as f:
+        g = f["animation"]
+        return np.asarray(g["motion_frame"][:]) if "motion_frame" in g else None
 
 
 def spread(values):

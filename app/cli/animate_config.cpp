@@ -36,6 +36,7 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
     read_guide_block(*g, lc.source, base_dir, path, c.guide_options, frames_mask(lc.doc));
     if (!path.empty()) c.guide = path;
   }
+  if (const Json* o = root.find("objective")) c.objective = read_objective(*o, lc.source, "/objective");
   root.allow(kConfigSections);
   root.finish();
   return c;

@@ -13,6 +13,7 @@
 #include "framework/core/json_reader.h"
 #include "framework/animate/frame_options.h"
 #include "framework/image/guide.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/post/blur.h"
 
 namespace lp::cli {
@@ -26,6 +27,9 @@ struct AnimateLayerConfig {
   std::optional<std::filesystem::path> guide;    // resolved against the config's folder
   GuideOptions guide_options;
   std::optional<BlurOptions> blur;               // the "blur" block: soft shadows on this layer
+  // The "objective" block the frames' fidelity is scored by; absent: the run's own (or the
+  // default, for a pattern file).
+  std::optional<ObjectiveConfig> objective;
 };
 
 struct AnimateConfig {

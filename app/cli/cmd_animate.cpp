@@ -123,10 +123,15 @@ int cmd_animate(int argc, char** argv, int first) {
   if (sequence) std::printf("frames: %s (from %d)\n", writer.printf_pattern().c_str(), config.frames.start_number);
   if (video_path) std::printf("video: %s\n", video_path->c_str());
   if (with_guide > 0) {
-    double lo = 1.0, hi = 0.0;
-    for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z);
-    std::printf("fidelity: z static %.6f, frames %.6f..%.6f%s -> %s\n", z_static_mean, lo, hi,
-                config.layered ? " (means over the layers)" : "", record_path.c_str());
+    double lo = 1.0, hi = 0.0, mean = 0.0, moved = 0.0;
+    std::size_t pairs = 0;
+    for (double z : result.z) lo = std::min(lo, z), hi = std::max(hi, z), mean += z;
+    for (double m : result.motion)
+      if (m == m) moved += m, ++pairs;  // NaN: frame 0 of a sequence that does not loop
+    if (!result.z.empty()) mean /= static_cast<double>(result.z.size());
+    std::printf("fidelity: z static %.6f, frames mean %.6f, worst %.6f (best %.6f)%s; visible motion %.4f -> %s\n",
+                z_static_mean, mean, hi, lo, config.layered ? " (means over the layers)" : "",
+                pairs ? moved / static_cast<double>(pairs) : 0.0, record_path.c_str());
   }
   if (sequence) {
     // The same conversion and tags as --video; EXR frames are linear, so they are encoded to sRGB first.

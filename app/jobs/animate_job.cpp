@@ -150,13 +150,23 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     AnimateLayerConfig& lc = config.layers[k];
     Pattern& pattern = in.layers[k].pattern;
     p.shapes[k] = cli::load_shapes_of(pattern.shapes, in.is_run ? input.string() + " /pattern" : input.string());
-    if (lc.guide) p.fidelity[k].emplace(load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
+    if (lc.guide) {
+      // The objective the run was optimized under, so the frames' z is the optimizer's z.
+      const ObjectiveConfig objective =
+          lc.objective ? *lc.objective
+          : in.layers[k].objective.is_object()
+              ? read_objective(in.layers[k].objective,
+                               input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
+                               "/objective")
+              : read_objective(Json::object(), input.string(), "/objective");
+      p.fidelity[k] = make_objective(objective, load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
+    }
     AnimationLayer layer;
     layer.pattern = &pattern;
     layer.shapes = &p.shapes[k];
     layer.motion = lc.animation;
     layer.style = lc.frames.style;
-    layer.fidelity = p.fidelity[k] ? &*p.fidelity[k] : nullptr;
+    layer.fidelity = p.fidelity[k].get();
     apply_colors(pattern, lc.frames, lc.seed);
     if (lc.blur) {
       p.blur[k].emplace(*lc.blur, width, height, layer_blur_channels(layer, k));
@@ -188,6 +198,7 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
   if (r.video && !r.preview) video = std::make_unique<VideoWriter>(*r.video, p.video_settings);
   AnimationJob& job = p.job;
   job.frames = r.frames;
+  job.loop = p.loop;
   job.sequence = r.sequence && !r.preview ? &*p.writer : nullptr;
   job.video = video.get();
   job.stop_requested = hooks.stop_requested;
@@ -199,7 +210,7 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
   if (p.with_guide > 0) {
     const std::size_t nl = p.in.layers.size();
     const AnimationRecord record = [&] {
-      AnimationRecord rec{result.z, {}, p.z_static_mean, p.fps, p.config.layers.front().animation.seed, result.stopped,
+      AnimationRecord rec{result.z, result.motion, {}, p.z_static_mean, p.fps, p.config.layers.front().animation.seed, result.stopped,
                           p.config.text, fs::absolute(r.input).string(), p.loop};
       if (p.config.layered)
         for (std::size_t k = 0; k < nl; ++k)

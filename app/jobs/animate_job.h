@@ -15,7 +15,7 @@
 #include "framework/animate/animator.h"
 #include "framework/animate/run_input.h"
 #include "framework/track/run_pattern.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/objective.h"
 #include "framework/post/blur.h"
 #include "framework/post/frame_writer.h"
 #include "framework/post/video_writer.h"
@@ -53,7 +53,7 @@ struct PreparedAnimation {
   double fps = 30.0;
   bool loop = true;  // every layer's motion periodic over the sequence
   std::vector<ShapeSet> shapes;
-  std::vector<std::optional<MeanAbsDifference>> fidelity;
+  std::vector<std::unique_ptr<Objective>> fidelity;  // per layer with a guide: the frames' z
   std::vector<std::optional<SoftShadowBlur>> blur;
   AnimationJob job;  // points into the members above: a PreparedAnimation never moves
   std::optional<FrameWriter> writer;

@@ -35,6 +35,15 @@ void write_group(H5::H5File& file, const AnimationRecord& r) {
   H5::DataSpace space(1, &n);
   H5::DataSet z = g.createDataSet("z_frame", H5::PredType::IEEE_F64LE, space);
   if (n > 0) z.write(r.z_frame.data(), H5::PredType::NATIVE_DOUBLE);
+  const hsize_t nm = r.motion_frame.size();
+  H5::DataSpace mspace(1, &nm);
+  H5::DataSet motion = g.createDataSet("motion_frame", H5::PredType::IEEE_F64LE, mspace);
+  if (nm > 0) motion.write(r.motion_frame.data(), H5::PredType::NATIVE_DOUBLE);
+  double moved = 0.0;
+  std::size_t pairs = 0;
+  for (double m : r.motion_frame)
+    if (m == m) moved += m, ++pairs;  // NaN: no frame before it
+  scalar_attribute(g, "motion", H5::PredType::NATIVE_DOUBLE, pairs ? moved / static_cast<double>(pairs) : 0.0);
   scalar_attribute(g, "z_static", H5::PredType::NATIVE_DOUBLE, r.z_static);
   scalar_attribute(g, "fps", H5::PredType::NATIVE_DOUBLE, r.fps);
   scalar_attribute(g, "frames", H5::PredType::NATIVE_INT64, static_cast<std::int64_t>(n));

@@ -2,7 +2,12 @@
 // DIR/animation.h5: the record of one animation (the fidelity of every frame and the settings that
 // made it), for the analysis scripts. The run file or pattern animated is input and is never
 // written to: animating one run into two folders gives two records, each in its own folder.
-//   /animation/z_frame        float64[frames]: z of each frame against the guide
+//   /animation/z_frame        float64[frames]: z of each frame against the guide (the run's
+//                             objective, on the binary render of the frame's pose)
+//   /animation/motion_frame   float64[frames]: the visible motion, the fraction of pixels whose
+//                             binary coverage differs from the previous frame's (frame 0: from
+//                             the last frame of a finished loop, else NaN); attribute motion, its
+//                             mean (schema 2)
 //   /animation  attributes:   z_static (z of the unmoved pattern), fps, frames, seed,
 //                             stopped (1 if the artist stopped early), loop (1 if the motion is
 //                             periodic over the frames: a seamless loop), schema_version,
@@ -29,6 +34,7 @@ struct LayerFidelity {
 
 struct AnimationRecord {
   std::vector<double> z_frame;
+  std::vector<double> motion_frame;
   std::vector<LayerFidelity> layers;  // layered scenes only
   double z_static = 0.0;
   double fps = 30.0;
@@ -39,7 +45,7 @@ struct AnimationRecord {
   bool loop = false;  // every layer's motion is periodic over the frames
 };
 
-inline constexpr int kAnimationFileSchema = 1;
+inline constexpr int kAnimationFileSchema = 2;  // 2: motion_frame; the rest as in 1
 
 void write_animation_file(const std::filesystem::path& path, const AnimationRecord& record);
 

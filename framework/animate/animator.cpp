@@ -1,5 +1,6 @@
 #include "framework/animate/animator.h"
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "framework/animate/motion.h"
 #include "framework/image/colour.h"
+#include "framework/objective/mean_abs_difference.h"
 #include "framework/post/composite.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/linear_light.h"
@@ -23,7 +25,15 @@ struct Slot {
   Image frame;
   std::vector<std::uint8_t> rgb;
   std::vector<double> z;       // one per layer
+  std::vector<std::uint8_t> mask;  // with fidelity: the binary coverage of every layer's pose
 };
+
+// The fraction of pixels where two masks differ.
+double changed_fraction(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
+  return a.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(a.size());
+}
 
 // The colour every instance of a layer is drawn in, if there is one.
 std::optional<Color> single_colour(const AnimationLayer& layer) {
@@ -73,14 +83,24 @@ AnimationResult run_animation(const AnimationJob& job) {
     slots.back()->poses.resize(nl);
     slots.back()->z.assign(nl, 0.0);
   }
-  // Each frame's z is scored by whichever thread runs it: per-thread scratches of the first
-  // layer's objective (every layer's is a MeanAbsDifference, whose scratch fits any of them).
-  const Objective* any_objective = nullptr;
-  for (const auto& l : job.layers)
-    if (l.fidelity) any_objective = l.fidelity;
-  tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch(
-      [&] { return any_objective ? any_objective->make_scratch() : nullptr; });
-  if (any_fidelity) result.z.reserve(static_cast<std::size_t>(std::min<long long>(job.frames, 1 << 20)));
+  // Each frame's z is scored by whichever thread runs it: per-thread scratches of each layer's
+  // objective, and a rasterizer's for the visible motion's masks.
+  struct Scratch {
+    std::vector<std::unique_ptr<ObjectiveScratch>> objective;
+    RasterScratch raster;
+    std::vector<std::uint8_t> layer_mask;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    Scratch s;
+    for (const auto& l : job.layers) s.objective.push_back(l.fidelity ? l.fidelity->make_scratch() : nullptr);
+    return s;
+  });
+  if (any_fidelity) {
+    const auto reserve = static_cast<std::size_t>(std::min<long long>(job.frames, 1 << 20));
+    result.z.reserve(reserve);
+    result.motion.reserve(reserve);
+  }
+  std::vector<std::uint8_t> previous_mask, first_mask;
   long long next = 0;
 
   auto pose = tbb::make_filter<void, Slot*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Slot* {
@@ -115,8 +135,16 @@ AnimationResult run_animation(const AnimationJob& job) {
     return s;
   });
   auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) {
+    Scratch& sc = scratch.local();
     for (std::size_t k = 0; k < nl; ++k)
-      if (job.layers[k].fidelity) s->z[k] = job.layers[k].fidelity->evaluate(s->poses[k], *scratch.local());
+      if (job.layers[k].fidelity) s->z[k] = job.layers[k].fidelity->evaluate(s->poses[k], *sc.objective[k]);
+    if (any_fidelity)
+      for (std::size_t k = 0; k < nl; ++k) {
+        sc.layer_mask = render_mask(s->poses[k], *job.layers[k].shapes, sc.raster);
+        if (k == 0) s->mask.swap(sc.layer_mask);
+        else
+          for (std::size_t i = 0; i < s->mask.size(); ++i) s->mask[i] |= sc.layer_mask[i];
+      }
     if (job.sequence) job.sequence->write(s->index, s->frame);
     if (job.video) to_rgb8(s->frame, s->rgb);
     return s;
@@ -129,12 +157,17 @@ AnimationResult run_animation(const AnimationJob& job) {
       for (std::size_t k = 0; k < nl; ++k)
         if (job.layers[k].fidelity) result.layer_z[k].push_back(s->z[k]), sum += s->z[k], ++n;
       result.z.push_back(sum / n);
+      result.motion.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN() : changed_fraction(previous_mask, s->mask));
+      if (s->index == 0) first_mask = s->mask;
+      previous_mask.swap(s->mask);
     }
     if (job.on_frame) job.on_frame(s->index, s->frame);
     result.frames = s->index + 1;
     if (job.progress) job.progress(result.frames);
   });
   tbb::parallel_pipeline(static_cast<std::size_t>(tokens), pose & render & finish & deliver);
+  if (any_fidelity && job.loop && result.frames == job.frames && result.frames > 1)
+    result.motion.front() = changed_fraction(previous_mask, first_mask);  // the loop's last frame to its first
   return result;
 }
 

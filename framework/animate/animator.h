@@ -21,7 +21,7 @@
 #include "framework/animate/animation_options.h"
 #include "framework/animate/frame_options.h"
 #include "framework/image/image.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/objective.h"
 #include "framework/pattern/pattern.h"
 #include "framework/post/blur.h"
 #include "framework/post/frame_writer.h"
@@ -34,13 +34,13 @@ namespace lp {
 struct AnimationLayer {
   AnimationLayer() = default;
   AnimationLayer(const Pattern* p, const ShapeSet* s, AnimationOptions m = {}, FrameStyle st = {},
-                 const MeanAbsDifference* f = nullptr, SoftShadowBlur* b = nullptr)
+                 const Objective* f = nullptr, SoftShadowBlur* b = nullptr)
       : pattern(p), shapes(s), motion(m), style(st), fidelity(f), blur(b) {}
   const Pattern* pattern = nullptr;  // coloured already (apply_colors), display values
   const ShapeSet* shapes = nullptr;
   AnimationOptions motion;
   FrameStyle style;  // the first layer's background is the frame's; later layers' are not used
-  const MeanAbsDifference* fidelity = nullptr;  // optional: z of every frame (of the sharp pose)
+  const Objective* fidelity = nullptr;  // optional: z of every frame (of the sharp pose, binary)
   SoftShadowBlur* blur = nullptr;               // optional, made for layer_blur_channels() channels
 };
 
@@ -62,6 +62,7 @@ struct AnimationJob {
   std::function<void(long long done)> progress;   // after each finished frame, in order
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
   int tokens = 2;  // frames in flight: 2 already overlaps rendering with writing; each costs a frame of memory
+  bool loop = false;  // the motion is periodic over `frames` (the visible motion of frame 0 then wraps)
 };
 
 struct AnimationResult {
@@ -69,6 +70,10 @@ struct AnimationResult {
   bool stopped = false;       // stop_requested said yes before `frames` were done
   std::vector<double> z;      // per finished frame: the mean over the layers with a fidelity objective
   std::vector<std::vector<double>> layer_z;  // per layer (empty for a layer without one), per frame
+  // With a fidelity objective, the visible motion: per finished frame, the fraction of pixels
+  // whose binary coverage (any layer's) differs from the frame before; frame 0 compares with the
+  // last frame when the sequence is a finished loop, else it is NaN.
+  std::vector<double> motion;
 };
 
 AnimationResult run_animation(const AnimationJob& job);

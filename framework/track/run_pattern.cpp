@@ -122,6 +122,12 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   const std::string status = has_attribute(base, "status") ? string_attribute(base, "status", src + prefix) : "";
   if (has_attribute(base, "guide_path")) layer.guide_path = string_attribute(base, "guide_path", src + prefix);
   if (has_attribute(base, "name")) layer.name = string_attribute(base, "name", src + prefix);
+  if (has_attribute(base, "config")) {
+    const Json config = parse_json_text(string_attribute(base, "config", src + prefix), src + ": " + prefix + " attribute config");
+    if (config.is_object() && config.contains("objective")) layer.objective = config["objective"];
+  }
+  if (layer.objective.is_null() && has_attribute(base, "objective"))
+    layer.objective = Json{{"type", string_attribute(base, "objective", src + prefix)}};
   const hid_t file = base;
   const std::string pg_where = src + ": " + prefix + "/pattern";
   if (H5Lexists(file, "pattern", H5P_DEFAULT) <= 0) fail_input(src, "has no " + prefix + "/pattern group");

@@ -24,6 +24,9 @@ struct RunLayer {
   std::string name;        // "" for a flat run
   Pattern pattern;
   std::string guide_path;  // the guide the layer was optimized against ("" if not recorded)
+  // The objective block it was optimized under: its config's "objective", else {"type": the
+  // file's objective attribute} (files written before the config named it); null if neither.
+  Json objective;
 };
 
 // Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run. With

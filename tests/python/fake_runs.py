@@ -70,13 +70,16 @@ def fill_run(f, n, k, status, snapshots, images, seed, z_lower_bound):
                         "iterations": n})
 
 
-def make_animation(path, frames=30, z_static=0.1, spread=0.02, seed=1):
+def make_animation(path, frames=30, z_static=0.1, spread=0.02, seed=1, motion=None):
+    """Schema 1, or schema 2 with a visible motion of `motion` in every frame but the first."""
     rng = np.random.default_rng(seed)
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with h5py.File(path, "w") as f:
         g = f.create_group("animation")
         g["z_frame"] = z_static + spread * np.abs(np.sin(np.arange(frames) / 5.0)) + rng.uniform(0, 0.002, frames)
-        g.attrs.update({"z_static": z_static, "schema_version": 1, "stopped": 0, "frames": frames})
+        g.attrs.update({"z_static": z_static, "schema_version": 1 if motion is None else 2, "stopped": 0, "frames": frames})
+        if motion is not None:
+            g["motion_frame"] = np.concatenate([[np.nan], np.full(frames - 1, motion)])
 
 
 def make_index(dir, rows, kind="optimize", name="lambda_ablation", target_z=0.1, experiment=None, skipped=(),
@@ -141,7 +144,7 @@ def fidelity_sweep(dir):
     for i, (rng_, beta) in enumerate([(5, 1), (20, 1), (20, 2)]):
         rid = f"run-{i:04d}-0000000{i}"
         file = f"runs/{rid}/animation.h5"
-        make_animation(os.path.join(dir, file), spread=0.005 * (i + 1), seed=i)
+        make_animation(os.path.join(dir, file), spread=0.005 * (i + 1), seed=i, motion=0.0125 if i == 1 else None)
         rows.append({"id": rid, "point": {"animation.group.range": rng_, "animation.group.beta": beta}, "seed": 1,
                      "status": "done", "file": file})
     make_index(dir, rows, kind="animate", name="animation_fidelity")

@@ -88,6 +88,7 @@ def test_fidelity_mean_and_worst(tmp_path):
     with h5py.File(tmp_path / "runs/run-0002-00000002/animation.h5") as f:
         worst = f["animation/z_frame"][:].max()
     assert f"{worst:.4f}" in md[-1]
+    assert md[-2].endswith("| 0.0125 |") and md[-1].endswith("| - |")  # schema 2's visible motion; schema 1 has none
 
 
 def test_regenerate_all_redoes_every_figure_quickly(tmp_path):
@@ -240,8 +241,9 @@ def test_fidelity_csv_is_real_csv(tmp_path):
     assert script("fidelity.py", tmp_path / "index.h5", "-o", tmp_path / "out").returncode == 0
     table = list(csv.reader(io.StringIO((tmp_path / "out" / "fidelity.csv").read_text())))
     assert table[0] == ["animation.group.range", "animation.group.beta", "seed", "z_static", "z_mean", "z_worst",
-                        "worst_frame"]
-    assert len(table) == 4 and all(len(r) == 7 for r in table)
+                        "worst_frame", "motion"]
+    assert len(table) == 4 and all(len(r) == 8 for r in table)
+    assert [r[7] for r in table[1:]] == ["-", "0.012500", "-"]
     assert table[1][:3] == ["[5, 6]", 'a,"b"', "1"] and table[1][3] == "0.100000"
 
 
