@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -166,6 +167,53 @@ TEST(IncrementalObjective, DensityChangesEqualFullEvaluationAtSeveralSigmas) {
     EXPECT_EQ(a.tiles.sum, b.tiles.sum);
   };
   EXPECT_EQ(check_random_changes(80, make, differing, same), 4000);
+}
+
+// Runs whose count falls by more than one (several stacked instances leave, fewer arrive) are
+// scored by the masked sum, not the prefix sums: stacks of one to four copies of an instance,
+// all or some of them removed, some replaced by a smaller copy.
+TEST(IncrementalObjective, StackedInstancesLeavingTogetherEqualFullEvaluation) {
+  const ShapeSet shapes = test::every_fill_path_shapes();
+  const Image guide = test::random_guide(40, 30, 9);
+  const MeanAbsDifference obj(guide, shapes);
+  const auto scratch = obj.make_scratch();
+  for (int shape = 0; shape < static_cast<int>(shapes.size()); ++shape)
+    for (int copies = 1; copies <= 4; ++copies) {
+      Pattern p;
+      p.width = 40;
+      p.height = 30;
+      Instance in;
+      in.x = 20;
+      in.y = 15;
+      in.scale = 12;
+      in.shape = shape;
+      p.instances.assign(static_cast<std::size_t>(copies), in);
+      const auto state = obj.make_reference(p, *scratch);
+      for (int leaving = 1; leaving <= copies; ++leaving) {
+        ChangeSet c;
+        for (int i = 0; i < leaving; ++i) c.removed.push_back(i);
+        if (leaving > 1) {  // one of them stays, smaller
+          Instance small = in;
+          small.scale = 5;
+          c.removed.erase(c.removed.begin());
+          c.replaced.emplace_back(0, small);
+        }
+        Pattern changed;
+        apply_change(p, c, changed);
+        EXPECT_EQ(obj.evaluate_change(*state, p, c, *scratch), obj.evaluate(changed, *scratch))
+            << "shape " << shape << ", " << copies << " copies, " << leaving << " leaving";
+      }
+    }
+}
+
+TEST(IncrementalObjective, MeanAbsRefusesAFrameWiderThanItsRowSumsHold) {
+  const Image guide = test::random_guide(kPrefixMaxWidth + 1, 1, 1);
+  const MeanAbsDifference obj(guide, test::every_fill_path_shapes());
+  const auto scratch = obj.make_scratch();
+  Pattern p;
+  p.width = kPrefixMaxWidth + 1;
+  p.height = 1;
+  EXPECT_THROW(obj.make_reference(p, *scratch), std::invalid_argument);
 }
 
 TEST(IncrementalObjective, ResidualTilesHoldGuideMinusRender) {

@@ -11,8 +11,8 @@ void SpanCache::build(const Pattern& reference, const ShapeSet& shapes, int widt
   }
 }
 
-std::size_t collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
-                           ChangeRunScratch& s, Footprint& touched) {
+std::size_t change_runs_detail::collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes,
+                                               int width, int height, ChangeRunScratch& s, Footprint& touched) {
   s.spans.clear();
   s.arrival_start.clear();
   s.arrival_bounds.clear();

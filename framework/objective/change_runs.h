@@ -3,14 +3,19 @@
 // objectives, mean_abs_incremental.cpp and density_incremental.cpp).
 //
 // A reference keeps each instance's disjoint spans (SpanCache), so a change's leaving instances
-// are read from there and only its arriving ones are rasterized. for_each_run() then walks the
-// rows the change touches and reports each run of pixels whose count changes by d != 0: a pixel
-// that one instance leaves and another (or the same, moved) covers again has d = 0 and costs
-// nothing, so a small move touches little more than the sliver between its old and new places.
-#include <climits>
+// are read from there and only its arriving ones are rasterized. for_each_run() reports each run
+// of pixels whose count the change alters by d != 0: a pixel that one instance leaves and another
+// (or the same, moved) covers again has d = 0 and costs nothing, so a small move touches little
+// more than the sliver between its old and new places. It finds the runs one of two ways, with
+// the same result (tests/incremental_kernels_test.cpp):
+// - one instance moved, added or removed whose arriving shape is filled as a convex loop (every
+//   built-in shape; nearly every candidate of a local search): each arriving span meets the
+//   leaving instance's cached spans of its row as the rasterizer makes it, nothing sorted;
+// - any other change: its spans are collected (leaving ones, then arriving ones), their ends
+//   bucketed by row and each row's few ends sorted by x.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "framework/objective/change_set.h"
@@ -33,7 +38,7 @@ struct SpanCache {
 // One thread's working memory for a change's runs.
 struct ChangeRunScratch {
   RasterScratch raster;
-  std::vector<PixelSpan> spans;            // the change's spans: leaving ones, then arriving ones
+  std::vector<PixelSpan> spans;            // the change's spans: leaving ones (if collected), then arriving ones
   std::vector<std::size_t> arrival_start;  // where each arriving instance's spans begin in `spans`
   std::vector<Footprint> arrival_bounds;
   struct Event {
@@ -43,20 +48,21 @@ struct ChangeRunScratch {
   std::vector<int> row_start;
 };
 
-// The change's instances as disjoint spans into s.spans, those leaving first ([0, split), from
-// the cache) and those arriving after (rasterized); returns split and sets `touched` to their bounds.
-std::size_t collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
-                           ChangeRunScratch& s, Footprint& touched);
-
-// After collect_change() of the same change: the cache follows the pattern (replacements in
+// After for_each_run<true>() of the same change: the cache follows the pattern (replacements in
 // place, removals out, additions appended: apply_change's order), arriving spans copied from `s`.
 void update_span_cache(SpanCache& cache, const ChangeSet& change, ChangeRunScratch& s);
 
 namespace change_runs_detail {
 
-// Any change: the spans' ends bucketed by row (a counting sort), each row's few ends sorted by x.
+// The change's instances as disjoint spans into s.spans, those leaving first ([0, split), from
+// the cache) and those arriving after (rasterized); returns split and sets `touched` to their bounds.
+std::size_t collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
+                           ChangeRunScratch& s, Footprint& touched);
+
+// After collect_change(): the spans' ends bucketed by row (a counting sort), each row's few ends
+// sorted by x and swept.
 template <class Fn>
-void for_each_changed_run(ChangeRunScratch& s, std::size_t split, const Footprint& f, Fn&& fn) {
+void for_each_collected_run(ChangeRunScratch& s, std::size_t split, const Footprint& f, Fn&& fn) {
   if (f.empty() || s.spans.empty()) return;
   const int rows = f.y1 - f.y0;
   s.row_start.assign(static_cast<std::size_t>(rows) + 1, 0);
@@ -94,78 +100,73 @@ void for_each_changed_run(ChangeRunScratch& s, std::size_t split, const Footprin
   }
 }
 
-// The common changes of a local search, without bucketing: one instance moved (its old spans
-// [0, split) leave, its new ones arrive), one removed, one added. Both span lists are sorted by
-// row and disjoint within a row, so a row's ends merge in order without sorting.
-template <class Fn>
-void for_each_changed_run_of_one(const ChangeRunScratch& s, std::size_t split, Fn&& fn) {
-  const PixelSpan* l = s.spans.data();
-  const PixelSpan* const l_end = l + split;
-  const PixelSpan* a = l_end;
-  const PixelSpan* const a_end = s.spans.data() + s.spans.size();
-  while (l != l_end || a != a_end) {
-    const int y = (a == a_end || (l != l_end && l->y < a->y)) ? l->y : a->y;
-    const PixelSpan* l_row = l;
-    while (l != l_end && l->y == y) ++l;
-    const PixelSpan* a_row = a;
-    while (a != a_end && a->y == y) ++a;
-    if (l_row == l) {  // only arriving spans on this row
-      for (const PixelSpan* p = a_row; p != a; ++p) fn(y, p->x0, p->x1, 1);
-      continue;
-    }
-    if (a_row == a) {
-      for (const PixelSpan* p = l_row; p != l; ++p) fn(y, p->x0, p->x1, -1);
-      continue;
-    }
-    if (l - l_row == 1 && a - a_row == 1) {  // a convex shape's row: one span left, one arrived
-      const int o0 = l_row->x0, o1 = l_row->x1, n0 = a_row->x0, n1 = a_row->x1;
-      struct {
-        int x0, x1, d;
-      } run[2];
-      int runs = 0;
-      if (o1 <= n0 || n1 <= o0) {  // apart: all of each, in x order
-        run[0] = {o0, o1, -1}, run[1] = {n0, n1, 1};
-        if (n0 < o0) std::swap(run[0], run[1]);
-        runs = 2;
-      } else {  // overlapping: the slivers at either end
-        if (o0 != n0) run[runs++] = {o0 < n0 ? o0 : n0, o0 < n0 ? n0 : o0, o0 < n0 ? -1 : 1};
-        if (o1 != n1) run[runs++] = {o1 < n1 ? o1 : n1, o1 < n1 ? n1 : o1, o1 < n1 ? 1 : -1};
-      }
-      for (int k = 0; k < runs; ++k) fn(y, run[k].x0, run[k].x1, run[k].d);  // one call site: fn is inlined once here, not in every case above
-      continue;
-    }
-    // Merge the two rows' ends (each list's ends ascend: x0 < x1 <= next x0) and sweep.
-    int d = 0, from = 0;
-    const PixelSpan *pl = l_row, *pa = a_row;
-    bool l_open = false, a_open = false;  // inside the current span of that list
-    while (pl != l || pa != a) {
-      const int xl = pl != l ? (l_open ? pl->x1 : pl->x0) : INT_MAX;
-      const int xa = pa != a ? (a_open ? pa->x1 : pa->x0) : INT_MAX;
-      const int x = xl < xa ? xl : xa;
-      if (d != 0 && x > from) fn(y, from, x, d);
-      if (xl == x) {
-        d += l_open ? 1 : -1;
-        if (l_open) ++pl;
-        l_open = !l_open;
-      }
-      if (xa == x) {
-        d += a_open ? -1 : 1;
-        if (a_open) ++pa;
-        a_open = !a_open;
-      }
-      from = x;
-    }
+// A change of one instance whose arriving shape (if any) is filled as a convex loop: its runs
+// straight from the rasterizer, d = +-1, `touched` as collect_change() sets it and, with Keep,
+// the arriving spans in `s` as collect_change() leaves them. False, with nothing done, for any
+// other change.
+template <bool Keep, class Fn>
+bool for_each_run_of_one_instance(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes, int width, int height,
+                                  ChangeRunScratch& s, Footprint& touched, Fn&& fn) {
+  if (c.replaced.size() + c.removed.size() + c.added.size() != 1) return false;
+  const Instance* arriving = !c.replaced.empty() ? &c.replaced[0].second : !c.added.empty() ? &c.added[0] : nullptr;
+  const Shape* shape = arriving ? shapes[static_cast<std::size_t>(arriving->shape)].get() : nullptr;
+  if (shape && shape->convex_loop.empty()) return false;
+  touched = {};
+  if constexpr (Keep) {
+    s.spans.clear();
+    s.arrival_start.assign(shape ? 1 : 0, 0);
+    s.arrival_bounds.clear();
   }
+  const PixelSpan *old = nullptr, *old_end = nullptr;
+  if (c.added.empty()) {
+    const auto i = static_cast<std::size_t>(!c.replaced.empty() ? c.replaced[0].first : c.removed[0]);
+    old = cache.spans[i].data();
+    old_end = old + cache.spans[i].size();
+    touched = cache.bounds[i];
+  }
+  if (shape) {
+    raster_detail::LoopPoints loop;
+    const PixelBounds b = project_loop(*shape, *arriving, width, height, s.raster, loop);
+    bool any = false;
+    // A new span [n0, n1) against the old spans of its row, each disjoint and ascending: the old
+    // pixels outside it leave, its pixels outside them arrive; reported left to right.
+    auto span = [&](int y, int n0, int n1) {
+      any = true;
+      if constexpr (Keep) s.spans.push_back({y, n0, n1});
+      for (; old != old_end && old->y < y; ++old) fn(old->y, old->x0, old->x1, -1);
+      int from = n0;  // the new span's pixels left of `from` are reported or were covered
+      for (; old != old_end && old->y == y; ++old) {
+        const int o0 = old->x0, o1 = old->x1;
+        if (o0 < n0) fn(y, o0, std::min(o1, n0), -1);
+        if (from < std::min(o0, n1)) fn(y, from, std::min(o0, n1), 1);
+        if (o1 > n1) fn(y, std::max(o0, n1), o1, -1);
+        from = std::max(from, o1);
+      }
+      if (from < n1) fn(y, from, n1, 1);
+    };
+    if (!b.empty()) {
+      auto to_pixels = [&](int y, double xa, double xb) { raster_detail::emit(y, xa, xb, width, span); };
+      raster_detail::fill_convex(loop, b.y0, b.y1, to_pixels);
+    }
+    const Footprint arrived = any ? Footprint{b.x0, b.y0, b.x1, b.y1} : Footprint{};
+    touched.unite(arrived);
+    if constexpr (Keep) s.arrival_bounds.push_back(arrived);
+  }
+  for (; old != old_end; ++old) fn(old->y, old->x0, old->x1, -1);
+  return true;
 }
 
 }  // namespace change_runs_detail
 
-// fn(y, x0, x1, d) for each run of row y, [x0, x1), whose count the change alters by d != 0, in
-// row order; after collect_change() of the same change (`split` and `touched` from it).
-template <class Fn>
-void for_each_run(ChangeRunScratch& s, const ChangeSet& c, std::size_t split, const Footprint& touched, Fn&& fn) {
-  if (c.replaced.size() + c.removed.size() + c.added.size() <= 1) change_runs_detail::for_each_changed_run_of_one(s, split, fn);
-  else change_runs_detail::for_each_changed_run(s, split, touched, fn);
+// fn(y, x0, x1, d) for each run of row y, [x0, x1), whose count the change alters by d != 0, rows
+// ascending and a row's runs left to right; `touched` set to the bounds of the change's
+// instances (leaving and arriving). With Keep, `s` keeps the arriving spans for update_span_cache().
+template <bool Keep = false, class Fn>
+void for_each_run(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes, int width, int height,
+                  ChangeRunScratch& s, Footprint& touched, Fn&& fn) {
+  if (change_runs_detail::for_each_run_of_one_instance<Keep>(cache, c, shapes, width, height, s, touched, fn)) return;
+  const std::size_t split = change_runs_detail::collect_change(cache, c, shapes, width, height, s, touched);
+  change_runs_detail::for_each_collected_run(s, split, touched, fn);
 }
 
 }  // namespace lp

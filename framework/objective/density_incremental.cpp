@@ -11,25 +11,34 @@ namespace lp {
 
 namespace {
 
+// The change's runs (change_runs.h) into s.runs; `f` set to its footprint.
+template <bool Keep>
+void collect_runs(const DensityState& st, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
+                  DensityScratch& s, Footprint& f) {
+  s.runs.clear();
+  for_each_run<Keep>(st.cache, change, shapes, width, height, s, f,
+                     [&](int y, int x0, int x1, int d) { s.runs.push_back({y, x0, x1, d}); });
+}
+
 // Marks in s.flip (the footprint f, row-major) each pixel whose coverage turns on (+1) or off
-// (-1) when the change's runs add d to `count`; with Update, count takes the change. Returns
-// whether any pixel flips.
+// (-1) when s.runs add d to `count`; with Update, count takes the change. Returns whether any
+// pixel flips.
 template <bool Update, class Count>
-bool mark_flips(Count* count, int width, const ChangeSet& change, std::size_t split, const Footprint& f, DensityScratch& s) {
+bool mark_flips(Count* count, int width, const Footprint& f, DensityScratch& s) {
   const int fw = f.x1 - f.x0;
   s.flip.assign(static_cast<std::size_t>(fw) * (f.y1 - f.y0), 0);
   bool any = false;
-  for_each_run(s, change, split, f, [&](int y, int x0, int x1, int d) {
-    Count* c = count + static_cast<std::size_t>(y) * width;
-    std::int8_t* fl = s.flip.data() + static_cast<std::size_t>(y - f.y0) * fw - f.x0;
-    for (int x = x0; x < x1; ++x) {
-      const bool before = c[x] > 0, after = c[x] + d > 0;
-      if constexpr (Update) c[x] += d;
+  for (const DensityScratch::Run& r : s.runs) {
+    Count* c = count + static_cast<std::size_t>(r.y) * width;
+    std::int8_t* fl = s.flip.data() + static_cast<std::size_t>(r.y - f.y0) * fw - f.x0;
+    for (int x = r.x0; x < r.x1; ++x) {
+      const bool before = c[x] > 0, after = c[x] + r.d > 0;
+      if constexpr (Update) c[x] += r.d;
       if (before == after) continue;
       fl[x] = after ? 1 : -1;
       any = true;
     }
-  });
+  }
   return any;
 }
 
@@ -74,10 +83,10 @@ double DensityObjective::evaluate_change(const ReferenceState& state, const Patt
   const auto& st = static_cast<const DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
   Footprint f, grown;
-  const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
+  collect_runs<false>(st, change, shapes_, width_, height_, s, f);
   if (touched) *touched = {};
   if (f.empty()) return st.z;
-  if (!mark_flips<false>(st.count.data(), width_, change, split, f, s)) return st.z;
+  if (!mark_flips<false>(st.count.data(), width_, f, s)) return st.z;
   blur_flips(s, f, grown);
   if (touched) *touched = grown;
   const int gw = grown.x1 - grown.x0;
@@ -99,8 +108,8 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
   auto& st = static_cast<DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
   Footprint f, grown;
-  const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
-  if (!f.empty() && mark_flips<true>(st.count.data(), width_, change, split, f, s)) {
+  collect_runs<true>(st, change, shapes_, width_, height_, s, f);
+  if (!f.empty() && mark_flips<true>(st.count.data(), width_, f, s)) {
     blur_flips(s, f, grown);
     const int gw = grown.x1 - grown.x0;
     for (int y = grown.y0; y < grown.y1; ++y) {

@@ -14,8 +14,13 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::int32_t> rows;
   std::vector<std::int32_t> blurred;
-  // A change: the render's flips (+1 lit, -1 darkened) over its footprint, then those flips
-  // blurred along rows and along columns over the footprint grown by the taps' radius.
+  // A change: the runs whose coverage count it alters (change_runs.h), the render's flips (+1
+  // lit, -1 darkened) over its footprint, then those flips blurred along rows and along columns
+  // over the footprint grown by the taps' radius.
+  struct Run {
+    int y, x0, x1, d;
+  };
+  std::vector<Run> runs;
   std::vector<std::int8_t> flip;
   std::vector<std::uint8_t> flip_row_has;
   std::vector<std::int32_t> flip_rows;

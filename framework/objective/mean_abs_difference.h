@@ -7,8 +7,8 @@
 // in integer guide units (guide_units.h). evaluate() never builds the image: it walks the spans
 // the instances cover and adds w = U - 2G for each pixel not yet covered in this evaluation (a
 // per-pixel epoch stamp makes overlaps count once). The reference state is a per-pixel count of
-// the instances covering it; a change is scored by counting its instances into a per-thread
-// overlay and summing w where a pixel's coverage flips, in time proportional to their pixels.
+// the instances covering it and per-row prefix sums of w (mean_abs_state.h); a change is scored
+// from the runs whose count it alters (change_runs.h), nearly all by two reads of a prefix sum.
 // z_LB = mean min(G, 1 - G). R = G - I'.
 #include <cstdint>
 #include <vector>

@@ -1,29 +1,29 @@
 // mean_abs's reference state and change scoring (mean_abs_difference.h explains the sums; the
-// runs a change alters come from one_instance_runs.h or change_runs.h).
-#include <algorithm>
+// runs a change alters come from change_runs.h).
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "framework/objective/coverage_kernels.h"
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/mean_abs_state.h"
-#include "framework/objective/one_instance_runs.h"
 
 namespace lp {
 
 namespace {
 
-// gain and loss of rows [y0, y1) from the count (mean_abs_state.h).
-void rebuild_prefix_rows(MeanAbsState& st, const std::int32_t* weight, int width, int y0, int y1) {
-  if (st.gain.empty()) return;
+// gain and loss of every row from the count (mean_abs_state.h).
+void build_prefix_sums(MeanAbsState& st, const std::int32_t* weight, int width, int height) {
   const std::size_t stride = static_cast<std::size_t>(width) + 1;
-  for (int y = y0; y < y1; ++y) {
+  st.gain.assign(stride * height, 0);
+  st.loss.assign(stride * height, 0);
+  for (int y = 0; y < height; ++y) {
     const std::int32_t* c = st.count.data() + static_cast<std::size_t>(y) * width;
     const std::int32_t* w = weight + static_cast<std::size_t>(y) * width;
     std::int32_t* g = st.gain.data() + static_cast<std::size_t>(y) * stride;
     std::int32_t* l = st.loss.data() + static_cast<std::size_t>(y) * stride;
     std::int32_t sg = 0, sl = 0;
-    g[0] = l[0] = 0;
     for (int x = 0; x < width; ++x) {
       sg += c[x] == 0 ? w[x] : 0;
       sl += c[x] == 1 ? w[x] : 0;
@@ -66,6 +66,9 @@ void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsSc
 
 std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
   auto& s = static_cast<MeanAbsScratch&>(scratch);
+  if (width_ > kPrefixMaxWidth)
+    throw std::invalid_argument("mean_abs: a render " + std::to_string(width_) + " pixels wide is wider than " +
+                                std::to_string(kPrefixMaxWidth) + ", the most its row sums hold");
   auto state = std::make_unique<MeanAbsState>();
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   state->count.assign(n + coverage::kSpanPad, 0);
@@ -82,12 +85,7 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += guide_units_[p] - (on ? kGuideUnit : 0);
     }
   state->numerator = sum_guide_ + covered;
-  if (width_ <= kPrefixMaxWidth) {
-    const std::size_t rows = static_cast<std::size_t>(width_ + 1) * height_;
-    state->gain.assign(rows, 0);
-    state->loss.assign(rows, 0);
-    rebuild_prefix_rows(*state, weight_.data(), width_, 0, height_);
-  }
+  build_prefix_sums(*state, weight_.data(), width_, height_);
   state->z = z_of(state->numerator);
   return state;
 }
@@ -96,30 +94,22 @@ double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pat
                                           const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
-  Footprint f;
-  if (!st.gain.empty()) {
-    std::int64_t delta = 0;
-    const std::size_t stride = static_cast<std::size_t>(width_) + 1;
-    auto by_prefix = [&](int y, int x0, int x1, int d) {  // d = +-1 here
+  const std::size_t stride = static_cast<std::size_t>(width_) + 1;
+  std::int64_t delta = 0;
+  // The change of the covered pixels' sum of w as a run's count changes by d (mean_abs_state.h).
+  auto flips = [&](int y, int x0, int x1, int d) {
+    if (d > 0 || d == -1) {
       const std::int32_t* p = (d > 0 ? st.gain.data() : st.loss.data()) + static_cast<std::size_t>(y) * stride;
-      delta += d * static_cast<std::int64_t>(p[x1] - p[x0]);
-    };
-    if (for_each_run_of_one_instance(st.cache, change, shapes_, width_, height_, s.raster, f, by_prefix)) {
-      if (touched) *touched = f;
-      return z_of(st.numerator + delta);
+      delta += d > 0 ? p[x1] - p[x0] : p[x0] - p[x1];
+    } else {
+      const std::size_t row = static_cast<std::size_t>(y) * width_;
+      delta -= coverage::sum_where_count_is(st.count.data() + row, weight_.data() + row, x0, x1, -d);
     }
-  }
-  coverage::FlipSum flips(width_);
-  auto run = [&](int y, int x0, int x1, int d) {
-    const std::size_t row = static_cast<std::size_t>(y) * width_;
-    flips.add(st.count.data() + row, weight_.data() + row, x0, x1, d);
   };
-  if (!for_each_run_of_one_instance(st.cache, change, shapes_, width_, height_, s.raster, f, run)) {
-    const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
-    for_each_run(s, change, split, f, run);
-  }
+  Footprint f;
+  for_each_run(st.cache, change, shapes_, width_, height_, s, f, flips);
   if (touched) *touched = f;
-  return z_of(st.numerator + flips.value());
+  return z_of(st.numerator + delta);
 }
 
 void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,
@@ -127,20 +117,16 @@ void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*ref
   auto& st = static_cast<MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   Footprint f;
-  const std::size_t split = collect_change(st.cache, change, shapes_, width_, height_, s, f);
-  const bool prefix = !st.gain.empty();
   s.prefix_edits.clear();
-  for_each_run(s, change, split, f, [&](int y, int x0, int x1, int d) {
+  for_each_run<true>(st.cache, change, shapes_, width_, height_, s, f, [&](int y, int x0, int x1, int d) {
     const std::size_t row = static_cast<std::size_t>(y) * width_;
     for (int x = x0; x < x1; ++x) {
       const std::size_t p = row + x;
       const std::int32_t before = st.count[p];
       const std::int32_t after = st.count[p] += d;
-      if (prefix) {
-        const std::int32_t w = weight_[p];
-        const std::int32_t dg = ((after == 0) - (before == 0)) * w, dl = ((after == 1) - (before == 1)) * w;
-        if (dg != 0 || dl != 0) s.prefix_edits.push_back({y, x, dg, dl});
-      }
+      const std::int32_t w = weight_[p];
+      const std::int32_t dg = ((after == 0) - (before == 0)) * w, dl = ((after == 1) - (before == 1)) * w;
+      if (dg != 0 || dl != 0) s.prefix_edits.push_back({y, x, dg, dl});
       if ((before > 0) == (after > 0)) continue;
       st.numerator += after > 0 ? weight_[p] : -weight_[p];
       st.tiles.sum[static_cast<std::size_t>(st.tiles.index(x, y))] += after > 0 ? -kGuideUnit : kGuideUnit;

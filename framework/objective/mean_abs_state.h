@@ -5,6 +5,7 @@
 
 #include "framework/objective/change_runs.h"
 #include "framework/objective/difference_map.h"
+#include "framework/objective/guide_units.h"
 #include "framework/objective/objective.h"
 #include "framework/objective/residual_tiles.h"
 #include "framework/render/raster.h"
@@ -32,14 +33,17 @@ struct MeanAbsState final : ReferenceState {
   SpanCache cache;
   std::int64_t numerator = 0;       // sum G + sum of covered w, in guide units
   // Row prefix sums, width + 1 per row: gain[x] sums w over the row's uncovered pixels left of x,
-  // loss[x] over those covered exactly once. A one-instance change moves a run's count by +-1,
-  // so exactly those pixels flip, and the run scores by two reads whatever its length.
-  // Kept while a row's sum cannot leave int32 (width <= kPrefixMaxWidth).
+  // loss[x] over those covered exactly once. A run whose count rises flips its uncovered pixels
+  // on, one whose count falls by 1 its pixels covered once off: either scores by two reads,
+  // whatever its length (only a change of several instances lowers a count by more).
   std::vector<std::int32_t> gain, loss;
   ResidualTiles tiles;              // sums of R = G - U [covered]
 };
 
 inline constexpr int kResidualTile = 16;
-inline constexpr int kPrefixMaxWidth = 32767;  // 32767 x 65535 < 2^31
+// The widest frame whose row sums fit int32 (|w| <= kGuideUnit); every way in caps a side at 16384,
+// make_reference() refuses a wider frame from a library caller.
+inline constexpr int kPrefixMaxWidth = 32767;
+static_assert(std::int64_t{kPrefixMaxWidth} * kGuideUnit <= INT32_MAX, "a row's prefix sum must fit int32");
 
 }  // namespace lp
