@@ -156,6 +156,15 @@ bool for_each_run_of_one_instance(const SpanCache& cache, const ChangeSet& c, co
   return true;
 }
 
+// Any change: collect_change(), then for_each_collected_run(). Out of line: inlined beside the
+// one-instance walk, it made that walk spill registers (7,654 instructions a move, not 7,193).
+template <class Fn>
+[[gnu::noinline]] void for_each_run_of_any_change(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes,
+                                                  int width, int height, ChangeRunScratch& s, Footprint& touched, Fn& fn) {
+  const std::size_t split = collect_change(cache, c, shapes, width, height, s, touched);
+  for_each_collected_run(s, split, touched, fn);
+}
+
 }  // namespace change_runs_detail
 
 // fn(y, x0, x1, d) for each run of row y, [x0, x1), whose count the change alters by d != 0, rows
@@ -165,8 +174,7 @@ template <bool Keep = false, class Fn>
 void for_each_run(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes, int width, int height,
                   ChangeRunScratch& s, Footprint& touched, Fn&& fn) {
   if (change_runs_detail::for_each_run_of_one_instance<Keep>(cache, c, shapes, width, height, s, touched, fn)) return;
-  const std::size_t split = change_runs_detail::collect_change(cache, c, shapes, width, height, s, touched);
-  change_runs_detail::for_each_collected_run(s, split, touched, fn);
+  change_runs_detail::for_each_run_of_any_change(cache, c, shapes, width, height, s, touched, fn);
 }
 
 }  // namespace lp
