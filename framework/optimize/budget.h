@@ -24,11 +24,22 @@ struct Budget {
   // What max_seconds and the records' wall_s are measured on; null: steady_clock. A caller that
   // pauses a run (blocking in an observer) gives a PausableClock, so paused time is not spent.
   const RunClock* clock = nullptr;
+  // Converged once z has stalled (rule_stalled.h): z_best improved by at most converge_threshold
+  // of itself over the last max(converge_window_s, converge_fraction x elapsed) seconds. Off in a
+  // Budget made in code, on in a config's "stop" (RunConfig::stop). It watches wall time, so it
+  // never applies to a run given max_iterations or max_evaluations: such a run does exactly the
+  // work it was given, same seed same bits on any machine (converge_applies()).
+  bool converge = false;
+  double converge_window_s = 2.0;
+  double converge_fraction = 0.1;
+  double converge_threshold = 1e-4;
 
   bool limits_given() const { return max_seconds > 0.0 || max_iterations > 0 || max_evaluations > 0; }
+  bool converge_applies() const { return converge && max_iterations == 0 && max_evaluations == 0; }
   const RunClock& run_clock() const;  // `clock`, or the steady clock
 
-  // The "stop" block's keys, read and listed through the option specs: z0 and the run's limits.
+  // The "stop" block's keys, read and listed through the option specs: z0, the run's limits and
+  // the convergence rule.
   template <class V>
   void describe(V& v) {
     v.number("z0", z0, Range{0, 1}, "stop when the reference's z is at most this (0: only at a perfect match)");
@@ -36,6 +47,16 @@ struct Budget {
     v.integer("max_iterations", max_iterations, at_least(0), "iteration limit", {.note = "0: no limit", .says_integer = false});
     v.integer("max_evaluations", max_evaluations, at_least(0), "candidate evaluation limit",
               {.note = "0: no limit", .says_integer = false});
+    v.boolean("converge", converge,
+              "stop once z has stopped improving (converge_*); never in a run given max_iterations or max_evaluations, "
+              "which does exactly that work");
+    v.number("converge_window_s", converge_window_s, above(0),
+             "converged: no improvement above converge_threshold over the last max(this, converge_fraction x elapsed)",
+             {.unit = "s"});
+    v.number("converge_fraction", converge_fraction, closed_open(0, 1),
+             "the window's share of the elapsed time, so a long run needs a longer stall");
+    v.number("converge_threshold", converge_threshold, closed_open(0, 1),
+             "the relative improvement of z over the window that still counts as improving (0: any)");
   }
 };
 

@@ -12,8 +12,11 @@
 //   "objective": {"type": "mean_abs"}  what is minimised (framework/objective/objective_registry.h)
 //   "strategy": {"type": "local_search", ...}  (strategies/<type>/<type>.cpp documents its options)
 //               or a list of such blocks run one after another (strategies/pipeline/pipeline.cpp)
-//   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0}
-//               (0 = no limit, except z0 where 0 means "stop only at a perfect match")
+//   "stop":     {"z0": 0, "max_seconds": 60, "max_iterations": 0, "max_evaluations": 0,
+//               "converge": true, "converge_window_s": 2, "converge_fraction": 0.1,
+//               "converge_threshold": 0.0001}
+//               (0 = no limit, except z0 where 0 means "stop only at a perfect match"; converge:
+//               end once z has stalled, max_seconds being the cap, framework/optimize/rule_stalled.h)
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
 //               "reference_images": 96,  (long side of each snapshot's preview in the run file; 0: none)
 //               "candidates_every": 1, "candidates_mb_per_min": 20, "mb_per_min": 50}  (which z_candidates rows are kept)
@@ -77,7 +80,7 @@ struct RunConfig {
   int threads = 0;
   ObjectiveConfig objective;
   Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
-  Budget stop{.max_seconds = 60.0};  // the "stop" block; the caller sets interrupt and clock
+  Budget stop{.max_seconds = 60.0, .converge = true};  // the "stop" block; the caller sets interrupt and clock
   TrackOptions track;
   Json document;  // the whole config after overrides, recorded in the run file
 };

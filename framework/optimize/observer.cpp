@@ -13,6 +13,7 @@ const char* stop_reason_name(StopReason r) {
     case StopReason::Interrupted: return "interrupted";
     case StopReason::ObserverStop: return "stopped by an observer";
     case StopReason::Finished: return "finished";
+    case StopReason::Stalled: return "converged (no improvement)";
   }
   return "?";
 }

@@ -13,10 +13,13 @@ namespace lp {
 
 enum class Action { Continue, Stop };
 
-// Why a run ended. Converged/TimeLimit/IterationLimit/EvaluationLimit/Finished are a finished run
-// ("done" in the run file); Interrupted (signal) and ObserverStop are "stopped". Finished is a
-// strategy that ends by itself (a local refinement that has converged or used its iterations).
-enum class StopReason { Converged, TimeLimit, IterationLimit, EvaluationLimit, Interrupted, ObserverStop, Finished };
+// Why a run ended. Converged/TimeLimit/IterationLimit/EvaluationLimit/Finished/Stalled are a
+// finished run ("done" in the run file); Interrupted (signal) and ObserverStop are "stopped".
+// Finished is a strategy that ends by itself (a local refinement that has converged or used its
+// iterations). Converged is the paper's z <= z0, named "converged (z <= z0)" as run files have
+// always recorded it; Stalled is the convergence rule (rule_stalled.h), "converged (no
+// improvement)": a stage that stalls ends only itself, one that reaches z0 ends the pipeline.
+enum class StopReason { Converged, TimeLimit, IterationLimit, EvaluationLimit, Interrupted, ObserverStop, Finished, Stalled };
 const char* stop_reason_name(StopReason r);
 bool stop_reason_is_done(StopReason r);
 

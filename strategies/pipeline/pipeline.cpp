@@ -4,7 +4,9 @@
 // "stop" block's limits apply to the whole run and cap each stage with what is left
 // (budget_for_part, framework/optimize/budget.h): once one is used up, later stages do not run,
 // whatever their own limits.
-// A stage that converges (z <= z0), is interrupted or is stopped by an observer ends the run.
+// A stage that converges (z <= z0), is interrupted or is stopped by an observer ends the run; one
+// that stalls (the root's "converge" rule, applied to a stage without an iteration or evaluation
+// limit of its own) ends only itself, and the next stage starts from its best pattern.
 #include "strategies/pipeline/pipeline.h"
 
 #include <algorithm>
