@@ -118,7 +118,8 @@ TEST(FaultKill, SigkillAtTwentyMomentsLeavesReadableFilesWithEveryFlushedRow) {
       guide.row(y)[x] = static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * 20.0 * 20.0)));
     }
   write_image(dir / "guide.png", guide);
-  test::write_text(dir / "config.json", "{}");
+  // Without the convergence rule, so that no run ends by itself before its kill comes.
+  test::write_text(dir / "config.json", R"({"stop": {"converge": false}})");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 
   // Deterministic moments spread over 0.2-3 s (a fixed LCG, so a failure reruns the same kill).

@@ -114,6 +114,25 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   expect_refused(base({"--strategy", "genetic", "-o", out}), "/strategy/type = \"genetic\"");
 }
 
+TEST_F(OptimizeCli, ABadConvergenceRuleIsRefusedNamingItsField) {
+  const auto out = (dir / "run.h5").string();
+  const std::string file = config.string() + ": /stop/";
+  test::write_text(config, R"({"stop": {"converge_window_s": 0}})");
+  expect_refused(base({"-o", out}), file + "converge_window_s = 0: must be > 0");
+  test::write_text(config, R"({"stop": {"converge_window_s": -2}})");
+  expect_refused(base({"-o", out}), file + "converge_window_s = -2: must be > 0");
+  test::write_text(config, R"({"stop": {"converge_threshold": 1}})");
+  expect_refused(base({"-o", out}), file + "converge_threshold = 1: must be in [0, 1)");
+  test::write_text(config, R"({"stop": {"converge_threshold": -0.01}})");
+  expect_refused(base({"-o", out}), file + "converge_threshold = -0.01: must be in [0, 1)");
+  test::write_text(config, R"({"stop": {"converge_fraction": 1}})");
+  expect_refused(base({"-o", out}), file + "converge_fraction = 1: must be in [0, 1)");
+  test::write_text(config, R"({"stop": {"converge": "yes"}})");
+  expect_refused(base({"-o", out}), file + "converge");
+  test::write_text(config, "{}");
+  expect_refused(base({"--set", "stop.converge_window_s=0", "-o", out}), "stop.converge_window_s");
+}
+
 TEST_F(OptimizeCli, BadOutputPathsAreRefused) {
   expect_refused(base({"-o", (guide / "run.h5").string()}), "guide.png is not a folder");  // a file used as a folder
   expect_refused(base({"-o", (guide / "sub" / "run.h5").string()}), "guide.png is not a folder");
@@ -140,7 +159,10 @@ TEST_F(OptimizeCli, AnExistingOutputIsKeptUnlessForced) {
 
 TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
   const fs::path out = dir / "run.h5";
-  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
+  // Without the convergence rule: this small guide settles within seconds, a loaded machine may
+  // be slower to send the signal.
+  const pid_t pid =
+      test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}), dir / "log.txt");
   test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ::kill(pid, SIGINT);
@@ -161,7 +183,8 @@ TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
 
 TEST_F(OptimizeCli, SigkillLeavesAReadableFileWithEveryFlushedIteration) {
   const fs::path out = dir / "run.h5";
-  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "-o", out.string()}), dir / "log.txt");
+  const pid_t pid =
+      test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}), dir / "log.txt");
   test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ::kill(pid, SIGKILL);
