@@ -1,6 +1,8 @@
 #include "framework/track/progress_observer.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -9,16 +11,40 @@ namespace lp {
 ProgressObserver::ProgressObserver(std::FILE* out, bool terminal, const Budget& budget, double plain_every_s)
     : out_(out), terminal_(terminal), budget_(budget), every_s_(terminal ? 0.2 : plain_every_s) {}
 
+namespace {
+
+// z's share of z_LB as the lines show it: an objective without a bound (NaN) says so once, in the
+// first line, and nothing after; a guide whose z_LB is 0 (a binary drawing) has no ratio.
+std::string z_lb_ratio(double z, double z_lower_bound) {
+  char buf[48] = "";
+  if (z_lower_bound > 0.0) std::snprintf(buf, sizeof buf, " (%.3f z_LB)", z / z_lower_bound);
+  else if (z_lower_bound == 0.0) std::snprintf(buf, sizeof buf, " (z_LB 0)");
+  return buf;
+}
+
+}  // namespace
+
 void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   last_print_s_ = 0.0;
   last_iteration_ = 0;
   last_evaluations_ = 1;
   window_accepted_ = 0;
   z_lower_bound_ = info.z_lower_bound;
+  char bound[40] = "z_LB unknown";
+  if (std::isfinite(info.z_lower_bound)) std::snprintf(bound, sizeof bound, "z_LB = %.6f", info.z_lower_bound);
   if (!terminal_)
-    std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f with %lld instances, z_LB = %.6f\n",
-                 info.strategy.c_str(), info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
-                 static_cast<long long>(info.instances_initial), info.z_lower_bound);
+    std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f%s with %lld instances, %s\n", info.strategy.c_str(),
+                 info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
+                 z_lb_ratio(info.z_initial, info.z_lower_bound).c_str(), static_cast<long long>(info.instances_initial),
+                 bound);
+}
+
+void ProgressObserver::print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent,
+                             double eval_rate, double wall_s, const char* tail) {
+  std::fprintf(out_, "%siteration %lld  z %.6f%s  instances %lld  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
+               terminal_ ? "\r" : "", static_cast<long long>(iterations), z, z_lb_ratio(z, z_lower_bound_).c_str(),
+               static_cast<long long>(instances), accept_percent, eval_rate, wall_s, tail, terminal_ ? "\x1b[K" : "\n");
+  std::fflush(out_);
 }
 
 Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) {
@@ -33,16 +59,12 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   if (budget_.max_seconds > 0) left = std::min(left, budget_.max_seconds - r.wall_s);
   if (budget_.max_iterations > 0 && iter_rate > 0) left = std::min(left, (budget_.max_iterations - iterations) / iter_rate);
   if (budget_.max_evaluations > 0 && eval_rate > 0) left = std::min(left, (budget_.max_evaluations - r.evaluations) / eval_rate);
-  char when[32];
+  char when[48];
   if (left == std::numeric_limits<double>::infinity()) std::snprintf(when, sizeof when, "no limit");
   else std::snprintf(when, sizeof when, "%.0f s left", std::max(0.0, left));
-  char ratio[32] = "";
-  if (z_lower_bound_ > 0.0) std::snprintf(ratio, sizeof ratio, " (%.3f z_LB)", r.z_reference / z_lower_bound_);
-  std::fprintf(out_, "%siteration %lld  z %.6f%s  instances %d  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
-               terminal_ ? "\r" : "", static_cast<long long>(iterations), r.z_reference, ratio, r.instances, accept,
-               eval_rate, r.wall_s, when, terminal_ ? "\x1b[K" : "\n");
-  std::fflush(out_);
-  printed_ = true;
+  // At most that: the convergence rule may end the run sooner.
+  if (budget_.converge_applies()) std::snprintf(when + std::strlen(when), sizeof when - std::strlen(when), " at most");
+  print(iterations, r.z_reference, r.instances, accept, eval_rate, r.wall_s, when);
   last_print_s_ = r.wall_s;
   last_iteration_ = iterations;
   last_evaluations_ = r.evaluations;
@@ -50,9 +72,13 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   return Action::Continue;
 }
 
-// The summary line itself is the command's to print (on stdout, with the output paths).
-void ProgressObserver::end(const RunSummary&, const Pattern&) {
-  if (terminal_ && printed_) std::fputc('\n', out_);
+// The last line says why the run ended ("converged ..."), in place of the time left; the summary
+// line itself is the command's to print (on stdout, with the output paths).
+void ProgressObserver::end(const RunSummary& s, const Pattern&) {
+  const double accept = 100.0 * s.accepted / std::max<std::int64_t>(1, s.iterations);
+  print(s.iterations, s.z_final, s.instances, accept, s.evaluations / std::max(s.wall_s, 1e-9), s.wall_s,
+        stop_reason_name(s.reason));
+  if (terminal_) std::fputc('\n', out_);
   std::fflush(out_);
 }
 

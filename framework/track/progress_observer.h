@@ -1,6 +1,7 @@
 #pragma once
 // The progress line: on a terminal one line rewritten in place a few times a second; otherwise
-// (a log, a pipe) a plain line every few seconds.
+// (a log, a pipe) a plain line every few seconds. Every line shows z / z_LB where the objective
+// has a bound; the last says why the run ended.
 #include <chrono>
 #include <cstdio>
 
@@ -17,14 +18,16 @@ class ProgressObserver final : public Observer {
   void end(const RunSummary& summary, const Pattern& best) override;
 
  private:
+  void print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent, double eval_rate,
+             double wall_s, const char* tail);
+
   std::FILE* out_;
   bool terminal_;
   Budget budget_;
   double every_s_;
   double last_print_s_ = 0.0;
   std::int64_t last_iteration_ = 0, last_evaluations_ = 0, window_accepted_ = 0;
-  bool printed_ = false;
-  double z_lower_bound_ = 0.0;  // NaN or <= 0: not shown
+  double z_lower_bound_ = 0.0;  // NaN: the objective has none
 };
 
 }  // namespace lp
