@@ -4,11 +4,16 @@ per iteration the lowest (blue) and highest (orange) z of its candidates, reject
 z_min in red ('Reject'), and below it a row of reference solutions from chosen iterations.
 
   /usr/bin/python3 analysis/convergence.py RUN.h5|INDEX.h5 [-o convergence.png] [--references 6] [--live]
+      [--x-axis auto|linear|log]
 
 The references are the recorder's preview images (/references/images) when the run file has
 them, else the snapshots' instances drawn as discs of their scale. When the run file records
 z_lower_bound (z_LB, the best z any binary render reaches), it is drawn as a dashed black line,
 labelled, and the right axis reads z / z_LB.
+
+The iteration axis is logarithmic (iterations done, from 1) where a linear one would squeeze the
+descent into its first pixels: by default (auto) when the reference's z made 90% of its descent
+in the first 10% of at least 100 iterations, as a long run of small accepted moves does.
 """
 import argparse
 import os
@@ -26,6 +31,16 @@ def pick(n_snapshots, wanted):
     if n_snapshots == 0 or wanted <= 0:
         return []
     return sorted(set(np.linspace(0, n_snapshots - 1, min(wanted, n_snapshots)).round().astype(int).tolist()))
+
+
+def pick_log(iterations, wanted, n):
+    """The snapshots nearest (on the log axis: iterations done) to `wanted` log-spaced points from
+    the first iteration to the last, so the row shows the descent rather than its long tail."""
+    if len(iterations) == 0 or wanted <= 0:
+        return []
+    done = np.log(np.asarray(iterations, dtype=float) + 1)
+    targets = np.log(np.geomspace(1, max(2, n), min(wanted, len(iterations))))
+    return sorted({int(np.argmin(np.abs(done - t))) for t in targets})
 
 
 def draw_reference(ax, image, instances, width, height):
@@ -48,19 +63,32 @@ def draw_lower_bound(ax, z_lb):
         return
     ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2,
                label=f"z_LB = {z_lb:.4f} (the best any binary render reaches)")
-    ax.annotate("z_LB", (0, z_lb), xytext=(4, 3), textcoords="offset points", fontsize=8, va="bottom")
+    ax.annotate("z_LB", (0, z_lb), xycoords=("axes fraction", "data"), xytext=(4, 3), textcoords="offset points",
+                fontsize=8, va="bottom")
     if z_lb > 0:
         right = ax.secondary_yaxis("right", functions=(lambda z: z / z_lb, lambda r: r * z_lb))
         right.set_ylabel("z / z_LB")
 
 
-def figure(f, references=6):
+def descent_is_early(z_reference, share=0.1):
+    """True when z made 90% of its whole descent within the first `share` of the iterations."""
+    n = len(z_reference)
+    if n < 100:
+        return False
+    drop = z_reference[0] - np.minimum.accumulate(z_reference)
+    if drop[-1] <= 0:
+        return False
+    return int(np.argmax(drop >= 0.9 * drop[-1])) < share * n
+
+
+def figure(f, references=6, x_axis="auto"):
     it = runfiles.iterations(f)
     n = len(it["z_min"])
-    x = np.arange(n)
+    log_x = x_axis == "log" or (x_axis == "auto" and descent_is_early(np.asarray(it["z_reference"], dtype=float)))
+    x = np.arange(1, n + 1) if log_x else np.arange(n)
     rejected = it["accepted"] == 0
     snaps, images = runfiles.references(f)
-    chosen = pick(len(snaps), references)
+    chosen = pick_log([it for it, _ in snaps], references, n) if log_x else pick(len(snaps), references)
     cols = max(1, len(chosen))
     fig = plt.figure(figsize=(max(8, 1.6 * cols), 6.2))
     grid = fig.add_gridspec(2, cols, height_ratios=[2.2, 1])
@@ -71,7 +99,11 @@ def figure(f, references=6):
     ax.plot(x, it["z_min"], color="tab:blue", lw=0.8, zorder=3, label="z_min (lowest of the candidates)")
     z_lb = runfiles.z_lower_bound(f)
     draw_lower_bound(ax, z_lb)
-    ax.set_xlabel("iteration")
+    if log_x:
+        ax.set_xscale("log")
+        ax.set_xlabel("iterations done (log scale)")
+    else:
+        ax.set_xlabel("iteration")
     ax.set_ylabel("z")
     k = int(f.attrs.get("candidates", 0))
     title = f"{n} iterations, {k} candidates each, {int(rejected.sum())} rejected"
@@ -81,7 +113,10 @@ def figure(f, references=6):
         title += f"; final z = {q:.3f} z_LB"
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_xlim(0, max(1, n - 1))
+    if log_x:
+        ax.set_xlim(1, max(2, n))
+    else:
+        ax.set_xlim(0, max(1, n - 1))
     width, height = runfiles.render_size(f)
     for c, s in enumerate(chosen):
         iteration, instances = snaps[s]
@@ -89,7 +124,7 @@ def figure(f, references=6):
         draw_reference(sub, None if images is None else images[s], instances, width, height)
         sub.set_title(f"iteration {iteration}", fontsize=8)
         if iteration < n:
-            ax.axvline(iteration, color="grey", lw=0.5, ls=":")
+            ax.axvline(iteration + 1 if log_x else iteration, color="grey", lw=0.5, ls=":")
     fig.tight_layout()
     return fig
 
@@ -105,7 +140,7 @@ def resolve(path):
     return path
 
 
-def figures(f, references=6, layer=None, name=None):
+def figures(f, references=6, layer=None, name=None, x_axis="auto"):
     """[(layer name, figure)]: one for a flat run, one per layer of a layered run (or only `layer`,
     by name or index). `name` is the run as the user gave it, for messages."""
     groups = runfiles.layers(f)
@@ -121,7 +156,7 @@ def figures(f, references=6, layer=None, name=None):
         raise runfiles.BadInput(f"{name or f.filename}: a layered run none of whose layers began")
     out = []
     for n, g in groups:
-        fig = figure(g, references)
+        fig = figure(g, references, x_axis)
         if layered:
             fig.suptitle(f"layer {n}", fontsize=9)
         out.append((n, fig))
@@ -136,10 +171,12 @@ def main():
     ap.add_argument("--live", action="store_true", help="read a run that is still being written")
     ap.add_argument("--layer", help="of a layered run, only this layer (default: one plot per layer, "
                                     "OUTPUT's name + .LAYER)")
+    ap.add_argument("--x-axis", choices=("auto", "linear", "log"), default="auto",
+                    help="the iteration axis (auto: log where the descent fills under a tenth of a linear one)")
     a = ap.parse_args()
     with runfiles.open_run(resolve(a.run), live=a.live) as f:
         per_layer = runfiles.is_layered(f) and a.layer is None
-        for name, fig in figures(f, a.references, a.layer, a.run):
+        for name, fig in figures(f, a.references, a.layer, a.run, a.x_axis):
             out = a.output
             if per_layer:
                 stem, ext = os.path.splitext(a.output)

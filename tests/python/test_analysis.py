@@ -155,6 +155,44 @@ def test_convergence_draws_each_layers_own_z_lb(tmp_path):
     assert all((tmp_path / f"c.layer{k}.png").is_file() for k in range(3))
 
 
+def test_convergence_descent_is_early_hand_checked():
+    import convergence
+    import numpy as np
+    assert convergence.descent_is_early(np.r_[1.0, np.full(99, 0.1)])  # all of it at iteration 1 of 100
+    assert not convergence.descent_is_early(np.linspace(1.0, 0.0, 100))  # 90% at iteration 90
+    assert not convergence.descent_is_early(np.full(500, 0.3))  # no descent
+    assert not convergence.descent_is_early(np.r_[1.0, np.full(98, 0.1)])  # under 100 iterations
+    # 90% of the drop from 1 to 0 is reached at iteration 9 of 100: early; at 10: not.
+    assert convergence.descent_is_early(np.r_[np.linspace(1.0, 0.1, 10), np.full(90, 0.0)])
+    assert not convergence.descent_is_early(np.r_[np.linspace(1.0, 0.1, 11), np.full(89, 0.0)])
+
+
+def test_convergence_picks_log_spaced_references_on_a_log_axis():
+    import convergence
+    # 1, 10, 100 and 1000 iterations done: iterations 0, 9, 99 and 999.
+    assert convergence.pick_log(list(range(1000)), 4, 1000) == [0, 9, 99, 999]
+    assert convergence.pick_log([0, 10, 5000], 6, 5000) == [0, 1, 2]  # never more than there are
+    assert convergence.pick_log([], 6, 100) == [] and convergence.pick_log([3], 0, 100) == []
+
+
+def test_convergence_axis_is_logarithmic_where_the_descent_is_squeezed(tmp_path):
+    import convergence
+    # The fake z falls as exp(-i / 20): 90% of it by iteration 46, a tenth of 5000 but not of 200.
+    fake_runs.make_run(tmp_path / "long.h5", n=5000)
+    fake_runs.make_run(tmp_path / "short.h5", n=200)
+    scales = {}
+    for name, axis in (("long", "auto"), ("short", "auto"), ("long", "linear"), ("short", "log")):
+        with runfiles.open_run(str(tmp_path / f"{name}.h5")) as f:
+            fig = convergence.figure(f, references=2, x_axis=axis)
+        scales[name, axis] = (fig.axes[0].get_xscale(), fig.axes[0].get_xlabel())
+        convergence.plt.close(fig)
+    assert scales["long", "auto"] == ("log", "iterations done (log scale)")
+    assert scales["short", "auto"] == ("linear", "iteration")
+    assert scales["long", "linear"][0] == "linear" and scales["short", "log"][0] == "log"
+    r = script("convergence.py", tmp_path / "long.h5", "-o", tmp_path / "long.png", "--x-axis", "log")
+    assert r.returncode == 0 and (tmp_path / "long.png").stat().st_size > 10000, r.stderr
+
+
 def test_convergence_refuses_a_run_missing_a_dataset_and_an_unknown_image_format(tmp_path):
     fake_runs.make_run(tmp_path / "run.h5")
     refused(script("convergence.py", tmp_path / "run.h5", "-o", tmp_path / "c.xyz"), "unknown image format '.xyz'")
