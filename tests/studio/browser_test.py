@@ -69,6 +69,7 @@ def main():
         Select(d.find_element(By.ID, "guide-select")).select_by_value("guides/strokes.png")
         wait_until(lambda: "z_LB" in text("guide-info"), 20, "the guide and its z_LB")
         set_value(option("/stop/max_seconds"), "0")
+        option("/stop/converge").click()  # off: the run must still be going when it is paused and stopped
         set_value(option("/threads"), "2")
         extra = d.find_element(By.ID, "extra-config")
         extra.clear()

@@ -27,8 +27,9 @@ sys.path.insert(0, os.path.dirname(__file__))
 from studio_process import Studio, make_workspace, wait_until  # noqa: E402
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+# A run that goes on until the test stops it: no limit, and no convergence rule to end it first.
 CONFIG = {"guide": "guides/strokes.png", "size": [192, 144], "seed": 11, "threads": 1,
-          "stop": {"max_seconds": 0, "max_iterations": 0}, "track": {"preview": False}}
+          "stop": {"max_seconds": 0, "max_iterations": 0, "converge": False}, "track": {"preview": False}}
 
 
 class Api:
