@@ -59,7 +59,7 @@ int cmd_demo(int argc, char** argv, int first) {
             "animates the pattern into an MP4, and plots the convergence like the paper's Figure 5.\n"
             "Overwrites the previous demo in DIR.");
   args.option("output", "DIR", "output folder", "out/demo");
-  args.option("seconds", "S", "optimization time", "20");
+  args.option("seconds", "S", "optimization time limit (the run ends sooner once z stops improving)", "20");
   args.option("frames", "N", "animation frames at 30 fps", "150");
   args.option("threads", "N", "worker threads (0: all cores)", "0");
   if (!args.parse(argc, argv, first)) return 0;
@@ -78,7 +78,8 @@ int cmd_demo(int argc, char** argv, int first) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path run = out / "run.h5";
-  std::printf("== 1/3 optimize %s (%.0f s)\n", (home() / "experiments/assets/strokes.png").c_str(), seconds);
+  std::printf("== 1/3 optimize %s (until converged, at most %.0f s)\n", (home() / "experiments/assets/strokes.png").c_str(),
+              seconds);
   std::fflush(stdout);
   int rc = run_command(cmd_optimize, {"lightplan", "optimize", config.string(), "-o", run.string(), "--force",
                                       "--threads", threads, "--max-seconds", std::to_string(seconds)});
