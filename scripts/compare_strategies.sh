@@ -46,7 +46,8 @@ for guide in exp["guides"]:
                         strategy = stages
                     else:
                         strategy = stage_block(strat, cond)
-                    stop = {"max_seconds": 0, **budget}
+                    # Equal budgets: no run ends early by the convergence rule (docs/stopping.md).
+                    stop = {"max_seconds": 0, "converge": False, **budget}
                     cfg = {"guide": {"path": os.path.join(base, guide), "aspect": "stretch"},
                            "seed": seed, "threads": exp["threads"], "strategy": strategy, "stop": stop,
                            "track": {"preview": False, "pattern_every": 0},
