@@ -305,6 +305,23 @@ TEST(Studio, APausedRunDoesNotSpendItsMaxSeconds) {
   EXPECT_LT(wall.back(), 1.45);
 }
 
+TEST(Studio, ARunEndsOnceConvergedAsTheCliDoes) {
+  Fixture f;
+  Json config = kRunConfig;
+  config["stop"] = {{"max_seconds", 60}};  // bound by time only: the convergence rule applies
+  const ApiResponse started = f.post("/api/optimize", Json{{"config", config}, {"output", "runs/converged.h5"}}.dump());
+  ASSERT_EQ(started.status, 201) << started.body;
+  const Json done = wait_done(*f.studio, body_of(started)["id"], 60);
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  const RunFileInfo info = read_run_file(f.ws / "runs/converged.h5", 0);
+  EXPECT_EQ(info.stop_reason, "converged (no improvement)");
+  h5::Handle file = h5::open_reader(f.ws / "runs/converged.h5");
+  const std::vector<double> wall = h5::read_vector<double>(file, "/iterations/wall_s", H5T_NATIVE_DOUBLE);
+  ASSERT_FALSE(wall.empty());
+  EXPECT_GE(wall.back(), 2.0);  // never before its 2 s window
+  EXPECT_LT(wall.back(), 50.0);
+}
+
 TEST(Studio, TheControlsAreTheListingOfLightplanOptions) {
   Fixture f;
   const ApiResponse r = f.get("/api/options");

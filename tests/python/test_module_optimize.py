@@ -284,3 +284,12 @@ def test_guide_as_an_array_runs_as_the_file_does(lp, tmp_path):
         lp.optimize(SMALL, guide=np.full((48, 64), 2.0, np.float32))
     with pytest.raises(ValueError, match="array is for a config without layers"):
         lp.optimize({"layers": [{"name": "a"}, {"name": "b"}], "size": [64, 48]}, guide=lp.load_guide(STROKES, size=(64, 48)))
+
+
+def test_a_run_bound_by_time_ends_once_converged(lp):
+    # The same rule as the CLI's: 64x48 strokes settle in well under the 60 s cap, never before 2 s.
+    r = lp.optimize(dict(SMALL, stop={"max_seconds": 60}), guide=STROKES)
+    assert r.reason == "converged (no improvement)"
+    assert 2.0 <= r.wall_s < 50
+    # An iteration count is done exactly, whatever the rule would say.
+    assert lp.optimize(dict(SMALL, stop={"max_iterations": 3000, "max_seconds": 0}), guide=STROKES).iterations == 3000
