@@ -101,8 +101,8 @@ int cmd_optimize(int argc, char** argv, int first) {
   args.option("seed", "N", "the run's seed", "1");
   args.option("threads", "N", "worker threads (0: every core)", "0");
   args.repeated("set", "KEY.PATH=VALUE", "override a config value (VALUE as JSON if it parses, else a string)");
-  args.option("max-seconds", "S", "stop after S seconds (0: no limit)", "60");
-  args.option("max-iterations", "N", "stop after N iterations (0: no limit)", "0");
+  args.option("max-seconds", "S", "stop after at most S seconds (0: no limit); sooner once z stops improving (stop.converge)", "60");
+  args.option("max-iterations", "N", "stop after N iterations (0: no limit; a run given N is never ended by stop.converge)", "0");
   args.option("size", "WxH", "render size (default: the guide fitted within 512 pixels)");
   args.flag("force", "overwrite existing outputs");
   args.flag("quiet", "no progress line");
