@@ -62,14 +62,14 @@ TEST(ProgressLine, ShowsTheLowerBoundFirstAndTheRatioOnEveryLine) {
 
 TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
   Captured none, zero;
-  ProgressObserver a(none.file, false, Budget{}, 5.0), b(zero.file, false, Budget{.max_iterations = 100}, 5.0);
+  ProgressObserver a(none.file, false, Budget{.converge = true}, 5.0), b(zero.file, false, Budget{.max_iterations = 100}, 5.0);
   a.begin(RunInfo{"x", 1, 1, 0.5, 0}, Pattern{});  // z_lower_bound NaN: the objective has none
   a.on_iteration(at(0, 5.0, 0.4), Pattern{});
   b.begin(RunInfo{"x", 1, 1, 0.5, 0, 0.0}, Pattern{});
   b.on_iteration(at(0, 5.0, 0.4), Pattern{});
   EXPECT_NE(none.text().find("with 0 instances, z_LB unknown\niteration 1  z 0.400000  instances 7"), std::string::npos)
       << none.text();
-  EXPECT_NE(none.text().find("no limit\n"), std::string::npos) << none.text();
+  EXPECT_NE(none.text().find("  no limit\n"), std::string::npos) << none.text();  // nothing to be "at most"
   EXPECT_NE(zero.text().find("z = 0.500000 (z_LB 0) with 0 instances, z_LB = 0.000000\niteration 1  z 0.400000 (z_LB 0)"),
             std::string::npos)
       << zero.text();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -60,10 +59,9 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   if (budget_.max_iterations > 0 && iter_rate > 0) left = std::min(left, (budget_.max_iterations - iterations) / iter_rate);
   if (budget_.max_evaluations > 0 && eval_rate > 0) left = std::min(left, (budget_.max_evaluations - r.evaluations) / eval_rate);
   char when[48];
+  // "At most" where the convergence rule may end the run sooner.
   if (left == std::numeric_limits<double>::infinity()) std::snprintf(when, sizeof when, "no limit");
-  else std::snprintf(when, sizeof when, "%.0f s left", std::max(0.0, left));
-  // At most that: the convergence rule may end the run sooner.
-  if (budget_.converge_applies()) std::snprintf(when + std::strlen(when), sizeof when - std::strlen(when), " at most");
+  else std::snprintf(when, sizeof when, "%.0f s left%s", std::max(0.0, left), budget_.converge_applies() ? " at most" : "");
   print(iterations, r.z_reference, r.instances, accept, eval_rate, r.wall_s, when);
   last_print_s_ = r.wall_s;
   last_iteration_ = iterations;
