@@ -7,9 +7,9 @@
 
 namespace lp::python {
 
-static_assert(sizeof(Instance) == 64 && offsetof(Instance, x) == 0 && offsetof(Instance, y) == 8 &&
+static_assert(sizeof(Instance) == 72 && offsetof(Instance, x) == 0 && offsetof(Instance, y) == 8 &&
                   offsetof(Instance, scale) == 16 && offsetof(Instance, rotation) == 24 &&
-                  offsetof(Instance, shape) == 48 && offsetof(Instance, color) == 52,
+                  offsetof(Instance, shape) == 48 && offsetof(Instance, color) == 52 && offsetof(Instance, id) == 64,
               "instance_dtype() describes this layout");
 
 py::dtype instance_dtype() {
@@ -17,10 +17,12 @@ py::dtype instance_dtype() {
   static const py::dtype* dtype = [] {
     py::module_ np = py::module_::import("numpy");
     py::dict spec;
+    // The id (bytes 64-71) is left out of the named fields, so rows written as 6-tuples, as
+    // before identities, still fit; Pattern.ids views it.
     spec["names"] = py::make_tuple("x", "y", "scale", "rotation", "shape", "color");
     spec["formats"] = py::make_tuple("<f8", "<f8", "<f8", py::make_tuple("<f8", 3), "<i4", py::make_tuple("<f4", 3));
     spec["offsets"] = py::make_tuple(0, 8, 16, 24, 48, 52);
-    spec["itemsize"] = 64;
+    spec["itemsize"] = 72;
     return new py::dtype(np.attr("dtype")(spec));
   }();
   return *dtype;
