@@ -31,7 +31,15 @@ void check(const ChangeSet& c, std::size_t n) {
 
 void apply_change(Pattern& p, const ChangeSet& c) {
   check(c, p.instances.size());
-  for (const auto& [i, inst] : c.replaced) p.instances[static_cast<std::size_t>(i)] = inst;
+  // Fresh ids come from above every id the reference held, removed ones included, so an id is
+  // never reused within one change; the count decides nothing, so it is the same on any thread.
+  const std::uint64_t first_new = p.has_ids && !c.added.empty() ? next_instance_id(p) : 0;
+  for (const auto& [i, inst] : c.replaced) {
+    Instance& target = p.instances[static_cast<std::size_t>(i)];
+    const std::uint64_t id = target.id;
+    target = inst;
+    target.id = id;  // a replacement is the same instance moved, scaled or reshaped
+  }
   if (!c.removed.empty()) {
     // One compaction pass: each kept instance moves down past the removed ones before it.
     std::size_t write = static_cast<std::size_t>(c.removed.front()), next = 0;
@@ -44,12 +52,17 @@ void apply_change(Pattern& p, const ChangeSet& c) {
     }
     p.instances.resize(write);
   }
+  const std::size_t before = p.instances.size();
   p.instances.insert(p.instances.end(), c.added.begin(), c.added.end());
+  // Without identities ids stay 0 (the index stands in), whatever the added instances carried.
+  for (std::size_t k = before; k < p.instances.size(); ++k) p.instances[k].id = p.has_ids ? first_new + (k - before) : 0;
 }
 
 void apply_change(const Pattern& reference, const ChangeSet& c, Pattern& out) {
   out.width = reference.width;
   out.height = reference.height;
+  out.has_ids = reference.has_ids;
+  if (out.groups != reference.groups) out.groups = reference.groups;
   if (out.shapes != reference.shapes) out.shapes = reference.shapes;
   out.instances.assign(reference.instances.begin(), reference.instances.end());
   apply_change(out, c);

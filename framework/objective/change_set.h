@@ -5,6 +5,9 @@
 // Applied in this order: each replaced instance takes its new value in place, the removed
 // instances leave (the others keep their order), the added ones are appended. Indices refer to
 // the reference before the change; each list ascends, and no index is both replaced and removed.
+// Identities (Pattern::has_ids): a replacement keeps the replaced instance's id, additions get
+// fresh ones counted up from the reference's next_instance_id, removals renumber nobody; the
+// ids a change's instances carry are ignored.
 #include <cstdint>
 #include <utility>
 #include <vector>
