@@ -89,8 +89,11 @@ std::vector<SectionSpec> frames_sections() {
 
 void apply_colors(Pattern& pattern, const FrameOptions& o, std::uint64_t seed) {
   if (o.palette.empty() && o.color_range.empty()) return;
+  // Keyed like the motion: by identity where the pattern moves by identity, so deleting one
+  // instance leaves every other one's colour too.
+  const bool by_id = has_identity_motion(pattern);
   for (std::size_t i = 0; i < pattern.instances.size(); ++i) {
-    Stream s(seed, i, 0, Purpose::Colour);
+    Stream s(seed, by_id ? pattern.instances[i].id : i, 0, Purpose::Colour);
     Color& c = pattern.instances[i].color;
     if (!o.palette.empty()) {
       c = o.palette[s.below(static_cast<std::uint32_t>(o.palette.size()))];

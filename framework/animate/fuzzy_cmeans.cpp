@@ -170,13 +170,24 @@ FuzzyCMeansResult fuzzy_cmeans(const std::vector<Point>& points, const FuzzyCMea
   return r;
 }
 
-int draw_group(const FuzzyCMeansResult& fcm, std::size_t point, double u) {
+int draw_group(const double* row, int clusters, double u) {
   double acc = 0.0;
-  for (int j = 0; j < fcm.clusters; ++j) {
-    acc += fcm.at(point, j);
+  for (int j = 0; j < clusters; ++j) {
+    acc += row[j];
     if (acc > u) return j;
   }
-  return fcm.clusters - 1;  // rounding left the row's sum a hair under u
+  return clusters - 1;  // rounding left the row's sum a hair under u
+}
+
+int draw_group(const FuzzyCMeansResult& fcm, std::size_t point, double u) {
+  return draw_group(fcm.membership.data() + point * static_cast<std::size_t>(fcm.clusters), fcm.clusters, u);
+}
+
+void fcm_memberships(const Point& point, const std::vector<Point>& centres, double fuzzifier, std::vector<double>& row) {
+  row.resize(centres.size());
+  thread_local std::vector<double> d;  // scratch: called once per instance or fitting point
+  d.resize(centres.size());
+  memberships_of(point, centres, 1.0 / (fuzzifier - 1.0), row.data(), d.data());
 }
 
 }  // namespace lp

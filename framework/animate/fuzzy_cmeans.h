@@ -41,5 +41,12 @@ FuzzyCMeansResult fuzzy_cmeans(const std::vector<std::array<double, 2>>& points,
 
 // The paper's group choice: the first group whose accumulated membership exceeds `u` in [0, 1).
 int draw_group(const FuzzyCMeansResult& fcm, std::size_t point, double u);
+int draw_group(const double* row, int clusters, double u);
+
+// One point's memberships of fixed centres by the fuzzy C-means formula
+// u_j = 1 / sum_k (d_j / d_k)^(2/(m-1)), into `row` (centres.size() values summing to 1): what a
+// stored group structure gives an instance from its own centre alone.
+void fcm_memberships(const std::array<double, 2>& point, const std::vector<std::array<double, 2>>& centres, double fuzzifier,
+                     std::vector<double>& row);
 
 }  // namespace lp

@@ -46,31 +46,17 @@ Motion::Motion(const Pattern& base, const AnimationOptions& o, long long frames)
   cos_wind_ = std::cos(wind);
   sin_wind_ = std::sin(wind);
 
-  // Groups: fuzzy C-means on the centres, then a uniform draw against each row's running sum.
-  int group_count = 1;
-  group_of_.assign(count, 0);
-  if (count > 0) {
-    std::vector<std::array<double, 2>> centres(count);
-    for (std::size_t i = 0; i < count; ++i) centres[i] = {base.instances[i].x, base.instances[i].y};
-    FuzzyCMeansOptions fo;
-    fo.clusters = o.group_count(count);
-    fo.fuzzifier = o.fuzzifier;
-    fo.tolerance = 1e-5;
-    fo.max_iterations = 200;
-    fo.seed = o.seed;
-    const FuzzyCMeansResult fcm = fuzzy_cmeans(centres, fo);
-    group_count = fcm.clusters;
-    for (std::size_t i = 0; i < count; ++i) {
-      Stream draw(o.seed, i, 0, Purpose::Groups, 1);
-      group_of_[i] = draw_group(fcm, i, draw.uniform());
-    }
-  }
+  const int group_count = assign_groups(base);
+  std::vector<std::uint64_t> ids;
+  if (has_identity_motion(base))
+    for (const Instance& in : base.instances) ids.push_back(in.id);
 
   group_.axes = 2;
   instance_.axes = 5;
   make_signals(group_, static_cast<std::size_t>(group_count), static_cast<std::size_t>(group_count), kGroupKind,
                o.group.oscillator.beta);
-  make_signals(instance_, count, static_cast<std::size_t>(o.signal_pool), kInstanceKind, o.instance.oscillator.beta);
+  make_signals(instance_, count, static_cast<std::size_t>(o.signal_pool), kInstanceKind, o.instance.oscillator.beta,
+               ids.empty() ? nullptr : &ids);
 
   const double gk = omega2(o.group.oscillator.frequency), ik = omega2(o.instance.oscillator.frequency);
   group_.gain = {gk * o.group.major, gk * o.group.minor, 0.0, 0.0, 0.0};
@@ -85,32 +71,78 @@ Motion::Motion(const Pattern& base, const AnimationOptions& o, long long frames)
   instance_offset_.assign(count, {});
 }
 
-// Each excitation from its own stream keyed by (owner, axis, kind), so adding an instance leaves
-// every other instance's motion unchanged.
-void Motion::make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta) {
+int Motion::assign_groups(const Pattern& base) {
+  const std::size_t count = base.instances.size();
+  group_of_.assign(count, 0);
+  if (has_identity_motion(base)) {
+    // Stored centres: an instance's group depends on its own centre and id alone.
+    const MotionGroups& g = base.groups;
+    std::vector<double> row;
+    for (std::size_t i = 0; i < count; ++i) {
+      const Instance& in = base.instances[i];
+      fcm_memberships({in.x, in.y}, g.centres, g.fuzzifier, row);
+      Stream draw(o_.seed, in.id, 0, Purpose::Groups, 1);
+      group_of_[i] = draw_group(row.data(), static_cast<int>(row.size()), draw.uniform());
+    }
+    return static_cast<int>(g.centres.size());
+  }
+  // Version 1: fuzzy C-means on the centres, then a uniform draw against each row's running sum.
+  if (count == 0) return 1;
+  std::vector<std::array<double, 2>> centres(count);
+  for (std::size_t i = 0; i < count; ++i) centres[i] = {base.instances[i].x, base.instances[i].y};
+  FuzzyCMeansOptions fo;
+  fo.clusters = o_.group_count(count);
+  fo.fuzzifier = o_.fuzzifier;
+  fo.tolerance = 1e-5;
+  fo.max_iterations = 200;
+  fo.seed = o_.seed;
+  const FuzzyCMeansResult fcm = fuzzy_cmeans(centres, fo);
+  for (std::size_t i = 0; i < count; ++i) {
+    Stream draw(o_.seed, i, 0, Purpose::Groups, 1);
+    group_of_[i] = draw_group(fcm, i, draw.uniform());
+  }
+  return fcm.clusters;
+}
+
+// Each excitation from its own stream keyed by (pool entry, axis, kind), an owner's entry and
+// time shift by its key, so adding an owner leaves every other owner's motion unchanged. Keyed by
+// id the pool's size is the limit alone (not the count), and only the entries some owner uses are
+// made, in ascending order: memory min(owners, pool) x axes x period floats.
+void Motion::make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta,
+                          const std::vector<std::uint64_t>* keys) {
   const auto n = static_cast<std::size_t>(n_);
   const std::size_t affordable = std::max<std::size_t>(1, kSignalBytes / (sizeof(float) * kind.axes * n));
-  const std::size_t pool = std::min({owners, pool_limit, affordable});
-  kind.signal.resize(pool * kind.axes * n);
+  const std::size_t pool = keys ? std::min(pool_limit, affordable) : std::min({owners, pool_limit, affordable});
+  const std::uint64_t shift_id = kind_id == kInstanceKind ? kInstanceShift : kGroupShift;
+  std::vector<Signal> wanted(owners);  // index: the pool entry
+  for (std::size_t i = 0; i < owners; ++i) {
+    const std::uint64_t key = keys ? (*keys)[i] : i;
+    if (key < pool) {
+      wanted[i] = {static_cast<std::uint32_t>(key), 0};
+    } else {
+      // A periodic 1/f^beta signal shifted in time keeps its amplitude spectrum and its period:
+      // a fresh-looking excitation without the memory of a new one.
+      Stream s(o_.seed, key, 0, Purpose::Animate, shift_id);
+      wanted[i] = {s.below(static_cast<std::uint32_t>(pool)), s.below(static_cast<std::uint32_t>(n_))};
+    }
+  }
+  std::vector<std::uint32_t> entries(owners);
+  for (std::size_t i = 0; i < owners; ++i) entries[i] = wanted[i].index;
+  std::sort(entries.begin(), entries.end());
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  kind.signal.resize(entries.size() * kind.axes * n);
   ExcitationGenerator gen(static_cast<int>(n_));
   const ExcitationSpec spec{static_cast<int>(n_), o_.fps, beta, o_.deviation};
-  for (std::size_t w = 0; w < pool; ++w)
+  for (std::size_t w = 0; w < entries.size(); ++w)
     for (int a = 0; a < kind.axes; ++a) {
-      Stream s(o_.seed, w, static_cast<std::uint64_t>(a), Purpose::Animate, kind_id);
+      Stream s(o_.seed, entries[w], static_cast<std::uint64_t>(a), Purpose::Animate, kind_id);
       const auto e = gen.generate(spec, s);
       std::copy(e.begin(), e.end(), kind.signal.begin() + static_cast<std::ptrdiff_t>((w * kind.axes + a) * n));
     }
   kind.source.resize(owners);
-  const std::uint64_t shift_id = kind_id == kInstanceKind ? kInstanceShift : kGroupShift;
   for (std::size_t i = 0; i < owners; ++i) {
-    if (i < pool) {
-      kind.source[i] = {static_cast<std::uint32_t>(i), 0};
-    } else {
-      // A periodic 1/f^beta signal shifted in time keeps its amplitude spectrum and its period:
-      // a fresh-looking excitation without the memory of a new one.
-      Stream s(o_.seed, i, 0, Purpose::Animate, shift_id);
-      kind.source[i] = {s.below(static_cast<std::uint32_t>(pool)), s.below(static_cast<std::uint32_t>(n_))};
-    }
+    const auto slot = std::lower_bound(entries.begin(), entries.end(), wanted[i].index) - entries.begin();
+    kind.source[i] = {static_cast<std::uint32_t>(slot), wanted[i].shift};
   }
 }
 

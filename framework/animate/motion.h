@@ -13,6 +13,13 @@
 // act on the displayed offsets, not on the oscillators, so they keep the period. Without loop,
 // the excitations are options.samples long (repeated past that) and every oscillator starts at
 // rest: frame 0 is the base pattern itself.
+//
+// Which motion (docs/animation.md, "Which motion a file gets"): a pattern with stored groups and
+// instance ids (has_identity_motion) moves by identity: an instance's excitations, time shift and
+// group draw are keyed by its id, its group drawn from its membership of the stored centres at its
+// own centre, and the signal pool's size does not depend on the instance count, so adding or
+// deleting one instance leaves every other instance's pose bit-identical. Any other pattern moves
+// as version 1 did: keyed by index, groups by fuzzy C-means of all the centres.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -45,6 +52,8 @@ class Motion {
   // The offsets of the pose next() last wrote.
   const std::array<double, 2>& group_offset(int g) const { return group_offset_[g]; }
   const InstanceOffset& instance_offset(std::size_t i) const { return instance_offset_[i]; }
+  // Floats in the excitation tables (tests of the pool's memory).
+  std::size_t signal_floats() const { return group_.signal.size() + instance_.signal.size(); }
   // Every oscillator's (displacement, velocity) now, groups' first (tests of the period).
   std::vector<std::array<double, 2>> oscillator_states() const;
 
@@ -64,7 +73,10 @@ class Motion {
     std::vector<Oscillator> osc;  // owners x axes
     double force(int axis, Signal s, long long t, long long period) const;
   };
-  void make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta);
+  int assign_groups(const Pattern& base);  // returns the group count
+  // `keys`: each owner's id (identity motion), or null: the owners' indices (version 1).
+  void make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta,
+                    const std::vector<std::uint64_t>* keys = nullptr);
   void start(Kind& kind) const;
   void compute_offsets();
   void step_oscillators();

@@ -1,0 +1,82 @@
+#pragma once
+// A frozen copy of framework/animate/motion.* as the previous release shipped it (before stable
+// identities), so tests can hold the version-1 motion of today to it bit for bit.
+// Stage 2 of the paper's animation: instances grouped by fuzzy C-means, each group swaying on
+// two oscillators (the major one along the wind), each instance on five more of its own (three
+// rotations, two planar offsets), the instance's motion added to its group's, both clamped.
+//
+// Everything random is drawn once in the constructor; next() then costs O(instances) and keeps
+// only oscillator states, so memory does not grow with the frame count. Frames come in order:
+// the oscillators integrate through time, there is no random access.
+//
+// With options.loop (the default) the motion is periodic over `frames`: every excitation has that
+// period and every oscillator starts in its periodic steady state (periodic.h), so frame `frames`
+// would be frame 0 again and a sequence of `frames` frames plays as a seamless loop. The clamps
+// act on the displayed offsets, not on the oscillators, so they keep the period. Without loop,
+// the excitations are options.samples long (repeated past that) and every oscillator starts at
+// rest: frame 0 is the base pattern itself.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "framework/animate/animation_options.h"
+#include "framework/animate/motion.h"
+#include "framework/animate/oscillator.h"
+#include "framework/pattern/pattern.h"
+
+namespace lp::test {
+
+
+class LegacyMotion {
+ public:
+  // `frames` is the sequence's length, which a looping motion needs (std::invalid_argument if it
+  // is not in [1, kMaxLoopFrames]); a motion that does not loop ignores it.
+  LegacyMotion(const Pattern& base, const AnimationOptions& options, long long frames = 0);
+
+  // Writes the pose of frame frame() into `out` (the base pattern moved), then advances.
+  void next(Pattern& out);
+  long long frame() const { return frame_; }
+  // Frames after which the motion repeats: the sequence's length, or options.samples.
+  long long period() const { return n_; }
+
+  int groups() const { return static_cast<int>(group_offset_.size()); }
+  const std::vector<int>& group_of() const { return group_of_; }
+  // The offsets of the pose next() last wrote.
+  const std::array<double, 2>& group_offset(int g) const { return group_offset_[g]; }
+  const InstanceOffset& instance_offset(std::size_t i) const { return instance_offset_[i]; }
+  // Every oscillator's (displacement, velocity) now, groups' first (tests of the period).
+  std::vector<std::array<double, 2>> oscillator_states() const;
+
+ private:
+  struct Signal {
+    std::uint32_t index;  // into the signal table of its kind
+    std::uint32_t shift;  // time shift, frames (non-zero only for pooled signals)
+  };
+  // The oscillators of one kind (groups: 2 axes, instances: 5), driven from a table of `pool`
+  // excitations; owners beyond the pool share one at their own time shift.
+  struct Kind {
+    int axes = 0;
+    std::vector<float> signal;   // pool x axes x period, excitations in [-1, 1]
+    std::vector<Signal> source;  // per owner
+    std::array<double, 5> gain{};  // w^2 * magnitude per axis: force per unit excitation
+    OscillatorCoefficients coefficients{};
+    std::vector<Oscillator> osc;  // owners x axes
+    double force(int axis, Signal s, long long t, long long period) const;
+  };
+  void make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta);
+  void start(Kind& kind) const;
+  void compute_offsets();
+  void step_oscillators();
+
+  Pattern base_;
+  AnimationOptions o_;
+  long long n_ = 0;
+  double cos_wind_ = 1.0, sin_wind_ = 0.0;
+  std::vector<int> group_of_;
+  Kind group_, instance_;
+  std::vector<std::array<double, 2>> group_offset_;
+  std::vector<InstanceOffset> instance_offset_;
+  long long frame_ = 0;
+};
+
+}  // namespace lp::test
