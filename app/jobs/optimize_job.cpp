@@ -11,6 +11,7 @@
 #include <tbb/info.h>
 
 #include "app/cli/common_options.h"
+#include "framework/animate/guide_groups.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
@@ -172,6 +173,13 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
     l.shapes = cli::load_shapes_of(l.cfg.shapes, l.cfg.source);
     l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
     check_objective(*l.strategy, *l.objective, l.cfg.source);
+    // The motion's groups come from the guide's light before any instance exists, with the
+    // config's animation block (groups, fuzzifier, seed), so the pattern moves by identity
+    // (docs/animation.md, "Which motion a file gets"); a bad block fails here, before any output.
+    const Json& d = l.cfg.document;
+    const AnimationOptions motion = parse_animation_options(d.contains("animation") ? &d["animation"] : nullptr, l.cfg.source, l.cfg.seed);
+    l.pattern.has_ids = true;
+    l.pattern.groups = guide_groups(l.guide, motion);
   }
 
   job.threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
@@ -224,6 +232,8 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
       meta.layout = l.strategy->layout();
       meta.objective = l.objective->name();
       meta.z_lower_bound = l.objective->lower_bound();
+      meta.has_ids = l.pattern.has_ids;
+      meta.groups = l.pattern.groups;
       if (layered) meta.layer_name = l.name;
       l.pattern.width = job.width;
       l.pattern.height = job.height;

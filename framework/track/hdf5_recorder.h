@@ -43,6 +43,10 @@ struct RunMetadata {
   std::string objective = "mean_abs";
   double z_lower_bound = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> shapes;
+  // The pattern's identities: its rows then carry ids, and its stored motion groups go into
+  // /pattern's attribute groups (the pattern file's "groups" object as JSON).
+  bool has_ids = false;
+  MotionGroups groups;
   RunLayout layout;  // extra columns and stages; no stages means one, named `strategy`
 };
 
@@ -108,6 +112,7 @@ class Hdf5Recorder final : public Observer {
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none
   double image_factor_ = 1.0;
   bool finished_ = false;
+  bool with_ids_ = false;  // rows carry the id member
 
   std::int64_t file_ = -1;  // hid_t, owned by the writer thread while it runs
   std::mutex mutex_;

@@ -8,6 +8,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
+#include "framework/pattern/pattern_ids.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_metadata.h"
 #include "lightplan/build_info.h"
@@ -137,7 +138,8 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
       }
     }
   }
-  Handle rows = h5::instance_row_type();
+  with_ids_ = meta.has_ids;
+  Handle rows = h5::instance_row_type(with_ids_);
   Handle packed(check(H5Tcopy(rows), "copy the instance type"), H5Tclose);
   check_status(H5Tpack(packed), "pack the instance type");
   {
@@ -145,6 +147,7 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
     h5::set_int_attribute(pg, "width", meta.width);
     h5::set_int_attribute(pg, "height", meta.height);
     h5::set_string_attribute(pg, "shapes", Json(meta.shapes).dump());
+    if (!meta.groups.empty()) h5::set_string_attribute(pg, "groups", motion_groups_to_json(meta.groups).dump());
     h5::create_table(pg, "final", packed, 0, 1024);
   }
   {

@@ -25,6 +25,7 @@ h5::InstanceRow to_row(const Instance& in) {
   r.scale = in.scale;
   for (int k = 0; k < 3; ++k) r.rotation[k] = in.rotation[k], r.color[k] = in.color[k];
   r.shape = in.shape;
+  r.id = in.id;
   return r;
 }
 
@@ -123,7 +124,7 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
     for (std::size_t c = 0; c < ncol; ++c)
       h5::append_rows(open(("/iterations/" + layout_.columns[c]).c_str()), H5T_NATIVE_DOUBLE, extra[c].data(), n, 0);
   }
-  Handle row_type = h5::instance_row_type();
+  Handle row_type = h5::instance_row_type(with_ids_);
   for (const auto& m : batch) {
     if (m.kind == Message::Row) continue;
     if (m.kind == Message::Stage) {

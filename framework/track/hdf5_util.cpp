@@ -72,7 +72,7 @@ Handle vl_string_type() {
   return t;
 }
 
-Handle instance_row_type() {
+Handle instance_row_type(bool with_id) {
   Handle t(check(H5Tcreate(H5T_COMPOUND, sizeof(InstanceRow)), "create the instance type"), H5Tclose);
   const hsize_t three = 3;
   Handle d3(check(H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &three), "create a double[3] type"), H5Tclose);
@@ -83,6 +83,7 @@ Handle instance_row_type() {
   check_status(H5Tinsert(t, "rotation", offsetof(InstanceRow, rotation), d3), "build the instance type");
   check_status(H5Tinsert(t, "shape", offsetof(InstanceRow, shape), H5T_NATIVE_INT32), "build the instance type");
   check_status(H5Tinsert(t, "color", offsetof(InstanceRow, color), f3), "build the instance type");
+  if (with_id) check_status(H5Tinsert(t, "id", offsetof(InstanceRow, id), H5T_NATIVE_UINT64), "build the instance type");
   return t;
 }
 

@@ -64,14 +64,16 @@ Handle latest_format_access();
 
 Handle vl_string_type();
 // The in-memory (and in-file) compound type of one pattern instance: x, y, scale,
-// rotation[3], shape, color[3] (the pattern file's fields).
+// rotation[3], shape, color[3] (the pattern file's fields), and with `with_id` the instance's
+// identity, id (uint64), which runs of patterns with ids store (docs/run-file-format.md).
 struct InstanceRow {
   double x, y, scale;
   double rotation[3];
   std::int32_t shape;
   float color[3];
+  std::uint64_t id;
 };
-Handle instance_row_type();
+Handle instance_row_type(bool with_id = true);
 
 void set_string_attribute(hid_t object, const char* name, const std::string& value);  // creates or overwrites
 void set_int_attribute(hid_t object, const char* name, std::int64_t value);

@@ -8,6 +8,7 @@
 #include "framework/core/input_file.h"
 #include "framework/core/json_reader.h"
 #include "framework/core/scene_layers.h"
+#include "framework/pattern/pattern_ids.h"
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/hdf5_util.h"
 
@@ -149,12 +150,19 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (H5Tget_class(ftype) != H5T_COMPOUND) fail_input(where, "is not a table of instance rows");
   for (const char* m : {"x", "y", "scale", "rotation", "shape", "color"})
     if (H5Tget_member_index(ftype, m) < 0) fail_input(where, std::string("rows have no '") + m + "' field");
+  const bool ids = H5Tget_member_index(ftype, "id") >= 0;  // runs before version 2 of the pattern have none
   std::vector<h5::InstanceRow> data(rows);
-  Handle mtype = h5::instance_row_type();
+  Handle mtype = h5::instance_row_type(ids);
   if (rows > 0 && H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    fail_input(where, "rows cannot be read as x, y, scale (float64), rotation (float64[3]), shape (int32), color (float32[3])");
+    fail_input(where, "rows cannot be read as x, y, scale (float64), rotation (float64[3]), shape (int32), color (float32[3]), "
+                      "id (uint64)");
 
-  layer.pattern = pattern_from_rows(data, width, height, shapes, where, fs::absolute(path).parent_path(), limits);
+  layer.pattern = pattern_from_rows(data, width, height, shapes, where, fs::absolute(path).parent_path(), limits, ids);
+  if (has_attribute(pg, "groups")) {
+    const std::string at = pg_where + " attribute groups";
+    if (!ids) fail_input(at, "needs instance ids (an 'id' field in " + prefix + "/pattern/final's rows)");
+    layer.pattern.groups = read_motion_groups(parse_json_text(string_attribute(pg, "groups", pg_where), at), at, "");
+  }
   return layer;
 }
 
@@ -173,14 +181,18 @@ bool layer_finished(hid_t group) {
 }  // namespace
 
 Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
-                          const std::string& where, const fs::path& base_dir, const PatternLimits& limits) {
+                          const std::string& where, const fs::path& base_dir, const PatternLimits& limits, bool with_ids) {
   Json doc = {{"width", width}, {"height", height}, {"shapes", shapes}, {"instances", Json::array()}};
   auto& list = doc["instances"];
-  for (const auto& r : rows)
+  for (const auto& r : rows) {
     list.push_back({{"x", r.x}, {"y", r.y}, {"scale", r.scale},
                     {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}}, {"shape", r.shape},
                     {"color", {r.color[0], r.color[1], r.color[2]}}});
-  return pattern_from_json(doc, where, base_dir, limits);
+    if (with_ids) list.back()["id"] = r.id;
+  }
+  Pattern p = pattern_from_json(doc, where, base_dir, limits);
+  p.has_ids = with_ids;  // an empty table too: the run's patterns have identities
+  return p;
 }
 
 std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits, std::vector<std::string>* unfinished) {

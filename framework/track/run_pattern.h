@@ -32,9 +32,12 @@ struct RunLayer {
 std::vector<RunLayer> load_run_layers(const std::filesystem::path& path, const PatternLimits& limits = {},
                                       std::vector<std::string>* unfinished = nullptr);
 
-// Rows of a run's instance table as a pattern, checked as a pattern file is (errors name `where`).
+// Rows of a run's instance table as a pattern, checked as a pattern file is (errors name `where`),
+// with their ids when the table has them (`with_ids`): "run.h5: /pattern/final: /instances/4/id
+// = 7: duplicate of /instances/1/id".
 Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
-                          const std::string& where, const std::filesystem::path& base_dir, const PatternLimits& limits = {});
+                          const std::string& where, const std::filesystem::path& base_dir, const PatternLimits& limits = {},
+                          bool with_ids = false);
 
 // One layer by name or index ("" for a flat run; InputError listing the layers otherwise).
 RunLayer load_run_layer(const std::filesystem::path& path, const std::string& layer, const PatternLimits& limits = {});

@@ -95,17 +95,20 @@ Pattern RunSnapshots::read(std::size_t k, std::size_t j) const {
   if (H5Tget_class(ftype) != H5T_COMPOUND) fail_input(where, "is not a table of instance rows");
   for (const char* m : {"x", "y", "scale", "rotation", "shape", "color"})
     if (H5Tget_member_index(ftype, m) < 0) fail_input(where, std::string("rows have no '") + m + "' field");
+  const bool ids = H5Tget_member_index(ftype, "id") >= 0;
   std::vector<h5::InstanceRow> data(static_cast<std::size_t>(count));
   if (count > 0) {
     const hsize_t start = static_cast<hsize_t>(first), n = static_cast<hsize_t>(count);
     H5Sselect_hyperslab(space, H5S_SELECT_SET, &start, nullptr, &n, nullptr);
     Handle mem(H5Screate_simple(1, &n, nullptr), H5Sclose);
-    Handle mtype = h5::instance_row_type();
+    Handle mtype = h5::instance_row_type(ids);
     if (H5Dread(d, mtype, mem, space, H5P_DEFAULT, data.data()) < 0) fail_input(where, "rows cannot be read");
   }
   const Pattern& f = l.final.pattern;
-  return pattern_from_rows(data, f.width, f.height, Json(f.shapes), where + " (snapshot " + std::to_string(j) + ")",
-                           fs::absolute(path_).parent_path(), limits);
+  Pattern p = pattern_from_rows(data, f.width, f.height, Json(f.shapes), where + " (snapshot " + std::to_string(j) + ")",
+                                fs::absolute(path_).parent_path(), limits, ids);
+  if (p.has_ids) p.groups = f.groups;  // one group structure for the whole run, found before it
+  return p;
 }
 
 }  // namespace lp
