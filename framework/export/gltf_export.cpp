@@ -176,6 +176,10 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
       char name[32];
       std::snprintf(name, sizeof name, "instance_%05zu", k);
       node.name = layered ? l.name + "/" + name : std::string(name);
+      // The name keeps the index (scripts find nodes by it); the identity rides along, so a DCC
+      // tool can match an instance across two exports of a pattern edited in between.
+      if (l.base->has_ids)
+        node.extras = tinygltf::Value(tinygltf::Value::Object{{"lightplan_id", tinygltf::Value(static_cast<double>(in.id))}});
       node.mesh = mesh_it->second;
       const NodeTrs& t = tr.first[i];
       node.translation.assign(t.translation.begin(), t.translation.end());
