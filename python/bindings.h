@@ -29,7 +29,8 @@ void bind_objective(py::module_& m);
 void bind_optimize(py::module_& m);
 
 // The numpy dtype of one Instance, laid over its C++ layout (so a pattern's instances are viewed,
-// not copied): x, y, scale (f8), rotation (3 f8, degrees), shape (i4), color (3 f4).
+// not copied): x, y, scale (f8), rotation (3 f8, degrees), shape (i4), color (3 f4); its last 8
+// bytes hold the id (Pattern.ids views them), unnamed so that rows of 6 fields still fit.
 py::dtype instance_dtype();
 // Instances from an array of instance_dtype, or of 10 numbers per row (x, y, scale, rx, ry, rz,
 // shape, r, g, b; one row alone is one instance). TypeError/ValueError naming `what` otherwise.

@@ -58,6 +58,21 @@ void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, i
   const std::string instances = what + ".instances";
   for (std::size_t i = 0; i < pattern.instances.size(); ++i)
     check_instance(pattern.instances[i], shape_count, instances, static_cast<std::int64_t>(i));
+  if (!pattern.has_ids) return;
+  // Identities key the motion: two instances with one id would move as one.
+  std::vector<std::pair<std::uint64_t, std::size_t>> order(pattern.instances.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = {pattern.instances[i].id, i};
+  std::sort(order.begin(), order.end());
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (order[k].first != order[k - 1].first) continue;
+    const auto [a, b] = std::minmax(order[k].second, order[k - 1].second);
+    throw py::value_error(instances + "[" + std::to_string(b) + "].id = " + std::to_string(order[k].first) + ": duplicate of " +
+                          instances + "[" + std::to_string(a) + "].id (each instance has its own identity)");
+  }
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (pattern.instances[i].id > kMaxInstanceId)
+      throw py::value_error(instances + "[" + std::to_string(i) + "].id = " + std::to_string(pattern.instances[i].id) +
+                            ": must be at most " + std::to_string(kMaxInstanceId));
 }
 
 void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what) {

@@ -32,11 +32,17 @@ std::vector<Instance> instances_from(const py::handle& obj, const std::string& w
   py::module_ np = py::module_::import("numpy");
   if (obj.is_none()) return {};
   py::array arr = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj) : py::array(np.attr("asarray")(obj));
+  // numpy packs the dtype (drops the id's 8 bytes) in concatenate and friends: the same fields
+  // in the same order are the same rows.
+  if (!arr.dtype().equal(instance_dtype()) && arr.dtype().attr("names").equal(instance_dtype().attr("names")))
+    arr = arr.attr("astype")(instance_dtype());
   if (arr.dtype().equal(instance_dtype())) {
     if (arr.ndim() > 1) throw py::value_error(what + ": expected a 1-D array of instances, got " + std::to_string(arr.ndim()) + " dimensions");
     py::array c = np.attr("ascontiguousarray")(arr);
     std::vector<Instance> out(static_cast<std::size_t>(c.size()));
     if (!out.empty()) std::memcpy(out.data(), c.data(), out.size() * sizeof(Instance));
+    // The id bytes are outside the dtype's fields: numpy leaves them unset in arrays it builds.
+    for (Instance& in : out) in.id = 0;
     return out;
   }
   const char kind = arr.dtype().kind();

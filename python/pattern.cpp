@@ -184,16 +184,38 @@ void bind_pattern(py::module_& m) {
           [](py::object self, const py::object& v) {
             Pattern& p = self.cast<Pattern&>();
             std::vector<Instance> fresh = instances_from(v, "instances");
-            Pattern probe{p.width, p.height, {}, fresh};
+            // Arrays carry no ids: row i keeps the pattern's id i, rows past them get fresh ones.
+            if (p.has_ids) {
+              std::uint64_t next = next_instance_id(p);
+              for (std::size_t i = 0; i < fresh.size(); ++i) fresh[i].id = i < p.instances.size() ? p.instances[i].id : next++;
+            }
+            Pattern probe{p.width, p.height, {}, fresh, p.has_ids, {}};
             check_pattern(probe, p.shapes.size(), 0, 0, "pattern");
             replace_instances(p, self, std::move(fresh));
           },
           "the instances as a numpy array of lightplan.instance_dtype that views the pattern's memory (writes go into the "
-          "pattern, unchecked until it is next evaluated or rendered); assign an array to replace them")
+          "pattern, unchecked until it is next evaluated or rendered); assign an array to replace them (with has_ids, row i "
+          "keeps id i and rows beyond the old count get fresh ids)")
+      .def_readonly("has_ids", &Pattern::has_ids,
+                    "whether ids are identities (they key the motion with stored groups); otherwise they are 0")
+      .def_property_readonly("ids", [](py::object self) {
+        Pattern& p = self.cast<Pattern&>();
+        return py::array(py::dtype("<u8"), {static_cast<py::ssize_t>(p.instances.size())}, {static_cast<py::ssize_t>(sizeof(Instance))},
+                         p.instances.empty() ? nullptr : static_cast<void*>(&p.instances.front().id), self);
+      }, "each instance's id as a uint64 numpy view of the pattern's memory (0 where has_ids is false)")
+      .def_property_readonly("groups", [](const Pattern& p) -> py::object {
+        if (p.groups.empty()) return py::none();
+        py::array_t<double> centres({static_cast<py::ssize_t>(p.groups.centres.size()), py::ssize_t{2}});
+        auto c = centres.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < p.groups.centres.size(); ++k)
+          c(static_cast<py::ssize_t>(k), 0) = p.groups.centres[k][0], c(static_cast<py::ssize_t>(k), 1) = p.groups.centres[k][1];
+        return py::dict("fuzzifier"_a = p.groups.fuzzifier, "centres"_a = centres);
+      }, "the stored motion groups, {'fuzzifier': m, 'centres': (k, 2) array}, or None")
       .def("__len__", [](const Pattern& p) { return p.instances.size(); })
       .def("copy", [](const Pattern& p) { return Pattern(p); })
       .def("__eq__", [](const Pattern& a, const Pattern& b) {
-        return a.width == b.width && a.height == b.height && a.shapes == b.shapes && a.instances == b.instances;
+        return a.width == b.width && a.height == b.height && a.shapes == b.shapes && a.instances == b.instances &&
+               a.has_ids == b.has_ids && a.groups == b.groups;
       })
       .def("with_change", [](const Pattern& p, const ChangeSet& c) {
         check_change(c, p.instances.size(), p.shapes.size(), "change");
