@@ -196,5 +196,34 @@ TEST(PatternIds, BadPatternFilesAreExitCodeTwoWithOneLine) {
   }
 }
 
+TEST(PatternIds, OptimizeStoresIdsAndGroupsTheSameAtOneTwoAndEightThreadsAndAnimateMovesThem) {
+  test::TempDir dir;
+  std::string pgm = "P5 64 48 255\n";
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) pgm += static_cast<char>((x > 8 && x < 22) || (y > 30 && y < 38) ? 255 : 0);
+  test::write_text(dir / "guide.pgm", pgm);
+  std::vector<std::string> texts;
+  for (int threads : {1, 2, 8}) {
+    const fs::path config = dir / ("c" + std::to_string(threads) + ".json");
+    test::write_text(config, R"({"seed": 5, "threads": )" + std::to_string(threads) +
+                                 R"(, "guide": "guide.pgm", "size": [64, 48], "strategy": {"type": "local_search"},
+        "stop": {"max_iterations": 300, "max_seconds": 0}, "track": {"preview": false}, "animation": {"groups": 3}})");
+    const fs::path run = dir / ("run" + std::to_string(threads) + ".h5");
+    const test::CliResult r = test::run_cli({"optimize", config.string(), "-o", run.string(), "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    texts.push_back(test::read_text(dir / ("run" + std::to_string(threads) + ".pattern.json")));
+    const Pattern file = load_pattern(dir / ("run" + std::to_string(threads) + ".pattern.json"));
+    const Pattern final = load_run_pattern(run);
+    EXPECT_TRUE(has_identity_motion(file));
+    EXPECT_EQ(file.groups.centres.size(), 3u);
+    EXPECT_EQ(final.instances, file.instances);
+    EXPECT_EQ(final.groups, file.groups);
+  }
+  EXPECT_EQ(texts[1], texts[0]);
+  EXPECT_EQ(texts[2], texts[0]);
+  const test::CliResult a = test::run_cli({"animate", (dir / "run1.h5").string(), "--frames", "3", "-o", (dir / "frames").string()});
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+}
+
 }  // namespace
 }  // namespace lp
