@@ -10,6 +10,7 @@
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/run_pattern.h"
 #include "framework/track/run_snapshots.h"
+#include "tests/support/gltf_reproject.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -223,6 +224,24 @@ TEST(PatternIds, OptimizeStoresIdsAndGroupsTheSameAtOneTwoAndEightThreadsAndAnim
   EXPECT_EQ(texts[2], texts[0]);
   const test::CliResult a = test::run_cli({"animate", (dir / "run1.h5").string(), "--frames", "3", "-o", (dir / "frames").string()});
   EXPECT_EQ(a.exit_code, 0) << a.err;
+}
+
+TEST(PatternIds, TheGltfExportCarriesEachInstancesIdInItsNodesExtras) {
+  test::TempDir dir;
+  Pattern p = with_ids(3, 6);
+  p.instances[2].id = kMaxInstanceId;  // exact in the extras' double
+  save_pattern(dir / "p.json", p);
+  const auto r = test::run_cli({"export", (dir / "p.json").string(), "-o", (dir / "s.glb").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const tinygltf::Model m = test::read_gltf_model(dir / "s.glb");
+  ASSERT_GE(m.nodes.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(m.nodes[i].extras.Has("lightplan_id")) << i;
+    EXPECT_EQ(m.nodes[i].extras.Get("lightplan_id").GetNumberAsDouble(), static_cast<double>(p.instances[i].id));
+  }
+  save_pattern(dir / "old.json", test::random_pattern(120, 90, 2, 5, 20, 6));
+  ASSERT_EQ(test::run_cli({"export", (dir / "old.json").string(), "-o", (dir / "o.glb").string()}).exit_code, 0);
+  EXPECT_FALSE(test::read_gltf_model(dir / "o.glb").nodes[0].extras.Has("lightplan_id"));
 }
 
 }  // namespace
