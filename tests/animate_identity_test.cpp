@@ -7,6 +7,7 @@
 
 #include <tbb/global_control.h>
 
+#include "framework/animate/frame_options.h"
 #include "framework/animate/fuzzy_cmeans.h"
 #include "framework/animate/guide_groups.h"
 #include "framework/animate/motion.h"
@@ -116,8 +117,9 @@ void expect_others_unmoved(const Pattern& base, const Pattern& changed, const An
 }
 
 TEST(AnimIdentity, DeletingOrAddingOneInstanceLeavesEveryOtherPoseBitIdentical) {
-  for (bool loop : {true, false}) {
-    const AnimationOptions o = options(loop, 64);  // ids past 64 share pooled signals
+  // Pool 64: ids past it share pooled signals; 1024: above the count, which must not size it.
+  for (auto [loop, pool] : {std::pair{true, 64}, std::pair{false, 64}, std::pair{true, 1024}}) {
+    const AnimationOptions o = options(loop, pool);
     const Pattern base = identity_pattern(120, 3);
     for (std::int32_t gone : {0, 37, 119}) {
       ChangeSet del;
@@ -176,6 +178,22 @@ TEST(AnimIdentity, TheSignalPoolHoldsOnlyTheEntriesInUse) {
   m.next(first);
   for (int f = 1; f <= 50; ++f) m.next(pose);  // frame 50 is frame 0 again
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(pose.instances[i].x, first.instances[i].x, 1e-6);
+}
+
+TEST(AnimIdentity, ColourDrawsFollowTheIdUnderTheIdentityMotion) {
+  FrameOptions f;
+  for (float k = 0; k < 16; ++k) f.palette.push_back({k / 16, 0.5f, 1 - k / 16});
+  Pattern base = identity_pattern(40, 4), fewer = base;
+  fewer.instances.erase(fewer.instances.begin());
+  apply_colors(base, f, 9);
+  apply_colors(fewer, f, 9);
+  for (std::size_t i = 0; i < fewer.instances.size(); ++i) EXPECT_EQ(fewer.instances[i].color, base.instances[i + 1].color) << i;
+  // The version-1 motion keeps the index's draws, as the previous release did.
+  Pattern legacy = identity_pattern(40, 4), plain = test::random_pattern(320, 240, 40, 8, 20, 4);
+  legacy.groups = {};
+  apply_colors(legacy, f, 9);
+  apply_colors(plain, f, 9);
+  for (std::size_t i = 0; i < plain.instances.size(); ++i) EXPECT_EQ(legacy.instances[i].color, plain.instances[i].color);
 }
 
 Image stroke_guide() {
