@@ -8,6 +8,7 @@
 #include "framework/objective/change_set.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/track/hdf5_recorder.h"
+#include "framework/track/hdf5_util.h"
 #include "framework/track/run_pattern.h"
 #include "framework/track/run_snapshots.h"
 #include "tests/support/gltf_reproject.h"
@@ -180,6 +181,40 @@ TEST(PatternIds, DuplicateIdsInARunFileNameTheFileAndTheRow) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("run.h5: /pattern/final: /instances/3/id = 107: duplicate of /instances/1/id"));
   }
+}
+
+TEST(PatternIds, MalformedStoredGroupsInARunFileNameTheAttributeAndTheField) {
+  test::TempDir dir;
+  for (const auto& [groups, what] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"fuzzifier": 1, "centres": [[1, 2]]})", "/fuzzifier = 1: must be in (1, 10]"},
+           {R"({"fuzzifier": 2, "centres": [[1, 2, 3]]})", "/centres/0 = [1,2,3]"},
+           {R"([1])", " = [1]: must be"}}) {
+    const fs::path run = dir / "run.h5";
+    fs::remove(run);
+    record(run, with_ids(3, 3));
+    {
+      h5::Handle f(H5Fopen(run.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+      h5::Handle pg(H5Gopen2(f, "pattern", H5P_DEFAULT), H5Gclose);
+      h5::set_string_attribute(pg, "groups", groups);
+    }
+    try {
+      load_run_pattern(run);
+      ADD_FAILURE() << groups << " was read";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("run.h5: /pattern attribute groups: " + what)) << groups;
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+  // Groups without ids in the rows are refused too.
+  fs::remove(dir / "run.h5");
+  Pattern plain = test::random_pattern(120, 90, 3, 5, 20, 2);
+  record(dir / "run.h5", plain);
+  {
+    h5::Handle f(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    h5::Handle pg(H5Gopen2(f, "pattern", H5P_DEFAULT), H5Gclose);
+    h5::set_string_attribute(pg, "groups", R"({"fuzzifier": 2, "centres": [[1, 2]]})");
+  }
+  EXPECT_THROW(load_run_pattern(dir / "run.h5"), InputError);
 }
 
 TEST(PatternIds, BadPatternFilesAreExitCodeTwoWithOneLine) {
