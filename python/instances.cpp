@@ -7,9 +7,9 @@
 
 namespace lp::python {
 
-static_assert(sizeof(Instance) == 64 && offsetof(Instance, x) == 0 && offsetof(Instance, y) == 8 &&
+static_assert(sizeof(Instance) == 72 && offsetof(Instance, x) == 0 && offsetof(Instance, y) == 8 &&
                   offsetof(Instance, scale) == 16 && offsetof(Instance, rotation) == 24 &&
-                  offsetof(Instance, shape) == 48 && offsetof(Instance, color) == 52,
+                  offsetof(Instance, shape) == 48 && offsetof(Instance, color) == 52 && offsetof(Instance, id) == 64,
               "instance_dtype() describes this layout");
 
 py::dtype instance_dtype() {
@@ -17,10 +17,12 @@ py::dtype instance_dtype() {
   static const py::dtype* dtype = [] {
     py::module_ np = py::module_::import("numpy");
     py::dict spec;
+    // The id (bytes 64-71) is left out of the named fields, so rows written as 6-tuples, as
+    // before identities, still fit; Pattern.ids views it.
     spec["names"] = py::make_tuple("x", "y", "scale", "rotation", "shape", "color");
     spec["formats"] = py::make_tuple("<f8", "<f8", "<f8", py::make_tuple("<f8", 3), "<i4", py::make_tuple("<f4", 3));
     spec["offsets"] = py::make_tuple(0, 8, 16, 24, 48, 52);
-    spec["itemsize"] = 64;
+    spec["itemsize"] = 72;
     return new py::dtype(np.attr("dtype")(spec));
   }();
   return *dtype;
@@ -30,11 +32,17 @@ std::vector<Instance> instances_from(const py::handle& obj, const std::string& w
   py::module_ np = py::module_::import("numpy");
   if (obj.is_none()) return {};
   py::array arr = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj) : py::array(np.attr("asarray")(obj));
+  // numpy packs the dtype (drops the id's 8 bytes) in concatenate and friends: the same fields
+  // in the same order are the same rows.
+  if (!arr.dtype().equal(instance_dtype()) && arr.dtype().attr("names").equal(instance_dtype().attr("names")))
+    arr = arr.attr("astype")(instance_dtype());
   if (arr.dtype().equal(instance_dtype())) {
     if (arr.ndim() > 1) throw py::value_error(what + ": expected a 1-D array of instances, got " + std::to_string(arr.ndim()) + " dimensions");
     py::array c = np.attr("ascontiguousarray")(arr);
     std::vector<Instance> out(static_cast<std::size_t>(c.size()));
     if (!out.empty()) std::memcpy(out.data(), c.data(), out.size() * sizeof(Instance));
+    // The id bytes are outside the dtype's fields: numpy leaves them unset in arrays it builds.
+    for (Instance& in : out) in.id = 0;
     return out;
   }
   const char kind = arr.dtype().kind();
