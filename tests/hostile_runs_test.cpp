@@ -54,9 +54,11 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
     for (int x = 0; x < 96; ++x) guide.row(y)[x] = static_cast<float>(std::exp(-((x - 40.0) * (x - 40.0) + (y - 50.0) * (y - 50.0)) / 800));
   write_image(dir / "guide.png", guide);
   // A reference image of 512x512 at every accepted iteration: the file grows fast; no convergence
-  // rule, so the run cannot end by itself before the file is full.
+  // rule, so the run cannot end by itself before the file is full. mean_abs, which accepts fewer
+  // iterations than density, so the first flush comes before the limit.
   test::write_text(dir / "c.json",
-                   R"({"track": {"preview": false, "pattern_every": 1, "reference_images": 512}, "stop": {"converge": false}})");
+                   R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
+                       "stop": {"converge": false}})");
   const fs::path run = dir / "run.h5";
   // Under a 4 MiB file-size limit (sh counts 512-byte blocks; SIGXFSZ ignored, so a write fails
   // with EFBIG), the run file is created and grows for a while, then cannot grow: like a disk
