@@ -4,14 +4,17 @@ namespace lp::studio {
 
 void LiveObserver::add(const CurvePoint& p) {
   job_.last = p;
-  if (p.iteration % job_.stride != 0) return;
+  // The starting pattern's row (iteration -1, one per layer) always stays: the descent is
+  // measured from it, and -1 % stride is never 0.
+  auto kept_at = [this](const CurvePoint& q) { return q.iteration < 0 || q.iteration % job_.stride == 0; };
+  if (!kept_at(p)) return;
   if (job_.curve.size() >= kMaxCurve) {
     std::size_t kept = 0;
     job_.stride *= 2;
     for (const CurvePoint& q : job_.curve)
-      if (q.iteration % job_.stride == 0) job_.curve[kept++] = q;
+      if (kept_at(q)) job_.curve[kept++] = q;
     job_.curve.resize(kept);
-    if (p.iteration % job_.stride != 0) return;
+    if (!kept_at(p)) return;
   }
   job_.curve.push_back(p);
 }

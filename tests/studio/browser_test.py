@@ -7,11 +7,13 @@ list shows the run. A screenshot of each step goes to OUT (the first argument).
 
     /usr/bin/python3 tests/studio/browser_test.py OUT [LIGHTPLAN]
 """
+import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
+import urllib.request
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
@@ -32,6 +34,12 @@ def browser(profile):
               "--disable-dev-shm-usage", f"--user-data-dir={profile}", "--window-size=1400,1000"]:
         o.add_argument(a)
     return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+
+
+def job_rows(url, job):
+    """Every row of a job's curve, as the studio keeps it (api_jobs.cpp point_json)."""
+    with urllib.request.urlopen(f"{url}api/jobs/{job}?since=-2", timeout=10) as r:
+        return json.load(r)["points"]
 
 
 def main():
@@ -81,9 +89,14 @@ def main():
 
         tab("optimize")
         d.find_element(By.ID, "start").click()
-        wait_until(lambda: text("iteration") not in ("", "-") and text("z-value") not in ("", "-"), 30, "the first z")
-        z0 = float(text("z-value"))
-        wait_until(lambda: float(text("z-value")) < z0, 60, "z falling")
+        # The baseline is the job's own first row, the starting pattern (iteration -1): the first z
+        # the page shows can already be the plateau on a fast machine, or after a slow attach.
+        job = wait_until(lambda: d.execute_script("return run && run.id"), 20, "the job's id on the page")
+        start = job_rows(studio.url, job)[0]
+        assert start[0] == -1, f"the job's first row is iteration {start[0]}, not the starting pattern"
+        z0 = start[2]
+        wait_until(lambda: text("iteration") not in ("", "-") and float(text("z-value")) < z0, 30,
+                   f"z below the starting pattern's {z0}")
         wait_until(lambda: d.execute_script("return document.getElementById('reference').naturalWidth") > 0, 20,
                    "the reference drawn")
         shot("running")
