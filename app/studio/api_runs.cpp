@@ -72,14 +72,8 @@ int layer_param(const std::string& text) {
 }
 
 // A file the client named as a run: one HDF5 cannot open (any upload can have a run's name)
-// is the client's 400, not the server's 500.
-Handle open_run_file(const std::string& rel, const fs::path& path) {
-  try {
-    return h5::open_reader(path);
-  } catch (const std::exception&) {
-    refuse(400, rel + ": not a readable HDF5 file");
-  }
-}
+// is the client's 400 (open_reader's InputError), not the server's 500.
+Handle open_run_file(const std::string& rel, const fs::path& path) { return h5::open_reader(path, rel); }
 
 }  // namespace
 

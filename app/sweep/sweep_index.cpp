@@ -10,6 +10,7 @@
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
 #include "framework/track/hdf5_util.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/run_metadata.h"
 
 namespace lp {
@@ -139,10 +140,7 @@ std::vector<IndexRow> rebuild_index(const fs::path& dir, const Experiment& e, co
 void check_index(const fs::path& index) {
   std::error_code ec;
   if (!fs::is_regular_file(index, ec)) fail_input(index.string(), "no such index (run the sweep first)");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t raw = H5Fopen(index.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (raw < 0) fail_input(index.string(), "is not an HDF5 file");
-  Handle file(raw, H5Fclose);
+  Handle file = h5::open_reader(index);
   std::string schema;
   try {
     schema = h5::get_string_attribute(file, "schema");

@@ -2,6 +2,9 @@
 // Reading run files that may still be written: an SWMR reader (falling back to a plain one for
 // files without the latest format) and whole 1-D datasets, refreshed first so a live file shows
 // its newest flushed rows. Failures throw std::runtime_error naming what was read.
+//
+// Every reader of run files, sweep indexes and animation files opens them with open_reader: a
+// damaged file is refused at once (HDF5's SWMR retries would otherwise sleep for minutes).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -11,7 +14,8 @@
 
 namespace lp::h5 {
 
-Handle open_reader(const std::filesystem::path& path);
+// Throws InputError "<where>: <why>" (where: the name the user knows the file by; default: path).
+Handle open_reader(const std::filesystem::path& path, const std::string& where = "");
 
 // An attribute's number, or `fallback` when the object has no such attribute.
 template <class T>

@@ -8,6 +8,7 @@
 #include "framework/core/input_file.h"
 #include "framework/core/json_reader.h"
 #include "framework/core/scene_layers.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/hdf5_util.h"
 
@@ -83,9 +84,7 @@ OpenRun open_run(const fs::path& path, bool tolerant = false) {
   h5::silence_errors();  // errors are ours to report, on one line
   if (H5Fis_hdf5(path.c_str()) <= 0) fail_input(src, "is not an HDF5 file (expected an optimizer run file)");
   // SWMR read: a run still being written (or killed while it was) opens too, and says so below.
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
-  if (file < 0) file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) fail_input(src, "cannot be opened as HDF5");
+  Handle file = h5::open_reader(path, src);
 
   if (!has_attribute(file, "schema") || string_attribute(file, "schema", src) != kRunSchema)
     fail_input(src, std::string("is not a lightplan run file (root attribute schema is not \"") + kRunSchema + "\")");

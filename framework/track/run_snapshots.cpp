@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include "framework/core/error.h"
+#include "framework/track/hdf5_read.h"
 
 namespace lp {
 
@@ -32,10 +33,7 @@ RunSnapshots::RunSnapshots(const fs::path& run, const std::string& layer) : path
   const std::vector<RunLayer> every = load_run_layers(run, {}, &unfinished);
   std::string chosen_name;
   if (!layer.empty()) chosen_name = load_run_layer(run, layer).name;  // fails naming the layers if there is no such one
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  file_ = H5Fopen(run.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-  if (file_ < 0) file_ = H5Fopen(run.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file_ < 0) fail_input(run.string(), "cannot be opened as HDF5");
+  file_ = h5::open_reader(run).release();
   for (std::size_t k = 0; k < every.size(); ++k) {
     const bool chosen = layer.empty() || every[k].name == chosen_name;
     if (!chosen) {
