@@ -12,6 +12,64 @@ namespace {
 // 100 times by default with a sleep that doubles each time: one damaged byte in a file nobody
 // writes held the open for minutes. A few quick tries still cover a torn read of a live file.
 constexpr unsigned kReadAttempts = 4;
+// A file is walked before it is read; a hostile one could hold millions of links.
+constexpr std::size_t kMaxLinks = 100000;
+
+struct Walk {
+  std::string problem;  // the first link or dataset that reaches outside the file
+  std::size_t links = 0;
+};
+
+// Why a dataset reads from other files (a virtual dataset's sources, external raw storage), or "".
+std::string dataset_problem(hid_t dataset) {
+  Handle dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  if (dcpl < 0) return "cannot be opened";
+  if (H5Pget_layout(dcpl) == H5D_VIRTUAL) return "is a virtual dataset (its data would come from other files)";
+  if (H5Pget_external_count(dcpl) > 0) return "keeps its data in external files";
+  return "";
+}
+
+std::string external_target(hid_t group, const char* name, const H5L_info_t* info) {
+  std::string buf(info->u.val_size, '\0');
+  const char* file = nullptr;
+  const char* object = nullptr;
+  unsigned flags = 0;
+  if (buf.empty() || H5Lget_val(group, name, buf.data(), buf.size(), H5P_DEFAULT) < 0 ||
+      H5Lunpack_elink_val(buf.data(), buf.size(), &flags, &file, &object) < 0 || !file || !object)
+    return "";
+  return std::string(" to ") + file + ":" + object;
+}
+
+herr_t visit_link(hid_t group, const char* name, const H5L_info_t* info, void* data) {
+  auto& walk = *static_cast<Walk*>(data);
+  const std::string where = std::string("/") + name;
+  if (++walk.links > kMaxLinks) {
+    walk.problem = "holds more than " + std::to_string(kMaxLinks) + " links (a run file holds a few dozen)";
+    return 1;
+  }
+  if (info->type == H5L_TYPE_EXTERNAL) {
+    walk.problem = where + " is an external link" + external_target(group, name, info) +
+                   "; a run file is read only from itself";
+    return 1;
+  }
+  // A soft link names a path inside this file; anything under it is visited on its own path.
+  if (info->type == H5L_TYPE_SOFT) return 0;
+  if (info->type != H5L_TYPE_HARD) {
+    walk.problem = where + " is a user-defined link, which lightplan does not follow";
+    return 1;
+  }
+  Handle object(H5Oopen(group, name, H5P_DEFAULT), H5Oclose);
+  if (object < 0) {
+    walk.problem = where + " cannot be opened";
+    return 1;
+  }
+  if (H5Iget_type(object) != H5I_DATASET) return 0;
+  if (std::string p = dataset_problem(object); !p.empty()) {
+    walk.problem = where + " " + p;
+    return 1;
+  }
+  return 0;
+}
 
 hid_t open_file(const std::filesystem::path& path) {
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access properties"), H5Pclose);
@@ -31,6 +89,10 @@ Handle open_reader(const std::filesystem::path& path, const std::string& where) 
   const std::string name = where.empty() ? path.string() : where;
   Handle file(open_file(path), H5Fclose);
   if (file < 0) fail_input(name, "cannot be opened as HDF5 (not an HDF5 file, or damaged)");
+  Walk walk;
+  if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &walk) < 0 && walk.problem.empty())
+    walk.problem = "cannot be read (its groups are damaged)";
+  if (!walk.problem.empty()) fail_input(name, walk.problem);
   return file;
 }
 

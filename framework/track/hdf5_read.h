@@ -4,7 +4,9 @@
 // its newest flushed rows. Failures throw std::runtime_error naming what was read.
 //
 // Every reader of run files, sweep indexes and animation files opens them with open_reader: a
-// damaged file is refused at once (HDF5's SWMR retries would otherwise sleep for minutes).
+// damaged file is refused at once (HDF5's SWMR retries would otherwise sleep for minutes), and
+// so is a file that reaches outside itself (an external link, a virtual dataset, external raw
+// storage), before anything is read from it: every link is walked when the file opens.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
