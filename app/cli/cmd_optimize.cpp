@@ -6,6 +6,7 @@
 // shares.
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 
@@ -72,9 +73,13 @@ void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
   }
   if (args.has("size")) {
     const std::string s = args.get("size");
+    // from_chars, not sscanf: %d wraps past 2^31 (4294967360x4294967344 read as 64x48).
     int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+    const char* end = s.data() + s.size();
+    const auto [after_w, ew] = std::from_chars(s.data(), end, w);
+    const bool x = ew == std::errc() && after_w != end && *after_w == 'x';
+    const auto [after_h, eh] = x ? std::from_chars(after_w + 1, end, h) : std::from_chars_result{end, std::errc::invalid_argument};
+    if (!x || eh != std::errc() || after_h != end || w < 1 || h < 1 || w > 16384 || h > 16384)
       fail_input("--size", "'" + s + "' is not WxH with both in [1, 16384]");
     doc["size"] = {w, h};
   }
