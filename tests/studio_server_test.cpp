@@ -14,6 +14,7 @@
 
 #include "app/studio/server.h"
 #include "app/studio/studio.h"
+#include "framework/core/error.h"
 #include "support/test_support.h"
 // last: see http.h
 #include "app/studio/http.h"
@@ -163,6 +164,20 @@ TEST(StudioServer, EventStreamsAreSentAndReleased) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_EQ(r.server->open_streams(), 0);
   EXPECT_EQ(c.Get("/api/jobs/999/events")->status, 404);
+}
+
+TEST(StudioServer, APortWhereAStudioListensIsRefused) {
+  // Issue #29, item 2: httplib's default SO_REUSEPORT let a second studio bind the same port;
+  // both listened and the kernel split the requests between the two workspaces.
+  Running r;
+  studio::StudioOptions o;
+  o.workspace = r.dir / "ws";
+  studio::Studio other(o);
+  studio::ServerOptions so;
+  so.port = r.port;
+  studio::Server second(other, so);
+  EXPECT_THROW(second.bind(), InputError);
+  EXPECT_EQ(r.client().Get("/api/server")->status, 200);  // the first one still answers
 }
 
 }  // namespace

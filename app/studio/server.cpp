@@ -159,6 +159,13 @@ int Server::bind() {
   http.Get(R"(/api/.*)", api);
   http.Post(R"(/api/.*)", api);
 
+  // httplib's default sets SO_REUSEPORT, which lets a second studio bind a port where one
+  // listens (the kernel then splits the requests between the two). SO_REUSEADDR alone still
+  // lets a restarted studio take its port back from connections in TIME_WAIT.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (options_.port == 0) {
     port_ = http.bind_to_any_port(options_.host);
     if (port_ <= 0) fail_input("--host", options_.host + ": cannot listen there");
