@@ -2,6 +2,7 @@
 // them, and writes frames and video. See `lightplan --help`.
 #include <cstdio>
 #include <cstdlib>
+#include <csignal>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   lp::h5::silence_errors();  // this thread's; the run file's writer thread silences its own
+  // A file-size limit (ulimit -f) is an output error like a full disk: ignored, SIGXFSZ no longer
+  // kills the process mid-write, the write fails with EFBIG and the writer reports it.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     for (const auto& c : lp::cli::commands()) {
       if (std::string(argv[1]) == c.name) return c.run(argc, argv, 2);

@@ -83,6 +83,24 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
   EXPECT_LT(took - wall.back(), 5.0) << "last row at " << wall.back() << " s, exit after " << took << " s";
 }
 
+TEST(HostileRunFile, AFileSizeLimitIsAnOutputErrorNotASignal) {
+  // Issue #29, item 5: under `ulimit -f` alone SIGXFSZ killed the run (rc 153, no message) and
+  // left it marked running with no rows. The same limit as above, the signal left as it comes.
+  test::TempDir dir;
+  write_image(dir / "guide.png", Image(96, 96, 1, 0.5f));
+  test::write_text(dir / "c.json", R"({"track": {"preview": false, "pattern_every": 1, "reference_images": 512}})");
+  const fs::path run = dir / "run.h5";
+  const test::CliResult r = test::run_program(
+      "/bin/sh", {"-c", "ulimit -f 8192 && trap - XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "optimize",
+                  (dir / "c.json").string(), "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
+                  "--threads", "1", "--quiet", "--max-seconds", "240", "-o", run.string()});
+  test::expect_error(r, 1, run.string() + ": cannot write: ", "File too large");
+  h5::silence_errors();
+  h5::Handle file(H5Fopen(run.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
+  ASSERT_GE(file.get(), 0) << "the run file does not open after the failure";
+  EXPECT_GE(column(file, "/iterations/wall_s").size(), 1u) << "no rows: the failure came before the first flush";
+}
+
 TEST(HostileSweep, NamesThatLeaveTheSweepFolderAreRefused) {
   test::TempDir dir;
   write_image(dir / "guide.png", Image(16, 16, 1, 0.5f));
