@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include "framework/core/error.h"
@@ -18,6 +19,17 @@ std::string too_big(std::uint64_t size, std::uint64_t max_bytes, const std::stri
   // A pipe's size is known only as far as it was read: past the limit.
   return std::string("is ") + (at_least ? "" : std::to_string(size) + " bytes, ") + "more than the limit of " +
          format_bytes(max_bytes) + " " + limit_name + " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)";
+}
+
+// A named FIFO blocks open() until a writer comes, deaf to Ctrl-C. A shell's <(...) is an
+// anonymous pipe that already has its writer: its /dev/fd/N resolves to no file on disk.
+bool is_named_fifo(const std::filesystem::path& path) {
+  char* real = ::realpath(path.c_str(), nullptr);
+  if (!real) return false;
+  struct stat st {};
+  const bool named = ::lstat(real, &st) == 0 && S_ISFIFO(st.st_mode);
+  std::free(real);
+  return named;
 }
 
 }  // namespace
@@ -34,6 +46,7 @@ std::string input_problem(const std::filesystem::path& path, const std::string& 
   }
   if (S_ISDIR(st.st_mode)) return "is a folder, expected " + expected;
   if (S_ISSOCK(st.st_mode)) return "is a socket, expected " + expected;
+  if (S_ISFIFO(st.st_mode) && is_named_fifo(path)) return "is a FIFO (named pipe), expected " + expected;
   if (::access(path.c_str(), R_OK) != 0) return std::string("cannot be read: ") + std::strerror(errno);
   return "";
 }

@@ -10,7 +10,8 @@
 namespace lp {
 
 // Why `path` cannot be read as an input (`expected` names what it should be: "a JSON file"), or
-// "" when it can. FIFOs and character devices are readable (a shell's <(...) is a FIFO).
+// "" when it can. A named FIFO is refused before anything opens it (it would block until a
+// writer comes); an anonymous pipe (a shell's <(...)) and character devices are readable.
 std::string input_problem(const std::filesystem::path& path, const std::string& expected);
 
 // InputError "<path>: <problem>" unless input_problem() is "".

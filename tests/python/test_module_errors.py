@@ -160,3 +160,16 @@ def test_array_errors(lp):
         lp.render(p, binary=False, subsamples=0)
     with pytest.raises(ValueError, match="shape"):
         lp.render(p, shapes=lp.load_shapes(["builtin:circle"]))
+
+
+def test_pattern_load_refuses_a_named_pipe(lp, tmp_path):
+    # Issue 29, item 6: Pattern.load of a FIFO with no writer blocked in open() for good.
+    import os
+    import subprocess
+    import sys
+    fifo = tmp_path / "pf.json"
+    os.mkfifo(fifo)
+    code = f"import lightplan\ntry: lightplan.Pattern.load({str(fifo)!r})\nexcept ValueError as e: print(e)"
+    r = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, timeout=20,
+                       env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    assert r.stdout.strip() == f"{fifo}: is a FIFO (named pipe), expected a JSON file", r.stdout + r.stderr
