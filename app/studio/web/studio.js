@@ -281,6 +281,15 @@ function setButtons(prefix, state, paused) {
 
 function fmt(v, d) { return v === null || v === undefined || !isFinite(v) ? "-" : Number(v).toFixed(d); }
 
+// A fast run sends thousands of rows a second; drawn whole at every event they froze the page
+// (and Selenium with it) within a minute. Past kPageCurve rows every other one goes, the first
+// (the starting pattern) and the newest kept, as the server thins its own copy.
+const kPageCurve = 4000;
+function thinCurve(c) {
+  if (c.x.length <= kPageCurve) return;
+  for (const k of ["x", "y", "lo", "hi"]) c[k] = c[k].filter((_, i, a) => i % 2 === 0 || i === a.length - 1);
+}
+
 function onRunState(s) {
   // A button's answer ("running", as the job was when it was asked) can arrive after the stream's
   // final state: once a run has ended, nothing older is shown over it.
@@ -292,6 +301,7 @@ function onRunState(s) {
     if (p[0] < 0) continue;
     c.x.push(p[0]); c.y.push(p[2]); c.lo.push(p[3]); c.hi.push(p[4]);
   }
+  thinCurve(c);
   $("state").textContent = s.state + (s.paused ? " (paused)" : "") + (s.layers > 1 ? `, layer ${s.layer + 1}/${s.layers}` : "");
   $("iteration").textContent = s.iteration < 0 ? "-" : s.iteration;
   $("evals-rate").textContent = fmt(s.evals_per_s, 0);
