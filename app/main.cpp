@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
         char* help_argv[] = {argv[0], argv[2], help_flag, nullptr};
         return c.run(3, help_argv, 2);
       }
-    std::fprintf(stderr, "lightplan: error: help: unknown command '%s' (see 'lightplan --help')\n", argv[2]);
+    std::fprintf(stderr, "lightplan: error: help: unknown command '%s' (see 'lightplan --help')\n",
+                 lp::printable(argv[2]).c_str());
     return 2;
   }
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
@@ -67,10 +68,10 @@ int main(int argc, char** argv) {
     }
     throw lp::InputError(std::string("unknown command '") + argv[1] + "' (see 'lightplan --help')");
   } catch (const lp::InputError& e) {
-    std::fprintf(stderr, "lightplan: error: %s\n", e.what());
+    std::fprintf(stderr, "lightplan: error: %s\n", lp::printable(e.what()).c_str());
     return 2;
   } catch (const lp::OutputError& e) {
-    std::fprintf(stderr, "lightplan: error: %s\n", e.what());
+    std::fprintf(stderr, "lightplan: error: %s\n", lp::printable(e.what()).c_str());
     return failed_exit();
   } catch (const std::bad_alloc&) {
     // Unwinding freed what the failed allocation's owners held, so this line can be written.
@@ -80,10 +81,11 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {
     // The library's own words ("filesystem error: cannot create directories: Permission denied
     // [out]") for a file operation nothing above caught: a path and the system's reason.
-    std::fprintf(stderr, "lightplan: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
+    std::fprintf(stderr, "lightplan: error: %s: %s\n", lp::printable(e.path1().string()).c_str(),
+                 e.code().message().c_str());
     return failed_exit();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "lightplan: internal error: %s\n", e.what());
+    std::fprintf(stderr, "lightplan: internal error: %s\n", lp::printable(e.what()).c_str());
     return failed_exit();
   }
 }

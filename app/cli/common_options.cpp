@@ -53,7 +53,7 @@ ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string
       } catch (const InputError& e) {
         throw InputError(source + ": " + pointer_join("/shapes", k) + ": " + e.what());
       }
-      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", w.c_str());
+      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", printable(w).c_str());
       it = seen.emplace(specs[k], one.front()).first;
     }
     set.push_back(it->second);

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "framework/core/error.h"
+
 namespace lp::cli {
 
 std::string names_of(const std::vector<std::string>& names) {
@@ -16,8 +18,10 @@ void warn_unfinished(const std::filesystem::path& run, const std::vector<RunLaye
   std::vector<std::string> done;
   for (const auto& l : finished) done.push_back(l.name);
   const std::string what = done.size() > 1 ? "the finished layers (" + names_of(done) + ")" : done.front() + " only";
-  std::fprintf(stderr, "lightplan: warning: %s: layer%s %s not finished (the run stopped first); %s %s\n", run.c_str(),
-               unfinished.size() > 1 ? "s" : "", names_of(unfinished).c_str(), verb, what.c_str());
+  std::fprintf(stderr, "%s\n",
+               printable("lightplan: warning: " + run.string() + ": layer" + (unfinished.size() > 1 ? "s " : " ") +
+                         names_of(unfinished) + " not finished (the run stopped first); " + verb + " " + what)
+                   .c_str());
 }
 
 }  // namespace lp::cli

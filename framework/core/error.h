@@ -28,6 +28,12 @@ class OutputError : public std::runtime_error {
 // strerror(errno) for `reason`, or "the write failed" where a stream left errno at 0.
 std::string errno_reason();
 
+// `text` with control characters (C0, DEL, and C1 as UTF-8) written as \xNN: a message quotes file
+// names, run-file attributes and command names as they come, and raw ESC or BEL bytes would
+// reach the terminal (set its title, clear the screen) or split the one line. Every message is
+// printed through this.
+std::string printable(const std::string& text);
+
 // Formats a number the way error messages quote values: shortest round-trip form.
 std::string quote_number(double v);
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "framework/core/error.h"
 #include "framework/image/image_io.h"
 #include "framework/render/frame_renderer.h"
 
@@ -57,7 +58,7 @@ void PreviewObserver::write(const Pattern& pattern) {
     renderer.render(pattern, shapes_, style, image);
     write_image(path_, image);
   } catch (const std::exception& e) {
-    if (!warned_) std::fprintf(stderr, "lightplan: warning: preview %s: %s\n", path_.c_str(), e.what());
+    if (!warned_) std::fprintf(stderr, "lightplan: warning: preview %s\n", printable(path_.string() + ": " + e.what()).c_str());
     warned_ = true;
   }
 }
