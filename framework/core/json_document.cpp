@@ -67,7 +67,15 @@ class CheckedBuilder {
   bool number_integer(number_integer_t v) { return put(v, 0); }
   bool number_unsigned(number_unsigned_t v) { return put(v, 0); }
   bool number_float(number_float_t v, const string_t&) { return put(v, 0); }
-  bool string(string_t& v) { return put(std::move(v), kStringObject + heap_string(v.size())); }
+  bool string(string_t& v) {
+    // A NUL would cut a path where the OS reads it (plan.png\u0000x opened plan.png) and a
+    // message where it is printed; no field takes one.
+    if (v.find('\0') != string_t::npos) {
+      const std::string at = pointer_of_value();
+      fail_input(source_, (at.empty() ? std::string("the document") : at) + ": " + kNulRefused);
+    }
+    return put(std::move(v), kStringObject + heap_string(v.size()));
+  }
   bool binary(binary_t&) { return false; }  // JSON text has none
 
   bool start_object(std::size_t) { return open(Json::value_t::object); }
@@ -76,6 +84,10 @@ class CheckedBuilder {
   bool end_array() { return close(); }
 
   bool key(string_t& k) {
+    if (k.find('\0') != string_t::npos) {
+      const std::string at = pointer_of_top();
+      fail_input(source_, (at.empty() ? std::string() : at + ": ") + "a key with a NUL character (\\u0000); no field takes one");
+    }
     Json& object = *stack_.back();
     if (object.contains(k))
       fail_input(source_, pointer_join(pointer_of_top(), k) + ": duplicate key (a key may appear once in an object)");
@@ -98,6 +110,16 @@ class CheckedBuilder {
   const std::string& error() const { return error_; }
 
  private:
+  static constexpr const char* kNulRefused = "a string with a NUL character (\\u0000); no field takes one";
+
+  // The pointer of the value about to be put: the next element of the array on top, or the
+  // member whose key came last.
+  std::string pointer_of_value() const {
+    if (stack_.empty()) return "";
+    const Json& top = *stack_.back();
+    return top.is_array() ? pointer_join(pointer_of_top(), top.size()) : pointer_join(pointer_of_top(), keys_.back());
+  }
+
   // The pointer of the value on top of the stack.
   std::string pointer_of_top() const {
     std::string p;
