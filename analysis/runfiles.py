@@ -59,12 +59,49 @@ def need_attr(g, name):
     return g.attrs[name]
 
 
+# An SWMR reader retries a metadata read whose checksum fails 100 times, with a sleep that doubles
+# each time: one flipped byte held the open for minutes. A few tries still cover a torn read of a
+# live file (the C++ readers use 4 too: framework/track/hdf5_read.cpp).
+READ_ATTEMPTS = 4
+
+
+def _hdf5_library():
+    """The libhdf5 h5py is running on (the one mapped into this process), through ctypes: h5py
+    has no binding of H5Pset_metadata_read_attempts."""
+    import ctypes
+    try:
+        with open("/proc/self/maps") as maps:
+            names = {line.split()[-1] for line in maps if "/libhdf5" in line and "_hl" not in line}
+    except OSError:
+        return None
+    for name in sorted(names):
+        try:
+            lib = ctypes.CDLL(name)
+            lib.H5Pset_metadata_read_attempts.argtypes = [ctypes.c_int64, ctypes.c_uint]
+            return lib
+        except (OSError, AttributeError):
+            continue
+    return None
+
+
+def _open_swmr(path):
+    """An SWMR reader with the retries cut to READ_ATTEMPTS; None where they cannot be cut."""
+    fapl = h5py.h5p.create(h5py.h5p.FILE_ACCESS)
+    fapl.set_libver_bounds(h5py.h5f.LIBVER_LATEST, h5py.h5f.LIBVER_LATEST)
+    lib = _hdf5_library()
+    if lib is None or lib.H5Pset_metadata_read_attempts(fapl.id, READ_ATTEMPTS) < 0:
+        return None
+    fid = h5py.h5f.open(os.fsencode(path), h5py.h5f.ACC_RDONLY | h5py.h5f.ACC_SWMR_READ, fapl=fapl)
+    return h5py.File(fid)
+
+
 def _open(path):
     if not os.path.isfile(path):
         raise BadInput(f"{path}: no such file")
     try:
         # SWMR: a run still being written (or killed) opens as it is on disk.
-        return h5py.File(path, "r", libver="latest", swmr=True)
+        f = _open_swmr(path)
+        return f if f is not None else h5py.File(path, "r", libver="latest", swmr=True)
     except OSError:
         try:
             return h5py.File(path, "r")

@@ -165,3 +165,23 @@ def test_a_bad_lower_bound_column_is_refused_naming_the_run(tmp_path):
     with pytest.raises(runfiles.BadInput, match=r"index\.h5: /summary/z_lower_bound of run-0003-abcdef03 = 0\.75: "
                                                 r"must be a number in \[0, 0\.5\]"):
         runfiles.open_index(str(tmp_path / "index.h5"))
+
+
+def test_a_flipped_byte_is_refused_at_once(tmp_path):
+    # Issue 29, item 3: byte 47 (the superblock's checksum) flipped held h5py's SWMR open in
+    # HDF5's metadata retries for minutes; the scripts refuse the file on one line, exit 2.
+    from lightplan_support import STROKES, cli
+    run = tmp_path / "run.h5"
+    cli("optimize", "--guide", STROKES, "--size", "64x48", "--threads", "1", "--quiet", "--max-iterations", "100",
+        "-o", run)
+    data = bytearray(run.read_bytes())
+    data[47] ^= 0xFF
+    bad = tmp_path / "bad.h5"
+    bad.write_bytes(bytes(data))
+    t0 = time.time()
+    r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "analysis", "convergence.py"), str(bad), "-o",
+                        str(tmp_path / "c.png")], capture_output=True, text=True, timeout=60)
+    took = time.time() - t0
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert len(r.stderr.strip().splitlines()) == 1 and str(bad) in r.stderr, r.stderr
+    assert took < 10, f"refused after {took:.1f} s"  # the interpreter and matplotlib start included
