@@ -59,15 +59,13 @@ def need_attr(g, name):
     return g.attrs[name]
 
 
-# An SWMR reader retries a metadata read whose checksum fails 100 times, with a sleep that doubles
-# each time: one flipped byte held the open for minutes. A few tries still cover a torn read of a
-# live file (the C++ readers use 4 too: framework/track/hdf5_read.cpp).
+# SWMR readers retry a failed metadata checksum 100 times with a doubling sleep: one flipped byte
+# held the open for minutes. 4 tries cover a live file's torn read (as framework/track/hdf5_read.cpp).
 READ_ATTEMPTS = 4
 
 
 def _hdf5_library():
-    """The libhdf5 h5py is running on (the one mapped into this process), through ctypes: h5py
-    has no binding of H5Pset_metadata_read_attempts."""
+    """The libhdf5 mapped into this process (h5py's), for H5Pset_metadata_read_attempts."""
     import ctypes
     try:
         with open("/proc/self/maps") as maps:
@@ -80,7 +78,7 @@ def _hdf5_library():
             lib.H5Pset_metadata_read_attempts.argtypes = [ctypes.c_int64, ctypes.c_uint]
             return lib
         except (OSError, AttributeError):
-            continue
+            pass
     return None
 
 
