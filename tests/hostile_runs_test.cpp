@@ -92,7 +92,7 @@ TEST(HostileRunFile, AFileSizeLimitIsAnOutputErrorNotASignal) {
   // left it marked running with no rows. The same limit as above, the signal left as it comes.
   test::TempDir dir;
   write_image(dir / "guide.png", Image(96, 96, 1, 0.5f));
-  test::write_text(dir / "c.json", R"({"track": {"preview": false, "pattern_every": 1, "reference_images": 512}})");
+  test::write_text(dir / "c.json", R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512}})");
   const fs::path run = dir / "run.h5";
   const test::CliResult r = test::run_program(
       "/bin/sh", {"-c", "ulimit -f 8192 && trap - XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "optimize",

@@ -227,6 +227,7 @@ TEST(Studio, StopClosesTheRunFileAsCtrlCDoes) {
   Fixture f;
   Json config = kRunConfig;
   config["stop"] = {{"max_seconds", 0}, {"max_iterations", 0}};
+  config["objective"] = {{"type", "mean_abs"}};  // its z_LB is known: the list shows z / z_LB
   const ApiResponse started = f.post("/api/optimize", Json{{"config", config}, {"output", "runs/stopped.h5"}}.dump());
   ASSERT_EQ(started.status, 201) << started.body;
   const std::string id = body_of(started)["id"];
@@ -244,6 +245,7 @@ TEST(Studio, StopClosesTheRunFileAsCtrlCDoes) {
   ASSERT_EQ(runs["runs"].size(), 1u) << runs.dump();
   EXPECT_EQ(runs["runs"][0]["status"], "stopped");
   EXPECT_GT(runs["runs"][0]["z_ratio"].get<double>(), 1.0);
+  EXPECT_EQ(done["z_lb"][0].get<double>(), runs["runs"][0]["z_lb"].get<double>());  // the objective's own bound, live and recorded
   const Json curve = body_of(f.get("/api/runs/curve", {{"path", "runs/stopped.h5"}}));
   EXPECT_EQ(curve["rows"].get<long long>(), info.iterations);
   EXPECT_EQ(f.get("/api/runs/pattern.png", {{"path", "runs/stopped.h5"}}).status, 200);

@@ -122,7 +122,7 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   auto job = add_job("optimize", output);
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
-  for (const auto& l : prepared->layers) job->z_lb.push_back(binary_lower_bound(l.guide));
+  for (const auto& l : prepared->layers) job->z_lb.push_back(l.objective->lower_bound());  // NaN: none known
   const Workspace* ws = &workspace_;
   job->thread = std::thread([job, prepared, ws] {
     try {

@@ -78,11 +78,11 @@ Handle open_run_file(const std::string& rel, const fs::path& path) { return h5::
 }  // namespace
 
 double Studio::run_z_lb(const fs::path& path, hid_t group) const {
-  // z_LB of the guide the run was optimized against, at its size, as the config reads it; the
-  // run's own z_lower_bound attribute where it has one (docs/run-file-format.md).
+  // The run's own z_lower_bound attribute (docs/run-file-format.md): NaN where its objective
+  // knows no bound (density on a grey guide). A run file written before the attribute existed
+  // (mean_abs, the only objective then) gets the guide's binary z_LB at its size.
   try {
-    const double recorded = h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
-    if (std::isfinite(recorded)) return recorded;
+    if (H5Aexists(group, "z_lower_bound") > 0) return h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
     // The guide's own path (absolute, as the run recorded it) read with its config's options.
     const Json doc = parse_json_text(attribute_or(group, "config", "{}"), path.string() + ": /config");
     fs::path guide = attribute_or(group, "guide_path");
