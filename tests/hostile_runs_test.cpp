@@ -115,7 +115,10 @@ TEST(HostileSweep, NamesThatLeaveTheSweepFolderAreRefused) {
                                            nlohmann::json(name).dump() + "}");
     const test::Snapshot before = test::snapshot(dir.path());
     const test::CliResult r = test::run_cli({"sweep", (dir / "exp.json").string(), "--list"}, dir / "a" / "b" / "c");
-    test::expect_error(r, 2, (dir / "exp.json").string() + ": /name = ", "must be a plain folder name");
+    if (name.find('\0') != std::string::npos)  // no JSON string may hold a NUL (issue 29, item 18)
+      test::expect_error(r, 2, (dir / "exp.json").string() + ": /name: ", "a string with a NUL character");
+    else
+      test::expect_error(r, 2, (dir / "exp.json").string() + ": /name = ", "must be a plain folder name");
     EXPECT_THAT(test::changes(before, test::snapshot(dir.path())), ::testing::IsEmpty());
   }
   // The default name is the file's stem, held to the same rule: "...json" has the stem "..".

@@ -9,6 +9,8 @@
 #include "app/studio/studio.h"
 #include "framework/image/image.h"
 #include "framework/image/image_io.h"
+#include "framework/core/error.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "tests/support/hostile.h"
 
@@ -111,6 +113,32 @@ TEST(RunFileLinks, TheStudioRefusesTheRunNamingTheLink) {
       if (path == "/api/runs/detail") EXPECT_NE(r.body.find("\"unreadable\""), std::string::npos) << r.body;
       EXPECT_NE(r.body.find(l.why), std::string::npos) << r.body;
     }
+  }
+}
+
+// A sweep index links its runs by design, relatively, below its folder: those links pass, and a
+// link that leaves the folder (absolute, or through "..") is refused like a run file's.
+TEST(RunFileLinks, AnIndexMayLinkOnlyBelowItsFolder) {
+  test::TempDir dir;
+  for (const auto& [target, allowed] : std::vector<std::pair<std::string, bool>>{
+           {"runs/run-0.h5", true}, {"run-1.h5", true}, {"../outside.h5", false}, {"/tmp/outside.h5", false}}) {
+    SCOPED_TRACE(target);
+    const fs::path index = dir / "index.h5";
+    {
+      Handle f(H5Fcreate(index.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+      ASSERT_GE(H5Lcreate_external(target.c_str(), "/", f, "/linked", H5P_DEFAULT, H5P_DEFAULT), 0);
+    }
+    if (allowed) {
+      EXPECT_NO_THROW(h5::open_reader(index, "", h5::ExternalLinks::BelowItsFolder));
+    } else {
+      try {
+        h5::open_reader(index, "", h5::ExternalLinks::BelowItsFolder);
+        ADD_FAILURE() << "accepted";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/linked is an external link to " + target), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_THROW(h5::open_reader(index), InputError);  // a run file holds none at all
   }
 }
 

@@ -140,7 +140,7 @@ std::vector<IndexRow> rebuild_index(const fs::path& dir, const Experiment& e, co
 void check_index(const fs::path& index) {
   std::error_code ec;
   if (!fs::is_regular_file(index, ec)) fail_input(index.string(), "no such index (run the sweep first)");
-  Handle file = h5::open_reader(index);
+  Handle file = h5::open_reader(index, "", h5::ExternalLinks::BelowItsFolder);  // its runs, by design
   std::string schema;
   try {
     schema = h5::get_string_attribute(file, "schema");

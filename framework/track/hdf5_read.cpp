@@ -18,7 +18,30 @@ constexpr std::size_t kMaxLinks = 100000;
 struct Walk {
   std::string problem;  // the first link or dataset that reaches outside the file
   std::size_t links = 0;
+  ExternalLinks external = ExternalLinks::Refuse;
 };
+
+// The file an external link names, or "" if it cannot be read.
+std::string external_file(hid_t group, const char* name, const H5L_info_t* info) {
+  std::string buf(info->u.val_size, '\0');
+  const char* file = nullptr;
+  const char* object = nullptr;
+  unsigned flags = 0;
+  if (buf.empty() || H5Lget_val(group, name, buf.data(), buf.size(), H5P_DEFAULT) < 0 ||
+      H5Lunpack_elink_val(buf.data(), buf.size(), &flags, &file, &object) < 0 || !file)
+    return "";
+  return file;
+}
+
+// A relative path without "..": a file in the linking file's folder or below it.
+bool below_folder(const std::string& file) {
+  if (file.empty()) return false;
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || p.has_root_name()) return false;
+  for (const auto& part : p)
+    if (part == "..") return false;
+  return true;
+}
 
 // Why a dataset reads from other files (a virtual dataset's sources, external raw storage), or "".
 std::string dataset_problem(hid_t dataset) {
@@ -48,6 +71,8 @@ herr_t visit_link(hid_t group, const char* name, const H5L_info_t* info, void* d
     return 1;
   }
   if (info->type == H5L_TYPE_EXTERNAL) {
+    // Not followed here: H5Lvisit does not cross into other files; the target is opened on use.
+    if (walk.external == ExternalLinks::BelowItsFolder && below_folder(external_file(group, name, info))) return 0;
     walk.problem = where + " is an external link" + external_target(group, name, info) +
                    "; a run file is read only from itself";
     return 1;
@@ -84,12 +109,13 @@ hid_t open_file(const std::filesystem::path& path) {
 
 }  // namespace
 
-Handle open_reader(const std::filesystem::path& path, const std::string& where) {
+Handle open_reader(const std::filesystem::path& path, const std::string& where, ExternalLinks links) {
   silence_errors();
   const std::string name = where.empty() ? path.string() : where;
   Handle file(open_file(path), H5Fclose);
   if (file < 0) fail_input(name, "cannot be opened as HDF5 (not an HDF5 file, or damaged)");
   Walk walk;
+  walk.external = links;
   if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &walk) < 0 && walk.problem.empty())
     walk.problem = "cannot be read (its groups are damaged)";
   if (!walk.problem.empty()) fail_input(name, walk.problem);

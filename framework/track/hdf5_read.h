@@ -16,8 +16,13 @@
 
 namespace lp::h5 {
 
+// Which external links a file may hold: none (run and animation files), or links to files in
+// its own folder or below it, named relatively without "..": a sweep index links its runs so.
+enum class ExternalLinks { Refuse, BelowItsFolder };
+
 // Throws InputError "<where>: <why>" (where: the name the user knows the file by; default: path).
-Handle open_reader(const std::filesystem::path& path, const std::string& where = "");
+Handle open_reader(const std::filesystem::path& path, const std::string& where = "",
+                   ExternalLinks links = ExternalLinks::Refuse);
 
 // An attribute's number, or `fallback` when the object has no such attribute.
 template <class T>
