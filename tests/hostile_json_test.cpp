@@ -8,6 +8,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -103,7 +104,13 @@ TEST(JsonDocument, AFileOverTheCapIsRefusedFromItsSizeAndAPipeWhileItIsRead) {
   EXPECT_EQ(test::message_of<InputError>([&] { (void)parse_json_file(dir / "big.json", small); }),
             (dir / "big.json").string() + ": is 5000 bytes, more than the limit of 1000 bytes for one JSON document "
                                           "(LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
-  ASSERT_EQ(::mkfifo((dir / "pipe.json").c_str(), 0600), 0);
+  // A named FIFO is refused before anything opens it (issue 29, item 6); a stream (a shell's
+  // <(...), an anonymous pipe) is read, and stops at the cap.
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0600), 0);
+  EXPECT_THAT(test::message_of<InputError>([&] { (void)parse_json_file(dir / "fifo.json", small); }),
+              HasSubstr("fifo.json: is a FIFO (named pipe)"));
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
   std::thread writer([&] {
     // The reader stops reading once past the cap: this thread's writes then fail (EPIPE)
     // instead of raising SIGPIPE, which would end the whole test program.
@@ -111,11 +118,15 @@ TEST(JsonDocument, AFileOverTheCapIsRefusedFromItsSizeAndAPipeWhileItIsRead) {
     sigemptyset(&pipe_signal);
     sigaddset(&pipe_signal, SIGPIPE);
     pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
-    std::ofstream f(dir / "pipe.json");
-    for (int i = 0; i < 100 && f; ++i) f << std::string(100, ' ');  // 10,000 bytes, more than the cap
+    const std::string chunk(100, ' ');
+    for (int i = 0; i < 100; ++i)  // 10,000 bytes, more than the cap
+      if (::write(fds[1], chunk.data(), chunk.size()) < 0) break;
+    ::close(fds[1]);
   });
-  EXPECT_THAT(test::message_of<InputError>([&] { (void)parse_json_file(dir / "pipe.json", small); }),
-              HasSubstr("pipe.json: is more than the limit of 1000 bytes for one JSON document"));
+  const fs::path stream = "/dev/fd/" + std::to_string(fds[0]);
+  EXPECT_THAT(test::message_of<InputError>([&] { (void)parse_json_file(stream, small); }),
+              HasSubstr("is more than the limit of 1000 bytes for one JSON document"));
+  ::close(fds[0]);
   writer.join();
 }
 

@@ -145,7 +145,10 @@ def main():
         Select(d.find_element(By.ID, "anim-run")).select_by_value("runs/studio.h5")
         set_value(d.find_element(By.ID, "anim-frames"), "24")
         d.find_element(By.ID, "preview-start").click()
-        wait_until(lambda: text("frame-info").startswith("24 frames"), 60, "the preview rendered")
+        try:  # 24 frames take ~3 s idle; a loaded CI machine has taken over 60
+            wait_until(lambda: text("frame-info").startswith("24 frames"), 150, "the preview rendered")
+        except AssertionError as e:
+            raise AssertionError(f"{e}; the page shows {text('frame-info')!r}, error {text('anim-error')!r}") from None
         d.find_element(By.ID, "play").click()
         seen = set()
         end = time.time() + 3
