@@ -30,7 +30,7 @@ std::string line_column(const std::string& text, std::size_t byte) {
 
 // nlohmann quotes the bytes it stopped at ("last read: '<byte>'"): a binary file's first byte
 // must not reach the terminal as it is.
-std::string printable(const std::string& s) {
+std::string printable_bytes(const std::string& s) {  // not error.h's printable: every non-ASCII byte too
   std::string out;
   for (unsigned char ch : s) {
     if (ch >= 0x20 && ch < 0x7f) {
@@ -207,7 +207,7 @@ Parsed parse_checked(const std::string& text, const std::string& source, const J
   CheckedBuilder builder(out.value, source, limits);
   Json::sax_parse(text, &builder, Json::input_format_t::json, /*strict=*/true);
   if (!builder.failed()) return out;
-  std::string msg = printable(builder.error());
+  std::string msg = printable_bytes(builder.error());
   if (builder.error_id() == 406) {
     // A number too large for a double ("1e400"): out_of_range.406, "number overflow parsing '1e400'".
     if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
