@@ -38,6 +38,17 @@ int failed_exit() {
 
 }  // namespace
 
+// Leaks that are not ours, for the sanitizer tree's LeakSanitizer; harmless otherwise. HDF5 1.10
+// leaks an internal block when a damaged file's link walk fails partway (H5Lvisit on a flipped
+// byte, tests/run_file_readers_test.cpp); its frames are all inside the library, which LSan's
+// fast unwinder cannot leave, so the library is named. (OpenImageIO's PNG message leak as in
+// tests/support/sanitizer_suppressions.cpp.)
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
+  return "leak:libhdf5_serial.so\nleak:OpenImageIO_v2_4::ImageInput::geterror\n";
+}
+// A suppressed leak is not ours to report: no "Suppressions used" table after the one-line error.
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_options() { return "print_suppressions=0"; }
+
 int main(int argc, char** argv) {
   if (argc >= 3 && !std::strcmp(argv[1], "help")) {  // "lightplan help CMD" is "lightplan CMD --help"
     for (const auto& c : lp::cli::commands())

@@ -89,10 +89,12 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
 
 TEST(HostileRunFile, AFileSizeLimitIsAnOutputErrorNotASignal) {
   // Issue #29, item 5: under `ulimit -f` alone SIGXFSZ killed the run (rc 153, no message) and
-  // left it marked running with no rows. The same limit as above, the signal left as it comes.
+  // left it marked running with no rows. The same limit as above, the signal left as it comes;
+  // no convergence rule, or a uniform grey converges before the file is full (seen under ASan).
   test::TempDir dir;
   write_image(dir / "guide.png", Image(96, 96, 1, 0.5f));
-  test::write_text(dir / "c.json", R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512}})");
+  test::write_text(dir / "c.json", R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
+                                        "stop": {"converge": false}})");
   const fs::path run = dir / "run.h5";
   const test::CliResult r = test::run_program(
       "/bin/sh", {"-c", "ulimit -f 8192 && trap - XFSZ && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "optimize",
