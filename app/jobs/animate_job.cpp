@@ -8,6 +8,7 @@
 #include "app/cli/common_options.h"
 #include "app/cli/layer_names.h"
 #include "framework/animate/animation_file.h"
+#include "framework/animate/in_motion_objective.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
@@ -159,7 +160,8 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
                                input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
                                "/objective")
               : read_objective(Json::object(), input.string(), "/objective");
-      p.fidelity[k] = make_objective(objective, load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
+      // Each frame is scored by one frame's objective: a run optimized in motion, by its base.
+      p.fidelity[k] = make_objective(frame_objective(objective), load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
     }
     AnimationLayer layer;
     layer.pattern = &pattern;

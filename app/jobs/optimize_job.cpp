@@ -171,13 +171,16 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
     l.guide = g ? guide_from_pixels(g->data.data(), g->width, g->height, 1, -1, width, height, l.cfg.guide, "guide array")
                 : load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
     l.shapes = cli::load_shapes_of(l.cfg.shapes, l.cfg.source);
-    l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
-    check_objective(*l.strategy, *l.objective, l.cfg.source);
     // The motion's groups come from the guide's light before any instance exists, with the
     // config's animation block (groups, fuzzifier, seed), so the pattern moves by identity
     // (docs/animation.md, "Which motion a file gets"); a bad block fails here, before any output.
+    // The objective of the moving pattern (in_motion) reads the same block.
     const Json& d = l.cfg.document;
     const AnimationOptions motion = parse_animation_options(d.contains("animation") ? &d["animation"] : nullptr, l.cfg.source, l.cfg.seed);
+    l.cfg.objective.animation = d.contains("animation") ? d["animation"] : Json();
+    l.cfg.objective.seed = l.cfg.seed;
+    l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);
+    check_objective(*l.strategy, *l.objective, l.cfg.source);
     l.pattern.has_ids = true;
     l.pattern.groups = guide_groups(l.guide, motion);
   }

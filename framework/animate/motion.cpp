@@ -8,40 +8,33 @@
 
 #include "framework/animate/excitation.h"
 #include "framework/animate/fuzzy_cmeans.h"
+#include "framework/animate/motion_detail.h"
 #include "framework/animate/periodic.h"
 #include "framework/core/rng.h"
 
 namespace lp {
 
-namespace {
-
-enum : std::uint64_t { kGroupKind = 0, kInstanceKind = 1, kInstanceShift = 2, kGroupShift = 3 };
-
-// Excitation tables of one kind stay under this: a long loop (its excitations are as long as
-// the sequence) shares fewer signals instead of growing without bound.
-constexpr std::size_t kSignalBytes = std::size_t{256} << 20;
-
-double omega2(double hz) {
-  const double w = 2.0 * std::numbers::pi * hz;
-  return w * w;
-}
-
-void clamp_length(double& x, double& y, double limit) {
-  const double len = std::hypot(x, y);
-  if (len > limit) {
-    const double s = len > 0.0 ? limit / len : 0.0;
-    x *= s;
-    y *= s;
-  }
-}
-
-}  // namespace
+using namespace motion_detail;
 
 Motion::Motion(const Pattern& base, const AnimationOptions& o, long long frames) : base_(base), o_(o) {
   if (o.loop && (frames < 1 || frames > kMaxLoopFrames))
     throw std::invalid_argument("Motion: a looping motion needs the sequence's length, 1 to " + std::to_string(kMaxLoopFrames));
   n_ = o.loop ? frames : o.samples;
   const std::size_t count = base.instances.size();
+  if (o.loop && has_identity_motion(base)) {
+    // Only the pool entries some instance uses are tabulated.
+    const std::vector<std::uint32_t> entries = IdentityMotion::entries_in_use(base, o, n_);
+    tables_ = std::make_unique<IdentityMotion>(base.groups, o, n_, &entries);
+    keys_.resize(count);
+    group_of_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      keys_[i] = tables_->key(base.instances[i]);
+      group_of_[i] = keys_[i].group;
+    }
+    group_offset_.assign(static_cast<std::size_t>(tables_->groups()), {0.0, 0.0});
+    instance_offset_.assign(count, {});
+    return;
+  }
   const double wind = o.wind_angle * std::numbers::pi / 180.0;
   cos_wind_ = std::cos(wind);
   sin_wind_ = std::sin(wind);
@@ -111,7 +104,7 @@ int Motion::assign_groups(const Pattern& base) {
 void Motion::make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta,
                           const std::vector<std::uint64_t>* keys) {
   const auto n = static_cast<std::size_t>(n_);
-  const std::size_t affordable = std::max<std::size_t>(1, kSignalBytes / (sizeof(float) * kind.axes * n));
+  const std::size_t affordable = affordable_pool(kind.axes, n_);
   const std::size_t pool = keys ? std::min(pool_limit, affordable) : std::min({owners, pool_limit, affordable});
   const std::uint64_t shift_id = kind_id == kInstanceKind ? kInstanceShift : kGroupShift;
   std::vector<Signal> wanted(owners);  // index: the pool entry
@@ -225,7 +218,19 @@ void Motion::step_oscillators() {
       for (int a = 0; a < kind->axes; ++a) kind->osc[i * kind->axes + a].step(kind->force(a, kind->source[i], t, n_));
 }
 
+void Motion::next_from_tables(Pattern& out) {
+  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes) out = base_;
+  const long long t = frame_ % n_;
+  for (std::size_t g = 0; g < group_offset_.size(); ++g) group_offset_[g] = tables_->group_offset(static_cast<int>(g), t);
+  for (std::size_t i = 0; i < base_.instances.size(); ++i) {
+    instance_offset_[i] = tables_->instance_offset(keys_[i], t);
+    tables_->pose(base_.instances[i], keys_[i], t, out.instances[i]);
+  }
+  ++frame_;
+}
+
 void Motion::next(Pattern& out) {
+  if (tables_) return next_from_tables(out);
   compute_offsets();
   if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes) out = base_;
   for (std::size_t i = 0; i < base_.instances.size(); ++i) {

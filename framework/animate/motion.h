@@ -19,21 +19,20 @@
 // group draw are keyed by its id, its group drawn from its membership of the stored centres at its
 // own centre, and the signal pool's size does not depend on the instance count, so adding or
 // deleting one instance leaves every other instance's pose bit-identical. Any other pattern moves
-// as version 1 did: keyed by index, groups by fuzzy C-means of all the centres.
+// as version 1 did: keyed by index, groups by fuzzy C-means of all the centres. A looping identity
+// motion plays IdentityMotion's tables (identity_motion.h), which pose any instance at any frame
+// alone: what the in_motion objective scores is what this plays, bit for bit.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "framework/animate/animation_options.h"
+#include "framework/animate/identity_motion.h"
 #include "framework/animate/oscillator.h"
 #include "framework/pattern/pattern.h"
 
 namespace lp {
-
-struct InstanceOffset {
-  double dx = 0.0, dy = 0.0;           // pixels, after clamping
-  std::array<double, 3> rotation{};    // degrees, after clamping
-};
 
 class Motion {
  public:
@@ -52,9 +51,12 @@ class Motion {
   // The offsets of the pose next() last wrote.
   const std::array<double, 2>& group_offset(int g) const { return group_offset_[g]; }
   const InstanceOffset& instance_offset(std::size_t i) const { return instance_offset_[i]; }
-  // Floats in the excitation tables (tests of the pool's memory).
-  std::size_t signal_floats() const { return group_.signal.size() + instance_.signal.size(); }
-  // Every oscillator's (displacement, velocity) now, groups' first (tests of the period).
+  // Values in the excitation or offset tables (tests of the pool's memory).
+  std::size_t signal_floats() const {
+    return tables_ ? tables_->table_values() : group_.signal.size() + instance_.signal.size();
+  }
+  // Every oscillator's (displacement, velocity) now, groups' first (tests of the period); empty
+  // for a motion played from tables.
   std::vector<std::array<double, 2>> oscillator_states() const;
 
  private:
@@ -81,8 +83,12 @@ class Motion {
   void compute_offsets();
   void step_oscillators();
 
+  void next_from_tables(Pattern& out);
+
   Pattern base_;
   AnimationOptions o_;
+  std::unique_ptr<IdentityMotion> tables_;  // a looping identity motion
+  std::vector<MotionKey> keys_;              // per instance, with tables_
   long long n_ = 0;
   double cos_wind_ = 1.0, sin_wind_ = 0.0;
   std::vector<int> group_of_;

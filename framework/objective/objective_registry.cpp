@@ -1,5 +1,6 @@
 #include "framework/objective/objective_registry.h"
 
+#include "framework/animate/in_motion_objective.h"
 #include "framework/core/error.h"
 #include "framework/core/option_collector.h"
 #include "framework/core/option_reader.h"
@@ -20,7 +21,8 @@ struct Entry {
 };
 
 // An objective O has `struct Options` with describe(), and a constructor (guide, shapes,
-// options) or a static make(guide, shapes, options) that may choose another implementation.
+// options) or a static make(guide, shapes, options[, config]) that may choose another
+// implementation (or read the config's other sections).
 // Options that depend on the render say so in an optional `check_render(width, height, source,
 // pointer)`.
 template <class O>
@@ -34,7 +36,8 @@ Entry entry(const char* name, const char* title, const char* help) {
             const Options o = read_options<Options>(c.block, c.source, c.pointer, {"type"});
             if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
               o.check_render(guide.width, guide.height, c.source, c.pointer);
-            if constexpr (requires { O::make(guide, std::move(shapes), o); }) return O::make(guide, std::move(shapes), o);
+            if constexpr (requires { O::make(guide, std::move(shapes), o, c); }) return O::make(guide, std::move(shapes), o, c);
+            else if constexpr (requires { O::make(guide, std::move(shapes), o); }) return O::make(guide, std::move(shapes), o);
             else return std::make_unique<O>(guide, std::move(shapes), o);
           },
           [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
@@ -48,6 +51,9 @@ const std::vector<Entry>& entries() {
       entry<DensityObjective>("density", "Blurred density",
                               "Mean absolute difference between the guide and the render, both blurred by a Gaussian: a "
                               "grey is best matched by a density of shapes (docs/objectives.md)."),
+      entry<InMotionObjective>("in_motion", "The pattern in motion",
+                               "A base objective averaged over frames of the looping motion `lightplan animate` plays (the "
+                               "config's \"animation\" block): optimizes the animation the audience sees (docs/animation.md)."),
   };
   return list;
 }

@@ -5,6 +5,7 @@
 // reader, `lightplan options objective/NAME`, docs/options.md and the studio's controls all come
 // from it. An unknown type or option, or a bad value, is an InputError naming the JSON pointer.
 // Adding an objective: CONTRIBUTING.md.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct ObjectiveConfig {
   Json block = Json::object();  // as given (recorded in the run file with the config)
   std::string source{};         // where the block was read, for messages at make_objective
   std::string pointer = "/objective";
+  // The config's "animation" block (null: none) and top-level seed, for an objective of the
+  // moving pattern (in_motion); set by the caller that read the whole config.
+  Json animation{};
+  std::uint64_t seed = 1;
 };
 
 // `block` is the value found at `pointer` in `source` (an object).

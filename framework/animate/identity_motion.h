@@ -1,0 +1,70 @@
+#pragma once
+// The looping motion of a pattern that moves by identity (motion.h, "Which motion a file gets")
+// as tables, so that any one instance can be posed at any frame from itself alone: its pose at
+// frame t is a function of its id, its centre and t. That is what an objective of the moving
+// pattern needs (in_motion_objective.h: a one-instance change is posed in each sampled frame
+// without the others) and what Motion plays, so both give the same bits.
+//
+// Each oscillator is linear and time-invariant and runs in its periodic steady state, so its
+// response to a signal shifted by h frames is its response shifted by h: one walk over the period
+// per signal (pool entry and axis) gives every owner of that signal, and the clamped offsets of
+// every frame are stored. The pool entry and shift of an owner are drawn exactly as Motion drew
+// them before the tables, so an id keeps its signals. Memory: table_bytes().
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "framework/animate/animation_options.h"
+#include "framework/pattern/pattern.h"
+
+namespace lp {
+
+struct InstanceOffset {
+  double dx = 0.0, dy = 0.0;         // pixels, after clamping
+  std::array<double, 3> rotation{};  // degrees, after clamping
+};
+
+// Where an instance's motion comes from: its group and its signals' pool entry and time shift.
+struct MotionKey {
+  int group = 0;
+  std::uint32_t entry = 0;
+  std::uint32_t shift = 0;
+};
+
+class IdentityMotion {
+ public:
+  // A looping motion (options.loop) over `period` frames for `groups` (at least one centre).
+  // `entries`: the pool entries to tabulate, ascending (null: every entry, to pose any id).
+  IdentityMotion(const MotionGroups& groups, const AnimationOptions& options, long long period,
+                 const std::vector<std::uint32_t>* entries = nullptr);
+  // The tables' bytes for every entry, before any is made (for the memory budget).
+  static std::uint64_t table_bytes(std::size_t groups, const AnimationOptions& options, long long period);
+
+  // The pool entries the instances of `p` draw their signals from, ascending and distinct.
+  static std::vector<std::uint32_t> entries_in_use(const Pattern& p, const AnimationOptions& options, long long period);
+
+  long long period() const { return n_; }
+  int groups() const { return static_cast<int>(groups_.centres.size()); }
+  // The pool entry an id's signals come from.
+  std::uint32_t entry_of(std::uint64_t id) const;
+  // The instance's group (drawn from its membership of the centres at its own centre), entry and shift.
+  MotionKey key(const Instance& in) const;
+
+  const std::array<double, 2>& group_offset(int group, long long t) const;
+  const InstanceOffset& instance_offset(const MotionKey& key, long long t) const;
+  // `base` moved to its pose at frame t (0 <= t < period); `out` may be `base`'s copy.
+  void pose(const Instance& base, const MotionKey& key, long long t, Instance& out) const;
+  // Values held in the tables (tests of their size).
+  std::size_t table_values() const { return group_table_.size() * 2 + instance_table_.size() * 5; }
+
+ private:
+  MotionGroups groups_;
+  AnimationOptions o_;
+  long long n_ = 0;
+  std::uint32_t group_pool_ = 1, instance_pool_ = 1;
+  std::vector<std::uint32_t> slot_of_entry_;  // instance pool entry -> table slot (UINT32_MAX: not made)
+  std::vector<std::array<double, 2>> group_table_;  // group x period
+  std::vector<InstanceOffset> instance_table_;       // slot x period
+};
+
+}  // namespace lp

@@ -1,0 +1,223 @@
+#include "framework/animate/in_motion_objective.h"
+
+#include <stdexcept>
+
+#include "framework/animate/guide_groups.h"
+#include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
+#include "framework/core/rng.h"
+
+namespace lp {
+
+namespace {
+
+constexpr std::uint64_t kSampleStream = 7;  // Purpose::Animate kind of the stratified draws
+
+struct InMotionScratch final : ObjectiveScratch {
+  std::unique_ptr<ObjectiveScratch> base;
+  Pattern posed;
+  std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
+  ChangeSet change;             // a change posed in one frame
+};
+
+struct InMotionState final : ReferenceState {
+  std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
+  std::vector<Pattern> posed;                           // the reference posed in each
+};
+
+InMotionScratch& own(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
+
+// Ids as Motion keys them: Pattern::has_ids, else the index.
+Instance with_id(const Pattern& p, std::size_t i) {
+  Instance in = p.instances[i];
+  if (!p.has_ids) in.id = i;
+  return in;
+}
+
+void require_ids(const Pattern& p) {
+  if (!p.has_ids) throw std::invalid_argument("in_motion: incremental scoring needs a pattern with instance ids");
+}
+
+}  // namespace
+
+std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling, std::uint64_t seed) {
+  std::vector<long long> t(static_cast<std::size_t>(frames));
+  for (int k = 0; k < frames; ++k) {
+    const long long lo = k * loop / frames, hi = (k + 1) * loop / frames;  // spans of equal length (+-1)
+    if (sampling == InMotionObjective::Sampling::Even) t[k] = lo;
+    else {
+      Stream s(seed, static_cast<std::uint64_t>(k), 0, Purpose::Animate, kSampleStream);
+      t[k] = lo + s.below(static_cast<std::uint32_t>(hi - lo));
+    }
+  }
+  return t;
+}
+
+ObjectiveConfig frame_objective(const ObjectiveConfig& c) {
+  if (c.type != "in_motion") return c;
+  const Json& block = c.block;
+  const Json base = block.contains("base") ? block["base"] : Json::object({{"type", kDefaultObjective}});
+  return read_objective(base, c.source, c.pointer + "/base");
+}
+
+std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet shapes, const Options& o,
+                                                   const ObjectiveConfig& c) {
+  const std::string& source = c.source;
+  if (o.frames > o.loop)
+    fail_input(source, c.pointer + "/frames = " + std::to_string(o.frames) + ": must be at most the loop's " +
+                           std::to_string(o.loop) + " frames (" + c.pointer + "/loop)");
+  const AnimationOptions motion = parse_animation_options(c.animation.is_object() ? &c.animation : nullptr, source, c.seed);
+  if (!motion.loop)
+    fail_input(source, "/animation/loop = false: in_motion scores the looping motion animate plays; remove it or use another objective");
+  // T base states of about what optimize's one costs per pixel, and the motion's tables.
+  const std::uint64_t pixels = static_cast<std::uint64_t>(guide.width) * static_cast<std::uint64_t>(guide.height);
+  const MotionGroups groups = guide_groups(guide, motion);
+  const std::uint64_t bytes = static_cast<std::uint64_t>(o.frames) * pixels * kOptimizeBytesPerPixel +
+                              IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
+  check_memory(bytes, source, c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames) + " frames' states",
+               "to score the pattern in motion");
+  ObjectiveConfig base_config = frame_objective(c);
+  auto base = make_objective(base_config, guide, std::move(shapes));
+  return std::make_unique<InMotionObjective>(std::move(base), groups, motion, o.loop,
+                                             in_motion_times(o.frames, o.loop, o.sampling, motion.seed));
+}
+
+InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
+                                     long long loop, std::vector<long long> times)
+    : base_(std::move(base)), motion_(groups, motion, loop), times_(std::move(times)) {}
+
+std::unique_ptr<ObjectiveScratch> InMotionObjective::make_scratch() const {
+  auto s = std::make_unique<InMotionScratch>();
+  s->base = base_->make_scratch();
+  return s;
+}
+
+void InMotionObjective::pose(const Pattern& p, std::size_t k, Pattern& out) const {
+  out = p;
+  for (std::size_t i = 0; i < p.instances.size(); ++i) {
+    const Instance in = with_id(p, i);
+    motion_.pose(p.instances[i], motion_.key(in), times_[k], out.instances[i]);
+  }
+}
+
+double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) const {
+  InMotionScratch& s = own(scratch);
+  s.keys.resize(p.instances.size());
+  for (std::size_t i = 0; i < p.instances.size(); ++i) s.keys[i] = motion_.key(with_id(p, i));
+  s.posed = p;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    for (std::size_t i = 0; i < p.instances.size(); ++i) motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
+    sum += base_->evaluate(s.posed, *s.base);
+  }
+  return sum / static_cast<double>(times_.size());
+}
+
+std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
+  std::vector<double> z;
+  Pattern posed;
+  auto scratch = base_->make_scratch();
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    pose(p, k, posed);
+    z.push_back(base_->evaluate(posed, *scratch));
+  }
+  return z;
+}
+
+std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
+  require_ids(reference);
+  InMotionScratch& s = own(scratch);
+  auto st = std::make_unique<InMotionState>();
+  s.keys.resize(reference.instances.size());
+  for (std::size_t i = 0; i < reference.instances.size(); ++i) s.keys[i] = motion_.key(reference.instances[i]);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    Pattern& posed = st->posed.emplace_back(reference);
+    for (std::size_t i = 0; i < reference.instances.size(); ++i)
+      motion_.pose(reference.instances[i], s.keys[i], times_[k], posed.instances[i]);
+    st->frames.push_back(base_->make_reference(posed, *s.base));
+    sum += st->frames.back()->z;
+  }
+  st->z = sum / static_cast<double>(times_.size());
+  return st;
+}
+
+// The change posed at frame k: `keys` are its new instances' (change_keys), replacements first.
+void InMotionObjective::pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const {
+  const long long t = times_[k];
+  out.removed = change.removed;
+  out.replaced.resize(change.replaced.size());
+  out.added.resize(change.added.size());
+  for (std::size_t j = 0; j < change.replaced.size(); ++j) {
+    out.replaced[j].first = change.replaced[j].first;
+    motion_.pose(change.replaced[j].second, keys[j], t, out.replaced[j].second);
+  }
+  for (std::size_t j = 0; j < change.added.size(); ++j)
+    motion_.pose(change.added[j], keys[change.replaced.size() + j], t, out.added[j]);
+}
+
+namespace {
+
+// Keys of a change's new instances: replacements keep the replaced one's id, additions get fresh ones.
+void change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c, std::vector<MotionKey>& keys) {
+  keys.clear();
+  for (const auto& [index, value] : c.replaced) {
+    Instance in = value;
+    in.id = reference.instances[static_cast<std::size_t>(index)].id;
+    keys.push_back(m.key(in));
+  }
+  const std::uint64_t first = c.added.empty() ? 0 : next_instance_id(reference);
+  for (std::size_t j = 0; j < c.added.size(); ++j) {
+    Instance in = c.added[j];
+    in.id = first + j;
+    keys.push_back(m.key(in));
+  }
+}
+
+}  // namespace
+
+double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                          ObjectiveScratch& scratch, Footprint* touched) const {
+  require_ids(reference);
+  const auto& st = static_cast<const InMotionState&>(state);
+  InMotionScratch& s = own(scratch);
+  change_keys(motion_, reference, change, s.keys);
+  double sum = 0.0;
+  Footprint all;
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    pose_change(change, k, s.change, s.keys);
+    Footprint f;
+    sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, touched ? &f : nullptr);
+    all.unite(f);
+  }
+  if (touched) *touched = all;
+  return sum / static_cast<double>(times_.size());
+}
+
+void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                     ObjectiveScratch& scratch) const {
+  require_ids(reference);
+  auto& st = static_cast<InMotionState&>(state);
+  InMotionScratch& s = own(scratch);
+  change_keys(motion_, reference, change, s.keys);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    pose_change(change, k, s.change, s.keys);
+    base_->apply_change(*st.frames[k], st.posed[k], s.change, *s.base);
+    lp::apply_change(st.posed[k], s.change);
+    sum += st.frames[k]->z;
+  }
+  st.z = sum / static_cast<double>(times_.size());
+}
+
+void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,
+                                     CellIndices& out) const {
+  base_->cell_indices(pattern, cell_size, instance_cell_factor, *own(scratch).base, out);
+}
+
+const ResidualTiles* InMotionObjective::residual_tiles(const ReferenceState& state) const {
+  const auto& st = static_cast<const InMotionState&>(state);
+  return st.frames.empty() ? nullptr : base_->residual_tiles(*st.frames.front());
+}
+
+}  // namespace lp

@@ -1,0 +1,105 @@
+#pragma once
+// in_motion: the objective of the pattern the audience sees. z is a base objective (mean_abs,
+// density) averaged over T frames of the looping motion `lightplan animate` plays, sampled over
+// the loop: {"objective": {"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 8,
+// "loop": 150}}; options: `lightplan options objective/in_motion`, docs/animation.md.
+//
+// The motion is the config's "animation" block with its seed (the defaults without one), over a
+// loop of `loop` frames, moving by identity (identity_motion.h): groups from the guide's light
+// (guide_groups.h, as optimize stores them), an instance's pose a function of itself. So a change
+// is posed instance by instance in each sampled frame and scored incrementally by the base
+// against that frame's reference state: exact like the base (bit-identical to evaluate()), T times
+// its memory and about T times its cost. The frames are the ones animate renders at those times,
+// bit for bit (tests/in_motion_objective_test.cpp).
+//
+// The cell heuristics read the base's difference image of the still pattern, and local_search's
+// residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
+// binary render (docs/animation.md, "How close a moving pattern can get").
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/animate/animation_options.h"
+#include "framework/animate/identity_motion.h"
+#include "framework/core/option_spec.h"
+#include "framework/objective/objective.h"
+#include "framework/objective/objective_registry.h"
+
+namespace lp {
+
+class InMotionObjective final : public Objective {
+ public:
+  enum class Sampling { Even, Stratified };
+  struct Options {
+    Json base = Json::object({{"type", kDefaultObjective}});
+    int frames = 8;      // T
+    long long loop = 150;  // the sequence animate plays, frames
+    Sampling sampling = Sampling::Even;
+    template <class V>
+    void describe(V& v) {
+      v.custom({.key = "base", .type = OptionType::Object, .default_value = base,
+                .help = "the objective each frame is scored by: {\"type\": \"mean_abs\" | \"density\", ...}"},
+               [&](const Json& b, const OptionAt& at) {
+                 const ObjectiveConfig c = read_objective(b, at.source(), at.pointer());
+                 if (c.type == "in_motion") at.fail("must be an objective of one frame (mean_abs, density), not in_motion");
+                 base = b;
+               });
+      v.integer("frames", frames, Range{1, 1024}, "T: frames of the loop the pattern is scored in, at most the loop's length",
+                {.unit = "frames"});
+      v.integer("loop", loop, Range{1, 100000}, "the length of the looping sequence `lightplan animate --frames` plays",
+                {.unit = "frames"});
+      v.choice("sampling", sampling, {{"even", Sampling::Even}, {"stratified", Sampling::Stratified}},
+               "\"even\": frames k loop / T; \"stratified\": one frame drawn from each of the T equal spans of the loop");
+    }
+  };
+
+  // The registry's maker: the motion comes from config.animation and config.seed.
+  static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o, const ObjectiveConfig& config);
+  InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
+                    long long loop, std::vector<long long> times);
+
+  std::string name() const override { return "in_motion"; }
+  int width() const override { return base_->width(); }
+  int height() const override { return base_->height(); }
+  std::unique_ptr<ObjectiveScratch> make_scratch() const override;
+  using Objective::evaluate;
+  double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
+  double lower_bound() const override { return base_->lower_bound(); }
+
+  bool supports_changes() const override { return base_->supports_changes(); }
+  std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
+  double evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                         ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
+  void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                    ObjectiveScratch& scratch) const override;
+
+  bool has_residual() const override { return base_->has_residual(); }
+  void cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,
+                    CellIndices& out) const override;
+  const ResidualTiles* residual_tiles(const ReferenceState& state) const override;
+
+  const Objective& base() const { return *base_; }
+  const IdentityMotion& motion() const { return motion_; }
+  // The sampled frames, ascending in [0, loop).
+  const std::vector<long long>& times() const { return times_; }
+  // `pattern` posed at times()[k], as animate renders it (ids: Pattern::has_ids, else the index).
+  void pose(const Pattern& pattern, std::size_t k, Pattern& out) const;
+  // Each frame's z of `pattern` (evaluate() is their mean).
+  std::vector<double> frame_z(const Pattern& pattern) const;
+
+ private:
+  void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+
+  std::unique_ptr<Objective> base_;
+  IdentityMotion motion_;
+  std::vector<long long> times_;
+};
+
+// The frames' sample times for T frames of a loop of n.
+std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling, std::uint64_t seed);
+
+// The objective one frame is scored by: in_motion's base, any other objective itself (animate
+// scores each frame it renders by it).
+ObjectiveConfig frame_objective(const ObjectiveConfig& config);
+
+}  // namespace lp
