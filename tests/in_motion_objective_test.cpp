@@ -13,6 +13,7 @@
 #include "framework/core/error.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "framework/track/hdf5_read.h"
 #include "tests/support/random_change.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
@@ -22,6 +23,7 @@ namespace lp {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // A lively motion on a small frame: groups sway a third of the frame, so instances cross group
 // boundaries and leave the frame in some frames only.
@@ -182,6 +184,31 @@ TEST(InMotionCli, BadValuesAreOneLineNamingTheFieldAndWriteNothing) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("/objective/frames = 1024: 1024 frames' states"));
   EXPECT_EQ(test::count_files(dir.path()), 1);
+}
+
+std::vector<double> read_doubles(const std::filesystem::path& file, const char* name) {
+  h5::Handle f = h5::open_reader(file);
+  return h5::read_vector<double>(f, name, H5T_NATIVE_DOUBLE);
+}
+
+TEST(InMotionCli, AnimateOfTheRunPlaysTheMotionItWasOptimizedIn) {
+  // A motion of the config's own (seed, magnitudes): animate, given no config, takes it from the
+  // run, so its frames at the sampled times average to the run's final z exactly.
+  test::TempDir dir;
+  test::write_text(dir / "c.json", config(R"({"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 3, "loop": 30})",
+                                          R"(, "seed": 4, "animation": {"seed": 9, "group": {"major": 6}}, "stop": {"max_iterations": 200})"));
+  ASSERT_EQ(test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--quiet"}).exit_code, 0);
+  const auto a = test::run_cli({"animate", (dir / "r.h5").string(), "--frames", "30", "-o", (dir / "a").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_THAT(a.err, Not(HasSubstr("another motion")));
+  const std::vector<double> z = read_doubles(dir / "a/animation.h5", "/animation/z_frame");
+  const std::vector<double> run = read_doubles(dir / "r.h5", "/iterations/z_reference");
+  ASSERT_EQ(z.size(), 30u);
+  EXPECT_EQ((z[0] + z[10] + z[20]) / 3, run.back());
+  // Another loop length is another motion: said, not refused.
+  const auto b = test::run_cli({"animate", (dir / "r.h5").string(), "--frames", "31", "-o", (dir / "b").string()});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_THAT(b.err, HasSubstr("optimized in motion over a loop of 30 frames (/objective/loop); --frames 31 plays another motion"));
 }
 
 }  // namespace

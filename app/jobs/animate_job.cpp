@@ -62,6 +62,29 @@ void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path&
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
 }
 
+// A run optimized in motion (objective in_motion) plays the motion it was scored in: given no
+// config of its own, animate takes the run's recorded "animation" block and seed; a sequence of
+// another length than the objective's loop plays another motion, which is said.
+void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, const AnimateRequest& r, const fs::path& input) {
+  for (std::size_t k = 0; k < in.layers.size(); ++k) {
+    const RunLayer& rl = in.layers[k];
+    if (!rl.objective.is_object() || !rl.objective.contains("type") || rl.objective["type"] != "in_motion") continue;
+    const std::string src = input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config";
+    const bool no_config = r.config.empty() && (!r.config_doc || (r.config_doc->is_object() && r.config_doc->empty()));
+    if (no_config && rl.config.is_object()) {
+      ObjectReader root(rl.config, src, "");
+      config.layers[k].animation = parse_animation_options(root.find("animation"), src, root.unsigned_integer("seed", 1));
+    }
+    const Json& loop = rl.objective.contains("loop") ? rl.objective["loop"] : Json(InMotionObjective::Options{}.loop);
+    if (loop.is_number_integer() && loop.get<long long>() != r.frames)
+      std::fprintf(stderr, "%s\n",
+                   printable("lightplan: warning: " + input.string() + ": optimized in motion over a loop of " +
+                             std::to_string(loop.get<long long>()) + " frames (/objective/loop); --frames " +
+                             std::to_string(r.frames) + " plays another motion")
+                       .c_str());
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
@@ -87,6 +110,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
     config.layers.front().guide = *r.guide;
   }
+  play_what_was_optimized(in, config, r, input);
   const double fps = p.fps = config.layers.front().animation.fps;
   p.loop = true;
   for (const auto& l : config.layers) {

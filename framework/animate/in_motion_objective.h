@@ -31,7 +31,7 @@ class InMotionObjective final : public Objective {
  public:
   enum class Sampling { Even, Stratified };
   struct Options {
-    Json base = Json::object({{"type", kDefaultObjective}});
+    Json base = Json{{"type", kDefaultObjective}};
     int frames = 8;      // T
     long long loop = 150;  // the sequence animate plays, frames
     Sampling sampling = Sampling::Even;

@@ -125,6 +125,7 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (has_attribute(base, "config")) {
     const Json config = parse_json_text(string_attribute(base, "config", src + prefix), src + ": " + prefix + " attribute config");
     if (config.is_object() && config.contains("objective")) layer.objective = config["objective"];
+    if (config.is_object()) layer.config = config;
   }
   if (layer.objective.is_null() && has_attribute(base, "objective"))
     layer.objective = Json{{"type", string_attribute(base, "objective", src + prefix)}};

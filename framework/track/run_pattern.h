@@ -27,6 +27,7 @@ struct RunLayer {
   // The objective block it was optimized under: its config's "objective", else {"type": the
   // file's objective attribute} (files written before the config named it); null if neither.
   Json objective;
+  Json config;  // the config it was optimized with, as recorded (null if none)
 };
 
 // Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run. With
