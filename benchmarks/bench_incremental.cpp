@@ -3,6 +3,8 @@
 // median on one core; a full evaluation, BM_W1_RenderAndScore, is ~244 us), with ns per touched
 // pixel; and local_search's candidate evaluations per second on 2 threads (target >= 1,000,000).
 // The same move under density (sigma 2) beside density's full evaluation, which it replaces.
+// Under in_motion (issue 25), T = 8 frames of the default motion around mean_abs: a move at most
+// 8 x the one-frame move's median, the loop at least 1/8 of the one-frame loop's evaluations/s.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -10,6 +12,8 @@
 #include <tbb/global_control.h>
 
 #include "benchmarks/workloads.h"
+#include "framework/animate/guide_groups.h"
+#include "framework/animate/in_motion_objective.h"
 #include "framework/core/rng.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -44,6 +48,21 @@ std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels
   return moves;
 }
 
+// W1 with instance ids, as an optimized pattern has them (in_motion scores changes of those).
+bench::Workload w1_with_ids() {
+  bench::Workload w = bench::w1();
+  w.pattern.has_ids = true;
+  for (std::size_t i = 0; i < w.pattern.instances.size(); ++i) w.pattern.instances[i].id = i;
+  return w;
+}
+
+// mean_abs in T = 8 evenly sampled frames of the default motion over a 150-frame loop.
+std::unique_ptr<InMotionObjective> w1_in_motion(const bench::Workload& w) {
+  const AnimationOptions motion;
+  return std::make_unique<InMotionObjective>(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion),
+                                             motion, 150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+}
+
 }  // namespace
 
 // Scores W1's 1024 moves in turn against `objective`'s reference state of W1.
@@ -67,6 +86,13 @@ static void BM_W1_IncrementalMove(benchmark::State& state) {
       benchmark::Counter(px * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_W1_IncrementalMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+static void BM_W1_InMotionMove(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  double px = 0;
+  score_moves(state, *w1_in_motion(w), w, px);
+}
+BENCHMARK(BM_W1_InMotionMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // The same moves applied to the state (what an accepted move costs).
 static void BM_W1_ApplyMove(benchmark::State& state) {
@@ -109,11 +135,9 @@ static void BM_W1_DensityFull(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_DensityFull)->Unit(benchmark::kMicrosecond);
 
-static void BM_W1_LocalSearchLoop(benchmark::State& state) {
+static void local_search_loop(benchmark::State& state, const bench::Workload& w, const Objective& objective) {
   const int threads = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const auto w = bench::w1();
-  MeanAbsDifference objective(w.guide, w.shapes);
   LocalSearch::Options o;  // K = 128, greedy, disjoint moves accepted together
   LocalSearch strategy(o);
   Pattern pattern = w.pattern;
@@ -139,6 +163,17 @@ static void BM_W1_LocalSearchLoop(benchmark::State& state) {
   state.counters["z"] = z;
   state.counters["z_over_zlb"] = z / objective.lower_bound();
 }
+
+static void BM_W1_LocalSearchLoop(benchmark::State& state) {
+  const auto w = bench::w1();
+  local_search_loop(state, w, MeanAbsDifference(w.guide, w.shapes));
+}
 BENCHMARK(BM_W1_LocalSearchLoop)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+static void BM_W1_InMotionLoop(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  local_search_loop(state, w, *w1_in_motion(w));
+}
+BENCHMARK(BM_W1_InMotionLoop)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 }  // namespace lp

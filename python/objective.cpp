@@ -26,10 +26,17 @@ std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const
   py::dict block;
   if (py::isinstance<py::dict>(type)) block = py::dict(type);
   else block["type"] = type;
-  for (auto item : options) block[item.first] = item.second;
-  const std::string text = py::module_::import("json").attr("dumps")(block).cast<std::string>();
+  // `animation` (a config's "animation" block) is the motion in_motion scores, not an option.
+  py::object animation = py::none();
+  for (auto item : options) {
+    if (py::str(item.first).cast<std::string>() == "animation") animation = py::reinterpret_borrow<py::object>(item.second);
+    else block[item.first] = item.second;
+  }
+  const py::object dumps = py::module_::import("json").attr("dumps");
+  const std::string text = dumps(block).cast<std::string>();
   auto h = std::make_shared<ObjectiveHandle>();
   h->config = read_objective(parse_json_text(text, "objective"), "objective", "");
+  if (!animation.is_none()) h->config.animation = parse_json_text(dumps(animation).cast<std::string>(), "animation");
   h->guide = guide_from_array(guide);
   h->shapes = shapes_from(shapes);
   h->objective = make_objective(h->config, h->guide, h->shapes.set);
@@ -189,7 +196,8 @@ void bind_objective(py::module_& m) {
   m.def("objective", &make_objective_py, "type"_a, "guide"_a, "shapes"_a,
         "An objective by its registered type (lightplan.objective_names()) or its whole config block as a dict, with its "
         "options as keywords: objective(\"density\", guide, shapes, sigma=1.5). guide: a float array (height, width) of V "
-        "in [0, 1]; shapes: a lightplan.Shapes or a list of specs.");
+        "in [0, 1]; shapes: a lightplan.Shapes or a list of specs. For \"in_motion\", animation=dict is the config's "
+        "\"animation\" block the pattern moves by (default: the default motion).");
 }
 
 }  // namespace lp::python

@@ -34,10 +34,6 @@ Instance with_id(const Pattern& p, std::size_t i) {
   return in;
 }
 
-void require_ids(const Pattern& p) {
-  if (!p.has_ids) throw std::invalid_argument("in_motion: incremental scoring needs a pattern with instance ids");
-}
-
 }  // namespace
 
 std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling, std::uint64_t seed) {
@@ -125,11 +121,10 @@ std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
 }
 
 std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
-  require_ids(reference);
   InMotionScratch& s = own(scratch);
   auto st = std::make_unique<InMotionState>();
   s.keys.resize(reference.instances.size());
-  for (std::size_t i = 0; i < reference.instances.size(); ++i) s.keys[i] = motion_.key(reference.instances[i]);
+  for (std::size_t i = 0; i < reference.instances.size(); ++i) s.keys[i] = motion_.key(with_id(reference, i));
   double sum = 0.0;
   for (std::size_t k = 0; k < times_.size(); ++k) {
     Pattern& posed = st->posed.emplace_back(reference);
@@ -178,9 +173,15 @@ void change_keys(const IdentityMotion& m, const Pattern& reference, const Change
 
 double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                                           ObjectiveScratch& scratch, Footprint* touched) const {
-  require_ids(reference);
   const auto& st = static_cast<const InMotionState&>(state);
   InMotionScratch& s = own(scratch);
+  if (!reference.has_ids) {
+    // Keyed by index, a removal moves every later instance: the changed pattern is scored whole.
+    Pattern changed;
+    lp::apply_change(reference, change, changed);
+    if (touched) *touched = {0, 0, width(), height()};
+    return evaluate(changed, scratch);
+  }
   change_keys(motion_, reference, change, s.keys);
   double sum = 0.0;
   Footprint all;
@@ -196,9 +197,15 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
 
 void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                                      ObjectiveScratch& scratch) const {
-  require_ids(reference);
   auto& st = static_cast<InMotionState&>(state);
   InMotionScratch& s = own(scratch);
+  if (!reference.has_ids) {
+    Pattern changed;
+    lp::apply_change(reference, change, changed);
+    auto fresh = make_reference(changed, scratch);
+    st = std::move(static_cast<InMotionState&>(*fresh));
+    return;
+  }
   change_keys(motion_, reference, change, s.keys);
   double sum = 0.0;
   for (std::size_t k = 0; k < times_.size(); ++k) {

@@ -10,7 +10,8 @@
 // is posed instance by instance in each sampled frame and scored incrementally by the base
 // against that frame's reference state: exact like the base (bit-identical to evaluate()), T times
 // its memory and about T times its cost. The frames are the ones animate renders at those times,
-// bit for bit (tests/in_motion_objective_test.cpp).
+// bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids moves by index,
+// where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
 // residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a

@@ -139,3 +139,22 @@ def test_pattern_json_round_trip_and_view(lp, tmp_path):
     assert len(p) == 8 and view.shape == (5,) and view["x"][0] == 12.5
     del p
     assert view["x"][0] == 12.5  # the view keeps its memory alive
+
+
+def test_in_motion_scores_what_the_cli_optimized(lp, tmp_path):
+    # The motion is the config's "animation" block: given as animation=, the module's in_motion
+    # scores the run's final pattern exactly as the optimizer did, and changes incrementally.
+    import h5py
+    block = {"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 3, "loop": 30}
+    animation = {"seed": 9, "group": {"major": 6}}
+    (tmp_path / "c.json").write_text(json.dumps({"size": [96, 72], "seed": 4, "objective": block, "animation": animation,
+                                                 "stop": {"max_iterations": 100}}))
+    cli("optimize", tmp_path / "c.json", "--guide", STROKES, "-o", tmp_path / "r.h5", "--quiet")
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        z_final = float(f["iterations/z_reference"][-1])
+    p = lp.Pattern.load(tmp_path / "r.pattern.json")
+    guide = lp.load_guide(STROKES, size=(96, 72))
+    objective = lp.objective(block, guide, lp.load_shapes(p.shapes), animation=animation)
+    assert objective.evaluate(p) == z_final
+    # The default motion is another motion: another z.
+    assert lp.objective(block, guide, lp.load_shapes(p.shapes)).evaluate(p) != z_final
