@@ -14,6 +14,7 @@
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/track/hdf5_read.h"
+#include "tests/support/incremental_program.h"
 #include "tests/support/random_change.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
@@ -135,6 +136,18 @@ TEST(InMotion, AnimatePlaysTheFramesItScoresBitForBit) {
   const AnimationResult r = run_animation(job);
   const std::vector<double> z = obj->frame_z(p);
   for (std::size_t j = 0; j < z.size(); ++j) EXPECT_EQ(r.z[static_cast<std::size_t>(obj->times()[j])], z[j]) << "sample " << j;
+}
+
+TEST(InMotion, TheDifferentialFuzzProgramFindsNothingInItsInMotionInputs) {
+  // fuzz/incremental_fuzzer.cpp's program, its in_motion bit set (byte 2, bit 6), with and
+  // without instance ids (byte 3, bit 5).
+  Stream rng(77, 0, 0, Purpose::Test);
+  for (int k = 0; k < 400; ++k) {
+    std::vector<std::uint8_t> bytes(64 + rng.below(400));
+    for (auto& b : bytes) b = static_cast<std::uint8_t>(rng.below(256));
+    bytes[2] |= 0x40;
+    ASSERT_EQ(test::run_incremental_program(bytes.data(), bytes.size()), "") << "input " << k;
+  }
 }
 
 // A config of the moving pattern for the CLI tests.

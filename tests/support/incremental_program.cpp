@@ -4,6 +4,8 @@
 
 #include <memory>
 
+#include "framework/animate/guide_groups.h"
+#include "framework/animate/in_motion_objective.h"
 #include "framework/objective/density.h"
 #include "framework/objective/density_state.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -50,11 +52,28 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
   std::unique_ptr<lp::Objective> made;
   if (density) made = std::make_unique<lp::DensityObjective>(guide, shapes, 0.5 + (g0 % 32) * 0.25);
   else made = std::make_unique<lp::MeanAbsDifference>(guide, shapes);
+  // Bit 6 of the first byte wraps it in in_motion: 2 frames of a lively 12-frame loop, the
+  // instances with ids (bit 5 of the second: without, whose changes are scored whole).
+  const bool moving = g0 & 0x40;
+  if (moving) {
+    lp::AnimationOptions o;
+    o.groups = 2;
+    o.signal_pool = 4;
+    o.group.major = 0.3 * w;
+    o.group.range = 0.5 * w;
+    const auto groups = lp::guide_groups(guide, o);
+    made = std::make_unique<lp::InMotionObjective>(std::move(made), groups, o, 12,
+                                                   lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3));
+  }
   const lp::Objective& obj = *made;
   lp::Pattern ref;
   ref.width = w;
   ref.height = h;
-  for (int i = 0, n = r.byte() % 16; i < n; ++i) ref.instances.push_back(instance(r, w, h, ns));
+  ref.has_ids = !(g1 & 0x20);
+  for (int i = 0, n = r.byte() % 16; i < n; ++i) {
+    ref.instances.push_back(instance(r, w, h, ns));
+    if (ref.has_ids) ref.instances.back().id = static_cast<std::uint64_t>(i) * 3;
+  }
   const auto scratch = obj.make_scratch();
   auto state = obj.make_reference(ref, *scratch);
   if (state->z != obj.evaluate(ref, *scratch)) return "the reference state's z differs";
@@ -89,6 +108,7 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     }
   }
   const auto fresh = obj.make_reference(ref, *scratch);
+  if (moving) return fresh->z == state->z ? "" : "the moved state's z differs";
   if (density) {
     const auto& a = static_cast<const lp::DensityState&>(*state);
     const auto& b = static_cast<const lp::DensityState&>(*fresh);
