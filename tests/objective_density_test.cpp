@@ -183,7 +183,7 @@ TEST(ObjectiveRegistry, MakesByNameAndRefusesBadBlocks) {
     return std::string("no error");
   };
   EXPECT_EQ(message(R"({"type": "meanabs"})"),
-            "c.json: /objective/type = \"meanabs\": unknown objective (expected one of: mean_abs, density)");
+            "c.json: /objective/type = \"meanabs\": unknown objective (expected one of: mean_abs, density, in_motion)");
   EXPECT_EQ(message(R"({"type": "density", "sigma": 0})"), "c.json: /objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   EXPECT_EQ(message(R"({"type": "density", "sigma": -1})"), "c.json: /objective/sigma = -1: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   // Below 0.25 the taps round to the identity (1e-200 ran with z stuck at 1: issue 29).

@@ -94,7 +94,7 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   test::write_text(config, R"({"strategy": {"candidates": 0}})");
   expect_refused(base({"-o", out}), "/strategy/candidates = 0");
   test::write_text(config, R"({"objective": {"type": "psnr"}})");
-  expect_refused(base({"-o", out}), "/objective/type = \"psnr\": unknown objective (expected one of: mean_abs, density)");
+  expect_refused(base({"-o", out}), "/objective/type = \"psnr\": unknown objective (expected one of: mean_abs, density, in_motion)");
   test::write_text(config, R"({"objective": {"type": "density", "sigma": 0}})");
   expect_refused(base({"-o", out}), "/objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   test::write_text(config, R"({"objective": {"type": "mean_abs", "sigma": 2}})");

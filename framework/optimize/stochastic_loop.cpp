@@ -1,7 +1,6 @@
 #include "framework/optimize/stochastic_loop.h"
 
 #include <algorithm>
-#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -9,6 +8,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "framework/optimize/loop_steps.h"
 #include "framework/optimize/run_clock.h"
 #include "framework/optimize/stop_rules.h"
 
@@ -30,158 +30,169 @@ struct Reference {
   std::unique_ptr<ReferenceState> state;  // null when the objective scores no changes
 };
 
+// One run of the loop: its steps in the order the header describes them (propose and score,
+// choose, accept, record), over the state they share.
+class LoopRun {
+ public:
+  LoopRun(const Objective& objective, Proposer& proposer, const LoopSettings& settings, const Pattern& start, LoopTotals& totals)
+      : objective_(objective), proposer_(proposer), settings_(settings), totals_(totals), slots_(settings.candidates),
+        scratch_([&objective] { return objective.make_scratch(); }), serial_scratch_(objective.make_scratch()),
+        incremental_(objective.supports_changes()), columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
+    ref_.pattern = start;
+    if (incremental_) {
+      ref_.state = objective.make_reference(ref_.pattern, *serial_scratch_);
+      ref_.z = ref_.state->z;
+    } else {
+      ref_.z = objective.evaluate(ref_.pattern, *serial_scratch_);
+    }
+    z_best_ = ref_.z;
+  }
+
+  const Reference& reference() const { return ref_; }
+  double z_best() const { return z_best_; }
+  // The best pattern seen, moved out at the end.
+  std::vector<Instance> take_best() { return best_is_reference_ ? std::move(ref_.pattern.instances) : std::move(best_.instances); }
+
+  // Propose: candidate k of `iteration` into slot k; score: from its change alone when that is
+  // cheaper, else whole. In parallel; each slot written by one task.
+  void propose_and_score(std::int64_t iteration) {
+    const std::size_t n = ref_.pattern.instances.size();
+    proposer_.begin_iteration(ref_.pattern, iteration, slots_.size());
+    tbb::parallel_for(0, slots_.size(), [&](int k) {
+      ObjectiveScratch& s = *scratch_.local();
+      ChangeSet& c = slots_.changes[k];
+      c.clear();
+      proposer_.propose(ref_.pattern, iteration, k, c);
+      slots_.whole[k] = !(incremental_ && score_incrementally(c, n));
+      if (slots_.whole[k]) {
+        apply_change(ref_.pattern, c, slots_.patterns[k]);
+        slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
+        slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
+      } else {
+        slots_.z[k] = objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
+      }
+    });
+    for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+  }
+
+  // Choose the best candidate and ask the proposer whether it becomes the reference.
+  bool choose(std::int64_t iteration, Choice& choice) {
+    choice = choose_best(slots_.z);
+    return proposer_.accept(slots_.z[choice.pick], ref_.z, iteration);
+  }
+
+  // Accept the chosen candidate (and, with accept_disjoint, the improving ones beside it).
+  void accept(int pick) {
+    const std::size_t n = ref_.pattern.instances.size();
+    std::vector<int> taken = {pick};
+    if (settings_.accept_disjoint && incremental_ && slots_.z[pick] < ref_.z)
+      taken = disjoint_improvements(slots_, pick, ref_.z, n, settings_.max_instances);
+    const ChangeSet* change = &slots_.changes[pick];
+    if (taken.size() > 1) {
+      combined_ = slots_.changes[taken[0]];
+      for (std::size_t t = 1; t < taken.size(); ++t) merge_changes(combined_, slots_.changes[taken[t]]);
+      change = &combined_;
+    }
+    double z_new = slots_.z[pick];
+    if (ref_.state) {
+      if (score_incrementally(*change, n)) {
+        objective_.apply_change(*ref_.state, ref_.pattern, *change, *serial_scratch_);
+      } else {
+        apply_change(ref_.pattern, *change, slots_.patterns[pick]);
+        ref_.state = objective_.make_reference(slots_.patterns[pick], *serial_scratch_);
+      }
+      z_new = ref_.state->z;
+    }
+    // The best pattern is copied only before an accepted change makes the reference worse than it.
+    if (best_is_reference_ && z_new > z_best_) {
+      best_ = ref_.pattern;
+      best_is_reference_ = false;
+    }
+    apply_change(ref_.pattern, *change);
+    ref_.z = z_new;
+    totals_.moves += static_cast<std::int64_t>(taken.size());
+    if (ref_.z < z_best_) {
+      z_best_ = ref_.z;
+      best_is_reference_ = true;
+    }
+    proposer_.prepare(ref_.pattern, ref_.z, ref_.state.get());
+  }
+
+  // Record: the iteration as observers see it.
+  IterationRecord record(std::int64_t iteration, std::int64_t evaluations, double wall_s, const Choice& choice, bool accepted) {
+    IterationRecord rec;
+    rec.iteration = iteration;
+    rec.evaluations = evaluations;
+    rec.z_min = slots_.z[choice.pick];
+    rec.z_max = choice.z_max;
+    rec.z_reference = ref_.z;
+    rec.wall_s = wall_s;
+    rec.accepted = accepted;
+    rec.instances = static_cast<std::int32_t>(ref_.pattern.instances.size());
+    rec.z_candidates = slots_.z;
+    if (!columns_.empty()) {
+      proposer_.fill_columns(iteration, columns_);
+      rec.columns = columns_;
+    }
+    return rec;
+  }
+
+ private:
+  const Objective& objective_;
+  Proposer& proposer_;
+  const LoopSettings& settings_;
+  LoopTotals& totals_;
+  CandidateSlots slots_;
+  tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch_;
+  std::unique_ptr<ObjectiveScratch> serial_scratch_;
+  bool incremental_;
+  Reference ref_;
+  ChangeSet combined_;
+  std::vector<double> columns_;
+  Pattern best_;
+  bool best_is_reference_ = true;  // while the reference is the best (every greedy run) it is not copied
+  double z_best_ = 0.0;
+};
+
 }  // namespace
 
 RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, const LoopSettings& settings,
                                Pattern& inout, const Budget& budget, const Observers& observers, LoopTotals* totals) {
   if (settings.candidates < 1) throw std::invalid_argument("run_stochastic_loop: candidates must be >= 1");
-  const int K = settings.candidates;
   const RunClock& clock = budget.run_clock();
   const double t0 = clock.seconds();
   StopRules rules = make_stop_rules(budget);
   LoopTotals local_totals;
   LoopTotals& tot = totals ? *totals : local_totals;
   tot = {};
-
-  tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch([&] { return objective.make_scratch(); });
-  const auto serial_scratch = objective.make_scratch();
-  const bool incremental = objective.supports_changes();
-  const bool disjoint = settings.accept_disjoint && incremental;
-
-  Reference ref;
-  ref.pattern = inout;
-  if (incremental) {
-    ref.state = objective.make_reference(ref.pattern, *serial_scratch);
-    ref.z = ref.state->z;
-  } else {
-    ref.z = objective.evaluate(ref.pattern, *serial_scratch);
-  }
+  LoopRun run(objective, proposer, settings, inout, tot);
   std::int64_t evaluations = 1;
 
-  // Slots: one candidate per index, so the hot path reuses existing capacity.
-  std::vector<ChangeSet> changes(K);
-  std::vector<Pattern> slots(K);  // whole candidates, built only when a change is evaluated whole
-  std::vector<Footprint> touched(K);
-  std::vector<char> whole(K, 0);
-  std::vector<double> z(K, 0.0);
-  std::vector<int> order(K);
-  std::vector<int> taken;
-  ChangeSet combined;
-  std::vector<double> columns(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0);
-  // The best pattern seen: while the reference is the best (every greedy run, always) it is not
-  // copied; it is copied only before an accepted change makes the reference worse than it.
-  Pattern best;
-  bool best_is_reference = true;
-  double z_best = ref.z;
-
   RunSummary summary;
-  summary.z_initial = ref.z;
-  RunInfo info{settings.strategy, K, settings.seed, ref.z, static_cast<std::int64_t>(ref.pattern.instances.size()),
-               objective.lower_bound()};
-  for (auto* o : observers) o->begin(info, ref.pattern);
+  summary.z_initial = run.reference().z;
+  RunInfo info{settings.strategy, settings.candidates, settings.seed, run.reference().z,
+               static_cast<std::int64_t>(run.reference().pattern.instances.size()), objective.lower_bound()};
+  for (auto* o : observers) o->begin(info, run.reference().pattern);
+  proposer.prepare(run.reference().pattern, run.reference().z, run.reference().state.get());
 
-  proposer.prepare(ref.pattern, ref.z, ref.state.get());
   std::int64_t iteration = 0;
   auto state = [&](StopPoint point) {
-    return LoopState{point, iteration, evaluations, clock.seconds() - t0, ref.z, z_best};
+    return LoopState{point, iteration, evaluations, clock.seconds() - t0, run.reference().z, run.z_best()};
   };
   std::optional<StopReason> why = rules.check(state(StopPoint::BeforeIteration));
   while (!why) {
-    const std::size_t n = ref.pattern.instances.size();
-    proposer.begin_iteration(ref.pattern, iteration, K);
-    tbb::parallel_for(0, K, [&](int k) {
-      ObjectiveScratch& s = *scratch.local();
-      ChangeSet& c = changes[k];
-      c.clear();
-      proposer.propose(ref.pattern, iteration, k, c);
-      whole[k] = !(incremental && score_incrementally(c, n));
-      if (whole[k]) {
-        apply_change(ref.pattern, c, slots[k]);
-        z[k] = objective.evaluate(slots[k], s);
-        touched[k] = {0, 0, ref.pattern.width, ref.pattern.height};
-      } else {
-        z[k] = objective.evaluate_change(*ref.state, ref.pattern, c, s, &touched[k]);
-      }
-    });
-    evaluations += K;
-    int pick = 0;
-    double z_max = z[0];
-    for (int k = 0; k < K; ++k) {
-      whole[k] ? ++tot.full : ++tot.incremental;
-      if (z[k] < z[pick]) pick = k;
-      if (z[k] > z_max) z_max = z[k];
-    }
-    const double z_pick = z[pick];
-    const bool accepted = proposer.accept(z_pick, ref.z, iteration);
+    run.propose_and_score(iteration);
+    evaluations += settings.candidates;
+    Choice choice;
+    const bool accepted = run.choose(iteration, choice);
     if (accepted) {
-      taken.assign(1, pick);
-      if (disjoint && z_pick < ref.z) {
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return z[a] < z[b]; });
-        std::int64_t count = static_cast<std::int64_t>(n) + static_cast<std::int64_t>(changes[pick].added.size()) -
-                             static_cast<std::int64_t>(changes[pick].removed.size());
-        for (int k : order) {
-          if (!(z[k] < ref.z)) break;
-          if (k == pick || whole[k]) continue;
-          const std::int64_t grows = static_cast<std::int64_t>(changes[k].added.size()) -
-                                     static_cast<std::int64_t>(changes[k].removed.size());
-          if (settings.max_instances > 0 && grows > 0 && count + grows > settings.max_instances) continue;
-          const bool clash = std::any_of(taken.begin(), taken.end(), [&](int t) {
-            return touched[t].intersects(touched[k]) || share_instances(changes[t], changes[k]);
-          });
-          if (clash) continue;
-          taken.push_back(k);
-          count += grows;
-        }
-      }
-      const ChangeSet* change = &changes[pick];
-      if (taken.size() > 1) {
-        combined = changes[taken[0]];
-        for (std::size_t t = 1; t < taken.size(); ++t) merge_changes(combined, changes[taken[t]]);
-        change = &combined;
-      }
-      double z_new = z_pick;
-      if (ref.state) {
-        if (score_incrementally(*change, n)) {
-          objective.apply_change(*ref.state, ref.pattern, *change, *serial_scratch);
-        } else {
-          apply_change(ref.pattern, *change, slots[pick]);
-          ref.state = objective.make_reference(slots[pick], *serial_scratch);
-        }
-        z_new = ref.state->z;
-      }
-      if (best_is_reference && z_new > z_best) {
-        best = ref.pattern;
-        best_is_reference = false;
-      }
-      apply_change(ref.pattern, *change);
-      ref.z = z_new;
+      run.accept(choice.pick);
       summary.accepted += 1;
-      tot.moves += static_cast<std::int64_t>(taken.size());
-      if (ref.z < z_best) {
-        z_best = ref.z;
-        best_is_reference = true;
-      }
-      proposer.prepare(ref.pattern, ref.z, ref.state.get());
     }
-
-    IterationRecord rec;
-    rec.iteration = iteration;
-    rec.evaluations = evaluations;
-    rec.z_min = z_pick;
-    rec.z_max = z_max;
-    rec.z_reference = ref.z;
-    rec.wall_s = clock.seconds() - t0;
-    rec.accepted = accepted;
-    rec.instances = static_cast<std::int32_t>(ref.pattern.instances.size());
-    rec.z_candidates = z;
-    if (!columns.empty()) {
-      proposer.fill_columns(iteration, columns);
-      rec.columns = columns;
-    }
+    const IterationRecord rec = run.record(iteration, evaluations, clock.seconds() - t0, choice, accepted);
     ++iteration;
     for (auto* o : observers)
-      if (o->on_iteration(rec, ref.pattern) == Action::Stop) why = StopReason::ObserverStop;
+      if (o->on_iteration(rec, run.reference().pattern) == Action::Stop) why = StopReason::ObserverStop;
     if (auto rule = rules.check(state(StopPoint::AfterIteration))) why = rule;
     if (!why) why = rules.check(state(StopPoint::BeforeIteration));
   }
@@ -189,9 +200,9 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
   summary.reason = *why;
   summary.iterations = iteration;
   summary.evaluations = evaluations;
-  summary.z_final = z_best;
+  summary.z_final = run.z_best();
   summary.wall_s = clock.seconds() - t0;
-  inout.instances = best_is_reference ? std::move(ref.pattern.instances) : std::move(best.instances);
+  inout.instances = run.take_best();
   summary.instances = static_cast<std::int64_t>(inout.instances.size());
   for (auto* o : observers) o->end(summary, inout);
   return summary;
