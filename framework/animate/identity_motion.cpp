@@ -66,7 +66,7 @@ std::vector<std::uint32_t> IdentityMotion::entries_in_use(const Pattern& p, cons
 std::uint64_t IdentityMotion::table_bytes(std::size_t groups, const AnimationOptions& o, long long period) {
   const std::size_t pool = instance_pool(o, period);
   return static_cast<std::uint64_t>(period) *
-         (groups * sizeof(std::array<double, 2>) + pool * sizeof(InstanceOffset));
+         (groups * sizeof(std::array<float, 2>) + pool * sizeof(StoredOffset));
 }
 
 IdentityMotion::IdentityMotion(const MotionGroups& groups, const AnimationOptions& o, long long period,
@@ -101,7 +101,7 @@ IdentityMotion::IdentityMotion(const MotionGroups& groups, const AnimationOption
         double dx = along[entry][at] * c - across[entry][at] * s;
         double dy = along[entry][at] * s + across[entry][at] * c;
         clamp_length(dx, dy, o.group.range);
-        group_table_[q * n + t] = {dx, dy};
+        group_table_[q * n + t] = {static_cast<float>(dx), static_cast<float>(dy)};
       }
     }
   }
@@ -128,11 +128,13 @@ IdentityMotion::IdentityMotion(const MotionGroups& groups, const AnimationOption
     std::array<std::vector<double>, 5> d;
     for (int a = 0; a < 5; ++a) d[a] = periodic_response(gen, spec, o, e, a, kInstanceKind, gain[a], k, an);
     for (std::size_t t = 0; t < n; ++t) {
-      InstanceOffset& off = instance_table_[slot * n + t];
-      off.dx = d[0][t];
-      off.dy = d[1][t];
-      clamp_length(off.dx, off.dy, o.instance.offset_range);
-      for (int r = 0; r < 3; ++r) off.rotation[r] = std::clamp(d[2 + r][t], -o.instance.rotation_range[r], o.instance.rotation_range[r]);
+      double dx = d[0][t], dy = d[1][t];
+      clamp_length(dx, dy, o.instance.offset_range);
+      StoredOffset& off = instance_table_[slot * n + t];
+      off.dx = static_cast<float>(dx);
+      off.dy = static_cast<float>(dy);
+      for (int r = 0; r < 3; ++r)
+        off.rotation[r] = static_cast<float>(std::clamp(d[2 + r][t], -o.instance.rotation_range[r], o.instance.rotation_range[r]));
     }
   }
 }
@@ -149,20 +151,22 @@ MotionKey IdentityMotion::key(const Instance& in) const {
   return {draw_group(row.data(), static_cast<int>(row.size()), draw.uniform()), entry, shift};
 }
 
-const std::array<double, 2>& IdentityMotion::group_offset(int group, long long t) const {
-  return group_table_[static_cast<std::size_t>(group) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(t)];
+std::array<double, 2> IdentityMotion::group_offset(int group, long long t) const {
+  const auto& g = group_table_[static_cast<std::size_t>(group) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(t)];
+  return {g[0], g[1]};
 }
 
-const InstanceOffset& IdentityMotion::instance_offset(const MotionKey& key, long long t) const {
+InstanceOffset IdentityMotion::instance_offset(const MotionKey& key, long long t) const {
   const std::uint32_t slot = slot_of_entry_[key.entry];
   if (slot == kNoSlot) throw std::logic_error("IdentityMotion: the entry of this instance was not tabulated");
   const auto n = static_cast<std::size_t>(n_);
-  return instance_table_[slot * n + (static_cast<std::size_t>(t) + key.shift) % n];
+  const StoredOffset& s = instance_table_[slot * n + (static_cast<std::size_t>(t) + key.shift) % n];
+  return {s.dx, s.dy, {s.rotation[0], s.rotation[1], s.rotation[2]}};
 }
 
 void IdentityMotion::pose(const Instance& b, const MotionKey& key, long long t, Instance& p) const {
-  const auto& g = group_offset(key.group, t);
-  const InstanceOffset& off = instance_offset(key, t);
+  const auto g = group_offset(key.group, t);
+  const InstanceOffset off = instance_offset(key, t);
   p = b;
   p.x = b.x + g[0] + off.dx;
   p.y = b.y + g[1] + off.dy;

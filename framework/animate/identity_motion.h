@@ -8,7 +8,7 @@
 // Each oscillator is linear and time-invariant and runs in its periodic steady state, so its
 // response to a signal shifted by h frames is its response shifted by h: one walk over the period
 // per signal (pool entry and axis) gives every owner of that signal, and the clamped offsets of
-// every frame are stored. The pool entry and shift of an owner are drawn exactly as Motion drew
+// every frame are stored (as floats). The pool entry and shift of an owner are drawn exactly as Motion drew
 // them before the tables, so an id keeps its signals. Memory: table_bytes().
 #include <array>
 #include <cstdint>
@@ -50,8 +50,8 @@ class IdentityMotion {
   // The instance's group (drawn from its membership of the centres at its own centre), entry and shift.
   MotionKey key(const Instance& in) const;
 
-  const std::array<double, 2>& group_offset(int group, long long t) const;
-  const InstanceOffset& instance_offset(const MotionKey& key, long long t) const;
+  std::array<double, 2> group_offset(int group, long long t) const;
+  InstanceOffset instance_offset(const MotionKey& key, long long t) const;
   // `base` moved to its pose at frame t (0 <= t < period); `out` may be `base`'s copy.
   void pose(const Instance& base, const MotionKey& key, long long t, Instance& out) const;
   // Values held in the tables (tests of their size).
@@ -63,8 +63,13 @@ class IdentityMotion {
   long long n_ = 0;
   std::uint32_t group_pool_ = 1, instance_pool_ = 1;
   std::vector<std::uint32_t> slot_of_entry_;  // instance pool entry -> table slot (UINT32_MAX: not made)
-  std::vector<std::array<double, 2>> group_table_;  // group x period
-  std::vector<InstanceOffset> instance_table_;       // slot x period
+  // Stored as floats (a millionth of a pixel or degree), so the tables hold what the excitation
+  // tables did: 2 and 5 floats per owner and frame.
+  struct StoredOffset {
+    float dx, dy, rotation[3];
+  };
+  std::vector<std::array<float, 2>> group_table_;  // group x period
+  std::vector<StoredOffset> instance_table_;        // slot x period
 };
 
 }  // namespace lp
