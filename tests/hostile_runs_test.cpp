@@ -179,6 +179,15 @@ TEST(HostileFuzzyCMeans, TheInterruptStopsItWithinASecond) {
   o.sample = 0;      // every point: the slow way it was
   o.max_iterations = 200;
   o.tolerance = 1e-9;
+  // What one iteration costs here and now (seeding, the first memberships and one update): the
+  // interrupted run may finish the iteration it is in, so it is bounded by this, not by a
+  // wall-clock figure a loaded machine would break.
+  FuzzyCMeansOptions one = o;
+  one.max_iterations = 1;
+  one.stop = nullptr;
+  const auto t_one = Clock::now();
+  (void)fuzzy_cmeans(pts, one);
+  const double one_iteration = since(t_one);
   o.stop = &stop;
   std::thread signal([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -190,7 +199,8 @@ TEST(HostileFuzzyCMeans, TheInterruptStopsItWithinASecond) {
   signal.join();
   EXPECT_TRUE(r.stopped);
   EXPECT_FALSE(r.converged);
-  EXPECT_LT(took, 1.3 + 1.0);  // the flag, then at most one iteration (and the loaded machine)
+  EXPECT_LT(took, 0.3 + 2 * one_iteration + 0.5);  // the flag at 0.3 s, then at most the iteration it is in
+  EXPECT_LT(r.iterations, o.max_iterations);
   EXPECT_EQ(r.membership.size(), pts.size() * r.clusters);
   for (std::size_t i = 0; i < pts.size(); i += 997) {
     double sum = 0;

@@ -85,35 +85,12 @@ void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, cons
   }
 }
 
-}  // namespace
-
-std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
-  auto prepared = std::make_unique<PreparedAnimation>();
-  PreparedAnimation& p = *prepared;
-  p.request = std::move(request);
+// Every layer at the first's frame rate; a looping sequence no longer than its excitations.
+void check_motion(PreparedAnimation& p) {
   const AnimateRequest& r = p.request;
-  const fs::path& dir = r.dir;
-  const bool force = r.force;
-  const fs::path& input = r.input;
-  const fs::path& config_path = r.config;
-  AnimateInput& in = p.in = load_input(input);
-  AnimateConfig& config = p.config =
-      r.config_doc ? cli::read_animate_config(*r.config_doc, config_path) : cli::read_animate_config(config_path);
-  match_layers(in, config, input, config_path);
-  const std::size_t nl = in.layers.size();
-  const int width = p.width = in.layers.front().pattern.width, height = p.height = in.layers.front().pattern.height;
-  check_render_memory(width, height, kAnimateBytesPerPixel * nl, input.string() + ": the pattern's size");
-  for (std::size_t k = 0; k < nl; ++k)
-    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
-  if (r.threads) config.threads = *r.threads;
-  if (r.guide) {
-    if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
-    config.layers.front().guide = *r.guide;
-  }
-  play_what_was_optimized(in, config, r, input);
-  const double fps = p.fps = config.layers.front().animation.fps;
+  const double fps = p.fps = p.config.layers.front().animation.fps;
   p.loop = true;
-  for (const auto& l : config.layers) {
+  for (const auto& l : p.config.layers) {
     if (l.animation.fps != fps)
       fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
                                quote_number(fps) + " fps");
@@ -122,71 +99,84 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
                  "repeats after the sequence, at most " + std::to_string(kMaxLoopFrames) + " frames; add \"loop\": false for a longer one");
     p.loop = p.loop && l.animation.loop;
   }
+}
 
-  VideoSettings& video_settings = p.video_settings;
-  if (r.video) {
-    check_output_path(*r.video, force);
-    video_settings.width = width;
-    video_settings.height = height;
-    video_settings.fps = fps;
-    video_settings.preset = config.frames.preset;
-    video_settings.crf = config.frames.crf;
-    video_settings.ffmpeg = r.ffmpeg;
-    if (find_program(video_settings.ffmpeg).empty())
-      fail_input("--video", "no '" + video_settings.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
-  }
+void prepare_video(PreparedAnimation& p) {
+  const AnimateRequest& r = p.request;
+  if (!r.video) return;
+  check_output_path(*r.video, r.force);
+  VideoSettings& v = p.video_settings;
+  v.width = p.width;
+  v.height = p.height;
+  v.fps = p.fps;
+  v.preset = p.config.frames.preset;
+  v.crf = p.config.frames.crf;
+  v.ffmpeg = r.ffmpeg;
+  if (find_program(v.ffmpeg).empty()) fail_input("--video", "no '" + v.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
+}
+
+// The frames, the record and the video: refused if they exist (without --force), would replace
+// an input, or cannot replace what is there.
+void check_outputs(PreparedAnimation& p) {
+  const AnimateRequest& r = p.request;
+  const AnimateConfig& config = p.config;
   const FrameWriter& writer =
-      p.writer.emplace(SequenceSettings{dir, config.frames.name, config.frames.extension(), config.frames.start_number});
-  p.record_path = dir / "animation.h5";
+      p.writer.emplace(SequenceSettings{r.dir, config.frames.name, config.frames.extension(), config.frames.start_number});
+  p.record_path = r.dir / "animation.h5";
   const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
   std::error_code ec;
-  if (!r.preview) check_output_folder(dir);
-  if (!force && !r.preview) {
+  if (!r.preview) check_output_folder(r.dir);
+  if (!r.force && !r.preview) {
     if (r.sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
     if (any_guide && fs::exists(p.record_path, ec)) fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
   }
-
-  std::vector<fs::path> inputs = {input};
-  if (!config_path.empty()) inputs.push_back(config_path);
-  for (std::size_t k = 0; k < nl; ++k) {
-    const auto spec_inputs = pattern_inputs(input, in.layers[k].pattern);
+  std::vector<fs::path> inputs = {r.input};
+  if (!r.config.empty()) inputs.push_back(r.config);
+  for (std::size_t k = 0; k < p.in.layers.size(); ++k) {
+    const auto spec_inputs = pattern_inputs(r.input, p.in.layers[k].pattern);
     inputs.insert(inputs.end(), spec_inputs.begin() + 1, spec_inputs.end());
     if (config.layers[k].guide) inputs.push_back(*config.layers[k].guide);
     if (config.layers[k].blur) inputs.push_back(config.layers[k].blur->filter_image);
   }
-  if (!r.preview) {
-    std::vector<fs::path> outputs = {p.record_path};
-    if (r.video) outputs.push_back(*r.video);
-    for (const fs::path& f : inputs)
-      if (const long long k = writer.index_of(f); r.sequence && k >= 0 && k < r.frames) outputs.push_back(writer.path_for(k));
-    refuse_outputs_over_inputs(outputs, inputs);
-    for (const fs::path& path : {p.record_path, writer.path_for(0)})  // the others go through check_output_path
-      if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
-  }
+  if (r.preview) return;
+  std::vector<fs::path> outputs = {p.record_path};
+  if (r.video) outputs.push_back(*r.video);
+  for (const fs::path& f : inputs)
+    if (const long long k = writer.index_of(f); r.sequence && k >= 0 && k < r.frames) outputs.push_back(writer.path_for(k));
+  refuse_outputs_over_inputs(outputs, inputs);
+  for (const fs::path& path : {p.record_path, writer.path_for(0)})  // the others go through check_output_path
+    if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
+}
 
-  // Everything a layer needs is loaded and checked before anything is written: an oversized or
-  // unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
+// The objective layer k's frames are scored by: the config's, else the run's own (so the frames'
+// z is the optimizer's), else the default; a run optimized in motion, by its base.
+ObjectiveConfig frame_objective_of(const PreparedAnimation& p, std::size_t k) {
+  const AnimateLayerConfig& lc = p.config.layers[k];
+  const RunLayer& rl = p.in.layers[k];
+  const std::string& input = p.request.input.string();
+  const ObjectiveConfig objective =
+      lc.objective ? *lc.objective
+      : rl.objective.is_object()
+          ? read_objective(rl.objective, input + (p.in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
+                           "/objective")
+          : read_objective(Json::object(), input, "/objective");
+  return frame_objective(objective);
+}
+
+// Everything a layer needs, loaded and checked before anything is written: an oversized or
+// unreadable filter image is an input error. Each blur's kernel spectrum is computed here once.
+void prepare_layers(PreparedAnimation& p) {
+  const std::size_t nl = p.in.layers.size();
   p.shapes.resize(nl);
   p.fidelity.resize(nl);
   p.blur.resize(nl);
-  AnimationJob& job = p.job;
   for (std::size_t k = 0; k < nl; ++k) {
-    AnimateLayerConfig& lc = config.layers[k];
-    Pattern& pattern = in.layers[k].pattern;
-    p.shapes[k] = cli::load_shapes_of(pattern.shapes, in.is_run ? input.string() + " /pattern" : input.string());
-    if (lc.guide) {
-      // The objective the run was optimized under, so the frames' z is the optimizer's z.
-      const ObjectiveConfig objective =
-          lc.objective ? *lc.objective
-          : in.layers[k].objective.is_object()
-              ? read_objective(in.layers[k].objective,
-                               input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
-                               "/objective")
-              : read_objective(Json::object(), input.string(), "/objective");
-      // Each frame is scored by one frame's objective: a run optimized in motion, by its base.
-      p.fidelity[k] = make_objective(frame_objective(objective), load_guide(*lc.guide, width, height, lc.guide_options), p.shapes[k]);
-    }
+    AnimateLayerConfig& lc = p.config.layers[k];
+    Pattern& pattern = p.in.layers[k].pattern;
+    p.shapes[k] = cli::load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string());
+    if (lc.guide)
+      p.fidelity[k] = make_objective(frame_objective_of(p, k), load_guide(*lc.guide, p.width, p.height, lc.guide_options), p.shapes[k]);
     AnimationLayer layer;
     layer.pattern = &pattern;
     layer.shapes = &p.shapes[k];
@@ -195,26 +185,60 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     layer.fidelity = p.fidelity[k].get();
     apply_colors(pattern, lc.frames, lc.seed);
     if (lc.blur) {
-      p.blur[k].emplace(*lc.blur, width, height, layer_blur_channels(layer, k));
+      p.blur[k].emplace(*lc.blur, p.width, p.height, layer_blur_channels(layer, k));
       if (!p.blur[k]->is_identity()) layer.blur = &*p.blur[k];
     }
-    job.layers.push_back(layer);
+    p.job.layers.push_back(layer);
   }
-  if (!r.preview) {
-    make_output_folder(dir);  // the last check, and the first thing written
-    if (r.video) make_output_folders({*r.video});
-  }
-  cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
+}
 
+// z of the still pattern of each layer with a guide, and their mean.
+void score_still(PreparedAnimation& p) {
+  const std::size_t nl = p.in.layers.size();
   p.z_static.assign(nl, 0.0);
   for (std::size_t k = 0; k < nl; ++k) {
     if (!p.fidelity[k]) continue;
-    p.z_static[k] = p.fidelity[k]->evaluate(in.layers[k].pattern);
+    p.z_static[k] = p.fidelity[k]->evaluate(p.in.layers[k].pattern);
     p.z_static_mean += p.z_static[k];
     ++p.with_guide;
   }
   if (p.with_guide > 0) p.z_static_mean /= p.with_guide;
-  if (r.preview) p.with_guide = 0;  // no record either
+  if (p.request.preview) p.with_guide = 0;  // no record either
+}
+
+}  // namespace
+
+std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
+  auto prepared = std::make_unique<PreparedAnimation>();
+  PreparedAnimation& p = *prepared;
+  p.request = std::move(request);
+  const AnimateRequest& r = p.request;
+  const fs::path& input = r.input;
+  AnimateInput& in = p.in = load_input(input);
+  AnimateConfig& config = p.config = r.config_doc ? cli::read_animate_config(*r.config_doc, r.config) : cli::read_animate_config(r.config);
+  match_layers(in, config, input, r.config);
+  const std::size_t nl = in.layers.size();
+  p.width = in.layers.front().pattern.width;
+  p.height = in.layers.front().pattern.height;
+  check_render_memory(p.width, p.height, kAnimateBytesPerPixel * nl, input.string() + ": the pattern's size");
+  for (std::size_t k = 0; k < nl; ++k)
+    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
+  if (r.threads) config.threads = *r.threads;
+  if (r.guide) {
+    if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
+    config.layers.front().guide = *r.guide;
+  }
+  play_what_was_optimized(in, config, r, input);
+  check_motion(p);
+  prepare_video(p);
+  check_outputs(p);
+  prepare_layers(p);
+  if (!r.preview) {
+    make_output_folder(r.dir);  // the last check, and the first thing written
+    if (r.video) make_output_folders({*r.video});
+  }
+  cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
+  score_still(p);
   return prepared;
 }
 
