@@ -230,25 +230,15 @@ CellIndices compute_cell_indices(const DifferenceMap& map, const Pattern& patter
   return c;
 }
 
-void compute_cell_indices(const Image& guide, const Pattern& pattern, const ShapeSet& shapes, int cell_size,
-                          double instance_cell_factor, CellScratch& s, CellIndices& c) {
-  const int w = pattern.width, h = pattern.height;
-  if (guide.width != w || guide.height != h || guide.channels != 1)
-    throw std::invalid_argument("compute_cell_indices: the guide must be 1-channel at the pattern's size");
-  c.cell_size = std::max(1, cell_size);
-  c.columns = (w + c.cell_size - 1) / c.cell_size;
-  c.rows = (h + c.cell_size - 1) / c.cell_size;
-  c.lattice.resize(static_cast<std::size_t>(c.columns) * c.rows);
-  const std::size_t n_inst = pattern.instances.size();
-  c.instance.resize(n_inst);
+namespace {
 
-  // The binary render as bit rows, in a buffer that is all zero between calls.
-  const std::size_t words = static_cast<std::size_t>(w + 63) / 64 + 1;
+// The binary render as bit rows, in s.mask (all zero between calls). An instance's spans are
+// collected, then set (as in MeanAbsDifference::evaluate: the two loops run faster apart than fused).
+std::uint64_t* render_bits(const Pattern& pattern, const ShapeSet& shapes, std::size_t words, CellScratch& s) {
+  const int w = pattern.width, h = pattern.height;
   if (s.mask.size() != words * h || !s.mask_clean) s.mask.assign(words * h, 0);
   s.mask_clean = false;
   std::uint64_t* mask = s.mask.data();
-  // An instance's spans are collected, then set (as in MeanAbsDifference::evaluate: the two loops
-  // run faster apart than fused).
   auto& spans = s.spans;
   auto collect = [&](int y, int x0, int x1) { spans.push_back({y, x0, x1}); };
   for (const auto& inst : pattern.instances) {
@@ -261,13 +251,17 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
       set_bits(row, x0, sp.x1 - x0);
     }
   }
+  return mask;
+}
 
-  // Which table values the cells need: the lattice's corner rows, and each instance cell's top
-  // and bottom row (bucketed by row, a counting sort).
-  const int cs = c.cell_size, corner_columns = c.columns + 1;
+// Which table rows the cells need: the lattice's corner rows, and each instance cell's top and
+// bottom row (bucketed by row, a counting sort).
+void plan_table_rows(const Pattern& pattern, double instance_cell_factor, const CellIndices& c, CellScratch& s) {
+  const int w = pattern.width, h = pattern.height, cs = c.cell_size;
+  const std::size_t n_inst = pattern.instances.size();
   s.lattice_row.assign(static_cast<std::size_t>(h) + 1, -1);
   for (int k = 0; k <= c.rows; ++k) s.lattice_row[std::min(k * cs, h)] = k;
-  s.corners.resize(static_cast<std::size_t>(c.rows + 1) * corner_columns);
+  s.corners.resize(static_cast<std::size_t>(c.rows + 1) * (c.columns + 1));
   s.cells.resize(n_inst);
   s.bucket_start.assign(static_cast<std::size_t>(h) + 2, 0);
   for (std::size_t i = 0; i < n_inst; ++i) {
@@ -279,36 +273,40 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
   }
   for (int y = 0; y <= h; ++y) s.bucket_start[y + 1] += s.bucket_start[y];
   s.bucket.resize(s.bucket_start[h + 1]);
-  {
-    // Fill with a cursor per row, then shift the starts back.
-    for (std::size_t i = 0; i < n_inst; ++i) {
-      const CellScratch::Cell& cell = s.cells[i];
-      if (cell.x1 <= cell.x0 || cell.y1 <= cell.y0) continue;
-      s.bucket[s.bucket_start[cell.y0]++] = static_cast<std::uint32_t>(2 * i);
-      s.bucket[s.bucket_start[cell.y1]++] = static_cast<std::uint32_t>(2 * i + 1);
-    }
-    for (int y = h; y > 0; --y) s.bucket_start[y] = s.bucket_start[y - 1];
-    s.bucket_start[0] = 0;
+  // Fill with a cursor per row, then shift the starts back.
+  for (std::size_t i = 0; i < n_inst; ++i) {
+    const CellScratch::Cell& cell = s.cells[i];
+    if (cell.x1 <= cell.x0 || cell.y1 <= cell.y0) continue;
+    s.bucket[s.bucket_start[cell.y0]++] = static_cast<std::uint32_t>(2 * i);
+    s.bucket[s.bucket_start[cell.y1]++] = static_cast<std::uint32_t>(2 * i + 1);
   }
-  auto serve = [&](int y, const double* t) {
-    if (const int k = s.lattice_row[y]; k >= 0) {
-      double* dst = s.corners.data() + static_cast<std::size_t>(k) * corner_columns;
-      for (int j = 0; j < corner_columns; ++j) dst[j] = t[std::min(j * cs, w)];
-    }
-    for (int b = s.bucket_start[y]; b < s.bucket_start[y + 1]; ++b) {
-      CellScratch::Cell& cell = s.cells[s.bucket[b] >> 1];
-      if (s.bucket[b] & 1) {
-        cell.t01 = t[cell.x0];
-        cell.t11 = t[cell.x1];
-      } else {
-        cell.t00 = t[cell.x0];
-        cell.t10 = t[cell.x1];
-      }
-    }
-  };
+  for (int y = h; y > 0; --y) s.bucket_start[y] = s.bucket_start[y - 1];
+  s.bucket_start[0] = 0;
+}
 
-  // The sweep: table rows y + 1 .. y + kRows from rows y .. y + kRows - 1 of R, into kRows
-  // rolling rows (the last holds the newest); each mask row is cleared once swept.
+// Table row y (t) to the corners and instance cells that need it.
+void serve_row(int y, const double* t, int w, const CellIndices& c, CellScratch& s) {
+  const int corner_columns = c.columns + 1;
+  if (const int k = s.lattice_row[y]; k >= 0) {
+    double* dst = s.corners.data() + static_cast<std::size_t>(k) * corner_columns;
+    for (int j = 0; j < corner_columns; ++j) dst[j] = t[std::min(j * c.cell_size, w)];
+  }
+  for (int b = s.bucket_start[y]; b < s.bucket_start[y + 1]; ++b) {
+    CellScratch::Cell& cell = s.cells[s.bucket[b] >> 1];
+    if (s.bucket[b] & 1) {
+      cell.t01 = t[cell.x0];
+      cell.t11 = t[cell.x1];
+    } else {
+      cell.t00 = t[cell.x0];
+      cell.t10 = t[cell.x1];
+    }
+  }
+}
+
+// The sweep: table rows y + 1 .. y + kRows from rows y .. y + kRows - 1 of R, into kRows
+// rolling rows (the last holds the newest); each mask row is cleared once swept.
+void sweep_table(const Image& guide, std::uint64_t* mask, std::size_t words, const CellIndices& c, CellScratch& s) {
+  const int w = guide.width, h = guide.height;
   const std::size_t stride = static_cast<std::size_t>(w) + 1;
   s.rows.resize(kRows * stride);
   double* buf[kRows];
@@ -317,7 +315,7 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
     buf[k][0] = 0.0;
   }
   std::fill(buf[kRows - 1], buf[kRows - 1] + stride, 0.0);  // table row 0
-  serve(0, buf[kRows - 1]);
+  serve_row(0, buf[kRows - 1], w, c, s);
   int y = 0;
   for (; y + kRows <= h; y += kRows) {
     const float* g[kRows];
@@ -327,19 +325,22 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
       m[k] = mask + static_cast<std::size_t>(y + k) * words;
     }
     sweep_rows<kRows>(g, m, buf[kRows - 1], buf, w);
-    for (int k = 0; k < kRows; ++k) serve(y + k + 1, buf[k]);
+    for (int k = 0; k < kRows; ++k) serve_row(y + k + 1, buf[k], w, c, s);
     std::fill_n(mask + static_cast<std::size_t>(y) * words, kRows * words, 0);
   }
   for (int k = 0; y < h; ++y, ++k) {  // the last h % kRows rows, into buf[0 .. kRows - 2]
     std::uint64_t* const m = mask + static_cast<std::size_t>(y) * words;
     double run = 0.0;
     sweep_row(guide.row(y), m, k ? buf[k - 1] : buf[kRows - 1], buf[k], 0, w, run);
-    serve(y + 1, buf[k]);
+    serve_row(y + 1, buf[k], w, c, s);
     std::fill_n(m, words, 0);
   }
   s.mask_clean = true;
+}
 
-  // g = sum / N from the corners, with DifferenceMap::mean's operations.
+// g = sum / N from the corners, with DifferenceMap::mean's operations.
+void cell_means(int w, int h, const CellScratch& s, CellIndices& c) {
+  const int corner_columns = c.columns + 1;
   for (int r = 0; r < c.rows; ++r)
     for (int q = 0; q < c.columns; ++q) {
       int x0, y0, x1, y1;
@@ -349,12 +350,31 @@ void compute_cell_indices(const Image& guide, const Pattern& pattern, const Shap
       const double* bottom = top + corner_columns;
       c.lattice[static_cast<std::size_t>(r) * c.columns + q] = n > 0 ? (bottom[1] - bottom[0] - top[1] + top[0]) / n : 0.0;
     }
-  for (std::size_t i = 0; i < n_inst; ++i) {
+  for (std::size_t i = 0; i < c.instance.size(); ++i) {
     const CellScratch::Cell& cell = s.cells[i];
     const double n = static_cast<double>(cell.x1 - cell.x0) * (cell.y1 - cell.y0);
     const bool empty = cell.x1 <= cell.x0 || cell.y1 <= cell.y0;
     c.instance[i] = n > 0 ? (empty ? 0.0 : cell.t11 - cell.t01 - cell.t10 + cell.t00) / n : 0.0;
   }
+}
+
+}  // namespace
+
+void compute_cell_indices(const Image& guide, const Pattern& pattern, const ShapeSet& shapes, int cell_size,
+                          double instance_cell_factor, CellScratch& s, CellIndices& c) {
+  const int w = pattern.width, h = pattern.height;
+  if (guide.width != w || guide.height != h || guide.channels != 1)
+    throw std::invalid_argument("compute_cell_indices: the guide must be 1-channel at the pattern's size");
+  c.cell_size = std::max(1, cell_size);
+  c.columns = (w + c.cell_size - 1) / c.cell_size;
+  c.rows = (h + c.cell_size - 1) / c.cell_size;
+  c.lattice.resize(static_cast<std::size_t>(c.columns) * c.rows);
+  c.instance.resize(pattern.instances.size());
+  const std::size_t words = static_cast<std::size_t>(w + 63) / 64 + 1;
+  std::uint64_t* mask = render_bits(pattern, shapes, words, s);
+  plan_table_rows(pattern, instance_cell_factor, c, s);
+  sweep_table(guide, mask, words, c, s);
+  cell_means(w, h, s, c);
 }
 
 Image difference_picture(const Image& guide, const std::vector<std::uint8_t>& mask) {
