@@ -28,5 +28,5 @@ configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lightp
 add_library(lightplan_framework STATIC ${_sources})
 target_include_directories(lightplan_framework PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lightplan_framework PUBLIC
-  Eigen3::Eigen TBB::tbb OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF Ceres::ceres
+  Eigen3::Eigen TBB::tbb OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF assimp::assimp Ceres::ceres
   nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5 PkgConfig::FFTW3 PkgConfig::FFTW3F Threads::Threads)

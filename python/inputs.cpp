@@ -107,7 +107,7 @@ void bind_inputs(py::module_& m) {
         "float; grey, grey+alpha, RGB or RGBA), reduced to one channel (luminance, red, green, blue, alpha), optionally "
         "inverted, and resampled to size=(width, height) (aspect: refuse, stretch, crop, pad).");
   m.def("load_shapes", &load_shapes_py, "specs"_a,
-        "Shapes from specs: builtin:triangle|square|circle|leaf or .gltf/.glb paths (relative to the working folder).");
+        "Shapes from specs: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds paths (relative to the working folder).");
 }
 
 }  // namespace lp::python

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ccache
   # the sanitizer tree (scripts/build.sh asan): its tests and the libFuzzer targets
   clang libclang-rt-14-dev
-  libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libceres-dev
+  libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libassimp-dev libceres-dev
   # the studio's HTTP server (app/studio)
   libcpp-httplib-dev
   nlohmann-json3-dev libhdf5-dev hdf5-tools libbenchmark-dev libgtest-dev libfftw3-dev ffmpeg

@@ -101,7 +101,7 @@ int cmd_optimize(int argc, char** argv, int first) {
   args.positional("CONFIG.json", "the run's config (leave it out, or {}, for the defaults)", false);
   args.option("output", "RUN.h5", "the run file to write");
   args.option("guide", "G", "the guide image (overrides the config's guide path)");
-  args.multi("shapes", "S", "elemental shapes: builtin:triangle|square|circle|leaf or .gltf/.glb files");
+  args.multi("shapes", "S", "elemental shapes: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds files");
   args.option("strategy", "NAME", "the strategy type (overrides strategy.type)", kDefaultStrategy);
   args.option("seed", "N", "the run's seed", "1");
   args.option("threads", "N", "worker threads (0: every core)", "0");

@@ -16,6 +16,7 @@
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/optimize/config.h"
 #include "framework/render/shape_loader.h"
+#include "framework/shape/assimp_loader.h"
 #include "lightplan/build_info.h"
 #include "strategies/registry.h"
 
@@ -35,7 +36,7 @@ std::string lower_extension(const fs::path& p) {
 std::string kind_of(const fs::path& p) {
   const std::string e = lower_extension(p);
   if (e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".exr") return "image";
-  if (e == ".glb" || e == ".gltf") return "shape";
+  if (e == ".glb" || e == ".gltf" || is_assimp_shape(p.string())) return "shape";
   if (e == ".json") return p.string().ends_with(".pattern.json") ? "pattern" : "config";
   if (e == ".h5") return p.filename() == "index.h5" ? "sweep" : p.filename() == "animation.h5" ? "animation" : "run";
   if (e == ".mp4") return "video";
@@ -157,7 +158,7 @@ ApiResponse Studio::upload(const ApiRequest& r) {
     fs::rename(staged, target, ec);
     if (ec) fail_output(rel, ec.message());
   } else {
-    refuse(415, rel + ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf) or configs (.json)");
+    refuse(415, rel + ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf .fbx .obj .dae .ply .stl .3ds) or configs (.json)");
   }
   return json_response(result, 201);
 }

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 std::size_t default_max_instances() { return static_cast<std::size_t>(memory_budget() / kBytesPerInstance); }
 
 std::string resolve_shape_spec(const std::string& spec, const fs::path& base_dir, const std::string& source) {
-  if (spec.empty()) fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf/.glb path)");
+  if (spec.empty()) fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf .glb .fbx .obj .dae .ply .stl .3ds path)");
   if (spec.rfind("builtin:", 0) == 0) {
     if (!is_builtin_shape(spec.substr(8)))
       fail_input(source, "unknown built-in shape '" + spec + "' (expected one of: " + builtin_shape_list() + ")");

@@ -5,6 +5,7 @@
 
 #include "framework/core/error.h"
 #include "framework/render/raster.h"
+#include "framework/shape/assimp_loader.h"
 #include "framework/shape/builtin_shapes.h"
 #include "framework/shape/gltf_loader.h"
 #include "framework/shape/outline.h"
@@ -71,6 +72,14 @@ ShapePtr load_shape(const std::string& spec) {
     const std::string name = spec.substr(8);
     if (!is_builtin_shape(name)) fail_input(spec, "unknown built-in shape (expected one of: " + builtin_shape_list() + ")");
     return make_shape(spec, builtin_shape_mesh(name));
+  }
+  // By extension, the one place that decides: anything not read through assimp is glTF's to
+  // refuse or read, as before (its message says what a .gltf or .glb must hold).
+  if (is_assimp_shape(spec)) {
+    AssimpMesh a = load_assimp(spec);
+    auto shape = build_shape(spec, std::move(a.mesh));
+    shape->warnings = std::move(a.warnings);
+    return shape;
   }
   GltfMesh g = load_gltf(spec);
   auto shape = build_shape(spec, std::move(g.mesh));

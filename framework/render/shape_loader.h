@@ -14,7 +14,8 @@ namespace lp {
 // triangle of non-zero size.
 ShapePtr make_shape(const std::string& spec, Mesh raw);
 
-// Loads one resolved spec (builtin or .gltf/.glb path).
+// Loads one resolved spec: builtin, or a path read by its extension (.fbx .obj .dae .ply .stl
+// .3ds through assimp, anything else as .gltf/.glb).
 ShapePtr load_shape(const std::string& resolved_spec);
 // Loads all of a pattern's shapes, each once.
 ShapeSet load_shapes(const std::vector<std::string>& resolved_specs);

@@ -1,0 +1,53 @@
+#pragma once
+// FBX, OBJ, COLLADA, PLY, STL and 3DS shapes through assimp (Debian's libassimp 5.2), with the
+// meaning of a glTF shape (docs/shapes.md): every mesh of the node hierarchy flattened with its
+// node's world transform (a mesh used by several nodes once per use), triangulated, turned into
+// glTF's frame (+Y up, metres) from the file's own up axis and unit, as stored positions (the
+// caller centres and unit-sizes them, as for glTF). Materials, textures, skins and animation are
+// ignored with one warning each.
+// Files are untrusted and assimp was not written for that, so what it would trust is checked
+// first (assimp_precheck.cpp): the file size, the counts a PLY, STL or binary FBX header
+// declares, and a COLLADA file's node instancing (a cycle would recurse without end, a chain of
+// instances multiply). Every file assimp asks for goes through a file system confined to the
+// shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link
+// out of the folder, only regular files, each capped. Assimp logs nothing (its null logger).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "framework/shape/gltf_loader.h"
+#include "framework/shape/mesh.h"
+
+namespace lp {
+
+// Whether `path` names a format this loader reads, by its extension (any letter case).
+bool is_assimp_shape(const std::string& path);
+// ".fbx .obj .dae .ply .stl .3ds", for messages.
+const char* assimp_extensions();
+
+// A file of these formats costs assimp about this many bytes of memory per byte of file at its
+// peak (measured: benchmarks/RESULTS.md, "assimp shapes"), so files are capped at the memory
+// budget over this (192 MiB at the default budget).
+inline constexpr std::size_t kAssimpBytesPerFileByte = 8;
+std::size_t default_max_assimp_bytes();
+
+struct AssimpLimits {
+  std::size_t max_file_bytes = default_max_assimp_bytes();  // the shape file and each file it names
+  std::size_t max_triangles = default_max_triangles();
+  std::size_t max_nodes = 1'000'000;  // nodes after instancing (a COLLADA file can multiply them)
+};
+
+struct AssimpMesh {
+  Mesh mesh;                          // positions in glTF's frame, as stored (no centring)
+  std::vector<std::string> warnings;  // "leaf.fbx: materials ignored (3)"
+};
+
+// Fails with InputError "<path>: <what>" on any problem, a file with no triangles included.
+AssimpMesh load_assimp(const std::filesystem::path& path, const AssimpLimits& limits = {});
+
+// The same from bytes in memory: `name` (its extension) picks the format, and the files it
+// names (an OBJ's .mtl) are read from `base_dir` and below.
+AssimpMesh load_assimp_bytes(const std::string& bytes, const std::string& name, const std::filesystem::path& base_dir,
+                             const AssimpLimits& limits = {});
+
+}  // namespace lp
