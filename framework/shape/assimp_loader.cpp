@@ -235,6 +235,9 @@ AssimpMesh load_assimp_bytes(const std::string& bytes, const std::string& name, 
   if (!io->refusal().empty()) fail_input(name, io->refusal());
   if (scene == nullptr) {
     std::string why = one_line(importer.GetErrorString());
+    // Assimp names the file by the name it was given; the user knows it by theirs.
+    const std::string own = std::filesystem::path(name).filename().string();
+    for (std::size_t at = 0; (at = why.find(main, at)) != std::string::npos; at += own.size()) why.replace(at, main.size(), own);
     if (why.empty()) why = "the importer refused the file";
     fail_input(name, "cannot be read as " + ext.substr(1) + ": " + why);
   }

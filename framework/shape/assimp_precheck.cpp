@@ -59,6 +59,9 @@ void precheck_stl(const std::string& bytes, const std::string& name, const Assim
   if (bytes.compare(0, 5, "solid") == 0 || bytes.size() < 84) return;  // ASCII: no declared count
   std::uint32_t n;
   std::memcpy(&n, bytes.data() + 80, 4);
+  if (n > limits.max_triangles && 84 + 50 * std::uint64_t{n} != bytes.size())
+    fail_input(name, "not an STL file (an ASCII STL starts with \"solid\"; as a binary STL its header declares " + std::to_string(n) +
+                         " triangles in " + std::to_string(bytes.size()) + " bytes)");
   if (n > limits.max_triangles)
     fail_input(name, "STL header: " + std::to_string(n) + " triangles, more than the limit of " + std::to_string(limits.max_triangles) +
                          " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
