@@ -41,6 +41,8 @@ lightplan_fuzz_target(guide_tiff SOURCE guide_fuzzer.cpp DEFINES LP_GUIDE_EXT=".
 lightplan_fuzz_target(guide_exr  SOURCE guide_fuzzer.cpp DEFINES LP_GUIDE_EXT=".exr")
 lightplan_fuzz_target(gltf       DICT gltf.dict)
 lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fuzz.glb" DICT gltf.dict)
+# FBX, OBJ, COLLADA, PLY, STL and 3DS in one target, the first byte picking the format.
+lightplan_fuzz_target(assimp     DICT assimp.dict)
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)

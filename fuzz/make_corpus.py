@@ -13,6 +13,7 @@ import argparse
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -118,6 +119,24 @@ def incremental_seeds():
     return seeds
 
 
+def assimp_seeds():
+    """The assimp target's seeds: files of tests/data/shapes/assimp (assimp's own test models,
+    its README says whose) and two small hand-made ones, each behind the byte that picks its
+    format (fuzz/assimp_input.h: fbx obj dae ply stl 3ds)."""
+    exts = [".fbx", ".obj", ".dae", ".ply", ".stl", ".3ds"]
+    models = os.path.join(ROOT, "tests", "data", "shapes", "assimp")
+    seeds = {}
+    for rel in ["FBX/box.fbx", "FBX/boxWithCompressedCTypeArray.FBX", "OBJ/box.obj", "OBJ/cube_usemtl.obj",
+                "OBJ/testmixed.obj", "Collada/cube_tristrips.dae", "PLY/cube.ply", "PLY/cube_binary.ply",
+                "STL/triangle.stl", "3DS/RotatingCube.3DS"]:
+        with open(os.path.join(models, rel), "rb") as f:
+            seeds[os.path.basename(rel).lower()] = bytes([exts.index(os.path.splitext(rel)[1].lower())]) + f.read()
+    # an OBJ naming the material library the target's folder holds; a one-triangle binary STL
+    seeds["mtl.obj"] = b"\x01mtllib a.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+    seeds["one.stl"] = b"\x04" + bytes(80) + struct.pack("<I", 1) + struct.pack("<12fH", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0)
+    return seeds
+
+
 def write_target(name, files):
     folder = os.path.join(CORPUS, name)
     shutil.rmtree(folder, ignore_errors=True)
@@ -138,6 +157,7 @@ def main():
     write_target("json", json_seeds())
     write_target("config", config_seeds())
     write_target("incremental", incremental_seeds())
+    write_target("assimp", assimp_seeds())
 
     if not os.access(args.seeds, os.X_OK):
         sys.exit(f"make_corpus.py: {args.seeds} not found: build the sanitizer tree first (bash scripts/build.sh asan lightplan_fuzz_seeds)")

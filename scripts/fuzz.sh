@@ -14,7 +14,7 @@
 #   --no-build     run what build/asan holds
 #   --build-only   build the fuzz targets (build/asan) and stop
 #
-#   --seconds S    time per target (default 60; scripts/test.sh runs FUZZ_SECONDS, default 25)
+#   --seconds S    time per target (default 60; scripts/test.sh runs FUZZ_SECONDS, default 18)
 #   --targets L    only these targets (names as in fuzz/CMakeLists.txt; default all)
 #   --parallel N   targets run at the same time (default 1; each is one process unless --fork)
 #   --fork N       libFuzzer -fork=N: N child processes per target, which keep going after a

@@ -3,7 +3,7 @@
 # release tree and runs its tests, the analysis scripts' and the Python module's tests (with the
 # Slurm job-array test) and every notebook; then builds the sanitizer tree (clang, ASan + UBSan: the tests and the libFuzzer
 # targets from one set of objects), runs its tests and every fuzz target for FUZZ_SECONDS each
-# (default 20, 2 at a time; 0 skips them; longer runs: scripts/fuzz.sh --seconds).
+# (default 18, 2 at a time; 0 skips them; longer runs: scripts/fuzz.sh --seconds).
 #
 # Order: what fails most often and cheapest comes first (release tests ~9 min in on an idle
 # machine), the sanitizer tree after. Phases run one after another: builds, ctest -j2 and fuzzing
@@ -20,14 +20,15 @@
 #   release build  before 1436 CPU s (~12 min idle), now 926 CPU s (~8 min idle: unity, Ninja)
 #   sanitizer build  before two trees (GCC ASan, clang fuzz), ~4000 CPU s estimated; now one
 #                    clang tree at -O1 -gline-tables-only with unity batches: 1017 CPU s (~8.5 min idle)
-#   fuzzing      before 9 x 60 s / 2 = 300 s, now 11 x 20 s / 2 = ~115 s
+#   fuzzing      before 9 x 60 s / 2 = 300 s, then 11 x 20 s / 2 = ~115 s; with the assimp target
+#                12 x 18 s / 2 = ~110 s (the budget kept: 216 target-seconds, was 220)
 #   sanitizer tests  scale tests skipped there (tests/support/sanitizers.h): ~360 CPU s less
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Whole trees from nothing: unity batches and precompiled headers pay off (cmake/BuildSpeed.cmake).
 export LIGHTPLAN_UNITY=${LIGHTPLAN_UNITY:-1} LIGHTPLAN_PCH=${LIGHTPLAN_PCH:-1}
-fuzz_seconds=${FUZZ_SECONDS:-20}
+fuzz_seconds=${FUZZ_SECONDS:-18}
 
 # Wall and CPU seconds (user + sys of every finished child) per phase, with the load average at
 # its end: on a shared machine the CPU seconds are the figure that does not depend on the others.

@@ -27,7 +27,9 @@
 #include "framework/render/frame_renderer.h"
 #include "framework/render/raster.h"
 #include "framework/render/shape_loader.h"
+#include "framework/shape/assimp_loader.h"
 #include "framework/shape/gltf_loader.h"
+#include "fuzz/assimp_input.h"
 #include "framework/shape/shape.h"
 #include "tests/support/incremental_program.h"
 #include "tests/support/image_fixtures.h"
@@ -63,6 +65,19 @@ void replay_gltf(const std::string& bytes, const std::string& name) {
   limits.max_triangles = 100'000;
   GltfMesh g = load_gltf_bytes(bytes, name, dir.path(), limits);
   (void)make_shape(name, std::move(g.mesh));
+}
+
+// fuzz/assimp_fuzzer.cpp: the first byte picks the format; the folder holds the target's a.mtl.
+void replay_assimp(const std::string& input) {
+  test::TempDir dir;
+  test::write_text(dir / "a.mtl", "newmtl m\nKd 1 1 1\nmap_Kd leaf.png\n");
+  const auto [name, bytes] = fuzz::assimp_input(input);
+  AssimpLimits limits;
+  limits.max_file_bytes = 1 << 20;
+  limits.max_triangles = 100'000;
+  limits.max_nodes = 10'000;
+  AssimpMesh a = load_assimp_bytes(bytes, name, dir.path(), limits);
+  (void)make_shape(name, std::move(a.mesh));
 }
 
 void replay_pattern(const std::string& bytes) {
@@ -140,6 +155,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& replayers(
       {"guide_exr", [](const std::string& b) { replay_guide(b, ".exr"); }},
       {"gltf", [](const std::string& b) { replay_gltf(b, "regression.gltf"); }},
       {"glb", [](const std::string& b) { replay_gltf(b, "regression.glb"); }},
+      {"assimp", replay_assimp},
       {"pattern", replay_pattern},
       {"json", replay_json},
       {"config", replay_config},
