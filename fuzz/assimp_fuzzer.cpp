@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return lp::fuzz::run([&] {
     const auto [name, bytes] = lp::fuzz::assimp_input(lp::fuzz::bytes(data, size));
     lp::AssimpLimits limits;
-    // Caps a user could set too; the defaults (192 MiB, 6 M triangles) only make inputs slower.
+    // Caps a user could set too; the defaults (96 MiB, 6 M triangles) only make inputs slower.
     limits.max_file_bytes = 1 << 20;
     limits.max_triangles = 100'000;
     limits.max_nodes = 10'000;

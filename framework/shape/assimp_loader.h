@@ -25,14 +25,15 @@ bool is_assimp_shape(const std::string& path);
 // ".fbx .obj .dae .ply .stl .3ds", for messages.
 const char* assimp_extensions();
 
-// A file of these formats costs assimp about this many bytes of memory per byte of file at its
-// peak (measured: benchmarks/RESULTS.md, "assimp shapes"), so files are capped at the memory
-// budget over this (192 MiB at the default budget).
-inline constexpr std::size_t kAssimpBytesPerFileByte = 8;
+// A file of these formats costs assimp up to about this many bytes of memory per byte of file at
+// the peak of its load (measured 13-16: a 3.46 MB positions-only OBJ peaks at 55 MiB, a 3.43 MB
+// deflated FBX at 46 MiB, the process's own 10 MiB included; benchmarks/RESULTS.md, "Shapes
+// through assimp"), so files are capped at the memory budget over this (96 MiB at the default).
+inline constexpr std::size_t kAssimpBytesPerFileByte = 16;
 std::size_t default_max_assimp_bytes();
 
 struct AssimpLimits {
-  std::size_t max_file_bytes = default_max_assimp_bytes();  // the shape file and each file it names
+  std::size_t max_file_bytes = default_max_assimp_bytes();  // the shape file, each file it names, an FBX's inflated arrays
   std::size_t max_triangles = default_max_triangles();
   std::size_t max_nodes = 1'000'000;  // nodes after instancing (a COLLADA file can multiply them)
 };
