@@ -143,6 +143,22 @@ TEST(Studio, UploadsAreCheckedByTheLoadersBeforeTheyAppear) {
   EXPECT_TRUE(fs::is_empty(f.ws / ".studio") || !fs::exists(f.ws / ".studio"));
 }
 
+// Issue 28: FBX and the other assimp formats upload as shapes, through the same loader.
+TEST(Studio, AssimpShapesUploadWithTheirWarningsOrTheirError) {
+  Fixture f;
+  const std::string fbx = test::read_text(test::source_dir() / "tests/data/shapes/assimp/FBX/box.fbx");
+  const ApiResponse ok = f.post("/api/upload", fbx, {{"path", "uploads/box.fbx"}});
+  ASSERT_EQ(ok.status, 201) << ok.body;
+  // The warning names the upload as the page knows it, not the scratch copy it was checked as.
+  ASSERT_FALSE(body_of(ok)["warnings"].empty()) << ok.body;
+  EXPECT_EQ(body_of(ok)["warnings"][0].get<std::string>(), "uploads/box.fbx: materials ignored (1)") << ok.body;
+  EXPECT_TRUE(fs::exists(f.ws / "uploads/box.fbx"));
+  const ApiResponse bad = f.post("/api/upload", "ply\nformat ascii 1.0\nelement face 2000000000\nend_header\n", {{"path", "uploads/huge.ply"}});
+  EXPECT_EQ(bad.status, 400) << bad.body;
+  EXPECT_EQ(error_of(bad).rfind("uploads/huge.ply: PLY header", 0), 0u) << bad.body;
+  EXPECT_FALSE(fs::exists(f.ws / "uploads/huge.ply"));
+}
+
 TEST(Studio, ConfigErrorsAreTheReadersLineWithTheirPointer) {
   Fixture f;
   const Json bad = {{"config", {{"guide", "guides/strokes.png"}, {"stop", {{"max_seconds", -1}}}}}};

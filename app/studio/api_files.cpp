@@ -149,7 +149,10 @@ ApiResponse Studio::upload(const ApiRequest& r) {
     write_file_atomic(staged, r.body);
     try {
       const ShapePtr shape = load_shape(staged.string());
-      result["warnings"] = shape->warnings;
+      std::vector<std::string> warnings = shape->warnings;
+      for (auto& w : warnings)
+        for (std::size_t at; (at = w.find(staged.string())) != std::string::npos;) w.replace(at, staged.string().size(), rel);
+      result["warnings"] = warnings;
     } catch (const InputError& e) {
       std::string m = e.what();
       for (std::size_t at; (at = m.find(staged.string())) != std::string::npos;) m.replace(at, staged.string().size(), rel);
