@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "framework/core/error.h"
 #include "framework/shape/assimp_loader.h"
@@ -126,6 +129,44 @@ TEST(AssimpBad, CyclicAndExplodingNodeInstances) {
   ASSERT_EQ(a.mesh.triangles.size(), 2u);
   // assimp lists a node's own children before its instances: either order, 5 apart.
   EXPECT_NEAR(std::abs(a.mesh.positions[a.mesh.triangles[1][1]].x() - a.mesh.positions[a.mesh.triangles[0][1]].x()), 5.0, 1e-6);
+}
+
+// FBX parents by connections; assimp converted a model that is its own ancestor by recursion
+// until the stack ran out (a crash with this file before the precheck).
+TEST(AssimpBad, CyclicFbxModels) {
+  TempDir dir;
+  const std::string ascii = model_bytes("FBX/maxPbrMaterial_metalRough.fbx");
+  const std::string root_link = "C: \"OO\",2187845653184,0";
+  ASSERT_NE(ascii.find(root_link), std::string::npos);
+  const std::string cyclic = "FBX: the model hierarchy is cyclic";
+  std::string self = ascii;
+  self.replace(self.find(root_link), root_link.size(), "C: \"OO\",2187845653184,2187845653184");
+  expect_refused(dir, "self.fbx", self, cyclic);
+  // Still under the root, and also each other's parent: the crashing case.
+  std::string pair = ascii;
+  pair.replace(pair.find(root_link), root_link.size(), root_link + "\n\tC: \"OO\",2187845653184,7\n\tC: \"OO\",7,2187845653184");
+  pair.replace(pair.find("Objects:  {"), 11, "Objects:  {\n\tModel: 7, \"Model::loop\", \"Null\" {\n\t}");
+  expect_refused(dir, "pair.fbx", pair, cyclic);
+  // Binary: the Blender file's root model made the child of its own child, in place.
+  std::string bin = test::read_text(test::source_dir() / "tests/data/shapes/blender/monkey.fbx");
+  const std::string oo("S\x02\x00\x00\x00OOL", 8);
+  std::vector<std::array<std::size_t, 3>> links;  // offset, child, parent
+  for (std::size_t at = 0; (at = bin.find(oo, at)) != std::string::npos; at += oo.size()) {
+    std::int64_t c, p;
+    std::memcpy(&c, bin.data() + at + 8, 8);
+    std::memcpy(&p, bin.data() + at + 17, 8);
+    links.push_back({at, static_cast<std::size_t>(c), static_cast<std::size_t>(p)});
+  }
+  bool made = false;
+  for (const auto& root : links)
+    for (const auto& child : links)
+      if (!made && root[2] == 0 && child[2] == root[1] && std::any_of(links.begin(), links.end(), [&](const auto& l) { return l[2] == child[1]; })) {
+        const std::int64_t id = static_cast<std::int64_t>(child[1]);
+        std::memcpy(bin.data() + root[0] + 17, &id, 8);
+        made = true;
+      }
+  ASSERT_TRUE(made);
+  expect_refused(dir, "bin.fbx", bin, cyclic);
 }
 
 TEST(AssimpBad, NonFiniteVertices) {

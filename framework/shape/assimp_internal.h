@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <list>
 #include <string>
+#include <vector>
 
 #include <assimp/IOSystem.hpp>
 
@@ -53,6 +54,19 @@ class ConfinedIO : public Assimp::IOSystem {
   std::list<std::string> held_;  // bytes of opened external files, alive while assimp reads them
   mutable std::string refusal_;
 };
+
+// How deep a node tree may be, in the file and after instancing: assimp recurses once a level.
+inline constexpr int kMaxNodeDepth = 256;
+
+// Nodes as a file declares them, each with the nodes below it (nested or referenced).
+struct NodeGraph {
+  std::vector<std::vector<std::size_t>> children;
+  std::vector<char> has_parent;
+};
+// Fails with `cyclic` on a cycle, "<what> are nested deeper than 256 levels", or "<what> are
+// more than <max_nodes> (the limit)" counting every node once per path to it.
+void check_node_graph(const NodeGraph& g, const std::string& name, const std::string& cyclic, const std::string& what,
+                      const AssimpLimits& limits);
 
 // Refuses, before assimp reads them, the things in `bytes` it would trust: declared counts over
 // the limits or over what the file could hold, and COLLADA node instancing that is cyclic or

@@ -26,7 +26,6 @@ namespace {
 using namespace assimp_detail;
 
 constexpr const char* kExtensions[] = {".fbx", ".obj", ".dae", ".ply", ".stl", ".3ds"};
-constexpr int kMaxNodeDepth = 256;
 
 std::string one_line(std::string s) {
   for (auto& c : s)

@@ -7,8 +7,8 @@
 // ignored with one warning each.
 // Files are untrusted and assimp was not written for that, so what it would trust is checked
 // first (assimp_precheck.cpp): the file size, the counts a PLY, STL or binary FBX header
-// declares, and a COLLADA file's node instancing (a cycle would recurse without end, a chain of
-// instances multiply). Every file assimp asks for goes through a file system confined to the
+// declares, and a COLLADA file's node instancing and an FBX file's model connections (a cycle
+// would recurse without end, a chain of instances multiply). Every file assimp asks for goes through a file system confined to the
 // shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link
 // out of the folder, only regular files, each capped. Assimp logs nothing (its null logger).
 #include <filesystem>

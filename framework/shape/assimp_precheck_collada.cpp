@@ -18,7 +18,7 @@ namespace lp::assimp_detail {
 
 namespace {
 
-constexpr std::size_t kMaxDepth = 256;
+constexpr std::size_t kMaxDepth = kMaxNodeDepth;
 
 // A UTF-16 file (assimp converts by its byte-order mark) read as its ASCII characters, which is
 // all the tags and attributes checked here use.
@@ -52,52 +52,11 @@ std::string attribute(std::string_view tag, std::string_view key) {
   return "";
 }
 
-struct Graph {
-  std::vector<std::vector<std::size_t>> children;  // nested nodes and resolved instances
-  std::vector<char> has_parent;
-};
-
-// Walks the graph from every node without a parent; fails on a cycle or an expansion past the
-// limits. `size[v]` is the node count of v's expanded subtree (saturating), `depth[v]` its height.
-void check_expansion(const Graph& g, const std::string& name, const AssimpLimits& limits) {
-  const std::size_t n = g.children.size();
-  std::vector<char> state(n, 0);  // 0 unseen, 1 on the path, 2 done
-  std::vector<std::uint64_t> size(n, 1), depth(n, 1);
-  std::uint64_t total = 0;
-  for (std::size_t root = 0; root < n; ++root) {
-    if (state[root] != 0) continue;
-    std::vector<std::pair<std::size_t, std::size_t>> stack{{root, 0}};  // node, next child
-    state[root] = 1;
-    while (!stack.empty()) {
-      auto& [v, next] = stack.back();
-      if (next < g.children[v].size()) {
-        const std::size_t c = g.children[v][next++];
-        if (state[c] == 1) fail_input(name, "COLLADA: node instancing is cyclic (a node is its own ancestor through <instance_node>)");
-        if (state[c] == 0) {
-          state[c] = 1;
-          stack.push_back({c, 0});
-        }
-        continue;
-      }
-      for (std::size_t c : g.children[v]) {
-        size[v] = std::min<std::uint64_t>(size[v] + size[c], limits.max_nodes + 1);
-        depth[v] = std::max(depth[v], depth[c] + 1);
-      }
-      state[v] = 2;
-      stack.pop_back();
-    }
-    if (!g.has_parent[root]) total = std::min<std::uint64_t>(total + size[root], limits.max_nodes + 1);
-    if (depth[root] > kMaxDepth) fail_input(name, "COLLADA: the node hierarchy with its instances is deeper than " + std::to_string(kMaxDepth) + " levels");
-  }
-  if (total > limits.max_nodes)
-    fail_input(name, "COLLADA: the nodes with their instances are more than " + std::to_string(limits.max_nodes) + " (the limit)");
-}
-
 }  // namespace
 
 void precheck_collada(const std::string& bytes, const std::string& name, const AssimpLimits& limits) {
   const std::string text = ascii_view(bytes);
-  Graph g;
+  NodeGraph g;
   std::unordered_map<std::string, std::size_t> by_id, by_name;
   std::vector<std::pair<std::size_t, std::string>> instances;  // node, url
   std::vector<std::size_t> open;                                // enclosing <node> elements
@@ -143,7 +102,7 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
     if (const auto a = by_id.find(key); a != by_id.end()) g.children[v].push_back(a->second);
     else if (const auto b = by_name.find(key); b != by_name.end()) g.children[v].push_back(b->second);
   }
-  check_expansion(g, name, limits);
+  check_node_graph(g, name, "COLLADA: node instancing is cyclic (a node is its own ancestor through <instance_node>)", "COLLADA: the nodes with their instances", limits);
 }
 
 }  // namespace lp::assimp_detail

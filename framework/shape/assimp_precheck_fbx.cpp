@@ -3,9 +3,13 @@
 // element count and encoding (zlib-deflated or raw); assimp resizes to count x element size and
 // inflates into it. ASCII FBX declares counts as "*N". Both are held to what the limits allow:
 // the decoded arrays of a file together at most max_file_bytes, records at most 32 deep (assimp
-// parses nested records by recursion).
+// parses nested records by recursion). The models and their parent connections ("C" records
+// between Model objects and the root, id 0) make a node graph for check_node_graph: assimp
+// converted a model that is its own ancestor by recursion until the stack ran out.
 #include <cstdint>
 #include <cstring>
+#include <unordered_map>
+#include <vector>
 
 #include "framework/core/error.h"
 #include "framework/shape/assimp_internal.h"
@@ -17,9 +21,32 @@ namespace {
 constexpr char kBinaryMagic[] = "Kaydara FBX Binary  ";  // then \0, 0x1A, 0x00 and the version
 constexpr int kMaxDepth = 32;
 
+// Model ids and (child, parent) connections, as either encoding declares them.
+struct Hierarchy {
+  std::vector<std::int64_t> models;
+  std::vector<std::pair<std::int64_t, std::int64_t>> links;
+
+  void check(const std::string& name, const AssimpLimits& limits) const {
+    std::unordered_map<std::int64_t, std::size_t> index{{0, 0}};  // 0: the scene's root
+    for (std::int64_t id : models) index.emplace(id, index.size());
+    NodeGraph g;
+    g.children.resize(index.size());
+    g.has_parent.assign(index.size(), 0);
+    for (const auto& [child, parent] : links) {
+      const auto c = index.find(child), p = index.find(parent);
+      if (c == index.end() || p == index.end() || c->second == 0) continue;  // not model to model
+      g.children[p->second].push_back(c->second);
+      g.has_parent[c->second] = 1;
+    }
+    check_node_graph(g, name, "FBX: the model hierarchy is cyclic (a model is its own ancestor through its connections)",
+                     "FBX: the models", limits);
+  }
+};
+
 class BinaryWalk {
  public:
-  BinaryWalk(const std::string& b, const std::string& name, const AssimpLimits& limits) : b_(b), name_(name), limits_(limits) {}
+  BinaryWalk(const std::string& b, const std::string& name, const AssimpLimits& limits, Hierarchy& h)
+      : b_(b), name_(name), limits_(limits), h_(h) {}
 
   void run() {
     if (b_.size() < 27) fail("binary FBX truncated: " + std::to_string(b_.size()) + " bytes, the header needs 27");
@@ -84,19 +111,77 @@ class BinaryWalk {
       const std::uint64_t p = at + head + name_len;
       need(p, props, next, "a property list");
       properties(p, p + props);
+      if (depth == 1 && (name_len == 1 || name_len == 5))
+        hierarchy(b_.substr(at + head, name_len), p, p + props);
       if (p + props < next) records(p + props, next, depth + 1);
       at = next;
     }
   }
 
+  // A Model's id (its first property) or a connection's child and parent (its second and third).
+  void hierarchy(const std::string& record, std::uint64_t at, std::uint64_t end) {
+    std::int64_t ids[3] = {0, 0, 0};
+    int n = 0;
+    for (int k = 0; k < 3 && at < end; ++k) {
+      const char type = b_[at++];
+      if (type == 'L' && end - at >= 8) {
+        std::memcpy(&ids[k], b_.data() + at, 8);
+        ++n;
+        at += 8;
+      } else if (type == 'S' && end - at >= 4 && u32(at) <= end - at - 4) {
+        at += 4 + std::uint64_t{u32(at)};
+      } else {
+        break;
+      }
+    }
+    if (record == "Model" && n >= 1) h_.models.push_back(ids[0]);
+    if (record == "C" && n >= 2) h_.links.emplace_back(ids[1], ids[2]);
+  }
+
   const std::string& b_;
   const std::string& name_;
   const AssimpLimits& limits_;
+  Hierarchy& h_;
   bool wide_ = false;
   std::uint64_t decoded_ = 0;
 };
 
 // "*N" array counts outside strings; each element takes at least one byte of the file.
+// A whole number at `at` (an FBX id may be negative); `ok` says whether there was one.
+std::int64_t ascii_id(const std::string& b, std::size_t& at, bool& ok) {
+  while (at < b.size() && (b[at] == ' ' || b[at] == '\t')) ++at;
+  const bool minus = at < b.size() && b[at] == '-';
+  if (minus) ++at;
+  std::uint64_t v = 0;
+  const std::size_t from = at;
+  for (; at < b.size() && b[at] >= '0' && b[at] <= '9'; ++at) v = v * 10 + static_cast<unsigned>(b[at] - '0');
+  ok = at > from;
+  return minus ? -static_cast<std::int64_t>(v) : static_cast<std::int64_t>(v);
+}
+
+// "Model: <id>, ..." and "C: \"OO\",<child>,<parent>" at the start of a line.
+void ascii_hierarchy(const std::string& b, Hierarchy& h) {
+  for (std::size_t line = 0; line < b.size(); line = std::min(b.find('\n', line), b.size()) + 1) {
+    std::size_t at = line;
+    while (at < b.size() && (b[at] == ' ' || b[at] == '\t')) ++at;
+    bool ok = false;
+    if (b.compare(at, 6, "Model:") == 0) {
+      at += 6;
+      const std::int64_t id = ascii_id(b, at, ok);
+      if (ok) h.models.push_back(id);
+    } else if (b.compare(at, 2, "C:") == 0) {
+      const std::size_t comma = b.find(',', at);
+      if (comma == std::string::npos || comma > std::min(b.find('\n', at), b.size())) continue;
+      at = comma + 1;
+      const std::int64_t child = ascii_id(b, at, ok);
+      if (!ok || at >= b.size() || b[at] != ',') continue;
+      ++at;
+      const std::int64_t parent = ascii_id(b, at, ok);
+      if (ok) h.links.emplace_back(child, parent);
+    }
+  }
+}
+
 void check_ascii(const std::string& b, const std::string& name) {
   bool in_string = false;
   for (std::size_t i = 0; i < b.size(); ++i) {
@@ -118,8 +203,14 @@ void check_ascii(const std::string& b, const std::string& name) {
 }  // namespace
 
 void precheck_fbx(const std::string& bytes, const std::string& name, const AssimpLimits& limits) {
-  if (bytes.compare(0, sizeof kBinaryMagic - 1, kBinaryMagic) == 0) BinaryWalk(bytes, name, limits).run();
-  else check_ascii(bytes, name);
+  Hierarchy h;
+  if (bytes.compare(0, sizeof kBinaryMagic - 1, kBinaryMagic) == 0) {
+    BinaryWalk(bytes, name, limits, h).run();
+  } else {
+    check_ascii(bytes, name);
+    ascii_hierarchy(bytes, h);
+  }
+  h.check(name, limits);
 }
 
 }  // namespace lp::assimp_detail
