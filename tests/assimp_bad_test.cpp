@@ -95,6 +95,10 @@ TEST(AssimpBad, HugeDeclaredCounts) {
   }(), "<float_array count=\"4000000000\"> is more than the file's");
   expect_refused(dir, "array.fbx", "; FBX 7.5.0 project file\nObjects: {\n Geometry: 1, \"g\", \"Mesh\" {\n  Vertices: *999999999 {\n   a: 0,0,0\n  }\n }\n}\n",
                  "declares 999999999 elements");
+  std::string deep = "; FBX 7.5.0 project file\n";
+  for (int i = 0; i < 300000; ++i) deep += "A: {\n";
+  deep += std::string(300000, '}');
+  expect_refused(dir, "deep.fbx", deep, "FBX: scopes nested deeper than 32 levels");  // crashed assimp
   AssimpLimits small;
   small.max_triangles = 10;
   const std::string m = test::message_of<InputError>([&] { load_assimp_bytes(model_bytes("PLY/cube.ply"), "cube.ply", dir.path(), small); });

@@ -182,11 +182,17 @@ void ascii_hierarchy(const std::string& b, Hierarchy& h) {
   }
 }
 
+// The nesting of "{" scopes is checked too: assimp parses them by recursion (300,000 levels
+// crashed it).
 void check_ascii(const std::string& b, const std::string& name) {
   bool in_string = false;
+  int depth = 0;
   for (std::size_t i = 0; i < b.size(); ++i) {
     const char c = b[i];
     if (c == '"') in_string = !in_string;
+    else if (c == '{' && !in_string && ++depth > kMaxDepth)
+      fail_input(name, "FBX: scopes nested deeper than " + std::to_string(kMaxDepth) + " levels (at byte " + std::to_string(i) + ")");
+    else if (c == '}' && !in_string) --depth;
     else if (c == '\n') in_string = false;
     else if (c == ';' && !in_string) i = std::min(b.find('\n', i), b.size());  // a comment
     else if (c == '*' && !in_string) {
