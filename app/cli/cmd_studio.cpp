@@ -16,6 +16,7 @@
 #include "app/studio/server.h"
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
+#include "framework/core/temporaries.h"
 #include "framework/optimize/stop.h"
 
 extern char** environ;
@@ -36,6 +37,28 @@ void open_browser(const std::string& url) {
     int status = 0;
     waitpid(pid, &status, 0);
   }).detach();
+}
+
+// Set once the server has returned from run(): every worker has finished.
+std::atomic<bool> g_served{false};
+
+// SIGTERM or Ctrl-C: the jobs are stopped (run files closed as "stopped") and the server told to
+// stop, which waits for every HTTP worker; one held by a client that trickles its request, or by
+// a slow handler, would keep the process alive for as long as the client likes. Past the grace
+// period nothing a worker holds needs closing (an upload's temporary is removed), so the process
+// ends without it.
+void stop_within_a_second(studio::Studio& studio, studio::Server& server) {
+  std::fprintf(stderr, "lightplan: studio: stopping\n");
+  std::thread([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    if (g_served.load()) return;
+    remove_temporaries();
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(0);
+  }).detach();
+  studio.stop_all();
+  server.stop();
 }
 
 }  // namespace
@@ -84,17 +107,14 @@ int cmd_studio(int argc, char** argv, int first) {
   install_stop_signals();
   std::atomic<bool> done{false};
   std::thread watcher([&] {
-    while (!done.load() && !stop_flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (stop_flag().load()) {
-      std::fprintf(stderr, "lightplan: studio: stopping\n");
-      studio.stop_all();
-      server.stop();
-    }
+    while (!done.load() && !stop_flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (stop_flag().load()) stop_within_a_second(studio, server);
   });
   std::printf("lightplan studio: %s (workspace %s)\n", server.url().c_str(), studio.workspace().root().c_str());
   std::fflush(stdout);
   if (args.flag_set("open")) open_browser(server.url());
   server.run();
+  g_served.store(true);
   done.store(true);
   watcher.join();
   studio.stop_all();

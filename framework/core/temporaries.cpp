@@ -32,9 +32,13 @@ void forget_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_temporaries[slot].store(nullptr);
 }
 
-void die_of_signal(int sig) {
+void remove_temporaries() {
   for (auto& t : g_temporaries)
     if (const char* path = t.load()) ::unlink(path);
+}
+
+void die_of_signal(int sig) {
+  remove_temporaries();
   struct sigaction sa {};
   sa.sa_handler = SIG_DFL;
   sigemptyset(&sa.sa_mask);

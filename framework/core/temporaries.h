@@ -19,4 +19,8 @@ void clean_temporaries_on_signals();
 // Async-signal-safe.
 void die_of_signal(int sig);
 
+// Removes every remembered temporary, for a process about to end without unwinding (_Exit).
+// Async-signal-safe.
+void remove_temporaries();
+
 }  // namespace lp
