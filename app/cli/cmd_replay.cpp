@@ -9,7 +9,9 @@
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"
+#include "framework/core/temporaries.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/post/composite.h"
 #include "framework/post/video_writer.h"
@@ -60,6 +62,19 @@ class ReplayRenderer {
   Image frame_, layer_;
 };
 
+// Refuses a clip whose frames and encoding would pass the memory budget: a run file's pattern
+// may say 16384x16384, which took 4 GB before ffmpeg refused the size.
+void check_replay_memory(const VideoSettings& settings, long long frames, const std::string& where) {
+  const double pixels = static_cast<double>(settings.width) * static_cast<double>(settings.height);
+  const double ours = pixels * static_cast<double>(kReplayBytesPerPixel);
+  const double total = ours + static_cast<double>(video_encoder_bytes(settings, frames));
+  const std::uint64_t bytes = total >= 1.8e19 ? ~std::uint64_t{0} : static_cast<std::uint64_t>(total);
+  check_memory(bytes, where,
+               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels in " +
+                   std::to_string(frames) + " frames need",
+               std::string("to replay as ") + (settings.format == VideoFormat::Gif ? "GIF" : "MP4"));
+}
+
 }  // namespace
 
 int cmd_replay(int argc, char** argv, int first) {
@@ -105,6 +120,9 @@ int cmd_replay(int argc, char** argv, int first) {
   const Pattern& first_final = run.layers().front().final.pattern;
   settings.width = first_final.width;
   settings.height = first_final.height;
+  const long long held = std::max(1LL, static_cast<long long>(std::lround(hold * settings.fps)));
+  check_replay_memory(settings, static_cast<long long>(run.snapshots()) + held, where);
+  clean_temporaries_on_signals();  // no graceful stop: a signal ends it, its video and ffmpeg gone
 
   ReplayRenderer renderer(run.below(), below_shapes);
   std::vector<std::uint8_t> rgb;
@@ -127,7 +145,6 @@ int cmd_replay(int argc, char** argv, int first) {
   finished.pop_back();
   finished_shapes.pop_back();
   to_rgb8(renderer.frame(run.layers().back().final.pattern, shapes.back(), finished, finished_shapes), rgb);
-  const long long held = std::max(1LL, static_cast<long long>(std::lround(hold * settings.fps)));
   for (long long f = 0; f < held; ++f) video.write(rgb.data());
   video.finish();
   std::printf("wrote %s (%zu snapshots, %lld frames at %s fps, %dx%d)\n", out.c_str(), run.snapshots(), video.frames(),

@@ -39,6 +39,7 @@ void check_memory(std::uint64_t bytes, const std::string& where, const std::stri
 inline constexpr std::uint64_t kOptimizeBytesPerPixel = 80;
 inline constexpr std::uint64_t kRenderBytesPerPixel = 32;   // render, score
 inline constexpr std::uint64_t kAnimateBytesPerPixel = 64;  // animate, with or without blur
+inline constexpr std::uint64_t kReplayBytesPerPixel = 40;   // replay's frame, layer and RGB (ffmpeg's apart)
 
 // Refuses a render size whose pixels at `bytes_per_pixel` exceed the budget: "<where> = WxH:
 // 201326592 pixels need about 6.0 GiB to render, more than ...". Checked before the guide is

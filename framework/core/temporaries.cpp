@@ -1,6 +1,7 @@
 #include "framework/core/temporaries.h"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -15,6 +16,9 @@ namespace {
 constexpr int kSlots = 256;
 std::atomic<const char*> g_temporaries[kSlots];
 static_assert(std::atomic<const char*>::is_always_lock_free, "the signal handler needs lock-free slots");
+constexpr int kChildSlots = 16;
+std::atomic<int> g_children[kChildSlots];  // 0: free
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free slots");
 
 extern "C" void on_terminating_signal(int sig) { die_of_signal(sig); }
 
@@ -32,7 +36,25 @@ void forget_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_temporaries[slot].store(nullptr);
 }
 
+int remember_child(int pid) {
+  for (int i = 0; i < kChildSlots; ++i) {
+    int none = 0;
+    if (g_children[i].compare_exchange_strong(none, pid)) return i;
+  }
+  return -1;
+}
+
+void forget_child(int slot) {
+  if (slot >= 0 && slot < kChildSlots) g_children[slot].store(0);
+}
+
 void remove_temporaries() {
+  // Reaped before the unlink, so a child cannot create or reopen a temporary after it is removed.
+  for (auto& c : g_children)
+    if (const int pid = c.exchange(0); pid > 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
   for (auto& t : g_temporaries)
     if (const char* path = t.load()) ::unlink(path);
 }

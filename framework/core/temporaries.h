@@ -9,6 +9,12 @@ namespace lp {
 int remember_temporary(const char* path);
 void forget_temporary(int slot);
 
+// Remembers a child process that writes into a temporary (ffmpeg filling a video): a signal
+// kills it before the temporary is removed, or it would go on writing the file after we are gone.
+// Returns the slot, or -1 when every slot is taken.
+int remember_child(int pid);
+void forget_child(int slot);
+
 // SIGINT, SIGTERM and SIGHUP remove every remembered temporary, then end the process as their
 // default action does (the exit status still names the signal); one the process was started
 // ignoring stays ignored. For commands that have no graceful stop; those that do
@@ -19,8 +25,8 @@ void clean_temporaries_on_signals();
 // Async-signal-safe.
 void die_of_signal(int sig);
 
-// Removes every remembered temporary, for a process about to end without unwinding (_Exit).
-// Async-signal-safe.
+// Kills (and reaps) every remembered child, then removes every remembered temporary: for a
+// process about to end without unwinding (_Exit). Async-signal-safe.
 void remove_temporaries();
 
 }  // namespace lp

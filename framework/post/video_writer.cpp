@@ -6,17 +6,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
 #include "framework/core/error.h"
+#include "framework/core/temporaries.h"
 #include "framework/image/colour.h"
 
 extern char** environ;
@@ -66,6 +69,13 @@ std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::s
                      "-color_primaries", "bt709", "-color_trc", "bt709", "-colorspace", "bt709", "-color_range", "tv",
                      "-movflags", "+faststart", "-f", "mp4", output});
   return a;
+}
+
+std::uint64_t video_encoder_bytes(const VideoSettings& s, long long frames) {
+  const double pixels = static_cast<double>(s.width + (s.width & 1)) * static_cast<double>(s.height + (s.height & 1));
+  const double per_pixel = s.format == VideoFormat::Gif ? 4.0 * static_cast<double>(std::max(frames, 1LL)) : 112.0;
+  const double bytes = pixels * per_pixel;
+  return bytes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(bytes);
 }
 
 void to_rgb8(const Image& image, std::vector<std::uint8_t>& out) {
@@ -124,6 +134,13 @@ VideoWriter::VideoWriter(const fs::path& target, const VideoSettings& s) : s_(s)
     throw std::runtime_error("cannot start " + program.string() + ": " + std::strerror(rc));
   }
   fd_ = pipe_fds[1];
+  child_slot_ = remember_child(pid_);
+}
+
+void VideoWriter::reaped() {
+  forget_child(child_slot_);
+  child_slot_ = -1;
+  pid_ = -1;
 }
 
 VideoWriter::~VideoWriter() { abandon(); }
@@ -136,7 +153,7 @@ void VideoWriter::abandon() {
     int status = 0;
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
   }
-  pid_ = -1;
+  reaped();
 }
 
 void VideoWriter::write(const std::uint8_t* rgb) {
@@ -166,7 +183,7 @@ void VideoWriter::write(const std::uint8_t* rgb) {
         fd_ = -1;
         int status = 0;
         while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
-        pid_ = -1;
+        reaped();
         fail_output(file_.target().string(), "ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
                                                  describe_status(status) + "; see its message above)");
       }
@@ -187,7 +204,7 @@ void VideoWriter::finish() {
   while (::waitpid(pid_, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("waiting for ffmpeg: ") + std::strerror(errno));
   }
-  pid_ = -1;
+  reaped();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     fail_output(file_.target().string(), "ffmpeg failed (" + describe_status(status) + "; see its message above)");
   std::error_code ec;

@@ -39,6 +39,12 @@ struct VideoSettings {
 // The ffmpeg arguments (without the program) that encode raw rgb24 from stdin into `output`.
 std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::string& output);
 
+// What ffmpeg takes to encode `frames` frames of these settings, at its peak (measured on ffmpeg
+// 5.1, docs/limits.md): libx264 about 112 bytes a pixel whatever the length (its lookahead);
+// the GIF's palette pass keeps every frame, 4 bytes a pixel each. For a budget check before
+// ffmpeg is started; saturates instead of overflowing.
+std::uint64_t video_encoder_bytes(const VideoSettings& settings, long long frames);
+
 // 8-bit sRGB from a 3-channel linear-light image (clamped to [0, 1], rounded), rows in parallel.
 void to_rgb8(const Image& image, std::vector<std::uint8_t>& out);
 
@@ -59,9 +65,11 @@ class VideoWriter {
 
  private:
   void abandon();
+  void reaped();  // ffmpeg has been waited for: a signal has nothing left to kill
   VideoSettings s_;
   OutputFile file_;
   pid_t pid_ = -1;
+  int child_slot_ = -1;  // temporaries.h: a signal kills ffmpeg before removing its temporary
   int fd_ = -1;
   long long frames_ = 0;
   std::vector<std::uint8_t> padded_;
