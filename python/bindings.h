@@ -34,7 +34,9 @@ void bind_optimize(py::module_& m);
 py::dtype instance_dtype();
 // Instances from an array of instance_dtype, or of 10 numbers per row (x, y, scale, rx, ry, rz,
 // shape, r, g, b; one row alone is one instance). TypeError/ValueError naming `what` otherwise.
+// Also ValueError when there are more than a pattern file may hold (default_max_instances()).
 std::vector<Instance> instances_from(const py::handle& array, const std::string& what);
+void check_instance_count(std::size_t count, const std::string& what);
 
 // Throws ValueError naming `what`[`index`] ("pattern.instances[3].scale = -2: must be > 0"; no
 // index when < 0) unless every value can be rasterized: finite, scale > 0, shape an index of
@@ -43,6 +45,14 @@ void check_instance(const Instance& inst, std::size_t shape_count, const std::st
 void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what);
 // A change of `reference`: indices in range and ascending, new instances valid.
 void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what);
+
+// A dict or list from Python as JSON text for the project's readers. Python's json writes NaN and
+// Infinity, which JSON has not (the reader said "malformed JSON"): a non-finite number is a
+// ValueError naming its place, "objective: /sigma = nan: must be a finite number".
+std::string json_text(const py::handle& obj, const std::string& source);
+
+// Shape specs from Python: a list or tuple of strings; TypeError naming `what` otherwise.
+std::vector<std::string> spec_list(const py::handle& obj, const std::string& what);
 
 // A guide array as lightplan.load_guide returns it (float, (height, width), V in [0, 1]).
 Image guide_from_array(const py::handle& obj);

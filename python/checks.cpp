@@ -24,7 +24,41 @@ void check_number(const std::string& what, const std::string& field, double v) {
   if (!std::isfinite(v) || std::fabs(v) > kMaxMagnitude) fail(what, field, v, "must be finite, within +-1e7");
 }
 
+void check_finite(const py::handle& obj, const std::string& pointer, const std::string& source) {
+  if (py::isinstance<py::float_>(obj)) {
+    const double v = obj.cast<double>();
+    if (!std::isfinite(v))
+      throw py::value_error(source + ": " + (pointer.empty() ? "/" : pointer) + " = " + py::repr(obj).cast<std::string>() +
+                            ": must be a finite number (JSON has no NaN or infinity)");
+  } else if (py::isinstance<py::dict>(obj)) {
+    for (auto item : py::reinterpret_borrow<py::dict>(obj))
+      check_finite(item.second, pointer + "/" + py::str(item.first).cast<std::string>(), source);
+  } else if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    std::size_t k = 0;
+    for (py::handle v : obj) check_finite(v, pointer + "/" + std::to_string(k++), source);
+  }
+}
+
 }  // namespace
+
+std::string json_text(const py::handle& obj, const std::string& source) {
+  check_finite(obj, "", source);
+  return py::module_::import("json").attr("dumps")(obj).cast<std::string>();
+}
+
+std::vector<std::string> spec_list(const py::handle& obj, const std::string& what) {
+  const bool sequence = py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj);
+  std::vector<std::string> specs;
+  if (sequence)
+    for (py::handle v : obj) {
+      if (!py::isinstance<py::str>(v)) break;
+      specs.push_back(v.cast<std::string>());
+    }
+  if (!sequence || specs.size() != py::len(obj))
+    throw py::type_error(what + ": expected a list of shape specs (strings such as 'builtin:circle'), got " +
+                         py::repr(obj).cast<std::string>().substr(0, 80));
+  return specs;
+}
 
 bool instance_ok(const Instance& inst, std::size_t shape_count) {
   auto fine = [](double v) { return std::isfinite(v) && std::fabs(v) <= kMaxMagnitude; };
@@ -98,6 +132,7 @@ void check_change(const ChangeSet& change, std::size_t reference_size, std::size
       throw py::value_error(what + ": instance " + std::to_string(i) + " is both replaced and removed");
   for (std::size_t k = 0; k < change.added.size(); ++k)
     check_instance(change.added[k], shape_count, what + ".added", static_cast<std::int64_t>(k));
+  check_instance_count(reference_size - change.removed.size() + change.added.size(), what + " applied");
 }
 
 }  // namespace lp::python

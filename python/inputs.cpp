@@ -1,5 +1,6 @@
 // lightplan.load_guide and lightplan.load_shapes: the CLI's readers (framework/image/guide.h,
 // framework/render/shape_loader.h), with numpy arrays as a second kind of guide.
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -42,19 +43,41 @@ Image guide_pixels(const py::array& arr, int& channels) {
   auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
   Image out(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), channels);
   const double* v = values.data();
-  for (std::size_t i = 0; i < out.data.size(); ++i) out.data[i] = static_cast<float>(v[i] * scale);
+  for (std::size_t i = 0; i < out.data.size(); ++i) {
+    // As objective() refuses it: a NaN would be read as 0 by the resampler and its clamp.
+    if (!std::isfinite(v[i])) {
+      const std::size_t px = i / static_cast<std::size_t>(channels);
+      throw py::value_error("guide array: value " + py::repr(py::float_(v[i])).cast<std::string>() + " at (" +
+                            std::to_string(px / static_cast<std::size_t>(out.width)) + ", " +
+                            std::to_string(px % static_cast<std::size_t>(out.width)) + "): expected finite values");
+    }
+    out.data[i] = static_cast<float>(v[i] * scale);
+  }
   return out;
 }
 
-py::array_t<float> load_guide_py(const py::object& source, const std::optional<std::pair<int, int>>& size,
-                                 const std::string& channel, bool invert, const std::string& aspect) {
+// size=(width, height) read here: pybind11's own conversion answers an int past 2^31 with a
+// many-line list of signatures.
+std::optional<std::pair<int, int>> size_from(const py::object& size) {
+  if (size.is_none()) return std::nullopt;
+  const bool pair = (py::isinstance<py::tuple>(size) || py::isinstance<py::list>(size)) && py::len(size) == 2;
+  if (!pair || !py::isinstance<py::int_>(size[py::int_(0)]) || !py::isinstance<py::int_>(size[py::int_(1)]))
+    throw py::type_error("size: expected (width, height), two integers, got " + py::repr(size).cast<std::string>().substr(0, 80));
+  const py::object w = size[py::int_(0)], h = size[py::int_(1)];
+  const py::int_ lo(1), hi(16384);
+  if (w < lo || w > hi || h < lo || h > hi)
+    throw py::value_error("size = (" + py::repr(w).cast<std::string>() + ", " + py::repr(h).cast<std::string>() +
+                          "): expected (width, height), each in [1, 16384]");
+  return std::pair<int, int>{w.cast<int>(), h.cast<int>()};
+}
+
+py::array_t<float> load_guide_py(const py::object& source, const py::object& size_obj, const std::string& channel,
+                                 bool invert, const std::string& aspect) {
+  const std::optional<std::pair<int, int>> size = size_from(size_obj);
   GuideOptions options;
   options.channel = parse_guide_channel(channel, "channel");
   options.aspect = parse_aspect_policy(aspect, "aspect");
   options.invert = invert;
-  if (size && (size->first < 1 || size->second < 1 || size->first > 16384 || size->second > 16384))
-    throw py::value_error("size = (" + std::to_string(size->first) + ", " + std::to_string(size->second) +
-                          "): expected (width, height), each in [1, 16384]");
   if (py::isinstance<py::array>(source)) {
     int channels = 1;
     const Image px = guide_pixels(source.cast<py::array>(), channels);
@@ -89,7 +112,10 @@ Shapes load_shapes_py(const std::vector<std::string>& specs) {
 Shapes shapes_from(const py::handle& obj) {
   if (py::isinstance<Shapes>(obj)) return obj.cast<Shapes>();
   if (py::isinstance<py::str>(obj)) return load_shapes_py({obj.cast<std::string>()});
-  return load_shapes_py(obj.cast<std::vector<std::string>>());
+  if (!py::isinstance<py::list>(obj) && !py::isinstance<py::tuple>(obj))
+    throw py::type_error("shapes: expected a lightplan.Shapes or a list of shape specs, got " +
+                         py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
+  return load_shapes_py(spec_list(obj, "shapes"));
 }
 
 void bind_inputs(py::module_& m) {

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "framework/pattern/pattern_io.h"
 #include "python/bindings.h"
 
 namespace lp::python {
@@ -28,6 +29,13 @@ py::dtype instance_dtype() {
   return *dtype;
 }
 
+void check_instance_count(std::size_t count, const std::string& what) {
+  const std::size_t limit = default_max_instances();
+  if (count > limit)
+    throw py::value_error(what + ": " + std::to_string(count) + " instances, more than the limit of " + std::to_string(limit) +
+                          " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+}
+
 std::vector<Instance> instances_from(const py::handle& obj, const std::string& what) {
   py::module_ np = py::module_::import("numpy");
   if (obj.is_none()) return {};
@@ -38,6 +46,7 @@ std::vector<Instance> instances_from(const py::handle& obj, const std::string& w
     arr = arr.attr("astype")(instance_dtype());
   if (arr.dtype().equal(instance_dtype())) {
     if (arr.ndim() > 1) throw py::value_error(what + ": expected a 1-D array of instances, got " + std::to_string(arr.ndim()) + " dimensions");
+    check_instance_count(static_cast<std::size_t>(arr.size()), what);  // before a row is copied
     py::array c = np.attr("ascontiguousarray")(arr);
     std::vector<Instance> out(static_cast<std::size_t>(c.size()));
     if (!out.empty()) std::memcpy(out.data(), c.data(), out.size() * sizeof(Instance));
@@ -54,6 +63,7 @@ std::vector<Instance> instances_from(const py::handle& obj, const std::string& w
   if (arr.ndim() != 2 || arr.shape(1) != 10)
     throw py::value_error(what + ": expected shape (N, 10): x, y, scale, rx, ry, rz, shape, r, g, b per row; got " +
                           py::str(arr.attr("shape")).cast<std::string>());
+  check_instance_count(static_cast<std::size_t>(arr.shape(0)), what);  // before a row is copied
   auto rows = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
   if (!rows) throw py::type_error(what + ": cannot read the array as float64");
   auto r = rows.unchecked<2>();

@@ -3,6 +3,8 @@
 // change-set evaluation. Batches run in parallel in C++ with the GIL released; an objective that
 // keeps no reference state scores changes by applying them and evaluating the whole pattern
 // (equal values, objective.h).
+#include <algorithm>
+#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -27,7 +29,7 @@ std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const
   if (py::isinstance<py::dict>(type)) block = py::dict(type);
   else block["type"] = type;
   for (auto item : options) block[item.first] = item.second;
-  const std::string text = py::module_::import("json").attr("dumps")(block).cast<std::string>();
+  const std::string text = json_text(block, "objective");
   auto h = std::make_shared<ObjectiveHandle>();
   h->config = read_objective(parse_json_text(text, "objective"), "objective", "");
   h->guide = guide_from_array(guide);
@@ -37,6 +39,13 @@ std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const
   return h;
 }
 
+// Ctrl-C between chunks of a long batch: the GIL is taken only to ask for pending signals, and
+// chunks grow or shrink so that each takes 50 to 200 ms whatever a candidate costs.
+void check_signals() {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
 // The values of `c`'s candidates against `reference` (and `state`, when the objective keeps one),
 // in parallel, into `out`. Called without the GIL.
 void evaluate_all(const Objective& objective, const Pattern* reference, const ReferenceState* state, const Candidates& c,
@@ -44,8 +53,9 @@ void evaluate_all(const Objective& objective, const Pattern* reference, const Re
   tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch([&] { return objective.make_scratch(); });
   tbb::enumerable_thread_specific<Pattern> built;
   tbb::enumerable_thread_specific<ChangeSet> change;
+  std::size_t first = 0, last = 0;
   auto body = [&] {
-    tbb::parallel_for(std::size_t{0}, c.size(), [&](std::size_t k) {
+    tbb::parallel_for(first, last, [&](std::size_t k) {
       ObjectiveScratch& s = *scratch.local();
       if (c.whole) {
         out[k] = objective.evaluate(c.patterns[k], s);
@@ -54,7 +64,8 @@ void evaluate_all(const Objective& objective, const Pattern* reference, const Re
       const ChangeSet* ch = &change.local();
       if (c.batch) c.batch->get(k, change.local());
       else ch = &c.changes[k];
-      if (state) out[k] = objective.evaluate_change(*state, *reference, *ch, s);
+      if (state && score_change_incrementally(*ch, reference->instances.size()))
+        out[k] = objective.evaluate_change(*state, *reference, *ch, s);
       else {
         Pattern& p = built.local();
         apply_change(*reference, *ch, p);
@@ -62,8 +73,18 @@ void evaluate_all(const Objective& objective, const Pattern* reference, const Re
       }
     });
   };
-  if (threads > 0) tbb::task_arena(threads).execute(body);
-  else body();
+  std::optional<tbb::task_arena> arena;
+  if (threads > 0) arena.emplace(threads);
+  for (std::size_t chunk = 16; first < c.size(); first = last) {
+    last = std::min(c.size(), first + chunk);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (arena) arena->execute(body);
+    else body();
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (took < 0.05 && chunk < (std::size_t{1} << 20)) chunk *= 2;
+    else if (took > 0.2 && chunk > 1) chunk /= 2;
+    if (last < c.size()) check_signals();
+  }
 }
 
 void check_threads(int threads) {
@@ -127,7 +148,8 @@ double ReferenceHandle::evaluate(const ChangeSet& change) {
   check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
   std::shared_lock lock(mutex, std::defer_lock);
   lock_without_gil(lock);
-  if (state) return o.evaluate_change(*state, pattern, change, *objective->scratch);
+  if (state && score_change_incrementally(change, pattern.instances.size()))
+    return o.evaluate_change(*state, pattern, change, *objective->scratch);
   Pattern p;
   apply_change(pattern, change, p);
   return o.evaluate(p, *objective->scratch);
@@ -138,9 +160,13 @@ double ReferenceHandle::apply(const ChangeSet& change) {
   check_change(change, pattern.instances.size(), objective->shapes.set.size(), "change");
   std::unique_lock lock(mutex, std::defer_lock);
   lock_without_gil(lock);
-  if (state) {
+  if (state && score_change_incrementally(change, pattern.instances.size())) {
     o.apply_change(*state, pattern, change, *objective->scratch);
     apply_change(pattern, change);
+    z = state->z;
+  } else if (state) {
+    apply_change(pattern, change);  // a large change: the state made afresh is cheaper
+    state = o.make_reference(pattern, *objective->scratch);
     z = state->z;
   } else {
     apply_change(pattern, change);

@@ -56,7 +56,9 @@ void PyObserver::begin(const RunInfo& info, const Pattern& initial) {
   d["instances_initial"] = info.instances_initial;
   d["z_lower_bound"] = info.z_lower_bound;
   d["pattern"] = initial;
-  py::handle(begin_)(d);
+  // Named: "py::handle(begin_)(d);" alone declares a variable begin_, and nothing was called.
+  const py::handle call(begin_);
+  call(d);
 }
 
 Action PyObserver::on_iteration(const IterationRecord& r, const Pattern& /*reference*/) {
@@ -80,7 +82,8 @@ Action PyObserver::on_iteration(const IterationRecord& r, const Pattern& /*refer
 void PyObserver::end(const RunSummary& summary, const Pattern& /*best*/) {
   if (!end_) return;
   py::gil_scoped_acquire gil;
-  py::handle(end_)(summary_dict(summary));
+  const py::handle call(end_);
+  call(summary_dict(summary));
 }
 
 Action SignalWatch::on_iteration(const IterationRecord&, const Pattern&) {
@@ -90,7 +93,9 @@ Action SignalWatch::on_iteration(const IterationRecord&, const Pattern&) {
   py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() == 0) return Action::Continue;
   raised.emplace();  // fetches the pending exception (KeyboardInterrupt)
-  return Action::Stop;
+  // As Ctrl-C stops the CLI's run: recorded as "interrupted", not as an observer's stop.
+  interrupt->store(true);
+  return Action::Continue;
 }
 
 }  // namespace lp::python

@@ -8,7 +8,6 @@
 
 #include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
-#include "framework/optimize/stop.h"
 #include "framework/core/json_reader.h"
 #include "python/run_bridge.h"
 
@@ -26,8 +25,7 @@ Json config_from(const py::object& config, std::string& source, fs::path& base_d
   }
   if (py::isinstance<py::dict>(config)) {
     source = "config";
-    const std::string text = py::module_::import("json").attr("dumps")(config).cast<std::string>();
-    return parse_json_text(text, source);
+    return parse_json_text(json_text(config, source), source);
   }
   if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__")) {
     const fs::path path = config.cast<fs::path>();
@@ -72,9 +70,10 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   else if (py::isinstance<py::list>(observers) || py::isinstance<py::tuple>(observers)) given = py::list(observers);
   else given.append(observers);
   for (py::handle o : given) watchers.push_back(std::make_unique<PyObserver>(o));
-  SignalWatch signals;
+  std::atomic<bool> interrupt{false};
+  SignalWatch signals(&interrupt);
   jobs::OptimizeHooks hooks;
-  hooks.interrupt = &stop_flag();
+  hooks.interrupt = &interrupt;
   hooks.quiet = quiet;
   hooks.add_observers = [&](std::size_t, Observers& observers) {
     for (auto& w : watchers) observers.push_back(w.get());

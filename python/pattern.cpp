@@ -46,11 +46,11 @@ void replace_instances(Pattern& p, py::object self, std::vector<Instance> fresh)
 
 Json json_from_python(const py::handle& obj, const std::string& source) {
   if (py::isinstance<py::str>(obj)) return parse_json_text(obj.cast<std::string>(), source);
-  const std::string text = py::module_::import("json").attr("dumps")(obj).cast<std::string>();
-  return parse_json_text(text, source);
+  return parse_json_text(json_text(obj, source), source);
 }
 
-Pattern make_pattern(int width, int height, const std::vector<std::string>& shapes, const py::object& instances) {
+Pattern make_pattern(int width, int height, const py::object& shape_specs, const py::object& instances) {
+  const std::vector<std::string> shapes = spec_list(shape_specs, "shapes");
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
     throw py::value_error("Pattern: size " + std::to_string(width) + "x" + std::to_string(height) + ": must be in [1, 16384]");
   if (shapes.empty()) throw py::value_error("Pattern: shapes must name at least one shape");
@@ -174,7 +174,7 @@ void bind_pattern(py::module_& m) {
   py::class_<Pattern>(m, "Pattern", py::dynamic_attr(),
                       "A shape pattern: width x height pixels, the shape specs, and the instances (a numpy view).")
       .def(py::init(&make_pattern), "width"_a, "height"_a,
-           "shapes"_a = std::vector<std::string>{"builtin:triangle", "builtin:square", "builtin:circle"},
+           "shapes"_a = py::make_tuple("builtin:triangle", "builtin:square", "builtin:circle"),
            "instances"_a = py::none())
       .def_readonly("width", &Pattern::width)
       .def_readonly("height", &Pattern::height)

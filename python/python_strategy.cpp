@@ -71,7 +71,13 @@ class PyProposer final : public Proposer {
   bool accept(double z_best, double z_reference, std::int64_t iteration) override {
     if (!has_accept_) return z_best < z_reference;
     py::gil_scoped_acquire gil;
-    return target_.attr("accept")(z_best, z_reference, iteration).cast<bool>();
+    const py::object answer = target_.attr("accept")(z_best, z_reference, iteration);
+    // A bool or numpy's; anything else is a mistake, not a truth value.
+    const std::string type = py::str(py::type::of(answer).attr("__name__")).cast<std::string>();
+    if (!py::isinstance<py::bool_>(answer) && type != "bool_")
+      throw py::type_error("strategy: accept() returned " + type + " " + py::repr(answer).cast<std::string>().substr(0, 40) +
+                           "; expected a bool");
+    return PyObject_IsTrue(answer.ptr()) == 1;
   }
 
  private:
@@ -88,8 +94,13 @@ class PyStrategy final : public Strategy {
     name_ = py::hasattr(target, "name") ? py::str(target.attr("name")).cast<std::string>()
                                         : py::str(py::type::of(target).attr("__name__")).cast<std::string>();
     if (!py::hasattr(target, "propose")) throw py::type_error("strategy " + name_ + ": has no propose(reference, iteration, count)");
-    const long long k = py::hasattr(target, "candidates") ? target.attr("candidates").cast<long long>() : 16;
-    if (k < 1 || k > 65536) throw py::value_error("strategy " + name_ + ": candidates = " + std::to_string(k) + ": must be in [1, 65536]");
+    const py::object given = py::hasattr(target, "candidates") ? py::object(target.attr("candidates")) : py::int_(16);
+    if (!py::isinstance<py::int_>(given) || py::isinstance<py::bool_>(given))
+      throw py::type_error("strategy " + name_ + ": candidates = " + py::repr(given).cast<std::string>().substr(0, 40) +
+                           ": must be an integer in [1, 65536]");
+    if (given < py::int_(1) || given > py::int_(65536))
+      throw py::value_error("strategy " + name_ + ": candidates = " + py::repr(given).cast<std::string>() + ": must be in [1, 65536]");
+    const long long k = given.cast<long long>();
     candidates_ = static_cast<int>(k);
   }
   std::string name() const override { return name_; }

@@ -2,6 +2,7 @@
 // Python inside a C++ run (python/optimize.cpp): observers and strategies written in Python,
 // called from the run's thread with the GIL taken for each call. The run itself holds no GIL,
 // so its candidates are evaluated on TBB's threads while Python waits.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -34,8 +35,10 @@ class PyObserver final : public Observer {
 // a KeyboardInterrupt stops the run cleanly and is raised again once the run file is closed.
 class SignalWatch final : public Observer {
  public:
+  explicit SignalWatch(std::atomic<bool>* run_interrupt) : interrupt(run_interrupt) {}
   Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
   std::optional<py::error_already_set> raised;  // touched with the GIL only
+  std::atomic<bool>* interrupt;                  // the run's Budget::interrupt
 
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();

@@ -32,6 +32,15 @@ struct ChangeSet {
   std::size_t touched_instances() const { return 2 * replaced.size() + removed.size() + added.size(); }
 };
 
+// Whether to score `c` from its instances alone (evaluate_change) rather than by a whole
+// evaluation: a change costs about one pass over the pixels of each instance it touches (old and
+// new of a replacement), a whole evaluation one pass over every instance's, and the incremental
+// bookkeeping grows faster than linearly in the change's size (100,000 additions took 19.7 s
+// where a whole evaluation took 0.04 s). Both give the same value, so this only decides speed.
+inline bool score_change_incrementally(const ChangeSet& c, std::size_t reference_size) {
+  return 2 * c.touched_instances() <= reference_size + 16;
+}
+
 // `reference` with `change` applied, into `out` (which may hold a stale pattern: its capacity is
 // reused). Throws std::invalid_argument on an index out of range, a list out of order, or an
 // index both replaced and removed.

@@ -16,12 +16,7 @@ namespace lp {
 
 namespace {
 
-// Scoring a change costs about one pass over the pixels of each instance it touches (old and new
-// of a replacement); a whole evaluation, one pass over every instance's. Either gives the same
-// value, so this only decides speed.
-bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
-  return 2 * c.touched_instances() <= reference_size + 16;
-}
+bool score_incrementally(const ChangeSet& c, std::size_t reference_size) { return score_change_incrementally(c, reference_size); }
 
 // The reference and what the objective keeps of it, moved together.
 struct Reference {
