@@ -168,7 +168,20 @@ ApiResponse Studio::save_config(const ApiRequest& r) {
   if (!body.contains("config") || !body["config"].is_object()) refuse(400, "/config: expected the config object");
   const std::string rel = body["path"];
   if (lower_extension(rel) != ".json") refuse(400, rel + ": a config's name ends in .json");
+  bool overwrite = false;
+  if (body.contains("overwrite")) {
+    if (!body["overwrite"].is_boolean()) refuse(400, "/overwrite: expected true or false");
+    overwrite = body["overwrite"].get<bool>();
+  }
+  // Upload's rule, and never a file a run owns: NAME.pattern.json is the pattern a run wrote.
+  const std::string name = fs::path(rel).filename().string();
+  if (name.size() > 13 && name.compare(name.size() - 13, 13, ".pattern.json") == 0)
+    refuse(409, rel + ": a .pattern.json name is a run's pattern file; name the config otherwise");
   const fs::path target = workspace_.output(rel, true);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target, ec)) && !overwrite)
+    refuse(409, rel + ": already exists (save with \"overwrite\": true to replace it)");
+  refuse_if_a_job_writes(target);
   write_file_atomic(target, body["config"].dump(2) + "\n");
   return json_response({{"path", rel}}, 201);
 }

@@ -119,7 +119,9 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   const fs::path out = workspace_.output(output, true);
   auto prepared = std::make_shared<jobs::PreparedOptimize>(
       jobs::prepare_optimize({body["config"], config_anchor(workspace_), out, bool_field(body, "force")}));
-  auto job = add_job("optimize", output);
+  std::vector<fs::path> files = {prepared->out, prepared->render_out, prepared->preview_out};
+  for (const auto& l : prepared->layers) files.push_back(l.pattern_out);
+  auto job = add_job("optimize", output, std::move(files));
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
   for (const auto& l : prepared->layers) job->z_lb.push_back(l.objective->lower_bound());  // NaN: none known
@@ -190,7 +192,13 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   }
   check_capacity();
   std::shared_ptr<jobs::PreparedAnimation> prepared = jobs::prepare_animation(std::move(request));
-  auto job = add_job(preview ? "preview" : "animate", output);
+  std::vector<fs::path> files, folders;
+  if (!preview) {
+    if (prepared->request.video) files.push_back(*prepared->request.video);
+    if (scene) files.push_back(scene->out);
+    folders.push_back(prepared->request.dir);
+  }
+  auto job = add_job(preview ? "preview" : "animate", output, std::move(files), std::move(folders));
   job->work = prepared;
   job->frames_total = prepared->request.frames;
   job->fps = prepared->fps;

@@ -47,6 +47,9 @@ struct CurvePoint {
 struct Job {
   std::string id, kind;  // kind: optimize, animate, preview
   std::string output;    // workspace-relative: the run file or the output folder
+  // Every file and folder it writes, absolute (derived names included: a run's pattern, render
+  // and preview); no two running jobs share one, nor a path inside another's folder.
+  std::vector<std::filesystem::path> files, folders;
   std::atomic<bool> stop{false};
   PauseGate gate;
 

@@ -8,6 +8,8 @@
 
 namespace lp::studio {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 std::vector<std::string> split_path(const std::string& path) {
@@ -64,11 +66,47 @@ void Studio::check_capacity() const {
                                           : std::to_string(running) + " jobs are running: stop one or wait");
 }
 
-std::shared_ptr<Job> Studio::add_job(const std::string& kind, const std::string& output) {
-  check_capacity();
+namespace {
+
+bool inside_folder(const fs::path& path, const fs::path& folder) {
+  const auto [end, at] = std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
+  return end == folder.end();
+}
+
+// The first of `files` and `folders` that `j` writes too, or "".
+fs::path shared_path(const Job& j, const std::vector<fs::path>& files, const std::vector<fs::path>& folders) {
+  for (const fs::path& f : files) {
+    if (std::find(j.files.begin(), j.files.end(), f) != j.files.end()) return f;
+    for (const fs::path& d : j.folders)
+      if (inside_folder(f, d)) return f;
+  }
+  for (const fs::path& d : folders) {
+    for (const fs::path& f : j.files)
+      if (inside_folder(f, d)) return f;
+    for (const fs::path& e : j.folders)
+      if (inside_folder(d, e) || inside_folder(e, d)) return d;
+  }
+  return {};
+}
+
+}  // namespace
+
+void Studio::refuse_if_a_job_writes(const fs::path& path) const {
   std::lock_guard lock(jobs_mutex_);
   for (const auto& j : jobs_)
-    if (j->output == output && j->running()) refuse(409, output + ": a running job writes it");
+    if (j->running() && !shared_path(*j, {path}, {}).empty()) refuse(409, workspace_.relative(path) + ": a running job writes it");
+}
+
+std::shared_ptr<Job> Studio::add_job(const std::string& kind, const std::string& output, std::vector<fs::path> files,
+                                     std::vector<fs::path> folders) {
+  check_capacity();
+  std::lock_guard lock(jobs_mutex_);
+  for (const auto& j : jobs_) {
+    if (!j->running()) continue;
+    if (j->output == output) refuse(409, output + ": a running job writes it");
+    const fs::path shared = shared_path(*j, files, folders);
+    if (!shared.empty()) refuse(409, workspace_.relative(shared) + ": a running job writes it (job " + j->id + ")");
+  }
   // Finished jobs beyond the cap go, oldest first (their threads have ended).
   for (auto it = jobs_.begin(); it != jobs_.end() && static_cast<int>(jobs_.size()) >= options_.max_finished;) {
     if ((*it)->running()) {
@@ -82,6 +120,8 @@ std::shared_ptr<Job> Studio::add_job(const std::string& kind, const std::string&
   j->id = std::to_string(next_id_++);
   j->kind = kind;
   j->output = output;
+  j->files = std::move(files);
+  j->folders = std::move(folders);
   j->started_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   jobs_.push_back(j);
   return j;

@@ -84,7 +84,11 @@ class Studio {
   ApiResponse run_pattern_png(const ApiRequest& r);
 
   void check_capacity() const;  // 429 when max_running jobs run
-  std::shared_ptr<Job> add_job(const std::string& kind, const std::string& output);  // 429 when busy
+  // 429 when busy; 409 naming the path when a running job writes one of `files` or `folders`.
+  std::shared_ptr<Job> add_job(const std::string& kind, const std::string& output, std::vector<std::filesystem::path> files,
+                               std::vector<std::filesystem::path> folders = {});
+  // 409 when a running job writes `path` (a file, or inside one of its folders).
+  void refuse_if_a_job_writes(const std::filesystem::path& path) const;
   Json body_json(const ApiRequest& r) const;  // the body as a JSON object, or 400
   std::string param(const ApiRequest& r, const std::string& key, const std::string& fallback = "") const;
   std::string required(const ApiRequest& r, const std::string& key) const;

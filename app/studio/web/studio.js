@@ -226,8 +226,16 @@ $("config-load").addEventListener("change", async () => {
   $("config-load").value = "";
 });
 $("config-save").addEventListener("click", async () => {
-  try { const r = await api("/api/config/save", { path: $("config-save-path").value, config: buildConfig() }); $("config-status").textContent = "saved " + r.path; }
-  catch (e) { showError(e.pointer || "", e.message); }
+  const body = { path: $("config-save-path").value, config: buildConfig() };
+  try {
+    let r;
+    try { r = await api("/api/config/save", body); }
+    catch (e) {  // the server keeps an existing file unless asked to replace it
+      if (!/already exists/.test(e.message) || !confirm(body.path + " exists: replace it?")) throw e;
+      r = await api("/api/config/save", { ...body, overwrite: true });
+    }
+    $("config-status").textContent = "saved " + r.path;
+  } catch (e) { showError(e.pointer || "", e.message); }
 });
 
 // ---- charts ----
