@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <thread>
@@ -178,6 +179,26 @@ TEST(StudioServer, APortWhereAStudioListensIsRefused) {
   studio::Server second(other, so);
   EXPECT_THROW(second.bind(), InputError);
   EXPECT_EQ(r.client().Get("/api/server")->status, 200);  // the first one still answers
+}
+
+TEST(StudioServer, NoAnswerIsFollowedByAnIdleWait) {
+  // Issue #29, item 20: httplib reads a pipelined second request into the first one's buffer
+  // and drops it with that buffer, then waited 5 s on the idle connection; a garbage request
+  // line's 400 waited the same. Each answer now closes its connection ("Connection: close"), so
+  // a client knows at once what was not answered and sends it again.
+  Running r;
+  for (const std::string& request :
+       {"GET /api/info HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\nGET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n",
+        std::string("GARBAGE\r\n\r\n")}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string answer = r.raw(request);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::size_t answers = 0;
+    for (std::size_t at = answer.find("HTTP/1.1 "); at != std::string::npos; at = answer.find("HTTP/1.1 ", at + 1)) ++answers;
+    ASSERT_GE(answers, 1u) << answer;
+    if (answers == 1) EXPECT_NE(answer.find("Connection: close\r\n"), std::string::npos) << answer;
+    EXPECT_LT(took, 4.0) << "the connection idled before closing";  // it waited 5.0 s
+  }
 }
 
 }  // namespace

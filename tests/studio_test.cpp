@@ -140,7 +140,9 @@ TEST(Studio, UploadsAreCheckedByTheLoadersBeforeTheyAppear) {
   EXPECT_FALSE(fs::exists(f.ws / "uploads/fake.png"));
   EXPECT_FALSE(fs::exists(f.ws / "uploads/cut.png"));
   EXPECT_FALSE(fs::exists(f.ws / "uploads/leaf.gltf"));
-  EXPECT_TRUE(fs::is_empty(f.ws / ".studio") || !fs::exists(f.ws / ".studio"));
+  EXPECT_FALSE(fs::exists(f.ws / ".studio") && !fs::is_empty(f.ws / ".studio"));
+  for (const auto& e : fs::directory_iterator(f.ws / "uploads"))  // a shape loads under a hidden name beside its target
+    EXPECT_NE(e.path().filename().string().front(), '.') << "left behind: " << e.path();
 }
 
 TEST(Studio, ConfigErrorsAreTheReadersLineWithTheirPointer) {

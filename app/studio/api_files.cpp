@@ -11,6 +11,7 @@
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
+#include "framework/core/temporaries.h"
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -89,7 +90,7 @@ ApiResponse Studio::files(const ApiRequest& r) {
   for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (++seen > 20000) break;
     const fs::path rel = it->path().lexically_relative(workspace_.root());
-    if (rel.begin()->string().starts_with(".")) {  // .studio scratch, dot folders
+    if (rel.begin()->string().starts_with(".") || rel.filename().string().starts_with(".")) {  // .studio, dot names, uploads loading
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
@@ -132,19 +133,21 @@ ApiResponse Studio::upload(const ApiRequest& r) {
     if (!parse_json_text(r.body, rel).is_object()) refuse(400, rel + ": expected a JSON object");
     write_file_atomic(target, r.body);
   } else if (kind == "shape") {
-    // The loader reads a file: the upload waits in a scratch folder of its own until it loads.
-    const fs::path scratch = workspace_.root() / ".studio" /
-                             ("upload-" + std::to_string(::getpid()) + "-" + std::to_string(g_upload_serial++));
-    fs::create_directories(scratch, ec);
-    if (ec) fail_output(".studio", ec.message());
-    const fs::path staged = scratch / target.filename();
+    // The loader reads a file: the upload waits under a hidden name beside its target until it
+    // loads, so a .gltf finds the .bin (and images) it names in the folder it goes to.
+    const fs::path staged = target.parent_path() / (".upload-" + std::to_string(::getpid()) + "-" +
+                                                    std::to_string(g_upload_serial++) + "-" + target.filename().string());
     struct Cleanup {
-      fs::path dir;
+      fs::path file;
+      std::string name;
+      int slot;
       ~Cleanup() {
+        forget_temporary(slot);
         std::error_code e;
-        fs::remove_all(dir, e);
+        fs::remove(file, e);
       }
-    } cleanup{scratch};
+    } cleanup{staged, staged.string(), -1};
+    cleanup.slot = remember_temporary(cleanup.name.c_str());  // a signal removes it too
     write_file_atomic(staged, r.body);
     try {
       const ShapePtr shape = load_shape(staged.string());

@@ -63,13 +63,16 @@ std::string group_of(hid_t file, int layer) {
   return "/layers/" + std::to_string(layer);
 }
 
-int layer_param(const std::string& text) {
+int index_param(const std::string& text, const char* name) {
   if (text.empty()) return 0;
   char tail = 0;
   int k = 0;
-  if (std::sscanf(text.c_str(), "%d%c", &k, &tail) != 1 || k < 0) refuse(400, "layer '" + text + "': expected 0, 1, ...");
+  if (std::sscanf(text.c_str(), "%d%c", &k, &tail) != 1 || k < 0)
+    refuse(400, std::string(name) + " '" + text + "': expected 0, 1, ...");
   return k;
 }
+
+int layer_param(const std::string& text) { return index_param(text, "layer"); }
 
 // A file the client named as a run: one HDF5 cannot open (any upload can have a run's name)
 // is the client's 400 (open_reader's InputError), not the server's 500.
@@ -276,7 +279,7 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
     FrameRenderer renderer;
     renderer.coverage(l.pattern, load_shapes(l.pattern.shapes), 4, image);
   } else {
-    const int k = layer_param(snapshot);
+    const int k = index_param(snapshot, "snapshot");
     Handle file = open_run_file(rel, path);
     const std::string name = group_of(file, layer) + "/references/images";
     if (H5Lexists(file, (group_of(file, layer) + "/references").c_str() + 1, H5P_DEFAULT) <= 0 ||

@@ -58,10 +58,18 @@ int Server::bind() {
   http.set_payload_max_length(std::max(studio_.options().max_body, studio_.options().max_upload));
   http.set_read_timeout(5, 0);
   http.set_write_timeout(5, 0);
-  http.set_keep_alive_max_count(100);
+  // One request per connection: httplib 0.11 reads a pipelined second request into the first
+  // one's buffer and drops it, then idles 5 s on the connection (and so after a garbage request
+  // line's 400). "Connection: close" on every answer tells the client at once; on loopback a new
+  // connection per request costs about 0.1 ms, and an idle one no longer holds a worker.
+  http.set_keep_alive_max_count(1);
   http.set_tcp_nodelay(true);
 
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (req.path.find('\0') != std::string::npos) {  // for the page's files too, not only the API's
+      send_error(res, 400, "URL path with a NUL character (%00): refused");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // DNS rebinding: a page from elsewhere that resolved its name to 127.0.0.1 sends its own Host.
     const std::string host = req.get_header_value("Host");
     if (!impl_->hosts.count(host)) {

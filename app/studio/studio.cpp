@@ -156,6 +156,8 @@ ApiResponse Studio::route(const ApiRequest& r) {
   const bool get = r.method == "GET", post = r.method == "POST";
   if (!get && !post) refuse(405, r.method + ": the API takes GET and POST");
   const std::string& p = r.path;
+  // Decoded from %00: a name cut at it would answer for another ("no job '").
+  if (p.find('\0') != std::string::npos) refuse(400, "URL path with a NUL character (%00): refused");
   struct Route {
     const char* path;
     bool post;

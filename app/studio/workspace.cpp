@@ -47,8 +47,18 @@ fs::path Workspace::existing(const std::string& relative, bool folder) const {
 }
 
 fs::path Workspace::output(const std::string& relative, bool make_folders) const {
+  return placed(relative, make_folders, relative);
+}
+
+fs::path Workspace::output_folder(const std::string& relative) const {
+  // The checks of a file inside it, which make and check every level of the folder; messages
+  // name the folder as given, not the placeholder file.
+  return placed(relative + "/.folder", true, relative).parent_path();
+}
+
+fs::path Workspace::placed(const std::string& relative, bool make_folders, const std::string& shown) const {
   fs::path p = checked(relative);
-  if (p.filename().empty() || p == root_) refuse(400, relative + ": expected a file name");
+  if (p.filename().empty() || p == root_) refuse(400, shown + ": expected a file name");
   std::error_code ec;
   fs::path parent = p.parent_path();
   // Folders are made one at a time, each checked, so a symlinked folder cannot lead the rest out.
@@ -59,21 +69,17 @@ fs::path Workspace::output(const std::string& relative, bool make_folders) const
       at /= part;
       if (!fs::exists(fs::symlink_status(at, ec))) fs::create_directory(at, ec);
       const fs::path real = fs::canonical(at, ec);
-      if (ec || !inside(root_, real) || !fs::is_directory(real)) refuse(403, relative + ": leads out of the workspace");
+      if (ec || !inside(root_, real)) refuse(403, shown + ": leads out of the workspace");
+      if (!fs::is_directory(real)) refuse(400, shown + ": " + this->relative(at) + " is a file, not a folder");
     }
   }
   const fs::path real_parent = fs::canonical(parent, ec);
-  if (ec) refuse(404, relative + ": its folder does not exist in the workspace");
-  if (!inside(root_, real_parent)) refuse(403, relative + ": leads out of the workspace");
+  if (ec) refuse(404, shown + ": its folder does not exist in the workspace");
+  if (!inside(root_, real_parent)) refuse(403, shown + ": leads out of the workspace");
   const fs::path out = real_parent / p.filename();
-  if (fs::is_symlink(fs::symlink_status(out, ec))) refuse(403, relative + ": is a symlink (refused as an output)");
-  if (fs::is_directory(out, ec)) refuse(400, relative + ": is a folder, expected a file name");
+  if (fs::is_symlink(fs::symlink_status(out, ec))) refuse(403, shown + ": is a symlink (refused as an output)");
+  if (fs::is_directory(out, ec)) refuse(400, shown + ": is a folder, expected a file name");
   return out;
-}
-
-fs::path Workspace::output_folder(const std::string& relative) const {
-  // The checks of a file inside it, which make and check every level of the folder.
-  return output(relative + "/.folder", true).parent_path();
 }
 
 bool Workspace::contains(const fs::path& absolute) const {

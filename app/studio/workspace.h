@@ -29,6 +29,8 @@ class Workspace {
 
  private:
   std::filesystem::path checked(const std::string& relative) const;  // lexical checks only
+  // output(), with `shown` as the name in its messages.
+  std::filesystem::path placed(const std::string& relative, bool make_folders, const std::string& shown) const;
   std::filesystem::path root_;  // canonical
 };
 

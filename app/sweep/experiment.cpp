@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "framework/core/error.h"
+#include "framework/core/input_file.h"
 #include "framework/optimize/budget.h"
 #include "framework/optimize/config.h"
 #include "strategies/registry.h"
@@ -46,8 +47,11 @@ fs::path guide_of(const Json& cfg) {
 }
 
 void require_file(const fs::path& p, const std::string& source, const std::string& pointer) {
+  // input_problem: "no such file", or what is there instead (a FIFO, a folder, a broken link).
+  const std::string problem = input_problem(p, "a file");
+  if (!problem.empty()) fail_input(source, pointer + " = \"" + p.string() + "\": " + problem);
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) fail_input(source, pointer + " = \"" + p.string() + "\": no such file");
+  if (!fs::is_regular_file(p, ec)) fail_input(source, pointer + " = \"" + p.string() + "\": is not a regular file");
 }
 
 // Sets "a.b.c" in `doc` to `value`, creating objects on the way.
