@@ -11,6 +11,7 @@
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
 #include "framework/core/output_file.h"
+#include "framework/core/temporaries.h"
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -90,7 +91,7 @@ ApiResponse Studio::files(const ApiRequest& r) {
   for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (++seen > 20000) break;
     const fs::path rel = it->path().lexically_relative(workspace_.root());
-    if (rel.begin()->string().starts_with(".")) {  // .studio scratch, dot folders
+    if (rel.begin()->string().starts_with(".") || rel.filename().string().starts_with(".")) {  // .studio, dot names, uploads loading
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
@@ -133,19 +134,21 @@ ApiResponse Studio::upload(const ApiRequest& r) {
     if (!parse_json_text(r.body, rel).is_object()) refuse(400, rel + ": expected a JSON object");
     write_file_atomic(target, r.body);
   } else if (kind == "shape") {
-    // The loader reads a file: the upload waits in a scratch folder of its own until it loads.
-    const fs::path scratch = workspace_.root() / ".studio" /
-                             ("upload-" + std::to_string(::getpid()) + "-" + std::to_string(g_upload_serial++));
-    fs::create_directories(scratch, ec);
-    if (ec) fail_output(".studio", ec.message());
-    const fs::path staged = scratch / target.filename();
+    // The loader reads a file: the upload waits under a hidden name beside its target until it
+    // loads, so a .gltf finds the .bin (and images) it names in the folder it goes to.
+    const fs::path staged = target.parent_path() / (".upload-" + std::to_string(::getpid()) + "-" +
+                                                    std::to_string(g_upload_serial++) + "-" + target.filename().string());
     struct Cleanup {
-      fs::path dir;
+      fs::path file;
+      std::string name;
+      int slot;
       ~Cleanup() {
+        forget_temporary(slot);
         std::error_code e;
-        fs::remove_all(dir, e);
+        fs::remove(file, e);
       }
-    } cleanup{scratch};
+    } cleanup{staged, staged.string(), -1};
+    cleanup.slot = remember_temporary(cleanup.name.c_str());  // a signal removes it too
     write_file_atomic(staged, r.body);
     try {
       const ShapePtr shape = load_shape(staged.string());
@@ -172,7 +175,20 @@ ApiResponse Studio::save_config(const ApiRequest& r) {
   if (!body.contains("config") || !body["config"].is_object()) refuse(400, "/config: expected the config object");
   const std::string rel = body["path"];
   if (lower_extension(rel) != ".json") refuse(400, rel + ": a config's name ends in .json");
+  bool overwrite = false;
+  if (body.contains("overwrite")) {
+    if (!body["overwrite"].is_boolean()) refuse(400, "/overwrite: expected true or false");
+    overwrite = body["overwrite"].get<bool>();
+  }
+  // Upload's rule, and never a file a run owns: NAME.pattern.json is the pattern a run wrote.
+  const std::string name = fs::path(rel).filename().string();
+  if (name.size() > 13 && name.compare(name.size() - 13, 13, ".pattern.json") == 0)
+    refuse(409, rel + ": a .pattern.json name is a run's pattern file; name the config otherwise");
   const fs::path target = workspace_.output(rel, true);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target, ec)) && !overwrite)
+    refuse(409, rel + ": already exists (save with \"overwrite\": true to replace it)");
+  refuse_if_a_job_writes(target);
   write_file_atomic(target, body["config"].dump(2) + "\n");
   return json_response({{"path", rel}}, 201);
 }

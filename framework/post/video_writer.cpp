@@ -6,17 +6,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
 #include "framework/core/error.h"
+#include "framework/core/temporaries.h"
 #include "framework/image/colour.h"
 
 extern char** environ;
@@ -68,6 +71,13 @@ std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::s
   return a;
 }
 
+std::uint64_t video_encoder_bytes(const VideoSettings& s, long long frames) {
+  const double pixels = static_cast<double>(s.width + (s.width & 1)) * static_cast<double>(s.height + (s.height & 1));
+  const double per_pixel = s.format == VideoFormat::Gif ? 4.0 * static_cast<double>(std::max(frames, 1LL)) : 112.0;
+  const double bytes = pixels * per_pixel;
+  return bytes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(bytes);
+}
+
 void to_rgb8(const Image& image, std::vector<std::uint8_t>& out) {
   out.resize(image.pixel_count() * 3);
   tbb::parallel_for(0, image.height, [&](int y) {
@@ -86,6 +96,13 @@ VideoWriter::VideoWriter(const fs::path& target, const VideoSettings& s) : s_(s)
     throw InputError("--video: no '" + s.ffmpeg + "' program on PATH (install ffmpeg, or write frames only)");
   out_w_ = s.width + (s.width & 1);
   out_h_ = s.height + (s.height & 1);
+  // Made here, so a folder that cannot hold it (/proc, a read-only mount) is our one line, not
+  // ffmpeg's message followed by ours; ffmpeg (-y) writes over it.
+  {
+    const int probe = ::open(file_.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (probe < 0) fail_output(file_.target().string(), std::string("cannot write: ") + std::strerror(errno));
+    ::close(probe);
+  }
   // A write to a pipe whose reader died must come back as EPIPE, not kill lightplan.
   std::signal(SIGPIPE, SIG_IGN);
 
@@ -124,6 +141,13 @@ VideoWriter::VideoWriter(const fs::path& target, const VideoSettings& s) : s_(s)
     throw std::runtime_error("cannot start " + program.string() + ": " + std::strerror(rc));
   }
   fd_ = pipe_fds[1];
+  child_slot_ = remember_child(pid_);
+}
+
+void VideoWriter::reaped() {
+  forget_child(child_slot_);
+  child_slot_ = -1;
+  pid_ = -1;
 }
 
 VideoWriter::~VideoWriter() { abandon(); }
@@ -136,7 +160,7 @@ void VideoWriter::abandon() {
     int status = 0;
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
   }
-  pid_ = -1;
+  reaped();
 }
 
 void VideoWriter::write(const std::uint8_t* rgb) {
@@ -166,7 +190,7 @@ void VideoWriter::write(const std::uint8_t* rgb) {
         fd_ = -1;
         int status = 0;
         while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
-        pid_ = -1;
+        reaped();
         fail_output(file_.target().string(), "ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
                                                  describe_status(status) + "; see its message above)");
       }
@@ -187,7 +211,7 @@ void VideoWriter::finish() {
   while (::waitpid(pid_, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("waiting for ffmpeg: ") + std::strerror(errno));
   }
-  pid_ = -1;
+  reaped();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     fail_output(file_.target().string(), "ffmpeg failed (" + describe_status(status) + "; see its message above)");
   std::error_code ec;
