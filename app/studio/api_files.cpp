@@ -210,6 +210,13 @@ ApiResponse Studio::guide(const ApiRequest& r, bool png) {
         height > 4096)
       refuse(400, "size '" + size + "': expected WxH with both in [1, 4096]");
   }
+  // The reader's peak (docs/limits.md: the stored bytes, taken as 4 a pixel, plus 20 for its float
+  // copies; a reader of more refuses what passes the budget by itself), then the answer.
+  const std::uint64_t need = static_cast<std::uint64_t>(native.width) * static_cast<std::uint64_t>(native.height) * (4 + 20) +
+                             static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 8;
+  const MemoryLedger::Hold hold = memory_.reserve(
+      need, block["path"].get<std::string>() + " (" + std::to_string(native.width) + "x" + std::to_string(native.height) + ")",
+      std::chrono::milliseconds(static_cast<long long>(options_.memory_wait_s * 1000)));
   const Image g = load_guide(real, width, height, options);
   if (png) {
     ApiResponse out;

@@ -14,6 +14,7 @@
 #include "app/studio/live_observer.h"
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 #include "framework/image/image_io.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/frame_renderer.h"
@@ -121,12 +122,16 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
       jobs::prepare_optimize({body["config"], config_anchor(workspace_), out, bool_field(body, "force")}));
   std::vector<fs::path> files = {prepared->out, prepared->render_out, prepared->preview_out};
   for (const auto& l : prepared->layers) files.push_back(l.pattern_out);
+  // Held while the job runs; a job does not wait for memory, it is refused at once.
+  auto hold = std::make_shared<MemoryLedger::Hold>(memory_.reserve(
+      static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) * kOptimizeBytesPerPixel,
+      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")", std::chrono::milliseconds(0)));
   auto job = add_job("optimize", output, std::move(files));
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
   for (const auto& l : prepared->layers) job->z_lb.push_back(l.objective->lower_bound());  // NaN: none known
   const Workspace* ws = &workspace_;
-  job->thread = std::thread([job, prepared, ws] {
+  job->thread = std::thread([job, prepared, ws, hold] {
     try {
       std::vector<std::unique_ptr<LiveObserver>> live;
       jobs::OptimizeHooks hooks;
@@ -198,13 +203,17 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
     if (scene) files.push_back(scene->out);
     folders.push_back(prepared->request.dir);
   }
+  auto hold = std::make_shared<MemoryLedger::Hold>(memory_.reserve(
+      static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) * kAnimateBytesPerPixel *
+          std::max<std::uint64_t>(1, prepared->in.layers.size()),
+      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")", std::chrono::milliseconds(0)));
   auto job = add_job(preview ? "preview" : "animate", output, std::move(files), std::move(folders));
   job->work = prepared;
   job->frames_total = prepared->request.frames;
   job->fps = prepared->fps;
   const Workspace* ws = &workspace_;
   const fs::path config_file = workspace_.root() / ".studio" / ("animate-" + job->id + ".json");
-  job->thread = std::thread([job, prepared, ws, scene, config_file, doc = body["config"]]() mutable {
+  job->thread = std::thread([job, prepared, ws, scene, config_file, hold, doc = body["config"]]() mutable {
     try {
       jobs::AnimateHooks hooks;
       hooks.stop_requested = [&] {

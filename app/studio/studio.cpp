@@ -5,6 +5,7 @@
 
 #include "app/studio/api_error.h"
 #include "framework/core/error.h"
+#include "framework/core/memory_budget.h"
 
 namespace lp::studio {
 
@@ -33,7 +34,9 @@ ApiResponse json_response(const Json& value, int status) {
   return r;
 }
 
-Studio::Studio(StudioOptions options) : options_(std::move(options)), workspace_(options_.workspace) {}
+Studio::Studio(StudioOptions options)
+    : options_(std::move(options)), workspace_(options_.workspace),
+      memory_(options_.memory_budget ? options_.memory_budget : memory_budget()) {}
 
 Studio::~Studio() { stop_all(); }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/studio/memory_ledger.h"
 #include "app/studio/job.h"
 #include "app/studio/workspace.h"
 #include "framework/core/json_reader.h"
@@ -23,6 +24,8 @@ struct StudioOptions {
   std::size_t max_body = std::size_t{1} << 20;     // JSON request bodies
   std::size_t max_upload = std::size_t{32} << 20;  // uploaded guides, shapes, configs
   int max_running = 2;    // jobs at once (0: validate only, start nothing: the fuzzer)
+  std::uint64_t memory_budget = 0;  // shared by every request and job (0: LIGHTPLAN_MEMORY_BUDGET's)
+  double memory_wait_s = 10.0;      // how long a request waits for memory before its 503
   int max_finished = 32;  // finished jobs kept for the page
 };
 
@@ -51,6 +54,7 @@ class Studio {
 
   const StudioOptions& options() const { return options_; }
   const Workspace& workspace() const { return workspace_; }
+  MemoryLedger& memory() { return memory_; }
   std::shared_ptr<Job> job(const std::string& id) const;  // nullptr if unknown
   // The job's state; with `since`, the curve rows after iteration `since` of layer `since_layer`
   // (-2: every row, the starting pattern's -1 included), thinned evenly to at most kMaxRowsSent.
@@ -98,6 +102,7 @@ class Studio {
 
   StudioOptions options_;
   Workspace workspace_;
+  MemoryLedger memory_;
   mutable std::mutex jobs_mutex_;
   std::vector<std::shared_ptr<Job>> jobs_;
   int next_id_ = 1;
