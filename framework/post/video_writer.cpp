@@ -96,12 +96,14 @@ VideoWriter::VideoWriter(const fs::path& target, const VideoSettings& s) : s_(s)
     throw InputError("--video: no '" + s.ffmpeg + "' program on PATH (install ffmpeg, or write frames only)");
   out_w_ = s.width + (s.width & 1);
   out_h_ = s.height + (s.height & 1);
-  // Made here, so a folder that cannot hold it (/proc, a read-only mount) is our one line, not
-  // ffmpeg's message followed by ours; ffmpeg (-y) writes over it.
+  // Tried here, so a folder that cannot hold it (/proc, a read-only mount) is our one line, not
+  // ffmpeg's message followed by ours. Removed again: finish() tells an ffmpeg that wrote nothing
+  // by the file's absence.
   {
     const int probe = ::open(file_.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (probe < 0) fail_output(file_.target().string(), std::string("cannot write: ") + std::strerror(errno));
     ::close(probe);
+    ::unlink(file_.temp_path().c_str());
   }
   // A write to a pipe whose reader died must come back as EPIPE, not kill lightplan.
   std::signal(SIGPIPE, SIG_IGN);
