@@ -7,11 +7,14 @@
 
 #include <time.h>
 
+#include <cmath>
+
 #include <tbb/global_control.h>
 
 #include "benchmarks/workloads.h"
 #include "framework/core/rng.h"
 #include "framework/objective/density.h"
+#include "framework/objective/density_kernels.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/raster.h"
 #include "strategies/local_search/local_search.h"
@@ -42,6 +45,37 @@ std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels
   }
   touched_pixels = px / static_cast<double>(moves.size());
   return moves;
+}
+
+// The mean over W1's 1024 moves of P: the pixels within r of the bounds of the pixels whose
+// coverage flips (covered before and not after, or the reverse), clipped to the frame.
+double density_move_pixels(const bench::Workload& w, int r) {
+  const int width = w.pattern.width, height = w.pattern.height;
+  std::vector<std::int32_t> count(static_cast<std::size_t>(width) * height, 0);
+  RasterScratch rs;
+  auto add = [&](const Instance& in, int d) {
+    rasterize_instance(*w.shapes[in.shape], in, width, height, rs, [&](int y, int x0, int x1) {
+      for (int x = x0; x < x1; ++x) count[static_cast<std::size_t>(y) * width + x] += d;
+    });
+  };
+  for (const Instance& in : w.pattern.instances) add(in, 1);
+  double px = 0, unused = 0;
+  for (const ChangeSet& m : w1_moves(w, unused)) {
+    const Instance& old = w.pattern.instances[static_cast<std::size_t>(m.replaced[0].first)];
+    std::vector<std::int32_t> before = count;
+    add(old, -1);
+    add(m.replaced[0].second, 1);
+    Footprint fb;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        if ((before[i] > 0) != (count[i] > 0)) fb.unite({x, y, x + 1, y + 1});
+      }
+    count.swap(before);
+    if (fb.empty()) continue;
+    px += double(std::min(width, fb.x1 + r) - std::max(0, fb.x0 - r)) * (std::min(height, fb.y1 + r) - std::max(0, fb.y0 - r));
+  }
+  return px / 1024.0;
 }
 
 }  // namespace
@@ -100,6 +134,51 @@ static void BM_W1_DensityMove(benchmark::State& state) {
   score_moves(state, DensityObjective(w.guide, w.shapes, 2.0), w, px);
 }
 BENCHMARK(BM_W1_DensityMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same moves under the default sigma, 3 (19 taps).
+static void BM_W1_DensityMoveSigma3(benchmark::State& state) {
+  const auto w = bench::w1();
+  double px = 0;
+  score_moves(state, DensityObjective(w.guide, w.shapes, 3.0), w, px);
+}
+BENCHMARK(BM_W1_DensityMoveSigma3)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The floor's kernels over a side x side block (out of line, so callgrind can count it alone).
+[[gnu::noinline]] static std::int64_t density_floor_pass(const std::int16_t* rows, std::int32_t* out, const std::int32_t* pairs,
+                                                         int npairs, const std::int32_t* target, const std::int32_t* blurred,
+                                                         int side, int stride) {
+  for (int t = 0; t < side; ++t)
+    density_kernels::sum_rows(out + static_cast<std::size_t>(t) * stride, rows + static_cast<std::size_t>(t) * stride, stride,
+                              pairs, npairs, stride);
+  const std::size_t at = std::size_t{200} * 512 + 200;
+  return density_kernels::score_block(target + at, blurred + at, 512, out, stride, side, side);
+}
+
+// density's floor for W1's moves (benchmarks/RESULTS.md): per move, the P pixels whose blurred
+// value it can change (its flips' bounds grown by r), each costing at least its 2r + 1 column
+// taps and its score. Measured as the bare kernels over P pixels of a fixed row-blurred block,
+// nothing else: arg = sigma.
+static void BM_W1_DensityFloor(benchmark::State& state) {
+  const double sigma = static_cast<double>(state.range(0));
+  const auto w = bench::w1();
+  const DensityObjective objective(w.guide, w.shapes, sigma);
+  const int r = static_cast<int>(objective.taps().size() / 2);
+  const double p = density_move_pixels(w, r);
+  // A square block of about P pixels, rows blurred, scored against the guide's target.
+  const int side = static_cast<int>(std::lround(std::sqrt(p))), stride = density_kernels::padded(side);
+  std::vector<std::int16_t> rows(static_cast<std::size_t>(stride) * (side + 2 * r + 1), 0);
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::int16_t>((i * 2654435761u >> 20) % 8193) - 4096;
+  std::vector<std::int32_t> out(static_cast<std::size_t>(stride) * side), pairs(4 * objective.taps().size()),
+      blurred(objective.target().size(), 0);
+  const int npairs = density_kernels::tap_pairs(pairs.data(), objective.taps().data(), 2 * r + 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(density_floor_pass(rows.data(), out.data(), pairs.data(), npairs, objective.target().data(),
+                                                blurred.data(), side, stride));
+  state.counters["P_px"] = p;
+  state.counters["ns_per_px"] =
+      benchmark::Counter(side * side * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_W1_DensityFloor)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 static void BM_W1_DensityFull(benchmark::State& state) {
   const auto w = bench::w1();

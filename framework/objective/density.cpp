@@ -91,6 +91,7 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, const Op
 
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges)
     : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
+  segment_blurs_ = density_kernels::SegmentBlurs(taps_);
   if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
   const std::size_t n = guide.pixel_count();
   std::vector<std::int32_t> g(n);
@@ -108,11 +109,11 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double s
         crisp_sat_[(y + 1) * w1 + x + 1] = crisp_[static_cast<std::size_t>(y) * width_ + x] + crisp_sat_[y * w1 + x + 1] +
                                            crisp_sat_[(y + 1) * w1 + x] - crisp_sat_[y * w1 + x];
   }
-  target_.resize(n);
+  target_.resize(n + coverage::kSpanPad);  // slack for score_block()
   for (std::size_t i = 0; i < n; ++i) {
     // g x 2^24 is what both passes of taps summing to 2^12 make of an unblurred pixel.
     const std::int64_t v = !crisp_.empty() && crisp_[i] ? std::int64_t{g[i]} * kDensityUnit : both[i];
-    target_[i] = (v + kGuideUnit / 2) / kGuideUnit;  // to 2^-24, rounded
+    target_[i] = static_cast<std::int32_t>((v + kGuideUnit / 2) / kGuideUnit);  // to 2^-24, rounded
   }
 }
 
@@ -160,12 +161,14 @@ std::unique_ptr<Objective> DensityObjective::make(const Image& guide, ShapeSet s
   return std::make_unique<DensityOnBinaryGuide>(guide, std::move(shapes));
 }
 
-bool DensityObjective::all_crisp(const Footprint& f) const {
-  if (crisp_.empty()) return false;
+std::int64_t DensityObjective::crisp_count(const Footprint& f) const {
+  if (crisp_.empty()) return 0;
   const std::size_t w1 = static_cast<std::size_t>(width_) + 1;
-  const std::int64_t n = crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] +
-                         crisp_sat_[f.y0 * w1 + f.x0];
-  return n == std::int64_t{f.x1 - f.x0} * (f.y1 - f.y0);
+  return crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] + crisp_sat_[f.y0 * w1 + f.x0];
+}
+
+bool DensityObjective::all_crisp(const Footprint& f) const {
+  return !crisp_.empty() && crisp_count(f) == std::int64_t{f.x1 - f.x0} * (f.y1 - f.y0);
 }
 
 template <class Covered>
@@ -195,7 +198,7 @@ double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scra
   blur_render(pattern, scratch);
   const auto& b = static_cast<DensityScratch&>(scratch).blurred;
   std::int64_t sum = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(target_[i] - b[i]);
+  for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(std::int64_t{target_[i]} - b[i]);
   return z_of(sum);
 }
 
@@ -210,7 +213,7 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   s.mask.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.mask[i] = state->count[i] > 0;
   s.rows.resize(n);
-  state->blurred.resize(n);
+  state->blurred.resize(n + coverage::kSpanPad);  // slack for score_block()
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
   blur_columns(s.rows.data(), state->blurred.data(), width_, height_, taps_);
   unblur_crisp(state->blurred.data(), [&](std::size_t i) { return state->count[i] > 0; });
@@ -218,7 +221,7 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
       const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
-      const std::int64_t r = target_[p] - state->blurred[p];
+      const std::int64_t r = std::int64_t{target_[p]} - state->blurred[p];
       state->sum += std::abs(r);
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += r;
     }

@@ -23,6 +23,7 @@
 
 #include "framework/core/option_spec.h"
 #include "framework/image/image.h"
+#include "framework/objective/density_kernels.h"
 #include "framework/objective/objective.h"
 #include "framework/shape/shape.h"
 
@@ -97,7 +98,7 @@ class DensityObjective final : public Objective {
   double sigma() const { return sigma_; }
   const std::vector<std::int32_t>& taps() const { return taps_; }
   // The blurred guide (unblurred at crisp pixels), in kDensityUnit units, row-major.
-  const std::vector<std::int64_t>& target() const { return target_; }
+  const std::vector<std::int32_t>& target() const { return target_; }
   // 1 where the pixel is scored unblurred; empty when none is.
   const std::vector<std::uint8_t>& crisp() const { return crisp_; }
 
@@ -108,20 +109,26 @@ class DensityObjective final : public Objective {
   void blur_render(const Pattern& pattern, ObjectiveScratch& scratch) const;
   // z for sum |target - blurred| (kDensityUnit units), as evaluate() computes it.
   double z_of(std::int64_t sum) const;
-  // s.flip (over the footprint f) blurred into s.flip_blurred, over `grown`: f grown by the
-  // taps' radius and clipped to the frame (density_incremental.cpp).
-  void blur_flips(DensityScratch& s, const Footprint& f, Footprint& grown) const;
+  // s.segments (within their bounds fb) blurred into s.flip_blurred (rows s.stride apart) over
+  // the returned box: fb grown by the taps' radius and clipped to the frame, or fb alone where
+  // all of that is crisp (density_incremental.cpp).
+  Footprint blur_flips(DensityScratch& s, const Footprint& fb) const;
+  // What evaluate_change() reports as touched for a change within the instances' bounds f.
+  Footprint reported_footprint(const Footprint& f) const;
   // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).
   template <class Covered>
   void unblur_crisp(std::int32_t* blurred, Covered covered) const;
+  std::int64_t crisp_count(const Footprint& f) const;
   bool all_crisp(const Footprint& f) const;
+  bool any_crisp(const Footprint& f) const { return crisp_count(f) > 0; }
 
   DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges);
 
   ShapeSet shapes_;
   double sigma_;
   std::vector<std::int32_t> taps_;
-  std::vector<std::int64_t> target_;
+  density_kernels::SegmentBlurs segment_blurs_;  // the taps along a row over each segment length
+  std::vector<std::int32_t> target_;    // at most 2^24: int32, so the scoring lanes hold it
   std::vector<std::uint8_t> crisp_;
   std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)
   int width_ = 0, height_ = 0;

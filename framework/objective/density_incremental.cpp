@@ -1,125 +1,157 @@
 // density's change scoring (density.h): the flips of the binary render a change makes, blurred
 // alone and added to the reference's blurred render.
+//
+// What a move costs, and its floor: the blurred render can change only within the flips' bounds
+// grown by the taps' radius r, P pixels, and each of those needs at least its 2r + 1 column taps
+// and its score (benchmarks/RESULTS.md, "the density move at its floor"). The row pass adds each
+// flipped segment's row blur from a table, the column pass and the score run on SSE2 lanes
+// (density_kernels.h).
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "framework/objective/coverage_kernels.h"
 #include "framework/objective/density.h"
+#include "framework/objective/density_kernels.h"
 #include "framework/objective/density_state.h"
 
 namespace lp {
 
 namespace {
 
-// The change's runs (change_runs.h) into s.runs; `f` set to its footprint.
-template <bool Keep>
-void collect_runs(const DensityState& st, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
-                  DensityScratch& s, Footprint& f) {
-  s.runs.clear();
-  for_each_run<Keep>(st.cache, change, shapes, width, height, s, f,
-                     [&](int y, int x0, int x1, int d) { s.runs.push_back({y, x0, x1, d}); });
+// At least n elements, never fewer: resize() would zero again whatever a smaller change left.
+template <class T>
+void grow_to(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
 }
 
-// Marks in s.flip (the footprint f, row-major) each pixel whose coverage turns on (+1) or off
-// (-1) when s.runs add d to `count`; with Update, count takes the change. Returns whether any
-// pixel flips.
+// Whether c[x] == v over [x0, x1): a run whose pixels all flip (the common case) is one segment.
+inline bool all_equal(const std::int32_t* c, int x0, int x1, std::int32_t v) {
+  int x = x0;
+#if defined(__SSE2__)
+  const __m128i vv = _mm_set1_epi32(v);
+  __m128i same = _mm_set1_epi32(-1);
+  for (; x + 4 <= x1; x += 4) same = _mm_and_si128(same, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + x)), vv));
+  if (_mm_movemask_epi8(same) != 0xffff) return false;
+#endif
+  for (; x < x1; ++x)
+    if (c[x] != v) return false;
+  return true;
+}
+
+// The change's runs (change_runs.h) as the segments of them whose pixels' coverage turns on (+1)
+// or off (-1) when a run adds d to `count`, into s.segments; `f` set to the change's footprint
+// and `fb` to the segments' bounds; with Update, count takes the change (a pixel lies in one run
+// at most, and the runs come from the span cache and the rasterizer, never from count).
 template <bool Update, class Count>
-bool mark_flips(Count* count, int width, const Footprint& f, DensityScratch& s) {
-  const int fw = f.x1 - f.x0;
-  s.flip.assign(static_cast<std::size_t>(fw) * (f.y1 - f.y0), 0);
-  bool any = false;
-  for (const DensityScratch::Run& r : s.runs) {
-    Count* c = count + static_cast<std::size_t>(r.y) * width;
-    std::int8_t* fl = s.flip.data() + static_cast<std::size_t>(r.y - f.y0) * fw - f.x0;
-    for (int x = r.x0; x < r.x1; ++x) {
-      const bool before = c[x] > 0, after = c[x] + r.d > 0;
-      if constexpr (Update) c[x] += r.d;
-      if (before == after) continue;
-      fl[x] = after ? 1 : -1;
-      any = true;
+void flip_segments(Count* count, const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width,
+                   int height, DensityScratch& s, Footprint& f, Footprint& fb) {
+  s.segments.clear();
+  for_each_run<Update>(cache, change, shapes, width, height, s, f, [&](int y, int x0, int x1, int d) {
+    Count* c = count + static_cast<std::size_t>(y) * width;
+    if ((d == 1 || d == -1) && all_equal(c, x0, x1, d == 1 ? 0 : 1)) {
+      s.segments.push_back({y, x0, x1, d});
+      if constexpr (Update) coverage::add_to_span(c, x0, x1, d);
+      return;
     }
-  }
-  return any;
+    int open = 0, sign = 0;
+    for (int x = x0; x < x1; ++x) {
+      const bool before = c[x] > 0, after = c[x] + d > 0;
+      if constexpr (Update) c[x] += d;
+      const int v = before == after ? 0 : after ? 1 : -1;
+      if (v == sign) continue;
+      if (sign != 0) s.segments.push_back({y, open, x, sign});
+      open = x, sign = v;
+    }
+    if (sign != 0) s.segments.push_back({y, open, x1, sign});
+  });
+  fb = {};
+  for (const DensityScratch::Segment& g : s.segments) fb.unite({g.x0, g.y, g.x1, g.y + 1});
 }
 
 }  // namespace
 
-void DensityObjective::blur_flips(DensityScratch& s, const Footprint& f, Footprint& grown) const {
+Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) const {
   const int r = static_cast<int>(taps_.size() / 2);
-  grown = {std::max(0, f.x0 - r), std::max(0, f.y0 - r), std::min(width_, f.x1 + r), std::min(height_, f.y1 + r)};
-  const int fw = f.x1 - f.x0, fh = f.y1 - f.y0;
+  Footprint grown{std::max(0, fb.x0 - r), std::max(0, fb.y0 - r), std::min(width_, fb.x1 + r), std::min(height_, fb.y1 + r)};
   if (all_crisp(grown)) {
-    // Nothing within the blur's reach is blurred: the flips are the change, over f alone.
-    grown = f;
-    s.flip_blurred.resize(s.flip.size());
-    for (std::size_t i = 0; i < s.flip.size(); ++i) s.flip_blurred[i] = s.flip[i] * static_cast<std::int32_t>(kDensityUnit);
-    return;
+    // Nothing within the blur's reach is blurred: the flips are the change, over fb alone.
+    grown = fb;
+    s.stride = fb.x1 - fb.x0;
+    s.flip_blurred.assign(static_cast<std::size_t>(s.stride) * (fb.y1 - fb.y0), 0);
+    for (const DensityScratch::Segment& g : s.segments)
+      std::fill_n(s.flip_blurred.data() + static_cast<std::size_t>(g.y - fb.y0) * s.stride + (g.x0 - fb.x0), g.x1 - g.x0,
+                  g.s * static_cast<std::int32_t>(kDensityUnit));
+    return grown;
   }
-  const int gw = grown.x1 - grown.x0, gh = grown.y1 - grown.y0;
-  const std::int32_t* const k = taps_.data() + r;  // k[i], i in [-r, r]
-  // Along rows, scattered from each flip: a flip at x lands on [x - r, x + r] within the frame,
-  // which is what blur_rows() gathers for every pixel of the frame.
-  s.flip_rows.assign(static_cast<std::size_t>(gw) * fh, 0);
-  std::vector<std::uint8_t>& row_has = s.flip_row_has;  // rows of the footprint with a flip
-  row_has.assign(static_cast<std::size_t>(fh), 0);
-  for (int y = 0; y < fh; ++y) {
-    const std::int8_t* fl = s.flip.data() + static_cast<std::size_t>(y) * fw;
-    std::int32_t* out = s.flip_rows.data() + static_cast<std::size_t>(y) * gw - grown.x0;
-    for (int x = 0; x < fw; ++x) {
-      if (fl[x] == 0) continue;
-      row_has[static_cast<std::size_t>(y)] = 1;
-      const int at = f.x0 + x, lo = std::max(grown.x0, at - r), hi = std::min(grown.x1, at + r + 1);
-      for (int t = lo; t < hi; ++t) out[t] += fl[x] * k[t - at];
-    }
+  const int gw = grown.x1 - grown.x0, stride = density_kernels::padded(gw);
+  s.stride = stride;
+  // Along rows, each segment from the table, into rows that start at fb.x0 - r even where that
+  // leaves the frame (what lands outside is never read) and have a vector's slack past
+  // fb.x1 + r; one zero row more, for sum_rows() to pair with the last.
+  const int ox = fb.x0 - r, row_stride = density_kernels::padded(fb.x1 - fb.x0 + 2 * r + density_kernels::kLanes16);
+  const std::size_t rows_size = static_cast<std::size_t>(row_stride) * (fb.y1 - fb.y0 + 1);
+  grow_to(s.flip_rows, rows_size);
+  density_kernels::zero(s.flip_rows.data(), rows_size);
+  for (const DensityScratch::Segment& g : s.segments)
+    segment_blurs_.add(s.flip_rows.data() + static_cast<std::size_t>(g.y - fb.y0) * row_stride + (g.x0 - r - ox), g.x1 - g.x0,
+                       g.s);
+  // Along columns: output row t gathers the rows of fb within r of it.
+  grow_to(s.flip_blurred, static_cast<std::size_t>(stride) * (grown.y1 - grown.y0));  // every value written below
+  grow_to(s.pairs, 4 * taps_.size());
+  int npairs = 0, made_for = -1;  // rows far from fb's ends all take the same taps: made once
+  for (int t = grown.y0; t < grown.y1; ++t) {
+    const int lo = std::max(fb.y0, t - r), hi = std::min(fb.y1, t + r + 1);
+    const int key = (r + lo - t) * (2 * r + 2) + (hi - lo);
+    if (key != made_for) npairs = density_kernels::tap_pairs(s.pairs.data(), taps_.data() + r + (lo - t), hi - lo), made_for = key;
+    density_kernels::sum_rows(s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * stride,
+                              s.flip_rows.data() + static_cast<std::size_t>(lo - fb.y0) * row_stride + (grown.x0 - ox),
+                              row_stride, s.pairs.data(), npairs, stride);
   }
-  // Along columns: row y of the footprint lands on rows [y - r, y + r] within the frame.
-  s.flip_blurred.assign(static_cast<std::size_t>(gw) * gh, 0);
-  for (int y = 0; y < fh; ++y) {
-    if (!row_has[static_cast<std::size_t>(y)]) continue;
-    const std::int32_t* in = s.flip_rows.data() + static_cast<std::size_t>(y) * gw;
-    const int at = f.y0 + y, lo = std::max(grown.y0, at - r), hi = std::min(grown.y1, at + r + 1);
-    for (int t = lo; t < hi; ++t) {
-      const std::int32_t kt = k[t - at];
-      std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * gw;
-      for (int x = 0; x < gw; ++x) out[x] += kt * in[x];
-    }
-  }
-  if (crisp_.empty()) return;
+  if (crisp_.empty() || !any_crisp(grown)) return grown;
   // Crisp pixels see the flip itself, in full units, and nothing of their neighbours' flips.
   for (int y = grown.y0; y < grown.y1; ++y) {
     const std::uint8_t* c = crisp_.data() + static_cast<std::size_t>(y) * width_;
-    std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
-    const bool in_f = y >= f.y0 && y < f.y1;
-    const std::int8_t* fl = in_f ? s.flip.data() + static_cast<std::size_t>(y - f.y0) * fw - f.x0 : nullptr;
-    for (int x = grown.x0; x < grown.x1; ++x) {
-      if (!c[x]) continue;
-      out[x] = in_f && x >= f.x0 && x < f.x1 ? fl[x] * static_cast<std::int32_t>(kDensityUnit) : 0;
-    }
+    std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * stride - grown.x0;
+    for (int x = grown.x0; x < grown.x1; ++x)
+      if (c[x]) out[x] = 0;
   }
+  for (const DensityScratch::Segment& g : s.segments) {
+    const std::uint8_t* c = crisp_.data() + static_cast<std::size_t>(g.y) * width_;
+    std::int32_t* out = s.flip_blurred.data() + static_cast<std::size_t>(g.y - grown.y0) * stride - grown.x0;
+    for (int x = g.x0; x < g.x1; ++x)
+      if (c[x]) out[x] = g.s * static_cast<std::int32_t>(kDensityUnit);
+  }
+  return grown;
+}
+
+Footprint DensityObjective::reported_footprint(const Footprint& f) const {
+  // The instances' bounds grown by r (or not, where all of that is crisp), not the flips': two
+  // changes local_search accepts together must not alter one pixel's count, flipped or not.
+  const int r = static_cast<int>(taps_.size() / 2);
+  const Footprint grown{std::max(0, f.x0 - r), std::max(0, f.y0 - r), std::min(width_, f.x1 + r), std::min(height_, f.y1 + r)};
+  return all_crisp(grown) ? f : grown;
 }
 
 double DensityObjective::evaluate_change(const ReferenceState& state, const Pattern& /*reference*/,
                                          const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
   const auto& st = static_cast<const DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
-  Footprint f, grown;
-  collect_runs<false>(st, change, shapes_, width_, height_, s, f);
+  Footprint f, fb;
+  flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (touched) *touched = {};
-  if (f.empty()) return st.z;
-  if (!mark_flips<false>(st.count.data(), width_, f, s)) return st.z;
-  blur_flips(s, f, grown);
-  if (touched) *touched = grown;
-  const int gw = grown.x1 - grown.x0;
-  std::int64_t delta = 0;
-  for (int y = grown.y0; y < grown.y1; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * width_;
-    const std::int32_t* db = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
-    for (int x = grown.x0; x < grown.x1; ++x) {
-      if (db[x] == 0) continue;
-      const std::int64_t t = target_[row + x], b = st.blurred[row + x];
-      delta += std::abs(t - (b + db[x])) - std::abs(t - b);
-    }
-  }
+  if (fb.empty()) return st.z;
+  const Footprint grown = blur_flips(s, fb);
+  if (touched) *touched = reported_footprint(f);
+  const std::size_t at = static_cast<std::size_t>(grown.y0) * width_ + grown.x0;
+  const std::int64_t delta = density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_,
+                                                          s.flip_blurred.data(), s.stride, grown.x1 - grown.x0,
+                                                          grown.y1 - grown.y0);
   return z_of(st.sum + delta);
 }
 
@@ -127,14 +159,13 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
                                     ObjectiveScratch& scratch) const {
   auto& st = static_cast<DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
-  Footprint f, grown;
-  collect_runs<true>(st, change, shapes_, width_, height_, s, f);
-  if (!f.empty() && mark_flips<true>(st.count.data(), width_, f, s)) {
-    blur_flips(s, f, grown);
-    const int gw = grown.x1 - grown.x0;
+  Footprint f, fb;
+  flip_segments<true>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
+  if (!fb.empty()) {
+    const Footprint grown = blur_flips(s, fb);
     for (int y = grown.y0; y < grown.y1; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * width_;
-      const std::int32_t* db = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
+      const std::int32_t* db = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * s.stride - grown.x0;
       for (int x = grown.x0; x < grown.x1; ++x) {
         if (db[x] == 0) continue;
         const std::int64_t t = target_[row + x], before = st.blurred[row + x], after = before + db[x];

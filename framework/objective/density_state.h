@@ -14,17 +14,17 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<std::uint8_t> mask;
   std::vector<std::int32_t> rows;
   std::vector<std::int32_t> blurred;
-  // A change: the runs whose coverage count it alters (change_runs.h), the render's flips (+1
-  // lit, -1 darkened) over its footprint, then those flips blurred along rows and along columns
-  // over the footprint grown by the taps' radius.
-  struct Run {
-    int y, x0, x1, d;
+  // A change: of the runs whose coverage count it alters (change_runs.h), the segments whose
+  // pixels flip (+1 lit, -1 darkened), those blurred along rows (int16, density_kernels.h) and
+  // then along columns, over their bounds grown by the taps' radius, rows `stride` apart.
+  struct Segment {
+    int y, x0, x1, s;
   };
-  std::vector<Run> runs;
-  std::vector<std::int8_t> flip;
-  std::vector<std::uint8_t> flip_row_has;
-  std::vector<std::int32_t> flip_rows;
+  std::vector<Segment> segments;
+  std::vector<std::int16_t> flip_rows;
   std::vector<std::int32_t> flip_blurred;
+  std::vector<std::int32_t> pairs;  // one output row's taps, density_kernels::tap_pairs()
+  int stride = 0;
 };
 
 struct DensityState final : ReferenceState {

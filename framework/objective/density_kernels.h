@@ -1,0 +1,191 @@
+#pragma once
+// The pixel loops of density's change scoring (density_incremental.cpp), in exact integers.
+//
+// A change flips the binary render along segments of rows (+1 lit, -1 darkened). Blurred along
+// its row, a segment of length L adds box_L * k, read from a table (SegmentBlurs). Every row so
+// blurred, and every partial sum of one, lies in [-4096, 4096] (the taps sum to 4096),
+// so it is held in int16 and the pass along columns multiplies pairs of rows at once with SSE2's
+// pmaddwd (8 products a vector, each at most 2^24, their sums within int32). Integer sums, so
+// lanes and vector widths cannot change a result.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace lp::density_kernels {
+
+// Row buffers are padded to a multiple of this many int16, so a vector never reads past one.
+inline constexpr int kLanes16 = 8;
+
+inline int padded(int n) { return (n + kLanes16 - 1) / kLanes16 * kLanes16; }
+
+// p[0, n) = 0 for n a multiple of kLanes16 (a small buffer: vector stores, not a memset call).
+inline void zero(std::int16_t* p, std::size_t n) {
+#if defined(__SSE2__)
+  for (std::size_t i = 0; i < n; i += kLanes16) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p + i), _mm_setzero_si128());
+    asm volatile("" ::: "memory");  // else GCC makes this loop a memset call, slower for a few KB
+  }
+#else
+  std::fill(p, p + n, std::int16_t{0});
+#endif
+}
+
+// A flipped segment of a row blurred along it: box_L * k, L + 2r values, for each length L up to
+// kMaxLength (a longer segment is added in pieces: the blur is linear), each zero-padded to whole
+// vectors, so adding a segment is a few vector adds whatever r is.
+class SegmentBlurs {
+ public:
+  static constexpr int kMaxLength = 64;
+
+  SegmentBlurs() = default;
+  explicit SegmentBlurs(const std::vector<std::int32_t>& taps) : r_(static_cast<int>(taps.size() / 2)) {
+    start_.assign(kMaxLength + 2, 0);
+    for (int L = 1; L <= kMaxLength; ++L) start_[L + 1] = start_[L] + padded(L + 2 * r_);
+    values_.assign(static_cast<std::size_t>(start_[kMaxLength + 1]), 0);
+    for (int L = 1; L <= kMaxLength; ++L)
+      for (int j = 0; j < L + 2 * r_; ++j) {
+        std::int32_t v = 0;  // sum over the segment's pixels t of k[j - r - t]
+        for (int t = 0; t < L; ++t)
+          if (j - t >= 0 && j - t <= 2 * r_) v += taps[static_cast<std::size_t>(j - t)];
+        values_[static_cast<std::size_t>(start_[L] + j)] = static_cast<std::int16_t>(v);
+      }
+  }
+
+  // row[x - a + r] += s * (box_L * k)[x] for the segment [a, b) of sign s, row pointing at a - r.
+  // Writes up to b + r + kLanes16 - 1, so the row needs that slack past b + r (zeros it leaves).
+  void add(std::int16_t* row, int length, int s) const {
+    for (; length > 0; length -= kMaxLength, row += kMaxLength) {
+      const int L = std::min(length, kMaxLength);
+      const std::int16_t* v = values_.data() + start_[L];
+      const int n = start_[L + 1] - start_[L];
+#if defined(__SSE2__)
+      for (int i = 0; i < n; i += kLanes16) {
+        auto* o = reinterpret_cast<__m128i*>(row + i);
+        const __m128i a = _mm_loadu_si128(o), b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + i));
+        _mm_storeu_si128(o, s > 0 ? _mm_add_epi16(a, b) : _mm_sub_epi16(a, b));
+      }
+#else
+      for (int i = 0; i < n; ++i) row[i] = static_cast<std::int16_t>(row[i] + s * v[i]);
+#endif
+    }
+  }
+
+ private:
+  int r_ = 0;
+  std::vector<int> start_;  // start_[L]: where length L's values begin
+  std::vector<std::int16_t> values_;
+};
+
+// The taps of one output row as pmaddwd pairs, each repeated over four int32 lanes (one vector):
+// pairs[4p + i] holds k[2p] in its low 16 bits and k[2p + 1] (0 past `count`) in its high ones.
+// Returns the number of pairs; `pairs` holds 4 (count + 1) / 2 values.
+inline int tap_pairs(std::int32_t* pairs, const std::int32_t* k, int count) {
+  const int n = (count + 1) / 2;
+  for (int p = 0; p < n; ++p) {
+    const std::uint32_t hi = 2 * p + 1 < count ? static_cast<std::uint32_t>(k[2 * p + 1]) : 0u;
+    const auto v = static_cast<std::int32_t>((hi << 16) | static_cast<std::uint32_t>(k[2 * p]));
+    for (int i = 0; i < 4; ++i) pairs[4 * p + i] = v;
+  }
+  return n;
+}
+
+#if defined(__SSE2__)
+// Lanes [x, x + 8 Blocks) of sum_rows(): Blocks vectors of 8 pixels share each pair's loads of taps.
+template <int Blocks>
+inline void sum_rows_block(std::int32_t* dst, const std::int16_t* row, std::ptrdiff_t step, const __m128i* kk, int npairs) {
+  __m128i lo[Blocks], hi[Blocks];
+  for (int b = 0; b < Blocks; ++b) lo[b] = hi[b] = _mm_setzero_si128();
+  for (int p = 0; p < npairs; ++p, row += 2 * step) {
+    const __m128i k = _mm_loadu_si128(kk + p);
+    for (int b = 0; b < Blocks; ++b) {
+      const __m128i u = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 8 * b));
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + step + 8 * b));
+      lo[b] = _mm_add_epi32(lo[b], _mm_madd_epi16(_mm_unpacklo_epi16(u, v), k));
+      hi[b] = _mm_add_epi32(hi[b], _mm_madd_epi16(_mm_unpackhi_epi16(u, v), k));
+    }
+  }
+  for (int b = 0; b < Blocks; ++b) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 8 * b), lo[b]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 8 * b + 4), hi[b]);
+  }
+}
+#endif
+
+// dst[0, n) = sum over j of k[j] * row j, row j at first + j * stride, the pass along columns
+// for one output row from consecutive row-blurred rows (int16, n a multiple of kLanes16), their
+// taps given as `npairs` tap_pairs(). A count of rows that is odd reads one row past the last
+// (its tap is 0), so that row must exist.
+inline void sum_rows(std::int32_t* dst, const std::int16_t* first, int stride, const std::int32_t* pairs, int npairs, int n) {
+  const std::ptrdiff_t step = stride;
+#if defined(__SSE2__)
+  const auto* kk = reinterpret_cast<const __m128i*>(pairs);
+  int x = 0;
+  for (; x + 16 <= n; x += 16) sum_rows_block<2>(dst + x, first + x, step, kk, npairs);
+  if (x < n) sum_rows_block<1>(dst + x, first + x, step, kk, npairs);
+#else
+  for (int x = 0; x < n; ++x) {
+    std::int32_t v = 0;
+    for (int p = 0; p < npairs; ++p) {
+      const std::int16_t* row = first + 2 * p * step + x;
+      v += static_cast<std::int16_t>(pairs[4 * p] & 0xffff) * row[0] + static_cast<std::int16_t>(pairs[4 * p] >> 16) * row[step];
+    }
+    dst[x] = v;
+  }
+#endif
+}
+
+#if defined(__SSE2__)
+inline __m128i abs_epi32(__m128i v) {
+  const __m128i sign = _mm_srai_epi32(v, 31);
+  return _mm_sub_epi32(_mm_xor_si128(v, sign), sign);
+}
+#endif
+
+// Sum over a block of `rows` rows of `n` pixels of |t - (b + d)| - |t - b|: how density's sum
+// moves when the blurred render b takes the blurred change d (t and b rows `width` apart, d rows
+// `stride` >= n apart). A row's last vector reads up to 3 values past its end with d masked to
+// 0 there (adding |e| - |e| = 0), so t and b need 3 values of slack after the frame. |t|, |b|
+// and |d| are at most 2^24, so a lane holds 64 terms before its sum is widened.
+inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, std::ptrdiff_t width, const std::int32_t* d,
+                                std::ptrdiff_t stride, int n, int rows) {
+  std::int64_t sum = 0;
+#if defined(__SSE2__)
+  const int full = n / 4, tail = n % 4;
+  const __m128i tail_mask = _mm_cmplt_epi32(_mm_setr_epi32(0, 1, 2, 3), _mm_set1_epi32(tail));
+  __m128i acc = _mm_setzero_si128();
+  int held = 0;  // terms in each lane of acc
+  auto flush = [&] {
+    alignas(16) std::int32_t l[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(l), acc);
+    sum += static_cast<std::int64_t>(l[0]) + l[1] + l[2] + l[3];
+    acc = _mm_setzero_si128(), held = 0;
+  };
+  auto term = [&](const std::int32_t* tx, const std::int32_t* bx, __m128i dv) {
+    const __m128i e = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tx)),
+                                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(bx)));
+    acc = _mm_add_epi32(acc, _mm_sub_epi32(abs_epi32(_mm_sub_epi32(e, dv)), abs_epi32(e)));
+  };
+  for (int y = 0; y < rows; ++y, t += width, b += width, d += stride) {
+    if (held + full + 1 > 64) flush();
+    for (int i = 0; i < full; ++i) term(t + 4 * i, b + 4 * i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * i)));
+    if (tail) term(t + 4 * full, b + 4 * full, _mm_and_si128(tail_mask, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * full))));
+    held += full + 1;
+  }
+  flush();
+#else
+  for (int y = 0; y < rows; ++y, t += width, b += width, d += stride)
+    for (int x = 0; x < n; ++x) {
+      const std::int64_t e = std::int64_t{t[x]} - b[x];
+      sum += std::llabs(e - d[x]) - std::llabs(e);
+    }
+#endif
+  return sum;
+}
+
+}  // namespace lp::density_kernels
