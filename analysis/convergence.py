@@ -57,17 +57,18 @@ def draw_reference(ax, image, instances, width, height):
     ax.set_yticks([])
 
 
-def draw_lower_bound(ax, z_lb):
-    """z_LB as a labelled horizontal line, and z / z_LB on the right axis (when z_LB > 0)."""
+def draw_lower_bound(ax, z_lb, label="z_LB"):
+    """The run's reference as a labelled horizontal line, and z / reference on the right axis (when
+    it is > 0): z_LB, the best any binary render reaches, or density's z_ht, its best halftone."""
     if z_lb is None:
         return
-    ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2,
-               label=f"z_LB = {z_lb:.4f} (the best any binary render reaches)")
-    ax.annotate("z_LB", (0, z_lb), xycoords=("axes fraction", "data"), xytext=(4, 3), textcoords="offset points",
+    what = "the best any binary render reaches" if label == "z_LB" else "the best pixel halftone found"
+    ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2, label=f"{label} = {z_lb:.4f} ({what})")
+    ax.annotate(label, (0, z_lb), xycoords=("axes fraction", "data"), xytext=(4, 3), textcoords="offset points",
                 fontsize=8, va="bottom")
     if z_lb > 0:
         right = ax.secondary_yaxis("right", functions=(lambda z: z / z_lb, lambda r: r * z_lb))
-        right.set_ylabel("z / z_LB")
+        right.set_ylabel(f"z / {label}")
 
 
 def descent_is_early(z_reference, share=0.1):
@@ -97,8 +98,8 @@ def figure(f, references=6, x_axis="auto"):
     ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=3 if n > 500 else 8, zorder=4, lw=0,
                label="Reject: z_min of an iteration that kept its reference")
     ax.plot(x, it["z_min"], color="tab:blue", lw=0.8, zorder=3, label="z_min (lowest of the candidates)")
-    z_lb = runfiles.z_lower_bound(f)
-    draw_lower_bound(ax, z_lb)
+    z_lb, label = runfiles.quality_reference(f)
+    draw_lower_bound(ax, z_lb, label)
     if log_x:
         ax.set_xscale("log")
         ax.set_xlabel("iterations done (log scale)")
@@ -110,7 +111,7 @@ def figure(f, references=6, x_axis="auto"):
     z_final = float(f.attrs.get("z_final", it["z_reference"].min() if n else np.nan))
     q = runfiles.ratio(z_final, z_lb)
     if q is not None:
-        title += f"; final z = {q:.3f} z_LB"
+        title += f"; final z = {q:.3f} {label}"
     ax.set_title(title)
     ax.legend(loc="upper right", fontsize=8)
     if log_x:

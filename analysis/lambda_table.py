@@ -41,7 +41,7 @@ def table(rows):
     out = []
     for key, runs in points.items():
         z = np.array([r["z_final"] for r in runs])
-        q = runfiles.spread([runfiles.ratio(r["z_final"], r["z_lower_bound"]) for r in runs])
+        q = runfiles.spread([runfiles.ratio(r["z_final"], runfiles.reference_of(r)[0]) for r in runs])
         reached = [r["evaluations_to_target"] for r in runs if r["evaluations_to_target"] >= 0]
         out.append({
             "point": dict(key), "seeds": len(runs), "z_mean": float(z.mean()), "z_std": float(z.std()),
@@ -134,19 +134,21 @@ def write(index, outdir):
 
     by_z, by_evals = best(entries)
     short = [k.split(".")[-1] for k in keys]
-    bounds = {r["z_lower_bound"] for r in runfiles.done(rows)}
+    label = runfiles.reference_label(runfiles.done(rows))  # z_LB, or density's z_ht
+    bounds = {runfiles.reference_of(r)[0] for r in runfiles.done(rows)}
     one = len(bounds) == 1 and None not in bounds
-    z_lb = f" z_LB = {bounds.pop():.4f} (the best z any binary render reaches)." if one else ""
+    what = "the best z any binary render reaches" if label == "z_LB" else "the reference z is read against"
+    z_lb = f" {label} = {bounds.pop():.4f} ({what})." if one else ""
     md = [f"# λ ablation: {info['name']}", "",
           f"{len(runfiles.done(rows))} of {len(rows)} runs done; target z = {target:g}.{z_lb}", "",
           f"**Best final z:** {runfiles.short(by_z['point'])} (z = {by_z['z_mean']:.4f} ± {by_z['z_std']:.4f}"
-          + ("" if math.isnan(by_z["z_over_lb_mean"]) else f", {by_z['z_over_lb_mean']:.3f} z_LB") + ")", ""]
+          + ("" if math.isnan(by_z["z_over_lb_mean"]) else f", {by_z['z_over_lb_mean']:.3f} {label}") + ")", ""]
     if target > 0:
         md += [f"**Fewest evaluations to z ≤ {target:g}:** {runfiles.short(by_evals['point'])} "
                f"({by_evals['evals_mean']:.0f} evaluations, {by_evals['reached']}/{by_evals['seeds']} seeds reached it)", ""]
     else:
         by_evals = None  # no target_z in the experiment
-    md += ["| " + " | ".join(short) + " | seeds | final z | z / z_LB | evaluations to target |",
+    md += ["| " + " | ".join(short) + f" | seeds | final z | z / {label} | evaluations to target |",
           "|" + "---|" * (len(short) + 4)]
     for e in entries:
         ev = "n/a" if math.isnan(e["evals_mean"]) else f"{e['evals_mean']:.0f} ({e['reached']}/{e['seeds']})"

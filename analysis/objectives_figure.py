@@ -57,7 +57,7 @@ def read_run(path):
     # The config as given: without a sigma, the default of the version that wrote it (3 since
     # density became the default objective; 2 before).
     sigma = (s["config"].get("objective") or {}).get("sigma", 3.0) if objective == "density" else None
-    return {"path": path, "objective": objective, "sigma": sigma, "z": s["z_final"], "z_lb": s["z_lower_bound"],
+    return {"path": path, "objective": objective, "sigma": sigma, "z": s["z_final"], "z_lb": s["reference"], "z_lb_label": s["reference_label"],
             "instances": s["instances"], "guide": s["guide_path"], "size": (width, height), "render": grey(render)}
 
 
@@ -89,7 +89,7 @@ def main():
 def title(r):
     name = r["objective"] + (f" (sigma {r['sigma']:g})" if r["sigma"] else "")
     q = runfiles.ratio(r["z"], r["z_lb"])
-    return f"{name}: z = {r['z']:.4f}" + (f" ({q:.2f} z_LB)" if q else "") + f", {r['instances']} instances"
+    return f"{name}: z = {r['z']:.4f}" + (f" ({q:.2f} {r['z_lb_label']})" if q else "") + f", {r['instances']} instances"
 
 
 if __name__ == "__main__":

@@ -177,6 +177,38 @@ def _lower_bound(value, where):
     return v
 
 
+def quality_reference(g):
+    """(value, label): what the run's z is read against, the run file's quality_reference and its
+    label ("z_LB": a proven lower bound; "z_ht": the z of density's best pixel halftone, reached, not a
+    bound). Files written before it: z_lower_bound, as z_LB. value None when unknown (NaN)."""
+    if "quality_reference" not in g.attrs:
+        return z_lower_bound(g), "z_LB"
+    label = text(g.attrs.get("quality_reference_label", "z_LB")) or "z_LB"
+    v = g.attrs["quality_reference"]
+    if isinstance(v, (float, np.floating)) and math.isnan(v):
+        return None, label
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        v = math.nan
+    if not 0.0 <= v <= 1.0:
+        raise BadInput(f"{_where(g)} attribute quality_reference = {g.attrs['quality_reference']}: must be in [0, 1], or NaN")
+    return v, label
+
+
+def reference_of(row):
+    """(value, label) of a summary() or index row: its quality reference, else its z_lower_bound as z_LB."""
+    if "reference" in row:
+        return row["reference"], row.get("reference_label") or "z_LB"
+    return row.get("z_lower_bound"), "z_LB"
+
+
+def reference_label(rows):
+    """The label a table's z / reference column takes: its rows' common one, else "ref"."""
+    labels = {reference_of(r)[1] for r in rows if reference_of(r)[0] is not None}
+    return labels.pop() if len(labels) == 1 else ("z_LB" if not labels else "ref")
+
+
 def ratio(z, z_lb):
     """z / z_LB, or None when z_LB is unknown or 0 (a binary guide: every z > 0 is then infinitely far)."""
     if z_lb is None or z_lb == 0.0 or z is None or math.isnan(z):
@@ -231,6 +263,8 @@ def summary(g):
         "accepted": int(a.get("accepted", int(it["accepted"].sum()))),
         "instances": int(need(g, "pattern/final").shape[0]),
         "z_lower_bound": z_lower_bound(g),
+        "reference": quality_reference(g)[0],
+        "reference_label": quality_reference(g)[1],
         "z_reference": zref,
         "evaluations": it["evaluations"],
         "wall_s": it["wall_s"],
@@ -301,6 +335,7 @@ def open_index(path, lower_bounds=True):
             elif row["status"] == "done" and info.get("kind", "optimize") == "optimize":
                 with open_run(row["path"]) as run:
                     row["z_lower_bound"] = z_lower_bound(run)
+                    row["reference"], row["reference_label"] = quality_reference(run)
             else:
                 row["z_lower_bound"] = None
     return info, rows

@@ -70,14 +70,16 @@ def table(runs, quantile):
         for label in sorted(by_label):
             rs = by_label[label]
             z = [r["z_final"] for r in rs]
-            # z / z_LB per run; blank for the row when one of its runs lacks z_LB (or it is 0).
-            q = runfiles.spread([runfiles.ratio(r["z_final"], r["z_lower_bound"]) for r in rs])
-            z_lb = runfiles.spread([r["z_lower_bound"] for r in rs])
+            # z / reference (z_LB, or density's z_ht) per run; blank for the row when one of its
+            # runs lacks one (or it is 0).
+            q = runfiles.spread([runfiles.ratio(r["z_final"], runfiles.reference_of(r)[0]) for r in rs])
+            z_lb = runfiles.spread([runfiles.reference_of(r)[0] for r in rs])
             hits = [h for h in (time_to_target(r, target) for r in rs) if h is not None]
             rows.append({
                 "guide": key[0], "condition": key[1], "budget": key[2], "strategy": label, "runs": len(rs),
                 "z_mean": statistics.fmean(z), "z_min": min(z), "z_max": max(z),
-                "z_lower_bound": z_lb[0] if z_lb else None, "z_over_lb_mean": q[0] if q else None,
+                "z_lower_bound": z_lb[0] if z_lb else None, "reference_label": runfiles.reference_label(rs),
+                "z_over_lb_mean": q[0] if q else None,
                 "z_over_lb_min": q[1] if q else None, "z_over_lb_max": q[2] if q else None,
                 "instances": statistics.fmean(r["instances"] for r in rs),
                 "evaluations": statistics.fmean(int(r["evaluations"][-1]) if len(r["evaluations"]) else 0 for r in rs),
@@ -101,7 +103,10 @@ COLUMNS = [("guide", "guide", "{}"), ("condition", "condition", "{}"), ("budget"
 
 
 def markdown(rows):
-    out = ["| " + " | ".join(h for _, h, _ in COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    # The reference columns take the rows' label: z_LB (a proven bound) or z_ht (density's halftone).
+    labels = {r.get("reference_label", "z_LB") for r in rows}
+    label = labels.pop() if len(labels) == 1 else "ref"
+    out = ["| " + " | ".join(h.replace("z_LB", label) for _, h, _ in COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
     for r in rows:
         cells = []
         for key, _, fmt in COLUMNS:

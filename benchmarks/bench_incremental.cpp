@@ -188,6 +188,19 @@ static void BM_W1_DensityFull(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_DensityFull)->Unit(benchmark::kMicrosecond);
 
+// density's quality reference, z_ht (density_halftone.cpp): what a run pays once at its start, on
+// W1's 512x512 guide; arg = sigma.
+static void BM_DensityHalftone(benchmark::State& state) {
+  const auto w = bench::w1();
+  double z = 0;
+  for (auto _ : state) {
+    const DensityObjective objective(w.guide, w.shapes, static_cast<double>(state.range(0)));
+    z = objective.halftone_z();
+  }
+  state.counters["z_ht"] = z;
+}
+BENCHMARK(BM_DensityHalftone)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
 static void BM_W1_LocalSearchLoop(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);

@@ -157,6 +157,18 @@ void bind_objective(py::module_& m) {
       .def_property_readonly("shapes", [](const ObjectiveHandle& h) { return h.shapes; })
       .def_property_readonly("lower_bound", [](const ObjectiveHandle& h) { return h.objective->lower_bound(); },
                              "z_LB: the lowest value any binary render can reach (NaN: unknown)")
+      .def_property_readonly(
+          "quality_reference",
+          [](const ObjectiveHandle& h) {
+            const QualityReference r = h.objective->quality_reference();
+            py::dict d;
+            d["value"] = r.value;
+            d["label"] = r.label;
+            d["proven"] = r.proven;
+            return d;
+          },
+          "what z is read against: {'value', 'label' ('z_LB': a proven bound; 'z_ht': density's best pixel "
+          "halftone), 'proven'}; density's is computed on first use")
       .def_property_readonly("supports_changes", [](const ObjectiveHandle& h) { return h.objective->supports_changes(); },
                              "whether it scores change sets from the changed instances alone")
       .def("evaluate", [](ObjectiveHandle& h, const Pattern& p) {

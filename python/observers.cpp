@@ -1,3 +1,4 @@
+#include <cmath>
 #include <pybind11/numpy.h>
 
 #include "python/run_bridge.h"
@@ -54,7 +55,10 @@ void PyObserver::begin(const RunInfo& info, const Pattern& initial) {
   d["seed"] = info.seed;
   d["z_initial"] = info.z_initial;
   d["instances_initial"] = info.instances_initial;
-  d["z_lower_bound"] = info.z_lower_bound;
+  // z_lower_bound as before (a proven bound, else NaN); the reference z is read against, by label.
+  d["z_lower_bound"] = info.reference.proven ? info.reference.value : std::nan("");
+  d["quality_reference"] = info.reference.value;
+  d["quality_reference_label"] = info.reference.label;
   d["pattern"] = initial;
   py::handle(begin_)(d);
 }

@@ -6,7 +6,7 @@
 //   name = "my_search"      recorded in the run file as the strategy (default: the class name)
 //   candidates = 256        K, candidates per iteration
 //   options = {...}         optional, recorded as the stage's options
-//   begin(info)             optional; info: seed, width, height, shapes, candidates, lower_bound;
+//   begin(info)             optional; info: seed, width, height, shapes, candidates, lower_bound, quality_reference(_label);
 //                           may return the starting Pattern (default: the run's, empty)
 //   prepare(reference, z)   optional; for the starting reference and after every accept
 //   propose(reference, iteration, count) -> a ChangeBatch, or a list of Change or of Pattern
@@ -107,6 +107,9 @@ class PyStrategy final : public Strategy {
         info["shapes"] = inout.shapes;
         info["candidates"] = candidates_;
         info["lower_bound"] = problem.objective.lower_bound();
+        const QualityReference ref = problem.objective.quality_reference();
+        info["quality_reference"] = ref.value;
+        info["quality_reference_label"] = ref.label;
         const py::object start = target_.attr("begin")(info);
         if (!start.is_none()) {
           if (!py::isinstance<Pattern>(start)) throw py::type_error("strategy " + name_ + ": begin() must return a Pattern or None");

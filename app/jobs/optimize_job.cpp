@@ -78,6 +78,19 @@ Image render_layers(const std::vector<const Pattern*>& patterns, const std::vect
   return image;
 }
 
+// A layered root's reference: the mean of its layers' values, with their label when they agree
+// ("z_ref" when they do not), proven only if every layer's is.
+QualityReference mean_reference(const std::vector<OptimizeLayer>& layers) {
+  QualityReference mean{0.0, layers.front().objective->quality_reference().label, true};
+  for (const OptimizeLayer& l : layers) {
+    const QualityReference r = l.objective->quality_reference();
+    mean.value += r.value / static_cast<double>(layers.size());
+    if (r.label != mean.label) mean.label = "z_ref";
+    mean.proven = mean.proven && r.proven;
+  }
+  return mean;
+}
+
 fs::path sibling(const fs::path& out, const std::string& suffix) {
   fs::path p = out;
   p.replace_extension();
@@ -196,6 +209,7 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   scene_meta.objective = layers.front().objective->name();
   scene_meta.z_lower_bound = 0.0;
   for (const OptimizeLayer& l : layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(layers.size());
+  scene_meta.reference = mean_reference(layers);
   return job;
 }
 
@@ -232,6 +246,7 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
       meta.layout = l.strategy->layout();
       meta.objective = l.objective->name();
       meta.z_lower_bound = l.objective->lower_bound();
+      meta.reference = l.objective->quality_reference();
       meta.has_ids = l.pattern.has_ids;
       meta.groups = l.pattern.groups;
       if (layered) meta.layer_name = l.name;

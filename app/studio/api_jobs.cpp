@@ -86,6 +86,7 @@ Json Studio::job_state(const Job& j, std::int64_t since, std::int32_t since_laye
             {"layer", j.layer},
             {"layers", j.layers},
             {"z_lb", j.z_lb},
+            {"z_lb_label", j.z_lb_label},
             {"reference_version", j.reference_version},
             {"frames_done", j.frames_done},
             {"frames_total", j.frames_total},
@@ -122,7 +123,11 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   auto job = add_job("optimize", output);
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
-  for (const auto& l : prepared->layers) job->z_lb.push_back(l.objective->lower_bound());  // NaN: none known
+  for (const auto& l : prepared->layers) {  // the halftone search of density runs here, once
+    const QualityReference ref = l.objective->quality_reference();
+    job->z_lb.push_back(ref.value);
+    job->z_lb_label.push_back(ref.label);
+  }
   const Workspace* ws = &workspace_;
   job->thread = std::thread([job, prepared, ws] {
     try {

@@ -77,11 +77,23 @@ Handle open_run_file(const std::string& rel, const fs::path& path) { return h5::
 
 }  // namespace
 
-double Studio::run_z_lb(const fs::path& path, hid_t group) const {
-  // The run's own z_lower_bound attribute (docs/run-file-format.md): NaN where its objective
-  // knows no bound (density on a grey guide). A run file written before the attribute existed
-  // (mean_abs, the only objective then) gets the guide's binary z_LB at its size.
+std::string Studio::run_z_label(hid_t group) const {
+  // Files from before the quality reference recorded only z_lower_bound: z_LB.
   try {
+    if (H5Aexists(group, "quality_reference_label") > 0) return attribute_or(group, "quality_reference_label", "z_LB");
+  } catch (const std::exception&) {
+  }
+  return "z_LB";
+}
+
+double Studio::run_z_lb(const fs::path& path, hid_t group) const {
+  // The run's quality reference (docs/run-file-format.md: z_LB, or density's z_ht, named by
+  // run_z_label()); before that attribute, its z_lower_bound: NaN where its objective knew no
+  // bound. A run file written before either (mean_abs, the only objective then) gets the guide's
+  // binary z_LB at its size.
+  try {
+    if (H5Aexists(group, "quality_reference") > 0)
+      return h5::number_attribute<double>(group, "quality_reference", H5T_NATIVE_DOUBLE, NAN);
     if (H5Aexists(group, "z_lower_bound") > 0) return h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
     // The guide's own path (absolute, as the run recorded it) read with its config's options.
     const Json doc = parse_json_text(attribute_or(group, "config", "{}"), path.string() + ": /config");
@@ -155,7 +167,8 @@ Json Studio::run_summary(const fs::path& path) const {
       } else {
         s["strategy"] = attribute_or(file, "strategy");
         const double lb = run_z_lb(path, file);
-        s["z_lb"] = number_or_null(lb);
+        s["z_lb"] = number_or_null(lb);  // the reference z is read against, named by z_lb_label
+        s["z_lb_label"] = run_z_label(file);
         s["z_ratio"] = number_or_null(info.z_final / lb);
       }
     }
@@ -226,7 +239,8 @@ ApiResponse Studio::run_curve(const ApiRequest& r) {
                         {"z_max", c},
                         {"evaluations", e},
                         {"wall_s", w},
-                        {"z_lb", number_or_null(run_z_lb(path, group))}});
+                        {"z_lb", number_or_null(run_z_lb(path, group))},
+                        {"z_lb_label", run_z_label(group)}});
 }
 
 ApiResponse Studio::run_detail(const ApiRequest& r) {

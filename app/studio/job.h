@@ -59,7 +59,8 @@ struct Job {
   std::int64_t stride = 1;        // the curve keeps every stride-th iteration (and the last)
   CurvePoint last{-2};            // iteration -2: nothing yet (-1: the starting pattern)
   double evals_per_s = 0.0;
-  std::vector<double> z_lb;       // per layer
+  std::vector<double> z_lb;       // per layer: the objective's quality reference (NaN: none)
+  std::vector<std::string> z_lb_label;  // its label per layer: "z_LB", "z_ht"
   std::int32_t layer = 0, layers = 1;
   Pattern reference;              // the current reference, copied at most every 0.1 s
   const ShapeSet* shapes = nullptr;  // the current layer's (owned by `work`)

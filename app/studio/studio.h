@@ -90,7 +90,9 @@ class Studio {
   std::string required(const ApiRequest& r, const std::string& key) const;
 
   Json run_summary(const std::filesystem::path& path) const;  // cached while the file is unchanged
-  double run_z_lb(const std::filesystem::path& path, std::int64_t group) const;  // NaN if unknown
+  // A run's quality reference (NaN if unknown) and its label ("z_LB", "z_ht").
+  double run_z_lb(const std::filesystem::path& path, std::int64_t group) const;
+  std::string run_z_label(std::int64_t group) const;
 
   StudioOptions options_;
   Workspace workspace_;

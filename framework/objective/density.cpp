@@ -187,6 +187,11 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   const int w = width_;
   auto span = [&](int y, int x0, int x1) { fill_span_bytes(s.mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
   for (const auto& inst : pattern.instances) rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
+  blur_mask(s);
+}
+
+void DensityObjective::blur_mask(DensityScratch& s) const {
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
   s.rows.resize(n);
   s.blurred.resize(n);
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
@@ -194,12 +199,25 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   unblur_crisp(s.blurred.data(), [&](std::size_t i) { return s.mask[i] != 0; });
 }
 
+std::int64_t DensityObjective::blurred_sum(const DensityScratch& s) const {
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < s.blurred.size(); ++i) sum += std::abs(std::int64_t{target_[i]} - s.blurred[i]);
+  return sum;
+}
+
 double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
   blur_render(pattern, scratch);
-  const auto& b = static_cast<DensityScratch&>(scratch).blurred;
-  std::int64_t sum = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(std::int64_t{target_[i]} - b[i]);
-  return z_of(sum);
+  return z_of(blurred_sum(static_cast<DensityScratch&>(scratch)));
+}
+
+double DensityObjective::evaluate_mask(const std::vector<std::uint8_t>& mask) const {
+  if (mask.size() != static_cast<std::size_t>(width_) * height_)
+    throw std::invalid_argument("DensityObjective::evaluate_mask: the mask must have width x height pixels");
+  DensityScratch s;
+  s.mask.resize(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) s.mask[i] = mask[i] != 0;
+  blur_mask(s);
+  return z_of(blurred_sum(s));
 }
 
 std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
@@ -238,6 +256,8 @@ double DensityObjective::z_of(std::int64_t sum) const {
 }
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+QualityReference DensityObjective::quality_reference() const { return {halftone_z(), "z_ht", false}; }
 
 void DensityObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
                                     ObjectiveScratch& scratch, CellIndices& out) const {

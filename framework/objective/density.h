@@ -18,6 +18,8 @@
 // the taps' radius r, which is also the footprint reported: two changes whose grown footprints do
 // not meet change disjoint pixels of the blurred render.
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,16 @@ class DensityObjective final : public Objective {
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
+  // No bound is known where pixels are blurred: the reference is the halftone's z, "z_ht".
+  QualityReference quality_reference() const override;
+  // z of the binary render `mask` (width x height, nonzero = lit): what evaluate() gives any
+  // pattern that renders to it.
+  double evaluate_mask(const std::vector<std::uint8_t>& mask) const;
+  // The z of the best binary image density_halftone.cpp's search finds for this guide and sigma
+  // (error diffusion, then greedy pixel flips), computed once, on first use; deterministic.
+  double halftone_z() const;
+  // That image (1 = lit), computed afresh.
+  std::vector<std::uint8_t> halftone() const;
 
   bool supports_changes() const override { return true; }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
@@ -107,6 +119,12 @@ class DensityObjective final : public Objective {
 
   // Blurs the binary render of `pattern` into the scratch's `blurred` (kDensityUnit units).
   void blur_render(const Pattern& pattern, ObjectiveScratch& scratch) const;
+  // s.mask blurred into s.blurred (crisp pixels unblurred), and sum |target - blurred| of that.
+  void blur_mask(DensityScratch& s) const;
+  std::int64_t blurred_sum(const DensityScratch& s) const;
+  // The halftone search (density_halftone.cpp): error diffusion into s.mask, then greedy sweeps
+  // of pixel flips; s.blurred follows. Returns its sum |target - blurred|.
+  std::int64_t search_halftone(DensityScratch& s) const;
   // z for sum |target - blurred| (kDensityUnit units), as evaluate() computes it.
   double z_of(std::int64_t sum) const;
   // s.segments (within their bounds fb) blurred into s.flip_blurred (rows s.stride apart) over
@@ -132,6 +150,12 @@ class DensityObjective final : public Objective {
   std::vector<std::uint8_t> crisp_;
   std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)
   int width_ = 0, height_ = 0;
+  // halftone_z(), computed once for all copies and threads.
+  struct HalftoneOnce {
+    std::once_flag once;
+    double z = 0.0;
+  };
+  std::shared_ptr<HalftoneOnce> halftone_ = std::make_shared<HalftoneOnce>();
 };
 
 }  // namespace lp

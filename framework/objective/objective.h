@@ -12,8 +12,11 @@
 //   per candidate without changing its results.
 // - A difference image R = target - render (the paper's Section 4.1), read by the heuristics as
 //   cell indices g = mean R over cells, and as residual tiles kept up to date in the state.
-// - A lower bound: the best value any binary render can reach (z_LB), for reporting z / z_LB.
+// - A lower bound: the best value any binary render can reach (z_LB), for reporting z / z_LB;
+//   and, more generally, a quality reference: that bound, or where none is known some other
+//   value a user can read z against, named for what it is.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -55,6 +58,16 @@ struct Footprint {
   }
 };
 
+// What reports read z against, as z / value, and call `label`: a proven lower bound on every
+// binary render (proven; mean_abs's "z_LB") or, where none is known, the z of the best binary
+// image the objective's own search finds ("z_ht" for density's halftone: a value reached, so
+// z / z_ht below 1 is possible). NaN: none.
+struct QualityReference {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  std::string label = "z_LB";
+  bool proven = true;
+};
+
 class Objective {
  public:
   virtual ~Objective() = default;
@@ -70,6 +83,10 @@ class Objective {
 
   // The lowest value any binary render can reach; NaN when the objective cannot say.
   virtual double lower_bound() const = 0;
+  // What z is reported against (the run file, the progress line, the studio, the tables): by
+  // default the lower bound, as z_LB. May take a moment on first use (density's halftone search);
+  // safe to call from several threads.
+  virtual QualityReference quality_reference() const { return {lower_bound(), "z_LB", true}; }
 
   // -- Incremental evaluation (optional: supports_changes() false means none of these is called).
   virtual bool supports_changes() const { return false; }

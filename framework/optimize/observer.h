@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/objective/objective.h"
 #include "framework/pattern/pattern.h"
 
 namespace lp {
@@ -46,7 +47,7 @@ struct RunInfo {
   std::uint64_t seed = 0;
   double z_initial = 0.0;
   std::int64_t instances_initial = 0;
-  double z_lower_bound = std::numeric_limits<double>::quiet_NaN();  // the objective's (NaN: unknown)
+  QualityReference reference;  // what the objective's z is read against (objective.h; NaN: none)
 };
 
 // One iteration, as one row of the run file's /iterations tables.

@@ -77,7 +77,7 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
   RunSummary summary;
   summary.z_initial = ref.z;
   RunInfo info{settings.strategy, K, settings.seed, ref.z, static_cast<std::int64_t>(ref.pattern.instances.size()),
-               objective.lower_bound()};
+               objective.quality_reference()};
   for (auto* o : observers) o->begin(info, ref.pattern);
 
   proposer.prepare(ref.pattern, ref.z, ref.state.get());

@@ -39,9 +39,11 @@ struct RunMetadata {
   std::string layer_name;  // a layer of a layered run: its "name" attribute
   std::uint64_t seed = 0;
   int threads = 0, candidates = 0, width = 0, height = 0;
-  // The objective and its z_LB (NaN when it has none); a layered root: the mean over its layers.
+  // The objective, its proven z_LB (NaN when it has none) and its quality reference (objective.h:
+  // z_LB itself, or density's z_ht); a layered root: the means over its layers.
   std::string objective = "mean_abs";
   double z_lower_bound = std::numeric_limits<double>::quiet_NaN();
+  QualityReference reference;
   std::vector<std::string> shapes;
   // The pattern's identities: its rows then carry ids, and its stored motion groups go into
   // /pattern's attribute groups (the pattern file's "groups" object as JSON).

@@ -53,6 +53,11 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
   h5::set_int_attribute(f, "threads", meta.threads);
   h5::set_string_attribute(f, "objective", meta.objective);
   h5::set_double_attribute(f, "z_lower_bound", meta.z_lower_bound);
+  // What readers divide z by and call it (docs/run-file-format.md); a file without these means
+  // z_lower_bound, as z_LB.
+  h5::set_double_attribute(f, "quality_reference", meta.reference.value);
+  h5::set_string_attribute(f, "quality_reference_label", meta.reference.label);
+  h5::set_int_attribute(f, "quality_reference_proven", meta.reference.proven ? 1 : 0);
   h5::set_string_attribute(f, "start_time", meta.start_time);
   h5::set_string_attribute(f, "end_time", "");
   h5::set_string_attribute(f, "status", "running");

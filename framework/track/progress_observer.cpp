@@ -12,12 +12,13 @@ ProgressObserver::ProgressObserver(std::FILE* out, bool terminal, const Budget& 
 
 namespace {
 
-// z's share of z_LB as the lines show it: an objective without a bound (NaN) says so once, in the
-// first line, and nothing after; a guide whose z_LB is 0 (a binary drawing) has no ratio.
-std::string z_lb_ratio(double z, double z_lower_bound) {
-  char buf[48] = "";
-  if (z_lower_bound > 0.0) std::snprintf(buf, sizeof buf, " (%.3f z_LB)", z / z_lower_bound);
-  else if (z_lower_bound == 0.0) std::snprintf(buf, sizeof buf, " (z_LB 0)");
+// z's share of the reference as the lines show it, "(1.234 z_LB)": an objective without one (NaN)
+// says so once, in the first line, and nothing after; a reference of 0 (a binary drawing's z_LB)
+// has no ratio.
+std::string z_lb_ratio(double z, const QualityReference& ref) {
+  char buf[64] = "";
+  if (ref.value > 0.0) std::snprintf(buf, sizeof buf, " (%.3f %s)", z / ref.value, ref.label.c_str());
+  else if (ref.value == 0.0) std::snprintf(buf, sizeof buf, " (%s 0)", ref.label.c_str());
   return buf;
 }
 
@@ -28,20 +29,24 @@ void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   last_iteration_ = 0;
   last_evaluations_ = 1;
   window_accepted_ = 0;
-  z_lower_bound_ = info.z_lower_bound;
-  char bound[40] = "z_LB unknown";
-  if (std::isfinite(info.z_lower_bound)) std::snprintf(bound, sizeof bound, "z_LB = %.6f", info.z_lower_bound);
+  reference_ = info.reference;
+  const QualityReference& ref = info.reference;
+  // A value the search reached, not a bound, says so: z below it is possible.
+  char bound[96];
+  std::snprintf(bound, sizeof bound, "%s unknown", ref.label.c_str());
+  if (std::isfinite(ref.value))
+    std::snprintf(bound, sizeof bound, "%s = %.6f%s", ref.label.c_str(), ref.value, ref.proven ? "" : " (reached, not a bound)");
   if (!terminal_)
     std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f%s with %lld instances, %s\n", info.strategy.c_str(),
                  info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
-                 z_lb_ratio(info.z_initial, info.z_lower_bound).c_str(), static_cast<long long>(info.instances_initial),
+                 z_lb_ratio(info.z_initial, ref).c_str(), static_cast<long long>(info.instances_initial),
                  bound);
 }
 
 void ProgressObserver::print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent,
                              double eval_rate, double wall_s, const char* tail) {
   std::fprintf(out_, "%siteration %lld  z %.6f%s  instances %lld  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
-               terminal_ ? "\r" : "", static_cast<long long>(iterations), z, z_lb_ratio(z, z_lower_bound_).c_str(),
+               terminal_ ? "\r" : "", static_cast<long long>(iterations), z, z_lb_ratio(z, reference_).c_str(),
                static_cast<long long>(instances), accept_percent, eval_rate, wall_s, tail, terminal_ ? "\x1b[K" : "\n");
   std::fflush(out_);
 }

@@ -1,7 +1,8 @@
 #pragma once
 // The progress line: on a terminal one line rewritten in place a few times a second; otherwise
-// (a log, a pipe) a plain line every few seconds. Every line shows z / z_LB where the objective
-// has a bound; the last says why the run ended.
+// (a log, a pipe) a plain line every few seconds. Every line shows z over the objective's quality
+// reference, by its label (z_LB: a proven bound; z_ht: density's best halftone), where it has one;
+// the last says why the run ended.
 #include <chrono>
 #include <cstdio>
 
@@ -27,7 +28,7 @@ class ProgressObserver final : public Observer {
   double every_s_;
   double last_print_s_ = 0.0;
   std::int64_t last_iteration_ = 0, last_evaluations_ = 0, window_accepted_ = 0;
-  double z_lower_bound_ = 0.0;  // NaN: the objective has none
+  QualityReference reference_;  // value NaN: the objective has none
 };
 
 }  // namespace lp

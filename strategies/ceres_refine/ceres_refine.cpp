@@ -161,7 +161,7 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   const std::size_t n = inout.instances.size();
   RunSummary summary;
   summary.z_initial = z_in;
-  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n), problem.objective.lower_bound()}, inout);
+  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n), problem.objective.quality_reference()}, inout);
 
   SoftModel model = build_soft_model(inout, problem.shapes, problem.guide, options_.soft);
   std::vector<double> scale(n), s0(n), x0(n), y0(n), xy(2 * n);

@@ -131,7 +131,7 @@ RunSummary Pipeline::run(const Problem& problem, Pattern& inout, const Budget& b
   const double t0 = clock.seconds();
   RunSummary total;
   total.reason = StopReason::Finished;
-  const RunInfo info{name(), candidates(), problem.seed, 0.0, 0, problem.objective.lower_bound()};
+  const RunInfo info{name(), candidates(), problem.seed, 0.0, 0, problem.objective.quality_reference()};
   bool begun = false;
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     // The first stage starts with the whole budget; a later one gets what is left, or does not run.

@@ -231,7 +231,8 @@ $("config-save").addEventListener("click", async () => {
 });
 
 // ---- charts ----
-function drawChart(canvas, series, lb) {
+// lb: the reference z is read against (dashed), named `label` ("z_LB": a proven bound; "z_ht": density's best halftone).
+function drawChart(canvas, series, lb, label = "z_LB") {
   const ctx = canvas.getContext("2d"), W = canvas.width, H = canvas.height, L = 56, R = 10, T = 10, B = 30;
   ctx.clearRect(0, 0, W, H);
   let xmax = 1, ymin = Infinity, ymax = -Infinity;
@@ -267,7 +268,7 @@ function drawChart(canvas, series, lb) {
   if (lb != null) {
     ctx.setLineDash([5, 4]); ctx.strokeStyle = "#b00020";
     ctx.beginPath(); ctx.moveTo(L, py(lb)); ctx.lineTo(W - R, py(lb)); ctx.stroke(); ctx.setLineDash([]);
-    ctx.fillStyle = "#b00020"; ctx.fillText("z_LB", W - R - 30, py(lb) - 3);
+    ctx.fillStyle = "#b00020"; ctx.fillText(label, W - R - 30, py(lb) - 3);
   }
   ctx.lineWidth = 1;
 }
@@ -310,9 +311,10 @@ function onRunState(s) {
   $("evals-rate").textContent = fmt(s.evals_per_s, 0);
   $("instances").textContent = s.instances;
   $("z-value").textContent = s.iteration < -1 ? "-" : fmt(s.z_reference, 6);
-  const lb = s.z_lb[s.layer];
+  const lb = s.z_lb[s.layer], label = (s.z_lb_label || [])[s.layer] || "z_LB";
+  $("z-ratio-label").textContent = "z / " + label;
   $("z-ratio").textContent = lb > 0 ? fmt(s.z_reference / lb, 3) : "-";
-  drawChart($("curve"), [{ ...c, color: "#1d5fa8", band: "rgba(29,95,168,0.18)" }], lb);
+  drawChart($("curve"), [{ ...c, color: "#1d5fa8", band: "rgba(29,95,168,0.18)" }], lb, label);
   if (s.reference_version !== run.version && !run.loading) {
     run.loading = true;
     run.version = s.reference_version;
@@ -454,7 +456,7 @@ async function loadRuns() {
   }
   for (const r of rows) {
     const tr = document.createElement("tr");
-    const cells = [r.path, r.strategy || r.kind, r.status, fmt(r.z_final, 5), fmt(r.z_ratio, 3), r.wall_s == null ? "-" : fmt(r.wall_s, 1) + " s", r.iterations >= 0 ? r.iterations : "-"];
+    const cells = [r.path, r.strategy || r.kind, r.status, fmt(r.z_final, 5), r.z_ratio == null ? "-" : `${fmt(r.z_ratio, 3)} ${r.z_lb_label || "z_LB"}`, r.wall_s == null ? "-" : fmt(r.wall_s, 1) + " s", r.iterations >= 0 ? r.iterations : "-"];
     const box = document.createElement("input");
     box.type = "checkbox"; box.value = r.path; box.disabled = r.kind !== "run";
     const td0 = document.createElement("td"); td0.appendChild(box); tr.appendChild(td0);
@@ -480,7 +482,7 @@ async function showRun(path) {
     };
     $("snapshot").oninput = showSnap;
     showSnap();
-    const lines = [`status ${d.status} (${d.stop_reason || ""}), strategy ${d.strategy}, z_final ${fmt(d.z_final, 6)}, z/z_LB ${fmt(d.z_ratio, 3)}`];
+    const lines = [`status ${d.status} (${d.stop_reason || ""}), strategy ${d.strategy}, z_final ${fmt(d.z_final, 6)}, z/${d.z_lb_label || "z_LB"} ${fmt(d.z_ratio, 3)}`];
     if (d.animation) lines.push(`animation: ${d.animation.frames} frames, z static ${fmt(d.animation.z_static, 5)}, mean ${fmt(d.animation.z_mean, 5)}, worst ${fmt(d.animation.z_worst, 5)}`);
     try { lines.push("config: " + JSON.stringify(JSON.parse(d.config), null, 1)); } catch (e) { /* no config */ }
     $("detail-text").textContent = lines.join("\n");
@@ -491,17 +493,17 @@ $("runs-refresh").addEventListener("click", loadRuns);
 $("overlay").addEventListener("click", async () => {
   const paths = [...document.querySelectorAll("#runs-table tbody input:checked")].map((b) => b.value);
   const series = [], legend = [];
-  let lb = null;
+  let lb = null, label = "z_LB";
   for (const [k, path] of paths.entries()) {
     try {
       const c = await api("/api/runs/curve?" + new URLSearchParams({ path, max_points: 2000 }));
       const color = COLORS[k % COLORS.length];
       series.push({ x: c.iteration, y: c.z_reference, color });
       legend.push(`<span style="color:${color}">&#9632;</span> ${path.replace(/[<>&]/g, "")}`);
-      if (c.z_lb != null) lb = lb === null ? c.z_lb : Math.min(lb, c.z_lb);
+      if (c.z_lb != null && (lb === null || c.z_lb < lb)) lb = c.z_lb, label = c.z_lb_label || "z_LB";
     } catch (e) { legend.push(path + ": " + e.message); }
   }
-  drawChart($("overlay-chart"), series, lb);
+  drawChart($("overlay-chart"), series, lb, label);
   $("overlay-legend").innerHTML = legend.join(" &nbsp; ");
 });
 
