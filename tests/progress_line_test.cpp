@@ -63,9 +63,9 @@ TEST(ProgressLine, ShowsTheLowerBoundFirstAndTheRatioOnEveryLine) {
 TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
   Captured none, zero;
   ProgressObserver a(none.file, false, Budget{.converge = true}, 5.0), b(zero.file, false, Budget{.max_iterations = 100}, 5.0);
-  a.begin(RunInfo{"x", 1, 1, 0.5, 0}, Pattern{});  // z_lower_bound NaN: the objective has none
+  a.begin(RunInfo{"x", 1, 1, 0.5, 0, {}}, Pattern{});  // reference NaN: the objective has none
   a.on_iteration(at(0, 5.0, 0.4), Pattern{});
-  b.begin(RunInfo{"x", 1, 1, 0.5, 0, 0.0}, Pattern{});
+  b.begin(RunInfo{"x", 1, 1, 0.5, 0, {.value = 0.0}}, Pattern{});
   b.on_iteration(at(0, 5.0, 0.4), Pattern{});
   EXPECT_NE(none.text().find("with 0 instances, z_LB unknown\niteration 1  z 0.400000  instances 7"), std::string::npos)
       << none.text();
@@ -73,6 +73,17 @@ TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
   EXPECT_NE(zero.text().find("z = 0.500000 (z_LB 0) with 0 instances, z_LB = 0.000000\niteration 1  z 0.400000 (z_LB 0)"),
             std::string::npos)
       << zero.text();
+}
+
+TEST(ProgressLine, NamesAHalftoneReferenceByItsLabelAndSaysItIsNoBound) {
+  Captured out;
+  ProgressObserver p(out.file, false, Budget{.max_iterations = 100}, 5.0);
+  p.begin(RunInfo{"x", 1, 1, 0.5, 0, QualityReference{0.25, "z_ht", false}}, Pattern{});
+  p.on_iteration(at(0, 5.0, 0.2), Pattern{});
+  EXPECT_NE(out.text().find("z = 0.500000 (2.000 z_ht) with 0 instances, z_ht = 0.250000 (reached, not a bound)\n"
+                            "iteration 1  z 0.200000 (0.800 z_ht)"),
+            std::string::npos)
+      << out.text();
 }
 
 TEST(ProgressLine, APipelinesFirstLineNamesTheGuidesBound) {

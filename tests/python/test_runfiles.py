@@ -97,6 +97,27 @@ def test_z_lower_bound_of_flat_old_and_layered_runs(tmp_path):
         assert [runfiles.z_lower_bound(g) for _, g in runfiles.layers(f)] == [0.03, 0.09]
 
 
+def test_quality_reference_is_the_runs_labelled_value_and_z_lb_in_older_files(tmp_path):
+    fake_runs.make_run(tmp_path / "old.h5", z_lower_bound=0.125)  # before quality_reference: z_LB
+    fake_runs.make_run(tmp_path / "density.h5", z_lower_bound=math.nan)
+    with h5py.File(tmp_path / "density.h5", "a") as f:  # as density's runs record it
+        f.attrs["quality_reference"] = 0.004
+        f.attrs["quality_reference_label"] = "z_ht"
+        f.attrs["quality_reference_proven"] = 0
+    with runfiles.open_run(str(tmp_path / "old.h5")) as f:
+        assert runfiles.quality_reference(f) == (0.125, "z_LB")
+    with runfiles.open_run(str(tmp_path / "density.h5")) as f:
+        assert runfiles.z_lower_bound(f) is None  # no proven bound
+        assert runfiles.quality_reference(f) == (0.004, "z_ht")
+        s = runfiles.summary(f)
+        assert runfiles.reference_of(s) == (0.004, "z_ht")
+        assert runfiles.reference_label([s]) == "z_ht"
+    with h5py.File(tmp_path / "density.h5", "a") as f:
+        f.attrs["quality_reference"] = 1.5
+    with runfiles.open_run(str(tmp_path / "density.h5")) as f, pytest.raises(runfiles.BadInput, match="quality_reference"):
+        runfiles.quality_reference(f)
+
+
 def test_ratio():
     assert runfiles.ratio(0.3, 0.1) == pytest.approx(3.0)
     assert runfiles.ratio(0.3, None) is None
