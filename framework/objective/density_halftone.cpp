@@ -55,6 +55,25 @@ void diffuse(const std::vector<std::int32_t>& target, int width, int height, std
   }
 }
 
+// A flip's blurred change over its window, sign x the taps' outer product, with score_block()'s
+// slack after it.
+std::vector<std::int32_t> flip_kernel(const std::vector<std::int32_t>& taps, int sign) {
+  const std::size_t win = taps.size();
+  std::vector<std::int32_t> k(win * win + 4, 0);
+  for (std::size_t i = 0; i < win; ++i)
+    for (std::size_t j = 0; j < win; ++j) k[i * win + j] = sign * taps[i] * taps[j];
+  return k;
+}
+
+// Flipping one pixel: its window (clipped to the frame), its kernel there, and whether the window
+// holds a crisp pixel.
+struct Flip {
+  Footprint box;
+  const std::int32_t* k;
+  int sign;
+  bool crisp;
+};
+
 }  // namespace
 
 std::int64_t DensityObjective::search_halftone(DensityScratch& s) const {
@@ -64,22 +83,10 @@ std::int64_t DensityObjective::search_halftone(DensityScratch& s) const {
   blur_mask(s);
   std::int64_t sum = blurred_sum(s);
   s.blurred.resize(n + coverage::kSpanPad);  // score_block()'s slack
-  // A flip's blurred change over its window, + and -, with score_block()'s slack after it.
-  std::vector<std::int32_t> plus(static_cast<std::size_t>(win) * win + 4, 0), minus(plus.size(), 0);
-  for (int i = 0; i < win; ++i)
-    for (int j = 0; j < win; ++j) {
-      plus[static_cast<std::size_t>(i) * win + j] = taps_[static_cast<std::size_t>(i)] * taps_[static_cast<std::size_t>(j)];
-      minus[static_cast<std::size_t>(i) * win + j] = -plus[static_cast<std::size_t>(i) * win + j];
-    }
+  const std::vector<std::int32_t> plus = flip_kernel(taps_, 1), minus = flip_kernel(taps_, -1);
   const auto unit = static_cast<std::int32_t>(kDensityUnit);
   // Flipping pixel (x, y): its window, and its change at q there (the taps' product, or at a
   // crisp q the flip itself, q = p, or nothing).
-  struct Flip {
-    Footprint box;
-    const std::int32_t* k;
-    int sign;
-    bool crisp;
-  };
   auto flip_at = [&](int x, int y) {
     const int sign = s.mask[static_cast<std::size_t>(y) * w + x] ? -1 : 1;
     const Footprint box{std::max(0, x - r), std::max(0, y - r), std::min(w, x + r + 1), std::min(h, y + r + 1)};
