@@ -172,10 +172,17 @@ inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, st
     acc = _mm_add_epi32(acc, _mm_sub_epi32(abs_epi32(_mm_sub_epi32(e, dv)), abs_epi32(e)));
   };
   for (int y = 0; y < rows; ++y, t += width, b += width, d += stride) {
-    if (held + full + 1 > 64) flush();
-    for (int i = 0; i < full; ++i) term(t + 4 * i, b + 4 * i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * i)));
-    if (tail) term(t + 4 * full, b + 4 * full, _mm_and_si128(tail_mask, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * full))));
-    held += full + 1;
+    for (int i = 0; i < full;) {  // in runs that keep each lane within 64 terms
+      if (held == 64) flush();
+      const int end = std::min(full, i + 64 - held);
+      held += end - i;
+      for (; i < end; ++i) term(t + 4 * i, b + 4 * i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * i)));
+    }
+    if (tail) {
+      if (held == 64) flush();
+      term(t + 4 * full, b + 4 * full, _mm_and_si128(tail_mask, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * full))));
+      ++held;
+    }
   }
   flush();
 #else
