@@ -14,8 +14,8 @@
 // where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
-// residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
-// binary render (docs/animation.md, "How close a moving pattern can get").
+// residual tiles are the first sampled frame's. Lower bound and quality reference: the base's,
+// since every frame is a binary render (docs/animation.md, "How close a moving pattern can get").
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,6 +66,8 @@ class InMotionObjective final : public Objective {
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override { return base_->lower_bound(); }
+  // The base's: z_LB (proven for any motion) or density's halftone reference z_ht, per frame.
+  QualityReference quality_reference() const override { return base_->quality_reference(); }
 
   bool supports_changes() const override { return base_->supports_changes(); }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;

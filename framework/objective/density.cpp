@@ -91,6 +91,7 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, const Op
 
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges)
     : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
+  segment_blurs_ = density_kernels::SegmentBlurs(taps_);
   if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
   const std::size_t n = guide.pixel_count();
   std::vector<std::int32_t> g(n);
@@ -108,11 +109,11 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double s
         crisp_sat_[(y + 1) * w1 + x + 1] = crisp_[static_cast<std::size_t>(y) * width_ + x] + crisp_sat_[y * w1 + x + 1] +
                                            crisp_sat_[(y + 1) * w1 + x] - crisp_sat_[y * w1 + x];
   }
-  target_.resize(n);
+  target_.resize(n + coverage::kSpanPad);  // slack for score_block()
   for (std::size_t i = 0; i < n; ++i) {
     // g x 2^24 is what both passes of taps summing to 2^12 make of an unblurred pixel.
     const std::int64_t v = !crisp_.empty() && crisp_[i] ? std::int64_t{g[i]} * kDensityUnit : both[i];
-    target_[i] = (v + kGuideUnit / 2) / kGuideUnit;  // to 2^-24, rounded
+    target_[i] = static_cast<std::int32_t>((v + kGuideUnit / 2) / kGuideUnit);  // to 2^-24, rounded
   }
 }
 
@@ -160,12 +161,14 @@ std::unique_ptr<Objective> DensityObjective::make(const Image& guide, ShapeSet s
   return std::make_unique<DensityOnBinaryGuide>(guide, std::move(shapes));
 }
 
-bool DensityObjective::all_crisp(const Footprint& f) const {
-  if (crisp_.empty()) return false;
+std::int64_t DensityObjective::crisp_count(const Footprint& f) const {
+  if (crisp_.empty()) return 0;
   const std::size_t w1 = static_cast<std::size_t>(width_) + 1;
-  const std::int64_t n = crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] +
-                         crisp_sat_[f.y0 * w1 + f.x0];
-  return n == std::int64_t{f.x1 - f.x0} * (f.y1 - f.y0);
+  return crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] + crisp_sat_[f.y0 * w1 + f.x0];
+}
+
+bool DensityObjective::all_crisp(const Footprint& f) const {
+  return !crisp_.empty() && crisp_count(f) == std::int64_t{f.x1 - f.x0} * (f.y1 - f.y0);
 }
 
 template <class Covered>
@@ -184,6 +187,11 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   const int w = width_;
   auto span = [&](int y, int x0, int x1) { fill_span_bytes(s.mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
   for (const auto& inst : pattern.instances) rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
+  blur_mask(s);
+}
+
+void DensityObjective::blur_mask(DensityScratch& s) const {
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
   s.rows.resize(n);
   s.blurred.resize(n);
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
@@ -191,12 +199,25 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   unblur_crisp(s.blurred.data(), [&](std::size_t i) { return s.mask[i] != 0; });
 }
 
+std::int64_t DensityObjective::blurred_sum(const DensityScratch& s) const {
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < s.blurred.size(); ++i) sum += std::abs(std::int64_t{target_[i]} - s.blurred[i]);
+  return sum;
+}
+
 double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
   blur_render(pattern, scratch);
-  const auto& b = static_cast<DensityScratch&>(scratch).blurred;
-  std::int64_t sum = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) sum += std::abs(target_[i] - b[i]);
-  return z_of(sum);
+  return z_of(blurred_sum(static_cast<DensityScratch&>(scratch)));
+}
+
+double DensityObjective::evaluate_mask(const std::vector<std::uint8_t>& mask) const {
+  if (mask.size() != static_cast<std::size_t>(width_) * height_)
+    throw std::invalid_argument("DensityObjective::evaluate_mask: the mask must have width x height pixels");
+  DensityScratch s;
+  s.mask.resize(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) s.mask[i] = mask[i] != 0;
+  blur_mask(s);
+  return z_of(blurred_sum(s));
 }
 
 std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
@@ -210,7 +231,7 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   s.mask.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.mask[i] = state->count[i] > 0;
   s.rows.resize(n);
-  state->blurred.resize(n);
+  state->blurred.resize(n + coverage::kSpanPad);  // slack for score_block()
   blur_rows(s.mask.data(), s.rows.data(), width_, 0, height_, taps_);
   blur_columns(s.rows.data(), state->blurred.data(), width_, height_, taps_);
   unblur_crisp(state->blurred.data(), [&](std::size_t i) { return state->count[i] > 0; });
@@ -218,7 +239,7 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
       const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
-      const std::int64_t r = target_[p] - state->blurred[p];
+      const std::int64_t r = std::int64_t{target_[p]} - state->blurred[p];
       state->sum += std::abs(r);
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += r;
     }
@@ -235,6 +256,8 @@ double DensityObjective::z_of(std::int64_t sum) const {
 }
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+QualityReference DensityObjective::quality_reference() const { return {halftone_z(), "z_ht", false}; }
 
 void DensityObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
                                     ObjectiveScratch& scratch, CellIndices& out) const {

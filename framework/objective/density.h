@@ -18,11 +18,14 @@
 // the taps' radius r, which is also the footprint reported: two changes whose grown footprints do
 // not meet change disjoint pixels of the blurred render.
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "framework/core/option_spec.h"
 #include "framework/image/image.h"
+#include "framework/objective/density_kernels.h"
 #include "framework/objective/objective.h"
 #include "framework/shape/shape.h"
 
@@ -81,6 +84,16 @@ class DensityObjective final : public Objective {
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
+  // No bound is known where pixels are blurred: the reference is the halftone's z, "z_ht".
+  QualityReference quality_reference() const override;
+  // z of the binary render `mask` (width x height, nonzero = lit): what evaluate() gives any
+  // pattern that renders to it.
+  double evaluate_mask(const std::vector<std::uint8_t>& mask) const;
+  // The z of the best binary image density_halftone.cpp's search finds for this guide and sigma
+  // (error diffusion, then greedy pixel flips), computed once, on first use; deterministic.
+  double halftone_z() const;
+  // That image (1 = lit), computed afresh.
+  std::vector<std::uint8_t> halftone() const;
 
   bool supports_changes() const override { return true; }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
@@ -97,7 +110,7 @@ class DensityObjective final : public Objective {
   double sigma() const { return sigma_; }
   const std::vector<std::int32_t>& taps() const { return taps_; }
   // The blurred guide (unblurred at crisp pixels), in kDensityUnit units, row-major.
-  const std::vector<std::int64_t>& target() const { return target_; }
+  const std::vector<std::int32_t>& target() const { return target_; }
   // 1 where the pixel is scored unblurred; empty when none is.
   const std::vector<std::uint8_t>& crisp() const { return crisp_; }
 
@@ -106,25 +119,43 @@ class DensityObjective final : public Objective {
 
   // Blurs the binary render of `pattern` into the scratch's `blurred` (kDensityUnit units).
   void blur_render(const Pattern& pattern, ObjectiveScratch& scratch) const;
+  // s.mask blurred into s.blurred (crisp pixels unblurred), and sum |target - blurred| of that.
+  void blur_mask(DensityScratch& s) const;
+  std::int64_t blurred_sum(const DensityScratch& s) const;
+  // The halftone search (density_halftone.cpp): error diffusion into s.mask, then greedy sweeps
+  // of pixel flips; s.blurred follows. Returns its sum |target - blurred|.
+  std::int64_t search_halftone(DensityScratch& s) const;
   // z for sum |target - blurred| (kDensityUnit units), as evaluate() computes it.
   double z_of(std::int64_t sum) const;
-  // s.flip (over the footprint f) blurred into s.flip_blurred, over `grown`: f grown by the
-  // taps' radius and clipped to the frame (density_incremental.cpp).
-  void blur_flips(DensityScratch& s, const Footprint& f, Footprint& grown) const;
+  // s.segments (within their bounds fb) blurred into s.flip_blurred (rows s.stride apart) over
+  // the returned box: fb grown by the taps' radius and clipped to the frame, or fb alone where
+  // all of that is crisp (density_incremental.cpp).
+  Footprint blur_flips(DensityScratch& s, const Footprint& fb) const;
+  // What evaluate_change() reports as touched for a change within the instances' bounds f.
+  Footprint reported_footprint(const Footprint& f) const;
   // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).
   template <class Covered>
   void unblur_crisp(std::int32_t* blurred, Covered covered) const;
+  std::int64_t crisp_count(const Footprint& f) const;
   bool all_crisp(const Footprint& f) const;
+  bool any_crisp(const Footprint& f) const { return crisp_count(f) > 0; }
 
   DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges);
 
   ShapeSet shapes_;
   double sigma_;
   std::vector<std::int32_t> taps_;
-  std::vector<std::int64_t> target_;
+  density_kernels::SegmentBlurs segment_blurs_;  // the taps along a row over each segment length
+  std::vector<std::int32_t> target_;    // at most 2^24: int32, so the scoring lanes hold it
   std::vector<std::uint8_t> crisp_;
   std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)
   int width_ = 0, height_ = 0;
+  // halftone_z(), computed once for all copies and threads.
+  struct HalftoneOnce {
+    std::once_flag once;
+    double z = 0.0;
+  };
+  std::shared_ptr<HalftoneOnce> halftone_ = std::make_shared<HalftoneOnce>();
 };
 
 }  // namespace lp

@@ -166,7 +166,7 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
   RunSummary summary;
   summary.z_initial = run.reference().z;
   RunInfo info{settings.strategy, settings.candidates, settings.seed, run.reference().z,
-               static_cast<std::int64_t>(run.reference().pattern.instances.size()), objective.lower_bound()};
+               static_cast<std::int64_t>(run.reference().pattern.instances.size()), objective.quality_reference()};
   for (auto* o : observers) o->begin(info, run.reference().pattern);
   proposer.prepare(run.reference().pattern, run.reference().z, run.reference().state.get());
 
