@@ -18,7 +18,7 @@ namespace lp::assimp_detail {
 
 namespace {
 
-constexpr std::size_t kMaxDepth = kMaxNodeDepth;
+constexpr std::size_t kMaxColladaDepth = kMaxNodeDepth;
 
 // A UTF-16 file (assimp converts by its byte-order mark) read as its ASCII characters, which is
 // all the tags and attributes checked here use.
@@ -90,7 +90,7 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
       by_id.emplace(attribute(tag, "id"), v);
       by_name.emplace(attribute(tag, "name"), v);
       if (!self_closing) open.push_back(v);
-      if (open.size() > kMaxDepth) fail_input(name, "COLLADA: nodes nested deeper than " + std::to_string(kMaxDepth) + " levels");
+      if (open.size() > kMaxColladaDepth) fail_input(name, "COLLADA: nodes nested deeper than " + std::to_string(kMaxColladaDepth) + " levels");
     } else if (tname == "instance_node" && !open.empty()) {
       instances.emplace_back(open.back(), attribute(tag, "url"));
     }

@@ -19,7 +19,7 @@ namespace lp::assimp_detail {
 namespace {
 
 constexpr char kBinaryMagic[] = "Kaydara FBX Binary  ";  // then \0, 0x1A, 0x00 and the version
-constexpr int kMaxDepth = 32;
+constexpr int kMaxFbxDepth = 32;
 
 // Model ids and (child, parent) connections, as either encoding declares them.
 struct Hierarchy {
@@ -100,7 +100,7 @@ class BinaryWalk {
   }
 
   void records(std::uint64_t at, std::uint64_t end, int depth) {
-    if (depth > kMaxDepth) fail("binary FBX: records nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (depth > kMaxFbxDepth) fail("binary FBX: records nested deeper than " + std::to_string(kMaxFbxDepth) + " levels");
     const std::uint64_t head = wide_ ? 25 : 13;
     while (at < end) {
       need(at, head, end, "a record header");
@@ -190,8 +190,8 @@ void check_ascii(const std::string& b, const std::string& name) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const char c = b[i];
     if (c == '"') in_string = !in_string;
-    else if (c == '{' && !in_string && ++depth > kMaxDepth)
-      fail_input(name, "FBX: scopes nested deeper than " + std::to_string(kMaxDepth) + " levels (at byte " + std::to_string(i) + ")");
+    else if (c == '{' && !in_string && ++depth > kMaxFbxDepth)
+      fail_input(name, "FBX: scopes nested deeper than " + std::to_string(kMaxFbxDepth) + " levels (at byte " + std::to_string(i) + ")");
     else if (c == '}' && !in_string) --depth;
     else if (c == '\n') in_string = false;
     else if (c == ';' && !in_string) i = std::min(b.find('\n', i), b.size());  // a comment
