@@ -33,6 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     limits.max_file_bytes = 1 << 20;
     limits.max_triangles = 100'000;
     limits.max_nodes = 10'000;
+    limits.max_seconds = 5;  // within libFuzzer's -timeout=10
     lp::AssimpMesh a = lp::load_assimp_bytes(bytes, name, base_dir(), limits);
     for (const auto& t : a.mesh.triangles)
       for (auto i : t)

@@ -173,6 +173,21 @@ TEST(AssimpBad, CyclicFbxModels) {
   expect_refused(dir, "bin.fbx", bin, cyclic);
 }
 
+// Faults inside assimp itself (found by mutating its own test models): the importer's child
+// process dies or is stopped, the parent says so in one line.
+TEST(AssimpBad, CrashesAndHangsInsideAssimpAreOneLine) {
+  TempDir dir;
+  const fs::path found = test::source_dir() / "tests/data/fuzz/assimp";
+  expect_refused(dir, "abort.fbx", test::read_text(found / "00210.fbx").substr(1), "the importer crashed reading it (signal");
+  const fs::path loop = dir / "loop.ply";
+  test::write_text(loop, test::read_text(found / "00281.ply").substr(1));
+  AssimpLimits quick;
+  quick.max_seconds = 2;
+  const std::string m = test::message_of<InputError>([&] { load_assimp(loop, quick); });
+  EXPECT_NE(m.find("loop.ply: "), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 TEST(AssimpBad, NonFiniteVertices) {
   TempDir dir;
   expect_refused(dir, "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 0 is not finite");

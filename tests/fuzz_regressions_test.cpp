@@ -76,6 +76,7 @@ void replay_assimp(const std::string& input) {
   limits.max_file_bytes = 1 << 20;
   limits.max_triangles = 100'000;
   limits.max_nodes = 10'000;
+  limits.max_seconds = 5;  // a mutated PLY looped for good inside assimp
   AssimpMesh a = load_assimp_bytes(bytes, name, dir.path(), limits);
   (void)make_shape(name, std::move(a.mesh));
 }

@@ -4,6 +4,7 @@
 // refuses what assimp would trust in a file before assimp reads it.
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <list>
 #include <string>
 #include <vector>
@@ -67,6 +68,10 @@ struct NodeGraph {
 // more than <max_nodes> (the limit)" counting every node once per path to it.
 void check_node_graph(const NodeGraph& g, const std::string& name, const std::string& cyclic, const std::string& what,
                       const AssimpLimits& limits);
+
+// Runs `import` in a child process (assimp_isolate.cpp) and returns its mesh, or throws what it
+// threw; a child that crashes, overruns its memory or limits.max_seconds is an InputError.
+AssimpMesh run_isolated(const std::string& name, const std::function<AssimpMesh()>& import, const AssimpLimits& limits);
 
 // Refuses, before assimp reads them, the things in `bytes` it would trust: declared counts over
 // the limits or over what the file could hold, and COLLADA node instancing that is cyclic or

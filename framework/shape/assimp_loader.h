@@ -11,6 +11,8 @@
 // would recurse without end, a chain of instances multiply). Every file assimp asks for goes through a file system confined to the
 // shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link
 // out of the folder, only regular files, each capped. Assimp logs nothing (its null logger).
+// And assimp runs in a child process (assimp_isolate.cpp): mutated files crashed it inside its
+// importers, past anything a check before it can see, so a crash or a hang is one error line.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,6 +38,7 @@ struct AssimpLimits {
   std::size_t max_file_bytes = default_max_assimp_bytes();  // the shape file, each file it names, an FBX's inflated arrays
   std::size_t max_triangles = default_max_triangles();
   std::size_t max_nodes = 1'000'000;  // nodes after instancing (a COLLADA file can multiply them)
+  unsigned max_seconds = 120;         // the import's process is stopped after this (a 96 MiB OBJ takes ~3 s)
 };
 
 struct AssimpMesh {
