@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -29,15 +30,23 @@ void load(benchmark::State& state, const char* ext) {
     return;
   }
   std::size_t triangles = 0;
+  rusage before{};
+  ::getrusage(RUSAGE_CHILDREN, &before);
   for (auto _ : state) {
     const ShapePtr s = load_shape(file);
     triangles = s->mesh.triangles.size();
     benchmark::DoNotOptimize(s);
   }
-  rusage u{};
-  ::getrusage(RUSAGE_SELF, &u);
+  // The assimp formats import in a child process (framework/shape/assimp_isolate.cpp): its CPU
+  // and its peak memory are counted too ("child_ms" per load; "peak_MiB" the larger peak).
+  rusage self{}, children{};
+  ::getrusage(RUSAGE_SELF, &self);
+  ::getrusage(RUSAGE_CHILDREN, &children);
+  auto ms = [](const timeval& t) { return t.tv_sec * 1e3 + t.tv_usec / 1e3; };
+  const double child_ms = ms(children.ru_utime) + ms(children.ru_stime) - ms(before.ru_utime) - ms(before.ru_stime);
   state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["peak_MiB"] = u.ru_maxrss / 1024.0;
+  state.counters["child_ms"] = child_ms / static_cast<double>(state.iterations());
+  state.counters["peak_MiB"] = std::max(self.ru_maxrss, children.ru_maxrss) / 1024.0;
   state.counters["MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
 }
 

@@ -6,6 +6,7 @@
 // through a pipe, and a child that dies of a signal or runs out of time is one InputError
 // naming the file. The parent checks what comes back (counts, every index) as if it were a file.
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -51,6 +52,7 @@ void put_string(std::string& out, const std::string& s) {
 
 std::string encode(const AssimpMesh& a) {
   std::string out(1, kMesh);
+  out.reserve(32 + a.mesh.positions.size() * 24 + a.mesh.triangles.size() * 12);
   put(out, static_cast<std::uint64_t>(a.mesh.positions.size()));
   put(out, static_cast<std::uint64_t>(a.mesh.triangles.size()));
   put(out, static_cast<std::uint64_t>(a.warnings.size()));
@@ -167,6 +169,8 @@ AssimpMesh run_isolated(const std::string& name, const std::function<AssimpMesh(
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("cannot make a pipe for the importer: " + std::string(std::strerror(errno)));
   const std::uint64_t memory = data_bytes() + memory_budget();
+  // Freed heap the child would reuse costs it a copy-on-write fault per page: hand it back first.
+  ::malloc_trim(0);
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -179,6 +183,7 @@ AssimpMesh run_isolated(const std::string& name, const std::function<AssimpMesh(
   }
   ::close(fds[1]);
   std::string answer;
+  answer.reserve(1 << 20);
   char buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fds[0], buf, sizeof buf);
