@@ -145,8 +145,12 @@ def main():
         Select(d.find_element(By.ID, "anim-run")).select_by_value("runs/studio.h5")
         set_value(d.find_element(By.ID, "anim-frames"), "24")
         d.find_element(By.ID, "preview-start").click()
-        try:  # 24 frames take ~3 s idle; a loaded CI machine has taken over 60
-            wait_until(lambda: text("frame-info").startswith("24 frames"), 150, "the preview rendered")
+        # 24 frames take ~3 s idle; a loaded CI machine has taken over 60. Rendered means the page
+        # knows all 24: it says "24 frames at ..." when the job ends, and "frame 1 / 24 at ..." once the
+        # first frame's image has loaded, which on an idle machine can come after the end.
+        try:
+            wait_until(lambda: text("frame-info").startswith("24 frames") or " / 24 at " in text("frame-info"), 150,
+                       "the preview rendered")
         except AssertionError as e:
             raise AssertionError(f"{e}; the page shows {text('frame-info')!r}, error {text('anim-error')!r}") from None
         d.find_element(By.ID, "play").click()
