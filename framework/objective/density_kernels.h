@@ -149,8 +149,8 @@ inline __m128i abs_epi32(__m128i v) {
 
 // Sum over a block of `rows` rows of `n` pixels of |t - (b + d)| - |t - b|: how density's sum
 // moves when the blurred render b takes the blurred change d (t and b rows `width` apart, d rows
-// `stride` >= n apart). A row's last vector reads up to 3 values past its end with d masked to
-// 0 there (adding |e| - |e| = 0), so t and b need 3 values of slack after the frame. |t|, |b|
+// `stride` >= n apart). A row's last values are copied into one vector with zeros past the row
+// (adding |0 - 0| - |0| = 0), so nothing past a row is read. |t|, |b|
 // and |d| are at most 2^24, so a lane holds 64 terms before its sum is widened.
 inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, std::ptrdiff_t width, const std::int32_t* d,
                                 std::ptrdiff_t stride, int n, int rows) {
@@ -180,7 +180,11 @@ inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, st
     }
     if (tail) {
       if (held == 64) flush();
-      term(t + 4 * full, b + 4 * full, _mm_and_si128(tail_mask, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * full))));
+      // The row's last values, copied: a vector load of t or b there could read past the frame's
+      // end (ASan found a state without the slack); the lanes past the row are 0 in t, b and d.
+      alignas(16) std::int32_t tl[4] = {0, 0, 0, 0}, bl[4] = {0, 0, 0, 0}, dl[4] = {0, 0, 0, 0};
+      for (int k = 0; k < tail; ++k) tl[k] = t[4 * full + k], bl[k] = b[4 * full + k], dl[k] = d[4 * full + k];
+      term(tl, bl, _mm_and_si128(tail_mask, _mm_load_si128(reinterpret_cast<const __m128i*>(dl))));
       ++held;
     }
   }
