@@ -2,7 +2,8 @@
 """Still-optimized against motion-optimized patterns (scripts/motion_fidelity.sh): for each run
 NAME.h5 with its animation NAME-anim/animation.h5, z of every frame of the whole loop, its mean and
 worst frame, the lower bound z_LB (a bound for any motion: every frame is a binary render; none for
-density) and the visible motion (the mean fraction of pixels that change between consecutive
+density), the moving run's z_est (docs/animation.md: an estimate of how close a pattern swaying
+with its groups can get, not a bound) and the visible motion (the mean fraction of pixels that change between consecutive
 frames). Runs are paired by name: GUIDE-BASE-still and GUIDE-BASE-moving.
 
   /usr/bin/python3 analysis/motion_fidelity.py RUN.h5 ... [-o FIGURE.png]
@@ -30,26 +31,36 @@ def measure(run):
     guide, base, kind = os.path.basename(stem).rsplit("-", 2)
     with runfiles.open_run(run) as f:
         lb = runfiles.z_lower_bound(f)
+        ref, label = runfiles.quality_reference(f)
         z_run = float(runfiles.summary(f)["z_final"])
     z, _ = runfiles.z_frames(stem + "-anim/animation.h5")
     m = runfiles.motion_frames(stem + "-anim/animation.h5")
     return {"guide": guide, "base": base, "kind": kind, "z": z, "mean": float(z.mean()), "worst": float(z.max()),
-            "z_run": z_run, "lb": lb, "motion": float(np.nanmean(m)) if m is not None else math.nan}
+            "z_run": z_run, "lb": lb, "est": ref if label == "z_est" else None, "motion": float(np.nanmean(m)) if m is not None else math.nan}
 
 
 def fmt(v, digits=5):
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{digits}f}"
 
 
+def estimates(rows):
+    """(guide, base) -> the moving run's z_est, which holds for the still pattern's frames too."""
+    return {(r["guide"], r["base"]): r["est"] for r in rows if r["est"] is not None}
+
+
 def table(rows):
-    out = ["| guide | base | pattern | run z | frames: mean | worst | z_LB | mean / z_LB | motion | mean / still | worst / still | motion / still |",
-           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    out = ["| guide | base | pattern | run z | frames: mean | worst | z_LB | mean / z_LB | z_est | mean / z_est | motion "
+           "| mean / still | worst / still | motion / still |",
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     still = {(r["guide"], r["base"]): r for r in rows if r["kind"] == "still"}
+    est = estimates(rows)
     for r in rows:
         s = still.get((r["guide"], r["base"]))
+        e = est.get((r["guide"], r["base"]))
         rel = [r[k] / s[k] if s and s[k] else None for k in ("mean", "worst", "motion")]
         out.append(f"| {r['guide']} | {r['base']} | {r['kind']} | {fmt(r['z_run'])} | {fmt(r['mean'])} | {fmt(r['worst'])} | "
-                   f"{fmt(r['lb'])} | {fmt(runfiles.ratio(r['mean'], r['lb']), 3)} | {fmt(r['motion'])} | "
+                   f"{fmt(r['lb'])} | {fmt(runfiles.ratio(r['mean'], r['lb']), 3)} | {fmt(e)} | "
+                   f"{fmt(runfiles.ratio(r['mean'], e), 3)} | {fmt(r['motion'])} | "
                    + " | ".join(fmt(v, 3) for v in rel) + " |")
     return "\n".join(out)
 
@@ -65,7 +76,9 @@ def figure(rows, path):
                     color="C0" if r["kind"] == "still" else "C3")
             if r["lb"] is not None:
                 ax.axhline(r["lb"], color="grey", ls=":", lw=1)
-        ax.set_title(f"{guide}, {base}" + ("  (dotted: z_LB)" if base == "mean_abs" else ""), fontsize=9)
+            if r["est"] is not None:
+                ax.axhline(r["est"], color="grey", ls="--", lw=1)
+        ax.set_title(f"{guide}, {base}  (dotted: z_LB, dashed: z_est)", fontsize=9)
         ax.set_xlabel("frame of the loop", fontsize=8)
         ax.set_ylabel("z", fontsize=8)
         ax.legend(fontsize=7)

@@ -78,7 +78,7 @@ TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
 TEST(ProgressLine, NamesAHalftoneReferenceByItsLabelAndSaysItIsNoBound) {
   Captured out;
   ProgressObserver p(out.file, false, Budget{.max_iterations = 100}, 5.0);
-  p.begin(RunInfo{"x", 1, 1, 0.5, 0, QualityReference{0.25, "z_ht", false}}, Pattern{});
+  p.begin(RunInfo{"x", 1, 1, 0.5, 0, QualityReference{0.25, "z_ht", false, "reached, not a bound"}}, Pattern{});
   p.on_iteration(at(0, 5.0, 0.2), Pattern{});
   EXPECT_NE(out.text().find("z = 0.500000 (2.000 z_ht) with 0 instances, z_ht = 0.250000 (reached, not a bound)\n"
                             "iteration 1  z 0.200000 (0.800 z_ht)"),

@@ -81,11 +81,13 @@ Image render_layers(const std::vector<const Pattern*>& patterns, const std::vect
 // A layered root's reference: the mean of its layers' values, with their label when they agree
 // ("z_ref" when they do not), proven only if every layer's is.
 QualityReference mean_reference(const std::vector<OptimizeLayer>& layers) {
-  QualityReference mean{0.0, layers.front().objective->quality_reference().label, true};
+  QualityReference mean = layers.front().objective->quality_reference();
+  mean.value = 0.0;
+  mean.proven = true;
   for (const OptimizeLayer& l : layers) {
     const QualityReference r = l.objective->quality_reference();
     mean.value += r.value / static_cast<double>(layers.size());
-    if (r.label != mean.label) mean.label = "z_ref";
+    if (r.label != mean.label) mean = {mean.value, "z_ref", mean.proven, "a mean of the layers' references"};
     mean.proven = mean.proven && r.proven;
   }
   return mean;

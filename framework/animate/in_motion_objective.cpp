@@ -1,11 +1,20 @@
 #include "framework/animate/in_motion_objective.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 
+#include "framework/animate/fuzzy_cmeans.h"
 #include "framework/animate/guide_groups.h"
+#include "framework/animate/motion_drift_estimate.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/rng.h"
+#include "framework/objective/density.h"
+#include "framework/objective/guide_units.h"
+#include "framework/objective/mean_abs_difference.h"
 
 namespace lp {
 
@@ -80,7 +89,7 @@ std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet 
 
 InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
                                      long long loop, std::vector<long long> times)
-    : base_(std::move(base)), motion_(groups, motion, loop), times_(std::move(times)) {}
+    : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)) {}
 
 std::unique_ptr<ObjectiveScratch> InMotionObjective::make_scratch() const {
   auto s = std::make_unique<InMotionScratch>();
@@ -225,6 +234,49 @@ void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, doub
 const ResidualTiles* InMotionObjective::residual_tiles(const ReferenceState& state) const {
   const auto& st = static_cast<const InMotionState&>(state);
   return st.frames.empty() ? nullptr : base_->residual_tiles(*st.frames.front());
+}
+
+QualityReference InMotionObjective::quality_reference() const {
+  std::call_once(estimate_once_, [&] { estimate_ = drift_estimate(); });
+  return estimate_;
+}
+
+QualityReference InMotionObjective::drift_estimate() const {
+  const QualityReference base = base_->quality_reference();
+  QualityReference est{std::numeric_limits<double>::quiet_NaN(), "z_est", false, "an estimate, not a bound"};
+  std::vector<std::uint8_t> all_blurred;  // density without crisp pixels
+  DriftTarget target{width(), height()};
+  if (const auto* m = dynamic_cast<const MeanAbsDifference*>(base_.get())) {
+    target.values = &m->guide_units();
+    target.unit = kGuideUnit;
+  } else if (const auto* d = dynamic_cast<const DensityObjective*>(base_.get())) {
+    target.values = &d->target();
+    target.unit = static_cast<double>(kDensityUnit);
+    if (d->crisp().empty()) all_blurred.assign(static_cast<std::size_t>(width()) * height(), 0);
+    target.binary = d->crisp().empty() ? &all_blurred : &d->crisp();
+  }
+  if (!std::isfinite(base.value) || !target.values || groups_.centres.empty()) return est;
+  // Each group's offset in each sampled frame, to whole pixels; and no motion, for the still.
+  std::vector<std::vector<std::array<int, 2>>> shifts(groups_.centres.size()), still(groups_.centres.size());
+  for (std::size_t g = 0; g < shifts.size(); ++g)
+    for (long long t : times_) {
+      const auto o = motion_.group_offset(static_cast<int>(g), t);
+      shifts[g].push_back({static_cast<int>(std::lrint(o[0])), static_cast<int>(std::lrint(o[1]))});
+      still[g].push_back({0, 0});
+    }
+  // A pixel moves with its likeliest group (the paper draws an instance's from its memberships).
+  std::vector<double> row;
+  const auto group_of = [&](int x, int y) {
+    fcm_memberships({x + 0.5, y + 0.5}, groups_.centres, groups_.fuzzifier, row);
+    return static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
+  };
+  const double moving = motion_drift_cost(target, group_of, shifts);
+  const double resting = motion_drift_cost(target, group_of, still);
+  est.value = base.value + (moving - resting);
+  char kind[96] = "an estimate, not a bound; no bound is proven";
+  if (std::isfinite(lower_bound())) std::snprintf(kind, sizeof kind, "an estimate, not a bound; proven: z_LB = %.6f", lower_bound());
+  est.kind = kind;
+  return est;
 }
 
 }  // namespace lp

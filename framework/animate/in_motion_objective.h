@@ -14,9 +14,11 @@
 // where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
-// residual tiles are the first sampled frame's. Lower bound and quality reference: the base's,
-// since every frame is a binary render (docs/animation.md, "How close a moving pattern can get").
+// residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
+// binary render; quality reference: the drift estimate z_est (docs/animation.md, "How close a
+// moving pattern can get").
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -65,9 +67,12 @@ class InMotionObjective final : public Objective {
   std::unique_ptr<ObjectiveScratch> make_scratch() const override;
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
+  // The base's z_LB: proven for any motion, since every frame is a binary render.
   double lower_bound() const override { return base_->lower_bound(); }
-  // The base's: z_LB (proven for any motion) or density's halftone reference z_ht, per frame.
-  QualityReference quality_reference() const override { return base_->quality_reference(); }
+  // "z_est", an estimate of how close the moving pattern can get (motion_drift_estimate.h): the
+  // base's reference (z_LB, or density's z_ht) plus the drift cost its groups' sway adds to it.
+  // Not a bound: z / z_est below 1 is possible. Computed once, on first use.
+  QualityReference quality_reference() const override;
 
   bool supports_changes() const override { return base_->supports_changes(); }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
@@ -92,10 +97,14 @@ class InMotionObjective final : public Objective {
 
  private:
   void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  QualityReference drift_estimate() const;
 
   std::unique_ptr<Objective> base_;
+  MotionGroups groups_;
   IdentityMotion motion_;
   std::vector<long long> times_;
+  mutable std::once_flag estimate_once_;
+  mutable QualityReference estimate_;
 };
 
 // The frames' sample times for T frames of a loop of n.

@@ -257,7 +257,7 @@ double DensityObjective::z_of(std::int64_t sum) const {
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
 
-QualityReference DensityObjective::quality_reference() const { return {halftone_z(), "z_ht", false}; }
+QualityReference DensityObjective::quality_reference() const { return {halftone_z(), "z_ht", false, "reached, not a bound"}; }
 
 void DensityObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
                                     ObjectiveScratch& scratch, CellIndices& out) const {

@@ -61,11 +61,13 @@ struct Footprint {
 // What reports read z against, as z / value, and call `label`: a proven lower bound on every
 // binary render (proven; mean_abs's "z_LB") or, where none is known, the z of the best binary
 // image the objective's own search finds ("z_ht" for density's halftone: a value reached, so
-// z / z_ht below 1 is possible). NaN: none.
+// z / z_ht below 1 is possible), or an estimate (in_motion's "z_est"). NaN: none.
 struct QualityReference {
   double value = std::numeric_limits<double>::quiet_NaN();
   std::string label = "z_LB";
   bool proven = true;
+  // What an unproven value is, as the progress line says it.
+  std::string kind = "reached, not a bound";
 };
 
 class Objective {
@@ -86,7 +88,7 @@ class Objective {
   // What z is reported against (the run file, the progress line, the studio, the tables): by
   // default the lower bound, as z_LB. May take a moment on first use (density's halftone search);
   // safe to call from several threads.
-  virtual QualityReference quality_reference() const { return {lower_bound(), "z_LB", true}; }
+  virtual QualityReference quality_reference() const { return {lower_bound(), "z_LB", true, ""}; }
 
   // -- Incremental evaluation (optional: supports_changes() false means none of these is called).
   virtual bool supports_changes() const { return false; }
