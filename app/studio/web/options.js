@@ -3,12 +3,14 @@
 // the sections of a typed block (/strategy, /objective), which share its pointer, show only for the
 // type its picker chose (and the section a "moves"-like key picks). A control writes its key into the config only when it differs from
 // the default, so the config says what the artist changed and nothing else.
-"use strict";
+import { $ } from "./dom.js";
 
 let specs = { sections: [] };
+let onChange = () => {};
 // The blocks whose sections a "type" chooses, with each picker's help; defaults from GET /api/info.
-const TYPED = { strategy: "the search method; its options below", objective: "what z measures; its options below" };
+export const TYPED = { strategy: "the search method; its options below", objective: "what z measures; its options below" };
 const defaultType = { strategy: "", objective: "" };
+export function defaultTypeOf(block) { return defaultType[block]; }
 // Keys the page sets with its own controls (the guide picker and the shape list), and objects
 // that are sections of their own or only JSON can say.
 const OWN_CONTROLS = new Set(["/guide", "/guide/path", "/guide/channel", "/guide/invert", "/guide/aspect", "/shapes",
@@ -56,10 +58,15 @@ function typedOf(section) {
   return p[0] in TYPED && p.length > 1 && p[1] !== "budget" ? { block: p[0], type: p[1] } : null;
 }
 function typeSections(block) { return specs.sections.filter((s) => s.select && s.select.type && s.id.startsWith(block + "/")); }
-function typePickerId(block) { return block + "-type"; }
-function isTypePicker(input) { return input.dataset.picker === "type"; }
+export function typePickerId(block) { return block + "-type"; }
+export function isTypePicker(input) { return input.dataset.picker === "type"; }
 
-function buildOptions() {
+// The controls for `listing` (GET /api/options) under #options; `defaults` names each typed
+// block's default type (GET /api/info), `changed` runs after any control changed.
+export function buildOptions(listing, defaults, changed) {
+  specs = listing;
+  Object.assign(defaultType, defaults);
+  onChange = changed;
   const root = $("options");
   root.textContent = "";
   const picked = new Set();
@@ -77,7 +84,7 @@ function buildOptions() {
       const pointer = section.pointer + "/" + o.key;
       if (OWN_CONTROLS.has(pointer) || o.section) continue;  // an object with a section: that section's fieldset
       const input = controlFor(section, o);
-      input.addEventListener("change", () => { if (section.rest && section.rest.key === o.key) showSections(); scheduleCheck(); });
+      input.addEventListener("change", () => { if (section.rest && section.rest.key === o.key) showSections(); onChange(); });
       const row = optionRow(o.key + (o.unit ? " (" + o.unit + ")" : ""), input);
       row.querySelector(".help").textContent = (o.help || "") + rangeText(o) + (o.note && !(o.help || "").includes(o.note) ? " (" + o.note + ")" : "") +
                                                (o.absent ? "; empty: " + o.absent : "");
@@ -102,7 +109,7 @@ function typePicker(block) {
   pick.dataset.default = JSON.stringify(null);  // always written: the config says which it runs
   for (const s of typeSections(block)) { const opt = document.createElement("option"); opt.textContent = s.select.type; pick.appendChild(opt); }
   pick.value = defaultType[block];
-  pick.addEventListener("change", () => { showSections(); scheduleCheck(); });
+  pick.addEventListener("change", () => { showSections(); onChange(); });
   const row = optionRow("type", pick);
   row.querySelector(".help").textContent = TYPED[block];
   fs.append(legend, row);
@@ -125,7 +132,7 @@ function optionRow(text, input) {
 
 // Which sections of each typed block apply: the chosen type's, its sub-sections, and the section
 // its rest key picks.
-function showSections() {
+export function showSections() {
   const type = {}, wanted = {};
   for (const block of Object.keys(TYPED)) {
     type[block] = $(typePickerId(block)) ? $(typePickerId(block)).value : null;
@@ -146,10 +153,10 @@ function showSections() {
   }
 }
 
-function activeControls() { return [...document.querySelectorAll("#options [data-pointer]")].filter((i) => !i.disabled); }
+export function activeControls() { return [...document.querySelectorAll("#options [data-pointer]")].filter((i) => !i.disabled); }
 
 // The control's value for the config, or undefined when it is the default (or empty: absent).
-function controlValue(input) {
+export function controlValue(input) {
   const def = JSON.parse(input.dataset.default);
   if (input.type === "checkbox") return input.checked === def ? undefined : input.checked;
   const t = input.value.trim();
@@ -162,7 +169,7 @@ function controlValue(input) {
   return JSON.stringify(v) === JSON.stringify(def) ? undefined : v;
 }
 
-function setControl(input, v) {
+export function setControl(input, v) {
   if (input.type === "checkbox") input.checked = !!v;
   else input.value = showValue(v);
 }
