@@ -25,9 +25,10 @@ add_test(NAME install.program_docs_man_pages_completion
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
 
-# The studio in a real browser (Debian's headless Chromium and Selenium) and under load on
-# loopback (tests/studio/). Each runs alone: the load test times the API, and both start servers.
-foreach(_t IN ITEMS browser load)
+# The studio in a real browser (Debian's headless Chromium and Selenium: the whole page, and the page as a
+# person uses it, tests/studio/page_test.py) and under load on
+# loopback (tests/studio/). Each runs alone: the load test times the API, and all start servers.
+foreach(_t IN ITEMS browser load page)
   add_test(NAME studio.${_t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/studio/${_t}_test.py
                    ${CMAKE_BINARY_DIR}/studio-${_t} $<TARGET_FILE:lightplan>)

@@ -15,25 +15,14 @@ import tempfile
 import time
 import urllib.request
 
-from selenium import webdriver
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import Select
 
 sys.path.insert(0, os.path.dirname(__file__))
+from headless_browser import browser  # noqa: E402
 from studio_process import Studio, make_workspace, wait_until  # noqa: E402
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-
-def browser(profile):
-    o = webdriver.ChromeOptions()
-    o.binary_location = "/usr/bin/chromium"
-    for a in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-              "--disable-background-networking", "--disable-component-update", "--disable-sync",
-              "--disable-dev-shm-usage", f"--user-data-dir={profile}", "--window-size=1400,1000"]:
-        o.add_argument(a)
-    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
 
 
 def job_rows(url, job):
@@ -92,7 +81,7 @@ def main():
         d.find_element(By.ID, "start").click()
         # The baseline is the job's own first row, the starting pattern (iteration -1): the first z
         # the page shows can already be the plateau on a fast machine, or after a slow attach.
-        job = wait_until(lambda: d.execute_script("return run && run.id"), 20, "the job's id on the page")
+        job = wait_until(lambda: d.find_element(By.ID, "job-select").get_attribute("value"), 20, "the job's id on the page")
         start = job_rows(studio.url, job)[0]
         assert start[0] == -1, f"the job's first row is iteration {start[0]}, not the starting pattern"
         z0 = start[2]
@@ -170,7 +159,7 @@ def main():
         row.click()
         d.find_element(By.CSS_SELECTOR, '#runs-table input[value="runs/studio.h5"]').click()
         d.find_element(By.ID, "overlay").click()
-        wait_until(lambda: "runs/studio.h5" in text("overlay-legend"), 10, "the overlay")
+        wait_until(lambda: "runs/studio.h5" in text("overlay-chart"), 10, "the overlay")
         wait_until(lambda: d.execute_script("return document.getElementById('detail-pattern').naturalWidth") > 0, 20,
                    "the final pattern")
         shot("runs")
