@@ -25,6 +25,11 @@ add_test(NAME install.program_docs_man_pages_completion
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
 
+# The studio's page puts text in as text, never as HTML.
+add_test(NAME studio.page_inserts_no_html
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_page_text.cmake)
+set_tests_properties(studio.page_inserts_no_html PROPERTIES LABELS "studio")
+
 # The studio in a real browser (Debian's headless Chromium and Selenium: the whole page, and the page as a
 # person uses it, tests/studio/page_test.py) and under load on
 # loopback (tests/studio/). Each runs alone: the load test times the API, and all start servers.

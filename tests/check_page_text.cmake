@@ -1,0 +1,26 @@
+# Fails if a module of the studio's page (app/studio/web/*.js, not the vendored uPlot) inserts HTML
+# (innerHTML, outerHTML, insertAdjacentHTML, document.write): names of files and messages come from
+# anyone, so the page puts text in through textContent only (docs/studio.md).
+# Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_page_text.cmake`.
+cmake_policy(SET CMP0007 NEW)
+file(GLOB _modules "${SOURCE_DIR}/app/studio/web/*.js")
+set(_bad "")
+foreach(_f IN LISTS _modules)
+  get_filename_component(_name "${_f}" NAME)
+  if(_name MATCHES "^uPlot")
+    continue()
+  endif()
+  file(READ "${_f}" _text)
+  string(REGEX MATCHALL "innerHTML|outerHTML|insertAdjacentHTML|document\\.write" _hits "${_text}")
+  list(LENGTH _hits _n)
+  if(_n GREATER 0)
+    list(REMOVE_DUPLICATES _hits)
+    list(JOIN _hits ", " _what)
+    list(APPEND _bad "${_name}: ${_what}")
+  endif()
+endforeach()
+if(_bad)
+  list(JOIN _bad "\n  " _msg)
+  message(FATAL_ERROR "the page inserts HTML (use textContent or dom.js's textElement):\n  ${_msg}")
+endif()
+message(STATUS "page text: no module inserts HTML")
