@@ -6,7 +6,8 @@ issue 27 item 6). Steps, each a function below:
 - the animation preview draws the whole frame of a landscape, a square and a portrait run: the
   canvas against the frame's PNG (size and pixels);
 - a reload during a run reattaches: the page says which job it shows, running and paused, with
-  the job's curve rows, its reference and buttons, follows it live after resume, and stops it;
+  the job's curve rows, its reference and buttons, follows it live after resume (a zoom holds
+  as rows arrive), and stops it;
 - the curve chart (uPlot): x as iteration or wall time, linear or log, y as z or z / reference, the
   cursor's readout and a drag zoom; the runs overlay holds each run's rows.
 
@@ -209,8 +210,12 @@ def check_reload_reattaches(p):
     print(f"reloaded: job {job} shown running (paused) at iteration {p.text('iteration')}, {len(want)} rows charted")
 
     frozen = p.text("iteration")
+    zoomed = drag_zoom(p, "curve")
     p.d.find_element(By.ID, "resume").click()
     wait_until(lambda: p.text("iteration") != frozen, 20, "iterations after resume")
+    wait_until(lambda: p.chart("curve")["data"][0][-1] > int(frozen) + 1, 20, "new rows on the chart")
+    held = p.chart("curve")
+    assert (held["min"], held["max"]) == zoomed, f"the zoom {zoomed} moved to {(held['min'], held['max'])} as rows arrived"
     p.d.find_element(By.ID, "stop").click()
     wait_until(lambda: p.text("state").startswith("stopped"), 30, f"stopped ({p.text('state')!r})")
     final = [r for r in settled_rows(p.url, job) if r[0] >= 0]
@@ -259,12 +264,24 @@ def check_chart_views(p, job, rows):
     x = p.chart("curve")["data"][0][idx]
     assert abs(float(value()) - rows[x][0] / lb) <= 1e-5 * rows[x][0] / lb, f"readout {value()} at iteration {x}"
     whole = p.chart("curve")
-    ActionChains(p.d).move_to_element_with_offset(over, -width // 4, 0).click_and_hold() \
-        .move_by_offset(width // 4, 0).release().perform()
-    wait_until(lambda: p.chart("curve")["max"] - p.chart("curve")["min"] < 0.6 * (whole["max"] - whole["min"]), 10, "zoomed in")
+    drag_zoom(p, "curve")
+    assert p.chart("curve")["max"] - p.chart("curve")["min"] < 0.6 * (whole["max"] - whole["min"]), "not zoomed in"
     ActionChains(p.d).double_click(over).perform()
     wait_until(lambda: p.chart("curve")["max"] - p.chart("curve")["min"] >= 0.99 * (whole["max"] - whole["min"]), 10, "zoomed out")
     print(f"chart: wall time, z / {state['z_lb_label'][0]}, log x, readout {value()} at iteration {x}, zoom in and out")
+
+
+def drag_zoom(p, chart_id):
+    """Drags across the middle quarter of the chart, as a person zooms in; returns the x range."""
+    over = p.d.find_element(By.CSS_SELECTOR, f"#{chart_id} .u-over")
+    before = p.chart(chart_id)
+    width = over.size["width"]
+    ActionChains(p.d).move_to_element_with_offset(over, -width // 4, 0).click_and_hold() \
+        .move_by_offset(width // 4, 0).release().perform()
+    narrower = lambda: p.chart(chart_id)["max"] - p.chart(chart_id)["min"] < 0.6 * (before["max"] - before["min"])  # noqa: E731
+    wait_until(narrower, 10, "zoomed in")
+    after = p.chart(chart_id)
+    return after["min"], after["max"]
 
 
 def approx(a, b):
