@@ -7,7 +7,7 @@ issue 27 item 6). Steps, each a function below:
   canvas against the frame's PNG (size and pixels);
 - a reload during a run reattaches: the page says which job it shows, running and paused, with
   the job's curve rows, its reference and buttons, follows it live after resume (a zoom holds
-  as rows arrive), and stops it;
+  as rows arrive), and stops it; a paused render is shown again on its tab;
 - the curve chart (uPlot): x as iteration or wall time, linear or log, y as z or z / reference, the
   cursor's readout and a drag zoom; the runs overlay holds each run's rows.
 
@@ -126,10 +126,7 @@ def check_text_stays_text(p):
     assert f"runs/{HOSTILE}.h5" in p.text("overlay-chart"), p.text("overlay-chart")
     for box in p.d.find_elements(By.CSS_SELECTOR, "#runs-table input:checked"):
         box.click()
-    p.tab("setup")
-    p.pick("guide-select", "guides/strokes.png")
-    wait_until(lambda: "guides/strokes.png" in p.text("guide-info"), 20, "the bundled guide back")
-    assert p.injected() == [None, 0], f"a file name ran as HTML: {p.injected()}"
+    p.tab("setup")  # the HTML-named guide stays picked: the runs below name it in their configs
     print("HTML in file names shows as text: guide, runs table, overlay legend and error; nothing ran")
 
 
@@ -177,7 +174,32 @@ def check_preview_frames(p):
     p.d.save_screenshot(os.path.join(OUT, "preview-portrait.png"))
 
 
+def start_paused_render(p):
+    """A render paused at once (far more frames than it gets through), for the reload to find."""
+    p.pick("anim-run", "runs/square.h5")
+    p.set_value(p.d.find_element(By.ID, "anim-frames"), "100000")
+    p.d.find_element(By.ID, "render-start").click()
+    wait_until(lambda: p.d.find_element(By.ID, "render-pause").is_enabled(), 20, f"the render ({p.text('render-status')!r})")
+    p.d.find_element(By.ID, "render-pause").click()
+    wait_until(lambda: "running (paused)" in p.text("render-status"), 10, "the render paused")
+    return newest_job(p.url, "animate")
+
+
+def check_render_shown(p, job):
+    """After the reload: the render on the Animate tab, paused, with its buttons; then stopped."""
+    p.tab("animate")
+    wait_until(lambda: "running (paused)" in p.text("render-status"), 20, "the reloaded page showing the render")
+    assert p.text("render-status").startswith(f"job {job}, renders/frames: running (paused)"), p.text("render-status")
+    buttons = {b: p.d.find_element(By.ID, "render-" + b).is_enabled() for b in ("pause", "resume", "stop")}
+    assert buttons == {"pause": False, "resume": True, "stop": True}, buttons
+    p.d.find_element(By.ID, "render-stop").click()
+    wait_until(lambda: "stopped" in p.text("render-status"), 30, f"the render stopped ({p.text('render-status')!r})")
+    p.tab("optimize")
+    print(f"and the render, job {job}, shown paused, then stopped")
+
+
 def check_reload_reattaches(p):
+    render = start_paused_render(p)
     p.tab("setup")
     p.set_value(p.option("/stop/max_seconds"), "0")
     p.option("/stop/converge").click()  # off: the run goes on until it is stopped
@@ -208,6 +230,7 @@ def check_reload_reattaches(p):
     wait_until(lambda: p.d.execute_script("return document.getElementById('reference').naturalWidth") > 0, 20, "the reference")
     p.d.save_screenshot(os.path.join(OUT, "reloaded.png"))
     print(f"reloaded: job {job} shown running (paused) at iteration {p.text('iteration')}, {len(want)} rows charted")
+    check_render_shown(p, render)
 
     frozen = p.text("iteration")
     zoomed = drag_zoom(p, "curve")
@@ -342,6 +365,7 @@ def main():
         t = timed("chart", t)
         check_overlay(p)
         timed("overlay", t)
+        assert p.injected() == [None, 0], f"a file name ran as HTML: {p.injected()}"
     except Exception:
         d.save_screenshot(os.path.join(OUT, "failed.png"))
         raise
