@@ -105,6 +105,7 @@ export async function attachOptimizeJobs(jobs) {
 
 export function initOptimize() {
   chart = new CurveChart($("curve"), "curve");
+  addOption($("job-select"), "", "no job");  // until one is started or attached
   $("start").addEventListener("click", async () => {
     $("opt-error").textContent = "";
     $("opt-message").textContent = "";
@@ -117,6 +118,7 @@ export function initOptimize() {
   for (const action of ["pause", "resume", "stop"])
     $(action).addEventListener("click", async () => { if (shown) onRunState(await api(`/api/jobs/${shown.id}/${action}`, {})); });
   $("job-select").addEventListener("change", async () => {
+    if (!$("job-select").value) return;
     try { await showJob(await api(`/api/jobs/${$("job-select").value}`)); } catch (e) { $("opt-error").textContent = e.message; }
   });
 }
