@@ -10,4 +10,12 @@ def browser(profile):
               "--disable-background-networking", "--disable-component-update", "--disable-sync",
               "--disable-dev-shm-usage", f"--user-data-dir={profile}", "--window-size=1400,1000"]:
         o.add_argument(a)
+    o.set_capability("goog:loggingPrefs", {"browser": "ALL"})  # script errors, for script_errors()
     return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+
+
+def script_errors(d):
+    """The page's script errors so far: the console's SEVERE lines, less the failed requests an
+    error answer (a 4xx the page shows) leaves there."""
+    return [e["message"] for e in d.get_log("browser")
+            if e["level"] == "SEVERE" and "Failed to load resource" not in e["message"]]

@@ -33,7 +33,7 @@ from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import Select
 
 sys.path.insert(0, os.path.dirname(__file__))
-from headless_browser import browser  # noqa: E402
+from headless_browser import browser, script_errors  # noqa: E402
 from studio_process import Studio, make_workspace, wait_until  # noqa: E402
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -366,6 +366,8 @@ def main():
         check_overlay(p)
         timed("overlay", t)
         assert p.injected() == [None, 0], f"a file name ran as HTML: {p.injected()}"
+        errors = script_errors(d)
+        assert not errors, "the page's script failed:\n" + "\n".join(errors)
     except Exception:
         d.save_screenshot(os.path.join(OUT, "failed.png"))
         raise
