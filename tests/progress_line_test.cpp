@@ -86,6 +86,16 @@ TEST(ProgressLine, NamesAHalftoneReferenceByItsLabelAndSaysItIsNoBound) {
       << out.text();
 }
 
+// in_motion's z_est: the line says what the value is, with the proven bound beside it.
+TEST(ProgressLine, AnEstimateSaysSoAndNamesTheProvenBound) {
+  Captured out;
+  ProgressObserver p(out.file, false, Budget{.max_iterations = 100}, 5.0);
+  p.begin(RunInfo{"x", 1, 1, 0.5, 0, QualityReference{0.25, "z_est", false, "an estimate, not a bound; proven: z_LB = 0.125000"}},
+          Pattern{});
+  EXPECT_NE(out.text().find("z_est = 0.250000 (an estimate, not a bound; proven: z_LB = 0.125000)\n"), std::string::npos)
+      << out.text();
+}
+
 TEST(ProgressLine, APipelinesFirstLineNamesTheGuidesBound) {
   // A uniform 0.2 guide (13107 of the objective's 65535 guide units, exactly): z_LB =
   // mean(min(G, 1 - G)) = 0.2, and the empty start's z is 0.2.
