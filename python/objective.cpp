@@ -37,7 +37,12 @@ std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const
   const std::string text = json_text(block, "objective");
   auto h = std::make_shared<ObjectiveHandle>();
   h->config = read_objective(parse_json_text(text, "objective"), "objective", "");
-  if (!animation.is_none()) h->config.animation = parse_json_text(json_text(animation, "animation"), "animation");
+  if (!animation.is_none()) {
+    if (!py::isinstance<py::dict>(animation))
+      throw py::type_error("animation: must be a dict (a config's \"animation\" block), not " +
+                           py::str(py::type::of(animation).attr("__name__")).cast<std::string>());
+    h->config.animation = parse_json_text(json_text(animation, "animation"), "animation");
+  }
   h->guide = guide_from_array(guide);
   h->shapes = shapes_from(shapes);
   h->objective = make_objective(h->config, h->guide, h->shapes.set);

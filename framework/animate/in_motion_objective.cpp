@@ -71,6 +71,8 @@ std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet 
   if (o.frames > o.loop)
     fail_input(source, c.pointer + "/frames = " + std::to_string(o.frames) + ": must be at most the loop's " +
                            std::to_string(o.loop) + " frames (" + c.pointer + "/loop)");
+  // No block means the default motion; anything but an object is an error, not "no block".
+  if (!c.animation.is_null() && !c.animation.is_object()) fail_input(source, "/animation: must be an object (the motion in_motion scores)");
   const AnimationOptions motion = parse_animation_options(c.animation.is_object() ? &c.animation : nullptr, source, c.seed);
   if (!motion.loop)
     fail_input(source, "/animation/loop = false: in_motion scores the looping motion animate plays; remove it or use another objective");

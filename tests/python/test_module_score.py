@@ -8,7 +8,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from lightplan_support import ASSETS, SHAPES3, STROKES, cli, module, random_pattern, random_rows
+from lightplan_support import ASSETS, SHAPES3, STROKES, cli, cli_error, module, random_pattern, random_rows
 
 
 @pytest.fixture
@@ -158,3 +158,38 @@ def test_in_motion_scores_what_the_cli_optimized(lp, tmp_path):
     assert objective.evaluate(p) == z_final
     # The default motion is another motion: another z.
     assert lp.objective(block, guide, lp.load_shapes(p.shapes)).evaluate(p) != z_final
+
+
+def test_in_motion_refuses_a_bad_animation_argument(lp):
+    # Each bad animation= is one error naming the field; a value that is no dict was once taken as
+    # "no animation block" and scored the default motion silently.
+    import numpy as np
+    guide = np.zeros((40, 48), dtype=np.float32)
+    guide[10:30, 10:30] = 1.0
+    block = {"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 3, "loop": 30}
+    for animation, field in (("x", "animation"), (5, "animation"), ([1], "animation"), ({"loop": False}, "/animation/loop"),
+                             ({"group": {"major": -1}}, "/animation/group/major"), ({"nosuch": 1}, "/animation/nosuch"),
+                             ({"fps": float("nan")}, "/fps")):
+        with pytest.raises((ValueError, TypeError)) as e:
+            lp.objective(block, guide, ["builtin:circle"], animation=animation)
+        assert field in str(e.value) and "\n" not in str(e.value), (animation, str(e.value))
+
+
+def test_animate_refuses_a_damaged_recorded_motion(tmp_path):
+    # An in_motion run animated without a config plays its recorded animation block: a damaged
+    # one is one line naming the run file and the field, exit 2, nothing written.
+    import h5py
+    block = {"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 2, "loop": 12}
+    (tmp_path / "c.json").write_text(json.dumps({"size": [48, 36], "seed": 4, "objective": block,
+                                                 "stop": {"max_iterations": 20}}))
+    cli("optimize", tmp_path / "c.json", "--guide", STROKES, "-o", tmp_path / "r.h5", "--quiet")
+    for name, animation, field in (("a", "x", "/animation"), ("b", {"group": {"major": -1}}, "/animation/group/major")):
+        run = tmp_path / f"{name}.h5"
+        run.write_bytes((tmp_path / "r.h5").read_bytes())
+        with h5py.File(run, "r+") as f:
+            config = json.loads(f.attrs["config"])
+            config["animation"] = animation
+            f.attrs["config"] = json.dumps(config)
+        message = cli_error("animate", run, "--frames", 12, "-o", tmp_path / f"anim-{name}")
+        assert str(run) in message and field in message and "attribute config" in message, message
+        assert not (tmp_path / f"anim-{name}").exists()
