@@ -2,21 +2,11 @@
 
 #include "app/studio/api_error.h"
 #include "framework/core/error.h"
+#include "framework/core/path_within.h"
 
 namespace lp::studio {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-bool inside(const fs::path& root, const fs::path& p) {
-  auto r = root.begin(), q = p.begin();
-  for (; r != root.end(); ++r, ++q)
-    if (q == p.end() || *r != *q) return false;
-  return true;
-}
-
-}  // namespace
 
 Workspace::Workspace(const fs::path& root) {
   std::error_code ec;
@@ -40,7 +30,7 @@ fs::path Workspace::existing(const std::string& relative, bool folder) const {
   std::error_code ec;
   const fs::path real = fs::canonical(p, ec);
   if (ec) refuse(404, relative + ": no such file in the workspace");
-  if (!inside(root_, real)) refuse(403, relative + ": leads out of the workspace");
+  if (!path_within(root_, real)) refuse(403, relative + ": leads out of the workspace");
   if (folder ? !fs::is_directory(real, ec) : !fs::is_regular_file(real, ec))
     refuse(400, relative + (folder ? ": not a folder" : ": not a file"));
   return real;
@@ -69,13 +59,13 @@ fs::path Workspace::placed(const std::string& relative, bool make_folders, const
       at /= part;
       if (!fs::exists(fs::symlink_status(at, ec))) fs::create_directory(at, ec);
       const fs::path real = fs::canonical(at, ec);
-      if (ec || !inside(root_, real)) refuse(403, shown + ": leads out of the workspace");
+      if (ec || !path_within(root_, real)) refuse(403, shown + ": leads out of the workspace");
       if (!fs::is_directory(real)) refuse(400, shown + ": " + this->relative(at) + " is a file, not a folder");
     }
   }
   const fs::path real_parent = fs::canonical(parent, ec);
   if (ec) refuse(404, shown + ": its folder does not exist in the workspace");
-  if (!inside(root_, real_parent)) refuse(403, shown + ": leads out of the workspace");
+  if (!path_within(root_, real_parent)) refuse(403, shown + ": leads out of the workspace");
   const fs::path out = real_parent / p.filename();
   if (fs::is_symlink(fs::symlink_status(out, ec))) refuse(403, shown + ": is a symlink (refused as an output)");
   if (fs::is_directory(out, ec)) refuse(400, shown + ": is a folder, expected a file name");
@@ -85,7 +75,7 @@ fs::path Workspace::placed(const std::string& relative, bool make_folders, const
 bool Workspace::contains(const fs::path& absolute) const {
   std::error_code ec;
   const fs::path real = fs::weakly_canonical(absolute, ec);
-  return !ec && inside(root_, real);
+  return !ec && path_within(root_, real);
 }
 
 std::string Workspace::relative(const fs::path& absolute) const {

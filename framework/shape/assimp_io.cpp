@@ -11,6 +11,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/input_file.h"
+#include "framework/core/path_within.h"
 #include "framework/shape/assimp_internal.h"
 
 namespace lp::assimp_detail {
@@ -52,12 +53,6 @@ class BytesStream : public Assimp::IOStream {
   std::size_t pos_ = 0;
 };
 
-bool inside(const fs::path& root, const fs::path& p) {
-  auto r = root.begin(), q = p.begin();
-  for (; r != root.end(); ++r, ++q)
-    if (q == p.end() || *r != *q) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -125,7 +120,7 @@ fs::path ConfinedIO::resolve(const std::string& file) const {
   if (const std::string why = name_problem(file, &rel); !why.empty()) return refuse(why);
   std::error_code ec;
   const fs::path p = fs::weakly_canonical(root_ / rel, ec);
-  if (ec || !inside(root_, p)) return refuse("resolves outside the shape's folder");
+  if (ec || !path_within(root_, p)) return refuse("resolves outside the shape's folder");
   const auto st = fs::status(p, ec);
   if (ec || !fs::exists(st)) return {};  // missing: the importer decides (an OBJ without its .mtl loads)
   if (!fs::is_regular_file(st)) return refuse("is not a regular file");
