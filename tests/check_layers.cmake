@@ -1,6 +1,9 @@
 # Fails if a file includes a layer above its own: framework/ ← strategies/ ← app/ ← the
-# executable and the Python module (python/). Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_layers.cmake`.
-set(_rules "framework:strategies|app|python" "strategies:app|python" "app:python")
+# executable and the Python module (python/). Inside app/: jobs/ and sweep/ (what the front ends
+# share) ← studio/ ← cli/, the command line on top; jobs/ and sweep/ include neither each other's
+# front ends nor the CLI. Run by CTest (tests/CMakeLists.txt) as `cmake -DSOURCE_DIR=... -P check_layers.cmake`.
+set(_rules "framework:strategies|app|python" "strategies:app|python" "app:python"
+           "app/jobs:app/cli|app/studio|app/sweep" "app/sweep:app/cli|app/studio|app/jobs" "app/studio:app/cli")
 set(_bad "")
 foreach(_rule IN LISTS _rules)
   string(REPLACE ":" ";" _parts "${_rule}")

@@ -13,7 +13,7 @@
 
 #include <tbb/global_control.h>
 
-#include "app/cli/animate_config.h"
+#include "app/jobs/animate_config.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/progress_line.h"

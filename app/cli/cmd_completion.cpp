@@ -9,7 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/cli/option_sections.h"
+#include "app/jobs/option_sections.h"
 #include "framework/core/error.h"
 #include "framework/shape/builtin_shapes.h"
 #include "strategies/registry.h"

@@ -3,7 +3,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/cli/option_sections.h"
+#include "app/jobs/option_sections.h"
 #include "framework/core/error.h"
 
 namespace lp::cli {

@@ -8,6 +8,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/jobs/shapes_of.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/output_file.h"

@@ -2,6 +2,7 @@
 
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/jobs/shapes_of.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/core/json_reader.h"

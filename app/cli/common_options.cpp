@@ -5,12 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <sstream>
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
-#include "framework/render/shape_loader.h"
 
 namespace lp::cli {
 
@@ -39,26 +37,6 @@ std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
   if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0])) || *end != '\0' || errno == ERANGE)
     fail_input(flag, "'" + text + "': must be an integer in [0, " + std::to_string(UINT64_MAX) + "]");
   return v;
-}
-
-ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source) {
-  ShapeSet set;
-  std::map<std::string, ShapePtr> seen;
-  for (std::size_t k = 0; k < specs.size(); ++k) {
-    auto it = seen.find(specs[k]);
-    if (it == seen.end()) {
-      ShapeSet one;
-      try {
-        one = load_shapes({specs[k]});
-      } catch (const InputError& e) {
-        throw InputError(source + ": " + pointer_join("/shapes", k) + ": " + e.what());
-      }
-      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", printable(w).c_str());
-      it = seen.emplace(specs[k], one.front()).first;
-    }
-    set.push_back(it->second);
-  }
-  return set;
 }
 
 std::array<float, 3> parse_color(const std::string& text, const std::string& flag) {

@@ -7,16 +7,12 @@
 
 #include "app/cli/args.h"
 #include "framework/image/guide.h"
-#include "framework/shape/shape.h"
 
 namespace lp::cli {
 
 void add_guide_options(Args& args);
 GuideOptions read_guide_options(const Args& args);
 
-// Loads the shapes `source` names at /shapes/k ("p.json", "cfg.json"), each spec once, and prints
-// their warnings. A shape's error names the field too: "p.json: /shapes/1: leaf.glb: not a GLB file".
-ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source);
 
 // A seed: an integer in [0, 2^64 - 1], as the config's "seed" takes.
 std::uint64_t parse_seed(const std::string& text, const std::string& flag);

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "app/cli/common_options.h"
-#include "app/cli/layer_names.h"
+#include "app/jobs/shapes_of.h"
+#include "app/jobs/layer_names.h"
 #include "framework/animate/animation_file.h"
 #include "framework/animate/in_motion_objective.h"
 #include "framework/core/error.h"
@@ -20,9 +20,6 @@
 namespace lp::jobs {
 
 namespace fs = std::filesystem;
-using cli::AnimateConfig;
-using cli::AnimateLayerConfig;
-using cli::names_of;
 
 namespace {
 
@@ -174,7 +171,7 @@ void prepare_layers(PreparedAnimation& p) {
   for (std::size_t k = 0; k < nl; ++k) {
     AnimateLayerConfig& lc = p.config.layers[k];
     Pattern& pattern = p.in.layers[k].pattern;
-    p.shapes[k] = cli::load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string());
+    p.shapes[k] = load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string());
     if (lc.guide)
       p.fidelity[k] = make_objective(frame_objective_of(p, k), load_guide(*lc.guide, p.width, p.height, lc.guide_options), p.shapes[k]);
     AnimationLayer layer;
@@ -215,7 +212,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
   const AnimateRequest& r = p.request;
   const fs::path& input = r.input;
   AnimateInput& in = p.in = load_input(input);
-  AnimateConfig& config = p.config = r.config_doc ? cli::read_animate_config(*r.config_doc, r.config) : cli::read_animate_config(r.config);
+  AnimateConfig& config = p.config = r.config_doc ? read_animate_config(*r.config_doc, r.config) : read_animate_config(r.config);
   match_layers(in, config, input, r.config);
   const std::size_t nl = in.layers.size();
   p.width = in.layers.front().pattern.width;
@@ -237,7 +234,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     make_output_folder(r.dir);  // the last check, and the first thing written
     if (r.video) make_output_folders({*r.video});
   }
-  cli::warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
+  warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
   score_still(p);
   return prepared;
 }

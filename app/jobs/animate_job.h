@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/animate_config.h"
+#include "app/jobs/animate_config.h"
 #include "framework/animate/animator.h"
 #include "framework/animate/run_input.h"
 #include "framework/track/run_pattern.h"
@@ -48,7 +48,7 @@ struct AnimateInput {
 struct PreparedAnimation {
   AnimateRequest request;
   AnimateInput in;
-  cli::AnimateConfig config;
+  AnimateConfig config;
   int width = 0, height = 0;
   double fps = 30.0;
   bool loop = true;  // every layer's motion periodic over the sequence

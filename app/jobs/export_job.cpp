@@ -8,8 +8,8 @@
 #include <memory>
 #include <optional>
 
-#include "app/cli/common_options.h"
-#include "app/cli/layer_names.h"
+#include "app/jobs/shapes_of.h"
+#include "app/jobs/layer_names.h"
 #include "framework/animate/animation_options.h"
 #include "framework/animate/motion.h"
 #include "framework/core/config_sections.h"
@@ -26,7 +26,6 @@
 namespace lp::jobs {
 
 namespace fs = std::filesystem;
-using cli::warn_unfinished;
 
 namespace {
 
@@ -168,7 +167,7 @@ ExportResult run_export(const ExportRequest& r) {
   }
   refuse_outputs_over_inputs(outputs, input_files);
   for (const RunLayer& l : inputs) {
-    shapes.push_back(cli::load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'"));
+    shapes.push_back(load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'"));
     if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }

@@ -1,6 +1,6 @@
 // Option specs for the page's controls, and config checks by the CLI's readers.
-#include "app/cli/animate_config.h"
-#include "app/cli/option_sections.h"
+#include "app/jobs/animate_config.h"
+#include "app/jobs/option_sections.h"
 #include "app/studio/api_error.h"
 #include "app/studio/config_check.h"
 #include "app/studio/studio.h"
@@ -53,7 +53,7 @@ Json check_run_config(const Json& doc, const Workspace& ws) {
 }
 
 void check_animate_config(const Json& doc, const Workspace& ws) {
-  const cli::AnimateConfig c = cli::read_animate_config(doc, config_anchor(ws));
+  const AnimateConfig c = read_animate_config(doc, config_anchor(ws));
   for (const auto& l : c.layers) {
     if (l.guide) confine(ws, *l.guide, "/guide");
     if (l.blur && !l.blur->filter_image.empty()) confine(ws, l.blur->filter_image, "/blur/filter_image");
@@ -61,7 +61,7 @@ void check_animate_config(const Json& doc, const Workspace& ws) {
 }
 
 // The listing `lightplan options --json` prints: the describe()s the readers use.
-ApiResponse Studio::options_json(const ApiRequest&) { return json_response(sections_json(cli::option_sections())); }
+ApiResponse Studio::options_json(const ApiRequest&) { return json_response(sections_json(option_sections())); }
 
 ApiResponse Studio::check_config(const ApiRequest& r) {
   const Json body = body_json(r);

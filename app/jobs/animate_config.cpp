@@ -1,4 +1,4 @@
-#include "app/cli/animate_config.h"
+#include "app/jobs/animate_config.h"
 
 #include <algorithm>
 
@@ -8,7 +8,7 @@
 #include "framework/core/scene_layers.h"
 #include "framework/optimize/config.h"
 
-namespace lp::cli {
+namespace lp {
 
 namespace fs = std::filesystem;
 
@@ -67,4 +67,4 @@ AnimateConfig read_animate_config(const Json& doc, const fs::path& path) {
   return c;
 }
 
-}  // namespace lp::cli
+}  // namespace lp

@@ -16,7 +16,7 @@
 #include "framework/objective/objective_registry.h"
 #include "framework/post/blur.h"
 
-namespace lp::cli {
+namespace lp {
 
 struct AnimateLayerConfig {
   std::string name;                              // "" for a plain config
@@ -44,4 +44,4 @@ AnimateConfig read_animate_config(const std::filesystem::path& path);
 // The same for a config given as a document; `path` names it and anchors its relative paths.
 AnimateConfig read_animate_config(const Json& doc, const std::filesystem::path& path);
 
-}  // namespace lp::cli
+}  // namespace lp

@@ -8,7 +8,7 @@
 
 #include "framework/core/option_spec.h"
 
-namespace lp::cli {
+namespace lp {
 
 const std::vector<SectionSpec>& option_sections();
 
@@ -27,4 +27,4 @@ std::string help_column(const OptionSpec& o);
 std::string options_table(const std::vector<SectionSpec>& sections);
 std::string options_markdown(const std::vector<SectionSpec>& sections);
 
-}  // namespace lp::cli
+}  // namespace lp

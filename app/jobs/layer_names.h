@@ -6,7 +6,7 @@
 
 #include "framework/track/run_pattern.h"
 
-namespace lp::cli {
+namespace lp {
 
 // "a, b, c"
 std::string names_of(const std::vector<std::string>& names);
@@ -16,4 +16,4 @@ std::string names_of(const std::vector<std::string>& names);
 void warn_unfinished(const std::filesystem::path& run, const std::vector<RunLayer>& finished,
                      const std::vector<std::string>& unfinished, const char* verb);
 
-}  // namespace lp::cli
+}  // namespace lp

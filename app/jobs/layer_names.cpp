@@ -1,10 +1,10 @@
-#include "app/cli/layer_names.h"
+#include "app/jobs/layer_names.h"
 
 #include <cstdio>
 
 #include "framework/core/error.h"
 
-namespace lp::cli {
+namespace lp {
 
 std::string names_of(const std::vector<std::string>& names) {
   std::string s;
@@ -24,4 +24,4 @@ void warn_unfinished(const std::filesystem::path& run, const std::vector<RunLaye
                    .c_str());
 }
 
-}  // namespace lp::cli
+}  // namespace lp

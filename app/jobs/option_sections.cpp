@@ -1,4 +1,4 @@
-#include "app/cli/option_sections.h"
+#include "app/jobs/option_sections.h"
 
 #include <algorithm>
 #include <array>
@@ -12,7 +12,7 @@
 #include "framework/post/blur.h"
 #include "strategies/registry.h"
 
-namespace lp::cli {
+namespace lp {
 
 const std::vector<SectionSpec>& option_sections() {
   static const std::vector<SectionSpec> all = [] {
@@ -146,4 +146,4 @@ std::string options_markdown(const std::vector<SectionSpec>& sections) {
   return out;
 }
 
-}  // namespace lp::cli
+}  // namespace lp

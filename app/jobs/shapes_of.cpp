@@ -1,0 +1,32 @@
+#include "app/jobs/shapes_of.h"
+
+#include <cstdio>
+#include <map>
+
+#include "framework/core/error.h"
+#include "framework/core/json_reader.h"
+#include "framework/render/shape_loader.h"
+
+namespace lp {
+
+ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source) {
+  ShapeSet set;
+  std::map<std::string, ShapePtr> seen;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    auto it = seen.find(specs[k]);
+    if (it == seen.end()) {
+      ShapeSet one;
+      try {
+        one = load_shapes({specs[k]});
+      } catch (const InputError& e) {
+        throw InputError(source + ": " + pointer_join("/shapes", k) + ": " + e.what());
+      }
+      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", printable(w).c_str());
+      it = seen.emplace(specs[k], one.front()).first;
+    }
+    set.push_back(it->second);
+  }
+  return set;
+}
+
+}  // namespace lp
