@@ -29,10 +29,11 @@ struct CellHeuristicOptions : MoveOptions {
   int candidates = 12;
   int cell_size = 32;
   double instance_cell_factor = 1.0;
-  // Settled by the λ ablation over the bundled guides (experiments/lambda_ablation.json,
-  // benchmarks/RESULTS.md): the former 0.3 / 0.05 / -0.05 / -0.3 left thin and light strokes
-  // empty (a 32 px cell a thin stroke crosses has g far below 0.3).
-  double lambda_cre = 0.1, lambda_inc = 0.01, lambda_rec = -0.05, lambda_del = -0.1;
+  // Ranked over the whole run, 300 iterations to an idle 5 s, on every bundled guide under both
+  // objectives (scripts/lambda_whole_run.sh, benchmarks/RESULTS.md): a low lambda_cre fills thin and
+  // light strokes (a 32 px cell a thin stroke crosses has g far below 0.3), and under density a
+  // lambda_del of -0.3 keeps the instances a grey needs where -0.1 deleted them.
+  double lambda_cre = 0.1, lambda_inc = 0.05, lambda_rec = -0.05, lambda_del = -0.3;
 
   template <class V>
   void describe(V& v) {
