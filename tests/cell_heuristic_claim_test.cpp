@@ -70,7 +70,7 @@ const std::vector<double>& random_z() {
   return z;
 }
 
-// Measured: default λ 0.087-0.091 against random_search's 0.144-0.152 (3 seeds); the last λ 0.170-0.187.
+// Measured: the default λ 0.087-0.089 against random_search's 0.144-0.152; the last λ 0.170-0.187.
 TEST(CellHeuristicClaim, DefaultLambdasBeatRandomSearchAtThePapersBudgetOnAGreyRamp) {
   ASSERT_EQ(CellHeuristicOptions{}.candidates, RandomSearchOptions{}.candidates);  // equal evaluations
   const std::vector<double> mine = heuristic_z(CellHeuristicOptions{});
