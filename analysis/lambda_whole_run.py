@@ -160,17 +160,24 @@ def write_csv(sweeps, path):
     runfiles.write_csv_atomic(path, ["objective", "guide", "strategy", "evaluations", "seed_index", "z_over_ref"], rows)
 
 
+def write(indexes, outdir):
+    """The table, the CSV and the figure of these sweeps into outdir; returns the ranking over
+    every objective given."""
+    sweeps = [read_sweep(i) for i in indexes]
+    body, both = markdown(sweeps)
+    runfiles.write_text_atomic(os.path.join(outdir, "lambda_whole_run.md"), body)
+    write_csv(sweeps, os.path.join(outdir, "lambda_whole_run.csv"))
+    figure(sweeps, os.path.join(outdir, "lambda_whole_run.png"))
+    return both
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("index", nargs="+")
     ap.add_argument("-o", "--outdir")
     a = ap.parse_args()
     outdir = a.outdir or os.path.dirname(os.path.abspath(a.index[0]))
-    sweeps = [read_sweep(i) for i in a.index]
-    body, both = markdown(sweeps)
-    runfiles.write_text_atomic(os.path.join(outdir, "lambda_whole_run.md"), body)
-    write_csv(sweeps, os.path.join(outdir, "lambda_whole_run.csv"))
-    figure(sweeps, os.path.join(outdir, "lambda_whole_run.png"))
+    both = write(a.index, outdir)
     print(f"best over every objective: {both[0][0]} (score {both[0][1]:.4f})" if both else "no point on every objective")
     print(f"table: {os.path.join(outdir, 'lambda_whole_run.md')}; figure: {os.path.join(outdir, 'lambda_whole_run.png')}")
 

@@ -5,7 +5,8 @@
 
 SWEEPS_DIR (default ./sweeps) holds one folder per experiment, each with its index.h5, as
 `lightplan sweep` writes them. The kind of each is read from the index; the convergence plot is
-drawn for every optimize sweep with one run, the λ table for the others, the fidelity plot for
+drawn for every optimize sweep with one run, the whole-run λ table for
+experiments/lambda_whole_run_*.json, the λ table for the others, the fidelity plot for
 animate sweeps. Prints what it wrote and how long it took.
 """
 import argparse
@@ -18,6 +19,7 @@ import runfiles
 import convergence  # noqa: E402
 import fidelity  # noqa: E402
 import lambda_table  # noqa: E402
+import lambda_whole_run  # noqa: E402
 
 
 def regenerate(sweeps, figures):
@@ -43,6 +45,9 @@ def regenerate(sweeps, figures):
                     runfiles.save_figure(fig, path)
                     convergence.plt.close(fig)
                     written.append(path)
+        elif info["name"].startswith("lambda_whole_run"):  # a grid of strategy blocks, read by budget
+            lambda_whole_run.write([index], out)
+            written += [os.path.join(out, f"lambda_whole_run.{e}") for e in ("md", "csv", "png")]
         else:
             lambda_table.write(index, out)
             written += [os.path.join(out, "lambda_table.md"), os.path.join(out, "lambda_heatmaps.png")]
