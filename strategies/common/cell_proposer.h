@@ -31,8 +31,8 @@ struct CellHeuristicOptions : MoveOptions {
   double instance_cell_factor = 1.0;
   // Ranked over the whole run, 300 iterations to an idle 5 s, on every bundled guide under both
   // objectives (scripts/lambda_whole_run.sh, benchmarks/RESULTS.md): a low lambda_cre fills thin and
-  // light strokes (a 32 px cell a thin stroke crosses has g far below 0.3), and under density a
-  // lambda_del of -0.3 keeps the instances a grey needs where -0.1 deleted them.
+  // light strokes (a 32 px cell a thin stroke crosses has g far below 0.3); lambda_inc 0.05 with
+  // lambda_del -0.3 came first on the grey guides under density, 6-10% ahead of 0.01 with -0.1.
   double lambda_cre = 0.1, lambda_inc = 0.05, lambda_rec = -0.05, lambda_del = -0.3;
 
   template <class V>
