@@ -2,6 +2,7 @@
 // studio's own code path, so the run files are the same) with any registered strategy or one written in Python
 // (python_strategy.cpp), and Python observers. The run holds no GIL; Python is called back with it.
 #include <filesystem>
+#include <mutex>
 #include <optional>
 
 #include <tbb/global_control.h>
@@ -56,6 +57,13 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   if (threads) rq.doc["threads"] = *threads;
   if (run_file) rq.out = fs::absolute(*run_file);
   rq.force = force;
+  // Said without the GIL, warned with it: each through warnings.warn once the run has ended.
+  std::vector<std::string> said;
+  std::mutex said_mutex;
+  rq.warn = [&](const std::string& m) {
+    std::lock_guard lock(said_mutex);
+    said.push_back(m);
+  };
   if (!strategy.is_none()) {
     if (rq.doc.contains("strategy"))
       fail_input(rq.source, "/strategy: the config names a strategy and optimize() was given strategy=; give one of them");
@@ -89,6 +97,8 @@ py::object optimize_py(const py::object& config, const py::object& guide,
     // The observers' Python references go with the GIL, which the destructors take.
     watchers.clear();
   }
+  for (const std::string& m : said)
+    if (PyErr_WarnEx(PyExc_UserWarning, m.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
   if (signals.raised) throw std::move(*signals.raised);
 
   py::dict r;

@@ -8,7 +8,7 @@
 
 #include <H5Cpp.h>
 
-#include "app/cli/animate_config.h"
+#include "app/jobs/animate_config.h"
 #include "framework/animate/motion.h"
 #include "framework/image/guide.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -42,7 +42,7 @@ struct Expected {
 // fraction of pixels whose binary coverage changes from frame to frame (frame 0 from the last).
 Expected by_hand(const Pattern& pattern, const fs::path& config, const fs::path& guide, const Json& objective_block,
                  long long frames) {
-  const cli::AnimateConfig c = cli::read_animate_config(config);
+  const AnimateConfig c = read_animate_config(config);
   const ShapeSet shapes = load_shapes(pattern.shapes);
   const Image g = load_guide(guide, pattern.width, pattern.height, c.layers.front().guide_options);
   const auto objective = make_objective(read_objective(objective_block, "test", "/objective"), g, shapes);

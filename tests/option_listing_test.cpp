@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <set>
 
-#include "app/cli/option_sections.h"
+#include "app/jobs/option_sections.h"
 #include "framework/animate/animation_options.h"
 #include "framework/animate/frame_options.h"
 #include "framework/core/config_sections.h"
@@ -21,7 +21,6 @@
 namespace lp {
 namespace {
 
-using cli::option_sections;
 
 // Every reader of a config, as optimize, animate and export run them.
 void read_config(const Json& doc) {

@@ -208,6 +208,22 @@ Json wait_done(Studio& s, const std::string& id, double seconds) {
 const Json kRunConfig = {{"guide", "guides/strokes.png"}, {"size", {96, 72}}, {"seed", 7}, {"threads", 2},
                          {"stop", {{"max_seconds", 0}, {"max_iterations", 120}}}, {"track", {{"preview", false}}}};
 
+// A job's warnings (a shape's, here) are data in its state, workspace-relative, where the CLI
+// prints them; they were printed on the studio's stderr, where the page never saw them.
+TEST(Studio, AJobsWarningsAreInItsState) {
+  Fixture f;
+  fs::create_directories(f.ws / "shapes");
+  fs::copy_file(test::source_dir() / "tests/data/shapes/assimp/FBX/box.fbx", f.ws / "shapes/box.fbx");
+  Json config = kRunConfig;
+  config["shapes"] = {"shapes/box.fbx"};
+  config["stop"] = {{"max_iterations", 2}};
+  const ApiResponse started = f.post("/api/optimize", Json{{"config", config}, {"output", "runs/warned.h5"}}.dump());
+  ASSERT_EQ(started.status, 201) << started.body;
+  const Json done = wait_done(*f.studio, body_of(started)["id"], 60);
+  ASSERT_EQ(done["warnings"].size(), 1u) << done.dump();
+  EXPECT_EQ(done["warnings"][0].get<std::string>(), "shapes/box.fbx: materials ignored (1)") << done.dump();
+}
+
 TEST(Studio, PauseHoldsTheSearchExactly) {
   Fixture f;
   // The unwatched run: the CLI's own job, no studio observer.

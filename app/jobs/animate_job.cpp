@@ -74,11 +74,8 @@ void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, cons
     }
     const Json& loop = rl.objective.contains("loop") ? rl.objective["loop"] : Json(InMotionObjective::Options{}.loop);
     if (loop.is_number_integer() && loop.get<long long>() != r.frames)
-      std::fprintf(stderr, "%s\n",
-                   printable("lightplan: warning: " + input.string() + ": optimized in motion over a loop of " +
-                             std::to_string(loop.get<long long>()) + " frames (/objective/loop); --frames " +
-                             std::to_string(r.frames) + " plays another motion")
-                       .c_str());
+      r.warn(input.string() + ": optimized in motion over a loop of " + std::to_string(loop.get<long long>()) +
+             " frames (/objective/loop); --frames " + std::to_string(r.frames) + " plays another motion");
   }
 }
 
@@ -171,7 +168,8 @@ void prepare_layers(PreparedAnimation& p) {
   for (std::size_t k = 0; k < nl; ++k) {
     AnimateLayerConfig& lc = p.config.layers[k];
     Pattern& pattern = p.in.layers[k].pattern;
-    p.shapes[k] = load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string());
+    p.shapes[k] = load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string(),
+                                 p.request.warn);
     if (lc.guide)
       p.fidelity[k] = make_objective(frame_objective_of(p, k), load_guide(*lc.guide, p.width, p.height, lc.guide_options), p.shapes[k]);
     AnimationLayer layer;
@@ -234,7 +232,7 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
     make_output_folder(r.dir);  // the last check, and the first thing written
     if (r.video) make_output_folders({*r.video});
   }
-  warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating");
+  warn_unfinished(input, in.layers, in.unfinished, r.preview ? "previewing" : "animating", r.warn);
   score_still(p);
   return prepared;
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_warnings.h"
 #include "app/jobs/animate_config.h"
 #include "framework/animate/animator.h"
 #include "framework/animate/run_input.h"
@@ -26,6 +27,7 @@ namespace lp::jobs {
 struct AnimateRequest {
   std::filesystem::path input;   // RUN.h5 or PATTERN.json
   std::filesystem::path config;  // CONFIG.json (its name, for messages and relative paths)
+  WarnFn warn = warn_on_stderr;  // what a front end does with a warning
   std::optional<Json> config_doc;  // the config itself when it is not read from `config`
   long long frames = 0;
   std::filesystem::path dir;     // output folder

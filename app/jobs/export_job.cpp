@@ -167,7 +167,7 @@ ExportResult run_export(const ExportRequest& r) {
   }
   refuse_outputs_over_inputs(outputs, input_files);
   for (const RunLayer& l : inputs) {
-    shapes.push_back(load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'"));
+    shapes.push_back(load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'", r.warn));
     if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }
@@ -188,7 +188,7 @@ ExportResult run_export(const ExportRequest& r) {
       }
     }
   }
-  warn_unfinished(input, inputs, unfinished, "exporting");  // only once nothing more can fail
+  warn_unfinished(input, inputs, unfinished, "exporting", r.warn);  // only once nothing more can fail
   std::vector<ExportLayer> layers;
   for (std::size_t k = 0; k < inputs.size(); ++k)
     layers.push_back({inputs[k].name, &inputs[k].pattern, &shapes[k], poses.empty() ? nullptr : poses[k].get()});

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "app/jobs/job_warnings.h"
 #include "framework/export/export_options.h"
 
 namespace lp::jobs {
@@ -21,6 +22,7 @@ struct ExportRequest {
   std::optional<double> fps, metres_per_pixel;  // the flags, already checked
   std::optional<std::filesystem::path> points;  // PREFIX of the point clouds
   bool force = false;
+  WarnFn warn = warn_on_stderr;                 // what a front end does with a warning
 };
 
 struct ExportResult {

@@ -185,7 +185,7 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
     const Image* g = guide_image;
     l.guide = g ? guide_from_pixels(g->data.data(), g->width, g->height, 1, -1, width, height, l.cfg.guide, "guide array")
                 : load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
-    l.shapes = load_shapes_of(l.cfg.shapes, l.cfg.source);
+    l.shapes = load_shapes_of(l.cfg.shapes, l.cfg.source, request.warn);
     // The motion's groups come from the guide's light before any instance exists, with the
     // config's animation block (groups, fuzzifier, seed), so the pattern moves by identity
     // (docs/animation.md, "Which motion a file gets"); a bad block fails here, before any output.

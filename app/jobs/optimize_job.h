@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/jobs/job_warnings.h"
 #include "framework/core/json_reader.h"
 #include "framework/image/image.h"
 #include "framework/objective/objective.h"
@@ -49,6 +50,7 @@ struct OptimizeRequest {
   // config's guide path: fitted to the render size by the config's guide options like a file's
   // pixels. Not for a config with layers. The run file records guide_path "(array)", no SHA-1.
   const Image* guide_image = nullptr;
+  WarnFn warn = warn_on_stderr;  // what a front end does with a warning (a shape's, say)
 };
 
 struct OptimizeLayer {

@@ -1,6 +1,5 @@
 #include "app/jobs/shapes_of.h"
 
-#include <cstdio>
 #include <map>
 
 #include "framework/core/error.h"
@@ -9,7 +8,7 @@
 
 namespace lp {
 
-ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source) {
+ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source, const WarnFn& warn) {
   ShapeSet set;
   std::map<std::string, ShapePtr> seen;
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -21,7 +20,7 @@ ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string
       } catch (const InputError& e) {
         throw InputError(source + ": " + pointer_join("/shapes", k) + ": " + e.what());
       }
-      for (const auto& w : one.front()->warnings) std::fprintf(stderr, "lightplan: warning: %s\n", printable(w).c_str());
+      for (const auto& w : one.front()->warnings) warn(w);
       it = seen.emplace(specs[k], one.front()).first;
     }
     set.push_back(it->second);

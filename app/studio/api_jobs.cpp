@@ -77,6 +77,7 @@ Json Studio::job_state(const Job& j, std::int64_t since, std::int32_t since_laye
             {"state", j.state},
             {"paused", j.gate.paused()},
             {"message", j.message},
+            {"warnings", j.warnings},
             {"iteration", j.last.iteration},
             {"evaluations", j.last.evaluations},
             {"evals_per_s", j.evals_per_s},
@@ -119,8 +120,10 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   check_run_config(body["config"], workspace_);
   check_capacity();
   const fs::path out = workspace_.output(output, true);
-  auto prepared = std::make_shared<jobs::PreparedOptimize>(
-      jobs::prepare_optimize({body["config"], config_anchor(workspace_), out, bool_field(body, "force")}));
+  std::vector<std::string> said;  // warnings while preparing: the job's from the start
+  jobs::OptimizeRequest request{body["config"], config_anchor(workspace_), out, bool_field(body, "force")};
+  request.warn = [&](const std::string& m) { said.push_back(workspace_.strip(m)); };
+  auto prepared = std::make_shared<jobs::PreparedOptimize>(jobs::prepare_optimize(std::move(request)));
   std::vector<fs::path> files = {prepared->out, prepared->render_out, prepared->preview_out};
   for (const auto& l : prepared->layers) files.push_back(l.pattern_out);
   // Held while the job runs; a job does not wait for memory, it is refused at once.
@@ -128,6 +131,7 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
       static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) * kOptimizeBytesPerPixel,
       output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")", std::chrono::milliseconds(0)));
   auto job = add_job("optimize", output, std::move(files));
+  job->warnings = std::move(said);
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
   for (const auto& l : prepared->layers) {  // the halftone search of density runs here, once
@@ -177,6 +181,8 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   request.frames = int_field(body, "frames", preview ? 60 : 150, 1, preview ? 600 : 100000);
   request.force = bool_field(body, "force");
   request.preview = preview;
+  std::vector<std::string> said;
+  request.warn = [&](const std::string& m) { said.push_back(workspace_.strip(m)); };
   std::string output = "preview";
   std::optional<jobs::ExportRequest> scene;
   if (!preview) {
@@ -202,6 +208,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   }
   check_capacity();
   std::shared_ptr<jobs::PreparedAnimation> prepared = jobs::prepare_animation(std::move(request));
+  prepared->request.warn = warn_on_stderr;  // `said` ends here
   std::vector<fs::path> files, folders;
   if (!preview) {
     if (prepared->request.video) files.push_back(*prepared->request.video);
@@ -215,6 +222,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   auto job = add_job(preview ? "preview" : "animate", output, std::move(files), std::move(folders));
   job->work = prepared;
   job->frames_total = prepared->request.frames;
+  job->warnings = std::move(said);
   job->fps = prepared->fps;
   const Workspace* ws = &workspace_;
   const fs::path config_file = workspace_.root() / ".studio" / ("animate-" + job->id + ".json");
@@ -245,6 +253,10 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
         fs::create_directories(config_file.parent_path(), ec);
         write_file_atomic(config_file, doc.dump());
         scene->config = config_file;
+        scene->warn = [&](const std::string& m) {
+          std::lock_guard lock(job->mutex);
+          job->warnings.push_back(ws->strip(m));
+        };
         const jobs::ExportResult x = jobs::run_export(*scene);
         fs::remove(config_file, ec);
         message += "; wrote " + ws->relative(scene->out) + " (" + std::to_string(x.instances) + " instances)";

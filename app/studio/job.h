@@ -56,6 +56,7 @@ struct Job {
   mutable std::mutex mutex;  // guards everything below
   std::string state = "running";  // running, done, stopped, failed
   std::string message;            // the summary line or the error
+  std::vector<std::string> warnings;  // what preparing and running it said (workspace-relative)
   double started_s = 0.0;
   // optimize
   std::vector<CurvePoint> curve;

@@ -293,3 +293,12 @@ def test_a_run_bound_by_time_ends_once_converged(lp):
     assert 2.0 <= r.wall_s < 50
     # An iteration count is done exactly, whatever the rule would say.
     assert lp.optimize(dict(SMALL, stop={"max_iterations": 3000, "max_seconds": 0}), guide=STROKES).iterations == 3000
+
+
+def test_a_shapes_warning_reaches_python_as_a_warning(lp, tmp_path):
+    # The CLI prints a shape's warning on stderr; the module's caller gets it as a UserWarning
+    # (it was printed on the interpreter's stderr, where warnings filters cannot reach it).
+    box = os.path.join(ROOT, "tests/data/shapes/assimp/FBX/box.fbx")
+    config = {"size": [48, 36], "seed": 1, "stop": {"max_iterations": 2}}
+    with pytest.warns(UserWarning, match=r"box\.fbx: materials ignored \(1\)"):
+        lp.optimize(config, guide=STROKES, shapes=[box], quiet=True)

@@ -69,6 +69,7 @@ function followRender(s) {
   const show = (st) => {
     $("render-progress").max = st.frames_total; $("render-progress").value = st.frames_done;
     $("render-status").textContent = `job ${st.id}, ${st.output}: ${st.state}${st.paused ? " (paused)" : ""}: ${st.frames_done} / ${st.frames_total} frames ${st.message}`;
+    $("render-warnings").textContent = (st.warnings || []).map((w) => "warning: " + w).join("\n");
     setJobButtons("render-", st.state, st.paused);
   };
   show(s);

@@ -70,6 +70,7 @@ function onRunState(s) {
   chart.show([{ label: "z_reference", color: "#1d5fa8", ...shown.rows, reference: lb, reference_label: label }]);
   showReference(s);
   setJobButtons("", s.state, s.paused);
+  $("opt-warnings").textContent = (s.warnings || []).map((w) => "warning: " + w).join("\n");
   $("start").disabled = s.state === "running";
   if (s.state !== "running") {
     $("opt-message").textContent = s.state + ": " + s.message + " -> " + s.output;
