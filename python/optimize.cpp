@@ -37,6 +37,47 @@ Json config_from(const py::object& config, std::string& source, fs::path& base_d
   throw py::type_error("optimize: config must be a dict, a path to a JSON file, or None");
 }
 
+// The result namespace: the files written, each layer's summary, the pattern (or one per layer).
+py::object result_namespace(const jobs::PreparedOptimize& job, const jobs::OptimizeResult& result) {
+  py::dict r;
+  py::list files, summaries;
+  if (!job.out.empty()) {
+    files.append(job.out.string());
+    for (const auto& l : job.layers) files.append(l.pattern_out.string());
+    files.append(job.render_out.string());
+  }
+  for (const auto& s : result.summaries) summaries.append(summary_dict(s));
+  r["files"] = files;
+  r["summaries"] = summaries;
+  const std::size_t ran = result.summaries.size();  // later layers are skipped after a stop
+  if (!job.layered) {
+    r["pattern"] = job.layers[0].pattern;
+    for (auto item : summary_dict(result.summaries[0])) r[item.first] = item.second;
+  } else {
+    py::dict patterns;
+    for (std::size_t k = 0; k < ran; ++k) patterns[py::str(job.layers[k].name)] = job.layers[k].pattern;
+    r["patterns"] = patterns;
+  }
+  r["interrupted"] = result.interrupted;
+  return py::module_::import("types").attr("SimpleNamespace")(**r);
+}
+
+// Warnings said without the GIL, warned with it: each through warnings.warn once the run has ended.
+struct SaidWarnings {
+  std::vector<std::string> lines;
+  std::mutex mutex;
+  WarnFn sink() {
+    return [this](const std::string& m) {
+      std::lock_guard lock(mutex);
+      lines.push_back(m);
+    };
+  }
+  void warn() const {
+    for (const std::string& m : lines)
+      if (PyErr_WarnEx(PyExc_UserWarning, m.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
+  }
+};
+
 py::object optimize_py(const py::object& config, const py::object& guide,
                        const std::optional<std::vector<std::string>>& shapes, const std::optional<fs::path>& run_file,
                        const py::object& strategy, const py::object& observers, const std::optional<long long>& seed,
@@ -57,13 +98,8 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   if (threads) rq.doc["threads"] = *threads;
   if (run_file) rq.out = fs::absolute(*run_file);
   rq.force = force;
-  // Said without the GIL, warned with it: each through warnings.warn once the run has ended.
-  std::vector<std::string> said;
-  std::mutex said_mutex;
-  rq.warn = [&](const std::string& m) {
-    std::lock_guard lock(said_mutex);
-    said.push_back(m);
-  };
+  SaidWarnings said;
+  rq.warn = said.sink();
   if (!strategy.is_none()) {
     if (rq.doc.contains("strategy"))
       fail_input(rq.source, "/strategy: the config names a strategy and optimize() was given strategy=; give one of them");
@@ -97,31 +133,9 @@ py::object optimize_py(const py::object& config, const py::object& guide,
     // The observers' Python references go with the GIL, which the destructors take.
     watchers.clear();
   }
-  for (const std::string& m : said)
-    if (PyErr_WarnEx(PyExc_UserWarning, m.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
+  said.warn();
   if (signals.raised) throw std::move(*signals.raised);
-
-  py::dict r;
-  py::list files, summaries;
-  if (!job->out.empty()) {
-    files.append(job->out.string());
-    for (const auto& l : job->layers) files.append(l.pattern_out.string());
-    files.append(job->render_out.string());
-  }
-  for (const auto& s : result->summaries) summaries.append(summary_dict(s));
-  r["files"] = files;
-  r["summaries"] = summaries;
-  const std::size_t ran = result->summaries.size();  // later layers are skipped after a stop
-  if (!job->layered) {
-    r["pattern"] = job->layers[0].pattern;
-    for (auto item : summary_dict(result->summaries[0])) r[item.first] = item.second;
-  } else {
-    py::dict patterns;
-    for (std::size_t k = 0; k < ran; ++k) patterns[py::str(job->layers[k].name)] = job->layers[k].pattern;
-    r["patterns"] = patterns;
-  }
-  r["interrupted"] = result->interrupted;
-  return py::module_::import("types").attr("SimpleNamespace")(**r);
+  return result_namespace(*job, *result);
 }
 
 }  // namespace

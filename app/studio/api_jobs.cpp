@@ -167,6 +167,50 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   return json_response(job_state(*job), 201);
 }
 
+namespace {
+
+// An animate or preview job's thread: renders the frames (into the job, for a preview), then the
+// scene export it asked for, reading its blocks from `config_file` as the CLI's export does.
+void animate_in_job(Job& job, const std::shared_ptr<jobs::PreparedAnimation>& prepared, const Workspace* ws,
+                    std::optional<jobs::ExportRequest>& scene, const fs::path& config_file, const Json& doc) {
+  jobs::AnimateHooks hooks;
+  hooks.stop_requested = [&] {
+    job.gate.wait();
+    return job.stop.load();
+  };
+  hooks.progress = [&](long long done) {
+    std::lock_guard lock(job.mutex);
+    job.frames_done = done;
+  };
+  if (prepared->request.preview)
+    hooks.on_frame = [&](long long, const Image& frame) {
+      std::string png = encode_png(frame, ColourSpace::Linear);  // frames are rendered in linear light
+      std::lock_guard lock(job.mutex);
+      job.frames_png.push_back(std::move(png));
+    };
+  AnimationResult result;
+  tbb::task_arena arena(prepared->config.threads > 0 ? prepared->config.threads : tbb::task_arena::automatic);
+  arena.execute([&] { result = jobs::run_animation_job(*prepared, hooks); });
+  std::string message = "animated " + std::to_string(result.frames) + " frames";
+  if (scene && !result.stopped) {
+    // export reads its "export" and "animation" blocks from a file, as the CLI's does
+    std::error_code ec;
+    fs::create_directories(config_file.parent_path(), ec);
+    write_file_atomic(config_file, doc.dump());
+    scene->config = config_file;
+    scene->warn = [&](const std::string& m) {
+      std::lock_guard lock(job.mutex);
+      job.warnings.push_back(ws->strip(m));
+    };
+    const jobs::ExportResult x = jobs::run_export(*scene);
+    fs::remove(config_file, ec);
+    message += "; wrote " + ws->relative(scene->out) + " (" + std::to_string(x.instances) + " instances)";
+  }
+  job.finish(result.stopped ? "stopped" : "done", message);
+}
+
+}  // namespace
+
 ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   const Json body = body_json(r);
   if (!body.contains("config")) refuse(400, "/config: missing");
@@ -228,40 +272,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   const fs::path config_file = workspace_.root() / ".studio" / ("animate-" + job->id + ".json");
   job->thread = std::thread([job, prepared, ws, scene, config_file, hold, doc = body["config"]]() mutable {
     try {
-      jobs::AnimateHooks hooks;
-      hooks.stop_requested = [&] {
-        job->gate.wait();
-        return job->stop.load();
-      };
-      hooks.progress = [&](long long done) {
-        std::lock_guard lock(job->mutex);
-        job->frames_done = done;
-      };
-      if (prepared->request.preview)
-        hooks.on_frame = [&](long long, const Image& frame) {
-          std::string png = encode_png(frame, ColourSpace::Linear);  // frames are rendered in linear light
-          std::lock_guard lock(job->mutex);
-          job->frames_png.push_back(std::move(png));
-        };
-      AnimationResult result;
-      tbb::task_arena arena(prepared->config.threads > 0 ? prepared->config.threads : tbb::task_arena::automatic);
-      arena.execute([&] { result = jobs::run_animation_job(*prepared, hooks); });
-      std::string message = "animated " + std::to_string(result.frames) + " frames";
-      if (scene && !result.stopped) {
-        // export reads its "export" and "animation" blocks from a file, as the CLI's does
-        std::error_code ec;
-        fs::create_directories(config_file.parent_path(), ec);
-        write_file_atomic(config_file, doc.dump());
-        scene->config = config_file;
-        scene->warn = [&](const std::string& m) {
-          std::lock_guard lock(job->mutex);
-          job->warnings.push_back(ws->strip(m));
-        };
-        const jobs::ExportResult x = jobs::run_export(*scene);
-        fs::remove(config_file, ec);
-        message += "; wrote " + ws->relative(scene->out) + " (" + std::to_string(x.instances) + " instances)";
-      }
-      job->finish(result.stopped ? "stopped" : "done", message);
+      animate_in_job(*job, prepared, ws, scene, config_file, doc);
     } catch (const std::exception& e) {
       job->finish("failed", ws->strip(e.what()));
     }
