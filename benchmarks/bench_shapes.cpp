@@ -30,22 +30,28 @@ void load(benchmark::State& state, const char* ext) {
     return;
   }
   std::size_t triangles = 0;
-  rusage before{};
+  rusage before{}, self_before{};
   ::getrusage(RUSAGE_CHILDREN, &before);
+  ::getrusage(RUSAGE_SELF, &self_before);
   for (auto _ : state) {
     const ShapePtr s = load_shape(file);
     triangles = s->mesh.triangles.size();
     benchmark::DoNotOptimize(s);
   }
   // The assimp formats import in a child process (framework/shape/assimp_isolate.cpp): its CPU
-  // and its peak memory are counted too ("child_ms" per load; "peak_MiB" the larger peak).
+  // and its peak memory are counted too ("child_ms" per load; "peak_MiB" the larger peak), and
+  // both processes' page faults per load ("faults", "child_faults"): on a virtual machine each
+  // costs microseconds, and a fresh process faults in every page it touches.
   rusage self{}, children{};
   ::getrusage(RUSAGE_SELF, &self);
   ::getrusage(RUSAGE_CHILDREN, &children);
   auto ms = [](const timeval& t) { return t.tv_sec * 1e3 + t.tv_usec / 1e3; };
   const double child_ms = ms(children.ru_utime) + ms(children.ru_stime) - ms(before.ru_utime) - ms(before.ru_stime);
+  const auto n = static_cast<double>(state.iterations());
   state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["child_ms"] = child_ms / static_cast<double>(state.iterations());
+  state.counters["child_ms"] = child_ms / n;
+  state.counters["faults"] = static_cast<double>(self.ru_minflt - self_before.ru_minflt) / n;
+  state.counters["child_faults"] = static_cast<double>(children.ru_minflt - before.ru_minflt) / n;
   state.counters["peak_MiB"] = std::max(self.ru_maxrss, children.ru_maxrss) / 1024.0;
   state.counters["MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
 }
