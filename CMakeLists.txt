@@ -49,6 +49,7 @@ endfunction()
 
 include(cmake/BuildSpeed.cmake)
 include(cmake/Dependencies.cmake)
+include(GNUInstallDirs)  # the framework is told the bindir, where an installed module finds lightplan-import
 
 add_subdirectory(framework)
 add_subdirectory(strategies)
@@ -64,13 +65,20 @@ endforeach()
 
 add_executable(lightplan app/main.cpp)
 target_link_libraries(lightplan PRIVATE lightplan_app)
+# The importer's process (framework/shape/assimp_helper.h): assimp reads every FBX, OBJ, COLLADA,
+# PLY, STL and 3DS file in it, one per process, started beside whichever program needs it. Only
+# the libraries it uses are loaded (--as-needed): its start is part of every such shape's load.
+add_executable(lightplan_import app/import_main.cpp)
+set_target_properties(lightplan_import PROPERTIES OUTPUT_NAME lightplan-import)
+target_link_libraries(lightplan_import PRIVATE lightplan_framework)
+target_link_options(lightplan_import PRIVATE -Wl,--as-needed)
+add_dependencies(lightplan lightplan_import)
 
 if(LIGHTPLAN_PYTHON)
   add_subdirectory(python)
 endif()
 # Man pages and the bash completion script, made from the built program (cmake/man_pages.cmake),
-# and what `cmake --install` puts where: the program, its docs, man pages and completion.
-include(GNUInstallDirs)
+# and what `cmake --install` puts where: the program and its importer, docs, man pages and completion.
 find_program(HELP2MAN_PROGRAM help2man)
 set(_generated_docs ${CMAKE_BINARY_DIR}/generated_docs)
 add_custom_command(
@@ -81,7 +89,7 @@ add_custom_command(
   COMMENT "Making the man pages and the bash completion from lightplan --help"
   VERBATIM)
 add_custom_target(lightplan_docs ALL DEPENDS ${_generated_docs}/completion/lightplan)
-install(TARGETS lightplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS lightplan lightplan_import RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${_generated_docs}/man1/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")

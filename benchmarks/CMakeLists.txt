@@ -16,3 +16,5 @@ target_link_libraries(lightplan_w1_export PRIVATE lightplan_bench_workloads)
 target_link_libraries(bench_studio PRIVATE lightplan_app)
 target_include_directories(bench_studio PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_studio PRIVATE LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_shapes loads FBX and OBJ through lightplan-import, found one folder up.
+add_dependencies(bench_shapes lightplan_import)

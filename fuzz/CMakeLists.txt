@@ -43,6 +43,8 @@ lightplan_fuzz_target(gltf       DICT gltf.dict)
 lightplan_fuzz_target(glb        SOURCE gltf_fuzzer.cpp DEFINES LP_GLTF_NAME="fuzz.glb" DICT gltf.dict)
 # FBX, OBJ, COLLADA, PLY, STL and 3DS in one target, the first byte picking the format.
 lightplan_fuzz_target(assimp     DICT assimp.dict)
+# Shapes through assimp (this target, and any config naming one) run lightplan-import, found one folder up.
+add_dependencies(lightplan_fuzz_targets lightplan_import)
 lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)

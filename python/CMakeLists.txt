@@ -17,6 +17,9 @@ set_target_properties(lightplan_python PROPERTIES OUTPUT_NAME lightplan
                       # Every library it needs is a system one: no RPATH to rewrite at install.
                       BUILD_WITH_INSTALL_RPATH ON)
 target_link_libraries(lightplan_python PRIVATE lightplan_app)
+# Shapes read through assimp run lightplan-import, found one folder up in the build tree and in
+# the bindir once installed (framework/shape/assimp_helper_path.cpp).
+add_dependencies(lightplan_python lightplan_import)
 # Calls between the libraries' functions bind inside the module (no PLT stub per call, as in the
 # executable), and their symbols stay private to it.
 target_link_options(lightplan_python PRIVATE -Wl,-Bsymbolic -Wl,--exclude-libs,ALL)

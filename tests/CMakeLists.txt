@@ -10,7 +10,13 @@ target_link_libraries(lightplan_tests PRIVATE lightplan_app GTest::gmock GTest::
 target_compile_definitions(lightplan_tests PRIVATE
   LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIGHTPLAN_BINARY="$<TARGET_FILE:lightplan>")
-add_dependencies(lightplan_tests lightplan lightplan_docs)
+add_dependencies(lightplan_tests lightplan lightplan_import lightplan_docs)
+# A helper whose import misbehaves on purpose, built beside the test binary (tests/assimp_isolate_test.cpp
+# points the loader at it through LIGHTPLAN_IMPORT_HELPER).
+add_executable(lightplan_fake_import fake_import_main.cpp)
+target_link_libraries(lightplan_fake_import PRIVATE lightplan_framework)
+target_link_options(lightplan_fake_import PRIVATE -Wl,--as-needed)
+add_dependencies(lightplan_tests lightplan_fake_import)
 lightplan_speed_up_tests(lightplan_tests)
 gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

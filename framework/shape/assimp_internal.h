@@ -4,9 +4,9 @@
 // refuses what assimp would trust in a file before assimp reads it.
 #include <cstddef>
 #include <filesystem>
-#include <functional>
 #include <list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <assimp/IOSystem.hpp>
@@ -31,7 +31,7 @@ std::string texture_problem(const std::string& path);
 // over the cap. Assimp catches exceptions from its I/O, so refusals are returned, not thrown.
 class ConfinedIO : public Assimp::IOSystem {
  public:
-  ConfinedIO(std::string main_name, const std::string& main_bytes, std::filesystem::path root, std::size_t cap);
+  ConfinedIO(std::string main_name, std::string_view main_bytes, std::filesystem::path root, std::size_t cap);
 
   bool Exists(const char* file) const override;
   char getOsSeparator() const override { return '/'; }
@@ -49,7 +49,7 @@ class ConfinedIO : public Assimp::IOSystem {
   std::filesystem::path resolve(const std::string& file) const;
 
   std::string main_name_;
-  const std::string& main_bytes_;
+  std::string_view main_bytes_;
   std::filesystem::path root_;
   std::size_t cap_;
   std::list<std::string> held_;  // bytes of opened external files, alive while assimp reads them
@@ -69,9 +69,18 @@ struct NodeGraph {
 void check_node_graph(const NodeGraph& g, const std::string& name, const std::string& cyclic, const std::string& what,
                       const AssimpLimits& limits);
 
-// Runs `import` in a child process (assimp_isolate.cpp) and returns its mesh, or throws what it
-// threw; a child that crashes, overruns its memory or limits.max_seconds is an InputError.
-AssimpMesh run_isolated(const std::string& name, const std::function<AssimpMesh()>& import, const AssimpLimits& limits);
+// Runs import_assimp_here in the importer's process (assimp_helper.h; assimp_isolate.cpp) and
+// returns its mesh, or throws the InputError it threw; a process that crashes, overruns the
+// memory budget or limits.max_seconds, or sends back anything but a well-formed mesh, is an
+// InputError naming the file.
+AssimpMesh run_isolated(std::string_view bytes, const std::string& name, const std::filesystem::path& base_dir,
+                        const AssimpLimits& limits);
+
+// Where lightplan-import is: LIGHTPLAN_IMPORT_HELPER if set (for tests; InputError naming the
+// variable if it is not an executable file), else beside the running executable
+// (/proc/self/exe) or the Python module holding this code, else one folder up in a build tree,
+// else the installed bindir; never through PATH. std::runtime_error if it is nowhere.
+std::string import_helper_path();
 
 // Refuses, before assimp reads them, the things in `bytes` it would trust: declared counts over
 // the limits or over what the file could hold, and COLLADA node instancing that is cyclic or

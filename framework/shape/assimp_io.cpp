@@ -25,7 +25,7 @@ std::string quoted(const std::string& s) { return "\"" + printable(s) + "\""; }
 // the element size, which a hostile importer path could pass as 0.
 class BytesStream : public Assimp::IOStream {
  public:
-  explicit BytesStream(const std::string& bytes) : bytes_(bytes) {}
+  explicit BytesStream(std::string_view bytes) : bytes_(bytes) {}
   std::size_t Read(void* out, std::size_t size, std::size_t count) override {
     if (size == 0 || count == 0) return 0;
     const std::size_t n = std::min(count, (bytes_.size() - pos_) / size);
@@ -48,7 +48,7 @@ class BytesStream : public Assimp::IOStream {
   void Flush() override {}
 
  private:
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t pos_ = 0;
 };
 
@@ -85,7 +85,7 @@ std::string read_regular_file(const fs::path& path, std::size_t cap, const std::
   return bytes;
 }
 
-ConfinedIO::ConfinedIO(std::string main_name, const std::string& main_bytes, fs::path root, std::size_t cap)
+ConfinedIO::ConfinedIO(std::string main_name, std::string_view main_bytes, fs::path root, std::size_t cap)
     : main_name_(std::move(main_name)), main_bytes_(main_bytes), cap_(cap) {
   std::error_code ec;
   root_ = fs::weakly_canonical(root.empty() ? fs::path(".") : root, ec);

@@ -17,6 +17,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
+#include "framework/shape/assimp_helper.h"
 #include "framework/shape/assimp_internal.h"
 
 namespace lp {
@@ -194,6 +195,43 @@ AssimpMesh Flattener::run() {
 
 }  // namespace
 
+namespace assimp_detail {
+
+AssimpMesh import_assimp_here(std::string_view bytes, const std::string& name, const std::filesystem::path& base_dir,
+                              const AssimpLimits& limits) {
+  const std::string ext = lower_extension(name);
+  Assimp::Importer importer;
+  // The shape is known to assimp by a plain name of the right extension: the importer is chosen
+  // by it, and the files it names resolve against the shape's folder, never the working folder.
+  const std::string main = "shape" + ext;
+  auto* io = new ConfinedIO(main, bytes, base_dir, limits.max_file_bytes);
+  importer.SetIOHandler(io);  // the importer owns it
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);  // bones never become triangles
+  importer.SetPropertyBool(AI_CONFIG_FBX_CONVERT_TO_M, false);         // file_frame() scales, once
+  const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(main, flags);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail_input(name, "assimp: " + one_line(e.what()));
+  }
+  if (!io->refusal().empty()) fail_input(name, io->refusal());
+  if (scene == nullptr) {
+    std::string why = one_line(importer.GetErrorString());
+    // Assimp names the file by the name it was given; the user knows it by theirs.
+    const std::string own = std::filesystem::path(name).filename().string();
+    for (std::size_t at = 0; (at = why.find(main, at)) != std::string::npos; at += own.size()) why.replace(at, main.size(), own);
+    if (why.empty()) why = "the importer refused the file";
+    fail_input(name, "cannot be read as " + ext.substr(1) + ": " + why);
+  }
+  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail_input(name, "no triangles (the file holds no meshes)");
+  return Flattener(*scene, name, limits).run();
+}
+
+}  // namespace assimp_detail
+
 bool is_assimp_shape(const std::string& path) {
   const std::string e = lower_extension(path);
   return std::find(std::begin(kExtensions), std::end(kExtensions), e) != std::end(kExtensions);
@@ -214,36 +252,7 @@ AssimpMesh load_assimp_bytes(const std::string& bytes, const std::string& name, 
   if (!is_assimp_shape(name)) fail_input(name, "not a shape format read through assimp (expected " + std::string(assimp_extensions()) + ")");
   precheck(bytes, name, ext, limits);
 
-  return run_isolated(name, [&] {
-    Assimp::Importer importer;
-    // The shape is known to assimp by a plain name of the right extension: the importer is chosen
-    // by it, and the files it names resolve against the shape's folder, never the working folder.
-    const std::string main = "shape" + ext;
-    auto* io = new ConfinedIO(main, bytes, base_dir, limits.max_file_bytes);
-    importer.SetIOHandler(io);  // the importer owns it
-    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);  // bones never become triangles
-    importer.SetPropertyBool(AI_CONFIG_FBX_CONVERT_TO_M, false);         // file_frame() scales, once
-    const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
-    const aiScene* scene = nullptr;
-    try {
-      scene = importer.ReadFile(main, flags);
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {
-      fail_input(name, "assimp: " + one_line(e.what()));
-    }
-    if (!io->refusal().empty()) fail_input(name, io->refusal());
-    if (scene == nullptr) {
-      std::string why = one_line(importer.GetErrorString());
-      // Assimp names the file by the name it was given; the user knows it by theirs.
-      const std::string own = std::filesystem::path(name).filename().string();
-      for (std::size_t at = 0; (at = why.find(main, at)) != std::string::npos; at += own.size()) why.replace(at, main.size(), own);
-      if (why.empty()) why = "the importer refused the file";
-      fail_input(name, "cannot be read as " + ext.substr(1) + ": " + why);
-    }
-    if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail_input(name, "no triangles (the file holds no meshes)");
-    return Flattener(*scene, name, limits).run();
-  }, limits);
+  return run_isolated(bytes, name, base_dir, limits);
 }
 
 AssimpMesh load_assimp(const std::filesystem::path& path, const AssimpLimits& limits) {
