@@ -38,7 +38,7 @@ void load(benchmark::State& state, const char* ext) {
     triangles = s->mesh.triangles.size();
     benchmark::DoNotOptimize(s);
   }
-  // The assimp formats import in a child process (framework/shape/assimp_isolate.cpp): its CPU
+  // The assimp formats import in a child process (lightplan-import, assimp_helper.h): its CPU
   // and its peak memory are counted too ("child_ms" per load; "peak_MiB" the larger peak), and
   // both processes' page faults per load ("faults", "child_faults"): on a virtual machine each
   // costs microseconds, and a fresh process faults in every page it touches.

@@ -26,7 +26,7 @@ add_test(NAME layers.no_upward_includes
 # What `cmake --install` installs (the README's install step).
 add_test(NAME install.program_docs_man_pages_completion
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 # No source file of those layers over 400 lines.
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)

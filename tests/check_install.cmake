@@ -1,12 +1,12 @@
 # `cmake --install` into a scratch prefix puts the program, its man pages, the bash completion and
 # the docs where a Debian system looks for them. Run by CTest as
-# cmake -DBUILD_DIR=... -DPREFIX=... -P check_install.cmake
+# cmake -DBUILD_DIR=... -DPREFIX=... -DSOURCE_DIR=... -P check_install.cmake
 file(REMOVE_RECURSE "${PREFIX}")
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}" RESULT_VARIABLE _rc OUTPUT_QUIET)
 if(NOT _rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed (${_rc})")
 endif()
-set(_expected bin/lightplan share/bash-completion/completions/lightplan share/doc/lightplan/README.md
+set(_expected bin/lightplan bin/lightplan-import share/bash-completion/completions/lightplan share/doc/lightplan/README.md
               share/doc/lightplan/options.md)
 find_program(_help2man help2man)
 if(_help2man)
@@ -20,6 +20,14 @@ endforeach()
 execute_process(COMMAND "${PREFIX}/bin/lightplan" --version RESULT_VARIABLE _rc OUTPUT_VARIABLE _out)
 if(NOT _rc EQUAL 0 OR NOT _out MATCHES "^lightplan ")
   message(FATAL_ERROR "the installed lightplan does not run: ${_out}")
+endif()
+# The installed program finds its installed importer (beside it): an OBJ shape loads.
+execute_process(COMMAND "${PREFIX}/bin/lightplan" optimize --guide "${SOURCE_DIR}/experiments/assets/strokes.png"
+                        --shapes "${SOURCE_DIR}/tests/data/shapes/assimp/OBJ/box.obj" --size 32x24 --max-iterations 1
+                        -o "${PREFIX}/run.h5"
+                RESULT_VARIABLE _rc ERROR_VARIABLE _err OUTPUT_QUIET)
+if(NOT _rc EQUAL 0 OR NOT EXISTS "${PREFIX}/run.h5")
+  message(FATAL_ERROR "the installed lightplan does not load an OBJ shape: ${_err}")
 endif()
 file(REMOVE_RECURSE "${PREFIX}")
 message(STATUS "install: ${_expected}")

@@ -11,8 +11,9 @@
 // would recurse without end, a chain of instances multiply). Every file assimp asks for goes through a file system confined to the
 // shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link
 // out of the folder, only regular files, each capped. Assimp logs nothing (its null logger).
-// And assimp runs in a child process (assimp_isolate.cpp): mutated files crashed it inside its
-// importers, past anything a check before it can see, so a crash or a hang is one error line.
+// And assimp runs in a process of its own, lightplan-import (assimp_helper.h): mutated files
+// crashed it inside its importers, past anything a check before it can see, so a crash or a hang
+// is one error line.
 #include <filesystem>
 #include <string>
 #include <vector>
