@@ -9,6 +9,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -203,7 +204,8 @@ TEST(AssimpIsolate, AHelperThatSendsAMeshThatIsNotOneIsRefused) {
   EXPECT_NE(fake_refusal("nan.obj").find("the importer's process sent a vertex that is not finite (1)"), std::string::npos);
 }
 
-// The spawn hands over the two memory files and nothing else, and no blocked time-limit signal.
+// The spawn hands over the two memory files and nothing else, no blocked time-limit signal, and
+// an ignored SIGHUP stays ignored (under nohup the helper must outlive a hangup as the program does).
 TEST(AssimpIsolate, TheHelperInheritsNoDescriptorsAndNoBlockedSignals) {
   const int stray = ::open("/dev/null", O_RDONLY);  // no O_CLOEXEC: fork() would have passed it on
   ASSERT_GE(stray, 0);
@@ -211,9 +213,11 @@ TEST(AssimpIsolate, TheHelperInheritsNoDescriptorsAndNoBlockedSignals) {
   sigemptyset(&alarm);
   sigaddset(&alarm, SIGALRM);
   pthread_sigmask(SIG_BLOCK, &alarm, &old);
+  const auto old_hup = std::signal(SIGHUP, SIG_IGN);
   const FakeHelper fake;
   test::TempDir dir;
   const AssimpMesh a = load_assimp_bytes("v 0 0 0\n", "fds.obj", dir.path());
+  std::signal(SIGHUP, old_hup);
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   ::close(stray);
   EXPECT_EQ(a.mesh.triangles.size(), 1u);

@@ -2,7 +2,7 @@
 // answers (assimp_helper_main), with an import that misbehaves as the file's stem says: crash,
 // abort, hang (waits), spin (computes), hog (allocates without end), badindex and nan (a mesh
 // that is not one), fds (refuses if it was handed any descriptor but 0-4, or started with
-// SIGALRM blocked); any other name gives one triangle and one warning.
+// SIGALRM blocked or SIGHUP not ignored); any other name gives one triangle and one warning.
 #include <signal.h>
 #include <unistd.h>
 
@@ -35,6 +35,9 @@ std::string inherited_problem() {
   sigset_t mask;
   sigprocmask(SIG_BLOCK, nullptr, &mask);
   if (sigismember(&mask, SIGALRM)) found += " SIGALRM blocked";
+  struct sigaction hup {};
+  sigaction(SIGHUP, nullptr, &hup);
+  if (hup.sa_handler != SIG_IGN) found += " SIGHUP not ignored";  // the test ignores it, as nohup does
   return found;
 }
 

@@ -109,13 +109,13 @@ pid_t spawn_helper(const std::string& helper, int request, int answer) {
   posix_spawn_file_actions_adddup2(&s.files, request, kRequestFd);
   posix_spawn_file_actions_adddup2(&s.files, answer, kAnswerFd);
   posix_spawn_file_actions_addclosefrom_np(&s.files, kAnswerFd + 1);  // a studio's sockets, a run file
-  // Signals this process blocks or ignores (a worker thread's mask, SIGPIPE) would stay so in
-  // the helper: its time limits (SIGALRM, SIGXCPU) and faults must end it.
+  // Signals this process blocks or ignores (a worker thread's mask) would stay so in the helper:
+  // its time limits (SIGALRM, SIGXCPU) and faults must end it. SIGINT, SIGTERM and SIGHUP keep
+  // this process's disposition: ignored under nohup or in a background job, else they end both.
   sigset_t none, defaults;
   sigemptyset(&none);
   sigemptyset(&defaults);
-  for (int sig : {SIGALRM, SIGXCPU, SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGPIPE, SIGHUP, SIGINT, SIGQUIT, SIGTERM})
-    sigaddset(&defaults, sig);
+  for (int sig : {SIGALRM, SIGXCPU, SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) sigaddset(&defaults, sig);
   posix_spawnattr_setsigmask(&s.attr, &none);
   posix_spawnattr_setsigdefault(&s.attr, &defaults);
   posix_spawnattr_setflags(&s.attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
@@ -140,6 +140,8 @@ int wait_for_helper(pid_t pid) {
 [[noreturn]] void fail_signal(const std::string& name, int sig, const AssimpLimits& limits) {
   if (sig == SIGALRM || sig == SIGXCPU)
     fail_input(name, "took more than " + std::to_string(limits.max_seconds) + " s to read (the importer was stopped)");
+  if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP)
+    fail_input(name, std::string("reading it was interrupted (signal ") + std::to_string(sig) + ", SIG" + sigabbrev_np(sig) + ")");
   if (sig == SIGKILL) fail_input(name, "the importer was killed reading it (signal 9, SIGKILL: the system may be out of memory)");
   const char* abbrev = sigabbrev_np(sig);
   fail_input(name, "the importer crashed reading it (signal " + std::to_string(sig) + ", SIG" + (abbrev ? abbrev : "?") +
