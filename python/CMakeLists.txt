@@ -32,3 +32,6 @@ execute_process(
   OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(LIGHTPLAN_PYTHON_INSTALL_DIR "${_site}" CACHE PATH "Where cmake --install puts the lightplan Python module")
 install(TARGETS lightplan_python LIBRARY DESTINATION "${LIGHTPLAN_PYTHON_INSTALL_DIR}" COMPONENT python)
+# The module reads FBX, OBJ, ... through lightplan-import in the bindir: `--component python` alone
+# installs it too.
+install(TARGETS lightplan_import RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT python)

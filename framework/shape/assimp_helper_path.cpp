@@ -64,14 +64,21 @@ std::vector<fs::path> code_folders() {
   return folders;
 }
 
-std::string search_helper() {
+// The helper's path, or "" with the folders looked in added to `looked`.
+std::string search_helper(std::string& looked) {
+  auto tried = [&](const fs::path& d) { looked += (looked.empty() ? "" : ", ") + d.string(); };
   for (const fs::path& d : code_folders()) {
     if (is_helper_program(d / kHelperProgram)) return d / kHelperProgram;
+    tried(d);
     const fs::path up = d.parent_path();
-    if (fs::exists(up / "CMakeCache.txt") && is_helper_program(up / kHelperProgram)) return up / kHelperProgram;
+    if (fs::exists(up / "CMakeCache.txt")) {
+      if (is_helper_program(up / kHelperProgram)) return up / kHelperProgram;
+      tried(up);
+    }
   }
 #ifdef LIGHTPLAN_INSTALL_BINDIR
   if (const fs::path p = fs::path(LIGHTPLAN_INSTALL_BINDIR) / kHelperProgram; is_helper_program(p)) return p;
+  tried(LIGHTPLAN_INSTALL_BINDIR);
 #endif
   return "";
 }
@@ -83,14 +90,11 @@ std::string import_helper_path() {
     if (!is_helper_program(env)) fail_input("LIGHTPLAN_IMPORT_HELPER", "\"" + printable(env) + "\" is not an executable file");
     return env;
   }
-  static const std::string found = search_helper();
-  if (found.empty()) {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  static std::string looked;
+  static const std::string found = search_helper(looked);
+  if (found.empty())
     throw std::runtime_error(std::string("cannot find ") + kHelperProgram + ", the program that reads " + assimp_extensions() +
-                             " shapes: it belongs beside " + (ec ? std::string("lightplan") : exe.string()) +
-                             " (reinstall, or name it in LIGHTPLAN_IMPORT_HELPER)");
-  }
+                             " shapes, in " + printable(looked) + " (reinstall, or name it in LIGHTPLAN_IMPORT_HELPER)");
   return found;
 }
 
