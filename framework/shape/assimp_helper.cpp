@@ -31,6 +31,7 @@ namespace lp::assimp_detail {
 
 namespace {
 
+#ifndef LP_HELPER_SANITIZED
 // This process's data segment now (VmData): its data limit adds the budget to it.
 std::uint64_t helper_data_bytes() {
   std::ifstream in("/proc/self/status");
@@ -38,6 +39,7 @@ std::uint64_t helper_data_bytes() {
     if (line.rfind("VmData:", 0) == 0) return std::stoull(line.substr(7)) * 1024;
   return 0;
 }
+#endif
 
 void limit_helper(const ImportRequest& r) {
   const rlimit no_core{0, 0};
