@@ -4,9 +4,17 @@
 // picks the format (fuzz/assimp_input.h). The base folder holds one material library, "a.mtl",
 // so an OBJ's "mtllib a.mtl" is read through the confined file system; any other name must be
 // refused or not found.
+//
+// Most inputs stop after the prechecks, run here: the import itself is a helper process
+// (lightplan-import), whose start costs 430-570 ms under ASan, so going the whole way for every
+// input left 18 s of CI fuzzing 27 inputs. One input in 16, chosen by its content so that a
+// finding replays the same way, goes the whole way.
+#include <cstdint>
 #include <fstream>
+#include <string_view>
 
 #include "framework/render/shape_loader.h"
+#include "framework/shape/assimp_internal.h"
 #include "framework/shape/assimp_loader.h"
 #include "fuzz/assimp_input.h"
 #include "fuzz/fuzz_common.h"
@@ -23,6 +31,13 @@ const std::filesystem::path& base_dir() {
   return dir;
 }
 
+// FNV-1a: which inputs go the whole way.
+std::uint32_t content_hash(std::string_view s) {
+  std::uint32_t h = 2166136261u;
+  for (unsigned char c : s) h = (h ^ c) * 16777619u;
+  return h;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -34,6 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     limits.max_triangles = 100'000;
     limits.max_nodes = 10'000;
     limits.max_seconds = 5;  // within libFuzzer's -timeout=10
+    if ((content_hash(bytes) & 15) != 0) {
+      if (bytes.size() <= limits.max_file_bytes)
+        lp::assimp_detail::precheck(bytes, name, lp::assimp_detail::lower_extension(name), limits);
+      return;
+    }
     lp::AssimpMesh a = lp::load_assimp_bytes(bytes, name, base_dir(), limits);
     for (const auto& t : a.mesh.triangles)
       for (auto i : t)
