@@ -126,6 +126,31 @@ std::vector<AnimationOptions> motions_for(const std::vector<RunLayer>& layers, c
 
 }  // namespace
 
+// Each layer's keys over `frames` (none for a still scene): the test sine, or the animation's
+// own motion at its own fps (a --fps other than that is refused).
+std::vector<std::unique_ptr<PoseSequence>> export_poses(const std::vector<RunLayer>& inputs, const ExportOptions& o,
+                                                        const std::optional<ExportConfig>& config, const fs::path& config_path,
+                                                        const fs::path& input, long long frames) {
+  std::vector<std::unique_ptr<PoseSequence>> poses;
+  if (frames > 0) {
+    if (o.motion == ExportMotion::TestSine) {
+      for (const RunLayer& l : inputs) poses.push_back(std::make_unique<SineMotion>(l.pattern, frames, o.fps));
+    } else {
+      const std::vector<AnimationOptions> motions = motions_for(inputs, config ? &*config : nullptr, config_path, input);
+      for (std::size_t k = 0; k < inputs.size(); ++k) {
+        // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
+        if (o.fps_given && o.fps != motions[k].fps)
+          fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
+                                  quote_number(motions[k].fps) + "); set that instead");
+        if (motions[k].fps != motions.front().fps)
+          fail_input(config_path.string(), "/animation/fps: every layer must run at the first's " + quote_number(motions.front().fps) + " fps");
+        poses.push_back(std::make_unique<MotionPoses>(inputs[k].pattern, motions[k], frames));
+      }
+    }
+  }
+  return poses;
+}
+
 ExportResult run_export(const ExportRequest& r) {
   const bool force = r.force;
   const fs::path config_path = r.config.value_or(fs::path());
@@ -171,23 +196,7 @@ ExportResult run_export(const ExportRequest& r) {
     if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }
-  std::vector<std::unique_ptr<PoseSequence>> poses;
-  if (frames > 0) {
-    if (o.motion == ExportMotion::TestSine) {
-      for (const RunLayer& l : inputs) poses.push_back(std::make_unique<SineMotion>(l.pattern, frames, o.fps));
-    } else {
-      const std::vector<AnimationOptions> motions = motions_for(inputs, config ? &*config : nullptr, config_path, input);
-      for (std::size_t k = 0; k < inputs.size(); ++k) {
-        // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
-        if (o.fps_given && o.fps != motions[k].fps)
-          fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
-                                  quote_number(motions[k].fps) + "); set that instead");
-        if (motions[k].fps != motions.front().fps)
-          fail_input(config_path.string(), "/animation/fps: every layer must run at the first's " + quote_number(motions.front().fps) + " fps");
-        poses.push_back(std::make_unique<MotionPoses>(inputs[k].pattern, motions[k], frames));
-      }
-    }
-  }
+  const std::vector<std::unique_ptr<PoseSequence>> poses = export_poses(inputs, o, config, config_path, input, frames);
   warn_unfinished(input, inputs, unfinished, "exporting", r.warn);  // only once nothing more can fail
   std::vector<ExportLayer> layers;
   for (std::size_t k = 0; k < inputs.size(); ++k)
