@@ -84,9 +84,10 @@ def descent_is_early(z_reference, share=0.1):
 
 def figure(f, references=6, x_axis="auto"):
     it = runfiles.iterations(f)
-    n = len(it["z_min"])
+    rows = len(it["z_min"])
+    n = int(it["iteration"][-1]) + 1 if rows else 0  # iterations done: rows past the size cap may be left out
     log_x = x_axis == "log" or (x_axis == "auto" and descent_is_early(np.asarray(it["z_reference"], dtype=float)))
-    x = np.arange(1, n + 1) if log_x else np.arange(n)
+    x = it["iteration"] + 1 if log_x else it["iteration"]
     rejected = it["accepted"] == 0
     snaps, images = runfiles.references(f)
     chosen = pick_log([it for it, _ in snaps], references, n) if log_x else pick(len(snaps), references)
@@ -95,7 +96,7 @@ def figure(f, references=6, x_axis="auto"):
     grid = fig.add_gridspec(2, cols, height_ratios=[2.2, 1])
     ax = fig.add_subplot(grid[0, :])
     ax.plot(x, it["z_max"], color="tab:orange", lw=0.8, label="z_max (highest of the candidates)")
-    ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=3 if n > 500 else 8, zorder=4, lw=0,
+    ax.scatter(x[rejected], it["z_min"][rejected], color="red", s=3 if rows > 500 else 8, zorder=4, lw=0,
                label="Reject: z_min of an iteration that kept its reference")
     ax.plot(x, it["z_min"], color="tab:blue", lw=0.8, zorder=3, label="z_min (lowest of the candidates)")
     z_lb, label = runfiles.quality_reference(f)
@@ -108,6 +109,8 @@ def figure(f, references=6, x_axis="auto"):
     ax.set_ylabel("z")
     k = int(f.attrs.get("candidates", 0))
     title = f"{n} iterations, {k} candidates each, {int(rejected.sum())} rejected"
+    if rows < n:
+        title += f" ({rows} rows kept under the size cap)"
     z_final = float(f.attrs.get("z_final", it["z_reference"].min() if n else np.nan))
     q = runfiles.ratio(z_final, z_lb)
     if q is not None:

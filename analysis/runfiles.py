@@ -19,7 +19,10 @@ import numpy as np
 
 # Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
 # Schema 3 is a layered run: /layers/<k> groups, each laid out like a version-2 file's root.
-RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3)
+# Schema 4 stores the z columns as the objective's integer sums (z_min_sum ..., z = sum / the
+# group's z_divisor) and /iterations/committed; iterations() reads every version alike.
+RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3, 4)
+NO_Z_SUM = np.iinfo(np.int64).min  # a z_*_sum cell for a NaN z
 SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
 ANIMATION_VERSIONS = (1, 2)  # 2 adds /animation/motion_frame
 # The /summary columns of an index, version 1 (docs/experiments.md); z_lower_bound is optional.
@@ -216,15 +219,49 @@ def ratio(z, z_lb):
     return z / z_lb
 
 
+def _z_from_sums(g, d):
+    """A schema-4 z_*_sum column as the optimizer's z, bit for bit: sum / z_divisor."""
+    divisor = float(g.attrs.get("z_divisor", np.nan))
+    if not divisor > 0:
+        raise BadInput(f"{_where(g)} attribute z_divisor: missing or not > 0 (needed by {d.name})")
+    sums = d[:]
+    z = sums.astype(np.float64) / divisor
+    z[sums == NO_Z_SUM] = np.nan
+    return z
+
+
 def iterations(g):
-    """Every /iterations column of a run (or layer) group, cut to the rows the documented ones all
-    hold (a live file's columns may differ by the batch being appended)."""
+    """Every /iterations column of a run (or layer) group as z values, whatever the schema (a
+    version-4 z_min_sum comes out as z_min), cut to the rows /iterations/committed names (version 4)
+    or else to the rows the documented ones all hold (a live or killed file's columns may differ
+    by the batch being appended). "iteration" names each row's iteration: a version-4 run past its
+    size cap keeps only the rows that carry the descent (accepts), older files every row."""
     it = need(g, "iterations")
     if g.file.swmr_mode:  # a live file: see the rows flushed since it was opened
         for d in it.values():
             d.refresh()
-    n = min(len(need(it, k)) for k in ITERATION_COLUMNS)
-    return {k: it[k][:n] for k in it.keys()}
+    cols = {}
+    for k, d in it.items():
+        if k == "committed":
+            continue
+        if k.startswith("z_") and k.endswith("_sum"):
+            cols[k[:-len("_sum")]] = _z_from_sums(g, d)
+        else:
+            cols[k] = d[:]
+    for k in ITERATION_COLUMNS:
+        if k not in cols:
+            raise BadInput(f"{_where(it, k)}: missing")
+    if "committed" in it:
+        committed = it["committed"][:]
+        if committed.shape != (2,) or committed.min() < 0:
+            raise BadInput(f"{_where(it, 'committed')}: must hold two row counts >= 0, has {committed}")
+        n, kept = int(committed[0]), int(committed[1])
+    else:
+        n = kept = min(len(cols[k]) for k in ITERATION_COLUMNS)
+    if "iteration" not in cols:  # before version 4, row i was iteration i
+        cols["iteration"] = np.arange(n, dtype=np.int64)
+    candidate_tables = ("z_candidates", "candidate_iteration")
+    return {k: v[:kept] if k in candidate_tables else v[:n] for k, v in cols.items()}
 
 
 def references(g):
@@ -259,7 +296,7 @@ def summary(g):
         "guide_path": text(a.get("guide_path", "")),
         "z_initial": float(a.get("z_initial", zref[0] if len(zref) else np.nan)),
         "z_final": float(a.get("z_final", zref.min() if len(zref) else np.nan)),
-        "iterations": int(a.get("iterations", len(zref))),
+        "iterations": int(a.get("iterations", int(it["iteration"][-1]) + 1 if len(zref) else 0)),
         "accepted": int(a.get("accepted", int(it["accepted"].sum()))),
         "instances": int(need(g, "pattern/final").shape[0]),
         "z_lower_bound": z_lower_bound(g),

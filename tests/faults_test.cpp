@@ -23,6 +23,7 @@
 #include "framework/image/image_io.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/post/video_writer.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
@@ -56,45 +57,56 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
   SCOPED_TRACE(path.string() + " killed " + std::to_string(elapsed) + " s after it appeared; log: " + log);
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0) << "the killed run's file does not open";
-  std::size_t rows = SIZE_MAX;
-  for (const char* name : {"/iterations/z_min", "/iterations/z_max", "/iterations/z_reference", "/iterations/accepted",
-                           "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s"}) {
+  // Compressed tables may reach the disk at different lengths; /iterations/committed names the
+  // rows every one of them holds (schema 4), and the readers take that many.
+  const auto committed = read_column<std::int64_t>(file, "/iterations/committed", H5T_NATIVE_INT64);
+  ASSERT_EQ(committed.size(), 2u);
+  const auto rows = static_cast<std::size_t>(committed[0]);
+  for (const char* name : {"/iterations/z_min_sum", "/iterations/z_max_sum", "/iterations/z_reference_sum",
+                           "/iterations/accepted", "/iterations/instances", "/iterations/evaluations",
+                           "/iterations/wall_s", "/iterations/stage"}) {
     Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
     ASSERT_GE(ds.get(), 0) << name;
     Handle space(H5Dget_space(ds), H5Sclose);
     hsize_t d[2] = {0, 0};
     H5Sget_simple_extent_dims(space, d, nullptr);
-    if (rows == SIZE_MAX) rows = d[0];
-    EXPECT_EQ(d[0], rows) << name;  // every table gets its rows in one batch before a flush
+    EXPECT_GE(d[0], rows) << name;
+  }
+  std::vector<std::vector<double>> columns;
+  for (const char* name : {"z_min", "z_max", "z_reference", "evaluations", "wall_s", "accepted", "instances"}) {
+    ASSERT_NO_THROW(columns.push_back(h5::read_iteration_column(file, "", name))) << name;
+    EXPECT_EQ(columns.back().size(), rows) << name;  // every committed row reads, in every column
   }
   // The candidate table keeps the rows /iterations/candidate_iteration names (a capped subset).
   {
-    Handle zc(H5Dopen2(file, "/iterations/z_candidates", H5P_DEFAULT), H5Dclose);
+    const auto kept_rows = static_cast<std::size_t>(committed[1]);
+    Handle zc(H5Dopen2(file, "/iterations/z_candidates_sum", H5P_DEFAULT), H5Dclose);
     ASSERT_GE(zc.get(), 0);
     Handle space(H5Dget_space(zc), H5Sclose);
     hsize_t d[2] = {0, 0};
     H5Sget_simple_extent_dims(space, d, nullptr);
-    const auto kept = read_column<std::int64_t>(file, "/iterations/candidate_iteration", H5T_NATIVE_INT64);
-    EXPECT_EQ(d[0], kept.size());
+    auto kept = read_column<std::int64_t>(file, "/iterations/candidate_iteration", H5T_NATIVE_INT64);
+    EXPECT_GE(d[0], kept_rows);
+    ASSERT_GE(kept.size(), kept_rows);
+    kept.resize(kept_rows);
     EXPECT_LE(kept.size(), rows);
+    const auto iteration = h5::read_iteration_column(file, "", "iteration");
+    ASSERT_EQ(iteration.size(), rows);
     for (std::size_t j = 0; j < kept.size(); ++j) {
-      EXPECT_LT(kept[j], static_cast<std::int64_t>(rows)) << "candidate row " << j;
+      EXPECT_LE(kept[j], rows ? iteration.back() : -1) << "candidate row " << j;
       if (j > 0) {
         EXPECT_GT(kept[j], kept[j - 1]) << "candidate row " << j;
       }
     }
   }
-  const auto zmin = read_column<double>(file, "/iterations/z_min", H5T_NATIVE_DOUBLE);
-  const auto zmax = read_column<double>(file, "/iterations/z_max", H5T_NATIVE_DOUBLE);
-  const auto evals = read_column<std::int64_t>(file, "/iterations/evaluations", H5T_NATIVE_INT64);
-  const auto wall = read_column<double>(file, "/iterations/wall_s", H5T_NATIVE_DOUBLE);
-  ASSERT_EQ(zmin.size(), rows);
-  ASSERT_EQ(zmax.size(), rows);
-  ASSERT_EQ(evals.size(), rows);
-  ASSERT_EQ(wall.size(), rows);
+  const auto& zmin = columns[0];
+  const auto& zmax = columns[1];
+  const auto& evals = columns[3];
+  const auto& wall = columns[4];
   for (std::size_t i = 0; i < rows; ++i) {
     EXPECT_LE(zmin[i], zmax[i]) << "row " << i;
     EXPECT_TRUE(std::isfinite(zmin[i]) && std::isfinite(wall[i])) << "row " << i;
+    EXPECT_GT(zmin[i], 0.0) << "row " << i;  // a row of fill values would read 0
     if (i > 0) {
       EXPECT_GT(evals[i], evals[i - 1]) << "row " << i;
       EXPECT_GE(wall[i], wall[i - 1]) << "row " << i;

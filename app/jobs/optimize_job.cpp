@@ -250,6 +250,7 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
       meta.objective = l.objective->name();
       meta.z_lower_bound = l.objective->lower_bound();
       meta.reference = l.objective->quality_reference();
+      meta.z_divisor = l.objective->z_divisor();
       meta.has_ids = l.pattern.has_ids;
       meta.groups = l.pattern.groups;
       if (layered) meta.layer_name = l.name;

@@ -216,21 +216,20 @@ ApiResponse Studio::run_curve(const ApiRequest& r) {
   Handle file = open_run_file(required(r, "path"), path);
   const std::string g = group_of(file, layer);
   auto column = [&](const char* name) {
-    const std::string full = g + "/iterations/" + name;
     try {
-      return h5::read_vector<double>(file, full.c_str(), H5T_NATIVE_DOUBLE);
+      return h5::read_iteration_column(file, g, name);
     } catch (const std::exception&) {
-      refuse(400, required(r, "path") + ": has no " + full);
+      refuse(400, required(r, "path") + ": has no " + g + "/iterations/" + name);
     }
   };
   const auto zr = column("z_reference"), zmin = column("z_min"), zmax = column("z_max"), evals = column("evaluations"),
-             wall = column("wall_s");
-  const std::size_t n = std::min({zr.size(), zmin.size(), zmax.size(), evals.size(), wall.size()});
+             wall = column("wall_s"), iteration = column("iteration");
+  const std::size_t n = std::min({zr.size(), zmin.size(), zmax.size(), evals.size(), wall.size(), iteration.size()});
   const std::size_t step = std::max<std::size_t>(1, (n + max_points - 1) / static_cast<std::size_t>(max_points));
   Json it = Json::array(), a = Json::array(), b = Json::array(), c = Json::array(), e = Json::array(), w = Json::array();
   for (std::size_t i = 0; i < n; i += step) {
     const std::size_t k = i + step >= n ? n - 1 : i;  // the last row always
-    it.push_back(k), a.push_back(zr[k]), b.push_back(zmin[k]), c.push_back(zmax[k]), e.push_back(evals[k]), w.push_back(wall[k]);
+    it.push_back(static_cast<std::int64_t>(iteration[k])), a.push_back(zr[k]), b.push_back(zmin[k]), c.push_back(zmax[k]), e.push_back(evals[k]), w.push_back(wall[k]);
   }
   Handle group(check(H5Oopen(file, g.empty() ? "/" : g.c_str(), H5P_DEFAULT), "group"), H5Oclose);
   return json_response({{"path", required(r, "path")},

@@ -52,7 +52,7 @@ RunFileInfo read_run_file(const fs::path& path, double target_z) {
     info.wall_s = number_attribute<double>(file, "wall_s", H5T_NATIVE_DOUBLE, NAN);
     // A layered run's root holds the layers' aggregates but no curve of its own.
     if (target_z > 0 && H5Lexists(file, "iterations", H5P_DEFAULT) > 0) {
-      const auto z = read_vector<double>(file, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
+      const auto z = h5::read_iteration_column(file, "", "z_reference");
       const auto evals = read_vector<std::int64_t>(file, "/iterations/evaluations", H5T_NATIVE_INT64);
       for (std::size_t i = 0; i < std::min(z.size(), evals.size()); ++i)
         if (z[i] <= target_z) {

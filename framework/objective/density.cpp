@@ -251,9 +251,9 @@ const ResidualTiles* DensityObjective::residual_tiles(const ReferenceState& stat
   return &static_cast<const DensityState&>(state).tiles;
 }
 
-double DensityObjective::z_of(std::int64_t sum) const {
-  return std::clamp(static_cast<double>(sum) / (static_cast<double>(kDensityUnit) * static_cast<double>(width_) * height_), 0.0, 1.0);
-}
+double DensityObjective::z_divisor() const { return static_cast<double>(kDensityUnit) * static_cast<double>(width_) * height_; }
+
+double DensityObjective::z_of(std::int64_t sum) const { return std::clamp(static_cast<double>(sum) / DensityObjective::z_divisor(), 0.0, 1.0); }
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
 

@@ -84,6 +84,7 @@ class DensityObjective final : public Objective {
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
+  double z_divisor() const override;
   // No bound is known where pixels are blurred: the reference is the halftone's z, "z_ht".
   QualityReference quality_reference() const override;
   // z of the binary render `mask` (width x height, nonzero = lit): what evaluate() gives any

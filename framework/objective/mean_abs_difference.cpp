@@ -29,9 +29,10 @@ MeanAbsDifference::MeanAbsDifference(const Image& guide, ShapeSet shapes)
 
 std::unique_ptr<ObjectiveScratch> MeanAbsDifference::make_scratch() const { return std::make_unique<MeanAbsScratch>(); }
 
+double MeanAbsDifference::z_divisor() const { return static_cast<double>(kGuideUnit) * (static_cast<double>(width_) * height_); }
+
 double MeanAbsDifference::z_of(std::int64_t numerator) const {
-  const double n = static_cast<double>(width_) * height_;
-  return std::clamp(static_cast<double>(numerator) / (static_cast<double>(kGuideUnit) * n), 0.0, 1.0);
+  return std::clamp(static_cast<double>(numerator) / MeanAbsDifference::z_divisor(), 0.0, 1.0);
 }
 
 double MeanAbsDifference::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {

@@ -39,6 +39,7 @@ class MeanAbsDifference : public Objective {
   using Objective::evaluate;
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
+  double z_divisor() const override;
 
   bool supports_changes() const override { return true; }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;

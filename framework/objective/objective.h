@@ -87,6 +87,10 @@ class Objective {
   // default the lower bound, as z_LB. May take a moment on first use (density's halftone search);
   // safe to call from several threads.
   virtual QualityReference quality_reference() const { return {lower_bound(), "z_LB", true}; }
+  // D where every z this objective returns is double(S) / D for an integer S it summed (its
+  // units times the pixel count), so the run file can store S exactly in an int64 and readers
+  // recover z bit for bit; 0 when z is not such a quotient (in_motion's mean over frames).
+  virtual double z_divisor() const { return 0.0; }
 
   // -- Incremental evaluation (optional: supports_changes() false means none of these is called).
   virtual bool supports_changes() const { return false; }

@@ -1,5 +1,6 @@
 #include "framework/track/hdf5_read.h"
 
+#include <limits>
 #include <string>
 
 #include "framework/core/error.h"
@@ -120,6 +121,40 @@ Handle open_reader(const std::filesystem::path& path, const std::string& where, 
     walk.problem = "cannot be read (its groups are damaged)";
   if (!walk.problem.empty()) fail_input(name, walk.problem);
   return file;
+}
+
+}  // namespace lp::h5
+
+namespace lp::h5 {
+
+std::int64_t committed_iterations(hid_t file, const std::string& group) {
+  const std::string name = group + "/iterations/committed";
+  if (H5Lexists(file, (group.empty() ? "iterations" : (group + "/iterations").substr(1)).c_str(), H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0)
+    return -1;
+  const auto counts = read_vector<std::int64_t>(file, name.c_str(), H5T_NATIVE_INT64);
+  return counts.empty() ? -1 : counts[0];
+}
+
+std::vector<double> read_iteration_column(hid_t file, const std::string& group, const std::string& name) {
+  const std::string sums = group + "/iterations/" + name + "_sum";
+  std::vector<double> v;
+  if (name.starts_with("z_") && H5Lexists(file, sums.c_str(), H5P_DEFAULT) > 0) {
+    Handle g(check(H5Oopen(file, group.empty() ? "/" : group.c_str(), H5P_DEFAULT), "the run group"), H5Oclose);
+    const double divisor = number_attribute<double>(g, "z_divisor", H5T_NATIVE_DOUBLE, 0.0);
+    if (!(divisor > 0.0)) throw std::runtime_error(sums + " without a positive z_divisor");
+    for (const std::int64_t s : read_vector<std::int64_t>(file, sums.c_str(), H5T_NATIVE_INT64))
+      v.push_back(s == std::numeric_limits<std::int64_t>::min() ? kNaN : static_cast<double>(s) / divisor);
+  } else if (name == "iteration" && H5Lexists(file, (group + "/iterations/iteration").c_str(), H5P_DEFAULT) <= 0) {
+    // Before version 4 row i was iteration i.
+    v.resize(read_vector<double>(file, (group + "/iterations/evaluations").c_str(), H5T_NATIVE_DOUBLE).size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>(i);
+  } else {
+    v = read_vector<double>(file, (group + "/iterations/" + name).c_str(), H5T_NATIVE_DOUBLE);
+  }
+  const std::int64_t committed = committed_iterations(file, group);
+  if (committed >= 0 && static_cast<std::size_t>(committed) < v.size()) v.resize(static_cast<std::size_t>(committed));
+  return v;
 }
 
 }  // namespace lp::h5

@@ -7,6 +7,7 @@
 // damaged file is refused at once (HDF5's SWMR retries would otherwise sleep for minutes), and
 // so is a file that reaches outside itself (an external link, a virtual dataset, external raw
 // storage), before anything is read from it: every link is walked when the file opens.
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -46,5 +47,18 @@ std::vector<T> read_vector(hid_t file, const char* name, hid_t mem_type) {
   if (!v.empty()) check_status(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
   return v;
 }
+
+// The /iterations column `name` (z_min, z_reference, wall_s, evaluations, ...) of the run group
+// `group` ("" for a flat run, "/layers/<k>") as doubles, whatever the schema: a z column of
+// version 4 is read from its integer sums (z_min_sum) as sum / z_divisor, bit for bit the
+// optimizer's z (kNoZSum: NaN), and every column is cut to the rows /iterations/committed names,
+// so a live or killed file's columns come out the same length. "iteration" names each row's
+// iteration (rows past the size cap may be left out: docs/run-file-format.md); files before
+// version 4 have a row for every iteration. Throws std::runtime_error naming the dataset when
+// the column is missing.
+std::vector<double> read_iteration_column(hid_t file, const std::string& group, const std::string& name);
+// The rows every /iterations column holds: /iterations/committed (version 4) or, in older files,
+// -1 (their columns are cut to the shortest by the caller).
+std::int64_t committed_iterations(hid_t file, const std::string& group);
 
 }  // namespace lp::h5

@@ -2,6 +2,7 @@
 // (hdf5_recorder_write.cpp); at the end the file is reopened without SWMR for its status.
 #include "framework/track/hdf5_recorder.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -34,18 +35,42 @@ bool within(double bytes, double mb_per_min, double wall_s) {
 
 }  // namespace
 
+// The file's size as the cap sees it: its growth at the writer's last flush (compressed tables,
+// the chunks each flush rewrote, what the disk holds), plus what is queued since at the ratio of
+// file bytes to uncompressed bytes measured so far (1 before the first flush, which the writer
+// makes after its first batch: about 4,096 rows, well within the cap's 1 MB of slack).
+double Hdf5Recorder::file_ratio() const {
+  const double raw = raw_written_.load(std::memory_order_relaxed);
+  const double written = written_bytes_.load(std::memory_order_relaxed);
+  return raw > 0.0 ? std::clamp((written - created_bytes_) / raw, 0.01, 1.0) : 1.0;
+}
+
+double Hdf5Recorder::projected_bytes() const {
+  return written_bytes_.load(std::memory_order_relaxed) +
+         file_ratio() * (raw_queued_ - raw_written_.load(std::memory_order_relaxed));
+}
+
+// Every iteration's row while the file is within mb_per_min over the run's wall time; beyond
+// it, only rows that carry the descent (an accept, a stage's or the run's first row): the
+// z_reference curve stays whole, since z_reference changes only at an accept, and
+// /iterations/iteration names the rows kept.
+bool Hdf5Recorder::keep_row(const IterationRecord& record, double raw_row) {
+  const bool carries = record.accepted || record.iteration == 0 || record.stage != last_stage_;
+  last_stage_ = record.stage;
+  return carries || within(projected_bytes() + file_ratio() * raw_row, track_.mb_per_min, record.wall_s);
+}
+
 // Every candidates_every-th iteration's row, while the table has grown by less than
-// candidates_mb_per_min and the whole file by less than mb_per_min over the run's wall time. The
-// other tables are never thinned, so only this one yields: the file's other bytes (counted from
-// the tables' types in on_iteration) come first.
+// candidates_mb_per_min and the whole file by less than mb_per_min over the run's wall time. This
+// table yields first: the rows of every iteration and the snapshots come before it.
 bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
   if (record.z_candidates.empty() || record.iteration % track_.candidates_every != 0) return false;
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
   const double in_file = row + 8.0;  // and its candidate_iteration
   if (!within(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  if (!within(file_bytes_ + in_file, track_.mb_per_min, record.wall_s)) return false;
+  // Within nine tenths of the cap: the rest stays for the rows, which come first.
+  if (!within(projected_bytes() + file_ratio() * in_file, 0.9 * track_.mb_per_min, record.wall_s)) return false;
   candidate_bytes_ += row;
-  file_bytes_ += in_file;
   return true;
 }
 
@@ -60,25 +85,31 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   // A run whose file can no longer be written stops here, at the next iteration after the
   // writer met the failure (it writes at least every 0.2 s): finish() reports it.
   if (writer_failed_.load(std::memory_order_relaxed)) finish("failed", "", nullptr);
-  // This iteration's row of every other /iterations table: z_min, z_max, z_reference, wall_s,
-  // evaluations (8 bytes each), accepted (1), instances and stage (4 each), each column (8).
-  file_bytes_ += 49.0 + 8.0 * static_cast<double>(record.columns.size());
-  Message m;
-  m.kind = Message::Row;
-  m.record = record;
-  if (keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
-  m.keep_z = !m.z.empty();
-  m.record.z_candidates = {};
-  m.columns.assign(record.columns.begin(), record.columns.end());
-  m.record.columns = {};
-  push(std::move(m));
+  // This iteration's row of every other /iterations table, uncompressed: iteration, z_min,
+  // z_max, z_reference, wall_s, evaluations (8 bytes each), accepted (1), instances and stage
+  // (4 each), each column (8).
+  const double raw_row = 57.0 + 8.0 * static_cast<double>(record.columns.size());
+  if (keep_row(record, raw_row)) {
+    Message m;
+    m.kind = Message::Row;
+    m.record = record;
+    if (keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
+    m.keep_z = !m.z.empty();
+    // And its candidates' row with its candidate_iteration.
+    m.raw_bytes = raw_row + (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
+    raw_queued_ += m.raw_bytes;
+    m.record.z_candidates = {};
+    m.columns.assign(record.columns.begin(), record.columns.end());
+    m.record.columns = {};
+    push(std::move(m));
+  }
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every)) {
     last_snapshot_ = record.iteration;
-    // Its rows of /references: the instances (64 bytes each), its image, three indices.
-    file_bytes_ += 64.0 * static_cast<double>(reference.instances.size()) +
-                   static_cast<double>(image_width_) * image_height_ + 24.0;
     Message s;
+    // Its rows of /references: the instances (64 bytes each), its image, three indices.
+    s.raw_bytes = 64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
+    raw_queued_ += s.raw_bytes;
     s.kind = Message::Snapshot;
     s.iteration = record.iteration;
     s.instances = reference.instances;

@@ -30,9 +30,13 @@ namespace lp {
 
 inline constexpr const char* kRunSchema = "lightplan-run";
 // 2: /iterations/stage, extra columns, /stages. 3: layered runs (/layers/<k>, each laid out like
-// a version-2 file's root). Flat runs are still written as version 2; readers take 1 to 3.
-inline constexpr int kRunSchemaVersion = 3;
-inline constexpr int kFlatRunSchemaVersion = 2;
+// a version-2 file's root). 4: the z columns as the objective's integer sums (z_*_sum, z =
+// sum / z_divisor) where it has them, /iterations compressed, /iterations/committed; flat runs,
+// layered roots and their layers are all written as 4. Readers take 1 to 4.
+inline constexpr int kRunSchemaVersion = 4;
+inline constexpr int kFlatRunSchemaVersion = 4;
+// A z_*_sum cell for a NaN z (an iteration without that value).
+inline constexpr std::int64_t kNoZSum = std::numeric_limits<std::int64_t>::min();
 
 struct RunMetadata {
   std::string run_id, strategy, config_json, guide_path, guide_sha1, host, start_time;
@@ -44,6 +48,8 @@ struct RunMetadata {
   std::string objective = "mean_abs";
   double z_lower_bound = std::numeric_limits<double>::quiet_NaN();
   QualityReference reference;
+  // Objective::z_divisor(): > 0, the z columns are stored as integer sums over it; 0, as float64.
+  double z_divisor = 0.0;
   std::vector<std::string> shapes;
   // The pattern's identities: its rows then carry ids, and its stored motion groups go into
   // /pattern's attribute groups (the pattern file's "groups" object as JSON).
@@ -88,6 +94,7 @@ class Hdf5Recorder final : public Observer {
     std::int32_t stage = 0;            // Stage, Log
     int log = 0;                       // Log
     std::vector<Instance> instances;   // Snapshot, Final
+    double raw_bytes = 0.0;            // Row, Snapshot: its rows' bytes uncompressed (the cap)
   };
   // hdf5_recorder_create.cpp: every object, then SWMR; returns the hid_t.
   std::int64_t create_file(const RunMetadata& meta);
@@ -95,8 +102,27 @@ class Hdf5Recorder final : public Observer {
   // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);
   bool keep_candidates(const IterationRecord& record);
+  double file_ratio() const;  // file bytes per uncompressed byte so far
+  double projected_bytes() const;
+  bool keep_row(const IterationRecord& record, double raw_row);
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
+  void commit_rows();  // flushes, then records the rows every /iterations table now holds
+  std::string z_name(const char* base) const;  // "z_min" or, with a divisor, "z_min_sum"
+  void append_z(const char* base, const double* z, std::int64_t rows, std::int64_t columns);
+  void write_held(bool all);  // held_'s whole chunks, or with `all` every row held
+  // Rows of /iterations received but not yet in the file (writer thread): written a chunk at a
+  // time, and whatever is left at each flush.
+  struct HeldRows {
+    std::vector<double> zmin, zmax, zref, wall, zc;
+    std::vector<std::uint8_t> accepted;
+    std::vector<std::int32_t> instances, stages;
+    std::vector<std::int64_t> evaluations, iteration, kept;
+    std::vector<std::vector<double>> extra;
+  };
+  HeldRows held_;
+  // Rows per chunk of the per-iteration tables (z_candidates: this many values a chunk).
+  static constexpr std::int64_t kTableChunkRows = 1024;
   void append_image(std::int64_t file, const std::vector<Instance>& instances);  // hid_t
   void finish(const std::string& status, const std::string& reason, const RunSummary* summary);
 
@@ -107,8 +133,17 @@ class Hdf5Recorder final : public Observer {
   RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
   double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
-  double file_bytes_ = 0.0;       // of every table's rows so far (keep_candidates)
+  double raw_queued_ = 0.0;        // Message::raw_bytes of every message queued (optimizer thread)
   std::int64_t snapshot_rows_ = 0;
+  double z_divisor_ = 0.0;            // meta.z_divisor
+  std::int64_t rows_written_ = 0;     // /iterations rows appended (writer thread)
+  std::int64_t kept_written_ = 0;     // z_candidates rows appended (writer thread)
+  double base_bytes_ = 0.0;                 // the file's allocated end before this run's objects
+  double created_bytes_ = 0.0;              // this run's objects before their first row
+  std::int32_t last_stage_ = 0;             // keep_row: the stage of the previous iteration
+  std::atomic<double> written_bytes_{0.0};  // and its growth since, at the last flush
+  std::atomic<double> raw_written_{0.0};  // Message::raw_bytes of the messages in the file at that flush
+  double raw_batched_ = 0.0;              // of the messages written so far (writer thread)
   const ShapeSet* shapes_ = nullptr;
   FrameRenderer renderer_;  // writer thread only
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none

@@ -27,8 +27,10 @@ Handle group(hid_t file, const char* name) {
 
 // Names a strategy may give its extra columns and logs: they become dataset names.
 void check_name(const std::string& name, const char* what) {
-  static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "wall_s", "accepted",
-                                      "instances", "evaluations", "stage", "candidate_iteration"};
+  static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "z_candidates_sum",
+                                      "z_min_sum", "z_max_sum", "z_reference_sum", "wall_s", "accepted",
+                                      "instances", "evaluations", "stage", "candidate_iteration", "committed",
+                                      "iteration"};
   bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
   for (const char* t : taken) ok = ok && name != t;
   if (!ok) throw std::logic_error(std::string("run file: bad ") + what + " name '" + name + "'");
@@ -66,7 +68,13 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
 
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
                            const ShapeSet* shapes, const std::string& group_path)
-    : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout), shapes_(shapes) {
+    : path_(path),
+      prefix_(group_path),
+      track_(track),
+      candidates_(meta.candidates),
+      layout_(meta.layout),
+      shapes_(shapes) {
+  if (meta.z_divisor > 0.0 && std::isfinite(meta.z_divisor)) z_divisor_ = meta.z_divisor;
   if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
     image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
     image_width_ = std::max(1, static_cast<int>(std::lround(meta.width * image_factor_)));
@@ -90,6 +98,8 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     if (prefix_.empty() && !was_there) std::filesystem::remove(path, ec);  // a run file that never began holds nothing
     fail_output(path.string(), e.what());
   }
+  haddr_t eoa = 0;
+  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0) written_bytes_ = created_bytes_ = static_cast<double>(eoa) - base_bytes_;
   // The writer thread owns the file from here on; it closes it when the run ends.
   writer_ = std::thread([this] { writer_loop(); });
 }
@@ -97,11 +107,15 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
 std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   h5::silence_errors();
   Handle fapl = h5::latest_format_access();
+  Handle fcpl = h5::no_reuse_creation();
   Handle file = prefix_.empty()
-                    ? Handle(check(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose)
+                    ? Handle(check(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, fcpl, fapl), "create the run file"), H5Fclose)
                     : Handle(check(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl), "open the layered run file"), H5Fclose);
   // SWMR forbids creating objects once it is on, so a layer's whole tree is made here, after the
   // previous layer's writer closed the file and before this one switches it to SWMR again.
+  // The cap is of this run's growth: a layer's file already holds the layers before it.
+  haddr_t before = 0;
+  if (!prefix_.empty() && H5Fget_eoa(file, &before) >= 0) base_bytes_ = static_cast<double>(before);
   Handle base;
   if (!prefix_.empty()) {
     const std::string parent = prefix_.substr(0, prefix_.rfind('/'));
@@ -117,16 +131,34 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   h5::set_string_attribute(f, "guide_sha1", meta.guide_sha1);
 
   const int K = std::max(1, meta.candidates);
+  if (z_divisor_ > 0.0) h5::set_double_attribute(f, "z_divisor", z_divisor_);
   {
+    // Every table shuffled and deflated, in chunks of 1,024 rows: the writer adds rows a whole
+    // chunk at a time, but each flush writes the partial last chunk, which the next rewrites
+    // whole at a new place (freed space is never reused): small chunks keep that copy small.
+    constexpr std::int64_t kRows = kTableChunkRows;
+    const hid_t z_type = z_divisor_ > 0.0 ? H5T_STD_I64LE : H5T_IEEE_F64LE;
     Handle it = group(f, "iterations");
-    h5::create_table(it, "z_candidates", H5T_IEEE_F64LE, K, std::max(1, 16384 / K));
-    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, 1024);
-    for (const char* name : {"z_min", "z_max", "z_reference", "wall_s"}) h5::create_table(it, name, H5T_IEEE_F64LE, 0, 1024);
-    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, 1024);
-    h5::create_table(it, "instances", H5T_STD_I32LE, 0, 1024);
-    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, 1024);
-    h5::create_table(it, "stage", H5T_STD_I32LE, 0, 1024);
-    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, 1024);
+    h5::create_table(it, z_name("z_candidates").c_str(), z_type, K, std::max<std::int64_t>(1, kRows / K), true);
+    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, kRows, true);
+    h5::create_table(it, "iteration", H5T_STD_I64LE, 0, kRows, true);
+    for (const char* name : {"z_min", "z_max", "z_reference"}) {
+      // With one candidate z_max is z_min, row for row: one table under both names.
+      if (K == 1 && std::string(name) == "z_max")
+        check_status(H5Lcreate_hard(it, z_name("z_min").c_str(), it, z_name("z_max").c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                     "link z_max to z_min");
+      else
+        h5::create_table(it, z_name(name).c_str(), z_type, 0, kRows, true);
+    }
+    h5::create_table(it, "wall_s", H5T_IEEE_F64LE, 0, kRows, true);
+    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, kRows, true);
+    h5::create_table(it, "instances", H5T_STD_I32LE, 0, kRows, true);
+    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, kRows, true);
+    h5::create_table(it, "stage", H5T_STD_I32LE, 0, kRows, true);
+    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, kRows, true);
+    // {rows of every per-iteration table, rows of z_candidates and candidate_iteration}, written
+    // after each flush: what a reader of a killed (or live) file takes.
+    h5::create_counter(it, "committed", 2);
   }
   {
     Handle sg = group(f, "stages");

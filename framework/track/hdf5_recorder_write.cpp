@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "framework/track/hdf5_util.h"
 
@@ -37,7 +40,7 @@ void Hdf5Recorder::writer_loop() {
     Handle file(file_, H5Fclose);
     const auto flush_every = std::chrono::duration<double>(0.5 * track_.flush_every_s);
     auto last_flush = Clock::now();
-    bool dirty = false;
+    bool dirty = false, committed_once = false;
     std::uint64_t end = 0, growth = 0;  // the file's allocated end, and its growth over the last batch
     while (true) {
       std::deque<Message> batch;
@@ -56,12 +59,14 @@ void Hdf5Recorder::writer_loop() {
         write_batch(batch);
         dirty = true;
       }
-      if (dirty && (closing || Clock::now() - last_flush >= flush_every)) {
+      // The first batch is committed at once: the cap learns the tables' compression from it.
+      if (dirty && (closing || !committed_once || Clock::now() - last_flush >= flush_every)) {
+        committed_once = true;
         // And room for the flush itself, past what the batches allocated: compressed tables
         // (deflate) place each rewritten chunk anew, so the file can grow by far more than a
         // batch's rows, and a flush that fails midway leaves a file HDF5 calls truncated.
         h5::reserve_room(file, path_.string(), std::uint64_t{1} << 20);
-        check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the run file");
+        commit_rows();
         last_flush = Clock::now();
         dirty = false;
       }
@@ -75,55 +80,138 @@ void Hdf5Recorder::writer_loop() {
   }
 }
 
+// Flushed before the count is written and again after: the count on disk never names a row
+// whose bytes are not there, in any table, whatever moment a SIGKILL comes.
+void Hdf5Recorder::commit_rows() {
+  const hid_t f = static_cast<hid_t>(file_);
+  write_held(true);
+  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the run file");
+  const std::int64_t committed[2] = {rows_written_, kept_written_};
+  {
+    Handle d(check(H5Dopen2(f, (prefix_ + "/iterations/committed").c_str(), H5P_DEFAULT), "committed"), H5Dclose);
+    h5::write_counter(d, committed);
+  }
+  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the run file");
+  haddr_t eoa = 0;
+  check_status(H5Fget_eoa(f, &eoa), "read the run file's size");
+  written_bytes_.store(static_cast<double>(eoa) - base_bytes_, std::memory_order_relaxed);
+  raw_written_.store(raw_batched_, std::memory_order_relaxed);
+}
+
+std::string Hdf5Recorder::z_name(const char* base) const { return z_divisor_ > 0.0 ? std::string(base) + "_sum" : base; }
+
+namespace {
+
+// The integer S with double(S) / divisor == z exactly (the objective's own quotient), or
+// kNoZSum for NaN; a z that is no such quotient is the objective's error, not the file's.
+std::int64_t exact_z_sum(double z, double divisor) {
+  if (std::isnan(z)) return kNoZSum;
+  const auto s = static_cast<std::int64_t>(std::nearbyint(z * divisor));
+  for (const std::int64_t c : {s, s - 1, s + 1})
+    if (static_cast<double>(c) / divisor == z) return c;
+  char text[96];
+  std::snprintf(text, sizeof text, "run file: z = %.17g is not an integer sum over z_divisor %.17g", z, divisor);
+  throw std::logic_error(text);
+}
+
+}  // namespace
+
+void Hdf5Recorder::append_z(const char* base, const double* z, std::int64_t rows, std::int64_t columns) {
+  const std::string name = prefix_ + "/iterations/" + z_name(base);
+  Handle d(check(H5Dopen2(static_cast<hid_t>(file_), name.c_str(), H5P_DEFAULT), base), H5Dclose);
+  if (!(z_divisor_ > 0.0)) {
+    h5::append_rows(d, H5T_NATIVE_DOUBLE, z, rows, columns);
+    return;
+  }
+  std::vector<std::int64_t> sums(static_cast<std::size_t>(rows * std::max<std::int64_t>(1, columns)));
+  for (std::size_t i = 0; i < sums.size(); ++i) sums[i] = exact_z_sum(z[i], z_divisor_);
+  h5::append_rows(d, H5T_NATIVE_INT64, sums.data(), rows, columns);
+}
+
+namespace {
+
+// Appends the first `n` rows of `v` (`width` values a row) to the table `name` and drops them.
+template <class T>
+void append_front(hid_t file, const std::string& name, hid_t type, std::vector<T>& v, std::int64_t n, std::int64_t width = 0) {
+  Handle d(check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), name.c_str()), H5Dclose);
+  h5::append_rows(d, type, v.data(), n, width);
+  v.erase(v.begin(), v.begin() + n * std::max<std::int64_t>(1, width));
+}
+
+// Whole chunks only, unless `all`: a compressed chunk written in part is rewritten whole, at a
+// new place, each time rows are added to it.
+std::int64_t rows_to_write(std::int64_t in_file, std::int64_t held, std::int64_t chunk, bool all) {
+  return all ? held : std::max<std::int64_t>(0, (in_file + held) / chunk * chunk - in_file);
+}
+
+// Seconds rounded to 2^-20 (about a microsecond): the low bits of a clock's double are noise,
+// and as zeros the shuffle filter packs them away (3 bytes a row less).
+double microsecond_grid(double s) { return std::ldexp(std::nearbyint(std::ldexp(s, 20)), -20); }
+
+}  // namespace
+
+void Hdf5Recorder::write_held(bool all) {
+  const hid_t f = static_cast<hid_t>(file_);
+  const std::string it = prefix_ + "/iterations/";
+  HeldRows& h = held_;
+  const std::int64_t n = rows_to_write(rows_written_, static_cast<std::int64_t>(h.iteration.size()), kTableChunkRows, all);
+  if (n > 0) {
+    append_z("z_min", h.zmin.data(), n, 0);
+    // One candidate: z_max is z_min (a hard link to its table, made at creation).
+    if (std::max(1, candidates_) != 1) append_z("z_max", h.zmax.data(), n, 0);
+    append_z("z_reference", h.zref.data(), n, 0);
+    for (auto* v : {&h.zmin, &h.zmax, &h.zref}) v->erase(v->begin(), v->begin() + n);
+    append_front(f, it + "accepted", H5T_NATIVE_UINT8, h.accepted, n);
+    append_front(f, it + "instances", H5T_NATIVE_INT32, h.instances, n);
+    append_front(f, it + "evaluations", H5T_NATIVE_INT64, h.evaluations, n);
+    append_front(f, it + "iteration", H5T_NATIVE_INT64, h.iteration, n);
+    append_front(f, it + "wall_s", H5T_NATIVE_DOUBLE, h.wall, n);
+    append_front(f, it + "stage", H5T_NATIVE_INT32, h.stages, n);
+    for (std::size_t c = 0; c < layout_.columns.size(); ++c) append_front(f, it + layout_.columns[c], H5T_NATIVE_DOUBLE, h.extra[c], n);
+    rows_written_ += n;
+  }
+  const std::int64_t chunk = std::max<std::int64_t>(1, kTableChunkRows / std::max(1, candidates_));
+  const std::int64_t c = rows_to_write(kept_written_, static_cast<std::int64_t>(h.kept.size()), chunk, all);
+  if (c > 0) {
+    append_z("z_candidates", h.zc.data(), c, candidates_);
+    h.zc.erase(h.zc.begin(), h.zc.begin() + c * candidates_);
+    append_front(f, it + "candidate_iteration", H5T_NATIVE_INT64, h.kept, c);
+    kept_written_ += c;
+  }
+}
+
 void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   const hid_t f = static_cast<hid_t>(file_);
   auto open = [&](const char* name) {
     const std::string full = prefix_ + name;
     return Handle(check(H5Dopen2(f, full.c_str(), H5P_DEFAULT), name), H5Dclose);
   };
-  std::vector<double> zc, zmin, zmax, zref, wall;
-  std::vector<std::uint8_t> accepted;
-  std::vector<std::int32_t> instances;
-  std::vector<std::int64_t> evaluations;
-  std::vector<std::int32_t> stages;
-  std::vector<std::int64_t> kept;  // iterations whose candidates are kept
+  HeldRows& h = held_;
   const std::size_t ncol = layout_.columns.size();
-  std::vector<std::vector<double>> extra(ncol);
+  h.extra.resize(ncol);
   for (const auto& m : batch) {
+    raw_batched_ += m.raw_bytes;
     if (m.kind != Message::Row) continue;
-    stages.push_back(m.record.stage);
-    for (std::size_t c = 0; c < ncol; ++c) extra[c].push_back(c < m.columns.size() ? m.columns[c] : h5::kNaN);
+    const IterationRecord& r = m.record;
+    if (std::max(1, candidates_) == 1 && !(r.z_min == r.z_max || (std::isnan(r.z_min) && std::isnan(r.z_max))))
+      throw std::logic_error("run file: an iteration of one candidate has z_min != z_max");
+    h.stages.push_back(r.stage);
+    for (std::size_t c = 0; c < ncol; ++c) h.extra[c].push_back(c < m.columns.size() ? m.columns[c] : h5::kNaN);
     if (m.keep_z) {
-      zc.insert(zc.end(), m.z.begin(), m.z.end());
-      zc.resize(zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
-      kept.push_back(m.record.iteration);
+      h.zc.insert(h.zc.end(), m.z.begin(), m.z.end());
+      h.zc.resize(h.zc.size() + (candidates_ - std::min<std::size_t>(m.z.size(), candidates_)), 0.0);
+      h.kept.push_back(r.iteration);
     }
-    zmin.push_back(m.record.z_min);
-    zmax.push_back(m.record.z_max);
-    zref.push_back(m.record.z_reference);
-    wall.push_back(m.record.wall_s);
-    accepted.push_back(m.record.accepted ? 1 : 0);
-    instances.push_back(m.record.instances);
-    evaluations.push_back(m.record.evaluations);
+    h.zmin.push_back(r.z_min);
+    h.zmax.push_back(r.z_max);
+    h.zref.push_back(r.z_reference);
+    h.wall.push_back(microsecond_grid(r.wall_s));
+    h.accepted.push_back(r.accepted ? 1 : 0);
+    h.instances.push_back(r.instances);
+    h.evaluations.push_back(r.evaluations);
+    h.iteration.push_back(r.iteration);
   }
-  const auto n = static_cast<std::int64_t>(zmin.size());
-  if (n > 0) {
-    if (!kept.empty()) {
-      const auto rows = static_cast<std::int64_t>(kept.size());
-      h5::append_rows(open("/iterations/z_candidates"), H5T_NATIVE_DOUBLE, zc.data(), rows, candidates_);
-      h5::append_rows(open("/iterations/candidate_iteration"), H5T_NATIVE_INT64, kept.data(), rows, 0);
-    }
-    h5::append_rows(open("/iterations/z_min"), H5T_NATIVE_DOUBLE, zmin.data(), n, 0);
-    h5::append_rows(open("/iterations/z_max"), H5T_NATIVE_DOUBLE, zmax.data(), n, 0);
-    h5::append_rows(open("/iterations/z_reference"), H5T_NATIVE_DOUBLE, zref.data(), n, 0);
-    h5::append_rows(open("/iterations/accepted"), H5T_NATIVE_UINT8, accepted.data(), n, 0);
-    h5::append_rows(open("/iterations/instances"), H5T_NATIVE_INT32, instances.data(), n, 0);
-    h5::append_rows(open("/iterations/evaluations"), H5T_NATIVE_INT64, evaluations.data(), n, 0);
-    h5::append_rows(open("/iterations/wall_s"), H5T_NATIVE_DOUBLE, wall.data(), n, 0);
-    h5::append_rows(open("/iterations/stage"), H5T_NATIVE_INT32, stages.data(), n, 0);
-    for (std::size_t c = 0; c < ncol; ++c)
-      h5::append_rows(open(("/iterations/" + layout_.columns[c]).c_str()), H5T_NATIVE_DOUBLE, extra[c].data(), n, 0);
-  }
+  write_held(false);
   Handle row_type = h5::instance_row_type(with_ids_);
   for (const auto& m : batch) {
     if (m.kind == Message::Row) continue;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lp::h5 {
 
@@ -127,7 +128,8 @@ std::string get_string_attribute(hid_t object, const char* name) {
   return s;
 }
 
-void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows) {
+void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows,
+                  bool compress) {
   const int rank = columns > 0 ? 2 : 1;
   hsize_t dims[2] = {0, static_cast<hsize_t>(columns)};
   hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(columns)};
@@ -135,7 +137,34 @@ void create_table(hid_t parent, const char* name, hid_t type, std::int64_t colum
   Handle space(check(H5Screate_simple(rank, dims, maxdims), name), H5Sclose);
   Handle props(check(H5Pcreate(H5P_DATASET_CREATE), name), H5Pclose);
   check_status(H5Pset_chunk(props, rank, chunk), name);
+  if (compress) {
+    // Level 1: at 100,000 rows a second the writer thread must keep up; higher levels saved
+    // little on these columns (benchmarks/RESULTS.md, run-file size).
+    check_status(H5Pset_shuffle(props), name);
+    check_status(H5Pset_deflate(props, 1), name);
+  }
   Handle ds(check(H5Dcreate2(parent, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT), name), H5Dclose);
+}
+
+Handle no_reuse_creation() {
+  Handle fcpl(check(H5Pcreate(H5P_FILE_CREATE), "create file creation properties"), H5Pclose);
+  check_status(H5Pset_file_space_strategy(fcpl, H5F_FSPACE_STRATEGY_NONE, 0, 1), "keep freed file space unused");
+  return fcpl;
+}
+
+void create_counter(hid_t parent, const char* name, std::int64_t n) {
+  const hsize_t dims[1] = {static_cast<hsize_t>(n)};
+  Handle space(check(H5Screate_simple(1, dims, nullptr), name), H5Sclose);
+  Handle props(check(H5Pcreate(H5P_DATASET_CREATE), name), H5Pclose);
+  check_status(H5Pset_layout(props, H5D_CONTIGUOUS), name);
+  check_status(H5Pset_alloc_time(props, H5D_ALLOC_TIME_EARLY), name);
+  Handle ds(check(H5Dcreate2(parent, name, H5T_STD_I64LE, space, H5P_DEFAULT, props, H5P_DEFAULT), name), H5Dclose);
+  const std::vector<std::int64_t> zeros(static_cast<std::size_t>(n), 0);
+  write_counter(ds, zeros.data());
+}
+
+void write_counter(hid_t dataset, const std::int64_t* values) {
+  check_status(H5Dwrite(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "write the committed rows");
 }
 
 void append_rows(hid_t dataset, hid_t type, const void* data, std::int64_t rows, std::int64_t columns) {

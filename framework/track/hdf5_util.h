@@ -82,9 +82,19 @@ void set_double_attribute(hid_t object, const char* name, double value);
 std::string get_string_attribute(hid_t object, const char* name);
 
 // Creates an extendible dataset of `type` with 0 rows and `columns` columns (0: 1-D), chunked by
-// `chunk_rows`. Not compressed: with deflated chunks HDF5 wrote some tables' new extents to disk
-// before the batch's flush, so a SIGKILL could leave the columns at different lengths.
-void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows);
+// `chunk_rows`, and with `compress` shuffled and deflated. HDF5 may write a compressed table's
+// new extent to disk before the batch's flush, so after a SIGKILL such tables can differ in
+// length: the run file's /iterations/committed says how many rows every one of them holds.
+void create_table(hid_t parent, const char* name, hid_t type, std::int64_t columns, std::int64_t chunk_rows,
+                  bool compress = false);
+// File creation properties that never reuse freed file space: a rewritten compressed chunk goes
+// to a new place while the old one, which the index on disk may still name until the next
+// flush, is left as it was, so a SIGKILL in between leaves every committed row readable.
+Handle no_reuse_creation();
+// A 1-D int64 dataset of `n` zeros, contiguous and allocated at once, so that overwriting it
+// under SWMR changes its bytes in place and nothing else; and that overwrite.
+void create_counter(hid_t parent, const char* name, std::int64_t n);
+void write_counter(hid_t dataset, const std::int64_t* values);
 // Appends `rows` rows from `data` (row-major, memory type `type`) to an open table.
 void append_rows(hid_t dataset, hid_t type, const void* data, std::int64_t rows, std::int64_t columns);
 

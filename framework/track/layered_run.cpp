@@ -44,7 +44,8 @@ namespace {
 void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = h5::latest_format_access();
-  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl), "create the run file"), H5Fclose);
+  Handle fcpl = h5::no_reuse_creation();  // its layers' recorders rewrite compressed chunks
+  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl, fapl), "create the run file"), H5Fclose);
   write_run_start_attributes(file, meta, kRunSchemaVersion);
   h5::set_int_attribute(file, "layers", static_cast<std::int64_t>(layer_names.size()));
   h5::set_string_attribute(file, "layer_names", Json(layer_names).dump());

@@ -81,8 +81,9 @@ def test_optimize_equals_the_cli(lp, tmp_path):
     cli("optimize", tmp_path / "c.json", "--guide", STROKES, "-o", tmp_path / "cli.h5", "--quiet")
     r = lp.optimize(str(tmp_path / "c.json"), guide=STROKES, run_file=tmp_path / "py.h5")
     with h5py.File(tmp_path / "cli.h5") as a, h5py.File(tmp_path / "py.h5") as b:
-        np.testing.assert_array_equal(a["iterations/z_reference"][:], b["iterations/z_reference"][:])
-        np.testing.assert_array_equal(a["iterations/z_candidates"][:], b["iterations/z_candidates"][:])
+        ia, ib = runfiles.iterations(a), runfiles.iterations(b)
+        np.testing.assert_array_equal(ia["z_reference"], ib["z_reference"])
+        np.testing.assert_array_equal(ia["z_candidates"], ib["z_candidates"])
         assert a.attrs["strategy"] == b.attrs["strategy"] and a.attrs["schema_version"] == b.attrs["schema_version"]
         assert json.loads(a.attrs["config"]) == json.loads(b.attrs["config"])
     assert lp.Pattern.load(tmp_path / "cli.pattern.json") == r.pattern
@@ -117,7 +118,7 @@ def test_python_random_search_is_deterministic_and_recorded(lp, tmp_path):
             assert f.attrs["threads"] == threads
             assert runfiles.text(f["stages/0"].attrs["type"]) == "py_random"
             assert json.loads(runfiles.text(f["stages/0"].attrs["options"])) == {"sigma": 2.0}
-            curves.append((s["z_reference"], f["iterations/z_candidates"][:], r.pattern))
+            curves.append((s["z_reference"], runfiles.iterations(f)["z_candidates"], r.pattern))
         assert s["z_final"] < s["z_initial"] and s["accepted"] > 0
     for z, cand, pattern in curves[1:]:
         np.testing.assert_array_equal(z, curves[0][0])
