@@ -22,6 +22,7 @@
 #include "framework/image/image.h"
 #include "framework/image/image_io.h"
 #include "framework/pattern/pattern_io.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "tests/support/hostile.h"
 #include "tests/support/random_pattern.h"
@@ -78,9 +79,11 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
   h5::silence_errors();
   h5::Handle file(H5Fopen(run.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0) << "the run file does not open after the failure";
-  const auto wall = column(file, "/iterations/wall_s"), zmin = column(file, "/iterations/z_min");
+  // Every table cut to the rows /iterations/committed names, as every reader takes them.
+  const auto wall = h5::read_iteration_column(file, "", "wall_s"), zmin = h5::read_iteration_column(file, "", "z_min");
   ASSERT_GE(wall.size(), 1u) << "the failure came before the first flush: raise the limit";
   EXPECT_EQ(zmin.size(), wall.size());
+  EXPECT_EQ(static_cast<std::int64_t>(wall.size()), h5::committed_iterations(file, ""));
   for (std::size_t i = 1; i < wall.size(); ++i) EXPECT_GE(wall[i], wall[i - 1]);
   // From the last flushed row to the exit: the writer's next flush (1 s) fails, the run stops at
   // its next iteration; the start-up before the first row counts too. Loaded machines: 3 s more.

@@ -12,6 +12,7 @@
 
 #include "framework/core/error.h"
 #include "framework/core/json_reader.h"
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "framework/track/run_pattern.h"
 #include "tests/support/gltf_reproject.h"
@@ -108,7 +109,7 @@ TEST_F(LayersCli, OptimizeRecordsEveryLayerInOneRunFile) {
 
   Handle file(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0);
-  EXPECT_EQ(int_attribute(file, "schema_version"), 3);
+  EXPECT_EQ(int_attribute(file, "schema_version"), 4);
   EXPECT_EQ(int_attribute(file, "layers"), 2);
   EXPECT_EQ(h5::get_string_attribute(file, "layer_names"), R"(["far","near"])");
   EXPECT_EQ(h5::get_string_attribute(file, "status"), "done");
@@ -118,9 +119,9 @@ TEST_F(LayersCli, OptimizeRecordsEveryLayerInOneRunFile) {
     ASSERT_GE(g.get(), 0);
     EXPECT_EQ(h5::get_string_attribute(g, "name"), k == 0 ? "far" : "near");
     EXPECT_EQ(h5::get_string_attribute(g, "status"), "done");
-    EXPECT_EQ(int_attribute(g, "schema_version"), 2);  // each layer is laid out like a flat run
+    EXPECT_EQ(int_attribute(g, "schema_version"), 4);  // each layer is laid out like a flat run
     EXPECT_THAT(h5::get_string_attribute(g, "guide_path"), HasSubstr(k == 0 ? "g1.pgm" : "g2.pgm"));
-    const auto z = read_doubles(file, "/layers/" + std::to_string(k) + "/iterations/z_reference");
+    const auto z = h5::read_iteration_column(file, "/layers/" + std::to_string(k), "z_reference");
     EXPECT_EQ(z.size(), 25u);
     EXPECT_LT(z.back(), z.front());
     EXPECT_DOUBLE_EQ(double_attribute(g, "z_final"), z.back());
@@ -143,12 +144,12 @@ TEST_F(LayersCli, SameSeedSameCurvesAtOneAndTwoThreads) {
   ASSERT_EQ(optimize("b.h5", {"--threads", "2"}).exit_code, 0);
   Handle a(H5Fopen((dir / "a.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   Handle b(H5Fopen((dir / "b.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  for (const char* d : {"/layers/0/iterations/z_candidates", "/layers/1/iterations/z_candidates"}) {
+  for (const char* d : {"/layers/0/iterations/z_candidates_sum", "/layers/1/iterations/z_candidates_sum"}) {
     const auto za = read_doubles(a, d);
     EXPECT_FALSE(za.empty());
     EXPECT_EQ(za, read_doubles(b, d)) << d;
   }
-  EXPECT_NE(read_doubles(a, "/layers/0/iterations/z_reference"), read_doubles(a, "/layers/1/iterations/z_reference"));
+  EXPECT_NE(h5::read_iteration_column(a, "/layers/0", "z_reference"), h5::read_iteration_column(a, "/layers/1", "z_reference"));
 }
 
 TEST_F(LayersCli, AnimateCompositesTheLayersAndRecordsEachOnesFidelity) {

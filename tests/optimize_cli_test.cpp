@@ -13,6 +13,7 @@
 #include <cmath>
 #include <thread>
 
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "tests/support/test_support.h"
 
@@ -195,22 +196,13 @@ TEST_F(OptimizeCli, SigkillLeavesAReadableFileWithEveryFlushedIteration) {
   Handle file(H5Fopen(out.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0) << "the killed run's file does not open";
   EXPECT_EQ(h5::get_string_attribute(file, "status"), "running");
-  hsize_t rows = 0;
-  for (const char* name : {"/iterations/z_min", "/iterations/z_max", "/iterations/z_reference", "/iterations/accepted",
-                           "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s"}) {
-    Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
-    ASSERT_GE(ds.get(), 0) << name;
-    Handle space(H5Dget_space(ds), H5Sclose);
-    hsize_t d = 0;
-    H5Sget_simple_extent_dims(space, &d, nullptr);
-    if (rows == 0) rows = d;
-    EXPECT_EQ(d, rows) << name;  // rows are appended to every table in one batch
-  }
+  // Every column as the readers take it: cut to the rows /iterations/committed names.
+  const auto rows = static_cast<std::size_t>(h5::committed_iterations(file, ""));
+  for (const char* name : {"z_min", "z_max", "z_reference", "accepted", "instances", "evaluations", "wall_s"})
+    EXPECT_EQ(h5::read_iteration_column(file, "", name).size(), rows) << name;
   ASSERT_GT(rows, 0u);
   // Flushed at least once a second: the rows cover the run up to at most ~1 s before the kill.
-  Handle ds(H5Dopen2(file, "/iterations/wall_s", H5P_DEFAULT), H5Dclose);
-  std::vector<double> wall(rows);
-  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, wall.data());
+  const auto wall = h5::read_iteration_column(file, "", "wall_s");
   EXPECT_GT(wall.back(), 0.5);
   for (std::size_t i = 1; i < wall.size(); ++i) EXPECT_GE(wall[i], wall[i - 1]);
 }

@@ -60,7 +60,7 @@ std::vector<Linked> make_all(const fs::path& run, const fs::path& ws, const fs::
     ASSERT_GE(H5Lcreate_soft("/elsewhere/pattern/final", f, "/pattern/final", H5P_DEFAULT, H5P_DEFAULT), 0);
   });
   make_linked(run, ws / "virtual.h5", [&](hid_t f) {
-    const char* name = "/iterations/z_reference";
+    const char* name = "/iterations/wall_s";
     Handle d(H5Dopen2(f, name, H5P_DEFAULT), H5Dclose);
     Handle space(H5Dget_space(d), H5Sclose);
     hsize_t n = 0;
@@ -75,7 +75,7 @@ std::vector<Linked> make_all(const fs::path& run, const fs::path& ws, const fs::
   });
   return {{"external.h5", "/pattern/final is an external link to " + outside.string() + ":/pattern/final"},
           {"soft.h5", "/elsewhere is an external link"},
-          {"virtual.h5", "/iterations/z_reference is a virtual dataset"}};
+          {"virtual.h5", "/iterations/wall_s is a virtual dataset"}};
 }
 
 TEST(RunFileLinks, NoCommandFollowsALinkOutOfTheRunFile) {

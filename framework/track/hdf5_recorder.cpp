@@ -51,13 +51,22 @@ double Hdf5Recorder::projected_bytes() const {
 }
 
 // Every iteration's row while the file is within mb_per_min over the run's wall time; beyond
-// it, only rows that carry the descent (an accept, a stage's or the run's first row): the
+// it, only rows that carry the descent (an accept, a stage's or the run's first row), which are
+// kept whatever the cap (a run that accepts at a very high rate can pass it through them): the
 // z_reference curve stays whole, since z_reference changes only at an accept, and
 // /iterations/iteration names the rows kept.
 bool Hdf5Recorder::keep_row(const IterationRecord& record, double raw_row) {
   const bool carries = record.accepted || record.iteration == 0 || record.stage != last_stage_;
   last_stage_ = record.stage;
   return carries || within(projected_bytes() + file_ratio() * raw_row, track_.mb_per_min, record.wall_s);
+}
+
+// A snapshot (thousands of instances, 64 bytes each, and its image) while the snapshots have
+// taken less than three tenths of the cap and the file is within nine tenths: the rows come
+// first, and a run of many instances and frequent accepts once wrote 600 MB a minute of them.
+bool Hdf5Recorder::keep_snapshot(const IterationRecord& record, double bytes) const {
+  return within(snapshot_bytes_ + bytes, 0.3 * track_.mb_per_min, record.wall_s) &&
+         within(projected_bytes() + bytes, 0.9 * track_.mb_per_min, record.wall_s);
 }
 
 // Every candidates_every-th iteration's row, while the table has grown by less than
@@ -103,13 +112,16 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
     m.record.columns = {};
     push(std::move(m));
   }
+  // Its rows of /references: the instances (64 bytes each), its image, three indices.
+  const double snapshot = 64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
   if (record.accepted && track_.pattern_every > 0 &&
-      (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every)) {
+      (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every) &&
+      keep_snapshot(record, snapshot)) {
     last_snapshot_ = record.iteration;
     Message s;
-    // Its rows of /references: the instances (64 bytes each), its image, three indices.
-    s.raw_bytes = 64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
+    s.raw_bytes = snapshot;
     raw_queued_ += s.raw_bytes;
+    snapshot_bytes_ += snapshot;
     s.kind = Message::Snapshot;
     s.iteration = record.iteration;
     s.instances = reference.instances;

@@ -105,6 +105,7 @@ class Hdf5Recorder final : public Observer {
   double file_ratio() const;  // file bytes per uncompressed byte so far
   double projected_bytes() const;
   bool keep_row(const IterationRecord& record, double raw_row);
+  bool keep_snapshot(const IterationRecord& record, double bytes) const;
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
   void commit_rows();  // flushes, then records the rows every /iterations table now holds
@@ -133,6 +134,7 @@ class Hdf5Recorder final : public Observer {
   RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
   double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
+  double snapshot_bytes_ = 0.0;   // of the kept /references snapshots
   double raw_queued_ = 0.0;        // Message::raw_bytes of every message queued (optimizer thread)
   std::int64_t snapshot_rows_ = 0;
   double z_divisor_ = 0.0;            // meta.z_divisor

@@ -52,8 +52,8 @@ def test_convergence_refuses_a_running_file_unless_live(tmp_path):
 
 def test_refuses_another_schema_version(tmp_path):
     run = tmp_path / "run.h5"
-    fake_runs.make_run(run, schema_version=4)
-    refused(script("convergence.py", run), "schema_version 4")
+    fake_runs.make_run(run, schema_version=5)
+    refused(script("convergence.py", run), "schema_version 5")
 
 
 def test_refuses_a_missing_file(tmp_path):
