@@ -241,9 +241,9 @@ TEST(RunFile, TheWholeFileGrowsNoFasterThanItsCapByDroppingCandidateRowsOnly) {
   test::TempDir dir;
   const auto kept = kept_candidate_rows(t, 125, 20000, 1e-3, dir / "run.h5");
   EXPECT_LE(static_cast<double>(std::filesystem::file_size(dir / "run.h5")), 1e6 + 6e6 * 20.0 / 60.0);
-  EXPECT_GT(kept.size(), 500u);     // the slack and the rate's room were used
+  EXPECT_GT(kept.size(), 400u);     // the slack and the rate's room were used
   EXPECT_LT(kept.size(), 2980u);    // and not exceeded: 2,976 rows fill 3 MB uncompressed
-  for (std::size_t j = 0; j < 500; ++j) EXPECT_EQ(kept[j], static_cast<std::int64_t>(j));  // the first second's
+  for (std::size_t j = 0; j < 400; ++j) EXPECT_EQ(kept[j], static_cast<std::int64_t>(j));  // the first second's
 }
 
 TEST(RunFile, ByDefaultEveryIterationsCandidatesAreKeptAtThePapersRates) {

@@ -28,9 +28,10 @@ Hdf5Recorder::~Hdf5Recorder() {
 
 namespace {
 
-// What a cap of mb_per_min allows after wall_s seconds: 1 MB of slack for a run's first seconds.
-bool within(double bytes, double mb_per_min, double wall_s) {
-  return !(mb_per_min > 0.0) || bytes <= 1e6 * (1.0 + mb_per_min * std::max(0.0, wall_s) / 60.0);
+// Whether `bytes` fit in `share` of what a cap of mb_per_min allows after wall_s seconds (1 MB
+// of slack for a run's first seconds, shared in the same proportion).
+bool within(double bytes, double mb_per_min, double wall_s, double share = 1.0) {
+  return !(mb_per_min > 0.0) || bytes <= share * 1e6 * (1.0 + mb_per_min * std::max(0.0, wall_s) / 60.0);
 }
 
 }  // namespace
@@ -61,12 +62,16 @@ bool Hdf5Recorder::keep_row(const IterationRecord& record, double raw_row) {
   return carries || within(projected_bytes() + file_ratio() * raw_row, track_.mb_per_min, record.wall_s);
 }
 
-// A snapshot (thousands of instances, 64 bytes each, and its image) while the snapshots have
-// taken less than three tenths of the cap and the file is within nine tenths: the rows come
-// first, and a run of many instances and frequent accepts once wrote 600 MB a minute of them.
+// Shares of the cap, slack included: the snapshots' own, and the file's that a snapshot or a
+// candidate row may fill; the rest stays for the rows of every iteration, which come first.
+constexpr double kSnapshotShare = 0.25, kOptionalShare = 0.6;
+
+// A snapshot (thousands of instances, 64 bytes each, and its image) while the snapshots and the
+// file are within their shares: a run of many instances and frequent accepts once wrote 600 MB a
+// minute of them.
 bool Hdf5Recorder::keep_snapshot(const IterationRecord& record, double bytes) const {
-  return within(snapshot_bytes_ + bytes, 0.3 * track_.mb_per_min, record.wall_s) &&
-         within(projected_bytes() + bytes, 0.9 * track_.mb_per_min, record.wall_s);
+  return within(snapshot_bytes_ + bytes, track_.mb_per_min, record.wall_s, kSnapshotShare) &&
+         within(projected_bytes() + bytes, track_.mb_per_min, record.wall_s, kOptionalShare);
 }
 
 // Every candidates_every-th iteration's row, while the table has grown by less than
@@ -77,8 +82,7 @@ bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
   const double in_file = row + 8.0;  // and its candidate_iteration
   if (!within(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  // Within nine tenths of the cap: the rest stays for the rows, which come first.
-  if (!within(projected_bytes() + file_ratio() * in_file, 0.9 * track_.mb_per_min, record.wall_s)) return false;
+  if (!within(projected_bytes() + file_ratio() * in_file, track_.mb_per_min, record.wall_s, kOptionalShare)) return false;
   candidate_bytes_ += row;
   return true;
 }

@@ -29,10 +29,11 @@ Handle group(hid_t file, const char* name) {
 void check_name(const std::string& name, const char* what) {
   static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "z_candidates_sum",
                                       "z_min_sum", "z_max_sum", "z_reference_sum", "wall_s", "accepted",
-                                      "instances", "evaluations", "stage", "candidate_iteration", "committed",
-                                      "iteration"};
+                                      "instances", "evaluations", "stage", "candidate_iteration", "committed"};
   bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
   for (const char* t : taken) ok = ok && name != t;
+  // An extra column lives beside /iterations/iteration; a log (ceres' "iteration") does not.
+  ok = ok && !(std::string(what) == "column" && name == "iteration");
   if (!ok) throw std::logic_error(std::string("run file: bad ") + what + " name '" + name + "'");
 }
 
