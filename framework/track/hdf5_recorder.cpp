@@ -59,7 +59,10 @@ double Hdf5Recorder::projected_bytes() const {
 bool Hdf5Recorder::keep_row(const IterationRecord& record, double raw_row) {
   const bool carries = record.accepted || record.iteration == 0 || record.stage != last_stage_;
   last_stage_ = record.stage;
-  return carries || within(projected_bytes() + file_ratio() * raw_row, track_.mb_per_min, record.wall_s);
+  // Room kept for what the end writes: the final pattern (64 bytes an instance), the last
+  // partial chunks and the summary attributes (a 60 s run once ended 50 KB past its cap).
+  const double closing = 64.0 * std::max(0, record.instances) + 131072.0;
+  return carries || within(projected_bytes() + file_ratio() * raw_row + closing, track_.mb_per_min, record.wall_s);
 }
 
 // Shares of the cap, slack included: the snapshots' own, and the file's that a snapshot or a
