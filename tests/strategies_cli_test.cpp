@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_util.h"
 #include "tests/support/test_support.h"
 
@@ -76,7 +77,7 @@ TEST_F(StrategyCli, PipelineRunFileHasStagesAndCeresLog) {
   Handle s1(H5Gopen2(f, "/stages/1", H5P_DEFAULT), H5Gclose);
   EXPECT_EQ(h5::get_string_attribute(s1, "type"), "ceres_refine");
   EXPECT_FALSE(read_all<double>(f, "/stages/1/ceres/cost", H5T_NATIVE_DOUBLE).empty());
-  const auto zref = read_all<double>(f, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
+  const auto zref = h5::read_iteration_column(f, "", "z_reference");
   EXPECT_LE(zref[25], zref[24]);  // the refinement is kept only if z did not rise
 }
 

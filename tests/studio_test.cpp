@@ -191,7 +191,7 @@ jobs::OptimizeHooks quiet_hooks() {
 
 std::vector<double> z_curve(const fs::path& run) {
   h5::Handle file = h5::open_reader(run);
-  return h5::read_vector<double>(file, "/iterations/z_reference", H5T_NATIVE_DOUBLE);
+  return h5::read_iteration_column(file, "", "z_reference");
 }
 
 Json wait_done(Studio& s, const std::string& id, double seconds) {
