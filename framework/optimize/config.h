@@ -64,8 +64,9 @@ struct TrackOptions {
              "cap on z_candidates' growth over the run's wall time; rows beyond it are skipped",
              {.unit = "MB/min", .note = "0: no cap"});
     v.number("mb_per_min", mb_per_min, at_least(0),
-             "cap on the whole run file's growth over the run's wall time: z_candidates rows are skipped while "
-             "the other tables (every iteration's row, the snapshots) leave no room under it",
+             "cap on the whole run file's growth over the run's wall time, from its first second: candidate rows and "
+             "snapshots yield first, then rows of iterations that accepted nothing (/iterations/iteration names the "
+             "rows kept)",
              {.unit = "MB/min", .note = "0: no cap"});
   }
 };

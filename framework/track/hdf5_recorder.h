@@ -98,6 +98,7 @@ class Hdf5Recorder final : public Observer {
   };
   // hdf5_recorder_create.cpp: every object, then SWMR; returns the hid_t.
   std::int64_t create_file(const RunMetadata& meta);
+  void create_iteration_tables(std::int64_t run_group, int K);  // hid_t of the run's group
   static std::string stage_group(std::size_t k);  // "/stages/<k>", relative to the run group
   // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);

@@ -105,6 +105,37 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
   writer_ = std::thread([this] { writer_loop(); });
 }
 
+// /iterations: every table shuffled and deflated, and the committed-rows counter.
+void Hdf5Recorder::create_iteration_tables(std::int64_t run_group, int K) {
+  const hid_t run = static_cast<hid_t>(run_group);
+  // In chunks of 1,024 rows: the writer adds rows a whole
+  // chunk at a time, but each flush writes the partial last chunk, which the next rewrites
+  // whole at a new place (freed space is never reused): small chunks keep that copy small.
+  constexpr std::int64_t kRows = kTableChunkRows;
+  const hid_t z_type = z_divisor_ > 0.0 ? H5T_STD_I64LE : H5T_IEEE_F64LE;
+  Handle it = group(run, "iterations");
+  h5::create_table(it, z_name("z_candidates").c_str(), z_type, K, std::max<std::int64_t>(1, kRows / K), true);
+  h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, kRows, true);
+  h5::create_table(it, "iteration", H5T_STD_I64LE, 0, kRows, true);
+  for (const char* name : {"z_min", "z_max", "z_reference"}) {
+    // With one candidate z_max is z_min, row for row: one table under both names.
+    if (K == 1 && std::string(name) == "z_max")
+      check_status(H5Lcreate_hard(it, z_name("z_min").c_str(), it, z_name("z_max").c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                   "link z_max to z_min");
+    else
+      h5::create_table(it, z_name(name).c_str(), z_type, 0, kRows, true);
+  }
+  h5::create_table(it, "wall_s", H5T_IEEE_F64LE, 0, kRows, true);
+  h5::create_table(it, "accepted", H5T_STD_U8LE, 0, kRows, true);
+  h5::create_table(it, "instances", H5T_STD_I32LE, 0, kRows, true);
+  h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, kRows, true);
+  h5::create_table(it, "stage", H5T_STD_I32LE, 0, kRows, true);
+  for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, kRows, true);
+  // {rows of every per-iteration table, rows of z_candidates and candidate_iteration}, written
+  // after each flush: what a reader of a killed (or live) file takes.
+  h5::create_counter(it, "committed", 2);
+}
+
 std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   h5::silence_errors();
   Handle fapl = h5::latest_format_access();
@@ -133,34 +164,7 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
 
   const int K = std::max(1, meta.candidates);
   if (z_divisor_ > 0.0) h5::set_double_attribute(f, "z_divisor", z_divisor_);
-  {
-    // Every table shuffled and deflated, in chunks of 1,024 rows: the writer adds rows a whole
-    // chunk at a time, but each flush writes the partial last chunk, which the next rewrites
-    // whole at a new place (freed space is never reused): small chunks keep that copy small.
-    constexpr std::int64_t kRows = kTableChunkRows;
-    const hid_t z_type = z_divisor_ > 0.0 ? H5T_STD_I64LE : H5T_IEEE_F64LE;
-    Handle it = group(f, "iterations");
-    h5::create_table(it, z_name("z_candidates").c_str(), z_type, K, std::max<std::int64_t>(1, kRows / K), true);
-    h5::create_table(it, "candidate_iteration", H5T_STD_I64LE, 0, kRows, true);
-    h5::create_table(it, "iteration", H5T_STD_I64LE, 0, kRows, true);
-    for (const char* name : {"z_min", "z_max", "z_reference"}) {
-      // With one candidate z_max is z_min, row for row: one table under both names.
-      if (K == 1 && std::string(name) == "z_max")
-        check_status(H5Lcreate_hard(it, z_name("z_min").c_str(), it, z_name("z_max").c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                     "link z_max to z_min");
-      else
-        h5::create_table(it, z_name(name).c_str(), z_type, 0, kRows, true);
-    }
-    h5::create_table(it, "wall_s", H5T_IEEE_F64LE, 0, kRows, true);
-    h5::create_table(it, "accepted", H5T_STD_U8LE, 0, kRows, true);
-    h5::create_table(it, "instances", H5T_STD_I32LE, 0, kRows, true);
-    h5::create_table(it, "evaluations", H5T_STD_I64LE, 0, kRows, true);
-    h5::create_table(it, "stage", H5T_STD_I32LE, 0, kRows, true);
-    for (const auto& c : layout_.columns) h5::create_table(it, c.c_str(), H5T_IEEE_F64LE, 0, kRows, true);
-    // {rows of every per-iteration table, rows of z_candidates and candidate_iteration}, written
-    // after each flush: what a reader of a killed (or live) file takes.
-    h5::create_counter(it, "committed", 2);
-  }
+  create_iteration_tables(f, K);
   {
     Handle sg = group(f, "stages");
     h5::set_int_attribute(sg, "count", static_cast<std::int64_t>(layout_.stages.size()));

@@ -109,7 +109,7 @@ std::int64_t exact_z_sum(double z, double divisor) {
   const auto s = static_cast<std::int64_t>(std::nearbyint(z * divisor));
   for (const std::int64_t c : {s, s - 1, s + 1})
     if (static_cast<double>(c) / divisor == z) return c;
-  char text[96];
+  char text[128];
   std::snprintf(text, sizeof text, "run file: z = %.17g is not an integer sum over z_divisor %.17g", z, divisor);
   throw std::logic_error(text);
 }
