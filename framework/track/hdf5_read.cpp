@@ -4,6 +4,7 @@
 #include <string>
 
 #include "framework/core/error.h"
+#include "framework/track/hdf5_heaps.h"
 
 namespace lp::h5 {
 
@@ -115,6 +116,7 @@ Handle open_reader(const std::filesystem::path& path, const std::string& where, 
   const std::string name = where.empty() ? path.string() : where;
   Handle file(open_file(path), H5Fclose);
   if (file < 0) fail_input(name, "cannot be opened as HDF5 (not an HDF5 file, or damaged)");
+  if (std::string heap = global_heap_problem(path); !heap.empty()) fail_input(name, "damaged: " + heap);
   Walk walk;
   walk.external = links;
   if (H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &walk) < 0 && walk.problem.empty())
