@@ -17,6 +17,9 @@ import sys
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hdf5_heaps  # noqa: E402
+
 # Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
 # Schema 3 is a layered run: /layers/<k> groups, each laid out like a version-2 file's root.
 # Schema 4 stores the z columns as the objective's integer sums (z_min_sum ..., z = sum / the
@@ -99,6 +102,9 @@ def _open_swmr(path):
 def _open(path):
     if not os.path.isfile(path):
         raise BadInput(f"{path}: no such file")
+    damaged = hdf5_heaps.global_heap_problem(path)  # before HDF5 reads it: a damaged heap segfaults it
+    if damaged:
+        raise BadInput(f"{path}: damaged: {damaged}")
     try:
         # SWMR: a run still being written (or killed) opens as it is on disk.
         f = _open_swmr(path)

@@ -206,3 +206,18 @@ def test_a_flipped_byte_is_refused_at_once(tmp_path):
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert len(r.stderr.strip().splitlines()) == 1 and str(bad) in r.stderr, r.stderr
     assert took < 10, f"refused after {took:.1f} s"  # the interpreter and matplotlib start included
+
+
+def test_a_damaged_global_heap_is_refused_before_hdf5_reads_it(tmp_path):
+    # HDF5 reads string attributes from the file's global heap unchecked: a flipped byte in an
+    # object's size there segfaulted h5py inside the attribute read. Refused in one line.
+    fake_runs.make_run(tmp_path / "good.h5")
+    data = bytearray((tmp_path / "good.h5").read_bytes())
+    at = data.find(b"GCOL")
+    assert at >= 0
+    data[at + 16 + 9] ^= 0xFF  # the first object's size, its second byte: past the collection
+    (tmp_path / "bad.h5").write_bytes(bytes(data))
+    with runfiles.open_run(str(tmp_path / "good.h5")):
+        pass
+    with pytest.raises(runfiles.BadInput, match=r"bad\.h5: damaged: a global heap at byte \d+: object 1 is larger"):
+        runfiles.open_run(str(tmp_path / "bad.h5"))
