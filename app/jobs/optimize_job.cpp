@@ -120,6 +120,55 @@ void set_config_shapes(Json& doc, const std::vector<std::string>& specs) {
 
 std::string config_source(const fs::path& config) { return config.empty() ? "optimize" : config.string(); }
 
+namespace {
+
+// The run file and what is written beside it: each refused where it exists (unless forced) or
+// would overwrite an input (the config, a guide, a shape).
+void check_optimize_outputs(PreparedOptimize& job, const fs::path& config) {
+  const bool force = job.force;
+  const fs::path& out = job.out;
+  std::vector<OptimizeLayer>& layers = job.layers;
+  job.render_out = sibling(out, ".png");
+  job.preview_out = sibling(out, ".preview.png");
+  check_output_path(out, force);
+  check_output_path(job.render_out, force);
+  for (OptimizeLayer& l : layers) {
+    l.pattern_out = sibling(out, job.layered ? "." + l.name + ".pattern.json" : ".pattern.json");
+    check_output_path(l.pattern_out, force);
+  }
+  if (std::any_of(layers.begin(), layers.end(), [](const OptimizeLayer& l) { return l.cfg.track.preview; }))
+    check_output_path(job.preview_out, true);
+  std::vector<fs::path> outputs = {out, job.render_out, job.preview_out}, inputs;
+  if (!config.empty()) inputs.push_back(config);
+  for (const OptimizeLayer& l : layers) {
+    outputs.push_back(l.pattern_out);
+    inputs.push_back(l.cfg.guide_path);
+    for (const auto& s : l.cfg.shapes)
+      if (s.rfind("builtin:", 0) != 0) inputs.push_back(s);
+  }
+  refuse_outputs_over_inputs(outputs, inputs);
+}
+
+// The scene's attributes in the run file: its id, config, host, seed, size and reference.
+RunMetadata optimize_scene_metadata(const PreparedOptimize& job, const RunConfig& scene) {
+  RunMetadata scene_meta;
+  scene_meta.run_id = make_run_id();
+  scene_meta.config_json = job.doc.dump();
+  scene_meta.host = host_name();
+  scene_meta.start_time = utc_now_iso8601();
+  scene_meta.seed = scene.seed;
+  scene_meta.threads = job.threads;
+  scene_meta.width = job.width;
+  scene_meta.height = job.height;
+  scene_meta.objective = job.layers.front().objective->name();
+  scene_meta.z_lower_bound = 0.0;
+  for (const OptimizeLayer& l : job.layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(job.layers.size());
+  scene_meta.reference = mean_reference(job.layers);
+  return scene_meta;
+}
+
+}  // namespace
+
 PreparedOptimize prepare_optimize(OptimizeRequest request) {
   PreparedOptimize job;
   job.doc = std::move(request.doc);
@@ -147,29 +196,9 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
   if (guide_image && job.layered) fail_input(source, "/layers: a guide given as an array is for a config without layers");
 
-  const bool force = job.force = request.force;
-  const fs::path out = job.out = request.out;
-  if (!out.empty()) {  // without a run file (the Python module's run_file=None) nothing is written
-    job.render_out = sibling(out, ".png");
-    job.preview_out = sibling(out, ".preview.png");
-    check_output_path(out, force);
-    check_output_path(job.render_out, force);
-    for (OptimizeLayer& l : layers) {
-      l.pattern_out = sibling(out, job.layered ? "." + l.name + ".pattern.json" : ".pattern.json");
-      check_output_path(l.pattern_out, force);
-    }
-    if (std::any_of(layers.begin(), layers.end(), [](const OptimizeLayer& l) { return l.cfg.track.preview; }))
-      check_output_path(job.preview_out, true);
-    std::vector<fs::path> outputs = {out, job.render_out, job.preview_out}, inputs;
-    if (!request.config.empty()) inputs.push_back(request.config);
-    for (const OptimizeLayer& l : layers) {
-      outputs.push_back(l.pattern_out);
-      inputs.push_back(l.cfg.guide_path);
-      for (const auto& s : l.cfg.shapes)
-        if (s.rfind("builtin:", 0) != 0) inputs.push_back(s);
-    }
-    refuse_outputs_over_inputs(outputs, inputs);
-  }
+  job.force = request.force;
+  job.out = request.out;
+  if (!job.out.empty()) check_optimize_outputs(job, request.config);  // without a run file (Python's run_file=None) nothing is written
 
   int width = scene.width, height = scene.height;
   if (width == 0) {
@@ -202,19 +231,7 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
 
   job.threads = scene.threads > 0 ? scene.threads : tbb::info::default_concurrency();
 
-  RunMetadata& scene_meta = job.scene_meta;
-  scene_meta.run_id = make_run_id();
-  scene_meta.config_json = doc.dump();
-  scene_meta.host = host_name();
-  scene_meta.start_time = utc_now_iso8601();
-  scene_meta.seed = scene.seed;
-  scene_meta.threads = job.threads;
-  scene_meta.width = width;
-  scene_meta.height = height;
-  scene_meta.objective = layers.front().objective->name();
-  scene_meta.z_lower_bound = 0.0;
-  for (const OptimizeLayer& l : layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(layers.size());
-  scene_meta.reference = mean_reference(layers);
+  job.scene_meta = optimize_scene_metadata(job, scene);
   return job;
 }
 
