@@ -30,5 +30,3 @@ target_include_directories(lightplan_framework PUBLIC ${PROJECT_SOURCE_DIR} ${CM
 target_link_libraries(lightplan_framework PUBLIC
   Eigen3::Eigen TBB::tbb OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF assimp::assimp Ceres::ceres
   nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5 PkgConfig::FFTW3 PkgConfig::FFTW3F Threads::Threads)
-# An installed Python module finds lightplan-import there (framework/shape/assimp_helper_path.cpp).
-target_compile_definitions(lightplan_framework PRIVATE LIGHTPLAN_INSTALL_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}")

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "lightplan/build_info.h"
 #include "framework/core/error.h"
 #include "framework/shape/assimp_internal.h"
 
@@ -76,10 +77,11 @@ std::string search_helper(std::string& looked) {
       tried(up);
     }
   }
-#ifdef LIGHTPLAN_INSTALL_BINDIR
-  if (const fs::path p = fs::path(LIGHTPLAN_INSTALL_BINDIR) / kHelperProgram; is_helper_program(p)) return p;
-  tried(LIGHTPLAN_INSTALL_BINDIR);
-#endif
+  // An installed Python module: the bindir `cmake --install` used (build_info.h).
+  if (*build::install_bindir) {
+    if (const fs::path p = fs::path(build::install_bindir) / kHelperProgram; is_helper_program(p)) return p;
+    tried(build::install_bindir);
+  }
   return "";
 }
 
