@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 
 #include "framework/core/error.h"
 #include "framework/core/temporaries.h"
@@ -145,17 +144,30 @@ void OutputFile::commit() {
   committed_ = true;
 }
 
+void OutputFile::commit_bytes(std::string_view bytes) {
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_output(target_.string(), std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { if (fd >= 0) ::close(fd); }
+  } open_file{fd};
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail_output(target_.string(), std::strerror(n < 0 ? errno : ENOSPC));
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  commit();
+  open_file.fd = -1;
+  if (::close(fd) != 0) fail_output(target_.string(), std::strerror(errno));
+}
+
 void write_file_atomic(const fs::path& path, const std::string& bytes) {
   OutputFile out(path);
-  {
-    errno = 0;
-    std::ofstream f(out.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!f) fail_output(path.string(), errno_reason());
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.close();  // flushes: a full disk shows here
-    if (!f) fail_output(path.string(), errno_reason());
-  }
-  out.commit();
+  out.commit_bytes(bytes);
 }
 
 }  // namespace lp

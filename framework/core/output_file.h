@@ -4,6 +4,7 @@
 // half-written file in place of a good one.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lp {
@@ -51,6 +52,10 @@ class OutputFile {
   // Renames the temporary over the target; throws OutputError naming the target on failure, or
   // when something other than a regular file appeared at the target meanwhile (replace_problem).
   void commit();
+  // Writes `bytes` to the temporary and commits it while the temporary is still open for writing:
+  // a file system cannot be remounted read-only under an open file (EBUSY), so it cannot happen
+  // between the write and the rename, where it would leave a temporary no one can remove.
+  void commit_bytes(std::string_view bytes);
 
  private:
   std::filesystem::path target_;

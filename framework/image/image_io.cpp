@@ -75,31 +75,6 @@ std::vector<float> stored_values(const Image& image, const std::string& format, 
 
 }  // namespace
 
-namespace {
-
-// Writes `bytes` to `file` and checks every write and the close: a full disk must be an error here,
-// not a truncated image committed over a good one.
-void write_all(const fs::path& file, const std::vector<unsigned char>& bytes, const std::string& name) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail_output(name, std::strerror(errno));
-  const unsigned char* data = bytes.data();
-  std::size_t left = bytes.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      fail_output(name, std::strerror(err));
-    }
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0) fail_output(name, std::strerror(errno));
-}
-
-}  // namespace
-
 void write_image(const fs::path& path, const Image& image, ColourSpace values) {
   if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
       image.data.size() != image.pixel_count() * std::size_t(image.channels)) {
@@ -156,8 +131,7 @@ void write_image(const fs::path& path, const Image& image, ColourSpace values) {
     if (!writer->write_image(OIIO::TypeFloat, pixels.data())) throw failed("encoding the image failed");
     if (!writer->close()) throw failed("finishing the image failed");
     writer.reset();
-    write_all(out.temp_path(), bytes, name);
-    out.commit();
+    out.commit_bytes({reinterpret_cast<const char*>(bytes.data()), bytes.size()});
     return;
   }
   if (!writer->open(out.temp_path().string(), spec)) failed_writing("cannot create the image file");
