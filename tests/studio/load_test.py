@@ -27,6 +27,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 from studio_process import Studio, make_workspace, wait_until  # noqa: E402
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(SOURCE, "analysis"))
+import runfiles  # noqa: E402
 # A run that goes on until the test stops it: no limit, and no convergence rule to end it first.
 CONFIG = {"guide": "guides/strokes.png", "size": [192, 144], "seed": 11, "threads": 1,
           "stop": {"max_seconds": 0, "max_iterations": 0, "converge": False}, "track": {"preview": False}}
@@ -78,8 +80,8 @@ def rss_mib(pid):
 
 
 def curve(path):
-    with h5py.File(path, "r", libver="latest", swmr=True) as f:
-        return np.array(f["iterations/z_reference"][:])
+    with runfiles.open_run(path) as f:  # any schema: version 4 keeps z as integer sums
+        return np.array(runfiles.iterations(f)["z_reference"])
 
 
 def main():

@@ -270,7 +270,9 @@ def check_chart_views(p, job, rows):
     lb = state["z_lb"][0]
     iterations = p.chart("curve")["data"][0]
     p.pick("curve-x", "wall_s")
-    wait_until(lambda: approx(p.chart("curve")["data"][0], [rows[i][1] for i in iterations]), 10, "x as the rows' wall time")
+    # The live chart's wall time against the run file's, which stores it to 2^-20 s (schema 4).
+    wait_until(lambda: approx(p.chart("curve")["data"][0], [rows[i][1] for i in iterations], 2.0 ** -20), 10,
+               "x as the rows' wall time")
     p.pick("curve-y", "ratio")
     wait_until(lambda: approx(p.chart("curve")["data"][1], [rows[i][0] / lb for i in iterations]), 10, "y as z / reference")
     p.pick("curve-xscale", "log")
@@ -307,8 +309,8 @@ def drag_zoom(p, chart_id):
     return after["min"], after["max"]
 
 
-def approx(a, b):
-    return len(a) == len(b) and all(abs(x - y) <= 1e-12 * max(1.0, abs(y)) for x, y in zip(a, b))
+def approx(a, b, tolerance=1e-12):
+    return len(a) == len(b) and all(abs(x - y) <= tolerance * max(1.0, abs(y)) for x, y in zip(a, b))
 
 
 def check_overlay(p):
