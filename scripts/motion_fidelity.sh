@@ -35,7 +35,8 @@ try:
                     json.dump(cfg, f)
                 print(name, g, int(e["frames"]))
 except (OSError, ValueError, KeyError, TypeError) as x:
-    sys.exit(f"motion_fidelity: {path}: {x}")
+    print(f"motion_fidelity: {path}: {x}", file=sys.stderr)
+    sys.exit(2)
 PYEOF
 )
 runs=()

@@ -266,12 +266,16 @@ QualityReference InMotionObjective::drift_estimate() const {
       shifts[g].push_back({static_cast<int>(std::lrint(o[0])), static_cast<int>(std::lrint(o[1]))});
       still[g].push_back({0, 0});
     }
-  // A pixel moves with its likeliest group (the paper draws an instance's from its memberships).
+  // A pixel moves with its likeliest group (the paper draws an instance's from its memberships),
+  // found once for both passes.
+  std::vector<int> likeliest(static_cast<std::size_t>(width()) * height());
   std::vector<double> row;
-  const auto group_of = [&](int x, int y) {
-    fcm_memberships({x + 0.5, y + 0.5}, groups_.centres, groups_.fuzzifier, row);
-    return static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
-  };
+  for (int y = 0; y < height(); ++y)
+    for (int x = 0; x < width(); ++x) {
+      fcm_memberships({x + 0.5, y + 0.5}, groups_.centres, groups_.fuzzifier, row);
+      likeliest[static_cast<std::size_t>(y) * width() + x] = static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
+    }
+  const auto group_of = [&](int x, int y) { return likeliest[static_cast<std::size_t>(y) * width() + x]; };
   const double moving = motion_drift_cost(target, group_of, shifts);
   const double resting = motion_drift_cost(target, group_of, still);
   est.value = base.value + (moving - resting);
