@@ -199,13 +199,19 @@ def test_a_flipped_byte_is_refused_at_once(tmp_path):
     data[47] ^= 0xFF
     bad = tmp_path / "bad.h5"
     bad.write_bytes(bytes(data))
+    script = os.path.join(HERE, "..", "..", "analysis", "convergence.py")
+    # The script's own start (the interpreter, matplotlib, numpy, h5py), timed as --help, is what a
+    # loaded machine stretches; the defect was HDF5's retries on top of it, for minutes.
     t0 = time.time()
-    r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "analysis", "convergence.py"), str(bad), "-o",
-                        str(tmp_path / "c.png")], capture_output=True, text=True, timeout=60)
+    subprocess.run([sys.executable, script, "--help"], capture_output=True, timeout=60, check=True)
+    start = time.time() - t0
+    t0 = time.time()
+    r = subprocess.run([sys.executable, script, str(bad), "-o", str(tmp_path / "c.png")], capture_output=True,
+                       text=True, timeout=60)
     took = time.time() - t0
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert len(r.stderr.strip().splitlines()) == 1 and str(bad) in r.stderr, r.stderr
-    assert took < 10, f"refused after {took:.1f} s"  # the interpreter and matplotlib start included
+    assert took < start + 5, f"refused after {took:.1f} s (the script starts in {start:.1f} s)"
 
 
 def test_a_damaged_global_heap_is_refused_before_hdf5_reads_it(tmp_path):
