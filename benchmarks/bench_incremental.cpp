@@ -128,6 +128,41 @@ static void BM_W1_InMotionMove(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_InMotionMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// Where in_motion's move spends its time beyond 8 one-frame moves (benchmarks/RESULTS.md, issue
+// 25): the one-frame move scored against 1 state 8 times or against 8 copies of it (arg), and
+// in_motion's move with every sway amplitude zero, so its 8 frames are W1 itself.
+static void BM_W1_MoveAgainstStates(benchmark::State& state) {
+  const auto w = bench::w1();
+  MeanAbsDifference objective(w.guide, w.shapes);
+  const auto scratch = objective.make_scratch();
+  const auto copies = static_cast<std::size_t>(state.range(0));
+  std::vector<std::unique_ptr<ReferenceState>> refs;
+  for (std::size_t k = 0; k < copies; ++k) refs.push_back(objective.make_reference(w.pattern, *scratch));
+  double px = 0;
+  const std::vector<ChangeSet> moves = w1_moves(w, px);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ChangeSet& m = moves[i++ & 1023];
+    double z = 0;
+    for (std::size_t k = 0; k < 8; ++k) z += objective.evaluate_change(*refs[k % copies], w.pattern, m, *scratch);
+    benchmark::DoNotOptimize(z);
+  }
+}
+BENCHMARK(BM_W1_MoveAgainstStates)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+static void BM_W1_InMotionMoveWithoutSway(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  AnimationOptions motion;
+  motion.group.range = 0;
+  motion.instance.offset_range = 0;
+  motion.instance.rotation_range = {0, 0, 0};
+  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion),
+                                    motion, 150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+  double px = 0;
+  score_moves(state, objective, w, px);
+}
+BENCHMARK(BM_W1_InMotionMoveWithoutSway)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 // The same moves applied to the state (what an accepted move costs).
 static void BM_W1_ApplyMove(benchmark::State& state) {
   const auto w = bench::w1();
