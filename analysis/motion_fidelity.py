@@ -44,8 +44,12 @@ def fmt(v, digits=5):
 
 
 def estimates(rows):
-    """(guide, base) -> the moving run's z_est, which holds for the still pattern's frames too."""
-    return {(r["guide"], r["base"]): r["est"] for r in rows if r["est"] is not None}
+    """(guide, base) -> the moving run's z_est, which holds for the still pattern's frames too (a variant's own,
+    e.g. with a rest_weight, only where no plain "moving" run is given)."""
+    out = {}
+    for r in sorted((r for r in rows if r["est"] is not None), key=lambda r: r["kind"] == "moving"):
+        out[(r["guide"], r["base"])] = r["est"]
+    return out
 
 
 def table(rows):

@@ -32,6 +32,7 @@ struct InMotionScratch final : ObjectiveScratch {
 struct InMotionState final : ReferenceState {
   std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
   std::vector<Pattern> posed;                           // the reference posed in each
+  std::unique_ptr<ReferenceState> rest;                 // the base's state of the reference at rest (rest_weight > 0)
 };
 
 InMotionScratch& own(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
@@ -79,19 +80,29 @@ std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet 
   // T base states of about what optimize's one costs per pixel, and the motion's tables.
   const std::uint64_t pixels = static_cast<std::uint64_t>(guide.width) * static_cast<std::uint64_t>(guide.height);
   const MotionGroups groups = guide_groups(guide, motion);
-  const std::uint64_t bytes = static_cast<std::uint64_t>(o.frames) * pixels * kOptimizeBytesPerPixel +
+  const std::uint64_t states = static_cast<std::uint64_t>(o.frames) + (o.rest_weight > 0.0 ? 1 : 0);
+  const std::uint64_t bytes = states * pixels * kOptimizeBytesPerPixel +
                               IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
   check_memory(bytes, source, c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames) + " frames' states",
                "to score the pattern in motion");
   ObjectiveConfig base_config = frame_objective(c);
   auto base = make_objective(base_config, guide, std::move(shapes));
   return std::make_unique<InMotionObjective>(std::move(base), groups, motion, o.loop,
-                                             in_motion_times(o.frames, o.loop, o.sampling, motion.seed));
+                                             in_motion_times(o.frames, o.loop, o.sampling, motion.seed), o.rest_weight);
 }
 
 InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
-                                     long long loop, std::vector<long long> times)
-    : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)) {}
+                                     long long loop, std::vector<long long> times, double rest_weight)
+    : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)), rest_weight_(rest_weight) {
+  if (!(rest_weight >= 0.0 && rest_weight < 1.0)) throw std::invalid_argument("InMotionObjective: rest_weight must be in [0, 1)");
+}
+
+// One formula for every way in, so evaluate(), make_reference() and the changes agree bit for bit;
+// with no weight exactly the frames' mean.
+double InMotionObjective::blend(double frame_sum, double rest_z) const {
+  const double mean = frame_sum / static_cast<double>(times_.size());
+  return rest_weight_ > 0.0 ? (1.0 - rest_weight_) * mean + rest_weight_ * rest_z : mean;
+}
 
 std::unique_ptr<ObjectiveScratch> InMotionObjective::make_scratch() const {
   auto s = std::make_unique<InMotionScratch>();
@@ -117,7 +128,7 @@ double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) 
     for (std::size_t i = 0; i < p.instances.size(); ++i) motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
     sum += base_->evaluate(s.posed, *s.base);
   }
-  return sum / static_cast<double>(times_.size());
+  return blend(sum, rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0);
 }
 
 std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
@@ -144,7 +155,8 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
     st->frames.push_back(base_->make_reference(posed, *s.base));
     sum += st->frames.back()->z;
   }
-  st->z = sum / static_cast<double>(times_.size());
+  if (rest_weight_ > 0.0) st->rest = base_->make_reference(reference, *s.base);
+  st->z = blend(sum, st->rest ? st->rest->z : 0.0);
   return st;
 }
 
@@ -202,8 +214,14 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, touched ? &f : nullptr);
     all.unite(f);
   }
+  double rest_z = 0.0;
+  if (st.rest) {
+    Footprint f;
+    rest_z = base_->evaluate_change(*st.rest, reference, change, *s.base, touched ? &f : nullptr);
+    all.unite(f);
+  }
   if (touched) *touched = all;
-  return sum / static_cast<double>(times_.size());
+  return blend(sum, rest_z);
 }
 
 void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
@@ -225,7 +243,8 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     lp::apply_change(st.posed[k], s.change);
     sum += st.frames[k]->z;
   }
-  st.z = sum / static_cast<double>(times_.size());
+  if (st.rest) base_->apply_change(*st.rest, reference, change, *s.base);
+  st.z = blend(sum, st.rest ? st.rest->z : 0.0);
 }
 
 void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,
@@ -278,7 +297,8 @@ QualityReference InMotionObjective::drift_estimate() const {
   const auto group_of = [&](int x, int y) { return likeliest[static_cast<std::size_t>(y) * width() + x]; };
   const double moving = motion_drift_cost(target, group_of, shifts);
   const double resting = motion_drift_cost(target, group_of, still);
-  est.value = base.value + (moving - resting);
+  // At rest the pattern pays no drift: the weight w scores it (1 - w) of the frames' drift.
+  est.value = base.value + (1.0 - rest_weight_) * (moving - resting);
   char kind[96] = "an estimate, not a bound; no bound is proven";
   if (std::isfinite(lower_bound())) std::snprintf(kind, sizeof kind, "an estimate, not a bound; proven: z_LB = %.6f", lower_bound());
   est.kind = kind;

@@ -9,7 +9,9 @@
 // (guide_groups.h, as optimize stores them), an instance's pose a function of itself. So a change
 // is posed instance by instance in each sampled frame and scored incrementally by the base
 // against that frame's reference state: exact like the base (bit-identical to evaluate()), T times
-// its memory and about T times its cost. The frames are the ones animate renders at those times,
+// its memory and about T times its cost. With "rest_weight" w > 0 the pattern at rest (unposed)
+// is one more state, scored w of z: the sway alone trades thin parts (and with them visible
+// motion) for fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones animate renders at those times,
 // bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids moves by index,
 // where a removal moves every later instance: its changes are scored by full evaluation.
 //
@@ -38,6 +40,7 @@ class InMotionObjective final : public Objective {
     int frames = 8;      // T
     long long loop = 150;  // the sequence animate plays, frames
     Sampling sampling = Sampling::Even;
+    double rest_weight = 0.0;  // w: z = (1 - w) mean over the T frames + w z of the pattern at rest
     template <class V>
     void describe(V& v) {
       v.custom({.key = "base", .type = OptionType::Object, .default_value = base,
@@ -53,13 +56,16 @@ class InMotionObjective final : public Objective {
                 {.unit = "frames"});
       v.choice("sampling", sampling, {{"even", Sampling::Even}, {"stratified", Sampling::Stratified}},
                "\"even\": frames k loop / T; \"stratified\": one frame drawn from each of the T equal spans of the loop");
+      v.number("rest_weight", rest_weight, Range{0.0, 0.95},
+               "w: z = (1 - w) x the T frames' mean + w x the pattern's z at rest (no sway); above 0 it keeps the thin "
+               "parts the sway alone gives up, and with them the visible motion (docs/animation.md)");
     }
   };
 
   // The registry's maker: the motion comes from config.animation and config.seed.
   static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o, const ObjectiveConfig& config);
   InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
-                    long long loop, std::vector<long long> times);
+                    long long loop, std::vector<long long> times, double rest_weight = 0.0);
 
   std::string name() const override { return "in_motion"; }
   int width() const override { return base_->width(); }
@@ -92,17 +98,21 @@ class InMotionObjective final : public Objective {
   const std::vector<long long>& times() const { return times_; }
   // `pattern` posed at times()[k], as animate renders it (ids: Pattern::has_ids, else the index).
   void pose(const Pattern& pattern, std::size_t k, Pattern& out) const;
-  // Each frame's z of `pattern` (evaluate() is their mean).
+  // Each frame's z of `pattern` (evaluate() is their mean when rest_weight() is 0).
   std::vector<double> frame_z(const Pattern& pattern) const;
+  double rest_weight() const { return rest_weight_; }
 
  private:
   void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
   QualityReference drift_estimate() const;
+  // z from the frames' sum and the pattern's z at rest (ignored when rest_weight_ is 0).
+  double blend(double frame_sum, double rest_z) const;
 
   std::unique_ptr<Objective> base_;
   MotionGroups groups_;
   IdentityMotion motion_;
   std::vector<long long> times_;
+  double rest_weight_ = 0.0;
   mutable std::once_flag estimate_once_;
   mutable QualityReference estimate_;
 };

@@ -1,0 +1,111 @@
+// in_motion's rest_weight (framework/animate/in_motion_objective.h): z blends the frames' mean with
+// the pattern at rest, its changes equal full evaluation bit for bit under both bases, and its
+// bad values are refused naming the field.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "framework/animate/guide_groups.h"
+#include "framework/animate/in_motion_objective.h"
+#include "framework/objective/density.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "tests/support/random_change.h"
+#include "tests/support/random_pattern.h"
+#include "tests/support/test_shapes.h"
+#include "tests/support/test_support.h"
+
+namespace lp {
+namespace {
+
+using ::testing::HasSubstr;
+
+AnimationOptions rest_test_motion(std::uint64_t seed) {
+  AnimationOptions o;
+  o.seed = seed;
+  o.groups = 3;
+  o.signal_pool = 8;
+  o.group.major = 14;
+  o.group.range = 20;
+  o.instance.offset = 3;
+  return o;
+}
+
+std::unique_ptr<InMotionObjective> resting_in_motion(std::unique_ptr<Objective> base, const Image& guide, std::uint64_t seed,
+                                                     int frames, double weight) {
+  const AnimationOptions o = rest_test_motion(seed);
+  return std::make_unique<InMotionObjective>(std::move(base), guide_groups(guide, o), o, 24,
+                                             in_motion_times(frames, 24, InMotionObjective::Sampling::Even, seed), weight);
+}
+
+TEST(InMotionRestWeight, ZIsTheWeightedFramesMeanAndThePatternAtRest) {
+  const Image guide = test::random_guide(80, 60, 4);
+  const ShapeSet shapes = test::builtin_shapes();
+  Pattern p = test::random_pattern(80, 60, 30, 4, 12, 2);
+  p.has_ids = true;
+  for (std::size_t i = 0; i < p.instances.size(); ++i) p.instances[i].id = i;
+  const auto moving = resting_in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, 3, 5, 0.0);
+  const auto resting = resting_in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, 3, 5, 0.25);
+  const double still = MeanAbsDifference(guide, shapes).evaluate(p);
+  const double frames = moving->evaluate(p);
+  EXPECT_NE(frames, still);  // the frames move: the blend is not either term
+  EXPECT_EQ(resting->evaluate(p), 0.75 * frames + 0.25 * still);
+  EXPECT_EQ(resting->frame_z(p), moving->frame_z(p));  // the frames are the motion's, whatever the weight
+}
+
+TEST(InMotionRestWeight, TwoThousandRandomChangesEqualFullEvaluationUnderBothBases) {
+  const ShapeSet shapes = test::every_fill_path_shapes();
+  const int ns = static_cast<int>(shapes.size());
+  int changes = 0;
+  for (std::uint64_t seq = 0; seq < 40; ++seq) {
+    const int w = 41 + static_cast<int>(seq % 5) * 11, h = 33 + static_cast<int>(seq % 3) * 13;
+    const Image guide = test::random_guide(w, h, seq);
+    std::unique_ptr<Objective> base;
+    if (seq % 2) base = std::make_unique<MeanAbsDifference>(guide, shapes);
+    else base = std::make_unique<DensityObjective>(guide, shapes, 1.5);
+    const auto obj = resting_in_motion(std::move(base), guide, seq, 1 + static_cast<int>(seq % 4), 0.1 + 0.02 * seq);
+    Stream rng(seq, 2, 0, Purpose::Test);
+    Pattern ref;
+    ref.width = w;
+    ref.height = h;
+    ref.has_ids = true;
+    for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
+      ref.instances.push_back(test::random_instance(rng, w, h, ns));
+      ref.instances.back().id = static_cast<std::uint64_t>(i) * 5;
+    }
+    const auto scratch = obj->make_scratch();
+    auto state = obj->make_reference(ref, *scratch);
+    ASSERT_EQ(state->z, obj->evaluate(ref, *scratch));
+    for (int step = 0; step < 50; ++step, ++changes) {
+      const ChangeSet c = test::random_change(rng, ref, ns);
+      Pattern changed;
+      apply_change(ref, c, changed);
+      const double full = obj->evaluate(changed, *scratch);
+      ASSERT_EQ(obj->evaluate_change(*state, ref, c, *scratch), full) << "sequence " << seq << " step " << step;
+      if (rng.uniform() < 0.6) {
+        obj->apply_change(*state, ref, c, *scratch);
+        ref = changed;
+        ASSERT_EQ(state->z, full) << "sequence " << seq << " step " << step;
+      }
+    }
+    EXPECT_EQ(obj->make_reference(ref, *scratch)->z, state->z);
+  }
+  EXPECT_EQ(changes, 2000);
+}
+
+TEST(InMotionRestWeight, BadWeightsAreOneLineNamingTheFieldAndWriteNothing) {
+  test::TempDir dir;
+  for (const char* weight : {"-0.1", "0.96", "1", "\"half\""}) {
+    test::write_text(dir / "c.json", R"({"guide": ")" + (test::source_dir() / "experiments/assets/strokes.png").string() +
+                                         R"(", "size": [96, 72], "objective": {"type": "in_motion", "rest_weight": )" +
+                                         weight + "}}");
+    const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string()});
+    EXPECT_EQ(r.exit_code, 2) << weight;
+    EXPECT_THAT(r.err, HasSubstr("/objective/rest_weight")) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(test::count_files(dir.path()), 1) << weight;
+  }
+}
+
+}  // namespace
+}  // namespace lp
