@@ -10,7 +10,7 @@
 #include "framework/animate/in_motion_objective.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
-#include "tests/support/random_change.h"
+#include "tests/support/random_change_run.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
 #include "tests/support/test_support.h"
@@ -65,40 +65,36 @@ TEST(InMotionRestWeight, TwoThousandRandomChangesEqualFullEvaluationUnderBothBas
     else base = std::make_unique<DensityObjective>(guide, shapes, 1.5);
     const auto obj = resting_in_motion(std::move(base), guide, seq, 1 + static_cast<int>(seq % 4), 0.1 + 0.02 * seq);
     Stream rng(seq, 2, 0, Purpose::Test);
-    Pattern ref;
-    ref.width = w;
-    ref.height = h;
-    ref.has_ids = true;
-    for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
-      ref.instances.push_back(test::random_instance(rng, w, h, ns));
-      ref.instances.back().id = static_cast<std::uint64_t>(i) * 5;
-    }
-    const auto scratch = obj->make_scratch();
-    auto state = obj->make_reference(ref, *scratch);
-    ASSERT_EQ(state->z, obj->evaluate(ref, *scratch));
-    for (int step = 0; step < 50; ++step, ++changes) {
-      const ChangeSet c = test::random_change(rng, ref, ns);
-      Pattern changed;
-      apply_change(ref, c, changed);
-      const double full = obj->evaluate(changed, *scratch);
-      ASSERT_EQ(obj->evaluate_change(*state, ref, c, *scratch), full) << "sequence " << seq << " step " << step;
-      if (rng.uniform() < 0.6) {
-        obj->apply_change(*state, ref, c, *scratch);
-        ref = changed;
-        ASSERT_EQ(state->z, full) << "sequence " << seq << " step " << step;
-      }
-    }
-    EXPECT_EQ(obj->make_reference(ref, *scratch)->z, state->z);
+    test::expect_random_changes_equal_full_evaluation(*obj, w, h, ns, rng, 50, seq);
+    if (HasFatalFailure()) return;
+    changes += 50;
   }
   EXPECT_EQ(changes, 2000);
+}
+
+std::string rest_config(const std::string& weight, const std::string& extra = "") {
+  return R"({"guide": ")" + (test::source_dir() / "experiments/assets/strokes.png").string() +
+         R"(", "size": [96, 72], "objective": {"type": "in_motion", "frames": 4, "loop": 60, "rest_weight": )" + weight + "}" +
+         extra + "}";
+}
+
+TEST(InMotionRestWeight, SameSeedSameBitsAtOneTwoAndEightThreads) {
+  test::TempDir dir;
+  std::string first;
+  for (const char* threads : {"1", "2", "8"}) {
+    test::write_text(dir / "c.json", rest_config("0.3", R"(, "threads": )" + std::string(threads) + R"(, "stop": {"max_iterations": 150})"));
+    const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--force", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string pattern = test::read_text(dir / "r.pattern.json");
+    if (first.empty()) first = pattern;
+    EXPECT_EQ(pattern, first) << threads << " threads";
+  }
 }
 
 TEST(InMotionRestWeight, BadWeightsAreOneLineNamingTheFieldAndWriteNothing) {
   test::TempDir dir;
   for (const char* weight : {"-0.1", "0.96", "1", "\"half\""}) {
-    test::write_text(dir / "c.json", R"({"guide": ")" + (test::source_dir() / "experiments/assets/strokes.png").string() +
-                                         R"(", "size": [96, 72], "objective": {"type": "in_motion", "rest_weight": )" +
-                                         weight + "}}");
+    test::write_text(dir / "c.json", rest_config(weight));
     const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string()});
     EXPECT_EQ(r.exit_code, 2) << weight;
     EXPECT_THAT(r.err, HasSubstr("/objective/rest_weight")) << r.err;

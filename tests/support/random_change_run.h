@@ -1,0 +1,40 @@
+#pragma once
+// The differential check of in_motion's tests: a random pattern with ids of up to 13 instances,
+// then `steps` random changes, each scored incrementally against full evaluation and applied
+// with probability 0.6 (GoogleTest assertions; the caller checks HasFatalFailure()).
+#include <gtest/gtest.h>
+
+#include "framework/objective/objective.h"
+#include "tests/support/random_change.h"
+
+namespace lp::test {
+
+inline void expect_random_changes_equal_full_evaluation(const Objective& obj, int w, int h, int shapes, Stream& rng, int steps,
+                                                         std::uint64_t seq) {
+  Pattern ref;
+  ref.width = w;
+  ref.height = h;
+  ref.has_ids = true;
+  for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
+    ref.instances.push_back(random_instance(rng, w, h, shapes));
+    ref.instances.back().id = static_cast<std::uint64_t>(i) * 5;
+  }
+  const auto scratch = obj.make_scratch();
+  auto state = obj.make_reference(ref, *scratch);
+  ASSERT_EQ(state->z, obj.evaluate(ref, *scratch));
+  for (int step = 0; step < steps; ++step) {
+    const ChangeSet c = random_change(rng, ref, shapes);
+    Pattern changed;
+    apply_change(ref, c, changed);
+    const double full = obj.evaluate(changed, *scratch);
+    ASSERT_EQ(obj.evaluate_change(*state, ref, c, *scratch), full) << "sequence " << seq << " step " << step;
+    if (rng.uniform() < 0.6) {
+      obj.apply_change(*state, ref, c, *scratch);
+      ref = changed;
+      ASSERT_EQ(state->z, full) << "sequence " << seq << " step " << step;
+    }
+  }
+  EXPECT_EQ(obj.make_reference(ref, *scratch)->z, state->z);
+}
+
+}  // namespace lp::test
