@@ -128,6 +128,17 @@ static void BM_W1_InMotionMove(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_InMotionMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// The same with rest_weight 0.2: the pattern at rest is a ninth base state.
+static void BM_W1_InMotionMoveRestWeight(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  const AnimationOptions motion;
+  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion), motion,
+                                    150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), 0.2);
+  double px = 0;
+  score_moves(state, objective, w, px);
+}
+BENCHMARK(BM_W1_InMotionMoveRestWeight)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 // Where in_motion's move spends its time beyond 8 one-frame moves (benchmarks/RESULTS.md, issue
 // 25): the one-frame move scored against 1 state 8 times or against 8 copies of it (arg), and
 // in_motion's move with every sway amplitude zero, so its 8 frames are W1 itself.
