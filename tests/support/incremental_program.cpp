@@ -53,7 +53,8 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
   if (density) made = std::make_unique<lp::DensityObjective>(guide, shapes, 0.5 + (g0 % 32) * 0.25);
   else made = std::make_unique<lp::MeanAbsDifference>(guide, shapes);
   // Bit 6 of the first byte wraps it in in_motion: 2 frames of a lively 12-frame loop, the
-  // instances with ids (bit 5 of the second: without, whose changes are scored whole).
+  // instances with ids (bit 5 of the second: without, whose changes are scored whole), the
+  // pattern at rest weighted 0.25 when bit 4 of the second is set.
   const bool moving = g0 & 0x40;
   if (moving) {
     lp::AnimationOptions o;
@@ -63,7 +64,8 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     o.group.range = 0.5 * w;
     const auto groups = lp::guide_groups(guide, o);
     made = std::make_unique<lp::InMotionObjective>(std::move(made), groups, o, 12,
-                                                   lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3));
+                                                   lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3),
+                                                   (g1 & 0x10) ? 0.25 : 0.0);
   }
   const lp::Objective& obj = *made;
   lp::Pattern ref;
