@@ -39,7 +39,7 @@ set_tests_properties(studio.page_inserts_no_html PROPERTIES LABELS "studio")
 # The studio in a real browser (Debian's headless Chromium and Selenium: the whole page, and the page as a
 # person uses it, tests/studio/page_test.py) and under load on
 # loopback (tests/studio/). Each runs alone: the load test times the API, and all start servers.
-foreach(_t IN ITEMS browser load page)
+foreach(_t IN ITEMS browser load page slow_clients)
   add_test(NAME studio.${_t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/studio/${_t}_test.py
                    ${CMAKE_BINARY_DIR}/studio-${_t} $<TARGET_FILE:lightplan>)

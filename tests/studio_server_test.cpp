@@ -12,6 +12,7 @@
 #include <chrono>
 #include <csignal>
 #include <thread>
+#include <vector>
 
 #include "app/studio/server.h"
 #include "app/studio/studio.h"
@@ -32,7 +33,7 @@ struct Running {
   std::thread thread;
   int port = 0;
 
-  Running() {
+  explicit Running(studio::HeadGateOptions gate = {}) {
     std::signal(SIGPIPE, SIG_IGN);  // as cmd_studio does
     fs::create_directories(dir / "ws/guides");
     fs::create_directories(dir / "outside");
@@ -46,6 +47,7 @@ struct Running {
     studio::ServerOptions so;
     so.port = 0;
     so.threads = 8;
+    so.gate = gate;
     server = std::make_unique<studio::Server>(*studio, so);
     port = server->bind();
     thread = std::thread([this] { server->run(); });
@@ -199,6 +201,52 @@ TEST(StudioServer, NoAnswerIsFollowedByAnIdleWait) {
     if (answers == 1) EXPECT_NE(answer.find("Connection: close\r\n"), std::string::npos) << answer;
     EXPECT_LT(took, 4.0) << "the connection idled before closing";  // it waited 5.0 s
   }
+}
+
+// Issue #29, item 8: a connection waits for its request head without a worker, within a deadline.
+TEST(StudioServer, AHeadNotCompleteInTimeIsClosedWith408) {
+  studio::HeadGateOptions gate;
+  gate.head_deadline_s = 0.3;
+  Running r(gate);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string answer = r.raw("GET /api/ru");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(status_of(answer), 408) << answer;
+  EXPECT_NE(answer.find("request head not complete within 0.3 s"), std::string::npos) << answer;
+  EXPECT_GE(took, 0.25);
+  EXPECT_LT(took, 3.0);
+  EXPECT_EQ(status_of(r.raw("GET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n")), 200);
+}
+
+TEST(StudioServer, TheOldestWaitingConnectionOfAnAddressIsClosedFirst) {
+  studio::HeadGateOptions gate;
+  gate.per_address = 2;
+  Running r(gate);
+  const timeval limit{10, 0};
+  std::vector<int> waiting;
+  for (int i = 0; i < 2; ++i) {
+    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(r.port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(::send(s, "GET /a", 6, MSG_NOSIGNAL), 6);
+    waiting.push_back(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // accepted in this order
+  }
+  // A third connection from 127.0.0.1, sending its whole request at once, is answered; the first
+  // waiting one is closed with a 503 saying why; the second still waits.
+  EXPECT_EQ(status_of(r.raw("GET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n")), 200);
+  std::string first;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(waiting[0], buf, sizeof buf, 0)) > 0;) first.append(buf, static_cast<std::size_t>(n));
+  EXPECT_EQ(status_of(first), 503) << first;
+  EXPECT_NE(first.find("too many connections from 127.0.0.1"), std::string::npos) << first;
+  const int flags = MSG_DONTWAIT;
+  EXPECT_EQ(::recv(waiting[1], buf, sizeof buf, flags), -1);  // nothing yet: it is still waiting
+  for (const int s : waiting) ::close(s);
 }
 
 }  // namespace

@@ -1,22 +1,58 @@
 #include "app/studio/server.h"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <set>
 
 #include "app/studio/assets.h"
-#include "app/studio/http.h"
 #include "framework/core/error.h"
+// last: see http.h
+#include "app/studio/socket_stream.h"
 
 namespace lp::studio {
 
+namespace {
+
+// httplib's server with lightplan's own accept loop in front (request_head_gate.h): the gate
+// hands each complete request head to serve(), which answers it as httplib's own loop would.
+class GatedHttpServer : public httplib::Server {
+ public:
+  int listening_socket() const { return svr_sock_; }
+  // httplib's event-stream writes go on while this socket is open: closing it ends them.
+  void close_listening() {
+    const socket_t s = svr_sock_.exchange(INVALID_SOCKET);
+    if (s == INVALID_SOCKET) return;
+    ::shutdown(s, SHUT_RDWR);
+    ::close(s);
+  }
+  // One request per connection: httplib 0.11 reads a pipelined second request into the first
+  // one's buffer and drops it, then idled 5 s on the connection (and so after a garbage request
+  // line's 400). "Connection: close" on every answer tells the client at once; on loopback a new
+  // connection per request costs about 0.1 ms, and an idle one never holds a worker.
+  void serve(httplib::Stream& stream) {
+    bool closed = true;
+    process_request(stream, true, closed, nullptr);
+  }
+};
+
+}  // namespace
+
 struct Server::Impl {
-  httplib::Server http;
+  GatedHttpServer http;
   std::set<std::string> hosts;  // accepted Host values; origins are "http://" + one of them
   std::mutex mutex;
   std::condition_variable wake;  // stop() wakes every event stream
   bool stopping = false;
+  RequestHeadGate* gate = nullptr;  // while run() runs
+  int stop_fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);  // readable once stopping: ends workers' waits
+  ~Impl() {
+    http.close_listening();
+    ::close(stop_fd);
+  }
 };
 
 namespace {
@@ -52,19 +88,29 @@ std::string Server::url() const {
 }
 
 int Server::bind() {
-  httplib::Server& http = impl_->http;
-  const int threads = options_.threads;
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
-  http.set_payload_max_length(std::max(studio_.options().max_body, studio_.options().max_upload));
-  http.set_read_timeout(5, 0);
-  http.set_write_timeout(5, 0);
-  // One request per connection: httplib 0.11 reads a pipelined second request into the first
-  // one's buffer and drops it, then idles 5 s on the connection (and so after a garbage request
-  // line's 400). "Connection: close" on every answer tells the client at once; on loopback a new
-  // connection per request costs about 0.1 ms, and an idle one no longer holds a worker.
-  http.set_keep_alive_max_count(1);
-  http.set_tcp_nodelay(true);
+  set_limits();
+  guard_requests();
+  route_event_streams();  // before the API's catch-all route: httplib tries routes in order
+  route_files_and_api();
+  listen();
+  return port_;
+}
 
+void Server::set_limits() {
+  httplib::Server& http = impl_->http;
+  http.set_payload_max_length(std::max(studio_.options().max_body, studio_.options().max_upload));
+  http.set_tcp_nodelay(true);
+  // httplib's default sets SO_REUSEPORT, which lets a second studio bind a port where one
+  // listens (the kernel then splits the requests between the two). SO_REUSEADDR alone still
+  // lets a restarted studio take its port back from connections in TIME_WAIT.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+}
+
+void Server::guard_requests() {
+  httplib::Server& http = impl_->http;
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (req.path.find('\0') != std::string::npos) {  // for the page's files too, not only the API's
       send_error(res, 400, "URL path with a NUL character (%00): refused");
@@ -93,7 +139,10 @@ int Server::bind() {
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     send_error(res, 500, "internal error");
   });
+}
 
+void Server::route_files_and_api() {
+  httplib::Server& http = impl_->http;
   auto serve_asset = [](const std::string& name, httplib::Response& res) {
     const Asset* a = find_asset(name);
     if (!a) return send_error(res, 404, name + ": no such file");
@@ -104,6 +153,28 @@ int Server::bind() {
   http.Get(R"(/static/([A-Za-z0-9_.-]+))",
            [serve_asset](const httplib::Request& req, httplib::Response& res) { serve_asset(req.matches[1], res); });
 
+  // The server's own state, for the load test: open event streams.
+  http.Get("/api/server", [this](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, Json{{"streams", streams_.load()}, {"max_streams", options_.max_streams}}.dump());
+  });
+
+  auto api = [this](const httplib::Request& req, httplib::Response& res) {
+    ApiRequest a;
+    a.method = req.method;
+    a.path = req.path;
+    a.params.insert(req.params.begin(), req.params.end());
+    a.body = req.body;
+    const ApiResponse out = studio_.handle(a);
+    res.status = out.status;
+    res.set_content(out.body, out.content_type.c_str());
+    res.set_header("Cache-Control", "no-store");
+  };
+  http.Get(R"(/api/.*)", api);
+  http.Post(R"(/api/.*)", api);
+}
+
+void Server::route_event_streams() {
+  httplib::Server& http = impl_->http;
   http.Get(R"(/api/jobs/([0-9]{1,9})/events)", [this](const httplib::Request& req, httplib::Response& res) {
     std::shared_ptr<Job> job = studio_.job(req.matches[1]);
     if (!job) return send_error(res, 404, "no job '" + std::string(req.matches[1]) + "'");
@@ -147,33 +218,10 @@ int Server::bind() {
         },
         [this](bool) { streams_.fetch_sub(1); });
   });
+}
 
-  // The server's own state, for the load test: open event streams.
-  http.Get("/api/server", [this](const httplib::Request&, httplib::Response& res) {
-    send_json(res, 200, Json{{"streams", streams_.load()}, {"max_streams", options_.max_streams}}.dump());
-  });
-
-  auto api = [this](const httplib::Request& req, httplib::Response& res) {
-    ApiRequest a;
-    a.method = req.method;
-    a.path = req.path;
-    a.params.insert(req.params.begin(), req.params.end());
-    a.body = req.body;
-    const ApiResponse out = studio_.handle(a);
-    res.status = out.status;
-    res.set_content(out.body, out.content_type.c_str());
-    res.set_header("Cache-Control", "no-store");
-  };
-  http.Get(R"(/api/.*)", api);
-  http.Post(R"(/api/.*)", api);
-
-  // httplib's default sets SO_REUSEPORT, which lets a second studio bind a port where one
-  // listens (the kernel then splits the requests between the two). SO_REUSEADDR alone still
-  // lets a restarted studio take its port back from connections in TIME_WAIT.
-  http.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
+void Server::listen() {
+  httplib::Server& http = impl_->http;
   if (options_.port == 0) {
     port_ = http.bind_to_any_port(options_.host);
     if (port_ <= 0) fail_input("--host", options_.host + ": cannot listen there");
@@ -186,18 +234,51 @@ int Server::bind() {
   p += std::to_string(port_);
   const std::string h = options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host;
   impl_->hosts = {h + p, "localhost" + p, "127.0.0.1" + p, "[::1]" + p};
-  return port_;
 }
 
-void Server::run() { impl_->http.listen_after_bind(); }
+void Server::run() {
+  httplib::ThreadPool workers(static_cast<std::size_t>(options_.threads));
+  RequestHeadGate gate(impl_->http.listening_socket(), options_.gate, [this, &workers](int fd, std::string head) {
+    workers.enqueue([this, fd, head = std::move(head)]() mutable { serve_connection(fd, std::move(head)); });
+  });
+  bool stopped;
+  {
+    std::lock_guard lock(impl_->mutex);
+    stopped = impl_->stopping;
+    impl_->gate = &gate;
+  }
+  if (!stopped) gate.run();
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->gate = nullptr;
+  }
+  impl_->http.close_listening();
+  workers.shutdown();
+}
+
+void Server::serve_connection(int fd, std::string head) {
+  bool stopping;
+  {
+    std::lock_guard lock(impl_->mutex);
+    stopping = impl_->stopping;
+  }
+  if (!stopping) {  // a request queued when the server stopped is not started
+    GatedSocketStream stream(fd, std::move(head), impl_->stop_fd, StreamTimeouts{});
+    impl_->http.serve(stream);
+  }
+  ::shutdown(fd, SHUT_RDWR);
+  ::close(fd);
+}
 
 void Server::stop() {
   {
     std::lock_guard lock(impl_->mutex);
     impl_->stopping = true;
+    if (impl_->gate) impl_->gate->stop();
   }
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(impl_->stop_fd, &one, sizeof one);
   impl_->wake.notify_all();
-  impl_->http.stop();
 }
 
 }  // namespace lp::studio

@@ -1,0 +1,68 @@
+#pragma once
+// The studio's front door (issue #29, item 8): one thread accepts every connection and holds it,
+// without a worker, until its whole request head has arrived. httplib gave each connection a
+// worker at accept, and a client sending half a request line held it until the 5 s read timeout:
+// 650 such clients, reconnecting when cut off, made every normal request wait 29 s. Here a head
+// must be complete within a deadline (then 408), and the waiting connections are capped per
+// client address and in all, the oldest closed first (503), so a flood delays nobody else's
+// fresh connection. Only a complete head reaches a worker.
+#include <sys/socket.h>
+
+#include <chrono>
+#include <functional>
+#include <list>
+#include <string>
+#include <unordered_map>
+
+namespace lp::studio {
+
+struct HeadGateOptions {
+  double head_deadline_s = 2.0;  // from accept to the blank line that ends the head
+  int per_address = 1024;        // connections from one address waiting for their head
+  int max_waiting = 4096;        // and from all (lowered to a quarter of the descriptor limit)
+  std::size_t max_head = 16384;  // bytes read before handing on regardless (httplib answers 4xx)
+};
+
+// The address of a socket's peer (or, local, its own) as text, and its port.
+std::string socket_address_text(int fd, bool local, int* port = nullptr);
+
+class RequestHeadGate {
+ public:
+  // Takes each connection whose head is complete, with the bytes already read from it; owns the fd.
+  using Handoff = std::function<void(int fd, std::string head)>;
+  RequestHeadGate(int listen_fd, HeadGateOptions options, Handoff handoff);
+  ~RequestHeadGate();
+  RequestHeadGate(const RequestHeadGate&) = delete;
+  RequestHeadGate& operator=(const RequestHeadGate&) = delete;
+
+  void run();   // until stop(); closes the connections still waiting
+  void stop();  // from any thread
+
+ private:
+  struct Waiting {
+    int fd;
+    std::string address;
+    std::chrono::steady_clock::time_point deadline;
+    std::string bytes;
+  };
+  using List = std::list<Waiting>;
+
+  void accept_all();
+  void admit(int fd, std::string address);
+  void read_from(List::iterator it);
+  void expire(std::chrono::steady_clock::time_point now);
+  void close_with(List::iterator it, int status, const std::string& message);
+  List::iterator forget(List::iterator it);
+  int wait_ms(std::chrono::steady_clock::time_point now) const;
+
+  const int listen_fd_;
+  HeadGateOptions options_;
+  Handoff handoff_;
+  int epoll_fd_ = -1;
+  int wake_fd_ = -1;
+  List waiting_;  // in accept order, which is deadline order
+  std::unordered_map<int, List::iterator> by_fd_;
+  std::unordered_map<std::string, int> per_address_;
+};
+
+}  // namespace lp::studio

@@ -1,0 +1,76 @@
+#include <poll.h>
+#include <sys/socket.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include "app/studio/request_head_gate.h"
+// last: see http.h
+#include "app/studio/socket_stream.h"
+
+namespace lp::studio {
+
+GatedSocketStream::GatedSocketStream(int fd, std::string head, int stop_fd, StreamTimeouts timeouts)
+    : fd_(fd),
+      head_(std::move(head)),
+      stop_fd_(stop_fd),
+      timeouts_(timeouts),
+      reads_end_(std::chrono::steady_clock::now() + timeouts.all_reads) {}
+
+bool GatedSocketStream::wait_for(short events, std::chrono::milliseconds limit) const {
+  pollfd p[2] = {{fd_, events, 0}, {stop_fd_, POLLIN, 0}};
+  for (;;) {
+    const int n = ::poll(p, 2, static_cast<int>(std::max<long long>(0, limit.count())));
+    if (n < 0 && errno == EINTR) continue;
+    return n > 0 && !(p[1].revents & POLLIN) && (p[0].revents & (events | POLLHUP | POLLERR));
+  }
+}
+
+bool GatedSocketStream::is_readable() const {
+  return head_at_ < head_.size() || wait_for(POLLIN, std::chrono::milliseconds(0));
+}
+
+// As httplib's own: room to send within the write timeout, and a peer that has not closed (an
+// event stream learns so at its next write).
+bool GatedSocketStream::is_writable() const {
+  if (!wait_for(POLLOUT, timeouts_.write)) return false;
+  char byte;
+  const ssize_t n = ::recv(fd_, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+  return n != 0 && !(n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
+}
+
+ssize_t GatedSocketStream::read(char* ptr, std::size_t size) {
+  if (head_at_ < head_.size()) {
+    const std::size_t n = std::min(size, head_.size() - head_at_);
+    std::memcpy(ptr, head_.data() + head_at_, n);
+    head_at_ += n;
+    if (head_at_ == head_.size()) std::string().swap(head_);
+    return static_cast<ssize_t>(n);
+  }
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(reads_end_ - std::chrono::steady_clock::now());
+    if (left.count() <= 0 || !wait_for(POLLIN, std::min(left, timeouts_.read))) return -1;
+    const ssize_t n = ::recv(fd_, ptr, size, MSG_DONTWAIT);
+    if (n >= 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) return n;
+  }
+}
+
+ssize_t GatedSocketStream::write(const char* ptr, std::size_t size) {
+  if (!is_writable()) return -1;
+  for (;;) {
+    const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n >= 0 || (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK)) return n;
+    if (errno != EINTR && !wait_for(POLLOUT, timeouts_.write)) return -1;
+  }
+}
+
+void GatedSocketStream::get_remote_ip_and_port(std::string& ip, int& port) const {
+  ip = socket_address_text(fd_, false, &port);
+}
+
+void GatedSocketStream::get_local_ip_and_port(std::string& ip, int& port) const {
+  ip = socket_address_text(fd_, true, &port);
+}
+
+}  // namespace lp::studio
