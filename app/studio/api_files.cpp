@@ -18,6 +18,7 @@
 #include "framework/optimize/config.h"
 #include "framework/render/shape_loader.h"
 #include "framework/shape/assimp_loader.h"
+#include "framework/shape/gltf_loader.h"
 #include "lightplan/build_info.h"
 #include "strategies/registry.h"
 
@@ -65,6 +66,24 @@ std::string read_bytes(const fs::path& p, std::size_t limit) {
 }
 
 std::atomic<int> g_upload_serial{0};
+
+// A guide reader's peak (docs/limits.md: the stored bytes, taken as 4 a pixel, plus 20 for its
+// float copies; a reader of more refuses what passes the budget by itself).
+std::uint64_t guide_reader_bytes(ImageSize native) {
+  return static_cast<std::uint64_t>(native.width) * static_cast<std::uint64_t>(native.height) * (4 + 20);
+}
+
+// What checking an upload of `kind` allocates beyond its body (which the server reserved as it
+// arrived). A shape: at most one triangle per 12 bytes of file (three 32-bit indices), each
+// kBytesPerTriangle once loaded (a file of 8- or 16-bit indices can hold more: the loader's own
+// triangle cap stays the bound). JSON: nlohmann keeps 16 bytes a value, and the densest text
+// spends 2 on one ("0,"), with the array's growth another 2x.
+std::uint64_t upload_check_bytes(const std::string& kind, const std::string& body, const std::string& name) {
+  if (kind == "image") return guide_reader_bytes(probe_image_bytes(body, name));
+  if (kind == "shape") return body.size() / 12 * kBytesPerTriangle;
+  if (kind == "config" || kind == "pattern") return body.size() * 16;
+  return 0;
+}
 
 }  // namespace
 
@@ -124,6 +143,7 @@ ApiResponse Studio::upload(const ApiRequest& r) {
   if (fs::exists(target, ec) && !overwrite) refuse(409, rel + ": already exists (upload with overwrite=1 to replace it)");
   const std::string kind = kind_of(target);
   Json result = {{"path", rel}, {"kind", kind}, {"bytes", r.body.size()}};
+  const MemoryLedger::Hold hold = reserve_for_request(upload_check_bytes(kind, r.body, rel), "the upload " + rel);
   if (kind == "image") {
     const Image g = decode_guide(r.body, rel);
     result["width"] = g.width;
@@ -214,13 +234,10 @@ ApiResponse Studio::guide(const ApiRequest& r, bool png) {
         height > 4096)
       refuse(400, "size '" + size + "': expected WxH with both in [1, 4096]");
   }
-  // The reader's peak (docs/limits.md: the stored bytes, taken as 4 a pixel, plus 20 for its float
-  // copies; a reader of more refuses what passes the budget by itself), then the answer.
-  const std::uint64_t need = static_cast<std::uint64_t>(native.width) * static_cast<std::uint64_t>(native.height) * (4 + 20) +
-                             static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 8;
-  const MemoryLedger::Hold hold = memory_.reserve(
-      need, block["path"].get<std::string>() + " (" + std::to_string(native.width) + "x" + std::to_string(native.height) + ")",
-      std::chrono::milliseconds(static_cast<long long>(options_.memory_wait_s * 1000)));
+  // The reader's peak, then the answer.
+  const std::uint64_t need = guide_reader_bytes(native) + static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 8;
+  const MemoryLedger::Hold hold = reserve_for_request(
+      need, block["path"].get<std::string>() + " (" + std::to_string(native.width) + "x" + std::to_string(native.height) + ")");
   const Image g = load_guide(real, width, height, options);
   if (png) {
     ApiResponse out;

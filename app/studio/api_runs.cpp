@@ -28,6 +28,15 @@ using h5::Handle;
 
 namespace {
 
+// What GET /api/runs/pattern.png holds a pixel: the coverage image (4 bytes), the PNG writer's
+// copy of its values (4), the PNG's bytes and their copies into the answer (at most a grey byte
+// each, four times), rounded up; an instance: its projected outline and bounds in the renderer
+// (an instance of a shape with many vertices takes more: docs/limits.md caps those).
+constexpr std::uint64_t kPatternPngBytesPerPixel = 16;
+constexpr std::uint64_t kPatternPngBytesPerInstance = 256;
+
+std::uint64_t pixels_of(std::uint64_t width, std::uint64_t height) { return width * height; }
+
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 std::string attribute_or(hid_t object, const char* name, const std::string& fallback = "") {
@@ -274,6 +283,7 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
   const fs::path path = workspace_.existing(rel);
   const int layer = layer_param(param(r, "layer"));
   const std::string snapshot = param(r, "snapshot", "");
+  MemoryLedger::Hold hold;  // reserved once the size is known, kept until the PNG is made
   Image image;
   if (snapshot.empty()) {
     Handle file = open_run_file(rel, path);
@@ -289,6 +299,9 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
     }
     for (const auto& s : l.pattern.shapes)
       if (s.rfind("builtin:", 0) != 0 && !workspace_.contains(s)) refuse(403, rel + ": a shape is outside the workspace");
+    hold = reserve_for_request(pixels_of(l.pattern.width, l.pattern.height) * kPatternPngBytesPerPixel +
+                                   l.pattern.instances.size() * kPatternPngBytesPerInstance,
+                               rel + "'s pattern (" + std::to_string(l.pattern.width) + "x" + std::to_string(l.pattern.height) + ")");
     FrameRenderer renderer;
     renderer.coverage(l.pattern, load_shapes(l.pattern.shapes), 4, image);
   } else {
@@ -305,6 +318,8 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
     if (H5Sget_simple_extent_dims(space, dims, nullptr) != 3) refuse(400, rel + ": images is not 3-D");
     if (static_cast<hsize_t>(k) >= dims[0]) refuse(404, "snapshot " + snapshot + " is not in the run");
     if (dims[1] < 1 || dims[2] < 1 || dims[1] > 4096 || dims[2] > 4096) refuse(400, rel + ": bad image size");
+    hold = reserve_for_request(pixels_of(dims[2], dims[1]) * (kPatternPngBytesPerPixel + 1),
+                               rel + "'s snapshot " + snapshot + " (" + std::to_string(dims[2]) + "x" + std::to_string(dims[1]) + ")");
     std::vector<unsigned char> bytes(dims[1] * dims[2]);
     const hsize_t start[3] = {static_cast<hsize_t>(k), 0, 0}, count[3] = {1, dims[1], dims[2]};
     h5::check_status(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), "select");

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <condition_variable>
 #include <mutex>
 #include <set>
 
+#include "app/studio/api_error.h"
 #include "app/studio/assets.h"
 #include "framework/core/error.h"
 // last: see http.h
@@ -64,6 +66,25 @@ void send_json(httplib::Response& res, int status, const std::string& body) {
 
 void send_error(httplib::Response& res, int status, const std::string& message) {
   send_json(res, status, Json{{"error", message}}.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+// A body of this size or more (an upload: JSON bodies are at most max_body, 1 MiB) reserves its
+// memory before httplib reads it; smaller ones never wait, so stopping a job that holds the whole
+// budget still works.
+constexpr std::uint64_t kReservedBodyFloor = std::uint64_t{1} << 20;
+thread_local MemoryLedger::Hold t_request_body;  // released when its connection has been answered
+
+// Twice the body (httplib's copy and the API's), as much as httplib accepts when chunked.
+std::uint64_t server_body_bytes(const httplib::Request& req, std::uint64_t max_payload) {
+  std::uint64_t n = max_payload;
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty()) {
+    n = std::strtoull(length.c_str(), nullptr, 10);
+  } else if (req.get_header_value("Transfer-Encoding").find("chunked") == std::string::npos) {
+    return 0;
+  }
+  n = std::min(n, max_payload);
+  return n < kReservedBodyFloor ? 0 : 2 * n;
 }
 
 // The state an event stream last sent, to send only what changed.
@@ -127,6 +148,15 @@ void Server::guard_requests() {
       const std::string origin = req.get_header_value("Origin");
       if (origin.rfind("http://", 0) != 0 || !impl_->hosts.count(origin.substr(7))) {
         send_error(res, 403, "cross-site request from '" + origin + "' refused");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (const std::uint64_t body = server_body_bytes(req, std::max(studio_.options().max_body, studio_.options().max_upload))) {
+      try {
+        const std::string length = req.get_header_value("Content-Length");
+        t_request_body = studio_.reserve_for_request(body, length.empty() ? "a chunked request body" : "a request body of " + length + " bytes");
+      } catch (const ApiError& e) {
+        send_error(res, e.status(), e.what());
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -265,6 +295,7 @@ void Server::serve_connection(int fd, std::string head) {
   if (!stopping) {  // a request queued when the server stopped is not started
     GatedSocketStream stream(fd, std::move(head), impl_->stop_fd, StreamTimeouts{});
     impl_->http.serve(stream);
+    t_request_body.release();
   }
   ::shutdown(fd, SHUT_RDWR);
   ::close(fd);

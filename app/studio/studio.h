@@ -55,6 +55,10 @@ class Studio {
   const StudioOptions& options() const { return options_; }
   const Workspace& workspace() const { return workspace_; }
   MemoryLedger& memory() { return memory_; }
+  // Reserves what a request will allocate, waiting memory_wait_s for room (then a 503).
+  MemoryLedger::Hold reserve_for_request(std::uint64_t bytes, const std::string& what) {
+    return memory_.reserve(bytes, what, std::chrono::milliseconds(static_cast<long long>(options_.memory_wait_s * 1000)));
+  }
   std::shared_ptr<Job> job(const std::string& id) const;  // nullptr if unknown
   // The job's state; with `since`, the curve rows after iteration `since` of layer `since_layer`
   // (-2: every row, the starting pattern's -1 included), thinned evenly to at most kMaxRowsSent.

@@ -129,6 +129,11 @@ ImageSize probe_image_size(const fs::path& path, int max_side, std::uint64_t max
   return img.display_size();
 }
 
+ImageSize probe_image_bytes(const std::string& bytes, const std::string& name, int max_side, std::uint64_t max_bytes) {
+  OpenedImage img = OpenedImage::open_memory(bytes, name, max_side, max_bytes);
+  return img.display_size();
+}
+
 Image load_guide_native(const fs::path& path, const GuideOptions& options) {
   const Activity reading("reading the image " + path.string());
   OpenedImage img = OpenedImage::open_file(path, options.max_side, options.max_bytes);

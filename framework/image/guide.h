@@ -44,6 +44,9 @@ struct ImageSize {
 // Reads only the header: the size as displayed (after the file's Orientation metadata, which
 // load_guide also applies), after the same checks as load_guide.
 ImageSize probe_image_size(const std::filesystem::path& path, int max_side = 16384, std::uint64_t max_bytes = 0);
+// The same for an image in memory (an upload); `name` stands for the file in messages.
+ImageSize probe_image_bytes(const std::string& bytes, const std::string& name, int max_side = 16384,
+                            std::uint64_t max_bytes = 0);
 
 // Loads a guide at the given render size: a 1-channel Image of width x height, V in [0, 1].
 // Any problem with the file is an InputError "<path>: <what>".
