@@ -18,6 +18,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hdf5_guard  # noqa: E402
 import hdf5_heaps  # noqa: E402
 
 # Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
@@ -34,8 +35,11 @@ INDEX_COLUMNS = ("id", "point", "status", "file", "seed", "z_final", "wall_s", "
 ITERATION_COLUMNS = ("z_min", "z_max", "z_reference", "accepted", "instances", "evaluations", "wall_s")
 
 
-class BadInput(Exception):
+class BadInput(hdf5_guard.Refused):
     pass
+
+
+_refused = hdf5_guard.refusing(BadInput)  # HDF5's errors on a damaged file: one line naming it
 
 
 class OutputError(Exception):
@@ -116,6 +120,7 @@ def _open(path):
             raise BadInput(f"{path}: not a readable HDF5 file ({e})") from None
 
 
+@_refused
 def schema_of(path):
     """The file's `schema` attribute ('lightplan-run', 'lightplan-sweep', or '')."""
     with _open(path) as f:
@@ -132,6 +137,7 @@ def _check_schema(f, path, schema, versions):
         raise BadInput(f"{path}: schema_version {v}: these scripts read version {readable}")
 
 
+@_refused
 def open_run(path, live=False):
     """An optimize run file. One still being written is refused unless live=True."""
     f = _open(path)
@@ -139,7 +145,10 @@ def open_run(path, live=False):
         _check_schema(f, path, RUN_SCHEMA, RUN_VERSIONS)
         if text(f.attrs.get("status", "")) == "running" and not live:
             raise BadInput(f"{path}: still being written (status 'running'); pass --live to read it as it is")
-    except BadInput:
+        out = hdf5_guard.leaving(f)
+        if out:
+            raise BadInput(f"{path}: {out}")
+    except Exception:
         f.close()
         raise
     return f
@@ -149,6 +158,7 @@ def is_layered(f):
     return "layers" in f.attrs
 
 
+@_refused
 def layers(f):
     """[(name, group)] of a run: one ("", the file) for a flat run, else each /layers/<k> in order.
     Every group reads like a flat run file (attrs, iterations, references, pattern)."""
@@ -163,6 +173,7 @@ def layers(f):
     return out
 
 
+@_refused
 def z_lower_bound(g):
     """The run's (or layer's) z_LB = mean over pixels of min(G, 1 - G), the best z any binary render
     reaches; a layered root's is the mean over its layers. None for files written before it existed
@@ -186,6 +197,7 @@ def _lower_bound(value, where):
     return v
 
 
+@_refused
 def quality_reference(g):
     """(value, label): what the run's z is read against, the run file's quality_reference and its
     label ("z_LB": a proven lower bound; "z_ht": the z of density's best pixel halftone, reached, not a
@@ -236,6 +248,7 @@ def _z_from_sums(g, d):
     return z
 
 
+@_refused
 def iterations(g):
     """Every /iterations column of a run (or layer) group as z values, whatever the schema (a
     version-4 z_min_sum comes out as z_min), cut to the rows /iterations/committed names (version 4)
@@ -270,6 +283,7 @@ def iterations(g):
     return {k: v[:kept] if k in candidate_tables else v[:n] for k, v in cols.items()}
 
 
+@_refused
 def references(g):
     """[(iteration, instances structured array)] of the reference snapshots, and images if any."""
     r = need(g, "references")
@@ -280,11 +294,13 @@ def references(g):
     return snaps, images
 
 
+@_refused
 def render_size(g):
     p = need(g, "pattern")
     return int(need_attr(p, "width")), int(need_attr(p, "height"))
 
 
+@_refused
 def summary(g):
     """One flat run (or layer) group's numbers: its attributes, with what a killed run lacks taken
     from /iterations, and the per-iteration z_reference, evaluations and wall_s."""
@@ -323,6 +339,7 @@ def _column(d):
     return values.tolist()
 
 
+@_refused
 def summary_rows(f):
     """The index's /summary as one dict per row, every column read whole."""
     s = need(f, "summary")
@@ -354,6 +371,7 @@ def _json_attr(f, path, name):
         raise BadInput(f"{path}: attribute {name}: not JSON ({e})") from None
 
 
+@_refused
 def open_index(path, lower_bounds=True):
     """A sweep's index.h5: (info, rows). Refuses an index naming finished runs whose files are gone.
     With lower_bounds, each row of an optimize sweep gets `z_lower_bound` (None when unknown): from
@@ -388,6 +406,7 @@ def done(rows):
     return [r for r in rows if r["status"] == "done"]
 
 
+@_refused
 def open_animation(path):
     f = _open(path)
     if "animation" not in f:
@@ -401,12 +420,14 @@ def open_animation(path):
     return f
 
 
+@_refused
 def z_frames(path):
     with open_animation(path) as f:
         g = f["animation"]
         return np.asarray(need(g, "z_frame")[:]), float(need_attr(g, "z_static"))
 
 
+@_refused
 def motion_frames(path):
     """The visible motion per frame (NaN where no frame precedes), or None for a schema 1 file."""
     with open_animation(path) as f:

@@ -6,7 +6,9 @@
 # committed seeds (fuzz/corpus/<target>, read as a second corpus). Prints one summary line per
 # target and exits 1 if any target found anything (crash, sanitizer report, leak, timeout,
 # out-of-memory, or an exception other than lp::InputError); the inputs are in
-# build/fuzz-run/<target>/artifacts/. docs/fuzzing.md explains the targets and findings.
+# build/fuzz-run/<target>/artifacts/. Without --targets it then runs a sample of the damaged
+# run-file corpus (scripts/damaged_runs.py) through the CLI's readers. docs/fuzzing.md explains
+# the targets and findings.
 #
 #   bash scripts/fuzz.sh [--seconds S] [--targets "a b"] [--parallel N] [--fork N] [--out DIR]
 #                        [--no-build] [--build-only] [--list]
@@ -117,6 +119,26 @@ failed=0
 for e in "${selected[@]}"; do
   summary "${e%% *}" || failed=1
 done
+
+# The damaged run-file corpus (scripts/damaged_runs.py, made here from a fresh run, never committed)
+# through the sanitizer tree's CLI readers, which catch a bad read that does not crash a Release
+# binary: the files that must be refused and every 16th other, one reader each (about 15 process
+# starts). Not with --targets, which names fuzz targets only.
+if [ -z "$targets" ]; then
+  corpus=$out/damaged_runs
+  rm -rf "$corpus" && mkdir -p "$corpus"
+  if [ ! -x "$tree/lightplan" ]; then
+    echo "fuzz: damaged_runs skipped: no $tree/lightplan (bash scripts/build.sh asan)"
+  elif ! "$tree/lightplan" optimize --guide experiments/assets/strokes.png --size 64x48 --shapes builtin:circle \
+         --threads 1 --quiet --max-iterations 300 -o "$corpus/good.h5" > "$corpus/log" 2>&1; then
+    echo "fuzz: damaged_runs FINDING  the good run failed (log: $corpus/log)"; failed=1
+  elif /usr/bin/python3 scripts/damaged_runs.py "$corpus/good.h5" "$corpus/files" --check "$tree/lightplan" \
+         >> "$corpus/log" 2>&1; then
+    echo "fuzz: damaged_runs ok       $(grep -c '"file"' "$corpus/files/MANIFEST.json") damaged run files, a sample through replay, animate, export"
+  else
+    echo "fuzz: damaged_runs FINDING  (log: $corpus/log)"; failed=1
+  fi
+fi
 if [ "$failed" = 1 ]; then
   echo "fuzz: findings above; reproduce one with: LSAN_OPTIONS=suppressions=fuzz/lsan.supp $tree/fuzz/fuzz_<target> <input>" >&2
 fi
