@@ -49,6 +49,7 @@ lightplan_fuzz_target(pattern    DICT pattern.dict)
 lightplan_fuzz_target(json       DICT json.dict)
 lightplan_fuzz_target(config     DICT config.dict)
 lightplan_fuzz_target(studio     DICT studio.dict DEFINES LIGHTPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_sources(fuzz_studio PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/studio_wire.cpp)
 # Differential: incremental scoring must equal full evaluation (shapes of every fill path).
 lightplan_fuzz_target(incremental)
 target_sources(fuzz_incremental PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_shapes.cpp

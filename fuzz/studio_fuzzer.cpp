@@ -3,7 +3,9 @@
 // query split by cpp-httplib's own functions, as its server does). Every answer must be a 4xx or a 2xx with a
 // JSON error line for the 4xx; a 5xx is a finding. The workspace is a scratch folder with a
 // guide, a config and a finished run file; the studio starts no jobs (max_running 0), so the
-// fuzzer reaches every check before a start without spawning optimizer threads.
+// fuzzer reaches every check before a start without spawning optimizer threads. An input that
+// starts "WIRE\n" goes instead over a socket to a real server over the same studio
+// (tests/support/studio_wire.h): trickled, pipelined, NUL bytes anywhere.
 #include <cstdlib>
 #include <filesystem>
 
@@ -11,6 +13,7 @@
 #include "app/studio/raw_request.h"
 #include "app/studio/studio.h"
 #include "fuzz/fuzz_common.h"
+#include "tests/support/studio_wire.h"
 
 namespace {
 
@@ -41,7 +44,16 @@ lp::studio::Studio& studio() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const lp::studio::ApiResponse out = studio().handle(lp::studio::parse_raw_request(lp::fuzz::bytes(data, size)));
+  const std::string input = lp::fuzz::bytes(data, size);
+  if (input.rfind(lp::test::kWirePrefix, 0) == 0) {
+    const std::string problem = lp::test::check_studio_wire(studio(), input.substr(sizeof lp::test::kWirePrefix - 1));
+    if (!problem.empty()) {
+      std::fprintf(stderr, "studio over the wire: %s\n", problem.c_str());
+      std::abort();
+    }
+    return 0;
+  }
+  const lp::studio::ApiResponse out = studio().handle(lp::studio::parse_raw_request(input));
   if (out.status >= 500 || out.status < 200) {
     std::fprintf(stderr, "studio answered %d: %s\n", out.status, out.body.c_str());
     std::abort();

@@ -32,6 +32,7 @@
 #include "fuzz/assimp_input.h"
 #include "framework/shape/shape.h"
 #include "tests/support/incremental_program.h"
+#include "tests/support/studio_wire.h"
 #include "tests/support/image_fixtures.h"
 #include "strategies/registry.h"
 #include "tests/support/test_support.h"
@@ -140,6 +141,10 @@ void replay_studio(const std::string& bytes) {
     o.max_running = 0;
     return new studio::Studio(o);
   }();
+  if (bytes.rfind(test::kWirePrefix, 0) == 0) {
+    EXPECT_EQ(test::check_studio_wire(*s, bytes.substr(sizeof test::kWirePrefix - 1)), "");
+    return;
+  }
   const studio::ApiResponse out = s->handle(studio::parse_raw_request(bytes));
   EXPECT_GE(out.status, 200);
   EXPECT_LT(out.status, 500) << out.body;

@@ -23,6 +23,13 @@ struct HeadGateOptions {
   std::size_t max_head = 16384;  // bytes read before handing on regardless (httplib answers 4xx)
 };
 
+// What a worker waits for once it has a connection's head (app/studio/socket_stream.h).
+struct StreamTimeouts {
+  std::chrono::milliseconds read{5000};        // each wait for the client's next bytes
+  std::chrono::milliseconds write{5000};       // each wait for room to send
+  std::chrono::milliseconds all_reads{60000};  // the whole request after its head (an upload)
+};
+
 // The address of a socket's peer (or, local, its own) as text, and its port.
 std::string socket_address_text(int fd, bool local, int* port = nullptr);
 

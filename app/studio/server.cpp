@@ -293,7 +293,7 @@ void Server::serve_connection(int fd, std::string head) {
     stopping = impl_->stopping;
   }
   if (!stopping) {  // a request queued when the server stopped is not started
-    GatedSocketStream stream(fd, std::move(head), impl_->stop_fd, StreamTimeouts{});
+    GatedSocketStream stream(fd, std::move(head), impl_->stop_fd, options_.stream);
     impl_->http.serve(stream);
     t_request_body.release();
   }

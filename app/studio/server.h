@@ -20,6 +20,7 @@ struct ServerOptions {
   int max_streams = 64;     // event streams at once (more get 429)
   double event_interval_s = 0.1;  // at most this often per stream (10 updates/s)
   HeadGateOptions gate;           // request head deadline, waiting connections per address
+  StreamTimeouts stream;          // then the body's reads and the answer's writes
 };
 
 class Server {

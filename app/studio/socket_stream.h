@@ -6,16 +6,11 @@
 #include <chrono>
 #include <string>
 
+#include "app/studio/request_head_gate.h"
 // last: see http.h
 #include "app/studio/http.h"
 
 namespace lp::studio {
-
-struct StreamTimeouts {
-  std::chrono::milliseconds read{5000};        // each wait for the client's next bytes
-  std::chrono::milliseconds write{5000};       // each wait for room to send
-  std::chrono::milliseconds all_reads{60000};  // the whole request after its head (an upload)
-};
 
 class GatedSocketStream : public httplib::Stream {
  public:
