@@ -4,8 +4,6 @@
 // would pass the budget waits for room, then gets a 503 with the reason; a job is refused at once.
 #include <gtest/gtest.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -159,18 +157,10 @@ TEST(StudioMemory, ALargeBodyIsReservedBeforeItIsRead) {
   // The head alone: the answer comes before a byte of the body is sent.
   const std::string head = "POST /api/upload?path=guides/big.json HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                            "\r\nContent-Type: application/json\r\nContent-Length: 3145728\r\n\r\n";
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  const timeval limit{10, 0};
-  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const int s = test::loopback_connection(port, 10);
+  ASSERT_GE(s, 0);
   ASSERT_EQ(::send(s, head.data(), head.size(), MSG_NOSIGNAL), static_cast<ssize_t>(head.size()));
-  std::string answer;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) answer.append(buf, static_cast<std::size_t>(n));
+  const std::string answer = test::read_until_closed(s);
   ::close(s);
   EXPECT_EQ(answer.rfind("HTTP/1.1 503", 0), 0u) << answer;
   EXPECT_NE(answer.find("a request body of 3145728 bytes needs about 6.0 MiB of memory"), std::string::npos) << answer;

@@ -63,19 +63,11 @@ struct Running {
   }
   // A raw request, for what a client library would not send; returns the whole answer.
   std::string raw(const std::string& request, bool half_close = false) const {
-    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    const timeval limit{20, 0};
-    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const int s = test::loopback_connection(port);
+    EXPECT_GE(s, 0);
     EXPECT_EQ(::send(s, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
     if (half_close) ::shutdown(s, SHUT_WR);
-    std::string out;
-    char buf[4096];
-    for (ssize_t n; (n = ::recv(s, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+    const std::string out = test::read_until_closed(s);
     ::close(s);
     return out;
   }
@@ -222,16 +214,10 @@ TEST(StudioServer, TheOldestWaitingConnectionOfAnAddressIsClosedFirst) {
   studio::HeadGateOptions gate;
   gate.per_address = 2;
   Running r(gate);
-  const timeval limit{10, 0};
   std::vector<int> waiting;
   for (int i = 0; i < 2; ++i) {
-    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(r.port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const int s = test::loopback_connection(r.port, 10);
+    ASSERT_GE(s, 0);
     ASSERT_EQ(::send(s, "GET /a", 6, MSG_NOSIGNAL), 6);
     waiting.push_back(s);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // accepted in this order
@@ -239,9 +225,8 @@ TEST(StudioServer, TheOldestWaitingConnectionOfAnAddressIsClosedFirst) {
   // A third connection from 127.0.0.1, sending its whole request at once, is answered; the first
   // waiting one is closed with a 503 saying why; the second still waits.
   EXPECT_EQ(status_of(r.raw("GET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n")), 200);
-  std::string first;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(waiting[0], buf, sizeof buf, 0)) > 0;) first.append(buf, static_cast<std::size_t>(n));
+  const std::string first = test::read_until_closed(waiting[0]);
+  char buf[16];
   EXPECT_EQ(status_of(first), 503) << first;
   EXPECT_NE(first.find("too many connections from 127.0.0.1"), std::string::npos) << first;
   const int flags = MSG_DONTWAIT;

@@ -57,6 +57,11 @@ std::string read_text(const std::filesystem::path& path);
 // The repository's own folder (for bundled assets).
 std::filesystem::path source_dir();
 
+// A TCP connection to 127.0.0.1:port whose reads time out after `seconds`; -1 if refused.
+int loopback_connection(int port, int seconds = 20);
+// Everything the peer sends on `s` until it closes (or a read times out).
+std::string read_until_closed(int s);
+
 // Number of regular files directly in `dir` (tests that check nothing half-written is left).
 int count_files(const std::filesystem::path& dir);
 
