@@ -19,6 +19,7 @@
 #include "framework/core/rng.h"
 #include "framework/objective/density.h"
 #include "framework/objective/density_kernels.h"
+#include "framework/objective/density_pair_rows.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/raster.h"
 #include "strategies/local_search/local_search.h"
@@ -169,15 +170,18 @@ static void BM_W1_DensityMoveSigma3(benchmark::State& state) {
 }
 BENCHMARK(BM_W1_DensityMoveSigma3)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-// The floor's kernels over a side x side block (out of line, so callgrind can count it alone).
-[[gnu::noinline]] static std::int64_t density_floor_pass(const std::int16_t* rows, std::int32_t* out, const std::int32_t* pairs,
-                                                         int npairs, const std::int32_t* target, const std::int32_t* blurred,
-                                                         int side, int stride) {
-  for (int t = 0; t < side; ++t)
-    density_kernels::sum_rows(out + static_cast<std::size_t>(t) * stride, rows + static_cast<std::size_t>(t) * stride, stride,
-                              pairs, npairs, stride);
-  const std::size_t at = std::size_t{200} * 512 + 200;
-  return density_kernels::score_block(target + at, blurred + at, 512, out, stride, side, side);
+// The floor's kernels over a side x side block (out of line, so callgrind can count it alone):
+// the column pass over every one of the 2r + 1 taps and the score, fused as a move runs them.
+[[gnu::noinline]] static std::int64_t density_floor_pass(const std::int16_t* rows, std::ptrdiff_t pstride,
+                                                         const density_kernels::TapPairTables& tables, int npairs,
+                                                         const std::int32_t* target, const std::int32_t* blurred, int side) {
+  std::int64_t sum = 0;
+  for (int t = 0; t < side; ++t) {
+    const std::size_t at = std::size_t{200 + static_cast<std::size_t>(t)} * 512 + 200;
+    sum += density_kernels::column_score_row(rows + (t / 2) * pstride, pstride, tables.get(0, (t & 1) != 0), npairs, target + at,
+                                             blurred + at, side);
+  }
+  return sum;
 }
 
 // density's floor for W1's moves (benchmarks/RESULTS.md): per move, the P pixels whose blurred
@@ -190,16 +194,17 @@ static void BM_W1_DensityFloor(benchmark::State& state) {
   const DensityObjective objective(w.guide, w.shapes, sigma);
   const int r = static_cast<int>(objective.taps().size() / 2);
   const double p = density_move_pixels(w, r);
-  // A square block of about P pixels, rows blurred, scored against the guide's target.
-  const int side = static_cast<int>(std::lround(std::sqrt(p))), stride = density_kernels::padded(side);
-  std::vector<std::int16_t> rows(static_cast<std::size_t>(stride) * (side + 2 * r + 1), 0);
+  // A square block of about P pixels, rows blurred (as pair rows), scored against the guide's target.
+  const int side = static_cast<int>(std::lround(std::sqrt(p)));
+  const std::ptrdiff_t pstride = 2 * density_kernels::padded(side + density_kernels::kLanes16);
+  std::vector<std::int16_t> rows(static_cast<std::size_t>(pstride) * ((side + 2 * r + 2) / 2), 0);
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::int16_t>((i * 2654435761u >> 20) % 8193) - 4096;
-  std::vector<std::int32_t> out(static_cast<std::size_t>(stride) * side), pairs(4 * objective.taps().size()),
-      blurred(objective.target().size(), 0);
-  const int npairs = density_kernels::tap_pairs(pairs.data(), objective.taps().data(), 2 * r + 1);
+  std::vector<std::int32_t> blurred(objective.target().size(), 0);
+  const density_kernels::TapPairTables tables(objective.taps());
+  const int npairs = r + 1;  // 2r + 1 taps, from either row of a pair row
   for (auto _ : state)
-    benchmark::DoNotOptimize(density_floor_pass(rows.data(), out.data(), pairs.data(), npairs, objective.target().data(),
-                                                blurred.data(), side, stride));
+    benchmark::DoNotOptimize(
+        density_floor_pass(rows.data(), pstride, tables, npairs, objective.target().data(), blurred.data(), side));
   state.counters["P_px"] = p;
   state.counters["ns_per_px"] =
       benchmark::Counter(side * side * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -92,6 +92,7 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, const Op
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges)
     : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
   segment_blurs_ = density_kernels::SegmentBlurs(taps_);
+  tap_tables_ = density_kernels::TapPairTables(taps_);
   if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
   const std::size_t n = guide.pixel_count();
   std::vector<std::int32_t> g(n);

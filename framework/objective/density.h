@@ -26,6 +26,7 @@
 #include "framework/core/option_spec.h"
 #include "framework/image/image.h"
 #include "framework/objective/density_kernels.h"
+#include "framework/objective/density_pair_rows.h"
 #include "framework/objective/objective.h"
 #include "framework/shape/shape.h"
 
@@ -128,10 +129,18 @@ class DensityObjective final : public Objective {
   std::int64_t search_halftone(DensityScratch& s) const;
   // z for sum |target - blurred| (kDensityUnit units), as evaluate() computes it.
   double z_of(std::int64_t sum) const;
-  // s.segments (within their bounds fb) blurred into s.flip_blurred (rows s.stride apart) over
-  // the returned box: fb grown by the taps' radius and clipped to the frame, or fb alone where
-  // all of that is crisp (density_incremental.cpp).
+  // fb grown by the taps' radius and clipped to the frame: where its flips can move the blur.
+  Footprint grown_box(const Footprint& fb) const;
+  // s.segments (within their bounds fb) blurred along rows into s.flip_rows as pair rows
+  // (density_pair_rows.h), pixel 0 of each at fb.x0 - r; returns the pair rows' stride (int16).
+  std::ptrdiff_t blur_flip_rows(DensityScratch& s, const Footprint& fb) const;
+  // s.segments blurred into s.flip_blurred (rows s.stride apart) over the returned box:
+  // grown_box(fb), or fb alone where all of that is crisp (density_incremental.cpp).
   Footprint blur_flips(DensityScratch& s, const Footprint& fb) const;
+  // How sum |target - blurred| moves by s.segments' blur over grown (no pixel of it crisp), the
+  // blurred change scored as it is made, never stored.
+  std::int64_t blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s, const Footprint& fb,
+                                const Footprint& grown) const;
   // What evaluate_change() reports as touched for a change within the instances' bounds f.
   Footprint reported_footprint(const Footprint& f) const;
   // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).
@@ -147,6 +156,7 @@ class DensityObjective final : public Objective {
   double sigma_;
   std::vector<std::int32_t> taps_;
   density_kernels::SegmentBlurs segment_blurs_;  // the taps along a row over each segment length
+  density_kernels::TapPairTables tap_tables_;   // the taps of every window of rows, as pmaddwd pairs
   std::vector<std::int32_t> target_;    // at most 2^24: int32, so the scoring lanes hold it
   std::vector<std::uint8_t> crisp_;
   std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)

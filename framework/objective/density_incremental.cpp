@@ -4,8 +4,9 @@
 // What a move costs, and its floor: the blurred render can change only within the flips' bounds
 // grown by the taps' radius r, P pixels, and each of those needs at least its 2r + 1 column taps
 // and its score (benchmarks/RESULTS.md, "the density move at its floor"). The row pass adds each
-// flipped segment's row blur from a table, the column pass and the score run on SSE2 lanes
-// (density_kernels.h).
+// flipped segment's row blur from a table into pair rows, the column pass runs on SSE2 lanes two
+// rows a multiply (density_pair_rows.h) and, when the change is only scored, its sums are scored
+// as they are made, never stored.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -76,9 +77,46 @@ void flip_segments(Count* count, const SpanCache& cache, const ChangeSet& change
 
 }  // namespace
 
-Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) const {
+Footprint DensityObjective::grown_box(const Footprint& fb) const {
   const int r = static_cast<int>(taps_.size() / 2);
-  Footprint grown{std::max(0, fb.x0 - r), std::max(0, fb.y0 - r), std::min(width_, fb.x1 + r), std::min(height_, fb.y1 + r)};
+  return {std::max(0, fb.x0 - r), std::max(0, fb.y0 - r), std::min(width_, fb.x1 + r), std::min(height_, fb.y1 + r)};
+}
+
+std::ptrdiff_t DensityObjective::blur_flip_rows(DensityScratch& s, const Footprint& fb) const {
+  // Rows start at fb.x0 - r even where that leaves the frame (what lands outside is never read)
+  // and have a vector's slack past fb.x1 + r; one zero row past fb's, for the windows' last pair.
+  const int r = static_cast<int>(taps_.size() / 2);
+  const std::ptrdiff_t pstride = 2 * density_kernels::padded(fb.x1 - fb.x0 + 2 * r + density_kernels::kLanes16);
+  const std::size_t size = static_cast<std::size_t>(pstride) * ((fb.y1 - fb.y0 + 2) / 2);
+  grow_to(s.flip_rows, size);
+  density_kernels::zero(s.flip_rows.data(), size);
+  for (const DensityScratch::Segment& g : s.segments) {
+    const int row = g.y - fb.y0;
+    density_kernels::add_segment_to_pair_row(segment_blurs_, s.flip_rows.data() + (row / 2) * pstride + 2 * (g.x0 - fb.x0), row & 1,
+                                             g.x1 - g.x0, g.s);
+  }
+  return pstride;
+}
+
+namespace {
+
+// fn(t, pr, pairs, npairs) for each output row t of grown: its window, the rows of fb within r
+// of it, as the pair rows from pr (at pixel grown.x0) and the taps that window takes.
+template <class Fn>
+void for_each_column_window(const density_kernels::TapPairTables& tables, int r, const std::int16_t* rows, std::ptrdiff_t pstride,
+                            const Footprint& fb, const Footprint& grown, Fn&& fn) {
+  const std::int16_t* first = rows + 2 * (grown.x0 - (fb.x0 - r));
+  for (int t = grown.y0; t < grown.y1; ++t) {
+    const int lo = std::max(fb.y0, t - r), hi = std::min(fb.y1, t + r + 1), rel = lo - fb.y0;
+    const bool second = (rel & 1) != 0;
+    fn(t, first + (rel / 2) * pstride, tables.get(r + lo - t, second), (hi - lo + 1 + second) / 2);
+  }
+}
+
+}  // namespace
+
+Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) const {
+  Footprint grown = grown_box(fb);
   if (all_crisp(grown)) {
     // Nothing within the blur's reach is blurred: the flips are the change, over fb alone.
     grown = fb;
@@ -89,30 +127,15 @@ Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) c
                   g.s * static_cast<std::int32_t>(kDensityUnit));
     return grown;
   }
+  const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
   const int gw = grown.x1 - grown.x0, stride = density_kernels::padded(gw);
   s.stride = stride;
-  // Along rows, each segment from the table, into rows that start at fb.x0 - r even where that
-  // leaves the frame (what lands outside is never read) and have a vector's slack past
-  // fb.x1 + r; one zero row more, for sum_rows() to pair with the last.
-  const int ox = fb.x0 - r, row_stride = density_kernels::padded(fb.x1 - fb.x0 + 2 * r + density_kernels::kLanes16);
-  const std::size_t rows_size = static_cast<std::size_t>(row_stride) * (fb.y1 - fb.y0 + 1);
-  grow_to(s.flip_rows, rows_size);
-  density_kernels::zero(s.flip_rows.data(), rows_size);
-  for (const DensityScratch::Segment& g : s.segments)
-    segment_blurs_.add(s.flip_rows.data() + static_cast<std::size_t>(g.y - fb.y0) * row_stride + (g.x0 - r - ox), g.x1 - g.x0,
-                       g.s);
-  // Along columns: output row t gathers the rows of fb within r of it.
   grow_to(s.flip_blurred, static_cast<std::size_t>(stride) * (grown.y1 - grown.y0));  // every value written below
-  grow_to(s.pairs, 4 * taps_.size());
-  int npairs = 0, made_for = -1;  // rows far from fb's ends all take the same taps: made once
-  for (int t = grown.y0; t < grown.y1; ++t) {
-    const int lo = std::max(fb.y0, t - r), hi = std::min(fb.y1, t + r + 1);
-    const int key = (r + lo - t) * (2 * r + 2) + (hi - lo);
-    if (key != made_for) npairs = density_kernels::tap_pairs(s.pairs.data(), taps_.data() + r + (lo - t), hi - lo), made_for = key;
-    density_kernels::sum_rows(s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * stride,
-                              s.flip_rows.data() + static_cast<std::size_t>(lo - fb.y0) * row_stride + (grown.x0 - ox),
-                              row_stride, s.pairs.data(), npairs, stride);
-  }
+  for_each_column_window(tap_tables_, static_cast<int>(taps_.size() / 2), s.flip_rows.data(), pstride, fb, grown,
+                         [&](int t, const std::int16_t* pr, const std::int32_t* pairs, int npairs) {
+                           density_kernels::column_row(s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * stride, pr,
+                                                       pstride, pairs, npairs, gw);
+                         });
   if (crisp_.empty() || !any_crisp(grown)) return grown;
   // Crisp pixels see the flip itself, in full units, and nothing of their neighbours' flips.
   for (int y = grown.y0; y < grown.y1; ++y) {
@@ -128,6 +151,20 @@ Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) c
       if (c[x]) out[x] = g.s * static_cast<std::int32_t>(kDensityUnit);
   }
   return grown;
+}
+
+std::int64_t DensityObjective::blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s, const Footprint& fb,
+                                                const Footprint& grown) const {
+  const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
+  const int gw = grown.x1 - grown.x0;
+  std::int64_t delta = 0;
+  for_each_column_window(tap_tables_, static_cast<int>(taps_.size() / 2), s.flip_rows.data(), pstride, fb, grown,
+                         [&](int t, const std::int16_t* pr, const std::int32_t* pairs, int npairs) {
+                           const std::size_t at = static_cast<std::size_t>(t) * width_ + grown.x0;
+                           delta += density_kernels::column_score_row(pr, pstride, pairs, npairs, target_.data() + at,
+                                                                      blurred.data() + at, gw);
+                         });
+  return delta;
 }
 
 Footprint DensityObjective::reported_footprint(const Footprint& f) const {
@@ -146,8 +183,10 @@ double DensityObjective::evaluate_change(const ReferenceState& state, const Patt
   flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (touched) *touched = {};
   if (fb.empty()) return st.z;
-  const Footprint grown = blur_flips(s, fb);
   if (touched) *touched = reported_footprint(f);
+  const Footprint reach = grown_box(fb);
+  if (crisp_.empty() || !any_crisp(reach)) return z_of(st.sum + blur_score_flips(st.blurred, s, fb, reach));
+  const Footprint grown = blur_flips(s, fb);
   const std::size_t at = static_cast<std::size_t>(grown.y0) * width_ + grown.x0;
   const std::int64_t delta = density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_,
                                                           s.flip_blurred.data(), s.stride, grown.x1 - grown.x0,

@@ -4,9 +4,9 @@
 // A change flips the binary render along segments of rows (+1 lit, -1 darkened). Blurred along
 // its row, a segment of length L adds box_L * k, read from a table (SegmentBlurs). Every row so
 // blurred, and every partial sum of one, lies in [-4096, 4096] (the taps sum to 4096),
-// so it is held in int16 and the pass along columns multiplies pairs of rows at once with SSE2's
-// pmaddwd (8 products a vector, each at most 2^24, their sums within int32). Integer sums, so
-// lanes and vector widths cannot change a result.
+// so it is held in int16 and the pass along columns (density_pair_rows.h) multiplies pairs of rows
+// at once with SSE2's pmaddwd (8 products a vector, each at most 2^24, their sums within int32).
+// Integer sums, so lanes and vector widths cannot change a result.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -57,22 +57,13 @@ class SegmentBlurs {
       }
   }
 
-  // row[x - a + r] += s * (box_L * k)[x] for the segment [a, b) of sign s, row pointing at a - r.
-  // Writes up to b + r + kLanes16 - 1, so the row needs that slack past b + r (zeros it leaves).
-  void add(std::int16_t* row, int length, int s) const {
-    for (; length > 0; length -= kMaxLength, row += kMaxLength) {
+  // fn(values, n, offset) for each piece of a segment of `length`: the piece's row blur (n int16,
+  // a whole number of vectors, zeros past its L + 2r) belongs at `offset` pixels past a - r.
+  template <class Fn>
+  void for_each_piece(int length, Fn&& fn) const {
+    for (int offset = 0; length > 0; length -= kMaxLength, offset += kMaxLength) {
       const int L = std::min(length, kMaxLength);
-      const std::int16_t* v = values_.data() + start_[L];
-      const int n = start_[L + 1] - start_[L];
-#if defined(__SSE2__)
-      for (int i = 0; i < n; i += kLanes16) {
-        auto* o = reinterpret_cast<__m128i*>(row + i);
-        const __m128i a = _mm_loadu_si128(o), b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + i));
-        _mm_storeu_si128(o, s > 0 ? _mm_add_epi16(a, b) : _mm_sub_epi16(a, b));
-      }
-#else
-      for (int i = 0; i < n; ++i) row[i] = static_cast<std::int16_t>(row[i] + s * v[i]);
-#endif
+      fn(values_.data() + start_[L], start_[L + 1] - start_[L], offset);
     }
   }
 
@@ -81,64 +72,6 @@ class SegmentBlurs {
   std::vector<int> start_;  // start_[L]: where length L's values begin
   std::vector<std::int16_t> values_;
 };
-
-// The taps of one output row as pmaddwd pairs, each repeated over four int32 lanes (one vector):
-// pairs[4p + i] holds k[2p] in its low 16 bits and k[2p + 1] (0 past `count`) in its high ones.
-// Returns the number of pairs; `pairs` holds 4 (count + 1) / 2 values.
-inline int tap_pairs(std::int32_t* pairs, const std::int32_t* k, int count) {
-  const int n = (count + 1) / 2;
-  for (int p = 0; p < n; ++p) {
-    const std::uint32_t hi = 2 * p + 1 < count ? static_cast<std::uint32_t>(k[2 * p + 1]) : 0u;
-    const auto v = static_cast<std::int32_t>((hi << 16) | static_cast<std::uint32_t>(k[2 * p]));
-    for (int i = 0; i < 4; ++i) pairs[4 * p + i] = v;
-  }
-  return n;
-}
-
-#if defined(__SSE2__)
-// Lanes [x, x + 8 Blocks) of sum_rows(): Blocks vectors of 8 pixels share each pair's loads of taps.
-template <int Blocks>
-inline void sum_rows_block(std::int32_t* dst, const std::int16_t* row, std::ptrdiff_t step, const __m128i* kk, int npairs) {
-  __m128i lo[Blocks], hi[Blocks];
-  for (int b = 0; b < Blocks; ++b) lo[b] = hi[b] = _mm_setzero_si128();
-  for (int p = 0; p < npairs; ++p, row += 2 * step) {
-    const __m128i k = _mm_loadu_si128(kk + p);
-    for (int b = 0; b < Blocks; ++b) {
-      const __m128i u = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 8 * b));
-      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + step + 8 * b));
-      lo[b] = _mm_add_epi32(lo[b], _mm_madd_epi16(_mm_unpacklo_epi16(u, v), k));
-      hi[b] = _mm_add_epi32(hi[b], _mm_madd_epi16(_mm_unpackhi_epi16(u, v), k));
-    }
-  }
-  for (int b = 0; b < Blocks; ++b) {
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 8 * b), lo[b]);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 8 * b + 4), hi[b]);
-  }
-}
-#endif
-
-// dst[0, n) = sum over j of k[j] * row j, row j at first + j * stride, the pass along columns
-// for one output row from consecutive row-blurred rows (int16, n a multiple of kLanes16), their
-// taps given as `npairs` tap_pairs(). A count of rows that is odd reads one row past the last
-// (its tap is 0), so that row must exist.
-inline void sum_rows(std::int32_t* dst, const std::int16_t* first, int stride, const std::int32_t* pairs, int npairs, int n) {
-  const std::ptrdiff_t step = stride;
-#if defined(__SSE2__)
-  const auto* kk = reinterpret_cast<const __m128i*>(pairs);
-  int x = 0;
-  for (; x + 16 <= n; x += 16) sum_rows_block<2>(dst + x, first + x, step, kk, npairs);
-  if (x < n) sum_rows_block<1>(dst + x, first + x, step, kk, npairs);
-#else
-  for (int x = 0; x < n; ++x) {
-    std::int32_t v = 0;
-    for (int p = 0; p < npairs; ++p) {
-      const std::int16_t* row = first + 2 * p * step + x;
-      v += static_cast<std::int16_t>(pairs[4 * p] & 0xffff) * row[0] + static_cast<std::int16_t>(pairs[4 * p] >> 16) * row[step];
-    }
-    dst[x] = v;
-  }
-#endif
-}
 
 #if defined(__SSE2__)
 inline __m128i abs_epi32(__m128i v) {

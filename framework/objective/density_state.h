@@ -15,15 +15,14 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<std::int32_t> rows;
   std::vector<std::int32_t> blurred;
   // A change: of the runs whose coverage count it alters (change_runs.h), the segments whose
-  // pixels flip (+1 lit, -1 darkened), those blurred along rows (int16, density_kernels.h) and
-  // then along columns, over their bounds grown by the taps' radius, rows `stride` apart.
+  // pixels flip (+1 lit, -1 darkened), those blurred along rows (int16 pair rows, density_pair_rows.h)
+  // and then, where a change is applied or meets crisp pixels, along columns, over their bounds grown by the taps' radius, rows `stride` apart.
   struct Segment {
     int y, x0, x1, s;
   };
   std::vector<Segment> segments;
   std::vector<std::int16_t> flip_rows;
   std::vector<std::int32_t> flip_blurred;
-  std::vector<std::int32_t> pairs;  // one output row's taps, density_kernels::tap_pairs()
   int stride = 0;
 };
 
