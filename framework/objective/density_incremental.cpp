@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -153,16 +154,56 @@ Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) c
   return grown;
 }
 
+namespace {
+
+// s.spans for the segments within fb: per row i of fb (fb.y0 + i), the columns [lo, hi) its
+// segments span, as prefix and suffix unions within blocks of w rows from row 0 (van Herk /
+// Gil-Werman), so that the union over a window of at most w rows is two reads each way
+// (window_columns), or a superset of it when the window lies inside one block, which still holds
+// every column the window's blur can reach.
+void build_row_spans(DensityScratch& s, const Footprint& fb, int w) {
+  auto& p = s.spans;
+  const auto h = static_cast<std::size_t>(fb.y1 - fb.y0), wz = static_cast<std::size_t>(w);
+  p.pre_lo.assign(h, fb.x1), p.pre_hi.assign(h, fb.x0);
+  for (const DensityScratch::Segment& g : s.segments) {
+    const auto i = static_cast<std::size_t>(g.y - fb.y0);
+    p.pre_lo[i] = std::min(p.pre_lo[i], g.x0), p.pre_hi[i] = std::max(p.pre_hi[i], g.x1);
+  }
+  p.suf_lo = p.pre_lo, p.suf_hi = p.pre_hi;
+  for (std::size_t b0 = 0; b0 < h; b0 += wz) {
+    const std::size_t b1 = std::min(h, b0 + wz);
+    for (std::size_t i = b0 + 1; i < b1; ++i)
+      p.pre_lo[i] = std::min(p.pre_lo[i], p.pre_lo[i - 1]), p.pre_hi[i] = std::max(p.pre_hi[i], p.pre_hi[i - 1]);
+    for (std::size_t i = b1 - 1; i-- > b0;)
+      p.suf_lo[i] = std::min(p.suf_lo[i], p.suf_lo[i + 1]), p.suf_hi[i] = std::max(p.suf_hi[i], p.suf_hi[i + 1]);
+  }
+}
+
+// The columns rows [a, b) of fb span (a < b, b - a <= w); empty (lo >= hi) where none flips.
+std::pair<int, int> window_columns(const DensityScratch::RowSpans& p, int a, int b) {
+  const auto i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b - 1);
+  return {std::min(p.suf_lo[i], p.pre_lo[j]), std::max(p.suf_hi[i], p.pre_hi[j])};
+}
+
+}  // namespace
+
 std::int64_t DensityObjective::blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s, const Footprint& fb,
                                                 const Footprint& grown) const {
   const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
-  const int gw = grown.x1 - grown.x0;
+  const int r = static_cast<int>(taps_.size() / 2);
+  // Each output row only over the columns its window's flips reach: a round shape's corners and
+  // the rows above and below it are narrower than the block.
+  build_row_spans(s, fb, 2 * r + 1);
   std::int64_t delta = 0;
-  for_each_column_window(tap_tables_, static_cast<int>(taps_.size() / 2), s.flip_rows.data(), pstride, fb, grown,
+  for_each_column_window(tap_tables_, r, s.flip_rows.data(), pstride, fb, grown,
                          [&](int t, const std::int16_t* pr, const std::int32_t* pairs, int npairs) {
-                           const std::size_t at = static_cast<std::size_t>(t) * width_ + grown.x0;
-                           delta += density_kernels::column_score_row(pr, pstride, pairs, npairs, target_.data() + at,
-                                                                      blurred.data() + at, gw);
+                           const int lo = std::max(fb.y0, t - r) - fb.y0, hi = std::min(fb.y1, t + r + 1) - fb.y0;
+                           const auto [c0, c1] = window_columns(s.spans, lo, hi);
+                           const int x0 = std::max(grown.x0, c0 - r), x1 = std::min(grown.x1, c1 + r);
+                           if (x0 >= x1) return;
+                           const std::size_t at = static_cast<std::size_t>(t) * width_ + x0;
+                           delta += density_kernels::column_score_row(pr + 2 * (x0 - grown.x0), pstride, pairs, npairs,
+                                                                      target_.data() + at, blurred.data() + at, x1 - x0);
                          });
   return delta;
 }

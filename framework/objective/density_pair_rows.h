@@ -85,15 +85,25 @@ inline void madd_add(__m128i& a, const std::int16_t* p, __m128i k) {
 }
 
 // 8 Blocks pixels of one output row: pair rows from `pr` (at the block's first pixel), `pstride`
-// int16 apart, times `npairs` tap pairs `kk`; pixels 4j to 4j + 3 land in out[j].
+// int16 apart, times `npairs` tap pairs `kk`; pixels 4j to 4j + 3 land in out[j]. The sums are
+// kept in named locals: an array element bound to an asm operand made GCC keep the array on the
+// stack, a load and a store per pair row.
 template <int Blocks>
 inline void column_pairs(__m128i (&out)[2 * Blocks], const std::int16_t* pr, std::ptrdiff_t pstride, const __m128i* kk,
                          int npairs) {
-  for (auto& v : out) v = _mm_setzero_si128();
+  static_assert(Blocks == 1 || Blocks == 2);
+  __m128i a0 = _mm_setzero_si128(), a1 = a0, a2 = a0, a3 = a0;
   for (int p = 0; p < npairs; ++p, pr += pstride) {
     const __m128i k = _mm_loadu_si128(kk + p);
-    for (int j = 0; j < 2 * Blocks; ++j) madd_add(out[j], pr + 8 * j, k);
+    madd_add(a0, pr, k);
+    madd_add(a1, pr + 8, k);
+    if constexpr (Blocks == 2) {
+      madd_add(a2, pr + 16, k);
+      madd_add(a3, pr + 24, k);
+    }
   }
+  out[0] = a0, out[1] = a1;
+  if constexpr (Blocks == 2) out[2] = a2, out[3] = a3;
 }
 
 inline __m128i abs32(__m128i v) {

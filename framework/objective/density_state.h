@@ -23,6 +23,11 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<Segment> segments;
   std::vector<std::int16_t> flip_rows;
   std::vector<std::int32_t> flip_blurred;
+  // Per row of the segments' bounds, the columns its segments span, as block-wise prefix and suffix
+  // unions (density_incremental.cpp, build_row_spans): where each output row's window reaches.
+  struct RowSpans {
+    std::vector<int> pre_lo, pre_hi, suf_lo, suf_hi;
+  } spans;
   int stride = 0;
 };
 
