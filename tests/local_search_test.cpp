@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include "framework/core/error.h"
+#include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "strategies/local_search/local_search.h"
 #include "strategies/registry.h"
@@ -123,8 +124,8 @@ TEST(LocalMoveProposer, AddsWhereTheResidualTilesLackLightAndRespectsTheWeights)
     EXPECT_LT(c.added[0].x, 48);
     EXPECT_GE(c.added[0].y, 16);
     EXPECT_LT(c.added[0].y, 32);
-    EXPECT_GE(c.added[0].scale, o.scale_min);
-    EXPECT_LE(c.added[0].scale, o.scale_max);
+    EXPECT_GE(c.added[0].scale, p.scales()[0]);
+    EXPECT_LE(c.added[0].scale, p.scales()[1]);
   }
   // Move weights 1 : 3 between delete and move: about a quarter deletes.
   o = LocalSearch::Options::from_json(Json::parse(R"({"moves": {"add": 0, "delete": 1, "move": 3, "rotate": 0,
@@ -166,7 +167,10 @@ TEST(LocalSearch, BadOptionsNameTheField) {
   EXPECT_EQ(option_error(R"({"type": "local_search", "acceptance": "always"})"),
             "c.json: /strategy/acceptance = \"always\": must be \"greedy\" or \"annealed\"");
   EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": -1}})").find("/strategy/schedule/t0"), std::string::npos);
-  EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": 0})"), "c.json: /strategy/scale_min = 0: must be > 0");
+  EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": -1})"),
+            "c.json: /strategy/scale_min = -1: must be >= 0 (0: 1.5 where the objective scores pixels unblurred (it has a z_LB), else 3)");
+  EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": 8, "scale_max": 5})"),
+            "c.json: /strategy/scale_max = 5: must be >= scale_min (8)");
   EXPECT_EQ(option_error(R"({"type": "local_search", "lambda_cre": 1})"), "c.json: /strategy/lambda_cre = 1: must be in [0, 1)");
   EXPECT_EQ(option_error(R"({"type": "local_search", "max_instances": 10, "initial_count": 11})"),
             "c.json: /strategy/initial_count = 11: must be <= max_instances (10)");
@@ -181,6 +185,30 @@ TEST(LocalSearch, TheDefaultInstanceCapFollowsTheRenderArea) {
   EXPECT_EQ(o.instance_cap(16384, 16384), 1'000'000);
   o.max_instances = 7;
   EXPECT_EQ(o.instance_cap(512, 384), 7);
+}
+
+// The default scales follow the objective: [1.5, 20] px where it scores pixels unblurred (a z_LB
+// exists: mean_abs, density on a black-and-white guide), [3, 40] where it blurs (density on grey);
+// a value given is kept, and one side given moves the other's default only to keep the range whole.
+TEST(LocalSearch, DefaultScalesFollowWhetherTheObjectiveBlurs) {
+  const Image grey = test::soft_guide(96, 80, 0.4, 0.25);
+  Image binary = grey;
+  for (float& v : binary.data) v = v > 0.5f ? 1.0f : 0.0f;
+  const ShapeSet shapes = test::builtin_shapes();
+  const MeanAbsDifference mean_abs(grey, shapes);
+  const DensityObjective blurred(grey, shapes, 3.0);
+  const auto crisp = DensityObjective::make(binary, shapes, {});
+  auto range = [](const char* block, const Objective& objective) {
+    return LocalSearch::Options::from_json(Json::parse(block), "t", "/strategy").scale_range(objective);
+  };
+  using R = std::array<double, 2>;
+  EXPECT_EQ(range("{}", mean_abs), (R{1.5, 20.0}));
+  EXPECT_EQ(range("{}", *crisp), (R{1.5, 20.0}));
+  EXPECT_EQ(range("{}", blurred), (R{3.0, 40.0}));
+  EXPECT_EQ(range(R"({"scale_min": 4, "scale_max": 14})", mean_abs), (R{4.0, 14.0}));
+  EXPECT_EQ(range(R"({"scale_min": 30})", mean_abs), (R{30.0, 30.0}));
+  EXPECT_EQ(range(R"({"scale_max": 2})", blurred), (R{2.0, 2.0}));
+  EXPECT_EQ(range(R"({"scale_max": 10})", blurred), (R{3.0, 10.0}));
 }
 
 }  // namespace

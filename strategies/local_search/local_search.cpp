@@ -31,7 +31,16 @@ void LocalSearch::Options::validate(const std::string& source, const std::string
     fail_input(source, pointer_join(pointer, "moves") + ": the move weights are all 0 (give at least one a positive weight)");
   if (max_instances > 0 && initial_count > max_instances)
     bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
-  if (!(scale_max >= scale_min)) bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
+  if (scale_min > 0 && scale_max > 0 && !(scale_max >= scale_min))
+    bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
+}
+
+std::array<double, 2> LocalSearch::Options::scale_range(const Objective& objective) const {
+  const bool pixel_for_pixel = std::isfinite(objective.lower_bound());
+  const double lo = pixel_for_pixel ? 1.5 : 3.0, hi = pixel_for_pixel ? 20.0 : 40.0;
+  // One side set: the other side's default, moved so that the range is not empty.
+  const double min = scale_min > 0 ? scale_min : scale_max > 0 ? std::min(lo, scale_max) : lo;
+  return {min, scale_max > 0 ? scale_max : std::max(hi, min)};
 }
 
 int LocalSearch::Options::instance_cap(int width, int height) const {
@@ -51,6 +60,7 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
       objective_(objective),
       shape_count_(std::max(1, shape_count)),
       cap_(options.instance_cap(objective.width(), objective.height())),
+      scales_(options.scale_range(objective)),
       seed_(seed) {
   double run = 0.0;
   for (int i = 0; i < kMoveKinds; ++i) kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
@@ -82,7 +92,7 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
   Instance in;
   in.x = rng.uniform(x0, x1);
   in.y = rng.uniform(y0, y1);
-  in.scale = o_.scale_min * std::pow(o_.scale_max / o_.scale_min, rng.uniform());
+  in.scale = scales_[0] * std::pow(scales_[1] / scales_[0], rng.uniform());
   in.rotation = {rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-180.0, 180.0)};
   in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(shape_count_)));
   return in;
@@ -128,7 +138,7 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       in.rotation[0] = std::clamp(in.rotation[0] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       break;
-    case MoveKind::Scale: in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), o_.scale_min, o_.scale_max); break;
+    case MoveKind::Scale: in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), scales_[0], scales_[1]); break;
     case MoveKind::Shape:
       if (shape_count_ > 1) {
         const int other = static_cast<int>(rng.below(static_cast<std::uint32_t>(shape_count_ - 1)));
@@ -142,10 +152,10 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
 
 RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const int shape_count = static_cast<int>(problem.shapes.size());
-  if (inout.instances.empty() && options_.initial_count > 0)
-    inout = random_start(inout, options_.initial_count, {options_.scale_min, options_.scale_max, options_.tilt_max},
-                         shape_count, problem.seed);
   LocalMoveProposer moves(options_, problem.objective, shape_count, problem.seed);
+  if (inout.instances.empty() && options_.initial_count > 0)
+    inout = random_start(inout, options_.initial_count, {moves.scales()[0], moves.scales()[1], options_.tilt_max}, shape_count,
+                         problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
   settings.max_instances = moves.instance_cap();

@@ -42,13 +42,21 @@ class LocalSearch final : public Strategy {
     MoveWeights moves;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
-    double scale_min = 3.0, scale_max = 40.0;
+    // 0: by the objective (scale_range()). On a guide scored pixel for pixel what is left is at
+    // edges and thin lines, which smaller instances follow (the bundled black-and-white guide: 1.19
+    // z_LB at [3, 40] after 10 s, 1.06-1.09 at [1.5, 20]); where the render is blurred, instances
+    // below 3 px cannot be told apart and only cost more moves.
+    double scale_min = 0.0, scale_max = 0.0;
     double move_sigma = 0.15;   // move: centre jitter, in units of the instance's scale
     double rotation_sigma = 20.0, tilt_sigma = 5.0, tilt_max = 30.0;
     double scale_sigma = 0.2;   // scale: multiplied by exp(scale_sigma N(0, 1))
     double lambda_cre = 0.3;    // add: tiles with mean R above it draw new instances
 
     bool annealed() const { return acceptance == Acceptance::Annealed; }
+    // The scales a run uses, [min, max] pixels: the options' where set; where 0, [1.5, 20] on an
+    // objective that scores the render pixel for pixel (it has a z_LB: mean_abs, or density on a
+    // black-and-white guide) and [3, 40] on one that blurs it (density on a guide with grey).
+    std::array<double, 2> scale_range(const Objective& objective) const;
     // max_instances, or for 0 one per 16 render pixels (at least 5000): a grey dithered with the
     // smallest instances (scale 3, about 5 pixels) takes one per ~10 pixels at half grey.
     int instance_cap(int width, int height) const;
@@ -66,9 +74,10 @@ class LocalSearch final : public Strategy {
       v.integer("initial_count", initial_count, Range{0, 1'000'000}, "instances of the random starting pattern (when starting empty)");
       v.integer("max_instances", max_instances, Range{0, 1'000'000}, "no add beyond this many instances",
                 {.note = "0: one per 16 pixels of the render, at least 5000"});
-      v.number("scale_min", scale_min, above(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
-               {.unit = "pixels"});
-      v.number("scale_max", scale_max, above(0), "largest scale of a new instance, and the clamp; >= scale_min", {.unit = "pixels"});
+      v.number("scale_min", scale_min, at_least(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
+               {.unit = "pixels", .note = "0: 1.5 where the objective scores pixels unblurred (it has a z_LB), else 3"});
+      v.number("scale_max", scale_max, at_least(0), "largest scale of a new instance, and the clamp; >= scale_min",
+               {.unit = "pixels", .note = "0: 20 where the objective scores pixels unblurred (it has a z_LB), else 40"});
       v.number("move_sigma", move_sigma, at_least(0), "move: centre jitter per axis, in units of the instance's scale");
       v.number("rotation_sigma", rotation_sigma, at_least(0), "rotate: normal jitter of the rotation about z", {.unit = "degrees"});
       v.number("tilt_sigma", tilt_sigma, at_least(0), "tilt: normal jitter of the rotations about x and y", {.unit = "degrees"});
@@ -101,6 +110,8 @@ class LocalMoveProposer final : public Proposer {
 
   // The kind candidate k of `iteration` draws (its first random number).
   MoveKind kind_of(std::int64_t iteration, int k) const;
+  // The scales new instances and the scale move keep to (Options::scale_range).
+  const std::array<double, 2>& scales() const { return scales_; }
   // Cumulative add weights over the objective's residual tiles (empty: uniform over the frame).
   const std::vector<double>& add_weights() const { return add_cdf_; }
   // No add beyond this many instances (Options::instance_cap at the objective's render size).
@@ -113,6 +124,7 @@ class LocalMoveProposer final : public Proposer {
   const Objective& objective_;
   int shape_count_;
   int cap_;
+  std::array<double, 2> scales_;
   std::uint64_t seed_;
   std::array<double, kMoveKinds> kind_cdf_{};
   std::vector<double> add_cdf_;  // per residual tile
