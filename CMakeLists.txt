@@ -14,6 +14,9 @@ option(LIGHTPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(LIGHTPLAN_TESTS "Build the GoogleTest suites" ON)
 option(LIGHTPLAN_PYTHON "Build the `lightplan` Python module (python/, pybind11; docs/python.md)" ON)
 option(LIGHTPLAN_FUZZ "Also build the libFuzzer targets in fuzz/ (clang and LIGHTPLAN_SANITIZE; docs/fuzzing.md)" OFF)
+# CI's trees (scripts/test.sh, the release and asan presets) build with it, so a new warning fails
+# there; off for everyone else, whose compiler may know warnings CI's GCC 12 and clang 14 do not.
+option(LIGHTPLAN_WERROR "Treat compiler warnings as errors" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -21,6 +24,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(LIGHTPLAN_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # No -march=native: results must be bit-identical on every machine CI may run on.
   add_compile_options(-O3)

@@ -10,7 +10,8 @@
 # existing tree keeps its generator. JOBS (default: the core count) sets the parallel jobs.
 # LIGHTPLAN_UNITY=1 and LIGHTPLAN_PCH=1 turn on unity batches and precompiled headers
 # (cmake/BuildSpeed.cmake): faster from nothing, slower with a warm ccache; scripts/test.sh sets
-# them, a developer's tree leaves them off.
+# them, a developer's tree leaves them off. LIGHTPLAN_WERROR=1 makes every warning an error
+# (LIGHTPLAN_WERROR): scripts/test.sh, CI's command, sets it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
@@ -19,7 +20,8 @@ targets=("$@")  # optional: build only these targets
 jobs=${JOBS:-$(nproc)}
 tree=build/$kind
 onoff() { if [ "${1:-0}" = 1 ]; then echo ON; else echo OFF; fi; }
-flags=(-DLIGHTPLAN_UNITY_BUILD="$(onoff "${LIGHTPLAN_UNITY:-0}")" -DLIGHTPLAN_PCH="$(onoff "${LIGHTPLAN_PCH:-0}")")
+flags=(-DLIGHTPLAN_UNITY_BUILD="$(onoff "${LIGHTPLAN_UNITY:-0}")" -DLIGHTPLAN_PCH="$(onoff "${LIGHTPLAN_PCH:-0}")"
+       -DLIGHTPLAN_WERROR="$(onoff "${LIGHTPLAN_WERROR:-0}")")
 case "$kind" in
   release) flags+=(-DCMAKE_BUILD_TYPE=Release) ;;
   asan)

@@ -28,6 +28,8 @@ cd "$(dirname "$0")/.."
 
 # Whole trees from nothing: unity batches and precompiled headers pay off (cmake/BuildSpeed.cmake).
 export LIGHTPLAN_UNITY=${LIGHTPLAN_UNITY:-1} LIGHTPLAN_PCH=${LIGHTPLAN_PCH:-1}
+# A warning fails CI's build (GCC 12 in the release tree, clang 14 in the sanitizer tree).
+export LIGHTPLAN_WERROR=${LIGHTPLAN_WERROR:-1}
 fuzz_seconds=${FUZZ_SECONDS:-18}
 
 # Wall and CPU seconds (user + sys of every finished child) per phase, with the load average at

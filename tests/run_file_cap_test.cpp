@@ -104,7 +104,9 @@ TEST(RunFileCap, PastTheCapOnlyTheRowsThatCarryTheDescentAreKept) {
   double accepted = 0;
   for (std::size_t i = 0; i < r.iteration.size(); ++i) {
     accepted += r.accepted_rows[i];
-    if (i > 0) ASSERT_GT(r.iteration[i], r.iteration[i - 1]);
+    if (i > 0) {
+      ASSERT_GT(r.iteration[i], r.iteration[i - 1]);
+    }
   }
   EXPECT_EQ(accepted, static_cast<double>(r.accepted));  // every accept has its row
 }

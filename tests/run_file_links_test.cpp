@@ -105,12 +105,14 @@ TEST(RunFileLinks, TheStudioRefusesTheRunNamingTheLink) {
   o.workspace = ws;
   studio::Studio s(o);
   for (const Linked& l : make_all(run, ws, outside)) {
-    for (const std::string& path : {"/api/runs/pattern.png", "/api/runs/curve", "/api/runs/detail"}) {
+    for (const std::string path : {"/api/runs/pattern.png", "/api/runs/curve", "/api/runs/detail"}) {
       SCOPED_TRACE(path + " " + l.name);
       const ApiResponse r = s.handle(ApiRequest{"GET", path, {{"path", l.name}}, ""});
       // detail answers every file, a run or not, with its status ("unreadable" and the reason).
       EXPECT_EQ(r.status, path == "/api/runs/detail" ? 200 : 400) << r.body;
-      if (path == "/api/runs/detail") EXPECT_NE(r.body.find("\"unreadable\""), std::string::npos) << r.body;
+      if (path == "/api/runs/detail") {
+        EXPECT_NE(r.body.find("\"unreadable\""), std::string::npos) << r.body;
+      }
       EXPECT_NE(r.body.find(l.why), std::string::npos) << r.body;
     }
   }

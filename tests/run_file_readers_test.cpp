@@ -119,12 +119,14 @@ TEST(RunFileReaders, TheStudioRefusesADamagedRunWithoutStalling) {
   studio::StudioOptions o;
   o.workspace = ws;
   studio::Studio s(o);
-  for (const std::string& path : {"/api/runs/detail", "/api/runs/curve", "/api/runs/pattern.png"}) {
+  for (const std::string path : {"/api/runs/detail", "/api/runs/curve", "/api/runs/pattern.png"}) {
     const auto t0 = Clock::now();
     const ApiResponse r = s.handle(ApiRequest{"GET", path, {{"path", "runs/bad.h5"}}, ""});
     EXPECT_LT(since(t0), kRefuseSeconds) << path;
     EXPECT_LT(r.status, 500) << path << ": " << r.body;
-    if (path != "/api/runs/detail") EXPECT_EQ(r.status, 400) << path << ": " << r.body;
+    if (path != "/api/runs/detail") {
+      EXPECT_EQ(r.status, 400) << path << ": " << r.body;
+    }
   }
   const auto t0 = Clock::now();
   const ApiResponse list = s.handle(ApiRequest{"GET", "/api/runs", {}, ""});

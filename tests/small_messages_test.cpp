@@ -72,7 +72,7 @@ TEST(SmallMessages, ANegativeSnapshotIsCalledASnapshot) {
 
 TEST(SmallMessages, ANulInTheUrlPathIsRefusedWithAMessage) {
   Workspace w;
-  for (const std::string path : {std::string("/api/jobs/\0/stop", 16), std::string("/api/info\0x", 11)}) {
+  for (const std::string& path : {std::string("/api/jobs/\0/stop", 16), std::string("/api/info\0x", 11)}) {
     const ApiResponse r = w.post(path, "");
     EXPECT_EQ(r.status, 400);
     EXPECT_EQ(error_of(r), "URL path with a NUL character (%00): refused");

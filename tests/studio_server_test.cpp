@@ -196,7 +196,9 @@ TEST(StudioServer, NoAnswerIsFollowedByAnIdleWait) {
     std::size_t answers = 0;
     for (std::size_t at = answer.find("HTTP/1.1 "); at != std::string::npos; at = answer.find("HTTP/1.1 ", at + 1)) ++answers;
     ASSERT_GE(answers, 1u) << answer;
-    if (answers == 1) EXPECT_NE(answer.find("Connection: close\r\n"), std::string::npos) << answer;
+    if (answers == 1) {
+      EXPECT_NE(answer.find("Connection: close\r\n"), std::string::npos) << answer;
+    }
     EXPECT_LT(took, 4.0) << "the connection idled before closing";  // it waited 5.0 s
   }
 }

@@ -30,7 +30,7 @@ AnimateInput load_input(const fs::path& path) {
     in.layers = load_run_layers(path, {}, &in.unfinished);
     in.layered = !in.layers.front().name.empty();
   } else {
-    in.layers.push_back(RunLayer{"", load_pattern(path), ""});
+    in.layers.push_back(RunLayer{.pattern = load_pattern(path)});
   }
   return in;
 }

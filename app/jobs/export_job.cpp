@@ -81,7 +81,7 @@ class MotionPoses final : public PoseSequence {
 std::vector<RunLayer> load_input(const fs::path& input, const std::string& layer, std::vector<std::string>& unfinished) {
   if (input.extension() != ".h5" && input.extension() != ".hdf5") {
     if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
-    return {RunLayer{"", load_pattern(input), ""}};
+    return {RunLayer{.pattern = load_pattern(input)}};
   }
   if (!layer.empty()) {
     RunLayer one = load_run_layer(input, layer);

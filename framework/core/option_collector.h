@@ -85,10 +85,12 @@ class SpecCollector {
     s.key = key;
     s.type = type;
     s.default_value = d.absent.empty() ? std::move(def) : Json();
-    s.help = help;
-    s.unit = d.unit;
-    s.note = d.note;
-    s.absent = d.absent;
+    // Strings made from the views, not assigned them: GCC 12 at -O3 sees an overlapping memcpy
+    // in string::assign(string_view) that cannot happen (-Wrestrict, GCC bug 105329).
+    s.help = std::string(help);
+    s.unit = std::string(d.unit);
+    s.note = std::string(d.note);
+    s.absent = std::string(d.absent);
     return s;
   }
   void add(OptionSpec s) { out_[index_].options.push_back(std::move(s)); }

@@ -37,13 +37,22 @@ std::string with_note(std::string what, std::string_view note) {
 
 }  // namespace
 
+// Appended in order, never "literal" + a temporary string: that operator inserts at the front of
+// the temporary, where GCC 12 at -O3 sees an overlapping memcpy that cannot happen (-Wrestrict,
+// GCC bug 105329).
 std::string range_text(const Range& r, bool integer) {
+  std::string text;
   if (r.has_min() && r.has_max())
-    return std::string(r.min_exclusive ? "(" : "[") + bound(r.min, integer) + ", " + bound(r.max, integer) +
-           (r.max_exclusive ? ")" : "]");
-  if (r.has_min()) return (r.min_exclusive ? "> " : ">= ") + bound(r.min, integer);
-  if (r.has_max()) return (r.max_exclusive ? "< " : "<= ") + bound(r.max, integer);
-  return "";
+    text.append(r.min_exclusive ? "(" : "[")
+        .append(bound(r.min, integer))
+        .append(", ")
+        .append(bound(r.max, integer))
+        .append(r.max_exclusive ? ")" : "]");
+  else if (r.has_min())
+    text.append(r.min_exclusive ? "> " : ">= ").append(bound(r.min, integer));
+  else if (r.has_max())
+    text.append(r.max_exclusive ? "< " : "<= ").append(bound(r.max, integer));
+  return text;
 }
 
 std::string range_refusal(OptionType type, const Range& range, const Details& d) {

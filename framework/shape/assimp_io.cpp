@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string quoted(const std::string& s) { return "\"" + printable(s) + "\""; }
+// Appended, not "\"" + a temporary: GCC 12 warns -Wrestrict on that operator (GCC bug 105329).
+std::string quoted(const std::string& s) { return std::string("\"").append(printable(s)).append("\""); }
 
 // A read-only stream over bytes someone else keeps alive. Assimp's MemoryIOStream divides by
 // the element size, which a hostile importer path could pass as 0.

@@ -20,14 +20,16 @@ namespace lp {
 // against the run file's folder.
 Pattern load_run_pattern(const std::filesystem::path& path, const PatternLimits& limits = {});
 
+// Every member has an initializer: a layer made from a bare pattern names only that
+// (RunLayer{.pattern = ...}) and GCC 12's -Wmissing-field-initializers stays quiet.
 struct RunLayer {
-  std::string name;        // "" for a flat run
-  Pattern pattern;
-  std::string guide_path;  // the guide the layer was optimized against ("" if not recorded)
+  std::string name{};        // "" for a flat run
+  Pattern pattern{};
+  std::string guide_path{};  // the guide the layer was optimized against ("" if not recorded)
   // The objective block it was optimized under: its config's "objective", else {"type": the
   // file's objective attribute} (files written before the config named it); null if neither.
-  Json objective;
-  Json config;  // the config it was optimized with, as recorded (null if none)
+  Json objective{};
+  Json config{};  // the config it was optimized with, as recorded (null if none)
 };
 
 // Every layer of a layered run (/layers/<k>, in compositing order), or the one flat run. With
