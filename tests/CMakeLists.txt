@@ -30,6 +30,9 @@ add_test(NAME install.program_docs_man_pages_completion
 # No source file of those layers over 400 lines.
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
+# No function body in those layers over 80 lines (a brace counter in Python; it names each).
+add_test(NAME layers.no_function_over_80_lines
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py ${PROJECT_SOURCE_DIR})
 
 # The studio's page puts text in as text, never as HTML.
 add_test(NAME studio.page_inserts_no_html
