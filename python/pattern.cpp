@@ -168,9 +168,38 @@ Candidates candidates_from(const py::handle& obj, const std::string& what) {
   return c;
 }
 
-void bind_pattern(py::module_& m) {
-  m.attr("instance_dtype") = instance_dtype();
+namespace {
 
+// Pattern.instances = array: arrays carry no ids, so row i keeps the pattern's id i and rows
+// past them get fresh ones; checked whole before the pattern changes.
+void set_pattern_instances(py::object self, const py::object& v) {
+  Pattern& p = self.cast<Pattern&>();
+  std::vector<Instance> fresh = instances_from(v, "instances");
+  if (p.has_ids) {
+    std::uint64_t next = next_instance_id(p);
+    for (std::size_t i = 0; i < fresh.size(); ++i) fresh[i].id = i < p.instances.size() ? p.instances[i].id : next++;
+  }
+  Pattern probe{p.width, p.height, {}, fresh, p.has_ids, {}};
+  check_pattern(probe, p.shapes.size(), 0, 0, "pattern");
+  replace_instances(p, self, std::move(fresh));
+}
+
+py::array pattern_ids_view(py::object self) {
+  Pattern& p = self.cast<Pattern&>();
+  return py::array(py::dtype("<u8"), {static_cast<py::ssize_t>(p.instances.size())}, {static_cast<py::ssize_t>(sizeof(Instance))},
+                   p.instances.empty() ? nullptr : static_cast<void*>(&p.instances.front().id), self);
+}
+
+py::object pattern_groups(const Pattern& p) {
+  if (p.groups.empty()) return py::none();
+  py::array_t<double> centres({static_cast<py::ssize_t>(p.groups.centres.size()), py::ssize_t{2}});
+  auto c = centres.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < p.groups.centres.size(); ++k)
+    c(static_cast<py::ssize_t>(k), 0) = p.groups.centres[k][0], c(static_cast<py::ssize_t>(k), 1) = p.groups.centres[k][1];
+  return py::dict("fuzzifier"_a = p.groups.fuzzifier, "centres"_a = centres);
+}
+
+void bind_pattern_class(py::module_& m) {
   py::class_<Pattern>(m, "Pattern", py::dynamic_attr(),
                       "A shape pattern: width x height pixels, the shape specs, and the instances (a numpy view).")
       .def(py::init(&make_pattern), "width"_a, "height"_a,
@@ -181,36 +210,14 @@ void bind_pattern(py::module_& m) {
       .def_readonly("shapes", &Pattern::shapes, "shape specs as resolved: builtin:NAME or absolute paths")
       .def_property(
           "instances", [](py::object self) { return instances_view(self.cast<Pattern&>(), self); },
-          [](py::object self, const py::object& v) {
-            Pattern& p = self.cast<Pattern&>();
-            std::vector<Instance> fresh = instances_from(v, "instances");
-            // Arrays carry no ids: row i keeps the pattern's id i, rows past them get fresh ones.
-            if (p.has_ids) {
-              std::uint64_t next = next_instance_id(p);
-              for (std::size_t i = 0; i < fresh.size(); ++i) fresh[i].id = i < p.instances.size() ? p.instances[i].id : next++;
-            }
-            Pattern probe{p.width, p.height, {}, fresh, p.has_ids, {}};
-            check_pattern(probe, p.shapes.size(), 0, 0, "pattern");
-            replace_instances(p, self, std::move(fresh));
-          },
+          &set_pattern_instances,
           "the instances as a numpy array of lightplan.instance_dtype that views the pattern's memory (writes go into the "
           "pattern, unchecked until it is next evaluated or rendered); assign an array to replace them (with has_ids, row i "
           "keeps id i and rows beyond the old count get fresh ids)")
       .def_readonly("has_ids", &Pattern::has_ids,
                     "whether ids are identities (they key the motion with stored groups); otherwise they are 0")
-      .def_property_readonly("ids", [](py::object self) {
-        Pattern& p = self.cast<Pattern&>();
-        return py::array(py::dtype("<u8"), {static_cast<py::ssize_t>(p.instances.size())}, {static_cast<py::ssize_t>(sizeof(Instance))},
-                         p.instances.empty() ? nullptr : static_cast<void*>(&p.instances.front().id), self);
-      }, "each instance's id as a uint64 numpy view of the pattern's memory (0 where has_ids is false)")
-      .def_property_readonly("groups", [](const Pattern& p) -> py::object {
-        if (p.groups.empty()) return py::none();
-        py::array_t<double> centres({static_cast<py::ssize_t>(p.groups.centres.size()), py::ssize_t{2}});
-        auto c = centres.mutable_unchecked<2>();
-        for (std::size_t k = 0; k < p.groups.centres.size(); ++k)
-          c(static_cast<py::ssize_t>(k), 0) = p.groups.centres[k][0], c(static_cast<py::ssize_t>(k), 1) = p.groups.centres[k][1];
-        return py::dict("fuzzifier"_a = p.groups.fuzzifier, "centres"_a = centres);
-      }, "the stored motion groups, {'fuzzifier': m, 'centres': (k, 2) array}, or None")
+      .def_property_readonly("ids", &pattern_ids_view, "each instance's id as a uint64 numpy view of the pattern's memory (0 where has_ids is false)")
+      .def_property_readonly("groups", &pattern_groups, "the stored motion groups, {'fuzzifier': m, 'centres': (k, 2) array}, or None")
       .def("__len__", [](const Pattern& p) { return p.instances.size(); })
       .def("copy", [](const Pattern& p) { return Pattern(p); })
       .def("__eq__", [](const Pattern& a, const Pattern& b) {
@@ -237,7 +244,9 @@ void bind_pattern(py::module_& m) {
         return "<lightplan.Pattern " + std::to_string(p.width) + "x" + std::to_string(p.height) + ", " +
                std::to_string(p.instances.size()) + " instances>";
       });
+}
 
+void bind_change_classes(py::module_& m) {
   py::class_<ChangeSet>(m, "Change", "A candidate as a change of a reference pattern: replace, remove, add.")
       .def(py::init(&make_change), "replace_index"_a = py::none(), "replace"_a = py::none(), "removed"_a = py::none(),
            "added"_a = py::none())
@@ -259,6 +268,14 @@ void bind_pattern(py::module_& m) {
                           "1 removes instance index[k], 2 adds instances[k] (op absent: all replacements).")
       .def(py::init(&make_batch), "index"_a, "instances"_a, "op"_a = py::none())
       .def("__len__", &ChangeBatch::size);
+}
+
+}  // namespace
+
+void bind_pattern(py::module_& m) {
+  m.attr("instance_dtype") = instance_dtype();
+  bind_pattern_class(m);
+  bind_change_classes(m);
 }
 
 }  // namespace lp::python

@@ -106,6 +106,109 @@ void read_budget(ObjectReader& r, Json& config) {
   br.finish();
 }
 
+// The experiment's name (its sweep's folder) and its kind.
+void read_name_and_kind(ObjectReader& r, Experiment& e, const std::string& src) {
+  e.name = r.string("name", e.path.stem().string());
+  // The name is the default folder sweeps/NAME: it must stay one folder inside sweeps/.
+  if (e.name.empty() || e.name.size() > 128 || e.name.front() == '.' || e.name.front() == '-' ||
+      e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos)
+    fail_input(src, std::string(r.has("name") ? "/name" : "the file's stem (the default name)") + " = " + json_excerpt(Json(e.name)) +
+                        ": must be a plain folder name of letters, digits, '.', '-' and '_', not starting with '.' or '-' "
+                        "(it names the sweep's folder, sweeps/NAME)");
+  const std::string kind = r.string("kind", "optimize");
+  if (kind == "optimize") e.kind = ExperimentKind::Optimize;
+  else if (kind == "animate") e.kind = ExperimentKind::Animate;
+  else r.fail("kind", "'" + kind + "': must be \"optimize\" or \"animate\"");
+}
+
+// The base config, with the top level's guide and shapes over it, every path absolute and there.
+void read_base_and_assets(ObjectReader& r, Experiment& e, const fs::path& dir, const std::string& src) {
+  e.base = read_base(r, dir);
+  if (const Json* g = r.find("guide")) {
+    if (!g->is_string()) r.fail("guide", "must be the path of the guide image");
+    e.base["guide"] = absolute_asset(g->get<std::string>(), dir);
+  }
+  if (const Json* s = r.find("shapes")) {
+    if (!s->is_array() || s->empty()) r.fail("shapes", "must be a non-empty list of shape specs");
+    Json list = Json::array();
+    for (std::size_t i = 0; i < s->size(); ++i) {
+      if (!(*s)[i].is_string()) fail_input(src, pointer_join("/shapes", i) + ": must be a string");
+      const std::string spec = absolute_asset((*s)[i].get<std::string>(), dir);
+      if (spec.rfind("builtin:", 0) != 0) require_file(spec, src, pointer_join("/shapes", i));
+      list.push_back(spec);
+    }
+    e.base["shapes"] = list;
+  }
+  e.guide = guide_of(e.base);
+  if (e.guide.empty()) r.fail("guide", "missing: give \"guide\": \"plan.png\" (relative to the experiment file)");
+  require_file(e.guide, src, e.document.contains("guide") ? "/guide" : "/base/guide");
+}
+
+// Threads, budget and what ends or skips a run: the same for every run of the sweep.
+void read_run_settings(ObjectReader& r, Experiment& e) {
+  const long long threads = r.integer("threads", 1);
+  if (threads < 0 || threads > 1024) r.fail("threads", "must be an integer in [0, 1024] (0: every core)");
+  e.threads = static_cast<int>(threads);
+  e.base["threads"] = e.threads;
+  // Sweeps never look at a preview image; writing one costs every run a render per second.
+  if (!e.base.contains("track") || !e.base["track"].is_object() || !e.base["track"].contains("preview"))
+    e.base["track"]["preview"] = false;
+  read_budget(r, e.base);
+  e.target_z = r.number("target_z", 0.0);
+  if (e.target_z < 0 || e.target_z > 1) r.fail("target_z", "must be in [0, 1] (0: none)");
+  e.skip_invalid = r.boolean("skip_invalid", true);
+}
+
+void read_seeds(ObjectReader& r, Experiment& e, const std::string& src) {
+  const Json* seeds = r.find("seeds");
+  if (!seeds) {
+    e.seeds = {1};
+    return;
+  }
+  if (!seeds->is_array() || seeds->empty()) r.fail("seeds", "must be a non-empty list of integers >= 0");
+  for (std::size_t i = 0; i < seeds->size(); ++i) {
+    const Json& s = (*seeds)[i];
+    if (!s.is_number_unsigned())  // nlohmann reads every integer >= 0 as unsigned
+      fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer in [0, " +
+                          std::to_string(UINT64_MAX) + "]");
+    e.seeds.push_back(s.get<std::uint64_t>());
+  }
+}
+
+// The grid's keys and value lists, and the run count they make with the seeds (at most kMaxRuns).
+void read_grid(ObjectReader& r, Experiment& e, const std::string& src) {
+  const Json* grid = r.find("grid");
+  if (!grid || !grid->is_object()) r.fail("grid", "missing: give {\"key.path\": [values...], ...}");
+  if (grid->empty()) r.fail("grid", "is empty: give at least one key with a list of values");
+  std::size_t total = e.seeds.size();
+  for (const auto& [key, values] : grid->items()) {
+    const std::string ptr = pointer_join("/grid", key);
+    if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
+      fail_input(src, ptr + ": '" + key + "' is not a config key path like \"strategy.lambda_cre\"");
+    if (key == "seed" || key == "threads") fail_input(src, ptr + ": set it with \"" + key + "s\" at the top level");
+    if (std::count(key.begin(), key.end(), '.') + json_depth(values) > default_json_limits().max_depth)
+      fail_input(src, ptr + ": nested deeper than " + std::to_string(default_json_limits().max_depth) +
+                          " levels (the limit, docs/limits.md)");
+    if (!values.is_array() || values.empty()) fail_input(src, ptr + ": must be a non-empty list of values");
+    total *= values.size();
+    if (total > kMaxRuns) fail_input(src, "/grid: more than " + std::to_string(kMaxRuns) + " runs");
+  }
+  e.grid = *grid;
+}
+
+// An animate sweep's frame count and the optimize config of the pattern it animates.
+void read_animate_source(ObjectReader& r, Experiment& e, const fs::path& dir) {
+  const long long frames = r.integer("frames", 0);
+  if (frames < 1 || frames > 1'000'000) r.fail("frames", "must be a frame count in [1, 1000000]");
+  e.frames = static_cast<int>(frames);
+  const Json* s = r.find("source");
+  if (!s || !s->is_object()) r.fail("source", "missing: the optimize config whose pattern is animated");
+  e.source_config = e.base;
+  Json src_cfg = *s;
+  absolutize(src_cfg, dir);
+  e.source_config.merge_patch(src_cfg);
+}
+
 }  // namespace
 
 std::string stable_hash(const std::string& text) {
@@ -130,93 +233,12 @@ Experiment read_experiment(const fs::path& path) {
   const fs::path dir = e.path.parent_path();
   ObjectReader r(e.document, src, "");
   r.allow({"description", "analysis"});
-  e.name = r.string("name", e.path.stem().string());
-  // The name is the default folder sweeps/NAME: it must stay one folder inside sweeps/.
-  if (e.name.empty() || e.name.size() > 128 || e.name.front() == '.' || e.name.front() == '-' ||
-      e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos)
-    fail_input(src, std::string(r.has("name") ? "/name" : "the file's stem (the default name)") + " = " + json_excerpt(Json(e.name)) +
-                        ": must be a plain folder name of letters, digits, '.', '-' and '_', not starting with '.' or '-' "
-                        "(it names the sweep's folder, sweeps/NAME)");
-  const std::string kind = r.string("kind", "optimize");
-  if (kind == "optimize") e.kind = ExperimentKind::Optimize;
-  else if (kind == "animate") e.kind = ExperimentKind::Animate;
-  else r.fail("kind", "'" + kind + "': must be \"optimize\" or \"animate\"");
-
-  e.base = read_base(r, dir);
-  if (const Json* g = r.find("guide")) {
-    if (!g->is_string()) r.fail("guide", "must be the path of the guide image");
-    e.base["guide"] = absolute_asset(g->get<std::string>(), dir);
-  }
-  if (const Json* s = r.find("shapes")) {
-    if (!s->is_array() || s->empty()) r.fail("shapes", "must be a non-empty list of shape specs");
-    Json list = Json::array();
-    for (std::size_t i = 0; i < s->size(); ++i) {
-      if (!(*s)[i].is_string()) fail_input(src, pointer_join("/shapes", i) + ": must be a string");
-      const std::string spec = absolute_asset((*s)[i].get<std::string>(), dir);
-      if (spec.rfind("builtin:", 0) != 0) require_file(spec, src, pointer_join("/shapes", i));
-      list.push_back(spec);
-    }
-    e.base["shapes"] = list;
-  }
-  e.guide = guide_of(e.base);
-  if (e.guide.empty()) r.fail("guide", "missing: give \"guide\": \"plan.png\" (relative to the experiment file)");
-  require_file(e.guide, src, e.document.contains("guide") ? "/guide" : "/base/guide");
-
-  const long long threads = r.integer("threads", 1);
-  if (threads < 0 || threads > 1024) r.fail("threads", "must be an integer in [0, 1024] (0: every core)");
-  e.threads = static_cast<int>(threads);
-  e.base["threads"] = e.threads;
-  // Sweeps never look at a preview image; writing one costs every run a render per second.
-  if (!e.base.contains("track") || !e.base["track"].is_object() || !e.base["track"].contains("preview"))
-    e.base["track"]["preview"] = false;
-  read_budget(r, e.base);
-  e.target_z = r.number("target_z", 0.0);
-  if (e.target_z < 0 || e.target_z > 1) r.fail("target_z", "must be in [0, 1] (0: none)");
-  e.skip_invalid = r.boolean("skip_invalid", true);
-
-  const Json* seeds = r.find("seeds");
-  if (!seeds) {
-    e.seeds = {1};
-  } else {
-    if (!seeds->is_array() || seeds->empty()) r.fail("seeds", "must be a non-empty list of integers >= 0");
-    for (std::size_t i = 0; i < seeds->size(); ++i) {
-      const Json& s = (*seeds)[i];
-      if (!s.is_number_unsigned())  // nlohmann reads every integer >= 0 as unsigned
-        fail_input(src, pointer_join("/seeds", i) + " = " + json_excerpt(s) + ": must be an integer in [0, " +
-                            std::to_string(UINT64_MAX) + "]");
-      e.seeds.push_back(s.get<std::uint64_t>());
-    }
-  }
-
-  const Json* grid = r.find("grid");
-  if (!grid || !grid->is_object()) r.fail("grid", "missing: give {\"key.path\": [values...], ...}");
-  if (grid->empty()) r.fail("grid", "is empty: give at least one key with a list of values");
-  std::size_t total = e.seeds.size();
-  for (const auto& [key, values] : grid->items()) {
-    const std::string ptr = pointer_join("/grid", key);
-    if (key.empty() || key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
-      fail_input(src, ptr + ": '" + key + "' is not a config key path like \"strategy.lambda_cre\"");
-    if (key == "seed" || key == "threads") fail_input(src, ptr + ": set it with \"" + key + "s\" at the top level");
-    if (std::count(key.begin(), key.end(), '.') + json_depth(values) > default_json_limits().max_depth)
-      fail_input(src, ptr + ": nested deeper than " + std::to_string(default_json_limits().max_depth) +
-                          " levels (the limit, docs/limits.md)");
-    if (!values.is_array() || values.empty()) fail_input(src, ptr + ": must be a non-empty list of values");
-    total *= values.size();
-    if (total > kMaxRuns) fail_input(src, "/grid: more than " + std::to_string(kMaxRuns) + " runs");
-  }
-  e.grid = *grid;
-
-  if (e.kind == ExperimentKind::Animate) {
-    const long long frames = r.integer("frames", 0);
-    if (frames < 1 || frames > 1'000'000) r.fail("frames", "must be a frame count in [1, 1000000]");
-    e.frames = static_cast<int>(frames);
-    const Json* s = r.find("source");
-    if (!s || !s->is_object()) r.fail("source", "missing: the optimize config whose pattern is animated");
-    e.source_config = e.base;
-    Json src_cfg = *s;
-    absolutize(src_cfg, dir);
-    e.source_config.merge_patch(src_cfg);
-  }
+  read_name_and_kind(r, e, src);
+  read_base_and_assets(r, e, dir, src);
+  read_run_settings(r, e);
+  read_seeds(r, e, src);
+  read_grid(r, e, src);
+  if (e.kind == ExperimentKind::Animate) read_animate_source(r, e, dir);
   r.finish();
   return e;
 }

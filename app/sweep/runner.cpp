@@ -157,118 +157,156 @@ std::vector<std::string> run_command(const Experiment& e, const PlannedRun& run,
           std::to_string(e.frames), "-o", (runs / run.id).string(), "--guide", e.guide.string(), "--force"};
 }
 
-int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) {
-  const fs::path runs_dir = o.dir / "runs";
-  std::error_code ec;
-  fs::create_directories(runs_dir, ec);
-  if (ec) fail_output(runs_dir.string(), "cannot create the folder: " + ec.message());
-  install_signals();
-  std::deque<Job> queue;
-  std::size_t selected = 0, skipped_done = 0;
-  for (const auto& run : plan.runs) {
-    if (!o.only.empty() ? run.id != o.only : static_cast<int>(run.position % o.shards) != o.shard - 1) continue;
-    ++selected;
-    if (is_finished(e, &run, o.dir)) {
-      ++skipped_done;
-      continue;
-    }
-    queue.push_back(Job{&run, run.id, -1, {}, {}});
-  }
-  if (!o.quiet)
-    std::printf("sweep %s: %zu runs selected, %zu already done, %zu to run, %d at a time -> %s\n", e.name.c_str(),
-                selected, skipped_done, queue.size(), o.jobs, o.dir.c_str());
-  const std::size_t total = queue.size();
-  // Every animation reads the source's pattern: optimize it first, alone and on every core.
-  if (e.kind == ExperimentKind::Animate && !queue.empty() && !is_finished(e, nullptr, o.dir))
-    queue.push_front(Job{nullptr, "source", -1, {}, {}});
-  std::fflush(stdout);
+namespace {
 
-  std::map<pid_t, Job> active;
-  int failed = 0, done = 0;
-  bool source_pending = !queue.empty() && queue.front().run == nullptr;
-  while ((!queue.empty() || !active.empty())) {
-    if (g_signal.load()) {
-      for (auto& [pid, job] : active) ::kill(pid, SIGTERM);
-      queue.clear();
+// One sweep's queue of runs and the children running them: select, start, collect, report.
+class SweepLoop {
+ public:
+  SweepLoop(const Experiment& e, const Plan& plan, const SweepOptions& o)
+      : e_(e), plan_(plan), o_(o), runs_dir_(o.dir / "runs") {}
+
+  int run() {
+    std::error_code ec;
+    fs::create_directories(runs_dir_, ec);
+    if (ec) fail_output(runs_dir_.string(), "cannot create the folder: " + ec.message());
+    install_signals();
+    queue_selected_runs();
+    while (!queue_.empty() || !active_.empty()) {
+      if (g_signal.load()) {
+        for (auto& [pid, job] : active_) ::kill(pid, SIGTERM);
+        queue_.clear();
+      }
+      const bool started = start_what_can_run();
+      if (active_.empty()) {
+        if (!queue_.empty() && !started) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        continue;
+      }
+      collect_one();
     }
+    return finish();
+  }
+
+ private:
+  void queue_selected_runs() {
+    std::size_t selected = 0, skipped_done = 0;
+    for (const auto& run : plan_.runs) {
+      if (!o_.only.empty() ? run.id != o_.only : static_cast<int>(run.position % o_.shards) != o_.shard - 1) continue;
+      ++selected;
+      if (is_finished(e_, &run, o_.dir)) {
+        ++skipped_done;
+        continue;
+      }
+      queue_.push_back(Job{&run, run.id, -1, {}, {}});
+    }
+    if (!o_.quiet)
+      std::printf("sweep %s: %zu runs selected, %zu already done, %zu to run, %d at a time -> %s\n", e_.name.c_str(),
+                  selected, skipped_done, queue_.size(), o_.jobs, o_.dir.c_str());
+    total_ = queue_.size();
+    // Every animation reads the source's pattern: optimize it first, alone and on every core.
+    if (e_.kind == ExperimentKind::Animate && !queue_.empty() && !is_finished(e_, nullptr, o_.dir))
+      queue_.push_front(Job{nullptr, "source", -1, {}, {}});
+    std::fflush(stdout);
+    source_pending_ = !queue_.empty() && queue_.front().run == nullptr;
+  }
+
+  // Starts queued runs up to the job count; a run locked by another sweep goes to the back.
+  bool start_what_can_run() {
     bool started = false;
-    std::size_t tries = queue.size();
-    while (!g_signal.load() && static_cast<int>(active.size()) < o.jobs && tries-- > 0 && !queue.empty()) {
-      Job job = std::move(queue.front());
-      queue.pop_front();
-      if (source_pending && job.run != nullptr) {  // animations wait for their source
-        queue.push_back(std::move(job));
+    std::size_t tries = queue_.size();
+    while (!g_signal.load() && static_cast<int>(active_.size()) < o_.jobs && tries-- > 0 && !queue_.empty()) {
+      Job job = std::move(queue_.front());
+      queue_.pop_front();
+      if (source_pending_ && job.run != nullptr) {  // animations wait for their source
+        queue_.push_back(std::move(job));
         continue;
       }
-      const fs::path lock_path = job.run ? runs_dir / (job.id + ".lock") : o.dir / "source.lock";
+      const fs::path lock_path = job.run ? runs_dir_ / (job.id + ".lock") : o_.dir / "source.lock";
       if (!job.lock.try_take(lock_path)) {  // someone else is running it: look again later
-        queue.push_back(std::move(job));
+        queue_.push_back(std::move(job));
         continue;
       }
-      if (is_finished(e, job.run, o.dir)) {  // it finished while we waited for its lock
+      if (is_finished(e_, job.run, o_.dir)) {  // it finished while we waited for its lock
         job.lock.release();
-        if (!job.run) source_pending = false;
-        else ++done;
+        if (!job.run) source_pending_ = false;
+        else ++done_;
         continue;
       }
-      prepare(e, job.run, o.dir);
-      const auto argv = job.run ? run_command(e, *job.run, o.dir) : source_command(o.dir);
-      const fs::path log = job.run ? runs_dir / (job.id + ".log") : o.dir / "source.log";
+      prepare(e_, job.run, o_.dir);
+      const auto argv = job.run ? run_command(e_, *job.run, o_.dir) : source_command(o_.dir);
+      const fs::path log = job.run ? runs_dir_ / (job.id + ".log") : o_.dir / "source.log";
       job.start = std::chrono::steady_clock::now();
       job.pid = spawn(argv, log, job.lock.fd);
       started = true;
-      active.emplace(job.pid, std::move(job));
+      active_.emplace(job.pid, std::move(job));
     }
-    if (active.empty()) {
-      if (!queue.empty() && !started) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      continue;
-    }
+    return started;
+  }
+
+  // Waits for one child and records how its run ended.
+  void collect_one() {
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) continue;  // EINTR: a signal; the loop top handles it
-    auto it = active.find(pid);
-    if (it == active.end()) continue;
+    if (pid < 0) return;  // EINTR: a signal; the loop top handles it
+    auto it = active_.find(pid);
+    if (it == active_.end()) return;
     Job job = std::move(it->second);
-    active.erase(it);
+    active_.erase(it);
     job.lock.release();
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
-    const bool ok = is_finished(e, job.run, o.dir);
+    const bool ok = is_finished(e_, job.run, o_.dir);
     if (!job.run) {
-      source_pending = false;
+      source_pending_ = false;
       if (!ok) {  // nothing can be animated without it
         std::fprintf(stderr, "lightplan: sweep: the source optimize run failed (%s); see %s\n", describe(status).c_str(),
-                     (o.dir / "source.log").c_str());
-        queue.clear();
-        ++failed;
+                     (o_.dir / "source.log").c_str());
+        queue_.clear();
+        ++failed_;
       }
-      continue;
+      return;
     }
-    ok ? ++done : ++failed;
-    const auto rows = rebuild_index(o.dir, e, plan);
-    if (!o.quiet) {
+    ok ? ++done_ : ++failed_;
+    const auto rows = rebuild_index(o_.dir, e_, plan_);
+    if (!o_.quiet) {
       const RunFileInfo& info = rows[job.run->position].info;
       if (ok)
-        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done + failed, total, job.id.c_str(), secs, info.z_final);
+        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done_ + failed_, total_, job.id.c_str(), secs, info.z_final);
       else
-        std::printf("[%d/%zu] %s %s (%s); log: %s\n", done + failed, total, job.id.c_str(), info.status.c_str(),
-                    describe(status).c_str(), (runs_dir / (job.id + ".log")).c_str());
+        std::printf("[%d/%zu] %s %s (%s); log: %s\n", done_ + failed_, total_, job.id.c_str(), info.status.c_str(),
+                    describe(status).c_str(), (runs_dir_ / (job.id + ".log")).c_str());
       std::fflush(stdout);
     }
   }
-  rebuild_index(o.dir, e, plan);
-  const int sig = g_signal.load();
-  restore_signals();
-  if (!o.quiet) std::printf("index: %s\n", (o.dir / "index.h5").c_str());
-  if (sig) {
-    std::fprintf(stderr, "lightplan: sweep stopped by %s; rerun the same command to finish it\n", strsignal(sig));
-    return 130;
+
+  int finish() {
+    rebuild_index(o_.dir, e_, plan_);
+    const int sig = g_signal.load();
+    restore_signals();
+    if (!o_.quiet) std::printf("index: %s\n", (o_.dir / "index.h5").c_str());
+    if (sig) {
+      std::fprintf(stderr, "lightplan: sweep stopped by %s; rerun the same command to finish it\n", strsignal(sig));
+      return 130;
+    }
+    if (failed_ > 0) {
+      std::fprintf(stderr, "lightplan: error: %d of %zu runs failed (their logs are beside them in %s)\n", failed_,
+                   total_, runs_dir_.c_str());
+      return 1;
+    }
+    return 0;
   }
-  if (failed > 0) {
-    std::fprintf(stderr, "lightplan: error: %d of %zu runs failed (their logs are beside them in %s)\n", failed,
-                 total, runs_dir.c_str());
-    return 1;
-  }
-  return 0;
-}
+
+  const Experiment& e_;
+  const Plan& plan_;
+  const SweepOptions& o_;
+  const fs::path runs_dir_;
+  std::deque<Job> queue_;
+  std::map<pid_t, Job> active_;
+  std::size_t total_ = 0;
+  int failed_ = 0, done_ = 0;
+  bool source_pending_ = false;
+};
+
+}  // namespace
+
+int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) { return SweepLoop(e, plan, o).run(); }
 
 }  // namespace lp

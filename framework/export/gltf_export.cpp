@@ -135,43 +135,46 @@ void add_animation(Views& b, tinygltf::Model& m, const BufferLayout& lay, double
   m.animations.push_back(std::move(anim));
 }
 
-}  // namespace
+// One mesh per (scene shape, colour), made when an instance first needs it.
+class MeshesByShapeAndColour {
+ public:
+  MeshesByShapeAndColour(tinygltf::Model& m, const std::vector<ShapeAccessors>& geometry) : m_(m), geometry_(geometry) {}
+  int mesh(int shape, const std::array<float, 3>& color) {
+    auto [mat_it, new_mat] = material_of_.try_emplace(color, 0);
+    if (new_mat) mat_it->second = add_material(m_, color);
+    auto [mesh_it, new_mesh] = mesh_of_.try_emplace({shape, mat_it->second}, 0);
+    if (new_mesh) {
+      tinygltf::Mesh mesh;
+      mesh.name = "shape" + std::to_string(shape) + "_colour" + std::to_string(mat_it->second);
+      tinygltf::Primitive prim;
+      prim.attributes["POSITION"] = geometry_[shape].positions;
+      prim.indices = geometry_[shape].indices;
+      prim.material = mat_it->second;
+      prim.mode = TINYGLTF_MODE_TRIANGLES;
+      mesh.primitives.push_back(std::move(prim));
+      m_.meshes.push_back(std::move(mesh));
+      mesh_it->second = static_cast<int>(m_.meshes.size()) - 1;
+    }
+    return mesh_it->second;
+  }
 
-tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const BufferLayout& lay, const TrackSummary& tr,
-                            const SceneFrame& frame) {
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = std::string("lightplan ") + build::version;
-  Views b(m);
-  std::vector<ShapeAccessors> geometry(lay.shapes.size());
-  for (std::size_t s = 0; s < lay.shapes.size(); ++s)
-    if (lay.shapes[s].positions != kUnused) geometry[s] = add_shape_geometry(b, m, lay.shapes[s]);
+ private:
+  tinygltf::Model& m_;
+  const std::vector<ShapeAccessors>& geometry_;
+  std::map<std::array<float, 3>, int> material_of_;
+  std::map<std::pair<int, int>, int> mesh_of_;  // (scene shape, material) -> mesh
+};
 
-  const bool layered = layers.size() > 1 || !layers.front().name.empty();
-  std::map<std::array<float, 3>, int> material_of;
-  std::map<std::pair<int, int>, int> mesh_of;  // (scene shape, material) -> mesh
+// A node per instance, every layer's in order, at its first frame's pose.
+void add_instance_nodes(tinygltf::Model& m, const std::vector<ExportLayer>& layers,
+                        const std::vector<ShapeAccessors>& geometry, const TrackSummary& tr, bool layered) {
+  MeshesByShapeAndColour meshes(m, geometry);
   m.nodes.reserve(tr.instances + layers.size() + 1);
   int first_shape = 0;
   std::size_t i = 0;
   for (const ExportLayer& l : layers) {
     for (std::size_t k = 0; k < l.base->instances.size(); ++k, ++i) {
       const Instance& in = l.base->instances[k];
-      const int shape = first_shape + in.shape;
-      auto [mat_it, new_mat] = material_of.try_emplace(in.color, 0);
-      if (new_mat) mat_it->second = add_material(m, in.color);
-      auto [mesh_it, new_mesh] = mesh_of.try_emplace({shape, mat_it->second}, 0);
-      if (new_mesh) {
-        tinygltf::Mesh mesh;
-        mesh.name = "shape" + std::to_string(shape) + "_colour" + std::to_string(mat_it->second);
-        tinygltf::Primitive prim;
-        prim.attributes["POSITION"] = geometry[shape].positions;
-        prim.indices = geometry[shape].indices;
-        prim.material = mat_it->second;
-        prim.mode = TINYGLTF_MODE_TRIANGLES;
-        mesh.primitives.push_back(std::move(prim));
-        m.meshes.push_back(std::move(mesh));
-        mesh_it->second = static_cast<int>(m.meshes.size()) - 1;
-      }
       tinygltf::Node node;
       char name[32];
       std::snprintf(name, sizeof name, "instance_%05zu", k);
@@ -180,7 +183,7 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
       // tool can match an instance across two exports of a pattern edited in between.
       if (l.base->has_ids)
         node.extras = tinygltf::Value(tinygltf::Value::Object{{"lightplan_id", tinygltf::Value(static_cast<double>(in.id))}});
-      node.mesh = mesh_it->second;
+      node.mesh = meshes.mesh(first_shape + in.shape, in.color);
       const NodeTrs& t = tr.first[i];
       node.translation.assign(t.translation.begin(), t.translation.end());
       node.rotation.assign(t.rotation.begin(), t.rotation.end());
@@ -189,21 +192,30 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
     }
     first_shape += static_cast<int>(l.shapes->size());
   }
-  std::vector<int> roots;
-  if (layered) {
-    std::size_t first = 0;
-    for (const ExportLayer& l : layers) {
-      tinygltf::Node group;
-      group.name = l.name;
-      for (std::size_t k = 0; k < l.base->instances.size(); ++k) group.children.push_back(static_cast<int>(first + k));
-      first += l.base->instances.size();
-      m.nodes.push_back(std::move(group));
-      roots.push_back(static_cast<int>(m.nodes.size()) - 1);
-    }
-  } else {
-    for (std::size_t k = 0; k < tr.instances; ++k) roots.push_back(static_cast<int>(k));
-  }
+}
 
+// The scene's root nodes: a group per layer of a layered scene, else the instances themselves.
+std::vector<int> instance_roots(tinygltf::Model& m, const std::vector<ExportLayer>& layers, const TrackSummary& tr,
+                                bool layered) {
+  std::vector<int> roots;
+  if (!layered) {
+    for (std::size_t k = 0; k < tr.instances; ++k) roots.push_back(static_cast<int>(k));
+    return roots;
+  }
+  std::size_t first = 0;
+  for (const ExportLayer& l : layers) {
+    tinygltf::Node group;
+    group.name = l.name;
+    for (std::size_t k = 0; k < l.base->instances.size(); ++k) group.children.push_back(static_cast<int>(first + k));
+    first += l.base->instances.size();
+    m.nodes.push_back(std::move(group));
+    roots.push_back(static_cast<int>(m.nodes.size()) - 1);
+  }
+  return roots;
+}
+
+// The orthographic camera that frames the render; returns its node.
+int add_camera(tinygltf::Model& m, const SceneFrame& frame, const TrackSummary& tr) {
   const OrthoCamera oc = ortho_camera(frame, tr.max_scale_px);
   tinygltf::Camera cam;
   cam.name = "camera";
@@ -218,13 +230,15 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
   cam_node.camera = 0;
   cam_node.translation = {0.0, 0.0, oc.z};  // looking down -Z, +Y up: glTF's camera rest pose
   m.nodes.push_back(std::move(cam_node));
-  roots.push_back(static_cast<int>(m.nodes.size()) - 1);
+  return static_cast<int>(m.nodes.size()) - 1;
+}
 
-  if (lay.animated) add_animation(b, m, lay, static_cast<double>(static_cast<float>(static_cast<double>(lay.frames - 1) / tr.fps)));
-
+// The one scene, with the render's size, scale, frames and layers as its extras.
+void add_scene(tinygltf::Model& m, const std::vector<ExportLayer>& layers, const TrackSummary& tr,
+               const SceneFrame& frame, std::vector<int> roots, bool layered) {
   tinygltf::Scene scene;
   scene.name = "lightplan";
-  scene.nodes = roots;
+  scene.nodes = std::move(roots);
   tinygltf::Value::Array names;
   for (const ExportLayer& l : layers) names.emplace_back(l.name);
   tinygltf::Value::Object extras{{"lightplan_width", tinygltf::Value(frame.width)},
@@ -236,6 +250,25 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
   scene.extras = tinygltf::Value(extras);
   m.scenes.push_back(std::move(scene));
   m.defaultScene = 0;
+}
+
+}  // namespace
+
+tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const BufferLayout& lay, const TrackSummary& tr,
+                            const SceneFrame& frame) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("lightplan ") + build::version;
+  Views b(m);
+  std::vector<ShapeAccessors> geometry(lay.shapes.size());
+  for (std::size_t s = 0; s < lay.shapes.size(); ++s)
+    if (lay.shapes[s].positions != kUnused) geometry[s] = add_shape_geometry(b, m, lay.shapes[s]);
+  const bool layered = layers.size() > 1 || !layers.front().name.empty();
+  add_instance_nodes(m, layers, geometry, tr, layered);
+  std::vector<int> roots = instance_roots(m, layers, tr, layered);
+  roots.push_back(add_camera(m, frame, tr));
+  if (lay.animated) add_animation(b, m, lay, static_cast<double>(static_cast<float>(static_cast<double>(lay.frames - 1) / tr.fps)));
+  add_scene(m, layers, tr, frame, std::move(roots), layered);
   return m;
 }
 

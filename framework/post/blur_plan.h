@@ -139,6 +139,15 @@ struct SoftShadowBlur::Impl {
   unsigned forward_rows(const Image& frame, const std::vector<Unit>& units, bool check);
   template <int CH>
   void inverse_rows(Image& frame, const std::vector<Unit>& units, const int* first);
+  // forward_rows' steps for one row (straight, or through padded lines that are compared) and
+  // for a row pair's real units.
+  template <int CH>
+  inline void forward_row_direct(const float* row, int y, const std::vector<Unit>& units, float* base,
+                                 float* const* lines, float* const* mids);
+  template <int CH>
+  inline unsigned forward_row_padded(const float* row, int y, const std::vector<Unit>& units, float* base,
+                                     float* const* lines, float* const* mids, unsigned found);
+  inline void forward_real_units(const std::vector<Unit>& units, float* base, int p, int rows);
   inline void split_rows(const fftwf_complex* __restrict z, fftwf_complex* __restrict x,
                          fftwf_complex* __restrict y) const;
   inline void join_rows(const fftwf_complex* __restrict x, const fftwf_complex* __restrict y,

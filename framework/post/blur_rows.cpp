@@ -47,6 +47,93 @@ inline void SoftShadowBlur::Impl::join_rows(const fftwf_complex* __restrict x, c
   }
 }
 
+// Pass 1, one row when every pair of channels is already known to differ: straight from the
+// frame row into each unit's line (the same bits as forward_row_padded).
+template <int CH>
+inline void SoftShadowBlur::Impl::forward_row_direct(const float* row, int y, const std::vector<Unit>& units,
+                                                     float* base, float* const* lines, float* const* mids) {
+  const bool constant = border.mode == BlurBorder::Constant;
+  int pairs = 0;
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    const Unit& unit = units[u];
+    if (!unit.pair()) {
+      float* __restrict line = lines[unit.a];
+      float* __restrict mid = mids[unit.a];
+      for (int x = 0; x < width; ++x) mid[x] = row[x * CH + unit.a];
+      std::fill(line, mid, constant ? border.value : mid[0]);
+      std::fill(mid + width, line + nx, constant ? border.value : mid[width - 1]);
+      continue;
+    }
+    fftwf_complex* __restrict z = complex_line(base, pairs++);
+    fftwf_complex* __restrict mid = z + pad_x;
+    for (int x = 0; x < width; ++x) {
+      mid[x][0] = row[x * CH + unit.a];
+      mid[x][1] = row[x * CH + unit.b];
+    }
+    const float l0 = constant ? border.value : mid[0][0], l1 = constant ? border.value : mid[0][1];
+    const float r0 = constant ? border.value : mid[width - 1][0], r1 = constant ? border.value : mid[width - 1][1];
+    for (int x = 0; x < pad_x; ++x) z[x][0] = l0, z[x][1] = l1;
+    for (int x = pad_x + width; x < nx; ++x) z[x][0] = r0, z[x][1] = r1;
+    fftwf_execute_dft(row_forward[1], z, row_of(work[u].get(), y, pitch[1]));
+  }
+}
+
+// Pass 1, one row by way of padded channel lines, which are compared for the channel pairs not
+// yet known to differ; returns `found` with the pairs found differing here added.
+template <int CH>
+inline unsigned SoftShadowBlur::Impl::forward_row_padded(const float* row, int y, const std::vector<Unit>& units,
+                                                         float* base, float* const* lines, float* const* mids,
+                                                         unsigned found) {
+  const bool constant = border.mode == BlurBorder::Constant;
+  deinterleave<CH>(row, mids, width);
+  for (int c = 0; c < CH; ++c) {
+    const float left = constant ? border.value : mids[c][0];
+    const float right = constant ? border.value : mids[c][width - 1];
+    std::fill(lines[c], mids[c], left);
+    // Beyond the right pad up to nx: never reaches a kept pixel (the size makes sure), so
+    // any value does; continuing the border keeps the spectrum free of a needless step.
+    std::fill(mids[c] + width, lines[c] + nx, right);
+  }
+  for (int c = 1; c < CH; ++c)
+    for (int d = 0; d < c; ++d)
+      if (!(found >> (d * 4 + c) & 1u) &&
+          std::memcmp(lines[d], lines[c], sizeof(float) * static_cast<std::size_t>(nx)) != 0)
+        found |= 1u << (d * 4 + c);
+  int pairs = 0;
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    const Unit& unit = units[u];
+    if (!unit.pair()) continue;
+    fftwf_complex* __restrict z = complex_line(base, pairs++);
+    const float* __restrict re = lines[unit.a];
+    const float* __restrict im = lines[unit.b];
+    for (int x = 0; x < nx; ++x) {
+      z[x][0] = re[x];
+      z[x][1] = im[x];
+    }
+    fftwf_execute_dft(row_forward[1], z, row_of(work[u].get(), y, pitch[1]));
+  }
+  return found;
+}
+
+// Pass 1's real units for row pair p: both rows' lines through one complex transform, split.
+inline void SoftShadowBlur::Impl::forward_real_units(const std::vector<Unit>& units, float* base, int p, int rows) {
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    const Unit& unit = units[u];
+    if (unit.pair()) continue;
+    const float* __restrict re = real_line(base, unit.a);
+    const float* __restrict im = real_line(base, (rows == 2 ? kMaxChannels : 0) + unit.a);
+    fftwf_complex* __restrict z = complex_line(base, 2);
+    for (int x = 0; x < nx; ++x) {
+      z[x][0] = re[x];
+      z[x][1] = im[x];
+    }
+    fftwf_complex* spectrum = complex_line(base, 3);
+    fftwf_execute_dft(row_forward[1], z, spectrum);
+    split_rows(spectrum, row_of(work[u].get(), 2 * p, pitch[0]),
+               rows == 2 ? row_of(work[u].get(), 2 * p + 1, pitch[0]) : nullptr);
+  }
+}
+
 // Pass 1 with the given units, over pairs of rows (2p, 2p + 1). Unless `check` is false, also
 // returns bit d * 4 + c set when channels d < c differ somewhere (bit for bit, as padded lines).
 template <int CH>
@@ -55,7 +142,6 @@ unsigned SoftShadowBlur::Impl::forward_rows(const Image& frame, const std::vecto
   for (int c = 1; c < CH; ++c)
     for (int d = 0; d < c; ++d) all |= 1u << (d * 4 + c);
   std::atomic<unsigned> differ{check ? 0u : all};
-  const bool constant = border.mode == BlurBorder::Constant;
   tbb::parallel_for(tbb::blocked_range<int>(0, (height + 1) / 2, 4), [&](const tbb::blocked_range<int>& range) {
     float* base = line_scratch.local().get();
     unsigned found = differ.load(std::memory_order_relaxed);
@@ -63,83 +149,16 @@ unsigned SoftShadowBlur::Impl::forward_rows(const Image& frame, const std::vecto
       const int rows = std::min(2, height - 2 * p);
       for (int r = 0; r < rows; ++r) {
         const int y = 2 * p + r;
-        const float* row = frame.row(y);
         float* lines[CH];
         float* mids[CH];
         for (int c = 0; c < CH; ++c) {
           lines[c] = real_line(base, r * kMaxChannels + c);
           mids[c] = lines[c] + pad_x;
         }
-        int pairs = 0;
-        if (found == all) {
-          // Every pair of channels already known to differ: straight from the frame row into
-          // each unit's line (the same bits as the way below).
-          for (std::size_t u = 0; u < units.size(); ++u) {
-            const Unit& unit = units[u];
-            if (!unit.pair()) {
-              float* __restrict line = lines[unit.a];
-              float* __restrict mid = mids[unit.a];
-              for (int x = 0; x < width; ++x) mid[x] = row[x * CH + unit.a];
-              std::fill(line, mid, constant ? border.value : mid[0]);
-              std::fill(mid + width, line + nx, constant ? border.value : mid[width - 1]);
-              continue;
-            }
-            fftwf_complex* __restrict z = complex_line(base, pairs++);
-            fftwf_complex* __restrict mid = z + pad_x;
-            for (int x = 0; x < width; ++x) {
-              mid[x][0] = row[x * CH + unit.a];
-              mid[x][1] = row[x * CH + unit.b];
-            }
-            const float l0 = constant ? border.value : mid[0][0], l1 = constant ? border.value : mid[0][1];
-            const float r0 = constant ? border.value : mid[width - 1][0], r1 = constant ? border.value : mid[width - 1][1];
-            for (int x = 0; x < pad_x; ++x) z[x][0] = l0, z[x][1] = l1;
-            for (int x = pad_x + width; x < nx; ++x) z[x][0] = r0, z[x][1] = r1;
-            fftwf_execute_dft(row_forward[1], z, row_of(work[u].get(), y, pitch[1]));
-          }
-          continue;
-        }
-        deinterleave<CH>(row, mids, width);
-        for (int c = 0; c < CH; ++c) {
-          const float left = constant ? border.value : mids[c][0];
-          const float right = constant ? border.value : mids[c][width - 1];
-          std::fill(lines[c], mids[c], left);
-          // Beyond the right pad up to nx: never reaches a kept pixel (the size makes sure), so
-          // any value does; continuing the border keeps the spectrum free of a needless step.
-          std::fill(mids[c] + width, lines[c] + nx, right);
-        }
-        for (int c = 1; c < CH; ++c)
-          for (int d = 0; d < c; ++d)
-            if (!(found >> (d * 4 + c) & 1u) &&
-                std::memcmp(lines[d], lines[c], sizeof(float) * static_cast<std::size_t>(nx)) != 0)
-              found |= 1u << (d * 4 + c);
-        for (std::size_t u = 0; u < units.size(); ++u) {
-          const Unit& unit = units[u];
-          if (!unit.pair()) continue;
-          fftwf_complex* __restrict z = complex_line(base, pairs++);
-          const float* __restrict re = lines[unit.a];
-          const float* __restrict im = lines[unit.b];
-          for (int x = 0; x < nx; ++x) {
-            z[x][0] = re[x];
-            z[x][1] = im[x];
-          }
-          fftwf_execute_dft(row_forward[1], z, row_of(work[u].get(), y, pitch[1]));
-        }
+        if (found == all) forward_row_direct<CH>(frame.row(y), y, units, base, lines, mids);
+        else found = forward_row_padded<CH>(frame.row(y), y, units, base, lines, mids, found);
       }
-      for (std::size_t u = 0; u < units.size(); ++u) {
-        const Unit& unit = units[u];
-        if (unit.pair()) continue;
-        const float* __restrict re = real_line(base, unit.a);
-        const float* __restrict im = real_line(base, (rows == 2 ? kMaxChannels : 0) + unit.a);
-        fftwf_complex* __restrict z = complex_line(base, 2);
-        for (int x = 0; x < nx; ++x) {
-          z[x][0] = re[x];
-          z[x][1] = im[x];
-        }
-        fftwf_complex* spectrum = complex_line(base, 3);
-        fftwf_execute_dft(row_forward[1], z, spectrum);
-        split_rows(spectrum, row_of(work[u].get(), 2 * p, pitch[0]),
-                   rows == 2 ? row_of(work[u].get(), 2 * p + 1, pitch[0]) : nullptr);
-      }
+      forward_real_units(units, base, p, rows);
     }
     differ.fetch_or(found, std::memory_order_relaxed);
   });
