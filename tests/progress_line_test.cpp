@@ -42,7 +42,7 @@ IterationRecord at(std::int64_t iteration, double wall_s, double z) {
 TEST(ProgressLine, ShowsTheLowerBoundFirstAndTheRatioOnEveryLine) {
   Captured out;
   ProgressObserver p(out.file, false, Budget{.max_seconds = 60, .converge = true}, 5.0);
-  p.begin(RunInfo{"local_search", 4, 1, 0.5, 0, 0.25}, Pattern{});
+  p.begin(RunInfo{"local_search", 4, 1, 0.5, 0, {0.25}}, Pattern{});
   p.on_iteration(at(0, 1.0, 0.45), Pattern{});  // within the 5 s between plain lines: not printed
   p.on_iteration(at(9, 6.0, 0.375), Pattern{});
   RunSummary s;
