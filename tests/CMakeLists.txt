@@ -18,21 +18,26 @@ target_link_libraries(lightplan_fake_import PRIVATE lightplan_framework)
 target_link_options(lightplan_fake_import PRIVATE -Wl,--as-needed)
 add_dependencies(lightplan_tests lightplan_fake_import)
 lightplan_speed_up_tests(lightplan_tests)
-gtest_discover_tests(lightplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+include(${CMAKE_CURRENT_SOURCE_DIR}/test_labels.cmake)
+lightplan_discover_labelled_tests(lightplan_tests)
 
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
 add_test(NAME layers.no_upward_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(layers.no_upward_includes PROPERTIES LABELS "unit")
 # What `cmake --install` installs (the README's install step).
 add_test(NAME install.program_docs_man_pages_completion
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+set_tests_properties(install.program_docs_man_pages_completion PROPERTIES LABELS "cli")
 # No source file of those layers over 400 lines.
 add_test(NAME layers.no_file_over_400_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
+set_tests_properties(layers.no_file_over_400_lines PROPERTIES LABELS "unit")
 # No function body in those layers over 80 lines (a brace counter in Python; it names each).
 add_test(NAME layers.no_function_over_80_lines
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.no_function_over_80_lines PROPERTIES LABELS "unit")
 
 # The studio's page puts text in as text, never as HTML.
 add_test(NAME studio.page_inserts_no_html
