@@ -26,11 +26,24 @@ target_link_options(lightplan_python PRIVATE -Wl,-Bsymbolic -Wl,--exclude-libs,A
 
 # `cmake --install` puts the module where that interpreter imports from: its site directory for
 # the install prefix (Debian's /usr/bin/python3 with prefix /usr/local: /usr/local/lib/python3.11/
-# dist-packages), asked of the interpreter itself so Debian's dist-packages scheme is kept.
+# dist-packages), asked of the interpreter itself so Debian's dist-packages scheme is kept. Kept
+# relative to the prefix (lib/python3.11/dist-packages), so `cmake --install --prefix P` and
+# DESTDIR move the module with everything else (tests/check_install.cmake installs into a scratch
+# prefix; an absolute path sent its module into the machine's /usr/local).
 execute_process(
   COMMAND ${Python_EXECUTABLE} -c "import sys, sysconfig; p = sys.argv[1]; local = p == '/usr/local' and 'posix_local' in sysconfig.get_scheme_names(); print(sysconfig.get_path('platlib', 'posix_local') if local else sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': p, 'base': p}))" ${CMAKE_INSTALL_PREFIX}
   OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(LIGHTPLAN_PYTHON_INSTALL_DIR "${_site}" CACHE PATH "Where cmake --install puts the lightplan Python module")
+set(_site_doc "Where cmake --install puts the lightplan Python module (relative: under the install prefix)")
+cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${_site}" NORMALIZE _site_in_prefix)
+if(_site_in_prefix)
+  set(_site_absolute "${_site}")
+  file(RELATIVE_PATH _site "${CMAKE_INSTALL_PREFIX}" "${_site}")
+  # A tree configured before kept the absolute default in its cache: it moves to the relative one.
+  if(LIGHTPLAN_PYTHON_INSTALL_DIR STREQUAL _site_absolute)
+    set(LIGHTPLAN_PYTHON_INSTALL_DIR "${_site}" CACHE PATH "${_site_doc}" FORCE)
+  endif()
+endif()
+set(LIGHTPLAN_PYTHON_INSTALL_DIR "${_site}" CACHE PATH "${_site_doc}")
 install(TARGETS lightplan_python LIBRARY DESTINATION "${LIGHTPLAN_PYTHON_INSTALL_DIR}" COMPONENT python)
 # The module reads FBX, OBJ, ... through lightplan-import in the bindir: `--component python` alone
 # installs it too.
