@@ -4,11 +4,9 @@ Layouts: docs/run-file-format.md (one optimize run, schemas 1-3), docs/experimen
 index.h5, an animation's animation.h5). Everything here reads HDF5 only and checks what it reads:
 a file of another schema or version, or one missing a dataset the layout promises, raises
 BadInput, which run_main turns into one line on stderr and exit code 2. An output that cannot be
-written raises OutputError: one line, exit code 1.
+written raises OutputError: one line, exit code 1 (both, and the writers of outputs, in
+script_io.py; opening a file under SWMR in hdf5_open.py).
 """
-import argparse
-import csv
-import io
 import json
 import math
 import os
@@ -19,6 +17,10 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hdf5_heaps  # noqa: E402
+from hdf5_open import open_swmr  # noqa: E402
+# The scripts' errors and outputs live in script_io; the scripts know them as runfiles.NAME.
+from script_io import (BadInput, OutputError, index_command_line, run_main, save_figure,  # noqa: E402,F401
+                       write_csv_atomic, write_text_atomic)
 
 # Run-file schema 2 (stages, extra per-iteration columns) is a superset of 1: both read the same.
 # Schema 3 is a layered run: /layers/<k> groups, each laid out like a version-2 file's root.
@@ -32,14 +34,6 @@ ANIMATION_VERSIONS = (1, 2)  # 2 adds /animation/motion_frame
 INDEX_COLUMNS = ("id", "point", "status", "file", "seed", "z_final", "wall_s", "evaluations", "iterations",
                  "evaluations_to_target", "frames", "z_static", "z_mean", "z_worst")
 ITERATION_COLUMNS = ("z_min", "z_max", "z_reference", "accepted", "instances", "evaluations", "wall_s")
-
-
-class BadInput(Exception):
-    pass
-
-
-class OutputError(Exception):
-    pass
 
 
 def text(v):
@@ -65,40 +59,6 @@ def need_attr(g, name):
     return g.attrs[name]
 
 
-# SWMR readers retry a failed metadata checksum 100 times with a doubling sleep: one flipped byte
-# held the open for minutes. 4 tries cover a live file's torn read (as framework/track/hdf5_read.cpp).
-READ_ATTEMPTS = 4
-
-
-def _hdf5_library():
-    """The libhdf5 mapped into this process (h5py's), for H5Pset_metadata_read_attempts."""
-    import ctypes
-    try:
-        with open("/proc/self/maps") as maps:
-            names = {line.split()[-1] for line in maps if "/libhdf5" in line and "_hl" not in line}
-    except OSError:
-        return None
-    for name in sorted(names):
-        try:
-            lib = ctypes.CDLL(name)
-            lib.H5Pset_metadata_read_attempts.argtypes = [ctypes.c_int64, ctypes.c_uint]
-            return lib
-        except (OSError, AttributeError):
-            pass
-    return None
-
-
-def _open_swmr(path):
-    """An SWMR reader with the retries cut to READ_ATTEMPTS; None where they cannot be cut."""
-    fapl = h5py.h5p.create(h5py.h5p.FILE_ACCESS)
-    fapl.set_libver_bounds(h5py.h5f.LIBVER_LATEST, h5py.h5f.LIBVER_LATEST)
-    lib = _hdf5_library()
-    if lib is None or lib.H5Pset_metadata_read_attempts(fapl.id, READ_ATTEMPTS) < 0:
-        return None
-    fid = h5py.h5f.open(os.fsencode(path), h5py.h5f.ACC_RDONLY | h5py.h5f.ACC_SWMR_READ, fapl=fapl)
-    return h5py.File(fid)
-
-
 def _open(path):
     if not os.path.isfile(path):
         raise BadInput(f"{path}: no such file")
@@ -107,7 +67,7 @@ def _open(path):
         raise BadInput(f"{path}: damaged: {damaged}")
     try:
         # SWMR: a run still being written (or killed) opens as it is on disk.
-        f = _open_swmr(path)
+        f = open_swmr(path)
         return f if f is not None else h5py.File(path, "r", libver="latest", swmr=True)
     except OSError:
         try:
@@ -425,62 +385,3 @@ def spread(values):
 def short(point):
     """'lambda_cre=0.3 lambda_del=-0.3' from {"strategy.lambda_cre": 0.3, ...}."""
     return " ".join(f"{k.split('.')[-1]}={v}" for k, v in point.items())
-
-
-def index_command_line(doc):
-    """The command line of the scripts that read a sweep's index: INDEX.h5 [-o OUTDIR], with
-    `doc` (the script's docstring) as its help. Returns (index, outdir); OUTDIR defaults to the
-    index's folder."""
-    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("index")
-    ap.add_argument("-o", "--outdir")
-    a = ap.parse_args()
-    return a.index, a.outdir or os.path.dirname(os.path.abspath(a.index))
-
-
-def run_main(fn):
-    try:
-        fn()
-    except BadInput as e:
-        print(f"{os.path.basename(sys.argv[0])}: error: {e}", file=sys.stderr)
-        sys.exit(2)
-    except OutputError as e:
-        print(f"{os.path.basename(sys.argv[0])}: error: {e}", file=sys.stderr)
-        sys.exit(1)
-
-
-def _write_atomic(path, write):
-    """write(tmp) then rename onto path; any failure is an OutputError naming path, and no
-    temporary is left behind."""
-    tmp = path + ".tmp" + os.path.splitext(path)[1]
-    try:
-        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        write(tmp)
-        os.replace(tmp, path)
-    except OSError as e:
-        if os.path.isfile(tmp):
-            os.remove(tmp)
-        raise OutputError(f"{path}: cannot write ({e.strerror or e})") from None
-
-
-def save_figure(fig, path):
-    ext = os.path.splitext(path)[1][1:].lower()
-    if ext and ext not in fig.canvas.get_supported_filetypes():
-        raise BadInput(f"{path}: unknown image format '.{ext}' (png, pdf, svg, ...)")
-    _write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format=ext or "png"))
-
-
-def write_text_atomic(path, body):
-    def write(tmp):
-        with open(tmp, "w") as out:
-            out.write(body)
-    _write_atomic(path, write)
-
-
-def write_csv_atomic(path, header, rows):
-    """A CSV file by the csv module: the header, then one line per row (None as an empty cell)."""
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(header)
-    w.writerows([["" if v is None else v for v in row] for row in rows])
-    write_text_atomic(path, buf.getvalue())
