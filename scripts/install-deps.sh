@@ -22,7 +22,12 @@ packages=(
   # notebooks (scripts/notebooks.sh) and the Slurm job-array test (tests/python/test_slurm.py)
   jupyter-nbconvert python3-nbconvert python3-nbformat python3-ipykernel jupyter-notebook
   slurm-wlm munge
+  # the studio page's lint (tests/lint_studio_js.sh: ESLint from the npm registry, pinned)
+  nodejs
 )
+# Debian's npm, unless npm is there already: NodeSource's nodejs package carries its own npm and
+# conflicts with Debian's (installing it would replace that nodejs).
+command -v npm > /dev/null || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -43,6 +43,10 @@ set_tests_properties(layers.no_function_over_80_lines PROPERTIES LABELS "unit")
 add_test(NAME studio.page_inserts_no_html
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_page_text.cmake)
 set_tests_properties(studio.page_inserts_no_html PROPERTIES LABELS "studio")
+# ESLint (pinned in tools/eslint, installed by npm ci into the build tree) over the page's modules.
+add_test(NAME studio.page_lint
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lint_studio_js.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tools/eslint)
+set_tests_properties(studio.page_lint PROPERTIES LABELS "studio" TIMEOUT 300)
 
 # The studio in a real browser (Debian's headless Chromium and Selenium: the whole page, and the page as a
 # person uses it, tests/studio/page_test.py) and under load on

@@ -164,7 +164,7 @@ export function controlValue(input) {
   let v = t;
   if (input.dataset.type === "integer" || input.dataset.type === "number") v = isFinite(Number(t)) ? Number(t) : t;  // the server says what is wrong
   // Arrays and objects with no section of their own ("objective") are edited as JSON.
-  else if (input.dataset.type === "array" || input.dataset.type === "object") { try { v = JSON.parse(t); } catch (e) { v = t; } }
+  else if (input.dataset.type === "array" || input.dataset.type === "object") { try { v = JSON.parse(t); } catch { v = t; } }
   if (isTypePicker(input)) return v;
   return JSON.stringify(v) === JSON.stringify(def) ? undefined : v;
 }

@@ -45,7 +45,7 @@ async function showRun(path) {
     showSnap();
     const lines = [`status ${d.status} (${d.stop_reason || ""}), strategy ${d.strategy}, z_final ${fmt(d.z_final, 6)}, z/${d.z_lb_label || "z_LB"} ${fmt(d.z_ratio, 3)}`];
     if (d.animation) lines.push(`animation: ${d.animation.frames} frames, z static ${fmt(d.animation.z_static, 5)}, mean ${fmt(d.animation.z_mean, 5)}, worst ${fmt(d.animation.z_worst, 5)}`);
-    try { lines.push("config: " + JSON.stringify(JSON.parse(d.config), null, 1)); } catch (e) { /* no config */ }
+    try { lines.push("config: " + JSON.stringify(JSON.parse(d.config), null, 1)); } catch { /* no config */ }
     $("detail-text").textContent = lines.join("\n");
   } catch (e) { $("detail-text").textContent = e.message; }
 }

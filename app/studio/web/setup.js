@@ -161,7 +161,7 @@ async function showGuide() {
   try {  // at the config's render size, when it gives one: z_LB depends on it
     const size = JSON.parse($("extra-config").value || "{}").size;
     if (Array.isArray(size) && size.length === 2) q.set("size", size[0] + "x" + size[1]);
-  } catch (e) { /* the check reports it */ }
+  } catch { /* the check reports it */ }
   try {
     const g = await api("/api/guide?" + q);
     $("guide-image").src = "/api/guide.png?" + q;
