@@ -386,7 +386,9 @@ TEST(GltfBad, CompressedGeometryRefused) {
 
 TEST(GltfBad, DeepJsonNesting) {
   TempDir dir;
-  std::string deep = "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  // Appended, not "literal" + std::string(...): GCC 12's -Warray-bounds false positive (bug 105329).
+  std::string deep = "{\"asset\":{\"version\":\"2.0\"},\"extras\":";
+  deep.append(100000, '[').append(100000, ']').append("}");
   expect_input_error([&] { load_gltf_bytes(deep, "deep.gltf", dir.path()); }, {"deep.gltf", "nested deeper"});
 }
 

@@ -29,7 +29,8 @@ TEST(MaskGuide, InvertFollowsTheMaskUnlessSaid) {
 
 TEST(MaskGuide, OptimizeRefusesTheContradictionBeforeWriting) {
   test::TempDir dir;
-  std::string pgm = "P5 16 16 255\n" + std::string(256, '\xff');
+  std::string pgm = "P5 16 16 255\n";
+  pgm.append(256, '\xff');  // not "literal" + std::string(...): GCC 12's -Warray-bounds false positive
   test::write_text(dir / "g.pgm", pgm);
   test::write_text(dir / "c.json", R"({"guide": {"path": "g.pgm", "invert": false}, "frames": {"mask": true},
                                       "stop": {"max_iterations": 1}})");

@@ -180,7 +180,7 @@ std::string Args::help() const {
     for (const auto& [name, text] : positional_specs_) {
       std::string left = "  " + name;
       if (left.size() < 26) left.resize(26, ' ');
-      else left += "\n" + std::string(26, ' ');
+      else left.append("\n").append(26, ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
       h << left << text << "\n";
     }
   }
@@ -192,7 +192,7 @@ std::string Args::help() const {
     if (s.kind != Kind::Flag) left += " " + s.metavar;
     if (s.kind == Kind::Multi) left += "...";
     if (left.size() < 26) left.resize(26, ' ');
-    else left += "\n" + std::string(26, ' ');
+    else left.append("\n").append(26, ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
     h << left << s.help;
     if (!s.default_text.empty()) h << " (default: " << s.default_text << ")";
     if (s.kind == Kind::Repeated) h << " (repeatable)";

@@ -17,7 +17,9 @@
 
 namespace lp::studio {
 
-namespace {
+// Named, not anonymous: Server::Impl holds one, and in a unity batch this file is not the main
+// file, so GCC 12 would warn (-Wsubobject-linkage) of a field whose type has internal linkage.
+namespace gated_http {
 
 // httplib's server with lightplan's own accept loop in front (request_head_gate.h): the gate
 // hands each complete request head to serve(), which answers it as httplib's own loop would.
@@ -41,10 +43,10 @@ class GatedHttpServer : public httplib::Server {
   }
 };
 
-}  // namespace
+}  // namespace gated_http
 
 struct Server::Impl {
-  GatedHttpServer http;
+  gated_http::GatedHttpServer http;
   std::set<std::string> hosts;  // accepted Host values; origins are "http://" + one of them
   std::mutex mutex;
   std::condition_variable wake;  // stop() wakes every event stream
