@@ -38,16 +38,12 @@ bool within(double bytes, double mb_per_min, double wall_s, double share = 1.0) 
 
 // The file's size as the cap sees it: its growth at the writer's last flush (compressed tables,
 // the chunks each flush rewrote, what the disk holds), plus what is queued since at the ratio of
-// file bytes to uncompressed bytes measured so far. Before the first flush (after the writer's
-// first batch of about 4,096 rows) no ratio is measured and the prior is 1/4: these rows compress
-// well below it (RunFileCap checks at most 12 file bytes a row of 57 to 73), and a prior of 1 counted the rows queued
-// while a loaded machine delayed that flush so high that a run at 100,000 iterations a second
-// passed the cap's 1 MB of slack and dropped rows (186,855 of 197,474 kept at load 10).
+// file bytes to uncompressed bytes measured so far (1 before the first flush, which the writer
+// makes after its first batch: about 4,096 rows, well within the cap's 1 MB of slack).
 double Hdf5Recorder::file_ratio() const {
-  constexpr double kPriorRatio = 0.25;
   const double raw = raw_written_.load(std::memory_order_relaxed);
   const double written = written_bytes_.load(std::memory_order_relaxed);
-  return raw > 0.0 ? std::clamp((written - created_bytes_) / raw, 0.01, 1.0) : kPriorRatio;
+  return raw > 0.0 ? std::clamp((written - created_bytes_) / raw, 0.01, 1.0) : 1.0;
 }
 
 double Hdf5Recorder::projected_bytes() const {
