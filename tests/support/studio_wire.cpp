@@ -69,7 +69,11 @@ std::string wire_verdict(const std::string& answer) {
 
 }  // namespace
 
-std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) {
+namespace {
+
+constexpr const char* kWireTimeout = "no answer and no close within 5 s";
+
+std::string wire_exchange(studio::Studio& studio, const std::string& bytes) {
   const int s = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -92,7 +96,7 @@ std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) 
     pollfd p{s, POLLIN, 0};
     if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
       ::close(s);
-      return "no answer and no close within 5 s";
+      return kWireTimeout;
     }
     const ssize_t n = ::recv(s, buf, sizeof buf, 0);
     if (n <= 0) break;  // closed (a reset after the answer counts as closed)
@@ -100,6 +104,17 @@ std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) 
   }
   ::close(s);
   return wire_verdict(answer);
+}
+
+}  // namespace
+
+// A timeout is asked again once, on a new connection: an input that hangs the server hangs it
+// again, while two sanitizer fuzzers sharing two cores once stalled an answer past 5 s that the
+// same input, replayed alone, got in 0.7 s (an incomplete head, answered 408 by the gate).
+std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) {
+  std::string verdict = wire_exchange(studio, bytes);
+  if (verdict == kWireTimeout) verdict = wire_exchange(studio, bytes);
+  return verdict;
 }
 
 }  // namespace lp::test
