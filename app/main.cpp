@@ -24,8 +24,9 @@ void print_help() {
       "stochastic optimization (Ji, Gooch, Gammon, Wyvill: Rendering Artistic Light Patterns), then\n"
       "animates, colours and writes them as frames, video or light masks.\n\ncommands:\n");
   for (const auto& c : lp::cli::commands()) std::printf("  %-10s %s\n", c.name, c.summary);
-  std::printf("\n'lightplan COMMAND --help' describes a command's options.\n"
-              "Exit codes: 0 success, 1 an output could not be written or internal failure, 2 bad input.\n");
+  std::printf(
+      "\n'lightplan COMMAND --help' describes a command's options.\n"
+      "Exit codes: 0 success, 1 an output could not be written or internal failure, 2 bad input.\n");
 }
 
 // Exit code 1 without running the exit handlers. HDF5 1.10.8 keeps a file whose last flush failed
@@ -47,7 +48,9 @@ extern "C" __attribute__((visibility("default"), used)) const char* __lsan_defau
   return "leak:libhdf5_serial.so\nleak:OpenImageIO_v2_4::ImageInput::geterror\n";
 }
 // A suppressed leak is not ours to report: no "Suppressions used" table after the one-line error.
-extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_options() { return "print_suppressions=0"; }
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_options() {
+  return "print_suppressions=0";
+}
 
 int main(int argc, char** argv) {
   if (argc >= 3 && !std::strcmp(argv[1], "help")) {  // "lightplan help CMD" is "lightplan CMD --help"

@@ -124,6 +124,12 @@ static void BM_AnimateMP4(benchmark::State& state) {
   state.counters["fps_est_unloaded"] = 2.0 * n / cpu;
   state.SetLabel(kPresets[state.range(1)]);
 }
-BENCHMARK(BM_AnimateMP4)->Args({2, 0})->Args({2, 1})->Args({2, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_AnimateMP4)
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Args({2, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace lp

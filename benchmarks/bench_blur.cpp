@@ -53,9 +53,16 @@ static void BM_BlurDisk1080p(benchmark::State& state) {
   state.counters["padded_h"] = blur.padded_height();
 }
 // Args: channels, threads, grey (equal channels). 4 channels: layer compositing (RGBA).
-BENCHMARK(BM_BlurDisk1080p)->Args({1, 1, 0})->Args({1, 2, 0})->Args({3, 1, 0})->Args({3, 2, 0})->Args({3, 2, 1})
+BENCHMARK(BM_BlurDisk1080p)
+    ->Args({1, 1, 0})
+    ->Args({1, 2, 0})
+    ->Args({3, 1, 0})
+    ->Args({3, 2, 0})
+    ->Args({3, 2, 1})
     ->Args({4, 2, 0})
-    ->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Slow: a few iterations only. Also reports the FFT blur's largest deviation from it.
 static void BM_DirectConvolution1080p(benchmark::State& state) {
@@ -72,10 +79,16 @@ static void BM_DirectConvolution1080p(benchmark::State& state) {
   SoftShadowBlur blur(1920, 1080, channels, kernel);
   blur.apply(fft);
   double m = 0.0;
-  for (std::size_t i = 0; i < fft.data.size(); ++i) m = std::max(m, static_cast<double>(std::fabs(fft.data[i] - direct.data[i])));
+  for (std::size_t i = 0; i < fft.data.size(); ++i)
+    m = std::max(m, static_cast<double>(std::fabs(fft.data[i] - direct.data[i])));
   state.counters["max_abs_diff_vs_fft"] = m;
 }
-BENCHMARK(BM_DirectConvolution1080p)->Args({1, 2})->Iterations(2)->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DirectConvolution1080p)
+    ->Args({1, 2})
+    ->Iterations(2)
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // An animation frame with blur on: render 500 instances, then blur the 3-channel frame. Args:
 // threads, grey (1: one foreground colour on a grey background, the paper's light mask, whose
@@ -99,7 +112,13 @@ static void BM_FrameWithBlur1080p500(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FrameWithBlur1080p500)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
-    ->ComputeStatistics("min", fastest)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWithBlur1080p500)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->ComputeStatistics("min", fastest)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace lp

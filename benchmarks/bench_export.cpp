@@ -39,7 +39,12 @@ static void BM_ExportGlb(benchmark::State& state) {
   state.counters["MB"] = static_cast<double>(bytes) / 1e6;
   fs::remove_all(dir);
 }
-BENCHMARK(BM_ExportGlb)->Args({5000, 1})->Args({5000, 300})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ExportGlb)
+    ->Args({5000, 1})
+    ->Args({5000, 300})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 // The CSV point sequence of the same poses (one file per frame), sampled without a scene.
 static void BM_ExportPoints(benchmark::State& state) {

@@ -36,7 +36,8 @@ std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels
   RasterScratch rs;
   double px = 0;
   auto pixels = [&](const Instance& in) {
-    rasterize_instance(*w.shapes[in.shape], in, w.pattern.width, w.pattern.height, rs, [&](int, int x0, int x1) { px += x1 - x0; });
+    rasterize_instance(*w.shapes[in.shape], in, w.pattern.width, w.pattern.height, rs,
+                       [&](int, int x0, int x1) { px += x1 - x0; });
   };
   for (auto& m : moves) {
     const auto i = static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(w.pattern.instances.size())));
@@ -63,8 +64,9 @@ bench::Workload w1_with_ids() {
 // mean_abs in T = 8 evenly sampled frames of the default motion over a 150-frame loop.
 std::unique_ptr<InMotionObjective> w1_in_motion(const bench::Workload& w) {
   const AnimationOptions motion;
-  return std::make_unique<InMotionObjective>(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion),
-                                             motion, 150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+  return std::make_unique<InMotionObjective>(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
+                                             guide_groups(w.guide, motion), motion, 150,
+                                             in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
 }
 
 // The mean over W1's 1024 moves of P: the pixels within r of the bounds of the pixels whose
@@ -93,7 +95,8 @@ double density_move_pixels(const bench::Workload& w, int r) {
       }
     count.swap(before);
     if (fb.empty()) continue;
-    px += double(std::min(width, fb.x1 + r) - std::max(0, fb.x0 - r)) * (std::min(height, fb.y1 + r) - std::max(0, fb.y0 - r));
+    px += double(std::min(width, fb.x1 + r) - std::max(0, fb.x0 - r)) *
+          (std::min(height, fb.y1 + r) - std::max(0, fb.y0 - r));
   }
   return px / 1024.0;
 }
@@ -117,8 +120,8 @@ static void BM_W1_IncrementalMove(benchmark::State& state) {
   double px = 0;
   score_moves(state, MeanAbsDifference(w.guide, w.shapes), w, px);
   state.counters["touched_px"] = px;
-  state.counters["ns_per_touched_px"] =
-      benchmark::Counter(px * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_touched_px"] = benchmark::Counter(px * static_cast<double>(state.iterations()) * 1e-9,
+                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_W1_IncrementalMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
@@ -133,8 +136,9 @@ BENCHMARK(BM_W1_InMotionMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Re
 static void BM_W1_InMotionMoveRestWeight(benchmark::State& state) {
   const auto w = w1_with_ids();
   const AnimationOptions motion;
-  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion), motion,
-                                    150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), 0.2);
+  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
+                                    guide_groups(w.guide, motion), motion, 150,
+                                    in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), 0.2);
   double px = 0;
   score_moves(state, objective, w, px);
 }
@@ -160,7 +164,12 @@ static void BM_W1_MoveAgainstStates(benchmark::State& state) {
     benchmark::DoNotOptimize(z);
   }
 }
-BENCHMARK(BM_W1_MoveAgainstStates)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_W1_MoveAgainstStates)
+    ->Arg(1)
+    ->Arg(8)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 static void BM_W1_InMotionMoveWithoutSway(benchmark::State& state) {
   const auto w = w1_with_ids();
@@ -168,8 +177,9 @@ static void BM_W1_InMotionMoveWithoutSway(benchmark::State& state) {
   motion.group.range = 0;
   motion.instance.offset_range = 0;
   motion.instance.rotation_range = {0, 0, 0};
-  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion),
-                                    motion, 150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
+                                    guide_groups(w.guide, motion), motion, 150,
+                                    in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
   double px = 0;
   score_moves(state, objective, w, px);
 }
@@ -220,12 +230,13 @@ BENCHMARK(BM_W1_DensityMoveSigma3)->Unit(benchmark::kMicrosecond)->Repetitions(5
 // the column pass over every one of the 2r + 1 taps and the score, fused as a move runs them.
 [[gnu::noinline]] static std::int64_t density_floor_pass(const std::int16_t* rows, std::ptrdiff_t pstride,
                                                          const density_kernels::TapPairTables& tables, int npairs,
-                                                         const std::int32_t* target, const std::int32_t* blurred, int side) {
+                                                         const std::int32_t* target, const std::int32_t* blurred,
+                                                         int side) {
   std::int64_t sum = 0;
   for (int t = 0; t < side; ++t) {
     const std::size_t at = std::size_t{200 + static_cast<std::size_t>(t)} * 512 + 200;
-    sum += density_kernels::column_score_row(rows + (t / 2) * pstride, pstride, tables.get(0, (t & 1) != 0), npairs, target + at,
-                                             blurred + at, side);
+    sum += density_kernels::column_score_row(rows + (t / 2) * pstride, pstride, tables.get(0, (t & 1) != 0), npairs,
+                                             target + at, blurred + at, side);
   }
   return sum;
 }
@@ -244,7 +255,8 @@ static void BM_W1_DensityFloor(benchmark::State& state) {
   const int side = static_cast<int>(std::lround(std::sqrt(p)));
   const std::ptrdiff_t pstride = 2 * density_kernels::padded(side + density_kernels::kLanes16);
   std::vector<std::int16_t> rows(static_cast<std::size_t>(pstride) * ((side + 2 * r + 2) / 2), 0);
-  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::int16_t>((i * 2654435761u >> 20) % 8193) - 4096;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    rows[i] = static_cast<std::int16_t>((i * 2654435761u >> 20) % 8193) - 4096;
   std::vector<std::int32_t> blurred(objective.target().size(), 0);
   const density_kernels::TapPairTables tables(objective.taps());
   const int npairs = r + 1;  // 2r + 1 taps, from either row of a pair row
@@ -252,10 +264,15 @@ static void BM_W1_DensityFloor(benchmark::State& state) {
     benchmark::DoNotOptimize(
         density_floor_pass(rows.data(), pstride, tables, npairs, objective.target().data(), blurred.data(), side));
   state.counters["P_px"] = p;
-  state.counters["ns_per_px"] =
-      benchmark::Counter(side * side * static_cast<double>(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_px"] = benchmark::Counter(side * side * static_cast<double>(state.iterations()) * 1e-9,
+                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_W1_DensityFloor)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_W1_DensityFloor)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 static void BM_W1_DensityFull(benchmark::State& state) {
   const auto w = bench::w1();
@@ -291,15 +308,16 @@ static void local_search_loop(benchmark::State& state, const bench::Workload& w,
   for (auto _ : state) {
     Budget b;
     b.max_iterations = 200;
-    const RunSummary s = strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)},
-                                      pattern, b, {});
+    const RunSummary s =
+        strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)}, pattern, b, {});
     iterations += s.iterations;
     evaluations += s.evaluations - 1;
     z = s.z_final;
   }
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
   const double cpu_s = (cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * (cpu1.tv_nsec - cpu0.tv_nsec);
-  state.counters["evaluations_per_s"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["evaluations_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
   state.counters["evaluations_per_cpu_s"] = static_cast<double>(evaluations) / cpu_s;
   state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
   state.counters["instances"] = static_cast<double>(pattern.instances.size());

@@ -32,8 +32,8 @@ static void BM_W1_CellHeuristicLoop(benchmark::State& state) {
   for (auto _ : state) {
     Budget b;
     b.max_iterations = 50;
-    const RunSummary s = strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)},
-                                      pattern, b, {});
+    const RunSummary s =
+        strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)}, pattern, b, {});
     iterations += s.iterations;
     accepted += s.accepted;
     z = s.z_final;

@@ -30,7 +30,13 @@ static void BM_AnimateFirstFrame(benchmark::State& state) {
   }
   state.counters["groups"] = AnimationOptions{}.group_count(w.pattern.instances.size());
 }
-BENCHMARK(BM_AnimateFirstFrame)->Args({100000, 2})->Args({100000, 1})->Args({10000, 2})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_AnimateFirstFrame)
+    ->Args({100000, 2})
+    ->Args({100000, 1})
+    ->Args({10000, 2})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 // The grouping alone, on every instance centre.
 static void BM_FuzzyCMeans(benchmark::State& state) {

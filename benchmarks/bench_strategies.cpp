@@ -26,10 +26,14 @@ double cpu_seconds() {
 // W1's instances are ~32 px: every strategy gets the same scale range and K = 12.
 const char* block_for(int which) {
   switch (which) {
-    case 0: return R"({"type": "cell_heuristic", "scale_min": 24, "scale_max": 40})";
-    case 1: return R"({"type": "random_search", "scale_min": 24, "scale_max": 40})";
-    case 2: return R"({"type": "simulated_annealing", "scale_min": 24, "scale_max": 40})";
-    default: return R"({"type": "simulated_annealing", "moves": "cell_heuristic", "scale_min": 24, "scale_max": 40})";
+    case 0:
+      return R"({"type": "cell_heuristic", "scale_min": 24, "scale_max": 40})";
+    case 1:
+      return R"({"type": "random_search", "scale_min": 24, "scale_max": 40})";
+    case 2:
+      return R"({"type": "simulated_annealing", "scale_min": 24, "scale_max": 40})";
+    default:
+      return R"({"type": "simulated_annealing", "moves": "cell_heuristic", "scale_min": 24, "scale_max": 40})";
   }
 }
 
@@ -53,14 +57,15 @@ static void BM_W1_Loop(benchmark::State& state) {
     Budget b;
     b.max_iterations = restart ? 20 : 50;
     // A fresh seed per chunk, as bench_optimize does.
-    const RunSummary s = strategy->run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)},
-                                       pattern, b, {});
+    const RunSummary s = strategy->run(
+        Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)}, pattern, b, {});
     evaluations += s.evaluations;
     iterations += s.iterations;
     accepted += s.accepted;
   }
   const double cpu = cpu_seconds() - cpu0;
-  state.counters["evaluations_per_s"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
+  state.counters["evaluations_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kIsRate);
   state.counters["evaluations_per_cpu_s"] = evaluations / cpu;
   state.counters["accept_rate"] = static_cast<double>(accepted) / std::max<std::int64_t>(1, iterations);
   state.counters["instances"] = static_cast<double>(pattern.instances.size());
@@ -79,7 +84,8 @@ static void BM_W1_CeresRefine(benchmark::State& state) {
     b.max_iterations = 300;
     cells->run(Problem{objective, w.guide, w.shapes, 1}, start, b, {});
   }
-  const std::string block = state.range(0) ? R"({"type": "ceres_refine", "refine_offsets": true})" : R"({"type": "ceres_refine"})";
+  const std::string block =
+      state.range(0) ? R"({"type": "ceres_refine", "refine_offsets": true})" : R"({"type": "ceres_refine"})";
   auto refine = make_strategy(Json::parse(block), "bench", "/strategy");
   state.SetLabel(state.range(0) ? "scales+offsets" : "scales");
   double z_in = 0, z_out = 0;

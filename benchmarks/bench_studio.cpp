@@ -36,13 +36,20 @@ void BM_StudioRun(benchmark::State& state) {
   lp::studio::Server server(studio, options);
   const int port = server.bind();
   std::thread serving([&] { server.run(); });
-  const Json config = {{"guide", "guides/strokes.png"}, {"size", {192, 144}}, {"seed", 3}, {"threads", 1},
-                       {"stop", {{"max_seconds", 0}, {"max_iterations", 4000}}}, {"track", {{"preview", false}}}};
+  const Json config = {{"guide", "guides/strokes.png"},
+                       {"size", {192, 144}},
+                       {"seed", 3},
+                       {"threads", 1},
+                       {"stop", {{"max_seconds", 0}, {"max_iterations", 4000}}},
+                       {"track", {{"preview", false}}}};
   double evals = 0, seconds = 0;
   int run = 0;
   for (auto _ : state) {
-    lp::studio::ApiRequest start{"POST", "/api/optimize", {},
-                                 Json{{"config", config}, {"output", "runs/" + std::to_string(run++) + ".h5"}, {"force", true}}.dump()};
+    lp::studio::ApiRequest start{
+        "POST",
+        "/api/optimize",
+        {},
+        Json{{"config", config}, {"output", "runs/" + std::to_string(run++) + ".h5"}, {"force", true}}.dump()};
     const Json job = Json::parse(studio.handle(start).body);
     const std::string id = job["id"];
     std::atomic<bool> done{false};

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   const unsigned short len = static_cast<unsigned short>(header.size());
   out.put(static_cast<char>(len & 0xff)).put(static_cast<char>(len >> 8));
   out << header;
-  out.write(reinterpret_cast<const char*>(w.guide.data.data()), static_cast<std::streamsize>(w.guide.data.size() * sizeof(float)));
+  out.write(reinterpret_cast<const char*>(w.guide.data.data()),
+            static_cast<std::streamsize>(w.guide.data.size() * sizeof(float)));
   return out ? 0 : 1;
 }

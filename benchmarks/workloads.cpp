@@ -14,7 +14,8 @@ Image blob_guide(int width, int height, std::uint64_t seed) {
     double x, y, r;
   };
   std::vector<Blob> blobs;
-  for (int i = 0; i < 6; ++i) blobs.push_back({rng.uniform(0, width), rng.uniform(0, height), rng.uniform(0.08, 0.2) * width});
+  for (int i = 0; i < 6; ++i)
+    blobs.push_back({rng.uniform(0, width), rng.uniform(0, height), rng.uniform(0.08, 0.2) * width});
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       double v = 0;
@@ -38,7 +39,8 @@ static Pattern scatter(int width, int height, int count, double scale, int shape
     in.scale = scale * rng.uniform(0.85, 1.15);
     in.rotation = {rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-180, 180)};
     in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(shapes)));
-    in.color = {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())};
+    in.color = {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()),
+                static_cast<float>(rng.uniform())};
     p.instances.push_back(in);
   }
   return p;

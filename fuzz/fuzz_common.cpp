@@ -40,7 +40,8 @@ const std::filesystem::path& scratch_dir() {
 
 void unexpected_exception(const char* type, const char* what) {
   // Written to the saved stderr: the image code may have pointed fd 2 at /dev/null meanwhile.
-  dprintf(g_report_fd, "\n==lightplan-fuzz== FINDING: exception other than lp::InputError escaped: %s: %s\n", type, what);
+  dprintf(g_report_fd, "\n==lightplan-fuzz== FINDING: exception other than lp::InputError escaped: %s: %s\n", type,
+          what);
   std::abort();
 }
 

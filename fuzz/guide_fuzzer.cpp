@@ -19,9 +19,11 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string name = std::string("fuzz") + LP_GUIDE_EXT;
   return lp::fuzz::run([&] {
-    static const lp::GuideChannel channels[] = {lp::GuideChannel::Luminance, lp::GuideChannel::Red, lp::GuideChannel::Green,
-                                                lp::GuideChannel::Blue, lp::GuideChannel::Alpha};
-    static const lp::AspectPolicy policies[] = {lp::AspectPolicy::Stretch, lp::AspectPolicy::Crop, lp::AspectPolicy::Pad};
+    static const lp::GuideChannel channels[] = {lp::GuideChannel::Luminance, lp::GuideChannel::Red,
+                                                lp::GuideChannel::Green, lp::GuideChannel::Blue,
+                                                lp::GuideChannel::Alpha};
+    static const lp::AspectPolicy policies[] = {lp::AspectPolicy::Stretch, lp::AspectPolicy::Crop,
+                                                lp::AspectPolicy::Pad};
     lp::GuideOptions options;
     options.channel = channels[size % 5];
     options.invert = size / 5 % 2;

@@ -48,8 +48,9 @@ void images(const fs::path& out) {
   image(png, "rgb8.png", 6, 6, 3, OIIO::TypeUInt8);
   image(png, "rgba8.png", 4, 9, 4, OIIO::TypeUInt8);
   // Palette with transparency (OpenImageIO cannot write palette PNGs).
-  write_bytes(png / "palette.png", make_png({4, 2, 8, 3}, {std::string("\0\1\2\1", 4), std::string("\2\1\0\0", 4)},
-                                            std::string("\0\0\0\x80\x80\x80\xff\xff\xff", 9), std::string("\xff\x80", 2)));
+  write_bytes(png / "palette.png",
+              make_png({4, 2, 8, 3}, {std::string("\0\1\2\1", 4), std::string("\2\1\0\0", 4)},
+                       std::string("\0\0\0\x80\x80\x80\xff\xff\xff", 9), std::string("\xff\x80", 2)));
   write_bytes(png / "grey1bit.png", make_png({16, 2, 1, 0}, {std::string("\xa5\x5a", 2), std::string("\x0f\xf0", 2)}));
   image(jpg, "grey.jpg", 8, 8, 1, OIIO::TypeUInt8);
   image(jpg, "rgb.jpg", 16, 9, 3, OIIO::TypeUInt8);
@@ -110,7 +111,8 @@ void gltf(const fs::path& out) {
     doc["buffers"][0]["byteLength"] = 64;
     doc["bufferViews"][0]["byteLength"] = 36;
     doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}});
-    doc["accessors"].push_back({{"bufferView", 1}, {"componentType", gl::UNSIGNED_SHORT}, {"count", 3}, {"type", "SCALAR"}});
+    doc["accessors"].push_back(
+        {{"bufferView", 1}, {"componentType", gl::UNSIGNED_SHORT}, {"count", 3}, {"type", "SCALAR"}});
     doc["meshes"][0]["primitives"][0]["indices"] = 1;
     write_bytes(g / "external_buffer.gltf", doc.dump());
   }

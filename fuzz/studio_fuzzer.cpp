@@ -25,8 +25,11 @@ lp::studio::Studio& studio() {
     fs::create_directories(ws / "guides");
     fs::copy_file(fs::path(LIGHTPLAN_SOURCE_DIR) / "experiments/assets/strokes.png", ws / "guides/strokes.png",
                   fs::copy_options::overwrite_existing);
-    const lp::Json config = {{"guide", "guides/strokes.png"}, {"size", {32, 24}}, {"threads", 1},
-                             {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}}, {"track", {{"preview", false}}}};
+    const lp::Json config = {{"guide", "guides/strokes.png"},
+                             {"size", {32, 24}},
+                             {"threads", 1},
+                             {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}},
+                             {"track", {{"preview", false}}}};
     lp::jobs::PreparedOptimize job = lp::jobs::prepare_optimize({config, ws / "config", ws / "run.h5", true});
     lp::jobs::OptimizeHooks quiet;
     quiet.quiet = true;

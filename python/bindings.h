@@ -44,7 +44,8 @@ void check_instance_count(std::size_t count, const std::string& what);
 void check_instance(const Instance& inst, std::size_t shape_count, const std::string& what, std::int64_t index = -1);
 void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, int height, const std::string& what);
 // A change of `reference`: indices in range and ascending, new instances valid.
-void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what);
+void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count,
+                  const std::string& what);
 
 // A dict or list from Python as JSON text for the project's readers. Python's json writes NaN and
 // Infinity, which JSON has not (the reader said "malformed JSON"): a non-finite number is a
@@ -81,8 +82,8 @@ struct ChangeBatch {
 struct Candidates {
   const ChangeBatch* batch = nullptr;
   py::object keep;
-  std::vector<ChangeSet> changes;    // when given as changes
-  std::vector<Pattern> patterns;     // when given as whole patterns
+  std::vector<ChangeSet> changes;  // when given as changes
+  std::vector<Pattern> patterns;   // when given as whole patterns
   bool whole = false;
   std::size_t size() const { return batch ? batch->size() : whole ? patterns.size() : changes.size(); }
   // Candidate k as a change (not for whole patterns).
@@ -92,7 +93,8 @@ struct Candidates {
   }
 };
 // Checks every change against a reference of `reference_size` instances (check_change).
-void check_candidates(const Candidates& c, std::size_t reference_size, std::size_t shape_count, const std::string& what);
+void check_candidates(const Candidates& c, std::size_t reference_size, std::size_t shape_count,
+                      const std::string& what);
 Candidates candidates_from(const py::handle& obj, const std::string& what);
 
 }  // namespace lp::python

@@ -28,7 +28,8 @@ void check_finite(const py::handle& obj, const std::string& pointer, const std::
   if (py::isinstance<py::float_>(obj)) {
     const double v = obj.cast<double>();
     if (!std::isfinite(v))
-      throw py::value_error(source + ": " + (pointer.empty() ? "/" : pointer) + " = " + py::repr(obj).cast<std::string>() +
+      throw py::value_error(source + ": " + (pointer.empty() ? "/" : pointer) + " = " +
+                            py::repr(obj).cast<std::string>() +
                             ": must be a finite number (JSON has no NaN or infinity)");
   } else if (py::isinstance<py::dict>(obj)) {
     for (auto item : py::reinterpret_borrow<py::dict>(obj))
@@ -100,8 +101,9 @@ void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, i
   for (std::size_t k = 1; k < order.size(); ++k) {
     if (order[k].first != order[k - 1].first) continue;
     const auto [a, b] = std::minmax(order[k].second, order[k - 1].second);
-    throw py::value_error(instances + "[" + std::to_string(b) + "].id = " + std::to_string(order[k].first) + ": duplicate of " +
-                          instances + "[" + std::to_string(a) + "].id (each instance has its own identity)");
+    throw py::value_error(instances + "[" + std::to_string(b) + "].id = " + std::to_string(order[k].first) +
+                          ": duplicate of " + instances + "[" + std::to_string(a) +
+                          "].id (each instance has its own identity)");
   }
   for (std::size_t i = 0; i < order.size(); ++i)
     if (pattern.instances[i].id > kMaxInstanceId)
@@ -109,7 +111,8 @@ void check_pattern(const Pattern& pattern, std::size_t shape_count, int width, i
                             ": must be at most " + std::to_string(kMaxInstanceId));
 }
 
-void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count, const std::string& what) {
+void check_change(const ChangeSet& change, std::size_t reference_size, std::size_t shape_count,
+                  const std::string& what) {
   auto index = [&](std::int64_t i, std::int64_t previous, const std::string& list) {
     if (i < 0 || static_cast<std::size_t>(i) >= reference_size)
       throw py::value_error(what + "." + list + ": index " + std::to_string(i) + " is outside the reference's " +

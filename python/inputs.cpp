@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <optional>
 
-
 #include "framework/image/guide.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/shape_loader.h"
@@ -30,7 +29,8 @@ Image guide_pixels(const py::array& arr, int& channels) {
     throw py::value_error("guide array: expected shape (height, width) or (height, width, channels), got " +
                           std::to_string(arr.ndim()) + " dimensions");
   channels = arr.ndim() == 3 ? static_cast<int>(arr.shape(2)) : 1;
-  if (channels < 1 || channels > 4) throw py::value_error("guide array: expected 1 to 4 channels, got " + std::to_string(channels));
+  if (channels < 1 || channels > 4)
+    throw py::value_error("guide array: expected 1 to 4 channels, got " + std::to_string(channels));
   if (arr.shape(0) < 1 || arr.shape(1) < 1 || arr.shape(0) > 16384 || arr.shape(1) > 16384)
     throw py::value_error("guide array: " + std::to_string(arr.shape(1)) + "x" + std::to_string(arr.shape(0)) +
                           ": each side must be in [1, 16384]");
@@ -39,7 +39,8 @@ Image guide_pixels(const py::array& arr, int& channels) {
   if (kind == 'u' && arr.itemsize() == 1) scale = 1.0 / 255.0;
   else if (kind == 'u' && arr.itemsize() == 2) scale = 1.0 / 65535.0;
   else if (kind != 'f')
-    throw py::type_error("guide array: expected dtype uint8, uint16 or float, got " + py::str(arr.dtype()).cast<std::string>());
+    throw py::type_error("guide array: expected dtype uint8, uint16 or float, got " +
+                         py::str(arr.dtype()).cast<std::string>());
   auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
   Image out(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), channels);
   const double* v = values.data();
@@ -62,7 +63,8 @@ std::optional<std::pair<int, int>> size_from(const py::object& size) {
   if (size.is_none()) return std::nullopt;
   const bool pair = (py::isinstance<py::tuple>(size) || py::isinstance<py::list>(size)) && py::len(size) == 2;
   if (!pair || !py::isinstance<py::int_>(size[py::int_(0)]) || !py::isinstance<py::int_>(size[py::int_(1)]))
-    throw py::type_error("size: expected (width, height), two integers, got " + py::repr(size).cast<std::string>().substr(0, 80));
+    throw py::type_error("size: expected (width, height), two integers, got " +
+                         py::repr(size).cast<std::string>().substr(0, 80));
   const py::object w = size[py::int_(0)], h = size[py::int_(1)];
   const py::int_ lo(1), hi(16384);
   if (w < lo || w > hi || h < lo || h > hi)
@@ -84,7 +86,8 @@ py::array_t<float> load_guide_py(const py::object& source, const py::object& siz
     const int alpha = channels == 2 ? 1 : channels == 4 ? 3 : -1;
     const int w = size ? size->first : px.width, h = size ? size->second : px.height;
     py::gil_scoped_release nogil;
-    return to_numpy(guide_from_pixels(px.data.data(), px.width, px.height, channels, alpha, w, h, options, "guide array"));
+    return to_numpy(
+        guide_from_pixels(px.data.data(), px.width, px.height, channels, alpha, w, h, options, "guide array"));
   }
   if (!py::isinstance<py::str>(source) && !py::hasattr(source, "__fspath__"))
     throw py::type_error("load_guide: expected a path or a numpy array");
@@ -127,13 +130,16 @@ void bind_inputs(py::module_& m) {
         for (const auto& shape : s.set) w.insert(w.end(), shape->warnings.begin(), shape->warnings.end());
         return w;
       });
-  m.def("load_guide", &load_guide_py, "source"_a, "size"_a = py::none(), "channel"_a = "luminance", "invert"_a = false,
-        "aspect"_a = "refuse",
-        "A guide as a float32 array (height, width) of V in [0, 1], from an image file or a numpy array (uint8, uint16 or "
-        "float; grey, grey+alpha, RGB or RGBA), reduced to one channel (luminance, red, green, blue, alpha), optionally "
-        "inverted, and resampled to size=(width, height) (aspect: refuse, stretch, crop, pad).");
+  m.def(
+      "load_guide", &load_guide_py, "source"_a, "size"_a = py::none(), "channel"_a = "luminance", "invert"_a = false,
+      "aspect"_a = "refuse",
+      "A guide as a float32 array (height, width) of V in [0, 1], from an image file or a numpy array (uint8, uint16 "
+      "or "
+      "float; grey, grey+alpha, RGB or RGBA), reduced to one channel (luminance, red, green, blue, alpha), optionally "
+      "inverted, and resampled to size=(width, height) (aspect: refuse, stretch, crop, pad).");
   m.def("load_shapes", &load_shapes_py, "specs"_a,
-        "Shapes from specs: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds paths (relative to the working folder).");
+        "Shapes from specs: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds paths "
+        "(relative to the working folder).");
 }
 
 }  // namespace lp::python

@@ -32,20 +32,23 @@ py::dtype instance_dtype() {
 void check_instance_count(std::size_t count, const std::string& what) {
   const std::size_t limit = default_max_instances();
   if (count > limit)
-    throw py::value_error(what + ": " + std::to_string(count) + " instances, more than the limit of " + std::to_string(limit) +
-                          " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+    throw py::value_error(what + ": " + std::to_string(count) + " instances, more than the limit of " +
+                          std::to_string(limit) + " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
 }
 
 std::vector<Instance> instances_from(const py::handle& obj, const std::string& what) {
   py::module_ np = py::module_::import("numpy");
   if (obj.is_none()) return {};
-  py::array arr = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj) : py::array(np.attr("asarray")(obj));
+  py::array arr =
+      py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj) : py::array(np.attr("asarray")(obj));
   // numpy packs the dtype (drops the id's 8 bytes) in concatenate and friends: the same fields
   // in the same order are the same rows.
   if (!arr.dtype().equal(instance_dtype()) && arr.dtype().attr("names").equal(instance_dtype().attr("names")))
     arr = arr.attr("astype")(instance_dtype());
   if (arr.dtype().equal(instance_dtype())) {
-    if (arr.ndim() > 1) throw py::value_error(what + ": expected a 1-D array of instances, got " + std::to_string(arr.ndim()) + " dimensions");
+    if (arr.ndim() > 1)
+      throw py::value_error(what + ": expected a 1-D array of instances, got " + std::to_string(arr.ndim()) +
+                            " dimensions");
     check_instance_count(static_cast<std::size_t>(arr.size()), what);  // before a row is copied
     py::array c = np.attr("ascontiguousarray")(arr);
     std::vector<Instance> out(static_cast<std::size_t>(c.size()));
@@ -56,8 +59,10 @@ std::vector<Instance> instances_from(const py::handle& obj, const std::string& w
   }
   const char kind = arr.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
-    throw py::type_error(what + ": expected an array of lightplan.instance_dtype or of numbers (x, y, scale, rx, ry, rz, "
-                         "shape, r, g, b per row), got dtype " + py::str(arr.dtype()).cast<std::string>());
+    throw py::type_error(what +
+                         ": expected an array of lightplan.instance_dtype or of numbers (x, y, scale, rx, ry, rz, "
+                         "shape, r, g, b per row), got dtype " +
+                         py::str(arr.dtype()).cast<std::string>());
   if (arr.ndim() == 1 && arr.shape(0) == 10) arr = arr.attr("reshape")(1, 10);
   if (arr.ndim() == 1 && arr.shape(0) == 0) return {};
   if (arr.ndim() != 2 || arr.shape(1) != 10)

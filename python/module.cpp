@@ -5,7 +5,8 @@
 
 PYBIND11_MODULE(lightplan, m) {
   namespace py = pybind11;
-  m.doc() = "lightplan: shape patterns that render a guide image (Rendering Artistic Light Patterns). See docs/python.md.";
+  m.doc() =
+      "lightplan: shape patterns that render a guide image (Rendering Artistic Light Patterns). See docs/python.md.";
   lp::python::bind_errors(m);
   lp::python::bind_pattern(m);
   lp::python::bind_inputs(m);

@@ -23,15 +23,16 @@ using namespace pybind11::literals;
 
 namespace {
 
-std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const py::object& guide, const py::object& shapes,
-                                                   const py::kwargs& options) {
+std::shared_ptr<ObjectiveHandle> make_objective_py(const py::object& type, const py::object& guide,
+                                                   const py::object& shapes, const py::kwargs& options) {
   py::dict block;
   if (py::isinstance<py::dict>(type)) block = py::dict(type);
   else block["type"] = type;
   // `animation` (a config's "animation" block) is the motion in_motion scores, not an option.
   py::object animation = py::none();
   for (auto item : options) {
-    if (py::str(item.first).cast<std::string>() == "animation") animation = py::reinterpret_borrow<py::object>(item.second);
+    if (py::str(item.first).cast<std::string>() == "animation")
+      animation = py::reinterpret_borrow<py::object>(item.second);
     else block[item.first] = item.second;
   }
   const std::string text = json_text(block, "objective");
@@ -59,8 +60,8 @@ void check_signals() {
 
 // The values of `c`'s candidates against `reference` (and `state`, when the objective keeps one),
 // in parallel, into `out`. Called without the GIL.
-void evaluate_all(const Objective& objective, const Pattern* reference, const ReferenceState* state, const Candidates& c,
-                  double* out, int threads) {
+void evaluate_all(const Objective& objective, const Pattern* reference, const ReferenceState* state,
+                  const Candidates& c, double* out, int threads) {
   tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch([&] { return objective.make_scratch(); });
   tbb::enumerable_thread_specific<Pattern> built;
   tbb::enumerable_thread_specific<ChangeSet> change;
@@ -99,7 +100,8 @@ void evaluate_all(const Objective& objective, const Pattern* reference, const Re
 }
 
 void check_threads(int threads) {
-  if (threads < 0 || threads > 1024) throw py::value_error("threads = " + std::to_string(threads) + ": must be in [0, 1024] (0: every core)");
+  if (threads < 0 || threads > 1024)
+    throw py::value_error("threads = " + std::to_string(threads) + ": must be in [0, 1024] (0: every core)");
 }
 
 void check_all(const Candidates& c, const ObjectiveHandle& h, const Pattern* reference) {
@@ -131,20 +133,26 @@ py::array_t<double> evaluate_many_py(const ObjectiveHandle& h, const Pattern* re
 Image guide_from_array(const py::handle& obj) {
   if (!py::isinstance<py::array>(obj)) throw py::type_error("guide: expected a numpy array (lightplan.load_guide)");
   const py::array arr = py::reinterpret_borrow<py::array>(obj);
-  if (arr.ndim() != 2) throw py::value_error("guide: expected shape (height, width), got " + std::to_string(arr.ndim()) + " dimensions");
-  if (arr.dtype().kind() != 'f') throw py::type_error("guide: expected a float array of V in [0, 1], got dtype " + py::str(arr.dtype()).cast<std::string>());
+  if (arr.ndim() != 2)
+    throw py::value_error("guide: expected shape (height, width), got " + std::to_string(arr.ndim()) + " dimensions");
+  if (arr.dtype().kind() != 'f')
+    throw py::type_error("guide: expected a float array of V in [0, 1], got dtype " +
+                         py::str(arr.dtype()).cast<std::string>());
   if (arr.shape(0) < 1 || arr.shape(1) < 1 || arr.shape(0) > 16384 || arr.shape(1) > 16384)
     throw py::value_error("guide: each side must be in [1, 16384]");
   auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(arr);
   Image g(static_cast<int>(arr.shape(1)), static_cast<int>(arr.shape(0)), 1);
   std::copy(v.data(), v.data() + g.data.size(), g.data.begin());
   for (float x : g.data)
-    if (!(x >= 0.0f && x <= 1.0f)) throw py::value_error("guide: values must be in [0, 1] (lightplan.load_guide gives such)");
+    if (!(x >= 0.0f && x <= 1.0f))
+      throw py::value_error("guide: values must be in [0, 1] (lightplan.load_guide gives such)");
   return g;
 }
 
-ReferenceHandle::ReferenceHandle(std::shared_ptr<ObjectiveHandle> h, Pattern p) : objective(std::move(h)), pattern(std::move(p)) {
-  check_pattern(pattern, objective->shapes.set.size(), objective->objective->width(), objective->objective->height(), "pattern");
+ReferenceHandle::ReferenceHandle(std::shared_ptr<ObjectiveHandle> h, Pattern p)
+    : objective(std::move(h)), pattern(std::move(p)) {
+  check_pattern(pattern, objective->shapes.set.size(), objective->objective->width(), objective->objective->height(),
+                "pattern");
   const Objective& o = *objective->objective;
   if (o.supports_changes()) {
     state = o.make_reference(pattern, *objective->scratch);
@@ -187,13 +195,15 @@ double ReferenceHandle::apply(const ChangeSet& change) {
 }
 
 void bind_objective(py::module_& m) {
-  py::class_<ObjectiveHandle, std::shared_ptr<ObjectiveHandle>>(m, "Objective", "A registered objective for one guide and shape set.")
+  py::class_<ObjectiveHandle, std::shared_ptr<ObjectiveHandle>>(m, "Objective",
+                                                                "A registered objective for one guide and shape set.")
       .def_property_readonly("name", [](const ObjectiveHandle& h) { return h.objective->name(); })
       .def_property_readonly("width", [](const ObjectiveHandle& h) { return h.objective->width(); })
       .def_property_readonly("height", [](const ObjectiveHandle& h) { return h.objective->height(); })
       .def_property_readonly("shapes", [](const ObjectiveHandle& h) { return h.shapes; })
-      .def_property_readonly("lower_bound", [](const ObjectiveHandle& h) { return h.objective->lower_bound(); },
-                             "z_LB: the lowest value any binary render can reach (NaN: unknown)")
+      .def_property_readonly(
+          "lower_bound", [](const ObjectiveHandle& h) { return h.objective->lower_bound(); },
+          "z_LB: the lowest value any binary render can reach (NaN: unknown)")
       .def_property_readonly(
           "quality_reference",
           [](const ObjectiveHandle& h) {
@@ -206,40 +216,62 @@ void bind_objective(py::module_& m) {
           },
           "what z is read against: {'value', 'label' ('z_LB': a proven bound; 'z_ht': density's best pixel "
           "halftone), 'proven'}; density's is computed on first use")
-      .def_property_readonly("supports_changes", [](const ObjectiveHandle& h) { return h.objective->supports_changes(); },
-                             "whether it scores change sets from the changed instances alone")
-      .def("evaluate", [](ObjectiveHandle& h, const Pattern& p) {
-        check_pattern(p, h.shapes.set.size(), h.objective->width(), h.objective->height(), "pattern");
-        return h.objective->evaluate(p, *h.scratch);
-      }, "pattern"_a, "z of the pattern (lower is better, in [0, 1]); no copy of the pattern is made")
-      .def("evaluate_many", [](const ObjectiveHandle& h, const py::object& patterns, int threads) {
-        return evaluate_many_py(h, nullptr, nullptr, patterns, threads);
-      }, "patterns"_a, "threads"_a = 0, "z of each pattern of a list, in parallel in C++ without the GIL (threads 0: every core)")
-      .def("reference", [](std::shared_ptr<ObjectiveHandle> h, const Pattern& p) { return std::make_unique<ReferenceHandle>(std::move(h), p); },
-           "pattern"_a, "the objective's record of a reference pattern (a copy of it), to score changes of it");
+      .def_property_readonly(
+          "supports_changes", [](const ObjectiveHandle& h) { return h.objective->supports_changes(); },
+          "whether it scores change sets from the changed instances alone")
+      .def(
+          "evaluate",
+          [](ObjectiveHandle& h, const Pattern& p) {
+            check_pattern(p, h.shapes.set.size(), h.objective->width(), h.objective->height(), "pattern");
+            return h.objective->evaluate(p, *h.scratch);
+          },
+          "pattern"_a, "z of the pattern (lower is better, in [0, 1]); no copy of the pattern is made")
+      .def(
+          "evaluate_many",
+          [](const ObjectiveHandle& h, const py::object& patterns, int threads) {
+            return evaluate_many_py(h, nullptr, nullptr, patterns, threads);
+          },
+          "patterns"_a, "threads"_a = 0,
+          "z of each pattern of a list, in parallel in C++ without the GIL (threads 0: every core)")
+      .def(
+          "reference",
+          [](std::shared_ptr<ObjectiveHandle> h, const Pattern& p) {
+            return std::make_unique<ReferenceHandle>(std::move(h), p);
+          },
+          "pattern"_a, "the objective's record of a reference pattern (a copy of it), to score changes of it");
 
   py::class_<ReferenceHandle>(m, "Reference", "A reference pattern and the objective's state of it.")
       .def_readonly("z", &ReferenceHandle::z)
-      .def_property_readonly("pattern", [](const ReferenceHandle& r) {
-        std::shared_lock lock(r.mutex, std::defer_lock);
-        lock_without_gil(lock);
-        return r.pattern;
-      }, "a copy of the reference pattern")
+      .def_property_readonly(
+          "pattern",
+          [](const ReferenceHandle& r) {
+            std::shared_lock lock(r.mutex, std::defer_lock);
+            lock_without_gil(lock);
+            return r.pattern;
+          },
+          "a copy of the reference pattern")
       .def("__len__", [](const ReferenceHandle& r) { return r.pattern.instances.size(); })
-      .def("evaluate", &ReferenceHandle::evaluate, "change"_a, "z of the reference with `change` applied (the state is unchanged)")
-      .def("evaluate_many", [](const ReferenceHandle& r, const py::object& changes, int threads) {
-        std::shared_lock lock(r.mutex, std::defer_lock);
-        lock_without_gil(lock);
-        return evaluate_many_py(*r.objective, &r.pattern, r.state.get(), changes, threads);
-      }, "changes"_a, "threads"_a = 0,
-         "z of each change (a lightplan.ChangeBatch or a list of Change or Pattern), in parallel in C++ without the GIL")
+      .def("evaluate", &ReferenceHandle::evaluate, "change"_a,
+           "z of the reference with `change` applied (the state is unchanged)")
+      .def(
+          "evaluate_many",
+          [](const ReferenceHandle& r, const py::object& changes, int threads) {
+            std::shared_lock lock(r.mutex, std::defer_lock);
+            lock_without_gil(lock);
+            return evaluate_many_py(*r.objective, &r.pattern, r.state.get(), changes, threads);
+          },
+          "changes"_a, "threads"_a = 0,
+          "z of each change (a lightplan.ChangeBatch or a list of Change or Pattern), in parallel in C++ without the "
+          "GIL")
       .def("apply", &ReferenceHandle::apply, "change"_a, "moves the reference to the changed pattern; returns its z");
 
-  m.def("objective", &make_objective_py, "type"_a, "guide"_a, "shapes"_a,
-        "An objective by its registered type (lightplan.objective_names()) or its whole config block as a dict, with its "
-        "options as keywords: objective(\"density\", guide, shapes, sigma=1.5). guide: a float array (height, width) of V "
-        "in [0, 1]; shapes: a lightplan.Shapes or a list of specs. For \"in_motion\", animation=dict is the config's "
-        "\"animation\" block the pattern moves by (default: the default motion).");
+  m.def(
+      "objective", &make_objective_py, "type"_a, "guide"_a, "shapes"_a,
+      "An objective by its registered type (lightplan.objective_names()) or its whole config block as a dict, with its "
+      "options as keywords: objective(\"density\", guide, shapes, sigma=1.5). guide: a float array (height, width) of "
+      "V "
+      "in [0, 1]; shapes: a lightplan.Shapes or a list of specs. For \"in_motion\", animation=dict is the config's "
+      "\"animation\" block the pattern moves by (default: the default motion).");
 }
 
 }  // namespace lp::python

@@ -102,7 +102,8 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   rq.warn = said.sink();
   if (!strategy.is_none()) {
     if (rq.doc.contains("strategy"))
-      fail_input(rq.source, "/strategy: the config names a strategy and optimize() was given strategy=; give one of them");
+      fail_input(rq.source,
+                 "/strategy: the config names a strategy and optimize() was given strategy=; give one of them");
     rq.strategy = [target = strategy.ptr()](const RunConfig&) {
       py::gil_scoped_acquire gil;
       return make_python_pipeline(target);

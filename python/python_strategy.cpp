@@ -6,7 +6,8 @@
 //   name = "my_search"      recorded in the run file as the strategy (default: the class name)
 //   candidates = 256        K, candidates per iteration
 //   options = {...}         optional, recorded as the stage's options
-//   begin(info)             optional; info: seed, width, height, shapes, candidates, lower_bound, quality_reference(_label);
+//   begin(info)             optional; info: seed, width, height, shapes, candidates, lower_bound,
+//   quality_reference(_label);
 //                           may return the starting Pattern (default: the run's, empty)
 //   prepare(reference, z)   optional; for the starting reference and after every accept
 //   propose(reference, iteration, count) -> a ChangeBatch, or a list of Change or of Pattern
@@ -54,7 +55,8 @@ class PyProposer final : public Proposer {
       // A whole pattern is the change that replaces every instance: the loop evaluates it whole.
       c.changes.resize(c.patterns.size());
       for (std::size_t k = 0; k < c.patterns.size(); ++k) {
-        check_pattern(c.patterns[k], shape_count_, reference.width, reference.height, "propose()[" + std::to_string(k) + "]");
+        check_pattern(c.patterns[k], shape_count_, reference.width, reference.height,
+                      "propose()[" + std::to_string(k) + "]");
         for (std::size_t i = 0; i < n; ++i) c.changes[k].removed.push_back(static_cast<std::int32_t>(i));
         c.changes[k].added = std::move(c.patterns[k].instances);
       }
@@ -66,7 +68,9 @@ class PyProposer final : public Proposer {
   }
 
   // Reads the batch (or list) where it lives: concurrent calls only read it.
-  void propose(const Pattern&, std::int64_t, int k, ChangeSet& out) const override { candidates_.get(static_cast<std::size_t>(k), out); }
+  void propose(const Pattern&, std::int64_t, int k, ChangeSet& out) const override {
+    candidates_.get(static_cast<std::size_t>(k), out);
+  }
 
   bool accept(double z_best, double z_reference, std::int64_t iteration) override {
     if (!has_accept_) return z_best < z_reference;
@@ -75,8 +79,8 @@ class PyProposer final : public Proposer {
     // A bool or numpy's; anything else is a mistake, not a truth value.
     const std::string type = py::str(py::type::of(answer).attr("__name__")).cast<std::string>();
     if (!py::isinstance<py::bool_>(answer) && type != "bool_")
-      throw py::type_error("strategy: accept() returned " + type + " " + py::repr(answer).cast<std::string>().substr(0, 40) +
-                           "; expected a bool");
+      throw py::type_error("strategy: accept() returned " + type + " " +
+                           py::repr(answer).cast<std::string>().substr(0, 40) + "; expected a bool");
     return PyObject_IsTrue(answer.ptr()) == 1;
   }
 
@@ -93,13 +97,15 @@ class PyStrategy final : public Strategy {
   explicit PyStrategy(py::handle target) : target_(target) {
     name_ = py::hasattr(target, "name") ? py::str(target.attr("name")).cast<std::string>()
                                         : py::str(py::type::of(target).attr("__name__")).cast<std::string>();
-    if (!py::hasattr(target, "propose")) throw py::type_error("strategy " + name_ + ": has no propose(reference, iteration, count)");
+    if (!py::hasattr(target, "propose"))
+      throw py::type_error("strategy " + name_ + ": has no propose(reference, iteration, count)");
     const py::object given = py::hasattr(target, "candidates") ? py::object(target.attr("candidates")) : py::int_(16);
     if (!py::isinstance<py::int_>(given) || py::isinstance<py::bool_>(given))
       throw py::type_error("strategy " + name_ + ": candidates = " + py::repr(given).cast<std::string>().substr(0, 40) +
                            ": must be an integer in [1, 65536]");
     if (given < py::int_(1) || given > py::int_(65536))
-      throw py::value_error("strategy " + name_ + ": candidates = " + py::repr(given).cast<std::string>() + ": must be in [1, 65536]");
+      throw py::value_error("strategy " + name_ + ": candidates = " + py::repr(given).cast<std::string>() +
+                            ": must be in [1, 65536]");
     const long long k = given.cast<long long>();
     candidates_ = static_cast<int>(k);
   }
@@ -123,7 +129,8 @@ class PyStrategy final : public Strategy {
         info["quality_reference_label"] = ref.label;
         const py::object start = target_.attr("begin")(info);
         if (!start.is_none()) {
-          if (!py::isinstance<Pattern>(start)) throw py::type_error("strategy " + name_ + ": begin() must return a Pattern or None");
+          if (!py::isinstance<Pattern>(start))
+            throw py::type_error("strategy " + name_ + ": begin() must return a Pattern or None");
           const Pattern& p = start.cast<const Pattern&>();
           check_pattern(p, problem.shapes.size(), inout.width, inout.height, "begin()");
           inout.instances = p.instances;

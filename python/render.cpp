@@ -3,7 +3,6 @@
 #include <array>
 #include <optional>
 
-
 #include "framework/image/colour.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/render/frame_renderer.h"
@@ -23,8 +22,9 @@ std::array<float, 3> colour(const std::array<double, 3>& c, const char* what) {
   return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])};
 }
 
-py::array render_py(const Pattern& pattern, bool binary, const py::object& shapes_obj, const std::array<double, 3>& background,
-                    const std::optional<std::array<double, 3>>& foreground, int subsamples) {
+py::array render_py(const Pattern& pattern, bool binary, const py::object& shapes_obj,
+                    const std::array<double, 3>& background, const std::optional<std::array<double, 3>>& foreground,
+                    int subsamples) {
   const Shapes shapes = shapes_obj.is_none() ? shapes_from(py::cast(pattern.shapes)) : shapes_from(shapes_obj);
   check_pattern(pattern, shapes.set.size(), 0, 0, "pattern");
   if (binary) {
@@ -36,7 +36,8 @@ py::array render_py(const Pattern& pattern, bool binary, const py::object& shape
     std::copy(mask.begin(), mask.end(), dst);
     return out;
   }
-  if (subsamples < 1 || subsamples > 64) throw py::value_error("subsamples = " + std::to_string(subsamples) + ": must be in [1, 64]");
+  if (subsamples < 1 || subsamples > 64)
+    throw py::value_error("subsamples = " + std::to_string(subsamples) + ": must be in [1, 64]");
   FrameStyle style;
   style.background = colour(background, "background");
   if (foreground) {
@@ -60,11 +61,12 @@ py::array render_py(const Pattern& pattern, bool binary, const py::object& shape
 }  // namespace
 
 void bind_render(py::module_& m) {
-  m.def("render", &render_py, "pattern"_a, "binary"_a = true, "shapes"_a = py::none(),
-        "background"_a = std::array<double, 3>{0, 0, 0}, "foreground"_a = py::none(), "subsamples"_a = 4,
-        "binary=True: the exact coverage the objectives score, uint8 (height, width), 1 where covered. binary=False: the "
-        "antialiased colour render of `lightplan render`, float32 (height, width, 3) sRGB values. shapes: a "
-        "lightplan.Shapes for the pattern's shape indices (default: its own shapes, loaded now).");
+  m.def(
+      "render", &render_py, "pattern"_a, "binary"_a = true, "shapes"_a = py::none(),
+      "background"_a = std::array<double, 3>{0, 0, 0}, "foreground"_a = py::none(), "subsamples"_a = 4,
+      "binary=True: the exact coverage the objectives score, uint8 (height, width), 1 where covered. binary=False: the "
+      "antialiased colour render of `lightplan render`, float32 (height, width, 3) sRGB values. shapes: a "
+      "lightplan.Shapes for the pattern's shape indices (default: its own shapes, loaded now).");
 }
 
 }  // namespace lp::python

@@ -38,7 +38,7 @@ class SignalWatch final : public Observer {
   explicit SignalWatch(std::atomic<bool>* run_interrupt) : interrupt(run_interrupt) {}
   Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
   std::optional<py::error_already_set> raised;  // touched with the GIL only
-  std::atomic<bool>* interrupt;                  // the run's Budget::interrupt
+  std::atomic<bool>* interrupt;                 // the run's Budget::interrupt
 
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();

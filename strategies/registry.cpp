@@ -33,22 +33,27 @@ Entry entry(const char* name, const char* title, const char* help) {
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list = {
-      entry<CellHeuristic>("cell_heuristic", "The paper's cell heuristics (Section 4.1)",
-                           "Create where a lattice cell needs light, delete, grow or shrink by the instance cells' g, perturb "
-                           "every instance; the best of K candidates replaces the reference if strictly better."),
-      entry<RandomSearch>("random_search", "Blind random search",
-                          "The paper's straightforward baseline: every candidate randomly adjusts every instance and randomly "
-                          "adds or deletes instances, without looking at the picture."),
-      entry<SimulatedAnnealing>("simulated_annealing", "Simulated annealing",
-                                "Metropolis acceptance of the best of K candidates at a scheduled temperature; every other key "
-                                "is an option of the moves' strategy (random_search or cell_heuristic)."),
-      entry<LocalSearch>("local_search", "Local search (the default)",
-                         "One-instance moves (add, delete, move, rotate, tilt, scale, shape), many per iteration, each "
-                         "scored incrementally from the pixels it touches; greedy or annealed acceptance, non-overlapping "
-                         "improving moves accepted together."),
-      entry<CeresRefine>("ceres_refine", "Ceres refinement",
-                         "Ceres Solver refines the scales (and optionally centres) of a given pattern on a smooth surrogate "
-                         "of z; kept only if z did not rise. Finishes by itself."),
+      entry<CellHeuristic>(
+          "cell_heuristic", "The paper's cell heuristics (Section 4.1)",
+          "Create where a lattice cell needs light, delete, grow or shrink by the instance cells' g, perturb "
+          "every instance; the best of K candidates replaces the reference if strictly better."),
+      entry<RandomSearch>(
+          "random_search", "Blind random search",
+          "The paper's straightforward baseline: every candidate randomly adjusts every instance and randomly "
+          "adds or deletes instances, without looking at the picture."),
+      entry<SimulatedAnnealing>(
+          "simulated_annealing", "Simulated annealing",
+          "Metropolis acceptance of the best of K candidates at a scheduled temperature; every other key "
+          "is an option of the moves' strategy (random_search or cell_heuristic)."),
+      entry<LocalSearch>(
+          "local_search", "Local search (the default)",
+          "One-instance moves (add, delete, move, rotate, tilt, scale, shape), many per iteration, each "
+          "scored incrementally from the pixels it touches; greedy or annealed acceptance, non-overlapping "
+          "improving moves accepted together."),
+      entry<CeresRefine>(
+          "ceres_refine", "Ceres refinement",
+          "Ceres Solver refines the scales (and optionally centres) of a given pattern on a smooth surrogate "
+          "of z; kept only if z did not rise. Finishes by itself."),
   };
   return list;
 }
@@ -59,7 +64,8 @@ std::vector<SectionSpec> strategy_option_sections() {
   std::vector<SectionSpec> out = stage_budget_sections();
   for (const auto& e : entries()) {
     const std::string id = std::string("strategy/") + e.name;
-    for (auto& s : e.sections({.id = id, .pointer = "/strategy", .title = e.title, .help = e.help, .select = {{"type", e.name}}}))
+    for (auto& s :
+         e.sections({.id = id, .pointer = "/strategy", .title = e.title, .help = e.help, .select = {{"type", e.name}}}))
       out.push_back(std::move(s));
   }
   return out;
@@ -84,7 +90,8 @@ std::unique_ptr<Strategy> make_strategy(const Json& block, const std::string& so
 std::unique_ptr<Pipeline> make_pipeline(const Json& value, const std::string& source, const std::string& pointer) {
   std::vector<Pipeline::Stage> stages;
   auto add = [&](const Json& block, const std::string& ptr, bool needs_budget) {
-    if (!block.is_object()) fail_input(source, ptr + " = " + json_excerpt(block) + ": must be a strategy object {\"type\": ...}");
+    if (!block.is_object())
+      fail_input(source, ptr + " = " + json_excerpt(block) + ": must be a strategy object {\"type\": ...}");
     Json rest = block;
     Pipeline::Stage st;
     st.budget = read_stage_budget(rest, source, ptr);

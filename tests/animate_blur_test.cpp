@@ -41,7 +41,8 @@ class AnimBlur : public ::testing::Test {
     return p;
   }
   test::CliResult animate(const fs::path& c) {
-    return test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "2", "-o", (dir / "out").string()});
+    return test::run_cli(
+        {"animate", (dir / "p.json").string(), c.string(), "--frames", "2", "-o", (dir / "out").string()});
   }
   Image frame() { return load_guide_native(dir / "out" / "frame.0001.png"); }
   void expect_bad(const test::CliResult& r, const std::string& what) {

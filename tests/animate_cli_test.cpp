@@ -42,7 +42,8 @@ class AnimCli : public ::testing::Test {
   }
   fs::path config(const std::string& animation, const std::string& frames) {
     const fs::path p = dir / "c.json";
-    test::write_text(p, R"({"seed": 3, "guide": {"path": "guide.pgm"}, "animation": )" + animation + R"(, "frames": )" + frames + "}");
+    test::write_text(p, R"({"seed": 3, "guide": {"path": "guide.pgm"}, "animation": )" + animation + R"(, "frames": )" +
+                            frames + "}");
     return p;
   }
   // One line on stderr naming `what`, exit code 2, and `out` not created.
@@ -59,8 +60,9 @@ class AnimCli : public ::testing::Test {
 TEST_F(AnimCli, NonPositiveFrameCount) {
   const auto c = config("{}", "{}");
   for (const char* n : {"0", "-3"})
-    expect_bad(test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", n, "-o", (dir / "out").string()}),
-               "--frames", dir / "out");
+    expect_bad(
+        test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", n, "-o", (dir / "out").string()}),
+        "--frames", dir / "out");
 }
 
 TEST_F(AnimCli, BadMotionValuesNameTheField) {
@@ -76,15 +78,17 @@ TEST_F(AnimCli, BadMotionValuesNameTheField) {
   };
   for (const auto& [block, field] : cases) {
     const auto c = config(block, "{}");
-    expect_bad(test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+    expect_bad(test::run_cli(
+                   {"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
                "c.json: " + field, dir / "out");
   }
 }
 
 TEST_F(AnimCli, PaletteEntryThatIsNotAColour) {
   const auto c = config("{}", R"({"palette": ["#ffcc00", "orange"]})");
-  expect_bad(test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
-             "/frames/palette/1", dir / "out");
+  expect_bad(
+      test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+      "/frames/palette/1", dir / "out");
 }
 
 TEST_F(AnimCli, OutputFolderThatIsNotWritable) {
@@ -92,8 +96,10 @@ TEST_F(AnimCli, OutputFolderThatIsNotWritable) {
   test::write_text(dir / "file", "x");
   // Under a regular file (bad input, exit 2), and on a file system no one can create files in,
   // root included (an output error, exit 1, as for every command's output folder).
-  for (const auto& [out, code] : {std::pair{dir / "file" / "out", 2}, std::pair{fs::path("/proc/lightplan-test-out"), 1}}) {
-    const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", out.string()});
+  for (const auto& [out, code] :
+       {std::pair{dir / "file" / "out", 2}, std::pair{fs::path("/proc/lightplan-test-out"), 1}}) {
+    const auto r =
+        test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "3", "-o", out.string()});
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_THAT(r.err, HasSubstr(out.string()));
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -127,7 +133,12 @@ void write_run_file(const fs::path& path, const Pattern& p, const std::string& g
   t.insertMember("color", HOFFSET(Row, color), H5::ArrayType(H5::PredType::NATIVE_FLOAT, 1, &three));
   std::vector<Row> rows;
   for (const auto& i : p.instances)
-    rows.push_back({i.x, i.y, i.scale, {i.rotation[0], i.rotation[1], i.rotation[2]}, i.shape, {i.color[0], i.color[1], i.color[2]}});
+    rows.push_back({i.x,
+                    i.y,
+                    i.scale,
+                    {i.rotation[0], i.rotation[1], i.rotation[2]},
+                    i.shape,
+                    {i.color[0], i.color[1], i.color[2]}});
   if (!with_rows) rows.clear();
   H5::H5File f(path.string(), H5F_ACC_TRUNC);
   auto str = [](H5::H5Object& o, const char* name, const std::string& v) {
@@ -137,7 +148,8 @@ void write_run_file(const fs::path& path, const Pattern& p, const std::string& g
     o.createAttribute(name, st, H5::DataSpace(H5S_SCALAR)).write(st, &c);
   };
   auto i64 = [](H5::H5Object& o, const char* name, std::int64_t v) {
-    o.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_INT64, &v);
+    o.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
+        .write(H5::PredType::NATIVE_INT64, &v);
   };
   str(f, "schema", "lightplan-run");
   i64(f, "schema_version", 1);
@@ -162,8 +174,8 @@ TEST_F(AnimCli, AnimatesARunFileIntoTwoFoldersAndLeavesTheRunUntouched) {
   // Two animations of one run (the usual way to try another look) need no --force: each record
   // is in its own folder.
   for (const char* out : {"out", "out2"}) {
-    const auto r = test::run_cli({"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
-                                  (dir / out).string()});
+    const auto r = test::run_cli(
+        {"animate", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o", (dir / out).string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir / out / "frame.0003.png"));
     H5::H5File h5((dir / out / "animation.h5").string(), H5F_ACC_RDONLY);
@@ -172,8 +184,8 @@ TEST_F(AnimCli, AnimatesARunFileIntoTwoFoldersAndLeavesTheRunUntouched) {
     EXPECT_EQ(n, 3u);
     EXPECT_THAT(r.out, Not(HasSubstr("run.h5 ")));
   }
-  const auto exported = test::run_cli({"export", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3", "-o",
-                                       (dir / "s.glb").string()});
+  const auto exported = test::run_cli({"export", (dir / "run.h5").string(), (dir / "c.json").string(), "--frames", "3",
+                                       "-o", (dir / "s.glb").string()});
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   EXPECT_EQ(file_sha1(dir / "run.h5"), sha_before);
   EXPECT_EQ(fs::last_write_time(dir / "run.h5"), mtime_before);
@@ -184,11 +196,13 @@ TEST_F(AnimCli, AnimatesARunFileIntoTwoFoldersAndLeavesTheRunUntouched) {
 TEST_F(AnimCli, RunFileWithoutAFinalPatternOrNotHdf5) {
   const auto c = config("{}", "{}");
   write_run_file(dir / "running.h5", load_pattern(dir / "p.json"), "", false);
-  expect_bad(test::run_cli({"animate", (dir / "running.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+  expect_bad(test::run_cli(
+                 {"animate", (dir / "running.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
              "/pattern/final: is empty", dir / "out");
   test::write_text(dir / "fake.h5", "not hdf5");
-  expect_bad(test::run_cli({"animate", (dir / "fake.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
-             "is not an HDF5 file", dir / "out");
+  expect_bad(
+      test::run_cli({"animate", (dir / "fake.h5").string(), c.string(), "--frames", "3", "-o", (dir / "out").string()}),
+      "is not an HDF5 file", dir / "out");
 }
 
 TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
@@ -196,8 +210,8 @@ TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
   // Not looping, so frame 0 is the unmoved pattern.
   const auto c = config(R"({"fps": 24, "loop": false})",
                         R"({"color_range": ["#ff8800", "#ffee99"], "start_number": 10, "preset": "ultrafast"})");
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "5", "-o", (dir / "out").string(),
-                                "--video", (dir / "out" / "v.mp4").string()});
+  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "5", "-o",
+                                (dir / "out").string(), "--video", (dir / "out" / "v.mp4").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int n = 10; n < 15; ++n) EXPECT_TRUE(fs::exists(dir / "out" / ("frame.00" + std::to_string(n) + ".png"))) << n;
   EXPECT_FALSE(fs::exists(dir / "out" / "frame.0015.png"));
@@ -220,8 +234,10 @@ TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
 
   if (!find_program("ffprobe").empty()) {
     const auto probe = dir / "probe.txt";
-    const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,pix_fmt,codec_name "
-                            "-of default=nw=1 '" + (dir / "out" / "v.mp4").string() + "' > '" + probe.string() + "'";
+    const std::string cmd =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,pix_fmt,codec_name "
+        "-of default=nw=1 '" +
+        (dir / "out" / "v.mp4").string() + "' > '" + probe.string() + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const std::string info = test::read_text(probe);
     EXPECT_THAT(info, HasSubstr("codec_name=h264"));
@@ -232,20 +248,23 @@ TEST_F(AnimCli, WritesFramesVideoAndFidelity) {
 
 TEST_F(AnimCli, FailingFfmpegIsAnErrorAndLeavesNoVideo) {
   const auto c = config("{}", "{}");
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "40", "-o", (dir / "out").string(),
-                                "--video", (dir / "v.mp4").string(), "--ffmpeg", "/bin/false", "--no-sequence"});
+  const auto r =
+      test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "40", "-o", (dir / "out").string(),
+                     "--video", (dir / "v.mp4").string(), "--ffmpeg", "/bin/false", "--no-sequence"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("ffmpeg"));
   EXPECT_FALSE(fs::exists(dir / "v.mp4"));
-  for (const auto& e : fs::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST_F(AnimCli, InterruptFinishesTheCurrentFrameAndClosesTheVideo) {
   if (find_program("ffmpeg").empty()) GTEST_SKIP() << "no ffmpeg on PATH";
   const auto c = config(R"({"loop": false})", R"({"preset": "ultrafast"})");  // 1e8 frames: too long to loop
   const std::string binary = LIGHTPLAN_BINARY;
-  std::vector<std::string> args = {binary, "animate", (dir / "p.json").string(), c.string(), "--frames", "100000000",
-                                   "-o", (dir / "out").string(), "--video", (dir / "v.mp4").string()};
+  std::vector<std::string> args = {
+      binary,      "animate", (dir / "p.json").string(), c.string(), "--frames",
+      "100000000", "-o",      (dir / "out").string(),    "--video",  (dir / "v.mp4").string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -279,7 +298,8 @@ namespace {
 
 TEST_F(AnimCli, ExportKeysTheSameMotion) {
   const auto c = config(R"({"fps": 24})", "{}");
-  const auto r = test::run_cli({"export", (dir / "p.json").string(), c.string(), "--frames", "4", "-o", (dir / "s.glb").string()});
+  const auto r =
+      test::run_cli({"export", (dir / "p.json").string(), c.string(), "--frames", "4", "-o", (dir / "s.glb").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("4 frames at 24 fps"));
   const auto bad = test::run_cli({"export", (dir / "p.json").string(), c.string(), "--frames", "4", "--fps", "30", "-o",

@@ -101,28 +101,34 @@ class AnimFidelity : public ::testing::Test {
 
 TEST_F(AnimFidelity, FramesAreScoredByTheConfigsObjectiveAndTheirMotionMeasured) {
   const auto c = config(R"(, "objective": {"type": "mean_abs"})");
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "8", "-o", (dir / "a").string()});
+  const auto r =
+      test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "8", "-o", (dir / "a").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_frames(dir / "a", by_hand(pattern, c, dir / "guide.pgm", Json{{"type", "mean_abs"}}, 8));
 }
 
 TEST_F(AnimFidelity, APatternFileWithoutAnObjectiveIsScoredByTheDefault) {
   const auto c = config("");
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "6", "-o", (dir / "a").string()});
+  const auto r =
+      test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "6", "-o", (dir / "a").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Expected density = by_hand(pattern, c, dir / "guide.pgm", Json::object(), 6);
   expect_frames(dir / "a", density);
-  EXPECT_NE(density.z, by_hand(pattern, c, dir / "guide.pgm", Json{{"type", "mean_abs"}}, 6).z);  // the test can tell them apart
+  EXPECT_NE(density.z,
+            by_hand(pattern, c, dir / "guide.pgm", Json{{"type", "mean_abs"}}, 6).z);  // the test can tell them apart
 }
 
 TEST_F(AnimFidelity, ARunIsScoredByTheObjectiveItWasOptimizedUnder) {
-  test::write_text(dir / "opt.json", R"({"seed": 3, "size": [64, 48], "objective": {"type": "density", "sigma": 1.5}, "track": {"preview": false},
+  test::write_text(
+      dir / "opt.json",
+      R"({"seed": 3, "size": [64, 48], "objective": {"type": "density", "sigma": 1.5}, "track": {"preview": false},
                                         "stop": {"max_iterations": 30}})");
   const auto o = test::run_cli({"optimize", (dir / "opt.json").string(), "--guide", (dir / "guide.pgm").string(), "-o",
                                 (dir / "run.h5").string(), "--quiet"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto c = config("");  // no objective: the run's
-  const auto r = test::run_cli({"animate", (dir / "run.h5").string(), c.string(), "--frames", "6", "-o", (dir / "a").string()});
+  const auto r =
+      test::run_cli({"animate", (dir / "run.h5").string(), c.string(), "--frames", "6", "-o", (dir / "a").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Pattern run = load_run_pattern(dir / "run.h5");
   expect_frames(dir / "a", by_hand(run, c, dir / "guide.pgm", Json{{"type", "density"}, {"sigma", 1.5}}, 6));
@@ -130,7 +136,8 @@ TEST_F(AnimFidelity, ARunIsScoredByTheObjectiveItWasOptimizedUnder) {
 
 TEST_F(AnimFidelity, ABadObjectiveInTheConfigNamesTheField) {
   const auto c = config(R"(, "objective": {"type": "density", "sigma": 0})");
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "4", "-o", (dir / "a").string()});
+  const auto r =
+      test::run_cli({"animate", (dir / "p.json").string(), c.string(), "--frames", "4", "-o", (dir / "a").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("c.json: /objective/sigma = 0"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "a"));

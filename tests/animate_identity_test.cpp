@@ -109,7 +109,8 @@ void expect_others_unmoved(const Pattern& base, const Pattern& changed, const An
     for (std::size_t i = 0; i < pb.instances.size(); ++i) {
       const auto it = index_of.find(pb.instances[i].id);
       if (it == index_of.end()) continue;  // the added one
-      ASSERT_TRUE(same_pose(pa.instances[it->second], pb.instances[i])) << "frame " << f << " id " << pb.instances[i].id;
+      ASSERT_TRUE(same_pose(pa.instances[it->second], pb.instances[i]))
+          << "frame " << f << " id " << pb.instances[i].id;
       ++compared;
     }
   }
@@ -187,13 +188,15 @@ TEST(AnimIdentity, ColourDrawsFollowTheIdUnderTheIdentityMotion) {
   fewer.instances.erase(fewer.instances.begin());
   apply_colors(base, f, 9);
   apply_colors(fewer, f, 9);
-  for (std::size_t i = 0; i < fewer.instances.size(); ++i) EXPECT_EQ(fewer.instances[i].color, base.instances[i + 1].color) << i;
+  for (std::size_t i = 0; i < fewer.instances.size(); ++i)
+    EXPECT_EQ(fewer.instances[i].color, base.instances[i + 1].color) << i;
   // The version-1 motion keeps the index's draws, as the previous release did.
   Pattern legacy = identity_pattern(40, 4), plain = test::random_pattern(320, 240, 40, 8, 20, 4);
   legacy.groups = {};
   apply_colors(legacy, f, 9);
   apply_colors(plain, f, 9);
-  for (std::size_t i = 0; i < plain.instances.size(); ++i) EXPECT_EQ(legacy.instances[i].color, plain.instances[i].color);
+  for (std::size_t i = 0; i < plain.instances.size(); ++i)
+    EXPECT_EQ(legacy.instances[i].color, plain.instances[i].color);
 }
 
 Image stroke_guide() {

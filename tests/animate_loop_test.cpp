@@ -75,8 +75,10 @@ AnimationOptions wild(bool clamps) {
 double pose_distance(const Pattern& a, const Pattern& b) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.instances.size(); ++i) {
-    worst = std::max({worst, std::abs(a.instances[i].x - b.instances[i].x), std::abs(a.instances[i].y - b.instances[i].y)});
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(a.instances[i].rotation[k] - b.instances[i].rotation[k]));
+    worst =
+        std::max({worst, std::abs(a.instances[i].x - b.instances[i].x), std::abs(a.instances[i].y - b.instances[i].y)});
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs(a.instances[i].rotation[k] - b.instances[i].rotation[k]));
   }
   return worst;
 }
@@ -100,10 +102,11 @@ TEST(MotionLoop, StateAndPoseAfterOnePeriodAreTheStartWithAndWithoutClampsAndPoo
     ASSERT_EQ(after.size(), start.size());
     double worst = 0.0, size = 0.0;
     for (std::size_t i = 0; i < start.size(); ++i)
-      for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(after[i][k] - start[i][k])), size = std::max(size, std::abs(start[i][k]));
+      for (int k = 0; k < 2; ++k)
+        worst = std::max(worst, std::abs(after[i][k] - start[i][k])), size = std::max(size, std::abs(start[i][k]));
     EXPECT_LT(worst, 1e-9 * (1.0 + size)) << c.instances << " instances, clamps " << c.clamps;
     EXPECT_GT(size, 1.0);  // the oscillators are not all at rest: the test would be vacuous
-    m.next(pose);  // frame N: frame 0 again
+    m.next(pose);          // frame N: frame 0 again
     EXPECT_LT(pose_distance(pose, first), 1e-9) << c.instances << " instances, clamps " << c.clamps;
     EXPECT_GT(pose_distance(first, base), 0.5);  // frame 0 is a moving pose, not the rest pose
   }

@@ -68,7 +68,8 @@ TEST(AnimMotion, EveryFramesOffsetsStayInsideTheConfiguredRanges) {
       ASSERT_LE(std::hypot(off.dx, off.dy), o.instance.offset_range + 1e-9);
       for (int k = 0; k < 3; ++k) {
         ASSERT_LE(std::abs(off.rotation[k]), o.instance.rotation_range[k]);
-        ASSERT_LE(std::abs(pose.instances[i].rotation[k] - base.instances[i].rotation[k]), o.instance.rotation_range[k] + 1e-9);
+        ASSERT_LE(std::abs(pose.instances[i].rotation[k] - base.instances[i].rotation[k]),
+                  o.instance.rotation_range[k] + 1e-9);
       }
       const double dx = pose.instances[i].x - base.instances[i].x, dy = pose.instances[i].y - base.instances[i].y;
       ASSERT_LE(std::hypot(dx, dy), o.group.range + o.instance.offset_range + 1e-9);
@@ -87,7 +88,8 @@ TEST(AnimMotion, GroupsComeFromTheInstanceCountAndPooledSignalsStayBounded) {
   EXPECT_EQ(o.group_count(100), 5);
   Pattern pose;
   for (int f = 0; f < 200; ++f) m.next(pose);
-  for (std::size_t i = 0; i < base.instances.size(); ++i) EXPECT_LE(std::hypot(m.instance_offset(i).dx, m.instance_offset(i).dy), 3 + 1e-9);
+  for (std::size_t i = 0; i < base.instances.size(); ++i)
+    EXPECT_LE(std::hypot(m.instance_offset(i).dx, m.instance_offset(i).dy), 3 + 1e-9);
 }
 
 TEST(AnimMotion, WindAngleTurnsTheMajorMotion) {
@@ -102,7 +104,8 @@ TEST(AnimMotion, WindAngleTurnsTheMajorMotion) {
   Motion m(base, o, 100);
   Pattern pose;
   for (int f = 0; f < 100; ++f) m.next(pose);
-  for (int g = 0; g < m.groups(); ++g) EXPECT_NEAR(m.group_offset(g)[0], 0.0, 1e-9 * (1 + std::abs(m.group_offset(g)[1])));
+  for (int g = 0; g < m.groups(); ++g)
+    EXPECT_NEAR(m.group_offset(g)[0], 0.0, 1e-9 * (1 + std::abs(m.group_offset(g)[1])));
 }
 
 std::uint64_t hash_frame(const Image& im) {
@@ -184,13 +187,15 @@ TEST(AnimOptions, ReadsEveryKeyAndRejectsBadValuesNamingTheField) {
   EXPECT_THAT(error(R"({"instance": {"frequency": -1}})"), HasSubstr("/animation/instance/frequency"));
   EXPECT_THAT(error(R"({"instance": {"frequency": 20}})"), HasSubstr("below fps / 2"));
   EXPECT_THAT(error(R"({"group": {"range": -3}})"), HasSubstr("/animation/group/range"));
-  EXPECT_THAT(error(R"({"instance": {"rotation_range": [1, -2, 3]}})"), HasSubstr("/animation/instance/rotation_range"));
+  EXPECT_THAT(error(R"({"instance": {"rotation_range": [1, -2, 3]}})"),
+              HasSubstr("/animation/instance/rotation_range"));
   EXPECT_THAT(error(R"({"groups": 0})"), HasSubstr("/animation/groups"));
   EXPECT_THAT(error(R"({"wobble": 1})"), HasSubstr("wobble"));
   EXPECT_TRUE(parse_animation_options(nullptr, "c.json", 1).loop);
   EXPECT_THAT(error(R"({"loop": "yes"})"), HasSubstr("c.json: /animation/loop = \"yes\": must be true or false"));
   EXPECT_THAT(error(R"({"loop": 1})"), HasSubstr("/animation/loop = 1: must be true or false"));
-  EXPECT_THAT(error(R"({"samples": 500})"), HasSubstr("/animation/samples = 500: is the excitation length of a motion that does not loop"));
+  EXPECT_THAT(error(R"({"samples": 500})"),
+              HasSubstr("/animation/samples = 500: is the excitation length of a motion that does not loop"));
 }
 
 TEST(AnimOptions, FramesBlockColoursAndMask) {

@@ -21,7 +21,9 @@ TEST(Oscillator, MatchesClosedFormStepResponse) {
     for (int i = 1; i <= 300; ++i) {
       const double u = osc.step(p0);
       const double t = i * dt;
-      const double exact = p0 / k * (1 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+      const double exact =
+          p0 / k *
+          (1 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
       ASSERT_NEAR(u, exact, 1e-6 * p0 / k) << "zeta " << zeta << " step " << i;
     }
   }
@@ -34,10 +36,12 @@ TEST(Oscillator, MatchesClosedFormSinusoidResponse) {
   const double w = 2 * kPi * f, k = w * w, wd = w * std::sqrt(1 - zeta * zeta);
   const double r = big_w / w, den = (1 - r * r) * (1 - r * r) + (2 * zeta * r) * (2 * zeta * r);
   const double us = p0 / k;
-  auto steady = [&](double t) { return us * ((1 - r * r) * std::sin(big_w * t) - 2 * zeta * r * std::cos(big_w * t)) / den; };
-  const double a = us * 2 * zeta * r / den;                  // cancels steady(0)
-  const double steady_v0 = us * (1 - r * r) * big_w / den;   // steady'(0)
-  const double b = (zeta * w * a - steady_v0) / wd;          // makes u'(0) = 0
+  auto steady = [&](double t) {
+    return us * ((1 - r * r) * std::sin(big_w * t) - 2 * zeta * r * std::cos(big_w * t)) / den;
+  };
+  const double a = us * 2 * zeta * r / den;                 // cancels steady(0)
+  const double steady_v0 = us * (1 - r * r) * big_w / den;  // steady'(0)
+  const double b = (zeta * w * a - steady_v0) / wd;         // makes u'(0) = 0
   const auto c = oscillator_coefficients(f, zeta, dt);
   Oscillator osc(c, 0.0);
   double worst = 0.0;

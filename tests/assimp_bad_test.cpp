@@ -45,21 +45,25 @@ std::string dae(const std::string& library, const std::string& scene) {
 <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/>
 <param name="Z" type="float"/></accessor></technique_common></source><vertices id="v"><input semantic="POSITION" source="#p"/>
 </vertices><triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles></mesh></geometry>
-</library_geometries><library_nodes>)" + library + R"(</library_nodes><library_visual_scenes><visual_scene id="s">)" + scene +
+</library_geometries><library_nodes>)" +
+         library + R"(</library_nodes><library_visual_scenes><visual_scene id="s">)" + scene +
          R"(</visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>)";
 }
 
 TEST(AssimpBad, ZeroLengthEveryFormat) {
   TempDir dir;
-  for (const char* ext : {".fbx", ".obj", ".dae", ".ply", ".stl", ".3ds"}) expect_refused(dir, std::string("empty") + ext, "", "empty file");
+  for (const char* ext : {".fbx", ".obj", ".dae", ".ply", ".stl", ".3ds"})
+    expect_refused(dir, std::string("empty") + ext, "", "empty file");
 }
 
 TEST(AssimpBad, Truncated) {
   TempDir dir;
   expect_refused(dir, "t74.fbx", model_bytes("FBX/box.fbx").substr(0, 8000), "binary FBX: a record at byte");
-  expect_refused(dir, "t75.fbx", model_bytes("FBX/boxWithCompressedCTypeArray.FBX").substr(0, 9000), "binary FBX: a record at byte");
+  expect_refused(dir, "t75.fbx", model_bytes("FBX/boxWithCompressedCTypeArray.FBX").substr(0, 9000),
+                 "binary FBX: a record at byte");
   expect_refused(dir, "head.fbx", model_bytes("FBX/box.fbx").substr(0, 20), "binary FBX truncated");
-  expect_refused(dir, "t.stl", model_bytes("STL/Spider_binary.stl").substr(0, 30000), "STL truncated: the header declares 1368 triangles");
+  expect_refused(dir, "t.stl", model_bytes("STL/Spider_binary.stl").substr(0, 30000),
+                 "STL truncated: the header declares 1368 triangles");
   expect_refused(dir, "t.ply", model_bytes("PLY/cube_binary.ply").substr(0, 300), "cannot be read as ply");
   expect_refused(dir, "t.3ds", model_bytes("3DS/fels.3ds").substr(0, 5000), "cannot be read as 3ds");
   expect_refused(dir, "t.dae", model_bytes("Collada/cube_triangulate.dae").substr(0, 3000), "cannot be read as dae");
@@ -72,28 +76,40 @@ TEST(AssimpBad, WrongExtensionAndTextFiles) {
   expect_refused(dir, "ply.stl", model_bytes("PLY/cube.ply"), "not an STL file");
   expect_refused(dir, "ply.obj", model_bytes("PLY/cube.ply"), "cannot be read as obj");
   expect_refused(dir, "obj.dae", model_bytes("OBJ/box.obj"), "cannot be read as dae");
-  expect_refused(dir, "png.3ds", test::read_text(test::source_dir() / "experiments/assets/strokes.png"), "cannot be read as 3ds");
-  expect_refused(dir, "glb.fbx", test::read_text(test::source_dir() / "tests/data/shapes/blender/monkey.glb"), "cannot be read as fbx");
+  expect_refused(dir, "png.3ds", test::read_text(test::source_dir() / "experiments/assets/strokes.png"),
+                 "cannot be read as 3ds");
+  expect_refused(dir, "glb.fbx", test::read_text(test::source_dir() / "tests/data/shapes/blender/monkey.glb"),
+                 "cannot be read as fbx");
   expect_refused(dir, "note.fbx", "Hello, this is a note.\nNot a model.\n", "cannot be read as fbx");
-  expect_refused(dir, "note.3ds", "Hello\n", "note.3ds: cannot be read as 3ds");  // assimp's own words name the file as the user does
+  expect_refused(dir, "note.3ds", "Hello\n",
+                 "note.3ds: cannot be read as 3ds");  // assimp's own words name the file as the user does
   const std::string m = test::message_of<InputError>([&] { load_assimp_bytes(kTriangleObj, "a.blend", dir.path()); });
   EXPECT_NE(m.find("a.blend: not a shape format read through assimp"), std::string::npos) << m;
 }
 
 TEST(AssimpBad, HugeDeclaredCounts) {
   TempDir dir;
-  const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
-  expect_refused(dir, "faces.ply", ply_head + "element face 2000000000\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-                 "PLY header: element face declares 2000000000 elements, more than the file's");
+  const std::string ply_head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  expect_refused(
+      dir, "faces.ply",
+      ply_head +
+          "element face 2000000000\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      "PLY header: element face declares 2000000000 elements, more than the file's");
   std::string stl(80, '\0');
   const std::uint32_t n = 2'000'000'000;
   stl.append(reinterpret_cast<const char*>(&n), 4).append(50, '\0');
   expect_refused(dir, "huge.stl", stl, "declares 2000000000 triangles");
-  expect_refused(dir, "count.dae", [] {
-    std::string d = dae("", R"(<node id="r"><instance_geometry url="#g"/></node>)");
-    return d.replace(d.find("count=\"9\""), 9, "count=\"4000000000\"");
-  }(), "<float_array count=\"4000000000\"> is more than the file's");
-  expect_refused(dir, "array.fbx", "; FBX 7.5.0 project file\nObjects: {\n Geometry: 1, \"g\", \"Mesh\" {\n  Vertices: *999999999 {\n   a: 0,0,0\n  }\n }\n}\n",
+  expect_refused(
+      dir, "count.dae",
+      [] {
+        std::string d = dae("", R"(<node id="r"><instance_geometry url="#g"/></node>)");
+        return d.replace(d.find("count=\"9\""), 9, "count=\"4000000000\"");
+      }(),
+      "<float_array count=\"4000000000\"> is more than the file's");
+  expect_refused(dir, "array.fbx",
+                 "; FBX 7.5.0 project file\nObjects: {\n Geometry: 1, \"g\", \"Mesh\" {\n  Vertices: *999999999 {\n   "
+                 "a: 0,0,0\n  }\n }\n}\n",
                  "declares 999999999 elements");
   std::string deep = "; FBX 7.5.0 project file\n";
   for (int i = 0; i < 300000; ++i) deep += "A: {\n";
@@ -101,38 +117,56 @@ TEST(AssimpBad, HugeDeclaredCounts) {
   expect_refused(dir, "deep.fbx", deep, "FBX: scopes nested deeper than 32 levels");  // crashed assimp
   AssimpLimits small;
   small.max_triangles = 10;
-  const std::string m = test::message_of<InputError>([&] { load_assimp_bytes(model_bytes("PLY/cube.ply"), "cube.ply", dir.path(), small); });
+  const std::string m = test::message_of<InputError>(
+      [&] { load_assimp_bytes(model_bytes("PLY/cube.ply"), "cube.ply", dir.path(), small); });
   EXPECT_NE(m.find("cube.ply: more than 10 triangles (the limit"), std::string::npos) << m;
   small = {};
   small.max_file_bytes = 100;
-  const std::string f = test::message_of<InputError>([&] { load_assimp_bytes(model_bytes("PLY/cube.ply"), "cube.ply", dir.path(), small); });
+  const std::string f = test::message_of<InputError>(
+      [&] { load_assimp_bytes(model_bytes("PLY/cube.ply"), "cube.ply", dir.path(), small); });
   EXPECT_NE(f.find("cube.ply: 329 bytes exceeds the limit of 100 bytes"), std::string::npos) << f;
 }
 
 TEST(AssimpBad, CyclicAndExplodingNodeInstances) {
   TempDir dir;
   const std::string cyclic = "node instancing is cyclic";
-  expect_refused(dir, "self.dae", dae(R"(<node id="a"><instance_geometry url="#g"/><instance_node url="#a"/></node>)", R"(<node id="r"><instance_node url="#a"/></node>)"), cyclic);
-  expect_refused(dir, "pair.dae", dae(R"(<node id="a"><instance_node url="#b"/></node><node id="b"><instance_geometry url="#g"/><instance_node url="#a"/></node>)",
-                                      R"(<node id="r"><instance_node url="#a"/></node>)"), cyclic);
-  expect_refused(dir, "ancestor.dae", dae("", R"(<node id="r"><node id="c"><instance_geometry url="#g"/><instance_node url="#r"/></node></node>)"), cyclic);
+  expect_refused(dir, "self.dae",
+                 dae(R"(<node id="a"><instance_geometry url="#g"/><instance_node url="#a"/></node>)",
+                     R"(<node id="r"><instance_node url="#a"/></node>)"),
+                 cyclic);
+  expect_refused(
+      dir, "pair.dae",
+      dae(R"(<node id="a"><instance_node url="#b"/></node><node id="b"><instance_geometry url="#g"/><instance_node url="#a"/></node>)",
+          R"(<node id="r"><instance_node url="#a"/></node>)"),
+      cyclic);
+  expect_refused(
+      dir, "ancestor.dae",
+      dae("", R"(<node id="r"><node id="c"><instance_geometry url="#g"/><instance_node url="#r"/></node></node>)"),
+      cyclic);
   std::string doubling;
   for (int i = 0; i < 40; ++i)
-    doubling += "<node id=\"n" + std::to_string(i) + "\"><instance_node url=\"#n" + std::to_string(i + 1) + "\"/><instance_node url=\"#n" + std::to_string(i + 1) + "\"/></node>";
+    doubling += "<node id=\"n" + std::to_string(i) + "\"><instance_node url=\"#n" + std::to_string(i + 1) +
+                "\"/><instance_node url=\"#n" + std::to_string(i + 1) + "\"/></node>";
   doubling += R"(<node id="n40"><instance_geometry url="#g"/></node>)";
-  expect_refused(dir, "bomb.dae", dae(doubling, R"(<node id="r"><instance_node url="#n0"/></node>)"), "nodes with their instances are more than 1000000");
+  expect_refused(dir, "bomb.dae", dae(doubling, R"(<node id="r"><instance_node url="#n0"/></node>)"),
+                 "nodes with their instances are more than 1000000");
   std::string chain;
-  for (int i = 0; i < 300; ++i) chain += "<node id=\"c" + std::to_string(i) + "\"><instance_node url=\"#c" + std::to_string(i + 1) + "\"/></node>";
+  for (int i = 0; i < 300; ++i)
+    chain += "<node id=\"c" + std::to_string(i) + "\"><instance_node url=\"#c" + std::to_string(i + 1) + "\"/></node>";
   chain += R"(<node id="c300"><instance_geometry url="#g"/></node>)";
-  expect_refused(dir, "chain.dae", dae(chain, R"(<node id="r"><instance_node url="#c0"/></node>)"), "deeper than 256 levels");
+  expect_refused(dir, "chain.dae", dae(chain, R"(<node id="r"><instance_node url="#c0"/></node>)"),
+                 "deeper than 256 levels");
   // The same node instanced twice, acyclic: both uses.
   const fs::path ok = dir / "ok.dae";
-  test::write_text(ok, dae(R"(<node id="a"><instance_geometry url="#g"/></node>)",
-                           R"(<node id="r"><instance_node url="#a"/><node id="t"><translate>5 0 0</translate><instance_node url="#a"/></node></node>)"));
+  test::write_text(
+      ok,
+      dae(R"(<node id="a"><instance_geometry url="#g"/></node>)",
+          R"(<node id="r"><instance_node url="#a"/><node id="t"><translate>5 0 0</translate><instance_node url="#a"/></node></node>)"));
   const AssimpMesh a = load_assimp(ok);
   ASSERT_EQ(a.mesh.triangles.size(), 2u);
   // assimp lists a node's own children before its instances: either order, 5 apart.
-  EXPECT_NEAR(std::abs(a.mesh.positions[a.mesh.triangles[1][1]].x() - a.mesh.positions[a.mesh.triangles[0][1]].x()), 5.0, 1e-6);
+  EXPECT_NEAR(std::abs(a.mesh.positions[a.mesh.triangles[1][1]].x() - a.mesh.positions[a.mesh.triangles[0][1]].x()),
+              5.0, 1e-6);
 }
 
 // FBX parents by connections; assimp converted a model that is its own ancestor by recursion
@@ -148,7 +182,8 @@ TEST(AssimpBad, CyclicFbxModels) {
   expect_refused(dir, "self.fbx", self, cyclic);
   // Still under the root, and also each other's parent: the crashing case.
   std::string pair = ascii;
-  pair.replace(pair.find(root_link), root_link.size(), root_link + "\n\tC: \"OO\",2187845653184,7\n\tC: \"OO\",7,2187845653184");
+  pair.replace(pair.find(root_link), root_link.size(),
+               root_link + "\n\tC: \"OO\",2187845653184,7\n\tC: \"OO\",7,2187845653184");
   pair.replace(pair.find("Objects:  {"), 11, "Objects:  {\n\tModel: 7, \"Model::loop\", \"Null\" {\n\t}");
   expect_refused(dir, "pair.fbx", pair, cyclic);
   // Binary: the Blender file's root model made the child of its own child, in place.
@@ -164,7 +199,8 @@ TEST(AssimpBad, CyclicFbxModels) {
   bool made = false;
   for (const auto& root : links)
     for (const auto& child : links)
-      if (!made && root[2] == 0 && child[2] == root[1] && std::any_of(links.begin(), links.end(), [&](const auto& l) { return l[2] == child[1]; })) {
+      if (!made && root[2] == 0 && child[2] == root[1] &&
+          std::any_of(links.begin(), links.end(), [&](const auto& l) { return l[2] == child[1]; })) {
         const std::int64_t id = static_cast<std::int64_t>(child[1]);
         std::memcpy(bin.data() + root[0] + 17, &id, 8);
         made = true;
@@ -178,7 +214,8 @@ TEST(AssimpBad, CyclicFbxModels) {
 TEST(AssimpBad, CrashesAndHangsInsideAssimpAreOneLine) {
   TempDir dir;
   const fs::path found = test::source_dir() / "tests/data/fuzz/assimp";
-  expect_refused(dir, "abort.fbx", test::read_text(found / "00210.fbx").substr(1), "the importer crashed reading it (signal");
+  expect_refused(dir, "abort.fbx", test::read_text(found / "00210.fbx").substr(1),
+                 "the importer crashed reading it (signal");
   const fs::path loop = dir / "loop.ply";
   test::write_text(loop, test::read_text(found / "00281.ply").substr(1));
   AssimpLimits quick;
@@ -192,12 +229,18 @@ TEST(AssimpBad, NonFiniteVertices) {
   TempDir dir;
   expect_refused(dir, "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 0 is not finite");
   expect_refused(dir, "inf.obj", "v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 0 is not finite");
-  expect_refused(dir, "nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n", "is not finite");
-  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  expect_refused(dir, "nan.stl",
+                 "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 "
+                 "0\nendloop\nendfacet\nendsolid x\n",
+                 "is not finite");
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   const float v[9] = {std::nanf(""), 0, 0, 1, 0, 0, 0, 1, 0};
   const std::int32_t idx[3] = {0, 1, 2};
-  ply.append(reinterpret_cast<const char*>(v), sizeof v).append(1, '\3').append(reinterpret_cast<const char*>(idx), sizeof idx);
+  ply.append(reinterpret_cast<const char*>(v), sizeof v)
+      .append(1, '\3')
+      .append(reinterpret_cast<const char*>(idx), sizeof idx);
   expect_refused(dir, "nan.ply", ply, "vertex 0 is not finite");
 }
 

@@ -38,7 +38,9 @@ class HandAnswer {
     EXPECT_EQ(::write(fd_, &v, sizeof v), static_cast<ssize_t>(sizeof v));
     return *this;
   }
-  HandAnswer& head(char kind, std::uint32_t version = kImportVersion) { return put(kImportMagic).put(version).put(kind); }
+  HandAnswer& head(char kind, std::uint32_t version = kImportVersion) {
+    return put(kImportMagic).put(version).put(kind);
+  }
   HandAnswer& counts(std::uint64_t nv, std::uint64_t nt, std::uint64_t nw) { return put(nv).put(nt).put(nw); }
   HandAnswer& text(const std::string& s) {
     put(static_cast<std::uint64_t>(s.size()));
@@ -168,7 +170,9 @@ class FakeHelper {
  public:
   FakeHelper() { ::setenv("LIGHTPLAN_IMPORT_HELPER", path().c_str(), 1); }
   ~FakeHelper() { ::unsetenv("LIGHTPLAN_IMPORT_HELPER"); }
-  static std::string path() { return (fs::read_symlink("/proc/self/exe").parent_path() / "lightplan_fake_import").string(); }
+  static std::string path() {
+    return (fs::read_symlink("/proc/self/exe").parent_path() / "lightplan_fake_import").string();
+  }
 };
 
 std::string fake_refusal(const std::string& name, unsigned seconds = 10) {
@@ -190,18 +194,22 @@ TEST(AssimpIsolate, AHelperThatCrashesAbortsHangsOrSpinsIsOneLine) {
     EXPECT_NE(crash.find("the importer crashed reading it (signal 11, SIGSEGV)"), std::string::npos);
   }
   EXPECT_NE(fake_refusal("abort.obj").find("the importer crashed reading it (signal 6, SIGABRT)"), std::string::npos);
-  EXPECT_NE(fake_refusal("hang.obj", 1).find("took more than 1 s to read (the importer was stopped)"), std::string::npos);
+  EXPECT_NE(fake_refusal("hang.obj", 1).find("took more than 1 s to read (the importer was stopped)"),
+            std::string::npos);
   EXPECT_NE(fake_refusal("spin.obj", 1).find("took more than 1 s to read"), std::string::npos);
 }
 
 TEST(AssimpIsolate, AHelperOutOfMemoryIsOneLine) {
-  if (test::kUnderAddressSanitizer) GTEST_SKIP() << "no data limit under AddressSanitizer (its shadow memory); the Release tree checks it";
+  if (test::kUnderAddressSanitizer)
+    GTEST_SKIP() << "no data limit under AddressSanitizer (its shadow memory); the Release tree checks it";
   EXPECT_NE(fake_refusal("hog.obj").find("reading it needs more than the memory budget"), std::string::npos);
 }
 
 TEST(AssimpIsolate, AHelperThatSendsAMeshThatIsNotOneIsRefused) {
-  EXPECT_NE(fake_refusal("badindex.obj").find("the importer's process sent a triangle index out of range"), std::string::npos);
-  EXPECT_NE(fake_refusal("nan.obj").find("the importer's process sent a vertex that is not finite (1)"), std::string::npos);
+  EXPECT_NE(fake_refusal("badindex.obj").find("the importer's process sent a triangle index out of range"),
+            std::string::npos);
+  EXPECT_NE(fake_refusal("nan.obj").find("the importer's process sent a vertex that is not finite (1)"),
+            std::string::npos);
 }
 
 // The spawn hands over the two memory files and nothing else, no blocked time-limit signal, and
@@ -226,7 +234,8 @@ TEST(AssimpIsolate, TheHelperInheritsNoDescriptorsAndNoBlockedSignals) {
 
 TEST(AssimpIsolate, TheHelperIsFoundBesideTheProgramNeverOnPath) {
   const std::string found = import_helper_path();
-  EXPECT_EQ(found, (fs::path(LIGHTPLAN_BINARY).parent_path() / "lightplan-import").string());  // the build tree: one folder up
+  EXPECT_EQ(found,
+            (fs::path(LIGHTPLAN_BINARY).parent_path() / "lightplan-import").string());  // the build tree: one folder up
   ::setenv("LIGHTPLAN_IMPORT_HELPER", "/nonexistent/lightplan-import", 1);
   const std::string m = test::message_of<InputError>([] { import_helper_path(); });
   ::unsetenv("LIGHTPLAN_IMPORT_HELPER");
@@ -247,15 +256,18 @@ TEST(AssimpIsolate, CliCrashOrMemoryBlowUpIsOneLineExit2NothingWritten) {
   auto run = [&](const char* name, const std::vector<std::string>& env) {
     const auto before = test::snapshot(dir.path());
     const std::string shape = (dir / name).string();
-    const auto r = test::run_cli_env({"optimize", "--guide", guide, "--shapes", shape, "--size", "32x24", "--max-iterations", "1",
-                                      "-o", (dir / "run.h5").string()}, env);
+    const auto r = test::run_cli_env({"optimize", "--guide", guide, "--shapes", shape, "--size", "32x24",
+                                      "--max-iterations", "1", "-o", (dir / "run.h5").string()},
+                                     env);
     EXPECT_TRUE(test::changes(before, test::snapshot(dir.path())).empty());
     return r;
   };
-  test::expect_error(run("abort.fbx", {}), 2, "--shapes: /shapes/0: " + (dir / "abort.fbx").string() + ": ", "the importer crashed reading it");
+  test::expect_error(run("abort.fbx", {}), 2, "--shapes: /shapes/0: " + (dir / "abort.fbx").string() + ": ",
+                     "the importer crashed reading it");
   if (test::kUnderAddressSanitizer) return;  // no data limit there
-  test::expect_error(run("hog.obj", {"LIGHTPLAN_IMPORT_HELPER=" + FakeHelper::path(), "LIGHTPLAN_MEMORY_BUDGET=64M"}), 2,
-                     "--shapes: /shapes/0: " + (dir / "hog.obj").string() + ": ", "reading it needs more than the memory budget of 64 MiB");
+  test::expect_error(run("hog.obj", {"LIGHTPLAN_IMPORT_HELPER=" + FakeHelper::path(), "LIGHTPLAN_MEMORY_BUDGET=64M"}),
+                     2, "--shapes: /shapes/0: " + (dir / "hog.obj").string() + ": ",
+                     "reading it needs more than the memory budget of 64 MiB");
 }
 
 }  // namespace

@@ -84,7 +84,8 @@ TEST(AssimpPaths, TextureOutsideTheFolderNeverOpened) {
   const AssimpMesh a = load_assimp(f.obj("tex.obj", "mtllib tex.mtl\nusemtl m\n"));
   EXPECT_EQ(a.mesh.triangles.size(), 1u);
   bool named = false;
-  for (const auto& w : a.warnings) named |= w.find("textures ignored (1; texture \"../outside/fifo.png\": a \"..\" segment") != std::string::npos;
+  for (const auto& w : a.warnings)
+    named |= w.find("textures ignored (1; texture \"../outside/fifo.png\": a \"..\" segment") != std::string::npos;
   EXPECT_TRUE(named);
 }
 
@@ -103,8 +104,8 @@ TEST(AssimpPaths, CliRefusesWithOneLineAndWritesNothing) {
     SCOPED_TRACE(name);
     const std::string shape = (f.in / name).string();
     const auto before = test::snapshot(f.dir.path());
-    const auto r = test::run_cli({"optimize", "--guide", guide, "--shapes", shape, "--size", "32x24", "--max-iterations", "1",
-                                  "-o", (out / "run.h5").string()});
+    const auto r = test::run_cli({"optimize", "--guide", guide, "--shapes", shape, "--size", "32x24",
+                                  "--max-iterations", "1", "-o", (out / "run.h5").string()});
     test::expect_error(r, 2, "--shapes: /shapes/0: " + shape + ": ", "");
     EXPECT_EQ(r.out, "");  // assimp's own logger stays silent
     EXPECT_TRUE(test::changes(before, test::snapshot(f.dir.path())).empty());
@@ -114,10 +115,12 @@ TEST(AssimpPaths, CliRefusesWithOneLineAndWritesNothing) {
 TEST(AssimpPaths, CliLoadsWithOneWarningPerKind) {
   TempDir dir;
   const std::string shape = (test::source_dir() / "tests/data/shapes/assimp/Collada/box_nested_animation.dae").string();
-  const auto r = test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--shapes", shape,
-                                "--size", "32x24", "--max-iterations", "1", "-o", (dir / "run.h5").string()});
+  const auto r =
+      test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(),
+                     "--shapes", shape, "--size", "32x24", "--max-iterations", "1", "-o", (dir / "run.h5").string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  for (const char* kind : {"materials ignored", "skins (meshes with bones) ignored", "animations and morph targets ignored"})
+  for (const char* kind :
+       {"materials ignored", "skins (meshes with bones) ignored", "animations and morph targets ignored"})
     EXPECT_NE(r.err.find("lightplan: warning: " + shape + ": " + kind), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(dir / "run.h5"));
 }

@@ -42,7 +42,7 @@ struct Expected {
 // triangulated), each triangle's indices in range, and a cube for the cubes.
 TEST(AssimpLoad, EveryFormatAndVersion) {
   const Expected cases[] = {
-      {"FBX/box.fbx", 12},                      // binary 7400
+      {"FBX/box.fbx", 12},                          // binary 7400
       {"FBX/boxWithCompressedCTypeArray.FBX", 12},  // binary 7500, deflated arrays
       {"FBX/maxPbrMaterial_metalRough.fbx", 12},    // ASCII 7.7
       {"OBJ/box.obj", 12},
@@ -63,7 +63,8 @@ TEST(AssimpLoad, EveryFormatAndVersion) {
     for (const auto& t : a.mesh.triangles)
       for (auto i : t) ASSERT_LT(i, a.mesh.positions.size());
   }
-  for (const char* cube : {"OBJ/box.obj", "PLY/cube.ply", "Collada/cube_triangulate.dae", "FBX/boxWithCompressedCTypeArray.FBX"}) {
+  for (const char* cube :
+       {"OBJ/box.obj", "PLY/cube.ply", "Collada/cube_triangulate.dae", "FBX/boxWithCompressedCTypeArray.FBX"}) {
     SCOPED_TRACE(cube);
     const Eigen::Vector3d e = extent(load_shape(model(cube).string())->mesh);
     EXPECT_NEAR(e.x(), 1.0, 1e-6);

@@ -64,10 +64,13 @@ void write_grey_png(const std::filesystem::path& path, const Image& img) {
 }
 
 TEST(Blur, DiskMatchesDirectConvolution) {
-  struct Case { int w, h, c; double radius; };
-  for (const Case& k : {Case{64, 48, 1, 5.0}, Case{97, 61, 3, 7.3}, Case{33, 129, 1, 12.6}, Case{51, 51, 3, 2.2},
-                        Case{200, 13, 1, 4.0}, Case{17, 17, 3, 8.0}, Case{75, 44, 4, 6.1}, Case{40, 66, 2, 3.5},
-                        Case{23, 90, 4, 9.0}}) {
+  struct Case {
+    int w, h, c;
+    double radius;
+  };
+  for (const Case& k :
+       {Case{64, 48, 1, 5.0}, Case{97, 61, 3, 7.3}, Case{33, 129, 1, 12.6}, Case{51, 51, 3, 2.2}, Case{200, 13, 1, 4.0},
+        Case{17, 17, 3, 8.0}, Case{75, 44, 4, 6.1}, Case{40, 66, 2, 3.5}, Case{23, 90, 4, 9.0}}) {
     const Image src = random_image(k.w, k.h, k.c, static_cast<std::uint64_t>(k.w * 1000 + k.h));
     const Image kernel = disk_kernel(k.radius);
     EXPECT_LE(fft_vs_direct(src, kernel), 1e-4) << k.w << "x" << k.h << "x" << k.c << " r=" << k.radius;
@@ -77,7 +80,9 @@ TEST(Blur, DiskMatchesDirectConvolution) {
 
 TEST(Blur, ArbitraryKernelMatchesDirectConvolution) {
   // Asymmetric, odd and even sizes: catches a flipped or off-centre kernel.
-  struct Case { int w, h, c, kw, kh; };
+  struct Case {
+    int w, h, c, kw, kh;
+  };
   for (const Case& k : {Case{80, 60, 1, 9, 5}, Case{61, 97, 3, 8, 13}, Case{45, 31, 3, 31, 31}, Case{128, 72, 1, 2, 1},
                         Case{70, 52, 4, 7, 10}, Case{33, 41, 2, 5, 5}}) {
     Image kernel = random_image(k.kw, k.kh, 1, static_cast<std::uint64_t>(k.kw * 31 + k.kh));
@@ -149,10 +154,10 @@ TEST(Blur, DiskKernelIsUnitSumSymmetricAndRound) {
   double sum = 0.0;
   for (float v : k.data) sum += v;
   EXPECT_NEAR(sum, 1.0, 1e-5);
-  EXPECT_EQ(k.at(0, 0), 0.0f);                // corner: outside
-  EXPECT_EQ(k.at(25, 25), k.at(25, 1));       // centre and a pixel just inside the edge: fully covered
-  EXPECT_EQ(k.at(3, 10), k.at(47, 40));       // point symmetry
-  EXPECT_EQ(k.at(3, 10), k.at(10, 3));        // diagonal symmetry
+  EXPECT_EQ(k.at(0, 0), 0.0f);           // corner: outside
+  EXPECT_EQ(k.at(25, 25), k.at(25, 1));  // centre and a pixel just inside the edge: fully covered
+  EXPECT_EQ(k.at(3, 10), k.at(47, 40));  // point symmetry
+  EXPECT_EQ(k.at(3, 10), k.at(10, 3));   // diagonal symmetry
 }
 
 // Blurs `src` with a fresh SoftShadowBlur inside an arena of `threads` threads.
@@ -180,13 +185,16 @@ TEST(Blur, SameResultForAnyThreadCount) {
     for (int channels : {1, 3, 4}) {
       const Image src = random_image(300, 200, channels, 9 + static_cast<std::uint64_t>(channels));
       const Image one = blur_with_threads(src, kernel, 1);
-      for (int threads : {2, 4, 8}) EXPECT_EQ(blur_with_threads(src, kernel, threads).data, one.data) << channels << " channels, " << threads << " threads";
+      for (int threads : {2, 4, 8})
+        EXPECT_EQ(blur_with_threads(src, kernel, threads).data, one.data)
+            << channels << " channels, " << threads << " threads";
       EXPECT_LE(max_abs_diff(one, convolve_direct(src, kernel)), 1e-4);
     }
   }
   const Image src = random_image(130, 70, 4, 5);
   const BorderRule constant{BlurBorder::Constant, 0.5f};
-  EXPECT_EQ(blur_with_threads(src, disk_kernel(4.0), 1, constant).data, blur_with_threads(src, disk_kernel(4.0), 4, constant).data);
+  EXPECT_EQ(blur_with_threads(src, disk_kernel(4.0), 1, constant).data,
+            blur_with_threads(src, disk_kernel(4.0), 4, constant).data);
 }
 
 // A frame whose channel c is a copy of planes[pick[c]].
@@ -194,7 +202,8 @@ Image from_planes(const std::vector<Image>& planes, std::initializer_list<int> p
   Image frame(planes[0].width, planes[0].height, static_cast<int>(pick.size()));
   for (std::size_t i = 0; i < planes[0].data.size(); ++i) {
     int c = 0;
-    for (int p : pick) frame.data[i * pick.size() + static_cast<std::size_t>(c++)] = planes[static_cast<std::size_t>(p)].data[i];
+    for (int p : pick)
+      frame.data[i * pick.size() + static_cast<std::size_t>(c++)] = planes[static_cast<std::size_t>(p)].data[i];
   }
   return frame;
 }
@@ -203,7 +212,8 @@ TEST(Blur, EqualChannelsAreBlurredOnce) {
   // Equal channels get the same bits; each channel matches the 1-channel blur of its plane (bit
   // for bit when the frame is grey, so it goes through the same real transform; within rounding
   // when two distinct channels share a complex transform).
-  const std::vector<Image> planes = {random_image(90, 70, 1, 31), random_image(90, 70, 1, 32), random_image(90, 70, 1, 33)};
+  const std::vector<Image> planes = {random_image(90, 70, 1, 31), random_image(90, 70, 1, 32),
+                                     random_image(90, 70, 1, 33)};
   const Image kernel = disk_kernel(6.5);
   SoftShadowBlur blur1(90, 70, 1, kernel);
   std::vector<Image> single = planes;
@@ -238,7 +248,8 @@ TEST(Blur, EqualChannelsAreBlurredOnce) {
 TEST(Blur, ResultDoesNotDependOnEarlierFrames) {
   // apply() first tries the last frame's grouping of equal channels; a frame must come out the
   // same whatever came before it.
-  const std::vector<Image> planes = {random_image(64, 40, 1, 41), random_image(64, 40, 1, 42), random_image(64, 40, 1, 43)};
+  const std::vector<Image> planes = {random_image(64, 40, 1, 41), random_image(64, 40, 1, 42),
+                                     random_image(64, 40, 1, 43)};
   const Image kernel = disk_kernel(3.2);
   const std::vector<Image> frames = {from_planes(planes, {0, 1, 2, 0}), from_planes(planes, {1, 1, 1, 1}),
                                      from_planes(planes, {0, 1, 2, 0}), from_planes(planes, {2, 0, 1, 2}),
@@ -257,7 +268,7 @@ TEST(Blur, ResultDoesNotDependOnEarlierFrames) {
 TEST(Blur, FftFriendlySizes) {
   EXPECT_EQ(fft_friendly_size(1970, true), 2048);  // 2^a 3^b within 10% of 2000
   EXPECT_EQ(fft_friendly_size(1130), 1152);
-  EXPECT_EQ(fft_friendly_size(1300), 1323);        // 3^3 7^2: 1536 would cost 16% more
+  EXPECT_EQ(fft_friendly_size(1300), 1323);  // 3^3 7^2: 1536 would cost 16% more
   EXPECT_EQ(fft_friendly_size(11), 12);
   EXPECT_EQ(fft_friendly_size(1), 1);
 }
@@ -267,12 +278,14 @@ TEST(BlurOptions, DiskFromPixelsAndFromSceneUnits) {
   EXPECT_EQ(a.kernel, BlurOptions::Kernel::Disk);
   EXPECT_NEAR(a.disk_radius_px, 400 * std::tan(0.5 * M_PI / 180), 1e-12);
   EXPECT_EQ(a.border.mode, BlurBorder::Clamp);
-  const auto b = parse_blur_options(parse(R"({"distance": 12, "pixel_size": 0.03, "border": "constant", "border_value": 1})"),
-                                    "cfg.json", "/blur", ".");
+  const auto b =
+      parse_blur_options(parse(R"({"distance": 12, "pixel_size": 0.03, "border": "constant", "border_value": 1})"),
+                         "cfg.json", "/blur", ".");
   EXPECT_NEAR(b.disk_radius_px, 400 * std::tan(0.5 * M_PI / 180), 1e-9);
   EXPECT_EQ(b.border.mode, BlurBorder::Constant);
   EXPECT_EQ(b.border.value, 1.0f);
-  const auto c = parse_blur_options(parse(R"({"filter_image": "sun.png", "radius_px": 6})"), "cfg.json", "/blur", "/assets");
+  const auto c =
+      parse_blur_options(parse(R"({"filter_image": "sun.png", "radius_px": 6})"), "cfg.json", "/blur", "/assets");
   EXPECT_EQ(c.kernel, BlurOptions::Kernel::FilterImage);
   EXPECT_EQ(c.filter_image, std::filesystem::path("/assets/sun.png"));
   EXPECT_EQ(c.filter_radius_px, 6);
@@ -287,7 +300,9 @@ TEST(BlurOptions, BadValuesNameTheField) {
             "cfg.json: /blur/pixel_size = 0: must be > 0 (scene units per pixel)");
   EXPECT_EQ(parse_error(R"({"distance_px": 100, "theta_deg": -0.5})"),
             "cfg.json: /blur/theta_deg = -0.5: must satisfy 0 < theta_deg < 90");
-  EXPECT_EQ(parse_error(R"({"distance_px": 100, "radius": 3})").rfind("cfg.json: /blur/radius: unknown key (expected one of:", 0), 0u);
+  EXPECT_EQ(parse_error(R"({"distance_px": 100, "radius": 3})")
+                .rfind("cfg.json: /blur/radius: unknown key (expected one of:", 0),
+            0u);
   EXPECT_EQ(parse_error(R"({})"), "cfg.json: /blur: needs distance_px, distance and pixel_size, or filter_image");
   EXPECT_EQ(parse_error(R"({"distance_px": 100, "distance": 3, "pixel_size": 1})"),
             "cfg.json: /blur/distance_px = 100: give either distance_px or distance and pixel_size, not both");
@@ -322,7 +337,8 @@ TEST(BlurOptions, FilterImageFromFile) {
   ASSERT_EQ(k.width, 9);
   EXPECT_NEAR(k.at(4, 4), 1.0f / 15, 1e-6);
   EXPECT_EQ(k.at(0, 0), 0.0f);
-  const auto scaled = parse_blur_options(parse(R"({"filter_image": "sun.png", "radius_px": 10})"), "cfg.json", "/blur", dir.path());
+  const auto scaled =
+      parse_blur_options(parse(R"({"filter_image": "sun.png", "radius_px": 10})"), "cfg.json", "/blur", dir.path());
   const Image k2 = make_blur_kernel(scaled, 64, 64);
   EXPECT_EQ(k2.width, 21);
   EXPECT_EQ(k2.height, 21);
@@ -341,7 +357,9 @@ TEST(BlurOptions, BadFilterImages) {
   write_grey_png(dir / "black.png", Image(5, 5, 1, 0.0f));
   write_grey_png(dir / "big.png", Image(41, 21, 1, 1.0f));
   test::write_text(dir / "junk.png", "not an image at all");
-  auto opts = [&](const std::string& block) { return parse_blur_options(parse(block), "cfg.json", "/blur", dir.path()); };
+  auto opts = [&](const std::string& block) {
+    return parse_blur_options(parse(block), "cfg.json", "/blur", dir.path());
+  };
   EXPECT_EQ(kernel_error(opts(R"({"filter_image": "black.png"})"), 64, 64),
             (dir / "black.png").string() + ": filter image is all zero (it would black out the frame)");
   EXPECT_EQ(kernel_error(opts(R"({"filter_image": "big.png"})"), 32, 24),

@@ -119,9 +119,9 @@ TEST(BudgetForPart, TheRootCapsAStageWithWhatIsLeft) {
   const Budget whole{.z0 = 0.05, .max_seconds = 60, .max_iterations = 100, .interrupt = &flag, .clock = &clock};
   const auto p = budget_for_part(whole, Budget{.max_iterations = 30}, BudgetUse{10.0, 20, 240});
   ASSERT_TRUE(p);
-  EXPECT_EQ(p->max_seconds, 50.0);      // none of its own: what is left
-  EXPECT_EQ(p->max_iterations, 30);     // its own, tighter than the 80 left
-  EXPECT_EQ(p->max_evaluations, 0);     // no limit anywhere
+  EXPECT_EQ(p->max_seconds, 50.0);   // none of its own: what is left
+  EXPECT_EQ(p->max_iterations, 30);  // its own, tighter than the 80 left
+  EXPECT_EQ(p->max_evaluations, 0);  // no limit anywhere
   EXPECT_EQ(p->z0, 0.05);
   EXPECT_EQ(p->interrupt, &flag);
   EXPECT_EQ(p->clock, &clock);

@@ -63,8 +63,10 @@ TEST_F(CliHabits, AnErrorFromAFlagNamesTheFlag) {
     a.insert(a.end(), extra.begin(), extra.end());
     return test::run_cli(a);
   };
-  expect_one_line(with({"--shapes", "builtin:circle", "builtin:hexagon"}), "--shapes: /shapes/1: unknown built-in shape 'builtin:hexagon'");
-  expect_one_line(with({"--set", "strategy.lamda_cre=0.2"}), "--set strategy.lamda_cre=0.2: /strategy/lamda_cre: unknown key");
+  expect_one_line(with({"--shapes", "builtin:circle", "builtin:hexagon"}),
+                  "--shapes: /shapes/1: unknown built-in shape 'builtin:hexagon'");
+  expect_one_line(with({"--set", "strategy.lamda_cre=0.2"}),
+                  "--set strategy.lamda_cre=0.2: /strategy/lamda_cre: unknown key");
   expect_one_line(with({"--set", "track.candidates_every=0"}),
                   "--set track.candidates_every=0: /track/candidates_every = 0: must be an integer in [1, ");
   expect_one_line(with({"--strategy", "genetic"}), "--strategy: /strategy/type = \"genetic\": unknown strategy");
@@ -78,7 +80,10 @@ TEST_F(CliHabits, AnErrorFromAFlagNamesTheFlag) {
 
 TEST_F(CliHabits, EveryCommandMakesAMissingOutputFolderTheSameWay) {
   const fs::path run = dir / "a" / "b" / "run.h5";
-  ASSERT_EQ(test::run_cli({"optimize", "--guide", guide.string(), "--max-iterations", "5", "--quiet", "-o", run.string()}).exit_code, 0);
+  ASSERT_EQ(
+      test::run_cli({"optimize", "--guide", guide.string(), "--max-iterations", "5", "--quiet", "-o", run.string()})
+          .exit_code,
+      0);
   EXPECT_TRUE(fs::exists(run));
   EXPECT_TRUE(fs::exists(dir / "a" / "b" / "run.pattern.json"));
   const std::string pattern = (dir / "a" / "b" / "run.pattern.json").string();
@@ -86,7 +91,9 @@ TEST_F(CliHabits, EveryCommandMakesAMissingOutputFolderTheSameWay) {
   EXPECT_TRUE(fs::exists(dir / "r" / "x" / "out.png"));
   EXPECT_EQ(test::run_cli({"render", pattern, "-o", (dir / "s" / "out.svg").string()}).exit_code, 0);
   EXPECT_TRUE(fs::exists(dir / "s" / "out.svg"));
-  EXPECT_EQ(test::run_cli({"score", pattern, "--guide", guide.string(), "--diff", (dir / "d" / "diff.png").string()}).exit_code, 0);
+  EXPECT_EQ(test::run_cli({"score", pattern, "--guide", guide.string(), "--diff", (dir / "d" / "diff.png").string()})
+                .exit_code,
+            0);
   EXPECT_TRUE(fs::exists(dir / "d" / "diff.png"));
   const test::CliResult e = test::run_cli(
       {"export", pattern, "-o", (dir / "e" / "scene.glb").string(), "--points", (dir / "p" / "q" / "pts").string()});
@@ -96,8 +103,11 @@ TEST_F(CliHabits, EveryCommandMakesAMissingOutputFolderTheSameWay) {
   EXPECT_EQ(test::run_cli({"animate", run.string(), "--frames", "1", "-o", (dir / "f" / "g").string()}).exit_code, 0);
   EXPECT_TRUE(fs::exists(dir / "f" / "g" / "frame.0001.png"));
   // Bad input makes no folder: the folders are made after every input has been checked.
-  EXPECT_EQ(test::run_cli({"render", pattern, "--background", "9,9,9", "-o", (dir / "no" / "x.png").string()}).exit_code, 2);
-  EXPECT_EQ(test::run_cli({"optimize", "--guide", (dir / "none.png").string(), "-o", (dir / "no" / "r.h5").string()}).exit_code, 2);
+  EXPECT_EQ(
+      test::run_cli({"render", pattern, "--background", "9,9,9", "-o", (dir / "no" / "x.png").string()}).exit_code, 2);
+  EXPECT_EQ(test::run_cli({"optimize", "--guide", (dir / "none.png").string(), "-o", (dir / "no" / "r.h5").string()})
+                .exit_code,
+            2);
   EXPECT_FALSE(fs::exists(dir / "no"));
 }
 

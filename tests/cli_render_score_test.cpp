@@ -60,14 +60,17 @@ TEST(CliRender, BadInputsFailCleanly) {
   test::write_text(dir / "bad.json", R"({"width": 64, "height": 48, "shapes": ["builtin:square"],
     "instances": [{"x": 1, "y": 2, "scale": -3}]})");
   const std::string out = (dir / "o.png").string();
-  expect_input_error(test::run_cli({"render", (dir / "missing.json").string(), "-o", out}), "missing.json: no such file");
+  expect_input_error(test::run_cli({"render", (dir / "missing.json").string(), "-o", out}),
+                     "missing.json: no such file");
   expect_input_error(test::run_cli({"render", (dir / "bad.json").string(), "-o", out}), "/instances/0/scale = -3");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "p.json" / "o.png").string()}),
                      "p.json is not a folder");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", (dir / "o.xyz").string()}), "o.xyz");
   expect_input_error(test::run_cli({"render", (dir / "p.json").string()}), "missing -o");
-  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--bogus"}), "unknown option --bogus");
-  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--background", "2,0,0"}), "--background");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--bogus"}),
+                     "unknown option --bogus");
+  expect_input_error(test::run_cli({"render", (dir / "p.json").string(), "-o", out, "--background", "2,0,0"}),
+                     "--background");
   expect_input_error(test::run_cli({"frobnicate"}), "unknown command");
   EXPECT_EQ(test::count_files(dir.path()), 2);  // nothing half-written
 }
@@ -101,8 +104,10 @@ TEST(CliScore, BadGuideAndOptionsFailCleanly) {
   expect_input_error(test::run_cli({"score", p}), "missing --guide");
   expect_input_error(test::run_cli({"score", p, "--guide", (dir / "none.png").string()}), "none.png");
   expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string()}), "broken.png");
-  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--channel", "purple"}), "purple");
-  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--cell-size", "0"}), "--cell-size");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--channel", "purple"}),
+                     "purple");
+  expect_input_error(test::run_cli({"score", p, "--guide", (dir / "broken.png").string(), "--cell-size", "0"}),
+                     "--cell-size");
 }
 
 TEST(Cli, HelpDescribesEveryCommand) {

@@ -97,7 +97,7 @@ TEST(ColourFiles, PngAndTiffSaySrgbInTheirOwnTagsAndExrSaysLinear) {
   ASSERT_EQ(chroma->type().basetype, OIIO::TypeDesc::FLOAT);
   ASSERT_EQ(chroma->type().numelements() * chroma->type().aggregate, 8u);
   const float* xy = static_cast<const float*>(chroma->data());
-  EXPECT_FLOAT_EQ(xy[0], 0.64f);  // BT.709 red
+  EXPECT_FLOAT_EQ(xy[0], 0.64f);    // BT.709 red
   EXPECT_FLOAT_EQ(xy[7], 0.3290f);  // D65 white
 }
 
@@ -134,17 +134,21 @@ TEST(ColourFiles, LinearValuesAreEncodedForPngAndTiffAndKeptUnclampedForExr) {
 void still_scene(const fs::path& dir, const std::string& frames_block, int squares) {
   std::string instances;
   for (int k = 0; k < squares; ++k)
-    instances += std::string(k ? "," : "") + R"({"x": 32, "y": 24, "scale": 30, "rotation": [0, 0, 0], "shape": 0, "color": [1, 1, 1]})";
-  test::write_text(dir / "p.json", R"({"width": 64, "height": 48, "shapes": ["builtin:square"], "instances": [)" + instances + "]}");
-  test::write_text(dir / "c.json", R"({"animation": {"group": {"major": 0, "minor": 0}, "instance": {"offset": 0, "rotation": 0}},
-                                      "frames": )" + frames_block + "}");
+    instances += std::string(k ? "," : "") +
+                 R"({"x": 32, "y": 24, "scale": 30, "rotation": [0, 0, 0], "shape": 0, "color": [1, 1, 1]})";
+  test::write_text(dir / "p.json",
+                   R"({"width": 64, "height": 48, "shapes": ["builtin:square"], "instances": [)" + instances + "]}");
+  test::write_text(dir / "c.json",
+                   R"({"animation": {"group": {"major": 0, "minor": 0}, "instance": {"offset": 0, "rotation": 0}},
+                                      "frames": )" +
+                       frames_block + "}");
 }
 
 TEST(ColourCli, ExrFrameOfPaletteGreyHoldsItsLinearLight) {
   test::TempDir dir;
   still_scene(dir.path(), R"({"palette": ["#808080"], "background": "#000000", "format": "exr"})", 1);
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1", "-o",
-                                (dir / "out").string()});
+  const auto r = test::run_cli(
+      {"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1", "-o", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto v = read_floats(dir / "out" / "frame.0001.exr");
   ASSERT_EQ(v.size(), 64u * 48u * 3u);
@@ -155,7 +159,9 @@ TEST(ColourCli, ExrFrameOfPaletteGreyHoldsItsLinearLight) {
   // The same frame as PNG is the display value, 128.
   still_scene(dir.path(), R"({"palette": ["#808080"], "format": "png"})", 1);
   ASSERT_EQ(test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1", "-o",
-                           (dir / "png").string()}).exit_code, 0);
+                           (dir / "png").string()})
+                .exit_code,
+            0);
   const auto p = read_floats(dir / "png" / "frame.0001.png");
   ASSERT_FALSE(p.empty());
   EXPECT_EQ(std::lround(p[centre] * 255.0f), 128);
@@ -164,8 +170,8 @@ TEST(ColourCli, ExrFrameOfPaletteGreyHoldsItsLinearLight) {
 TEST(ColourCli, AddedLightAboveOneSurvivesInExr) {
   test::TempDir dir;
   still_scene(dir.path(), R"({"foreground": "#ffffff", "blend": "add", "format": "exr"})", 3);
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1", "-o",
-                                (dir / "out").string()});
+  const auto r = test::run_cli(
+      {"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1", "-o", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto v = read_floats(dir / "out" / "frame.0001.exr");
   ASSERT_FALSE(v.empty());
@@ -178,8 +184,8 @@ struct Rgb {
 
 // Solid frames of known colours through VideoWriter with the project's settings, decoded by
 // ffmpeg as BT.709 (limited range) back to 8-bit RGB.
-std::vector<std::uint8_t> encode_and_decode(const fs::path& dir, const std::vector<Rgb>& colours, const std::string& matrix,
-                                            int w, int h) {
+std::vector<std::uint8_t> encode_and_decode(const fs::path& dir, const std::vector<Rgb>& colours,
+                                            const std::string& matrix, int w, int h) {
   VideoSettings s;
   s.width = w;
   s.height = h;
@@ -200,20 +206,23 @@ std::vector<std::uint8_t> encode_and_decode(const fs::path& dir, const std::vect
     video.finish();
   }
   const fs::path raw = dir / "decoded.rgb";
-  const auto r = test::run_program(test::find_on_path("ffmpeg"),
-                                   {"-v", "error", "-y", "-i", (dir / "c.mp4").string(), "-vf",
-                                    "scale=in_color_matrix=" + matrix + ":in_range=tv:flags=accurate_rnd+full_chroma_int,format=rgb24",
-                                    "-f", "rawvideo", raw.string()});
+  const auto r = test::run_program(
+      test::find_on_path("ffmpeg"),
+      {"-v", "error", "-y", "-i", (dir / "c.mp4").string(), "-vf",
+       "scale=in_color_matrix=" + matrix + ":in_range=tv:flags=accurate_rnd+full_chroma_int,format=rgb24", "-f",
+       "rawvideo", raw.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string bytes = test::read_bytes(raw);
   return {bytes.begin(), bytes.end()};
 }
 
 TEST(ColourVideo, Bt709DecodeGivesBackEveryChannelWithinTwoAndTheTagsSaySo) {
-  if (test::find_on_path("ffmpeg").empty() || test::find_on_path("ffprobe").empty()) GTEST_SKIP() << "no ffmpeg/ffprobe";
+  if (test::find_on_path("ffmpeg").empty() || test::find_on_path("ffprobe").empty())
+    GTEST_SKIP() << "no ffmpeg/ffprobe";
   test::TempDir dir;
-  std::vector<Rgb> colours = {{239, 71, 111}, {0, 0, 0}, {255, 255, 255}, {128, 128, 128}, {255, 0, 0}, {0, 255, 0},
-                              {0, 0, 255},    {255, 255, 0}, {0, 255, 255}, {255, 0, 255}, {16, 16, 16}, {235, 235, 235}};
+  std::vector<Rgb> colours = {{239, 71, 111}, {0, 0, 0},     {255, 255, 255}, {128, 128, 128},
+                              {255, 0, 0},    {0, 255, 0},   {0, 0, 255},     {255, 255, 0},
+                              {0, 255, 255},  {255, 0, 255}, {16, 16, 16},    {235, 235, 235}};
   std::uint32_t x = 12345;  // and some arbitrary ones (a fixed LCG, for the same colours every run)
   for (int k = 0; k < 20; ++k) {
     auto next = [&] { return static_cast<int>((x = x * 1664525u + 1013904223u) >> 24); };
@@ -226,20 +235,21 @@ TEST(ColourVideo, Bt709DecodeGivesBackEveryChannelWithinTwoAndTheTagsSaySo) {
   for (std::size_t f = 0; f < colours.size(); ++f)
     for (int i = 0; i < w * h; ++i) {
       const std::uint8_t* p = &decoded[(f * w * h + i) * 3];
-      const int e = std::max({std::abs(p[0] - colours[f].r), std::abs(p[1] - colours[f].g), std::abs(p[2] - colours[f].b)});
+      const int e =
+          std::max({std::abs(p[0] - colours[f].r), std::abs(p[1] - colours[f].g), std::abs(p[2] - colours[f].b)});
       worst = std::max(worst, e);
-      ASSERT_LE(e, 2) << "colour " << f << " (" << colours[f].r << ", " << colours[f].g << ", " << colours[f].b << ") came back ("
-                      << int(p[0]) << ", " << int(p[1]) << ", " << int(p[2]) << ")";
+      ASSERT_LE(e, 2) << "colour " << f << " (" << colours[f].r << ", " << colours[f].g << ", " << colours[f].b
+                      << ") came back (" << int(p[0]) << ", " << int(p[1]) << ", " << int(p[2]) << ")";
     }
   // The test tells the matrices apart: decoded as BT.601, a saturated colour is far off.
   const auto as601 = encode_and_decode(dir.path(), {{239, 71, 111}}, "bt601", w, h);
   ASSERT_FALSE(as601.empty());
   EXPECT_GT(std::abs(as601[1] - 71), 8);
 
-  const auto probe = test::run_program(test::find_on_path("ffprobe"),
-                                       {"-v", "error", "-select_streams", "v:0", "-show_entries",
-                                        "stream=color_space,color_transfer,color_primaries,color_range", "-of", "default=nw=1",
-                                        (dir / "c.mp4").string()});
+  const auto probe =
+      test::run_program(test::find_on_path("ffprobe"), {"-v", "error", "-select_streams", "v:0", "-show_entries",
+                                                        "stream=color_space,color_transfer,color_primaries,color_range",
+                                                        "-of", "default=nw=1", (dir / "c.mp4").string()});
   ASSERT_EQ(probe.exit_code, 0) << probe.err;
   for (const char* tag : {"color_space=bt709", "color_transfer=bt709", "color_primaries=bt709", "color_range=tv"})
     EXPECT_THAT(probe.out, HasSubstr(tag));

@@ -33,35 +33,49 @@ double first_stop(StalledRule& rule, const std::function<double(double)>& z_of, 
 TEST(StalledRule, StopsTheWindowAfterTheLastImprovement) {
   // z falls until 3 s, then stays: the 2 s window starting at 3 s first sees no improvement at 5 s.
   StalledRule rule(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(rule, [](double t) { return 0.5 - 0.05 * std::min(t, 3.0); }, 0.125, 100), 5.0);
+  EXPECT_EQ(first_stop(
+                rule, [](double t) { return 0.5 - 0.05 * std::min(t, 3.0); }, 0.125, 100),
+            5.0);
 }
 
 TEST(StalledRule, ALongRunNeedsALongerStall) {
   // Last improvement at 40 s: the window is 10% of the elapsed time, so its start t - 0.1 t
   // passes 40 s only at t = 44.44 s, seen at the next check, 44.5 s (2 s would have said 42).
   StalledRule rule(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(rule, [](double t) { return 0.5 - 0.005 * std::min(t, 40.0); }, 0.25, 100), 44.5);
+  EXPECT_EQ(first_stop(
+                rule, [](double t) { return 0.5 - 0.005 * std::min(t, 40.0); }, 0.25, 100),
+            44.5);
 }
 
 TEST(StalledRule, DoesNotStopARunThatStillImproves) {
   // 1% a second for a minute: every window improves by far more than 1e-4.
   StalledRule rule(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(rule, [](double t) { return 0.5 * std::pow(0.99, t); }, 0.125, 60), -1);
+  EXPECT_EQ(first_stop(
+                rule, [](double t) { return 0.5 * std::pow(0.99, t); }, 0.125, 60),
+            -1);
   // Rare but real improvements: a step of 1% every 1.5 s, always inside a 2 s window.
   StalledRule steps(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(steps, [](double t) { return 0.5 * std::pow(0.99, std::floor(t / 1.5)); }, 0.125, 15), -1);
+  EXPECT_EQ(first_stop(
+                steps, [](double t) { return 0.5 * std::pow(0.99, std::floor(t / 1.5)); }, 0.125, 15),
+            -1);
 }
 
 TEST(StalledRule, ImprovementsBelowTheThresholdAreAStall) {
   // 1e-5 of z per second: 2e-5 over the window, under 1e-4; it stops as soon as the run is 2 s old.
   StalledRule rule(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(rule, [](double t) { return 0.5 * (1 - 1e-5 * t); }, 0.125, 60), 2.0);
+  EXPECT_EQ(first_stop(
+                rule, [](double t) { return 0.5 * (1 - 1e-5 * t); }, 0.125, 60),
+            2.0);
   // The same run against threshold 0 improves: any gain counts.
   StalledRule any(2.0, 0.1, 0.0);
-  EXPECT_EQ(first_stop(any, [](double t) { return 0.5 * (1 - 1e-5 * t); }, 0.125, 60), -1);
+  EXPECT_EQ(first_stop(
+                any, [](double t) { return 0.5 * (1 - 1e-5 * t); }, 0.125, 60),
+            -1);
   // 1e-4 of z per second is 2e-4 over the window: above the threshold, it goes on.
   StalledRule above(2.0, 0.1, 1e-4);
-  EXPECT_EQ(first_stop(above, [](double t) { return 0.5 * (1 - 1e-4 * t); }, 0.125, 60), -1);
+  EXPECT_EQ(first_stop(
+                above, [](double t) { return 0.5 * (1 - 1e-4 * t); }, 0.125, 60),
+            -1);
 }
 
 TEST(StalledRule, NeitherAYoungRunNorTheAfterIterationPointIsStopped) {
@@ -140,17 +154,20 @@ TEST(StalledRule, NeverEndsARunGivenAnIterationCount) {
   LocalSearch s = small_search();
   test::HandClock clock(0.0);
   Tick tick(clock);
-  const auto o = test::run_strategy(s, guide(), Budget{.max_iterations = 3000, .clock = &clock, .converge = true}, 5, {&tick});
+  const auto o =
+      test::run_strategy(s, guide(), Budget{.max_iterations = 3000, .clock = &clock, .converge = true}, 5, {&tick});
   EXPECT_EQ(o.summary.reason, StopReason::IterationLimit);
   EXPECT_EQ(o.summary.iterations, 3000);
 }
 
 TEST(StalledRule, AStageThatStallsHandsOverToTheNext) {
   auto pipeline = make_pipeline(Json::parse(R"([{"type": "local_search", "candidates": 4, "max_seconds": 500},
-      {"type": "random_search", "candidates": 4, "max_seconds": 500}])"), "t.json", "/strategy");
+      {"type": "random_search", "candidates": 4, "max_seconds": 500}])"),
+                                "t.json", "/strategy");
   test::HandClock clock(0.0);
   Tick tick(clock);
-  const auto o = test::run_strategy(*pipeline, guide(), Budget{.max_seconds = 600, .clock = &clock, .converge = true}, 5, {&tick});
+  const auto o =
+      test::run_strategy(*pipeline, guide(), Budget{.max_seconds = 600, .clock = &clock, .converge = true}, 5, {&tick});
   EXPECT_EQ(o.log.stage_starts, (std::vector<std::int32_t>{0, 1}));
   EXPECT_LT(clock.now, 500.0);  // the first stage ended by stalling, not at its own 500 s
   EXPECT_TRUE(o.summary.reason == StopReason::Stalled || o.summary.reason == StopReason::TimeLimit)

@@ -19,7 +19,8 @@ namespace {
 TEST(DensityKernels, ScoreBlockEqualsTheSumOverWideRowsOfFullChanges) {
   Stream rng(5, 0, 0, Purpose::Test);
   const int width = 1203, rows = 3, n = 1201, stride = 1208;  // 300 vectors a row: past 64 a lane
-  std::vector<std::int32_t> t(static_cast<std::size_t>(width) * rows + 8), b(t.size()), d(static_cast<std::size_t>(stride) * rows);
+  std::vector<std::int32_t> t(static_cast<std::size_t>(width) * rows + 8), b(t.size()),
+      d(static_cast<std::size_t>(stride) * rows);
   const auto unit = static_cast<std::int32_t>(kDensityUnit);
   for (auto& v : t) v = static_cast<std::int32_t>(rng.below(unit + 1));
   for (auto& v : b) v = static_cast<std::int32_t>(rng.below(unit + 1));
@@ -27,7 +28,8 @@ TEST(DensityKernels, ScoreBlockEqualsTheSumOverWideRowsOfFullChanges) {
   std::int64_t want = 0;
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < n; ++x) {
-      const std::int64_t e = std::int64_t{t[static_cast<std::size_t>(y) * width + x]} - b[static_cast<std::size_t>(y) * width + x];
+      const std::int64_t e =
+          std::int64_t{t[static_cast<std::size_t>(y) * width + x]} - b[static_cast<std::size_t>(y) * width + x];
       want += std::llabs(e - d[static_cast<std::size_t>(y) * stride + x]) - std::llabs(e);
     }
   EXPECT_EQ(density_kernels::score_block(t.data(), b.data(), width, d.data(), stride, n, rows), want);
@@ -52,10 +54,12 @@ TEST(DensityKernels, PairRowsColumnsAndScoresEqualTheDirectBlurAtEverySigma) {
     for (int y = 0; y < H; ++y) {
       auto add = [&](int x0, int x1, int sgn) {
         for (int x = x0; x < x1; ++x) flip[static_cast<std::size_t>(y) * W + x] = sgn;
-        density_kernels::add_segment_to_pair_row(blurs, rows.data() + (y / 2) * pstride + 2 * x0, (y & 1) != 0, x1 - x0, sgn);
+        density_kernels::add_segment_to_pair_row(blurs, rows.data() + (y / 2) * pstride + 2 * x0, (y & 1) != 0, x1 - x0,
+                                                 sgn);
       };
       add(0, 150, 1);  // longer than SegmentBlurs' pieces, every row: the block's middle reaches 2^24
-      for (int x = 160; x + 12 < W; x += 13 + static_cast<int>(rng.below(9))) add(x, x + 1 + static_cast<int>(rng.below(12)), rng.below(2) ? 1 : -1);
+      for (int x = 160; x + 12 < W; x += 13 + static_cast<int>(rng.below(9)))
+        add(x, x + 1 + static_cast<int>(rng.below(12)), rng.below(2) ? 1 : -1);
     }
     const int gw = W + 2 * r, n8 = density_kernels::padded(gw);
     std::vector<std::int32_t> t(static_cast<std::size_t>(gw) + 8), b(t.size()), out(static_cast<std::size_t>(n8));
@@ -75,8 +79,8 @@ TEST(DensityKernels, PairRowsColumnsAndScoresEqualTheDirectBlurAtEverySigma) {
           for (int j = -r; j <= r; ++j) {
             const int fx = x - r + j;
             if (fx >= 0 && fx < W)
-              want += std::int64_t{taps[static_cast<std::size_t>(y - row + r)]} * taps[static_cast<std::size_t>(r - j)] *
-                      flip[static_cast<std::size_t>(y) * W + fx];
+              want += std::int64_t{taps[static_cast<std::size_t>(y - row + r)]} *
+                      taps[static_cast<std::size_t>(r - j)] * flip[static_cast<std::size_t>(y) * W + fx];
           }
         ASSERT_EQ(out[static_cast<std::size_t>(x)], want) << "sigma " << sigma << " row " << row << " x " << x;
         const std::int64_t e = std::int64_t{t[static_cast<std::size_t>(x)]} - b[static_cast<std::size_t>(x)];

@@ -41,7 +41,8 @@ TEST(DensityReference, HalftoneIsNeverBelowTheBestBinaryRenderAndCloseToIt) {
       if (c.edges == DensityObjective::Edges::Crisp)  // its left half black and white: some pixels crisp
         for (int y = 0; y < 4; ++y)
           for (int x = 0; x < 2; ++x) g.data[static_cast<std::size_t>(y) * 4 + x] = (x + y) % 2 ? 1.0f : 0.0f;
-      const DensityObjective o(g, test::builtin_shapes(), DensityObjective::Options{.sigma = c.sigma, .edges = c.edges});
+      const DensityObjective o(g, test::builtin_shapes(),
+                               DensityObjective::Options{.sigma = c.sigma, .edges = c.edges});
       const double best = brute_force_best(o), ht = o.halftone_z();
       SCOPED_TRACE("sigma " + std::to_string(c.sigma) + " seed " + std::to_string(seed));
       EXPECT_GE(ht, best);                           // it is a binary render's z

@@ -34,7 +34,8 @@ print("LIGHTPLAN_JSON " + json.dumps(out))
 
 TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
   const std::string blender = test::find_on_path("blender");
-  if (blender.empty()) GTEST_SKIP() << "blender is not on PATH (scripts/install-deps.sh installs it): Geometry Nodes route not tested";
+  if (blender.empty())
+    GTEST_SKIP() << "blender is not on PATH (scripts/install-deps.sh installs it): Geometry Nodes route not tested";
 
   test::TempDir dir;
   const Pattern base = test::random_pattern(320, 240, 14, 20, 60, 78);
@@ -43,18 +44,19 @@ TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
   const int frames = 10, fps = 24;
   const double m = 0.005;
   std::filesystem::create_directories(dir / "pts");
-  const auto r = test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", std::to_string(frames),
-                                "--fps", std::to_string(fps), "--metres-per-pixel", "0.005", "-o", (dir / "scene.glb").string(),
-                                "--points", (dir / "pts" / "leaves").string()});
+  const auto r = test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames",
+                                std::to_string(frames), "--fps", std::to_string(fps), "--metres-per-pixel", "0.005",
+                                "-o", (dir / "scene.glb").string(), "--points", (dir / "pts" / "leaves").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   test::write_text(dir / "probe.py", kProbe);
   const std::vector<int> check_frames = {0, 4, 9};
-  const auto b = test::run_program_env(
-      blender,
-      {"--background", "--factory-startup", "--python-exit-code", "3", "--python",
-       (test::source_dir() / "scripts" / "blender_points.py").string(), "--python", (dir / "probe.py").string(), "--", "--scene",
-       (dir / "scene.glb").string(), "--points", (dir / "pts" / "leaves").string(), "--save", (dir / "leaves.blend").string()},
-      {"LIGHTPLAN_PROBE_FRAMES=0,4,9"});
+  const auto b =
+      test::run_program_env(blender,
+                            {"--background", "--factory-startup", "--python-exit-code", "3", "--python",
+                             (test::source_dir() / "scripts" / "blender_points.py").string(), "--python",
+                             (dir / "probe.py").string(), "--", "--scene", (dir / "scene.glb").string(), "--points",
+                             (dir / "pts" / "leaves").string(), "--save", (dir / "leaves.blend").string()},
+                            {"LIGHTPLAN_PROBE_FRAMES=0,4,9"});
   ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "leaves.blend"));
   const nlohmann::json j = test::probe_json(b);
@@ -86,7 +88,8 @@ TEST(ExportBlenderPoints, GeometryNodesInstanceEveryPointAsLightplanPlacesIt) {
       EXPECT_EQ((*match)["shape"], shape) << "instance " << i << " frame " << k;
       for (int row = 0; row < 4; ++row)
         for (int col = 0; col < 4; ++col)
-          EXPECT_NEAR((*match)["m"][row][col].get<double>(), want(row, col), 1e-4) << "instance " << i << " frame " << k;
+          EXPECT_NEAR((*match)["m"][row][col].get<double>(), want(row, col), 1e-4)
+              << "instance " << i << " frame " << k;
       ++compared;
     }
   }
@@ -97,9 +100,10 @@ TEST(ExportBlenderPoints, MissingSequenceIsOneClearLine) {
   const std::string blender = test::find_on_path("blender");
   if (blender.empty()) GTEST_SKIP() << "blender is not on PATH";
   test::TempDir dir;
-  const auto b = test::run_program(blender, {"--background", "--factory-startup", "--python-exit-code", "3", "--python",
-                                             (test::source_dir() / "scripts" / "blender_points.py").string(), "--", "--scene",
-                                             (dir / "none.glb").string(), "--points", (dir / "none").string()});
+  const auto b =
+      test::run_program(blender, {"--background", "--factory-startup", "--python-exit-code", "3", "--python",
+                                  (test::source_dir() / "scripts" / "blender_points.py").string(), "--", "--scene",
+                                  (dir / "none.glb").string(), "--points", (dir / "none").string()});
   EXPECT_NE(b.exit_code, 0);
   EXPECT_THAT(b.out + b.err, ::testing::HasSubstr("blender_points.py: --points: no "));
 }

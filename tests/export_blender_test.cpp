@@ -47,7 +47,8 @@ print("LIGHTPLAN_JSON " + json.dumps(out))
 
 TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
   const std::string blender = test::find_on_path("blender");
-  if (blender.empty()) GTEST_SKIP() << "blender is not on PATH (scripts/install-deps.sh installs it): Blender import not tested";
+  if (blender.empty())
+    GTEST_SKIP() << "blender is not on PATH (scripts/install-deps.sh installs it): Blender import not tested";
 
   test::TempDir dir;
   const Pattern base = test::random_pattern(320, 240, 12, 20, 60, 77);
@@ -55,9 +56,9 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
   test::write_text(dir / "c.json", R"({"export": {"motion": "test_sine"}})");
   const int frames = 24, fps = 24;
   const double m = 0.005;
-  const auto r = test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames",
-                                std::to_string(frames), "--fps", std::to_string(fps), "--metres-per-pixel", "0.005", "-o",
-                                (dir / "scene.glb").string()});
+  const auto r =
+      test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", std::to_string(frames),
+                     "--fps", std::to_string(fps), "--metres-per-pixel", "0.005", "-o", (dir / "scene.glb").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   test::write_text(dir / "probe.py", kProbe);
 
@@ -73,9 +74,9 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
     if (!frame_list.empty()) frame_list += ',';
     frame_list += std::to_string(k);
   }
-  const auto b = test::run_program(blender, {"--background", "--factory-startup", "--python-exit-code", "3", "--python",
-                                             (dir / "probe.py").string(), "--", (dir / "scene.glb").string(),
-                                             std::to_string(fps), names, frame_list});
+  const auto b = test::run_program(
+      blender, {"--background", "--factory-startup", "--python-exit-code", "3", "--python", (dir / "probe.py").string(),
+                "--", (dir / "scene.glb").string(), std::to_string(fps), names, frame_list});
   ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
   const nlohmann::json j = test::probe_json(b);
   ASSERT_FALSE(j.is_null());
@@ -102,7 +103,8 @@ TEST(ExportBlender, ImportedSceneMatchesLightplansTransforms) {
       const Eigen::Matrix4d want = test::blender_world_matrix(node_trs(pose.instances[i], frame));
       for (int row = 0; row < 4; ++row)
         for (int col = 0; col < 4; ++col)
-          EXPECT_NEAR(got[row][col].get<double>(), want(row, col), 1e-4) << n << " frame " << k << " (" << row << "," << col << ")";
+          EXPECT_NEAR(got[row][col].get<double>(), want(row, col), 1e-4)
+              << n << " frame " << k << " (" << row << "," << col << ")";
       ++compared;
     }
   }

@@ -29,8 +29,8 @@ TEST(ExportMemory, TwentyThousandInstancesTimesAThousandFramesStayUnderOneGigaby
   save_pattern(dir / "p.json", test::random_pattern(1920, 1080, 20000, 4, 12, 90, true));
   test::write_text(dir / "c.json", R"({"export": {"motion": "test_sine"}})");
   const std::string out = (dir / "scene.glb").string();
-  std::vector<std::string> args = {LIGHTPLAN_BINARY, "export", (dir / "p.json").string(), (dir / "c.json").string(),
-                                   "--frames", "1000", "-o", out};
+  std::vector<std::string> args = {
+      LIGHTPLAN_BINARY, "export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1000", "-o", out};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -53,7 +53,8 @@ TEST(ExportMemory, TwentyThousandInstancesTimesAThousandFramesStayUnderOneGigaby
   EXPECT_LT(peak_mb, 1024.0);
   // It did write the whole track: 40 bytes per instance-frame.
   EXPECT_GT(fs::file_size(out), 20000ull * 1000ull * 40ull);
-  for (const auto& e : fs::directory_iterator(dir.path())) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ Eigen::Affine3d node_matrix(const NodeTrs& n) {
 std::uintmax_t export_one(const Pattern& base, const ShapeSet& shapes, PoseSequence* poses, const SceneFrame& frame,
                           const fs::path& out, GltfContainer container, GltfSceneInfo* info = nullptr,
                           const std::function<void(const FrameKeys&)>& on_frame = {}) {
-  return export_gltf_scene({ExportLayer{"", &base, &shapes, poses}}, frame, out, container, on_frame, std::size_t{1} << 30, info);
+  return export_gltf_scene({ExportLayer{"", &base, &shapes, poses}}, frame, out, container, on_frame,
+                           std::size_t{1} << 30, info);
 }
 
 TEST(ExportFrame, NodeThroughOrthographicCameraIsTheRasterizersScreenMap) {
@@ -43,7 +44,8 @@ TEST(ExportFrame, NodeThroughOrthographicCameraIsTheRasterizersScreenMap) {
     const Eigen::Affine3d world = node_matrix(node_trs(in, frame));
     for (const Eigen::Vector3d& v : {Eigen::Vector3d(0.5, 0.2, -0.1), Eigen::Vector3d(-0.3, 0.4, 0.45)}) {
       const Eigen::Vector3d w = world * v;
-      const Eigen::Vector2d screen(w.x() / frame.metres_per_pixel + 0.5 * p.width, 0.5 * p.height - w.y() / frame.metres_per_pixel);
+      const Eigen::Vector2d screen(w.x() / frame.metres_per_pixel + 0.5 * p.width,
+                                   0.5 * p.height - w.y() / frame.metres_per_pixel);
       const Eigen::Vector2d expect = t.linear * v + t.offset;
       EXPECT_NEAR((screen - expect).norm(), 0.0, 1e-9);
     }
@@ -82,16 +84,18 @@ const char* kPattern = R"({"width": 64, "height": 48, "shapes": ["builtin:square
 TEST(ExportGltf, StaticSceneHasOneNodePerInstanceAndAnOrthographicCamera) {
   test::TempDir dir;
   test::write_text(dir / "p.json", kPattern);
-  const auto r = test::run_cli({"export", (dir / "p.json").string(), "-o", (dir / "s.glb").string(), "--metres-per-pixel", "0.01"});
+  const auto r = test::run_cli(
+      {"export", (dir / "p.json").string(), "-o", (dir / "s.glb").string(), "--metres-per-pixel", "0.01"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const tinygltf::Model m = test::read_gltf_model(dir / "s.glb");
-  ASSERT_EQ(m.nodes.size(), 4u);  // three instances and the camera
+  ASSERT_EQ(m.nodes.size(), 4u);      // three instances and the camera
   EXPECT_EQ(m.meshes.size(), 3u);     // (square, red), (circle, blue), (circle, red)
   EXPECT_EQ(m.materials.size(), 2u);  // red, blue
   EXPECT_TRUE(m.animations.empty());
   const tinygltf::Node& n0 = m.nodes[0];
   EXPECT_EQ(n0.name, "instance_00000");
-  EXPECT_THAT(n0.translation, ::testing::Pointwise(::testing::DoubleNear(1e-12), std::vector<double>{-0.16, 0.08, 0.0}));
+  EXPECT_THAT(n0.translation,
+              ::testing::Pointwise(::testing::DoubleNear(1e-12), std::vector<double>{-0.16, 0.08, 0.0}));
   const double h = std::sqrt(0.5);
   EXPECT_THAT(n0.rotation, ::testing::Pointwise(::testing::DoubleNear(1e-12), std::vector<double>{0, 0, h, h}));
   EXPECT_THAT(n0.scale, ::testing::Pointwise(::testing::DoubleNear(1e-12), std::vector<double>{0.16, 0.16, 0.16}));
@@ -119,8 +123,10 @@ TEST(ExportGltf, AnimationHasOneKeyPerFrameMatchingThePoseSource) {
   const SceneFrame frame{base.width, base.height, 0.02};
   const int frames = 12;
   test::TempDir dir;
-  for (const auto& [name, container] : std::vector<std::pair<std::string, GltfContainer>>{
-           {"a.glb", GltfContainer::Glb}, {"a.gltf", GltfContainer::GltfEmbedded}, {"b.gltf", GltfContainer::GltfExternal}}) {
+  for (const auto& [name, container] :
+       std::vector<std::pair<std::string, GltfContainer>>{{"a.glb", GltfContainer::Glb},
+                                                          {"a.gltf", GltfContainer::GltfEmbedded},
+                                                          {"b.gltf", GltfContainer::GltfExternal}}) {
     SineMotion motion(base, frames, 24.0);
     export_one(base, shapes, &motion, frame, dir / name, container);
     const tinygltf::Model m = test::read_gltf_model(dir / name);
@@ -146,11 +152,12 @@ TEST(ExportGltf, AnimationHasOneKeyPerFrameMatchingThePoseSource) {
         const NodeTrs n = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
         const double* want = c.target_path == "translation" ? n.translation.data()
                              : c.target_path == "rotation"  ? n.rotation.data()
-                                                             : n.scale.data();
+                                                            : n.scale.data();
         const int w = c.target_path == "rotation" ? 4 : 3;
         for (int j = 0; j < w; ++j) EXPECT_NEAR(keys[k * w + j], want[j], 1e-6) << c.target_path << " node " << i;
       }
-      for (std::size_t i = 0; i < pose.instances.size(); ++i) prev[i] = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
+      for (std::size_t i = 0; i < pose.instances.size(); ++i)
+        prev[i] = node_trs(pose.instances[i], frame, k ? &prev[i] : nullptr);
     }
   }
 }
@@ -185,8 +192,10 @@ TEST(ExportGltf, TheSceneThroughItsCameraReproducesTheRendersZ) {
   const auto original = render_mask(p, shapes, scratch);
   const double z = mean_abs_difference(guide, original);
   test::TempDir dir;
-  for (const auto& [name, container] : std::vector<std::pair<std::string, GltfContainer>>{
-           {"s.glb", GltfContainer::Glb}, {"s.gltf", GltfContainer::GltfEmbedded}, {"my scene.gltf", GltfContainer::GltfExternal}}) {
+  for (const auto& [name, container] :
+       std::vector<std::pair<std::string, GltfContainer>>{{"s.glb", GltfContainer::Glb},
+                                                          {"s.gltf", GltfContainer::GltfEmbedded},
+                                                          {"my scene.gltf", GltfContainer::GltfExternal}}) {
     const SceneFrame frame{p.width, p.height, 0.003};
     export_one(p, shapes, nullptr, frame, dir / name, container);
     const auto mask = test::reproject_gltf(dir / name, p.width, p.height);
@@ -197,7 +206,7 @@ TEST(ExportGltf, TheSceneThroughItsCameraReproducesTheRendersZ) {
     EXPECT_LE(differ, mask.size() / 2000) << name;
   }
   EXPECT_TRUE(fs::exists(dir / "my scene.bin"));  // named by the URI "my%20scene.bin"
-  EXPECT_EQ(test::count_files(dir.path()), 4);  // no temporaries left
+  EXPECT_EQ(test::count_files(dir.path()), 4);    // no temporaries left
   for (const auto& e : fs::directory_iterator(dir.path())) EXPECT_FALSE(e.is_directory()) << e.path();
 }
 
@@ -231,13 +240,16 @@ TEST(ExportPoints, CsvRowsHoldTheGltfKeysUnderHoudiniNames) {
   std::string csv;
   std::vector<float> t, r, sc;  // frame 2's keys as the .glb gets them
   test::TempDir dir;
-  export_gltf_scene(layers, frame, dir / "s.glb", GltfContainer::Glb, [&](const FrameKeys& k) {
-    if (k.frame != 2) return;
-    csv = point_cloud_csv(point_cloud_rows(layers), k);
-    t.assign(k.translation, k.translation + 3 * k.instances);
-    r.assign(k.rotation, k.rotation + 4 * k.instances);
-    sc.assign(k.scale, k.scale + 3 * k.instances);
-  }, 1 << 30);
+  export_gltf_scene(
+      layers, frame, dir / "s.glb", GltfContainer::Glb,
+      [&](const FrameKeys& k) {
+        if (k.frame != 2) return;
+        csv = point_cloud_csv(point_cloud_rows(layers), k);
+        t.assign(k.translation, k.translation + 3 * k.instances);
+        r.assign(k.rotation, k.rotation + 4 * k.instances);
+        sc.assign(k.scale, k.scale + 3 * k.instances);
+      },
+      1 << 30);
   const tinygltf::Model m = test::read_gltf_model(dir / "s.glb");
   const auto& anim = m.animations.at(0);
   EXPECT_EQ(test::accessor_floats(m, anim.samplers[0].output)[2 * 3], t[0]);  // instance 0's translation key 2
@@ -275,8 +287,8 @@ TEST(ExportCli, WritesAnimationAndPointSequence) {
   test::TempDir dir;
   test::write_text(dir / "p.json", kPattern);
   test::write_text(dir / "c.json", R"({"export": {"motion": "test_sine", "points_start_number": 0}, "seed": 3})");
-  const auto r = test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "5", "--fps",
-                                "25", "-o", (dir / "a.gltf").string(), "--points", (dir / "pts").string()});
+  const auto r = test::run_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "5",
+                                "--fps", "25", "-o", (dir / "a.gltf").string(), "--points", (dir / "pts").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("5 frames at 25 fps"));
   for (int k = 0; k < 5; ++k) EXPECT_TRUE(fs::exists(dir / ("pts.000" + std::to_string(k) + ".csv")));
@@ -294,14 +306,17 @@ TEST(ExportCli, BadInputsFailWithOneLineAndWriteNothing) {
   test::write_text(dir / "sine.json", R"({"export": {"motion": "test_sine"}})");
   test::write_text(dir / "bad.json", R"({"export": {"metres_per_pixel": -1}})");
   test::write_text(dir / "typo.json", R"({"export": {"metres_per_pxel": 0.1}})");
-  test::write_text(dir / "gone.json", R"({"width": 64, "height": 48, "shapes": ["leaf.glb"], "instances": [{"x": 1, "y": 2, "scale": 3}]})");
+  test::write_text(
+      dir / "gone.json",
+      R"({"width": 64, "height": 48, "shapes": ["leaf.glb"], "instances": [{"x": 1, "y": 2, "scale": 3}]})");
   const std::string p = (dir / "p.json").string(), out = (dir / "s.glb").string();
   auto run = [&](std::vector<std::string> a) { return test::run_cli(a); };
   expect_input_error(run({"export", p, "-o", (dir / "p.json" / "s.glb").string()}), "p.json is not a folder");
   // A missing output folder is made only once the inputs are good: a bad one leaves none behind.
   expect_input_error(run({"export", p, "--frames", "x", "-o", (dir / "nope" / "s.glb").string()}), "--frames");
   EXPECT_FALSE(fs::exists(dir / "nope"));
-  expect_input_error(run({"export", p, (dir / "sine.json").string(), "--frames", "0", "-o", out}), "--frames: 0: must be");
+  expect_input_error(run({"export", p, (dir / "sine.json").string(), "--frames", "0", "-o", out}),
+                     "--frames: 0: must be");
   expect_input_error(run({"export", p, (dir / "sine.json").string(), "--frames", "-4", "-o", out}), "--frames");
   expect_input_error(run({"export", p, "--frames", "x", "-o", out}), "--frames");
   expect_input_error(run({"export", (dir / "gone.json").string(), "-o", out}), "leaf.glb");

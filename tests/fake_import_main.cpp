@@ -30,7 +30,8 @@ std::string inherited_problem() {
   std::string found;
   for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
     const int fd = std::atoi(e.path().filename().c_str());
-    if (fd > 4 && std::filesystem::read_symlink(e.path()).string().rfind("/proc/", 0) != 0) found.append(" ").append(std::to_string(fd));
+    if (fd > 4 && std::filesystem::read_symlink(e.path()).string().rfind("/proc/", 0) != 0)
+      found.append(" ").append(std::to_string(fd));
   }
   sigset_t mask;
   sigprocmask(SIG_BLOCK, nullptr, &mask);
@@ -41,7 +42,8 @@ std::string inherited_problem() {
   return found;
 }
 
-lp::AssimpMesh misbehave(std::string_view, const std::string& name, const std::filesystem::path&, const lp::AssimpLimits&) {
+lp::AssimpMesh misbehave(std::string_view, const std::string& name, const std::filesystem::path&,
+                         const lp::AssimpLimits&) {
   const std::string stem = std::filesystem::path(name).stem().string();
   if (stem == "crash") std::raise(SIGSEGV);
   if (stem == "abort") std::abort();

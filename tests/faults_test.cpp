@@ -62,9 +62,9 @@ void check_killed_file(const fs::path& path, double elapsed, const std::string& 
   const auto committed = read_column<std::int64_t>(file, "/iterations/committed", H5T_NATIVE_INT64);
   ASSERT_EQ(committed.size(), 2u);
   const auto rows = static_cast<std::size_t>(committed[0]);
-  for (const char* name : {"/iterations/z_min_sum", "/iterations/z_max_sum", "/iterations/z_reference_sum",
-                           "/iterations/accepted", "/iterations/instances", "/iterations/evaluations",
-                           "/iterations/wall_s", "/iterations/stage"}) {
+  for (const char* name :
+       {"/iterations/z_min_sum", "/iterations/z_max_sum", "/iterations/z_reference_sum", "/iterations/accepted",
+        "/iterations/instances", "/iterations/evaluations", "/iterations/wall_s", "/iterations/stage"}) {
     Handle ds(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
     ASSERT_GE(ds.get(), 0) << name;
     Handle space(H5Dget_space(ds), H5Sclose);
@@ -246,8 +246,8 @@ TEST_F(FaultOutput, RenderOverTheFileSizeLimitIsAnOutputErrorAndKeepsThePrevious
   const fs::path png = dir / "out.png";
   test::write_text(png, good);
   const std::string script = "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"";
-  const auto r = test::run_program(
-      "/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "render", (dir / "big.json").string(), "-o", png.string(), "--force"});
+  const auto r = test::run_program("/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "render", (dir / "big.json").string(),
+                                               "-o", png.string(), "--force"});
   expect_output_error(r, png.string() + ": ", "File too large");
   EXPECT_EQ(test::read_text(png), good);
   expect_no_temporaries(dir.path());
@@ -262,13 +262,14 @@ TEST_F(FaultOutput, ARunFileOverTheFileSizeLimitIsAnOutputErrorNotACrash) {
   const std::string script = "ulimit -f 2 && trap '' XFSZ && exec \"$0\" \"$@\"";
   for (const char* layers : {"", "layered"}) {
     SCOPED_TRACE(layers);
-    if (*layers) test::write_text(dir / "o.json", R"({"stop": {"max_iterations": 5, "max_seconds": 0}, "layers": [{}, {}]})");
-    const auto r = test::run_program("/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "optimize", (dir / "o.json").string(),
-                                                 "--guide", (dir / "guide.png").string(), "--quiet", "-o",
-                                                 (dir / "run.h5").string(), "--force"});
+    if (*layers)
+      test::write_text(dir / "o.json", R"({"stop": {"max_iterations": 5, "max_seconds": 0}, "layers": [{}, {}]})");
+    const auto r = test::run_program(
+        "/bin/sh", {"-c", script, LIGHTPLAN_BINARY, "optimize", (dir / "o.json").string(), "--guide",
+                    (dir / "guide.png").string(), "--quiet", "-o", (dir / "run.h5").string(), "--force"});
     expect_output_error(r, (dir / "run.h5").string() + ": ", "HDF5: cannot");
     EXPECT_NE(r.err.find("(File too large)"), std::string::npos) << r.err;  // HDF5's reason, on the one line
-    EXPECT_FALSE(fs::exists(dir / "run.h5"));  // a run that never began leaves no file
+    EXPECT_FALSE(fs::exists(dir / "run.h5"));                               // a run that never began leaves no file
   }
 }
 
@@ -276,8 +277,8 @@ TEST_F(FaultOutput, FailingFfmpegKeepsThePreviousVideo) {
   // One fake ffmpeg fails, the other "succeeds" without writing its output file.
   test::write_text(dir / "ffmpeg_fails", "#!/bin/sh\ncat > /dev/null\nexit 1\n");
   test::write_text(dir / "ffmpeg_writes_nothing", "#!/bin/sh\ncat > /dev/null\nexit 0\n");
-  for (auto [fake, reason] : {std::pair{"ffmpeg_fails", "ffmpeg failed (exit status 1"},
-                              {"ffmpeg_writes_nothing", "ffmpeg wrote no file"}}) {
+  for (auto [fake, reason] :
+       {std::pair{"ffmpeg_fails", "ffmpeg failed (exit status 1"}, {"ffmpeg_writes_nothing", "ffmpeg wrote no file"}}) {
     SCOPED_TRACE(fake);
     fs::permissions(dir / fake, fs::perms::owner_all);
     test::write_text(dir / "v.mp4", good);
@@ -296,8 +297,8 @@ TEST_F(FaultOutput, VideoOnAFullDiskKeepsThePreviousVideo) {
   if (!disk.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why() << "); full-disk case not tested";
   test::write_text(dir / "disk" / "v.mp4", good);
   disk.fill();
-  const auto r = animate({"--frames", "48", "-o", (dir / "out").string(), "--video", (dir / "disk" / "v.mp4").string(),
-                          "--no-sequence"});
+  const auto r = animate(
+      {"--frames", "48", "-o", (dir / "out").string(), "--video", (dir / "disk" / "v.mp4").string(), "--no-sequence"});
   expect_output_error(r, (dir / "disk" / "v.mp4").string() + ":", "ffmpeg");  // its own line above says why
   EXPECT_EQ(test::read_text(dir / "disk" / "v.mp4"), good);
   expect_no_temporaries(dir / "disk");
@@ -334,7 +335,8 @@ TEST_F(FaultOutput, FrameFolderTurningReadOnlyMidRunKeepsThePreviousFrames) {
     // Wait for a few new frames, then remount; a remount fails (EBUSY) while a file is open for
     // writing, so retry until it lands between two frames.
     while (!done && test::read_text(name(3)) == good) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    while (!done && !(remounted = disk.remount_read_only())) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    while (!done && !(remounted = disk.remount_read_only()))
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
   });
   const auto r = animate({"--frames", std::to_string(frames), "-o", out.string()});
   done = true;

@@ -57,14 +57,15 @@ TEST(FoliageExample, ConfigAnimatesIntoSoftLightMasks) {
     p.instances.push_back(in);
   }
   save_pattern(dir / "p.json", p);
-  const auto r = test::run_cli({"animate", (dir / "p.json").string(), (test::source_dir() / "experiments/foliage.json").string(),
-                                "--frames", "3", "-o", (dir / "out").string()});
+  const auto r =
+      test::run_cli({"animate", (dir / "p.json").string(), (test::source_dir() / "experiments/foliage.json").string(),
+                     "--frames", "3", "-o", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Image f = load_guide_native(dir / "out" / "frame.0003.png");
   int grey = 0;
   for (float v : f.data) grey += v > 0.05f && v < 0.95f;
-  EXPECT_GT(grey, 100);             // penumbrae
-  EXPECT_GT(f.at(2, 2), 0.95f);     // light away from the leaves
+  EXPECT_GT(grey, 100);                                   // penumbrae
+  EXPECT_GT(f.at(2, 2), 0.95f);                           // light away from the leaves
   EXPECT_TRUE(fs::exists(dir / "out" / "animation.h5"));  // z against the example's guide
 }
 
@@ -77,7 +78,8 @@ TEST(FoliageExample, LayeredSceneOptimizesAndAnimatesBothLayers) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_TRUE(fs::exists(dir / "run.canopy.pattern.json"));
   EXPECT_TRUE(fs::exists(dir / "run.branch.pattern.json"));
-  const auto a = test::run_cli({"animate", (dir / "run.h5").string(), config, "--frames", "2", "-o", (dir / "out").string()});
+  const auto a =
+      test::run_cli({"animate", (dir / "run.h5").string(), config, "--frames", "2", "-o", (dir / "out").string()});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("in 2 layers"), std::string::npos) << a.out;
   const Image f = load_guide_native(dir / "out" / "frame.0002.png");

@@ -119,7 +119,8 @@ void replay_config(const std::string& bytes) {
     ObjectReader root(layer.doc, layer.source, "");
     (void)parse_animation_options(root.find("animation"), layer.source, cfg.seed);
     (void)parse_frame_options(root.find("frames"), layer.source);
-    if (const Json* b = root.find("blur"); b && !b->is_null()) (void)parse_blur_options(*b, layer.source, "/blur", base);
+    if (const Json* b = root.find("blur"); b && !b->is_null())
+      (void)parse_blur_options(*b, layer.source, "/blur", base);
   }
 }
 
@@ -130,8 +131,11 @@ void replay_studio(const std::string& bytes) {
   static studio::Studio* s = [] {
     fs::create_directories(dir / "guides");
     fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "guides/strokes.png");
-    const Json config = {{"guide", "guides/strokes.png"}, {"size", {32, 24}}, {"threads", 1},
-                         {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}}, {"track", {{"preview", false}}}};
+    const Json config = {{"guide", "guides/strokes.png"},
+                         {"size", {32, 24}},
+                         {"threads", 1},
+                         {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}},
+                         {"track", {{"preview", false}}}};
     jobs::PreparedOptimize job = jobs::prepare_optimize({config, dir / "config", dir / "run.h5", true});
     jobs::OptimizeHooks quiet;
     quiet.quiet = true;
@@ -235,7 +239,9 @@ TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocat
     (void)decode_guide(found, "found.exr");
     ADD_FAILURE() << "decoded";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("found.exr: cannot read as an image: EXR header attribute \"capDate\" declares 1979711507 bytes"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr("found.exr: cannot read as an image: EXR header attribute \"capDate\" declares 1979711507 bytes"));
   }
   test::TempDir dir;
   test::write_bytes(dir / "found.exr", found);
@@ -260,11 +266,13 @@ TEST(FuzzRegressions, ExrDataWindowIsCappedBeforeOpening) {
     (void)decode_guide(good, "g.exr", small);
     ADD_FAILURE() << "decoded";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("g.exr: is 6x4 pixels (EXR dataWindow), larger than the limit of 5 pixels per side"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("g.exr: is 6x4 pixels (EXR dataWindow), larger than the limit of 5 pixels per side"));
   }
   // A truncated good file: its attributes run past the end and are refused by the size check or
   // left to OpenEXR, never a crash.
-  for (std::size_t n = 1; n < good.size(); n += 7) EXPECT_THROW((void)decode_guide(good.substr(0, n), "t.exr"), InputError) << n;
+  for (std::size_t n = 1; n < good.size(); n += 7)
+    EXPECT_THROW((void)decode_guide(good.substr(0, n), "t.exr"), InputError) << n;
 }
 
 }  // namespace

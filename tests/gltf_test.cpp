@@ -101,7 +101,8 @@ TEST(GltfLoad, NodeHierarchyWorldTransform) {
   // Child: translation (1, 0, 0) as a column-major matrix.
   const int child = b.add_node(mesh, {{"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1}}});
   // Parent: T (1, 2, 3) * R (90 degrees about z) * S (2): world = T R S * child.
-  const int parent = b.add_node(-1, {{"translation", {1, 2, 3}}, {"rotation", {0, 0, s, s}}, {"scale", {2, 2, 2}}, {"children", {child}}});
+  const int parent = b.add_node(
+      -1, {{"translation", {1, 2, 3}}, {"rotation", {0, 0, s, s}}, {"scale", {2, 2, 2}}, {"children", {child}}});
   b.add_scene({parent});
   TempDir dir;
   const auto g = load_gltf(b.write_glb(dir.path(), "tree"));
@@ -269,7 +270,8 @@ TEST(GltfBad, EmptyFileAndDirectoryAndMissing) {
   expect_input_error([&] { load_gltf(dir / "empty.gltf"); }, {"empty.gltf", "empty"});
   fs::create_directory(dir / "folder.gltf");
   // Worded as every input's (framework/core/input_file.h, issue #18).
-  expect_input_error([&] { load_gltf(dir / "folder.gltf"); }, {"folder.gltf", "is a folder, expected a .gltf or .glb file"});
+  expect_input_error([&] { load_gltf(dir / "folder.gltf"); },
+                     {"folder.gltf", "is a folder, expected a .gltf or .glb file"});
   expect_input_error([&] { load_gltf(dir / "nope.gltf"); }, {"nope.gltf", "no such file"});
 }
 
@@ -291,7 +293,8 @@ TEST(GltfBad, GlbWrongTotalLength) {
 TEST(GltfBad, GlbTruncated) {
   const std::string glb = quad_builder().glb();
   // Cut short: the header's length no longer matches.
-  expect_input_error([&] { load_gltf_bytes(glb.substr(0, glb.size() - 10), "cut.glb", "."); }, {"cut.glb", "GLB header length"});
+  expect_input_error([&] { load_gltf_bytes(glb.substr(0, glb.size() - 10), "cut.glb", "."); },
+                     {"cut.glb", "GLB header length"});
   // Header length patched to match, chunk length now runs past the end.
   std::string cut = glb.substr(0, glb.size() - 8);
   const auto n = static_cast<std::uint32_t>(cut.size());
@@ -313,10 +316,12 @@ TEST(GltfBad, BufferByteLengthLargerThanData) {
   GltfBuilder b = quad_builder();
   test::write_text(dir / "short.bin", b.bin().substr(0, 8));
   test::write_text(dir / "short.gltf", b.gltf_text("short.bin"));
-  expect_input_error([&] { load_gltf(dir / "short.gltf"); }, {"short.gltf", "buffer 0", "byteLength 60 exceeds the 8 bytes"});
+  expect_input_error([&] { load_gltf(dir / "short.gltf"); },
+                     {"short.gltf", "buffer 0", "byteLength 60 exceeds the 8 bytes"});
   auto doc = nlohmann::json::parse(b.gltf_with_data_uri());
   doc["buffers"][0]["byteLength"] = 1000;
-  expect_input_error([&] { load_gltf_bytes(doc.dump(), "d.gltf", dir.path()); }, {"d.gltf", "byteLength 1000", "data URI"});
+  expect_input_error([&] { load_gltf_bytes(doc.dump(), "d.gltf", dir.path()); },
+                     {"d.gltf", "byteLength 1000", "data URI"});
 }
 
 TEST(GltfBad, AccessorOutsideItsBufferView) {
@@ -341,14 +346,16 @@ TEST(GltfBad, IndexOutOfRange) {
   GltfBuilder b;
   b.add_node(b.add_mesh(b.add_positions(kQuad), b.add_indices_u16({0, 1, 7})));
   TempDir dir;
-  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "idx")); }, {"idx.gltf", "mesh 0 primitive 0", "index 7", "vertex count 4"});
+  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "idx")); },
+                     {"idx.gltf", "mesh 0 primitive 0", "index 7", "vertex count 4"});
 }
 
 TEST(GltfBad, PositionOfTheWrongType) {
   GltfBuilder b = quad_builder();
   b.doc()["accessors"][0]["type"] = "VEC2";
   TempDir dir;
-  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "vec2")); }, {"vec2.gltf", "accessor 0", "POSITION must be VEC3, got VEC2"});
+  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "vec2")); },
+                     {"vec2.gltf", "accessor 0", "POSITION must be VEC3, got VEC2"});
 }
 
 TEST(GltfBad, NonFinitePosition) {
@@ -362,7 +369,8 @@ TEST(GltfBad, TooManyTriangles) {
   TempDir dir;
   GltfLimits limits;
   limits.max_triangles = 1;
-  expect_input_error([&] { load_gltf(quad_builder().write_gltf(dir.path(), "many"), limits); }, {"many.gltf", "more than 1 triangles"});
+  expect_input_error([&] { load_gltf(quad_builder().write_gltf(dir.path(), "many"), limits); },
+                     {"many.gltf", "more than 1 triangles"});
 }
 
 TEST(GltfBad, NodeCycle) {
@@ -381,7 +389,8 @@ TEST(GltfBad, CompressedGeometryRefused) {
   b.doc()["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   b.doc()["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   TempDir dir;
-  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "draco")); }, {"draco.gltf", "KHR_draco_mesh_compression"});
+  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "draco")); },
+                     {"draco.gltf", "KHR_draco_mesh_compression"});
 }
 
 TEST(GltfBad, DeepJsonNesting) {
@@ -408,7 +417,8 @@ TEST(GltfUri, DotDotRefused) {
   const auto msg = load_with_uri(dir / "sub", "../quad.bin");
   EXPECT_NE(msg.find("\"../quad.bin\""), std::string::npos) << msg;
   EXPECT_NE(msg.find(".."), std::string::npos);
-  EXPECT_NE(load_with_uri(dir / "sub", "%2e%2e/quad.bin").find("\"%2e%2e/quad.bin\" contains a \"..\" segment"), std::string::npos);
+  EXPECT_NE(load_with_uri(dir / "sub", "%2e%2e/quad.bin").find("\"%2e%2e/quad.bin\" contains a \"..\" segment"),
+            std::string::npos);
   EXPECT_NE(load_with_uri(dir / "sub", "a/%2E%2E/../quad.bin").find(".."), std::string::npos);
 }
 
@@ -423,10 +433,12 @@ TEST(GltfUri, AbsolutePathRefused) {
 TEST(GltfUri, ShellCharactersRefusedAndNeverRun) {
   TempDir dir;
   const fs::path marker = dir / "pwned";
-  for (const std::string& uri : std::vector<std::string>{"$(touch " + marker.string() + ")", "`touch " + marker.string() + "`", "a;touch x", "~/x.bin",
-                                "x|y", "%24(touch " + marker.string() + ")", "a\nb"}) {
+  for (const std::string& uri :
+       std::vector<std::string>{"$(touch " + marker.string() + ")", "`touch " + marker.string() + "`", "a;touch x",
+                                "~/x.bin", "x|y", "%24(touch " + marker.string() + ")", "a\nb"}) {
     const auto msg = load_with_uri(dir.path(), uri);
-    EXPECT_TRUE(msg.find("shell character") != std::string::npos || msg.find("control character") != std::string::npos) << msg;
+    EXPECT_TRUE(msg.find("shell character") != std::string::npos || msg.find("control character") != std::string::npos)
+        << msg;
     EXPECT_FALSE(fs::exists(marker)) << uri;
   }
   const auto msg = load_with_uri(dir.path(), "$(touch " + marker.string() + ")");
@@ -451,7 +463,8 @@ TEST(GltfUri, BadImageUriRefused) {
   GltfBuilder b = quad_builder();
   b.doc()["images"] = nlohmann::json::array({{{"uri", "../../etc/passwd"}}});
   TempDir dir;
-  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "img")); }, {"img.gltf", "image 0", "\"../../etc/passwd\""});
+  expect_input_error([&] { load_gltf(b.write_gltf(dir.path(), "img")); },
+                     {"img.gltf", "image 0", "\"../../etc/passwd\""});
 }
 
 TEST(GltfUri, SubfolderAndEncodedNamesAllowed) {

@@ -12,8 +12,9 @@ namespace lp {
 namespace {
 
 std::string run_file_bytes(const test::TempDir& dir) {
-  const auto r = test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--size",
-                                "48x36", "--max-iterations", "20", "--quiet", "-o", (dir / "run.h5").string()});
+  const auto r =
+      test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--size",
+                     "48x36", "--max-iterations", "20", "--quiet", "-o", (dir / "run.h5").string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(dir / "run.h5", std::ios::binary);
   std::stringstream s;

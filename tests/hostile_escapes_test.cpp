@@ -17,7 +17,9 @@ bool has_control(const std::string& s) {
 
 TEST(HostileEscapes, ControlCharactersInMessagesAreEscaped) {
   EXPECT_EQ(printable("a\x1b]0;t\x07z\n\x7f"), "a\\x1b]0;t\\x07z\\x0a\\x7f");
-  EXPECT_EQ(printable("\xc2\x9b" "2J caf\xc3\xa9"), "\\xc2\\x9b2J caf\xc3\xa9");  // C1 CSI escaped, UTF-8 kept
+  EXPECT_EQ(printable("\xc2\x9b"
+                      "2J caf\xc3\xa9"),
+            "\\xc2\\x9b2J caf\xc3\xa9");  // C1 CSI escaped, UTF-8 kept
   test::TempDir dir;
   const std::string name = (dir / "a\x1b[2Jb\x07.json").string();
   for (const auto& [args, shown] : std::vector<std::pair<std::vector<std::string>, std::string>>{

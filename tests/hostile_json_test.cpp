@@ -40,11 +40,12 @@ std::string input_error(const std::string& text, const JsonLimits& limits = defa
 
 TEST(JsonDocument, NestingIsCappedAtSixtyFourLevelsBeforeAnyValueIsBuilt) {
   EXPECT_EQ(json_depth(parse_json_text(nested(64), "x.json")), 64);
-  EXPECT_EQ(input_error(nested(65)), "x.json: " + [] {
-    std::string p;
-    for (int i = 0; i < 64; ++i) p += "/0";
-    return p;
-  }() + ": arrays and objects nested deeper than 64 levels (the limit, docs/limits.md)");
+  EXPECT_EQ(
+      input_error(nested(65)), "x.json: " + [] {
+        std::string p;
+        for (int i = 0; i < 64; ++i) p += "/0";
+        return p;
+      }() + ": arrays and objects nested deeper than 64 levels (the limit, docs/limits.md)");
   // 100,000 levels: refused at level 65, in no time, never reaching a recursive dump or destructor.
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THAT(input_error("{\"metadata\": " + nested(100000) + "}"), StartsWith("x.json: /metadata/0/0/0"));
@@ -55,19 +56,22 @@ TEST(JsonDocument, NestingIsCappedAtSixtyFourLevelsBeforeAnyValueIsBuilt) {
 }
 
 TEST(JsonDocument, DuplicateKeysAreRefusedWithTheirPointer) {
-  EXPECT_EQ(input_error(R"({"seed": 1, "seed": 2})"), "x.json: /seed: duplicate key (a key may appear once in an object)");
+  EXPECT_EQ(input_error(R"({"seed": 1, "seed": 2})"),
+            "x.json: /seed: duplicate key (a key may appear once in an object)");
   EXPECT_EQ(input_error(R"({"a": [{"k": 1}, {"k": 1, "j/~": 0, "j/~": 2}]})"),
             "x.json: /a/1/j~1~0: duplicate key (a key may appear once in an object)");
   EXPECT_NO_THROW(parse_json_text(R"({"a": {"k": 1}, "b": {"k": 1}})", "x.json"));  // same key, other objects
 }
 
 TEST(JsonDocument, BytesAfterTheDocumentAreRefusedANulByteIncluded) {
-  EXPECT_EQ(input_error("{} x"), "x.json: malformed JSON at line 1, column 4: syntax error while parsing value - "
-                                 "invalid literal; last read: '{} x'; expected end of input");
+  EXPECT_EQ(input_error("{} x"),
+            "x.json: malformed JSON at line 1, column 4: syntax error while parsing value - "
+            "invalid literal; last read: '{} x'; expected end of input");
   EXPECT_EQ(input_error(std::string("{}\0{\"seed\": 2}", 14)),
             "x.json: malformed JSON at line 1, column 3: a NUL byte (JSON text holds none)");
-  EXPECT_EQ(input_error("{}\n\n  {}"), "x.json: malformed JSON at line 3, column 3: syntax error while parsing value - "
-                                       "unexpected '{'; expected end of input");
+  EXPECT_EQ(input_error("{}\n\n  {}"),
+            "x.json: malformed JSON at line 3, column 3: syntax error while parsing value - "
+            "unexpected '{'; expected end of input");
   EXPECT_NO_THROW(parse_json_text("{} \n\t\r\n", "x.json"));  // trailing whitespace is JSON
 }
 
@@ -80,14 +84,16 @@ TEST(JsonDocument, MessagesNeverEchoRawBytes) {
 TEST(JsonDocument, SizeAndValueCapsHoldBeforeTheValuesExist) {
   JsonLimits small = default_json_limits();
   small.max_bytes = 100;
-  EXPECT_THAT(input_error(std::string(101, ' '), small), StartsWith("x.json: is 101 bytes, more than the limit of 100 bytes"));
+  EXPECT_THAT(input_error(std::string(101, ' '), small),
+              StartsWith("x.json: is 101 bytes, more than the limit of 100 bytes"));
   // 100,000 zeros are 200 KB of text but 3.2 MB of values (32 bytes a slot, counted generously).
   JsonLimits values = default_json_limits();
   values.max_value_bytes = 1 << 20;
   std::string zeros = "[";
   for (int i = 0; i < 100000; ++i) zeros += i ? ",0" : "0";
   zeros += "]";
-  EXPECT_THAT(input_error(zeros, values), StartsWith("x.json: holds more values than the limit for one JSON document allows"));
+  EXPECT_THAT(input_error(zeros, values),
+              StartsWith("x.json: holds more values than the limit for one JSON document allows"));
   values.max_value_bytes = 4 << 20;
   EXPECT_EQ(parse_json_text(zeros, "x.json", values).size(), 100000u);
   // The defaults follow the memory budget: an eighth of it for the text, half for the values.
@@ -102,8 +108,9 @@ TEST(JsonDocument, AFileOverTheCapIsRefusedFromItsSizeAndAPipeWhileItIsRead) {
   small.max_bytes = 1000;
   test::write_text(dir / "big.json", std::string(5000, '['));  // malformed too: the size is said first
   EXPECT_EQ(test::message_of<InputError>([&] { (void)parse_json_file(dir / "big.json", small); }),
-            (dir / "big.json").string() + ": is 5000 bytes, more than the limit of 1000 bytes for one JSON document "
-                                          "(LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+            (dir / "big.json").string() +
+                ": is 5000 bytes, more than the limit of 1000 bytes for one JSON document "
+                "(LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   // A named FIFO is refused before anything opens it (issue 29, item 6); a stream (a shell's
   // <(...), an anonymous pipe) is read, and stops at the cap.
   ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0600), 0);
@@ -189,21 +196,24 @@ TEST_F(HostileJsonCli, DeeplyNestedMetadataIsRefusedByEveryCommand) {
   const std::string deep = "{\"metadata\": " + nested(100000) + "}";
   test::write_text(dir / "deep.json", deep);
   const std::string cfg = (dir / "deep.json").string(), out = (dir / "out").string();
-  expect_refused({"optimize", cfg, "--guide", (dir / "guide.png").string(), "-o", out + ".h5", "--max-seconds", "1"}, cfg,
-                 "/metadata/0/0/0");
+  expect_refused({"optimize", cfg, "--guide", (dir / "guide.png").string(), "-o", out + ".h5", "--max-seconds", "1"},
+                 cfg, "/metadata/0/0/0");
   expect_refused({"animate", (dir / "p.json").string(), cfg, "--frames", "1", "-o", out}, cfg, "nested deeper than 64");
   expect_refused({"export", (dir / "p.json").string(), cfg, "-o", out + ".glb"}, cfg, "nested deeper than 64");
-  test::write_text(dir / "exp.json", R"({"guide": "guide.png", "grid": {"seed": [1]}, "analysis": )" + nested(100000) + "}");
+  test::write_text(dir / "exp.json",
+                   R"({"guide": "guide.png", "grid": {"seed": [1]}, "analysis": )" + nested(100000) + "}");
   expect_refused({"sweep", (dir / "exp.json").string(), "-o", (dir / "sweep").string()}, (dir / "exp.json").string(),
                  "/analysis/0/0");
   // The pattern itself, and --set: 50,000 levels (an argument may hold 128 KiB).
-  test::write_text(dir / "deep_pattern.json", R"({"width": 8, "height": 8, "shapes": ["builtin:circle"], "instances": [],
+  test::write_text(
+      dir / "deep_pattern.json", R"({"width": 8, "height": 8, "shapes": ["builtin:circle"], "instances": [],
     "metadata": )" + nested(100000) + "}");
-  expect_refused({"render", (dir / "deep_pattern.json").string(), "-o", out + ".png"}, (dir / "deep_pattern.json").string(),
-                 "nested deeper than 64");
+  expect_refused({"render", (dir / "deep_pattern.json").string(), "-o", out + ".png"},
+                 (dir / "deep_pattern.json").string(), "nested deeper than 64");
   test::write_text(dir / "c.json", "{}");
-  const std::vector<std::string> base = {"optimize", (dir / "c.json").string(), "--guide", (dir / "guide.png").string(),
-                                         "-o", out + ".h5", "--max-seconds", "1"};
+  const std::vector<std::string> base = {
+      "optimize",  (dir / "c.json").string(), "--guide", (dir / "guide.png").string(), "-o",
+      out + ".h5", "--max-seconds",           "1"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = base;
     a.insert(a.end(), extra.begin(), extra.end());
@@ -220,7 +230,8 @@ TEST_F(HostileJsonCli, DuplicateKeysAndTrailingBytesAreRefused) {
   test::write_text(dir / "trail.json", std::string("{\"seed\": 1}\0garbage", 19));
   for (const auto& [name, what] : {std::pair{"dup.json", "/seed: duplicate key"}, {"trail.json", "a NUL byte"}}) {
     const std::string cfg = (dir / name).string();
-    expect_refused({"optimize", cfg, "--guide", (dir / "guide.png").string(), "-o", (dir / "r.h5").string()}, cfg, what);
+    expect_refused({"optimize", cfg, "--guide", (dir / "guide.png").string(), "-o", (dir / "r.h5").string()}, cfg,
+                   what);
   }
   test::write_text(dir / "dup_pattern.json", R"({"width": 8, "height": 8, "width": 9, "shapes": ["builtin:circle"],
     "instances": []})");

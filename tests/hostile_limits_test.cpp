@@ -35,7 +35,8 @@ class HostileLimits : public ::testing::Test {
  protected:
   void SetUp() override {
     write_image(dir / "guide.png", Image(32, 24, 1, 0.5f));
-    test::write_text(dir / "c.json", R"({"stop": {"max_iterations": 1, "max_seconds": 0}, "track": {"preview": false}})");
+    test::write_text(dir / "c.json",
+                     R"({"stop": {"max_iterations": 1, "max_seconds": 0}, "track": {"preview": false}})");
   }
   void expect_refused(const std::vector<std::string>& args, const std::string& file, const std::string& what,
                       const std::vector<std::string>& env = {}) {
@@ -119,17 +120,19 @@ TEST_F(HostileLimits, AHugeGuideIsRefusedFromItsHeader) {
 
 TEST_F(HostileLimits, RenderSizesAreCheckedBeforeAnythingIsAllocated) {
   test::write_text(dir / "wide.json", R"({"width":16384,"height":16384,"shapes":["builtin:circle"],"instances":[]})");
-  expect_refused({"render", d("wide.json"), "-o", d("out.png")}, d("wide.json"),
-                 ": the pattern's size = 16384x16384: 268435456 pixels need about 8.0 GiB to render, more than the memory "
-                 "budget of 1.5 GiB (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+  expect_refused(
+      {"render", d("wide.json"), "-o", d("out.png")}, d("wide.json"),
+      ": the pattern's size = 16384x16384: 268435456 pixels need about 8.0 GiB to render, more than the memory "
+      "budget of 1.5 GiB (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   expect_refused({"animate", d("wide.json"), d("c.json"), "--frames", "1", "-o", d("frames")}, d("wide.json"),
                  "268435456 pixels need about 16 GiB to render");
-  expect_refused({"score", d("wide.json"), "--guide", d("guide.png"), "--aspect", "stretch"}, d("wide.json"), "to render");
+  expect_refused({"score", d("wide.json"), "--guide", d("guide.png"), "--aspect", "stretch"}, d("wide.json"),
+                 "to render");
   expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--size", "16384x12288", "-o", d("r.h5")},
                  "--size = 16384x12288: 201326592 pixels need about 15 GiB to render", "");
   test::write_text(dir / "sized.json", R"({"size": [16384, 12288]})");
-  expect_refused({"optimize", d("sized.json"), "--guide", d("guide.png"), "-o", d("r.h5")}, d("sized.json") + ": /size = ",
-                 "16384x12288");
+  expect_refused({"optimize", d("sized.json"), "--guide", d("guide.png"), "-o", d("r.h5")},
+                 d("sized.json") + ": /size = ", "16384x12288");
 }
 
 TEST_F(HostileLimits, ATenMillionTriangleGlbIsRefusedBeforeItsMeshIsBuilt) {
@@ -141,11 +144,12 @@ TEST_F(HostileLimits, ATenMillionTriangleGlbIsRefusedBeforeItsMeshIsBuilt) {
   b.add_node(b.add_mesh(positions, b.add_accessor(view, 0, test::gl::UNSIGNED_INT, 30'000'000, "SCALAR")));
   b.add_scene({0});
   b.write_glb(dir.path(), "huge");
-  test::write_text(dir / "p.json", R"({"width":64,"height":64,"shapes":["huge.glb"],"instances":[{"x":32,"y":32,"scale":20}]})");
+  test::write_text(dir / "p.json",
+                   R"({"width":64,"height":64,"shapes":["huge.glb"],"instances":[{"x":32,"y":32,"scale":20}]})");
   const test::Snapshot before = test::snapshot(dir.path());
   const test::CliResult r = test::run_cli({"render", d("p.json"), "-o", d("out.png")});
-  test::expect_error(r, 2, d("p.json") + ": /shapes/0: " + d("huge.glb"), "more than " + std::to_string(default_max_triangles()) +
-                                                                              " triangles (the limit");
+  test::expect_error(r, 2, d("p.json") + ": /shapes/0: " + d("huge.glb"),
+                     "more than " + std::to_string(default_max_triangles()) + " triangles (the limit");
   EXPECT_LT(r.max_rss_kb, 2'000'000) << "peak " << r.max_rss_kb << " KiB";  // it needed over 4 GB
   EXPECT_THAT(test::changes(before, test::snapshot(dir.path())), ::testing::IsEmpty());
   EXPECT_EQ(default_max_triangles(), kDefaultMemoryBudget / kBytesPerTriangle);
@@ -160,7 +164,8 @@ TEST_F(HostileLimits, RunningOutOfMemoryAnywayIsOneLineAndExitCodeOne) {
   // passes the limit and its allocation fails.
   test::write_text(dir / "wide.json", R"({"width":16384,"height":16384,"shapes":["builtin:circle"],"instances":[]})");
   const test::CliResult r = test::run_program_env(
-      "/bin/sh", {"-c", "ulimit -v 3000000 && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "render", d("wide.json"), "-o", d("out.png")},
+      "/bin/sh",
+      {"-c", "ulimit -v 3000000 && exec \"$0\" \"$@\"", LIGHTPLAN_BINARY, "render", d("wide.json"), "-o", d("out.png")},
       {"LIGHTPLAN_MEMORY_BUDGET=64G"});
   test::expect_error(r, 1, "out of memory while rendering " + d("out.png"),
                      "(LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");

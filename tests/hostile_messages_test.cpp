@@ -18,11 +18,13 @@ class HostileMessages : public ::testing::Test {
  protected:
   void SetUp() override {
     write_image(dir / "guide.png", Image(32, 24, 1, 0.5f));
-    test::write_text(dir / "c.json", R"({"stop": {"max_iterations": 2, "max_seconds": 0}, "track": {"preview": false}})");
+    test::write_text(dir / "c.json",
+                     R"({"stop": {"max_iterations": 2, "max_seconds": 0}, "track": {"preview": false}})");
   }
   std::string d(const std::string& name) const { return (dir / name).string(); }
   std::vector<std::string> optimize(std::vector<std::string> extra, const std::string& config = "c.json") const {
-    std::vector<std::string> a = {"optimize", d(config), "--guide", d("guide.png"), "--quiet", "--force", "-o", d("r.h5")};
+    std::vector<std::string> a = {"optimize", d(config), "--guide", d("guide.png"),
+                                  "--quiet",  "--force", "-o",      d("r.h5")};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -38,9 +40,11 @@ TEST_F(HostileMessages, EverySeedFromZeroToTwoToTheSixtyFourMinusOneIsASeed) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   test::expect_error(test::run_cli(optimize({"--seed", "18446744073709551616"})), 2, "--seed",
                      "'18446744073709551616': must be an integer in [0, 18446744073709551615]");
-  test::expect_error(test::run_cli(optimize({"--seed", "-1"})), 2, "--seed", "must be an integer in [0, 18446744073709551615]");
+  test::expect_error(test::run_cli(optimize({"--seed", "-1"})), 2, "--seed",
+                     "must be an integer in [0, 18446744073709551615]");
   test::write_text(dir / "neg.json", R"({"seed": -1})");
-  test::expect_error(test::run_cli(optimize({}, "neg.json")), 2, d("neg.json") + ": /seed = -1", "must be an integer >= 0");
+  test::expect_error(test::run_cli(optimize({}, "neg.json")), 2, d("neg.json") + ": /seed = -1",
+                     "must be an integer >= 0");
   // Other integers: too large says so, instead of wrapping to a negative number.
   test::write_text(dir / "big.json", R"({"threads": 9223372036854775808})");
   test::expect_error(test::run_cli(optimize({}, "big.json")), 2, d("big.json") + ": /threads = 9223372036854775808",
@@ -51,7 +55,8 @@ TEST_F(HostileMessages, EverySeedFromZeroToTwoToTheSixtyFourMinusOneIsASeed) {
 TEST_F(HostileMessages, ASubnormalNumberIsANumber) {
   const test::CliResult r = test::run_cli(optimize({"--max-seconds", "1e-320", "--max-iterations", "2"}));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  test::expect_error(test::run_cli(optimize({"--max-seconds", "1e999"})), 2, "--max-seconds", "'1e999' is not a finite number");
+  test::expect_error(test::run_cli(optimize({"--max-seconds", "1e999"})), 2, "--max-seconds",
+                     "'1e999' is not a finite number");
   test::expect_error(test::run_cli(optimize({"--max-seconds", "soon"})), 2, "--max-seconds", "'soon' is not a number");
 }
 
@@ -63,18 +68,22 @@ TEST_F(HostileMessages, ASymbolicLinkLoopIsNotAMissingFile) {
   const std::string loop = "cannot be read: Too many levels of symbolic links";
   test::expect_error(test::run_cli({"render", d("a.json"), "-o", d("o.png")}), 2, d("a.json") + ": ", loop);
   test::expect_error(test::run_cli(optimize({}, "a.json")), 2, d("a.json") + ": ", loop);
-  test::expect_error(test::run_cli({"optimize", d("c.json"), "--guide", d("a.png"), "-o", d("r.h5")}), 2, d("a.png") + ": ", loop);
+  test::expect_error(test::run_cli({"optimize", d("c.json"), "--guide", d("a.png"), "-o", d("r.h5")}), 2,
+                     d("a.png") + ": ", loop);
 }
 
 TEST_F(HostileMessages, ShapeErrorsNameTheFieldThatNamedTheShape) {
   test::write_text(dir / "bad.glb", "hello world");
-  test::write_text(dir / "p.json", R"({"width": 16, "height": 16, "shapes": ["builtin:circle", "bad.glb"], "instances": []})");
+  test::write_text(dir / "p.json",
+                   R"({"width": 16, "height": 16, "shapes": ["builtin:circle", "bad.glb"], "instances": []})");
   const std::string glb = ": not a GLB file (the first 4 bytes are not \"glTF\")";
-  test::expect_error(test::run_cli({"render", d("p.json"), "-o", d("o.png")}), 2, d("p.json") + ": /shapes/1: " + d("bad.glb"), glb);
+  test::expect_error(test::run_cli({"render", d("p.json"), "-o", d("o.png")}), 2,
+                     d("p.json") + ": /shapes/1: " + d("bad.glb"), glb);
   test::expect_error(test::run_cli({"score", d("p.json"), "--guide", d("guide.png"), "--aspect", "stretch"}), 2,
                      d("p.json") + ": /shapes/1: " + d("bad.glb"), glb);
   // A shape the flag named: the flag is blamed, with the field it set.
-  test::expect_error(test::run_cli(optimize({"--shapes", d("bad.glb")})), 2, "--shapes: /shapes/0: " + d("bad.glb"), glb);
+  test::expect_error(test::run_cli(optimize({"--shapes", d("bad.glb")})), 2, "--shapes: /shapes/0: " + d("bad.glb"),
+                     glb);
   test::write_text(dir / "s.json", R"({"shapes": ["builtin:square", "bad.glb"]})");
   test::expect_error(test::run_cli(optimize({}, "s.json")), 2, d("s.json") + ": /shapes/1: " + d("bad.glb"), glb);
 }
@@ -85,7 +94,8 @@ TEST_F(HostileMessages, AShapeThatIsNoGltfIsNotEchoedBack) {
   const test::CliResult r = test::run_cli({"render", d("p.json"), "-o", d("o.png")});
   test::expect_error(r, 2, d("p.json") + ": /shapes/0: " + d("img.gltf"),
                      ": not a glTF file (a .gltf holds JSON text starting with '{', a .glb starts with \"glTF\")");
-  for (unsigned char c : r.err) EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << "byte " << int(c) << " in " << r.err;
+  for (unsigned char c : r.err)
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << "byte " << int(c) << " in " << r.err;
 }
 
 TEST_F(HostileMessages, ASweepFolderThatCannotBeMadeIsOneOutputError) {

@@ -24,7 +24,8 @@ class HostileOutputs : public ::testing::Test {
  protected:
   void SetUp() override {
     write_image(dir / "guide.png", Image(32, 24, 1, 0.5f));
-    test::write_text(dir / "c.json", R"({"stop": {"max_iterations": 3, "max_seconds": 0}, "track": {"preview": false}})");
+    test::write_text(dir / "c.json",
+                     R"({"stop": {"max_iterations": 3, "max_seconds": 0}, "track": {"preview": false}})");
     test::write_text(dir / "a.json", R"({"frames": {"preset": "ultrafast"}})");
     test::GltfBuilder b;
     b.add_node(b.add_mesh(b.add_positions({0, 0, 0, 1, 0, 0, 0, 1, 0})));
@@ -89,7 +90,8 @@ TEST_F(HostileOutputs, DevicesFifosSocketsAndFoldersAreNeverReplaced) {
 TEST_F(HostileOutputs, ADanglingSymbolicLinkIsLeftAloneAndRefused) {
   fs::create_symlink(d("elsewhere/target.glb"), d("dangling.glb"));
   for (const auto& args : commands(d("dangling.glb")))
-    expect_refused(args, 1, d("dangling.glb") + ": cannot write: ", "is a symbolic link to a missing file; it is left alone");
+    expect_refused(args, 1,
+                   d("dangling.glb") + ": cannot write: ", "is a symbolic link to a missing file; it is left alone");
   EXPECT_EQ(fs::read_symlink(d("dangling.glb")), d("elsewhere/target.glb"));
   EXPECT_FALSE(fs::exists(d("elsewhere")));
 }
@@ -99,35 +101,39 @@ TEST_F(HostileOutputs, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
   fs::create_hard_link(d("p.json"), d("p-hardlink.json"));
   const std::string never = "; a command never writes over its inputs";
   // optimize -o guide.png would write the run file there, and its render as guide.png too.
-  expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("guide.png")}, 2, d("guide.png"),
-                 "is the input " + d("guide.png"), false);
+  expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("guide.png")}, 2,
+                 d("guide.png"), "is the input " + d("guide.png"), false);
   expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("c.json")}, 2, d("c.json"),
                  "is the input " + d("c.json"), false);
   expect_refused({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("guide-link.h5")}, 2,
                  d("guide-link.png"), "is the input " + d("guide.png"), false);  // the render guide-link.png
   expect_refused({"render", d("p.json"), "-o", d("p.json")}, 2, d("p.json"), never, false);
-  expect_refused({"render", d("p.json"), "-o", d("p-hardlink.json")}, 2, d("p-hardlink.json"), "is the input " + d("p.json"), false);
+  expect_refused({"render", d("p.json"), "-o", d("p-hardlink.json")}, 2, d("p-hardlink.json"),
+                 "is the input " + d("p.json"), false);
   expect_refused({"export", d("p.json"), "-o", d("tri.glb")}, 2, d("tri.glb"), "is the input " + d("tri.glb"), false);
   expect_refused({"score", d("p.json"), "--guide", d("guide.png"), "--aspect", "stretch", "--diff", d("guide.png")}, 2,
                  d("guide.png"), "is the input " + d("guide.png"), false);
-  expect_refused({"score", d("p.json"), "--guide", d("guide-link.png"), "--aspect", "stretch", "--diff", d("guide.png")}, 2,
-                 d("guide.png"), "is the input " + d("guide-link.png"), false);
+  expect_refused(
+      {"score", d("p.json"), "--guide", d("guide-link.png"), "--aspect", "stretch", "--diff", d("guide.png")}, 2,
+      d("guide.png"), "is the input " + d("guide-link.png"), false);
   // animate: a guide that is one of the frames, the config as the video.
   fs::create_directory(d("frames"));
   write_image(d("frames/frame.0002.png"), Image(32, 24, 1, 0.5f));
-  expect_refused({"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("frames"), "--guide", d("frames/frame.0002.png")},
-                 2, d("frames/frame.0002.png"), "is the input");
-  expect_refused({"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("frames2"), "--video", d("a.json"), "--ffmpeg",
-                  ffmpeg},
+  expect_refused(
+      {"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("frames"), "--guide", d("frames/frame.0002.png")},
+      2, d("frames/frame.0002.png"), "is the input");
+  expect_refused({"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("frames2"), "--video", d("a.json"),
+                  "--ffmpeg", ffmpeg},
                  2, d("a.json"), "is the input", false);
 }
 
 TEST_F(HostileOutputs, ReplayNeverWritesOverItsRunFile) {
-  const test::CliResult run = test::run_cli({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("run.h5")});
+  const test::CliResult run =
+      test::run_cli({"optimize", d("c.json"), "--guide", d("guide.png"), "--quiet", "-o", d("run.h5")});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   fs::create_hard_link(d("run.h5"), d("run.mp4"));  // a video name, the run file's inode
-  expect_refused({"replay", d("run.h5"), "-o", d("run.mp4"), "--ffmpeg", ffmpeg}, 2, d("run.mp4"), "is the input " + d("run.h5"),
-                 false);
+  expect_refused({"replay", d("run.h5"), "-o", d("run.mp4"), "--ffmpeg", ffmpeg}, 2, d("run.mp4"),
+                 "is the input " + d("run.h5"), false);
   EXPECT_FALSE(fs::exists(ffmpeg + ".ran"));
 }
 
@@ -139,8 +145,9 @@ TEST_F(HostileOutputs, AnUnwritableOutputFolderIsAnOutputError) {
     expect_refused(args, 1, d("ro/out.glb") + ": cannot write: ",
                    "output folder " + d("ro") + " is not writable (Read-only file system)");
   // animate's frame folder there, missing: refused before any work, as a file's folder is.
-  expect_refused({"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("ro/frames")}, 1, d("ro/frames") + ": cannot write: ",
-                 "output folder " + d("ro") + " is not writable (Read-only file system)");
+  expect_refused(
+      {"animate", d("p.json"), d("a.json"), "--frames", "2", "-o", d("ro/frames")}, 1,
+      d("ro/frames") + ": cannot write: ", "output folder " + d("ro") + " is not writable (Read-only file system)");
   test::write_text(dir / "exp.json", R"({"guide": "guide.png", "grid": {"strategy.lambda_cre": [0.2]}})");
   const test::CliResult r = test::run_cli({"sweep", d("exp.json"), "-o", d("ro/sweep")});
   test::expect_error(r, 1, d("ro/sweep") + ": cannot write: ", "Read-only file system");

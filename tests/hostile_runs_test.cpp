@@ -52,13 +52,15 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
   test::TempDir dir;
   Image guide(96, 96, 1);
   for (int y = 0; y < 96; ++y)
-    for (int x = 0; x < 96; ++x) guide.row(y)[x] = static_cast<float>(std::exp(-((x - 40.0) * (x - 40.0) + (y - 50.0) * (y - 50.0)) / 800));
+    for (int x = 0; x < 96; ++x)
+      guide.row(y)[x] = static_cast<float>(std::exp(-((x - 40.0) * (x - 40.0) + (y - 50.0) * (y - 50.0)) / 800));
   write_image(dir / "guide.png", guide);
   // A reference image of 512x512 at every accepted iteration: the file grows fast; no convergence
   // rule, so the run cannot end by itself before the file is full. mean_abs, which accepts fewer
   // iterations than density, so the first flush comes before the limit.
-  test::write_text(dir / "c.json",
-                   R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
+  test::write_text(
+      dir / "c.json",
+      R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
                        "stop": {"converge": false}})");
   const fs::path run = dir / "run.h5";
   // Under a 4 MiB file-size limit (sh counts 512-byte blocks; SIGXFSZ ignored, so a write fails
@@ -70,7 +72,8 @@ TEST(HostileRunFile, AFullDiskStopsTheRunWithinASecondWithOneLine) {
                   (dir / "c.json").string(), "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
                   "--threads", "1", "--quiet", "--max-seconds", "240", "-o", run.string()});
   const double took = since(t0);
-  test::expect_error(r, 1, run.string() + ": cannot write: HDF5: cannot reserve space for the run file (File too large)", "");
+  test::expect_error(r, 1,
+                     run.string() + ": cannot write: HDF5: cannot reserve space for the run file (File too large)", "");
   ASSERT_TRUE(fs::exists(run));
   // Filling the 4 MiB takes ~5 s in Release and ~40 s under AddressSanitizer on a loaded machine; a
   // run that went on after its file failed would take its whole 240 s.
@@ -96,7 +99,9 @@ TEST(HostileRunFile, AFileSizeLimitIsAnOutputErrorNotASignal) {
   // no convergence rule, or a uniform grey converges before the file is full (seen under ASan).
   test::TempDir dir;
   write_image(dir / "guide.png", Image(96, 96, 1, 0.5f));
-  test::write_text(dir / "c.json", R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
+  test::write_text(
+      dir / "c.json",
+      R"({"objective": {"type": "mean_abs"}, "track": {"preview": false, "pattern_every": 1, "reference_images": 512},
                                         "stop": {"converge": false}})");
   const fs::path run = dir / "run.h5";
   const test::CliResult r = test::run_program(
@@ -114,7 +119,8 @@ TEST(HostileSweep, NamesThatLeaveTheSweepFolderAreRefused) {
   test::TempDir dir;
   write_image(dir / "guide.png", Image(16, 16, 1, 0.5f));
   fs::create_directories(dir / "a" / "b" / "c");
-  for (const std::string& name : std::vector<std::string>{"../../../x", "/tmp/x", "..", ".hidden", "-o", "a/b", std::string("x\0y", 3), ""}) {
+  for (const std::string& name :
+       std::vector<std::string>{"../../../x", "/tmp/x", "..", ".hidden", "-o", "a/b", std::string("x\0y", 3), ""}) {
     SCOPED_TRACE(name);
     test::write_text(dir / "exp.json", R"({"guide": "guide.png", "grid": {"strategy.lambda_cre": [0.2]}, "name": )" +
                                            nlohmann::json(name).dump() + "}");
@@ -122,13 +128,13 @@ TEST(HostileSweep, NamesThatLeaveTheSweepFolderAreRefused) {
     const test::CliResult r = test::run_cli({"sweep", (dir / "exp.json").string(), "--list"}, dir / "a" / "b" / "c");
     if (name.find('\0') != std::string::npos)  // no JSON string may hold a NUL (issue 29, item 18)
       test::expect_error(r, 2, (dir / "exp.json").string() + ": /name: ", "a string with a NUL character");
-    else
-      test::expect_error(r, 2, (dir / "exp.json").string() + ": /name = ", "must be a plain folder name");
+    else test::expect_error(r, 2, (dir / "exp.json").string() + ": /name = ", "must be a plain folder name");
     EXPECT_THAT(test::changes(before, test::snapshot(dir.path())), ::testing::IsEmpty());
   }
   // The default name is the file's stem, held to the same rule: "...json" has the stem "..".
   test::write_text(dir / "...json", R"({"guide": "guide.png", "grid": {"strategy.lambda_cre": [0.2]}})");
-  test::expect_error(test::run_cli({"sweep", (dir / "...json").string(), "--list"}, dir / "a"), 2, (dir / "...json").string(),
+  test::expect_error(test::run_cli({"sweep", (dir / "...json").string(), "--list"}, dir / "a"), 2,
+                     (dir / "...json").string(),
                      "the file's stem (the default name) = \"..\": must be a plain folder name");
   EXPECT_FALSE(fs::exists(dir / "sweeps"));
 }
@@ -138,11 +144,12 @@ TEST(HostileFfmpeg, AVideoPathStartingWithADashIsNeverAnOption) {
   save_pattern(dir / "p.json", test::random_pattern(32, 24, 5, 4, 8, 1));
   test::write_text(dir / "a.json", "{}");
   // Records its arguments, then writes what it was asked to, as the file protocol names it.
-  test::write_text(dir / "ffmpeg", "#!/bin/sh\nfor a; do echo \"$a\" >> \"$(dirname \"$0\")/args\"; last=$a; done\n"
-                                   "cat > /dev/null\necho video > \"${last#file:}\"\n");
+  test::write_text(dir / "ffmpeg",
+                   "#!/bin/sh\nfor a; do echo \"$a\" >> \"$(dirname \"$0\")/args\"; last=$a; done\n"
+                   "cat > /dev/null\necho video > \"${last#file:}\"\n");
   fs::permissions(dir / "ffmpeg", fs::perms::owner_all);
-  const test::CliResult r = test::run_cli({"animate", "p.json", "a.json", "--frames", "2", "-o", "frames", "--video", "-x.mp4",
-                                           "--ffmpeg", (dir / "ffmpeg").string()},
+  const test::CliResult r = test::run_cli({"animate", "p.json", "a.json", "--frames", "2", "-o", "frames", "--video",
+                                           "-x.mp4", "--ffmpeg", (dir / "ffmpeg").string()},
                                           dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::read_text(dir / "-x.mp4"), "video\n");

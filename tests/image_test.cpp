@@ -36,9 +36,7 @@ std::vector<float> ramp8(int n) {
   return v;
 }
 
-double mean(const Image& im) {
-  return std::accumulate(im.data.begin(), im.data.end(), 0.0) / double(im.data.size());
-}
+double mean(const Image& im) { return std::accumulate(im.data.begin(), im.data.end(), 0.0) / double(im.data.size()); }
 
 // --- reading: formats and channels ------------------------------------------------------------
 
@@ -62,7 +60,7 @@ TEST(ImageGuide, RgbBecomesRec709Luminance) {
   EXPECT_NEAR(g.at(1, 0), 0.7152, 1e-6);
   EXPECT_NEAR(g.at(2, 0), 0.0722, 1e-6);
   EXPECT_NEAR(g.at(3, 0), 0.2126 * 0.2 + 0.7152 * 0.4 + 0.0722 * 0.8, 1e-6);  // 0.38636
-  EXPECT_EQ(g.at(4, 0), 128 / 255.f);  // grey stays exactly grey
+  EXPECT_EQ(g.at(4, 0), 128 / 255.f);                                         // grey stays exactly grey
 }
 
 TEST(ImageGuide, RgbChannelsCanBeChosen) {
@@ -111,7 +109,8 @@ TEST(ImageGuide, Png16BitKeepsExactLevels) {
   for (int k : levels) v.push_back(float(k) / 65535.0f);
   write_pixels(dir / "g16.png", int(v.size()), 1, 1, v, OIIO::TypeUInt16);
   const Image g = load_guide_native(dir / "g16.png");
-  for (std::size_t i = 0; i < levels.size(); ++i) EXPECT_FLOAT_EQ(g.at(int(i), 0), float(levels[i]) / 65535.0f) << levels[i];
+  for (std::size_t i = 0; i < levels.size(); ++i)
+    EXPECT_FLOAT_EQ(g.at(int(i), 0), float(levels[i]) / 65535.0f) << levels[i];
 }
 
 std::string palette_png(const std::string& trns = {}) {
@@ -292,7 +291,8 @@ TEST(ImageGuideErrors, DecodeFromMemoryRefusesBadBytes) {
   const std::string bytes = test::read_bytes(dir / "n.png");
   EXPECT_THAT(input_error([&] { decode_guide(bytes.substr(0, bytes.size() / 2), "cut.png"); }), HasSubstr("cut.png: "));
   EXPECT_THAT(input_error([&] { decode_guide("", "empty.png"); }), HasSubstr("empty.png: is empty"));
-  EXPECT_THAT(input_error([&] { decode_guide("not an image at all", "junk.png"); }), HasSubstr("junk.png: cannot read"));
+  EXPECT_THAT(input_error([&] { decode_guide("not an image at all", "junk.png"); }),
+              HasSubstr("junk.png: cannot read"));
   EXPECT_THAT(input_error([&] { decode_guide("not an image at all", "noext"); }), HasSubstr("noext: cannot read"));
   GuideOptions small;
   small.max_side = 32;
@@ -489,8 +489,9 @@ TEST(ImageGuideErrors, PixelsBeyondTheMemoryBudgetAreRefusedFromTheHeader) {
   // 16384 x 16384 x 5 channels stored, plus what reading takes (20 bytes a pixel), is 6.25 GiB;
   // the file itself is a few hundred bytes.
   test::write_bytes(dir / "deep.tif", test::make_tiff_header(16384, 16384, 5));
-  expect_refused(dir / "deep.tif", "is 16384x16384 pixels with 5 channels, which need about 6.2 GiB to read as a guide, "
-                                   "more than the memory budget of 1.5 GiB (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+  expect_refused(dir / "deep.tif",
+                 "is 16384x16384 pixels with 5 channels, which need about 6.2 GiB to read as a guide, "
+                 "more than the memory budget of 1.5 GiB (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   // Under a budget that holds it, allowed, and probing reads only the header.
   test::write_bytes(dir / "rgb.tif", test::make_tiff_header(16384, 16384, 3));
   const ImageSize s = probe_image_size(dir / "rgb.tif", 16384, std::uint64_t{8} << 30);
@@ -525,9 +526,14 @@ Image read_back(const fs::path& path) {
 
 TEST(ImageWrite, RoundTrips) {
   TempDir dir;
-  struct Case { const char* name; int channels; double tolerance; const char* type; };
-  const Case cases[] = {{"a.png", 1, 0.5 / 255, "uint8"},  {"b.png", 3, 0.5 / 255, "uint8"},
-                        {"c.png", 4, 0.5 / 255, "uint8"},  {"d.tif", 3, 0.5 / 65535, "uint16"},
+  struct Case {
+    const char* name;
+    int channels;
+    double tolerance;
+    const char* type;
+  };
+  const Case cases[] = {{"a.png", 1, 0.5 / 255, "uint8"},    {"b.png", 3, 0.5 / 255, "uint8"},
+                        {"c.png", 4, 0.5 / 255, "uint8"},    {"d.tif", 3, 0.5 / 65535, "uint16"},
                         {"e.tif", 4, 0.5 / 65535, "uint16"}, {"f.exr", 3, 1e-3, "half"},
                         {"g.exr", 1, 1e-3, "half"}};
   for (const Case& c : cases) {
@@ -548,7 +554,8 @@ TEST(ImageWrite, RoundTrips) {
     ASSERT_EQ(back.channels, c.channels) << c.name;
     ASSERT_EQ(back.width, im.width);
     ASSERT_TRUE(in->read_image(0, 0, 0, back.channels, OIIO::TypeFloat, back.data.data()));
-    for (std::size_t i = 0; i < im.data.size(); ++i) ASSERT_NEAR(back.data[i], im.data[i], c.tolerance) << c.name << " " << i;
+    for (std::size_t i = 0; i < im.data.size(); ++i)
+      ASSERT_NEAR(back.data[i], im.data[i], c.tolerance) << c.name << " " << i;
   }
   EXPECT_EQ(test::count_files(dir.path()), 7);  // no temporaries left behind
 }

@@ -39,8 +39,9 @@ AnimationOptions lively(std::uint64_t seed) {
   return o;
 }
 
-std::unique_ptr<InMotionObjective> in_motion(std::unique_ptr<Objective> base, const Image& guide, const AnimationOptions& o,
-                                             long long loop, int frames, InMotionObjective::Sampling sampling) {
+std::unique_ptr<InMotionObjective> in_motion(std::unique_ptr<Objective> base, const Image& guide,
+                                             const AnimationOptions& o, long long loop, int frames,
+                                             InMotionObjective::Sampling sampling) {
   return std::make_unique<InMotionObjective>(std::move(base), guide_groups(guide, o), o, loop,
                                              in_motion_times(frames, loop, sampling, o.seed));
 }
@@ -135,7 +136,8 @@ TEST(InMotion, AnimatePlaysTheFramesItScoresBitForBit) {
   job.loop = true;
   const AnimationResult r = run_animation(job);
   const std::vector<double> z = obj->frame_z(p);
-  for (std::size_t j = 0; j < z.size(); ++j) EXPECT_EQ(r.z[static_cast<std::size_t>(obj->times()[j])], z[j]) << "sample " << j;
+  for (std::size_t j = 0; j < z.size(); ++j)
+    EXPECT_EQ(r.z[static_cast<std::size_t>(obj->times()[j])], z[j]) << "sample " << j;
 }
 
 TEST(InMotion, TheDifferentialFuzzProgramFindsNothingInItsInMotionInputs) {
@@ -160,9 +162,11 @@ TEST(InMotionCli, SameSeedSameBitsAtOneTwoAndEightThreads) {
   test::TempDir dir;
   std::string first;
   for (const char* threads : {"1", "2", "8"}) {
-    test::write_text(dir / "c.json", config(R"({"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 4, "loop": 60})",
-                                            R"(, "threads": )" + std::string(threads) + R"(, "stop": {"max_iterations": 150})"));
-    const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--force", "--quiet"});
+    test::write_text(dir / "c.json",
+                     config(R"({"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 4, "loop": 60})",
+                            R"(, "threads": )" + std::string(threads) + R"(, "stop": {"max_iterations": 150})"));
+    const auto r =
+        test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--force", "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string pattern = test::read_text(dir / "r.pattern.json");
     if (first.empty()) first = pattern;
@@ -174,7 +178,8 @@ TEST(InMotionCli, BadValuesAreOneLineNamingTheFieldAndWriteNothing) {
   test::TempDir dir;
   const std::pair<std::string, std::string> cases[] = {
       {config(R"({"type": "in_motion", "frames": 0})"), "/objective/frames"},
-      {config(R"({"type": "in_motion", "frames": 200, "loop": 150})"), "/objective/frames = 200: must be at most the loop's 150"},
+      {config(R"({"type": "in_motion", "frames": 200, "loop": 150})"),
+       "/objective/frames = 200: must be at most the loop's 150"},
       {config(R"({"type": "in_motion", "loop": 0})"), "/objective/loop"},
       {config(R"({"type": "in_motion", "base": {"type": "nope"}})"), "/objective/base/type"},
       {config(R"({"type": "in_motion", "base": {"type": "in_motion"}})"), "/objective/base"},
@@ -190,8 +195,8 @@ TEST(InMotionCli, BadValuesAreOneLineNamingTheFieldAndWriteNothing) {
     EXPECT_EQ(test::count_files(dir.path()), 1) << text;  // the config alone
   }
   // T states that do not fit the memory budget are refused before any is made.
-  test::write_text(dir / "c.json", config(R"({"type": "in_motion", "frames": 1024, "loop": 2000})").replace(
-                                        config("").find("[96, 72]"), 8, "[4096, 3072]"));
+  test::write_text(dir / "c.json", config(R"({"type": "in_motion", "frames": 1024, "loop": 2000})")
+                                       .replace(config("").find("[96, 72]"), 8, "[4096, 3072]"));
   const auto r = test::run_cli_env({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string()},
                                    {"LIGHTPLAN_MEMORY_BUDGET=2G"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -208,9 +213,12 @@ TEST(InMotionCli, AnimateOfTheRunPlaysTheMotionItWasOptimizedIn) {
   // A motion of the config's own (seed, magnitudes): animate, given no config, takes it from the
   // run, so its frames at the sampled times average to the run's final z exactly.
   test::TempDir dir;
-  test::write_text(dir / "c.json", config(R"({"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 3, "loop": 30})",
-                                          R"(, "seed": 4, "animation": {"seed": 9, "group": {"major": 6}}, "stop": {"max_iterations": 200})"));
-  ASSERT_EQ(test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--quiet"}).exit_code, 0);
+  test::write_text(
+      dir / "c.json",
+      config(R"({"type": "in_motion", "base": {"type": "mean_abs"}, "frames": 3, "loop": 30})",
+             R"(, "seed": 4, "animation": {"seed": 9, "group": {"major": 6}}, "stop": {"max_iterations": 200})"));
+  ASSERT_EQ(test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--quiet"}).exit_code,
+            0);
   const auto a = test::run_cli({"animate", (dir / "r.h5").string(), "--frames", "30", "-o", (dir / "a").string()});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_THAT(a.err, Not(HasSubstr("another motion")));
@@ -221,7 +229,9 @@ TEST(InMotionCli, AnimateOfTheRunPlaysTheMotionItWasOptimizedIn) {
   // Another loop length is another motion: said, not refused.
   const auto b = test::run_cli({"animate", (dir / "r.h5").string(), "--frames", "31", "-o", (dir / "b").string()});
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  EXPECT_THAT(b.err, HasSubstr("optimized in motion over a loop of 30 frames (/objective/loop); --frames 31 plays another motion"));
+  EXPECT_THAT(
+      b.err,
+      HasSubstr("optimized in motion over a loop of 30 frames (/objective/loop); --frames 31 plays another motion"));
 }
 
 }  // namespace

@@ -31,11 +31,12 @@ AnimationOptions rest_test_motion(std::uint64_t seed) {
   return o;
 }
 
-std::unique_ptr<InMotionObjective> resting_in_motion(std::unique_ptr<Objective> base, const Image& guide, std::uint64_t seed,
-                                                     int frames, double weight) {
+std::unique_ptr<InMotionObjective> resting_in_motion(std::unique_ptr<Objective> base, const Image& guide,
+                                                     std::uint64_t seed, int frames, double weight) {
   const AnimationOptions o = rest_test_motion(seed);
   return std::make_unique<InMotionObjective>(std::move(base), guide_groups(guide, o), o, 24,
-                                             in_motion_times(frames, 24, InMotionObjective::Sampling::Even, seed), weight);
+                                             in_motion_times(frames, 24, InMotionObjective::Sampling::Even, seed),
+                                             weight);
 }
 
 TEST(InMotionRestWeight, ZIsTheWeightedFramesMeanAndThePatternAtRest) {
@@ -74,16 +75,18 @@ TEST(InMotionRestWeight, TwoThousandRandomChangesEqualFullEvaluationUnderBothBas
 
 std::string rest_config(const std::string& weight, const std::string& extra = "") {
   return R"({"guide": ")" + (test::source_dir() / "experiments/assets/strokes.png").string() +
-         R"(", "size": [96, 72], "objective": {"type": "in_motion", "frames": 4, "loop": 60, "rest_weight": )" + weight + "}" +
-         extra + "}";
+         R"(", "size": [96, 72], "objective": {"type": "in_motion", "frames": 4, "loop": 60, "rest_weight": )" +
+         weight + "}" + extra + "}";
 }
 
 TEST(InMotionRestWeight, SameSeedSameBitsAtOneTwoAndEightThreads) {
   test::TempDir dir;
   std::string first;
   for (const char* threads : {"1", "2", "8"}) {
-    test::write_text(dir / "c.json", rest_config("0.3", R"(, "threads": )" + std::string(threads) + R"(, "stop": {"max_iterations": 150})"));
-    const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--force", "--quiet"});
+    test::write_text(dir / "c.json", rest_config("0.3", R"(, "threads": )" + std::string(threads) +
+                                                            R"(, "stop": {"max_iterations": 150})"));
+    const auto r =
+        test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string(), "--force", "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string pattern = test::read_text(dir / "r.pattern.json");
     if (first.empty()) first = pattern;

@@ -153,7 +153,8 @@ TEST(Projection, EqualsEigensProductBitForBitAndTheLoopEqualsTheGatheredPoints) 
     const InstanceTransform t = instance_transform(in);
     for (std::size_t v = 0; v < shape.mesh.positions.size(); ++v) {
       const Eigen::Vector2d e = t.linear * shape.mesh.positions[v] + t.offset;
-      ASSERT_TRUE(same_bits(e.x(), a.screen[v].x()) && same_bits(e.y(), a.screen[v].y())) << "instance " << k << " vertex " << v;
+      ASSERT_TRUE(same_bits(e.x(), a.screen[v].x()) && same_bits(e.y(), a.screen[v].y()))
+          << "instance " << k << " vertex " << v;
     }
     if (shape.convex_loop.empty()) continue;
     raster_detail::LoopPoints loop;
@@ -164,7 +165,8 @@ TEST(Projection, EqualsEigensProductBitForBitAndTheLoopEqualsTheGatheredPoints) 
     EXPECT_EQ(loop.top, gathered.top);
     EXPECT_EQ(loop.bottom, gathered.bottom);
     for (int i = 0; i < loop.n; ++i)
-      ASSERT_TRUE(same_bits(loop.p[i].x(), gathered.p[i].x()) && same_bits(loop.p[i].y(), gathered.p[i].y())) << "instance " << k;
+      ASSERT_TRUE(same_bits(loop.p[i].x(), gathered.p[i].x()) && same_bits(loop.p[i].y(), gathered.p[i].y()))
+          << "instance " << k;
   }
 }
 

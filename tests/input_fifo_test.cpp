@@ -45,9 +45,9 @@ TEST(InputFifo, ANamedPipeIsRefusedBeforeItIsOpened) {
 TEST(InputFifo, AShellsProcessSubstitutionStillReads) {
   test::TempDir dir;
   test::write_text(dir / "p.json", kPattern);
-  const test::CliResult r = test::run_program(
-      "/bin/bash", {"-c", "exec \"$0\" render <(cat \"$1\") -o \"$2\"", LIGHTPLAN_BINARY, (dir / "p.json").string(),
-                    (dir / "x.svg").string()});
+  const test::CliResult r =
+      test::run_program("/bin/bash", {"-c", "exec \"$0\" render <(cat \"$1\") -o \"$2\"", LIGHTPLAN_BINARY,
+                                      (dir / "p.json").string(), (dir / "x.svg").string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "x.svg"));
 }

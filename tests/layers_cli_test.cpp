@@ -30,7 +30,8 @@ std::string pgm(int w, int h, bool disk) {
   std::string s = "P5 " + std::to_string(w) + " " + std::to_string(h) + " 255\n";
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const bool on = disk ? (x - w / 2) * (x - w / 2) + (y - h / 2) * (y - h / 2) < w * w / 9 : std::abs(y - h / 3) < h / 8;
+      const bool on =
+          disk ? (x - w / 2) * (x - w / 2) + (y - h / 2) * (y - h / 2) < w * w / 9 : std::abs(y - h / 3) < h / 8;
       s += static_cast<char>(on ? 255 : 0);
     }
   return s;
@@ -149,19 +150,21 @@ TEST_F(LayersCli, SameSeedSameCurvesAtOneAndTwoThreads) {
     EXPECT_FALSE(za.empty());
     EXPECT_EQ(za, read_doubles(b, d)) << d;
   }
-  EXPECT_NE(h5::read_iteration_column(a, "/layers/0", "z_reference"), h5::read_iteration_column(a, "/layers/1", "z_reference"));
+  EXPECT_NE(h5::read_iteration_column(a, "/layers/0", "z_reference"),
+            h5::read_iteration_column(a, "/layers/1", "z_reference"));
 }
 
 TEST_F(LayersCli, AnimateCompositesTheLayersAndRecordsEachOnesFidelity) {
   ASSERT_EQ(optimize("run.h5").exit_code, 0);
-  const auto r = test::run_cli({"animate", (dir / "run.h5").string(), config.string(), "--frames", "4", "-o",
-                                (dir / "out").string()});
+  const auto r = test::run_cli(
+      {"animate", (dir / "run.h5").string(), config.string(), "--frames", "4", "-o", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("in 2 layers"));
   for (int f = 1; f <= 4; ++f) EXPECT_TRUE(fs::exists(dir / "out" / ("frame.000" + std::to_string(f) + ".png"))) << f;
   Handle anim(H5Fopen((dir / "out" / "animation.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(anim.get(), 0);
-  const auto z0 = read_doubles(anim, "/animation/layers/0/z_frame"), z1 = read_doubles(anim, "/animation/layers/1/z_frame");
+  const auto z0 = read_doubles(anim, "/animation/layers/0/z_frame"),
+             z1 = read_doubles(anim, "/animation/layers/1/z_frame");
   const auto mean = read_doubles(anim, "/animation/z_frame");
   ASSERT_EQ(z0.size(), 4u);
   ASSERT_EQ(z1.size(), 4u);
@@ -190,23 +193,26 @@ TEST_F(LayersCli, ExportWritesEveryLayerIntoOneSceneOrTheOneNamed) {
   ASSERT_EQ(far.children.size(), n0);
   ASSERT_EQ(near.children.size(), n1);
   EXPECT_EQ(m.nodes[near.children[0]].name, "near/instance_00000");
-  EXPECT_EQ(m.scenes[0].nodes, (std::vector<int>{static_cast<int>(n0 + n1), static_cast<int>(n0 + n1 + 1), static_cast<int>(n0 + n1 + 2)}));
+  EXPECT_EQ(m.scenes[0].nodes, (std::vector<int>{static_cast<int>(n0 + n1), static_cast<int>(n0 + n1 + 1),
+                                                 static_cast<int>(n0 + n1 + 2)}));
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].channels.size(), 3 * (n0 + n1));
   // near's shapes follow far's one in the scene's shape numbering.
   const std::string csv = test::read_text(dir / "pts.0001.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(n0 + n1 + 1));
-  EXPECT_THAT(m.meshes[m.nodes[near.children[0]].mesh].name, StartsWith("shape" + std::to_string(1 + all[1].pattern.instances[0].shape) + "_"));
+  EXPECT_THAT(m.meshes[m.nodes[near.children[0]].mesh].name,
+              StartsWith("shape" + std::to_string(1 + all[1].pattern.instances[0].shape) + "_"));
 
-  const auto one = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--layer", "near", "--frames", "3",
-                                  "-o", (dir / "near.glb").string()});
+  const auto one = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--layer", "near", "--frames",
+                                  "3", "-o", (dir / "near.glb").string()});
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(test::read_gltf_model(dir / "near.glb").nodes.size(), n1 + 2);
   // A still scene needs no config.
   ASSERT_EQ(test::run_cli({"export", (dir / "run.h5").string(), "-o", (dir / "still.glb").string()}).exit_code, 0);
   expect_refused({"export", (dir / "run.h5").string(), "--frames", "2", "-o", (dir / "x.glb").string()},
                  "is a layered run: its motion comes from the layered config");
-  expect_refused({"export", (dir / "run.h5").string(), "--layer", "mid", "-o", (dir / "x.glb").string()}, "has no layer 'mid'");
+  expect_refused({"export", (dir / "run.h5").string(), "--layer", "mid", "-o", (dir / "x.glb").string()},
+                 "has no layer 'mid'");
   test::write_text(dir / "plain.json", "{}");
   expect_refused({"export", (dir / "run.h5").string(), (dir / "plain.json").string(), "--layer", "near", "-o",
                   (dir / "x.glb").string()},
@@ -226,14 +232,15 @@ TEST_F(LayersCli, UnfinishedLayersAreLeftOutWithAWarning) {
     Handle f(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
     ASSERT_GE(H5Ldelete(f, "/layers/1", H5P_DEFAULT), 0);
   }
-  const auto a = test::run_cli({"animate", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o",
-                                (dir / "out").string()});
+  const auto a = test::run_cli(
+      {"animate", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o", (dir / "out").string()});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  EXPECT_THAT(a.err, HasSubstr("warning: " + (dir / "run.h5").string() + ": layer near not finished (the run stopped first); animating far only"));
+  EXPECT_THAT(a.err, HasSubstr("warning: " + (dir / "run.h5").string() +
+                               ": layer near not finished (the run stopped first); animating far only"));
   EXPECT_EQ(a.err.find("lightplan: "), a.err.rfind("lightplan: ")) << a.err;  // one line (the progress line aside)
   EXPECT_THAT(a.out, HasSubstr("in 1 layer,"));
-  const auto e = test::run_cli({"export", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o",
-                                (dir / "s.glb").string()});
+  const auto e = test::run_cli(
+      {"export", (dir / "run.h5").string(), config.string(), "--frames", "2", "-o", (dir / "s.glb").string()});
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_THAT(e.err, HasSubstr("layer near not finished (the run stopped first); exporting far only"));
   EXPECT_EQ(test::read_gltf_model(dir / "s.glb").nodes.back().name, "camera");
@@ -273,7 +280,8 @@ TEST_F(LayersCli, AnimateRefusesMismatchedLayersAndBadLayerBlur) {
   Json bad = scene;
   bad["layers"][1]["blur"] = {{"distance_px", -5}};
   test::write_text(dir / "bad.json", bad.dump());
-  expect_refused({"animate", run, (dir / "bad.json").string(), "--frames", "2", "-o", out}, "/layers/1: /blur/distance_px");
+  expect_refused({"animate", run, (dir / "bad.json").string(), "--frames", "2", "-o", out},
+                 "/layers/1: /blur/distance_px");
   bad["layers"][1]["blur"] = {{"filter_image", "nowhere.png"}};
   test::write_text(dir / "bad.json", bad.dump());
   expect_refused({"animate", run, (dir / "bad.json").string(), "--frames", "2", "-o", out}, "nowhere.png");

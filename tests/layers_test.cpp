@@ -72,7 +72,8 @@ TEST(LayerConfig, ABlurOfTheOtherKindReplacesTheRoots) {
 }
 
 TEST(LayerConfig, LaterLayersGetTheirOwnSeeds) {
-  const Json doc = Json::parse(R"({"seed": 4, "animation": {"seed": 8}, "layers": [{}, {}, {"animation": {"seed": 3}}]})");
+  const Json doc =
+      Json::parse(R"({"seed": 4, "animation": {"seed": 8}, "layers": [{}, {}, {"animation": {"seed": 3}}]})");
   const auto layers = expand_layers(doc, "c.json");
   EXPECT_EQ(layers[0].doc["seed"], 4);
   EXPECT_EQ(layers[0].doc["animation"]["seed"], 8);
@@ -85,7 +86,8 @@ TEST(LayerConfig, LaterLayersGetTheirOwnSeeds) {
 }
 
 TEST(LayerConfig, BadLayersNameTheField) {
-  EXPECT_THAT(input_error(Json::parse(R"({"layers": {}})")), HasSubstr("c.json: /layers = {}: must be a list of 1 to 16"));
+  EXPECT_THAT(input_error(Json::parse(R"({"layers": {}})")),
+              HasSubstr("c.json: /layers = {}: must be a list of 1 to 16"));
   EXPECT_THAT(input_error(Json::parse(R"({"layers": []})")), HasSubstr("/layers = []: must be a list"));
   Json many = Json::parse(R"({"layers": []})");
   for (int k = 0; k < 17; ++k) many["layers"].push_back(Json::object());
@@ -95,7 +97,8 @@ TEST(LayerConfig, BadLayersNameTheField) {
               HasSubstr("/layers/1/colour: unknown layer key (expected one of: name, guide"));
   EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"size": [4, 4]}]})")),
               HasSubstr("/layers/0/size: is scene-wide; set it at the root"));
-  EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"layers": []}]})")), HasSubstr("/layers/0/layers: is scene-wide"));
+  EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"layers": []}]})")),
+              HasSubstr("/layers/0/layers: is scene-wide"));
   EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"frames": {"background": "#ffffff"}}]})")),
               HasSubstr("/layers/0/frames/background: is scene-wide; a layer's frames may hold only palette"));
   EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"name": "a b"}]})")),
@@ -103,7 +106,8 @@ TEST(LayerConfig, BadLayersNameTheField) {
   EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"name": ""}]})")), HasSubstr("/layers/0/name"));
   EXPECT_THAT(input_error(Json::parse(R"({"layers": [{"name": "x"}, {"name": "x"}]})")),
               HasSubstr("/layers/1/name = \"x\": another layer has this name"));
-  EXPECT_THAT(input_error(Json::parse(R"({"layers": [{}, {"name": "layer0"}]})")), HasSubstr("another layer has this name"));
+  EXPECT_THAT(input_error(Json::parse(R"({"layers": [{}, {"name": "layer0"}]})")),
+              HasSubstr("another layer has this name"));
 }
 
 TEST(Composite, AlphaOverAndPremultipliedMatchHandValues) {
@@ -112,7 +116,8 @@ TEST(Composite, AlphaOverAndPremultipliedMatchHandValues) {
   Image alpha(2, 1, 1);
   alpha.data = {0.5f, 1.25f};  // a blurred alpha past 1 counts as 1
   composite_alpha_over(frame, alpha, {1.0f, 0.0f, 0.0f});
-  EXPECT_THAT(frame.data, ::testing::Pointwise(::testing::FloatEq(), std::vector<float>{0.6f, 0.2f, 0.5f, 1.0f, 0.0f, 0.0f}));
+  EXPECT_THAT(frame.data,
+              ::testing::Pointwise(::testing::FloatEq(), std::vector<float>{0.6f, 0.2f, 0.5f, 1.0f, 0.0f, 0.0f}));
 
   Image f2(1, 1, 3), layer(1, 1, 4);
   f2.data = {0.5f, 0.5f, 0.5f};
@@ -129,7 +134,8 @@ TEST(Composite, AlphaOverAndPremultipliedMatchHandValues) {
 TEST(Composite, PremultipliedRenderIsTheRenderOnBlackWithTheCoverageAsAlpha) {
   Pattern p = test::random_pattern(96, 64, 30, 5, 14, 21);
   const ShapeSet shapes = test::builtin_shapes();
-  for (std::size_t i = 0; i < p.instances.size(); ++i) p.instances[i].color = {0.1f * (i % 10), 0.5f, 1.0f - 0.05f * (i % 7)};
+  for (std::size_t i = 0; i < p.instances.size(); ++i)
+    p.instances[i].color = {0.1f * (i % 10), 0.5f, 1.0f - 0.05f * (i % 7)};
   FrameStyle style;
   style.opacity = 0.7f;
   FrameRenderer r;
@@ -193,10 +199,12 @@ std::vector<float> layered_frames(int threads, const std::string& blur_kind) {
   mask.use_instance_colors = false;
   mask.foreground = {0.0f, 0.0f, 0.0f};
   FrameStyle coloured;
-  SoftShadowBlur blur_a(128, 80, 3, disk_kernel(2.5)), blur_b1(128, 80, 1, disk_kernel(4.0)), blur_b4(128, 80, 4, disk_kernel(4.0));
+  SoftShadowBlur blur_a(128, 80, 3, disk_kernel(2.5)), blur_b1(128, 80, 1, disk_kernel(4.0)),
+      blur_b4(128, 80, 4, disk_kernel(4.0));
   AnimationJob job;
   const bool four = blur_kind == "four";
-  job.layers = {{&a, &shapes, oa, mask, nullptr, &blur_a}, {&b, &shapes, ob, four ? coloured : mask, nullptr, four ? &blur_b4 : &blur_b1}};
+  job.layers = {{&a, &shapes, oa, mask, nullptr, &blur_a},
+                {&b, &shapes, ob, four ? coloured : mask, nullptr, four ? &blur_b4 : &blur_b1}};
   job.frames = 6;
   std::vector<float> all;
   job.on_frame = [&](long long, const Image& im) { all.insert(all.end(), im.data.begin(), im.data.end()); };

@@ -45,7 +45,8 @@ TEST(LocalSearch, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
   for (const char* block : {R"({"type": "local_search", "candidates": 64})",
                             R"({"type": "local_search", "candidates": 48, "acceptance": "annealed"})",
                             R"({"type": "local_search", "candidates": 32, "accept_disjoint": false})", R"({})"}) {
-    const SearchRun one = run_in_arena(block, 1, 150), two = run_in_arena(block, 2, 150), eight = run_in_arena(block, 8, 150);
+    const SearchRun one = run_in_arena(block, 1, 150), two = run_in_arena(block, 2, 150),
+                    eight = run_in_arena(block, 8, 150);
     ASSERT_FALSE(one.log.z_all.empty());
     EXPECT_TRUE(same_bits(one.log.z_all, two.log.z_all)) << block;
     EXPECT_TRUE(same_bits(one.log.z_all, eight.log.z_all)) << block;
@@ -59,7 +60,8 @@ TEST(LocalSearch, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
 
 TEST(LocalSearch, GreedyNeverRaisesZAndReportsThePatternItReturns) {
   const SearchRun r = run_in_arena(R"({"type": "local_search", "candidates": 64})", 2, 300);
-  for (std::size_t i = 1; i < r.log.z_reference.size(); ++i) ASSERT_LE(r.log.z_reference[i], r.log.z_reference[i - 1]) << i;
+  for (std::size_t i = 1; i < r.log.z_reference.size(); ++i)
+    ASSERT_LE(r.log.z_reference[i], r.log.z_reference[i - 1]) << i;
   const Image guide = test::soft_guide(96, 80, 0.4, 0.25);
   MeanAbsDifference objective(guide, test::builtin_shapes());
   EXPECT_EQ(objective.evaluate(r.pattern), r.summary.z_final);
@@ -76,12 +78,13 @@ TEST(LocalSearch, AnnealedNeverReturnsWorseThanItsStart) {
   const double z_start = objective.evaluate(s);
   const SearchRun r = run_in_arena(R"({"type": "local_search", "candidates": 2, "acceptance": "annealed",
                                  "schedule": {"t0": 0.01, "cooling": 0.999}})",
-                             2, 400, s);
+                                   2, 400, s);
   EXPECT_LE(r.summary.z_final, z_start);
   EXPECT_EQ(objective.evaluate(r.pattern), r.summary.z_final);
   // The hot schedule accepted uphill moves, so the reference rose at least once.
   bool rose = false;
-  for (std::size_t i = 1; i < r.log.z_reference.size(); ++i) rose = rose || r.log.z_reference[i] > r.log.z_reference[i - 1];
+  for (std::size_t i = 1; i < r.log.z_reference.size(); ++i)
+    rose = rose || r.log.z_reference[i] > r.log.z_reference[i - 1];
   EXPECT_TRUE(rose);
 }
 
@@ -97,7 +100,7 @@ TEST(LocalSearch, AcceptsSeveralDisjointMovesPerIterationAndScoresThemIncrementa
   LoopTotals totals;
   const RunSummary s = run_stochastic_loop(objective, moves, settings, p, b, {}, &totals);
   EXPECT_GT(totals.moves, s.accepted);  // more moves than accepting iterations
-  EXPECT_EQ(totals.full, 0);           // every one-instance move scored from its pixels
+  EXPECT_EQ(totals.full, 0);            // every one-instance move scored from its pixels
   EXPECT_EQ(totals.incremental, 40 * 128);
   EXPECT_EQ(objective.evaluate(p), s.z_final);
 }
@@ -109,7 +112,8 @@ TEST(LocalMoveProposer, AddsWhereTheResidualTilesLackLightAndRespectsTheWeights)
     for (int x = 32; x < 48; ++x) guide.at(x, y) = 1.0f;
   MeanAbsDifference objective(guide, test::builtin_shapes());
   LocalSearch::Options o = LocalSearch::Options::from_json(Json::parse(R"({"moves": {"add": 1, "delete": 0, "move": 0,
-      "rotate": 0, "tilt": 0, "scale": 0, "shape": 0}})"), "t", "/strategy");
+      "rotate": 0, "tilt": 0, "scale": 0, "shape": 0}})"),
+                                                           "t", "/strategy");
   LocalMoveProposer p(o, objective, 3, 1);
   const Pattern ref = test::empty_frame(64, 48);
   const auto scratch = objective.make_scratch();
@@ -129,7 +133,8 @@ TEST(LocalMoveProposer, AddsWhereTheResidualTilesLackLightAndRespectsTheWeights)
   }
   // Move weights 1 : 3 between delete and move: about a quarter deletes.
   o = LocalSearch::Options::from_json(Json::parse(R"({"moves": {"add": 0, "delete": 1, "move": 3, "rotate": 0,
-      "tilt": 0, "scale": 0, "shape": 0}})"), "t", "/strategy");
+      "tilt": 0, "scale": 0, "shape": 0}})"),
+                                      "t", "/strategy");
   LocalMoveProposer q(o, objective, 3, 2);
   Pattern one = ref;
   one.instances.resize(5);
@@ -166,12 +171,15 @@ TEST(LocalSearch, BadOptionsNameTheField) {
             std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "local_search", "acceptance": "always"})"),
             "c.json: /strategy/acceptance = \"always\": must be \"greedy\" or \"annealed\"");
-  EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": -1}})").find("/strategy/schedule/t0"), std::string::npos);
+  EXPECT_NE(option_error(R"({"type": "local_search", "schedule": {"t0": -1}})").find("/strategy/schedule/t0"),
+            std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": -1})"),
-            "c.json: /strategy/scale_min = -1: must be >= 0 (0: 1.5 where the objective scores pixels unblurred (it has a z_LB), else 3)");
+            "c.json: /strategy/scale_min = -1: must be >= 0 (0: 1.5 where the objective scores pixels unblurred (it "
+            "has a z_LB), else 3)");
   EXPECT_EQ(option_error(R"({"type": "local_search", "scale_min": 8, "scale_max": 5})"),
             "c.json: /strategy/scale_max = 5: must be >= scale_min (8)");
-  EXPECT_EQ(option_error(R"({"type": "local_search", "lambda_cre": 1})"), "c.json: /strategy/lambda_cre = 1: must be in [0, 1)");
+  EXPECT_EQ(option_error(R"({"type": "local_search", "lambda_cre": 1})"),
+            "c.json: /strategy/lambda_cre = 1: must be in [0, 1)");
   EXPECT_EQ(option_error(R"({"type": "local_search", "max_instances": 10, "initial_count": 11})"),
             "c.json: /strategy/initial_count = 11: must be <= max_instances (10)");
   EXPECT_EQ(option_error(R"({"type": "local_search", "max_instances": 0, "initial_count": 6000})"), "");

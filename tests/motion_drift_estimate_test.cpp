@@ -114,8 +114,8 @@ TEST(MotionDrift, InMotionReportsTheEstimateBesideTheProvenBound) {
     if (!moving) o.group.major = o.group.minor = 0.0;
     o.instance.offset = 0.0;
     o.instance.rotation = {0.0, 0.0, 0.0};
-    InMotionObjective obj(std::make_unique<MeanAbsDifference>(guide, test::builtin_shapes()), guide_groups(guide, o), o, 150,
-                          in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+    InMotionObjective obj(std::make_unique<MeanAbsDifference>(guide, test::builtin_shapes()), guide_groups(guide, o), o,
+                          150, in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
     const QualityReference r = obj.quality_reference();
     EXPECT_EQ(r.label, "z_est");
     EXPECT_FALSE(r.proven);

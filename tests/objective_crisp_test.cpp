@@ -95,8 +95,8 @@ TEST(DensityCrisp, EqualsTheSumOfUnblurredAndBlurredTermsDoneByHand) {
       for (int i = -r; i <= r; ++i) {
         const int xx = x + i, yy = y + j;
         if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-        s += obj.taps()[static_cast<std::size_t>(i + r)] / 4096.0 * obj.taps()[static_cast<std::size_t>(j + r)] / 4096.0 *
-             img[static_cast<std::size_t>(yy) * w + xx];
+        s += obj.taps()[static_cast<std::size_t>(i + r)] / 4096.0 * obj.taps()[static_cast<std::size_t>(j + r)] /
+             4096.0 * img[static_cast<std::size_t>(yy) * w + xx];
       }
     return s;
   };
@@ -154,8 +154,10 @@ TEST(DensityCrisp, ChangesEqualFullEvaluationAcrossTheEdge) {
       }
     }
     const auto fresh = obj.make_reference(ref, *scratch);
-    EXPECT_EQ(static_cast<const DensityState&>(*state).blurred, static_cast<const DensityState&>(*fresh).blurred) << seq;
-    EXPECT_EQ(static_cast<const DensityState&>(*state).tiles.sum, static_cast<const DensityState&>(*fresh).tiles.sum) << seq;
+    EXPECT_EQ(static_cast<const DensityState&>(*state).blurred, static_cast<const DensityState&>(*fresh).blurred)
+        << seq;
+    EXPECT_EQ(static_cast<const DensityState&>(*state).tiles.sum, static_cast<const DensityState&>(*fresh).tiles.sum)
+        << seq;
   }
   EXPECT_EQ(changes, 2000);
 }

@@ -44,7 +44,8 @@ std::vector<double> convolve(const std::vector<double>& img, int w, int h, const
         for (int i = -r; i <= r; ++i) {
           const int xx = x + i, yy = y + j;
           if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-          s += k1[static_cast<std::size_t>(i + r)] * k1[static_cast<std::size_t>(j + r)] * img[static_cast<std::size_t>(yy) * w + xx];
+          s += k1[static_cast<std::size_t>(i + r)] * k1[static_cast<std::size_t>(j + r)] *
+               img[static_cast<std::size_t>(yy) * w + xx];
         }
       out[static_cast<std::size_t>(y) * w + x] = s;
     }
@@ -68,12 +69,15 @@ TEST(DensityObjective, TapsAreASymmetricGaussianSummingTo4096) {
     std::int64_t sum = 0;
     for (auto v : t) sum += v;
     EXPECT_EQ(sum, kDensityTapSum);
-    for (int i = 0; i < r; ++i) EXPECT_EQ(t[static_cast<std::size_t>(i)], t[t.size() - 1 - static_cast<std::size_t>(i)]);
+    for (int i = 0; i < r; ++i)
+      EXPECT_EQ(t[static_cast<std::size_t>(i)], t[t.size() - 1 - static_cast<std::size_t>(i)]);
     // Each tap within rounding of the normalised Gaussian.
     double norm = 0;
     for (int i = -r; i <= r; ++i) norm += std::exp(-0.5 * i * i / (sigma * sigma));
     for (int i = -r; i <= r; ++i)
-      EXPECT_NEAR(t[static_cast<std::size_t>(i + r)] / 4096.0, std::exp(-0.5 * i * i / (sigma * sigma)) / norm, 2.0 / 4096) << sigma;
+      EXPECT_NEAR(t[static_cast<std::size_t>(i + r)] / 4096.0, std::exp(-0.5 * i * i / (sigma * sigma)) / norm,
+                  2.0 / 4096)
+          << sigma;
   }
 }
 
@@ -165,13 +169,16 @@ TEST(ObjectiveRegistry, MakesByNameAndRefusesBadBlocks) {
   EXPECT_EQ(obj->name(), "density");
   EXPECT_EQ(static_cast<const DensityObjective&>(*obj).sigma(), 1.5);
   // A blur whose radius passes the frame is refused when the render is known, naming the field.
-  const ObjectiveConfig wide = read_objective(Json::parse(R"({"type": "density", "sigma": 3})"), "c.json", "/objective");
+  const ObjectiveConfig wide =
+      read_objective(Json::parse(R"({"type": "density", "sigma": 3})"), "c.json", "/objective");
   try {
     make_objective(wide, Image(8, 6, 1, 0.5f), load_shapes({"builtin:circle"}));
     ADD_FAILURE() << "sigma 3 accepted for an 8x6 render";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "c.json: /objective/sigma = 3: must be at most 2.6666666666666665 for a 8x6 render (its radius, 3 sigma, "
-                           "within the frame)");
+    EXPECT_STREQ(
+        e.what(),
+        "c.json: /objective/sigma = 3: must be at most 2.6666666666666665 for a 8x6 render (its radius, 3 sigma, "
+        "within the frame)");
   }
   EXPECT_NO_THROW(make_objective(wide, Image(9, 6, 1, 0.5f), load_shapes({"builtin:circle"})));
   auto message = [](const char* json) {
@@ -184,14 +191,20 @@ TEST(ObjectiveRegistry, MakesByNameAndRefusesBadBlocks) {
   };
   EXPECT_EQ(message(R"({"type": "meanabs"})"),
             "c.json: /objective/type = \"meanabs\": unknown objective (expected one of: mean_abs, density, in_motion)");
-  EXPECT_EQ(message(R"({"type": "density", "sigma": 0})"), "c.json: /objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
-  EXPECT_EQ(message(R"({"type": "density", "sigma": -1})"), "c.json: /objective/sigma = -1: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  EXPECT_EQ(
+      message(R"({"type": "density", "sigma": 0})"),
+      "c.json: /objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  EXPECT_EQ(
+      message(R"({"type": "density", "sigma": -1})"),
+      "c.json: /objective/sigma = -1: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   // Below 0.25 the taps round to the identity (1e-200 ran with z stuck at 1: issue 29).
-  EXPECT_EQ(message(R"({"type": "density", "sigma": 1e-200})"),
-            "c.json: /objective/sigma = 1e-200: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  EXPECT_EQ(
+      message(R"({"type": "density", "sigma": 1e-200})"),
+      "c.json: /objective/sigma = 1e-200: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   EXPECT_EQ(density_taps(0.25), (std::vector<std::int32_t>{1, 4094, 1}));
   EXPECT_NE(message(R"({"type": "mean_abs", "sigma": 2})").find("/objective/sigma"), std::string::npos);
-  EXPECT_EQ(message(R"("mean_abs")"), "c.json: /objective = \"mean_abs\": must be an object {\"type\": \"density\", ...}");
+  EXPECT_EQ(message(R"("mean_abs")"),
+            "c.json: /objective = \"mean_abs\": must be an object {\"type\": \"density\", ...}");
 }
 
 }  // namespace

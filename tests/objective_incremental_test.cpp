@@ -42,7 +42,8 @@ int check_random_changes(std::uint64_t sequences, Make make, Changed changed_pix
     Pattern ref;
     ref.width = w;
     ref.height = h;
-    for (int i = 0, n = static_cast<int>(rng.below(12)); i < n; ++i) ref.instances.push_back(random_instance(rng, w, h, ns));
+    for (int i = 0, n = static_cast<int>(rng.below(12)); i < n; ++i)
+      ref.instances.push_back(random_instance(rng, w, h, ns));
     const auto scratch = obj->make_scratch();
     auto state = obj->make_reference(ref, *scratch);
     EXPECT_EQ(state->z, obj->evaluate(ref, *scratch));
@@ -78,7 +79,8 @@ TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
     std::vector<std::pair<int, int>> px;
     for (int y = 0; y < ref.height; ++y)
       for (int x = 0; x < ref.width; ++x)
-        if (before[static_cast<std::size_t>(y * ref.width + x)] != after[static_cast<std::size_t>(y * ref.width + x)]) px.emplace_back(x, y);
+        if (before[static_cast<std::size_t>(y * ref.width + x)] != after[static_cast<std::size_t>(y * ref.width + x)])
+          px.emplace_back(x, y);
     return px;
   };
   const auto same = [](const ReferenceState& moved, const ReferenceState& fresh, std::uint64_t seq) {
@@ -188,7 +190,8 @@ TEST(IncrementalObjective, ResidualTilesHoldGuideMinusRender) {
   std::vector<std::int64_t> want(tiles->sum.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      want[static_cast<std::size_t>((y / 16) * 4 + x / 16)] += to_guide_units(guide.at(x, y)) - (mask[y * w + x] ? kGuideUnit : 0);
+      want[static_cast<std::size_t>((y / 16) * 4 + x / 16)] +=
+          to_guide_units(guide.at(x, y)) - (mask[y * w + x] ? kGuideUnit : 0);
   EXPECT_EQ(tiles->columns, 4);
   EXPECT_EQ(tiles->rows, 3);
   EXPECT_EQ(tiles->sum, want);

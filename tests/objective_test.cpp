@@ -124,11 +124,13 @@ TEST(Objective, FusedCellIndicesEqualTheTablePathExactly) {
     double lo, hi, factor;
     int cell;
   };
-  const Case cases[] = {{83, 57, 60, 3, 25, 1.5, 7},  {97, 61, 120, 2, 30, 1.0, 16}, {64, 64, 40, 5, 20, 0.7, 32},
-                        {5, 3, 4, 1, 6, 1.0, 1},        {3, 7, 3, 1, 4, 2.0, 2},        {130, 9, 50, 2, 15, 1.0, 100},
-                        {83, 57, 0, 3, 25, 1.0, 7},     {40, 41, 30, 20, 60, 3.0, 9},   {83, 57, 200, 3, 25, 1.5, 7},
-                        {97, 61, 120, 2, 30, 1.0, 3},   {200, 150, 300, 4, 40, 1.0, 5},
-                        {150, 100, 12, 60, 140, 1.0, 16}};  // spans over 64 pixels, several mask words
+  const Case cases[] = {
+      {83, 57, 60, 3, 25, 1.5, 7},    {97, 61, 120, 2, 30, 1.0, 16},
+      {64, 64, 40, 5, 20, 0.7, 32},   {5, 3, 4, 1, 6, 1.0, 1},
+      {3, 7, 3, 1, 4, 2.0, 2},        {130, 9, 50, 2, 15, 1.0, 100},
+      {83, 57, 0, 3, 25, 1.0, 7},     {40, 41, 30, 20, 60, 3.0, 9},
+      {83, 57, 200, 3, 25, 1.5, 7},   {97, 61, 120, 2, 30, 1.0, 3},
+      {200, 150, 300, 4, 40, 1.0, 5}, {150, 100, 12, 60, 140, 1.0, 16}};  // spans over 64 pixels, several mask words
   std::uint64_t seed = 11;
   for (const Case& k : cases) {
     ++seed;
@@ -163,7 +165,8 @@ TEST(Objective, FusedCellIndicesRefuseAGuideOfAnotherSize) {
   CellScratch scratch;
   CellIndices c;
   const Pattern p = test::random_pattern(20, 10, 3, 2, 5, 1);
-  EXPECT_THROW(compute_cell_indices(test::random_guide(20, 11, 1), p, shapes, 4, 1.0, scratch, c), std::invalid_argument);
+  EXPECT_THROW(compute_cell_indices(test::random_guide(20, 11, 1), p, shapes, 4, 1.0, scratch, c),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -47,8 +47,8 @@ struct Fixture : ::testing::Test {
     test::write_text(config, "{}");
   }
   std::vector<std::string> base(const std::vector<std::string>& extra) {
-    std::vector<std::string> a = {"optimize", config.string(), "--guide", guide.string(), "--shapes", "builtin:circle",
-                                  "builtin:square", "--quiet"};
+    std::vector<std::string> a = {"optimize", config.string(),  "--guide",        guide.string(),
+                                  "--shapes", "builtin:circle", "builtin:square", "--quiet"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -69,7 +69,8 @@ using OptimizeCli = Fixture;
 TEST_F(OptimizeCli, EmptyConfigRunsOnDefaultsAndWritesEveryOutput) {
   const auto r = test::run_cli(base({"--max-iterations", "30", "-o", (dir / "run.h5").string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"run.h5", "run.pattern.json", "run.png", "run.preview.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  for (const char* f : {"run.h5", "run.pattern.json", "run.png", "run.preview.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
   Handle file(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file.get(), 0);
   EXPECT_EQ(h5::get_string_attribute(file, "status"), "done");
@@ -95,9 +96,11 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   test::write_text(config, R"({"strategy": {"candidates": 0}})");
   expect_refused(base({"-o", out}), "/strategy/candidates = 0");
   test::write_text(config, R"({"objective": {"type": "psnr"}})");
-  expect_refused(base({"-o", out}), "/objective/type = \"psnr\": unknown objective (expected one of: mean_abs, density, in_motion)");
+  expect_refused(base({"-o", out}),
+                 "/objective/type = \"psnr\": unknown objective (expected one of: mean_abs, density, in_motion)");
   test::write_text(config, R"({"objective": {"type": "density", "sigma": 0}})");
-  expect_refused(base({"-o", out}), "/objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
+  expect_refused(base({"-o", out}),
+                 "/objective/sigma = 0: must be in [0.25, 64] (pixels; at most a third of the render's longer side)");
   test::write_text(config, R"({"objective": {"type": "mean_abs", "sigma": 2}})");
   expect_refused(base({"-o", out}), "/objective/sigma: unknown key");
   test::write_text(config, R"({"strategy": {"moves": {"scale": -1}}})");
@@ -107,10 +110,14 @@ TEST_F(OptimizeCli, WrongTypeUnknownKeysAndBadValuesAreRefused) {
   test::write_text(config, R"({"stop": {"max_seconds": -1}})");
   expect_refused(base({"-o", out}), "/stop/max_seconds = -1");
   test::write_text(config, "{}");
-  expect_refused(base({"--set", "strategy.lambda_cre=nan", "-o", out}), "/strategy/lambda_cre = \"nan\": must be a number");
-  expect_refused(base({"--set", "track.candidates_every=0", "-o", out}), "/track/candidates_every = 0: must be an integer in [1, ");
-  expect_refused(base({"--set", "track.candidates_every=1.5", "-o", out}), "/track/candidates_every = 1.5: must be an integer");
-  expect_refused(base({"--set", "track.candidates_mb_per_min=-1", "-o", out}), "/track/candidates_mb_per_min = -1: must be >= 0");
+  expect_refused(base({"--set", "strategy.lambda_cre=nan", "-o", out}),
+                 "/strategy/lambda_cre = \"nan\": must be a number");
+  expect_refused(base({"--set", "track.candidates_every=0", "-o", out}),
+                 "/track/candidates_every = 0: must be an integer in [1, ");
+  expect_refused(base({"--set", "track.candidates_every=1.5", "-o", out}),
+                 "/track/candidates_every = 1.5: must be an integer");
+  expect_refused(base({"--set", "track.candidates_mb_per_min=-1", "-o", out}),
+                 "/track/candidates_mb_per_min = -1: must be >= 0");
   expect_refused(base({"--max-seconds", "-2", "-o", out}), "--max-seconds");
   expect_refused(base({"--strategy", "genetic", "-o", out}), "/strategy/type = \"genetic\"");
 }
@@ -162,8 +169,8 @@ TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
   const fs::path out = dir / "run.h5";
   // Without the convergence rule: this small guide settles within seconds, a loaded machine may
   // be slower to send the signal.
-  const pid_t pid =
-      test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}), dir / "log.txt");
+  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}),
+                                    dir / "log.txt");
   test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ::kill(pid, SIGINT);
@@ -184,8 +191,8 @@ TEST_F(OptimizeCli, SigintFinishesTheIterationAndClosesTheRunFile) {
 
 TEST_F(OptimizeCli, SigkillLeavesAReadableFileWithEveryFlushedIteration) {
   const fs::path out = dir / "run.h5";
-  const pid_t pid =
-      test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}), dir / "log.txt");
+  const pid_t pid = test::spawn_cli(base({"--max-seconds", "60", "--set", "stop.converge=false", "-o", out.string()}),
+                                    dir / "log.txt");
   test::wait_for_file(out, 20);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ::kill(pid, SIGKILL);

@@ -219,8 +219,9 @@ std::string option_error(const std::string& json) {
 }
 
 TEST(CellHeuristic, OptionsAreValidatedWithTheFieldNamed) {
-  EXPECT_EQ(option_error(R"({"lambda_del": 0.3})"),
-            "config.json: /strategy/lambda_del = 0.3: must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = -0.05)");
+  EXPECT_EQ(
+      option_error(R"({"lambda_del": 0.3})"),
+      "config.json: /strategy/lambda_del = 0.3: must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = -0.05)");
   EXPECT_NE(option_error(R"({"lambda_del": -1})").find("/strategy/lambda_del = -1"), std::string::npos);
   EXPECT_NE(option_error(R"({"lambda_rec": 0.1})").find("/strategy/lambda_rec = 0.1"), std::string::npos);
   EXPECT_NE(option_error(R"({"lambda_inc": -0.1})").find("/strategy/lambda_inc = -0.1"), std::string::npos);
@@ -232,7 +233,8 @@ TEST(CellHeuristic, OptionsAreValidatedWithTheFieldNamed) {
   EXPECT_NE(option_error(R"({"lambda_creat": 0.3})").find("/strategy/lambda_creat: unknown key"), std::string::npos);
   EXPECT_NE(option_error(R"({"scale_min": 10, "scale_max": 5})").find("/strategy/scale_max"), std::string::npos);
   EXPECT_EQ(option_error(R"({"type": "cell_heuristic", "lambda_del": -1e-9, "lambda_rec": 0, "lambda_inc": 0,
-                             "lambda_cre": 0.999})"), "");
+                             "lambda_cre": 0.999})"),
+            "");
 }
 
 TEST(Registry, MakesStrategiesByNameAndRejectsUnknownTypes) {
@@ -245,8 +247,10 @@ TEST(Registry, MakesStrategiesByNameAndRejectsUnknownTypes) {
     make_strategy(Json::parse(R"({"type": "genetic"})"), "c.json", "/strategy");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic, random_search, simulated_annealing, local_search, ceres_refine)"),
-              std::string::npos);
+    EXPECT_NE(
+        std::string(e.what()).find("/strategy/type = \"genetic\": unknown strategy (expected one of: cell_heuristic, "
+                                   "random_search, simulated_annealing, local_search, ceres_refine)"),
+        std::string::npos);
   }
 }
 
@@ -331,14 +335,16 @@ TEST(CheckObjective, AStrategyThatReadsRRefusesAnObjectiveWithoutOne) {
     check_objective(*cells, blind, "c.json");
     FAIL() << "cell_heuristic accepted an objective without R";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "c.json: /objective/type = \"blind\": strategy cell_heuristic reads the difference image R, "
-                           "which this objective does not have");
+    EXPECT_STREQ(e.what(),
+                 "c.json: /objective/type = \"blind\": strategy cell_heuristic reads the difference image R, "
+                 "which this objective does not have");
   }
-  const auto annealing_cells = make_strategy(Json::parse(R"({"type": "simulated_annealing", "moves": "cell_heuristic"})"),
-                                             "c.json", "/strategy");
+  const auto annealing_cells = make_strategy(
+      Json::parse(R"({"type": "simulated_annealing", "moves": "cell_heuristic"})"), "c.json", "/strategy");
   EXPECT_THROW(check_objective(*annealing_cells, blind, "c.json"), InputError);
   // Strategies that do not read R take it.
-  for (const char* ok : {R"({"type": "random_search"})", R"({"type": "local_search"})", R"({"type": "simulated_annealing"})"})
+  for (const char* ok :
+       {R"({"type": "random_search"})", R"({"type": "local_search"})", R"({"type": "simulated_annealing"})"})
     EXPECT_NO_THROW(check_objective(*make_strategy(Json::parse(ok), "c.json", "/strategy"), blind, "c.json")) << ok;
 }
 

@@ -40,7 +40,8 @@ TEST(OptionDocs, EveryObjectiveHasASectionPickedByItsType) {
   EXPECT_EQ(density.options[0].range.min, DensityObjective::kMinSigma);
   EXPECT_TRUE(section(all, "objective/mean_abs").options.empty());
   const SectionSpec& root = section(all, "config");
-  const auto it = std::find_if(root.options.begin(), root.options.end(), [](const OptionSpec& o) { return o.key == "objective"; });
+  const auto it =
+      std::find_if(root.options.begin(), root.options.end(), [](const OptionSpec& o) { return o.key == "objective"; });
   ASSERT_NE(it, root.options.end());
   EXPECT_EQ(it->section, "objective");
 }

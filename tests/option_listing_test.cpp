@@ -21,7 +21,6 @@
 namespace lp {
 namespace {
 
-
 // Every reader of a config, as optimize, animate and export run them.
 void read_config(const Json& doc) {
   const RunConfig c = read_run_config(doc, "c.json", "/tmp");
@@ -156,10 +155,12 @@ TEST(OptionListing, RangesAreTheReadersOwn) {
       };
       // Steps a float field still tells from its bound (frames' opacity is a float).
       if (o.range.has_min()) {
-        EXPECT_TRUE(refused(o.range.min_exclusive ? o.range.min : o.range.min - (integer ? 1 : 1e-6))) << s.id << "/" << o.key;
+        EXPECT_TRUE(refused(o.range.min_exclusive ? o.range.min : o.range.min - (integer ? 1 : 1e-6)))
+            << s.id << "/" << o.key;
       }
       if (o.range.has_max()) {
-        EXPECT_TRUE(refused(o.range.max_exclusive ? o.range.max : o.range.max + (integer ? 1 : std::max(1e-6, o.range.max * 1e-6))))
+        EXPECT_TRUE(refused(o.range.max_exclusive ? o.range.max
+                                                  : o.range.max + (integer ? 1 : std::max(1e-6, o.range.max * 1e-6))))
             << s.id << "/" << o.key;
       }
     }
@@ -173,10 +174,11 @@ TEST(OptionsCommand, PrintsJsonThatParsesAndListsEverySection) {
   EXPECT_EQ(j["sections"].size(), option_sections().size());
   std::set<std::string> ids;
   for (const Json& s : j["sections"]) ids.insert(s["id"].get<std::string>());
-  for (const char* id : {"config", "guide", "stop", "track", "strategy/budget", "strategy/cell_heuristic", "strategy/random_search",
-                         "strategy/simulated_annealing", "strategy/simulated_annealing/schedule", "strategy/ceres_refine",
-                         "strategy/ceres_refine/solver", "animation", "animation/group", "animation/instance", "frames", "blur",
-                         "export"})
+  for (const char* id :
+       {"config", "guide", "stop", "track", "strategy/budget", "strategy/cell_heuristic", "strategy/random_search",
+        "strategy/simulated_annealing", "strategy/simulated_annealing/schedule", "strategy/ceres_refine",
+        "strategy/ceres_refine/solver", "animation", "animation/group", "animation/instance", "frames", "blur",
+        "export"})
     EXPECT_TRUE(ids.count(id)) << id;
   EXPECT_EQ(j, sections_json(option_sections()));
 }

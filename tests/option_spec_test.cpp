@@ -41,16 +41,19 @@ struct Sample {
     v.integer("count", count, Range{1, 4096}, "K, candidates per iteration");
     v.number("sigma", sigma, at_least(0), "Gaussian sigma", {.unit = "pixels", .note = "0: none"});
     v.number("opacity", opacity, open_closed(0, 1), "opacity");
-    v.number("t0", t0, above(0), "starting temperature", {.note = "leave it out to estimate it", .absent = "estimated"});
+    v.number("t0", t0, above(0), "starting temperature",
+             {.note = "leave it out to estimate it", .absent = "estimated"});
     v.integer("seed", seed, at_least(0), "seed");
     v.boolean("flag", flag, "a flag");
     v.string("name", name, "a name");
     v.choice("format", format, {"png", "exr"}, "file format");
-    v.choice("mode", mode, {{"fast", Mode::Fast}, {"slow", Mode::Slow}}, "speed", {.refusal = "'{}': expected fast or slow"});
+    v.choice("mode", mode, {{"fast", Mode::Fast}, {"slow", Mode::Slow}}, "speed",
+             {.refusal = "'{}': expected fast or slow"});
     v.custom({.key = "triple", .type = OptionType::Array, .default_value = Json(triple), .help = "x, y, z"},
              [&](const Json& value, const OptionAt& at) {
                if (!value.is_array() || value.size() != 3) at.fail("must be [x, y, z]");
-               for (int k = 0; k < 3; ++k) triple[k] = read_finite(value[k], at.source(), pointer_join(at.pointer(), k));
+               for (int k = 0; k < 3; ++k)
+                 triple[k] = read_finite(value[k], at.source(), pointer_join(at.pointer(), k));
              });
     v.object("inner", inner, "nested options");
   }
@@ -109,10 +112,12 @@ TEST(OptionReader, EveryRefusalNamesTheFileThePointerAndTheRule) {
   EXPECT_EQ(refusal(R"({"inner": 3})"), "c.json: /block/inner = 3: must be an object, not a number");
   EXPECT_EQ(refusal(R"({"inner": {"rate": 1}})"), "c.json: /block/inner/rate = 1: must be in (0, 1)");
   EXPECT_EQ(refusal(R"({"inner": {"length": 0}})"), "c.json: /block/inner/length = 0: must be >= 1");
-  EXPECT_EQ(refusal(R"({"inner": {"lenght": 3}})"), "c.json: /block/inner/lenght: unknown key (expected one of: length, rate)");
-  EXPECT_EQ(refusal(R"({"cuont": 3})"),
-            "c.json: /block/cuont: unknown key (expected one of: count, flag, format, inner, mode, name, opacity, seed, "
-            "sigma, t0, triple, type)");
+  EXPECT_EQ(refusal(R"({"inner": {"lenght": 3}})"),
+            "c.json: /block/inner/lenght: unknown key (expected one of: length, rate)");
+  EXPECT_EQ(
+      refusal(R"({"cuont": 3})"),
+      "c.json: /block/cuont: unknown key (expected one of: count, flag, format, inner, mode, name, opacity, seed, "
+      "sigma, t0, triple, type)");
   EXPECT_EQ(refusal("[]"), "c.json: /block = []: must be an object, not an array");
 }
 
@@ -161,7 +166,8 @@ TEST(SpecCollector, DefaultsReadBackAreAcceptedAndUnchanged) {
 }
 
 TEST(OptionsJson, HasTheDocumentedShape) {
-  const Json j = sections_json(collect_sections<Sample>({.id = "sample", .pointer = "/block", .title = "T", .help = "H"}));
+  const Json j =
+      sections_json(collect_sections<Sample>({.id = "sample", .pointer = "/block", .title = "T", .help = "H"}));
   EXPECT_EQ(j["version"], 1);
   ASSERT_EQ(j["sections"].size(), 2u);
   const Json& s = j["sections"][0];
@@ -186,9 +192,11 @@ TEST(RangeText, ReadsAsTheRefusalsDo) {
   EXPECT_EQ(range_text(above(0), false), "> 0");
   EXPECT_EQ(range_text(at_least(0.5), false), ">= 0.5");
   EXPECT_EQ(range_text(any_value(), false), "");
-  EXPECT_EQ(range_refusal(OptionType::Integer, at_least(0), {.note = "0: never"}), "must be an integer >= 0 (0: never)");
+  EXPECT_EQ(range_refusal(OptionType::Integer, at_least(0), {.note = "0: never"}),
+            "must be an integer >= 0 (0: never)");
   EXPECT_EQ(range_refusal(OptionType::Integer, Range{1, 64}, {.says_integer = false}), "must be in [1, 64]");
-  EXPECT_EQ(range_refusal(OptionType::Number, Range{0, 1000}, {.refusal = "must be > 0 and <= 1000"}), "must be > 0 and <= 1000");
+  EXPECT_EQ(range_refusal(OptionType::Number, Range{0, 1000}, {.refusal = "must be > 0 and <= 1000"}),
+            "must be > 0 and <= 1000");
 }
 
 }  // namespace

@@ -88,21 +88,24 @@ std::string error_of(const std::string& text) {
 }
 
 std::string doc(const std::string& instances, const std::string& extra = "", int version = 2) {
-  return R"({"version": )" + std::to_string(version) + R"(, "width": 8, "height": 8, "shapes": ["builtin:square"], "instances": [)" +
-         instances + "]" + extra + "}";
+  return R"({"version": )" + std::to_string(version) +
+         R"(, "width": 8, "height": 8, "shapes": ["builtin:square"], "instances": [)" + instances + "]" + extra + "}";
 }
 
 TEST(PatternIds, BadIdsAndGroupsAreOneLineNamingTheField) {
   const std::string a = R"({"x": 1, "y": 1, "scale": 2, "id": 4})", b = R"({"x": 2, "y": 2, "scale": 2, "id": 4})";
   EXPECT_THAT(error_of(doc(a + "," + b)), HasSubstr("p.json: /instances/1/id = 4: duplicate of /instances/0/id"));
-  EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": -3})")), HasSubstr("/instances/0/id = -3: must be an integer"));
-  EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": 2.5})")), HasSubstr("/instances/0/id = 2.5: must be an integer"));
+  EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": -3})")),
+              HasSubstr("/instances/0/id = -3: must be an integer"));
+  EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": 2.5})")),
+              HasSubstr("/instances/0/id = 2.5: must be an integer"));
   EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": "7"})")), HasSubstr("/instances/0/id = \"7\""));
   EXPECT_THAT(error_of(doc(R"({"x": 1, "y": 1, "scale": 2, "id": 9007199254740992})")), HasSubstr("/instances/0/id"));
   EXPECT_THAT(error_of(doc(a + R"(, {"x": 2, "y": 2, "scale": 2})")), HasSubstr("/instances/1/id: missing"));
   EXPECT_THAT(error_of(doc(a, "", 1)), HasSubstr("/instances/0/id = 4: is a version-2 field"));
   const std::string plain = R"({"x": 1, "y": 1, "scale": 2})";
-  EXPECT_THAT(error_of(doc(plain, R"(, "groups": {"fuzzifier": 2, "centres": [[1, 2]]})")), HasSubstr(": needs an \"id\" on every instance"));
+  EXPECT_THAT(error_of(doc(plain, R"(, "groups": {"fuzzifier": 2, "centres": [[1, 2]]})")),
+              HasSubstr(": needs an \"id\" on every instance"));
   const std::vector<std::pair<std::string, std::string>> groups = {
       {R"("groups": [1, 2])", "/groups = [1,2]"},
       {R"("groups": {"centres": [[1, 2]]})", "/groups/fuzzifier"},
@@ -219,8 +222,10 @@ TEST(PatternIds, MalformedStoredGroupsInARunFileNameTheAttributeAndTheField) {
 
 TEST(PatternIds, BadPatternFilesAreExitCodeTwoWithOneLine) {
   test::TempDir dir;
-  test::write_text(dir / "p.json", doc(R"({"x": 1, "y": 1, "scale": 2, "id": 1}, {"x": 2, "y": 2, "scale": 2, "id": 1})"));
-  test::write_text(dir / "g.json", doc(R"({"x": 1, "y": 1, "scale": 2, "id": 1})", R"(, "groups": {"fuzzifier": 2, "centres": [[1]]})"));
+  test::write_text(dir / "p.json",
+                   doc(R"({"x": 1, "y": 1, "scale": 2, "id": 1}, {"x": 2, "y": 2, "scale": 2, "id": 1})"));
+  test::write_text(dir / "g.json", doc(R"({"x": 1, "y": 1, "scale": 2, "id": 1})",
+                                       R"(, "groups": {"fuzzifier": 2, "centres": [[1]]})"));
   for (const auto& [file, what] : std::vector<std::pair<std::string, std::string>>{
            {"p.json", "/instances/1/id = 1: duplicate"}, {"g.json", "/groups/centres/0 = [1]"}}) {
     const fs::path out = dir / ("frames-" + file);
@@ -257,7 +262,8 @@ TEST(PatternIds, OptimizeStoresIdsAndGroupsTheSameAtOneTwoAndEightThreadsAndAnim
   }
   EXPECT_EQ(texts[1], texts[0]);
   EXPECT_EQ(texts[2], texts[0]);
-  const test::CliResult a = test::run_cli({"animate", (dir / "run1.h5").string(), "--frames", "3", "-o", (dir / "frames").string()});
+  const test::CliResult a =
+      test::run_cli({"animate", (dir / "run1.h5").string(), "--frames", "3", "-o", (dir / "frames").string()});
   EXPECT_EQ(a.exit_code, 0) << a.err;
 }
 

@@ -54,15 +54,17 @@ TEST(ProgressLine, ShowsTheLowerBoundFirstAndTheRatioOnEveryLine) {
   s.wall_s = 8.0;
   s.instances = 9;
   p.end(s, Pattern{});
-  EXPECT_EQ(out.text(),
-            "optimizing: local_search, K = 4, seed 1, z = 0.500000 (2.000 z_LB) with 0 instances, z_LB = 0.250000\n"
-            "iteration 10  z 0.375000 (1.500 z_LB)  instances 7  accepted 0%  7 eval/s  6 s  54 s left at most\n"
-            "iteration 20  z 0.300000 (1.200 z_LB)  instances 9  accepted 25%  10 eval/s  8 s  converged (no improvement)\n");
+  EXPECT_EQ(
+      out.text(),
+      "optimizing: local_search, K = 4, seed 1, z = 0.500000 (2.000 z_LB) with 0 instances, z_LB = 0.250000\n"
+      "iteration 10  z 0.375000 (1.500 z_LB)  instances 7  accepted 0%  7 eval/s  6 s  54 s left at most\n"
+      "iteration 20  z 0.300000 (1.200 z_LB)  instances 9  accepted 25%  10 eval/s  8 s  converged (no improvement)\n");
 }
 
 TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
   Captured none, zero;
-  ProgressObserver a(none.file, false, Budget{.converge = true}, 5.0), b(zero.file, false, Budget{.max_iterations = 100}, 5.0);
+  ProgressObserver a(none.file, false, Budget{.converge = true}, 5.0),
+      b(zero.file, false, Budget{.max_iterations = 100}, 5.0);
   a.begin(RunInfo{"x", 1, 1, 0.5, 0, {}}, Pattern{});  // reference NaN: the objective has none
   a.on_iteration(at(0, 5.0, 0.4), Pattern{});
   b.begin(RunInfo{"x", 1, 1, 0.5, 0, {.value = 0.0}}, Pattern{});
@@ -70,8 +72,9 @@ TEST(ProgressLine, SaysWhenThereIsNoBoundOrItIsZero) {
   EXPECT_NE(none.text().find("with 0 instances, z_LB unknown\niteration 1  z 0.400000  instances 7"), std::string::npos)
       << none.text();
   EXPECT_NE(none.text().find("  no limit\n"), std::string::npos) << none.text();  // nothing to be "at most"
-  EXPECT_NE(zero.text().find("z = 0.500000 (z_LB 0) with 0 instances, z_LB = 0.000000\niteration 1  z 0.400000 (z_LB 0)"),
-            std::string::npos)
+  EXPECT_NE(
+      zero.text().find("z = 0.500000 (z_LB 0) with 0 instances, z_LB = 0.000000\niteration 1  z 0.400000 (z_LB 0)"),
+      std::string::npos)
       << zero.text();
 }
 
@@ -90,9 +93,11 @@ TEST(ProgressLine, NamesAHalftoneReferenceByItsLabelAndSaysItIsNoBound) {
 TEST(ProgressLine, AnEstimateSaysSoAndNamesTheProvenBound) {
   Captured out;
   ProgressObserver p(out.file, false, Budget{.max_iterations = 100}, 5.0);
-  p.begin(RunInfo{"x", 1, 1, 0.5, 0, QualityReference{0.25, "z_est", false, "an estimate, not a bound; proven: z_LB = 0.125000"}},
+  p.begin(RunInfo{"x", 1, 1, 0.5, 0,
+                  QualityReference{0.25, "z_est", false, "an estimate, not a bound; proven: z_LB = 0.125000"}},
           Pattern{});
-  EXPECT_NE(out.text().find("z_est = 0.250000 (an estimate, not a bound; proven: z_LB = 0.125000)\n"), std::string::npos)
+  EXPECT_NE(out.text().find("z_est = 0.250000 (an estimate, not a bound; proven: z_LB = 0.125000)\n"),
+            std::string::npos)
       << out.text();
 }
 
@@ -104,8 +109,10 @@ TEST(ProgressLine, APipelinesFirstLineNamesTheGuidesBound) {
   ProgressObserver p(out.file, false, Budget{.max_iterations = 3}, 5.0);
   test::run_strategy(*pipeline, Image(32, 32, 1, 0.2f), Budget{.max_iterations = 3}, 1, {&p});
   const std::string text = out.text();
-  EXPECT_EQ(text.rfind("optimizing: local_search, K = 4, seed 1, z = 0.200000 (1.000 z_LB) with 0 instances, z_LB = 0.200000\n", 0),
-            0u)
+  EXPECT_EQ(
+      text.rfind(
+          "optimizing: local_search, K = 4, seed 1, z = 0.200000 (1.000 z_LB) with 0 instances, z_LB = 0.200000\n", 0),
+      0u)
       << text;
   EXPECT_EQ(text.find("nan"), std::string::npos) << text;
   EXPECT_NE(text.find("iteration limit\n"), std::string::npos) << text;

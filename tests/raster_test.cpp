@@ -118,11 +118,14 @@ TEST(Raster, InPlaneRotationKeepsAreaAndTiltShrinksItByCosine) {
   const double s = 120;
   const long flat = covered(*sq, at(200, 200, s), 400, 400);
   EXPECT_EQ(flat, 14400);
-  for (double rz : {10.0, 33.0, 45.0, 71.0}) EXPECT_NEAR(covered(*sq, at(200.3, 199.8, s, 0, 0, rz), 400, 400) / double(flat), 1.0, 0.01);
+  for (double rz : {10.0, 33.0, 45.0, 71.0})
+    EXPECT_NEAR(covered(*sq, at(200.3, 199.8, s, 0, 0, rz), 400, 400) / double(flat), 1.0, 0.01);
   for (double theta : {20.0, 45.0, 60.0}) {
     const double expected = std::cos(theta * std::numbers::pi / 180.0);
-    EXPECT_NEAR(covered(*sq, at(200, 200, s, theta, 0, 0), 400, 400) / double(flat), expected, 0.01) << "about x " << theta;
-    EXPECT_NEAR(covered(*sq, at(200, 200, s, 0, theta, 0), 400, 400) / double(flat), expected, 0.01) << "about y " << theta;
+    EXPECT_NEAR(covered(*sq, at(200, 200, s, theta, 0, 0), 400, 400) / double(flat), expected, 0.01)
+        << "about x " << theta;
+    EXPECT_NEAR(covered(*sq, at(200, 200, s, 0, theta, 0), 400, 400) / double(flat), expected, 0.01)
+        << "about y " << theta;
   }
 }
 

@@ -22,9 +22,9 @@ namespace fs = std::filesystem;
 
 fs::path make_run(const test::TempDir& dir) {
   const fs::path run = dir / "run.h5";
-  const test::CliResult r =
-      test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--shapes",
-                     "builtin:circle", "--threads", "1", "--quiet", "--max-iterations", "40", "-o", run.string()});
+  const test::CliResult r = test::run_cli(
+      {"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--shapes",
+       "builtin:circle", "--threads", "1", "--quiet", "--max-iterations", "40", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }
@@ -77,8 +77,8 @@ bool gone(pid_t pid) {
 // first frame with the temporary in place, which makes the moment of the signal deterministic.
 fs::path stuck_ffmpeg(const test::TempDir& dir) {
   const fs::path program = dir / "stuck-ffmpeg";
-  test::write_text(program, "#!/bin/bash\nout=\"${@: -1}\"\n: > \"${out#file:}\"\necho $$ > \"" + (dir / "ffmpeg.pid").string() +
-                                "\"\nexec sleep 300\n");
+  test::write_text(program, "#!/bin/bash\nout=\"${@: -1}\"\n: > \"${out#file:}\"\necho $$ > \"" +
+                                (dir / "ffmpeg.pid").string() + "\"\nexec sleep 300\n");
   fs::permissions(program, fs::perms::owner_all);
   return program;
 }
@@ -86,8 +86,8 @@ fs::path stuck_ffmpeg(const test::TempDir& dir) {
 void expect_signal_cleans_up(int sig) {
   test::TempDir dir;
   const fs::path run = make_run(dir), out = dir / "w.mp4";
-  const pid_t pid = test::spawn_cli({"replay", run.string(), "-o", out.string(), "--ffmpeg", stuck_ffmpeg(dir).string()},
-                                    dir / "log.txt");
+  const pid_t pid = test::spawn_cli(
+      {"replay", run.string(), "-o", out.string(), "--ffmpeg", stuck_ffmpeg(dir).string()}, dir / "log.txt");
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(test::wait_for_file(dir / "ffmpeg.pid", 60)) << test::read_text(dir / "log.txt");
   const pid_t ffmpeg = std::stoi(test::read_text(dir / "ffmpeg.pid"));

@@ -28,8 +28,9 @@ fs::path make_run(const fs::path& dir) {
     for (int x = 0; x < 64; ++x) guide.row(y)[x] = (x / 16 + y / 16) % 2 ? 0.9f : 0.1f;
   write_image(dir / "guide.png", guide);
   const fs::path run = dir / "run.h5";
-  const test::CliResult r = test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
-                                           "--threads", "1", "--quiet", "--max-iterations", "200", "-o", run.string()});
+  const test::CliResult r =
+      test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle", "--threads",
+                     "1", "--quiet", "--max-iterations", "200", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }
@@ -137,7 +138,8 @@ TEST(RunFileLinks, AnIndexMayLinkOnlyBelowItsFolder) {
         h5::open_reader(index, "", h5::ExternalLinks::BelowItsFolder);
         ADD_FAILURE() << "accepted";
       } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("/linked is an external link to " + target), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("/linked is an external link to " + target), std::string::npos)
+            << e.what();
       }
     }
     EXPECT_THROW(h5::open_reader(index), InputError);  // a run file holds none at all

@@ -36,8 +36,9 @@ fs::path make_run(const test::TempDir& dir) {
     for (int x = 0; x < 64; ++x) guide.row(y)[x] = (x / 16 + y / 16) % 2 ? 0.9f : 0.1f;
   write_image(dir / "guide.png", guide);
   const fs::path run = dir / "run.h5";
-  const test::CliResult r = test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
-                                           "--threads", "1", "--quiet", "--max-iterations", "300", "-o", run.string()});
+  const test::CliResult r =
+      test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle", "--threads",
+                     "1", "--quiet", "--max-iterations", "300", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }

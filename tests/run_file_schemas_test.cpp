@@ -39,9 +39,9 @@ struct Runs {
     for (int y = 0; y < 36; ++y)
       for (int x = 0; x < 48; ++x) guide.row(y)[x] = static_cast<float>(x) / 47.0f;
     write_image(dir / "guide.png", guide);
-    const auto r = test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--threads", "1", "--quiet",
-                                  "--max-iterations", "150", "--set", "track.preview=false", "-o",
-                                  (ws / "runs/new.h5").string()});
+    const auto r =
+        test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--threads", "1", "--quiet",
+                       "--max-iterations", "150", "--set", "track.preview=false", "-o", (ws / "runs/new.h5").string()});
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
 };
@@ -60,8 +60,8 @@ TEST(RunFileSchemas, TheStudioShowsEverySchemasCurveEndingAtItsFinalZ) {
   for (const Case& c : {Case{"new.h5", 0, "", 150}, Case{"flat_schema2.h5", 0, "", 200},
                         Case{"layered_schema3.h5", 1, "/layers/1", 80}}) {
     SCOPED_TRACE(c.file);
-    const auto r = s.handle(ApiRequest{"GET", "/api/runs/curve",
-                                       {{"path", std::string("runs/") + c.file}, {"layer", std::to_string(c.layer)}}, ""});
+    const auto r = s.handle(ApiRequest{
+        "GET", "/api/runs/curve", {{"path", std::string("runs/") + c.file}, {"layer", std::to_string(c.layer)}}, ""});
     ASSERT_EQ(r.status, 200) << r.body;
     const Json curve = Json::parse(r.body);
     EXPECT_EQ(curve["rows"].get<std::size_t>(), c.rows);

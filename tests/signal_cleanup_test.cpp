@@ -34,9 +34,9 @@ void expect_signal_leaves_no_temporary(int sig) {
   save_pattern(dir / "p.json", test::random_pattern(1920, 1080, 20000, 3, 10, 7));
   test::write_text(dir / "c.json", R"({"export": {"motion": "test_sine"}})");
   const fs::path out = dir / "scene.glb";
-  const pid_t pid = test::spawn_cli({"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1000",
-                                     "-o", out.string()},
-                                    dir / "log.txt");
+  const pid_t pid = test::spawn_cli(
+      {"export", (dir / "p.json").string(), (dir / "c.json").string(), "--frames", "1000", "-o", out.string()},
+      dir / "log.txt");
   ASSERT_GT(pid, 0);
   const auto t0 = std::chrono::steady_clock::now();
   bool seen = false;
@@ -55,18 +55,14 @@ void expect_signal_leaves_no_temporary(int sig) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST(SignalCleanup, SigtermDuringAnExportLeavesNoTemporary) {
-  expect_signal_leaves_no_temporary(SIGTERM);
-}
+TEST(SignalCleanup, SigtermDuringAnExportLeavesNoTemporary) { expect_signal_leaves_no_temporary(SIGTERM); }
 
-TEST(SignalCleanup, CtrlCDuringAnExportLeavesNoTemporary) {
-  expect_signal_leaves_no_temporary(SIGINT);
-}
+TEST(SignalCleanup, CtrlCDuringAnExportLeavesNoTemporary) { expect_signal_leaves_no_temporary(SIGINT); }
 
 // nohup starts a command with SIGHUP ignored, a shell's background job with SIGINT ignored: the
 // cleanup must not make those signals end it.
 TEST(SignalCleanup, ASignalTheProcessIgnoresStaysIgnored) {
-  struct sigaction saved[3] {}, ignore {}, now {};
+  struct sigaction saved[3]{}, ignore{}, now{};
   ignore.sa_handler = SIG_IGN;
   sigemptyset(&ignore.sa_mask);
   sigaction(SIGHUP, &ignore, &saved[0]);

@@ -23,9 +23,11 @@ std::string error_of(const ApiResponse& r) { return Json::parse(r.body).value("e
 // A short run in `dir`, its guide beside it (so a studio whose workspace holds it may animate it).
 fs::path make_run(const fs::path& dir) {
   const fs::path run = dir / "run.h5";
-  fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "guide.png", fs::copy_options::overwrite_existing);
-  const test::CliResult r = test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle",
-                                           "--threads", "1", "--quiet", "--max-iterations", "20", "-o", run.string()});
+  fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "guide.png",
+                fs::copy_options::overwrite_existing);
+  const test::CliResult r =
+      test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle", "--threads",
+                     "1", "--quiet", "--max-iterations", "20", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }
@@ -57,7 +59,8 @@ struct Workspace {
   ApiResponse get(const std::string& path, std::multimap<std::string, std::string> params = {}) {
     return studio->handle(ApiRequest{"GET", path, std::move(params), ""});
   }
-  ApiResponse post(const std::string& path, const std::string& body, std::multimap<std::string, std::string> params = {}) {
+  ApiResponse post(const std::string& path, const std::string& body,
+                   std::multimap<std::string, std::string> params = {}) {
     return studio->handle(ApiRequest{"POST", path, std::move(params), body});
   }
 };

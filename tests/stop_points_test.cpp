@@ -142,7 +142,8 @@ TEST(StopPoints, APipelineStageNeverRunsPastTheRootBudget) {
 
 TEST(StopPoints, APipelineStageGetsTheTimeLeftOnTheRootsClock) {
   auto pipeline = make_pipeline(Json::parse(R"([{"type": "cell_heuristic", "cell_size": 16, "max_iterations": 2},
-      {"type": "random_search", "max_seconds": 100}])"), "t.json", "/strategy");
+      {"type": "random_search", "max_seconds": 100}])"),
+                                "t.json", "/strategy");
   test::HandClock clock(0.0);
   std::vector<double> walls;
   OnIteration tick([&](const IterationRecord& r) {

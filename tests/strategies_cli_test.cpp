@@ -32,9 +32,15 @@ struct StrategyCli : ::testing::Test {
   fs::path config = dir / "config.json";
   std::vector<std::string> args(const std::string& json, const std::vector<std::string>& extra = {}) {
     test::write_text(config, json);
-    std::vector<std::string> a = {"optimize", config.string(), "--guide",
+    std::vector<std::string> a = {"optimize",
+                                  config.string(),
+                                  "--guide",
                                   (test::source_dir() / "experiments/assets/strokes.png").string(),
-                                  "--size", "128x96", "--quiet", "-o", (dir / "run.h5").string()};
+                                  "--size",
+                                  "128x96",
+                                  "--quiet",
+                                  "-o",
+                                  (dir / "run.h5").string()};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -82,8 +88,8 @@ TEST_F(StrategyCli, PipelineRunFileHasStagesAndCeresLog) {
 }
 
 TEST_F(StrategyCli, AnnealingRecordsTemperature) {
-  const auto r = test::run_cli(args(R"({"strategy": {"type": "simulated_annealing", "schedule": {"t0": 0.001}}})",
-                                    {"--max-iterations", "30"}));
+  const auto r = test::run_cli(
+      args(R"({"strategy": {"type": "simulated_annealing", "schedule": {"t0": 0.001}}})", {"--max-iterations", "30"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Handle f(H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   const auto t = read_all<double>(f, "/iterations/temperature", H5T_NATIVE_DOUBLE);

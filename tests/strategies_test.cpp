@@ -62,7 +62,8 @@ INSTANTIATE_TEST_SUITE_P(
     All, EveryStrategy,
     ::testing::Values(std::string(R"({"type": "random_search", )") + kSmall + "}",
                       std::string(R"({"type": "simulated_annealing", )") + kSmall + "}",
-                      std::string(R"({"type": "simulated_annealing", "moves": "cell_heuristic", "cell_size": 16, )") + kSmall + "}",
+                      std::string(R"({"type": "simulated_annealing", "moves": "cell_heuristic", "cell_size": 16, )") +
+                          kSmall + "}",
                       std::string(R"([{"type": "cell_heuristic", "cell_size": 16, "max_iterations": 40, )") + kSmall +
                           R"(}, {"type": "ceres_refine", "refine_offsets": true}])"),
     strategy_case_name);
@@ -95,9 +96,9 @@ TEST(Metropolis, AcceptsWorseMovesAtHighTemperatureAndNoneAtZero) {
 }
 
 TEST(SimulatedAnnealing, ReferenceMayRiseButTheBestIsReturnedAndTemperatureRecorded) {
-  const Outcome o = run(std::string(R"({"type": "simulated_annealing", "schedule": {"t0": 0.002, "cooling": 0.98}, )") +
-                            kSmall + "}",
-                        2, 200);
+  const Outcome o =
+      run(std::string(R"({"type": "simulated_annealing", "schedule": {"t0": 0.002, "cooling": 0.98}, )") + kSmall + "}",
+          2, 200);
   bool rose = false;
   for (std::size_t i = 1; i < o.log.z_reference.size(); ++i) rose |= o.log.z_reference[i] > o.log.z_reference[i - 1];
   EXPECT_TRUE(rose);  // worse moves were accepted while hot
@@ -110,7 +111,8 @@ TEST(SimulatedAnnealing, ReferenceMayRiseButTheBestIsReturnedAndTemperatureRecor
 }
 
 TEST(SimulatedAnnealing, EstimatesTheStartingTemperatureAfterTheWarmup) {
-  const Outcome o = run(std::string(R"({"type": "simulated_annealing", "schedule": {"warmup": 10}, )") + kSmall + "}", 1, 60);
+  const Outcome o =
+      run(std::string(R"({"type": "simulated_annealing", "schedule": {"warmup": 10}, )") + kSmall + "}", 1, 60);
   ASSERT_EQ(o.log.columns.size(), 60u);
   EXPECT_TRUE(std::isnan(o.log.columns[0]));
   EXPECT_TRUE(std::isnan(o.log.columns[9]));
@@ -146,7 +148,8 @@ TEST(CeresRefine, RecoversScalesShrunkByTwentyPercent) {
   EXPECT_LT(r.z_final, 0.5 * z_shrunk) << "z " << z_shrunk << " -> " << r.z_final;
   EXPECT_EQ(objective.evaluate(p), r.z_final);
   double err = 0;
-  for (std::size_t i = 0; i < p.instances.size(); ++i) err += std::abs(p.instances[i].scale / t.pattern.instances[i].scale - 1);
+  for (std::size_t i = 0; i < p.instances.size(); ++i)
+    err += std::abs(p.instances[i].scale / t.pattern.instances[i].scale - 1);
   // From 20% off to within 10% on average: overlapped instances' scales are barely observable.
   EXPECT_LT(err / p.instances.size(), 0.1) << "z " << z_shrunk << " -> " << r.z_final;
   ASSERT_GE(log.log_rows.size(), 8u * 2);  // Ceres' iteration summaries, 8 columns a row
@@ -160,8 +163,8 @@ TEST(CeresRefine, NeverReturnsAHigherZThanItsInput) {
     MeanAbsDifference objective(guide, shapes);
     Pattern p = test::random_pattern(128, 128, 30, 6, 30, seed);
     const double z_in = objective.evaluate(p);
-    CeresRefine refine(CeresRefine::Options::from_json(Json::parse(R"({"refine_offsets": true, "solver": {"max_num_iterations": 5}})"),
-                                                       "t", "/strategy"));
+    CeresRefine refine(CeresRefine::Options::from_json(
+        Json::parse(R"({"refine_offsets": true, "solver": {"max_num_iterations": 5}})"), "t", "/strategy"));
     const RunSummary r = refine.run(Problem{objective, guide, shapes, 1}, p, Budget{}, {});
     EXPECT_LE(r.z_final, z_in);
     EXPECT_EQ(objective.evaluate(p), r.z_final);
@@ -170,16 +173,17 @@ TEST(CeresRefine, NeverReturnsAHigherZThanItsInput) {
 
 TEST(Pipeline, StagesContinueOneRunAndMergeColumns) {
   const Outcome o = run(std::string(R"([{"type": "cell_heuristic", "cell_size": 16, "max_iterations": 15, )") + kSmall +
-                            R"(}, {"type": "simulated_annealing", "max_iterations": 10, "schedule": {"t0": 1e-4}, )" + kSmall +
-                            R"(}, {"type": "ceres_refine"}])",
+                            R"(}, {"type": "simulated_annealing", "max_iterations": 10, "schedule": {"t0": 1e-4}, )" +
+                            kSmall + R"(}, {"type": "ceres_refine"}])",
                         1, 0);
   ASSERT_EQ(o.log.stages.size(), 26u);
   EXPECT_EQ(o.log.stage_starts, (std::vector<std::int32_t>{0, 1, 2}));
-  for (std::size_t i = 0; i < o.log.iterations.size(); ++i) EXPECT_EQ(o.log.iterations[i], static_cast<std::int64_t>(i));
+  for (std::size_t i = 0; i < o.log.iterations.size(); ++i)
+    EXPECT_EQ(o.log.iterations[i], static_cast<std::int64_t>(i));
   EXPECT_EQ(o.log.stages[14], 0);
   EXPECT_EQ(o.log.stages[15], 1);
   EXPECT_EQ(o.log.stages[25], 2);
-  EXPECT_TRUE(std::isnan(o.log.columns[0]));   // the cell heuristic has no temperature
+  EXPECT_TRUE(std::isnan(o.log.columns[0]));  // the cell heuristic has no temperature
   EXPECT_DOUBLE_EQ(o.log.columns[15], 1e-4);  // the annealing stage's first
   EXPECT_EQ(o.summary.iterations, 26);
 }
@@ -194,7 +198,8 @@ std::string pipeline_error(const std::string& json) {
 }
 
 TEST(Pipeline, BadInputNamesTheField) {
-  EXPECT_NE(pipeline_error(R"({"type": "tabu"})").find("c.json: /strategy/type = \"tabu\": unknown strategy"), std::string::npos);
+  EXPECT_NE(pipeline_error(R"({"type": "tabu"})").find("c.json: /strategy/type = \"tabu\": unknown strategy"),
+            std::string::npos);
   EXPECT_NE(pipeline_error(R"([{"type": "cell_heuristic", "max_seconds": 2}, {"type": "random_search"}])")
                 .find("c.json: /strategy/1: stage \"random_search\" has no budget"),
             std::string::npos);
@@ -203,18 +208,23 @@ TEST(Pipeline, BadInputNamesTheField) {
   EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"t0": 0}})")
                 .find("/strategy/schedule/t0 = 0: must be > 0"),
             std::string::npos);
-  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"t0": -1}})").find("/strategy/schedule/t0 = -1"),
-            std::string::npos);
+  EXPECT_NE(
+      pipeline_error(R"({"type": "simulated_annealing", "schedule": {"t0": -1}})").find("/strategy/schedule/t0 = -1"),
+      std::string::npos);
   EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"cooling": 1}})")
                 .find("/strategy/schedule/cooling = 1: must be in (0, 1)"),
             std::string::npos);
-  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"cooling": 0}})").find("/strategy/schedule/cooling"),
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "schedule": {"cooling": 0}})")
+                .find("/strategy/schedule/cooling"),
             std::string::npos);
-  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "moves": "cells"})").find("/strategy/moves"), std::string::npos);
-  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "lambda_cre": 0.2})").find("/strategy/lambda_cre: unknown key"),
-            std::string::npos);  // a cell-heuristic option with blind moves
-  EXPECT_NE(pipeline_error(R"({"type": "random_search", "delete_probability": 2})").find("/strategy/delete_probability = 2"),
+  EXPECT_NE(pipeline_error(R"({"type": "simulated_annealing", "moves": "cells"})").find("/strategy/moves"),
             std::string::npos);
+  EXPECT_NE(
+      pipeline_error(R"({"type": "simulated_annealing", "lambda_cre": 0.2})").find("/strategy/lambda_cre: unknown key"),
+      std::string::npos);  // a cell-heuristic option with blind moves
+  EXPECT_NE(
+      pipeline_error(R"({"type": "random_search", "delete_probability": 2})").find("/strategy/delete_probability = 2"),
+      std::string::npos);
   const std::string ceres = pipeline_error(R"({"type": "ceres_refine", "solver": {"max_num_iterations": -1}})");
   EXPECT_NE(ceres.find("c.json: /strategy/solver: Ceres rejects these options: "), std::string::npos) << ceres;
   EXPECT_NE(ceres.find("max_num_iterations"), std::string::npos) << ceres;
@@ -229,7 +239,8 @@ TEST(Pipeline, BadInputNamesTheField) {
 // annealing with either kind of move, rejects a bad one with the very same line.
 TEST(MoveOptions, EveryStrategyRejectsABadSharedFieldAlike) {
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {R"("initial_count": 30, "max_instances": 20)", "c.json: /strategy/initial_count = 30: must be <= max_instances (20)"},
+      {R"("initial_count": 30, "max_instances": 20)",
+       "c.json: /strategy/initial_count = 30: must be <= max_instances (20)"},
       {R"("initial_count": -1)", "c.json: /strategy/initial_count = -1: must be an integer in [0, 1000000]"},
       {R"("max_instances": 0)", "c.json: /strategy/max_instances = 0: must be an integer in [1, 1000000]"},
       {R"("scale_min": 0)", "c.json: /strategy/scale_min = 0: must be > 0"},

@@ -31,10 +31,14 @@ struct Workspace {
     o.max_running = 4;
     studio = std::make_unique<studio::Studio>(o);
   }
-  ApiResponse post(const std::string& path, const Json& body) { return studio->handle(ApiRequest{"POST", path, {}, body.dump()}); }
+  ApiResponse post(const std::string& path, const Json& body) {
+    return studio->handle(ApiRequest{"POST", path, {}, body.dump()});
+  }
   // A run that goes on until stopped, paused at once so it writes nothing meanwhile.
   ApiResponse start(const std::string& output) {
-    const Json config = {{"guide", "guides/strokes.png"}, {"size", {64, 48}}, {"threads", 1},
+    const Json config = {{"guide", "guides/strokes.png"},
+                         {"size", {64, 48}},
+                         {"threads", 1},
                          {"stop", {{"max_seconds", 0}, {"max_iterations", 0}, {"converge", false}}}};
     const ApiResponse r = post("/api/optimize", {{"config", config}, {"output", output}});
     if (r.status == 201) post("/api/jobs/" + Json::parse(r.body)["id"].get<std::string>() + "/pause", Json::object());
@@ -59,10 +63,12 @@ TEST(StudioClobber, SavingAConfigKeepsAnExistingFileUnlessAskedToReplaceIt) {
     EXPECT_EQ(error_of(r), "configs/a.json: already exists (save with \"overwrite\": true to replace it)");
   }
   EXPECT_EQ(test::read_text(w.ws / "configs/a.json"), before);
-  const ApiResponse r = w.post("/api/config/save", {{"path", "configs/a.json"}, {"config", other}, {"overwrite", true}});
+  const ApiResponse r =
+      w.post("/api/config/save", {{"path", "configs/a.json"}, {"config", other}, {"overwrite", true}});
   EXPECT_EQ(r.status, 201) << r.body;
   EXPECT_NE(test::read_text(w.ws / "configs/a.json").find("other.png"), std::string::npos);
-  EXPECT_EQ(w.post("/api/config/save", {{"path", "configs/b.json"}, {"config", other}, {"overwrite", "yes"}}).status, 400);
+  EXPECT_EQ(w.post("/api/config/save", {{"path", "configs/b.json"}, {"config", other}, {"overwrite", "yes"}}).status,
+            400);
 }
 
 TEST(StudioClobber, SavingAConfigNeverWritesARunsPatternFile) {
@@ -81,8 +87,8 @@ TEST(StudioClobber, SavingAConfigNeverWritesARunsPatternFile) {
 TEST(StudioClobber, AJobWhoseDerivedNamesMeetARunningJobsIsRefusedAtStart) {
   Workspace w;
   // runs/y.h5 writes runs/y.preview.png live; runs/y.preview.h5 writes it as its final render.
-  for (const auto& [first, second] : {std::pair<std::string, std::string>{"runs/y.h5", "runs/y.preview.h5"},
-                                      {"runs/z.preview.h5", "runs/z.h5"}}) {
+  for (const auto& [first, second] :
+       {std::pair<std::string, std::string>{"runs/y.h5", "runs/y.preview.h5"}, {"runs/z.preview.h5", "runs/z.h5"}}) {
     SCOPED_TRACE(first + " then " + second);
     ASSERT_EQ(w.start(first).status, 201);
     const ApiResponse r = w.start(second);

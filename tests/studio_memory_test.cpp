@@ -42,7 +42,9 @@ struct Budgeted {
     o.memory_wait_s = wait_s;
     studio = std::make_unique<studio::Studio>(o);
   }
-  ApiResponse guide() { return studio->handle(ApiRequest{"GET", "/api/guide.png", {{"path", "guides/strokes.png"}}, ""}); }
+  ApiResponse guide() {
+    return studio->handle(ApiRequest{"GET", "/api/guide.png", {{"path", "guides/strokes.png"}}, ""});
+  }
 };
 
 std::string error_of(const ApiResponse& r) { return Json::parse(r.body).value("error", ""); }
@@ -53,7 +55,8 @@ TEST(StudioMemory, ARequestThatWouldPassTheSharedBudgetGetsA503WithTheReason) {
   EXPECT_EQ(b.studio->memory().in_use(), 0u);  // given back once answered
   {
     // What another request or job holds: all but 1 MiB of the 64.
-    const auto held = b.studio->memory().reserve(std::uint64_t{63} << 20, "another request", std::chrono::milliseconds(0));
+    const auto held =
+        b.studio->memory().reserve(std::uint64_t{63} << 20, "another request", std::chrono::milliseconds(0));
     const ApiResponse r = b.guide();
     EXPECT_EQ(r.status, 503);
     EXPECT_EQ(error_of(r).rfind("guides/strokes.png (512x384) needs about ", 0), 0u) << error_of(r);
@@ -84,14 +87,17 @@ TEST(StudioMemory, UploadsAndPatternImagesReserveAndSayWhy) {
   fs::create_directories(b.ws / "runs");
   fs::copy_file(test::source_dir() / "tests/data/runs/flat_schema2.h5", b.ws / "runs/flat.h5");
   const std::string png = test::read_text(test::source_dir() / "experiments/assets/strokes.png");
-  auto upload = [&](const std::string& rel) { return b.studio->handle(ApiRequest{"POST", "/api/upload", {{"path", rel}}, png}); };
+  auto upload = [&](const std::string& rel) {
+    return b.studio->handle(ApiRequest{"POST", "/api/upload", {{"path", rel}}, png});
+  };
   auto pattern = [&](const std::string& snapshot) {
     ApiRequest r{"GET", "/api/runs/pattern.png", {{"path", "runs/flat.h5"}}, ""};
     if (!snapshot.empty()) r.params.emplace("snapshot", snapshot);
     return b.studio->handle(r);
   };
   {
-    const auto held = b.studio->memory().reserve((std::uint64_t{64} << 20) - 1024, "another request", std::chrono::milliseconds(0));
+    const auto held =
+        b.studio->memory().reserve((std::uint64_t{64} << 20) - 1024, "another request", std::chrono::milliseconds(0));
     const ApiResponse up = upload("guides/new.png");
     EXPECT_EQ(up.status, 503) << up.body;
     EXPECT_EQ(error_of(up).rfind("the upload guides/new.png needs about 4.5 MiB of memory", 0), 0u) << error_of(up);
@@ -120,7 +126,8 @@ TEST(StudioMemory, ConcurrentUploadsStayWithinTheBudget) {
   // Ten uploads of a guide whose reading is reserved as 40 MiB (it takes 15), at once, under a 64 MiB budget:
   // before, all ten decoded together (the process grew 119 MiB); now each waits its turn or gets
   // a 503 saying why, and the process grows by less than the budget.
-  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS("the resident size: AddressSanitizer's quarantine keeps freed memory resident");
+  LIGHTPLAN_SCALE_TEST_NOT_UNDER_SANITIZERS(
+      "the resident size: AddressSanitizer's quarantine keeps freed memory resident");
   Budgeted b(0.0);
   const std::string png = encode_png(Image(1400, 1250, 1, 0.5f));
   { std::ofstream("/proc/self/clear_refs") << "5"; }  // the peak resident size starts again from now
@@ -129,7 +136,8 @@ TEST(StudioMemory, ConcurrentUploadsStayWithinTheBudget) {
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < answers.size(); ++i)
     threads.emplace_back([&, i] {
-      answers[i] = b.studio->handle(ApiRequest{"POST", "/api/upload", {{"path", "guides/g" + std::to_string(i) + ".png"}}, png});
+      answers[i] =
+          b.studio->handle(ApiRequest{"POST", "/api/upload", {{"path", "guides/g" + std::to_string(i) + ".png"}}, png});
     });
   for (auto& t : threads) t.join();
   const std::uint64_t peak = rss_field_bytes("VmHWM:");
@@ -153,7 +161,8 @@ TEST(StudioMemory, ALargeBodyIsReservedBeforeItIsRead) {
   studio::Server server(*b.studio, so);
   const int port = server.bind();
   std::thread serving([&] { server.run(); });
-  const auto held = b.studio->memory().reserve(std::uint64_t{60} << 20, "another request", std::chrono::milliseconds(0));
+  const auto held =
+      b.studio->memory().reserve(std::uint64_t{60} << 20, "another request", std::chrono::milliseconds(0));
   // The head alone: the answer comes before a byte of the body is sent.
   const std::string head = "POST /api/upload?path=guides/big.json HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                            "\r\nContent-Type: application/json\r\nContent-Length: 3145728\r\n\r\n";

@@ -123,8 +123,11 @@ TEST(StudioServer, MalformedRequestsGetJson4xx) {
 
 TEST(StudioServer, EventStreamsAreSentAndReleased) {
   Running r;
-  const Json config = {{"guide", "guides/strokes.png"}, {"size", {96, 72}}, {"threads", 1},
-                       {"stop", {{"max_seconds", 0}, {"max_iterations", 0}}}, {"track", {{"preview", false}}}};
+  const Json config = {{"guide", "guides/strokes.png"},
+                       {"size", {96, 72}},
+                       {"threads", 1},
+                       {"stop", {{"max_seconds", 0}, {"max_iterations", 0}}},
+                       {"track", {{"preview", false}}}};
   auto c = r.client();
   auto started = c.Post("/api/optimize", Json{{"config", config}, {"output", "runs/a.h5"}}.dump(), "application/json");
   ASSERT_EQ(started->status, 201) << started->body;
@@ -181,14 +184,15 @@ TEST(StudioServer, NoAnswerIsFollowedByAnIdleWait) {
   // line's 400 waited the same. Each answer now closes its connection ("Connection: close"), so
   // a client knows at once what was not answered and sends it again.
   Running r;
-  for (const std::string& request :
-       {"GET /api/info HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\nGET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n",
-        std::string("GARBAGE\r\n\r\n")}) {
+  for (const std::string& request : {"GET /api/info HTTP/1.1\r\nHost: " + r.host() +
+                                         "\r\n\r\nGET /api/server HTTP/1.1\r\nHost: " + r.host() + "\r\n\r\n",
+                                     std::string("GARBAGE\r\n\r\n")}) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string answer = r.raw(request);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t answers = 0;
-    for (std::size_t at = answer.find("HTTP/1.1 "); at != std::string::npos; at = answer.find("HTTP/1.1 ", at + 1)) ++answers;
+    for (std::size_t at = answer.find("HTTP/1.1 "); at != std::string::npos; at = answer.find("HTTP/1.1 ", at + 1))
+      ++answers;
     ASSERT_GE(answers, 1u) << answer;
     if (answers == 1) {
       EXPECT_NE(answer.find("Connection: close\r\n"), std::string::npos) << answer;

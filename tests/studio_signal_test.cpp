@@ -67,7 +67,8 @@ TEST(StudioSignal, SigtermEndsTheServerWhileAClientTricklesARequest) {
   ::send(slow, "GET /api/in", 11, MSG_NOSIGNAL);
   // The worker is inside the request once an ordinary request on a second connection is answered.
   const int probe = connect_to(port);
-  const std::string request = "GET /api/server HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\nConnection: close\r\n\r\n";
+  const std::string request =
+      "GET /api/server HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\nConnection: close\r\n\r\n";
   ::send(probe, request.data(), request.size(), MSG_NOSIGNAL);
   char buf[512];
   EXPECT_GT(::recv(probe, buf, sizeof buf, 0), 0);

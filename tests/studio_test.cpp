@@ -42,7 +42,8 @@ struct Fixture {
   ApiResponse get(const std::string& path, std::multimap<std::string, std::string> params = {}) {
     return studio->handle(ApiRequest{"GET", path, std::move(params), ""});
   }
-  ApiResponse post(const std::string& path, const std::string& body, std::multimap<std::string, std::string> params = {}) {
+  ApiResponse post(const std::string& path, const std::string& body,
+                   std::multimap<std::string, std::string> params = {}) {
     return studio->handle(ApiRequest{"POST", path, std::move(params), body});
   }
 };
@@ -54,8 +55,9 @@ TEST(Studio, PathsThatLeaveTheWorkspaceAreRefused) {
   Fixture f;
   fs::create_symlink(f.outside / "secret.json", f.ws / "link.json");
   fs::create_symlink(f.outside, f.ws / "linkdir");
-  for (const std::string& p : std::vector<std::string>{"../outside/secret.json", "guides/../../outside/secret.json", (f.outside / "secret.json").string(),
-                              "link.json", "linkdir/secret.json"}) {
+  for (const std::string& p :
+       std::vector<std::string>{"../outside/secret.json", "guides/../../outside/secret.json",
+                                (f.outside / "secret.json").string(), "link.json", "linkdir/secret.json"}) {
     const ApiResponse r = f.get("/api/file", {{"path", p}});
     EXPECT_EQ(r.status, 403) << p << ": " << r.body;
     EXPECT_EQ(r.body.find("secret\": 1"), std::string::npos) << p;
@@ -63,7 +65,8 @@ TEST(Studio, PathsThatLeaveTheWorkspaceAreRefused) {
   EXPECT_EQ(f.get("/api/file", {{"path", "nothing.json"}}).status, 404);
   EXPECT_EQ(f.get("/api/file", {{"path", std::string("a\0b", 3)}}).status, 400);
   // Uploads and saved configs through the same escapes write nothing outside.
-  for (const std::string& p : std::vector<std::string>{"../outside/evil.json", (f.outside / "evil.json").string(), "linkdir/evil.json", "link.json"}) {
+  for (const std::string& p : std::vector<std::string>{"../outside/evil.json", (f.outside / "evil.json").string(),
+                                                       "linkdir/evil.json", "link.json"}) {
     EXPECT_EQ(f.post("/api/upload", "{}", {{"path", p}, {"overwrite", "1"}}).status, 403) << p;
     EXPECT_EQ(f.post("/api/config/save", Json{{"path", p}, {"config", Json::object()}}.dump()).status, 403) << p;
   }
@@ -103,8 +106,10 @@ TEST(Studio, AFileThatIsNoRunFileIsA400OnEveryRunEndpoint) {
   test::write_text(f.ws / "notarun.h5", "not HDF5 at all");
   test::write_text(f.ws / "run.h0$snapshot=0ide", "neither");
   for (const std::string& p : {std::string("notarun.h5"), std::string("run.h0$snapshot=0ide")}) {
-    for (const auto& [path, extra] : std::vector<std::pair<std::string, std::string>>{
-             {"/api/runs/pattern.png", ""}, {"/api/runs/pattern.png", "0"}, {"/api/runs/curve", ""}, {"/api/runs/detail", ""}}) {
+    for (const auto& [path, extra] : std::vector<std::pair<std::string, std::string>>{{"/api/runs/pattern.png", ""},
+                                                                                      {"/api/runs/pattern.png", "0"},
+                                                                                      {"/api/runs/curve", ""},
+                                                                                      {"/api/runs/detail", ""}}) {
       std::multimap<std::string, std::string> params = {{"path", p}};
       if (!extra.empty()) params.emplace("snapshot", extra);
       const ApiResponse r = f.get(path, params);
@@ -155,7 +160,8 @@ TEST(Studio, AssimpShapesUploadWithTheirWarningsOrTheirError) {
   ASSERT_FALSE(body_of(ok)["warnings"].empty()) << ok.body;
   EXPECT_EQ(body_of(ok)["warnings"][0].get<std::string>(), "uploads/box.fbx: materials ignored (1)") << ok.body;
   EXPECT_TRUE(fs::exists(f.ws / "uploads/box.fbx"));
-  const ApiResponse bad = f.post("/api/upload", "ply\nformat ascii 1.0\nelement face 2000000000\nend_header\n", {{"path", "uploads/huge.ply"}});
+  const ApiResponse bad = f.post("/api/upload", "ply\nformat ascii 1.0\nelement face 2000000000\nend_header\n",
+                                 {{"path", "uploads/huge.ply"}});
   EXPECT_EQ(bad.status, 400) << bad.body;
   EXPECT_EQ(error_of(bad).rfind("uploads/huge.ply: PLY header", 0), 0u) << bad.body;
   EXPECT_FALSE(fs::exists(f.ws / "uploads/huge.ply"));
@@ -205,8 +211,12 @@ Json wait_done(Studio& s, const std::string& id, double seconds) {
   return st;
 }
 
-const Json kRunConfig = {{"guide", "guides/strokes.png"}, {"size", {96, 72}}, {"seed", 7}, {"threads", 2},
-                         {"stop", {{"max_seconds", 0}, {"max_iterations", 120}}}, {"track", {{"preview", false}}}};
+const Json kRunConfig = {{"guide", "guides/strokes.png"},
+                         {"size", {96, 72}},
+                         {"seed", 7},
+                         {"threads", 2},
+                         {"stop", {{"max_seconds", 0}, {"max_iterations", 120}}},
+                         {"track", {{"preview", false}}}};
 
 // A job's warnings (a shape's, here) are data in its state, workspace-relative, where the CLI
 // prints them; they were printed on the studio's stderr, where the page never saw them.
@@ -231,7 +241,8 @@ TEST(Studio, PauseHoldsTheSearchExactly) {
     jobs::PreparedOptimize job = jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "plain.h5", false});
     jobs::run_optimize(job, quiet_hooks());
   }
-  const ApiResponse started = f.post("/api/optimize", Json{{"config", kRunConfig}, {"output", "runs/paused.h5"}}.dump());
+  const ApiResponse started =
+      f.post("/api/optimize", Json{{"config", kRunConfig}, {"output", "runs/paused.h5"}}.dump());
   ASSERT_EQ(started.status, 201) << started.body;
   const std::string id = body_of(started)["id"];
   ASSERT_EQ(f.post("/api/jobs/" + id + "/pause", "").status, 200);
@@ -279,7 +290,8 @@ TEST(Studio, StopClosesTheRunFileAsCtrlCDoes) {
   ASSERT_EQ(runs["runs"].size(), 1u) << runs.dump();
   EXPECT_EQ(runs["runs"][0]["status"], "stopped");
   EXPECT_GT(runs["runs"][0]["z_ratio"].get<double>(), 1.0);
-  EXPECT_EQ(done["z_lb"][0].get<double>(), runs["runs"][0]["z_lb"].get<double>());  // the objective's own bound, live and recorded
+  EXPECT_EQ(done["z_lb"][0].get<double>(),
+            runs["runs"][0]["z_lb"].get<double>());  // the objective's own bound, live and recorded
   const Json curve = body_of(f.get("/api/runs/curve", {{"path", "runs/stopped.h5"}}));
   EXPECT_EQ(curve["rows"].get<long long>(), info.iterations);
   EXPECT_EQ(f.get("/api/runs/pattern.png", {{"path", "runs/stopped.h5"}}).status, 200);
@@ -293,7 +305,8 @@ TEST(Studio, PreviewRendersFramesInMemoryAndWritesNothing) {
     jobs::run_optimize(job, quiet_hooks());
   }
   const auto before = test::count_files(f.ws);
-  const ApiResponse started = f.post("/api/preview", Json{{"run", "run.h5"}, {"config", kRunConfig}, {"frames", 12}}.dump());
+  const ApiResponse started =
+      f.post("/api/preview", Json{{"run", "run.h5"}, {"config", kRunConfig}, {"frames", 12}}.dump());
   ASSERT_EQ(started.status, 201) << started.body;
   const std::string id = body_of(started)["id"];
   const Json done = wait_done(*f.studio, id, 60);
@@ -303,8 +316,8 @@ TEST(Studio, PreviewRendersFramesInMemoryAndWritesNothing) {
   EXPECT_EQ(f.get("/api/jobs/" + id + "/frames/12.png").status, 404);
   EXPECT_EQ(test::count_files(f.ws), before);
   // A render writes the CLI's outputs into the workspace.
-  const ApiResponse render =
-      f.post("/api/animate", Json{{"run", "run.h5"}, {"config", kRunConfig}, {"frames", 3}, {"output", "renders/a"}}.dump());
+  const ApiResponse render = f.post(
+      "/api/animate", Json{{"run", "run.h5"}, {"config", kRunConfig}, {"frames", 3}, {"output", "renders/a"}}.dump());
   ASSERT_EQ(render.status, 201) << render.body;
   const Json rendered = wait_done(*f.studio, body_of(render)["id"], 60);
   ASSERT_EQ(rendered["state"], "done") << rendered.dump();

@@ -47,7 +47,8 @@ bool inside(const std::vector<Loop>& path, double x, double y) {
   bool in = false;
   for (const Loop& l : path)
     for (std::size_t i = 0, j = l.size() - 1; i < l.size(); j = i++)
-      if ((l[i].y() > y) != (l[j].y() > y) && x < (l[j].x() - l[i].x()) * (y - l[i].y()) / (l[j].y() - l[i].y()) + l[i].x())
+      if ((l[i].y() > y) != (l[j].y() > y) &&
+          x < (l[j].x() - l[i].x()) * (y - l[i].y()) / (l[j].y() - l[i].y()) + l[i].x())
         in = !in;
   return in;
 }
@@ -110,9 +111,13 @@ class Replay : public ::testing::Test {
     test::write_text(dir / "g.pgm", pgm);
   }
   test::CliResult optimize(const std::string& track) {
-    test::write_text(dir / "c.json", R"({"guide": "g.pgm", "shapes": ["builtin:circle"], "stop": {"max_iterations": 40, "max_seconds": 0},
-                                        "track": )" + track + "}");
-    return test::run_cli({"optimize", (dir / "c.json").string(), "--quiet", "--force", "-o", (dir / "run.h5").string()});
+    test::write_text(
+        dir / "c.json",
+        R"({"guide": "g.pgm", "shapes": ["builtin:circle"], "stop": {"max_iterations": 40, "max_seconds": 0},
+                                        "track": )" +
+            track + "}");
+    return test::run_cli(
+        {"optimize", (dir / "c.json").string(), "--quiet", "--force", "-o", (dir / "run.h5").string()});
   }
   test::TempDir dir;
 };
@@ -121,14 +126,16 @@ TEST_F(Replay, WritesOneFramePerSnapshotAndTheHeldFinalAsMp4AndGif) {
   if (test::find_on_path("ffmpeg").empty() || test::find_on_path("ffprobe").empty()) GTEST_SKIP() << "no ffmpeg";
   ASSERT_EQ(optimize(R"({"pattern_every": 1, "preview": false})").exit_code, 0);
   for (const char* name : {"c.mp4", "c.gif"}) {
-    const auto r = test::run_cli({"replay", (dir / "run.h5").string(), "-o", (dir / name).string(), "--fps", "10", "--hold", "0.5"});
+    const auto r = test::run_cli(
+        {"replay", (dir / "run.h5").string(), "-o", (dir / name).string(), "--fps", "10", "--hold", "0.5"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::size_t snapshots = 0;
     ASSERT_EQ(std::sscanf(r.out.c_str(), "wrote %*s (%zu snapshots", &snapshots), 1) << r.out;
     EXPECT_GT(snapshots, 1u);
-    const auto probe = test::run_program(test::find_on_path("ffprobe"),
-                                         {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
-                                          "stream=nb_read_frames,codec_name,width,height", "-of", "default=nw=1", (dir / name).string()});
+    const auto probe = test::run_program(
+        test::find_on_path("ffprobe"),
+        {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+         "stream=nb_read_frames,codec_name,width,height", "-of", "default=nw=1", (dir / name).string()});
     ASSERT_EQ(probe.exit_code, 0) << probe.err;
     EXPECT_THAT(probe.out, HasSubstr("nb_read_frames=" + std::to_string(snapshots + 5)));  // + 0.5 s at 10 fps
     EXPECT_THAT(probe.out, HasSubstr(std::string(name) == "c.gif" ? "codec_name=gif" : "codec_name=h264"));

@@ -74,11 +74,14 @@ struct Sweep : ::testing::Test {
   void SetUp() override { write_guide(dir / "guide.png"); }
   // `extra` may give its own "budget" (a key appears once in a JSON object).
   void write_experiment(const std::string& grid, const std::string& extra = "\"seeds\": [1, 2]") {
-    const std::string budget = extra.find("\"budget\"") == std::string::npos ? R"("budget": {"max_seconds": 0.3}, )" : "";
+    const std::string budget =
+        extra.find("\"budget\"") == std::string::npos ? R"("budget": {"max_seconds": 0.3}, )" : "";
     test::write_text(exp, R"({"guide": "guide.png", "base": {"size": [32, 32], "shapes": ["builtin:circle"],
       "strategy": {"type": "cell_heuristic", "candidates": 2, "cell_size": 8, "scale_min": 2, "scale_max": 6, "initial_count": 4},
-      "track": {"pattern_every": 0}}, )" + budget + R"("threads": 1, "target_z": 0.2,
-      "grid": )" + grid + ", " + extra + "}");
+      "track": {"pattern_every": 0}}, )" +
+                              budget + R"("threads": 1, "target_z": 0.2,
+      "grid": )" + grid + ", " +
+                              extra + "}");
   }
   test::CliResult sweep(std::vector<std::string> extra) {
     std::vector<std::string> a = {"sweep", exp.string(), "-o", out.string()};
@@ -136,7 +139,8 @@ TEST_F(Sweep, AGridOverGuidesRunsEachOnItsGuideRelativeToTheExperiment) {
   // (experiments/lambda_ablation.json); the sweep runs from another folder than the experiment's.
   fs::create_directories(dir / "assets");
   write_guide(dir / "assets" / "second.png");
-  write_experiment(R"({"guide": ["guide.png", "assets/second.png"]})", R"("seeds": [1], "budget": {"max_iterations": 3})");
+  write_experiment(R"({"guide": ["guide.png", "assets/second.png"]})",
+                   R"("seeds": [1], "budget": {"max_iterations": 3})");
   const auto r = sweep({"--jobs", "2", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto files = index_strings(out / "index.h5", "/summary/file");
@@ -207,7 +211,8 @@ TEST_F(Sweep, ResumesAfterTheSweepIsKilledWithoutRunningAnythingTwice) {
   ASSERT_GE(before.size(), 2u) << test::read_text(log);
   const auto r = sweep({"--jobs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto ids = index_strings(out / "index.h5", "/summary/id"), st = index_strings(out / "index.h5", "/summary/status");
+  const auto ids = index_strings(out / "index.h5", "/summary/id"),
+             st = index_strings(out / "index.h5", "/summary/status");
   ASSERT_EQ(ids.size(), 6u);
   for (const auto& s : st) EXPECT_EQ(s, "done");
   for (const auto& [id, run_id] : before) EXPECT_EQ(attr(out / "runs" / (id + ".h5"), "run_id"), run_id) << id;
@@ -260,7 +265,8 @@ TEST_F(Sweep, ShardsPartitionTheRuns) {
     }
   }
   EXPECT_EQ(all.size(), 7u);
-  for (const char* bad : {"0/3", "4/3", "1/0", "a/b", "2", "1/3x"}) expect_refused(sweep({"--list", "--shard", bad}), "--shard");
+  for (const char* bad : {"0/3", "4/3", "1/0", "a/b", "2", "1/3x"})
+    expect_refused(sweep({"--list", "--shard", bad}), "--shard");
 }
 
 TEST_F(Sweep, RunsOneRunById) {

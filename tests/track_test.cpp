@@ -157,9 +157,9 @@ TEST(RunFile, ReferenceSnapshotsCarrySmallCoverageImages) {
   const auto px = read_all<std::uint8_t>(file, "/references/images", H5T_NATIVE_UINT8);
   std::size_t lit = 0;
   for (auto v : px) lit += v > 0 ? 1 : 0;
-  EXPECT_GT(lit, 0u);            // the instances show
-  EXPECT_LT(lit, px.size());     // on a black background
-  {  // without shapes (or with reference_images 0) there is no such dataset
+  EXPECT_GT(lit, 0u);         // the instances show
+  EXPECT_LT(lit, px.size());  // on a black background
+  {                           // without shapes (or with reference_images 0) there is no such dataset
     Hdf5Recorder rec(dir / "plain.h5", meta, track);
     Budget b;
     b.max_iterations = 2;
@@ -173,8 +173,8 @@ TEST(RunFile, ReferenceSnapshotsCarrySmallCoverageImages) {
 
 // Feeds `iterations` synthetic rows of K candidates, wall_s = i x seconds_each, to a recorder with
 // `track`; returns /iterations/candidate_iteration, after checking the other columns kept every row.
-std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, int iterations, double seconds_each = 1.0,
-                                              std::filesystem::path path = {}) {
+std::vector<std::int64_t> kept_candidate_rows(const TrackOptions& track, int K, int iterations,
+                                              double seconds_each = 1.0, std::filesystem::path path = {}) {
   test::TempDir dir;
   if (path.empty()) path = dir / "run.h5";
   RunMetadata meta;
@@ -241,8 +241,8 @@ TEST(RunFile, TheWholeFileGrowsNoFasterThanItsCapByDroppingCandidateRowsOnly) {
   test::TempDir dir;
   const auto kept = kept_candidate_rows(t, 125, 20000, 1e-3, dir / "run.h5");
   EXPECT_LE(static_cast<double>(std::filesystem::file_size(dir / "run.h5")), 1e6 + 6e6 * 20.0 / 60.0);
-  EXPECT_GT(kept.size(), 400u);     // the slack and the rate's room were used
-  EXPECT_LT(kept.size(), 2980u);    // and not exceeded: 2,976 rows fill 3 MB uncompressed
+  EXPECT_GT(kept.size(), 400u);   // the slack and the rate's room were used
+  EXPECT_LT(kept.size(), 2980u);  // and not exceeded: 2,976 rows fill 3 MB uncompressed
   for (std::size_t j = 0; j < 400; ++j) EXPECT_EQ(kept[j], static_cast<std::int64_t>(j));  // the first second's
 }
 

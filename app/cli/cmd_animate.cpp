@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string ffmpeg_hint_quote(const std::string& s) {
-  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") == std::string::npos)
+  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./%=:,+") ==
+      std::string::npos)
     return s;
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -41,9 +42,11 @@ std::string not_an_option(const std::string& path) { return path.rfind('-', 0) =
 
 void declare_animate_options(Args& args) {
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
-  args.positional("CONFIG.json", "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
-                                 "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks);\n"
-                                 "leave it out for the defaults", false);
+  args.positional("CONFIG.json",
+                  "the config: its \"animation\", \"frames\" and \"blur\" blocks, \"seed\", \"threads\", \"guide\",\n"
+                  "and \"layers\" for a layered run (each layer moves, looks and blurs by its own blocks);\n"
+                  "leave it out for the defaults",
+                  false);
   args.option("frames", "N", "number of frames to write");
   args.option("output", "DIR", "output folder (created if missing)");
   args.option("video", "OUT.mp4", "also encode an H.264 MP4 (yuv420p) with ffmpeg");
@@ -58,7 +61,8 @@ void declare_animate_options(Args& args) {
 jobs::AnimateRequest animate_request(const Args& args) {
   if (!args.has("frames")) fail_input("animate", "missing --frames N (see 'lightplan animate --help')");
   const long long frames = args.get_int("frames", 0);
-  if (frames < 1 || frames > 1'000'000'000) fail_input("--frames", std::to_string(frames) + ": must be a frame count >= 1");
+  if (frames < 1 || frames > 1'000'000'000)
+    fail_input("--frames", std::to_string(frames) + ": must be a frame count >= 1");
   if (!args.has("output")) fail_input("animate", "missing -o DIR (see 'lightplan animate --help')");
   const bool sequence = !args.flag_set("no-sequence");
   if (!sequence && !args.has("video")) fail_input("--no-sequence", "needs --video, or nothing would be written");
@@ -118,15 +122,16 @@ void print_fidelity(const jobs::PreparedAnimation& p, const AnimationResult& res
 void print_rebuild_command(const jobs::PreparedAnimation& p) {
   const AnimateConfig& config = p.config;
   const std::optional<fs::path>& video_path = p.request.video;
-  std::printf("rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d %s-i %s "
-              "-vf scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p "
-              "-c:v libx264 -preset %s -crf %d -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709 "
-              "-colorspace bt709 -color_range tv %s\n",
-              p.fps, config.frames.start_number, config.frames.format == "exr" ? "-apply_trc iec61966_2_1 " : "",
-              ffmpeg_hint_quote(not_an_option(p.writer->printf_pattern())).c_str(), config.frames.preset.c_str(),
-              config.frames.crf,
-              ffmpeg_hint_quote(not_an_option(video_path ? video_path->string() : (p.request.dir / "animation.mp4").string()))
-                  .c_str());
+  std::printf(
+      "rebuild the video from the frames with:\n  ffmpeg -framerate %.6g -start_number %d %s-i %s "
+      "-vf scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p "
+      "-c:v libx264 -preset %s -crf %d -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709 "
+      "-colorspace bt709 -color_range tv %s\n",
+      p.fps, config.frames.start_number, config.frames.format == "exr" ? "-apply_trc iec61966_2_1 " : "",
+      ffmpeg_hint_quote(not_an_option(p.writer->printf_pattern())).c_str(), config.frames.preset.c_str(),
+      config.frames.crf,
+      ffmpeg_hint_quote(not_an_option(video_path ? video_path->string() : (p.request.dir / "animation.mp4").string()))
+          .c_str());
 }
 
 void print_animation_summary(const jobs::PreparedAnimation& p, const AnimationResult& result) {

@@ -78,8 +78,8 @@ int cmd_demo(int argc, char** argv, int first) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path run = out / "run.h5";
-  std::printf("== 1/3 optimize %s (until converged, at most %.0f s)\n", (home() / "experiments/assets/strokes.png").c_str(),
-              seconds);
+  std::printf("== 1/3 optimize %s (until converged, at most %.0f s)\n",
+              (home() / "experiments/assets/strokes.png").c_str(), seconds);
   std::fflush(stdout);
   int rc = run_command(cmd_optimize, {"lightplan", "optimize", config.string(), "-o", run.string(), "--force",
                                       "--threads", threads, "--max-seconds", std::to_string(seconds)});
@@ -88,8 +88,9 @@ int cmd_demo(int argc, char** argv, int first) {
   std::printf("== 2/3 animate %lld frames\n", frames);
   std::fflush(stdout);
   const fs::path video = out / "demo.mp4";
-  rc = run_command(cmd_animate, {"lightplan", "animate", run.string(), config.string(), "--frames", std::to_string(frames),
-                                 "-o", (out / "frames").string(), "--video", video.string(), "--threads", threads, "--force"});
+  rc = run_command(cmd_animate,
+                   {"lightplan", "animate", run.string(), config.string(), "--frames", std::to_string(frames), "-o",
+                    (out / "frames").string(), "--video", video.string(), "--threads", threads, "--force"});
   if (rc != 0) return rc;
 
   std::printf("== 3/3 convergence plot\n");
@@ -98,8 +99,10 @@ int cmd_demo(int argc, char** argv, int first) {
   const int py = spawn({"/usr/bin/python3", fs::absolute(home() / "analysis" / "convergence.py").string(), run.string(),
                         "-o", plot.string()});
   if (py != 0)
-    std::fprintf(stderr, "lightplan: warning: the convergence plot failed (exit %d); it needs Debian's python3-h5py and "
-                         "python3-matplotlib\n", py);
+    std::fprintf(stderr,
+                 "lightplan: warning: the convergence plot failed (exit %d); it needs Debian's python3-h5py and "
+                 "python3-matplotlib\n",
+                 py);
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\ndemo finished in %.0f s:\n", wall);

@@ -27,14 +27,15 @@ double read_positive(const Args& args, const std::string& flag, std::string (*pr
 }  // namespace
 
 int cmd_export(int argc, char** argv, int first) {
-  Args args("export", "lightplan export (RUN.h5 | PATTERN.json) [CONFIG.json] [--frames N] -o SCENE.glb|SCENE.gltf",
-            "Writes the pattern as a glTF 2.0 scene: one mesh per elemental shape, one node per instance (translation,\n"
-            "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render; a\n"
-            "layered run gives every layer, each a node named after it over its instances (--layer picks one). With\n"
-            "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
-            "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd), which\n"
-            "scripts/blender_points.py instances in Blender. The 3D frame and the files are described in\n"
-            "docs/export-format.md; 'lightplan options export' lists the config's keys.");
+  Args args(
+      "export", "lightplan export (RUN.h5 | PATTERN.json) [CONFIG.json] [--frames N] -o SCENE.glb|SCENE.gltf",
+      "Writes the pattern as a glTF 2.0 scene: one mesh per elemental shape, one node per instance (translation,\n"
+      "rotation, scale; its colour as a material) and the orthographic camera that reproduces the render; a\n"
+      "layered run gives every layer, each a node named after it over its instances (--layer picks one). With\n"
+      "--frames N, one animation with a key per frame for every instance. With --points PREFIX, also\n"
+      "PREFIX.%04d.csv per frame with Houdini's attribute names (P, orient, pscale, Cd), which\n"
+      "scripts/blender_points.py instances in Blender. The 3D frame and the files are described in\n"
+      "docs/export-format.md; 'lightplan options export' lists the config's keys.");
   args.positional("INPUT", "the pattern file (PATTERN.json) or the optimizer's run file (RUN.h5)");
   args.positional("CONFIG.json", "a config with an \"export\" block (and \"animation\" for --frames)", false);
   args.option("output", "SCENE", "the scene to write: .glb, or .gltf (buffer embedded, or external: see the config)");
@@ -56,7 +57,8 @@ int cmd_export(int argc, char** argv, int first) {
   request.layer = args.get("layer", "");
   request.out = args.get("output");
   request.force = force;
-  if (args.has("metres-per-pixel")) request.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
+  if (args.has("metres-per-pixel"))
+    request.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
   if (args.has("fps")) request.fps = read_positive(args, "fps", fps_problem);
   if (args.has("frames")) {
     request.frames = args.get_int("frames", 0);

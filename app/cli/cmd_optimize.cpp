@@ -37,12 +37,14 @@ void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
     fields.add(set_pointer(s), "--set " + s + ": " + set_pointer(s));
   }
   const std::pair<const char*, const char*> dedicated[] = {
-      {"guide", "/guide"}, {"strategy", "/strategy/type"}, {"seed", "/seed"}, {"threads", "/threads"},
-      {"max-seconds", "/stop/max_seconds"}, {"max-iterations", "/stop/max_iterations"}, {"size", "/size"}};
+      {"guide", "/guide"},     {"strategy", "/strategy/type"},       {"seed", "/seed"},
+      {"threads", "/threads"}, {"max-seconds", "/stop/max_seconds"}, {"max-iterations", "/stop/max_iterations"},
+      {"size", "/size"}};
   for (const auto& [flag, pointer] : dedicated)
     if (args.has(flag)) fields.add(pointer, std::string("--") + flag + ": " + pointer);
   const std::vector<std::string> shapes = args.all("shapes");
-  for (std::size_t k = 0; k < shapes.size(); ++k) fields.add("/shapes/" + std::to_string(k), "--shapes: /shapes/" + std::to_string(k));
+  for (std::size_t k = 0; k < shapes.size(); ++k)
+    fields.add("/shapes/" + std::to_string(k), "--shapes: /shapes/" + std::to_string(k));
   if (args.has("guide")) jobs::set_config_guide(doc, args.get("guide"));
   if (args.has("shapes")) jobs::set_config_shapes(doc, args.all("shapes"));
   if (args.has("strategy")) {
@@ -78,7 +80,8 @@ void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
     const char* end = s.data() + s.size();
     const auto [after_w, ew] = std::from_chars(s.data(), end, w);
     const bool x = ew == std::errc() && after_w != end && *after_w == 'x';
-    const auto [after_h, eh] = x ? std::from_chars(after_w + 1, end, h) : std::from_chars_result{end, std::errc::invalid_argument};
+    const auto [after_h, eh] =
+        x ? std::from_chars(after_w + 1, end, h) : std::from_chars_result{end, std::errc::invalid_argument};
     if (!x || eh != std::errc() || after_h != end || w < 1 || h < 1 || w > 16384 || h > 16384)
       fail_input("--size", "'" + s + "' is not WxH with both in [1, 16384]");
     doc["size"] = {w, h};
@@ -88,26 +91,31 @@ void apply_flags(const Args& args, Json& doc, FlagFields& fields) {
 }  // namespace
 
 int cmd_optimize(int argc, char** argv, int first) {
-  Args args("optimize", "lightplan optimize [CONFIG.json] [--guide G] [--shapes S...] [options] -o RUN.h5",
-            "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
-            "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
-            "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
-            "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
-            "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
-            "Without a config (or with {}) it runs on the defaults; 'lightplan options' lists every key with its default,\n"
-            "range and meaning ('lightplan options strategy' the strategies'). A config with \"layers\" (framework/core/scene_layers.h)\n"
-            "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
-            "the flags set the root config, which a layer's own keys override.");
+  Args args(
+      "optimize", "lightplan optimize [CONFIG.json] [--guide G] [--shapes S...] [options] -o RUN.h5",
+      "Fills a guide image with instances of elemental shapes by stochastic optimization: K candidates per\n"
+      "iteration evaluated in parallel, by default local_search's one-instance moves (strategies/local_search);\n"
+      "--strategy cell_heuristic runs the paper's optimizer exactly. Writes the run file RUN.h5\n"
+      "(docs/run-file-format.md), the best pattern RUN.pattern.json and its render RUN.png; RUN.preview.png\n"
+      "shows the current reference while it runs. Ctrl-C (SIGINT) or SIGTERM stops it cleanly.\n"
+      "Without a config (or with {}) it runs on the defaults; 'lightplan options' lists every key with its default,\n"
+      "range and meaning ('lightplan options strategy' the strategies'). A config with \"layers\" "
+      "(framework/core/scene_layers.h)\n"
+      "optimizes each layer in turn into RUN.h5's /layers/<k> and writes RUN.<layer>.pattern.json per layer;\n"
+      "the flags set the root config, which a layer's own keys override.");
   args.positional("CONFIG.json", "the run's config (leave it out, or {}, for the defaults)", false);
   args.option("output", "RUN.h5", "the run file to write");
   args.option("guide", "G", "the guide image (overrides the config's guide path)");
-  args.multi("shapes", "S", "elemental shapes: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds files");
+  args.multi("shapes", "S",
+             "elemental shapes: builtin:triangle|square|circle|leaf or .gltf .glb .fbx .obj .dae .ply .stl .3ds files");
   args.option("strategy", "NAME", "the strategy type (overrides strategy.type)", kDefaultStrategy);
   args.option("seed", "N", "the run's seed", "1");
   args.option("threads", "N", "worker threads (0: every core)", "0");
   args.repeated("set", "KEY.PATH=VALUE", "override a config value (VALUE as JSON if it parses, else a string)");
-  args.option("max-seconds", "S", "stop after at most S seconds (0: no limit); sooner once z stops improving (stop.converge)", "60");
-  args.option("max-iterations", "N", "stop after N iterations (0: no limit; a run given N is never ended by stop.converge)", "0");
+  args.option("max-seconds", "S",
+              "stop after at most S seconds (0: no limit); sooner once z stops improving (stop.converge)", "60");
+  args.option("max-iterations", "N",
+              "stop after N iterations (0: no limit; a run given N is never ended by stop.converge)", "0");
   args.option("size", "WxH", "render size (default: the guide fitted within 512 pixels)");
   args.flag("force", "overwrite existing outputs");
   args.flag("quiet", "no progress line");
@@ -123,7 +131,8 @@ int cmd_optimize(int argc, char** argv, int first) {
   const bool force = args.flag_set("force");
   jobs::PreparedOptimize job = [&] {
     try {
-      return jobs::prepare_optimize({std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
+      return jobs::prepare_optimize(
+          {std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
     } catch (const InputError& e) {
       throw fields.blame(e, jobs::config_source(config_path));
     }

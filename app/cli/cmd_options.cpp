@@ -20,7 +20,8 @@ int cmd_options(int argc, char** argv, int first) {
   args.flag("json", "print JSON (docs/options.md describes the format)");
   args.flag("markdown", "print the Markdown tables of docs/options.md");
   if (!args.parse(argc, argv, first)) return 0;
-  if (args.flag_set("json") && args.flag_set("markdown")) fail_input("options", "--json and --markdown exclude each other");
+  if (args.flag_set("json") && args.flag_set("markdown"))
+    fail_input("options", "--json and --markdown exclude each other");
   std::vector<std::string> ids;
   if (!args.pos("SECTION").empty()) ids.push_back(args.pos("SECTION"));
   for (const auto& e : args.extra()) ids.push_back(e);

@@ -41,7 +41,8 @@ int cmd_render(int argc, char** argv, int first) {
 
   const Pattern pattern = load_pattern(args.pos("PATTERN.json"));
   refuse_outputs_over_inputs({out}, pattern_inputs(args.pos("PATTERN.json"), pattern));
-  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel, args.pos("PATTERN.json") + ": the pattern's size");
+  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel,
+                      args.pos("PATTERN.json") + ": the pattern's size");
   const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
 
   const Activity rendering("rendering " + out);
@@ -58,7 +59,8 @@ int cmd_render(int argc, char** argv, int first) {
     }
     make_output_folders({out});
     write_file_atomic(out, pattern_svg(pattern, shapes, style, args.pos("PATTERN.json")));
-    std::printf("wrote %s (%dx%d, %zu instances as paths)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
+    std::printf("wrote %s (%dx%d, %zu instances as paths)\n", out.c_str(), pattern.width, pattern.height,
+                pattern.instances.size());
     return 0;
   }
   Image image;
@@ -87,7 +89,8 @@ int cmd_render(int argc, char** argv, int first) {
   }
   make_output_folders({out});
   write_image(out, image, values);
-  std::printf("wrote %s (%dx%d, %zu instances)\n", out.c_str(), pattern.width, pattern.height, pattern.instances.size());
+  std::printf("wrote %s (%dx%d, %zu instances)\n", out.c_str(), pattern.width, pattern.height,
+              pattern.instances.size());
   return 0;
 }
 

@@ -43,8 +43,10 @@ class ReplayRenderer {
     to_linear_light(pattern);
     std::vector<const Pattern*> order;
     std::vector<const ShapeSet*> order_shapes;
-    for (std::size_t k = 0; k < below_.size(); ++k) order.push_back(&below_[k]), order_shapes.push_back(below_shapes_[k]);
-    for (std::size_t k = 0; k < finished_before.size(); ++k) order.push_back(&finished_before[k]), order_shapes.push_back(finished_shapes[k]);
+    for (std::size_t k = 0; k < below_.size(); ++k)
+      order.push_back(&below_[k]), order_shapes.push_back(below_shapes_[k]);
+    for (std::size_t k = 0; k < finished_before.size(); ++k)
+      order.push_back(&finished_before[k]), order_shapes.push_back(finished_shapes[k]);
     order.push_back(&pattern);
     order_shapes.push_back(&shapes);
     const FrameStyle style;
@@ -96,9 +98,11 @@ int cmd_replay(int argc, char** argv, int first) {
   const fs::path out = args.get("output");
   VideoSettings settings;
   if (out.extension() == ".gif") settings.format = VideoFormat::Gif;
-  else if (out.extension() != ".mp4") fail_input(out.string(), "unknown video format '" + out.extension().string() + "' (expected .mp4 or .gif)");
+  else if (out.extension() != ".mp4")
+    fail_input(out.string(), "unknown video format '" + out.extension().string() + "' (expected .mp4 or .gif)");
   settings.fps = args.get_double("fps", 12.0);
-  if (!(settings.fps > 0.0 && settings.fps <= 120.0)) fail_input("--fps", quote_number(settings.fps) + ": must be in (0, 120]");
+  if (!(settings.fps > 0.0 && settings.fps <= 120.0))
+    fail_input("--fps", quote_number(settings.fps) + ": must be in (0, 120]");
   const double hold = args.get_double("hold", 1.0);
   if (!(hold >= 0.0 && hold <= 60.0)) fail_input("--hold", quote_number(hold) + ": must be in [0, 60] seconds");
   settings.ffmpeg = args.get("ffmpeg", "ffmpeg");

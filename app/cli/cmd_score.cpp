@@ -40,7 +40,8 @@ int cmd_score(int argc, char** argv, int first) {
     inputs.push_back(args.get("guide"));
     refuse_outputs_over_inputs({args.get("diff")}, inputs);
   }
-  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel, args.pos("PATTERN.json") + ": the pattern's size");
+  check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel,
+                      args.pos("PATTERN.json") + ": the pattern's size");
   const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
   const Image guide = load_guide(args.get("guide"), pattern.width, pattern.height, read_guide_options(args));
 
@@ -65,17 +66,19 @@ int cmd_score(int argc, char** argv, int first) {
   }
 
   if (args.flag_set("json")) {
-    Json j = {{"z", z},
-              {"pixels", mask.size()},
-              {"covered_pixels", covered},
-              {"instances", pattern.instances.size()},
-              {"width", pattern.width},
-              {"height", pattern.height},
-              {"lattice", {{"cell_size", cell}, {"columns", cells.columns}, {"rows", cells.rows}, {"g_min", gmin}, {"g_max", gmax}}}};
+    Json j = {
+        {"z", z},
+        {"pixels", mask.size()},
+        {"covered_pixels", covered},
+        {"instances", pattern.instances.size()},
+        {"width", pattern.width},
+        {"height", pattern.height},
+        {"lattice",
+         {{"cell_size", cell}, {"columns", cells.columns}, {"rows", cells.rows}, {"g_min", gmin}, {"g_max", gmax}}}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("z = %.6f  (%zu pixels, %zu covered, %zu instances; lattice g in [%.3f, %.3f])\n", z, mask.size(), covered,
-                pattern.instances.size(), gmin, gmax);
+    std::printf("z = %.6f  (%zu pixels, %zu covered, %zu instances; lattice g in [%.3f, %.3f])\n", z, mask.size(),
+                covered, pattern.instances.size(), gmin, gmax);
   }
   return 0;
 }

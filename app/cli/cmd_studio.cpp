@@ -81,10 +81,10 @@ int cmd_studio(int argc, char** argv, int first) {
   if (port < 0 || port > 65535) fail_input("--port", std::to_string(port) + ": must be in [0, 65535]");
   const long long running = args.get_int("max-running", 2);
   if (running < 1 || running > 16) fail_input("--max-running", std::to_string(running) + ": must be in [1, 16]");
-  // Two malloc arenas, set before any thread starts: with glibc's default (8 per core) every
-  // HTTP worker thread gets an arena of its own, each keeping its high-water mark, and the
-  // server's memory rose 14.5 MiB over a 30 s load test beyond what the run itself grows by;
-  // with two, by nothing (benchmarks/RESULTS.md, "Studio").
+    // Two malloc arenas, set before any thread starts: with glibc's default (8 per core) every
+    // HTTP worker thread gets an arena of its own, each keeping its high-water mark, and the
+    // server's memory rose 14.5 MiB over a 30 s load test beyond what the run itself grows by;
+    // with two, by nothing (benchmarks/RESULTS.md, "Studio").
 #ifdef M_ARENA_MAX
   mallopt(M_ARENA_MAX, 2);
 #endif

@@ -42,19 +42,22 @@ void parse_shard(const std::string& text, int& k, int& n) {
 
 void print_skipped(const Plan& plan) {
   if (plan.skipped.empty()) return;
-  std::fprintf(stderr, "sweep: skipped %zu invalid point%s:\n", plan.skipped.size(), plan.skipped.size() == 1 ? "" : "s");
+  std::fprintf(stderr, "sweep: skipped %zu invalid point%s:\n", plan.skipped.size(),
+               plan.skipped.size() == 1 ? "" : "s");
   for (const auto& s : plan.skipped) std::fprintf(stderr, "  %s\n", s.reason.c_str());
 }
 
 }  // namespace
 
 int cmd_sweep(int argc, char** argv, int first) {
-  Args args("sweep", "lightplan sweep EXPERIMENT.json [-o DIR] [--jobs N] [--shard K/N | --run ID] [--list | --index-only | --check]",
-            "Runs every point of an experiment's grid (times its seeds) as its own `lightplan optimize` or\n"
-            "`lightplan animate` process, N at a time, one file per run in DIR/runs/, and keeps DIR/index.h5\n"
-            "(a summary table and links to every run file) current. Rerunning skips finished runs and redoes\n"
-            "killed, stopped or failed ones. For clusters: --list prints every run and the command that runs\n"
-            "it, --shard K/N runs one of N shards, --run ID one run, --index-only rebuilds the index.");
+  Args args(
+      "sweep",
+      "lightplan sweep EXPERIMENT.json [-o DIR] [--jobs N] [--shard K/N | --run ID] [--list | --index-only | --check]",
+      "Runs every point of an experiment's grid (times its seeds) as its own `lightplan optimize` or\n"
+      "`lightplan animate` process, N at a time, one file per run in DIR/runs/, and keeps DIR/index.h5\n"
+      "(a summary table and links to every run file) current. Rerunning skips finished runs and redoes\n"
+      "killed, stopped or failed ones. For clusters: --list prints every run and the command that runs\n"
+      "it, --shard K/N runs one of N shards, --run ID one run, --index-only rebuilds the index.");
   args.positional("EXPERIMENT.json", "the experiment definition (docs/experiments.md)");
   args.option("output", "DIR", "the sweep folder", "sweeps/NAME in the current folder");
   args.option("jobs", "N", "runs at a time", "cores / threads per run");
@@ -67,9 +70,8 @@ int cmd_sweep(int argc, char** argv, int first) {
   if (!args.parse(argc, argv, first)) return 0;
 
   const Experiment e = read_experiment(args.pos("EXPERIMENT.json"));
-  const fs::path dir = fs::absolute(args.has("output") ? fs::path(args.get("output"))
-                                                        : fs::path("sweeps") / e.name)
-                           .lexically_normal();
+  const fs::path dir =
+      fs::absolute(args.has("output") ? fs::path(args.get("output")) : fs::path("sweeps") / e.name).lexically_normal();
   int shard = 1, shards = 1;
   if (args.has("shard")) parse_shard(args.get("shard"), shard, shards);
   if (args.has("shard") && args.has("run")) fail_input("--run", "give --shard or --run, not both");

@@ -13,7 +13,8 @@
 namespace lp::cli {
 
 void add_guide_options(Args& args) {
-  args.option("channel", "C", "where the guide's grey value comes from: luminance, red, green, blue, alpha", "luminance");
+  args.option("channel", "C", "where the guide's grey value comes from: luminance, red, green, blue, alpha",
+              "luminance");
   args.flag("invert", "use 1 - V as the guide's grey value");
   args.option("aspect", "P", "a guide of another aspect ratio than the render: refuse, stretch, crop, pad", "refuse");
   args.option("max-image-side", "N", "refuse images larger than N pixels on a side", "16384");

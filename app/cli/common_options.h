@@ -13,7 +13,6 @@ namespace lp::cli {
 void add_guide_options(Args& args);
 GuideOptions read_guide_options(const Args& args);
 
-
 // A seed: an integer in [0, 2^64 - 1], as the config's "seed" takes.
 std::uint64_t parse_seed(const std::string& text, const std::string& flag);
 

@@ -2,7 +2,9 @@
 
 namespace lp::cli {
 
-void FlagFields::add(std::string pointer, std::string label) { fields_.emplace_back(std::move(pointer), std::move(label)); }
+void FlagFields::add(std::string pointer, std::string label) {
+  fields_.emplace_back(std::move(pointer), std::move(label));
+}
 
 InputError FlagFields::blame(const InputError& e, const std::string& source) const {
   const std::string message = e.what();

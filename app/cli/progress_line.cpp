@@ -7,7 +7,8 @@
 namespace lp::cli {
 
 ProgressLine::ProgressLine(std::string what, long long total)
-    : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void ProgressLine::update(long long done) {
   const auto now = std::chrono::steady_clock::now();

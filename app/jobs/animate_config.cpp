@@ -28,7 +28,8 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
   c.seed = root.unsigned_integer("seed", 1);
   c.animation = parse_animation_options(root.find("animation"), lc.source, c.seed);
   c.frames = parse_frame_options(root.find("frames"), lc.source);
-  if (const Json* b = root.find("blur"); b && !b->is_null()) c.blur = parse_blur_options(*b, lc.source, "/blur", base_dir);
+  if (const Json* b = root.find("blur"); b && !b->is_null())
+    c.blur = parse_blur_options(*b, lc.source, "/blur", base_dir);
   // The guide block belongs to the optimizer; its reader is shared, so both commands accept and
   // refuse the same guides.
   if (const Json* g = root.find("guide")) {

@@ -19,25 +19,25 @@
 namespace lp {
 
 struct AnimateLayerConfig {
-  std::string name;                              // "" for a plain config
-  std::string source;                            // for messages
+  std::string name;    // "" for a plain config
+  std::string source;  // for messages
   AnimationOptions animation;
-  FrameOptions frames;                           // this layer's colouring and style
+  FrameOptions frames;  // this layer's colouring and style
   std::uint64_t seed = 1;
-  std::optional<std::filesystem::path> guide;    // resolved against the config's folder
+  std::optional<std::filesystem::path> guide;  // resolved against the config's folder
   GuideOptions guide_options;
-  std::optional<BlurOptions> blur;               // the "blur" block: soft shadows on this layer
+  std::optional<BlurOptions> blur;  // the "blur" block: soft shadows on this layer
   // The "objective" block the frames' fidelity is scored by; absent: the run's own (or the
   // default, for a pattern file).
   std::optional<ObjectiveConfig> objective;
 };
 
 struct AnimateConfig {
-  FrameOptions frames;                           // scene-wide: background, mask, files, video
-  int threads = 0;                               // 0: all cores
-  bool layered = false;                          // the config has "layers"
-  std::vector<AnimateLayerConfig> layers;        // at least one
-  std::string text;                              // the config as read, for the run file
+  FrameOptions frames;                     // scene-wide: background, mask, files, video
+  int threads = 0;                         // 0: all cores
+  bool layered = false;                    // the config has "layers"
+  std::vector<AnimateLayerConfig> layers;  // at least one
+  std::string text;                        // the config as read, for the run file
 };
 
 AnimateConfig read_animate_config(const std::filesystem::path& path);

@@ -44,15 +44,17 @@ void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path&
   for (const auto& l : config.layers) config_names.push_back(l.name);
   if (in.layered && !config.layered)
     fail_input(input.string(), "is a layered run (layers: " + names_of(run_names) + "), but " +
-                                   (config_path.empty() ? std::string("no config was given, and the defaults have") : config_path.string() + " has") +
+                                   (config_path.empty() ? std::string("no config was given, and the defaults have")
+                                                        : config_path.string() + " has") +
                                    " no \"layers\": animate it with the layered config it was optimized from");
   if (!in.layered && config.layered)
-    fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) + " layers, but " +
-                                         input.string() + " holds one pattern: animate the run file that 'lightplan "
+    fail_input(config_path.string(), "/layers: the config has " + std::to_string(config.layers.size()) +
+                                         " layers, but " + input.string() +
+                                         " holds one pattern: animate the run file that 'lightplan "
                                          "optimize' wrote for this config");
   if (run_names != config_names)
-    fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) + ") are not the run's (" +
-                                         names_of(run_names) + ")");
+    fail_input(config_path.string(), "/layers: the config's layers (" + names_of(config_names) +
+                                         ") are not the run's (" + names_of(run_names) + ")");
   config.layers.resize(in.layers.size());
   for (const auto& l : in.layers)
     if (l.pattern.width != in.layers.front().pattern.width || l.pattern.height != in.layers.front().pattern.height)
@@ -62,15 +64,18 @@ void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path&
 // A run optimized in motion (objective in_motion) plays the motion it was scored in: given no
 // config of its own, animate takes the run's recorded "animation" block and seed; a sequence of
 // another length than the objective's loop plays another motion, which is said.
-void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, const AnimateRequest& r, const fs::path& input) {
+void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, const AnimateRequest& r,
+                             const fs::path& input) {
   for (std::size_t k = 0; k < in.layers.size(); ++k) {
     const RunLayer& rl = in.layers[k];
     if (!rl.objective.is_object() || !rl.objective.contains("type") || rl.objective["type"] != "in_motion") continue;
-    const std::string src = input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config";
+    const std::string src =
+        input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config";
     const bool no_config = r.config.empty() && (!r.config_doc || (r.config_doc->is_object() && r.config_doc->empty()));
     if (no_config && rl.config.is_object()) {
       ObjectReader root(rl.config, src, "");
-      config.layers[k].animation = parse_animation_options(root.find("animation"), src, root.unsigned_integer("seed", 1));
+      config.layers[k].animation =
+          parse_animation_options(root.find("animation"), src, root.unsigned_integer("seed", 1));
     }
     const Json& loop = rl.objective.contains("loop") ? rl.objective["loop"] : Json(InMotionObjective::Options{}.loop);
     if (loop.is_number_integer() && loop.get<long long>() != r.frames)
@@ -86,11 +91,13 @@ void check_motion(PreparedAnimation& p) {
   p.loop = true;
   for (const auto& l : p.config.layers) {
     if (l.animation.fps != fps)
-      fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) + ": every layer must run at the first's " +
-                               quote_number(fps) + " fps");
+      fail_input(l.source, "/animation/fps = " + quote_number(l.animation.fps) +
+                               ": every layer must run at the first's " + quote_number(fps) + " fps");
     if (l.animation.loop && r.frames > kMaxLoopFrames)
-      fail_input("--frames", std::to_string(r.frames) + ": a looping motion (" + l.source + ": /animation/loop, true by default) "
-                 "repeats after the sequence, at most " + std::to_string(kMaxLoopFrames) + " frames; add \"loop\": false for a longer one");
+      fail_input("--frames", std::to_string(r.frames) + ": a looping motion (" + l.source +
+                                 ": /animation/loop, true by default) "
+                                 "repeats after the sequence, at most " +
+                                 std::to_string(kMaxLoopFrames) + " frames; add \"loop\": false for a longer one");
     p.loop = p.loop && l.animation.loop;
   }
 }
@@ -106,7 +113,8 @@ void prepare_video(PreparedAnimation& p) {
   v.preset = p.config.frames.preset;
   v.crf = p.config.frames.crf;
   v.ffmpeg = r.ffmpeg;
-  if (find_program(v.ffmpeg).empty()) fail_input("--video", "no '" + v.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
+  if (find_program(v.ffmpeg).empty())
+    fail_input("--video", "no '" + v.ffmpeg + "' program on PATH (install ffmpeg, or leave out --video)");
 }
 
 // The frames, the record and the video: refused if they exist (without --force), would replace
@@ -114,16 +122,18 @@ void prepare_video(PreparedAnimation& p) {
 void check_outputs(PreparedAnimation& p) {
   const AnimateRequest& r = p.request;
   const AnimateConfig& config = p.config;
-  const FrameWriter& writer =
-      p.writer.emplace(SequenceSettings{r.dir, config.frames.name, config.frames.extension(), config.frames.start_number});
+  const FrameWriter& writer = p.writer.emplace(
+      SequenceSettings{r.dir, config.frames.name, config.frames.extension(), config.frames.start_number});
   p.record_path = r.dir / "animation.h5";
-  const bool any_guide = std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
+  const bool any_guide =
+      std::any_of(config.layers.begin(), config.layers.end(), [](const auto& l) { return l.guide.has_value(); });
   std::error_code ec;
   if (!r.preview) check_output_folder(r.dir);
   if (!r.force && !r.preview) {
     if (r.sequence && fs::exists(writer.path_for(0), ec))
       fail_input(writer.path_for(0).string(), "already exists (use --force to overwrite)");
-    if (any_guide && fs::exists(p.record_path, ec)) fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
+    if (any_guide && fs::exists(p.record_path, ec))
+      fail_input(p.record_path.string(), "already exists (use --force to overwrite)");
   }
   std::vector<fs::path> inputs = {r.input};
   if (!r.config.empty()) inputs.push_back(r.config);
@@ -137,7 +147,8 @@ void check_outputs(PreparedAnimation& p) {
   std::vector<fs::path> outputs = {p.record_path};
   if (r.video) outputs.push_back(*r.video);
   for (const fs::path& f : inputs)
-    if (const long long k = writer.index_of(f); r.sequence && k >= 0 && k < r.frames) outputs.push_back(writer.path_for(k));
+    if (const long long k = writer.index_of(f); r.sequence && k >= 0 && k < r.frames)
+      outputs.push_back(writer.path_for(k));
   refuse_outputs_over_inputs(outputs, inputs);
   for (const fs::path& path : {p.record_path, writer.path_for(0)})  // the others go through check_output_path
     if (const std::string problem = replace_problem(path); !problem.empty()) fail_output(path.string(), problem);
@@ -152,8 +163,10 @@ ObjectiveConfig frame_objective_of(const PreparedAnimation& p, std::size_t k) {
   const ObjectiveConfig objective =
       lc.objective ? *lc.objective
       : rl.objective.is_object()
-          ? read_objective(rl.objective, input + (p.in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
-                           "/objective")
+          ? read_objective(
+                rl.objective,
+                input + (p.in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config",
+                "/objective")
           : read_objective(Json::object(), input, "/objective");
   return frame_objective(objective);
 }
@@ -168,10 +181,12 @@ void prepare_layers(PreparedAnimation& p) {
   for (std::size_t k = 0; k < nl; ++k) {
     AnimateLayerConfig& lc = p.config.layers[k];
     Pattern& pattern = p.in.layers[k].pattern;
-    p.shapes[k] = load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string(),
-                                 p.request.warn);
+    p.shapes[k] =
+        load_shapes_of(pattern.shapes, p.in.is_run ? p.request.input.string() + " /pattern" : p.request.input.string(),
+                       p.request.warn);
     if (lc.guide)
-      p.fidelity[k] = make_objective(frame_objective_of(p, k), load_guide(*lc.guide, p.width, p.height, lc.guide_options), p.shapes[k]);
+      p.fidelity[k] = make_objective(frame_objective_of(p, k),
+                                     load_guide(*lc.guide, p.width, p.height, lc.guide_options), p.shapes[k]);
     AnimationLayer layer;
     layer.pattern = &pattern;
     layer.shapes = &p.shapes[k];
@@ -210,14 +225,16 @@ std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
   const AnimateRequest& r = p.request;
   const fs::path& input = r.input;
   AnimateInput& in = p.in = load_input(input);
-  AnimateConfig& config = p.config = r.config_doc ? read_animate_config(*r.config_doc, r.config) : read_animate_config(r.config);
+  AnimateConfig& config = p.config =
+      r.config_doc ? read_animate_config(*r.config_doc, r.config) : read_animate_config(r.config);
   match_layers(in, config, input, r.config);
   const std::size_t nl = in.layers.size();
   p.width = in.layers.front().pattern.width;
   p.height = in.layers.front().pattern.height;
   check_render_memory(p.width, p.height, kAnimateBytesPerPixel * nl, input.string() + ": the pattern's size");
   for (std::size_t k = 0; k < nl; ++k)
-    if (!config.layers[k].guide && !in.layers[k].guide_path.empty()) config.layers[k].guide = fs::path(in.layers[k].guide_path);
+    if (!config.layers[k].guide && !in.layers[k].guide_path.empty())
+      config.layers[k].guide = fs::path(in.layers[k].guide_path);
   if (r.threads) config.threads = *r.threads;
   if (r.guide) {
     if (config.layered) fail_input("--guide", "a layered scene takes each layer's guide from its config or its run");
@@ -255,8 +272,10 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
   if (p.with_guide > 0) {
     const std::size_t nl = p.in.layers.size();
     const AnimationRecord record = [&] {
-      AnimationRecord rec{result.z, result.motion, {}, p.z_static_mean, p.fps, p.config.layers.front().animation.seed, result.stopped,
-                          p.config.text, fs::absolute(r.input).string(), p.loop};
+      AnimationRecord rec{result.z,        result.motion, {},
+                          p.z_static_mean, p.fps,         p.config.layers.front().animation.seed,
+                          result.stopped,  p.config.text, fs::absolute(r.input).string(),
+                          p.loop};
       if (p.config.layered)
         for (std::size_t k = 0; k < nl; ++k)
           if (p.fidelity[k]) rec.layers.push_back(LayerFidelity{p.in.layers[k].name, result.layer_z[k], p.z_static[k]});

@@ -25,12 +25,12 @@
 namespace lp::jobs {
 
 struct AnimateRequest {
-  std::filesystem::path input;   // RUN.h5 or PATTERN.json
-  std::filesystem::path config;  // CONFIG.json (its name, for messages and relative paths)
-  WarnFn warn = warn_on_stderr;  // what a front end does with a warning
+  std::filesystem::path input;     // RUN.h5 or PATTERN.json
+  std::filesystem::path config;    // CONFIG.json (its name, for messages and relative paths)
+  WarnFn warn = warn_on_stderr;    // what a front end does with a warning
   std::optional<Json> config_doc;  // the config itself when it is not read from `config`
   long long frames = 0;
-  std::filesystem::path dir;     // output folder
+  std::filesystem::path dir;  // output folder
   std::optional<std::filesystem::path> video;
   bool sequence = true;
   std::optional<std::filesystem::path> guide;  // overrides the config's (flat scenes only)
@@ -42,7 +42,7 @@ struct AnimateRequest {
 
 struct AnimateInput {
   std::vector<RunLayer> layers;  // one for a pattern file or a flat run
-  bool is_run = false;  // shape errors then name the run's /pattern
+  bool is_run = false;           // shape errors then name the run's /pattern
   bool layered = false;
   std::vector<std::string> unfinished;  // layers of a run that stopped before them
 };

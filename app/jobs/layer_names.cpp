@@ -1,6 +1,5 @@
 #include "app/jobs/layer_names.h"
 
-
 namespace lp {
 
 std::string names_of(const std::vector<std::string>& names) {

@@ -56,7 +56,8 @@ RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& me
   }
   if (hooks.add_observers) hooks.add_observers(k, observers);
   try {
-    RunSummary summary = l.strategy->run(Problem{objective, l.guide, l.shapes, l.cfg.seed}, l.pattern, budget, observers);
+    RunSummary summary =
+        l.strategy->run(Problem{objective, l.guide, l.shapes, l.cfg.seed}, l.pattern, budget, observers);
     if (recording) save_pattern(l.pattern_out, l.pattern);
     return summary;
   } catch (const std::exception& e) {
@@ -162,7 +163,8 @@ RunMetadata optimize_scene_metadata(const PreparedOptimize& job, const RunConfig
   scene_meta.height = job.height;
   scene_meta.objective = job.layers.front().objective->name();
   scene_meta.z_lower_bound = 0.0;
-  for (const OptimizeLayer& l : job.layers) scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(job.layers.size());
+  for (const OptimizeLayer& l : job.layers)
+    scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(job.layers.size());
   scene_meta.reference = mean_reference(job.layers);
   return scene_meta;
 }
@@ -178,8 +180,8 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   const std::string source = request.source.empty() ? config_source(config_path) : request.source;
   const std::vector<LayerConfig> layer_configs = expand_layers(doc, source);
   const fs::path base_dir = !request.base_dir.empty() ? request.base_dir
-                            : config_path.empty()      ? fs::current_path()
-                                                       : fs::absolute(config_path).parent_path();
+                            : config_path.empty()     ? fs::current_path()
+                                                      : fs::absolute(config_path).parent_path();
   const Image* guide_image = job.guide_image = request.guide_image;
 
   // Every layer's config, strategy, guide and shapes are read and checked before anything is written.
@@ -194,16 +196,19 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
     layers.push_back(std::move(l));
   }
   const RunConfig& scene = layers.front().cfg;  // size and threads are scene-wide
-  if (guide_image && job.layered) fail_input(source, "/layers: a guide given as an array is for a config without layers");
+  if (guide_image && job.layered)
+    fail_input(source, "/layers: a guide given as an array is for a config without layers");
 
   job.force = request.force;
   job.out = request.out;
-  if (!job.out.empty()) check_optimize_outputs(job, request.config);  // without a run file (Python's run_file=None) nothing is written
+  if (!job.out.empty())
+    check_optimize_outputs(job, request.config);  // without a run file (Python's run_file=None) nothing is written
 
   int width = scene.width, height = scene.height;
   if (width == 0) {
-    const ImageSize native = guide_image ? ImageSize{guide_image->width, guide_image->height}
-                                         : probe_image_size(scene.guide_path, scene.guide.max_side, scene.guide.max_bytes);
+    const ImageSize native = guide_image
+                                 ? ImageSize{guide_image->width, guide_image->height}
+                                 : probe_image_size(scene.guide_path, scene.guide.max_side, scene.guide.max_bytes);
     default_render_size(native.width, native.height, 512, width, height);
   }
   check_render_memory(width, height, kOptimizeBytesPerPixel,
@@ -212,15 +217,17 @@ PreparedOptimize prepare_optimize(OptimizeRequest request) {
   job.height = height;
   for (OptimizeLayer& l : layers) {
     const Image* g = guide_image;
-    l.guide = g ? guide_from_pixels(g->data.data(), g->width, g->height, 1, -1, width, height, l.cfg.guide, "guide array")
-                : load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
+    l.guide =
+        g ? guide_from_pixels(g->data.data(), g->width, g->height, 1, -1, width, height, l.cfg.guide, "guide array")
+          : load_guide(l.cfg.guide_path, width, height, l.cfg.guide);
     l.shapes = load_shapes_of(l.cfg.shapes, l.cfg.source, request.warn);
     // The motion's groups come from the guide's light before any instance exists, with the
     // config's animation block (groups, fuzzifier, seed), so the pattern moves by identity
     // (docs/animation.md, "Which motion a file gets"); a bad block fails here, before any output.
     // The objective of the moving pattern (in_motion) reads the same block.
     const Json& d = l.cfg.document;
-    const AnimationOptions motion = parse_animation_options(d.contains("animation") ? &d["animation"] : nullptr, l.cfg.source, l.cfg.seed);
+    const AnimationOptions motion =
+        parse_animation_options(d.contains("animation") ? &d["animation"] : nullptr, l.cfg.source, l.cfg.seed);
     l.cfg.objective.animation = d.contains("animation") ? d["animation"] : Json();
     l.cfg.objective.seed = l.cfg.seed;
     l.objective = make_objective(l.cfg.objective, l.guide, l.shapes);

@@ -32,13 +32,14 @@ struct OptimizeRequest {
   // The common request: a config (and its file) run into `out`; the fields below keep their defaults.
   OptimizeRequest(Json doc_, std::filesystem::path config_, std::filesystem::path out_, bool force_ = false,
                   std::string size_flag_ = {})
-      : doc(std::move(doc_)), config(std::move(config_)), out(std::move(out_)), force(force_), size_flag(std::move(size_flag_)) {}
+      : doc(std::move(doc_)), config(std::move(config_)), out(std::move(out_)), force(force_),
+        size_flag(std::move(size_flag_)) {}
 
-  Json doc;                       // the whole config, flags applied
-  std::filesystem::path config;   // its file: messages and relative paths (empty: none, the defaults)
-  std::filesystem::path out;      // RUN.h5
+  Json doc;                      // the whole config, flags applied
+  std::filesystem::path config;  // its file: messages and relative paths (empty: none, the defaults)
+  std::filesystem::path out;     // RUN.h5
   bool force = false;
-  std::string size_flag;          // "--size" when a flag set the render size: a size error names it
+  std::string size_flag;  // "--size" when a flag set the render size: a size error names it
   // For a config that is no file (the Python module's dict): its name in messages, and the folder
   // its relative paths resolve against. Empty: from `config`.
   std::string source;
@@ -79,9 +80,9 @@ struct PreparedOptimize {
 // What run_optimize calls besides the run file's recorder.
 struct OptimizeHooks {
   const std::atomic<bool>* interrupt = nullptr;  // the artist's stop, checked once per iteration
-  const RunClock* clock = nullptr;               // max_seconds and wall_s on it (the studio's pausable one); null: steady
-  bool quiet = false;                            // no progress line
-  bool terminal = false;                         // the progress line may redraw itself
+  const RunClock* clock = nullptr;  // max_seconds and wall_s on it (the studio's pausable one); null: steady
+  bool quiet = false;               // no progress line
+  bool terminal = false;            // the progress line may redraw itself
   FILE* progress = stderr;
   // Observers added to every layer's (the studio's live view and pause).
   std::function<void(std::size_t layer, Observers&)> add_observers;

@@ -17,8 +17,8 @@ namespace lp {
 const std::vector<SectionSpec>& option_sections() {
   static const std::vector<SectionSpec> all = [] {
     std::vector<SectionSpec> out;
-    for (auto list : {run_config_sections(), objective_option_sections(), strategy_option_sections(), animation_sections(), frames_sections(),
-                      blur_sections(), export_sections()})
+    for (auto list : {run_config_sections(), objective_option_sections(), strategy_option_sections(),
+                      animation_sections(), frames_sections(), blur_sections(), export_sections()})
       for (auto& s : list) out.push_back(std::move(s));
     return out;
   }();
@@ -51,7 +51,8 @@ std::string default_text(const OptionSpec& o) {
   if (d.is_number_float()) return quote_number(d.get<double>());
   if (d.is_array()) {
     std::string s;
-    for (const Json& e : d) s += (s.empty() ? "" : ", ") + (e.is_number_float() ? quote_number(e.get<double>()) : e.dump());
+    for (const Json& e : d)
+      s += (s.empty() ? "" : ", ") + (e.is_number_float() ? quote_number(e.get<double>()) : e.dump());
     return "[" + s + "]";
   }
   if (d.is_object() && o.type == OptionType::Object) return "{}";
@@ -131,13 +132,14 @@ std::string options_markdown(const std::vector<SectionSpec>& sections) {
   for (const SectionSpec& s : sections) {
     out += "\n## `" + s.id + "`: " + s.title + "\n\n";
     out += "At " + (s.pointer.empty() ? std::string("the config's root") : "`" + s.pointer + "`");
-    for (auto it = s.select.begin(); it != s.select.end(); ++it) out += ", with `\"" + it.key() + "\": " + it.value().dump() + "`";
+    for (auto it = s.select.begin(); it != s.select.end(); ++it)
+      out += ", with `\"" + it.key() + "\": " + it.value().dump() + "`";
     out += s.help.empty() ? ".\n\n" : ". " + s.help + "\n\n";
     if (s.options.empty()) out += "No options.\n";
     else out += "| key | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
     for (const OptionSpec& o : s.options)
-      out += "| `" + o.key + "` | " + option_type_name(o.type) + " | `" + cell(default_text(o)) + "` | " + cell(range_column(o)) +
-             " | " + o.unit + " | " + cell(help_column(o)) + " |\n";
+      out += "| `" + o.key + "` | " + option_type_name(o.type) + " | `" + cell(default_text(o)) + "` | " +
+             cell(range_column(o)) + " | " + o.unit + " | " + cell(help_column(o)) + " |\n";
     if (!s.rest_key.empty()) {
       out += '\n';  // appended, not "literal" + string: GCC 12 warns (-Wrestrict) on the insert
       out += cell(rest_text(s)) + ".\n";

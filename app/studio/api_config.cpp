@@ -16,8 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 
 void confine(const Workspace& ws, const fs::path& p, const std::string& pointer) {
-  if (!p.empty() && !ws.contains(p)) refuse(403, std::string(kConfigName) + ": " + pointer + ": " + p.filename().string() +
-                                                    " is outside the workspace (paths stay in it)");
+  if (!p.empty() && !ws.contains(p))
+    refuse(403, std::string(kConfigName) + ": " + pointer + ": " + p.filename().string() +
+                    " is outside the workspace (paths stay in it)");
 }
 
 // The JSON pointer an error line names ("config: /stop/z0 = -1: ..." -> "/stop/z0").

@@ -58,7 +58,8 @@ std::string read_bytes(const fs::path& p, std::size_t limit) {
   std::error_code ec;
   const auto size = fs::file_size(p, ec);
   if (ec) refuse(404, "cannot read the file");
-  if (size > limit) refuse(413, "the file has " + std::to_string(size) + " bytes: the limit is " + std::to_string(limit));
+  if (size > limit)
+    refuse(413, "the file has " + std::to_string(size) + " bytes: the limit is " + std::to_string(limit));
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
@@ -110,7 +111,8 @@ ApiResponse Studio::files(const ApiRequest& r) {
   for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (++seen > 20000) break;
     const fs::path rel = it->path().lexically_relative(workspace_.root());
-    if (rel.begin()->string().starts_with(".") || rel.filename().string().starts_with(".")) {  // .studio, dot names, uploads loading
+    if (rel.begin()->string().starts_with(".") ||
+        rel.filename().string().starts_with(".")) {  // .studio, dot names, uploads loading
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
@@ -136,11 +138,13 @@ ApiResponse Studio::file(const ApiRequest& r) {
 ApiResponse Studio::upload(const ApiRequest& r) {
   const std::string rel = required(r, "path");
   if (r.body.size() > options_.max_upload)
-    refuse(413, "upload of " + std::to_string(r.body.size()) + " bytes: the limit is " + std::to_string(options_.max_upload));
+    refuse(413, "upload of " + std::to_string(r.body.size()) + " bytes: the limit is " +
+                    std::to_string(options_.max_upload));
   const fs::path target = workspace_.output(rel, true);
   const bool overwrite = param(r, "overwrite", "0") == "1";
   std::error_code ec;
-  if (fs::exists(target, ec) && !overwrite) refuse(409, rel + ": already exists (upload with overwrite=1 to replace it)");
+  if (fs::exists(target, ec) && !overwrite)
+    refuse(409, rel + ": already exists (upload with overwrite=1 to replace it)");
   const std::string kind = kind_of(target);
   Json result = {{"path", rel}, {"kind", kind}, {"bytes", r.body.size()}};
   const MemoryLedger::Hold hold = reserve_for_request(upload_check_bytes(kind, r.body, rel), "the upload " + rel);
@@ -156,8 +160,9 @@ ApiResponse Studio::upload(const ApiRequest& r) {
   } else if (kind == "shape") {
     // The loader reads a file: the upload waits under a hidden name beside its target until it
     // loads, so a .gltf finds the .bin (and images) it names in the folder it goes to.
-    const fs::path staged = target.parent_path() / (".upload-" + std::to_string(::getpid()) + "-" +
-                                                    std::to_string(g_upload_serial++) + "-" + target.filename().string());
+    const fs::path staged =
+        target.parent_path() / (".upload-" + std::to_string(::getpid()) + "-" + std::to_string(g_upload_serial++) +
+                                "-" + target.filename().string());
     struct Cleanup {
       fs::path file;
       std::string name;
@@ -174,17 +179,21 @@ ApiResponse Studio::upload(const ApiRequest& r) {
       const ShapePtr shape = load_shape(staged.string());
       std::vector<std::string> warnings = shape->warnings;
       for (auto& w : warnings)
-        for (std::size_t at; (at = w.find(staged.string())) != std::string::npos;) w.replace(at, staged.string().size(), rel);
+        for (std::size_t at; (at = w.find(staged.string())) != std::string::npos;)
+          w.replace(at, staged.string().size(), rel);
       result["warnings"] = warnings;
     } catch (const InputError& e) {
       std::string m = e.what();
-      for (std::size_t at; (at = m.find(staged.string())) != std::string::npos;) m.replace(at, staged.string().size(), rel);
+      for (std::size_t at; (at = m.find(staged.string())) != std::string::npos;)
+        m.replace(at, staged.string().size(), rel);
       refuse(400, m);
     }
     fs::rename(staged, target, ec);
     if (ec) fail_output(rel, ec.message());
   } else {
-    refuse(415, rel + ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf .fbx .obj .dae .ply .stl .3ds) or configs (.json)");
+    refuse(415, rel +
+                    ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf .fbx .obj .dae .ply .stl "
+                    ".3ds) or configs (.json)");
   }
   return json_response(result, 201);
 }
@@ -235,9 +244,11 @@ ApiResponse Studio::guide(const ApiRequest& r, bool png) {
       refuse(400, "size '" + size + "': expected WxH with both in [1, 4096]");
   }
   // The reader's peak, then the answer.
-  const std::uint64_t need = guide_reader_bytes(native) + static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 8;
-  const MemoryLedger::Hold hold = reserve_for_request(
-      need, block["path"].get<std::string>() + " (" + std::to_string(native.width) + "x" + std::to_string(native.height) + ")");
+  const std::uint64_t need =
+      guide_reader_bytes(native) + static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height) * 8;
+  const MemoryLedger::Hold hold =
+      reserve_for_request(need, block["path"].get<std::string>() + " (" + std::to_string(native.width) + "x" +
+                                    std::to_string(native.height) + ")");
   const Image g = load_guide(real, width, height, options);
   if (png) {
     ApiResponse out;

@@ -47,7 +47,8 @@ long long int_field(const Json& body, const char* key, long long fallback, long 
   const auto it = body.find(key);
   if (it == body.end()) return fallback;
   if (!it->is_number_integer() || *it < lo || *it > hi)
-    refuse(400, std::string("/") + key + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    refuse(400, std::string("/") + key + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "]");
   return *it;
 }
 
@@ -63,7 +64,8 @@ void confine_run(const Workspace& ws, const fs::path& input) {
     if (!l.guide_path.empty() && !ws.contains(l.guide_path))
       refuse(403, ws.relative(input) + ": its guide is outside the workspace");
     for (const auto& s : l.pattern.shapes)
-      if (s.rfind("builtin:", 0) != 0 && !ws.contains(s)) refuse(403, ws.relative(input) + ": a shape is outside the workspace");
+      if (s.rfind("builtin:", 0) != 0 && !ws.contains(s))
+        refuse(403, ws.relative(input) + ": a shape is outside the workspace");
   }
 }
 
@@ -96,7 +98,9 @@ Json Studio::job_state(const Job& j, std::int64_t since, std::int32_t since_laye
   if (since != kNoRows) {
     // At most kMaxRowsSent rows, evenly thinned: a page that joins a long run gets its shape, not
     // megabytes (the run file has every row).
-    auto after = [&](const CurvePoint& p) { return p.layer > since_layer || (p.layer == since_layer && p.iteration > since); };
+    auto after = [&](const CurvePoint& p) {
+      return p.layer > since_layer || (p.layer == since_layer && p.iteration > since);
+    };
     const auto first = std::find_if(j.curve.begin(), j.curve.end(), after);
     const std::size_t count = static_cast<std::size_t>(j.curve.end() - first);
     const std::size_t step = (count + kMaxRowsSent - 1) / kMaxRowsSent;
@@ -127,9 +131,11 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   std::vector<fs::path> files = {prepared->out, prepared->render_out, prepared->preview_out};
   for (const auto& l : prepared->layers) files.push_back(l.pattern_out);
   // Held while the job runs; a job does not wait for memory, it is refused at once.
-  auto hold = std::make_shared<MemoryLedger::Hold>(memory_.reserve(
-      static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) * kOptimizeBytesPerPixel,
-      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")", std::chrono::milliseconds(0)));
+  auto hold = std::make_shared<MemoryLedger::Hold>(
+      memory_.reserve(static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) *
+                          kOptimizeBytesPerPixel,
+                      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")",
+                      std::chrono::milliseconds(0)));
   auto job = add_job("optimize", output, std::move(files));
   job->warnings = std::move(said);
   job->work = prepared;
@@ -259,10 +265,11 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
     if (scene) files.push_back(scene->out);
     folders.push_back(prepared->request.dir);
   }
-  auto hold = std::make_shared<MemoryLedger::Hold>(memory_.reserve(
-      static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) * kAnimateBytesPerPixel *
-          std::max<std::uint64_t>(1, prepared->in.layers.size()),
-      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")", std::chrono::milliseconds(0)));
+  auto hold = std::make_shared<MemoryLedger::Hold>(
+      memory_.reserve(static_cast<std::uint64_t>(prepared->width) * static_cast<std::uint64_t>(prepared->height) *
+                          kAnimateBytesPerPixel * std::max<std::uint64_t>(1, prepared->in.layers.size()),
+                      output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")",
+                      std::chrono::milliseconds(0)));
   auto job = add_job(preview ? "preview" : "animate", output, std::move(files), std::move(folders));
   job->work = prepared;
   job->frames_total = prepared->request.frames;
@@ -359,7 +366,8 @@ ApiResponse Studio::job_request(const ApiRequest& r, const std::vector<std::stri
     if (std::sscanf(name.c_str(), "%lld.pn%c", &n, &tail) != 2 || tail != 'g' || name != std::to_string(n) + ".png")
       refuse(400, name + ": expected N.png");
     std::lock_guard lock(j->mutex);
-    if (n < 0 || n >= static_cast<long long>(j->frames_png.size())) refuse(404, "frame " + std::to_string(n) + " is not rendered");
+    if (n < 0 || n >= static_cast<long long>(j->frames_png.size()))
+      refuse(404, "frame " + std::to_string(n) + " is not rendered");
     ApiResponse out;
     out.body = j->frames_png[static_cast<std::size_t>(n)];
     out.content_type = "image/png";

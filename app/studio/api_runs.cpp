@@ -106,13 +106,15 @@ double Studio::run_z_lb(const fs::path& path, hid_t group) const {
   try {
     if (H5Aexists(group, "quality_reference") > 0)
       return h5::number_attribute<double>(group, "quality_reference", H5T_NATIVE_DOUBLE, NAN);
-    if (H5Aexists(group, "z_lower_bound") > 0) return h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
+    if (H5Aexists(group, "z_lower_bound") > 0)
+      return h5::number_attribute<double>(group, "z_lower_bound", H5T_NATIVE_DOUBLE, NAN);
     // The guide's own path (absolute, as the run recorded it) read with its config's options.
     const Json doc = parse_json_text(attribute_or(group, "config", "{}"), path.string() + ": /config");
     fs::path guide = attribute_or(group, "guide_path");
     fs::path ignored;
     GuideOptions options;
-    if (doc.is_object() && doc.contains("guide")) read_guide_block(doc["guide"], "run", path.parent_path(), ignored, options);
+    if (doc.is_object() && doc.contains("guide"))
+      read_guide_block(doc["guide"], "run", path.parent_path(), ignored, options);
     if (guide.empty() || !workspace_.contains(guide)) return NAN;
     Handle pg(check(H5Gopen2(group, "pattern", H5P_DEFAULT), "pattern"), H5Gclose);
     const auto w = h5::number_attribute<std::int64_t>(pg, "width", H5T_NATIVE_INT64, 0);
@@ -144,7 +146,8 @@ Json Studio::run_summary(const fs::path& path) const {
                  files = read_strings(file, "/summary/file");
       const auto z = h5::read_vector<double>(file, "/summary/z_final", H5T_NATIVE_DOUBLE);
       const auto wall = h5::read_vector<double>(file, "/summary/wall_s", H5T_NATIVE_DOUBLE);
-      for (std::size_t i = 0; i < ids.size() && i < status.size() && i < files.size() && i < z.size() && i < wall.size(); ++i)
+      for (std::size_t i = 0;
+           i < ids.size() && i < status.size() && i < files.size() && i < z.size() && i < wall.size(); ++i)
         rows.push_back({{"id", ids[i]},
                         {"status", status[i]},
                         {"file", workspace_.relative(path.parent_path() / files[i])},
@@ -235,10 +238,12 @@ ApiResponse Studio::run_curve(const ApiRequest& r) {
              wall = column("wall_s"), iteration = column("iteration");
   const std::size_t n = std::min({zr.size(), zmin.size(), zmax.size(), evals.size(), wall.size(), iteration.size()});
   const std::size_t step = std::max<std::size_t>(1, (n + max_points - 1) / static_cast<std::size_t>(max_points));
-  Json it = Json::array(), a = Json::array(), b = Json::array(), c = Json::array(), e = Json::array(), w = Json::array();
+  Json it = Json::array(), a = Json::array(), b = Json::array(), c = Json::array(), e = Json::array(),
+       w = Json::array();
   for (std::size_t i = 0; i < n; i += step) {
     const std::size_t k = i + step >= n ? n - 1 : i;  // the last row always
-    it.push_back(static_cast<std::int64_t>(iteration[k])), a.push_back(zr[k]), b.push_back(zmin[k]), c.push_back(zmax[k]), e.push_back(evals[k]), w.push_back(wall[k]);
+    it.push_back(static_cast<std::int64_t>(iteration[k])), a.push_back(zr[k]), b.push_back(zmin[k]),
+        c.push_back(zmax[k]), e.push_back(evals[k]), w.push_back(wall[k]);
   }
   Handle group(check(H5Oopen(file, g.empty() ? "/" : g.c_str(), H5P_DEFAULT), "group"), H5Oclose);
   return json_response({{"path", required(r, "path")},
@@ -265,8 +270,9 @@ ApiResponse Studio::run_detail(const ApiRequest& r) {
   } catch (const std::exception&) {
     d["snapshots"] = Json::array();
   }
-  d["snapshot_images"] = H5Lexists(file, (g.empty() ? "references" : (g + "/references").substr(1)).c_str(), H5P_DEFAULT) > 0 &&
-                         H5Lexists(file, (g + "/references/images").c_str(), H5P_DEFAULT) > 0;
+  d["snapshot_images"] =
+      H5Lexists(file, (g.empty() ? "references" : (g + "/references").substr(1)).c_str(), H5P_DEFAULT) > 0 &&
+      H5Lexists(file, (g + "/references/images").c_str(), H5P_DEFAULT) > 0;
   if (H5Lexists(file, "animation", H5P_DEFAULT) > 0) {
     const RunFileInfo a = read_animation_file(path);
     d["animation"] = {{"frames", a.frames},
@@ -293,15 +299,17 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
     try {
       l = load_run_layer(path, layered ? std::to_string(layer) : "");
     } catch (const InputError&) {
-      throw;  // the router's 400
+      throw;                                 // the router's 400
     } catch (const std::runtime_error& e) {  // an HDF5 file that is no run file
       refuse(400, rel + ": not a run file (" + e.what() + ")");
     }
     for (const auto& s : l.pattern.shapes)
-      if (s.rfind("builtin:", 0) != 0 && !workspace_.contains(s)) refuse(403, rel + ": a shape is outside the workspace");
-    hold = reserve_for_request(pixels_of(l.pattern.width, l.pattern.height) * kPatternPngBytesPerPixel +
-                                   l.pattern.instances.size() * kPatternPngBytesPerInstance,
-                               rel + "'s pattern (" + std::to_string(l.pattern.width) + "x" + std::to_string(l.pattern.height) + ")");
+      if (s.rfind("builtin:", 0) != 0 && !workspace_.contains(s))
+        refuse(403, rel + ": a shape is outside the workspace");
+    hold = reserve_for_request(
+        pixels_of(l.pattern.width, l.pattern.height) * kPatternPngBytesPerPixel +
+            l.pattern.instances.size() * kPatternPngBytesPerInstance,
+        rel + "'s pattern (" + std::to_string(l.pattern.width) + "x" + std::to_string(l.pattern.height) + ")");
     FrameRenderer renderer;
     renderer.coverage(l.pattern, load_shapes(l.pattern.shapes), 4, image);
   } else {
@@ -318,8 +326,9 @@ ApiResponse Studio::run_pattern_png(const ApiRequest& r) {
     if (H5Sget_simple_extent_dims(space, dims, nullptr) != 3) refuse(400, rel + ": images is not 3-D");
     if (static_cast<hsize_t>(k) >= dims[0]) refuse(404, "snapshot " + snapshot + " is not in the run");
     if (dims[1] < 1 || dims[2] < 1 || dims[1] > 4096 || dims[2] > 4096) refuse(400, rel + ": bad image size");
-    hold = reserve_for_request(pixels_of(dims[2], dims[1]) * (kPatternPngBytesPerPixel + 1),
-                               rel + "'s snapshot " + snapshot + " (" + std::to_string(dims[2]) + "x" + std::to_string(dims[1]) + ")");
+    hold = reserve_for_request(
+        pixels_of(dims[2], dims[1]) * (kPatternPngBytesPerPixel + 1),
+        rel + "'s snapshot " + snapshot + " (" + std::to_string(dims[2]) + "x" + std::to_string(dims[1]) + ")");
     std::vector<unsigned char> bytes(dims[1] * dims[2]);
     const hsize_t start[3] = {static_cast<hsize_t>(k), 0, 0}, count[3] = {1, dims[1], dims[2]};
     h5::check_status(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), "select");

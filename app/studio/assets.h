@@ -6,7 +6,7 @@
 namespace lp::studio {
 
 struct Asset {
-  std::string_view name;          // "index.html", "studio.js", ...
+  std::string_view name;  // "index.html", "studio.js", ...
   std::string_view content_type;
   std::string_view bytes;
 };

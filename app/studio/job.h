@@ -27,7 +27,7 @@ class PauseGate {
   void resume();
   void release();  // for good: stop or shutdown
   bool paused() const;
-  void wait();     // returns at once unless paused
+  void wait();  // returns at once unless paused
   const RunClock& clock() const { return clock_; }
 
  private:
@@ -53,20 +53,20 @@ struct Job {
   std::atomic<bool> stop{false};
   PauseGate gate;
 
-  mutable std::mutex mutex;  // guards everything below
-  std::string state = "running";  // running, done, stopped, failed
-  std::string message;            // the summary line or the error
+  mutable std::mutex mutex;           // guards everything below
+  std::string state = "running";      // running, done, stopped, failed
+  std::string message;                // the summary line or the error
   std::vector<std::string> warnings;  // what preparing and running it said (workspace-relative)
   double started_s = 0.0;
   // optimize
   std::vector<CurvePoint> curve;
-  std::int64_t stride = 1;        // the curve keeps every stride-th iteration (and the last)
-  CurvePoint last{-2};            // iteration -2: nothing yet (-1: the starting pattern)
+  std::int64_t stride = 1;  // the curve keeps every stride-th iteration (and the last)
+  CurvePoint last{-2};      // iteration -2: nothing yet (-1: the starting pattern)
   double evals_per_s = 0.0;
-  std::vector<double> z_lb;       // per layer: the objective's quality reference (NaN: none)
+  std::vector<double> z_lb;             // per layer: the objective's quality reference (NaN: none)
   std::vector<std::string> z_lb_label;  // its label per layer: "z_LB", "z_ht"
   std::int32_t layer = 0, layers = 1;
-  Pattern reference;              // the current reference, copied at most every 0.1 s
+  Pattern reference;                 // the current reference, copied at most every 0.1 s
   const ShapeSet* shapes = nullptr;  // the current layer's (owned by `work`)
   std::uint64_t reference_version = 0;
   // animate and preview

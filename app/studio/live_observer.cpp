@@ -37,7 +37,8 @@ Action LiveObserver::on_iteration(const IterationRecord& r, const Pattern& refer
     std::lock_guard lock(job_.mutex);
     add(CurvePoint{r.iteration, r.evaluations, r.z_reference, r.z_min, r.z_max, r.wall_s, r.instances, layer_});
     if (r.wall_s - rate_s_ >= 0.5) {
-      if (rate_s_ > 0.0) job_.evals_per_s = static_cast<double>(r.evaluations - rate_evaluations_) / (r.wall_s - rate_s_);
+      if (rate_s_ > 0.0)
+        job_.evals_per_s = static_cast<double>(r.evaluations - rate_evaluations_) / (r.wall_s - rate_s_);
       rate_s_ = r.wall_s;
       rate_evaluations_ = r.evaluations;
     }

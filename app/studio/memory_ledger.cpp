@@ -26,8 +26,9 @@ MemoryLedger::Hold MemoryLedger::reserve(std::uint64_t bytes, const std::string&
   bytes = std::min(bytes, budget_);
   std::unique_lock lock(mutex_);
   if (!freed_.wait_for(lock, wait, [&] { return used_ + bytes <= budget_; }))
-    refuse(503, what + " needs about " + format_bytes(bytes) + " of memory: " + format_bytes(used_) + " of the studio's " +
-                    format_bytes(budget_) + " (LIGHTPLAN_MEMORY_BUDGET) are in use by other requests and jobs; try again");
+    refuse(503, what + " needs about " + format_bytes(bytes) + " of memory: " + format_bytes(used_) +
+                    " of the studio's " + format_bytes(budget_) +
+                    " (LIGHTPLAN_MEMORY_BUDGET) are in use by other requests and jobs; try again");
   used_ += bytes;
   return Hold(this, bytes);
 }

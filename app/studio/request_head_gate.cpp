@@ -29,9 +29,10 @@ bool head_gate_head_is_complete(const std::string& bytes, std::size_t max_head) 
 void head_gate_send_refusal(int fd, int status, const std::string& message) {
   const std::string body = "{\"error\":\"" + message + "\"}";
   const std::string reason = status == 408 ? "Request Timeout" : "Service Unavailable";
-  const std::string answer = "HTTP/1.1 " + std::to_string(status) + " " + reason +
-                             "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " +
-                             std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string answer =
+      "HTTP/1.1 " + std::to_string(status) + " " + reason +
+      "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " + std::to_string(body.size()) +
+      "\r\n\r\n" + body;
   [[maybe_unused]] const ssize_t sent = ::send(fd, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
 }
 
@@ -145,8 +146,10 @@ void RequestHeadGate::admit(int fd, std::string address) {
   // The oldest waiting connection of the same address goes first: a fresh connection from a
   // client sending its request at once is never the one closed while a flood goes on.
   if (per_address_[address] >= options_.per_address) {
-    auto oldest = std::find_if(waiting_.begin(), waiting_.end(), [&](const Waiting& w) { return w.address == address; });
-    close_with(oldest, 503, "too many connections from " + address + " are waiting to send a request: the oldest closed");
+    auto oldest =
+        std::find_if(waiting_.begin(), waiting_.end(), [&](const Waiting& w) { return w.address == address; });
+    close_with(oldest, 503,
+               "too many connections from " + address + " are waiting to send a request: the oldest closed");
   }
   if (static_cast<int>(waiting_.size()) >= options_.max_waiting)
     close_with(waiting_.begin(), 503, "too many connections are waiting to send a request: the oldest closed");

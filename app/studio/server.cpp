@@ -51,7 +51,7 @@ struct Server::Impl {
   std::mutex mutex;
   std::condition_variable wake;  // stop() wakes every event stream
   bool stopping = false;
-  RequestHeadGate* gate = nullptr;  // while run() runs
+  RequestHeadGate* gate = nullptr;                         // while run() runs
   int stop_fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);  // readable once stopping: ends workers' waits
   ~Impl() {
     http.close_listening();
@@ -142,8 +142,9 @@ void Server::guard_requests() {
     // DNS rebinding: a page from elsewhere that resolved its name to 127.0.0.1 sends its own Host.
     const std::string host = req.get_header_value("Host");
     if (!impl_->hosts.count(host)) {
-      send_error(res, host.empty() ? 400 : 403,
-                 host.empty() ? "missing Host header" : "Host '" + host + "' is not this studio's (open " + url() + ")");
+      send_error(
+          res, host.empty() ? 400 : 403,
+          host.empty() ? "missing Host header" : "Host '" + host + "' is not this studio's (open " + url() + ")");
       return httplib::Server::HandlerResponse::Handled;
     }
     if (req.has_header("Origin")) {
@@ -153,10 +154,12 @@ void Server::guard_requests() {
         return httplib::Server::HandlerResponse::Handled;
       }
     }
-    if (const std::uint64_t body = server_body_bytes(req, std::max(studio_.options().max_body, studio_.options().max_upload))) {
+    if (const std::uint64_t body =
+            server_body_bytes(req, std::max(studio_.options().max_body, studio_.options().max_upload))) {
       try {
         const std::string length = req.get_header_value("Content-Length");
-        t_request_body = studio_.reserve_for_request(body, length.empty() ? "a chunked request body" : "a request body of " + length + " bytes");
+        t_request_body = studio_.reserve_for_request(
+            body, length.empty() ? "a chunked request body" : "a request body of " + length + " bytes");
       } catch (const ApiError& e) {
         send_error(res, e.status(), e.what());
         return httplib::Server::HandlerResponse::Handled;
@@ -166,7 +169,9 @@ void Server::guard_requests() {
   });
   http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (res.body.empty())
-      send_error(res, res.status, res.status == 413 ? "request body too large" : "bad request (HTTP " + std::to_string(res.status) + ")");
+      send_error(
+          res, res.status,
+          res.status == 413 ? "request body too large" : "bad request (HTTP " + std::to_string(res.status) + ")");
   });
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     send_error(res, 500, "internal error");
@@ -231,8 +236,8 @@ void Server::route_event_streams() {
           }
           Json s = studio_.job_state(*job, state->iteration, state->layer);
           const std::string key = s["state"].get<std::string>() + (s["paused"].get<bool>() ? "p" : "") + "/" +
-                                  s["layer"].dump() + "/" + s["iteration"].dump() + "/" + s["reference_version"].dump() +
-                                  "/" + s["frames_done"].dump();
+                                  s["layer"].dump() + "/" + s["iteration"].dump() + "/" +
+                                  s["reference_version"].dump() + "/" + s["frames_done"].dump();
           const auto now = std::chrono::steady_clock::now();
           if (key == state->key) {
             if (now - state->last_send < std::chrono::seconds(2)) return true;
@@ -243,7 +248,8 @@ void Server::route_event_streams() {
           state->last_send = now;
           state->iteration = s["iteration"].get<std::int64_t>();
           state->layer = s["layer"].get<std::int32_t>();
-          const std::string event = "event: state\ndata: " + s.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
+          const std::string event =
+              "event: state\ndata: " + s.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
           if (!sink.write(event.data(), event.size())) return false;
           state->ended = s["state"] != "running";
           return true;

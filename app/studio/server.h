@@ -15,9 +15,9 @@ namespace lp::studio {
 
 struct ServerOptions {
   std::string host = "127.0.0.1";
-  int port = 8765;          // 0: any free port
-  int threads = 96;         // HTTP worker threads: every open event stream holds one
-  int max_streams = 64;     // event streams at once (more get 429)
+  int port = 8765;                // 0: any free port
+  int threads = 96;               // HTTP worker threads: every open event stream holds one
+  int max_streams = 64;           // event streams at once (more get 429)
   double event_interval_s = 0.1;  // at most this often per stream (10 updates/s)
   HeadGateOptions gate;           // request head deadline, waiting connections per address
   StreamTimeouts stream;          // then the body's reads and the answer's writes

@@ -12,10 +12,7 @@
 namespace lp::studio {
 
 GatedSocketStream::GatedSocketStream(int fd, std::string head, int stop_fd, StreamTimeouts timeouts)
-    : fd_(fd),
-      head_(std::move(head)),
-      stop_fd_(stop_fd),
-      timeouts_(timeouts),
+    : fd_(fd), head_(std::move(head)), stop_fd_(stop_fd), timeouts_(timeouts),
       reads_end_(std::chrono::steady_clock::now() + timeouts.all_reads) {}
 
 bool GatedSocketStream::wait_for(short events, std::chrono::milliseconds limit) const {
@@ -49,7 +46,8 @@ ssize_t GatedSocketStream::read(char* ptr, std::size_t size) {
     return static_cast<ssize_t>(n);
   }
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(reads_end_ - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(reads_end_ - std::chrono::steady_clock::now());
     if (left.count() <= 0 || !wait_for(POLLIN, std::min(left, timeouts_.read))) return -1;
     const ssize_t n = ::recv(fd_, ptr, size, MSG_DONTWAIT);
     if (n >= 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) return n;

@@ -97,7 +97,8 @@ fs::path shared_path(const Job& j, const std::vector<fs::path>& files, const std
 void Studio::refuse_if_a_job_writes(const fs::path& path) const {
   std::lock_guard lock(jobs_mutex_);
   for (const auto& j : jobs_)
-    if (j->running() && !shared_path(*j, {path}, {}).empty()) refuse(409, workspace_.relative(path) + ": a running job writes it");
+    if (j->running() && !shared_path(*j, {path}, {}).empty())
+      refuse(409, workspace_.relative(path) + ": a running job writes it");
 }
 
 std::shared_ptr<Job> Studio::add_job(const std::string& kind, const std::string& output, std::vector<fs::path> files,

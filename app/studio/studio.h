@@ -23,14 +23,14 @@ struct StudioOptions {
   std::filesystem::path workspace;
   std::size_t max_body = std::size_t{1} << 20;     // JSON request bodies
   std::size_t max_upload = std::size_t{32} << 20;  // uploaded guides, shapes, configs
-  int max_running = 2;    // jobs at once (0: validate only, start nothing: the fuzzer)
-  std::uint64_t memory_budget = 0;  // shared by every request and job (0: LIGHTPLAN_MEMORY_BUDGET's)
-  double memory_wait_s = 10.0;      // how long a request waits for memory before its 503
-  int max_finished = 32;  // finished jobs kept for the page
+  int max_running = 2;                             // jobs at once (0: validate only, start nothing: the fuzzer)
+  std::uint64_t memory_budget = 0;                 // shared by every request and job (0: LIGHTPLAN_MEMORY_BUDGET's)
+  double memory_wait_s = 10.0;                     // how long a request waits for memory before its 503
+  int max_finished = 32;                           // finished jobs kept for the page
 };
 
 struct ApiRequest {
-  std::string method, path;  // path decoded, without the query
+  std::string method, path;                        // path decoded, without the query
   std::multimap<std::string, std::string> params;  // the query, decoded
   std::string body;
 };
@@ -57,7 +57,8 @@ class Studio {
   MemoryLedger& memory() { return memory_; }
   // Reserves what a request will allocate, waiting memory_wait_s for room (then a 503).
   MemoryLedger::Hold reserve_for_request(std::uint64_t bytes, const std::string& what) {
-    return memory_.reserve(bytes, what, std::chrono::milliseconds(static_cast<long long>(options_.memory_wait_s * 1000)));
+    return memory_.reserve(bytes, what,
+                           std::chrono::milliseconds(static_cast<long long>(options_.memory_wait_s * 1000)));
   }
   std::shared_ptr<Job> job(const std::string& id) const;  // nullptr if unknown
   // The job's state; with `since`, the curve rows after iteration `since` of layer `since_layer`
@@ -93,7 +94,8 @@ class Studio {
 
   void check_capacity() const;  // 429 when max_running jobs run
   // 429 when busy; 409 naming the path when a running job writes one of `files` or `folders`.
-  std::shared_ptr<Job> add_job(const std::string& kind, const std::string& output, std::vector<std::filesystem::path> files,
+  std::shared_ptr<Job> add_job(const std::string& kind, const std::string& output,
+                               std::vector<std::filesystem::path> files,
                                std::vector<std::filesystem::path> folders = {});
   // 409 when a running job writes `path` (a file, or inside one of its folders).
   void refuse_if_a_job_writes(const std::filesystem::path& path) const;

@@ -111,10 +111,13 @@ void read_name_and_kind(ObjectReader& r, Experiment& e, const std::string& src) 
   e.name = r.string("name", e.path.stem().string());
   // The name is the default folder sweeps/NAME: it must stay one folder inside sweeps/.
   if (e.name.empty() || e.name.size() > 128 || e.name.front() == '.' || e.name.front() == '-' ||
-      e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos)
-    fail_input(src, std::string(r.has("name") ? "/name" : "the file's stem (the default name)") + " = " + json_excerpt(Json(e.name)) +
-                        ": must be a plain folder name of letters, digits, '.', '-' and '_', not starting with '.' or '-' "
-                        "(it names the sweep's folder, sweeps/NAME)");
+      e.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") !=
+          std::string::npos)
+    fail_input(src,
+               std::string(r.has("name") ? "/name" : "the file's stem (the default name)") + " = " +
+                   json_excerpt(Json(e.name)) +
+                   ": must be a plain folder name of letters, digits, '.', '-' and '_', not starting with '.' or '-' "
+                   "(it names the sweep's folder, sweeps/NAME)");
   const std::string kind = r.string("kind", "optimize");
   if (kind == "optimize") e.kind = ExperimentKind::Optimize;
   else if (kind == "animate") e.kind = ExperimentKind::Animate;

@@ -19,7 +19,7 @@ struct PlannedRun {
   std::size_t position;  // 0-based, among the valid runs (what --shard selects on)
   Json point;            // {"strategy.lambda_cre": 0.3, ...}: this run's grid values
   std::uint64_t seed;
-  Json config;           // the whole config the run gets (base + point + seed + budget)
+  Json config;  // the whole config the run gets (base + point + seed + budget)
 };
 
 struct SkippedPoint {
@@ -31,15 +31,15 @@ struct Experiment {
   std::filesystem::path path;  // absolute
   std::string name;            // "name" or the file's stem
   ExperimentKind kind = ExperimentKind::Optimize;
-  Json document;               // the file as written, recorded in the index
-  Json base;                   // the base config, paths made absolute
-  Json grid;                   // {"key": [values...]}, keys sorted (nlohmann's objects are)
+  Json document;  // the file as written, recorded in the index
+  Json base;      // the base config, paths made absolute
+  Json grid;      // {"key": [values...]}, keys sorted (nlohmann's objects are)
   std::vector<std::uint64_t> seeds;
-  double target_z = 0.0;       // 0: none
-  int threads = 1;             // per run
+  double target_z = 0.0;  // 0: none
+  int threads = 1;        // per run
   bool skip_invalid = true;
   // kind "animate": the optimize run whose pattern is animated, and the frame count.
-  Json source_config;          // empty unless animate
+  Json source_config;  // empty unless animate
   int frames = 0;
   std::filesystem::path guide;  // absolute; the guide every run (and the source) uses
 };

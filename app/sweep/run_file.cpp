@@ -17,8 +17,8 @@ namespace lp {
 namespace fs = std::filesystem;
 using h5::check;
 using h5::Handle;
-using h5::open_reader;
 using h5::number_attribute;
+using h5::open_reader;
 using h5::read_vector;
 
 RunFileInfo read_run_file(const fs::path& path, double target_z) {

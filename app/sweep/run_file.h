@@ -16,7 +16,7 @@ struct RunFileInfo {
   std::string stop_reason;
   double z_final = NAN, wall_s = NAN;
   std::int64_t iterations = -1, evaluations = -1;
-  std::int64_t evaluations_to_target = -1;  // cumulative evaluations when z_reference first <= target_z
+  std::int64_t evaluations_to_target = -1;             // cumulative evaluations when z_reference first <= target_z
   double z_static = NAN, z_mean = NAN, z_worst = NAN;  // animation runs
   std::int64_t frames = -1;
 

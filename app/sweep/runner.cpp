@@ -87,7 +87,8 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log, int lock_
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   // The lock fd is close-on-exec in the sweep; a dup2 to another number gives the child a copy
   // without that flag, so the lock lives as long as the child does.
-  if (lock_fd >= 0) posix_spawn_file_actions_adddup2(&fa, lock_fd, lock_fd == kChildLockFd ? kChildLockFd + 1 : kChildLockFd);
+  if (lock_fd >= 0)
+    posix_spawn_file_actions_adddup2(&fa, lock_fd, lock_fd == kChildLockFd ? kChildLockFd + 1 : kChildLockFd);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -102,8 +103,13 @@ fs::path source_run(const fs::path& dir) { return dir / "source.h5"; }
 fs::path source_pattern(const fs::path& dir) { return dir / "source.pattern.json"; }
 
 std::vector<std::string> source_command(const fs::path& dir) {
-  return {self_executable().string(), "optimize", (dir / "source.config.json").string(), "-o",
-          source_run(dir).string(), "--quiet", "--force"};
+  return {self_executable().string(),
+          "optimize",
+          (dir / "source.config.json").string(),
+          "-o",
+          source_run(dir).string(),
+          "--quiet",
+          "--force"};
 }
 
 bool is_finished(const Experiment& e, const PlannedRun* run, const fs::path& dir) {
@@ -151,10 +157,20 @@ std::vector<std::string> run_command(const Experiment& e, const PlannedRun& run,
   const fs::path runs = dir / "runs";
   const std::string exe = self_executable().string();
   if (e.kind == ExperimentKind::Optimize)
-    return {exe, "optimize", (runs / (run.id + ".config.json")).string(), "-o", (runs / (run.id + ".h5")).string(),
-            "--quiet", "--force"};
-  return {exe, "animate", source_pattern(dir).string(), (runs / (run.id + ".config.json")).string(), "--frames",
-          std::to_string(e.frames), "-o", (runs / run.id).string(), "--guide", e.guide.string(), "--force"};
+    return {
+        exe,       "optimize", (runs / (run.id + ".config.json")).string(), "-o", (runs / (run.id + ".h5")).string(),
+        "--quiet", "--force"};
+  return {exe,
+          "animate",
+          source_pattern(dir).string(),
+          (runs / (run.id + ".config.json")).string(),
+          "--frames",
+          std::to_string(e.frames),
+          "-o",
+          (runs / run.id).string(),
+          "--guide",
+          e.guide.string(),
+          "--force"};
 }
 
 namespace {
@@ -257,8 +273,8 @@ class SweepLoop {
     if (!job.run) {
       source_pending_ = false;
       if (!ok) {  // nothing can be animated without it
-        std::fprintf(stderr, "lightplan: sweep: the source optimize run failed (%s); see %s\n", describe(status).c_str(),
-                     (o_.dir / "source.log").c_str());
+        std::fprintf(stderr, "lightplan: sweep: the source optimize run failed (%s); see %s\n",
+                     describe(status).c_str(), (o_.dir / "source.log").c_str());
         queue_.clear();
         ++failed_;
       }
@@ -269,7 +285,8 @@ class SweepLoop {
     if (!o_.quiet) {
       const RunFileInfo& info = rows[job.run->position].info;
       if (ok)
-        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done_ + failed_, total_, job.id.c_str(), secs, info.z_final);
+        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done_ + failed_, total_, job.id.c_str(), secs,
+                    info.z_final);
       else
         std::printf("[%d/%zu] %s %s (%s); log: %s\n", done_ + failed_, total_, job.id.c_str(), info.status.c_str(),
                     describe(status).c_str(), (runs_dir_ / (job.id + ".log")).c_str());

@@ -102,11 +102,16 @@ void write_file(const fs::path& path, const Experiment& e, const Plan& plan, con
   strings(g, "status", status);
   strings(g, "file", files);
   numbers(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seeds);
-  for (auto [name, v] : {std::pair{"z_final", &z_final}, {"wall_s", &wall}, {"z_static", &z_static},
-                         {"z_mean", &z_mean}, {"z_worst", &z_worst}})
+  for (auto [name, v] : {std::pair{"z_final", &z_final},
+                         {"wall_s", &wall},
+                         {"z_static", &z_static},
+                         {"z_mean", &z_mean},
+                         {"z_worst", &z_worst}})
     numbers(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, *v);
-  for (auto [name, v] : {std::pair{"evaluations", &evals}, {"iterations", &iters},
-                         {"evaluations_to_target", &to_target}, {"frames", &frames}})
+  for (auto [name, v] : {std::pair{"evaluations", &evals},
+                         {"iterations", &iters},
+                         {"evaluations_to_target", &to_target},
+                         {"frames", &frames}})
     numbers(g, name, H5T_STD_I64LE, H5T_NATIVE_INT64, *v);
 
   Handle links(check(H5Gcreate2(file, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "runs"), H5Gclose);

@@ -48,8 +48,9 @@ AnimationOptions parse_animation_options(const Json* block, const std::string& s
   check_frequency(r.reader(), "group", o.group.oscillator, o.fps);
   check_frequency(r.reader(), "instance", o.instance.oscillator, o.fps);
   if (o.loop && r.has("samples"))
-    r.reader().fail("samples", "is the excitation length of a motion that does not loop; a looping one (/animation/loop, "
-                               "true by default) is as long as the sequence: add \"loop\": false");
+    r.reader().fail("samples",
+                    "is the excitation length of a motion that does not loop; a looping one (/animation/loop, "
+                    "true by default) is as long as the sequence: add \"loop\": false");
   r.finish();
   return o;
 }
@@ -59,8 +60,9 @@ std::vector<SectionSpec> animation_sections() {
       {.id = "animation",
        .pointer = "/animation",
        .title = "Motion",
-       .help = "How the pattern sways (paper section 4.2): 1/f^beta excitations drive damped oscillators per group and per "
-               "instance. Magnitudes and ranges are pixels and degrees of the render."});
+       .help =
+           "How the pattern sways (paper section 4.2): 1/f^beta excitations drive damped oscillators per group and per "
+           "instance. Magnitudes and ranges are pixels and degrees of the render."});
 }
 
 }  // namespace lp

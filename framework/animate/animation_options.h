@@ -56,8 +56,13 @@ struct OscillatorOptions {
   template <class V>
   void describe(V& v) {
     v.number("beta", beta, Range{0, 4}, "spectral exponent of the 1/f^beta excitation");
-    v.custom({.key = "frequency", .type = OptionType::Number, .default_value = frequency, .range = above(0), .unit = "Hz",
-              .note = "below fps / 2", .help = "natural frequency"},
+    v.custom({.key = "frequency",
+              .type = OptionType::Number,
+              .default_value = frequency,
+              .range = above(0),
+              .unit = "Hz",
+              .note = "below fps / 2",
+              .help = "natural frequency"},
              [&](const Json&, const OptionAt& at) { frequency = at.reader.number(at.key, frequency); });
     v.number("damping", damping, open_range(0, 1), "damping ratio of an underdamped oscillator",
              {.note = "damping ratio of an underdamped oscillator"});
@@ -78,27 +83,35 @@ struct GroupMotionOptions {
     oscillator.describe(v);
     v.number("major", major, at_least(0), "magnitude along the wind", {.unit = "pixels", .note = "pixels"});
     v.number("minor", minor, at_least(0), "magnitude across the wind", {.unit = "pixels", .note = "pixels"});
-    v.number("range", range, at_least(0), "the group offset's length is clamped to this", {.unit = "pixels", .note = "pixels"});
+    v.number("range", range, at_least(0), "the group offset's length is clamped to this",
+             {.unit = "pixels", .note = "pixels"});
   }
 };
 
 struct InstanceMotionOptions {
   OscillatorOptions oscillator{1.0, 0.8, 0.2};
-  double offset = 2.0;                            // pixels
-  std::array<double, 3> rotation{6.0, 6.0, 8.0};  // degrees
-  double offset_range = 4.0;                       // pixels
+  double offset = 2.0;                                     // pixels
+  std::array<double, 3> rotation{6.0, 6.0, 8.0};           // degrees
+  double offset_range = 4.0;                               // pixels
   std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
 
   template <class V>
   void describe(V& v) {
     oscillator.describe(v);
-    v.number("offset", offset, at_least(0), "magnitude of the two planar offsets", {.unit = "pixels", .note = "pixels"});
-    v.custom({.key = "rotation", .type = OptionType::Array, .default_value = Json(rotation), .unit = "degrees",
+    v.number("offset", offset, at_least(0), "magnitude of the two planar offsets",
+             {.unit = "pixels", .note = "pixels"});
+    v.custom({.key = "rotation",
+              .type = OptionType::Array,
+              .default_value = Json(rotation),
+              .unit = "degrees",
               .help = "magnitudes about x, y, z, each >= 0 (or one number for all)"},
              [&](const Json& j, const OptionAt& at) { rotation = read_axis_triple(j, at); });
     v.number("offset_range", offset_range, at_least(0), "the instance offset's length is clamped to this",
              {.unit = "pixels", .note = "pixels"});
-    v.custom({.key = "rotation_range", .type = OptionType::Array, .default_value = Json(rotation_range), .unit = "degrees",
+    v.custom({.key = "rotation_range",
+              .type = OptionType::Array,
+              .default_value = Json(rotation_range),
+              .unit = "degrees",
               .help = "each rotation offset is clamped to +-this, each >= 0 (or one number for all)"},
              [&](const Json& j, const OptionAt& at) { rotation_range = read_axis_triple(j, at); });
   }
@@ -126,11 +139,16 @@ struct AnimationOptions {
   void describe(V& v) {
     v.number("fps", fps, open_closed(0, 1000), "k: frames per second, of the motion and of the video",
              {.unit = "frames/s", .refusal = "must be > 0 and <= 1000 (frames per second)"});
-    v.boolean("loop", loop, "the motion is periodic over the sequence: its last frame leads into its first (docs/animation.md)");
+    v.boolean("loop", loop,
+              "the motion is periodic over the sequence: its last frame leads into its first (docs/animation.md)");
     // Listed without a default: it only exists for a motion that does not loop (a looping one's
     // excitation is the sequence's length), so the listed defaults together are accepted.
-    v.custom({.key = "samples", .type = OptionType::Integer, .default_value = Json(), .range = Range{4, 1'000'000},
-              .unit = "frames", .help = "N: excitation length of a motion that does not loop; longer animations repeat it",
+    v.custom({.key = "samples",
+              .type = OptionType::Integer,
+              .default_value = Json(),
+              .range = Range{4, 1'000'000},
+              .unit = "frames",
+              .help = "N: excitation length of a motion that does not loop; longer animations repeat it",
               .absent = "2000 with \"loop\": false; a looping motion's is the sequence's length"},
              [&](const Json&, const OptionAt& at) {
                const long long n = at.reader.integer(at.key, samples);
@@ -138,21 +156,28 @@ struct AnimationOptions {
                samples = static_cast<int>(n);
              });
     v.number("deviation", deviation, Range{0, 1}, "m: sigma of each spectral amplitude as a fraction of its mean");
-    v.integer("seed", seed, at_least(0), "the motion's random streams", {.says_integer = false, .absent = "the config's seed"});
-    v.custom({.key = "groups", .type = OptionType::Integer, .default_value = Json(), .range = Range{1, 10000},
-              .help = "fuzzy C-means groups, or \"auto\"", .absent = "auto: round(sqrt(instances / 4)), at least 1"},
+    v.integer("seed", seed, at_least(0), "the motion's random streams",
+              {.says_integer = false, .absent = "the config's seed"});
+    v.custom({.key = "groups",
+              .type = OptionType::Integer,
+              .default_value = Json(),
+              .range = Range{1, 10000},
+              .help = "fuzzy C-means groups, or \"auto\"",
+              .absent = "auto: round(sqrt(instances / 4)), at least 1"},
              [&](const Json& g, const OptionAt& at) {
                if (g.is_string() && g.get<std::string>() == "auto") groups = 0;
-               else if (g.is_number_integer() && g.get<long long>() >= 1 && g.get<long long>() <= 10000) groups = g.get<int>();
+               else if (g.is_number_integer() && g.get<long long>() >= 1 && g.get<long long>() <= 10000)
+                 groups = g.get<int>();
                else at.fail("must be \"auto\" or an integer in [1, 10000]");
              });
     v.number("fuzzifier", fuzzifier, open_closed(1, 10), "fuzzy C-means m");
-    v.number("wind_angle", wind_angle, any_value(), "direction of the major group motion, from +x towards +y (clockwise on screen)",
-             {.unit = "degrees"});
-    v.integer("signal_pool", signal_pool, Range{1, 1'000'000}, "instances beyond this share excitations, each at its own time shift",
-              {.says_integer = false});
+    v.number("wind_angle", wind_angle, any_value(),
+             "direction of the major group motion, from +x towards +y (clockwise on screen)", {.unit = "degrees"});
+    v.integer("signal_pool", signal_pool, Range{1, 1'000'000},
+              "instances beyond this share excitations, each at its own time shift", {.says_integer = false});
     v.object("group", group, "two oscillators per group, beta = 2 excitations", {.refusal = "must be an object"});
-    v.object("instance", instance, "five oscillators per instance, beta = 1 excitations", {.refusal = "must be an object"});
+    v.object("instance", instance, "five oscillators per instance, beta = 1 excitations",
+             {.refusal = "must be an object"});
   }
 };
 

@@ -39,9 +39,9 @@ struct AnimationLayer {
   const Pattern* pattern = nullptr;  // coloured already (apply_colors), display values
   const ShapeSet* shapes = nullptr;
   AnimationOptions motion;
-  FrameStyle style;  // the first layer's background is the frame's; later layers' are not used
+  FrameStyle style;                     // the first layer's background is the frame's; later layers' are not used
   const Objective* fidelity = nullptr;  // optional: z of every frame (of the sharp pose, binary)
-  SoftShadowBlur* blur = nullptr;               // optional, made for layer_blur_channels() channels
+  SoftShadowBlur* blur = nullptr;       // optional, made for layer_blur_channels() channels
 };
 
 // Later layers are composited by their style's blend ("over": frame * (1 - alpha) + colour;
@@ -56,19 +56,19 @@ int layer_blur_channels(const AnimationLayer& layer, std::size_t index);
 struct AnimationJob {
   std::vector<AnimationLayer> layers;  // composited in order, the first at the bottom
   long long frames = 0;
-  const FrameWriter* sequence = nullptr;          // optional
-  VideoWriter* video = nullptr;                   // optional
-  std::function<bool()> stop_requested;           // polled before each new frame
-  std::function<void(long long done)> progress;   // after each finished frame, in order
+  const FrameWriter* sequence = nullptr;                              // optional
+  VideoWriter* video = nullptr;                                       // optional
+  std::function<bool()> stop_requested;                               // polled before each new frame
+  std::function<void(long long done)> progress;                       // after each finished frame, in order
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
-  int tokens = 2;  // frames in flight: 2 already overlaps rendering with writing; each costs a frame of memory
+  int tokens = 2;     // frames in flight: 2 already overlaps rendering with writing; each costs a frame of memory
   bool loop = false;  // the motion is periodic over `frames` (the visible motion of frame 0 then wraps)
 };
 
 struct AnimationResult {
-  long long frames = 0;       // finished frames
-  bool stopped = false;       // stop_requested said yes before `frames` were done
-  std::vector<double> z;      // per finished frame: the mean over the layers with a fidelity objective
+  long long frames = 0;                      // finished frames
+  bool stopped = false;                      // stop_requested said yes before `frames` were done
+  std::vector<double> z;                     // per finished frame: the mean over the layers with a fidelity objective
   std::vector<std::vector<double>> layer_z;  // per layer (empty for a layer without one), per frame
   // With a fidelity objective, the visible motion: per finished frame, the fraction of pixels
   // whose binary coverage (any layer's) differs from the frame before; frame 0 compares with the

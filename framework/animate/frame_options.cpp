@@ -20,7 +20,8 @@ Color parse_color_json(const Json& v, const std::string& source, const std::stri
       char* end = nullptr;
       const std::string hex = t.substr(1 + 2 * k, 2);
       const long n = std::strtol(hex.c_str(), &end, 16);
-      ok = *end == '\0' && std::isxdigit(static_cast<unsigned char>(hex[0])) && std::isxdigit(static_cast<unsigned char>(hex[1]));
+      ok = *end == '\0' && std::isxdigit(static_cast<unsigned char>(hex[0])) &&
+           std::isxdigit(static_cast<unsigned char>(hex[1]));
       c[k] = static_cast<float>(n) / 255.0f;
     }
     if (!ok) fail_input(source, pointer + " = " + json_excerpt(v) + expected);
@@ -50,7 +51,8 @@ std::vector<Color> read_color_list(const Json& v, const OptionAt& at, std::size_
   if (!v.is_array() || v.empty() || (exact && v.size() != exact))
     at.fail(exact ? "must be a list of " + std::to_string(exact) + " colours" : "must be a non-empty list of colours");
   std::vector<Color> out;
-  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(parse_color_json(v[i], at.source(), pointer_join(at.pointer(), i)));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.push_back(parse_color_json(v[i], at.source(), pointer_join(at.pointer(), i)));
   return out;
 }
 

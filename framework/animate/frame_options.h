@@ -59,33 +59,53 @@ struct FrameOptions {
   // The rules between keys (mask, colourings, the name) are parse_frame_options' own.
   template <class V>
   void describe(V& v) {
-    v.custom({.key = "palette", .type = OptionType::Array, .default_value = Json(),
-              .help = "colours: each instance draws one entry (\"#rrggbb\" or [r, g, b] in [0, 1])", .absent = "none"},
+    v.custom({.key = "palette",
+              .type = OptionType::Array,
+              .default_value = Json(),
+              .help = "colours: each instance draws one entry (\"#rrggbb\" or [r, g, b] in [0, 1])",
+              .absent = "none"},
              [&](const Json& j, const OptionAt& at) { palette = read_color_list(j, at, 0); });
-    v.custom({.key = "color_range", .type = OptionType::Array, .default_value = Json(),
-              .help = "two colours: each instance draws a uniform blend of them", .absent = "none"},
+    v.custom({.key = "color_range",
+              .type = OptionType::Array,
+              .default_value = Json(),
+              .help = "two colours: each instance draws a uniform blend of them",
+              .absent = "none"},
              [&](const Json& j, const OptionAt& at) { color_range = read_color_list(j, at, 2); });
     v.boolean("mask", mask, "black shapes on white (shadow masks); excludes the colour keys");
-    v.custom({.key = "foreground", .type = OptionType::String, .default_value = Json(),
-              .help = "every instance in this colour", .absent = "the palette's, the range's or the pattern's own colours"},
+    v.custom({.key = "foreground",
+              .type = OptionType::String,
+              .default_value = Json(),
+              .help = "every instance in this colour",
+              .absent = "the palette's, the range's or the pattern's own colours"},
              [&](const Json& j, const OptionAt& at) {
-               if (!palette.empty() || !color_range.empty()) at.fail("cannot be combined with a palette or color_range");
+               if (!palette.empty() || !color_range.empty())
+                 at.fail("cannot be combined with a palette or color_range");
                style.foreground = parse_color_json(j, at.source(), at.pointer());
                style.use_instance_colors = false;
              });
-    v.custom({.key = "background", .type = OptionType::String, .default_value = color_json(style.background),
-              .help = "the frame's colour behind the shapes"},
-             [&](const Json& j, const OptionAt& at) { style.background = parse_color_json(j, at.source(), at.pointer()); });
+    v.custom(
+        {.key = "background",
+         .type = OptionType::String,
+         .default_value = color_json(style.background),
+         .help = "the frame's colour behind the shapes"},
+        [&](const Json& j, const OptionAt& at) { style.background = parse_color_json(j, at.source(), at.pointer()); });
     v.number("opacity", style.opacity, open_closed(0, 1), "of every instance");
-    v.choice("blend", style.blend, {{"over", Blend::Over}, {"add", Blend::Add}}, "\"add\" sums overlapping light, clamped");
-    v.integer("subsamples", style.subsamples, Range{1, 64}, "antialiasing sub-scanlines per pixel row", {.says_integer = false});
+    v.choice("blend", style.blend, {{"over", Blend::Over}, {"add", Blend::Add}},
+             "\"add\" sums overlapping light, clamped");
+    v.integer("subsamples", style.subsamples, Range{1, 64}, "antialiasing sub-scanlines per pixel row",
+              {.says_integer = false});
     v.choice("format", format, {"png", "exr", "tif", "tiff"}, "frame file format");
     v.string("name", name, "files are DIR/name.%04d.format");
-    v.integer("start_number", start_number, Range{0, 100'000'000}, "number of the first frame file", {.says_integer = false});
-    v.choice("preset", preset, {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"},
-             "libx264 preset of --video",
-             {.refusal = "must be a libx264 preset: ultrafast, superfast, veryfast, faster, fast, medium, slow, slower, veryslow"});
-    v.integer("crf", crf, Range{0, 51}, "libx264 constant rate factor of --video (lower: better)", {.says_integer = false});
+    v.integer("start_number", start_number, Range{0, 100'000'000}, "number of the first frame file",
+              {.says_integer = false});
+    v.choice(
+        "preset", preset,
+        {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"},
+        "libx264 preset of --video",
+        {.refusal =
+             "must be a libx264 preset: ultrafast, superfast, veryfast, faster, fast, medium, slow, slower, veryslow"});
+    v.integer("crf", crf, Range{0, 51}, "libx264 constant rate factor of --video (lower: better)",
+              {.says_integer = false});
   }
 };
 

@@ -96,18 +96,22 @@ void memberships_of(const Point& p, const std::vector<Point>& centres, double po
   for (int j = 0; j < c; ++j) row[j] /= sum;
 }
 
-void update_memberships(const std::vector<Point>& pts, const std::vector<Point>& centres, double m, std::vector<double>& u) {
+void update_memberships(const std::vector<Point>& pts, const std::vector<Point>& centres, double m,
+                        std::vector<double>& u) {
   const std::size_t c = centres.size();
   const double power = 1.0 / (m - 1.0);  // applied to squared distances
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kBlock), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::vector<double> d(c);
-    for (std::size_t i = r.begin(); i < r.end(); ++i) memberships_of(pts[i], centres, power, u.data() + i * c, d.data());
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kBlock),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      std::vector<double> d(c);
+                      for (std::size_t i = r.begin(); i < r.end(); ++i)
+                        memberships_of(pts[i], centres, power, u.data() + i * c, d.data());
+                    });
 }
 
 // New centres: the membership^m weighted means, summed per block of points in parallel, the
 // blocks then added in order.
-void update_centres(const std::vector<Point>& pts, const std::vector<double>& u, double m, std::vector<Point>& centres) {
+void update_centres(const std::vector<Point>& pts, const std::vector<double>& u, double m,
+                    std::vector<Point>& centres) {
   const std::size_t c = centres.size(), blocks = (pts.size() + kBlock - 1) / kBlock;
   std::vector<double> sums(blocks * c * 3, 0.0);  // per block and cluster: sum um*x, um*y, um
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
@@ -183,7 +187,8 @@ int draw_group(const FuzzyCMeansResult& fcm, std::size_t point, double u) {
   return draw_group(fcm.membership.data() + point * static_cast<std::size_t>(fcm.clusters), fcm.clusters, u);
 }
 
-void fcm_memberships(const Point& point, const std::vector<Point>& centres, double fuzzifier, std::vector<double>& row) {
+void fcm_memberships(const Point& point, const std::vector<Point>& centres, double fuzzifier,
+                     std::vector<double>& row) {
   row.resize(centres.size());
   thread_local std::vector<double> d;  // scratch: called once per instance or fitting point
   d.resize(centres.size());

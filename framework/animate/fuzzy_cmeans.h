@@ -12,10 +12,10 @@ namespace lp {
 
 struct FuzzyCMeansOptions {
   int clusters = 3;
-  double fuzzifier = 2.0;    // m > 1; larger means softer memberships
-  double tolerance = 1e-6;   // stop when no membership changes by more than this
+  double fuzzifier = 2.0;   // m > 1; larger means softer memberships
+  double tolerance = 1e-6;  // stop when no membership changes by more than this
   int max_iterations = 300;
-  std::uint64_t seed = 0;    // deterministic initial centres (k-means++ draws)
+  std::uint64_t seed = 0;  // deterministic initial centres (k-means++ draws)
   // At most this many points (drawn from the seed's stream) move the centres; every point gets
   // its memberships from the centres found. 100,000 instances in 158 groups took over 60 s on
   // all of them; a sample of 8192 finds the same groups of a dense pattern (tests/animate_fcm_test).
@@ -46,7 +46,7 @@ int draw_group(const double* row, int clusters, double u);
 // One point's memberships of fixed centres by the fuzzy C-means formula
 // u_j = 1 / sum_k (d_j / d_k)^(2/(m-1)), into `row` (centres.size() values summing to 1): what a
 // stored group structure gives an instance from its own centre alone.
-void fcm_memberships(const std::array<double, 2>& point, const std::vector<std::array<double, 2>>& centres, double fuzzifier,
-                     std::vector<double>& row);
+void fcm_memberships(const std::array<double, 2>& point, const std::vector<std::array<double, 2>>& centres,
+                     double fuzzifier, std::vector<double>& row);
 
 }  // namespace lp

@@ -23,7 +23,9 @@ struct Weighted {
 // point sample of it, so a thin stroke between grid points still counts.
 Weighted light_blocks(const Image& g) {
   int stride = 1;
-  auto blocks = [&](int s) { return static_cast<std::size_t>((g.width + s - 1) / s) * static_cast<std::size_t>((g.height + s - 1) / s); };
+  auto blocks = [&](int s) {
+    return static_cast<std::size_t>((g.width + s - 1) / s) * static_cast<std::size_t>((g.height + s - 1) / s);
+  };
   while (blocks(stride) > kGuideGroupPoints) stride *= 2;
   Weighted out;
   for (int by = 0; by < g.height; by += stride)
@@ -85,8 +87,9 @@ MotionGroups guide_groups(const Image& guide, const AnimationOptions& o) {
     out.centres = {{0.5 * guide.width, 0.5 * guide.height}};
     return out;
   }
-  const int wanted = o.groups > 0 ? o.groups
-                                  : std::max(1, static_cast<int>(std::lround(std::sqrt(pts.total / kLightPerGroupUnit / 4.0))));
+  const int wanted = o.groups > 0
+                         ? o.groups
+                         : std::max(1, static_cast<int>(std::lround(std::sqrt(pts.total / kLightPerGroupUnit / 4.0))));
   out.centres = seed_centres(pts, std::min<int>(wanted, static_cast<int>(pts.at.size())), o.seed);
   const std::size_t c = out.centres.size();
   std::vector<double> row, sums(3 * c);

@@ -27,7 +27,8 @@ std::vector<double> periodic_response(ExcitationGenerator& gen, const Excitation
   const std::vector<double> e = gen.generate(spec, s);
   const std::size_t n = e.size();
   std::vector<double> p(n);
-  for (std::size_t t = 0; t < n; ++t) p[t] = gain * static_cast<double>(static_cast<float>(e[t]));  // Motion keeps floats
+  for (std::size_t t = 0; t < n; ++t)
+    p[t] = gain * static_cast<double>(static_cast<float>(e[t]));  // Motion keeps floats
   const OscillatorState s0 = periodic_start(k, a_pow_n, p);
   Oscillator walk(k, p[0], s0.u, s0.v);
   std::vector<double> out(n);
@@ -39,7 +40,8 @@ std::vector<double> periodic_response(ExcitationGenerator& gen, const Excitation
 }
 
 std::uint32_t instance_pool(const AnimationOptions& o, long long period) {
-  return static_cast<std::uint32_t>(std::min<std::size_t>(static_cast<std::size_t>(o.signal_pool), affordable_pool(5, period)));
+  return static_cast<std::uint32_t>(
+      std::min<std::size_t>(static_cast<std::size_t>(o.signal_pool), affordable_pool(5, period)));
 }
 
 // An owner whose key is inside the pool has that entry; any other shares a drawn entry at a drawn
@@ -54,7 +56,8 @@ std::pair<std::uint32_t, std::uint32_t> source_of(std::uint64_t key, std::uint32
 
 }  // namespace
 
-std::vector<std::uint32_t> IdentityMotion::entries_in_use(const Pattern& p, const AnimationOptions& o, long long period) {
+std::vector<std::uint32_t> IdentityMotion::entries_in_use(const Pattern& p, const AnimationOptions& o,
+                                                          long long period) {
   const std::uint32_t pool = instance_pool(o, period);
   std::vector<std::uint32_t> e;
   for (const Instance& in : p.instances) e.push_back(source_of(in.id, pool, kInstanceShift, o.seed, period).first);
@@ -65,8 +68,7 @@ std::vector<std::uint32_t> IdentityMotion::entries_in_use(const Pattern& p, cons
 
 std::uint64_t IdentityMotion::table_bytes(std::size_t groups, const AnimationOptions& o, long long period) {
   const std::size_t pool = instance_pool(o, period);
-  return static_cast<std::uint64_t>(period) *
-         (groups * sizeof(std::array<float, 2>) + pool * sizeof(StoredOffset));
+  return static_cast<std::uint64_t>(period) * (groups * sizeof(std::array<float, 2>) + pool * sizeof(StoredOffset));
 }
 
 IdentityMotion::IdentityMotion(const MotionGroups& groups, const AnimationOptions& o, long long period,
@@ -134,7 +136,8 @@ IdentityMotion::IdentityMotion(const MotionGroups& groups, const AnimationOption
       off.dx = static_cast<float>(dx);
       off.dy = static_cast<float>(dy);
       for (int r = 0; r < 3; ++r)
-        off.rotation[r] = static_cast<float>(std::clamp(d[2 + r][t], -o.instance.rotation_range[r], o.instance.rotation_range[r]));
+        off.rotation[r] =
+            static_cast<float>(std::clamp(d[2 + r][t], -o.instance.rotation_range[r], o.instance.rotation_range[r]));
     }
   }
 }
@@ -152,7 +155,8 @@ MotionKey IdentityMotion::key(const Instance& in) const {
 }
 
 std::array<double, 2> IdentityMotion::group_offset(int group, long long t) const {
-  const auto& g = group_table_[static_cast<std::size_t>(group) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(t)];
+  const auto& g =
+      group_table_[static_cast<std::size_t>(group) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(t)];
   return {g[0], g[1]};
 }
 

@@ -69,7 +69,7 @@ class IdentityMotion {
     float dx, dy, rotation[3];
   };
   std::vector<std::array<float, 2>> group_table_;  // group x period
-  std::vector<StoredOffset> instance_table_;        // slot x period
+  std::vector<StoredOffset> instance_table_;       // slot x period
 };
 
 }  // namespace lp

@@ -46,7 +46,8 @@ Instance with_id(const Pattern& p, std::size_t i) {
 
 }  // namespace
 
-std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling, std::uint64_t seed) {
+std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling,
+                                       std::uint64_t seed) {
   std::vector<long long> t(static_cast<std::size_t>(frames));
   for (int k = 0; k < frames; ++k) {
     const long long lo = k * loop / frames, hi = (k + 1) * loop / frames;  // spans of equal length (+-1)
@@ -73,28 +74,37 @@ std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet 
     fail_input(source, c.pointer + "/frames = " + std::to_string(o.frames) + ": must be at most the loop's " +
                            std::to_string(o.loop) + " frames (" + c.pointer + "/loop)");
   // No block means the default motion; anything but an object is an error, not "no block".
-  if (!c.animation.is_null() && !c.animation.is_object()) fail_input(source, "/animation: must be an object (the motion in_motion scores)");
-  const AnimationOptions motion = parse_animation_options(c.animation.is_object() ? &c.animation : nullptr, source, c.seed);
+  if (!c.animation.is_null() && !c.animation.is_object())
+    fail_input(source, "/animation: must be an object (the motion in_motion scores)");
+  const AnimationOptions motion =
+      parse_animation_options(c.animation.is_object() ? &c.animation : nullptr, source, c.seed);
   if (!motion.loop)
-    fail_input(source, "/animation/loop = false: in_motion scores the looping motion animate plays; remove it or use another objective");
+    fail_input(source,
+               "/animation/loop = false: in_motion scores the looping motion animate plays; remove it or use another "
+               "objective");
   // T base states of about what optimize's one costs per pixel, and the motion's tables.
   const std::uint64_t pixels = static_cast<std::uint64_t>(guide.width) * static_cast<std::uint64_t>(guide.height);
   const MotionGroups groups = guide_groups(guide, motion);
   const std::uint64_t states = static_cast<std::uint64_t>(o.frames) + (o.rest_weight > 0.0 ? 1 : 0);
-  const std::uint64_t bytes = states * pixels * kOptimizeBytesPerPixel +
-                              IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
-  check_memory(bytes, source, c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames) + " frames' states",
-               "to score the pattern in motion");
+  const std::uint64_t bytes =
+      states * pixels * kOptimizeBytesPerPixel + IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
+  check_memory(
+      bytes, source,
+      c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames) + " frames' states",
+      "to score the pattern in motion");
   ObjectiveConfig base_config = frame_objective(c);
   auto base = make_objective(base_config, guide, std::move(shapes));
   return std::make_unique<InMotionObjective>(std::move(base), groups, motion, o.loop,
                                              in_motion_times(o.frames, o.loop, o.sampling, motion.seed), o.rest_weight);
 }
 
-InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
-                                     long long loop, std::vector<long long> times, double rest_weight)
-    : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)), rest_weight_(rest_weight) {
-  if (!(rest_weight >= 0.0 && rest_weight < 1.0)) throw std::invalid_argument("InMotionObjective: rest_weight must be in [0, 1)");
+InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups,
+                                     const AnimationOptions& motion, long long loop, std::vector<long long> times,
+                                     double rest_weight)
+    : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)),
+      rest_weight_(rest_weight) {
+  if (!(rest_weight >= 0.0 && rest_weight < 1.0))
+    throw std::invalid_argument("InMotionObjective: rest_weight must be in [0, 1)");
 }
 
 // One formula for every way in, so evaluate(), make_reference() and the changes agree bit for bit;
@@ -125,7 +135,8 @@ double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) 
   s.posed = p;
   double sum = 0.0;
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    for (std::size_t i = 0; i < p.instances.size(); ++i) motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
+    for (std::size_t i = 0; i < p.instances.size(); ++i)
+      motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
     sum += base_->evaluate(s.posed, *s.base);
   }
   return blend(sum, rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0);
@@ -142,7 +153,8 @@ std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
   return z;
 }
 
-std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
+std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern& reference,
+                                                                  ObjectiveScratch& scratch) const {
   InMotionScratch& s = own(scratch);
   auto st = std::make_unique<InMotionState>();
   s.keys.resize(reference.instances.size());
@@ -161,7 +173,8 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
 }
 
 // The change posed at frame k: `keys` are its new instances' (change_keys), replacements first.
-void InMotionObjective::pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const {
+void InMotionObjective::pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out,
+                                    const std::vector<MotionKey>& keys) const {
   const long long t = times_[k];
   out.removed = change.removed;
   out.replaced.resize(change.replaced.size());
@@ -194,8 +207,9 @@ void change_keys(const IdentityMotion& m, const Pattern& reference, const Change
 
 }  // namespace
 
-double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
-                                          ObjectiveScratch& scratch, Footprint* touched) const {
+double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference,
+                                          const ChangeSet& change, ObjectiveScratch& scratch,
+                                          Footprint* touched) const {
   const auto& st = static_cast<const InMotionState&>(state);
   InMotionScratch& s = own(scratch);
   if (!reference.has_ids) {
@@ -247,8 +261,8 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
   st.z = blend(sum, st.rest ? st.rest->z : 0.0);
 }
 
-void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,
-                                     CellIndices& out) const {
+void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
+                                     ObjectiveScratch& scratch, CellIndices& out) const {
   base_->cell_indices(pattern, cell_size, instance_cell_factor, *own(scratch).base, out);
 }
 
@@ -292,7 +306,8 @@ QualityReference InMotionObjective::drift_estimate() const {
   for (int y = 0; y < height(); ++y)
     for (int x = 0; x < width(); ++x) {
       fcm_memberships({x + 0.5, y + 0.5}, groups_.centres, groups_.fuzzifier, row);
-      likeliest[static_cast<std::size_t>(y) * width() + x] = static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
+      likeliest[static_cast<std::size_t>(y) * width() + x] =
+          static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
     }
   const auto group_of = [&](int x, int y) { return likeliest[static_cast<std::size_t>(y) * width() + x]; };
   const double moving = motion_drift_cost(target, group_of, shifts);
@@ -300,7 +315,8 @@ QualityReference InMotionObjective::drift_estimate() const {
   // At rest the pattern pays no drift: the weight w scores it (1 - w) of the frames' drift.
   est.value = base.value + (1.0 - rest_weight_) * (moving - resting);
   char kind[96] = "an estimate, not a bound; no bound is proven";
-  if (std::isfinite(lower_bound())) std::snprintf(kind, sizeof kind, "an estimate, not a bound; proven: z_LB = %.6f", lower_bound());
+  if (std::isfinite(lower_bound()))
+    std::snprintf(kind, sizeof kind, "an estimate, not a bound; proven: z_LB = %.6f", lower_bound());
   est.kind = kind;
   return est;
 }

@@ -11,9 +11,9 @@
 // against that frame's reference state: exact like the base (bit-identical to evaluate()), T times
 // its memory and about T times its cost. With "rest_weight" w > 0 the pattern at rest (unposed)
 // is one more state, scored w of z: the sway alone trades thin parts (and with them visible
-// motion) for fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones animate renders at those times,
-// bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids moves by index,
-// where a removal moves every later instance: its changes are scored by full evaluation.
+// motion) for fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones
+// animate renders at those times, bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids
+// moves by index, where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
 // residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
@@ -37,25 +37,29 @@ class InMotionObjective final : public Objective {
   enum class Sampling { Even, Stratified };
   struct Options {
     Json base = Json{{"type", kDefaultObjective}};
-    int frames = 8;      // T
+    int frames = 8;        // T
     long long loop = 150;  // the sequence animate plays, frames
     Sampling sampling = Sampling::Even;
     double rest_weight = 0.0;  // w: z = (1 - w) mean over the T frames + w z of the pattern at rest
     template <class V>
     void describe(V& v) {
-      v.custom({.key = "base", .type = OptionType::Object, .default_value = base,
+      v.custom({.key = "base",
+                .type = OptionType::Object,
+                .default_value = base,
                 .help = "the objective each frame is scored by: {\"type\": \"mean_abs\" | \"density\", ...}"},
                [&](const Json& b, const OptionAt& at) {
                  const ObjectiveConfig c = read_objective(b, at.source(), at.pointer());
-                 if (c.type == "in_motion") at.fail("must be an objective of one frame (mean_abs, density), not in_motion");
+                 if (c.type == "in_motion")
+                   at.fail("must be an objective of one frame (mean_abs, density), not in_motion");
                  base = b;
                });
-      v.integer("frames", frames, Range{1, 1024}, "T: frames of the loop the pattern is scored in, at most the loop's length",
-                {.unit = "frames"});
+      v.integer("frames", frames, Range{1, 1024},
+                "T: frames of the loop the pattern is scored in, at most the loop's length", {.unit = "frames"});
       v.integer("loop", loop, Range{1, 100000}, "the length of the looping sequence `lightplan animate --frames` plays",
                 {.unit = "frames"});
-      v.choice("sampling", sampling, {{"even", Sampling::Even}, {"stratified", Sampling::Stratified}},
-               "\"even\": frames k loop / T; \"stratified\": one frame drawn from each of the T equal spans of the loop");
+      v.choice(
+          "sampling", sampling, {{"even", Sampling::Even}, {"stratified", Sampling::Stratified}},
+          "\"even\": frames k loop / T; \"stratified\": one frame drawn from each of the T equal spans of the loop");
       v.number("rest_weight", rest_weight, Range{0.0, 0.95},
                "w: z = (1 - w) x the T frames' mean + w x the pattern's z at rest (no sway); above 0 it keeps the thin "
                "parts the sway alone gives up, and with them the visible motion (docs/animation.md)");
@@ -63,7 +67,8 @@ class InMotionObjective final : public Objective {
   };
 
   // The registry's maker: the motion comes from config.animation and config.seed.
-  static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o, const ObjectiveConfig& config);
+  static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o,
+                                         const ObjectiveConfig& config);
   InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
                     long long loop, std::vector<long long> times, double rest_weight = 0.0);
 
@@ -118,7 +123,8 @@ class InMotionObjective final : public Objective {
 };
 
 // The frames' sample times for T frames of a loop of n.
-std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling, std::uint64_t seed);
+std::vector<long long> in_motion_times(int frames, long long loop, InMotionObjective::Sampling sampling,
+                                       std::uint64_t seed);
 
 // The objective one frame is scored by: in_motion's base, any other objective itself (animate
 // scores each frame it renders by it).

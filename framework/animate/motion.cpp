@@ -18,7 +18,8 @@ using namespace motion_detail;
 
 Motion::Motion(const Pattern& base, const AnimationOptions& o, long long frames) : base_(base), o_(o) {
   if (o.loop && (frames < 1 || frames > kMaxLoopFrames))
-    throw std::invalid_argument("Motion: a looping motion needs the sequence's length, 1 to " + std::to_string(kMaxLoopFrames));
+    throw std::invalid_argument("Motion: a looping motion needs the sequence's length, 1 to " +
+                                std::to_string(kMaxLoopFrames));
   n_ = o.loop ? frames : o.samples;
   const std::size_t count = base.instances.size();
   if (o.loop && has_identity_motion(base)) {
@@ -149,7 +150,8 @@ void Motion::start(Kind& kind) const {
   kind.osc.assign(owners * kind.axes, Oscillator{});
   if (!o_.loop) {
     for (std::size_t i = 0; i < owners; ++i)
-      for (int a = 0; a < kind.axes; ++a) kind.osc[i * kind.axes + a] = Oscillator(kind.coefficients, kind.force(a, kind.source[i], 0, n_));
+      for (int a = 0; a < kind.axes; ++a)
+        kind.osc[i * kind.axes + a] = Oscillator(kind.coefficients, kind.force(a, kind.source[i], 0, n_));
     return;
   }
   // An owner at shift h of a pooled signal starts where that signal's periodic solution is at
@@ -219,9 +221,11 @@ void Motion::step_oscillators() {
 }
 
 void Motion::next_from_tables(Pattern& out) {
-  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes) out = base_;
+  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes)
+    out = base_;
   const long long t = frame_ % n_;
-  for (std::size_t g = 0; g < group_offset_.size(); ++g) group_offset_[g] = tables_->group_offset(static_cast<int>(g), t);
+  for (std::size_t g = 0; g < group_offset_.size(); ++g)
+    group_offset_[g] = tables_->group_offset(static_cast<int>(g), t);
   for (std::size_t i = 0; i < base_.instances.size(); ++i) {
     instance_offset_[i] = tables_->instance_offset(keys_[i], t);
     tables_->pose(base_.instances[i], keys_[i], t, out.instances[i]);
@@ -232,7 +236,8 @@ void Motion::next_from_tables(Pattern& out) {
 void Motion::next(Pattern& out) {
   if (tables_) return next_from_tables(out);
   compute_offsets();
-  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes) out = base_;
+  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes)
+    out = base_;
   for (std::size_t i = 0; i < base_.instances.size(); ++i) {
     const Instance& b = base_.instances[i];
     Instance& p = out.instances[i];

@@ -68,8 +68,8 @@ class Motion {
   // excitations; owners beyond the pool share one at their own time shift.
   struct Kind {
     int axes = 0;
-    std::vector<float> signal;   // pool x axes x period, excitations in [-1, 1]
-    std::vector<Signal> source;  // per owner
+    std::vector<float> signal;     // pool x axes x period, excitations in [-1, 1]
+    std::vector<Signal> source;    // per owner
     std::array<double, 5> gain{};  // w^2 * magnitude per axis: force per unit excitation
     OscillatorCoefficients coefficients{};
     std::vector<Oscillator> osc;  // owners x axes
@@ -88,7 +88,7 @@ class Motion {
   Pattern base_;
   AnimationOptions o_;
   std::unique_ptr<IdentityMotion> tables_;  // a looping identity motion
-  std::vector<MotionKey> keys_;              // per instance, with tables_
+  std::vector<MotionKey> keys_;             // per instance, with tables_
   long long n_ = 0;
   double cos_wind_ = 1.0, sin_wind_ = 0.0;
   std::vector<int> group_of_;

@@ -17,7 +17,8 @@ inline constexpr std::size_t kSignalBytes = std::size_t{256} << 20;
 
 // The pool's size for owners of `axes` signals over `period` frames, given its limit.
 inline std::size_t affordable_pool(int axes, long long period) {
-  return std::max<std::size_t>(1, kSignalBytes / (sizeof(float) * static_cast<std::size_t>(axes) * static_cast<std::size_t>(period)));
+  return std::max<std::size_t>(
+      1, kSignalBytes / (sizeof(float) * static_cast<std::size_t>(axes) * static_cast<std::size_t>(period)));
 }
 
 inline double omega2(double hz) {

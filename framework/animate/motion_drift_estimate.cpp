@@ -30,7 +30,8 @@ double motion_drift_cost(const DriftTarget& target, const std::function<int(int,
   const std::size_t frames = shifts.front().size();
   int m = 0;  // the still pixels seen lie within the largest shift of the frame
   for (const auto& g : shifts) {
-    if (g.size() != frames || frames == 0) throw std::invalid_argument("motion_drift_cost: every group needs the same frames");
+    if (g.size() != frames || frames == 0)
+      throw std::invalid_argument("motion_drift_cost: every group needs the same frames");
     for (const auto& s : g) m = std::max({m, std::abs(s[0]), std::abs(s[1])});
   }
   const int ew = w + 2 * m, eh = h + 2 * m;
@@ -41,7 +42,8 @@ double motion_drift_cost(const DriftTarget& target, const std::function<int(int,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int g = group_of(x, y);
-      if (g < 0 || static_cast<std::size_t>(g) >= shifts.size()) throw std::invalid_argument("motion_drift_cost: a group past the shifts");
+      if (g < 0 || static_cast<std::size_t>(g) >= shifts.size())
+        throw std::invalid_argument("motion_drift_cost: a group past the shifts");
       for (std::size_t k = 0; k < frames; ++k) {
         const auto& s = shifts[static_cast<std::size_t>(g)][k];
         const std::size_t q = static_cast<std::size_t>(y - s[1] + m) * ew + static_cast<std::size_t>(x - s[0] + m);
@@ -51,7 +53,8 @@ double motion_drift_cost(const DriftTarget& target, const std::function<int(int,
     }
   for (std::size_t q = 1; q < start.size(); ++q) start[q] += start[q - 1];
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1), pixel_of(pixels * frames);
-  for (std::size_t i = 0; i < seen_at.size(); ++i) pixel_of[fill[seen_at[i]]++] = static_cast<std::uint32_t>(i / frames);
+  for (std::size_t i = 0; i < seen_at.size(); ++i)
+    pixel_of[fill[seen_at[i]]++] = static_cast<std::uint32_t>(i / frames);
 
   const std::vector<std::int32_t>& values = *target.values;
   std::vector<double> blurred;

@@ -36,8 +36,8 @@ class Oscillator {
   double velocity() const { return v_; }
 
  private:
-  OscillatorCoefficients k_{};  // by value: a few hundred kB for thousands of oscillators, no dangling
-  double u_ = 0.0, v_ = 0.0, p_ = 0.0;         // at rest unless a start is given
+  OscillatorCoefficients k_{};          // by value: a few hundred kB for thousands of oscillators, no dangling
+  double u_ = 0.0, v_ = 0.0, p_ = 0.0;  // at rest unless a start is given
 };
 
 }  // namespace lp

@@ -15,7 +15,8 @@ Eigen::Matrix2d step_matrix_power(const OscillatorCoefficients& k, long long n) 
   return out;
 }
 
-OscillatorState periodic_start(const OscillatorCoefficients& k, const Eigen::Matrix2d& a_pow_n, const std::vector<double>& p) {
+OscillatorState periodic_start(const OscillatorCoefficients& k, const Eigen::Matrix2d& a_pow_n,
+                               const std::vector<double>& p) {
   const std::size_t n = p.size();
   if (n == 0) return {};
   Oscillator rest(k, p[0]);

@@ -27,6 +27,7 @@ Eigen::Matrix2d step_matrix_power(const OscillatorCoefficients& k, long long n);
 
 // The start of the solution periodic in p.size() steps for the force p[0..n-1] (p[n] = p[0]);
 // `a_pow_n` is step_matrix_power(k, n).
-OscillatorState periodic_start(const OscillatorCoefficients& k, const Eigen::Matrix2d& a_pow_n, const std::vector<double>& p);
+OscillatorState periodic_start(const OscillatorCoefficients& k, const Eigen::Matrix2d& a_pow_n,
+                               const std::vector<double>& p);
 
 }  // namespace lp

@@ -24,7 +24,7 @@ namespace lp {
 // "export":    DCC export settings                                        (framework/export)
 // "metadata":  free-form, never read
 inline constexpr std::initializer_list<const char*> kConfigSections = {
-    "guide", "size", "shapes", "seed", "threads", "objective", "strategy", "stop", "track",
-    "animation", "frames", "blur", "layers", "export", "metadata"};
+    "guide", "size",      "shapes", "seed", "threads", "objective", "strategy", "stop",
+    "track", "animation", "frames", "blur", "layers",  "export",    "metadata"};
 
 }  // namespace lp

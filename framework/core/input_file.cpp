@@ -76,7 +76,8 @@ std::string read_input_file(const std::filesystem::path& path, std::uint64_t max
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) fail_input(name, std::string("cannot be read: ") + std::strerror(errno));
     if (n == 0) break;
-    if (bytes.size() + static_cast<std::size_t>(n) > max_bytes) fail_input(name, too_big(max_bytes, max_bytes, limit_name, true));
+    if (bytes.size() + static_cast<std::size_t>(n) > max_bytes)
+      fail_input(name, too_big(max_bytes, max_bytes, limit_name, true));
     bytes.append(buf, static_cast<std::size_t>(n));
   }
   return bytes;

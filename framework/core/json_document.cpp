@@ -86,7 +86,8 @@ class CheckedBuilder {
   bool key(string_t& k) {
     if (k.find('\0') != string_t::npos) {
       const std::string at = pointer_of_top();
-      fail_input(source_, (at.empty() ? std::string() : at + ": ") + "a key with a NUL character (\\u0000); no field takes one");
+      fail_input(source_,
+                 (at.empty() ? std::string() : at + ": ") + "a key with a NUL character (\\u0000); no field takes one");
     }
     Json& object = *stack_.back();
     if (object.contains(k))
@@ -132,7 +133,8 @@ class CheckedBuilder {
     used_ += bytes;
     if (used_ > limits_.max_value_bytes)
       fail_input(source_, "holds more values than the limit for one JSON document allows (they would need over " +
-                              format_bytes(limits_.max_value_bytes) + " of memory; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+                              format_bytes(limits_.max_value_bytes) +
+                              " of memory; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   }
 
   template <class V>
@@ -165,8 +167,9 @@ class CheckedBuilder {
     keys_.emplace_back();
     if (static_cast<int>(stack_.size()) > limits_.max_depth) {
       std::string where = pointer_of_top();
-      fail_input(source_, (where.empty() ? std::string("the document") : where) + ": arrays and objects nested deeper than " +
-                              std::to_string(limits_.max_depth) + " levels (the limit, docs/limits.md)");
+      fail_input(source_, (where.empty() ? std::string("the document") : where) +
+                              ": arrays and objects nested deeper than " + std::to_string(limits_.max_depth) +
+                              " levels (the limit, docs/limits.md)");
     }
     return true;
   }
@@ -197,7 +200,8 @@ struct Parsed {
 Parsed parse_checked(const std::string& text, const std::string& source, const JsonLimits& limits) {
   if (text.size() > limits.max_bytes)
     fail_input(source, "is " + std::to_string(text.size()) + " bytes, more than the limit of " +
-                           format_bytes(limits.max_bytes) + " for one JSON document (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+                           format_bytes(limits.max_bytes) +
+                           " for one JSON document (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   Parsed out;
   // nlohmann ends the input at a NUL byte, so "{}\0anything" would pass as "{}".
   if (const auto nul = text.find('\0'); nul != std::string::npos) {

@@ -37,7 +37,8 @@ struct JsonLimits {
 JsonLimits default_json_limits();
 
 // Parses text that came from `source` (a file name, a flag, "request body").
-Json parse_json_text(const std::string& text, const std::string& source, const JsonLimits& limits = default_json_limits());
+Json parse_json_text(const std::string& text, const std::string& source,
+                     const JsonLimits& limits = default_json_limits());
 
 // Reads and parses a file; a missing file, a folder, a symbolic-link loop or an unreadable file
 // is an InputError naming the path and the reason.

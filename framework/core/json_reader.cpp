@@ -71,9 +71,7 @@ std::string pointer_join(const std::string& base, const std::string& key) {
   return base + "/" + esc;
 }
 
-std::string pointer_join(const std::string& base, std::size_t index) {
-  return base + "/" + std::to_string(index);
-}
+std::string pointer_join(const std::string& base, std::size_t index) { return base + "/" + std::to_string(index); }
 
 double read_finite(const Json& v, const std::string& source, const std::string& pointer) {
   if (!v.is_number()) fail_input(source, pointer + " = " + json_excerpt(v) + ": must be a number, not " + type_name(v));

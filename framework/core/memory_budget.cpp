@@ -33,12 +33,26 @@ std::uint64_t parse_memory_size(const std::string& text, const std::string& sour
   if (unit.size() == 2 && (unit[1] == 'B' || unit[1] == 'b')) unit.pop_back();  // "4GB" reads as 4G
   if (unit.size() > 1) fail_input(source, expected);
   switch (unit.empty() ? '\0' : unit[0]) {
-    case '\0': break;
-    case 'k': case 'K': scale = 1024.0; break;
-    case 'm': case 'M': scale = 1024.0 * 1024; break;
-    case 'g': case 'G': scale = 1024.0 * 1024 * 1024; break;
-    case 't': case 'T': scale = 1024.0 * 1024 * 1024 * 1024; break;
-    default: fail_input(source, expected);
+    case '\0':
+      break;
+    case 'k':
+    case 'K':
+      scale = 1024.0;
+      break;
+    case 'm':
+    case 'M':
+      scale = 1024.0 * 1024;
+      break;
+    case 'g':
+    case 'G':
+      scale = 1024.0 * 1024 * 1024;
+      break;
+    case 't':
+    case 'T':
+      scale = 1024.0 * 1024 * 1024 * 1024;
+      break;
+    default:
+      fail_input(source, expected);
   }
   const double bytes = v * scale;
   if (bytes < static_cast<double>(kMinBudget) || bytes > static_cast<double>(kMaxBudget)) fail_input(source, expected);
@@ -74,7 +88,8 @@ void check_memory(std::uint64_t bytes, const std::string& where, const std::stri
 }
 
 void check_render_memory(long long width, long long height, std::uint64_t bytes_per_pixel, const std::string& where) {
-  const auto pixels = static_cast<std::uint64_t>(std::max(0LL, width)) * static_cast<std::uint64_t>(std::max(0LL, height));
+  const auto pixels =
+      static_cast<std::uint64_t>(std::max(0LL, width)) * static_cast<std::uint64_t>(std::max(0LL, height));
   check_memory(pixels * bytes_per_pixel, where + " = " + std::to_string(width) + "x" + std::to_string(height),
                std::to_string(pixels) + " pixels need", "to render");
 }

@@ -35,8 +35,8 @@ class SpecCollector {
   void string(const std::string& key, std::string& field, std::string_view help, Details d = {}) {
     add(spec(key, OptionType::String, Json(field), help, d));
   }
-  void choice(const std::string& key, std::string& field, std::initializer_list<const char*> names, std::string_view help,
-              Details d = {}) {
+  void choice(const std::string& key, std::string& field, std::initializer_list<const char*> names,
+              std::string_view help, Details d = {}) {
     OptionSpec s = spec(key, OptionType::Choice, Json(field), help, d);
     s.choices.assign(names.begin(), names.end());
     add(std::move(s));
@@ -55,7 +55,8 @@ class SpecCollector {
   void object(const std::string& key, O& nested, std::string_view help, Details d = {}) {
     const SectionSpec& self = out_[index_];
     // The root's objects are sections of their own name ("track"), deeper ones keep the path.
-    SectionSpec child{.id = self.pointer.empty() ? key : self.id + "/" + key, .pointer = self.pointer + "/" + key,
+    SectionSpec child{.id = self.pointer.empty() ? key : self.id + "/" + key,
+                      .pointer = self.pointer + "/" + key,
                       .title = std::string(help)};
     out_.push_back(std::move(child));
     const std::size_t at = out_.size() - 1;

@@ -39,7 +39,8 @@ using Choices = std::initializer_list<std::pair<const char*, E>>;
 
 class OptionReader {
  public:
-  OptionReader(const Json& block, std::string source, std::string pointer) : r_(block, std::move(source), std::move(pointer)) {}
+  OptionReader(const Json& block, std::string source, std::string pointer)
+      : r_(block, std::move(source), std::move(pointer)) {}
 
   template <std::integral T>
   void integer(const std::string& key, T& field, Range range, std::string_view, Details d = {}) {
@@ -49,14 +50,15 @@ class OptionReader {
       const Json& j = *r_.find(key);
       const bool whole = j.is_number_unsigned() || (j.is_number_integer() && j.get<long long>() >= 0);
       if (!whole && !(j.is_number_float() && j.get<double>() >= 0 && j.get<double>() < 9e15 &&
-                                       j.get<double>() == static_cast<double>(static_cast<std::uint64_t>(j.get<double>()))))
+                      j.get<double>() == static_cast<double>(static_cast<std::uint64_t>(j.get<double>()))))
         r_.fail(key, range_refusal(OptionType::Integer, range, d));
       const std::uint64_t v = r_.unsigned_integer(key, 0);
       if (!range.contains(static_cast<double>(v))) r_.fail(key, range_refusal(OptionType::Integer, range, d));
       field = v;
     } else {
       const long long v = r_.integer(key, 0);
-      if (!range.contains(static_cast<double>(v)) || !fits<T>(v)) r_.fail(key, range_refusal(OptionType::Integer, range, d));
+      if (!range.contains(static_cast<double>(v)) || !fits<T>(v))
+        r_.fail(key, range_refusal(OptionType::Integer, range, d));
       field = static_cast<T>(v);
     }
   }
@@ -68,7 +70,9 @@ class OptionReader {
     field = v;
   }
   void boolean(const std::string& key, bool& field, std::string_view, Details = {}) { field = r_.boolean(key, field); }
-  void string(const std::string& key, std::string& field, std::string_view, Details = {}) { field = r_.string(key, field); }
+  void string(const std::string& key, std::string& field, std::string_view, Details = {}) {
+    field = r_.string(key, field);
+  }
   // A string that must be one of `names`; the field holds the name.
   void choice(const std::string& key, std::string& field, std::initializer_list<const char*> names, std::string_view,
               Details d = {}) {
@@ -120,7 +124,9 @@ class OptionReader {
   template <class T>
   static bool fits(long long v) {
     if constexpr (std::is_same_v<T, std::uint64_t>) return v >= 0;
-    else return v >= static_cast<long long>(std::numeric_limits<T>::min()) && v <= static_cast<long long>(std::numeric_limits<T>::max());
+    else
+      return v >= static_cast<long long>(std::numeric_limits<T>::min()) &&
+             v <= static_cast<long long>(std::numeric_limits<T>::max());
   }
 
   ObjectReader r_;

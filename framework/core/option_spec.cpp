@@ -6,13 +6,20 @@ namespace lp {
 
 const char* option_type_name(OptionType t) {
   switch (t) {
-    case OptionType::Integer: return "integer";
-    case OptionType::Number: return "number";
-    case OptionType::Boolean: return "boolean";
-    case OptionType::String: return "string";
-    case OptionType::Choice: return "choice";
-    case OptionType::Array: return "array";
-    case OptionType::Object: return "object";
+    case OptionType::Integer:
+      return "integer";
+    case OptionType::Number:
+      return "number";
+    case OptionType::Boolean:
+      return "boolean";
+    case OptionType::String:
+      return "string";
+    case OptionType::Choice:
+      return "choice";
+    case OptionType::Array:
+      return "array";
+    case OptionType::Object:
+      return "object";
   }
   return "?";
 }
@@ -48,10 +55,8 @@ std::string range_text(const Range& r, bool integer) {
         .append(", ")
         .append(bound(r.max, integer))
         .append(r.max_exclusive ? ")" : "]");
-  else if (r.has_min())
-    text.append(r.min_exclusive ? "> " : ">= ").append(bound(r.min, integer));
-  else if (r.has_max())
-    text.append(r.max_exclusive ? "< " : "<= ").append(bound(r.max, integer));
+  else if (r.has_min()) text.append(r.min_exclusive ? "> " : ">= ").append(bound(r.min, integer));
+  else if (r.has_max()) text.append(r.max_exclusive ? "< " : "<= ").append(bound(r.max, integer));
   return text;
 }
 

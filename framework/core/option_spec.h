@@ -32,9 +32,9 @@ struct Range {
 inline constexpr Range any_value() { return {}; }
 inline constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
 inline constexpr Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
-inline constexpr Range open_range(double lo, double hi) { return {lo, hi, true, true}; }        // (lo, hi)
-inline constexpr Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }     // [lo, hi)
-inline constexpr Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }     // (lo, hi]
+inline constexpr Range open_range(double lo, double hi) { return {lo, hi, true, true}; }    // (lo, hi)
+inline constexpr Range closed_open(double lo, double hi) { return {lo, hi, false, true}; }  // [lo, hi)
+inline constexpr Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
 
 // The optional parts of an option's declaration, by name: {.unit = "pixels", .note = "0: none"}.
 struct Details {

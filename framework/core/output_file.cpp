@@ -28,8 +28,10 @@ std::string kind_of(mode_t mode) {
 
 // The same file: one device and inode, or (for names not there yet) one real path.
 bool same_file(const fs::path& a, const fs::path& b) {
-  struct stat sa {}, sb {};
-  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  struct stat sa {
+  }, sb{};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
   std::error_code ea, eb;
   const fs::path ra = fs::weakly_canonical(fs::absolute(a), ea), rb = fs::weakly_canonical(fs::absolute(b), eb);
   return !ea && !eb && ra == rb;
@@ -42,7 +44,8 @@ std::string replace_problem(const fs::path& path) {
   if (::lstat(path.c_str(), &link) != 0) return "";  // nothing there (or its folder is the problem)
   struct stat st = link;
   if (S_ISLNK(link.st_mode) && ::stat(path.c_str(), &st) != 0) {
-    if (errno == ENOENT) return "is a symbolic link to a missing file; it is left alone (remove it, or name another output)";
+    if (errno == ENOENT)
+      return "is a symbolic link to a missing file; it is left alone (remove it, or name another output)";
     return std::string("is a symbolic link that cannot be followed (") + std::strerror(errno) + "); it is left alone";
   }
   if (S_ISREG(st.st_mode)) return "";
@@ -69,7 +72,8 @@ void check_folder_for(const fs::path& subject, const fs::path& folder) {
   if (!fs::is_directory(existing, ec))
     fail_input(subject.string(), "output folder " + folder.string() + ": " + existing.string() + " is not a folder");
   if (::access(existing.c_str(), W_OK) != 0)
-    fail_output(subject.string(), "output folder " + existing.string() + " is not writable (" + std::strerror(errno) + ")");
+    fail_output(subject.string(),
+                "output folder " + existing.string() + " is not writable (" + std::strerror(errno) + ")");
 }
 
 // mkdir -p, an OutputError naming `subject` when it cannot be done.
@@ -107,7 +111,9 @@ void make_output_folder(const fs::path& folder) {
   // access() says yes to root on some read-only setups: a probe file proves the folder writable.
   const fs::path probe = folder / (".lightplan-probe-" + std::to_string(::getpid()));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0) fail_output(folder.string(), "output folder " + folder.string() + " is not writable (" + std::strerror(errno) + ")");
+  if (fd < 0)
+    fail_output(folder.string(),
+                "output folder " + folder.string() + " is not writable (" + std::strerror(errno) + ")");
   ::close(fd);
   ::unlink(probe.c_str());
 }
@@ -116,7 +122,8 @@ void refuse_outputs_over_inputs(const std::vector<fs::path>& outputs, const std:
   for (const fs::path& out : outputs)
     for (const fs::path& in : inputs)
       if (!in.empty() && !out.empty() && same_file(out, in))
-        fail_input(out.string(), "is the input " + in.string() + "; a command never writes over its inputs (name another output)");
+        fail_input(out.string(),
+                   "is the input " + in.string() + "; a command never writes over its inputs (name another output)");
 }
 
 OutputFile::OutputFile(fs::path target) : target_(std::move(target)) {
@@ -149,7 +156,9 @@ void OutputFile::commit_bytes(std::string_view bytes) {
   if (fd < 0) fail_output(target_.string(), std::strerror(errno));
   struct Closer {
     int fd;
-    ~Closer() { if (fd >= 0) ::close(fd); }
+    ~Closer() {
+      if (fd >= 0) ::close(fd);
+    }
   } open_file{fd};
   const char* data = bytes.data();
   std::size_t left = bytes.size();

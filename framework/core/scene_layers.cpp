@@ -10,8 +10,8 @@ namespace lp {
 
 namespace {
 
-constexpr const char* kLayerKeys[] = {"name", "guide", "shapes", "seed", "objective", "strategy", "stop",
-                                      "track", "animation", "frames", "blur"};
+constexpr const char* kLayerKeys[] = {"name", "guide", "shapes",    "seed",   "objective", "strategy",
+                                      "stop", "track", "animation", "frames", "blur"};
 constexpr const char* kLayerFrameKeys[] = {"palette", "color_range", "foreground", "opacity", "blend"};
 constexpr const char* kColouring[] = {"palette", "color_range", "foreground"};
 
@@ -90,13 +90,17 @@ std::vector<LayerConfig> expand_layers(const Json& root, const std::string& sour
         if (!among(it.key(), kLayerFrameKeys))
           fail_input(source, pointer_join(pointer_join(ptr, "frames"), it.key()) +
                                  ": is scene-wide; a layer's frames may hold only " + listing(kLayerFrameKeys));
-      const bool recolours = std::any_of(std::begin(kColouring), std::end(kColouring), [&](const char* key) { return f.contains(key); });
+      const bool recolours =
+          std::any_of(std::begin(kColouring), std::end(kColouring), [&](const char* key) { return f.contains(key); });
       if (recolours && c.doc.contains("frames") && c.doc["frames"].is_object())
         for (const char* key : kColouring) c.doc["frames"].erase(key);
     }
     // A layer switching the blur's kind (a disk to a filter image or back) replaces the block.
     auto kind = [](const Json& b) {
-      return !b.is_object() ? 0 : b.contains("filter_image") ? 2 : b.contains("distance_px") || b.contains("distance") ? 1 : 0;
+      return !b.is_object()                                        ? 0
+             : b.contains("filter_image")                          ? 2
+             : b.contains("distance_px") || b.contains("distance") ? 1
+                                                                   : 0;
     };
     if (patch.contains("blur") && c.doc.contains("blur") && kind(patch["blur"]) && kind(c.doc["blur"]) &&
         kind(patch["blur"]) != kind(c.doc["blur"]))
@@ -104,8 +108,8 @@ std::vector<LayerConfig> expand_layers(const Json& root, const std::string& sour
     c.doc.merge_patch(patch);
     if (k > 0 && !layer.contains("seed")) c.doc["seed"] = derived_layer_seed(root_seed, c.index);
     // The same for a seed the root's "animation" block names: layers never sway in step.
-    const bool own_animation_seed = layer.contains("animation") && layer["animation"].is_object() &&
-                                    layer["animation"].contains("seed");
+    const bool own_animation_seed =
+        layer.contains("animation") && layer["animation"].is_object() && layer["animation"].contains("seed");
     if (k > 0 && !own_animation_seed && c.doc.contains("animation") && c.doc["animation"].is_object() &&
         c.doc["animation"].contains("seed") && c.doc["animation"]["seed"].is_number_unsigned())
       c.doc["animation"]["seed"] = derived_layer_seed(c.doc["animation"]["seed"].get<std::uint64_t>(), c.index);

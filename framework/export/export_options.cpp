@@ -29,8 +29,9 @@ std::vector<SectionSpec> export_sections() {
   return collect_sections<ExportOptions>({.id = "export",
                                           .pointer = "/export",
                                           .title = "Export",
-                                          .help = "How `lightplan export` maps the image plane into 3D and what it writes; "
-                                                  "its flags override these."});
+                                          .help =
+                                              "How `lightplan export` maps the image plane into 3D and what it writes; "
+                                              "its flags override these."});
 }
 
 }  // namespace lp

@@ -41,8 +41,10 @@ struct ExportOptions {
   template <class V>
   void describe(V& v) {
     v.number("metres_per_pixel", metres_per_pixel, kMetresPerPixelRange,
-             "m: one pixel is m metres in the scene; node scales are scale_px * m", {.unit = "m", .refusal = kMetresPerPixelRule});
-    v.number("fps", fps, kExportFpsRange, "frame rate of the exported keys (test_sine only: the animation motion runs at /animation/fps)",
+             "m: one pixel is m metres in the scene; node scales are scale_px * m",
+             {.unit = "m", .refusal = kMetresPerPixelRule});
+    v.number("fps", fps, kExportFpsRange,
+             "frame rate of the exported keys (test_sine only: the animation motion runs at /animation/fps)",
              {.unit = "frames/s"});
     v.choice("motion", motion, {{"animation", ExportMotion::Animation}, {"test_sine", ExportMotion::TestSine}},
              "where --frames poses come from: the motion `lightplan animate` renders, or a closed-form test motion",

@@ -116,8 +116,14 @@ void add_animation(Views& b, tinygltf::Model& m, const BufferLayout& lay, double
   anim.samplers.reserve(3 * n);
   anim.channels.reserve(3 * n);
   m.accessors.reserve(m.accessors.size() + 3 * n);
-  const struct { int view; int type; std::size_t width; const char* path; } kinds[3] = {
-      {trv, TINYGLTF_TYPE_VEC3, 12, "translation"}, {rov, TINYGLTF_TYPE_VEC4, 16, "rotation"}, {scv, TINYGLTF_TYPE_VEC3, 12, "scale"}};
+  const struct {
+    int view;
+    int type;
+    std::size_t width;
+    const char* path;
+  } kinds[3] = {{trv, TINYGLTF_TYPE_VEC3, 12, "translation"},
+                {rov, TINYGLTF_TYPE_VEC4, 16, "rotation"},
+                {scv, TINYGLTF_TYPE_VEC3, 12, "scale"}};
   for (std::size_t i = 0; i < n; ++i) {
     for (const auto& kind : kinds) {
       tinygltf::AnimationSampler s;
@@ -138,7 +144,8 @@ void add_animation(Views& b, tinygltf::Model& m, const BufferLayout& lay, double
 // One mesh per (scene shape, colour), made when an instance first needs it.
 class MeshesByShapeAndColour {
  public:
-  MeshesByShapeAndColour(tinygltf::Model& m, const std::vector<ShapeAccessors>& geometry) : m_(m), geometry_(geometry) {}
+  MeshesByShapeAndColour(tinygltf::Model& m, const std::vector<ShapeAccessors>& geometry)
+      : m_(m), geometry_(geometry) {}
   int mesh(int shape, const std::array<float, 3>& color) {
     auto [mat_it, new_mat] = material_of_.try_emplace(color, 0);
     if (new_mat) mat_it->second = add_material(m_, color);
@@ -182,7 +189,8 @@ void add_instance_nodes(tinygltf::Model& m, const std::vector<ExportLayer>& laye
       // The name keeps the index (scripts find nodes by it); the identity rides along, so a DCC
       // tool can match an instance across two exports of a pattern edited in between.
       if (l.base->has_ids)
-        node.extras = tinygltf::Value(tinygltf::Value::Object{{"lightplan_id", tinygltf::Value(static_cast<double>(in.id))}});
+        node.extras =
+            tinygltf::Value(tinygltf::Value::Object{{"lightplan_id", tinygltf::Value(static_cast<double>(in.id))}});
       node.mesh = meshes.mesh(first_shape + in.shape, in.color);
       const NodeTrs& t = tr.first[i];
       node.translation.assign(t.translation.begin(), t.translation.end());
@@ -267,7 +275,8 @@ tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const Buffer
   add_instance_nodes(m, layers, geometry, tr, layered);
   std::vector<int> roots = instance_roots(m, layers, tr, layered);
   roots.push_back(add_camera(m, frame, tr));
-  if (lay.animated) add_animation(b, m, lay, static_cast<double>(static_cast<float>(static_cast<double>(lay.frames - 1) / tr.fps)));
+  if (lay.animated)
+    add_animation(b, m, lay, static_cast<double>(static_cast<float>(static_cast<double>(lay.frames - 1) / tr.fps)));
   add_scene(m, layers, tr, frame, std::move(roots), layered);
   return m;
 }

@@ -26,9 +26,9 @@
 namespace lp {
 
 enum class GltfContainer {
-  Glb,             // .glb: one file, the buffer in the BIN chunk
-  GltfEmbedded,    // .gltf with the buffer as a base64 data URI
-  GltfExternal,    // .gltf plus NAME.bin beside it
+  Glb,           // .glb: one file, the buffer in the BIN chunk
+  GltfEmbedded,  // .gltf with the buffer as a base64 data URI
+  GltfExternal,  // .gltf plus NAME.bin beside it
 };
 
 // .glb -> Glb, .gltf -> GltfEmbedded (or GltfExternal if `external_bin`); anything else fails.

@@ -12,7 +12,7 @@
 
 namespace lp::gltf_detail {
 
-tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const BufferLayout& layout, const TrackSummary& track,
-                            const SceneFrame& frame);
+tinygltf::Model build_model(const std::vector<ExportLayer>& layers, const BufferLayout& layout,
+                            const TrackSummary& track, const SceneFrame& frame);
 
 }  // namespace lp::gltf_detail

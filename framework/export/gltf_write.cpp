@@ -105,7 +105,8 @@ std::string base64_encode(const unsigned char* p, std::size_t n) {
 std::string scene_json(const tinygltf::Model& model, bool pretty) {
   std::ostringstream s;
   tinygltf::TinyGLTF gltf;
-  if (!gltf.WriteGltfSceneToStream(&model, s, pretty, false)) throw std::runtime_error("tinygltf could not serialize the scene");
+  if (!gltf.WriteGltfSceneToStream(&model, s, pretty, false))
+    throw std::runtime_error("tinygltf could not serialize the scene");
   return s.str();
 }
 
@@ -120,7 +121,8 @@ SplitJson split_json(const tinygltf::Model& model, bool pretty, std::size_t byte
   if (bytes == 0) return {std::move(text), ""};
   const auto close = text.find_last_of('}');
   if (close == std::string::npos) throw std::runtime_error("tinygltf wrote no JSON object");
-  return {text.substr(0, close) + ",\"buffers\":[{\"byteLength\":" + std::to_string(bytes) + entry_open, text.substr(close)};
+  return {text.substr(0, close) + ",\"buffers\":[{\"byteLength\":" + std::to_string(bytes) + entry_open,
+          text.substr(close)};
 }
 
 void put_le32(std::string& s, std::uint32_t v) {
@@ -134,7 +136,8 @@ std::uintmax_t write_glb(const tinygltf::Model& model, int buffer_fd, std::size_
   while (json.size() % 4) json += ' ';  // the JSON chunk is padded with spaces
   const std::size_t bin = (bytes + 3) & ~std::size_t{3};
   const std::uint64_t total = 12 + 8 + json.size() + (bytes > 0 ? 8 + bin : 0);
-  if (total > 0xffffffffu) fail_input(name, "the scene needs " + std::to_string(total >> 20) + " MiB, over GLB's 4 GiB");
+  if (total > 0xffffffffu)
+    fail_input(name, "the scene needs " + std::to_string(total >> 20) + " MiB, over GLB's 4 GiB");
   std::string header = "glTF";
   put_le32(header, 2);
   put_le32(header, static_cast<std::uint32_t>(total));
@@ -164,7 +167,8 @@ std::uintmax_t write_embedded(const tinygltf::Model& model, int buffer_fd, std::
   const SplitJson j = split_json(model, true, bytes, ",\"uri\":\"data:application/octet-stream;base64,");
   sink.write(j.head);
   if (bytes > 0) {
-    read_blocks(buffer_fd, bytes, name, [&](const unsigned char* p, std::size_t n) { sink.write(base64_encode(p, n)); });
+    read_blocks(buffer_fd, bytes, name,
+                [&](const unsigned char* p, std::size_t n) { sink.write(base64_encode(p, n)); });
     sink.write("\"}]");
   }
   sink.write(j.tail);
@@ -200,7 +204,8 @@ std::uintmax_t export_gltf_scene(const std::vector<ExportLayer>& layers, const S
   fs::path scratch_target = out;
   scratch_target += ".buffer";
   OutputFile buffer(container == GltfContainer::GltfExternal ? bin : scratch_target);
-  gltf_detail::BufferFile file(buffer.temp_path(), layout, track.fps, container == GltfContainer::GltfExternal ? bin.string() : out.string());
+  gltf_detail::BufferFile file(buffer.temp_path(), layout, track.fps,
+                               container == GltfContainer::GltfExternal ? bin.string() : out.string());
   sample_poses(layers, frame, track, [&](const FrameKeys& keys) {
     file.add(keys);
     if (on_frame) on_frame(keys);
@@ -217,9 +222,12 @@ std::uintmax_t export_gltf_scene(const std::vector<ExportLayer>& layers, const S
     info->fps = track.fps;
   }
   switch (container) {
-    case GltfContainer::Glb: return write_glb(model, file.fd(), layout.total, out);
-    case GltfContainer::GltfEmbedded: return write_embedded(model, file.fd(), layout.total, out);
-    case GltfContainer::GltfExternal: return write_external(model, buffer, layout.total, out);
+    case GltfContainer::Glb:
+      return write_glb(model, file.fd(), layout.total, out);
+    case GltfContainer::GltfEmbedded:
+      return write_embedded(model, file.fd(), layout.total, out);
+    case GltfContainer::GltfExternal:
+      return write_external(model, buffer, layout.total, out);
   }
   throw std::logic_error("export_gltf_scene: unknown container");
 }

@@ -40,10 +40,10 @@ inline constexpr std::size_t kKeyBytes = (3 + 4 + 3) * sizeof(float);
 
 struct TrackSummary {
   long long frames = 1;
-  double fps = 0.0;             // 0 when not animated
+  double fps = 0.0;  // 0 when not animated
   std::size_t instances = 0;
-  std::vector<NodeTrs> first;   // frame 0 in double precision: the nodes' rest transforms
-  double max_scale_px = 0.0;    // over every frame, for the camera's depth range
+  std::vector<NodeTrs> first;  // frame 0 in double precision: the nodes' rest transforms
+  double max_scale_px = 0.0;   // over every frame, for the camera's depth range
 };
 
 // The frame count and fps the layers' poses share (1 and 0 when none is animated); InputError

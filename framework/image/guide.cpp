@@ -23,7 +23,9 @@ GuideChannel parse_guide_channel(const std::string& name, const std::string& sou
   if (name == "green") return GuideChannel::Green;
   if (name == "blue") return GuideChannel::Blue;
   if (name == "alpha") return GuideChannel::Alpha;
-  fail_input(source, "\"" + name + "\" is not a guide channel; expected \"luminance\", \"red\", \"green\", \"blue\" or \"alpha\"");
+  fail_input(
+      source,
+      "\"" + name + "\" is not a guide channel; expected \"luminance\", \"red\", \"green\", \"blue\" or \"alpha\"");
 }
 
 AspectPolicy parse_aspect_policy(const std::string& name, const std::string& source) {
@@ -75,10 +77,18 @@ ChannelPick pick_channels(int nchannels, int alpha_channel, GuideChannel choice,
   const bool luminance = choice == GuideChannel::Luminance && colour;
   int channel = 0;
   switch (choice) {
-    case GuideChannel::Luminance: channel = 0; break;
-    case GuideChannel::Red: channel = 0; break;
-    case GuideChannel::Green: channel = colour ? 1 : 0; break;
-    case GuideChannel::Blue: channel = colour ? 2 : 0; break;
+    case GuideChannel::Luminance:
+      channel = 0;
+      break;
+    case GuideChannel::Red:
+      channel = 0;
+      break;
+    case GuideChannel::Green:
+      channel = colour ? 1 : 0;
+      break;
+    case GuideChannel::Blue:
+      channel = colour ? 2 : 0;
+      break;
     case GuideChannel::Alpha:
       if (alpha_channel < 0 || alpha_channel >= nchannels) {
         fail_input(name, "has no alpha channel (channels " + channels + "), but the guide asks for channel \"alpha\"");
@@ -153,15 +163,20 @@ Image guide_from_pixels(const float* pixels, int width, int height, int channels
                         int out_height, const GuideOptions& options, const std::string& name) {
   if (width < 1 || height < 1 || channels < 1 || std::max(width, height) > options.max_side)
     fail_input(name, std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(channels) +
-                         ": expected a size of 1 to " + std::to_string(options.max_side) + " pixels per side and 1 or more channels");
+                         ": expected a size of 1 to " + std::to_string(options.max_side) +
+                         " pixels per side and 1 or more channels");
   check_render_size(out_width, out_height);
   // Named as a file's would be: Y (grey), Y,A or R,G,B(,A).
   std::string list;
   for (int c = 0; c < channels; ++c)
-    list += std::string(c ? "," : "") + (c == alpha_channel ? "A" : channels < 3 ? "Y" : c < 3 ? "RGB"[c] + std::string() : "?");
+    list += std::string(c ? "," : "") + (c == alpha_channel ? "A"
+                                         : channels < 3     ? "Y"
+                                         : c < 3            ? "RGB"[c] + std::string()
+                                                            : "?");
   const ChannelPick pick = pick_channels(channels, alpha_channel, options.channel, name, list);
   detail::check_aspect(width, height, out_width, out_height, options.aspect, name);
-  Image grey = grey_from(pixels + pick.begin, static_cast<std::size_t>(channels), width, height, pick.luminance, options.invert);
+  Image grey =
+      grey_from(pixels + pick.begin, static_cast<std::size_t>(channels), width, height, pick.luminance, options.invert);
   return detail::fit_guide(std::move(grey), out_width, out_height, options.aspect, name);
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Guide images: the artist's grey lighting plan, read with OpenImageIO from any format it knows
 // (PNG, JPEG, TIFF, EXR, ...; 8/16-bit, half, float; grey, RGB, RGBA, palette), reduced to one
-// grey value V in [0, 1] per pixel, turned upright by its Orientation metadata, and resampled to the render size with a filtered resize.
+// grey value V in [0, 1] per pixel, turned upright by its Orientation metadata, and resampled to the render size with a
+// filtered resize.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -25,10 +26,10 @@ enum class AspectPolicy {
 
 struct GuideOptions {
   GuideChannel channel = GuideChannel::Luminance;
-  bool invert = false;                       // V -> 1 - V, after channel selection
+  bool invert = false;  // V -> 1 - V, after channel selection
   AspectPolicy aspect = AspectPolicy::Refuse;
-  int max_side = 16384;                      // larger images are refused before decoding
-  std::uint64_t max_bytes = 0;               // so are images that would take more to read (0: the memory budget)
+  int max_side = 16384;         // larger images are refused before decoding
+  std::uint64_t max_bytes = 0;  // so are images that would take more to read (0: the memory budget)
 };
 
 // Parses "luminance", "red", "green", "blue", "alpha" (InputError naming `source` otherwise).

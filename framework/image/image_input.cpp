@@ -108,8 +108,8 @@ void check_exr_header(std::uint64_t file_size, ReadAt&& read_at, int max_side, c
       unsigned char sz[4];
       if (file_size - at < 4 || !read_at(at, sz, 4)) return;
       at += 4;
-      const std::int64_t size = std::int32_t(std::uint32_t(sz[0]) | std::uint32_t(sz[1]) << 8 | std::uint32_t(sz[2]) << 16 |
-                                             std::uint32_t(sz[3]) << 24);
+      const std::int64_t size = std::int32_t(std::uint32_t(sz[0]) | std::uint32_t(sz[1]) << 8 |
+                                             std::uint32_t(sz[2]) << 16 | std::uint32_t(sz[3]) << 24);
       if (size < 0 || std::uint64_t(size) > file_size - at) {
         fail_input(name, "cannot read as an image: EXR header attribute \"" + one_line(attr) + "\" declares " +
                              std::to_string(size) + " bytes, but only " + std::to_string(file_size - at) +
@@ -120,12 +120,13 @@ void check_exr_header(std::uint64_t file_size, ReadAt&& read_at, int max_side, c
         if (!read_at(at, b, 16)) return;
         std::int64_t v[4];
         for (int k = 0; k < 4; ++k)
-          v[k] = std::int32_t(std::uint32_t(b[4 * k]) | std::uint32_t(b[4 * k + 1]) << 8 | std::uint32_t(b[4 * k + 2]) << 16 |
-                              std::uint32_t(b[4 * k + 3]) << 24);
+          v[k] = std::int32_t(std::uint32_t(b[4 * k]) | std::uint32_t(b[4 * k + 1]) << 8 |
+                              std::uint32_t(b[4 * k + 2]) << 16 | std::uint32_t(b[4 * k + 3]) << 24);
         const std::int64_t w = v[2] - v[0] + 1, h = v[3] - v[1] + 1;
         if (w > max_side || h > max_side) {
-          fail_input(name, "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels (EXR dataWindow), larger than the limit of " +
-                               std::to_string(max_side) + " pixels per side");
+          fail_input(name, "is " + std::to_string(w) + "x" + std::to_string(h) +
+                               " pixels (EXR dataWindow), larger than the limit of " + std::to_string(max_side) +
+                               " pixels per side");
         }
       }
       at += std::uint64_t(size);
@@ -137,21 +138,27 @@ void check_exr_header(std::uint64_t file_size, ReadAt&& read_at, int max_side, c
 }
 
 void check_exr_memory(const std::string& bytes, int max_side, const std::string& name) {
-  check_exr_header(bytes.size(), [&](std::uint64_t at, void* out, std::size_t n) {
-    if (at > bytes.size() || n > bytes.size() - at) return false;
-    std::memcpy(out, bytes.data() + at, n);
-    return true;
-  }, max_side, name);
+  check_exr_header(
+      bytes.size(),
+      [&](std::uint64_t at, void* out, std::size_t n) {
+        if (at > bytes.size() || n > bytes.size() - at) return false;
+        std::memcpy(out, bytes.data() + at, n);
+        return true;
+      },
+      max_side, name);
 }
 
 void check_exr_file(const fs::path& path, std::uint64_t size, int max_side, const std::string& name) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // OIIO reports it
-  check_exr_header(size, [&](std::uint64_t at, void* out, std::size_t n) {
-    in.seekg(static_cast<std::streamoff>(at));
-    in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-    return static_cast<std::size_t>(in.gcount()) == n;
-  }, max_side, name);
+  check_exr_header(
+      size,
+      [&](std::uint64_t at, void* out, std::size_t n) {
+        in.seekg(static_cast<std::streamoff>(at));
+        in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+        return static_cast<std::size_t>(in.gcount()) == n;
+      },
+      max_side, name);
 }
 
 }  // namespace
@@ -260,14 +267,15 @@ void OpenedImage::check_header(int max_side, std::uint64_t max_bytes) const {
   }
   const std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
   if (s.width > max_side || s.height > max_side) {
-    fail_input(name_, "is " + size + " pixels, larger than the limit of " + std::to_string(max_side) + " pixels per side");
+    fail_input(name_,
+               "is " + size + " pixels, larger than the limit of " + std::to_string(max_side) + " pixels per side");
   }
   if (s.depth > 1) fail_input(name_, "is a volume image (depth " + std::to_string(s.depth) + "), expected a 2D image");
   if (s.deep) fail_input(name_, "is a deep image, expected a flat 2D image");
   const std::uint64_t per_pixel = std::uint64_t(s.nchannels) * s.format.size() + kGuideBytesPerPixel;
   check_memory(std::uint64_t(s.width) * std::uint64_t(s.height) * per_pixel, name_,
-               "is " + size + " pixels with " + std::to_string(s.nchannels) + " channels, which need", "to read as a guide",
-               max_bytes);
+               "is " + size + " pixels with " + std::to_string(s.nchannels) + " channels, which need",
+               "to read as a guide", max_bytes);
 }
 
 std::vector<float> OpenedImage::read_channels(int chbegin, int chend) {

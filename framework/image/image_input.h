@@ -25,7 +25,8 @@ class OpenedImage {
  public:
   // `max_bytes`: what decoding may take (0: the memory budget).
   static OpenedImage open_file(const std::filesystem::path& path, int max_side, std::uint64_t max_bytes);
-  static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side, std::uint64_t max_bytes);
+  static OpenedImage open_memory(const std::string& bytes, const std::string& name, int max_side,
+                                 std::uint64_t max_bytes);
 
   const OIIO::ImageSpec& spec() const { return input_->spec(); }
   // The stored "Orientation" metadata (1..8, EXIF numbering; 1 when absent or out of range).

@@ -67,7 +67,8 @@ std::vector<float> stored_values(const Image& image, const std::string& format, 
     const float v = std::isnan(image.data[i]) ? 0.0f : image.data[i];
     const bool alpha = nc == 4 && i % 4 == 3;
     if (alpha) out[i] = std::clamp(v, 0.0f, 1.0f);
-    else if (values == ColourSpace::Linear) out[i] = linear_file ? v : eight_bit ? linear_to_srgb8(v) / 255.0f : linear_to_srgb(v);
+    else if (values == ColourSpace::Linear)
+      out[i] = linear_file ? v : eight_bit ? linear_to_srgb8(v) / 255.0f : linear_to_srgb(v);
     else out[i] = linear_file ? srgb_to_linear(v) : std::clamp(v, 0.0f, 1.0f);
   }
   return out;
@@ -78,15 +79,16 @@ std::vector<float> stored_values(const Image& image, const std::string& format, 
 void write_image(const fs::path& path, const Image& image, ColourSpace values) {
   if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
       image.data.size() != image.pixel_count() * std::size_t(image.channels)) {
-    throw std::invalid_argument("write_image: " + path.string() + ": expected a non-empty image with 1, 3 or 4 channels");
+    throw std::invalid_argument("write_image: " + path.string() +
+                                ": expected a non-empty image with 1, 3 or 4 channels");
   }
   const std::string name = path.string();
   // The writer is chosen from the real name: the temporary's ".tmp-<pid>" says nothing.
   auto writer = OIIO::ImageOutput::create(name);
   if (!writer) {
     (void)OIIO::geterror();
-    fail_input(name, "unknown image format \"" + path.extension().string() +
-                         "\" for writing; use .png, .jpg, .tif or .exr");
+    fail_input(name,
+               "unknown image format \"" + path.extension().string() + "\" for writing; use .png, .jpg, .tif or .exr");
   }
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;

@@ -56,8 +56,8 @@ namespace change_runs_detail {
 
 // The change's instances as disjoint spans into s.spans, those leaving first ([0, split), from
 // the cache) and those arriving after (rasterized); returns split and sets `touched` to their bounds.
-std::size_t collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width, int height,
-                           ChangeRunScratch& s, Footprint& touched);
+std::size_t collect_change(const SpanCache& cache, const ChangeSet& change, const ShapeSet& shapes, int width,
+                           int height, ChangeRunScratch& s, Footprint& touched);
 
 // After collect_change(): the spans' ends bucketed by row (a counting sort), each row's few ends
 // sorted by x and swept.
@@ -67,7 +67,8 @@ void for_each_collected_run(ChangeRunScratch& s, std::size_t split, const Footpr
   const int rows = f.y1 - f.y0;
   s.row_start.assign(static_cast<std::size_t>(rows) + 1, 0);
   for (const auto& sp : s.spans) s.row_start[static_cast<std::size_t>(sp.y - f.y0) + 1] += 2;
-  for (int r = 0; r < rows; ++r) s.row_start[static_cast<std::size_t>(r) + 1] += s.row_start[static_cast<std::size_t>(r)];
+  for (int r = 0; r < rows; ++r)
+    s.row_start[static_cast<std::size_t>(r) + 1] += s.row_start[static_cast<std::size_t>(r)];
   s.events.resize(2 * s.spans.size());
   ChangeRunScratch::Event* const e = s.events.data();
   int* const next = s.row_start.data();  // row r's next free slot; ends as row r's end
@@ -105,8 +106,8 @@ void for_each_collected_run(ChangeRunScratch& s, std::size_t split, const Footpr
 // the arriving spans in `s` as collect_change() leaves them. False, with nothing done, for any
 // other change.
 template <bool Keep, class Fn>
-bool for_each_run_of_one_instance(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes, int width, int height,
-                                  ChangeRunScratch& s, Footprint& touched, Fn&& fn) {
+bool for_each_run_of_one_instance(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes, int width,
+                                  int height, ChangeRunScratch& s, Footprint& touched, Fn&& fn) {
   if (c.replaced.size() + c.removed.size() + c.added.size() != 1) return false;
   const Instance* arriving = !c.replaced.empty() ? &c.replaced[0].second : !c.added.empty() ? &c.added[0] : nullptr;
   const Shape* shape = arriving ? shapes[static_cast<std::size_t>(arriving->shape)].get() : nullptr;
@@ -160,7 +161,8 @@ bool for_each_run_of_one_instance(const SpanCache& cache, const ChangeSet& c, co
 // one-instance walk, it made that walk spill registers (7,654 instructions a move, not 7,193).
 template <class Fn>
 [[gnu::noinline]] void for_each_run_of_any_change(const SpanCache& cache, const ChangeSet& c, const ShapeSet& shapes,
-                                                  int width, int height, ChangeRunScratch& s, Footprint& touched, Fn& fn) {
+                                                  int width, int height, ChangeRunScratch& s, Footprint& touched,
+                                                  Fn& fn) {
   const std::size_t split = collect_change(cache, c, shapes, width, height, s, touched);
   for_each_collected_run(s, split, touched, fn);
 }

@@ -14,7 +14,8 @@ void check(const ChangeSet& c, std::size_t n) {
   for (std::size_t k = 0; k < c.replaced.size(); ++k) {
     const std::int32_t i = c.replaced[k].first;
     if (!in_range(i)) throw std::invalid_argument("apply_change: replaced index out of range");
-    if (k > 0 && c.replaced[k - 1].first >= i) throw std::invalid_argument("apply_change: replaced indices must ascend");
+    if (k > 0 && c.replaced[k - 1].first >= i)
+      throw std::invalid_argument("apply_change: replaced indices must ascend");
   }
   for (std::size_t k = 0; k < c.removed.size(); ++k) {
     const std::int32_t i = c.removed[k];
@@ -22,7 +23,8 @@ void check(const ChangeSet& c, std::size_t n) {
     if (k > 0 && c.removed[k - 1] >= i) throw std::invalid_argument("apply_change: removed indices must ascend");
   }
   for (std::size_t a = 0, b = 0; a < c.replaced.size() && b < c.removed.size();) {
-    if (c.replaced[a].first == c.removed[b]) throw std::invalid_argument("apply_change: an index both replaced and removed");
+    if (c.replaced[a].first == c.removed[b])
+      throw std::invalid_argument("apply_change: an index both replaced and removed");
     c.replaced[a].first < c.removed[b] ? ++a : ++b;
   }
 }
@@ -55,7 +57,8 @@ void apply_change(Pattern& p, const ChangeSet& c) {
   const std::size_t before = p.instances.size();
   p.instances.insert(p.instances.end(), c.added.begin(), c.added.end());
   // Without identities ids stay 0 (the index stands in), whatever the added instances carried.
-  for (std::size_t k = before; k < p.instances.size(); ++k) p.instances[k].id = p.has_ids ? first_new + (k - before) : 0;
+  for (std::size_t k = before; k < p.instances.size(); ++k)
+    p.instances[k].id = p.has_ids ? first_new + (k - before) : 0;
 }
 
 void apply_change(const Pattern& reference, const ChangeSet& c, Pattern& out) {

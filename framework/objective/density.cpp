@@ -61,9 +61,12 @@ std::vector<std::int32_t> density_taps(double sigma) {
   // than one unit.
   std::vector<std::int32_t> taps(g.size());
   std::int32_t total = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) total += taps[i] = static_cast<std::int32_t>(std::floor(g[i] / sum * kDensityTapSum));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    total += taps[i] = static_cast<std::int32_t>(std::floor(g[i] / sum * kDensityTapSum));
   std::int32_t missing = kDensityTapSum - total;
-  const auto frac = [&](int i) { return g[static_cast<std::size_t>(i + r)] / sum * kDensityTapSum - taps[static_cast<std::size_t>(i + r)]; };
+  const auto frac = [&](int i) {
+    return g[static_cast<std::size_t>(i + r)] / sum * kDensityTapSum - taps[static_cast<std::size_t>(i + r)];
+  };
   std::vector<int> pairs;
   for (int i = 1; i <= r; ++i) pairs.push_back(i);
   std::stable_sort(pairs.begin(), pairs.end(), [&](int a, int b) { return frac(a) > frac(b); });
@@ -79,8 +82,9 @@ void DensityObjective::Options::check_render(int width, int height, const std::s
                                              const std::string& pointer) const {
   const double limit = std::max(width, height) / 3.0;
   if (sigma > limit)
-    fail_input(source, pointer + "/sigma = " + quote_number(sigma) + ": must be at most " + quote_number(limit) + " for a " +
-                           std::to_string(width) + "x" + std::to_string(height) + " render (its radius, 3 sigma, within the frame)");
+    fail_input(source, pointer + "/sigma = " + quote_number(sigma) + ": must be at most " + quote_number(limit) +
+                           " for a " + std::to_string(width) + "x" + std::to_string(height) +
+                           " render (its radius, 3 sigma, within the frame)");
 }
 
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma)
@@ -90,7 +94,8 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, const Op
     : DensityObjective(guide, std::move(shapes), o.sigma, o.edges) {}
 
 DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double sigma, Edges edges)
-    : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width), height_(guide.height) {
+    : shapes_(std::move(shapes)), sigma_(sigma), taps_(density_taps(sigma)), width_(guide.width),
+      height_(guide.height) {
   segment_blurs_ = density_kernels::SegmentBlurs(taps_);
   tap_tables_ = density_kernels::TapPairTables(taps_);
   if (guide.channels != 1) throw std::invalid_argument("DensityObjective: the guide must have one channel");
@@ -107,8 +112,9 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double s
     crisp_sat_.assign(w1 * (static_cast<std::size_t>(height_) + 1), 0);
     for (int y = 0; y < height_; ++y)
       for (int x = 0; x < width_; ++x)
-        crisp_sat_[(y + 1) * w1 + x + 1] = crisp_[static_cast<std::size_t>(y) * width_ + x] + crisp_sat_[y * w1 + x + 1] +
-                                           crisp_sat_[(y + 1) * w1 + x] - crisp_sat_[y * w1 + x];
+        crisp_sat_[(y + 1) * w1 + x + 1] = crisp_[static_cast<std::size_t>(y) * width_ + x] +
+                                           crisp_sat_[y * w1 + x + 1] + crisp_sat_[(y + 1) * w1 + x] -
+                                           crisp_sat_[y * w1 + x];
   }
   target_.resize(n + coverage::kSpanPad);  // slack for score_block()
   for (std::size_t i = 0; i < n; ++i) {
@@ -127,7 +133,8 @@ std::vector<std::uint8_t> crisp_pixels(const std::vector<std::int32_t>& g, int w
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const std::int32_t v = g[static_cast<std::size_t>(y) * width + x];
-      grey[(y + 1) * w1 + x + 1] = (v > lo && v < hi) + grey[y * w1 + x + 1] + grey[(y + 1) * w1 + x] - grey[y * w1 + x];
+      grey[(y + 1) * w1 + x + 1] =
+          (v > lo && v < hi) + grey[y * w1 + x + 1] + grey[(y + 1) * w1 + x] - grey[y * w1 + x];
     }
   std::vector<std::uint8_t> crisp(static_cast<std::size_t>(width) * height);
   bool any = false;
@@ -165,7 +172,8 @@ std::unique_ptr<Objective> DensityObjective::make(const Image& guide, ShapeSet s
 std::int64_t DensityObjective::crisp_count(const Footprint& f) const {
   if (crisp_.empty()) return 0;
   const std::size_t w1 = static_cast<std::size_t>(width_) + 1;
-  return crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] + crisp_sat_[f.y0 * w1 + f.x0];
+  return crisp_sat_[f.y1 * w1 + f.x1] - crisp_sat_[f.y0 * w1 + f.x1] - crisp_sat_[f.y1 * w1 + f.x0] +
+         crisp_sat_[f.y0 * w1 + f.x0];
 }
 
 bool DensityObjective::all_crisp(const Footprint& f) const {
@@ -186,8 +194,11 @@ void DensityObjective::blur_render(const Pattern& pattern, ObjectiveScratch& scr
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   s.mask.assign(n, 0);
   const int w = width_;
-  auto span = [&](int y, int x0, int x1) { fill_span_bytes(s.mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
-  for (const auto& inst : pattern.instances) rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
+  auto span = [&](int y, int x0, int x1) {
+    fill_span_bytes(s.mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1);
+  };
+  for (const auto& inst : pattern.instances)
+    rasterize_instance(*shapes_[inst.shape], inst, width_, height_, s.raster, span);
   blur_mask(s);
 }
 
@@ -221,14 +232,16 @@ double DensityObjective::evaluate_mask(const std::vector<std::uint8_t>& mask) co
   return z_of(blurred_sum(s));
 }
 
-std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
+std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& reference,
+                                                                 ObjectiveScratch& scratch) const {
   auto& s = static_cast<DensityScratch&>(scratch);
   auto state = std::make_unique<DensityState>();
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   state->cache.build(reference, shapes_, width_, height_, s.raster);
   state->count.assign(n + coverage::kSpanPad, 0);
   for (const auto& spans : state->cache.spans)
-    for (const auto& sp : spans) coverage::add_to_span(state->count.data() + static_cast<std::size_t>(sp.y) * width_, sp.x0, sp.x1, 1);
+    for (const auto& sp : spans)
+      coverage::add_to_span(state->count.data() + static_cast<std::size_t>(sp.y) * width_, sp.x0, sp.x1, 1);
   s.mask.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.mask[i] = state->count[i] > 0;
   s.rows.resize(n);
@@ -252,20 +265,27 @@ const ResidualTiles* DensityObjective::residual_tiles(const ReferenceState& stat
   return &static_cast<const DensityState&>(state).tiles;
 }
 
-double DensityObjective::z_divisor() const { return static_cast<double>(kDensityUnit) * static_cast<double>(width_) * height_; }
+double DensityObjective::z_divisor() const {
+  return static_cast<double>(kDensityUnit) * static_cast<double>(width_) * height_;
+}
 
-double DensityObjective::z_of(std::int64_t sum) const { return std::clamp(static_cast<double>(sum) / DensityObjective::z_divisor(), 0.0, 1.0); }
+double DensityObjective::z_of(std::int64_t sum) const {
+  return std::clamp(static_cast<double>(sum) / DensityObjective::z_divisor(), 0.0, 1.0);
+}
 
 double DensityObjective::lower_bound() const { return std::numeric_limits<double>::quiet_NaN(); }
 
-QualityReference DensityObjective::quality_reference() const { return {halftone_z(), "z_ht", false, "reached, not a bound"}; }
+QualityReference DensityObjective::quality_reference() const {
+  return {halftone_z(), "z_ht", false, "reached, not a bound"};
+}
 
 void DensityObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
                                     ObjectiveScratch& scratch, CellIndices& out) const {
   const double z = evaluate(pattern, scratch);
   const auto& b = static_cast<DensityScratch&>(scratch).blurred;
   std::vector<double> r(b.size());
-  for (std::size_t i = 0; i < b.size(); ++i) r[i] = static_cast<double>(target_[i] - b[i]) / static_cast<double>(kDensityUnit);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    r[i] = static_cast<double>(target_[i] - b[i]) / static_cast<double>(kDensityUnit);
   DifferenceMap map;
   map.compute(width_, height_, r, z);
   out = compute_cell_indices(map, pattern, cell_size, instance_cell_factor);

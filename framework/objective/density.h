@@ -35,7 +35,7 @@ namespace lp {
 struct DensityScratch;
 struct DensityState;
 
-inline constexpr std::int32_t kDensityTapSum = 4096;           // one pass's taps sum to this
+inline constexpr std::int32_t kDensityTapSum = 4096;                 // one pass's taps sum to this
 inline constexpr std::int64_t kDensityUnit = std::int64_t{1} << 24;  // blurred values: 2^-24 of full light
 
 // 1 for each pixel of the guide `g` (guide units, width x height) fewer than half of whose
@@ -60,7 +60,8 @@ class DensityObjective final : public Objective {
     Edges edges = Edges::Crisp;
     template <class V>
     void describe(V& v) {
-      v.number("sigma", sigma, Range{kMinSigma, kMaxSigma}, "standard deviation of the Gaussian both images are blurred with",
+      v.number("sigma", sigma, Range{kMinSigma, kMaxSigma},
+               "standard deviation of the Gaussian both images are blurred with",
                {.unit = "pixels", .note = "pixels; at most a third of the render's longer side"});
       v.choice("edges", edges, {{"crisp", Edges::Crisp}, {"blurred", Edges::Blurred}},
                "\"crisp\": where fewer than half the guide's pixels within 3 sigma are grey (in (0.1, 0.9)), "
@@ -156,8 +157,8 @@ class DensityObjective final : public Objective {
   double sigma_;
   std::vector<std::int32_t> taps_;
   density_kernels::SegmentBlurs segment_blurs_;  // the taps along a row over each segment length
-  density_kernels::TapPairTables tap_tables_;   // the taps of every window of rows, as pmaddwd pairs
-  std::vector<std::int32_t> target_;    // at most 2^24: int32, so the scoring lanes hold it
+  density_kernels::TapPairTables tap_tables_;    // the taps of every window of rows, as pmaddwd pairs
+  std::vector<std::int32_t> target_;             // at most 2^24: int32, so the scoring lanes hold it
   std::vector<std::uint8_t> crisp_;
   std::vector<std::int32_t> crisp_sat_;  // summed-area table of crisp_, (width + 1) x (height + 1)
   int width_ = 0, height_ = 0;

@@ -90,7 +90,8 @@ std::int64_t DensityObjective::search_halftone(DensityScratch& s) const {
   auto flip_at = [&](int x, int y) {
     const int sign = s.mask[static_cast<std::size_t>(y) * w + x] ? -1 : 1;
     const Footprint box{std::max(0, x - r), std::max(0, y - r), std::min(w, x + r + 1), std::min(h, y + r + 1)};
-    const std::int32_t* k = (sign > 0 ? plus : minus).data() + static_cast<std::size_t>(box.y0 - y + r) * win + (box.x0 - x + r);
+    const std::int32_t* k =
+        (sign > 0 ? plus : minus).data() + static_cast<std::size_t>(box.y0 - y + r) * win + (box.x0 - x + r);
     return Flip{box, k, sign, any_crisp(box)};
   };
   auto change = [&](const Flip& f, int x, int y, int qx, int qy) {
@@ -119,7 +120,8 @@ std::int64_t DensityObjective::search_halftone(DensityScratch& s) const {
     ++*counted;
     const Flip f = flip_at(x, y);
     for (int qy = f.box.y0; qy < f.box.y1; ++qy)
-      for (int qx = f.box.x0; qx < f.box.x1; ++qx) s.blurred[static_cast<std::size_t>(qy) * w + qx] += change(f, x, y, qx, qy);
+      for (int qx = f.box.x0; qx < f.box.x1; ++qx)
+        s.blurred[static_cast<std::size_t>(qy) * w + qx] += change(f, x, y, qx, qy);
     s.mask[static_cast<std::size_t>(y) * w + x] = f.sign > 0;
   };
   // A sweep: each pixel flipped if that lowers the sum; else a lit one moved to a dark neighbour (of 8)

@@ -38,7 +38,8 @@ inline bool all_equal(const std::int32_t* c, int x0, int x1, std::int32_t v) {
 #if defined(__SSE2__)
   const __m128i vv = _mm_set1_epi32(v);
   __m128i same = _mm_set1_epi32(-1);
-  for (; x + 4 <= x1; x += 4) same = _mm_and_si128(same, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + x)), vv));
+  for (; x + 4 <= x1; x += 4)
+    same = _mm_and_si128(same, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + x)), vv));
   if (_mm_movemask_epi8(same) != 0xffff) return false;
 #endif
   for (; x < x1; ++x)
@@ -93,8 +94,8 @@ std::ptrdiff_t DensityObjective::blur_flip_rows(DensityScratch& s, const Footpri
   density_kernels::zero(s.flip_rows.data(), size);
   for (const DensityScratch::Segment& g : s.segments) {
     const int row = g.y - fb.y0;
-    density_kernels::add_segment_to_pair_row(segment_blurs_, s.flip_rows.data() + (row / 2) * pstride + 2 * (g.x0 - fb.x0), row & 1,
-                                             g.x1 - g.x0, g.s);
+    density_kernels::add_segment_to_pair_row(
+        segment_blurs_, s.flip_rows.data() + (row / 2) * pstride + 2 * (g.x0 - fb.x0), row & 1, g.x1 - g.x0, g.s);
   }
   return pstride;
 }
@@ -104,8 +105,8 @@ namespace {
 // fn(t, pr, pairs, npairs) for each output row t of grown: its window, the rows of fb within r
 // of it, as the pair rows from pr (at pixel grown.x0) and the taps that window takes.
 template <class Fn>
-void for_each_column_window(const density_kernels::TapPairTables& tables, int r, const std::int16_t* rows, std::ptrdiff_t pstride,
-                            const Footprint& fb, const Footprint& grown, Fn&& fn) {
+void for_each_column_window(const density_kernels::TapPairTables& tables, int r, const std::int16_t* rows,
+                            std::ptrdiff_t pstride, const Footprint& fb, const Footprint& grown, Fn&& fn) {
   const std::int16_t* first = rows + 2 * (grown.x0 - (fb.x0 - r));
   for (int t = grown.y0; t < grown.y1; ++t) {
     const int lo = std::max(fb.y0, t - r), hi = std::min(fb.y1, t + r + 1), rel = lo - fb.y0;
@@ -124,8 +125,8 @@ Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) c
     s.stride = fb.x1 - fb.x0;
     s.flip_blurred.assign(static_cast<std::size_t>(s.stride) * (fb.y1 - fb.y0), 0);
     for (const DensityScratch::Segment& g : s.segments)
-      std::fill_n(s.flip_blurred.data() + static_cast<std::size_t>(g.y - fb.y0) * s.stride + (g.x0 - fb.x0), g.x1 - g.x0,
-                  g.s * static_cast<std::int32_t>(kDensityUnit));
+      std::fill_n(s.flip_blurred.data() + static_cast<std::size_t>(g.y - fb.y0) * s.stride + (g.x0 - fb.x0),
+                  g.x1 - g.x0, g.s * static_cast<std::int32_t>(kDensityUnit));
     return grown;
   }
   const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
@@ -134,8 +135,9 @@ Footprint DensityObjective::blur_flips(DensityScratch& s, const Footprint& fb) c
   grow_to(s.flip_blurred, static_cast<std::size_t>(stride) * (grown.y1 - grown.y0));  // every value written below
   for_each_column_window(tap_tables_, static_cast<int>(taps_.size() / 2), s.flip_rows.data(), pstride, fb, grown,
                          [&](int t, const std::int16_t* pr, const std::int32_t* pairs, int npairs) {
-                           density_kernels::column_row(s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * stride, pr,
-                                                       pstride, pairs, npairs, gw);
+                           density_kernels::column_row(
+                               s.flip_blurred.data() + static_cast<std::size_t>(t - grown.y0) * stride, pr, pstride,
+                               pairs, npairs, gw);
                          });
   if (crisp_.empty() || !any_crisp(grown)) return grown;
   // Crisp pixels see the flip itself, in full units, and nothing of their neighbours' flips.
@@ -187,8 +189,8 @@ std::pair<int, int> window_columns(const DensityScratch::RowSpans& p, int a, int
 
 }  // namespace
 
-std::int64_t DensityObjective::blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s, const Footprint& fb,
-                                                const Footprint& grown) const {
+std::int64_t DensityObjective::blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s,
+                                                const Footprint& fb, const Footprint& grown) const {
   const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
   const int r = static_cast<int>(taps_.size() / 2);
   // Each output row only over the columns its window's flips reach: a round shape's corners and
@@ -202,8 +204,9 @@ std::int64_t DensityObjective::blur_score_flips(const std::vector<std::int32_t>&
                            const int x0 = std::max(grown.x0, c0 - r), x1 = std::min(grown.x1, c1 + r);
                            if (x0 >= x1) return;
                            const std::size_t at = static_cast<std::size_t>(t) * width_ + x0;
-                           delta += density_kernels::column_score_row(pr + 2 * (x0 - grown.x0), pstride, pairs, npairs,
-                                                                      target_.data() + at, blurred.data() + at, x1 - x0);
+                           delta +=
+                               density_kernels::column_score_row(pr + 2 * (x0 - grown.x0), pstride, pairs, npairs,
+                                                                 target_.data() + at, blurred.data() + at, x1 - x0);
                          });
   return delta;
 }
@@ -212,7 +215,8 @@ Footprint DensityObjective::reported_footprint(const Footprint& f) const {
   // The instances' bounds grown by r (or not, where all of that is crisp), not the flips': two
   // changes local_search accepts together must not alter one pixel's count, flipped or not.
   const int r = static_cast<int>(taps_.size() / 2);
-  const Footprint grown{std::max(0, f.x0 - r), std::max(0, f.y0 - r), std::min(width_, f.x1 + r), std::min(height_, f.y1 + r)};
+  const Footprint grown{std::max(0, f.x0 - r), std::max(0, f.y0 - r), std::min(width_, f.x1 + r),
+                        std::min(height_, f.y1 + r)};
   return all_crisp(grown) ? f : grown;
 }
 
@@ -229,9 +233,9 @@ double DensityObjective::evaluate_change(const ReferenceState& state, const Patt
   if (crisp_.empty() || !any_crisp(reach)) return z_of(st.sum + blur_score_flips(st.blurred, s, fb, reach));
   const Footprint grown = blur_flips(s, fb);
   const std::size_t at = static_cast<std::size_t>(grown.y0) * width_ + grown.x0;
-  const std::int64_t delta = density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_,
-                                                          s.flip_blurred.data(), s.stride, grown.x1 - grown.x0,
-                                                          grown.y1 - grown.y0);
+  const std::int64_t delta =
+      density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_, s.flip_blurred.data(), s.stride,
+                                   grown.x1 - grown.x0, grown.y1 - grown.y0);
   return z_of(st.sum + delta);
 }
 

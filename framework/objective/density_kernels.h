@@ -85,8 +85,8 @@ inline __m128i abs_epi32(__m128i v) {
 // `stride` >= n apart). A row's last values are copied into one vector with zeros past the row
 // (adding |0 - 0| - |0| = 0), so nothing past a row is read. |t|, |b|
 // and |d| are at most 2^24, so a lane holds 64 terms before its sum is widened.
-inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, std::ptrdiff_t width, const std::int32_t* d,
-                                std::ptrdiff_t stride, int n, int rows) {
+inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, std::ptrdiff_t width,
+                                const std::int32_t* d, std::ptrdiff_t stride, int n, int rows) {
   std::int64_t sum = 0;
 #if defined(__SSE2__)
   const int full = n / 4, tail = n % 4;

@@ -28,10 +28,11 @@ namespace lp::density_kernels {
 class TapPairTables {
  public:
   TapPairTables() = default;
-  explicit TapPairTables(const std::vector<std::int32_t>& taps)
-      : r_(static_cast<int>(taps.size() / 2)), per_(r_ + 1) {
+  explicit TapPairTables(const std::vector<std::int32_t>& taps) : r_(static_cast<int>(taps.size() / 2)), per_(r_ + 1) {
     const int n = 2 * r_ + 1;
-    auto k = [&](int i) { return i >= 0 && i < n ? static_cast<std::uint32_t>(taps[static_cast<std::size_t>(i)]) & 0xffffu : 0u; };
+    auto k = [&](int i) {
+      return i >= 0 && i < n ? static_cast<std::uint32_t>(taps[static_cast<std::size_t>(i)]) & 0xffffu : 0u;
+    };
     values_.assign(static_cast<std::size_t>(n) * 2 * per_ * 4, 0);
     for (int s = 0; s < n; ++s)
       for (int p = 0; p < per_; ++p)
@@ -43,7 +44,9 @@ class TapPairTables {
   const std::int32_t* get(int s, bool shifted) const { return values_.data() + index(s, shifted, 0); }
 
  private:
-  std::size_t index(int s, bool shifted, int p) const { return ((static_cast<std::size_t>(s) * 2 + shifted) * per_ + p) * 4; }
+  std::size_t index(int s, bool shifted, int p) const {
+    return ((static_cast<std::size_t>(s) * 2 + shifted) * per_ + p) * 4;
+  }
   int r_ = 0, per_ = 0;
   std::vector<std::int32_t> values_;
 };
@@ -133,7 +136,8 @@ inline void add_change_term(__m128i& acc, const std::int32_t* t, const std::int3
       : "+x"(acc), "=&x"(e), "=&x"(s), "+x"(d)
       : "m"(*reinterpret_cast<const __m128i*>(t)), "m"(*reinterpret_cast<const __m128i*>(b)));
 #else
-  const __m128i e = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t)), _mm_loadu_si128(reinterpret_cast<const __m128i*>(b)));
+  const __m128i e = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t)),
+                                  _mm_loadu_si128(reinterpret_cast<const __m128i*>(b)));
   acc = _mm_sub_epi32(_mm_add_epi32(acc, abs32(_mm_sub_epi32(d, e))), abs32(e));
 #endif
 }
@@ -147,8 +151,8 @@ inline __m128i widen_add(__m128i sum, __m128i acc) {
 
 // The blurred change of one output row of n pixels, from its window of pair rows (column_pairs'
 // arguments), into dst[0, n) (dst has room for n rounded up to 8).
-inline void column_row(std::int32_t* dst, const std::int16_t* pr, std::ptrdiff_t pstride, const std::int32_t* pairs, int npairs,
-                       int n) {
+inline void column_row(std::int32_t* dst, const std::int16_t* pr, std::ptrdiff_t pstride, const std::int32_t* pairs,
+                       int npairs, int n) {
 #if defined(__SSE2__)
   const auto* kk = reinterpret_cast<const __m128i*>(pairs);
   for (int x = 0; x < n; x += 8) {
@@ -162,7 +166,8 @@ inline void column_row(std::int32_t* dst, const std::int16_t* pr, std::ptrdiff_t
     std::int32_t v = 0;
     for (int p = 0; p < npairs; ++p) {
       const std::int16_t* q = pr + p * pstride + 2 * x;
-      v += static_cast<std::int16_t>(pairs[4 * p] & 0xffff) * q[0] + static_cast<std::int16_t>(pairs[4 * p] >> 16) * q[1];
+      v += static_cast<std::int16_t>(pairs[4 * p] & 0xffff) * q[0] +
+           static_cast<std::int16_t>(pairs[4 * p] >> 16) * q[1];
     }
     dst[x] = v;
   }
@@ -173,8 +178,8 @@ inline void column_row(std::int32_t* dst, const std::int16_t* pr, std::ptrdiff_t
 // column_row() makes it but never stored. t and b may be read up to 7 values past n (the frame's
 // buffers have that slack; what lies there is scored against d = 0, adding 0). |d| <= 2^24, so a
 // lane holds 127 terms before it is widened: every 16 steps of 16 pixels (4 terms a lane each).
-inline std::int64_t column_score_row(const std::int16_t* pr, std::ptrdiff_t pstride, const std::int32_t* pairs, int npairs,
-                                     const std::int32_t* t, const std::int32_t* b, int n) {
+inline std::int64_t column_score_row(const std::int16_t* pr, std::ptrdiff_t pstride, const std::int32_t* pairs,
+                                     int npairs, const std::int32_t* t, const std::int32_t* b, int n) {
 #if defined(__SSE2__)
   const auto* kk = reinterpret_cast<const __m128i*>(pairs);
   __m128i sum = _mm_setzero_si128();

@@ -16,7 +16,8 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
   std::vector<std::int32_t> blurred;
   // A change: of the runs whose coverage count it alters (change_runs.h), the segments whose
   // pixels flip (+1 lit, -1 darkened), those blurred along rows (int16 pair rows, density_pair_rows.h)
-  // and then, where a change is applied or meets crisp pixels, along columns, over their bounds grown by the taps' radius, rows `stride` apart.
+  // and then, where a change is applied or meets crisp pixels, along columns, over their bounds grown by the taps'
+  // radius, rows `stride` apart.
   struct Segment {
     int y, x0, x1, s;
   };

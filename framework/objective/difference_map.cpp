@@ -201,7 +201,9 @@ void CellIndices::lattice_cell(int column, int row, int width, int height, int& 
 
 void instance_cell(const Instance& inst, double factor, int width, int height, int& x0, int& y0, int& x1, int& y1) {
   const double half = 0.5 * std::max(1.0, inst.scale * factor);
-  auto to_int = [](double v, int hi) { return static_cast<int>(std::clamp(std::lround(v), -1L, static_cast<long>(hi) + 1)); };
+  auto to_int = [](double v, int hi) {
+    return static_cast<int>(std::clamp(std::lround(v), -1L, static_cast<long>(hi) + 1));
+  };
   x0 = std::clamp(to_int(inst.x - half, width), 0, width);
   x1 = std::clamp(to_int(inst.x + half, width), 0, width);
   y0 = std::clamp(to_int(inst.y - half, height), 0, height);
@@ -348,7 +350,8 @@ void cell_means(int w, int h, const CellScratch& s, CellIndices& c) {
       const double n = static_cast<double>(x1 - x0) * (y1 - y0);
       const double* top = s.corners.data() + static_cast<std::size_t>(r) * corner_columns + q;
       const double* bottom = top + corner_columns;
-      c.lattice[static_cast<std::size_t>(r) * c.columns + q] = n > 0 ? (bottom[1] - bottom[0] - top[1] + top[0]) / n : 0.0;
+      c.lattice[static_cast<std::size_t>(r) * c.columns + q] =
+          n > 0 ? (bottom[1] - bottom[0] - top[1] + top[0]) / n : 0.0;
     }
   for (std::size_t i = 0; i < c.instance.size(); ++i) {
     const CellScratch::Cell& cell = s.cells[i];

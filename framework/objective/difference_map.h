@@ -55,12 +55,12 @@ CellIndices compute_cell_indices(const DifferenceMap& map, const Pattern& patter
 // a call allocates nothing once the image size and instance count have been seen.
 struct CellScratch {
   RasterScratch raster;
-  std::vector<PixelSpan> spans;  // one instance's spans
+  std::vector<PixelSpan> spans;     // one instance's spans
   std::vector<std::uint64_t> mask;  // binary render, one bit per pixel, rows of (w + 63) / 64 + 1
                                     // words; all zero between calls (rows are cleared as swept)
   bool mask_clean = false;          // false until a call has swept (and so cleared) every row
-  std::vector<double> rows;        // 4 rolling rows of the summed-area table, (w + 1) each
-  std::vector<double> corners;     // the lattice's corner values, (rows + 1) x (columns + 1)
+  std::vector<double> rows;         // 4 rolling rows of the summed-area table, (w + 1) each
+  std::vector<double> corners;      // the lattice's corner values, (rows + 1) x (columns + 1)
   struct Cell {
     int x0, y0, x1, y1;
     double t00, t10, t01, t11;  // table at (x0, y0), (x1, y0), (x0, y1), (x1, y1)

@@ -24,7 +24,8 @@ Footprint append_instance_spans(const Shape& shape, const Instance& inst, int wi
   if (out.size() == first) return {};
   if (shape.outline.empty() && shape.convex_loop.empty()) {
     auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);
-    std::sort(begin, out.end(), [](const PixelSpan& a, const PixelSpan& c) { return a.y != c.y ? a.y < c.y : a.x0 < c.x0; });
+    std::sort(begin, out.end(),
+              [](const PixelSpan& a, const PixelSpan& c) { return a.y != c.y ? a.y < c.y : a.x0 < c.x0; });
     auto w = begin;
     for (auto r = begin + 1; r != out.end(); ++r) {
       if (r->y == w->y && r->x0 <= w->x1) w->x1 = std::max(w->x1, r->x1);

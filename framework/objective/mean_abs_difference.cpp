@@ -29,7 +29,9 @@ MeanAbsDifference::MeanAbsDifference(const Image& guide, ShapeSet shapes)
 
 std::unique_ptr<ObjectiveScratch> MeanAbsDifference::make_scratch() const { return std::make_unique<MeanAbsScratch>(); }
 
-double MeanAbsDifference::z_divisor() const { return static_cast<double>(kGuideUnit) * (static_cast<double>(width_) * height_); }
+double MeanAbsDifference::z_divisor() const {
+  return static_cast<double>(kGuideUnit) * (static_cast<double>(width_) * height_);
+}
 
 double MeanAbsDifference::z_of(std::int64_t numerator) const {
   return std::clamp(static_cast<double>(numerator) / MeanAbsDifference::z_divisor(), 0.0, 1.0);
@@ -81,7 +83,9 @@ const ResidualTiles* MeanAbsDifference::residual_tiles(const ReferenceState& sta
 std::vector<std::uint8_t> render_mask(const Pattern& pattern, const ShapeSet& shapes, RasterScratch& scratch) {
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(pattern.width) * pattern.height, 0);
   const int w = pattern.width;
-  auto span = [&](int y, int x0, int x1) { fill_span_bytes(mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1); };
+  auto span = [&](int y, int x0, int x1) {
+    fill_span_bytes(mask.data() + static_cast<std::size_t>(y) * w + x0, x1 - x0, 1);
+  };
   for (const auto& inst : pattern.instances)
     rasterize_instance(*shapes[inst.shape], inst, pattern.width, pattern.height, scratch, span);
   return mask;

@@ -30,7 +30,8 @@ class MeanAbsDifference : public Objective {
 
   // `guide` is 1-channel at the render size; `shapes` are indexed by Instance::shape.
   MeanAbsDifference(const Image& guide, ShapeSet shapes);
-  MeanAbsDifference(const Image& guide, ShapeSet shapes, const Options&) : MeanAbsDifference(guide, std::move(shapes)) {}
+  MeanAbsDifference(const Image& guide, ShapeSet shapes, const Options&)
+      : MeanAbsDifference(guide, std::move(shapes)) {}
 
   std::string name() const override { return "mean_abs"; }
   int width() const override { return width_; }

@@ -64,7 +64,8 @@ void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsSc
 
 }  // namespace
 
-std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference, ObjectiveScratch& scratch) const {
+std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference,
+                                                                  ObjectiveScratch& scratch) const {
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   if (width_ > kPrefixMaxWidth)
     throw std::invalid_argument("mean_abs: a render " + std::to_string(width_) + " pixels wide is wider than " +
@@ -74,7 +75,8 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
   state->count.assign(n + coverage::kSpanPad, 0);
   state->cache.build(reference, shapes_, width_, height_, s.raster);
   for (const auto& spans : state->cache.spans)
-    for (const auto& sp : spans) coverage::add_to_span(state->count.data() + static_cast<std::size_t>(sp.y) * width_, sp.x0, sp.x1, 1);
+    for (const auto& sp : spans)
+      coverage::add_to_span(state->count.data() + static_cast<std::size_t>(sp.y) * width_, sp.x0, sp.x1, 1);
   state->tiles.reset(width_, height_, kResidualTile, kGuideUnit);
   std::int64_t covered = 0;
   for (int y = 0; y < height_; ++y)
@@ -91,7 +93,8 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
 }
 
 double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pattern& /*reference*/,
-                                          const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
+                                          const ChangeSet& change, ObjectiveScratch& scratch,
+                                          Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   const std::size_t stride = static_cast<std::size_t>(width_) + 1;

@@ -31,13 +31,13 @@ struct MeanAbsState final : ReferenceState {
   std::vector<std::int32_t> count;  // instances covering each pixel, padded
   // A change's leaving instances are read from here instead of being rasterized again.
   SpanCache cache;
-  std::int64_t numerator = 0;       // sum G + sum of covered w, in guide units
+  std::int64_t numerator = 0;  // sum G + sum of covered w, in guide units
   // Row prefix sums, width + 1 per row: gain[x] sums w over the row's uncovered pixels left of x,
   // loss[x] over those covered exactly once. A run whose count rises flips its uncovered pixels
   // on, one whose count falls by 1 its pixels covered once off: either scores by two reads,
   // whatever its length (only a change of several instances lowers a count by more).
   std::vector<std::int32_t> gain, loss;
-  ResidualTiles tiles;              // sums of R = G - U [covered]
+  ResidualTiles tiles;  // sums of R = G - U [covered]
 };
 
 inline constexpr int kResidualTile = 16;

@@ -9,7 +9,8 @@ namespace lp {
 std::unique_ptr<ReferenceState> Objective::make_reference(const Pattern&, ObjectiveScratch&) const {
   throw std::logic_error(name() + ": no incremental evaluation");
 }
-double Objective::evaluate_change(const ReferenceState&, const Pattern&, const ChangeSet&, ObjectiveScratch&, Footprint*) const {
+double Objective::evaluate_change(const ReferenceState&, const Pattern&, const ChangeSet&, ObjectiveScratch&,
+                                  Footprint*) const {
   throw std::logic_error(name() + ": no incremental evaluation");
 }
 void Objective::apply_change(ReferenceState&, const Pattern&, const ChangeSet&, ObjectiveScratch&) const {

@@ -28,7 +28,9 @@ struct Entry {
 template <class O>
 Entry entry(const char* name, const char* title, const char* help) {
   using Options = typename O::Options;
-  return {name, title, help,
+  return {name,
+          title,
+          help,
           [](const Json& block, const std::string& source, const std::string& pointer) {
             (void)read_options<Options>(block, source, pointer, {"type"});
           },
@@ -36,8 +38,10 @@ Entry entry(const char* name, const char* title, const char* help) {
             const Options o = read_options<Options>(c.block, c.source, c.pointer, {"type"});
             if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
               o.check_render(guide.width, guide.height, c.source, c.pointer);
-            if constexpr (requires { O::make(guide, std::move(shapes), o, c); }) return O::make(guide, std::move(shapes), o, c);
-            else if constexpr (requires { O::make(guide, std::move(shapes), o); }) return O::make(guide, std::move(shapes), o);
+            if constexpr (requires { O::make(guide, std::move(shapes), o, c); })
+              return O::make(guide, std::move(shapes), o, c);
+            else if constexpr (requires { O::make(guide, std::move(shapes), o); })
+              return O::make(guide, std::move(shapes), o);
             else return std::make_unique<O>(guide, std::move(shapes), o);
           },
           [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
@@ -45,15 +49,18 @@ Entry entry(const char* name, const char* title, const char* help) {
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list = {
-      entry<MeanAbsDifference>("mean_abs", "The paper's z",
-                               "Mean absolute difference between the guide and the binary white-on-black render "
-                               "(Section 4); a grey below 0.5 is best left dark, one above filled. Its lower bound is z_LB."),
-      entry<DensityObjective>("density", "Blurred density",
-                              "Mean absolute difference between the guide and the render, both blurred by a Gaussian: a "
-                              "grey is best matched by a density of shapes (docs/objectives.md)."),
-      entry<InMotionObjective>("in_motion", "The pattern in motion",
-                               "A base objective averaged over frames of the looping motion `lightplan animate` plays (the "
-                               "config's \"animation\" block): optimizes the animation the audience sees (docs/animation.md)."),
+      entry<MeanAbsDifference>(
+          "mean_abs", "The paper's z",
+          "Mean absolute difference between the guide and the binary white-on-black render "
+          "(Section 4); a grey below 0.5 is best left dark, one above filled. Its lower bound is z_LB."),
+      entry<DensityObjective>(
+          "density", "Blurred density",
+          "Mean absolute difference between the guide and the render, both blurred by a Gaussian: a "
+          "grey is best matched by a density of shapes (docs/objectives.md)."),
+      entry<InMotionObjective>(
+          "in_motion", "The pattern in motion",
+          "A base objective averaged over frames of the looping motion `lightplan animate` plays (the "
+          "config's \"animation\" block): optimizes the animation the audience sees (docs/animation.md)."),
   };
   return list;
 }
@@ -75,15 +82,19 @@ std::vector<std::string> objective_names() {
 std::vector<SectionSpec> objective_option_sections() {
   std::vector<SectionSpec> out;
   for (const auto& e : entries())
-    for (auto& s : e.sections({.id = std::string("objective/") + e.name, .pointer = "/objective", .title = e.title,
-                               .help = e.help, .select = {{"type", e.name}}}))
+    for (auto& s : e.sections({.id = std::string("objective/") + e.name,
+                   .pointer = "/objective",
+                   .title = e.title,
+                   .help = e.help,
+                   .select = {{"type", e.name}}}))
       out.push_back(std::move(s));
   return out;
 }
 
 ObjectiveConfig read_objective(const Json& block, const std::string& source, const std::string& pointer) {
   if (!block.is_object())
-    fail_input(source, pointer + " = " + json_excerpt(block) + ": must be an object {\"type\": \"" + kDefaultObjective + "\", ...}");
+    fail_input(source, pointer + " = " + json_excerpt(block) + ": must be an object {\"type\": \"" + kDefaultObjective +
+                           "\", ...}");
   ObjectReader r(block, source, pointer);
   ObjectiveConfig c{.type = r.string("type", kDefaultObjective), .block = block, .source = source, .pointer = pointer};
   const Entry* e = find(c.type);

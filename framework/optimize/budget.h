@@ -16,7 +16,7 @@ namespace lp {
 class RunClock;
 
 struct Budget {
-  double z0 = 0.0;  // converged once the reference has z <= z0 (0: only at a perfect match)
+  double z0 = 0.0;           // converged once the reference has z <= z0 (0: only at a perfect match)
   double max_seconds = 0.0;  // on `clock`
   std::int64_t max_iterations = 0;
   std::int64_t max_evaluations = 0;
@@ -43,8 +43,10 @@ struct Budget {
   template <class V>
   void describe(V& v) {
     v.number("z0", z0, Range{0, 1}, "stop when the reference's z is at most this (0: only at a perfect match)");
-    v.number("max_seconds", max_seconds, at_least(0), "wall-clock limit of the whole run", {.unit = "s", .note = "0: no limit"});
-    v.integer("max_iterations", max_iterations, at_least(0), "iteration limit", {.note = "0: no limit", .says_integer = false});
+    v.number("max_seconds", max_seconds, at_least(0), "wall-clock limit of the whole run",
+             {.unit = "s", .note = "0: no limit"});
+    v.integer("max_iterations", max_iterations, at_least(0), "iteration limit",
+              {.note = "0: no limit", .says_integer = false});
     v.integer("max_evaluations", max_evaluations, at_least(0), "candidate evaluation limit",
               {.note = "0: no limit", .says_integer = false});
     v.boolean("converge", converge,
@@ -65,7 +67,8 @@ struct StageLimits {
   Budget budget;
   template <class V>
   void describe(V& v) {
-    v.number("max_seconds", budget.max_seconds, at_least(0), "this stage's wall-clock limit", {.unit = "s", .note = "0: no limit"});
+    v.number("max_seconds", budget.max_seconds, at_least(0), "this stage's wall-clock limit",
+             {.unit = "s", .note = "0: no limit"});
     v.integer("max_iterations", budget.max_iterations, at_least(0), "this stage's iteration limit",
               {.note = "0: no limit", .says_integer = false});
     v.integer("max_evaluations", budget.max_evaluations, at_least(0), "this stage's candidate evaluation limit",

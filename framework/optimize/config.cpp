@@ -14,8 +14,7 @@ namespace fs = std::filesystem;
 
 void apply_override(Json& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    fail_input("--set", "'" + assignment + "' is not key.path=value");
+  if (eq == std::string::npos || eq == 0) fail_input("--set", "'" + assignment + "' is not key.path=value");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   const std::optional<Json> parsed = parse_json_if_json(text, "--set " + path);
   const Json value = parsed ? *parsed : Json(text);
@@ -65,21 +64,25 @@ struct GuideBlock {
   void describe(V& v) {
     v.string("path", path, "the guide image, relative to the config's folder (any format OpenImageIO reads)",
              {.absent = "the --guide flag names it"});
-    v.custom({.key = "channel", .type = OptionType::Choice, .default_value = "luminance",
+    v.custom({.key = "channel",
+              .type = OptionType::Choice,
+              .default_value = "luminance",
               .choices = {"luminance", "red", "green", "blue", "alpha"},
               .help = "where the grey value comes from (alpha: a plan drawn on a transparent layer)"},
              [&](const Json&, const OptionAt& at) {
                options.channel = parse_guide_channel(at.reader.string(at.key, ""), at.source() + ": " + at.pointer());
              });
     v.boolean("invert", options.invert, "use 1 - V as the grey value");
-    v.custom({.key = "aspect", .type = OptionType::Choice, .default_value = "refuse",
+    v.custom({.key = "aspect",
+              .type = OptionType::Choice,
+              .default_value = "refuse",
               .choices = {"refuse", "stretch", "crop", "pad"},
               .help = "a guide of another aspect ratio than the render: refuse, stretch, crop or pad with black"},
              [&](const Json&, const OptionAt& at) {
                options.aspect = parse_aspect_policy(at.reader.string(at.key, ""), at.source() + ": " + at.pointer());
              });
-    v.integer("max_side", options.max_side, Range{1, 1 << 20}, "refuse images larger than this on a side, before decoding",
-              {.unit = "pixels"});
+    v.integer("max_side", options.max_side, Range{1, 1 << 20},
+              "refuse images larger than this on a side, before decoding", {.unit = "pixels"});
   }
 };
 
@@ -105,8 +108,9 @@ void read_guide_block(const Json& g, const std::string& source, const fs::path& 
     b.describe(r);
     r.finish();
     if (mask && !b.options.invert)
-      r.reader().fail("invert", "contradicts /frames/mask = true: shapes go where the guide is bright, and a mask draws them "
-                                "black, so the leaves would fill the lit areas (leave \"invert\" out: with a mask it is true)");
+      r.reader().fail("invert",
+                      "contradicts /frames/mask = true: shapes go where the guide is bright, and a mask draws them "
+                      "black, so the leaves would fill the lit areas (leave \"invert\" out: with a mask it is true)");
     path = b.path;
     options = b.options;
   } else {
@@ -138,7 +142,11 @@ void read_shapes(const Json& s, const OptionAt& at, RunConfig& c, const fs::path
 
 // A root key another command reads: listed here, let through by the optimizer.
 OptionSpec elsewhere(const char* key, OptionType type, Json def, const char* absent, const char* help) {
-  return {.key = key, .type = type, .default_value = std::move(def), .help = help, .absent = absent,
+  return {.key = key,
+          .type = type,
+          .default_value = std::move(def),
+          .help = help,
+          .absent = absent,
           .section = key == std::string("metadata") || key == std::string("layers") ? "" : key};
 }
 
@@ -148,38 +156,61 @@ struct RootBlock {
   fs::path base_dir;
   template <class V>
   void describe(V& v) {
-    v.custom({.key = "guide", .type = OptionType::Object, .default_value = Json(), .help = "the guide image: a path, or an object",
-              .absent = "the --guide flag names it", .section = "guide", .shorthand = "path"},
-             [&](const Json& g, const OptionAt&) { read_guide_block(g, c.source, base_dir, c.guide_path, c.guide, frames_mask(c.document)); });
-    v.custom({.key = "size", .type = OptionType::Array, .default_value = Json(), .unit = "pixels",
+    v.custom({.key = "guide",
+              .type = OptionType::Object,
+              .default_value = Json(),
+              .help = "the guide image: a path, or an object",
+              .absent = "the --guide flag names it",
+              .section = "guide",
+              .shorthand = "path"},
+             [&](const Json& g, const OptionAt&) {
+               read_guide_block(g, c.source, base_dir, c.guide_path, c.guide, frames_mask(c.document));
+             });
+    v.custom({.key = "size",
+              .type = OptionType::Array,
+              .default_value = Json(),
+              .unit = "pixels",
               .help = "[width, height] of the render, each in [1, 16384]",
               .absent = "the guide's size fitted within 512 on its long side"},
              [&](const Json& s, const OptionAt& at) { read_size(s, at, c); });
-    v.custom({.key = "shapes", .type = OptionType::Array, .default_value = Json(c.shapes),
-              .help = "elemental shapes: \"builtin:triangle|square|circle|leaf\" or glTF files (relative to the config)"},
-             [&](const Json& s, const OptionAt& at) { read_shapes(s, at, c, base_dir); });
+    v.custom(
+        {.key = "shapes",
+         .type = OptionType::Array,
+         .default_value = Json(c.shapes),
+         .help = "elemental shapes: \"builtin:triangle|square|circle|leaf\" or glTF files (relative to the config)"},
+        [&](const Json& s, const OptionAt& at) { read_shapes(s, at, c, base_dir); });
     v.integer("seed", c.seed, at_least(0), "every random number derives from it");
     v.integer("threads", c.threads, Range{0, 1024}, "worker threads", {.note = "0: every core"});
-    v.custom({.key = "objective", .type = OptionType::Object, .default_value = Json::object({{"type", kDefaultObjective}}),
+    v.custom({.key = "objective",
+              .type = OptionType::Object,
+              .default_value = Json::object({{"type", kDefaultObjective}}),
               .help = "what z measures: {\"type\": NAME, ...options} (the objective/* sections, docs/objectives.md)",
               .section = "objective"},
              [&](const Json& o, const OptionAt& at) { c.objective = read_objective(o, at.source(), at.pointer()); });
-    v.custom({.key = "strategy", .type = OptionType::Object, .default_value = Json(c.strategy),
+    v.custom({.key = "strategy",
+              .type = OptionType::Object,
+              .default_value = Json(c.strategy),
               .help = "{\"type\": NAME, ...options} (the strategy/* sections), or a list of them run one after another",
               .section = "strategy"},
              [&](const Json& s, const OptionAt& at) {
-               if (!s.is_object() && !s.is_array()) at.fail("must be an object {\"type\": ..., ...} or a list of them (a pipeline)");
+               if (!s.is_object() && !s.is_array())
+                 at.fail("must be an object {\"type\": ..., ...} or a list of them (a pipeline)");
                c.strategy = s;
              });
     v.object("stop", c.stop, "when the run ends: the whole run's budget (a list's stages have their own too)");
     v.object("track", c.track, "what the run file and the preview record");
-    v.custom(elsewhere("animation", OptionType::Object, Json::object(), "", "the motion `lightplan animate` renders"), ignore);
-    v.custom(elsewhere("frames", OptionType::Object, Json::object(), "", "how animate turns poses into pictures and files"), ignore);
+    v.custom(elsewhere("animation", OptionType::Object, Json::object(), "", "the motion `lightplan animate` renders"),
+             ignore);
+    v.custom(
+        elsewhere("frames", OptionType::Object, Json::object(), "", "how animate turns poses into pictures and files"),
+        ignore);
     v.custom(elsewhere("blur", OptionType::Object, Json(), "no blur", "soft shadows of the frames"), ignore);
     v.custom(elsewhere("layers", OptionType::Array, Json(), "one layer: the root itself",
                        "[{\"name\", and the sections that differ}, ...], composited in order (docs/layers.md)"),
              ignore);
-    v.custom(elsewhere("export", OptionType::Object, Json::object(), "", "`lightplan export`'s glTF and point-cloud settings"), ignore);
+    v.custom(elsewhere("export", OptionType::Object, Json::object(), "",
+                       "`lightplan export`'s glTF and point-cloud settings"),
+             ignore);
     v.custom(elsewhere("metadata", OptionType::Object, Json(), "none", "free-form, recorded and never read"), ignore);
   }
   static void ignore(const Json&, const OptionAt&) {}
@@ -199,8 +230,14 @@ RunConfig read_run_config(const Json& doc, const std::string& source, const fs::
 
 std::vector<SectionSpec> run_config_sections() {
   std::vector<SectionSpec> out = collect_sections<RootBlock>(
-      {.id = "config", .pointer = "", .title = "The config's root", .help = "Every key of a config file; each command reads the sections it uses and lets the others through."});
-  for (auto& s : collect_sections<GuideBlock>({.id = "guide", .pointer = "/guide", .title = "The guide image", .help = "A path, or this object; --guide and the guide flags override it."}))
+      {.id = "config",
+       .pointer = "",
+       .title = "The config's root",
+       .help = "Every key of a config file; each command reads the sections it uses and lets the others through."});
+  for (auto& s : collect_sections<GuideBlock>({.id = "guide",
+                 .pointer = "/guide",
+                 .title = "The guide image",
+                 .help = "A path, or this object; --guide and the guide flags override it."}))
     out.push_back(std::move(s));
   return out;
 }

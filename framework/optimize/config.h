@@ -19,7 +19,8 @@
 //               end once z has stalled, max_seconds being the cap, framework/optimize/rule_stalled.h)
 //   "track":    {"pattern_every": 10, "preview": true, "preview_every_s": 1, "flush_every_s": 1,
 //               "reference_images": 96,  (long side of each snapshot's preview in the run file; 0: none)
-//               "candidates_every": 1, "candidates_mb_per_min": 20, "mb_per_min": 50}  (which z_candidates rows are kept)
+//               "candidates_every": 1, "candidates_mb_per_min": 20, "mb_per_min": 50}  (which z_candidates rows are
+//               kept)
 //
 // Sections other commands read (kConfigSections) are let through untouched; any other key is an
 // error naming it.
@@ -53,7 +54,8 @@ struct TrackOptions {
               {.unit = "iterations", .note = "0: never", .refusal = "must be an integer >= 0 (0: never)"});
     v.boolean("preview", preview, "write <output>.preview.png while running");
     v.number("preview_every_s", preview_every_s, at_least(0), "rewrite the preview at most this often", {.unit = "s"});
-    v.number("flush_every_s", flush_every_s, open_closed(0, 1), "flush the run file at least this often", {.unit = "s"});
+    v.number("flush_every_s", flush_every_s, open_closed(0, 1), "flush the run file at least this often",
+             {.unit = "s"});
     v.integer("reference_images", reference_images, Range{0, 1024},
               "long side of each snapshot's preview in /references/images (the analysis' Figure 5 row)",
               {.unit = "pixels", .note = "0: none"});
@@ -75,12 +77,12 @@ struct RunConfig {
   std::string source;  // the config file's name, for messages
   std::filesystem::path guide_path;
   GuideOptions guide;
-  int width = 0, height = 0;  // 0: from the guide
+  int width = 0, height = 0;                                                                   // 0: from the guide
   std::vector<std::string> shapes = {"builtin:triangle", "builtin:square", "builtin:circle"};  // resolved specs
   std::uint64_t seed = 1;
   int threads = 0;
   ObjectiveConfig objective;
-  Json strategy = Json::object();  // the strategy block or list, read by strategies/registry
+  Json strategy = Json::object();                      // the strategy block or list, read by strategies/registry
   Budget stop{.max_seconds = 60.0, .converge = true};  // the "stop" block; the caller sets interrupt and clock
   TrackOptions track;
   Json document;  // the whole config after overrides, recorded in the run file

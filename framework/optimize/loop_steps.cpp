@@ -21,7 +21,8 @@ std::vector<int> disjoint_improvements(const CandidateSlots& c, int pick, double
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return c.z[a] < c.z[b]; });
   const auto growth = [&](int k) {
-    return static_cast<std::int64_t>(c.changes[k].added.size()) - static_cast<std::int64_t>(c.changes[k].removed.size());
+    return static_cast<std::int64_t>(c.changes[k].added.size()) -
+           static_cast<std::int64_t>(c.changes[k].removed.size());
   };
   std::int64_t count = static_cast<std::int64_t>(instances) + growth(pick);
   for (int k : order) {

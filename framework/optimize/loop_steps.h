@@ -16,7 +16,7 @@ struct CandidateSlots {
   std::vector<ChangeSet> changes;
   std::vector<Pattern> patterns;  // whole candidates, built only when a change is evaluated whole
   std::vector<Footprint> touched;
-  std::vector<char> whole;        // 1: evaluated whole (its footprint is the frame)
+  std::vector<char> whole;  // 1: evaluated whole (its footprint is the frame)
   std::vector<double> z;
   explicit CandidateSlots(int k) : changes(k), patterns(k), touched(k), whole(k, 0), z(k, 0.0) {}
   int size() const { return static_cast<int>(z.size()); }

@@ -20,7 +20,16 @@ enum class Action { Continue, Stop };
 // iterations). Converged is the paper's z <= z0, named "converged (z <= z0)" as run files have
 // always recorded it; Stalled is the convergence rule (rule_stalled.h), "converged (no
 // improvement)": a stage that stalls ends only itself, one that reaches z0 ends the pipeline.
-enum class StopReason { Converged, TimeLimit, IterationLimit, EvaluationLimit, Interrupted, ObserverStop, Finished, Stalled };
+enum class StopReason {
+  Converged,
+  TimeLimit,
+  IterationLimit,
+  EvaluationLimit,
+  Interrupted,
+  ObserverStop,
+  Finished,
+  Stalled
+};
 const char* stop_reason_name(StopReason r);
 bool stop_reason_is_done(StopReason r);
 
@@ -52,13 +61,13 @@ struct RunInfo {
 
 // One iteration, as one row of the run file's /iterations tables.
 struct IterationRecord {
-  std::int64_t iteration = 0;     // 0-based
-  std::int64_t evaluations = 0;   // cumulative objective evaluations, the initial one included
+  std::int64_t iteration = 0;    // 0-based
+  std::int64_t evaluations = 0;  // cumulative objective evaluations, the initial one included
   double z_min = 0.0, z_max = 0.0;
-  double z_reference = 0.0;       // after this iteration's accept/reject
-  double wall_s = 0.0;            // since the run began
+  double z_reference = 0.0;  // after this iteration's accept/reject
+  double wall_s = 0.0;       // since the run began
   bool accepted = false;
-  std::int32_t instances = 0;     // in the reference, after accept/reject
+  std::int32_t instances = 0;            // in the reference, after accept/reject
   std::span<const double> z_candidates;  // one per candidate, in candidate order
   std::int32_t stage = 0;                // pipeline stage, 0-based
   // One value per column the strategy declared (Strategy::columns(), or RunLayout::columns once

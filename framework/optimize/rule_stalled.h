@@ -25,7 +25,8 @@ class StalledRule final : public StopRule {
 
   std::optional<StopReason> check(const LoopState& s) override {
     if (s.point != StopPoint::BeforeIteration) return std::nullopt;
-    if (improvements_.empty() || s.z_best < improvements_.back().second) improvements_.emplace_back(s.seconds, s.z_best);
+    if (improvements_.empty() || s.z_best < improvements_.back().second)
+      improvements_.emplace_back(s.seconds, s.z_best);
     const double start = s.seconds - std::max(window_s_, fraction_ * s.seconds);
     if (start < improvements_.front().first) return std::nullopt;  // the run is younger than its window
     // The start never moves back (t - max(W, F t) rises with t for F < 1), so what lies before

@@ -16,7 +16,9 @@ namespace lp {
 
 namespace {
 
-bool score_incrementally(const ChangeSet& c, std::size_t reference_size) { return score_change_incrementally(c, reference_size); }
+bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
+  return score_change_incrementally(c, reference_size);
+}
 
 // The reference and what the objective keeps of it, moved together.
 struct Reference {
@@ -29,10 +31,12 @@ struct Reference {
 // choose, accept, record), over the state they share.
 class LoopRun {
  public:
-  LoopRun(const Objective& objective, Proposer& proposer, const LoopSettings& settings, const Pattern& start, LoopTotals& totals)
+  LoopRun(const Objective& objective, Proposer& proposer, const LoopSettings& settings, const Pattern& start,
+          LoopTotals& totals)
       : objective_(objective), proposer_(proposer), settings_(settings), totals_(totals), slots_(settings.candidates),
         scratch_([&objective] { return objective.make_scratch(); }), serial_scratch_(objective.make_scratch()),
-        incremental_(objective.supports_changes()), columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
+        incremental_(objective.supports_changes()),
+        columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
     ref_.pattern = start;
     if (incremental_) {
       ref_.state = objective.make_reference(ref_.pattern, *serial_scratch_);
@@ -46,7 +50,9 @@ class LoopRun {
   const Reference& reference() const { return ref_; }
   double z_best() const { return z_best_; }
   // The best pattern seen, moved out at the end.
-  std::vector<Instance> take_best() { return best_is_reference_ ? std::move(ref_.pattern.instances) : std::move(best_.instances); }
+  std::vector<Instance> take_best() {
+    return best_is_reference_ ? std::move(ref_.pattern.instances) : std::move(best_.instances);
+  }
 
   // Propose: candidate k of `iteration` into slot k; score: from its change alone when that is
   // cheaper, else whole. In parallel; each slot written by one task.
@@ -114,7 +120,8 @@ class LoopRun {
   }
 
   // Record: the iteration as observers see it.
-  IterationRecord record(std::int64_t iteration, std::int64_t evaluations, double wall_s, const Choice& choice, bool accepted) {
+  IterationRecord record(std::int64_t iteration, std::int64_t evaluations, double wall_s, const Choice& choice,
+                         bool accepted) {
     IterationRecord rec;
     rec.iteration = iteration;
     rec.evaluations = evaluations;
@@ -165,8 +172,12 @@ RunSummary run_stochastic_loop(const Objective& objective, Proposer& proposer, c
 
   RunSummary summary;
   summary.z_initial = run.reference().z;
-  RunInfo info{settings.strategy, settings.candidates, settings.seed, run.reference().z,
-               static_cast<std::int64_t>(run.reference().pattern.instances.size()), objective.quality_reference()};
+  RunInfo info{settings.strategy,
+               settings.candidates,
+               settings.seed,
+               run.reference().z,
+               static_cast<std::int64_t>(run.reference().pattern.instances.size()),
+               objective.quality_reference()};
   for (auto* o : observers) o->begin(info, run.reference().pattern);
   proposer.prepare(run.reference().pattern, run.reference().z, run.reference().state.get());
 

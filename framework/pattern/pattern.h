@@ -10,11 +10,11 @@
 namespace lp {
 
 struct Instance {
-  double x = 0.0;      // centre, pixels, origin top-left, y down
+  double x = 0.0;  // centre, pixels, origin top-left, y down
   double y = 0.0;
-  double scale = 1.0;  // pixels: the on-screen size of the unit shape (largest bbox side 1)
+  double scale = 1.0;                             // pixels: the on-screen size of the unit shape (largest bbox side 1)
   std::array<double, 3> rotation{0.0, 0.0, 0.0};  // degrees about the model's x, y, z axes; rz turns in the image plane
-  int shape = 0;                                   // index into Pattern::shapes
+  int shape = 0;                                  // index into Pattern::shapes
   std::array<float, 3> color{1.0f, 1.0f, 1.0f};   // linear-free display values in [0, 1]
   // The instance's identity when Pattern::has_ids (otherwise 0 and its index stands in): its
   // motion is keyed by it, so it survives moves, scale and shape changes and others' deletions.
@@ -34,7 +34,7 @@ struct MotionGroups {
 };
 
 struct Pattern {
-  int width = 0;   // render size, pixels
+  int width = 0;  // render size, pixels
   int height = 0;
   // Shape specs: "builtin:triangle" | "builtin:square" | "builtin:circle" | "builtin:leaf" or a
   // .gltf/.glb path. Paths are kept absolute in memory and written relative to the file.

@@ -25,8 +25,8 @@ void ensure_ids(Pattern& p) {
 std::uint64_t read_instance_id(const Json& v, const std::string& source, const std::string& pointer) {
   const bool whole = v.is_number_unsigned() || (v.is_number_integer() && v.get<long long>() >= 0);
   if (!whole || v.get<std::uint64_t>() > kMaxInstanceId)
-    fail_input(source, pointer + " = " + json_excerpt(v) + ": must be an integer in [0, " + std::to_string(kMaxInstanceId) +
-                           "] (the instance's identity)");
+    fail_input(source, pointer + " = " + json_excerpt(v) + ": must be an integer in [0, " +
+                           std::to_string(kMaxInstanceId) + "] (the instance's identity)");
   return v.get<std::uint64_t>();
 }
 
@@ -45,14 +45,16 @@ void check_instance_ids(Pattern& p, const std::vector<char>& given, const std::s
   std::sort(order.begin(), order.end());
   for (std::size_t k = 1; k < n; ++k) {
     if (order[k].first != order[k - 1].first) continue;
-    const std::size_t a = std::min(order[k].second, order[k - 1].second), b = std::max(order[k].second, order[k - 1].second);
+    const std::size_t a = std::min(order[k].second, order[k - 1].second),
+                      b = std::max(order[k].second, order[k - 1].second);
     fail_input(source, pointer_join("/instances", b) + "/id = " + std::to_string(order[k].first) + ": duplicate of " +
                            pointer_join("/instances", a) + "/id (ids are identities: each instance has its own)");
   }
 }
 
 MotionGroups read_motion_groups(const Json& v, const std::string& source, const std::string& pointer) {
-  if (!v.is_object()) fail_input(source, pointer + " = " + json_excerpt(v) + ": must be {\"fuzzifier\": m, \"centres\": [[x, y], ...]}");
+  if (!v.is_object())
+    fail_input(source, pointer + " = " + json_excerpt(v) + ": must be {\"fuzzifier\": m, \"centres\": [[x, y], ...]}");
   ObjectReader r(v, source, pointer);
   MotionGroups g;
   g.fuzzifier = r.number("fuzzifier");
@@ -64,12 +66,14 @@ MotionGroups read_motion_groups(const Json& v, const std::string& source, const 
   for (std::size_t k = 0; k < c->size(); ++k) {
     const std::string at = pointer_join(r.pointer("centres"), k);
     const Json& xy = (*c)[k];
-    if (!xy.is_array() || xy.size() != 2) fail_input(source, at + " = " + json_excerpt(xy) + ": must be [x, y] (pixels)");
+    if (!xy.is_array() || xy.size() != 2)
+      fail_input(source, at + " = " + json_excerpt(xy) + ": must be [x, y] (pixels)");
     std::array<double, 2> centre{};
     for (std::size_t a = 0; a < 2; ++a) {
       centre[a] = read_finite(xy[a], source, pointer_join(at, a));
       if (!(std::abs(centre[a]) <= kMaxPlacement))
-        fail_input(source, pointer_join(at, a) + " = " + quote_number(centre[a]) + ": must be within +-1000000 (pixels)");
+        fail_input(source,
+                   pointer_join(at, a) + " = " + quote_number(centre[a]) + ": must be within +-1000000 (pixels)");
     }
     g.centres.push_back(centre);
   }

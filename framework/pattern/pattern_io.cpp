@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 std::size_t default_max_instances() { return static_cast<std::size_t>(memory_budget() / kBytesPerInstance); }
 
 std::string resolve_shape_spec(const std::string& spec, const fs::path& base_dir, const std::string& source) {
-  if (spec.empty()) fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf .glb .fbx .obj .dae .ply .stl .3ds path)");
+  if (spec.empty())
+    fail_input(source, "empty shape spec (expected builtin:NAME or a .gltf .glb .fbx .obj .dae .ply .stl .3ds path)");
   if (spec.rfind("builtin:", 0) == 0) {
     if (!is_builtin_shape(spec.substr(8)))
       fail_input(source, "unknown built-in shape '" + spec + "' (expected one of: " + builtin_shape_list() + ")");
@@ -28,8 +29,8 @@ std::string resolve_shape_spec(const std::string& spec, const fs::path& base_dir
 
 namespace {
 
-Instance read_instance(const Json& j, const std::string& source, const std::string& ptr, const Pattern& p, long long version,
-                       char& has_id) {
+Instance read_instance(const Json& j, const std::string& source, const std::string& ptr, const Pattern& p,
+                       long long version, char& has_id) {
   ObjectReader in(j, source, ptr);
   Instance inst;
   inst.x = in.number("x");
@@ -43,7 +44,8 @@ Instance read_instance(const Json& j, const std::string& source, const std::stri
   if (!(inst.scale <= kMaxPlacement)) in.fail("scale", "must be <= 1000000 (pixels)");
   if (const Json* r = in.find("rotation")) {
     if (!r->is_array() || r->size() != 3) in.fail("rotation", "must be [rx, ry, rz] in degrees");
-    for (int k = 0; k < 3; ++k) inst.rotation[k] = read_finite((*r)[k], source, pointer_join(in.pointer("rotation"), k));
+    for (int k = 0; k < 3; ++k)
+      inst.rotation[k] = read_finite((*r)[k], source, pointer_join(in.pointer("rotation"), k));
   }
   const long long shape = in.integer("shape", 0);
   if (shape < 0 || shape >= static_cast<long long>(p.shapes.size()))
@@ -53,7 +55,8 @@ Instance read_instance(const Json& j, const std::string& source, const std::stri
     if (!c->is_array() || c->size() != 3) in.fail("color", "must be [r, g, b] with values in [0, 1]");
     for (int k = 0; k < 3; ++k) {
       const double v = read_finite((*c)[k], source, pointer_join(in.pointer("color"), k));
-      if (v < 0.0 || v > 1.0) fail_input(source, pointer_join(in.pointer("color"), k) + " = " + quote_number(v) + ": must be in [0, 1]");
+      if (v < 0.0 || v > 1.0)
+        fail_input(source, pointer_join(in.pointer("color"), k) + " = " + quote_number(v) + ": must be in [0, 1]");
       inst.color[k] = static_cast<float>(v);
     }
   }
@@ -79,8 +82,10 @@ Pattern pattern_from_json(const Json& doc, const std::string& source, const fs::
     root.fail("version", "unsupported pattern format version (this lightplan reads versions 1 to " +
                              std::to_string(kPatternFormatVersion) + ")");
   const long long w = root.integer("width"), h = root.integer("height");
-  if (w < 1 || w > limits.max_side) root.fail("width", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
-  if (h < 1 || h > limits.max_side) root.fail("height", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
+  if (w < 1 || w > limits.max_side)
+    root.fail("width", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
+  if (h < 1 || h > limits.max_side)
+    root.fail("height", "must be an integer in [1, " + std::to_string(limits.max_side) + "]");
   p.width = static_cast<int>(w);
   p.height = static_cast<int>(h);
 

@@ -40,6 +40,7 @@ std::vector<std::filesystem::path> pattern_inputs(const std::filesystem::path& p
 
 // Resolves a shape spec named in `source` against `base_dir`: builtins stay as they are, paths
 // become absolute and normalised. Fails on an empty spec or an unknown builtin.
-std::string resolve_shape_spec(const std::string& spec, const std::filesystem::path& base_dir, const std::string& source);
+std::string resolve_shape_spec(const std::string& spec, const std::filesystem::path& base_dir,
+                               const std::string& source);
 
 }  // namespace lp

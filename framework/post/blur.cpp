@@ -55,10 +55,18 @@ void SoftShadowBlur::Impl::apply_n(Image& frame) {
 
 void SoftShadowBlur::Impl::apply(Image& frame) {
   switch (channels) {
-    case 1: apply_n<1>(frame); break;
-    case 2: apply_n<2>(frame); break;
-    case 3: apply_n<3>(frame); break;
-    default: apply_n<4>(frame); break;
+    case 1:
+      apply_n<1>(frame);
+      break;
+    case 2:
+      apply_n<2>(frame);
+      break;
+    case 3:
+      apply_n<3>(frame);
+      break;
+    default:
+      apply_n<4>(frame);
+      break;
   }
 }
 

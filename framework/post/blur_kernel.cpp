@@ -75,7 +75,8 @@ Image resample(const Image& src, int w, int h) {
     for (int x = 0; x < w; ++x) {
       double acc = 0.0;
       for (std::size_t k = 0; k < t.w.size(); ++k)
-        acc += t.w[k] * tmp[static_cast<std::size_t>(std::clamp(t.first + static_cast<int>(k), 0, src.height - 1)) * w + x];
+        acc += t.w[k] *
+               tmp[static_cast<std::size_t>(std::clamp(t.first + static_cast<int>(k), 0, src.height - 1)) * w + x];
       out.at(x, y) = static_cast<float>(acc);
     }
   }
@@ -101,19 +102,24 @@ struct BlurBlock {
 
   template <class V>
   void describe(V& v) {
-    v.number("distance_px", distance_px, above(0), "d: pixels from the leaves to the receiving plane",
-             {.unit = "pixels", .note = "pixels from the leaves to the receiving plane", .absent = "distance / pixel_size"});
+    v.number(
+        "distance_px", distance_px, above(0), "d: pixels from the leaves to the receiving plane",
+        {.unit = "pixels", .note = "pixels from the leaves to the receiving plane", .absent = "distance / pixel_size"});
     v.number("distance", distance, above(0), "d: scene units from the leaves to the receiving plane (with pixel_size)",
              {.note = "scene units from the leaves to the receiving plane", .absent = "distance_px"});
     v.number("pixel_size", pixel_size, above(0), "scene units per pixel (with distance)",
              {.note = "scene units per pixel", .absent = "distance_px"});
-    v.number("theta_deg", theta_deg, open_range(0, 90), "theta: the light's angular radius (the sun's is 0.5); disk radius d tan(theta)",
+    v.number("theta_deg", theta_deg, open_range(0, 90),
+             "theta: the light's angular radius (the sun's is 0.5); disk radius d tan(theta)",
              {.unit = "degrees", .refusal = "must satisfy 0 < theta_deg < 90"});
     v.string("filter_image", filter_image, "an image whose luminance is the kernel, relative to the config's folder",
              {.absent = "a disk of radius d tan(theta)"});
     static_assert(kMaxRadiusPx == 16384.0, "the refusal below states the bound");
-    v.integer("radius_px", radius_px, Range{0, kMaxRadiusPx}, "filter_image: resampled to 2 radius_px + 1 on its long side",
-              {.unit = "pixels", .refusal = "must satisfy 0 <= radius_px <= 16384", .absent = "the filter image at its stored size"});
+    v.integer("radius_px", radius_px, Range{0, kMaxRadiusPx},
+              "filter_image: resampled to 2 radius_px + 1 on its long side",
+              {.unit = "pixels",
+               .refusal = "must satisfy 0 <= radius_px <= 16384",
+               .absent = "the filter image at its stored size"});
     v.choice("border", border.mode, {{"clamp", BlurBorder::Clamp}, {"constant", BlurBorder::Constant}},
              "beyond the frame: the edge pixels repeat, or border_value");
     v.number("border_value", border.value, any_value(), "the padding value of \"border\": \"constant\"",
@@ -154,7 +160,7 @@ BlurOptions parse_blur_options(const Json& block, const std::string& source, con
     o.kernel = BlurOptions::Kernel::FilterImage;
     if (b.filter_image.empty()) r.fail("filter_image", "must name an image file");
     o.filter_image = std::filesystem::path(b.filter_image).is_absolute() ? std::filesystem::path(b.filter_image)
-                                                                          : base_dir / b.filter_image;
+                                                                         : base_dir / b.filter_image;
     o.filter_radius_px = b.radius_px;
   } else {
     const double d_px = r.has("distance_px") ? b.distance_px : b.distance / b.pixel_size;
@@ -176,8 +182,9 @@ std::vector<SectionSpec> blur_sections() {
       {.id = "blur",
        .pointer = "/blur",
        .title = "Soft shadows",
-       .help = "The frames' blur (framework/post/blur.h): a disk of radius d tan(theta), from distance_px or from distance "
-               "and pixel_size, or the kernel of a filter image; a layer's blur replaces or removes the root's."});
+       .help =
+           "The frames' blur (framework/post/blur.h): a disk of radius d tan(theta), from distance_px or from distance "
+           "and pixel_size, or the kernel of a filter image; a layer's blur replaces or removes the root's."});
 }
 
 Image disk_kernel(double radius_px) {

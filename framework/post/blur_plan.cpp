@@ -49,7 +49,8 @@ void SoftShadowBlur::Impl::make_plans() {
                                          FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     ok = ok && col_forward[w] && col_inverse[w];
   }
-  if (!ok) throw std::runtime_error("FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
+  if (!ok)
+    throw std::runtime_error("FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
 }
 
 // The padded kernel's row yp, its centre at (0, 0), wrapping around, so the product is a
@@ -108,7 +109,8 @@ void SoftShadowBlur::Impl::kernel_spectrum(const Image& kernel) {
 
 void SoftShadowBlur::Impl::make_constant_rows() {
   auto line = fftw_alloc<float>(2 * line_stride);
-  for (int shape = 0; shape < 2; ++shape) constant_row[shape] = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(pitch[shape]));
+  for (int shape = 0; shape < 2; ++shape)
+    constant_row[shape] = fftw_alloc<fftwf_complex>(static_cast<std::size_t>(pitch[shape]));
   if (border.mode != BlurBorder::Constant) return;
   std::fill(line.get(), line.get() + nx, border.value);
   fftwf_execute_dft_r2c(row_forward[0], line.get(), constant_row[0].get());

@@ -72,8 +72,8 @@ struct SoftShadowBlur::Impl {
   // spectrum's first blocks[1] blocks (blocks[0] for 1-channel frames, which need no more).
   blur_detail::FftwBuffer<float> spectrum_real;
   blur_detail::FftwBuffer<fftwf_complex> spectrum_complex;
-  blur_detail::FftwBuffer<fftwf_complex> constant_row[2];  // the spectra of a padded row of border.value (+ i value)
-  std::vector<Unit> layout;  // the last frame's; the next frame is first tried with it
+  blur_detail::FftwBuffer<fftwf_complex> constant_row[2];    // the spectra of a padded row of border.value (+ i value)
+  std::vector<Unit> layout;                                  // the last frame's; the next frame is first tried with it
   std::vector<blur_detail::HugeBuffer<fftwf_complex>> work;  // per unit: the frame's height x pitch
   std::vector<std::size_t> work_size;
   // Per-thread scratch, allocated once: a fresh buffer per task would page-fault every frame.
@@ -110,7 +110,8 @@ struct SoftShadowBlur::Impl {
     for (int yp = 0; yp < ny; ++yp) {
       if (yp + kAhead < ny)
         if (const fftwf_complex* ahead = source(yp + kAhead))
-          for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(reinterpret_cast<const char*>(ahead + col) + off);
+          for (std::size_t off = 0; off < bytes; off += 64)
+            __builtin_prefetch(reinterpret_cast<const char*>(ahead + col) + off);
       const fftwf_complex* src = source(yp);
       fftwf_complex* dst = scratch + yp;
       if (src) {

@@ -178,8 +178,8 @@ void SoftShadowBlur::Impl::inverse_rows(Image& frame, const std::vector<Unit>& u
         if (!unit.pair()) {
           fftwf_complex* joined = complex_line(base, 2);
           fftwf_complex* z = complex_line(base, 3);
-          join_rows(row_of(work[u].get(), 2 * p, pitch[0]), rows == 2 ? row_of(work[u].get(), 2 * p + 1, pitch[0]) : nullptr,
-                    joined);
+          join_rows(row_of(work[u].get(), 2 * p, pitch[0]),
+                    rows == 2 ? row_of(work[u].get(), 2 * p + 1, pitch[0]) : nullptr, joined);
           fftwf_execute_dft(row_inverse[1], joined, z);
           for (int r = 0; r < rows; ++r) {
             float* __restrict dst = frame.row(2 * p + r);

@@ -30,7 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string describe_status(int status) {
-  return WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "signal " + std::to_string(WTERMSIG(status));
+  return WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                           : "signal " + std::to_string(WTERMSIG(status));
 }
 }  // namespace
 
@@ -56,18 +57,50 @@ std::vector<std::string> ffmpeg_encode_args(const VideoSettings& s, const std::s
   std::ostringstream fps;
   fps.precision(17);
   fps << s.fps;
-  std::vector<std::string> a = {"-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24",
-                                "-s", std::to_string(w) + "x" + std::to_string(h), "-r", fps.str(), "-i", "pipe:0"};
+  std::vector<std::string> a = {"-hide_banner",
+                                "-loglevel",
+                                "error",
+                                "-nostdin",
+                                "-y",
+                                "-f",
+                                "rawvideo",
+                                "-pix_fmt",
+                                "rgb24",
+                                "-s",
+                                std::to_string(w) + "x" + std::to_string(h),
+                                "-r",
+                                fps.str(),
+                                "-i",
+                                "pipe:0"};
   if (s.format == VideoFormat::Gif) {
     a.insert(a.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse", "-f", "gif", output});
     return a;
   }
   // swscale's default RGB -> YUV matrix is BT.601, and its fast path rounds coarsely (a colour
   // came back 4 levels off): the BT.709 matrix, exact rounding, and tags that say so.
-  a.insert(a.end(), {"-vf", "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p",
-                     "-c:v", "libx264", "-preset", s.preset, "-crf", std::to_string(s.crf), "-pix_fmt", "yuv420p",
-                     "-color_primaries", "bt709", "-color_trc", "bt709", "-colorspace", "bt709", "-color_range", "tv",
-                     "-movflags", "+faststart", "-f", "mp4", output});
+  a.insert(a.end(), {"-vf",
+                     "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p",
+                     "-c:v",
+                     "libx264",
+                     "-preset",
+                     s.preset,
+                     "-crf",
+                     std::to_string(s.crf),
+                     "-pix_fmt",
+                     "yuv420p",
+                     "-color_primaries",
+                     "bt709",
+                     "-color_trc",
+                     "bt709",
+                     "-colorspace",
+                     "bt709",
+                     "-color_range",
+                     "tv",
+                     "-movflags",
+                     "+faststart",
+                     "-f",
+                     "mp4",
+                     output});
   return a;
 }
 
@@ -160,7 +193,8 @@ void VideoWriter::abandon() {
   if (pid_ > 0) {
     ::kill(pid_, SIGKILL);
     int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
   }
   reaped();
 }
@@ -191,7 +225,8 @@ void VideoWriter::write(const std::uint8_t* rgb) {
         ::close(fd_);
         fd_ = -1;
         int status = 0;
-        while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
+        while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+        }
         reaped();
         fail_output(file_.target().string(), "ffmpeg stopped reading frames after " + std::to_string(frames_) + " (" +
                                                  describe_status(status) + "; see its message above)");

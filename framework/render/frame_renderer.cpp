@@ -85,25 +85,28 @@ void FrameRenderer::run_bands(const Pattern& pattern, const ShapeSet& shapes, in
       if (!shape.outline.empty()) {
         // Outline intervals of one sub-row are disjoint: add them directly.
         auto add = [&](int sub_row, double xa, double xb) {
-          add_interval(s.cov.data() + static_cast<std::size_t>(sub_row / subsamples - ry0) * cw, p.x0, p.x1, xa, xb, weight);
+          add_interval(s.cov.data() + static_cast<std::size_t>(sub_row / subsamples - ry0) * cw, p.x0, p.x1, xa, xb,
+                       weight);
         };
-        raster_detail::fill_instance(shape, pts, ry0 * subsamples, ry1 * subsamples, height * subsamples, s.raster, add);
+        raster_detail::fill_instance(shape, pts, ry0 * subsamples, ry1 * subsamples, height * subsamples, s.raster,
+                                     add);
       } else {
         // Triangles overlap (front and back faces): take the union per sub-row first.
         s.intervals.clear();
         auto collect = [&](int sub_row, double xa, double xb) {
           if (sub_row >= ry0 * subsamples && sub_row < ry1 * subsamples) s.intervals.push_back({sub_row, xa, xb});
         };
-        raster_detail::fill_instance(shape, pts, ry0 * subsamples, ry1 * subsamples, height * subsamples, s.raster, collect);
-        std::sort(s.intervals.begin(), s.intervals.end(), [](const auto& a, const auto& b) {
-          return a.row != b.row ? a.row < b.row : a.xa < b.xa;
-        });
+        raster_detail::fill_instance(shape, pts, ry0 * subsamples, ry1 * subsamples, height * subsamples, s.raster,
+                                     collect);
+        std::sort(s.intervals.begin(), s.intervals.end(),
+                  [](const auto& a, const auto& b) { return a.row != b.row ? a.row < b.row : a.xa < b.xa; });
         for (std::size_t k = 0; k < s.intervals.size();) {
           const int row = s.intervals[k].row;
           double xa = s.intervals[k].xa, xb = s.intervals[k].xb;
           for (++k; k < s.intervals.size() && s.intervals[k].row == row && s.intervals[k].xa <= xb; ++k)
             xb = std::max(xb, s.intervals[k].xb);
-          add_interval(s.cov.data() + static_cast<std::size_t>(row / subsamples - ry0) * cw, p.x0, p.x1, xa, xb, weight);
+          add_interval(s.cov.data() + static_cast<std::size_t>(row / subsamples - ry0) * cw, p.x0, p.x1, xa, xb,
+                       weight);
         }
       }
       composite(i, p.x0, p.x1, ry0, ry1, s.cov.data());
@@ -117,29 +120,30 @@ void FrameRenderer::render(const Pattern& pattern, const ShapeSet& shapes, const
   for (std::size_t i = 0; i < out.pixel_count(); ++i)
     for (int c = 0; c < 3; ++c) out.data[3 * i + c] = style.background[c];
   const int subsamples = std::max(1, style.subsamples);
-  run_bands(pattern, shapes, subsamples, pattern.height, [&](std::size_t i, int x0, int x1, int y0, int y1, const float* cov) {
-    const auto& col = style.use_instance_colors ? pattern.instances[i].color : style.foreground;
-    const int cw = x1 - x0;
-    for (int y = y0; y < y1; ++y) {
-      float* px = out.row(y) + static_cast<std::size_t>(x0) * 3;
-      const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
-      if (style.blend == Blend::Over) {
-        for (int x = 0; x < cw; ++x) {
-          const float a = std::min(cv[x], 1.0f) * style.opacity;
-          px[3 * x + 0] += a * (col[0] - px[3 * x + 0]);
-          px[3 * x + 1] += a * (col[1] - px[3 * x + 1]);
-          px[3 * x + 2] += a * (col[2] - px[3 * x + 2]);
-        }
-      } else {
-        for (int x = 0; x < cw; ++x) {
-          const float a = std::min(cv[x], 1.0f) * style.opacity;
-          px[3 * x + 0] += a * col[0];
-          px[3 * x + 1] += a * col[1];
-          px[3 * x + 2] += a * col[2];
-        }
-      }
-    }
-  });
+  run_bands(pattern, shapes, subsamples, pattern.height,
+            [&](std::size_t i, int x0, int x1, int y0, int y1, const float* cov) {
+              const auto& col = style.use_instance_colors ? pattern.instances[i].color : style.foreground;
+              const int cw = x1 - x0;
+              for (int y = y0; y < y1; ++y) {
+                float* px = out.row(y) + static_cast<std::size_t>(x0) * 3;
+                const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
+                if (style.blend == Blend::Over) {
+                  for (int x = 0; x < cw; ++x) {
+                    const float a = std::min(cv[x], 1.0f) * style.opacity;
+                    px[3 * x + 0] += a * (col[0] - px[3 * x + 0]);
+                    px[3 * x + 1] += a * (col[1] - px[3 * x + 1]);
+                    px[3 * x + 2] += a * (col[2] - px[3 * x + 2]);
+                  }
+                } else {
+                  for (int x = 0; x < cw; ++x) {
+                    const float a = std::min(cv[x], 1.0f) * style.opacity;
+                    px[3 * x + 0] += a * col[0];
+                    px[3 * x + 1] += a * col[1];
+                    px[3 * x + 2] += a * col[2];
+                  }
+                }
+              }
+            });
 }
 
 void FrameRenderer::render_premultiplied(const Pattern& pattern, const ShapeSet& shapes, const FrameStyle& style,
@@ -148,32 +152,34 @@ void FrameRenderer::render_premultiplied(const Pattern& pattern, const ShapeSet&
     out = Image(pattern.width, pattern.height, 4);
   std::fill(out.data.begin(), out.data.end(), 0.0f);
   const int subsamples = std::max(1, style.subsamples);
-  run_bands(pattern, shapes, subsamples, pattern.height, [&](std::size_t i, int x0, int x1, int y0, int y1, const float* cov) {
-    const auto& col = style.use_instance_colors ? pattern.instances[i].color : style.foreground;
-    const int cw = x1 - x0;
-    for (int y = y0; y < y1; ++y) {
-      float* px = out.row(y) + static_cast<std::size_t>(x0) * 4;
-      const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
-      for (int x = 0; x < cw; ++x) {
-        const float a = std::min(cv[x], 1.0f) * style.opacity;
-        float* p = px + 4 * x;
-        if (style.blend == Blend::Over) {
-          p[0] += a * (col[0] - p[0]);
-          p[1] += a * (col[1] - p[1]);
-          p[2] += a * (col[2] - p[2]);
-          p[3] += a * (1.0f - p[3]);
-        } else {
-          p[0] += a * col[0];
-          p[1] += a * col[1];
-          p[2] += a * col[2];
-          p[3] = std::min(1.0f, p[3] + a);  // alpha is coverage: it saturates where light does not
-        }
-      }
-    }
-  });
+  run_bands(pattern, shapes, subsamples, pattern.height,
+            [&](std::size_t i, int x0, int x1, int y0, int y1, const float* cov) {
+              const auto& col = style.use_instance_colors ? pattern.instances[i].color : style.foreground;
+              const int cw = x1 - x0;
+              for (int y = y0; y < y1; ++y) {
+                float* px = out.row(y) + static_cast<std::size_t>(x0) * 4;
+                const float* cv = cov + static_cast<std::size_t>(y - y0) * cw;
+                for (int x = 0; x < cw; ++x) {
+                  const float a = std::min(cv[x], 1.0f) * style.opacity;
+                  float* p = px + 4 * x;
+                  if (style.blend == Blend::Over) {
+                    p[0] += a * (col[0] - p[0]);
+                    p[1] += a * (col[1] - p[1]);
+                    p[2] += a * (col[2] - p[2]);
+                    p[3] += a * (1.0f - p[3]);
+                  } else {
+                    p[0] += a * col[0];
+                    p[1] += a * col[1];
+                    p[2] += a * col[2];
+                    p[3] = std::min(1.0f, p[3] + a);  // alpha is coverage: it saturates where light does not
+                  }
+                }
+              }
+            });
 }
 
-void FrameRenderer::coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out, float opacity) {
+void FrameRenderer::coverage(const Pattern& pattern, const ShapeSet& shapes, int subsamples, Image& out,
+                             float opacity) {
   if (out.width != pattern.width || out.height != pattern.height || out.channels != 1)
     out = Image(pattern.width, pattern.height, 1);
   std::fill(out.data.begin(), out.data.end(), 0.0f);

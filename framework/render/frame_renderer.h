@@ -22,7 +22,7 @@ enum class Blend { Over, Add };
 
 struct FrameStyle {
   std::array<float, 3> background{0.0f, 0.0f, 0.0f};
-  bool use_instance_colors = true;                    // else every instance gets `foreground`
+  bool use_instance_colors = true;  // else every instance gets `foreground`
   std::array<float, 3> foreground{1.0f, 1.0f, 1.0f};
   float opacity = 1.0f;
   Blend blend = Blend::Over;

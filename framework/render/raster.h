@@ -87,7 +87,8 @@ inline void emit(int y, double xa, double xb, int width, SpanFn& span) {
 // Fills one triangle: interval(row, xa, xb) with xa <= xb for every scanline (row + 0.5) it
 // crosses, rows clipped to [0, height).
 template <class IntervalFn>
-inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2d v2, int height, IntervalFn& interval) {
+inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2d v2, int height,
+                          IntervalFn& interval) {
   if (v1.y() < v0.y()) std::swap(v0, v1);
   if (v2.y() < v1.y()) std::swap(v1, v2);
   if (v1.y() < v0.y()) std::swap(v0, v1);
@@ -111,12 +112,13 @@ inline void fill_triangle(Eigen::Vector2d v0, Eigen::Vector2d v1, Eigen::Vector2
 // inside run, in increasing x. Returns false (and emits nothing) if a row has more crossings than
 // the scratch holds; the caller retries, the scratch having grown.
 template <class IntervalFn>
-inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::array<std::uint32_t, 2>>& edges,
-                         int y0, int y1, RasterScratch& s, IntervalFn& interval) {
+inline bool fill_outline(const Eigen::Vector2d* pts, const std::vector<std::array<std::uint32_t, 2>>& edges, int y0,
+                         int y1, RasterScratch& s, IntervalFn& interval) {
   const int rows = y1 - y0;
   const int cap = s.capacity;
   if (s.counts.size() < static_cast<std::size_t>(rows)) s.counts.resize(rows);
-  if (s.crossings.size() < static_cast<std::size_t>(rows) * cap) s.crossings.resize(static_cast<std::size_t>(rows) * cap);
+  if (s.crossings.size() < static_cast<std::size_t>(rows) * cap)
+    s.crossings.resize(static_cast<std::size_t>(rows) * cap);
   std::fill(s.counts.begin(), s.counts.begin() + rows, 0);
   int most = 0;
   for (const auto& e : edges) {

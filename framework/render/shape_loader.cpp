@@ -70,7 +70,8 @@ ShapePtr make_shape(const std::string& spec, Mesh raw) { return build_shape(spec
 ShapePtr load_shape(const std::string& spec) {
   if (spec.rfind("builtin:", 0) == 0) {
     const std::string name = spec.substr(8);
-    if (!is_builtin_shape(name)) fail_input(spec, "unknown built-in shape (expected one of: " + builtin_shape_list() + ")");
+    if (!is_builtin_shape(name))
+      fail_input(spec, "unknown built-in shape (expected one of: " + builtin_shape_list() + ")");
     return make_shape(spec, builtin_shape_mesh(name));
   }
   // By extension, the one place that decides: anything not read through assimp is glTF's to

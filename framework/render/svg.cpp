@@ -65,20 +65,25 @@ std::string pattern_svg(const Pattern& p, const ShapeSet& shapes, const SvgStyle
   for (std::size_t k = 0; k < shapes.size(); ++k) {
     if (!used[k]) continue;
     if (shapes[k]->outline.empty())
-      fail_input(source, pointer_join("/shapes", k) + " = \"" + shapes[k]->spec + "\": is not a flat shape with an outline "
-                 "(a 3D mesh, or overlapping triangles), so an SVG cannot hold its silhouette; render it as .png, .tif or .exr");
+      fail_input(source, pointer_join("/shapes", k) + " = \"" + shapes[k]->spec +
+                             "\": is not a flat shape with an outline "
+                             "(a 3D mesh, or overlapping triangles), so an SVG cannot hold its silhouette; render it "
+                             "as .png, .tif or .exr");
     loops[k] = outline_loops(*shapes[k]);
   }
   std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   const std::string w = std::to_string(p.width), h = std::to_string(p.height);
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
-  if (style.background) s += "<rect id=\"background\" width=\"" + w + "\" height=\"" + h + "\" fill=\"" + hex_colour(*style.background) + "\"/>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " +
+       h + "\">\n";
+  if (style.background)
+    s += "<rect id=\"background\" width=\"" + w + "\" height=\"" + h + "\" fill=\"" + hex_colour(*style.background) +
+         "\"/>\n";
   for (std::size_t i = 0; i < p.instances.size(); ++i) {
     const Instance& in = p.instances[i];
     const InstanceTransform t = instance_transform(in);
     const auto& positions = shapes[static_cast<std::size_t>(in.shape)]->mesh.positions;
-    s += "<path id=\"instance_" + std::to_string(i) + "\" fill=\"" + hex_colour(style.use_instance_colors ? in.color : style.foreground) +
-         "\" fill-rule=\"evenodd\" d=\"";
+    s += "<path id=\"instance_" + std::to_string(i) + "\" fill=\"" +
+         hex_colour(style.use_instance_colors ? in.color : style.foreground) + "\" fill-rule=\"evenodd\" d=\"";
     for (const auto& loop : loops[static_cast<std::size_t>(in.shape)]) {
       for (std::size_t k = 0; k < loop.size(); ++k) {
         const Eigen::Vector2d q = t.linear * positions[loop[k]] + t.offset;

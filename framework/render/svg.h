@@ -17,13 +17,14 @@
 namespace lp {
 
 struct SvgStyle {
-  bool use_instance_colors = true;                  // else every path in `foreground`
+  bool use_instance_colors = true;                    // else every path in `foreground`
   std::array<float, 3> foreground{1.0f, 1.0f, 1.0f};  // display values, as configs give them
-  std::optional<std::array<float, 3>> background;   // a full-canvas <rect> first, if given
+  std::optional<std::array<float, 3>> background;     // a full-canvas <rect> first, if given
 };
 
 // The SVG text. InputError naming `source` and the shape (/shapes/k) when a used shape has no
 // outline.
-std::string pattern_svg(const Pattern& pattern, const ShapeSet& shapes, const SvgStyle& style, const std::string& source);
+std::string pattern_svg(const Pattern& pattern, const ShapeSet& shapes, const SvgStyle& style,
+                        const std::string& source);
 
 }  // namespace lp

@@ -46,7 +46,8 @@ void check_node_graph(const NodeGraph& g, const std::string& name, const std::st
     if (depth[root] > static_cast<std::uint64_t>(kMaxNodeDepth))
       fail_input(name, what + " are nested deeper than " + std::to_string(kMaxNodeDepth) + " levels");
   }
-  if (total > limits.max_nodes) fail_input(name, what + " are more than " + std::to_string(limits.max_nodes) + " (the limit)");
+  if (total > limits.max_nodes)
+    fail_input(name, what + " are more than " + std::to_string(limits.max_nodes) + " (the limit)");
 }
 
 }  // namespace lp::assimp_detail

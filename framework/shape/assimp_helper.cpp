@@ -90,9 +90,10 @@ void import_and_answer(const ShapeImport& import, const ImportRequest& r, std::s
 
 int assimp_helper_main(int argc, char** argv, const ShapeImport& import) {
   if (argc != 2 || std::strcmp(argv[1], kHelperArgument) != 0) {
-    std::fprintf(stderr,
-                 "lightplan-import: reads FBX, OBJ, COLLADA, PLY, STL and 3DS shapes for lightplan, one file per process "
-                 "(docs/shapes.md); lightplan starts it, it is not meant to be run by hand\n");
+    std::fprintf(
+        stderr,
+        "lightplan-import: reads FBX, OBJ, COLLADA, PLY, STL and 3DS shapes for lightplan, one file per process "
+        "(docs/shapes.md); lightplan starts it, it is not meant to be run by hand\n");
     return 2;
   }
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // nobody would read the answer
@@ -106,8 +107,9 @@ int assimp_helper_main(int argc, char** argv, const ShapeImport& import) {
     ImportRequest r;
     std::string_view bytes;
     if (!parse_request(std::string_view(static_cast<const char*>(map), size), r, bytes)) {
-      write_message_answer(kAnswerFd, kAnswerBadRequest, "a request of another version or malformed; this helper speaks version " +
-                                                             std::to_string(kImportVersion));
+      write_message_answer(
+          kAnswerFd, kAnswerBadRequest,
+          "a request of another version or malformed; this helper speaks version " + std::to_string(kImportVersion));
       ::_exit(3);
     }
     if (::getppid() != r.parent) ::_exit(3);  // the parent ended before PR_SET_PDEATHSIG was set

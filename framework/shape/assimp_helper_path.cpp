@@ -89,14 +89,16 @@ std::string search_helper(std::string& looked) {
 
 std::string import_helper_path() {
   if (const char* env = std::getenv("LIGHTPLAN_IMPORT_HELPER"); env != nullptr && *env != '\0') {
-    if (!is_helper_program(env)) fail_input("LIGHTPLAN_IMPORT_HELPER", "\"" + printable(env) + "\" is not an executable file");
+    if (!is_helper_program(env))
+      fail_input("LIGHTPLAN_IMPORT_HELPER", "\"" + printable(env) + "\" is not an executable file");
     return env;
   }
   static std::string looked;
   static const std::string found = search_helper(looked);
   if (found.empty())
-    throw std::runtime_error(std::string("cannot find ") + kHelperProgram + ", the program that reads " + assimp_extensions() +
-                             " shapes, in " + printable(looked) + " (reinstall, or name it in LIGHTPLAN_IMPORT_HELPER)");
+    throw std::runtime_error(std::string("cannot find ") + kHelperProgram + ", the program that reads " +
+                             assimp_extensions() + " shapes, in " + printable(looked) +
+                             " (reinstall, or name it in LIGHTPLAN_IMPORT_HELPER)");
   return found;
 }
 

@@ -54,7 +54,6 @@ class BytesStream : public Assimp::IOStream {
   std::size_t pos_ = 0;
 };
 
-
 }  // namespace
 
 std::string lower_extension(const std::string& name) {

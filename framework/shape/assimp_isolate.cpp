@@ -35,7 +35,9 @@ namespace lp::assimp_detail {
 
 namespace {
 
-[[noreturn]] void fail_import_system(const std::string& what) { throw std::runtime_error(what + ": " + std::strerror(errno)); }
+[[noreturn]] void fail_import_system(const std::string& what) {
+  throw std::runtime_error(what + ": " + std::strerror(errno));
+}
 
 // A memory file, closed with its owner. Kept above the descriptors the helper is given, so that
 // handing them over (dup2 to 3 and 4) never overwrites one with the other.
@@ -70,8 +72,8 @@ std::vector<std::string> helper_environment() {
   // ends by _exit (no leak check) and its reports go to /dev/null: without the leak checker and
   // the allocation stacks it starts in 430 ms of CPU instead of 570 (ASan's start, 19,000-27,000
   // page faults, is most of a sanitized helper's cost: the fuzz target runs 1-2 inputs a second).
-  std::string asan =
-      "ASAN_OPTIONS=detect_leaks=0:malloc_context_size=0:hard_rss_limit_mb=" + std::to_string((memory_budget() >> 20) + 512);
+  std::string asan = "ASAN_OPTIONS=detect_leaks=0:malloc_context_size=0:hard_rss_limit_mb=" +
+                     std::to_string((memory_budget() >> 20) + 512);
 #endif
   for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
     const std::string v = *e;
@@ -145,11 +147,13 @@ int wait_for_helper(pid_t pid) {
   if (sig == SIGALRM || sig == SIGXCPU)
     fail_input(name, "took more than " + std::to_string(limits.max_seconds) + " s to read (the importer was stopped)");
   if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP)
-    fail_input(name, std::string("reading it was interrupted (signal ") + std::to_string(sig) + ", SIG" + sigabbrev_np(sig) + ")");
-  if (sig == SIGKILL) fail_input(name, "the importer was killed reading it (signal 9, SIGKILL: the system may be out of memory)");
+    fail_input(name, std::string("reading it was interrupted (signal ") + std::to_string(sig) + ", SIG" +
+                         sigabbrev_np(sig) + ")");
+  if (sig == SIGKILL)
+    fail_input(name, "the importer was killed reading it (signal 9, SIGKILL: the system may be out of memory)");
   const char* abbrev = sigabbrev_np(sig);
-  fail_input(name, "the importer crashed reading it (signal " + std::to_string(sig) + ", SIG" + (abbrev ? abbrev : "?") +
-                       "): the file is malformed");
+  fail_input(name, "the importer crashed reading it (signal " + std::to_string(sig) + ", SIG" +
+                       (abbrev ? abbrev : "?") + "): the file is malformed");
 }
 
 }  // namespace

@@ -52,17 +52,22 @@ Eigen::Matrix3d file_frame(const aiScene& s, const std::string& name) {
   for (int k = 0; k < 3; ++k) {
     meta(s, axis_key[k], axis[k]);
     meta(s, sign_key[k], sign[k]);
-    if (axis[k] < 0 || axis[k] > 2) fail_input(name, std::string("GlobalSettings ") + axis_key[k] + " = " + std::to_string(axis[k]) + ": expected 0, 1 or 2");
-    if (sign[k] != 1 && sign[k] != -1) fail_input(name, std::string("GlobalSettings ") + sign_key[k] + " = " + std::to_string(sign[k]) + ": expected 1 or -1");
+    if (axis[k] < 0 || axis[k] > 2)
+      fail_input(name, std::string("GlobalSettings ") + axis_key[k] + " = " + std::to_string(axis[k]) +
+                           ": expected 0, 1 or 2");
+    if (sign[k] != 1 && sign[k] != -1)
+      fail_input(name,
+                 std::string("GlobalSettings ") + sign_key[k] + " = " + std::to_string(sign[k]) + ": expected 1 or -1");
   }
   if (axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2])
-    fail_input(name, "GlobalSettings CoordAxis, UpAxis and FrontAxis (" + std::to_string(axis[0]) + ", " + std::to_string(axis[1]) +
-                         ", " + std::to_string(axis[2]) + ") must be three different axes");
+    fail_input(name, "GlobalSettings CoordAxis, UpAxis and FrontAxis (" + std::to_string(axis[0]) + ", " +
+                         std::to_string(axis[1]) + ", " + std::to_string(axis[2]) + ") must be three different axes");
   double unit = 1.0;
   float unit_f = 1.0f;
   if (meta(s, "UnitScaleFactor", unit_f)) unit = unit_f;
   else meta(s, "UnitScaleFactor", unit);
-  if (!std::isfinite(unit) || !(unit > 0.0)) fail_input(name, "GlobalSettings UnitScaleFactor = " + quote_number(unit) + ": expected a positive number");
+  if (!std::isfinite(unit) || !(unit > 0.0))
+    fail_input(name, "GlobalSettings UnitScaleFactor = " + quote_number(unit) + ": expected a positive number");
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   for (int k = 0; k < 3; ++k) m(k, axis[k]) = sign[k] * unit / 100.0;
   return m;
@@ -77,7 +82,8 @@ Eigen::Affine3d to_eigen(const aiMatrix4x4& a) {
 
 class Flattener {
  public:
-  Flattener(const aiScene& s, const std::string& name, const AssimpLimits& limits) : s_(s), name_(name), limits_(limits) {}
+  Flattener(const aiScene& s, const std::string& name, const AssimpLimits& limits)
+      : s_(s), name_(name), limits_(limits) {}
   AssimpMesh run();
 
  private:
@@ -100,16 +106,20 @@ void Flattener::count(const aiNode* n, int depth) {
   if (++nodes_ > limits_.max_nodes) fail("more than " + std::to_string(limits_.max_nodes) + " nodes (the limit)");
   for (unsigned i = 0; i < n->mNumMeshes; ++i) {
     const unsigned m = n->mMeshes[i];
-    if (m >= s_.mNumMeshes || s_.mMeshes[m] == nullptr) fail("node " + one_line(n->mName.C_Str()) + ": mesh " + std::to_string(m) + " does not exist");
+    if (m >= s_.mNumMeshes || s_.mMeshes[m] == nullptr)
+      fail("node " + one_line(n->mName.C_Str()) + ": mesh " + std::to_string(m) + " does not exist");
     triangles_ += s_.mMeshes[m]->mNumFaces;
     vertices_ += s_.mMeshes[m]->mNumVertices;
     if (triangles_ > limits_.max_triangles)
-      fail("more than " + std::to_string(limits_.max_triangles) + " triangles (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+      fail("more than " + std::to_string(limits_.max_triangles) +
+           " triangles (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
     if (vertices_ > 3 * limits_.max_triangles + 2)
-      fail("more than " + std::to_string(3 * limits_.max_triangles + 2) + " vertices (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+      fail("more than " + std::to_string(3 * limits_.max_triangles + 2) +
+           " vertices (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   }
   for (unsigned c = 0; c < n->mNumChildren; ++c) {
-    if (n->mChildren == nullptr || n->mChildren[c] == nullptr) fail("node " + one_line(n->mName.C_Str()) + ": child " + std::to_string(c) + " is missing");
+    if (n->mChildren == nullptr || n->mChildren[c] == nullptr)
+      fail("node " + one_line(n->mName.C_Str()) + ": child " + std::to_string(c) + " is missing");
     count(n->mChildren[c], depth + 1);
   }
 }
@@ -134,7 +144,8 @@ void Flattener::add_mesh(unsigned index, const Eigen::Affine3d& world) {
     }
     for (int k = 0; k < 3; ++k)
       if (face.mIndices[k] >= m.mNumVertices)
-        fail(who + ": face " + std::to_string(f) + ": index " + std::to_string(face.mIndices[k]) + " >= vertex count " + std::to_string(m.mNumVertices));
+        fail(who + ": face " + std::to_string(f) + ": index " + std::to_string(face.mIndices[k]) + " >= vertex count " +
+             std::to_string(m.mNumVertices));
     out_.mesh.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
   }
 }
@@ -155,7 +166,8 @@ void Flattener::warn_ignored() {
     const aiMaterial* mat = s_.mMaterials[i];
     if (mat == nullptr) continue;
     aiString mname;
-    if (mat->Get(AI_MATKEY_NAME, mname) != AI_SUCCESS || std::string(mname.C_Str()) != AI_DEFAULT_MATERIAL_NAME) ++materials;
+    if (mat->Get(AI_MATKEY_NAME, mname) != AI_SUCCESS || std::string(mname.C_Str()) != AI_DEFAULT_MATERIAL_NAME)
+      ++materials;
     for (int t = aiTextureType_DIFFUSE; t <= AI_TEXTURE_TYPE_MAX; ++t)
       for (unsigned k = 0; k < mat->GetTextureCount(static_cast<aiTextureType>(t)); ++k) {
         aiString path;
@@ -172,11 +184,14 @@ void Flattener::warn_ignored() {
     if (n > 0) out_.warnings.push_back(name_ + ": " + what + " ignored (" + std::to_string(n) + ")");
   };
   warn(materials, "materials");
-  if (!outside.empty()) out_.warnings.push_back(name_ + ": textures ignored (" + std::to_string(textures) + "; " + outside + ", never read)");
+  if (!outside.empty())
+    out_.warnings.push_back(name_ + ": textures ignored (" + std::to_string(textures) + "; " + outside +
+                            ", never read)");
   else warn(textures, "textures");
   warn(skins, "skins (meshes with bones)");
   warn(animations, "animations and morph targets");
-  if (skipped_ > 0) out_.warnings.push_back(name_ + ": " + std::to_string(skipped_) + " points and lines skipped (not triangles)");
+  if (skipped_ > 0)
+    out_.warnings.push_back(name_ + ": " + std::to_string(skipped_) + " points and lines skipped (not triangles)");
 }
 
 AssimpMesh Flattener::run() {
@@ -205,9 +220,9 @@ AssimpMesh import_assimp_here(std::string_view bytes, const std::string& name, c
   // by it, and the files it names resolve against the shape's folder, never the working folder.
   const std::string main = "shape" + ext;
   auto* io = new ConfinedIO(main, bytes, base_dir, limits.max_file_bytes);
-  importer.SetIOHandler(io);  // the importer owns it
+  importer.SetIOHandler(io);                                            // the importer owns it
   importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);  // bones never become triangles
-  importer.SetPropertyBool(AI_CONFIG_FBX_CONVERT_TO_M, false);         // file_frame() scales, once
+  importer.SetPropertyBool(AI_CONFIG_FBX_CONVERT_TO_M, false);          // file_frame() scales, once
   const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   try {
@@ -222,7 +237,8 @@ AssimpMesh import_assimp_here(std::string_view bytes, const std::string& name, c
     std::string why = one_line(importer.GetErrorString());
     // Assimp names the file by the name it was given; the user knows it by theirs.
     const std::string own = std::filesystem::path(name).filename().string();
-    for (std::size_t at = 0; (at = why.find(main, at)) != std::string::npos; at += own.size()) why.replace(at, main.size(), own);
+    for (std::size_t at = 0; (at = why.find(main, at)) != std::string::npos; at += own.size())
+      why.replace(at, main.size(), own);
     if (why.empty()) why = "the importer refused the file";
     fail_input(name, "cannot be read as " + ext.substr(1) + ": " + why);
   }
@@ -247,9 +263,11 @@ AssimpMesh load_assimp_bytes(const std::string& bytes, const std::string& name, 
                              const AssimpLimits& limits) {
   if (bytes.empty()) fail_input(name, "empty file");
   if (bytes.size() > limits.max_file_bytes)
-    fail_input(name, std::to_string(bytes.size()) + " bytes exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+    fail_input(name, std::to_string(bytes.size()) + " bytes exceeds the limit of " +
+                         std::to_string(limits.max_file_bytes) + " bytes");
   const std::string ext = lower_extension(name);
-  if (!is_assimp_shape(name)) fail_input(name, "not a shape format read through assimp (expected " + std::string(assimp_extensions()) + ")");
+  if (!is_assimp_shape(name))
+    fail_input(name, "not a shape format read through assimp (expected " + std::string(assimp_extensions()) + ")");
   precheck(bytes, name, ext, limits);
 
   return run_isolated(bytes, name, base_dir, limits);

@@ -8,12 +8,11 @@
 // Files are untrusted and assimp was not written for that, so what it would trust is checked
 // first (assimp_precheck.cpp): the file size, the counts a PLY, STL or binary FBX header
 // declares, and a COLLADA file's node instancing and an FBX file's model connections (a cycle
-// would recurse without end, a chain of instances multiply). Every file assimp asks for goes through a file system confined to the
-// shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link
-// out of the folder, only regular files, each capped. Assimp logs nothing (its null logger).
-// And assimp runs in a process of its own, lightplan-import (assimp_helper.h): mutated files
-// crashed it inside its importers, past anything a check before it can see, so a crash or a hang
-// is one error line.
+// would recurse without end, a chain of instances multiply). Every file assimp asks for goes through a file system
+// confined to the shape's folder (assimp_io.cpp): no absolute paths, no "..", nothing through a symbolic link out of
+// the folder, only regular files, each capped. Assimp logs nothing (its null logger). And assimp runs in a process of
+// its own, lightplan-import (assimp_helper.h): mutated files crashed it inside its importers, past anything a check
+// before it can see, so a crash or a hang is one error line.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,7 +35,8 @@ inline constexpr std::size_t kAssimpBytesPerFileByte = 16;
 std::size_t default_max_assimp_bytes();
 
 struct AssimpLimits {
-  std::size_t max_file_bytes = default_max_assimp_bytes();  // the shape file, each file it names, an FBX's inflated arrays
+  std::size_t max_file_bytes =
+      default_max_assimp_bytes();  // the shape file, each file it names, an FBX's inflated arrays
   std::size_t max_triangles = default_max_triangles();
   std::size_t max_nodes = 1'000'000;  // nodes after instancing (a COLLADA file can multiply them)
   unsigned max_seconds = 120;         // the import's process is stopped after this (a 96 MiB OBJ takes ~3 s)

@@ -25,7 +25,8 @@ void check_count(std::uint64_t n, const std::string& bytes, const std::string& n
 std::uint64_t parse_digits(std::string_view s, std::size_t at, std::size_t* len) {
   std::uint64_t v = 0;
   std::size_t i = at;
-  for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i) v = v > (UINT64_MAX - 9) / 10 ? UINT64_MAX : v * 10 + (s[i] - '0');
+  for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i)
+    v = v > (UINT64_MAX - 9) / 10 ? UINT64_MAX : v * 10 + (s[i] - '0');
   *len = i - at;
   return v;
 }
@@ -50,7 +51,8 @@ void precheck_ply(const std::string& bytes, const std::string& name, const Assim
     if (len == 0) fail_input(name, "PLY header: element " + printable(element) + " has no count");
     check_count(n, bytes, name, "PLY header: element " + printable(element));
     if (element == "face" && n > limits.max_triangles)
-      fail_input(name, "PLY header: " + std::to_string(n) + " faces, more than the limit of " + std::to_string(limits.max_triangles) +
+      fail_input(name, "PLY header: " + std::to_string(n) + " faces, more than the limit of " +
+                           std::to_string(limits.max_triangles) +
                            " triangles (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   }
 }
@@ -60,14 +62,15 @@ void precheck_stl(const std::string& bytes, const std::string& name, const Assim
   std::uint32_t n;
   std::memcpy(&n, bytes.data() + 80, 4);
   if (n > limits.max_triangles && 84 + 50 * std::uint64_t{n} != bytes.size())
-    fail_input(name, "not an STL file (an ASCII STL starts with \"solid\"; as a binary STL its header declares " + std::to_string(n) +
-                         " triangles in " + std::to_string(bytes.size()) + " bytes)");
+    fail_input(name, "not an STL file (an ASCII STL starts with \"solid\"; as a binary STL its header declares " +
+                         std::to_string(n) + " triangles in " + std::to_string(bytes.size()) + " bytes)");
   if (n > limits.max_triangles)
-    fail_input(name, "STL header: " + std::to_string(n) + " triangles, more than the limit of " + std::to_string(limits.max_triangles) +
-                         " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+    fail_input(name, "STL header: " + std::to_string(n) + " triangles, more than the limit of " +
+                         std::to_string(limits.max_triangles) + " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
   if (84 + 50 * std::uint64_t{n} > bytes.size())
-    fail_input(name, "STL truncated: the header declares " + std::to_string(n) + " triangles (" + std::to_string(84 + 50 * std::uint64_t{n}) +
-                         " bytes), the file has " + std::to_string(bytes.size()));
+    fail_input(name, "STL truncated: the header declares " + std::to_string(n) + " triangles (" +
+                         std::to_string(84 + 50 * std::uint64_t{n}) + " bytes), the file has " +
+                         std::to_string(bytes.size()));
 }
 
 void precheck(const std::string& bytes, const std::string& name, const std::string& ext, const AssimpLimits& limits) {

@@ -59,10 +59,16 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
   NodeGraph g;
   std::unordered_map<std::string, std::size_t> by_id, by_name;
   std::vector<std::pair<std::size_t, std::string>> instances;  // node, url
-  std::vector<std::size_t> open;                                // enclosing <node> elements
+  std::vector<std::size_t> open;                               // enclosing <node> elements
   for (std::size_t at = 0; (at = text.find('<', at)) != std::string::npos;) {
-    if (text.compare(at, 4, "<!--") == 0) { at = std::min(text.find("-->", at), text.size()); continue; }
-    if (text.compare(at, 9, "<![CDATA[") == 0) { at = std::min(text.find("]]>", at), text.size()); continue; }
+    if (text.compare(at, 4, "<!--") == 0) {
+      at = std::min(text.find("-->", at), text.size());
+      continue;
+    }
+    if (text.compare(at, 9, "<![CDATA[") == 0) {
+      at = std::min(text.find("]]>", at), text.size());
+      continue;
+    }
     std::size_t end = at + 1;
     for (char quote = 0; end < text.size() && (quote || text[end] != '>'); ++end)
       if (text[end] == '"' || text[end] == '\'') quote = quote == text[end] ? 0 : quote ? quote : text[end];
@@ -77,8 +83,8 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
       std::uint64_t n = 0;
       for (char c : count) n = (c >= '0' && c <= '9' && n < UINT64_MAX / 10 - 1) ? n * 10 + (c - '0') : n;
       if (n > bytes.size())
-        fail_input(name, "COLLADA: <" + printable(std::string(tname)) + " count=\"" + printable(count) + "\"> is more than the file's " +
-                             std::to_string(bytes.size()) + " bytes could hold");
+        fail_input(name, "COLLADA: <" + printable(std::string(tname)) + " count=\"" + printable(count) +
+                             "\"> is more than the file's " + std::to_string(bytes.size()) + " bytes could hold");
     }
     if (tname == "node" && closing) {
       if (!open.empty()) open.pop_back();
@@ -90,7 +96,8 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
       by_id.emplace(attribute(tag, "id"), v);
       by_name.emplace(attribute(tag, "name"), v);
       if (!self_closing) open.push_back(v);
-      if (open.size() > kMaxColladaDepth) fail_input(name, "COLLADA: nodes nested deeper than " + std::to_string(kMaxColladaDepth) + " levels");
+      if (open.size() > kMaxColladaDepth)
+        fail_input(name, "COLLADA: nodes nested deeper than " + std::to_string(kMaxColladaDepth) + " levels");
     } else if (tname == "instance_node" && !open.empty()) {
       instances.emplace_back(open.back(), attribute(tag, "url"));
     }
@@ -102,7 +109,8 @@ void precheck_collada(const std::string& bytes, const std::string& name, const A
     if (const auto a = by_id.find(key); a != by_id.end()) g.children[v].push_back(a->second);
     else if (const auto b = by_name.find(key); b != by_name.end()) g.children[v].push_back(b->second);
   }
-  check_node_graph(g, name, "COLLADA: node instancing is cyclic (a node is its own ancestor through <instance_node>)", "COLLADA: the nodes with their instances", limits);
+  check_node_graph(g, name, "COLLADA: node instancing is cyclic (a node is its own ancestor through <instance_node>)",
+                   "COLLADA: the nodes with their instances", limits);
 }
 
 }  // namespace lp::assimp_detail

@@ -38,7 +38,8 @@ struct Hierarchy {
       g.children[p->second].push_back(c->second);
       g.has_parent[c->second] = 1;
     }
-    check_node_graph(g, name, "FBX: the model hierarchy is cyclic (a model is its own ancestor through its connections)",
+    check_node_graph(g, name,
+                     "FBX: the model hierarchy is cyclic (a model is its own ancestor through its connections)",
                      "FBX: the models", limits);
   }
 };
@@ -69,7 +70,8 @@ class BinaryWalk {
     return v;
   }
   void need(std::uint64_t at, std::uint64_t n, std::uint64_t end, const char* what) const {
-    if (at > end || n > end - at) fail("binary FBX truncated: " + std::string(what) + " at byte " + std::to_string(at) + " runs past its end");
+    if (at > end || n > end - at)
+      fail("binary FBX truncated: " + std::string(what) + " at byte " + std::to_string(at) + " runs past its end");
   }
 
   void properties(std::uint64_t at, std::uint64_t end) {
@@ -77,12 +79,31 @@ class BinaryWalk {
       const char type = b_[at++];
       std::uint64_t n = 0;
       switch (type) {
-        case 'C': n = 1; break;
-        case 'Y': n = 2; break;
-        case 'I': case 'F': n = 4; break;
-        case 'D': case 'L': n = 8; break;
-        case 'S': case 'R': need(at, 4, end, "a string"); n = 4 + std::uint64_t{u32(at)}; break;
-        case 'b': case 'c': case 'i': case 'f': case 'd': case 'l': {
+        case 'C':
+          n = 1;
+          break;
+        case 'Y':
+          n = 2;
+          break;
+        case 'I':
+        case 'F':
+          n = 4;
+          break;
+        case 'D':
+        case 'L':
+          n = 8;
+          break;
+        case 'S':
+        case 'R':
+          need(at, 4, end, "a string");
+          n = 4 + std::uint64_t{u32(at)};
+          break;
+        case 'b':
+        case 'c':
+        case 'i':
+        case 'f':
+        case 'd':
+        case 'l': {
           need(at, 12, end, "an array header");
           const std::uint64_t elem = (type == 'd' || type == 'l') ? 8 : (type == 'i' || type == 'f') ? 4 : 1;
           decoded_ += std::uint64_t{u32(at)} * elem;
@@ -92,7 +113,9 @@ class BinaryWalk {
           n = 12 + std::uint64_t{u32(at + 8)};
           break;
         }
-        default: fail("binary FBX: unknown property type " + std::to_string(static_cast<unsigned char>(type)) + " at byte " + std::to_string(at - 1));
+        default:
+          fail("binary FBX: unknown property type " + std::to_string(static_cast<unsigned char>(type)) + " at byte " +
+               std::to_string(at - 1));
       }
       need(at, n, end, "a property");
       at += n;
@@ -100,19 +123,21 @@ class BinaryWalk {
   }
 
   void records(std::uint64_t at, std::uint64_t end, int depth) {
-    if (depth > kMaxFbxDepth) fail("binary FBX: records nested deeper than " + std::to_string(kMaxFbxDepth) + " levels");
+    if (depth > kMaxFbxDepth)
+      fail("binary FBX: records nested deeper than " + std::to_string(kMaxFbxDepth) + " levels");
     const std::uint64_t head = wide_ ? 25 : 13;
     while (at < end) {
       need(at, head, end, "a record header");
       const std::uint64_t next = word(at), props = word(at + (wide_ ? 16 : 8));
       const std::uint64_t name_len = static_cast<unsigned char>(b_[at + head - 1]);
       if (next == 0) return;  // the null record that closes a list
-      if (next <= at || next > end) fail("binary FBX: a record at byte " + std::to_string(at) + " ends at " + std::to_string(next) + ", outside its parent");
+      if (next <= at || next > end)
+        fail("binary FBX: a record at byte " + std::to_string(at) + " ends at " + std::to_string(next) +
+             ", outside its parent");
       const std::uint64_t p = at + head + name_len;
       need(p, props, next, "a property list");
       properties(p, p + props);
-      if (depth == 1 && (name_len == 1 || name_len == 5))
-        hierarchy(b_.substr(at + head, name_len), p, p + props);
+      if (depth == 1 && (name_len == 1 || name_len == 5)) hierarchy(b_.substr(at + head, name_len), p, p + props);
       if (p + props < next) records(p + props, next, depth + 1);
       at = next;
     }
@@ -191,17 +216,19 @@ void check_ascii(const std::string& b, const std::string& name) {
     const char c = b[i];
     if (c == '"') in_string = !in_string;
     else if (c == '{' && !in_string && ++depth > kMaxFbxDepth)
-      fail_input(name, "FBX: scopes nested deeper than " + std::to_string(kMaxFbxDepth) + " levels (at byte " + std::to_string(i) + ")");
+      fail_input(name, "FBX: scopes nested deeper than " + std::to_string(kMaxFbxDepth) + " levels (at byte " +
+                           std::to_string(i) + ")");
     else if (c == '}' && !in_string) --depth;
     else if (c == '\n') in_string = false;
     else if (c == ';' && !in_string) i = std::min(b.find('\n', i), b.size());  // a comment
     else if (c == '*' && !in_string) {
       std::uint64_t n = 0;
       std::size_t j = i + 1;
-      for (; j < b.size() && b[j] >= '0' && b[j] <= '9'; ++j) n = n > UINT64_MAX / 10 - 1 ? UINT64_MAX : n * 10 + (b[j] - '0');
+      for (; j < b.size() && b[j] >= '0' && b[j] <= '9'; ++j)
+        n = n > UINT64_MAX / 10 - 1 ? UINT64_MAX : n * 10 + (b[j] - '0');
       if (j > i + 1 && n > b.size())
-        fail_input(name, "FBX: an array at byte " + std::to_string(i) + " declares " + std::to_string(n) + " elements, more than the file's " +
-                             std::to_string(b.size()) + " bytes could hold");
+        fail_input(name, "FBX: an array at byte " + std::to_string(i) + " declares " + std::to_string(n) +
+                             " elements, more than the file's " + std::to_string(b.size()) + " bytes could hold");
     }
   }
 }

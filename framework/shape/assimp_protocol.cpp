@@ -32,7 +32,8 @@ void import_write_bytes(int fd, const void* data, std::size_t n) {
   while (n > 0) {
     const ssize_t k = ::write(fd, p, n);
     if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) throw std::runtime_error("cannot write to the importer's memory file: " + std::string(std::strerror(errno)));
+    if (k <= 0)
+      throw std::runtime_error("cannot write to the importer's memory file: " + std::string(std::strerror(errno)));
     p += k;
     n -= static_cast<std::size_t>(k);
   }
@@ -158,8 +159,8 @@ bool parse_request(std::string_view buf, ImportRequest& r, std::string_view& byt
   std::uint32_t version = 0, seconds = 0;
   std::string_view name, base;
   if (!p.value(magic) || magic != kImportMagic || !p.value(version) || version != kImportVersion) return false;
-  if (!p.value(seconds) || !p.value(file_bytes) || !p.value(triangles) || !p.value(nodes) || !p.value(r.memory_budget) ||
-      !p.value(r.parent) || !p.span(name) || !p.span(base) || !p.span(bytes))
+  if (!p.value(seconds) || !p.value(file_bytes) || !p.value(triangles) || !p.value(nodes) ||
+      !p.value(r.memory_budget) || !p.value(r.parent) || !p.span(name) || !p.span(base) || !p.span(bytes))
     return false;
   r.name = name;
   r.base_dir = base;
@@ -191,15 +192,19 @@ std::uint64_t max_answer_bytes(const AssimpLimits& limits) {
 
 AssimpMesh read_answer(int fd, const std::string& name, const AssimpLimits& limits) {
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw std::runtime_error("cannot read the importer's memory file: " + std::string(std::strerror(errno)));
+  if (::fstat(fd, &st) != 0)
+    throw std::runtime_error("cannot read the importer's memory file: " + std::string(std::strerror(errno)));
   const auto size = static_cast<std::uint64_t>(st.st_size);
-  if (size > max_answer_bytes(limits)) fail_input(name, "the importer's process sent " + std::to_string(size) + " bytes, more than a mesh within the limits");
+  if (size > max_answer_bytes(limits))
+    fail_input(name,
+               "the importer's process sent " + std::to_string(size) + " bytes, more than a mesh within the limits");
   check_memory(size, name, "the importer's answer needs", "to read back");
   AnswerReader r(fd, size, name);
   if (r.value<std::uint64_t>() != kImportMagic) r.bad("an answer of another program");
   if (const auto v = r.value<std::uint32_t>(); v != kImportVersion)
-    throw std::runtime_error("lightplan-import is from another build of lightplan (its answer is of version " + std::to_string(v) +
-                             ", this program's " + std::to_string(kImportVersion) + "): reinstall both");
+    throw std::runtime_error("lightplan-import is from another build of lightplan (its answer is of version " +
+                             std::to_string(v) + ", this program's " + std::to_string(kImportVersion) +
+                             "): reinstall both");
   const char kind = r.value<char>();
   if (kind == kAnswerMesh) return read_mesh_answer(r, limits);
   const std::string message = printable(r.text(kMaxAnswerMessageBytes));
@@ -211,10 +216,13 @@ AssimpMesh read_answer(int fd, const std::string& name, const AssimpLimits& limi
     case kAnswerOutOfMemory:
       fail_input(name, "reading it needs more than the memory budget of " + format_bytes(memory_budget()) +
                            " (LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
-    case kAnswerFailure: fail_input(name, "the importer failed: " + message);
+    case kAnswerFailure:
+      fail_input(name, "the importer failed: " + message);
     case kAnswerBadRequest:
-      throw std::runtime_error("lightplan-import refused this program's request (" + message + "): it is from another build of lightplan; reinstall both");
-    default: r.bad("an answer of an unknown kind");
+      throw std::runtime_error("lightplan-import refused this program's request (" + message +
+                               "): it is from another build of lightplan; reinstall both");
+    default:
+      r.bad("an answer of an unknown kind");
   }
 }
 

@@ -32,8 +32,8 @@ std::vector<Eigen::Vector2d> leaf_outline() {
     const double w = 0.36 * std::pow(std::sin(std::numbers::pi * t), 0.75) * (1.0 - 0.35 * t);
     right.emplace_back(w, t - 0.5);
   }
-  for (int i = 0; i <= n; ++i) out.push_back(right[i]);                                 // stalk to tip, right side
-  for (int i = n - 1; i >= 1; --i) out.emplace_back(-right[i].x(), right[i].y());       // tip to stalk, left side
+  for (int i = 0; i <= n; ++i) out.push_back(right[i]);                            // stalk to tip, right side
+  for (int i = n - 1; i >= 1; --i) out.emplace_back(-right[i].x(), right[i].y());  // tip to stalk, left side
   return out;
 }
 

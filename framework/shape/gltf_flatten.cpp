@@ -21,41 +21,62 @@ constexpr int kMaxNodeDepth = 256;
 
 const char* component_name(int t) {
   switch (t) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-    case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
-    default: return "unknown";
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return "BYTE";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return "UNSIGNED_BYTE";
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      return "SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return "UNSIGNED_SHORT";
+    case TINYGLTF_COMPONENT_TYPE_INT:
+      return "INT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return "UNSIGNED_INT";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return "FLOAT";
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return "DOUBLE";
+    default:
+      return "unknown";
   }
 }
 
 const char* type_name(int t) {
   switch (t) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
-    default: return "unknown";
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
+    default:
+      return "unknown";
   }
 }
 
 std::uint64_t component_size(int t) {
   switch (t) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_INT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -67,7 +88,8 @@ double decode(const unsigned char* p, int type, bool normalized) {
       std::memcpy(&v, p, 1);
       return normalized ? std::max(v / 127.0, -1.0) : v;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? p[0] / 255.0 : p[0];
     case TINYGLTF_COMPONENT_TYPE_SHORT: {
       std::int16_t v;
       std::memcpy(&v, p, 2);
@@ -135,11 +157,11 @@ const unsigned char* Flattener::view_data(int view, std::uint64_t offset, std::u
     fail(bv_name + ": byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " + std::to_string(bv.byteLength) +
          " exceeds buffer " + std::to_string(bv.buffer) + " (" + std::to_string(buf_size) + " bytes)");
   // count >= 1 and stride, elem <= 256 here, so the product stays far below 2^64 unless count is absurd.
-  const bool fits = count <= bv.byteLength && offset <= bv.byteLength &&
-                    stride * (count - 1) + elem <= bv.byteLength - offset;
+  const bool fits =
+      count <= bv.byteLength && offset <= bv.byteLength && stride * (count - 1) + elem <= bv.byteLength - offset;
   if (!fits)
-    fail(who + ": byteOffset " + std::to_string(offset) + " + " + std::to_string(stride) + " x " + std::to_string(count) +
-         " elements exceeds " + bv_name + " (" + std::to_string(bv.byteLength) + " bytes)");
+    fail(who + ": byteOffset " + std::to_string(offset) + " + " + std::to_string(stride) + " x " +
+         std::to_string(count) + " elements exceeds " + bv_name + " (" + std::to_string(bv.byteLength) + " bytes)");
   return m_.buffers[bv.buffer].data.data() + bv.byteOffset + offset;
 }
 
@@ -148,10 +170,11 @@ std::vector<double> Flattener::read_accessor(int index, int want_type, const std
   const std::string who = "accessor " + std::to_string(index);
   if (index < 0 || static_cast<std::size_t>(index) >= m_.accessors.size()) fail(role + ": " + who + " does not exist");
   const auto& a = m_.accessors[index];
-  if (a.type != want_type)
-    fail(who + ": " + role + " must be " + type_name(want_type) + ", got " + type_name(a.type));
+  if (a.type != want_type) fail(who + ": " + role + " must be " + type_name(want_type) + ", got " + type_name(a.type));
   const std::uint64_t csize = component_size(a.componentType);
-  if (csize == 0) fail(who + ": componentType " + std::to_string(a.componentType) + " (" + component_name(a.componentType) + ") is not supported");
+  if (csize == 0)
+    fail(who + ": componentType " + std::to_string(a.componentType) + " (" + component_name(a.componentType) +
+         ") is not supported");
   if (a.normalized && csize == 4) fail(who + ": normalized " + component_name(a.componentType) + " is not allowed");
   const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
   const std::uint64_t elem = csize * comps;
@@ -159,16 +182,19 @@ std::vector<double> Flattener::read_accessor(int index, int want_type, const std
   // Decoded elements take up to 24 times the bytes they were stored in, and view-less accessors
   // (zeros) none at all: cap the count by what the triangle limit can use before allocating.
   const std::uint64_t max_count = 3 * static_cast<std::uint64_t>(limits_.max_triangles) + 2;
-  if (a.count > max_count) fail(who + ": count " + std::to_string(a.count) + " exceeds the limit of " + std::to_string(max_count));
+  if (a.count > max_count)
+    fail(who + ": count " + std::to_string(a.count) + " exceeds the limit of " + std::to_string(max_count));
 
   std::vector<double> out(a.count * comps, 0.0);
   if (a.bufferView >= 0) {
-    const auto stride = m_.bufferViews.size() > static_cast<std::size_t>(a.bufferView) && m_.bufferViews[a.bufferView].byteStride
-                            ? m_.bufferViews[a.bufferView].byteStride
-                            : elem;
+    const auto stride =
+        m_.bufferViews.size() > static_cast<std::size_t>(a.bufferView) && m_.bufferViews[a.bufferView].byteStride
+            ? m_.bufferViews[a.bufferView].byteStride
+            : elem;
     const unsigned char* p = view_data(a.bufferView, a.byteOffset, stride, a.count, elem, who);
     for (std::size_t i = 0; i < a.count; ++i)
-      for (int c = 0; c < comps; ++c) out[i * comps + c] = decode(p + i * stride + c * csize, a.componentType, a.normalized);
+      for (int c = 0; c < comps; ++c)
+        out[i * comps + c] = decode(p + i * stride + c * csize, a.componentType, a.normalized);
   } else if (!a.sparse.isSparse) {
     fail(who + ": has neither a buffer view nor sparse values");
   }
@@ -181,15 +207,18 @@ std::vector<double> Flattener::read_accessor(int index, int want_type, const std
     const int itype = s.indices.componentType;
     if (itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-      fail(sw + " indices: componentType " + std::to_string(itype) + " must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+      fail(sw + " indices: componentType " + std::to_string(itype) +
+           " must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
     if (s.indices.byteOffset < 0 || s.values.byteOffset < 0) fail(sw + ": negative byteOffset");
     const std::uint64_t isize = component_size(itype);
-    const unsigned char* ip = view_data(s.indices.bufferView, s.indices.byteOffset, isize, s.count, isize, sw + " indices");
+    const unsigned char* ip =
+        view_data(s.indices.bufferView, s.indices.byteOffset, isize, s.count, isize, sw + " indices");
     const unsigned char* vp = view_data(s.values.bufferView, s.values.byteOffset, elem, s.count, elem, sw + " values");
     for (int k = 0; k < s.count; ++k) {
       const auto target = static_cast<std::uint64_t>(decode(ip + k * isize, itype, false));
       if (target >= a.count) fail(sw + ": index " + std::to_string(target) + " >= count " + std::to_string(a.count));
-      for (int c = 0; c < comps; ++c) out[target * comps + c] = decode(vp + k * elem + c * csize, a.componentType, a.normalized);
+      for (int c = 0; c < comps; ++c)
+        out[target * comps + c] = decode(vp + k * elem + c * csize, a.componentType, a.normalized);
     }
   }
   return out;
@@ -241,10 +270,11 @@ void Flattener::add_mesh(int mesh_index, const Eigen::Affine3d& world) {
     const std::size_t n = m_.accessors[counted].count;
     const std::size_t tris = mode == TINYGLTF_MODE_TRIANGLES ? n / 3 : (n >= 3 ? n - 2 : 0);
     if (tris > limits_.max_triangles - out_.mesh.triangles.size())
-      fail("more than " + std::to_string(limits_.max_triangles) + " triangles (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
+      fail("more than " + std::to_string(limits_.max_triangles) +
+           " triangles (the limit; LIGHTPLAN_MEMORY_BUDGET, docs/limits.md)");
     if (mode == TINYGLTF_MODE_TRIANGLES && n % 3 != 0)
-      out_.warnings.push_back(name_ + ": " + who + ": " + std::to_string(n) + " vertices is not a multiple of 3, the last " +
-                              std::to_string(n % 3) + " ignored");
+      out_.warnings.push_back(name_ + ": " + who + ": " + std::to_string(n) +
+                              " vertices is not a multiple of 3, the last " + std::to_string(n % 3) + " ignored");
 
     const std::vector<double> pos = read_accessor(pa, TINYGLTF_TYPE_VEC3, "POSITION");
     const std::size_t nv = pos.size() / 3;
@@ -299,7 +329,8 @@ Eigen::Affine3d Flattener::local_transform(int n) const {
     t.matrix() = Eigen::Map<const Eigen::Matrix4d>(node.matrix.data());
     return t;
   }
-  if (!node.translation.empty()) t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
+  if (!node.translation.empty())
+    t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
   if (!node.rotation.empty()) {
     Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);  // glTF: x y z w
     if (!(q.norm() > 1e-12)) fail(who + ": rotation is a zero quaternion");
@@ -343,7 +374,8 @@ GltfMesh Flattener::run() {
   for (int r : roots) visit(r, Eigen::Affine3d::Identity(), 0);
   if (out_.mesh.triangles.empty()) {
     std::string what = "no triangles in the default scene";
-    if (!out_.warnings.empty()) what += " (" + std::to_string(out_.warnings.size()) + " primitive(s) skipped: not triangles)";
+    if (!out_.warnings.empty())
+      what += " (" + std::to_string(out_.warnings.size()) + " primitive(s) skipped: not triangles)";
     fail(what);
   }
   return std::move(out_);

@@ -12,18 +12,22 @@
 namespace lp {
 
 std::size_t default_max_triangles() { return static_cast<std::size_t>(memory_budget() / kBytesPerTriangle); }
-std::size_t default_max_gltf_bytes() { return static_cast<std::size_t>(std::min<std::uint64_t>(memory_budget() / 4, 512u << 20)); }
+std::size_t default_max_gltf_bytes() {
+  return static_cast<std::size_t>(std::min<std::uint64_t>(memory_budget() / 4, 512u << 20));
+}
 
 namespace gltf_detail {
 
 std::string read_file_capped(const std::filesystem::path& path, std::size_t cap, const std::string& where) {
-  if (const std::string problem = input_problem(path, "a .gltf or .glb file"); !problem.empty()) fail_input(where, problem);
+  if (const std::string problem = input_problem(path, "a .gltf or .glb file"); !problem.empty())
+    fail_input(where, problem);
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::is_regular_file(status)) fail_input(where, "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) fail_input(where, "cannot read the file size: " + ec.message());
-  if (size > cap) fail_input(where, std::to_string(size) + " bytes exceeds the limit of " + std::to_string(cap) + " bytes");
+  if (size > cap)
+    fail_input(where, std::to_string(size) + " bytes exceeds the limit of " + std::to_string(cap) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail_input(where, "cannot open the file");
   std::string bytes(static_cast<std::size_t>(size), '\0');

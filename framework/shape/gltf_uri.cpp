@@ -72,9 +72,12 @@ void check_file_uri(const std::string& raw, const std::string& where) {
     }
     std::size_t k = 0;
     if (!s.empty() && std::isalpha(static_cast<unsigned char>(s[0]))) {
-      while (k < s.size() && (std::isalnum(static_cast<unsigned char>(s[k])) || s[k] == '+' || s[k] == '-' || s[k] == '.')) ++k;
+      while (k < s.size() &&
+             (std::isalnum(static_cast<unsigned char>(s[k])) || s[k] == '+' || s[k] == '-' || s[k] == '.'))
+        ++k;
       if (k < s.size() && s[k] == ':')
-        fail_input(where, what + " has the scheme \"" + s.substr(0, k + 1) + "\" (only data: URIs and relative paths are allowed)");
+        fail_input(where, what + " has the scheme \"" + s.substr(0, k + 1) +
+                              "\" (only data: URIs and relative paths are allowed)");
     }
     if (!s.empty() && s[0] == '/') fail_input(where, what + " is an absolute path");
     std::size_t start = 0;

@@ -54,7 +54,8 @@ std::string global_heap_problem_in(std::string_view b) {
     if (b.size() - at < kHeapHeader) break;
     // Only what has the header's fixed bytes is a collection: "GCOL" inside compressed rows is not.
     if (b[at + 4] != 1 || b[at + 5] != 0 || b[at + 6] != 0 || b[at + 7] != 0) continue;
-    if (std::string p = heap_problem(b, at); !p.empty()) return "a global heap at byte " + std::to_string(at) + ": " + p;
+    if (std::string p = heap_problem(b, at); !p.empty())
+      return "a global heap at byte " + std::to_string(at) + ": " + p;
   }
   return "";
 }
@@ -67,7 +68,8 @@ std::string global_heap_problem(const std::filesystem::path& path) {
   if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
     void* m = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
     if (m != MAP_FAILED) {
-      problem = global_heap_problem_in(std::string_view(static_cast<const char*>(m), static_cast<std::size_t>(st.st_size)));
+      problem =
+          global_heap_problem_in(std::string_view(static_cast<const char*>(m), static_cast<std::size_t>(st.st_size)));
       ::munmap(m, static_cast<std::size_t>(st.st_size));
     }
   }

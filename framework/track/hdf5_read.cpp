@@ -75,8 +75,8 @@ herr_t visit_link(hid_t group, const char* name, const H5L_info_t* info, void* d
   if (info->type == H5L_TYPE_EXTERNAL) {
     // Not followed here: H5Lvisit does not cross into other files; the target is opened on use.
     if (walk.external == ExternalLinks::BelowItsFolder && below_folder(external_file(group, name, info))) return 0;
-    walk.problem = where + " is an external link" + external_target(group, name, info) +
-                   "; a run file is read only from itself";
+    walk.problem =
+        where + " is an external link" + external_target(group, name, info) + "; a run file is read only from itself";
     return 1;
   }
   // A soft link names a path inside this file; anything under it is visited on its own path.

@@ -85,7 +85,8 @@ bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
   const double in_file = row + 8.0;  // and its candidate_iteration
   if (!within(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  if (!within(projected_bytes() + file_ratio() * in_file, track_.mb_per_min, record.wall_s, kOptionalShare)) return false;
+  if (!within(projected_bytes() + file_ratio() * in_file, track_.mb_per_min, record.wall_s, kOptionalShare))
+    return false;
   candidate_bytes_ += row;
   return true;
 }
@@ -112,7 +113,8 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
     if (keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
     m.keep_z = !m.z.empty();
     // And its candidates' row with its candidate_iteration.
-    m.raw_bytes = raw_row + (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
+    m.raw_bytes =
+        raw_row + (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
     raw_queued_ += m.raw_bytes;
     m.record.z_candidates = {};
     m.columns.assign(record.columns.begin(), record.columns.end());
@@ -120,7 +122,8 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
     push(std::move(m));
   }
   // Its rows of /references: the instances (64 bytes each), its image, three indices.
-  const double snapshot = 64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
+  const double snapshot =
+      64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every) &&
       keep_snapshot(record, snapshot)) {
@@ -203,7 +206,8 @@ void Hdf5Recorder::finish(const std::string& status, const std::string& reason, 
   }
   Handle file(check(reopened, "reopen the run file to close it"), H5Fclose);
   {
-    Handle base(check(H5Gopen2(file, prefix_.empty() ? "/" : prefix_.c_str(), H5P_DEFAULT), "open the run group"), H5Gclose);
+    Handle base(check(H5Gopen2(file, prefix_.empty() ? "/" : prefix_.c_str(), H5P_DEFAULT), "open the run group"),
+                H5Gclose);
     h5::set_string_attribute(base, "status", status);
     h5::set_string_attribute(base, "stop_reason", reason);
     h5::set_string_attribute(base, "end_time", utc_now_iso8601());

@@ -86,20 +86,20 @@ class Hdf5Recorder final : public Observer {
  private:
   struct Message {
     enum Kind { Row, Snapshot, Final, Stage, Log } kind = Row;
-    IterationRecord record;            // Row (z_candidates and columns point nowhere: see z, columns)
-    std::vector<double> z;             // Row: the candidates' z, if kept (keep_candidates)
+    IterationRecord record;  // Row (z_candidates and columns point nowhere: see z, columns)
+    std::vector<double> z;   // Row: the candidates' z, if kept (keep_candidates)
     bool keep_z = false;
-    std::vector<double> columns;       // Row: extra columns; Log: the rows
-    std::int64_t iteration = 0;        // Snapshot; Stage: first iteration
-    std::int32_t stage = 0;            // Stage, Log
-    int log = 0;                       // Log
-    std::vector<Instance> instances;   // Snapshot, Final
-    double raw_bytes = 0.0;            // Row, Snapshot: its rows' bytes uncompressed (the cap)
+    std::vector<double> columns;      // Row: extra columns; Log: the rows
+    std::int64_t iteration = 0;       // Snapshot; Stage: first iteration
+    std::int32_t stage = 0;           // Stage, Log
+    int log = 0;                      // Log
+    std::vector<Instance> instances;  // Snapshot, Final
+    double raw_bytes = 0.0;           // Row, Snapshot: its rows' bytes uncompressed (the cap)
   };
   // hdf5_recorder_create.cpp: every object, then SWMR; returns the hid_t.
   std::int64_t create_file(const RunMetadata& meta);
   void create_iteration_tables(std::int64_t run_group, int K);  // hid_t of the run's group
-  static std::string stage_group(std::size_t k);  // "/stages/<k>", relative to the run group
+  static std::string stage_group(std::size_t k);                // "/stages/<k>", relative to the run group
   // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);
   bool keep_candidates(const IterationRecord& record);
@@ -109,7 +109,7 @@ class Hdf5Recorder final : public Observer {
   bool keep_snapshot(const IterationRecord& record, double bytes) const;
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
-  void commit_rows();  // flushes, then records the rows every /iterations table now holds
+  void commit_rows();                          // flushes, then records the rows every /iterations table now holds
   std::string z_name(const char* base) const;  // "z_min" or, with a divisor, "z_min_sum"
   void append_z(const char* base, const double* z, std::int64_t rows, std::int64_t columns);
   void write_held(bool all);  // held_'s whole chunks, or with `all` every row held
@@ -136,19 +136,19 @@ class Hdf5Recorder final : public Observer {
   std::int64_t last_snapshot_ = -1;
   double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
   double snapshot_bytes_ = 0.0;   // of the kept /references snapshots
-  double raw_queued_ = 0.0;        // Message::raw_bytes of every message queued (optimizer thread)
+  double raw_queued_ = 0.0;       // Message::raw_bytes of every message queued (optimizer thread)
   std::int64_t snapshot_rows_ = 0;
-  double z_divisor_ = 0.0;            // meta.z_divisor
-  std::int64_t rows_written_ = 0;     // /iterations rows appended (writer thread)
-  std::int64_t kept_written_ = 0;     // z_candidates rows appended (writer thread)
+  double z_divisor_ = 0.0;                  // meta.z_divisor
+  std::int64_t rows_written_ = 0;           // /iterations rows appended (writer thread)
+  std::int64_t kept_written_ = 0;           // z_candidates rows appended (writer thread)
   double base_bytes_ = 0.0;                 // the file's allocated end before this run's objects
   double created_bytes_ = 0.0;              // this run's objects before their first row
   std::int32_t last_stage_ = 0;             // keep_row: the stage of the previous iteration
   std::atomic<double> written_bytes_{0.0};  // and its growth since, at the last flush
-  std::atomic<double> raw_written_{0.0};  // Message::raw_bytes of the messages in the file at that flush
-  double raw_batched_ = 0.0;              // of the messages written so far (writer thread)
+  std::atomic<double> raw_written_{0.0};    // Message::raw_bytes of the messages in the file at that flush
+  double raw_batched_ = 0.0;                // of the messages written so far (writer thread)
   const ShapeSet* shapes_ = nullptr;
-  FrameRenderer renderer_;  // writer thread only
+  FrameRenderer renderer_;                  // writer thread only
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none
   double image_factor_ = 1.0;
   bool finished_ = false;

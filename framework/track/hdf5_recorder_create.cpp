@@ -27,9 +27,10 @@ Handle group(hid_t file, const char* name) {
 
 // Names a strategy may give its extra columns and logs: they become dataset names.
 void check_name(const std::string& name, const char* what) {
-  static const char* const taken[] = {"z_candidates", "z_min", "z_max", "z_reference", "z_candidates_sum",
-                                      "z_min_sum", "z_max_sum", "z_reference_sum", "wall_s", "accepted",
-                                      "instances", "evaluations", "stage", "candidate_iteration", "committed"};
+  static const char* const taken[] = {
+      "z_candidates",    "z_min",  "z_max",    "z_reference", "z_candidates_sum", "z_min_sum", "z_max_sum",
+      "z_reference_sum", "wall_s", "accepted", "instances",   "evaluations",      "stage",     "candidate_iteration",
+      "committed"};
   bool ok = !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
   for (const char* t : taken) ok = ok && name != t;
   // An extra column lives beside /iterations/iteration; a log (ceres' "iteration") does not.
@@ -69,11 +70,7 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
 
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
                            const ShapeSet* shapes, const std::string& group_path)
-    : path_(path),
-      prefix_(group_path),
-      track_(track),
-      candidates_(meta.candidates),
-      layout_(meta.layout),
+    : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout),
       shapes_(shapes) {
   if (meta.z_divisor > 0.0 && std::isfinite(meta.z_divisor)) z_divisor_ = meta.z_divisor;
   if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
@@ -100,7 +97,8 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     fail_output(path.string(), e.what());
   }
   haddr_t eoa = 0;
-  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0) written_bytes_ = created_bytes_ = static_cast<double>(eoa) - base_bytes_;
+  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0)
+    written_bytes_ = created_bytes_ = static_cast<double>(eoa) - base_bytes_;
   // The writer thread owns the file from here on; it closes it when the run ends.
   writer_ = std::thread([this] { writer_loop(); });
 }
@@ -122,8 +120,7 @@ void Hdf5Recorder::create_iteration_tables(std::int64_t run_group, int K) {
     if (K == 1 && std::string(name) == "z_max")
       check_status(H5Lcreate_hard(it, z_name("z_min").c_str(), it, z_name("z_max").c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    "link z_max to z_min");
-    else
-      h5::create_table(it, z_name(name).c_str(), z_type, 0, kRows, true);
+    else h5::create_table(it, z_name(name).c_str(), z_type, 0, kRows, true);
   }
   h5::create_table(it, "wall_s", H5T_IEEE_F64LE, 0, kRows, true);
   h5::create_table(it, "accepted", H5T_STD_U8LE, 0, kRows, true);
@@ -202,7 +199,8 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
       Handle space(check(H5Screate_simple(3, dims, max), "images space"), H5Sclose);
       Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "images properties"), H5Pclose);
       check_status(H5Pset_chunk(dcpl, 3, chunk), "chunk the images");
-      Handle d(check(H5Dcreate2(rg, "images", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "images"), H5Dclose);
+      Handle d(check(H5Dcreate2(rg, "images", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "images"),
+               H5Dclose);
     }
   }
   base = Handle();

@@ -53,7 +53,8 @@ void Hdf5Recorder::writer_loop() {
       }
       if (!batch.empty()) {
         // Room for this batch and its flush first, with a margin for a batch four times the last.
-        const std::uint64_t now = h5::reserve_room(file, path_.string(), std::max<std::uint64_t>(std::uint64_t{1} << 20, 4 * growth));
+        const std::uint64_t now =
+            h5::reserve_room(file, path_.string(), std::max<std::uint64_t>(std::uint64_t{1} << 20, 4 * growth));
         growth = end ? now - end : 0;
         end = now;
         write_batch(batch);
@@ -98,7 +99,9 @@ void Hdf5Recorder::commit_rows() {
   raw_written_.store(raw_batched_, std::memory_order_relaxed);
 }
 
-std::string Hdf5Recorder::z_name(const char* base) const { return z_divisor_ > 0.0 ? std::string(base) + "_sum" : base; }
+std::string Hdf5Recorder::z_name(const char* base) const {
+  return z_divisor_ > 0.0 ? std::string(base) + "_sum" : base;
+}
 
 namespace {
 
@@ -132,7 +135,8 @@ namespace {
 
 // Appends the first `n` rows of `v` (`width` values a row) to the table `name` and drops them.
 template <class T>
-void append_front(hid_t file, const std::string& name, hid_t type, std::vector<T>& v, std::int64_t n, std::int64_t width = 0) {
+void append_front(hid_t file, const std::string& name, hid_t type, std::vector<T>& v, std::int64_t n,
+                  std::int64_t width = 0) {
   Handle d(check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), name.c_str()), H5Dclose);
   h5::append_rows(d, type, v.data(), n, width);
   v.erase(v.begin(), v.begin() + n * std::max<std::int64_t>(1, width));
@@ -154,7 +158,8 @@ void Hdf5Recorder::write_held(bool all) {
   const hid_t f = static_cast<hid_t>(file_);
   const std::string it = prefix_ + "/iterations/";
   HeldRows& h = held_;
-  const std::int64_t n = rows_to_write(rows_written_, static_cast<std::int64_t>(h.iteration.size()), kTableChunkRows, all);
+  const std::int64_t n =
+      rows_to_write(rows_written_, static_cast<std::int64_t>(h.iteration.size()), kTableChunkRows, all);
   if (n > 0) {
     append_z("z_min", h.zmin.data(), n, 0);
     // One candidate: z_max is z_min (a hard link to its table, made at creation).
@@ -167,7 +172,8 @@ void Hdf5Recorder::write_held(bool all) {
     append_front(f, it + "iteration", H5T_NATIVE_INT64, h.iteration, n);
     append_front(f, it + "wall_s", H5T_NATIVE_DOUBLE, h.wall, n);
     append_front(f, it + "stage", H5T_NATIVE_INT32, h.stages, n);
-    for (std::size_t c = 0; c < layout_.columns.size(); ++c) append_front(f, it + layout_.columns[c], H5T_NATIVE_DOUBLE, h.extra[c], n);
+    for (std::size_t c = 0; c < layout_.columns.size(); ++c)
+      append_front(f, it + layout_.columns[c], H5T_NATIVE_DOUBLE, h.extra[c], n);
     rows_written_ += n;
   }
   const std::int64_t chunk = std::max<std::int64_t>(1, kTableChunkRows / std::max(1, candidates_));

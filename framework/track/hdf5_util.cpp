@@ -42,10 +42,12 @@ std::uint64_t reserve_room(hid_t file, const std::string& path, std::uint64_t re
   haddr_t eoa = 0;
   check_status(H5Fget_eoa(file, &eoa), "read the run file's size");
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(errno) + ")");
+  if (fd < 0)
+    throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(errno) + ")");
   const int rc = ::posix_fallocate(fd, 0, static_cast<off_t>(eoa + reserve));
   ::close(fd);
-  if (rc != 0) throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(rc) + ")");
+  if (rc != 0)
+    throw std::runtime_error(std::string("HDF5: cannot reserve space for the run file (") + std::strerror(rc) + ")");
   return eoa;
 }
 
@@ -84,7 +86,8 @@ Handle instance_row_type(bool with_id) {
   check_status(H5Tinsert(t, "rotation", offsetof(InstanceRow, rotation), d3), "build the instance type");
   check_status(H5Tinsert(t, "shape", offsetof(InstanceRow, shape), H5T_NATIVE_INT32), "build the instance type");
   check_status(H5Tinsert(t, "color", offsetof(InstanceRow, color), f3), "build the instance type");
-  if (with_id) check_status(H5Tinsert(t, "id", offsetof(InstanceRow, id), H5T_NATIVE_UINT64), "build the instance type");
+  if (with_id)
+    check_status(H5Tinsert(t, "id", offsetof(InstanceRow, id), H5T_NATIVE_UINT64), "build the instance type");
   return t;
 }
 

@@ -14,7 +14,8 @@ using h5::check_status;
 using h5::Handle;
 
 namespace {
-void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names);
+void create_root(const std::filesystem::path& path, const RunMetadata& meta,
+                 const std::vector<std::string>& layer_names);
 void finish_root(const std::filesystem::path& path, const std::string& status, const std::string& reason,
                  const std::vector<RunSummary>& summaries);
 }  // namespace
@@ -41,7 +42,8 @@ void finish_layered_run(const std::filesystem::path& path, const std::string& st
 
 namespace {
 
-void create_root(const std::filesystem::path& path, const RunMetadata& meta, const std::vector<std::string>& layer_names) {
+void create_root(const std::filesystem::path& path, const RunMetadata& meta,
+                 const std::vector<std::string>& layer_names) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle fapl = h5::latest_format_access();
   Handle fcpl = h5::no_reuse_creation();  // its layers' recorders rewrite compressed chunks

@@ -58,7 +58,8 @@ void PreviewObserver::write(const Pattern& pattern) {
     renderer.render(pattern, shapes_, style, image);
     write_image(path_, image);
   } catch (const std::exception& e) {
-    if (!warned_) std::fprintf(stderr, "lightplan: warning: preview %s\n", printable(path_.string() + ": " + e.what()).c_str());
+    if (!warned_)
+      std::fprintf(stderr, "lightplan: warning: preview %s\n", printable(path_.string() + ": " + e.what()).c_str());
     warned_ = true;
   }
 }

@@ -40,8 +40,7 @@ void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   if (!terminal_)
     std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f%s with %lld instances, %s\n", info.strategy.c_str(),
                  info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
-                 z_lb_ratio(info.z_initial, ref).c_str(), static_cast<long long>(info.instances_initial),
-                 bound);
+                 z_lb_ratio(info.z_initial, ref).c_str(), static_cast<long long>(info.instances_initial), bound);
 }
 
 void ProgressObserver::print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent,
@@ -62,12 +61,16 @@ Action ProgressObserver::on_iteration(const IterationRecord& r, const Pattern&) 
   const double iter_rate = (iterations - last_iteration_) / std::max(window, 1e-9);
   double left = std::numeric_limits<double>::infinity();
   if (budget_.max_seconds > 0) left = std::min(left, budget_.max_seconds - r.wall_s);
-  if (budget_.max_iterations > 0 && iter_rate > 0) left = std::min(left, (budget_.max_iterations - iterations) / iter_rate);
-  if (budget_.max_evaluations > 0 && eval_rate > 0) left = std::min(left, (budget_.max_evaluations - r.evaluations) / eval_rate);
+  if (budget_.max_iterations > 0 && iter_rate > 0)
+    left = std::min(left, (budget_.max_iterations - iterations) / iter_rate);
+  if (budget_.max_evaluations > 0 && eval_rate > 0)
+    left = std::min(left, (budget_.max_evaluations - r.evaluations) / eval_rate);
   char when[48];
   // "At most" where the convergence rule may end the run sooner.
   if (left == std::numeric_limits<double>::infinity()) std::snprintf(when, sizeof when, "no limit");
-  else std::snprintf(when, sizeof when, "%.0f s left%s", std::max(0.0, left), budget_.converge_applies() ? " at most" : "");
+  else
+    std::snprintf(when, sizeof when, "%.0f s left%s", std::max(0.0, left),
+                  budget_.converge_applies() ? " at most" : "");
   print(iterations, r.z_reference, r.instances, accept, eval_rate, r.wall_s, when);
   last_print_s_ = r.wall_s;
   last_iteration_ = iterations;

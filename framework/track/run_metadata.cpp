@@ -32,7 +32,9 @@ std::string host_name() {
   return buf;
 }
 
-std::string make_run_id() { return utc_format("%Y%m%dT%H%M%SZ") + "-" + host_name() + "-" + std::to_string(::getpid()); }
+std::string make_run_id() {
+  return utc_format("%Y%m%dT%H%M%SZ") + "-" + host_name() + "-" + std::to_string(::getpid());
+}
 
 std::string file_sha1(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -52,8 +54,8 @@ std::string library_versions() {
   std::string s = "hdf5 " + std::to_string(maj) + "." + std::to_string(min) + "." + std::to_string(rel);
   s += "; tbb " TBB_VERSION_STRING;
   s += "; openimageio " OIIO_VERSION_STRING;
-  s += "; nlohmann_json " + std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  s += "; nlohmann_json " + std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+       std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
   s += "; compiler " __VERSION__;
   return s;
 }

@@ -96,8 +96,9 @@ OpenRun open_run(const fs::path& path, bool tolerant = false) {
                         std::to_string(kRunSchemaVersion));
   if (has_attribute(file, "layers")) {
     const std::int64_t n = int_attribute(file, "layers", src);
-    if (n < 1 || n > kMaxLayers) fail_input(src, "root attribute layers = " + std::to_string(n) + ": must be in [1, " +
-                                                     std::to_string(kMaxLayers) + "]");
+    if (n < 1 || n > kMaxLayers)
+      fail_input(
+          src, "root attribute layers = " + std::to_string(n) + ": must be in [1, " + std::to_string(kMaxLayers) + "]");
     for (std::int64_t k = 0; k < n; ++k) {
       const std::string g = "layers/" + std::to_string(k);
       if (H5Lexists(file, "layers", H5P_DEFAULT) <= 0 || H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) {
@@ -123,7 +124,8 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   if (has_attribute(base, "guide_path")) layer.guide_path = string_attribute(base, "guide_path", src + prefix);
   if (has_attribute(base, "name")) layer.name = string_attribute(base, "name", src + prefix);
   if (has_attribute(base, "config")) {
-    const Json config = parse_json_text(string_attribute(base, "config", src + prefix), src + ": " + prefix + " attribute config");
+    const Json config =
+        parse_json_text(string_attribute(base, "config", src + prefix), src + ": " + prefix + " attribute config");
     if (config.is_object() && config.contains("objective")) layer.objective = config["objective"];
     if (config.is_object()) layer.config = config;
   }
@@ -160,8 +162,10 @@ RunLayer read_layer(hid_t base, const std::string& src, const std::string& prefi
   std::vector<h5::InstanceRow> data(rows);
   Handle mtype = h5::instance_row_type(ids);
   if (rows > 0 && H5Dread(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    fail_input(where, "rows cannot be read as x, y, scale (float64), rotation (float64[3]), shape (int32), color (float32[3]), "
-                      "id (uint64)");
+    fail_input(
+        where,
+        "rows cannot be read as x, y, scale (float64), rotation (float64[3]), shape (int32), color (float32[3]), "
+        "id (uint64)");
 
   layer.pattern = pattern_from_rows(data, width, height, shapes, where, fs::absolute(path).parent_path(), limits, ids);
   if (has_attribute(pg, "groups")) {
@@ -186,13 +190,17 @@ bool layer_finished(hid_t group) {
 
 }  // namespace
 
-Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
-                          const std::string& where, const fs::path& base_dir, const PatternLimits& limits, bool with_ids) {
+Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height,
+                          const Json& shapes, const std::string& where, const fs::path& base_dir,
+                          const PatternLimits& limits, bool with_ids) {
   Json doc = {{"width", width}, {"height", height}, {"shapes", shapes}, {"instances", Json::array()}};
   auto& list = doc["instances"];
   for (const auto& r : rows) {
-    list.push_back({{"x", r.x}, {"y", r.y}, {"scale", r.scale},
-                    {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}}, {"shape", r.shape},
+    list.push_back({{"x", r.x},
+                    {"y", r.y},
+                    {"scale", r.scale},
+                    {"rotation", {r.rotation[0], r.rotation[1], r.rotation[2]}},
+                    {"shape", r.shape},
                     {"color", {r.color[0], r.color[1], r.color[2]}}});
     if (with_ids) list.back()["id"] = r.id;
   }
@@ -201,7 +209,8 @@ Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t
   return p;
 }
 
-std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits, std::vector<std::string>* unfinished) {
+std::vector<RunLayer> load_run_layers(const fs::path& path, const PatternLimits& limits,
+                                      std::vector<std::string>* unfinished) {
   OpenRun run = open_run(path, unfinished != nullptr);
   std::vector<RunLayer> out;
   if (run.names.empty()) {

@@ -23,7 +23,7 @@ Pattern load_run_pattern(const std::filesystem::path& path, const PatternLimits&
 // Every member has an initializer: a layer made from a bare pattern names only that
 // (RunLayer{.pattern = ...}) and GCC 12's -Wmissing-field-initializers stays quiet.
 struct RunLayer {
-  std::string name{};        // "" for a flat run
+  std::string name{};  // "" for a flat run
   Pattern pattern{};
   std::string guide_path{};  // the guide the layer was optimized against ("" if not recorded)
   // The objective block it was optimized under: its config's "objective", else {"type": the
@@ -41,9 +41,9 @@ std::vector<RunLayer> load_run_layers(const std::filesystem::path& path, const P
 // Rows of a run's instance table as a pattern, checked as a pattern file is (errors name `where`),
 // with their ids when the table has them (`with_ids`): "run.h5: /pattern/final: /instances/4/id
 // = 7: duplicate of /instances/1/id".
-Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height, const Json& shapes,
-                          const std::string& where, const std::filesystem::path& base_dir, const PatternLimits& limits = {},
-                          bool with_ids = false);
+Pattern pattern_from_rows(const std::vector<h5::InstanceRow>& rows, std::int64_t width, std::int64_t height,
+                          const Json& shapes, const std::string& where, const std::filesystem::path& base_dir,
+                          const PatternLimits& limits = {}, bool with_ids = false);
 
 // One layer by name or index ("" for a flat run; InputError listing the layers otherwise).
 RunLayer load_run_layer(const std::filesystem::path& path, const std::string& layer, const PatternLimits& limits = {});

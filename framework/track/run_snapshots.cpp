@@ -58,8 +58,9 @@ RunSnapshots::RunSnapshots(const fs::path& run, const std::string& layer) : path
     layers_.push_back(std::move(l));
   }
   if (snapshots() == 0)
-    fail_input(run.string(), "/references: no snapshots to replay (the run recorded none: track.pattern_every was 0, "
-                             "or it stopped before its first accepted iteration)");
+    fail_input(run.string(),
+               "/references: no snapshots to replay (the run recorded none: track.pattern_every was 0, "
+               "or it stopped before its first accepted iteration)");
 }
 
 RunSnapshots::~RunSnapshots() {
@@ -84,8 +85,8 @@ Pattern RunSnapshots::read(std::size_t k, std::size_t j) const {
     fail_input(where, "is not a 1-D table");
   const std::int64_t first = l.first.at(j), count = l.count.at(j);
   if (first < 0 || count < 0 || static_cast<hsize_t>(first) + static_cast<hsize_t>(count) > rows)
-    fail_input(where, "snapshot " + std::to_string(j) + " (rows " + std::to_string(first) + " + " + std::to_string(count) +
-                          ") lies outside its " + std::to_string(rows) + " rows");
+    fail_input(where, "snapshot " + std::to_string(j) + " (rows " + std::to_string(first) + " + " +
+                          std::to_string(count) + ") lies outside its " + std::to_string(rows) + " rows");
   const PatternLimits limits;
   if (static_cast<std::size_t>(count) > limits.max_instances)
     fail_input(where, std::to_string(count) + " instances exceed the limit of " + std::to_string(limits.max_instances));
@@ -103,8 +104,9 @@ Pattern RunSnapshots::read(std::size_t k, std::size_t j) const {
     if (H5Dread(d, mtype, mem, space, H5P_DEFAULT, data.data()) < 0) fail_input(where, "rows cannot be read");
   }
   const Pattern& f = l.final.pattern;
-  Pattern p = pattern_from_rows(data, f.width, f.height, Json(f.shapes), where + " (snapshot " + std::to_string(j) + ")",
-                                fs::absolute(path_).parent_path(), limits, ids);
+  Pattern p =
+      pattern_from_rows(data, f.width, f.height, Json(f.shapes), where + " (snapshot " + std::to_string(j) + ")",
+                        fs::absolute(path_).parent_path(), limits, ids);
   if (p.has_ids) p.groups = f.groups;  // one group structure for the whole run, found before it
   return p;
 }

@@ -22,8 +22,8 @@ class RunSnapshots {
   RunSnapshots& operator=(const RunSnapshots&) = delete;
 
   struct Layer {
-    RunLayer final;                    // its name, final pattern (size and shapes)
-    std::string group;                 // "" or "/layers/<k>"
+    RunLayer final;     // its name, final pattern (size and shapes)
+    std::string group;  // "" or "/layers/<k>"
     std::vector<std::int64_t> iteration, first, count;
   };
   // The chosen layers in compositing order; the ones before the first chosen, for what lies under.

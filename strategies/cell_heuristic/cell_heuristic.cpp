@@ -1,7 +1,8 @@
 // cell_heuristic: the paper's optimizer (Ji et al., Section 4.1).
 //
 // {"type": "cell_heuristic", ...} in the config's "strategy" block. Its options, their defaults, ranges and
-// meanings: `lightplan options strategy/cell_heuristic` (docs/options.md), from the describe() in strategies/common/cell_proposer.h.
+// meanings: `lightplan options strategy/cell_heuristic` (docs/options.md), from the describe() in
+// strategies/common/cell_proposer.h.
 //
 // Heuristics (R, the cells' g and the probabilities) are computed once per reference and reused
 // until a candidate is accepted. Candidate k of iteration i draws every number from
@@ -14,7 +15,8 @@ Pattern CellHeuristic::random_start(const Pattern& frame, int shape_count, std::
   return lp::random_start(frame, options_.initial_count, options_.range(), shape_count, seed);
 }
 
-RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+RunSummary CellHeuristic::run(const Problem& problem, Pattern& inout, const Budget& budget,
+                              const Observers& observers) {
   if (inout.instances.empty()) inout = random_start(inout, static_cast<int>(problem.shapes.size()), problem.seed);
   CellHeuristicProposer proposer(options_, problem.objective, static_cast<int>(problem.shapes.size()), problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};

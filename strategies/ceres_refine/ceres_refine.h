@@ -34,20 +34,30 @@ class CeresRefine final : public Strategy {
     void describe(V& v) {
       constexpr Range kAnyInt{-(1 << 30), 1 << 30};
       v.integer("max_num_iterations", max_num_iterations, kAnyInt, "Ceres' iteration limit");
-      v.number("function_tolerance", function_tolerance, any_value(), "stop when the cost changes by less than this, relatively");
-      v.number("gradient_tolerance", gradient_tolerance, any_value(), "stop when the projected gradient is this small, relatively");
+      v.number("function_tolerance", function_tolerance, any_value(),
+               "stop when the cost changes by less than this, relatively");
+      v.number("gradient_tolerance", gradient_tolerance, any_value(),
+               "stop when the projected gradient is this small, relatively");
       v.number("parameter_tolerance", parameter_tolerance, any_value(), "stop when the step is this small, relatively");
-      v.number("initial_trust_region_radius", initial_trust_region_radius, any_value(), "trust region radius to start with");
+      v.number("initial_trust_region_radius", initial_trust_region_radius, any_value(),
+               "trust region radius to start with");
       v.number("max_trust_region_radius", max_trust_region_radius, any_value(), "largest trust region radius");
-      v.number("min_trust_region_radius", min_trust_region_radius, any_value(), "stop when the trust region is smaller");
-      v.custom({.key = "linear_solver_type", .type = OptionType::Choice, .default_value = linear_solver_type,
-                .choices = {"DENSE_NORMAL_CHOLESKY", "DENSE_QR", "SPARSE_NORMAL_CHOLESKY", "DENSE_SCHUR", "SPARSE_SCHUR",
-                            "ITERATIVE_SCHUR", "CGNR"},
+      v.number("min_trust_region_radius", min_trust_region_radius, any_value(),
+               "stop when the trust region is smaller");
+      v.custom({.key = "linear_solver_type",
+                .type = OptionType::Choice,
+                .default_value = linear_solver_type,
+                .choices = {"DENSE_NORMAL_CHOLESKY", "DENSE_QR", "SPARSE_NORMAL_CHOLESKY", "DENSE_SCHUR",
+                            "SPARSE_SCHUR", "ITERATIVE_SCHUR", "CGNR"},
                 .help = "Ceres' linear solver (any case)"},
                [&](const Json&, const OptionAt& at) { linear_solver_type = read_linear_solver_type(at); });
-      v.custom({.key = "trust_region_strategy_type", .type = OptionType::Choice, .default_value = trust_region_strategy_type,
-                .choices = {"LEVENBERG_MARQUARDT", "DOGLEG"}, .help = "Ceres' trust region strategy (any case)"},
-               [&](const Json&, const OptionAt& at) { trust_region_strategy_type = read_trust_region_strategy_type(at); });
+      v.custom(
+          {.key = "trust_region_strategy_type",
+           .type = OptionType::Choice,
+           .default_value = trust_region_strategy_type,
+           .choices = {"LEVENBERG_MARQUARDT", "DOGLEG"},
+           .help = "Ceres' trust region strategy (any case)"},
+          [&](const Json&, const OptionAt& at) { trust_region_strategy_type = read_trust_region_strategy_type(at); });
       v.integer("num_threads", num_threads, kAnyInt,
                 "threads of Ceres' evaluation; > 1 sums costs in thread order, so runs are no longer bit-identical");
     }
@@ -55,22 +65,25 @@ class CeresRefine final : public Strategy {
 
   struct Options {
     bool refine_offsets = false;
-    SoftSettings soft;  // downsample, blur, max_scale_change, epsilon, tile; max_offset from below
+    SoftSettings soft;        // downsample, blur, max_scale_change, epsilon, tile; max_offset from below
     double max_offset = 4.0;  // with refine_offsets (soft.max_offset is 0 without)
     SolverOptions solver;
 
     template <class V>
     void describe(V& v) {
       v.boolean("refine_offsets", refine_offsets, "also move centres, each within max_offset of where it started");
-      v.integer("downsample", soft.downsample, Range{1, 64}, "f: the surrogate works on f x f blocks (the guide's block means)");
-      v.number("blur", soft.blur, Range{0, 64}, "Gaussian sigma added to the block filter, so coverage changes smoothly with scale",
-               {.unit = "pixels"});
+      v.integer("downsample", soft.downsample, Range{1, 64},
+                "f: the surrogate works on f x f blocks (the guide's block means)");
+      v.number("blur", soft.blur, Range{0, 64},
+               "Gaussian sigma added to the block filter, so coverage changes smoothly with scale", {.unit = "pixels"});
       v.number("max_scale_change", soft.max_scale_change, open_range(0, 1), "every scale stays within s0 (1 +/- this)");
       v.number("max_offset", max_offset, Range{0, 1024}, "with refine_offsets, |x - x0| and |y - y0| stay within this",
                {.unit = "pixels"});
-      v.number("epsilon", soft.epsilon, open_closed(0, 1), "residual = sqrt(e + epsilon): keeps the square root differentiable");
+      v.number("epsilon", soft.epsilon, open_closed(0, 1),
+               "residual = sqrt(e + epsilon): keeps the square root differentiable");
       v.integer("tile", soft.tile, Range{1, 256}, "residual blocks are tile x tile reduced pixels");
-      v.object("solver", solver, "ceres::Solver::Options by their Ceres names; values Ceres rejects are errors with its message");
+      v.object("solver", solver,
+               "ceres::Solver::Options by their Ceres names; values Ceres rejects are errors with its message");
     }
     // The Ceres options for a run limited to `max_seconds` (0: none).
     ceres::Solver::Options solver_options(double max_seconds) const;

@@ -103,23 +103,28 @@ SoftModel build_soft_model(const Pattern& pattern, const ShapeSet& shapes, const
   const auto& in = pattern.instances;
   m.masks.resize(in.size());
   tbb::enumerable_thread_specific<FrameRenderer> renderers;
-  tbb::parallel_for(std::size_t{0}, in.size(), [&](std::size_t i) { m.masks[i] = make_mask(in[i], shapes, st, renderers.local()); });
+  tbb::parallel_for(std::size_t{0}, in.size(),
+                    [&](std::size_t i) { m.masks[i] = make_mask(in[i], shapes, st, renderers.local()); });
 
   const int T = std::max(1, st.tile);
   const int tx = (m.width + T - 1) / T, ty = (m.height + T - 1) / T;
   std::vector<SoftModel::Tile> grid(static_cast<std::size_t>(tx) * ty);
   for (int b = 0; b < ty; ++b)
-    for (int a = 0; a < tx; ++a) grid[static_cast<std::size_t>(b) * tx + a] = {a * T, b * T, std::min(m.width, (a + 1) * T),
-                                                                                 std::min(m.height, (b + 1) * T), {}};
+    for (int a = 0; a < tx; ++a)
+      grid[static_cast<std::size_t>(b) * tx + a] = {
+          a * T, b * T, std::min(m.width, (a + 1) * T), std::min(m.height, (b + 1) * T), {}};
   for (std::size_t i = 0; i < in.size(); ++i) {
     // Footprint: the mask's reach once scaled up by the most allowed and moved by the most allowed.
     const InstanceMask& k = m.masks[i];
     const double reach = k.reach * (1.0 + st.max_scale_change) + st.max_offset + 1.0;
-    const int X0 = static_cast<int>(std::floor((k.x0 - reach) / f)), X1 = static_cast<int>(std::floor((k.x0 + reach) / f)) + 1;
-    const int Y0 = static_cast<int>(std::floor((k.y0 - reach) / f)), Y1 = static_cast<int>(std::floor((k.y0 + reach) / f)) + 1;
+    const int X0 = static_cast<int>(std::floor((k.x0 - reach) / f)),
+              X1 = static_cast<int>(std::floor((k.x0 + reach) / f)) + 1;
+    const int Y0 = static_cast<int>(std::floor((k.y0 - reach) / f)),
+              Y1 = static_cast<int>(std::floor((k.y0 + reach) / f)) + 1;
     for (int b = std::max(0, Y0 / T); b <= std::min(ty - 1, Y1 / T); ++b)
       for (int a = std::max(0, X0 / T); a <= std::min(tx - 1, X1 / T); ++a)
-        if (X1 > 0 && Y1 > 0 && X0 < m.width && Y0 < m.height) grid[static_cast<std::size_t>(b) * tx + a].instances.push_back(static_cast<int>(i));
+        if (X1 > 0 && Y1 > 0 && X0 < m.width && Y0 < m.height)
+          grid[static_cast<std::size_t>(b) * tx + a].instances.push_back(static_cast<int>(i));
   }
   for (auto& t : grid)
     if (!t.instances.empty()) m.tiles.push_back(std::move(t));

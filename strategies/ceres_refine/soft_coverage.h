@@ -22,7 +22,7 @@ struct SoftSettings {
   double max_scale_change = 0.5;  // s stays within s0 (1 +/- this): bounds the footprints
   double max_offset = 0.0;        // |x - x0|, |y - y0| stay within this (0: centres fixed)
   double epsilon = 1e-3;
-  int tile = 8;                   // residual blocks are tile x tile reduced pixels
+  int tile = 8;  // residual blocks are tile x tile reduced pixels
 };
 
 struct InstanceMask {
@@ -37,17 +37,18 @@ struct InstanceMask {
 
 struct SoftModel {
   struct Tile {
-    int x0, y0, x1, y1;         // reduced pixels, half-open
+    int x0, y0, x1, y1;          // reduced pixels, half-open
     std::vector<int> instances;  // whose footprints meet the tile
   };
   SoftSettings settings;
   int width = 0, height = 0;  // reduced size
   std::vector<float> guide;   // reduced, block means
   std::vector<InstanceMask> masks;
-  std::vector<Tile> tiles;    // only tiles some instance meets
+  std::vector<Tile> tiles;  // only tiles some instance meets
 };
 
-SoftModel build_soft_model(const Pattern& pattern, const ShapeSet& shapes, const Image& guide, const SoftSettings& settings);
+SoftModel build_soft_model(const Pattern& pattern, const ShapeSet& shapes, const Image& guide,
+                           const SoftSettings& settings);
 
 // Residuals of `tile` (row-major over its pixels) for the placement (s[j], x[j], y[j]) of each of
 // its instances j. With `jacobian` (pixels x 3 per instance, row-major: d/ds, d/dx, d/dy of

@@ -18,10 +18,10 @@ bool metropolis_accept(double delta, double temperature, std::uint64_t seed, std
 
 struct AnnealingSchedule {
   enum class Kind { Exponential, Linear } kind = Kind::Exponential;
-  double t0 = 0.0;        // 0: estimate from the first moves
-  double cooling = 0.995;  // exponential: T_i = t0 * cooling^i
-  std::int64_t length = 10000;  // linear: T_i = t0 * max(0, 1 - i / length)
-  int warmup = 20;              // iterations observed to estimate t0 (accepting greedily meanwhile)
+  double t0 = 0.0;                  // 0: estimate from the first moves
+  double cooling = 0.995;           // exponential: T_i = t0 * cooling^i
+  std::int64_t length = 10000;      // linear: T_i = t0 * max(0, 1 - i / length)
+  int warmup = 20;                  // iterations observed to estimate t0 (accepting greedily meanwhile)
   double initial_acceptance = 0.5;  // estimated t0 accepts the mean uphill move with this probability
   // T at iteration `i` counted from the end of the warm-up.
   double temperature(std::int64_t i) const;
@@ -31,16 +31,17 @@ struct AnnealingSchedule {
     v.choice("type", kind, {{"exponential", Kind::Exponential}, {"linear", Kind::Linear}},
              "T_i = t0 x cooling^i, or T_i = t0 x max(0, 1 - i / length)");
     v.number("t0", t0, above(0), "starting temperature, in units of z",
-             {.note = "leave it out to estimate it", .absent = "estimated over the warm-up: mean uphill delta / -ln(initial_acceptance)"});
+             {.note = "leave it out to estimate it",
+              .absent = "estimated over the warm-up: mean uphill delta / -ln(initial_acceptance)"});
     v.number("cooling", cooling, open_range(0, 1), "exponential: factor per iteration");
-    v.integer("length", length, at_least(1), "linear: iterations until T reaches 0", {.unit = "iterations", .says_integer = false});
-    v.integer("warmup", warmup, Range{1, 1'000'000}, "iterations observed to estimate t0 (accepting greedily meanwhile)",
-              {.unit = "iterations"});
+    v.integer("length", length, at_least(1), "linear: iterations until T reaches 0",
+              {.unit = "iterations", .says_integer = false});
+    v.integer("warmup", warmup, Range{1, 1'000'000},
+              "iterations observed to estimate t0 (accepting greedily meanwhile)", {.unit = "iterations"});
     v.number("initial_acceptance", initial_acceptance, open_range(0, 1),
              "probability that the estimated t0 accepts the mean uphill move");
   }
 };
-
 
 // Wraps a move proposer with the Metropolis rule and the schedule (public for tests).
 class AnnealingProposer final : public Proposer {

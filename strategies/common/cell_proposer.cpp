@@ -31,13 +31,18 @@ void CellHeuristicOptions::validate(const std::string& source, const std::string
     return std::string(" (") + a + " = " + quote_number(va) + ", " + b + " = " + quote_number(vb) + ")";
   };
   if (!(lambda_del > -1.0 && lambda_del <= lambda_rec))
-    bad("lambda_del", lambda_del, "must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = " + quote_number(lambda_rec) + ")");
+    bad("lambda_del", lambda_del,
+        "must satisfy -1 < lambda_del <= lambda_rec <= 0 (lambda_rec = " + quote_number(lambda_rec) + ")");
   if (!(lambda_rec <= 0.0))
-    bad("lambda_rec", lambda_rec, "must satisfy lambda_del <= lambda_rec <= 0 <= lambda_inc" + both("lambda_del", lambda_del, "lambda_inc", lambda_inc));
+    bad("lambda_rec", lambda_rec,
+        "must satisfy lambda_del <= lambda_rec <= 0 <= lambda_inc" +
+            both("lambda_del", lambda_del, "lambda_inc", lambda_inc));
   if (!(lambda_inc >= 0.0 && lambda_inc <= lambda_cre))
-    bad("lambda_inc", lambda_inc, "must satisfy 0 <= lambda_inc <= lambda_cre < 1 (lambda_cre = " + quote_number(lambda_cre) + ")");
+    bad("lambda_inc", lambda_inc,
+        "must satisfy 0 <= lambda_inc <= lambda_cre < 1 (lambda_cre = " + quote_number(lambda_cre) + ")");
   if (!(lambda_cre < 1.0))
-    bad("lambda_cre", lambda_cre, "must satisfy lambda_inc <= lambda_cre < 1 (lambda_inc = " + quote_number(lambda_inc) + ")");
+    bad("lambda_cre", lambda_cre,
+        "must satisfy lambda_inc <= lambda_cre < 1 (lambda_inc = " + quote_number(lambda_inc) + ")");
   MoveOptions::validate(source, pointer);
 }
 
@@ -52,11 +57,13 @@ CellHeuristicProposer::CellHeuristicProposer(const CellHeuristicOptions& options
 void CellHeuristicProposer::prepare(const Pattern& reference, double, const ReferenceState*) {
   objective_.cell_indices(reference, o_.cell_size, o_.instance_cell_factor, *scratch_, cells_);
   p_delete_.resize(cells_.instance.size());
-  for (std::size_t i = 0; i < cells_.instance.size(); ++i) p_delete_[i] = delete_probability(cells_.instance[i], o_.lambda_del);
+  for (std::size_t i = 0; i < cells_.instance.size(); ++i)
+    p_delete_[i] = delete_probability(cells_.instance[i], o_.lambda_del);
   creatable_.clear();
   for (int r = 0; r < cells_.rows; ++r)
     for (int q = 0; q < cells_.columns; ++q) {
-      const double p = create_probability(cells_.lattice[static_cast<std::size_t>(r) * cells_.columns + q], o_.lambda_cre);
+      const double p =
+          create_probability(cells_.lattice[static_cast<std::size_t>(r) * cells_.columns + q], o_.lambda_cre);
       if (p <= 0.0) continue;
       int x0, y0, x1, y1;
       cells_.lattice_cell(q, r, reference.width, reference.height, x0, y0, x1, y1);

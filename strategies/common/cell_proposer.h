@@ -38,12 +38,16 @@ struct CellHeuristicOptions : MoveOptions {
   template <class V>
   void describe(V& v) {
     v.integer("candidates", candidates, Range{1, 4096}, "K, candidates per iteration (the paper's Figure 5 uses 12)");
-    v.integer("cell_size", cell_size, Range{1, 1 << 16}, "side of the evaluation lattice's square cells", {.unit = "pixels"});
+    v.integer("cell_size", cell_size, Range{1, 1 << 16}, "side of the evaluation lattice's square cells",
+              {.unit = "pixels"});
     v.number("instance_cell_factor", instance_cell_factor, above(0), "an instance cell's side = scale x this");
-    v.number("lambda_cre", lambda_cre, any_value(), "create where a lattice cell has g > lambda_cre (lambda_inc <= lambda_cre < 1)");
+    v.number("lambda_cre", lambda_cre, any_value(),
+             "create where a lattice cell has g > lambda_cre (lambda_inc <= lambda_cre < 1)");
     v.number("lambda_inc", lambda_inc, any_value(), "grow an instance whose cell has g > lambda_inc (0 <= lambda_inc)");
-    v.number("lambda_rec", lambda_rec, any_value(), "shrink an instance whose cell has g < lambda_rec (lambda_rec <= 0)");
-    v.number("lambda_del", lambda_del, any_value(), "delete where an instance cell has g < lambda_del (-1 < lambda_del <= lambda_rec)");
+    v.number("lambda_rec", lambda_rec, any_value(),
+             "shrink an instance whose cell has g < lambda_rec (lambda_rec <= 0)");
+    v.number("lambda_del", lambda_del, any_value(),
+             "delete where an instance cell has g < lambda_del (-1 < lambda_del <= lambda_rec)");
     MoveOptions::describe(v);
   }
   // Reads `block` (found at `pointer` in `source`), rejects unknown keys, then validate()s.
@@ -76,7 +80,7 @@ class CellHeuristicProposer final : public Proposer {
   int shape_count_;
   std::uint64_t seed_;
   CellIndices cells_;
-  std::vector<double> p_delete_;     // per reference instance
+  std::vector<double> p_delete_;      // per reference instance
   std::vector<Creatable> creatable_;  // lattice cells with g > lambda_cre
 };
 

@@ -21,7 +21,9 @@ struct MoveOptions {
   double perturb_probability = 1.0;
 
   NewInstanceRange range() const { return {scale_min, scale_max, tilt_max}; }
-  Perturbation perturbation() const { return {offset_sigma, rotation_sigma, tilt_sigma, tilt_max, perturb_probability}; }
+  Perturbation perturbation() const {
+    return {offset_sigma, rotation_sigma, tilt_sigma, tilt_max, perturb_probability};
+  }
 
   template <class V>
   void describe(V& v) {
@@ -34,12 +36,15 @@ struct MoveOptions {
     v.number("scale_step", scale_step, closed_open(0, 1), "relative size of a grow/shrink step");
     v.number("offset_sigma", offset_sigma, at_least(0), "per-candidate perturbation of every centre (normal)",
              {.unit = "pixels"});
-    v.number("rotation_sigma", rotation_sigma, at_least(0), "... of every rotation about z (normal)", {.unit = "degrees"});
-    v.number("tilt_sigma", tilt_sigma, at_least(0), "... of every rotation about x and y (normal)", {.unit = "degrees"});
+    v.number("rotation_sigma", rotation_sigma, at_least(0), "... of every rotation about z (normal)",
+             {.unit = "degrees"});
+    v.number("tilt_sigma", tilt_sigma, at_least(0), "... of every rotation about x and y (normal)",
+             {.unit = "degrees"});
     v.number("tilt_max", tilt_max, closed_open(0, 90),
              "rotations about x and y stay within [-tilt_max, tilt_max]; new instances draw them there (0: flat)",
              {.unit = "degrees"});
-    v.number("perturb_probability", perturb_probability, Range{0, 1}, "chance that an instance is perturbed in a candidate");
+    v.number("perturb_probability", perturb_probability, Range{0, 1},
+             "chance that an instance is perturbed in a candidate");
   }
   // The rules between keys: "<source>: <pointer>/scale_max = 5: must be >= scale_min (8)".
   void validate(const std::string& source, const std::string& pointer) const;

@@ -33,11 +33,13 @@ void perturb_instance(Instance& in, Stream& rng, const Perturbation& p, double w
   }
 }
 
-Pattern random_start(const Pattern& frame, int count, const NewInstanceRange& range, int shape_count, std::uint64_t seed) {
+Pattern random_start(const Pattern& frame, int count, const NewInstanceRange& range, int shape_count,
+                     std::uint64_t seed) {
   Pattern p = frame;
   p.instances.clear();
   Stream rng(seed, 0, 0, Purpose::InitialPattern);
-  for (int i = 0; i < count; ++i) p.instances.push_back(random_instance(rng, range, shape_count, 0.0, 0.0, frame.width, frame.height));
+  for (int i = 0; i < count; ++i)
+    p.instances.push_back(random_instance(rng, range, shape_count, 0.0, 0.0, frame.width, frame.height));
   if (p.has_ids)
     for (int i = 0; i < count; ++i) p.instances[static_cast<std::size_t>(i)].id = static_cast<std::uint64_t>(i);
   return p;

@@ -32,6 +32,7 @@ Instance random_instance(Stream& rng, const NewInstanceRange& range, int shape_c
 void perturb_instance(Instance& in, Stream& rng, const Perturbation& p, double width, double height);
 
 // `count` random instances over the whole frame, from Stream(seed, 0, 0, Purpose::InitialPattern).
-Pattern random_start(const Pattern& frame, int count, const NewInstanceRange& range, int shape_count, std::uint64_t seed);
+Pattern random_start(const Pattern& frame, int count, const NewInstanceRange& range, int shape_count,
+                     std::uint64_t seed);
 
 }  // namespace lp

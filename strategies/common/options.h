@@ -9,8 +9,8 @@
 
 namespace lp {
 
-[[noreturn]] inline void fail_option(const std::string& source, const std::string& pointer, const char* key, double value,
-                                     const std::string& what) {
+[[noreturn]] inline void fail_option(const std::string& source, const std::string& pointer, const char* key,
+                                     double value, const std::string& what) {
   fail_input(source, pointer_join(pointer, key) + " = " + quote_number(value) + ": " + what);
 }
 

@@ -15,7 +15,8 @@ RandomSearchOptions RandomSearchOptions::from_json(const Json& block, const std:
 }
 
 RandomProposer::RandomProposer(const RandomSearchOptions& options, int shape_count, std::uint64_t seed)
-    : o_(options), range_(options.range()), perturbation_(options.perturbation()), shape_count_(shape_count), seed_(seed) {}
+    : o_(options), range_(options.range()), perturbation_(options.perturbation()), shape_count_(shape_count),
+      seed_(seed) {}
 
 void RandomProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);

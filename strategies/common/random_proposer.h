@@ -25,7 +25,8 @@ struct RandomSearchOptions : MoveOptions {
     MoveOptions::describe(v);
     v.number("delete_probability", delete_probability, Range{0, 1}, "chance that a candidate drops each instance");
     v.number("create_rate", create_rate, Range{0, 1000},
-             "expected new instances per candidate, placed uniformly: floor(rate), plus one with probability rate - floor(rate)");
+             "expected new instances per candidate, placed uniformly: floor(rate), plus one with probability rate - "
+             "floor(rate)");
   }
 
   // Reads `block`, rejects unknown keys, then validate()s (MoveOptions' rules between keys).

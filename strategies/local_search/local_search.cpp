@@ -28,7 +28,8 @@ void LocalSearch::Options::validate(const std::string& source, const std::string
   double total = 0.0;
   for (double w : moves.w) total += w;
   if (!(total > 0.0))
-    fail_input(source, pointer_join(pointer, "moves") + ": the move weights are all 0 (give at least one a positive weight)");
+    fail_input(source,
+               pointer_join(pointer, "moves") + ": the move weights are all 0 (give at least one a positive weight)");
   if (max_instances > 0 && initial_count > max_instances)
     bad("initial_count", initial_count, "must be <= max_instances (" + std::to_string(max_instances) + ")");
   if (scale_min > 0 && scale_max > 0 && !(scale_max >= scale_min))
@@ -56,14 +57,12 @@ std::vector<std::string> LocalSearch::columns() const {
 
 LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count,
                                      std::uint64_t seed)
-    : o_(options),
-      objective_(objective),
-      shape_count_(std::max(1, shape_count)),
-      cap_(options.instance_cap(objective.width(), objective.height())),
-      scales_(options.scale_range(objective)),
+    : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)),
+      cap_(options.instance_cap(objective.width(), objective.height())), scales_(options.scale_range(objective)),
       seed_(seed) {
   double run = 0.0;
-  for (int i = 0; i < kMoveKinds; ++i) kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
+  for (int i = 0; i < kMoveKinds; ++i)
+    kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
 }
 
 void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* state) {
@@ -93,7 +92,8 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
   in.x = rng.uniform(x0, x1);
   in.y = rng.uniform(y0, y1);
   in.scale = scales_[0] * std::pow(scales_[1] / scales_[0], rng.uniform());
-  in.rotation = {rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-180.0, 180.0)};
+  in.rotation = {rng.uniform(-o_.tilt_max, o_.tilt_max), rng.uniform(-o_.tilt_max, o_.tilt_max),
+                 rng.uniform(-180.0, 180.0)};
   in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(shape_count_)));
   return in;
 }
@@ -133,19 +133,24 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       in.y = std::clamp(in.y + step * rng.normal(), 0.0, h);
       break;
     }
-    case MoveKind::Rotate: in.rotation[2] = wrap_degrees(in.rotation[2] + o_.rotation_sigma * rng.normal()); break;
+    case MoveKind::Rotate:
+      in.rotation[2] = wrap_degrees(in.rotation[2] + o_.rotation_sigma * rng.normal());
+      break;
     case MoveKind::Tilt:
       in.rotation[0] = std::clamp(in.rotation[0] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       break;
-    case MoveKind::Scale: in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), scales_[0], scales_[1]); break;
+    case MoveKind::Scale:
+      in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), scales_[0], scales_[1]);
+      break;
     case MoveKind::Shape:
       if (shape_count_ > 1) {
         const int other = static_cast<int>(rng.below(static_cast<std::uint32_t>(shape_count_ - 1)));
         in.shape = other >= in.shape ? other + 1 : other;
       }
       break;
-    default: break;
+    default:
+      break;
   }
   if (in != reference.instances[static_cast<std::size_t>(i)]) out.replaced.emplace_back(i, in);
 }
@@ -154,8 +159,8 @@ RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget
   const int shape_count = static_cast<int>(problem.shapes.size());
   LocalMoveProposer moves(options_, problem.objective, shape_count, problem.seed);
   if (inout.instances.empty() && options_.initial_count > 0)
-    inout = random_start(inout, options_.initial_count, {moves.scales()[0], moves.scales()[1], options_.tilt_max}, shape_count,
-                         problem.seed);
+    inout = random_start(inout, options_.initial_count, {moves.scales()[0], moves.scales()[1], options_.tilt_max},
+                         shape_count, problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
   settings.max_instances = moves.instance_cap();

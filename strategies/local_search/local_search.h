@@ -18,7 +18,8 @@ namespace lp {
 
 enum class MoveKind { Add, Delete, Move, Rotate, Tilt, Scale, Shape };
 inline constexpr int kMoveKinds = 7;
-inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add", "delete", "move", "rotate", "tilt", "scale", "shape"};
+inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add",  "delete", "move", "rotate",
+                                                                   "tilt", "scale",  "shape"};
 
 class LocalSearch final : public Strategy {
  public:
@@ -28,10 +29,15 @@ class LocalSearch final : public Strategy {
     template <class V>
     void describe(V& v) {
       static constexpr std::array<const char*, kMoveKinds> help = {
-          "a new instance in a residual tile drawn by p_cre", "an instance, uniform", "its centre by normal(0, move_sigma x scale)",
-          "its rotation about z by normal(0, rotation_sigma)", "its rotations about x and y by normal(0, tilt_sigma)",
-          "its scale times exp(normal(0, scale_sigma))", "another of the shapes, uniform"};
-      for (std::size_t i = 0; i < w.size(); ++i) v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i], {.refusal = "must be a weight in [0, 1e6]"});
+          "a new instance in a residual tile drawn by p_cre",
+          "an instance, uniform",
+          "its centre by normal(0, move_sigma x scale)",
+          "its rotation about z by normal(0, rotation_sigma)",
+          "its rotations about x and y by normal(0, tilt_sigma)",
+          "its scale times exp(normal(0, scale_sigma))",
+          "another of the shapes, uniform"};
+      for (std::size_t i = 0; i < w.size(); ++i)
+        v.number(kMoveNames[i], w[i], Range{0, 1e6}, help[i], {.refusal = "must be a weight in [0, 1e6]"});
     }
   };
   struct Options {
@@ -47,10 +53,10 @@ class LocalSearch final : public Strategy {
     // z_LB at [3, 40] after 10 s, 1.06-1.09 at [1.5, 20]); where the render is blurred, instances
     // below 3 px cannot be told apart and only cost more moves.
     double scale_min = 0.0, scale_max = 0.0;
-    double move_sigma = 0.15;   // move: centre jitter, in units of the instance's scale
+    double move_sigma = 0.15;  // move: centre jitter, in units of the instance's scale
     double rotation_sigma = 20.0, tilt_sigma = 5.0, tilt_max = 30.0;
-    double scale_sigma = 0.2;   // scale: multiplied by exp(scale_sigma N(0, 1))
-    double lambda_cre = 0.3;    // add: tiles with mean R above it draw new instances
+    double scale_sigma = 0.2;  // scale: multiplied by exp(scale_sigma N(0, 1))
+    double lambda_cre = 0.3;   // add: tiles with mean R above it draw new instances
 
     bool annealed() const { return acceptance == Acceptance::Annealed; }
     // The scales a run uses, [min, max] pixels: the options' where set; where 0, [1.5, 20] on an
@@ -64,26 +70,38 @@ class LocalSearch final : public Strategy {
 
     template <class V>
     void describe(V& v) {
-      v.integer("candidates", candidates, Range{1, 65536}, "K, one-instance moves proposed per iteration, each scored incrementally");
+      v.integer("candidates", candidates, Range{1, 65536},
+                "K, one-instance moves proposed per iteration, each scored incrementally");
       v.choice("acceptance", acceptance, {{"greedy", Acceptance::Greedy}, {"annealed", Acceptance::Annealed}},
-               "greedy: the best move if it lowers z; annealed: the Metropolis rule on `schedule` (the run returns the best seen)");
-      v.object("schedule", schedule, "the temperature of annealed acceptance, as simulated_annealing's schedule (unused when greedy)");
-      v.boolean("accept_disjoint", accept_disjoint,
-                "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
+               "greedy: the best move if it lowers z; annealed: the Metropolis rule on `schedule` (the run returns the "
+               "best seen)");
+      v.object("schedule", schedule,
+               "the temperature of annealed acceptance, as simulated_annealing's schedule (unused when greedy)");
+      v.boolean(
+          "accept_disjoint", accept_disjoint,
+          "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
-      v.integer("initial_count", initial_count, Range{0, 1'000'000}, "instances of the random starting pattern (when starting empty)");
+      v.integer("initial_count", initial_count, Range{0, 1'000'000},
+                "instances of the random starting pattern (when starting empty)");
       v.integer("max_instances", max_instances, Range{0, 1'000'000}, "no add beyond this many instances",
                 {.note = "0: one per 16 pixels of the render, at least 5000"});
-      v.number("scale_min", scale_min, at_least(0), "smallest scale of a new instance (log-uniform), and the scale move's clamp",
-               {.unit = "pixels", .note = "0: 1.5 where the objective scores pixels unblurred (it has a z_LB), else 3"});
-      v.number("scale_max", scale_max, at_least(0), "largest scale of a new instance, and the clamp; >= scale_min",
-               {.unit = "pixels", .note = "0: 20 where the objective scores pixels unblurred (it has a z_LB), else 40"});
+      v.number(
+          "scale_min", scale_min, at_least(0),
+          "smallest scale of a new instance (log-uniform), and the scale move's clamp",
+          {.unit = "pixels", .note = "0: 1.5 where the objective scores pixels unblurred (it has a z_LB), else 3"});
+      v.number(
+          "scale_max", scale_max, at_least(0), "largest scale of a new instance, and the clamp; >= scale_min",
+          {.unit = "pixels", .note = "0: 20 where the objective scores pixels unblurred (it has a z_LB), else 40"});
       v.number("move_sigma", move_sigma, at_least(0), "move: centre jitter per axis, in units of the instance's scale");
-      v.number("rotation_sigma", rotation_sigma, at_least(0), "rotate: normal jitter of the rotation about z", {.unit = "degrees"});
-      v.number("tilt_sigma", tilt_sigma, at_least(0), "tilt: normal jitter of the rotations about x and y", {.unit = "degrees"});
-      v.number("tilt_max", tilt_max, closed_open(0, 90), "tilts stay within [-tilt_max, tilt_max] (0: flat)", {.unit = "degrees"});
+      v.number("rotation_sigma", rotation_sigma, at_least(0), "rotate: normal jitter of the rotation about z",
+               {.unit = "degrees"});
+      v.number("tilt_sigma", tilt_sigma, at_least(0), "tilt: normal jitter of the rotations about x and y",
+               {.unit = "degrees"});
+      v.number("tilt_max", tilt_max, closed_open(0, 90), "tilts stay within [-tilt_max, tilt_max] (0: flat)",
+               {.unit = "degrees"});
       v.number("scale_sigma", scale_sigma, at_least(0), "scale: multiplied by exp(scale_sigma N(0, 1))");
-      v.number("lambda_cre", lambda_cre, closed_open(0, 1), "add: residual tiles with mean R = g > lambda_cre draw new instances");
+      v.number("lambda_cre", lambda_cre, closed_open(0, 1),
+               "add: residual tiles with mean R = g > lambda_cre draw new instances");
     }
     static Options from_json(const Json& block, const std::string& source, const std::string& pointer);
     // The rules between keys (a positive weight, initial_count, scales).
@@ -104,7 +122,8 @@ class LocalSearch final : public Strategy {
 // The move generator (public for tests).
 class LocalMoveProposer final : public Proposer {
  public:
-  LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count, std::uint64_t seed);
+  LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count,
+                    std::uint64_t seed);
   void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
   void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 

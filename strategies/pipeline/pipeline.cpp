@@ -90,8 +90,9 @@ std::vector<SectionSpec> stage_budget_sections() {
       {.id = "strategy/budget",
        .pointer = "/strategy",
        .title = "A stage's budget",
-       .help = "Keys any strategy block takes (each stage of a list too); the root \"stop\" caps them with what is left. "
-               "In a list every stage needs one unless its strategy finishes by itself."});
+       .help =
+           "Keys any strategy block takes (each stage of a list too); the root \"stop\" caps them with what is left. "
+           "In a list every stage needs one unless its strategy finishes by itself."});
 }
 
 Pipeline::Pipeline(std::vector<Stage> stages) : stages_(std::move(stages)) {
@@ -152,7 +153,8 @@ RunSummary Pipeline::run(const Problem& problem, Pattern& inout, const Budget& b
     total.z_final = s.z_final;
     total.instances = s.instances;
     total.reason = s.reason;
-    if (s.reason == StopReason::Converged || s.reason == StopReason::Interrupted || s.reason == StopReason::ObserverStop)
+    if (s.reason == StopReason::Converged || s.reason == StopReason::Interrupted ||
+        s.reason == StopReason::ObserverStop)
       break;
   }
   total.wall_s = clock.seconds() - t0;

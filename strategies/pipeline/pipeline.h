@@ -18,7 +18,7 @@ class Pipeline final : public Strategy {
  public:
   struct Stage {
     std::unique_ptr<Strategy> strategy;
-    Budget budget;  // its own limits (kLimitKeys; 0 = none), capped by what the root budget has left
+    Budget budget;             // its own limits (kLimitKeys; 0 = none), capped by what the root budget has left
     std::string options_json;  // the stage's block as given
   };
   explicit Pipeline(std::vector<Stage> stages);

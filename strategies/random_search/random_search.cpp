@@ -6,7 +6,8 @@
 // does.
 //
 // {"type": "random_search", ...} in the config's "strategy" block. Its options, their defaults, ranges and
-// meanings: `lightplan options strategy/random_search` (docs/options.md), from the describe() in strategies/common/random_proposer.h.
+// meanings: `lightplan options strategy/random_search` (docs/options.md), from the describe() in
+// strategies/common/random_proposer.h.
 //
 // Acceptance is the paper's: the best candidate replaces the reference if strictly better.
 // Candidate k of iteration i draws every number from Stream(seed, i, k, Purpose::Propose).
@@ -16,7 +17,8 @@ namespace lp {
 
 RunSummary RandomSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const int shape_count = static_cast<int>(problem.shapes.size());
-  if (inout.instances.empty()) inout = random_start(inout, options_.initial_count, options_.range(), shape_count, problem.seed);
+  if (inout.instances.empty())
+    inout = random_start(inout, options_.initial_count, options_.range(), shape_count, problem.seed);
   RandomProposer proposer(options_, shape_count, problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   return run_stochastic_loop(problem.objective, proposer, settings, inout, budget, observers);

@@ -1,7 +1,8 @@
 // simulated_annealing: Metropolis acceptance over the shared K-candidate loop.
 //
 // {"type": "simulated_annealing", ...} in the config's "strategy" block. Its options, their defaults, ranges and
-// meanings: `lightplan options strategy/simulated_annealing` (docs/options.md), from the describe() in simulated_annealing.h.
+// meanings: `lightplan options strategy/simulated_annealing` (docs/options.md), from the describe() in
+// simulated_annealing.h.
 //
 // Acceptance of the best candidate: delta <= 0 always, else with probability exp(-delta / T),
 // from a uniform of Stream(seed, iteration, 0, Purpose::Accept). The reference may get worse;
@@ -29,7 +30,8 @@ SimulatedAnnealing::Options SimulatedAnnealing::Options::from_json(const Json& b
   return o;
 }
 
-RunSummary SimulatedAnnealing::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
+RunSummary SimulatedAnnealing::run(const Problem& problem, Pattern& inout, const Budget& budget,
+                                   const Observers& observers) {
   const int shape_count = static_cast<int>(problem.shapes.size());
   std::unique_ptr<Proposer> moves;
   if (const auto* c = std::get_if<CellHeuristicOptions>(&options_.move_options)) {

@@ -19,7 +19,8 @@ std::string base64_encode(const std::string& bytes) {
   std::string out;
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const std::uint32_t v = (std::uint8_t(bytes[i]) << 16) | (std::uint8_t(bytes[i + 1]) << 8) | std::uint8_t(bytes[i + 2]);
+    const std::uint32_t v =
+        (std::uint8_t(bytes[i]) << 16) | (std::uint8_t(bytes[i + 1]) << 8) | std::uint8_t(bytes[i + 2]);
     for (int k = 3; k >= 0; --k) out += table[(v >> (6 * k)) & 63];
   }
   if (i + 1 == bytes.size()) {
@@ -149,7 +150,8 @@ std::filesystem::path GltfBuilder::write_gltf(const std::filesystem::path& dir, 
   return dir / (stem + ".gltf");
 }
 
-std::filesystem::path GltfBuilder::write_gltf_embedded(const std::filesystem::path& dir, const std::string& stem) const {
+std::filesystem::path GltfBuilder::write_gltf_embedded(const std::filesystem::path& dir,
+                                                       const std::string& stem) const {
   write_text(dir / (stem + ".gltf"), gltf_with_data_uri());
   return dir / (stem + ".gltf");
 }

@@ -71,8 +71,14 @@ std::string make_png(const PngHeader& header, const std::vector<std::string>& ro
 }
 
 std::string make_tiff_header(std::uint32_t width, std::uint32_t height, std::uint16_t channels) {
-  auto u16 = [](std::string& s, std::uint32_t v) { s.push_back(char(v & 0xff)); s.push_back(char((v >> 8) & 0xff)); };
-  auto u32 = [&](std::string& s, std::uint32_t v) { u16(s, v & 0xffff); u16(s, v >> 16); };
+  auto u16 = [](std::string& s, std::uint32_t v) {
+    s.push_back(char(v & 0xff));
+    s.push_back(char((v >> 8) & 0xff));
+  };
+  auto u32 = [&](std::string& s, std::uint32_t v) {
+    u16(s, v & 0xffff);
+    u16(s, v >> 16);
+  };
   constexpr std::uint16_t kShort = 3, kLong = 4;
   constexpr std::uint32_t kEntries = 11;
   const std::uint32_t bits_at = 8 + 2 + kEntries * 12 + 4;  // BitsPerSample array after the IFD
@@ -89,15 +95,15 @@ std::string make_tiff_header(std::uint32_t width, std::uint32_t height, std::uin
   entry(256, kLong, 1, width);
   entry(257, kLong, 1, height);
   entry(258, kShort, channels, channels > 2 ? bits_at : 8 | (8u << 16));
-  entry(259, kShort, 1, 1);                            // no compression
-  entry(262, kShort, 1, channels >= 3 ? 2 : 1);        // RGB or min-is-black
-  entry(273, kLong, 1, data_at);                       // the strip (absent)
+  entry(259, kShort, 1, 1);                      // no compression
+  entry(262, kShort, 1, channels >= 3 ? 2 : 1);  // RGB or min-is-black
+  entry(273, kLong, 1, data_at);                 // the strip (absent)
   entry(277, kShort, 1, channels);
   entry(278, kLong, 1, height);
   entry(279, kLong, 1, std::uint32_t(std::uint64_t(width) * height * channels));
-  entry(284, kShort, 1, 1);                            // interleaved
+  entry(284, kShort, 1, 1);  // interleaved
   const std::uint16_t extra = channels > 3 ? channels - 3 : (channels == 2 ? 1 : 0);
-  entry(338, kShort, extra, 0);                        // unspecified extra samples (<= 2 inline)
+  entry(338, kShort, extra, 0);  // unspecified extra samples (<= 2 inline)
   u32(t, 0);
   for (std::uint16_t c = 0; c < channels; ++c) u16(t, 8);
   return t;

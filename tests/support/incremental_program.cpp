@@ -63,9 +63,9 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     o.group.major = 0.3 * w;
     o.group.range = 0.5 * w;
     const auto groups = lp::guide_groups(guide, o);
-    made = std::make_unique<lp::InMotionObjective>(std::move(made), groups, o, 12,
-                                                   lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3),
-                                                   (g1 & 0x10) ? 0.25 : 0.0);
+    made = std::make_unique<lp::InMotionObjective>(
+        std::move(made), groups, o, 12, lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3),
+        (g1 & 0x10) ? 0.25 : 0.0);
   }
   const lp::Objective& obj = *made;
   lp::Pattern ref;
@@ -87,10 +87,8 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     for (std::int32_t i = 0; i < n; ++i) {  // each instance: kept, replaced or removed, by a bit pair
       if (i % 4 == 0) b = (op & 1) ? r.byte() : 0;
       const int what = (op & 1) ? (b >> (2 * (i % 4))) & 3 : 0;
-      if (what == 1)
-        c.replaced.emplace_back(i, instance(r, w, h, ns));
-      else if (what == 2)
-        c.removed.push_back(i);
+      if (what == 1) c.replaced.emplace_back(i, instance(r, w, h, ns));
+      else if (what == 2) c.removed.push_back(i);
     }
     if (op & 2 && n > 0) {  // remove the last one
       if (c.removed.empty() || c.removed.back() != n - 1) {
@@ -120,8 +118,7 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
   }
   const auto& a = static_cast<const lp::MeanAbsState&>(*state);
   const auto& b = static_cast<const lp::MeanAbsState&>(*fresh);
-  if (a.count != b.count || a.numerator != b.numerator || a.tiles.sum != b.tiles.sum)
-    return "the moved state differs";
+  if (a.count != b.count || a.numerator != b.numerator || a.tiles.sum != b.tiles.sum) return "the moved state differs";
   return "";
 }
 

@@ -39,7 +39,8 @@ void clamp_length(double& x, double& y, double limit) {
 
 LegacyMotion::LegacyMotion(const Pattern& base, const AnimationOptions& o, long long frames) : base_(base), o_(o) {
   if (o.loop && (frames < 1 || frames > kMaxLoopFrames))
-    throw std::invalid_argument("Motion: a looping motion needs the sequence's length, 1 to " + std::to_string(kMaxLoopFrames));
+    throw std::invalid_argument("Motion: a looping motion needs the sequence's length, 1 to " +
+                                std::to_string(kMaxLoopFrames));
   n_ = o.loop ? frames : o.samples;
   const std::size_t count = base.instances.size();
   const double wind = o.wind_angle * std::numbers::pi / 180.0;
@@ -87,7 +88,8 @@ LegacyMotion::LegacyMotion(const Pattern& base, const AnimationOptions& o, long 
 
 // Each excitation from its own stream keyed by (owner, axis, kind), so adding an instance leaves
 // every other instance's motion unchanged.
-void LegacyMotion::make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id, double beta) {
+void LegacyMotion::make_signals(Kind& kind, std::size_t owners, std::size_t pool_limit, std::uint64_t kind_id,
+                                double beta) {
   const auto n = static_cast<std::size_t>(n_);
   const std::size_t affordable = std::max<std::size_t>(1, kSignalBytes / (sizeof(float) * kind.axes * n));
   const std::size_t pool = std::min({owners, pool_limit, affordable});
@@ -124,7 +126,8 @@ void LegacyMotion::start(Kind& kind) const {
   kind.osc.assign(owners * kind.axes, Oscillator{});
   if (!o_.loop) {
     for (std::size_t i = 0; i < owners; ++i)
-      for (int a = 0; a < kind.axes; ++a) kind.osc[i * kind.axes + a] = Oscillator(kind.coefficients, kind.force(a, kind.source[i], 0, n_));
+      for (int a = 0; a < kind.axes; ++a)
+        kind.osc[i * kind.axes + a] = Oscillator(kind.coefficients, kind.force(a, kind.source[i], 0, n_));
     return;
   }
   // An owner at shift h of a pooled signal starts where that signal's periodic solution is at
@@ -195,7 +198,8 @@ void LegacyMotion::step_oscillators() {
 
 void LegacyMotion::next(Pattern& out) {
   compute_offsets();
-  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes) out = base_;
+  if (out.instances.size() != base_.instances.size() || out.width != base_.width || out.shapes != base_.shapes)
+    out = base_;
   for (std::size_t i = 0; i < base_.instances.size(); ++i) {
     const Instance& b = base_.instances[i];
     Instance& p = out.instances[i];

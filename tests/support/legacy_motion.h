@@ -26,7 +26,6 @@
 
 namespace lp::test {
 
-
 class LegacyMotion {
  public:
   // `frames` is the sequence's length, which a looping motion needs (std::invalid_argument if it
@@ -56,8 +55,8 @@ class LegacyMotion {
   // excitations; owners beyond the pool share one at their own time shift.
   struct Kind {
     int axes = 0;
-    std::vector<float> signal;   // pool x axes x period, excitations in [-1, 1]
-    std::vector<Signal> source;  // per owner
+    std::vector<float> signal;     // pool x axes x period, excitations in [-1, 1]
+    std::vector<Signal> source;    // per owner
     std::array<double, 5> gain{};  // w^2 * magnitude per axis: force per unit excitation
     OscillatorCoefficients coefficients{};
     std::vector<Oscillator> osc;  // owners x axes

@@ -9,8 +9,8 @@
 
 namespace lp::test {
 
-inline void expect_random_changes_equal_full_evaluation(const Objective& obj, int w, int h, int shapes, Stream& rng, int steps,
-                                                         std::uint64_t seq) {
+inline void expect_random_changes_equal_full_evaluation(const Objective& obj, int w, int h, int shapes, Stream& rng,
+                                                        int steps, std::uint64_t seq) {
   Pattern ref;
   ref.width = w;
   ref.height = h;

@@ -12,7 +12,8 @@ Image random_guide(int w, int h, std::uint64_t seed) {
   return g;
 }
 
-Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed, bool flat) {
+Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed,
+                       bool flat) {
   Pattern p;
   p.width = width;
   p.height = height;
@@ -25,12 +26,15 @@ Pattern random_pattern(int width, int height, int count, double scale_lo, double
     in.scale = rng.uniform(scale_lo, scale_hi);
     in.rotation = {flat ? 0.0 : rng.uniform(-60, 60), flat ? 0.0 : rng.uniform(-60, 60), rng.uniform(-180, 180)};
     in.shape = static_cast<int>(rng.below(4));
-    in.color = {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform())};
+    in.color = {static_cast<float>(rng.uniform()), static_cast<float>(rng.uniform()),
+                static_cast<float>(rng.uniform())};
     p.instances.push_back(in);
   }
   return p;
 }
 
-ShapeSet builtin_shapes() { return load_shapes({"builtin:triangle", "builtin:square", "builtin:circle", "builtin:leaf"}); }
+ShapeSet builtin_shapes() {
+  return load_shapes({"builtin:triangle", "builtin:square", "builtin:circle", "builtin:leaf"});
+}
 
 }  // namespace lp::test

@@ -15,6 +15,7 @@ Pattern random_pattern(int width, int height, int count, double scale_lo, double
 ShapeSet builtin_shapes();
 // A one-channel guide of independent uniform values in [0, 1): every pixel's grey differs, so a
 // test of z sees every pixel the pattern touches.
-Image random_guide(int width, int height, std::uint64_t seed);  // triangle, square, circle, leaf: the shapes random_pattern indexes
+Image random_guide(int width, int height,
+                   std::uint64_t seed);  // triangle, square, circle, leaf: the shapes random_pattern indexes
 
 }  // namespace lp::test

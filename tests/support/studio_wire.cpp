@@ -58,7 +58,8 @@ bool wire_send(int s, const std::string& bytes) {
 
 std::string wire_verdict(const std::string& answer) {
   if (answer.empty()) return "";
-  if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12) return "not an HTTP/1.1 answer: " + answer.substr(0, 200);
+  if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12)
+    return "not an HTTP/1.1 answer: " + answer.substr(0, 200);
   const int status = std::atoi(answer.c_str() + 9);
   if (status < 200 || status >= 500) return "answered " + std::to_string(status) + ": " + answer.substr(0, 400);
   const std::size_t body = answer.find("\r\n\r\n");
