@@ -6,6 +6,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git ccache
   # the sanitizer tree (scripts/build.sh asan): its tests and the libFuzzer targets
   clang libclang-rt-14-dev
+  # the format check (scripts/check-format.sh, CTest layers.clang_format)
+  clang-format
   libeigen3-dev libtbb-dev libopenimageio-dev openimageio-tools libtinygltf-dev libassimp-dev libceres-dev
   # the studio's HTTP server (app/studio)
   libcpp-httplib-dev

@@ -38,6 +38,9 @@ set_tests_properties(layers.no_file_over_400_lines PROPERTIES LABELS "unit")
 add_test(NAME layers.no_function_over_80_lines
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers.no_function_over_80_lines PROPERTIES LABELS "unit")
+# Every C++ source as .clang-format writes it (clang-format 14; `clang-format -i FILE` mends one).
+add_test(NAME layers.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh --all)
+set_tests_properties(layers.clang_format PROPERTIES LABELS "unit")
 
 # The studio's page puts text in as text, never as HTML.
 add_test(NAME studio.page_inserts_no_html

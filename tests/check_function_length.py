@@ -4,8 +4,8 @@
     /usr/bin/python3 tests/check_function_length.py [SOURCE_DIR] [--limit N] [--all]
 
 Scans every .h and .cpp under framework/, strategies/, app/ and python/ (CTest runs it as
-layers.no_function_over_80_lines). A body is the lines strictly between a function's opening and
-closing brace lines, blank and comment lines included; lambdas are functions too (an 87-line
+layers.no_function_over_80_lines). A function's length is its lines from its opening brace's line to
+its closing brace's line, both counted, blank and comment lines included (the count a reader sees); lambdas are functions too (an 87-line
 lambda is as hard to read as an 87-line function). --all prints every function over the limit's
 half, longest first, for whoever is splitting them.
 
@@ -77,7 +77,7 @@ def functions(text):
                 if stack:
                     kind, start, name = stack.pop()
                     if kind == "function":
-                        found.append((name, start, max(0, line - start - 1)))
+                        found.append((name, start, line - start + 1))
                     elif kind == "initializer":  # a brace initializer goes on the declaration's head
                         head_start = name
                 continue
@@ -101,8 +101,6 @@ def functions(text):
 # Functions over the limit that others are splitting this session (issue 27), each held to its
 # present length so it cannot grow: remove its line when it is split.
 KNOWN_LONG = {
-    ("app/studio/server.cpp", "Server::bind"): 135,
-    ("framework/animate/animator.cpp", "run_animation"): 115,
 }
 
 

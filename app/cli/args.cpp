@@ -43,13 +43,70 @@ Args::Listing* g_listing = nullptr;  // set only by `lightplan completion`, on t
 
 void Args::set_listing(Listing* listing) { g_listing = listing; }
 
+void Args::list_for_completion() const {
+  for (const std::string& name : order_) {
+    const bool valued = specs_.at(name).kind != Kind::Flag;
+    (valued ? g_listing->valued : g_listing->flags).push_back("--" + name);
+    if (name == "output") g_listing->valued.push_back("-o");
+  }
+}
+
+// "--name", "--name=value", "--name value" or "--name v1 v2 ..." at argv[i]; i ends on the last
+// argument taken.
+void Args::take_long_option(int argc, char** argv, int& i) {
+  std::string name = std::string(argv[i]).substr(2), value;
+  bool inline_value = false;
+  if (auto eq = name.find('='); eq != std::string::npos) {
+    value = name.substr(eq + 1);
+    name = name.substr(0, eq);
+    inline_value = true;
+  }
+  auto it = specs_.find(name);
+  if (it == specs_.end())
+    fail_input(command_, "unknown option --" + name + " (see 'lightplan " + command_ + " --help')");
+  const Spec& s = it->second;
+  if (s.kind == Kind::Flag) {
+    if (inline_value) fail_input(command_, "--" + name + " takes no value");
+    values_[name].push_back("1");
+    return;
+  }
+  if (s.kind == Kind::Multi && !inline_value) {
+    int taken = 0;
+    // Up to the next option: "--x" or a short one like "-o" (a lone "-" or a negative
+    // number is a value).
+    auto is_option = [](const std::string& t) {
+      return t.size() > 1 && t[0] == '-' && !(std::isdigit(static_cast<unsigned char>(t[1])) || t[1] == '.');
+    };
+    while (i + 1 < argc && !is_option(argv[i + 1])) {
+      values_[name].push_back(argv[++i]);
+      ++taken;
+    }
+    if (taken == 0) fail_input(command_, "--" + name + " needs at least one " + s.metavar);
+    return;
+  }
+  if (!inline_value) {
+    if (i + 1 >= argc) fail_input(command_, "--" + name + " needs a value (" + s.metavar + ")");
+    value = argv[++i];
+  }
+  if (s.kind == Kind::Value && values_.count(name)) fail_input(command_, "--" + name + " given twice");
+  values_[name].push_back(value);
+}
+
+// The one short option, "-o VALUE"; anything else that looks like an option is refused.
+void Args::take_short_option(int argc, char** argv, int& i) {
+  const std::string a = argv[i];
+  if (a == "-o" && specs_.count("output")) {
+    if (i + 1 >= argc) fail_input(command_, "-o needs a value (" + specs_["output"].metavar + ")");
+    if (values_.count("output")) fail_input(command_, "-o given twice");
+    values_["output"].push_back(argv[++i]);
+    return;
+  }
+  fail_input(command_, "unknown option " + a + " (see 'lightplan " + command_ + " --help')");
+}
+
 bool Args::parse(int argc, char** argv, int first) {
   if (g_listing) {
-    for (const std::string& name : order_) {
-      const bool valued = specs_.at(name).kind != Kind::Flag;
-      (valued ? g_listing->valued : g_listing->flags).push_back("--" + name);
-      if (name == "output") g_listing->valued.push_back("-o");
-    }
+    list_for_completion();
     return false;
   }
   std::size_t next_positional = 0;
@@ -65,51 +122,12 @@ bool Args::parse(int argc, char** argv, int first) {
       return false;
     }
     if (!only_positionals && a.size() > 2 && a.rfind("--", 0) == 0) {
-      std::string name = a.substr(2), value;
-      bool inline_value = false;
-      if (auto eq = name.find('='); eq != std::string::npos) {
-        value = name.substr(eq + 1);
-        name = name.substr(0, eq);
-        inline_value = true;
-      }
-      auto it = specs_.find(name);
-      if (it == specs_.end()) fail_input(command_, "unknown option --" + name + " (see 'lightplan " + command_ + " --help')");
-      const Spec& s = it->second;
-      if (s.kind == Kind::Flag) {
-        if (inline_value) fail_input(command_, "--" + name + " takes no value");
-        values_[name].push_back("1");
-        continue;
-      }
-      if (s.kind == Kind::Multi && !inline_value) {
-        int taken = 0;
-        // Up to the next option: "--x" or a short one like "-o" (a lone "-" or a negative
-        // number is a value).
-        auto is_option = [](const std::string& t) {
-          return t.size() > 1 && t[0] == '-' && !(std::isdigit(static_cast<unsigned char>(t[1])) || t[1] == '.');
-        };
-        while (i + 1 < argc && !is_option(argv[i + 1])) {
-          values_[name].push_back(argv[++i]);
-          ++taken;
-        }
-        if (taken == 0) fail_input(command_, "--" + name + " needs at least one " + s.metavar);
-        continue;
-      }
-      if (!inline_value) {
-        if (i + 1 >= argc) fail_input(command_, "--" + name + " needs a value (" + s.metavar + ")");
-        value = argv[++i];
-      }
-      if (s.kind == Kind::Value && values_.count(name)) fail_input(command_, "--" + name + " given twice");
-      values_[name].push_back(value);
+      take_long_option(argc, argv, i);
       continue;
     }
     if (!only_positionals && a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit(a[1]) || a[1] == '.'))) {
-      if (a == "-o" && specs_.count("output")) {
-        if (i + 1 >= argc) fail_input(command_, "-o needs a value (" + specs_["output"].metavar + ")");
-        if (values_.count("output")) fail_input(command_, "-o given twice");
-        values_["output"].push_back(argv[++i]);
-        continue;
-      }
-      fail_input(command_, "unknown option " + a + " (see 'lightplan " + command_ + " --help')");
+      take_short_option(argc, argv, i);
+      continue;
     }
     if (next_positional < positional_specs_.size()) {
       positionals_[positional_specs_[next_positional++].first] = a;
@@ -120,7 +138,8 @@ bool Args::parse(int argc, char** argv, int first) {
     }
   }
   for (std::size_t p = next_positional; p < positional_specs_.size(); ++p) {
-    if (positional_required_[p]) fail_input(command_, "missing " + positional_specs_[p].first + " (see 'lightplan " + command_ + " --help')");
+    if (positional_required_[p])
+      fail_input(command_, "missing " + positional_specs_[p].first + " (see 'lightplan " + command_ + " --help')");
   }
   return true;
 }
@@ -151,7 +170,8 @@ long long Args::get_int(const std::string& name, long long fallback) const {
   try {
     r = std::stoll(v, &used);
   } catch (const std::out_of_range&) {
-    fail_input("--" + name, "'" + v + "' is out of range (integers here are at most " + std::to_string(LLONG_MAX) + ")");
+    fail_input("--" + name,
+               "'" + v + "' is out of range (integers here are at most " + std::to_string(LLONG_MAX) + ")");
   } catch (...) {
     used = 0;
   }
@@ -180,7 +200,9 @@ std::string Args::help() const {
     for (const auto& [name, text] : positional_specs_) {
       std::string left = "  " + name;
       if (left.size() < 26) left.resize(26, ' ');
-      else left.append("\n").append(26, ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
+      else
+        left.append("\n").append(
+            26, ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
       h << left << text << "\n";
     }
   }
@@ -192,7 +214,9 @@ std::string Args::help() const {
     if (s.kind != Kind::Flag) left += " " + s.metavar;
     if (s.kind == Kind::Multi) left += "...";
     if (left.size() < 26) left.resize(26, ' ');
-    else left.append("\n").append(26, ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
+    else
+      left.append("\n").append(26,
+                               ' ');  // not "\n" + string(26, ' '): GCC 12's -Warray-bounds false positive (bug 105329)
     h << left << s.help;
     if (!s.default_text.empty()) h << " (default: " << s.default_text << ")";
     if (s.kind == Kind::Repeated) h << " (repeatable)";

@@ -55,6 +55,9 @@ class Args {
     Kind kind;
     std::string metavar, help, default_text;
   };
+  void list_for_completion() const;
+  void take_long_option(int argc, char** argv, int& i);
+  void take_short_option(int argc, char** argv, int& i);
   std::string command_, usage_, summary_;
   std::vector<std::string> order_;
   std::map<std::string, Spec> specs_;

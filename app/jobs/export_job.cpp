@@ -56,7 +56,8 @@ ExportConfig read_export_config(const fs::path& path) {
   c.layered = has_layers(doc);
   for (const LayerConfig& l : expand_layers(doc, source)) {
     ObjectReader lr(l.doc, l.source, "");
-    c.layers.push_back({l.name, parse_animation_options(lr.find("animation"), l.source, lr.unsigned_integer("seed", 1))});
+    c.layers.push_back(
+        {l.name, parse_animation_options(lr.find("animation"), l.source, lr.unsigned_integer("seed", 1))});
   }
   return c;
 }
@@ -78,7 +79,8 @@ class MotionPoses final : public PoseSequence {
 
 // Every layer of a layered run (or the one `--layer` names), the run's finished layers when it
 // stopped early; a pattern file or flat run is one layer without a name.
-std::vector<RunLayer> load_input(const fs::path& input, const std::string& layer, std::vector<std::string>& unfinished) {
+std::vector<RunLayer> load_input(const fs::path& input, const std::string& layer,
+                                 std::vector<std::string>& unfinished) {
   if (input.extension() != ".h5" && input.extension() != ".hdf5") {
     if (!layer.empty()) fail_input("--layer", layer + ": " + input.string() + " is a pattern file, not a layered run");
     return {RunLayer{.pattern = load_pattern(input)}};
@@ -111,12 +113,14 @@ std::vector<AnimationOptions> motions_for(const std::vector<RunLayer>& layers, c
   std::vector<AnimationOptions> out;
   if (!config) {
     if (!layers.front().name.empty())
-      fail_input(input.string(), "is a layered run: its motion comes from the layered config it was optimized from "
-                                 "(give CONFIG.json)");
+      fail_input(input.string(),
+                 "is a layered run: its motion comes from the layered config it was optimized from "
+                 "(give CONFIG.json)");
     return {AnimationOptions{}};
   }
   for (const RunLayer& l : layers) {
-    const auto it = std::find_if(config->layers.begin(), config->layers.end(), [&](const LayerMotion& m) { return m.name == l.name; });
+    const auto it = std::find_if(config->layers.begin(), config->layers.end(),
+                                 [&](const LayerMotion& m) { return m.name == l.name; });
     if (it == config->layers.end())
       fail_input(config_path.string(), "/layers: no layer '" + l.name + "' (the run's layers are its layers)");
     out.push_back(it->animation);
@@ -129,21 +133,25 @@ std::vector<AnimationOptions> motions_for(const std::vector<RunLayer>& layers, c
 // Each layer's keys over `frames` (none for a still scene): the test sine, or the animation's
 // own motion at its own fps (a --fps other than that is refused).
 std::vector<std::unique_ptr<PoseSequence>> export_poses(const std::vector<RunLayer>& inputs, const ExportOptions& o,
-                                                        const std::optional<ExportConfig>& config, const fs::path& config_path,
-                                                        const fs::path& input, long long frames) {
+                                                        const std::optional<ExportConfig>& config,
+                                                        const fs::path& config_path, const fs::path& input,
+                                                        long long frames) {
   std::vector<std::unique_ptr<PoseSequence>> poses;
   if (frames > 0) {
     if (o.motion == ExportMotion::TestSine) {
       for (const RunLayer& l : inputs) poses.push_back(std::make_unique<SineMotion>(l.pattern, frames, o.fps));
     } else {
-      const std::vector<AnimationOptions> motions = motions_for(inputs, config ? &*config : nullptr, config_path, input);
+      const std::vector<AnimationOptions> motions =
+          motions_for(inputs, config ? &*config : nullptr, config_path, input);
       for (std::size_t k = 0; k < inputs.size(); ++k) {
         // The keys follow the animation's own clock: its oscillators are defined per frame at its fps.
         if (o.fps_given && o.fps != motions[k].fps)
-          fail_input("--fps", quote_number(o.fps) + ": the \"animation\" motion runs at its own fps (/animation/fps = " +
+          fail_input("--fps", quote_number(o.fps) +
+                                  ": the \"animation\" motion runs at its own fps (/animation/fps = " +
                                   quote_number(motions[k].fps) + "); set that instead");
         if (motions[k].fps != motions.front().fps)
-          fail_input(config_path.string(), "/animation/fps: every layer must run at the first's " + quote_number(motions.front().fps) + " fps");
+          fail_input(config_path.string(), "/animation/fps: every layer must run at the first's " +
+                                               quote_number(motions.front().fps) + " fps");
         poses.push_back(std::make_unique<MotionPoses>(inputs[k].pattern, motions[k], frames));
       }
     }
@@ -151,17 +159,25 @@ std::vector<std::unique_ptr<PoseSequence>> export_poses(const std::vector<RunLay
   return poses;
 }
 
-ExportResult run_export(const ExportRequest& r) {
-  const bool force = r.force;
-  const fs::path config_path = r.config.value_or(fs::path());
-  std::optional<ExportConfig> config;
-  if (r.config) config = read_export_config(*r.config);
+namespace {
+// The config's export options with the request's flags over them.
+ExportOptions export_options(const ExportRequest& r, const std::optional<ExportConfig>& config) {
   ExportOptions o = config ? config->options : ExportOptions{};
   if (r.metres_per_pixel) o.metres_per_pixel = *r.metres_per_pixel;
   if (r.fps) {
     o.fps = *r.fps;
     o.fps_given = true;
   }
+  return o;
+}
+}  // namespace
+
+ExportResult run_export(const ExportRequest& r) {
+  const bool force = r.force;
+  const fs::path config_path = r.config.value_or(fs::path());
+  std::optional<ExportConfig> config;
+  if (r.config) config = read_export_config(*r.config);
+  const ExportOptions o = export_options(r, config);
   const long long frames = r.frames;
 
   const fs::path& out = r.out;
@@ -192,7 +208,8 @@ ExportResult run_export(const ExportRequest& r) {
   }
   refuse_outputs_over_inputs(outputs, input_files);
   for (const RunLayer& l : inputs) {
-    shapes.push_back(load_shapes_of(l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'", r.warn));
+    shapes.push_back(load_shapes_of(
+        l.pattern.shapes, l.name.empty() ? input.string() : input.string() + " layer '" + l.name + "'", r.warn));
     if (l.pattern.width != inputs.front().pattern.width || l.pattern.height != inputs.front().pattern.height)
       fail_input(input.string(), "layer '" + l.name + "' is not the size of the first layer");
   }
@@ -210,7 +227,11 @@ ExportResult run_export(const ExportRequest& r) {
   const Activity exporting("exporting " + out.string());
   GltfSceneInfo info;
   const std::uintmax_t bytes = export_gltf_scene(
-      layers, frame, out, container, [&](const FrameKeys& keys) { if (cloud) cloud->write(keys); }, kMaxKeyBytes, &info);
+      layers, frame, out, container,
+      [&](const FrameKeys& keys) {
+        if (cloud) cloud->write(keys);
+      },
+      kMaxKeyBytes, &info);
   ExportResult result;
   result.bytes = bytes;
   result.instances = scene_instances(layers);

@@ -24,7 +24,7 @@ struct Slot {
   std::vector<Pattern> poses;  // one per layer
   Image frame;
   std::vector<std::uint8_t> rgb;
-  std::vector<double> z;       // one per layer
+  std::vector<double> z;           // one per layer
   std::vector<std::uint8_t> mask;  // with fidelity: the binary coverage of every layer's pose
 };
 
@@ -45,7 +45,9 @@ std::optional<Color> single_colour(const AnimationLayer& layer) {
   return in.front().color;
 }
 
-bool alpha_only(const AnimationLayer& layer) { return layer.style.blend == Blend::Over && single_colour(layer).has_value(); }
+bool alpha_only(const AnimationLayer& layer) {
+  return layer.style.blend == Blend::Over && single_colour(layer).has_value();
+}
 }  // namespace
 
 int layer_blur_channels(const AnimationLayer& layer, std::size_t index) {
@@ -53,36 +55,41 @@ int layer_blur_channels(const AnimationLayer& layer, std::size_t index) {
   return alpha_only(layer) ? 1 : 4;
 }
 
-AnimationResult run_animation(const AnimationJob& job) {
-  if (job.layers.empty()) throw std::invalid_argument("run_animation needs at least one layer");
-  for (const auto& l : job.layers)
-    if (!l.pattern || !l.shapes) throw std::invalid_argument("run_animation needs each layer's pattern and shapes");
-  const std::size_t nl = job.layers.size();
-  AnimationResult result;
-  result.layer_z.resize(nl);
-  if (job.frames <= 0) return result;
-  std::vector<std::unique_ptr<Motion>> motions;
-  std::vector<std::optional<Color>> uniform(nl);
-  std::vector<FrameStyle> styles(nl);  // linear light
-  for (std::size_t k = 0; k < nl; ++k) {
-    const AnimationLayer& l = job.layers[k];
-    Pattern linear = *l.pattern;
-    to_linear_light(linear);
-    motions.push_back(std::make_unique<Motion>(linear, l.motion, job.frames));
-    styles[k] = to_linear_light(l.style);
-    if (k > 0 && alpha_only(l)) uniform[k] = srgb_to_linear(*single_colour(l));
+namespace {
+// One animation in flight: each layer's motion and style prepared once, then a four-stage TBB
+// pipeline (pose, render, finish, deliver) over at most `tokens` frames at a time.
+class AnimationRun {
+ public:
+  explicit AnimationRun(const AnimationJob& job) : job_(job), nl_(job.layers.size()), tokens_(std::max(1, job.tokens)) {
+    result_.layer_z.resize(nl_);
+    prepare_layers();
+    for (const auto& l : job_.layers) any_fidelity_ = any_fidelity_ || l.fidelity;
+    for (int k = 0; k < tokens_; ++k) {
+      slots_.push_back(std::make_unique<Slot>());
+      slots_.back()->poses.resize(nl_);
+      slots_.back()->z.assign(nl_, 0.0);
+    }
+    if (any_fidelity_) {
+      const auto reserve = static_cast<std::size_t>(std::min<long long>(job_.frames, 1 << 20));
+      result_.z.reserve(reserve);
+      result_.motion.reserve(reserve);
+    }
   }
-  bool any_fidelity = false;
-  for (const auto& l : job.layers) any_fidelity = any_fidelity || l.fidelity;
-  FrameRenderer renderer;
-  Image layer_image;  // the render stage is serial, so one buffer serves every frame
-  const int tokens = std::max(1, job.tokens);
-  std::vector<std::unique_ptr<Slot>> slots;
-  for (int k = 0; k < tokens; ++k) {
-    slots.push_back(std::make_unique<Slot>());
-    slots.back()->poses.resize(nl);
-    slots.back()->z.assign(nl, 0.0);
+
+  AnimationResult run() {
+    auto pose = tbb::make_filter<void, Slot*>(tbb::filter_mode::serial_in_order,
+                                              [&](tbb::flow_control& fc) { return this->pose(fc); });
+    auto render =
+        tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::serial_in_order, [&](Slot* s) { return this->render(s); });
+    auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) { return this->finish(s); });
+    auto deliver = tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order, [&](Slot* s) { this->deliver(s); });
+    tbb::parallel_pipeline(static_cast<std::size_t>(tokens_), pose & render & finish & deliver);
+    if (any_fidelity_ && job_.loop && result_.frames == job_.frames && result_.frames > 1)
+      result_.motion.front() = changed_fraction(previous_mask_, first_mask_);  // the loop's last frame to its first
+    return std::move(result_);
   }
+
+ private:
   // Each frame's z is scored by whichever thread runs it: per-thread scratches of each layer's
   // objective, and a rasterizer's for the visible motion's masks.
   struct Scratch {
@@ -90,85 +97,119 @@ AnimationResult run_animation(const AnimationJob& job) {
     RasterScratch raster;
     std::vector<std::uint8_t> layer_mask;
   };
-  tbb::enumerable_thread_specific<Scratch> scratch([&] {
-    Scratch s;
-    for (const auto& l : job.layers) s.objective.push_back(l.fidelity ? l.fidelity->make_scratch() : nullptr);
-    return s;
-  });
-  if (any_fidelity) {
-    const auto reserve = static_cast<std::size_t>(std::min<long long>(job.frames, 1 << 20));
-    result.z.reserve(reserve);
-    result.motion.reserve(reserve);
-  }
-  std::vector<std::uint8_t> previous_mask, first_mask;
-  long long next = 0;
 
-  auto pose = tbb::make_filter<void, Slot*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Slot* {
-    if (next >= job.frames || (job.stop_requested && job.stop_requested())) {
-      result.stopped = next < job.frames;
+  void prepare_layers() {
+    uniform_.resize(nl_);
+    styles_.resize(nl_);
+    for (std::size_t k = 0; k < nl_; ++k) {
+      const AnimationLayer& l = job_.layers[k];
+      Pattern linear = *l.pattern;
+      to_linear_light(linear);
+      motions_.push_back(std::make_unique<Motion>(linear, l.motion, job_.frames));
+      styles_[k] = to_linear_light(l.style);
+      if (k > 0 && alpha_only(l)) uniform_[k] = srgb_to_linear(*single_colour(l));
+    }
+  }
+
+  Slot* pose(tbb::flow_control& fc) {
+    if (next_ >= job_.frames || (job_.stop_requested && job_.stop_requested())) {
+      result_.stopped = next_ < job_.frames;
       fc.stop();
       return nullptr;
     }
     // A slot returns to use only after its previous frame left the last stage: at most
     // `tokens` frames are in flight, and slots are handed out round robin.
-    Slot* s = slots[static_cast<std::size_t>(next % tokens)].get();
-    s->index = next++;
-    for (std::size_t k = 0; k < nl; ++k) motions[k]->next(s->poses[k]);
+    Slot* s = slots_[static_cast<std::size_t>(next_ % tokens_)].get();
+    s->index = next_++;
+    for (std::size_t k = 0; k < nl_; ++k) motions_[k]->next(s->poses[k]);
     return s;
-  });
-  auto render = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::serial_in_order, [&](Slot* s) {
-    const AnimationLayer& first = job.layers.front();
-    renderer.render(s->poses[0], *first.shapes, styles[0], s->frame);
+  }
+
+  // Serial: one layer buffer and one renderer serve every frame.
+  Slot* render(Slot* s) {
+    const AnimationLayer& first = job_.layers.front();
+    renderer_.render(s->poses[0], *first.shapes, styles_[0], s->frame);
     if (first.blur) first.blur->apply(s->frame);
-    for (std::size_t k = 1; k < nl; ++k) {
-      const AnimationLayer& l = job.layers[k];
-      if (uniform[k]) {
-        renderer.coverage(s->poses[k], *l.shapes, l.style.subsamples, layer_image, l.style.opacity);
-        if (l.blur) l.blur->apply(layer_image);
-        composite_alpha_over(s->frame, layer_image, *uniform[k]);
+    for (std::size_t k = 1; k < nl_; ++k) {
+      const AnimationLayer& l = job_.layers[k];
+      if (uniform_[k]) {
+        renderer_.coverage(s->poses[k], *l.shapes, l.style.subsamples, layer_image_, l.style.opacity);
+        if (l.blur) l.blur->apply(layer_image_);
+        composite_alpha_over(s->frame, layer_image_, *uniform_[k]);
       } else {
-        renderer.render_premultiplied(s->poses[k], *l.shapes, styles[k], layer_image);
-        if (l.blur) l.blur->apply(layer_image);
-        composite_premultiplied(s->frame, layer_image, l.style.blend);
+        renderer_.render_premultiplied(s->poses[k], *l.shapes, styles_[k], layer_image_);
+        if (l.blur) l.blur->apply(layer_image_);
+        composite_premultiplied(s->frame, layer_image_, l.style.blend);
       }
     }
     return s;
-  });
-  auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) {
-    Scratch& sc = scratch.local();
-    for (std::size_t k = 0; k < nl; ++k)
-      if (job.layers[k].fidelity) s->z[k] = job.layers[k].fidelity->evaluate(s->poses[k], *sc.objective[k]);
-    if (any_fidelity)
-      for (std::size_t k = 0; k < nl; ++k) {
-        sc.layer_mask = render_mask(s->poses[k], *job.layers[k].shapes, sc.raster);
+  }
+
+  Slot* finish(Slot* s) {
+    Scratch& sc = scratch_.local();
+    for (std::size_t k = 0; k < nl_; ++k)
+      if (job_.layers[k].fidelity) s->z[k] = job_.layers[k].fidelity->evaluate(s->poses[k], *sc.objective[k]);
+    if (any_fidelity_)
+      for (std::size_t k = 0; k < nl_; ++k) {
+        sc.layer_mask = render_mask(s->poses[k], *job_.layers[k].shapes, sc.raster);
         if (k == 0) s->mask.swap(sc.layer_mask);
         else
           for (std::size_t i = 0; i < s->mask.size(); ++i) s->mask[i] |= sc.layer_mask[i];
       }
-    if (job.sequence) job.sequence->write(s->index, s->frame);
-    if (job.video) to_rgb8(s->frame, s->rgb);
+    if (job_.sequence) job_.sequence->write(s->index, s->frame);
+    if (job_.video) to_rgb8(s->frame, s->rgb);
     return s;
-  });
-  auto deliver = tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order, [&](Slot* s) {
-    if (job.video) job.video->write(s->rgb.data());
-    if (any_fidelity) {
+  }
+
+  void deliver(Slot* s) {
+    if (job_.video) job_.video->write(s->rgb.data());
+    if (any_fidelity_) {
       double sum = 0.0;
       int n = 0;
-      for (std::size_t k = 0; k < nl; ++k)
-        if (job.layers[k].fidelity) result.layer_z[k].push_back(s->z[k]), sum += s->z[k], ++n;
-      result.z.push_back(sum / n);
-      result.motion.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN() : changed_fraction(previous_mask, s->mask));
-      if (s->index == 0) first_mask = s->mask;
-      previous_mask.swap(s->mask);
+      for (std::size_t k = 0; k < nl_; ++k)
+        if (job_.layers[k].fidelity) result_.layer_z[k].push_back(s->z[k]), sum += s->z[k], ++n;
+      result_.z.push_back(sum / n);
+      result_.motion.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN()
+                                             : changed_fraction(previous_mask_, s->mask));
+      if (s->index == 0) first_mask_ = s->mask;
+      previous_mask_.swap(s->mask);
     }
-    if (job.on_frame) job.on_frame(s->index, s->frame);
-    result.frames = s->index + 1;
-    if (job.progress) job.progress(result.frames);
-  });
-  tbb::parallel_pipeline(static_cast<std::size_t>(tokens), pose & render & finish & deliver);
-  if (any_fidelity && job.loop && result.frames == job.frames && result.frames > 1)
-    result.motion.front() = changed_fraction(previous_mask, first_mask);  // the loop's last frame to its first
-  return result;
+    if (job_.on_frame) job_.on_frame(s->index, s->frame);
+    result_.frames = s->index + 1;
+    if (job_.progress) job_.progress(result_.frames);
+  }
+
+  const AnimationJob& job_;
+  const std::size_t nl_;
+  const int tokens_;
+  AnimationResult result_;
+  std::vector<std::unique_ptr<Motion>> motions_;
+  std::vector<std::optional<Color>> uniform_;
+  std::vector<FrameStyle> styles_;  // linear light
+  bool any_fidelity_ = false;
+  FrameRenderer renderer_;
+  Image layer_image_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  tbb::enumerable_thread_specific<Scratch> scratch_{[this] {
+    Scratch s;
+    for (const auto& l : job_.layers) s.objective.push_back(l.fidelity ? l.fidelity->make_scratch() : nullptr);
+    return s;
+  }};
+  std::vector<std::uint8_t> previous_mask_, first_mask_;
+  long long next_ = 0;
+};
+}  // namespace
+
+AnimationResult run_animation(const AnimationJob& job) {
+  if (job.layers.empty()) throw std::invalid_argument("run_animation needs at least one layer");
+  for (const auto& l : job.layers)
+    if (!l.pattern || !l.shapes) throw std::invalid_argument("run_animation needs each layer's pattern and shapes");
+  if (job.frames <= 0) {
+    AnimationResult result;
+    result.layer_z.resize(job.layers.size());
+    return result;
+  }
+  return AnimationRun(job).run();
 }
 
 }  // namespace lp

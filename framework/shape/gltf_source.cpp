@@ -71,20 +71,26 @@ Container split_container(const std::string& bytes, const std::string& name) {
     return c;
   }
   c.glb = true;
-  if (bytes.size() < 20) fail_input(name, "GLB truncated: " + std::to_string(bytes.size()) + " bytes, a GLB header and JSON chunk header need 20");
+  if (bytes.size() < 20)
+    fail_input(name,
+               "GLB truncated: " + std::to_string(bytes.size()) + " bytes, a GLB header and JSON chunk header need 20");
   if (const auto v = read_u32(bytes, 4); v != 2) fail_input(name, "GLB version " + std::to_string(v) + ", expected 2");
   const std::uint64_t total = read_u32(bytes, 8);
   if (total != bytes.size())
-    fail_input(name, "GLB header length " + std::to_string(total) + " does not match the file size " + std::to_string(bytes.size()));
+    fail_input(name, "GLB header length " + std::to_string(total) + " does not match the file size " +
+                         std::to_string(bytes.size()));
   std::uint64_t at = 12;
   int index = 0;
   while (at < total) {
-    if (total - at < 8) fail_input(name, "GLB truncated: chunk " + std::to_string(index) + " header at byte " + std::to_string(at) + " is incomplete");
+    if (total - at < 8)
+      fail_input(name, "GLB truncated: chunk " + std::to_string(index) + " header at byte " + std::to_string(at) +
+                           " is incomplete");
     const std::uint64_t len = read_u32(bytes, at);
     const std::uint32_t type = read_u32(bytes, at + 4);
     if (len > total - at - 8)
-      fail_input(name, "GLB truncated: chunk " + std::to_string(index) + " of " + std::to_string(len) + " bytes at byte " +
-                           std::to_string(at) + " runs past the end of the file (" + std::to_string(total) + " bytes)");
+      fail_input(name, "GLB truncated: chunk " + std::to_string(index) + " of " + std::to_string(len) +
+                           " bytes at byte " + std::to_string(at) + " runs past the end of the file (" +
+                           std::to_string(total) + " bytes)");
     const auto data = std::string_view(bytes).substr(at + 8, len);
     if (index == 0) {
       if (type != kChunkJson) fail_input(name, "GLB: the first chunk is not JSON");
@@ -155,12 +161,8 @@ bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, 
   return true;
 }
 
-// Checks URIs and buffer sizes, records the files tinygltf may read, and rewrites each buffer's
-// byteLength to the size of its data (tinygltf insists on equality; the spec allows a longer file)
-// so the declared lengths come back in `declared`.
-void check_document(json& doc, const std::string& name, const fs::path& base_dir, const Container& c, FsContext& ctx,
-                    std::vector<std::size_t>& declared) {
-  if (!doc.is_object()) fail_input(name, "the JSON is not an object");
+// The asset's version, and no extension the loader cannot read.
+void check_asset(json& doc, const std::string& name) {
   const auto asset = doc.find("asset");
   if (asset == doc.end() || !asset->is_object() || !asset->contains("version") || !(*asset)["version"].is_string())
     fail_input(name, "/asset/version is missing (expected \"2.0\")");
@@ -172,9 +174,19 @@ void check_document(json& doc, const std::string& name, const fs::path& base_dir
       if (!e.is_string()) continue;
       const std::string ext = e;
       if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
-        fail_input(name, "requires the extension " + ext + ": compressed geometry is not supported (export it uncompressed)");
+        fail_input(name,
+                   "requires the extension " + ext + ": compressed geometry is not supported (export it uncompressed)");
     }
   }
+}
+
+// Checks URIs and buffer sizes, records the files tinygltf may read, and rewrites each buffer's
+// byteLength to the size of its data (tinygltf insists on equality; the spec allows a longer file)
+// so the declared lengths come back in `declared`.
+void check_document(json& doc, const std::string& name, const fs::path& base_dir, const Container& c, FsContext& ctx,
+                    std::vector<std::size_t>& declared) {
+  if (!doc.is_object()) fail_input(name, "the JSON is not an object");
+  check_asset(doc, name);
 
   const std::string base = base_dir.string();
   std::error_code ec;
@@ -213,25 +225,33 @@ void check_document(json& doc, const std::string& name, const fs::path& base_dir
       if (starts_with_ci(uri, "data:")) {
         const std::string a = "data:application/octet-stream;base64,", b = "data:application/gltf-buffer;base64,";
         const std::size_t header = uri.rfind(a, 0) == 0 ? a.size() : uri.rfind(b, 0) == 0 ? b.size() : 0;
-        if (header == 0) fail_input(where, "unsupported data URI (expected base64 application/octet-stream or application/gltf-buffer)");
+        if (header == 0)
+          fail_input(where,
+                     "unsupported data URI (expected base64 application/octet-stream or application/gltf-buffer)");
         have = base64_decoded_size(uri.substr(header), where);
         source = "its data URI";
       } else {
         check_file_uri(uri, where);
         const std::string decoded = uri_decode(uri);
         const fs::path resolved = fs::weakly_canonical(root / decoded, ec);
-        if (ec || !is_inside(root, resolved)) fail_input(where, "uri " + quoted(uri) + " resolves outside the asset's folder");
+        if (ec || !is_inside(root, resolved))
+          fail_input(where, "uri " + quoted(uri) + " resolves outside the asset's folder");
         const auto st = fs::status(resolved, ec);
-        if (ec || !fs::exists(st)) fail_input(where, "external file " + quoted(uri) + " not found in " + quoted(root.string()));
+        if (ec || !fs::exists(st))
+          fail_input(where, "external file " + quoted(uri) + " not found in " + quoted(root.string()));
         if (!fs::is_regular_file(st)) fail_input(where, "external file " + quoted(uri) + " is not a regular file");
         have = fs::file_size(resolved, ec);
         if (ec) fail_input(where, "cannot read the size of " + quoted(uri));
-        if (have > ctx.cap) fail_input(where, "external file " + quoted(uri) + " exceeds the limit of " + std::to_string(ctx.cap) + " bytes");
+        if (have > ctx.cap)
+          fail_input(where,
+                     "external file " + quoted(uri) + " exceeds the limit of " + std::to_string(ctx.cap) + " bytes");
         ctx.files[join_like_tinygltf(base, decoded)] = resolved;
         source = quoted(uri);
       }
     }
-    if (length > have) fail_input(where, "byteLength " + std::to_string(length) + " exceeds the " + std::to_string(have) + " bytes of " + source);
+    if (length > have)
+      fail_input(where, "byteLength " + std::to_string(length) + " exceeds the " + std::to_string(have) + " bytes of " +
+                            source);
     declared.push_back(static_cast<std::size_t>(length));
     if (buf.contains("uri")) buf["byteLength"] = have;
   }
@@ -264,7 +284,8 @@ tinygltf::Model parse_model(const std::string& bytes, const std::string& name, c
                             const GltfLimits& limits) {
   if (bytes.empty()) fail_input(name, "empty file");
   if (bytes.size() > limits.max_file_bytes || bytes.size() > std::numeric_limits<std::uint32_t>::max() / 2)
-    fail_input(name, std::to_string(bytes.size()) + " bytes exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+    fail_input(name, std::to_string(bytes.size()) + " bytes exceeds the limit of " +
+                         std::to_string(limits.max_file_bytes) + " bytes");
   const Container c = split_container(bytes, name);
   json doc = parse_json_text(c.json_text, name);
   FsContext ctx;
@@ -272,7 +293,8 @@ tinygltf::Model parse_model(const std::string& bytes, const std::string& name, c
   std::vector<std::size_t> declared;
   check_document(doc, name, base_dir, c, ctx, declared);
   // Sections that cannot change the geometry: tinygltf need not parse (or load) them.
-  for (const char* key : {"images", "textures", "samplers", "materials", "animations", "skins", "cameras"}) doc.erase(key);
+  for (const char* key : {"images", "textures", "samplers", "materials", "animations", "skins", "cameras"})
+    doc.erase(key);
   const std::string text = doc.dump();
 
   tinygltf::TinyGLTF loader;

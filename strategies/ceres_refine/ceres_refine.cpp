@@ -26,9 +26,9 @@ namespace lp {
 
 namespace {
 
-const std::vector<std::string> kLogColumns = {"iteration",      "cost",           "cost_change",
-                                              "gradient_max_norm", "step_norm",   "trust_region_radius",
-                                              "iteration_time", "step_is_successful"};
+const std::vector<std::string> kLogColumns = {
+    "iteration",           "cost",           "cost_change",       "gradient_max_norm", "step_norm",
+    "trust_region_radius", "iteration_time", "step_is_successful"};
 
 // One tile's residuals; parameter blocks per instance: scale [, centre (x, y)].
 class TileCost final : public ceres::DynamicCostFunction {
@@ -64,7 +64,8 @@ class TileCost final : public ceres::DynamicCostFunction {
         const double* d = jac_.data() + (static_cast<std::size_t>(r) * n + j) * 3;
         if (double* js = jacobians[j * per]) js[r] = inside[j][0] ? d[0] : 0.0;
         if (offsets_)
-          if (double* jc = jacobians[j * per + 1]) jc[2 * r] = inside[j][1] ? d[1] : 0.0, jc[2 * r + 1] = inside[j][2] ? d[2] : 0.0;
+          if (double* jc = jacobians[j * per + 1])
+            jc[2 * r] = inside[j][1] ? d[1] : 0.0, jc[2 * r + 1] = inside[j][2] ? d[2] : 0.0;
       }
     }
     return true;
@@ -129,7 +130,8 @@ ceres::Solver::Options CeresRefine::Options::solver_options(double max_seconds) 
 std::string read_linear_solver_type(const OptionAt& at) {
   const std::string name = at.reader.string(at.key, "");
   ceres::LinearSolverType t;
-  if (!ceres::StringToLinearSolverType(name, &t)) at.fail("not a Ceres linear solver type (e.g. SPARSE_NORMAL_CHOLESKY, DENSE_QR, CGNR)");
+  if (!ceres::StringToLinearSolverType(name, &t))
+    at.fail("not a Ceres linear solver type (e.g. SPARSE_NORMAL_CHOLESKY, DENSE_QR, CGNR)");
   return name;
 }
 
@@ -152,6 +154,17 @@ CeresRefine::Options CeresRefine::Options::from_json(const Json& block, const st
 
 std::vector<LogSpec> CeresRefine::logs() const { return {{"ceres", kLogColumns}}; }
 
+namespace {
+// Ceres's iterations as rows of the "ceres" log (kLogColumns).
+std::vector<double> log_rows(const ceres::Solver::Summary& cs) {
+  std::vector<double> rows;
+  for (const auto& it : cs.iterations)
+    rows.insert(rows.end(), {double(it.iteration), it.cost, it.cost_change, it.gradient_max_norm, it.step_norm,
+                             it.trust_region_radius, it.iteration_time_in_seconds, it.step_is_successful ? 1.0 : 0.0});
+  return rows;
+}
+}  // namespace
+
 RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const RunClock& clock = budget.run_clock();
   const double t0 = clock.seconds();
@@ -161,7 +174,10 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   const std::size_t n = inout.instances.size();
   RunSummary summary;
   summary.z_initial = z_in;
-  for (auto* o : observers) o->begin(RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n), problem.objective.quality_reference()}, inout);
+  for (auto* o : observers)
+    o->begin(
+        RunInfo{name(), 1, problem.seed, z_in, static_cast<std::int64_t>(n), problem.objective.quality_reference()},
+        inout);
 
   SoftModel model = build_soft_model(inout, problem.shapes, problem.guide, options_.soft);
   std::vector<double> scale(n), s0(n), x0(n), y0(n), xy(2 * n);
@@ -186,10 +202,7 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   ceres::Solver::Summary cs;
   if (cp.NumResidualBlocks() > 0) ceres::Solve(so, &cp, &cs);
 
-  std::vector<double> rows;
-  for (const auto& it : cs.iterations)
-    rows.insert(rows.end(), {double(it.iteration), it.cost, it.cost_change, it.gradient_max_norm, it.step_norm,
-                             it.trust_region_radius, it.iteration_time_in_seconds, it.step_is_successful ? 1.0 : 0.0});
+  const std::vector<double> rows = log_rows(cs);
   for (auto* o : observers) o->on_log(0, 0, rows);
 
   Pattern refined = inout;
@@ -225,7 +238,8 @@ RunSummary CeresRefine::run(const Problem& problem, Pattern& inout, const Budget
   if (budget.interrupt && budget.interrupt->load()) summary.reason = StopReason::Interrupted;
   else if (observer_stop) summary.reason = StopReason::ObserverStop;
   else if (budget.z0 > 0 && summary.z_final <= budget.z0) summary.reason = StopReason::Converged;
-  else if (budget.max_seconds > 0 && cs.termination_type == ceres::NO_CONVERGENCE && cs.total_time_in_seconds >= budget.max_seconds)
+  else if (budget.max_seconds > 0 && cs.termination_type == ceres::NO_CONVERGENCE &&
+           cs.total_time_in_seconds >= budget.max_seconds)
     summary.reason = StopReason::TimeLimit;
   summary.wall_s = clock.seconds() - t0;
   for (auto* o : observers) o->end(summary, inout);

@@ -1,4 +1,5 @@
-"""tests/check_function_length.py on hand-made sources whose body lengths are counted by hand:
+"""tests/check_function_length.py on hand-made sources whose lengths are counted by hand (from the
+opening brace's line to the closing brace's line, both counted):
 what it must count (functions, members, lambdas) and what it must not (classes, namespaces,
 braces in strings, comments and raw strings)."""
 import importlib.util
@@ -21,9 +22,9 @@ def lengths(text):
     return {name: lines for name, _, lines in check.functions(text)}
 
 
-def test_a_free_function_counts_the_lines_between_its_braces():
-    assert lengths("namespace lp {\nint f(int x) {\n" + body(81) + "}\n}\n") == {"f": 81}
-    assert lengths("int g() const noexcept {\n" + body(3) + "}\n") == {"g": 3}
+def test_a_free_function_counts_its_lines_from_brace_to_brace():
+    assert lengths("namespace lp {\nint f(int x) {\n" + body(81) + "}\n}\n") == {"f": 83}
+    assert lengths("int g() const noexcept {\n" + body(3) + "}\n") == {"g": 5}
 
 
 def test_members_constructors_and_lambdas_count_classes_do_not():
@@ -34,7 +35,8 @@ def test_members_constructors_and_lambdas_count_classes_do_not():
            "  }\n"
            "  int a_{0}, b_ = 1;\n"
            "};\n")
-    assert lengths(src) == {"S": 4, "run": 7, "lambda in tbb::parallel_for": 5}
+    assert lengths(src) == {"S": 6, "run": 9, "lambda in tbb::parallel_for": 7}
+    assert lengths("int one() { return 1; }\n") == {"one": 1}
 
 
 def test_braces_in_literals_comments_and_raw_strings_are_not_code():
@@ -44,20 +46,20 @@ def test_braces_in_literals_comments_and_raw_strings_are_not_code():
            '  auto r = R"html(<p>}</p>\n}\n)html";\n'
            '}\n'
            'void g() {\n' + body(2) + '}\n')
-    assert lengths(src) == {"f": 5, "g": 2}
+    assert lengths(src) == {"f": 7, "g": 4}
 
 
 def test_control_blocks_are_part_of_their_function():
     src = "void f() {\n  if (a) {\n" + body(2) + "  }\n  for (;;) {\n  }\n}\n"
-    assert lengths(src) == {"f": 6}
+    assert lengths(src) == {"f": 8}
 
 
 def test_the_check_fails_on_a_long_function_and_names_it(tmp_path):
     (tmp_path / "app").mkdir()
-    (tmp_path / "app" / "long.cpp").write_text("void too_long() {\n" + body(81) + "}\nvoid fine() {\n" + body(80) + "}\n")
+    (tmp_path / "app" / "long.cpp").write_text("void too_long() {\n" + body(79) + "}\nvoid fine() {\n" + body(78) + "}\n")
     r = subprocess.run([sys.executable, CHECK, str(tmp_path)], capture_output=True, text=True)
     assert r.returncode == 1
     assert "app/long.cpp:1: too_long: 81 lines" in r.stdout
     assert "fine" not in r.stdout
-    (tmp_path / "app" / "long.cpp").write_text("void fine() {\n" + body(80) + "}\n")
+    (tmp_path / "app" / "long.cpp").write_text("void fine() {\n" + body(78) + "}\n")
     assert subprocess.run([sys.executable, CHECK, str(tmp_path)], capture_output=True).returncode == 0
