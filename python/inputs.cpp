@@ -105,8 +105,15 @@ Shapes load_shapes_py(const std::vector<std::string>& specs) {
   Shapes s;
   for (std::size_t i = 0; i < specs.size(); ++i)
     s.specs.push_back(resolve_shape_spec(specs[i], fs::current_path(), "shapes[" + std::to_string(i) + "]"));
-  py::gil_scoped_release nogil;
-  s.set = load_shapes(s.specs);
+  {
+    py::gil_scoped_release nogil;
+    s.set = load_shapes(s.specs);
+  }
+  // As every front end shows a shape's warnings: here through warnings.warn (filters apply), and
+  // still listed on the Shapes.
+  for (const auto& shape : s.set)
+    for (const std::string& w : shape->warnings)
+      if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
   return s;
 }
 

@@ -1,6 +1,7 @@
 // lightplan.optimize: one run of `lightplan optimize` (app/jobs/optimize_job.h, the CLI's and the
 // studio's own code path, so the run files are the same) with any registered strategy or one written in Python
 // (python_strategy.cpp), and Python observers. The run holds no GIL; Python is called back with it.
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -120,6 +121,7 @@ py::object optimize_py(const py::object& config, const py::object& guide,
   jobs::OptimizeHooks hooks;
   hooks.interrupt = &interrupt;
   hooks.quiet = quiet;
+  hooks.progress = stderr;  // the interpreter's, as the CLI's
   hooks.add_observers = [&](std::size_t, Observers& observers) {
     for (auto& w : watchers) observers.push_back(w.get());
     observers.push_back(&signals);

@@ -25,6 +25,10 @@ lightplan_discover_labelled_tests(lightplan_tests)
 add_test(NAME layers.no_upward_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
 set_tests_properties(layers.no_upward_includes PROPERTIES LABELS "unit")
+# What the front ends share (app/jobs, app/sweep) says its warnings and progress through sinks, never prints.
+add_test(NAME layers.shared_code_prints_nothing
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shared_code_prints_nothing.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.shared_code_prints_nothing PROPERTIES LABELS "unit")
 # What `cmake --install` installs (the README's install step).
 add_test(NAME install.program_docs_man_pages_completion
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test

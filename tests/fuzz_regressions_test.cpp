@@ -34,6 +34,7 @@
 #include "tests/support/incremental_program.h"
 #include "tests/support/studio_wire.h"
 #include "tests/support/image_fixtures.h"
+#include "tests/support/job_sinks.h"
 #include "strategies/registry.h"
 #include "tests/support/test_support.h"
 
@@ -136,7 +137,8 @@ void replay_studio(const std::string& bytes) {
                          {"threads", 1},
                          {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}},
                          {"track", {{"preview", false}}}};
-    jobs::PreparedOptimize job = jobs::prepare_optimize({config, dir / "config", dir / "run.h5", true});
+    jobs::PreparedOptimize job =
+        jobs::prepare_optimize({config, dir / "config", dir / "run.h5", test::ignore_warnings, true});
     jobs::OptimizeHooks quiet;
     quiet.quiet = true;
     jobs::run_optimize(job, quiet);

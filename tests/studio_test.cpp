@@ -12,6 +12,7 @@
 #include "app/studio/studio.h"
 #include "app/sweep/run_file.h"
 #include "framework/track/hdf5_read.h"
+#include "support/job_sinks.h"
 #include "support/test_support.h"
 
 namespace lp {
@@ -238,7 +239,8 @@ TEST(Studio, PauseHoldsTheSearchExactly) {
   Fixture f;
   // The unwatched run: the CLI's own job, no studio observer.
   {
-    jobs::PreparedOptimize job = jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "plain.h5", false});
+    jobs::PreparedOptimize job =
+        jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "plain.h5", test::ignore_warnings});
     jobs::run_optimize(job, quiet_hooks());
   }
   const ApiResponse started =
@@ -301,7 +303,8 @@ TEST(Studio, StopClosesTheRunFileAsCtrlCDoes) {
 TEST(Studio, PreviewRendersFramesInMemoryAndWritesNothing) {
   Fixture f;
   {
-    jobs::PreparedOptimize job = jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "run.h5", false});
+    jobs::PreparedOptimize job =
+        jobs::prepare_optimize({kRunConfig, f.ws / "config", f.ws / "run.h5", test::ignore_warnings});
     jobs::run_optimize(job, quiet_hooks());
   }
   const auto before = test::count_files(f.ws);

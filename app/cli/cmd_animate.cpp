@@ -17,6 +17,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/progress_line.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/animate_job.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -83,6 +84,7 @@ jobs::AnimateRequest animate_request(const Args& args) {
   }
   request.ffmpeg = args.get("ffmpeg", "ffmpeg");
   request.force = args.flag_set("force");
+  request.warn = warn_on_stderr;
   return request;
 }
 

@@ -7,6 +7,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/export_job.h"
 #include "framework/core/error.h"
 #include "framework/core/temporaries.h"
@@ -57,6 +58,7 @@ int cmd_export(int argc, char** argv, int first) {
   request.layer = args.get("layer", "");
   request.out = args.get("output");
   request.force = force;
+  request.warn = warn_on_stderr;
   if (args.has("metres-per-pixel"))
     request.metres_per_pixel = read_positive(args, "metres-per-pixel", metres_per_pixel_problem);
   if (args.has("fps")) request.fps = read_positive(args, "fps", fps_problem);

@@ -16,6 +16,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
 #include "app/cli/flag_fields.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/optimize_job.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -132,7 +133,7 @@ int cmd_optimize(int argc, char** argv, int first) {
   jobs::PreparedOptimize job = [&] {
     try {
       return jobs::prepare_optimize(
-          {std::move(doc), config_path, args.get("output"), force, args.has("size") ? "--size" : ""});
+          {std::move(doc), config_path, args.get("output"), warn_on_stderr, force, args.has("size") ? "--size" : ""});
     } catch (const InputError& e) {
       throw fields.blame(e, jobs::config_source(config_path));
     }
@@ -145,6 +146,7 @@ int cmd_optimize(int argc, char** argv, int first) {
   hooks.interrupt = &stop_flag();
   hooks.quiet = quiet;
   hooks.terminal = ::isatty(STDERR_FILENO) == 1;
+  hooks.progress = stderr;
   const bool layered = job.layered;
   const std::size_t count = job.layers.size();
   hooks.on_layer_begin = [&](std::size_t k, const jobs::OptimizeLayer& l) {

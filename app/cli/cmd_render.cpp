@@ -2,6 +2,7 @@
 
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/shapes_of.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -43,7 +44,7 @@ int cmd_render(int argc, char** argv, int first) {
   refuse_outputs_over_inputs({out}, pattern_inputs(args.pos("PATTERN.json"), pattern));
   check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel,
                       args.pos("PATTERN.json") + ": the pattern's size");
-  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"), warn_on_stderr);
 
   const Activity rendering("rendering " + out);
   if (fs::path(out).extension() == ".svg") {

@@ -8,6 +8,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/shapes_of.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -120,8 +121,8 @@ int cmd_replay(int argc, char** argv, int first) {
   refuse_outputs_over_inputs({out}, inputs);
   const std::string where = args.pos("RUN.h5") + " /pattern";
   std::vector<ShapeSet> below_shapes, shapes;
-  for (const RunLayer& l : run.below()) below_shapes.push_back(load_shapes_of(l.pattern.shapes, where));
-  for (const auto& l : run.layers()) shapes.push_back(load_shapes_of(l.final.pattern.shapes, where));
+  for (const RunLayer& l : run.below()) below_shapes.push_back(load_shapes_of(l.pattern.shapes, where, warn_on_stderr));
+  for (const auto& l : run.layers()) shapes.push_back(load_shapes_of(l.final.pattern.shapes, where, warn_on_stderr));
   const Pattern& first_final = run.layers().front().final.pattern;
   settings.width = first_final.width;
   settings.height = first_final.height;

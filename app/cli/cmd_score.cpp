@@ -2,6 +2,7 @@
 
 #include "app/cli/commands.h"
 #include "app/cli/common_options.h"
+#include "app/cli/stderr_warnings.h"
 #include "app/jobs/shapes_of.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -42,7 +43,7 @@ int cmd_score(int argc, char** argv, int first) {
   }
   check_render_memory(pattern.width, pattern.height, kRenderBytesPerPixel,
                       args.pos("PATTERN.json") + ": the pattern's size");
-  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"));
+  const ShapeSet shapes = load_shapes_of(pattern.shapes, args.pos("PATTERN.json"), warn_on_stderr);
   const Image guide = load_guide(args.get("guide"), pattern.width, pattern.height, read_guide_options(args));
 
   const Activity scoring("scoring " + args.pos("PATTERN.json"));

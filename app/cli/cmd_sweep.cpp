@@ -47,6 +47,29 @@ void print_skipped(const Plan& plan) {
   for (const auto& s : plan.skipped) std::fprintf(stderr, "  %s\n", s.reason.c_str());
 }
 
+// The runner's options, its lines shown here: progress on stdout (unless --quiet), problems on stderr.
+SweepOptions sweep_options(const Args& args, const Experiment& e, const fs::path& dir, int shard, int shards) {
+  SweepOptions o;
+  o.dir = dir;
+  o.shard = shard;
+  o.shards = shards;
+  o.only = args.get("run");
+  o.progress = [quiet = args.flag_set("quiet")](const std::string& line) {
+    if (quiet) return;
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);  // each line as it happens, also into a log file
+  };
+  o.problem = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.jobs = std::max(1, e.threads > 0 ? cores / e.threads : 1);
+  if (args.has("jobs")) {
+    const long long j = args.get_int("jobs", 1);
+    if (j < 1 || j > 4096) fail_input("--jobs", std::to_string(j) + ": must be in [1, 4096]");
+    o.jobs = static_cast<int>(j);
+  }
+  return o;
+}
+
 }  // namespace
 
 int cmd_sweep(int argc, char** argv, int first) {
@@ -111,20 +134,8 @@ int cmd_sweep(int argc, char** argv, int first) {
     return 0;
   }
 
-  SweepOptions o;
-  o.dir = dir;
-  o.shard = shard;
-  o.shards = shards;
-  o.only = args.get("run");
-  o.quiet = args.flag_set("quiet");
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  o.jobs = std::max(1, e.threads > 0 ? cores / e.threads : 1);
-  if (args.has("jobs")) {
-    const long long j = args.get_int("jobs", 1);
-    if (j < 1 || j > 4096) fail_input("--jobs", std::to_string(j) + ": must be in [1, 4096]");
-    o.jobs = static_cast<int>(j);
-  }
-  if (!o.quiet) print_skipped(plan);
+  const SweepOptions o = sweep_options(args, e, dir, shard, shards);
+  if (!args.flag_set("quiet")) print_skipped(plan);
   return run_sweep(e, plan, o);
 }
 

@@ -219,6 +219,7 @@ void score_still(PreparedAnimation& p) {
 }  // namespace
 
 std::unique_ptr<PreparedAnimation> prepare_animation(AnimateRequest request) {
+  require_warn_sink(request.warn, "AnimateRequest");
   auto prepared = std::make_unique<PreparedAnimation>();
   PreparedAnimation& p = *prepared;
   p.request = std::move(request);

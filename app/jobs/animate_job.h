@@ -27,7 +27,7 @@ namespace lp::jobs {
 struct AnimateRequest {
   std::filesystem::path input;     // RUN.h5 or PATTERN.json
   std::filesystem::path config;    // CONFIG.json (its name, for messages and relative paths)
-  WarnFn warn = warn_on_stderr;    // what a front end does with a warning
+  WarnFn warn;                     // what a front end does with a warning (a shape's, say); required
   std::optional<Json> config_doc;  // the config itself when it is not read from `config`
   long long frames = 0;
   std::filesystem::path dir;  // output folder

@@ -173,6 +173,7 @@ ExportOptions export_options(const ExportRequest& r, const std::optional<ExportC
 }  // namespace
 
 ExportResult run_export(const ExportRequest& r) {
+  require_warn_sink(r.warn, "ExportRequest");
   const bool force = r.force;
   const fs::path config_path = r.config.value_or(fs::path());
   std::optional<ExportConfig> config;

@@ -22,7 +22,7 @@ struct ExportRequest {
   std::optional<double> fps, metres_per_pixel;  // the flags, already checked
   std::optional<std::filesystem::path> points;  // PREFIX of the point clouds
   bool force = false;
-  WarnFn warn = warn_on_stderr;  // what a front end does with a warning
+  WarnFn warn;  // what a front end does with a warning (a shape's, say); required
 };
 
 struct ExportResult {

@@ -1,13 +1,15 @@
 #include "app/jobs/job_warnings.h"
 
-#include <cstdio>
-
-#include "framework/core/error.h"
+#include <stdexcept>
 
 namespace lp {
 
-void warn_on_stderr(const std::string& message) {
-  std::fprintf(stderr, "%s\n", printable("lightplan: warning: " + message).c_str());
+void require_warn_sink(const WarnFn& warn, const char* request) {
+  if (!warn) {
+    std::string what = request;
+    what += ": no warning sink (the request's `warn` is empty)";
+    throw std::logic_error(what);
+  }
 }
 
 }  // namespace lp

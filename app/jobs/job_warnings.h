@@ -1,7 +1,8 @@
 #pragma once
-// A warning a job raises is said, not printed: each front end shows it its way (the CLI on
-// stderr, the studio in the job's state beside its message, the Python module through
-// warnings.warn). Jobs take one as a request field; the default is the CLI's.
+// A warning a job raises is said, not printed: each front end shows it its way (the CLI on its
+// error stream, the studio in the job's state beside its message, the Python module through
+// warnings.warn). Jobs take one as a request field with no default, so no caller's warnings can
+// go where its user does not look.
 #include <functional>
 #include <string>
 
@@ -9,7 +10,8 @@ namespace lp {
 
 using WarnFn = std::function<void(const std::string& message)>;
 
-// The CLI's way: "lightplan: warning: MESSAGE" on stderr, control characters escaped.
-void warn_on_stderr(const std::string& message);
+// Throws std::logic_error (an internal failure: a front end forgot its sink) when `warn` is
+// empty; each job calls it on entry, so the omission shows on every run, not on the first warning.
+void require_warn_sink(const WarnFn& warn, const char* request);
 
 }  // namespace lp

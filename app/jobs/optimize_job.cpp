@@ -49,7 +49,7 @@ RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& me
   std::optional<PreviewObserver> preview;
   Observers observers;
   if (recorder) observers.push_back(&*recorder);
-  if (!hooks.quiet) observers.push_back(&progress);
+  if (!hooks.quiet && hooks.progress) observers.push_back(&progress);
   if (recording && l.cfg.track.preview) {
     preview.emplace(preview_out, l.shapes, l.cfg.track.preview_every_s);
     observers.push_back(&*preview);
@@ -172,6 +172,7 @@ RunMetadata optimize_scene_metadata(const PreparedOptimize& job, const RunConfig
 }  // namespace
 
 PreparedOptimize prepare_optimize(OptimizeRequest request) {
+  require_warn_sink(request.warn, "OptimizeRequest");
   PreparedOptimize job;
   job.doc = std::move(request.doc);
   const Json& doc = job.doc;

@@ -29,11 +29,12 @@ namespace lp::jobs {
 
 struct OptimizeRequest {
   OptimizeRequest() = default;
-  // The common request: a config (and its file) run into `out`; the fields below keep their defaults.
-  OptimizeRequest(Json doc_, std::filesystem::path config_, std::filesystem::path out_, bool force_ = false,
-                  std::string size_flag_ = {})
+  // The common request: a config (and its file) run into `out`, its warnings said to `warn_`; the
+  // fields below keep their defaults.
+  OptimizeRequest(Json doc_, std::filesystem::path config_, std::filesystem::path out_, WarnFn warn_,
+                  bool force_ = false, std::string size_flag_ = {})
       : doc(std::move(doc_)), config(std::move(config_)), out(std::move(out_)), force(force_),
-        size_flag(std::move(size_flag_)) {}
+        size_flag(std::move(size_flag_)), warn(std::move(warn_)) {}
 
   Json doc;                      // the whole config, flags applied
   std::filesystem::path config;  // its file: messages and relative paths (empty: none, the defaults)
@@ -51,7 +52,7 @@ struct OptimizeRequest {
   // config's guide path: fitted to the render size by the config's guide options like a file's
   // pixels. Not for a config with layers. The run file records guide_path "(array)", no SHA-1.
   const Image* guide_image = nullptr;
-  WarnFn warn = warn_on_stderr;  // what a front end does with a warning (a shape's, say)
+  WarnFn warn;  // what a front end does with a warning (a shape's, say); required
 };
 
 struct OptimizeLayer {
@@ -83,7 +84,7 @@ struct OptimizeHooks {
   const RunClock* clock = nullptr;  // max_seconds and wall_s on it (the studio's pausable one); null: steady
   bool quiet = false;               // no progress line
   bool terminal = false;            // the progress line may redraw itself
-  FILE* progress = stderr;
+  FILE* progress = nullptr;         // where the progress line goes (the front end's choice); null: none
   // Observers added to every layer's (the studio's live view and pause).
   std::function<void(std::size_t layer, Observers&)> add_observers;
   std::function<void(std::size_t layer, const OptimizeLayer&)> on_layer_begin;

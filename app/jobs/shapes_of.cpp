@@ -9,6 +9,7 @@
 namespace lp {
 
 ShapeSet load_shapes_of(const std::vector<std::string>& specs, const std::string& source, const WarnFn& warn) {
+  require_warn_sink(warn, "load_shapes_of");
   ShapeSet set;
   std::map<std::string, ShapePtr> seen;
   for (std::size_t k = 0; k < specs.size(); ++k) {

@@ -125,8 +125,9 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   check_capacity();
   const fs::path out = workspace_.output(output, true);
   std::vector<std::string> said;  // warnings while preparing: the job's from the start
-  jobs::OptimizeRequest request{body["config"], config_anchor(workspace_), out, bool_field(body, "force")};
-  request.warn = [&](const std::string& m) { said.push_back(workspace_.strip(m)); };
+  jobs::OptimizeRequest request{body["config"], config_anchor(workspace_), out,
+                                [&](const std::string& m) { said.push_back(workspace_.strip(m)); },
+                                bool_field(body, "force")};
   auto prepared = std::make_shared<jobs::PreparedOptimize>(jobs::prepare_optimize(std::move(request)));
   std::vector<fs::path> files = {prepared->out, prepared->render_out, prepared->preview_out};
   for (const auto& l : prepared->layers) files.push_back(l.pattern_out);
@@ -175,10 +176,23 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
 
 namespace {
 
+// Warnings said while a job runs go into its state, workspace-relative, for the page to show
+// beside its message. Weak: the sink is kept by the job's own work.
+WarnFn warnings_into_job_state(const std::shared_ptr<Job>& job, const Workspace* ws) {
+  return [weak = std::weak_ptr<Job>(job), ws](const std::string& m) {
+    if (const std::shared_ptr<Job> j = weak.lock()) {
+      std::lock_guard lock(j->mutex);
+      j->warnings.push_back(ws->strip(m));
+    }
+  };
+}
+
 // An animate or preview job's thread: renders the frames (into the job, for a preview), then the
 // scene export it asked for, reading its blocks from `config_file` as the CLI's export does.
-void animate_in_job(Job& job, const std::shared_ptr<jobs::PreparedAnimation>& prepared, const Workspace* ws,
-                    std::optional<jobs::ExportRequest>& scene, const fs::path& config_file, const Json& doc) {
+void animate_in_job(const std::shared_ptr<Job>& shared_job, const std::shared_ptr<jobs::PreparedAnimation>& prepared,
+                    const Workspace* ws, std::optional<jobs::ExportRequest>& scene, const fs::path& config_file,
+                    const Json& doc) {
+  Job& job = *shared_job;
   jobs::AnimateHooks hooks;
   hooks.stop_requested = [&] {
     job.gate.wait();
@@ -204,10 +218,7 @@ void animate_in_job(Job& job, const std::shared_ptr<jobs::PreparedAnimation>& pr
     fs::create_directories(config_file.parent_path(), ec);
     write_file_atomic(config_file, doc.dump());
     scene->config = config_file;
-    scene->warn = [&](const std::string& m) {
-      std::lock_guard lock(job.mutex);
-      job.warnings.push_back(ws->strip(m));
-    };
+    scene->warn = warnings_into_job_state(shared_job, ws);
     const jobs::ExportResult x = jobs::run_export(*scene);
     fs::remove(config_file, ec);
     message += "; wrote " + ws->relative(scene->out) + " (" + std::to_string(x.instances) + " instances)";
@@ -258,7 +269,6 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   }
   check_capacity();
   std::shared_ptr<jobs::PreparedAnimation> prepared = jobs::prepare_animation(std::move(request));
-  prepared->request.warn = warn_on_stderr;  // `said` ends here
   std::vector<fs::path> files, folders;
   if (!preview) {
     if (prepared->request.video) files.push_back(*prepared->request.video);
@@ -274,12 +284,13 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   job->work = prepared;
   job->frames_total = prepared->request.frames;
   job->warnings = std::move(said);
+  prepared->request.warn = warnings_into_job_state(job, &workspace_);  // `said` ends here
   job->fps = prepared->fps;
   const Workspace* ws = &workspace_;
   const fs::path config_file = workspace_.root() / ".studio" / ("animate-" + job->id + ".json");
   job->thread = std::thread([job, prepared, ws, scene, config_file, hold, doc = body["config"]]() mutable {
     try {
-      animate_in_job(*job, prepared, ws, scene, config_file, doc);
+      animate_in_job(job, prepared, ws, scene, config_file, doc);
     } catch (const std::exception& e) {
       job->finish("failed", ws->strip(e.what()));
     }

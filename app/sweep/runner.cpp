@@ -7,9 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -138,6 +140,20 @@ void prepare(const Experiment& e, const PlannedRun* run, const fs::path& dir) {
   write_file_atomic(runs / (run->id + ".config.json"), run->config.dump(2) + "\n");
 }
 
+// One line of the sweep's report, formatted into memory; the attribute has the compiler check the format.
+__attribute__((format(printf, 1, 2))) std::string sweep_line(const char* format, ...) {
+  std::va_list args, again;
+  va_start(args, format);
+  va_copy(again, args);
+  const int n = std::vsnprintf(nullptr, 0, format, args);
+  va_end(args);
+  std::string line(static_cast<std::size_t>(std::max(n, 0)) + 1, '\0');
+  std::vsnprintf(line.data(), line.size(), format, again);
+  va_end(again);
+  line.resize(line.size() - 1);
+  return line;
+}
+
 std::string describe(int status) {
   if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return std::string("killed by ") + strsignal(WTERMSIG(status));
@@ -214,14 +230,12 @@ class SweepLoop {
       }
       queue_.push_back(Job{&run, run.id, -1, {}, {}});
     }
-    if (!o_.quiet)
-      std::printf("sweep %s: %zu runs selected, %zu already done, %zu to run, %d at a time -> %s\n", e_.name.c_str(),
-                  selected, skipped_done, queue_.size(), o_.jobs, o_.dir.c_str());
+    o_.progress(sweep_line("sweep %s: %zu runs selected, %zu already done, %zu to run, %d at a time -> %s",
+                           e_.name.c_str(), selected, skipped_done, queue_.size(), o_.jobs, o_.dir.c_str()));
     total_ = queue_.size();
     // Every animation reads the source's pattern: optimize it first, alone and on every core.
     if (e_.kind == ExperimentKind::Animate && !queue_.empty() && !is_finished(e_, nullptr, o_.dir))
       queue_.push_front(Job{nullptr, "source", -1, {}, {}});
-    std::fflush(stdout);
     source_pending_ = !queue_.empty() && queue_.front().run == nullptr;
   }
 
@@ -273,8 +287,8 @@ class SweepLoop {
     if (!job.run) {
       source_pending_ = false;
       if (!ok) {  // nothing can be animated without it
-        std::fprintf(stderr, "lightplan: sweep: the source optimize run failed (%s); see %s\n",
-                     describe(status).c_str(), (o_.dir / "source.log").c_str());
+        o_.problem(sweep_line("lightplan: sweep: the source optimize run failed (%s); see %s", describe(status).c_str(),
+                              (o_.dir / "source.log").c_str()));
         queue_.clear();
         ++failed_;
       }
@@ -282,30 +296,27 @@ class SweepLoop {
     }
     ok ? ++done_ : ++failed_;
     const auto rows = rebuild_index(o_.dir, e_, plan_);
-    if (!o_.quiet) {
-      const RunFileInfo& info = rows[job.run->position].info;
-      if (ok)
-        std::printf("[%d/%zu] %s done in %.1f s: z %.5f\n", done_ + failed_, total_, job.id.c_str(), secs,
-                    info.z_final);
-      else
-        std::printf("[%d/%zu] %s %s (%s); log: %s\n", done_ + failed_, total_, job.id.c_str(), info.status.c_str(),
-                    describe(status).c_str(), (runs_dir_ / (job.id + ".log")).c_str());
-      std::fflush(stdout);
-    }
+    const RunFileInfo& info = rows[job.run->position].info;
+    if (ok)
+      o_.progress(sweep_line("[%d/%zu] %s done in %.1f s: z %.5f", done_ + failed_, total_, job.id.c_str(), secs,
+                             info.z_final));
+    else
+      o_.progress(sweep_line("[%d/%zu] %s %s (%s); log: %s", done_ + failed_, total_, job.id.c_str(),
+                             info.status.c_str(), describe(status).c_str(), (runs_dir_ / (job.id + ".log")).c_str()));
   }
 
   int finish() {
     rebuild_index(o_.dir, e_, plan_);
     const int sig = g_signal.load();
     restore_signals();
-    if (!o_.quiet) std::printf("index: %s\n", (o_.dir / "index.h5").c_str());
+    o_.progress(sweep_line("index: %s", (o_.dir / "index.h5").c_str()));
     if (sig) {
-      std::fprintf(stderr, "lightplan: sweep stopped by %s; rerun the same command to finish it\n", strsignal(sig));
+      o_.problem(sweep_line("lightplan: sweep stopped by %s; rerun the same command to finish it", strsignal(sig)));
       return 130;
     }
     if (failed_ > 0) {
-      std::fprintf(stderr, "lightplan: error: %d of %zu runs failed (their logs are beside them in %s)\n", failed_,
-                   total_, runs_dir_.c_str());
+      o_.problem(sweep_line("lightplan: error: %d of %zu runs failed (their logs are beside them in %s)", failed_,
+                            total_, runs_dir_.c_str()));
       return 1;
     }
     return 0;
@@ -324,6 +335,10 @@ class SweepLoop {
 
 }  // namespace
 
-int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) { return SweepLoop(e, plan, o).run(); }
+int run_sweep(const Experiment& e, const Plan& plan, const SweepOptions& o) {
+  if (!o.progress || !o.problem)
+    throw std::logic_error("run_sweep: SweepOptions needs both its progress and problem sinks");
+  return SweepLoop(e, plan, o).run();
+}
 
 }  // namespace lp

@@ -8,6 +8,7 @@
 // a killed sweep's orphan, in another sweep process or in another array task is waited for,
 // never started twice.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "app/sweep/experiment.h"
@@ -19,7 +20,11 @@ struct SweepOptions {
   int jobs = 1;
   int shard = 1, shards = 1;  // run the planned runs with position % shards == shard - 1
   std::string only;           // --run ID: just this run
-  bool quiet = false;
+  // What the sweep says, a line at a time without its newline; both required, since the sweep
+  // prints nothing itself (the CLI shows `progress` on standard output unless --quiet, and
+  // `problem` on its error stream).
+  std::function<void(const std::string& line)> progress;  // "[3/12] run-0003 done in 4.2 s: z 0.01234"
+  std::function<void(const std::string& line)> problem;   // why runs failed, or why the sweep stopped
 };
 
 // The argv of the child that performs `run` (for --list and for spawning).

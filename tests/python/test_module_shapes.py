@@ -23,10 +23,20 @@ def test_every_assimp_format_loads(lp):
 
 
 def test_warnings_once_per_kind(lp):
-    shapes = lp.load_shapes([os.path.join(MODELS, "Collada", "box_nested_animation.dae")])
+    with pytest.warns(UserWarning):
+        shapes = lp.load_shapes([os.path.join(MODELS, "Collada", "box_nested_animation.dae")])
     kinds = [w.split(": ")[-1].split(" ignored")[0] for w in shapes.warnings]
     assert "skins (meshes with bones)" in kinds
     assert len(kinds) == len(set(kinds))
+
+
+def test_every_shape_warning_is_a_python_warning(lp):
+    # They were only listed on the Shapes: the CLI says each, the module now warns each
+    # (warnings filters, -W error included, reach them).
+    with pytest.warns(UserWarning) as said:
+        shapes = lp.load_shapes([os.path.join(MODELS, "Collada", "box_nested_animation.dae")])
+    assert [str(w.message) for w in said] == shapes.warnings
+    assert len(shapes.warnings) >= 2
 
 
 def test_blender_fbx_and_glb_same_size(lp):
