@@ -11,6 +11,7 @@
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/objective/objective_registry.h"
 #include "framework/render/shape_loader.h"
+#include "tests/support/random_change_run.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
 
@@ -114,52 +115,23 @@ TEST(DensityCrisp, EqualsTheSumOfUnblurredAndBlurredTermsDoneByHand) {
   EXPECT_NEAR(obj.evaluate(p), z / (w * h), 2e-5);
 }
 
+// The shared differential run (its small moves overlap their old places, so they cross the
+// edge between the halves now and then), with the blurred render and the tile sums compared too.
 TEST(DensityCrisp, ChangesEqualFullEvaluationAcrossTheEdge) {
   const ShapeSet shapes = test::every_fill_path_shapes();
-  const int ns = static_cast<int>(shapes.size());
-  int changes = 0;
   for (std::uint64_t seq = 0; seq < 40; ++seq) {
     const int w = 40 + static_cast<int>(seq % 5) * 11, h = 30 + static_cast<int>(seq % 3) * 9;
     const DensityObjective obj(half_grey_half_binary(w, h, w / 2, seq), shapes, crisp(seq % 2 ? 1.0 : 3.5));
     Stream rng(seq, 2, 0, Purpose::Test);
-    Pattern ref = test::random_pattern(w, h, static_cast<int>(rng.below(10)), 3, 14, seq, seq % 2 == 0);
-    ref.shapes.resize(static_cast<std::size_t>(ns));
-    const auto scratch = obj.make_scratch();
-    auto state = obj.make_reference(ref, *scratch);
-    for (int step = 0; step < 50; ++step, ++changes) {
-      ChangeSet ch;
-      if (!ref.instances.empty() && rng.uniform() < 0.7) {
-        const auto i = static_cast<std::size_t>(rng.below(static_cast<std::uint32_t>(ref.instances.size())));
-        Instance in = ref.instances[i];
-        in.x += rng.normal(0, 4);  // across the edge between the halves, now and then
-        in.y += rng.normal(0, 2);
-        if (rng.uniform() < 0.2) ch.removed.push_back(i);
-        else ch.replaced.emplace_back(i, in);
-      } else {
-        Instance in;
-        in.x = rng.uniform(-4, w + 4);
-        in.y = rng.uniform(-4, h + 4);
-        in.scale = rng.uniform(3, 14);
-        in.shape = static_cast<int>(rng.below(static_cast<std::uint32_t>(ns)));
-        ch.added.push_back(in);
-      }
-      Pattern changed;
-      apply_change(ref, ch, changed);
-      const double full = obj.evaluate(changed, *scratch);
-      ASSERT_EQ(obj.evaluate_change(*state, ref, ch, *scratch), full) << "sequence " << seq << " step " << step;
-      if (rng.uniform() < 0.6) {
-        obj.apply_change(*state, ref, ch, *scratch);
-        ref = changed;
-        ASSERT_EQ(state->z, full);
-      }
-    }
-    const auto fresh = obj.make_reference(ref, *scratch);
-    EXPECT_EQ(static_cast<const DensityState&>(*state).blurred, static_cast<const DensityState&>(*fresh).blurred)
-        << seq;
-    EXPECT_EQ(static_cast<const DensityState&>(*state).tiles.sum, static_cast<const DensityState&>(*fresh).tiles.sum)
-        << seq;
+    test::expect_random_changes_equal_full_evaluation(obj, w, h, static_cast<int>(shapes.size()), rng, 50, seq,
+                                                      [seq](const ReferenceState& kept, const ReferenceState& fresh) {
+                                                        const auto& k = static_cast<const DensityState&>(kept);
+                                                        const auto& f = static_cast<const DensityState&>(fresh);
+                                                        EXPECT_EQ(k.blurred, f.blurred) << seq;
+                                                        EXPECT_EQ(k.tiles.sum, f.tiles.sum) << seq;
+                                                      });
+    if (HasFatalFailure()) return;
   }
-  EXPECT_EQ(changes, 2000);
 }
 
 }  // namespace

@@ -1,16 +1,20 @@
 #pragma once
 // The differential check of in_motion's tests: a random pattern with ids of up to 13 instances,
 // then `steps` random changes, each scored incrementally against full evaluation and applied
-// with probability 0.6 (GoogleTest assertions; the caller checks HasFatalFailure()).
+// with probability 0.6 (GoogleTest assertions; the caller checks HasFatalFailure()). At the end
+// the kept state's z is a fresh reference's, and `same_state`, if given, compares the rest.
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include "framework/objective/objective.h"
 #include "tests/support/random_change.h"
 
 namespace lp::test {
 
-inline void expect_random_changes_equal_full_evaluation(const Objective& obj, int w, int h, int shapes, Stream& rng,
-                                                        int steps, std::uint64_t seq) {
+inline void expect_random_changes_equal_full_evaluation(
+    const Objective& obj, int w, int h, int shapes, Stream& rng, int steps, std::uint64_t seq,
+    const std::function<void(const ReferenceState& kept, const ReferenceState& fresh)>& same_state = {}) {
   Pattern ref;
   ref.width = w;
   ref.height = h;
@@ -34,7 +38,9 @@ inline void expect_random_changes_equal_full_evaluation(const Objective& obj, in
       ASSERT_EQ(state->z, full) << "sequence " << seq << " step " << step;
     }
   }
-  EXPECT_EQ(obj.make_reference(ref, *scratch)->z, state->z);
+  const auto fresh = obj.make_reference(ref, *scratch);
+  EXPECT_EQ(fresh->z, state->z) << "sequence " << seq;
+  if (same_state) same_state(*state, *fresh);
 }
 
 }  // namespace lp::test
