@@ -12,6 +12,9 @@ endforeach()
 # W1 as files, for the Python module's benchmark (benchmarks/bench_python.py).
 add_executable(lightplan_w1_export w1_export.cpp)
 target_link_libraries(lightplan_w1_export PRIVATE lightplan_bench_workloads)
+# For callgrind: W1's moves scored a fixed number of times (benchmarks/RESULTS.md, issue 27).
+add_executable(lightplan_w1_move_instructions w1_move_instructions.cpp)
+target_link_libraries(lightplan_w1_move_instructions PRIVATE lightplan_bench_workloads)
 # bench_studio runs the studio itself (app/studio), with the bundled guide.
 target_link_libraries(bench_studio PRIVATE lightplan_app)
 target_include_directories(bench_studio PRIVATE ${PROJECT_SOURCE_DIR})

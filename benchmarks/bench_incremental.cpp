@@ -28,30 +28,7 @@ namespace lp {
 
 namespace {
 
-// 1024 one-instance moves of W1: an instance's centre moved by normal(0, 2) px and its rotation
-// by normal(0, 10) degrees; and the pixels each touches (old and new placement).
-std::vector<ChangeSet> w1_moves(const bench::Workload& w, double& touched_pixels) {
-  std::vector<ChangeSet> moves(1024);
-  Stream rng(11, 0, 0, Purpose::Test);
-  RasterScratch rs;
-  double px = 0;
-  auto pixels = [&](const Instance& in) {
-    rasterize_instance(*w.shapes[in.shape], in, w.pattern.width, w.pattern.height, rs,
-                       [&](int, int x0, int x1) { px += x1 - x0; });
-  };
-  for (auto& m : moves) {
-    const auto i = static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(w.pattern.instances.size())));
-    Instance in = w.pattern.instances[static_cast<std::size_t>(i)];
-    pixels(in);
-    in.x += rng.normal(0, 2);
-    in.y += rng.normal(0, 2);
-    in.rotation[2] += rng.normal(0, 10);
-    pixels(in);
-    m.replaced.emplace_back(i, in);
-  }
-  touched_pixels = px / static_cast<double>(moves.size());
-  return moves;
-}
+using bench::w1_moves;
 
 // W1 with instance ids, as an optimized pattern has them (in_motion scores changes of those).
 bench::Workload w1_with_ids() {

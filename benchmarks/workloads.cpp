@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "framework/core/rng.h"
+#include "framework/render/raster.h"
 #include "framework/render/shape_loader.h"
 
 namespace lp::bench {
@@ -52,6 +53,29 @@ Workload w1() {
   w.pattern = scatter(512, 512, 300, 32.0, 3, 2);
   w.shapes = load_shapes(w.pattern.shapes);
   return w;
+}
+
+std::vector<ChangeSet> w1_moves(const Workload& w, double& touched_pixels) {
+  std::vector<ChangeSet> moves(1024);
+  Stream rng(11, 0, 0, Purpose::Test);
+  RasterScratch rs;
+  double px = 0;
+  auto pixels = [&](const Instance& in) {
+    rasterize_instance(*w.shapes[in.shape], in, w.pattern.width, w.pattern.height, rs,
+                       [&](int, int x0, int x1) { px += x1 - x0; });
+  };
+  for (auto& m : moves) {
+    const auto i = static_cast<std::int32_t>(rng.below(static_cast<std::uint32_t>(w.pattern.instances.size())));
+    Instance in = w.pattern.instances[static_cast<std::size_t>(i)];
+    pixels(in);
+    in.x += rng.normal(0, 2);
+    in.y += rng.normal(0, 2);
+    in.rotation[2] += rng.normal(0, 10);
+    pixels(in);
+    m.replaced.emplace_back(i, in);
+  }
+  touched_pixels = px / static_cast<double>(moves.size());
+  return moves;
 }
 
 Workload frames(int width, int height, int count, double scale) {

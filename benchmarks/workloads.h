@@ -1,6 +1,9 @@
 #pragma once
 // The named workloads the issues' speed targets refer to.
+#include <vector>
+
 #include "framework/image/image.h"
+#include "framework/objective/change_set.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
 
@@ -14,6 +17,10 @@ struct Workload {
   ShapeSet shapes;
 };
 Workload w1();
+
+// 1024 one-instance moves of W1: an instance's centre moved by normal(0, 2) px and its rotation
+// by normal(0, 10) degrees; and the pixels each touches (old and new placement), on average.
+std::vector<ChangeSet> w1_moves(const Workload& w, double& touched_pixels);
 
 // A frame workload: `count` coloured instances of the given size at width x height.
 Workload frames(int width, int height, int count, double scale);

@@ -62,6 +62,26 @@ void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsSc
   }
 }
 
+// The change of the covered pixels' sum of w as a run's count changes by d (mean_abs_state.h).
+// A struct holding the state by pointer rather than a lambda capturing the state, its stride
+// and `this` by reference: fewer values live in the inlined one-instance walk, so fewer spills
+// (7,202 -> 7,104 instructions a move, benchmarks/RESULTS.md).
+struct MeanAbsRunSum {
+  const MeanAbsState* st;
+  const std::int32_t* weight;
+  std::size_t width;
+  std::int64_t delta;
+  void operator()(int y, int x0, int x1, int d) {
+    if (d > 0 || d == -1) {
+      const std::int32_t* p = (d > 0 ? st->gain.data() : st->loss.data()) + static_cast<std::size_t>(y) * (width + 1);
+      delta += d > 0 ? p[x1] - p[x0] : p[x0] - p[x1];
+    } else {
+      const std::size_t row = static_cast<std::size_t>(y) * width;
+      delta -= coverage::sum_where_count_is(st->count.data() + row, weight + row, x0, x1, -d);
+    }
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern& reference,
@@ -97,22 +117,11 @@ double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pat
                                           Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
-  const std::size_t stride = static_cast<std::size_t>(width_) + 1;
-  std::int64_t delta = 0;
-  // The change of the covered pixels' sum of w as a run's count changes by d (mean_abs_state.h).
-  auto flips = [&](int y, int x0, int x1, int d) {
-    if (d > 0 || d == -1) {
-      const std::int32_t* p = (d > 0 ? st.gain.data() : st.loss.data()) + static_cast<std::size_t>(y) * stride;
-      delta += d > 0 ? p[x1] - p[x0] : p[x0] - p[x1];
-    } else {
-      const std::size_t row = static_cast<std::size_t>(y) * width_;
-      delta -= coverage::sum_where_count_is(st.count.data() + row, weight_.data() + row, x0, x1, -d);
-    }
-  };
   Footprint f;
-  for_each_run(st.cache, change, shapes_, width_, height_, s, f, flips);
+  MeanAbsRunSum sum{&st, weight_.data(), static_cast<std::size_t>(width_), 0};
+  for_each_run(st.cache, change, shapes_, width_, height_, s, f, sum);
   if (touched) *touched = f;
-  return z_of(st.numerator + delta);
+  return z_of(st.numerator + sum.delta);
 }
 
 void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,
