@@ -2,8 +2,9 @@
 // under mean_abs, or with `apply` applies each there and back N times (BM_W1_ApplyMove's calls),
 // so an instruction count per call is exact and the same calls in every tree (Google Benchmark's
 // iteration counts stop part-way through the 1024 and differ run to run):
-//   valgrind --tool=callgrind --LL=1048576,8,64 \
+//   valgrind --tool=callgrind --LL=1048576,8,64
 //     --toggle-collect='lp::MeanAbsDifference::evaluate_change*' lightplan_w1_move_instructions 4
+// (one command line)
 // then the collected Ir / (1024 N) (for apply: toggle apply_change*, Ir / (2048 N)). Prints the
 // sum of the scores (or the final z), the same in every tree.
 #include <cstdio>

@@ -30,7 +30,8 @@ lp::studio::Studio& studio() {
                              {"threads", 1},
                              {"stop", {{"max_seconds", 0}, {"max_iterations", 3}}},
                              {"track", {{"preview", false}}}};
-    lp::jobs::PreparedOptimize job = lp::jobs::prepare_optimize({config, ws / "config", ws / "run.h5", true});
+    lp::jobs::PreparedOptimize job =
+        lp::jobs::prepare_optimize({config, ws / "config", ws / "run.h5", [](const std::string&) {}, true});
     lp::jobs::OptimizeHooks quiet;
     quiet.quiet = true;
     lp::jobs::run_optimize(job, quiet);
