@@ -26,71 +26,6 @@ Hdf5Recorder::~Hdf5Recorder() {
   }
 }
 
-namespace {
-
-// Whether `bytes` fit in `share` of what a cap of mb_per_min allows after wall_s seconds (1 MB
-// of slack for a run's first seconds, shared in the same proportion).
-bool within(double bytes, double mb_per_min, double wall_s, double share = 1.0) {
-  return !(mb_per_min > 0.0) || bytes <= share * 1e6 * (1.0 + mb_per_min * std::max(0.0, wall_s) / 60.0);
-}
-
-}  // namespace
-
-// The file's size as the cap sees it: its growth at the writer's last flush (compressed tables,
-// the chunks each flush rewrote, what the disk holds), plus what is queued since at the ratio of
-// file bytes to uncompressed bytes measured so far (1 before the first flush, which the writer
-// makes after its first batch: about 4,096 rows, well within the cap's 1 MB of slack).
-double Hdf5Recorder::file_ratio() const {
-  const double raw = raw_written_.load(std::memory_order_relaxed);
-  const double written = written_bytes_.load(std::memory_order_relaxed);
-  return raw > 0.0 ? std::clamp((written - created_bytes_) / raw, 0.01, 1.0) : 1.0;
-}
-
-double Hdf5Recorder::projected_bytes() const {
-  return written_bytes_.load(std::memory_order_relaxed) +
-         file_ratio() * (raw_queued_ - raw_written_.load(std::memory_order_relaxed));
-}
-
-// Every iteration's row while the file is within mb_per_min over the run's wall time; beyond
-// it, only rows that carry the descent (an accept, a stage's or the run's first row), which are
-// kept whatever the cap (a run that accepts at a very high rate can pass it through them): the
-// z_reference curve stays whole, since z_reference changes only at an accept, and
-// /iterations/iteration names the rows kept.
-bool Hdf5Recorder::keep_row(const IterationRecord& record, double raw_row) {
-  const bool carries = record.accepted || record.iteration == 0 || record.stage != last_stage_;
-  last_stage_ = record.stage;
-  // Room kept for what the end writes: the final pattern (64 bytes an instance), the last
-  // partial chunks and the summary attributes (a 60 s run once ended 50 KB past its cap).
-  const double closing = 64.0 * std::max(0, record.instances) + 131072.0;
-  return carries || within(projected_bytes() + file_ratio() * raw_row + closing, track_.mb_per_min, record.wall_s);
-}
-
-// Shares of the cap, slack included: the snapshots' own, and the file's that a snapshot or a
-// candidate row may fill; the rest stays for the rows of every iteration, which come first.
-constexpr double kSnapshotShare = 0.25, kOptionalShare = 0.6;
-
-// A snapshot (thousands of instances, 64 bytes each, and its image) while the snapshots and the
-// file are within their shares: a run of many instances and frequent accepts once wrote 600 MB a
-// minute of them.
-bool Hdf5Recorder::keep_snapshot(const IterationRecord& record, double bytes) const {
-  return within(snapshot_bytes_ + bytes, track_.mb_per_min, record.wall_s, kSnapshotShare) &&
-         within(projected_bytes() + bytes, track_.mb_per_min, record.wall_s, kOptionalShare);
-}
-
-// Every candidates_every-th iteration's row, while the table has grown by less than
-// candidates_mb_per_min and the whole file by less than mb_per_min over the run's wall time. This
-// table yields first: the rows of every iteration and the snapshots come before it.
-bool Hdf5Recorder::keep_candidates(const IterationRecord& record) {
-  if (record.z_candidates.empty() || record.iteration % track_.candidates_every != 0) return false;
-  const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
-  const double in_file = row + 8.0;  // and its candidate_iteration
-  if (!within(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  if (!within(projected_bytes() + file_ratio() * in_file, track_.mb_per_min, record.wall_s, kOptionalShare))
-    return false;
-  candidate_bytes_ += row;
-  return true;
-}
-
 void Hdf5Recorder::push(Message m) {
   if (writer_failed_.load(std::memory_order_relaxed)) return;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -102,20 +37,15 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
   // A run whose file can no longer be written stops here, at the next iteration after the
   // writer met the failure (it writes at least every 0.2 s): finish() reports it.
   if (writer_failed_.load(std::memory_order_relaxed)) finish("failed", "", nullptr);
-  // This iteration's row of every other /iterations table, uncompressed: iteration, z_min,
-  // z_max, z_reference, wall_s, evaluations (8 bytes each), accepted (1), instances and stage
-  // (4 each), each column (8).
-  const double raw_row = 57.0 + 8.0 * static_cast<double>(record.columns.size());
-  if (keep_row(record, raw_row)) {
+  if (cap_.keep_row(record)) {
     Message m;
     m.kind = Message::Row;
     m.record = record;
-    if (keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
+    if (cap_.keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
     m.keep_z = !m.z.empty();
     // And its candidates' row with its candidate_iteration.
-    m.raw_bytes =
-        raw_row + (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
-    raw_queued_ += m.raw_bytes;
+    m.raw_bytes = RunFileCap::raw_row_bytes(record) +
+                  (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
     m.record.z_candidates = {};
     m.columns.assign(record.columns.begin(), record.columns.end());
     m.record.columns = {};
@@ -126,12 +56,10 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
       64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every) &&
-      keep_snapshot(record, snapshot)) {
+      cap_.keep_snapshot(record, snapshot)) {
     last_snapshot_ = record.iteration;
     Message s;
     s.raw_bytes = snapshot;
-    raw_queued_ += s.raw_bytes;
-    snapshot_bytes_ += snapshot;
     s.kind = Message::Snapshot;
     s.iteration = record.iteration;
     s.instances = reference.instances;

@@ -25,6 +25,7 @@
 #include "framework/optimize/observer.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/shape/shape.h"
+#include "framework/track/run_file_cap.h"
 
 namespace lp {
 
@@ -87,7 +88,7 @@ class Hdf5Recorder final : public Observer {
   struct Message {
     enum Kind { Row, Snapshot, Final, Stage, Log } kind = Row;
     IterationRecord record;  // Row (z_candidates and columns point nowhere: see z, columns)
-    std::vector<double> z;   // Row: the candidates' z, if kept (keep_candidates)
+    std::vector<double> z;   // Row: the candidates' z, if kept (RunFileCap::keep_candidates)
     bool keep_z = false;
     std::vector<double> columns;      // Row: extra columns; Log: the rows
     std::int64_t iteration = 0;       // Snapshot; Stage: first iteration
@@ -102,11 +103,6 @@ class Hdf5Recorder final : public Observer {
   static std::string stage_group(std::size_t k);                // "/stages/<k>", relative to the run group
   // hdf5_recorder_write.cpp: the writer thread.
   void push(Message m);
-  bool keep_candidates(const IterationRecord& record);
-  double file_ratio() const;  // file bytes per uncompressed byte so far
-  double projected_bytes() const;
-  bool keep_row(const IterationRecord& record, double raw_row);
-  bool keep_snapshot(const IterationRecord& record, double bytes) const;
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
   void commit_rows();                          // flushes, then records the rows every /iterations table now holds
@@ -134,19 +130,13 @@ class Hdf5Recorder final : public Observer {
   int candidates_ = 0;
   RunLayout layout_;
   std::int64_t last_snapshot_ = -1;
-  double candidate_bytes_ = 0.0;  // of the kept z_candidates rows
-  double snapshot_bytes_ = 0.0;   // of the kept /references snapshots
-  double raw_queued_ = 0.0;       // Message::raw_bytes of every message queued (optimizer thread)
+  RunFileCap cap_;  // what is queued (optimizer thread), told the file's size at each flush
   std::int64_t snapshot_rows_ = 0;
-  double z_divisor_ = 0.0;                  // meta.z_divisor
-  std::int64_t rows_written_ = 0;           // /iterations rows appended (writer thread)
-  std::int64_t kept_written_ = 0;           // z_candidates rows appended (writer thread)
-  double base_bytes_ = 0.0;                 // the file's allocated end before this run's objects
-  double created_bytes_ = 0.0;              // this run's objects before their first row
-  std::int32_t last_stage_ = 0;             // keep_row: the stage of the previous iteration
-  std::atomic<double> written_bytes_{0.0};  // and its growth since, at the last flush
-  std::atomic<double> raw_written_{0.0};    // Message::raw_bytes of the messages in the file at that flush
-  double raw_batched_ = 0.0;                // of the messages written so far (writer thread)
+  double z_divisor_ = 0.0;         // meta.z_divisor
+  std::int64_t rows_written_ = 0;  // /iterations rows appended (writer thread)
+  std::int64_t kept_written_ = 0;  // z_candidates rows appended (writer thread)
+  double base_bytes_ = 0.0;        // the file's allocated end before this run's objects
+  double raw_batched_ = 0.0;       // Message::raw_bytes of the messages written so far (writer thread)
   const ShapeSet* shapes_ = nullptr;
   FrameRenderer renderer_;                  // writer thread only
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none

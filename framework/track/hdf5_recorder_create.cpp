@@ -71,7 +71,7 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
                            const ShapeSet* shapes, const std::string& group_path)
     : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout),
-      shapes_(shapes) {
+      cap_(track, meta.candidates), shapes_(shapes) {
   if (meta.z_divisor > 0.0 && std::isfinite(meta.z_divisor)) z_divisor_ = meta.z_divisor;
   if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
     image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
@@ -97,8 +97,7 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     fail_output(path.string(), e.what());
   }
   haddr_t eoa = 0;
-  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0)
-    written_bytes_ = created_bytes_ = static_cast<double>(eoa) - base_bytes_;
+  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0) cap_.begin(static_cast<double>(eoa) - base_bytes_);
   // The writer thread owns the file from here on; it closes it when the run ends.
   writer_ = std::thread([this] { writer_loop(); });
 }

@@ -95,8 +95,7 @@ void Hdf5Recorder::commit_rows() {
   check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the run file");
   haddr_t eoa = 0;
   check_status(H5Fget_eoa(f, &eoa), "read the run file's size");
-  written_bytes_.store(static_cast<double>(eoa) - base_bytes_, std::memory_order_relaxed);
-  raw_written_.store(raw_batched_, std::memory_order_relaxed);
+  cap_.flushed(static_cast<double>(eoa) - base_bytes_, raw_batched_);
 }
 
 std::string Hdf5Recorder::z_name(const char* base) const {
