@@ -82,9 +82,10 @@ double cap_bytes(double mb_per_min, double wall_s) { return 1e6 * (1.0 + mb_per_
 TEST(RunFileCap, AtOneHundredThousandIterationsASecondEveryIterationIsRecordedWithinTheCap) {
 #if defined(__SANITIZE_ADDRESS__)
   // A pace test in real time: under ASan the writer's first flush (file creation, the first
-  // compressed chunks) takes long enough that the rows queued before it, counted uncompressed
-  // until a flush measures the ratio, pass the cap's 1 MB of slack (198,517 of 200,000 rows
-  // were kept in a CI run). The cap itself is tested below, where the pace does not matter.
+  // compressed chunks) takes long enough that the rows queued before it passed the cap's 1 MB of
+  // slack (198,517 of 200,000 rows were kept in a CI run, when they counted uncompressed; at the
+  // tables' prior ratio they fill it in about 0.5 s beside this run's candidate rows). What the
+  // cap admits without a flush is tested without a clock in run_file_cap_prior_test.cpp.
   GTEST_SKIP() << "real-time pace; not meaningful under a sanitizer";
 #endif
   const PacedRun r = paced_run(100'000, 2.0, 50);

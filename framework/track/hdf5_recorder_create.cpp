@@ -71,7 +71,7 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
 Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata& meta, const TrackOptions& track,
                            const ShapeSet* shapes, const std::string& group_path)
     : path_(path), prefix_(group_path), track_(track), candidates_(meta.candidates), layout_(meta.layout),
-      cap_(track, meta.candidates), shapes_(shapes) {
+      cap_(track, meta.candidates, meta.z_divisor > 0.0 && std::isfinite(meta.z_divisor)), shapes_(shapes) {
   if (meta.z_divisor > 0.0 && std::isfinite(meta.z_divisor)) z_divisor_ = meta.z_divisor;
   if (shapes_ && track.reference_images > 0 && track.pattern_every > 0 && meta.width > 0 && meta.height > 0) {
     image_factor_ = std::min(1.0, static_cast<double>(track.reference_images) / std::max(meta.width, meta.height));
