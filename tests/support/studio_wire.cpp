@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -46,6 +47,7 @@ bool wire_send(int s, const std::string& bytes) {
     const std::size_t end = mark == std::string::npos ? bytes.size() : mark;
     for (std::size_t sent = at; sent < end;) {
       const ssize_t n = ::send(s, bytes.data() + sent, end - sent, MSG_NOSIGNAL);
+      if (n < 0 && errno == EINTR) continue;
       if (n <= 0) return false;
       sent += static_cast<std::size_t>(n);
     }
@@ -68,19 +70,33 @@ std::string wire_verdict(const std::string& answer) {
   return "";
 }
 
-}  // namespace
-
-namespace {
+// A connect that a signal interrupted goes on in the background: its outcome is the socket's
+// error once it is writable.
+bool wire_connect(int s, const sockaddr_in& a) {
+  if (::connect(s, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0) return true;
+  if (errno != EINTR) return false;
+  for (pollfd p{s, POLLOUT, 0};;) {
+    const int n = ::poll(&p, 1, 5000);
+    if (n < 0 && errno == EINTR) continue;
+    int error = 0;
+    socklen_t len = sizeof error;
+    return n > 0 && ::getsockopt(s, SOL_SOCKET, SO_ERROR, &error, &len) == 0 && error == 0;
+  }
+}
 
 constexpr const char* kWireTimeout = "no answer and no close within 5 s";
 
+// Every call here may be interrupted by a signal: libFuzzer's -timeout is a SIGALRM every
+// timeout/2 + 1 s, delivered to this thread, and poll() returns EINTR whatever SA_RESTART says.
+// Taken for a timeout, that was the studio fuzzer's one stall (an incomplete head whose 408
+// comes 0.25 s after the connection; the same input replayed alone was answered).
 std::string wire_exchange(studio::Studio& studio, const std::string& bytes) {
   const int s = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<std::uint16_t>(wire_server_port(studio)));
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+  if (!wire_connect(s, a)) {
     ::close(s);
     return "cannot connect to the studio";
   }
@@ -95,11 +111,14 @@ std::string wire_exchange(studio::Studio& studio, const std::string& bytes) {
   for (char buf[4096];;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
     pollfd p{s, POLLIN, 0};
-    if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
+    const int ready = left <= 0 ? 0 : ::poll(&p, 1, static_cast<int>(left));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
       ::close(s);
       return kWireTimeout;
     }
     const ssize_t n = ::recv(s, buf, sizeof buf, 0);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;  // closed (a reset after the answer counts as closed)
     answer.append(buf, static_cast<std::size_t>(n));
   }
@@ -109,13 +128,6 @@ std::string wire_exchange(studio::Studio& studio, const std::string& bytes) {
 
 }  // namespace
 
-// A timeout is asked again once, on a new connection: an input that hangs the server hangs it
-// again, while two sanitizer fuzzers sharing two cores once stalled an answer past 5 s that the
-// same input, replayed alone, got in 0.7 s (an incomplete head, answered 408 by the gate).
-std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) {
-  std::string verdict = wire_exchange(studio, bytes);
-  if (verdict == kWireTimeout) verdict = wire_exchange(studio, bytes);
-  return verdict;
-}
+std::string check_studio_wire(studio::Studio& studio, const std::string& bytes) { return wire_exchange(studio, bytes); }
 
 }  // namespace lp::test
