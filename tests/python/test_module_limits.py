@@ -70,9 +70,15 @@ def test_a_large_change_is_scored_whole(lp):
         t0 = time.monotonic()
         z = ref.evaluate(change)
         took = time.monotonic() - t0
-        assert z == o.evaluate(ref.pattern.with_change(change)), name
+        changed = ref.pattern.with_change(change)
+        t0 = time.monotonic()
+        whole = o.evaluate(changed)
+        took_whole = time.monotonic() - t0
+        assert z == whole, name
         # A full evaluation takes about 0.05 s; the incremental path about 10 s, growing as N^2.
-        assert took < 2.0, f"{name}: {took:.1f} s"
+        # Timed against the full evaluation just after it, not against a fixed 2 s, which a loaded
+        # machine passed (in_motion, 4.0 s at load 11).
+        assert took < 10 * took_whole + 0.5, f"{name}: {took:.2f} s, a full evaluation {took_whole:.2f} s"
         assert ref.apply(change) == z
 
 

@@ -259,14 +259,23 @@ def test_ctrl_c_stops_the_run_cleanly_and_is_raised(lp, tmp_path):
     import threading
     import time
 
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    timer.start()
+    # Ctrl-C as the interpreter takes it (no OS signal), sent once the run is under way (its run
+    # file is there), and a run that cannot end by itself first (no convergence, 60 s): a timer
+    # fixed at 0.5 s after the test began raced the run's start and its convergence at load.
+    run = tmp_path / "run.h5"
+
+    def send():
+        while not run.exists():
+            time.sleep(0.005)
+        _thread.interrupt_main()
+
+    threading.Thread(target=send, daemon=True).start()
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        lp.optimize(dict(SMALL, stop={"max_seconds": 60}), guide=STROKES, run_file=tmp_path / "run.h5")
-    assert time.monotonic() - t0 < 10
-    with runfiles.open_run(tmp_path / "run.h5") as f:
-        assert runfiles.text(f.attrs["status"]) == "stopped"
+        lp.optimize(dict(SMALL, stop={"max_seconds": 60, "converge": False}), guide=STROKES, run_file=run)
+    assert time.monotonic() - t0 < 30  # not the 60 s limit: the run stopped at the Ctrl-C
+    with runfiles.open_run(run) as f:
+        assert (runfiles.text(f.attrs["status"]), runfiles.text(f.attrs["stop_reason"])) == ("stopped", "interrupted")
     assert (tmp_path / "run.pattern.json").exists()
 
 
