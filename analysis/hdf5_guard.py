@@ -4,8 +4,13 @@ external raw storage silently, so a run file could answer with another file's da
 HDF5 raises on damaged bytes (KeyError "incorrect metadata checksum", OSError, RuntimeError) is
 one line naming the file, as the C++ readers say it (framework/track/hdf5_read.h)."""
 import functools
+import os
 
 import h5py
+
+# h5py's own code: its Python modules' folder, and the name its compiled (Cython) modules give.
+_H5PY_FOLDER = os.path.dirname(os.path.abspath(h5py.__file__)) + os.sep
+_H5PY_COMPILED = "h5py" + os.sep
 
 
 class Refused(Exception):
@@ -42,9 +47,20 @@ def leaving(f):
     return _walk(f, set())
 
 
+def _from_h5py(e):
+    """Whether `e` was raised in h5py (its innermost frame is h5py's): HDF5's refusal of damaged
+    bytes, not a reader's own mistake."""
+    tb, innermost = e.__traceback__, ""
+    while tb is not None:
+        innermost, tb = tb.tb_frame.f_code.co_filename, tb.tb_next
+    return innermost.startswith(_H5PY_FOLDER) or innermost.startswith(_H5PY_COMPILED)
+
+
 def refusing(make_error):
     """Decorates a reader whose first argument is a path or an h5py object: what HDF5 raises on a
-    damaged file becomes make_error('<file>: damaged: <what HDF5 said>')."""
+    damaged file becomes make_error('<file>: damaged: <what HDF5 said>'). A ValueError only when
+    h5py raised it (HDF5's bad values, a dataspace numpy refuses): from the reader's own code it is
+    the reader's bug, and stays a traceback."""
     def wrap(fn):
         @functools.wraps(fn)
         def reader(first, *args, **kwargs):
@@ -53,6 +69,8 @@ def refusing(make_error):
             except Refused:
                 raise
             except (OSError, KeyError, RuntimeError, ValueError) as e:
+                if isinstance(e, ValueError) and not _from_h5py(e):
+                    raise
                 name = first if isinstance(first, (str, bytes)) or hasattr(first, "__fspath__") else first.file.filename
                 what = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
                 raise make_error(f"{name}: damaged: {what}") from None
