@@ -106,7 +106,7 @@ class Trigger:
         return self.items[k]
 
 
-def test_ctrl_c_stops_a_long_evaluate_many(lp):
+def test_ctrl_c_stops_a_long_evaluate_many(lp, python_takes_ctrl_c):
     o = lp.objective("mean_abs", np.zeros((1024, 1024), np.float32), SHAPES3)
     p = lp.Pattern(1024, 1024, instances=random_rows(1000, 1024, 1024, 300.0))
     me = sys._getframe().f_code
@@ -156,7 +156,7 @@ class CtrlCInTheRun:
         threading.Thread(target=send, daemon=True).start()
 
 
-def test_ctrl_c_is_recorded_as_interrupted(lp, tmp_path):
+def test_ctrl_c_is_recorded_as_interrupted(lp, tmp_path, python_takes_ctrl_c):
     guide = lp.load_guide(STROKES, size=(64, 48))
     config = {"stop": {"max_seconds": 60, "converge": False}}
     with pytest.raises(KeyboardInterrupt):

@@ -254,7 +254,7 @@ def cli_message(*args):
     return cli_error(*args)
 
 
-def test_ctrl_c_stops_the_run_cleanly_and_is_raised(lp, tmp_path):
+def test_ctrl_c_stops_the_run_cleanly_and_is_raised(lp, tmp_path, python_takes_ctrl_c):
     import _thread
     import threading
     import time
