@@ -12,7 +12,7 @@
 namespace lp {
 namespace {
 
-IterationRecord paced_record(std::int64_t i, double rate, std::span<const double> z = {}) {
+IterationRecord cap_prior_record(std::int64_t i, double rate, std::span<const double> z = {}) {
   IterationRecord r;
   r.iteration = i;
   r.wall_s = static_cast<double>(i) / rate;
@@ -22,7 +22,7 @@ IterationRecord paced_record(std::int64_t i, double rate, std::span<const double
 }
 
 // What a cap of mb_per_min allows after wall_s (run_file_cap.cpp), `share` of it.
-double allowed(double mb_per_min, double wall_s, double share = 1.0) {
+double cap_prior_allowed(double mb_per_min, double wall_s, double share = 1.0) {
   return share * 1e6 * (1.0 + mb_per_min * wall_s / 60.0);
 }
 
@@ -34,7 +34,7 @@ TEST(RunFileCapBeforeAFlush, HalfASecondOfRowsAtOneHundredThousandASecondIsKeptW
   RunFileCap cap(TrackOptions{}, 1, true);
   cap.begin(40e3);
   std::int64_t kept = 0;
-  for (std::int64_t i = 0; i < 50'000; ++i) kept += cap.keep_row(paced_record(i, 1e5)) ? 1 : 0;
+  for (std::int64_t i = 0; i < 50'000; ++i) kept += cap.keep_row(cap_prior_record(i, 1e5)) ? 1 : 0;
   EXPECT_EQ(kept, 50'000);
 }
 
@@ -60,16 +60,16 @@ TEST(RunFileCapBeforeAFlush, CandidateRowsCountUncompressedUntilAFlush) {
   const std::vector<double> z(125, 0.5);
   double candidates = 0.0;
   for (std::int64_t i = 0; i < 2000; ++i) {
-    const IterationRecord r = paced_record(i, 1e3, z);
+    const IterationRecord r = cap_prior_record(i, 1e3, z);
     ASSERT_TRUE(cap.keep_row(r));
     if (cap.keep_candidates(r)) {
       candidates += 1008.0;
-      ASSERT_LE(candidates, allowed(6, r.wall_s, 0.6)) << i;
+      ASSERT_LE(candidates, cap_prior_allowed(6, r.wall_s, 0.6)) << i;
     }
   }
   // At 2 s the share is 0.6 x 1.2 MB = 720 KB: 714 rows at most, less the rows' own room.
-  EXPECT_GT(candidates, 0.9 * allowed(6, 2.0, 0.6));
-  EXPECT_LE(candidates, allowed(6, 2.0, 0.6));
+  EXPECT_GT(candidates, 0.9 * cap_prior_allowed(6, 2.0, 0.6));
+  EXPECT_LE(candidates, cap_prior_allowed(6, 2.0, 0.6));
 }
 
 TEST(RunFileCapBeforeAFlush, TheRatioAFlushMeasuresReplacesThePrior) {
@@ -80,11 +80,11 @@ TEST(RunFileCapBeforeAFlush, TheRatioAFlushMeasuresReplacesThePrior) {
   t.mb_per_min = 0.6;
   RunFileCap cap(t, 1, true);
   cap.begin(0.0);
-  for (std::int64_t i = 0; i < 1000; ++i) ASSERT_TRUE(cap.keep_row(paced_record(i, 1e6)));
+  for (std::int64_t i = 0; i < 1000; ++i) ASSERT_TRUE(cap.keep_row(cap_prior_record(i, 1e6)));
   cap.flushed(57.0 * 1000, 57.0 * 1000);
   std::int64_t kept = 0;
-  for (std::int64_t i = 1000; i < 100'000; ++i) kept += cap.keep_row(paced_record(i, 1e5)) ? 1 : 0;
-  const double room = allowed(0.6, 1.0) - 131072.0 - 64.0 * 40 - 57.0 * 1000;
+  for (std::int64_t i = 1000; i < 100'000; ++i) kept += cap.keep_row(cap_prior_record(i, 1e5)) ? 1 : 0;
+  const double room = cap_prior_allowed(0.6, 1.0) - 131072.0 - 64.0 * 40 - 57.0 * 1000;
   EXPECT_NEAR(static_cast<double>(kept), room / 57.0, 2.0);
 }
 
