@@ -70,9 +70,15 @@ def test_a_large_change_is_scored_whole(lp):
         t0 = time.monotonic()
         z = ref.evaluate(change)
         took = time.monotonic() - t0
-        assert z == o.evaluate(ref.pattern.with_change(change)), name
+        changed = ref.pattern.with_change(change)
+        t0 = time.monotonic()
+        whole = o.evaluate(changed)
+        took_whole = time.monotonic() - t0
+        assert z == whole, name
         # A full evaluation takes about 0.05 s; the incremental path about 10 s, growing as N^2.
-        assert took < 2.0, f"{name}: {took:.1f} s"
+        # Timed against the full evaluation just after it, not against a fixed 2 s, which a loaded
+        # machine passed (in_motion, 4.0 s at load 11).
+        assert took < 10 * took_whole + 0.5, f"{name}: {took:.2f} s, a full evaluation {took_whole:.2f} s"
         assert ref.apply(change) == z
 
 
@@ -100,7 +106,7 @@ class Trigger:
         return self.items[k]
 
 
-def test_ctrl_c_stops_a_long_evaluate_many(lp):
+def test_ctrl_c_stops_a_long_evaluate_many(lp, python_takes_ctrl_c):
     o = lp.objective("mean_abs", np.zeros((1024, 1024), np.float32), SHAPES3)
     p = lp.Pattern(1024, 1024, instances=random_rows(1000, 1024, 1024, 300.0))
     me = sys._getframe().f_code
@@ -150,7 +156,7 @@ class CtrlCInTheRun:
         threading.Thread(target=send, daemon=True).start()
 
 
-def test_ctrl_c_is_recorded_as_interrupted(lp, tmp_path):
+def test_ctrl_c_is_recorded_as_interrupted(lp, tmp_path, python_takes_ctrl_c):
     guide = lp.load_guide(STROKES, size=(64, 48))
     config = {"stop": {"max_seconds": 60, "converge": False}}
     with pytest.raises(KeyboardInterrupt):
