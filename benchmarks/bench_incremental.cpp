@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <span>
 
 #include <tbb/global_control.h>
 
@@ -61,12 +62,13 @@ bench::Workload w1_with_ids() {
   return w;
 }
 
-// mean_abs in T = 8 evenly sampled frames of the default motion over a 150-frame loop.
-std::unique_ptr<InMotionObjective> w1_in_motion(const bench::Workload& w) {
-  const AnimationOptions motion;
-  return std::make_unique<InMotionObjective>(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
-                                             guide_groups(w.guide, motion), motion, 150,
-                                             in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
+// mean_abs in T = 8 evenly sampled frames of `motion` (by default the default motion) over a
+// 150-frame loop, with the pattern at rest weighted `rest_weight`.
+std::unique_ptr<InMotionObjective> w1_in_motion(const bench::Workload& w, const AnimationOptions& motion = {},
+                                                double rest_weight = 0.0) {
+  return std::make_unique<InMotionObjective>(
+      std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion), motion, 150,
+      in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), rest_weight);
 }
 
 // The mean over W1's 1024 moves of P: the pixels within r of the bounds of the pixels whose
@@ -135,14 +137,52 @@ BENCHMARK(BM_W1_InMotionMove)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Re
 // The same with rest_weight 0.2: the pattern at rest is a ninth base state.
 static void BM_W1_InMotionMoveRestWeight(benchmark::State& state) {
   const auto w = w1_with_ids();
-  const AnimationOptions motion;
-  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
-                                    guide_groups(w.guide, motion), motion, 150,
-                                    in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), 0.2);
   double px = 0;
-  score_moves(state, objective, w, px);
+  score_moves(state, *w1_in_motion(w, {}, 0.2), w, px);
 }
 BENCHMARK(BM_W1_InMotionMoveRestWeight)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// W1's moves scored arg at a time through evaluate_changes(), as the loop hands a task its run of
+// candidates: in_motion scores them frame by frame. Time per batch; move_us per move.
+static void score_move_batches(benchmark::State& state, const Objective& objective, const bench::Workload& w) {
+  const auto scratch = objective.make_scratch();
+  const auto ref = objective.make_reference(w.pattern, *scratch);
+  double px = 0;
+  const std::vector<ChangeSet> moves = w1_moves(w, px);
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  std::vector<double> z(batch);
+  std::vector<Footprint> touched(batch);
+  std::size_t at = 0;
+  for (auto _ : state) {
+    objective.evaluate_changes(*ref, w.pattern, std::span(moves).subspan(at, batch), *scratch, z, touched);
+    benchmark::DoNotOptimize(z.data());
+    at = (at + batch) % (moves.size() - batch + 1);
+  }
+  state.counters["move_us"] = benchmark::Counter(static_cast<double>(state.iterations() * batch) * 1e-6,
+                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+static void BM_W1_IncrementalMoveBatch(benchmark::State& state) {
+  const auto w = bench::w1();
+  score_move_batches(state, MeanAbsDifference(w.guide, w.shapes), w);
+}
+BENCHMARK(BM_W1_IncrementalMoveBatch)
+    ->Arg(16)
+    ->Arg(128)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+static void BM_W1_InMotionMoveBatch(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  score_move_batches(state, *w1_in_motion(w), w);
+}
+BENCHMARK(BM_W1_InMotionMoveBatch)
+    ->Arg(16)
+    ->Arg(128)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // Where in_motion's move spends its time beyond 8 one-frame moves (benchmarks/RESULTS.md, issue
 // 25): the one-frame move scored against 1 state 8 times or against 8 copies of it (arg), and
@@ -177,11 +217,8 @@ static void BM_W1_InMotionMoveWithoutSway(benchmark::State& state) {
   motion.group.range = 0;
   motion.instance.offset_range = 0;
   motion.instance.rotation_range = {0, 0, 0};
-  const InMotionObjective objective(std::make_unique<MeanAbsDifference>(w.guide, w.shapes),
-                                    guide_groups(w.guide, motion), motion, 150,
-                                    in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1));
   double px = 0;
-  score_moves(state, objective, w, px);
+  score_moves(state, *w1_in_motion(w, motion), w, px);
 }
 BENCHMARK(BM_W1_InMotionMoveWithoutSway)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
@@ -301,6 +338,7 @@ static void local_search_loop(benchmark::State& state, const bench::Workload& w,
   LocalSearch::Options o;  // K = 128, greedy, disjoint moves accepted together
   LocalSearch strategy(o);
   Pattern pattern = w.pattern;
+  objective.quality_reference();  // made once per objective (in_motion's z_est: ~0.1 s), not per run
   std::int64_t iterations = 0, evaluations = 0;
   double z = 0;
   timespec cpu0{}, cpu1{};

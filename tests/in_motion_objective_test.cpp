@@ -15,6 +15,7 @@
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/track/hdf5_read.h"
 #include "tests/support/incremental_program.h"
+#include "tests/support/lively_motion.h"
 #include "tests/support/random_change.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
@@ -25,19 +26,6 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-// A lively motion on a small frame: groups sway a third of the frame, so instances cross group
-// boundaries and leave the frame in some frames only.
-AnimationOptions lively(std::uint64_t seed) {
-  AnimationOptions o;
-  o.seed = seed;
-  o.groups = 3;
-  o.signal_pool = 8;  // ids past it share signals at their own shifts
-  o.group.major = 14;
-  o.group.range = 20;
-  o.instance.offset = 3;
-  return o;
-}
 
 std::unique_ptr<InMotionObjective> in_motion(std::unique_ptr<Objective> base, const Image& guide,
                                              const AnimationOptions& o, long long loop, int frames,
@@ -62,17 +50,10 @@ TEST(InMotion, TenThousandRandomChangesEqualFullEvaluationUnderBothBases) {
     std::unique_ptr<Objective> base;
     if (seq % 2) base = std::make_unique<MeanAbsDifference>(guide, shapes);
     else base = std::make_unique<DensityObjective>(guide, shapes, 1.5);
-    const auto obj = in_motion(std::move(base), guide, lively(seq), 24, 1 + static_cast<int>(seq % 4),
+    const auto obj = in_motion(std::move(base), guide, test::lively_motion(seq), 24, 1 + static_cast<int>(seq % 4),
                                seq % 3 ? InMotionObjective::Sampling::Even : InMotionObjective::Sampling::Stratified);
     Stream rng(seq, 1, 0, Purpose::Test);
-    Pattern ref;
-    ref.width = w;
-    ref.height = h;
-    ref.has_ids = true;
-    for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
-      ref.instances.push_back(test::random_instance(rng, w, h, ns));
-      ref.instances.back().id = static_cast<std::uint64_t>(i) * 5;
-    }
+    Pattern ref = test::random_pattern_with_ids(rng, w, h, ns);
     const auto scratch = obj->make_scratch();
     auto state = obj->make_reference(ref, *scratch);
     ASSERT_EQ(state->z, obj->evaluate(ref, *scratch));
@@ -97,7 +78,7 @@ TEST(InMotion, ItIsTheMeanOfItsFramesAndTheFramesMove) {
   const Image guide = test::random_guide(80, 60, 4);
   const ShapeSet shapes = test::builtin_shapes();
   const Pattern p = with_ids(test::random_pattern(80, 60, 30, 4, 12, 2));
-  const auto obj = in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, lively(3), 30, 5,
+  const auto obj = in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, test::lively_motion(3), 30, 5,
                              InMotionObjective::Sampling::Even);
   EXPECT_EQ(obj->times(), (std::vector<long long>{0, 6, 12, 18, 24}));
   const std::vector<double> z = obj->frame_z(p);
@@ -111,7 +92,7 @@ TEST(InMotion, ItIsTheMeanOfItsFramesAndTheFramesMove) {
 TEST(InMotion, AnimatePlaysTheFramesItScoresBitForBit) {
   const Image guide = test::random_guide(96, 72, 8);
   const ShapeSet shapes = test::builtin_shapes();
-  const AnimationOptions o = lively(5);
+  const AnimationOptions o = test::lively_motion(5);
   Pattern p = with_ids(test::random_pattern(96, 72, 40, 4, 14, 6));
   p.groups = guide_groups(guide, o);  // as optimize stores them
   MeanAbsDifference frame_objective(guide, shapes);

@@ -10,6 +10,7 @@
 #include "framework/animate/in_motion_objective.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "tests/support/lively_motion.h"
 #include "tests/support/random_change_run.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_shapes.h"
@@ -20,20 +21,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-AnimationOptions rest_test_motion(std::uint64_t seed) {
-  AnimationOptions o;
-  o.seed = seed;
-  o.groups = 3;
-  o.signal_pool = 8;
-  o.group.major = 14;
-  o.group.range = 20;
-  o.instance.offset = 3;
-  return o;
-}
-
 std::unique_ptr<InMotionObjective> resting_in_motion(std::unique_ptr<Objective> base, const Image& guide,
                                                      std::uint64_t seed, int frames, double weight) {
-  const AnimationOptions o = rest_test_motion(seed);
+  const AnimationOptions o = test::lively_motion(seed);
   return std::make_unique<InMotionObjective>(std::move(base), guide_groups(guide, o), o, 24,
                                              in_motion_times(frames, 24, InMotionObjective::Sampling::Even, seed),
                                              weight);

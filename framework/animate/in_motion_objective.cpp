@@ -6,8 +6,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <tbb/parallel_for.h>
+
 #include "framework/animate/fuzzy_cmeans.h"
 #include "framework/animate/guide_groups.h"
+#include "framework/animate/in_motion_state.h"
 #include "framework/animate/motion_drift_estimate.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -18,24 +21,14 @@
 
 namespace lp {
 
+using in_motion_detail::change_keys;
+using in_motion_detail::in_motion_scratch;
+using in_motion_detail::InMotionScratch;
+using in_motion_detail::InMotionState;
+
 namespace {
 
 constexpr std::uint64_t kSampleStream = 7;  // Purpose::Animate kind of the stratified draws
-
-struct InMotionScratch final : ObjectiveScratch {
-  std::unique_ptr<ObjectiveScratch> base;
-  Pattern posed;
-  std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
-  ChangeSet change;             // a change posed in one frame
-};
-
-struct InMotionState final : ReferenceState {
-  std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
-  std::vector<Pattern> posed;                           // the reference posed in each
-  std::unique_ptr<ReferenceState> rest;                 // the base's state of the reference at rest (rest_weight > 0)
-};
-
-InMotionScratch& own(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
 
 // Ids as Motion keys them: Pattern::has_ids, else the index.
 Instance with_id(const Pattern& p, std::size_t i) {
@@ -129,7 +122,7 @@ void InMotionObjective::pose(const Pattern& p, std::size_t k, Pattern& out) cons
 }
 
 double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) const {
-  InMotionScratch& s = own(scratch);
+  InMotionScratch& s = in_motion_scratch(scratch);
   s.keys.resize(p.instances.size());
   for (std::size_t i = 0; i < p.instances.size(); ++i) s.keys[i] = motion_.key(with_id(p, i));
   s.posed = p;
@@ -155,21 +148,40 @@ std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
 
 std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern& reference,
                                                                   ObjectiveScratch& scratch) const {
-  InMotionScratch& s = own(scratch);
+  InMotionScratch& s = in_motion_scratch(scratch);
   auto st = std::make_unique<InMotionState>();
   s.keys.resize(reference.instances.size());
   for (std::size_t i = 0; i < reference.instances.size(); ++i) s.keys[i] = motion_.key(with_id(reference, i));
-  double sum = 0.0;
-  for (std::size_t k = 0; k < times_.size(); ++k) {
-    Pattern& posed = st->posed.emplace_back(reference);
+  // The frames' states are independent: made in parallel (the loop makes a new reference in its
+  // serial step after a large accepted change), summed in frame order after.
+  const std::size_t frames = times_.size();
+  st->frames.resize(frames);
+  st->posed.assign(frames, reference);
+  tbb::parallel_for(std::size_t{0}, frames + (rest_weight_ > 0.0 ? 1 : 0), [&](std::size_t k) {
+    ObjectiveScratch& base_scratch = *frame_scratch(*st).base;
+    if (k == frames) {
+      st->rest = base_->make_reference(reference, base_scratch);
+      return;
+    }
+    Pattern& posed = st->posed[k];
     for (std::size_t i = 0; i < reference.instances.size(); ++i)
       motion_.pose(reference.instances[i], s.keys[i], times_[k], posed.instances[i]);
-    st->frames.push_back(base_->make_reference(posed, *s.base));
-    sum += st->frames.back()->z;
-  }
-  if (rest_weight_ > 0.0) st->rest = base_->make_reference(reference, *s.base);
+    st->frames[k] = base_->make_reference(posed, base_scratch);
+  });
+  double sum = 0.0;
+  for (const auto& f : st->frames) sum += f->z;
   st->z = blend(sum, st->rest ? st->rest->z : 0.0);
   return st;
+}
+
+// The calling thread's working memory for moving or making one of `st`'s frames.
+in_motion_detail::FrameApplyScratch& InMotionObjective::frame_scratch(ReferenceState& state) const {
+  auto& w = static_cast<InMotionState&>(state).apply_scratch.local();
+  if (!w) {
+    w = std::make_unique<in_motion_detail::FrameApplyScratch>();
+    w->base = base_->make_scratch();
+  }
+  return *w;
 }
 
 // The change posed at frame k: `keys` are its new instances' (change_keys), replacements first.
@@ -187,31 +199,26 @@ void InMotionObjective::pose_change(const ChangeSet& change, std::size_t k, Chan
     motion_.pose(change.added[j], keys[change.replaced.size() + j], t, out.added[j]);
 }
 
-namespace {
-
-// Keys of a change's new instances: replacements keep the replaced one's id, additions get fresh ones.
-void change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c, std::vector<MotionKey>& keys) {
+void in_motion_detail::change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c,
+                                   std::uint64_t first_new_id, std::vector<MotionKey>& keys) {
   keys.clear();
   for (const auto& [index, value] : c.replaced) {
     Instance in = value;
     in.id = reference.instances[static_cast<std::size_t>(index)].id;
     keys.push_back(m.key(in));
   }
-  const std::uint64_t first = c.added.empty() ? 0 : next_instance_id(reference);
   for (std::size_t j = 0; j < c.added.size(); ++j) {
     Instance in = c.added[j];
-    in.id = first + j;
+    in.id = first_new_id + j;
     keys.push_back(m.key(in));
   }
 }
-
-}  // namespace
 
 double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference,
                                           const ChangeSet& change, ObjectiveScratch& scratch,
                                           Footprint* touched) const {
   const auto& st = static_cast<const InMotionState&>(state);
-  InMotionScratch& s = own(scratch);
+  InMotionScratch& s = in_motion_scratch(scratch);
   if (!reference.has_ids) {
     // Keyed by index, a removal moves every later instance: the changed pattern is scored whole.
     Pattern changed;
@@ -219,7 +226,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     if (touched) *touched = {0, 0, width(), height()};
     return evaluate(changed, scratch);
   }
-  change_keys(motion_, reference, change, s.keys);
+  change_keys(motion_, reference, change, change.added.empty() ? 0 : next_instance_id(reference), s.keys);
   double sum = 0.0;
   Footprint all;
   for (std::size_t k = 0; k < times_.size(); ++k) {
@@ -241,7 +248,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
 void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                                      ObjectiveScratch& scratch) const {
   auto& st = static_cast<InMotionState&>(state);
-  InMotionScratch& s = own(scratch);
+  InMotionScratch& s = in_motion_scratch(scratch);
   if (!reference.has_ids) {
     Pattern changed;
     lp::apply_change(reference, change, changed);
@@ -249,21 +256,28 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     st = std::move(static_cast<InMotionState&>(*fresh));
     return;
   }
-  change_keys(motion_, reference, change, s.keys);
+  change_keys(motion_, reference, change, change.added.empty() ? 0 : next_instance_id(reference), s.keys);
+  // The frames' states are independent: moved in parallel (an accepted change is the loop's
+  // serial step, T base applies long), summed in frame order after.
+  const std::size_t frames = times_.size(), states = frames + (st.rest ? 1 : 0);
+  tbb::parallel_for(std::size_t{0}, states, [&](std::size_t k) {
+    in_motion_detail::FrameApplyScratch& w = frame_scratch(st);
+    if (k == frames) {
+      base_->apply_change(*st.rest, reference, change, *w.base);
+      return;
+    }
+    pose_change(change, k, w.change, s.keys);
+    base_->apply_change(*st.frames[k], st.posed[k], w.change, *w.base);
+    lp::apply_change(st.posed[k], w.change);
+  });
   double sum = 0.0;
-  for (std::size_t k = 0; k < times_.size(); ++k) {
-    pose_change(change, k, s.change, s.keys);
-    base_->apply_change(*st.frames[k], st.posed[k], s.change, *s.base);
-    lp::apply_change(st.posed[k], s.change);
-    sum += st.frames[k]->z;
-  }
-  if (st.rest) base_->apply_change(*st.rest, reference, change, *s.base);
+  for (std::size_t k = 0; k < frames; ++k) sum += st.frames[k]->z;
   st.z = blend(sum, st.rest ? st.rest->z : 0.0);
 }
 
 void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,
                                      ObjectiveScratch& scratch, CellIndices& out) const {
-  base_->cell_indices(pattern, cell_size, instance_cell_factor, *own(scratch).base, out);
+  base_->cell_indices(pattern, cell_size, instance_cell_factor, *in_motion_scratch(scratch).base, out);
 }
 
 const ResidualTiles* InMotionObjective::residual_tiles(const ReferenceState& state) const {

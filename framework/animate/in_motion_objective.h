@@ -32,6 +32,10 @@
 
 namespace lp {
 
+namespace in_motion_detail {
+struct FrameApplyScratch;
+}
+
 class InMotionObjective final : public Objective {
  public:
   enum class Sampling { Even, Stratified };
@@ -89,6 +93,9 @@ class InMotionObjective final : public Objective {
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
   double evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                          ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
+  // Frame by frame: each frame's state scores every change of the batch (in_motion_batch.cpp).
+  void evaluate_changes(const ReferenceState& state, const Pattern& reference, std::span<const ChangeSet> changes,
+                        ObjectiveScratch& scratch, std::span<double> z, std::span<Footprint> touched) const override;
   void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                     ObjectiveScratch& scratch) const override;
 
@@ -109,6 +116,7 @@ class InMotionObjective final : public Objective {
 
  private:
   void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  in_motion_detail::FrameApplyScratch& frame_scratch(ReferenceState& state) const;
   QualityReference drift_estimate() const;
   // z from the frames' sum and the pattern's z at rest (ignored when rest_weight_ is 0).
   double blend(double frame_sum, double rest_z) const;

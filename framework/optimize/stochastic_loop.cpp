@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
@@ -15,6 +17,11 @@
 namespace lp {
 
 namespace {
+
+// The most candidates a task proposes and scores together: enough that an objective scoring
+// them state by state reuses each state's cache lines; fewer for small K, which then still
+// spreads over 8 threads (TBB splits a range down to between half the grain and the grain).
+constexpr int kMaxChunk = 16;
 
 bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
   return score_change_incrementally(c, reference_size);
@@ -55,25 +62,43 @@ class LoopRun {
   }
 
   // Propose: candidate k of `iteration` into slot k; score: from its change alone when that is
-  // cheaper, else whole. In parallel; each slot written by one task.
+  // cheaper, else whole. In parallel over chunks of candidates; each slot written by one task.
   void propose_and_score(std::int64_t iteration) {
-    const std::size_t n = ref_.pattern.instances.size();
     proposer_.begin_iteration(ref_.pattern, iteration, slots_.size());
-    tbb::parallel_for(0, slots_.size(), [&](int k) {
-      ObjectiveScratch& s = *scratch_.local();
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, slots_.size(), std::clamp(slots_.size() / 8, 1, kMaxChunk)),
+        [&](const tbb::blocked_range<int>& r) { propose_and_score_chunk(iteration, r.begin(), r.end()); });
+    for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+  }
+
+  // Candidates [b, e): proposed, the whole ones evaluated, each run of consecutive changes scored
+  // by one evaluate_changes() call (an objective of several states scores a run state by state).
+  // Every z depends on its candidate alone, so how TBB chunks the range changes no bit.
+  void propose_and_score_chunk(std::int64_t iteration, int b, int e) {
+    const std::size_t n = ref_.pattern.instances.size();
+    ObjectiveScratch& s = *scratch_.local();
+    for (int k = b; k < e; ++k) {
       ChangeSet& c = slots_.changes[k];
       c.clear();
       proposer_.propose(ref_.pattern, iteration, k, c);
       slots_.whole[k] = !(incremental_ && score_incrementally(c, n));
+      if (!slots_.whole[k]) continue;
+      apply_change(ref_.pattern, c, slots_.patterns[k]);
+      slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
+      slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
+    }
+    for (int k = b; k < e;) {
       if (slots_.whole[k]) {
-        apply_change(ref_.pattern, c, slots_.patterns[k]);
-        slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
-        slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
-      } else {
-        slots_.z[k] = objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
+        ++k;
+        continue;
       }
-    });
-    for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+      int run_end = k + 1;
+      while (run_end < e && !slots_.whole[run_end]) ++run_end;
+      const auto count = static_cast<std::size_t>(run_end - k);
+      objective_.evaluate_changes(*ref_.state, ref_.pattern, std::span(slots_.changes).subspan(k, count), s,
+                                  std::span(slots_.z).subspan(k, count), std::span(slots_.touched).subspan(k, count));
+      k = run_end;
+    }
   }
 
   // Choose the best candidate and ask the proposer whether it becomes the reference.

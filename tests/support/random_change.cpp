@@ -15,6 +15,18 @@ Instance random_instance(Stream& rng, int w, int h, int shapes) {
   return in;
 }
 
+Pattern random_pattern_with_ids(Stream& rng, int w, int h, int shapes) {
+  Pattern p;
+  p.width = w;
+  p.height = h;
+  p.has_ids = true;
+  for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
+    p.instances.push_back(random_instance(rng, w, h, shapes));
+    p.instances.back().id = static_cast<std::uint64_t>(i) * 5;
+  }
+  return p;
+}
+
 ChangeSet random_change(Stream& rng, const Pattern& p, int shapes) {
   ChangeSet c;
   const auto n = static_cast<std::int32_t>(p.instances.size());

@@ -9,6 +9,9 @@ namespace lp::test {
 // Instances anywhere from well inside to well outside the frame, large and tiny, tilted or flat.
 Instance random_instance(Stream& rng, int w, int h, int shapes);
 
+// Up to 13 random instances on a w x h frame with ids 0, 5, 10, ... (has_ids).
+Pattern random_pattern_with_ids(Stream& rng, int w, int h, int shapes);
+
 // A random change of `p`: replacements, removals (sometimes all, sometimes the last one) and
 // additions, with the lists ascending and disjoint as ChangeSet asks.
 ChangeSet random_change(Stream& rng, const Pattern& p, int shapes);

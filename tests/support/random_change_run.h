@@ -11,14 +11,7 @@ namespace lp::test {
 
 inline void expect_random_changes_equal_full_evaluation(const Objective& obj, int w, int h, int shapes, Stream& rng,
                                                         int steps, std::uint64_t seq) {
-  Pattern ref;
-  ref.width = w;
-  ref.height = h;
-  ref.has_ids = true;
-  for (int i = 0, n = static_cast<int>(rng.below(14)); i < n; ++i) {
-    ref.instances.push_back(random_instance(rng, w, h, shapes));
-    ref.instances.back().id = static_cast<std::uint64_t>(i) * 5;
-  }
+  Pattern ref = random_pattern_with_ids(rng, w, h, shapes);
   const auto scratch = obj.make_scratch();
   auto state = obj.make_reference(ref, *scratch);
   ASSERT_EQ(state->z, obj.evaluate(ref, *scratch));

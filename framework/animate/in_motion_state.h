@@ -1,0 +1,48 @@
+#pragma once
+// in_motion's reference state and per-thread working memory (internal to
+// in_motion_objective.cpp and in_motion_batch.cpp, which score one change and a batch of them).
+#include <memory>
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include "framework/animate/identity_motion.h"
+#include "framework/objective/objective.h"
+
+namespace lp::in_motion_detail {
+
+struct InMotionScratch final : ObjectiveScratch {
+  std::unique_ptr<ObjectiveScratch> base;
+  Pattern posed;
+  std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
+  ChangeSet change;             // a change posed in one frame
+  // A batch: each change's keys, the changes posed in one frame, their z and footprints there,
+  // and their running sums over the frames.
+  std::vector<std::vector<MotionKey>> batch_keys;
+  std::vector<ChangeSet> batch_posed;
+  std::vector<double> batch_z, batch_sum;
+  std::vector<Footprint> batch_touched;
+};
+
+// What one thread needs to move one frame's state (apply_change moves the frames in parallel).
+struct FrameApplyScratch {
+  std::unique_ptr<ObjectiveScratch> base;
+  ChangeSet change;  // the change posed in that frame
+};
+
+struct InMotionState final : ReferenceState {
+  std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
+  std::vector<Pattern> posed;                           // the reference posed in each
+  std::unique_ptr<ReferenceState> rest;                 // the base's state of the reference at rest (rest_weight > 0)
+  tbb::enumerable_thread_specific<std::unique_ptr<FrameApplyScratch>> apply_scratch;  // made on first use
+};
+
+inline InMotionScratch& in_motion_scratch(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
+
+// Keys of a change's new instances: replacements keep the replaced one's id, additions get fresh
+// ones from `first_new_id` (the reference's next_instance_id, which a batch finds once: it reads
+// every instance).
+void change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c, std::uint64_t first_new_id,
+                 std::vector<MotionKey>& keys);
+
+}  // namespace lp::in_motion_detail
