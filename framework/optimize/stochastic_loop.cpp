@@ -12,6 +12,7 @@
 
 #include "framework/optimize/loop_steps.h"
 #include "framework/optimize/run_clock.h"
+#include "framework/optimize/stochastic_loop_accept.h"
 #include "framework/optimize/stop_rules.h"
 
 namespace lp {
@@ -113,6 +114,15 @@ class LoopRun {
     std::vector<int> taken = {pick};
     if (settings_.accept_disjoint && incremental_ && slots_.z[pick] < ref_.z)
       taken = disjoint_improvements(slots_, pick, ref_.z, n, settings_.max_instances);
+    if (taken.size() > 1 && ref_.state) {
+      taken_changes_.clear();
+      for (int t : taken) taken_changes_.push_back(&slots_.changes[t]);
+      if (can_apply_in_turn(ref_.pattern, taken_changes_)) {
+        accept_in_turn();
+        finish_accept(taken.size());
+        return;
+      }
+    }
     const ChangeSet* change = &slots_.changes[pick];
     if (taken.size() > 1) {
       combined_ = slots_.changes[taken[0]];
@@ -129,14 +139,32 @@ class LoopRun {
       }
       z_new = ref_.state->z;
     }
-    // The best pattern is copied only before an accepted change makes the reference worse than it.
+    keep_best_before(z_new);
+    apply_change(ref_.pattern, *change);
+    ref_.z = z_new;
+    finish_accept(taken.size());
+  }
+
+  // The taken changes one by one (stochastic_loop_accept.h) on a copy of the reference pattern, so
+  // the reference is still whole when it must become the best pattern.
+  void accept_in_turn() {
+    work_ = ref_.pattern;
+    apply_in_turn(objective_, *ref_.state, work_, taken_changes_, *serial_scratch_, remapped_);
+    keep_best_before(ref_.state->z);
+    std::swap(ref_.pattern, work_);
+    ref_.z = ref_.state->z;
+  }
+
+  // The best pattern is copied only before an accepted change makes the reference worse than it.
+  void keep_best_before(double z_new) {
     if (best_is_reference_ && z_new > z_best_) {
       best_ = ref_.pattern;
       best_is_reference_ = false;
     }
-    apply_change(ref_.pattern, *change);
-    ref_.z = z_new;
-    totals_.moves += static_cast<std::int64_t>(taken.size());
+  }
+
+  void finish_accept(std::size_t moves) {
+    totals_.moves += static_cast<std::int64_t>(moves);
     if (ref_.z < z_best_) {
       z_best_ = ref_.z;
       best_is_reference_ = true;
@@ -175,6 +203,9 @@ class LoopRun {
   bool incremental_;
   Reference ref_;
   ChangeSet combined_;
+  std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken
+  ChangeSet remapped_;
+  Pattern work_;
   std::vector<double> columns_;
   Pattern best_;
   bool best_is_reference_ = true;  // while the reference is the best (every greedy run) it is not copied
