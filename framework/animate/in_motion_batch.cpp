@@ -2,7 +2,9 @@
 // batch posed in frame k and scored against frame k's state before frame k + 1's, so one frame's
 // state and posed reference stay in cache for the whole batch instead of T states taking turns
 // for every change. Each change's frame values are summed in frame order, as evaluate_change()
-// sums them, so each z is the same bits.
+// sums them, so each z is the same bits. On W1 it measured no faster than one change at a time
+// (benchmarks/RESULTS.md): local_search's candidates move unrelated instances, so a frame's state
+// is not reused between them; an objective whose batch shares more could still gain here.
 #include <algorithm>
 
 #include "framework/animate/in_motion_objective.h"

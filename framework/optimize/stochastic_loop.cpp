@@ -19,9 +19,9 @@ namespace lp {
 
 namespace {
 
-// The most candidates a task proposes and scores together: enough that an objective scoring
-// them state by state reuses each state's cache lines; fewer for small K, which then still
-// spreads over 8 threads (TBB splits a range down to between half the grain and the grain).
+// The most candidates a task proposes and scores in one evaluate_changes() call (an objective of
+// several states may score them state by state); fewer for small K, which then still spreads over
+// 8 threads (TBB splits a range down to between half the grain and the grain).
 constexpr int kMaxChunk = 16;
 
 bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
