@@ -2,19 +2,27 @@
 
 #include <algorithm>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "framework/optimize/loop_steps.h"
 #include "framework/optimize/run_clock.h"
+#include "framework/optimize/stochastic_loop_accept.h"
 #include "framework/optimize/stop_rules.h"
 
 namespace lp {
 
 namespace {
+
+// The most candidates a task proposes and scores in one evaluate_changes() call (an objective of
+// several states may score them state by state); fewer for small K, which then still spreads over
+// 8 threads (TBB splits a range down to between half the grain and the grain).
+constexpr int kMaxChunk = 16;
 
 bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
   return score_change_incrementally(c, reference_size);
@@ -55,25 +63,43 @@ class LoopRun {
   }
 
   // Propose: candidate k of `iteration` into slot k; score: from its change alone when that is
-  // cheaper, else whole. In parallel; each slot written by one task.
+  // cheaper, else whole. In parallel over chunks of candidates; each slot written by one task.
   void propose_and_score(std::int64_t iteration) {
-    const std::size_t n = ref_.pattern.instances.size();
     proposer_.begin_iteration(ref_.pattern, iteration, slots_.size());
-    tbb::parallel_for(0, slots_.size(), [&](int k) {
-      ObjectiveScratch& s = *scratch_.local();
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, slots_.size(), std::clamp(slots_.size() / 8, 1, kMaxChunk)),
+        [&](const tbb::blocked_range<int>& r) { propose_and_score_chunk(iteration, r.begin(), r.end()); });
+    for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+  }
+
+  // Candidates [b, e): proposed, the whole ones evaluated, each run of consecutive changes scored
+  // by one evaluate_changes() call (an objective of several states scores a run state by state).
+  // Every z depends on its candidate alone, so how TBB chunks the range changes no bit.
+  void propose_and_score_chunk(std::int64_t iteration, int b, int e) {
+    const std::size_t n = ref_.pattern.instances.size();
+    ObjectiveScratch& s = *scratch_.local();
+    for (int k = b; k < e; ++k) {
       ChangeSet& c = slots_.changes[k];
       c.clear();
       proposer_.propose(ref_.pattern, iteration, k, c);
       slots_.whole[k] = !(incremental_ && score_incrementally(c, n));
+      if (!slots_.whole[k]) continue;
+      apply_change(ref_.pattern, c, slots_.patterns[k]);
+      slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
+      slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
+    }
+    for (int k = b; k < e;) {
       if (slots_.whole[k]) {
-        apply_change(ref_.pattern, c, slots_.patterns[k]);
-        slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
-        slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
-      } else {
-        slots_.z[k] = objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
+        ++k;
+        continue;
       }
-    });
-    for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+      int run_end = k + 1;
+      while (run_end < e && !slots_.whole[run_end]) ++run_end;
+      const auto count = static_cast<std::size_t>(run_end - k);
+      objective_.evaluate_changes(*ref_.state, ref_.pattern, std::span(slots_.changes).subspan(k, count), s,
+                                  std::span(slots_.z).subspan(k, count), std::span(slots_.touched).subspan(k, count));
+      k = run_end;
+    }
   }
 
   // Choose the best candidate and ask the proposer whether it becomes the reference.
@@ -88,6 +114,15 @@ class LoopRun {
     std::vector<int> taken = {pick};
     if (settings_.accept_disjoint && incremental_ && slots_.z[pick] < ref_.z)
       taken = disjoint_improvements(slots_, pick, ref_.z, n, settings_.max_instances);
+    if (taken.size() > 1 && ref_.state) {
+      taken_changes_.clear();
+      for (int t : taken) taken_changes_.push_back(&slots_.changes[t]);
+      if (can_apply_in_turn(ref_.pattern, taken_changes_)) {
+        accept_in_turn();
+        finish_accept(taken.size());
+        return;
+      }
+    }
     const ChangeSet* change = &slots_.changes[pick];
     if (taken.size() > 1) {
       combined_ = slots_.changes[taken[0]];
@@ -104,14 +139,32 @@ class LoopRun {
       }
       z_new = ref_.state->z;
     }
-    // The best pattern is copied only before an accepted change makes the reference worse than it.
+    keep_best_before(z_new);
+    apply_change(ref_.pattern, *change);
+    ref_.z = z_new;
+    finish_accept(taken.size());
+  }
+
+  // The taken changes one by one (stochastic_loop_accept.h) on a copy of the reference pattern, so
+  // the reference is still whole when it must become the best pattern.
+  void accept_in_turn() {
+    work_ = ref_.pattern;
+    apply_in_turn(objective_, *ref_.state, work_, taken_changes_, *serial_scratch_, remapped_);
+    keep_best_before(ref_.state->z);
+    std::swap(ref_.pattern, work_);
+    ref_.z = ref_.state->z;
+  }
+
+  // The best pattern is copied only before an accepted change makes the reference worse than it.
+  void keep_best_before(double z_new) {
     if (best_is_reference_ && z_new > z_best_) {
       best_ = ref_.pattern;
       best_is_reference_ = false;
     }
-    apply_change(ref_.pattern, *change);
-    ref_.z = z_new;
-    totals_.moves += static_cast<std::int64_t>(taken.size());
+  }
+
+  void finish_accept(std::size_t moves) {
+    totals_.moves += static_cast<std::int64_t>(moves);
     if (ref_.z < z_best_) {
       z_best_ = ref_.z;
       best_is_reference_ = true;
@@ -150,6 +203,9 @@ class LoopRun {
   bool incremental_;
   Reference ref_;
   ChangeSet combined_;
+  std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken
+  ChangeSet remapped_;
+  Pattern work_;
   std::vector<double> columns_;
   Pattern best_;
   bool best_is_reference_ = true;  // while the reference is the best (every greedy run) it is not copied
