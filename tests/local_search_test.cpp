@@ -27,11 +27,15 @@ struct SearchRun {
 };
 
 // Runs `block` in an arena of exactly `threads` threads (8 on a 2-core machine still runs 8).
-SearchRun run_in_arena(const std::string& block, int threads, std::int64_t iterations, Pattern start = {}) {
+// `blurred`: scored by density (sigma 3, blurred everywhere), where local_search starts from the guide.
+SearchRun run_in_arena(const std::string& block, int threads, std::int64_t iterations, Pattern start = {},
+                       bool blurred = false) {
   auto strategy = make_pipeline(Json::parse(block), "t.json", "/strategy");
   const Image guide = test::soft_guide(96, 80, 0.4, 0.25);
   const ShapeSet shapes = test::builtin_shapes();
-  MeanAbsDifference objective(guide, shapes);
+  const MeanAbsDifference mean_abs(guide, shapes);
+  const DensityObjective density(guide, shapes, 3.0);
+  const Objective& objective = blurred ? static_cast<const Objective&>(density) : mean_abs;
   SearchRun out;
   out.pattern = start.width ? start : test::empty_frame(96, 80);
   Budget b;
@@ -56,6 +60,15 @@ TEST(LocalSearch, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
     EXPECT_TRUE(same_pattern(one.pattern, eight.pattern)) << block;
     EXPECT_LT(one.summary.z_final, one.summary.z_initial) << block;
   }
+  // From the guide start (density blurs): the start and the moves after it.
+  const SearchRun one = run_in_arena(R"({"candidates": 64})", 1, 150, {}, true),
+                  two = run_in_arena(R"({"candidates": 64})", 2, 150, {}, true),
+                  eight = run_in_arena(R"({"candidates": 64})", 8, 150, {}, true);
+  EXPECT_TRUE(same_bits(one.log.z_all, two.log.z_all));
+  EXPECT_TRUE(same_bits(one.log.z_all, eight.log.z_all));
+  EXPECT_TRUE(same_pattern(one.pattern, two.pattern));
+  EXPECT_TRUE(same_pattern(one.pattern, eight.pattern));
+  EXPECT_GT(one.pattern.instances.size(), 100u);  // the guide start's instances
 }
 
 TEST(LocalSearch, GreedyNeverRaisesZAndReportsThePatternItReturns) {

@@ -13,6 +13,7 @@
 #include "strategies/common/moves.h"
 #include "framework/core/option_reader.h"
 #include "strategies/common/options.h"
+#include "strategies/local_search/guide_start.h"
 
 namespace lp {
 
@@ -155,12 +156,21 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
   if (in != reference.instances[static_cast<std::size_t>(i)]) out.replaced.emplace_back(i, in);
 }
 
+GuideStartSettings LocalSearch::guide_start_settings(const LocalMoveProposer& moves) const {
+  // Small instances dither a grey finely; 1.5 x the smallest is the median scale the empty start's
+  // runs end with in mid grey (benchmarks/RESULTS.md). Half the cap leaves the optimizer room to add.
+  return {std::min(moves.scales()[1], 1.5 * moves.scales()[0]), moves.instance_cap() / 2};
+}
+
 RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {
   const int shape_count = static_cast<int>(problem.shapes.size());
   LocalMoveProposer moves(options_, problem.objective, shape_count, problem.seed);
   if (inout.instances.empty() && options_.initial_count > 0)
     inout = random_start(inout, options_.initial_count, {moves.scales()[0], moves.scales()[1], options_.tilt_max},
                          shape_count, problem.seed);
+  else if (inout.instances.empty() && options_.start == Options::Start::Guide &&
+           !std::isfinite(problem.objective.lower_bound()))
+    inout = guide_start(inout, problem.guide, problem.shapes, guide_start_settings(moves), problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
   settings.max_instances = moves.instance_cap();

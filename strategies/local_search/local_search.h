@@ -13,6 +13,7 @@
 #include "framework/optimize/stochastic_loop.h"
 #include "framework/optimize/strategy.h"
 #include "strategies/common/annealing.h"
+#include "strategies/local_search/guide_start.h"
 
 namespace lp {
 
@@ -20,6 +21,8 @@ enum class MoveKind { Add, Delete, Move, Rotate, Tilt, Scale, Shape };
 inline constexpr int kMoveKinds = 7;
 inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add",  "delete", "move", "rotate",
                                                                    "tilt", "scale",  "shape"};
+
+class LocalMoveProposer;
 
 class LocalSearch final : public Strategy {
  public:
@@ -45,6 +48,8 @@ class LocalSearch final : public Strategy {
     int candidates = 128;
     AnnealingSchedule schedule;  // for "annealed"
     bool accept_disjoint = true;
+    // Where an empty run starts when the objective blurs (guide_start.h); "empty" otherwise.
+    enum class Start { Empty, Guide } start = Start::Guide;
     MoveWeights moves;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
@@ -80,6 +85,11 @@ class LocalSearch final : public Strategy {
       v.boolean(
           "accept_disjoint", accept_disjoint,
           "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
+      v.choice("start", start, {{"guide", Start::Guide}, {"empty", Start::Empty}},
+               "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances of "
+               "1.5 x scale_min at once, error-diffused over cells of one instance's area so each area's coverage "
+               "follows the guide's grey; \"empty\" starts from nothing (always, where pixels are scored unblurred)",
+               {.note = "initial_count > 0 starts from that many random instances instead"});
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000},
                 "instances of the random starting pattern (when starting empty)");
@@ -116,6 +126,7 @@ class LocalSearch final : public Strategy {
   RunSummary run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) override;
 
  private:
+  GuideStartSettings guide_start_settings(const LocalMoveProposer& moves) const;
   Options options_;
 };
 

@@ -1,0 +1,34 @@
+#pragma once
+// local_search's start from the guide ("start": "guide"): where the objective blurs, a grey area
+// is matched by a density of instances, and reaching one from an empty frame through one-instance
+// adds and then thousands of small corrections is most of a run (benchmarks/RESULTS.md, "the
+// guide start"). This places the instances at once: the frame cut into cells about one instance's
+// area, each cell's demand the number of instances that cover its mean grey, diffused over the
+// cells (Floyd-Steinberg, serpentine) so that each area's expected coverage follows the guide.
+#include <cstdint>
+
+#include "framework/image/image.h"
+#include "framework/pattern/pattern.h"
+#include "framework/shape/shape.h"
+
+namespace lp {
+
+struct GuideStartSettings {
+  double scale = 4.5;  // pixels, every instance's (the optimizer's scale move varies it)
+  int max_instances = 5000;
+};
+
+// The mean area of `shapes` at scale 1, flat (the fraction of its bounding square a shape
+// covers, rasterized at 64 pixels, so any mesh is measured as it renders).
+double mean_shape_area(const ShapeSet& shapes);
+
+// The starting pattern on `frame` (its size, shapes and ids kept, its instances replaced) for the
+// 1-channel `guide` at the frame's size. Centres jittered within their cells, rotations about z
+// and shapes uniform, flat, from Stream(seed, 0, 0, Purpose::InitialPattern) in cell order.
+// A cell's grey g asks for g cells' area of instances: diffused placement keeps them apart, so
+// they overlap little below mid grey, and what overlap leaves unlit in bright areas the
+// optimizer's adds fill with larger instances. A total past max_instances is scaled down to it.
+Pattern guide_start(const Pattern& frame, const Image& guide, const ShapeSet& shapes, const GuideStartSettings& s,
+                    std::uint64_t seed);
+
+}  // namespace lp
