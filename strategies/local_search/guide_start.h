@@ -1,10 +1,11 @@
 #pragma once
 // local_search's start from the guide ("start": "guide"): where the objective blurs, a grey area
 // is matched by a density of instances, and reaching one from an empty frame through one-instance
-// adds and then thousands of small corrections is most of a run (benchmarks/RESULTS.md, "the
-// guide start"). This places the instances at once: the frame cut into cells about one instance's
-// area, each cell's demand the number of instances that cover its mean grey, diffused over the
-// cells (Floyd-Steinberg, serpentine) so that each area's expected coverage follows the guide.
+// adds and then thousands of small corrections is most of a run (benchmarks/RESULTS.md,
+// 2026-12-24, "local_search starts from the guide"). This places the instances at once: the frame
+// cut into cells of about one instance's area, each cell's demand the instances that cover its
+// mean grey, diffused over the cells (Floyd-Steinberg, serpentine) so that each area's coverage
+// follows the guide.
 #include <cstdint>
 
 #include "framework/image/image.h"
