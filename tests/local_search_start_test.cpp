@@ -59,7 +59,9 @@ TEST(GuideStart, CoverageOfARampFollowsItsGrey) {
     const double grey = (x0 + x1) / 2.0 / w;  // the band's mean of (x + 0.5) / w
     // Below mid grey the diffused instances barely overlap: coverage is the grey. Above, overlaps
     // leave light for the optimizer's larger adds (measured: 0.71 coverage in the last band).
-    if (grey < 0.4) EXPECT_NEAR(coverage, grey, 0.05) << "band " << b;
+    if (grey < 0.4) {
+      EXPECT_NEAR(coverage, grey, 0.05) << "band " << b;
+    }
     EXPECT_GT(coverage, previous - 0.04) << "band " << b;
     previous = coverage;
   }
