@@ -55,7 +55,10 @@ endfunction()
 
 include(cmake/BuildSpeed.cmake)
 include(cmake/Dependencies.cmake)
-include(GNUInstallDirs)  # the framework is told the bindir, where an installed module finds lightplan-import
+include(GNUInstallDirs)
+if(LIGHTPLAN_PYTHON)
+  include(cmake/PythonInstallDir.cmake)  # before the framework: it is told the way to the bindir
+endif()
 
 add_subdirectory(framework)
 add_subdirectory(strategies)

@@ -1,9 +1,11 @@
 // Where lightplan-import is (assimp_internal.h). Found from where this code was loaded, never
 // through PATH or the working folder: a program of that name there could be anyone's. The
 // executable is /proc/self/exe; the Python module is a shared object, found by the address of
-// this code (its name as the interpreter loaded it). In a build tree the tests, benchmarks, fuzz
-// targets and the module sit one folder below the programs; an installed module finds the
-// helper in the bindir it was configured with.
+// this code (its name as the interpreter loaded it), and only from there: the interpreter's own
+// folder (/usr/bin) may hold another build's importer. In a build tree the tests, benchmarks,
+// fuzz targets and the module sit one folder below the programs; an installed module finds the
+// helper by the way from its folder to the bindir (build::module_to_bindir), which holds under
+// DESTDIR, `cmake --install --prefix` and a copied install, where the configured bindir did not.
 #include <link.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -54,33 +56,31 @@ fs::path own_shared_object() {
   return search.found;
 }
 
-std::vector<fs::path> code_folders() {
+// The folders the helper may be in, most likely first: beside the code, the program folder above
+// a build tree's subfolder, and for an installed module its bindir.
+std::vector<fs::path> helper_folders() {
   std::vector<fs::path> folders;
   std::error_code ec;
-  if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec) folders.push_back(exe.parent_path());
-  if (const fs::path so = own_shared_object(); !so.empty()) {
-    const fs::path real = fs::weakly_canonical(so, ec);
-    if (!ec) folders.push_back(real.parent_path());
+  fs::path code;
+  const fs::path so = own_shared_object();
+  if (so.empty()) {
+    code = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  } else {
+    code = fs::weakly_canonical(so, ec).parent_path();
   }
+  if (ec || code.empty()) return folders;
+  folders.push_back(code);
+  if (fs::exists(code.parent_path() / "CMakeCache.txt")) folders.push_back(code.parent_path());
+  if (!so.empty() && *build::module_to_bindir) folders.push_back((code / build::module_to_bindir).lexically_normal());
   return folders;
 }
 
 // The helper's path, or "" with the folders looked in added to `looked`.
 std::string search_helper(std::string& looked) {
-  auto tried = [&](const fs::path& d) { looked += (looked.empty() ? "" : ", ") + d.string(); };
-  for (const fs::path& d : code_folders()) {
+  for (const fs::path& d : helper_folders()) {
     if (is_helper_program(d / kHelperProgram)) return d / kHelperProgram;
-    tried(d);
-    const fs::path up = d.parent_path();
-    if (fs::exists(up / "CMakeCache.txt")) {
-      if (is_helper_program(up / kHelperProgram)) return up / kHelperProgram;
-      tried(up);
-    }
-  }
-  // An installed Python module: the bindir `cmake --install` used (build_info.h).
-  if (*build::install_bindir) {
-    if (const fs::path p = fs::path(build::install_bindir) / kHelperProgram; is_helper_program(p)) return p;
-    tried(build::install_bindir);
+    if (!looked.empty()) looked += ", ";
+    looked += d.string();
   }
   return "";
 }

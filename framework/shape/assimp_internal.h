@@ -77,9 +77,11 @@ AssimpMesh run_isolated(std::string_view bytes, const std::string& name, const s
                         const AssimpLimits& limits);
 
 // Where lightplan-import is: LIGHTPLAN_IMPORT_HELPER if set (for tests; InputError naming the
-// variable if it is not an executable file), else beside the running executable
-// (/proc/self/exe) or the Python module holding this code, else one folder up in a build tree,
-// else the installed bindir; never through PATH. std::runtime_error if it is nowhere.
+// variable if it is not an executable file), else beside the code: the running executable
+// (/proc/self/exe) or, in the Python module, the module alone; else one folder up in a build
+// tree; else, for an installed module, in the bindir found from the module's own folder (never
+// the bindir configured: DESTDIR and moved installs). Never through PATH. std::runtime_error
+// naming the folders looked in if it is nowhere.
 std::string import_helper_path();
 
 // Refuses, before assimp reads them, the things in `bytes` it would trust: declared counts over
