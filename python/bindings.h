@@ -4,18 +4,19 @@
 // value is a ValueError or TypeError, never undefined behaviour.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <pybind11/stl/filesystem.h>
 
 #include "framework/image/image.h"
 #include "framework/objective/change_set.h"
 #include "framework/pattern/pattern.h"
 #include "framework/shape/shape.h"
+#include "python/path_caster.h"
 
 namespace lp::python {
 
@@ -51,6 +52,11 @@ void check_change(const ChangeSet& change, std::size_t reference_size, std::size
 // Infinity, which JSON has not (the reader said "malformed JSON"): a non-finite number is a
 // ValueError naming its place, "objective: /sigma = nan: must be a finite number".
 std::string json_text(const py::handle& obj, const std::string& source);
+
+// Says each line through warnings.warn (UserWarning), then raises `interrupt`, the KeyboardInterrupt
+// a call kept, or one pending now: a warning made an error (-W error) is raised only when there is
+// no interrupt, which always wins. With the GIL.
+void warn_in_python(const std::vector<std::string>& lines, std::optional<py::error_already_set>& interrupt);
 
 // Shape specs from Python: a list or tuple of strings; TypeError naming `what` otherwise.
 std::vector<std::string> spec_list(const py::handle& obj, const std::string& what);

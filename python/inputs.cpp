@@ -111,9 +111,10 @@ Shapes load_shapes_py(const std::vector<std::string>& specs) {
   }
   // As every front end shows a shape's warnings: here through warnings.warn (filters apply), and
   // still listed on the Shapes.
-  for (const auto& shape : s.set)
-    for (const std::string& w : shape->warnings)
-      if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
+  std::vector<std::string> said;
+  for (const auto& shape : s.set) said.insert(said.end(), shape->warnings.begin(), shape->warnings.end());
+  std::optional<py::error_already_set> interrupt;
+  warn_in_python(said, interrupt);
   return s;
 }
 

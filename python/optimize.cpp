@@ -63,7 +63,7 @@ py::object result_namespace(const jobs::PreparedOptimize& job, const jobs::Optim
   return py::module_::import("types").attr("SimpleNamespace")(**r);
 }
 
-// Warnings said without the GIL, warned with it: each through warnings.warn once the run has ended.
+// Warnings said without the GIL, warned with it once the run has ended (warn_in_python).
 struct SaidWarnings {
   std::vector<std::string> lines;
   std::mutex mutex;
@@ -72,10 +72,6 @@ struct SaidWarnings {
       std::lock_guard lock(mutex);
       lines.push_back(m);
     };
-  }
-  void warn() const {
-    for (const std::string& m : lines)
-      if (PyErr_WarnEx(PyExc_UserWarning, m.c_str(), 1) < 0) throw py::error_already_set();  // warnings made errors
   }
 };
 
@@ -136,8 +132,7 @@ py::object optimize_py(const py::object& config, const py::object& guide,
     // The observers' Python references go with the GIL, which the destructors take.
     watchers.clear();
   }
-  said.warn();
-  if (signals.raised) throw std::move(*signals.raised);
+  warn_in_python(said.lines, signals.raised);  // raises the run's KeyboardInterrupt, if it had one
   return result_namespace(*job, *result);
 }
 
