@@ -15,11 +15,15 @@ GatedSocketStream::GatedSocketStream(int fd, std::string head, int stop_fd, Stre
     : fd_(fd), head_(std::move(head)), stop_fd_(stop_fd), timeouts_(timeouts),
       reads_end_(std::chrono::steady_clock::now() + timeouts.all_reads) {}
 
+// Against a deadline: a wait that took its whole `limit` again after each signal (EINTR) never
+// ended while signals kept coming, and held the connection open as long as they did.
 bool GatedSocketStream::wait_for(short events, std::chrono::milliseconds limit) const {
+  const auto end = std::chrono::steady_clock::now() + limit;
   pollfd p[2] = {{fd_, events, 0}, {stop_fd_, POLLIN, 0}};
   for (;;) {
-    const int n = ::poll(p, 2, static_cast<int>(std::max<long long>(0, limit.count())));
-    if (n < 0 && errno == EINTR) continue;
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    const int n = ::poll(p, 2, static_cast<int>(std::max<long long>(0, left.count())));
+    if (n < 0 && errno == EINTR && left.count() > 0) continue;
     return n > 0 && !(p[1].revents & POLLIN) && (p[0].revents & (events | POLLHUP | POLLERR));
   }
 }
