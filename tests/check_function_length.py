@@ -98,12 +98,6 @@ def functions(text):
     return found
 
 
-# Functions over the limit that others are splitting this session (issue 27), each held to its
-# present length so it cannot grow: remove its line when it is split.
-KNOWN_LONG = {
-}
-
-
 def sources(root):
     for layer in LAYERS:
         for path in sorted((root / layer).rglob("*")):
@@ -127,14 +121,7 @@ def main():
     long_ones.sort(key=lambda f: (-f[0], f[1]))
     for body, where, name in long_ones:
         print(f"  {where}: {name}: {body} lines")
-    over = []
-    for body, where, name in long_ones:
-        cap = KNOWN_LONG.get((where.split(":")[0], name))
-        if body > args.limit and (cap is None or body > cap):
-            over.append(where)
-    for (path, name), cap in KNOWN_LONG.items():
-        if not any(w.split(":")[0] == path and n == name and b > args.limit for b, w, n in long_ones):
-            print(f"  note: {path}: {name} is no longer over {args.limit} lines: remove it from KNOWN_LONG")
+    over = [where for body, where, _ in long_ones if body > args.limit]
     if over:
         print(f"{len(over)} functions with a body over {args.limit} lines (split them into steps named for what they do)")
         return 1
