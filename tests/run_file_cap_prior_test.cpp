@@ -81,7 +81,7 @@ TEST(RunFileCapBeforeAFlush, TheRatioAFlushMeasuresReplacesThePrior) {
   RunFileCap cap(t, 1, true);
   cap.begin(0.0);
   for (std::int64_t i = 0; i < 1000; ++i) ASSERT_TRUE(cap.keep_row(cap_prior_record(i, 1e6)));
-  cap.flushed(57.0 * 1000, 57.0 * 1000);
+  cap.flushed(57.0 * 1000, {57.0 * 1000, 0.0, 0.0}, {57.0 * 1000, 0.0, 0.0});
   std::int64_t kept = 0;
   for (std::int64_t i = 1000; i < 100'000; ++i) kept += cap.keep_row(cap_prior_record(i, 1e5)) ? 1 : 0;
   const double room = cap_prior_allowed(0.6, 1.0) - 131072.0 - 64.0 * 40 - 57.0 * 1000;

@@ -26,10 +26,10 @@ using namespace std::chrono_literals;
 
 extern "C" void socket_stream_test_on_signal(int) {}
 
-struct SocketPair {
+struct StreamTestSocketPair {
   int fds[2] = {-1, -1};
-  SocketPair() { EXPECT_EQ(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK, 0, fds), 0); }
-  ~SocketPair() {
+  StreamTestSocketPair() { EXPECT_EQ(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK, 0, fds), 0); }
+  ~StreamTestSocketPair() {
     for (int fd : fds)
       if (fd >= 0) ::close(fd);
   }
@@ -64,7 +64,7 @@ bool returns_during_a_signal_storm(const std::function<void()>& call) {
   return during;
 }
 
-studio::StreamTimeouts short_timeouts() {
+studio::StreamTimeouts stream_test_timeouts() {
   studio::StreamTimeouts t;
   t.read = 200ms;
   t.write = 200ms;
@@ -73,8 +73,8 @@ studio::StreamTimeouts short_timeouts() {
 }
 
 TEST(StudioSocketStream, ASilentClientsReadTimesOutThroughASignalStorm) {
-  SocketPair s, stop;
-  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], short_timeouts());
+  StreamTestSocketPair s, stop;
+  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], stream_test_timeouts());
   char buf[16];
   ssize_t got = 0;
   EXPECT_TRUE(returns_during_a_signal_storm([&] { got = stream.read(buf, sizeof buf); }));
@@ -82,8 +82,8 @@ TEST(StudioSocketStream, ASilentClientsReadTimesOutThroughASignalStorm) {
 }
 
 TEST(StudioSocketStream, AWriteToAPeerThatTakesNothingTimesOutThroughASignalStorm) {
-  SocketPair s, stop;
-  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], short_timeouts());
+  StreamTestSocketPair s, stop;
+  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], stream_test_timeouts());
   const std::vector<char> block(1 << 16, 'x');
   while (::send(s.fds[0], block.data(), block.size(), MSG_DONTWAIT) > 0) {
   }  // the socket's buffers full: no room until the peer reads, which it never does
@@ -93,8 +93,8 @@ TEST(StudioSocketStream, AWriteToAPeerThatTakesNothingTimesOutThroughASignalStor
 }
 
 TEST(StudioSocketStream, TheGatesBytesThenTheSocketsAreReadThroughASignalStorm) {
-  SocketPair s, stop;
-  studio::GatedSocketStream stream(s.fds[0], "GET", stop.fds[0], short_timeouts());
+  StreamTestSocketPair s, stop;
+  studio::GatedSocketStream stream(s.fds[0], "GET", stop.fds[0], stream_test_timeouts());
   char buf[16];
   ASSERT_EQ(stream.read(buf, sizeof buf), 3);  // the gate's bytes first
   ASSERT_EQ(::send(s.fds[1], "ab", 2, 0), 2);

@@ -44,8 +44,10 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
     if (cap_.keep_candidates(record)) m.z.assign(record.z_candidates.begin(), record.z_candidates.end());
     m.keep_z = !m.z.empty();
     // And its candidates' row with its candidate_iteration.
-    m.raw_bytes = RunFileCap::raw_row_bytes(record) +
-                  (m.keep_z ? 8.0 * static_cast<double>(std::max<std::size_t>(m.z.size(), candidates_)) + 8.0 : 0.0);
+    m.raw_bytes[RunFileCap::kRows] = RunFileCap::raw_row_bytes(record);
+    if (m.keep_z)
+      m.raw_bytes[RunFileCap::kCandidates] =
+          RunFileCap::raw_candidate_bytes(std::max<std::size_t>(m.z.size(), candidates_));
     m.record.z_candidates = {};
     m.columns.assign(record.columns.begin(), record.columns.end());
     m.record.columns = {};
@@ -59,7 +61,7 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
       cap_.keep_snapshot(record, snapshot)) {
     last_snapshot_ = record.iteration;
     Message s;
-    s.raw_bytes = snapshot;
+    s.raw_bytes[RunFileCap::kSnapshots] = snapshot;
     s.kind = Message::Snapshot;
     s.iteration = record.iteration;
     s.instances = reference.instances;

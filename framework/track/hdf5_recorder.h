@@ -95,7 +95,7 @@ class Hdf5Recorder final : public Observer {
     std::int32_t stage = 0;           // Stage, Log
     int log = 0;                      // Log
     std::vector<Instance> instances;  // Snapshot, Final
-    double raw_bytes = 0.0;           // Row, Snapshot: its rows' bytes uncompressed (the cap)
+    RunFileCap::ByKind raw_bytes{};   // Row, Snapshot: its rows' bytes uncompressed, by kind (the cap)
   };
   // hdf5_recorder_create.cpp: every object, then SWMR; returns the hid_t.
   std::int64_t create_file(const RunMetadata& meta);
@@ -106,6 +106,7 @@ class Hdf5Recorder final : public Observer {
   void writer_loop();
   void write_batch(std::deque<Message>& batch);
   void commit_rows();                          // flushes, then records the rows every /iterations table now holds
+  RunFileCap::ByKind stored_bytes() const;     // what each kind's datasets store (the cap, after a flush)
   std::string z_name(const char* base) const;  // "z_min" or, with a divisor, "z_min_sum"
   void append_z(const char* base, const double* z, std::int64_t rows, std::int64_t columns);
   void write_held(bool all);  // held_'s whole chunks, or with `all` every row held
@@ -132,11 +133,11 @@ class Hdf5Recorder final : public Observer {
   std::int64_t last_snapshot_ = -1;
   RunFileCap cap_;  // what is queued (optimizer thread), told the file's size at each flush
   std::int64_t snapshot_rows_ = 0;
-  double z_divisor_ = 0.0;         // meta.z_divisor
-  std::int64_t rows_written_ = 0;  // /iterations rows appended (writer thread)
-  std::int64_t kept_written_ = 0;  // z_candidates rows appended (writer thread)
-  double base_bytes_ = 0.0;        // the file's allocated end before this run's objects
-  double raw_batched_ = 0.0;       // Message::raw_bytes of the messages written so far (writer thread)
+  double z_divisor_ = 0.0;            // meta.z_divisor
+  std::int64_t rows_written_ = 0;     // /iterations rows appended (writer thread)
+  std::int64_t kept_written_ = 0;     // z_candidates rows appended (writer thread)
+  double base_bytes_ = 0.0;           // the file's allocated end before this run's objects
+  RunFileCap::ByKind raw_batched_{};  // Message::raw_bytes of the messages written so far (writer thread)
   const ShapeSet* shapes_ = nullptr;
   FrameRenderer renderer_;                  // writer thread only
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none

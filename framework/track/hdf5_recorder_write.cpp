@@ -95,7 +95,30 @@ void Hdf5Recorder::commit_rows() {
   check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the run file");
   haddr_t eoa = 0;
   check_status(H5Fget_eoa(f, &eoa), "read the run file's size");
-  cap_.flushed(static_cast<double>(eoa) - base_bytes_, raw_batched_);
+  cap_.flushed(static_cast<double>(eoa) - base_bytes_, raw_batched_, stored_bytes());
+}
+
+// By the datasets each kind of the cap's bytes goes to: the rows of every iteration deflate to
+// a quarter, snapshots (uncompressed instances and images) not at all.
+RunFileCap::ByKind Hdf5Recorder::stored_bytes() const {
+  const hid_t f = static_cast<hid_t>(file_);
+  std::vector<std::string> rows = {"iteration", z_name("z_min"), z_name("z_reference"), "wall_s",
+                                   "accepted",  "evaluations",   "instances",           "stage"};
+  if (std::max(1, candidates_) > 1) rows.push_back(z_name("z_max"));  // else a second name of z_min's table
+  rows.insert(rows.end(), layout_.columns.begin(), layout_.columns.end());
+  const std::vector<std::string> candidates = {z_name("z_candidates"), "candidate_iteration"};
+  std::vector<std::string> snapshots = {"instances", "iteration", "first", "count"};
+  if (image_width_ > 0) snapshots.push_back("images");
+  auto stored = [&](const std::string& group, const std::vector<std::string>& names) {
+    double bytes = 0.0;
+    for (const std::string& name : names) {
+      const std::string full = prefix_ + group + name;
+      Handle d(check(H5Dopen2(f, full.c_str(), H5P_DEFAULT), name.c_str()), H5Dclose);
+      bytes += static_cast<double>(H5Dget_storage_size(d));
+    }
+    return bytes;
+  };
+  return {stored("/iterations/", rows), stored("/iterations/", candidates), stored("/references/", snapshots)};
 }
 
 std::string Hdf5Recorder::z_name(const char* base) const {
@@ -195,7 +218,7 @@ void Hdf5Recorder::write_batch(std::deque<Message>& batch) {
   const std::size_t ncol = layout_.columns.size();
   h.extra.resize(ncol);
   for (const auto& m : batch) {
-    raw_batched_ += m.raw_bytes;
+    for (std::size_t k = 0; k < RunFileCap::kKinds; ++k) raw_batched_[k] += m.raw_bytes[k];
     if (m.kind != Message::Row) continue;
     const IterationRecord& r = m.record;
     if (std::max(1, candidates_) == 1 && !(r.z_min == r.z_max || (std::isnan(r.z_min) && std::isnan(r.z_max))))

@@ -32,7 +32,9 @@ double RunFileCap::table_prior(bool z_sums) { return z_sums ? 0.3 : 0.45; }
 
 void RunFileCap::begin(double created) {
   created_ = created;
-  written_.store(created, std::memory_order_relaxed);
+  seen_.written = created;
+  std::lock_guard lock(measure_mutex_);
+  measure_.written = created;
 }
 
 // The fixed columns and each extra column (8 bytes).
@@ -40,29 +42,49 @@ double RunFileCap::raw_row_bytes(const IterationRecord& record) {
   return kFixedRowBytes + 8.0 * static_cast<double>(record.columns.size());
 }
 
-void RunFileCap::flushed(double file_bytes, double raw_in_file) {
-  written_.store(file_bytes, std::memory_order_relaxed);
-  raw_written_.store(raw_in_file, std::memory_order_relaxed);
-}
+double RunFileCap::raw_candidate_bytes(std::size_t candidates) { return 8.0 * static_cast<double>(candidates) + 8.0; }
 
-bool RunFileCap::measured() const { return raw_written_.load(std::memory_order_relaxed) > 0.0; }
-
-double RunFileCap::ratio() const {
-  const double raw = raw_written_.load(std::memory_order_relaxed);
-  const double written = written_.load(std::memory_order_relaxed);
-  return raw > 0.0 ? std::clamp((written - created_) / raw, 0.01, 1.0) : 1.0;
+void RunFileCap::flushed(double file_bytes, const ByKind& raw_in_file, const ByKind& stored) {
+  Measure m;
+  m.written = file_bytes;
+  m.raw = raw_in_file;
+  double all_stored = 0.0, all_raw = 0.0;
+  for (std::size_t k = 0; k < kKinds; ++k) all_stored += stored[k], all_raw += raw_in_file[k];
+  const double growth = std::max(0.0, file_bytes - created_);
+  // A kind whose datasets report nothing stored (never seen: they are written by this flush)
+  // takes the whole file's ratio rather than none.
+  const double whole = all_raw > 0.0 ? growth / all_raw : 1.0;
+  for (std::size_t k = 0; k < kKinds; ++k) {
+    const double r = stored[k] > 0.0 && raw_in_file[k] > 0.0 ? growth * stored[k] / all_stored / raw_in_file[k] : whole;
+    m.ratio[k] = std::clamp(r, 0.01, 1.0);
+  }
+  std::lock_guard lock(measure_mutex_);
+  measure_ = m;
 }
 
 // Its growth at the writer's last flush (compressed tables, the chunks each flush rewrote, what
-// the disk holds), plus what is queued since at the ratio that flush measured, or before one,
-// as estimated.
+// the disk holds), plus what is queued since, each kind at the ratio that flush measured for it
+// or, before one found that kind in the file, as estimated.
 double RunFileCap::projected() const {
-  const double written = written_.load(std::memory_order_relaxed);
-  if (!measured()) return written + estimated_queued_;
-  return written + ratio() * (raw_queued_ - raw_written_.load(std::memory_order_relaxed));
+  double p = seen_.written;
+  for (std::size_t k = 0; k < kKinds; ++k)
+    p += seen_.raw[k] > 0.0 ? seen_.ratio[k] * (raw_queued_[k] - seen_.raw[k]) : estimated_queued_[k];
+  return p;
 }
 
-double RunFileCap::cost(double raw, double estimate) const { return measured() ? ratio() * raw : estimate; }
+// Everything of `kind` admitted, in file bytes: at its measured ratio, or as estimated.
+double RunFileCap::kind_bytes(Kind kind) const {
+  return seen_.raw[kind] > 0.0 ? seen_.ratio[kind] * raw_queued_[kind] : estimated_queued_[kind];
+}
+
+double RunFileCap::cost(Kind kind, double raw, double estimate) const {
+  return seen_.raw[kind] > 0.0 ? seen_.ratio[kind] * raw : estimate;
+}
+
+void RunFileCap::admit(Kind kind, double raw, double estimate) {
+  raw_queued_[kind] += raw;
+  estimated_queued_[kind] += estimate;
+}
 
 // Every iteration's row while the file is within mb_per_min over the run's wall time; beyond
 // it, only rows that carry the descent (an accept, a stage's or the run's first row), which are
@@ -70,6 +92,10 @@ double RunFileCap::cost(double raw, double estimate) const { return measured() ?
 // z_reference curve stays whole, since z_reference changes only at an accept, and
 // /iterations/iteration names the rows kept.
 bool RunFileCap::keep_row(const IterationRecord& record) {
+  {
+    std::lock_guard lock(measure_mutex_);
+    seen_ = measure_;
+  }
   const bool carries = record.accepted || record.iteration == 0 || record.stage != last_stage_;
   last_stage_ = record.stage;
   const double raw = raw_row_bytes(record);
@@ -77,10 +103,10 @@ bool RunFileCap::keep_row(const IterationRecord& record) {
   // Room kept for what the end writes: the final pattern (64 bytes an instance), the last
   // partial chunks and the summary attributes (a 60 s run once ended 50 KB past its cap).
   const double closing = 64.0 * std::max(0, record.instances) + 131072.0;
-  if (!carries && !within_run_file_cap(projected() + cost(raw, estimate) + closing, track_.mb_per_min, record.wall_s))
+  if (!carries &&
+      !within_run_file_cap(projected() + cost(kRows, raw, estimate) + closing, track_.mb_per_min, record.wall_s))
     return false;
-  raw_queued_ += raw;
-  estimated_queued_ += estimate;
+  admit(kRows, raw, estimate);
   return true;
 }
 
@@ -89,14 +115,16 @@ bool RunFileCap::keep_row(const IterationRecord& record) {
 // table yields first: the rows of every iteration and the snapshots come before it.
 bool RunFileCap::keep_candidates(const IterationRecord& record) {
   if (record.z_candidates.empty() || record.iteration % track_.candidates_every != 0) return false;
+  const double in_file = raw_candidate_bytes(std::max<std::size_t>(record.z_candidates.size(), candidates_));
+  // The table's own cap counts its values uncompressed (8 bytes each, as candidates_mb_per_min
+  // says), whatever a flush measured: so it is the same at any pace of the writer.
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
-  const double in_file = row + 8.0;  // and its candidate_iteration
   if (!within_run_file_cap(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  if (!within_run_file_cap(projected() + cost(in_file, in_file), track_.mb_per_min, record.wall_s, kOptionalShare))
+  if (!within_run_file_cap(projected() + cost(kCandidates, in_file, in_file), track_.mb_per_min, record.wall_s,
+                           kOptionalShare))
     return false;
   candidate_bytes_ += row;
-  raw_queued_ += in_file;
-  estimated_queued_ += in_file;
+  admit(kCandidates, in_file, in_file);
   return true;
 }
 
@@ -104,12 +132,11 @@ bool RunFileCap::keep_candidates(const IterationRecord& record) {
 // file are within their shares: a run of many instances and frequent accepts once wrote 600 MB a
 // minute of them.
 bool RunFileCap::keep_snapshot(const IterationRecord& record, double bytes) {
-  if (!within_run_file_cap(snapshot_bytes_ + bytes, track_.mb_per_min, record.wall_s, kSnapshotShare) ||
-      !within_run_file_cap(projected() + bytes, track_.mb_per_min, record.wall_s, kOptionalShare))
+  const double priced = cost(kSnapshots, bytes, bytes);
+  if (!within_run_file_cap(kind_bytes(kSnapshots) + priced, track_.mb_per_min, record.wall_s, kSnapshotShare) ||
+      !within_run_file_cap(projected() + priced, track_.mb_per_min, record.wall_s, kOptionalShare))
     return false;
-  snapshot_bytes_ += bytes;
-  raw_queued_ += bytes;
-  estimated_queued_ += bytes;
+  admit(kSnapshots, bytes, bytes);
   return true;
 }
 

@@ -2,8 +2,11 @@
 // The run file's size cap (TrackOptions: mb_per_min for the whole file, candidates_mb_per_min
 // for z_candidates): which rows and snapshots the recorder queues. The optimizer asks before
 // queuing, so it never waits on the disk; the file's size it judges by is what the writer
-// measured at its last flush, plus what was queued since, at the ratio of file bytes to
-// uncompressed bytes that flush measured.
+// measured at its last flush, plus what was queued since, each kind of bytes (the rows of every
+// iteration, candidate rows, snapshots) at the ratio of file bytes to uncompressed bytes that
+// flush measured for that kind. One ratio for all three priced the rows, which deflate to a
+// quarter, by snapshots that hardly compress: rows were dropped for room the file still had,
+// and snapshots queued since a flush counted at less than they take.
 //
 // Before the first flush nothing is measured, and a loaded machine can hold that flush back
 // long enough for a fast run's rows to pass the 1 MB of slack: counted uncompressed, rows the
@@ -11,9 +14,11 @@
 // of every iteration count at a prior ratio (table_prior: their integer z sums, counters and
 // flags shuffle and deflate well), and candidate rows and snapshots uncompressed, as doubles
 // that hardly compress are (a prior for them too let a file's candidate rows in at a quarter of
-// their cost).
-#include <atomic>
+// their cost); likewise a kind no flush has found in the file yet.
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <mutex>
 
 #include "framework/optimize/config.h"
 #include "framework/optimize/observer.h"
@@ -22,45 +27,59 @@ namespace lp {
 
 class RunFileCap {
  public:
+  // The kinds of bytes a ByKind holds, each measured on its own.
+  enum Kind : std::size_t { kRows, kCandidates, kSnapshots, kKinds };
+  using ByKind = std::array<double, kKinds>;
+
   // `z_sums`: the z columns are integer sums (RunMetadata::z_divisor > 0), not float64.
   RunFileCap(const TrackOptions& track, int candidates, bool z_sums);
   // This run's objects before their first row (the file's growth so far, which the measured
-  // ratio leaves out), once they are made.
+  // ratios leave out), once they are made.
   void begin(double created);
 
   // This iteration's row of every /iterations table but z_candidates, uncompressed.
   static double raw_row_bytes(const IterationRecord& record);
+  // A kept z_candidates row of `candidates` values and its candidate_iteration, uncompressed.
+  static double raw_candidate_bytes(std::size_t candidates);
   // File bytes per uncompressed byte of those rows' fixed columns, assumed until a flush.
   static double table_prior(bool z_sums);
 
   // Optimizer thread. Each counts what it admits as queued. keep_row before the others: it
-  // also follows the stage, and an iteration's other parts come only with its row.
+  // also follows the stage, takes the writer's last measure, and an iteration's other parts
+  // come only with its row.
   bool keep_row(const IterationRecord& record);
   bool keep_candidates(const IterationRecord& record);
   bool keep_snapshot(const IterationRecord& record, double bytes);
 
-  // Writer thread, after each flush: the run's bytes in the file, and the uncompressed bytes of
-  // everything queued that the file now holds.
-  void flushed(double file_bytes, double raw_in_file);
+  // Writer thread, after each flush: the run's bytes in the file, and of each kind the
+  // uncompressed bytes of everything queued that the file now holds and the bytes its datasets
+  // store. The file's growth beyond what the datasets store (metadata, the copies a rewritten
+  // chunk leaves) is shared among the kinds in proportion to what they store.
+  void flushed(double file_bytes, const ByKind& raw_in_file, const ByKind& stored);
 
  private:
-  bool measured() const;  // a flush has measured the ratio
-  double ratio() const;   // file bytes per uncompressed byte, at the last flush
+  struct Measure {
+    double written = 0.0;  // the run's bytes in the file
+    ByKind raw{};          // uncompressed bytes in the file, by kind (0: none yet, unmeasured)
+    ByKind ratio{};        // file bytes per uncompressed byte, by kind
+  };
   double projected() const;
-  // What `raw` bytes (`estimate` before a flush) add to the file.
-  double cost(double raw, double estimate) const;
+  double kind_bytes(Kind kind) const;  // all of one kind, in file bytes (the snapshots' share)
+  // What `raw` bytes of `kind` (`estimate` before a flush measured that kind) add to the file.
+  double cost(Kind kind, double raw, double estimate) const;
+  void admit(Kind kind, double raw, double estimate);
 
   TrackOptions track_;
   int candidates_ = 0;
   double created_ = 0.0;
-  double candidate_bytes_ = 0.0;   // of the kept z_candidates rows
-  double snapshot_bytes_ = 0.0;    // of the kept /references snapshots
-  double prior_ = 1.0;             // table_prior
-  double raw_queued_ = 0.0;        // everything admitted, uncompressed
-  double estimated_queued_ = 0.0;  // and at the prior (rows) or uncompressed (the rest)
-  std::int32_t last_stage_ = 0;    // the stage of the previous iteration
-  std::atomic<double> written_{0.0};
-  std::atomic<double> raw_written_{0.0};
+  double candidate_bytes_ = 0.0;  // of the kept z_candidates rows, uncompressed (their own cap)
+  double prior_ = 1.0;            // table_prior
+  ByKind raw_queued_{};           // everything admitted, uncompressed
+  ByKind estimated_queued_{};     // and at the prior (rows) or uncompressed (the rest)
+  std::int32_t last_stage_ = 0;   // the stage of the previous iteration
+  Measure seen_;                  // the optimizer's copy of the last measure, taken by keep_row
+  std::mutex measure_mutex_;      // guards measure_, written by the writer thread
+  Measure measure_;
 };
 
 }  // namespace lp
