@@ -46,33 +46,38 @@ def test_cmake_install_puts_an_importable_module(installed):
 LOAD_BOX = f"import lightplan; print(len(lightplan.load_shapes([{BOX!r}])))"
 
 
+def moved_install(installed, tmp_path):
+    """(the copy's root, its module folder): the DESTDIR copied whole elsewhere."""
+    destdir, site = installed
+    moved = tmp_path / "moved"
+    shutil.copytree(destdir, moved, symlinks=True)
+    return moved, str(moved) + site[len(str(destdir)):]
+
+
+def loads_box(site, cwd):
+    out = run_installed(site, LOAD_BOX, cwd)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "1\n"
+
+
 def test_an_installed_module_reads_obj_through_its_own_importer(installed):
     # It looked in the bindir fixed at configure time (/usr/local/bin), never in the DESTDIR:
     # "cannot find lightplan-import".
     destdir, site = installed
-    out = run_installed(site, LOAD_BOX, destdir)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout == "1\n"
+    loads_box(site, destdir)
 
 
 def test_a_moved_install_still_finds_its_importer(installed, tmp_path):
-    destdir, site = installed
-    moved = tmp_path / "moved"
-    shutil.copytree(destdir, moved, symlinks=True)
-    out = run_installed(str(moved) + site[len(str(destdir)):], LOAD_BOX, tmp_path)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout == "1\n"
+    loads_box(moved_install(installed, tmp_path)[1], tmp_path)
 
 
 def test_an_absent_importer_is_one_line_naming_where_it_was_looked_for(installed, tmp_path):
-    destdir, site = installed
-    moved = tmp_path / "moved"
-    shutil.copytree(destdir, moved, symlinks=True)
+    moved, site = moved_install(installed, tmp_path)
     helpers = [os.path.join(d, f) for d, _, fs in os.walk(moved) for f in fs if f == "lightplan-import"]
     assert len(helpers) == 1, helpers
     os.remove(helpers[0])
     code = f"import lightplan\ntry: lightplan.load_shapes([{BOX!r}])\nexcept Exception as e: print(type(e).__name__, e)"
-    out = run_installed(str(moved) + site[len(str(destdir)):], code, tmp_path)
+    out = run_installed(site, code, tmp_path)
     assert out.returncode == 0, out.stderr
     assert out.stdout.count("\n") == 1, out.stdout
     assert "cannot find lightplan-import" in out.stdout, out.stdout
