@@ -2,7 +2,9 @@
 """Still-optimized against motion-optimized patterns (scripts/motion_fidelity.sh): for each run
 NAME.h5 with its animation NAME-anim/animation.h5, z of every frame of the whole loop, its mean and
 worst frame, the lower bound z_LB (a bound for any motion: every frame is a binary render; none for
-density), the moving run's z_est (docs/animation.md: an estimate of how close a pattern swaying
+density), the flicker bound (z_LB + half the visible motion weighted by what a change costs where it
+happens: what the frames' own motion forces, docs/animation.md) and the share of the distance above
+z_LB it accounts for ("forced"), the moving run's z_est (docs/animation.md: an estimate of how close a pattern swaying
 with its groups can get, not a bound) and the visible motion (the mean fraction of pixels that change between consecutive
 frames). Runs are paired by name: GUIDE-BASE-still and GUIDE-BASE-moving.
 
@@ -35,7 +37,8 @@ def measure(run):
         z_run = float(runfiles.summary(f)["z_final"])
     z, _ = runfiles.z_frames(stem + "-anim/animation.h5")
     m = runfiles.motion_frames(stem + "-anim/animation.h5")
-    return {"guide": guide, "base": base, "kind": kind, "z": z, "mean": float(z.mean()), "worst": float(z.max()),
+    flicker = runfiles.flicker_bound(stem + "-anim/animation.h5")
+    return {"flicker": flicker, "guide": guide, "base": base, "kind": kind, "z": z, "mean": float(z.mean()), "worst": float(z.max()),
             "z_run": z_run, "lb": lb, "est": ref if label == "z_est" else None, "motion": float(np.nanmean(m)) if m is not None else math.nan}
 
 
@@ -52,10 +55,17 @@ def estimates(rows):
     return out
 
 
+def forced_share(r):
+    """The share of the frames' distance above z_LB that their own visible motion forces (flicker bound)."""
+    if r["flicker"] is None or r["lb"] is None or not r["mean"] > r["lb"]:
+        return None
+    return (r["flicker"] - r["lb"]) / (r["mean"] - r["lb"])
+
+
 def table(rows):
-    out = ["| guide | base | pattern | run z | frames: mean | worst | z_LB | mean / z_LB | z_est | mean / z_est | motion "
-           "| mean / still | worst / still | motion / still |",
-           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    out = ["| guide | base | pattern | run z | frames: mean | worst | z_LB | mean / z_LB | flicker bound | forced "
+           "| z_est | mean / z_est | motion | mean / still | worst / still | motion / still |",
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     still = {(r["guide"], r["base"]): r for r in rows if r["kind"] == "still"}
     est = estimates(rows)
     for r in rows:
@@ -63,7 +73,8 @@ def table(rows):
         e = est.get((r["guide"], r["base"]))
         rel = [r[k] / s[k] if s and s[k] else None for k in ("mean", "worst", "motion")]
         out.append(f"| {r['guide']} | {r['base']} | {r['kind']} | {fmt(r['z_run'])} | {fmt(r['mean'])} | {fmt(r['worst'])} | "
-                   f"{fmt(r['lb'])} | {fmt(runfiles.ratio(r['mean'], r['lb']), 3)} | {fmt(e)} | "
+                   f"{fmt(r['lb'])} | {fmt(runfiles.ratio(r['mean'], r['lb']), 3)} | {fmt(r['flicker'])} | "
+                   f"{fmt(forced_share(r), 3)} | {fmt(e)} | "
                    f"{fmt(runfiles.ratio(r['mean'], e), 3)} | {fmt(r['motion'])} | "
                    + " | ".join(fmt(v, 3) for v in rel) + " |")
     return "\n".join(out)
@@ -82,7 +93,10 @@ def figure(rows, path):
                 ax.axhline(r["lb"], color="grey", ls=":", lw=1)
             if r["est"] is not None:
                 ax.axhline(r["est"], color="grey", ls="--", lw=1)
-        ax.set_title(f"{guide}, {base}  (dotted: z_LB, dashed: z_est)", fontsize=9)
+            if r["flicker"] is not None:
+                ax.axhline(r["flicker"], color="C0" if r["kind"] == "still" else "C3", ls="-.", lw=1)
+        ax.set_title(f"{guide}, {base}  (dotted: z_LB, dashed: z_est, dash-dot: each pattern's flicker bound)",
+                     fontsize=9)
         ax.set_xlabel("frame of the loop", fontsize=8)
         ax.set_ylabel("z", fontsize=8)
         ax.legend(fontsize=7)

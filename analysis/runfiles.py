@@ -30,7 +30,7 @@ from script_io import (BadInput, OutputError, index_command_line, run_main, save
 RUN_SCHEMA, RUN_VERSIONS = "lightplan-run", (1, 2, 3, 4)
 NO_Z_SUM = np.iinfo(np.int64).min  # a z_*_sum cell for a NaN z
 SWEEP_SCHEMA, SWEEP_VERSIONS = "lightplan-sweep", (1,)
-ANIMATION_VERSIONS = (1, 2)  # 2 adds /animation/motion_frame
+ANIMATION_VERSIONS = (1, 2, 3)  # 2 adds /animation/motion_frame, 3 flicker_frame and z_flicker_bound
 # The /summary columns of an index, version 1 (docs/experiments.md); z_lower_bound is optional.
 INDEX_COLUMNS = ("id", "point", "status", "file", "seed", "z_final", "wall_s", "evaluations", "iterations",
                  "evaluations_to_target", "frames", "z_static", "z_mean", "z_worst")
@@ -376,6 +376,14 @@ def motion_frames(path):
     with open_animation(path) as f:
         g = f["animation"]
         return np.asarray(g["motion_frame"][:]) if "motion_frame" in g else None
+
+
+@_refused
+def flicker_bound(path):
+    """z_LB + mean flicker / 2 (framework/animate/flicker_bound.h), or None where animate wrote none."""
+    with open_animation(path) as f:
+        v = f["animation"].attrs.get("z_flicker_bound")
+        return None if v is None else float(v)
 
 
 def spread(values):

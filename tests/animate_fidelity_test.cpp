@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include <H5Cpp.h>
@@ -35,7 +36,7 @@ std::vector<double> read_dataset(const fs::path& file, const char* name) {
 }
 
 struct Expected {
-  std::vector<double> z, motion;
+  std::vector<double> z, motion, flicker;  // flicker: mean_abs only
 };
 
 // The poses animate plays for `config` (its first layer), scored by `objective_block`, and the
@@ -62,6 +63,12 @@ Expected by_hand(const Pattern& pattern, const fs::path& config, const fs::path&
     std::size_t n = 0;
     for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
     e.motion.push_back(static_cast<double>(n) / static_cast<double>(a.size()));
+    if (const auto* m = dynamic_cast<const MeanAbsDifference*>(objective.get())) {
+      std::int64_t cost = 0;  // what the changed pixels cost: |U - 2G| each
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i] != b[i]) cost += std::abs(m->pixel_weights()[i]);
+      e.flicker.push_back(static_cast<double>(cost) / m->z_divisor());
+    }
   }
   return e;
 }
@@ -94,6 +101,11 @@ class AnimFidelity : public ::testing::Test {
     double sum = 0;
     for (double v : e.motion) sum += v;
     EXPECT_GT(sum, 0.0);  // the pattern moves
+    H5::H5File h5((out / "animation.h5").string(), H5F_ACC_RDONLY);
+    ASSERT_EQ(h5.nameExists("/animation/flicker_frame"), !e.flicker.empty());
+    if (!e.flicker.empty()) {
+      EXPECT_EQ(read_dataset(out / "animation.h5", "/animation/flicker_frame"), e.flicker);
+    }
   }
   test::TempDir dir;
   Pattern pattern;

@@ -44,6 +44,13 @@ void write_group(H5::H5File& file, const AnimationRecord& r) {
   for (double m : r.motion_frame)
     if (m == m) moved += m, ++pairs;  // NaN: no frame before it
   scalar_attribute(g, "motion", H5::PredType::NATIVE_DOUBLE, pairs ? moved / static_cast<double>(pairs) : 0.0);
+  if (!r.flicker_frame.empty()) {
+    const hsize_t nf = r.flicker_frame.size();
+    H5::DataSpace fspace(1, &nf);
+    g.createDataSet("flicker_frame", H5::PredType::IEEE_F64LE, fspace)
+        .write(r.flicker_frame.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  if (r.z_flicker_bound) scalar_attribute(g, "z_flicker_bound", H5::PredType::NATIVE_DOUBLE, *r.z_flicker_bound);
   scalar_attribute(g, "z_static", H5::PredType::NATIVE_DOUBLE, r.z_static);
   scalar_attribute(g, "fps", H5::PredType::NATIVE_DOUBLE, r.fps);
   scalar_attribute(g, "frames", H5::PredType::NATIVE_INT64, static_cast<std::int64_t>(n));

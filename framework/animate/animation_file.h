@@ -8,6 +8,10 @@
 //                             binary coverage differs from the previous frame's (frame 0: from
 //                             the last frame of a finished loop, else NaN); attribute motion, its
 //                             mean (schema 2)
+//   /animation/flicker_frame  float64[frames], one layer scored by mean_abs only: the visible motion
+//                             weighted by |1 - 2G| where it happens (flicker_bound.h), NaN where
+//                             motion_frame is; attribute z_flicker_bound = z_LB + mean / 2, a lower
+//                             bound on the mean of z_frame, written for a finished loop (schema 3)
 //   /animation  attributes:   z_static (z of the unmoved pattern), fps, frames, seed,
 //                             stopped (1 if the artist stopped early), loop (1 if the motion is
 //                             periodic over the frames: a seamless loop), schema_version,
@@ -21,6 +25,7 @@
 // simpler and just as safe.)
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,10 +47,12 @@ struct AnimationRecord {
   bool stopped = false;
   std::string config_json;
   std::string source;
-  bool loop = false;  // every layer's motion is periodic over the frames
+  bool loop = false;                      // every layer's motion is periodic over the frames
+  std::vector<double> flicker_frame;      // empty: not written
+  std::optional<double> z_flicker_bound;  // from a finished loop of flicker_frame
 };
 
-inline constexpr int kAnimationFileSchema = 2;  // 2: motion_frame; the rest as in 1
+inline constexpr int kAnimationFileSchema = 3;  // 2: motion_frame; 3: flicker_frame; the rest as in 1
 
 void write_animation_file(const std::filesystem::path& path, const AnimationRecord& record);
 

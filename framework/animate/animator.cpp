@@ -9,6 +9,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_pipeline.h>
 
+#include "framework/animate/flicker_bound.h"
 #include "framework/animate/motion.h"
 #include "framework/image/colour.h"
 #include "framework/objective/mean_abs_difference.h"
@@ -84,8 +85,10 @@ class AnimationRun {
     auto finish = tbb::make_filter<Slot*, Slot*>(tbb::filter_mode::parallel, [&](Slot* s) { return this->finish(s); });
     auto deliver = tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order, [&](Slot* s) { this->deliver(s); });
     tbb::parallel_pipeline(static_cast<std::size_t>(tokens_), pose & render & finish & deliver);
-    if (any_fidelity_ && job_.loop && result_.frames == job_.frames && result_.frames > 1)
+    if (any_fidelity_ && job_.loop && result_.frames == job_.frames && result_.frames > 1) {
       result_.motion.front() = changed_fraction(previous_mask_, first_mask_);  // the loop's last frame to its first
+      if (flicker_weights_) result_.flicker.front() = flicker_of(previous_mask_, first_mask_);
+    }
     return std::move(result_);
   }
 
@@ -99,6 +102,10 @@ class AnimationRun {
   };
 
   void prepare_layers() {
+    // The flicker bound is about one binary render scored pixel by pixel: one layer, mean_abs.
+    if (nl_ == 1)
+      if (const auto* m = dynamic_cast<const MeanAbsDifference*>(job_.layers.front().fidelity))
+        flicker_weights_ = &m->pixel_weights(), flicker_divisor_ = m->z_divisor();
     uniform_.resize(nl_);
     styles_.resize(nl_);
     for (std::size_t k = 0; k < nl_; ++k) {
@@ -171,12 +178,19 @@ class AnimationRun {
       result_.z.push_back(sum / n);
       result_.motion.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN()
                                              : changed_fraction(previous_mask_, s->mask));
+      if (flicker_weights_)
+        result_.flicker.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN()
+                                                : flicker_of(previous_mask_, s->mask));
       if (s->index == 0) first_mask_ = s->mask;
       previous_mask_.swap(s->mask);
     }
     if (job_.on_frame) job_.on_frame(s->index, s->frame);
     result_.frames = s->index + 1;
     if (job_.progress) job_.progress(result_.frames);
+  }
+
+  double flicker_of(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const {
+    return flicker_cost(a, b, *flicker_weights_, flicker_divisor_);
   }
 
   const AnimationJob& job_;
@@ -187,6 +201,8 @@ class AnimationRun {
   std::vector<std::optional<Color>> uniform_;
   std::vector<FrameStyle> styles_;  // linear light
   bool any_fidelity_ = false;
+  const std::vector<std::int32_t>* flicker_weights_ = nullptr;
+  double flicker_divisor_ = 1.0;
   FrameRenderer renderer_;
   Image layer_image_;
   std::vector<std::unique_ptr<Slot>> slots_;

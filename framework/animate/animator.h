@@ -74,6 +74,9 @@ struct AnimationResult {
   // whose binary coverage (any layer's) differs from the frame before; frame 0 compares with the
   // last frame when the sequence is a finished loop, else it is NaN.
   std::vector<double> motion;
+  // With one layer scored by mean_abs: per finished frame, the visible motion weighted by what a
+  // change costs there (flicker_bound.h; NaN where motion is); empty otherwise.
+  std::vector<double> flicker;
 };
 
 AnimationResult run_animation(const AnimationJob& job);

@@ -60,6 +60,10 @@ class MeanAbsDifference : public Objective {
   const std::vector<std::int32_t>& guide_units() const { return guide_units_; }
   // z for the numerator sum G + sum of covered w (in units), as evaluate() computes it.
   double z_of(std::int64_t numerator) const;
+  // w = U - 2G per pixel (row-major, then padding): covering pixel p adds w to the numerator, so a
+  // pixel that turns on or off between two frames costs those two frames |w| more than the better
+  // of its two values would (the flicker bound, framework/animate/flicker_bound.h).
+  const std::vector<std::int32_t>& pixel_weights() const { return weight_; }
 
  private:
   Image guide_;

@@ -1,0 +1,25 @@
+#include "framework/animate/flicker_bound.h"
+
+#include <cstdlib>
+
+namespace lp {
+
+double flicker_cost(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                    const std::vector<std::int32_t>& weights, double divisor) {
+  std::int64_t sum = 0;  // exact: at most N x U
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) sum += std::abs(weights[i]);
+  return static_cast<double>(sum) / divisor;
+}
+
+std::optional<double> flicker_bound(const std::vector<double>& flicker, double z_lb) {
+  if (flicker.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (double f : flicker) {
+    if (!(f == f)) return std::nullopt;
+    sum += f;
+  }
+  return z_lb + 0.5 * sum / static_cast<double>(flicker.size());
+}
+
+}  // namespace lp

@@ -1,0 +1,168 @@
+// The flicker bound (framework/animate/flicker_bound.h): a lower bound on a loop's mean frame z
+// under mean_abs from the visible motion it shows, checked against z computed frame by frame on
+// random mask sequences, at the hand-worked cases where it is exact, and in what animate writes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <H5Cpp.h>
+
+#include "framework/animate/flicker_bound.h"
+#include "framework/objective/guide_units.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern_io.h"
+#include "tests/support/random_pattern.h"
+#include "tests/support/test_support.h"
+
+namespace lp {
+namespace {
+
+namespace fs = std::filesystem;
+using Mask = std::vector<std::uint8_t>;
+
+// z of every frame from its mask, exactly as mean_abs sums it (units), and the bound from the masks.
+struct LoopFigures {
+  double mean_z = 0.0, bound = 0.0, z_lb = 0.0;
+};
+LoopFigures loop_figures(const Image& guide, const std::vector<Mask>& frames) {
+  const MeanAbsDifference m(guide, {});
+  const std::size_t n = guide.pixel_count();
+  std::int64_t sum_g = 0;
+  for (std::int32_t g : m.guide_units()) sum_g += g;
+  std::vector<double> flicker;
+  double z_sum = 0.0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    std::int64_t num = sum_g;
+    for (std::size_t i = 0; i < n; ++i)
+      if (frames[k][i]) num += m.pixel_weights()[i];
+    z_sum += m.z_of(num);
+    flicker.push_back(
+        flicker_cost(frames[(k + frames.size() - 1) % frames.size()], frames[k], m.pixel_weights(), m.z_divisor()));
+  }
+  return {z_sum / static_cast<double>(frames.size()), *flicker_bound(flicker, m.lower_bound()), m.lower_bound()};
+}
+
+TEST(FlickerBound, HoldsForRandomLoopsOnRandomGuides) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 9), h = 1 + static_cast<int>(rng() % 7);
+    Image guide(w, h, 1);
+    const int kind = trial % 3;  // binary, grey, mixed
+    for (float& g : guide.data)
+      g = kind == 0   ? static_cast<float>(rng() % 2)
+          : kind == 1 ? static_cast<float>(rng() % 256) / 255.0f
+          : rng() % 2 ? static_cast<float>(rng() % 2)
+                      : static_cast<float>(rng() % 256) / 255.0f;
+    const int frames = 1 + static_cast<int>(rng() % 12);
+    const double p_on = (rng() % 100) / 100.0;
+    std::vector<Mask> seq(static_cast<std::size_t>(frames), Mask(guide.pixel_count()));
+    for (auto& f : seq)
+      for (auto& v : f) v = std::uniform_real_distribution<double>(0, 1)(rng) < p_on;
+    const LoopFigures l = loop_figures(guide, seq);
+    EXPECT_LE(l.bound, l.mean_z + 1e-12) << "trial " << trial;
+    EXPECT_GE(l.bound, l.z_lb);
+  }
+}
+
+// Each pixel of a black-and-white guide right in every other frame of an even loop: z = 1/2 in
+// every frame, and every pixel changes at every step, so the bound 0 + 1/2 is met exactly.
+TEST(FlickerBound, IsExactWhenEveryPixelAlternatesOnABinaryGuide) {
+  Image guide(4, 3, 1);
+  for (std::size_t i = 0; i < guide.data.size(); ++i) guide.data[i] = static_cast<float>(i % 2);
+  std::vector<Mask> seq(6, Mask(12));
+  for (std::size_t k = 0; k < seq.size(); ++k)
+    for (std::size_t i = 0; i < 12; ++i) seq[k][i] = (i + k) % 2;
+  const LoopFigures l = loop_figures(guide, seq);
+  EXPECT_EQ(l.z_lb, 0.0);
+  EXPECT_DOUBLE_EQ(l.mean_z, 0.5);
+  EXPECT_DOUBLE_EQ(l.bound, 0.5);
+}
+
+// On a guide of mid grey a change costs nothing: the bound is z_LB whatever moves (to within the
+// guide's unit: 0.5 is 32768 / 65535, so |U - 2G| is 1 unit there, not 0).
+TEST(FlickerBound, AChangeOnMidGreyCostsNothing) {
+  Image guide(5, 5, 1, 0.5f);
+  std::vector<Mask> seq(4, Mask(25));
+  for (std::size_t k = 0; k < seq.size(); ++k)
+    for (std::size_t i = 0; i < 25; ++i) seq[k][i] = (i * 7 + k * 3) % 5 < 2;
+  const LoopFigures l = loop_figures(guide, seq);
+  EXPECT_NEAR(l.bound, l.z_lb, 1.0 / kGuideUnit);
+  EXPECT_NEAR(l.mean_z, l.z_lb, 1.0 / kGuideUnit);
+  EXPECT_GT(l.bound, l.z_lb);  // the one unit a change costs at 32768 is counted
+}
+
+TEST(FlickerBound, NeedsAFinishedLoop) {
+  EXPECT_FALSE(flicker_bound({}, 0.1));
+  EXPECT_FALSE(flicker_bound({std::nan(""), 0.2}, 0.1));
+  EXPECT_DOUBLE_EQ(*flicker_bound({0.2, 0.4}, 0.1), 0.25);
+}
+
+std::vector<double> read_doubles(const fs::path& file, const char* name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet d = h5.openDataSet(name);
+  hsize_t n = 0;
+  d.getSpace().getSimpleExtentDims(&n);
+  std::vector<double> v(n);
+  if (n) d.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+double read_attribute(const fs::path& file, const char* name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  double v = 0;
+  h5.openGroup("/animation").openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+bool has_member(const fs::path& file, const char* name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  return h5.nameExists(name);
+}
+
+class FlickerInAnimate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    save_pattern(dir / "p.json", test::random_pattern(64, 48, 14, 5, 14, 11));
+    std::string pgm = "P5 64 48 255\n";  // a white disc on black with a grey ramp beside it
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x)
+        pgm += static_cast<char>((x - 40) * (x - 40) + (y - 24) * (y - 24) < 120 ? 255 : x < 20 ? 12 * x : 0);
+    test::write_text(dir / "guide.pgm", pgm);
+  }
+  test::CliResult animate(const std::string& objective, int frames) {
+    test::write_text(dir / "c.json", R"({"seed": 3, "guide": {"path": "guide.pgm"}, "objective": )" + objective + "}");
+    return test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames",
+                          std::to_string(frames), "-o", (dir / "a").string(), "--force"});
+  }
+  test::TempDir dir;
+};
+
+// What animate writes is the bound of its own frames: at most their mean z, above z_LB when they move.
+TEST_F(FlickerInAnimate, TheFileCarriesTheBoundOfItsFramesUnderMeanAbs) {
+  const auto r = animate(R"({"type": "mean_abs"})", 24);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path f = dir / "a" / "animation.h5";
+  const auto z = read_doubles(f, "/animation/z_frame");
+  const auto flicker = read_doubles(f, "/animation/flicker_frame");
+  ASSERT_EQ(flicker.size(), z.size());
+  double mean = 0.0;
+  for (double v : z) mean += v / static_cast<double>(z.size());
+  const double bound = read_attribute(f, "z_flicker_bound");
+  EXPECT_LE(bound, mean);
+  double moved = 0.0;
+  for (double v : flicker) moved += v;
+  EXPECT_GT(moved, 0.0);
+  EXPECT_NE(r.out.find("with this motion mean z >= "), std::string::npos) << r.out;
+}
+
+TEST_F(FlickerInAnimate, NoBoundUnderABlurringObjective) {
+  const auto r = animate(R"({"type": "density", "sigma": 2})", 6);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(has_member(dir / "a" / "animation.h5", "/animation/flicker_frame"));
+  EXPECT_EQ(r.out.find("with this motion"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace lp
