@@ -292,3 +292,13 @@ def test_an_output_that_cannot_be_written_is_one_line_and_exit_1(tmp_path):
     assert r.returncode == 1, r.stderr
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "file/out/lambda_table.csv: cannot write" in lines[0], r.stderr
+
+
+def test_the_flicker_bound_is_read_where_animate_wrote_it(tmp_path):
+    old, new = str(tmp_path / "a" / "animation.h5"), str(tmp_path / "b" / "animation.h5")
+    fake_runs.make_animation(old, motion=0.01)  # schema 2: no flicker bound
+    fake_runs.make_animation(new, motion=0.01)
+    with h5py.File(new, "a") as f:
+        f["animation"].attrs.update({"schema_version": 3, "z_flicker_bound": 0.0625})
+    assert runfiles.flicker_bound(old) is None
+    assert runfiles.flicker_bound(new) == 0.0625
