@@ -67,6 +67,15 @@ TEST_F(StrategyCli, BadStrategiesAreRefusedWithOneLine) {
   expect_refused(R"({"strategy": [{"type": "ceres_refine"}]})", "--strategy", {"--strategy", "random_search"});
 }
 
+TEST_F(StrategyCli, ABadLocalSearchStartNamesItsFieldAndWritesNothing) {
+  expect_refused(R"({"strategy": {"type": "local_search", "start": "halftone"}})", "config.json: /strategy/start");
+  expect_refused("{}", "--set strategy.start=halftone: /strategy/start", {"--set", "strategy.start=halftone"});
+  // Nothing beside the config: no run file, pattern, preview or temporary.
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"config.json"});
+}
+
 TEST_F(StrategyCli, PipelineRunFileHasStagesAndCeresLog) {
   const auto r = test::run_cli(args(R"({"strategy": [{"type": "cell_heuristic", "cell_size": 16, "scale_min": 4,
       "scale_max": 14, "max_iterations": 25}, {"type": "ceres_refine"}]})"));
