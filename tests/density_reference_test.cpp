@@ -1,9 +1,13 @@
 // density's quality reference, z_ht (density_halftone.cpp): the z of a binary image, so never
 // below the best binary render, and close to it; checked against every binary render of tiny
-// guides (4x4: 2^16 of them).
+// guides (4x4: 2^16 of them); and the search, which skips pixels whose surroundings did not change,
+// finds the same image as visiting every pixel in every sweep, written plainly here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <utility>
 #include <cstdint>
 #include <vector>
 
@@ -60,6 +64,93 @@ TEST(DensityReference, HalftoneIsNeverBelowTheBestBinaryRenderAndCloseToIt) {
     }
   // What the search reaches on these guides (printed: a regression shows as a change here).
   std::printf("halftone: %d of %d at the optimum, worst z_ht / best %.4f\n", exact, cases, worst_ratio);
+}
+
+// density_halftone.cpp's search as first written: Floyd-Steinberg in serpentine rows (exact integer
+// shares), then up to 6 sweeps visiting every pixel, flipping it if that lowers the sum, else moving a
+// lit one to the first dark neighbour (of 8) for which that does; every window summed in plain loops.
+std::vector<std::uint8_t> plain_halftone(const DensityObjective& o) {
+  const int w = o.width(), h = o.height(), r = static_cast<int>(o.taps().size() / 2);
+  const auto& t = o.target();
+  const auto& taps = o.taps();
+  const std::int64_t unit = std::int64_t{1} << 24;
+  auto crisp = [&](int x, int y) { return !o.crisp().empty() && o.crisp()[static_cast<std::size_t>(y * w + x)]; };
+  std::vector<std::uint8_t> m(static_cast<std::size_t>(w * h), 0);
+  std::vector<std::int64_t> err(static_cast<std::size_t>(w * h), 0);
+  for (int y = 0; y < h; ++y)
+    for (int i = 0; i < w; ++i) {
+      const int dir = y % 2 == 0 ? 1 : -1, x = dir > 0 ? i : w - 1 - i;
+      const std::int64_t v = t[static_cast<std::size_t>(y * w + x)] + err[static_cast<std::size_t>(y * w + x)];
+      m[static_cast<std::size_t>(y * w + x)] = 2 * v > unit;
+      const std::int64_t e = v - (2 * v > unit ? unit : 0);
+      const std::int64_t a = e * 7 / 16, b = e * 3 / 16, c = e * 5 / 16, d = e - a - b - c;
+      auto add = [&](int qx, int qy, std::int64_t part) {
+        if (qx >= 0 && qx < w && qy < h) err[static_cast<std::size_t>(qy * w + qx)] += part;
+      };
+      add(x + dir, y, a), add(x - dir, y + 1, b), add(x, y + 1, c), add(x + dir, y + 1, d);
+    }
+  auto blurred_at = [&](int x, int y) {
+    if (crisp(x, y)) return m[static_cast<std::size_t>(y * w + x)] ? unit : 0;
+    std::int64_t b = 0;
+    for (int j = -r; j <= r; ++j)
+      for (int i = -r; i <= r; ++i)
+        if (x + i >= 0 && x + i < w && y + j >= 0 && y + j < h && m[static_cast<std::size_t>((y + j) * w + x + i)])
+          b += std::int64_t{taps[static_cast<std::size_t>(i + r)]} * taps[static_cast<std::size_t>(j + r)];
+    return b;
+  };
+  // What flipping the pixels in `px` does to the sum over their windows.
+  auto gain = [&](std::initializer_list<std::pair<int, int>> px) {
+    std::int64_t before = 0, after = 0;
+    std::vector<std::pair<int, int>> q;
+    for (auto [x, y] : px)
+      for (int j = std::max(0, y - r); j < std::min(h, y + r + 1); ++j)
+        for (int i = std::max(0, x - r); i < std::min(w, x + r + 1); ++i)
+          if (std::find(q.begin(), q.end(), std::pair{i, j}) == q.end()) q.emplace_back(i, j);
+    for (auto [i, j] : q) before += std::llabs(t[static_cast<std::size_t>(j * w + i)] - blurred_at(i, j));
+    for (auto [x, y] : px) m[static_cast<std::size_t>(y * w + x)] ^= 1;
+    for (auto [i, j] : q) after += std::llabs(t[static_cast<std::size_t>(j * w + i)] - blurred_at(i, j));
+    for (auto [x, y] : px) m[static_cast<std::size_t>(y * w + x)] ^= 1;
+    return after - before;
+  };
+  constexpr int dx[8] = {1, 0, -1, 0, 1, -1, 1, -1}, dy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+  for (int sweep = 0, moves = 1; sweep < 6 && moves > 0; ++sweep) {
+    moves = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (gain({{x, y}}) < 0) {
+          m[static_cast<std::size_t>(y * w + x)] ^= 1, ++moves;
+          continue;
+        }
+        if (!m[static_cast<std::size_t>(y * w + x)]) continue;
+        for (int k = 0; k < 8; ++k) {
+          const int qx = x + dx[k], qy = y + dy[k];
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h || m[static_cast<std::size_t>(qy * w + qx)]) continue;
+          if (gain({{x, y}, {qx, qy}}) < 0) {
+            m[static_cast<std::size_t>(y * w + x)] = 0, m[static_cast<std::size_t>(qy * w + qx)] = 1, ++moves;
+            break;
+          }
+        }
+      }
+  }
+  return m;
+}
+
+TEST(DensityReference, TheSearchFindsWhatVisitingEveryPixelFinds) {
+  // A smooth grey with noise, its left quarter black and white (crisp pixels), wide enough that a
+  // sweep skips most of the frame.
+  for (const double sigma : {0.6, 1.0}) {
+    const std::uint64_t seed = sigma < 1.0 ? 1 : 2;
+    Image g = test::random_guide(64, 32, seed);
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x)
+        g.at(x, y) = x < 16 ? ((x / 5 + y / 5) % 2 ? 1.0f : 0.0f) : 0.15f + 0.6f * x / 64.0f + 0.1f * g.at(x, y);
+    const DensityObjective o(g, test::builtin_shapes(), DensityObjective::Options{.sigma = sigma});
+    ASSERT_FALSE(o.crisp().empty());
+    SCOPED_TRACE(testing::Message() << "sigma " << sigma << " seed " << seed);
+    const std::vector<std::uint8_t> want = plain_halftone(o);
+    EXPECT_EQ(o.halftone(), want);
+    EXPECT_EQ(o.halftone_z(), o.evaluate_mask(want));
+  }
 }
 
 TEST(DensityReference, MaskScoreIsEvaluateOfAPatternThatRendersIt) {

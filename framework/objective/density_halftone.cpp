@@ -14,8 +14,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
+#include "framework/image/error_diffusion.h"
 #include "framework/objective/coverage_kernels.h"
 #include "framework/objective/density.h"
 #include "framework/objective/density_kernels.h"
@@ -28,31 +30,17 @@ namespace {
 constexpr int kMaxSweeps = 6;
 constexpr double kWorkCap = 1.0e9;  // window pixels over all sweeps
 
-// Floyd-Steinberg on `target` (kDensityUnit units) into `mask`, serpentine rows; each error
-// split into sevenths ... sixteenths with the remainder kept, so the diffusion is exact.
+// Floyd-Steinberg on `target` (kDensityUnit units) into `mask`, serpentine rows, in exact integers.
 void diffuse(const std::vector<std::int32_t>& target, int width, int height, std::vector<std::uint8_t>& mask) {
   const std::int64_t unit = kDensityUnit;
-  std::vector<std::int64_t> cur(static_cast<std::size_t>(width) + 2, 0), next(cur.size(), 0);
   mask.assign(static_cast<std::size_t>(width) * height, 0);
-  for (int y = 0; y < height; ++y) {
-    const bool ltr = y % 2 == 0;
-    const int dir = ltr ? 1 : -1;
-    for (int i = 0; i < width; ++i) {
-      const int x = ltr ? i : width - 1 - i;
-      const std::size_t p = static_cast<std::size_t>(y) * width + x;
-      const std::int64_t v = target[p] + cur[static_cast<std::size_t>(x) + 1];
-      const bool lit = 2 * v > unit;
-      mask[p] = lit;
-      const std::int64_t e = v - (lit ? unit : 0);
-      const std::int64_t a = e * 7 / 16, b = e * 3 / 16, c = e * 5 / 16, d = e - a - b - c;
-      cur[static_cast<std::size_t>(x + dir) + 1] += a;
-      next[static_cast<std::size_t>(x - dir) + 1] += b;
-      next[static_cast<std::size_t>(x) + 1] += c;
-      next[static_cast<std::size_t>(x + dir) + 1] += d;
-    }
-    cur.swap(next);
-    std::fill(next.begin(), next.end(), 0);
-  }
+  serpentine_diffuse<std::int64_t>(
+      width, height, [&](std::size_t p) { return target[p]; },
+      [&](std::size_t p, std::int64_t v) {
+        const bool lit = 2 * v > unit;
+        mask[p] = lit;
+        return lit ? unit : 0;
+      });
 }
 
 // A flip's blurred change over its window, sign x the taps' outer product, with score_block()'s
@@ -71,7 +59,111 @@ struct Flip {
   Footprint box;
   const std::int32_t* k;
   int sign;
-  bool crisp;
+  bool crisp, all_crisp;  // all: the flip changes its own pixel alone
+};
+
+// The greedy sweeps over s.mask and s.blurred, one pixel at a time in raster order.
+class HalftoneSweeper {
+ public:
+  // window_crisp: per pixel, 0 if its window holds no crisp pixel, 2 if only crisp ones, else 1.
+  HalftoneSweeper(const std::vector<std::int32_t>& target, const std::vector<std::uint8_t>& crisp,
+                  std::vector<std::uint8_t> window_crisp, const std::vector<std::int32_t>& taps, int w, int h,
+                  DensityScratch& s)
+      : target_(target), crisp_(crisp), window_crisp_(std::move(window_crisp)), plus_(flip_kernel(taps, 1)),
+        minus_(flip_kernel(taps, -1)), r_(static_cast<int>(taps.size() / 2)), win_(2 * r_ + 1), w_(w), h_(h), s_(s) {}
+
+  // One sweep: each pixel flipped if that lowers the sum; else a lit one moved to a dark neighbour
+  // (of 8) if that does (greedy flips alone stall where light must move, not appear or vanish).
+  // Adds the gains to `sum`; returns the moves made and the windows counted.
+  std::pair<std::int64_t, std::int64_t> sweep(std::int64_t& sum) {
+    std::int64_t moves = 0;
+    const std::int64_t windows = windows_;
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) moves += visit(x, y, sum);
+    return {moves, windows_ - windows};
+  }
+
+ private:
+  static constexpr int dx_[8] = {1, 0, -1, 0, 1, -1, 1, -1}, dy_[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+
+  bool visit(int x, int y, std::int64_t& sum) {
+    const std::int64_t g = gain_of(x, y);
+    if (g < 0) return apply(x, y), sum += g, true;
+    if (!s_.mask[static_cast<std::size_t>(y) * w_ + x]) return false;
+    apply(x, y);  // dark now: try lighting a neighbour instead
+    for (int i = 0; i < 8; ++i) {
+      const int qx = x + dx_[i], qy = y + dy_[i];
+      if (qx < 0 || qy < 0 || qx >= w_ || qy >= h_ || s_.mask[static_cast<std::size_t>(qy) * w_ + qx]) continue;
+      const std::int64_t g2 = gain_of(qx, qy);
+      if (g + g2 < 0) return apply(qx, qy), sum += g + g2, true;
+    }
+    apply(x, y);
+    return false;
+  }
+  // Flipping pixel (x, y): its window, and its change at q there (the taps' product, or at a
+  // crisp q the flip itself, q = p, or nothing).
+  Flip flip_at(int x, int y) const {
+    const int sign = s_.mask[static_cast<std::size_t>(y) * w_ + x] ? -1 : 1;
+    const Footprint box{std::max(0, x - r_), std::max(0, y - r_), std::min(w_, x + r_ + 1), std::min(h_, y + r_ + 1)};
+    const std::int32_t* k =
+        (sign > 0 ? plus_ : minus_).data() + static_cast<std::size_t>(box.y0 - y + r_) * win_ + (box.x0 - x + r_);
+    const std::uint8_t c = window_crisp_[static_cast<std::size_t>(y) * w_ + x];
+    return Flip{box, k, sign, c != 0, c == 2};
+  }
+  std::int32_t change(const Flip& f, int x, int y, int qx, int qy) const {
+    const std::int32_t kq = f.k[static_cast<std::ptrdiff_t>(qy - f.box.y0) * win_ + (qx - f.box.x0)];
+    if (!f.crisp || !crisp_[static_cast<std::size_t>(qy) * w_ + qx]) return kq;
+    return qx == x && qy == y ? f.sign * static_cast<std::int32_t>(kDensityUnit) : 0;
+  }
+  std::int64_t gain_of(int x, int y) {
+    ++windows_;
+    const Flip f = flip_at(x, y);
+    if (f.all_crisp) {  // most of a black-and-white drawing (the bundled strokes: 83% of its pixels crisp)
+      const std::size_t p = static_cast<std::size_t>(y) * w_ + x;
+      const std::int64_t e = std::int64_t{target_[p]} - s_.blurred[p];
+      return std::llabs(e - f.sign * kDensityUnit) - std::llabs(e);
+    }
+    const std::size_t at = static_cast<std::size_t>(f.box.y0) * w_ + f.box.x0;
+    if (!f.crisp)
+      return density_kernels::score_block(target_.data() + at, s_.blurred.data() + at, w_, f.k, win_,
+                                          f.box.x1 - f.box.x0, f.box.y1 - f.box.y0);
+    std::int64_t gain = 0;
+    for (int qy = f.box.y0; qy < f.box.y1; ++qy)
+      for (int qx = f.box.x0; qx < f.box.x1; ++qx) {
+        const std::size_t q = static_cast<std::size_t>(qy) * w_ + qx;
+        const std::int64_t e = std::int64_t{target_[q]} - s_.blurred[q];
+        gain += std::llabs(e - change(f, x, y, qx, qy)) - std::llabs(e);
+      }
+    return gain;
+  }
+  void apply(int x, int y) {  // exact integers: applying it twice restores everything
+    ++windows_;
+    const Flip f = flip_at(x, y);
+    s_.mask[static_cast<std::size_t>(y) * w_ + x] = f.sign > 0;
+    if (f.all_crisp) {
+      s_.blurred[static_cast<std::size_t>(y) * w_ + x] += f.sign * static_cast<std::int32_t>(kDensityUnit);
+      return;
+    }
+    if (!f.crisp) {  // the kernel alone: rows of plain adds, which the compiler vectorizes
+      for (int qy = f.box.y0; qy < f.box.y1; ++qy) {
+        std::int32_t* b = s_.blurred.data() + static_cast<std::size_t>(qy) * w_ + f.box.x0;
+        const std::int32_t* k = f.k + static_cast<std::ptrdiff_t>(qy - f.box.y0) * win_;
+        for (int i = 0; i < f.box.x1 - f.box.x0; ++i) b[i] += k[i];
+      }
+      return;
+    }
+    for (int qy = f.box.y0; qy < f.box.y1; ++qy)
+      for (int qx = f.box.x0; qx < f.box.x1; ++qx)
+        s_.blurred[static_cast<std::size_t>(qy) * w_ + qx] += change(f, x, y, qx, qy);
+  }
+
+  const std::vector<std::int32_t>& target_;
+  const std::vector<std::uint8_t>& crisp_;
+  std::vector<std::uint8_t> window_crisp_;
+  std::vector<std::int32_t> plus_, minus_;
+  int r_, win_, w_, h_;
+  DensityScratch& s_;
+  std::int64_t windows_ = 0;
 };
 
 }  // namespace
@@ -83,72 +175,21 @@ std::int64_t DensityObjective::search_halftone(DensityScratch& s) const {
   blur_mask(s);
   std::int64_t sum = blurred_sum(s);
   s.blurred.resize(n + coverage::kSpanPad);  // score_block()'s slack
-  const std::vector<std::int32_t> plus = flip_kernel(taps_, 1), minus = flip_kernel(taps_, -1);
-  const auto unit = static_cast<std::int32_t>(kDensityUnit);
-  // Flipping pixel (x, y): its window, and its change at q there (the taps' product, or at a
-  // crisp q the flip itself, q = p, or nothing).
-  auto flip_at = [&](int x, int y) {
-    const int sign = s.mask[static_cast<std::size_t>(y) * w + x] ? -1 : 1;
-    const Footprint box{std::max(0, x - r), std::max(0, y - r), std::min(w, x + r + 1), std::min(h, y + r + 1)};
-    const std::int32_t* k =
-        (sign > 0 ? plus : minus).data() + static_cast<std::size_t>(box.y0 - y + r) * win + (box.x0 - x + r);
-    return Flip{box, k, sign, any_crisp(box)};
-  };
-  auto change = [&](const Flip& f, int x, int y, int qx, int qy) {
-    const std::int32_t kq = f.k[static_cast<std::ptrdiff_t>(qy - f.box.y0) * win + (qx - f.box.x0)];
-    if (!f.crisp || !crisp_[static_cast<std::size_t>(qy) * w + qx]) return kq;
-    return qx == x && qy == y ? f.sign * unit : 0;
-  };
-  std::int64_t* counted = nullptr;  // the current sweep's window count
-  auto gain_of = [&](int x, int y) {
-    ++*counted;
-    const Flip f = flip_at(x, y);
-    const std::size_t at = static_cast<std::size_t>(f.box.y0) * w + f.box.x0;
-    if (!f.crisp)
-      return density_kernels::score_block(target_.data() + at, s.blurred.data() + at, w, f.k, win, f.box.x1 - f.box.x0,
-                                          f.box.y1 - f.box.y0);
-    std::int64_t gain = 0;
-    for (int qy = f.box.y0; qy < f.box.y1; ++qy)
-      for (int qx = f.box.x0; qx < f.box.x1; ++qx) {
-        const std::size_t q = static_cast<std::size_t>(qy) * w + qx;
-        const std::int64_t e = std::int64_t{target_[q]} - s.blurred[q];
-        gain += std::llabs(e - change(f, x, y, qx, qy)) - std::llabs(e);
-      }
-    return gain;
-  };
-  auto apply = [&](int x, int y) {  // exact integers: applying it twice restores everything
-    ++*counted;
-    const Flip f = flip_at(x, y);
-    for (int qy = f.box.y0; qy < f.box.y1; ++qy)
-      for (int qx = f.box.x0; qx < f.box.x1; ++qx)
-        s.blurred[static_cast<std::size_t>(qy) * w + qx] += change(f, x, y, qx, qy);
-    s.mask[static_cast<std::size_t>(y) * w + x] = f.sign > 0;
-  };
-  // A sweep: each pixel flipped if that lowers the sum; else a lit one moved to a dark neighbour (of 8)
-  // if that does (greedy flips alone stall where light must move, not appear or vanish).
-  double work = 0.0, last_sweep = 3.0 * static_cast<double>(n) * win * win;  // windows' pixels; a first guess
-  constexpr int dx[8] = {1, 0, -1, 0, 1, -1, 1, -1}, dy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  for (int sweep = 0; sweep < kMaxSweeps && work + last_sweep <= kWorkCap; ++sweep) {
-    std::int64_t moves = 0, windows = 0;
-    counted = &windows;
+  std::vector<std::uint8_t> window_crisp(n, 0);
+  if (!crisp_.empty())
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const std::int64_t g = gain_of(x, y);
-        if (g < 0) {
-          apply(x, y), sum += g, ++moves;
-          continue;
-        }
-        if (!s.mask[static_cast<std::size_t>(y) * w + x]) continue;
-        apply(x, y);  // dark now: try lighting a neighbour instead
-        bool moved = false;
-        for (int i = 0; i < 8 && !moved; ++i) {
-          const int qx = x + dx[i], qy = y + dy[i];
-          if (qx < 0 || qy < 0 || qx >= w || qy >= h || s.mask[static_cast<std::size_t>(qy) * w + qx]) continue;
-          const std::int64_t g2 = gain_of(qx, qy);
-          if (g + g2 < 0) apply(qx, qy), sum += g + g2, ++moves, moved = true;
-        }
-        if (!moved) apply(x, y);
+        const Footprint box{std::max(0, x - r), std::max(0, y - r), std::min(w, x + r + 1), std::min(h, y + r + 1)};
+        const std::int64_t c = crisp_count(box);
+        window_crisp[static_cast<std::size_t>(y) * w + x] = c == 0 ? 0
+                                                            : c == std::int64_t{box.x1 - box.x0} * (box.y1 - box.y0)
+                                                                ? 2
+                                                                : 1;
       }
+  HalftoneSweeper sweeper(target_, crisp_, std::move(window_crisp), taps_, w, h, s);
+  double work = 0.0, last_sweep = 3.0 * static_cast<double>(n) * win * win;  // windows' pixels; a first guess
+  for (int sweep = 0; sweep < kMaxSweeps && work + last_sweep <= kWorkCap; ++sweep) {
+    const auto [moves, windows] = sweeper.sweep(sum);
     last_sweep = static_cast<double>(windows) * win * win;
     work += last_sweep;
     if (moves == 0) break;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "framework/core/rng.h"
+#include "framework/image/error_diffusion.h"
 #include "framework/render/raster.h"
 
 namespace lp {
@@ -31,25 +32,12 @@ std::vector<double> guide_cell_means(const Image& guide, double c, int columns, 
 // Instances per cell, error-diffused from `demand` (instances a cell asks for), serpentine rows.
 std::vector<int> guide_cell_counts(const std::vector<double>& demand, int columns, int rows) {
   std::vector<int> out(demand.size(), 0);
-  std::vector<double> cur(static_cast<std::size_t>(columns) + 2, 0.0), next(cur.size(), 0.0);
-  for (int y = 0; y < rows; ++y) {
-    const bool ltr = y % 2 == 0;
-    const int dir = ltr ? 1 : -1;
-    for (int i = 0; i < columns; ++i) {
-      const int x = ltr ? i : columns - 1 - i;
-      const std::size_t p = static_cast<std::size_t>(y) * columns + x;
-      const double v = demand[p] + cur[static_cast<std::size_t>(x) + 1];
-      const int n = std::max(0, static_cast<int>(std::floor(v + 0.5)));
-      out[p] = n;
-      const double e = v - n;
-      cur[static_cast<std::size_t>(x + dir) + 1] += e * 7 / 16;
-      next[static_cast<std::size_t>(x - dir) + 1] += e * 3 / 16;
-      next[static_cast<std::size_t>(x) + 1] += e * 5 / 16;
-      next[static_cast<std::size_t>(x + dir) + 1] += e * 1 / 16;
-    }
-    cur.swap(next);
-    std::fill(next.begin(), next.end(), 0.0);
-  }
+  serpentine_diffuse<double>(
+      columns, rows, [&](std::size_t p) { return demand[p]; },
+      [&](std::size_t p, double v) {
+        out[p] = std::max(0, static_cast<int>(std::floor(v + 0.5)));
+        return static_cast<double>(out[p]);
+      });
   return out;
 }
 
