@@ -75,6 +75,9 @@ TEST_F(OptimizeCli, EmptyConfigRunsOnDefaultsAndWritesEveryOutput) {
   ASSERT_GE(file.get(), 0);
   EXPECT_EQ(h5::get_string_attribute(file, "status"), "done");
   EXPECT_NE(h5::get_string_attribute(file, "guide_sha1"), "");
+  // The reference's search, timed before the run clock started (NaN: not written).
+  const double found = h5::number_attribute<double>(file, "quality_reference_seconds", H5T_NATIVE_DOUBLE, NAN);
+  EXPECT_TRUE(found >= 0.0 && found < 60.0) << found;
   EXPECT_NE(test::read_text(dir / "run.pattern.json").find("\"width\": 128"), std::string::npos);
 }
 

@@ -89,6 +89,24 @@ TEST(ProgressLine, NamesAHalftoneReferenceByItsLabelAndSaysItIsNoBound) {
       << out.text();
 }
 
+// The halftone is searched before the run clock starts: the first line says how long that took,
+// where it took long enough to notice, so a run's wall time beyond its cap reads as what it is.
+TEST(ProgressLine, SaysHowLongASearchedReferenceTookBeforeTheRunClock) {
+  const QualityReference ht{0.25, "z_ht", false, "reached, not a bound"}, lb{0.25, "z_LB", true, ""};
+  auto first_line = [](const QualityReference& ref, double seconds) {
+    Captured out;
+    ProgressObserver p(out.file, false, Budget{.max_iterations = 100}, 5.0);
+    p.set_reference_seconds(seconds);
+    p.begin(RunInfo{"x", 1, 1, 0.5, 0, ref}, Pattern{});
+    return out.text();
+  };
+  EXPECT_NE(first_line(ht, 0.72).find("z_ht = 0.250000 (reached, not a bound; found in 0.7 s, before the run clock)\n"),
+            std::string::npos)
+      << first_line(ht, 0.72);
+  EXPECT_NE(first_line(ht, 0.01).find("z_ht = 0.250000 (reached, not a bound)\n"), std::string::npos);
+  EXPECT_NE(first_line(lb, 0.72).find("z_LB = 0.250000\n"), std::string::npos);  // a bound is not searched
+}
+
 // in_motion's z_est: the line says what the value is, with the proven bound beside it.
 TEST(ProgressLine, AnEstimateSaysSoAndNamesTheProvenBound) {
   Captured out;

@@ -6,6 +6,7 @@
 #include "app/jobs/optimize_job.h"
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 
 #include <tbb/info.h>
@@ -46,6 +47,7 @@ RunSummary optimize_layer(OptimizeLayer& l, std::size_t k, const RunMetadata& me
   std::optional<Hdf5Recorder> recorder;
   if (recording) recorder.emplace(out, meta, l.cfg.track, &l.shapes, group);
   ProgressObserver progress(hooks.progress, hooks.terminal, budget);
+  progress.set_reference_seconds(meta.reference_seconds);
   std::optional<PreviewObserver> preview;
   Observers observers;
   if (recorder) observers.push_back(&*recorder);
@@ -79,14 +81,23 @@ Image render_layers(const std::vector<const Pattern*>& patterns, const std::vect
   return image;
 }
 
+// The objective's quality reference and the seconds computing it took (`seconds`, added to):
+// density's z_ht is searched at its first call, before the run clock starts.
+QualityReference timed_reference(const Objective& objective, double& seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  QualityReference r = objective.quality_reference();
+  seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 // A layered root's reference: the mean of its layers' values, with their label when they agree
 // ("z_ref" when they do not), proven only if every layer's is.
-QualityReference mean_reference(const std::vector<OptimizeLayer>& layers) {
-  QualityReference mean = layers.front().objective->quality_reference();
+QualityReference mean_reference(const std::vector<OptimizeLayer>& layers, double& seconds) {
+  QualityReference mean = timed_reference(*layers.front().objective, seconds);
   mean.value = 0.0;
   mean.proven = true;
   for (const OptimizeLayer& l : layers) {
-    const QualityReference r = l.objective->quality_reference();
+    const QualityReference r = timed_reference(*l.objective, seconds);
     mean.value += r.value / static_cast<double>(layers.size());
     if (r.label != mean.label) mean = {mean.value, "z_ref", mean.proven, "a mean of the layers' references"};
     mean.proven = mean.proven && r.proven;
@@ -165,7 +176,8 @@ RunMetadata optimize_scene_metadata(const PreparedOptimize& job, const RunConfig
   scene_meta.z_lower_bound = 0.0;
   for (const OptimizeLayer& l : job.layers)
     scene_meta.z_lower_bound += l.objective->lower_bound() / static_cast<double>(job.layers.size());
-  scene_meta.reference = mean_reference(job.layers);
+  scene_meta.reference_seconds = 0.0;
+  scene_meta.reference = mean_reference(job.layers, scene_meta.reference_seconds);
   return scene_meta;
 }
 
@@ -276,7 +288,9 @@ OptimizeResult run_optimize(PreparedOptimize& job, const OptimizeHooks& hooks) {
       meta.layout = l.strategy->layout();
       meta.objective = l.objective->name();
       meta.z_lower_bound = l.objective->lower_bound();
-      meta.reference = l.objective->quality_reference();
+      double seconds = 0.0;  // the reference was found when the job was prepared (the scene's)
+      meta.reference = timed_reference(*l.objective, seconds);
+      if (layered) meta.reference_seconds = seconds;  // its root holds the time for every layer
       meta.z_divisor = l.objective->z_divisor();
       meta.has_ids = l.pattern.has_ids;
       meta.groups = l.pattern.groups;

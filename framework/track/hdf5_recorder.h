@@ -49,6 +49,9 @@ struct RunMetadata {
   std::string objective = "mean_abs";
   double z_lower_bound = std::numeric_limits<double>::quiet_NaN();
   QualityReference reference;
+  // Seconds spent finding `reference` before the run's clock started (density's z_ht is searched
+  // then): with the clock's wall_s, where a run's wall time went. NaN: not measured.
+  double reference_seconds = std::numeric_limits<double>::quiet_NaN();
   // Objective::z_divisor(): > 0, the z columns are stored as integer sums over it; 0, as float64.
   double z_divisor = 0.0;
   std::vector<std::string> shapes;

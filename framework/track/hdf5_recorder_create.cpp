@@ -62,6 +62,7 @@ void write_run_start_attributes(std::int64_t object, const RunMetadata& meta, in
   h5::set_double_attribute(f, "quality_reference", meta.reference.value);
   h5::set_string_attribute(f, "quality_reference_label", meta.reference.label);
   h5::set_int_attribute(f, "quality_reference_proven", meta.reference.proven ? 1 : 0);
+  h5::set_double_attribute(f, "quality_reference_seconds", meta.reference_seconds);
   h5::set_string_attribute(f, "start_time", meta.start_time);
   h5::set_string_attribute(f, "end_time", "");
   h5::set_string_attribute(f, "status", "running");

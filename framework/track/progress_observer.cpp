@@ -32,11 +32,14 @@ void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   reference_ = info.reference;
   const QualityReference& ref = info.reference;
   // A value the search reached, not a bound, says so: z below it is possible.
-  char bound[160];
+  char bound[224];
   std::snprintf(bound, sizeof bound, "%s unknown", ref.label.c_str());
+  char found[64] = "";
+  if (!ref.proven && reference_seconds_ >= 0.05)
+    std::snprintf(found, sizeof found, "; found in %.1f s, before the run clock", reference_seconds_);
   if (std::isfinite(ref.value))
-    std::snprintf(bound, sizeof bound, "%s = %.6f%s%s%s", ref.label.c_str(), ref.value, ref.proven ? "" : " (",
-                  ref.proven ? "" : ref.kind.c_str(), ref.proven ? "" : ")");
+    std::snprintf(bound, sizeof bound, "%s = %.6f%s%s%s%s", ref.label.c_str(), ref.value, ref.proven ? "" : " (",
+                  ref.proven ? "" : ref.kind.c_str(), found, ref.proven ? "" : ")");
   if (!terminal_)
     std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f%s with %lld instances, %s\n", info.strategy.c_str(),
                  info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,

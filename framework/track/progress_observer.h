@@ -17,6 +17,9 @@ class ProgressObserver final : public Observer {
   void begin(const RunInfo& info, const Pattern& initial) override;
   Action on_iteration(const IterationRecord& record, const Pattern& reference) override;
   void end(const RunSummary& summary, const Pattern& best) override;
+  // The seconds finding the quality reference took before the run clock started: the first line
+  // says them where the reference was searched (not a proven bound) and it took 0.05 s or more.
+  void set_reference_seconds(double seconds) { reference_seconds_ = seconds; }
 
  private:
   void print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent, double eval_rate,
@@ -29,6 +32,7 @@ class ProgressObserver final : public Observer {
   double last_print_s_ = 0.0;
   std::int64_t last_iteration_ = 0, last_evaluations_ = 0, window_accepted_ = 0;
   QualityReference reference_;  // value NaN: the objective has none
+  double reference_seconds_ = 0.0;
 };
 
 }  // namespace lp
