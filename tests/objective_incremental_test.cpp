@@ -89,8 +89,15 @@ TEST(IncrementalObjective, TenThousandRandomChangesEqualFullEvaluation) {
     EXPECT_EQ(a.count, b.count) << "sequence " << seq;
     EXPECT_EQ(a.numerator, b.numerator);
     EXPECT_EQ(a.tiles.sum, b.tiles.sum);
-    EXPECT_EQ(a.gain, b.gain) << "sequence " << seq;
-    EXPECT_EQ(a.loss, b.loss) << "sequence " << seq;
+    // A row's sums are kept up to a constant of its own (mean_abs_state.h): compared from its first.
+    const auto rows = [&](const std::vector<std::uint32_t>& v) {
+      const std::size_t stride = static_cast<std::size_t>(a.tiles.width) + 1;
+      std::vector<std::uint32_t> out(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] - v[i - i % stride];
+      return out;
+    };
+    EXPECT_EQ(rows(a.gain), rows(b.gain)) << "sequence " << seq;
+    EXPECT_EQ(rows(a.loss), rows(b.loss)) << "sequence " << seq;
     EXPECT_FALSE(a.gain.empty());
   };
   EXPECT_EQ(check_random_changes(200, make, differing, same), 10000);

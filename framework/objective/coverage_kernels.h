@@ -58,11 +58,14 @@ inline std::int64_t sum_unstamped(std::uint16_t* st, const std::int32_t* w, int 
   return sum;
 }
 
-// c[x] += v over [x0, x1): an instance counted into the reference's coverage.
-inline void add_to_span(std::int32_t* c, int x0, int x1, std::int32_t v) {
+// c[x] += v over [x0, x1): an instance counted into the reference's coverage, or (unsigned, so it
+// wraps) a constant added to a stretch of mean_abs's row prefix sums.
+template <class T>
+inline void add_to_span(T* c, int x0, int x1, T v) {
+  static_assert(sizeof(T) == 4, "four 32-bit lanes");
   int x = x0;
 #if defined(__SSE2__)
-  const __m128i vv = _mm_set1_epi32(v);
+  const __m128i vv = _mm_set1_epi32(static_cast<int>(v));
   for (; x + 4 <= x1; x += 4) {
     __m128i* p = reinterpret_cast<__m128i*>(c + x);
     _mm_storeu_si128(p, _mm_add_epi32(_mm_loadu_si128(p), vv));

@@ -21,44 +21,53 @@ void build_prefix_sums(MeanAbsState& st, const std::int32_t* weight, int width, 
   for (int y = 0; y < height; ++y) {
     const std::int32_t* c = st.count.data() + static_cast<std::size_t>(y) * width;
     const std::int32_t* w = weight + static_cast<std::size_t>(y) * width;
-    std::int32_t* g = st.gain.data() + static_cast<std::size_t>(y) * stride;
-    std::int32_t* l = st.loss.data() + static_cast<std::size_t>(y) * stride;
+    std::uint32_t* g = st.gain.data() + static_cast<std::size_t>(y) * stride;
+    std::uint32_t* l = st.loss.data() + static_cast<std::size_t>(y) * stride;
     std::int32_t sg = 0, sl = 0;
     for (int x = 0; x < width; ++x) {
       sg += c[x] == 0 ? w[x] : 0;
       sl += c[x] == 1 ? w[x] : 0;
-      g[x + 1] = sg;
-      l[x + 1] = sl;
+      g[x + 1] = static_cast<std::uint32_t>(sg);
+      l[x + 1] = static_cast<std::uint32_t>(sl);
     }
   }
 }
 
-// v added to p[0, n), four lanes at a time.
-void add_to_range(std::int32_t* p, std::ptrdiff_t n, std::int32_t v) {
-  if (v != 0 && n > 0) coverage::add_to_span(p, 0, static_cast<int>(n), v);
+// v added to p[from, to), four lanes at a time.
+void add_to_range(std::uint32_t* p, std::ptrdiff_t from, std::ptrdiff_t to, std::uint32_t v) {
+  if (v != 0 && to > from) coverage::add_to_span(p + from, 0, static_cast<int>(to - from), v);
 }
 
-// The prefix sums after pixels' gain and loss values changed: an edit at x changes every sum
-// right of it, so each row's edits (ascending x, as the change walk reports runs) add running
-// totals to the segments between them, up to the row's end.
+// The prefix sums after pixels' gain and loss values changed. An edit at x changes every sum
+// right of it; adding the same constant to a whole row changes no difference, so a row whose
+// edits lie right of its middle instead takes each edit off every sum at or left of it. Either
+// way the stretches between a row's edits (ascending x, as the change walk reports runs) get
+// running totals: the move's own pixels, plus the shorter of the row's two ends.
 void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsScratch::PrefixEdit>& edits) {
   const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width) + 1;
   for (std::size_t i = 0; i < edits.size();) {
     const int y = edits[i].y;
-    std::int32_t* const g = st.gain.data() + y * stride;
-    std::int32_t* const l = st.loss.data() + y * stride;
-    std::int32_t rg = 0, rl = 0;
-    std::ptrdiff_t from = edits[i].x + 1;
-    for (; i < edits.size() && edits[i].y == y; ++i) {
-      const std::ptrdiff_t to = edits[i].x + 1;
-      add_to_range(g + from, to - from, rg);
-      add_to_range(l + from, to - from, rl);
-      rg += edits[i].gain;
-      rl += edits[i].loss;
-      from = to;
+    std::uint32_t* const g = st.gain.data() + y * stride;
+    std::uint32_t* const l = st.loss.data() + y * stride;
+    std::size_t end = i;
+    std::uint32_t tg = 0, tl = 0;  // the row's totals
+    for (; end < edits.size() && edits[end].y == y; ++end) {
+      tg += static_cast<std::uint32_t>(edits[end].gain);
+      tl += static_cast<std::uint32_t>(edits[end].loss);
     }
-    add_to_range(g + from, stride - from, rg);
-    add_to_range(l + from, stride - from, rl);
+    const std::ptrdiff_t first = edits[i].x + 1, last = edits[end - 1].x + 1;
+    // Moving the head [0, first) by -total instead leaves the tail [last, stride) unmoved.
+    const bool left = first < stride - last;
+    std::uint32_t rg = left ? 0u - tg : 0u, rl = left ? 0u - tl : 0u;
+    add_to_range(g, 0, first, rg);
+    add_to_range(l, 0, first, rl);
+    for (; i < end; ++i) {
+      rg += static_cast<std::uint32_t>(edits[i].gain);
+      rl += static_cast<std::uint32_t>(edits[i].loss);
+      const std::ptrdiff_t from = edits[i].x + 1, to = i + 1 < end ? edits[i + 1].x + 1 : stride;
+      add_to_range(g, from, to, rg);  // the last stretch adds 0 when the head moved
+      add_to_range(l, from, to, rl);
+    }
   }
 }
 
@@ -73,8 +82,8 @@ struct MeanAbsRunSum {
   std::int64_t delta;
   void operator()(int y, int x0, int x1, int d) {
     if (d > 0 || d == -1) {
-      const std::int32_t* p = (d > 0 ? st->gain.data() : st->loss.data()) + static_cast<std::size_t>(y) * (width + 1);
-      delta += d > 0 ? p[x1] - p[x0] : p[x0] - p[x1];
+      const std::uint32_t* p = (d > 0 ? st->gain.data() : st->loss.data()) + static_cast<std::size_t>(y) * (width + 1);
+      delta += static_cast<std::int32_t>(d > 0 ? p[x1] - p[x0] : p[x0] - p[x1]);
     } else {
       const std::size_t row = static_cast<std::size_t>(y) * width;
       delta -= coverage::sum_where_count_is(st->count.data() + row, weight + row, x0, x1, -d);

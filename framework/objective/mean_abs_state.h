@@ -36,7 +36,10 @@ struct MeanAbsState final : ReferenceState {
   // loss[x] over those covered exactly once. A run whose count rises flips its uncovered pixels
   // on, one whose count falls by 1 its pixels covered once off: either scores by two reads,
   // whatever its length (only a change of several instances lowers a count by more).
-  std::vector<std::int32_t> gain, loss;
+  // Only differences within a row are read, so each row holds its sums plus a constant of its
+  // own (apply_change moves the shorter side of an edit, not always the right one); unsigned,
+  // so that constant wraps, and a difference, which fits int32, comes out exact.
+  std::vector<std::uint32_t> gain, loss;
   ResidualTiles tiles;  // sums of R = G - U [covered]
 };
 
