@@ -129,10 +129,24 @@ PixelBounds project_loop(const Shape& shape, const Instance& inst, int width, in
   s.loop.resize(n);
   Eigen::Vector2d* const q = s.loop.data();
   const std::uint32_t* const index = shape.convex_loop.data();
-  for (std::size_t i = 0; i < n; ++i) p.project(pos[index[i]], q[i]);
+  if (n == 0) {
+    loop = raster_detail::loop_points(q, 0);
+  } else {
+    // The top and bottom vertices as loop_points() picks them (the first lowest and the first
+    // highest y), found while projecting rather than in a second pass over the loop.
+    p.project(pos[index[0]], q[0]);
+    double ytop = q[0].y(), ybottom = ytop;
+    int top = 0, bottom = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+      p.project(pos[index[i]], q[i]);
+      const double y = q[i].y();
+      if (y < ytop) ytop = y, top = static_cast<int>(i);
+      if (y > ybottom) ybottom = y, bottom = static_cast<int>(i);
+    }
+    loop = {q, static_cast<int>(n), top, bottom};
+  }
   Eigen::Vector2d unused;
   for (std::uint32_t v : shape.off_loop) p.project(pos[v], unused);
-  loop = raster_detail::loop_points(q, static_cast<int>(n));
   return p.bounds(width, height);
 }
 
