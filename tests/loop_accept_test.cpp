@@ -1,6 +1,7 @@
 // The loop's accept step for several disjoint candidates (framework/optimize/stochastic_loop_accept.h):
 // applied one after another they give what the merged change gives, bit for bit (pattern, ids,
-// z, residual tiles and every later score), under mean_abs, density and in_motion.
+// z, residual tiles and every later score), under mean_abs, density and in_motion; and the
+// reference is rebuilt from the pattern after them and the instances they replaced or removed.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -81,6 +82,12 @@ TEST(LoopAccept, ChangesAppliedInTurnEqualTheMergedChangeUnderEveryObjective) {
     ChangeSet remapped;
     apply_in_turn(*obj, *turn_state, turn_pattern, taken, *scratch, remapped);
     ASSERT_EQ(turn_pattern.instances, merged_pattern.instances) << "sequence " << seq;
+    // The reference again from the pattern after and the instances the changes replaced or removed.
+    TakenInstances saved;
+    save_taken(ref, taken, saved);
+    Pattern rebuilt;
+    rebuild_reference(turn_pattern, saved, rebuilt);
+    ASSERT_EQ(rebuilt.instances, ref.instances) << "sequence " << seq;
     ASSERT_EQ(turn_state->z, merged_state->z) << "sequence " << seq;
     if (const ResidualTiles* t = obj->residual_tiles(*turn_state)) {
       EXPECT_EQ(t->sum, obj->residual_tiles(*merged_state)->sum) << "sequence " << seq;

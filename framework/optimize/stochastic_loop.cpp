@@ -145,13 +145,18 @@ class LoopRun {
     finish_accept(taken.size());
   }
 
-  // The taken changes one by one (stochastic_loop_accept.h) on a copy of the reference pattern, so
-  // the reference is still whole when it must become the best pattern.
+  // The taken changes one by one (stochastic_loop_accept.h), straight onto the reference pattern.
+  // Each lowers z and their footprints are apart, so z nearly always falls; where in_motion's
+  // frame sums round it above the best (or any objective's would), the reference that was best is
+  // rebuilt from the few instances the changes replaced or removed, not kept as a whole copy.
   void accept_in_turn() {
-    work_ = ref_.pattern;
-    apply_in_turn(objective_, *ref_.state, work_, taken_changes_, *serial_scratch_, remapped_);
-    keep_best_before(ref_.state->z);
-    std::swap(ref_.pattern, work_);
+    const bool keep = best_is_reference_;
+    if (keep) save_taken(ref_.pattern, taken_changes_, taken_);
+    apply_in_turn(objective_, *ref_.state, ref_.pattern, taken_changes_, *serial_scratch_, remapped_);
+    if (keep && ref_.state->z > z_best_) {
+      rebuild_reference(ref_.pattern, taken_, best_);
+      best_is_reference_ = false;
+    }
     ref_.z = ref_.state->z;
   }
 
@@ -205,7 +210,7 @@ class LoopRun {
   ChangeSet combined_;
   std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken
   ChangeSet remapped_;
-  Pattern work_;
+  TakenInstances taken_;  // what accept_in_turn() needs to rebuild the reference
   std::vector<double> columns_;
   Pattern best_;
   bool best_is_reference_ = true;  // while the reference is the best (every greedy run) it is not copied

@@ -33,4 +33,34 @@ void apply_in_turn(const Objective& objective, ReferenceState& state, Pattern& p
   }
 }
 
+void save_taken(const Pattern& reference, std::span<const ChangeSet* const> changes, TakenInstances& out) {
+  out.old.clear();
+  out.size = reference.instances.size();
+  for (const ChangeSet* c : changes) {
+    for (const auto& r : c->replaced)
+      out.old.push_back({r.first, false, reference.instances[static_cast<std::size_t>(r.first)]});
+    for (std::int32_t i : c->removed) out.old.push_back({i, true, reference.instances[static_cast<std::size_t>(i)]});
+  }
+  std::sort(out.old.begin(), out.old.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+}
+
+void rebuild_reference(const Pattern& after, const TakenInstances& taken, Pattern& out) {
+  out.width = after.width;
+  out.height = after.height;
+  out.has_ids = after.has_ids;
+  out.shapes = after.shapes;
+  out.groups = after.groups;
+  out.instances.clear();
+  out.instances.reserve(taken.size);
+  std::size_t kept = 0, o = 0;  // the next kept instance of `after`, the next saved one
+  for (std::size_t i = 0; i < taken.size; ++i) {
+    if (o < taken.old.size() && static_cast<std::size_t>(taken.old[o].index) == i) {
+      out.instances.push_back(taken.old[o].instance);
+      kept += taken.old[o++].removed ? 0 : 1;  // a replaced instance holds its place in `after`
+      continue;
+    }
+    out.instances.push_back(after.instances[kept++]);
+  }
+}
+
 }  // namespace lp

@@ -5,7 +5,9 @@
 // superlinear bookkeeping of a many-instance change or, past half the instances, a new reference
 // (under in_motion T of each). The result is the merged change's, bit for bit: the same pattern
 // and ids, and a state that scores exactly (objective.h), so every later value is the same.
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "framework/objective/objective.h"
 
@@ -21,5 +23,21 @@ bool can_apply_in_turn(const Pattern& reference, std::span<const ChangeSet* cons
 // moved down past the earlier changes' removals. `remapped` is working memory.
 void apply_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
                    std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch, ChangeSet& remapped);
+
+// The instances `changes` replace or remove, as the reference held them: what the pattern after
+// apply_in_turn() needs to become the reference again, a few instances rather than a copy of all.
+struct TakenInstances {
+  struct Old {
+    std::int32_t index;
+    bool removed;
+    Instance instance;
+  };
+  std::vector<Old> old;  // ascending index
+  std::size_t size = 0;  // the reference's instances
+};
+void save_taken(const Pattern& reference, std::span<const ChangeSet* const> changes, TakenInstances& out);
+// The reference's instances again, from the pattern after apply_in_turn() of the saved changes:
+// its kept instances keep their order, and the additions follow them.
+void rebuild_reference(const Pattern& after, const TakenInstances& taken, Pattern& out);
 
 }  // namespace lp
