@@ -10,7 +10,6 @@
 #include <time.h>
 
 #include <cmath>
-#include <span>
 
 #include <tbb/global_control.h>
 
@@ -118,48 +117,6 @@ static void BM_W1_InMotionMoveRestWeight(benchmark::State& state) {
   score_moves(state, *w1_in_motion(w, {}, 0.2), w, px);
 }
 BENCHMARK(BM_W1_InMotionMoveRestWeight)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-
-// W1's moves scored arg at a time through evaluate_changes(), as the loop hands a task its run of
-// candidates: in_motion scores them frame by frame. Time per batch; move_us per move.
-static void score_move_batches(benchmark::State& state, const Objective& objective, const bench::Workload& w) {
-  const auto scratch = objective.make_scratch();
-  const auto ref = objective.make_reference(w.pattern, *scratch);
-  double px = 0;
-  const std::vector<ChangeSet> moves = w1_moves(w, px);
-  const auto batch = static_cast<std::size_t>(state.range(0));
-  std::vector<double> z(batch);
-  std::vector<Footprint> touched(batch);
-  std::size_t at = 0;
-  for (auto _ : state) {
-    objective.evaluate_changes(*ref, w.pattern, std::span(moves).subspan(at, batch), *scratch, z, touched);
-    benchmark::DoNotOptimize(z.data());
-    at = (at + batch) % (moves.size() - batch + 1);
-  }
-  state.counters["move_us"] = benchmark::Counter(static_cast<double>(state.iterations() * batch) * 1e-6,
-                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
-static void BM_W1_IncrementalMoveBatch(benchmark::State& state) {
-  const auto w = bench::w1();
-  score_move_batches(state, MeanAbsDifference(w.guide, w.shapes), w);
-}
-BENCHMARK(BM_W1_IncrementalMoveBatch)
-    ->Arg(16)
-    ->Arg(128)
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-
-static void BM_W1_InMotionMoveBatch(benchmark::State& state) {
-  const auto w = w1_with_ids();
-  score_move_batches(state, *w1_in_motion(w), w);
-}
-BENCHMARK(BM_W1_InMotionMoveBatch)
-    ->Arg(16)
-    ->Arg(128)
-    ->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
 
 // Where in_motion's move spends its time beyond 8 one-frame moves (benchmarks/RESULTS.md, issue
 // 25): the one-frame move scored against 1 state 8 times or against 8 copies of it (arg), and

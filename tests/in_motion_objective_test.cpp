@@ -133,6 +133,33 @@ TEST(InMotion, TheDifferentialFuzzProgramFindsNothingInItsInMotionInputs) {
   }
 }
 
+TEST(InMotion, APatternWithoutIdsScoresEachChangeWhole) {
+  // Keyed by index (a removal moves every later instance), a change is scored by evaluating the
+  // changed pattern, and its footprint is the whole frame.
+  const ShapeSet shapes = test::builtin_shapes();
+  const Image guide = test::random_guide(60, 48, 3);
+  const AnimationOptions motion = test::lively_motion(3);
+  const InMotionObjective obj(std::make_unique<MeanAbsDifference>(guide, shapes), guide_groups(guide, motion), motion,
+                              24, in_motion_times(3, 24, InMotionObjective::Sampling::Even, motion.seed));
+  Stream rng(9, 2, 0, Purpose::Test);
+  Pattern ref;
+  ref.width = 60;
+  ref.height = 48;
+  for (int i = 0; i < 8; ++i) ref.instances.push_back(test::random_instance(rng, 60, 48, 3));
+  const auto scratch = obj.make_scratch();
+  const auto state = obj.make_reference(ref, *scratch);
+  for (int c = 0; c < 12; ++c) {
+    const ChangeSet change = test::random_change(rng, ref, 3);
+    Footprint f;
+    const double z = obj.evaluate_change(*state, ref, change, *scratch, &f);
+    Pattern changed;
+    apply_change(ref, change, changed);
+    EXPECT_EQ(z, obj.evaluate(changed, *scratch)) << c;
+    EXPECT_EQ(f.x1, 60);
+    EXPECT_EQ(f.y1, 48);
+  }
+}
+
 // A config of the moving pattern for the CLI tests.
 std::string config(const std::string& objective, const std::string& extra = "") {
   return R"({"guide": ")" + (test::source_dir() / "experiments/assets/strokes.png").string() +

@@ -93,9 +93,6 @@ class InMotionObjective final : public Objective {
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;
   double evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                          ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
-  // Frame by frame: each frame's state scores every change of the batch (in_motion_batch.cpp).
-  void evaluate_changes(const ReferenceState& state, const Pattern& reference, std::span<const ChangeSet> changes,
-                        ObjectiveScratch& scratch, std::span<double> z, std::span<Footprint> touched) const override;
   void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                     ObjectiveScratch& scratch) const override;
 

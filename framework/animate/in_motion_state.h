@@ -1,6 +1,5 @@
 #pragma once
-// in_motion's reference state and per-thread working memory (internal to
-// in_motion_objective.cpp and in_motion_batch.cpp, which score one change and a batch of them).
+// in_motion's reference state and per-thread working memory (internal to in_motion_objective.cpp).
 #include <memory>
 #include <vector>
 
@@ -16,12 +15,6 @@ struct InMotionScratch final : ObjectiveScratch {
   Pattern posed;
   std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
   ChangeSet change;             // a change posed in one frame
-  // A batch: each change's keys, the changes posed in one frame, their z and footprints there,
-  // and their running sums over the frames.
-  std::vector<std::vector<MotionKey>> batch_keys;
-  std::vector<ChangeSet> batch_posed;
-  std::vector<double> batch_z, batch_sum;
-  std::vector<Footprint> batch_touched;
 };
 
 // What one thread needs to move one frame's state (apply_change moves the frames in parallel).
@@ -40,8 +33,7 @@ struct InMotionState final : ReferenceState {
 inline InMotionScratch& in_motion_scratch(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
 
 // Keys of a change's new instances: replacements keep the replaced one's id, additions get fresh
-// ones from `first_new_id` (the reference's next_instance_id, which a batch finds once: it reads
-// every instance).
+// ones from `first_new_id` (the reference's next_instance_id).
 void change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c, std::uint64_t first_new_id,
                  std::vector<MotionKey>& keys);
 

@@ -13,12 +13,6 @@ double Objective::evaluate_change(const ReferenceState&, const Pattern&, const C
                                   Footprint*) const {
   throw std::logic_error(name() + ": no incremental evaluation");
 }
-void Objective::evaluate_changes(const ReferenceState& state, const Pattern& reference,
-                                 std::span<const ChangeSet> changes, ObjectiveScratch& scratch, std::span<double> z,
-                                 std::span<Footprint> touched) const {
-  for (std::size_t c = 0; c < changes.size(); ++c)
-    z[c] = evaluate_change(state, reference, changes[c], scratch, touched.empty() ? nullptr : &touched[c]);
-}
 void Objective::apply_change(ReferenceState&, const Pattern&, const ChangeSet&, ObjectiveScratch&) const {
   throw std::logic_error(name() + ": no incremental evaluation");
 }

@@ -18,7 +18,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <span>
 #include <string>
 
 #include "framework/objective/change_set.h"
@@ -103,14 +102,6 @@ class Objective {
   // change's footprint.
   virtual double evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                                  ObjectiveScratch& scratch, Footprint* touched = nullptr) const;
-  // evaluate_change() of each of `changes` into z[c] and, if `touched` is not empty, touched[c]
-  // (both sized as `changes`): the same bits as one call per change, in any batch. The loop hands
-  // each thread's run of candidates here, so an objective that keeps several states (in_motion's
-  // frames) can score every candidate against one state before it moves to the next, while that
-  // state is in cache. By default, one evaluate_change() per change.
-  virtual void evaluate_changes(const ReferenceState& state, const Pattern& reference,
-                                std::span<const ChangeSet> changes, ObjectiveScratch& scratch, std::span<double> z,
-                                std::span<Footprint> touched) const;
   // Moves `state` from `reference` to apply_change(reference, change); state.z becomes its value.
   virtual void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                             ObjectiveScratch& scratch) const;

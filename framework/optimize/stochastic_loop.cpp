@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -19,9 +18,9 @@ namespace lp {
 
 namespace {
 
-// The most candidates a task proposes and scores in one evaluate_changes() call (an objective of
-// several states may score them state by state); fewer for small K, which then still spreads over
-// 8 threads (TBB splits a range down to between half the grain and the grain).
+// The most candidates a task proposes and scores in one go (one scratch lookup, fewer tasks); fewer
+// for small K, which then still spreads over 8 threads (TBB splits a range down to between half
+// the grain and the grain).
 constexpr int kMaxChunk = 16;
 
 bool score_incrementally(const ChangeSet& c, std::size_t reference_size) {
@@ -72,8 +71,7 @@ class LoopRun {
     for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
   }
 
-  // Candidates [b, e): proposed, the whole ones evaluated, each run of consecutive changes scored
-  // by one evaluate_changes() call (an objective of several states scores a run state by state).
+  // Candidates [b, e): proposed, then scored from the change or, where that costs more, whole.
   // Every z depends on its candidate alone, so how TBB chunks the range changes no bit.
   void propose_and_score_chunk(std::int64_t iteration, int b, int e) {
     const std::size_t n = ref_.pattern.instances.size();
@@ -83,22 +81,13 @@ class LoopRun {
       c.clear();
       proposer_.propose(ref_.pattern, iteration, k, c);
       slots_.whole[k] = !(incremental_ && score_incrementally(c, n));
-      if (!slots_.whole[k]) continue;
+      if (!slots_.whole[k]) {
+        slots_.z[k] = objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
+        continue;
+      }
       apply_change(ref_.pattern, c, slots_.patterns[k]);
       slots_.z[k] = objective_.evaluate(slots_.patterns[k], s);
       slots_.touched[k] = {0, 0, ref_.pattern.width, ref_.pattern.height};
-    }
-    for (int k = b; k < e;) {
-      if (slots_.whole[k]) {
-        ++k;
-        continue;
-      }
-      int run_end = k + 1;
-      while (run_end < e && !slots_.whole[run_end]) ++run_end;
-      const auto count = static_cast<std::size_t>(run_end - k);
-      objective_.evaluate_changes(*ref_.state, ref_.pattern, std::span(slots_.changes).subspan(k, count), s,
-                                  std::span(slots_.z).subspan(k, count), std::span(slots_.touched).subspan(k, count));
-      k = run_end;
     }
   }
 
