@@ -171,6 +171,7 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
   double sum = 0.0;
   for (const auto& f : st->frames) sum += f->z;
   st->z = blend(sum, st->rest ? st->rest->z : 0.0);
+  st->next_id = next_instance_id(reference);
   return st;
 }
 
@@ -226,7 +227,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     if (touched) *touched = {0, 0, width(), height()};
     return evaluate(changed, scratch);
   }
-  change_keys(motion_, reference, change, change.added.empty() ? 0 : next_instance_id(reference), s.keys);
+  change_keys(motion_, reference, change, st.next_id, s.keys);
   double sum = 0.0;
   Footprint all;
   for (std::size_t k = 0; k < times_.size(); ++k) {
@@ -256,7 +257,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     st = std::move(static_cast<InMotionState&>(*fresh));
     return;
   }
-  change_keys(motion_, reference, change, change.added.empty() ? 0 : next_instance_id(reference), s.keys);
+  change_keys(motion_, reference, change, st.next_id, s.keys);
   // The frames' states are independent: moved in parallel (an accepted change is the loop's
   // serial step, T base applies long), summed in frame order after.
   const std::size_t frames = times_.size(), states = frames + (st.rest ? 1 : 0);
@@ -273,6 +274,8 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
   double sum = 0.0;
   for (std::size_t k = 0; k < frames; ++k) sum += st.frames[k]->z;
   st.z = blend(sum, st.rest ? st.rest->z : 0.0);
+  // Additions take the ids above every other; a removal may take away the highest.
+  st.next_id = change.removed.empty() ? st.next_id + change.added.size() : next_instance_id(st.posed.front());
 }
 
 void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor,

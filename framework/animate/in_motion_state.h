@@ -27,6 +27,8 @@ struct InMotionState final : ReferenceState {
   std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
   std::vector<Pattern> posed;                           // the reference posed in each
   std::unique_ptr<ReferenceState> rest;                 // the base's state of the reference at rest (rest_weight > 0)
+  // next_instance_id(reference): an addition's fresh id, kept here since finding it reads every instance.
+  std::uint64_t next_id = 0;
   tbb::enumerable_thread_specific<std::unique_ptr<FrameApplyScratch>> apply_scratch;  // made on first use
 };
 
