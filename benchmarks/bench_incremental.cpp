@@ -266,7 +266,11 @@ static void BM_DensityHalftone(benchmark::State& state) {
 }
 BENCHMARK(BM_DensityHalftone)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
-static void local_search_loop(benchmark::State& state, const bench::Workload& w, const Objective& objective) {
+// `fresh`: every benchmark iteration is the same 200 loop iterations from W1 with the same seed,
+// so the work timed does not depend on how far earlier iterations got (the default continues the
+// last pattern, which is what a long run does, but its rate then depends on the machine's pace).
+static void local_search_loop(benchmark::State& state, const bench::Workload& w, const Objective& objective,
+                              bool fresh = false) {
   const int threads = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   LocalSearch::Options o;  // K = 128, greedy, disjoint moves accepted together
@@ -280,8 +284,9 @@ static void local_search_loop(benchmark::State& state, const bench::Workload& w,
   for (auto _ : state) {
     Budget b;
     b.max_iterations = 200;
-    const RunSummary s =
-        strategy.run(Problem{objective, w.guide, w.shapes, static_cast<std::uint64_t>(iterations + 1)}, pattern, b, {});
+    if (fresh) pattern = w.pattern;
+    const std::uint64_t seed = fresh ? 1 : static_cast<std::uint64_t>(iterations + 1);
+    const RunSummary s = strategy.run(Problem{objective, w.guide, w.shapes, seed}, pattern, b, {});
     iterations += s.iterations;
     evaluations += s.evaluations - 1;
     z = s.z_final;
@@ -308,5 +313,18 @@ static void BM_W1_InMotionLoop(benchmark::State& state) {
   local_search_loop(state, w, *w1_in_motion(w));
 }
 BENCHMARK(BM_W1_InMotionLoop)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// The loop target's pair at fixed work: 200 iterations from W1, seed 1, each time.
+static void BM_W1_LocalSearchLoopFromW1(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  local_search_loop(state, w, MeanAbsDifference(w.guide, w.shapes), true);
+}
+BENCHMARK(BM_W1_LocalSearchLoopFromW1)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+static void BM_W1_InMotionLoopFromW1(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  local_search_loop(state, w, *w1_in_motion(w), true);
+}
+BENCHMARK(BM_W1_InMotionLoopFromW1)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 }  // namespace lp
