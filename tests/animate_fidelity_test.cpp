@@ -155,5 +155,61 @@ TEST_F(AnimFidelity, ABadObjectiveInTheConfigNamesTheField) {
   EXPECT_FALSE(fs::exists(dir / "a"));
 }
 
+// The flicker bound (framework/animate/flicker_bound.h) as animate writes it.
+double read_attribute(const fs::path& file, const char* name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  double v = 0;
+  h5.openGroup("/animation").openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+bool has_member(const fs::path& file, const char* name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  return h5.nameExists(name);
+}
+
+class FlickerInAnimate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    save_pattern(dir / "p.json", test::random_pattern(64, 48, 14, 5, 14, 11));
+    std::string pgm = "P5 64 48 255\n";  // a white disc on black with a grey ramp beside it
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x)
+        pgm += static_cast<char>((x - 40) * (x - 40) + (y - 24) * (y - 24) < 120 ? 255 : x < 20 ? 12 * x : 0);
+    test::write_text(dir / "guide.pgm", pgm);
+  }
+  test::CliResult animate(const std::string& objective, int frames) {
+    test::write_text(dir / "c.json", R"({"seed": 3, "guide": {"path": "guide.pgm"}, "objective": )" + objective + "}");
+    return test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames",
+                          std::to_string(frames), "-o", (dir / "a").string(), "--force"});
+  }
+  test::TempDir dir;
+};
+
+// What animate writes is the bound of its own frames: at most their mean z, above z_LB when they move.
+TEST_F(FlickerInAnimate, TheFileCarriesTheBoundOfItsFramesUnderMeanAbs) {
+  const auto r = animate(R"({"type": "mean_abs"})", 24);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path f = dir / "a" / "animation.h5";
+  const auto z = read_dataset(f, "/animation/z_frame");
+  const auto flicker = read_dataset(f, "/animation/flicker_frame");
+  ASSERT_EQ(flicker.size(), z.size());
+  double mean = 0.0;
+  for (double v : z) mean += v / static_cast<double>(z.size());
+  const double bound = read_attribute(f, "z_flicker_bound");
+  EXPECT_LE(bound, mean);
+  double moved = 0.0;
+  for (double v : flicker) moved += v;
+  EXPECT_GT(moved, 0.0);
+  EXPECT_NE(r.out.find("with this motion mean z >= "), std::string::npos) << r.out;
+}
+
+TEST_F(FlickerInAnimate, NoBoundUnderABlurringObjective) {
+  const auto r = animate(R"({"type": "density", "sigma": 2})", 6);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(has_member(dir / "a" / "animation.h5", "/animation/flicker_frame"));
+  EXPECT_EQ(r.out.find("with this motion"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace lp

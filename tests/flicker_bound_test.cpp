@@ -1,25 +1,19 @@
 // The flicker bound (framework/animate/flicker_bound.h): a lower bound on a loop's mean frame z
 // under mean_abs from the visible motion it shows, checked against z computed frame by frame on
-// random mask sequences, at the hand-worked cases where it is exact, and in what animate writes.
+// random mask sequences and at the hand-worked cases where it is exact (what animate writes of it:
+// animate_fidelity_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <random>
-
-#include <H5Cpp.h>
 
 #include "framework/animate/flicker_bound.h"
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
-#include "framework/pattern/pattern_io.h"
-#include "tests/support/random_pattern.h"
-#include "tests/support/test_support.h"
 
 namespace lp {
 namespace {
 
-namespace fs = std::filesystem;
 using Mask = std::vector<std::uint8_t>;
 
 // z of every frame from its mask, exactly as mean_abs sums it (units), and the bound from the masks.
@@ -97,71 +91,6 @@ TEST(FlickerBound, NeedsAFinishedLoop) {
   EXPECT_FALSE(flicker_bound({}, 0.1));
   EXPECT_FALSE(flicker_bound({std::nan(""), 0.2}, 0.1));
   EXPECT_DOUBLE_EQ(*flicker_bound({0.2, 0.4}, 0.1), 0.25);
-}
-
-std::vector<double> read_doubles(const fs::path& file, const char* name) {
-  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
-  H5::DataSet d = h5.openDataSet(name);
-  hsize_t n = 0;
-  d.getSpace().getSimpleExtentDims(&n);
-  std::vector<double> v(n);
-  if (n) d.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-  return v;
-}
-
-double read_attribute(const fs::path& file, const char* name) {
-  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
-  double v = 0;
-  h5.openGroup("/animation").openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
-}
-
-bool has_member(const fs::path& file, const char* name) {
-  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
-  return h5.nameExists(name);
-}
-
-class FlickerInAnimate : public ::testing::Test {
- protected:
-  void SetUp() override {
-    save_pattern(dir / "p.json", test::random_pattern(64, 48, 14, 5, 14, 11));
-    std::string pgm = "P5 64 48 255\n";  // a white disc on black with a grey ramp beside it
-    for (int y = 0; y < 48; ++y)
-      for (int x = 0; x < 64; ++x)
-        pgm += static_cast<char>((x - 40) * (x - 40) + (y - 24) * (y - 24) < 120 ? 255 : x < 20 ? 12 * x : 0);
-    test::write_text(dir / "guide.pgm", pgm);
-  }
-  test::CliResult animate(const std::string& objective, int frames) {
-    test::write_text(dir / "c.json", R"({"seed": 3, "guide": {"path": "guide.pgm"}, "objective": )" + objective + "}");
-    return test::run_cli({"animate", (dir / "p.json").string(), (dir / "c.json").string(), "--frames",
-                          std::to_string(frames), "-o", (dir / "a").string(), "--force"});
-  }
-  test::TempDir dir;
-};
-
-// What animate writes is the bound of its own frames: at most their mean z, above z_LB when they move.
-TEST_F(FlickerInAnimate, TheFileCarriesTheBoundOfItsFramesUnderMeanAbs) {
-  const auto r = animate(R"({"type": "mean_abs"})", 24);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const fs::path f = dir / "a" / "animation.h5";
-  const auto z = read_doubles(f, "/animation/z_frame");
-  const auto flicker = read_doubles(f, "/animation/flicker_frame");
-  ASSERT_EQ(flicker.size(), z.size());
-  double mean = 0.0;
-  for (double v : z) mean += v / static_cast<double>(z.size());
-  const double bound = read_attribute(f, "z_flicker_bound");
-  EXPECT_LE(bound, mean);
-  double moved = 0.0;
-  for (double v : flicker) moved += v;
-  EXPECT_GT(moved, 0.0);
-  EXPECT_NE(r.out.find("with this motion mean z >= "), std::string::npos) << r.out;
-}
-
-TEST_F(FlickerInAnimate, NoBoundUnderABlurringObjective) {
-  const auto r = animate(R"({"type": "density", "sigma": 2})", 6);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_FALSE(has_member(dir / "a" / "animation.h5", "/animation/flicker_frame"));
-  EXPECT_EQ(r.out.find("with this motion"), std::string::npos) << r.out;
 }
 
 }  // namespace
