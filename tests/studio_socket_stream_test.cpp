@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -101,6 +102,68 @@ TEST(StudioSocketStream, TheGatesBytesThenTheSocketsAreReadThroughASignalStorm) 
   ssize_t got = 0;
   EXPECT_TRUE(returns_during_a_signal_storm([&] { got = stream.read(buf, sizeof buf); }));
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(std::max<ssize_t>(got, 0))), "ab");
+}
+
+// A reader that takes all the socket holds every 20 ms, so each of the writer's waits for room is
+// far shorter than the write timeout: only an overall budget for the answer's waits ends it.
+// Whether it does is an order of events: the writes must fail (or succeed) before the reader
+// has drained 500 times, at least 10 s, whatever the load.
+struct StreamTestDrain {
+  bool writes_ended_first = false;
+  ssize_t last = 0;
+  std::size_t written = 0;
+};
+
+StreamTestDrain write_to_a_draining_reader(studio::GatedSocketStream& stream, int reader_fd, std::size_t bytes) {
+  StreamTestDrain d;
+  std::atomic<bool> done{false}, gave_up{false};
+  std::thread reader([&] {
+    std::vector<char> sink(1 << 16);
+    for (int drains = 0; !done.load(); ++drains) {
+      if (drains == 500) {
+        gave_up = true;
+        ::shutdown(reader_fd, SHUT_RDWR);  // ends the writes, and so the test, either way
+        return;
+      }
+      std::this_thread::sleep_for(20ms);
+      while (::recv(reader_fd, sink.data(), sink.size(), MSG_DONTWAIT) > 0) {
+      }
+    }
+  });
+  const std::vector<char> block(1 << 16, 'x');
+  while (d.written < bytes) {
+    d.last = stream.write(block.data(), std::min(block.size(), bytes - d.written));
+    if (d.last <= 0) break;
+    d.written += static_cast<std::size_t>(d.last);
+  }
+  d.writes_ended_first = !gave_up.load();
+  done = true;
+  reader.join();
+  return d;
+}
+
+TEST(StudioSocketStream, AnAnswerToAReaderThatKeepsTakingLittleEndsAtTheWriteBudget) {
+  StreamTestSocketPair s, stop;
+  studio::StreamTimeouts t = stream_test_timeouts();
+  t.all_writes = 300ms;
+  t.write_bytes_per_s = std::size_t{1} << 40;  // its bytes earn no more waiting
+  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], t);
+  const StreamTestDrain d = write_to_a_draining_reader(stream, s.fds[1], std::size_t{1} << 40);
+  EXPECT_TRUE(d.writes_ended_first);
+  EXPECT_EQ(d.last, -1);
+}
+
+TEST(StudioSocketStream, AReaderThatKeepsTakingGetsALargeAnswerOnWhatItsBytesEarn) {
+  StreamTestSocketPair s, stop;
+  studio::StreamTimeouts t = stream_test_timeouts();
+  t.write = 5s;
+  t.all_writes = 100ms;         // spent in five drains without what the bytes earn
+  t.write_bytes_per_s = 10000;  // a drain of the socket's buffers earns seconds more
+  studio::GatedSocketStream stream(s.fds[0], "", stop.fds[0], t);
+  const std::size_t bytes = std::size_t{4} << 20;
+  const StreamTestDrain d = write_to_a_draining_reader(stream, s.fds[1], bytes);
+  EXPECT_TRUE(d.writes_ended_first);
+  EXPECT_EQ(d.written, bytes);
 }
 
 }  // namespace

@@ -28,6 +28,13 @@ struct StreamTimeouts {
   std::chrono::milliseconds read{5000};        // each wait for the client's next bytes
   std::chrono::milliseconds write{5000};       // each wait for room to send
   std::chrono::milliseconds all_reads{60000};  // the whole request after its head (an upload)
+  // All of the answer's waits for room, beyond what its bytes earn: each byte sent earns
+  // 1/write_bytes_per_s s more. A client reading a byte every 4.9 s held a worker as long as it
+  // liked; now one that takes less than 64 KiB/s (a 512 kbit/s link) is cut 60 s behind that
+  // pace, however large the answer (files reach 256 MiB). Waits, not wall time: an event stream
+  // lasts as long as its job, and waits only when its client stops reading.
+  std::chrono::milliseconds all_writes{60000};
+  std::size_t write_bytes_per_s = 65536;
 };
 
 // The address of a socket's peer (or, local, its own) as text, and its port.

@@ -35,7 +35,7 @@ bool GatedSocketStream::is_readable() const {
 // As httplib's own: room to send within the write timeout, and a peer that has not closed (an
 // event stream learns so at its next write).
 bool GatedSocketStream::is_writable() const {
-  if (!wait_for(POLLOUT, timeouts_.write)) return false;
+  if (!wait_to_send()) return false;
   char byte;
   const ssize_t n = ::recv(fd_, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
   return n != 0 && !(n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
@@ -58,12 +58,28 @@ ssize_t GatedSocketStream::read(char* ptr, std::size_t size) {
   }
 }
 
+// A wait that finds room at once costs nothing; a client that keeps the socket's buffers full
+// spends the budget however often it takes a little (each wait alone shorter than the timeout).
+bool GatedSocketStream::wait_to_send() const {
+  const double earned_s =
+      static_cast<double>(sent_) / static_cast<double>(std::max<std::size_t>(1, timeouts_.write_bytes_per_s));
+  const auto budget = timeouts_.all_writes + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                 std::chrono::duration<double>(std::min(earned_s, 1e9)));
+  const auto left = std::chrono::ceil<std::chrono::milliseconds>(budget - write_waits_);
+  if (left.count() <= 0) return false;
+  const auto start = std::chrono::steady_clock::now();
+  const bool room = wait_for(POLLOUT, std::min(left, timeouts_.write));
+  write_waits_ += std::chrono::steady_clock::now() - start;
+  return room;
+}
+
 ssize_t GatedSocketStream::write(const char* ptr, std::size_t size) {
   if (!is_writable()) return -1;
   for (;;) {
     const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) sent_ += static_cast<std::uint64_t>(n);
     if (n >= 0 || (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK)) return n;
-    if (errno != EINTR && !wait_for(POLLOUT, timeouts_.write)) return -1;
+    if (errno != EINTR && !wait_to_send()) return -1;
   }
 }
 
