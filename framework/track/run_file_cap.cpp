@@ -120,8 +120,15 @@ bool RunFileCap::keep_candidates(const IterationRecord& record) {
   // says), whatever a flush measured: so it is the same at any pace of the writer.
   const double row = 8.0 * static_cast<double>(std::max<std::size_t>(record.z_candidates.size(), candidates_));
   if (!within_run_file_cap(candidate_bytes_ + row, track_.candidates_mb_per_min, record.wall_s)) return false;
-  if (!within_run_file_cap(projected() + cost(kCandidates, in_file, in_file), track_.mb_per_min, record.wall_s,
-                           kOptionalShare))
+  // From the run's first snapshot on, the room of their quarter they have not filled is theirs:
+  // candidate rows, asked for at every iteration, filled the six tenths, and a snapshot, asked
+  // for only at an accept, found none. Not before: a run without accepts would leave a quarter
+  // of its file unused (a first accept comes early; if late, the snapshots take all the six
+  // tenths' growth until they have their share).
+  const double allowed = 1e6 * (1.0 + track_.mb_per_min * std::max(0.0, record.wall_s) / 60.0);
+  const double reserved = snapshots_asked_ ? std::max(0.0, kSnapshotShare * allowed - kind_bytes(kSnapshots)) : 0.0;
+  if (!within_run_file_cap(projected() + cost(kCandidates, in_file, in_file) + reserved, track_.mb_per_min,
+                           record.wall_s, kOptionalShare))
     return false;
   candidate_bytes_ += row;
   admit(kCandidates, in_file, in_file);
@@ -132,6 +139,7 @@ bool RunFileCap::keep_candidates(const IterationRecord& record) {
 // file are within their shares: a run of many instances and frequent accepts once wrote 600 MB a
 // minute of them.
 bool RunFileCap::keep_snapshot(const IterationRecord& record, double bytes) {
+  snapshots_asked_ = true;
   const double priced = cost(kSnapshots, bytes, bytes);
   if (!within_run_file_cap(kind_bytes(kSnapshots) + priced, track_.mb_per_min, record.wall_s, kSnapshotShare) ||
       !within_run_file_cap(projected() + priced, track_.mb_per_min, record.wall_s, kOptionalShare))

@@ -77,6 +77,7 @@ class RunFileCap {
   ByKind raw_queued_{};           // everything admitted, uncompressed
   ByKind estimated_queued_{};     // and at the prior (rows) or uncompressed (the rest)
   std::int32_t last_stage_ = 0;   // the stage of the previous iteration
+  bool snapshots_asked_ = false;  // from then on candidate rows leave the snapshots their share
   Measure seen_;                  // the optimizer's copy of the last measure, taken by keep_row
   std::mutex measure_mutex_;      // guards measure_, written by the writer thread
   Measure measure_;
