@@ -83,5 +83,45 @@ TEST(RunFileCapSnapshots, SnapshotsFirstAskedForLateTakeTheGrowthUntilTheyHaveTh
   EXPECT_GT(cap_snapshots_model(100'000), 4);  // 8
 }
 
+TEST(RunFileCapSnapshots, ASnapshotIsPricedByTheChunksItIsTheFirstToReach) {
+  RunFileCap cap(TrackOptions{}, 1, true);
+  cap.begin(0.0);
+  const RunFileCap::Snapshot s{40, 64.0, 9216.0};
+  // A chunk of 1,024 instance rows and one of 256 rows of each of the three indices, and the image.
+  EXPECT_EQ(cap.snapshot_bytes(s), 1024.0 * 64 + 3 * 256.0 * 8 + 9216);
+  IterationRecord r = cap_snapshots_record(0, 1.0, true);
+  r.wall_s = 1.0;  // the quarter is 458 KB
+  ASSERT_TRUE(cap.keep_row(r));
+  ASSERT_TRUE(cap.keep_snapshot(r, s));
+  EXPECT_EQ(cap.snapshot_bytes(s), 9216.0);             // the rows fit the chunks allocated: the image alone
+  const RunFileCap::Snapshot big{1024 * 2, 72.0, 0.0};  // reaches two more chunks (of 72-byte rows)
+  EXPECT_EQ(cap.snapshot_bytes(big), 2 * 1024.0 * 72);
+}
+
+TEST(RunFileCapSnapshots, TheFirstSnapshotsChunkKeepsTheFileWithinItsCapBeforeAFlush) {
+  // A snapshot of 40 instances at 0.5 s, then rows at the tables' prior ratio (what the model
+  // takes them to store) with no flush: the file, its chunks whole, must stay within the cap
+  // less the room kept for the end. Priced at its rows, it passed the cap by 265 KB (chunks of
+  // 4,096 rows) or 69 KB (of 1,024).
+  TrackOptions t;
+  RunFileCap cap(t, 1, true);
+  cap.begin(40e3);
+  const RunFileCap::Snapshot s{40, 64.0, 9216.0};
+  const double chunks = 1024.0 * 64 + 3 * 256.0 * 8 + 9216;
+  double truth = 40e3;
+  for (std::int64_t i = 0; i < 100'000; ++i) {
+    IterationRecord r = cap_snapshots_record(i, 1e9, i == 0);
+    r.wall_s = 0.5;
+    if (!cap.keep_row(r)) continue;
+    truth += RunFileCap::table_prior(true) * 57.0;
+    if (r.accepted) {
+      ASSERT_TRUE(cap.keep_snapshot(r, s));
+      truth += chunks;
+    }
+  }
+  EXPECT_LE(truth + kCapSnapshotsClosing, cap_snapshots_allowed(50, 0.5) + RunFileCap::table_prior(true) * 57.0);
+  EXPECT_GT(truth + kCapSnapshotsClosing, cap_snapshots_allowed(50, 0.5) - 100.0);  // the rows filled it
+}
+
 }  // namespace
 }  // namespace lp

@@ -53,12 +53,13 @@ Action Hdf5Recorder::on_iteration(const IterationRecord& record, const Pattern& 
     m.record.columns = {};
     push(std::move(m));
   }
-  // Its rows of /references: the instances (64 bytes each), its image, three indices.
-  const double snapshot =
-      64.0 * static_cast<double>(reference.instances.size()) + static_cast<double>(image_width_) * image_height_ + 24.0;
+  // Its rows of /references, priced by the chunks they are the first to reach.
+  const RunFileCap::Snapshot shape{static_cast<std::int64_t>(reference.instances.size()), reference_row_bytes_,
+                                   static_cast<double>(image_width_) * image_height_};
+  const double snapshot = cap_.snapshot_bytes(shape);
   if (record.accepted && track_.pattern_every > 0 &&
       (last_snapshot_ < 0 || record.iteration - last_snapshot_ >= track_.pattern_every) &&
-      cap_.keep_snapshot(record, snapshot)) {
+      cap_.keep_snapshot(record, shape)) {
     last_snapshot_ = record.iteration;
     Message s;
     s.raw_bytes[RunFileCap::kSnapshots] = snapshot;

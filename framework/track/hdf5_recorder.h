@@ -143,7 +143,8 @@ class Hdf5Recorder final : public Observer {
   int image_width_ = 0, image_height_ = 0;  // of /references/images; 0: none
   double image_factor_ = 1.0;
   bool finished_ = false;
-  bool with_ids_ = false;  // rows carry the id member
+  bool with_ids_ = false;              // rows carry the id member
+  double reference_row_bytes_ = 64.0;  // of an instance's row in /references (72 with ids)
 
   std::int64_t file_ = -1;  // hid_t, owned by the writer thread while it runs
   std::mutex mutex_;

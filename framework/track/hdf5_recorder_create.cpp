@@ -180,6 +180,7 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   Handle rows = h5::instance_row_type(with_ids_);
   Handle packed(check(H5Tcopy(rows), "copy the instance type"), H5Tclose);
   check_status(H5Tpack(packed), "pack the instance type");
+  reference_row_bytes_ = static_cast<double>(H5Tget_size(packed));
   {
     Handle pg = group(f, "pattern");
     h5::set_int_attribute(pg, "width", meta.width);
@@ -190,8 +191,10 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
   }
   {
     Handle rg = group(f, "references");
-    h5::create_table(rg, "instances", packed, 0, 4096);
-    for (const char* name : {"iteration", "first", "count"}) h5::create_table(rg, name, H5T_STD_I64LE, 0, 256);
+    // Chunked as the cap prices them (RunFileCap::Snapshot).
+    h5::create_table(rg, "instances", packed, 0, RunFileCap::kReferenceChunkRows);
+    for (const char* name : {"iteration", "first", "count"})
+      h5::create_table(rg, name, H5T_STD_I64LE, 0, RunFileCap::kReferenceIndexRows);
     if (image_width_ > 0) {
       const hsize_t dims[3] = {0, hsize_t(image_height_), hsize_t(image_width_)};
       const hsize_t max[3] = {H5S_UNLIMITED, dims[1], dims[2]}, chunk[3] = {1, dims[1], dims[2]};

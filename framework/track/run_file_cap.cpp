@@ -148,4 +148,21 @@ bool RunFileCap::keep_snapshot(const IterationRecord& record, double bytes) {
   return true;
 }
 
+double RunFileCap::snapshot_bytes(const Snapshot& snapshot) const {
+  auto new_chunks = [](std::int64_t before, std::int64_t added, std::int64_t chunk) {
+    return static_cast<double>((before + added + chunk - 1) / chunk - (before + chunk - 1) / chunk);
+  };
+  const double instances = new_chunks(reference_rows_, std::max<std::int64_t>(0, snapshot.rows), kReferenceChunkRows);
+  const double indices = new_chunks(snapshots_kept_, 1, kReferenceIndexRows);
+  return instances * static_cast<double>(kReferenceChunkRows) * snapshot.row_bytes +
+         indices * 3.0 * 8.0 * static_cast<double>(kReferenceIndexRows) + snapshot.image_bytes;
+}
+
+bool RunFileCap::keep_snapshot(const IterationRecord& record, const Snapshot& snapshot) {
+  if (!keep_snapshot(record, snapshot_bytes(snapshot))) return false;
+  reference_rows_ += snapshot.rows;
+  ++snapshots_kept_;
+  return true;
+}
+
 }  // namespace lp

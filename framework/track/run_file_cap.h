@@ -51,6 +51,24 @@ class RunFileCap {
   bool keep_candidates(const IterationRecord& record);
   bool keep_snapshot(const IterationRecord& record, double bytes);
 
+  // A snapshot as /references stores it (hdf5_recorder_create.cpp makes it so): its instances
+  // in uncompressed chunks of kReferenceChunkRows rows, its iteration, first and count in chunks
+  // of kReferenceIndexRows, its image in a chunk of its own. A chunk is allocated whole when its
+  // first row is written: priced at its rows, the first snapshot of 40 instances counted 11 KB
+  // and took 277 KB (in chunks of 4,096 rows then), which the 128 KB kept for the end did not
+  // cover before a flush measured it. Chunks of 1,024 rows (64 KB) let a first snapshot, priced
+  // whole, into the quarter of the 1 MB of slack a run starts with.
+  static constexpr std::int64_t kReferenceChunkRows = 1024, kReferenceIndexRows = 256;
+  struct Snapshot {
+    std::int64_t rows = 0;    // instances
+    double row_bytes = 64.0;  // of each instance's row
+    double image_bytes = 0.0;
+  };
+  // What the next snapshot adds to the file, uncompressed: the chunks it is the first to reach.
+  double snapshot_bytes(const Snapshot& snapshot) const;
+  // keep_snapshot at snapshot_bytes; counts the snapshot's rows if kept.
+  bool keep_snapshot(const IterationRecord& record, const Snapshot& snapshot);
+
   // Writer thread, after each flush: the run's bytes in the file, and of each kind the
   // uncompressed bytes of everything queued that the file now holds and the bytes its datasets
   // store. The file's growth beyond what the datasets store (metadata, the copies a rewritten
@@ -72,11 +90,13 @@ class RunFileCap {
   TrackOptions track_;
   int candidates_ = 0;
   double created_ = 0.0;
-  double candidate_bytes_ = 0.0;  // of the kept z_candidates rows, uncompressed (their own cap)
-  double prior_ = 1.0;            // table_prior
-  ByKind raw_queued_{};           // everything admitted, uncompressed
-  ByKind estimated_queued_{};     // and at the prior (rows) or uncompressed (the rest)
-  std::int32_t last_stage_ = 0;   // the stage of the previous iteration
+  double candidate_bytes_ = 0.0;     // of the kept z_candidates rows, uncompressed (their own cap)
+  double prior_ = 1.0;               // table_prior
+  ByKind raw_queued_{};              // everything admitted, uncompressed
+  ByKind estimated_queued_{};        // and at the prior (rows) or uncompressed (the rest)
+  std::int32_t last_stage_ = 0;      // the stage of the previous iteration
+  std::int64_t reference_rows_ = 0;  // instances of the snapshots kept
+  std::int64_t snapshots_kept_ = 0;
   bool snapshots_asked_ = false;  // from then on candidate rows leave the snapshots their share
   Measure seen_;                  // the optimizer's copy of the last measure, taken by keep_row
   std::mutex measure_mutex_;      // guards measure_, written by the writer thread
