@@ -9,24 +9,10 @@
 #include <cmath>
 
 #include "framework/track/run_file_cap.h"
+#include "tests/support/run_file_cap_model.h"
 
 namespace lp {
 namespace {
-
-IterationRecord cap_kinds_record(std::int64_t i, double wall_s, bool accepted = false) {
-  IterationRecord r;
-  r.iteration = i;
-  r.wall_s = wall_s;
-  r.instances = 40;
-  r.accepted = accepted;
-  return r;
-}
-
-double cap_kinds_allowed(double mb_per_min, double wall_s, double share = 1.0) {
-  return share * 1e6 * (1.0 + mb_per_min * wall_s / 60.0);
-}
-
-constexpr double kCapKindsClosing = 131072.0 + 64.0 * 40;  // what the cap keeps for the end (run_file_cap.cpp)
 
 // 1,000 rows (57 bytes each) and `snapshots` snapshots of `snapshot` bytes queued at wall_s 0,
 // then a flush finding the rows stored at `row_ratio` and the snapshots at `snapshot_ratio`,
@@ -34,8 +20,8 @@ constexpr double kCapKindsClosing = 131072.0 + 64.0 * 40;  // what the cap keeps
 void cap_kinds_first_flush(RunFileCap& cap, int snapshots, double snapshot, double row_ratio, double snapshot_ratio,
                            double overhead = 0.0) {
   cap.begin(0.0);
-  for (std::int64_t i = 0; i < 1000; ++i) ASSERT_TRUE(cap.keep_row(cap_kinds_record(i, 0.0)));
-  for (int s = 0; s < snapshots; ++s) ASSERT_TRUE(cap.keep_snapshot(cap_kinds_record(999, 0.0, true), snapshot));
+  for (std::int64_t i = 0; i < 1000; ++i) ASSERT_TRUE(cap.keep_row(test::cap_model_record(i, 0.0)));
+  for (int s = 0; s < snapshots; ++s) ASSERT_TRUE(cap.keep_snapshot(test::cap_model_record(999, 0.0, true), snapshot));
   const RunFileCap::ByKind raw = {57e3, 0.0, snapshots * snapshot};
   const RunFileCap::ByKind stored = {row_ratio * raw[0], 0.0, snapshot_ratio * raw[2]};
   cap.flushed(stored[0] + stored[2] + overhead, raw, stored);
@@ -49,8 +35,8 @@ TEST(RunFileCapKinds, RowsAfterAFlushArePricedAtTheirOwnRatioNotTheSnapshots) {
   RunFileCap cap(t, 1, true);
   cap_kinds_first_flush(cap, 20, 10e3, 0.25, 1.0);
   std::int64_t kept = 0;
-  for (std::int64_t i = 1000; i < 200'000; ++i) kept += cap.keep_row(cap_kinds_record(i, 1.0)) ? 1 : 0;
-  const double room = cap_kinds_allowed(0.6, 1.0) - (0.25 * 57e3 + 200e3) - kCapKindsClosing;
+  for (std::int64_t i = 1000; i < 200'000; ++i) kept += cap.keep_row(test::cap_model_record(i, 1.0)) ? 1 : 0;
+  const double room = test::cap_model_allowed(0.6, 1.0) - (0.25 * 57e3 + 200e3) - test::kCapModelClosing;
   EXPECT_NEAR(static_cast<double>(kept), room / (0.25 * 57.0), 2.0);
 }
 
@@ -63,12 +49,12 @@ TEST(RunFileCapKinds, SnapshotsAfterAFlushArePricedAtTheirOwnRatio) {
   cap_kinds_first_flush(cap, 2, 10e3, 0.25, 0.5);
   int kept = 0;
   for (;;) {  // as the recorder asks: the iteration's row first
-    const IterationRecord r = cap_kinds_record(1000 + kept, 1.0, true);
+    const IterationRecord r = test::cap_model_record(1000 + kept, 1.0, true);
     ASSERT_TRUE(cap.keep_row(r));
     if (kept == 1000 || !cap.keep_snapshot(r, 10e3)) break;
     ++kept;
   }
-  EXPECT_EQ(kept + 2, static_cast<int>(std::floor(cap_kinds_allowed(6, 1.0, 0.25) / 5e3)));
+  EXPECT_EQ(kept + 2, static_cast<int>(std::floor(test::cap_model_allowed(6, 1.0, 0.25) / 5e3)));
 }
 
 TEST(RunFileCapKinds, TheFilesGrowthBeyondItsDatasetsIsSharedAmongTheKinds) {
@@ -79,8 +65,8 @@ TEST(RunFileCapKinds, TheFilesGrowthBeyondItsDatasetsIsSharedAmongTheKinds) {
   RunFileCap cap(t, 1, true);
   cap_kinds_first_flush(cap, 0, 0.0, 0.25, 1.0, 0.25 * 57e3);
   std::int64_t kept = 0;
-  for (std::int64_t i = 1000; i < 200'000; ++i) kept += cap.keep_row(cap_kinds_record(i, 1.0)) ? 1 : 0;
-  const double room = cap_kinds_allowed(0.6, 1.0) - 0.5 * 57e3 - kCapKindsClosing;
+  for (std::int64_t i = 1000; i < 200'000; ++i) kept += cap.keep_row(test::cap_model_record(i, 1.0)) ? 1 : 0;
+  const double room = test::cap_model_allowed(0.6, 1.0) - 0.5 * 57e3 - test::kCapModelClosing;
   EXPECT_NEAR(static_cast<double>(kept), room / (0.5 * 57.0), 2.0);
 }
 
@@ -98,7 +84,7 @@ TEST(RunFileCapKinds, TheCapHoldsWithEachKindAtItsOwnRatio) {
   std::int64_t rows = 0, snapshots = 0;
   double carried = 0.0;
   for (std::int64_t i = 0; i < 400'000; ++i) {
-    IterationRecord r = cap_kinds_record(i, static_cast<double>(i) / 1e4, i % 50 == 49);
+    IterationRecord r = test::cap_model_record(i, static_cast<double>(i) / 1e4, i % 50 == 49);
     r.z_candidates = z;
     if (!cap.keep_row(r)) continue;
     ++rows;
@@ -106,7 +92,8 @@ TEST(RunFileCapKinds, TheCapHoldsWithEachKindAtItsOwnRatio) {
     if (cap.keep_candidates(r)) queued[1] += RunFileCap::raw_candidate_bytes(16);
     if (r.accepted && cap.keep_snapshot(r, 200e3)) queued[2] += 200e3, ++snapshots;
     if (r.accepted) carried += 0.25 * 57.0;  // a row that carries the descent is kept past the cap
-    ASSERT_LE(truth(queued) + kCapKindsClosing, cap_kinds_allowed(50, r.wall_s) + carried) << "iteration " << i;
+    ASSERT_LE(truth(queued) + test::kCapModelClosing, test::cap_model_allowed(50, r.wall_s) + carried)
+        << "iteration " << i;
     if (i % 2000 == 1999) {
       flushed_raw = queued;
       const RunFileCap::ByKind stored = {0.25 * queued[0], 0.9 * queued[1], queued[2]};

@@ -12,24 +12,10 @@
 #include <vector>
 
 #include "framework/track/run_file_cap.h"
+#include "tests/support/run_file_cap_model.h"
 
 namespace lp {
 namespace {
-
-IterationRecord cap_snapshots_record(std::int64_t i, double rate, bool accepted) {
-  IterationRecord r;
-  r.iteration = i;
-  r.wall_s = static_cast<double>(i) / rate;
-  r.instances = 40;
-  r.accepted = accepted;
-  return r;
-}
-
-double cap_snapshots_allowed(double mb_per_min, double wall_s, double share = 1.0) {
-  return share * 1e6 * (1.0 + mb_per_min * wall_s / 60.0);
-}
-
-constexpr double kCapSnapshotsClosing = 131072.0 + 64.0 * 40;  // what the cap keeps for the end
 
 // 4 s at 100,000 iterations a second, one candidate (every iteration's candidate row asked for),
 // from `first_accept` on an accept and a snapshot of 12 KB every 100 iterations, a flush every
@@ -48,7 +34,7 @@ std::int64_t cap_snapshots_model(std::int64_t first_accept) {
   double carried = 0.0;
   bool asked = false;  // for a snapshot: from the first accept
   for (std::int64_t i = 0; i < 400'000; ++i) {
-    IterationRecord r = cap_snapshots_record(i, 1e5, i >= first_accept && i % 100 == 99);
+    IterationRecord r = test::cap_model_record(i, static_cast<double>(i) / 1e5, i >= first_accept && i % 100 == 99);
     r.z_candidates = z;
     asked = asked || r.accepted;
     if (!cap.keep_row(r)) continue;
@@ -56,14 +42,14 @@ std::int64_t cap_snapshots_model(std::int64_t first_accept) {
     queued[0] += RunFileCap::raw_row_bytes(r);
     if (cap.keep_candidates(r)) {
       queued[1] += RunFileCap::raw_candidate_bytes(1);
-      const double quarter = asked ? cap_snapshots_allowed(50, r.wall_s, 0.25) : 0.0;
-      EXPECT_LE(truth(queued) + std::max(0.0, quarter - queued[2]), cap_snapshots_allowed(50, r.wall_s, 0.6))
+      const double quarter = asked ? test::cap_model_allowed(50, r.wall_s, 0.25) : 0.0;
+      EXPECT_LE(truth(queued) + std::max(0.0, quarter - queued[2]), test::cap_model_allowed(50, r.wall_s, 0.6))
           << "candidate row " << i;
       if (::testing::Test::HasFailure()) return -1;
     }
     if (r.accepted && cap.keep_snapshot(r, 12e3)) queued[2] += 12e3, ++snapshots;
     if (r.accepted) carried += 0.082 * 57.0;
-    EXPECT_LE(truth(queued) + kCapSnapshotsClosing, cap_snapshots_allowed(50, r.wall_s) + carried) << i;
+    EXPECT_LE(truth(queued) + test::kCapModelClosing, test::cap_model_allowed(50, r.wall_s) + carried) << i;
     if (::testing::Test::HasFailure()) return -1;
     if (i % 10'000 == 9'999) cap.flushed(truth(queued), queued, {0.082 * queued[0], 0.9 * queued[1], queued[2]});
   }
@@ -89,8 +75,7 @@ TEST(RunFileCapSnapshots, ASnapshotIsPricedByTheChunksItIsTheFirstToReach) {
   const RunFileCap::Snapshot s{40, 64.0, 9216.0};
   // A chunk of 1,024 instance rows and one of 256 rows of each of the three indices, and the image.
   EXPECT_EQ(cap.snapshot_bytes(s), 1024.0 * 64 + 3 * 256.0 * 8 + 9216);
-  IterationRecord r = cap_snapshots_record(0, 1.0, true);
-  r.wall_s = 1.0;  // the quarter is 458 KB
+  const IterationRecord r = test::cap_model_record(0, 1.0, true);  // the quarter is 458 KB
   ASSERT_TRUE(cap.keep_row(r));
   ASSERT_TRUE(cap.keep_snapshot(r, s));
   EXPECT_EQ(cap.snapshot_bytes(s), 9216.0);             // the rows fit the chunks allocated: the image alone
@@ -110,8 +95,7 @@ TEST(RunFileCapSnapshots, TheFirstSnapshotsChunkKeepsTheFileWithinItsCapBeforeAF
   const double chunks = 1024.0 * 64 + 3 * 256.0 * 8 + 9216;
   double truth = 40e3;
   for (std::int64_t i = 0; i < 100'000; ++i) {
-    IterationRecord r = cap_snapshots_record(i, 1e9, i == 0);
-    r.wall_s = 0.5;
+    const IterationRecord r = test::cap_model_record(i, 0.5, i == 0);
     if (!cap.keep_row(r)) continue;
     truth += RunFileCap::table_prior(true) * 57.0;
     if (r.accepted) {
@@ -119,8 +103,8 @@ TEST(RunFileCapSnapshots, TheFirstSnapshotsChunkKeepsTheFileWithinItsCapBeforeAF
       truth += chunks;
     }
   }
-  EXPECT_LE(truth + kCapSnapshotsClosing, cap_snapshots_allowed(50, 0.5) + RunFileCap::table_prior(true) * 57.0);
-  EXPECT_GT(truth + kCapSnapshotsClosing, cap_snapshots_allowed(50, 0.5) - 100.0);  // the rows filled it
+  EXPECT_LE(truth + test::kCapModelClosing, test::cap_model_allowed(50, 0.5) + RunFileCap::table_prior(true) * 57.0);
+  EXPECT_GT(truth + test::kCapModelClosing, test::cap_model_allowed(50, 0.5) - 100.0);  // the rows filled it
 }
 
 }  // namespace
