@@ -19,7 +19,6 @@
 #include "app/cli/progress_line.h"
 #include "app/cli/stderr_warnings.h"
 #include "app/jobs/animate_job.h"
-#include "framework/animate/flicker_bound.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
 #include "framework/optimize/stop.h"
@@ -117,9 +116,9 @@ void print_fidelity(const jobs::PreparedAnimation& p, const AnimationResult& res
     if (m == m) moved += m, ++pairs;  // NaN: frame 0 of a sequence that does not loop
   if (!result.z.empty()) mean /= static_cast<double>(result.z.size());
   char bound[96] = "";  // mean_abs on one layer, a finished loop
-  const double z_lb = p.fidelity.empty() || !p.fidelity.front() ? 0.0 : p.fidelity.front()->lower_bound();
-  if (const auto b = p.loop ? flicker_bound(result.flicker, z_lb) : std::nullopt)
-    std::snprintf(bound, sizeof bound, "; with this motion mean z >= %.6f (z_LB %.6f + flicker / 2)", *b, z_lb);
+  if (result.z_flicker_bound)
+    std::snprintf(bound, sizeof bound, "; with this motion mean z >= %.6f (z_LB %.6f + flicker / 2)",
+                  *result.z_flicker_bound, p.fidelity.front()->lower_bound());
   std::printf("fidelity: z static %.6f, frames mean %.6f, worst %.6f (best %.6f)%s; visible motion %.4f%s -> %s\n",
               p.z_static_mean, mean, hi, lo, p.config.layered ? " (means over the layers)" : "",
               pairs ? moved / static_cast<double>(pairs) : 0.0, bound, p.record_path.c_str());

@@ -8,7 +8,6 @@
 #include "app/jobs/shapes_of.h"
 #include "app/jobs/layer_names.h"
 #include "framework/animate/animation_file.h"
-#include "framework/animate/flicker_bound.h"
 #include "framework/animate/in_motion_objective.h"
 #include "framework/core/error.h"
 #include "framework/core/memory_budget.h"
@@ -277,9 +276,7 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
       AnimationRecord rec{result.z,        result.motion,  {},
                           p.z_static_mean, p.fps,          p.config.layers.front().animation.seed,
                           result.stopped,  p.config.text,  fs::absolute(r.input).string(),
-                          p.loop,          result.flicker, std::nullopt};
-      if (!result.flicker.empty() && p.loop)
-        rec.z_flicker_bound = flicker_bound(result.flicker, p.fidelity[0]->lower_bound());
+                          p.loop,          result.flicker, result.z_flicker_bound};
       if (p.config.layered)
         for (std::size_t k = 0; k < nl; ++k)
           if (p.fidelity[k]) rec.layers.push_back(LayerFidelity{p.in.layers[k].name, result.layer_z[k], p.z_static[k]});

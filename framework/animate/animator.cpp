@@ -89,6 +89,7 @@ class AnimationRun {
       result_.motion.front() = changed_fraction(previous_mask_, first_mask_);  // the loop's last frame to its first
       if (flicker_weights_) result_.flicker.front() = flicker_of(previous_mask_, first_mask_);
     }
+    if (flicker_weights_) result_.z_flicker_bound = flicker_bound(result_.flicker, flicker_lower_bound_);
     return std::move(result_);
   }
 
@@ -105,7 +106,8 @@ class AnimationRun {
     // The flicker bound is about one binary render scored pixel by pixel: one layer, mean_abs.
     if (nl_ == 1)
       if (const auto* m = dynamic_cast<const MeanAbsDifference*>(job_.layers.front().fidelity))
-        flicker_weights_ = &m->pixel_weights(), flicker_divisor_ = m->z_divisor();
+        flicker_weights_ = &m->pixel_weights(), flicker_divisor_ = m->z_divisor(),
+        flicker_lower_bound_ = m->lower_bound();
     uniform_.resize(nl_);
     styles_.resize(nl_);
     for (std::size_t k = 0; k < nl_; ++k) {
@@ -202,7 +204,7 @@ class AnimationRun {
   std::vector<FrameStyle> styles_;  // linear light
   bool any_fidelity_ = false;
   const std::vector<std::int32_t>* flicker_weights_ = nullptr;
-  double flicker_divisor_ = 1.0;
+  double flicker_divisor_ = 1.0, flicker_lower_bound_ = 0.0;
   FrameRenderer renderer_;
   Image layer_image_;
   std::vector<std::unique_ptr<Slot>> slots_;

@@ -16,6 +16,7 @@
 // the same frames and z values whatever the thread count.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "framework/animate/animation_options.h"
@@ -77,6 +78,7 @@ struct AnimationResult {
   // With one layer scored by mean_abs: per finished frame, the visible motion weighted by what a
   // change costs there (flicker_bound.h; NaN where motion is); empty otherwise.
   std::vector<double> flicker;
+  std::optional<double> z_flicker_bound;  // from `flicker`, once the loop has finished
 };
 
 AnimationResult run_animation(const AnimationJob& job);
