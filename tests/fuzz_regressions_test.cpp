@@ -28,6 +28,7 @@
 #include "framework/render/raster.h"
 #include "framework/render/shape_loader.h"
 #include "framework/shape/assimp_loader.h"
+#include "fuzz/json_walk.h"
 #include "framework/shape/gltf_loader.h"
 #include "fuzz/assimp_input.h"
 #include "framework/shape/shape.h"
@@ -107,7 +108,7 @@ void replay_pattern(const std::string& bytes) {
   renderer.render(p, shapes, FrameStyle{}, frame);
 }
 
-void replay_json(const std::string& bytes) { (void)parse_json_text(bytes, "regression.json"); }
+void replay_json(const std::string& bytes) { fuzz::walk_json(parse_json_text(bytes, "regression.json")); }
 
 // fuzz/config_fuzzer.cpp: every reader a config's layers go through.
 void replay_config(const std::string& bytes) {
@@ -275,6 +276,27 @@ TEST(FuzzRegressions, ExrDataWindowIsCappedBeforeOpening) {
   // left to OpenEXR, never a crash.
   for (std::size_t n = 1; n < good.size(); n += 7)
     EXPECT_THROW((void)decode_guide(good.substr(0, n), "t.exr"), InputError) << n;
+}
+
+// Finding 3 (json, the 2026-12-24 CI run): quoting a long string value in an error cut it at a
+// byte count, which split a multi-byte UTF-8 character; nlohmann refused to dump the half
+// character (type_error.316) and that escaped as an internal error instead of the input error.
+// An excerpt is cut at a character boundary, so what it quotes is always valid UTF-8.
+TEST(FuzzRegressions, AnExcerptNeverSplitsAUtf8Character) {
+  const std::string smile = "\xF0\x9F\x98\x80";
+  for (std::size_t n = 0; n < 80; ++n) {
+    SCOPED_TRACE(n);
+    const std::string text = std::string(n, 'e') + smile + "tail";
+    for (const Json& v : {Json(text), Json::array({text}), Json{{text, 1}}, Json{{"k", text}}}) {
+      std::string quoted;
+      ASSERT_NO_THROW(quoted = json_excerpt(v));
+      EXPECT_LE(quoted.size(), 60u);
+      EXPECT_NO_THROW((void)Json(quoted).dump());  // nlohmann's dump checks the UTF-8
+    }
+  }
+  const std::string found = test::read_bytes(test::source_dir() / "tests/data/fuzz/json/excerpt-splits-an-emoji.json");
+  const Json doc = parse_json_text(found, "found.json");
+  EXPECT_NO_THROW((void)Json(json_excerpt(doc)).dump());
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class HostileMessages : public ::testing::Test {
  protected:
@@ -58,6 +59,17 @@ TEST_F(HostileMessages, ASubnormalNumberIsANumber) {
   test::expect_error(test::run_cli(optimize({"--max-seconds", "1e999"})), 2, "--max-seconds",
                      "'1e999' is not a finite number");
   test::expect_error(test::run_cli(optimize({"--max-seconds", "soon"})), 2, "--max-seconds", "'soon' is not a number");
+}
+
+// A wrong-typed value is quoted in the message, cut to sixty bytes; the cut falls on a
+// character, never inside one (a cut emoji was an internal error, exit 1).
+TEST_F(HostileMessages, AQuotedValueIsCutBetweenCharacters) {
+  const std::string smile = "\xF0\x9F\x98\x80";
+  test::write_text(dir / "emoji.json", R"({"seed": ")" + std::string(58, 'e') + smile + R"(tail"})");
+  const test::CliResult r = test::run_cli(optimize({}, "emoji.json"));
+  test::expect_error(r, 2, d("emoji.json") + ": /seed = \"" + std::string(56, 'e') + "...", "must be an integer");
+  EXPECT_THAT(r.err, Not(HasSubstr("\xF0")));
+  EXPECT_FALSE(fs::exists(dir / "r.h5"));
 }
 
 TEST_F(HostileMessages, ASymbolicLinkLoopIsNotAMissingFile) {

@@ -19,13 +19,25 @@ std::string type_name(const Json& v) {
   return "null";
 }
 
+// The longest prefix of `s` of at most `n` bytes that does not end inside a UTF-8 character: a
+// cut by bytes alone leaves half a character, which nlohmann refuses to dump (type_error.316)
+// and which no terminal shows.
+std::string utf8_prefix(const std::string& s, std::size_t n) {
+  if (s.size() <= n) return s;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return s.substr(0, n);
+}
+
 // Writes `v` compactly into `out`, stopping once `out` is longer than `limit`: a value of a
 // hundred million elements must not be serialized to quote its first sixty characters.
-void excerpt_into(const Json& v, std::string& out, std::size_t limit) {
+// Sets `cut` when a string was shortened, which the length of `out` alone cannot tell once the
+// cut backs off to a character boundary.
+void excerpt_into(const Json& v, std::string& out, std::size_t limit, bool& cut) {
   if (out.size() > limit) return;
   if (v.is_string()) {
     const std::string& s = v.get_ref<const std::string&>();
-    out += Json(s.size() > limit ? s.substr(0, limit) : s).dump();
+    cut = cut || s.size() > limit;
+    out += Json(utf8_prefix(s, limit)).dump();
   } else if (v.is_array()) {
     out += '[';
     bool first = true;
@@ -33,7 +45,7 @@ void excerpt_into(const Json& v, std::string& out, std::size_t limit) {
       if (out.size() > limit) return;
       if (!first) out += ',';
       first = false;
-      excerpt_into(e, out, limit);
+      excerpt_into(e, out, limit, cut);
     }
     out += ']';
   } else if (v.is_object()) {
@@ -44,7 +56,7 @@ void excerpt_into(const Json& v, std::string& out, std::size_t limit) {
       if (!first) out += ',';
       first = false;
       out += Json(it.key()).dump() + ':';
-      excerpt_into(it.value(), out, limit);
+      excerpt_into(it.value(), out, limit, cut);
     }
     out += '}';
   } else {
@@ -56,8 +68,9 @@ void excerpt_into(const Json& v, std::string& out, std::size_t limit) {
 
 std::string json_excerpt(const Json& v) {
   std::string s;
-  excerpt_into(v, s, 60);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  bool cut = false;
+  excerpt_into(v, s, 60, cut);
+  if (cut || s.size() > 60) s = utf8_prefix(s, 57) + "...";
   return s;
 }
 
