@@ -15,6 +15,8 @@ packages=(
   # the man pages, made from each command's --help at build time (cmake/man_pages.cmake)
   help2man
   python3-h5py python3-matplotlib python3-numpy python3-pytest
+  # analysis/motion_decomposition.py (regions of the guide by morphology)
+  python3-scipy
   # the `lightplan` Python module (python/, docs/python.md): pybind11 and the interpreter's headers
   pybind11-dev python3-dev
   # tests/export_blender_test.cpp imports exported scenes; its glTF add-on needs python3-numpy (above)
