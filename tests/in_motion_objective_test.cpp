@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "framework/animate/animator.h"
@@ -82,9 +83,10 @@ TEST(InMotion, ItIsTheMeanOfItsFramesAndTheFramesMove) {
                              InMotionObjective::Sampling::Even);
   EXPECT_EQ(obj->times(), (std::vector<long long>{0, 6, 12, 18, 24}));
   const std::vector<double> z = obj->frame_z(p);
-  double sum = 0;
-  for (double v : z) sum += v;
-  EXPECT_EQ(obj->evaluate(p), sum / 5);
+  // The frames' integer sums (z x divisor, exact at this size) added and divided once.
+  std::int64_t sum = 0;
+  for (double v : z) sum += std::llround(v * obj->base().z_divisor());
+  EXPECT_EQ(obj->evaluate(p), static_cast<double>(sum) / (5 * obj->base().z_divisor()));
   EXPECT_NE(z[0], z[2]);  // the frames differ: the motion is not the still
   EXPECT_EQ(obj->lower_bound(), MeanAbsDifference(guide, shapes).lower_bound());  // every frame is a binary render
 }

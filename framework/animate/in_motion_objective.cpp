@@ -98,12 +98,32 @@ InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const Moti
       rest_weight_(rest_weight) {
   if (!(rest_weight >= 0.0 && rest_weight < 1.0))
     throw std::invalid_argument("InMotionObjective: rest_weight must be in [0, 1)");
+  // A frame's sum is at most the base's divisor (its z <= 1): T of them fit int64 below 2^62, which
+  // any render the readers allow meets (16384^2 pixels x 2^24 density units x 1024 frames = 2^62).
+  const double frames = static_cast<double>(times_.size());
+  exact_ = base_->exact_sums() && frames * base_->z_divisor() <= 0x1p62;
+  // Rounded where T x divisor passes 2^53, but one fixed function of the integer sum all the same.
+  sum_divisor_ = exact_ ? frames * base_->z_divisor() : frames;
 }
 
-// One formula for every way in, so evaluate(), make_reference() and the changes agree bit for bit;
-// with no weight exactly the frames' mean.
-double InMotionObjective::blend(double frame_sum, double rest_z) const {
-  const double mean = frame_sum / static_cast<double>(times_.size());
+// One formula for every way in, so evaluate(), make_reference() and the changes agree bit for bit:
+// the frames' integer sums divided once (exact_), else the sum of their z over T.
+double InMotionObjective::frames_mean(std::int64_t sum, double z_sum) const {
+  return exact_ ? std::clamp(static_cast<double>(sum) / sum_divisor_, 0.0, 1.0) : z_sum / sum_divisor_;
+}
+
+double InMotionObjective::frames_mean(const in_motion_detail::InMotionState& st) const {
+  std::int64_t sum = 0;
+  double z_sum = 0.0;
+  for (const auto& f : st.frames) {
+    if (exact_) sum += base_->reference_sum(*f);
+    else z_sum += f->z;
+  }
+  return frames_mean(sum, z_sum);
+}
+
+// With no weight exactly the frames' mean.
+double InMotionObjective::blend(double mean, double rest_z) const {
   return rest_weight_ > 0.0 ? (1.0 - rest_weight_) * mean + rest_weight_ * rest_z : mean;
 }
 
@@ -126,13 +146,15 @@ double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) 
   s.keys.resize(p.instances.size());
   for (std::size_t i = 0; i < p.instances.size(); ++i) s.keys[i] = motion_.key(with_id(p, i));
   s.posed = p;
-  double sum = 0.0;
+  std::int64_t sum = 0;
+  double z_sum = 0.0;
   for (std::size_t k = 0; k < times_.size(); ++k) {
     for (std::size_t i = 0; i < p.instances.size(); ++i)
       motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
-    sum += base_->evaluate(s.posed, *s.base);
+    if (exact_) sum += base_->evaluate_sum(s.posed, *s.base);
+    else z_sum += base_->evaluate(s.posed, *s.base);
   }
-  return blend(sum, rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0);
+  return blend(frames_mean(sum, z_sum), rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0);
 }
 
 std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
@@ -168,9 +190,7 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
       motion_.pose(reference.instances[i], s.keys[i], times_[k], posed.instances[i]);
     st->frames[k] = base_->make_reference(posed, base_scratch);
   });
-  double sum = 0.0;
-  for (const auto& f : st->frames) sum += f->z;
-  st->z = blend(sum, st->rest ? st->rest->z : 0.0);
+  st->z = blend(frames_mean(*st), st->rest ? st->rest->z : 0.0);
   st->next_id = next_instance_id(reference);
   return st;
 }
@@ -228,12 +248,15 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     return evaluate(changed, scratch);
   }
   change_keys(motion_, reference, change, st.next_id, s.keys);
-  double sum = 0.0;
+  std::int64_t sum = 0;
+  double z_sum = 0.0;
   Footprint all;
   for (std::size_t k = 0; k < times_.size(); ++k) {
     pose_change(change, k, s.change, s.keys);
     Footprint f;
-    sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, touched ? &f : nullptr);
+    Footprint* const fk = touched ? &f : nullptr;
+    if (exact_) sum += base_->evaluate_change_sum(*st.frames[k], st.posed[k], s.change, *s.base, fk);
+    else z_sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, fk);
     all.unite(f);
   }
   double rest_z = 0.0;
@@ -243,7 +266,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     all.unite(f);
   }
   if (touched) *touched = all;
-  return blend(sum, rest_z);
+  return blend(frames_mean(sum, z_sum), rest_z);
 }
 
 void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
@@ -271,9 +294,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     base_->apply_change(*st.frames[k], st.posed[k], w.change, *w.base);
     lp::apply_change(st.posed[k], w.change);
   });
-  double sum = 0.0;
-  for (std::size_t k = 0; k < frames; ++k) sum += st.frames[k]->z;
-  st.z = blend(sum, st.rest ? st.rest->z : 0.0);
+  st.z = blend(frames_mean(st), st.rest ? st.rest->z : 0.0);
   // Additions take the ids above every other; a removal may take away the highest.
   st.next_id = change.removed.empty() ? st.next_id + change.added.size() : next_instance_id(st.posed.front());
 }

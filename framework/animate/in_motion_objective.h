@@ -9,16 +9,19 @@
 // (guide_groups.h, as optimize stores them), an instance's pose a function of itself. So a change
 // is posed instance by instance in each sampled frame and scored incrementally by the base
 // against that frame's reference state: exact like the base (bit-identical to evaluate()), T times
-// its memory and about T times its cost. With "rest_weight" w > 0 the pattern at rest (unposed)
-// is one more state, scored w of z: the sway alone trades thin parts (and with them visible
-// motion) for fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones
-// animate renders at those times, bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids
-// moves by index, where a removal moves every later instance: its changes are scored by full evaluation.
+// its memory and about T times its cost. A base with exact sums (mean_abs, density) is summed over
+// the frames in its integers and divided once, so z does not depend on the order of summing and a
+// change without effect in every frame scores exactly the reference's z. With "rest_weight" w > 0 the pattern at rest
+// (unposed) is one more state, scored w of z: the sway alone trades thin parts (and with them visible motion) for
+// fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones animate renders
+// at those times, bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids moves by index,
+// where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
 // residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
 // binary render; quality reference: the drift estimate z_est (docs/animation.md, "How close a
 // moving pattern can get").
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,7 +37,8 @@ namespace lp {
 
 namespace in_motion_detail {
 struct FrameApplyScratch;
-}
+struct InMotionState;
+}  // namespace in_motion_detail
 
 class InMotionObjective final : public Objective {
  public:
@@ -115,14 +119,19 @@ class InMotionObjective final : public Objective {
   void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
   in_motion_detail::FrameApplyScratch& frame_scratch(ReferenceState& state) const;
   QualityReference drift_estimate() const;
-  // z from the frames' sum and the pattern's z at rest (ignored when rest_weight_ is 0).
-  double blend(double frame_sum, double rest_z) const;
+  // The frames' mean from their sums: the base's integers (exact_), else its z.
+  double frames_mean(std::int64_t sum, double z_sum) const;
+  double frames_mean(const in_motion_detail::InMotionState& st) const;
+  // z from the frames' mean and the pattern's z at rest (ignored when rest_weight_ is 0).
+  double blend(double mean, double rest_z) const;
 
   std::unique_ptr<Objective> base_;
   MotionGroups groups_;
   IdentityMotion motion_;
   std::vector<long long> times_;
   double rest_weight_ = 0.0;
+  bool exact_ = false;        // the frames summed as the base's integer sums (Objective::exact_sums)
+  double sum_divisor_ = 1.0;  // what the frames' sum is divided by: T x the base's divisor, or T
   mutable std::once_flag estimate_once_;
   mutable QualityReference estimate_;
 };

@@ -218,8 +218,16 @@ std::int64_t DensityObjective::blurred_sum(const DensityScratch& s) const {
 }
 
 double DensityObjective::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
+  return z_of(DensityObjective::evaluate_sum(pattern, scratch));
+}
+
+std::int64_t DensityObjective::evaluate_sum(const Pattern& pattern, ObjectiveScratch& scratch) const {
   blur_render(pattern, scratch);
-  return z_of(blurred_sum(static_cast<DensityScratch&>(scratch)));
+  return blurred_sum(static_cast<DensityScratch&>(scratch));
+}
+
+std::int64_t DensityObjective::reference_sum(const ReferenceState& state) const {
+  return static_cast<const DensityState&>(state).sum;
 }
 
 double DensityObjective::evaluate_mask(const std::vector<std::uint8_t>& mask) const {

@@ -87,6 +87,11 @@ class DensityObjective final : public Objective {
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
   double z_divisor() const override;
+  bool exact_sums() const override { return true; }
+  std::int64_t evaluate_sum(const Pattern& pattern, ObjectiveScratch& scratch) const override;
+  std::int64_t reference_sum(const ReferenceState& state) const override;
+  std::int64_t evaluate_change_sum(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                   ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
   // No bound is known where pixels are blurred: the reference is the halftone's z, "z_ht".
   QualityReference quality_reference() const override;
   // z of the binary render `mask` (width x height, nonzero = lit): what evaluate() gives any

@@ -220,23 +220,29 @@ Footprint DensityObjective::reported_footprint(const Footprint& f) const {
   return all_crisp(grown) ? f : grown;
 }
 
-double DensityObjective::evaluate_change(const ReferenceState& state, const Pattern& /*reference*/,
-                                         const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
+double DensityObjective::evaluate_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                         ObjectiveScratch& scratch, Footprint* touched) const {
+  return z_of(DensityObjective::evaluate_change_sum(state, reference, change, scratch, touched));
+}
+
+std::int64_t DensityObjective::evaluate_change_sum(const ReferenceState& state, const Pattern& /*reference*/,
+                                                   const ChangeSet& change, ObjectiveScratch& scratch,
+                                                   Footprint* touched) const {
   const auto& st = static_cast<const DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
   Footprint f, fb;
   flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (touched) *touched = {};
-  if (fb.empty()) return st.z;
+  if (fb.empty()) return st.sum;
   if (touched) *touched = reported_footprint(f);
   const Footprint reach = grown_box(fb);
-  if (crisp_.empty() || !any_crisp(reach)) return z_of(st.sum + blur_score_flips(st.blurred, s, fb, reach));
+  if (crisp_.empty() || !any_crisp(reach)) return st.sum + blur_score_flips(st.blurred, s, fb, reach);
   const Footprint grown = blur_flips(s, fb);
   const std::size_t at = static_cast<std::size_t>(grown.y0) * width_ + grown.x0;
   const std::int64_t delta =
       density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_, s.flip_blurred.data(), s.stride,
                                    grown.x1 - grown.x0, grown.y1 - grown.y0);
-  return z_of(st.sum + delta);
+  return st.sum + delta;
 }
 
 void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,

@@ -38,6 +38,10 @@ double MeanAbsDifference::z_of(std::int64_t numerator) const {
 }
 
 double MeanAbsDifference::evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const {
+  return z_of(MeanAbsDifference::evaluate_sum(pattern, scratch));
+}
+
+std::int64_t MeanAbsDifference::evaluate_sum(const Pattern& pattern, ObjectiveScratch& scratch) const {
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   if (s.stamp.size() != n + coverage::kSpanPad) {
@@ -65,7 +69,7 @@ double MeanAbsDifference::evaluate(const Pattern& pattern, ObjectiveScratch& scr
       covered += coverage::sum_unstamped(stamp + row, weight + row, sp.x0, sp.x1, epoch);
     }
   }
-  return z_of(sum_guide_ + covered);
+  return sum_guide_ + covered;
 }
 
 double MeanAbsDifference::lower_bound() const { return lower_bound_; }

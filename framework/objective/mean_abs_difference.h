@@ -41,6 +41,11 @@ class MeanAbsDifference : public Objective {
   double evaluate(const Pattern& pattern, ObjectiveScratch& scratch) const override;
   double lower_bound() const override;
   double z_divisor() const override;
+  bool exact_sums() const override { return true; }
+  std::int64_t evaluate_sum(const Pattern& pattern, ObjectiveScratch& scratch) const override;
+  std::int64_t reference_sum(const ReferenceState& state) const override;
+  std::int64_t evaluate_change_sum(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                                   ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
 
   bool supports_changes() const override { return true; }
   std::unique_ptr<ReferenceState> make_reference(const Pattern& reference, ObjectiveScratch& scratch) const override;

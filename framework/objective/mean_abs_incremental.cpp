@@ -121,16 +121,26 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
   return state;
 }
 
-double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pattern& /*reference*/,
+double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pattern& reference,
                                           const ChangeSet& change, ObjectiveScratch& scratch,
                                           Footprint* touched) const {
+  return z_of(MeanAbsDifference::evaluate_change_sum(state, reference, change, scratch, touched));
+}
+
+std::int64_t MeanAbsDifference::reference_sum(const ReferenceState& state) const {
+  return static_cast<const MeanAbsState&>(state).numerator;
+}
+
+std::int64_t MeanAbsDifference::evaluate_change_sum(const ReferenceState& state, const Pattern& /*reference*/,
+                                                    const ChangeSet& change, ObjectiveScratch& scratch,
+                                                    Footprint* touched) const {
   const auto& st = static_cast<const MeanAbsState&>(state);
   auto& s = static_cast<MeanAbsScratch&>(scratch);
   Footprint f;
   MeanAbsRunSum sum{&st, weight_.data(), static_cast<std::size_t>(width_), 0};
   for_each_run(st.cache, change, shapes_, width_, height_, s, f, sum);
   if (touched) *touched = f;
-  return z_of(st.numerator + sum.delta);
+  return st.numerator + sum.delta;
 }
 
 void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,

@@ -93,6 +93,17 @@ class Objective {
   // units times the pixel count), so the run file can store S exactly in an int64 and readers
   // recover z bit for bit; 0 when z is not such a quotient (in_motion's mean over frames).
   virtual double z_divisor() const { return 0.0; }
+  // -- Exact sums (optional: exact_sums() false means none of these three is called). They return
+  // the integer S of the value evaluate(), a state's z or evaluate_change() gives (z = S /
+  // z_divisor(), clamped to [0, 1], so 0 <= S <= z_divisor()), for a caller that sums several z
+  // (in_motion's frames): summed as integers and divided once, they do not depend on the order of
+  // summing, and a change whose effect is zero sums to exactly the reference's S.
+  virtual bool exact_sums() const { return false; }
+  virtual std::int64_t evaluate_sum(const Pattern& pattern, ObjectiveScratch& scratch) const;
+  virtual std::int64_t reference_sum(const ReferenceState& state) const;
+  virtual std::int64_t evaluate_change_sum(const ReferenceState& state, const Pattern& reference,
+                                           const ChangeSet& change, ObjectiveScratch& scratch,
+                                           Footprint* touched = nullptr) const;
 
   // -- Incremental evaluation (optional: supports_changes() false means none of these is called).
   virtual bool supports_changes() const { return false; }
