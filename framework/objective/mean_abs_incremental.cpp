@@ -74,7 +74,9 @@ void apply_prefix_edits(MeanAbsState& st, int width, const std::vector<MeanAbsSc
 // The change of the covered pixels' sum of w as a run's count changes by d (mean_abs_state.h).
 // A struct holding the state by pointer rather than a lambda capturing the state, its stride
 // and `this` by reference: fewer values live in the inlined one-instance walk, so fewer spills
-// (7,202 -> 7,104 instructions a move, benchmarks/RESULTS.md).
+// (7,202 -> 7,104 instructions a move, benchmarks/RESULTS.md). `Caller` only tells its users'
+// walks apart, so that each is a template of one caller, which the compiler inlines.
+template <int Caller>
 struct MeanAbsRunSum {
   const MeanAbsState* st;
   const std::int32_t* weight;
@@ -90,6 +92,20 @@ struct MeanAbsRunSum {
     }
   }
 };
+
+// The numerator after `change`, for evaluate_change() (Caller 0) and evaluate_change_sum() (1):
+// one walk shared by both was inlined into neither, and the one-frame move paid 118 instructions
+// for it (6,980 -> 7,098).
+template <int Caller>
+std::int64_t mean_abs_change_numerator(const MeanAbsState& st, const ChangeSet& change, const ShapeSet& shapes,
+                                       const std::int32_t* weight, int width, int height, MeanAbsScratch& s,
+                                       Footprint* touched) {
+  Footprint f;
+  MeanAbsRunSum<Caller> sum{&st, weight, static_cast<std::size_t>(width), 0};
+  for_each_run(st.cache, change, shapes, width, height, s, f, sum);
+  if (touched) *touched = f;
+  return st.numerator + sum.delta;
+}
 
 }  // namespace
 
@@ -121,12 +137,6 @@ std::unique_ptr<ReferenceState> MeanAbsDifference::make_reference(const Pattern&
   return state;
 }
 
-double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pattern& reference,
-                                          const ChangeSet& change, ObjectiveScratch& scratch,
-                                          Footprint* touched) const {
-  return z_of(MeanAbsDifference::evaluate_change_sum(state, reference, change, scratch, touched));
-}
-
 std::int64_t MeanAbsDifference::reference_sum(const ReferenceState& state) const {
   return static_cast<const MeanAbsState&>(state).numerator;
 }
@@ -134,13 +144,15 @@ std::int64_t MeanAbsDifference::reference_sum(const ReferenceState& state) const
 std::int64_t MeanAbsDifference::evaluate_change_sum(const ReferenceState& state, const Pattern& /*reference*/,
                                                     const ChangeSet& change, ObjectiveScratch& scratch,
                                                     Footprint* touched) const {
-  const auto& st = static_cast<const MeanAbsState&>(state);
-  auto& s = static_cast<MeanAbsScratch&>(scratch);
-  Footprint f;
-  MeanAbsRunSum sum{&st, weight_.data(), static_cast<std::size_t>(width_), 0};
-  for_each_run(st.cache, change, shapes_, width_, height_, s, f, sum);
-  if (touched) *touched = f;
-  return st.numerator + sum.delta;
+  return mean_abs_change_numerator<1>(static_cast<const MeanAbsState&>(state), change, shapes_, weight_.data(), width_,
+                                      height_, static_cast<MeanAbsScratch&>(scratch), touched);
+}
+
+double MeanAbsDifference::evaluate_change(const ReferenceState& state, const Pattern& /*reference*/,
+                                          const ChangeSet& change, ObjectiveScratch& scratch,
+                                          Footprint* touched) const {
+  return z_of(mean_abs_change_numerator<0>(static_cast<const MeanAbsState&>(state), change, shapes_, weight_.data(),
+                                           width_, height_, static_cast<MeanAbsScratch&>(scratch), touched));
 }
 
 void MeanAbsDifference::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,
