@@ -29,8 +29,8 @@ std::unique_ptr<InMotionObjective> exact_in_motion(std::unique_ptr<Objective> ba
 }
 
 // Frame k's integer sum, the slow way: mean_abs's sum |G - U M| from the posed pattern's mask.
-std::int64_t mask_sum(const InMotionObjective& obj, const Image& guide, const ShapeSet& shapes, const Pattern& p,
-                      std::size_t k) {
+std::int64_t exact_sum_of_mask(const InMotionObjective& obj, const Image& guide, const ShapeSet& shapes,
+                               const Pattern& p, std::size_t k) {
   Pattern posed;
   obj.pose(p, k, posed);
   RasterScratch raster;
@@ -44,32 +44,32 @@ std::int64_t mask_sum(const InMotionObjective& obj, const Image& guide, const Sh
 }
 
 // Each frame's integer sum of `p`.
-std::vector<std::int64_t> frame_sums(const InMotionObjective& obj, const Image& guide, const ShapeSet& shapes,
-                                     const Pattern& p) {
+std::vector<std::int64_t> exact_frame_sums(const InMotionObjective& obj, const Image& guide, const ShapeSet& shapes,
+                                           const Pattern& p) {
   std::vector<std::int64_t> s;
   const std::vector<double> z = obj.frame_z(p);
   for (std::size_t k = 0; k < z.size(); ++k) {
-    if (dynamic_cast<const MeanAbsDifference*>(&obj.base())) s.push_back(mask_sum(obj, guide, shapes, p, k));
+    if (dynamic_cast<const MeanAbsDifference*>(&obj.base())) s.push_back(exact_sum_of_mask(obj, guide, shapes, p, k));
     else s.push_back(std::llround(z[k] * obj.base().z_divisor()));
   }
   return s;
 }
 
 // The exact mean: the sums added as integers, one division.
-double exact_mean(const InMotionObjective& obj, const std::vector<std::int64_t>& sums) {
+double exact_frames_mean(const InMotionObjective& obj, const std::vector<std::int64_t>& sums) {
   std::int64_t total = 0;
   for (std::int64_t s : sums) total += s;
   return static_cast<double>(total) / (static_cast<double>(sums.size()) * obj.base().z_divisor());
 }
 
 // What summing the frames' rounded z gave before (the defect): to show the cancelling cases test it.
-double rounded_mean(const std::vector<double>& z) {
+double rounded_frames_mean(const std::vector<double>& z) {
   double sum = 0.0;
   for (double v : z) sum += v;
   return sum / static_cast<double>(z.size());
 }
 
-std::unique_ptr<Objective> base_objective(int base, const Image& guide, const ShapeSet& shapes) {
+std::unique_ptr<Objective> exact_sum_base(int base, const Image& guide, const ShapeSet& shapes) {
   if (base == 0) return std::make_unique<MeanAbsDifference>(guide, shapes);
   return std::make_unique<DensityObjective>(guide, shapes, 1.5);  // blurred everywhere
 }
@@ -80,19 +80,19 @@ TEST(InMotionExactSum, ZIsTheFramesIntegerSumsDividedOnceOnEveryWayIn) {
   for (std::uint64_t seq = 0; seq < 40; ++seq) {
     const int w = 48 + static_cast<int>(seq % 3) * 9, h = 40 + static_cast<int>(seq % 2) * 7;
     const Image guide = test::random_guide(w, h, seq);
-    const auto obj = exact_in_motion(base_objective(static_cast<int>(seq % 2), guide, shapes), guide,
+    const auto obj = exact_in_motion(exact_sum_base(static_cast<int>(seq % 2), guide, shapes), guide,
                                      3 + static_cast<int>(seq % 6), seq);
     Stream rng(seq, 2, 0, Purpose::Test);
     Pattern ref = test::random_pattern_with_ids(rng, w, h, static_cast<int>(shapes.size()));
     const auto scratch = obj->make_scratch();
     auto state = obj->make_reference(ref, *scratch);
-    ASSERT_EQ(state->z, exact_mean(*obj, frame_sums(*obj, guide, shapes, ref))) << seq;
+    ASSERT_EQ(state->z, exact_frames_mean(*obj, exact_frame_sums(*obj, guide, shapes, ref))) << seq;
     for (int step = 0; step < 25; ++step) {
       const ChangeSet c = test::random_change(rng, ref, static_cast<int>(shapes.size()));
       Pattern changed;
       apply_change(ref, c, changed);
-      const double expected = exact_mean(*obj, frame_sums(*obj, guide, shapes, changed));
-      rounded_differs += rounded_mean(obj->frame_z(changed)) != expected;
+      const double expected = exact_frames_mean(*obj, exact_frame_sums(*obj, guide, shapes, changed));
+      rounded_differs += rounded_frames_mean(obj->frame_z(changed)) != expected;
       ASSERT_EQ(obj->evaluate(changed, *scratch), expected) << "sequence " << seq << " step " << step;
       ASSERT_EQ(obj->evaluate_change(*state, ref, c, *scratch), expected) << "sequence " << seq << " step " << step;
       if (step % 2) {
@@ -117,13 +117,13 @@ TEST(InMotionExactSum, AChangeWhoseFramesCancelScoresTheReferenceExactly) {
   for (int base = 0; base < 2; ++base) {
     int cancelling = 0, rounded_differs = 0;
     for (std::uint64_t seq = 0; seq < 30; ++seq) {
-      const auto obj = exact_in_motion(base_objective(base, guide, shapes), guide, 2 + static_cast<int>(seq % 2), seq);
+      const auto obj = exact_in_motion(exact_sum_base(base, guide, shapes), guide, 2 + static_cast<int>(seq % 2), seq);
       Pattern ref = test::random_pattern(w, h, 12, 2.0, 5.0, seq);
       ref.has_ids = true;
       for (std::size_t i = 0; i < ref.instances.size(); ++i) ref.instances[i].id = 2 * i + 1;
       const auto scratch = obj->make_scratch();
       const auto state = obj->make_reference(ref, *scratch);
-      const std::vector<std::int64_t> ref_sums = frame_sums(*obj, guide, shapes, ref);
+      const std::vector<std::int64_t> ref_sums = exact_frame_sums(*obj, guide, shapes, ref);
       Stream rng(seq, 3, 0, Purpose::Test);
       for (int step = 0; step < 60; ++step) {
         const int i = static_cast<int>(rng.below(static_cast<std::uint32_t>(ref.instances.size())));
@@ -136,12 +136,12 @@ TEST(InMotionExactSum, AChangeWhoseFramesCancelScoresTheReferenceExactly) {
         moved.rotation[2] += 20.0 * (rng.uniform() - 0.5);
         Pattern changed;
         apply_change(ref, c, changed);
-        const std::vector<std::int64_t> sums = frame_sums(*obj, guide, shapes, changed);
+        const std::vector<std::int64_t> sums = exact_frame_sums(*obj, guide, shapes, changed);
         std::int64_t d = 0;
         for (std::size_t k = 0; k < sums.size(); ++k) d += sums[k] - ref_sums[k];
         if (d != 0 || sums == ref_sums) continue;  // not a change whose frames cancel
         ++cancelling;
-        rounded_differs += rounded_mean(obj->frame_z(changed)) != rounded_mean(obj->frame_z(ref));
+        rounded_differs += rounded_frames_mean(obj->frame_z(changed)) != rounded_frames_mean(obj->frame_z(ref));
         ASSERT_EQ(obj->evaluate_change(*state, ref, c, *scratch), state->z) << base << " " << seq << " " << step;
         ASSERT_EQ(obj->evaluate(changed, *scratch), state->z) << base << " " << seq << " " << step;
       }
