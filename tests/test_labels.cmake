@@ -12,7 +12,7 @@ set(LIGHTPLAN_CLI_SUITES
     ColourFiles ColourVideo ExportBlender ExportBlenderPoints ExportCli ExportGltf ExportMemory FaultKill
     FaultOutput FoliageExample GlobalHeaps HostileAnimate HostileEscapes HostileFfmpeg HostileJsonCli
     HostileLimits HostileMessages HostileNumbers HostileOutputs HostileRunFile HostileSweep InMotionCli InputFifo
-    JsonDocument LayersCli MaskGuide OptimizeCli OptionsCommand PatternIds Replay ReplayLimits RunFileLinks
+    JsonDocument LayersCli MaskGuide MotionStopRefusals OptimizeCli OptionsCommand PatternIds Replay ReplayLimits RunFileLinks
     RunFileReaders RunFileSchemas RunPattern SignalCleanup SmallMessages StrategyCli Svg Sweep)
 set(LIGHTPLAN_STUDIO_FILTER "Studio*")
 set(LIGHTPLAN_SCALE_TESTS

@@ -60,12 +60,15 @@ ObjectiveConfig frame_objective(const ObjectiveConfig& c) {
   return read_objective(base, c.source, c.pointer + "/base");
 }
 
+void InMotionObjective::Options::validate(const std::string& source, const std::string& pointer) const {
+  if (frames > loop)
+    fail_input(source, pointer + "/frames = " + std::to_string(frames) + ": must be at most the loop's " +
+                           std::to_string(loop) + " frames (" + pointer + "/loop)");
+}
+
 std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet shapes, const Options& o,
                                                    const ObjectiveConfig& c) {
   const std::string& source = c.source;
-  if (o.frames > o.loop)
-    fail_input(source, c.pointer + "/frames = " + std::to_string(o.frames) + ": must be at most the loop's " +
-                           std::to_string(o.loop) + " frames (" + c.pointer + "/loop)");
   // No block means the default motion; anything but an object is an error, not "no block".
   if (!c.animation.is_null() && !c.animation.is_object())
     fail_input(source, "/animation: must be an object (the motion in_motion scores)");

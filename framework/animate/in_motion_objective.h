@@ -68,6 +68,8 @@ class InMotionObjective final : public Objective {
                "w: z = (1 - w) x the T frames' mean + w x the pattern's z at rest (no sway); above 0 it keeps the thin "
                "parts the sway alone gives up, and with them the visible motion (docs/animation.md)");
     }
+    // T at most the loop: every command that reads the block refuses it, not only optimize.
+    void validate(const std::string& source, const std::string& pointer) const;
   };
 
   // The registry's maker: the motion comes from config.animation and config.seed.

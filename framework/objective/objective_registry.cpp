@@ -24,7 +24,16 @@ struct Entry {
 // options) or a static make(guide, shapes, options[, config]) that may choose another
 // implementation (or read the config's other sections).
 // Options that depend on the render say so in an optional `check_render(width, height, source,
-// pointer)`.
+// pointer)`; what one key cannot check alone, in an optional `validate(source, pointer)`, which
+// runs whenever the block is read, so a command that reads the block without making the
+// objective (animate) refuses what optimize refuses.
+template <class Options>
+Options read_objective_options(const Json& block, const std::string& source, const std::string& pointer) {
+  Options o = read_options<Options>(block, source, pointer, {"type"});
+  if constexpr (requires { o.validate(source, pointer); }) o.validate(source, pointer);
+  return o;
+}
+
 template <class O>
 Entry entry(const char* name, const char* title, const char* help) {
   using Options = typename O::Options;
@@ -32,10 +41,10 @@ Entry entry(const char* name, const char* title, const char* help) {
           title,
           help,
           [](const Json& block, const std::string& source, const std::string& pointer) {
-            (void)read_options<Options>(block, source, pointer, {"type"});
+            (void)read_objective_options<Options>(block, source, pointer);
           },
           [](const ObjectiveConfig& c, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
-            const Options o = read_options<Options>(c.block, c.source, c.pointer, {"type"});
+            const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
             if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
               o.check_render(guide.width, guide.height, c.source, c.pointer);
             if constexpr (requires { O::make(guide, std::move(shapes), o, c); })
