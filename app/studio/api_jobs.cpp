@@ -123,7 +123,8 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
   if (fs::path(output).extension() != ".h5") refuse(400, "/output: " + output + ": a run file's name ends in .h5");
   check_run_config(body["config"], workspace_);
   check_capacity();
-  const fs::path out = workspace_.output(output, true);
+  MadeFolders made;
+  const fs::path out = workspace_.output(output, true, &made);
   std::vector<std::string> said;  // warnings while preparing: the job's from the start
   jobs::OptimizeRequest request{body["config"], config_anchor(workspace_), out,
                                 [&](const std::string& m) { said.push_back(workspace_.strip(m)); },
@@ -138,6 +139,7 @@ ApiResponse Studio::start_optimize(const ApiRequest& r) {
                       output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")",
                       std::chrono::milliseconds(0)));
   auto job = add_job("optimize", output, std::move(files));
+  made.keep();
   job->warnings = std::move(said);
   job->work = prepared;
   job->layers = static_cast<std::int32_t>(prepared->layers.size());
@@ -246,6 +248,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
   request.warn = [&](const std::string& m) { said.push_back(workspace_.strip(m)); };
   std::string output = "preview";
   std::optional<jobs::ExportRequest> scene;
+  MadeFolders made;
   if (!preview) {
     output = string_field(body, "output");
     request.sequence = !body.contains("sequence") || bool_field(body, "sequence");
@@ -254,18 +257,18 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
     check_capacity();
     if (!video.empty()) {
       if (fs::path(video).extension() != ".mp4") refuse(400, "/video: " + video + ": a video's name ends in .mp4");
-      request.video = workspace_.output(video, true);
+      request.video = workspace_.output(video, true, &made);
     }
     if (!glb.empty()) {
       const std::string ext = fs::path(glb).extension().string();
       if (ext != ".glb" && ext != ".gltf") refuse(400, "/export: " + glb + ": a scene's name ends in .glb or .gltf");
       scene.emplace();
       scene->input = input;
-      scene->out = workspace_.output(glb, true);
+      scene->out = workspace_.output(glb, true, &made);
       scene->frames = request.frames;
       scene->force = request.force;
     }
-    request.dir = workspace_.output_folder(output);
+    request.dir = workspace_.output_folder(output, &made);
   }
   check_capacity();
   std::shared_ptr<jobs::PreparedAnimation> prepared = jobs::prepare_animation(std::move(request));
@@ -281,6 +284,7 @@ ApiResponse Studio::start_animate(const ApiRequest& r, bool preview) {
                       output + " (" + std::to_string(prepared->width) + "x" + std::to_string(prepared->height) + ")",
                       std::chrono::milliseconds(0)));
   auto job = add_job(preview ? "preview" : "animate", output, std::move(files), std::move(folders));
+  made.keep();
   job->work = prepared;
   job->frames_total = prepared->request.frames;
   job->warnings = std::move(said);

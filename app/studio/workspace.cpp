@@ -36,17 +36,24 @@ fs::path Workspace::existing(const std::string& relative, bool folder) const {
   return real;
 }
 
-fs::path Workspace::output(const std::string& relative, bool make_folders) const {
-  return placed(relative, make_folders, relative);
+MadeFolders::~MadeFolders() {
+  std::error_code ec;
+  for (auto it = folders_.rbegin(); it != folders_.rend(); ++it)
+    if (fs::is_empty(*it, ec) && !ec) fs::remove(*it, ec);
 }
 
-fs::path Workspace::output_folder(const std::string& relative) const {
+fs::path Workspace::output(const std::string& relative, bool make_folders, MadeFolders* made) const {
+  return placed(relative, make_folders, relative, made);
+}
+
+fs::path Workspace::output_folder(const std::string& relative, MadeFolders* made) const {
   // The checks of a file inside it, which make and check every level of the folder; messages
   // name the folder as given, not the placeholder file.
-  return placed(relative + "/.folder", true, relative).parent_path();
+  return placed(relative + "/.folder", true, relative, made).parent_path();
 }
 
-fs::path Workspace::placed(const std::string& relative, bool make_folders, const std::string& shown) const {
+fs::path Workspace::placed(const std::string& relative, bool make_folders, const std::string& shown,
+                           MadeFolders* made) const {
   fs::path p = checked(relative);
   if (p.filename().empty() || p == root_) refuse(400, shown + ": expected a file name");
   std::error_code ec;
@@ -57,7 +64,7 @@ fs::path Workspace::placed(const std::string& relative, bool make_folders, const
     for (const auto& part : parent.lexically_relative(root_)) {
       if (part == ".") continue;
       at /= part;
-      if (!fs::exists(fs::symlink_status(at, ec))) fs::create_directory(at, ec);
+      if (!fs::exists(fs::symlink_status(at, ec)) && fs::create_directory(at, ec) && made) made->add(at);
       const fs::path real = fs::canonical(at, ec);
       if (ec || !path_within(root_, real)) refuse(403, shown + ": leads out of the workspace");
       if (!fs::is_directory(real)) refuse(400, shown + ": " + this->relative(at) + " is a file, not a folder");

@@ -9,6 +9,22 @@
 
 namespace lp::studio {
 
+// The folders a request made for its outputs, removed again (deepest first, each only if still
+// empty) unless kept: a request refused after its paths were placed, by the objective or the
+// memory budget, leaves the workspace as it found it.
+class MadeFolders {
+ public:
+  MadeFolders() = default;
+  ~MadeFolders();
+  MadeFolders(const MadeFolders&) = delete;
+  MadeFolders& operator=(const MadeFolders&) = delete;
+  void add(std::filesystem::path folder) { folders_.push_back(std::move(folder)); }
+  void keep() { folders_.clear(); }  // the request was taken: its job writes into them
+
+ private:
+  std::vector<std::filesystem::path> folders_;
+};
+
 class Workspace {
  public:
   explicit Workspace(const std::filesystem::path& root);  // must be an existing folder
@@ -16,10 +32,12 @@ class Workspace {
   const std::filesystem::path& root() const { return root_; }
   // An existing file (or folder, with `folder`) inside the workspace.
   std::filesystem::path existing(const std::string& relative, bool folder = false) const;
-  // A file to write: its folder must exist (created if `make_folders`) inside the workspace.
-  std::filesystem::path output(const std::string& relative, bool make_folders = false) const;
+  // A file to write: its folder must exist (created if `make_folders`, each one made added to
+  // `made`) inside the workspace.
+  std::filesystem::path output(const std::string& relative, bool make_folders = false,
+                               MadeFolders* made = nullptr) const;
   // An output folder, made (each level checked) if missing.
-  std::filesystem::path output_folder(const std::string& relative) const;
+  std::filesystem::path output_folder(const std::string& relative, MadeFolders* made = nullptr) const;
   // Whether an absolute path (a config's resolved guide or shape) lies inside the workspace.
   bool contains(const std::filesystem::path& absolute) const;
   // `absolute` as the page names it, relative to the root.
@@ -30,7 +48,8 @@ class Workspace {
  private:
   std::filesystem::path checked(const std::string& relative) const;  // lexical checks only
   // output(), with `shown` as the name in its messages.
-  std::filesystem::path placed(const std::string& relative, bool make_folders, const std::string& shown) const;
+  std::filesystem::path placed(const std::string& relative, bool make_folders, const std::string& shown,
+                               MadeFolders* made) const;
   std::filesystem::path root_;  // canonical
 };
 
