@@ -75,7 +75,8 @@ TEST(RunFileCapBeforeAFlush, CandidateRowsCountUncompressedUntilAFlush) {
 TEST(RunFileCapBeforeAFlush, TheRatioAFlushMeasuresReplacesThePrior) {
   // A flush that found the file holding its rows uncompressed (ratio 1): rows count at 57 bytes
   // from there, so under 0.6 MB/min (1.01 MB at 1 s) the cap, less the 128 KB kept for the end,
-  // holds the 1,000 rows before the flush and (1.01 MB - 131,072 - 40 x 64 - 57,000) / 57 more.
+  // holds the 1,000 rows before the flush and (1.01 MB - 131,072 - 1,024 x 64 - 57,000) / 57 more
+  // (the final pattern of 40 instances takes a whole chunk of 1,024 rows).
   TrackOptions t;
   t.mb_per_min = 0.6;
   RunFileCap cap(t, 1, true);
@@ -84,7 +85,7 @@ TEST(RunFileCapBeforeAFlush, TheRatioAFlushMeasuresReplacesThePrior) {
   cap.flushed(57.0 * 1000, {57.0 * 1000, 0.0, 0.0}, {57.0 * 1000, 0.0, 0.0});
   std::int64_t kept = 0;
   for (std::int64_t i = 1000; i < 100'000; ++i) kept += cap.keep_row(cap_prior_record(i, 1e5)) ? 1 : 0;
-  const double room = cap_prior_allowed(0.6, 1.0) - 131072.0 - 64.0 * 40 - 57.0 * 1000;
+  const double room = cap_prior_allowed(0.6, 1.0) - 131072.0 - 64.0 * 1024 - 57.0 * 1000;
   EXPECT_NEAR(static_cast<double>(kept), room / 57.0, 2.0);
 }
 

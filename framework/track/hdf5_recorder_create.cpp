@@ -98,7 +98,8 @@ Hdf5Recorder::Hdf5Recorder(const std::filesystem::path& path, const RunMetadata&
     fail_output(path.string(), e.what());
   }
   haddr_t eoa = 0;
-  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0) cap_.begin(static_cast<double>(eoa) - base_bytes_);
+  if (H5Fget_eoa(static_cast<hid_t>(file_), &eoa) >= 0)
+    cap_.begin(static_cast<double>(eoa) - base_bytes_, reference_row_bytes_);
   // The writer thread owns the file from here on; it closes it when the run ends.
   writer_ = std::thread([this] { writer_loop(); });
 }
@@ -188,7 +189,7 @@ std::int64_t Hdf5Recorder::create_file(const RunMetadata& meta) {
     h5::set_int_attribute(pg, "height", meta.height);
     h5::set_string_attribute(pg, "shapes", Json(meta.shapes).dump());
     if (!meta.groups.empty()) h5::set_string_attribute(pg, "groups", motion_groups_to_json(meta.groups).dump());
-    h5::create_table(pg, "final", packed, 0, 1024);
+    h5::create_table(pg, "final", packed, 0, RunFileCap::kFinalChunkRows);  // as closing_bytes counts it
   }
   {
     Handle rg = group(f, "references");

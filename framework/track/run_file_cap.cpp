@@ -30,8 +30,9 @@ RunFileCap::RunFileCap(const TrackOptions& track, int candidates, bool z_sums)
 // above the truth only drops rows a flush sooner; below it, it could carry the file past its cap.
 double RunFileCap::table_prior(bool z_sums) { return z_sums ? 0.3 : 0.45; }
 
-void RunFileCap::begin(double created) {
+void RunFileCap::begin(double created, double instance_row_bytes) {
   created_ = created;
+  instance_row_bytes_ = instance_row_bytes;
   seen_.written = created;
   std::lock_guard lock(measure_mutex_);
   measure_.written = created;
@@ -100,11 +101,8 @@ bool RunFileCap::keep_row(const IterationRecord& record) {
   last_stage_ = record.stage;
   const double raw = raw_row_bytes(record);
   const double estimate = raw - (1.0 - prior_) * kFixedRowBytes;  // extra columns (doubles) uncompressed
-  // Room kept for what the end writes: the final pattern (64 bytes an instance), the last
-  // partial chunks and the summary attributes (a 60 s run once ended 50 KB past its cap).
-  const double closing = 64.0 * std::max(0, record.instances) + 131072.0;
-  if (!carries &&
-      !within_run_file_cap(projected() + cost(kRows, raw, estimate) + closing, track_.mb_per_min, record.wall_s))
+  if (!carries && !within_run_file_cap(projected() + cost(kRows, raw, estimate) + closing_bytes(record.instances),
+                                       track_.mb_per_min, record.wall_s))
     return false;
   admit(kRows, raw, estimate);
   return true;
@@ -146,6 +144,14 @@ bool RunFileCap::keep_snapshot(const IterationRecord& record, double bytes) {
     return false;
   admit(kSnapshots, bytes, bytes);
   return true;
+}
+
+// A 60 s run once ended 50 KB past its cap, for want of the attributes' room; one of 100,000
+// instances with ids 0.3 to 0.4 MB past it, its pattern counted at 64 bytes an instance, unrounded
+// (tests/run_file_cap_end_test.cpp).
+double RunFileCap::closing_bytes(std::int32_t instances) const {
+  const std::int64_t chunks = (std::max<std::int64_t>(0, instances) + kFinalChunkRows - 1) / kFinalChunkRows;
+  return static_cast<double>(chunks * kFinalChunkRows) * instance_row_bytes_ + 131072.0;
 }
 
 double RunFileCap::snapshot_bytes(const Snapshot& snapshot) const {

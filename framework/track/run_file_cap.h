@@ -34,8 +34,9 @@ class RunFileCap {
   // `z_sums`: the z columns are integer sums (RunMetadata::z_divisor > 0), not float64.
   RunFileCap(const TrackOptions& track, int candidates, bool z_sums);
   // This run's objects before their first row (the file's growth so far, which the measured
-  // ratios leave out), once they are made.
-  void begin(double created);
+  // ratios leave out), once they are made, and the bytes of an instance's row as the file
+  // stores it (64; 72 with ids).
+  void begin(double created, double instance_row_bytes = 64.0);
 
   // This iteration's row of every /iterations table but z_candidates, uncompressed.
   static double raw_row_bytes(const IterationRecord& record);
@@ -59,6 +60,11 @@ class RunFileCap {
   // cover before a flush measured it. Chunks of 1,024 rows (64 KB) let a first snapshot, priced
   // whole, into the quarter of the 1 MB of slack a run starts with.
   static constexpr std::int64_t kReferenceChunkRows = 1024, kReferenceIndexRows = 256;
+  // /pattern/final, written at the end, is chunked the same way: its chunks are allocated whole.
+  static constexpr std::int64_t kFinalChunkRows = 1024;
+  // The room kept for what the end writes: the final pattern of `instances` instances, rounded
+  // up to its chunks, and the last partial chunks and the summary attributes.
+  double closing_bytes(std::int32_t instances) const;
   struct Snapshot {
     std::int64_t rows = 0;    // instances
     double row_bytes = 64.0;  // of each instance's row
@@ -90,12 +96,13 @@ class RunFileCap {
   TrackOptions track_;
   int candidates_ = 0;
   double created_ = 0.0;
-  double candidate_bytes_ = 0.0;     // of the kept z_candidates rows, uncompressed (their own cap)
-  double prior_ = 1.0;               // table_prior
-  ByKind raw_queued_{};              // everything admitted, uncompressed
-  ByKind estimated_queued_{};        // and at the prior (rows) or uncompressed (the rest)
-  std::int32_t last_stage_ = 0;      // the stage of the previous iteration
-  std::int64_t reference_rows_ = 0;  // instances of the snapshots kept
+  double candidate_bytes_ = 0.0;      // of the kept z_candidates rows, uncompressed (their own cap)
+  double prior_ = 1.0;                // table_prior
+  double instance_row_bytes_ = 64.0;  // begin()
+  ByKind raw_queued_{};               // everything admitted, uncompressed
+  ByKind estimated_queued_{};         // and at the prior (rows) or uncompressed (the rest)
+  std::int32_t last_stage_ = 0;       // the stage of the previous iteration
+  std::int64_t reference_rows_ = 0;   // instances of the snapshots kept
   std::int64_t snapshots_kept_ = 0;
   bool snapshots_asked_ = false;  // from then on candidate rows leave the snapshots their share
   Measure seen_;                  // the optimizer's copy of the last measure, taken by keep_row

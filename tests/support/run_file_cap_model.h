@@ -22,7 +22,8 @@ inline double cap_model_allowed(double mb_per_min, double wall_s, double share =
   return share * 1e6 * (1.0 + mb_per_min * wall_s / 60.0);
 }
 
-// What the cap keeps for the end of a run of 40 instances (run_file_cap.cpp).
-constexpr double kCapModelClosing = 131072.0 + 64.0 * 40;
+// What the cap keeps for the end of a run of 40 instances (run_file_cap.cpp): /pattern/final's
+// one chunk of 1,024 rows of 64 bytes (the caps these tests begin, no ids), and 128 KB.
+constexpr double kCapModelClosing = 131072.0 + 64.0 * 1024;
 
 }  // namespace lp::test
