@@ -4,6 +4,7 @@
 // animate_fidelity_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -57,6 +58,32 @@ TEST(FlickerBound, HoldsForRandomLoopsOnRandomGuides) {
     const LoopFigures l = loop_figures(guide, seq);
     EXPECT_LE(l.bound, l.mean_z + 1e-12) << "trial " << trial;
     EXPECT_GE(l.bound, l.z_lb);
+  }
+}
+
+// animate measures the visible motion and the flicker cost of a pair of masks in one pass: the
+// same bits as the fraction counted alone and flicker_cost, with and without weights.
+TEST(FlickerBound, OnePassGivesTheMotionAndTheFlickerBitForBit) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = trial == 0 ? 0 : 1 + rng() % 5000;
+    Mask a(n), b(n);
+    std::vector<std::int32_t> w(n);
+    const unsigned p = rng() % 101;  // percent of pixels that change
+    for (std::size_t i = 0; i < n; ++i) {
+      a[i] = rng() % 2;
+      b[i] = rng() % 100 < p ? 1 - a[i] : a[i];
+      w[i] = static_cast<std::int32_t>(rng() % 131071) - 65535;
+    }
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < n; ++i) changed += a[i] != b[i];
+    const double fraction = n == 0 ? 0.0 : static_cast<double>(changed) / static_cast<double>(n);
+    const double divisor = 65535.0 * static_cast<double>(std::max<std::size_t>(n, 1));
+    const MaskChange with = mask_change(a, b, &w, divisor), without = mask_change(a, b, nullptr, divisor);
+    EXPECT_EQ(with.fraction, fraction) << trial;
+    EXPECT_EQ(with.flicker, flicker_cost(a, b, w, divisor)) << trial;
+    EXPECT_EQ(without.fraction, fraction) << trial;
+    EXPECT_EQ(without.flicker, 0.0) << trial;
   }
 }
 

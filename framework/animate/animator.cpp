@@ -29,13 +29,6 @@ struct Slot {
   std::vector<std::uint8_t> mask;  // with fidelity: the binary coverage of every layer's pose
 };
 
-// The fraction of pixels where two masks differ.
-double changed_fraction(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
-  return a.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(a.size());
-}
-
 // The colour every instance of a layer is drawn in, if there is one.
 std::optional<Color> single_colour(const AnimationLayer& layer) {
   if (!layer.style.use_instance_colors) return layer.style.foreground;
@@ -86,8 +79,9 @@ class AnimationRun {
     auto deliver = tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order, [&](Slot* s) { this->deliver(s); });
     tbb::parallel_pipeline(static_cast<std::size_t>(tokens_), pose & render & finish & deliver);
     if (any_fidelity_ && job_.loop && result_.frames == job_.frames && result_.frames > 1) {
-      result_.motion.front() = changed_fraction(previous_mask_, first_mask_);  // the loop's last frame to its first
-      if (flicker_weights_) result_.flicker.front() = flicker_of(previous_mask_, first_mask_);
+      const MaskChange c = change_of(previous_mask_, first_mask_);  // the loop's last frame to its first
+      result_.motion.front() = c.fraction;
+      if (flicker_weights_) result_.flicker.front() = c.flicker;
     }
     if (flicker_weights_) result_.z_flicker_bound = flicker_bound(result_.flicker, flicker_lower_bound_);
     return std::move(result_);
@@ -178,11 +172,10 @@ class AnimationRun {
       for (std::size_t k = 0; k < nl_; ++k)
         if (job_.layers[k].fidelity) result_.layer_z[k].push_back(s->z[k]), sum += s->z[k], ++n;
       result_.z.push_back(sum / n);
-      result_.motion.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN()
-                                             : changed_fraction(previous_mask_, s->mask));
-      if (flicker_weights_)
-        result_.flicker.push_back(s->index == 0 ? std::numeric_limits<double>::quiet_NaN()
-                                                : flicker_of(previous_mask_, s->mask));
+      constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+      const MaskChange c = s->index == 0 ? MaskChange{kNone, kNone} : change_of(previous_mask_, s->mask);
+      result_.motion.push_back(c.fraction);
+      if (flicker_weights_) result_.flicker.push_back(c.flicker);
       if (s->index == 0) first_mask_ = s->mask;
       previous_mask_.swap(s->mask);
     }
@@ -191,8 +184,9 @@ class AnimationRun {
     if (job_.progress) job_.progress(result_.frames);
   }
 
-  double flicker_of(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const {
-    return flicker_cost(a, b, *flicker_weights_, flicker_divisor_);
+  // The visible motion and, under mean_abs, the flicker cost of one pair of masks: one pass.
+  MaskChange change_of(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) const {
+    return mask_change(a, b, flicker_weights_, flicker_divisor_);
   }
 
   const AnimationJob& job_;

@@ -12,6 +12,25 @@ double flicker_cost(const std::vector<std::uint8_t>& a, const std::vector<std::u
   return static_cast<double>(sum) / divisor;
 }
 
+MaskChange mask_change(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                       const std::vector<std::int32_t>* weights, double divisor) {
+  std::int64_t changed = 0, sum = 0;  // exact, as flicker_cost's sum
+  if (weights) {
+    const std::int32_t* w = weights->data();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::int64_t d = a[i] != b[i];
+      changed += d;
+      sum += d * std::abs(w[i]);
+    }
+  } else {
+    for (std::size_t i = 0; i < a.size(); ++i) changed += a[i] != b[i];
+  }
+  MaskChange c;
+  if (!a.empty()) c.fraction = static_cast<double>(changed) / static_cast<double>(a.size());
+  if (weights) c.flicker = static_cast<double>(sum) / divisor;
+  return c;
+}
+
 std::optional<double> flicker_bound(const std::vector<double>& flicker, double z_lb) {
   if (flicker.empty()) return std::nullopt;
   double sum = 0.0;

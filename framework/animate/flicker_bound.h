@@ -22,6 +22,16 @@ namespace lp {
 double flicker_cost(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
                     const std::vector<std::int32_t>& weights, double divisor);
 
+// What changes between two masks of a frame and the next, in one pass over them (animate
+// measures both for every frame): the fraction of pixels that differ (the visible motion) and,
+// with `weights`, the F that flicker_cost gives (else 0), each bit for bit as alone.
+struct MaskChange {
+  double fraction = 0.0;
+  double flicker = 0.0;
+};
+MaskChange mask_change(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                       const std::vector<std::int32_t>* weights, double divisor);
+
 // z_LB + mean(F) / 2 over a finished loop's frames (F of frame k: from frame k - 1, frame 0 from
 // the last), or nothing when `flicker` is empty or has a gap (NaN: the loop did not finish).
 std::optional<double> flicker_bound(const std::vector<double>& flicker, double z_lb);
