@@ -28,7 +28,9 @@ struct RefusalStudio {
   RefusalStudio() {
     fs::create_directories(ws / "guides");
     fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", ws / "guides/strokes.png");
-    studio = std::make_unique<studio::Studio>(studio::StudioOptions{.workspace = ws});
+    studio::StudioOptions o;
+    o.workspace = ws;
+    studio = std::make_unique<studio::Studio>(o);
   }
   ApiResponse post(const std::string& path, const Json& body) {
     return studio->handle(ApiRequest{"POST", path, {}, body.dump()});

@@ -1,6 +1,6 @@
 """Issue 25's and 26's bad inputs through the module, as the CLI meets them: in_motion's T below
 1 or above the loop, a base that is no objective, density's sigma at or below 0 or wider than the
-render, a convergence window <= 0 or a threshold outside [0, 1). Each is one ValueError line
+render, a convergence window <= 0 or a threshold outside [0, 1), T states over the memory budget. Each is one ValueError line
 naming the field (lp.objective: its block's pointer; lp.optimize: "config: /objective/..."), and
 lp.optimize writes nothing: no run file, no pattern, no image, no folder for them."""
 import numpy as np
@@ -62,4 +62,13 @@ def test_a_refused_run_writes_nothing(lp, tmp_path, config, line):
     text = one_line(e)
     assert text.startswith("config: /"), text
     assert line in text, text
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_t_states_over_the_memory_budget_are_refused_before_any_is_made(lp, tmp_path):
+    config = {"size": [2048, 1536], "guide": {"aspect": "stretch"}, "track": {"preview": False},
+              "objective": {"type": "in_motion", "frames": 1024, "loop": 2000}, "stop": {"max_iterations": 2}}
+    with pytest.raises(ValueError) as e:
+        lp.optimize(config, guide=refusal_guide(), shapes=["builtin:circle"], run_file=tmp_path / "runs" / "r.h5")
+    assert "config: /objective/frames = 1024: 1024 frames' states" in one_line(e)
     assert list(tmp_path.iterdir()) == []
