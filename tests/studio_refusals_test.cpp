@@ -110,5 +110,22 @@ TEST(StudioRefusals, AnAnimationRefusedByItsConfigLeavesNothingBehind) {
   }
 }
 
+// An upload the loader refuses, of a kind the studio does not take, or a config saved over an
+// existing one: the folders the path named are not left behind either.
+TEST(StudioRefusals, ARefusedUploadOrSaveLeavesNoFolder) {
+  RefusalStudio s;
+  test::write_text(s.ws / "kept.json", "{}");
+  const test::Snapshot before = test::snapshot(s.ws);
+  const auto upload = [&](const std::string& path, const std::string& body) {
+    return s.studio->handle(ApiRequest{"POST", "/api/upload", {{"path", path}}, body});
+  };
+  EXPECT_EQ(upload("new/guides/bad.png", "not a png").status, 400);
+  EXPECT_EQ(upload("new/shapes/bad.glb", "not a glb").status, 400);
+  EXPECT_EQ(upload("new/notes/a.txt", "text").status, 415);
+  EXPECT_EQ(upload("new/configs/a.json", "[1]").status, 400);
+  EXPECT_EQ(s.post("/api/config/save", {{"path", "new/x.pattern.json"}, {"config", Json::object()}}).status, 409);
+  EXPECT_THAT(test::changes(before, test::snapshot(s.ws)), ::testing::IsEmpty());
+}
+
 }  // namespace
 }  // namespace lp

@@ -140,7 +140,8 @@ ApiResponse Studio::upload(const ApiRequest& r) {
   if (r.body.size() > options_.max_upload)
     refuse(413, "upload of " + std::to_string(r.body.size()) + " bytes: the limit is " +
                     std::to_string(options_.max_upload));
-  const fs::path target = workspace_.output(rel, true);
+  MadeFolders made;  // taken back if the upload is refused
+  const fs::path target = workspace_.output(rel, true, &made);
   const bool overwrite = param(r, "overwrite", "0") == "1";
   std::error_code ec;
   if (fs::exists(target, ec) && !overwrite)
@@ -195,6 +196,7 @@ ApiResponse Studio::upload(const ApiRequest& r) {
                     ": uploads are guide images (.png .jpg .tif .exr), shapes (.glb .gltf .fbx .obj .dae .ply .stl "
                     ".3ds) or configs (.json)");
   }
+  made.keep();
   return json_response(result, 201);
 }
 
