@@ -69,7 +69,8 @@ const std::vector<Entry>& entries() {
       entry<InMotionObjective>(
           "in_motion", "The pattern in motion",
           "A base objective averaged over frames of the looping motion `lightplan animate` plays (the "
-          "config's \"animation\" block): optimizes the animation the audience sees (docs/animation.md)."),
+          "config's \"animation\" block, the default motion without one): optimizes the animation the audience sees "
+          "(docs/animation.md)."),
   };
   return list;
 }
