@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/studio/studio.h"
+#include "support/studio_workspace.h"
 #include "support/test_support.h"
 
 namespace lp {
@@ -18,22 +19,14 @@ namespace fs = std::filesystem;
 using studio::ApiRequest;
 using studio::ApiResponse;
 
-struct Workspace {
-  test::TempDir dir;
-  fs::path ws = dir / "ws";
-  std::unique_ptr<studio::Studio> studio;
+studio::StudioOptions four_running() {
+  studio::StudioOptions o;
+  o.max_running = 4;
+  return o;
+}
 
-  Workspace() {
-    fs::create_directories(ws / "guides");
-    fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", ws / "guides/strokes.png");
-    studio::StudioOptions o;
-    o.workspace = ws;
-    o.max_running = 4;
-    studio = std::make_unique<studio::Studio>(o);
-  }
-  ApiResponse post(const std::string& path, const Json& body) {
-    return studio->handle(ApiRequest{"POST", path, {}, body.dump()});
-  }
+struct Workspace : test::StudioWorkspace {
+  Workspace() : StudioWorkspace(four_running()) {}
   // A run that goes on until stopped, paused at once so it writes nothing meanwhile.
   ApiResponse start(const std::string& output) {
     const Json config = {{"guide", "guides/strokes.png"},

@@ -8,34 +8,18 @@
 #include <filesystem>
 
 #include "app/jobs/optimize_job.h"
-#include "app/studio/studio.h"
 #include "support/hostile.h"
 #include "support/job_sinks.h"
+#include "support/studio_workspace.h"
 #include "support/test_support.h"
 
 namespace lp {
 namespace {
 
-namespace fs = std::filesystem;
 using studio::ApiRequest;
 using studio::ApiResponse;
 
-struct RefusalStudio {
-  test::TempDir dir;
-  fs::path ws = dir / "ws";
-  std::unique_ptr<studio::Studio> studio;
-
-  RefusalStudio() {
-    fs::create_directories(ws / "guides");
-    fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", ws / "guides/strokes.png");
-    studio::StudioOptions o;
-    o.workspace = ws;
-    studio = std::make_unique<studio::Studio>(o);
-  }
-  ApiResponse post(const std::string& path, const Json& body) {
-    return studio->handle(ApiRequest{"POST", path, {}, body.dump()});
-  }
-};
+using RefusalStudio = test::StudioWorkspace;
 
 // A 32x24 render of the bundled strokes, two iterations, with `extra` merged in.
 Json refusal_config(const Json& extra) {
