@@ -48,6 +48,24 @@ TEST(StudioRefusals, TheConfigCheckRefusesMoreSampledFramesThanTheLoop) {
   EXPECT_EQ(Json::parse(r.body).value("pointer", ""), "/objective/frames");
 }
 
+// With the render's size given, what the objective refuses for that size is known before the
+// guide is read: the check says so, as the start would.
+TEST(StudioRefusals, TheConfigCheckRefusesASigmaTooWideForTheGivenSize) {
+  RefusalStudio s;
+  const ApiResponse r = s.post("/api/config/check", {{"config", refusal_config(kSigmaTooWide)}});
+  expect_refused_with(r, "/objective/sigma = 30: must be at most 10.666666666666666 for a 32x24 render");
+  EXPECT_EQ(Json::parse(r.body).value("pointer", ""), "/objective/sigma");
+  const Json base = {
+      {"objective",
+       {{"type", "in_motion"}, {"frames", 2}, {"loop", 10}, {"base", {{"type", "density"}, {"sigma", 11}}}}}};
+  const ApiResponse b = s.post("/api/config/check", {{"config", refusal_config(base)}});
+  expect_refused_with(b, "/objective/base/sigma = 11: must be at most 10.666666666666666 for a 32x24 render");
+  EXPECT_EQ(Json::parse(b.body).value("pointer", ""), "/objective/base/sigma");
+  // Within the frame: ok.
+  const Json fits = {{"objective", {{"type", "density"}, {"sigma", 10}}}};
+  EXPECT_EQ(s.post("/api/config/check", {{"config", refusal_config(fits)}}).status, 200);
+}
+
 TEST(StudioRefusals, ARunRefusedByItsObjectiveOrStopRuleLeavesNothingBehind) {
   RefusalStudio s;
   const std::pair<Json, std::string> cases[] = {

@@ -6,6 +6,7 @@
 #include "app/studio/studio.h"
 #include "framework/core/error.h"
 #include "framework/core/scene_layers.h"
+#include "framework/objective/objective_registry.h"
 #include "framework/optimize/config.h"
 #include "strategies/registry.h"
 
@@ -39,6 +40,8 @@ Json check_run_config(const Json& doc, const Workspace& ws) {
   Json layers = Json::array();
   for (const LayerConfig& lc : expand_layers(doc, kConfigName)) {
     const RunConfig cfg = read_run_config(lc.doc, lc.source, ws.root());
+    // A size the config gives is known before the guide is read (else it comes from the guide).
+    if (cfg.width > 0 && cfg.height > 0) check_objective_render(cfg.objective, cfg.width, cfg.height);
     confine(ws, cfg.guide_path, "/guide");
     for (std::size_t k = 0; k < cfg.shapes.size(); ++k)
       if (cfg.shapes[k].rfind("builtin:", 0) != 0) confine(ws, cfg.shapes[k], pointer_join("/shapes", k));

@@ -17,6 +17,7 @@ struct Entry {
   const char* help;
   void (*check)(const Json& block, const std::string& source, const std::string& pointer);
   std::unique_ptr<Objective> (*make)(const ObjectiveConfig& c, const Image& guide, ShapeSet shapes);
+  void (*check_render)(const ObjectiveConfig& c, int width, int height);
   std::vector<SectionSpec> (*sections)(SectionSpec head);
 };
 
@@ -53,6 +54,11 @@ Entry entry(const char* name, const char* title, const char* help) {
               return O::make(guide, std::move(shapes), o);
             else return std::make_unique<O>(guide, std::move(shapes), o);
           },
+          [](const ObjectiveConfig& c, int width, int height) {
+            const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
+            if constexpr (requires { o.check_render(width, height, c.source, c.pointer); })
+              o.check_render(width, height, c.source, c.pointer);
+          },
           [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
 }
 
@@ -82,6 +88,13 @@ const Entry* find(const std::string& type) {
 }
 
 }  // namespace
+
+void check_objective_render(const ObjectiveConfig& config, int width, int height) {
+  const Entry* e = find(config.type);
+  if (!e) throw std::logic_error("check_objective_render: no objective " + config.type);
+  e->check_render(config, width, height);
+  if (config.type == "in_motion") check_objective_render(frame_objective(config), width, height);
+}
 
 std::vector<std::string> objective_names() {
   std::vector<std::string> names;

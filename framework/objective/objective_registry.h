@@ -42,6 +42,10 @@ ObjectiveConfig read_objective(const Json& block, const std::string& source, con
 // the render size refuses (a blur wider than the frame) is an InputError naming the field.
 std::unique_ptr<Objective> make_objective(const ObjectiveConfig& config, const Image& guide, ShapeSet shapes);
 
+// Of make_objective's checks, those that need only the render's size, for a caller that knows
+// the size before it reads the guide (the studio's config check); in_motion's are its base's.
+void check_objective_render(const ObjectiveConfig& config, int width, int height);
+
 std::vector<std::string> objective_names();
 
 // Every objective's options: "objective/<name>" at "/objective", selected by {"type": name}.
