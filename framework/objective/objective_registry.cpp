@@ -17,6 +17,7 @@ struct Entry {
   const char* help;
   void (*check)(const Json& block, const std::string& source, const std::string& pointer);
   std::unique_ptr<Objective> (*make)(const ObjectiveConfig& c, const Image& guide, ShapeSet shapes);
+  void (*check_render)(const ObjectiveConfig& c, int width, int height);
   std::vector<SectionSpec> (*sections)(SectionSpec head);
 };
 
@@ -24,7 +25,16 @@ struct Entry {
 // options) or a static make(guide, shapes, options[, config]) that may choose another
 // implementation (or read the config's other sections).
 // Options that depend on the render say so in an optional `check_render(width, height, source,
-// pointer)`.
+// pointer)`; what one key cannot check alone, in an optional `validate(source, pointer)`, which
+// runs whenever the block is read, so a command that reads the block without making the
+// objective (animate) refuses what optimize refuses.
+template <class Options>
+Options read_objective_options(const Json& block, const std::string& source, const std::string& pointer) {
+  Options o = read_options<Options>(block, source, pointer, {"type"});
+  if constexpr (requires { o.validate(source, pointer); }) o.validate(source, pointer);
+  return o;
+}
+
 template <class O>
 Entry entry(const char* name, const char* title, const char* help) {
   using Options = typename O::Options;
@@ -32,10 +42,10 @@ Entry entry(const char* name, const char* title, const char* help) {
           title,
           help,
           [](const Json& block, const std::string& source, const std::string& pointer) {
-            (void)read_options<Options>(block, source, pointer, {"type"});
+            (void)read_objective_options<Options>(block, source, pointer);
           },
           [](const ObjectiveConfig& c, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
-            const Options o = read_options<Options>(c.block, c.source, c.pointer, {"type"});
+            const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
             if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
               o.check_render(guide.width, guide.height, c.source, c.pointer);
             if constexpr (requires { O::make(guide, std::move(shapes), o, c); })
@@ -43,6 +53,11 @@ Entry entry(const char* name, const char* title, const char* help) {
             else if constexpr (requires { O::make(guide, std::move(shapes), o); })
               return O::make(guide, std::move(shapes), o);
             else return std::make_unique<O>(guide, std::move(shapes), o);
+          },
+          [](const ObjectiveConfig& c, int width, int height) {
+            const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
+            if constexpr (requires { o.check_render(width, height, c.source, c.pointer); })
+              o.check_render(width, height, c.source, c.pointer);
           },
           [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
 }
@@ -60,7 +75,8 @@ const std::vector<Entry>& entries() {
       entry<InMotionObjective>(
           "in_motion", "The pattern in motion",
           "A base objective averaged over frames of the looping motion `lightplan animate` plays (the "
-          "config's \"animation\" block): optimizes the animation the audience sees (docs/animation.md)."),
+          "config's \"animation\" block, the default motion without one): optimizes the animation the audience sees "
+          "(docs/animation.md)."),
   };
   return list;
 }
@@ -72,6 +88,13 @@ const Entry* find(const std::string& type) {
 }
 
 }  // namespace
+
+void check_objective_render(const ObjectiveConfig& config, int width, int height) {
+  const Entry* e = find(config.type);
+  if (!e) throw std::logic_error("check_objective_render: no objective " + config.type);
+  e->check_render(config, width, height);
+  if (config.type == "in_motion") check_objective_render(frame_objective(config), width, height);
+}
 
 std::vector<std::string> objective_names() {
   std::vector<std::string> names;
