@@ -33,7 +33,14 @@ int wire_server_port(studio::Studio& studio) {
     o.stream.all_reads = std::chrono::milliseconds(1000);
     static studio::Server server(studio, o);  // lives as long as the process: its thread serves
     const int p = server.bind();
-    std::thread([] { server.run(); }).detach();
+    static std::thread serving([] { server.run(); });
+    // Stopped and joined at exit, before the statics above are destroyed: a server destroyed while
+    // its own run() still serves is a use after free (the CI's studio fuzz finding, at libFuzzer's
+    // exit after -max_total_time). Registered after both were made, so it runs before either dies.
+    std::atexit([] {
+      server.stop();
+      if (serving.joinable()) serving.join();
+    });
     return p;
   }();
   return port;
