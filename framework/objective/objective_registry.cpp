@@ -35,6 +35,12 @@ Options read_objective_options(const Json& block, const std::string& source, con
   return o;
 }
 
+template <class Options>
+void check_render_of(const Options& o, const ObjectiveConfig& c, int width, int height) {
+  if constexpr (requires { o.check_render(width, height, c.source, c.pointer); })
+    o.check_render(width, height, c.source, c.pointer);
+}
+
 template <class O>
 Entry entry(const char* name, const char* title, const char* help) {
   using Options = typename O::Options;
@@ -46,8 +52,7 @@ Entry entry(const char* name, const char* title, const char* help) {
           },
           [](const ObjectiveConfig& c, const Image& guide, ShapeSet shapes) -> std::unique_ptr<Objective> {
             const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
-            if constexpr (requires { o.check_render(guide.width, guide.height, c.source, c.pointer); })
-              o.check_render(guide.width, guide.height, c.source, c.pointer);
+            check_render_of(o, c, guide.width, guide.height);
             if constexpr (requires { O::make(guide, std::move(shapes), o, c); })
               return O::make(guide, std::move(shapes), o, c);
             else if constexpr (requires { O::make(guide, std::move(shapes), o); })
@@ -55,9 +60,7 @@ Entry entry(const char* name, const char* title, const char* help) {
             else return std::make_unique<O>(guide, std::move(shapes), o);
           },
           [](const ObjectiveConfig& c, int width, int height) {
-            const Options o = read_objective_options<Options>(c.block, c.source, c.pointer);
-            if constexpr (requires { o.check_render(width, height, c.source, c.pointer); })
-              o.check_render(width, height, c.source, c.pointer);
+            check_render_of(read_objective_options<Options>(c.block, c.source, c.pointer), c, width, height);
           },
           [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
 }
