@@ -15,6 +15,7 @@
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/track/hdf5_read.h"
+#include "tests/support/in_motion_run.h"
 #include "tests/support/incremental_program.h"
 #include "tests/support/lively_motion.h"
 #include "tests/support/random_change.h"
@@ -233,9 +234,8 @@ TEST(InMotionCli, AnimateOfTheRunPlaysTheMotionItWasOptimizedIn) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_THAT(a.err, Not(HasSubstr("another motion")));
   const std::vector<double> z = read_doubles(dir / "a/animation.h5", "/animation/z_frame");
-  const std::vector<double> run = read_doubles(dir / "r.h5", "/iterations/z_reference");
   ASSERT_EQ(z.size(), 30u);
-  EXPECT_EQ((z[0] + z[10] + z[20]) / 3, run.back());
+  EXPECT_EQ(test::in_motion_frames_mean(dir / "r.h5", {z[0], z[10], z[20]}), test::in_motion_run_final_z(dir / "r.h5"));
   // Another loop length is another motion: said, not refused.
   const auto b = test::run_cli({"animate", (dir / "r.h5").string(), "--frames", "31", "-o", (dir / "b").string()});
   ASSERT_EQ(b.exit_code, 0) << b.err;

@@ -8,6 +8,7 @@
 #include "framework/image/image_io.h"
 #include "framework/track/hdf5_read.h"
 #include "tests/support/hostile.h"
+#include "tests/support/in_motion_run.h"
 
 namespace lp {
 namespace {
@@ -121,10 +122,8 @@ TEST_F(MotionStopRefusals, InMotionWithoutAnAnimationBlockScoresTheDefaultMotion
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_THAT(a.err, ::testing::Not(::testing::HasSubstr("another motion")));
   const std::vector<double> z = motion_refusals_doubles(dir / "m/animation.h5", "/animation/z_frame");
-  const std::vector<double> run = motion_refusals_doubles(dir / "run/r.h5", "/iterations/z_reference");
   ASSERT_EQ(z.size(), 4u);
-  ASSERT_FALSE(run.empty());
-  EXPECT_EQ((z[0] + z[2]) / 2, run.back());
+  EXPECT_EQ(test::in_motion_frames_mean(dir / "run/r.h5", {z[0], z[2]}), test::in_motion_run_final_z(dir / "run/r.h5"));
 }
 
 }  // namespace

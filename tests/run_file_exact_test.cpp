@@ -6,12 +6,15 @@
 #include <cstring>
 #include <vector>
 
+#include "framework/animate/guide_groups.h"
+#include "framework/animate/in_motion_objective.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
 #include "framework/track/hdf5_read.h"
 #include "framework/track/hdf5_recorder.h"
 #include "framework/track/hdf5_util.h"
 #include "strategies/local_search/local_search.h"
+#include "tests/support/lively_motion.h"
 #include "tests/support/random_pattern.h"
 #include "tests/support/test_support.h"
 
@@ -131,6 +134,28 @@ TEST(RunFileExact, MeanAbsZColumnsAreItsIntegerSumsAndReadBackBitForBit) {
 TEST(RunFileExact, DensityZColumnsAreItsIntegerSumsAndReadBackBitForBit) {
   const Image guide = ramp_with_a_bar(64, 48);
   expect_exact_run_file(DensityObjective(guide, test::builtin_shapes(), 2.0), guide);
+}
+
+InMotionObjective run_file_in_motion(std::unique_ptr<Objective> base, const Image& guide, double rest_weight = 0.0) {
+  const AnimationOptions o = test::lively_motion(5);
+  return InMotionObjective(std::move(base), guide_groups(guide, o), o, 24,
+                           in_motion_times(4, 24, InMotionObjective::Sampling::Even, o.seed), rest_weight);
+}
+
+// in_motion's z is the T frames' integer sums over T x the base's divisor, so its columns are
+// stored as those integers too, and read back bit for bit.
+TEST(RunFileExact, InMotionZColumnsAreItsFramesIntegerSumsAndReadBackBitForBit) {
+  const Image guide = ramp_with_a_bar(64, 48);
+  const InMotionObjective over_mean_abs =
+      run_file_in_motion(std::make_unique<MeanAbsDifference>(guide, test::builtin_shapes()), guide);
+  EXPECT_EQ(over_mean_abs.z_divisor(), 4.0 * over_mean_abs.base().z_divisor());
+  expect_exact_run_file(over_mean_abs, guide);
+  expect_exact_run_file(
+      run_file_in_motion(std::make_unique<DensityObjective>(guide, test::builtin_shapes(), 2.0), guide), guide);
+  // Blended with the pattern at rest, z is no such quotient: float64 columns.
+  EXPECT_EQ(
+      run_file_in_motion(std::make_unique<MeanAbsDifference>(guide, test::builtin_shapes()), guide, 0.2).z_divisor(),
+      0.0);
 }
 
 TEST(RunFileExact, AnObjectiveWithoutADivisorKeepsFloat64Columns) {

@@ -125,6 +125,10 @@ double InMotionObjective::frames_mean(const in_motion_detail::InMotionState& st)
   return frames_mean(sum, z_sum);
 }
 
+double InMotionObjective::z_divisor() const {
+  return exact_ && rest_weight_ == 0.0 && sum_divisor_ <= 0x1p53 ? sum_divisor_ : 0.0;
+}
+
 // With no weight exactly the frames' mean.
 double InMotionObjective::blend(double mean, double rest_z) const {
   return rest_weight_ > 0.0 ? (1.0 - rest_weight_) * mean + rest_weight_ * rest_z : mean;

@@ -83,6 +83,10 @@ class InMotionObjective final : public Objective {
                     long long loop, std::vector<long long> times, double rest_weight = 0.0);
 
   std::string name() const override { return "in_motion"; }
+  // T x the base's divisor where z is exactly the frames' integer sum over it (exact sums, no
+  // rest weight, a divisor below 2^53 so every sum has its own quotient): the run file then stores
+  // the z columns as those integers; else 0 (float64 columns).
+  double z_divisor() const override;
   int width() const override { return base_->width(); }
   int height() const override { return base_->height(); }
   std::unique_ptr<ObjectiveScratch> make_scratch() const override;

@@ -151,7 +151,8 @@ def test_in_motion_scores_what_the_cli_optimized(lp, tmp_path):
                                                  "stop": {"max_iterations": 100}}))
     cli("optimize", tmp_path / "c.json", "--guide", STROKES, "-o", tmp_path / "r.h5", "--quiet")
     with h5py.File(tmp_path / "r.h5", "r") as f:
-        z_final = float(f["iterations/z_reference"][-1])  # in_motion has no integer sums: float64 stored
+        # in_motion's z is its frames' integer sum over T x the base's divisor, stored as that integer
+        z_final = float(f["iterations/z_reference_sum"][-1]) / float(f.attrs["z_divisor"])
     p = lp.Pattern.load(tmp_path / "r.pattern.json")
     guide = lp.load_guide(STROKES, size=(96, 72))
     objective = lp.objective(block, guide, lp.load_shapes(p.shapes), animation=animation)
