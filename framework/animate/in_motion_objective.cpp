@@ -60,6 +60,10 @@ ObjectiveConfig frame_objective(const ObjectiveConfig& c) {
   return read_objective(base, c.source, c.pointer + "/base");
 }
 
+std::vector<ObjectiveConfig> InMotionObjective::nested_objectives(const ObjectiveConfig& config) {
+  return {frame_objective(config)};
+}
+
 void InMotionObjective::Options::validate(const std::string& source, const std::string& pointer) const {
   if (frames > loop)
     fail_input(source, pointer + "/frames = " + std::to_string(frames) + ": must be at most the loop's " +

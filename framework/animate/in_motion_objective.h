@@ -79,6 +79,8 @@ class InMotionObjective final : public Objective {
   // The registry's maker: the motion comes from config.animation and config.seed.
   static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o,
                                          const ObjectiveConfig& config);
+  // The base's block, for the registry's checks of the render (frame_objective).
+  static std::vector<ObjectiveConfig> nested_objectives(const ObjectiveConfig& config);
   InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
                     long long loop, std::vector<long long> times, double rest_weight = 0.0);
 

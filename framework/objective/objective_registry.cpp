@@ -19,6 +19,7 @@ struct Entry {
   std::unique_ptr<Objective> (*make)(const ObjectiveConfig& c, const Image& guide, ShapeSet shapes);
   void (*check_render)(const ObjectiveConfig& c, int width, int height);
   std::vector<SectionSpec> (*sections)(SectionSpec head);
+  std::vector<ObjectiveConfig> (*nested)(const ObjectiveConfig& c);
 };
 
 // An objective O has `struct Options` with describe(), and a constructor (guide, shapes,
@@ -27,7 +28,9 @@ struct Entry {
 // Options that depend on the render say so in an optional `check_render(width, height, source,
 // pointer)`; what one key cannot check alone, in an optional `validate(source, pointer)`, which
 // runs whenever the block is read, so a command that reads the block without making the
-// objective (animate) refuses what optimize refuses.
+// objective (animate) refuses what optimize refuses. An objective made around others (in_motion
+// around its base) names their blocks in an optional static `nested_objectives(config)`, so the
+// checks that need only the render's size reach them too.
 template <class Options>
 Options read_objective_options(const Json& block, const std::string& source, const std::string& pointer) {
   Options o = read_options<Options>(block, source, pointer, {"type"});
@@ -62,7 +65,11 @@ Entry entry(const char* name, const char* title, const char* help) {
           [](const ObjectiveConfig& c, int width, int height) {
             check_render_of(read_objective_options<Options>(c.block, c.source, c.pointer), c, width, height);
           },
-          [](SectionSpec head) { return collect_sections<Options>(std::move(head)); }};
+          [](SectionSpec head) { return collect_sections<Options>(std::move(head)); },
+          [](const ObjectiveConfig& c) -> std::vector<ObjectiveConfig> {
+            if constexpr (requires { O::nested_objectives(c); }) return O::nested_objectives(c);
+            else return {};
+          }};
 }
 
 const std::vector<Entry>& entries() {
@@ -96,7 +103,7 @@ void check_objective_render(const ObjectiveConfig& config, int width, int height
   const Entry* e = find(config.type);
   if (!e) throw std::logic_error("check_objective_render: no objective " + config.type);
   e->check_render(config, width, height);
-  if (config.type == "in_motion") check_objective_render(frame_objective(config), width, height);
+  for (const ObjectiveConfig& n : e->nested(config)) check_objective_render(n, width, height);
 }
 
 std::vector<std::string> objective_names() {
