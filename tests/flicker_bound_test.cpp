@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "framework/animate/flicker_bound.h"
+#include "framework/objective/density.h"
 #include "framework/objective/guide_units.h"
 #include "framework/objective/mean_abs_difference.h"
 
@@ -16,6 +18,16 @@ namespace lp {
 namespace {
 
 using Mask = std::vector<std::uint8_t>;
+
+// F of one pair of masks, the definition (flicker_bound.h) counted alone: what mask_change's one
+// pass over both figures is checked against.
+double flicker_cost_counted_alone(const Mask& a, const Mask& b, const std::vector<std::int32_t>& weights,
+                                  double divisor) {
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) sum += std::abs(weights[i]);
+  return static_cast<double>(sum) / divisor;
+}
 
 // z of every frame from its mask, exactly as mean_abs sums it (units), and the bound from the masks.
 struct LoopFigures {
@@ -33,8 +45,8 @@ LoopFigures loop_figures(const Image& guide, const std::vector<Mask>& frames) {
     for (std::size_t i = 0; i < n; ++i)
       if (frames[k][i]) num += m.pixel_weights()[i];
     z_sum += m.z_of(num);
-    flicker.push_back(
-        flicker_cost(frames[(k + frames.size() - 1) % frames.size()], frames[k], m.pixel_weights(), m.z_divisor()));
+    flicker.push_back(flicker_cost_counted_alone(frames[(k + frames.size() - 1) % frames.size()], frames[k],
+                                                 m.pixel_weights(), m.z_divisor()));
   }
   return {z_sum / static_cast<double>(frames.size()), *flicker_bound(flicker, m.lower_bound()), m.lower_bound()};
 }
@@ -62,7 +74,7 @@ TEST(FlickerBound, HoldsForRandomLoopsOnRandomGuides) {
 }
 
 // animate measures the visible motion and the flicker cost of a pair of masks in one pass: the
-// same bits as the fraction counted alone and flicker_cost, with and without weights.
+// same bits as the fraction counted alone and flicker_cost_counted_alone, with and without weights.
 TEST(FlickerBound, OnePassGivesTheMotionAndTheFlickerBitForBit) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
@@ -81,7 +93,7 @@ TEST(FlickerBound, OnePassGivesTheMotionAndTheFlickerBitForBit) {
     const double divisor = 65535.0 * static_cast<double>(std::max<std::size_t>(n, 1));
     const MaskChange with = mask_change(a, b, &w, divisor), without = mask_change(a, b, nullptr, divisor);
     EXPECT_EQ(with.fraction, fraction) << trial;
-    EXPECT_EQ(with.flicker, flicker_cost(a, b, w, divisor)) << trial;
+    EXPECT_EQ(with.flicker, flicker_cost_counted_alone(a, b, w, divisor)) << trial;
     EXPECT_EQ(without.fraction, fraction) << trial;
     EXPECT_EQ(without.flicker, 0.0) << trial;
   }
@@ -118,6 +130,19 @@ TEST(FlickerBound, NeedsAFinishedLoop) {
   EXPECT_FALSE(flicker_bound({}, 0.1));
   EXPECT_FALSE(flicker_bound({std::nan(""), 0.2}, 0.1));
   EXPECT_DOUBLE_EQ(*flicker_bound({0.2, 0.4}, 0.1), 0.25);
+}
+
+// The bound reads the weights only of an objective that scores a binary render pixel by pixel:
+// mean_abs says them (the same it sums), density (blurred) does not.
+TEST(FlickerBound, OnlyAPixelByPixelObjectiveGivesItsWeights) {
+  Image guide(6, 4, 1, 0.25f);
+  const MeanAbsDifference m(guide, {});
+  ASSERT_NE(m.binary_pixel_weights(), nullptr);
+  EXPECT_EQ(m.binary_pixel_weights(), &m.pixel_weights());
+  const Objective& as_objective = m;
+  EXPECT_EQ(as_objective.binary_pixel_weights(), &m.pixel_weights());
+  const DensityObjective d(guide, {}, 1.0);
+  EXPECT_EQ(d.binary_pixel_weights(), nullptr);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "framework/animate/flicker_bound.h"
 #include "framework/animate/motion.h"
 #include "framework/image/colour.h"
-#include "framework/objective/mean_abs_difference.h"
+#include "framework/objective/mean_abs_difference.h"  // render_mask
 #include "framework/post/composite.h"
 #include "framework/render/frame_renderer.h"
 #include "framework/render/linear_light.h"
@@ -98,10 +98,12 @@ class AnimationRun {
 
   void prepare_layers() {
     // The flicker bound is about one binary render scored pixel by pixel: one layer, mean_abs.
-    if (nl_ == 1)
-      if (const auto* m = dynamic_cast<const MeanAbsDifference*>(job_.layers.front().fidelity))
-        flicker_weights_ = &m->pixel_weights(), flicker_divisor_ = m->z_divisor(),
-        flicker_lower_bound_ = m->lower_bound();
+    if (nl_ == 1 && job_.layers.front().fidelity) {
+      const Objective& m = *job_.layers.front().fidelity;
+      flicker_weights_ = m.binary_pixel_weights();
+      flicker_divisor_ = m.z_divisor();
+      flicker_lower_bound_ = m.lower_bound();
+    }
     uniform_.resize(nl_);
     styles_.resize(nl_);
     for (std::size_t k = 0; k < nl_; ++k) {

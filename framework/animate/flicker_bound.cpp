@@ -4,17 +4,9 @@
 
 namespace lp {
 
-double flicker_cost(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
-                    const std::vector<std::int32_t>& weights, double divisor) {
-  std::int64_t sum = 0;  // exact: at most N x U
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a[i] != b[i]) sum += std::abs(weights[i]);
-  return static_cast<double>(sum) / divisor;
-}
-
 MaskChange mask_change(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
                        const std::vector<std::int32_t>* weights, double divisor) {
-  std::int64_t changed = 0, sum = 0;  // exact, as flicker_cost's sum
+  std::int64_t changed = 0, sum = 0;  // exact: at most N x U
   if (weights) {
     const std::int32_t* w = weights->data();
     for (std::size_t i = 0; i < a.size(); ++i) {

@@ -18,13 +18,10 @@
 
 namespace lp {
 
-// F of one pair of binary masks, for per-pixel weights w = U - 2G in units of 1 / `divisor`.
-double flicker_cost(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
-                    const std::vector<std::int32_t>& weights, double divisor);
-
 // What changes between two masks of a frame and the next, in one pass over them (animate
 // measures both for every frame): the fraction of pixels that differ (the visible motion) and,
-// with `weights`, the F that flicker_cost gives (else 0), each bit for bit as alone.
+// with `weights` (per pixel w = U - 2G in units of 1 / `divisor`: Objective::binary_pixel_weights),
+// F of the pair (else 0).
 struct MaskChange {
   double fraction = 0.0;
   double flicker = 0.0;

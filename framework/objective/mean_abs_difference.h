@@ -69,6 +69,7 @@ class MeanAbsDifference : public Objective {
   // pixel that turns on or off between two frames costs those two frames |w| more than the better
   // of its two values would (the flicker bound, framework/animate/flicker_bound.h).
   const std::vector<std::int32_t>& pixel_weights() const { return weight_; }
+  const std::vector<std::int32_t>* binary_pixel_weights() const override { return &weight_; }
 
  private:
   Image guide_;

@@ -19,6 +19,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "framework/objective/change_set.h"
 #include "framework/pattern/pattern.h"
@@ -93,6 +94,11 @@ class Objective {
   // units times the pixel count), so the run file can store S exactly in an int64 and readers
   // recover z bit for bit; 0 when z is not such a quotient (in_motion's mean over frames).
   virtual double z_divisor() const { return 0.0; }
+  // Where z of a binary render r is (C + sum over covered pixels p of w_p) / z_divisor(), pixel by
+  // pixel and unblurred, those w (row-major, then any padding), else null: a pixel that turns on
+  // or off between two frames then costs them |w_p| more than its better value would, which is
+  // what the flicker bound reads (framework/animate/flicker_bound.h). mean_abs: w = U - 2G.
+  virtual const std::vector<std::int32_t>* binary_pixel_weights() const { return nullptr; }
   // -- Exact sums (optional: exact_sums() false means none of these three is called). They return
   // the integer S of the value evaluate(), a state's z or evaluate_change() gives (z = S /
   // z_divisor(), clamped to [0, 1], so 0 <= S <= z_divisor()), for a caller that sums several z
