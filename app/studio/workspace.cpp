@@ -37,9 +37,17 @@ fs::path Workspace::existing(const std::string& relative, bool folder) const {
 }
 
 MadeFolders::~MadeFolders() {
+  if (folders_.empty()) return;
+  const std::lock_guard<std::mutex> lock(use_->mutex);
   std::error_code ec;
   for (auto it = folders_.rbegin(); it != folders_.rend(); ++it)
-    if (fs::is_empty(*it, ec) && !ec) fs::remove(*it, ec);
+    if (!use_->used.count(*it) && fs::is_empty(*it, ec) && !ec) fs::remove(*it, ec);
+}
+
+bool MadeFolders::made(const fs::path& folder) const {
+  for (const fs::path& f : folders_)
+    if (f == folder) return true;
+  return false;
 }
 
 fs::path Workspace::output(const std::string& relative, bool make_folders, MadeFolders* made) const {
@@ -58,17 +66,24 @@ fs::path Workspace::placed(const std::string& relative, bool make_folders, const
   if (p.filename().empty() || p == root_) refuse(400, shown + ": expected a file name");
   std::error_code ec;
   fs::path parent = p.parent_path();
-  // Folders are made one at a time, each checked, so a symlinked folder cannot lead the rest out.
-  if (make_folders) {
-    fs::path at = root_;
-    for (const auto& part : parent.lexically_relative(root_)) {
-      if (part == ".") continue;
-      at /= part;
-      if (!fs::exists(fs::symlink_status(at, ec)) && fs::create_directory(at, ec) && made) made->add(at);
+  // Made and marked used under one lock, so a refused request's clean-up sees every use before
+  // it removes a folder, or removes it before the walk (which then makes it again).
+  const std::lock_guard<std::mutex> lock(use_->mutex);
+  fs::path at = root_;
+  for (const auto& part : parent.lexically_relative(root_)) {
+    if (part == ".") continue;
+    at /= part;
+    // Folders are made one at a time, each checked, so a symlinked folder cannot lead the rest out.
+    if (make_folders) {
+      if (!fs::exists(fs::symlink_status(at, ec)) && fs::create_directory(at, ec)) {
+        use_->used.erase(at);  // new: no other request has it
+        if (made) made->folders_.push_back(at), made->use_ = use_;
+      }
       const fs::path real = fs::canonical(at, ec);
       if (ec || !path_within(root_, real)) refuse(403, shown + ": leads out of the workspace");
       if (!fs::is_directory(real)) refuse(400, shown + ": " + this->relative(at) + " is a file, not a folder");
     }
+    if (!made || !made->made(at)) use_->used.insert(at);
   }
   const fs::path real_parent = fs::canonical(parent, ec);
   if (ec) refuse(404, shown + ": its folder does not exist in the workspace");

@@ -4,25 +4,38 @@
 // NUL, or when its real path (symlinks resolved) leaves the workspace's real path; an output
 // path's folder must exist inside the workspace and the name itself must not be a symlink.
 #include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace lp::studio {
 
+// The folders some request placed an output in, other than the request that made them: the
+// workspace's record, shared by concurrent requests (the studio serves several at once).
+struct FolderUse {
+  std::mutex mutex;
+  std::set<std::filesystem::path> used;
+};
+
 // The folders a request made for its outputs, removed again (deepest first, each only if still
 // empty) unless kept: a request refused after its paths were placed, by the objective or the
-// memory budget, leaves the workspace as it found it.
+// memory budget, leaves the workspace as it found it. Never a folder another request placed an
+// output in meanwhile: that request's job writes there after this one is gone.
 class MadeFolders {
  public:
   MadeFolders() = default;
   ~MadeFolders();
   MadeFolders(const MadeFolders&) = delete;
   MadeFolders& operator=(const MadeFolders&) = delete;
-  void add(std::filesystem::path folder) { folders_.push_back(std::move(folder)); }
   void keep() { folders_.clear(); }  // the request was taken: its job writes into them
 
  private:
+  friend class Workspace;
+  bool made(const std::filesystem::path& folder) const;
   std::vector<std::filesystem::path> folders_;
+  std::shared_ptr<FolderUse> use_;  // set with the first folder made
 };
 
 class Workspace {
@@ -51,6 +64,7 @@ class Workspace {
   std::filesystem::path placed(const std::string& relative, bool make_folders, const std::string& shown,
                                MadeFolders* made) const;
   std::filesystem::path root_;  // canonical
+  std::shared_ptr<FolderUse> use_ = std::make_shared<FolderUse>();
 };
 
 }  // namespace lp::studio
