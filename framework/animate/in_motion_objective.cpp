@@ -82,23 +82,31 @@ std::unique_ptr<Objective> InMotionObjective::make(const Image& guide, ShapeSet 
   const std::uint64_t pixels = static_cast<std::uint64_t>(guide.width) * static_cast<std::uint64_t>(guide.height);
   const MotionGroups groups = guide_groups(guide, motion);
   const std::uint64_t states = static_cast<std::uint64_t>(o.frames) + (o.rest_weight > 0.0 ? 1 : 0);
-  const std::uint64_t bytes =
-      states * pixels * kOptimizeBytesPerPixel + IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
-  check_memory(
-      bytes, source,
-      c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames) + " frames' states",
-      "to score the pattern in motion");
+  const bool term = o.motion_weight > 0.0;
+  const std::uint64_t planes =
+      term ? VisibleMotionTerm::plane_bytes(static_cast<std::size_t>(o.frames), guide.width, guide.height) : 0;
+  const std::uint64_t bytes = states * pixels * kOptimizeBytesPerPixel + planes +
+                              IdentityMotion::table_bytes(groups.centres.size(), motion, o.loop);
+  std::string what = c.pointer + "/frames = " + std::to_string(o.frames) + ": " + std::to_string(o.frames);
+  what += " frames' states";
+  if (term) what += " and their visible motion's coverage planes (" + c.pointer + "/motion_weight)";
+  check_memory(bytes, source, what, "to score the pattern in motion");
+  std::shared_ptr<const VisibleMotionTerm> motion_term;
+  if (term)
+    motion_term =
+        std::make_shared<VisibleMotionTerm>(shapes, guide.width, guide.height, o.motion_weight, o.motion_floor);
   ObjectiveConfig base_config = frame_objective(c);
   auto base = make_objective(base_config, guide, std::move(shapes));
   return std::make_unique<InMotionObjective>(std::move(base), groups, motion, o.loop,
-                                             in_motion_times(o.frames, o.loop, o.sampling, motion.seed), o.rest_weight);
+                                             in_motion_times(o.frames, o.loop, o.sampling, motion.seed), o.rest_weight,
+                                             std::move(motion_term));
 }
 
 InMotionObjective::InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups,
                                      const AnimationOptions& motion, long long loop, std::vector<long long> times,
-                                     double rest_weight)
+                                     double rest_weight, std::shared_ptr<const VisibleMotionTerm> motion_term)
     : base_(std::move(base)), groups_(groups), motion_(groups, motion, loop), times_(std::move(times)),
-      rest_weight_(rest_weight) {
+      rest_weight_(rest_weight), term_(std::move(motion_term)) {
   if (!(rest_weight >= 0.0 && rest_weight < 1.0))
     throw std::invalid_argument("InMotionObjective: rest_weight must be in [0, 1)");
   // A frame's sum is at most the base's divisor (its z <= 1): T of them fit int64 below 2^62, which
@@ -126,7 +134,17 @@ double InMotionObjective::frames_mean(const in_motion_detail::InMotionState& st)
 }
 
 double InMotionObjective::z_divisor() const {
-  return exact_ && rest_weight_ == 0.0 && sum_divisor_ <= 0x1p53 ? sum_divisor_ : 0.0;
+  return exact_ && rest_weight_ == 0.0 && !term_ && sum_divisor_ <= 0x1p53 ? sum_divisor_ : 0.0;
+}
+
+double InMotionObjective::with_motion(double blended, std::int64_t changed_sum) const {
+  return term_ ? blended + term_->penalty(changed_sum, times_.size()) : blended;
+}
+
+std::int64_t InMotionObjective::changed_sum(const in_motion_detail::InMotionState& st) const {
+  std::int64_t sum = 0;
+  for (const auto& pair : st.pairs) sum += pair.changed;
+  return sum;
 }
 
 // With no weight exactly the frames' mean.
@@ -148,20 +166,43 @@ void InMotionObjective::pose(const Pattern& p, std::size_t k, Pattern& out) cons
   }
 }
 
+// `out` holds p's instances (a copy of p) before the first call.
+void InMotionObjective::pose_at(const Pattern& p, const std::vector<MotionKey>& keys, long long t, Pattern& out) const {
+  for (std::size_t i = 0; i < p.instances.size(); ++i) motion_.pose(p.instances[i], keys[i], t, out.instances[i]);
+}
+
 double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) const {
   InMotionScratch& s = in_motion_scratch(scratch);
   s.keys.resize(p.instances.size());
   for (std::size_t i = 0; i < p.instances.size(); ++i) s.keys[i] = motion_.key(with_id(p, i));
   s.posed = p;
-  std::int64_t sum = 0;
+  if (term_) s.posed_next = p;
+  std::int64_t sum = 0, changed = 0;
   double z_sum = 0.0;
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    for (std::size_t i = 0; i < p.instances.size(); ++i)
-      motion_.pose(p.instances[i], s.keys[i], times_[k], s.posed.instances[i]);
+    pose_at(p, s.keys, times_[k], s.posed);
     if (exact_) sum += base_->evaluate_sum(s.posed, *s.base);
     else z_sum += base_->evaluate(s.posed, *s.base);
+    if (!term_) continue;
+    pose_at(p, s.keys, next_time(k), s.posed_next);
+    changed += term_->changed_pixels(s.posed, s.posed_next, s.motion.raster);
   }
-  return blend(frames_mean(sum, z_sum), rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0);
+  return with_motion(blend(frames_mean(sum, z_sum), rest_weight_ > 0.0 ? base_->evaluate(p, *s.base) : 0.0), changed);
+}
+
+std::vector<double> InMotionObjective::pair_motion(const Pattern& p) const {
+  std::vector<double> m;
+  if (!term_) return m;
+  std::vector<MotionKey> keys(p.instances.size());
+  for (std::size_t i = 0; i < p.instances.size(); ++i) keys[i] = motion_.key(with_id(p, i));
+  Pattern now = p, next = p;
+  RasterScratch raster;
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    pose_at(p, keys, times_[k], now);
+    pose_at(p, keys, next_time(k), next);
+    m.push_back(term_->fraction(term_->changed_pixels(now, next, raster)));
+  }
+  return m;
 }
 
 std::vector<double> InMotionObjective::frame_z(const Pattern& p) const {
@@ -186,6 +227,10 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
   const std::size_t frames = times_.size();
   st->frames.resize(frames);
   st->posed.assign(frames, reference);
+  if (term_) {
+    st->posed_next.assign(frames, reference);
+    st->pairs.resize(frames);
+  }
   tbb::parallel_for(std::size_t{0}, frames + (rest_weight_ > 0.0 ? 1 : 0), [&](std::size_t k) {
     ObjectiveScratch& base_scratch = *frame_scratch(*st).base;
     if (k == frames) {
@@ -193,11 +238,13 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
       return;
     }
     Pattern& posed = st->posed[k];
-    for (std::size_t i = 0; i < reference.instances.size(); ++i)
-      motion_.pose(reference.instances[i], s.keys[i], times_[k], posed.instances[i]);
+    pose_at(reference, s.keys, times_[k], posed);
     st->frames[k] = base_->make_reference(posed, base_scratch);
+    if (!term_) return;
+    pose_at(reference, s.keys, next_time(k), st->posed_next[k]);
+    term_->build(posed, st->posed_next[k], st->pairs[k], frame_scratch(*st).motion);
   });
-  st->z = blend(frames_mean(*st), st->rest ? st->rest->z : 0.0);
+  st->z = with_motion(blend(frames_mean(*st), st->rest ? st->rest->z : 0.0), changed_sum(*st));
   st->next_id = next_instance_id(reference);
   return st;
 }
@@ -213,9 +260,8 @@ in_motion_detail::FrameApplyScratch& InMotionObjective::frame_scratch(ReferenceS
 }
 
 // The change posed at frame k: `keys` are its new instances' (change_keys), replacements first.
-void InMotionObjective::pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out,
+void InMotionObjective::pose_change(const ChangeSet& change, long long t, ChangeSet& out,
                                     const std::vector<MotionKey>& keys) const {
-  const long long t = times_[k];
   out.removed = change.removed;
   out.replaced.resize(change.replaced.size());
   out.added.resize(change.added.size());
@@ -255,16 +301,20 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     return evaluate(changed, scratch);
   }
   change_keys(motion_, reference, change, st.next_id, s.keys);
-  std::int64_t sum = 0;
+  std::int64_t sum = 0, changed = 0;
   double z_sum = 0.0;
   Footprint all;
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    pose_change(change, k, s.change, s.keys);
+    pose_change(change, times_[k], s.change, s.keys);
     Footprint f;
     Footprint* const fk = touched ? &f : nullptr;
     if (exact_) sum += base_->evaluate_change_sum(*st.frames[k], st.posed[k], s.change, *s.base, fk);
     else z_sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, fk);
     all.unite(f);
+    if (!term_) continue;
+    pose_change(change, next_time(k), s.next_change, s.keys);
+    changed += st.pairs[k].changed + term_->change_delta(st.pairs[k], st.posed[k], s.change, st.posed_next[k],
+                                                         s.next_change, s.motion, touched ? &all : nullptr);
   }
   double rest_z = 0.0;
   if (st.rest) {
@@ -273,7 +323,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     all.unite(f);
   }
   if (touched) *touched = all;
-  return blend(frames_mean(sum, z_sum), rest_z);
+  return with_motion(blend(frames_mean(sum, z_sum), rest_z), changed);
 }
 
 void InMotionObjective::apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
@@ -297,11 +347,16 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
       base_->apply_change(*st.rest, reference, change, *w.base);
       return;
     }
-    pose_change(change, k, w.change, s.keys);
+    pose_change(change, times_[k], w.change, s.keys);
     base_->apply_change(*st.frames[k], st.posed[k], w.change, *w.base);
+    if (term_) {
+      pose_change(change, next_time(k), w.next_change, s.keys);
+      term_->apply(st.pairs[k], st.posed[k], w.change, st.posed_next[k], w.next_change, w.motion);
+      lp::apply_change(st.posed_next[k], w.next_change);
+    }
     lp::apply_change(st.posed[k], w.change);
   });
-  st.z = blend(frames_mean(st), st.rest ? st.rest->z : 0.0);
+  st.z = with_motion(blend(frames_mean(st), st.rest ? st.rest->z : 0.0), changed_sum(st));
   // Additions take the ids above every other; a removal may take away the highest.
   st.next_id = change.removed.empty() ? st.next_id + change.added.size() : next_instance_id(st.posed.front());
 }
@@ -314,56 +369,6 @@ void InMotionObjective::cell_indices(const Pattern& pattern, int cell_size, doub
 const ResidualTiles* InMotionObjective::residual_tiles(const ReferenceState& state) const {
   const auto& st = static_cast<const InMotionState&>(state);
   return st.frames.empty() ? nullptr : base_->residual_tiles(*st.frames.front());
-}
-
-QualityReference InMotionObjective::quality_reference() const {
-  std::call_once(estimate_once_, [&] { estimate_ = drift_estimate(); });
-  return estimate_;
-}
-
-QualityReference InMotionObjective::drift_estimate() const {
-  const QualityReference base = base_->quality_reference();
-  QualityReference est{std::numeric_limits<double>::quiet_NaN(), "z_est", false, "an estimate, not a bound"};
-  std::vector<std::uint8_t> all_blurred;  // density without crisp pixels
-  DriftTarget target{width(), height()};
-  if (const auto* m = dynamic_cast<const MeanAbsDifference*>(base_.get())) {
-    target.values = &m->guide_units();
-    target.unit = kGuideUnit;
-  } else if (const auto* d = dynamic_cast<const DensityObjective*>(base_.get())) {
-    target.values = &d->target();
-    target.unit = static_cast<double>(kDensityUnit);
-    if (d->crisp().empty()) all_blurred.assign(static_cast<std::size_t>(width()) * height(), 0);
-    target.binary = d->crisp().empty() ? &all_blurred : &d->crisp();
-  }
-  if (!std::isfinite(base.value) || !target.values || groups_.centres.empty()) return est;
-  // Each group's offset in each sampled frame, to whole pixels; and no motion, for the still.
-  std::vector<std::vector<std::array<int, 2>>> shifts(groups_.centres.size()), still(groups_.centres.size());
-  for (std::size_t g = 0; g < shifts.size(); ++g)
-    for (long long t : times_) {
-      const auto o = motion_.group_offset(static_cast<int>(g), t);
-      shifts[g].push_back({static_cast<int>(std::lrint(o[0])), static_cast<int>(std::lrint(o[1]))});
-      still[g].push_back({0, 0});
-    }
-  // A pixel moves with its likeliest group (the paper draws an instance's from its memberships),
-  // found once for both passes.
-  std::vector<int> likeliest(static_cast<std::size_t>(width()) * height());
-  std::vector<double> row;
-  for (int y = 0; y < height(); ++y)
-    for (int x = 0; x < width(); ++x) {
-      fcm_memberships({x + 0.5, y + 0.5}, groups_.centres, groups_.fuzzifier, row);
-      likeliest[static_cast<std::size_t>(y) * width() + x] =
-          static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
-    }
-  const auto group_of = [&](int x, int y) { return likeliest[static_cast<std::size_t>(y) * width() + x]; };
-  const double moving = motion_drift_cost(target, group_of, shifts);
-  const double resting = motion_drift_cost(target, group_of, still);
-  // At rest the pattern pays no drift: the weight w scores it (1 - w) of the frames' drift.
-  est.value = base.value + (1.0 - rest_weight_) * (moving - resting);
-  char kind[96] = "an estimate, not a bound; no bound is proven";
-  if (std::isfinite(lower_bound()))
-    std::snprintf(kind, sizeof kind, "an estimate, not a bound; proven: z_LB = %.6f", lower_bound());
-  est.kind = kind;
-  return est;
 }
 
 }  // namespace lp

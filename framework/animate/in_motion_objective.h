@@ -14,8 +14,10 @@
 // change without effect in every frame scores exactly the reference's z. With "rest_weight" w > 0 the pattern at rest
 // (unposed) is one more state, scored w of z: the sway alone trades thin parts (and with them visible motion) for
 // fewer, larger instances; the weight keeps the drawing's thin parts in play. The frames are the ones animate renders
-// at those times, bit for bit (tests/in_motion_objective_test.cpp). A pattern without instance ids moves by index,
-// where a removal moves every later instance: its changes are scored by full evaluation.
+// at those times, bit for bit (tests/in_motion_objective_test.cpp). With "motion_weight" mu > 0 z
+// also prices stillness: mu x max(0, motion_floor - m), m the mean over the T frames of the
+// fraction of pixels that change from t_k to t_k + 1, as animate measures it (visible_motion_term.h). A pattern without
+// instance ids moves by index, where a removal moves every later instance: its changes are scored by full evaluation.
 //
 // The cell heuristics read the base's difference image of the still pattern, and local_search's
 // residual tiles are the first sampled frame's. Lower bound: the base's, since every frame is a
@@ -29,6 +31,7 @@
 
 #include "framework/animate/animation_options.h"
 #include "framework/animate/identity_motion.h"
+#include "framework/animate/visible_motion_term.h"
 #include "framework/core/option_spec.h"
 #include "framework/objective/objective.h"
 #include "framework/objective/objective_registry.h"
@@ -48,7 +51,9 @@ class InMotionObjective final : public Objective {
     int frames = 8;        // T
     long long loop = 150;  // the sequence animate plays, frames
     Sampling sampling = Sampling::Even;
-    double rest_weight = 0.0;  // w: z = (1 - w) mean over the T frames + w z of the pattern at rest
+    double rest_weight = 0.0;    // w: z = (1 - w) mean over the T frames + w z of the pattern at rest
+    double motion_weight = 0.0;  // mu: z += mu x max(0, motion_floor - the frames' visible motion)
+    double motion_floor = 1.0;
     template <class V>
     void describe(V& v) {
       v.custom({.key = "base",
@@ -71,6 +76,13 @@ class InMotionObjective final : public Objective {
       v.number("rest_weight", rest_weight, Range{0.0, 0.95},
                "w: z = (1 - w) x the T frames' mean + w x the pattern's z at rest (no sway); above 0 it keeps the thin "
                "parts the sway alone gives up, and with them the visible motion (docs/animation.md)");
+      v.number("motion_weight", motion_weight, Range{0.0, 1000.0},
+               "mu: z += mu x max(0, motion_floor - m), m the mean fraction of pixels whose coverage changes from "
+               "each sampled frame to the next (animate's motion_frame); above 0 it keeps the visible motion the "
+               "frames alone trade for fidelity (docs/animation.md)");
+      v.number("motion_floor", motion_floor, Range{0.0, 1.0},
+               "the visible motion (fraction of pixels a frame changes) above which motion_weight costs nothing; 1: "
+               "a linear price on stillness");
     }
     // T at most the loop: every command that reads the block refuses it, not only optimize.
     void validate(const std::string& source, const std::string& pointer) const;
@@ -80,11 +92,12 @@ class InMotionObjective final : public Objective {
   static std::unique_ptr<Objective> make(const Image& guide, ShapeSet shapes, const Options& o,
                                          const ObjectiveConfig& config);
   InMotionObjective(std::unique_ptr<Objective> base, const MotionGroups& groups, const AnimationOptions& motion,
-                    long long loop, std::vector<long long> times, double rest_weight = 0.0);
+                    long long loop, std::vector<long long> times, double rest_weight = 0.0,
+                    std::shared_ptr<const VisibleMotionTerm> motion_term = nullptr);
 
   std::string name() const override { return "in_motion"; }
   // T x the base's divisor where z is exactly the frames' integer sum over it (exact sums, no
-  // rest weight, a divisor below 2^53 so every sum has its own quotient): the run file then stores
+  // rest weight, no motion term, a divisor below 2^53 so every sum has its own quotient): the run file then stores
   // the z columns as those integers; else 0 (float64 columns).
   double z_divisor() const override;
   int width() const override { return base_->width(); }
@@ -120,9 +133,17 @@ class InMotionObjective final : public Objective {
   // Each frame's z of `pattern` (evaluate() is their mean when rest_weight() is 0).
   std::vector<double> frame_z(const Pattern& pattern) const;
   double rest_weight() const { return rest_weight_; }
+  // The visible-motion term (null: motion_weight 0).
+  const VisibleMotionTerm* motion_term() const { return term_.get(); }
+  // Each sampled frame's follower, (times()[k] + 1) mod loop.
+  long long next_time(std::size_t k) const { return (times_[k] + 1) % motion_.period(); }
+  // Each pair's visible motion (t_k to t_k + 1), as animate writes /animation/motion_frame at t_k + 1
+  // (empty without a motion term: it counts with the term's shapes).
+  std::vector<double> pair_motion(const Pattern& pattern) const;
 
  private:
-  void pose_change(const ChangeSet& change, std::size_t k, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  void pose_change(const ChangeSet& change, long long t, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  void pose_at(const Pattern& pattern, const std::vector<MotionKey>& keys, long long t, Pattern& out) const;
   in_motion_detail::FrameApplyScratch& frame_scratch(ReferenceState& state) const;
   QualityReference drift_estimate() const;
   // The frames' mean from their sums: the base's integers (exact_), else its z.
@@ -130,12 +151,16 @@ class InMotionObjective final : public Objective {
   double frames_mean(const in_motion_detail::InMotionState& st) const;
   // z from the frames' mean and the pattern's z at rest (ignored when rest_weight_ is 0).
   double blend(double mean, double rest_z) const;
+  // blend() plus the motion term's penalty for the pairs' summed changed pixels (none without a term).
+  double with_motion(double blended, std::int64_t changed_sum) const;
+  std::int64_t changed_sum(const in_motion_detail::InMotionState& st) const;
 
   std::unique_ptr<Objective> base_;
   MotionGroups groups_;
   IdentityMotion motion_;
   std::vector<long long> times_;
   double rest_weight_ = 0.0;
+  std::shared_ptr<const VisibleMotionTerm> term_;
   bool exact_ = false;        // the frames summed as the base's integer sums (Objective::exact_sums)
   double sum_divisor_ = 1.0;  // what the frames' sum is divided by: T x the base's divisor, or T
   mutable std::once_flag estimate_once_;

@@ -6,6 +6,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include "framework/animate/identity_motion.h"
+#include "framework/animate/visible_motion_term.h"
 #include "framework/objective/objective.h"
 
 namespace lp::in_motion_detail {
@@ -15,18 +16,27 @@ struct InMotionScratch final : ObjectiveScratch {
   Pattern posed;
   std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
   ChangeSet change;             // a change posed in one frame
+  // With the motion term: the pattern and the change posed in each frame's follower.
+  Pattern posed_next;
+  ChangeSet next_change;
+  VisibleMotionScratch motion;
 };
 
 // What one thread needs to move one frame's state (apply_change moves the frames in parallel).
 struct FrameApplyScratch {
   std::unique_ptr<ObjectiveScratch> base;
-  ChangeSet change;  // the change posed in that frame
+  ChangeSet change;       // the change posed in that frame
+  ChangeSet next_change;  // and in its follower (motion term)
+  VisibleMotionScratch motion;
 };
 
 struct InMotionState final : ReferenceState {
   std::vector<std::unique_ptr<ReferenceState>> frames;  // the base's state of each sampled frame
   std::vector<Pattern> posed;                           // the reference posed in each
-  std::unique_ptr<ReferenceState> rest;                 // the base's state of the reference at rest (rest_weight > 0)
+  // With the motion term: each frame's follower posed, and the pair's coverage planes.
+  std::vector<Pattern> posed_next;
+  std::vector<VisibleMotionPair> pairs;
+  std::unique_ptr<ReferenceState> rest;  // the base's state of the reference at rest (rest_weight > 0)
   // next_instance_id(reference): an addition's fresh id, kept here since finding it reads every instance.
   std::uint64_t next_id = 0;
   tbb::enumerable_thread_specific<std::unique_ptr<FrameApplyScratch>> apply_scratch;  // made on first use
