@@ -40,11 +40,15 @@ bench::Workload w1_with_ids() {
 
 // mean_abs in T = 8 evenly sampled frames of `motion` (by default the default motion) over a
 // 150-frame loop, with the pattern at rest weighted `rest_weight`.
+// `motion_weight` above 0: with the visible-motion term (linear, floor 1).
 std::unique_ptr<InMotionObjective> w1_in_motion(const bench::Workload& w, const AnimationOptions& motion = {},
-                                                double rest_weight = 0.0) {
+                                                double rest_weight = 0.0, double motion_weight = 0.0) {
+  auto term = motion_weight > 0.0
+                  ? std::make_shared<VisibleMotionTerm>(w.shapes, w.guide.width, w.guide.height, motion_weight, 1.0)
+                  : nullptr;
   return std::make_unique<InMotionObjective>(
       std::make_unique<MeanAbsDifference>(w.guide, w.shapes), guide_groups(w.guide, motion), motion, 150,
-      in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), rest_weight);
+      in_motion_times(8, 150, InMotionObjective::Sampling::Even, 1), rest_weight, std::move(term));
 }
 
 // The mean over W1's 1024 moves of P: the pixels within r of the bounds of the pixels whose
@@ -117,6 +121,15 @@ static void BM_W1_InMotionMoveRestWeight(benchmark::State& state) {
   score_moves(state, *w1_in_motion(w, {}, 0.2), w, px);
 }
 BENCHMARK(BM_W1_InMotionMoveRestWeight)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same with the visible-motion term (motion_weight 8): each frame's follower posed and the
+// change's pixels compared in both.
+static void BM_W1_InMotionMoveMotionTerm(benchmark::State& state) {
+  const auto w = w1_with_ids();
+  double px = 0;
+  score_moves(state, *w1_in_motion(w, {}, 0.0, 8.0), w, px);
+}
+BENCHMARK(BM_W1_InMotionMoveMotionTerm)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Where in_motion's move spends its time beyond 8 one-frame moves (benchmarks/RESULTS.md, issue
 // 25): the one-frame move scored against 1 state 8 times or against 8 copies of it (arg), and

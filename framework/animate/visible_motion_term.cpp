@@ -41,17 +41,21 @@ std::int64_t visible_motion_walk(Pair& pair, int width, const Footprint& b, cons
   const int bw = b.x1 - b.x0;
   for (int y = b.y0; y < b.y1; ++y) {
     auto* now = pair.now.data() + static_cast<std::size_t>(y) * width;
-    auto* next = pair.next.data() + static_cast<std::size_t>(y) * width;
+    auto* next = pair.next.data() + static_cast<std::size_t>(y) * width;  // int32 or const int32
     const std::int32_t* dn = s.d_now.data() + static_cast<std::size_t>(y - b.y0) * bw;
     const std::int32_t* dx = s.d_next.data() + static_cast<std::size_t>(y - b.y0) * bw;
-    for (int x = b.x0; x < b.x1; ++x) {
-      const std::int32_t a = dn[x - b.x0], c = dx[x - b.x0];
-      if (a == 0 && c == 0) continue;
-      const int before = (now[x] > 0) != (next[x] > 0);
-      const int after = (now[x] + a > 0) != (next[x] + c > 0);
-      delta += after - before;
-      if constexpr (Apply) now[x] += a, next[x] += c;
+    const std::int32_t* n0 = now + b.x0;
+    const std::int32_t* n1 = next + b.x0;
+    // Branch-free, so the compiler vectorizes it: a pixel whose deltas are 0 adds 0.
+    std::int32_t row = 0;
+    for (int i = 0; i < bw; ++i) {
+      const std::int32_t before = (n0[i] > 0) != (n1[i] > 0);
+      const std::int32_t after = (n0[i] + dn[i] > 0) != (n1[i] + dx[i] > 0);
+      row += after - before;
     }
+    delta += row;
+    if constexpr (Apply)
+      for (int i = 0; i < bw; ++i) now[b.x0 + i] += dn[i], next[b.x0 + i] += dx[i];
   }
   return delta;
 }
