@@ -81,8 +81,8 @@ class InMotionObjective final : public Objective {
                "each sampled frame to the next (animate's motion_frame); above 0 it keeps the visible motion the "
                "frames alone trade for fidelity (docs/animation.md)");
       v.number("motion_floor", motion_floor, Range{0.0, 1.0},
-               "the visible motion (fraction of pixels a frame changes) above which motion_weight costs nothing; 1: "
-               "a linear price on stillness");
+               "the visible motion (fraction of pixels a frame changes) above which motion_weight costs nothing: about "
+               "1.0-1.1 x the still pattern's; 1: a linear price on stillness, which buys flicker");
     }
     // T at most the loop: every command that reads the block refuses it, not only optimize.
     void validate(const std::string& source, const std::string& pointer) const;
