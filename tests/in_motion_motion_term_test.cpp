@@ -115,7 +115,7 @@ TEST(InMotionMotionTerm, BadWeightsAndFloorsAreRefusedByTheLibrary) {
 }
 
 // A small loop's fields, then `more` (appended: no literal + temporary string).
-std::string small(const std::string& more = "") {
+std::string small_loop_fields(const std::string& more = "") {
   std::string s = R"(, "frames": 4, "loop": 60)";
   s += more;
   return s;
@@ -144,16 +144,17 @@ std::string optimized_pattern(test::TempDir& dir, const std::string& config) {
 TEST(InMotionMotionTerm, WeightZeroIsBitIdenticalAndAWeightIsTheSameAtOneTwoAndEightThreads) {
   test::TempDir dir;
   const std::string stop = R"(, "stop": {"max_iterations": 150})";
-  EXPECT_EQ(optimized_pattern(dir, term_config(small(R"(, "motion_weight": 0, "motion_floor": 0.3)"), stop)),
-            optimized_pattern(dir, term_config(small(), stop)));
+  EXPECT_EQ(
+      optimized_pattern(dir, term_config(small_loop_fields(R"(, "motion_weight": 0, "motion_floor": 0.3)"), stop)),
+      optimized_pattern(dir, term_config(small_loop_fields(), stop)));
   std::string first;
   for (const char* threads : {"1", "2", "8"}) {
     const std::string p =
-        optimized_pattern(dir, term_config(small(R"(, "motion_weight": 20)"), threads_stop(stop, threads)));
+        optimized_pattern(dir, term_config(small_loop_fields(R"(, "motion_weight": 20)"), threads_stop(stop, threads)));
     if (first.empty()) first = p;
     EXPECT_EQ(p, first) << threads << " threads";
   }
-  EXPECT_NE(first, optimized_pattern(dir, term_config(small(), stop)));  // the term moves the search
+  EXPECT_NE(first, optimized_pattern(dir, term_config(small_loop_fields(), stop)));  // the term moves the search
 }
 
 TEST(InMotionMotionTerm, BadValuesAndTooLittleMemoryAreOneLineNamingTheFieldAndWriteNothing) {
@@ -166,7 +167,7 @@ TEST(InMotionMotionTerm, BadValuesAndTooLittleMemoryAreOneLineNamingTheFieldAndW
       {R"(, "motion_weight": 2, "motion_floor": -0.1)", "/objective/motion_floor"},
   };
   for (const auto& [fields, field] : cases) {
-    test::write_text(dir / "c.json", term_config(small(fields)));
+    test::write_text(dir / "c.json", term_config(small_loop_fields(fields)));
     const auto r = test::run_cli({"optimize", (dir / "c.json").string(), "-o", (dir / "r.h5").string()});
     EXPECT_EQ(r.exit_code, 2) << fields;
     EXPECT_THAT(r.err, HasSubstr(field)) << r.err;
