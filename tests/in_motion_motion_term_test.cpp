@@ -14,6 +14,7 @@
 #include "framework/animate/in_motion_state.h"
 #include "framework/objective/density.h"
 #include "framework/objective/mean_abs_difference.h"
+#include "tests/support/incremental_program.h"
 #include "tests/support/lively_motion.h"
 #include "tests/support/random_change_run.h"
 #include "tests/support/random_pattern.h"
@@ -104,6 +105,20 @@ TEST(InMotionMotionTerm, ThreeThousandRandomChangesEqualFullEvaluationUnderBothB
     changes += 50;
   }
   EXPECT_EQ(changes, 3000);
+}
+
+// The differential fuzz target's program (fuzz/incremental_fuzzer.cpp) with the term on: in_motion
+// (byte 2, bit 6) and its price on stillness (byte 3, bit 3), hinge or linear (bit 2), any shape
+// of every fill path, instances leaving the frame, the last one removed.
+TEST(InMotionMotionTerm, TheDifferentialFuzzProgramFindsNothingWithTheTermOn) {
+  Stream rng(78, 0, 0, Purpose::Test);
+  for (int k = 0; k < 300; ++k) {
+    std::vector<std::uint8_t> bytes(64 + rng.below(400));
+    for (auto& b : bytes) b = static_cast<std::uint8_t>(rng.below(256));
+    bytes[2] |= 0x40;
+    bytes[3] |= 0x08;
+    ASSERT_EQ(test::run_incremental_program(bytes.data(), bytes.size()), "") << "input " << k;
+  }
 }
 
 TEST(InMotionMotionTerm, BadWeightsAndFloorsAreRefusedByTheLibrary) {

@@ -54,7 +54,8 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
   else made = std::make_unique<lp::MeanAbsDifference>(guide, shapes);
   // Bit 6 of the first byte wraps it in in_motion: 2 frames of a lively 12-frame loop, the
   // instances with ids (bit 5 of the second: without, whose changes are scored whole), the
-  // pattern at rest weighted 0.25 when bit 4 of the second is set.
+  // pattern at rest weighted 0.25 when bit 4 of the second is set, and with bit 3 a price on
+  // stillness (the visible-motion term), a hinge at a floor of 0.05 or, with bit 2, linear.
   const bool moving = g0 & 0x40;
   if (moving) {
     lp::AnimationOptions o;
@@ -65,7 +66,8 @@ std::string run_incremental_program(const std::uint8_t* data, std::size_t size) 
     const auto groups = lp::guide_groups(guide, o);
     made = std::make_unique<lp::InMotionObjective>(
         std::move(made), groups, o, 12, lp::in_motion_times(2, 12, lp::InMotionObjective::Sampling::Stratified, 3),
-        (g1 & 0x10) ? 0.25 : 0.0);
+        (g1 & 0x10) ? 0.25 : 0.0,
+        (g1 & 0x08) ? std::make_shared<lp::VisibleMotionTerm>(shapes, w, h, 3.0, (g1 & 0x04) ? 1.0 : 0.05) : nullptr);
   }
   const lp::Objective& obj = *made;
   lp::Pattern ref;
