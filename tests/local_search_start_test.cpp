@@ -1,13 +1,14 @@
 // local_search's start from the guide (guide_start.h): the shapes' areas as they render, the
 // start's coverage on a ramp against the ramp's analytic grey, its instance count against the
-// cells' demand, its cap and determinism, when a run uses it, and that it lets a run on a ramp end
-// by the convergence rule within an iteration budget where the empty start does not (the rule on
-// a clock driven by iterations, so the test never reads wall time).
+// cells' demand, its cap and determinism, when a run uses it, and that a run on a ramp from it
+// stalls by the convergence rule at a fraction of the empty start's z (the rule on a clock driven
+// by iterations, so the test never reads wall time).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 
 #include "framework/objective/density.h"
@@ -43,7 +44,11 @@ TEST(GuideStart, CoverageOfARampFollowsItsGrey) {
   const int w = 256, h = 96, bands = 16;
   const ShapeSet shapes = three_shapes();
   Pattern frame = test::empty_frame(w, h);
-  const Pattern p = guide_start(frame, ramp_guide(w, h), shapes, {4.5, 100000}, 3);
+  // The diffusion alone (the relaxation after it: guide_relax_test.cpp).
+  GuideStartSettings diffused{4.5, 100000, {}};
+  diffused.relax.sweeps = 0;
+  diffused.relax.fit_passes = -1;
+  const Pattern p = guide_start(frame, ramp_guide(w, h), shapes, diffused, 3);
   // As many instances as the cells ask for: the ramp's mean grey 0.5 of the frame, in instance areas.
   const double expected = 0.5 * w * h / (mean_shape_area(shapes) * 4.5 * 4.5);
   EXPECT_NEAR(static_cast<double>(p.instances.size()), expected, 0.02 * expected);
@@ -79,14 +84,14 @@ TEST(GuideStart, KeepsToItsCapAndItsSeed) {
   Pattern frame = test::empty_frame(128, 64);
   frame.has_ids = true;
   const Image guide = ramp_guide(128, 64);
-  const Pattern a = guide_start(frame, guide, shapes, {4.5, 100000}, 5),
-                b = guide_start(frame, guide, shapes, {4.5, 100000}, 5);
-  const Pattern other = guide_start(frame, guide, shapes, {4.5, 100000}, 6);
+  const Pattern a = guide_start(frame, guide, shapes, {4.5, 100000, {}}, 5),
+                b = guide_start(frame, guide, shapes, {4.5, 100000, {}}, 5);
+  const Pattern other = guide_start(frame, guide, shapes, {4.5, 100000, {}}, 6);
   EXPECT_TRUE(test::same_pattern(a, b));
   EXPECT_FALSE(test::same_pattern(a, other));
   for (std::size_t i = 0; i < a.instances.size(); ++i) ASSERT_EQ(a.instances[i].id, i);
   // A cap below the demand scales it down: still the ramp's shape, at the cap's count.
-  const Pattern capped = guide_start(frame, guide, shapes, {4.5, 60}, 5);
+  const Pattern capped = guide_start(frame, guide, shapes, {4.5, 60, {}}, 5);
   EXPECT_LE(capped.instances.size(), 60u);
   EXPECT_GE(capped.instances.size(), 55u);
   double left = 0, right = 0;
@@ -101,11 +106,15 @@ namespace lp {
 namespace {
 
 // Seconds that advance by one millisecond an iteration: the convergence rule read in iterations.
+// It also keeps z after iteration `mark`.
 struct IterationClock final : RunClock, Observer {
   std::atomic<std::int64_t> done{0};
+  std::int64_t mark = -1;
+  double z_at_mark = std::numeric_limits<double>::quiet_NaN();
   double seconds() const override { return static_cast<double>(done.load()) * 1e-3; }
   Action on_iteration(const IterationRecord& r, const Pattern&) override {
     done = r.iteration + 1;
+    if (r.iteration == mark) z_at_mark = r.z_reference;
     return Action::Continue;
   }
 };
@@ -151,26 +160,34 @@ namespace lp {
 namespace {
 
 // The convergence rule's default (2 s window, 10% of the run, 1e-4) on the iteration clock: 2,000
-// iterations at first. The guide start stalls within 23,000 iterations at half the z the empty
-// start has there, which is still improving (measured: 22,304 and 23,675 iterations to stall,
-// z 0.0134 and 0.0269).
-TEST(LocalSearchStart, OnARampTheGuideStartConvergesWithinABudgetTheEmptyStartDoesNot) {
+// iterations at first. Both starts stall within 40,000 iterations; the guide start, relaxed into
+// blue noise and sized to the grey, stalls at a seventh of the z the empty start stalls at, and
+// at 23,000 iterations, where the empty start stalls, it is already lower by more than 5 x
+// (measured: 35,448 and 23,675 iterations to stall, z 0.00383 and 0.0269; z 0.00402 at 23,000).
+// The diffused start without the relaxation stalled at 22,304 iterations with z 0.0134: a start
+// that leaves less to repair keeps finding repairs for longer, at a far lower z.
+TEST(LocalSearchStart, OnARampTheGuideStartStallsAtASeventhOfTheEmptyStartsZ) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
+  double guided_at_23000 = 0.0;
   auto run = [&](const char* block) {
     IterationClock clock;
+    clock.mark = 22999;
     Budget b;
     b.clock = &clock;
-    b.max_seconds = 23.0;  // 23,000 iterations
+    b.max_seconds = 40.0;  // 40,000 iterations
     b.converge = true;
-    return run_from(block, objective, guide, b, &clock).summary;
+    const RunSummary out = run_from(block, objective, guide, b, &clock).summary;
+    guided_at_23000 = clock.z_at_mark;
+    return out;
   };
   const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})");
+  const double guided_early = guided_at_23000;
   const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})");
   EXPECT_EQ(guided.reason, StopReason::Stalled);
-  EXPECT_LT(guided.iterations, 23000);
-  EXPECT_EQ(empty.reason, StopReason::TimeLimit);
-  EXPECT_LT(guided.z_final, 0.6 * empty.z_final);
+  EXPECT_EQ(empty.reason, StopReason::Stalled);
+  EXPECT_LT(guided.z_final, empty.z_final / 5);
+  EXPECT_LT(guided_early, empty.z_final / 5);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // generator's proposals, and its bad options.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <tbb/task_arena.h>
 
 #include "framework/core/error.h"
@@ -69,6 +71,9 @@ TEST(LocalSearch, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
   EXPECT_TRUE(same_pattern(one.pattern, two.pattern));
   EXPECT_TRUE(same_pattern(one.pattern, eight.pattern));
   EXPECT_GT(one.pattern.instances.size(), 100u);  // the guide start's instances
+  // The start itself (diffused, relaxed and sized: guide_relax.h) before any move.
+  EXPECT_EQ(std::memcmp(&one.summary.z_initial, &two.summary.z_initial, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&one.summary.z_initial, &eight.summary.z_initial, sizeof(double)), 0);
 }
 
 TEST(LocalSearch, GreedyNeverRaisesZAndReportsThePatternItReturns) {

@@ -94,6 +94,7 @@ Pattern guide_start(const Pattern& frame, const Image& guide, const ShapeSet& sh
       in.shape = static_cast<int>(rng.below(shape_count));
       p.instances.push_back(in);
     }
+  relax_guide_start(p, guide, shapes, s.relax);
   if (p.has_ids)
     for (std::size_t i = 0; i < p.instances.size(); ++i) p.instances[i].id = static_cast<std::uint64_t>(i);
   return p;

@@ -157,9 +157,15 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
 }
 
 GuideStartSettings LocalSearch::guide_start_settings(const LocalMoveProposer& moves) const {
-  // Small instances dither a grey finely; 1.5 x the smallest is the median scale the empty start's
-  // runs end with in mid grey (benchmarks/RESULTS.md). Half the cap leaves the optimizer room to add.
-  return {std::min(moves.scales()[1], 1.5 * moves.scales()[0]), moves.instance_cap() / 2};
+  // Cells of the smallest instance's area: the finest grain a start can have, which a sigma-3 blur
+  // smooths best; the relaxation then sizes each instance within the moves' range. Relaxed from
+  // cells of 1.5 x scale_min, the former start's, z / z_ht at 10,000 iterations was 3-55% higher
+  // (the ramp, whose count the cap bounds, level; benchmarks/RESULTS.md). Half the cap leaves the
+  // optimizer room to add.
+  GuideStartSettings s{moves.scales()[0], moves.instance_cap() / 2, {}};
+  s.relax.scale_min = moves.scales()[0];
+  s.relax.scale_max = moves.scales()[1];
+  return s;
 }
 
 RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget& budget, const Observers& observers) {

@@ -86,9 +86,11 @@ class LocalSearch final : public Strategy {
           "accept_disjoint", accept_disjoint,
           "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
       v.choice("start", start, {{"guide", Start::Guide}, {"empty", Start::Empty}},
-               "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances of "
-               "1.5 x scale_min at once, error-diffused over cells of one instance's area so each area's coverage "
-               "follows the guide's grey; \"empty\" starts from nothing (always, where pixels are scored unblurred)",
+               "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances at "
+               "once, as many in each area as its grey asks for (error-diffused over cells of one scale_min "
+               "instance's area), relaxed into blue noise whose density follows the guide and each sized to light "
+               "its own cell as grey as the guide; \"empty\" starts from nothing (always, where pixels are scored "
+               "unblurred)",
                {.note = "initial_count > 0 starts from that many random instances instead"});
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000},
