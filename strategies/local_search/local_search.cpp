@@ -160,9 +160,10 @@ GuideStartSettings LocalSearch::guide_start_settings(const LocalMoveProposer& mo
   // Cells of the smallest instance's area: the finest grain a start can have, which a sigma-3 blur
   // smooths best; the relaxation then sizes each instance within the moves' range. Relaxed from
   // cells of 1.5 x scale_min, the former start's, z / z_ht at 10,000 iterations was 3-55% higher
-  // (the ramp, whose count the cap bounds, level; benchmarks/RESULTS.md). Half the cap leaves the
-  // optimizer room to add.
-  GuideStartSettings s{moves.scales()[0], moves.instance_cap() / 2, {}};
+  // (the ramp level). Up to 0.8 of the cap (was half): where the cap bounds the start (ramp,
+  // foliage), 13-18% lower z at 30,000 iterations; the whole cap, which leaves no room to add, was
+  // better on the ramp and 2-3% worse on foliage (benchmarks/RESULTS.md).
+  GuideStartSettings s{moves.scales()[0], static_cast<int>(moves.instance_cap() * 4LL / 5), {}};
   s.relax.scale_min = moves.scales()[0];
   s.relax.scale_max = moves.scales()[1];
   return s;
