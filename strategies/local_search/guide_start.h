@@ -8,7 +8,7 @@
 // follows the guide; then guide_relax.h spreads the centres into blue noise and sizes each
 // instance to its own cell's grey, because what a sigma-3 blur still sees after that is the grain
 // of clumped instances, which the optimizer repairs only move by move (RESULTS.md, 2026-12-24
-// evening, "the guide start relaxed": z / z_ht 16-42% lower at 30,000 iterations).
+// evening, "the guide start relaxed": z / z_ht 22-56% lower at 30,000 iterations).
 #include <cstdint>
 
 #include "framework/image/image.h"
