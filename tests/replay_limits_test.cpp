@@ -22,9 +22,12 @@ namespace fs = std::filesystem;
 
 fs::path make_run(const test::TempDir& dir) {
   const fs::path run = dir / "run.h5";
-  const test::CliResult r = test::run_cli(
-      {"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(), "--shapes",
-       "builtin:circle", "--threads", "1", "--quiet", "--max-iterations", "40", "-o", run.string()});
+  // Started empty: the guide start's thousands of instances leave a run this short no room
+  // under the size cap for a snapshot, and replay needs one.
+  const test::CliResult r =
+      test::run_cli({"optimize", "--guide", (test::source_dir() / "experiments/assets/strokes.png").string(),
+                     "--shapes", "builtin:circle", "--threads", "1", "--quiet", "--max-iterations", "40", "--set",
+                     "strategy.start=empty", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }

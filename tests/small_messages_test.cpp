@@ -26,8 +26,10 @@ fs::path make_run(const fs::path& dir) {
   fs::copy_file(test::source_dir() / "experiments/assets/strokes.png", dir / "guide.png",
                 fs::copy_options::overwrite_existing);
   const test::CliResult r =
+      // Started empty: the guide start's thousands of instances leave a run this short no room
+      // under the size cap for a snapshot, and replay needs one.
       test::run_cli({"optimize", "--guide", (dir / "guide.png").string(), "--shapes", "builtin:circle", "--threads",
-                     "1", "--quiet", "--max-iterations", "20", "-o", run.string()});
+                     "1", "--quiet", "--max-iterations", "20", "--set", "strategy.start=empty", "-o", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return run;
 }

@@ -59,8 +59,9 @@ RunSnapshots::RunSnapshots(const fs::path& run, const std::string& layer) : path
   }
   if (snapshots() == 0)
     fail_input(run.string(),
-               "/references: no snapshots to replay (the run recorded none: track.pattern_every was 0, "
-               "or it stopped before its first accepted iteration)");
+               "/references: no snapshots to replay (the run recorded none: track.pattern_every was 0, it "
+               "stopped before its first accepted iteration, or it ended before the size cap, track.mb_per_min, "
+               "had room for one of its pattern)");
 }
 
 RunSnapshots::~RunSnapshots() {
