@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "framework/objective/coverage_kernels.h"
 #include "framework/objective/mean_abs_difference.h"
 
 namespace lp {
@@ -30,7 +31,7 @@ void visible_motion_fill(std::vector<std::int32_t>& count, const Pattern& p, con
     s.spans.clear();
     append_instance_spans(*shapes[static_cast<std::size_t>(in.shape)], in, width, height, s.raster, s.spans);
     for (const PixelSpan& sp : s.spans)
-      for (int x = sp.x0; x < sp.x1; ++x) ++count[static_cast<std::size_t>(sp.y) * width + x];
+      coverage::add_to_span(count.data() + static_cast<std::size_t>(sp.y) * width, sp.x0, sp.x1, 1);
   }
 }
 
@@ -104,7 +105,7 @@ Footprint VisibleMotionTerm::deltas(const Pattern& now_ref, const ChangeSet& now
   for (std::size_t k = 0; k < s.spans.size(); ++k) {
     const PixelSpan& sp = s.spans[k];
     std::int32_t* row = (k < split ? s.d_now : s.d_next).data() + static_cast<std::size_t>(sp.y - b.y0) * bw;
-    for (int x = sp.x0; x < sp.x1; ++x) row[x - b.x0] += s.sign[k];
+    coverage::add_to_span(row, sp.x0 - b.x0, sp.x1 - b.x0, static_cast<std::int32_t>(s.sign[k]));
   }
   return b;
 }
