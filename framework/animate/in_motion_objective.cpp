@@ -162,12 +162,16 @@ std::unique_ptr<ObjectiveScratch> InMotionObjective::make_scratch() const {
   return s;
 }
 
+void InMotionObjective::keys_of(const Pattern& p, std::vector<MotionKey>& keys) const {
+  keys.resize(p.instances.size());
+  for (std::size_t i = 0; i < p.instances.size(); ++i) keys[i] = motion_.key(with_id(p, i));
+}
+
 void InMotionObjective::pose(const Pattern& p, std::size_t k, Pattern& out) const {
+  std::vector<MotionKey> keys;
+  keys_of(p, keys);
   out = p;
-  for (std::size_t i = 0; i < p.instances.size(); ++i) {
-    const Instance in = with_id(p, i);
-    motion_.pose(p.instances[i], motion_.key(in), times_[k], out.instances[i]);
-  }
+  pose_at(p, keys, times_[k], out);
 }
 
 // `out` holds p's instances (a copy of p) before the first call.
@@ -177,8 +181,7 @@ void InMotionObjective::pose_at(const Pattern& p, const std::vector<MotionKey>& 
 
 double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) const {
   InMotionScratch& s = in_motion_scratch(scratch);
-  s.keys.resize(p.instances.size());
-  for (std::size_t i = 0; i < p.instances.size(); ++i) s.keys[i] = motion_.key(with_id(p, i));
+  keys_of(p, s.keys);
   s.posed = p;
   if (term_) s.posed_next = p;
   std::int64_t sum = 0, changed = 0;
@@ -197,8 +200,8 @@ double InMotionObjective::evaluate(const Pattern& p, ObjectiveScratch& scratch) 
 std::vector<double> InMotionObjective::pair_motion(const Pattern& p) const {
   std::vector<double> m;
   if (!term_) return m;
-  std::vector<MotionKey> keys(p.instances.size());
-  for (std::size_t i = 0; i < p.instances.size(); ++i) keys[i] = motion_.key(with_id(p, i));
+  std::vector<MotionKey> keys;
+  keys_of(p, keys);
   Pattern now = p, next = p;
   RasterScratch raster;
   for (std::size_t k = 0; k < times_.size(); ++k) {
@@ -224,8 +227,7 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
                                                                   ObjectiveScratch& scratch) const {
   InMotionScratch& s = in_motion_scratch(scratch);
   auto st = std::make_unique<InMotionState>();
-  s.keys.resize(reference.instances.size());
-  for (std::size_t i = 0; i < reference.instances.size(); ++i) s.keys[i] = motion_.key(with_id(reference, i));
+  keys_of(reference, s.keys);
   // The frames' states are independent: made in parallel (the loop makes a new reference in its
   // serial step after a large accepted change), summed in frame order after.
   const std::size_t frames = times_.size();

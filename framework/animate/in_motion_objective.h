@@ -145,6 +145,8 @@ class InMotionObjective final : public Objective {
 
  private:
   void pose_change(const ChangeSet& change, long long t, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  // Each instance's motion key (its id, else its index).
+  void keys_of(const Pattern& pattern, std::vector<MotionKey>& keys) const;
   void pose_at(const Pattern& pattern, const std::vector<MotionKey>& keys, long long t, Pattern& out) const;
   in_motion_detail::FrameApplyScratch& frame_scratch(ReferenceState& state) const;
   QualityReference drift_estimate() const;
