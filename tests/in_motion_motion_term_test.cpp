@@ -45,7 +45,8 @@ TEST(InMotionMotionTerm, EachPairIsAnimatesMotionFrameAndZAddsThePenalty) {
   for (std::size_t i = 0; i < p.instances.size(); ++i) p.instances[i].id = 3 * i + 1;
   p.groups = guide_groups(guide, o);
   const long long loop = 40;
-  // Frames 0, 10, 20 and 30 and the last: t = 39 is followed by frame 0 (the loop wraps).
+  // Frames 0, 10, 20 and 30, followed by 1, 11, 21 and 31; the wrap (t = 39 followed by frame 0)
+  // is checked below with every frame sampled.
   const auto plain =
       moving_in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, shapes, 5, loop, 4, 0.0, 1.0);
   const double mu = 3.5, floor = 0.2;
@@ -72,6 +73,15 @@ TEST(InMotionMotionTerm, EachPairIsAnimatesMotionFrameAndZAddsThePenalty) {
   EXPECT_EQ(obj->evaluate(p), plain->evaluate(p) + mu * (floor - motion));
   EXPECT_EQ(obj->z_divisor(), 0.0);  // z is no integer quotient any more
   EXPECT_TRUE(plain->pair_motion(p).empty());
+  // Every frame sampled: the last pair is frame 39 into frame 0, which animate writes as frame 0's
+  // motion in a finished loop.
+  const auto every =
+      moving_in_motion(std::make_unique<MeanAbsDifference>(guide, shapes), guide, shapes, 5, loop, 40, mu, floor);
+  const std::vector<double> all = every->pair_motion(p);
+  ASSERT_EQ(all.size(), 40u);
+  ASSERT_EQ(every->next_time(39), 0);
+  for (std::size_t k = 0; k < all.size(); ++k)
+    EXPECT_EQ(all[k], r.motion[static_cast<std::size_t>(every->next_time(k))]) << "pair " << k;
 }
 
 TEST(InMotionMotionTerm, ThreeThousandRandomChangesEqualFullEvaluationUnderBothBases) {
