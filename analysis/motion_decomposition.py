@@ -21,12 +21,12 @@ the excesses.
 
     /usr/bin/python3 analysis/motion_decomposition.py [--edge-px 2] [--thin-px 6] GUIDE.png LABEL=FRAME_DIR ...
 
-Frames must be a whole loop (`--frames` = the loop), so the last frame leads into the first. The
-z printed beside each directory can be checked against its animation.h5 (/animation/z_frame):
-the guide is read here as the Rec. 709 luminance of its 8-bit values, which matches lightplan's
-reading to 2e-5 of z on the bundled strokes. Its visible motion reads about 7% below animate's
-`motion` attribute there (animate counts changes on its own coverage masks; not investigated), so
-compare motion between rows of this table, not with animation.h5.
+Frames must be a whole loop (`--frames` = the loop), so the last frame leads into the first,
+written as binary frames (`"frames": {"binary": true}`): the masks animate scores, so the z and
+visible motion printed beside each directory equal its animation.h5's mean /animation/z_frame and
+`motion` attribute (the guide is read here as the Rec. 709 luminance of its 8-bit values, as
+lightplan reads a grey guide). Antialiased frames thresholded at 0.5 are not those masks: on the
+bundled strokes their motion reads 7% below animate's, so such frames get a note on stderr.
 
 To split by the part of the motion, animate the same pattern again with the other part's
 magnitudes at 0 (an instance's signals are keyed by its id, so zeroing one part leaves the
@@ -36,6 +36,7 @@ alone, `"group": {"major": 0, "minor": 0}` for the instances' own motion alone.
 import argparse
 import glob
 import os
+import sys
 
 import numpy as np
 from PIL import Image
@@ -74,7 +75,11 @@ def read_frames(folder):
     names = sorted(glob.glob(os.path.join(folder, "*.png")))
     if len(names) < 2:
         raise BadInput(f"{folder}: needs the frames of a whole loop (.png), found {len(names)}")
-    return np.stack([np.asarray(Image.open(n).convert("L"), dtype=np.float64) / 255.0 >= 0.5 for n in names])
+    grey = np.stack([np.asarray(Image.open(n).convert("L")) for n in names])
+    if np.any((grey != 0) & (grey != 255)):
+        print(f"note: {folder}: the frames are antialiased, not the masks animate scores; their motion reads "
+              "below animate's (write them with \"frames\": {\"binary\": true})", file=sys.stderr)
+    return grey.astype(np.float64) / 255.0 >= 0.5
 
 
 def decompose(g, frames, masks):

@@ -28,8 +28,12 @@ AnimateLayerConfig read_layer(const LayerConfig& lc, const fs::path& base_dir) {
   c.seed = root.unsigned_integer("seed", 1);
   c.animation = parse_animation_options(root.find("animation"), lc.source, c.seed);
   c.frames = parse_frame_options(root.find("frames"), lc.source);
-  if (const Json* b = root.find("blur"); b && !b->is_null())
+  if (const Json* b = root.find("blur"); b && !b->is_null()) {
+    // Binary frames are the coverage the objective scores, which is never blurred.
+    if (c.frames.binary)
+      fail_input(lc.source, "/blur: cannot be combined with /frames/binary (binary frames are unblurred)");
     c.blur = parse_blur_options(*b, lc.source, "/blur", base_dir);
+  }
   // The guide block belongs to the optimizer; its reader is shared, so both commands accept and
   // refuse the same guides.
   if (const Json* g = root.find("guide")) {

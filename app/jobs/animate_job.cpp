@@ -262,6 +262,7 @@ AnimationResult run_animation_job(PreparedAnimation& p, const AnimateHooks& hook
   AnimationJob& job = p.job;
   job.frames = r.frames;
   job.loop = p.loop;
+  job.binary_frames = p.config.frames.binary;
   job.sequence = r.sequence && !r.preview ? &*p.writer : nullptr;
   job.video = video.get();
   job.stop_requested = hooks.stop_requested;

@@ -132,6 +132,7 @@ class AnimationRun {
 
   // Serial: one layer buffer and one renderer serve every frame.
   Slot* render(Slot* s) {
+    if (job_.binary_frames) return s;  // finish() draws the frame from the masks
     const AnimationLayer& first = job_.layers.front();
     renderer_.render(s->poses[0], *first.shapes, styles_[0], s->frame);
     if (first.blur) first.blur->apply(s->frame);
@@ -154,13 +155,14 @@ class AnimationRun {
     Scratch& sc = scratch_.local();
     for (std::size_t k = 0; k < nl_; ++k)
       if (job_.layers[k].fidelity) s->z[k] = job_.layers[k].fidelity->evaluate(s->poses[k], *sc.objective[k]);
-    if (any_fidelity_)
+    if (any_fidelity_ || job_.binary_frames)
       for (std::size_t k = 0; k < nl_; ++k) {
         sc.layer_mask = render_mask(s->poses[k], *job_.layers[k].shapes, sc.raster);
         if (k == 0) s->mask.swap(sc.layer_mask);
         else
           for (std::size_t i = 0; i < s->mask.size(); ++i) s->mask[i] |= sc.layer_mask[i];
       }
+    if (job_.binary_frames) binary_frame(s->mask, s->frame);
     if (job_.sequence) job_.sequence->write(s->index, s->frame);
     if (job_.video) to_rgb8(s->frame, s->rgb);
     return s;
@@ -184,6 +186,13 @@ class AnimationRun {
     if (job_.on_frame) job_.on_frame(s->index, s->frame);
     result_.frames = s->index + 1;
     if (job_.progress) job_.progress(result_.frames);
+  }
+
+  void binary_frame(const std::vector<std::uint8_t>& mask, Image& frame) const {
+    const Pattern& p = *job_.layers.front().pattern;
+    if (frame.width != p.width || frame.height != p.height || frame.channels != 3) frame = Image(p.width, p.height, 3);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      frame.data[3 * i] = frame.data[3 * i + 1] = frame.data[3 * i + 2] = mask[i] ? 1.0f : 0.0f;
   }
 
   // The visible motion and, under mean_abs, the flicker cost of one pair of masks: one pass.

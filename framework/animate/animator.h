@@ -64,6 +64,9 @@ struct AnimationJob {
   std::function<void(long long index, const Image& frame)> on_frame;  // in order (tests, previews)
   int tokens = 2;     // frames in flight: 2 already overlaps rendering with writing; each costs a frame of memory
   bool loop = false;  // the motion is periodic over `frames` (the visible motion of frame 0 then wraps)
+  // Frames are the layers' binary coverage, white on black: the masks the visible motion is
+  // counted on (render --binary of each pose), instead of the styled, antialiased render; no blur.
+  bool binary_frames = false;
 };
 
 struct AnimationResult {

@@ -67,6 +67,11 @@ FrameOptions parse_frame_options(const Json* block, const std::string& source) {
   if (r.has("mask") && (*block)["mask"] == true)
     for (const char* k : {"palette", "color_range", "foreground", "background"})
       if (r.has(k)) r.fail(k, "cannot be combined with /frames/mask (a mask is black shapes on white)");
+  if (r.has("binary") && (*block)["binary"] == true)
+    for (const char* k :
+         {"palette", "color_range", "foreground", "background", "mask", "opacity", "blend", "subsamples"})
+      if (r.has(k))
+        r.fail(k, "cannot be combined with /frames/binary (binary frames are the coverage the objective scores)");
   o.describe(reader);
   if (o.mask) {
     o.style.background = {1.0f, 1.0f, 1.0f};

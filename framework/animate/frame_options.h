@@ -9,6 +9,9 @@
 //     "background": "#000000",
 //     "mask": false,                          true: black shapes on white (shadow masks);
 //                                             excludes palette, color_range, fore/background
+//     "binary": false,                        true: the binary coverage the objective scores,
+//                                             white on black (render --binary); excludes the
+//                                             colour and antialiasing keys and a blur
 //     "opacity": 1, "blend": "over" | "add",  "add" sums overlapping light (in linear light,
 //                                             unclamped: EXR keeps it, 8/16-bit files clip it)
 //     "subsamples": 4,                        antialiasing sub-scanlines per pixel row
@@ -47,6 +50,7 @@ struct FrameOptions {
   std::vector<Color> palette;
   std::vector<Color> color_range;  // empty or two colours
   bool mask = false;
+  bool binary = false;  // the frames the fidelity and the visible motion count, pixel for pixel
   FrameStyle style;
   std::string format = "png";
   std::string name = "frame";
@@ -72,6 +76,10 @@ struct FrameOptions {
               .absent = "none"},
              [&](const Json& j, const OptionAt& at) { color_range = read_color_list(j, at, 2); });
     v.boolean("mask", mask, "black shapes on white (shadow masks); excludes the colour keys");
+    v.boolean("binary", binary,
+              "the binary coverage the objective scores, white on black (as render --binary): the frames the "
+              "fidelity and the visible motion count; excludes the colour keys, mask, opacity, blend, subsamples "
+              "and a blur");
     v.custom({.key = "foreground",
               .type = OptionType::String,
               .default_value = Json(),

@@ -1,11 +1,16 @@
 """analysis/motion_decomposition.py on a hand-checked loop: an 8 x 4 guide lit on its left half,
 frames exact, one column too wide, one column too wide again. Each value below is counted by hand
-from those three frames; bad input is one line and exit code 2."""
+from those three frames; bad input is one line and exit code 2. Then end to end: animate's
+binary frames are the masks it counts, so the script reads its motion and z exactly."""
+import glob
+import json
 import os
 import subprocess
 import sys
 
+import h5py
 import numpy as np
+import pytest
 from PIL import Image
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -51,3 +56,76 @@ def test_bad_input_is_one_line_and_exit_two(tmp_path):
         assert r.returncode == 2, r.stdout + r.stderr
         lines = r.stderr.strip().splitlines()
         assert len(lines) == 1 and "error:" in lines[0] and expect in lines[0], r.stderr
+
+
+def lightplan_cli():
+    b = os.path.abspath(os.environ.get("LIGHTPLAN", os.path.join(HERE, "..", "..", "build", "release", "lightplan")))
+    if not os.access(b, os.X_OK):
+        pytest.skip(f"no lightplan binary at {b} (set LIGHTPLAN)")
+    return b
+
+
+def optimized_disk(tmp_path):
+    """A 64 x 48 disk guide and a short mean_abs run on it."""
+    yy, xx = np.mgrid[0:48, 0:64]
+    Image.fromarray(np.where((xx - 32) ** 2 + (yy - 24) ** 2 < 15 ** 2, 255, 0).astype(np.uint8), "L").save(
+        tmp_path / "disk.png")
+    (tmp_path / "still.json").write_text(json.dumps({
+        "guide": {"path": "disk.png"}, "objective": {"type": "mean_abs"},
+        "strategy": {"type": "local_search", "scale_min": 4, "scale_max": 10},
+        "stop": {"max_iterations": 300, "max_seconds": 0}}))
+    cli = lightplan_cli()
+    r = subprocess.run([cli, "optimize", "still.json", "-o", "run.h5", "--quiet"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    return cli
+
+
+def animate(cli, tmp_path, frames_block, out, extra=None):
+    doc = {"frames": frames_block, "animation": {"group": {"major": 6}}, **(extra or {})}
+    (tmp_path / f"{out}.json").write_text(json.dumps(doc))
+    return subprocess.run([cli, "animate", "run.h5", f"{out}.json", "--frames", "24", "-o", out], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_binary_frames_are_the_masks_animate_counts_so_the_script_reads_its_motion_and_z(tmp_path):
+    cli = optimized_disk(tmp_path)
+    r = animate(cli, tmp_path, {"binary": True}, "bin")
+    assert r.returncode == 0, r.stderr
+    names = sorted(glob.glob(str(tmp_path / "bin" / "*.png")))
+    assert len(names) == 24
+    frames = np.stack([np.asarray(Image.open(n).convert("L")) for n in names])
+    assert set(np.unique(frames)) <= {0, 255}
+    lit = frames == 255
+    with h5py.File(tmp_path / "bin" / "animation.h5", "r") as f:
+        motion = f["animation/motion_frame"][:]
+        z = f["animation/z_frame"][:]
+        attr = float(f["animation"].attrs["motion"])
+    # Pixel for pixel: each frame's change from the one before (frame 0 from the last: a loop)
+    # and its error against the binary guide, counted here from the files.
+    guide = np.asarray(Image.open(tmp_path / "disk.png")) == 255
+    assert motion[1] > 0  # the test could not fail on a frozen loop
+    for k in range(24):
+        assert motion[k] == (lit[k] != lit[k - 1]).mean(), k
+        assert z[k] == pytest.approx((lit[k] != guide).mean(), abs=1e-12), k
+    s = run(tmp_path / "disk.png", f"bin={tmp_path / 'bin'}")
+    assert s.returncode == 0 and "note:" not in s.stderr, s.stderr
+    row = [c.strip() for c in s.stdout.splitlines()[-1].strip("|").split("|")]
+    assert float(row[1]) == round(float(z.mean()), 5) and float(row[2]) == round(attr, 5)
+    # The styled frames are antialiased: the script says so.
+    r = animate(cli, tmp_path, {}, "aa")
+    assert r.returncode == 0, r.stderr
+    assert "antialiased" in run(tmp_path / "disk.png", f"aa={tmp_path / 'aa'}").stderr
+
+
+def test_binary_frames_refuse_colour_antialiasing_and_blur_keys(tmp_path):
+    cli = optimized_disk(tmp_path)
+    for block, extra, field in [({"binary": True, "palette": ["#ffffff"]}, None, "/frames/palette"),
+                                ({"binary": True, "subsamples": 2}, None, "/frames/subsamples"),
+                                ({"binary": True, "mask": True}, None, "/frames/mask"),
+                                ({"binary": True}, {"blur": {"distance_px": 400, "theta_deg": 0.5}}, "/blur")]:
+        r = animate(cli, tmp_path, block, "bad", extra)
+        assert r.returncode == 2, r.stderr
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and "bad.json" in lines[0] and field in lines[0] and "binary" in lines[0], r.stderr
+        assert not (tmp_path / "bad").exists()
