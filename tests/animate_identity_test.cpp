@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include <tbb/global_control.h>
@@ -10,6 +11,7 @@
 #include "framework/animate/frame_options.h"
 #include "framework/animate/fuzzy_cmeans.h"
 #include "framework/animate/guide_groups.h"
+#include "framework/animate/identity_motion.h"
 #include "framework/animate/motion.h"
 #include "framework/core/rng.h"
 #include "framework/objective/change_set.h"
@@ -165,6 +167,35 @@ TEST(AnimIdentity, GroupsComeFromTheStoredCentresAndTheId) {
     Stream draw(11, in.id, 0, Purpose::Groups, 1);
     EXPECT_EQ(m.group_of()[i], draw_group(row.data(), 4, draw.uniform()));
   }
+}
+
+TEST(AnimIdentity, PosingOntoACopyWritesEveryMovedFieldFromTheTables) {
+  // in_motion copies a change once and poses it frame after frame (pose_moved_fields): each moved
+  // field must come from the base and the tables (group + instance offset, as pose() sums them),
+  // none from what the copy held before.
+  const Pattern base = identity_pattern(60, 3);
+  const IdentityMotion m(base.groups, options(true, 1024), 40);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int moved = 0;  // poses away from the base: the motion is not zero
+  for (const Instance& in : base.instances) {
+    const MotionKey key = m.key(in);
+    for (const long long t : {0LL, 13LL, 39LL}) {
+      const auto g = m.group_offset(key.group, t);
+      const InstanceOffset off = m.instance_offset(key, t);
+      Instance want = in, stale = in, posed;
+      want.x = in.x + g[0] + off.dx;
+      want.y = in.y + g[1] + off.dy;
+      for (int k = 0; k < 3; ++k) want.rotation[k] = in.rotation[k] + off.rotation[k];
+      stale.x = stale.y = nan;
+      stale.rotation = {nan, nan, nan};
+      m.pose_moved_fields(in, m.rows(key), t, stale);
+      m.pose(in, key, t, posed);
+      EXPECT_TRUE(same_pose(stale, want)) << in.id << " at " << t;
+      EXPECT_TRUE(same_pose(posed, want)) << in.id << " at " << t;
+      moved += want.x != in.x && want.rotation[2] != in.rotation[2];
+    }
+  }
+  EXPECT_GT(moved, 150);
 }
 
 TEST(AnimIdentity, TheSignalPoolHoldsOnlyTheEntriesInUse) {

@@ -160,21 +160,31 @@ std::array<double, 2> IdentityMotion::group_offset(int group, long long t) const
   return {g[0], g[1]};
 }
 
-InstanceOffset IdentityMotion::instance_offset(const MotionKey& key, long long t) const {
+IdentityMotion::Rows IdentityMotion::rows(const MotionKey& key) const {
   const std::uint32_t slot = slot_of_entry_[key.entry];
   if (slot == kNoSlot) throw std::logic_error("IdentityMotion: the entry of this instance was not tabulated");
   const auto n = static_cast<std::size_t>(n_);
-  const StoredOffset& s = instance_table_[slot * n + (static_cast<std::size_t>(t) + key.shift) % n];
+  return {group_table_.data() + static_cast<std::size_t>(key.group) * n, instance_table_.data() + slot * n, key.shift};
+}
+
+InstanceOffset IdentityMotion::instance_offset(const MotionKey& key, long long t) const {
+  const Rows r = rows(key);
+  const StoredOffset& s = r.instance[(static_cast<std::size_t>(t) + r.shift) % static_cast<std::size_t>(n_)];
   return {s.dx, s.dy, {s.rotation[0], s.rotation[1], s.rotation[2]}};
 }
 
 void IdentityMotion::pose(const Instance& b, const MotionKey& key, long long t, Instance& p) const {
-  const auto g = group_offset(key.group, t);
-  const InstanceOffset off = instance_offset(key, t);
   p = b;
-  p.x = b.x + g[0] + off.dx;
-  p.y = b.y + g[1] + off.dy;
-  for (int k = 0; k < 3; ++k) p.rotation[k] = b.rotation[k] + off.rotation[k];
+  pose_moved_fields(b, rows(key), t, p);
+}
+
+// The sums in pose()'s order (centre + group + instance), from the floats the tables store.
+void IdentityMotion::pose_moved_fields(const Instance& b, const Rows& r, long long t, Instance& p) const {
+  const auto& g = r.group[static_cast<std::size_t>(t)];
+  const StoredOffset& s = r.instance[(static_cast<std::size_t>(t) + r.shift) % static_cast<std::size_t>(n_)];
+  p.x = b.x + double{g[0]} + double{s.dx};
+  p.y = b.y + double{g[1]} + double{s.dy};
+  for (int k = 0; k < 3; ++k) p.rotation[k] = b.rotation[k] + double{s.rotation[k]};
 }
 
 }  // namespace lp

@@ -54,6 +54,19 @@ class IdentityMotion {
   InstanceOffset instance_offset(const MotionKey& key, long long t) const;
   // `base` moved to its pose at frame t (0 <= t < period); `out` may be `base`'s copy.
   void pose(const Instance& base, const MotionKey& key, long long t, Instance& out) const;
+  // Where a key's offsets are in the tables, found once to pose its instance in many frames.
+  struct StoredOffset {
+    float dx, dy, rotation[3];
+  };
+  struct Rows {
+    const std::array<float, 2>* group;  // the group's row, one entry per frame
+    const StoredOffset* instance;       // the signals' row
+    std::size_t shift;
+  };
+  Rows rows(const MotionKey& key) const;
+  // pose(), where `out` holds `base`'s other fields already: writes only what the motion moves
+  // (centre and rotation), so a change posed frame after frame is copied once, not once a frame.
+  void pose_moved_fields(const Instance& base, const Rows& rows, long long t, Instance& out) const;
   // Values held in the tables (tests of their size).
   std::size_t table_values() const { return group_table_.size() * 2 + instance_table_.size() * 5; }
 
@@ -65,9 +78,6 @@ class IdentityMotion {
   std::vector<std::uint32_t> slot_of_entry_;  // instance pool entry -> table slot (UINT32_MAX: not made)
   // Stored as floats (a millionth of a pixel or degree), so the tables hold what the excitation
   // tables did: 2 and 5 floats per owner and frame.
-  struct StoredOffset {
-    float dx, dy, rotation[3];
-  };
   std::vector<std::array<float, 2>> group_table_;  // group x period
   std::vector<StoredOffset> instance_table_;       // slot x period
 };

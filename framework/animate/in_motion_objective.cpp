@@ -265,18 +265,21 @@ in_motion_detail::FrameApplyScratch& InMotionObjective::frame_scratch(ReferenceS
   return *w;
 }
 
-// The change posed at frame k: `keys` are its new instances' (change_keys), replacements first.
+// The change posed at frame t: `rows` are its new instances' (change_rows), replacements first;
+// `out` holds a copy of `change` (pose_moved_fields() writes only what the motion moves).
 void InMotionObjective::pose_change(const ChangeSet& change, long long t, ChangeSet& out,
-                                    const std::vector<MotionKey>& keys) const {
-  out.removed = change.removed;
-  out.replaced.resize(change.replaced.size());
-  out.added.resize(change.added.size());
-  for (std::size_t j = 0; j < change.replaced.size(); ++j) {
-    out.replaced[j].first = change.replaced[j].first;
-    motion_.pose(change.replaced[j].second, keys[j], t, out.replaced[j].second);
-  }
+                                    const std::vector<IdentityMotion::Rows>& rows) const {
+  for (std::size_t j = 0; j < change.replaced.size(); ++j)
+    motion_.pose_moved_fields(change.replaced[j].second, rows[j], t, out.replaced[j].second);
   for (std::size_t j = 0; j < change.added.size(); ++j)
-    motion_.pose(change.added[j], keys[change.replaced.size() + j], t, out.added[j]);
+    motion_.pose_moved_fields(change.added[j], rows[change.replaced.size() + j], t, out.added[j]);
+}
+
+void InMotionObjective::change_rows(const Pattern& reference, const ChangeSet& change, std::uint64_t first_new_id,
+                                    InMotionScratch& s) const {
+  change_keys(motion_, reference, change, first_new_id, s.keys);
+  s.rows.resize(s.keys.size());
+  for (std::size_t j = 0; j < s.keys.size(); ++j) s.rows[j] = motion_.rows(s.keys[j]);
 }
 
 void in_motion_detail::change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c,
@@ -306,19 +309,21 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     if (touched) *touched = {0, 0, width(), height()};
     return evaluate(changed, scratch);
   }
-  change_keys(motion_, reference, change, st.next_id, s.keys);
+  change_rows(reference, change, st.next_id, s);
   std::int64_t sum = 0, changed = 0;
   double z_sum = 0.0;
   Footprint all;
+  s.change = change;  // copied once, posed in each frame
+  if (term_) s.next_change = change;
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    pose_change(change, times_[k], s.change, s.keys);
+    pose_change(change, times_[k], s.change, s.rows);
     Footprint f;
     Footprint* const fk = touched ? &f : nullptr;
     if (exact_) sum += base_->evaluate_change_sum(*st.frames[k], st.posed[k], s.change, *s.base, fk);
     else z_sum += base_->evaluate_change(*st.frames[k], st.posed[k], s.change, *s.base, fk);
     all.unite(f);
     if (!term_) continue;
-    pose_change(change, next_time(k), s.next_change, s.keys);
+    pose_change(change, next_time(k), s.next_change, s.rows);
     changed += st.pairs[k].changed + term_->change_delta(st.pairs[k], st.posed[k], s.change, st.posed_next[k],
                                                          s.next_change, s.motion, touched ? &all : nullptr);
   }
@@ -343,7 +348,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     st = std::move(static_cast<InMotionState&>(*fresh));
     return;
   }
-  change_keys(motion_, reference, change, st.next_id, s.keys);
+  change_rows(reference, change, st.next_id, s);
   // The frames' states are independent: moved in parallel (an accepted change is the loop's
   // serial step, T base applies long), summed in frame order after.
   const std::size_t frames = times_.size(), states = frames + (st.rest ? 1 : 0);
@@ -353,10 +358,12 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
       base_->apply_change(*st.rest, reference, change, *w.base);
       return;
     }
-    pose_change(change, times_[k], w.change, s.keys);
+    w.change = change;
+    pose_change(change, times_[k], w.change, s.rows);
     base_->apply_change(*st.frames[k], st.posed[k], w.change, *w.base);
     if (term_) {
-      pose_change(change, next_time(k), w.next_change, s.keys);
+      w.next_change = change;
+      pose_change(change, next_time(k), w.next_change, s.rows);
       term_->apply(st.pairs[k], st.posed[k], w.change, st.posed_next[k], w.next_change, w.motion);
       lp::apply_change(st.posed_next[k], w.next_change);
     }

@@ -40,6 +40,7 @@ namespace lp {
 
 namespace in_motion_detail {
 struct FrameApplyScratch;
+struct InMotionScratch;
 struct InMotionState;
 }  // namespace in_motion_detail
 
@@ -144,7 +145,12 @@ class InMotionObjective final : public Objective {
   std::vector<double> pair_motion(const Pattern& pattern) const;
 
  private:
-  void pose_change(const ChangeSet& change, long long t, ChangeSet& out, const std::vector<MotionKey>& keys) const;
+  // `out` must hold a copy of `change`: only the posed fields are written.
+  void pose_change(const ChangeSet& change, long long t, ChangeSet& out,
+                   const std::vector<IdentityMotion::Rows>& rows) const;
+  // change_keys() and their table rows into s.keys and s.rows.
+  void change_rows(const Pattern& reference, const ChangeSet& change, std::uint64_t first_new_id,
+                   in_motion_detail::InMotionScratch& s) const;
   // Each instance's motion key (its id, else its index).
   void keys_of(const Pattern& pattern, std::vector<MotionKey>& keys) const;
   void pose_at(const Pattern& pattern, const std::vector<MotionKey>& keys, long long t, Pattern& out) const;

@@ -14,8 +14,9 @@ namespace lp::in_motion_detail {
 struct InMotionScratch final : ObjectiveScratch {
   std::unique_ptr<ObjectiveScratch> base;
   Pattern posed;
-  std::vector<MotionKey> keys;  // evaluate(): per instance; changes: per new instance
-  ChangeSet change;             // a change posed in one frame
+  std::vector<MotionKey> keys;             // evaluate(): per instance; changes: per new instance
+  std::vector<IdentityMotion::Rows> rows;  // changes: where each new instance's keys point in the tables
+  ChangeSet change;                        // a change posed in one frame
   // With the motion term: the pattern and the change posed in each frame's follower.
   Pattern posed_next;
   ChangeSet next_change;
