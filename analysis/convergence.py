@@ -57,13 +57,23 @@ def draw_reference(ax, image, instances, width, height):
     ax.set_yticks([])
 
 
+# What each quality reference is (runfiles.quality_reference's labels), for the line's legend.
+REFERENCE_MEANINGS = {
+    "z_LB": "the best any binary render reaches",
+    "z_ht": "the best pixel halftone found",
+    "z_est": "an estimate of the best the moving pattern can do, not a bound",
+}
+
+
 def draw_lower_bound(ax, z_lb, label="z_LB"):
     """The run's reference as a labelled horizontal line, and z / reference on the right axis (when
-    it is > 0): z_LB, the best any binary render reaches, or density's z_ht, its best halftone."""
+    it is > 0): z_LB, the best any binary render reaches; density's z_ht, its best halftone; or
+    in_motion's z_est, an estimate. A label not known here is drawn without a meaning."""
     if z_lb is None:
         return
-    what = "the best any binary render reaches" if label == "z_LB" else "the best pixel halftone found"
-    ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2, label=f"{label} = {z_lb:.4f} ({what})")
+    meaning = REFERENCE_MEANINGS.get(label)
+    what = f" ({meaning})" if meaning else ""
+    ax.axhline(z_lb, color="black", ls="--", lw=1, zorder=2, label=f"{label} = {z_lb:.4f}{what}")
     ax.annotate(label, (0, z_lb), xycoords=("axes fraction", "data"), xytext=(4, 3), textcoords="offset points",
                 fontsize=8, va="bottom")
     if z_lb > 0:

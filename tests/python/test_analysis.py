@@ -33,6 +33,23 @@ def refused(r, expect):
     assert "error:" in lines[0] and expect in lines[0], r.stderr
 
 
+def test_the_reference_line_says_what_each_reference_is():
+    # The demo's in_motion run reads z against z_est, an estimate it may beat: its legend once
+    # called it "the best pixel halftone found", density's z_ht.
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import convergence
+    for label, meaning in [("z_LB", "the best any binary render reaches"), ("z_ht", "the best pixel halftone found"),
+                           ("z_est", "an estimate of the best the moving pattern can do, not a bound"),
+                           ("z_new", None)]:
+        fig, ax = plt.subplots()
+        convergence.draw_lower_bound(ax, 0.02, label)
+        text = ax.get_lines()[0].get_label()
+        plt.close(fig)
+        assert text == (f"{label} = 0.0200 ({meaning})" if meaning else f"{label} = 0.0200"), text
+
+
 @pytest.mark.parametrize("images", [False, True])
 def test_convergence_plot(tmp_path, images):
     run = tmp_path / "run.h5"
