@@ -1,8 +1,8 @@
 // The z curves, drawn by uPlot (uPlot.iife.min.js, loaded before the modules: its one global,
 // `uPlot`). A chart owns three view controls: x as iterations or wall time, x linear or log, y as z
-// or z over the curve's reference (z_LB, density's z_ht or in_motion's z_est). Dragging across zooms x, a double
-// click zooms out; the legend reads the values under the cursor. The chart's uPlot is the host
-// element's `chart` (tests read what it draws there).
+// or z over the curve's reference (z_LB, density's z_ht or in_motion's z_est). Dragging across
+// zooms x, a double click zooms out; the legend reads the values under the cursor. The chart's
+// uPlot is the host element's `chart` (tests read what it draws there).
 
 import { addOption, textElement } from "./dom.js";
 
