@@ -160,34 +160,39 @@ namespace lp {
 namespace {
 
 // The convergence rule's default (2 s window, 10% of the run, 1e-4) on the iteration clock: 2,000
-// iterations at first. Both starts stall within 40,000 iterations; the guide start, relaxed into
-// blue noise and sized to the grey, stalls at a seventh of the z the empty start stalls at, and
-// at 23,000 iterations, where the empty start stalls, it is already lower by more than 5 x
-// (measured: 35,448 and 23,675 iterations to stall, z 0.00383 and 0.0269; z 0.00402 at 23,000).
-// The diffused start without the relaxation stalled at 22,304 iterations with z 0.0134: a start
-// that leaves less to repair keeps finding repairs for longer, at a far lower z.
+// iterations at first. Every run stalls within 40,000 iterations. The guide start, relaxed into
+// blue noise and sized to the grey, stalls at a seventh of the z the empty start stalls at; with
+// the adaptive move mix (move_mix.h, the default) it stalls at 13,826 iterations with z 0.00406,
+// where the fixed mix is still at 0.00428 and goes on to stall at 35,448 with 0.00383 (the empty
+// start: 36,937 iterations, 0.0286 adaptive; 23,675, 0.0269 fixed). The diffused start without
+// the relaxation stalled at 22,304 iterations with z 0.0134 (fixed mix).
 TEST(LocalSearchStart, OnARampTheGuideStartStallsAtASeventhOfTheEmptyStartsZ) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
-  double guided_at_23000 = 0.0;
-  auto run = [&](const char* block) {
+  auto run = [&](const char* block, std::int64_t mark, double* z_at_mark) {
     IterationClock clock;
-    clock.mark = 22999;
+    clock.mark = mark;
     Budget b;
     b.clock = &clock;
     b.max_seconds = 40.0;  // 40,000 iterations
     b.converge = true;
     const RunSummary out = run_from(block, objective, guide, b, &clock).summary;
-    guided_at_23000 = clock.z_at_mark;
+    if (z_at_mark) *z_at_mark = clock.z_at_mark;
     return out;
   };
-  const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})");
-  const double guided_early = guided_at_23000;
-  const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})");
+  const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})", -1, nullptr);
+  const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})", -1, nullptr);
   EXPECT_EQ(guided.reason, StopReason::Stalled);
   EXPECT_EQ(empty.reason, StopReason::Stalled);
   EXPECT_LT(guided.z_final, empty.z_final / 5);
-  EXPECT_LT(guided_early, empty.z_final / 5);
+  // The adaptive mix reaches the plateau sooner: where it stalls, the fixed mix is higher and
+  // goes on for at least as many iterations again.
+  double fixed_there = 0.0;
+  const RunSummary fixed =
+      run(R"({"candidates": 32, "start": "guide", "mix": "fixed"})", guided.iterations - 1, &fixed_there);
+  EXPECT_EQ(fixed.reason, StopReason::Stalled);
+  EXPECT_GT(fixed.iterations, 2 * guided.iterations);
+  EXPECT_GT(fixed_there, guided.z_final * 1.03);
 }
 
 }  // namespace

@@ -62,10 +62,11 @@ TEST(LocalSearch, SameSeedIsBitIdenticalAtOneTwoAndEightThreads) {
     EXPECT_TRUE(same_pattern(one.pattern, eight.pattern)) << block;
     EXPECT_LT(one.summary.z_final, one.summary.z_initial) << block;
   }
-  // From the guide start (density blurs): the start and the moves after it.
-  const SearchRun one = run_in_arena(R"({"candidates": 64})", 1, 150, {}, true),
-                  two = run_in_arena(R"({"candidates": 64})", 2, 150, {}, true),
-                  eight = run_in_arena(R"({"candidates": 64})", 8, 150, {}, true);
+  // From the guide start (density blurs): the start and the moves after it, past two updates of
+  // the adaptive mix (every 200 iterations, learned from the candidates' z: move_mix.h).
+  const SearchRun one = run_in_arena(R"({"candidates": 64})", 1, 450, {}, true),
+                  two = run_in_arena(R"({"candidates": 64})", 2, 450, {}, true),
+                  eight = run_in_arena(R"({"candidates": 64})", 8, 450, {}, true);
   EXPECT_TRUE(same_bits(one.log.z_all, two.log.z_all));
   EXPECT_TRUE(same_bits(one.log.z_all, eight.log.z_all));
   EXPECT_TRUE(same_pattern(one.pattern, two.pattern));

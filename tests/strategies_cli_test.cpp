@@ -67,9 +67,11 @@ TEST_F(StrategyCli, BadStrategiesAreRefusedWithOneLine) {
   expect_refused(R"({"strategy": [{"type": "ceres_refine"}]})", "--strategy", {"--strategy", "random_search"});
 }
 
-TEST_F(StrategyCli, ABadLocalSearchStartNamesItsFieldAndWritesNothing) {
+TEST_F(StrategyCli, ABadLocalSearchStartOrMixNamesItsFieldAndWritesNothing) {
   expect_refused(R"({"strategy": {"type": "local_search", "start": "halftone"}})", "config.json: /strategy/start");
   expect_refused("{}", "--set strategy.start=halftone: /strategy/start", {"--set", "strategy.start=halftone"});
+  expect_refused(R"({"strategy": {"type": "local_search", "mix": "learned"}})", "config.json: /strategy/mix");
+  expect_refused("{}", "--set strategy.mix=1: /strategy/mix", {"--set", "strategy.mix=1"});
   // Nothing beside the config: no run file, pattern, preview or temporary.
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename().string());

@@ -69,6 +69,7 @@ class LoopRun {
         tbb::blocked_range<int>(0, slots_.size(), std::clamp(slots_.size() / 8, 1, kMaxChunk)),
         [&](const tbb::blocked_range<int>& r) { propose_and_score_chunk(iteration, r.begin(), r.end()); });
     for (int k = 0; k < slots_.size(); ++k) slots_.whole[k] ? ++totals_.full : ++totals_.incremental;
+    proposer_.observe(iteration, slots_.z, ref_.z);
   }
 
   // Candidates [b, e): proposed, then scored from the change or, where that costs more, whole.

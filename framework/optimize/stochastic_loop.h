@@ -34,6 +34,10 @@ class Proposer {
   // once (one written in Python, which cannot run on TBB's threads) makes them here, and
   // propose() hands out candidate k. It may throw; the loop then ends as if propose() threw.
   virtual void begin_iteration(const Pattern& /*reference*/, std::int64_t /*iteration*/, int /*candidates*/) {}
+  // Called serially after `iteration`'s candidates are scored, before the choice: z[k] is
+  // candidate k's, z_reference the reference's. A proposer may learn from it which of its moves
+  // pay (the scores' bits are the same at any thread count, so what it learns is too).
+  virtual void observe(std::int64_t /*iteration*/, std::span<const double> /*z*/, double /*z_reference*/) {}
   // Writes candidate k of `iteration` into `out` as a change of `reference` (`out` arrives
   // cleared, its capacity kept). Runs concurrently for distinct k, so it may only read shared
   // state.

@@ -54,6 +54,9 @@ class AnnealingProposer final : public Proposer {
   void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override {
     moves_.propose(reference, iteration, k, out);
   }
+  void observe(std::int64_t iteration, std::span<const double> z, double z_reference) override {
+    moves_.observe(iteration, z, z_reference);
+  }
   bool accept(double z_best, double z_reference, std::int64_t iteration) override;
   void fill_columns(std::int64_t, std::span<double> out) const override { out[0] = temperature_; }
   double t0() const { return t0_; }  // 0 until estimated

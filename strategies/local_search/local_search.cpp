@@ -51,6 +51,17 @@ int LocalSearch::Options::instance_cap(int width, int height) const {
   return static_cast<int>(std::clamp<std::int64_t>(by_area, 5000, 1'000'000));
 }
 
+namespace {
+
+// Adaptive only where the objective blurs, so runs scored pixel for pixel keep their bits.
+MoveMix::Settings mix_settings(const LocalSearch::Options& o, const Objective& objective) {
+  MoveMix::Settings s;
+  s.adaptive = o.mix == LocalSearch::Options::Mix::Adaptive && !std::isfinite(objective.lower_bound());
+  return s;
+}
+
+}  // namespace
+
 std::vector<std::string> LocalSearch::columns() const {
   if (options_.annealed()) return {"temperature"};
   return {};
@@ -60,10 +71,12 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
                                      std::uint64_t seed)
     : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)),
       cap_(options.instance_cap(objective.width(), objective.height())), scales_(options.scale_range(objective)),
-      seed_(seed) {
-  double run = 0.0;
-  for (int i = 0; i < kMoveKinds; ++i)
-    kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
+      seed_(seed), mix_(options.weights(), mix_settings(options, objective)) {}
+
+void LocalMoveProposer::observe(std::int64_t iteration, std::span<const double> z, double z_reference) {
+  for (int k = 0; k < static_cast<int>(z.size()); ++k)
+    mix_.record(static_cast<int>(kind_of(iteration, k)), std::max(0.0, z_reference - z[static_cast<std::size_t>(k)]));
+  mix_.end_iteration(iteration);
 }
 
 void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* state) {
@@ -82,9 +95,10 @@ void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* st
 
 MoveKind LocalMoveProposer::kind_of(std::int64_t iteration, int k) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  const double u = rng.uniform() * kind_cdf_.back();
+  const auto& cdf = mix_.cdf();
+  const double u = rng.uniform() * cdf.back();
   int kind = 0;
-  while (kind + 1 < kMoveKinds && !(u < kind_cdf_[static_cast<std::size_t>(kind)])) ++kind;
+  while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
   return static_cast<MoveKind>(kind);
 }
 
@@ -101,9 +115,10 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
 
 void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  const double u = rng.uniform() * kind_cdf_.back();  // kind_of()'s draw
+  const auto& cdf = mix_.cdf();
+  const double u = rng.uniform() * cdf.back();  // kind_of()'s draw
   int kind = 0;
-  while (kind + 1 < kMoveKinds && !(u < kind_cdf_[static_cast<std::size_t>(kind)])) ++kind;
+  while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
   const std::size_t n = reference.instances.size();
   const double w = reference.width, h = reference.height;
   MoveKind m = static_cast<MoveKind>(kind);

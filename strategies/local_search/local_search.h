@@ -14,11 +14,12 @@
 #include "framework/optimize/strategy.h"
 #include "strategies/common/annealing.h"
 #include "strategies/local_search/guide_start.h"
+#include "strategies/local_search/move_mix.h"
 
 namespace lp {
 
 enum class MoveKind { Add, Delete, Move, Rotate, Tilt, Scale, Shape };
-inline constexpr int kMoveKinds = 7;
+inline constexpr int kMoveKinds = kMixKinds;
 inline constexpr std::array<const char*, kMoveKinds> kMoveNames = {"add",  "delete", "move", "rotate",
                                                                    "tilt", "scale",  "shape"};
 
@@ -51,6 +52,9 @@ class LocalSearch final : public Strategy {
     // Where an empty run starts when the objective blurs (guide_start.h); "empty" otherwise.
     enum class Start { Empty, Guide } start = Start::Guide;
     MoveWeights moves;
+    // How the move kinds' shares follow the run where the objective blurs (move_mix.h); "fixed"
+    // (the weights as given) always where pixels are scored unblurred.
+    enum class Mix { Fixed, Adaptive } mix = Mix::Adaptive;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
     // 0: by the objective (scale_range()). On a guide scored pixel for pixel what is left is at
@@ -93,6 +97,10 @@ class LocalSearch final : public Strategy {
                "unblurred)",
                {.note = "initial_count > 0 starts from that many random instances instead"});
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
+      v.choice("mix", mix, {{"adaptive", Mix::Adaptive}, {"fixed", Mix::Fixed}},
+               "where the objective blurs (no z_LB), \"adaptive\": every 200 iterations each kind's share becomes "
+               "its weight x (0.25 + the mean z its proposals gained over those iterations / all proposals' mean "
+               "gain); \"fixed\": the weights as given (always, where pixels are scored unblurred)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000},
                 "instances of the random starting pattern (when starting empty)");
       v.integer("max_instances", max_instances, Range{0, 1'000'000}, "no add beyond this many instances",
@@ -138,6 +146,7 @@ class LocalMoveProposer final : public Proposer {
   LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count,
                     std::uint64_t seed);
   void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
+  void observe(std::int64_t iteration, std::span<const double> z, double z_reference) override;
   void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
   // The kind candidate k of `iteration` draws (its first random number).
@@ -158,7 +167,7 @@ class LocalMoveProposer final : public Proposer {
   int cap_;
   std::array<double, 2> scales_;
   std::uint64_t seed_;
-  std::array<double, kMoveKinds> kind_cdf_{};
+  MoveMix mix_;
   std::vector<double> add_cdf_;  // per residual tile
   const ResidualTiles* tiles_ = nullptr;
 };
