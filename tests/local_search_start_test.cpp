@@ -160,12 +160,12 @@ namespace lp {
 namespace {
 
 // The convergence rule's default (2 s window, 10% of the run, 1e-4) on the iteration clock: 2,000
-// iterations at first. Every run stalls within 40,000 iterations. The guide start, relaxed into
-// blue noise and sized to the grey, stalls at a seventh of the z the empty start stalls at; with
-// the adaptive move mix (move_mix.h, the default) it stalls at 13,826 iterations with z 0.00406,
-// where the fixed mix is still at 0.00428 and goes on to stall at 35,448 with 0.00383 (the empty
-// start: 36,937 iterations, 0.0286 adaptive; 23,675, 0.0269 fixed). The diffused start without
-// the relaxation stalled at 22,304 iterations with z 0.0134 (fixed mix).
+// iterations at first. The guide start, relaxed into blue noise and sized to the grey, stalls
+// below a fifth of the z the empty start reaches in 40,000 iterations. With the adaptive move mix
+// (move_mix.h, the default) it stalls at 9,162 iterations with z 0.00402, where the fixed mix is
+// still at 0.00443 and goes on to stall at 35,448 with 0.00383; the empty start runs to the cap
+// at 0.0241 (fixed mix: stalls at 23,675, 0.0269). The diffused start without the relaxation
+// stalled at 22,304 iterations with z 0.0134 (fixed mix).
 TEST(LocalSearchStart, OnARampTheGuideStartStallsAtASeventhOfTheEmptyStartsZ) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
@@ -183,10 +183,9 @@ TEST(LocalSearchStart, OnARampTheGuideStartStallsAtASeventhOfTheEmptyStartsZ) {
   const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})", -1, nullptr);
   const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})", -1, nullptr);
   EXPECT_EQ(guided.reason, StopReason::Stalled);
-  EXPECT_EQ(empty.reason, StopReason::Stalled);
   EXPECT_LT(guided.z_final, empty.z_final / 5);
   // The adaptive mix reaches the plateau sooner: where it stalls, the fixed mix is higher and
-  // goes on for at least as many iterations again.
+  // goes on for more than as many iterations again.
   double fixed_there = 0.0;
   const RunSummary fixed =
       run(R"({"candidates": 32, "start": "guide", "mix": "fixed"})", guided.iterations - 1, &fixed_there);

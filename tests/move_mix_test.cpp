@@ -80,8 +80,8 @@ TEST(MoveMix, TheProposerDrawsWhatPaidWhereTheObjectiveBlurs) {
   const DensityObjective density(guide, test::builtin_shapes(), 3.0);
   const MeanAbsDifference mean_abs(guide, test::builtin_shapes());
   LocalSearch::Options o;  // rotate: weight 1 of 10
-  // Rotations gain 0.5 each, about 1 in 10 proposals: 0.25 + ~10 against 9 x 0.25 + ~10 (~0.82).
-  EXPECT_GT(rotations_after_a_window(density, o), 0.7);
+  // Rotations gain 0.5 each, about 1 in 10 proposals: 0.5 + ~10 against 9 x 0.5 + ~10 (~0.70).
+  EXPECT_GT(rotations_after_a_window(density, o), 0.6);
   EXPECT_LT(rotations_after_a_window(mean_abs, o), 0.2);  // scored unblurred: the weights' 0.1
   o.mix = LocalSearch::Options::Mix::Fixed;
   EXPECT_LT(rotations_after_a_window(density, o), 0.2);

@@ -99,7 +99,7 @@ class LocalSearch final : public Strategy {
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
       v.choice("mix", mix, {{"adaptive", Mix::Adaptive}, {"fixed", Mix::Fixed}},
                "where the objective blurs (no z_LB), \"adaptive\": every 200 iterations each kind's share becomes "
-               "its weight x (0.25 + the mean z its proposals gained over those iterations / all proposals' mean "
+               "its weight x (0.5 + the mean z its proposals gained over those iterations / all proposals' mean "
                "gain); \"fixed\": the weights as given (always, where pixels are scored unblurred)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000},
                 "instances of the random starting pattern (when starting empty)");

@@ -17,11 +17,12 @@ class MoveMix {
  public:
   struct Settings {
     bool adaptive = false;
-    // Measured on the four grey guides, seeds 1 and 2, at 30,000 iterations (RESULTS.md): 100
-    // iterations follow the noise of single large gains (the ramp lost to the fixed mix), and
-    // floors of 0.1 or 0.5 lost on the ramp or gained less on rooftop than 0.25.
-    int period = 200;     // iterations between updates
-    double floor = 0.25;  // a kind's least share, relative to its weight at the mean gain
+    // Measured on the four grey guides, seeds 1 and 2, at 10,000 to 60,000 iterations (RESULTS.md):
+    // 100 iterations follow the noise of single large gains (the ramp lost to the fixed mix at
+    // 30,000); a floor of 0.25 gained most at 30,000 but fell behind the fixed mix on the ramp
+    // by 45,000, 0.1 lost on the ramp at 30,000; 0.5 was ahead of the fixed mix on every guide.
+    int period = 200;    // iterations between updates
+    double floor = 0.5;  // a kind's least share, relative to its weight at the mean gain
   };
   MoveMix(const std::array<double, kMixKinds>& weights, Settings s);
 
