@@ -20,7 +20,8 @@ class MoveMix {
     // Measured on the four grey guides, seeds 1 and 2, at 10,000 to 60,000 iterations (RESULTS.md):
     // 100 iterations follow the noise of single large gains (the ramp lost to the fixed mix at
     // 30,000); a floor of 0.25 gained most at 30,000 but fell behind the fixed mix on the ramp
-    // by 45,000, 0.1 lost on the ramp at 30,000; 0.5 was ahead of the fixed mix on every guide.
+    // by 45,000, 0.1 lost on the ramp at 30,000; 0.5 was ahead of the fixed mix on every guide at
+    // 2,000, 10,000, 30,000 and 60,000 (level on the ramp at 45,000, seed 1: +0.03%).
     int period = 200;    // iterations between updates
     double floor = 0.5;  // a kind's least share, relative to its weight at the mean gain
   };
