@@ -67,11 +67,13 @@ TEST_F(StrategyCli, BadStrategiesAreRefusedWithOneLine) {
   expect_refused(R"({"strategy": [{"type": "ceres_refine"}]})", "--strategy", {"--strategy", "random_search"});
 }
 
-TEST_F(StrategyCli, ABadLocalSearchStartOrMixNamesItsFieldAndWritesNothing) {
+TEST_F(StrategyCli, ABadLocalSearchStartMixOrSplitNamesItsFieldAndWritesNothing) {
   expect_refused(R"({"strategy": {"type": "local_search", "start": "halftone"}})", "config.json: /strategy/start");
   expect_refused("{}", "--set strategy.start=halftone: /strategy/start", {"--set", "strategy.start=halftone"});
   expect_refused(R"({"strategy": {"type": "local_search", "mix": "learned"}})", "config.json: /strategy/mix");
   expect_refused("{}", "--set strategy.mix=1: /strategy/mix", {"--set", "strategy.mix=1"});
+  expect_refused(R"({"strategy": {"type": "local_search", "split": 1.5}})",
+                 "config.json: /strategy/split = 1.5: must be a share in [0, 1]");
   // Nothing beside the config: no run file, pattern, preview or temporary.
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename().string());

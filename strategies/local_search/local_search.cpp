@@ -71,7 +71,8 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
                                      std::uint64_t seed)
     : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)),
       cap_(options.instance_cap(objective.width(), objective.height())), scales_(options.scale_range(objective)),
-      seed_(seed), mix_(options.weights(), mix_settings(options, objective)) {}
+      seed_(seed), mix_(options.weights(), mix_settings(options, objective)),
+      split_(std::isfinite(objective.lower_bound()) ? 0.0 : options.split) {}
 
 void LocalMoveProposer::observe(std::int64_t iteration, std::span<const double> z, double z_reference) {
   for (int k = 0; k < static_cast<int>(z.size()); ++k)
@@ -157,6 +158,9 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       break;
     case MoveKind::Scale:
+      if (split_ > 0.0 && n < static_cast<std::size_t>(cap_) && rng.uniform() < split_ &&
+          split_in_two(rng, in, w, h, out))
+        break;
       in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), scales_[0], scales_[1]);
       break;
     case MoveKind::Shape:
@@ -169,6 +173,25 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       break;
   }
   if (in != reference.instances[static_cast<std::size_t>(i)]) out.replaced.emplace_back(i, in);
+}
+
+bool LocalMoveProposer::split_in_two(Stream& rng, Instance& in, double w, double h, ChangeSet& out) const {
+  // Two of half the area each, their centres 0.7 x scale apart on a random axis: about the same
+  // light where it was, in a finer grain, which one-instance moves reach only through an add and a
+  // rescale that each make z worse alone (RESULTS.md, 2026-12-24 night).
+  const double half = in.scale / std::sqrt(2.0);
+  if (half < scales_[0]) return false;
+  const double a = rng.uniform(0.0, 6.283185307179586), dx = 0.35 * in.scale * std::cos(a),
+               dy = 0.35 * in.scale * std::sin(a);
+  Instance other = in;
+  other.scale = in.scale = half;
+  other.x = std::clamp(in.x - dx, 0.0, w);
+  other.y = std::clamp(in.y - dy, 0.0, h);
+  other.rotation[2] = rng.uniform(-180.0, 180.0);
+  in.x = std::clamp(in.x + dx, 0.0, w);
+  in.y = std::clamp(in.y + dy, 0.0, h);
+  out.added.push_back(other);
+  return true;
 }
 
 GuideStartSettings LocalSearch::guide_start_settings(const LocalMoveProposer& moves) const {

@@ -55,6 +55,10 @@ class LocalSearch final : public Strategy {
     // How the move kinds' shares follow the run where the objective blurs (move_mix.h); "fixed"
     // (the weights as given) always where pixels are scored unblurred.
     enum class Mix { Fixed, Adaptive } mix = Mix::Adaptive;
+    // Where the objective blurs, the share of scale moves that split an instance in two. Off by
+    // default: 0.5 was ahead on the four grey guides at 10,000 and 30,000 iterations (0.5-4%) but
+    // behind on rooftop at 2,000 (seed 2) and on a 128x32 ramp at K = 32 (RESULTS.md).
+    double split = 0.0;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
     // 0: by the objective (scale_range()). On a guide scored pixel for pixel what is left is at
@@ -97,6 +101,10 @@ class LocalSearch final : public Strategy {
                "unblurred)",
                {.note = "initial_count > 0 starts from that many random instances instead"});
       v.object("moves", moves, "relative weights of the move kinds (each >= 0, not all 0)");
+      v.number("split", split, Range{0, 1},
+               "where the objective blurs (no z_LB), the share of scale moves that instead split the instance into "
+               "two of half its area each, 0.7 x its scale apart on a random axis (none past max_instances)",
+               {.refusal = "must be a share in [0, 1]"});
       v.choice("mix", mix, {{"adaptive", Mix::Adaptive}, {"fixed", Mix::Fixed}},
                "where the objective blurs (no z_LB), \"adaptive\": every 200 iterations each kind's share becomes "
                "its weight x (0.5 + the mean z its proposals gained over those iterations / all proposals' mean "
@@ -160,6 +168,9 @@ class LocalMoveProposer final : public Proposer {
 
  private:
   Instance new_instance(Stream& rng, double x0, double y0, double x1, double y1) const;
+  // The scale move's split: `in` becomes one of two instances of half its area (the other added to
+  // `out`); false, nothing changed, where half its area is below the smallest scale.
+  bool split_in_two(Stream& rng, Instance& in, double w, double h, ChangeSet& out) const;
 
   const LocalSearch::Options& o_;
   const Objective& objective_;
@@ -168,6 +179,7 @@ class LocalMoveProposer final : public Proposer {
   std::array<double, 2> scales_;
   std::uint64_t seed_;
   MoveMix mix_;
+  double split_;                 // Options::split where the objective blurs, else 0
   std::vector<double> add_cdf_;  // per residual tile
   const ResidualTiles* tiles_ = nullptr;
 };
