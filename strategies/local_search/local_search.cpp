@@ -51,6 +51,17 @@ int LocalSearch::Options::instance_cap(int width, int height) const {
   return static_cast<int>(std::clamp<std::int64_t>(by_area, 5000, 1'000'000));
 }
 
+namespace {
+
+// Adaptive only where the objective blurs, so runs scored pixel for pixel keep their bits.
+MoveMix::Settings mix_settings(const LocalSearch::Options& o, const Objective& objective) {
+  MoveMix::Settings s;
+  s.adaptive = o.mix == LocalSearch::Options::Mix::Adaptive && !std::isfinite(objective.lower_bound());
+  return s;
+}
+
+}  // namespace
+
 std::vector<std::string> LocalSearch::columns() const {
   if (options_.annealed()) return {"temperature"};
   return {};
@@ -60,10 +71,13 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
                                      std::uint64_t seed)
     : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)),
       cap_(options.instance_cap(objective.width(), objective.height())), scales_(options.scale_range(objective)),
-      seed_(seed) {
-  double run = 0.0;
-  for (int i = 0; i < kMoveKinds; ++i)
-    kind_cdf_[static_cast<std::size_t>(i)] = run += o_.weights()[static_cast<std::size_t>(i)];
+      seed_(seed), mix_(options.weights(), mix_settings(options, objective)),
+      split_(std::isfinite(objective.lower_bound()) ? 0.0 : options.split) {}
+
+void LocalMoveProposer::observe(std::int64_t iteration, std::span<const double> z, double z_reference) {
+  for (int k = 0; k < static_cast<int>(z.size()); ++k)
+    mix_.record(static_cast<int>(kind_of(iteration, k)), std::max(0.0, z_reference - z[static_cast<std::size_t>(k)]));
+  mix_.end_iteration(iteration);
 }
 
 void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* state) {
@@ -82,9 +96,10 @@ void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* st
 
 MoveKind LocalMoveProposer::kind_of(std::int64_t iteration, int k) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  const double u = rng.uniform() * kind_cdf_.back();
+  const auto& cdf = mix_.cdf();
+  const double u = rng.uniform() * cdf.back();
   int kind = 0;
-  while (kind + 1 < kMoveKinds && !(u < kind_cdf_[static_cast<std::size_t>(kind)])) ++kind;
+  while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
   return static_cast<MoveKind>(kind);
 }
 
@@ -101,9 +116,10 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
 
 void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  const double u = rng.uniform() * kind_cdf_.back();  // kind_of()'s draw
+  const auto& cdf = mix_.cdf();
+  const double u = rng.uniform() * cdf.back();  // kind_of()'s draw
   int kind = 0;
-  while (kind + 1 < kMoveKinds && !(u < kind_cdf_[static_cast<std::size_t>(kind)])) ++kind;
+  while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
   const std::size_t n = reference.instances.size();
   const double w = reference.width, h = reference.height;
   MoveKind m = static_cast<MoveKind>(kind);
@@ -142,6 +158,9 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       in.rotation[1] = std::clamp(in.rotation[1] + o_.tilt_sigma * rng.normal(), -o_.tilt_max, o_.tilt_max);
       break;
     case MoveKind::Scale:
+      if (split_ > 0.0 && n < static_cast<std::size_t>(cap_) && rng.uniform() < split_ &&
+          split_in_two(rng, in, w, h, out))
+        break;
       in.scale = std::clamp(in.scale * std::exp(o_.scale_sigma * rng.normal()), scales_[0], scales_[1]);
       break;
     case MoveKind::Shape:
@@ -154,6 +173,25 @@ void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration
       break;
   }
   if (in != reference.instances[static_cast<std::size_t>(i)]) out.replaced.emplace_back(i, in);
+}
+
+bool LocalMoveProposer::split_in_two(Stream& rng, Instance& in, double w, double h, ChangeSet& out) const {
+  // Two of half the area each, their centres 0.7 x scale apart on a random axis: about the same
+  // light where it was, in a finer grain, which one-instance moves reach only through an add and a
+  // rescale that each make z worse alone (RESULTS.md, 2026-12-24 night).
+  const double half = in.scale / std::sqrt(2.0);
+  if (half < scales_[0]) return false;
+  const double a = rng.uniform(0.0, 6.283185307179586), dx = 0.35 * in.scale * std::cos(a),
+               dy = 0.35 * in.scale * std::sin(a);
+  Instance other = in;
+  other.scale = in.scale = half;
+  other.x = std::clamp(in.x - dx, 0.0, w);
+  other.y = std::clamp(in.y - dy, 0.0, h);
+  other.rotation[2] = rng.uniform(-180.0, 180.0);
+  in.x = std::clamp(in.x + dx, 0.0, w);
+  in.y = std::clamp(in.y + dy, 0.0, h);
+  out.added.push_back(other);
+  return true;
 }
 
 GuideStartSettings LocalSearch::guide_start_settings(const LocalMoveProposer& moves) const {
