@@ -166,7 +166,7 @@ namespace {
 // still at 0.00443 and goes on to stall at 35,448 with 0.00383; the empty start runs to the cap
 // at 0.0241 (fixed mix: stalls at 23,675, 0.0269). The diffused start without the relaxation
 // stalled at 22,304 iterations with z 0.0134 (fixed mix).
-TEST(LocalSearchStart, OnARampTheGuideStartStallsAtASeventhOfTheEmptyStartsZ) {
+TEST(LocalSearchStart, OnARampTheGuideStartStallsBelowAFifthOfTheEmptyStartsZAndTheMixSooner) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
   auto run = [&](const char* block, std::int64_t mark, double* z_at_mark) {

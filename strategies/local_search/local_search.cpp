@@ -37,8 +37,16 @@ void LocalSearch::Options::validate(const std::string& source, const std::string
     bad("scale_max", scale_max, "must be >= scale_min (" + quote_number(scale_min) + ")");
 }
 
+namespace {
+
+// Where the objective blurs it has no z_LB; runs scored pixel for pixel keep the fixed mix, no
+// split, no guide start and the finer scales, so their bits stay as they were.
+bool blurs(const Objective& objective) { return !std::isfinite(objective.lower_bound()); }
+
+}  // namespace
+
 std::array<double, 2> LocalSearch::Options::scale_range(const Objective& objective) const {
-  const bool pixel_for_pixel = std::isfinite(objective.lower_bound());
+  const bool pixel_for_pixel = !blurs(objective);
   const double lo = pixel_for_pixel ? 1.5 : 3.0, hi = pixel_for_pixel ? 20.0 : 40.0;
   // One side set: the other side's default, moved so that the range is not empty.
   const double min = scale_min > 0 ? scale_min : scale_max > 0 ? std::min(lo, scale_max) : lo;
@@ -53,10 +61,9 @@ int LocalSearch::Options::instance_cap(int width, int height) const {
 
 namespace {
 
-// Adaptive only where the objective blurs, so runs scored pixel for pixel keep their bits.
 MoveMix::Settings mix_settings(const LocalSearch::Options& o, const Objective& objective) {
   MoveMix::Settings s;
-  s.adaptive = o.mix == LocalSearch::Options::Mix::Adaptive && !std::isfinite(objective.lower_bound());
+  s.adaptive = o.mix == LocalSearch::Options::Mix::Adaptive && blurs(objective);
   return s;
 }
 
@@ -72,7 +79,7 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
     : o_(options), objective_(objective), shape_count_(std::max(1, shape_count)),
       cap_(options.instance_cap(objective.width(), objective.height())), scales_(options.scale_range(objective)),
       seed_(seed), mix_(options.weights(), mix_settings(options, objective)),
-      split_(std::isfinite(objective.lower_bound()) ? 0.0 : options.split) {}
+      split_(blurs(objective) ? options.split : 0.0) {}
 
 void LocalMoveProposer::observe(std::int64_t iteration, std::span<const double> z, double z_reference) {
   for (int k = 0; k < static_cast<int>(z.size()); ++k)
@@ -94,13 +101,17 @@ void LocalMoveProposer::prepare(const Pattern&, double, const ReferenceState* st
   if (!(run > 0.0)) add_cdf_.clear();
 }
 
-MoveKind LocalMoveProposer::kind_of(std::int64_t iteration, int k) const {
-  Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
+MoveKind LocalMoveProposer::draw_kind(Stream& rng) const {
   const auto& cdf = mix_.cdf();
   const double u = rng.uniform() * cdf.back();
   int kind = 0;
   while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
   return static_cast<MoveKind>(kind);
+}
+
+MoveKind LocalMoveProposer::kind_of(std::int64_t iteration, int k) const {
+  Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
+  return draw_kind(rng);
 }
 
 Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, double x1, double y1) const {
@@ -116,13 +127,9 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
 
 void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
-  const auto& cdf = mix_.cdf();
-  const double u = rng.uniform() * cdf.back();  // kind_of()'s draw
-  int kind = 0;
-  while (kind + 1 < kMoveKinds && !(u < cdf[static_cast<std::size_t>(kind)])) ++kind;
+  MoveKind m = draw_kind(rng);  // kind_of()'s draw
   const std::size_t n = reference.instances.size();
   const double w = reference.width, h = reference.height;
-  MoveKind m = static_cast<MoveKind>(kind);
   if (n == 0) m = MoveKind::Add;
   if (m == MoveKind::Add) {
     if (n >= static_cast<std::size_t>(cap_)) return;  // an empty change: scores as the reference
@@ -213,8 +220,7 @@ RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget
   if (inout.instances.empty() && options_.initial_count > 0)
     inout = random_start(inout, options_.initial_count, {moves.scales()[0], moves.scales()[1], options_.tilt_max},
                          shape_count, problem.seed);
-  else if (inout.instances.empty() && options_.start == Options::Start::Guide &&
-           !std::isfinite(problem.objective.lower_bound()))
+  else if (inout.instances.empty() && options_.start == Options::Start::Guide && blurs(problem.objective))
     inout = guide_start(inout, problem.guide, problem.shapes, guide_start_settings(moves), problem.seed);
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;

@@ -168,6 +168,7 @@ class LocalMoveProposer final : public Proposer {
 
  private:
   Instance new_instance(Stream& rng, double x0, double y0, double x1, double y1) const;
+  MoveKind draw_kind(Stream& rng) const;  // a proposal's first draw, from the mix's shares
   // The scale move's split: `in` becomes one of two instances of half its area (the other added to
   // `out`); false, nothing changed, where half its area is below the smallest scale.
   bool split_in_two(Stream& rng, Instance& in, double w, double h, ChangeSet& out) const;
