@@ -121,6 +121,9 @@ class InMotionObjective final : public Objective {
                          ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
   void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                     ObjectiveScratch& scratch) const override;
+  // The frames' sums add; the motion term's hinge does not: two changes that each lift the loop's
+  // motion to the floor are worth one floor together, not two.
+  bool disjoint_changes_add() const override { return !term_ && base_->disjoint_changes_add(); }
 
   bool has_residual() const override { return base_->has_residual(); }
   void cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,

@@ -122,6 +122,10 @@ class Objective {
   // Moves `state` from `reference` to apply_change(reference, change); state.z becomes its value.
   virtual void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                             ObjectiveScratch& scratch) const;
+  // Whether changes with disjoint footprints (evaluate_change()'s `touched`) and no instance in
+  // common change z together by the sum of what each changes alone, as every sum over pixels does.
+  // The loop accepts several improving changes in one iteration only where they add.
+  virtual bool disjoint_changes_add() const { return true; }
 
   // -- The difference image R (optional).
   virtual bool has_residual() const { return false; }

@@ -98,11 +98,12 @@ class LoopRun {
     return proposer_.accept(slots_.z[choice.pick], ref_.z, iteration);
   }
 
-  // Accept the chosen candidate (and, with accept_disjoint, the improving ones beside it).
+  // Accept the chosen candidate (and, with accept_disjoint, the improving ones beside it where
+  // the objective says disjoint changes add).
   void accept(int pick) {
     const std::size_t n = ref_.pattern.instances.size();
     std::vector<int> taken = {pick};
-    if (settings_.accept_disjoint && incremental_ && slots_.z[pick] < ref_.z)
+    if (settings_.accept_disjoint && incremental_ && objective_.disjoint_changes_add() && slots_.z[pick] < ref_.z)
       taken = disjoint_improvements(slots_, pick, ref_.z, n, settings_.max_instances);
     if (taken.size() > 1 && ref_.state) {
       taken_changes_.clear();

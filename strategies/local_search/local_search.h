@@ -92,7 +92,8 @@ class LocalSearch final : public Strategy {
                "the temperature of annealed acceptance, as simulated_annealing's schedule (unused when greedy)");
       v.boolean(
           "accept_disjoint", accept_disjoint,
-          "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k");
+          "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k",
+          {.note = "not under in_motion's motion term, whose hinge makes such moves' gains not add"});
       v.choice("start", start, {{"guide", Start::Guide}, {"empty", Start::Empty}},
                "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances at "
                "once, as many in each area as its grey asks for (error-diffused over cells of one scale_min "
