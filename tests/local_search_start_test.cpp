@@ -162,10 +162,11 @@ namespace {
 // The convergence rule's default (2 s window, 10% of the run, 1e-4) on the iteration clock: 2,000
 // iterations at first. The guide start, relaxed into blue noise and sized to the grey, stalls
 // below a fifth of the z the empty start reaches in 40,000 iterations. With the adaptive move mix
-// (move_mix.h, the default) it stalls at 9,162 iterations with z 0.00402, where the fixed mix is
-// still at 0.00443 and goes on to stall at 35,448 with 0.00383; the empty start runs to the cap
-// at 0.0241 (fixed mix: stalls at 23,675, 0.0269). The diffused start without the relaxation
-// stalled at 22,304 iterations with z 0.0134 (fixed mix).
+// (move_mix.h) and the split (split 1), the defaults, it stalls at 24,412 iterations with z
+// 0.00368, where the fixed mix is more than 3% higher and goes on to stall at 34,450 with 0.00397;
+// the empty start ends at 0.0432. Before the split the mix stalled at 9,162 with 0.00402 and the
+// fixed mix at 35,448 with 0.00383. The diffused start without the relaxation stalled at 22,304
+// iterations with z 0.0134 (fixed mix, no split).
 TEST(LocalSearchStart, OnARampTheGuideStartStallsBelowAFifthOfTheEmptyStartsZAndTheMixSooner) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
@@ -184,14 +185,15 @@ TEST(LocalSearchStart, OnARampTheGuideStartStallsBelowAFifthOfTheEmptyStartsZAnd
   const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})", -1, nullptr);
   EXPECT_EQ(guided.reason, StopReason::Stalled);
   EXPECT_LT(guided.z_final, empty.z_final / 5);
-  // The adaptive mix reaches the plateau sooner: where it stalls, the fixed mix is higher and
-  // goes on for more than as many iterations again.
+  // The adaptive mix reaches the plateau sooner and lower: where it stalls, the fixed mix is
+  // higher, goes on, and stalls higher still.
   double fixed_there = 0.0;
   const RunSummary fixed =
       run(R"({"candidates": 32, "start": "guide", "mix": "fixed"})", guided.iterations - 1, &fixed_there);
   EXPECT_EQ(fixed.reason, StopReason::Stalled);
-  EXPECT_GT(fixed.iterations, 2 * guided.iterations);
-  EXPECT_GT(fixed_there, guided.z_final * 1.03);
+  EXPECT_GT(fixed.iterations, guided.iterations);
+  EXPECT_GT(fixed.z_final, guided.z_final) << empty.z_final;
+  EXPECT_GT(fixed_there, guided.z_final * 1.03) << fixed_there;
 }
 
 }  // namespace

@@ -55,10 +55,11 @@ class LocalSearch final : public Strategy {
     // How the move kinds' shares follow the run where the objective blurs (move_mix.h); "fixed"
     // (the weights as given) always where pixels are scored unblurred.
     enum class Mix { Fixed, Adaptive } mix = Mix::Adaptive;
-    // Where the objective blurs, the share of scale moves that split an instance in two. Off by
-    // default: 0.5 was ahead on the four grey guides at 10,000 and 30,000 iterations (0.5-4%) but
-    // behind on rooftop at 2,000 (seed 2) and on a 128x32 ramp at K = 32 (RESULTS.md).
-    double split = 0.0;
+    // Where the objective blurs, the share of scale moves that split an instance in two. All of
+    // them: of shares 0, 0.25, 0.5, 0.75 and 1, 1 had the lowest z at 60,000 iterations on six of
+    // the eight grey runs (four guides, two seeds; the other two within 1.3% of the best) and at
+    // 10 s, against none, on all eight; it trails at 2,000 on rooftop (RESULTS.md, 2026-12-25).
+    double split = 1.0;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
     // 0: by the objective (scale_range()). On a guide scored pixel for pixel what is left is at
