@@ -56,9 +56,10 @@ class LocalSearch final : public Strategy {
     // (the weights as given) always where pixels are scored unblurred.
     enum class Mix { Fixed, Adaptive } mix = Mix::Adaptive;
     // Where the objective blurs, the share of scale moves that split an instance in two. All of
-    // them: of shares 0, 0.25, 0.5, 0.75 and 1, 1 had the lowest z at 60,000 iterations on six of
-    // the eight grey runs (four guides, two seeds; the other two within 1.3% of the best) and at
-    // 10 s, against none, on all eight; it trails at 2,000 on rooftop (RESULTS.md, 2026-12-25).
+    // them: of shares 0, 0.25, 0.5, 0.75 and 1, 1 had the lowest z at 60,000 iterations on five of
+    // the eight grey runs (four guides, two seeds; the others within 1.3% of the best, no other
+    // share best on more than two) and at 10 s, against none, on all eight; it trails at 2,000 on
+    // rooftop, seed 2 (RESULTS.md, 2026-12-25).
     double split = 1.0;
     int initial_count = 0;
     int max_instances = 0;  // 0: instance_cap()
