@@ -179,9 +179,12 @@ void IdentityMotion::pose(const Instance& b, const MotionKey& key, long long t, 
 }
 
 // The sums in pose()'s order (centre + group + instance), from the floats the tables store.
+// t and the shift are both below the period, so their sum wraps by one subtraction: a 64-bit
+// division there stood in front of the table loads (4% of in_motion's loop, perf).
 void IdentityMotion::pose_moved_fields(const Instance& b, const Rows& r, long long t, Instance& p) const {
   const auto& g = r.group[static_cast<std::size_t>(t)];
-  const StoredOffset& s = r.instance[(static_cast<std::size_t>(t) + r.shift) % static_cast<std::size_t>(n_)];
+  const std::size_t n = static_cast<std::size_t>(n_), at = static_cast<std::size_t>(t) + r.shift;
+  const StoredOffset& s = r.instance[at >= n ? at - n : at];
   p.x = b.x + double{g[0]} + double{s.dx};
   p.y = b.y + double{g[1]} + double{s.dy};
   for (int k = 0; k < 3; ++k) p.rotation[k] = b.rotation[k] + double{s.rotation[k]};
