@@ -147,11 +147,20 @@ std::uint32_t IdentityMotion::entry_of(std::uint64_t id) const {
 }
 
 MotionKey IdentityMotion::key(const Instance& in) const {
+  const IdDraws d = id_draws(in.id);
+  return {group_at(in.x, in.y, d.group_draw), d.entry, d.shift};
+}
+
+IdentityMotion::IdDraws IdentityMotion::id_draws(std::uint64_t id) const {
+  Stream draw(o_.seed, id, 0, Purpose::Groups, 1);
+  const auto [entry, shift] = source_of(id, instance_pool_, kInstanceShift, o_.seed, n_);
+  return {draw.uniform(), entry, shift};
+}
+
+int IdentityMotion::group_at(double x, double y, double u) const {
   thread_local std::vector<double> row;
-  fcm_memberships({in.x, in.y}, groups_.centres, groups_.fuzzifier, row);
-  Stream draw(o_.seed, in.id, 0, Purpose::Groups, 1);
-  const auto [entry, shift] = source_of(in.id, instance_pool_, kInstanceShift, o_.seed, n_);
-  return {draw_group(row.data(), static_cast<int>(row.size()), draw.uniform()), entry, shift};
+  fcm_memberships({x, y}, groups_.centres, groups_.fuzzifier, row);
+  return draw_group(row.data(), static_cast<int>(row.size()), u);
 }
 
 std::array<double, 2> IdentityMotion::group_offset(int group, long long t) const {

@@ -49,6 +49,16 @@ class IdentityMotion {
   std::uint32_t entry_of(std::uint64_t id) const;
   // The instance's group (drawn from its membership of the centres at its own centre), entry and shift.
   MotionKey key(const Instance& in) const;
+  // What an id alone decides of its key: the uniform its group is drawn with, its entry and shift.
+  // key() is these with group_at() of the centre; a caller that keys one id at many centres (a
+  // move scored again and again) keeps them.
+  struct IdDraws {
+    double group_draw = 0.0;
+    std::uint32_t entry = 0, shift = 0;
+  };
+  IdDraws id_draws(std::uint64_t id) const;
+  // The group drawn with `u` from the memberships of the centres at (x, y).
+  int group_at(double x, double y, double u) const;
 
   std::array<double, 2> group_offset(int group, long long t) const;
   InstanceOffset instance_offset(const MotionKey& key, long long t) const;

@@ -22,6 +22,7 @@
 namespace lp {
 
 using in_motion_detail::change_keys;
+using in_motion_detail::follow_keys;
 using in_motion_detail::in_motion_scratch;
 using in_motion_detail::InMotionScratch;
 using in_motion_detail::InMotionState;
@@ -252,6 +253,10 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
   });
   st->z = with_motion(blend(frames_mean(*st), st->rest ? st->rest->z : 0.0), changed_sum(*st));
   st->next_id = next_instance_id(reference);
+  st->keys = s.keys;
+  st->group_draws.resize(reference.instances.size());
+  for (std::size_t i = 0; i < reference.instances.size(); ++i)
+    st->group_draws[i] = motion_.id_draws(reference.has_ids ? reference.instances[i].id : i).group_draw;
   return st;
 }
 
@@ -275,26 +280,11 @@ void InMotionObjective::pose_change(const ChangeSet& change, long long t, Change
     motion_.pose_moved_fields(change.added[j], rows[change.replaced.size() + j], t, out.added[j]);
 }
 
-void InMotionObjective::change_rows(const Pattern& reference, const ChangeSet& change, std::uint64_t first_new_id,
+void InMotionObjective::change_rows(const InMotionState& st, const Pattern& reference, const ChangeSet& change,
                                     InMotionScratch& s) const {
-  change_keys(motion_, reference, change, first_new_id, s.keys);
+  change_keys(motion_, st, reference, change, s.keys);
   s.rows.resize(s.keys.size());
   for (std::size_t j = 0; j < s.keys.size(); ++j) s.rows[j] = motion_.rows(s.keys[j]);
-}
-
-void in_motion_detail::change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c,
-                                   std::uint64_t first_new_id, std::vector<MotionKey>& keys) {
-  keys.clear();
-  for (const auto& [index, value] : c.replaced) {
-    Instance in = value;
-    in.id = reference.instances[static_cast<std::size_t>(index)].id;
-    keys.push_back(m.key(in));
-  }
-  for (std::size_t j = 0; j < c.added.size(); ++j) {
-    Instance in = c.added[j];
-    in.id = first_new_id + j;
-    keys.push_back(m.key(in));
-  }
 }
 
 double InMotionObjective::evaluate_change(const ReferenceState& state, const Pattern& reference,
@@ -309,7 +299,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
     if (touched) *touched = {0, 0, width(), height()};
     return evaluate(changed, scratch);
   }
-  change_rows(reference, change, st.next_id, s);
+  change_rows(st, reference, change, s);
   std::int64_t sum = 0, changed = 0;
   double z_sum = 0.0;
   Footprint all;
@@ -348,7 +338,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     st = std::move(static_cast<InMotionState&>(*fresh));
     return;
   }
-  change_rows(reference, change, st.next_id, s);
+  change_rows(st, reference, change, s);
   // The frames' states are independent: moved in parallel (an accepted change is the loop's
   // serial step, T base applies long), summed in frame order after.
   const std::size_t frames = times_.size(), states = frames + (st.rest ? 1 : 0);
@@ -370,6 +360,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     lp::apply_change(st.posed[k], w.change);
   });
   st.z = with_motion(blend(frames_mean(st), st.rest ? st.rest->z : 0.0), changed_sum(st));
+  follow_keys(motion_, change, s.keys, st);  // before next_id moves: additions' draws read it
   // Additions take the ids above every other; a removal may take away the highest.
   st.next_id = change.removed.empty() ? st.next_id + change.added.size() : next_instance_id(st.posed.front());
 }

@@ -149,7 +149,7 @@ class InMotionObjective final : public Objective {
   void pose_change(const ChangeSet& change, long long t, ChangeSet& out,
                    const std::vector<IdentityMotion::Rows>& rows) const;
   // change_keys() and their table rows into s.keys and s.rows.
-  void change_rows(const Pattern& reference, const ChangeSet& change, std::uint64_t first_new_id,
+  void change_rows(const in_motion_detail::InMotionState& st, const Pattern& reference, const ChangeSet& change,
                    in_motion_detail::InMotionScratch& s) const;
   // Each instance's motion key (its id, else its index).
   void keys_of(const Pattern& pattern, std::vector<MotionKey>& keys) const;

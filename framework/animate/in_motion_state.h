@@ -40,14 +40,20 @@ struct InMotionState final : ReferenceState {
   std::unique_ptr<ReferenceState> rest;  // the base's state of the reference at rest (rest_weight > 0)
   // next_instance_id(reference): an addition's fresh id, kept here since finding it reads every instance.
   std::uint64_t next_id = 0;
+  // The reference's instances' keys and their ids' group draws, in pattern order: a replacement
+  // keeps its id, so its key needs no draw again, and nothing new at all if it keeps its centre.
+  std::vector<MotionKey> keys;
+  std::vector<double> group_draws;
   tbb::enumerable_thread_specific<std::unique_ptr<FrameApplyScratch>> apply_scratch;  // made on first use
 };
 
 inline InMotionScratch& in_motion_scratch(ObjectiveScratch& s) { return static_cast<InMotionScratch&>(s); }
 
-// Keys of a change's new instances: replacements keep the replaced one's id, additions get fresh
-// ones from `first_new_id` (the reference's next_instance_id).
-void change_keys(const IdentityMotion& m, const Pattern& reference, const ChangeSet& c, std::uint64_t first_new_id,
+// Keys of a change's new instances: replacements keep the replaced one's id (its key and draws
+// in `st`), additions get fresh ones from st.next_id.
+void change_keys(const IdentityMotion& m, const InMotionState& st, const Pattern& reference, const ChangeSet& c,
                  std::vector<MotionKey>& keys);
+// st.keys and st.group_draws after `c`, whose new instances' keys are `keys` (apply_change's order).
+void follow_keys(const IdentityMotion& m, const ChangeSet& c, const std::vector<MotionKey>& keys, InMotionState& st);
 
 }  // namespace lp::in_motion_detail

@@ -1,0 +1,36 @@
+// in_motion's keys of a change's new instances, and the reference's keys kept along (in_motion_state.h).
+#include "framework/animate/in_motion_state.h"
+
+namespace lp {
+
+void in_motion_detail::change_keys(const IdentityMotion& m, const InMotionState& st, const Pattern& reference,
+                                   const ChangeSet& c, std::vector<MotionKey>& keys) {
+  keys.clear();
+  for (const auto& [index, value] : c.replaced) {
+    const auto i = static_cast<std::size_t>(index);
+    const Instance& was = reference.instances[i];
+    MotionKey key = st.keys[i];
+    if (value.x != was.x || value.y != was.y) key.group = m.group_at(value.x, value.y, st.group_draws[i]);
+    keys.push_back(key);
+  }
+  for (std::size_t j = 0; j < c.added.size(); ++j) {
+    Instance in = c.added[j];
+    in.id = st.next_id + j;
+    keys.push_back(m.key(in));
+  }
+}
+
+void in_motion_detail::follow_keys(const IdentityMotion& m, const ChangeSet& c, const std::vector<MotionKey>& keys,
+                                   InMotionState& st) {
+  for (std::size_t j = 0; j < c.replaced.size(); ++j) st.keys[static_cast<std::size_t>(c.replaced[j].first)] = keys[j];
+  for (auto it = c.removed.rbegin(); it != c.removed.rend(); ++it) {
+    st.keys.erase(st.keys.begin() + *it);
+    st.group_draws.erase(st.group_draws.begin() + *it);
+  }
+  for (std::size_t j = 0; j < c.added.size(); ++j) {
+    st.keys.push_back(keys[c.replaced.size() + j]);
+    st.group_draws.push_back(m.id_draws(st.next_id + j).group_draw);
+  }
+}
+
+}  // namespace lp
