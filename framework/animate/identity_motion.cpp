@@ -191,9 +191,15 @@ void IdentityMotion::pose(const Instance& b, const MotionKey& key, long long t, 
 // t and the shift are both below the period, so their sum wraps by one subtraction: a 64-bit
 // division there stood in front of the table loads (4% of in_motion's loop, perf).
 void IdentityMotion::pose_moved_fields(const Instance& b, const Rows& r, long long t, Instance& p) const {
-  const auto& g = r.group[static_cast<std::size_t>(t)];
+  pose_from(b, r.group[static_cast<std::size_t>(t)], offset_at(r, t), p);
+}
+
+const IdentityMotion::StoredOffset& IdentityMotion::offset_at(const Rows& r, long long t) const {
   const std::size_t n = static_cast<std::size_t>(n_), at = static_cast<std::size_t>(t) + r.shift;
-  const StoredOffset& s = r.instance[at >= n ? at - n : at];
+  return r.instance[at >= n ? at - n : at];
+}
+
+void IdentityMotion::pose_from(const Instance& b, const std::array<float, 2>& g, const StoredOffset& s, Instance& p) {
   p.x = b.x + double{g[0]} + double{s.dx};
   p.y = b.y + double{g[1]} + double{s.dy};
   for (int k = 0; k < 3; ++k) p.rotation[k] = b.rotation[k] + double{s.rotation[k]};

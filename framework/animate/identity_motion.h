@@ -77,6 +77,11 @@ class IdentityMotion {
   // pose(), where `out` holds `base`'s other fields already: writes only what the motion moves
   // (centre and rotation), so a change posed frame after frame is copied once, not once a frame.
   void pose_moved_fields(const Instance& base, const Rows& rows, long long t, Instance& out) const;
+  // The pieces of pose_moved_fields(): the signals' offset at frame t, and the pose from both offsets
+  // (in_motion keeps each instance's offsets at its sampled frames, not to read the tables in a move).
+  const StoredOffset& offset_at(const Rows& rows, long long t) const;
+  static void pose_from(const Instance& base, const std::array<float, 2>& group, const StoredOffset& offset,
+                        Instance& out);
   // Values held in the tables (tests of their size).
   std::size_t table_values() const { return group_table_.size() * 2 + instance_table_.size() * 5; }
 

@@ -1,4 +1,5 @@
-// in_motion's keys of a change's new instances, and the reference's keys kept along (in_motion_state.h).
+// in_motion's keys of a change's new instances, and the reference's keys and sampled offsets kept along
+// (in_motion_state.h).
 #include "framework/animate/in_motion_state.h"
 
 namespace lp {
@@ -21,16 +22,26 @@ void in_motion_detail::change_keys(const IdentityMotion& m, const InMotionState&
 }
 
 void in_motion_detail::follow_keys(const IdentityMotion& m, const ChangeSet& c, const std::vector<MotionKey>& keys,
-                                   InMotionState& st) {
+                                   const std::vector<long long>& times, InMotionState& st) {
+  // A replacement keeps its id, so its draws and sampled offsets; only its group may change.
   for (std::size_t j = 0; j < c.replaced.size(); ++j) st.keys[static_cast<std::size_t>(c.replaced[j].first)] = keys[j];
+  const auto frames = static_cast<std::ptrdiff_t>(times.size());
   for (auto it = c.removed.rbegin(); it != c.removed.rend(); ++it) {
     st.keys.erase(st.keys.begin() + *it);
     st.group_draws.erase(st.group_draws.begin() + *it);
+    st.sampled.erase(st.sampled.begin() + *it * frames, st.sampled.begin() + (*it + 1) * frames);
   }
   for (std::size_t j = 0; j < c.added.size(); ++j) {
     st.keys.push_back(keys[c.replaced.size() + j]);
     st.group_draws.push_back(m.id_draws(st.next_id + j).group_draw);
+    append_sampled(m, st.keys.back(), times, st);
   }
+}
+
+void in_motion_detail::append_sampled(const IdentityMotion& m, const MotionKey& key,
+                                      const std::vector<long long>& times, InMotionState& st) {
+  const IdentityMotion::Rows r = m.rows(key);
+  for (const long long t : times) st.sampled.push_back(m.offset_at(r, t));
 }
 
 }  // namespace lp

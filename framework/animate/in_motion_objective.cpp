@@ -21,6 +21,7 @@
 
 namespace lp {
 
+using in_motion_detail::append_sampled;
 using in_motion_detail::change_keys;
 using in_motion_detail::follow_keys;
 using in_motion_detail::in_motion_scratch;
@@ -255,8 +256,10 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
   st->next_id = next_instance_id(reference);
   st->keys = s.keys;
   st->group_draws.resize(reference.instances.size());
-  for (std::size_t i = 0; i < reference.instances.size(); ++i)
+  for (std::size_t i = 0; i < reference.instances.size(); ++i) {
     st->group_draws[i] = motion_.id_draws(reference.has_ids ? reference.instances[i].id : i).group_draw;
+    append_sampled(motion_, st->keys[i], times_, *st);
+  }
   return st;
 }
 
@@ -278,6 +281,19 @@ void InMotionObjective::pose_change(const ChangeSet& change, long long t, Change
     motion_.pose_moved_fields(change.replaced[j].second, rows[j], t, out.replaced[j].second);
   for (std::size_t j = 0; j < change.added.size(); ++j)
     motion_.pose_moved_fields(change.added[j], rows[change.replaced.size() + j], t, out.added[j]);
+}
+
+// pose_change() at the sampled frame k, a replacement's offset from st.sampled.
+void InMotionObjective::pose_sampled(const InMotionState& st, const ChangeSet& change, std::size_t k, ChangeSet& out,
+                                     const std::vector<IdentityMotion::Rows>& rows) const {
+  const std::size_t frames = times_.size();
+  const auto t = static_cast<std::size_t>(times_[k]);
+  for (std::size_t j = 0; j < change.replaced.size(); ++j)
+    IdentityMotion::pose_from(change.replaced[j].second, rows[j].group[t],
+                              st.sampled[static_cast<std::size_t>(change.replaced[j].first) * frames + k],
+                              out.replaced[j].second);
+  for (std::size_t j = 0; j < change.added.size(); ++j)
+    motion_.pose_moved_fields(change.added[j], rows[change.replaced.size() + j], times_[k], out.added[j]);
 }
 
 void InMotionObjective::change_rows(const InMotionState& st, const Pattern& reference, const ChangeSet& change,
@@ -306,7 +322,7 @@ double InMotionObjective::evaluate_change(const ReferenceState& state, const Pat
   s.change = change;  // copied once, posed in each frame
   if (term_) s.next_change = change;
   for (std::size_t k = 0; k < times_.size(); ++k) {
-    pose_change(change, times_[k], s.change, s.rows);
+    pose_sampled(st, change, k, s.change, s.rows);
     Footprint f;
     Footprint* const fk = touched ? &f : nullptr;
     if (exact_) sum += base_->evaluate_change_sum(*st.frames[k], st.posed[k], s.change, *s.base, fk);
@@ -349,7 +365,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
       return;
     }
     w.change = change;
-    pose_change(change, times_[k], w.change, s.rows);
+    pose_sampled(st, change, k, w.change, s.rows);
     base_->apply_change(*st.frames[k], st.posed[k], w.change, *w.base);
     if (term_) {
       w.next_change = change;
@@ -360,7 +376,7 @@ void InMotionObjective::apply_change(ReferenceState& state, const Pattern& refer
     lp::apply_change(st.posed[k], w.change);
   });
   st.z = with_motion(blend(frames_mean(st), st.rest ? st.rest->z : 0.0), changed_sum(st));
-  follow_keys(motion_, change, s.keys, st);  // before next_id moves: additions' draws read it
+  follow_keys(motion_, change, s.keys, times_, st);  // before next_id moves: additions' draws read it
   // Additions take the ids above every other; a removal may take away the highest.
   st.next_id = change.removed.empty() ? st.next_id + change.added.size() : next_instance_id(st.posed.front());
 }

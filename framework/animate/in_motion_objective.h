@@ -148,6 +148,8 @@ class InMotionObjective final : public Objective {
   // `out` must hold a copy of `change`: only the posed fields are written.
   void pose_change(const ChangeSet& change, long long t, ChangeSet& out,
                    const std::vector<IdentityMotion::Rows>& rows) const;
+  void pose_sampled(const in_motion_detail::InMotionState& st, const ChangeSet& change, std::size_t k, ChangeSet& out,
+                    const std::vector<IdentityMotion::Rows>& rows) const;
   // change_keys() and their table rows into s.keys and s.rows.
   void change_rows(const in_motion_detail::InMotionState& st, const Pattern& reference, const ChangeSet& change,
                    in_motion_detail::InMotionScratch& s) const;

@@ -44,6 +44,9 @@ struct InMotionState final : ReferenceState {
   // keeps its id, so its key needs no draw again, and nothing new at all if it keeps its centre.
   std::vector<MotionKey> keys;
   std::vector<double> group_draws;
+  // Instance i's signal offsets at the T sampled frames, [i T + k]: the id's, so a replacement's
+  // too, read from here and not from a table row a period long (cold in the loop).
+  std::vector<IdentityMotion::StoredOffset> sampled;
   tbb::enumerable_thread_specific<std::unique_ptr<FrameApplyScratch>> apply_scratch;  // made on first use
 };
 
@@ -54,6 +57,10 @@ inline InMotionScratch& in_motion_scratch(ObjectiveScratch& s) { return static_c
 void change_keys(const IdentityMotion& m, const InMotionState& st, const Pattern& reference, const ChangeSet& c,
                  std::vector<MotionKey>& keys);
 // st.keys and st.group_draws after `c`, whose new instances' keys are `keys` (apply_change's order).
-void follow_keys(const IdentityMotion& m, const ChangeSet& c, const std::vector<MotionKey>& keys, InMotionState& st);
+void follow_keys(const IdentityMotion& m, const ChangeSet& c, const std::vector<MotionKey>& keys,
+                 const std::vector<long long>& times, InMotionState& st);
+// sampled's T entries of a key, appended.
+void append_sampled(const IdentityMotion& m, const MotionKey& key, const std::vector<long long>& times,
+                    InMotionState& st);
 
 }  // namespace lp::in_motion_detail
