@@ -147,11 +147,20 @@ std::uint32_t IdentityMotion::entry_of(std::uint64_t id) const {
 }
 
 MotionKey IdentityMotion::key(const Instance& in) const {
+  const IdDraws d = id_draws(in.id);
+  return {group_at(in.x, in.y, d.group_draw), d.entry, d.shift};
+}
+
+IdentityMotion::IdDraws IdentityMotion::id_draws(std::uint64_t id) const {
+  Stream draw(o_.seed, id, 0, Purpose::Groups, 1);
+  const auto [entry, shift] = source_of(id, instance_pool_, kInstanceShift, o_.seed, n_);
+  return {draw.uniform(), entry, shift};
+}
+
+int IdentityMotion::group_at(double x, double y, double u) const {
   thread_local std::vector<double> row;
-  fcm_memberships({in.x, in.y}, groups_.centres, groups_.fuzzifier, row);
-  Stream draw(o_.seed, in.id, 0, Purpose::Groups, 1);
-  const auto [entry, shift] = source_of(in.id, instance_pool_, kInstanceShift, o_.seed, n_);
-  return {draw_group(row.data(), static_cast<int>(row.size()), draw.uniform()), entry, shift};
+  fcm_memberships({x, y}, groups_.centres, groups_.fuzzifier, row);
+  return draw_group(row.data(), static_cast<int>(row.size()), u);
 }
 
 std::array<double, 2> IdentityMotion::group_offset(int group, long long t) const {
@@ -179,9 +188,18 @@ void IdentityMotion::pose(const Instance& b, const MotionKey& key, long long t, 
 }
 
 // The sums in pose()'s order (centre + group + instance), from the floats the tables store.
+// t and the shift are both below the period, so their sum wraps by one subtraction: a 64-bit
+// division there stood in front of the table loads (4% of in_motion's loop, perf).
 void IdentityMotion::pose_moved_fields(const Instance& b, const Rows& r, long long t, Instance& p) const {
-  const auto& g = r.group[static_cast<std::size_t>(t)];
-  const StoredOffset& s = r.instance[(static_cast<std::size_t>(t) + r.shift) % static_cast<std::size_t>(n_)];
+  pose_from(b, r.group[static_cast<std::size_t>(t)], offset_at(r, t), p);
+}
+
+const IdentityMotion::StoredOffset& IdentityMotion::offset_at(const Rows& r, long long t) const {
+  const std::size_t n = static_cast<std::size_t>(n_), at = static_cast<std::size_t>(t) + r.shift;
+  return r.instance[at >= n ? at - n : at];
+}
+
+void IdentityMotion::pose_from(const Instance& b, const std::array<float, 2>& g, const StoredOffset& s, Instance& p) {
   p.x = b.x + double{g[0]} + double{s.dx};
   p.y = b.y + double{g[1]} + double{s.dy};
   for (int k = 0; k < 3; ++k) p.rotation[k] = b.rotation[k] + double{s.rotation[k]};

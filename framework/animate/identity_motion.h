@@ -49,6 +49,16 @@ class IdentityMotion {
   std::uint32_t entry_of(std::uint64_t id) const;
   // The instance's group (drawn from its membership of the centres at its own centre), entry and shift.
   MotionKey key(const Instance& in) const;
+  // What an id alone decides of its key: the uniform its group is drawn with, its entry and shift.
+  // key() is these with group_at() of the centre; a caller that keys one id at many centres (a
+  // move scored again and again) keeps them.
+  struct IdDraws {
+    double group_draw = 0.0;
+    std::uint32_t entry = 0, shift = 0;
+  };
+  IdDraws id_draws(std::uint64_t id) const;
+  // The group drawn with `u` from the memberships of the centres at (x, y).
+  int group_at(double x, double y, double u) const;
 
   std::array<double, 2> group_offset(int group, long long t) const;
   InstanceOffset instance_offset(const MotionKey& key, long long t) const;
@@ -67,6 +77,11 @@ class IdentityMotion {
   // pose(), where `out` holds `base`'s other fields already: writes only what the motion moves
   // (centre and rotation), so a change posed frame after frame is copied once, not once a frame.
   void pose_moved_fields(const Instance& base, const Rows& rows, long long t, Instance& out) const;
+  // The pieces of pose_moved_fields(): the signals' offset at frame t, and the pose from both offsets
+  // (in_motion keeps each instance's offsets at its sampled frames, not to read the tables in a move).
+  const StoredOffset& offset_at(const Rows& rows, long long t) const;
+  static void pose_from(const Instance& base, const std::array<float, 2>& group, const StoredOffset& offset,
+                        Instance& out);
   // Values held in the tables (tests of their size).
   std::size_t table_values() const { return group_table_.size() * 2 + instance_table_.size() * 5; }
 
