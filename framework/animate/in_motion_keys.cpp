@@ -2,7 +2,29 @@
 // (in_motion_state.h).
 #include "framework/animate/in_motion_state.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace lp {
+
+namespace {
+
+// Drops the `stride` entries of each index in `removed` (ascending) in one compaction pass, as
+// apply_change() does: erasing them one by one would move the tail once per removal.
+template <class T>
+void erase_ascending(std::vector<T>& v, const std::vector<std::int32_t>& removed, std::size_t stride) {
+  std::size_t write = static_cast<std::size_t>(removed.front()) * stride, next = 0;
+  for (std::size_t i = static_cast<std::size_t>(removed.front()); i * stride < v.size(); ++i) {
+    if (next < removed.size() && static_cast<std::size_t>(removed[next]) == i) {
+      ++next;
+      continue;
+    }
+    for (std::size_t k = 0; k < stride; ++k) v[write++] = v[i * stride + k];
+  }
+  v.resize(write);
+}
+
+}  // namespace
 
 void in_motion_detail::change_keys(const IdentityMotion& m, const InMotionState& st, const Pattern& reference,
                                    const ChangeSet& c, std::vector<MotionKey>& keys) {
@@ -25,11 +47,10 @@ void in_motion_detail::follow_keys(const IdentityMotion& m, const ChangeSet& c, 
                                    const std::vector<long long>& times, InMotionState& st) {
   // A replacement keeps its id, so its draws and sampled offsets; only its group may change.
   for (std::size_t j = 0; j < c.replaced.size(); ++j) st.keys[static_cast<std::size_t>(c.replaced[j].first)] = keys[j];
-  const auto frames = static_cast<std::ptrdiff_t>(times.size());
-  for (auto it = c.removed.rbegin(); it != c.removed.rend(); ++it) {
-    st.keys.erase(st.keys.begin() + *it);
-    st.group_draws.erase(st.group_draws.begin() + *it);
-    st.sampled.erase(st.sampled.begin() + *it * frames, st.sampled.begin() + (*it + 1) * frames);
+  if (!c.removed.empty()) {
+    erase_ascending(st.keys, c.removed, 1);
+    erase_ascending(st.group_draws, c.removed, 1);
+    erase_ascending(st.sampled, c.removed, times.size());
   }
   for (std::size_t j = 0; j < c.added.size(); ++j) {
     st.keys.push_back(keys[c.replaced.size() + j]);
