@@ -57,7 +57,7 @@ TEST(InMotionMotionTermLoop, AGreedyRunsZNeverRisesWhereTheHingeBinds) {
       EXPECT_LT(log.z_reference.back(), log.z_reference.front());
     }
   }
-  // Without the term the frames' sums add, and disjoint changes are still taken together.
+  // Without the term the frames' sums add: the loop may still take disjoint changes together.
   const InMotionObjective plain(std::make_unique<MeanAbsDifference>(guide, shapes),
                                 guide_groups(guide, test::lively_motion(3)), test::lively_motion(3), 40,
                                 in_motion_times(4, 40, InMotionObjective::Sampling::Even, 3));

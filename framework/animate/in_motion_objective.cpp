@@ -257,7 +257,7 @@ std::unique_ptr<ReferenceState> InMotionObjective::make_reference(const Pattern&
   st->keys = s.keys;
   st->group_draws.resize(reference.instances.size());
   for (std::size_t i = 0; i < reference.instances.size(); ++i) {
-    st->group_draws[i] = motion_.id_draws(reference.has_ids ? reference.instances[i].id : i).group_draw;
+    st->group_draws[i] = motion_.id_draws(with_id(reference, i).id).group_draw;
     append_sampled(motion_, st->keys[i], times_, *st);
   }
   return st;

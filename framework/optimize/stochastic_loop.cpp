@@ -43,6 +43,7 @@ class LoopRun {
       : objective_(objective), proposer_(proposer), settings_(settings), totals_(totals), slots_(settings.candidates),
         scratch_([&objective] { return objective.make_scratch(); }), serial_scratch_(objective.make_scratch()),
         incremental_(objective.supports_changes()),
+        take_disjoint_(settings.accept_disjoint && incremental_ && objective.disjoint_changes_add()),
         columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
     ref_.pattern = start;
     if (incremental_) {
@@ -103,7 +104,7 @@ class LoopRun {
   void accept(int pick) {
     const std::size_t n = ref_.pattern.instances.size();
     std::vector<int> taken = {pick};
-    if (settings_.accept_disjoint && incremental_ && objective_.disjoint_changes_add() && slots_.z[pick] < ref_.z)
+    if (take_disjoint_ && slots_.z[pick] < ref_.z)
       taken = disjoint_improvements(slots_, pick, ref_.z, n, settings_.max_instances);
     if (taken.size() > 1 && ref_.state) {
       taken_changes_.clear();
@@ -197,6 +198,7 @@ class LoopRun {
   tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch_;
   std::unique_ptr<ObjectiveScratch> serial_scratch_;
   bool incremental_;
+  bool take_disjoint_;  // accept_disjoint, where changes are scored incrementally and their gains add
   Reference ref_;
   ChangeSet combined_;
   std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken

@@ -123,6 +123,11 @@ def test_binary_frames_refuse_colour_antialiasing_and_blur_keys(tmp_path):
     for block, extra, field in [({"binary": True, "palette": ["#ffffff"]}, None, "/frames/palette"),
                                 ({"binary": True, "subsamples": 2}, None, "/frames/subsamples"),
                                 ({"binary": True, "mask": True}, None, "/frames/mask"),
+                                ({"binary": True, "color_range": ["#000000", "#ffffff"]}, None, "/frames/color_range"),
+                                ({"binary": True, "foreground": "#ff0000"}, None, "/frames/foreground"),
+                                ({"binary": True, "background": "#101010"}, None, "/frames/background"),
+                                ({"binary": True, "opacity": 0.5}, None, "/frames/opacity"),
+                                ({"binary": True, "blend": "add"}, None, "/frames/blend"),
                                 ({"binary": True}, {"blur": {"distance_px": 400, "theta_deg": 0.5}}, "/blur")]:
         r = animate(cli, tmp_path, block, "bad", extra)
         assert r.returncode == 2, r.stderr
