@@ -124,7 +124,8 @@ class Objective {
                             ObjectiveScratch& scratch) const;
   // Whether changes with disjoint footprints (evaluate_change()'s `touched`) and no instance in
   // common change z together by the sum of what each changes alone, as every sum over pixels does.
-  // The loop accepts several improving changes in one iteration only where they add.
+  // Where they do not, the loop scores each change it takes beside the best again, on the state
+  // the changes taken before it left.
   virtual bool disjoint_changes_add() const { return true; }
 
   // -- The difference image R (optional).

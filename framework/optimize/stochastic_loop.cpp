@@ -42,8 +42,8 @@ class LoopRun {
           LoopTotals& totals)
       : objective_(objective), proposer_(proposer), settings_(settings), totals_(totals), slots_(settings.candidates),
         scratch_([&objective] { return objective.make_scratch(); }), serial_scratch_(objective.make_scratch()),
-        incremental_(objective.supports_changes()),
-        take_disjoint_(settings.accept_disjoint && incremental_ && objective.disjoint_changes_add()),
+        incremental_(objective.supports_changes()), take_disjoint_(settings.accept_disjoint && incremental_),
+        gains_add_(objective.disjoint_changes_add()),
         columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
     ref_.pattern = start;
     if (incremental_) {
@@ -110,11 +110,11 @@ class LoopRun {
       taken_changes_.clear();
       for (int t : taken) taken_changes_.push_back(&slots_.changes[t]);
       if (can_apply_in_turn(ref_.pattern, taken_changes_)) {
-        accept_in_turn();
-        finish_accept(taken.size());
+        finish_accept(gains_add_ ? accept_in_turn() : accept_improving_in_turn());
         return;
       }
     }
+    if (!gains_add_) taken = {pick};  // only in turn can the others be scored again
     const ChangeSet* change = &slots_.changes[pick];
     if (taken.size() > 1) {
       combined_ = slots_.changes[taken[0]];
@@ -141,7 +141,7 @@ class LoopRun {
   // Each lowers z and their footprints are apart, so z nearly always falls; where in_motion's
   // frame sums round it above the best (or any objective's would), the reference that was best is
   // rebuilt from the few instances the changes replaced or removed, not kept as a whole copy.
-  void accept_in_turn() {
+  std::size_t accept_in_turn() {
     const bool keep = best_is_reference_;
     if (keep) save_taken(ref_.pattern, taken_changes_, taken_);
     apply_in_turn(objective_, *ref_.state, ref_.pattern, taken_changes_, *serial_scratch_, remapped_);
@@ -150,6 +150,17 @@ class LoopRun {
       best_is_reference_ = false;
     }
     ref_.z = ref_.state->z;
+    return taken_changes_.size();
+  }
+
+  // Where gains need not add (in_motion's motion term): the taken changes in turn, each after the
+  // first scored again on the state the earlier ones left and kept only if it still lowers z
+  // (stochastic_loop_accept.h). z falls at every step, so the reference stays the best.
+  std::size_t accept_improving_in_turn() {
+    const std::size_t applied =
+        apply_improving_in_turn(objective_, *ref_.state, ref_.pattern, taken_changes_, *serial_scratch_, remapped_);
+    ref_.z = ref_.state->z;
+    return applied;
   }
 
   // The best pattern is copied only before an accepted change makes the reference worse than it.
@@ -198,7 +209,8 @@ class LoopRun {
   tbb::enumerable_thread_specific<std::unique_ptr<ObjectiveScratch>> scratch_;
   std::unique_ptr<ObjectiveScratch> serial_scratch_;
   bool incremental_;
-  bool take_disjoint_;  // accept_disjoint, where changes are scored incrementally and their gains add
+  bool take_disjoint_;  // accept_disjoint, where changes are scored incrementally
+  bool gains_add_;      // the objective's disjoint_changes_add(): else each taken change is scored again
   Reference ref_;
   ChangeSet combined_;
   std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken

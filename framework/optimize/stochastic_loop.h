@@ -56,7 +56,9 @@ struct LoopSettings {
   int columns = 0;  // extra per-iteration values the proposer fills (Strategy::columns())
   // After an accepted best candidate, also accept every other strictly improving candidate whose
   // footprint meets no accepted one's and that changes no instance an accepted one changes,
-  // taken in order of (z, k). Needs an objective that scores changes; ignored otherwise.
+  // taken in order of (z, k); where the objective's gains need not add (disjoint_changes_add()
+  // false), each only if, scored again after those taken before it, it still lowers z. Needs an
+  // objective that scores changes; ignored otherwise.
   bool accept_disjoint = false;
   std::int64_t max_instances = 0;  // several accepted changes together never exceed this (0: none)
 };

@@ -15,22 +15,52 @@ bool can_apply_in_turn(const Pattern& reference, std::span<const ChangeSet* cons
   });
 }
 
-void apply_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
-                   std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch, ChangeSet& remapped) {
+namespace {
+
+// The changes in turn, each with its indices moved down past the removals of those applied before
+// it; `take(remapped)` applies it (returning true) or declines it.
+template <class Take>
+std::size_t in_turn(std::span<const ChangeSet* const> changes, ChangeSet& remapped, Take take) {
   std::vector<std::int32_t> gone;  // reference indices removed so far, ascending
   const auto moved = [&](std::int32_t i) {
     return i - static_cast<std::int32_t>(std::lower_bound(gone.begin(), gone.end(), i) - gone.begin());
   };
+  std::size_t applied = 0;
   for (const ChangeSet* c : changes) {
     remapped.replaced = c->replaced;
     for (auto& r : remapped.replaced) r.first = moved(r.first);
     remapped.removed = c->removed;
     for (auto& i : remapped.removed) i = moved(i);
     remapped.added = c->added;
-    objective.apply_change(state, pattern, remapped, scratch);
-    apply_change(pattern, remapped);
+    if (!take(remapped)) continue;
+    ++applied;
     for (std::int32_t i : c->removed) gone.insert(std::lower_bound(gone.begin(), gone.end(), i), i);
   }
+  return applied;
+}
+
+}  // namespace
+
+void apply_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
+                   std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch, ChangeSet& remapped) {
+  in_turn(changes, remapped, [&](const ChangeSet& c) {
+    objective.apply_change(state, pattern, c, scratch);
+    apply_change(pattern, c);
+    return true;
+  });
+}
+
+std::size_t apply_improving_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
+                                    std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch,
+                                    ChangeSet& remapped) {
+  bool first = true;
+  return in_turn(changes, remapped, [&](const ChangeSet& c) {
+    if (!first && !(objective.evaluate_change(state, pattern, c, scratch) < state.z)) return false;
+    first = false;
+    objective.apply_change(state, pattern, c, scratch);
+    apply_change(pattern, c);
+    return true;
+  });
 }
 
 void save_taken(const Pattern& reference, std::span<const ChangeSet* const> changes, TakenInstances& out) {

@@ -24,6 +24,14 @@ bool can_apply_in_turn(const Pattern& reference, std::span<const ChangeSet* cons
 void apply_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
                    std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch, ChangeSet& remapped);
 
+// apply_in_turn() where changes' gains need not add (Objective::disjoint_changes_add() false): the
+// first change, which lowers z, as it is; each later one scored again against the state the earlier
+// ones left and applied only if it still lowers z, so z falls at every step and every value is
+// exact. Returns how many were applied.
+std::size_t apply_improving_in_turn(const Objective& objective, ReferenceState& state, Pattern& pattern,
+                                    std::span<const ChangeSet* const> changes, ObjectiveScratch& scratch,
+                                    ChangeSet& remapped);
+
 // The instances `changes` replace or remove, as the reference held them: what the pattern after
 // apply_in_turn() needs to become the reference again, a few instances rather than a copy of all.
 struct TakenInstances {

@@ -95,7 +95,8 @@ class LocalSearch final : public Strategy {
       v.boolean(
           "accept_disjoint", accept_disjoint,
           "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k",
-          {.note = "not under in_motion's motion term, whose hinge makes such moves' gains not add"});
+          {.note = "under in_motion's motion term, whose hinge makes moves' gains not add, each is scored again "
+                   "after the moves taken before it and taken only if it still lowers z"});
       v.choice("start", start, {{"guide", Start::Guide}, {"empty", Start::Empty}},
                "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances at "
                "once, as many in each area as its grey asks for (error-diffused over cells of one scale_min "
