@@ -18,14 +18,6 @@
 namespace lp {
 namespace {
 
-// Left of `split` random greys, right of it black or white blocks of 6 pixels.
-Image half_grey_half_binary(int w, int h, int split, std::uint64_t seed) {
-  Image g = test::random_guide(w, h, seed);
-  for (int y = 0; y < h; ++y)
-    for (int x = split; x < w; ++x) g.data[static_cast<std::size_t>(y) * w + x] = ((x / 6 + y / 6) % 2) ? 1.0f : 0.0f;
-  return g;
-}
-
 DensityObjective::Options crisp(double sigma) { return {.sigma = sigma, .edges = DensityObjective::Edges::Crisp}; }
 
 std::vector<std::int32_t> units(const Image& g) {
@@ -81,7 +73,7 @@ TEST(DensityCrisp, OnABinaryGuideEqualsMeanAbs) {
 TEST(DensityCrisp, EqualsTheSumOfUnblurredAndBlurredTermsDoneByHand) {
   const ShapeSet shapes = test::every_fill_path_shapes();
   const int w = 50, h = 31;
-  const Image g = half_grey_half_binary(w, h, 25, 7);
+  const Image g = test::half_grey_half_binary(w, h, 25, 7);
   const DensityObjective obj(g, shapes, crisp(1.5));
   const auto& c = obj.crisp();
   ASSERT_EQ(c.size(), static_cast<std::size_t>(w * h));
@@ -121,7 +113,7 @@ TEST(DensityCrisp, ChangesEqualFullEvaluationAcrossTheEdge) {
   const ShapeSet shapes = test::every_fill_path_shapes();
   for (std::uint64_t seq = 0; seq < 40; ++seq) {
     const int w = 40 + static_cast<int>(seq % 5) * 11, h = 30 + static_cast<int>(seq % 3) * 9;
-    const DensityObjective obj(half_grey_half_binary(w, h, w / 2, seq), shapes, crisp(seq % 2 ? 1.0 : 3.5));
+    const DensityObjective obj(test::half_grey_half_binary(w, h, w / 2, seq), shapes, crisp(seq % 2 ? 1.0 : 3.5));
     Stream rng(seq, 2, 0, Purpose::Test);
     test::expect_random_changes_equal_full_evaluation(obj, w, h, static_cast<int>(shapes.size()), rng, 50, seq,
                                                       [seq](const ReferenceState& kept, const ReferenceState& fresh) {

@@ -265,8 +265,26 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
       state->sum += std::abs(r);
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += r;
     }
+  build_lift(*state, s);
   state->z = z_of(state->sum);
   return state;
+}
+
+void DensityObjective::build_lift(DensityState& st, DensityScratch& s) const {
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
+  auto sign = [&](std::size_t p) -> std::int8_t {
+    const std::int64_t e = std::int64_t{target_[p]} - st.blurred[p];
+    return static_cast<std::int8_t>((e > 0) - (e < 0));
+  };
+  std::vector<std::int8_t> blurred_sign(n);
+  for (std::size_t p = 0; p < n; ++p) blurred_sign[p] = crisp_.empty() || !crisp_[p] ? sign(p) : 0;
+  s.rows.resize(n);
+  st.lift.resize(n);
+  blur_rows(blurred_sign.data(), s.rows.data(), width_, 0, height_, taps_);
+  blur_columns(s.rows.data(), st.lift.data(), width_, height_, taps_);
+  if (crisp_.empty()) return;
+  for (std::size_t p = 0; p < n; ++p)
+    if (crisp_[p]) st.lift[p] += sign(p) * static_cast<std::int32_t>(kDensityUnit);
 }
 
 const ResidualTiles* DensityObjective::residual_tiles(const ReferenceState& state) const {

@@ -110,6 +110,12 @@ class DensityObjective final : public Objective {
   void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                     ObjectiveScratch& scratch) const override;
 
+  // Screening: a change is first bounded by its flips and the state's lift (density_state.h), a
+  // sum over the flipped pixels alone; only where that bound lets the sum fall is it blurred.
+  bool screens_changes() const override { return true; }
+  double screen_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                       ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
+
   bool has_residual() const override { return true; }
   void cell_indices(const Pattern& pattern, int cell_size, double instance_cell_factor, ObjectiveScratch& scratch,
                     CellIndices& out) const override;
@@ -147,6 +153,16 @@ class DensityObjective final : public Objective {
   // blurred change scored as it is made, never stored.
   std::int64_t blur_score_flips(const std::vector<std::int32_t>& blurred, DensityScratch& s, const Footprint& fb,
                                 const Footprint& grown) const;
+  // How the state's sum moves by s.segments (their bounds fb), exactly: the flips blurred.
+  std::int64_t score_segments(const DensityState& st, DensityScratch& s, const Footprint& fb) const;
+  // What the first-order bound over s.segments (bounds fb) leaves out near them: over fb grown by
+  // a few pixels, sum |e - d| - |e| + sign(e) d (each term >= 0), d the flips blurred.
+  std::int64_t core_correction(const DensityState& st, DensityScratch& s, const Footprint& fb) const;
+  // The state's lift, whole, from its blurred render (density.cpp).
+  void build_lift(DensityState& st, DensityScratch& s) const;
+  // The lift after apply_change() changed the residual's sign within `grown` (s.sign_change;
+  // density_screen.cpp).
+  void update_lift(DensityState& st, DensityScratch& s, const Footprint& grown) const;
   // What evaluate_change() reports as touched for a change within the instances' bounds f.
   Footprint reported_footprint(const Footprint& f) const;
   // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).

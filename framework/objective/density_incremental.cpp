@@ -232,17 +232,74 @@ std::int64_t DensityObjective::evaluate_change_sum(const ReferenceState& state, 
   auto& s = static_cast<DensityScratch&>(scratch);
   Footprint f, fb;
   flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
-  if (touched) *touched = {};
-  if (fb.empty()) return st.sum;
-  if (touched) *touched = reported_footprint(f);
+  if (touched) *touched = fb.empty() ? Footprint{} : reported_footprint(f);
+  return fb.empty() ? st.sum : st.sum + score_segments(st, s, fb);
+}
+
+double DensityObjective::screen_change(const ReferenceState& state, const Pattern& /*reference*/,
+                                       const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
+  const auto& st = static_cast<const DensityState&>(state);
+  auto& s = static_cast<DensityScratch&>(scratch);
+  Footprint f, fb;
+  flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
+  if (touched) *touched = fb.empty() ? Footprint{} : reported_footprint(f);
+  if (fb.empty()) return st.z;
+  // First order, over the flipped pixels alone: on the ramp's default run this proves about half
+  // of all moves no better; the rest are bounded again with the core's gap before any is blurred.
+  std::int64_t bound = 0;
+  for (const DensityScratch::Segment& g : s.segments) {
+    const std::int32_t* lift = st.lift.data() + static_cast<std::size_t>(g.y) * width_;
+    std::int64_t run = 0;
+    for (int x = g.x0; x < g.x1; ++x) run += lift[x];
+    bound -= g.s * run;
+  }
+  if (bound >= 0) return z_of(st.sum + bound);
+  bound += core_correction(st, s, fb);
+  if (bound >= 0) return z_of(st.sum + bound);
+  return z_of(st.sum + score_segments(st, s, fb));
+}
+
+std::int64_t DensityObjective::core_correction(const DensityState& st, DensityScratch& s, const Footprint& fb) const {
+  const int r = static_cast<int>(taps_.size() / 2);
+  // The flips' bounds grown by 2 px (never past the blur's reach, where the pair rows end): on the
+  // ramp's default run, 0, 2 and 4 px left 28%, 5.7% and 3.6% of the moves to be scored in full,
+  // and of 1, 2 and 3 px 2 cost least (RESULTS.md, 2026-12-25).
+  const int g = std::min(2, r);
+  const Footprint core{std::max(0, fb.x0 - g), std::max(0, fb.y0 - g), std::min(width_, fb.x1 + g),
+                       std::min(height_, fb.y1 + g)};
+  const std::ptrdiff_t pstride = blur_flip_rows(s, fb);
+  const int n = core.x1 - core.x0;
+  grow_to(s.flip_blurred, static_cast<std::size_t>(density_kernels::padded(n)));
+  std::int64_t correction = 0;
+  const bool some_crisp = !crisp_.empty() && any_crisp(core);
+  for_each_column_window(tap_tables_, r, s.flip_rows.data(), pstride, fb, core,
+                         [&](int t, const std::int16_t* pr, const std::int32_t* pairs, int npairs) {
+                           std::int32_t* d = s.flip_blurred.data();
+                           density_kernels::column_row(d, pr, pstride, pairs, npairs, n);
+                           const std::size_t at = static_cast<std::size_t>(t) * width_ + core.x0;
+                           if (!some_crisp) {
+                             correction +=
+                                 density_kernels::first_order_gap(target_.data() + at, st.blurred.data() + at, d, n);
+                             return;
+                           }
+                           const std::uint8_t* crisp = crisp_.data() + at;
+                           for (int x = 0; x < n; ++x) {
+                             if (crisp[x]) continue;
+                             const std::int64_t e = std::int64_t{target_[at + x]} - st.blurred[at + x];
+                             const std::int64_t se = e > 0 ? d[x] : e < 0 ? -std::int64_t{d[x]} : 0;
+                             correction += std::abs(e - d[x]) - std::abs(e) + se;
+                           }
+                         });
+  return correction;
+}
+
+std::int64_t DensityObjective::score_segments(const DensityState& st, DensityScratch& s, const Footprint& fb) const {
   const Footprint reach = grown_box(fb);
-  if (crisp_.empty() || !any_crisp(reach)) return st.sum + blur_score_flips(st.blurred, s, fb, reach);
+  if (crisp_.empty() || !any_crisp(reach)) return blur_score_flips(st.blurred, s, fb, reach);
   const Footprint grown = blur_flips(s, fb);
   const std::size_t at = static_cast<std::size_t>(grown.y0) * width_ + grown.x0;
-  const std::int64_t delta =
-      density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_, s.flip_blurred.data(), s.stride,
-                                   grown.x1 - grown.x0, grown.y1 - grown.y0);
-  return st.sum + delta;
+  return density_kernels::score_block(target_.data() + at, st.blurred.data() + at, width_, s.flip_blurred.data(),
+                                      s.stride, grown.x1 - grown.x0, grown.y1 - grown.y0);
 }
 
 void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*reference*/, const ChangeSet& change,
@@ -253,17 +310,30 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
   flip_segments<true>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (!fb.empty()) {
     const Footprint grown = blur_flips(s, fb);
+    const int gw = grown.x1 - grown.x0;
+    s.sign_change.assign(static_cast<std::size_t>(gw) * (grown.y1 - grown.y0), 0);
+    bool signs_changed = false;
     for (int y = grown.y0; y < grown.y1; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * width_;
       const std::int32_t* db = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * s.stride - grown.x0;
+      std::int8_t* dsign = s.sign_change.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
       for (int x = grown.x0; x < grown.x1; ++x) {
         if (db[x] == 0) continue;
         const std::int64_t t = target_[row + x], before = st.blurred[row + x], after = before + db[x];
         st.sum += std::abs(t - after) - std::abs(t - before);
         st.blurred[row + x] = static_cast<std::int32_t>(after);
         st.tiles.sum[static_cast<std::size_t>(st.tiles.index(x, y))] -= db[x];
+        const int change = ((t > after) - (t < after)) - ((t > before) - (t < before));
+        if (change == 0) continue;
+        if (!crisp_.empty() && crisp_[row + x]) {
+          st.lift[row + x] += change * static_cast<std::int32_t>(kDensityUnit);
+          continue;
+        }
+        dsign[x] = static_cast<std::int8_t>(change);
+        signs_changed = true;
       }
     }
+    if (signs_changed) update_lift(st, s, grown);
   }
   st.z = z_of(st.sum);
   update_span_cache(st.cache, change, s);

@@ -132,4 +132,46 @@ inline std::int64_t score_block(const std::int32_t* t, const std::int32_t* b, st
   return sum;
 }
 
+// Sum over n pixels of |e - d| - |e| + sign(e) d, e = t - b: what the first-order bound -sign(e) d
+// leaves out of |e - d| - |e|, never negative. d holds n values rounded up to 4; lanes past n are
+// masked, so t and b are read no further than the row's last values (copied, as score_block does).
+inline std::int64_t first_order_gap(const std::int32_t* t, const std::int32_t* b, const std::int32_t* d, int n) {
+  std::int64_t sum = 0;
+#if defined(__SSE2__)
+  const int full = n / 4, tail = n % 4;
+  auto term = [](const std::int32_t* tx, const std::int32_t* bx, __m128i dv) {
+    const __m128i e = _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tx)),
+                                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(bx)));
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i signed_d =
+        _mm_sub_epi32(_mm_and_si128(_mm_cmpgt_epi32(e, zero), dv), _mm_and_si128(_mm_cmpgt_epi32(zero, e), dv));
+    return _mm_add_epi32(_mm_sub_epi32(abs_epi32(_mm_sub_epi32(e, dv)), abs_epi32(e)), signed_d);
+  };
+  // Each term is at most 2 |d| <= 2^25: 32 a lane before the sum is widened.
+  auto widen = [&](__m128i acc) {
+    alignas(16) std::int32_t l[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(l), acc);
+    sum += static_cast<std::int64_t>(l[0]) + l[1] + l[2] + l[3];
+  };
+  for (int i = 0; i < full;) {
+    __m128i acc = _mm_setzero_si128();
+    for (const int end = std::min(full, i + 32); i < end; ++i)
+      acc =
+          _mm_add_epi32(acc, term(t + 4 * i, b + 4 * i, _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + 4 * i))));
+    widen(acc);
+  }
+  if (tail) {
+    alignas(16) std::int32_t tl[4] = {0, 0, 0, 0}, bl[4] = {0, 0, 0, 0}, dl[4] = {0, 0, 0, 0};
+    for (int k = 0; k < tail; ++k) tl[k] = t[4 * full + k], bl[k] = b[4 * full + k], dl[k] = d[4 * full + k];
+    widen(term(tl, bl, _mm_load_si128(reinterpret_cast<const __m128i*>(dl))));
+  }
+#else
+  for (int x = 0; x < n; ++x) {
+    const std::int64_t e = std::int64_t{t[x]} - b[x];
+    sum += std::llabs(e - d[x]) - std::llabs(e) + (e > 0 ? d[x] : e < 0 ? -std::int64_t{d[x]} : 0);
+  }
+#endif
+  return sum;
+}
+
 }  // namespace lp::density_kernels

@@ -30,6 +30,10 @@ struct DensityScratch final : ObjectiveScratch, ChangeRunScratch {
     std::vector<int> pre_lo, pre_hi, suf_lo, suf_hi;
   } spans;
   int stride = 0;
+  // apply_change's: where the residual's sign changed (new - old, crisp pixels 0) over the
+  // change's grown box, and that blurred along rows, for the lift's update (density_screen.cpp).
+  std::vector<std::int8_t> sign_change;
+  std::vector<std::int32_t> sign_rows;
 };
 
 struct DensityState final : ReferenceState {
@@ -38,6 +42,11 @@ struct DensityState final : ReferenceState {
   std::vector<std::int32_t> blurred;  // the blurred render, kDensityUnit units
   std::int64_t sum = 0;               // sum |target - blurred|
   ResidualTiles tiles;                // sums of R = target - blurred
+  // Per pixel q, how much one unit of light at q lowers the sum to first order: the sign of the
+  // residual e = target - blurred, blurred back (crisp pixels: the sign at q itself, in full
+  // units). |e - d| - |e| >= -sign(e) d, so a change flipping pixels f (+1 lit, -1 darkened) moves
+  // the sum by at least -sum f_q lift_q (density_screen.cpp); |lift| <= 2 kDensityUnit.
+  std::vector<std::int32_t> lift;
 };
 
 }  // namespace lp

@@ -122,6 +122,17 @@ class Objective {
   // Moves `state` from `reference` to apply_change(reference, change); state.z becomes its value.
   virtual void apply_change(ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                             ObjectiveScratch& scratch) const;
+  // -- Screening (optional, with incremental evaluation). screen_change() is evaluate_change()'s
+  // value where that is below the state's z; elsewhere it may instead return any v with
+  // state.z <= v <= evaluate_change() (a lower bound on the change's z that proves it does not
+  // lower z), found for less. A loop that takes only changes lowering z (local_search's) can score
+  // every candidate so without changing one bit of its path; only rejected candidates' recorded z
+  // become those bounds. screens_changes() false: screen_change() is evaluate_change().
+  virtual bool screens_changes() const { return false; }
+  virtual double screen_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
+                               ObjectiveScratch& scratch, Footprint* touched = nullptr) const {
+    return evaluate_change(state, reference, change, scratch, touched);
+  }
   // Whether changes with disjoint footprints (evaluate_change()'s `touched`) and no instance in
   // common change z together by the sum of what each changes alone, as every sum over pixels does.
   // Where they do not, the loop scores each change it takes beside the best again, on the state

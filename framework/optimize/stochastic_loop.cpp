@@ -44,6 +44,7 @@ class LoopRun {
         scratch_([&objective] { return objective.make_scratch(); }), serial_scratch_(objective.make_scratch()),
         incremental_(objective.supports_changes()), take_disjoint_(settings.accept_disjoint && incremental_),
         gains_add_(objective.disjoint_changes_add()),
+        screen_(settings.screen && incremental_ && objective.screens_changes()),
         columns_(static_cast<std::size_t>(std::max(0, settings.columns)), 0.0) {
     ref_.pattern = start;
     if (incremental_) {
@@ -84,7 +85,8 @@ class LoopRun {
       proposer_.propose(ref_.pattern, iteration, k, c);
       slots_.whole[k] = !(incremental_ && score_incrementally(c, n));
       if (!slots_.whole[k]) {
-        slots_.z[k] = objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
+        slots_.z[k] = screen_ ? objective_.screen_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k])
+                              : objective_.evaluate_change(*ref_.state, ref_.pattern, c, s, &slots_.touched[k]);
         continue;
       }
       apply_change(ref_.pattern, c, slots_.patterns[k]);
@@ -211,6 +213,7 @@ class LoopRun {
   bool incremental_;
   bool take_disjoint_;  // accept_disjoint, where changes are scored incrementally
   bool gains_add_;      // the objective's disjoint_changes_add(): else each taken change is scored again
+  bool screen_;         // settings.screen, where the objective screens changes
   Reference ref_;
   ChangeSet combined_;
   std::vector<const ChangeSet*> taken_changes_;  // accepted together, in the order taken

@@ -60,6 +60,11 @@ struct LoopSettings {
   // false), each only if, scored again after those taken before it, it still lowers z. Needs an
   // objective that scores changes; ignored otherwise.
   bool accept_disjoint = false;
+  // Score incremental candidates with Objective::screen_change(), which may return a lower bound
+  // at least the reference's z for a candidate that cannot lower it: only for a proposer whose
+  // accept() takes strictly better candidates alone and whose observe() reads nothing of the z of
+  // those that are not (local_search's greedy runs).
+  bool screen = false;
   std::int64_t max_instances = 0;  // several accepted changes together never exceed this (0: none)
 };
 

@@ -225,6 +225,7 @@ RunSummary LocalSearch::run(const Problem& problem, Pattern& inout, const Budget
   LoopSettings settings{name(), options_.candidates, problem.seed};
   settings.accept_disjoint = options_.accept_disjoint;
   settings.max_instances = moves.instance_cap();
+  settings.screen = options_.screen && !options_.annealed();
   if (!options_.annealed()) return run_stochastic_loop(problem.objective, moves, settings, inout, budget, observers);
   AnnealingProposer annealing(moves, options_.schedule, problem.seed);
   settings.columns = 1;

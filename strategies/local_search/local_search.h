@@ -49,6 +49,9 @@ class LocalSearch final : public Strategy {
     int candidates = 128;
     AnnealingSchedule schedule;  // for "annealed"
     bool accept_disjoint = true;
+    // Greedy runs score candidates with Objective::screen_change: the same path bit for bit, but a
+    // candidate the objective proves no better than the reference is not scored in full.
+    bool screen = true;
     // Where an empty run starts when the objective blurs (guide_start.h); "empty" otherwise.
     enum class Start { Empty, Guide } start = Start::Guide;
     MoveWeights moves;
@@ -97,6 +100,11 @@ class LocalSearch final : public Strategy {
           "also take every other improving move whose pixels and instances meet no taken move's, in order of z then k",
           {.note = "under in_motion's motion term, whose hinge makes moves' gains not add, each is scored again "
                    "after the moves taken before it and taken only if it still lowers z"});
+      v.boolean("screen", screen,
+                "greedy: where the objective can bound a move's z from below for less than scoring it (density), "
+                "skip scoring the moves whose bound shows they cannot lower z; the run's path is the same bit for "
+                "bit, only rejected candidates' recorded z are then those bounds",
+                {.note = "unused when annealed"});
       v.choice("start", start, {{"guide", Start::Guide}, {"empty", Start::Empty}},
                "an empty pattern's start where the objective blurs (no z_LB): \"guide\" places instances at "
                "once, as many in each area as its grey asks for (error-diffused over cells of one scale_min "

@@ -12,6 +12,13 @@ Image random_guide(int w, int h, std::uint64_t seed) {
   return g;
 }
 
+Image half_grey_half_binary(int w, int h, int split, std::uint64_t seed) {
+  Image g = random_guide(w, h, seed);
+  for (int y = 0; y < h; ++y)
+    for (int x = split; x < w; ++x) g.data[static_cast<std::size_t>(y) * w + x] = ((x / 6 + y / 6) % 2) ? 1.0f : 0.0f;
+  return g;
+}
+
 Pattern random_pattern(int width, int height, int count, double scale_lo, double scale_hi, std::uint64_t seed,
                        bool flat) {
   Pattern p;

@@ -17,5 +17,8 @@ ShapeSet builtin_shapes();
 // test of z sees every pixel the pattern touches.
 Image random_guide(int width, int height,
                    std::uint64_t seed);  // triangle, square, circle, leaf: the shapes random_pattern indexes
+// random_guide() left of column `split`, right of it black and white blocks of 6 pixels: density
+// scores the left blurred and the right crisp.
+Image half_grey_half_binary(int width, int height, int split, std::uint64_t seed);
 
 }  // namespace lp::test
