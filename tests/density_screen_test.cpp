@@ -29,6 +29,7 @@ TEST(DensityScreen, ABoundNeverPassesTheExactZAndHidesNoImprovement) {
       Pattern ref = test::random_pattern_with_ids(rng, w, h, 3);
       const auto scratch = obj.make_scratch();
       auto state = obj.make_reference(ref, *scratch);
+      obj.prepare_screening(*state, *scratch);
       for (int step = 0; step < 250; ++step) {
         const ChangeSet c = test::random_change(rng, ref, 3);
         if (!score_change_incrementally(c, ref.instances.size())) continue;
@@ -52,6 +53,7 @@ TEST(DensityScreen, ABoundNeverPassesTheExactZAndHidesNoImprovement) {
         }
       }
       const auto fresh = obj.make_reference(ref, *scratch);
+      obj.prepare_screening(*fresh, *scratch);
       ASSERT_EQ(lift(*state), lift(*fresh)) << "the lift kept up to date is the lift made afresh; sequence " << seq;
     }
   }
@@ -76,6 +78,8 @@ TEST(DensityScreen, ALitPixelOnBlackIsProvedNoBetterToLightMore) {
   ref.instances.push_back(lit);
   const auto scratch = obj.make_scratch();
   const auto state = obj.make_reference(ref, *scratch);
+  EXPECT_TRUE(lift(*state).empty()) << "a state keeps no lift until a loop prepares it for screening";
+  obj.prepare_screening(*state, *scratch);
   ChangeSet more;
   lit.x = 20;
   more.added.push_back(lit);

@@ -265,12 +265,14 @@ std::unique_ptr<ReferenceState> DensityObjective::make_reference(const Pattern& 
       state->sum += std::abs(r);
       state->tiles.sum[static_cast<std::size_t>(state->tiles.index(x, y))] += r;
     }
-  build_lift(*state, s);
   state->z = z_of(state->sum);
   return state;
 }
 
-void DensityObjective::build_lift(DensityState& st, DensityScratch& s) const {
+void DensityObjective::prepare_screening(ReferenceState& state, ObjectiveScratch& scratch) const {
+  auto& st = static_cast<DensityState&>(state);
+  auto& s = static_cast<DensityScratch&>(scratch);
+  if (!st.lift.empty()) return;
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
   auto sign = [&](std::size_t p) -> std::int8_t {
     const std::int64_t e = std::int64_t{target_[p]} - st.blurred[p];

@@ -113,6 +113,7 @@ class DensityObjective final : public Objective {
   // Screening: a change is first bounded by its flips and the state's lift (density_state.h), a
   // sum over the flipped pixels alone; only where that bound lets the sum fall is it blurred.
   bool screens_changes() const override { return true; }
+  void prepare_screening(ReferenceState& state, ObjectiveScratch& scratch) const override;
   double screen_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                        ObjectiveScratch& scratch, Footprint* touched = nullptr) const override;
 
@@ -158,8 +159,6 @@ class DensityObjective final : public Objective {
   // What the first-order bound over s.segments (bounds fb) leaves out near them: over fb grown by
   // a few pixels, sum |e - d| - |e| + sign(e) d (each term >= 0), d the flips blurred.
   std::int64_t core_correction(const DensityState& st, DensityScratch& s, const Footprint& fb) const;
-  // The state's lift, whole, from its blurred render (density.cpp).
-  void build_lift(DensityState& st, DensityScratch& s) const;
   // The lift after apply_change() changed the residual's sign within `grown` (s.sign_change;
   // density_screen.cpp).
   void update_lift(DensityState& st, DensityScratch& s, const Footprint& grown) const;

@@ -244,6 +244,7 @@ double DensityObjective::screen_change(const ReferenceState& state, const Patter
   flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (touched) *touched = fb.empty() ? Footprint{} : reported_footprint(f);
   if (fb.empty()) return st.z;
+  if (st.lift.empty()) return z_of(st.sum + score_segments(st, s, fb));  // never prepared for screening
   // First order, over the flipped pixels alone: on the ramp's default run this proves about half
   // of all moves no better; the rest are bounded again with the core's gap before any is blurred.
   std::int64_t bound = 0;
@@ -311,7 +312,8 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
   if (!fb.empty()) {
     const Footprint grown = blur_flips(s, fb);
     const int gw = grown.x1 - grown.x0;
-    s.sign_change.assign(static_cast<std::size_t>(gw) * (grown.y1 - grown.y0), 0);
+    const bool screening = !st.lift.empty();
+    if (screening) s.sign_change.assign(static_cast<std::size_t>(gw) * (grown.y1 - grown.y0), 0);
     bool signs_changed = false;
     for (int y = grown.y0; y < grown.y1; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * width_;
@@ -323,13 +325,14 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
         st.sum += std::abs(t - after) - std::abs(t - before);
         st.blurred[row + x] = static_cast<std::int32_t>(after);
         st.tiles.sum[static_cast<std::size_t>(st.tiles.index(x, y))] -= db[x];
-        const int change = ((t > after) - (t < after)) - ((t > before) - (t < before));
-        if (change == 0) continue;
+        if (!screening) continue;
+        const int turned = ((t > after) - (t < after)) - ((t > before) - (t < before));
+        if (turned == 0) continue;
         if (!crisp_.empty() && crisp_[row + x]) {
-          st.lift[row + x] += change * static_cast<std::int32_t>(kDensityUnit);
+          st.lift[row + x] += turned * static_cast<std::int32_t>(kDensityUnit);
           continue;
         }
-        dsign[x] = static_cast<std::int8_t>(change);
+        dsign[x] = static_cast<std::int8_t>(turned);
         signs_changed = true;
       }
     }

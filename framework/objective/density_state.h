@@ -45,7 +45,8 @@ struct DensityState final : ReferenceState {
   // Per pixel q, how much one unit of light at q lowers the sum to first order: the sign of the
   // residual e = target - blurred, blurred back (crisp pixels: the sign at q itself, in full
   // units). |e - d| - |e| >= -sign(e) d, so a change flipping pixels f (+1 lit, -1 darkened) moves
-  // the sum by at least -sum f_q lift_q (density_screen.cpp); |lift| <= 2 kDensityUnit.
+  // the sum by at least -sum f_q lift_q (density_screen.cpp); |lift| <= 2 kDensityUnit. Empty
+  // until prepare_screening() (a loop that does not screen, in_motion's frames, never keeps it).
   std::vector<std::int32_t> lift;
 };
 

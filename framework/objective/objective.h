@@ -129,6 +129,10 @@ class Objective {
   // every candidate so without changing one bit of its path; only rejected candidates' recorded z
   // become those bounds. screens_changes() false: screen_change() is evaluate_change().
   virtual bool screens_changes() const { return false; }
+  // Called by a loop that screens, serially, on each state it will screen against before it does:
+  // the objective may then keep in `state` what screening reads (density: the lift), which
+  // apply_change() keeps up to date. Objectives and loops that do not screen pay nothing for it.
+  virtual void prepare_screening(ReferenceState& /*state*/, ObjectiveScratch& /*scratch*/) const {}
   virtual double screen_change(const ReferenceState& state, const Pattern& reference, const ChangeSet& change,
                                ObjectiveScratch& scratch, Footprint* touched = nullptr) const {
     return evaluate_change(state, reference, change, scratch, touched);

@@ -49,6 +49,7 @@ class LoopRun {
     ref_.pattern = start;
     if (incremental_) {
       ref_.state = objective.make_reference(ref_.pattern, *serial_scratch_);
+      if (screen_) objective.prepare_screening(*ref_.state, *serial_scratch_);
       ref_.z = ref_.state->z;
     } else {
       ref_.z = objective.evaluate(ref_.pattern, *serial_scratch_);
@@ -130,6 +131,7 @@ class LoopRun {
       } else {
         apply_change(ref_.pattern, *change, slots_.patterns[pick]);
         ref_.state = objective_.make_reference(slots_.patterns[pick], *serial_scratch_);
+        if (screen_) objective_.prepare_screening(*ref_.state, *serial_scratch_);
       }
       z_new = ref_.state->z;
     }
