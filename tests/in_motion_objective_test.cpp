@@ -242,6 +242,28 @@ TEST(InMotionCli, AnimateOfTheRunPlaysTheMotionItWasOptimizedIn) {
   EXPECT_THAT(
       b.err,
       HasSubstr("optimized in motion over a loop of 30 frames (/objective/loop); --frames 31 plays another motion"));
+  // A config of another motion (another seed; another magnitude) plays frames the optimizer never
+  // scored: said, not refused. The run's own config plays the same motion, silently. (Animating a
+  // seed-2 demo run with experiments/demo.json, seed 1, played 0.94 x the still pattern's mean
+  // frame instead of the 0.66 x it was optimized to.)
+  const auto played = [&](const std::string& name, const std::string& json) {
+    test::write_text(dir / (name + ".json"), json);
+    return test::run_cli({"animate", (dir / "r.h5").string(), (dir / (name + ".json")).string(), "--frames", "30", "-o",
+                          (dir / name).string()});
+  };
+  for (const auto& [name, json] :
+       {std::pair<std::string, std::string>{"seed", R"({"seed": 4, "animation": {"seed": 8, "group": {"major": 6}}})"},
+        {"major", R"({"seed": 4, "animation": {"seed": 9, "group": {"major": 5}}})"},
+        {"none", R"({"seed": 9})"}}) {
+    const auto c = played(name, json);
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    EXPECT_THAT(c.err, HasSubstr(": optimized in motion, and " + (dir / (name + ".json")).string() +
+                                 " gives another motion (its \"animation\" and \"seed\")"))
+        << name;
+  }
+  const auto same = played("same", R"({"seed": 4, "animation": {"seed": 9, "group": {"major": 6}}})");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_THAT(same.err, Not(HasSubstr("another motion")));
 }
 
 }  // namespace

@@ -62,8 +62,9 @@ void match_layers(const AnimateInput& in, AnimateConfig& config, const fs::path&
 }
 
 // A run optimized in motion (objective in_motion) plays the motion it was scored in: given no
-// config of its own, animate takes the run's recorded "animation" block and seed; a sequence of
-// another length than the objective's loop plays another motion, which is said.
+// config of its own, animate takes the run's recorded "animation" block and seed; a config whose
+// motion differs, or a sequence of another length than the objective's loop, plays another
+// motion, which is said.
 void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, const AnimateRequest& r,
                              const fs::path& input) {
   for (std::size_t k = 0; k < in.layers.size(); ++k) {
@@ -72,10 +73,16 @@ void play_what_was_optimized(const AnimateInput& in, AnimateConfig& config, cons
     const std::string src =
         input.string() + (in.layered ? ": /layers/" + std::to_string(k) : std::string()) + " attribute config";
     const bool no_config = r.config.empty() && (!r.config_doc || (r.config_doc->is_object() && r.config_doc->empty()));
-    if (no_config && rl.config.is_object()) {
+    if (rl.config.is_object()) {
       ObjectReader root(rl.config, src, "");
-      config.layers[k].animation =
+      const AnimationOptions scored =
           parse_animation_options(root.find("animation"), src, root.unsigned_integer("seed", 1));
+      if (no_config) config.layers[k].animation = scored;
+      else if (!(config.layers[k].animation == scored))
+        r.warn(input.string() + ": optimized in motion, and " +
+               (r.config.empty() ? std::string("the config given") : r.config.string()) +
+               " gives another motion (its \"animation\" and \"seed\"), so the frames are not the ones the "
+               "optimizer scored; leave the config out to play those");
     }
     const Json& loop = rl.objective.contains("loop") ? rl.objective["loop"] : Json(InMotionObjective::Options{}.loop);
     if (loop.is_number_integer() && loop.get<long long>() != r.frames)

@@ -52,6 +52,8 @@ struct OscillatorOptions {
   double frequency = 0.8;  // Hz
   double damping = 0.2;    // ratio
 
+  bool operator==(const OscillatorOptions&) const = default;
+
   // The frequency's bound depends on the block's fps: parse_animation_options checks it.
   template <class V>
   void describe(V& v) {
@@ -78,6 +80,8 @@ struct GroupMotionOptions {
   double minor = 4.0;   // pixels
   double range = 16.0;  // pixels
 
+  bool operator==(const GroupMotionOptions&) const = default;
+
   template <class V>
   void describe(V& v) {
     oscillator.describe(v);
@@ -94,6 +98,8 @@ struct InstanceMotionOptions {
   std::array<double, 3> rotation{6.0, 6.0, 8.0};           // degrees
   double offset_range = 4.0;                               // pixels
   std::array<double, 3> rotation_range{15.0, 15.0, 20.0};  // degrees
+
+  bool operator==(const InstanceMotionOptions&) const = default;
 
   template <class V>
   void describe(V& v) {
@@ -132,6 +138,9 @@ struct AnimationOptions {
   int signal_pool = 1024;
   GroupMotionOptions group;
   InstanceMotionOptions instance;
+
+  // Equal options make the same motion (animate warns where a config's differs from a run's).
+  bool operator==(const AnimationOptions&) const = default;
 
   int group_count(std::size_t instances) const;
 
