@@ -318,7 +318,7 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
     for (int y = grown.y0; y < grown.y1; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * width_;
       const std::int32_t* db = s.flip_blurred.data() + static_cast<std::size_t>(y - grown.y0) * s.stride - grown.x0;
-      std::int8_t* dsign = s.sign_change.data() + static_cast<std::size_t>(y - grown.y0) * gw - grown.x0;
+      const std::size_t sign_row = static_cast<std::size_t>(y - grown.y0) * gw;  // into sign_change, if screening
       for (int x = grown.x0; x < grown.x1; ++x) {
         if (db[x] == 0) continue;
         const std::int64_t t = target_[row + x], before = st.blurred[row + x], after = before + db[x];
@@ -332,7 +332,7 @@ void DensityObjective::apply_change(ReferenceState& state, const Pattern& /*refe
           st.lift[row + x] += turned * static_cast<std::int32_t>(kDensityUnit);
           continue;
         }
-        dsign[x] = static_cast<std::int8_t>(turned);
+        s.sign_change[sign_row + static_cast<std::size_t>(x - grown.x0)] = static_cast<std::int8_t>(turned);
         signs_changed = true;
       }
     }
