@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <numbers>
 
 #include "framework/objective/density.h"
@@ -106,15 +105,11 @@ namespace lp {
 namespace {
 
 // Seconds that advance by one millisecond an iteration: the convergence rule read in iterations.
-// It also keeps z after iteration `mark`.
 struct IterationClock final : RunClock, Observer {
   std::atomic<std::int64_t> done{0};
-  std::int64_t mark = -1;
-  double z_at_mark = std::numeric_limits<double>::quiet_NaN();
   double seconds() const override { return static_cast<double>(done.load()) * 1e-3; }
   Action on_iteration(const IterationRecord& r, const Pattern&) override {
     done = r.iteration + 1;
-    if (r.iteration == mark) z_at_mark = r.z_reference;
     return Action::Continue;
   }
 };
@@ -161,39 +156,31 @@ namespace {
 
 // The convergence rule's default (2 s window, 10% of the run, 1e-4) on the iteration clock: 2,000
 // iterations at first. The guide start, relaxed into blue noise and sized to the grey, stalls
-// below a fifth of the z the empty start reaches in 40,000 iterations. With the adaptive move mix
-// (move_mix.h) and the split (split 1), the defaults, it stalls at 24,412 iterations with z
-// 0.00368, where the fixed mix is more than 3% higher and goes on to stall at 34,450 with 0.00397;
-// the empty start ends at 0.0432. Before the split the mix stalled at 9,162 with 0.00402 and the
-// fixed mix at 35,448 with 0.00383. The diffused start without the relaxation stalled at 22,304
-// iterations with z 0.0134 (fixed mix, no split).
+// below a fifth of the z the empty start reaches in 40,000 iterations (0.0432). The adaptive move
+// mix (move_mix.h) stalls sooner than the fixed mix, near the z the fixed mix ends at: on this
+// small ramp, seeds 1-6 and 11, the default mix (a window of 1,000 iterations, floor 0.1) stalled
+// in 39-83% of the fixed mix's iterations, at 0.96-1.14 x its z (seed 11: 14,389 iterations, z
+// 0.00424, against 34,450 and 0.00397). Which ends lower depends on the seed; the mix earns its
+// place on the bundled guides (benchmarks/RESULTS.md, 2026-12-25).
 TEST(LocalSearchStart, OnARampTheGuideStartStallsBelowAFifthOfTheEmptyStartsZAndTheMixSooner) {
   const Image guide = ramp_guide(128, 32);
   const DensityObjective objective(guide, three_shapes(), 3.0);
-  auto run = [&](const char* block, std::int64_t mark, double* z_at_mark) {
+  auto run = [&](const char* block) {
     IterationClock clock;
-    clock.mark = mark;
     Budget b;
     b.clock = &clock;
     b.max_seconds = 40.0;  // 40,000 iterations
     b.converge = true;
-    const RunSummary out = run_from(block, objective, guide, b, &clock).summary;
-    if (z_at_mark) *z_at_mark = clock.z_at_mark;
-    return out;
+    return run_from(block, objective, guide, b, &clock).summary;
   };
-  const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})", -1, nullptr);
-  const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})", -1, nullptr);
+  const RunSummary guided = run(R"({"candidates": 32, "start": "guide"})");
+  const RunSummary empty = run(R"({"candidates": 32, "start": "empty"})");
   EXPECT_EQ(guided.reason, StopReason::Stalled);
   EXPECT_LT(guided.z_final, empty.z_final / 5);
-  // The adaptive mix reaches the plateau sooner and lower: where it stalls, the fixed mix is
-  // higher, goes on, and stalls higher still.
-  double fixed_there = 0.0;
-  const RunSummary fixed =
-      run(R"({"candidates": 32, "start": "guide", "mix": "fixed"})", guided.iterations - 1, &fixed_there);
+  const RunSummary fixed = run(R"({"candidates": 32, "start": "guide", "mix": "fixed"})");
   EXPECT_EQ(fixed.reason, StopReason::Stalled);
-  EXPECT_GT(fixed.iterations, guided.iterations);
-  EXPECT_GT(fixed.z_final, guided.z_final) << empty.z_final;
-  EXPECT_GT(fixed_there, guided.z_final * 1.03) << fixed_there;
+  EXPECT_LT(guided.iterations, fixed.iterations);
+  EXPECT_LT(guided.z_final, fixed.z_final * 1.15) << fixed.z_final;
 }
 
 }  // namespace

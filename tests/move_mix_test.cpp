@@ -62,17 +62,18 @@ int drawn(const LocalMoveProposer& p, std::int64_t iteration, int k, MoveKind ki
   return n;
 }
 
-// 200 iterations (one window) in which only rotations lower z; then the share of rotations drawn.
+// One window of the default mix in which only rotations lower z; then the share of rotations drawn.
 double rotations_after_a_window(const Objective& objective, const LocalSearch::Options& o) {
   LocalMoveProposer p(o, objective, 3, 7);
   constexpr int kCandidates = 512;
+  const std::int64_t window = MoveMix::Settings{}.period;
   std::vector<double> z(kCandidates);
-  for (std::int64_t it = 0; it < 200; ++it) {
+  for (std::int64_t it = 0; it < window; ++it) {
     for (int c = 0; c < kCandidates; ++c)
       z[static_cast<std::size_t>(c)] = p.kind_of(it, c) == MoveKind::Rotate ? 0.5 : 1.5;
     p.observe(it, z, 1.0);
   }
-  return drawn(p, 200, kCandidates, MoveKind::Rotate) / double{kCandidates};
+  return drawn(p, window, kCandidates, MoveKind::Rotate) / double{kCandidates};
 }
 
 TEST(MoveMix, TheProposerDrawsWhatPaidWhereTheObjectiveBlurs) {
@@ -80,8 +81,8 @@ TEST(MoveMix, TheProposerDrawsWhatPaidWhereTheObjectiveBlurs) {
   const DensityObjective density(guide, test::builtin_shapes(), 3.0);
   const MeanAbsDifference mean_abs(guide, test::builtin_shapes());
   LocalSearch::Options o;  // rotate: weight 1 of 10
-  // Rotations gain 0.5 each, about 1 in 10 proposals: 0.5 + ~10 against 9 x 0.5 + ~10 (~0.70).
-  EXPECT_GT(rotations_after_a_window(density, o), 0.6);
+  // Rotations gain 0.5 each, about 1 in 10 proposals: 0.1 + ~10 against 9 x 0.1 (~0.92).
+  EXPECT_GT(rotations_after_a_window(density, o), 0.85);
   EXPECT_LT(rotations_after_a_window(mean_abs, o), 0.2);  // scored unblurred: the weights' 0.1
   o.mix = LocalSearch::Options::Mix::Fixed;
   EXPECT_LT(rotations_after_a_window(density, o), 0.2);

@@ -67,13 +67,17 @@ TEST_F(StrategyCli, BadStrategiesAreRefusedWithOneLine) {
   expect_refused(R"({"strategy": [{"type": "ceres_refine"}]})", "--strategy", {"--strategy", "random_search"});
 }
 
-TEST_F(StrategyCli, ABadLocalSearchStartMixOrSplitNamesItsFieldAndWritesNothing) {
+TEST_F(StrategyCli, ABadLocalSearchStartMixSplitOrScreenNamesItsFieldAndWritesNothing) {
   expect_refused(R"({"strategy": {"type": "local_search", "start": "halftone"}})", "config.json: /strategy/start");
   expect_refused("{}", "--set strategy.start=halftone: /strategy/start", {"--set", "strategy.start=halftone"});
   expect_refused(R"({"strategy": {"type": "local_search", "mix": "learned"}})", "config.json: /strategy/mix");
   expect_refused("{}", "--set strategy.mix=1: /strategy/mix", {"--set", "strategy.mix=1"});
   expect_refused(R"({"strategy": {"type": "local_search", "split": 1.5}})",
                  "config.json: /strategy/split = 1.5: must be a share in [0, 1]");
+  expect_refused(R"({"strategy": {"type": "local_search", "screen": "yes"}})",
+                 "config.json: /strategy/screen = \"yes\": must be true or false, not a string");
+  expect_refused("{}", "--set strategy.screen=2: /strategy/screen = 2: must be true or false",
+                 {"--set", "strategy.screen=2"});
   // Nothing beside the config: no run file, pattern, preview or temporary.
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename().string());

@@ -164,6 +164,9 @@ class DensityObjective final : public Objective {
   void update_lift(DensityState& st, DensityScratch& s, const Footprint& grown) const;
   // What evaluate_change() reports as touched for a change within the instances' bounds f.
   Footprint reported_footprint(const Footprint& f) const;
+  // A change scored against st, up to its flips: s.segments, *touched (if given) as
+  // evaluate_change() reports it, and the flips' bounds returned (empty: nothing flips).
+  Footprint find_flips(const DensityState& st, const ChangeSet& change, DensityScratch& s, Footprint* touched) const;
   // At crisp pixels, a blurred render's values replaced by the unblurred render (0 or a full unit).
   template <class Covered>
   void unblur_crisp(std::int32_t* blurred, Covered covered) const;

@@ -230,19 +230,23 @@ std::int64_t DensityObjective::evaluate_change_sum(const ReferenceState& state, 
                                                    Footprint* touched) const {
   const auto& st = static_cast<const DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
+  const Footprint fb = find_flips(st, change, s, touched);
+  return fb.empty() ? st.sum : st.sum + score_segments(st, s, fb);
+}
+
+Footprint DensityObjective::find_flips(const DensityState& st, const ChangeSet& change, DensityScratch& s,
+                                       Footprint* touched) const {
   Footprint f, fb;
   flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
   if (touched) *touched = fb.empty() ? Footprint{} : reported_footprint(f);
-  return fb.empty() ? st.sum : st.sum + score_segments(st, s, fb);
+  return fb;
 }
 
 double DensityObjective::screen_change(const ReferenceState& state, const Pattern& /*reference*/,
                                        const ChangeSet& change, ObjectiveScratch& scratch, Footprint* touched) const {
   const auto& st = static_cast<const DensityState&>(state);
   auto& s = static_cast<DensityScratch&>(scratch);
-  Footprint f, fb;
-  flip_segments<false>(st.count.data(), st.cache, change, shapes_, width_, height_, s, f, fb);
-  if (touched) *touched = fb.empty() ? Footprint{} : reported_footprint(f);
+  const Footprint fb = find_flips(st, change, s, touched);
   if (fb.empty()) return st.z;
   if (st.lift.empty()) return z_of(st.sum + score_segments(st, s, fb));  // never prepared for screening
   // First order, over the flipped pixels alone: on the ramp's default run this proves about half
@@ -278,18 +282,11 @@ std::int64_t DensityObjective::core_correction(const DensityState& st, DensitySc
                            std::int32_t* d = s.flip_blurred.data();
                            density_kernels::column_row(d, pr, pstride, pairs, npairs, n);
                            const std::size_t at = static_cast<std::size_t>(t) * width_ + core.x0;
-                           if (!some_crisp) {
-                             correction +=
-                                 density_kernels::first_order_gap(target_.data() + at, st.blurred.data() + at, d, n);
-                             return;
-                           }
-                           const std::uint8_t* crisp = crisp_.data() + at;
-                           for (int x = 0; x < n; ++x) {
-                             if (crisp[x]) continue;
-                             const std::int64_t e = std::int64_t{target_[at + x]} - st.blurred[at + x];
-                             const std::int64_t se = e > 0 ? d[x] : e < 0 ? -std::int64_t{d[x]} : 0;
-                             correction += std::abs(e - d[x]) - std::abs(e) + se;
-                           }
+                           // A crisp pixel's term is dropped: with d = 0 it is |e| - |e| + 0.
+                           if (some_crisp)
+                             for (int x = 0; x < n; ++x) d[x] = crisp_[at + x] ? 0 : d[x];
+                           correction +=
+                               density_kernels::first_order_gap(target_.data() + at, st.blurred.data() + at, d, n);
                          });
   return correction;
 }

@@ -118,8 +118,8 @@ class LocalSearch final : public Strategy {
                "two of half its area each, 0.7 x its scale apart on a random axis (none past max_instances)",
                {.refusal = "must be a share in [0, 1]"});
       v.choice("mix", mix, {{"adaptive", Mix::Adaptive}, {"fixed", Mix::Fixed}},
-               "where the objective blurs (no z_LB), \"adaptive\": every 200 iterations each kind's share becomes "
-               "its weight x (0.5 + the mean z its proposals gained over those iterations / all proposals' mean "
+               "where the objective blurs (no z_LB), \"adaptive\": every 1,000 iterations each kind's share becomes "
+               "its weight x (0.1 + the mean z its proposals gained over those iterations / all proposals' mean "
                "gain); \"fixed\": the weights as given (always, where pixels are scored unblurred)");
       v.integer("initial_count", initial_count, Range{0, 1'000'000},
                 "instances of the random starting pattern (when starting empty)");

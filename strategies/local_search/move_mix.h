@@ -17,13 +17,15 @@ class MoveMix {
  public:
   struct Settings {
     bool adaptive = false;
-    // Measured on the four grey guides, seeds 1 and 2, at 10,000 to 60,000 iterations (RESULTS.md):
-    // 100 iterations follow the noise of single large gains (the ramp lost to the fixed mix at
-    // 30,000); a floor of 0.25 gained most at 30,000 but fell behind the fixed mix on the ramp
-    // by 45,000, 0.1 lost on the ramp at 30,000; 0.5 was ahead of the fixed mix on every guide at
-    // 2,000, 10,000, 30,000 and 60,000 (level on the ramp at 45,000, seed 1: +0.03%).
-    int period = 200;    // iterations between updates
-    double floor = 0.5;  // a kind's least share, relative to its weight at the mean gain
+    // Measured on the four grey guides at 2,000 to 60,000 iterations (RESULTS.md, 2026-12-24 and
+    // 2026-12-25). Late in a run only moves and rotations still improve (adds: 1 improving
+    // proposal in 200,000), so the floor decides how much of the run is spent on kinds that do not
+    // pay; a low floor needs a window long enough for the rare gains to be counted, not guessed:
+    // over 200 iterations a floor of 0.1 lost on the ramp at 30,000 and 0.5 was best, over 1,000
+    // iterations 0.1 beat 0.5 over 200 on every guide at 10,000, 30,000 and 60,000 (seeds 1-3,
+    // mean) in 15-20% less time (fewer of the large adds); 0.05 and 2,000 iterations were no better.
+    int period = 1000;   // iterations between updates
+    double floor = 0.1;  // a kind's least share, relative to its weight at the mean gain
   };
   MoveMix(const std::array<double, kMixKinds>& weights, Settings s);
 
