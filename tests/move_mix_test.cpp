@@ -88,5 +88,40 @@ TEST(MoveMix, TheProposerDrawsWhatPaidWhereTheObjectiveBlurs) {
   EXPECT_LT(rotations_after_a_window(density, o), 0.2);
 }
 
+// observe() reads the kinds propose() recorded in the iteration begin_iteration() opened, else
+// draws them again: the mix it learns is the same either way, kind for kind.
+TEST(MoveMix, KindsKeptFromTheProposalsAreTheKindsDrawnAgain) {
+  const Image guide = test::soft_guide(96, 80, 0.4, 0.25);
+  const DensityObjective density(guide, test::builtin_shapes(), 3.0);
+  LocalSearch::Options o;
+  LocalMoveProposer proposed(o, density, 3, 7), drawn_again(o, density, 3, 7);
+  Pattern p = test::empty_frame(96, 80);
+  Instance in;
+  in.x = 40, in.y = 30, in.scale = 6;
+  p.instances.assign(20, in);
+  proposed.prepare(p, 1.0, nullptr);
+  drawn_again.prepare(p, 1.0, nullptr);
+  constexpr int kCandidates = 64;
+  std::vector<double> z(kCandidates);
+  const std::int64_t windows = 3 * MoveMix::Settings{}.period;
+  for (std::int64_t it = 0; it < windows; ++it) {
+    proposed.begin_iteration(p, it, kCandidates);
+    for (int c = 0; c < kCandidates; ++c) {
+      ChangeSet change;
+      proposed.propose(p, it, c, change);
+      // Gains that favour a kind which changes over the windows, so the mix moves.
+      const MoveKind kind = drawn_again.kind_of(it, c);
+      ASSERT_EQ(proposed.kind_of(it, c), kind);
+      z[static_cast<std::size_t>(c)] = static_cast<int>(kind) == 2 + it / MoveMix::Settings{}.period ? 0.5 : 1.5;
+    }
+    proposed.observe(it, z, 1.0);
+    drawn_again.observe(it, z, 1.0);
+  }
+  for (int kind = 0; kind < kMoveKinds; ++kind)
+    EXPECT_EQ(drawn(proposed, windows, 512, static_cast<MoveKind>(kind)),
+              drawn(drawn_again, windows, 512, static_cast<MoveKind>(kind)));
+  EXPECT_GT(drawn(proposed, windows, 512, MoveKind::Tilt), 512 / 2);  // the last window's kind (4) paid
+}
+
 }  // namespace
 }  // namespace lp

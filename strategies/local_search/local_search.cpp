@@ -81,9 +81,19 @@ LocalMoveProposer::LocalMoveProposer(const LocalSearch::Options& options, const 
       seed_(seed), mix_(options.weights(), mix_settings(options, objective)),
       split_(blurs(objective) ? options.split : 0.0) {}
 
+void LocalMoveProposer::begin_iteration(const Pattern&, std::int64_t iteration, int candidates) {
+  drawn_at_ = iteration;
+  drawn_.assign(static_cast<std::size_t>(std::max(0, candidates)), -1);
+}
+
 void LocalMoveProposer::observe(std::int64_t iteration, std::span<const double> z, double z_reference) {
-  for (int k = 0; k < static_cast<int>(z.size()); ++k)
-    mix_.record(static_cast<int>(kind_of(iteration, k)), std::max(0.0, z_reference - z[static_cast<std::size_t>(k)]));
+  const bool drawn = iteration == drawn_at_;
+  for (int k = 0; k < static_cast<int>(z.size()); ++k) {
+    const auto at = static_cast<std::size_t>(k);
+    const int kind =
+        drawn && at < drawn_.size() && drawn_[at] >= 0 ? drawn_[at] : static_cast<int>(kind_of(iteration, k));
+    mix_.record(kind, std::max(0.0, z_reference - z[at]));
+  }
   mix_.end_iteration(iteration);
 }
 
@@ -128,6 +138,8 @@ Instance LocalMoveProposer::new_instance(Stream& rng, double x0, double y0, doub
 void LocalMoveProposer::propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const {
   Stream rng(seed_, static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(k), Purpose::Propose);
   MoveKind m = draw_kind(rng);  // kind_of()'s draw
+  if (iteration == drawn_at_ && static_cast<std::size_t>(k) < drawn_.size())
+    drawn_[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(m);
   const std::size_t n = reference.instances.size();
   const double w = reference.width, h = reference.height;
   if (n == 0) m = MoveKind::Add;

@@ -166,6 +166,7 @@ class LocalMoveProposer final : public Proposer {
   LocalMoveProposer(const LocalSearch::Options& options, const Objective& objective, int shape_count,
                     std::uint64_t seed);
   void prepare(const Pattern& reference, double z_reference, const ReferenceState* state) override;
+  void begin_iteration(const Pattern& reference, std::int64_t iteration, int candidates) override;
   void observe(std::int64_t iteration, std::span<const double> z, double z_reference) override;
   void propose(const Pattern& reference, std::int64_t iteration, int k, ChangeSet& out) const override;
 
@@ -195,6 +196,11 @@ class LocalMoveProposer final : public Proposer {
   double split_;                 // Options::split where the objective blurs, else 0
   std::vector<double> add_cdf_;  // per residual tile
   const ResidualTiles* tiles_ = nullptr;
+  // The kind each candidate of iteration drawn_at_ drew (-1: not proposed yet), written by
+  // propose() (each slot by its own task) so that observe(), the loop's serial step, need not
+  // draw them all again (kind_of(): 128 streams an iteration, about 6% of a grey run's wall time).
+  mutable std::vector<std::int8_t> drawn_;
+  std::int64_t drawn_at_ = -1;
 };
 
 }  // namespace lp
