@@ -198,7 +198,8 @@ class LocalMoveProposer final : public Proposer {
   const ResidualTiles* tiles_ = nullptr;
   // The kind each candidate of iteration drawn_at_ drew (-1: not proposed yet), written by
   // propose() (each slot by its own task) so that observe(), the loop's serial step, need not
-  // draw them all again (kind_of(): 128 streams an iteration, about 6% of a grey run's wall time).
+  // draw them all again (kind_of(): 128 streams an iteration; keeping them gave +3-4% iterations
+  // in a grey run's 10 s, RESULTS.md 2026-12-25).
   mutable std::vector<std::int8_t> drawn_;
   std::int64_t drawn_at_ = -1;
 };
