@@ -18,12 +18,13 @@ class MoveMix {
   struct Settings {
     bool adaptive = false;
     // Measured on the four grey guides at 2,000 to 60,000 iterations (RESULTS.md, 2026-12-24 and
-    // 2026-12-25). Late in a run almost only moves and rotations still improve (scale about
-    // 1/10 as often, adds 1 improving proposal in 200,000), so the floor decides how much of the run is spent on kinds
-    // that do not pay; a low floor needs a window long enough for the rare gains to be counted, not guessed: over 200
-    // iterations a floor of 0.1 lost on the ramp at 30,000 and 0.5 was best, over 1,000 iterations 0.1 beat 0.5 over
-    // 200 on every guide at 10,000, 30,000 and 60,000 (seeds 1-3, mean) in 15-20% less time (fewer of the large adds);
-    // 0.05 and 2,000 iterations were no better.
+    // 2026-12-25). Late in a run almost only moves and rotations still improve (scale about 1/10 as
+    // often, adds 1 improving proposal in 200,000), so the floor decides how much of the run is
+    // spent on kinds that do not pay; a low floor needs a window long enough for the rare gains to
+    // be counted, not guessed: over 200 iterations a floor of 0.1 lost on the ramp at 30,000 and
+    // 0.5 was best, over 1,000 iterations 0.1 beat 0.5 over 200 on every guide at 10,000, 30,000
+    // and 60,000 (seeds 1-3, mean) in 15-20% less time (fewer of the large adds); 0.05 and 2,000
+    // iterations were no better.
     int period = 1000;   // iterations between updates
     double floor = 0.1;  // a kind's least share, relative to its weight at the mean gain
   };
