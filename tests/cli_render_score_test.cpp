@@ -7,6 +7,10 @@
 
 #include "framework/image/guide.h"
 #include "framework/image/image_io.h"
+#include "framework/objective/density.h"
+#include "framework/objective/mean_abs_difference.h"
+#include "framework/pattern/pattern_io.h"
+#include "framework/render/shape_loader.h"
 #include "tests/support/test_support.h"
 
 namespace lp {
@@ -94,6 +98,68 @@ TEST(CliScore, PrintsZAndJsonMatchingAHandComputedValue) {
   EXPECT_TRUE(std::filesystem::exists(dir / "d.png"));
   r = test::run_cli({"score", (dir / "p.json").string(), "--guide", (dir / "g.png").string()});
   EXPECT_THAT(r.out, HasSubstr("z = 0.000326"));
+}
+
+// Beside the paper's z, score reports the objective optimize minimises by default (density) or
+// the one --objective names, with its reference: the same values the library's objectives give.
+TEST(CliScore, ScoresByTheDefaultObjectiveBesideThePapersZ) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  Image grey(64, 48, 1, 0.0f);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 40; ++x) grey.at(x, y) = 0.15f + 0.7f * static_cast<float>(x) / 40.0f;
+  write_image(dir / "grey.png", grey);
+  const std::string p = (dir / "p.json").string(), g = (dir / "grey.png").string();
+  const Pattern pattern = load_pattern(p);
+  const ShapeSet shapes = load_shapes(pattern.shapes);
+  const Image guide = load_guide(g, 64, 48);
+  auto score = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {"score", p, "--guide", g, "--json"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const auto r = test::run_cli(a);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const double paper = MeanAbsDifference(guide, shapes).evaluate(pattern);
+  const auto j = score({});
+  EXPECT_EQ(j["z"].get<double>(), paper);
+  EXPECT_EQ(j["objective"]["type"], "density");
+  const DensityObjective density(guide, shapes, DensityObjective::Options{});
+  EXPECT_EQ(j["objective"]["z"].get<double>(), density.evaluate(pattern));
+  EXPECT_NE(j["objective"]["z"].get<double>(), paper) << "a grey guide is scored blurred";
+  EXPECT_EQ(j["objective"]["reference"]["label"], "z_ht");
+  EXPECT_EQ(j["objective"]["reference"]["value"].get<double>(), density.halftone_z());
+  EXPECT_FALSE(j["objective"]["reference"]["proven"].get<bool>());
+
+  const auto m = score({"--objective", "mean_abs"});
+  EXPECT_EQ(m["objective"]["z"].get<double>(), paper);
+  EXPECT_EQ(m["objective"]["reference"]["label"], "z_LB");
+  EXPECT_TRUE(m["objective"]["reference"]["proven"].get<bool>());
+  const auto b = score({"--objective", R"({"type": "density", "sigma": 1.5, "edges": "blurred"})"});
+  EXPECT_EQ(
+      b["objective"]["z"].get<double>(),
+      DensityObjective(guide, shapes, {.sigma = 1.5, .edges = DensityObjective::Edges::Blurred}).evaluate(pattern));
+
+  const auto text = test::run_cli({"score", p, "--guide", g});
+  EXPECT_THAT(text.out, HasSubstr("\ndensity z = "));
+  EXPECT_THAT(text.out, HasSubstr(" z_ht; z_ht = "));
+}
+
+TEST(CliScore, ABadObjectiveNamesTheFlagAndWritesNothing) {
+  test::TempDir dir;
+  test::write_text(dir / "p.json", kPattern);
+  write_image(dir / "g.png", Image(64, 48, 1, 0.5f));
+  const std::string p = (dir / "p.json").string(), g = (dir / "g.png").string(), d = (dir / "d.png").string();
+  for (const auto& [value, what] : std::vector<std::pair<std::string, std::string>>{
+           {"nope", "--objective: /type = \"nope\": unknown objective"},
+           {R"({"type": "density", "sigma": -1})", "--objective: /sigma = -1"},
+           {R"({"type": "density", "blur": 2})", "--objective: /blur: unknown key"},
+           {"{broken", "--objective: malformed JSON"},
+           {R"({"type": "density", "sigma": 40})", "sigma"},  // wider than a third of the frame
+           {"in_motion", "--objective: in_motion scores the pattern in a run's motion"}}) {
+    expect_input_error(test::run_cli({"score", p, "--guide", g, "--objective", value, "--diff", d}), what);
+    EXPECT_FALSE(std::filesystem::exists(d)) << value;
+  }
 }
 
 TEST(CliScore, BadGuideAndOptionsFailCleanly) {

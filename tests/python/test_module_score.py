@@ -36,6 +36,27 @@ def test_evaluate_equals_cli_score(lp, tmp_path):
     assert lp.objective("mean_abs", guide, shapes).evaluate(q) == cli_z
 
 
+def test_cli_score_reports_what_optimize_reported(lp, tmp_path):
+    """A default run's pattern, scored by `lightplan score`, gets the run's own z and reference
+    (the run file's z_final and quality_reference) under the default objective, and the module's
+    density objective gives the same z."""
+    import h5py
+    ramp = os.path.join(ASSETS, "ramp.png")
+    cli("optimize", "--guide", ramp, "--size", "128x48", "--max-iterations", "300", "-o", tmp_path / "r.h5", "--quiet")
+    scored = json.loads(cli("score", tmp_path / "r.pattern.json", "--guide", ramp, "--json").stdout)
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        assert f.attrs["objective"] == "density"
+        assert scored["objective"]["type"] == "density"
+        assert scored["objective"]["z"] == f.attrs["z_final"]
+        assert scored["objective"]["reference"]["value"] == f.attrs["quality_reference"]
+        assert scored["objective"]["reference"]["label"] == f.attrs["quality_reference_label"]
+    p = lp.Pattern.load(tmp_path / "r.pattern.json")
+    guide = lp.load_guide(ramp, size=(128, 48))
+    assert lp.objective("density", guide, lp.load_shapes(p.shapes)).evaluate(p) == scored["objective"]["z"]
+    # The paper's z of a dithered grey is far from it: what score alone used to print.
+    assert scored["z"] > 5 * scored["objective"]["z"]
+
+
 def test_render_binary_equals_cli_render(lp, tmp_path):
     p = random_pattern(lp, n=30, width=80, height=60, seed=2)
     p.save(tmp_path / "p.json")
