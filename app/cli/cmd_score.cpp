@@ -130,10 +130,11 @@ int cmd_score(int argc, char** argv, int first) {
 
   const Activity scoring("scoring " + args.pos("PATTERN.json"));
   ScoreReport report;
-  report.z = MeanAbsDifference(guide, shapes).evaluate(pattern);
   const std::unique_ptr<Objective> chosen = make_objective(objective_config, guide, shapes);
   report.objective = &objective_config;
   report.z_objective = chosen->evaluate(pattern);
+  // mean_abs chosen is the paper's z itself: not made twice (12 bytes a pixel).
+  report.z = chosen->name() == "mean_abs" ? report.z_objective : MeanAbsDifference(guide, shapes).evaluate(pattern);
   report.reference = chosen->quality_reference();
   RasterScratch raster;
   const auto mask = render_mask(pattern, shapes, raster);

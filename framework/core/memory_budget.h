@@ -34,11 +34,11 @@ void check_memory(std::uint64_t bytes, const std::string& where, const std::stri
                   std::uint64_t limit = 0);
 
 // What a render size costs per pixel at its peak, measured per command (docs/limits.md gives the
-// measurements): optimize 64 (local_search's reference state), render 24, score 44 (the paper's z
+// measurements): optimize 64 (local_search's reference state), render 24, score 32 (the paper's z
 // and the default objective's, density with its halftone), animate 48, animate with soft shadows 54.
 inline constexpr std::uint64_t kOptimizeBytesPerPixel = 80;
 inline constexpr std::uint64_t kRenderBytesPerPixel = 32;
-inline constexpr std::uint64_t kScoreBytesPerPixel = 56;
+inline constexpr std::uint64_t kScoreBytesPerPixel = 40;
 inline constexpr std::uint64_t kAnimateBytesPerPixel = 64;  // animate, with or without blur
 inline constexpr std::uint64_t kReplayBytesPerPixel = 40;   // replay's frame, layer and RGB (ffmpeg's apart)
 
