@@ -142,7 +142,8 @@ TEST(CliScore, ScoresByTheDefaultObjectiveBesideThePapersZ) {
 
   const auto text = test::run_cli({"score", p, "--guide", g});
   EXPECT_THAT(text.out, HasSubstr("\ndensity z = "));
-  EXPECT_THAT(text.out, HasSubstr(" z_ht; z_ht = "));
+  EXPECT_THAT(text.out, HasSubstr(" z_ht), z_ht = "));
+  EXPECT_THAT(text.out, HasSubstr("(reached, not a bound)"));
 }
 
 TEST(CliScore, ABadObjectiveNamesTheFlagAndWritesNothing) {

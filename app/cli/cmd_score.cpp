@@ -19,6 +19,7 @@
 #include "framework/objective/objective_registry.h"
 #include "framework/pattern/pattern_io.h"
 #include "framework/render/shape_loader.h"
+#include "framework/track/quality_text.h"
 
 namespace lp::cli {
 
@@ -36,17 +37,6 @@ ObjectiveConfig objective_of_flag(const std::string& value) {
                "in_motion scores the pattern in a run's motion, which a pattern file does not hold: "
                "`lightplan animate RUN.h5` reports each frame's z");
   return c;
-}
-
-// "1.263 z_ht; z_ht = 0.010946, reached, not a bound", as optimize's first line says it.
-std::string reference_text(double z, const QualityReference& r) {
-  if (!std::isfinite(r.value)) return r.label + " unknown";
-  char buf[256];
-  if (r.value > 0.0)
-    std::snprintf(buf, sizeof buf, "%.3f %s; %s = %.6f%s%s", z / r.value, r.label.c_str(), r.label.c_str(), r.value,
-                  r.proven ? "" : ", ", r.proven ? "" : r.kind.c_str());
-  else std::snprintf(buf, sizeof buf, "%s = 0", r.label.c_str());
-  return buf;
 }
 
 // What score reports, in text or as one JSON object.
@@ -86,8 +76,9 @@ void print_report(const ScoreReport& r, bool json) {
   }
   std::printf("z = %.6f  (%zu pixels, %zu covered, %zu instances; lattice g in [%.3f, %.3f])\n", r.z, r.pixels,
               r.covered, r.instances, r.g_min, r.g_max);
-  std::printf("%s z = %.6f  (%s)\n", r.objective->type.c_str(), r.z_objective,
-              reference_text(r.z_objective, r.reference).c_str());
+  // As optimize's first line says them: "density z = 0.013823 (1.263 z_ht), z_ht = 0.010946 (...)".
+  std::printf("%s z = %.6f%s, %s\n", r.objective->type.c_str(), r.z_objective,
+              reference_ratio(r.z_objective, r.reference).c_str(), reference_statement(r.reference).c_str());
 }
 
 }  // namespace
@@ -130,11 +121,12 @@ int cmd_score(int argc, char** argv, int first) {
 
   const Activity scoring("scoring " + args.pos("PATTERN.json"));
   ScoreReport report;
+  // The paper's z first, its objective gone before the chosen one is made: the two are never held
+  // at once (12 bytes a pixel).
+  report.z = MeanAbsDifference(guide, shapes).evaluate(pattern);
   const std::unique_ptr<Objective> chosen = make_objective(objective_config, guide, shapes);
   report.objective = &objective_config;
   report.z_objective = chosen->evaluate(pattern);
-  // mean_abs chosen is the paper's z itself: not made twice (12 bytes a pixel).
-  report.z = chosen->name() == "mean_abs" ? report.z_objective : MeanAbsDifference(guide, shapes).evaluate(pattern);
   report.reference = chosen->quality_reference();
   RasterScratch raster;
   const auto mask = render_mask(pattern, shapes, raster);

@@ -1,5 +1,7 @@
 #include "framework/track/progress_observer.h"
 
+#include "framework/track/quality_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,20 +12,6 @@ namespace lp {
 ProgressObserver::ProgressObserver(std::FILE* out, bool terminal, const Budget& budget, double plain_every_s)
     : out_(out), terminal_(terminal), budget_(budget), every_s_(terminal ? 0.2 : plain_every_s) {}
 
-namespace {
-
-// z's share of the reference as the lines show it, "(1.234 z_LB)": an objective without one (NaN)
-// says so once, in the first line, and nothing after; a reference of 0 (a binary drawing's z_LB)
-// has no ratio.
-std::string z_lb_ratio(double z, const QualityReference& ref) {
-  char buf[64] = "";
-  if (ref.value > 0.0) std::snprintf(buf, sizeof buf, " (%.3f %s)", z / ref.value, ref.label.c_str());
-  else if (ref.value == 0.0) std::snprintf(buf, sizeof buf, " (%s 0)", ref.label.c_str());
-  return buf;
-}
-
-}  // namespace
-
 void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   last_print_s_ = 0.0;
   last_iteration_ = 0;
@@ -31,25 +19,22 @@ void ProgressObserver::begin(const RunInfo& info, const Pattern&) {
   window_accepted_ = 0;
   reference_ = info.reference;
   const QualityReference& ref = info.reference;
-  // A value the search reached, not a bound, says so: z below it is possible.
-  char bound[224];
-  std::snprintf(bound, sizeof bound, "%s unknown", ref.label.c_str());
+  // A value the search reached, not a bound, says so: z below it is possible. An objective
+  // without one says so here, once, and the later lines show no ratio.
   char found[64] = "";
   if (!ref.proven && reference_seconds_ >= 0.05)
     std::snprintf(found, sizeof found, "; found in %.1f s, before the run clock", reference_seconds_);
-  if (std::isfinite(ref.value))
-    std::snprintf(bound, sizeof bound, "%s = %.6f%s%s%s%s", ref.label.c_str(), ref.value, ref.proven ? "" : " (",
-                  ref.proven ? "" : ref.kind.c_str(), found, ref.proven ? "" : ")");
   if (!terminal_)
     std::fprintf(out_, "optimizing: %s, K = %d, seed %llu, z = %.6f%s with %lld instances, %s\n", info.strategy.c_str(),
                  info.candidates, static_cast<unsigned long long>(info.seed), info.z_initial,
-                 z_lb_ratio(info.z_initial, ref).c_str(), static_cast<long long>(info.instances_initial), bound);
+                 reference_ratio(info.z_initial, ref).c_str(), static_cast<long long>(info.instances_initial),
+                 reference_statement(ref, found).c_str());
 }
 
 void ProgressObserver::print(std::int64_t iterations, double z, std::int64_t instances, double accept_percent,
                              double eval_rate, double wall_s, const char* tail) {
   std::fprintf(out_, "%siteration %lld  z %.6f%s  instances %lld  accepted %.0f%%  %.0f eval/s  %.0f s  %s%s",
-               terminal_ ? "\r" : "", static_cast<long long>(iterations), z, z_lb_ratio(z, reference_).c_str(),
+               terminal_ ? "\r" : "", static_cast<long long>(iterations), z, reference_ratio(z, reference_).c_str(),
                static_cast<long long>(instances), accept_percent, eval_rate, wall_s, tail, terminal_ ? "\x1b[K" : "\n");
   std::fflush(out_);
 }
