@@ -62,6 +62,15 @@ summary() {
 }
 trap summary EXIT
 
+# A CTest test is a GoogleTest suite (tests/gtest_suites.cmake), to which a test that skipped is one
+# that passed: list those the suites' processes skipped, with the reason GoogleTest printed.
+list_skipped() {
+  awk '/^\[ RUN      \]/ { why = "" } /: Skipped$/ { getline; why = $0 }
+       /^\[  SKIPPED \] [^ ]+\.[^ ]+ \(/ { n++; lines = lines "   " $4 ": " why "\n" }
+       END { printf "-- GoogleTest tests skipped in %s: %d\n%s", dir, n, lines }' \
+    dir="$1" "$1/Testing/Temporary/LastTest.log"
+}
+
 phase "install dependencies"
 bash scripts/install-deps.sh
 
@@ -70,6 +79,7 @@ bash scripts/build.sh release
 
 phase "release tests"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)"
+list_skipped build/release
 
 if ls tests/python/test_*.py >/dev/null 2>&1; then
   # The analysis scripts' tests and the Python module's (tests/python/conftest.py finds the module
@@ -88,6 +98,7 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 phase "sanitizer tests"
 ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -LE slow
+list_skipped build/asan
 
 if [ "$fuzz_seconds" -gt 0 ]; then
   phase "fuzzing (${fuzz_seconds} s per target)"
