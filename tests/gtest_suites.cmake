@@ -95,8 +95,13 @@ foreach(_suite IN LISTS _suites)
   endif()
   _emit("${_suite}" "${_filter}" ${_label} ${_n})
 endforeach()
-# A name listed that no test has is a list gone stale (a test renamed): say so, rather than
-# running the test under the wrong label.
+# A name listed that no suite or test has is a list gone stale (one renamed): say so, rather than
+# running it under the wrong label.
+foreach(_name IN LISTS _cli)
+  if(NOT _name IN_LIST _suites)
+    message(FATAL_ERROR "tests/test_labels.cmake names the suite ${_name}, which ${TEST_EXECUTABLE} does not have")
+  endif()
+endforeach()
 foreach(_name IN LISTS _scale _own)
   string(REGEX MATCH "^[^.]+" _suite "${_name}")
   string(REGEX REPLACE "^[^.]+\\." "" _test "${_name}")
