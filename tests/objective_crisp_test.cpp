@@ -34,8 +34,12 @@ TEST(CrispPixels, ABinaryGuideIsCrispEverywhereAGreyOneNowhere) {
   ASSERT_EQ(all.size(), static_cast<std::size_t>(w * h));
   for (auto c : all) EXPECT_EQ(c, 1);
   EXPECT_TRUE(crisp_pixels(units(Image(w, h, 1, 0.5f)), w, h, 3).empty());
-  // 0.05 and 0.95 are not grey: scanner noise on a binary drawing keeps it crisp.
-  EXPECT_EQ(crisp_pixels(units(Image(w, h, 1, 0.05f)), w, h, 3).size(), static_cast<std::size_t>(w * h));
+  // 0.045 and 0.955 are not grey: scanner noise on a binary drawing keeps it crisp.
+  EXPECT_EQ(crisp_pixels(units(Image(w, h, 1, 0.045f)), w, h, 3).size(), static_cast<std::size_t>(w * h));
+  EXPECT_EQ(crisp_pixels(units(Image(w, h, 1, 0.955f)), w, h, 3).size(), static_cast<std::size_t>(w * h));
+  // A dark or light grey an artist drew is grey: the foliage plan's strip (25 of 255), 0.06, 0.94.
+  for (const float g : {25.0f / 255.0f, 0.06f, 0.94f})
+    EXPECT_TRUE(crisp_pixels(units(Image(w, h, 1, g)), w, h, 3).empty()) << g;
 }
 
 TEST(CrispPixels, AHalfGreyFrameIsCrispWhereItsWindowHoldsLessThanHalfGrey) {

@@ -125,9 +125,10 @@ DensityObjective::DensityObjective(const Image& guide, ShapeSet shapes, double s
 }
 
 std::vector<std::uint8_t> crisp_pixels(const std::vector<std::int32_t>& g, int width, int height, int radius) {
-  // Grey in (0.1, 0.9): anti-aliased edges and scanner noise stay below half of a window, a grey
-  // area fills it.
-  constexpr std::int32_t lo = kGuideUnit / 10, hi = kGuideUnit - kGuideUnit / 10;
+  // Grey in (0.05, 0.95): anti-aliased edges stay below half of a window, a grey area fills it;
+  // scanner noise up to 12 of 255 levels is not grey, while a dark grey an artist drew (the foliage
+  // plan's strip, 25 of 255) is (measured: benchmarks/RESULTS.md, 2026-12-25, "grey from 0.05").
+  constexpr std::int32_t lo = kGuideUnit / 20, hi = kGuideUnit - kGuideUnit / 20;
   const std::size_t w1 = static_cast<std::size_t>(width) + 1;
   std::vector<std::int32_t> grey((static_cast<std::size_t>(height) + 1) * w1, 0);  // summed-area table
   for (int y = 0; y < height; ++y)

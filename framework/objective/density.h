@@ -39,7 +39,7 @@ inline constexpr std::int32_t kDensityTapSum = 4096;                 // one pass
 inline constexpr std::int64_t kDensityUnit = std::int64_t{1} << 24;  // blurred values: 2^-24 of full light
 
 // 1 for each pixel of the guide `g` (guide units, width x height) fewer than half of whose
-// window of `radius` holds grey (in (0.1, 0.9)); empty when no pixel is.
+// window of `radius` holds grey (in (0.05, 0.95)); empty when no pixel is.
 std::vector<std::uint8_t> crisp_pixels(const std::vector<std::int32_t>& g, int width, int height, int radius);
 
 // The integer taps for `sigma`, 2r + 1 of them, symmetric, summing to kDensityTapSum.
@@ -64,7 +64,7 @@ class DensityObjective final : public Objective {
                "standard deviation of the Gaussian both images are blurred with",
                {.unit = "pixels", .note = "pixels; at most a third of the render's longer side"});
       v.choice("edges", edges, {{"crisp", Edges::Crisp}, {"blurred", Edges::Blurred}},
-               "\"crisp\": where fewer than half the guide's pixels within 3 sigma are grey (in (0.1, 0.9)), "
+               "\"crisp\": where fewer than half the guide's pixels within 3 sigma are grey (in (0.05, 0.95)), "
                "render and guide are compared unblurred, as mean_abs does, so black-and-white drawings keep their "
                "edges; \"blurred\": both blurred everywhere");
     }
