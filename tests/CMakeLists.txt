@@ -20,6 +20,19 @@ add_dependencies(lightplan_tests lightplan_fake_import)
 lightplan_speed_up_tests(lightplan_tests)
 include(${CMAKE_CURRENT_SOURCE_DIR}/test_labels.cmake)
 lightplan_discover_labelled_tests(lightplan_tests)
+# The label lists' check (tests/gtest_suites.cmake): a suite or test they name that the binary
+# lacks stops the listing with an error naming it.
+foreach(_stale IN ITEMS "CLI_SUITES=NoSuchSuite" "SCALE_TESTS=Blur.NoSuchTest" "OWN_TESTS=NoSuchSuite.Test")
+  string(REGEX REPLACE "=.*" "" _key "${_stale}")
+  add_test(NAME layers.label_lists_name_real_tests.${_key}
+           COMMAND ${CMAKE_COMMAND} "-DTEST_EXECUTABLE=$<TARGET_FILE:lightplan_tests>"
+                   "-DTEST_WORKING_DIR=${CMAKE_CURRENT_BINARY_DIR}"
+                   "-DCTEST_FILE=${CMAKE_CURRENT_BINARY_DIR}/stale_${_key}.cmake" "-D${_stale}" "-DSTUDIO_PREFIX=Studio"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/gtest_suites.cmake)
+  string(REGEX REPLACE ".*=" "" _name "${_stale}")
+  set_tests_properties(layers.label_lists_name_real_tests.${_key} PROPERTIES LABELS "unit"
+                       PASS_REGULAR_EXPRESSION "CMake Error.*names (the suite )?${_name}, which")
+endforeach()
 
 # The layering rule (framework ← strategies ← app), checked on the sources themselves.
 add_test(NAME layers.no_upward_includes

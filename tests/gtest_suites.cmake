@@ -3,8 +3,8 @@
 #
 # Why a suite and not a test per process: the binary links OpenImageIO, whose Debian build loads
 # 281 shared libraries, so a process costs 0.35 s to start (0.64 s under ASan) before any test
-# runs: more than half of the release tests' CPU time when each of 650 tests was its own process
-# (benchmarks/RESULTS.md, "CI time"). A scale test keeps a process of its own (those measure time
+# runs: about half of the release tests' CPU time, by estimate, when each of 653 tests was its own
+# process (benchmarks/RESULTS.md, "CI time"). A scale test keeps a process of its own (those measure time
 # and memory, and are skipped alone under the sanitizers), and so does any test in OWN_TESTS (one
 # that reads its own process's memory, which the suite's earlier tests would have touched).
 #

@@ -122,7 +122,7 @@ int cmd_score(int argc, char** argv, int first) {
   const Activity scoring("scoring " + args.pos("PATTERN.json"));
   ScoreReport report;
   // The paper's z first, its objective gone before the chosen one is made: the two are never held
-  // at once (12 bytes a pixel).
+  // at once (measured peaks: docs/limits.md).
   report.z = MeanAbsDifference(guide, shapes).evaluate(pattern);
   const std::unique_ptr<Objective> chosen = make_objective(objective_config, guide, shapes);
   report.objective = &objective_config;

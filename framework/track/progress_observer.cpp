@@ -1,11 +1,11 @@
 #include "framework/track/progress_observer.h"
 
-#include "framework/track/quality_text.h"
-
 #include <algorithm>
-#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
+
+#include "framework/track/quality_text.h"
 
 namespace lp {
 
